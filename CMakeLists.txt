@@ -1,0 +1,61 @@
+# xanim: an offline renderer for D3DX9-style animation sequences.
+cmake_minimum_required(VERSION 3.25)
+project(xanim VERSION 0.1.0 LANGUAGES CXX)
+
+option(XANIM_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(XANIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(XANIM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(XANIM_BUILD_BENCH "Build the benchmarks" ON)
+option(XANIM_BUILD_RENDER "Build the Embree renderer and everything that needs it" ON)
+option(XANIM_BUILD_XFILE "Build the .X file loader and everything that needs it" ON)
+
+message(STATUS "xanim: WERROR=${XANIM_WERROR} SANITIZE=${XANIM_SANITIZE} TESTS=${XANIM_BUILD_TESTS} "
+               "BENCH=${XANIM_BUILD_BENCH} RENDER=${XANIM_BUILD_RENDER} XFILE=${XANIM_BUILD_XFILE}")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Warnings are an INTERFACE target linked PRIVATE to each of our targets, so third-party
+# headers and targets are never compiled with our flags.
+add_library(xanim_warnings INTERFACE)
+target_compile_options(xanim_warnings INTERFACE -Wall -Wextra -Wshadow)
+if(XANIM_WERROR)
+  target_compile_options(xanim_warnings INTERFACE -Werror)
+endif()
+# Results must not depend on the optimiser's choice to fuse multiply-adds (SEMANTICS 4.2 compares
+# runs that cut time differently; golden images compare across builds).
+add_compile_options(-ffp-contract=off)
+
+if(XANIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(glm REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(anim)
+if(XANIM_BUILD_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
+  add_subdirectory(app)
+endif()
+
+if(XANIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(XANIM_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,18 @@
+add_library(xanim_anim
+  animation_set.cpp animation_set.h
+  controller.cpp controller.h
+  expected.h
+  file_controller.cpp file_controller.h
+  frame_hierarchy.cpp frame_hierarchy.h
+  keyframed_set.cpp keyframed_set.h
+  keys.h
+  math.cpp math.h
+  status.h
+)
+target_include_directories(xanim_anim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xanim_anim PUBLIC glm::glm PRIVATE xanim_warnings)
+target_compile_features(xanim_anim PUBLIC cxx_std_20)
+
+if(XANIM_BUILD_XFILE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/xfile/CMakeLists.txt)
+  add_subdirectory(xfile)
+endif()

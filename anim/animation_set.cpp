@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: MIT
+#include "anim/animation_set.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace xanim::anim {
+
+namespace {
+
+// x mod period in [0, period). fmod is exact; only the shift of a negative remainder can round up
+// to `period`, and the true value is then just below it.
+double wrap(double x, double period) {
+  double r = std::fmod(x, period);
+  if (r < 0.0) r += period;
+  if (r >= period) r = std::nextafter(period, 0.0);
+  return r;
+}
+
+}  // namespace
+
+double periodic_position(Playback playback, double period_s, double position_s) {
+  if (!(period_s > 0.0)) return 0.0;
+  switch (playback) {
+    case Playback::loop:
+      return wrap(position_s, period_s);
+    case Playback::once:
+      return std::clamp(position_s, 0.0, period_s);
+    case Playback::pingpong: {
+      const double q = wrap(position_s, 2.0 * period_s);
+      return q <= period_s ? q : 2.0 * period_s - q;
+    }
+  }
+  return 0.0;
+}
+
+double reset_position(Playback playback, double period_s, double position_s) {
+  if (playback == Playback::once) return std::min(position_s, std::max(period_s, 0.0));
+  if (!(period_s > 0.0)) return 0.0;
+  return wrap(position_s, playback == Playback::loop ? period_s : 2.0 * period_s);
+}
+
+Status AnimationSet::next_callback_occurrence(CallbackCursor from, Direction direction,
+                                              CallbackOccurrence* out) const {
+  if (out == nullptr) return Status::invalid_call;
+  CallbackSearch flags = CallbackSearch::none;
+  if (direction == Direction::forward) {
+    if (from.ordinal != CallbackCursor::before_all_at(0).ordinal) {
+      flags = CallbackSearch::excluding_initial_position;
+    }
+  } else {
+    flags = CallbackSearch::behind_initial_position;
+    if (from.ordinal != CallbackCursor::after_all_at(0).ordinal) {
+      flags = flags | CallbackSearch::excluding_initial_position;
+    }
+  }
+  double position = 0.0;
+  void* payload = nullptr;
+  const Status s = next_callback(from.position_s, flags, &position, &payload);
+  if (s != Status::ok) return s;
+  *out = {position, 0, payload};
+  return Status::ok;
+}
+
+}  // namespace xanim::anim

@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: MIT
+//
+// The animation-set interface the controller consumes (ID3DXAnimationSet). Implement it to plug
+// your own interpolation into the controller; KeyframedAnimationSet is the stock implementation.
+#pragma once
+
+#include "anim/math.h"
+#include "anim/status.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string_view>
+
+namespace xanim::anim {
+
+// D3DXPLAYBACK_TYPE: how a track position maps to a periodic position (SEMANTICS 1.3).
+enum class Playback { loop = 0, once = 1, pingpong = 2 };
+
+// D3DXCALLBACK_SEARCH_FLAGS, combinable with |.
+enum class CallbackSearch : unsigned {
+  none = 0,
+  excluding_initial_position = 1,  // a key exactly at the start position is not returned
+  behind_initial_position = 2,     // search backwards (towards smaller track positions)
+};
+constexpr CallbackSearch operator|(CallbackSearch a, CallbackSearch b) {
+  return static_cast<CallbackSearch>(static_cast<unsigned>(a) | static_cast<unsigned>(b));
+}
+constexpr bool has_flag(CallbackSearch set, CallbackSearch flag) {
+  return (static_cast<unsigned>(set) & static_cast<unsigned>(flag)) != 0;
+}
+
+// One place where a callback key is crossed, on the track-position axis. Occurrences are totally
+// ordered by (position_s, ordinal); `ordinal` only breaks ties between keys that sit at the same
+// track position (equal key times, or a key at 0 meeting a key at the period in a loop).
+struct CallbackOccurrence {
+  double position_s = 0.0;
+  std::int64_t ordinal = 0;
+  void* payload = nullptr;
+};
+
+// Where an occurrence search starts: strictly after (or before, backwards) this point of the
+// (position, ordinal) order. `before_all_at` / `after_all_at` make a start that includes /
+// excludes every occurrence at `position_s`.
+struct CallbackCursor {
+  double position_s = 0.0;
+  std::int64_t ordinal = 0;
+
+  static CallbackCursor before_all_at(double x) {
+    return {x, std::numeric_limits<std::int64_t>::min()};
+  }
+  static CallbackCursor after_all_at(double x) {
+    return {x, std::numeric_limits<std::int64_t>::max()};
+  }
+};
+
+enum class Direction { forward, backward };
+
+// Thread safety: every const method may be called concurrently. Editing a set (see
+// KeyframedAnimationSet) while a controller that uses it is inside advance_time is a broken
+// contract.
+class AnimationSet {
+ public:
+  virtual ~AnimationSet() = default;
+
+  // --- The eight methods of ID3DXAnimationSet. -----------------------------------------------
+
+  // GetName. May be empty (unnamed sets are legal in X files).
+  virtual std::string_view name() const = 0;
+
+  // GetPeriod, in seconds, ≥ 0.
+  virtual double period_s() const = 0;
+
+  // GetPeriodicPosition: maps a track position (seconds, any finite value) to a position in the
+  // set's local timeline, in [0, period_s()].
+  virtual double periodic_position_s(double position_s) const = 0;
+
+  // GetNumAnimations.
+  virtual std::size_t animation_count() const = 0;
+
+  // GetAnimationIndexByName: not_found when no animation has that name.
+  virtual Status animation_index(std::string_view name, std::size_t* index) const = 0;
+
+  // GetAnimationNameByIndex: invalid_call when index ≥ animation_count() or name is null.
+  // The view stays valid until the set is edited or destroyed.
+  virtual Status animation_name(std::size_t index, std::string_view* name) const = 0;
+
+  // GetSRT: the transform of animation `animation` at a periodic position (seconds), written to
+  // *out. invalid_call when the index is out of range or out is null. Pure: reads no mutable
+  // state and allocates nothing.
+  virtual Status sample_srt(double periodic_position_s, std::size_t animation, Srt* out) const = 0;
+
+  // GetCallback (SEMANTICS 2.2): the next callback key from track position `position_s`, as a
+  // track position (not a periodic position), and its payload. not_found when there is none.
+  // Either output may be null.
+  virtual Status next_callback(double position_s, CallbackSearch flags, double* callback_position_s,
+                               void** payload) const = 0;
+
+  // --- Extensions the controller uses; defaults are built on the eight above. ----------------
+
+  // The next occurrence strictly after `from` (forward) or strictly before it (backward) in the
+  // (position, ordinal) order. not_found when there is none. The default implementation uses
+  // next_callback and so cannot tell apart two keys at the same track position (the second is
+  // lost); override it when a set can have such keys, as KeyframedAnimationSet does.
+  virtual Status next_callback_occurrence(CallbackCursor from, Direction direction,
+                                          CallbackOccurrence* out) const;
+
+  // The track position ResetTime wraps `position_s` to (SEMANTICS 4.6): same periodic position
+  // and the same direction of play, as close to 0 as that allows. Default: periodic_position_s,
+  // which is what D3DX does and is right for looping sets.
+  virtual double reset_position_s(double position_s) const { return periodic_position_s(position_s); }
+
+  // Changes whenever animation names or indices change (register / unregister animation), so a
+  // controller knows to re-resolve which animation drives which output. Sets whose animations
+  // never change may keep the default.
+  virtual std::uint64_t layout_revision() const { return 0; }
+};
+
+// SEMANTICS 1.3 as a free function, shared by KeyframedAnimationSet and available to custom sets.
+double periodic_position(Playback playback, double period_s, double position_s);
+
+// SEMANTICS 4.6 wrap for ResetTime.
+double reset_position(Playback playback, double period_s, double position_s);
+
+}  // namespace xanim::anim

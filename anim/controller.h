@@ -1,0 +1,339 @@
+// SPDX-License-Identifier: MIT
+//
+// AnimationController: ID3DXAnimationController. Owns every piece of changing animation state:
+// global time, the mixer's tracks, the sequencer's events and the callback bookkeeping. Sets are
+// shared (std::shared_ptr) and only read while advancing.
+//
+// Time units: global time, track positions, event starts and durations are seconds (double).
+//
+// What AdvanceTime computes (SEMANTICS 3, 4): within (T0, T0 + dt] events are applied at their
+// exact start times in keying order, each enabled track's position advances by the exact
+// integral of its speed (speed ramps included), callback keys crossed are reported with their
+// exact global time and track position, and at the end every registered output animated by an
+// enabled track is rewritten from the mix at T0 + dt. Results do not depend on how an interval
+// is cut into steps (SEMANTICS 4.2).
+#pragma once
+
+#include "anim/animation_set.h"
+#include "anim/expected.h"
+#include "anim/math.h"
+#include "anim/status.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace xanim::anim {
+
+// D3DXPRIORITY_TYPE.
+enum class Priority { low = 0, high = 1 };
+
+// D3DXEVENT_TYPE.
+enum class EventType { track_speed = 0, track_weight = 1, track_position = 2, track_enable = 3,
+                       priority_blend = 4 };
+
+// D3DXTRANSITION_TYPE (SEMANTICS 4.3).
+enum class Transition { linear = 0, ease_in_ease_out = 1 };
+
+// D3DXEVENTHANDLE. 0 is the null handle; handles are never reused (SEMANTICS 4.5).
+using EventHandle = std::uint64_t;
+inline constexpr EventHandle kNullEvent = 0;
+
+// The four capacities fixed at creation (D3DXCreateAnimationController). All must be > 0.
+struct ControllerMaxima {
+  std::size_t outputs = 0;
+  std::size_t sets = 0;
+  std::size_t tracks = 0;
+  std::size_t events = 0;
+};
+
+// D3DXTRACK_DESC.
+struct TrackDesc {
+  Priority priority = Priority::low;
+  double weight = 1.0;
+  double speed = 1.0;
+  double position_s = 0.0;
+  bool enable = false;
+};
+
+enum class EventState { pending, running, completed };
+
+// D3DXEVENT_DESC, plus the event's state. `value` holds the new speed, weight, position (s) or
+// priority blend; `enable` the new enable state. `track` is 0 for priority-blend events.
+struct EventDesc {
+  EventType type = EventType::track_speed;
+  std::size_t track = 0;
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  Transition transition = Transition::linear;
+  double value = 0.0;
+  bool enable = false;
+  EventState state = EventState::pending;
+};
+
+// Where the mixer writes an output. Any pointer may be null (that part is not written); the
+// caller owns the memory and keeps it alive while registered (RegisterAnimationOutput).
+// `parent_from_local` receives matrix_from_srt of the mixed transform.
+struct OutputTargets {
+  Mat4* parent_from_local = nullptr;
+  Vec3* scale = nullptr;
+  Quat* rotation = nullptr;
+  Vec3* translation = nullptr;
+};
+
+// One callback key crossed during an advance (SEMANTICS 2.3, 2.4).
+struct CallbackEvent {
+  std::size_t track = 0;
+  const AnimationSet* set = nullptr;
+  void* payload = nullptr;
+  double global_time_s = 0.0;  // the exact global time the key was crossed
+  double position_s = 0.0;     // the track position of the key
+};
+
+// ID3DXAnimationCallbackHandler. Called after the pose of the advance has been written, once per
+// crossed key, in time order (ties: track order, then key order). From inside the handler every
+// query and the track/event setters may be used; advance_time, reset_time, clone and set
+// (un)registration return invalid_call.
+class CallbackHandler {
+ public:
+  virtual ~CallbackHandler() = default;
+  virtual void handle_callback(const CallbackEvent& event) = 0;
+};
+
+class AnimationController {
+ public:
+  // D3DXCreateAnimationController. invalid_call when any maximum is 0 (SEMANTICS 5.1). All
+  // storage is allocated here: advance_time never allocates.
+  static Expected<std::unique_ptr<AnimationController>, Status> create(ControllerMaxima maxima);
+
+  // CloneAnimationController (SEMANTICS 5.3): copies outputs, tracks, events (same handles),
+  // priority blend and times; the sets are shared, not copied. invalid_call when a maximum is 0
+  // or below what is in use.
+  Expected<std::unique_ptr<AnimationController>, Status> clone(ControllerMaxima maxima) const;
+
+  ~AnimationController();
+  AnimationController(const AnimationController&) = delete;
+  AnimationController& operator=(const AnimationController&) = delete;
+
+  const ControllerMaxima& maxima() const { return maxima_; }  // GetMaxNum*
+
+  // --- Outputs ----------------------------------------------------------------------------------
+
+  // RegisterAnimationOutput. invalid_call for an empty or already registered name, all-null
+  // targets, or when the output capacity is full.
+  Status register_output(std::string_view name, const OutputTargets& targets);
+  // not_found for an unknown name.
+  Status unregister_output(std::string_view name);
+  std::size_t output_count() const { return outputs_.size(); }
+  std::string_view output_name(std::size_t output) const;  // "" when out of range
+
+  // --- Animation sets ---------------------------------------------------------------------------
+
+  // RegisterAnimationSet. invalid_call for null, a set already registered, or a full table.
+  Status register_animation_set(std::shared_ptr<AnimationSet> set);
+  // UnregisterAnimationSet: removes it from the table (later sets move down one index) and from
+  // every track that holds it. not_found when it is not registered.
+  Status unregister_animation_set(const AnimationSet* set);
+  std::size_t animation_set_count() const { return sets_.size(); }  // GetNumAnimationSets
+  // GetAnimationSet / GetAnimationSetByName (first match). Null when out of range / not found;
+  // the status forms say why.
+  std::shared_ptr<AnimationSet> animation_set(std::size_t index) const;
+  std::shared_ptr<AnimationSet> animation_set_by_name(std::string_view name) const;
+  Status get_animation_set(std::size_t index, std::shared_ptr<AnimationSet>* out) const;
+  Status get_animation_set_by_name(std::string_view name, std::shared_ptr<AnimationSet>* out) const;
+
+  // --- Tracks (the mixer) -------------------------------------------------------------------------
+  // A new track has no set, is disabled, weight 1, speed 1, position 0, priority low
+  // (SEMANTICS 3.1). Every setter fails with invalid_call for a track ≥ maxima().tracks or a
+  // non-finite value, changing nothing. Setters act at the current global time; a ramp that is
+  // running on the same property keeps driving it on the next advance.
+
+  // SetTrackAnimationSet: `set` must be registered (or null to empty the track). The first
+  // advance after an assignment fires a callback key exactly at the track's position (2.3).
+  Status set_track_animation_set(std::size_t track, const std::shared_ptr<AnimationSet>& set);
+  Status set_track_animation_set(std::size_t track, std::size_t set_index);
+  std::shared_ptr<AnimationSet> track_animation_set(std::size_t track) const;  // null if none
+  Status set_track_enable(std::size_t track, bool enable);
+  Status set_track_weight(std::size_t track, double weight);
+  Status set_track_speed(std::size_t track, double speed);
+  // A jump: a callback key exactly at the new position fires on the next advance (2.3).
+  Status set_track_position(std::size_t track, double position_s);
+  Status set_track_priority(std::size_t track, Priority priority);
+  Status set_track_desc(std::size_t track, const TrackDesc& desc);
+  Status get_track_desc(std::size_t track, TrackDesc* out) const;
+
+  // SetPriorityBlend / GetPriorityBlend: the share of the LOW group, in [0, 1] (SEMANTICS 3.4).
+  // A new controller has 0.5.
+  Status set_priority_blend(double blend);
+  double priority_blend() const { return blend_.value; }
+
+  // --- Time -----------------------------------------------------------------------------------------
+
+  // AdvanceTime. invalid_call (nothing changes) when dt is negative or not finite, or when
+  // called from a callback. `handler` may be null (callbacks are then not reported, which costs
+  // nothing).
+  Status advance_time(double dt_s, CallbackHandler* handler = nullptr);
+  double time_s() const { return time_; }  // GetTime
+  // ResetTime (SEMANTICS 4.6).
+  Status reset_time();
+
+  // --- The sequencer (SEMANTICS 4.3–4.5) --------------------------------------------------------
+  // Keying returns kNullEvent for a bad track, a non-finite value or time, a negative duration,
+  // a blend outside [0, 1], or when every event slot is taken.
+
+  EventHandle key_track_speed(std::size_t track, double speed, double start_s, double duration_s,
+                              Transition transition);
+  EventHandle key_track_weight(std::size_t track, double weight, double start_s,
+                               double duration_s, Transition transition);
+  EventHandle key_track_position(std::size_t track, double position_s, double start_s);
+  EventHandle key_track_enable(std::size_t track, bool enable, double start_s);
+  EventHandle key_priority_blend(double blend, double start_s, double duration_s,
+                                 Transition transition);
+
+  // UnkeyEvent: not_found for an unknown handle. A running ramp that is unkeyed leaves its
+  // property at its current value.
+  Status unkey_event(EventHandle event);
+  Status unkey_all_track_events(std::size_t track);  // invalid_call for a bad track
+  Status unkey_all_priority_blends();
+
+  // ValidateEvent: ok while pending or running; invalid_call once completed; not_found when
+  // unknown or unkeyed.
+  Status validate_event(EventHandle event) const;
+
+  // GetCurrentTrackEvent / GetCurrentPriorityBlend: the ramp running at the current global time
+  // (start ≤ T < start + duration) for that track and type, else kNullEvent. Instantaneous types
+  // (position, enable) and priority_blend on a track are never current.
+  EventHandle current_track_event(std::size_t track, EventType type) const;
+  EventHandle current_priority_blend() const;
+
+  // GetUpcomingTrackEvent / GetUpcomingPriorityBlend: the next event (by start time, then keying
+  // order) after `after`; with kNullEvent, the first whose start is > the current global time.
+  // kNullEvent when there is none, or `after` is unknown or of another track.
+  EventHandle upcoming_track_event(std::size_t track, EventHandle after) const;
+  EventHandle upcoming_priority_blend(EventHandle after) const;
+
+  // GetEventDesc: not_found for an unknown handle, invalid_call for a null out.
+  Status get_event_desc(EventHandle event, EventDesc* out) const;
+
+  // Every registered event's handle, in keying order (for reports and timelines).
+  std::size_t event_count() const { return event_order_.size(); }
+  EventHandle event_handle(std::size_t i) const;
+
+ private:
+  explicit AnimationController(ControllerMaxima maxima);
+
+  struct Ramp {
+    bool active = false;
+    std::size_t slot = 0;  // the event driving it
+    double from = 0.0;
+    double to = 0.0;
+    double start = 0.0;
+    double duration = 0.0;
+    Transition transition = Transition::linear;
+  };
+  struct Property {
+    double value = 0.0;
+    Ramp ramp;
+  };
+  struct Track {
+    std::shared_ptr<AnimationSet> set;
+    bool enable = false;
+    Property weight{1.0, {}};
+    Property speed{1.0, {}};
+    double position = 0.0;
+    Priority priority = Priority::low;
+    bool jump_pending = false;  // the next piece includes its start position (SEMANTICS 2.3)
+  };
+  struct Event {
+    bool used = false;
+    EventHandle handle = kNullEvent;
+    std::uint64_t order = 0;  // keying order
+    EventDesc desc;
+  };
+  struct Output {
+    std::string name;
+    OutputTargets targets;
+  };
+  struct SetEntry {
+    std::shared_ptr<AnimationSet> set;
+    std::uint64_t layout_revision = 0;
+    std::uint64_t outputs_revision = 0;
+    std::vector<std::int64_t> animation_of_output;  // sized maxima.outputs; -1 = not animated
+  };
+  // One stretch of an advance during which a track moved without events (see controller.cpp).
+  struct Piece {
+    std::size_t track = 0;
+    const AnimationSet* set = nullptr;
+    double t0 = 0.0, t1 = 0.0;  // global time
+    double x0 = 0.0, x1 = 0.0;  // track position
+    bool include_start = false;
+    bool ramp = false;  // speed: constant `v` or the ramp below
+    double v = 0.0;
+    Ramp speed_ramp;
+  };
+
+  // A monotone part of a piece, and the lazy enumeration of the callback keys it crosses.
+  struct Part {
+    enum Direction { kForward, kBackward, kStationary };
+    double ta = 0.0, xa = 0.0, tb = 0.0, xb = 0.0;
+    Direction direction = kForward;
+    bool include_start = false;
+  };
+  struct Generator {
+    const Piece* piece = nullptr;
+    Part parts[2];
+    int part_count = 0;
+    int part = 0;
+    bool fresh_part = true;
+    CallbackCursor cursor;
+    bool has_next = false;
+    CallbackOccurrence next;
+    double next_time = 0.0;
+  };
+
+  const Event* find_event(EventHandle event) const;
+  EventHandle upcoming(bool blend_events, std::size_t track, EventHandle after) const;
+  static double position_at(const Piece& p, double tau);
+  static double speed_at(const Piece& p, double tau);
+  static double time_of(const Piece& p, double ta, double xa, double tb, double xb,
+                        double target);
+  void start_generator(Generator& g, const Piece& p);
+  void advance_generator(Generator& g);
+  EventHandle key_event(EventType type, std::size_t track, double start, double duration,
+                        Transition transition, double value, bool enable);
+  void insert_sorted(std::size_t slot);
+  void remove_event_slot(std::size_t slot);
+  Property* property_of(const EventDesc& desc);
+  void complete_ramps_at(double t);
+  void process_event(std::size_t slot, double t);
+  double next_ramp_end_after(double t) const;
+  void integrate(double t0, double t1);
+  void mix_outputs();
+  void resolve_bindings(SetEntry& entry);
+  SetEntry* entry_of(const AnimationSet* set);
+  void deliver_callbacks(CallbackHandler& handler);
+
+  ControllerMaxima maxima_;
+  double time_ = 0.0;
+  Property blend_{0.5, {}};
+  std::vector<Output> outputs_;
+  std::uint64_t outputs_revision_ = 1;
+  std::vector<SetEntry> sets_;
+  std::vector<Track> tracks_;
+  std::vector<Event> events_;              // slots, size maxima.events
+  std::vector<std::size_t> event_sorted_;  // used slots by (start, order)
+  std::vector<std::size_t> event_order_;   // used slots by keying order
+  EventHandle next_handle_ = 1;
+  std::uint64_t next_order_ = 0;
+  std::vector<Piece> pieces_;  // reserved at creation
+  std::vector<double> track_periodic_;      // per track, scratch for mix_outputs
+  std::vector<SetEntry*> track_entry_;      // per track, scratch for mix_outputs
+  std::vector<Generator> generators_;       // per track, scratch for deliver_callbacks
+  bool in_callback_ = false;
+};
+
+}  // namespace xanim::anim

@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: MIT
+#include "anim/frame_hierarchy.h"
+
+#include "anim/controller.h"
+
+#include <cassert>
+#include <cmath>
+
+namespace xanim::anim {
+
+std::size_t FrameHierarchy::find(std::string_view name) const {
+  if (name.empty()) return kNoFrame;
+  for (std::size_t i = 0; i < frames_.size(); ++i) {
+    if (frames_[i].name == name) return i;
+  }
+  return kNoFrame;
+}
+
+std::size_t FrameHierarchy::named_count() const {
+  std::size_t n = 0;
+  for (const Frame& f : frames_) n += f.name.empty() ? 0 : 1;
+  return n;
+}
+
+Status FrameHierarchy::register_named_outputs(AnimationController& controller,
+                                              std::size_t* skipped) {
+  std::size_t skip_count = 0;
+  for (std::size_t i = 0; i < frames_.size(); ++i) {
+    if (frames_[i].name.empty()) continue;
+    if (find(frames_[i].name) != i) {
+      ++skip_count;
+      continue;
+    }
+    OutputTargets targets;
+    targets.parent_from_local = &matrices_[i];
+    const Status s = controller.register_output(frames_[i].name, targets);
+    if (s == Status::invalid_call && controller.output_count() >= controller.maxima().outputs) {
+      if (skipped != nullptr) *skipped = skip_count;
+      return Status::invalid_call;
+    }
+    // Any other refusal means the name was registered already (by the caller): skip it.
+    if (s != Status::ok) ++skip_count;
+  }
+  if (skipped != nullptr) *skipped = skip_count;
+  return Status::ok;
+}
+
+Status FrameHierarchy::compute_world_from_local(std::span<Mat4> out,
+                                                const Mat4& world_from_root) const {
+  if (out.size() < frames_.size()) return Status::invalid_call;
+  for (std::size_t i = 0; i < frames_.size(); ++i) {
+    const std::size_t p = frames_[i].parent;
+    out[i] = (p == kNoFrame ? world_from_root : out[p]) * matrices_[i];
+  }
+  return Status::ok;
+}
+
+std::size_t FrameHierarchyBuilder::add_frame(std::size_t parent, std::string name,
+                                             const Mat4& parent_from_local) {
+  assert(parent == kNoFrame || parent < frames_.size());
+  const std::size_t id = frames_.size();
+  frames_.push_back({std::move(name), parent, parent_from_local, {}, {}});
+  if (parent == kNoFrame) {
+    roots_.push_back(id);
+  } else {
+    frames_[parent].children.push_back(id);
+  }
+  return id;
+}
+
+void FrameHierarchyBuilder::attach_mesh(std::size_t frame, MeshHandle mesh) {
+  assert(frame < frames_.size());
+  frames_[frame].meshes.push_back(mesh);
+}
+
+Expected<FrameHierarchy, Status> FrameHierarchyBuilder::build(
+    std::vector<std::size_t>* builder_to_frame) const {
+  for (const Node& n : frames_) {
+    const double* m = &n.parent_from_local[0][0];
+    for (int i = 0; i < 16; ++i) {
+      if (!std::isfinite(m[i])) return unexpected(Status::invalid_call);
+    }
+  }
+  FrameHierarchy h;
+  h.frames_.reserve(frames_.size());
+  h.matrices_.reserve(frames_.size());
+  std::vector<std::size_t> index_of(frames_.size(), kNoFrame);
+  // Depth-first pre-order with an explicit stack: hierarchies from files can be deep enough to
+  // overflow the call stack.
+  std::vector<std::size_t> stack(roots_.rbegin(), roots_.rend());
+  while (!stack.empty()) {
+    const std::size_t id = stack.back();
+    stack.pop_back();
+    const Node& n = frames_[id];
+    const std::size_t index = h.frames_.size();
+    index_of[id] = index;
+    FrameHierarchy::Frame f;
+    f.name = n.name;
+    f.parent = n.parent == kNoFrame ? kNoFrame : index_of[n.parent];
+    f.meshes = n.meshes;
+    if (f.parent == kNoFrame) {
+      h.roots_.push_back(index);
+    }
+    h.frames_.push_back(std::move(f));
+    h.matrices_.push_back(n.parent_from_local);
+    for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) stack.push_back(*it);
+  }
+  // Sibling links, now that every frame has its final index.
+  std::vector<std::size_t> last_child(h.frames_.size(), kNoFrame);
+  std::size_t last_root = kNoFrame;
+  for (std::size_t i = 0; i < h.frames_.size(); ++i) {
+    const std::size_t p = h.frames_[i].parent;
+    std::size_t& prev = p == kNoFrame ? last_root : last_child[p];
+    if (prev == kNoFrame) {
+      if (p != kNoFrame) h.frames_[p].first_child = i;
+    } else {
+      h.frames_[prev].next_sibling = i;
+    }
+    prev = i;
+  }
+  if (builder_to_frame != nullptr) *builder_to_frame = std::move(index_of);
+  return h;
+}
+
+}  // namespace xanim::anim

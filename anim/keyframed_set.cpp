@@ -1,0 +1,461 @@
+// SPDX-License-Identifier: MIT
+#include "anim/keyframed_set.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace xanim::anim {
+
+namespace {
+
+bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const Quat& q) {
+  return std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
+}
+bool valid_time(double ticks) { return std::isfinite(ticks) && ticks >= 0.0; }
+template <class Key>
+bool valid_key(const Key& k) {
+  return valid_time(k.time_ticks) && finite(k.value);
+}
+
+template <class Key>
+bool valid_keys(std::span<const Key> keys) {
+  return std::all_of(keys.begin(), keys.end(), [](const Key& k) { return valid_key(k); });
+}
+
+template <class Key>
+std::vector<Key> sorted_copy(std::span<const Key> keys) {
+  std::vector<Key> out(keys.begin(), keys.end());
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Key& a, const Key& b) { return a.time_ticks < b.time_ticks; });
+  return out;
+}
+
+// SEMANTICS 1.4 for one channel; `identity` for an empty list.
+template <class Key, class Value, class Mix>
+Value sample_channel(const std::vector<Key>& keys, double t, const Value& identity, Mix mix) {
+  if (keys.empty()) return identity;
+  if (t <= keys.front().time_ticks) return keys.front().value;
+  if (t >= keys.back().time_ticks) return keys.back().value;
+  // t lies strictly inside: the key after it exists and is later than the one before, so the
+  // division below never divides by zero, and equal times resolve to the later key (a step).
+  const auto after = std::upper_bound(keys.begin(), keys.end(), t,
+                                      [](double time, const Key& k) { return time < k.time_ticks; });
+  const Key& k1 = *after;
+  const Key& k0 = *(after - 1);
+  const double s = (t - k0.time_ticks) / (k1.time_ticks - k0.time_ticks);
+  return mix(k0.value, k1.value, s);
+}
+
+template <class Key>
+Status copy_keys(const std::vector<Key>& keys, std::span<Key> out) {
+  if (out.size() < keys.size()) return Status::invalid_call;
+  std::copy(keys.begin(), keys.end(), out.begin());
+  return Status::ok;
+}
+
+template <class Key>
+Status get_key(const std::vector<Key>& keys, std::size_t key, Key* out) {
+  if (out == nullptr || key >= keys.size()) return Status::invalid_call;
+  *out = keys[key];
+  return Status::ok;
+}
+
+template <class Key>
+Status set_key(std::vector<Key>& keys, std::size_t key, const Key& value) {
+  if (key >= keys.size() || !valid_key(value)) return Status::invalid_call;
+  if (key > 0 && value.time_ticks < keys[key - 1].time_ticks) return Status::invalid_call;
+  if (key + 1 < keys.size() && value.time_ticks > keys[key + 1].time_ticks) {
+    return Status::invalid_call;
+  }
+  keys[key] = value;
+  return Status::ok;
+}
+
+template <class Key>
+Status erase_key(std::vector<Key>& keys, std::size_t key) {
+  if (key >= keys.size()) return Status::invalid_call;
+  keys.erase(keys.begin() + static_cast<std::ptrdiff_t>(key));
+  return Status::ok;
+}
+
+// (position, ordinal) lexicographic order of callback occurrences.
+bool after_cursor(double pos, std::int64_t ord, const CallbackCursor& c) {
+  return pos > c.position_s || (pos == c.position_s && ord > c.ordinal);
+}
+bool before_cursor(double pos, std::int64_t ord, const CallbackCursor& c) {
+  return pos < c.position_s || (pos == c.position_s && ord < c.ordinal);
+}
+
+}  // namespace
+
+Expected<std::shared_ptr<KeyframedAnimationSet>, Status> KeyframedAnimationSet::create(
+    std::string name, double ticks_per_second, Playback playback, std::size_t max_animations,
+    std::span<const CallbackKey> callback_keys) {
+  if (!std::isfinite(ticks_per_second) || !(ticks_per_second > 0.0)) {
+    return unexpected(Status::invalid_call);
+  }
+  if (max_animations == 0) return unexpected(Status::invalid_call);
+  if (playback != Playback::loop && playback != Playback::once && playback != Playback::pingpong) {
+    return unexpected(Status::invalid_call);
+  }
+  for (const CallbackKey& k : callback_keys) {
+    if (!valid_time(k.time_ticks)) return unexpected(Status::invalid_call);
+  }
+  return std::shared_ptr<KeyframedAnimationSet>(new KeyframedAnimationSet(
+      std::move(name), ticks_per_second, playback, max_animations, callback_keys));
+}
+
+KeyframedAnimationSet::KeyframedAnimationSet(std::string name, double ticks_per_second,
+                                             Playback playback, std::size_t max_animations,
+                                             std::span<const CallbackKey> callback_keys)
+    : name_(std::move(name)),
+      ticks_per_second_(ticks_per_second),
+      playback_(playback),
+      max_animations_(max_animations),
+      callback_keys_(callback_keys.begin(), callback_keys.end()) {
+  animations_.reserve(max_animations);
+  on_callbacks_changed();
+}
+
+void KeyframedAnimationSet::on_keys_changed() {
+  double latest = 0.0;
+  for (const Animation& a : animations_) {
+    if (!a.scale.empty()) latest = std::max(latest, a.scale.back().time_ticks);
+    if (!a.rotation.empty()) latest = std::max(latest, a.rotation.back().time_ticks);
+    if (!a.translation.empty()) latest = std::max(latest, a.translation.back().time_ticks);
+  }
+  for (const CallbackKey& k : callback_keys_) latest = std::max(latest, k.time_ticks);
+  period_ticks_ = latest;
+}
+
+void KeyframedAnimationSet::on_callbacks_changed() {
+  std::vector<std::size_t> order(callback_keys_.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return callback_keys_[a].time_ticks < callback_keys_[b].time_ticks;
+  });
+  sorted_callbacks_.clear();
+  for (std::size_t i : order) {
+    sorted_callbacks_.push_back(
+        {callback_keys_[i].time_ticks / ticks_per_second_, callback_keys_[i].payload});
+  }
+  on_keys_changed();
+}
+
+double KeyframedAnimationSet::periodic_position_s(double position_s) const {
+  return periodic_position(playback_, period_s(), position_s);
+}
+
+double KeyframedAnimationSet::reset_position_s(double position_s) const {
+  return reset_position(playback_, period_s(), position_s);
+}
+
+Status KeyframedAnimationSet::animation_index(std::string_view name, std::size_t* index) const {
+  for (std::size_t i = 0; i < animations_.size(); ++i) {
+    if (animations_[i].name == name) {
+      if (index != nullptr) *index = i;
+      return Status::ok;
+    }
+  }
+  return Status::not_found;
+}
+
+Status KeyframedAnimationSet::animation_name(std::size_t index, std::string_view* name) const {
+  if (index >= animations_.size() || name == nullptr) return Status::invalid_call;
+  *name = animations_[index].name;
+  return Status::ok;
+}
+
+Status KeyframedAnimationSet::sample_srt(double periodic_position_s, std::size_t animation,
+                                         Srt* out) const {
+  if (animation >= animations_.size() || out == nullptr) return Status::invalid_call;
+  const Animation& a = animations_[animation];
+  const double t = periodic_position_s * ticks_per_second_;
+  out->scale = sample_channel(a.scale, t, Vec3(1.0), lerp);
+  out->translation = sample_channel(a.translation, t, Vec3(0.0), lerp);
+  out->rotation =
+      glm::conjugate(sample_channel(a.rotation, t, Quat(1.0, 0.0, 0.0, 0.0), slerp_shortest));
+  return Status::ok;
+}
+
+// Occurrences of callback keys on the track-position axis (SEMANTICS 2.2), with K sorted keys at
+// times t_j in [0, P]:
+//   ONCE, or P = 0:  t_j                                   ordinal j
+//   LOOP:            m·P + t_j          for every cycle m   ordinal j
+//   PINGPONG:        2m·P + t_j         (forward half)      ordinal j
+//                    2m·P + 2P − t_j    (backward half)     ordinal 2K − 1 − j, only 0 < t_j < P
+// (keys at 0 and at P are turning points: they occur once per reflection, in the forward half).
+// Each run below is sorted by (position, ordinal), so the first occurrence past the cursor is a
+// binary search per run; only the runs of the cycles around the cursor can hold it.
+Status KeyframedAnimationSet::find_occurrence(CallbackCursor from, Direction direction,
+                                              CallbackOccurrence* out) const {
+  if (out == nullptr || std::isnan(from.position_s)) return Status::invalid_call;
+  const std::size_t k_count = sorted_callbacks_.size();
+  if (k_count == 0) return Status::not_found;
+  const auto k = static_cast<std::int64_t>(k_count);
+  const double period = period_s();
+  const bool forward = direction == Direction::forward;
+
+  bool found = false;
+  CallbackOccurrence best;
+  auto consider = [&](double pos, std::int64_t ord, void* payload) {
+    const bool better = !found || (forward ? (pos < best.position_s ||
+                                              (pos == best.position_s && ord < best.ordinal))
+                                           : (pos > best.position_s ||
+                                              (pos == best.position_s && ord > best.ordinal)));
+    if (better) {
+      best = {pos, ord, payload};
+      found = true;
+    }
+  };
+  // One sorted run of `len` occurrences given by `at(i) -> (pos, ord, payload)`.
+  auto search_run = [&](std::size_t len, auto at) {
+    if (len == 0) return;
+    if (forward) {
+      std::size_t lo = 0, hi = len;  // first i with at(i) after the cursor
+      while (lo < hi) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        const auto [pos, ord, payload] = at(mid);
+        (void)payload;
+        if (after_cursor(pos, ord, from)) {
+          hi = mid;
+        } else {
+          lo = mid + 1;
+        }
+      }
+      if (lo < len) {
+        const auto [pos, ord, payload] = at(lo);
+        consider(pos, ord, payload);
+      }
+    } else {
+      std::size_t lo = 0, hi = len;  // first i with at(i) not before the cursor
+      while (lo < hi) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        const auto [pos, ord, payload] = at(mid);
+        (void)payload;
+        if (before_cursor(pos, ord, from)) {
+          lo = mid + 1;
+        } else {
+          hi = mid;
+        }
+      }
+      if (lo > 0) {
+        const auto [pos, ord, payload] = at(lo - 1);
+        consider(pos, ord, payload);
+      }
+    }
+  };
+  struct Occ {
+    double pos;
+    std::int64_t ord;
+    void* payload;
+  };
+
+  const bool flat = !(period > 0.0) || playback_ == Playback::once;
+  if (flat) {
+    search_run(k_count, [&](std::size_t i) {
+      return Occ{sorted_callbacks_[i].time_s, static_cast<std::int64_t>(i),
+                 sorted_callbacks_[i].payload};
+    });
+  } else if (playback_ == Playback::loop) {
+    const double n = std::floor(from.position_s / period);
+    for (double m = n - 2.0; m <= n + 2.0; m += 1.0) {
+      const double base = m * period;
+      search_run(k_count, [&](std::size_t i) {
+        return Occ{base + sorted_callbacks_[i].time_s, static_cast<std::int64_t>(i),
+                   sorted_callbacks_[i].payload};
+      });
+    }
+  } else {
+    const double cycle = 2.0 * period;
+    const double n = std::floor(from.position_s / cycle);
+    // Keys strictly inside (0, P) reflect; [lo, hi) is their range in sorted order.
+    std::size_t lo = 0;
+    while (lo < k_count && !(sorted_callbacks_[lo].time_s > 0.0)) ++lo;
+    std::size_t hi = lo;
+    while (hi < k_count && sorted_callbacks_[hi].time_s < period) ++hi;
+    for (double m = n - 2.0; m <= n + 2.0; m += 1.0) {
+      const double base = m * cycle;
+      search_run(k_count, [&](std::size_t i) {
+        return Occ{base + sorted_callbacks_[i].time_s, static_cast<std::int64_t>(i),
+                   sorted_callbacks_[i].payload};
+      });
+      search_run(hi - lo, [&](std::size_t i) {
+        const std::size_t j = hi - 1 - i;
+        return Occ{base + cycle - sorted_callbacks_[j].time_s,
+                   2 * k - 1 - static_cast<std::int64_t>(j), sorted_callbacks_[j].payload};
+      });
+    }
+  }
+  if (!found) return Status::not_found;
+  *out = best;
+  return Status::ok;
+}
+
+Status KeyframedAnimationSet::next_callback_occurrence(CallbackCursor from, Direction direction,
+                                                       CallbackOccurrence* out) const {
+  return find_occurrence(from, direction, out);
+}
+
+Status KeyframedAnimationSet::next_callback(double position_s, CallbackSearch flags,
+                                            double* callback_position_s, void** payload) const {
+  const bool backward = has_flag(flags, CallbackSearch::behind_initial_position);
+  const bool excluding = has_flag(flags, CallbackSearch::excluding_initial_position);
+  CallbackCursor from;
+  if (!backward) {
+    from = excluding ? CallbackCursor::after_all_at(position_s)
+                     : CallbackCursor::before_all_at(position_s);
+  } else {
+    from = excluding ? CallbackCursor::before_all_at(position_s)
+                     : CallbackCursor::after_all_at(position_s);
+  }
+  CallbackOccurrence occ;
+  const Status s =
+      find_occurrence(from, backward ? Direction::backward : Direction::forward, &occ);
+  if (s != Status::ok) return s;
+  if (callback_position_s != nullptr) *callback_position_s = occ.position_s;
+  if (payload != nullptr) *payload = occ.payload;
+  return Status::ok;
+}
+
+Status KeyframedAnimationSet::register_animation_srt_keys(std::string_view name,
+                                                          std::span<const VectorKey> scale,
+                                                          std::span<const QuaternionKey> rotation,
+                                                          std::span<const VectorKey> translation,
+                                                          std::size_t* index) {
+  if (animations_.size() >= max_animations_) return Status::invalid_call;
+  if (animation_index(name, nullptr) == Status::ok) return Status::invalid_call;
+  if (!valid_keys(scale) || !valid_keys(rotation) || !valid_keys(translation)) {
+    return Status::invalid_call;
+  }
+  animations_.push_back(
+      {std::string(name), sorted_copy(scale), sorted_copy(rotation), sorted_copy(translation)});
+  if (index != nullptr) *index = animations_.size() - 1;
+  ++layout_revision_;
+  on_keys_changed();
+  return Status::ok;
+}
+
+Status KeyframedAnimationSet::unregister_animation(std::size_t animation) {
+  if (animation >= animations_.size()) return Status::invalid_call;
+  animations_.erase(animations_.begin() + static_cast<std::ptrdiff_t>(animation));
+  ++layout_revision_;
+  on_keys_changed();
+  return Status::ok;
+}
+
+std::size_t KeyframedAnimationSet::scale_key_count(std::size_t animation) const {
+  return animation < animations_.size() ? animations_[animation].scale.size() : 0;
+}
+std::size_t KeyframedAnimationSet::rotation_key_count(std::size_t animation) const {
+  return animation < animations_.size() ? animations_[animation].rotation.size() : 0;
+}
+std::size_t KeyframedAnimationSet::translation_key_count(std::size_t animation) const {
+  return animation < animations_.size() ? animations_[animation].translation.size() : 0;
+}
+
+Status KeyframedAnimationSet::get_scale_keys(std::size_t animation,
+                                             std::span<VectorKey> out) const {
+  if (animation >= animations_.size()) return Status::invalid_call;
+  return copy_keys(animations_[animation].scale, out);
+}
+Status KeyframedAnimationSet::get_rotation_keys(std::size_t animation,
+                                                std::span<QuaternionKey> out) const {
+  if (animation >= animations_.size()) return Status::invalid_call;
+  return copy_keys(animations_[animation].rotation, out);
+}
+Status KeyframedAnimationSet::get_translation_keys(std::size_t animation,
+                                                   std::span<VectorKey> out) const {
+  if (animation >= animations_.size()) return Status::invalid_call;
+  return copy_keys(animations_[animation].translation, out);
+}
+
+std::span<const VectorKey> KeyframedAnimationSet::scale_keys(std::size_t animation) const {
+  if (animation >= animations_.size()) return {};
+  return animations_[animation].scale;
+}
+std::span<const QuaternionKey> KeyframedAnimationSet::rotation_keys(std::size_t animation) const {
+  if (animation >= animations_.size()) return {};
+  return animations_[animation].rotation;
+}
+std::span<const VectorKey> KeyframedAnimationSet::translation_keys(std::size_t animation) const {
+  if (animation >= animations_.size()) return {};
+  return animations_[animation].translation;
+}
+
+Status KeyframedAnimationSet::get_scale_key(std::size_t animation, std::size_t key,
+                                            VectorKey* out) const {
+  if (animation >= animations_.size()) return Status::invalid_call;
+  return get_key(animations_[animation].scale, key, out);
+}
+Status KeyframedAnimationSet::get_rotation_key(std::size_t animation, std::size_t key,
+                                               QuaternionKey* out) const {
+  if (animation >= animations_.size()) return Status::invalid_call;
+  return get_key(animations_[animation].rotation, key, out);
+}
+Status KeyframedAnimationSet::get_translation_key(std::size_t animation, std::size_t key,
+                                                  VectorKey* out) const {
+  if (animation >= animations_.size()) return Status::invalid_call;
+  return get_key(animations_[animation].translation, key, out);
+}
+
+Status KeyframedAnimationSet::set_scale_key(std::size_t animation, std::size_t key,
+                                            const VectorKey& value) {
+  if (animation >= animations_.size()) return Status::invalid_call;
+  const Status s = set_key(animations_[animation].scale, key, value);
+  if (s == Status::ok) on_keys_changed();
+  return s;
+}
+Status KeyframedAnimationSet::set_rotation_key(std::size_t animation, std::size_t key,
+                                               const QuaternionKey& value) {
+  if (animation >= animations_.size()) return Status::invalid_call;
+  const Status s = set_key(animations_[animation].rotation, key, value);
+  if (s == Status::ok) on_keys_changed();
+  return s;
+}
+Status KeyframedAnimationSet::set_translation_key(std::size_t animation, std::size_t key,
+                                                  const VectorKey& value) {
+  if (animation >= animations_.size()) return Status::invalid_call;
+  const Status s = set_key(animations_[animation].translation, key, value);
+  if (s == Status::ok) on_keys_changed();
+  return s;
+}
+
+Status KeyframedAnimationSet::unregister_scale_key(std::size_t animation, std::size_t key) {
+  if (animation >= animations_.size()) return Status::invalid_call;
+  const Status s = erase_key(animations_[animation].scale, key);
+  if (s == Status::ok) on_keys_changed();
+  return s;
+}
+Status KeyframedAnimationSet::unregister_rotation_key(std::size_t animation, std::size_t key) {
+  if (animation >= animations_.size()) return Status::invalid_call;
+  const Status s = erase_key(animations_[animation].rotation, key);
+  if (s == Status::ok) on_keys_changed();
+  return s;
+}
+Status KeyframedAnimationSet::unregister_translation_key(std::size_t animation, std::size_t key) {
+  if (animation >= animations_.size()) return Status::invalid_call;
+  const Status s = erase_key(animations_[animation].translation, key);
+  if (s == Status::ok) on_keys_changed();
+  return s;
+}
+
+Status KeyframedAnimationSet::get_callback_keys(std::span<CallbackKey> out) const {
+  return copy_keys(callback_keys_, out);
+}
+
+Status KeyframedAnimationSet::get_callback_key(std::size_t key, CallbackKey* out) const {
+  if (out == nullptr || key >= callback_keys_.size()) return Status::invalid_call;
+  *out = callback_keys_[key];
+  return Status::ok;
+}
+
+Status KeyframedAnimationSet::set_callback_key(std::size_t key, const CallbackKey& value) {
+  if (key >= callback_keys_.size() || !valid_time(value.time_ticks)) return Status::invalid_call;
+  callback_keys_[key] = value;
+  on_callbacks_changed();
+  return Status::ok;
+}
+
+}  // namespace xanim::anim

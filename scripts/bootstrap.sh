@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The README's two set-up commands, for a fresh Debian 12 machine (run as root):
+#   scripts/bootstrap.sh run    install what is missing, build, run the main job
+#   scripts/bootstrap.sh test   install what is missing, build, run every test
+# Both are idempotent: installed packages are skipped and the build is incremental.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+mode="${1:-}"
+case "$mode" in
+  run|test) ;;
+  *) echo "usage: scripts/bootstrap.sh run|test" >&2; exit 2 ;;
+esac
+
+packages=(
+  cmake ninja-build g++ pkg-config
+  libglm-dev libtbb-dev zlib1g-dev libcli11-dev nlohmann-json3-dev
+  libembree-dev libopenimageio-dev libopenexr-dev fonts-dejavu-core
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if ((${#missing[@]})); then
+  echo "bootstrap: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+jobs="$(nproc)"
+
+if [[ "$mode" == run ]]; then
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DXANIM_BUILD_TESTS=OFF -DXANIM_BUILD_BENCH=OFF
+  cmake --build build -j "$jobs" --target xanim
+  exec scripts/main-job.sh build/app/xanim
+fi
+
+# test: the full suite with warnings as errors, then the anim tests again under ASan + UBSan.
+cmake -S . -B build-test -G Ninja -DCMAKE_BUILD_TYPE=Release -DXANIM_WERROR=ON
+cmake --build build-test -j "$jobs"
+ctest --test-dir build-test --output-on-failure -j "$jobs"
+
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DXANIM_WERROR=ON -DXANIM_SANITIZE=ON \
+  -DXANIM_BUILD_RENDER=OFF -DXANIM_BUILD_BENCH=OFF
+cmake --build build-asan -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build-asan --output-on-failure -j "$jobs" -L anim

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: MIT
+// Small sets and controllers for the controller tests. Sets use 1 tick per second, so key times
+// read as seconds.
+#pragma once
+
+#include "anim/controller.h"
+#include "anim/keyframed_set.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace xanim::anim::testing {
+
+// One animation on `output`: translation `from` at 0 s → `to` at `period_s` (linear).
+inline std::shared_ptr<KeyframedAnimationSet> translation_set(
+    const std::string& name, const std::string& output, const Vec3& from, const Vec3& to,
+    double period_s, Playback playback = Playback::loop, std::vector<CallbackKey> callbacks = {}) {
+  auto set = KeyframedAnimationSet::create(name, 1.0, playback, 4, callbacks);
+  EXPECT_TRUE(set);
+  const VectorKey t[2] = {{0.0, from}, {period_s, to}};
+  EXPECT_EQ((*set)->register_animation_srt_keys(output, {}, {}, t), Status::ok);
+  return *set;
+}
+
+// One animation on `output` holding a constant transform, over a period of `period_s`.
+inline std::shared_ptr<KeyframedAnimationSet> constant_set(const std::string& name,
+                                                           const std::string& output,
+                                                           const Srt& srt, double period_s = 1.0) {
+  auto set = KeyframedAnimationSet::create(name, 1.0, Playback::loop, 4);
+  EXPECT_TRUE(set);
+  const VectorKey s[2] = {{0.0, srt.scale}, {period_s, srt.scale}};
+  // Stored rotation keys are conjugates of the rotation GetSRT returns (SEMANTICS 1.5).
+  const QuaternionKey r[2] = {{0.0, glm::conjugate(srt.rotation)},
+                              {period_s, glm::conjugate(srt.rotation)}};
+  const VectorKey t[2] = {{0.0, srt.translation}, {period_s, srt.translation}};
+  EXPECT_EQ((*set)->register_animation_srt_keys(output, s, r, t), Status::ok);
+  return *set;
+}
+
+inline Srt translated(double x, double y = 0.0, double z = 0.0) {
+  Srt s;
+  s.translation = Vec3(x, y, z);
+  return s;
+}
+
+// A controller with one output "box" written to `box` (all four targets).
+struct Rig {
+  std::unique_ptr<AnimationController> controller;
+  Mat4 matrix{1.0};
+  Vec3 scale{1.0};
+  Quat rotation{1, 0, 0, 0};
+  Vec3 translation{0.0};
+
+  explicit Rig(ControllerMaxima maxima = {4, 8, 4, 30}) {
+    auto c = AnimationController::create(maxima);
+    EXPECT_TRUE(c);
+    controller = std::move(*c);
+    EXPECT_EQ(controller->register_output("box", {&matrix, &scale, &rotation, &translation}),
+              Status::ok);
+  }
+  AnimationController& operator*() { return *controller; }
+  AnimationController* operator->() { return controller.get(); }
+
+  // Registers `set`, puts it on `track` and enables the track.
+  void play(std::size_t track, const std::shared_ptr<AnimationSet>& set, double weight = 1.0,
+            Priority priority = Priority::low) {
+    if (controller->animation_set_by_name(set->name()) != set) {
+      EXPECT_EQ(controller->register_animation_set(set), Status::ok);
+    }
+    EXPECT_EQ(controller->set_track_animation_set(track, set), Status::ok);
+    EXPECT_EQ(controller->set_track_enable(track, true), Status::ok);
+    EXPECT_EQ(controller->set_track_weight(track, weight), Status::ok);
+    EXPECT_EQ(controller->set_track_priority(track, priority), Status::ok);
+  }
+
+  double position(std::size_t track) {
+    TrackDesc d;
+    EXPECT_EQ(controller->get_track_desc(track, &d), Status::ok);
+    return d.position_s;
+  }
+  bool enabled(std::size_t track) {
+    TrackDesc d;
+    EXPECT_EQ(controller->get_track_desc(track, &d), Status::ok);
+    return d.enable;
+  }
+};
+
+// Records every callback.
+struct Recorder final : CallbackHandler {
+  std::vector<CallbackEvent> events;
+  void handle_callback(const CallbackEvent& e) override { events.push_back(e); }
+};
+
+}  // namespace xanim::anim::testing

@@ -1,0 +1,135 @@
+// SPDX-License-Identifier: MIT
+#include "anim/frame_hierarchy.h"
+
+#include "anim/controller.h"
+#include "tests/anim/test_helpers.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+namespace xanim::anim {
+namespace {
+
+using testing::mat_near;
+
+Mat4 translation(double x, double y, double z) {
+  Srt s;
+  s.translation = Vec3(x, y, z);
+  return matrix_from_srt(s);
+}
+
+TEST(Build, RejectsNonFiniteMatrices) {
+  FrameHierarchyBuilder b;
+  Mat4 bad(1.0);
+  bad[1][2] = std::numeric_limits<double>::quiet_NaN();
+  b.add_frame(kNoFrame, "root", bad);
+  EXPECT_EQ(b.build().error(), Status::invalid_call);
+}
+
+TEST(Build, EmptyBuilderGivesEmptyHierarchy) {
+  auto h = FrameHierarchyBuilder().build();
+  ASSERT_TRUE(h);
+  EXPECT_TRUE(h->empty());
+  EXPECT_EQ(h->named_count(), 0u);
+  EXPECT_EQ(h->find("x"), kNoFrame);
+}
+
+//  Insertion order:          Stored order (parents first, depth-first, siblings in order):
+//    0 root                    0 root
+//    1  ├ a                    1  ├ a
+//    2  ├ b                    2  │  └ a1
+//    3  │  └ b1                3  ├ b
+//    4  └ a1 (child of a)      4  │  └ b1
+//    5 root2 (second root)     5 root2
+TEST(Build, StoresParentsFirstInSiblingOrder) {
+  FrameHierarchyBuilder b;
+  const std::size_t root = b.add_frame(kNoFrame, "root", Mat4(1.0));
+  const std::size_t a = b.add_frame(root, "a", Mat4(1.0));
+  const std::size_t bb = b.add_frame(root, "b", Mat4(1.0));
+  b.add_frame(bb, "b1", Mat4(1.0));
+  b.add_frame(a, "a1", Mat4(1.0));
+  b.add_frame(kNoFrame, "root2", Mat4(1.0));
+  b.attach_mesh(a, 7);
+  std::vector<std::size_t> map;
+  auto h = b.build(&map);
+  ASSERT_TRUE(h);
+  const char* expect[] = {"root", "a", "a1", "b", "b1", "root2"};
+  ASSERT_EQ(h->size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(h->name(i), expect[i]);
+    if (h->parent(i) != kNoFrame) {
+      EXPECT_LT(h->parent(i), i);
+    }
+  }
+  EXPECT_EQ(map[4], 2u);  // a1
+  EXPECT_EQ(h->first_child(0), 1u);
+  EXPECT_EQ(h->next_sibling(1), 3u);
+  EXPECT_EQ(h->next_sibling(3), kNoFrame);
+  EXPECT_EQ(h->next_sibling(0), 5u);  // roots are siblings
+  ASSERT_EQ(h->roots().size(), 2u);
+  EXPECT_EQ(h->meshes(1).size(), 1u);
+  EXPECT_EQ(h->meshes(1)[0], 7u);
+  EXPECT_EQ(h->find("b1"), 4u);
+}
+
+TEST(Names, CountsNamedAndFindsTheFirst) {
+  FrameHierarchyBuilder b;
+  const std::size_t root = b.add_frame(kNoFrame, "", Mat4(1.0));
+  b.add_frame(root, "dup", translation(1, 0, 0));
+  b.add_frame(root, "dup", translation(2, 0, 0));
+  b.add_frame(root, "x", Mat4(1.0));
+  auto h = b.build();
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->named_count(), 3u);  // D3DXFrameNumNamedMatrices counts duplicates
+  EXPECT_EQ(h->find(""), kNoFrame);
+  EXPECT_EQ(h->find("dup"), 1u);
+}
+
+TEST(WorldPass, ComposesParentsFirst) {
+  FrameHierarchyBuilder b;
+  const std::size_t root = b.add_frame(kNoFrame, "root", translation(1, 0, 0));
+  const std::size_t child = b.add_frame(root, "child", translation(0, 2, 0));
+  b.add_frame(child, "grandchild", translation(0, 0, 3));
+  auto h = b.build();
+  ASSERT_TRUE(h);
+  std::vector<Mat4> world(2);
+  EXPECT_EQ(h->compute_world_from_local(world), Status::invalid_call);  // too small
+  world.assign(4, Mat4(5.0));
+  ASSERT_EQ(h->compute_world_from_local(world, translation(10, 0, 0)), Status::ok);
+  EXPECT_TRUE(mat_near(world[2], translation(11, 2, 3), 1e-15));
+  EXPECT_EQ(world[3], Mat4(5.0));  // extra entries untouched
+}
+
+TEST(RegisterNamedOutputs, RegistersEveryNamedFrameOnce) {
+  FrameHierarchyBuilder b;
+  const std::size_t root = b.add_frame(kNoFrame, "root", Mat4(1.0));
+  b.add_frame(root, "", Mat4(1.0));
+  b.add_frame(root, "arm", Mat4(1.0));
+  b.add_frame(root, "arm", Mat4(1.0));
+  auto h = b.build();
+  ASSERT_TRUE(h);
+  auto c = AnimationController::create({h->named_count(), 1, 1, 1});
+  ASSERT_TRUE(c);
+  std::size_t skipped = 0;
+  ASSERT_EQ(h->register_named_outputs(**c, &skipped), Status::ok);
+  EXPECT_EQ(skipped, 1u);
+  EXPECT_EQ((*c)->output_count(), 2u);
+  EXPECT_EQ((*c)->output_name(0), "root");
+  EXPECT_EQ((*c)->output_name(1), "arm");
+}
+
+TEST(RegisterNamedOutputs, FailsWhenTheControllerIsFull) {
+  FrameHierarchyBuilder b;
+  const std::size_t root = b.add_frame(kNoFrame, "root", Mat4(1.0));
+  b.add_frame(root, "a", Mat4(1.0));
+  auto h = b.build();
+  ASSERT_TRUE(h);
+  auto c = AnimationController::create({1, 1, 1, 1});
+  ASSERT_TRUE(c);
+  EXPECT_EQ(h->register_named_outputs(**c), Status::invalid_call);
+  EXPECT_EQ((*c)->output_count(), 1u);
+}
+
+}  // namespace
+}  // namespace xanim::anim
