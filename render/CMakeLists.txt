@@ -1,0 +1,38 @@
+# xanim_render: the Embree ray tracer, image writers and their helpers. Knows nothing of .X
+# files or the animation system.
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(PkgConfig REQUIRED)
+# OpenImageIO's own CMake config on Debian 12 references /usr/include/opencv4 and fails at
+# generate time unless OpenCV is installed, so use its pkg-config file.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+add_library(xanim_render STATIC
+  camera.cpp
+  camera.h
+  device.cpp
+  device.h
+  framebuffer.h
+  image_io.cpp
+  image_io.h
+  mesh.cpp
+  mesh.h
+  renderer.cpp
+  renderer.h
+  sampling.h
+  scene.cpp
+  scene.h
+  scene_internal.h
+  status.h
+  texture.cpp
+  texture.h
+  writer_queue.cpp
+  writer_queue.h
+)
+# Headers are included as "render/<file>.h".
+target_include_directories(xanim_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_features(xanim_render PUBLIC cxx_std_20)
+target_link_libraries(xanim_render
+  PUBLIC embree glm::glm Threads::Threads
+  PRIVATE TBB::tbb OpenEXR::OpenEXR PkgConfig::OIIO xanim_warnings)

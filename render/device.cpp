@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: MIT
+#include "render/device.h"
+
+namespace xanim::render {
+namespace {
+
+const char* ErrorName(RTCError code) {
+  switch (code) {
+    case RTC_ERROR_NONE:
+      return "none";
+    case RTC_ERROR_UNKNOWN:
+      return "unknown error";
+    case RTC_ERROR_INVALID_ARGUMENT:
+      return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION:
+      return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU:
+      return "unsupported CPU";
+    case RTC_ERROR_CANCELLED:
+      return "cancelled";
+  }
+  return "unrecognised error code";
+}
+
+}  // namespace
+
+Result<std::shared_ptr<Device>> Device::Create(const DeviceOptions& options) {
+  std::string config;
+  if (!options.isa.empty()) config = "isa=" + options.isa;
+  if (!options.extra_config.empty()) {
+    if (!config.empty()) config += ",";
+    config += options.extra_config;
+  }
+  RTCDevice device = rtcNewDevice(config.empty() ? nullptr : config.c_str());
+  if (device == nullptr) {
+    // A failed rtcNewDevice has no device to attach a callback to; its code is kept in the
+    // thread-local slot read by rtcGetDeviceError(NULL).
+    const RTCError code = rtcGetDeviceError(nullptr);
+    return Status::Error(std::string("embree: cannot create device with config \"") + config +
+                         "\": " + ErrorName(code));
+  }
+  std::shared_ptr<Device> result(new Device());
+  result->device_ = device;
+  rtcSetDeviceErrorFunction(device, &Device::OnError, result.get());
+  if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) {
+    result->native_packet_width_ = 16;
+  } else if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) {
+    result->native_packet_width_ = 8;
+  } else if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED)) {
+    result->native_packet_width_ = 4;
+  }
+  Status s = result->TakeError("embree: device setup");
+  if (!s.ok()) return s;
+  return result;
+}
+
+Device::~Device() {
+  if (device_ != nullptr) rtcReleaseDevice(device_);
+}
+
+void Device::OnError(void* user, RTCError code, const char* message) {
+  // Runs inside Embree, possibly on a TBB worker: record and return, never throw.
+  auto* self = static_cast<Device*>(user);
+  try {
+    std::lock_guard<std::mutex> lock(self->mutex_);
+    if (self->first_error_.empty()) {
+      self->first_error_ =
+          std::string(ErrorName(code)) + (message ? ": " : "") + (message ? message : "");
+    }
+  } catch (...) {
+    // Out of memory while formatting: the error code alone still fails the operation.
+    std::lock_guard<std::mutex> lock(self->mutex_);
+    if (self->first_error_.empty()) self->first_error_.assign(ErrorName(code));
+  }
+}
+
+Status Device::TakeError(const std::string& context) {
+  std::string error;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    error.swap(first_error_);
+  }
+  if (error.empty()) return Status::Ok();
+  return Status::Error(context + ": embree " + error);
+}
+
+}  // namespace xanim::render

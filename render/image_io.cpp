@@ -1,0 +1,385 @@
+// SPDX-License-Identifier: MIT
+#include "render/image_io.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <set>
+
+#include <Imath/ImathMatrix.h>
+#include <Imath/half.h>
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfDoubleAttribute.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIntAttribute.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStandardAttributes.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <OpenImageIO/imageio.h>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "render/texture.h"
+
+namespace xanim::render {
+namespace fs = std::filesystem;
+namespace {
+
+std::atomic<uint64_t> g_temp_counter{0};
+
+// Checks the destination and picks a temporary name next to it. The temporary keeps the
+// final extension because OpenImageIO chooses the format from it.
+Result<std::string> TemporaryPathFor(const std::string& path) {
+  if (path.empty()) return Status::Error("output path is empty");
+  const fs::path final_path(path);
+  if (!final_path.has_filename()) {
+    return Status::Error("output path \"" + path + "\" names no file");
+  }
+  const fs::path dir = final_path.has_parent_path() ? final_path.parent_path() : fs::path(".");
+  std::error_code ec;
+  const fs::file_status dir_status = fs::status(dir, ec);
+  if (!fs::exists(dir_status)) {
+    return Status::Error("cannot write \"" + path + "\": directory \"" + dir.string() +
+                         "\" does not exist");
+  }
+  if (!fs::is_directory(dir_status)) {
+    return Status::Error("cannot write \"" + path + "\": \"" + dir.string() +
+                         "\" is not a directory");
+  }
+  if (fs::is_directory(fs::status(final_path, ec))) {
+    return Status::Error("cannot write \"" + path + "\": it is a directory");
+  }
+  // Built by appending: "." + string&& trips a g++ 12 -Wrestrict false positive.
+  std::string name(".");
+  name += final_path.stem().string();
+  name += ".tmp-";
+  name += std::to_string(static_cast<long>(::getpid()));
+  name += "-";
+  name += std::to_string(g_temp_counter.fetch_add(1));
+  name += final_path.extension().string();
+  return (dir / name).string();
+}
+
+void RemoveQuietly(const std::string& path) {
+  std::error_code ec;
+  fs::remove(path, ec);
+}
+
+Status RenameIntoPlace(const std::string& temporary, const std::string& path) {
+  std::error_code ec;
+  fs::rename(temporary, path, ec);
+  if (ec) {
+    RemoveQuietly(temporary);
+    return Status::Error("cannot write \"" + path + "\": rename failed: " + ec.message());
+  }
+  return Status::Ok();
+}
+
+Status CheckFrame(const Framebuffer& frame) {
+  if (frame.width <= 0 || frame.height <= 0) return Status::Error("frame has no pixels");
+  const size_t n = static_cast<size_t>(frame.width) * frame.height;
+  if (frame.rgba.size() != n) return Status::Error("frame rgba size does not match its size");
+  if (!frame.depth.empty() && frame.depth.size() != n) {
+    return Status::Error("frame depth AOV size does not match its size");
+  }
+  if (!frame.normal.empty() && frame.normal.size() != n) {
+    return Status::Error("frame normal AOV size does not match its size");
+  }
+  if (!frame.id.empty() && frame.id.size() != n) {
+    return Status::Error("frame id AOV size does not match its size");
+  }
+  return Status::Ok();
+}
+
+Imath::M44f ToImath(const glm::mat4& column_vector) {
+  // glm stores column-major M; Imath stores row-major M^T (row-vector convention). Both are
+  // the same 16 floats in the same order.
+  Imath::M44f m;
+  std::memcpy(&m.x[0][0], glm::value_ptr(column_vector), sizeof(float) * 16);
+  return m;
+}
+
+Imf::Compression ToImf(ExrCompression c) {
+  switch (c) {
+    case ExrCompression::kNone:
+      return Imf::NO_COMPRESSION;
+    case ExrCompression::kRle:
+      return Imf::RLE_COMPRESSION;
+    case ExrCompression::kZips:
+      return Imf::ZIPS_COMPRESSION;
+    case ExrCompression::kZip:
+      return Imf::ZIP_COMPRESSION;
+    case ExrCompression::kPiz:
+      return Imf::PIZ_COMPRESSION;
+  }
+  return Imf::PIZ_COMPRESSION;
+}
+
+Status ValidateMetadata(const Metadata& metadata) {
+  static const std::set<std::string> kReserved = {"channels",
+                                                  "compression",
+                                                  "dataWindow",
+                                                  "displayWindow",
+                                                  "lineOrder",
+                                                  "pixelAspectRatio",
+                                                  "screenWindowCenter",
+                                                  "screenWindowWidth",
+                                                  "tiles",
+                                                  "type",
+                                                  "name",
+                                                  "version",
+                                                  "chunkCount",
+                                                  "worldToCamera",
+                                                  "worldToNDC",
+                                                  "software"};
+  std::set<std::string> seen;
+  for (const auto& [key, value] : metadata) {
+    if (key.empty()) return Status::Error("metadata key is empty");
+    if (kReserved.count(key)) return Status::Error("metadata key \"" + key + "\" is reserved");
+    if (!seen.insert(key).second) {
+      return Status::Error("metadata key \"" + key + "\" appears twice");
+    }
+  }
+  return Status::Ok();
+}
+
+unsigned char Quantize(float v) {
+  const float c = std::clamp(v, 0.0f, 1.0f);
+  return static_cast<unsigned char>(std::lround(c * 255.0f));
+}
+
+}  // namespace
+
+Status WriteAtomically(const std::string& path,
+                       const std::function<Status(const std::string& temporary_path)>& write) {
+  Result<std::string> temporary = TemporaryPathFor(path);
+  if (!temporary.ok()) return temporary.status();
+  Status s = write(*temporary);
+  if (!s.ok()) {
+    RemoveQuietly(*temporary);
+    return s;
+  }
+  return RenameIntoPlace(*temporary, path);
+}
+
+void SetCameraMatrices(ExrOptions& options, const Camera& camera, int width, int height) {
+  options.camera_from_world = CameraFromWorld(camera);
+  options.ndc_from_world = NdcFromWorld(camera, width, height);
+}
+
+Status WriteExr(const std::string& path, const Framebuffer& frame, const ExrOptions& options) {
+  Status s = CheckFrame(frame);
+  if (!s.ok()) return s.WithContext("cannot write \"" + path + "\"");
+  s = ValidateMetadata(options.metadata);
+  if (!s.ok()) return s.WithContext("cannot write \"" + path + "\"");
+  const size_t n = static_cast<size_t>(frame.width) * frame.height;
+  std::vector<Imath::half> rgba(4 * n);
+  for (size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 4; ++c) rgba[4 * i + c] = Imath::half(frame.rgba[i][c]);
+  }
+  std::vector<Imath::half> normal(frame.normal.empty() ? 0 : 3 * n);
+  for (size_t i = 0; i < frame.normal.size(); ++i) {
+    for (int c = 0; c < 3; ++c) normal[3 * i + c] = Imath::half(frame.normal[i][c]);
+  }
+  return WriteAtomically(path, [&](const std::string& temporary) -> Status {
+    try {
+      Imf::Header header(frame.width, frame.height);
+      header.compression() = ToImf(options.compression);
+      if (options.camera_from_world) {
+        Imf::addWorldToCamera(header, ToImath(*options.camera_from_world));
+      }
+      if (options.ndc_from_world) Imf::addWorldToNDC(header, ToImath(*options.ndc_from_world));
+      if (!options.software.empty()) {
+        header.insert("software", Imf::StringAttribute(options.software));
+      }
+      for (const auto& [key, value] : options.metadata) {
+        if (const auto* str = std::get_if<std::string>(&value)) {
+          header.insert(key, Imf::StringAttribute(*str));
+        } else if (const auto* d = std::get_if<double>(&value)) {
+          header.insert(key, Imf::DoubleAttribute(*d));
+        } else {
+          header.insert(key, Imf::IntAttribute(std::get<int>(value)));
+        }
+      }
+      Imf::FrameBuffer fb;
+      const size_t row = static_cast<size_t>(frame.width);
+      const char* names[4] = {"R", "G", "B", "A"};
+      for (int c = 0; c < 4; ++c) {
+        header.channels().insert(names[c], Imf::Channel(Imf::HALF));
+        fb.insert(names[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(rgba.data() + c),
+                                       4 * sizeof(Imath::half), 4 * sizeof(Imath::half) * row));
+      }
+      if (!frame.depth.empty()) {
+        header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+        fb.insert("Z", Imf::Slice(Imf::FLOAT,
+                                  reinterpret_cast<char*>(const_cast<float*>(frame.depth.data())),
+                                  sizeof(float), sizeof(float) * row));
+      }
+      if (!normal.empty()) {
+        const char* nn[3] = {"N.X", "N.Y", "N.Z"};
+        for (int c = 0; c < 3; ++c) {
+          header.channels().insert(nn[c], Imf::Channel(Imf::HALF));
+          fb.insert(nn[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(normal.data() + c),
+                                      3 * sizeof(Imath::half), 3 * sizeof(Imath::half) * row));
+        }
+      }
+      if (!frame.id.empty()) {
+        header.channels().insert("id", Imf::Channel(Imf::UINT));
+        fb.insert("id", Imf::Slice(Imf::UINT,
+                                   reinterpret_cast<char*>(const_cast<uint32_t*>(frame.id.data())),
+                                   sizeof(uint32_t), sizeof(uint32_t) * row));
+      }
+      Imf::OutputFile file(temporary.c_str(), header);
+      file.setFrameBuffer(fb);
+      file.writePixels(frame.height);
+    } catch (const std::exception& e) {
+      return Status::Error("cannot write \"" + path + "\": " + e.what());
+    }
+    return Status::Ok();
+  });
+}
+
+std::vector<unsigned char> ToSrgb8(const Framebuffer& frame) {
+  std::vector<unsigned char> out(frame.rgba.size() * 4);
+  for (size_t i = 0; i < frame.rgba.size(); ++i) {
+    const glm::vec4 p = frame.rgba[i];
+    const float a = std::clamp(p.a, 0.0f, 1.0f);
+    for (int c = 0; c < 3; ++c) {
+      const float straight = a > 0.0f ? p[c] / a : 0.0f;
+      out[4 * i + c] = Quantize(LinearToSrgb(std::clamp(straight, 0.0f, 1.0f)));
+    }
+    out[4 * i + 3] = Quantize(a);
+  }
+  return out;
+}
+
+namespace {
+
+OIIO::ImageSpec Srgb8Spec(int width, int height) {
+  OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
+  spec.attribute("oiio:ColorSpace", "sRGB");
+  // Our bytes are already straight alpha; without this OIIO would divide by alpha again.
+  spec.attribute("oiio:UnassociatedAlpha", 1);
+  return spec;
+}
+
+}  // namespace
+
+Status WritePng(const std::string& path, const Framebuffer& frame) {
+  Status s = CheckFrame(frame);
+  if (!s.ok()) return s.WithContext("cannot write \"" + path + "\"");
+  const std::vector<unsigned char> pixels = ToSrgb8(frame);
+  return WriteAtomically(path, [&](const std::string& temporary) -> Status {
+    auto out = OIIO::ImageOutput::create(temporary);
+    if (!out) return Status::Error("cannot write \"" + path + "\": " + OIIO::geterror());
+    if (!out->open(temporary, Srgb8Spec(frame.width, frame.height)) ||
+        !out->write_image(OIIO::TypeDesc::UINT8, pixels.data()) || !out->close()) {
+      return Status::Error("cannot write \"" + path + "\": " + out->geterror());
+    }
+    return Status::Ok();
+  });
+}
+
+struct GifWriter::Impl {
+  std::string path;
+  std::string temporary;
+  int width = 0, height = 0;
+  float fps = 0.0f;
+  int frames = 0;
+  bool closed = false;
+  bool failed = false;
+  std::unique_ptr<OIIO::ImageOutput> out;
+
+  ~Impl() {
+    if (!closed) {
+      if (out) out->close();
+      RemoveQuietly(temporary);
+    }
+  }
+};
+
+GifWriter::GifWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+GifWriter::GifWriter(GifWriter&&) noexcept = default;
+GifWriter& GifWriter::operator=(GifWriter&&) noexcept = default;
+GifWriter::~GifWriter() = default;
+
+int GifWriter::frame_count() const {
+  return impl_ ? impl_->frames : 0;
+}
+
+Result<GifWriter> GifWriter::Open(const std::string& path, int width, int height, float fps) {
+  if (width < 1 || width > 16384 || height < 1 || height > 16384) {
+    return Status::Error("cannot write \"" + path + "\": gif size outside [1, 16384]");
+  }
+  if (!(fps > 0.0f && fps <= 100.0f)) {
+    return Status::Error("cannot write \"" + path + "\": gif fps " + std::to_string(fps) +
+                         " outside (0, 100]");
+  }
+  Result<std::string> temporary = TemporaryPathFor(path);
+  if (!temporary.ok()) return temporary.status();
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->temporary = *temporary;
+  impl->width = width;
+  impl->height = height;
+  impl->fps = fps;
+  impl->out = OIIO::ImageOutput::create(impl->temporary);
+  if (!impl->out) {
+    return Status::Error("cannot write \"" + path + "\": " + OIIO::geterror());
+  }
+  if (!impl->out->supports("appendsubimage")) {
+    return Status::Error("cannot write \"" + path +
+                         "\": this OpenImageIO cannot append gif frames");
+  }
+  return GifWriter(std::move(impl));
+}
+
+Status GifWriter::Append(const Framebuffer& frame) {
+  if (!impl_ || impl_->closed) return Status::Error("gif: append after close");
+  Impl& g = *impl_;
+  if (g.failed) return Status::Error("cannot write \"" + g.path + "\": an earlier frame failed");
+  Status s = CheckFrame(frame);
+  if (!s.ok()) return s.WithContext("cannot write \"" + g.path + "\"");
+  if (frame.width != g.width || frame.height != g.height) {
+    return Status::Error("cannot write \"" + g.path + "\": frame is " +
+                         std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+                         ", the gif is " + std::to_string(g.width) + "x" +
+                         std::to_string(g.height));
+  }
+  OIIO::ImageSpec spec = Srgb8Spec(g.width, g.height);
+  spec.attribute("FramesPerSecond", g.fps);
+  const std::vector<unsigned char> pixels = ToSrgb8(frame);
+  // The first frame creates the file, later ones append subimages; the gif writer does not
+  // need the frame count up front.
+  const auto mode = g.frames == 0 ? OIIO::ImageOutput::Create : OIIO::ImageOutput::AppendSubimage;
+  if (!g.out->open(g.temporary, spec, mode) ||
+      !g.out->write_image(OIIO::TypeDesc::UINT8, pixels.data())) {
+    g.failed = true;
+    return Status::Error("cannot write \"" + g.path + "\": " + g.out->geterror());
+  }
+  ++g.frames;
+  return Status::Ok();
+}
+
+Status GifWriter::Close() {
+  if (!impl_ || impl_->closed) return Status::Error("gif: closed twice");
+  Impl& g = *impl_;
+  if (g.failed) return Status::Error("cannot write \"" + g.path + "\": an earlier frame failed");
+  if (g.frames == 0) return Status::Error("cannot write \"" + g.path + "\": no frames");
+  const bool ok = g.out->close();
+  const std::string error = ok ? std::string() : g.out->geterror();
+  g.out.reset();
+  g.closed = true;
+  if (!ok) {
+    RemoveQuietly(g.temporary);
+    return Status::Error("cannot write \"" + g.path + "\": " + error);
+  }
+  return RenameIntoPlace(g.temporary, g.path);
+}
+
+}  // namespace xanim::render

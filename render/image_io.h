@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: MIT
+// Writing frames: OpenEXR (linear half RGBA + AOVs + metadata), sRGB PNG, animated GIF.
+//
+// Every writer is atomic with respect to the final file name: data goes to a hidden temporary
+// file in the same directory (".<stem>.tmp-<pid>-<n><ext>"), which is renamed over the final
+// name only after it was completely written and closed. On any failure the temporary file is
+// removed, and an existing file under the final name is left untouched. So a reader never sees
+// a partial file under the final name.
+//
+// Errors name the path and the cause (missing directory, permission, encoder message).
+// All functions are thread-safe for distinct paths.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "render/camera.h"
+#include "render/framebuffer.h"
+#include "render/status.h"
+
+namespace xanim::render {
+
+// A caller metadata value: string, 64-bit float or 32-bit int (EXR attribute types string,
+// double, int).
+using MetadataValue = std::variant<std::string, double, int>;
+using Metadata = std::vector<std::pair<std::string, MetadataValue>>;
+
+enum class ExrCompression { kNone, kRle, kZips, kZip, kPiz };
+
+struct ExrOptions {
+  // PIZ is lossless and about as small as ZIP for rendered frames, at half ZIP's write time.
+  ExrCompression compression = ExrCompression::kPiz;
+  // Written as the OpenEXR standard worldToCamera / worldToNDC attributes when set (see
+  // camera.h for the spaces; the column-vector matrices are stored in OpenEXR's row-vector
+  // convention, i.e. transposed, which is the same 16 floats in memory).
+  std::optional<glm::mat4> camera_from_world;
+  std::optional<glm::mat4> ndc_from_world;
+  // The "software" string attribute; empty to omit.
+  std::string software = "xanim";
+  // Extra attributes, in order. Keys must be non-empty, unique, and not one of OpenEXR's
+  // structural attribute names (channels, compression, dataWindow, displayWindow, lineOrder,
+  // pixelAspectRatio, screenWindowCenter, screenWindowWidth, tiles, type, name, version,
+  // chunkCount) nor worldToCamera, worldToNDC or software.
+  Metadata metadata;
+};
+
+// Fills camera_from_world and ndc_from_world for `camera` and an image of width x height.
+void SetCameraMatrices(ExrOptions& options, const Camera& camera, int width, int height);
+
+// Writes R, G, B, A as half (premultiplied linear; alpha = coverage), plus every AOV the
+// framebuffer holds: Z (float, camera distance, +inf where empty), N.X/N.Y/N.Z (half, world
+// normal) and id (uint). No capture date is stamped, so identical frames give identical files.
+Status WriteExr(const std::string& path, const Framebuffer& frame, const ExrOptions& options = {});
+
+// Writes 8-bit sRGB RGBA with straight (unassociated) alpha, as PNG expects: colour is divided
+// by alpha, clamped to [0,1], encoded with the sRGB curve and rounded.
+Status WritePng(const std::string& path, const Framebuffer& frame);
+
+// Converts a frame to 8-bit straight-alpha sRGB RGBA, row-major (what WritePng writes).
+std::vector<unsigned char> ToSrgb8(const Framebuffer& frame);
+
+// An animated GIF written one frame at a time through OpenImageIO. GIF stores 8-bit palette
+// colour with 1-bit transparency and frame delays in 1/100 s, so the stored rate is
+// 100 / round_down(100 / fps) (exact for 10, 20, 25, 50 fps; 24 fps plays at 25). The file
+// appears under its final name only after Close() succeeds; destroying an unclosed writer
+// discards it.
+class GifWriter {
+ public:
+  // width, height in [1, 16384] (GIF's limit is 65535); fps in (0, 100].
+  static Result<GifWriter> Open(const std::string& path, int width, int height, float fps);
+
+  GifWriter(GifWriter&&) noexcept;
+  GifWriter& operator=(GifWriter&&) noexcept;
+  ~GifWriter();
+
+  // Appends a frame of the size given to Open. Errors on a size mismatch, after Close, or
+  // when the encoder fails (which also abandons the file).
+  Status Append(const Framebuffer& frame);
+  // Finishes the file and renames it into place. Errors when no frame was appended.
+  Status Close();
+  int frame_count() const;
+
+ private:
+  struct Impl;
+  explicit GifWriter(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Runs `write(temporary_path)` and renames the result to `path` if it returned ok, following
+// the rules at the top of this file. Exposed for callers that write other formats.
+Status WriteAtomically(const std::string& path,
+                       const std::function<Status(const std::string& temporary_path)>& write);
+
+}  // namespace xanim::render

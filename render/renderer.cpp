@@ -1,0 +1,691 @@
+// SPDX-License-Identifier: MIT
+#include "render/renderer.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <embree3/rtcore.h>
+#include <pmmintrin.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+#include <xmmintrin.h>
+
+#include "render/sampling.h"
+#include "render/scene_internal.h"
+
+namespace xanim::render {
+namespace {
+
+constexpr float kPi = 3.14159265358979323846f;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr int kMaxTile = 32;
+
+// Sampling dimensions; each gets its own stratification key per pixel.
+enum Dim : uint32_t { kDimPixel = 1, kDimKeyLight = 2, kDimOcclusion = 3, kDimOpacity = 4 };
+
+bool Finite(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+bool NonNegative(const glm::vec3& v) {
+  return v.x >= 0.0f && v.y >= 0.0f && v.z >= 0.0f;
+}
+bool IsBlack(const glm::vec3& v) {
+  return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
+}
+
+Status ValidateLight(const DirectionalLight& light, const char* name, bool cone) {
+  if (!Finite(light.direction_to_light) || glm::length(light.direction_to_light) == 0.0f) {
+    return Status::Error(std::string("settings: ") + name + " direction must be finite, non-zero");
+  }
+  if (!Finite(light.radiance) || !NonNegative(light.radiance)) {
+    return Status::Error(std::string("settings: ") + name + " radiance must be finite, >= 0");
+  }
+  if (cone && !(light.angular_diameter_deg >= 0.0f && light.angular_diameter_deg <= 30.0f)) {
+    return Status::Error(std::string("settings: ") + name + " angular_diameter_deg " +
+                         std::to_string(light.angular_diameter_deg) + " outside [0, 30]");
+  }
+  return Status::Ok();
+}
+
+// Duff et al. 2017, "Building an Orthonormal Basis, Revisited": branch-free and continuous
+// except at n.z = 0's sign change, where it stays orthonormal.
+void OrthonormalBasis(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
+  const float sign = std::copysign(1.0f, n.z);
+  const float a = -1.0f / (sign + n.z);
+  const float c = n.x * n.y * a;
+  t = glm::vec3(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x);
+  b = glm::vec3(c, sign + n.y * n.y * a, -n.y);
+}
+
+// Per-render constants shared read-only by all tiles.
+struct FrameContext {
+  const SceneData* scene = nullptr;
+  RTCScene top = nullptr;
+  int width = 0, height = 0, spp = 1;
+  glm::vec3 eye, right, up, forward;
+  float tan_x = 1.0f, tan_y = 1.0f;
+  uint32_t frame_key = 0;
+  glm::vec3 key_dir, key_t, key_b, key_radiance;
+  float key_cos_max = 1.0f;
+  glm::vec3 fill_dir, fill_radiance;
+  glm::vec3 sky;
+  int ao_samples = 0;
+  float ao_distance = 1.0f;
+  Ground ground;
+  glm::vec4 background;
+  int max_layers = 0;
+  float eps = 1e-4f;
+  bool aovs = false;
+};
+
+struct Counters {
+  uint64_t primary = 0, shadow = 0, occlusion = 0;
+};
+
+// An object intersection in the form both packet and single-ray paths produce.
+struct Hit {
+  float t = kInf;
+  float u = 0.0f, v = 0.0f;
+  glm::vec3 ng_object{0.0f};
+  uint32_t prim = RTC_INVALID_GEOMETRY_ID;
+  uint32_t instance = RTC_INVALID_GEOMETRY_ID;
+  bool valid() const { return instance != RTC_INVALID_GEOMETRY_ID; }
+};
+
+struct SampleValue {
+  glm::vec4 rgba{0.0f};
+  float depth = kInf;  // object hits only
+  glm::vec3 normal{0.0f};
+  uint32_t id = kNoInstanceId;
+};
+
+Hit Intersect1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float tnear) {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  rh.ray.org_x = org.x;
+  rh.ray.org_y = org.y;
+  rh.ray.org_z = org.z;
+  rh.ray.tnear = tnear;
+  rh.ray.dir_x = dir.x;
+  rh.ray.dir_y = dir.y;
+  rh.ray.dir_z = dir.z;
+  rh.ray.time = 0.0f;
+  rh.ray.tfar = kInf;
+  rh.ray.mask = 0xffffffffu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(f.top, &ctx, &rh);
+  Hit h;
+  if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {
+    h.t = rh.ray.tfar;
+    h.u = rh.hit.u;
+    h.v = rh.hit.v;
+    h.ng_object = glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+    h.prim = rh.hit.primID;
+    h.instance = rh.hit.instID[0];
+  }
+  return h;
+}
+
+bool Occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float tfar) {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRay ray;
+  ray.org_x = org.x;
+  ray.org_y = org.y;
+  ray.org_z = org.z;
+  ray.tnear = 0.0f;
+  ray.dir_x = dir.x;
+  ray.dir_y = dir.y;
+  ray.dir_z = dir.z;
+  ray.time = 0.0f;
+  ray.tfar = tfar;
+  ray.mask = 0xffffffffu;
+  ray.id = 0;
+  ray.flags = 0;
+  rtcOccluded1(f.top, &ctx, &ray);
+  // Embree marks an occluded ray by setting tfar to -inf.
+  return ray.tfar < 0.0f;
+}
+
+// Distance along the ray to the ground plane, or +inf when it is not hit from above.
+float GroundDistance(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir) {
+  if (f.ground.mode == GroundMode::kNone) return kInf;
+  if (!(dir.y < 0.0f) || !(org.y > f.ground.height)) return kInf;
+  return (f.ground.height - org.y) / dir.y;
+}
+
+// 1 when the key light reaches `p` (already offset off the surface), else 0. `ng` is the
+// viewer-facing geometric normal: a light below the surface is blocked by the surface itself.
+float KeyVisibility(const FrameContext& f, const glm::vec3& p, const glm::vec3& ng,
+                    uint32_t pixel_key, uint32_t sample, Counters& c) {
+  glm::vec3 dir = f.key_dir;
+  if (f.key_cos_max < 1.0f) {
+    const sampling::Sample2D s = sampling::Stratified2D(sample, static_cast<uint32_t>(f.spp),
+                                                        sampling::Hash(pixel_key, kDimKeyLight));
+    const float cos_theta = 1.0f - s.x * (1.0f - f.key_cos_max);
+    const float sin_theta = std::sqrt(std::fmax(0.0f, 1.0f - cos_theta * cos_theta));
+    const float phi = 2.0f * kPi * s.y;
+    dir = cos_theta * f.key_dir + sin_theta * (std::cos(phi) * f.key_t + std::sin(phi) * f.key_b);
+  }
+  if (glm::dot(ng, dir) <= 0.0f) return 0.0f;
+  ++c.shadow;
+  return Occluded1(f, p, dir, kInf) ? 0.0f : 1.0f;
+}
+
+// Fraction of cosine-distributed sky directions around `ns` that escape within ao_distance.
+float SkyVisibility(const FrameContext& f, const glm::vec3& p, const glm::vec3& ns,
+                    const glm::vec3& ng, uint32_t pixel_key, uint32_t sample, Counters& c) {
+  if (f.ao_samples == 0) return 1.0f;
+  glm::vec3 t, b;
+  OrthonormalBasis(ns, t, b);
+  const uint32_t n = static_cast<uint32_t>(f.ao_samples);
+  const uint32_t total = n * static_cast<uint32_t>(f.spp);
+  const uint32_t key = sampling::Hash(pixel_key, kDimOcclusion);
+  int open = 0;
+  for (uint32_t j = 0; j < n; ++j) {
+    const sampling::Sample2D s = sampling::Stratified2D(sample * n + j, total, key);
+    const float r = std::sqrt(s.x);
+    const float phi = 2.0f * kPi * s.y;
+    const glm::vec3 dir =
+        r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(std::fmax(0.0f, 1.0f - s.x)) * ns;
+    // A shading normal tilted away from the geometric one can send rays into the surface.
+    if (glm::dot(dir, ng) <= 0.0f) continue;
+    if (GroundDistance(f, p, dir) < f.ao_distance) continue;
+    ++c.occlusion;
+    if (!Occluded1(f, p, dir, f.ao_distance)) ++open;
+  }
+  return static_cast<float>(open) / static_cast<float>(n);
+}
+
+glm::vec3 DirectLight(const glm::vec3& ns, const glm::vec3& view, const glm::vec3& l,
+                      const glm::vec3& radiance, const glm::vec3& albedo, const Material& m) {
+  const float ndl = glm::dot(ns, l);
+  if (ndl <= 0.0f) return glm::vec3(0.0f);
+  glm::vec3 result = albedo * ndl;
+  if (m.power > 0.0f && !IsBlack(m.specular)) {
+    const glm::vec3 h = glm::normalize(l + view);
+    result += m.specular * std::pow(std::fmax(0.0f, glm::dot(ns, h)), m.power);
+  }
+  return result * radiance;
+}
+
+SampleValue ShadeSurface(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir,
+                         const Hit& hit, const ShadeMaterial& sm, const glm::vec4& texel,
+                         uint32_t pixel_key, uint32_t sample, Counters& c) {
+  const InstanceRecord& inst = f.scene->instances[hit.instance];
+  const MeshRecord& mesh = *inst.mesh;
+  const glm::uvec3 tri = mesh.triangles[hit.prim];
+  const float w0 = 1.0f - hit.u - hit.v;
+
+  // Normals transform with the inverse transpose, which keeps their outward sense under
+  // mirroring; skinned data is already in world space.
+  glm::vec3 ng = glm::normalize(inst.world_from_object_normals * hit.ng_object);
+  if (glm::dot(ng, dir) > 0.0f) ng = -ng;
+  glm::vec3 ns = ng;
+  const std::vector<glm::vec3>& normals = inst.skinned ? inst.posed_normals : mesh.normals;
+  if (!normals.empty()) {
+    const glm::vec3 n = w0 * normals[tri.x] + hit.u * normals[tri.y] + hit.v * normals[tri.z];
+    const glm::vec3 nw = inst.skinned ? n : inst.world_from_object_normals * n;
+    const float len = glm::length(nw);
+    if (len > 0.0f && std::isfinite(len)) {
+      ns = nw / len;
+      if (glm::dot(ns, ng) < 0.0f) ns = -ns;
+    }
+  }
+  const Material& m = sm.material;
+  const glm::vec3 albedo = glm::vec3(m.diffuse) * glm::vec3(texel);
+  const glm::vec3 p = org + hit.t * dir;
+  const glm::vec3 p_off = p + ng * f.eps;
+  const glm::vec3 view = -dir;
+
+  glm::vec3 color = m.emissive;
+  if (!IsBlack(f.key_radiance) && glm::dot(ns, f.key_dir) > 0.0f) {
+    const float vis = KeyVisibility(f, p_off, ng, pixel_key, sample, c);
+    if (vis > 0.0f) color += vis * DirectLight(ns, view, f.key_dir, f.key_radiance, albedo, m);
+  }
+  if (!IsBlack(f.fill_radiance) && glm::dot(ng, f.fill_dir) > 0.0f) {
+    color += DirectLight(ns, view, f.fill_dir, f.fill_radiance, albedo, m);
+  }
+  if (!IsBlack(f.sky)) {
+    color += f.sky * albedo * SkyVisibility(f, p_off, ns, ng, pixel_key, sample, c);
+  }
+  SampleValue out;
+  out.rgba = glm::vec4(color, 1.0f);
+  out.depth = hit.t;
+  out.normal = ns;
+  out.id = inst.user_id;
+  return out;
+}
+
+SampleValue ShadeGround(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float t,
+                        uint32_t pixel_key, uint32_t sample, Counters& c) {
+  const glm::vec3 up(0.0f, 1.0f, 0.0f);
+  const glm::vec3 p = org + t * dir;
+  const glm::vec3 p_off = p + up * f.eps;
+  const bool key_above = f.key_dir.y > 0.0f && !IsBlack(f.key_radiance);
+  const float key_vis = key_above ? KeyVisibility(f, p_off, up, pixel_key, sample, c) : 0.0f;
+  SampleValue out;
+  if (f.ground.mode == GroundMode::kShadowCatcher) {
+    const float shadow = key_above ? (1.0f - key_vis) * f.ground.shadow_opacity : 0.0f;
+    out.rgba = glm::vec4(0.0f, 0.0f, 0.0f, shadow) + (1.0f - shadow) * f.background;
+    return out;
+  }
+  glm::vec3 color(0.0f);
+  if (key_above) color += key_vis * f.key_radiance * f.key_dir.y;
+  if (f.fill_dir.y > 0.0f) color += f.fill_radiance * f.fill_dir.y;
+  if (!IsBlack(f.sky)) color += f.sky * SkyVisibility(f, p_off, up, up, pixel_key, sample, c);
+  out.rgba = glm::vec4(color * f.ground.albedo, 1.0f);
+  return out;
+}
+
+// Follows one camera ray from its first object hit (or miss) through stochastically skipped
+// transparent surfaces to the sample's value.
+SampleValue ShadeCameraRay(const FrameContext& f, const glm::vec3& dir, Hit hit, uint32_t pixel_key,
+                           uint32_t sample, Counters& c) {
+  const glm::vec3& org = f.eye;
+  for (int layer = 0;; ++layer) {
+    const float t_ground = GroundDistance(f, org, dir);
+    if (hit.valid() && hit.t < t_ground) {
+      const InstanceRecord& inst = f.scene->instances[hit.instance];
+      const MeshRecord& mesh = *inst.mesh;
+      const ShadeMaterial& sm = mesh.materials[mesh.triangle_materials[hit.prim]];
+      glm::vec4 texel(1.0f);
+      if (sm.texture) {
+        glm::vec2 uv(0.0f);
+        if (!mesh.uvs.empty()) {
+          const glm::uvec3 tri = mesh.triangles[hit.prim];
+          uv = (1.0f - hit.u - hit.v) * mesh.uvs[tri.x] + hit.u * mesh.uvs[tri.y] +
+               hit.v * mesh.uvs[tri.z];
+        }
+        texel = sm.texture->Sample(uv);
+      }
+      const float opacity = sm.material.diffuse.a * texel.a;
+      if (opacity < 1.0f && layer < f.max_layers) {
+        const float xi = sampling::ToUnitFloat(
+            sampling::Hash(pixel_key, sample, kDimOpacity, static_cast<uint32_t>(layer)));
+        if (xi >= opacity) {
+          // Continue the same ray past this surface; the same eye origin keeps the
+          // distances comparable to the first segment.
+          ++c.primary;
+          hit = Intersect1(f, org, dir, hit.t + f.eps);
+          continue;
+        }
+      }
+      return ShadeSurface(f, org, dir, hit, sm, texel, pixel_key, sample, c);
+    }
+    if (t_ground < kInf) return ShadeGround(f, org, dir, t_ground, pixel_key, sample, c);
+    SampleValue miss;
+    miss.rgba = f.background;
+    return miss;
+  }
+}
+
+glm::vec3 PrimaryDirection(const FrameContext& f, float px, float py) {
+  const float sx = (2.0f * px / static_cast<float>(f.width) - 1.0f) * f.tan_x;
+  const float sy = (1.0f - 2.0f * py / static_cast<float>(f.height)) * f.tan_y;
+  return glm::normalize(f.forward + sx * f.right + sy * f.up);
+}
+
+template <int N>
+struct Packet;
+template <>
+struct Packet<8> {
+  using RayHit = RTCRayHit8;
+  static constexpr int kW = 4, kH = 2;
+  static void Intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) {
+    rtcIntersect8(valid, s, c, r);
+  }
+};
+template <>
+struct Packet<16> {
+  using RayHit = RTCRayHit16;
+  static constexpr int kW = 4, kH = 4;
+  static void Intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) {
+    rtcIntersect16(valid, s, c, r);
+  }
+};
+
+// Per-tile accumulation, on the stack: no heap traffic per pixel.
+struct TileAccum {
+  glm::vec4 rgba[kMaxTile * kMaxTile];
+  float depth[kMaxTile * kMaxTile];
+  glm::vec3 normal[kMaxTile * kMaxTile];
+  uint32_t id[kMaxTile * kMaxTile];
+};
+
+struct TileRect {
+  int x0, y0, w, h;
+};
+
+inline void Accumulate(TileAccum& acc, int local, const SampleValue& v, bool aovs) {
+  acc.rgba[local] += v.rgba;
+  if (aovs && v.depth < acc.depth[local]) {
+    acc.depth[local] = v.depth;
+    acc.normal[local] = v.normal;
+    acc.id[local] = v.id;
+  }
+}
+
+inline uint32_t PixelKey(const FrameContext& f, int x, int y) {
+  return sampling::Hash(f.frame_key, static_cast<uint32_t>(x), static_cast<uint32_t>(y));
+}
+
+inline glm::vec2 PixelJitter(uint32_t pixel_key, uint32_t sample, int spp) {
+  const sampling::Sample2D s = sampling::Stratified2D(sample, static_cast<uint32_t>(spp),
+                                                      sampling::Hash(pixel_key, kDimPixel));
+  return glm::vec2(s.x, s.y);
+}
+
+void TraceTileSingle(const FrameContext& f, const TileRect& r, uint32_t sample, TileAccum& acc,
+                     Counters& c) {
+  for (int y = 0; y < r.h; ++y) {
+    for (int x = 0; x < r.w; ++x) {
+      const int px = r.x0 + x, py = r.y0 + y;
+      const uint32_t key = PixelKey(f, px, py);
+      const glm::vec2 j = PixelJitter(key, sample, f.spp);
+      const glm::vec3 dir =
+          PrimaryDirection(f, static_cast<float>(px) + j.x, static_cast<float>(py) + j.y);
+      ++c.primary;
+      const Hit hit = Intersect1(f, f.eye, dir, 0.0f);
+      Accumulate(acc, y * kMaxTile + x, ShadeCameraRay(f, dir, hit, key, sample, c), f.aovs);
+    }
+  }
+}
+
+template <int N>
+void TraceTilePackets(const FrameContext& f, const TileRect& r, uint32_t sample, TileAccum& acc,
+                      Counters& c) {
+  using P = Packet<N>;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) int valid[N];
+  alignas(64) typename P::RayHit rh;
+  glm::vec3 dirs[N];
+  uint32_t keys[N];
+  for (int by = 0; by < r.h; by += P::kH) {
+    for (int bx = 0; bx < r.w; bx += P::kW) {
+      for (int lane = 0; lane < N; ++lane) {
+        const int x = bx + lane % P::kW, y = by + lane / P::kW;
+        const bool active = x < r.w && y < r.h;
+        glm::vec3 dir = f.forward;
+        if (active) {
+          const int px = r.x0 + x, py = r.y0 + y;
+          keys[lane] = PixelKey(f, px, py);
+          const glm::vec2 j = PixelJitter(keys[lane], sample, f.spp);
+          dir = PrimaryDirection(f, static_cast<float>(px) + j.x, static_cast<float>(py) + j.y);
+        }
+        dirs[lane] = dir;
+        valid[lane] = active ? -1 : 0;
+        rh.ray.org_x[lane] = f.eye.x;
+        rh.ray.org_y[lane] = f.eye.y;
+        rh.ray.org_z[lane] = f.eye.z;
+        rh.ray.dir_x[lane] = dir.x;
+        rh.ray.dir_y[lane] = dir.y;
+        rh.ray.dir_z[lane] = dir.z;
+        rh.ray.tnear[lane] = 0.0f;
+        // Emulated packet widths ignore `valid` and treat tnear <= tfar as live, so inactive
+        // lanes must be empty intervals with finite data (render-anchors §4).
+        rh.ray.tfar[lane] = active ? kInf : -kInf;
+        rh.ray.time[lane] = 0.0f;
+        rh.ray.mask[lane] = 0xffffffffu;
+        rh.ray.id[lane] = static_cast<unsigned>(lane);
+        rh.ray.flags[lane] = 0;
+        rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+      }
+      P::Intersect(valid, f.top, &ctx, &rh);
+      for (int lane = 0; lane < N; ++lane) {
+        if (!valid[lane]) continue;
+        ++c.primary;
+        Hit hit;
+        if (rh.hit.geomID[lane] != RTC_INVALID_GEOMETRY_ID &&
+            rh.hit.instID[0][lane] != RTC_INVALID_GEOMETRY_ID) {
+          hit.t = rh.ray.tfar[lane];
+          hit.u = rh.hit.u[lane];
+          hit.v = rh.hit.v[lane];
+          hit.ng_object = glm::vec3(rh.hit.Ng_x[lane], rh.hit.Ng_y[lane], rh.hit.Ng_z[lane]);
+          hit.prim = rh.hit.primID[lane];
+          hit.instance = rh.hit.instID[0][lane];
+        }
+        const int x = bx + lane % P::kW, y = by + lane / P::kW;
+        Accumulate(acc, y * kMaxTile + x, ShadeCameraRay(f, dirs[lane], hit, keys[lane], sample, c),
+                   f.aovs);
+      }
+    }
+  }
+}
+
+// Sets flush-to-zero / denormals-are-zero for the tile and restores the caller's mode, so
+// every tile computes in the same floating-point mode whichever thread runs it.
+class ScopedFtzDaz {
+ public:
+  ScopedFtzDaz() : saved_(_mm_getcsr()) {
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+  }
+  ~ScopedFtzDaz() { _mm_setcsr(saved_); }
+  ScopedFtzDaz(const ScopedFtzDaz&) = delete;
+  ScopedFtzDaz& operator=(const ScopedFtzDaz&) = delete;
+
+ private:
+  unsigned int saved_;
+};
+
+void RenderTile(const FrameContext& f, const TileRect& r, int packet_width, Framebuffer& out,
+                Counters& c) {
+  ScopedFtzDaz fp_mode;
+  TileAccum acc;
+  for (int y = 0; y < r.h; ++y) {
+    for (int x = 0; x < r.w; ++x) {
+      const int i = y * kMaxTile + x;
+      acc.rgba[i] = glm::vec4(0.0f);
+      acc.depth[i] = kInf;
+      acc.normal[i] = glm::vec3(0.0f);
+      acc.id[i] = kNoInstanceId;
+    }
+  }
+  // Samples outermost keeps each packet on one coherent sub-pixel pattern, and adds every
+  // pixel's samples in index order: the sum does not depend on the packet layout.
+  for (int s = 0; s < f.spp; ++s) {
+    const uint32_t sample = static_cast<uint32_t>(s);
+    if (packet_width == 16) {
+      TraceTilePackets<16>(f, r, sample, acc, c);
+    } else if (packet_width == 8) {
+      TraceTilePackets<8>(f, r, sample, acc, c);
+    } else {
+      TraceTileSingle(f, r, sample, acc, c);
+    }
+  }
+  const float inv_spp = 1.0f / static_cast<float>(f.spp);
+  for (int y = 0; y < r.h; ++y) {
+    for (int x = 0; x < r.w; ++x) {
+      const int i = y * kMaxTile + x;
+      const size_t o = static_cast<size_t>(r.y0 + y) * f.width + (r.x0 + x);
+      out.rgba[o] = acc.rgba[i] * inv_spp;
+      if (!out.depth.empty()) out.depth[o] = acc.depth[i];
+      if (!out.normal.empty()) out.normal[o] = acc.normal[i];
+      if (!out.id.empty()) out.id[o] = acc.id[i];
+    }
+  }
+}
+
+}  // namespace
+
+Status ValidateSettings(const RenderSettings& s) {
+  if (s.width < 1 || s.width > 16384 || s.height < 1 || s.height > 16384) {
+    return Status::Error("settings: image size " + std::to_string(s.width) + "x" +
+                         std::to_string(s.height) + " outside [1, 16384]");
+  }
+  if (s.spp < 1 || s.spp > 4096) {
+    return Status::Error("settings: spp " + std::to_string(s.spp) + " outside [1, 4096]");
+  }
+  if (s.threads < 0) return Status::Error("settings: threads must be >= 0");
+  if (s.tile_size != 4 && s.tile_size != 8 && s.tile_size != 16 && s.tile_size != 32) {
+    return Status::Error("settings: tile_size " + std::to_string(s.tile_size) +
+                         " is not 4, 8, 16 or 32");
+  }
+  for (int k = 0; k < 4; ++k) {
+    if (!std::isfinite(s.background[k]) || s.background[k] < 0.0f) {
+      return Status::Error("settings: background must be finite and >= 0");
+    }
+  }
+  if (s.background.a > 1.0f) return Status::Error("settings: background alpha above 1");
+  Status light = ValidateLight(s.lighting.key, "key light", true);
+  if (!light.ok()) return light;
+  light = ValidateLight(s.lighting.fill, "fill light", false);
+  if (!light.ok()) return light;
+  if (!Finite(s.lighting.sky) || !NonNegative(s.lighting.sky)) {
+    return Status::Error("settings: sky must be finite and >= 0");
+  }
+  if (s.lighting.ao_samples < 0 || s.lighting.ao_samples > 64) {
+    return Status::Error("settings: ao_samples " + std::to_string(s.lighting.ao_samples) +
+                         " outside [0, 64]");
+  }
+  if (!std::isfinite(s.lighting.ao_distance) || s.lighting.ao_distance < 0.0f) {
+    return Status::Error("settings: ao_distance must be finite and >= 0");
+  }
+  if (!std::isfinite(s.ground.height) || !Finite(s.ground.albedo) ||
+      !NonNegative(s.ground.albedo)) {
+    return Status::Error("settings: ground height and albedo must be finite (albedo >= 0)");
+  }
+  if (!(s.ground.shadow_opacity >= 0.0f && s.ground.shadow_opacity <= 1.0f)) {
+    return Status::Error("settings: ground shadow_opacity outside [0, 1]");
+  }
+  if (s.max_transparent_layers < 0 || s.max_transparent_layers > 64) {
+    return Status::Error("settings: max_transparent_layers outside [0, 64]");
+  }
+  return Status::Ok();
+}
+
+Result<RenderStats> Render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
+                           uint32_t frame, Framebuffer& out) {
+  const auto start = std::chrono::steady_clock::now();
+  Status s = ValidateSettings(settings);
+  if (!s.ok()) return s;
+  s = ValidateCamera(camera);
+  if (!s.ok()) return s;
+  if (!scene.committed()) {
+    return Status::Error("render: the scene has changes that were not committed");
+  }
+  const SceneData& data = scene.data();
+  int packet_width = 1;
+  switch (settings.packets) {
+    case PacketMode::kAuto:
+      packet_width = data.device->native_packet_width() >= 16  ? 16
+                     : data.device->native_packet_width() >= 8 ? 8
+                                                               : 1;
+      break;
+    case PacketMode::kSingle:
+      packet_width = 1;
+      break;
+    case PacketMode::kPacket8:
+      packet_width = 8;
+      break;
+    case PacketMode::kPacket16:
+      packet_width = 16;
+      break;
+  }
+
+  FrameContext f;
+  f.scene = &data;
+  f.top = data.top;
+  f.width = settings.width;
+  f.height = settings.height;
+  f.spp = settings.spp;
+  const glm::mat4 camera_from_world = CameraFromWorld(camera);
+  const glm::mat3 world_from_camera = glm::transpose(glm::mat3(camera_from_world));
+  f.eye = camera.from;
+  f.right = world_from_camera[0];
+  f.up = world_from_camera[1];
+  f.forward = world_from_camera[2];
+  f.tan_y = std::tan(camera.vertical_fov_deg * (kPi / 180.0f) * 0.5f);
+  f.tan_x = f.tan_y * static_cast<float>(settings.width) / static_cast<float>(settings.height);
+  f.frame_key = sampling::Hash(settings.seed, frame);
+  const Lighting& L = settings.lighting;
+  f.key_dir = glm::normalize(world_from_camera * L.key.direction_to_light);
+  OrthonormalBasis(f.key_dir, f.key_t, f.key_b);
+  f.key_radiance = L.key.radiance;
+  f.key_cos_max = std::cos(L.key.angular_diameter_deg * 0.5f * (kPi / 180.0f));
+  if (L.key.angular_diameter_deg == 0.0f) f.key_cos_max = 1.0f;
+  f.fill_dir = glm::normalize(world_from_camera * L.fill.direction_to_light);
+  f.fill_radiance = L.fill.radiance;
+  f.sky = L.sky;
+  f.ao_samples = L.ao_samples;
+  const Sphere bounds = data.world_bounds.BoundingSphere();
+  const float radius = std::fmax(bounds.radius, 1e-6f);
+  f.ao_distance = L.ao_distance > 0.0f ? L.ao_distance : radius;
+  f.ground = settings.ground;
+  f.background = settings.background;
+  f.max_layers = settings.max_transparent_layers;
+  // Ray offsets scale with the scene so any length unit works.
+  f.eps = 1e-4f * std::fmax(radius, glm::length(bounds.center) * 0.01f);
+  f.aovs = settings.aov_depth || settings.aov_normal || settings.aov_id;
+
+  const size_t pixels = static_cast<size_t>(settings.width) * settings.height;
+  out.width = settings.width;
+  out.height = settings.height;
+  out.rgba.resize(pixels);
+  if (settings.aov_depth)
+    out.depth.resize(pixels);
+  else
+    out.depth.clear();
+  if (settings.aov_normal)
+    out.normal.resize(pixels);
+  else
+    out.normal.clear();
+  if (settings.aov_id)
+    out.id.resize(pixels);
+  else
+    out.id.clear();
+
+  const int ts = settings.tile_size;
+  const int tiles_x = (settings.width + ts - 1) / ts;
+  const int tiles_y = (settings.height + ts - 1) / ts;
+  std::atomic<uint64_t> primary{0}, shadow{0}, occlusion{0};
+  (void)data.device->TakeError("render: stale");  // errors before this call are not ours
+  try {
+    tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+      tbb::parallel_for(
+          tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
+          [&](const tbb::blocked_range<int>& range) {
+            Counters c;
+            for (int t = range.begin(); t != range.end(); ++t) {
+              TileRect r;
+              r.x0 = (t % tiles_x) * ts;
+              r.y0 = (t / tiles_x) * ts;
+              r.w = std::min(ts, settings.width - r.x0);
+              r.h = std::min(ts, settings.height - r.y0);
+              RenderTile(f, r, packet_width, out, c);
+            }
+            primary += c.primary;
+            shadow += c.shadow;
+            occlusion += c.occlusion;
+          },
+          tbb::simple_partitioner());
+    });
+  } catch (const std::exception& e) {
+    return Status::Error(std::string("render: ") + e.what());
+  }
+  s = data.device->TakeError("render: tracing");
+  if (!s.ok()) return s;
+  RenderStats stats;
+  stats.primary_rays = primary.load();
+  stats.shadow_rays = shadow.load();
+  stats.occlusion_rays = occlusion.load();
+  stats.packet_width = packet_width;
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return stats;
+}
+
+}  // namespace xanim::render

@@ -1,0 +1,123 @@
+// SPDX-License-Identifier: MIT
+// The CPU ray tracer: renders one frame of a committed Scene into a Framebuffer.
+//
+// Shading model (all values linear RGB, no tone mapping):
+//   colour = emissive
+//          + sum over {key, fill}:  visibility * radiance * (albedo * max(0, N.L)
+//                                   + specular * max(0, N.H)^power  [only where N.L > 0])
+//          + sky * albedo * (fraction of ambient-occlusion rays that escape)
+// with albedo = material diffuse * texture. `radiance` is what a white Lambertian surface
+// facing the light reflects (so its irradiance is pi * radiance). Only the key light casts
+// shadows; the fill light is unshadowed. Surfaces are two-sided: the normal is turned towards
+// the viewer, so winding and mirrored (negative-determinant) transforms never show back faces
+// darkened. Lights are given in camera space and so ride with the camera (a turntable keeps
+// its lighting).
+//
+// Sampling: `spp` stratified samples per pixel with a box filter. Every random number is
+// derived from (seed, frame, pixel, sample, dimension), so a pixel's value is a pure function
+// of (scene, camera, settings, frame, pixel) and images are bit-identical for any thread
+// count, tile size or tile order. Primary rays are traced in coherent 4x4 (16-wide) or 4x2
+// (8-wide) packets where the CPU supports them natively, shadow and occlusion rays one by
+// one. Packet and single-ray tracing give the same image up to rare grazing-angle pixels.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "render/camera.h"
+#include "render/framebuffer.h"
+#include "render/scene.h"
+#include "render/status.h"
+
+namespace xanim::render {
+
+// A directional light defined in camera space.
+struct DirectionalLight {
+  // Direction from the surface towards the light, camera space (+X right, +Y up, +Z forward
+  // into the picture). Any non-zero length; normalised internally.
+  glm::vec3 direction_to_light{-0.5f, 0.7f, -0.6f};
+  // Linear RGB radiance scale (>= 0); see the shading model above. Zero disables the light.
+  glm::vec3 radiance{1.0f};
+  // Key light only: full angular diameter in degrees of the light's disc, in [0, 30]. 0 gives
+  // hard shadows; larger values soften them (shading itself uses the central direction).
+  float angular_diameter_deg = 2.0f;
+};
+
+struct Lighting {
+  DirectionalLight key;                                               // casts shadows
+  DirectionalLight fill{{0.7f, 0.1f, -0.6f}, glm::vec3(0.2f), 0.0f};  // no shadows
+  // Uniform sky radiance (>= 0) seen by the ambient-occlusion rays.
+  glm::vec3 sky{0.25f};
+  // Occlusion rays per camera sample, in [0, 64]; 0 applies the sky unoccluded.
+  int ao_samples = 2;
+  // Maximum occluder distance in world units; 0 means the scene's bounding-sphere radius.
+  float ao_distance = 0.0f;
+};
+
+enum class GroundMode {
+  kNone,           // no ground
+  kShadowCatcher,  // invisible ground whose key-light shadow darkens the image: it adds black
+                   // with alpha = shadow * shadow_opacity, so it composites over anything
+  kVisible,        // an opaque lit ground plane of colour `albedo`
+};
+
+// An infinite horizontal plane y = height, seen only from above.
+struct Ground {
+  GroundMode mode = GroundMode::kNone;
+  float height = 0.0f;  // world units; e.g. Scene::WorldBounds().lo.y
+  glm::vec3 albedo{0.5f};
+  float shadow_opacity = 0.6f;  // [0, 1], kShadowCatcher only
+};
+
+enum class PacketMode {
+  kAuto,    // the widest packet the CPU traces natively (16 with AVX-512, 8 with AVX2), else single
+  kSingle,  // rtcIntersect1 per primary ray
+  kPacket8,   // rtcIntersect8
+  kPacket16,  // rtcIntersect16 (emulated, and slower, where not native)
+};
+
+struct RenderSettings {
+  int width = 640;    // pixels, [1, 16384]
+  int height = 360;   // pixels, [1, 16384]
+  int spp = 4;        // samples per pixel, [1, 4096]
+  uint32_t seed = 0;  // changes the noise pattern only
+  // Worker threads, 0 = all available. Never changes the image.
+  int threads = 0;
+  // Square tile edge in pixels: 4, 8, 16 or 32. Never changes the image.
+  int tile_size = 16;
+  PacketMode packets = PacketMode::kAuto;
+  // Premultiplied linear RGBA behind everything; transparent (alpha 0) by default, so output
+  // alpha is coverage.
+  glm::vec4 background{0.0f};
+  Lighting lighting;
+  Ground ground;
+  // Camera rays pass at most this many partly transparent surfaces ([0, 64]); after that the
+  // next surface is taken as opaque.
+  int max_transparent_layers = 8;
+  // Which optional AOVs to fill (see Framebuffer).
+  bool aov_depth = false;
+  bool aov_normal = false;
+  bool aov_id = false;
+};
+
+// Checks every range stated above.
+Status ValidateSettings(const RenderSettings& settings);
+
+struct RenderStats {
+  uint64_t primary_rays = 0;  // camera rays, including continuations through transparency
+  uint64_t shadow_rays = 0;
+  uint64_t occlusion_rays = 0;  // ambient occlusion
+  int packet_width = 1;         // the primary-ray packet width used
+  double seconds = 0.0;         // wall-clock time of the render call
+};
+
+// Renders `frame` (any value; it only decorrelates noise between frames) of a committed scene
+// seen through `camera` into `out`, which is resized as needed and may be reused across
+// frames. Errors: invalid settings or camera, uncommitted scene, or an Embree error reported
+// during tracing. On error `out` holds unspecified pixels.
+Result<RenderStats> Render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
+                           uint32_t frame, Framebuffer& out);
+
+}  // namespace xanim::render

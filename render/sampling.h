@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: MIT
+// Counter-based random numbers and stratified sample patterns for the renderer.
+//
+// Everything here is a pure function of its arguments: the renderer derives every random
+// number from (seed, frame, pixel, sample index, dimension), never from a thread or a running
+// generator, so an image does not depend on thread count or tile order.
+#pragma once
+
+#include <bit>
+#include <cstdint>
+
+namespace xanim::render::sampling {
+
+// A 32-bit integer hash with good avalanche (xor-shift-multiply rounds).
+constexpr uint32_t Hash(uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352du;
+  x ^= x >> 15;
+  x *= 0x846ca68bu;
+  x ^= x >> 16;
+  return x;
+}
+
+// Hash of a sequence: folds each value into the running state.
+constexpr uint32_t Hash(uint32_t a, uint32_t b) {
+  return Hash(a ^ (Hash(b) + 0x9e3779b9u + (a << 6) + (a >> 2)));
+}
+constexpr uint32_t Hash(uint32_t a, uint32_t b, uint32_t c) {
+  return Hash(Hash(a, b), c);
+}
+constexpr uint32_t Hash(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+  return Hash(Hash(a, b, c), d);
+}
+
+// Maps 32 random bits to a float in [0, 1) (24 bits of mantissa, never 1.0).
+constexpr float ToUnitFloat(uint32_t bits) {
+  return static_cast<float>(bits >> 8) * (1.0f / 16777216.0f);
+}
+
+// A bijection of [0, n) chosen by `key`: index -> permuted index. n >= 1. Works by a keyed
+// invertible mix on the next power-of-two domain and cycle-walking back into [0, n); every
+// step (xor, odd multiply, xor-shift-right, add, all modulo 2^k) is invertible, so the walk
+// always returns into the range.
+constexpr uint32_t Permute(uint32_t index, uint32_t n, uint32_t key) {
+  if (n <= 1) return 0;
+  const uint32_t mask = std::bit_ceil(n) - 1u;
+  const int bits = std::popcount(mask);
+  const int shift = bits > 1 ? bits / 2 : 1;
+  uint32_t i = index;
+  do {
+    i ^= key & mask;
+    i = (i * 0x2c1b3c6du) & mask;
+    i ^= i >> shift;
+    i = (i + (key >> 8)) & mask;
+    i = (i * (0x297a2d39u | 1u)) & mask;
+    i ^= i >> shift;
+    i = (i * ((key >> 16) | 1u)) & mask;
+    i ^= i >> shift;
+  } while (i >= n);
+  return i;
+}
+
+// Sample `index` of `count` (index < count) of a 2D Latin-hypercube ("N-rooks") pattern in
+// [0,1)^2: every column and every row of the count x count grid holds exactly one sample, the
+// strata are shuffled per `key`, and each sample is jittered inside its cell. Different keys
+// give independent patterns, so each sampling dimension of a pixel gets its own key.
+struct Sample2D {
+  float x, y;
+};
+constexpr Sample2D Stratified2D(uint32_t index, uint32_t count, uint32_t key) {
+  const uint32_t sx = Permute(index, count, Hash(key, 0x68bc21ebu));
+  const uint32_t sy = Permute(index, count, Hash(key, 0x02e5be93u));
+  const float jx = ToUnitFloat(Hash(key, index, 0x1u));
+  const float jy = ToUnitFloat(Hash(key, index, 0x2u));
+  const float inv = 1.0f / static_cast<float>(count);
+  // Guard against (count - 1 + ~1) * inv rounding up to exactly 1.
+  float x = (static_cast<float>(sx) + jx) * inv;
+  float y = (static_cast<float>(sy) + jy) * inv;
+  if (x >= 1.0f) x = 0x1.fffffep-1f;
+  if (y >= 1.0f) y = 0x1.fffffep-1f;
+  return Sample2D{x, y};
+}
+
+}  // namespace xanim::render::sampling

@@ -1,0 +1,427 @@
+// SPDX-License-Identifier: MIT
+#include "render/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <utility>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "render/scene_internal.h"
+
+namespace xanim::render {
+namespace {
+
+glm::mat3 NormalMatrix(const glm::mat4& m) {
+  return glm::transpose(glm::inverse(glm::mat3(m)));
+}
+
+Box TransformBox(const Box& b, const glm::mat4& m) {
+  Box out;
+  for (int i = 0; i < 8; ++i) {
+    const glm::vec3 corner((i & 1) ? b.hi.x : b.lo.x, (i & 2) ? b.hi.y : b.lo.y,
+                           (i & 4) ? b.hi.z : b.lo.z);
+    out.Extend(glm::vec3(m * glm::vec4(corner, 1.0f)));
+  }
+  return out;
+}
+
+// Fills a new triangle geometry's index buffer from the mesh; returns null on Embree failure
+// (the device callback has the reason).
+RTCGeometry NewTriangleGeometry(RTCDevice device, const MeshRecord& mesh, float** vertex_out) {
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  if (geom == nullptr) return nullptr;
+  // Embree-owned buffers come padded for its 16-byte vertex loads.
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                               mesh.positions.size()));
+  auto* indices = static_cast<uint32_t*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                              3 * sizeof(uint32_t), mesh.triangles.size()));
+  if (vertices == nullptr || indices == nullptr) {
+    rtcReleaseGeometry(geom);
+    return nullptr;
+  }
+  std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
+  std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
+  *vertex_out = vertices;
+  return geom;
+}
+
+// Linear blend skinning of one instance into Embree's vertex buffer and the posed normals.
+void PoseSkinnedInstance(InstanceRecord& inst, float* vertices) {
+  const MeshRecord& mesh = *inst.mesh;
+  const Skin& skin = *mesh.skin;
+  const size_t bones = skin.bone_from_mesh.size();
+  std::vector<glm::mat4> world_from_mesh(bones);
+  std::vector<glm::mat3> normal_from_mesh(bones);
+  for (size_t b = 0; b < bones; ++b) {
+    world_from_mesh[b] = inst.world_from_bone[b] * skin.bone_from_mesh[b];
+    normal_from_mesh[b] = NormalMatrix(world_from_mesh[b]);
+  }
+  const glm::mat3 fallback_normals = NormalMatrix(inst.world_from_object);
+  const bool has_normals = !mesh.normals.empty();
+  if (has_normals) inst.posed_normals.resize(mesh.positions.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh.positions.size(), 4096),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      for (size_t v = range.begin(); v != range.end(); ++v) {
+                        const glm::vec4 p(mesh.positions[v], 1.0f);
+                        glm::vec3 posed(0.0f), normal(0.0f);
+                        float weight_sum = 0.0f;
+                        for (uint32_t i = skin.influence_begin[v]; i < skin.influence_begin[v + 1];
+                             ++i) {
+                          const SkinInfluence& inf = skin.influences[i];
+                          if (inf.weight == 0.0f) continue;
+                          weight_sum += inf.weight;
+                          posed += inf.weight * glm::vec3(world_from_mesh[inf.bone] * p);
+                          if (has_normals)
+                            normal += inf.weight * (normal_from_mesh[inf.bone] * mesh.normals[v]);
+                        }
+                        if (weight_sum == 0.0f) {
+                          posed = glm::vec3(inst.world_from_object * p);
+                          if (has_normals) normal = fallback_normals * mesh.normals[v];
+                        }
+                        vertices[3 * v + 0] = posed.x;
+                        vertices[3 * v + 1] = posed.y;
+                        vertices[3 * v + 2] = posed.z;
+                        if (has_normals) inst.posed_normals[v] = normal;
+                      }
+                    });
+  inst.posed_bounds = Box();
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    inst.posed_bounds.Extend(glm::vec3(vertices[3 * v], vertices[3 * v + 1], vertices[3 * v + 2]));
+  }
+}
+
+}  // namespace
+
+Sphere Box::BoundingSphere() const {
+  if (empty()) return Sphere{glm::vec3(0.0f), 1.0f};
+  return Sphere{(lo + hi) * 0.5f, glm::length(hi - lo) * 0.5f};
+}
+
+SceneData::~SceneData() {
+  for (InstanceRecord& inst : instances) {
+    if (inst.rtc_instance) rtcReleaseGeometry(inst.rtc_instance);
+    if (inst.skin_geometry) rtcReleaseGeometry(inst.skin_geometry);
+    if (inst.skin_scene) rtcReleaseScene(inst.skin_scene);
+  }
+  for (auto& mesh : meshes) {
+    if (mesh->rtc_scene) rtcReleaseScene(mesh->rtc_scene);
+  }
+  if (top) rtcReleaseScene(top);
+}
+
+Scene::Scene(std::unique_ptr<SceneData> data) : data_(std::move(data)) {}
+Scene::Scene(Scene&&) noexcept = default;
+Scene& Scene::operator=(Scene&&) noexcept = default;
+Scene::~Scene() = default;
+
+Result<Scene> Scene::Create(std::shared_ptr<Device> device) {
+  if (!device) return Status::Error("scene: device is null");
+  auto data = std::make_unique<SceneData>();
+  data->device = std::move(device);
+  data->top = rtcNewScene(data->device->handle());
+  Status s = data->device->TakeError("scene: creating the top-level scene");
+  if (!s.ok()) return s;
+  if (data->top == nullptr) return Status::Error("scene: cannot create the top-level scene");
+  // The top level holds one instance per mesh occurrence and is rebuilt from scratch each
+  // frame; a non-dynamic MEDIUM build of a few hundred boxes costs microseconds.
+  rtcSetSceneBuildQuality(data->top, RTC_BUILD_QUALITY_MEDIUM);
+  return Scene(std::move(data));
+}
+
+Result<MeshId> Scene::AddMesh(const MeshData& mesh, std::vector<std::string>* warnings) {
+  Status valid = ValidateMesh(mesh);
+  if (!valid.ok()) return valid.WithContext("mesh " + std::to_string(data_->meshes.size()));
+  auto record = std::make_unique<MeshRecord>();
+  record->positions = mesh.positions;
+  record->normals = mesh.normals;
+  record->uvs = mesh.uvs;
+  record->triangles = mesh.triangles;
+  record->triangle_materials = mesh.triangle_materials;
+  if (record->triangle_materials.empty())
+    record->triangle_materials.assign(mesh.triangles.size(), 0);
+  record->skin = mesh.skin;
+  for (const glm::vec3& p : mesh.positions) record->object_bounds.Extend(p);
+  const bool has_uvs = !mesh.uvs.empty();
+  for (size_t i = 0; i < mesh.materials.size(); ++i) {
+    ShadeMaterial sm;
+    sm.material = mesh.materials[i];
+    const std::string& path = sm.material.diffuse_texture;
+    if (!path.empty()) {
+      auto cached = data_->textures.find(path);
+      if (cached != data_->textures.end()) {
+        sm.texture = cached->second;
+      } else {
+        Result<Texture> tex = Texture::Load(path);
+        if (tex.ok()) {
+          sm.texture = std::make_shared<const Texture>(std::move(tex).value());
+        } else if (warnings) {
+          warnings->push_back("mesh " + std::to_string(data_->meshes.size()) + " material " +
+                              std::to_string(i) + ": " + tex.message() +
+                              "; using the diffuse colour");
+        }
+        // A failed load is cached too (as null) so it is reported once per scene, not per
+        // material that names it.
+        data_->textures.emplace(path, sm.texture);
+      }
+      if (sm.texture && !has_uvs && warnings) {
+        warnings->push_back("mesh " + std::to_string(data_->meshes.size()) + " material " +
+                            std::to_string(i) + ": texture \"" + path +
+                            "\" but the mesh has no uvs; texel (0,0) colours it");
+      }
+    }
+    record->materials.push_back(std::move(sm));
+  }
+  data_->meshes.push_back(std::move(record));
+  return static_cast<MeshId>(data_->meshes.size() - 1);
+}
+
+Result<InstanceId> Scene::AddInstance(MeshId mesh_id, const glm::mat4& world_from_object,
+                                      uint32_t id) {
+  if (mesh_id >= data_->meshes.size()) {
+    return Status::Error("instance: unknown mesh " + std::to_string(mesh_id) + " (" +
+                         std::to_string(data_->meshes.size()) + " meshes)");
+  }
+  if (id == kNoInstanceId) return Status::Error("instance: id 0xffffffff is reserved");
+  Status s = ValidateAffine(world_from_object, "instance world_from_object");
+  if (!s.ok()) return s;
+  MeshRecord& mesh = *data_->meshes[mesh_id];
+  RTCDevice device = data_->device->handle();
+  if (mesh.rtc_scene == nullptr) {
+    RTCScene proto = rtcNewScene(device);
+    float* vertices = nullptr;
+    RTCGeometry geom = proto ? NewTriangleGeometry(device, mesh, &vertices) : nullptr;
+    if (geom != nullptr) {
+      // Rigid prototypes are built once and traced for the whole sequence: spend the build
+      // time on spatial splits.
+      rtcSetSceneBuildQuality(proto, RTC_BUILD_QUALITY_HIGH);
+      rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
+      rtcCommitGeometry(geom);
+      rtcAttachGeometry(proto, geom);
+      rtcReleaseGeometry(geom);
+    }
+    Status err = data_->device->TakeError("instance: creating the mesh prototype");
+    if (!err.ok() || geom == nullptr) {
+      if (proto) rtcReleaseScene(proto);
+      return err.ok() ? Status::Error("instance: cannot create the mesh prototype") : err;
+    }
+    mesh.rtc_scene = proto;
+  }
+  RTCGeometry inst = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
+  if (inst != nullptr) {
+    rtcSetGeometryInstancedScene(inst, mesh.rtc_scene);
+    rtcAttachGeometryByID(data_->top, inst, static_cast<unsigned>(data_->instances.size()));
+  }
+  Status err = data_->device->TakeError("instance: creating the instance");
+  if (!err.ok() || inst == nullptr) {
+    if (inst) rtcReleaseGeometry(inst);
+    return err.ok() ? Status::Error("instance: cannot create the instance") : err;
+  }
+  InstanceRecord rec;
+  rec.mesh = &mesh;
+  rec.user_id = id;
+  rec.world_from_object = world_from_object;
+  rec.world_from_object_normals = NormalMatrix(world_from_object);
+  rec.rtc_instance = inst;
+  data_->instances.push_back(std::move(rec));
+  data_->committed = false;
+  return static_cast<InstanceId>(data_->instances.size() - 1);
+}
+
+Result<InstanceId> Scene::AddSkinnedInstance(MeshId mesh_id, uint32_t id) {
+  if (mesh_id >= data_->meshes.size()) {
+    return Status::Error("skinned instance: unknown mesh " + std::to_string(mesh_id) + " (" +
+                         std::to_string(data_->meshes.size()) + " meshes)");
+  }
+  if (id == kNoInstanceId) return Status::Error("skinned instance: id 0xffffffff is reserved");
+  const MeshRecord& mesh = *data_->meshes[mesh_id];
+  if (!mesh.skin.has_value()) {
+    return Status::Error("skinned instance: mesh " + std::to_string(mesh_id) + " has no skin data");
+  }
+  RTCDevice device = data_->device->handle();
+  RTCScene scene = rtcNewScene(device);
+  float* vertices = nullptr;
+  RTCGeometry geom = scene ? NewTriangleGeometry(device, mesh, &vertices) : nullptr;
+  RTCGeometry inst = nullptr;
+  if (geom != nullptr) {
+    // A refit only happens for scene LOW + DYNAMIC with REFIT geometry; any other
+    // combination silently rebuilds the BVH on every commit.
+    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_DYNAMIC);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
+    rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_REFIT);
+    rtcAttachGeometry(scene, geom);
+    inst = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
+    if (inst) {
+      rtcSetGeometryInstancedScene(inst, scene);
+      rtcAttachGeometryByID(data_->top, inst, static_cast<unsigned>(data_->instances.size()));
+    }
+  }
+  Status err = data_->device->TakeError("skinned instance: creating the dynamic mesh");
+  if (!err.ok() || geom == nullptr || inst == nullptr) {
+    if (inst) rtcReleaseGeometry(inst);
+    if (geom) rtcReleaseGeometry(geom);
+    if (scene) rtcReleaseScene(scene);
+    return err.ok() ? Status::Error("skinned instance: cannot create the dynamic mesh") : err;
+  }
+  InstanceRecord rec;
+  rec.mesh = &mesh;
+  rec.user_id = id;
+  rec.skinned = true;
+  rec.rtc_instance = inst;
+  rec.skin_scene = scene;
+  rec.skin_geometry = geom;
+  rec.world_from_bone.reserve(mesh.skin->bone_from_mesh.size());
+  for (const glm::mat4& bone_from_mesh : mesh.skin->bone_from_mesh) {
+    rec.world_from_bone.push_back(glm::inverse(bone_from_mesh));
+  }
+  data_->instances.push_back(std::move(rec));
+  data_->committed = false;
+  return static_cast<InstanceId>(data_->instances.size() - 1);
+}
+
+Status Scene::SetTransform(InstanceId instance, const glm::mat4& world_from_object) {
+  if (instance >= data_->instances.size()) {
+    return Status::Error("set transform: unknown instance " + std::to_string(instance));
+  }
+  Status s = ValidateAffine(world_from_object,
+                            "instance " + std::to_string(instance) + " world_from_object");
+  if (!s.ok()) return s;
+  InstanceRecord& inst = data_->instances[instance];
+  inst.world_from_object = world_from_object;
+  if (inst.skinned) {
+    inst.pose_dirty = true;
+  } else {
+    inst.world_from_object_normals = NormalMatrix(world_from_object);
+    inst.transform_dirty = true;
+  }
+  data_->committed = false;
+  return Status::Ok();
+}
+
+Status Scene::SetBoneMatrices(InstanceId instance, std::span<const glm::mat4> world_from_bone) {
+  if (instance >= data_->instances.size()) {
+    return Status::Error("set bones: unknown instance " + std::to_string(instance));
+  }
+  InstanceRecord& inst = data_->instances[instance];
+  if (!inst.skinned) {
+    return Status::Error("set bones: instance " + std::to_string(instance) + " is not skinned");
+  }
+  const size_t bones = inst.mesh->skin->bone_from_mesh.size();
+  if (world_from_bone.size() != bones) {
+    return Status::Error("set bones: instance " + std::to_string(instance) + " has " +
+                         std::to_string(bones) + " bones, got " +
+                         std::to_string(world_from_bone.size()) + " matrices");
+  }
+  for (size_t b = 0; b < bones; ++b) {
+    // Singular bone matrices are legal (a bone scaled to zero collapses its vertices), so only
+    // finiteness and affinity are checked.
+    for (int c = 0; c < 4; ++c) {
+      const glm::vec4& col = world_from_bone[b][c];
+      if (!std::isfinite(col.x) || !std::isfinite(col.y) || !std::isfinite(col.z) ||
+          !std::isfinite(col.w)) {
+        return Status::Error("set bones: bone " + std::to_string(b) +
+                             " matrix has a non-finite element");
+      }
+    }
+    const glm::mat4& m = world_from_bone[b];
+    if (m[0][3] != 0.0f || m[1][3] != 0.0f || m[2][3] != 0.0f || m[3][3] != 1.0f) {
+      return Status::Error("set bones: bone " + std::to_string(b) + " matrix is not affine");
+    }
+  }
+  inst.world_from_bone.assign(world_from_bone.begin(), world_from_bone.end());
+  inst.pose_dirty = true;
+  data_->committed = false;
+  return Status::Ok();
+}
+
+Status Scene::SetVisible(InstanceId instance, bool visible) {
+  if (instance >= data_->instances.size()) {
+    return Status::Error("set visible: unknown instance " + std::to_string(instance));
+  }
+  InstanceRecord& inst = data_->instances[instance];
+  if (inst.visible != visible) {
+    inst.visible = visible;
+    if (visible) {
+      rtcEnableGeometry(inst.rtc_instance);
+    } else {
+      rtcDisableGeometry(inst.rtc_instance);
+    }
+    data_->committed = false;
+  }
+  return data_->device->TakeError("set visible");
+}
+
+Status Scene::Commit() {
+  SceneData& d = *data_;
+  std::vector<MeshRecord*> to_build;
+  for (auto& mesh : d.meshes) {
+    if (mesh->rtc_scene != nullptr && !mesh->built) to_build.push_back(mesh.get());
+  }
+  // Prototype commits are independent, and Embree allows committing different scenes from
+  // concurrent TBB tasks; small meshes build far better side by side than one after another.
+  tbb::parallel_for(size_t{0}, to_build.size(),
+                    [&](size_t i) { rtcCommitScene(to_build[i]->rtc_scene); });
+  Status err = d.device->TakeError("commit: building mesh prototypes");
+  if (!err.ok()) return err;
+  for (MeshRecord* mesh : to_build) mesh->built = true;
+
+  for (size_t i = 0; i < d.instances.size(); ++i) {
+    InstanceRecord& inst = d.instances[i];
+    if (inst.skinned && inst.pose_dirty) {
+      auto* vertices = static_cast<float*>(
+          rtcGetGeometryBufferData(inst.skin_geometry, RTC_BUFFER_TYPE_VERTEX, 0));
+      if (vertices == nullptr) return Status::Error("commit: skinned vertex buffer missing");
+      PoseSkinnedInstance(inst, vertices);
+      rtcUpdateGeometryBuffer(inst.skin_geometry, RTC_BUFFER_TYPE_VERTEX, 0);
+      rtcCommitGeometry(inst.skin_geometry);
+      rtcCommitScene(inst.skin_scene);
+      // The instance must be re-committed after the scene it instances changed.
+      inst.transform_dirty = true;
+    }
+    if (inst.transform_dirty) {
+      const glm::mat4 identity(1.0f);
+      const glm::mat4& xfm = inst.skinned ? identity : inst.world_from_object;
+      // glm's column-major storage is exactly Embree's FLOAT4X4_COLUMN_MAJOR layout.
+      rtcSetGeometryTransform(inst.rtc_instance, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR,
+                              glm::value_ptr(xfm));
+      rtcCommitGeometry(inst.rtc_instance);
+    }
+    err = d.device->TakeError("commit: instance " + std::to_string(i));
+    if (!err.ok()) return err;
+    inst.pose_dirty = false;
+    inst.transform_dirty = false;
+  }
+  rtcCommitScene(d.top);
+  err = d.device->TakeError("commit: top-level scene");
+  if (!err.ok()) return err;
+
+  d.world_bounds = Box();
+  for (const InstanceRecord& inst : d.instances) {
+    if (!inst.visible) continue;
+    d.world_bounds.Extend(inst.skinned
+                              ? inst.posed_bounds
+                              : TransformBox(inst.mesh->object_bounds, inst.world_from_object));
+  }
+  d.committed = true;
+  return Status::Ok();
+}
+
+bool Scene::committed() const {
+  return data_->committed;
+}
+Box Scene::WorldBounds() const {
+  return data_->world_bounds;
+}
+size_t Scene::mesh_count() const {
+  return data_->meshes.size();
+}
+size_t Scene::instance_count() const {
+  return data_->instances.size();
+}
+
+}  // namespace xanim::render

@@ -1,0 +1,123 @@
+// SPDX-License-Identifier: MIT
+// A renderable scene: meshes built once, placed per frame as instances.
+//
+// Model: every mesh added with AddMesh is a prototype. A rigid instance places a prototype in
+// the world with a `world_from_object` matrix (GLM column-vector convention, p_world =
+// world_from_object * p_object; any invertible affine matrix, including mirrors). A skinned
+// instance owns a private copy of a skinned prototype's vertices, posed every frame by linear
+// blend skinning from `world_from_bone` matrices.
+//
+// Per frame the caller changes transforms, bone matrices and visibility, then calls Commit().
+// Commit builds each rigid prototype the first time it is used (Embree HIGH quality, in
+// parallel), refits skinned meshes whose pose changed (a dynamic scene with REFIT geometry,
+// so the BVH topology from the first pose is kept), and rebuilds only the small top-level
+// scene of instances. Rendering requires a committed scene.
+//
+// Embree's single level of instancing means the caller flattens any hierarchy: pass each
+// instance's final world matrix, not a parent-relative one.
+//
+// Thread safety: a Scene may be rendered from many threads at once (Render does that), but
+// must not be modified or committed while a render is running. Move-only.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "render/camera.h"
+#include "render/device.h"
+#include "render/framebuffer.h"
+#include "render/mesh.h"
+#include "render/status.h"
+
+namespace xanim::render {
+
+using MeshId = uint32_t;
+using InstanceId = uint32_t;
+
+// An axis-aligned box; empty when lo > hi in any axis (the default).
+struct Box {
+  glm::vec3 lo{std::numeric_limits<float>::infinity()};
+  glm::vec3 hi{-std::numeric_limits<float>::infinity()};
+
+  bool empty() const { return lo.x > hi.x || lo.y > hi.y || lo.z > hi.z; }
+  void Extend(const glm::vec3& p) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  void Extend(const Box& b) {
+    lo = glm::min(lo, b.lo);
+    hi = glm::max(hi, b.hi);
+  }
+  // The sphere through the box corners; the unit sphere at the origin for an empty box.
+  Sphere BoundingSphere() const;
+};
+
+struct SceneData;  // internal, see scene_internal.h
+
+class Scene {
+ public:
+  // `device` must be non-null; the scene keeps it alive.
+  static Result<Scene> Create(std::shared_ptr<Device> device);
+
+  Scene(Scene&&) noexcept;
+  Scene& operator=(Scene&&) noexcept;
+  ~Scene();
+
+  // Validates `mesh` (see ValidateMesh) and stores a copy. Diffuse textures are loaded here,
+  // once per distinct path for the whole scene; a texture that fails to load is not an error:
+  // its message is appended to `*warnings` (when non-null) and the material's diffuse colour
+  // is used alone.
+  Result<MeshId> AddMesh(const MeshData& mesh, std::vector<std::string>* warnings = nullptr);
+
+  // Places mesh `mesh` rigidly. `id` is reported in the id AOV for this instance's pixels (any
+  // value but kNoInstanceId, e.g. the index of the .X frame the mesh hangs from). Errors for an
+  // unknown mesh, a reserved id, or a matrix that ValidateAffine rejects.
+  Result<InstanceId> AddInstance(MeshId mesh, const glm::mat4& world_from_object, uint32_t id);
+
+  // Creates a skinned occurrence of `mesh`, which must have skin data. Until SetBoneMatrices
+  // is called it shows the bind pose (world_from_bone = inverse(bone_from_mesh)) placed by an
+  // identity world_from_object.
+  Result<InstanceId> AddSkinnedInstance(MeshId mesh, uint32_t id);
+
+  // Rigid instances: the new world_from_object. Skinned instances: the matrix applied to
+  // vertices with no bone weight. Validated like AddInstance.
+  Status SetTransform(InstanceId instance, const glm::mat4& world_from_object);
+
+  // Skinned instances only: one finite affine matrix per bone of the mesh (exactly
+  // bone_from_mesh.size() of them), mapping bone space to world space (D3DX's "combined"
+  // frame matrix). The span is copied.
+  Status SetBoneMatrices(InstanceId instance, std::span<const glm::mat4> world_from_bone);
+
+  // Hidden instances are neither seen nor cast shadows. Instances start visible.
+  Status SetVisible(InstanceId instance, bool visible);
+
+  // Makes all changes since the previous Commit visible to Render. Errors carry Embree's
+  // message (e.g. out of memory). After an error the scene stays uncommitted.
+  Status Commit();
+
+  // True when nothing changed since the last successful Commit.
+  bool committed() const;
+
+  // World-space bounds of the visible instances at the last Commit: exact for skinned
+  // instances, the transformed object box (conservative) for rigid ones. Empty when nothing
+  // is visible.
+  Box WorldBounds() const;
+
+  size_t mesh_count() const;
+  size_t instance_count() const;
+
+  // For the renderer's internals; not part of the stable API.
+  const SceneData& data() const { return *data_; }
+
+ private:
+  explicit Scene(std::unique_ptr<SceneData> data);
+  std::unique_ptr<SceneData> data_;
+};
+
+}  // namespace xanim::render

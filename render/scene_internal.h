@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: MIT
+// Private: the data a Scene shares with the renderer. Include only from render/*.cpp.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <embree3/rtcore.h>
+#include <glm/glm.hpp>
+
+#include "render/device.h"
+#include "render/mesh.h"
+#include "render/scene.h"
+#include "render/texture.h"
+
+namespace xanim::render {
+
+struct ShadeMaterial {
+  Material material;
+  std::shared_ptr<const Texture> texture;  // null when absent or failed to load
+};
+
+// A prototype: the immutable shading data of one AddMesh call, plus its rigid Embree scene.
+struct MeshRecord {
+  std::vector<glm::vec3> positions;  // object space
+  std::vector<glm::vec3> normals;    // object space, empty when the mesh has none
+  std::vector<glm::vec2> uvs;        // empty when absent
+  std::vector<glm::uvec3> triangles;
+  std::vector<uint32_t> triangle_materials;  // one per triangle (filled with 0 if absent)
+  std::vector<ShadeMaterial> materials;
+  std::optional<Skin> skin;
+  Box object_bounds;
+  // The rigid prototype, created on first rigid use; `built` once committed.
+  RTCScene rtc_scene = nullptr;
+  bool built = false;
+};
+
+struct InstanceRecord {
+  const MeshRecord* mesh = nullptr;
+  uint32_t user_id = 0;
+  bool skinned = false;
+  bool visible = true;
+  bool transform_dirty = true;
+  bool pose_dirty = true;
+  // Rigid: the instance transform. Skinned: applied to vertices without weights.
+  glm::mat4 world_from_object{1.0f};
+  // Inverse transpose of the linear part, for normals (identity for skinned instances, whose
+  // posed data is already in world space).
+  glm::mat3 world_from_object_normals{1.0f};
+  RTCGeometry rtc_instance = nullptr;  // in the top-level scene, geomID == instance index
+  // Skinned only.
+  RTCScene skin_scene = nullptr;
+  RTCGeometry skin_geometry = nullptr;
+  std::vector<glm::mat4> world_from_bone;
+  std::vector<glm::vec3> posed_normals;  // world space, empty when the mesh has no normals
+  Box posed_bounds;
+};
+
+struct SceneData {
+  std::shared_ptr<Device> device;
+  RTCScene top = nullptr;
+  std::vector<std::unique_ptr<MeshRecord>> meshes;
+  std::vector<InstanceRecord> instances;
+  std::unordered_map<std::string, std::shared_ptr<const Texture>> textures;
+  bool committed = false;
+  Box world_bounds;
+
+  ~SceneData();
+};
+
+}  // namespace xanim::render

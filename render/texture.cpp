@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: MIT
+#include "render/texture.h"
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
+
+namespace xanim::render {
+
+float SrgbToLinear(float v) {
+  if (v <= 0.04045f) return v / 12.92f;
+  return std::pow((v + 0.055f) / 1.055f, 2.4f);
+}
+
+float LinearToSrgb(float v) {
+  if (v <= 0.0031308f) return v * 12.92f;
+  return 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+}
+
+Result<Texture> Texture::FromPixels(int width, int height, std::vector<glm::vec4> pixels) {
+  if (width <= 0 || height <= 0) {
+    return Status::Error("texture: size " + std::to_string(width) + "x" + std::to_string(height) +
+                         " is not positive");
+  }
+  if (pixels.size() != static_cast<size_t>(width) * static_cast<size_t>(height)) {
+    return Status::Error("texture: " + std::to_string(pixels.size()) + " pixels for " +
+                         std::to_string(width) + "x" + std::to_string(height));
+  }
+  Texture t;
+  t.width_ = width;
+  t.height_ = height;
+  t.pixels_ = std::move(pixels);
+  return t;
+}
+
+Result<Texture> Texture::Load(const std::string& path) {
+  const std::string where = "texture \"" + path + "\"";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return Status::Error(where + ": file not found");
+  }
+  // Ask for straight alpha: readers of unassociated formats (PNG, TGA) would otherwise
+  // premultiply, and in sRGB space at that.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
+  if (!in) {
+    return Status::Error(where + ": cannot read: " + OIIO::geterror());
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  const int64_t w = spec.width, h = spec.height;
+  const int nc = spec.nchannels;
+  if (w <= 0 || h <= 0 || nc <= 0) return Status::Error(where + ": image has no pixels");
+  if (w * h > (int64_t{1} << 28)) return Status::Error(where + ": image is too large");
+  std::vector<float> raw(static_cast<size_t>(w * h * nc));
+  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, raw.data())) {
+    return Status::Error(where + ": cannot decode: " + in->geterror());
+  }
+  in->close();
+  const std::string colorspace = spec.get_string_attribute("oiio:ColorSpace");
+  const bool integer = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
+                       spec.format.basetype == OIIO::TypeDesc::UINT16;
+  const bool srgb = OIIO::Strutil::iequals(colorspace, "sRGB") ||
+                    (integer && !OIIO::Strutil::iequals(colorspace, "linear"));
+  // Formats that store premultiplied colour (EXR) do not set this flag; we shade with straight
+  // colour and use alpha as opacity, so divide it out.
+  const bool premultiplied =
+      nc == 2 || nc >= 4 ? !spec.get_int_attribute("oiio:UnassociatedAlpha", 0) : false;
+  std::vector<glm::vec4> pixels(static_cast<size_t>(w * h));
+  for (size_t i = 0; i < pixels.size(); ++i) {
+    const float* p = &raw[i * nc];
+    glm::vec4 c;
+    if (nc == 1) {
+      c = glm::vec4(p[0], p[0], p[0], 1.0f);
+    } else if (nc == 2) {
+      c = glm::vec4(p[0], p[0], p[0], p[1]);
+    } else if (nc == 3) {
+      c = glm::vec4(p[0], p[1], p[2], 1.0f);
+    } else {
+      c = glm::vec4(p[0], p[1], p[2], p[3]);
+    }
+    if (premultiplied && c.a > 0.0f) {
+      for (int k = 0; k < 3; ++k) c[k] /= c.a;
+    }
+    if (srgb) {
+      for (int k = 0; k < 3; ++k) c[k] = SrgbToLinear(c[k]);
+    }
+    pixels[i] = c;
+  }
+  Result<Texture> t = FromPixels(static_cast<int>(w), static_cast<int>(h), std::move(pixels));
+  if (t.ok()) t->path_ = path;
+  return t;
+}
+
+glm::vec4 Texture::Sample(glm::vec2 uv) const {
+  // Texel centres sit at (i + 0.5) / size, so subtract half a texel before splitting into the
+  // integer cell and the blend fractions.
+  const float fx = uv.x * static_cast<float>(width_) - 0.5f;
+  const float fy = uv.y * static_cast<float>(height_) - 0.5f;
+  const float x0f = std::floor(fx), y0f = std::floor(fy);
+  const float tx = fx - x0f, ty = fy - y0f;
+  // fmod keeps huge but finite coordinates from overflowing the int conversion.
+  auto wrap = [](float v, int n) {
+    float m = std::fmod(v, static_cast<float>(n));
+    if (m < 0.0f) m += static_cast<float>(n);
+    int i = static_cast<int>(m);
+    return i >= n ? 0 : i;
+  };
+  const int x0 = wrap(x0f, width_), y0 = wrap(y0f, height_);
+  const int x1 = x0 + 1 == width_ ? 0 : x0 + 1;
+  const int y1 = y0 + 1 == height_ ? 0 : y0 + 1;
+  const glm::vec4 top = Texel(x0, y0) * (1.0f - tx) + Texel(x1, y0) * tx;
+  const glm::vec4 bottom = Texel(x0, y1) * (1.0f - tx) + Texel(x1, y1) * tx;
+  return top * (1.0f - ty) + bottom * ty;
+}
+
+}  // namespace xanim::render

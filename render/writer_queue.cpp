@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: MIT
+#include "render/writer_queue.h"
+
+#include <cassert>
+#include <exception>
+#include <utility>
+
+namespace xanim::render {
+
+WriterQueue::WriterQueue(size_t capacity) : capacity_(capacity), worker_([this] { Run(); }) {
+  assert(capacity >= 1);
+}
+
+WriterQueue::~WriterQueue() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  worker_.join();
+}
+
+void WriterQueue::Submit(std::function<Status()> job) {
+  assert(job);
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [this] { return jobs_.size() < capacity_; });
+  jobs_.push_back(std::move(job));
+  lock.unlock();
+  changed_.notify_all();
+}
+
+Status WriterQueue::Drain() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [this] { return jobs_.empty() && !running_job_; });
+  if (first_error_.empty()) return Status::Ok();
+  std::string message = std::move(first_error_);
+  if (further_errors_ > 0) {
+    message += " (and " + std::to_string(further_errors_) + " more failed writes)";
+  }
+  first_error_.clear();
+  further_errors_ = 0;
+  return Status::Error(std::move(message));
+}
+
+void WriterQueue::Run() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [this] { return stopping_ || !jobs_.empty(); });
+    if (jobs_.empty()) return;  // stopping, and everything submitted has run
+    std::function<Status()> job = std::move(jobs_.front());
+    jobs_.pop_front();
+    running_job_ = true;
+    lock.unlock();
+    changed_.notify_all();  // a slot is free for Submit
+    Status result;
+    try {
+      result = job();
+    } catch (const std::exception& e) {
+      result = Status::Error(std::string("write job threw: ") + e.what());
+    } catch (...) {
+      result = Status::Error("write job threw an unknown exception");
+    }
+    job = nullptr;  // free the job's frame before taking the lock
+    lock.lock();
+    running_job_ = false;
+    if (!result.ok()) {
+      if (first_error_.empty()) {
+        first_error_ = result.message();
+      } else {
+        ++further_errors_;
+      }
+    }
+    changed_.notify_all();
+  }
+}
+
+}  // namespace xanim::render

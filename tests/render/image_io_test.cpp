@@ -1,0 +1,254 @@
+// SPDX-License-Identifier: MIT
+#include "render/image_io.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+
+#include <Imath/ImathMatrix.h>
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfDoubleAttribute.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfIntAttribute.h>
+#include <OpenEXR/ImfStandardAttributes.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include "test_scenes.h"
+
+namespace xanim::render {
+namespace {
+
+Framebuffer SmallFrame(bool aovs) {
+  Framebuffer fb;
+  fb.width = 4;
+  fb.height = 2;
+  for (int i = 0; i < 8; ++i) fb.rgba.emplace_back(0.125f * i, 0.5f, 1.0f, i % 2 ? 1.0f : 0.5f);
+  if (aovs) {
+    for (int i = 0; i < 8; ++i) {
+      fb.depth.push_back(i == 3 ? INFINITY : 1.5f + i);
+      fb.normal.emplace_back(0.0f, 1.0f, i == 0 ? -1.0f : 0.0f);
+      fb.id.push_back(i == 5 ? kNoInstanceId : static_cast<uint32_t>(100 + i));
+    }
+  }
+  return fb;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(ImageIoValidity, UnwritableDestinationsFailClearlyAndLeaveNothing) {
+  test::TempDir dir;
+  const Framebuffer fb = SmallFrame(false);
+  Status s = WriteExr(dir.file("missing/sub/out.exr"), fb);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("does not exist"), std::string::npos) << s.message();
+
+  { std::ofstream(dir.file("plain_file")) << "x"; }
+  s = WritePng(dir.file("plain_file/out.png"), fb);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("is not a directory"), std::string::npos) << s.message();
+
+  std::filesystem::create_directory(dir.file("taken.exr"));
+  s = WriteExr(dir.file("taken.exr"), fb);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("is a directory"), std::string::npos) << s.message();
+
+  EXPECT_FALSE(WriteExr("", fb).ok());
+  EXPECT_EQ(dir.Entries(), (std::vector<std::string>{"plain_file", "taken.exr"}));
+
+  if (::geteuid() != 0) {
+    // Permissions do not stop root, so this part only runs for ordinary users.
+    std::filesystem::create_directory(dir.file("locked"));
+    std::filesystem::permissions(dir.file("locked"), std::filesystem::perms::owner_read |
+                                                         std::filesystem::perms::owner_exec);
+    s = WriteExr(dir.file("locked/out.exr"), fb);
+    EXPECT_FALSE(s.ok());
+    EXPECT_NE(s.message().find("locked/out.exr"), std::string::npos) << s.message();
+    std::filesystem::permissions(dir.file("locked"), std::filesystem::perms::owner_all);
+    EXPECT_TRUE(std::filesystem::is_empty(dir.file("locked")));
+  }
+}
+
+TEST(ImageIoValidity, BadFramesAndMetadataAreRejected) {
+  test::TempDir dir;
+  Framebuffer fb = SmallFrame(true);
+  fb.depth.pop_back();
+  EXPECT_NE(WriteExr(dir.file("a.exr"), fb).message().find("depth"), std::string::npos);
+  fb = SmallFrame(false);
+  fb.width = 0;
+  EXPECT_FALSE(WritePng(dir.file("a.png"), fb).ok());
+  const auto bad_meta = [&](Metadata meta, const std::string& fragment) {
+    ExrOptions o;
+    o.metadata = std::move(meta);
+    const Status st = WriteExr(dir.file("a.exr"), SmallFrame(false), o);
+    ASSERT_FALSE(st.ok());
+    EXPECT_NE(st.message().find(fragment), std::string::npos) << st.message();
+  };
+  bad_meta({{"", 1}}, "empty");
+  bad_meta({{"channels", "x"}}, "reserved");
+  bad_meta({{"worldToNDC", 1.0}}, "reserved");
+  bad_meta({{"take", 1}, {"take", 2}}, "twice");
+  EXPECT_TRUE(dir.Entries().empty());
+}
+
+TEST(ImageIoAtomic, FailedWriteRemovesTheTemporaryAndKeepsTheOldFile) {
+  test::TempDir dir;
+  const std::string path = dir.file("frame.exr");
+  { std::ofstream(path) << "previous"; }
+  std::string seen_temporary;
+  const Status s = WriteAtomically(path, [&](const std::string& temporary) {
+    seen_temporary = temporary;
+    std::ofstream(temporary) << "half a fi";  // a partial file, then failure
+    return Status::Error("encoder gave up");
+  });
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.message(), "encoder gave up");
+  // The temporary lived next to the target, hidden, with the same extension.
+  EXPECT_EQ(std::filesystem::path(seen_temporary).parent_path(), dir.path());
+  EXPECT_EQ(std::filesystem::path(seen_temporary).filename().string().front(), '.');
+  EXPECT_EQ(std::filesystem::path(seen_temporary).extension(), ".exr");
+  EXPECT_EQ(dir.Entries(), std::vector<std::string>{"frame.exr"});
+  EXPECT_EQ(ReadFile(path), "previous");
+  // A successful write replaces the file and leaves no temporary behind.
+  ASSERT_TRUE(WriteExr(path, SmallFrame(false)).ok());
+  EXPECT_EQ(dir.Entries(), std::vector<std::string>{"frame.exr"});
+  EXPECT_NE(ReadFile(path), "previous");
+}
+
+TEST(ImageIoExr, ReadsBackChannelsPixelsAndMetadata) {
+  test::TempDir dir;
+  const std::string path = dir.file("f.exr");
+  const Framebuffer fb = SmallFrame(true);
+  Camera cam;
+  cam.from = glm::vec3(1, 2, -5);
+  ExrOptions o;
+  SetCameraMatrices(o, cam, fb.width, fb.height);
+  o.metadata = {{"xanim:frame", 12}, {"xanim:time_s", 0.5}, {"xanim:animation", "Walk"}};
+  ASSERT_TRUE(WriteExr(path, fb, o).ok());
+
+  Imf::InputFile in(path.c_str());
+  const Imf::Header& h = in.header();
+  std::vector<std::string> names;
+  for (auto it = h.channels().begin(); it != h.channels().end(); ++it) {
+    names.emplace_back(it.name());
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"A", "B", "G", "N.X", "N.Y", "N.Z", "R", "Z", "id"}));
+  EXPECT_EQ(h.channels().findChannel("R")->type, Imf::HALF);
+  EXPECT_EQ(h.channels().findChannel("Z")->type, Imf::FLOAT);
+  EXPECT_EQ(h.channels().findChannel("id")->type, Imf::UINT);
+  EXPECT_EQ(h.typedAttribute<Imf::IntAttribute>("xanim:frame").value(), 12);
+  EXPECT_EQ(h.typedAttribute<Imf::DoubleAttribute>("xanim:time_s").value(), 0.5);
+  EXPECT_EQ(h.typedAttribute<Imf::StringAttribute>("xanim:animation").value(), "Walk");
+  EXPECT_EQ(h.typedAttribute<Imf::StringAttribute>("software").value(), "xanim");
+  ASSERT_TRUE(Imf::hasWorldToCamera(h));
+  ASSERT_TRUE(Imf::hasWorldToNDC(h));
+  // Row-vector convention: a world point times worldToCamera gives the camera-space point.
+  const Imath::V3f eye_in_camera = Imath::V3f(1, 2, -5) * Imf::worldToCamera(h);
+  EXPECT_NEAR(eye_in_camera.length(), 0.0f, 1e-5f);
+  const Imath::V3f target = Imath::V3f(0, 0, 0) * Imf::worldToCamera(h);
+  EXPECT_NEAR(target.z, glm::length(cam.from), 1e-4f);
+  const Imath::V3f ndc = Imath::V3f(0, 0, 0) * Imf::worldToNDC(h);  // divides by w
+  EXPECT_NEAR(ndc.x, 0.5f, 1e-5f);
+  EXPECT_NEAR(ndc.y, 0.5f, 1e-5f);
+
+  std::vector<float> r(8), z(8);
+  std::vector<uint32_t> id(8);
+  Imf::FrameBuffer read;
+  read.insert("R", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(r.data()), 4, 16));
+  read.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), 4, 16));
+  read.insert("id", Imf::Slice(Imf::UINT, reinterpret_cast<char*>(id.data()), 4, 16));
+  in.setFrameBuffer(read);
+  in.readPixels(0, 1);
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_EQ(r[i], fb.rgba[i].r);  // multiples of 1/8 are exact in half
+    EXPECT_EQ(z[i], fb.depth[i]);
+    EXPECT_EQ(id[i], fb.id[i]);
+  }
+}
+
+TEST(ImageIoExr, IdenticalFramesGiveIdenticalFiles) {
+  test::TempDir dir;
+  ASSERT_TRUE(WriteExr(dir.file("a.exr"), SmallFrame(true)).ok());
+  ASSERT_TRUE(WriteExr(dir.file("b.exr"), SmallFrame(true)).ok());
+  EXPECT_EQ(ReadFile(dir.file("a.exr")), ReadFile(dir.file("b.exr")));
+}
+
+TEST(ImageIoPng, WritesStraightAlphaSrgb) {
+  test::TempDir dir;
+  Framebuffer fb;
+  fb.width = 3;
+  fb.height = 1;
+  fb.rgba = {{0.25f, 0.25f, 0.25f, 0.5f}, {1.0f, 0.0f, 0.0f, 1.0f}, {2.0f, 0.0f, 0.0f, 0.0f}};
+  ASSERT_TRUE(WritePng(dir.file("p.png"), fb).ok());
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(dir.file("p.png"), &config);
+  ASSERT_TRUE(in);
+  ASSERT_EQ(in->spec().nchannels, 4);
+  unsigned char px[12];
+  ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, px));
+  // 0.25 premultiplied by 0.5 is 0.5 straight, 0.7354 in sRGB.
+  EXPECT_EQ(px[0], 188);
+  EXPECT_EQ(px[3], 128);
+  EXPECT_EQ(px[4], 255);
+  EXPECT_EQ(px[5], 0);
+  EXPECT_EQ(px[7], 255);
+  EXPECT_EQ(px[8], 0);  // nothing visible where alpha is 0
+  EXPECT_EQ(px[11], 0);
+}
+
+TEST(ImageIoGif, AppendsFramesAtTheRequestedRate) {
+  test::TempDir dir;
+  const std::string path = dir.file("anim.gif");
+  EXPECT_FALSE(GifWriter::Open(path, 0, 8, 25.0f).ok());
+  EXPECT_FALSE(GifWriter::Open(path, 8, 8, 0.0f).ok());
+  EXPECT_FALSE(GifWriter::Open(dir.file("nowhere/anim.gif"), 8, 8, 25.0f).ok());
+  Result<GifWriter> gif = GifWriter::Open(path, 4, 2, 25.0f);
+  ASSERT_TRUE(gif.ok()) << gif.message();
+  for (int k = 0; k < 3; ++k) {
+    Framebuffer fb = SmallFrame(false);
+    for (auto& p : fb.rgba) p = glm::vec4(0.3f * k, 0.2f, 0.1f, 1.0f);
+    ASSERT_TRUE(gif->Append(fb).ok());
+  }
+  Framebuffer wrong = SmallFrame(false);
+  wrong.width = 2;
+  wrong.rgba.resize(4);
+  EXPECT_NE(gif->Append(wrong).message().find("2x2"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(path));  // not before Close
+  ASSERT_TRUE(gif->Close().ok());
+  EXPECT_FALSE(gif->Close().ok());
+  EXPECT_EQ(dir.Entries(), std::vector<std::string>{"anim.gif"});
+
+  auto in = OIIO::ImageInput::open(path);
+  ASSERT_TRUE(in);
+  int frames = 0;
+  while (in->seek_subimage(frames, 0)) ++frames;
+  EXPECT_EQ(frames, 3);
+  ASSERT_TRUE(in->seek_subimage(0, 0));
+  EXPECT_NEAR(in->spec().get_float_attribute("FramesPerSecond"), 25.0f, 1e-3f);
+}
+
+TEST(ImageIoGif, AbandonedOrEmptyGifLeavesNoFile) {
+  test::TempDir dir;
+  {
+    Result<GifWriter> gif = GifWriter::Open(dir.file("a.gif"), 4, 2, 10.0f);
+    ASSERT_TRUE(gif.ok());
+    ASSERT_TRUE(gif->Append(SmallFrame(false)).ok());
+  }  // destroyed without Close
+  {
+    Result<GifWriter> gif = GifWriter::Open(dir.file("b.gif"), 4, 2, 10.0f);
+    ASSERT_TRUE(gif.ok());
+    EXPECT_NE(gif->Close().message().find("no frames"), std::string::npos);
+  }
+  EXPECT_TRUE(dir.Entries().empty());
+}
+
+}  // namespace
+}  // namespace xanim::render

@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: MIT
+#include "render/mesh.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "test_scenes.h"
+
+namespace xanim::render {
+namespace {
+
+MeshData SkinnedTriangle() {
+  MeshData m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.triangles = {{0, 1, 2}};
+  m.materials.push_back(Material{});
+  Skin skin;
+  skin.bone_from_mesh = {glm::mat4(1.0f), glm::translate(glm::mat4(1.0f), glm::vec3(0, -1, 0))};
+  skin.influence_begin = {0, 1, 2, 4};
+  skin.influences = {{0, 1.0f}, {0, 1.0f}, {0, 0.5f}, {1, 0.5f}};
+  m.skin = skin;
+  return m;
+}
+
+void ExpectInvalid(const MeshData& m, const std::string& fragment) {
+  const Status s = ValidateMesh(m);
+  ASSERT_FALSE(s.ok()) << "expected an error mentioning \"" << fragment << "\"";
+  EXPECT_NE(s.message().find(fragment), std::string::npos) << s.message();
+}
+
+TEST(MeshValidity, AcceptsTheTestMeshes) {
+  EXPECT_TRUE(ValidateMesh(test::Quad(1.0f)).ok());
+  EXPECT_TRUE(ValidateMesh(test::UvSphere(1.0f, 4, 8)).ok());
+  EXPECT_TRUE(ValidateMesh(test::LShape()).ok());
+  EXPECT_TRUE(ValidateMesh(SkinnedTriangle()).ok());
+}
+
+TEST(MeshValidity, RejectsEveryBadField) {
+  MeshData m = test::Quad(1.0f);
+  m.positions.clear();
+  ExpectInvalid(m, "no vertices");
+
+  m = test::Quad(1.0f);
+  m.triangles.clear();
+  ExpectInvalid(m, "no triangles");
+
+  m = test::Quad(1.0f);
+  m.positions[2].y = NAN;
+  ExpectInvalid(m, "vertex 2 position");
+  m.positions[2].y = INFINITY;
+  ExpectInvalid(m, "not finite");
+
+  m = test::Quad(1.0f);
+  m.triangles[1].z = 4;
+  ExpectInvalid(m, "triangle 1: index 4 out of range (4 vertices)");
+
+  m = test::Quad(1.0f);
+  m.normals.pop_back();
+  ExpectInvalid(m, "3 normals for 4 vertices");
+  m = test::Quad(1.0f);
+  m.normals[0] = glm::vec3(0.0f);
+  ExpectInvalid(m, "vertex 0 normal");
+  m.normals[0] = glm::vec3(NAN, 0, 1);
+  ExpectInvalid(m, "vertex 0 normal");
+
+  m = test::Quad(1.0f);
+  m.uvs.resize(5);
+  ExpectInvalid(m, "5 uvs for 4 vertices");
+  m = test::Quad(1.0f);
+  m.uvs[3].x = NAN;
+  ExpectInvalid(m, "vertex 3 uv");
+
+  m = test::Quad(1.0f);
+  m.materials.clear();
+  ExpectInvalid(m, "no materials");
+  m = test::Quad(1.0f);
+  m.triangle_materials = {0};
+  ExpectInvalid(m, "1 triangle materials for 2 triangles");
+  m.triangle_materials = {0, 1};
+  ExpectInvalid(m, "triangle 1: material 1 out of range (1 materials)");
+
+  const auto bad_material = [](auto mutate, const std::string& fragment) {
+    MeshData q = test::Quad(1.0f);
+    mutate(q.materials[0]);
+    ExpectInvalid(q, fragment);
+  };
+  bad_material([](Material& x) { x.diffuse.r = NAN; }, "diffuse");
+  bad_material([](Material& x) { x.diffuse.g = -0.1f; }, "diffuse");
+  bad_material([](Material& x) { x.diffuse.a = 1.5f; }, "alpha");
+  bad_material([](Material& x) { x.specular = glm::vec3(-1.0f); }, "specular");
+  bad_material([](Material& x) { x.power = -2.0f; }, "power");
+  bad_material([](Material& x) { x.power = NAN; }, "power");
+  bad_material([](Material& x) { x.emissive.b = INFINITY; }, "emissive");
+}
+
+TEST(MeshValidity, RejectsEveryBadSkinField) {
+  const auto bad_skin = [](auto mutate, const std::string& fragment) {
+    MeshData m = SkinnedTriangle();
+    mutate(*m.skin);
+    ExpectInvalid(m, fragment);
+  };
+  bad_skin([](Skin& s) { s.bone_from_mesh.clear(); }, "no bones");
+  bad_skin([](Skin& s) { s.bone_from_mesh[1][3][3] = 2.0f; }, "not affine");
+  bad_skin([](Skin& s) { s.bone_from_mesh[0][0][0] = NAN; }, "non-finite");
+  bad_skin([](Skin& s) { s.bone_from_mesh[0] = glm::mat4(0.0f); }, "not affine");
+  bad_skin([](Skin& s) { s.bone_from_mesh[0][0] = glm::vec4(0.0f); }, "singular");
+  bad_skin([](Skin& s) { s.influence_begin.pop_back(); }, "expected 4");
+  bad_skin([](Skin& s) { s.influence_begin[0] = 1; }, "influence_begin[0]");
+  bad_skin([](Skin& s) { s.influence_begin[3] = 3; }, "ends at 3");
+  bad_skin([](Skin& s) { s.influence_begin[1] = 3; }, "decreases at vertex 1");
+  bad_skin([](Skin& s) { s.influences[2].bone = 2; }, "bone 2 out of range (2 bones)");
+  bad_skin([](Skin& s) { s.influences[0].weight = -0.5f; }, "weight");
+  bad_skin([](Skin& s) { s.influences[0].weight = NAN; }, "weight");
+}
+
+TEST(AffineValidity, RejectsNonFiniteProjectiveAndSingular) {
+  EXPECT_TRUE(ValidateAffine(glm::mat4(1.0f), "m").ok());
+  // Mirrors and tiny (but regular) scales are fine at any unit.
+  EXPECT_TRUE(ValidateAffine(glm::scale(glm::mat4(1.0f), glm::vec3(-1, 1, 1)), "m").ok());
+  EXPECT_TRUE(ValidateAffine(glm::scale(glm::mat4(1.0f), glm::vec3(1e-3f)), "m").ok());
+  glm::mat4 m(1.0f);
+  m[3][0] = NAN;
+  EXPECT_FALSE(ValidateAffine(m, "m").ok());
+  m = glm::mat4(1.0f);
+  m[0][3] = 0.5f;
+  EXPECT_NE(ValidateAffine(m, "world").message().find("world: matrix is not affine"),
+            std::string::npos);
+  m = glm::mat4(1.0f);
+  m[2] = m[1];  // two equal columns
+  EXPECT_NE(ValidateAffine(m, "m").message().find("singular"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace xanim::render

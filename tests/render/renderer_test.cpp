@@ -1,0 +1,401 @@
+// SPDX-License-Identifier: MIT
+#include "render/renderer.h"
+
+#include <cmath>
+#include <cstring>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "test_scenes.h"
+
+namespace xanim::render {
+namespace {
+
+using test::PlainSettings;
+using test::SceneWithMesh;
+
+constexpr float kPi = 3.14159265358979323846f;
+
+Camera FrontCamera(float distance, float fov_deg = 40.0f) {
+  Camera c;
+  c.from = glm::vec3(0.0f, 0.0f, -distance);
+  c.to = glm::vec3(0.0f);
+  c.vertical_fov_deg = fov_deg;
+  return c;
+}
+
+glm::vec2 AlphaCentroid(const Framebuffer& fb) {
+  double sx = 0, sy = 0, sw = 0;
+  for (int y = 0; y < fb.height; ++y) {
+    for (int x = 0; x < fb.width; ++x) {
+      const double a = fb.rgba[static_cast<size_t>(y) * fb.width + x].a;
+      sx += a * (x + 0.5);
+      sy += a * (y + 0.5);
+      sw += a;
+    }
+  }
+  return glm::vec2(static_cast<float>(sx / sw), static_cast<float>(sy / sw));
+}
+
+const glm::vec4& At(const Framebuffer& fb, int x, int y) {
+  return fb.rgba[static_cast<size_t>(y) * fb.width + x];
+}
+
+// --- Invalid input --------------------------------------------------------------------------
+
+TEST(RendererValidity, RejectsEveryBadSetting) {
+  const RenderSettings good = PlainSettings(16, 16, 1);
+  ASSERT_TRUE(ValidateSettings(good).ok());
+  auto bad = [&](auto mutate) {
+    RenderSettings s = good;
+    mutate(s);
+    const Status st = ValidateSettings(s);
+    EXPECT_FALSE(st.ok());
+    EXPECT_FALSE(st.message().empty());
+  };
+  bad([](RenderSettings& s) { s.width = 0; });
+  bad([](RenderSettings& s) { s.height = -3; });
+  bad([](RenderSettings& s) { s.width = 16385; });
+  bad([](RenderSettings& s) { s.spp = 0; });
+  bad([](RenderSettings& s) { s.spp = 5000; });
+  bad([](RenderSettings& s) { s.threads = -1; });
+  bad([](RenderSettings& s) { s.tile_size = 12; });
+  bad([](RenderSettings& s) { s.tile_size = 64; });
+  bad([](RenderSettings& s) { s.background = glm::vec4(NAN, 0, 0, 0); });
+  bad([](RenderSettings& s) { s.background = glm::vec4(0, 0, 0, 1.5f); });
+  bad([](RenderSettings& s) { s.lighting.key.direction_to_light = glm::vec3(0.0f); });
+  bad([](RenderSettings& s) { s.lighting.key.direction_to_light = glm::vec3(INFINITY, 0, 0); });
+  bad([](RenderSettings& s) { s.lighting.key.radiance = glm::vec3(-1.0f); });
+  bad([](RenderSettings& s) { s.lighting.key.angular_diameter_deg = 31.0f; });
+  bad([](RenderSettings& s) { s.lighting.fill.radiance = glm::vec3(NAN); });
+  bad([](RenderSettings& s) { s.lighting.sky = glm::vec3(-0.1f); });
+  bad([](RenderSettings& s) { s.lighting.ao_samples = 65; });
+  bad([](RenderSettings& s) { s.lighting.ao_distance = -1.0f; });
+  bad([](RenderSettings& s) { s.ground.height = NAN; });
+  bad([](RenderSettings& s) { s.ground.shadow_opacity = 2.0f; });
+  bad([](RenderSettings& s) { s.max_transparent_layers = -1; });
+}
+
+TEST(RendererValidity, RejectsBadCameraAndUncommittedScene) {
+  Scene scene = SceneWithMesh(test::Quad(1.0f));
+  Framebuffer fb;
+  Camera cam = FrontCamera(3.0f);
+  cam.to = cam.from;
+  Result<RenderStats> r = Render(scene, cam, PlainSettings(8, 8, 1), 0, fb);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("camera"), std::string::npos) << r.message();
+
+  ASSERT_TRUE(scene.SetTransform(0, glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0))).ok());
+  r = Render(scene, FrontCamera(3.0f), PlainSettings(8, 8, 1), 0, fb);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("commit"), std::string::npos) << r.message();
+
+  Result<Scene> never = Scene::Create(test::SharedDevice());
+  ASSERT_TRUE(never.ok());
+  EXPECT_FALSE(Render(*never, FrontCamera(3.0f), PlainSettings(8, 8, 1), 0, fb).ok());
+}
+
+TEST(RendererValidity, EmptyCommittedSceneIsBackground) {
+  Result<Scene> scene = Scene::Create(test::SharedDevice());
+  ASSERT_TRUE(scene.ok());
+  ASSERT_TRUE(scene->Commit().ok());
+  RenderSettings s = PlainSettings(8, 4, 2);
+  s.background = glm::vec4(0.1f, 0.2f, 0.3f, 1.0f);
+  const Framebuffer fb = test::RenderOrDie(*scene, FrontCamera(3.0f), s);
+  ASSERT_EQ(fb.rgba.size(), 32u);
+  for (const auto& p : fb.rgba) EXPECT_EQ(p, s.background);
+}
+
+// --- Analytic answers -----------------------------------------------------------------------
+
+TEST(RendererGeometry, SphereSilhouetteMatchesProjectedRadius) {
+  const float radius = 1.0f, distance = 4.0f, fov = 40.0f;
+  const int size = 120;
+  Scene scene = SceneWithMesh(test::UvSphere(radius, 96, 192));
+  const Framebuffer fb =
+      test::RenderOrDie(scene, FrontCamera(distance, fov), PlainSettings(size, size, 16));
+  // The silhouette of a sphere seen from its axis is a circle of angular radius asin(R / D).
+  const double expected_px =
+      std::tan(std::asin(radius / distance)) / std::tan(fov * kPi / 360.0f) * (size / 2.0);
+  const double measured_px = std::sqrt(test::Coverage(fb) / kPi);
+  EXPECT_NEAR(measured_px, expected_px, 0.5);
+  const glm::vec2 c = AlphaCentroid(fb);
+  EXPECT_NEAR(c.x, size / 2.0f, 0.5f);
+  EXPECT_NEAR(c.y, size / 2.0f, 0.5f);
+}
+
+TEST(RendererShading, PlaneUnderDirectionalLightIsLambertian) {
+  MeshData quad = test::Quad(4.0f);
+  quad.materials[0].diffuse = glm::vec4(0.8f, 0.5f, 0.25f, 1.0f);
+  Scene scene = SceneWithMesh(quad);
+  for (float angle_deg : {0.0f, 30.0f, 60.0f, 80.0f}) {
+    RenderSettings s = PlainSettings(32, 32, 1);
+    const float a = angle_deg * kPi / 180.0f;
+    // The quad faces -Z (towards the camera); tilt the light towards +Y from the normal.
+    s.lighting.key.direction_to_light = glm::vec3(0.0f, std::sin(a), -std::cos(a));
+    s.lighting.key.radiance = glm::vec3(1.0f, 0.5f, 2.0f);
+    const Framebuffer fb = test::RenderOrDie(scene, FrontCamera(3.0f), s);
+    const glm::vec3 expected = glm::vec3(0.8f, 0.5f, 0.25f) * s.lighting.key.radiance * std::cos(a);
+    for (const glm::vec4& p : fb.rgba) {
+      ASSERT_EQ(p.a, 1.0f);
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_NEAR(p[c], expected[c], 0.01f * expected[c] + 1e-6f) << "angle " << angle_deg;
+      }
+    }
+  }
+}
+
+TEST(RendererShading, OpenSkyGivesAlbedoTimesSky) {
+  MeshData quad = test::Quad(4.0f);
+  quad.materials[0].diffuse = glm::vec4(0.6f, 0.6f, 0.6f, 1.0f);
+  Scene scene = SceneWithMesh(quad);
+  RenderSettings s = PlainSettings(16, 16, 4);
+  s.lighting.key.radiance = glm::vec3(0.0f);
+  s.lighting.sky = glm::vec3(0.5f);
+  s.lighting.ao_samples = 4;
+  const Framebuffer fb = test::RenderOrDie(scene, FrontCamera(3.0f), s);
+  for (const glm::vec4& p : fb.rgba) EXPECT_NEAR(p.r, 0.3f, 0.003f);
+}
+
+TEST(RendererShading, EmissiveAndSpecularAddUp) {
+  MeshData quad = test::Quad(4.0f);
+  Material& m = quad.materials[0];
+  m.diffuse = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+  m.emissive = glm::vec3(0.25f, 0.0f, 0.0f);
+  m.specular = glm::vec3(0.0f, 0.5f, 0.0f);
+  m.power = 8.0f;
+  Scene scene = SceneWithMesh(quad);
+  RenderSettings s = PlainSettings(9, 9, 1);
+  // Light straight from the camera: at the centre pixel H = N, so the highlight is full.
+  s.lighting.key.direction_to_light = glm::vec3(0.0f, 0.0f, -1.0f);
+  const Framebuffer fb = test::RenderOrDie(scene, FrontCamera(3.0f), s);
+  const glm::vec4 centre = At(fb, 4, 4);
+  EXPECT_NEAR(centre.r, 0.25f, 1e-5f);
+  EXPECT_NEAR(centre.g, 0.5f, 1e-3f);
+  // Off-centre the half vector tilts and the highlight falls off.
+  EXPECT_LT(At(fb, 0, 0).g, centre.g);
+}
+
+TEST(RendererGeometry, HandednessPlusXRightPlusYUp) {
+  MeshData marker = test::Cube();
+  for (auto& p : marker.positions) p *= 0.3f;
+  const Camera cam = FrontCamera(5.0f);
+  const int w = 64, h = 48;
+  {
+    Scene scene = SceneWithMesh(marker, glm::translate(glm::mat4(1.0f), glm::vec3(1.2f, 0, 0)));
+    const glm::vec2 c = AlphaCentroid(test::RenderOrDie(scene, cam, PlainSettings(w, h, 4)));
+    EXPECT_GT(c.x, w * 0.6f);
+    EXPECT_NEAR(c.y, h / 2.0f, 1.0f);
+    const glm::vec2 projected = *ProjectToPixel(cam, w, h, glm::vec3(1.2f, 0, 0));
+    EXPECT_NEAR(c.x, projected.x, 1.0f);
+  }
+  {
+    Scene scene = SceneWithMesh(marker, glm::translate(glm::mat4(1.0f), glm::vec3(0, 1.2f, 0)));
+    const glm::vec2 c = AlphaCentroid(test::RenderOrDie(scene, cam, PlainSettings(w, h, 4)));
+    EXPECT_LT(c.y, h * 0.4f);
+    EXPECT_NEAR(c.x, w / 2.0f, 1.0f);
+  }
+}
+
+// A mirrored, non-uniformly scaled and rotated instance must look exactly like the same
+// geometry baked into world space (positions by M, normals by M^-T), and face the viewer.
+TEST(RendererGeometry, MirroredInstanceMatchesBakedGeometry) {
+  const glm::mat4 rotation =
+      glm::rotate(glm::rotate(glm::mat4(1.0f), 0.5f, glm::vec3(0, 1, 0)), 0.3f, glm::vec3(0, 0, 1));
+  const glm::mat4 world_from_object =
+      glm::scale(glm::mat4(1.0f), glm::vec3(-1.0f, 1.3f, 0.8f)) * rotation;
+  ASSERT_LT(glm::determinant(world_from_object), 0.0f);
+  const glm::mat3 normals_from_object = glm::transpose(glm::inverse(glm::mat3(world_from_object)));
+  for (bool vertex_normals : {true, false}) {
+    MeshData object = test::LShape();
+    if (!vertex_normals) object.normals.clear();
+    MeshData baked = object;
+    for (auto& p : baked.positions) p = glm::vec3(world_from_object * glm::vec4(p, 1.0f));
+    for (auto& n : baked.normals) n = glm::normalize(normals_from_object * n);
+
+    RenderSettings s = PlainSettings(64, 64, 4);
+    s.lighting.key.direction_to_light = glm::vec3(-0.4f, 0.8f, -0.5f);
+    s.lighting.fill.radiance = glm::vec3(0.3f);
+    s.aov_normal = true;
+    const Camera cam = FrontCamera(6.0f);
+    Scene instanced = SceneWithMesh(object, world_from_object);
+    Scene reference = SceneWithMesh(baked);
+    const Framebuffer a = test::RenderOrDie(instanced, cam, s);
+    const Framebuffer b = test::RenderOrDie(reference, cam, s);
+    const test::Difference d = test::Compare(a, b, 2e-3f);
+    EXPECT_LE(d.pixels_over, 6) << "max error " << d.max_error;
+    int covered = 0;
+    for (size_t i = 0; i < a.rgba.size(); ++i) {
+      if (a.rgba[i].a < 1.0f) continue;
+      ++covered;
+      // Facing: the normal seen by the camera points back at it.
+      ASSERT_LT(a.normal[i].z, 0.05f) << "pixel " << i;
+    }
+    EXPECT_GT(covered, 300);
+  }
+  // And the mirror really mirrors: the L's heavier bar (-X in object space) moves to the
+  // right, and the silhouette is the left-right flip of the original.
+  Scene plain = SceneWithMesh(test::LShape());
+  Scene mirrored = SceneWithMesh(test::LShape(), glm::scale(glm::mat4(1.0f), glm::vec3(-1, 1, 1)));
+  const Camera cam = FrontCamera(6.0f);
+  const glm::vec2 c_plain = AlphaCentroid(test::RenderOrDie(plain, cam, PlainSettings(64, 64, 8)));
+  const glm::vec2 c_mirror =
+      AlphaCentroid(test::RenderOrDie(mirrored, cam, PlainSettings(64, 64, 8)));
+  EXPECT_LT(c_plain.x, 31.0f);
+  EXPECT_NEAR(c_plain.x + c_mirror.x, 64.0f, 0.2f);
+  EXPECT_NEAR(c_plain.y, c_mirror.y, 0.2f);
+}
+
+TEST(RendererAovs, DepthNormalAndIdOfASphere) {
+  Scene scene = SceneWithMesh(test::UvSphere(1.0f), glm::mat4(1.0f), 42);
+  RenderSettings s = PlainSettings(33, 33, 1);
+  s.aov_depth = s.aov_normal = s.aov_id = true;
+  const Framebuffer fb = test::RenderOrDie(scene, FrontCamera(4.0f), s);
+  const size_t centre = 16 * 33 + 16, corner = 0;
+  EXPECT_NEAR(fb.depth[centre], 3.0f, 1e-3f);
+  EXPECT_NEAR(fb.normal[centre].z, -1.0f, 1e-3f);
+  EXPECT_EQ(fb.id[centre], 42u);
+  EXPECT_TRUE(std::isinf(fb.depth[corner]));
+  EXPECT_EQ(fb.normal[corner], glm::vec3(0.0f));
+  EXPECT_EQ(fb.id[corner], kNoInstanceId);
+  // AOVs off: the vectors are left empty.
+  const Framebuffer plain = test::RenderOrDie(scene, FrontCamera(4.0f), PlainSettings(8, 8, 1));
+  EXPECT_TRUE(plain.depth.empty() && plain.normal.empty() && plain.id.empty());
+}
+
+// --- Ground plane ---------------------------------------------------------------------------
+
+TEST(RendererGround, ShadowCatcherDarkensOnlyTheShadow) {
+  Scene scene = SceneWithMesh(test::UvSphere(0.5f, 32, 64));
+  RenderSettings s = PlainSettings(64, 64, 4);
+  s.lighting.key.direction_to_light = glm::vec3(0.0f, 1.0f, 0.0f);  // straight down (camera level)
+  s.ground.mode = GroundMode::kShadowCatcher;
+  s.ground.height = -1.0f;
+  s.ground.shadow_opacity = 0.6f;
+  const Camera cam = FrontCamera(4.0f, 50.0f);
+  const Framebuffer fb = test::RenderOrDie(scene, cam, s);
+  const glm::vec2 under = *ProjectToPixel(cam, 64, 64, glm::vec3(0.0f, -1.0f, 0.0f));
+  const glm::vec4 shadow = At(fb, static_cast<int>(under.x), static_cast<int>(under.y));
+  EXPECT_NEAR(shadow.a, 0.6f, 1e-5f);
+  EXPECT_EQ(glm::vec3(shadow), glm::vec3(0.0f));
+  const glm::vec2 aside = *ProjectToPixel(cam, 64, 64, glm::vec3(1.5f, -1.0f, 0.0f));
+  EXPECT_EQ(At(fb, static_cast<int>(aside.x), static_cast<int>(aside.y)), glm::vec4(0.0f));
+  // Above the horizon nothing changes.
+  EXPECT_EQ(At(fb, 2, 2), glm::vec4(0.0f));
+}
+
+TEST(RendererGround, VisibleGroundIsLitAndShadowed) {
+  Scene scene = SceneWithMesh(test::UvSphere(0.5f, 32, 64));
+  RenderSettings s = PlainSettings(64, 64, 1);
+  s.lighting.key.direction_to_light = glm::vec3(0.0f, 1.0f, 0.0f);
+  s.ground.mode = GroundMode::kVisible;
+  s.ground.height = -1.0f;
+  s.ground.albedo = glm::vec3(0.5f);
+  const Camera cam = FrontCamera(4.0f, 50.0f);
+  const Framebuffer fb = test::RenderOrDie(scene, cam, s);
+  const glm::vec2 under = *ProjectToPixel(cam, 64, 64, glm::vec3(0.0f, -1.0f, 0.0f));
+  const glm::vec2 aside = *ProjectToPixel(cam, 64, 64, glm::vec3(1.5f, -1.0f, 0.0f));
+  EXPECT_EQ(At(fb, static_cast<int>(under.x), static_cast<int>(under.y)),
+            glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  const glm::vec4 lit = At(fb, static_cast<int>(aside.x), static_cast<int>(aside.y));
+  EXPECT_NEAR(lit.r, 0.5f, 0.005f);
+  EXPECT_EQ(lit.a, 1.0f);
+}
+
+// --- Materials ------------------------------------------------------------------------------
+
+TEST(RendererMaterials, HalfTransparentQuadCoversHalf) {
+  MeshData quad = test::Quad(4.0f);
+  quad.materials[0].diffuse.a = 0.5f;
+  Scene scene = SceneWithMesh(quad);
+  const Framebuffer fb = test::RenderOrDie(scene, FrontCamera(3.0f), PlainSettings(24, 24, 64));
+  EXPECT_NEAR(test::Coverage(fb) / fb.rgba.size(), 0.5, 0.02);
+  RenderSettings opaque = PlainSettings(24, 24, 4);
+  opaque.max_transparent_layers = 0;  // the first surface is taken as opaque
+  EXPECT_NEAR(test::Coverage(test::RenderOrDie(scene, FrontCamera(3.0f), opaque)), 24.0 * 24.0,
+              1e-3);
+}
+
+// --- Determinism ----------------------------------------------------------------------------
+
+Scene BusyScene() {
+  Result<Scene> scene = Scene::Create(test::SharedDevice());
+  EXPECT_TRUE(scene.ok());
+  const MeshId sphere = *scene->AddMesh(test::UvSphere(0.5f, 16, 32));
+  const MeshId cube = *scene->AddMesh(test::Cube());
+  EXPECT_TRUE(
+      scene->AddInstance(sphere, glm::translate(glm::mat4(1.0f), glm::vec3(-0.6f, 0, 0)), 1).ok());
+  EXPECT_TRUE(
+      scene
+          ->AddInstance(cube,
+                        glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0.6f, 0, 0.3f)), 0.7f,
+                                    glm::vec3(1, 1, 0)),
+                        2)
+          .ok());
+  EXPECT_TRUE(scene->Commit().ok());
+  return std::move(scene).value();
+}
+
+RenderSettings BusySettings() {
+  RenderSettings s;
+  s.width = 72;
+  s.height = 40;  // not a multiple of any tile size
+  s.spp = 3;
+  s.lighting.ao_samples = 2;
+  s.ground.mode = GroundMode::kShadowCatcher;
+  s.ground.height = -0.6f;
+  s.aov_depth = s.aov_normal = s.aov_id = true;
+  return s;
+}
+
+bool BitIdentical(const Framebuffer& a, const Framebuffer& b) {
+  return a.rgba.size() == b.rgba.size() &&
+         std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(glm::vec4)) == 0 &&
+         std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0 &&
+         std::memcmp(a.normal.data(), b.normal.data(), a.normal.size() * sizeof(glm::vec3)) == 0 &&
+         a.id == b.id;
+}
+
+TEST(RendererDeterminism, BitIdenticalForAnyThreadCountAndTileSize) {
+  Scene scene = BusyScene();
+  const Camera cam = FrontCamera(3.5f);
+  RenderSettings s = BusySettings();
+  s.threads = 1;
+  s.tile_size = 16;
+  const Framebuffer reference = test::RenderOrDie(scene, cam, s, 5);
+  for (int threads : {1, 2}) {
+    for (int tile : {4, 8, 32}) {
+      s.threads = threads;
+      s.tile_size = tile;
+      EXPECT_TRUE(BitIdentical(reference, test::RenderOrDie(scene, cam, s, 5)))
+          << threads << " threads, tile " << tile;
+    }
+  }
+  // The frame number changes the noise, the same frame reproduces it.
+  EXPECT_FALSE(BitIdentical(reference, test::RenderOrDie(scene, cam, s, 6)));
+}
+
+TEST(RendererDeterminism, PacketsMatchSingleRays) {
+  Scene scene = BusyScene();
+  const Camera cam = FrontCamera(3.5f);
+  RenderSettings s = BusySettings();
+  s.packets = PacketMode::kSingle;
+  Framebuffer single;
+  Result<RenderStats> stats = Render(scene, cam, s, 0, single);
+  ASSERT_TRUE(stats.ok());
+  EXPECT_EQ(stats->packet_width, 1);
+  EXPECT_EQ(stats->primary_rays, 72u * 40u * 3u);
+  for (PacketMode mode : {PacketMode::kPacket8, PacketMode::kPacket16, PacketMode::kAuto}) {
+    s.packets = mode;
+    Framebuffer packets;
+    stats = Render(scene, cam, s, 0, packets);
+    ASSERT_TRUE(stats.ok());
+    const test::Difference d = test::Compare(single, packets, 1e-3f);
+    // Packet and single-ray kernels may round a grazing hit differently.
+    EXPECT_LE(d.pixels_over, 2) << "width " << stats->packet_width << " max " << d.max_error;
+  }
+}
+
+}  // namespace
+}  // namespace xanim::render

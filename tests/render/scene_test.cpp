@@ -1,0 +1,256 @@
+// SPDX-License-Identifier: MIT
+#include "render/scene.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "render/renderer.h"
+#include "test_scenes.h"
+
+namespace xanim::render {
+namespace {
+
+Scene EmptyScene() {
+  Result<Scene> s = Scene::Create(test::SharedDevice());
+  EXPECT_TRUE(s.ok()) << s.message();
+  return std::move(s).value();
+}
+
+// An open tube along Y from -1 to 1 whose upper half follows bone 1 (a joint at y = 0.2)
+// and lower half bone 0, blended linearly over y in [-0.3, 0.7].
+MeshData SkinnedTube() {
+  MeshData m;
+  const int rings = 20, segments = 24;
+  Skin skin;
+  skin.bone_from_mesh = {glm::mat4(1.0f),
+                         glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -0.2f, 0.0f))};
+  skin.influence_begin.push_back(0);
+  for (int r = 0; r <= rings; ++r) {
+    const float y = -1.0f + 2.0f * r / rings;
+    const float w1 = glm::clamp((y + 0.3f) / 1.0f, 0.0f, 1.0f);
+    for (int s = 0; s < segments; ++s) {
+      const float a = 2.0f * 3.14159265f * s / segments;
+      m.positions.emplace_back(0.3f * std::cos(a), y, 0.3f * std::sin(a));
+      m.normals.emplace_back(std::cos(a), 0.0f, std::sin(a));
+      if (w1 < 1.0f) skin.influences.push_back({0, 1.0f - w1});
+      if (w1 > 0.0f) skin.influences.push_back({1, w1});
+      skin.influence_begin.push_back(static_cast<uint32_t>(skin.influences.size()));
+    }
+  }
+  for (int r = 0; r < rings; ++r) {
+    for (int s = 0; s < segments; ++s) {
+      const uint32_t a = r * segments + s, b = r * segments + (s + 1) % segments;
+      m.triangles.emplace_back(a, b, b + segments);
+      m.triangles.emplace_back(a, b + segments, a + segments);
+    }
+  }
+  m.materials.push_back(Material{});
+  m.skin = skin;
+  return m;
+}
+
+std::vector<glm::mat4> BentPose(float angle) {
+  return {glm::mat4(1.0f), glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0, 0.2f, 0)),
+                                       angle, glm::vec3(0, 0, 1))};
+}
+
+// The same pose computed independently of the renderer: baked into a rigid mesh.
+MeshData BakePose(const MeshData& skinned, const std::vector<glm::mat4>& world_from_bone) {
+  MeshData out = skinned;
+  out.skin.reset();
+  const Skin& skin = *skinned.skin;
+  for (size_t v = 0; v < skinned.positions.size(); ++v) {
+    glm::vec3 p(0.0f), n(0.0f);
+    for (uint32_t i = skin.influence_begin[v]; i < skin.influence_begin[v + 1]; ++i) {
+      const glm::mat4 m =
+          world_from_bone[skin.influences[i].bone] * skin.bone_from_mesh[skin.influences[i].bone];
+      p += skin.influences[i].weight * glm::vec3(m * glm::vec4(skinned.positions[v], 1.0f));
+      n += skin.influences[i].weight *
+           (glm::transpose(glm::inverse(glm::mat3(m))) * skinned.normals[v]);
+    }
+    out.positions[v] = p;
+    out.normals[v] = n;
+  }
+  return out;
+}
+
+TEST(SceneValidity, RejectsBadMeshesAndInstances) {
+  Scene scene = EmptyScene();
+  MeshData bad = test::Quad(1.0f);
+  bad.triangles[0].x = 9;
+  Result<MeshId> m = scene.AddMesh(bad);
+  ASSERT_FALSE(m.ok());
+  EXPECT_NE(m.message().find("mesh 0: triangle 0: index 9 out of range"), std::string::npos)
+      << m.message();
+  EXPECT_EQ(scene.mesh_count(), 0u);
+
+  const MeshId quad = *scene.AddMesh(test::Quad(1.0f));
+  EXPECT_FALSE(scene.AddInstance(quad + 1, glm::mat4(1.0f), 0).ok());
+  EXPECT_FALSE(scene.AddInstance(quad, glm::mat4(1.0f), kNoInstanceId).ok());
+  EXPECT_FALSE(scene.AddInstance(quad, glm::mat4(0.0f), 0).ok());
+  glm::mat4 nan(1.0f);
+  nan[3][1] = NAN;
+  EXPECT_FALSE(scene.AddInstance(quad, nan, 0).ok());
+  EXPECT_FALSE(scene.AddSkinnedInstance(quad, 0).ok());  // no skin data
+  EXPECT_FALSE(scene.AddSkinnedInstance(quad + 5, 0).ok());
+  EXPECT_EQ(scene.instance_count(), 0u);
+
+  const InstanceId rigid = *scene.AddInstance(quad, glm::mat4(1.0f), 3);
+  EXPECT_FALSE(scene.SetTransform(rigid + 1, glm::mat4(1.0f)).ok());
+  EXPECT_FALSE(scene.SetTransform(rigid, glm::scale(glm::mat4(1.0f), glm::vec3(0, 1, 1))).ok());
+  EXPECT_FALSE(scene.SetVisible(rigid + 1, false).ok());
+  const std::vector<glm::mat4> bones(2, glm::mat4(1.0f));
+  EXPECT_NE(scene.SetBoneMatrices(rigid, bones).message().find("not skinned"), std::string::npos);
+  EXPECT_FALSE(scene.SetBoneMatrices(rigid + 1, bones).ok());
+
+  const MeshId tube = *scene.AddMesh(SkinnedTube());
+  const InstanceId skinned = *scene.AddSkinnedInstance(tube, 4);
+  EXPECT_NE(scene.SetBoneMatrices(skinned, std::vector<glm::mat4>(3, glm::mat4(1.0f)))
+                .message()
+                .find("has 2 bones, got 3"),
+            std::string::npos);
+  std::vector<glm::mat4> bad_bones = bones;
+  bad_bones[1][0][0] = INFINITY;
+  EXPECT_FALSE(scene.SetBoneMatrices(skinned, bad_bones).ok());
+  bad_bones = bones;
+  bad_bones[0][2][3] = 1.0f;
+  EXPECT_FALSE(scene.SetBoneMatrices(skinned, bad_bones).ok());
+  // A bone collapsed to a point is legal.
+  std::vector<glm::mat4> collapsed = bones;
+  collapsed[1] = glm::scale(glm::mat4(1.0f), glm::vec3(0.0f));
+  collapsed[1][3][3] = 1.0f;
+  EXPECT_TRUE(scene.SetBoneMatrices(skinned, collapsed).ok());
+  EXPECT_TRUE(scene.Commit().ok());
+
+  EXPECT_FALSE(Scene::Create(nullptr).ok());
+}
+
+TEST(SceneCommit, TracksChangesAndBounds) {
+  Scene scene = EmptyScene();
+  EXPECT_FALSE(scene.committed());
+  ASSERT_TRUE(scene.Commit().ok());
+  EXPECT_TRUE(scene.committed());
+  EXPECT_TRUE(scene.WorldBounds().empty());
+  const MeshId cube = *scene.AddMesh(test::Cube());
+  const InstanceId a =
+      *scene.AddInstance(cube, glm::translate(glm::mat4(1.0f), glm::vec3(2, 0, 0)), 0);
+  EXPECT_FALSE(scene.committed());
+  ASSERT_TRUE(scene.Commit().ok());
+  EXPECT_NEAR(scene.WorldBounds().lo.x, 1.5f, 1e-6f);
+  EXPECT_NEAR(scene.WorldBounds().hi.x, 2.5f, 1e-6f);
+  ASSERT_TRUE(scene.SetTransform(a, glm::translate(glm::mat4(1.0f), glm::vec3(0, 3, 0))).ok());
+  ASSERT_TRUE(scene.Commit().ok());
+  EXPECT_NEAR(scene.WorldBounds().lo.y, 2.5f, 1e-6f);
+  ASSERT_TRUE(scene.SetVisible(a, false).ok());
+  EXPECT_FALSE(scene.committed());
+  ASSERT_TRUE(scene.Commit().ok());
+  EXPECT_TRUE(scene.WorldBounds().empty());
+}
+
+TEST(SceneInstances, HiddenInstancesDisappearAndSharedPrototypesRenderTwice) {
+  Scene scene = EmptyScene();
+  const MeshId cube = *scene.AddMesh(test::Cube());
+  const InstanceId left =
+      *scene.AddInstance(cube, glm::translate(glm::mat4(1.0f), glm::vec3(-1, 0, 0)), 10);
+  const InstanceId right =
+      *scene.AddInstance(cube, glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0)), 11);
+  ASSERT_TRUE(scene.Commit().ok());
+  Camera cam;
+  RenderSettings s = test::PlainSettings(48, 24, 2);
+  s.aov_id = true;
+  const Framebuffer both = test::RenderOrDie(scene, cam, s);
+  int ids[2] = {0, 0};
+  for (uint32_t id : both.id) {
+    if (id == 10) ++ids[0];
+    if (id == 11) ++ids[1];
+  }
+  EXPECT_GT(ids[0], 20);
+  EXPECT_NEAR(ids[0], ids[1], 6);  // mirror-symmetric placement, up to edge sampling
+  ASSERT_TRUE(scene.SetVisible(left, false).ok());
+  ASSERT_TRUE(scene.Commit().ok());
+  const Framebuffer one = test::RenderOrDie(scene, cam, s);
+  EXPECT_NEAR(test::Coverage(one) * 2.0, test::Coverage(both), 4.0);
+  for (uint32_t id : one.id) EXPECT_NE(id, 10u);
+  (void)right;
+}
+
+TEST(SceneSkinning, RefitPosesMatchRigidReferences) {
+  const MeshData tube = SkinnedTube();
+  Scene scene = EmptyScene();
+  const InstanceId skinned = *scene.AddSkinnedInstance(*scene.AddMesh(tube), 1);
+  Camera cam;
+  cam.from = glm::vec3(0.0f, 0.0f, -4.0f);
+  RenderSettings s = test::PlainSettings(48, 64, 2);
+  s.lighting.fill.radiance = glm::vec3(0.3f);
+  s.aov_normal = true;
+
+  Framebuffer poses[2];
+  const float angles[2] = {0.6f, -0.9f};
+  for (int k = 0; k < 2; ++k) {
+    const std::vector<glm::mat4> pose = BentPose(angles[k]);
+    ASSERT_TRUE(scene.SetBoneMatrices(skinned, pose).ok());
+    ASSERT_TRUE(scene.Commit().ok());
+    poses[k] = test::RenderOrDie(scene, cam, s);
+    const Framebuffer reference =
+        test::RenderOrDie(test::SceneWithMesh(BakePose(tube, pose)), cam, s);
+    const test::Difference d = test::Compare(poses[k], reference, 1e-3f);
+    EXPECT_LE(d.pixels_over, 4) << "pose " << k << " max error " << d.max_error;
+  }
+  // The two poses differ visibly.
+  EXPECT_GT(test::Compare(poses[0], poses[1], 0.1f).pixels_over, 100);
+  // Refitting back to the first pose reproduces it exactly.
+  ASSERT_TRUE(scene.SetBoneMatrices(skinned, BentPose(angles[0])).ok());
+  ASSERT_TRUE(scene.Commit().ok());
+  EXPECT_EQ(test::Compare(poses[0], test::RenderOrDie(scene, cam, s), 0.0f).pixels_over, 0);
+}
+
+TEST(SceneSkinning, BindPoseByDefaultAndUnweightedVerticesFollowTheTransform) {
+  MeshData tube = SkinnedTube();
+  Scene scene = EmptyScene();
+  const MeshId mesh = *scene.AddMesh(tube);
+  const InstanceId skinned = *scene.AddSkinnedInstance(mesh, 1);
+  ASSERT_TRUE(scene.Commit().ok());
+  EXPECT_NEAR(scene.WorldBounds().lo.y, -1.0f, 1e-5f);
+  EXPECT_NEAR(scene.WorldBounds().hi.y, 1.0f, 1e-5f);
+
+  // Zero every weight: the whole tube follows world_from_object.
+  for (auto& inf : tube.skin->influences) inf.weight = 0.0f;
+  Scene unweighted = EmptyScene();
+  const InstanceId inst = *unweighted.AddSkinnedInstance(*unweighted.AddMesh(tube), 1);
+  ASSERT_TRUE(
+      unweighted.SetTransform(inst, glm::translate(glm::mat4(1.0f), glm::vec3(0, 5, 0))).ok());
+  ASSERT_TRUE(unweighted.Commit().ok());
+  EXPECT_NEAR(unweighted.WorldBounds().lo.y, 4.0f, 1e-5f);
+  (void)skinned;
+}
+
+TEST(SceneTextures, MissingTextureIsAWarningAndTheColourIsUsed) {
+  MeshData quad = test::Quad(4.0f);
+  quad.materials[0].diffuse = glm::vec4(0.2f, 0.4f, 0.6f, 1.0f);
+  MeshData textured = quad;
+  textured.materials[0].diffuse_texture = "/nonexistent/dir/skin.png";
+  Scene scene = EmptyScene();
+  std::vector<std::string> warnings;
+  Result<MeshId> id = scene.AddMesh(textured, &warnings);
+  ASSERT_TRUE(id.ok()) << id.message();
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("/nonexistent/dir/skin.png"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("not found"), std::string::npos) << warnings[0];
+  // The same path again is reported once per scene.
+  ASSERT_TRUE(scene.AddMesh(textured, &warnings).ok());
+  EXPECT_EQ(warnings.size(), 1u);
+  ASSERT_TRUE(scene.AddInstance(*id, glm::mat4(1.0f), 0).ok());
+  ASSERT_TRUE(scene.Commit().ok());
+  Camera cam;
+  cam.from = glm::vec3(0, 0, -3);
+  const RenderSettings s = test::PlainSettings(16, 16, 1);
+  const Framebuffer with_missing = test::RenderOrDie(scene, cam, s);
+  const Framebuffer plain = test::RenderOrDie(test::SceneWithMesh(quad), cam, s);
+  EXPECT_EQ(test::Compare(with_missing, plain, 0.0f).pixels_over, 0);
+  EXPECT_GT(with_missing.rgba[0].b, 0.1f);
+}
+
+}  // namespace
+}  // namespace xanim::render

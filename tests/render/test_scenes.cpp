@@ -1,0 +1,168 @@
+// SPDX-License-Identifier: MIT
+#include "test_scenes.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace xanim::render::test {
+
+constexpr float kPi = 3.14159265358979323846f;
+
+std::shared_ptr<Device> SharedDevice() {
+  static std::shared_ptr<Device> device = [] {
+    Result<std::shared_ptr<Device>> d = Device::Create();
+    EXPECT_TRUE(d.ok()) << d.message();
+    return d.ok() ? *d : nullptr;
+  }();
+  return device;
+}
+
+MeshData UvSphere(float radius, int rings, int segments) {
+  MeshData m;
+  for (int r = 0; r <= rings; ++r) {
+    const float theta = kPi * static_cast<float>(r) / static_cast<float>(rings);
+    for (int s = 0; s <= segments; ++s) {
+      const float phi = 2.0f * kPi * static_cast<float>(s) / static_cast<float>(segments);
+      const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
+                        std::sin(theta) * std::sin(phi));
+      m.positions.push_back(radius * n);
+      m.normals.push_back(n);
+      m.uvs.emplace_back(static_cast<float>(s) / segments, static_cast<float>(r) / rings);
+    }
+  }
+  const int row = segments + 1;
+  for (int r = 0; r < rings; ++r) {
+    for (int s = 0; s < segments; ++s) {
+      const uint32_t a = r * row + s, b = a + 1, c = a + row, d = c + 1;
+      m.triangles.emplace_back(a, b, d);
+      m.triangles.emplace_back(a, d, c);
+    }
+  }
+  m.materials.push_back(Material{});
+  return m;
+}
+
+MeshData Quad(float h) {
+  MeshData m;
+  m.positions = {{-h, h, 0}, {h, h, 0}, {h, -h, 0}, {-h, -h, 0}};
+  m.normals.assign(4, glm::vec3(0, 0, -1));
+  m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  m.materials.push_back(Material{});
+  return m;
+}
+
+MeshData Cube() {
+  MeshData m;
+  const glm::vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int a = 0; a < 3; ++a) {
+    for (float sign : {-1.0f, 1.0f}) {
+      const glm::vec3 n = sign * axes[a];
+      const glm::vec3 u = axes[(a + 1) % 3], v = axes[(a + 2) % 3];
+      const uint32_t base = static_cast<uint32_t>(m.positions.size());
+      for (int k = 0; k < 4; ++k) {
+        const float su = (k == 1 || k == 2) ? 0.5f : -0.5f;
+        const float sv = (k >= 2) ? 0.5f : -0.5f;
+        m.positions.push_back(0.5f * n + su * u + sv * v);
+        m.normals.push_back(n);
+      }
+      m.triangles.emplace_back(base, base + 1, base + 2);
+      m.triangles.emplace_back(base, base + 2, base + 3);
+    }
+  }
+  m.materials.push_back(Material{});
+  return m;
+}
+
+MeshData LShape() {
+  // Union of two boxes: a tall bar at x in [-1,-0.4] and a foot along +X at the bottom.
+  MeshData bar = Cube(), foot = Cube();
+  for (auto& p : bar.positions) p = p * glm::vec3(0.6f, 2.0f, 0.6f) + glm::vec3(-0.7f, 0.0f, 0.0f);
+  for (auto& p : foot.positions) p = p * glm::vec3(1.4f, 0.6f, 0.6f) + glm::vec3(0.3f, -0.7f, 0.0f);
+  MeshData m = bar;
+  const uint32_t base = static_cast<uint32_t>(m.positions.size());
+  m.positions.insert(m.positions.end(), foot.positions.begin(), foot.positions.end());
+  m.normals.insert(m.normals.end(), foot.normals.begin(), foot.normals.end());
+  for (const auto& t : foot.triangles) m.triangles.push_back(t + glm::uvec3(base));
+  return m;
+}
+
+RenderSettings PlainSettings(int width, int height, int spp) {
+  RenderSettings s;
+  s.width = width;
+  s.height = height;
+  s.spp = spp;
+  s.lighting.key.angular_diameter_deg = 0.0f;
+  s.lighting.fill.radiance = glm::vec3(0.0f);
+  s.lighting.sky = glm::vec3(0.0f);
+  s.lighting.ao_samples = 0;
+  return s;
+}
+
+Scene SceneWithMesh(const MeshData& mesh, const glm::mat4& world_from_object, uint32_t id) {
+  Result<Scene> scene = Scene::Create(SharedDevice());
+  EXPECT_TRUE(scene.ok()) << scene.message();
+  Result<MeshId> m = scene->AddMesh(mesh);
+  EXPECT_TRUE(m.ok()) << m.message();
+  Result<InstanceId> i = scene->AddInstance(*m, world_from_object, id);
+  EXPECT_TRUE(i.ok()) << i.message();
+  Status c = scene->Commit();
+  EXPECT_TRUE(c.ok()) << c.message();
+  return std::move(scene).value();
+}
+
+Framebuffer RenderOrDie(const Scene& scene, const Camera& camera, const RenderSettings& s,
+                        uint32_t frame) {
+  Framebuffer fb;
+  Result<RenderStats> r = Render(scene, camera, s, frame, fb);
+  EXPECT_TRUE(r.ok()) << r.message();
+  return fb;
+}
+
+double Coverage(const Framebuffer& fb) {
+  double sum = 0.0;
+  for (const auto& p : fb.rgba) sum += p.a;
+  return sum;
+}
+
+Difference Compare(const Framebuffer& a, const Framebuffer& b, float tol) {
+  Difference d;
+  EXPECT_EQ(a.rgba.size(), b.rgba.size());
+  for (size_t i = 0; i < std::min(a.rgba.size(), b.rgba.size()); ++i) {
+    float e = 0.0f;
+    for (int c = 0; c < 4; ++c) e = std::max(e, std::fabs(a.rgba[i][c] - b.rgba[i][c]));
+    d.max_error = std::max(d.max_error, e);
+    if (e > tol) ++d.pixels_over;
+  }
+  return d;
+}
+
+TempDir::TempDir() {
+  static std::atomic<int> counter{0};
+  path_ =
+      std::filesystem::temp_directory_path() / ("xanim_render_test_" + std::to_string(::getpid()) +
+                                                "_" + std::to_string(counter.fetch_add(1)));
+  std::filesystem::remove_all(path_);
+  std::filesystem::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+std::vector<std::string> TempDir::Entries() const {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(path_)) {
+    names.push_back(e.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+}  // namespace xanim::render::test
