@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "render/image_io.h"
 #include "test_scenes.h"
 
 namespace xanim::render {
@@ -315,6 +316,88 @@ TEST(RendererMaterials, HalfTransparentQuadCoversHalf) {
   opaque.max_transparent_layers = 0;  // the first surface is taken as opaque
   EXPECT_NEAR(test::Coverage(test::RenderOrDie(scene, FrontCamera(3.0f), opaque)), 24.0 * 24.0,
               1e-3);
+}
+
+TEST(RendererMaterials, DiffuseTextureModulatesTheColour) {
+  test::TempDir dir;
+  // 2x2 texels: red, green / blue, grey; written as linear float EXR so no sRGB decoding.
+  Framebuffer texels;
+  texels.width = texels.height = 2;
+  texels.rgba = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {0.5f, 0.5f, 0.5f, 1}};
+  ASSERT_TRUE(WriteExr(dir.file("tex.exr"), texels).ok());
+  MeshData quad = test::Quad(1.0f);
+  quad.materials[0].diffuse = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
+  quad.materials[0].diffuse_texture = dir.file("tex.exr");
+  std::vector<std::string> warnings;
+  Result<Scene> scene = Scene::Create(test::SharedDevice());
+  ASSERT_TRUE(scene.ok());
+  const MeshId id = *scene->AddMesh(quad, &warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  ASSERT_TRUE(scene->AddInstance(id, glm::mat4(1.0f), 0).ok());
+  ASSERT_TRUE(scene->Commit().ok());
+  RenderSettings s = PlainSettings(80, 80, 1);
+  s.lighting.key.direction_to_light = glm::vec3(0.0f, 0.0f, -1.0f);  // head-on: N.L = 1
+  const Camera cam = FrontCamera(4.0f);
+  const Framebuffer fb = test::RenderOrDie(*scene, cam, s);
+  // Texel centres are at uv 0.25 / 0.75, i.e. object x, y = -0.5 / +0.5 (v grows downwards).
+  const struct {
+    glm::vec3 where, colour;
+  } probes[] = {{{-0.5f, 0.5f, 0}, {0.5f, 0, 0}},
+                {{0.5f, 0.5f, 0}, {0, 0.5f, 0}},
+                {{-0.5f, -0.5f, 0}, {0, 0, 0.5f}},
+                {{0.5f, -0.5f, 0}, {0.25f, 0.25f, 0.25f}}};
+  for (const auto& p : probes) {
+    const glm::vec2 px = *ProjectToPixel(cam, 80, 80, p.where);
+    const glm::vec4 c = At(fb, static_cast<int>(px.x), static_cast<int>(px.y));
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(c[k], p.colour[k], 0.03f) << p.where.x << "," << p.where.y;
+  }
+}
+
+TEST(RendererLighting, LightsRideWithTheTurntableCamera) {
+  // A sphere is symmetric about Y, so with camera-relative lights every turntable angle must
+  // give the same image (up to tessellation); world-fixed lights would not.
+  Scene scene = SceneWithMesh(test::UvSphere(1.0f, 96, 192));
+  RenderSettings s = PlainSettings(48, 48, 4);
+  s.lighting.key.direction_to_light = glm::vec3(-0.6f, 0.5f, -0.6f);
+  s.lighting.fill.radiance = glm::vec3(0.2f);
+  const Sphere bounds{glm::vec3(0.0f), 1.0f};  // the box's sphere would frame it loosely
+  const Framebuffer a =
+      test::RenderOrDie(scene, Turntable(bounds, 0.0f, 20.0f, 40.0f, 1.0f, 0.1f), s);
+  const Framebuffer b =
+      test::RenderOrDie(scene, Turntable(bounds, 90.0f, 20.0f, 40.0f, 1.0f, 0.1f), s);
+  const test::Difference d = test::Compare(a, b, 0.01f);
+  EXPECT_LE(d.pixels_over, 4) << d.max_error;
+  // The lit side is the camera's upper left at both angles.
+  EXPECT_GT(At(a, 14, 14).r, At(a, 34, 34).r + 0.3f);
+}
+
+TEST(RendererLighting, SoftShadowHasAPenumbra) {
+  // A quad blocks a key light straight above a visible ground: a hard light gives only 0 or
+  // full light; a 20 degree disc gives intermediate values at the shadow's edge.
+  MeshData blocker = test::Quad(0.5f);
+  const glm::mat4 flat = glm::rotate(glm::mat4(1.0f), kPi / 2, glm::vec3(1, 0, 0));
+  Scene scene = SceneWithMesh(blocker, flat);
+  RenderSettings s = PlainSettings(64, 64, 16);
+  s.lighting.key.direction_to_light = glm::vec3(0.0f, 1.0f, 0.0f);
+  s.ground.mode = GroundMode::kVisible;
+  s.ground.height = -1.0f;
+  s.ground.albedo = glm::vec3(1.0f);
+  const Camera cam = FrontCamera(4.0f, 50.0f);
+  auto count_grey = [&](float diameter) {
+    s.lighting.key.angular_diameter_deg = diameter;
+    const Framebuffer fb = test::RenderOrDie(scene, cam, s);
+    int grey = 0;
+    for (int x = 0; x < 64; ++x) {
+      const glm::vec2 row = *ProjectToPixel(cam, 64, 64, glm::vec3(0.0f, -1.0f, 0.0f));
+      const float v = At(fb, x, static_cast<int>(row.y)).r;
+      if (v > 0.1f && v < 0.9f) ++grey;
+    }
+    return grey;
+  };
+  const int hard = count_grey(0.0f), soft = count_grey(20.0f);
+  EXPECT_LE(hard, 2);
+  EXPECT_GE(soft, hard + 4);
 }
 
 // --- Determinism ----------------------------------------------------------------------------
