@@ -567,9 +567,11 @@ Status ValidateSettings(const RenderSettings& s) {
   return Status::Ok();
 }
 
-Result<RenderStats> Render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
-                           uint32_t frame, Framebuffer& out) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+// Validates the inputs and derives the per-render constants.
+Status PrepareFrame(const Scene& scene, const Camera& camera, const RenderSettings& settings,
+                    uint32_t frame, FrameContext& f, int& packet_width) {
   Status s = ValidateSettings(settings);
   if (!s.ok()) return s;
   s = ValidateCamera(camera);
@@ -578,7 +580,7 @@ Result<RenderStats> Render(const Scene& scene, const Camera& camera, const Rende
     return Status::Error("render: the scene has changes that were not committed");
   }
   const SceneData& data = scene.data();
-  int packet_width = 1;
+  packet_width = 1;
   switch (settings.packets) {
     case PacketMode::kAuto:
       packet_width = data.device->native_packet_width() >= 16  ? 16
@@ -596,7 +598,6 @@ Result<RenderStats> Render(const Scene& scene, const Camera& camera, const Rende
       break;
   }
 
-  FrameContext f;
   f.scene = &data;
   f.top = data.top;
   f.width = settings.width;
@@ -631,27 +632,45 @@ Result<RenderStats> Render(const Scene& scene, const Camera& camera, const Rende
   f.eps = 1e-4f * std::fmax(radius, glm::length(bounds.center) * 0.01f);
   f.aovs = settings.aov_depth || settings.aov_normal || settings.aov_id;
 
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<RenderStats> Render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
+                           uint32_t frame, Framebuffer& out) {
+  const auto start = std::chrono::steady_clock::now();
+  FrameContext f;
+  int packet_width = 1;
+  Status s = PrepareFrame(scene, camera, settings, frame, f, packet_width);
+  if (!s.ok()) return s;
+  const SceneData& data = scene.data();
+
   const size_t pixels = static_cast<size_t>(settings.width) * settings.height;
   out.width = settings.width;
   out.height = settings.height;
   out.rgba.resize(pixels);
-  if (settings.aov_depth)
+  if (settings.aov_depth) {
     out.depth.resize(pixels);
-  else
+  } else {
     out.depth.clear();
-  if (settings.aov_normal)
+  }
+  if (settings.aov_normal) {
     out.normal.resize(pixels);
-  else
+  } else {
     out.normal.clear();
-  if (settings.aov_id)
+  }
+  if (settings.aov_id) {
     out.id.resize(pixels);
-  else
+  } else {
     out.id.clear();
+  }
 
   const int ts = settings.tile_size;
   const int tiles_x = (settings.width + ts - 1) / ts;
   const int tiles_y = (settings.height + ts - 1) / ts;
-  std::atomic<uint64_t> primary{0}, shadow{0}, occlusion{0};
+  std::atomic<uint64_t> primary{0}, shadow{0}, occlusion{0}, nonfinite{0};
+  std::atomic<size_t> first_nonfinite{pixels};
   (void)data.device->TakeError("render: stale");  // errors before this call are not ours
   try {
     tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
@@ -667,6 +686,20 @@ Result<RenderStats> Render(const Scene& scene, const Camera& camera, const Rende
               r.w = std::min(ts, settings.width - r.x0);
               r.h = std::min(ts, settings.height - r.y0);
               RenderTile(f, r, packet_width, out, c);
+              for (int y = 0; y < r.h; ++y) {
+                for (int x = 0; x < r.w; ++x) {
+                  const size_t o = static_cast<size_t>(r.y0 + y) * f.width + (r.x0 + x);
+                  const glm::vec4& p = out.rgba[o];
+                  if (std::isfinite(p.r) && std::isfinite(p.g) && std::isfinite(p.b) &&
+                      std::isfinite(p.a)) {
+                    continue;
+                  }
+                  ++nonfinite;
+                  size_t seen = first_nonfinite.load();
+                  while (o < seen && !first_nonfinite.compare_exchange_weak(seen, o)) {
+                  }
+                }
+              }
             }
             primary += c.primary;
             shadow += c.shadow;
@@ -684,8 +717,44 @@ Result<RenderStats> Render(const Scene& scene, const Camera& camera, const Rende
   stats.shadow_rays = shadow.load();
   stats.occlusion_rays = occlusion.load();
   stats.packet_width = packet_width;
+  stats.nonfinite_pixels = nonfinite.load();
+  if (first_nonfinite.load() < pixels) {
+    stats.first_nonfinite = glm::ivec2(static_cast<int>(first_nonfinite.load() % f.width),
+                                       static_cast<int>(first_nonfinite.load() / f.width));
+  }
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return stats;
+}
+
+Result<std::vector<SampleTrace>> TracePixel(const Scene& scene, const Camera& camera,
+                                            const RenderSettings& settings, uint32_t frame, int x,
+                                            int y) {
+  FrameContext f;
+  int packet_width = 1;
+  Status s = PrepareFrame(scene, camera, settings, frame, f, packet_width);
+  if (!s.ok()) return s;
+  if (x < 0 || y < 0 || x >= settings.width || y >= settings.height) {
+    return Status::Error("trace: pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                         ") outside the " + std::to_string(settings.width) + "x" +
+                         std::to_string(settings.height) + " image");
+  }
+  (void)scene.data().device->TakeError("trace: stale");
+  std::vector<SampleTrace> samples;
+  samples.reserve(static_cast<size_t>(settings.spp));
+  ScopedFtzDaz fp_mode;  // the same floating-point mode as a render tile
+  Counters c;
+  const uint32_t key = PixelKey(f, x, y);
+  for (int i = 0; i < settings.spp; ++i) {
+    const uint32_t sample = static_cast<uint32_t>(i);
+    const glm::vec2 j = PixelJitter(key, sample, f.spp);
+    const glm::vec2 position(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
+    const glm::vec3 dir = PrimaryDirection(f, position.x, position.y);
+    const SampleValue v = ShadeCameraRay(f, dir, Intersect1(f, f.eye, dir, 0.0f), key, sample, c);
+    samples.push_back(SampleTrace{position, dir, v.rgba, v.depth, v.id});
+  }
+  s = scene.data().device->TakeError("trace: tracing");
+  if (!s.ok()) return s;
+  return samples;
 }
 
 }  // namespace xanim::render

@@ -111,6 +111,11 @@ struct RenderStats {
   uint64_t occlusion_rays = 0;  // ambient occlusion
   int packet_width = 1;         // the primary-ray packet width used
   double seconds = 0.0;         // wall-clock time of the render call
+  // Pixels whose RGBA came out NaN or infinite (a bug or absurd input, e.g. radiance 1e38),
+  // and the first of them in row-major order ((-1, -1) when none). Re-run that pixel with
+  // TracePixel to see its samples.
+  uint64_t nonfinite_pixels = 0;
+  glm::ivec2 first_nonfinite{-1, -1};
 };
 
 // Renders `frame` (any value; it only decorrelates noise between frames) of a committed scene
@@ -119,5 +124,22 @@ struct RenderStats {
 // during tracing. On error `out` holds unspecified pixels.
 Result<RenderStats> Render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
                            uint32_t frame, Framebuffer& out);
+
+// One camera sample of a traced pixel.
+struct SampleTrace {
+  glm::vec2 position;   // continuous pixel coordinates of the sample
+  glm::vec3 direction;  // world-space unit ray direction
+  glm::vec4 rgba;       // the sample's premultiplied value
+  float depth;          // object distance, +inf when no object
+  uint32_t id;          // instance id, kNoInstanceId when no object
+};
+
+// Debugging aid: re-traces every sample of pixel (x, y) exactly as Render computes it (single
+// rays) and returns them in sample order. Their sum in sample order times (1.0f / spp) is the
+// pixel Render writes with PacketMode::kSingle, bit for bit. Errors like Render, plus a pixel
+// outside the image.
+Result<std::vector<SampleTrace>> TracePixel(const Scene& scene, const Camera& camera,
+                                            const RenderSettings& settings, uint32_t frame, int x,
+                                            int y);
 
 }  // namespace xanim::render

@@ -480,5 +480,52 @@ TEST(RendererDeterminism, PacketsMatchSingleRays) {
   }
 }
 
+TEST(RendererDebugging, TracePixelReproducesTheRenderedPixel) {
+  Scene scene = BusyScene();
+  const Camera cam = FrontCamera(3.5f);
+  RenderSettings s = BusySettings();
+  s.packets = PacketMode::kSingle;
+  const Framebuffer fb = test::RenderOrDie(scene, cam, s, 9);
+  for (const glm::ivec2 p : {glm::ivec2(36, 20), glm::ivec2(0, 0), glm::ivec2(71, 39)}) {
+    Result<std::vector<SampleTrace>> trace = TracePixel(scene, cam, s, 9, p.x, p.y);
+    ASSERT_TRUE(trace.ok()) << trace.message();
+    ASSERT_EQ(trace->size(), 3u);
+    glm::vec4 sum(0.0f);
+    for (const SampleTrace& t : *trace) {
+      EXPECT_GE(t.position.x, static_cast<float>(p.x));
+      EXPECT_LT(t.position.x, static_cast<float>(p.x + 1));
+      sum += t.rgba;
+    }
+    EXPECT_EQ(sum * (1.0f / 3.0f), At(fb, p.x, p.y)) << p.x << "," << p.y;
+  }
+  EXPECT_FALSE(TracePixel(scene, cam, s, 9, 72, 0).ok());
+  EXPECT_FALSE(TracePixel(scene, cam, s, 9, 0, -1).ok());
+}
+
+TEST(RendererDebugging, NonFinitePixelsAreCountedAndLocated) {
+  Scene scene = SceneWithMesh(test::Quad(0.5f));
+  RenderSettings s = PlainSettings(16, 16, 1);
+  Framebuffer fb;
+  Result<RenderStats> ok = Render(scene, FrontCamera(3.0f), s, 0, fb);
+  ASSERT_TRUE(ok.ok());
+  EXPECT_EQ(ok->nonfinite_pixels, 0u);
+  EXPECT_EQ(ok->first_nonfinite, glm::ivec2(-1, -1));
+  // Each light alone is finite; their sum overflows to infinity on the quad.
+  s.lighting.key.direction_to_light = s.lighting.fill.direction_to_light = glm::vec3(0, 0, -1);
+  s.lighting.key.radiance = s.lighting.fill.radiance = glm::vec3(3e38f);
+  s.threads = 2;
+  Result<RenderStats> bad = Render(scene, FrontCamera(3.0f), s, 0, fb);
+  ASSERT_TRUE(bad.ok());
+  size_t expected = 0;
+  glm::ivec2 first(-1, -1);
+  for (int i = 0; i < 256; ++i) {
+    if (std::isfinite(fb.rgba[i].r)) continue;
+    if (expected++ == 0) first = glm::ivec2(i % 16, i / 16);
+  }
+  EXPECT_GT(expected, 4u);
+  EXPECT_EQ(bad->nonfinite_pixels, expected);
+  EXPECT_EQ(bad->first_nonfinite, first);
+}
+
 }  // namespace
 }  // namespace xanim::render
