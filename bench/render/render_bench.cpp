@@ -233,7 +233,8 @@ int main(int argc, char** argv) {
     std::printf("  ratio HIGH rebuild / refit: %.1fx\n", Median(rebuild_ms) / Median(refit_ms));
   }
 
-  // 3. Primary rays only, packets vs single rays, on the 64-mesh scene.
+  // 3. Primary rays only, packets vs single rays: the 64-instance grid, then one big mesh
+  // filling the frame (the coherent case packets are made for).
   const Box bounds = scene.WorldBounds();
   const Camera camera = FrameSphere(bounds.BoundingSphere(), 40.0f, 16.0f / 9.0f, 0.05f);
   RenderSettings primary;
@@ -245,21 +246,35 @@ int main(int argc, char** argv) {
   primary.lighting.sky = glm::vec3(0.0f);
   primary.lighting.ao_samples = 0;
   Framebuffer fb;
-  std::printf("\n[3] primary rays only, %dx%d, 1 spp, 64 instances\n", primary.width,
-              primary.height);
-  double single_mrays = 0.0;
-  for (PacketMode mode : {PacketMode::kSingle, PacketMode::kPacket8, PacketMode::kPacket16}) {
-    primary.packets = mode;
-    std::vector<double> rates;
-    RenderStats st;
-    for (int rep = 0; rep < 3; ++rep) {
-      st = Check(Render(scene, camera, primary, 0, fb), "render");
-      rates.push_back(static_cast<double>(st.primary_rays) / st.seconds * 1e-6);
+  Scene big = Check(Scene::Create(device), "scene");
+  Check(big.AddInstance(Check(big.AddMesh(BumpySphere(500, 1000, 0.03f)), "mesh"), glm::mat4(1.0f),
+                        0),
+        "instance");
+  Check(big.Commit(), "commit");
+  const Camera close_up = FrameSphere(Sphere{glm::vec3(0.0f), 0.6f}, 40.0f, 16.0f / 9.0f, 0.0f);
+  const struct {
+    const char* name;
+    const Scene* scene;
+    const Camera* camera;
+  } cases[] = {{"64 instances x 20k tris", &scene, &camera},
+               {"one 1M-tri mesh filling the frame", &big, &close_up}};
+  std::printf("\n[3] primary rays only, %dx%d, 1 spp\n", primary.width, primary.height);
+  for (const auto& c : cases) {
+    std::printf("  %s\n", c.name);
+    double single_mrays = 0.0;
+    for (PacketMode mode : {PacketMode::kSingle, PacketMode::kPacket8, PacketMode::kPacket16}) {
+      primary.packets = mode;
+      std::vector<double> rates;
+      RenderStats st;
+      for (int rep = 0; rep < 3; ++rep) {
+        st = Check(Render(*c.scene, *c.camera, primary, 0, fb), "render");
+        rates.push_back(static_cast<double>(st.primary_rays) / st.seconds * 1e-6);
+      }
+      const double mrays = Median(rates);
+      if (mode == PacketMode::kSingle) single_mrays = mrays;
+      std::printf("    width %2d: %6.1f Mrays/s  (%.2fx single)\n", st.packet_width, mrays,
+                  mrays / single_mrays);
     }
-    const double mrays = Median(rates);
-    if (mode == PacketMode::kSingle) single_mrays = mrays;
-    std::printf("  width %2d: %6.1f Mrays/s  (%.2fx single)\n", st.packet_width, mrays,
-                mrays / single_mrays);
   }
 
   // 4. Default shading and writing.
