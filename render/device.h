@@ -5,6 +5,9 @@
 // errors through a callback that can run on any thread (TBB workers during builds). The
 // callback only records the first message; library code collects it with TakeError() after
 // each group of Embree calls, so no exception ever travels through Embree or a render loop.
+// The record is per device: if two threads drive scenes of one device at the same time, an
+// error may be reported by the other thread's operation. Give each such thread its own Device
+// when exact attribution matters.
 #pragma once
 
 #include <memory>

@@ -63,6 +63,20 @@ TEST(ImageIoValidity, UnwritableDestinationsFailClearlyAndLeaveNothing) {
   EXPECT_FALSE(WriteExr("", fb).ok());
   EXPECT_EQ(dir.Entries(), (std::vector<std::string>{"plain_file", "taken.exr"}));
 
+  // /proc refuses new files even for root: the failure comes from the encoder opening the
+  // temporary, after every up-front check passed.
+  for (const std::string path : {"/proc/xanim_render_test.exr", "/proc/xanim_render_test.png"}) {
+    s = path.back() == 'r' ? WriteExr(path, fb) : WritePng(path, fb);
+    ASSERT_FALSE(s.ok()) << path;
+    EXPECT_NE(s.message().find(path), std::string::npos) << s.message();
+    EXPECT_FALSE(std::filesystem::exists(path));
+  }
+  Result<GifWriter> gif = GifWriter::Open("/proc/xanim_render_test.gif", 4, 2, 10.0f);
+  if (gif.ok()) {
+    EXPECT_FALSE(gif->Append(fb).ok());  // the file is created on the first frame
+  }
+  EXPECT_FALSE(std::filesystem::exists("/proc/xanim_render_test.gif"));
+
   if (::geteuid() != 0) {
     // Permissions do not stop root, so this part only runs for ordinary users.
     std::filesystem::create_directory(dir.file("locked"));

@@ -112,18 +112,28 @@ TEST(RendererValidity, EmptyCommittedSceneIsBackground) {
 
 TEST(RendererGeometry, SphereSilhouetteMatchesProjectedRadius) {
   const float radius = 1.0f, distance = 4.0f, fov = 40.0f;
-  const int size = 120;
+  // A wide image: the vertical field of view and square pixels must both hold.
+  const int width = 160, height = 90;
   Scene scene = SceneWithMesh(test::UvSphere(radius, 96, 192));
-  const Framebuffer fb =
-      test::RenderOrDie(scene, FrontCamera(distance, fov), PlainSettings(size, size, 16));
-  // The silhouette of a sphere seen from its axis is a circle of angular radius asin(R / D).
-  const double expected_px =
-      std::tan(std::asin(radius / distance)) / std::tan(fov * kPi / 360.0f) * (size / 2.0);
-  const double measured_px = std::sqrt(test::Coverage(fb) / kPi);
-  EXPECT_NEAR(measured_px, expected_px, 0.5);
-  const glm::vec2 c = AlphaCentroid(fb);
-  EXPECT_NEAR(c.x, size / 2.0f, 0.5f);
-  EXPECT_NEAR(c.y, size / 2.0f, 0.5f);
+  for (const glm::vec3 offset : {glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 2.0f)}) {
+    Camera cam = FrontCamera(distance, fov);
+    cam.from -= offset;  // further away
+    const float d = distance + offset.z;
+    const Framebuffer fb = test::RenderOrDie(scene, cam, PlainSettings(width, height, 16));
+    // The silhouette of a sphere seen from its axis is a circle of angular radius asin(R / D).
+    const double expected_px =
+        std::tan(std::asin(radius / d)) / std::tan(fov * kPi / 360.0f) * (height / 2.0);
+    const double measured_px = std::sqrt(test::Coverage(fb) / kPi);
+    EXPECT_NEAR(measured_px, expected_px, 0.5) << "distance " << d;
+    const glm::vec2 c = AlphaCentroid(fb);
+    EXPECT_NEAR(c.x, width / 2.0f, 0.5f);
+    EXPECT_NEAR(c.y, height / 2.0f, 0.5f);
+    // Horizontal and vertical extents agree (no aspect-ratio stretch).
+    int row_px = 0, column_px = 0;
+    for (int x = 0; x < width; ++x) row_px += At(fb, x, height / 2).a > 0.5f;
+    for (int y = 0; y < height; ++y) column_px += At(fb, width / 2, y).a > 0.5f;
+    EXPECT_NEAR(row_px, column_px, 2);
+  }
 }
 
 TEST(RendererShading, PlaneUnderDirectionalLightIsLambertian) {
