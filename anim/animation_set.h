@@ -56,6 +56,16 @@ struct CallbackCursor {
 
 enum class Direction { forward, backward };
 
+// Where the previous sample of one animation found its keys, per channel: a hint that makes the
+// next lookup O(1) while positions move a little at a time. Owned by the caller (the controller
+// keeps one per track and output). Any value is valid — it is checked before use — and results
+// never depend on it.
+struct SampleHint {
+  std::uint32_t scale = 0;
+  std::uint32_t rotation = 0;
+  std::uint32_t translation = 0;
+};
+
 // Thread safety: every const method may be called concurrently. Editing a set (see
 // KeyframedAnimationSet) while a controller that uses it is inside advance_time is a broken
 // contract.
@@ -98,6 +108,14 @@ class AnimationSet {
 
   // --- Extensions the controller uses; defaults are built on the eight above. ----------------
 
+  // sample_srt with a caller-owned lookup hint (updated). Must give exactly what sample_srt
+  // gives. The default ignores the hint.
+  virtual Status sample_srt_hinted(double periodic_position_s, std::size_t animation, Srt* out,
+                                   SampleHint* hint) const {
+    (void)hint;
+    return sample_srt(periodic_position_s, animation, out);
+  }
+
   // The next occurrence strictly after `from` (forward) or strictly before it (backward) in the
   // (position, ordinal) order. not_found when there is none. The default implementation uses
   // next_callback and so cannot tell apart two keys at the same track position (the second is
@@ -108,7 +126,9 @@ class AnimationSet {
   // The track position ResetTime wraps `position_s` to (SEMANTICS 4.6): same periodic position
   // and the same direction of play, as close to 0 as that allows. Default: periodic_position_s,
   // which is what D3DX does and is right for looping sets.
-  virtual double reset_position_s(double position_s) const { return periodic_position_s(position_s); }
+  virtual double reset_position_s(double position_s) const {
+    return periodic_position_s(position_s);
+  }
 
   // Changes whenever animation names or indices change (register / unregister animation), so a
   // controller knows to re-resolve which animation drives which output. Sets whose animations

@@ -18,7 +18,9 @@ double shape_integral(Transition transition, double s) {
   return transition == Transition::linear ? 0.5 * s * s : s * s * s * (1.0 - 0.5 * s);
 }
 
-bool finite(double v) { return std::isfinite(v); }
+bool finite(double v) {
+  return std::isfinite(v);
+}
 
 // Resets a flag on scope exit, so a handler that throws cannot leave the controller locked.
 class ScopedFlag {
@@ -76,6 +78,9 @@ AnimationController::AnimationController(ControllerMaxima maxima) : maxima_(maxi
   pieces_.reserve((2 * maxima.events + 2) * maxima.tracks);
   track_periodic_.resize(maxima.tracks);
   track_entry_.resize(maxima.tracks);
+  hints_.resize(maxima.tracks * maxima.outputs);
+  samples_.resize(maxima.tracks * maxima.outputs);
+  sample_valid_.resize(maxima.tracks * maxima.outputs);
   generators_.resize(maxima.tracks);
 }
 
@@ -342,8 +347,10 @@ EventHandle AnimationController::key_event(EventType type, std::size_t track, do
   e.used = true;
   e.handle = next_handle_++;
   e.order = next_order_++;
-  e.desc = {type, type == EventType::priority_blend ? 0 : track, start, duration, transition,
-            value, enable, EventState::pending};
+  e.desc = {type,       type == EventType::priority_blend ? 0 : track,
+            start,      duration,
+            transition, value,
+            enable,     EventState::pending};
   insert_sorted(slot);
   event_order_.push_back(slot);
   return e.handle;
@@ -367,9 +374,8 @@ EventHandle AnimationController::key_track_speed(std::size_t track, double speed
   return key_event(EventType::track_speed, track, start_s, duration_s, transition, speed, false);
 }
 
-EventHandle AnimationController::key_track_weight(std::size_t track, double weight,
-                                                  double start_s, double duration_s,
-                                                  Transition transition) {
+EventHandle AnimationController::key_track_weight(std::size_t track, double weight, double start_s,
+                                                  double duration_s, Transition transition) {
   return key_event(EventType::track_weight, track, start_s, duration_s, transition, weight, false);
 }
 
@@ -383,8 +389,8 @@ EventHandle AnimationController::key_track_enable(std::size_t track, bool enable
   return key_event(EventType::track_enable, track, start_s, 0.0, Transition::linear, 0.0, enable);
 }
 
-EventHandle AnimationController::key_priority_blend(double blend, double start_s,
-                                                    double duration_s, Transition transition) {
+EventHandle AnimationController::key_priority_blend(double blend, double start_s, double duration_s,
+                                                    Transition transition) {
   return key_event(EventType::priority_blend, 0, start_s, duration_s, transition, blend, false);
 }
 
@@ -760,21 +766,31 @@ void AnimationController::mix_outputs() {
     track_entry_[k] = entry;
     track_periodic_[k] = tr.set->periodic_position_s(tr.position);
   }
+  // Sample every (track, output) first, then blend: two loops of independent iterations keep
+  // more work in flight than one loop that samples and blends each output in turn.
+  const std::size_t n_out = outputs_.size();
+  for (std::size_t k = 0; k < tracks_.size(); ++k) {
+    const SetEntry* entry = track_entry_[k];
+    if (entry == nullptr) continue;
+    const AnimationSet& set = *entry->set;
+    const double periodic = track_periodic_[k];
+    Srt* samples = &samples_[k * maxima_.outputs];
+    SampleHint* hints = &hints_[k * maxima_.outputs];
+    std::uint8_t* valid = &sample_valid_[k * maxima_.outputs];
+    for (std::size_t o = 0; o < n_out; ++o) {
+      const std::int64_t a = entry->animation_of_output[o];
+      valid[o] = a >= 0 && set.sample_srt_hinted(periodic, static_cast<std::size_t>(a), &samples[o],
+                                                 &hints[o]) == Status::ok;
+    }
+  }
   const double b = blend_.value;
-  for (std::size_t o = 0; o < outputs_.size(); ++o) {
+  for (std::size_t o = 0; o < n_out; ++o) {
     GroupBlend high, low;
     for (std::size_t k = 0; k < tracks_.size(); ++k) {
-      const SetEntry* entry = track_entry_[k];
-      if (entry == nullptr) continue;
-      const std::int64_t a = entry->animation_of_output[o];
-      if (a < 0) continue;
-      Srt v;
-      if (entry->set->sample_srt(track_periodic_[k], static_cast<std::size_t>(a), &v) !=
-          Status::ok) {
-        continue;
-      }
+      if (track_entry_[k] == nullptr || !sample_valid_[k * maxima_.outputs + o]) continue;
       const Track& tr = tracks_[k];
-      (tr.priority == Priority::high ? high : low).add(v, tr.weight.value);
+      (tr.priority == Priority::high ? high : low)
+          .add(samples_[k * maxima_.outputs + o], tr.weight.value);
     }
     if (!high.any && !low.any) continue;  // 3.4: no contribution leaves the output as it was
     Srt out;
@@ -869,13 +885,14 @@ void AnimationController::start_generator(Generator& g, const Piece& p) {
     const double dir0 = v0 != 0.0 ? v0 : v1;
     if (t_turn < p.t1) {
       const double x_turn = position_at(p, t_turn);
-      g.parts[0] = {p.t0, p.x0, t_turn, x_turn, dir0 > 0.0 ? Part::kForward : Part::kBackward,
-                    p.include_start};
+      g.parts[0] = {
+          p.t0,           p.x0, t_turn, x_turn, dir0 > 0.0 ? Part::kForward : Part::kBackward,
+          p.include_start};
       g.parts[1] = {t_turn, x_turn, p.t1, p.x1, dir0 > 0.0 ? Part::kBackward : Part::kForward,
                     false};
       g.part_count = 2;
     } else {
-      g.parts[0] = {p.t0, p.x0, p.t1, p.x1, dir0 > 0.0 ? Part::kForward : Part::kBackward,
+      g.parts[0] = {p.t0,           p.x0, p.t1, p.x1, dir0 > 0.0 ? Part::kForward : Part::kBackward,
                     p.include_start};
       g.part_count = 1;
     }

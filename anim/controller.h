@@ -33,8 +33,13 @@ namespace xanim::anim {
 enum class Priority { low = 0, high = 1 };
 
 // D3DXEVENT_TYPE.
-enum class EventType { track_speed = 0, track_weight = 1, track_position = 2, track_enable = 3,
-                       priority_blend = 4 };
+enum class EventType {
+  track_speed = 0,
+  track_weight = 1,
+  track_position = 2,
+  track_enable = 3,
+  priority_blend = 4
+};
 
 // D3DXTRANSITION_TYPE (SEMANTICS 4.3).
 enum class Transition { linear = 0, ease_in_ease_out = 1 };
@@ -146,11 +151,12 @@ class AnimationController {
   Status get_animation_set(std::size_t index, std::shared_ptr<AnimationSet>* out) const;
   Status get_animation_set_by_name(std::string_view name, std::shared_ptr<AnimationSet>* out) const;
 
-  // --- Tracks (the mixer) -------------------------------------------------------------------------
-  // A new track has no set, is disabled, weight 1, speed 1, position 0, priority low
-  // (SEMANTICS 3.1). Every setter fails with invalid_call for a track ≥ maxima().tracks or a
-  // non-finite value, changing nothing. Setters act at the current global time; a ramp that is
-  // running on the same property keeps driving it on the next advance.
+  // --- Tracks (the mixer)
+  // ------------------------------------------------------------------------- A new track has no
+  // set, is disabled, weight 1, speed 1, position 0, priority low (SEMANTICS 3.1). Every setter
+  // fails with invalid_call for a track ≥ maxima().tracks or a non-finite value, changing nothing.
+  // Setters act at the current global time; a ramp that is running on the same property keeps
+  // driving it on the next advance.
 
   // SetTrackAnimationSet: `set` must be registered (or null to empty the track). The first
   // advance after an assignment fires a callback key exactly at the track's position (2.3).
@@ -171,7 +177,8 @@ class AnimationController {
   Status set_priority_blend(double blend);
   double priority_blend() const { return blend_.value; }
 
-  // --- Time -----------------------------------------------------------------------------------------
+  // --- Time
+  // -----------------------------------------------------------------------------------------
 
   // AdvanceTime. invalid_call (nothing changes) when dt is negative or not finite, or when
   // called from a callback. `handler` may be null (callbacks are then not reported, which costs
@@ -187,8 +194,8 @@ class AnimationController {
 
   EventHandle key_track_speed(std::size_t track, double speed, double start_s, double duration_s,
                               Transition transition);
-  EventHandle key_track_weight(std::size_t track, double weight, double start_s,
-                               double duration_s, Transition transition);
+  EventHandle key_track_weight(std::size_t track, double weight, double start_s, double duration_s,
+                               Transition transition);
   EventHandle key_track_position(std::size_t track, double position_s, double start_s);
   EventHandle key_track_enable(std::size_t track, bool enable, double start_s);
   EventHandle key_priority_blend(double blend, double start_s, double duration_s,
@@ -299,8 +306,7 @@ class AnimationController {
   EventHandle upcoming(bool blend_events, std::size_t track, EventHandle after) const;
   static double position_at(const Piece& p, double tau);
   static double speed_at(const Piece& p, double tau);
-  static double time_of(const Piece& p, double ta, double xa, double tb, double xb,
-                        double target);
+  static double time_of(const Piece& p, double ta, double xa, double tb, double xb, double target);
   void start_generator(Generator& g, const Piece& p);
   void advance_generator(Generator& g);
   EventHandle key_event(EventType type, std::size_t track, double start, double duration,
@@ -329,9 +335,12 @@ class AnimationController {
   std::vector<std::size_t> event_order_;   // used slots by keying order
   EventHandle next_handle_ = 1;
   std::uint64_t next_order_ = 0;
-  std::vector<Piece> pieces_;  // reserved at creation
+  std::vector<Piece> pieces_;               // reserved at creation
   std::vector<double> track_periodic_;      // per track, scratch for mix_outputs
   std::vector<SetEntry*> track_entry_;      // per track, scratch for mix_outputs
+  std::vector<SampleHint> hints_;           // per track × output: key lookup hints
+  std::vector<Srt> samples_;                // per track × output, scratch for mix_outputs
+  std::vector<std::uint8_t> sample_valid_;  // per track × output, scratch for mix_outputs
   std::vector<Generator> generators_;       // per track, scratch for deliver_callbacks
   bool in_callback_ = false;
 };

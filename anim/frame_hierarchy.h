@@ -94,7 +94,8 @@ class FrameHierarchyBuilder {
 
   // The finished hierarchy; `builder_to_frame` (optional) receives, for each builder id, the
   // frame index in the hierarchy. invalid_call when a matrix has a non-finite element.
-  Expected<FrameHierarchy, Status> build(std::vector<std::size_t>* builder_to_frame = nullptr) const;
+  Expected<FrameHierarchy, Status> build(
+      std::vector<std::size_t>* builder_to_frame = nullptr) const;
 
  private:
   struct Node {

@@ -8,11 +8,15 @@ namespace xanim::anim {
 
 namespace {
 
-bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 bool finite(const Quat& q) {
   return std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
 }
-bool valid_time(double ticks) { return std::isfinite(ticks) && ticks >= 0.0; }
+bool valid_time(double ticks) {
+  return std::isfinite(ticks) && ticks >= 0.0;
+}
 template <class Key>
 bool valid_key(const Key& k) {
   return valid_time(k.time_ticks) && finite(k.value);
@@ -31,20 +35,40 @@ std::vector<Key> sorted_copy(std::span<const Key> keys) {
   return out;
 }
 
-// SEMANTICS 1.4 for one channel; `identity` for an empty list.
-template <class Key, class Value, class Mix>
-Value sample_channel(const std::vector<Key>& keys, double t, const Value& identity, Mix mix) {
+// The interval [i, i + 1] holding tick t, for t strictly inside the keys (so there are at
+// least two, and the later key's time is greater than the earlier's: no division by zero, and
+// equal times resolve to the later key, a step). `hint` is where the last lookup ended: checked
+// first, then its successor, then a binary search.
+template <class Key>
+std::size_t find_interval(const std::vector<Key>& keys, double t, std::uint32_t* hint) {
+  const std::size_t n = keys.size();
+  if (hint != nullptr) {
+    const std::size_t c = *hint;
+    if (c + 1 < n && keys[c].time_ticks <= t) {
+      if (t < keys[c + 1].time_ticks) return c;
+      if (c + 2 < n && t < keys[c + 2].time_ticks) {
+        *hint = static_cast<std::uint32_t>(c + 1);
+        return c + 1;
+      }
+    }
+  }
+  const auto after = std::upper_bound(
+      keys.begin(), keys.end(), t, [](double time, const Key& k) { return time < k.time_ticks; });
+  const auto i = static_cast<std::size_t>(after - keys.begin()) - 1;
+  if (hint != nullptr) *hint = static_cast<std::uint32_t>(i);
+  return i;
+}
+
+// SEMANTICS 1.4 for a scale or translation channel; `identity` for an empty list.
+Vec3 sample_vector(const std::vector<VectorKey>& keys, double t, const Vec3& identity,
+                   std::uint32_t* hint) {
   if (keys.empty()) return identity;
   if (t <= keys.front().time_ticks) return keys.front().value;
   if (t >= keys.back().time_ticks) return keys.back().value;
-  // t lies strictly inside: the key after it exists and is later than the one before, so the
-  // division below never divides by zero, and equal times resolve to the later key (a step).
-  const auto after = std::upper_bound(keys.begin(), keys.end(), t,
-                                      [](double time, const Key& k) { return time < k.time_ticks; });
-  const Key& k1 = *after;
-  const Key& k0 = *(after - 1);
-  const double s = (t - k0.time_ticks) / (k1.time_ticks - k0.time_ticks);
-  return mix(k0.value, k1.value, s);
+  const std::size_t i = find_interval(keys, t, hint);
+  const VectorKey& k0 = keys[i];
+  const VectorKey& k1 = keys[i + 1];
+  return lerp(k0.value, k1.value, (t - k0.time_ticks) / (k1.time_ticks - k0.time_ticks));
 }
 
 template <class Key>
@@ -167,16 +191,71 @@ Status KeyframedAnimationSet::animation_name(std::size_t index, std::string_view
   return Status::ok;
 }
 
-Status KeyframedAnimationSet::sample_srt(double periodic_position_s, std::size_t animation,
-                                         Srt* out) const {
+void KeyframedAnimationSet::prepare_arcs(Animation& a) {
+  a.arcs.assign(a.rotation.empty() ? 0 : a.rotation.size() - 1, Arc{});
+  for (std::size_t i = 0; i + 1 < a.rotation.size(); ++i) {
+    // The same numbers slerp_shortest computes, done once per key pair instead of per sample.
+    const Quat& q0 = a.rotation[i].value;
+    const Quat& q1 = a.rotation[i + 1].value;
+    double cos_theta = q0.w * q1.w + q0.x * q1.x + q0.y * q1.y + q0.z * q1.z;
+    Arc& arc = a.arcs[i];
+    if (cos_theta < 0.0) {
+      cos_theta = -cos_theta;
+      arc.sign = -1.0;
+    }
+    arc.linear = !(cos_theta < 1.0 - kSlerpLinearThreshold);
+    if (!arc.linear) {
+      arc.theta = std::acos(cos_theta);
+      arc.inv_sin_theta = 1.0 / sin_quarter_turn(arc.theta);
+    }
+  }
+}
+
+Status KeyframedAnimationSet::sample(double periodic_position_s, std::size_t animation, Srt* out,
+                                     SampleHint* hint) const {
   if (animation >= animations_.size() || out == nullptr) return Status::invalid_call;
   const Animation& a = animations_[animation];
   const double t = periodic_position_s * ticks_per_second_;
-  out->scale = sample_channel(a.scale, t, Vec3(1.0), lerp);
-  out->translation = sample_channel(a.translation, t, Vec3(0.0), lerp);
-  out->rotation =
-      glm::conjugate(sample_channel(a.rotation, t, Quat(1.0, 0.0, 0.0, 0.0), slerp_shortest));
+  out->scale = sample_vector(a.scale, t, Vec3(1.0), hint != nullptr ? &hint->scale : nullptr);
+  out->translation =
+      sample_vector(a.translation, t, Vec3(0.0), hint != nullptr ? &hint->translation : nullptr);
+  Quat q(1.0, 0.0, 0.0, 0.0);
+  const auto& r = a.rotation;
+  if (!r.empty()) {
+    if (t <= r.front().time_ticks) {
+      q = r.front().value;
+    } else if (t >= r.back().time_ticks) {
+      q = r.back().value;
+    } else {
+      const std::size_t i = find_interval(r, t, hint != nullptr ? &hint->rotation : nullptr);
+      const double s = (t - r[i].time_ticks) / (r[i + 1].time_ticks - r[i].time_ticks);
+      const Arc& arc = a.arcs[i];
+      double wa = 1.0 - s;
+      double wb = s;
+      if (!arc.linear) {
+        const Double2 w = sin_quarter_turn2(Double2{(1.0 - s) * arc.theta, s * arc.theta});
+        wa = w[0] * arc.inv_sin_theta;
+        wb = w[1] * arc.inv_sin_theta;
+      }
+      wb *= arc.sign;
+      const Quat& q0 = r[i].value;
+      const Quat& q1 = r[i + 1].value;
+      q = Quat(wa * q0.w + wb * q1.w, wa * q0.x + wb * q1.x, wa * q0.y + wb * q1.y,
+               wa * q0.z + wb * q1.z);
+    }
+  }
+  out->rotation = glm::conjugate(q);  // SEMANTICS 1.5
   return Status::ok;
+}
+
+Status KeyframedAnimationSet::sample_srt(double periodic_position_s, std::size_t animation,
+                                         Srt* out) const {
+  return sample(periodic_position_s, animation, out, nullptr);
+}
+
+Status KeyframedAnimationSet::sample_srt_hinted(double periodic_position_s, std::size_t animation,
+                                                Srt* out, SampleHint* hint) const {
+  return sample(periodic_position_s, animation, out, hint);
 }
 
 // Occurrences of callback keys on the track-position axis (SEMANTICS 2.2), with K sorted keys at
@@ -200,10 +279,10 @@ Status KeyframedAnimationSet::find_occurrence(CallbackCursor from, Direction dir
   bool found = false;
   CallbackOccurrence best;
   auto consider = [&](double pos, std::int64_t ord, void* payload) {
-    const bool better = !found || (forward ? (pos < best.position_s ||
-                                              (pos == best.position_s && ord < best.ordinal))
-                                           : (pos > best.position_s ||
-                                              (pos == best.position_s && ord > best.ordinal)));
+    const bool better =
+        !found ||
+        (forward ? (pos < best.position_s || (pos == best.position_s && ord < best.ordinal))
+                 : (pos > best.position_s || (pos == best.position_s && ord > best.ordinal)));
     if (better) {
       best = {pos, ord, payload};
       found = true;
@@ -311,8 +390,7 @@ Status KeyframedAnimationSet::next_callback(double position_s, CallbackSearch fl
                      : CallbackCursor::after_all_at(position_s);
   }
   CallbackOccurrence occ;
-  const Status s =
-      find_occurrence(from, backward ? Direction::backward : Direction::forward, &occ);
+  const Status s = find_occurrence(from, backward ? Direction::backward : Direction::forward, &occ);
   if (s != Status::ok) return s;
   if (callback_position_s != nullptr) *callback_position_s = occ.position_s;
   if (payload != nullptr) *payload = occ.payload;
@@ -330,7 +408,8 @@ Status KeyframedAnimationSet::register_animation_srt_keys(std::string_view name,
     return Status::invalid_call;
   }
   animations_.push_back(
-      {std::string(name), sorted_copy(scale), sorted_copy(rotation), sorted_copy(translation)});
+      {std::string(name), sorted_copy(scale), sorted_copy(rotation), sorted_copy(translation), {}});
+  prepare_arcs(animations_.back());
   if (index != nullptr) *index = animations_.size() - 1;
   ++layout_revision_;
   on_keys_changed();
@@ -411,7 +490,10 @@ Status KeyframedAnimationSet::set_rotation_key(std::size_t animation, std::size_
                                                const QuaternionKey& value) {
   if (animation >= animations_.size()) return Status::invalid_call;
   const Status s = set_key(animations_[animation].rotation, key, value);
-  if (s == Status::ok) on_keys_changed();
+  if (s == Status::ok) {
+    prepare_arcs(animations_[animation]);
+    on_keys_changed();
+  }
   return s;
 }
 Status KeyframedAnimationSet::set_translation_key(std::size_t animation, std::size_t key,
@@ -431,7 +513,10 @@ Status KeyframedAnimationSet::unregister_scale_key(std::size_t animation, std::s
 Status KeyframedAnimationSet::unregister_rotation_key(std::size_t animation, std::size_t key) {
   if (animation >= animations_.size()) return Status::invalid_call;
   const Status s = erase_key(animations_[animation].rotation, key);
-  if (s == Status::ok) on_keys_changed();
+  if (s == Status::ok) {
+    prepare_arcs(animations_[animation]);
+    on_keys_changed();
+  }
   return s;
 }
 Status KeyframedAnimationSet::unregister_translation_key(std::size_t animation, std::size_t key) {

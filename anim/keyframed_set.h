@@ -38,6 +38,8 @@ class KeyframedAnimationSet final : public AnimationSet {
   // component; equal key times give a step. The rotation written is the conjugate of the
   // interpolated stored quaternion (SEMANTICS 1.5).
   Status sample_srt(double periodic_position_s, std::size_t animation, Srt* out) const override;
+  Status sample_srt_hinted(double periodic_position_s, std::size_t animation, Srt* out,
+                           SampleHint* hint) const override;
   Status next_callback(double position_s, CallbackSearch flags, double* callback_position_s,
                        void** payload) const override;
   Status next_callback_occurrence(CallbackCursor from, Direction direction,
@@ -110,12 +112,23 @@ class KeyframedAnimationSet final : public AnimationSet {
   Status set_callback_key(std::size_t key, const CallbackKey& value);
 
  private:
+  // The slerp between rotation keys i and i + 1, prepared when the keys change.
+  struct Arc {
+    double theta = 0.0;
+    double inv_sin_theta = 0.0;
+    double sign = 1.0;   // −1: the next key is taken negated (shortest arc)
+    bool linear = true;  // (near) parallel keys: a linear blend
+  };
   struct Animation {
     std::string name;
     std::vector<VectorKey> scale;
     std::vector<QuaternionKey> rotation;
     std::vector<VectorKey> translation;
+    std::vector<Arc> arcs;  // rotation.size() − 1 entries
   };
+  static void prepare_arcs(Animation& a);
+  Status sample(double periodic_position_s, std::size_t animation, Srt* out,
+                SampleHint* hint) const;
 
   KeyframedAnimationSet(std::string name, double ticks_per_second, Playback playback,
                         std::size_t max_animations, std::span<const CallbackKey> callback_keys);

@@ -61,11 +61,12 @@ int run_demo(const DemoOptions& options) {
   controller->key_track_speed(0, 0.5, 4.0, 0.0, Transition::linear);
   controller->key_track_speed(0, 1.0, 6.0, 2.0, Transition::ease_in_ease_out);
 
-  std::printf("xanim demo: set '%s', period %.1f s, looping; speed 0.5 at 4 s, eased back to 1 "
-              "over 6-8 s\n",
-              std::string(set->name()).c_str(), set->period_s());
-  std::printf("%5s %8s %8s %8s %9s %9s %9s  %s\n", "frame", "time_s", "global", "speed",
-              "track_s", "periodic", "x, y", "callbacks");
+  std::printf(
+      "xanim demo: set '%s', period %.1f s, looping; speed 0.5 at 4 s, eased back to 1 "
+      "over 6-8 s\n",
+      std::string(set->name()).c_str(), set->period_s());
+  std::printf("%5s %8s %8s %8s %9s %9s %9s  %s\n", "frame", "time_s", "global", "speed", "track_s",
+              "periodic", "x, y", "callbacks");
   const auto frames = static_cast<long>(options.duration_s * options.fps) + 1;
   double previous_s = 0.0;
   for (long k = 0; k < frames; ++k) {
@@ -78,8 +79,8 @@ int run_demo(const DemoOptions& options) {
     std::string fired;
     for (const auto& f : printer.fired) fired += f + " ";
     std::printf("%5ld %8.3f %8.3f %8.3f %9.3f %9.3f %4.1f,%4.1f  %s\n", k, t, controller->time_s(),
-                desc.speed, desc.position_s, set->periodic_position_s(desc.position_s),
-                position.x, position.y, fired.c_str());
+                desc.speed, desc.position_s, set->periodic_position_s(desc.position_s), position.x,
+                position.y, fired.c_str());
   }
   return 0;
 }

@@ -87,21 +87,21 @@ TEST(DefaultOccurrence, UsesNextCallbackWithTheRightFlags) {
   EXPECT_EQ(set.next_callback_occurrence(CallbackCursor::before_all_at(M_PI), Direction::forward,
                                          nullptr),
             Status::invalid_call);
-  ASSERT_EQ(set.next_callback_occurrence(CallbackCursor::before_all_at(M_PI), Direction::forward,
-                                         &occ),
-            Status::ok);
+  ASSERT_EQ(
+      set.next_callback_occurrence(CallbackCursor::before_all_at(M_PI), Direction::forward, &occ),
+      Status::ok);
   EXPECT_EQ(occ.position_s, M_PI);  // inclusive
-  ASSERT_EQ(set.next_callback_occurrence(CallbackCursor::after_all_at(M_PI), Direction::forward,
-                                         &occ),
-            Status::ok);
+  ASSERT_EQ(
+      set.next_callback_occurrence(CallbackCursor::after_all_at(M_PI), Direction::forward, &occ),
+      Status::ok);
   EXPECT_NEAR(occ.position_s, 3.0 * M_PI, 1e-12);  // exclusive
-  ASSERT_EQ(set.next_callback_occurrence(CallbackCursor::after_all_at(M_PI), Direction::backward,
-                                         &occ),
-            Status::ok);
+  ASSERT_EQ(
+      set.next_callback_occurrence(CallbackCursor::after_all_at(M_PI), Direction::backward, &occ),
+      Status::ok);
   EXPECT_EQ(occ.position_s, M_PI);  // inclusive backwards
-  ASSERT_EQ(set.next_callback_occurrence(CallbackCursor::before_all_at(M_PI), Direction::backward,
-                                         &occ),
-            Status::ok);
+  ASSERT_EQ(
+      set.next_callback_occurrence(CallbackCursor::before_all_at(M_PI), Direction::backward, &occ),
+      Status::ok);
   EXPECT_NEAR(occ.position_s, -M_PI, 1e-12);
 }
 

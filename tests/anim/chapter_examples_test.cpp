@@ -26,8 +26,10 @@ using testing::vec_near;
 //       (0,0,0)  (40,0,0) (50,20,0)  (100,0,0)
 TEST(Chapter, BallAtEightSeconds) {
   auto set = *KeyframedAnimationSet::create("ball", 1.0, Playback::once, 1);
-  const VectorKey t[4] = {
-      {0.0, Vec3(0, 0, 0)}, {6.0, Vec3(40, 0, 0)}, {10.0, Vec3(50, 20, 0)}, {20.0, Vec3(100, 0, 0)}};
+  const VectorKey t[4] = {{0.0, Vec3(0, 0, 0)},
+                          {6.0, Vec3(40, 0, 0)},
+                          {10.0, Vec3(50, 20, 0)},
+                          {20.0, Vec3(100, 0, 0)}};
   ASSERT_EQ(set->register_animation_srt_keys("Ball_Frame", {}, {}, t), Status::ok);
   Srt srt;
   ASSERT_EQ(set->sample_srt(8.0, 0, &srt), Status::ok);
@@ -161,9 +163,9 @@ void run_space_ship_schedule(double dt) {
     ASSERT_NE(rig->key_track_enable(1, i % 2 == 1, times[i]), kNullEvent);
   }
   const ShipCheck checks[] = {
-      {10, 10, true},   {20, 20, false},  {25, 20, false}, {30, 20, true},   {50, 40, true},
-      {70, 60, false},  {85, 60, false},  {100, 60, true}, {130, 90, true},  {160, 120, false},
-      {170, 120, false}, {190, 130, true},
+      {10, 10, true},  {20, 20, false},   {25, 20, false},   {30, 20, true},
+      {50, 40, true},  {70, 60, false},   {85, 60, false},   {100, 60, true},
+      {130, 90, true}, {160, 120, false}, {170, 120, false}, {190, 130, true},
   };
   double elapsed = 0.0;  // total time fed to AdvanceTime
   std::size_t next_check = 0;
@@ -180,8 +182,7 @@ void run_space_ship_schedule(double dt) {
       while (next_check < std::size(checks) && std::abs(g - checks[next_check].global) < 1e-9) {
         const ShipCheck& c = checks[next_check];
         // The second cycle starts from 140 mod 20 = 0, so it repeats the first exactly.
-        EXPECT_NEAR(rig.position(1), c.position, 1e-9)
-            << "cycle " << cycle << " at " << c.global;
+        EXPECT_NEAR(rig.position(1), c.position, 1e-9) << "cycle " << cycle << " at " << c.global;
         EXPECT_EQ(rig.enabled(1), c.enabled) << "cycle " << cycle << " at " << c.global;
         ++next_check;
       }
@@ -198,8 +199,12 @@ void run_space_ship_schedule(double dt) {
   }
 }
 
-TEST(Chapter, SpaceShipScheduleOneSecondSteps) { run_space_ship_schedule(1.0); }
-TEST(Chapter, SpaceShipScheduleQuarterSecondSteps) { run_space_ship_schedule(0.25); }
+TEST(Chapter, SpaceShipScheduleOneSecondSteps) {
+  run_space_ship_schedule(1.0);
+}
+TEST(Chapter, SpaceShipScheduleQuarterSecondSteps) {
+  run_space_ship_schedule(0.25);
+}
 
 // 10.10.2: callback keys at 10 and 12 s crossed by one 13 s step both fire (SEMANTICS 2.3).
 TEST(Chapter, CallbacksTenAndTwelveInOneStep) {

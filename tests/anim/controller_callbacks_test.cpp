@@ -73,8 +73,8 @@ TEST(Callbacks, SeveralLoopsInOneAdvance) {
 // Speed scales the global time at which track positions are reached.
 TEST(Callbacks, GlobalTimesFollowTheSpeed) {
   Rig rig;
-  rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop,
-                              {{2.0, &cue_a}}));
+  rig.play(
+      0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop, {{2.0, &cue_a}}));
   ASSERT_EQ(rig->set_track_speed(0, 4.0), Status::ok);
   Recorder r;
   ASSERT_EQ(rig->advance_time(3.0, &r), Status::ok);  // positions 2, 12 at times 0.5, 3
@@ -122,8 +122,8 @@ TEST(Callbacks, SpeedRampThroughZeroTurnsAround) {
 // SEMANTICS 2.3: after a jump a key exactly at the new position fires once.
 TEST(Callbacks, JumpsFireTheKeyAtTheNewPosition) {
   Rig rig;
-  rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop,
-                              {{3.0, &cue_a}}));
+  rig.play(
+      0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop, {{3.0, &cue_a}}));
   Recorder r;
   ASSERT_EQ(rig->advance_time(4.0, &r), Status::ok);
   ASSERT_EQ(r.events.size(), 1u);
@@ -146,8 +146,8 @@ TEST(Callbacks, JumpsFireTheKeyAtTheNewPosition) {
 // SEMANTICS 4.6: ResetTime is not a jump — a key at the wrapped position does not fire again.
 TEST(Callbacks, ResetTimeIsNotAJump) {
   Rig rig;
-  rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop,
-                              {{5.0, &cue_a}}));
+  rig.play(
+      0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop, {{5.0, &cue_a}}));
   Recorder r;
   ASSERT_EQ(rig->advance_time(15.0, &r), Status::ok);
   EXPECT_EQ(positions(r), (std::vector<double>{5.0, 15.0}));
@@ -160,8 +160,8 @@ TEST(Callbacks, ResetTimeIsNotAJump) {
 // Two tracks: callbacks are merged by global time, ties by track.
 TEST(Callbacks, TracksAreMergedInTimeOrder) {
   Rig rig;
-  rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop,
-                              {{3.0, &cue_a}}));
+  rig.play(
+      0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop, {{3.0, &cue_a}}));
   rig.play(1, translation_set("B", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop,
                               {{2.0, &cue_b}, {3.0, &cue_c}}));
   Recorder r;

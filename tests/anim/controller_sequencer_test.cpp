@@ -66,7 +66,7 @@ TEST(Keying, HandlesAreNeverReusedAndCompletedEventsKeepTheirSlot) {
   ASSERT_NE(b, kNullEvent);
   EXPECT_NE(a, b);
   ASSERT_EQ(rig->advance_time(5.0), Status::ok);
-  EXPECT_EQ(rig->validate_event(a), Status::invalid_call);  // completed
+  EXPECT_EQ(rig->validate_event(a), Status::invalid_call);     // completed
   EXPECT_EQ(rig->key_track_enable(0, true, 9.0), kNullEvent);  // still full
   ASSERT_EQ(rig->unkey_event(a), Status::ok);
   EXPECT_EQ(rig->validate_event(a), Status::not_found);
@@ -255,7 +255,8 @@ TEST(Ramps, UnkeyingARunningRampFreezesItsValue) {
   EXPECT_DOUBLE_EQ(desc(rig, 0).weight, 0.75);
 }
 
-// --- Queries --------------------------------------------------------------------------------------
+// --- Queries
+// --------------------------------------------------------------------------------------
 
 // SEMANTICS 4.5: upcoming events by start time, then keying order.
 TEST(Queries, UpcomingEventsIterateInScheduleOrder) {
@@ -290,7 +291,8 @@ TEST(Queries, UpcomingEventsIterateInScheduleOrder) {
   EXPECT_EQ(rig->event_handle(1), kNullEvent);
 }
 
-// --- ResetTime (SEMANTICS 4.6) ---------------------------------------------------------------------
+// --- ResetTime (SEMANTICS 4.6)
+// ---------------------------------------------------------------------
 
 // The chapter: a 10 s looping set reset at 35 s → track position 5, global time 0.
 TEST(ResetTime, WrapsTracksAndRearmsEvents) {

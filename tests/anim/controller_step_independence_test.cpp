@@ -57,8 +57,8 @@ Scenario make_scenario(std::mt19937& rng) {
     for (int i = 0; i < n_callbacks; ++i) {
       callbacks.push_back({uni(0.0, period_ticks), &sc.payloads[payload++]});
     }
-    auto set = *KeyframedAnimationSet::create("set" + std::to_string(s), tps, pb, kOutputs,
-                                              callbacks);
+    auto set =
+        *KeyframedAnimationSet::create("set" + std::to_string(s), tps, pb, kOutputs, callbacks);
     for (int o = 0; o < kOutputs; ++o) {
       if (pick(4) == 0) continue;  // not every set animates every output
       std::vector<VectorKey> sk, tk;
@@ -170,7 +170,9 @@ std::unique_ptr<Run> start(const Scenario& sc) {
   return run;
 }
 
-bool close(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
+bool close(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a));
+}
 
 void expect_same(const Run& a, const Run& b, const char* label) {
   SCOPED_TRACE(label);

@@ -50,9 +50,8 @@ TEST(Create, RejectsBadArguments) {
   EXPECT_EQ(KeyframedAnimationSet::create("a", 30.0, Playback::loop, 1, {&nan_key, 1}).error(),
             Status::invalid_call);
   const CallbackKey negative_key{-1.0, nullptr};
-  EXPECT_EQ(
-      KeyframedAnimationSet::create("a", 30.0, Playback::loop, 1, {&negative_key, 1}).error(),
-      Status::invalid_call);
+  EXPECT_EQ(KeyframedAnimationSet::create("a", 30.0, Playback::loop, 1, {&negative_key, 1}).error(),
+            Status::invalid_call);
 }
 
 TEST(Create, CapacityIsNotCount) {
@@ -406,11 +405,11 @@ TEST(NextCallback, LoopWrapsAndReturnsTrackPositions) {
   ASSERT_EQ(set->next_callback(11.0, CallbackSearch::behind_initial_position, &pos, &data),
             Status::ok);
   EXPECT_EQ(pos, 8.0);
-  ASSERT_EQ(set->next_callback(8.0,
-                               CallbackSearch::behind_initial_position |
-                                   CallbackSearch::excluding_initial_position,
-                               &pos, &data),
-            Status::ok);
+  ASSERT_EQ(
+      set->next_callback(
+          8.0, CallbackSearch::behind_initial_position | CallbackSearch::excluding_initial_position,
+          &pos, &data),
+      Status::ok);
   EXPECT_EQ(pos, 2.0);
   ASSERT_EQ(set->next_callback(-3.0, CallbackSearch::behind_initial_position, &pos, &data),
             Status::ok);
@@ -459,8 +458,7 @@ TEST(NextCallback, PingPongFollowsTheDirectionOfTravel) {
 TEST(NextCallback, NoKeysIsNotFound) {
   auto set = make_set();
   EXPECT_EQ(set->next_callback(0.0, CallbackSearch::none, nullptr, nullptr), Status::not_found);
-  EXPECT_EQ(set->next_callback(kNaN, CallbackSearch::none, nullptr, nullptr),
-            Status::invalid_call);
+  EXPECT_EQ(set->next_callback(kNaN, CallbackSearch::none, nullptr, nullptr), Status::invalid_call);
 }
 
 // Two keys at the same tick are two occurrences, told apart by their ordinal.
@@ -468,12 +466,12 @@ TEST(NextCallbackOccurrence, SeparatesKeysAtTheSameTime) {
   auto set = make_set(1.0, Playback::loop, 1, {{4.0, &payload_a}, {4.0, &payload_b}});
   ASSERT_EQ(set->register_animation_srt_keys("x", {}, {}, {}), Status::ok);
   CallbackOccurrence first, second, third;
-  ASSERT_EQ(set->next_callback_occurrence(CallbackCursor::before_all_at(4.0), Direction::forward,
-                                          &first),
-            Status::ok);
-  ASSERT_EQ(set->next_callback_occurrence({first.position_s, first.ordinal}, Direction::forward,
-                                          &second),
-            Status::ok);
+  ASSERT_EQ(
+      set->next_callback_occurrence(CallbackCursor::before_all_at(4.0), Direction::forward, &first),
+      Status::ok);
+  ASSERT_EQ(
+      set->next_callback_occurrence({first.position_s, first.ordinal}, Direction::forward, &second),
+      Status::ok);
   EXPECT_EQ(first.position_s, 4.0);
   EXPECT_EQ(second.position_s, 4.0);
   EXPECT_EQ(first.payload, &payload_a);
@@ -484,8 +482,8 @@ TEST(NextCallbackOccurrence, SeparatesKeysAtTheSameTime) {
   EXPECT_EQ(third.position_s, 8.0);  // P = 4: the next loop
   // And backwards from the second, the first.
   CallbackOccurrence back;
-  ASSERT_EQ(set->next_callback_occurrence({second.position_s, second.ordinal},
-                                          Direction::backward, &back),
+  ASSERT_EQ(set->next_callback_occurrence({second.position_s, second.ordinal}, Direction::backward,
+                                          &back),
             Status::ok);
   EXPECT_EQ(back.payload, &payload_a);
 }

@@ -18,7 +18,9 @@ using testing::vec_near;
 
 constexpr double kPi = std::numbers::pi;
 
-Vec3 apply(const Mat4& m, const Vec3& p) { return Vec3(m * glm::dvec4(p, 1.0)); }
+Vec3 apply(const Mat4& m, const Vec3& p) {
+  return Vec3(m * glm::dvec4(p, 1.0));
+}
 
 // A D3DX translation matrix as 16 floats: identity with m41, m42, m43 = T.
 TEST(D3dxLayout, TranslationLandsInLastColumn) {
@@ -50,9 +52,9 @@ TEST(MatrixFromSrt, ScalesThenRotatesThenTranslates) {
   srt.rotation = axis_angle(Vec3(0, 1, 0), kPi / 2);
   srt.translation = Vec3(5, 6, 7);
   const Mat4 m = matrix_from_srt(srt);
-  EXPECT_TRUE(vec_near(apply(m, Vec3(1, 0, 0)), Vec3(5, 6, 5), 1e-12));   // (2,0,0) → (0,0,−2)
-  EXPECT_TRUE(vec_near(apply(m, Vec3(0, 1, 0)), Vec3(5, 9, 7), 1e-12));   // (0,3,0) unchanged
-  EXPECT_TRUE(vec_near(apply(m, Vec3(0, 0, 1)), Vec3(9, 6, 7), 1e-12));   // (0,0,4) → (4,0,0)
+  EXPECT_TRUE(vec_near(apply(m, Vec3(1, 0, 0)), Vec3(5, 6, 5), 1e-12));  // (2,0,0) → (0,0,−2)
+  EXPECT_TRUE(vec_near(apply(m, Vec3(0, 1, 0)), Vec3(5, 9, 7), 1e-12));  // (0,3,0) unchanged
+  EXPECT_TRUE(vec_near(apply(m, Vec3(0, 0, 1)), Vec3(9, 6, 7), 1e-12));  // (0,0,4) → (4,0,0)
 }
 
 // SEMANTICS 1.6: decomposition reproduces the matrix.
@@ -138,7 +140,7 @@ TEST(SlerpShortest, EndsAreExact) {
 // D3DXQuaternionSlerp blends linearly when the inputs are parallel (Wine's math test uses
 // non-unit inputs with a 4-D dot product above 1).
 TEST(SlerpShortest, ParallelInputsBlendLinearly) {
-  const Quat a(10, 1, 2, 4);   // (w, x, y, z)
+  const Quat a(10, 1, 2, 4);  // (w, x, y, z)
   const Quat b(7, -3, 4, -5);
   const Quat q = slerp_shortest(a, b, 0.3);
   EXPECT_NEAR(q.x, 0.7 * 1 + 0.3 * -3, 1e-12);

@@ -22,9 +22,9 @@ inline ::testing::AssertionResult rotation_near(const Quat& a, const Quat& b, do
   const double d = std::min(glm::length(glm::dvec4(a.x - b.x, a.y - b.y, a.z - b.z, a.w - b.w)),
                             glm::length(glm::dvec4(a.x + b.x, a.y + b.y, a.z + b.z, a.w + b.w)));
   if (d <= tol) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "(x " << a.x << ", y " << a.y << ", z " << a.z << ", w "
-                                       << a.w << ") vs (x " << b.x << ", y " << b.y << ", z "
-                                       << b.z << ", w " << b.w << "), |d| = " << d;
+  return ::testing::AssertionFailure()
+         << "(x " << a.x << ", y " << a.y << ", z " << a.z << ", w " << a.w << ") vs (x " << b.x
+         << ", y " << b.y << ", z " << b.z << ", w " << b.w << "), |d| = " << d;
 }
 
 inline ::testing::AssertionResult mat_near(const Mat4& a, const Mat4& b, double tol) {

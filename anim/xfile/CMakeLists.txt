@@ -1,0 +1,19 @@
+# X file loading, saving, reporting and splitting on top of the animation core.
+find_package(ZLIB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(xanim_xfile
+  source.cpp source.h
+  tokenizer.cpp tokenizer.h
+  templates.cpp templates.h
+  raw.h
+  parser.cpp parser.h
+  model.h
+  loader.cpp loader.h
+  writer.cpp writer.h
+  info.cpp info.h
+  split.cpp split.h
+)
+target_include_directories(xanim_xfile PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xanim_xfile PUBLIC xanim_anim PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json xanim_warnings)
+target_compile_features(xanim_xfile PUBLIC cxx_std_20)

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: MIT
+#include "anim/xfile/info.h"
+
+#include <nlohmann/json.hpp>
+
+namespace xanim::anim::xfile {
+
+namespace {
+
+std::string_view playback_name(Playback p) {
+  switch (p) {
+    case Playback::loop:
+      return "loop";
+    case Playback::once:
+      return "once";
+    case Playback::pingpong:
+      return "pingpong";
+  }
+  return "loop";
+}
+
+}  // namespace
+
+InfoReport make_info(const Model& model) {
+  InfoReport r;
+  r.file = model.source_name;
+  r.format = model.format;
+  for (std::size_t f = 0; f < model.hierarchy.size(); ++f) {
+    if (f == model.top_level_frame) continue;
+    ++r.frames;
+    if (model.hierarchy.name(f).empty()) {
+      ++r.unnamed_frames;
+    } else {
+      ++r.named_frames;
+    }
+  }
+  r.meshes = model.meshes.size();
+  for (const Mesh& m : model.meshes) {
+    if (m.outside_frames) ++r.meshes_outside_frames;
+    if (!m.skin.empty()) ++r.skinned_meshes;
+    r.skin_weights += m.skin.size();
+    r.vertices += m.positions.size();
+    r.faces += m.faces.size();
+    r.triangles += m.triangles.size();
+  }
+  r.materials = model.materials.size();
+  for (const Material& m : model.materials) {
+    r.texture_references += m.texture_filenames.size();
+    if (m.effect) {
+      for (const EffectParam& p : m.effect->params) {
+        if (is_texture_param(p)) ++r.texture_references;
+      }
+    }
+  }
+  for (std::size_t s = 0; s < model.animation_sets.size(); ++s) {
+    const KeyframedAnimationSet& set = *model.animation_sets[s];
+    SetInfo si;
+    si.name = std::string(set.name());
+    si.ticks_per_second = set.ticks_per_second();
+    si.period_s = set.period_s();
+    si.period_ticks = set.period_ticks();
+    si.animations = set.animation_count();
+    for (std::size_t a = 0; a < set.animation_count(); ++a) {
+      si.keys.scale += set.scale_key_count(a);
+      si.keys.rotation += set.rotation_key_count(a);
+      si.keys.translation += set.translation_key_count(a);
+    }
+    si.playback = std::string(playback_name(set.playback()));
+    if (s < model.animation_set_sources.size()) {
+      const AnimationSetSource& src = model.animation_set_sources[s];
+      si.ticks_per_second_defaulted = src.ticks_per_second_defaulted;
+      si.ticks_per_second_overridden = src.ticks_per_second_overridden;
+      si.matrix_keys = src.matrix_keys;
+      for (int k = 0; k < 32; ++k) {
+        if (src.key_types & (1u << k)) si.key_types.push_back(k);
+      }
+      si.options = src.options;
+      si.missing_targets = src.missing_targets;
+    }
+    r.sets.push_back(std::move(si));
+  }
+  r.warnings = model.warnings;
+  return r;
+}
+
+Expected<std::string, Error> info_to_json(const InfoReport& r, int indent) {
+  try {
+    using nlohmann::ordered_json;
+    ordered_json j;
+    j["schema"] = "xanim-info/1";
+    j["file"] = r.file;
+    ordered_json f;
+    f["version"] = std::to_string(r.format.major_version) + "." +
+                   std::to_string(r.format.minor_version);
+    f["encoding"] = r.format.encoding == Encoding::text ? "text" : "binary";
+    f["compressed"] = r.format.compression == Compression::mszip;
+    f["name"] = std::string(format_name(r.format));
+    f["float_bits"] = r.format.float_bits;
+    f["file_bytes"] = r.format.file_bytes;
+    f["body_bytes"] = r.format.body_bytes;
+    f["mszip_chunks"] = r.format.mszip_chunks;
+    j["format"] = f;
+    j["frames"] = {{"total", r.frames}, {"named", r.named_frames}, {"unnamed", r.unnamed_frames}};
+    j["meshes"] = {{"total", r.meshes},
+                   {"outside_frames", r.meshes_outside_frames},
+                   {"skinned", r.skinned_meshes},
+                   {"skin_weights", r.skin_weights},
+                   {"vertices", r.vertices},
+                   {"faces", r.faces},
+                   {"triangles", r.triangles}};
+    j["materials"] = r.materials;
+    j["texture_references"] = r.texture_references;
+    ordered_json sets = ordered_json::array();
+    for (const SetInfo& s : r.sets) {
+      ordered_json o;
+      o["name"] = s.name;
+      o["ticks_per_second"] = s.ticks_per_second;
+      o["ticks_per_second_defaulted"] = s.ticks_per_second_defaulted;
+      o["ticks_per_second_overridden"] = s.ticks_per_second_overridden;
+      o["period_s"] = s.period_s;
+      o["period_ticks"] = s.period_ticks;
+      o["animations"] = s.animations;
+      o["keys"] = {{"scale", s.keys.scale},
+                   {"rotation", s.keys.rotation},
+                   {"translation", s.keys.translation},
+                   {"from_matrix_keys", s.matrix_keys}};
+      o["key_types"] = s.key_types;
+      o["playback"] = s.playback;
+      ordered_json opts = ordered_json::array();
+      for (const AnimationOptionsSeen& a : s.options) {
+        opts.push_back({{"animation", a.animation},
+                        {"open_closed", a.open_closed},
+                        {"position_quality", a.position_quality}});
+      }
+      o["animation_options"] = opts;
+      o["missing_targets"] = s.missing_targets;
+      sets.push_back(std::move(o));
+    }
+    j["animation_sets"] = std::move(sets);
+    ordered_json warnings = ordered_json::array();
+    for (const Warning& w : r.warnings) {
+      warnings.push_back({{"kind", std::string(to_string(w.kind))}, {"message", w.message}});
+    }
+    j["warnings"] = std::move(warnings);
+    // Names come from files and may hold any bytes: replace invalid UTF-8 instead of throwing.
+    return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+  } catch (const std::exception& e) {
+    return unexpected(Error{std::string("info JSON could not be written: ") + e.what()});
+  }
+}
+
+}  // namespace xanim::anim::xfile

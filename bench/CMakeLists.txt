@@ -1,0 +1,5 @@
+add_executable(xanim_anim_bench advance_time_bench.cpp chapter_get_srt.cpp chapter_get_srt.h)
+target_link_libraries(xanim_anim_bench PRIVATE xanim_anim benchmark::benchmark xanim_warnings)
+if(XANIM_BUILD_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()
