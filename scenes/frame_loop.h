@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: MIT
+//
+// The frame loop shared by `xanim render` and `xanim timeline` (SCENE-AND-TIMELINE.md): frame k
+// is at t_k = start + k / fps. Starting from a fresh controller at global time 0, for each k: if
+// a reset time is set and the controller's global time is ≥ it, ResetTime; then
+// AdvanceTime(t_k − t_{k−1}) with t_{−1} = 0; then frame k is recorded or rendered. Frames before
+// a requested range are advanced, not output, so any chunk of frames equals the same frames of a
+// full run.
+#pragma once
+
+#include "anim/controller.h"
+#include "anim/expected.h"
+
+#include <optional>
+#include <string>
+
+namespace xanim::scenes {
+
+struct FrameLoopSpec {
+  double fps = 30.0;                      // > 0, finite
+  double start_s = 0.0;                   // ≥ 0, finite: the time of frame 0
+  std::optional<double> reset_time_at_s;  // > 0, finite (the chapter's "if GetTime() ≥ T: Reset")
+};
+
+// An error message naming the bad field, or nothing.
+std::optional<std::string> validate(const FrameLoopSpec& spec);
+
+// t_k, computed from k directly (never by summing steps).
+double frame_time_s(const FrameLoopSpec& spec, long frame);
+
+// Drives one controller through the frames in order. The controller must be fresh (global time
+// 0, as loaded or built) when the loop starts; it is owned by the caller.
+class FrameLoop {
+ public:
+  FrameLoop(anim::AnimationController& controller, FrameLoopSpec spec);
+
+  // Advances to the next frame (0 on the first call). `handler` receives the callbacks of this
+  // advance. Returns the controller's status (invalid_call only on a broken contract, e.g. a
+  // handler calling advance_time).
+  anim::Status next(anim::CallbackHandler* handler = nullptr);
+
+  // Advances without reporting callbacks until `frame` is the current frame (no-op if it is
+  // already, a broken contract if it is in the past).
+  anim::Status skip_to(long frame);
+
+  long frame() const { return frame_; }  // the current frame, −1 before the first next()
+  double time_s() const { return frame_ < 0 ? 0.0 : frame_time_s(spec_, frame_); }
+  bool reset_before_current() const { return reset_; }  // ResetTime ran before this frame
+  const FrameLoopSpec& spec() const { return spec_; }
+
+ private:
+  anim::AnimationController& controller_;
+  FrameLoopSpec spec_;
+  long frame_ = -1;
+  double previous_s_ = 0.0;
+  bool reset_ = false;
+};
+
+}  // namespace xanim::scenes
