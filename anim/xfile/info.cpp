@@ -90,8 +90,8 @@ Expected<std::string, Error> info_to_json(const InfoReport& r, int indent) {
     j["schema"] = "xanim-info/1";
     j["file"] = r.file;
     ordered_json f;
-    f["version"] = std::to_string(r.format.major_version) + "." +
-                   std::to_string(r.format.minor_version);
+    f["version"] =
+        std::to_string(r.format.major_version) + "." + std::to_string(r.format.minor_version);
     f["encoding"] = r.format.encoding == Encoding::text ? "text" : "binary";
     f["compressed"] = r.format.compression == Compression::mszip;
     f["name"] = std::string(format_name(r.format));
@@ -101,12 +101,9 @@ Expected<std::string, Error> info_to_json(const InfoReport& r, int indent) {
     f["mszip_chunks"] = r.format.mszip_chunks;
     j["format"] = f;
     j["frames"] = {{"total", r.frames}, {"named", r.named_frames}, {"unnamed", r.unnamed_frames}};
-    j["meshes"] = {{"total", r.meshes},
-                   {"outside_frames", r.meshes_outside_frames},
-                   {"skinned", r.skinned_meshes},
-                   {"skin_weights", r.skin_weights},
-                   {"vertices", r.vertices},
-                   {"faces", r.faces},
+    j["meshes"] = {{"total", r.meshes},           {"outside_frames", r.meshes_outside_frames},
+                   {"skinned", r.skinned_meshes}, {"skin_weights", r.skin_weights},
+                   {"vertices", r.vertices},      {"faces", r.faces},
                    {"triangles", r.triangles}};
     j["materials"] = r.materials;
     j["texture_references"] = r.texture_references;

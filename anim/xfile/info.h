@@ -27,10 +27,10 @@ struct SetInfo {
   double period_s = 0;
   double period_ticks = 0;
   std::size_t animations = 0;
-  ChannelKeyCounts keys;          // summed over the set's animations, after loading
-  std::size_t matrix_keys = 0;    // file keys of type 3/4 (each is one S, R and T key above)
-  std::vector<int> key_types;     // AnimationKey types present in the file, ascending
-  std::string playback;           // "loop", "once", "pingpong"
+  ChannelKeyCounts keys;        // summed over the set's animations, after loading
+  std::size_t matrix_keys = 0;  // file keys of type 3/4 (each is one S, R and T key above)
+  std::vector<int> key_types;   // AnimationKey types present in the file, ascending
+  std::string playback;         // "loop", "once", "pingpong"
   std::vector<AnimationOptionsSeen> options;
   std::vector<std::string> missing_targets;
 };

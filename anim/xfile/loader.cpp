@@ -124,7 +124,8 @@ class Values {
 };
 
 std::string label(const DataObject& o) {
-  return o.name.empty() ? std::string("'") + o.type + "'" : std::string("'") + o.type + std::string(" ") + o.name + "'";
+  return o.name.empty() ? std::string("'") + o.type + "'"
+                        : std::string("'") + o.type + std::string(" ") + o.name + "'";
 }
 
 bool is_identity_scale(const Vec3& s) {
@@ -175,8 +176,9 @@ class Builder {
     }
     std::vector<std::size_t> builder_to_frame;
     auto built = frames_.build(&builder_to_frame);
-    if (!built) return unexpected(src_.error("the frame hierarchy could not be built (" +
-                                             std::string(to_string(built.error())) + ")"));
+    if (!built)
+      return unexpected(src_.error("the frame hierarchy could not be built (" +
+                                   std::string(to_string(built.error())) + ")"));
     model_.hierarchy = std::move(*built);
     model_.file_parent_from_local.assign(model_.hierarchy.parent_from_local_all().begin(),
                                          model_.hierarchy.parent_from_local_all().end());
@@ -210,7 +212,8 @@ class Builder {
     model_.warnings.push_back({kind, std::move(message)});
   }
   void warn_at(WarningKind kind, std::size_t offset, const std::string& message) {
-    warn(kind, src_.display_name() + std::string(":") + src_.describe(offset) + std::string(": ") + message);
+    warn(kind, src_.display_name() + std::string(":") + src_.describe(offset) + std::string(": ") +
+                   message);
   }
 
   // Named and GUID-carrying objects, for references (Wine searches every object, nested too).
@@ -320,10 +323,11 @@ class Builder {
       for (std::uint32_t k = 0; k < n; ++k) {
         std::uint32_t idx = v.next_u32();
         if (idx >= index_limit) {
-          return fail_at(v.offset_of_last(),
-                         what + std::string(" face ") + std::to_string(f) + std::string(" corner ") + std::to_string(k) +
-                             std::string(": index ") + std::to_string(idx) + " is out of range (" +
-                             std::to_string(index_limit) + " available)");
+          return fail_at(v.offset_of_last(), what + std::string(" face ") + std::to_string(f) +
+                                                 std::string(" corner ") + std::to_string(k) +
+                                                 std::string(": index ") + std::to_string(idx) +
+                                                 " is out of range (" +
+                                                 std::to_string(index_limit) + " available)");
         }
         out.indices.push_back(idx);
       }
@@ -355,14 +359,15 @@ class Builder {
     std::vector<const DataObject*> decls, fvfs;
     for (const DataObject& c : o.children) {
       if (c.is_reference) {
-        warn_at(WarningKind::ignored_object, c.offset, std::string("a data reference inside ") + what +
-                                                           " is ignored");
+        warn_at(WarningKind::ignored_object, c.offset,
+                std::string("a data reference inside ") + what + " is ignored");
         continue;
       }
       const Template* t = c.type_template;
       if (t == std_.mesh_normals) {
         if (normals) {
-          warn_at(WarningKind::mesh, c.offset, std::string("a second MeshNormals in ") + what + " is ignored");
+          warn_at(WarningKind::mesh, c.offset,
+                  std::string("a second MeshNormals in ") + what + " is ignored");
         } else {
           normals = &c;
         }
@@ -370,14 +375,16 @@ class Builder {
         Values tv(c);
         std::uint32_t n = tv.next_u32();
         if (n < nv) {
-          return fail_at(c.offset, std::string("MeshTextureCoords of ") + what + std::string(" has ") + std::to_string(n) +
-                                       std::string(" coordinates, the mesh has ") + std::to_string(nv) +
-                                       " vertices");
+          return fail_at(c.offset, std::string("MeshTextureCoords of ") + what +
+                                       std::string(" has ") + std::to_string(n) +
+                                       std::string(" coordinates, the mesh has ") +
+                                       std::to_string(nv) + " vertices");
         }
         if (n > nv) {
           warn_at(WarningKind::mesh, c.offset,
-                  std::string("MeshTextureCoords of ") + what + std::string(" has ") + std::to_string(n) +
-                      std::string(" coordinates for ") + std::to_string(nv) + " vertices; the extra are ignored");
+                  std::string("MeshTextureCoords of ") + what + std::string(" has ") +
+                      std::to_string(n) + std::string(" coordinates for ") + std::to_string(nv) +
+                      " vertices; the extra are ignored");
         }
         TexcoordSet set;
         set.dimension = 2;
@@ -391,9 +398,10 @@ class Builder {
         for (std::uint32_t i = 0; i < n; ++i) {
           std::uint32_t idx = cv.next_u32();
           if (idx >= nv) {
-            return fail_at(cv.offset_of_last(), std::string("MeshVertexColors of ") + what + ": vertex index " +
-                                                    std::to_string(idx) + " is out of range (" +
-                                                    std::to_string(nv) + " vertices)");
+            return fail_at(cv.offset_of_last(), std::string("MeshVertexColors of ") + what +
+                                                    ": vertex index " + std::to_string(idx) +
+                                                    " is out of range (" + std::to_string(nv) +
+                                                    " vertices)");
           }
           double r = cv.next(), g = cv.next(), b = cv.next(), a = cv.next();
           mesh.vertex_colors[idx] = Vec4(r, g, b, a);
@@ -421,10 +429,11 @@ class Builder {
         for (std::uint32_t i = 0; i < n; ++i) {
           std::uint32_t idx = sv.next_u32();
           if (idx >= nv) {
-            return fail_at(sv.offset_of_last(),
-                           std::string("SkinWeights '") + w.bone_name + std::string("' of ") + what + ": vertex index " +
-                               std::to_string(idx) + std::string(" is out of range (") + std::to_string(nv) +
-                               " vertices)");
+            return fail_at(sv.offset_of_last(), std::string("SkinWeights '") + w.bone_name +
+                                                    std::string("' of ") + what +
+                                                    ": vertex index " + std::to_string(idx) +
+                                                    std::string(" is out of range (") +
+                                                    std::to_string(nv) + " vertices)");
           }
           w.vertices.push_back(idx);
         }
@@ -462,17 +471,20 @@ class Builder {
       for (std::uint32_t i = 0; i < nn; ++i) mesh.normals.push_back(nvv.vec3());
       std::uint32_t nfn = nvv.next_u32();
       if (nfn != nf) {
-        return fail_at(normals->offset, std::string("MeshNormals of ") + what + std::string(" has ") + std::to_string(nfn) +
-                                            std::string(" faces, the mesh has ") + std::to_string(nf));
+        return fail_at(normals->offset, std::string("MeshNormals of ") + what +
+                                            std::string(" has ") + std::to_string(nfn) +
+                                            std::string(" faces, the mesh has ") +
+                                            std::to_string(nf));
       }
-      if (!read_polygons(nvv, nfn, nn, mesh.normal_faces, std::string("MeshNormals of ") + what)) return false;
+      if (!read_polygons(nvv, nfn, nn, mesh.normal_faces, std::string("MeshNormals of ") + what))
+        return false;
       for (std::uint32_t f = 0; f < nf; ++f) {
         if (mesh.normal_faces.face(f).size() != mesh.faces.face(f).size()) {
-          return fail_at(normals->offset,
-                         std::string("MeshNormals of ") + what + std::string(": face ") + std::to_string(f) + " has " +
-                             std::to_string(mesh.normal_faces.face(f).size()) +
-                             " corners, the mesh face has " +
-                             std::to_string(mesh.faces.face(f).size()));
+          return fail_at(normals->offset, std::string("MeshNormals of ") + what +
+                                              std::string(": face ") + std::to_string(f) + " has " +
+                                              std::to_string(mesh.normal_faces.face(f).size()) +
+                                              " corners, the mesh face has " +
+                                              std::to_string(mesh.faces.face(f).size()));
         }
       }
     }
@@ -514,9 +526,9 @@ class Builder {
     std::uint64_t expect = std::uint64_t{stride_bytes / 4} * nv;
     if (!known || ndw != expect) {
       warn_at(WarningKind::mesh, d.offset,
-              std::string("DeclData of ") + what + std::string(" holds ") + std::to_string(ndw) + " DWORDs, its " +
-                  std::to_string(ne) + std::string(" elements need ") + std::to_string(expect) +
-                  "; ignored");
+              std::string("DeclData of ") + what + std::string(" holds ") + std::to_string(ndw) +
+                  " DWORDs, its " + std::to_string(ne) + std::string(" elements need ") +
+                  std::to_string(expect) + "; ignored");
       return;
     }
     std::size_t base = o_numbers_base(d, ne);
@@ -567,9 +579,10 @@ class Builder {
     }
     if (sets == 0 || sets > 8 || std::uint64_t{stride} * nv != ndw) {
       warn_at(WarningKind::mesh, d.offset,
-              std::string("FVFData of ") + what + std::string(" (FVF ") + std::to_string(fvf) + std::string(", ") + std::to_string(ndw) +
-                  std::string(" DWORDs) does not hold texture coordinates for ") + std::to_string(nv) +
-                  " vertices; ignored");
+              std::string("FVFData of ") + what + std::string(" (FVF ") + std::to_string(fvf) +
+                  std::string(", ") + std::to_string(ndw) +
+                  std::string(" DWORDs) does not hold texture coordinates for ") +
+                  std::to_string(nv) + " vertices; ignored");
       return;
     }
     std::uint32_t at = 0;
@@ -601,8 +614,9 @@ class Builder {
         std::size_t index = resolve_material(c);
         if (index == kNoFrame) {
           warn_at(WarningKind::material, c.offset,
-                  std::string("material reference '") + (c.name.empty() ? to_string(*c.guid) : c.name) +
-                      std::string("' in ") + what + " names no Material; a default material is used");
+                  std::string("material reference '") +
+                      (c.name.empty() ? to_string(*c.guid) : c.name) + std::string("' in ") + what +
+                      " names no Material; a default material is used");
           index = model_.materials.size();
           model_.materials.push_back(Material{});
         }
@@ -613,33 +627,39 @@ class Builder {
     }
     if (mesh.materials.size() != nmat) {
       warn_at(WarningKind::mesh, list.offset,
-              std::string("MeshMaterialList of ") + what + std::string(" declares ") + std::to_string(nmat) +
-                  std::string(" materials and holds ") + std::to_string(mesh.materials.size()));
+              std::string("MeshMaterialList of ") + what + std::string(" declares ") +
+                  std::to_string(nmat) + std::string(" materials and holds ") +
+                  std::to_string(mesh.materials.size()));
     }
     if (nf == 0) return true;
     if (indices.empty()) {
       if (mesh.materials.empty()) return true;
-      warn_at(WarningKind::mesh, list.offset,
-              std::string("MeshMaterialList of ") + what + " has no face indices; material 0 is used");
+      warn_at(
+          WarningKind::mesh, list.offset,
+          std::string("MeshMaterialList of ") + what + " has no face indices; material 0 is used");
       indices.push_back(0);
     }
     if (indices.size() == 1 && nf > 1) {
       indices.assign(nf, indices[0]);  // one index = every face (assimp; D3DX files rely on it)
     } else if (indices.size() < nf) {
       warn_at(WarningKind::mesh, list.offset,
-              std::string("MeshMaterialList of ") + what + std::string(" has ") + std::to_string(indices.size()) +
-                  std::string(" face indices for ") + std::to_string(nf) + " faces; the last one is repeated");
+              std::string("MeshMaterialList of ") + what + std::string(" has ") +
+                  std::to_string(indices.size()) + std::string(" face indices for ") +
+                  std::to_string(nf) + " faces; the last one is repeated");
       indices.resize(nf, indices.back());
     } else if (indices.size() > nf) {
       warn_at(WarningKind::mesh, list.offset,
-              std::string("MeshMaterialList of ") + what + std::string(" has ") + std::to_string(indices.size()) +
-                  std::string(" face indices for ") + std::to_string(nf) + " faces; the extra are ignored");
+              std::string("MeshMaterialList of ") + what + std::string(" has ") +
+                  std::to_string(indices.size()) + std::string(" face indices for ") +
+                  std::to_string(nf) + " faces; the extra are ignored");
       indices.resize(nf);
     }
     for (std::uint32_t f = 0; f < nf; ++f) {
       if (indices[f] >= mesh.materials.size()) {
-        return fail_at(list.offset, std::string("MeshMaterialList of ") + what + std::string(": face ") + std::to_string(f) +
-                                        std::string(" uses material ") + std::to_string(indices[f]) + ", only " +
+        return fail_at(list.offset, std::string("MeshMaterialList of ") + what +
+                                        std::string(": face ") + std::to_string(f) +
+                                        std::string(" uses material ") +
+                                        std::to_string(indices[f]) + ", only " +
                                         std::to_string(mesh.materials.size()) + " are given");
       }
     }
@@ -765,7 +785,8 @@ class Builder {
     auto created = KeyframedAnimationSet::create(so.name, tps, Playback::loop,
                                                  std::max<std::size_t>(1, animations));
     if (!created) {
-      return fail_at(so.offset, std::string("AnimationSet '") + so.name + "' could not be created (" +
+      return fail_at(so.offset, std::string("AnimationSet '") + so.name +
+                                    "' could not be created (" +
                                     std::string(to_string(created.error())) + ")");
     }
     std::shared_ptr<KeyframedAnimationSet> set = std::move(*created);
@@ -774,8 +795,8 @@ class Builder {
     for (const DataObject& a : so.children) {
       if (a.is_reference || a.type_template != std_.animation) {
         warn_at(WarningKind::ignored_object, a.offset,
-                (a.is_reference ? std::string("a data reference") : label(a)) + " in " +
-                    set_label + " is ignored");
+                (a.is_reference ? std::string("a data reference") : label(a)) + " in " + set_label +
+                    " is ignored");
         continue;
       }
       if (!build_animation(a, *set, set_label, info)) return false;
@@ -796,7 +817,8 @@ class Builder {
       if (c.is_reference) {
         if (has_target) {
           warn_at(WarningKind::ignored_object, c.offset,
-                  std::string("a second frame reference in an Animation of ") + set_label + " is ignored");
+                  std::string("a second frame reference in an Animation of ") + set_label +
+                      " is ignored");
           continue;
         }
         has_target = true;
@@ -808,8 +830,8 @@ class Builder {
             target = it->second->name;
           } else {
             warn_at(WarningKind::missing_animation_target, c.offset,
-                    std::string("reference <") + to_string(*c.guid) + std::string("> in ") + set_label +
-                        " names no Frame");
+                    std::string("reference <") + to_string(*c.guid) + std::string("> in ") +
+                        set_label + " names no Frame");
           }
         }
         continue;
@@ -827,8 +849,8 @@ class Builder {
       std::uint32_t n = v.next_u32();
       if (type > 4) {
         warn_at(WarningKind::animation_key, c.offset,
-                std::string("AnimationKey type ") + std::to_string(type) + std::string(" in ") + set_label +
-                    " is not 0-4; its keys are ignored");
+                std::string("AnimationKey type ") + std::to_string(type) + std::string(" in ") +
+                    set_label + " is not 0-4; its keys are ignored");
         continue;
       }
       info.key_types |= 1u << type;
@@ -866,16 +888,17 @@ class Builder {
       }
       if (dropped > 0) {
         warn_at(WarningKind::animation_key, c.offset,
-                std::to_string(dropped) + std::string(" key(s) of type ") + std::to_string(type) + " in " +
-                    set_label + std::string(" do not have ") + std::to_string(kValues[type]) +
-                    " values and are ignored");
+                std::to_string(dropped) + std::string(" key(s) of type ") + std::to_string(type) +
+                    " in " + set_label + std::string(" do not have ") +
+                    std::to_string(kValues[type]) + " values and are ignored");
       }
     }
     for (AnimationOptionsSeen& o : options) {
       o.animation = target;
       info.options.push_back(o);
     }
-    const std::string anim_label = std::string("animation '") + target + std::string("' of ") + set_label;
+    const std::string anim_label =
+        std::string("animation '") + target + std::string("' of ") + set_label;
     std::size_t existing = 0;
     if (set.animation_index(target, &existing) == Status::ok) {
       warn_at(WarningKind::duplicate_animation, a.offset,
@@ -903,20 +926,23 @@ class Builder {
     Srt bind = srt_from_matrix(model_.file_parent_from_local[frame]);
     auto missing = [&](const char* channel, const std::string& value) {
       warn_at(WarningKind::missing_channel, a.offset,
-              anim_label + std::string(" has no ") + channel + std::string(" keys but the frame's matrix has ") + channel +
-                  std::string(" ") + value + "; the channel plays as identity");
+              anim_label + std::string(" has no ") + channel +
+                  std::string(" keys but the frame's matrix has ") + channel + std::string(" ") +
+                  value + "; the channel plays as identity");
     };
     if (scale.empty() && !is_identity_scale(bind.scale)) {
-      missing("scale", std::string("(") + fmt(bind.scale.x) + std::string(", ") + fmt(bind.scale.y) + ", " +
-                           fmt(bind.scale.z) + ")");
+      missing("scale", std::string("(") + fmt(bind.scale.x) + std::string(", ") +
+                           fmt(bind.scale.y) + ", " + fmt(bind.scale.z) + ")");
     }
     if (rotation.empty() && std::fabs(std::fabs(bind.rotation.w) - 1.0) > 1e-6) {
-      missing("rotation", std::string("(w ") + fmt(bind.rotation.w) + std::string(", x ") + fmt(bind.rotation.x) + ", y " +
-                              fmt(bind.rotation.y) + std::string(", z ") + fmt(bind.rotation.z) + ")");
+      missing("rotation", std::string("(w ") + fmt(bind.rotation.w) + std::string(", x ") +
+                              fmt(bind.rotation.x) + ", y " + fmt(bind.rotation.y) +
+                              std::string(", z ") + fmt(bind.rotation.z) + ")");
     }
     if (translation.empty() && glm::length(bind.translation) > 1e-6) {
-      missing("translation", std::string("(") + fmt(bind.translation.x) + std::string(", ") + fmt(bind.translation.y) +
-                                 std::string(", ") + fmt(bind.translation.z) + ")");
+      missing("translation", std::string("(") + fmt(bind.translation.x) + std::string(", ") +
+                                 fmt(bind.translation.y) + std::string(", ") +
+                                 fmt(bind.translation.z) + ")");
     }
     return true;
   }
@@ -985,7 +1011,8 @@ Expected<Model, Error> load_file(const std::filesystem::path& path, const LoadOp
     auto size = std::filesystem::file_size(path, ec);
     if (ec) return unexpected(Error{name + std::string(": cannot open: ") + ec.message()});
     if (size > options.max_file_bytes) {
-      return unexpected(Error{name + std::string(": ") + std::to_string(size) + " bytes is more than the limit of " +
+      return unexpected(Error{name + std::string(": ") + std::to_string(size) +
+                              " bytes is more than the limit of " +
                               std::to_string(options.max_file_bytes)});
     }
     std::ifstream in(path, std::ios::binary);

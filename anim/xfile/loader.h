@@ -57,7 +57,8 @@ struct LoadOptions {
 
 // Reads and loads a file. The error message names the file and, for bad content, the line:column
 // (text) or byte offset (binary, compressed) and what was expected.
-Expected<Model, Error> load_file(const std::filesystem::path& path, const LoadOptions& options = {});
+Expected<Model, Error> load_file(const std::filesystem::path& path,
+                                 const LoadOptions& options = {});
 
 // The same for bytes in memory; `display_name` stands for the file in messages.
 Expected<Model, Error> load_memory(std::string bytes, std::string display_name,

@@ -47,8 +47,9 @@ struct Triangle {
   friend bool operator==(const Triangle&, const Triangle&) = default;
 };
 
-// A set of texture coordinates, one element of `dimension` values per vertex (2 for MeshTextureCoords
-// and most DeclData/FVFData sets; 1, 3 or 4 occur in FVFData). V points down, as in the file.
+// A set of texture coordinates, one element of `dimension` values per vertex (2 for
+// MeshTextureCoords and most DeclData/FVFData sets; 1, 3 or 4 occur in FVFData). V points down, as
+// in the file.
 struct TexcoordSet {
   std::uint32_t dimension = 2;
   std::vector<double> values;  // vertex v's coordinates: values[v*dimension .. +dimension)
@@ -60,7 +61,7 @@ struct TexcoordSet {
 // terms; as GLM: world_from_bone * bone_from_mesh * position.
 struct SkinWeights {
   std::string bone_name;
-  std::size_t bone_frame = kNoFrame;  // hierarchy index of the frame named bone_name, if any
+  std::size_t bone_frame = kNoFrame;    // hierarchy index of the frame named bone_name, if any
   std::vector<std::uint32_t> vertices;  // each < the mesh's vertex count (checked on load)
   std::vector<double> weights;          // same size as vertices
   Mat4 bone_from_mesh{1.0};             // the file's matrixOffset
@@ -75,12 +76,12 @@ struct SkinHeader {
 };
 
 struct Mesh {
-  std::string name;        // may be empty
+  std::string name;              // may be empty
   std::size_t frame = kNoFrame;  // hierarchy frame the mesh hangs from (see Model::top_level_frame)
   bool outside_frames = false;   // the file put it at the top level, outside any Frame
 
-  std::vector<Vec3> positions;  // mesh space
-  PolygonList faces;            // indices into positions (each checked < positions.size())
+  std::vector<Vec3> positions;      // mesh space
+  PolygonList faces;                // indices into positions (each checked < positions.size())
   std::vector<Triangle> triangles;  // fan triangulation of every face with ≥ 3 corners
 
   // MeshNormals: `normal_faces` has exactly the polygons of `faces` (same corner counts), its
@@ -137,8 +138,8 @@ bool is_texture_param(const EffectParam& param);
 
 // AnimationOptions as read (never applied, SEMANTICS 1.7).
 struct AnimationOptionsSeen {
-  std::string animation;            // the Animation's target frame name
-  std::uint32_t open_closed = 0;    // 0 closed, 1 open
+  std::string animation;               // the Animation's target frame name
+  std::uint32_t open_closed = 0;       // 0 closed, 1 open
   std::uint32_t position_quality = 0;  // 0 spline, 1 linear
 };
 
@@ -166,11 +167,11 @@ struct Model {
   // such mesh). Being unnamed, it is no animation output and find() never returns it.
   std::size_t top_level_frame = kNoFrame;
 
-  std::vector<Mesh> meshes;  // MeshHandle = index into this
+  std::vector<Mesh> meshes;         // MeshHandle = index into this
   std::vector<Material> materials;  // every Material object of the file, in file order
 
   std::vector<std::shared_ptr<KeyframedAnimationSet>> animation_sets;  // file order
-  std::vector<AnimationSetSource> animation_set_sources;  // parallel to animation_sets
+  std::vector<AnimationSetSource> animation_set_sources;               // parallel to animation_sets
   // make_file_controller(hierarchy, animation_sets) (SEMANTICS 5.2); null without sets.
   std::unique_ptr<AnimationController> controller;
 

@@ -52,7 +52,9 @@ struct UnknownType {
   bool declared = false;
 };
 
-bool is_name(const Token& t) { return t.kind == TokenKind::word || t.kind == TokenKind::name; }
+bool is_name(const Token& t) {
+  return t.kind == TokenKind::word || t.kind == TokenKind::name;
+}
 
 bool is_keyword(const Token& t, Keyword k, std::string_view text) {
   if (t.kind == TokenKind::keyword) return t.keyword == k;
@@ -101,10 +103,10 @@ std::optional<Primitive> primitive_from_name(std::string_view n) {
     Primitive p;
   };
   static constexpr Entry kNames[] = {
-      {"WORD", Primitive::word},      {"DWORD", Primitive::dword},   {"FLOAT", Primitive::float_},
-      {"DOUBLE", Primitive::double_}, {"CHAR", Primitive::char_},    {"UCHAR", Primitive::uchar},
-      {"BYTE", Primitive::uchar},     {"SWORD", Primitive::sword},   {"SDWORD", Primitive::sdword},
-      {"STRING", Primitive::string},  {"LPSTR", Primitive::string},  {"CSTRING", Primitive::cstring},
+      {"WORD", Primitive::word},      {"DWORD", Primitive::dword},  {"FLOAT", Primitive::float_},
+      {"DOUBLE", Primitive::double_}, {"CHAR", Primitive::char_},   {"UCHAR", Primitive::uchar},
+      {"BYTE", Primitive::uchar},     {"SWORD", Primitive::sword},  {"SDWORD", Primitive::sdword},
+      {"STRING", Primitive::string},  {"LPSTR", Primitive::string}, {"CSTRING", Primitive::cstring},
       {"UNICODE", Primitive::unicode}};
   for (const Entry& e : kNames) {
     if (iequals(e.name, n)) return e.p;
@@ -136,12 +138,11 @@ class Parser {
   Expected<ParsedFile, Error> run() {
     if (!parse_file()) return unexpected(error());
     for (const auto& [name, u] : unknown_) {
-      std::string msg = src_.display_name() + std::string(":") + src_.describe(u.first_offset) + ": " +
-                        std::to_string(u.count) + (u.count == 1 ? " object" : " objects") +
-                        std::string(" of ") + (u.declared ? "non-standard" : "undeclared") + " template '" +
-                        name + "' " +
-                        (u.declared ? "parsed by its declaration and not used"
-                                    : "skipped by brace matching");
+      std::string msg =
+          src_.display_name() + std::string(":") + src_.describe(u.first_offset) + ": " +
+          std::to_string(u.count) + (u.count == 1 ? " object" : " objects") + std::string(" of ") +
+          (u.declared ? "non-standard" : "undeclared") + " template '" + name + "' " +
+          (u.declared ? "parsed by its declaration and not used" : "skipped by brace matching");
       out_.warnings.push_back({WarningKind::unknown_template, std::move(msg)});
     }
     if (tok_.sanitized_values() > 0) {
@@ -169,8 +170,8 @@ class Parser {
 
   void warn(WarningKind kind, std::size_t offset, const std::string& message) {
     if (out_.warnings.size() >= 1000) return;  // a hostile file must not grow this without bound
-    out_.warnings.push_back(
-        {kind, src_.display_name() + std::string(":") + src_.describe(offset) + std::string(": ") + message});
+    out_.warnings.push_back({kind, src_.display_name() + std::string(":") + src_.describe(offset) +
+                                       std::string(": ") + message});
   }
 
   bool parse_file() {
@@ -203,8 +204,9 @@ class Parser {
         warn(WarningKind::ignored_object, t.offset, "a data reference at the top level is ignored");
         continue;
       }
-      return fail(t.offset,
-                  std::string("expected a template declaration or a data object, found ") + describe(t));
+      return fail(
+          t.offset,
+          std::string("expected a template declaration or a data object, found ") + describe(t));
     }
   }
 
@@ -213,14 +215,15 @@ class Parser {
   bool parse_template(const Token& kw) {
     Token name = tok_.next();
     if (!is_name(name) || name.text.empty()) {
-      return fail(name.offset, std::string("expected a template name after 'template', found ") + describe(name));
+      return fail(name.offset, std::string("expected a template name after 'template', found ") +
+                                   describe(name));
     }
     Template t;
     t.name = std::string(name.text);
     Token open = tok_.next();
     if (open.kind != TokenKind::lbrace) {
-      return fail(open.offset,
-                  std::string("expected '{' after 'template ") + t.name + std::string("', found ") + describe(open));
+      return fail(open.offset, std::string("expected '{' after 'template ") + t.name +
+                                   std::string("', found ") + describe(open));
     }
     if (tok_.peek().kind == TokenKind::guid) t.guid = tok_.next().guid;
     bool usable = true;
@@ -239,8 +242,8 @@ class Parser {
         continue;
       }
       if (t.openness != Openness::closed) {
-        return fail(m.offset, std::string("expected '}' after the restriction of template '") + t.name +
-                                  std::string("', found ") + describe(m));
+        return fail(m.offset, std::string("expected '}' after the restriction of template '") +
+                                  t.name + std::string("', found ") + describe(m));
       }
       Member member;
       bool is_array = false;
@@ -248,10 +251,10 @@ class Parser {
         is_array = true;
         m = tok_.next();
       }
-      if (std::optional<Primitive> p =
-              m.kind == TokenKind::keyword ? primitive_from_keyword(m.keyword)
-              : m.kind == TokenKind::word  ? primitive_from_name(m.text)
-                                           : std::nullopt) {
+      if (std::optional<Primitive> p = m.kind == TokenKind::keyword
+                                           ? primitive_from_keyword(m.keyword)
+                                       : m.kind == TokenKind::word ? primitive_from_name(m.text)
+                                                                   : std::nullopt) {
         member.type = *p;
         member.type_name = m.kind == TokenKind::word ? std::string(m.text) : "";
       } else if (is_name(m) && !m.text.empty()) {
@@ -260,11 +263,12 @@ class Parser {
         member.type_template = out_.templates.find(m.text);
         if (!member.type_template && usable) {
           usable = false;
-          unusable_why = std::string("member type '") + member.type_name + "' is not a known template";
+          unusable_why =
+              std::string("member type '") + member.type_name + "' is not a known template";
         }
       } else {
-        return fail(m.offset, std::string("expected a member type in template '") + t.name + "', found " +
-                                  describe(m));
+        return fail(m.offset, std::string("expected a member type in template '") + t.name +
+                                  "', found " + describe(m));
       }
       Token n = tok_.next();
       if (is_name(n)) {
@@ -273,8 +277,8 @@ class Parser {
       }
       while (n.kind == TokenKind::lbracket) {
         if (!is_array) {
-          return fail(n.offset, std::string("'[' on member '") + member.name + std::string("' of template '") + t.name +
-                                    "' without 'array'");
+          return fail(n.offset, std::string("'[' on member '") + member.name +
+                                    std::string("' of template '") + t.name + "' without 'array'");
         }
         Token d = tok_.next();
         Dimension dim;
@@ -283,7 +287,8 @@ class Parser {
         } else if (d.kind == TokenKind::int_list) {
           // Binary writers may encode the literal as a one-element list (id, count, value).
           if (d.integer != 1) {
-            return fail(d.offset, std::string("expected one array dimension, found ") + describe(d));
+            return fail(d.offset,
+                        std::string("expected one array dimension, found ") + describe(d));
           }
           std::string_view data = src_.data();
           std::size_t at = d.offset + 6;
@@ -295,7 +300,8 @@ class Parser {
           std::uint64_t v = 0;
           for (char c : d.text) {
             if (c < '0' || c > '9' || v > 0xffffffffu) {
-              return fail(d.offset, std::string("expected an array dimension, found ") + describe(d));
+              return fail(d.offset,
+                          std::string("expected an array dimension, found ") + describe(d));
             }
             v = v * 10 + static_cast<unsigned>(c - '0');
           }
@@ -319,18 +325,19 @@ class Parser {
         member.dims.push_back(dim);
         Token close = tok_.next();
         if (close.kind != TokenKind::rbracket) {
-          return fail(close.offset, "expected ']' after an array dimension, found " +
-                                        describe(close));
+          return fail(close.offset,
+                      "expected ']' after an array dimension, found " + describe(close));
         }
         n = tok_.next();
       }
       if (is_array && member.dims.empty()) {
-        return fail(n.offset, std::string("array member '") + member.name + std::string("' of template '") + t.name +
-                                  "' has no dimension");
+        return fail(n.offset, std::string("array member '") + member.name +
+                                  std::string("' of template '") + t.name + "' has no dimension");
       }
       if (n.kind != TokenKind::semicolon) {
-        return fail(n.offset, std::string("expected ';' after member '") + member.name + "' of template '" +
-                                  t.name + std::string("', found ") + describe(n));
+        return fail(n.offset, std::string("expected ';' after member '") + member.name +
+                                  "' of template '" + t.name + std::string("', found ") +
+                                  describe(n));
       }
       t.members.push_back(std::move(member));
     }
@@ -395,17 +402,20 @@ class Parser {
                                 t.name + std::string("', found ") + describe(r));
     }
     if (dots > 0 && !t.restrictions.empty()) {
-      return fail(tok_.position(), std::string("template '") + t.name + "' mixes '...' with a restriction list");
+      return fail(tok_.position(),
+                  std::string("template '") + t.name + "' mixes '...' with a restriction list");
     }
     if (dots > 0) {
       if (dots != 3) {
-        return fail(tok_.position(), std::string("expected '...' in the open template '") + t.name + "'");
+        return fail(tok_.position(),
+                    std::string("expected '...' in the open template '") + t.name + "'");
       }
       t.openness = Openness::open;
     } else if (!t.restrictions.empty()) {
       t.openness = Openness::restricted;
     } else {
-      return fail(tok_.position(), std::string("empty restriction '[]' in template '") + t.name + "'");
+      return fail(tok_.position(),
+                  std::string("empty restriction '[]' in template '") + t.name + "'");
     }
     return true;
   }
@@ -436,8 +446,8 @@ class Parser {
         out.guid = t.guid;
         continue;
       }
-      return fail(t.offset, "expected a name, a GUID or '}' in a data reference, found " +
-                                describe(t));
+      return fail(t.offset,
+                  "expected a name, a GUID or '}' in a data reference, found " + describe(t));
     }
     if (out.name.empty() && !out.guid) {
       return fail(open.offset, "empty data reference '{ }': expected a name or a GUID");
@@ -480,7 +490,8 @@ class Parser {
     }
     if (t.kind != TokenKind::lbrace) {
       if (t.kind == TokenKind::error) return false;
-      return fail(t.offset, std::string("expected '{' to open ") + object_label(out) + std::string(", found ") + describe(t));
+      return fail(t.offset, std::string("expected '{' to open ") + object_label(out) +
+                                std::string(", found ") + describe(t));
     }
     if (tok_.peek().kind == TokenKind::guid) out.guid = tok_.next().guid;
     const Template* tmpl = nullptr;
@@ -522,8 +533,8 @@ class Parser {
           tok_.next();
           continue;
         case TokenKind::end:
-          return fail(out.offset, object_label(out) +
-                                      " is not closed: expected '}' before the end of file");
+          return fail(out.offset,
+                      object_label(out) + " is not closed: expected '}' before the end of file");
         case TokenKind::lbrace: {
           Token open = tok_.next();
           DataObject ref;
@@ -544,7 +555,8 @@ class Parser {
           Token extra = tok_.next();
           if (!warned_extra) {
             warn(WarningKind::syntax, extra.offset,
-                 describe(extra) + std::string(" after the members of ") + object_label(out) + " ignored");
+                 describe(extra) + std::string(" after the members of ") + object_label(out) +
+                     " ignored");
             warned_extra = true;
           }
           continue;
@@ -556,8 +568,8 @@ class Parser {
         Token extra = tok_.next();
         if (!warned_extra) {
           warn(WarningKind::syntax, extra.offset,
-               std::string("extra value ") + describe(extra) + std::string(" after the members of ") + object_label(out) +
-                   " ignored");
+               std::string("extra value ") + describe(extra) +
+                   std::string(" after the members of ") + object_label(out) + " ignored");
           warned_extra = true;
         }
         continue;
@@ -588,12 +600,13 @@ class Parser {
       if (r.guid && c.type_template->guid && *r.guid == *c.type_template->guid) return;
     }
     warn(WarningKind::restriction, c.offset,
-         object_label(c) + std::string(" is not allowed by the restriction of template '") + parent_t.name +
-             "'");
+         object_label(c) + std::string(" is not allowed by the restriction of template '") +
+             parent_t.name + "'");
   }
 
   static std::string object_label(const DataObject& o) {
-    return o.name.empty() ? std::string("'") + o.type + "' object" : std::string("'") + o.type + std::string(" ") + o.name + "'";
+    return o.name.empty() ? std::string("'") + o.type + "' object"
+                          : std::string("'") + o.type + std::string(" ") + o.name + "'";
   }
 
   bool read_scalar(Primitive p, DataObject& out, double* value) {
@@ -612,7 +625,7 @@ class Parser {
     }
     NumberKind kind = p == Primitive::float_ || p == Primitive::double_ ? NumberKind::real
                       : p == Primitive::sword || p == Primitive::sdword ? NumberKind::signed_int
-                                                                         : NumberKind::unsigned_int;
+                                                                        : NumberKind::unsigned_int;
     double v = 0;
     if (!tok_.read_number(kind, v, offset)) return false;
     out.numbers.push_back(v);
@@ -636,29 +649,30 @@ class Parser {
       }
       std::uint64_t count = 1;
       for (const Dimension& d : m.dims) {
-        std::uint64_t dim = d.member == kNoMember
-                                ? d.value
-                                : static_cast<std::uint64_t>(scalar_values[d.member]);
+        std::uint64_t dim =
+            d.member == kNoMember ? d.value : static_cast<std::uint64_t>(scalar_values[d.member]);
         // Counts are at most 2^32 each; saturate the product far above anything input can hold.
         count = (dim != 0 && count > (std::uint64_t{1} << 52) / dim) ? (std::uint64_t{1} << 52)
                                                                      : count * dim;
       }
       std::uint64_t per = m.type == Primitive::template_ ? m.type_template->min_values : 1;
       if (per == 0) per = 1;
-      std::uint64_t need_values = count > (std::uint64_t{1} << 52) / per ? (std::uint64_t{1} << 52)
-                                                                          : count * per;
-      std::uint64_t can_hold = tok_.remaining_bytes() / tok_.min_value_bytes() +
-                               tok_.pending_values();
+      std::uint64_t need_values =
+          count > (std::uint64_t{1} << 52) / per ? (std::uint64_t{1} << 52) : count * per;
+      std::uint64_t can_hold =
+          tok_.remaining_bytes() / tok_.min_value_bytes() + tok_.pending_values();
       if (need_values > can_hold) {
-        return fail(tok_.position(),
-                    std::string("array '") + m.name + std::string("' of ") + object_label(out) + " declares " +
-                        std::to_string(count) + " elements, more than the remaining " +
-                        std::to_string(tok_.remaining_bytes()) + " bytes can hold");
+        return fail(tok_.position(), std::string("array '") + m.name + std::string("' of ") +
+                                         object_label(out) + " declares " + std::to_string(count) +
+                                         " elements, more than the remaining " +
+                                         std::to_string(tok_.remaining_bytes()) +
+                                         " bytes can hold");
       }
       if (m.type != Primitive::string && m.type != Primitive::cstring &&
           m.type != Primitive::unicode) {
         out.numbers.reserve(out.numbers.size() + static_cast<std::size_t>(need_values));
-        out.number_offsets.reserve(out.number_offsets.size() + static_cast<std::size_t>(need_values));
+        out.number_offsets.reserve(out.number_offsets.size() +
+                                   static_cast<std::size_t>(need_values));
       }
       for (std::uint64_t k = 0; k < count; ++k) {
         if (m.type == Primitive::template_) {

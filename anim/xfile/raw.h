@@ -8,8 +8,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
-#include <string_view>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace xanim::anim::xfile {
@@ -34,11 +34,11 @@ std::optional<Guid> parse_guid(std::string_view text);
 // (`{ name }`, `{ <guid> }`, `{ name <guid> }`).
 struct DataObject {
   bool is_reference = false;
-  std::string type;                 // as spelled in the file; empty for a reference
+  std::string type;                         // as spelled in the file; empty for a reference
   const Template* type_template = nullptr;  // null for references
-  std::string name;                 // may be empty
-  std::optional<Guid> guid;         // instance GUID (object) or referenced GUID (reference)
-  std::size_t offset = 0;           // into Source::data(), for messages
+  std::string name;                         // may be empty
+  std::optional<Guid> guid;                 // instance GUID (object) or referenced GUID (reference)
+  std::size_t offset = 0;                   // into Source::data(), for messages
 
   // Member values in template order, flattened depth-first: every integer and float member as a
   // double (exact for 32-bit integers and for floats), every string member in `strings`.

@@ -90,7 +90,8 @@ std::string Source::describe(std::size_t offset) const {
 }
 
 Error Source::error_at(std::size_t offset, std::string_view message) const {
-  return Error{display_name_ + std::string(":") + describe(offset) + std::string(": ") + std::string(message)};
+  return Error{display_name_ + std::string(":") + describe(offset) + std::string(": ") +
+               std::string(message)};
 }
 
 Error Source::error(std::string_view message) const {
@@ -102,7 +103,9 @@ Expected<Source, Error> open_source(std::string bytes, std::string display_name,
   Source src;
   src.display_name_ = std::move(display_name);
   src.format_.file_bytes = bytes.size();
-  auto fail = [&](std::string msg) { return unexpected(Error{src.display_name_ + std::string(": ") + msg}); };
+  auto fail = [&](std::string msg) {
+    return unexpected(Error{src.display_name_ + std::string(": ") + msg});
+  };
 
   if (bytes.empty()) return fail("empty file: expected the 16-byte header 'xof 0303txt 0032'");
   if (bytes.size() < kHeaderBytes) {
@@ -174,7 +177,8 @@ Expected<Source, Error> open_source(std::string bytes, std::string display_name,
   std::uint64_t declared_body = declared_total - kHeaderBytes;
   if (declared_total > limits.max_decompressed_bytes) {
     return fail("byte 16: MSZIP declared size " + std::to_string(declared_total) +
-                std::string(" exceeds the limit of ") + std::to_string(limits.max_decompressed_bytes) + " bytes");
+                std::string(" exceeds the limit of ") +
+                std::to_string(limits.max_decompressed_bytes) + " bytes");
   }
   pos += 4;
   // Each chunk needs at least 6 bytes of input and yields at most 32 KiB, which bounds what the
@@ -182,7 +186,8 @@ Expected<Source, Error> open_source(std::string bytes, std::string display_name,
   std::uint64_t max_chunks = (in.size() - pos) / 6;
   if (declared_body > max_chunks * kMaxChunkOutput) {
     return fail("byte 16: MSZIP declared size " + std::to_string(declared_total) +
-                std::string(" is more than the ") + std::to_string(in.size()) + "-byte file can hold");
+                std::string(" is more than the ") + std::to_string(in.size()) +
+                "-byte file can hold");
   }
   std::string out;
   out.reserve(static_cast<std::size_t>(declared_body));
@@ -193,7 +198,8 @@ Expected<Source, Error> open_source(std::string bytes, std::string display_name,
   std::size_t prev_begin = 0;
   while (pos < in.size()) {
     ++chunk;
-    std::string at = std::string("byte ") + std::to_string(pos) + std::string(": MSZIP chunk ") + std::to_string(chunk);
+    std::string at = std::string("byte ") + std::to_string(pos) + std::string(": MSZIP chunk ") +
+                     std::to_string(chunk);
     if (in.size() - pos < 4) return fail(at + ": truncated chunk header");
     std::uint32_t raw_size = read_u16(in, pos);
     std::uint32_t packed_size = read_u16(in, pos + 2);
@@ -207,15 +213,16 @@ Expected<Source, Error> open_source(std::string bytes, std::string display_name,
                   " is too small for the 'CK' signature and data");
     }
     if (packed_size > in.size() - pos) {
-      return fail(at + std::string(": compressed size ") + std::to_string(packed_size) + " runs past the end (" +
-                  std::to_string(in.size() - pos) + " bytes left)");
+      return fail(at + std::string(": compressed size ") + std::to_string(packed_size) +
+                  " runs past the end (" + std::to_string(in.size() - pos) + " bytes left)");
     }
     if (in[pos] != 'C' || in[pos + 1] != 'K') {
-      return fail(at + std::string(": expected the signature 'CK', found '") + printable(in.substr(pos, 2)) +
-                  "'");
+      return fail(at + std::string(": expected the signature 'CK', found '") +
+                  printable(in.substr(pos, 2)) + "'");
     }
     if (out.size() + raw_size > declared_body) {
-      return fail(at + std::string(": output exceeds the declared size ") + std::to_string(declared_total));
+      return fail(at + std::string(": output exceeds the declared size ") +
+                  std::to_string(declared_total));
     }
     z_stream& z = inflater.z();
     if (inflateReset(&z) != Z_OK) return fail(at + ": zlib reset failed");
@@ -234,16 +241,17 @@ Expected<Source, Error> open_source(std::string bytes, std::string display_name,
     int ret = inflate(&z, Z_FINISH);
     std::size_t produced = raw_size - z.avail_out;
     if (ret != Z_STREAM_END) {
-      std::string why = ret == Z_DATA_ERROR  ? std::string("corrupt deflate data") +
-                                                  (z.msg ? std::string(" (") + z.msg + ")" : "")
-                        : ret == Z_BUF_ERROR ? "deflate stream is truncated or longer than declared"
-                                             : std::string("inflate failed (") + std::to_string(ret) + ")";
-      return fail(at + std::string(": ") + why + std::string(" after ") + std::to_string(produced) + " of " +
-                  std::to_string(raw_size) + " bytes");
+      std::string why =
+          ret == Z_DATA_ERROR
+              ? std::string("corrupt deflate data") + (z.msg ? std::string(" (") + z.msg + ")" : "")
+          : ret == Z_BUF_ERROR ? "deflate stream is truncated or longer than declared"
+                               : std::string("inflate failed (") + std::to_string(ret) + ")";
+      return fail(at + std::string(": ") + why + std::string(" after ") + std::to_string(produced) +
+                  " of " + std::to_string(raw_size) + " bytes");
     }
     if (produced != raw_size) {
-      return fail(at + std::string(": inflates to ") + std::to_string(produced) + " bytes, its header says " +
-                  std::to_string(raw_size));
+      return fail(at + std::string(": inflates to ") + std::to_string(produced) +
+                  " bytes, its header says " + std::to_string(raw_size));
     }
     prev_begin = out_begin;
     pos += packed_size;
@@ -251,7 +259,8 @@ Expected<Source, Error> open_source(std::string bytes, std::string display_name,
   if (chunk == 0) return fail("byte 20: MSZIP data has no chunks");
   if (out.size() != declared_body) {
     return fail("MSZIP chunks decompress to " + std::to_string(out.size() + kHeaderBytes) +
-                std::string(" bytes (header included), the file declares ") + std::to_string(declared_total));
+                std::string(" bytes (header included), the file declares ") +
+                std::to_string(declared_total));
   }
   src.format_.mszip_chunks = chunk;
   src.format_.body_bytes = out.size();

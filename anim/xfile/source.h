@@ -22,10 +22,10 @@ struct FormatInfo {
   int minor_version = 3;
   Encoding encoding = Encoding::text;
   Compression compression = Compression::none;
-  int float_bits = 32;            // 32 or 64: the size of binary FLOAT_LIST elements
-  std::uint64_t file_bytes = 0;   // size of the file as given
-  std::uint64_t body_bytes = 0;   // bytes after the header (after decompression for tzip/bzip)
-  std::size_t mszip_chunks = 0;   // 0 unless compressed
+  int float_bits = 32;           // 32 or 64: the size of binary FLOAT_LIST elements
+  std::uint64_t file_bytes = 0;  // size of the file as given
+  std::uint64_t body_bytes = 0;  // bytes after the header (after decompression for tzip/bzip)
+  std::size_t mszip_chunks = 0;  // 0 unless compressed
 };
 
 // Short names as in the header: "txt", "bin", "tzip", "bzip".

@@ -18,20 +18,28 @@ std::string fmt(double v) {
   return buf;
 }
 
+// The keys of [start, end] re-based to 0. The start gets the sampled value (a step exactly at
+// the start resolves to its later key, which is also where the source goes on from). The end keeps
+// the source's own keys at exactly that time, so that a step there stays a step (the source
+// approaches the earlier key and is sampled at the later one); without such keys it gets the
+// sampled value.
 template <class Key>
 std::vector<Key> slice(std::span<const Key> keys, double start_ticks, double end_ticks,
                        const Key& at_start, const Key& at_end) {
   std::vector<Key> out;
   if (keys.empty()) return out;
   out.push_back(at_start);
+  if (end_ticks <= start_ticks) return out;
+  bool end_key = false;
   for (const Key& k : keys) {
-    if (k.time_ticks > start_ticks && k.time_ticks < end_ticks) {
+    if (k.time_ticks > start_ticks && k.time_ticks <= end_ticks) {
       Key r = k;
-      r.time_ticks = k.time_ticks - start_ticks;
+      r.time_ticks = k.time_ticks == end_ticks ? at_end.time_ticks : k.time_ticks - start_ticks;
+      end_key = end_key || k.time_ticks == end_ticks;
       out.push_back(r);
     }
   }
-  if (end_ticks > start_ticks) out.push_back(at_end);
+  if (!end_key) out.push_back(at_end);
   return out;
 }
 
@@ -49,12 +57,14 @@ Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>, Error> split_anima
     for (const SplitRange& r : ranges) {
       if (r.name.empty()) return unexpected(Error{src_label + ": a range has no name"});
       if (!names.insert(r.name).second) {
-        return unexpected(Error{src_label + std::string(": range name '") + r.name + "' is used twice"});
+        return unexpected(
+            Error{src_label + std::string(": range name '") + r.name + "' is used twice"});
       }
       if (!std::isfinite(r.start_s) || !std::isfinite(r.end_s) || r.start_s < 0 ||
           r.start_s > r.end_s || r.end_s > period_s * (1 + 1e-12)) {
-        return unexpected(Error{src_label + std::string(": range '") + r.name + std::string("' [") + fmt(r.start_s) + ", " +
-                                fmt(r.end_s) + std::string("] s is not within [0, ") + fmt(period_s) +
+        return unexpected(Error{src_label + std::string(": range '") + r.name + std::string("' [") +
+                                fmt(r.start_s) + ", " + fmt(r.end_s) +
+                                std::string("] s is not within [0, ") + fmt(period_s) +
                                 "] s with start <= end"});
       }
     }
@@ -77,10 +87,10 @@ Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>, Error> split_anima
         }
       }
       auto created = KeyframedAnimationSet::create(
-          r.name, tps, source.playback(), std::max<std::size_t>(1, source.animation_count()),
-          kept);
+          r.name, tps, source.playback(), std::max<std::size_t>(1, source.animation_count()), kept);
       if (!created) {
-        return unexpected(Error{src_label + std::string(": set '") + r.name + "' could not be created"});
+        return unexpected(
+            Error{src_label + std::string(": set '") + r.name + "' could not be created"});
       }
       std::shared_ptr<KeyframedAnimationSet> set = std::move(*created);
       for (std::size_t a = 0; a < source.animation_count(); ++a) {
@@ -88,8 +98,9 @@ Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>, Error> split_anima
         // Key times are set-local: sample the source directly, not through its playback wrap.
         source.sample_srt(start_ticks / tps, a, &s0);
         source.sample_srt(end_ticks / tps, a, &s1);
-        std::vector<VectorKey> scale = slice<VectorKey>(
-            source.scale_keys(a), start_ticks, end_ticks, {0.0, s0.scale}, {length_ticks, s1.scale});
+        std::vector<VectorKey> scale =
+            slice<VectorKey>(source.scale_keys(a), start_ticks, end_ticks, {0.0, s0.scale},
+                             {length_ticks, s1.scale});
         std::vector<QuaternionKey> rotation = slice<QuaternionKey>(
             source.rotation_keys(a), start_ticks, end_ticks, {0.0, glm::conjugate(s0.rotation)},
             {length_ticks, glm::conjugate(s1.rotation)});
@@ -114,12 +125,11 @@ Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>, Error> split_anima
 }
 
 Expected<std::size_t, Error> split_model_set(Model& model, std::size_t set_index,
-                                             std::span<const SplitRange> ranges,
-                                             bool keep_source) {
+                                             std::span<const SplitRange> ranges, bool keep_source) {
   if (set_index >= model.animation_sets.size() || !model.animation_sets[set_index]) {
-    return unexpected(Error{model.source_name + std::string(": split: set index ") + std::to_string(set_index) +
-                            std::string(" is out of range (") + std::to_string(model.animation_sets.size()) +
-                            " sets)"});
+    return unexpected(Error{model.source_name + std::string(": split: set index ") +
+                            std::to_string(set_index) + std::string(" is out of range (") +
+                            std::to_string(model.animation_sets.size()) + " sets)"});
   }
   SplitOptions options;
   options.snap_to_ticks = true;

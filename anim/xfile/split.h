@@ -34,7 +34,9 @@ struct SplitOptions {
 // every animation (by name, in order). Per animation and channel that has keys in the source:
 // the keys strictly inside the range, re-based so the range starts at 0, plus exact keys at 0
 // and at end − start sampled from the source (the rotation stored as the conjugate of what
-// sample_srt returns, so that sampling gives it back). A channel empty in the source stays empty.
+// sample_srt returns, so that sampling gives it back); where the source has keys exactly at the
+// end, those are kept instead of the sample, so a step there stays a step. A channel empty in
+// the source stays empty.
 // So for every t in [0, end − start]: new.sample_srt(t) == source.sample_srt(start + t) (to
 // rounding), and the new period is end − start (0 when the source has no keys). Callback keys
 // in [start, end) are kept, re-based. Errors: no ranges, an empty or repeated name, a range

@@ -294,7 +294,9 @@ bool iequals(std::string_view a, std::string_view b) {
   return true;
 }
 
-std::string_view standard_template_text() { return kStandardTemplates; }
+std::string_view standard_template_text() {
+  return kStandardTemplates;
+}
 
 bool is_fixed_standard_template(std::string_view name) {
   static constexpr std::string_view kReplaceable[] = {"Header", "Boolean", "Boolean2d",

@@ -10,7 +10,9 @@ namespace xanim::anim::xfile {
 
 namespace {
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\0'; }
+bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\0';
+}
 
 bool is_punct(char c) {
   switch (c) {
@@ -269,9 +271,8 @@ Token Tokenizer::lex_text() {
       // Tolerate spaces inside the brackets (`< F406B180-… >` in the chapter's listings).
       while (!inner.empty() && is_space(inner.front())) inner.remove_prefix(1);
       while (!inner.empty() && is_space(inner.back())) inner.remove_suffix(1);
-      std::optional<Guid> g = close == std::string_view::npos || close - pos_ > 64
-                                  ? std::nullopt
-                                  : parse_guid(inner);
+      std::optional<Guid> g =
+          close == std::string_view::npos || close - pos_ > 64 ? std::nullopt : parse_guid(inner);
       if (!g) {
         return fail(pos_, "expected a GUID <XXXXXXXX-XXXX-XXXX-XXXX-XXXXXXXXXXXX>, found '" +
                               clip(data_.substr(pos_, 40)) + "'");
@@ -315,14 +316,15 @@ Token Tokenizer::lex_binary() {
   };
   auto need = [&](std::uint64_t bytes, const char* what) {
     if (bytes > n - p) {
-      fail(pos_, std::string("truncated ") + what + std::string(": needs ") + std::to_string(bytes) +
-                     std::string(" bytes, ") + std::to_string(n - p) + " left");
+      fail(pos_, std::string("truncated ") + what + std::string(": needs ") +
+                     std::to_string(bytes) + std::string(" bytes, ") + std::to_string(n - p) +
+                     " left");
       return false;
     }
     return true;
   };
   switch (id) {
-    case 1:  // NAME
+    case 1:    // NAME
     case 2: {  // STRING
       if (!need(4, id == 1 ? "name" : "string")) return error_token();
       std::uint32_t len = u32_at(data_, p);
@@ -384,10 +386,10 @@ Token Tokenizer::lex_binary() {
     case 18:
     case 19:
     case 20: {
-      static const TokenKind kinds[] = {TokenKind::lbrace,   TokenKind::rbrace, TokenKind::lparen,
-                                        TokenKind::rparen,   TokenKind::lbracket,
-                                        TokenKind::rbracket, TokenKind::lt,     TokenKind::gt,
-                                        TokenKind::dot,      TokenKind::comma,  TokenKind::semicolon};
+      static const TokenKind kinds[] = {TokenKind::lbrace, TokenKind::rbrace,   TokenKind::lparen,
+                                        TokenKind::rparen, TokenKind::lbracket, TokenKind::rbracket,
+                                        TokenKind::lt,     TokenKind::gt,       TokenKind::dot,
+                                        TokenKind::comma,  TokenKind::semicolon};
       t.kind = kinds[id - 10];
       pos_ = p;
       return t;
@@ -497,7 +499,8 @@ bool Tokenizer::read_number(NumberKind kind, double& out, std::size_t& offset) {
         double lo = kind == NumberKind::signed_int ? -2147483648.0 : 0.0;
         double hi = kind == NumberKind::signed_int ? 2147483647.0 : 4294967295.0;
         if (v != std::floor(v) || v < lo || v > hi) {
-          set_error(offset, std::string("expected an integer value, found the float ") + std::to_string(v));
+          set_error(offset,
+                    std::string("expected an integer value, found the float ") + std::to_string(v));
           return false;
         }
       }

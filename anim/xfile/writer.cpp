@@ -17,15 +17,37 @@ namespace xanim::anim::xfile {
 namespace {
 
 // Declarations written into every file, in dependency order.
-constexpr std::string_view kDeclared[] = {
-    "Vector",         "Coords2d",         "Matrix4x4",         "ColorRGBA",
-    "ColorRGB",       "IndexedColor",     "TextureFilename",   "Material",
-    "MeshFace",       "MeshTextureCoords", "MeshMaterialList", "MeshNormals",
-    "MeshVertexColors", "Mesh",           "FrameTransformMatrix", "Frame",
-    "FloatKeys",      "TimedFloatKeys",   "AnimationKey",      "AnimationOptions",
-    "Animation",      "AnimationSet",     "AnimTicksPerSecond", "XSkinMeshHeader",
-    "VertexDuplicationIndices", "SkinWeights", "FVFData",      "EffectParamFloats",
-    "EffectParamString", "EffectParamDWord", "EffectInstance"};
+constexpr std::string_view kDeclared[] = {"Vector",
+                                          "Coords2d",
+                                          "Matrix4x4",
+                                          "ColorRGBA",
+                                          "ColorRGB",
+                                          "IndexedColor",
+                                          "TextureFilename",
+                                          "Material",
+                                          "MeshFace",
+                                          "MeshTextureCoords",
+                                          "MeshMaterialList",
+                                          "MeshNormals",
+                                          "MeshVertexColors",
+                                          "Mesh",
+                                          "FrameTransformMatrix",
+                                          "Frame",
+                                          "FloatKeys",
+                                          "TimedFloatKeys",
+                                          "AnimationKey",
+                                          "AnimationOptions",
+                                          "Animation",
+                                          "AnimationSet",
+                                          "AnimTicksPerSecond",
+                                          "XSkinMeshHeader",
+                                          "VertexDuplicationIndices",
+                                          "SkinWeights",
+                                          "FVFData",
+                                          "EffectParamFloats",
+                                          "EffectParamString",
+                                          "EffectParamDWord",
+                                          "EffectInstance"};
 
 std::string_view declaration_of(std::string_view name) {
   std::string_view all = standard_template_text();
@@ -37,7 +59,9 @@ std::string_view declaration_of(std::string_view name) {
   return all.substr(at, end + 3 - at);
 }
 
-bool float_exact(double v) { return static_cast<double>(static_cast<float>(v)) == v; }
+bool float_exact(double v) {
+  return static_cast<double>(static_cast<float>(v)) == v;
+}
 
 class Writer {
  public:
@@ -71,7 +95,8 @@ class Writer {
       if (set->ticks_per_second() != last_tps) {
         if (!whole_u32(set->ticks_per_second()) || set->ticks_per_second() <= 0) {
           error_ = std::string("set '") + std::string(set->name()) + "': ticks per second " +
-                   num(set->ticks_per_second()) + " is not a whole number of ticks (.X stores a DWORD)";
+                   num(set->ticks_per_second()) +
+                   " is not a whole number of ticks (.X stores a DWORD)";
           return fail();
         }
         out_ += std::string("AnimTicksPerSecond {\n ") + uint(set->ticks_per_second()) + ";\n}\n\n";
@@ -100,17 +125,21 @@ class Writer {
     bool ok = !name.empty() && name[0] != '#' && name.find("//") == std::string_view::npos;
     for (char c : name) {
       auto u = static_cast<unsigned char>(c);
-      if (u <= 0x20 || u == 0x7f || std::string_view("{}[]();,<>\"").find(c) != std::string_view::npos) {
+      if (u <= 0x20 || u == 0x7f ||
+          std::string_view("{}[]();,<>\"").find(c) != std::string_view::npos) {
         ok = false;
       }
     }
-    if (!ok) error_ = what + std::string(" name '") + std::string(name) + "' cannot be written in a text .X file";
+    if (!ok)
+      error_ = what + std::string(" name '") + std::string(name) +
+               "' cannot be written in a text .X file";
     return ok;
   }
 
   bool quoted(std::string_view s, const std::string& what, std::string& out) {
     if (s.find('"') != std::string_view::npos) {
-      error_ = what + std::string(" '") + std::string(s) + "' contains '\"', which .X strings cannot hold";
+      error_ = what + std::string(" '") + std::string(s) +
+               "' contains '\"', which .X strings cannot hold";
       return false;
     }
     out += '"';
@@ -220,13 +249,14 @@ class Writer {
       out_ += std::string(" ") + mat.name;
     }
     out_ += " {\n";
-    out_ += p + std::string(" ") + num(mat.face_color.r) + std::string(";") + num(mat.face_color.g) + ";" +
-            num(mat.face_color.b) + std::string(";") + num(mat.face_color.a) + ";;\n";
+    out_ += p + std::string(" ") + num(mat.face_color.r) + std::string(";") +
+            num(mat.face_color.g) + ";" + num(mat.face_color.b) + std::string(";") +
+            num(mat.face_color.a) + ";;\n";
     out_ += p + std::string(" ") + num(mat.power) + ";\n";
-    out_ += p + std::string(" ") + num(mat.specular.x) + std::string(";") + num(mat.specular.y) + ";" +
-            num(mat.specular.z) + ";;\n";
-    out_ += p + std::string(" ") + num(mat.emissive.x) + std::string(";") + num(mat.emissive.y) + ";" +
-            num(mat.emissive.z) + ";;\n";
+    out_ += p + std::string(" ") + num(mat.specular.x) + std::string(";") + num(mat.specular.y) +
+            ";" + num(mat.specular.z) + ";;\n";
+    out_ += p + std::string(" ") + num(mat.emissive.x) + std::string(";") + num(mat.emissive.y) +
+            ";" + num(mat.emissive.z) + ";;\n";
     for (const std::string& t : mat.texture_filenames) {
       out_ += p + " TextureFilename { ";
       if (!quoted(t, "texture filename", out_)) return false;
@@ -357,10 +387,11 @@ class Writer {
     while (leading < mesh.texcoord_sets.size() && mesh.texcoord_sets[leading].dimension == 2 &&
            mesh.texcoord_sets[leading].values.size() == 2 * nv) {
       const TexcoordSet& t = mesh.texcoord_sets[leading];
-      out_ += q + std::string("MeshTextureCoords {\n") + q + std::string(" ") + std::to_string(nv) + ";\n";
+      out_ += q + std::string("MeshTextureCoords {\n") + q + std::string(" ") + std::to_string(nv) +
+              ";\n";
       for (std::size_t i = 0; i < nv; ++i) {
-        out_ += q + std::string(" ") + num(t.values[2 * i]) + std::string(";") + num(t.values[2 * i + 1]) +
-                (i + 1 == nv ? ";;\n" : ";,\n");
+        out_ += q + std::string(" ") + num(t.values[2 * i]) + std::string(";") +
+                num(t.values[2 * i + 1]) + (i + 1 == nv ? ";;\n" : ";,\n");
       }
       if (nv == 0) out_ += q + " ;\n";
       out_ += q + "}\n";
@@ -386,8 +417,9 @@ class Writer {
         fvf |= kCode[t.dimension] << (16 + 2 * s);
         stride += t.dimension;
       }
-      out_ += q + std::string("FVFData {\n") + q + std::string(" ") + std::to_string(fvf) + std::string(";\n") + q + " " +
-              std::to_string(stride * nv) + std::string(";\n") + q + " ";
+      out_ += q + std::string("FVFData {\n") + q + std::string(" ") + std::to_string(fvf) +
+              std::string(";\n") + q + " " + std::to_string(stride * nv) + std::string(";\n") + q +
+              " ";
       bool first = true;
       for (std::size_t i = 0; i < nv; ++i) {
         for (std::size_t s = 0; s < extra; ++s) {
@@ -403,18 +435,20 @@ class Writer {
       out_ += std::string(";\n") + q + "}\n";
     }
     if (!mesh.vertex_colors.empty()) {
-      out_ += q + std::string("MeshVertexColors {\n") + q + std::string(" ") + std::to_string(mesh.vertex_colors.size()) +
-              ";\n";
+      out_ += q + std::string("MeshVertexColors {\n") + q + std::string(" ") +
+              std::to_string(mesh.vertex_colors.size()) + ";\n";
       for (std::size_t i = 0; i < mesh.vertex_colors.size(); ++i) {
         const Vec4& c = mesh.vertex_colors[i];
-        out_ += q + std::string(" ") + std::to_string(i) + std::string(";") + num(c.r) + std::string(";") + num(c.g) + std::string(";") + num(c.b) +
-                std::string(";") + num(c.a) + (i + 1 == mesh.vertex_colors.size() ? ";;;\n" : ";;,\n");
+        out_ += q + std::string(" ") + std::to_string(i) + std::string(";") + num(c.r) +
+                std::string(";") + num(c.g) + std::string(";") + num(c.b) + std::string(";") +
+                num(c.a) + (i + 1 == mesh.vertex_colors.size() ? ";;;\n" : ";;,\n");
       }
       out_ += q + "}\n";
     }
     if (!mesh.materials.empty() || !mesh.face_materials.empty()) {
-      out_ += q + std::string("MeshMaterialList {\n") + q + std::string(" ") + std::to_string(mesh.materials.size()) +
-              std::string(";\n") + q + std::string(" ") + std::to_string(mesh.face_materials.size()) + std::string(";\n") + q + " ";
+      out_ += q + std::string("MeshMaterialList {\n") + q + std::string(" ") +
+              std::to_string(mesh.materials.size()) + std::string(";\n") + q + std::string(" ") +
+              std::to_string(mesh.face_materials.size()) + std::string(";\n") + q + " ";
       for (std::size_t i = 0; i < mesh.face_materials.size(); ++i) {
         out_ += i ? "," : "";
         out_ += std::to_string(mesh.face_materials[i]);
@@ -422,7 +456,8 @@ class Writer {
       out_ += ";\n";
       for (std::size_t mi : mesh.materials) {
         if (mi >= m_.materials.size()) {
-          error_ = what + std::string(" uses material ") + std::to_string(mi) + ", which the model lacks";
+          error_ = what + std::string(" uses material ") + std::to_string(mi) +
+                   ", which the model lacks";
           return false;
         }
         if (top_level_[mi]) {
@@ -435,9 +470,9 @@ class Writer {
     }
     if (mesh.skin_header) {
       out_ += q + std::string("XSkinMeshHeader {\n") + q + " " +
-              std::to_string(mesh.skin_header->max_weights_per_vertex) + std::string(";\n") + q + " " +
-              std::to_string(mesh.skin_header->max_weights_per_face) + std::string(";\n") + q + " " +
-              std::to_string(mesh.skin_header->bones) + std::string(";\n") + q + "}\n";
+              std::to_string(mesh.skin_header->max_weights_per_vertex) + std::string(";\n") + q +
+              " " + std::to_string(mesh.skin_header->max_weights_per_face) + std::string(";\n") +
+              q + " " + std::to_string(mesh.skin_header->bones) + std::string(";\n") + q + "}\n";
     }
     for (const SkinWeights& w : mesh.skin) {
       if (w.weights.size() != w.vertices.size()) {
@@ -448,7 +483,8 @@ class Writer {
       }
       out_ += q + std::string("SkinWeights {\n") + q + " ";
       if (!quoted(w.bone_name, "bone name", out_)) return false;
-      out_ += std::string(";\n") + q + std::string(" ") + std::to_string(w.vertices.size()) + std::string(";\n") + q + " ";
+      out_ += std::string(";\n") + q + std::string(" ") + std::to_string(w.vertices.size()) +
+              std::string(";\n") + q + " ";
       for (std::size_t i = 0; i < w.vertices.size(); ++i) {
         out_ += i ? "," : "";
         out_ += std::to_string(w.vertices[i]);
@@ -512,11 +548,12 @@ class Writer {
         out_ += std::string("  { ") + std::string(name) + " }\n";
       }
       auto vec = [this](const VectorKey& k) {
-        return std::string("3;") + num(k.value.x) + std::string(",") + num(k.value.y) + std::string(",") + num(k.value.z);
+        return std::string("3;") + num(k.value.x) + std::string(",") + num(k.value.y) +
+               std::string(",") + num(k.value.z);
       };
       auto quat = [this](const QuaternionKey& k) {
-        return std::string("4;") + num(k.value.w) + std::string(",") + num(k.value.x) + std::string(",") + num(k.value.y) + "," +
-               num(k.value.z);
+        return std::string("4;") + num(k.value.w) + std::string(",") + num(k.value.x) +
+               std::string(",") + num(k.value.y) + "," + num(k.value.z);
       };
       if (!write_keys(1, set.scale_keys(a), vec, what)) return false;
       if (!write_keys(0, set.rotation_keys(a), quat, what)) return false;

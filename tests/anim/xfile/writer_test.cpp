@@ -1,0 +1,182 @@
+// SPDX-License-Identifier: MIT
+#include "anim/xfile/writer.h"
+
+#include "anim/xfile/loader.h"
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+
+namespace xanim::anim::xfile {
+namespace {
+
+using test::corpus_dir;
+using test::fixture;
+
+std::string write_error(const Model& m) {
+  auto t = write_text(m);
+  return t ? std::string("(written)") : t.error().message;
+}
+
+// Load → save → load gives identical hierarchy, meshes and keys.
+void expect_round_trip(const Model& a) {
+  auto text = write_text(a);
+  ASSERT_TRUE(text) << text.error().message;
+  auto b = load_memory(*text, "saved.x");
+  ASSERT_TRUE(b) << b.error().message << "\n" << text->substr(0, 2000);
+  ASSERT_EQ(a.hierarchy.size(), b->hierarchy.size());
+  for (std::size_t f = 0; f < a.hierarchy.size(); ++f) {
+    EXPECT_EQ(a.hierarchy.name(f), b->hierarchy.name(f));
+    EXPECT_EQ(a.hierarchy.parent(f), b->hierarchy.parent(f));
+    EXPECT_EQ(a.hierarchy.parent_from_local(f), b->hierarchy.parent_from_local(f)) << f;
+    EXPECT_EQ(
+        std::vector<MeshHandle>(a.hierarchy.meshes(f).begin(), a.hierarchy.meshes(f).end()),
+        std::vector<MeshHandle>(b->hierarchy.meshes(f).begin(), b->hierarchy.meshes(f).end()));
+  }
+  EXPECT_EQ(a.top_level_frame, b->top_level_frame);
+  ASSERT_EQ(a.meshes.size(), b->meshes.size());
+  for (std::size_t i = 0; i < a.meshes.size(); ++i) {
+    const Mesh& x = a.meshes[i];
+    const Mesh& y = b->meshes[i];
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.frame, y.frame);
+    EXPECT_EQ(x.outside_frames, y.outside_frames);
+    EXPECT_EQ(x.positions, y.positions);
+    EXPECT_EQ(x.faces, y.faces);
+    EXPECT_EQ(x.triangles, y.triangles);
+    EXPECT_EQ(x.normals, y.normals);
+    EXPECT_EQ(x.normal_faces, y.normal_faces);
+    EXPECT_EQ(x.texcoord_sets, y.texcoord_sets);
+    EXPECT_EQ(x.vertex_colors, y.vertex_colors);
+    EXPECT_EQ(x.face_materials, y.face_materials);
+    EXPECT_EQ(x.skin, y.skin);
+    EXPECT_EQ(x.skin_header, y.skin_header);
+    EXPECT_EQ(x.duplication_indices, y.duplication_indices);
+    ASSERT_EQ(x.materials.size(), y.materials.size());
+    for (std::size_t k = 0; k < x.materials.size(); ++k) {
+      EXPECT_EQ(a.materials[x.materials[k]], b->materials[y.materials[k]]);
+    }
+  }
+  ASSERT_EQ(a.animation_sets.size(), b->animation_sets.size());
+  for (std::size_t s = 0; s < a.animation_sets.size(); ++s) {
+    const KeyframedAnimationSet& p = *a.animation_sets[s];
+    const KeyframedAnimationSet& q = *b->animation_sets[s];
+    EXPECT_EQ(p.name(), q.name());
+    EXPECT_EQ(p.ticks_per_second(), q.ticks_per_second());
+    EXPECT_EQ(p.period_ticks(), q.period_ticks());
+    ASSERT_EQ(p.animation_count(), q.animation_count());
+    for (std::size_t i = 0; i < p.animation_count(); ++i) {
+      std::string_view n1, n2;
+      p.animation_name(i, &n1);
+      q.animation_name(i, &n2);
+      EXPECT_EQ(n1, n2);
+      auto same = [](auto l, auto r) {
+        ASSERT_EQ(l.size(), r.size());
+        for (std::size_t k = 0; k < l.size(); ++k) {
+          EXPECT_EQ(l[k].time_ticks, r[k].time_ticks);
+          EXPECT_EQ(l[k].value, r[k].value);
+        }
+      };
+      same(p.scale_keys(i), q.scale_keys(i));
+      same(p.rotation_keys(i), q.rotation_keys(i));
+      same(p.translation_keys(i), q.translation_keys(i));
+    }
+  }
+}
+
+TEST(WriterTest, UnwritableNamesAreErrors) {
+  auto m = test::load_text("Frame F {}");
+  ASSERT_TRUE(m);
+  FrameHierarchyBuilder b;
+  b.add_frame(kNoFrame, "has space", Mat4(1.0));
+  m->hierarchy = std::move(*b.build());
+  EXPECT_NE(write_error(*m).find("frame name 'has space' cannot be written"), std::string::npos);
+  FrameHierarchyBuilder b2;
+  b2.add_frame(kNoFrame, "brace{", Mat4(1.0));
+  m->hierarchy = std::move(*b2.build());
+  EXPECT_NE(write_error(*m).find("cannot be written"), std::string::npos);
+}
+
+TEST(WriterTest, QuoteInAStringIsAnError) {
+  auto m = load_file(fixture("meshes.x"));
+  ASSERT_TRUE(m) << m.error().message;
+  m->materials[0].texture_filenames[0] = "a\"b.png";
+  EXPECT_NE(write_error(*m).find("contains '\"'"), std::string::npos);
+}
+
+TEST(WriterTest, FractionalKeyTimesAndTicksAreErrors) {
+  auto set = KeyframedAnimationSet::create("S", 30, Playback::loop, 1);
+  ASSERT_TRUE(set);
+  VectorKey k{2.5, Vec3(1, 2, 3)};
+  ASSERT_EQ((*set)->register_animation_srt_keys("F", {}, {}, std::span<const VectorKey>(&k, 1)),
+            Status::ok);
+  Model m;
+  m.animation_sets.push_back(*set);
+  EXPECT_NE(write_error(m).find("key time 2.5 is not a whole number"), std::string::npos)
+      << write_error(m);
+  auto odd = KeyframedAnimationSet::create("S", 29.97, Playback::loop, 1);
+  Model m2;
+  m2.animation_sets.push_back(*odd);
+  EXPECT_NE(write_error(m2).find("ticks per second 29.97"), std::string::npos);
+}
+
+TEST(WriterTest, MeshesFixtureRoundTrips) {
+  auto m = load_file(fixture("meshes.x"));
+  ASSERT_TRUE(m) << m.error().message;
+  expect_round_trip(*m);
+  auto text = write_text(*m);
+  ASSERT_TRUE(text);
+  EXPECT_TRUE(text->starts_with("xof 0303txt 0032\n"));
+  EXPECT_NE(text->find("\"tex\\\\shared.png\""), std::string::npos);  // backslash doubled
+  EXPECT_NE(text->find("{ Shared }"), std::string::npos);
+}
+
+TEST(WriterTest, AnimatedFixtureRoundTripsAtSixtyFourBits) {
+  // Decomposed matrix keys are not all floats: the writer switches to 64-bit text.
+  auto m = load_file(fixture("animated.x"));
+  ASSERT_TRUE(m) << m.error().message;
+  auto text32 = write_text(*m);
+  ASSERT_TRUE(text32);
+  EXPECT_TRUE(text32->starts_with("xof 0303txt 0032\n"));  // every value is still a float
+  expect_round_trip(*m);
+  VectorKey k;
+  ASSERT_EQ(m->animation_sets[0]->get_translation_key(0, 1, &k), Status::ok);
+  k.value.x = 0.1;  // not a float
+  ASSERT_EQ(m->animation_sets[0]->set_translation_key(0, 1, k), Status::ok);
+  auto text = write_text(*m);
+  ASSERT_TRUE(text);
+  EXPECT_TRUE(text->starts_with("xof 0303txt 0064\n"));
+  expect_round_trip(*m);
+}
+
+TEST(WriterTest, SaveToFile) {
+  auto m = load_file(fixture("meshes.x"));
+  ASSERT_TRUE(m);
+  auto path = std::filesystem::temp_directory_path() / "xanim_writer_test_save.x";
+  auto n = save_text_file(*m, path);
+  ASSERT_TRUE(n) << n.error().message;
+  EXPECT_EQ(*n, std::filesystem::file_size(path));
+  auto back = load_file(path);
+  EXPECT_TRUE(back) << back.error().message;
+  std::filesystem::remove(path);
+  auto bad = save_text_file(*m, "/nonexistent/dir/out.x");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("cannot open for writing"), std::string::npos);
+}
+
+TEST(WriterTest, CorpusFilesRoundTrip) {
+  XANIM_REQUIRE_CORPUS();
+  for (const char* file :
+       {"assimp/BCN_Epileptic.X", "assimp/Testwuson.X", "assimp/anim_test.x",
+        "assimp/test_cube_binary.x", "assimp/kwxport_test_cubewithvcolors.x", "assimp/test.x",
+        "dxsdk/tiny.x", "dxsdk/ball.x", "dxsdk/Dwarf.x", "dxsdk/tiger.x", "dxsdk/alley_skybox.x",
+        "dxsdk/rock.x", "dxsdk/quadlow.x", "dxsdk/cube_on_plane.x",
+        "assimp/fromtruespace_bin32.x"}) {
+    SCOPED_TRACE(file);
+    auto m = load_file(corpus_dir() / file);
+    ASSERT_TRUE(m) << m.error().message;
+    expect_round_trip(*m);
+  }
+}
+
+}  // namespace
+}  // namespace xanim::anim::xfile
