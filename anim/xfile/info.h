@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 //
 // The `xanim info` report: what a loaded .X file holds, as a struct and as JSON. The JSON schema
-// (stable; fields are only ever added) is documented in anim/xfile/INFO-JSON.md.
+// (stable; fields are only ever added) is documented in anim/xfile/INFO-JSON.md, with
+// tiny.x as the example.
 #pragma once
 
 #include "anim/expected.h"

@@ -445,3 +445,21 @@ TEST(LoaderTest, TzipFileLoadsLikeItsTextTwin) {
 
 }  // namespace
 }  // namespace xanim::anim::xfile
+
+namespace xanim::anim::xfile {
+namespace {
+
+TEST(LoaderTest, MaterialReferenceByGuid) {
+  auto m = test::load_text(R"(
+Material Red { <12345678-1234-1234-1234-123456789ABC> 1;0;0;1;; 0; 0;0;0;; 0;0;0;; }
+Material Blue { 0;0;1;1;; 0; 0;0;0;; 0;0;0;; }
+Mesh { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;;
+  MeshMaterialList { 1; 1; 0;; { <12345678-1234-1234-1234-123456789abc> } } }
+)");
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_EQ(m->meshes[0].materials.size(), 1u);
+  EXPECT_EQ(m->materials[m->meshes[0].materials[0]].name, "Red");
+}
+
+}  // namespace
+}  // namespace xanim::anim::xfile

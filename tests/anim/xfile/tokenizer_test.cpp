@@ -75,7 +75,9 @@ TEST(TokenizerTest, UnknownBinaryTokenIsAnError) {
 }
 
 TEST(TokenizerTest, TruncatedBinaryTokensAreErrors) {
-  for (std::string tail : {std::string("\x01\x00\x05\x00\x00\x00ab", 8),  // name of 5, 2 given
+  for (std::string tail : {std::string("\x01\x00\x05\x00\x00\x00"
+                                       "ab",
+                                       8),  // name of 5, 2 given
                            std::string("\x06\x00\x03\x00\x00\x00\x01\x00", 8),  // int list
                            std::string("\x05\x00\x01\x02", 4),                  // GUID
                            std::string("\x07", 1)}) {                           // half an id
