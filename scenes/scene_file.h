@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: MIT
+//
+// Scene files (SCENE-AND-TIMELINE.md): JSON with comments that scripts what the chapter's
+// application code does by hand — which sets go on which tracks, the mixer, the sequencer's
+// events, callback keys — and how the result is filmed. Parsing checks every field's name and
+// type; errors name the file, line, column and field ("scene.json:12:5: events[3].duration:
+// expected a number ≥ 0"). What can only be checked against the model (set names, capacities) is
+// checked by prepare_scene (scene_setup.h), with the same kind of message.
+#pragma once
+
+#include "anim/animation_set.h"
+#include "anim/controller.h"
+#include "anim/expected.h"
+#include "anim/math.h"
+#include "scenes/json.h"
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace xanim::scenes {
+
+// "sets": { "<name>": { "playback": …, "from": …, "start_s": …, "end_s": … } }
+struct SetSpec {
+  std::string name;
+  SourcePos pos;
+  std::string field;  // "sets.<name>", for messages
+  std::optional<anim::Playback> playback;
+  // A split (Lab 10.2): the range [start_s, end_s] of set `from` becomes this set.
+  std::optional<std::string> from;
+  double start_s = 0.0;
+  double end_s = 0.0;
+};
+
+// "callbacks": { "<set>": [ { "time_s": … | "ticks": …, "label": … } ] }
+struct CallbackSpec {
+  std::string set;
+  SourcePos pos;
+  std::string field;  // "callbacks.<set>[i]"
+  double time = 0.0;
+  bool in_ticks = false;  // `time` is ticks ("ticks") rather than seconds ("time_s")
+  std::string label;
+};
+
+// "tracks": [ { "track": …, "set": …, "enable": …, "weight": …, "speed": …, "position": …,
+//               "priority": "low" | "high" } ]
+struct TrackSpec {
+  std::size_t track = 0;
+  SourcePos pos;
+  std::string field;               // "tracks[i]"
+  std::optional<std::string> set;  // null in the file: no set
+  bool set_given = false;
+  std::optional<bool> enable;
+  std::optional<double> weight;
+  std::optional<double> speed;
+  std::optional<double> position_s;
+  std::optional<anim::Priority> priority;
+};
+
+// "events": [ { "type": "enable" | "position" | "speed" | "weight" | "priority_blend", … } ]
+struct EventSpec {
+  anim::EventType type = anim::EventType::track_enable;
+  SourcePos pos;
+  std::string field;  // "events[i]"
+  std::size_t track = 0;
+  double value = 0.0;  // speed, weight, position or blend
+  bool enable = false;
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  anim::Transition transition = anim::Transition::linear;
+};
+
+struct ControllerSpec {
+  SourcePos pos;
+  std::optional<std::size_t> max_tracks, max_events, max_sets, max_outputs;
+  std::optional<double> priority_blend;
+};
+
+struct TimelineSpec {
+  double fps = 30.0;
+  double start_s = 0.0;
+  // "frames": "A-B" (inclusive) or a count N (frames 0 … N−1).
+  std::optional<long> first_frame, last_frame;
+};
+
+// "camera": the render command's camera flags.
+struct CameraSpec {
+  std::optional<double> turntable_deg;
+  std::optional<double> elevation_deg;
+  std::optional<double> fov_deg;
+  std::optional<anim::Vec3> from, to, up;
+};
+
+// "render": the render command's output and quality flags.
+struct RenderSpec {
+  std::optional<int> width, height;
+  std::optional<int> spp;
+  std::optional<int> threads;
+  std::optional<std::string> out;  // relative to the scene file's folder
+  std::optional<bool> aovs;
+  std::optional<bool> png;
+  std::optional<std::string> preview;  // relative to the scene file's folder
+  std::optional<bool> ground;
+};
+
+struct SceneSpec {
+  std::filesystem::path file;      // the scene file, as given
+  std::filesystem::path base_dir;  // relative paths in the file resolve against this
+  std::filesystem::path model;     // resolved against the scene file's folder
+  SourcePos model_pos;
+  std::optional<double> ticks_per_second;
+  ControllerSpec controller;
+  bool has_controller = false;
+  std::vector<SetSpec> sets;
+  std::vector<CallbackSpec> callbacks;
+  std::optional<std::vector<TrackSpec>> tracks;
+  std::vector<EventSpec> events;
+  std::optional<double> reset_time_at_s;
+  TimelineSpec timeline;
+  CameraSpec camera;
+  RenderSpec render;
+};
+
+// Parses scene text. `name` stands for the file in messages; relative paths resolve against
+// `base_dir`.
+anim::Expected<SceneSpec, anim::Error> parse_scene(std::string_view text, std::string_view name,
+                                                   const std::filesystem::path& base_dir);
+
+// Reads and parses a scene file.
+anim::Expected<SceneSpec, anim::Error> load_scene_file(const std::filesystem::path& path);
+
+// "<file>:<line>:<column>: <field>: <what>", the form every scene error takes.
+std::string scene_error(const SceneSpec& spec, SourcePos pos, std::string_view field,
+                        std::string_view what);
+
+}  // namespace xanim::scenes

@@ -1,0 +1,295 @@
+// SPDX-License-Identifier: MIT
+#include "scenes/scene_setup.h"
+
+#include "anim/xfile/loader.h"
+#include "anim/xfile/split.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace xanim::scenes {
+
+namespace {
+
+using anim::KeyframedAnimationSet;
+using SetPtr = std::shared_ptr<KeyframedAnimationSet>;
+
+std::string set_names(const std::vector<SetPtr>& sets) {
+  std::string out;
+  // Appends only: g++ 12 warns falsely (-Wrestrict) on some `"literal" + std::string` forms.
+  for (const auto& s : sets) {
+    if (!out.empty()) out.append(", ");
+    if (s->name().empty()) {
+      out.append("(unnamed)");
+    } else {
+      out.append("\"").append(s->name()).append("\"");
+    }
+  }
+  return out.empty() ? "no animation sets" : out;
+}
+
+SetPtr* find_set(std::vector<SetPtr>& sets, std::string_view name) {
+  for (auto& s : sets) {
+    if (s->name() == name) return &s;
+  }
+  return nullptr;
+}
+
+// The longest period of the sets on enabled tracks: the default length of a timeline.
+double longest_enabled_period(const anim::AnimationController& c) {
+  double longest = 0.0;
+  for (std::size_t t = 0; t < c.maxima().tracks; ++t) {
+    anim::TrackDesc d;
+    auto set = c.track_animation_set(t);
+    if (set && c.get_track_desc(t, &d) == anim::Status::ok && d.enable) {
+      longest = std::max(longest, set->period_s());
+    }
+  }
+  return longest;
+}
+
+// Builds the controller of SEMANTICS 5.2 with the given maxima (the loaded controller cloned to
+// them): every named frame an output (matrix into the hierarchy, S/R/T into `outputs`), the sets
+// in order, the last file set on track 0, enabled.
+anim::Expected<std::unique_ptr<anim::AnimationController>, std::string> build_controller(
+    anim::xfile::Model& model, std::deque<OutputSrt>& outputs, const std::vector<SetPtr>& sets,
+    std::size_t file_set_count, anim::ControllerMaxima maxima) {
+  auto created = anim::AnimationController::create(maxima);
+  if (!created) return anim::unexpected(std::string("the controller maxima must all be > 0"));
+  auto c = std::move(*created);
+  anim::FrameHierarchy& h = model.hierarchy;
+  for (std::size_t f = 0; f < h.size(); ++f) {
+    if (h.name(f).empty() || h.find(h.name(f)) != f) continue;  // unnamed, or a duplicate name
+    OutputSrt& o = outputs.emplace_back();
+    o.name = std::string(h.name(f));
+    o.frame = f;
+    o.srt = anim::srt_from_matrix(h.parent_from_local(f));
+    const anim::Status s = c->register_output(
+        o.name, {&h.parent_from_local(f), &o.srt.scale, &o.srt.rotation, &o.srt.translation});
+    if (s != anim::Status::ok) {
+      outputs.pop_back();
+      return anim::unexpected("the model has more named frames than max_outputs (" +
+                              std::to_string(maxima.outputs) + ")");
+    }
+  }
+  for (const auto& s : sets) {
+    if (c->register_animation_set(s) != anim::Status::ok) {
+      return anim::unexpected("the model and the scene have " + std::to_string(sets.size()) +
+                              " animation sets, more than max_sets (" +
+                              std::to_string(maxima.sets) + ")");
+    }
+  }
+  if (file_set_count > 0) {
+    c->set_track_animation_set(0, sets[file_set_count - 1]);
+    c->set_track_enable(0, true);
+  }
+  return c;
+}
+
+}  // namespace
+
+SetPtr copy_set(const KeyframedAnimationSet& source, double ticks_per_second,
+                std::span<const anim::CallbackKey> extra) {
+  std::vector<anim::CallbackKey> keys(source.callback_key_count());
+  source.get_callback_keys(keys);
+  keys.insert(keys.end(), extra.begin(), extra.end());
+  auto created =
+      KeyframedAnimationSet::create(std::string(source.name()), ticks_per_second, source.playback(),
+                                    std::max<std::size_t>(1, source.animation_count()), keys);
+  if (!created) return nullptr;
+  SetPtr copy = std::move(*created);
+  for (std::size_t a = 0; a < source.animation_count(); ++a) {
+    std::string_view name;
+    source.animation_name(a, &name);
+    copy->register_animation_srt_keys(name, source.scale_keys(a), source.rotation_keys(a),
+                                      source.translation_keys(a));
+  }
+  return copy;
+}
+
+anim::Expected<PreparedScene, anim::Error> prepare_scene(SceneSpec spec,
+                                                         const SceneOverrides& overrides) {
+  PreparedScene out;
+  auto fail = [&](SourcePos pos, std::string_view field, std::string_view what) {
+    return anim::unexpected(anim::Error{scene_error(spec, pos, field, what)});
+  };
+
+  anim::xfile::LoadOptions load;
+  load.ticks_per_second = overrides.ticks_per_second;
+  auto loaded = anim::xfile::load_file(spec.model, load);
+  if (!loaded) {
+    if (spec.file == spec.model) return anim::unexpected(loaded.error());  // no scene file
+    return fail(spec.model_pos, "model", loaded.error().message);
+  }
+  anim::xfile::Model model = std::move(*loaded);
+  model.controller.reset();  // replaced by the scene's below
+
+  std::vector<SetPtr> sets = model.animation_sets;
+  const std::size_t file_sets = sets.size();
+
+  // "ticks_per_second": only where the file gave none (SCENE-AND-TIMELINE.md).
+  if (spec.ticks_per_second && !overrides.ticks_per_second) {
+    for (std::size_t i = 0; i < file_sets; ++i) {
+      if (model.animation_set_sources[i].ticks_per_second_defaulted) {
+        sets[i] = copy_set(*sets[i], *spec.ticks_per_second, {});
+      }
+    }
+  }
+
+  // Splits (Lab 10.2), then playback types, in file order.
+  for (const SetSpec& s : spec.sets) {
+    if (!s.from) continue;
+    SetPtr* source = find_set(sets, *s.from);
+    if (source == nullptr) {
+      return fail(s.pos, s.field + ".from",
+                  "no animation set named \"" + *s.from +
+                      "\" to split (the model has: " + set_names(sets) + ")");
+    }
+    if (find_set(sets, s.name) != nullptr) {
+      return fail(s.pos, s.field, "a set named \"" + s.name + "\" exists already");
+    }
+    const anim::xfile::SplitRange range{s.name, s.start_s, s.end_s};
+    auto split = anim::xfile::split_animation_set(**source, {&range, 1});
+    if (!split) return fail(s.pos, s.field, split.error().message);
+    sets.push_back((*split)[0]);
+  }
+  for (const SetSpec& s : spec.sets) {
+    SetPtr* set = find_set(sets, s.name);
+    if (set == nullptr) {
+      return fail(
+          s.pos, s.field,
+          "no animation set named \"" + s.name + "\" (the model has: " + set_names(sets) + ")");
+    }
+    if (s.playback) (*set)->set_playback(*s.playback);
+  }
+
+  // Callback keys: each set that gets some is rebuilt with its own keys plus the scene's.
+  std::map<std::string, std::vector<anim::CallbackKey>> extra;
+  for (const CallbackSpec& c : spec.callbacks) {
+    SetPtr* set = find_set(sets, c.set);
+    if (set == nullptr) {
+      return fail(
+          c.pos, c.field,
+          "no animation set named \"" + c.set + "\" (the model has: " + set_names(sets) + ")");
+    }
+    out.labels.push_back({c.set, c.label});
+    const double ticks = c.in_ticks ? c.time : c.time * (*set)->ticks_per_second();
+    extra[c.set].push_back({ticks, &out.labels.back()});
+  }
+  for (auto& [name, keys] : extra) {
+    SetPtr* set = find_set(sets, name);
+    *set = copy_set(**set, (*set)->ticks_per_second(), keys);
+  }
+
+  // The controller: the loaded one (SEMANTICS 5.2) cloned to the scene's maxima.
+  const std::size_t named = model.hierarchy.named_count();
+  anim::ControllerMaxima maxima;
+  maxima.outputs = spec.controller.max_outputs.value_or(std::max<std::size_t>(1, named));
+  maxima.sets = spec.controller.max_sets.value_or(std::max<std::size_t>(1, sets.size()));
+  maxima.tracks = spec.controller.max_tracks.value_or(2);
+  maxima.events = spec.controller.max_events.value_or(30);
+  auto built = build_controller(model, out.outputs, sets, file_sets, maxima);
+  if (!built) return fail(spec.controller.pos, "controller", built.error());
+  model.controller = std::move(*built);
+  model.animation_sets = sets;
+  anim::AnimationController& c = *model.controller;
+  if (spec.controller.priority_blend) c.set_priority_blend(*spec.controller.priority_blend);
+
+  if (spec.tracks) {
+    // Every track starts from SEMANTICS 3.1's defaults before the scene's are applied.
+    for (std::size_t t = 0; t < maxima.tracks; ++t) {
+      c.set_track_animation_set(t, nullptr);
+      c.set_track_desc(t, anim::TrackDesc{});
+    }
+    for (const TrackSpec& t : *spec.tracks) {
+      if (t.track >= maxima.tracks) {
+        return fail(t.pos, t.field + ".track",
+                    "track " + std::to_string(t.track) + " does not exist: the controller has " +
+                        std::to_string(maxima.tracks) + " tracks (raise controller.max_tracks)");
+      }
+      if (t.set) {
+        SetPtr* set = find_set(sets, *t.set);
+        if (set == nullptr) {
+          return fail(
+              t.pos, t.field + ".set",
+              "no animation set named \"" + *t.set + "\" (the model has: " + set_names(sets) + ")");
+        }
+        c.set_track_animation_set(t.track, *set);
+      }
+      anim::TrackDesc d;
+      c.get_track_desc(t.track, &d);
+      if (t.enable) d.enable = *t.enable;
+      if (t.weight) d.weight = *t.weight;
+      if (t.speed) d.speed = *t.speed;
+      if (t.position_s) d.position_s = *t.position_s;
+      if (t.priority) d.priority = *t.priority;
+      if (c.set_track_desc(t.track, d) != anim::Status::ok) {
+        return fail(t.pos, t.field, "invalid track values");
+      }
+    }
+  }
+
+  for (const EventSpec& e : spec.events) {
+    if (e.type != anim::EventType::priority_blend && e.track >= maxima.tracks) {
+      return fail(e.pos, e.field + ".track",
+                  "track " + std::to_string(e.track) + " does not exist: the controller has " +
+                      std::to_string(maxima.tracks) + " tracks (raise controller.max_tracks)");
+    }
+    anim::EventHandle h = anim::kNullEvent;
+    switch (e.type) {
+      case anim::EventType::track_enable:
+        h = c.key_track_enable(e.track, e.enable, e.start_s);
+        break;
+      case anim::EventType::track_position:
+        h = c.key_track_position(e.track, e.value, e.start_s);
+        break;
+      case anim::EventType::track_speed:
+        h = c.key_track_speed(e.track, e.value, e.start_s, e.duration_s, e.transition);
+        break;
+      case anim::EventType::track_weight:
+        h = c.key_track_weight(e.track, e.value, e.start_s, e.duration_s, e.transition);
+        break;
+      case anim::EventType::priority_blend:
+        h = c.key_priority_blend(e.value, e.start_s, e.duration_s, e.transition);
+        break;
+    }
+    if (h == anim::kNullEvent) {
+      if (c.event_count() >= maxima.events) {
+        return fail(e.pos, e.field,
+                    "over the controller's event capacity: it holds " +
+                        std::to_string(maxima.events) + " events (raise controller.max_events)");
+      }
+      return fail(e.pos, e.field, "the controller refused this event");
+    }
+  }
+
+  out.loop.fps = overrides.fps.value_or(spec.timeline.fps);
+  out.loop.start_s = spec.timeline.start_s;
+  out.loop.reset_time_at_s = spec.reset_time_at_s;
+  if (auto bad = validate(out.loop)) return fail({}, "timeline", *bad);
+  out.first_frame = overrides.first_frame.value_or(spec.timeline.first_frame.value_or(0));
+  if (overrides.last_frame || spec.timeline.last_frame) {
+    out.last_frame = overrides.last_frame.value_or(spec.timeline.last_frame.value_or(0));
+  } else {
+    // No range given: one period of the longest set playing, frame 0 to the frame at its end.
+    out.last_frame = static_cast<long>(std::ceil(longest_enabled_period(c) * out.loop.fps));
+  }
+  if (out.last_frame < out.first_frame) {
+    return fail({}, "timeline.frames", "the last frame comes before the first");
+  }
+  out.model = std::move(model);
+  out.spec = std::move(spec);
+  return out;
+}
+
+anim::Expected<PreparedScene, anim::Error> prepare_model(const std::filesystem::path& model,
+                                                         const SceneOverrides& overrides) {
+  SceneSpec spec;
+  spec.file = model;
+  spec.base_dir = model.parent_path();
+  spec.model = model;
+  return prepare_scene(std::move(spec), overrides);
+}
+
+}  // namespace xanim::scenes

@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: MIT
+//
+// From a scene spec to a playing controller: loads the model, applies the ticks override,
+// splits, playback types and callback keys to its sets, builds the controller (SEMANTICS 5.2
+// with the scene's maxima), sets up the tracks and keys the sequencer's events in file order.
+#pragma once
+
+#include "anim/controller.h"
+#include "anim/expected.h"
+#include "anim/keyframed_set.h"
+#include "anim/xfile/model.h"
+#include "scenes/frame_loop.h"
+#include "scenes/scene_file.h"
+
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace xanim::scenes {
+
+// What a scene's callback key carries: its payload points at one of these.
+struct CallbackLabel {
+  std::string set;
+  std::string label;
+};
+
+// A mixed output as the mixer wrote it (S, R, T; R as GetSRT returns it, SEMANTICS 1.5).
+struct OutputSrt {
+  std::string name;
+  std::size_t frame = 0;  // the hierarchy frame it drives
+  anim::Srt srt;
+};
+
+struct PreparedScene {
+  SceneSpec spec;
+  anim::xfile::Model model;  // model.controller is the scene's controller (writes the hierarchy)
+  // Labels of the scene's callback keys (stable addresses: payloads point here).
+  std::deque<CallbackLabel> labels;
+  // One per controller output, in output order; the controller writes S, R, T here as well as the
+  // hierarchy's matrix. Outputs no track has animated hold the frame's own transform.
+  std::deque<OutputSrt> outputs;
+  FrameLoopSpec loop;
+  long first_frame = 0;
+  long last_frame = 0;
+
+  anim::AnimationController& controller() { return *model.controller; }
+};
+
+// Overrides from the command line (they win over the scene file).
+struct SceneOverrides {
+  std::optional<double> fps;
+  std::optional<long> first_frame, last_frame;
+  std::optional<double> ticks_per_second;  // replaces every set's (LoadOptions)
+};
+
+// Loads spec.model and sets everything up. Errors name the scene file, line, column and field
+// ("scene.json:14:9: tracks[0].set: no animation set named "Run" (the model has: Walk, Jog)").
+anim::Expected<PreparedScene, anim::Error> prepare_scene(SceneSpec spec,
+                                                         const SceneOverrides& overrides = {});
+
+// A scene for a bare model (`xanim timeline MODEL.x`): the file's controller as loaded.
+anim::Expected<PreparedScene, anim::Error> prepare_model(const std::filesystem::path& model,
+                                                         const SceneOverrides& overrides = {});
+
+// A copy of `source` with another ticks per second and extra callback keys (the set's own keys
+// first). Used for the scene's "ticks_per_second" and "callbacks"; exposed for tests.
+std::shared_ptr<anim::KeyframedAnimationSet> copy_set(const anim::KeyframedAnimationSet& source,
+                                                      double ticks_per_second,
+                                                      std::span<const anim::CallbackKey> extra);
+
+}  // namespace xanim::scenes

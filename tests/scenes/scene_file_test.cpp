@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+#include "scenes/scene_file.h"
+
+#include <gtest/gtest.h>
+
+namespace xanim::scenes {
+namespace {
+
+std::string error_of(std::string_view text) {
+  auto r = parse_scene(text, "s.json", "/scenes");
+  return r ? std::string("(parsed)") : r.error().message;
+}
+
+// --- Invalid input first ----------------------------------------------------------------------
+
+TEST(ParseScene, RejectsBadFilesWithFileLineColumnAndField) {
+  EXPECT_EQ(error_of("[]"), "s.json:1:1: expected an object, found an array");
+  EXPECT_EQ(error_of("{}"),
+            "s.json:1:1: model: missing: the .X file to play (relative to the scene file)");
+  EXPECT_EQ(error_of("{\"model\": 3}"), "s.json:1:11: model: expected a string, found a number");
+  EXPECT_EQ(error_of("{\"model\": \"a.x\",\n \"modle\": 1}"),
+            "s.json:2:2: modle: unknown field (expected one of: model, ticks_per_second, "
+            "controller, sets, callbacks, tracks, events, reset_time_at, timeline, camera, "
+            "render)");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "ticks_per_second": 0})"),
+            "s.json:1:38: ticks_per_second: expected a number > 0, found 0");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "controller": {"max_tracks": 2.5}})"),
+            "s.json:1:47: controller.max_tracks: expected a whole number from 1 to 1000000000, "
+            "found 2.5");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "controller": {"priority_blend": 2}})"),
+            "s.json:1:51: controller.priority_blend: expected a number ≥ 0 and ≤ 1, found 2");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "sets": {"Walk": {"playback": "bounce"}}})"),
+            "s.json:1:48: sets.Walk.playback: \"bounce\" is not one of: loop, once, pingpong");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "sets": {"Run": {"from": "A", "start_s": 1}}})"),
+            "s.json:1:34: sets.Run: a split (\"from\") needs \"start_s\" and \"end_s\"");
+  EXPECT_EQ(
+      error_of(R"({"model": "a.x", "sets": {"Run": {"from": "A", "start_s": 2, "end_s": 1}}})"),
+      "s.json:1:71: sets.Run.end_s: must be greater than start_s");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "callbacks": {"W": [{"time_s": 1, "ticks": 3}]}})"),
+            "s.json:1:38: callbacks.W[0]: give exactly one of \"time_s\" and \"ticks\"");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "tracks": [{"set": "W"}]})"),
+            "s.json:1:29: tracks[0]: missing \"track\" (the track index)");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "tracks": [{"track": 0}, {"track": 0}]})"),
+            "s.json:1:53: tracks[1].track: track 0 is already set up by tracks[0]");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "tracks": [{"track": 0, "priority": "mid"}]})"),
+            "s.json:1:54: tracks[0].priority: \"mid\" is not one of: low, high");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "events": [{"type": "jump"}]})"),
+            "s.json:1:38: events[0].type: \"jump\" is not one of: enable, position, speed, "
+            "weight, priority_blend");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "events": [{"type": "enable", "track": 0, "start": 1}]})"),
+            "s.json:1:29: events[0]: missing \"enable\"");
+  EXPECT_EQ(
+      error_of(
+          R"({"model": "a.x", "events": [{"type": "enable", "track": 0, "enable": true, "start": 1, "duration": 2}]})"),
+      "s.json:1:88: events[0].duration: unknown field (expected one of: type, track, enable, "
+      "start)");
+  EXPECT_EQ(
+      error_of(
+          R"({"model": "a.x", "events": [{"type": "speed", "track": 0, "speed": 2, "start": 1, "duration": -1}]})"),
+      "s.json:1:95: events[0].duration: expected a number ≥ 0, found -1");
+  EXPECT_EQ(
+      error_of(
+          R"({"model": "a.x", "events": [{"type": "weight", "track": 0, "weight": 0, "start": 1, "transition": "cubic"}]})"),
+      "s.json:1:99: events[0].transition: \"cubic\" is not one of: linear, ease");
+  EXPECT_EQ(
+      error_of(
+          R"({"model": "a.x", "events": [{"type": "priority_blend", "blend": 1.5, "start": 0}]})"),
+      "s.json:1:65: events[0].blend: expected a number ≥ 0 and ≤ 1, found 1.5");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "timeline": {"frames": "10-2"}})"),
+            "s.json:1:41: timeline.frames: the last frame comes before the first");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "timeline": {"frames": "a-b"}})"),
+            "s.json:1:41: timeline.frames: expected \"A-B\" (first and last frame, inclusive) or "
+            "a count");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "timeline": {"fps": 0}})"),
+            "s.json:1:38: timeline.fps: expected a number > 0 and ≤ 10000, found 0");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "camera": {"from": [0, 1]}})"),
+            "s.json:1:37: camera.from: expected an array of 3 numbers");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "camera": {"from": [0, 1, 2]}})"),
+            "s.json:1:28: camera: \"from\" and \"to\" go together");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"size": "640by360"}})"),
+            "s.json:1:37: render.size: expected \"WxH\", e.g. \"640x360\"");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"spp": 0}})"),
+            "s.json:1:36: render.spp: expected a whole number from 1 to 65536, found 0");
+}
+
+// --- A complete scene -------------------------------------------------------------------------
+
+TEST(ParseScene, ReadsEveryField) {
+  auto r = parse_scene(R"({
+    "model": "ship.x",
+    "ticks_per_second": 4800,
+    "controller": {"max_tracks": 4, "max_events": 64, "max_sets": 8, "max_outputs": 256,
+                   "priority_blend": 0.25},
+    "sets": {"Walk": {"playback": "pingpong"},
+             "Run": {"from": "Anim-1", "start_s": 2.0, "end_s": 4.0, "playback": "once"}},
+    "callbacks": {"Walk": [{"time_s": 0.5, "label": "left foot"}, {"ticks": 3600, "label": "right foot"}]},
+    "tracks": [{"track": 1, "set": "Walk", "enable": true, "weight": 0.5, "speed": 2,
+                "position": 1.5, "priority": "high"}, {"track": 0, "set": null}],
+    "events": [
+      {"type": "enable", "track": 1, "enable": false, "start": 20.0},
+      {"type": "position", "track": 1, "position": 0.0, "start": 20.0},
+      {"type": "speed", "track": 0, "speed": 2.0, "start": 5.0, "duration": 1.0, "transition": "linear"},
+      {"type": "weight", "track": 0, "weight": 0.0, "start": 5.0, "duration": 1.0, "transition": "ease"},
+      {"type": "priority_blend", "blend": 0.25, "start": 3.0, "duration": 2.0}
+    ],
+    "reset_time_at": 200.0,
+    "timeline": {"fps": 24, "start": 0.5, "frames": "0-239"},
+    "camera": {"turntable": 360, "elevation": 20, "fov": 35, "from": [0, 1, -5], "to": [0, 0, 0], "up": [0, 1, 0]},
+    "render": {"size": "320x180", "spp": 4, "out": "out/f.####.exr", "aovs": true, "png": false, "preview": "p.gif"}
+  })",
+                       "dir/s.json", "dir");
+  ASSERT_TRUE(r) << r.error().message;
+  const SceneSpec& s = *r;
+  EXPECT_EQ(s.model, std::filesystem::path("dir/ship.x"));
+  EXPECT_EQ(*s.ticks_per_second, 4800.0);
+  EXPECT_EQ(*s.controller.max_tracks, 4u);
+  EXPECT_EQ(*s.controller.priority_blend, 0.25);
+  ASSERT_EQ(s.sets.size(), 2u);
+  EXPECT_EQ(s.sets[0].name, "Walk");
+  EXPECT_EQ(*s.sets[0].playback, anim::Playback::pingpong);
+  EXPECT_EQ(*s.sets[1].from, "Anim-1");
+  EXPECT_EQ(s.sets[1].end_s, 4.0);
+  ASSERT_EQ(s.callbacks.size(), 2u);
+  EXPECT_FALSE(s.callbacks[0].in_ticks);
+  EXPECT_TRUE(s.callbacks[1].in_ticks);
+  EXPECT_EQ(s.callbacks[1].time, 3600.0);
+  EXPECT_EQ(s.callbacks[1].label, "right foot");
+  ASSERT_EQ(s.tracks->size(), 2u);
+  EXPECT_EQ((*s.tracks)[0].track, 1u);
+  EXPECT_EQ(*(*s.tracks)[0].priority, anim::Priority::high);
+  EXPECT_TRUE((*s.tracks)[1].set_given);
+  EXPECT_FALSE((*s.tracks)[1].set.has_value());
+  ASSERT_EQ(s.events.size(), 5u);
+  EXPECT_EQ(s.events[0].type, anim::EventType::track_enable);
+  EXPECT_FALSE(s.events[0].enable);
+  EXPECT_EQ(s.events[3].transition, anim::Transition::ease_in_ease_out);
+  EXPECT_EQ(s.events[4].type, anim::EventType::priority_blend);
+  EXPECT_EQ(s.events[4].value, 0.25);
+  EXPECT_EQ(*s.reset_time_at_s, 200.0);
+  EXPECT_EQ(s.timeline.fps, 24.0);
+  EXPECT_EQ(*s.timeline.last_frame, 239);
+  EXPECT_EQ(*s.camera.turntable_deg, 360.0);
+  EXPECT_EQ(s.camera.from->z, -5.0);
+  EXPECT_EQ(*s.render.width, 320);
+  EXPECT_EQ(*s.render.height, 180);
+  EXPECT_EQ(*s.render.out, "dir/out/f.####.exr");
+}
+
+}  // namespace
+}  // namespace xanim::scenes

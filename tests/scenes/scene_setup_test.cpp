@@ -1,0 +1,181 @@
+// SPDX-License-Identifier: MIT
+#include "scenes/scene_setup.h"
+
+#include "scenes/timeline.h"
+#include "tests/scenes/scene_test_util.h"
+
+#include <gtest/gtest.h>
+
+namespace xanim::scenes {
+namespace {
+
+using testing::kTwoSetModel;
+using testing::TempDir;
+
+anim::Expected<PreparedScene, anim::Error> prepare(const TempDir& dir, const std::string& scene) {
+  dir.write("model.x", kTwoSetModel);
+  auto spec = load_scene_file(dir.write("scene.json", scene));
+  if (!spec) return anim::unexpected(spec.error());
+  return prepare_scene(std::move(*spec));
+}
+
+std::string error_of(const TempDir& dir, const std::string& scene) {
+  auto r = prepare(dir, scene);
+  if (r) return "(prepared)";
+  // Keep the message independent of the temporary folder's name.
+  std::string m = r.error().message;
+  const std::string prefix = (dir.path() / "scene.json").string();
+  if (m.rfind(prefix, 0) == 0) m = "scene.json" + m.substr(prefix.size());
+  return m;
+}
+
+// --- Invalid input first ----------------------------------------------------------------------
+
+TEST(PrepareScene, NamesTheFieldThatDoesNotFitTheModel) {
+  TempDir dir;
+  const std::string missing = error_of(dir, R"({"model": "missing.x"})");
+  EXPECT_EQ(missing.rfind("scene.json:1:11: model: ", 0), 0u) << missing;
+  EXPECT_NE(missing.find("missing.x"), std::string::npos) << missing;
+  EXPECT_EQ(error_of(dir, R"({"model": "model.x",
+    "tracks": [{"track": 0, "set": "Run"}]})"),
+            "scene.json:2:16: tracks[0].set: no animation set named \"Run\" (the model has: "
+            "\"Slide\", \"Back\")");
+  EXPECT_EQ(error_of(dir, R"({"model": "model.x", "tracks": [{"track": 2}]})"),
+            "scene.json:1:33: tracks[0].track: track 2 does not exist: the controller has 2 "
+            "tracks (raise controller.max_tracks)");
+  EXPECT_EQ(error_of(dir, R"({"model": "model.x", "sets": {"Jog": {"playback": "once"}}})"),
+            "scene.json:1:31: sets.Jog: no animation set named \"Jog\" (the model has: "
+            "\"Slide\", \"Back\")");
+  EXPECT_EQ(
+      error_of(
+          dir,
+          R"({"model": "model.x", "sets": {"Part": {"from": "Nope", "start_s": 0, "end_s": 1}}})"),
+      "scene.json:1:31: sets.Part.from: no animation set named \"Nope\" to split (the model "
+      "has: \"Slide\", \"Back\")");
+  EXPECT_EQ(
+      error_of(
+          dir,
+          R"({"model": "model.x", "sets": {"Slide": {"from": "Back", "start_s": 0, "end_s": 1}}})"),
+      "scene.json:1:31: sets.Slide: a set named \"Slide\" exists already");
+  EXPECT_EQ(
+      error_of(
+          dir,
+          R"({"model": "model.x", "sets": {"Part": {"from": "Back", "start_s": 0, "end_s": 99}}})")
+          .substr(0, 34),
+      "scene.json:1:31: sets.Part: split ");
+  EXPECT_EQ(error_of(dir, R"({"model": "model.x", "callbacks": {"Walk": [{"time_s": 1}]}})"),
+            "scene.json:1:45: callbacks.Walk[0]: no animation set named \"Walk\" (the model has: "
+            "\"Slide\", \"Back\")");
+  EXPECT_EQ(
+      error_of(
+          dir,
+          R"({"model": "model.x", "events": [{"type": "enable", "track": 5, "enable": true, "start": 1}]})"),
+      "scene.json:1:33: events[0].track: track 5 does not exist: the controller has 2 "
+      "tracks (raise controller.max_tracks)");
+  EXPECT_EQ(error_of(dir, R"({"model": "model.x", "controller": {"max_sets": 1}})"),
+            "scene.json:1:36: controller: the model and the scene have 2 animation sets, more "
+            "than max_sets (1)");
+}
+
+// The issue's example: an event over the controller's event capacity is an error naming it.
+TEST(PrepareScene, EventOverCapacityIsAnError) {
+  TempDir dir;
+  std::string events;
+  for (int i = 0; i < 31; ++i) {
+    events += std::string(i ? "," : "") +
+              R"({"type": "enable", "track": 0, "enable": true, "start": )" + std::to_string(i) +
+              "}";
+  }
+  const std::string msg = error_of(dir, R"({"model": "model.x", "events": [)" + events + "]}");
+  EXPECT_NE(msg.find("events[30]: over the controller's event capacity: it holds 30 events "
+                     "(raise controller.max_events)"),
+            std::string::npos)
+      << msg;
+  EXPECT_EQ(error_of(dir, R"({"model": "model.x", "controller": {"max_events": 31}, "events": [)" +
+                              events + "]}"),
+            "(prepared)");
+}
+
+// --- What a scene sets up --------------------------------------------------------------------
+
+TEST(PrepareScene, WithoutTracksKeepsTheFileController) {
+  TempDir dir;
+  auto r = prepare(dir, R"({"model": "model.x"})");
+  ASSERT_TRUE(r) << r.error().message;
+  anim::AnimationController& c = r->controller();
+  EXPECT_EQ(c.maxima().tracks, 2u);
+  EXPECT_EQ(c.maxima().events, 30u);
+  EXPECT_EQ(c.track_animation_set(0)->name(), "Back");  // SEMANTICS 5.2: the last set
+  EXPECT_EQ(r->first_frame, 0);
+  EXPECT_EQ(r->last_frame, 300);  // 10 s at 30 fps
+}
+
+TEST(PrepareScene, TracksStartFromDefaultsThenApplyTheScene) {
+  TempDir dir;
+  auto r =
+      prepare(dir, R"({"model": "model.x", "controller": {"max_tracks": 3, "priority_blend": 0.25},
+    "sets": {"Slide": {"playback": "pingpong"}},
+    "tracks": [{"track": 2, "set": "Slide", "enable": true, "weight": 0.5, "speed": 2, "position": 1, "priority": "high"}]})");
+  ASSERT_TRUE(r) << r.error().message;
+  anim::AnimationController& c = r->controller();
+  EXPECT_EQ(c.track_animation_set(0), nullptr);  // the file's track 0 was reset
+  anim::TrackDesc d;
+  ASSERT_EQ(c.get_track_desc(0, &d), anim::Status::ok);
+  EXPECT_FALSE(d.enable);
+  ASSERT_EQ(c.get_track_desc(2, &d), anim::Status::ok);
+  EXPECT_TRUE(d.enable);
+  EXPECT_EQ(d.weight, 0.5);
+  EXPECT_EQ(d.speed, 2.0);
+  EXPECT_EQ(d.position_s, 1.0);
+  EXPECT_EQ(d.priority, anim::Priority::high);
+  EXPECT_EQ(c.priority_blend(), 0.25);
+  auto set = std::dynamic_pointer_cast<anim::KeyframedAnimationSet>(c.track_animation_set(2));
+  ASSERT_TRUE(set);
+  EXPECT_EQ(set->playback(), anim::Playback::pingpong);
+}
+
+// Lab 10.2 in a scene: the split set samples like its source shifted by start_s.
+TEST(PrepareScene, SplitsASetFromARange) {
+  TempDir dir;
+  auto r = prepare(dir, R"({"model": "model.x",
+    "sets": {"Middle": {"from": "Slide", "start_s": 2, "end_s": 6}},
+    "tracks": [{"track": 0, "set": "Middle", "enable": true}]})");
+  ASSERT_TRUE(r) << r.error().message;
+  auto middle = r->controller().track_animation_set(0);
+  ASSERT_TRUE(middle);
+  EXPECT_DOUBLE_EQ(middle->period_s(), 4.0);
+  std::size_t a = 0;
+  ASSERT_EQ(middle->animation_index("Box", &a), anim::Status::ok);
+  anim::Srt srt;
+  ASSERT_EQ(middle->sample_srt(1.0, a, &srt), anim::Status::ok);
+  EXPECT_NEAR(srt.translation.x, 30.0, 1e-9);  // Slide at 3 s
+}
+
+// Scene callbacks fire with their labels; "ticks" and "time_s" both place keys.
+TEST(PrepareScene, CallbackKeysCarryLabels) {
+  TempDir dir;
+  auto r = prepare(dir, R"({"model": "model.x",
+    "callbacks": {"Back": [{"time_s": 2.5, "label": "clank"}, {"ticks": 30, "label": "thud"}]},
+    "timeline": {"fps": 2, "frames": "0-8"}})");
+  ASSERT_TRUE(r) << r.error().message;
+  auto tl = record_timeline(*r, false);
+  ASSERT_TRUE(tl) << tl.error().message;
+  std::vector<std::pair<long, std::string>> fired;
+  for (const FrameRecord& f : tl->frames) {
+    for (const CallbackRecord& c : f.callbacks) fired.push_back({f.frame, c.label.value_or("?")});
+  }
+  ASSERT_EQ(fired.size(), 2u);
+  EXPECT_EQ(fired[0], (std::pair<long, std::string>{5, "clank"}));  // 2.5 s is frame 5 at 2 fps
+  EXPECT_EQ(fired[1], (std::pair<long, std::string>{6, "thud"}));   // 30 ticks at 10/s = 3 s
+}
+
+// "ticks_per_second" applies only where the file gave none.
+TEST(PrepareScene, TicksPerSecondOnlyWhereTheFileHasNone) {
+  TempDir dir;
+  auto r = prepare(dir, R"({"model": "model.x", "ticks_per_second": 1})");
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_DOUBLE_EQ(r->controller().track_animation_set(0)->period_s(), 10.0);  // file says 10/s
+}
+
+}  // namespace
+}  // namespace xanim::scenes
