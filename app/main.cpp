@@ -1,7 +1,17 @@
 // SPDX-License-Identifier: MIT
 // xanim: the command-line tool. Each subcommand has an options struct, a CLI11 setup function
-// and a run function; main only dispatches and is the one place that exits.
+// and a run function; main only dispatches and is the one place that exits. Exit codes:
+// app/exit_codes.h.
 #include "app/demo_command.h"
+#include "app/exit_codes.h"
+
+#if XANIM_HAVE_XFILE
+#include "app/info_command.h"
+#include "app/split_command.h"
+#endif
+#if XANIM_HAVE_RENDER
+#include "app/render_command.h"
+#endif
 
 #include <CLI/CLI.hpp>
 
@@ -10,7 +20,29 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   xanim::app::DemoOptions demo;
   xanim::app::setup_demo(app, demo);
-  CLI11_PARSE(app, argc, argv);
+#if XANIM_HAVE_XFILE
+  xanim::app::InfoOptions info;
+  xanim::app::setup_info(app, info);
+  xanim::app::SplitOptions split;
+  xanim::app::setup_split(app, split);
+#endif
+#if XANIM_HAVE_RENDER
+  xanim::app::RenderOptions render;
+  xanim::app::setup_render(app, render);
+#endif
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // Help and version requests exit 0; every other parse error is a usage error.
+    return app.exit(e) == 0 ? xanim::app::kExitOk : xanim::app::kExitUsage;
+  }
   if (app.got_subcommand("demo")) return xanim::app::run_demo(demo);
-  return 2;
+#if XANIM_HAVE_XFILE
+  if (app.got_subcommand("info")) return xanim::app::run_info(info);
+  if (app.got_subcommand("split")) return xanim::app::run_split(split);
+#endif
+#if XANIM_HAVE_RENDER
+  if (app.got_subcommand("render")) return xanim::app::run_render(render);
+#endif
+  return xanim::app::kExitUsage;
 }

@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: MIT
+#include "app/cli_parse.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+namespace xanim::app {
+namespace {
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+  return s;
+}
+
+bool ParseFloat(std::string_view s, float* out) {
+  s = Trim(s);
+  if (s.empty()) return false;
+  // strtof accepts forms from_chars<float> on g++ 12 also accepts, and is locale-independent
+  // enough for the C locale the tool runs in.
+  const std::string copy(s);
+  char* end = nullptr;
+  const float v = std::strtof(copy.c_str(), &end);
+  if (end != copy.c_str() + copy.size() || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+bool ParseInt(std::string_view s, int* out) {
+  s = Trim(s);
+  if (s.empty()) return false;
+  const auto [end, err] = std::from_chars(s.data(), s.data() + s.size(), *out);
+  return err == std::errc() && end == s.data() + s.size();
+}
+
+std::optional<std::array<int, 2>> ParseIntPair(std::string_view text, char separator) {
+  const std::size_t at = text.find(separator);
+  if (at == std::string_view::npos) return std::nullopt;
+  std::array<int, 2> v{};
+  if (!ParseInt(text.substr(0, at), &v[0]) || !ParseInt(text.substr(at + 1), &v[1])) {
+    return std::nullopt;
+  }
+  return v;
+}
+
+}  // namespace
+
+template <std::size_t N>
+std::optional<std::array<float, N>> parse_floats(std::string_view text) {
+  std::array<float, N> out{};
+  for (std::size_t i = 0; i < N; ++i) {
+    const std::size_t comma = text.find(',');
+    const bool last = i + 1 == N;
+    if (last != (comma == std::string_view::npos)) return std::nullopt;
+    if (!ParseFloat(last ? text : text.substr(0, comma), &out[i])) return std::nullopt;
+    if (!last) text.remove_prefix(comma + 1);
+  }
+  return out;
+}
+template std::optional<std::array<float, 3>> parse_floats<3>(std::string_view);
+template std::optional<std::array<float, 4>> parse_floats<4>(std::string_view);
+
+std::optional<std::array<int, 2>> parse_size(std::string_view text) {
+  auto v = ParseIntPair(text, 'x');
+  if (!v || (*v)[0] < 1 || (*v)[1] < 1 || (*v)[0] > 16384 || (*v)[1] > 16384) return std::nullopt;
+  return v;
+}
+
+std::optional<std::array<int, 2>> parse_pixel(std::string_view text) {
+  auto v = ParseIntPair(text, ',');
+  if (!v || (*v)[0] < 0 || (*v)[1] < 0) return std::nullopt;
+  return v;
+}
+
+CLI::Validator floats_validator(std::size_t count, std::string what) {
+  return CLI::Validator(
+      [count, what](std::string& value) -> std::string {
+        const bool ok =
+            count == 3 ? parse_floats<3>(value).has_value() : parse_floats<4>(value).has_value();
+        return ok ? std::string()
+                  : "expected " + what + " (" + std::to_string(count) +
+                        " comma-separated finite numbers), got '" + value + "'";
+      },
+      what);
+}
+
+CLI::Validator size_validator() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        return parse_size(value) ? std::string()
+                                 : "expected WIDTHxHEIGHT, each in [1, 16384], got '" + value + "'";
+      },
+      "WxH");
+}
+
+CLI::Validator pixel_validator() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        return parse_pixel(value) ? std::string()
+                                  : "expected X,Y pixel coordinates >= 0, got '" + value + "'";
+      },
+      "X,Y");
+}
+
+CLI::Validator positive_finite_validator() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        float v = 0;
+        return ParseFloat(value, &v) && v > 0.0f
+                   ? std::string()
+                   : "expected a finite number > 0, got '" + value + "'";
+      },
+      "NUMBER>0");
+}
+
+CLI::Validator finite_validator() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        float v = 0;
+        return ParseFloat(value, &v) ? std::string()
+                                     : "expected a finite number, got '" + value + "'";
+      },
+      "NUMBER");
+}
+
+}  // namespace xanim::app

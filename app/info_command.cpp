@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+#include "app/info_command.h"
+
+#include <cstdio>
+
+#include "anim/xfile/info.h"
+#include "anim/xfile/loader.h"
+#include "app/cli_parse.h"
+#include "app/exit_codes.h"
+
+namespace xanim::app {
+namespace {
+
+using namespace anim::xfile;
+
+void PrintText(const InfoReport& r) {
+  std::printf("%s: .X %d.%d %.*s, %d-bit floats, %llu bytes\n", r.file.c_str(),
+              r.format.major_version, r.format.minor_version,
+              static_cast<int>(format_name(r.format).size()), format_name(r.format).data(),
+              r.format.float_bits, static_cast<unsigned long long>(r.format.file_bytes));
+  std::printf("frames: %zu (%zu named, %zu unnamed)\n", r.frames, r.named_frames, r.unnamed_frames);
+  std::printf("meshes: %zu (%zu outside frames, %zu skinned with %zu SkinWeights)\n", r.meshes,
+              r.meshes_outside_frames, r.skinned_meshes, r.skin_weights);
+  std::printf("geometry: %zu vertices, %zu faces, %zu triangles\n", r.vertices, r.faces,
+              r.triangles);
+  std::printf("materials: %zu, texture references: %zu\n", r.materials, r.texture_references);
+  std::printf("animation sets: %zu\n", r.sets.size());
+  for (const SetInfo& s : r.sets) {
+    std::printf(
+        "  %s: %.6g s (%.6g ticks at %.6g/s%s), %zu animations, keys S %zu R %zu T %zu, %s\n",
+        s.name.empty() ? "(unnamed)" : s.name.c_str(), s.period_s, s.period_ticks,
+        s.ticks_per_second,
+        s.ticks_per_second_overridden  ? ", overridden"
+        : s.ticks_per_second_defaulted ? ", defaulted"
+                                       : "",
+        s.animations, s.keys.scale, s.keys.rotation, s.keys.translation, s.playback.c_str());
+    if (!s.missing_targets.empty()) {
+      std::printf("    %zu animations name no frame\n", s.missing_targets.size());
+    }
+  }
+  std::printf("warnings: %zu\n", r.warnings.size());
+  for (const Warning& w : r.warnings) {
+    std::printf("  %.*s: %s\n", static_cast<int>(to_string(w.kind).size()),
+                to_string(w.kind).data(), w.message.c_str());
+  }
+}
+
+}  // namespace
+
+void setup_info(CLI::App& app, InfoOptions& o) {
+  CLI::App* sub = app.add_subcommand("info", "Describe an .X file: hierarchy, meshes, sets");
+  sub->add_option("file", o.file, "the .X file")->required()->check(CLI::ExistingFile);
+  sub->add_flag("--json", o.json, "print the report as JSON (anim/xfile/INFO-JSON.md)");
+  sub->add_option_function<double>(
+         "--ticks-per-second", [&o](double v) { o.ticks_per_second = v; },
+         "override every set's ticks per second")
+      ->check(positive_finite_validator());
+}
+
+int run_info(const InfoOptions& o) {
+  LoadOptions load;
+  load.ticks_per_second = o.ticks_per_second;
+  auto model = load_file(o.file, load);
+  if (!model) {
+    std::fprintf(stderr, "xanim info: %s\n", model.error().message.c_str());
+    return kExitInput;
+  }
+  const InfoReport report = make_info(*model);
+  if (!o.json) {
+    PrintText(report);
+    return kExitOk;
+  }
+  auto json = info_to_json(report);
+  if (!json) {
+    std::fprintf(stderr, "xanim info: %s\n", json.error().message.c_str());
+    return kExitInput;
+  }
+  std::printf("%s\n", json->c_str());
+  return kExitOk;
+}
+
+}  // namespace xanim::app

@@ -1,0 +1,145 @@
+// SPDX-License-Identifier: MIT
+#include "app/split_command.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "anim/xfile/loader.h"
+#include "anim/xfile/split.h"
+#include "anim/xfile/writer.h"
+#include "app/cli_parse.h"
+#include "app/exit_codes.h"
+
+namespace xanim::app {
+namespace {
+
+using namespace anim::xfile;
+
+bool ParseSeconds(const std::string& s, double* out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  *out = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() && std::isfinite(*out) && *out >= 0.0;
+}
+
+// NAME=START:END with seconds START <= END.
+std::optional<SplitRange> ParseRange(const std::string& text, std::string* why) {
+  const std::size_t eq = text.rfind('=');
+  const std::size_t colon = text.rfind(':');
+  if (eq == std::string::npos || eq == 0 || colon == std::string::npos || colon < eq) {
+    *why = "expected NAME=START:END (seconds), got '" + text + "'";
+    return std::nullopt;
+  }
+  SplitRange r;
+  r.name = text.substr(0, eq);
+  if (!ParseSeconds(text.substr(eq + 1, colon - eq - 1), &r.start_s) ||
+      !ParseSeconds(text.substr(colon + 1), &r.end_s)) {
+    *why = "range '" + text + "': START and END must be numbers of seconds >= 0";
+    return std::nullopt;
+  }
+  if (r.end_s < r.start_s) {
+    *why = "range '" + text + "': END is before START";
+    return std::nullopt;
+  }
+  return r;
+}
+
+std::string SetList(const Model& m) {
+  std::string list;
+  for (const auto& s : m.animation_sets) {
+    list += (list.empty() ? "" : ", ") +
+            (s->name().empty() ? std::string("(unnamed)") : "'" + std::string(s->name()) + "'");
+  }
+  return list;
+}
+
+}  // namespace
+
+void setup_split(CLI::App& app, SplitOptions& o) {
+  CLI::App* sub = app.add_subcommand(
+      "split", "Split an animation set into named sets by time range and save a text .X");
+  sub->add_option("file", o.file, "the .X file")->required()->check(CLI::ExistingFile);
+  sub->add_option("--range", o.ranges,
+                  "a new set NAME=START:END, in seconds of the source set (repeatable)")
+      ->required()
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            std::string why;
+            return ParseRange(v, &why) ? std::string() : why;
+          },
+          "NAME=START:END"));
+  sub->add_option_function<std::string>(
+      "--set", [&o](const std::string& v) { o.set = v; },
+      "the set to split, by name (needed when the file has several)");
+  sub->add_option("-o,--out", o.out, "the .X file to write")->required();
+  sub->add_flag("--keep-source", o.keep_source, "keep the source set after the new ones");
+  sub->add_option_function<double>(
+         "--ticks-per-second", [&o](double v) { o.ticks_per_second = v; },
+         "override every set's ticks per second")
+      ->check(positive_finite_validator());
+}
+
+int run_split(const SplitOptions& o) {
+  std::vector<SplitRange> ranges;
+  for (const std::string& text : o.ranges) {
+    std::string why;
+    auto r = ParseRange(text, &why);
+    if (!r) {
+      std::fprintf(stderr, "xanim split: %s\n", why.c_str());
+      return kExitUsage;
+    }
+    ranges.push_back(*r);
+  }
+  LoadOptions load;
+  load.ticks_per_second = o.ticks_per_second;
+  auto model = load_file(o.file, load);
+  if (!model) {
+    std::fprintf(stderr, "xanim split: %s\n", model.error().message.c_str());
+    return kExitInput;
+  }
+  Model& m = *model;
+  if (m.animation_sets.empty()) {
+    std::fprintf(stderr, "xanim split: %s: the file has no animation sets\n", o.file.c_str());
+    return kExitInput;
+  }
+  std::size_t index = 0;
+  if (o.set) {
+    index = m.animation_sets.size();
+    for (std::size_t i = 0; i < m.animation_sets.size(); ++i) {
+      if (m.animation_sets[i]->name() == *o.set) {
+        index = i;
+        break;
+      }
+    }
+    if (index == m.animation_sets.size()) {
+      std::fprintf(stderr, "xanim split: %s: no animation set named '%s'; the file has: %s\n",
+                   o.file.c_str(), o.set->c_str(), SetList(m).c_str());
+      return kExitInput;
+    }
+  } else if (m.animation_sets.size() > 1) {
+    std::fprintf(stderr, "xanim split: %s has %zu animation sets (%s): choose one with --set\n",
+                 o.file.c_str(), m.animation_sets.size(), SetList(m).c_str());
+    return kExitUsage;
+  }
+  const double period_s = m.animation_sets[index]->period_s();
+  auto added = split_model_set(m, index, ranges, o.keep_source);
+  if (!added) {
+    std::fprintf(stderr, "xanim split: %s: %s\n", o.file.c_str(), added.error().message.c_str());
+    return kExitInput;
+  }
+  auto bytes = save_text_file(m, o.out);
+  if (!bytes) {
+    std::fprintf(stderr, "xanim split: %s\n", bytes.error().message.c_str());
+    return kExitOutput;
+  }
+  std::printf("%s: split a %.6g s set into %zu sets -> %s (%zu bytes)\n", o.file.c_str(), period_s,
+              *added, o.out.c_str(), *bytes);
+  for (const SplitRange& r : ranges) {
+    std::printf("  %s: %.6g-%.6g s (%.6g s)\n", r.name.c_str(), r.start_s, r.end_s,
+                r.end_s - r.start_s);
+  }
+  return kExitOk;
+}
+
+}  // namespace xanim::app

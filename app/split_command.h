@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace xanim::app {
+
+// `xanim split FILE --range NAME=START:END [--range ...] [--set SOURCE] -o OUT.x`: splits one
+// animation set into named sets by time range (seconds of the source set's local time) and saves
+// the model as a text .X (anim/xfile/split.h).
+struct SplitOptions {
+  std::string file;
+  std::vector<std::string> ranges;
+  std::optional<std::string> set;
+  std::string out;
+  bool keep_source = false;
+  std::optional<double> ticks_per_second;
+};
+
+void setup_split(CLI::App& app, SplitOptions& options);
+int run_split(const SplitOptions& options);  // an ExitCode
+
+}  // namespace xanim::app

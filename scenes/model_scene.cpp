@@ -1,0 +1,385 @@
+// SPDX-License-Identifier: MIT
+#include "scenes/model_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <system_error>
+#include <unordered_map>
+
+namespace xanim::scenes {
+namespace {
+
+namespace fs = std::filesystem;
+using anim::xfile::Model;
+
+bool Finite(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+glm::vec3 ClampColour(const anim::Vec3& c) {
+  // render/ accepts values above 1 (over-bright materials exist in real files) but no negative
+  // or non-finite ones.
+  glm::vec3 out(c);
+  for (int i = 0; i < 3; ++i) out[i] = std::isfinite(out[i]) ? std::max(out[i], 0.0f) : 0.0f;
+  return out;
+}
+
+std::string MeshLabel(const Model& model, std::size_t index) {
+  const std::string& name = model.meshes[index].name;
+  return "mesh " + (name.empty() ? std::string("(unnamed)") : "'" + name + "'") + " (#" +
+         std::to_string(index) + ")";
+}
+
+std::string MaterialLabel(const anim::xfile::Material& m, std::size_t index) {
+  return "material " + (m.name.empty() ? std::string("(unnamed)") : "'" + m.name + "'") + " (#" +
+         std::to_string(index) + ")";
+}
+
+// The texture a material names, resolved to an existing file, or "" with a warning.
+std::string ResolveTexture(const anim::xfile::Material& material, std::size_t index,
+                           const ConvertOptions& options, const std::string& where,
+                           std::vector<std::string>* warnings) {
+  std::string name;
+  if (!material.texture_filenames.empty()) {
+    name = material.texture_filenames.front();
+  } else if (material.effect) {
+    for (const anim::xfile::EffectParam& p : material.effect->params) {
+      if (anim::xfile::is_texture_param(p) && !p.string.empty()) {
+        name = p.string;
+        break;
+      }
+    }
+  }
+  if (name.empty()) return "";
+  // .X files written on Windows use backslashes (the loader collapsed `\\` to `\`).
+  std::string portable = name;
+  std::replace(portable.begin(), portable.end(), '\\', '/');
+  const fs::path given(portable);
+  std::vector<fs::path> candidates;
+  if (given.is_absolute()) {
+    candidates.push_back(given);
+  } else {
+    candidates.push_back(options.texture_dir / given);
+  }
+  // Exporters often keep the artist's folder structure; the texture usually ships beside the
+  // model, so the bare file name is tried too.
+  if (given.has_parent_path()) candidates.push_back(options.texture_dir / given.filename());
+  std::error_code ec;
+  for (const fs::path& c : candidates) {
+    if (fs::is_regular_file(c, ec)) return c.string();
+  }
+  if (warnings) {
+    warnings->push_back(where + ": " + MaterialLabel(material, index) + ": texture '" + name +
+                        "' not found (looked for " + candidates.front().string() +
+                        "); using the diffuse colour");
+  }
+  return "";
+}
+
+render::Material ConvertMaterial(const anim::xfile::Material& m, std::size_t index,
+                                 const ConvertOptions& options, const std::string& where,
+                                 std::vector<std::string>* warnings) {
+  render::Material out;
+  const glm::vec3 rgb = ClampColour(anim::Vec3(m.face_color));
+  const double a = std::isfinite(m.face_color.a) ? std::clamp(m.face_color.a, 0.0, 1.0) : 1.0;
+  out.diffuse = glm::vec4(rgb, static_cast<float>(a));
+  out.specular = ClampColour(m.specular);
+  out.power = std::isfinite(m.power) ? static_cast<float>(std::max(m.power, 0.0)) : 0.0f;
+  out.emissive = ClampColour(m.emissive);
+  out.diffuse_texture = ResolveTexture(m, index, options, where, warnings);
+  return out;
+}
+
+glm::vec3 FlatNormal(const std::vector<glm::vec3>& p, const glm::uvec3& t) {
+  const glm::vec3 n = glm::cross(p[t.y] - p[t.x], p[t.z] - p[t.x]);
+  const float len = glm::length(n);
+  return len > 0.0f && std::isfinite(len) ? n / len : glm::vec3(0.0f, 1.0f, 0.0f);
+}
+
+render::Result<ConvertedMesh> ConvertMesh(const Model& model, std::size_t index,
+                                          const std::vector<render::Material>& model_materials,
+                                          std::vector<std::string>* warnings) {
+  const anim::xfile::Mesh& mesh = model.meshes[index];
+  const std::string where = model.source_name + ": " + MeshLabel(model, index);
+  ConvertedMesh out;
+  out.model_mesh = index;
+  out.label = MeshLabel(model, index);
+  out.frame = mesh.frame;
+  render::MeshData& data = out.data;
+
+  const bool has_normals = !mesh.normals.empty();
+  const anim::xfile::TexcoordSet* uv_set = nullptr;
+  for (const anim::xfile::TexcoordSet& set : mesh.texcoord_sets) {
+    if (set.dimension >= 2 && set.values.size() >= mesh.positions.size() * set.dimension) {
+      uv_set = &set;
+      break;
+    }
+  }
+
+  // A render vertex per distinct (position, normal) pair, numbered in first-use order so the
+  // conversion is deterministic.
+  std::unordered_map<std::uint64_t, std::uint32_t> vertex_of;
+  std::vector<std::uint32_t> position_of;  // render vertex -> model position
+  const std::uint64_t normal_slots = mesh.normals.size() + 1;
+  auto vertex = [&](std::uint32_t corner) {
+    const std::uint32_t p = mesh.faces.indices[corner];
+    const std::uint64_t n = has_normals ? mesh.normal_faces.indices[corner] : 0;
+    const std::uint64_t key = static_cast<std::uint64_t>(p) * normal_slots + n;
+    auto [it, inserted] =
+        vertex_of.try_emplace(key, static_cast<std::uint32_t>(position_of.size()));
+    if (inserted) {
+      position_of.push_back(p);
+      data.positions.push_back(glm::vec3(mesh.positions[p]));
+      if (has_normals) data.normals.push_back(glm::vec3(mesh.normals[n]));
+      if (uv_set) {
+        const double* uv = &uv_set->values[static_cast<std::size_t>(p) * uv_set->dimension];
+        data.uvs.emplace_back(static_cast<float>(uv[0]), static_cast<float>(uv[1]));
+      }
+    }
+    return it->second;
+  };
+
+  const bool has_material_list = !mesh.materials.empty();
+  bool bad_face_material = false;
+  for (const anim::xfile::Triangle& t : mesh.triangles) {
+    data.triangles.emplace_back(vertex(t.corners[0]), vertex(t.corners[1]), vertex(t.corners[2]));
+    if (has_material_list) {
+      std::uint32_t m = t.face < mesh.face_materials.size() ? mesh.face_materials[t.face] : 0;
+      if (m >= mesh.materials.size()) {
+        bad_face_material = true;
+        m = 0;
+      }
+      data.triangle_materials.push_back(m);
+    }
+  }
+  if (bad_face_material && warnings) {
+    warnings->push_back(where + ": a face material index is out of range; material 0 used");
+  }
+  if (has_material_list) {
+    for (std::size_t m : mesh.materials) data.materials.push_back(model_materials.at(m));
+  } else {
+    data.materials.push_back(render::Material{});
+  }
+
+  // render/ rejects zero and non-finite normals, which real exports contain on degenerate faces.
+  if (has_normals) {
+    std::vector<bool> fixed(data.normals.size(), false);
+    bool any = false;
+    for (const glm::uvec3& t : data.triangles) {
+      for (int c = 0; c < 3; ++c) {
+        glm::vec3& n = data.normals[t[c]];
+        if (fixed[t[c]] || !Finite(n) || glm::length(n) == 0.0f) {
+          if (!fixed[t[c]]) n = FlatNormal(data.positions, t);
+          fixed[t[c]] = true;
+          any = true;
+        }
+      }
+    }
+    if (any && warnings) {
+      warnings->push_back(where + ": zero or non-finite normals replaced by face normals");
+    }
+  }
+
+  for (const glm::vec3& p : data.positions) out.object_box.Extend(p);
+
+  if (!mesh.skin.empty()) {
+    render::Skin skin;
+    bool bad_weight = false, singular = false;
+    std::vector<std::vector<render::SkinInfluence>> by_position(mesh.positions.size());
+    for (std::size_t b = 0; b < mesh.skin.size(); ++b) {
+      const anim::xfile::SkinWeights& w = mesh.skin[b];
+      const glm::mat4 bone_from_mesh = ToRender(w.bone_from_mesh);
+      if (!IsRenderableAffine(bone_from_mesh)) singular = true;
+      skin.bone_from_mesh.push_back(bone_from_mesh);
+      out.bone_frames.push_back(w.bone_frame);
+      out.mesh_from_bone.push_back(singular ? glm::mat4(1.0f) : glm::inverse(bone_from_mesh));
+      if (w.bone_frame == anim::kNoFrame && warnings) {
+        warnings->push_back(where + ": bone '" + w.bone_name +
+                            "' names no frame; its vertices keep the bind pose");
+      }
+      for (std::size_t i = 0; i < w.vertices.size() && i < w.weights.size(); ++i) {
+        float weight = static_cast<float>(w.weights[i]);
+        if (!std::isfinite(weight) || weight < 0.0f) {
+          bad_weight = true;
+          weight = 0.0f;
+        }
+        by_position[w.vertices[i]].push_back({static_cast<std::uint32_t>(b), weight});
+      }
+    }
+    if (bad_weight && warnings) {
+      warnings->push_back(where + ": negative or non-finite skin weights set to 0");
+    }
+    if (singular) {
+      if (warnings) {
+        warnings->push_back(where + ": a skin offset matrix is singular; rendered unskinned");
+      }
+      out.bone_frames.clear();
+      out.mesh_from_bone.clear();
+    } else {
+      skin.influence_begin.push_back(0);
+      for (std::uint32_t p : position_of) {
+        for (const render::SkinInfluence& inf : by_position[p]) skin.influences.push_back(inf);
+        skin.influence_begin.push_back(static_cast<std::uint32_t>(skin.influences.size()));
+      }
+      data.skin = std::move(skin);
+    }
+  }
+
+  if (render::Status s = render::ValidateMesh(data); !s.ok()) {
+    return render::Status::Error(where + ": " + s.message());
+  }
+  return out;
+}
+
+glm::vec3 Transform(const glm::mat4& m, const glm::vec3& p) {
+  return glm::vec3(m * glm::vec4(p, 1.0f));
+}
+
+}  // namespace
+
+bool IsRenderableAffine(const glm::mat4& m) {
+  return render::ValidateAffine(m, "m").ok();
+}
+
+render::Result<ConvertedModel> ConvertModel(const Model& model, const ConvertOptions& options,
+                                            std::vector<std::string>* warnings) {
+  ConvertedModel out;
+  out.frame_count = model.hierarchy.size();
+  std::vector<render::Material> materials;
+  materials.reserve(model.materials.size());
+  for (std::size_t m = 0; m < model.materials.size(); ++m) {
+    materials.push_back(
+        ConvertMaterial(model.materials[m], m, options, model.source_name, warnings));
+  }
+  for (std::size_t i = 0; i < model.meshes.size(); ++i) {
+    const anim::xfile::Mesh& mesh = model.meshes[i];
+    if (mesh.triangles.empty() || mesh.positions.empty()) {
+      if (warnings) {
+        warnings->push_back(model.source_name + ": " + MeshLabel(model, i) +
+                            " has no triangles; not rendered");
+      }
+      continue;
+    }
+    if (mesh.frame >= model.hierarchy.size()) {
+      return render::Status::Error(model.source_name + ": " + MeshLabel(model, i) +
+                                   " hangs from no frame");
+    }
+    render::Result<ConvertedMesh> converted = ConvertMesh(model, i, materials, warnings);
+    if (!converted.ok()) return converted.status();
+    out.meshes.push_back(std::move(converted).value());
+  }
+  return out;
+}
+
+void WorldFromBones(std::size_t frame, std::span<const std::size_t> bone_frames,
+                    std::span<const glm::mat4> mesh_from_bone,
+                    std::span<const anim::Mat4> world_from_local,
+                    std::vector<glm::mat4>& world_from_bone) {
+  world_from_bone.resize(bone_frames.size());
+  for (std::size_t b = 0; b < bone_frames.size(); ++b) {
+    world_from_bone[b] = bone_frames[b] == anim::kNoFrame
+                             ? ToRender(world_from_local[frame]) * mesh_from_bone[b]
+                             : ToRender(world_from_local[bone_frames[b]]);
+  }
+}
+
+render::Box PosedBounds(const ConvertedModel& model, std::span<const anim::Mat4> world_from_local) {
+  render::Box box;
+  std::vector<glm::mat4> world_from_bone;
+  for (const ConvertedMesh& mesh : model.meshes) {
+    const glm::mat4 world_from_object = ToRender(world_from_local[mesh.frame]);
+    if (!mesh.data.skin) {
+      if (!IsRenderableAffine(world_from_object)) continue;  // hidden, as Pose does
+      for (int corner = 0; corner < 8; ++corner) {
+        const glm::vec3 p(corner & 1 ? mesh.object_box.hi.x : mesh.object_box.lo.x,
+                          corner & 2 ? mesh.object_box.hi.y : mesh.object_box.lo.y,
+                          corner & 4 ? mesh.object_box.hi.z : mesh.object_box.lo.z);
+        box.Extend(Transform(world_from_object, p));
+      }
+      continue;
+    }
+    // The same linear blend skinning render/ applies (render/mesh.h, Skin).
+    const render::Skin& skin = *mesh.data.skin;
+    WorldFromBones(mesh.frame, mesh.bone_frames, mesh.mesh_from_bone, world_from_local,
+                   world_from_bone);
+    for (std::size_t b = 0; b < world_from_bone.size(); ++b) {
+      world_from_bone[b] = world_from_bone[b] * skin.bone_from_mesh[b];  // world_from_mesh
+    }
+    for (std::size_t v = 0; v < mesh.data.positions.size(); ++v) {
+      const glm::vec3& p = mesh.data.positions[v];
+      glm::vec3 posed(0.0f);
+      float total = 0.0f;
+      for (std::uint32_t i = skin.influence_begin[v]; i < skin.influence_begin[v + 1]; ++i) {
+        const render::SkinInfluence& inf = skin.influences[i];
+        posed += inf.weight * Transform(world_from_bone[inf.bone], p);
+        total += inf.weight;
+      }
+      box.Extend(total == 0.0f ? Transform(world_from_object, p) : posed);
+    }
+  }
+  return box;
+}
+
+render::Result<ModelScene> ModelScene::Create(std::shared_ptr<render::Device> device,
+                                              const ConvertedModel& model,
+                                              std::vector<std::string>* warnings) {
+  render::Result<render::Scene> scene = render::Scene::Create(std::move(device));
+  if (!scene.ok()) return scene.status();
+  ModelScene out(std::move(scene).value());
+  for (const ConvertedMesh& mesh : model.meshes) {
+    std::vector<std::string> mesh_warnings;
+    render::Result<render::MeshId> id = out.scene_.AddMesh(mesh.data, &mesh_warnings);
+    if (warnings) {
+      for (std::string& w : mesh_warnings) warnings->push_back(mesh.label + ": " + w);
+    }
+    if (!id.ok()) return id.status().WithContext(mesh.label);
+    Placed placed;
+    placed.frame = mesh.frame;
+    placed.skinned = mesh.data.skin.has_value();
+    const std::uint32_t frame_id = static_cast<std::uint32_t>(mesh.frame);
+    render::Result<render::InstanceId> instance =
+        placed.skinned ? out.scene_.AddSkinnedInstance(*id, frame_id)
+                       : out.scene_.AddInstance(*id, glm::mat4(1.0f), frame_id);
+    if (!instance.ok()) return instance.status().WithContext(mesh.label);
+    placed.instance = *instance;
+    placed.bone_frames = mesh.bone_frames;
+    placed.mesh_from_bone = mesh.mesh_from_bone;
+    out.placed_.push_back(std::move(placed));
+  }
+  return out;
+}
+
+render::Status ModelScene::Pose(std::span<const anim::Mat4> world_from_local) {
+  for (Placed& p : placed_) {
+    const glm::mat4 world_from_object = ToRender(world_from_local[p.frame]);
+    for (int c = 0; c < 4; ++c) {
+      if (!Finite(glm::vec3(world_from_object[c])) || !std::isfinite(world_from_object[c][3])) {
+        return render::Status::Error("frame " + std::to_string(p.frame) +
+                                     ": world matrix has a non-finite element");
+      }
+    }
+    const bool renderable = IsRenderableAffine(world_from_object);
+    if (p.skinned) {
+      if (renderable) {
+        if (render::Status s = scene_.SetTransform(p.instance, world_from_object); !s.ok())
+          return s;
+      }
+      WorldFromBones(p.frame, p.bone_frames, p.mesh_from_bone, world_from_local, bones_);
+      if (render::Status s = scene_.SetBoneMatrices(p.instance, bones_); !s.ok()) {
+        return s.WithContext("frame " + std::to_string(p.frame));
+      }
+      continue;
+    }
+    if (renderable) {
+      if (render::Status s = scene_.SetTransform(p.instance, world_from_object); !s.ok()) return s;
+    }
+    // An animated zero scale collapses the mesh: it is not there, rather than an error.
+    if (renderable != p.visible) {
+      if (render::Status s = scene_.SetVisible(p.instance, renderable); !s.ok()) return s;
+      p.visible = renderable;
+    }
+  }
+  return scene_.Commit();
+}
+
+}  // namespace xanim::scenes

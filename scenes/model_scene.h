@@ -1,0 +1,143 @@
+// SPDX-License-Identifier: MIT
+//
+// Model → render conversion: a loaded .X Model becomes render/ meshes, materials and skins
+// (ConvertModel, once), which become an Embree scene of one instance per mesh (ModelScene,
+// once), posed every frame from the hierarchy's world matrices (ModelScene::Pose).
+//
+// Spaces: the .X file's world is D3D's left-handed space with +Y up, which is render/'s world,
+// so no axis is flipped anywhere. Matrices are GLM column-vector matrices named
+// `<to>_from_<from>`; the hierarchy's are double, render/'s float.
+//
+// What the conversion decides:
+// - Geometry: each mesh's fan triangles (Model::Mesh::triangles); a render vertex per distinct
+//   (position, normal) pair of the triangles' corners, since .X normals are per corner and
+//   render/ normals per vertex. Texture coordinates come from the first set with at least two
+//   components (per position, as in the file). Zero or non-finite normals are replaced by the
+//   flat normal of the first triangle using the vertex (reported once per mesh).
+// - Materials: Material::face_color → diffuse RGB and opacity (clamped to [0, 1]), specular,
+//   power, emissive (negative values clamped to 0). The diffuse texture is the first
+//   TextureFilename, else the first effect texture parameter (is_texture_param); relative
+//   paths resolve against `texture_dir` (the .X file's folder), trying the file name alone
+//   there when the full relative path does not exist. A texture that is not found is a warning
+//   and the colour is used alone. A mesh without a material list uses render/'s default
+//   material (grey 0.8). Vertex colours are not rendered (render/ has no per-vertex colour).
+// - Skin: one render bone per SkinWeights, weights used as given (non-finite or negative
+//   weights become 0, reported). A bone whose frame does not exist keeps its bind pose relative
+//   to the mesh's frame (world_from_bone = world_from_mesh_frame · inverse(bone_from_mesh)). A
+//   skinned mesh with a singular offset matrix is rendered rigidly (reported).
+// - Meshes with no triangle are skipped (reported); the instance id (the id AOV) is the index of
+//   the frame the mesh hangs from.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "anim/math.h"
+#include "anim/xfile/model.h"
+#include "render/device.h"
+#include "render/mesh.h"
+#include "render/scene.h"
+#include "render/status.h"
+
+namespace xanim::scenes {
+
+// One model mesh ready for the renderer.
+struct ConvertedMesh {
+  std::size_t model_mesh = 0;  // index into Model::meshes
+  std::string label;           // "mesh 'Name' (#3)" for messages
+  std::size_t frame = 0;       // hierarchy frame the mesh hangs from
+  render::MeshData data;       // data.skin is set for skinned meshes
+  // Skinned meshes: per render bone, the hierarchy frame whose world matrix is world_from_bone,
+  // or anim::kNoFrame for a bone that names no frame (see above), and the bone's bind pose
+  // (inverse of bone_from_mesh) used for such bones.
+  std::vector<std::size_t> bone_frames;
+  std::vector<glm::mat4> mesh_from_bone;
+  render::Box object_box;  // bounds of data.positions in object space
+};
+
+struct ConvertedModel {
+  std::vector<ConvertedMesh> meshes;
+  std::size_t frame_count = 0;  // the hierarchy's size (for Pose's input)
+};
+
+struct ConvertOptions {
+  // Folder relative texture paths resolve against; usually the .X file's folder.
+  std::filesystem::path texture_dir;
+};
+
+// Converts every mesh of `model`. Warnings (skipped meshes, missing textures, odd weights) are
+// appended to `*warnings` (when non-null), each naming the model and the mesh. Errors: a mesh
+// render/ rejects after conversion (the message names the mesh and the element).
+render::Result<ConvertedModel> ConvertModel(const anim::xfile::Model& model,
+                                            const ConvertOptions& options,
+                                            std::vector<std::string>* warnings = nullptr);
+
+// Per skinned mesh bone: world_from_bone from the frames' world matrices (see above). `frame`
+// is the mesh's frame; `world_from_bone` is resized to bone_frames.size().
+void WorldFromBones(std::size_t frame, std::span<const std::size_t> bone_frames,
+                    std::span<const glm::mat4> mesh_from_bone,
+                    std::span<const anim::Mat4> world_from_local,
+                    std::vector<glm::mat4>& world_from_bone);
+
+// World bounds of the posed model without Embree (the camera's framing pass): the transformed
+// object box of rigid meshes (conservative), the exactly skinned vertices of skinned meshes.
+// `world_from_local` holds one matrix per hierarchy frame. Meshes whose matrix is singular are
+// invisible (see ModelScene::Pose) and not counted. Empty when nothing is visible.
+render::Box PosedBounds(const ConvertedModel& model, std::span<const anim::Mat4> world_from_local);
+
+// The Embree scene of a converted model: every mesh built once as its own prototype, placed as
+// one instance; Pose moves instances and re-skins skinned meshes, then commits (which rebuilds
+// only the top level, and refits skinned meshes).
+class ModelScene {
+ public:
+  // Adds every mesh of `model` to a new scene (what the scene needs is copied: `model` may be
+  // freed afterwards). Texture load failures are warnings (appended to `*warnings`). Errors
+  // name the mesh. The scene is not committed until the first Pose.
+  static render::Result<ModelScene> Create(std::shared_ptr<render::Device> device,
+                                           const ConvertedModel& model,
+                                           std::vector<std::string>* warnings = nullptr);
+
+  // Places every instance for one pose and commits. `world_from_local` holds one matrix per
+  // hierarchy frame (FrameHierarchy::compute_world_from_local). A rigid mesh whose matrix is
+  // singular (an animated zero scale) is hidden for this pose; a non-finite matrix is an error
+  // naming the frame. A skinned mesh whose own frame matrix is singular keeps the last valid
+  // one for its unweighted vertices.
+  render::Status Pose(std::span<const anim::Mat4> world_from_local);
+
+  const render::Scene& scene() const { return scene_; }
+  render::Scene& scene() { return scene_; }
+
+ private:
+  struct Placed {
+    std::size_t frame = 0;
+    std::vector<std::size_t> bone_frames;  // empty for rigid meshes
+    std::vector<glm::mat4> mesh_from_bone;
+    render::InstanceId instance = 0;
+    bool skinned = false;
+    bool visible = true;
+  };
+  explicit ModelScene(render::Scene scene) : scene_(std::move(scene)) {}
+
+  render::Scene scene_;
+  std::vector<Placed> placed_;
+  std::vector<glm::mat4> bones_;  // scratch
+};
+
+// The float matrix render/ takes for a double hierarchy matrix. The bottom row is set to exactly
+// 0 0 0 1: world matrices are affine in D3D, and files round it (e.g. 1e-8 instead of 0).
+inline glm::mat4 ToRender(const anim::Mat4& m) {
+  glm::mat4 out(m);
+  out[0][3] = out[1][3] = out[2][3] = 0.0f;
+  out[3][3] = 1.0f;
+  return out;
+}
+
+// True when `m` is finite, affine and invertible enough for render/ (ValidateAffine).
+bool IsRenderableAffine(const glm::mat4& m);
+
+}  // namespace xanim::scenes

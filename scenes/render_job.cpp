@@ -1,0 +1,692 @@
+// SPDX-License-Identifier: MIT
+#include "scenes/render_job.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <system_error>
+
+#include <ImfArray.h>
+#include <ImfRgbaFile.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include "anim/xfile/loader.h"
+#include "render/image_io.h"
+#include "render/writer_queue.h"
+#include "scenes/model_scene.h"
+
+#ifndef XANIM_VERSION
+#define XANIM_VERSION "0"
+#endif
+
+namespace xanim::scenes {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using anim::unexpected;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+JobError Fail(JobErrorKind kind, std::string message) {
+  return {kind, std::move(message)};
+}
+
+bool FiniteVec(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+std::string SetLabel(std::string_view name) {
+  return name.empty() ? std::string("(unnamed)") : "'" + std::string(name) + "'";
+}
+
+std::optional<std::string> ValidateRange(const FrameRange& r, const char* what) {
+  if (r.first < 0) return std::string(what) + ": frame numbers must be >= 0";
+  if (r.last < r.first) {
+    return std::string(what) + ": range " + std::to_string(r.first) + "-" + std::to_string(r.last) +
+           " is inverted (empty)";
+  }
+  return std::nullopt;
+}
+
+// Reads an EXR's RGBA back (the preview GIF of a resumed render needs the frames it skipped).
+render::Result<render::Framebuffer> ReadExrRgba(const std::string& path) {
+  try {
+    Imf::RgbaInputFile file(path.c_str());
+    const Imath::Box2i dw = file.dataWindow();
+    const int width = dw.max.x - dw.min.x + 1, height = dw.max.y - dw.min.y + 1;
+    Imf::Array2D<Imf::Rgba> pixels(height, width);
+    file.setFrameBuffer(&pixels[0][0] - dw.min.x - dw.min.y * width, 1, width);
+    file.readPixels(dw.min.y, dw.max.y);
+    render::Framebuffer fb;
+    fb.width = width;
+    fb.height = height;
+    fb.rgba.resize(static_cast<std::size_t>(width) * height);
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        const Imf::Rgba& p = pixels[y][x];
+        fb.rgba[static_cast<std::size_t>(y) * width + x] = glm::vec4(p.r, p.g, p.b, p.a);
+      }
+    }
+    return fb;
+  } catch (const std::exception& e) {
+    return render::Status::Error(path + ": " + e.what());
+  }
+}
+
+// Removes hidden temporaries (render/image_io.h: ".<stem>.tmp-<pid>-<n><ext>") of the given
+// stems whose writing process no longer exists: what a killed run leaves behind.
+void RemoveStaleTemporaries(const fs::path& dir, const std::set<std::string>& stems) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() < 2 || name[0] != '.') continue;
+    const std::size_t tmp = name.find(".tmp-", 1);
+    if (tmp == std::string::npos || !stems.count(name.substr(1, tmp - 1))) continue;
+    long pid = 0;
+    const char* begin = name.c_str() + tmp + 5;
+    const auto [end_ptr, err] = std::from_chars(begin, name.c_str() + name.size(), pid);
+    if (err != std::errc() || end_ptr == begin || *end_ptr != '-' || pid <= 0) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
+    std::error_code ignored;
+    fs::remove(it->path(), ignored);
+  }
+}
+
+// Creates `dir` and checks that a file can be created in it.
+std::optional<std::string> PrepareOutputDir(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return "cannot create output folder " + dir.string() + ": " + ec.message();
+  if (!fs::is_directory(dir, ec)) return "output folder " + dir.string() + " is not a folder";
+  const fs::path probe = dir / (".xanim-probe-" + std::to_string(::getpid()));
+  {
+    std::ofstream f(probe);
+    if (!f) {
+      return "cannot write in output folder " + dir.string() + ": " + std::strerror(errno);
+    }
+  }
+  fs::remove(probe, ec);
+  return std::nullopt;
+}
+
+fs::path ParentOrDot(const fs::path& p) {
+  return p.has_parent_path() ? p.parent_path() : fs::path(".");
+}
+
+// Everything resolved before the first rendered frame.
+struct Prepared {
+  anim::xfile::Model model;
+  ConvertedModel converted;
+  JobPlan plan;
+  render::RenderSettings settings;
+  std::optional<OutputPattern> pattern;
+  std::vector<anim::Mat4> world_from_local;  // scratch, one per frame
+
+  render::Camera CameraAt(const RenderJob& job, long frame) const {
+    const CameraOptions& c = job.camera;
+    if (c.from) {
+      render::Camera cam;
+      cam.from = *c.from;
+      cam.to = c.to ? *c.to : plan.bound.center;
+      cam.up = c.up;
+      cam.vertical_fov_deg = c.fov_deg;
+      return cam;
+    }
+    const double turned = static_cast<double>(c.turntable_deg) *
+                          static_cast<double>(frame - plan.framing.first) /
+                          static_cast<double>(plan.framing.count());
+    const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
+    return render::Turntable(plan.bound, static_cast<float>(c.azimuth_deg + turned),
+                             c.elevation_deg, c.fov_deg, aspect, c.margin);
+  }
+
+  render::Status WorldMatrices() {
+    if (model.hierarchy.compute_world_from_local(world_from_local) != anim::Status::ok) {
+      return render::Status::Error("world matrix pass failed");
+    }
+    return render::Status::Ok();
+  }
+};
+
+void Warn(JobObserver* observer, const std::string& message) {
+  if (observer) observer->on_warning(message);
+}
+
+// Puts `name` alone on track 0 (RenderJob::set).
+std::optional<std::string> SelectSet(anim::xfile::Model& model, const std::string& name) {
+  const std::string file = model.source_name;
+  if (!model.controller || model.animation_sets.empty()) {
+    return file + ": --set " + SetLabel(name) + ": the file has no animation sets";
+  }
+  std::shared_ptr<anim::AnimationSet> chosen;
+  for (const auto& set : model.animation_sets) {
+    if (set->name() == name) {
+      chosen = set;
+      break;
+    }
+  }
+  if (!chosen) {
+    std::string list;
+    for (const auto& set : model.animation_sets) {
+      list += (list.empty() ? "" : ", ") + SetLabel(set->name());
+    }
+    return file + ": no animation set named " + SetLabel(name) + "; the file has: " + list;
+  }
+  anim::AnimationController& c = *model.controller;
+  for (std::size_t t = 1; t < c.maxima().tracks; ++t) {
+    if (c.set_track_animation_set(t, std::shared_ptr<anim::AnimationSet>()) != anim::Status::ok ||
+        c.set_track_enable(t, false) != anim::Status::ok) {
+      return file + ": cannot clear track " + std::to_string(t);
+    }
+  }
+  anim::TrackDesc desc;
+  desc.enable = true;
+  if (c.set_track_animation_set(0, chosen) != anim::Status::ok ||
+      c.set_track_desc(0, desc) != anim::Status::ok) {
+    return file + ": cannot put set " + SetLabel(name) + " on track 0";
+  }
+  return std::nullopt;
+}
+
+// The default range: one period of the longest set on an enabled track.
+FrameRange DefaultRange(const RenderJob& job, const anim::xfile::Model& model) {
+  double period_s = 0.0;
+  if (model.controller) {
+    const anim::AnimationController& c = *model.controller;
+    for (std::size_t t = 0; t < c.maxima().tracks; ++t) {
+      anim::TrackDesc d;
+      const auto set = c.track_animation_set(t);
+      if (set && c.get_track_desc(t, &d) == anim::Status::ok && d.enable) {
+        period_s = std::max(period_s, set->period_s());
+      }
+    }
+  }
+  const double seconds = job.duration_s ? *job.duration_s : period_s;
+  const long count = std::max(1L, std::lround(seconds * job.timeline.fps));
+  return {0, count - 1};
+}
+
+// The framing pass: bounds of the posed meshes over the framing range, on a clone of the
+// controller so the real one stays fresh.
+anim::Expected<render::Box, JobError> FramingBounds(const RenderJob& job, Prepared& p) {
+  render::Box box;
+  anim::xfile::Model& model = p.model;
+  if (!model.controller) {
+    if (render::Status s = p.WorldMatrices(); !s.ok())
+      return unexpected(Fail(JobErrorKind::input, s.message()));
+    return PosedBounds(p.converted, p.world_from_local);
+  }
+  auto clone = model.controller->clone(model.controller->maxima());
+  if (!clone) {
+    return unexpected(
+        Fail(JobErrorKind::input, model.source_name + ": cannot clone the controller"));
+  }
+  FrameLoop loop(**clone, job.timeline);
+  for (long k = p.plan.framing.first; k <= p.plan.framing.last; ++k) {
+    if (loop.skip_to(k) != anim::Status::ok) {
+      return unexpected(Fail(JobErrorKind::input,
+                             "framing pass: advance to frame " + std::to_string(k) + " failed"));
+    }
+    if (render::Status s = p.WorldMatrices(); !s.ok())
+      return unexpected(Fail(JobErrorKind::input, s.message()));
+    box.Extend(PosedBounds(p.converted, p.world_from_local));
+  }
+  // The clone wrote into the shared hierarchy: restore the file's matrices so the real run starts
+  // from the state a fresh load has.
+  for (std::size_t i = 0; i < model.hierarchy.size(); ++i) {
+    model.hierarchy.parent_from_local(i) = model.file_parent_from_local[i];
+  }
+  return box;
+}
+
+anim::Expected<std::unique_ptr<Prepared>, JobError> Prepare(const RenderJob& job,
+                                                            JobObserver* observer) {
+  if (auto problem = validate(job)) return unexpected(Fail(JobErrorKind::invalid, *problem));
+  anim::xfile::LoadOptions load;
+  load.ticks_per_second = job.ticks_per_second;
+  auto loaded = anim::xfile::load_file(job.model, load);
+  if (!loaded) return unexpected(Fail(JobErrorKind::input, loaded.error().message));
+  auto p = std::make_unique<Prepared>();
+  p->model = std::move(loaded).value();
+  anim::xfile::Model& model = p->model;
+  for (const anim::xfile::Warning& w : model.warnings) Warn(observer, w.message);
+
+  if (job.set) {
+    if (auto problem = SelectSet(model, *job.set)) {
+      return unexpected(Fail(JobErrorKind::input, *problem));
+    }
+  }
+  if (job.configure) {
+    if (auto problem = job.configure(model)) return unexpected(Fail(JobErrorKind::input, *problem));
+  }
+  p->plan.animated = model.controller != nullptr;
+  if (model.controller) {
+    if (auto set = model.controller->track_animation_set(0)) p->plan.set_name = set->name();
+  }
+  p->plan.frames = job.frames ? *job.frames : DefaultRange(job, model);
+  p->plan.framing = job.framing ? *job.framing : p->plan.frames;
+
+  // Output pattern before any heavy work, so a bad path fails fast.
+  if (auto pattern = OutputPattern::parse(job.render.out); !pattern) {
+    return unexpected(Fail(JobErrorKind::invalid, pattern.error()));
+  } else {
+    p->pattern = *pattern;
+  }
+  if (!p->pattern->has_placeholder() && p->plan.frames.count() > 1) {
+    return unexpected(Fail(JobErrorKind::invalid, "--out " + job.render.out +
+                                                      " has no frame number placeholder ('#' or "
+                                                      "'%04d') but " +
+                                                      std::to_string(p->plan.frames.count()) +
+                                                      " frames are rendered"));
+  }
+
+  std::vector<std::string> warnings;
+  ConvertOptions convert;
+  convert.texture_dir = ParentOrDot(job.model);
+  auto converted = ConvertModel(model, convert, &warnings);
+  for (const std::string& w : warnings) Warn(observer, w);
+  if (!converted.ok()) return unexpected(Fail(JobErrorKind::input, converted.message()));
+  p->converted = std::move(converted).value();
+  p->plan.meshes = p->converted.meshes.size();
+  for (const ConvertedMesh& m : p->converted.meshes) p->plan.skinned_meshes += m.data.skin ? 1 : 0;
+  if (p->converted.meshes.empty()) Warn(observer, model.source_name + ": no mesh to render");
+  p->world_from_local.resize(model.hierarchy.size());
+
+  const bool needs_bound =
+      !job.camera.from || !job.camera.to || job.render.ground != render::GroundMode::kNone;
+  if (needs_bound) {
+    auto box = FramingBounds(job, *p);
+    if (!box) return unexpected(box.error());
+    if (box->empty()) {
+      Warn(observer, model.source_name + ": nothing visible in frames " +
+                         std::to_string(p->plan.framing.first) + "-" +
+                         std::to_string(p->plan.framing.last) + "; framing the unit sphere");
+    }
+    p->plan.bound = box->BoundingSphere();
+    p->plan.ground_height = box->empty() ? 0.0f : box->lo.y;
+  }
+
+  render::RenderSettings& s = p->settings;
+  s.width = job.render.width;
+  s.height = job.render.height;
+  s.spp = job.render.spp;
+  s.seed = job.render.seed;
+  s.threads = job.render.threads;
+  s.packets = job.render.packets;
+  s.background = job.render.background;
+  s.lighting = job.render.lighting;
+  s.ground.mode = job.render.ground;
+  s.ground.height = p->plan.ground_height;
+  s.aov_depth = s.aov_normal = s.aov_id = job.render.aovs;
+  if (render::Status st = render::ValidateSettings(s); !st.ok()) {
+    return unexpected(Fail(JobErrorKind::invalid, st.message()));
+  }
+  // The camera is checked at its first and last frame (a turntable only turns in between).
+  for (long k : {p->plan.frames.first, p->plan.frames.last}) {
+    if (render::Status st = render::ValidateCamera(p->CameraAt(job, k)); !st.ok()) {
+      return unexpected(Fail(JobErrorKind::invalid,
+                             "camera at frame " + std::to_string(k) + ": " + st.message()));
+    }
+  }
+  if (observer) observer->on_plan(p->plan);
+  return p;
+}
+
+render::Metadata FrameMetadata(const RenderJob& job, const Prepared& p, long frame, double time_s,
+                               double global_time_s) {
+  render::Metadata m;
+  m.emplace_back("xanim:frame", static_cast<int>(frame));
+  m.emplace_back("xanim:time_s", time_s);
+  m.emplace_back("xanim:global_time_s", global_time_s);
+  m.emplace_back("xanim:fps", job.timeline.fps);
+  m.emplace_back("xanim:model", job.model.string());
+  if (!job.scene.empty()) m.emplace_back("xanim:scene", job.scene);
+  if (p.plan.animated) m.emplace_back("xanim:set", p.plan.set_name);
+  m.emplace_back("xanim:spp", job.render.spp);
+  return m;
+}
+
+}  // namespace
+
+anim::Expected<FrameRange, std::string> parse_frame_range(std::string_view text) {
+  auto bad = [&](const std::string& why) {
+    return unexpected("frame range '" + std::string(text) + "': " + why);
+  };
+  auto number = [](std::string_view s, long* out) {
+    if (s.empty()) return false;
+    const auto [end, err] = std::from_chars(s.data(), s.data() + s.size(), *out);
+    return err == std::errc() && end == s.data() + s.size();
+  };
+  FrameRange r;
+  const std::size_t dash = text.find('-', 1);
+  if (dash == std::string_view::npos) {
+    if (!number(text, &r.first)) return bad("expected A-B or A with whole frame numbers");
+    r.last = r.first;
+  } else if (!number(text.substr(0, dash), &r.first) || !number(text.substr(dash + 1), &r.last)) {
+    return bad("expected A-B or A with whole frame numbers");
+  }
+  if (r.first < 0 || r.last < 0) return bad("frame numbers must be >= 0");
+  if (r.last < r.first) return bad("inverted (the last frame is before the first): no frames");
+  return r;
+}
+
+anim::Expected<OutputPattern, std::string> OutputPattern::parse(std::string pattern) {
+  auto bad = [&](const std::string& why) { return unexpected("--out " + pattern + ": " + why); };
+  const std::string ext = ".exr";
+  if (pattern.size() <= ext.size() ||
+      !std::equal(ext.rbegin(), ext.rend(), pattern.rbegin(), [](char a, char b) {
+        return a == std::tolower(static_cast<unsigned char>(b));
+      })) {
+    return bad("must end in .exr");
+  }
+  if (fs::path(pattern).filename().string().size() <= ext.size()) return bad("has no file name");
+  OutputPattern out;
+  out.pattern_ = pattern;
+  const std::string body = pattern.substr(0, pattern.size() - ext.size());
+  std::size_t begin = std::string::npos, length = 0;
+  // '#' runs.
+  for (std::size_t i = 0; i < body.size(); ++i) {
+    if (body[i] != '#') continue;
+    if (begin != std::string::npos) return bad("more than one frame number placeholder");
+    begin = i;
+    while (i < body.size() && body[i] == '#') ++i;
+    length = i - begin;
+    out.width_ = static_cast<int>(length);
+  }
+  // printf forms: %d, %0Nd.
+  for (std::size_t i = body.find('%'); i != std::string::npos; i = body.find('%', i + 1)) {
+    std::size_t j = i + 1;
+    int width = 0;
+    while (j < body.size() && std::isdigit(static_cast<unsigned char>(body[j]))) {
+      width = width * 10 + (body[j] - '0');
+      ++j;
+    }
+    if (j >= body.size() || body[j] != 'd') return bad("only %d or %0Nd placeholders are allowed");
+    if (begin != std::string::npos) return bad("more than one frame number placeholder");
+    if (width > 18) return bad("placeholder width above 18");
+    begin = i;
+    length = j + 1 - i;
+    out.width_ = std::max(width, 1);
+    i = j;
+  }
+  if (begin == std::string::npos) {
+    out.prefix_ = body;
+  } else {
+    out.prefix_ = body.substr(0, begin);
+    out.suffix_ = body.substr(begin + length);
+  }
+  return out;
+}
+
+std::string OutputPattern::exr_path(long frame) const {
+  if (width_ == 0) return pattern_;
+  char digits[32];
+  std::snprintf(digits, sizeof digits, "%0*ld", width_, frame);
+  return prefix_ + digits + suffix_ + ".exr";
+}
+
+std::string OutputPattern::png_path(long frame) const {
+  std::string p = exr_path(frame);
+  return p.substr(0, p.size() - 4) + ".png";
+}
+
+std::optional<std::string> validate(const RenderJob& job) {
+  if (job.model.empty()) return "no model file given";
+  if (auto problem = scenes::validate(job.timeline)) return *problem;
+  if (job.ticks_per_second &&
+      !(std::isfinite(*job.ticks_per_second) && *job.ticks_per_second > 0)) {
+    return "ticks per second must be a number > 0";
+  }
+  if (job.frames && job.duration_s) return "give either a frame range or a duration, not both";
+  if (job.frames) {
+    if (auto problem = ValidateRange(*job.frames, "frames")) return problem;
+  }
+  if (job.framing) {
+    if (auto problem = ValidateRange(*job.framing, "framing")) return problem;
+  }
+  if (job.duration_s && !(std::isfinite(*job.duration_s) && *job.duration_s > 0.0)) {
+    return "duration must be a number of seconds > 0";
+  }
+  const CameraOptions& c = job.camera;
+  if (!(c.fov_deg > 0.0f && c.fov_deg <= 179.0f)) return "fov must be in (0, 179] degrees";
+  if (c.to && !c.from) return "a camera target needs a camera position (--camera-from)";
+  if (c.from && !FiniteVec(*c.from)) return "camera position must be finite";
+  if (c.to && !FiniteVec(*c.to)) return "camera target must be finite";
+  if (!FiniteVec(c.up) || glm::length(c.up) == 0.0f) return "up must be a finite non-zero vector";
+  if (c.from && (c.turntable_deg != 0.0f || c.elevation_deg != 0.0f || c.azimuth_deg != 0.0f)) {
+    return "turntable, azimuth and elevation apply to the automatic camera, not to an explicit "
+           "--camera-from";
+  }
+  if (!std::isfinite(c.turntable_deg) || !std::isfinite(c.azimuth_deg)) {
+    return "turntable and azimuth must be finite";
+  }
+  if (!(c.elevation_deg > -89.0f && c.elevation_deg < 89.0f)) {
+    return "elevation must be in (-89, 89) degrees";
+  }
+  if (!(c.margin >= 0.0f && std::isfinite(c.margin))) return "margin must be >= 0";
+  const RenderOptions& r = job.render;
+  if (r.width < 1 || r.width > 16384 || r.height < 1 || r.height > 16384) {
+    return "image size must be in [1, 16384] per side";
+  }
+  if (r.spp < 1 || r.spp > 4096) return "spp must be in [1, 4096]";
+  if (r.threads < 0) return "threads must be >= 0";
+  if (!r.preview_gif.empty()) {
+    if (!(job.timeline.fps <= 100.0))
+      return "a GIF preview needs fps <= 100 (GIF delays are 1/100 s)";
+    if (fs::path(r.preview_gif).extension() != ".gif") return "the preview file must end in .gif";
+  }
+  if (auto pattern = OutputPattern::parse(r.out); !pattern) return pattern.error();
+  return std::nullopt;
+}
+
+anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job, JobObserver* observer,
+                                                    const std::atomic<bool>* cancel) {
+  auto prepared = Prepare(job, observer);
+  if (!prepared) return unexpected(prepared.error());
+  Prepared& p = **prepared;
+  anim::xfile::Model& model = p.model;
+  const FrameRange range = p.plan.frames;
+  const OutputPattern& pattern = *p.pattern;
+
+  // Output folders are made and probed before the device exists, so a bad path costs nothing.
+  const fs::path out_dir = ParentOrDot(pattern.exr_path(range.first));
+  if (auto problem = PrepareOutputDir(out_dir)) {
+    return unexpected(Fail(JobErrorKind::output, *problem));
+  }
+  {
+    std::set<std::string> stems;
+    for (long k = range.first; k <= range.last; ++k) {
+      stems.insert(fs::path(pattern.exr_path(k)).stem().string());
+      if (job.render.png) stems.insert(fs::path(pattern.png_path(k)).stem().string());
+    }
+    RemoveStaleTemporaries(out_dir, stems);
+  }
+  std::unique_ptr<render::GifWriter> gif;
+  if (!job.render.preview_gif.empty()) {
+    if (auto problem = PrepareOutputDir(ParentOrDot(job.render.preview_gif))) {
+      return unexpected(Fail(JobErrorKind::output, *problem));
+    }
+    auto opened = render::GifWriter::Open(job.render.preview_gif, p.settings.width,
+                                          p.settings.height, static_cast<float>(job.timeline.fps));
+    if (!opened.ok()) return unexpected(Fail(JobErrorKind::output, opened.message()));
+    gif = std::make_unique<render::GifWriter>(std::move(opened).value());
+  }
+
+  render::DeviceOptions device_options;
+  device_options.isa = job.render.isa;
+  auto device = render::Device::Create(device_options);
+  if (!device.ok()) return unexpected(Fail(JobErrorKind::input, device.message()));
+  std::vector<std::string> warnings;
+  auto scene = ModelScene::Create(*device, p.converted, &warnings);
+  for (const std::string& w : warnings) Warn(observer, model.source_name + ": " + w);
+  if (!scene.ok())
+    return unexpected(Fail(JobErrorKind::input, model.source_name + ": " + scene.message()));
+
+  JobSummary summary;
+  summary.plan = p.plan;
+  const auto start = Clock::now();
+  std::optional<FrameLoop> loop;
+  if (model.controller) loop.emplace(*model.controller, job.timeline);
+  render::WriterQueue queue(2);
+  auto frame_error = [&](long k, const std::string& message) {
+    (void)queue.Drain();  // let writes of earlier frames finish; their errors are secondary
+    return unexpected(Fail(JobErrorKind::frame, "frame " + std::to_string(k) + ": " + message));
+  };
+
+  for (long k = range.first; k <= range.last; ++k) {
+    if (cancel && cancel->load()) {
+      render::Status drained = queue.Drain();
+      std::string message = "interrupted before frame " + std::to_string(k);
+      if (k > range.first) {
+        message += "; frames " + std::to_string(range.first) + "-" + std::to_string(k - 1) +
+                   " are complete";
+      }
+      if (!drained.ok()) message += " (" + drained.message() + ")";
+      return unexpected(Fail(JobErrorKind::cancelled, message));
+    }
+    if (loop && loop->skip_to(k) != anim::Status::ok) {
+      return frame_error(k, "the controller refused to advance");
+    }
+    FrameReport report;
+    report.frame = k;
+    report.index = k - range.first;
+    report.count = range.count();
+    report.time_s = frame_time_s(job.timeline, k);
+    report.global_time_s = model.controller ? model.controller->time_s() : 0.0;
+    report.path = pattern.exr_path(k);
+    const std::string png_path = job.render.png ? pattern.png_path(k) : std::string();
+
+    std::error_code ec;
+    if (job.render.skip_existing && fs::exists(report.path, ec) &&
+        (png_path.empty() || fs::exists(png_path, ec))) {
+      report.skipped = true;
+      ++summary.skipped;
+      if (gif) {
+        const int width = p.settings.width, height = p.settings.height;
+        queue.Submit([path = report.path, g = gif.get(), k, width, height] {
+          auto fb = ReadExrRgba(path);
+          if (!fb.ok()) return fb.status().WithContext("frame " + std::to_string(k));
+          if (fb->width != width || fb->height != height) {
+            return render::Status::Error("frame " + std::to_string(k) + ": existing " + path +
+                                         " is " + std::to_string(fb->width) + "x" +
+                                         std::to_string(fb->height) + ", not " +
+                                         std::to_string(width) + "x" + std::to_string(height));
+          }
+          return g->Append(*fb).WithContext("frame " + std::to_string(k) + ": preview");
+        });
+      }
+      if (observer) observer->on_frame(report);
+      continue;
+    }
+
+    const auto update_start = Clock::now();
+    if (render::Status s = p.WorldMatrices(); !s.ok()) return frame_error(k, s.message());
+    if (render::Status s = scene->Pose(p.world_from_local); !s.ok())
+      return frame_error(k, s.message());
+    report.update_s = Seconds(update_start, Clock::now());
+
+    const render::Camera camera = p.CameraAt(job, k);
+    render::Framebuffer fb;
+    auto stats = render::Render(scene->scene(), camera, p.settings, static_cast<uint32_t>(k), fb);
+    if (!stats.ok()) return frame_error(k, stats.message());
+    report.render_s = stats->seconds;
+    report.rays = stats->primary_rays + stats->shadow_rays + stats->occlusion_rays;
+    if (stats->nonfinite_pixels > 0) {
+      Warn(observer, "frame " + std::to_string(k) + ": " + std::to_string(stats->nonfinite_pixels) +
+                         " non-finite pixels, the first at " +
+                         std::to_string(stats->first_nonfinite.x) + "," +
+                         std::to_string(stats->first_nonfinite.y) + " (see --pixel)");
+    }
+    // The previous frame's write ran while this one rendered; collect its result before
+    // queueing the next, so an error stops the job one frame later at most.
+    if (render::Status s = queue.Drain(); !s.ok()) {
+      return unexpected(Fail(JobErrorKind::frame, s.message()));
+    }
+    render::ExrOptions exr;
+    exr.software = std::string("xanim ") + XANIM_VERSION;
+    render::SetCameraMatrices(exr, camera, fb.width, fb.height);
+    exr.metadata = FrameMetadata(job, p, k, report.time_s, report.global_time_s);
+    queue.Submit(
+        [fb = std::move(fb), exr = std::move(exr), path = report.path, png_path, g = gif.get(), k] {
+          const std::string where = "frame " + std::to_string(k);
+          if (render::Status s = render::WriteExr(path, fb, exr); !s.ok())
+            return s.WithContext(where);
+          if (!png_path.empty()) {
+            if (render::Status s = render::WritePng(png_path, fb); !s.ok())
+              return s.WithContext(where);
+          }
+          if (g) return g->Append(fb).WithContext(where + ": preview");
+          return render::Status::Ok();
+        });
+    ++summary.rendered;
+    summary.render_s += report.render_s;
+    summary.rays += report.rays;
+    if (observer) observer->on_frame(report);
+  }
+  if (render::Status s = queue.Drain(); !s.ok()) {
+    return unexpected(Fail(JobErrorKind::frame, s.message()));
+  }
+  if (gif) {
+    if (render::Status s = gif->Close(); !s.ok()) {
+      return unexpected(Fail(JobErrorKind::output, s.message()));
+    }
+  }
+  summary.wall_s = Seconds(start, Clock::now());
+  return summary;
+}
+
+anim::Expected<PixelReport, JobError> trace_job_pixel(const RenderJob& job, int x, int y,
+                                                      JobObserver* observer) {
+  auto prepared = Prepare(job, observer);
+  if (!prepared) return unexpected(prepared.error());
+  Prepared& p = **prepared;
+  if (x < 0 || y < 0 || x >= p.settings.width || y >= p.settings.height) {
+    return unexpected(
+        Fail(JobErrorKind::invalid, "pixel " + std::to_string(x) + "," + std::to_string(y) +
+                                        " is outside the " + std::to_string(p.settings.width) +
+                                        "x" + std::to_string(p.settings.height) + " image"));
+  }
+  const long k = p.plan.frames.first;
+  if (p.model.controller) {
+    FrameLoop loop(*p.model.controller, job.timeline);
+    if (loop.skip_to(k) != anim::Status::ok) {
+      return unexpected(
+          Fail(JobErrorKind::frame, "frame " + std::to_string(k) + ": advance failed"));
+    }
+  }
+  auto device = render::Device::Create({job.render.isa, ""});
+  if (!device.ok()) return unexpected(Fail(JobErrorKind::input, device.message()));
+  auto scene = ModelScene::Create(*device, p.converted);
+  if (!scene.ok()) return unexpected(Fail(JobErrorKind::input, scene.message()));
+  if (render::Status s = p.WorldMatrices(); !s.ok())
+    return unexpected(Fail(JobErrorKind::frame, s.message()));
+  if (render::Status s = scene->Pose(p.world_from_local); !s.ok()) {
+    return unexpected(Fail(JobErrorKind::frame, "frame " + std::to_string(k) + ": " + s.message()));
+  }
+  PixelReport report;
+  report.frame = k;
+  report.x = x;
+  report.y = y;
+  report.camera = p.CameraAt(job, k);
+  auto samples =
+      render::TracePixel(scene->scene(), report.camera, p.settings, static_cast<uint32_t>(k), x, y);
+  if (!samples.ok()) return unexpected(Fail(JobErrorKind::frame, samples.message()));
+  report.samples = std::move(samples).value();
+  // TracePixel's contract: the pixel is the in-order sum times 1/spp.
+  for (const render::SampleTrace& s : report.samples) report.rgba += s.rgba;
+  report.rgba *= 1.0f / static_cast<float>(p.settings.spp);
+  return report;
+}
+
+}  // namespace xanim::scenes

@@ -1,0 +1,206 @@
+// SPDX-License-Identifier: MIT
+//
+// The render pipeline behind `xanim render`: load a model, play it through the shared frame
+// loop (frame_loop.h), pose and ray-trace every frame of a range and write an EXR sequence
+// (optionally PNGs and a preview GIF).
+//
+// Per rendered frame k (t_k = start + k / fps): advance the controller (frames before the range
+// are advanced, not rendered, so a chunk equals the same frames of a full render), world
+// matrices in one parents-first pass, skinning, Embree update (instances moved, skinned meshes
+// refitted, only the top level rebuilt), render, then hand the frame to a background writer so
+// frame k is written while frame k+1 renders.
+//
+// The default camera is a turntable around the bounding sphere of the posed model over the
+// *framing range* (by default the rendered frames; set it to the whole shot when rendering it
+// in chunks so every chunk frames identically). Its azimuth at frame k is
+//   azimuth_deg + turntable_deg · (k − framing.first) / framing.count()
+// so a 360° turntable over a loop of N frames comes back to the start on frame N. The bound is
+// found by a first cheap pass over the framing range on a clone of the controller (no Embree).
+//
+// Every option below is a plain value so that a scene file's "camera" and "render" blocks can
+// fill the same structs later. Units: seconds, degrees, pixels, world units.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "anim/expected.h"
+#include "anim/xfile/model.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+#include "scenes/frame_loop.h"
+
+namespace xanim::scenes {
+
+// An inclusive range of frame numbers, 0 <= first <= last.
+struct FrameRange {
+  long first = 0;
+  long last = 0;
+  long count() const { return last - first + 1; }
+  friend bool operator==(const FrameRange&, const FrameRange&) = default;
+};
+
+// "A-B" (inclusive) or "A". An error message naming the text, or the range. Rejects negative,
+// inverted (B < A) and malformed ranges.
+anim::Expected<FrameRange, std::string> parse_frame_range(std::string_view text);
+
+// "out/name.####.exr": a run of '#' is the zero-padded frame number (width = the run's length);
+// printf's "%04d" or "%d" is accepted instead. At most one placeholder; none is allowed only
+// for single-frame renders (checked by the job). The pattern must end in ".exr".
+class OutputPattern {
+ public:
+  static anim::Expected<OutputPattern, std::string> parse(std::string pattern);
+  std::string exr_path(long frame) const;
+  std::string png_path(long frame) const;  // the EXR path with ".png" for ".exr"
+  bool has_placeholder() const { return width_ > 0; }
+  const std::string& pattern() const { return pattern_; }
+
+ private:
+  std::string pattern_;
+  std::string prefix_;
+  std::string suffix_;  // without the ".exr"
+  int width_ = 0;       // 0: no placeholder
+};
+
+struct CameraOptions {
+  // Explicit camera: eye position (world). Unset: the turntable camera.
+  std::optional<glm::vec3> from;
+  // Explicit camera's target; unset: the centre of the framing bound. Only with `from`.
+  std::optional<glm::vec3> to;
+  glm::vec3 up{0.0f, 1.0f, 0.0f};  // explicit camera only; not parallel to to − from
+  float fov_deg = 40.0f;           // full vertical field of view, (0, 179]
+  // Turntable camera only:
+  float turntable_deg = 0.0f;  // degrees turned over the framing range; 0 = still camera
+  float azimuth_deg = 0.0f;    // at the first framing frame; 0 = front (−Z), 90 = from +X
+  float elevation_deg = 0.0f;  // (−89, 89); positive looks down from above
+  float margin = 0.1f;         // extra room around the bound, a fraction of its radius, >= 0
+};
+
+struct RenderOptions {
+  int width = 640;   // [1, 16384]
+  int height = 360;  // [1, 16384]
+  int spp = 16;      // samples per pixel, stratified, [1, 4096]
+  int threads = 0;   // 0 = all cores; never changes the image
+  uint32_t seed = 0;
+  std::string out = "out/frame.####.exr";  // OutputPattern
+  bool aovs = false;                       // Z, N.X/N.Y/N.Z and id channels
+  bool png = false;                        // an 8-bit sRGB PNG beside every EXR
+  std::string preview_gif;                 // an animated GIF of the range at the fps; "" = none
+  bool skip_existing = false;              // keep frames whose outputs exist (resume)
+  render::Lighting lighting;               // key (shadows), fill, sky ambient occlusion
+  render::GroundMode ground = render::GroundMode::kNone;  // at the bound's lowest point
+  glm::vec4 background{0.0f};  // premultiplied; transparent, so alpha = coverage
+  render::PacketMode packets = render::PacketMode::kAuto;
+  std::string isa;  // pins Embree's kernels (render/device.h); "" = the best available
+};
+
+struct RenderJob {
+  std::filesystem::path model;             // the .X file
+  std::string scene;                       // the scene file it came from, for metadata; "" for none
+  std::optional<double> ticks_per_second;  // overrides every set's (LoadOptions)
+  // Puts this set (by name, "" for an unnamed one) alone on track 0, enabled, weight 1, speed
+  // 1, position 0; the other tracks are emptied and disabled. Unset: the file's controller as
+  // loaded (SEMANTICS 5.2: the last set on track 0).
+  std::optional<std::string> set;
+  // Runs after loading and the set choice, before anything is played (a scene file's tracks
+  // and events). Returns an error message or nothing.
+  std::function<std::optional<std::string>(anim::xfile::Model&)> configure;
+  FrameLoopSpec timeline;
+  // The rendered frames: `frames`, else frames 0 .. round(duration_s · fps) − 1, else one
+  // period of the longest set on an enabled track (one frame when nothing is animated).
+  std::optional<FrameRange> frames;
+  std::optional<double> duration_s;   // > 0
+  std::optional<FrameRange> framing;  // default: the rendered frames
+  CameraOptions camera;
+  RenderOptions render;
+};
+
+// The first problem with the job's values (ranges, combinations), or nothing. Touches no file.
+std::optional<std::string> validate(const RenderJob& job);
+
+enum class JobErrorKind {
+  invalid,    // the job's values (validate)
+  input,      // the model cannot be loaded or does not fit the job (unknown set, ...)
+  output,     // an output location cannot be created or written
+  frame,      // a frame failed to render or write (the message names it)
+  cancelled,  // the cancel flag was raised; completed frames are kept
+};
+
+struct JobError {
+  JobErrorKind kind = JobErrorKind::input;
+  std::string message;
+};
+
+// What the job resolved before rendering.
+struct JobPlan {
+  FrameRange frames;
+  FrameRange framing;
+  render::Sphere bound;  // of the posed meshes over the framing range
+  float ground_height = 0.0f;
+  std::size_t meshes = 0;
+  std::size_t skinned_meshes = 0;
+  std::string set_name;  // track 0's set after configuration; "" when none
+  bool animated = false;
+};
+
+struct FrameReport {
+  long frame = 0;
+  long index = 0;              // 0-based position in the range
+  long count = 0;              // frames in the range
+  double time_s = 0.0;         // t_k
+  double global_time_s = 0.0;  // the controller's time after the advance
+  bool skipped = false;        // --skip-existing found its outputs
+  double render_s = 0.0;       // Render() wall time
+  double update_s = 0.0;       // pose + Embree commit
+  uint64_t rays = 0;           // primary + shadow + occlusion
+  std::string path;            // the EXR (written by the time the job returns)
+};
+
+struct JobSummary {
+  JobPlan plan;
+  long rendered = 0;
+  long skipped = 0;
+  double wall_s = 0.0;    // the frame loop, from the first advance to the last file closed
+  double render_s = 0.0;  // sum of FrameReport::render_s
+  uint64_t rays = 0;
+};
+
+// Receives progress from the job's thread. All methods are optional.
+class JobObserver {
+ public:
+  virtual ~JobObserver() = default;
+  virtual void on_warning(const std::string& /*message*/) {}
+  virtual void on_plan(const JobPlan& /*plan*/) {}
+  virtual void on_frame(const FrameReport& /*report*/) {}
+};
+
+// Renders the job. `cancel` (optional) is polled before every frame (e.g. set by a signal
+// handler). Output files appear only complete, under their final names (render/image_io.h);
+// hidden temporaries left by a killed earlier run of the same pattern are removed when their
+// process is gone.
+anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job,
+                                                    JobObserver* observer = nullptr,
+                                                    const std::atomic<bool>* cancel = nullptr);
+
+struct PixelReport {
+  long frame = 0;
+  int x = 0, y = 0;
+  render::Camera camera;
+  std::vector<render::SampleTrace> samples;
+  glm::vec4 rgba{0.0f};  // the pixel as Render computes it with single rays
+};
+
+// Traces pixel (x, y) of the first frame of the job's range (render::TracePixel) and writes no
+// file.
+anim::Expected<PixelReport, JobError> trace_job_pixel(const RenderJob& job, int x, int y,
+                                                      JobObserver* observer = nullptr);
+
+}  // namespace xanim::scenes
