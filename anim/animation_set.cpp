@@ -40,6 +40,16 @@ double reset_position(Playback playback, double period_s, double position_s) {
   return wrap(position_s, playback == Playback::loop ? period_s : 2.0 * period_s);
 }
 
+void AnimationSet::sample_many(double periodic_position_s, std::span<const std::int64_t> animations,
+                               std::span<Srt> out, std::span<SampleHint> hints,
+                               std::span<std::uint8_t> valid) const {
+  for (std::size_t i = 0; i < animations.size(); ++i) {
+    valid[i] = animations[i] >= 0 &&
+               sample_srt_hinted(periodic_position_s, static_cast<std::size_t>(animations[i]),
+                                 &out[i], &hints[i]) == Status::ok;
+  }
+}
+
 Status AnimationSet::next_callback_occurrence(CallbackCursor from, Direction direction,
                                               CallbackOccurrence* out) const {
   if (out == nullptr) return Status::invalid_call;

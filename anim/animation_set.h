@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string_view>
 
 namespace xanim::anim {
@@ -115,6 +116,14 @@ class AnimationSet {
     (void)hint;
     return sample_srt(periodic_position_s, animation, out);
   }
+
+  // Samples many animations at one periodic position: for each i with animations[i] ≥ 0,
+  // out[i] = sample_srt(periodic_position_s, animations[i]) and valid[i] = 1 on success; entries
+  // with animations[i] < 0 get valid[i] = 0. All spans have the same size. Results are exactly
+  // those of sample_srt; the batch form lets a set interleave the work. Default: one call each.
+  virtual void sample_many(double periodic_position_s, std::span<const std::int64_t> animations,
+                           std::span<Srt> out, std::span<SampleHint> hints,
+                           std::span<std::uint8_t> valid) const;
 
   // The next occurrence strictly after `from` (forward) or strictly before it (backward) in the
   // (position, ordinal) order. not_found when there is none. The default implementation uses

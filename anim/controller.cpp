@@ -80,6 +80,8 @@ AnimationController::AnimationController(ControllerMaxima maxima) : maxima_(maxi
   track_entry_.resize(maxima.tracks);
   hints_.resize(maxima.tracks * maxima.outputs);
   samples_.resize(maxima.tracks * maxima.outputs);
+  group_high_.resize(maxima.outputs);
+  group_low_.resize(maxima.outputs);
   sample_valid_.resize(maxima.tracks * maxima.outputs);
   generators_.resize(maxima.tracks);
 }
@@ -725,30 +727,20 @@ void AnimationController::resolve_bindings(SetEntry& entry) {
   entry.outputs_revision = outputs_revision_;
 }
 
-namespace {
-
 // SEMANTICS 3.3: a normalised weighted average built incrementally in track order.
-struct GroupBlend {
-  Srt acc;
-  double weight_sum = 0.0;
-  bool any = false;
-
-  void add(const Srt& v, double w) {
-    if (!any) {
-      acc = v;
-      weight_sum = w;
-      any = true;
-      return;
-    }
-    const double f = w / (weight_sum + w);
-    acc.scale = lerp(acc.scale, v.scale, f);
-    acc.rotation = slerp_shortest(acc.rotation, v.rotation, f);
-    acc.translation = lerp(acc.translation, v.translation, f);
-    weight_sum += w;
+void AnimationController::GroupBlend::add(const Srt& v, double w) {
+  if (!any) {
+    acc = v;
+    weight_sum = w;
+    any = true;
+    return;
   }
-};
-
-}  // namespace
+  const double f = w / (weight_sum + w);
+  acc.scale = lerp(acc.scale, v.scale, f);
+  acc.rotation = slerp_shortest(acc.rotation, v.rotation, f);
+  acc.translation = lerp(acc.translation, v.translation, f);
+  weight_sum += w;
+}
 
 void AnimationController::mix_outputs() {
   // Per track: the set's entry (bindings refreshed if the set or the outputs changed) and its
@@ -772,26 +764,34 @@ void AnimationController::mix_outputs() {
   for (std::size_t k = 0; k < tracks_.size(); ++k) {
     const SetEntry* entry = track_entry_[k];
     if (entry == nullptr) continue;
-    const AnimationSet& set = *entry->set;
-    const double periodic = track_periodic_[k];
-    Srt* samples = &samples_[k * maxima_.outputs];
-    SampleHint* hints = &hints_[k * maxima_.outputs];
-    std::uint8_t* valid = &sample_valid_[k * maxima_.outputs];
+    const std::size_t base = k * maxima_.outputs;
+    entry->set->sample_many(
+        track_periodic_[k], std::span<const std::int64_t>(entry->animation_of_output.data(), n_out),
+        std::span<Srt>(&samples_[base], n_out), std::span<SampleHint>(&hints_[base], n_out),
+        std::span<std::uint8_t>(&sample_valid_[base], n_out));
+  }
+  // Blend track by track across all outputs (the order within an output is still track order,
+  // SEMANTICS 3.3): each inner iteration is one small independent slerp, so the processor
+  // overlaps many of them, where one loop per output would wait on each output's chain.
+  for (std::size_t o = 0; o < n_out; ++o) {
+    group_high_[o].any = false;
+    group_low_[o].any = false;
+  }
+  for (std::size_t k = 0; k < tracks_.size(); ++k) {
+    if (track_entry_[k] == nullptr) continue;
+    const Track& tr = tracks_[k];
+    GroupBlend* groups = tr.priority == Priority::high ? group_high_.data() : group_low_.data();
+    const Srt* samples = &samples_[k * maxima_.outputs];
+    const std::uint8_t* valid = &sample_valid_[k * maxima_.outputs];
+    const double w = tr.weight.value;
     for (std::size_t o = 0; o < n_out; ++o) {
-      const std::int64_t a = entry->animation_of_output[o];
-      valid[o] = a >= 0 && set.sample_srt_hinted(periodic, static_cast<std::size_t>(a), &samples[o],
-                                                 &hints[o]) == Status::ok;
+      if (valid[o]) groups[o].add(samples[o], w);
     }
   }
   const double b = blend_.value;
   for (std::size_t o = 0; o < n_out; ++o) {
-    GroupBlend high, low;
-    for (std::size_t k = 0; k < tracks_.size(); ++k) {
-      if (track_entry_[k] == nullptr || !sample_valid_[k * maxima_.outputs + o]) continue;
-      const Track& tr = tracks_[k];
-      (tr.priority == Priority::high ? high : low)
-          .add(samples_[k * maxima_.outputs + o], tr.weight.value);
-    }
+    const GroupBlend& high = group_high_[o];
+    const GroupBlend& low = group_low_[o];
     if (!high.any && !low.any) continue;  // 3.4: no contribution leaves the output as it was
     Srt out;
     if (high.any && low.any) {

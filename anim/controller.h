@@ -335,13 +335,20 @@ class AnimationController {
   std::vector<std::size_t> event_order_;   // used slots by keying order
   EventHandle next_handle_ = 1;
   std::uint64_t next_order_ = 0;
-  std::vector<Piece> pieces_;               // reserved at creation
-  std::vector<double> track_periodic_;      // per track, scratch for mix_outputs
-  std::vector<SetEntry*> track_entry_;      // per track, scratch for mix_outputs
-  std::vector<SampleHint> hints_;           // per track × output: key lookup hints
-  std::vector<Srt> samples_;                // per track × output, scratch for mix_outputs
-  std::vector<std::uint8_t> sample_valid_;  // per track × output, scratch for mix_outputs
-  std::vector<Generator> generators_;       // per track, scratch for deliver_callbacks
+  std::vector<Piece> pieces_;           // reserved at creation
+  std::vector<double> track_periodic_;  // per track, scratch for mix_outputs
+  std::vector<SetEntry*> track_entry_;  // per track, scratch for mix_outputs
+  std::vector<SampleHint> hints_;       // per track × output: key lookup hints
+  std::vector<Srt> samples_;            // per track × output, scratch for mix_outputs
+  struct GroupBlend {
+    Srt acc;
+    double weight_sum = 0.0;
+    bool any = false;
+    void add(const Srt& v, double w);
+  };
+  std::vector<GroupBlend> group_high_, group_low_;  // per output, scratch for mix_outputs
+  std::vector<std::uint8_t> sample_valid_;          // per track × output, scratch for mix_outputs
+  std::vector<Generator> generators_;               // per track, scratch for deliver_callbacks
   bool in_callback_ = false;
 };
 

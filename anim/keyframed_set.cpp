@@ -219,6 +219,12 @@ Status KeyframedAnimationSet::sample(double periodic_position_s, std::size_t ani
   out->scale = sample_vector(a.scale, t, Vec3(1.0), hint != nullptr ? &hint->scale : nullptr);
   out->translation =
       sample_vector(a.translation, t, Vec3(0.0), hint != nullptr ? &hint->translation : nullptr);
+  out->rotation =  // SEMANTICS 1.5
+      glm::conjugate(sample_rotation(a, t, hint != nullptr ? &hint->rotation : nullptr));
+  return Status::ok;
+}
+
+Quat KeyframedAnimationSet::sample_rotation(const Animation& a, double t, std::uint32_t* hint) {
   Quat q(1.0, 0.0, 0.0, 0.0);
   const auto& r = a.rotation;
   if (!r.empty()) {
@@ -227,7 +233,7 @@ Status KeyframedAnimationSet::sample(double periodic_position_s, std::size_t ani
     } else if (t >= r.back().time_ticks) {
       q = r.back().value;
     } else {
-      const std::size_t i = find_interval(r, t, hint != nullptr ? &hint->rotation : nullptr);
+      const std::size_t i = find_interval(r, t, hint);
       const double s = (t - r[i].time_ticks) / (r[i + 1].time_ticks - r[i].time_ticks);
       const Arc& arc = a.arcs[i];
       double wa = 1.0 - s;
@@ -244,8 +250,35 @@ Status KeyframedAnimationSet::sample(double periodic_position_s, std::size_t ani
                wa * q0.z + wb * q1.z);
     }
   }
-  out->rotation = glm::conjugate(q);  // SEMANTICS 1.5
-  return Status::ok;
+  return q;
+}
+
+void KeyframedAnimationSet::sample_many(double periodic_position_s,
+                                        std::span<const std::int64_t> animations,
+                                        std::span<Srt> out, std::span<SampleHint> hints,
+                                        std::span<std::uint8_t> valid) const {
+  // Channel by channel over all animations, with the same arithmetic as sample(): small loop
+  // bodies let the processor overlap independent lookups and slerps.
+  const double t = periodic_position_s * ticks_per_second_;
+  const std::size_t n = animations.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    valid[i] = animations[i] >= 0 && static_cast<std::size_t>(animations[i]) < animations_.size();
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!valid[i]) continue;
+    const Animation& a = animations_[static_cast<std::size_t>(animations[i])];
+    out[i].scale = sample_vector(a.scale, t, Vec3(1.0), &hints[i].scale);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!valid[i]) continue;
+    const Animation& a = animations_[static_cast<std::size_t>(animations[i])];
+    out[i].translation = sample_vector(a.translation, t, Vec3(0.0), &hints[i].translation);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!valid[i]) continue;
+    const Animation& a = animations_[static_cast<std::size_t>(animations[i])];
+    out[i].rotation = glm::conjugate(sample_rotation(a, t, &hints[i].rotation));
+  }
 }
 
 Status KeyframedAnimationSet::sample_srt(double periodic_position_s, std::size_t animation,

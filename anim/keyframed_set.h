@@ -40,6 +40,9 @@ class KeyframedAnimationSet final : public AnimationSet {
   Status sample_srt(double periodic_position_s, std::size_t animation, Srt* out) const override;
   Status sample_srt_hinted(double periodic_position_s, std::size_t animation, Srt* out,
                            SampleHint* hint) const override;
+  void sample_many(double periodic_position_s, std::span<const std::int64_t> animations,
+                   std::span<Srt> out, std::span<SampleHint> hints,
+                   std::span<std::uint8_t> valid) const override;
   Status next_callback(double position_s, CallbackSearch flags, double* callback_position_s,
                        void** payload) const override;
   Status next_callback_occurrence(CallbackCursor from, Direction direction,
@@ -129,6 +132,7 @@ class KeyframedAnimationSet final : public AnimationSet {
   static void prepare_arcs(Animation& a);
   Status sample(double periodic_position_s, std::size_t animation, Srt* out,
                 SampleHint* hint) const;
+  static Quat sample_rotation(const Animation& a, double t, std::uint32_t* hint);
 
   KeyframedAnimationSet(std::string name, double ticks_per_second, Playback playback,
                         std::size_t max_animations, std::span<const CallbackKey> callback_keys);

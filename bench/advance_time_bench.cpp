@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
-// AdvanceTime for 64 outputs, 2 enabled tracks each playing a set that animates all of them, 100
-// keys per channel: our controller against the chapter's GetSRT / AdvanceTime (a literal port,
-// bench/chapter_get_srt.cpp) driving the same outputs. Prints ns per output per track for both
-// and their ratio (target: ours ≥ 30× faster).
+// AdvanceTime for 64 outputs and 2 enabled tracks, 100 keys per channel: our controller against
+// the chapter's GetSRT / AdvanceTime (a literal port, bench/chapter_get_srt.cpp) driving the same
+// outputs. Two layouts: "shared", both tracks' sets animate all 64 outputs (so every output is a
+// two-track blend: SEMANTICS 3.3's shortest-arc slerp), and "disjoint", each track's set animates
+// its own 32 outputs (no blending). Prints ns per output per track for both and their ratios
+// (target: ours ≥ 30× faster).
 #include "anim/controller.h"
 #include "anim/keyframed_set.h"
 #include "bench/chapter_get_srt.h"
@@ -54,7 +56,13 @@ std::string output_name(int o) {
   return "bone" + std::to_string(o);
 }
 
+// Which outputs track t's set animates: all of them (shared) or its own half (disjoint).
+bool animates(bool shared, int track, int output) {
+  return shared || output / (kOutputs / kTracks) == track;
+}
+
 void BM_XanimAdvanceTime(benchmark::State& state) {
+  const bool shared = state.range(0) != 0;
   auto controller = std::move(*anim::AnimationController::create({kOutputs, kTracks, kTracks, 30}));
   std::vector<anim::Mat4> matrices(kOutputs, anim::Mat4(1.0));
   for (int o = 0; o < kOutputs; ++o) {
@@ -65,6 +73,7 @@ void BM_XanimAdvanceTime(benchmark::State& state) {
     auto set = std::move(*anim::KeyframedAnimationSet::create(
         "set" + std::to_string(t), kTicksPerSecond, anim::Playback::loop, kOutputs));
     for (int o = 0; o < kOutputs; ++o) {
+      if (!animates(shared, t, o)) continue;
       set->register_animation_srt_keys(output_name(o), d.scale[o], d.rotation[o], d.translation[o]);
     }
     controller->register_animation_set(set);
@@ -77,13 +86,11 @@ void BM_XanimAdvanceTime(benchmark::State& state) {
     benchmark::DoNotOptimize(matrices.data());
     benchmark::ClobberMemory();
   }
-  state.counters["ns_per_output_per_track"] = benchmark::Counter(
-      static_cast<double>(kOutputs * kTracks),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_XanimAdvanceTime);
+BENCHMARK(BM_XanimAdvanceTime)->Arg(1)->Arg(0);
 
 void BM_ChapterAdvanceTime(benchmark::State& state) {
+  const bool shared = state.range(0) != 0;
   std::vector<bench::ChapterKeyframedSet> sets(kTracks);
   for (int t = 0; t < kTracks; ++t) {
     const SetData d = make_data(100 + t);
@@ -91,6 +98,7 @@ void BM_ChapterAdvanceTime(benchmark::State& state) {
     s.ticks_per_second = kTicksPerSecond;
     s.period_s = 3.0 * (kKeys - 1) / kTicksPerSecond;
     for (int o = 0; o < kOutputs; ++o) {
+      if (!animates(shared, t, o)) continue;
       bench::ChapterKeyframedSet::Animation a;
       a.name = output_name(o);
       for (const auto& k : d.scale[o]) {
@@ -117,11 +125,8 @@ void BM_ChapterAdvanceTime(benchmark::State& state) {
     benchmark::DoNotOptimize(outputs.data());
     benchmark::ClobberMemory();
   }
-  state.counters["ns_per_output_per_track"] = benchmark::Counter(
-      static_cast<double>(kOutputs * kTracks),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_ChapterAdvanceTime);
+BENCHMARK(BM_ChapterAdvanceTime)->Arg(1)->Arg(0);
 
 // Collects each benchmark's time per iteration while printing the usual console output.
 class RatioReporter : public benchmark::ConsoleReporter {
@@ -144,16 +149,23 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  const auto ours = reporter.ns_per_iteration.find("BM_XanimAdvanceTime");
-  const auto chapter = reporter.ns_per_iteration.find("BM_ChapterAdvanceTime");
-  if (ours != reporter.ns_per_iteration.end() && chapter != reporter.ns_per_iteration.end()) {
-    const double per = kOutputs * kTracks;
-    std::printf("\nAdvanceTime, %d outputs x %d tracks, %d keys per channel:\n", kOutputs, kTracks,
-                kKeys);
-    std::printf("  xanim controller      %8.1f ns per output per track\n", ours->second / per);
-    std::printf("  chapter GetSRT port   %8.1f ns per output per track\n", chapter->second / per);
-    std::printf("  ratio                 %8.1fx faster (target >= 30x)\n",
-                chapter->second / ours->second);
+  std::printf("\nAdvanceTime, %d outputs, %d enabled tracks, %d keys per channel:\n", kOutputs,
+              kTracks, kKeys);
+  for (const char* layout : {"1", "0"}) {
+    const auto ours = reporter.ns_per_iteration.find(std::string("BM_XanimAdvanceTime/") + layout);
+    const auto chapter =
+        reporter.ns_per_iteration.find(std::string("BM_ChapterAdvanceTime/") + layout);
+    if (ours == reporter.ns_per_iteration.end() || chapter == reporter.ns_per_iteration.end()) {
+      continue;
+    }
+    // Shared: every output gets both tracks; disjoint: each output one track.
+    const bool shared = layout[0] == '1';
+    const double per = shared ? kOutputs * kTracks : kOutputs;
+    std::printf(
+        "  %-9s xanim %7.1f ns, chapter port %7.1f ns per output per track: %5.1fx "
+        "faster (target >= 30x)\n",
+        shared ? "shared" : "disjoint", ours->second / per, chapter->second / per,
+        chapter->second / ours->second);
   }
   benchmark::Shutdown();
   return 0;
