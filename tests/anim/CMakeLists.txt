@@ -6,6 +6,7 @@ add_executable(xanim_anim_tests
   controller_callbacks_test.cpp
   controller_step_independence_test.cpp
   chapter_examples_test.cpp
+  controller_allocation_test.cpp
   file_controller_test.cpp
   frame_hierarchy_test.cpp
   keyframed_set_test.cpp

@@ -27,6 +27,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = std::numbers::pi;
 
 // --- Invalid input first ----------------------------------------------------------------------
+// SEMANTICS 6: every call that can fail returns a status (ok, invalid-call, not-found) and changes
+// nothing when it fails; none of these throws.
 
 // SEMANTICS 5.1: zero maxima are invalid.
 TEST(Create, RejectsZeroMaxima) {
