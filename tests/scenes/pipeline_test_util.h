@@ -1,0 +1,133 @@
+// SPDX-License-Identifier: MIT
+// Helpers for the render-pipeline and CLI tests: .X files written as literal text from a small
+// description (so fixtures are made by the tests themselves), EXR read-back, temp folders.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace xanim::test {
+
+// --- .X text ------------------------------------------------------------------------------------
+
+struct XMaterial {
+  glm::dvec4 rgba{0.8, 0.8, 0.8, 1.0};
+  double power = 0.0;
+  glm::dvec3 specular{0.0};
+  glm::dvec3 emissive{0.0};
+  std::string texture;  // TextureFilename, "" for none
+};
+
+struct XSkinWeights {
+  std::string bone;
+  std::vector<uint32_t> vertices;
+  std::vector<double> weights;
+  glm::dmat4 bone_from_mesh{1.0};
+};
+
+struct XMesh {
+  std::string name;
+  std::vector<glm::dvec3> positions;
+  std::vector<std::vector<uint32_t>> faces;
+  std::vector<glm::dvec3> normals;   // per vertex (MeshNormals with the faces' indices), or empty
+  std::vector<glm::dvec2> uvs;       // per vertex, or empty
+  std::vector<XMaterial> materials;  // empty: no MeshMaterialList
+  std::vector<uint32_t> face_materials;  // empty: material 0 for all
+  std::vector<XSkinWeights> skin;
+};
+
+struct XFrame {
+  std::string name;
+  glm::dmat4 parent_from_local{1.0};  // GLM column-vector convention
+  std::vector<XMesh> meshes;
+  std::vector<XFrame> children;
+};
+
+struct XVectorKey {
+  double ticks;
+  glm::dvec3 value;
+};
+struct XRotationKey {
+  double ticks;
+  glm::dvec4 wxyz;  // as the file stores it
+};
+
+struct XAnimation {
+  std::string frame;
+  std::vector<XVectorKey> scale, translation;
+  std::vector<XRotationKey> rotation;
+};
+
+struct XAnimationSet {
+  std::string name;
+  double ticks_per_second = 30.0;
+  std::vector<XAnimation> animations;
+};
+
+struct XFile {
+  std::vector<XFrame> frames;
+  std::vector<XAnimationSet> sets;
+};
+
+std::string ToText(const XFile& file);
+void WriteText(const std::filesystem::path& path, const std::string& text);
+inline void Write(const std::filesystem::path& path, const XFile& file) {
+  WriteText(path, ToText(file));
+}
+
+// Geometry (positions in object space; normals outward).
+XMesh UvSphere(double radius, int rings, int segments);
+XMesh Quad(double half_size);  // in z = 0, facing -Z (the default camera); uvs 0..1
+XMesh Box(glm::dvec3 lo, glm::dvec3 hi);
+XMesh LShape();  // an asymmetric prism, different from its mirror image
+
+glm::dmat4 Translate(glm::dvec3 t);
+glm::dmat4 Scale(glm::dvec3 s);
+
+// --- EXR read-back -------------------------------------------------------------------------------
+
+struct ExrImage {
+  int width = 0, height = 0;
+  std::vector<std::array<float, 4>> rgba;
+  std::vector<float> z;      // empty unless the file has Z
+  std::vector<uint32_t> id;  // empty unless the file has id
+  std::vector<std::string> channels;
+  std::map<std::string, std::string> attributes;  // string/int/double ones, as text
+  bool has_world_to_camera = false;
+  bool has_world_to_ndc = false;
+};
+
+// Reads an EXR (fails the calling test with a message if it cannot).
+std::optional<ExrImage> ReadExr(const std::filesystem::path& path, std::string* error = nullptr);
+
+double Coverage(const ExrImage& image);  // sum of alpha
+glm::dvec2 AlphaCentroid(const ExrImage& image);
+
+std::string ReadBytes(const std::filesystem::path& path);
+
+// A fresh folder under the temp dir, removed with its contents on destruction.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+  std::vector<std::string> Entries() const;  // sorted names, hidden ones included
+
+ private:
+  std::filesystem::path path_;
+};
+
+// The shared .X corpus (MANIFEST.md), or nullopt when the folder is absent.
+std::optional<std::filesystem::path> CorpusFile(const std::string& relative);
+
+}  // namespace xanim::test

@@ -1,0 +1,660 @@
+// SPDX-License-Identifier: MIT
+// End-to-end tests of the render pipeline: .X text written by the test → load → frame loop →
+// conversion → Embree → EXR files read back.
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "pipeline_test_util.h"
+#include "scenes/render_job.h"
+
+namespace xanim::scenes {
+namespace {
+
+namespace fs = std::filesystem;
+using test::ExrImage;
+using test::TempDir;
+using test::XFile;
+using test::XFrame;
+constexpr double kPi = 3.14159265358979323846;
+
+struct Collect : JobObserver {
+  std::vector<std::string> warnings;
+  std::vector<FrameReport> frames;
+  void on_warning(const std::string& m) override { warnings.push_back(m); }
+  void on_frame(const FrameReport& r) override { frames.push_back(r); }
+};
+
+// Settings that make shading predictable: key light only, hard, no ambient.
+void PlainLighting(RenderJob& job) {
+  job.render.lighting.fill.radiance = glm::vec3(0.0f);
+  job.render.lighting.sky = glm::vec3(0.0f);
+  job.render.lighting.ao_samples = 0;
+  job.render.lighting.key.angular_diameter_deg = 0.0f;
+}
+
+RenderJob JobFor(const fs::path& model, const TempDir& dir, const std::string& name = "f") {
+  RenderJob job;
+  job.model = model;
+  job.render.out = dir / (name + ".####.exr");
+  job.render.width = 64;
+  job.render.height = 48;
+  job.render.spp = 2;
+  return job;
+}
+
+ExrImage ReadOrFail(const std::string& path) {
+  std::string error;
+  auto img = test::ReadExr(path, &error);
+  EXPECT_TRUE(img.has_value()) << path << ": " << error;
+  return img ? *img : ExrImage{};
+}
+
+JobSummary RunOrFail(const RenderJob& job, JobObserver* observer = nullptr) {
+  auto result = run_render_job(job, observer);
+  EXPECT_TRUE(result.has_value()) << (result ? "" : result.error().message);
+  return result ? *result : JobSummary{};
+}
+
+// A file with one animated frame "Mover" translated along +X over 1 s at 30 ticks/s.
+XFile MovingBox() {
+  XFile f;
+  XFrame root{"Root", glm::dmat4(1.0), {}, {}};
+  XFrame mover{"Mover", glm::dmat4(1.0), {test::Box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5})}, {}};
+  mover.meshes[0].materials = {test::XMaterial{}};
+  root.children.push_back(mover);
+  XFrame still{"Still", test::Translate({0, -1.5, 0}), {test::Box({-2, -0.2, -2}, {2, 0, 2})}, {}};
+  root.children.push_back(still);
+  f.frames.push_back(root);
+  test::XAnimationSet set{"Move", 30.0, {}};
+  set.animations.push_back({"Mover", {}, {{0, {-1, 0, 0}}, {30, {1, 0, 0}}}, {}});
+  f.sets.push_back(set);
+  return f;
+}
+
+// --- Analytic answers through the whole pipeline ---------------------------------------------
+
+TEST(RenderJobAnalytic, SphereSilhouetteMatchesProjectedRadius) {
+  TempDir dir;
+  XFile f;
+  f.frames.push_back({"Ball", glm::dmat4(1.0), {test::UvSphere(1.0, 96, 192)}, {}});
+  test::Write(dir / "sphere.x", f);
+  RenderJob job = JobFor(dir / "sphere.x", dir);
+  job.render.width = 160;
+  job.render.height = 90;
+  job.render.spp = 16;
+  const float distance = 4.0f, fov = 40.0f;
+  job.camera.from = glm::vec3(0, 0, -distance);
+  job.camera.to = glm::vec3(0.0f);
+  job.camera.fov_deg = fov;
+  RunOrFail(job);
+  const ExrImage img = ReadOrFail(dir / "f.0000.exr");
+  const double expected_px =
+      std::tan(std::asin(1.0 / distance)) / std::tan(fov * kPi / 360.0) * (img.height / 2.0);
+  EXPECT_NEAR(std::sqrt(test::Coverage(img) / kPi), expected_px, 0.5);
+  const glm::dvec2 c = test::AlphaCentroid(img);
+  EXPECT_NEAR(c.x, 80.0, 0.5);
+  EXPECT_NEAR(c.y, 45.0, 0.5);
+}
+
+TEST(RenderJobAnalytic, DefaultCameraFramesTheBoundingSphereWithTheMargin) {
+  TempDir dir;
+  XFile f;
+  f.frames.push_back({"Ball", test::Translate({3, 1, 2}), {test::UvSphere(2.0, 48, 96)}, {}});
+  test::Write(dir / "sphere.x", f);
+  RenderJob job = JobFor(dir / "sphere.x", dir);
+  job.render.width = 96;
+  job.render.height = 96;
+  job.render.spp = 4;
+  RunOrFail(job);
+  const ExrImage img = ReadOrFail(dir / "f.0000.exr");
+  // Centred, and nothing touches the border (the margin).
+  const glm::dvec2 c = test::AlphaCentroid(img);
+  EXPECT_NEAR(c.x, 48.0, 0.75);
+  EXPECT_NEAR(c.y, 48.0, 0.75);
+  for (int i = 0; i < 96; ++i) {
+    EXPECT_EQ(img.rgba[i][3], 0.0f);            // top row
+    EXPECT_EQ(img.rgba[95 * 96 + i][3], 0.0f);  // bottom row
+    EXPECT_EQ(img.rgba[i * 96][3], 0.0f);       // left column
+  }
+  // The framed sphere is the box's bounding sphere (radius 2·sqrt(3) for the sphere's cube), so
+  // the sphere itself fills a predictable fraction: FrameSphere fits the grown sphere exactly.
+  const double bound_r = 2.0 * std::sqrt(3.0) * 1.1;
+  const double d = bound_r / std::sin(40.0 * kPi / 360.0);
+  const double expected_px = std::tan(std::asin(2.0 / d)) / std::tan(40.0 * kPi / 360.0) * 48.0;
+  EXPECT_NEAR(std::sqrt(test::Coverage(img) / kPi), expected_px, 0.5);
+}
+
+TEST(RenderJobAnalytic, PlaneUnderDirectionalLightIsLambertian) {
+  TempDir dir;
+  XFile f;
+  test::XMesh quad = test::Quad(4.0);
+  test::XMaterial m;
+  m.rgba = {0.8, 0.5, 0.25, 1.0};
+  quad.materials = {m};
+  f.frames.push_back({"Wall", glm::dmat4(1.0), {quad}, {}});
+  test::Write(dir / "wall.x", f);
+  for (float angle_deg : {0.0f, 30.0f, 60.0f}) {
+    RenderJob job = JobFor(dir / "wall.x", dir);
+    job.render.width = job.render.height = 32;
+    job.render.spp = 1;
+    job.camera.from = glm::vec3(0, 0, -3);
+    job.camera.to = glm::vec3(0.0f);
+    PlainLighting(job);
+    const float a = angle_deg * static_cast<float>(kPi) / 180.0f;
+    job.render.lighting.key.direction_to_light = glm::vec3(0.0f, std::sin(a), -std::cos(a));
+    job.render.lighting.key.radiance = glm::vec3(1.0f, 0.5f, 2.0f);
+    RunOrFail(job);
+    const ExrImage img = ReadOrFail(dir / "f.0000.exr");
+    const glm::vec3 expected =
+        glm::vec3(0.8f, 0.5f, 0.25f) * glm::vec3(1.0f, 0.5f, 2.0f) * std::cos(a);
+    for (const auto& p : img.rgba) {
+      ASSERT_EQ(p[3], 1.0f);
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_NEAR(p[c], expected[c], 0.01f * expected[c]) << "angle " << angle_deg;
+      }
+    }
+  }
+}
+
+// --- Coordinate system ---------------------------------------------------------------------------
+
+// D3D is left-handed, +Y up, and the default camera looks from -Z towards +Z: +X is image-right,
+// +Y image-up, and -Z nearer the camera. The id AOV is the frame index (parents first: Root 0,
+// Right 1, Up 2, Near 3).
+TEST(RenderJobHandedness, DefaultFrontCameraPlusXRightPlusYUpMinusZNear) {
+  TempDir dir;
+  XFile f;
+  XFrame root{"Root", glm::dmat4(1.0), {}, {}};
+  const test::XMesh cube = test::Box({-0.3, -0.3, -0.3}, {0.3, 0.3, 0.3});
+  root.children.push_back({"Right", test::Translate({1.5, 0, 0}), {cube}, {}});
+  root.children.push_back({"Up", test::Translate({0, 1.5, 0}), {cube}, {}});
+  root.children.push_back({"Near", test::Translate({-1.5, -1.5, -1.5}), {cube}, {}});
+  f.frames.push_back(root);
+  test::Write(dir / "axes.x", f);
+  RenderJob job = JobFor(dir / "axes.x", dir);
+  job.render.width = job.render.height = 96;
+  job.render.aovs = true;
+  RunOrFail(job);
+  const ExrImage img = ReadOrFail(dir / "f.0000.exr");
+  ASSERT_EQ(img.id.size(), img.rgba.size());
+  ASSERT_EQ(img.z.size(), img.rgba.size());
+  glm::dvec2 sum[4]{};
+  double count[4]{}, depth[4]{};
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * img.width + x;
+      const uint32_t id = img.id[i];
+      if (id > 3) continue;
+      sum[id] += glm::dvec2(x + 0.5, y + 0.5);
+      count[id] += 1;
+      depth[id] += img.z[i];
+    }
+  }
+  ASSERT_GT(count[1], 20);
+  ASSERT_GT(count[2], 20);
+  ASSERT_GT(count[3], 20);
+  EXPECT_EQ(count[0], 0);  // Root holds no mesh
+  const glm::dvec2 right = sum[1] / count[1], up = sum[2] / count[2], near = sum[3] / count[3];
+  EXPECT_GT(right.x, 60);  // right half
+  EXPECT_LT(up.y, 40);     // top half (image y grows down)
+  EXPECT_LT(near.x, 48);   // -X: left, -Y: bottom
+  EXPECT_GT(near.y, 48);
+  EXPECT_LT(depth[3] / count[3], depth[1] / count[1]);  // -Z is closer
+  // Each pixel is metadata-complete.
+  EXPECT_TRUE(img.has_world_to_camera);
+  EXPECT_TRUE(img.has_world_to_ndc);
+}
+
+// A frame with a mirroring matrix renders exactly like the same geometry mirrored in the file.
+TEST(RenderJobHandedness, MirroredFrameMatchesMirroredGeometry) {
+  TempDir dir;
+  test::XMesh ell = test::LShape();
+  XFile mirrored_frame;
+  mirrored_frame.frames.push_back({"M", test::Scale({-1, 1, 1}), {ell}, {}});
+  test::Write(dir / "a.x", mirrored_frame);
+  test::XMesh baked = ell;
+  for (auto& p : baked.positions) p.x = -p.x;
+  for (auto& n : baked.normals) n.x = -n.x;
+  XFile baked_file;
+  baked_file.frames.push_back({"M", glm::dmat4(1.0), {baked}, {}});
+  test::Write(dir / "b.x", baked_file);
+  RenderJob a = JobFor(dir / "a.x", dir, "a"), b = JobFor(dir / "b.x", dir, "b");
+  for (RenderJob* j : {&a, &b}) {
+    j->camera.from = glm::vec3(0.5f, 1.0f, -4.0f);
+    j->camera.to = glm::vec3(0.0f, 0.5f, 0.0f);
+    j->render.spp = 4;
+    RunOrFail(*j);
+  }
+  const ExrImage ia = ReadOrFail(dir / "a.0000.exr"), ib = ReadOrFail(dir / "b.0000.exr");
+  ASSERT_EQ(ia.rgba.size(), ib.rgba.size());
+  int differing = 0;
+  for (std::size_t i = 0; i < ia.rgba.size(); ++i) {
+    for (int c = 0; c < 4; ++c) differing += std::fabs(ia.rgba[i][c] - ib.rgba[i][c]) > 2e-3f;
+  }
+  EXPECT_LE(differing, 3);  // rare grazing-edge pixels may round differently
+  // The mirrored L's foot points to -X: most coverage left of the image centre.
+  EXPECT_LT(test::AlphaCentroid(ia).x, 32.0);
+}
+
+// --- Skinning
+// -------------------------------------------------------------------------------------
+
+// A skinned quad fully weighted to an animated bone renders exactly like a rigid quad carried by
+// that bone, frame by frame.
+TEST(RenderJobSkinning, FullyWeightedSkinFollowsItsBone) {
+  TempDir dir;
+  test::XMesh quad = test::Quad(0.5);
+  test::XAnimationSet set{"Move", 30.0, {}};
+  set.animations.push_back({"Bone", {}, {{0, {-1, 0, 0}}, {30, {1, 0.5, 0}}}, {}});
+  XFile rigid;
+  rigid.frames.push_back({"Root", glm::dmat4(1.0), {}, {{"Bone", glm::dmat4(1.0), {quad}, {}}}});
+  rigid.sets = {set};
+  test::Write(dir / "rigid.x", rigid);
+  XFile skinned;
+  test::XMesh skin_quad = quad;
+  // The bone's file matrix (+2 Y) is replaced by the animation; with an identity offset the
+  // skinned vertices are world_from_bone · p, exactly the rigid quad's.
+  skin_quad.skin = {{"Bone", {0, 1, 2, 3}, {1, 1, 1, 1}, glm::dmat4(1.0)}};
+  skinned.frames.push_back(
+      {"Root", glm::dmat4(1.0), {skin_quad}, {{"Bone", test::Translate({0, 2, 0}), {}, {}}}});
+  skinned.sets = {set};
+  test::Write(dir / "skinned.x", skinned);
+  RenderJob a = JobFor(dir / "rigid.x", dir, "a"), b = JobFor(dir / "skinned.x", dir, "b");
+  for (RenderJob* j : {&a, &b}) {
+    j->frames = FrameRange{0, 3};
+    j->timeline.fps = 10;
+    j->camera.from = glm::vec3(0, 0, -4);
+    RunOrFail(*j);
+  }
+  for (int k = 0; k <= 3; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, ".%04d.exr", k);
+    const ExrImage ia = ReadOrFail(dir / ("a" + std::string(name)));
+    const ExrImage ib = ReadOrFail(dir / ("b" + std::string(name)));
+    ASSERT_EQ(ia.rgba.size(), ib.rgba.size());
+    EXPECT_NEAR(test::Coverage(ia), test::Coverage(ib), 1.0) << "frame " << k;
+    const glm::dvec2 ca = test::AlphaCentroid(ia), cb = test::AlphaCentroid(ib);
+    EXPECT_NEAR(ca.x, cb.x, 0.05) << "frame " << k;
+    EXPECT_NEAR(ca.y, cb.y, 0.05) << "frame " << k;
+  }
+}
+
+// --- Frame loop, determinism, chunks
+// ----------------------------------------------------------------
+
+TEST(RenderJobDeterminism, BitIdenticalFilesForAnyThreadCount) {
+  TempDir dir;
+  test::Write(dir / "m.x", MovingBox());
+  RenderJob one = JobFor(dir / "m.x", dir, "one"), two = JobFor(dir / "m.x", dir, "two");
+  one.render.threads = 1;
+  two.render.threads = 2;
+  for (RenderJob* j : {&one, &two}) {
+    j->frames = FrameRange{0, 2};
+    j->render.spp = 3;
+    j->render.aovs = true;
+    j->render.ground = render::GroundMode::kShadowCatcher;
+    j->camera.elevation_deg = 20;
+    RunOrFail(*j);
+  }
+  for (const char* k : {"0000", "0001", "0002"}) {
+    const std::string a = test::ReadBytes(dir / ("one." + std::string(k) + ".exr"));
+    const std::string b = test::ReadBytes(dir / ("two." + std::string(k) + ".exr"));
+    ASSERT_GT(a.size(), 100u);
+    EXPECT_TRUE(a == b) << "frame " << k << " differs between 1 and 2 threads";
+  }
+}
+
+// Frames before a chunk are simulated, so a chunk (with the whole shot's framing) is the same
+// frames of a full render, byte for byte, turntable included.
+TEST(RenderJobFrameLoop, ChunkEqualsTheSameFramesOfAFullRender) {
+  TempDir dir;
+  test::Write(dir / "m.x", MovingBox());
+  RenderJob full = JobFor(dir / "m.x", dir, "full"), chunk = JobFor(dir / "m.x", dir, "chunk");
+  full.frames = FrameRange{0, 5};
+  chunk.frames = FrameRange{3, 5};
+  chunk.framing = FrameRange{0, 5};
+  for (RenderJob* j : {&full, &chunk}) {
+    j->camera.turntable_deg = 90;
+    j->timeline.fps = 6;
+    RunOrFail(*j);
+  }
+  EXPECT_FALSE(fs::exists(dir / "chunk.0002.exr"));
+  for (const char* k : {"0003", "0004", "0005"}) {
+    EXPECT_TRUE(test::ReadBytes(dir / ("full." + std::string(k) + ".exr")) ==
+                test::ReadBytes(dir / ("chunk." + std::string(k) + ".exr")))
+        << "frame " << k;
+  }
+}
+
+TEST(RenderJobFrameLoop, MetadataRecordsFrameTimesAndModel) {
+  TempDir dir;
+  test::Write(dir / "m.x", MovingBox());
+  RenderJob job = JobFor(dir / "m.x", dir);
+  job.frames = FrameRange{2, 3};
+  job.timeline.fps = 10;
+  job.timeline.start_s = 0.25;
+  Collect c;
+  const JobSummary s = RunOrFail(job, &c);
+  EXPECT_EQ(s.rendered, 2);
+  ASSERT_EQ(c.frames.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.frames[0].time_s, 0.45);
+  const ExrImage img = ReadOrFail(dir / "f.0003.exr");
+  EXPECT_EQ(img.attributes.at("xanim:frame"), "3");
+  EXPECT_DOUBLE_EQ(std::stod(img.attributes.at("xanim:time_s")), 0.25 + 3 / 10.0);
+  EXPECT_DOUBLE_EQ(std::stod(img.attributes.at("xanim:global_time_s")), 0.25 + 3 / 10.0);
+  EXPECT_EQ(img.attributes.at("xanim:model"), (dir.path() / "m.x").string());
+  EXPECT_EQ(img.attributes.at("xanim:set"), "Move");
+  EXPECT_EQ(img.attributes.at("software").rfind("xanim", 0), 0u);
+  EXPECT_EQ(img.channels.size(), 4u);  // R G B A without --aovs
+}
+
+TEST(RenderJobFrameLoop, DefaultRangeIsOnePeriodAndStillModelsRenderOneFrame) {
+  TempDir dir;
+  test::Write(dir / "m.x", MovingBox());  // 1 s period
+  RenderJob job = JobFor(dir / "m.x", dir);
+  job.timeline.fps = 8;
+  EXPECT_EQ(RunOrFail(job).rendered, 8);
+  XFile still;
+  still.frames.push_back({"Box", glm::dmat4(1.0), {test::Box({0, 0, 0}, {1, 1, 1})}, {}});
+  test::Write(dir / "still.x", still);
+  RenderJob s = JobFor(dir / "still.x", dir, "still");
+  const JobSummary summary = RunOrFail(s);
+  EXPECT_EQ(summary.rendered, 1);
+  EXPECT_FALSE(summary.plan.animated);
+  EXPECT_TRUE(fs::exists(dir / "still.0000.exr"));
+}
+
+TEST(RenderJobFrameLoop, SetChoiceChangesThePose) {
+  TempDir dir;
+  XFile f = MovingBox();
+  test::XAnimationSet other{"Stay", 30.0, {}};
+  other.animations.push_back({"Mover", {}, {{0, {0, 2, 0}}, {30, {0, 2, 0}}}, {}});
+  f.sets.insert(f.sets.begin(), other);  // "Move" is last: the file controller's track 0
+  test::Write(dir / "m.x", f);
+  RenderJob a = JobFor(dir / "m.x", dir, "a"), b = JobFor(dir / "m.x", dir, "b");
+  b.set = "Stay";
+  for (RenderJob* j : {&a, &b}) {
+    j->frames = FrameRange{0, 0};
+    j->camera.from = glm::vec3(0, 0, -10);
+    j->camera.to = glm::vec3(0, 0, 0);
+    j->render.aovs = true;
+    RunOrFail(*j);
+  }
+  // The centroid of the Mover's pixels (frame 1 in the id AOV): "Move" starts at x = -1 (left
+  // of centre, at the height of the centre), "Stay" holds y = 2 (above, centred).
+  auto mover = [](const ExrImage& img) {
+    glm::dvec2 sum(0);
+    double n = 0;
+    for (std::size_t i = 0; i < img.id.size(); ++i) {
+      if (img.id[i] != 1) continue;
+      sum += glm::dvec2(i % img.width + 0.5, i / img.width + 0.5);
+      n += 1;
+    }
+    return n > 0 ? sum / n : glm::dvec2(-1);
+  };
+  const glm::dvec2 ca = mover(ReadOrFail(dir / "a.0000.exr"));
+  const glm::dvec2 cb = mover(ReadOrFail(dir / "b.0000.exr"));
+  EXPECT_LT(ca.x, 30);
+  EXPECT_NEAR(ca.y, 24, 1);
+  EXPECT_NEAR(cb.x, 32, 1);
+  EXPECT_LT(cb.y, 15);
+}
+
+TEST(RenderJobOutput, PngAndPreviewGif) {
+  TempDir dir;
+  test::Write(dir / "m.x", MovingBox());
+  RenderJob job = JobFor(dir / "m.x", dir);
+  job.frames = FrameRange{0, 2};
+  job.timeline.fps = 10;
+  job.render.png = true;
+  job.render.preview_gif = dir / "preview.gif";
+  RunOrFail(job);
+  for (const char* k : {"0000", "0001", "0002"}) {
+    const std::string png = test::ReadBytes(dir / ("f." + std::string(k) + ".png"));
+    ASSERT_GT(png.size(), 8u);
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+  }
+  const std::string gif = test::ReadBytes(dir / "preview.gif");
+  EXPECT_EQ(gif.substr(0, 6), "GIF89a");
+  // Resuming with every frame present still writes the preview (frames read back).
+  fs::remove(dir / "preview.gif");
+  job.render.skip_existing = true;
+  const JobSummary s = RunOrFail(job);
+  EXPECT_EQ(s.skipped, 3);
+  EXPECT_EQ(test::ReadBytes(dir / "preview.gif").substr(0, 6), "GIF89a");
+}
+
+TEST(RenderJobOutput, SkipExistingKeepsFilesAndRendersTheRest) {
+  TempDir dir;
+  test::Write(dir / "m.x", MovingBox());
+  RenderJob job = JobFor(dir / "m.x", dir);
+  job.frames = FrameRange{0, 3};
+  RunOrFail(job);
+  const std::string frame2 = test::ReadBytes(dir / "f.0002.exr");
+  fs::remove(dir / "f.0001.exr");
+  fs::remove(dir / "f.0003.exr");
+  // A stale temporary of a process that no longer exists (pid 2^22 + 1 is above pid_max's
+  // default) is cleaned up.
+  test::WriteText(dir / ".f.0001.tmp-4194305-0.exr", "partial");
+  job.render.skip_existing = true;
+  Collect c;
+  const JobSummary s = RunOrFail(job, &c);
+  EXPECT_EQ(s.rendered, 2);
+  EXPECT_EQ(s.skipped, 2);
+  EXPECT_TRUE(fs::exists(dir / "f.0001.exr"));
+  EXPECT_EQ(test::ReadBytes(dir / "f.0002.exr"), frame2);
+  for (const std::string& e : dir.Entries()) EXPECT_EQ(e.find(".tmp-"), std::string::npos) << e;
+}
+
+// --- Bad input
+// -------------------------------------------------------------------------------------
+
+TEST(RenderJobErrors, FrameRangesAndPatterns) {
+  EXPECT_FALSE(parse_frame_range("5-2"));
+  EXPECT_NE(parse_frame_range("5-2").error().find("inverted"), std::string::npos);
+  EXPECT_FALSE(parse_frame_range(""));
+  EXPECT_FALSE(parse_frame_range("-3"));
+  EXPECT_FALSE(parse_frame_range("1-x"));
+  EXPECT_EQ(*parse_frame_range("7"), (FrameRange{7, 7}));
+  EXPECT_EQ(*parse_frame_range("2-10"), (FrameRange{2, 10}));
+
+  auto p = OutputPattern::parse("out/a.####.exr");
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->exr_path(12), "out/a.0012.exr");
+  EXPECT_EQ(p->png_path(12), "out/a.0012.png");
+  EXPECT_EQ(OutputPattern::parse("b_%04d.exr")->exr_path(3), "b_0003.exr");
+  EXPECT_EQ(OutputPattern::parse("c%d.exr")->exr_path(31), "c31.exr");
+  EXPECT_EQ(OutputPattern::parse("still.exr")->exr_path(5), "still.exr");
+  EXPECT_FALSE(OutputPattern::parse("a.####.png"));
+  EXPECT_FALSE(OutputPattern::parse("a.##.#.exr"));
+  EXPECT_FALSE(OutputPattern::parse("a.%s.exr"));
+}
+
+TEST(RenderJobErrors, InvalidJobsAreRejectedBeforeAnyWork) {
+  TempDir dir;
+  RenderJob job = JobFor(dir / "missing.x", dir);
+  job.frames = FrameRange{4, 2};
+  auto r = run_render_job(job);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().kind, JobErrorKind::invalid);
+  EXPECT_NE(r.error().message.find("inverted"), std::string::npos);
+  job.frames.reset();
+  job.camera.to = glm::vec3(0.0f);
+  EXPECT_EQ(validate(job).value_or(""), "a camera target needs a camera position (--camera-from)");
+  job.camera.to.reset();
+  job.render.spp = 0;
+  EXPECT_TRUE(validate(job));
+  job.render.spp = 1;
+  // A missing model is an input error naming the file.
+  r = run_render_job(job);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().kind, JobErrorKind::input);
+  EXPECT_NE(r.error().message.find("missing.x"), std::string::npos);
+  EXPECT_TRUE(dir.Entries().empty());
+}
+
+TEST(RenderJobErrors, MultipleFramesNeedAPlaceholder) {
+  TempDir dir;
+  test::Write(dir / "m.x", MovingBox());
+  RenderJob job = JobFor(dir / "m.x", dir);
+  job.render.out = dir / "single.exr";
+  job.frames = FrameRange{0, 1};
+  auto r = run_render_job(job);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().kind, JobErrorKind::invalid);
+  EXPECT_NE(r.error().message.find("placeholder"), std::string::npos);
+}
+
+TEST(RenderJobErrors, UnwritableOutputFailsBeforeRendering) {
+  TempDir dir;
+  test::Write(dir / "m.x", MovingBox());
+  test::WriteText(dir / "file", "not a folder");
+  RenderJob job = JobFor(dir / "m.x", dir);
+  job.render.out = dir / "file/sub/f.####.exr";
+  Collect c;
+  auto r = run_render_job(job, &c);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().kind, JobErrorKind::output);
+  EXPECT_NE(r.error().message.find(dir / "file"), std::string::npos) << r.error().message;
+  EXPECT_TRUE(c.frames.empty());
+}
+
+TEST(RenderJobErrors, UnknownSetListsTheSets) {
+  TempDir dir;
+  test::Write(dir / "m.x", MovingBox());
+  RenderJob job = JobFor(dir / "m.x", dir);
+  job.set = "Run";
+  auto r = run_render_job(job);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().kind, JobErrorKind::input);
+  EXPECT_NE(r.error().message.find("no animation set named 'Run'; the file has: 'Move'"),
+            std::string::npos)
+      << r.error().message;
+}
+
+TEST(RenderJobErrors, MissingTextureIsAWarningAndTheColourIsUsed) {
+  TempDir dir;
+  XFile f;
+  test::XMesh quad = test::Quad(4.0);
+  test::XMaterial m;
+  m.rgba = {0.5, 0.25, 1.0, 1.0};
+  m.texture = "textures\\nowhere.png";
+  quad.materials = {m};
+  f.frames.push_back({"Wall", glm::dmat4(1.0), {quad}, {}});
+  test::Write(dir / "wall.x", f);
+  RenderJob job = JobFor(dir / "wall.x", dir);
+  job.camera.from = glm::vec3(0, 0, -3);
+  PlainLighting(job);
+  job.render.lighting.key.direction_to_light = glm::vec3(0, 0, -1);
+  Collect c;
+  RunOrFail(job, &c);
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_NE(c.warnings[0].find("nowhere.png"), std::string::npos) << c.warnings[0];
+  EXPECT_NE(c.warnings[0].find("not found"), std::string::npos) << c.warnings[0];
+  const ExrImage img = ReadOrFail(dir / "f.0000.exr");
+  EXPECT_NEAR(img.rgba[24 * 64 + 32][0], 0.5f, 0.005f);
+  EXPECT_NEAR(img.rgba[24 * 64 + 32][2], 1.0f, 0.005f);
+}
+
+TEST(RenderJobTextures, TextureResolvesBesideTheModel) {
+  TempDir dir;
+  // A 4x1 texture as a PPM (OpenImageIO reads it): left half red, right half blue, so the
+  // bilinear lookups at u = 0.25 and 0.75 see one colour each.
+  const char ppm[] = "P6 4 1 255\n\xff\x00\x00\xff\x00\x00\x00\x00\xff\x00\x00\xff";
+  test::WriteText(dir / "tex.ppm", std::string(ppm, sizeof ppm - 1));
+  XFile f;
+  test::XMesh quad = test::Quad(1.0);
+  test::XMaterial m;
+  m.rgba = {1, 1, 1, 1};
+  m.texture = "some\\artist\\folder\\tex.ppm";  // only the bare name exists
+  quad.materials = {m};
+  f.frames.push_back({"Wall", glm::dmat4(1.0), {quad}, {}});
+  test::Write(dir / "wall.x", f);
+  RenderJob job = JobFor(dir / "wall.x", dir);
+  job.camera.from = glm::vec3(0, 0, -2);
+  PlainLighting(job);
+  job.render.lighting.key.direction_to_light = glm::vec3(0, 0, -1);
+  Collect c;
+  RunOrFail(job, &c);
+  for (const std::string& w : c.warnings) ADD_FAILURE() << w;
+  const ExrImage img = ReadOrFail(dir / "f.0000.exr");
+  // World x = ∓0.5 (u = 0.25, 0.75) falls on pixel columns 15 and 48.
+  const auto& left = img.rgba[24 * 64 + 15];
+  const auto& right = img.rgba[24 * 64 + 48];
+  EXPECT_GT(left[0], 0.5f);
+  EXPECT_LT(left[2], 0.1f);
+  EXPECT_GT(right[2], 0.5f);
+  EXPECT_LT(right[0], 0.1f);
+}
+
+TEST(RenderJobDebugging, TracePixelMatchesTheRenderedPixel) {
+  TempDir dir;
+  test::Write(dir / "m.x", MovingBox());
+  RenderJob job = JobFor(dir / "m.x", dir);
+  job.frames = FrameRange{2, 2};
+  job.render.packets = render::PacketMode::kSingle;
+  job.render.spp = 3;
+  RunOrFail(job);
+  const ExrImage img = ReadOrFail(dir / "f.0002.exr");
+  // The first fully covered pixel in row-major order.
+  std::size_t i = 0;
+  while (i < img.rgba.size() && img.rgba[i][3] < 1.0f) ++i;
+  ASSERT_LT(i, img.rgba.size());
+  const int x = static_cast<int>(i % 64), y = static_cast<int>(i / 64);
+  auto pixel = trace_job_pixel(job, x, y);
+  ASSERT_TRUE(pixel) << pixel.error().message;
+  EXPECT_EQ(pixel->samples.size(), 3u);
+  EXPECT_EQ(pixel->frame, 2);
+  const auto& p = img.rgba[i];
+  for (int c = 0; c < 4; ++c) EXPECT_NEAR(pixel->rgba[c], p[c], 2e-3f);  // half precision
+  EXPECT_FALSE(trace_job_pixel(job, 64, 0));
+}
+
+// --- Real files (when the shared corpus is present)
+// -------------------------------------------------
+
+TEST(RenderJobCorpus, TinyWalksWithAChangingSilhouette) {
+  const auto tiny = test::CorpusFile("dxsdk/tiny.x");
+  if (!tiny) GTEST_SKIP() << "shared corpus (dxsdk/tiny.x) not present";
+  TempDir dir;
+  RenderJob job = JobFor(*tiny, dir, "tiny");
+  job.frames = FrameRange{0, 8};
+  job.framing = FrameRange{0, 8};
+  job.render.spp = 1;
+  job.render.width = job.render.height = 64;
+  Collect c;
+  const JobSummary s = RunOrFail(job, &c);
+  EXPECT_EQ(s.plan.skinned_meshes, 1u);
+  // The texture is not in the corpus: a warning, not an error.
+  EXPECT_FALSE(c.warnings.empty());
+  const ExrImage a = ReadOrFail(dir / "tiny.0000.exr"), b = ReadOrFail(dir / "tiny.0008.exr");
+  ASSERT_EQ(a.rgba.size(), b.rgba.size());
+  int changed = 0;
+  for (std::size_t i = 0; i < a.rgba.size(); ++i)
+    changed += (a.rgba[i][3] > 0.5f) != (b.rgba[i][3] > 0.5f);
+  EXPECT_GT(changed, 20) << "the skinned walk should move the silhouette";
+  EXPECT_GT(test::Coverage(a), 100.0);
+}
+
+TEST(RenderJobCorpus, TestwusonRendersEachOfItsThreeSets) {
+  const auto wuson = test::CorpusFile("assimp/Testwuson.X");
+  if (!wuson) GTEST_SKIP() << "shared corpus (assimp/Testwuson.X) not present";
+  TempDir dir;
+  for (const char* set : {"Wuson_Run", "Wuson_Walk", "Wuson_Bind"}) {
+    RenderJob job = JobFor(*wuson, dir, set);
+    job.set = set;
+    job.frames = FrameRange{0, 1};
+    job.render.spp = 1;
+    const JobSummary s = RunOrFail(job);
+    EXPECT_EQ(s.plan.set_name, set);
+    EXPECT_EQ(s.rendered, 2) << set;
+    const ExrImage img = ReadOrFail(dir / (std::string(set) + ".0001.exr"));
+    EXPECT_GT(test::Coverage(img), 50.0) << set;
+  }
+}
+
+}  // namespace
+}  // namespace xanim::scenes
