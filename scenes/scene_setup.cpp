@@ -108,21 +108,12 @@ SetPtr copy_set(const KeyframedAnimationSet& source, double ticks_per_second,
   return copy;
 }
 
-anim::Expected<PreparedScene, anim::Error> prepare_scene(SceneSpec spec,
-                                                         const SceneOverrides& overrides) {
-  PreparedScene out;
+anim::Expected<bool, anim::Error> apply_scene(const SceneSpec& spec,
+                                              const SceneOverrides& overrides,
+                                              anim::xfile::Model& model, SceneBindings& out) {
   auto fail = [&](SourcePos pos, std::string_view field, std::string_view what) {
     return anim::unexpected(anim::Error{scene_error(spec, pos, field, what)});
   };
-
-  anim::xfile::LoadOptions load;
-  load.ticks_per_second = overrides.ticks_per_second;
-  auto loaded = anim::xfile::load_file(spec.model, load);
-  if (!loaded) {
-    if (spec.file == spec.model) return anim::unexpected(loaded.error());  // no scene file
-    return fail(spec.model_pos, "model", loaded.error().message);
-  }
-  anim::xfile::Model model = std::move(*loaded);
   model.controller.reset();  // replaced by the scene's below
 
   std::vector<SetPtr> sets = model.animation_sets;
@@ -278,7 +269,24 @@ anim::Expected<PreparedScene, anim::Error> prepare_scene(SceneSpec spec,
   if (out.last_frame < out.first_frame) {
     return fail({}, "timeline.frames", "the last frame comes before the first");
   }
-  out.model = std::move(model);
+  return true;
+}
+
+anim::Expected<PreparedScene, anim::Error> prepare_scene(SceneSpec spec,
+                                                         const SceneOverrides& overrides) {
+  anim::xfile::LoadOptions load;
+  load.ticks_per_second = overrides.ticks_per_second;
+  auto loaded = anim::xfile::load_file(spec.model, load);
+  if (!loaded) {
+    if (spec.file == spec.model) return anim::unexpected(loaded.error());  // no scene file
+    return anim::unexpected(
+        anim::Error{scene_error(spec, spec.model_pos, "model", loaded.error().message)});
+  }
+  PreparedScene out;
+  out.model = std::move(*loaded);
+  if (auto applied = apply_scene(spec, overrides, out.model, out); !applied) {
+    return anim::unexpected(applied.error());
+  }
   out.spec = std::move(spec);
   return out;
 }

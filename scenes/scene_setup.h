@@ -34,10 +34,10 @@ struct OutputSrt {
   anim::Srt srt;
 };
 
-struct PreparedScene {
-  SceneSpec spec;
-  anim::xfile::Model model;  // model.controller is the scene's controller (writes the hierarchy)
-  // Labels of the scene's callback keys (stable addresses: payloads point here).
+// What the scene's controller refers to, and how to play it. Must outlive the controller: its
+// callback payloads and S/R/T outputs point into the deques (whose elements never move).
+struct SceneBindings {
+  // Labels of the scene's callback keys.
   std::deque<CallbackLabel> labels;
   // One per controller output, in output order; the controller writes S, R, T here as well as the
   // hierarchy's matrix. Outputs no track has animated hold the frame's own transform.
@@ -45,6 +45,11 @@ struct PreparedScene {
   FrameLoopSpec loop;
   long first_frame = 0;
   long last_frame = 0;
+};
+
+struct PreparedScene : SceneBindings {
+  SceneSpec spec;
+  anim::xfile::Model model;  // model.controller is the scene's controller (writes the hierarchy)
 
   anim::AnimationController& controller() { return *model.controller; }
 };
@@ -56,7 +61,14 @@ struct SceneOverrides {
   std::optional<double> ticks_per_second;  // replaces every set's (LoadOptions)
 };
 
-// Loads spec.model and sets everything up. Errors name the scene file, line, column and field
+// Applies a scene to a model already loaded from spec.model: replaces model.controller by the
+// scene's and fills `bindings`. Errors as prepare_scene's.
+anim::Expected<bool, anim::Error> apply_scene(const SceneSpec& spec,
+                                              const SceneOverrides& overrides,
+                                              anim::xfile::Model& model, SceneBindings& bindings);
+
+// Loads spec.model and sets everything up (apply_scene). Errors name the scene file, line, column
+// and field
 // ("scene.json:14:9: tracks[0].set: no animation set named "Run" (the model has: Walk, Jog)").
 anim::Expected<PreparedScene, anim::Error> prepare_scene(SceneSpec spec,
                                                          const SceneOverrides& overrides = {});
