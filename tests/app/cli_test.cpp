@@ -1,0 +1,379 @@
+// SPDX-License-Identifier: MIT
+// The `xanim` binary run as a user would: exit codes, messages, files. Fixtures are .X text the
+// tests write (tests/scenes/pipeline_test_util.h).
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "pipeline_test_util.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using xanim::test::TempDir;
+using xanim::test::XFile;
+using xanim::test::XFrame;
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+// Starts the binary with stdout/stderr to files in `dir`; returns the pid.
+pid_t Spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
+  std::vector<std::string> all = {XANIM_BINARY};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  EXPECT_EQ(rc, 0) << "cannot start " << argv[0];
+  return rc == 0 ? pid : -1;
+}
+
+int Wait(pid_t pid) {
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return -1;
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + WTERMSIG(status);
+}
+
+CliRun Xanim(const std::vector<std::string>& args) {
+  static int counter = 0;
+  const fs::path base = fs::temp_directory_path() / ("xanim-cli-" + std::to_string(::getpid()) +
+                                                     "-" + std::to_string(counter++));
+  CliRun r;
+  const pid_t pid = Spawn(args, base.string() + ".out", base.string() + ".err");
+  if (pid < 0) return r;
+  r.code = Wait(pid);
+  r.out = xanim::test::ReadBytes(base.string() + ".out");
+  r.err = xanim::test::ReadBytes(base.string() + ".err");
+  fs::remove(base.string() + ".out");
+  fs::remove(base.string() + ".err");
+  return r;
+}
+
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// One box moving along +X for 2 s (60 ticks at 30/s), under a root.
+XFile Animated() {
+  XFile f;
+  XFrame root{"Root", glm::dmat4(1.0), {}, {}};
+  XFrame box{"Box", glm::dmat4(1.0), {xanim::test::Box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5})}, {}};
+  root.children.push_back(box);
+  f.frames.push_back(root);
+  xanim::test::XAnimationSet set{"Slide", 30.0, {}};
+  set.animations.push_back({"Box", {}, {{0, {-1, 0, 0}}, {30, {1, 0, 0}}, {60, {-1, 0, 0}}}, {}});
+  f.sets.push_back(set);
+  return f;
+}
+
+// --- info ----------------------------------------------------------------------------------------
+
+TEST(CliInfo, TextAndJsonDescribeTheFile) {
+  TempDir dir;
+  xanim::test::Write(dir / "a.x", Animated());
+  CliRun r = Xanim({"info", dir / "a.x"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "frames: 2 (2 named, 0 unnamed)")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "meshes: 1")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "Slide: 2 s (60 ticks at 30/s)")) << r.out;
+  r = Xanim({"info", dir / "a.x", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"]["total"], 2);
+  EXPECT_EQ(j["meshes"]["triangles"], 12);
+  ASSERT_EQ(j["animation_sets"].size(), 1u);
+  EXPECT_EQ(j["animation_sets"][0]["name"], "Slide");
+  EXPECT_DOUBLE_EQ(j["animation_sets"][0]["period_s"].get<double>(), 2.0);
+  r = Xanim({"info", dir / "a.x", "--json", "--ticks-per-second", "60"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["animation_sets"][0]["period_s"].get<double>(),
+                   1.0);
+}
+
+TEST(CliInfo, BadPathsFailWithClearMessages) {
+  TempDir dir;
+  CliRun r = Xanim({"info", dir / "nothing.x"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Contains(r.err, "nothing.x")) << r.err;
+  xanim::test::WriteText(dir / "empty.x", "");
+  r = Xanim({"info", dir / "empty.x"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(Contains(r.err, "empty.x")) << r.err;
+  xanim::test::WriteText(dir / "bad.x",
+                         "xof 0303txt 0032\nFrame A { FrameTransformMatrix { 1,2; } }");
+  r = Xanim({"info", dir / "bad.x"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(Contains(r.err, "bad.x:")) << r.err;
+  r = Xanim({"info", dir / "bad.x", "--ticks-per-second", "-4"});
+  EXPECT_EQ(r.code, 2);
+}
+
+TEST(CliInfo, RealFileWhenTheCorpusIsPresent) {
+  const auto cube = xanim::test::CorpusFile("assimp/test_cube_text.x");
+  if (!cube) GTEST_SKIP() << "shared corpus (assimp/test_cube_text.x) not present";
+  CliRun r = Xanim({"info", cube->string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["meshes"]["skinned"], 1);
+}
+
+// --- split ---------------------------------------------------------------------------------------
+
+TEST(CliSplit, SplitsIntoNamedSetsAndSaves) {
+  TempDir dir;
+  xanim::test::Write(dir / "a.x", Animated());
+  CliRun r = Xanim(
+      {"split", dir / "a.x", "--range", "Go=0:1", "--range", "Back=1:2", "-o", dir / "out.x"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "into 2 sets")) << r.out;
+  r = Xanim({"info", dir / "out.x", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["animation_sets"].size(), 2u);
+  EXPECT_EQ(j["animation_sets"][0]["name"], "Go");
+  EXPECT_EQ(j["animation_sets"][1]["name"], "Back");
+  EXPECT_DOUBLE_EQ(j["animation_sets"][0]["period_s"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["animation_sets"][1]["period_s"].get<double>(), 1.0);
+  // --keep-source keeps the original after the new ones; --set picks by name.
+  r = Xanim({"split", dir / "a.x", "--set", "Slide", "--range", "Half=0:1", "--keep-source", "-o",
+             dir / "kept.x"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Xanim({"info", dir / "kept.x", "--json"});
+  EXPECT_EQ(nlohmann::json::parse(r.out)["animation_sets"].size(), 2u);
+}
+
+TEST(CliSplit, BadInputFailsWithClearMessages) {
+  TempDir dir;
+  xanim::test::Write(dir / "a.x", Animated());
+  CliRun r = Xanim({"split", dir / "a.x", "--range", "Go=1:0.5", "-o", dir / "o.x"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Contains(r.err, "END is before START")) << r.err;
+  r = Xanim({"split", dir / "a.x", "--range", "nonsense", "-o", dir / "o.x"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Contains(r.err, "NAME=START:END")) << r.err;
+  r = Xanim({"split", dir / "a.x", "--range", "Go=0:1"});
+  EXPECT_EQ(r.code, 2);  // -o is required
+  r = Xanim({"split", dir / "a.x", "--set", "Walk", "--range", "Go=0:1", "-o", dir / "o.x"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(Contains(r.err, "no animation set named 'Walk'; the file has: 'Slide'")) << r.err;
+  r = Xanim({"split", dir / "a.x", "--range", "Go=0:5", "-o", dir / "o.x"});
+  EXPECT_EQ(r.code, 3);  // beyond the 2 s period
+  EXPECT_TRUE(Contains(r.err, "a.x")) << r.err;
+  r = Xanim({"split", dir / "missing.x", "--range", "Go=0:1", "-o", dir / "o.x"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Contains(r.err, "missing.x")) << r.err;
+  xanim::test::WriteText(dir / "file", "x");
+  r = Xanim({"split", dir / "a.x", "--range", "Go=0:1", "-o", dir / "file/o.x"});
+  EXPECT_EQ(r.code, 4);
+  EXPECT_TRUE(Contains(r.err, "o.x")) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o.x"));
+}
+
+#if XANIM_HAVE_RENDER
+// --- render --------------------------------------------------------------------------------------
+
+TEST(CliRender, RendersFramesWithPlainProgressLines) {
+  TempDir dir;
+  xanim::test::Write(dir / "a.x", Animated());
+  CliRun r = Xanim({"render", dir / "a.x", "--frames", "0-2", "--size", "32x24", "--spp", "1",
+                    "--out", dir / "o/a.####.exr", "--png"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "frame 1 (2/3)")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "rendered 3 frames")) << r.out;
+  for (const char* f : {"a.0000.exr", "a.0001.exr", "a.0002.exr", "a.0002.png"}) {
+    EXPECT_TRUE(fs::exists(dir.path() / "o" / f)) << f;
+  }
+  r = Xanim({"render", dir / "a.x", "--frames", "0", "--size", "32x24", "--spp", "1", "--out",
+             dir / "q.exr", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "q.exr"));
+}
+
+TEST(CliRender, FlagsAreValidatedBeforeAnyWork) {
+  TempDir dir;
+  xanim::test::Write(dir / "a.x", Animated());
+  const std::string out = dir / "o/a.####.exr";
+  struct Case {
+    std::vector<std::string> flags;
+    std::string message;
+  };
+  const Case cases[] = {
+      {{"--frames", "5-2"}, "inverted"},
+      {{"--frames", ""}, "frame range"},
+      {{"--frames", "0-3", "--duration", "2"}, "excludes"},
+      {{"--size", "0x10"}, "WIDTHxHEIGHT"},
+      {{"--spp", "0"}, "spp"},
+      {{"--fps", "0"}, "fps"},
+      {{"--camera-to", "0,0,0"}, "camera-from"},
+      {{"--camera-from", "0,0,-5", "--turntable", "90"}, "excludes"},
+      {{"--camera-from", "1,2"}, "X,Y,Z"},
+      {{"--elevation", "95"}, "elevation"},
+      {{"--pixel", "3,4", "--png"}, "excludes"},
+      {{"--ground", "mud"}, "ground"},
+      {{"--preview", dir / "p.gif", "--fps", "200"}, "fps <= 100"},
+      {{"--out", dir / "a.png"}, ".exr"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = {"render", dir / "a.x"};
+    if (c.flags[0] != "--out") args.insert(args.end(), {"--out", out});
+    args.insert(args.end(), c.flags.begin(), c.flags.end());
+    const CliRun r = Xanim(args);
+    EXPECT_EQ(r.code, 2) << c.flags[0] << ": " << r.err;
+    EXPECT_TRUE(Contains(r.err, c.message)) << c.flags[0] << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "o"));
+}
+
+TEST(CliRender, InputAndOutputErrorsHaveTheirExitCodes) {
+  TempDir dir;
+  xanim::test::Write(dir / "a.x", Animated());
+  CliRun r = Xanim({"render", dir / "a.x", "--set", "Run", "--out", dir / "a.####.exr"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(Contains(r.err, "no animation set named 'Run'; the file has: 'Slide'")) << r.err;
+  xanim::test::WriteText(dir / "file", "x");
+  r = Xanim({"render", dir / "a.x", "--out", dir / "file/a.####.exr"});
+  EXPECT_EQ(r.code, 4);
+  EXPECT_TRUE(Contains(r.err, "cannot create output folder")) << r.err;
+  r = Xanim({"render", dir / "a.x", "--out", dir / "one.exr"});  // 60 frames, one name
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Contains(r.err, "placeholder")) << r.err;
+}
+
+TEST(CliRender, PixelPrintsTheSamples) {
+  TempDir dir;
+  xanim::test::Write(dir / "a.x", Animated());
+  const CliRun r = Xanim({"render", dir / "a.x", "--frames", "15", "--size", "32x24", "--spp", "4",
+                          "--pixel", "16,12", "--out", dir / "a.####.exr"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "pixel 16,12 of frame 15")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "sample 3:")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "depth")) << r.out;  // frame 15: the box is at x = 0, centred
+  EXPECT_TRUE(Contains(r.out, "pixel rgba")) << r.out;
+  EXPECT_TRUE(dir.Entries().size() == 1u) << "--pixel writes no file";
+  const CliRun outside = Xanim(
+      {"render", dir / "a.x", "--size", "32x24", "--pixel", "40,0", "--out", dir / "a.####.exr"});
+  EXPECT_EQ(outside.code, 2);
+  EXPECT_TRUE(Contains(outside.err, "outside the 32x24 image")) << outside.err;
+}
+
+// A render killed by a signal leaves only complete frames under final names; rerunning with
+// --skip-existing completes the range, and the frames equal an uninterrupted render's.
+TEST(CliRender, KilledRenderResumesWithSkipExisting) {
+  TempDir dir;
+  xanim::test::Write(dir / "a.x", Animated());
+  const std::vector<std::string> args = {"render",    dir / "a.x", "--frames", "0-29",
+                                         "--size",    "160x120",   "--spp",    "16",
+                                         "--threads", "1",         "--out",    dir / "o/a.####.exr",
+                                         "--quiet"};
+  const pid_t pid = Spawn(args, dir / "log.out", dir / "log.err");
+  ASSERT_GT(pid, 0);
+  // Wait for a few finished frames, then kill without warning.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  auto finished = [&] {
+    int n = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir / "o", ec)) {
+      n += e.path().filename().string()[0] != '.';
+    }
+    return n;
+  };
+  while (finished() < 3 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(Wait(pid), 128 + SIGKILL) << "the render finished before it could be killed";
+  int complete = 0;
+  for (const auto& e : fs::directory_iterator(dir / "o")) {
+    const std::string name = e.path().filename().string();
+    if (name[0] == '.') continue;  // a temporary: not a final name
+    std::string error;
+    const auto img = xanim::test::ReadExr(e.path(), &error);
+    ASSERT_TRUE(img.has_value()) << name << " is not a complete EXR: " << error;
+    EXPECT_EQ(img->width, 160);
+    ++complete;
+  }
+  EXPECT_GE(complete, 3);
+  EXPECT_LT(complete, 30);
+
+  // The same command without --quiet (to see the summary), plus --skip-existing.
+  std::vector<std::string> resume(args.begin(), args.end() - 1);
+  resume.push_back("--skip-existing");
+  const CliRun r = Xanim(resume);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "skipped " + std::to_string(complete))) << r.out;
+  int frames = 0;
+  for (const auto& e : fs::directory_iterator(dir / "o")) {
+    const std::string name = e.path().filename().string();
+    EXPECT_NE(name[0], '.') << "temporary left behind: " << name;
+    ++frames;
+  }
+  EXPECT_EQ(frames, 30);
+  // A resumed frame equals the same frame of an uninterrupted render of that chunk, given the
+  // whole shot's framing (the automatic camera frames the framing range).
+  const CliRun again =
+      Xanim({"render", dir / "a.x", "--frames", "28-29", "--framing", "0-29", "--size", "160x120",
+             "--spp", "16", "--out", dir / "p/a.####.exr", "--quiet"});
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_TRUE(xanim::test::ReadBytes(dir / "o/a.0029.exr") ==
+              xanim::test::ReadBytes(dir / "p/a.0029.exr"));
+}
+
+TEST(CliRender, InterruptStopsBetweenFramesWithItsExitCode) {
+  TempDir dir;
+  xanim::test::Write(dir / "a.x", Animated());
+  const pid_t pid = Spawn({"render", dir / "a.x", "--frames", "0-59", "--size", "160x120", "--spp",
+                           "16", "--threads", "1", "--out", dir / "o/a.####.exr"},
+                          dir / "log.out", dir / "log.err");
+  ASSERT_GT(pid, 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(dir / "o/a.0001.exr") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(Wait(pid), 5);
+  EXPECT_TRUE(Contains(xanim::test::ReadBytes(dir / "log.err"), "interrupted before frame"));
+  for (const auto& e : fs::directory_iterator(dir / "o")) {
+    EXPECT_NE(e.path().filename().string()[0], '.') << "temporary left after a clean stop";
+  }
+}
+#endif
+
+TEST(Cli, HelpAndUnknownCommands) {
+  CliRun r = Xanim({"--help"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(Contains(r.out, "info")) << r.out;
+  r = Xanim({"frobnicate"});
+  EXPECT_EQ(r.code, 2);
+  r = Xanim({"demo", "--fps", "2", "--duration", "1"});
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
+}  // namespace
