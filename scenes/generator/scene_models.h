@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: MIT
+//
+// The models of the bundled scenes (scenes/<name>/<name>.x), built in code and saved with the
+// project's own X writer. Each scene's README documents the numbers used here (positions, key
+// times, angles), which the timeline tests (tests/scenes/bundled_scenes_test.cpp) assert by hand.
+#pragma once
+
+#include "anim/expected.h"
+#include "anim/xfile/model.h"
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace xanim::scenes::generator {
+
+// Every model this generator writes, in a fixed order: spaceport, blending, priority, pingpong,
+// sequencer, callbacks. (The tiny scene plays the SDK's tiny.x from the shared folder.)
+const std::vector<std::string>& bundled_model_names();
+
+// The model of one bundled scene, or a message (an unknown name, or a bug in the builder).
+anim::Expected<anim::xfile::Model, std::string> make_model(std::string_view name);
+
+}  // namespace xanim::scenes::generator
