@@ -346,6 +346,9 @@ render::Result<ModelScene> ModelScene::Create(std::shared_ptr<render::Device> de
     placed.mesh_from_bone = mesh.mesh_from_bone;
     out.placed_.push_back(std::move(placed));
   }
+  // Builds every prototype BVH now (in parallel, inside Embree), so the per-frame Pose only
+  // moves instances, refits skins and rebuilds the top level.
+  if (render::Status s = out.scene_.Commit(); !s.ok()) return s;
   return out;
 }
 

@@ -97,7 +97,8 @@ class ModelScene {
  public:
   // Adds every mesh of `model` to a new scene (what the scene needs is copied: `model` may be
   // freed afterwards). Texture load failures are warnings (appended to `*warnings`). Errors
-  // name the mesh. The scene is not committed until the first Pose.
+  // name the mesh. Every mesh's BVH is built here (the scene is committed once, in the bind
+  // pose at identity placements); Pose then only updates.
   static render::Result<ModelScene> Create(std::shared_ptr<render::Device> device,
                                            const ConvertedModel& model,
                                            std::vector<std::string>* warnings = nullptr);

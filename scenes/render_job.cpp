@@ -492,6 +492,7 @@ std::optional<std::string> validate(const RenderJob& job) {
 
 anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job, JobObserver* observer,
                                                     const std::atomic<bool>* cancel) {
+  const auto setup_start = Clock::now();
   auto prepared = Prepare(job, observer);
   if (!prepared) return unexpected(prepared.error());
   Prepared& p = **prepared;
@@ -536,6 +537,7 @@ anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job, JobObs
   JobSummary summary;
   summary.plan = p.plan;
   const auto start = Clock::now();
+  summary.setup_s = Seconds(setup_start, start);
   std::optional<FrameLoop> loop;
   if (model.controller) loop.emplace(*model.controller, job.timeline);
   render::WriterQueue queue(2);

@@ -168,6 +168,7 @@ struct JobSummary {
   JobPlan plan;
   long rendered = 0;
   long skipped = 0;
+  double setup_s = 0.0;   // load, conversion, framing pass, BVH builds: before the frame loop
   double wall_s = 0.0;    // the frame loop, from the first advance to the last file closed
   double render_s = 0.0;  // sum of FrameReport::render_s
   uint64_t rays = 0;

@@ -1,0 +1,436 @@
+// SPDX-License-Identifier: MIT
+// Pipeline benchmark: the costs of `xanim render`'s production path, printed with the ratios the
+// render issue sets targets for, from one run. Usage: xanim_pipeline_bench [--quick]
+//
+// The scene is a 64-mesh rigid hierarchy built as an .X model (8 arms of 8 chained frames, each
+// frame carrying a bumpy sphere, every frame animated) and converted by scenes/model_scene.h.
+//  1. Throughput: the production renderer limited to primary + one shadow ray per sample with
+//     Lambert shading, against a bare Embree loop tracing the same kind of rays
+//     (rtcIntersect16 / rtcOccluded16 over 4x4 packets in 16x16 tiles, no shading) on the same
+//     Embree scene. Target: >= 0.9.
+//  2. Scene update per frame (world matrices + instance transforms + top-level rebuild) over the
+//     frame's render time at 640x360, 4 spp (target <= 1 %), and against re-posing every mesh on
+//     the CPU and rebuilding one flat BVH (target >= 1000x cheaper).
+//  3. Thread scaling: render time with 1 thread over 2 threads (target >= 1.85).
+//  4. End to end: a 120-frame `run_render_job` (EXR writes included) wall time over the sum of
+//     its frames' render times (target <= 1.05).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <embree3/rtcore.h>
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <unistd.h>
+#include <glm/gtc/quaternion.hpp>
+
+#include "anim/file_controller.h"
+#include "anim/frame_hierarchy.h"
+#include "anim/keyframed_set.h"
+#include "anim/xfile/model.h"
+#include "anim/xfile/writer.h"
+#include "render/device.h"
+#include "render/renderer.h"
+#include "render/scene_internal.h"
+#include "scenes/frame_loop.h"
+#include "scenes/model_scene.h"
+#include "scenes/render_job.h"
+
+namespace {
+
+using namespace xanim;
+using Clock = std::chrono::steady_clock;
+constexpr double kPi = 3.14159265358979323846;
+
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+[[noreturn]] void Die(const std::string& what) {
+  std::fprintf(stderr, "xanim_pipeline_bench: %s\n", what.c_str());
+  std::exit(1);  // a benchmark tool may exit; the libraries never do
+}
+
+template <typename T>
+T Check(render::Result<T> r, const char* what) {
+  if (!r.ok()) Die(std::string(what) + ": " + r.message());
+  return std::move(r).value();
+}
+void Check(const render::Status& s, const char* what) {
+  if (!s.ok()) Die(std::string(what) + ": " + s.message());
+}
+
+// A bumpy UV sphere of radius ~0.4 as an .X mesh (2 * rings * segments triangles as quads).
+anim::xfile::Mesh Sphere(int rings, int segments, std::size_t material) {
+  anim::xfile::Mesh m;
+  for (int r = 0; r <= rings; ++r) {
+    const double theta = kPi * r / rings;
+    for (int s = 0; s <= segments; ++s) {
+      const double phi = 2 * kPi * s / segments;
+      const anim::Vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
+                         std::sin(theta) * std::sin(phi));
+      m.positions.push_back(0.4 * (1.0 + 0.05 * std::sin(7 * theta) * std::sin(5 * phi)) * n);
+      m.normals.push_back(n);
+    }
+  }
+  const std::uint32_t row = segments + 1;
+  for (int r = 0; r < rings; ++r) {
+    for (int s = 0; s < segments; ++s) {
+      const std::uint32_t a = r * row + s, b = a + 1, c = a + row, d = c + 1;
+      for (std::uint32_t i : {a, b, d, c}) {
+        m.faces.indices.push_back(i);
+        m.normal_faces.indices.push_back(i);
+      }
+      m.faces.offsets.push_back(static_cast<std::uint32_t>(m.faces.indices.size()));
+      m.normal_faces.offsets.push_back(static_cast<std::uint32_t>(m.faces.indices.size()));
+      const std::uint32_t corner = static_cast<std::uint32_t>(m.faces.indices.size()) - 4;
+      const std::uint32_t face = static_cast<std::uint32_t>(m.faces.size()) - 1;
+      m.triangles.push_back({face, {corner, corner + 1, corner + 2}});
+      m.triangles.push_back({face, {corner, corner + 2, corner + 3}});
+      m.face_materials.push_back(0);
+    }
+  }
+  m.materials = {material};
+  return m;
+}
+
+// 8 arms × 8 chained frames = 64 meshes; every frame turns, so world matrices compose down the
+// chains. One 4 s loop at 30 ticks per second.
+anim::xfile::Model HierarchyModel(int rings, int segments) {
+  anim::xfile::Model model;
+  anim::xfile::Material grey;
+  grey.face_color = {0.7, 0.7, 0.7, 1.0};
+  model.materials = {grey};
+  anim::FrameHierarchyBuilder b;
+  const std::size_t root = b.add_frame(anim::kNoFrame, "Root", anim::Mat4(1.0));
+  std::vector<std::string> names;
+  std::vector<anim::Vec3> offsets;
+  std::vector<std::size_t> mesh_frames;  // builder ids
+  for (int arm = 0; arm < 8; ++arm) {
+    std::size_t parent = root;
+    for (int link = 0; link < 8; ++link) {
+      const double angle = 2 * kPi * arm / 8;
+      const anim::Vec3 offset = link == 0 ? anim::Vec3(std::cos(angle), 0, std::sin(angle)) * 0.5
+                                          : anim::Vec3(0.9, 0.15, 0);
+      anim::Mat4 m(1.0);
+      m[3] = glm::dvec4(offset, 1.0);
+      // (snprintf: string concatenation here trips a g++ 12 -Wrestrict false positive)
+      char name[32];
+      std::snprintf(name, sizeof name, "A%dL%d", arm, link);
+      names.emplace_back(name);
+      offsets.push_back(offset);
+      parent = b.add_frame(parent, names.back(), m);
+      mesh_frames.push_back(parent);
+      b.attach_mesh(parent, static_cast<anim::MeshHandle>(model.meshes.size()));
+      model.meshes.push_back(Sphere(rings, segments, 0));
+    }
+  }
+  std::vector<std::size_t> to_frame;
+  auto h = b.build(&to_frame);
+  if (!h) Die("hierarchy");
+  model.hierarchy = std::move(h).value();
+  for (std::size_t m = 0; m < model.meshes.size(); ++m) {
+    model.meshes[m].frame = to_frame[mesh_frames[m]];
+  }
+  for (std::size_t f = 0; f < model.hierarchy.size(); ++f) {
+    model.file_parent_from_local.push_back(model.hierarchy.parent_from_local(f));
+  }
+  auto set = anim::KeyframedAnimationSet::create("Wave", 30, anim::Playback::loop, 64);
+  if (!set) Die("set");
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    std::vector<anim::QuaternionKey> rot;
+    for (int k = 0; k <= 8; ++k) {
+      const double a = 0.25 * std::sin(k * kPi / 4 + static_cast<double>(i));
+      rot.push_back({k * 15.0, glm::conjugate(glm::angleAxis(a, anim::Vec3(0, 0, 1)))});
+    }
+    const std::vector<anim::VectorKey> t = {{0, offsets[i]}, {120, offsets[i]}};
+    if ((*set)->register_animation_srt_keys(names[i], {}, rot, t) != anim::Status::ok) Die("keys");
+  }
+  model.animation_sets.push_back(*set);
+  model.animation_set_sources.emplace_back();
+  const std::vector<std::shared_ptr<anim::AnimationSet>> sets(model.animation_sets.begin(),
+                                                              model.animation_sets.end());
+  auto controller = anim::make_file_controller(model.hierarchy, sets);
+  if (!controller) Die("controller");
+  model.controller = std::move(controller).value();
+  return model;
+}
+
+// Lambert + one hard shadow ray per sample: what the bare loop below also traces.
+render::RenderSettings PrimaryAndShadow(int width, int height, int spp) {
+  render::RenderSettings s;
+  s.width = width;
+  s.height = height;
+  s.spp = spp;
+  s.lighting.fill.radiance = glm::vec3(0.0f);
+  s.lighting.sky = glm::vec3(0.0f);
+  s.lighting.ao_samples = 0;
+  s.lighting.key.angular_diameter_deg = 0.0f;
+  s.packets = render::PacketMode::kPacket16;
+  return s;
+}
+
+// The bare Embree loop: per 16x16 tile, 4x4 packets of camera rays (one per sample, the same
+// stratified positions are not needed for a cost comparison: the pixel grid jittered by the
+// sample index), rtcIntersect16, then rtcOccluded16 towards the key light for the lanes that
+// hit. Returns the number of rays traced.
+uint64_t BareLoop(RTCScene top, const render::Camera& cam, const render::RenderSettings& s,
+                  double* ms, int threads) {
+  const glm::vec3 forward = glm::normalize(cam.to - cam.from);
+  const glm::vec3 right = glm::normalize(glm::cross(cam.up, forward));
+  const glm::vec3 up = glm::cross(forward, right);
+  const float tan_y = std::tan(glm::radians(cam.vertical_fov_deg) * 0.5f);
+  const float tan_x = tan_y * static_cast<float>(s.width) / static_cast<float>(s.height);
+  const glm::vec3 l = s.lighting.key.direction_to_light;
+  const glm::vec3 to_light = glm::normalize(right * l.x + up * l.y + forward * l.z);
+  const int tiles_x = (s.width + 15) / 16, tiles_y = (s.height + 15) / 16;
+  std::atomic<uint64_t> rays{0};
+  const auto t0 = Clock::now();
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range2d<int>(0, tiles_y, 0, tiles_x), [&](const auto& r) {
+      uint64_t local = 0;
+      RTCIntersectContext coherent, incoherent;
+      rtcInitIntersectContext(&coherent);
+      coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      rtcInitIntersectContext(&incoherent);
+      for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty) {
+        for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx) {
+          for (int sample = 0; sample < s.spp; ++sample) {
+            const float jx = (static_cast<float>(sample % 2) + 0.5f) * 0.5f;
+            const float jy = (static_cast<float>(sample / 2 % 2) + 0.5f) * 0.5f;
+            for (int py = ty * 16; py < std::min(ty * 16 + 16, s.height); py += 4) {
+              for (int px = tx * 16; px < std::min(tx * 16 + 16, s.width); px += 4) {
+                alignas(64) int valid[16];
+                alignas(64) RTCRayHit16 rh;
+                for (int i = 0; i < 16; ++i) {
+                  const int x = px + i % 4, y = py + i / 4;
+                  valid[i] = (x < s.width && y < s.height) ? -1 : 0;
+                  const float u = ((x + jx) / s.width * 2 - 1) * tan_x;
+                  const float v = (1 - (y + jy) / s.height * 2) * tan_y;
+                  const glm::vec3 d = glm::normalize(forward + u * right + v * up);
+                  rh.ray.org_x[i] = cam.from.x;
+                  rh.ray.org_y[i] = cam.from.y;
+                  rh.ray.org_z[i] = cam.from.z;
+                  rh.ray.dir_x[i] = d.x;
+                  rh.ray.dir_y[i] = d.y;
+                  rh.ray.dir_z[i] = d.z;
+                  rh.ray.tnear[i] = 0.0f;
+                  rh.ray.tfar[i] = valid[i] ? std::numeric_limits<float>::infinity()
+                                            : -std::numeric_limits<float>::infinity();
+                  rh.ray.time[i] = 0.0f;
+                  rh.ray.mask[i] = 0xffffffffu;
+                  rh.ray.id[i] = i;
+                  rh.ray.flags[i] = 0;
+                  rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+                  rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+                  local += valid[i] != 0;
+                }
+                rtcIntersect16(valid, top, &coherent, &rh);
+                alignas(64) int shadow_valid[16];
+                alignas(64) RTCRay16 sh;
+                for (int i = 0; i < 16; ++i) {
+                  const bool hit = valid[i] && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+                  shadow_valid[i] = hit ? -1 : 0;
+                  const float t = hit ? rh.ray.tfar[i] : 0.0f;
+                  sh.org_x[i] = rh.ray.org_x[i] + t * rh.ray.dir_x[i];
+                  sh.org_y[i] = rh.ray.org_y[i] + t * rh.ray.dir_y[i];
+                  sh.org_z[i] = rh.ray.org_z[i] + t * rh.ray.dir_z[i];
+                  sh.dir_x[i] = to_light.x;
+                  sh.dir_y[i] = to_light.y;
+                  sh.dir_z[i] = to_light.z;
+                  sh.tnear[i] = 1e-3f;
+                  sh.tfar[i] = hit ? std::numeric_limits<float>::infinity()
+                                   : -std::numeric_limits<float>::infinity();
+                  sh.time[i] = 0.0f;
+                  sh.mask[i] = 0xffffffffu;
+                  sh.id[i] = i;
+                  sh.flags[i] = 0;
+                  local += hit;
+                }
+                rtcOccluded16(shadow_valid, top, &incoherent, &sh);
+              }
+            }
+          }
+        }
+      }
+      rays += local;
+    });
+  });
+  *ms = Ms(t0, Clock::now());
+  return rays.load();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
+  const int reps = quick ? 2 : 5;
+  anim::xfile::Model model = HierarchyModel(50, 50);  // 64 × 5,000 triangles
+  auto converted = Check(scenes::ConvertModel(model, {}), "convert");
+  auto device = Check(render::Device::Create(), "device");
+  scenes::ModelScene scene = Check(scenes::ModelScene::Create(device, converted), "scene");
+  std::vector<anim::Mat4> world(model.hierarchy.size());
+  scenes::FrameLoop loop(*model.controller, {30.0, 0.0, std::nullopt});
+  if (loop.next() != anim::Status::ok) Die("advance");
+  if (model.hierarchy.compute_world_from_local(world) != anim::Status::ok) Die("world");
+  Check(scene.Pose(world), "first pose");
+  const render::Sphere bound = scene.scene().WorldBounds().BoundingSphere();
+  const render::Camera camera = render::Turntable(bound, 30.0f, 25.0f, 40.0f, 16.0f / 9.0f, 0.05f);
+  std::printf("xanim_pipeline_bench: %zu meshes x %zu triangles, native packet width %d%s\n",
+              converted.meshes.size(), converted.meshes[0].data.triangles.size(),
+              device->native_packet_width(), quick ? " (quick)" : "");
+
+  // 1. Throughput.
+  {
+    const render::RenderSettings s = PrimaryAndShadow(640, 360, 4);
+    render::Framebuffer fb;
+    std::vector<double> prod, bare;
+    uint64_t prod_rays = 0, bare_rays = 0;
+    for (int r = 0; r < reps; ++r) {
+      const render::RenderStats st =
+          Check(render::Render(scene.scene(), camera, s, 0, fb), "render");
+      prod_rays = st.primary_rays + st.shadow_rays + st.occlusion_rays;
+      prod.push_back(static_cast<double>(prod_rays) / st.seconds * 1e-6);
+      double ms = 0;
+      bare_rays = BareLoop(scene.scene().data().top, camera, s, &ms, tbb::task_arena::automatic);
+      bare.push_back(static_cast<double>(bare_rays) / ms * 1e-3);
+    }
+    std::printf("\n[1] throughput, 640x360, 4 spp, primary + 1 shadow ray, Lambert\n");
+    std::printf("  production Render:   %6.1f Mrays/s (%llu rays)\n", Median(prod),
+                static_cast<unsigned long long>(prod_rays));
+    std::printf("  bare rtcIntersect16/rtcOccluded16 loop: %6.1f Mrays/s (%llu rays)\n",
+                Median(bare), static_cast<unsigned long long>(bare_rays));
+    std::printf("  ratio production / bare: %.3f (target >= 0.9)\n", Median(prod) / Median(bare));
+  }
+
+  // 2. Scene update vs render, and vs a flat rebuild.
+  {
+    render::RenderSettings s;  // production defaults: key + fill + sky AO
+    s.width = 640;
+    s.height = 360;
+    s.spp = 4;
+    render::Framebuffer fb;
+    std::vector<double> update_ms, render_ms;
+    const int frames = quick ? 6 : 24;
+    for (int f = 0; f < frames; ++f) {
+      if (loop.next() != anim::Status::ok) Die("advance");
+      const auto t0 = Clock::now();
+      if (model.hierarchy.compute_world_from_local(world) != anim::Status::ok) Die("world");
+      Check(scene.Pose(world), "pose");
+      update_ms.push_back(Ms(t0, Clock::now()));
+      const render::RenderStats st =
+          Check(render::Render(scene.scene(), camera, s, static_cast<uint32_t>(f), fb), "render");
+      render_ms.push_back(st.seconds * 1e3);
+    }
+    // The alternative: re-pose every mesh's vertices on the CPU and rebuild one flat BVH.
+    RTCScene flat = rtcNewScene(device->handle());
+    std::vector<RTCGeometry> geoms;
+    for (const scenes::ConvertedMesh& m : converted.meshes) {
+      RTCGeometry g = rtcNewGeometry(device->handle(), RTC_GEOMETRY_TYPE_TRIANGLE);
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12,
+                              m.data.positions.size());
+      void* idx = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12,
+                                          m.data.triangles.size());
+      std::memcpy(idx, m.data.triangles.data(), m.data.triangles.size() * 12);
+      rtcAttachGeometry(flat, g);
+      geoms.push_back(g);
+    }
+    std::vector<double> flat_ms;
+    for (int f = 0; f < std::max(3, frames / 4); ++f) {
+      if (loop.next() != anim::Status::ok) Die("advance");
+      const auto t0 = Clock::now();
+      if (model.hierarchy.compute_world_from_local(world) != anim::Status::ok) Die("world");
+      tbb::parallel_for(std::size_t{0}, converted.meshes.size(), [&](std::size_t k) {
+        const scenes::ConvertedMesh& m = converted.meshes[k];
+        const glm::mat4 w = scenes::ToRender(world[m.frame]);
+        auto* v =
+            static_cast<float*>(rtcGetGeometryBufferData(geoms[k], RTC_BUFFER_TYPE_VERTEX, 0));
+        for (std::size_t i = 0; i < m.data.positions.size(); ++i) {
+          const glm::vec3 p = glm::vec3(w * glm::vec4(m.data.positions[i], 1.0f));
+          v[3 * i] = p.x;
+          v[3 * i + 1] = p.y;
+          v[3 * i + 2] = p.z;
+        }
+      });
+      for (RTCGeometry g : geoms) {
+        rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
+        rtcCommitGeometry(g);
+      }
+      rtcCommitScene(flat);
+      flat_ms.push_back(Ms(t0, Clock::now()));
+    }
+    for (RTCGeometry g : geoms) rtcReleaseGeometry(g);
+    rtcReleaseScene(flat);
+    Check(device->TakeError("flat rebuild"), "flat rebuild");
+    const double up = Median(update_ms), rend = Median(render_ms), fl = Median(flat_ms);
+    std::printf("\n[2] scene update, 64-mesh rigid hierarchy, 640x360, 4 spp (default lighting)\n");
+    std::printf("  per-frame update (world pass + 64 transforms + top-level commit): %.3f ms\n",
+                up);
+    std::printf("  per-frame render: %.1f ms\n", rend);
+    std::printf("  re-pose every mesh + flat MEDIUM rebuild: %.1f ms\n", fl);
+    std::printf("  update / render: %.3f %% (target <= 1 %%)\n", 100.0 * up / rend);
+    std::printf("  flat rebuild / update: %.0fx cheaper (target >= 1000x)\n", fl / up);
+  }
+
+  // 3. Thread scaling.
+  {
+    render::RenderSettings s;
+    s.width = 640;
+    s.height = 360;
+    s.spp = 4;
+    render::Framebuffer fb;
+    double seconds[2] = {0, 0};
+    for (int t = 1; t <= 2; ++t) {
+      s.threads = t;
+      std::vector<double> v;
+      for (int r = 0; r < reps; ++r) {
+        v.push_back(Check(render::Render(scene.scene(), camera, s, 0, fb), "render").seconds);
+      }
+      seconds[t - 1] = Median(v);
+    }
+    std::printf("\n[3] thread scaling, 640x360, 4 spp\n");
+    std::printf("  1 thread: %.1f ms, 2 threads: %.1f ms\n", seconds[0] * 1e3, seconds[1] * 1e3);
+    std::printf("  speed-up 2 over 1: %.2fx (target >= 1.85x)\n", seconds[0] / seconds[1]);
+  }
+
+  // 4. End to end: a 120-frame render through run_render_job.
+  {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                      ("xanim_pipeline_bench_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    // The model is the same hierarchy, written as .X (the job loads a file).
+    anim::xfile::Model small = HierarchyModel(16, 16);
+    if (auto w = anim::xfile::save_text_file(small, dir / "h.x"); !w) Die(w.error().message);
+    scenes::RenderJob job;
+    job.model = dir / "h.x";
+    job.frames = scenes::FrameRange{0, quick ? 29 : 119};
+    job.render.width = 320;
+    job.render.height = 180;
+    job.render.spp = 4;
+    job.render.out = (dir / "f.####.exr").string();
+    job.camera.turntable_deg = 90;
+    job.camera.elevation_deg = 20;
+    auto summary = scenes::run_render_job(job);
+    if (!summary) Die(summary.error().message);
+    std::filesystem::remove_all(dir);
+    std::printf("\n[4] end to end, %ld frames 320x180 4 spp (64 meshes x %zu triangles), EXR PIZ\n",
+                summary->rendered, static_cast<std::size_t>(2 * 16 * 16));
+    std::printf("  setup (load, convert, framing pass, BVH builds) %.2f s\n", summary->setup_s);
+    std::printf("  frame loop wall %.2f s, sum of render times %.2f s (%.1f ms/frame)\n",
+                summary->wall_s, summary->render_s, summary->render_s * 1e3 / summary->rendered);
+    std::printf("  wall / render: %.3f (target <= 1.05)\n", summary->wall_s / summary->render_s);
+  }
+  return 0;
+}
