@@ -54,9 +54,6 @@ class Progress : public scenes::JobObserver {
 
   void on_plan(const scenes::JobPlan& plan) override {
     start_ = Clock::now();
-    if (warnings_ > kMaxWarnings) {
-      std::fprintf(stderr, "warning: ... %zu more warnings\n", warnings_ - kMaxWarnings);
-    }
     if (quiet_) return;
     std::printf("rendering frames %ld-%ld (%ld frames), %zu meshes (%zu skinned)%s%s\n",
                 plan.frames.first, plan.frames.last, plan.frames.count(), plan.meshes,
@@ -100,6 +97,14 @@ class Progress : public scenes::JobObserver {
     if (bar_open_) std::printf("\n");
     bar_open_ = false;
     std::fflush(stdout);
+  }
+
+  // Ends the bar and reports the warnings that were not shown.
+  void Finish() {
+    EndBar();
+    if (warnings_ > kMaxWarnings) {
+      std::fprintf(stderr, "warning: ... and %zu more warnings\n", warnings_ - kMaxWarnings);
+    }
   }
 
  private:
@@ -332,7 +337,7 @@ int run_render(RenderOptions& o) {
   auto summary = scenes::run_render_job(o.job, &progress, &g_cancel);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  progress.EndBar();
+  progress.Finish();
   if (!summary) {
     std::fprintf(stderr, "xanim render: %s\n", summary.error().message.c_str());
     return ExitFor(summary.error().kind);

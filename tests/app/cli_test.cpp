@@ -262,6 +262,11 @@ TEST(CliRender, InputAndOutputErrorsHaveTheirExitCodes) {
   r = Xanim({"render", dir / "a.x", "--out", dir / "file/a.####.exr"});
   EXPECT_EQ(r.code, 4);
   EXPECT_TRUE(Contains(r.err, "cannot create output folder")) << r.err;
+  fs::create_directories(dir / "o/a.0001.exr");  // frame 1 cannot be written
+  r = Xanim({"render", dir / "a.x", "--frames", "0-2", "--size", "16x16", "--spp", "1", "--out",
+             dir / "o/a.####.exr"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(Contains(r.err, "xanim render: frame 1: ")) << r.err;
   r = Xanim({"render", dir / "a.x", "--out", dir / "one.exr"});  // 60 frames, one name
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(Contains(r.err, "placeholder")) << r.err;

@@ -522,6 +522,25 @@ TEST(RenderJobErrors, UnwritableOutputFailsBeforeRendering) {
   EXPECT_TRUE(c.frames.empty());
 }
 
+// A frame that cannot be written stops the job with an error naming it; the frames before it are
+// complete and nothing partial is left under its name.
+TEST(RenderJobErrors, AFailedFrameWriteNamesTheFrame) {
+  TempDir dir;
+  test::Write(dir / "m.x", MovingBox());
+  RenderJob job = JobFor(dir / "m.x", dir);
+  job.frames = FrameRange{0, 4};
+  fs::create_directories(dir.path() / "f.0002.exr" / "occupied");  // a folder where frame 2 goes
+  auto r = run_render_job(job);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().kind, JobErrorKind::frame);
+  EXPECT_EQ(r.error().message.rfind("frame 2: ", 0), 0u) << r.error().message;
+  EXPECT_TRUE(test::ReadExr(dir / "f.0000.exr").has_value());
+  EXPECT_TRUE(test::ReadExr(dir / "f.0001.exr").has_value());
+  EXPECT_TRUE(fs::is_directory(dir / "f.0002.exr"));
+  EXPECT_FALSE(fs::exists(dir / "f.0004.exr"));
+  for (const std::string& e : dir.Entries()) EXPECT_EQ(e.find(".tmp-"), std::string::npos) << e;
+}
+
 TEST(RenderJobErrors, UnknownSetListsTheSets) {
   TempDir dir;
   test::Write(dir / "m.x", MovingBox());
