@@ -173,21 +173,18 @@ TEST(BundledJsonDiff, NamesTheFirstDifferenceWithItsFrame) {
 
 TEST(BundledJsonDiff, ReportsMissingExtraAndRetypedMembers) {
   const auto e = nlohmann::json::parse(R"({"a": 1, "b": "s", "c": [1, 2]})");
-  EXPECT_NE(testing::first_json_difference(e, nlohmann::json::parse(R"({"a": 1, "c": [1, 2]})"))
-                ->find("missing member \"b\""),
+  // "" when they agree, so a missed difference fails the find below instead of crashing.
+  auto diff = [&](const char* actual) {
+    return testing::first_json_difference(e, nlohmann::json::parse(actual)).value_or("");
+  };
+  EXPECT_NE(diff(R"({"a": 1, "c": [1, 2]})").find("missing member \"b\""), std::string::npos);
+  EXPECT_NE(diff(R"({"a": 1, "b": "s", "c": [1, 2], "d": 0})").find("unexpected member \"d\""),
             std::string::npos);
-  EXPECT_NE(testing::first_json_difference(
-                e, nlohmann::json::parse(R"({"a": 1, "b": "s", "c": [1, 2], "d": 0})"))
-                ->find("unexpected member \"d\""),
+  EXPECT_NE(diff(R"({"a": 1, "b": null, "c": [1, 2]})").find("b: expected \"s\""),
             std::string::npos);
-  EXPECT_NE(testing::first_json_difference(
-                e, nlohmann::json::parse(R"({"a": 1, "b": null, "c": [1, 2]})"))
-                ->find("b: expected \"s\""),
+  EXPECT_NE(diff(R"({"a": 1, "b": "s", "c": [1, 2, 3]})").find("c: expected 2 elements, got 3"),
             std::string::npos);
-  EXPECT_NE(testing::first_json_difference(
-                e, nlohmann::json::parse(R"({"a": 1, "b": "s", "c": [1, 2, 3]})"))
-                ->find("c: expected 2 elements, got 3"),
-            std::string::npos);
+  EXPECT_EQ(diff(R"({"a": 1.0, "b": "s", "c": [1, 2]})"), "");  // 1 and 1.0 are one number
   // Near zero the tolerance is absolute: ±1e-17 agree with 0, 1e-6 does not.
   EXPECT_TRUE(testing::numbers_agree(0.0, -1e-17, 1e-9));
   EXPECT_FALSE(testing::numbers_agree(0.0, 1e-6, 1e-9));
