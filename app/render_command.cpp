@@ -345,7 +345,7 @@ int run_render(RenderOptions& o) {
   if (!o.quiet) {
     const scenes::JobSummary& s = *summary;
     const double mrays = s.render_s > 0 ? static_cast<double>(s.rays) / s.render_s * 1e-6 : 0;
-    std::printf("rendered %ld frames, skipped %ld, in %.2f s (render %.2f s, %.1f Mrays/s) -> %s\n",
+    std::printf("rendered %ld frames, skipped %ld, in %.3f s (render %.3f s, %.1f Mrays/s) -> %s\n",
                 s.rendered, s.skipped, s.wall_s, s.render_s, mrays, o.job.render.out.c_str());
   }
   return kExitOk;

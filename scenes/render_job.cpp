@@ -425,6 +425,10 @@ anim::Expected<OutputPattern, std::string> OutputPattern::parse(std::string patt
   } else {
     out.prefix_ = body.substr(0, begin);
     out.suffix_ = body.substr(begin + length);
+    // One output folder for the whole range: it is created and checked before rendering.
+    if (out.suffix_.find('/') != std::string::npos) {
+      return bad("the frame number must be in the file name, not in a folder name");
+    }
   }
   return out;
 }

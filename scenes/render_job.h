@@ -54,7 +54,8 @@ anim::Expected<FrameRange, std::string> parse_frame_range(std::string_view text)
 
 // "out/name.####.exr": a run of '#' is the zero-padded frame number (width = the run's length);
 // printf's "%04d" or "%d" is accepted instead. At most one placeholder; none is allowed only
-// for single-frame renders (checked by the job). The pattern must end in ".exr".
+// for single-frame renders (checked by the job). The placeholder must be in the file name (one
+// folder holds the range). The pattern must end in ".exr".
 class OutputPattern {
  public:
   static anim::Expected<OutputPattern, std::string> parse(std::string pattern);

@@ -185,8 +185,10 @@ render::RenderSettings PrimaryAndShadow(int width, int height, int spp) {
 // stratified positions are not needed for a cost comparison: the pixel grid jittered by the
 // sample index), rtcIntersect16, then rtcOccluded16 towards the key light for the lanes that
 // hit. Returns the number of rays traced.
+// With `single_shadows`, the shadow rays go one by one through rtcOccluded1 (what render/
+// does), to attribute the gap between production and the packet loop.
 uint64_t BareLoop(RTCScene top, const render::Camera& cam, const render::RenderSettings& s,
-                  double* ms, int threads) {
+                  double* ms, int threads, bool single_shadows = false) {
   const glm::vec3 forward = glm::normalize(cam.to - cam.from);
   const glm::vec3 right = glm::normalize(glm::cross(cam.up, forward));
   const glm::vec3 up = glm::cross(forward, right);
@@ -259,7 +261,24 @@ uint64_t BareLoop(RTCScene top, const render::Camera& cam, const render::RenderS
                   sh.flags[i] = 0;
                   local += hit;
                 }
-                rtcOccluded16(shadow_valid, top, &incoherent, &sh);
+                if (!single_shadows) {
+                  rtcOccluded16(shadow_valid, top, &incoherent, &sh);
+                  continue;
+                }
+                for (int i = 0; i < 16; ++i) {
+                  if (!shadow_valid[i]) continue;
+                  RTCRay ray{};
+                  ray.org_x = sh.org_x[i];
+                  ray.org_y = sh.org_y[i];
+                  ray.org_z = sh.org_z[i];
+                  ray.dir_x = sh.dir_x[i];
+                  ray.dir_y = sh.dir_y[i];
+                  ray.dir_z = sh.dir_z[i];
+                  ray.tnear = sh.tnear[i];
+                  ray.tfar = sh.tfar[i];
+                  ray.mask = 0xffffffffu;
+                  rtcOccluded1(top, &incoherent, &ray);
+                }
               }
             }
           }
@@ -296,7 +315,7 @@ int main(int argc, char** argv) {
   {
     const render::RenderSettings s = PrimaryAndShadow(640, 360, 4);
     render::Framebuffer fb;
-    std::vector<double> prod, bare;
+    std::vector<double> prod, bare, bare_single;
     uint64_t prod_rays = 0, bare_rays = 0;
     for (int r = 0; r < reps; ++r) {
       const render::RenderStats st =
@@ -306,13 +325,21 @@ int main(int argc, char** argv) {
       double ms = 0;
       bare_rays = BareLoop(scene.scene().data().top, camera, s, &ms, tbb::task_arena::automatic);
       bare.push_back(static_cast<double>(bare_rays) / ms * 1e-3);
+      const uint64_t n =
+          BareLoop(scene.scene().data().top, camera, s, &ms, tbb::task_arena::automatic, true);
+      bare_single.push_back(static_cast<double>(n) / ms * 1e-3);
     }
     std::printf("\n[1] throughput, 640x360, 4 spp, primary + 1 shadow ray, Lambert\n");
     std::printf("  production Render:   %6.1f Mrays/s (%llu rays)\n", Median(prod),
                 static_cast<unsigned long long>(prod_rays));
     std::printf("  bare rtcIntersect16/rtcOccluded16 loop: %6.1f Mrays/s (%llu rays)\n",
                 Median(bare), static_cast<unsigned long long>(bare_rays));
-    std::printf("  ratio production / bare: %.3f (target >= 0.9)\n", Median(prod) / Median(bare));
+    std::printf("  the same loop with rtcOccluded1 shadow rays (render/'s choice): %6.1f Mrays/s\n",
+                Median(bare_single));
+    std::printf(
+        "  ratio production / bare: %.3f (target >= 0.9); against the single-shadow loop "
+        "%.3f\n",
+        Median(prod) / Median(bare), Median(prod) / Median(bare_single));
   }
 
   // 2. Scene update vs render, and vs a flat rebuild.

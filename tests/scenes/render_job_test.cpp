@@ -471,6 +471,7 @@ TEST(RenderJobErrors, FrameRangesAndPatterns) {
   EXPECT_FALSE(OutputPattern::parse("a.####.png"));
   EXPECT_FALSE(OutputPattern::parse("a.##.#.exr"));
   EXPECT_FALSE(OutputPattern::parse("a.%s.exr"));
+  EXPECT_FALSE(OutputPattern::parse("shot_####/a.exr"));
 }
 
 TEST(RenderJobErrors, InvalidJobsAreRejectedBeforeAnyWork) {
