@@ -3,8 +3,11 @@
 
 #include "anim/xfile/tokenizer.h"
 
+#include <algorithm>
+#include <array>
 #include <cctype>
 #include <map>
+#include <vector>
 
 namespace xanim::anim::xfile {
 
@@ -636,7 +639,19 @@ class Parser {
 
   bool read_instance(const Template& t, DataObject& out, std::size_t nesting) {
     // Template nesting is bounded at declaration, so this recursion is too.
-    std::vector<double> scalar_values(t.members.size(), 0.0);
+    // Scalar member values, for the dimensions of later arrays. Templates have few members: keep
+    // them on the stack (a heap vector per instance, i.e. per vertex or face, was ~10% of a binary
+    // load by perf).
+    // Only the entries in use are zeroed (zeroing the whole array cost more than the values).
+    constexpr std::size_t kInlineMembers = 16;
+    std::array<double, kInlineMembers> inline_values;
+    std::vector<double> heap_values;
+    double* scalar_values = inline_values.data();
+    if (t.members.size() > kInlineMembers) {
+      heap_values.resize(t.members.size());
+      scalar_values = heap_values.data();
+    }
+    std::fill_n(scalar_values, t.members.size(), 0.0);
     for (std::size_t i = 0; i < t.members.size(); ++i) {
       const Member& m = t.members[i];
       if (m.dims.empty()) {

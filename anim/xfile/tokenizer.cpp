@@ -1,20 +1,22 @@
 // SPDX-License-Identifier: MIT
 #include "anim/xfile/tokenizer.h"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 namespace xanim::anim::xfile {
 
 namespace {
 
-bool is_space(char c) {
+constexpr bool is_space(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\0';
 }
 
-bool is_punct(char c) {
+constexpr bool is_punct(char c) {
   switch (c) {
     case '{':
     case '}':
@@ -56,6 +58,44 @@ std::string clip(std::string_view s) {
   }
   if (s.size() > 40) out += "...";
   return out;
+}
+
+// Plain decimals ("-12.375", "0.000000", "7") with few significant digits, converted exactly:
+// the digits as an integer m and the power of ten 10^k are both exactly representable (m < 2^24
+// and k <= 10 for float, m < 2^53 and k <= 22 for double), so one IEEE division m / 10^k is the
+// correctly rounded result, the same value from_chars gives (Clinger's fast path). Anything else
+// (exponents, long mantissas, stray characters) returns false for from_chars to handle. Exporters
+// write almost every number this way, and from_chars was the largest single cost of a text load.
+template <class F>
+bool plain_decimal(std::string_view s, F& out) {
+  constexpr std::uint64_t kMaxMantissa = std::is_same_v<F, float> ? (1u << 24) : (1ull << 53);
+  constexpr int kMaxPow10 = std::is_same_v<F, float> ? 10 : 22;
+  static constexpr F kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                 1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  std::size_t i = 0;
+  const bool negative = !s.empty() && s[0] == '-';
+  if (negative) ++i;
+  std::uint64_t m = 0;
+  int digits = 0, fraction = 0;
+  bool dot = false;
+  for (; i < s.size(); ++i) {
+    char c = s[i];
+    if (c >= '0' && c <= '9') {
+      m = m * 10 + static_cast<unsigned>(c - '0');
+      if (m >= kMaxMantissa) return false;
+      ++digits;
+      if (dot) ++fraction;
+    } else if (c == '.' && !dot) {
+      dot = true;
+    } else {
+      return false;
+    }
+  }
+  if (digits == 0 || fraction > kMaxPow10) return false;
+  F v = static_cast<F>(m) / kPow10[fraction];
+  out = negative ? -v : v;
+  return true;
 }
 
 // Visual C++ printf output for non-finite values, as Blender's and other exporters wrote them.
@@ -452,6 +492,51 @@ bool Tokenizer::pull_list(NumberKind kind, std::size_t& offset) {
   }
 }
 
+bool Tokenizer::scan_text_word(std::string_view& word, std::size_t& offset) {
+  // Exactly lex_text's rules: whitespace, `#`/`//` comments where a token may start, `,`/`;`
+  // (skipped, as read_number skips those tokens), then a word up to whitespace, punctuation or
+  // `//`. Leaves pos_ untouched when no word comes next.
+  const std::size_t n = data_.size();
+  std::size_t p = pos_;
+  for (;;) {
+    while (p < n && is_space(data_[p])) ++p;
+    if (p >= n) return false;
+    char c = data_[p];
+    if (c == ',' || c == ';') {
+      ++p;
+      continue;
+    }
+    if (c == '#' || (c == '/' && p + 1 < n && data_[p + 1] == '/')) {
+      while (p < n && data_[p] != '\n' && data_[p] != '\r') ++p;
+      continue;
+    }
+    if (is_punct(c)) return false;
+    break;
+  }
+  const std::size_t start = p;
+  // One table look-up per character instead of is_space/is_punct's comparisons (the word loop is
+  // the inner loop of a text load).
+  static constexpr auto kEndsWord = [] {
+    std::array<bool, 256> t{};
+    for (unsigned c = 0; c < 256; ++c) {
+      t[c] = is_space(static_cast<char>(c)) || is_punct(static_cast<char>(c)) || c == '/';
+    }
+    return t;
+  }();
+  while (p < n) {
+    char d = data_[p];
+    if (kEndsWord[static_cast<unsigned char>(d)]) {
+      if (d != '/') break;
+      if (p + 1 < n && data_[p + 1] == '/') break;  // a lone '/' belongs to the word
+    }
+    ++p;
+  }
+  word = data_.substr(start, p - start);
+  offset = start;
+  pos_ = p;
+  return true;
+}
+
 bool Tokenizer::read_number(NumberKind kind, double& out, std::size_t& offset) {
   if (error_) return false;
   if (binary_) {
@@ -519,21 +604,28 @@ bool Tokenizer::read_number(NumberKind kind, double& out, std::size_t& offset) {
     return true;
   }
 
-  // Text.
-  Token t;
-  for (;;) {
-    t = next();
-    if (t.kind == TokenKind::comma || t.kind == TokenKind::semicolon) continue;
-    break;
-  }
-  offset = t.offset;
-  if (t.kind == TokenKind::error) return false;
+  // Text. Numbers are most of a text file: scan the separators and the word in place, as lex_text
+  // would, without building Token objects (copying those cost more than the scanning itself, by
+  // perf on tiny.x). Anything but a word, or a peeked token, takes the general path below.
   const char* want = kind == NumberKind::real ? "a number" : "an integer";
-  if (t.kind != TokenKind::word) {
-    set_error(t.offset, std::string("expected ") + want + std::string(", found ") + describe(t));
-    return false;
+  std::string_view w;
+  if (!peeked_ && scan_text_word(w, offset)) {
+    // offset and w are set; pos_ is past the word.
+  } else {
+    Token t;
+    for (;;) {
+      t = next();
+      if (t.kind == TokenKind::comma || t.kind == TokenKind::semicolon) continue;
+      break;
+    }
+    offset = t.offset;
+    if (t.kind == TokenKind::error) return false;
+    if (t.kind != TokenKind::word) {
+      set_error(t.offset, std::string("expected ") + want + std::string(", found ") + describe(t));
+      return false;
+    }
+    w = t.text;
   }
-  std::string_view w = t.text;
   std::string_view body = w;
   if (!body.empty() && body[0] == '+') body.remove_prefix(1);
   const char* first = body.data();
@@ -545,9 +637,9 @@ bool Tokenizer::read_number(NumberKind kind, double& out, std::size_t& offset) {
       bool ok = kind == NumberKind::signed_int ? (iv >= -2147483648LL && iv <= 2147483647LL)
                                                : (iv >= 0 && iv <= 4294967295LL);
       if (!ok) {
-        set_error(t.offset, std::string("integer ") + std::string(w) + " is out of range for a " +
-                                (kind == NumberKind::signed_int ? "signed" : "unsigned") +
-                                " 32-bit member");
+        set_error(offset, std::string("integer ") + std::string(w) + " is out of range for a " +
+                              (kind == NumberKind::signed_int ? "signed" : "unsigned") +
+                              " 32-bit member");
         return false;
       }
       out = static_cast<double>(iv);
@@ -560,11 +652,15 @@ bool Tokenizer::read_number(NumberKind kind, double& out, std::size_t& offset) {
       out = dv;
       return true;
     }
-    set_error(t.offset, std::string("expected ") + want + std::string(", found '") + clip(w) + "'");
+    set_error(offset, std::string("expected ") + want + std::string(", found '") + clip(w) + "'");
     return false;
   }
   if (float64_) {
     double dv = 0;
+    if (plain_decimal(body, dv)) {
+      out = dv;
+      return true;
+    }
     auto r = std::from_chars(first, last, dv);
     if (r.ec == std::errc() && r.ptr == last && std::isfinite(dv)) {
       out = dv;
@@ -572,6 +668,10 @@ bool Tokenizer::read_number(NumberKind kind, double& out, std::size_t& offset) {
     }
   } else {
     float fv = 0;
+    if (plain_decimal(body, fv)) {
+      out = fv;
+      return true;
+    }
     auto r = std::from_chars(first, last, fv);
     if (r.ec == std::errc() && r.ptr == last && std::isfinite(fv)) {
       out = fv;
@@ -593,7 +693,7 @@ bool Tokenizer::read_number(NumberKind kind, double& out, std::size_t& offset) {
     out = 0.0;
     return true;
   }
-  set_error(t.offset, std::string("expected a number, found '") + clip(w) + "'");
+  set_error(offset, std::string("expected a number, found '") + clip(w) + "'");
   return false;
 }
 

@@ -126,6 +126,9 @@ class Tokenizer {
   Token lex_binary();
   Token fail(std::size_t offset, std::string_view message);
   bool pull_list(NumberKind kind, std::size_t& offset);
+  // Text: skips separators and comments and takes the next word if one comes next (read_number's
+  // fast path); false, consuming nothing, otherwise.
+  bool scan_text_word(std::string_view& word, std::size_t& offset);
 
   const Source& source_;
   std::string_view data_;
