@@ -18,6 +18,8 @@
 find_package(ZLIB REQUIRED)
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
 set(XANIM_FUZZ_SECONDS 20 CACHE STRING "Seconds the xfile_fuzz test fuzzes the .X loader")
 set(XANIM_FUZZ_CXX "" CACHE FILEPATH "clang++ used for the libFuzzer target (empty: search)")
@@ -53,6 +55,13 @@ set_tests_properties(xfile_fuzz_regressions PROPERTIES LABELS "anim;fuzz-regress
 add_test(NAME xfile_fuzz_seeds_load
          COMMAND xanim_xfile_fuzz_replay --must-load ${seeds_dir} ${fixtures_dir})
 set_tests_properties(xfile_fuzz_seeds_load PROPERTIES LABELS "anim;fuzz-regression" TIMEOUT 120)
+
+# The tokenizer's in-place number scan (an optimisation measured with bench/xfile) against the
+# token rules. The file lives with the other X-file tests; it is built here so that the existing
+# tests/anim/xfile/CMakeLists.txt stays untouched.
+add_executable(xanim_xfile_scan_tests ${PROJECT_SOURCE_DIR}/tests/anim/xfile/tokenizer_scan_test.cpp)
+target_link_libraries(xanim_xfile_scan_tests PRIVATE xanim_xfile GTest::gtest_main xanim_warnings)
+gtest_discover_tests(xanim_xfile_scan_tests PROPERTIES LABELS "anim" DISCOVERY_TIMEOUT 60)
 
 # --- clang side: the libFuzzer binary -------------------------------------------------------------
 
@@ -91,7 +100,7 @@ if(fuzz_cxx)
     set(fuzz_ok TRUE)
   else()
     set(fuzz_why "${fuzz_cxx} cannot link -fsanitize=fuzzer,address,undefined "
-                 "(install libclang-rt-14-dev): ${XANIM_FUZZ_PROBE_OUTPUT}")
+                 "(Debian: clang-14 and libclang-rt-14-dev): ${XANIM_FUZZ_PROBE_OUTPUT}")
   endif()
 endif()
 

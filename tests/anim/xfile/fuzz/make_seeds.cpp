@@ -78,8 +78,8 @@ Mesh Top { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;; }
 )";
 
 // Binary tokens (the format's ids).
-constexpr std::uint16_t kName = 1, kString = 2, kGuid = 5, kIntList = 6, kFloatList = 7,
-                        kOpen = 10, kClose = 11, kSemicolon = 20;
+constexpr std::uint16_t kName = 1, kString = 2, kGuid = 5, kIntList = 6, kFloatList = 7, kOpen = 10,
+                        kClose = 11, kSemicolon = 20;
 
 class Binary {
  public:

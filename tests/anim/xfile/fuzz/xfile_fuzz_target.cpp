@@ -6,14 +6,18 @@
 // - a successful load is a self-consistent Model: every index the Model stores points inside the
 //   array it indexes, parallel arrays have matching sizes, the hierarchy is parents-first, every
 //   animation's keys are finite and sorted by time, and the controller exists exactly when there
-//   are sets and can be advanced.
+//   are sets and can be advanced;
+// - writer.h's promise: when write_text accepts the Model, the loader reads the text back, with
+//   the same number of frames, the same meshes (vertex and face counts) and as many sets.
 // A violation prints what broke and calls __builtin_trap(), so libFuzzer records the input as a
 // crash just like a sanitizer report (a contract break is as much a bug as an out-of-bounds read).
 //
 // The same file is compiled by g++ into the regression replay driver (replay_main.cpp), so it must
 // stay warning-free under the project's flags.
 #include "anim/xfile/loader.h"
+#include "anim/xfile/writer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -21,6 +25,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -34,8 +39,8 @@ using namespace xanim::anim::xfile;
   __builtin_trap();
 }
 
-#define XFUZZ_CHECK(cond, ...)                           \
-  do {                                                   \
+#define XFUZZ_CHECK(cond, ...)                               \
+  do {                                                       \
     if (!(cond)) violated(#cond __VA_OPT__(, ) __VA_ARGS__); \
   } while (0)
 
@@ -161,7 +166,8 @@ void check_animation(Model& model) {
                     a);
       }
       // Every key lies inside the set's period (the period is the latest key time).
-      for (const VectorKey& k : set->scale_keys(a)) XFUZZ_CHECK(k.time_ticks <= set->period_ticks());
+      for (const VectorKey& k : set->scale_keys(a))
+        XFUZZ_CHECK(k.time_ticks <= set->period_ticks());
       for (const QuaternionKey& k : set->rotation_keys(a)) {
         XFUZZ_CHECK(k.time_ticks <= set->period_ticks());
       }
@@ -184,6 +190,32 @@ void check_animation(Model& model) {
   XFUZZ_CHECK(model.hierarchy.compute_world_from_local(world) == Status::ok);
 }
 
+void check_round_trip(const Model& model) {
+  auto text = write_text(model);
+  if (!text) return;  // a documented refusal (a name the text encoding cannot carry, …)
+  auto again = load_memory(*text, "fuzz-rewritten.x");
+  if (!again) {
+    std::fprintf(stderr, "xfile fuzz: the rewritten text does not load: %s\n",
+                 again.error().message.c_str());
+    violated("write_text output loads");
+  }
+  XFUZZ_CHECK(again->hierarchy.size() == model.hierarchy.size(), again->hierarchy.size(),
+              model.hierarchy.size());
+  XFUZZ_CHECK(again->meshes.size() == model.meshes.size(), again->meshes.size(),
+              model.meshes.size());
+  // The writer may order meshes differently (a frame's meshes before its child frames), so the
+  // meshes are compared as a multiset of (vertex count, face count).
+  auto shapes = [](const Model& m) {
+    std::vector<std::pair<std::size_t, std::size_t>> v;
+    for (const Mesh& mesh : m.meshes) v.emplace_back(mesh.positions.size(), mesh.faces.size());
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  XFUZZ_CHECK(shapes(*again) == shapes(model));
+  XFUZZ_CHECK(again->animation_sets.size() == model.animation_sets.size(),
+              again->animation_sets.size(), model.animation_sets.size());
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -198,5 +230,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   check_hierarchy(model);
   for (std::size_t m = 0; m < model.meshes.size(); ++m) check_mesh(model, m);
   check_animation(model);
+  check_round_trip(model);
   return 0;
 }
