@@ -57,6 +57,19 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The 1-minute load average: the machine is shared, and ratios (thread scaling above all) are
+// only meaningful when it is near the bench's own thread count.
+std::string LoadAverage() {
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  if (!f) return "?";
+  char buf[64] = {0};
+  const bool ok = std::fgets(buf, sizeof buf, f) != nullptr;
+  std::fclose(f);
+  if (!ok) return "?";
+  std::string s(buf);
+  return s.substr(0, s.find(' '));
+}
+
 [[noreturn]] void Die(const std::string& what) {
   std::fprintf(stderr, "xanim_pipeline_bench: %s\n", what.c_str());
   std::exit(1);  // a benchmark tool may exit; the libraries never do
@@ -307,9 +320,11 @@ int main(int argc, char** argv) {
   Check(scene.Pose(world), "first pose");
   const render::Sphere bound = scene.scene().WorldBounds().BoundingSphere();
   const render::Camera camera = render::Turntable(bound, 30.0f, 25.0f, 40.0f, 16.0f / 9.0f, 0.05f);
-  std::printf("xanim_pipeline_bench: %zu meshes x %zu triangles, native packet width %d%s\n",
-              converted.meshes.size(), converted.meshes[0].data.triangles.size(),
-              device->native_packet_width(), quick ? " (quick)" : "");
+  std::printf(
+      "xanim_pipeline_bench: %zu meshes x %zu triangles, native packet width %d%s, load average "
+      "%s\n",
+      converted.meshes.size(), converted.meshes[0].data.triangles.size(),
+      device->native_packet_width(), quick ? " (quick)" : "", LoadAverage().c_str());
 
   // 1. Throughput.
   {
@@ -459,5 +474,6 @@ int main(int argc, char** argv) {
                 summary->wall_s, summary->render_s, summary->render_s * 1e3 / summary->rendered);
     std::printf("  wall / render: %.3f (target <= 1.05)\n", summary->wall_s / summary->render_s);
   }
+  std::printf("\nload average at the end: %s (2 cores)\n", LoadAverage().c_str());
   return 0;
 }
