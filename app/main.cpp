@@ -8,6 +8,7 @@
 #if XANIM_HAVE_XFILE
 #include "app/info_command.h"
 #include "app/split_command.h"
+#include "app/timeline_command.h"
 #endif
 #if XANIM_HAVE_RENDER
 #include "app/render_command.h"
@@ -25,6 +26,8 @@ int main(int argc, char** argv) {
   xanim::app::setup_info(app, info);
   xanim::app::SplitOptions split;
   xanim::app::setup_split(app, split);
+  xanim::app::TimelineOptions timeline;
+  xanim::app::setup_timeline(app, timeline);
 #endif
 #if XANIM_HAVE_RENDER
   xanim::app::RenderOptions render;
@@ -40,6 +43,7 @@ int main(int argc, char** argv) {
 #if XANIM_HAVE_XFILE
   if (app.got_subcommand("info")) return xanim::app::run_info(info);
   if (app.got_subcommand("split")) return xanim::app::run_split(split);
+  if (app.got_subcommand("timeline")) return xanim::app::run_timeline(timeline);
 #endif
 #if XANIM_HAVE_RENDER
   if (app.got_subcommand("render")) return xanim::app::run_render(render);

@@ -7,11 +7,15 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <memory>
 
 #include <unistd.h>
 
 #include "app/cli_parse.h"
 #include "app/exit_codes.h"
+#include "scenes/scene_render.h"
+#include "scenes/timeline.h"
 
 namespace xanim::app {
 namespace {
@@ -201,7 +205,10 @@ void setup_render(CLI::App& app, RenderOptions& o) {
       "render", "Render a model's animation to an OpenEXR sequence (Embree ray tracer)");
   scenes::RenderJob& job = o.job;
   job.render.out.clear();  // default derived from the model name
-  sub->add_option("model", o.model, "the .X file")->required()->check(CLI::ExistingFile);
+  o.command = sub;
+  sub->add_option("model", o.model, "the .X file, or a scene file (.json)")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_option_function<std::string>(
       "--set", [&job](const std::string& name) { job.set = name; },
       "play this animation set alone on track 0 (default: the file's controller as loaded)");
@@ -322,8 +329,109 @@ void setup_render(CLI::App& app, RenderOptions& o) {
   sub->add_flag("--quiet,-q", o.quiet, "no progress output");
 }
 
+namespace {
+
+bool IsSceneFile(const std::string& path) {
+  return path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
+}
+
+// A scene's job with the flags that were given on the command line applied over it.
+scenes::RenderJob SceneJobWithFlags(const RenderOptions& o, scenes::RenderJob job) {
+  const scenes::RenderJob& flags = o.job;  // FinishJob has run: defaults + given flags
+  auto given = [&](const char* name) { return o.command->count(name) > 0; };
+  if (given("--set")) job.set = flags.set;
+  if (given("--ticks-per-second")) job.ticks_per_second = flags.ticks_per_second;
+  if (given("--fps")) job.timeline.fps = flags.timeline.fps;
+  if (given("--start")) job.timeline.start_s = flags.timeline.start_s;
+  if (given("--frames")) {
+    job.frames = flags.frames;
+    job.duration_s.reset();
+  }
+  if (given("--duration")) {
+    job.duration_s = flags.duration_s;
+    job.frames.reset();
+  }
+  if (given("--framing")) job.framing = flags.framing;
+  if (given("--size")) {
+    job.render.width = flags.render.width;
+    job.render.height = flags.render.height;
+  }
+  if (given("--spp")) job.render.spp = flags.render.spp;
+  if (given("--threads")) job.render.threads = flags.render.threads;
+  if (given("--seed")) job.render.seed = flags.render.seed;
+  if (given("--out")) job.render.out = flags.render.out;
+  if (given("--aovs")) job.render.aovs = flags.render.aovs;
+  if (given("--png")) job.render.png = flags.render.png;
+  if (given("--preview")) job.render.preview_gif = flags.render.preview_gif;
+  if (given("--skip-existing")) job.render.skip_existing = flags.render.skip_existing;
+  if (given("--camera-from")) job.camera.from = flags.camera.from;
+  if (given("--camera-to")) job.camera.to = flags.camera.to;
+  if (given("--up")) job.camera.up = flags.camera.up;
+  if (given("--fov")) job.camera.fov_deg = flags.camera.fov_deg;
+  if (given("--turntable")) job.camera.turntable_deg = flags.camera.turntable_deg;
+  if (given("--azimuth")) job.camera.azimuth_deg = flags.camera.azimuth_deg;
+  if (given("--elevation")) job.camera.elevation_deg = flags.camera.elevation_deg;
+  if (given("--margin")) job.camera.margin = flags.camera.margin;
+  if (given("--ground")) job.render.ground = flags.render.ground;
+  if (given("--background")) job.render.background = flags.render.background;
+  for (const char* light : {"--key-dir", "--key-radiance", "--fill-radiance", "--sky",
+                            "--ao-samples", "--soft-shadow"}) {
+    if (given(light)) job.render.lighting = flags.render.lighting;
+  }
+  if (!given("--out") && job.render.out == scenes::RenderOptions{}.out) {
+    // Neither the scene nor a flag named the output: out/<the scene's folder>.####.exr.
+    const std::string name = std::filesystem::path(o.model).parent_path().filename().string();
+    job.render.out = "out/" + (name.empty() ? std::string("scene") : name) + ".####.exr";
+  }
+  return job;
+}
+
+// timeline.json beside the images: written to a temporary and renamed, like the frames.
+bool WriteTimelineFile(const scenes::RenderJob& job, const scenes::Timeline& timeline) {
+  const std::filesystem::path dir = std::filesystem::path(job.render.out).parent_path();
+  const std::filesystem::path path = (dir.empty() ? "." : dir) / "timeline.json";
+  const std::filesystem::path temporary = path.string() + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    out << scenes::timeline_json(timeline, false);
+    if (!out) return false;
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) std::filesystem::remove(temporary, ec);
+  return !ec;
+}
+
+}  // namespace
+
 int run_render(RenderOptions& o) {
   FinishJob(o);
+  std::unique_ptr<scenes::SceneRender> scene;
+  std::unique_ptr<scenes::TimelineHook> model_hook;
+  if (IsSceneFile(o.model)) {
+    auto spec = scenes::load_scene_file(o.model);
+    if (!spec) {
+      std::fprintf(stderr, "xanim render: %s\n", spec.error().message.c_str());
+      return kExitInput;
+    }
+    scenes::SceneOverrides overrides;
+    if (o.command->count("--fps") > 0) overrides.fps = o.job.timeline.fps;
+    if (o.command->count("--ticks-per-second") > 0) {
+      overrides.ticks_per_second = o.job.ticks_per_second;
+    }
+    auto created = scenes::SceneRender::create(std::move(*spec), overrides);
+    if (!created) {
+      std::fprintf(stderr, "xanim render: %s\n", created.error().message.c_str());
+      return kExitInput;
+    }
+    scene = std::move(*created);
+    o.job = SceneJobWithFlags(o, scene->job());
+  } else {
+    model_hook =
+        std::make_unique<scenes::TimelineHook>(nullptr, o.job.timeline.fps, o.job.timeline.start_s);
+    o.job.hook = model_hook.get();
+  }
+  const scenes::TimelineHook& hook = scene ? scene->timeline_hook() : *model_hook;
   if (auto problem = scenes::validate(o.job)) {
     std::fprintf(stderr, "xanim render: %s\n", problem->c_str());
     return kExitUsage;
@@ -341,6 +449,11 @@ int run_render(RenderOptions& o) {
   if (!summary) {
     std::fprintf(stderr, "xanim render: %s\n", summary.error().message.c_str());
     return ExitFor(summary.error().kind);
+  }
+  if (!WriteTimelineFile(o.job, hook.timeline())) {
+    std::fprintf(stderr, "xanim render: cannot write timeline.json beside %s\n",
+                 o.job.render.out.c_str());
+    return kExitOutput;
   }
   if (!o.quiet) {
     const scenes::JobSummary& s = *summary;

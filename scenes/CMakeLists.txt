@@ -7,7 +7,7 @@ add_library(xanim_scenes
 target_link_libraries(xanim_scenes PUBLIC xanim_anim PRIVATE xanim_warnings)
 
 # Parts owned by separate work streams, each listing its own sources.
-foreach(part scene_file render_pipeline generator scene_render)
+foreach(part scene_file render_pipeline generator scene_render contact_sheet)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
   endif()

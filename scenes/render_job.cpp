@@ -561,9 +561,13 @@ anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job, JobObs
       if (!drained.ok()) message += " (" + drained.message() + ")";
       return unexpected(Fail(JobErrorKind::cancelled, message));
     }
-    if (loop && loop->skip_to(k) != anim::Status::ok) {
+    // Frames before k are advanced silently; frame k's own advance reports to the hook.
+    if (loop && (loop->skip_to(k - 1) != anim::Status::ok ||
+                 loop->next(job.hook ? job.hook->callbacks_for(k) : nullptr) != anim::Status::ok)) {
       return frame_error(k, "the controller refused to advance");
     }
+    render::Metadata hook_metadata;
+    if (job.hook) job.hook->after_advance(k, frame_time_s(job.timeline, k), model, hook_metadata);
     FrameReport report;
     report.frame = k;
     report.index = k - range.first;
@@ -623,6 +627,7 @@ anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job, JobObs
     exr.software = std::string("xanim ") + XANIM_VERSION;
     render::SetCameraMatrices(exr, camera, fb.width, fb.height);
     exr.metadata = FrameMetadata(job, p, k, report.time_s, report.global_time_s);
+    exr.metadata.insert(exr.metadata.end(), hook_metadata.begin(), hook_metadata.end());
     queue.Submit(
         [fb = std::move(fb), exr = std::move(exr), path = report.path, png_path, g = gif.get(), k] {
           const std::string where = "frame " + std::to_string(k);

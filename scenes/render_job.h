@@ -35,6 +35,7 @@
 #include "anim/expected.h"
 #include "anim/xfile/model.h"
 #include "render/camera.h"
+#include "render/image_io.h"
 #include "render/renderer.h"
 #include "scenes/frame_loop.h"
 
@@ -103,6 +104,19 @@ struct RenderOptions {
   std::string isa;  // pins Embree's kernels (render/device.h); "" = the best available
 };
 
+// Per-frame observation of the controller, for reports that follow the animation (the timeline
+// in EXR metadata). Called from the job's thread, in frame order, for every frame of the range
+// (skipped frames included).
+class FrameHook {
+ public:
+  virtual ~FrameHook() = default;
+  // The handler that receives the callbacks of the advance that produces `frame` (may be null).
+  virtual anim::CallbackHandler* callbacks_for(long frame) = 0;
+  // After that advance: extra metadata for the frame's EXR, from the model's state then.
+  virtual void after_advance(long frame, double time_s, const anim::xfile::Model& model,
+                             render::Metadata& metadata) = 0;
+};
+
 struct RenderJob {
   std::filesystem::path model;             // the .X file
   std::string scene;                       // the scene file it came from, for metadata; "" for none
@@ -122,6 +136,7 @@ struct RenderJob {
   std::optional<FrameRange> framing;  // default: the rendered frames
   CameraOptions camera;
   RenderOptions render;
+  FrameHook* hook = nullptr;  // optional; not owned, must outlive run_render_job
 };
 
 // The first problem with the job's values (ranges, combinations), or nothing. Touches no file.

@@ -3,6 +3,33 @@
 
 namespace xanim::scenes {
 
+TimelineHook::TimelineHook(const SceneBindings* bindings, double fps, double start_s)
+    : bindings_(bindings) {
+  timeline_.fps = fps;
+  timeline_.start_s = start_s;
+}
+
+anim::CallbackHandler* TimelineHook::callbacks_for(long /*frame*/) {
+  collector_.emplace(bindings_ != nullptr ? *bindings_ : empty_);
+  return &*collector_;
+}
+
+void TimelineHook::after_advance(long frame, double time_s, const anim::xfile::Model& model,
+                                 render::Metadata& metadata) {
+  FrameRecord r;
+  if (model.controller) {
+    r = capture_frame(*model.controller, bindings_ != nullptr ? *bindings_ : empty_, frame, time_s,
+                      collector_ ? collector_->take() : std::vector<CallbackRecord>{},
+                      /*with_outputs=*/false);
+  } else {
+    r.frame = frame;
+    r.time_s = time_s;
+  }
+  collector_.reset();
+  metadata.emplace_back("xanim:timeline", frame_json(r, false));
+  timeline_.frames.push_back(std::move(r));
+}
+
 anim::Expected<std::unique_ptr<SceneRender>, anim::Error> SceneRender::create(
     SceneSpec spec, const SceneOverrides& overrides) {
   std::unique_ptr<SceneRender> r(new SceneRender());
@@ -11,6 +38,9 @@ anim::Expected<std::unique_ptr<SceneRender>, anim::Error> SceneRender::create(
   r->bindings_ = std::make_shared<SceneBindings>();
   const SceneSpec& s = r->spec_;
   RenderJob& job = r->job_;
+  r->hook_ = std::make_unique<TimelineHook>(
+      r->bindings_.get(), overrides.fps.value_or(s.timeline.fps), s.timeline.start_s);
+  job.hook = r->hook_.get();
   job.model = s.model;
   job.scene = s.file.string();
   job.ticks_per_second = overrides.ticks_per_second;

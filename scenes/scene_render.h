@@ -13,9 +13,27 @@
 #include "scenes/timeline.h"
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace xanim::scenes {
+
+// Records the timeline of a render (SCENE-AND-TIMELINE.md) and stores each frame's JSON in its
+// EXR as `xanim:timeline`. `bindings` (optional, not owned) resolves a scene's callback labels.
+class TimelineHook final : public FrameHook {
+ public:
+  TimelineHook(const SceneBindings* bindings, double fps, double start_s);
+  anim::CallbackHandler* callbacks_for(long frame) override;
+  void after_advance(long frame, double time_s, const anim::xfile::Model& model,
+                     render::Metadata& metadata) override;
+  const Timeline& timeline() const { return timeline_; }
+
+ private:
+  const SceneBindings* bindings_;
+  SceneBindings empty_;
+  std::optional<CallbackCollector> collector_;
+  Timeline timeline_;
+};
 
 class SceneRender {
  public:
@@ -27,12 +45,15 @@ class SceneRender {
   const SceneSpec& spec() const { return spec_; }
   // Valid once the job has configured the model (during run_render_job).
   const SceneBindings& bindings() const { return *bindings_; }
+  // The timeline of the frames rendered so far (set as the job's hook).
+  const TimelineHook& timeline_hook() const { return *hook_; }
 
  private:
   SceneRender() = default;
   SceneSpec spec_;
   SceneOverrides overrides_;
   std::shared_ptr<SceneBindings> bindings_;
+  std::unique_ptr<TimelineHook> hook_;
   RenderJob job_;
 };
 

@@ -40,7 +40,7 @@ void CallbackCollector::handle_callback(const anim::CallbackEvent& e) {
   CallbackRecord r;
   r.track = e.track;
   r.set = e.set != nullptr ? std::string(e.set->name()) : std::string();
-  for (const CallbackLabel& l : scene_.labels) {
+  for (const CallbackLabel& l : bindings_->labels) {
     if (&l == e.payload) r.label = l.label;
   }
   r.global_time_s = e.global_time_s;
@@ -50,7 +50,13 @@ void CallbackCollector::handle_callback(const anim::CallbackEvent& e) {
 
 FrameRecord capture_frame(const PreparedScene& scene, long frame, double time_s,
                           std::vector<CallbackRecord> callbacks, bool with_outputs) {
-  const anim::AnimationController& c = *scene.model.controller;
+  return capture_frame(*scene.model.controller, scene, frame, time_s, std::move(callbacks),
+                       with_outputs);
+}
+
+FrameRecord capture_frame(const anim::AnimationController& c, const SceneBindings& bindings,
+                          long frame, double time_s, std::vector<CallbackRecord> callbacks,
+                          bool with_outputs) {
   FrameRecord r;
   r.frame = frame;
   r.time_s = time_s;
@@ -79,7 +85,7 @@ FrameRecord capture_frame(const PreparedScene& scene, long frame, double time_s,
     c.get_event_desc(e.handle, &e.desc);
     r.events.push_back(e);
   }
-  if (with_outputs) r.outputs.assign(scene.outputs.begin(), scene.outputs.end());
+  if (with_outputs) r.outputs.assign(bindings.outputs.begin(), bindings.outputs.end());
   return r;
 }
 

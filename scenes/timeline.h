@@ -51,19 +51,24 @@ struct FrameRecord {
   std::vector<OutputSrt> outputs;         // only when recorded with outputs
 };
 
-// Captures the controller's state now (after an advance), with the callbacks it fired.
+// Captures a controller's state now (after an advance), with the callbacks it fired; outputs
+// (when asked) come from `bindings`.
+FrameRecord capture_frame(const anim::AnimationController& controller,
+                          const SceneBindings& bindings, long frame, double time_s,
+                          std::vector<CallbackRecord> callbacks, bool with_outputs);
 FrameRecord capture_frame(const PreparedScene& scene, long frame, double time_s,
                           std::vector<CallbackRecord> callbacks, bool with_outputs);
 
-// Collects a scene's callbacks during one advance, resolving the scene's labels.
+// Collects callbacks during one advance, resolving the labels of a scene's callback keys (keys
+// of the model's own have no label).
 class CallbackCollector final : public anim::CallbackHandler {
  public:
-  explicit CallbackCollector(const PreparedScene& scene) : scene_(scene) {}
+  explicit CallbackCollector(const SceneBindings& bindings) : bindings_(&bindings) {}
   void handle_callback(const anim::CallbackEvent& e) override;
   std::vector<CallbackRecord> take() { return std::move(records_); }
 
  private:
-  const PreparedScene& scene_;
+  const SceneBindings* bindings_;
   std::vector<CallbackRecord> records_;
 };
 

@@ -62,6 +62,10 @@ int Wait(pid_t pid) {
   return 128 + WTERMSIG(status);
 }
 
+void WriteText(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
 CliRun Xanim(const std::vector<std::string>& args) {
   static int counter = 0;
   const fs::path base = fs::temp_directory_path() / ("xanim-cli-" + std::to_string(::getpid()) +
@@ -338,9 +342,10 @@ TEST(CliRender, KilledRenderResumesWithSkipExisting) {
   for (const auto& e : fs::directory_iterator(dir / "o")) {
     const std::string name = e.path().filename().string();
     EXPECT_NE(name[0], '.') << "temporary left behind: " << name;
-    ++frames;
+    frames += e.path().extension() == ".exr";
   }
   EXPECT_EQ(frames, 30);
+  EXPECT_TRUE(fs::exists(dir / "o/timeline.json"));  // the resumed run's timeline covers them all
   // A resumed frame equals the same frame of an uninterrupted render of that chunk, given the
   // whole shot's framing (the automatic camera frames the framing range).
   const CliRun again =
@@ -368,6 +373,79 @@ TEST(CliRender, InterruptStopsBetweenFramesWithItsExitCode) {
   for (const auto& e : fs::directory_iterator(dir / "o")) {
     EXPECT_NE(e.path().filename().string()[0], '.') << "temporary left after a clean stop";
   }
+}
+#endif
+
+// --- timeline and scene files ------------------------------------------------------------------
+
+TEST(CliTimeline, PrintsTheDocumentedJsonForASceneOrAModel) {
+  TempDir dir;
+  xanim::test::Write(dir / "a.x", Animated());
+  WriteText(dir / "s.json", R"({"model": "a.x", // a comment
+    "callbacks": {"Slide": [{"time_s": 0.5, "label": "half"}]},
+    "events": [{"type": "speed", "track": 0, "speed": 2, "start": 1, "duration": 0}],
+    "timeline": {"fps": 4, "frames": "0-7"}})");
+  const CliRun scene = Xanim({"timeline", dir / "s.json", "--json", "--outputs"});
+  ASSERT_EQ(scene.code, 0) << scene.err;
+  const auto j = nlohmann::json::parse(scene.out);
+  ASSERT_EQ(j["frames"].size(), 8u);
+  EXPECT_EQ(j["frames"][2]["callbacks"][0]["label"], "half");
+  EXPECT_EQ(j["frames"][2]["callbacks"][0]["global_time"], 0.5);
+  EXPECT_EQ(j["frames"][6]["tracks"][0]["speed"], 2.0);
+  EXPECT_TRUE(j["frames"][0]["outputs"].contains("Box"));
+
+  const CliRun model = Xanim({"timeline", dir / "a.x", "--frames", "2-3", "--fps", "2"});
+  ASSERT_EQ(model.code, 0) << model.err;
+  EXPECT_TRUE(Contains(model.out, "Slide")) << model.out;
+
+  const CliRun csv = Xanim({"timeline", dir / "s.json", "--csv", "--plot", dir / "p.svg"});
+  ASSERT_EQ(csv.code, 0) << csv.err;
+  EXPECT_TRUE(Contains(csv.out, "frame,time,global_time")) << csv.out;
+  EXPECT_TRUE(Contains(xanim::test::ReadBytes(dir / "p.svg"), "<svg"));
+}
+
+TEST(CliTimeline, BadScenesNameTheFileLineColumnAndField) {
+  TempDir dir;
+  xanim::test::Write(dir / "a.x", Animated());
+  WriteText(dir / "s.json", "{\"model\": \"a.x\",\n  \"trakcs\": []}");
+  const CliRun r = Xanim({"timeline", dir / "s.json"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(Contains(r.err, (dir / "s.json") + ":2:3: trakcs: unknown field")) << r.err;
+  WriteText(dir / "t.json", R"({"model": "a.x", "tracks": [{"track": 0, "set": "Run"}]})");
+  const CliRun t = Xanim({"timeline", dir / "t.json"});
+  EXPECT_EQ(t.code, 3);
+  EXPECT_TRUE(Contains(t.err, "tracks[0].set: no animation set named \"Run\"")) << t.err;
+  EXPECT_EQ(Xanim({"timeline", dir / "s.json", "--json", "--csv"}).code, 2);
+  EXPECT_EQ(Xanim({"timeline", dir / "missing.json"}).code, 2);
+}
+
+#if XANIM_HAVE_RENDER
+// A scene renders; its EXRs carry the frame's timeline and a timeline.json lands beside them.
+TEST(CliRender, ScenesRenderWithTheirTimeline) {
+  TempDir dir;
+  xanim::test::Write(dir / "a.x", Animated());
+  WriteText(dir / "s.json", R"({"model": "a.x",
+    "callbacks": {"Slide": [{"time_s": 0.5, "label": "half"}]},
+    "timeline": {"fps": 4, "frames": "0-3"},
+    "render": {"size": "64x36", "spp": 1, "out": "o/f.####.exr"}})");
+  const CliRun r = Xanim({"render", dir / "s.json", "--frames", "1-2", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o/f.0000.exr"));  // --frames won over the scene's range
+  std::string error;
+  const auto img = xanim::test::ReadExr(dir / "o/f.0002.exr", &error);
+  ASSERT_TRUE(img.has_value()) << error;
+  EXPECT_EQ(img->width, 64);  // the scene's size
+  const auto meta = nlohmann::json::parse(img->attributes.at("xanim:timeline"));
+  EXPECT_EQ(meta["frame"], 2);
+  EXPECT_EQ(meta["callbacks"][0]["label"], "half");
+  const auto timeline = nlohmann::json::parse(xanim::test::ReadBytes(dir / "o/timeline.json"));
+  ASSERT_EQ(timeline["frames"].size(), 2u);
+  EXPECT_EQ(timeline["frames"][1]["frame"], 2);
+  // A bad scene is an input error naming the place.
+  WriteText(dir / "bad.json", R"({"model": "a.x", "render": {"spp": "many"}})");
+  const CliRun bad = Xanim({"render", dir / "bad.json"});
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_TRUE(Contains(bad.err, "render.spp: expected a number, found a string")) << bad.err;
 }
 #endif
 

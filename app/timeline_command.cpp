@@ -1,0 +1,143 @@
+// SPDX-License-Identifier: MIT
+#include "app/timeline_command.h"
+
+#include "app/cli_parse.h"
+#include "app/exit_codes.h"
+#include "scenes/scene_file.h"
+#include "scenes/scene_setup.h"
+#include "scenes/timeline.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+namespace xanim::app {
+
+namespace {
+
+// "A-B" or "A", validated up front.
+bool parse_range(const std::string& text, long& first, long& last) {
+  const auto dash = text.find('-');
+  auto number = [](std::string_view s, long& out) {
+    if (s.empty() || s.size() > 9) return false;
+    out = 0;
+    for (const char c : s) {
+      if (c < '0' || c > '9') return false;
+      out = out * 10 + (c - '0');
+    }
+    return true;
+  };
+  if (dash == std::string::npos) {
+    if (!number(text, first)) return false;
+    last = first;
+    return true;
+  }
+  return number(std::string_view(text).substr(0, dash), first) &&
+         number(std::string_view(text).substr(dash + 1), last) && first <= last;
+}
+
+bool is_scene_file(const std::string& path) {
+  return path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
+}
+
+void print_table(const scenes::Timeline& tl) {
+  std::printf("%6s %9s %9s %6s  %s\n", "frame", "time_s", "global_s", "blend",
+              "track: set enable weight speed position periodic");
+  for (const scenes::FrameRecord& f : tl.frames) {
+    std::printf("%6ld %9.4f %9.4f %6.3f ", f.frame, f.time_s, f.global_time_s, f.priority_blend);
+    for (const scenes::TrackState& t : f.tracks) {
+      if (!t.set) {
+        std::printf(" [%zu: -]", t.track);
+        continue;
+      }
+      std::printf(" [%zu: %s %s w%.3g s%.3g x%.4f p%.4f]", t.track, t.set->c_str(),
+                  t.enable ? "on" : "off", t.weight, t.speed, t.position_s,
+                  t.periodic_position_s.value_or(0.0));
+    }
+    for (const scenes::CallbackRecord& c : f.callbacks) {
+      std::printf("  <%s @%.4fs>", c.label ? c.label->c_str() : c.set.c_str(), c.global_time_s);
+    }
+    std::printf("%s\n", f.reset_before ? "  (ResetTime)" : "");
+  }
+}
+
+}  // namespace
+
+void setup_timeline(CLI::App& app, TimelineOptions& o) {
+  CLI::App* sub = app.add_subcommand(
+      "timeline", "Print the controller's state frame by frame for a scene file or a model");
+  sub->add_option("input", o.input, "a scene file (.json) or an .X model")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--frames", o.frames, "frames to print, \"A-B\" (inclusive) or \"A\"")
+      ->check(CLI::Validator(
+          [](std::string& s) {
+            long a = 0, b = 0;
+            return parse_range(s, a, b) ? std::string()
+                                        : "expected \"A-B\" with A <= B, or \"A\": " + s;
+          },
+          "A-B"));
+  sub->add_option("--fps", o.fps, "frames per second (default: the scene's, else 30)")
+      ->check(positive_finite_validator());
+  sub->add_option("--ticks-per-second", o.ticks_per_second,
+                  "replace every animation set's ticks per second")
+      ->check(positive_finite_validator());
+  auto* json = sub->add_flag("--json", o.json, "print the documented JSON");
+  auto* csv = sub->add_flag("--csv", o.csv, "print CSV, one row per frame and track");
+  json->excludes(csv);
+  sub->add_flag("--outputs", o.outputs, "include each output's mixed scale, rotation, translation");
+  sub->add_option("--plot", o.plot, "also write an SVG plot of weight, speed and position");
+}
+
+int run_timeline(const TimelineOptions& o) {
+  scenes::SceneOverrides overrides;
+  overrides.fps = o.fps;
+  overrides.ticks_per_second = o.ticks_per_second;
+  if (o.frames) {
+    long first = 0, last = 0;
+    parse_range(*o.frames, first, last);
+    overrides.first_frame = first;
+    overrides.last_frame = last;
+  }
+  anim::Expected<scenes::PreparedScene, anim::Error> prepared =
+      anim::unexpected(anim::Error{"no input"});
+  if (is_scene_file(o.input)) {
+    auto spec = scenes::load_scene_file(o.input);
+    if (!spec) {
+      std::cerr << "xanim timeline: " << spec.error().message << "\n";
+      return kExitInput;
+    }
+    prepared = scenes::prepare_scene(std::move(*spec), overrides);
+  } else {
+    prepared = scenes::prepare_model(o.input, overrides);
+  }
+  if (!prepared) {
+    std::cerr << "xanim timeline: " << prepared.error().message << "\n";
+    return kExitInput;
+  }
+  auto timeline = scenes::record_timeline(*prepared, o.outputs);
+  if (!timeline) {
+    std::cerr << "xanim timeline: " << timeline.error().message << "\n";
+    return kExitFailed;
+  }
+  if (o.plot) {
+    std::ofstream svg(*o.plot, std::ios::binary);
+    svg << scenes::timeline_svg(*timeline);
+    svg.close();
+    if (!svg) {
+      std::cerr << "xanim timeline: " << *o.plot << ": cannot write the plot\n";
+      return kExitOutput;
+    }
+  }
+  if (o.json) {
+    std::cout << scenes::timeline_json(*timeline, o.outputs);
+  } else if (o.csv) {
+    std::cout << scenes::timeline_csv(*timeline);
+  } else {
+    print_table(*timeline);
+  }
+  std::cout.flush();
+  return std::cout ? kExitOk : kExitOutput;
+}
+
+}  // namespace xanim::app

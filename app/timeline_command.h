@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace xanim::app {
+
+// `xanim timeline SCENE|MODEL [--frames A-B] [--fps N] [--json | --csv] [--outputs]
+// [--plot F.svg]`: the frame-by-frame state of the controller (SCENE-AND-TIMELINE.md). A file
+// ending in .json is a scene file; anything else is a model played with its own controller.
+// Without --json or --csv it prints a table for people.
+struct TimelineOptions {
+  std::string input;
+  std::optional<std::string> frames;  // "A-B" or "A"
+  std::optional<double> fps;
+  std::optional<double> ticks_per_second;
+  bool json = false;
+  bool csv = false;
+  bool outputs = false;
+  std::optional<std::string> plot;  // an SVG file to write
+};
+
+void setup_timeline(CLI::App& app, TimelineOptions& options);
+int run_timeline(const TimelineOptions& options);  // an ExitCode
+
+}  // namespace xanim::app
