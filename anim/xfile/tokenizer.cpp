@@ -492,12 +492,20 @@ bool Tokenizer::pull_list(NumberKind kind, std::size_t& offset) {
   }
 }
 
-bool Tokenizer::scan_text_word(std::string_view& word, std::size_t& offset) {
-  // Exactly lex_text's rules: whitespace, `#`/`//` comments where a token may start, `,`/`;`
-  // (skipped, as read_number skips those tokens), then a word up to whitespace, punctuation or
-  // `//`. Leaves pos_ untouched when no word comes next.
+// Characters that end a text word (one table look-up per character instead of is_space/is_punct's
+// comparisons: the word loop is the inner loop of a text load). '/' ends one only as `//`.
+constexpr auto kEndsWord = [] {
+  std::array<bool, 256> t{};
+  for (unsigned c = 0; c < 256; ++c) {
+    t[c] = is_space(static_cast<char>(c)) || is_punct(static_cast<char>(c)) || c == '/';
+  }
+  return t;
+}();
+
+bool Tokenizer::skip_text_separators(std::size_t& p) const {
+  // Exactly lex_text's rules: whitespace, `#`/`//` comments where a token may start, and `,`/`;`
+  // (skipped, as read_number skips those tokens).
   const std::size_t n = data_.size();
-  std::size_t p = pos_;
   for (;;) {
     while (p < n && is_space(data_[p])) ++p;
     if (p >= n) return false;
@@ -510,19 +518,16 @@ bool Tokenizer::scan_text_word(std::string_view& word, std::size_t& offset) {
       while (p < n && data_[p] != '\n' && data_[p] != '\r') ++p;
       continue;
     }
-    if (is_punct(c)) return false;
-    break;
+    return !is_punct(c);
   }
+}
+
+bool Tokenizer::scan_text_word(std::string_view& word, std::size_t& offset) {
+  // A word runs to whitespace, punctuation or `//`. Leaves pos_ untouched when no word comes next.
+  const std::size_t n = data_.size();
+  std::size_t p = pos_;
+  if (!skip_text_separators(p)) return false;
   const std::size_t start = p;
-  // One table look-up per character instead of is_space/is_punct's comparisons (the word loop is
-  // the inner loop of a text load).
-  static constexpr auto kEndsWord = [] {
-    std::array<bool, 256> t{};
-    for (unsigned c = 0; c < 256; ++c) {
-      t[c] = is_space(static_cast<char>(c)) || is_punct(static_cast<char>(c)) || c == '/';
-    }
-    return t;
-  }();
   while (p < n) {
     char d = data_[p];
     if (kEndsWord[static_cast<unsigned char>(d)]) {
@@ -532,6 +537,69 @@ bool Tokenizer::scan_text_word(std::string_view& word, std::size_t& offset) {
     ++p;
   }
   word = data_.substr(start, p - start);
+  offset = start;
+  pos_ = p;
+  return true;
+}
+
+bool Tokenizer::read_plain_text_number(NumberKind kind, double& out, std::size_t& offset) {
+  // The word is read and converted in one pass when it is a plain number: [+-]digits[.digits]
+  // for reals (converted exactly, see plain_decimal), [+]digits or (signed) [+-]digits for
+  // integers, in range. Anything else returns false, consuming nothing, for the general path.
+  const std::size_t n = data_.size();
+  std::size_t p = pos_;
+  if (!skip_text_separators(p)) return false;
+  const std::size_t start = p;
+  bool negative = false;
+  if (data_[p] == '-' || data_[p] == '+') {
+    negative = data_[p] == '-';
+    ++p;
+  }
+  const bool real = kind == NumberKind::real;
+  if (negative && kind == NumberKind::unsigned_int) return false;  // the general path says why
+  const std::uint64_t max_mantissa = !real      ? (std::uint64_t{1} << 32)
+                                     : float64_ ? (std::uint64_t{1} << 53)
+                                                : (std::uint64_t{1} << 24);
+  std::uint64_t m = 0;
+  int digits = 0, fraction = 0;
+  bool dot = false;
+  for (; p < n; ++p) {
+    char c = data_[p];
+    if (c >= '0' && c <= '9') {
+      m = m * 10 + static_cast<unsigned>(c - '0');
+      if (m >= max_mantissa) return false;
+      ++digits;
+      if (dot) ++fraction;
+    } else if (c == '.' && real && !dot) {
+      dot = true;
+    } else if (kEndsWord[static_cast<unsigned char>(c)] &&
+               (c != '/' || (p + 1 < n && data_[p + 1] == '/'))) {
+      break;  // the word ends here
+    } else {
+      return false;
+    }
+  }
+  if (digits == 0) return false;
+  if (real) {
+    if (float64_) {
+      static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                          1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                          1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+      if (fraction > 22) return false;
+      double v = static_cast<double>(m) / kPow10[fraction];
+      out = negative ? -v : v;
+    } else {
+      static constexpr float kPow10[] = {1e0f, 1e1f, 1e2f, 1e3f, 1e4f, 1e5f,
+                                         1e6f, 1e7f, 1e8f, 1e9f, 1e10f};
+      if (fraction > 10) return false;
+      float v = static_cast<float>(m) / kPow10[fraction];
+      out = negative ? -v : v;
+    }
+  } else {
+    // m < 2^32 here; a signed member takes [-2^31, 2^31 - 1].
+    if (kind == NumberKind::signed_int && m > (negative ? 2147483648u : 2147483647u)) return false;
+    out = negative ? -static_cast<double>(m) : static_cast<double>(m);
+  }
   offset = start;
   pos_ = p;
   return true;
@@ -608,6 +676,7 @@ bool Tokenizer::read_number(NumberKind kind, double& out, std::size_t& offset) {
   // would, without building Token objects (copying those cost more than the scanning itself, by
   // perf on tiny.x). Anything but a word, or a peeked token, takes the general path below.
   const char* want = kind == NumberKind::real ? "a number" : "an integer";
+  if (!peeked_ && read_plain_text_number(kind, out, offset)) return true;
   std::string_view w;
   if (!peeked_ && scan_text_word(w, offset)) {
     // offset and w are set; pos_ is past the word.

@@ -126,8 +126,11 @@ class Tokenizer {
   Token lex_binary();
   Token fail(std::size_t offset, std::string_view message);
   bool pull_list(NumberKind kind, std::size_t& offset);
-  // Text: skips separators and comments and takes the next word if one comes next (read_number's
-  // fast path); false, consuming nothing, otherwise.
+  // Text fast paths of read_number, which build no Token. Each skips separators and comments and
+  // returns false, consuming nothing, when what follows is not what it handles: a plain number
+  // (read and converted in one pass), or any word.
+  bool skip_text_separators(std::size_t& p) const;
+  bool read_plain_text_number(NumberKind kind, double& out, std::size_t& offset);
   bool scan_text_word(std::string_view& word, std::size_t& offset);
 
   const Source& source_;

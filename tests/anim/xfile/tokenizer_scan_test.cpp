@@ -96,6 +96,43 @@ TEST(TokenizerScanTest, NonWordsAndEndOfFileAreErrorsNamingWhatWasFound) {
   }
 }
 
+// Integers take the one-pass path only when plainly in range; the limits and the odd spellings
+// the general path accepts (a sign, "-0", an integral float) read as before.
+TEST(TokenizerScanTest, IntegerLimitsAndSpellings) {
+  struct Case {
+    std::string word;
+    NumberKind kind;
+    bool ok;
+    double value;
+  };
+  const Case cases[] = {
+      {"4294967295", NumberKind::unsigned_int, true, 4294967295.0},
+      {"4294967296", NumberKind::unsigned_int, false, 0},
+      {"+7", NumberKind::unsigned_int, true, 7},
+      {"-0", NumberKind::unsigned_int, true, 0},
+      {"-1", NumberKind::unsigned_int, false, 0},
+      {"2.0", NumberKind::unsigned_int, true, 2},
+      {"007", NumberKind::unsigned_int, true, 7},
+      {"2147483647", NumberKind::signed_int, true, 2147483647.0},
+      {"2147483648", NumberKind::signed_int, false, 0},
+      {"-2147483648", NumberKind::signed_int, true, -2147483648.0},
+      {"-2147483649", NumberKind::signed_int, false, 0},
+      {"12x", NumberKind::unsigned_int, false, 0},
+      {"-", NumberKind::signed_int, false, 0},
+  };
+  for (const Case& c : cases) {
+    Source s = text_source(c.word + ";");
+    Tokenizer t(s);
+    double v = -1;
+    std::size_t off = 0;
+    EXPECT_EQ(t.read_number(c.kind, v, off), c.ok) << c.word;
+    if (c.ok) {
+      EXPECT_EQ(v, c.value) << c.word;
+      EXPECT_EQ(off, kHeader) << c.word;
+    }
+  }
+}
+
 // Decimals of every shape near the fast path's limits (up to 9 digits before, 12 after the point,
 // with and without sign and leading zeros), read from 32- and 64-bit text, against from_chars of
 // float and double. A mismatch in the last bit would fail here.
