@@ -14,6 +14,7 @@
 
 #include "app/cli_parse.h"
 #include "app/exit_codes.h"
+#include "scenes/contact_sheet.h"
 #include "scenes/scene_render.h"
 #include "scenes/timeline.h"
 
@@ -321,10 +322,13 @@ void setup_render(CLI::App& app, RenderOptions& o) {
                   "background R,G,B,A (straight alpha; default transparent)")
       ->check(floats_validator(4, "R,G,B,A"));
 
-  CLI::Option* pixel =
-      sub->add_option("--pixel", o.pixel,
-                      "trace pixel X,Y of the first frame, print its samples, write nothing")
-          ->check(pixel_validator());
+  CLI::Option* pixel = sub->add_option(
+      "--contact-sheet", o.contact_sheet,
+      "also write a PNG grid of up to 24 frames of the range, each labelled with its "
+      "frame number, time and the callbacks that fired");
+  sub->add_option("--pixel", o.pixel,
+                  "trace pixel X,Y of the first frame, print its samples, write nothing")
+      ->check(pixel_validator());
   for (CLI::Option* output_only : {png, preview, skip}) pixel->excludes(output_only);
   sub->add_flag("--quiet,-q", o.quiet, "no progress output");
 }
@@ -384,6 +388,44 @@ scenes::RenderJob SceneJobWithFlags(const RenderOptions& o, scenes::RenderJob jo
     job.render.out = "out/" + (name.empty() ? std::string("scene") : name) + ".####.exr";
   }
   return job;
+}
+
+// Up to 24 frames spread over the range, each labelled with its frame, time and callbacks.
+std::optional<std::string> WriteContactSheet(const RenderOptions& o,
+                                             const scenes::Timeline& timeline) {
+  const auto& frames = timeline.frames;
+  if (frames.empty()) return "no frames to put on the contact sheet";
+  constexpr std::size_t kMaxTiles = 24;
+  const std::size_t n = std::min(frames.size(), kMaxTiles);
+  auto pattern = scenes::OutputPattern::parse(o.job.render.out);
+  if (!pattern) return pattern.error();
+  std::vector<scenes::SheetFrame> tiles;
+  std::size_t previous = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t index = n == 1 ? 0 : i * (frames.size() - 1) / (n - 1);
+    // The callbacks since the previous tile, so none is lost between tiles.
+    std::string fired;
+    for (std::size_t j = i == 0 ? 0 : previous + 1; j <= index; ++j) {
+      for (const scenes::CallbackRecord& c : frames[j].callbacks) {
+        if (!fired.empty()) fired.append(", ");
+        fired.append(c.label ? *c.label : c.set);
+      }
+    }
+    previous = index;
+    char head[96];
+    std::snprintf(head, sizeof head, "frame %ld   t = %.3f s", frames[index].frame,
+                  frames[index].time_s);
+    auto tile = scenes::read_sheet_frame(
+        pattern->exr_path(frames[index].frame),
+        {head, std::string("callbacks: ").append(fired.empty() ? "none" : fired)});
+    if (!tile) return tile.error();
+    tiles.push_back(std::move(*tile));
+  }
+  scenes::ContactSheetOptions options;
+  options.tile_width = std::min(320, o.job.render.width);
+  auto written = scenes::write_contact_sheet(o.contact_sheet, tiles, options);
+  if (!written) return written.error();
+  return std::nullopt;
 }
 
 // timeline.json beside the images: written to a temporary and renamed, like the frames.
@@ -454,6 +496,12 @@ int run_render(RenderOptions& o) {
     std::fprintf(stderr, "xanim render: cannot write timeline.json beside %s\n",
                  o.job.render.out.c_str());
     return kExitOutput;
+  }
+  if (!o.contact_sheet.empty()) {
+    if (auto problem = WriteContactSheet(o, hook.timeline())) {
+      std::fprintf(stderr, "xanim render: contact sheet: %s\n", problem->c_str());
+      return kExitOutput;
+    }
   }
   if (!o.quiet) {
     const scenes::JobSummary& s = *summary;

@@ -26,6 +26,8 @@ struct RenderOptions {
   std::string key_dir, key_radiance, fill_radiance, sky, background;
   std::string pixel;
   bool quiet = false;
+  // A labelled grid PNG of up to 24 frames spread evenly over the range (frame, time, callbacks).
+  std::string contact_sheet;
 };
 
 void setup_render(CLI::App& app, RenderOptions& options);
