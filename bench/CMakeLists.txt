@@ -3,3 +3,6 @@ target_link_libraries(xanim_anim_bench PRIVATE xanim_anim benchmark::benchmark x
 if(XANIM_BUILD_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
+if(TARGET xanim_xfile AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/xfile/CMakeLists.txt)
+  add_subdirectory(xfile)
+endif()
