@@ -322,14 +322,15 @@ void setup_render(CLI::App& app, RenderOptions& o) {
                   "background R,G,B,A (straight alpha; default transparent)")
       ->check(floats_validator(4, "R,G,B,A"));
 
-  CLI::Option* pixel = sub->add_option(
+  CLI::Option* sheet = sub->add_option(
       "--contact-sheet", o.contact_sheet,
       "also write a PNG grid of up to 24 frames of the range, each labelled with its "
       "frame number, time and the callbacks that fired");
-  sub->add_option("--pixel", o.pixel,
-                  "trace pixel X,Y of the first frame, print its samples, write nothing")
-      ->check(pixel_validator());
-  for (CLI::Option* output_only : {png, preview, skip}) pixel->excludes(output_only);
+  CLI::Option* pixel =
+      sub->add_option("--pixel", o.pixel,
+                      "trace pixel X,Y of the first frame, print its samples, write nothing")
+          ->check(pixel_validator());
+  for (CLI::Option* output_only : {png, preview, skip, sheet}) pixel->excludes(output_only);
   sub->add_flag("--quiet,-q", o.quiet, "no progress output");
 }
 
