@@ -16,6 +16,10 @@ namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+// AddressSanitizer replaces operator new itself (and reports ours as a mismatch with the
+// allocations made through its own); the count is taken in the ordinary builds.
+#ifndef __SANITIZE_ADDRESS__
+#define XANIM_COUNT_ALLOCATIONS 1
 void* operator new(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
@@ -23,6 +27,7 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 namespace xanim::anim {
 namespace {
@@ -39,6 +44,9 @@ struct Counter final : CallbackHandler {
 int cue_a = 1, cue_b = 2;
 
 TEST(AdvanceTime, DoesNotAllocateOnceSetUp) {
+#ifndef XANIM_COUNT_ALLOCATIONS
+  GTEST_SKIP() << "allocations are counted in the builds without AddressSanitizer";
+#endif
   Rig rig({4, 4, 3, 32});
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 2.0, Playback::loop,
                               {{0.5, &cue_a}, {1.5, &cue_b}}));
