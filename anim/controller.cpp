@@ -359,7 +359,6 @@ EventHandle AnimationController::key_event(EventType type, std::size_t track, do
 }
 
 void AnimationController::insert_sorted(std::size_t slot) {
-  const Event& e = events_[slot];
   const auto it = std::upper_bound(
       event_sorted_.begin(), event_sorted_.end(), slot, [&](std::size_t a, std::size_t b) {
         const Event& ea = events_[a];
@@ -367,7 +366,6 @@ void AnimationController::insert_sorted(std::size_t slot) {
         return ea.desc.start_s < eb.desc.start_s ||
                (ea.desc.start_s == eb.desc.start_s && ea.order < eb.order);
       });
-  (void)e;
   event_sorted_.insert(it, slot);
 }
 
