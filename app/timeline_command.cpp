@@ -3,6 +3,7 @@
 
 #include "app/cli_parse.h"
 #include "app/exit_codes.h"
+#include "scenes/frame_loop.h"
 #include "scenes/scene_file.h"
 #include "scenes/scene_setup.h"
 #include "scenes/timeline.h"
@@ -14,27 +15,6 @@
 namespace xanim::app {
 
 namespace {
-
-// "A-B" or "A", validated up front.
-bool parse_range(const std::string& text, long& first, long& last) {
-  const auto dash = text.find('-');
-  auto number = [](std::string_view s, long& out) {
-    if (s.empty() || s.size() > 9) return false;
-    out = 0;
-    for (const char c : s) {
-      if (c < '0' || c > '9') return false;
-      out = out * 10 + (c - '0');
-    }
-    return true;
-  };
-  if (dash == std::string::npos) {
-    if (!number(text, first)) return false;
-    last = first;
-    return true;
-  }
-  return number(std::string_view(text).substr(0, dash), first) &&
-         number(std::string_view(text).substr(dash + 1), last) && first <= last;
-}
 
 bool is_scene_file(const std::string& path) {
   return path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
@@ -72,9 +52,8 @@ void setup_timeline(CLI::App& app, TimelineOptions& o) {
   sub->add_option("--frames", o.frames, "frames to print, \"A-B\" (inclusive) or \"A\"")
       ->check(CLI::Validator(
           [](std::string& s) {
-            long a = 0, b = 0;
-            return parse_range(s, a, b) ? std::string()
-                                        : "expected \"A-B\" with A <= B, or \"A\": " + s;
+            auto r = scenes::parse_frame_range(s);
+            return r ? std::string() : r.error();
           },
           "A-B"));
   sub->add_option("--fps", o.fps, "frames per second (default: the scene's, else 30)")
@@ -94,10 +73,9 @@ int run_timeline(const TimelineOptions& o) {
   overrides.fps = o.fps;
   overrides.ticks_per_second = o.ticks_per_second;
   if (o.frames) {
-    long first = 0, last = 0;
-    parse_range(*o.frames, first, last);
-    overrides.first_frame = first;
-    overrides.last_frame = last;
+    const scenes::FrameRange range = *scenes::parse_frame_range(*o.frames);  // validated
+    overrides.first_frame = range.first;
+    overrides.last_frame = range.last;
   }
   anim::Expected<scenes::PreparedScene, anim::Error> prepared =
       anim::unexpected(anim::Error{"no input"});

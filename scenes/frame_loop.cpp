@@ -2,6 +2,7 @@
 #include "scenes/frame_loop.h"
 
 #include <cassert>
+#include <charconv>
 #include <cmath>
 
 namespace xanim::scenes {
@@ -14,6 +15,28 @@ std::optional<std::string> validate(const FrameLoopSpec& spec) {
     return "reset_time_at must be a number > 0";
   }
   return std::nullopt;
+}
+
+anim::Expected<FrameRange, std::string> parse_frame_range(std::string_view text) {
+  auto bad = [&](const std::string& why) {
+    return anim::unexpected("frame range '" + std::string(text) + "': " + why);
+  };
+  auto number = [](std::string_view s, long* out) {
+    if (s.empty()) return false;
+    const auto [end, err] = std::from_chars(s.data(), s.data() + s.size(), *out);
+    return err == std::errc() && end == s.data() + s.size();
+  };
+  FrameRange r;
+  const std::size_t dash = text.find('-', 1);
+  if (dash == std::string_view::npos) {
+    if (!number(text, &r.first)) return bad("expected A-B or A with whole frame numbers");
+    r.last = r.first;
+  } else if (!number(text.substr(0, dash), &r.first) || !number(text.substr(dash + 1), &r.last)) {
+    return bad("expected A-B or A with whole frame numbers");
+  }
+  if (r.first < 0 || r.last < 0) return bad("frame numbers must be >= 0");
+  if (r.last < r.first) return bad("inverted (the last frame is before the first): no frames");
+  return r;
 }
 
 double frame_time_s(const FrameLoopSpec& spec, long frame) {

@@ -13,8 +13,21 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace xanim::scenes {
+
+// An inclusive range of frame numbers, 0 <= first <= last.
+struct FrameRange {
+  long first = 0;
+  long last = 0;
+  long count() const { return last - first + 1; }
+  friend bool operator==(const FrameRange&, const FrameRange&) = default;
+};
+
+// "A-B" (inclusive) or "A". An error message naming the text, or the range. Rejects negative,
+// inverted (B < A) and malformed ranges.
+anim::Expected<FrameRange, std::string> parse_frame_range(std::string_view text);
 
 struct FrameLoopSpec {
   double fps = 30.0;                      // > 0, finite

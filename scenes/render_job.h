@@ -41,18 +41,6 @@
 
 namespace xanim::scenes {
 
-// An inclusive range of frame numbers, 0 <= first <= last.
-struct FrameRange {
-  long first = 0;
-  long last = 0;
-  long count() const { return last - first + 1; }
-  friend bool operator==(const FrameRange&, const FrameRange&) = default;
-};
-
-// "A-B" (inclusive) or "A". An error message naming the text, or the range. Rejects negative,
-// inverted (B < A) and malformed ranges.
-anim::Expected<FrameRange, std::string> parse_frame_range(std::string_view text);
-
 // "out/name.####.exr": a run of '#' is the zero-padded frame number (width = the run's length);
 // printf's "%04d" or "%d" is accepted instead. At most one placeholder; none is allowed only
 // for single-frame renders (checked by the job). The placeholder must be in the file name (one
