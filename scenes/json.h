@@ -70,5 +70,7 @@ anim::Expected<JsonValue, anim::Error> parse_json(std::string_view text, std::st
 std::string json_number(double v);
 // A JSON string literal with the escapes JSON requires.
 std::string json_string(std::string_view s);
+// Text for XML / HTML content and attribute values: < > & " escaped.
+std::string markup_escape(std::string_view s);
 
 }  // namespace xanim::scenes

@@ -29,6 +29,12 @@ std::string set_names(const std::vector<SetPtr>& sets) {
   return out.empty() ? "no animation sets" : out;
 }
 
+std::string no_set_named(std::string_view name, const std::vector<SetPtr>& sets) {
+  std::string out("no animation set named \"");
+  out.append(name).append("\" (the model has: ").append(set_names(sets)).append(")");
+  return out;
+}
+
 SetPtr* find_set(std::vector<SetPtr>& sets, std::string_view name) {
   for (auto& s : sets) {
     if (s->name() == name) return &s;
@@ -148,9 +154,7 @@ anim::Expected<bool, anim::Error> apply_scene(const SceneSpec& spec,
   for (const SetSpec& s : spec.sets) {
     SetPtr* set = find_set(sets, s.name);
     if (set == nullptr) {
-      return fail(
-          s.pos, s.field,
-          "no animation set named \"" + s.name + "\" (the model has: " + set_names(sets) + ")");
+      return fail(s.pos, s.field, no_set_named(s.name, sets));
     }
     if (s.playback) (*set)->set_playback(*s.playback);
   }
@@ -160,9 +164,7 @@ anim::Expected<bool, anim::Error> apply_scene(const SceneSpec& spec,
   for (const CallbackSpec& c : spec.callbacks) {
     SetPtr* set = find_set(sets, c.set);
     if (set == nullptr) {
-      return fail(
-          c.pos, c.field,
-          "no animation set named \"" + c.set + "\" (the model has: " + set_names(sets) + ")");
+      return fail(c.pos, c.field, no_set_named(c.set, sets));
     }
     out.labels.push_back({c.set, c.label});
     const double ticks = c.in_ticks ? c.time : c.time * (*set)->ticks_per_second();
@@ -202,9 +204,7 @@ anim::Expected<bool, anim::Error> apply_scene(const SceneSpec& spec,
       if (t.set) {
         SetPtr* set = find_set(sets, *t.set);
         if (set == nullptr) {
-          return fail(
-              t.pos, t.field + ".set",
-              "no animation set named \"" + *t.set + "\" (the model has: " + set_names(sets) + ")");
+          return fail(t.pos, t.field + ".set", no_set_named(*t.set, sets));
         }
         c.set_track_animation_set(t.track, *set);
       }

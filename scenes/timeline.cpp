@@ -251,29 +251,6 @@ std::string timeline_csv(const Timeline& timeline) {
 
 namespace {
 
-std::string xml(std::string_view s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 std::string fmt(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f", v);
@@ -394,7 +371,7 @@ std::string timeline_svg(const Timeline& timeline) {
       const double x = x_of(c.global_time_s);
       o << "<line x1=\"" << fmt(x) << "\" x2=\"" << fmt(x) << "\" y1=\"" << top - 8 << "\" y2=\""
         << top << "\" stroke=\"" << colors[c.track % std::size(colors)]
-        << "\" stroke-width=\"2\"><title>" << xml(c.label ? *c.label : c.set) << " at "
+        << "\" stroke-width=\"2\"><title>" << markup_escape(c.label ? *c.label : c.set) << " at "
         << tick_label(c.global_time_s) << " s</title></line>\n";
     }
   }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "tests/golden/golden_report.h"
 
+#include "scenes/json.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -36,37 +38,14 @@ bool is_failure(Outcome o) {
 
 namespace {
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 // An image cell; hovering over New shows the Reference and vice versa, to flip between them.
 std::string image_cell(const std::string& src, const std::string& flip) {
   if (src.empty()) return "<td class=none>none</td>";
   std::string cell = "<td><img src=\"";
-  cell.append(escape(src)).append("\"");
+  cell.append(scenes::markup_escape(src)).append("\"");
   if (!flip.empty()) {
-    cell.append(" onmouseover=\"this.src='").append(escape(flip));
-    cell.append("'\" onmouseout=\"this.src='").append(escape(src)).append("'\"");
+    cell.append(" onmouseover=\"this.src='").append(scenes::markup_escape(flip));
+    cell.append("'\" onmouseout=\"this.src='").append(scenes::markup_escape(src)).append("'\"");
   }
   cell.append("></td>");
   return cell;
@@ -106,7 +85,8 @@ std::string write_report(const std::string& path, std::vector<ReportRow> rows, d
        "<th>result</th></tr>\n";
   for (const ReportRow& r : rows) {
     h << "<tr class=\"" << (is_failure(r.outcome) ? "fail" : "ok") << "\"><td><b>"
-      << escape(r.case_name) << "</b><br>frame " << r.frame << "<br>t = " << r.time_s << " s</td>";
+      << scenes::markup_escape(r.case_name) << "</b><br>frame " << r.frame << "<br>t = " << r.time_s
+      << " s</td>";
     h << image_cell(r.new_png, r.ref_png) << image_cell(r.ref_png, r.new_png)
       << image_cell(r.diff_png, "");
     h << "<td><span class=label>" << label(r.outcome) << "</span><br>";
@@ -115,11 +95,11 @@ std::string write_report(const std::string& path, std::vector<ReportRow> rows, d
       std::snprintf(buf, sizeof buf,
                     "max error %.5f at (%d, %d)<br>%.4f %% of pixels over threshold", r.max_error,
                     r.max_x, r.max_y, r.failed_percent);
-      h << buf << "<br><small>" << escape(r.thresholds) << "</small>";
+      h << buf << "<br><small>" << scenes::markup_escape(r.thresholds) << "</small>";
     }
     if (!r.notes.empty()) {
       h << "<div class=notes>";
-      for (const std::string& n : r.notes) h << escape(n) << "\n";
+      for (const std::string& n : r.notes) h << scenes::markup_escape(n) << "\n";
       h << "</div>";
     }
     h << "</td></tr>\n";
