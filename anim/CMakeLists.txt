@@ -3,13 +3,12 @@
 add_library(xanim_anim
   animation_set.cpp animation_set.h
   controller.cpp controller.h
-  expected.h
   file_controller.cpp file_controller.h
   frame_hierarchy.cpp frame_hierarchy.h
   keyframed_set.cpp keyframed_set.h
   keys.h
   math.cpp math.h
-  status.h
+  d3dx_status.h
 )
 add_library(xanim::anim ALIAS xanim_anim)
 target_include_directories(xanim_anim PUBLIC ${PROJECT_SOURCE_DIR})

@@ -46,13 +46,13 @@ void AnimationSet::sample_many(double periodic_position_s, std::span<const std::
   for (std::size_t i = 0; i < animations.size(); ++i) {
     valid[i] = animations[i] >= 0 &&
                sample_srt_hinted(periodic_position_s, static_cast<std::size_t>(animations[i]),
-                                 &out[i], &hints[i]) == Status::ok;
+                                 &out[i], &hints[i]) == D3dxStatus::ok;
   }
 }
 
-Status AnimationSet::next_callback_occurrence(CallbackCursor from, Direction direction,
-                                              CallbackOccurrence* out) const {
-  if (out == nullptr) return Status::invalid_call;
+D3dxStatus AnimationSet::next_callback_occurrence(CallbackCursor from, Direction direction,
+                                                  CallbackOccurrence* out) const {
+  if (out == nullptr) return D3dxStatus::invalid_call;
   CallbackSearch flags = CallbackSearch::none;
   if (direction == Direction::forward) {
     if (from.ordinal != CallbackCursor::before_all_at(0).ordinal) {
@@ -66,10 +66,10 @@ Status AnimationSet::next_callback_occurrence(CallbackCursor from, Direction dir
   }
   double position = 0.0;
   void* payload = nullptr;
-  const Status s = next_callback(from.position_s, flags, &position, &payload);
-  if (s != Status::ok) return s;
+  const D3dxStatus s = next_callback(from.position_s, flags, &position, &payload);
+  if (s != D3dxStatus::ok) return s;
   *out = {position, 0, payload};
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 }  // namespace xanim::anim

@@ -4,8 +4,8 @@
 // your own interpolation into the controller; KeyframedAnimationSet is the stock implementation.
 #pragma once
 
+#include "anim/d3dx_status.h"
 #include "anim/math.h"
-#include "anim/status.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -90,29 +90,30 @@ class AnimationSet {
   virtual std::size_t animation_count() const = 0;
 
   // GetAnimationIndexByName: not_found when no animation has that name.
-  virtual Status animation_index(std::string_view name, std::size_t* index) const = 0;
+  virtual D3dxStatus animation_index(std::string_view name, std::size_t* index) const = 0;
 
   // GetAnimationNameByIndex: invalid_call when index ≥ animation_count() or name is null.
   // The view stays valid until the set is edited or destroyed.
-  virtual Status animation_name(std::size_t index, std::string_view* name) const = 0;
+  virtual D3dxStatus animation_name(std::size_t index, std::string_view* name) const = 0;
 
   // GetSRT: the transform of animation `animation` at a periodic position (seconds), written to
   // *out. invalid_call when the index is out of range or out is null. Pure: reads no mutable
   // state and allocates nothing.
-  virtual Status sample_srt(double periodic_position_s, std::size_t animation, Srt* out) const = 0;
+  virtual D3dxStatus sample_srt(double periodic_position_s, std::size_t animation,
+                                Srt* out) const = 0;
 
   // GetCallback (SEMANTICS 2.2): the next callback key from track position `position_s`, as a
   // track position (not a periodic position), and its payload. not_found when there is none.
   // Either output may be null.
-  virtual Status next_callback(double position_s, CallbackSearch flags, double* callback_position_s,
-                               void** payload) const = 0;
+  virtual D3dxStatus next_callback(double position_s, CallbackSearch flags,
+                                   double* callback_position_s, void** payload) const = 0;
 
   // --- Extensions the controller uses; defaults are built on the eight above. ----------------
 
   // sample_srt with a caller-owned lookup hint (updated). Must give exactly what sample_srt
   // gives. The default ignores the hint.
-  virtual Status sample_srt_hinted(double periodic_position_s, std::size_t animation, Srt* out,
-                                   SampleHint* hint) const {
+  virtual D3dxStatus sample_srt_hinted(double periodic_position_s, std::size_t animation, Srt* out,
+                                       SampleHint* hint) const {
     (void)hint;
     return sample_srt(periodic_position_s, animation, out);
   }
@@ -129,8 +130,8 @@ class AnimationSet {
   // (position, ordinal) order. not_found when there is none. The default implementation uses
   // next_callback and so cannot tell apart two keys at the same track position (the second is
   // lost); override it when a set can have such keys, as KeyframedAnimationSet does.
-  virtual Status next_callback_occurrence(CallbackCursor from, Direction direction,
-                                          CallbackOccurrence* out) const;
+  virtual D3dxStatus next_callback_occurrence(CallbackCursor from, Direction direction,
+                                              CallbackOccurrence* out) const;
 
   // The track position ResetTime wraps `position_s` to (SEMANTICS 4.6): same periodic position
   // and the same direction of play, as close to 0 as that allows. Default: periodic_position_s,

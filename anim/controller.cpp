@@ -88,26 +88,47 @@ AnimationController::AnimationController(ControllerMaxima maxima) : maxima_(maxi
 
 AnimationController::~AnimationController() = default;
 
-Expected<std::unique_ptr<AnimationController>, Status> AnimationController::create(
+namespace {
+
+// "outputs 4, sets 1, tracks 2, events 30": the maxima as an error message shows them.
+std::string describe(const ControllerMaxima& m) {
+  return "outputs " + std::to_string(m.outputs) + ", sets " + std::to_string(m.sets) + ", tracks " +
+         std::to_string(m.tracks) + ", events " + std::to_string(m.events);
+}
+
+// The factories' failures keep D3DX's code visible at the front of the message, so a caller
+// who knows the D3DX API reads "invalid_call" where D3DX would return D3DERR_INVALIDCALL.
+Unexpected invalid_call(const std::string& what) {
+  return unexpected("invalid_call: " + what);
+}
+
+}  // namespace
+
+Expected<std::unique_ptr<AnimationController>> AnimationController::create(
     ControllerMaxima maxima) {
   if (maxima.outputs == 0 || maxima.sets == 0 || maxima.tracks == 0 || maxima.events == 0) {
-    return unexpected(Status::invalid_call);
+    return invalid_call("a controller needs every maximum > 0 (" + describe(maxima) + ")");
   }
   return std::unique_ptr<AnimationController>(new AnimationController(maxima));
 }
 
-Expected<std::unique_ptr<AnimationController>, Status> AnimationController::clone(
+Expected<std::unique_ptr<AnimationController>> AnimationController::clone(
     ControllerMaxima maxima) const {
-  if (in_callback_) return unexpected(Status::invalid_call);
+  if (in_callback_) return invalid_call("a controller cannot be cloned from inside a callback");
   if (maxima.outputs == 0 || maxima.sets == 0 || maxima.tracks == 0 || maxima.events == 0) {
-    return unexpected(Status::invalid_call);
+    return invalid_call("a clone needs every maximum > 0 (" + describe(maxima) + ")");
   }
   if (outputs_.size() > maxima.outputs || sets_.size() > maxima.sets ||
       event_order_.size() > maxima.events) {
-    return unexpected(Status::invalid_call);
+    return invalid_call("clone maxima (" + describe(maxima) + ") below what is in use (outputs " +
+                        std::to_string(outputs_.size()) + ", sets " + std::to_string(sets_.size()) +
+                        ", events " + std::to_string(event_order_.size()) + ")");
   }
   for (std::size_t t = maxima.tracks; t < tracks_.size(); ++t) {
-    if (tracks_[t].set || tracks_[t].enable) return unexpected(Status::invalid_call);
+    if (tracks_[t].set || tracks_[t].enable) {
+      return invalid_call("clone maxima drop track " + std::to_string(t) +
+                          ", which has a set or is enabled");
+    }
   }
   std::unique_ptr<AnimationController> c(new AnimationController(maxima));
   c->time_ = time_;
@@ -147,29 +168,30 @@ Expected<std::unique_ptr<AnimationController>, Status> AnimationController::clon
 
 // --- Outputs -----------------------------------------------------------------------------------
 
-Status AnimationController::register_output(std::string_view name, const OutputTargets& targets) {
-  if (name.empty() || outputs_.size() >= maxima_.outputs) return Status::invalid_call;
+D3dxStatus AnimationController::register_output(std::string_view name,
+                                                const OutputTargets& targets) {
+  if (name.empty() || outputs_.size() >= maxima_.outputs) return D3dxStatus::invalid_call;
   if (targets.parent_from_local == nullptr && targets.scale == nullptr &&
       targets.rotation == nullptr && targets.translation == nullptr) {
-    return Status::invalid_call;
+    return D3dxStatus::invalid_call;
   }
   for (const Output& o : outputs_) {
-    if (o.name == name) return Status::invalid_call;
+    if (o.name == name) return D3dxStatus::invalid_call;
   }
   outputs_.push_back({std::string(name), targets});
   ++outputs_revision_;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status AnimationController::unregister_output(std::string_view name) {
+D3dxStatus AnimationController::unregister_output(std::string_view name) {
   for (auto it = outputs_.begin(); it != outputs_.end(); ++it) {
     if (it->name == name) {
       outputs_.erase(it);
       ++outputs_revision_;
-      return Status::ok;
+      return D3dxStatus::ok;
     }
   }
-  return Status::not_found;
+  return D3dxStatus::not_found;
 }
 
 std::string_view AnimationController::output_name(std::size_t output) const {
@@ -185,30 +207,30 @@ AnimationController::SetEntry* AnimationController::entry_of(const AnimationSet*
   return nullptr;
 }
 
-Status AnimationController::register_animation_set(std::shared_ptr<AnimationSet> set) {
+D3dxStatus AnimationController::register_animation_set(std::shared_ptr<AnimationSet> set) {
   if (in_callback_ || !set || sets_.size() >= maxima_.sets || entry_of(set.get()) != nullptr) {
-    return Status::invalid_call;
+    return D3dxStatus::invalid_call;
   }
   SetEntry e;
   e.set = std::move(set);
   e.animation_of_output.assign(maxima_.outputs, -1);
   e.outputs_revision = 0;
   sets_.push_back(std::move(e));
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status AnimationController::unregister_animation_set(const AnimationSet* set) {
-  if (in_callback_) return Status::invalid_call;
+D3dxStatus AnimationController::unregister_animation_set(const AnimationSet* set) {
+  if (in_callback_) return D3dxStatus::invalid_call;
   for (auto it = sets_.begin(); it != sets_.end(); ++it) {
     if (it->set.get() == set) {
       for (Track& t : tracks_) {
         if (t.set.get() == set) t.set.reset();
       }
       sets_.erase(it);
-      return Status::ok;
+      return D3dxStatus::ok;
     }
   }
-  return Status::not_found;
+  return D3dxStatus::not_found;
 }
 
 std::shared_ptr<AnimationSet> AnimationController::animation_set(std::size_t index) const {
@@ -223,35 +245,35 @@ std::shared_ptr<AnimationSet> AnimationController::animation_set_by_name(
   return nullptr;
 }
 
-Status AnimationController::get_animation_set(std::size_t index,
-                                              std::shared_ptr<AnimationSet>* out) const {
-  if (out == nullptr || index >= sets_.size()) return Status::invalid_call;
+D3dxStatus AnimationController::get_animation_set(std::size_t index,
+                                                  std::shared_ptr<AnimationSet>* out) const {
+  if (out == nullptr || index >= sets_.size()) return D3dxStatus::invalid_call;
   *out = sets_[index].set;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status AnimationController::get_animation_set_by_name(std::string_view name,
-                                                      std::shared_ptr<AnimationSet>* out) const {
-  if (out == nullptr) return Status::invalid_call;
+D3dxStatus AnimationController::get_animation_set_by_name(
+    std::string_view name, std::shared_ptr<AnimationSet>* out) const {
+  if (out == nullptr) return D3dxStatus::invalid_call;
   auto set = animation_set_by_name(name);
-  if (!set) return Status::not_found;
+  if (!set) return D3dxStatus::not_found;
   *out = std::move(set);
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 // --- Tracks ------------------------------------------------------------------------------------
 
-Status AnimationController::set_track_animation_set(std::size_t track,
-                                                    const std::shared_ptr<AnimationSet>& set) {
-  if (track >= tracks_.size()) return Status::invalid_call;
-  if (set && entry_of(set.get()) == nullptr) return Status::invalid_call;
+D3dxStatus AnimationController::set_track_animation_set(std::size_t track,
+                                                        const std::shared_ptr<AnimationSet>& set) {
+  if (track >= tracks_.size()) return D3dxStatus::invalid_call;
+  if (set && entry_of(set.get()) == nullptr) return D3dxStatus::invalid_call;
   tracks_[track].set = set;
   tracks_[track].jump_pending = static_cast<bool>(set);
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status AnimationController::set_track_animation_set(std::size_t track, std::size_t set_index) {
-  if (set_index >= sets_.size()) return Status::invalid_call;
+D3dxStatus AnimationController::set_track_animation_set(std::size_t track, std::size_t set_index) {
+  if (set_index >= sets_.size()) return D3dxStatus::invalid_call;
   return set_track_animation_set(track, sets_[set_index].set);
 }
 
@@ -259,45 +281,45 @@ std::shared_ptr<AnimationSet> AnimationController::track_animation_set(std::size
   return track < tracks_.size() ? tracks_[track].set : nullptr;
 }
 
-Status AnimationController::set_track_enable(std::size_t track, bool enable) {
-  if (track >= tracks_.size()) return Status::invalid_call;
+D3dxStatus AnimationController::set_track_enable(std::size_t track, bool enable) {
+  if (track >= tracks_.size()) return D3dxStatus::invalid_call;
   tracks_[track].enable = enable;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status AnimationController::set_track_weight(std::size_t track, double weight) {
-  if (track >= tracks_.size() || !finite(weight)) return Status::invalid_call;
+D3dxStatus AnimationController::set_track_weight(std::size_t track, double weight) {
+  if (track >= tracks_.size() || !finite(weight)) return D3dxStatus::invalid_call;
   tracks_[track].weight.value = weight;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status AnimationController::set_track_speed(std::size_t track, double speed) {
-  if (track >= tracks_.size() || !finite(speed)) return Status::invalid_call;
+D3dxStatus AnimationController::set_track_speed(std::size_t track, double speed) {
+  if (track >= tracks_.size() || !finite(speed)) return D3dxStatus::invalid_call;
   tracks_[track].speed.value = speed;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status AnimationController::set_track_position(std::size_t track, double position_s) {
-  if (track >= tracks_.size() || !finite(position_s)) return Status::invalid_call;
+D3dxStatus AnimationController::set_track_position(std::size_t track, double position_s) {
+  if (track >= tracks_.size() || !finite(position_s)) return D3dxStatus::invalid_call;
   tracks_[track].position = position_s;
   tracks_[track].jump_pending = true;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status AnimationController::set_track_priority(std::size_t track, Priority priority) {
-  if (track >= tracks_.size()) return Status::invalid_call;
-  if (priority != Priority::low && priority != Priority::high) return Status::invalid_call;
+D3dxStatus AnimationController::set_track_priority(std::size_t track, Priority priority) {
+  if (track >= tracks_.size()) return D3dxStatus::invalid_call;
+  if (priority != Priority::low && priority != Priority::high) return D3dxStatus::invalid_call;
   tracks_[track].priority = priority;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status AnimationController::set_track_desc(std::size_t track, const TrackDesc& desc) {
+D3dxStatus AnimationController::set_track_desc(std::size_t track, const TrackDesc& desc) {
   if (track >= tracks_.size() || !finite(desc.weight) || !finite(desc.speed) ||
       !finite(desc.position_s)) {
-    return Status::invalid_call;
+    return D3dxStatus::invalid_call;
   }
   if (desc.priority != Priority::low && desc.priority != Priority::high) {
-    return Status::invalid_call;
+    return D3dxStatus::invalid_call;
   }
   Track& t = tracks_[track];
   t.priority = desc.priority;
@@ -306,24 +328,24 @@ Status AnimationController::set_track_desc(std::size_t track, const TrackDesc& d
   if (t.position != desc.position_s) t.jump_pending = true;
   t.position = desc.position_s;
   t.enable = desc.enable;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status AnimationController::get_track_desc(std::size_t track, TrackDesc* out) const {
-  if (track >= tracks_.size() || out == nullptr) return Status::invalid_call;
+D3dxStatus AnimationController::get_track_desc(std::size_t track, TrackDesc* out) const {
+  if (track >= tracks_.size() || out == nullptr) return D3dxStatus::invalid_call;
   const Track& t = tracks_[track];
   out->priority = t.priority;
   out->weight = t.weight.value;
   out->speed = t.speed.value;
   out->position_s = t.position;
   out->enable = t.enable;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status AnimationController::set_priority_blend(double blend) {
-  if (!finite(blend) || blend < 0.0 || blend > 1.0) return Status::invalid_call;
+D3dxStatus AnimationController::set_priority_blend(double blend) {
+  if (!finite(blend) || blend < 0.0 || blend > 1.0) return D3dxStatus::invalid_call;
   blend_.value = blend;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 // --- The sequencer -----------------------------------------------------------------------------
@@ -421,35 +443,35 @@ void AnimationController::remove_event_slot(std::size_t slot) {
   e = Event{};
 }
 
-Status AnimationController::unkey_event(EventHandle event) {
-  if (event == kNullEvent) return Status::not_found;
+D3dxStatus AnimationController::unkey_event(EventHandle event) {
+  if (event == kNullEvent) return D3dxStatus::not_found;
   for (std::size_t slot = 0; slot < events_.size(); ++slot) {
     if (events_[slot].used && events_[slot].handle == event) {
       remove_event_slot(slot);
-      return Status::ok;
+      return D3dxStatus::ok;
     }
   }
-  return Status::not_found;
+  return D3dxStatus::not_found;
 }
 
-Status AnimationController::unkey_all_track_events(std::size_t track) {
-  if (track >= tracks_.size()) return Status::invalid_call;
+D3dxStatus AnimationController::unkey_all_track_events(std::size_t track) {
+  if (track >= tracks_.size()) return D3dxStatus::invalid_call;
   for (std::size_t slot = 0; slot < events_.size(); ++slot) {
     const Event& e = events_[slot];
     if (e.used && e.desc.type != EventType::priority_blend && e.desc.track == track) {
       remove_event_slot(slot);
     }
   }
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status AnimationController::unkey_all_priority_blends() {
+D3dxStatus AnimationController::unkey_all_priority_blends() {
   for (std::size_t slot = 0; slot < events_.size(); ++slot) {
     if (events_[slot].used && events_[slot].desc.type == EventType::priority_blend) {
       remove_event_slot(slot);
     }
   }
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 const AnimationController::Event* AnimationController::find_event(EventHandle event) const {
@@ -460,10 +482,10 @@ const AnimationController::Event* AnimationController::find_event(EventHandle ev
   return nullptr;
 }
 
-Status AnimationController::validate_event(EventHandle event) const {
+D3dxStatus AnimationController::validate_event(EventHandle event) const {
   const Event* e = find_event(event);
-  if (e == nullptr) return Status::not_found;
-  return e->desc.state == EventState::completed ? Status::invalid_call : Status::ok;
+  if (e == nullptr) return D3dxStatus::not_found;
+  return e->desc.state == EventState::completed ? D3dxStatus::invalid_call : D3dxStatus::ok;
 }
 
 EventHandle AnimationController::current_track_event(std::size_t track, EventType type) const {
@@ -512,12 +534,12 @@ EventHandle AnimationController::upcoming_priority_blend(EventHandle after) cons
   return upcoming(true, 0, after);
 }
 
-Status AnimationController::get_event_desc(EventHandle event, EventDesc* out) const {
-  if (out == nullptr) return Status::invalid_call;
+D3dxStatus AnimationController::get_event_desc(EventHandle event, EventDesc* out) const {
+  if (out == nullptr) return D3dxStatus::invalid_call;
   const Event* e = find_event(event);
-  if (e == nullptr) return Status::not_found;
+  if (e == nullptr) return D3dxStatus::not_found;
   *out = e->desc;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 EventHandle AnimationController::event_handle(std::size_t i) const {
@@ -526,8 +548,8 @@ EventHandle AnimationController::event_handle(std::size_t i) const {
 
 // --- Time --------------------------------------------------------------------------------------
 
-Status AnimationController::reset_time() {
-  if (in_callback_) return Status::invalid_call;
+D3dxStatus AnimationController::reset_time() {
+  if (in_callback_) return D3dxStatus::invalid_call;
   for (Track& t : tracks_) {
     if (t.set) t.position = t.set->reset_position_s(t.position);
   }
@@ -548,7 +570,7 @@ Status AnimationController::reset_time() {
     if (e.used) e.desc.state = EventState::pending;
   }
   time_ = 0.0;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 void AnimationController::complete_ramps_at(double t) {
@@ -639,11 +661,11 @@ void AnimationController::integrate(double t0, double t1) {
   }
 }
 
-Status AnimationController::advance_time(double dt_s, CallbackHandler* handler) {
-  if (in_callback_ || !finite(dt_s) || dt_s < 0.0) return Status::invalid_call;
+D3dxStatus AnimationController::advance_time(double dt_s, CallbackHandler* handler) {
+  if (in_callback_ || !finite(dt_s) || dt_s < 0.0) return D3dxStatus::invalid_call;
   const double t_begin = time_;
   const double t_end = t_begin + dt_s;
-  if (!finite(t_end)) return Status::invalid_call;
+  if (!finite(t_end)) return D3dxStatus::invalid_call;
   pieces_.clear();
 
   // Walk (T0, T1] from breakpoint to breakpoint: a breakpoint is the start of a pending event,
@@ -708,7 +730,7 @@ Status AnimationController::advance_time(double dt_s, CallbackHandler* handler) 
 
   mix_outputs();
   if (handler != nullptr) deliver_callbacks(*handler);
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 // --- The mixer ---------------------------------------------------------------------------------
@@ -717,7 +739,7 @@ void AnimationController::resolve_bindings(SetEntry& entry) {
   for (std::size_t o = 0; o < outputs_.size(); ++o) {
     std::size_t index = 0;
     entry.animation_of_output[o] =
-        entry.set->animation_index(outputs_[o].name, &index) == Status::ok
+        entry.set->animation_index(outputs_[o].name, &index) == D3dxStatus::ok
             ? static_cast<std::int64_t>(index)
             : -1;
   }
@@ -917,10 +939,10 @@ void AnimationController::advance_generator(Generator& g) {
       g.fresh_part = false;
     }
     CallbackOccurrence occ;
-    const Status s = p.set->next_callback_occurrence(
+    const D3dxStatus s = p.set->next_callback_occurrence(
         g.cursor, backward ? Direction::backward : Direction::forward, &occ);
     bool inside = false;
-    if (s == Status::ok) {
+    if (s == D3dxStatus::ok) {
       switch (part.direction) {
         case Part::kStationary:
           inside = occ.position_s == part.xa;

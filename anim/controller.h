@@ -15,9 +15,9 @@
 #pragma once
 
 #include "anim/animation_set.h"
-#include "anim/expected.h"
+#include "anim/d3dx_status.h"
 #include "anim/math.h"
-#include "anim/status.h"
+#include "base/expected.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -113,12 +113,12 @@ class AnimationController {
  public:
   // D3DXCreateAnimationController. invalid_call when any maximum is 0 (SEMANTICS 5.1). All
   // storage is allocated here: advance_time never allocates.
-  static Expected<std::unique_ptr<AnimationController>, Status> create(ControllerMaxima maxima);
+  static Expected<std::unique_ptr<AnimationController>> create(ControllerMaxima maxima);
 
   // CloneAnimationController (SEMANTICS 5.3): copies outputs, tracks, events (same handles),
   // priority blend and times; the sets are shared, not copied. invalid_call when a maximum is 0
   // or below what is in use.
-  Expected<std::unique_ptr<AnimationController>, Status> clone(ControllerMaxima maxima) const;
+  Expected<std::unique_ptr<AnimationController>> clone(ControllerMaxima maxima) const;
 
   ~AnimationController();
   AnimationController(const AnimationController&) = delete;
@@ -130,26 +130,27 @@ class AnimationController {
 
   // RegisterAnimationOutput. invalid_call for an empty or already registered name, all-null
   // targets, or when the output capacity is full.
-  Status register_output(std::string_view name, const OutputTargets& targets);
+  D3dxStatus register_output(std::string_view name, const OutputTargets& targets);
   // not_found for an unknown name.
-  Status unregister_output(std::string_view name);
+  D3dxStatus unregister_output(std::string_view name);
   std::size_t output_count() const { return outputs_.size(); }
   std::string_view output_name(std::size_t output) const;  // "" when out of range
 
   // --- Animation sets ---------------------------------------------------------------------------
 
   // RegisterAnimationSet. invalid_call for null, a set already registered, or a full table.
-  Status register_animation_set(std::shared_ptr<AnimationSet> set);
+  D3dxStatus register_animation_set(std::shared_ptr<AnimationSet> set);
   // UnregisterAnimationSet: removes it from the table (later sets move down one index) and from
   // every track that holds it. not_found when it is not registered.
-  Status unregister_animation_set(const AnimationSet* set);
+  D3dxStatus unregister_animation_set(const AnimationSet* set);
   std::size_t animation_set_count() const { return sets_.size(); }  // GetNumAnimationSets
   // GetAnimationSet / GetAnimationSetByName (first match). Null when out of range / not found;
   // the status forms say why.
   std::shared_ptr<AnimationSet> animation_set(std::size_t index) const;
   std::shared_ptr<AnimationSet> animation_set_by_name(std::string_view name) const;
-  Status get_animation_set(std::size_t index, std::shared_ptr<AnimationSet>* out) const;
-  Status get_animation_set_by_name(std::string_view name, std::shared_ptr<AnimationSet>* out) const;
+  D3dxStatus get_animation_set(std::size_t index, std::shared_ptr<AnimationSet>* out) const;
+  D3dxStatus get_animation_set_by_name(std::string_view name,
+                                       std::shared_ptr<AnimationSet>* out) const;
 
   // --- Tracks (the mixer)
   // ------------------------------------------------------------------------- A new track has no
@@ -160,21 +161,21 @@ class AnimationController {
 
   // SetTrackAnimationSet: `set` must be registered (or null to empty the track). The first
   // advance after an assignment fires a callback key exactly at the track's position (2.3).
-  Status set_track_animation_set(std::size_t track, const std::shared_ptr<AnimationSet>& set);
-  Status set_track_animation_set(std::size_t track, std::size_t set_index);
+  D3dxStatus set_track_animation_set(std::size_t track, const std::shared_ptr<AnimationSet>& set);
+  D3dxStatus set_track_animation_set(std::size_t track, std::size_t set_index);
   std::shared_ptr<AnimationSet> track_animation_set(std::size_t track) const;  // null if none
-  Status set_track_enable(std::size_t track, bool enable);
-  Status set_track_weight(std::size_t track, double weight);
-  Status set_track_speed(std::size_t track, double speed);
+  D3dxStatus set_track_enable(std::size_t track, bool enable);
+  D3dxStatus set_track_weight(std::size_t track, double weight);
+  D3dxStatus set_track_speed(std::size_t track, double speed);
   // A jump: a callback key exactly at the new position fires on the next advance (2.3).
-  Status set_track_position(std::size_t track, double position_s);
-  Status set_track_priority(std::size_t track, Priority priority);
-  Status set_track_desc(std::size_t track, const TrackDesc& desc);
-  Status get_track_desc(std::size_t track, TrackDesc* out) const;
+  D3dxStatus set_track_position(std::size_t track, double position_s);
+  D3dxStatus set_track_priority(std::size_t track, Priority priority);
+  D3dxStatus set_track_desc(std::size_t track, const TrackDesc& desc);
+  D3dxStatus get_track_desc(std::size_t track, TrackDesc* out) const;
 
   // SetPriorityBlend / GetPriorityBlend: the share of the LOW group, in [0, 1] (SEMANTICS 3.4).
   // A new controller has 0.5.
-  Status set_priority_blend(double blend);
+  D3dxStatus set_priority_blend(double blend);
   double priority_blend() const { return blend_.value; }
 
   // --- Time
@@ -183,10 +184,10 @@ class AnimationController {
   // AdvanceTime. invalid_call (nothing changes) when dt is negative or not finite, or when
   // called from a callback. `handler` may be null (callbacks are then not reported, which costs
   // nothing).
-  Status advance_time(double dt_s, CallbackHandler* handler = nullptr);
+  D3dxStatus advance_time(double dt_s, CallbackHandler* handler = nullptr);
   double time_s() const { return time_; }  // GetTime
   // ResetTime (SEMANTICS 4.6).
-  Status reset_time();
+  D3dxStatus reset_time();
 
   // --- The sequencer (SEMANTICS 4.3–4.5) --------------------------------------------------------
   // Keying returns kNullEvent for a bad track, a non-finite value or time, a negative duration,
@@ -203,13 +204,13 @@ class AnimationController {
 
   // UnkeyEvent: not_found for an unknown handle. A running ramp that is unkeyed leaves its
   // property at its current value.
-  Status unkey_event(EventHandle event);
-  Status unkey_all_track_events(std::size_t track);  // invalid_call for a bad track
-  Status unkey_all_priority_blends();
+  D3dxStatus unkey_event(EventHandle event);
+  D3dxStatus unkey_all_track_events(std::size_t track);  // invalid_call for a bad track
+  D3dxStatus unkey_all_priority_blends();
 
   // ValidateEvent: ok while pending or running; invalid_call once completed; not_found when
   // unknown or unkeyed.
-  Status validate_event(EventHandle event) const;
+  D3dxStatus validate_event(EventHandle event) const;
 
   // GetCurrentTrackEvent / GetCurrentPriorityBlend: the ramp running at the current global time
   // (start ≤ T < start + duration) for that track and type, else kNullEvent. Instantaneous types
@@ -224,7 +225,7 @@ class AnimationController {
   EventHandle upcoming_priority_blend(EventHandle after) const;
 
   // GetEventDesc: not_found for an unknown handle, invalid_call for a null out.
-  Status get_event_desc(EventHandle event, EventDesc* out) const;
+  D3dxStatus get_event_desc(EventHandle event, EventDesc* out) const;
 
   // Every registered event's handle, in keying order (for reports and timelines).
   std::size_t event_count() const { return event_order_.size(); }

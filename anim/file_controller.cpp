@@ -5,11 +5,14 @@
 
 namespace xanim::anim {
 
-Expected<std::unique_ptr<AnimationController>, Status> make_file_controller(
+Expected<std::unique_ptr<AnimationController>> make_file_controller(
     FrameHierarchy& hierarchy, std::span<const std::shared_ptr<AnimationSet>> sets) {
-  if (sets.empty()) return unexpected(Status::invalid_call);
-  for (const auto& s : sets) {
-    if (!s) return unexpected(Status::invalid_call);
+  if (sets.empty()) return unexpected("invalid_call: a file controller needs at least one set");
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    if (!sets[i]) {
+      return unexpected("invalid_call: animation set " + std::to_string(i) +
+                        " of the file is null");
+    }
   }
   ControllerMaxima maxima;
   // A hierarchy without named frames still gets a controller (its sets drive nothing).
@@ -20,13 +23,14 @@ Expected<std::unique_ptr<AnimationController>, Status> make_file_controller(
   auto created = AnimationController::create(maxima);
   if (!created) return created;
   std::unique_ptr<AnimationController> controller = std::move(*created);
-  if (const Status s = hierarchy.register_named_outputs(*controller); s != Status::ok) {
-    return unexpected(s);
+  if (auto registered = hierarchy.register_named_outputs(*controller); !registered) {
+    return unexpected(std::move(registered).error());
   }
-  for (const auto& s : sets) {
+  for (std::size_t i = 0; i < sets.size(); ++i) {
     // The same set object twice would be refused: the file gives distinct objects.
-    if (const Status st = controller->register_animation_set(s); st != Status::ok) {
-      return unexpected(st);
+    if (const D3dxStatus st = controller->register_animation_set(sets[i]); st != D3dxStatus::ok) {
+      return unexpected(std::string(to_string(st)) + ": registering animation set " +
+                        std::to_string(i) + " (\"" + std::string(sets[i]->name()) + "\")");
     }
   }
   controller->set_track_animation_set(0, sets.back());

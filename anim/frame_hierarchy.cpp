@@ -22,8 +22,8 @@ std::size_t FrameHierarchy::named_count() const {
   return n;
 }
 
-Status FrameHierarchy::register_named_outputs(AnimationController& controller,
-                                              std::size_t* skipped) {
+Expected<void> FrameHierarchy::register_named_outputs(AnimationController& controller,
+                                                      std::size_t* skipped) {
   std::size_t skip_count = 0;
   for (std::size_t i = 0; i < frames_.size(); ++i) {
     if (frames_[i].name.empty()) continue;
@@ -33,26 +33,31 @@ Status FrameHierarchy::register_named_outputs(AnimationController& controller,
     }
     OutputTargets targets;
     targets.parent_from_local = &matrices_[i];
-    const Status s = controller.register_output(frames_[i].name, targets);
-    if (s == Status::invalid_call && controller.output_count() >= controller.maxima().outputs) {
+    const D3dxStatus s = controller.register_output(frames_[i].name, targets);
+    if (s == D3dxStatus::invalid_call && controller.output_count() >= controller.maxima().outputs) {
       if (skipped != nullptr) *skipped = skip_count;
-      return Status::invalid_call;
+      return unexpected("invalid_call: the controller's " +
+                        std::to_string(controller.maxima().outputs) +
+                        " outputs are used up at frame \"" + frames_[i].name + "\"");
     }
     // Any other refusal means the name was registered already (by the caller): skip it.
-    if (s != Status::ok) ++skip_count;
+    if (s != D3dxStatus::ok) ++skip_count;
   }
   if (skipped != nullptr) *skipped = skip_count;
-  return Status::ok;
+  return ok();
 }
 
-Status FrameHierarchy::compute_world_from_local(std::span<Mat4> out,
-                                                const Mat4& world_from_root) const {
-  if (out.size() < frames_.size()) return Status::invalid_call;
+Expected<void> FrameHierarchy::compute_world_from_local(std::span<Mat4> out,
+                                                        const Mat4& world_from_root) const {
+  if (out.size() < frames_.size()) {
+    return unexpected("invalid_call: the world pass needs " + std::to_string(frames_.size()) +
+                      " matrices, got " + std::to_string(out.size()));
+  }
   for (std::size_t i = 0; i < frames_.size(); ++i) {
     const std::size_t p = frames_[i].parent;
     out[i] = (p == kNoFrame ? world_from_root : out[p]) * matrices_[i];
   }
-  return Status::ok;
+  return ok();
 }
 
 std::size_t FrameHierarchyBuilder::add_frame(std::size_t parent, std::string name,
@@ -73,12 +78,14 @@ void FrameHierarchyBuilder::attach_mesh(std::size_t frame, MeshHandle mesh) {
   frames_[frame].meshes.push_back(mesh);
 }
 
-Expected<FrameHierarchy, Status> FrameHierarchyBuilder::build(
+Expected<FrameHierarchy> FrameHierarchyBuilder::build(
     std::vector<std::size_t>* builder_to_frame) const {
   for (const Node& n : frames_) {
     const double* m = &n.parent_from_local[0][0];
     for (int i = 0; i < 16; ++i) {
-      if (!std::isfinite(m[i])) return unexpected(Status::invalid_call);
+      if (!std::isfinite(m[i])) {
+        return unexpected("invalid_call: frame \"" + n.name + "\" has a non-finite matrix element");
+      }
     }
   }
   FrameHierarchy h;

@@ -5,9 +5,8 @@
 // pass is one forward loop.
 #pragma once
 
-#include "anim/expected.h"
 #include "anim/math.h"
-#include "anim/status.h"
+#include "base/expected.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -59,14 +58,16 @@ class FrameHierarchy {
   // D3DXFrameRegisterNamedMatrices: registers the matrix of every named frame as an output of
   // `controller` under the frame's name. A name already registered with the controller (for
   // instance a second frame with the same name) is skipped and counted in *skipped (optional):
-  // the first frame of a name wins, as find() does. invalid_call when the controller runs out of
-  // output capacity (the outputs registered so far stay registered).
-  Status register_named_outputs(AnimationController& controller, std::size_t* skipped = nullptr);
+  // the first frame of a name wins, as find() does. An error ("invalid_call: ...") when the
+  // controller runs out of output capacity (the outputs registered so far stay registered).
+  Expected<void> register_named_outputs(AnimationController& controller,
+                                        std::size_t* skipped = nullptr);
 
   // The world pass: out[i] = world_from_root · … · parent_from_local(i), one forward loop.
-  // `out` must hold size() matrices (extra entries are left untouched); invalid_call otherwise.
-  Status compute_world_from_local(std::span<Mat4> out,
-                                  const Mat4& world_from_root = Mat4(1.0)) const;
+  // `out` must hold size() matrices (extra entries are left untouched); an error
+  // ("invalid_call: ...") otherwise.
+  Expected<void> compute_world_from_local(std::span<Mat4> out,
+                                          const Mat4& world_from_root = Mat4(1.0)) const;
 
  private:
   friend class FrameHierarchyBuilder;
@@ -93,9 +94,9 @@ class FrameHierarchyBuilder {
   std::size_t size() const { return frames_.size(); }
 
   // The finished hierarchy; `builder_to_frame` (optional) receives, for each builder id, the
-  // frame index in the hierarchy. invalid_call when a matrix has a non-finite element.
-  Expected<FrameHierarchy, Status> build(
-      std::vector<std::size_t>* builder_to_frame = nullptr) const;
+  // frame index in the hierarchy. An error ("invalid_call: ...", naming the frame) when a matrix
+  // has a non-finite element.
+  Expected<FrameHierarchy> build(std::vector<std::size_t>* builder_to_frame = nullptr) const;
 
  private:
   struct Node {

@@ -72,35 +72,35 @@ Vec3 sample_vector(const std::vector<VectorKey>& keys, double t, const Vec3& ide
 }
 
 template <class Key>
-Status copy_keys(const std::vector<Key>& keys, std::span<Key> out) {
-  if (out.size() < keys.size()) return Status::invalid_call;
+D3dxStatus copy_keys(const std::vector<Key>& keys, std::span<Key> out) {
+  if (out.size() < keys.size()) return D3dxStatus::invalid_call;
   std::copy(keys.begin(), keys.end(), out.begin());
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 template <class Key>
-Status get_key(const std::vector<Key>& keys, std::size_t key, Key* out) {
-  if (out == nullptr || key >= keys.size()) return Status::invalid_call;
+D3dxStatus get_key(const std::vector<Key>& keys, std::size_t key, Key* out) {
+  if (out == nullptr || key >= keys.size()) return D3dxStatus::invalid_call;
   *out = keys[key];
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 template <class Key>
-Status set_key(std::vector<Key>& keys, std::size_t key, const Key& value) {
-  if (key >= keys.size() || !valid_key(value)) return Status::invalid_call;
-  if (key > 0 && value.time_ticks < keys[key - 1].time_ticks) return Status::invalid_call;
+D3dxStatus set_key(std::vector<Key>& keys, std::size_t key, const Key& value) {
+  if (key >= keys.size() || !valid_key(value)) return D3dxStatus::invalid_call;
+  if (key > 0 && value.time_ticks < keys[key - 1].time_ticks) return D3dxStatus::invalid_call;
   if (key + 1 < keys.size() && value.time_ticks > keys[key + 1].time_ticks) {
-    return Status::invalid_call;
+    return D3dxStatus::invalid_call;
   }
   keys[key] = value;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 template <class Key>
-Status erase_key(std::vector<Key>& keys, std::size_t key) {
-  if (key >= keys.size()) return Status::invalid_call;
+D3dxStatus erase_key(std::vector<Key>& keys, std::size_t key) {
+  if (key >= keys.size()) return D3dxStatus::invalid_call;
   keys.erase(keys.begin() + static_cast<std::ptrdiff_t>(key));
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 // (position, ordinal) lexicographic order of callback occurrences.
@@ -113,18 +113,24 @@ bool before_cursor(double pos, std::int64_t ord, const CallbackCursor& c) {
 
 }  // namespace
 
-Expected<std::shared_ptr<KeyframedAnimationSet>, Status> KeyframedAnimationSet::create(
+Expected<std::shared_ptr<KeyframedAnimationSet>> KeyframedAnimationSet::create(
     std::string name, double ticks_per_second, Playback playback, std::size_t max_animations,
     std::span<const CallbackKey> callback_keys) {
+  // "invalid_call" first: the D3DX call this mirrors returns D3DERR_INVALIDCALL here.
+  const std::string where = "invalid_call: animation set \"" + name + "\": ";
   if (!std::isfinite(ticks_per_second) || !(ticks_per_second > 0.0)) {
-    return unexpected(Status::invalid_call);
+    return unexpected(where + "ticks per second must be finite and > 0, got " +
+                      std::to_string(ticks_per_second));
   }
-  if (max_animations == 0) return unexpected(Status::invalid_call);
+  if (max_animations == 0) return unexpected(where + "max_animations must be > 0");
   if (playback != Playback::loop && playback != Playback::once && playback != Playback::pingpong) {
-    return unexpected(Status::invalid_call);
+    return unexpected(where + "unknown playback " + std::to_string(static_cast<int>(playback)));
   }
-  for (const CallbackKey& k : callback_keys) {
-    if (!valid_time(k.time_ticks)) return unexpected(Status::invalid_call);
+  for (std::size_t i = 0; i < callback_keys.size(); ++i) {
+    if (!valid_time(callback_keys[i].time_ticks)) {
+      return unexpected(where + "callback key " + std::to_string(i) +
+                        " has a negative or non-finite time");
+    }
   }
   return std::shared_ptr<KeyframedAnimationSet>(new KeyframedAnimationSet(
       std::move(name), ticks_per_second, playback, max_animations, callback_keys));
@@ -175,20 +181,20 @@ double KeyframedAnimationSet::reset_position_s(double position_s) const {
   return reset_position(playback_, period_s(), position_s);
 }
 
-Status KeyframedAnimationSet::animation_index(std::string_view name, std::size_t* index) const {
+D3dxStatus KeyframedAnimationSet::animation_index(std::string_view name, std::size_t* index) const {
   for (std::size_t i = 0; i < animations_.size(); ++i) {
     if (animations_[i].name == name) {
       if (index != nullptr) *index = i;
-      return Status::ok;
+      return D3dxStatus::ok;
     }
   }
-  return Status::not_found;
+  return D3dxStatus::not_found;
 }
 
-Status KeyframedAnimationSet::animation_name(std::size_t index, std::string_view* name) const {
-  if (index >= animations_.size() || name == nullptr) return Status::invalid_call;
+D3dxStatus KeyframedAnimationSet::animation_name(std::size_t index, std::string_view* name) const {
+  if (index >= animations_.size() || name == nullptr) return D3dxStatus::invalid_call;
   *name = animations_[index].name;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 void KeyframedAnimationSet::prepare_arcs(Animation& a) {
@@ -211,9 +217,9 @@ void KeyframedAnimationSet::prepare_arcs(Animation& a) {
   }
 }
 
-Status KeyframedAnimationSet::sample(double periodic_position_s, std::size_t animation, Srt* out,
-                                     SampleHint* hint) const {
-  if (animation >= animations_.size() || out == nullptr) return Status::invalid_call;
+D3dxStatus KeyframedAnimationSet::sample(double periodic_position_s, std::size_t animation,
+                                         Srt* out, SampleHint* hint) const {
+  if (animation >= animations_.size() || out == nullptr) return D3dxStatus::invalid_call;
   const Animation& a = animations_[animation];
   const double t = periodic_position_s * ticks_per_second_;
   out->scale = sample_vector(a.scale, t, Vec3(1.0), hint != nullptr ? &hint->scale : nullptr);
@@ -221,7 +227,7 @@ Status KeyframedAnimationSet::sample(double periodic_position_s, std::size_t ani
       sample_vector(a.translation, t, Vec3(0.0), hint != nullptr ? &hint->translation : nullptr);
   out->rotation =  // SEMANTICS 1.5
       glm::conjugate(sample_rotation(a, t, hint != nullptr ? &hint->rotation : nullptr));
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 Quat KeyframedAnimationSet::sample_rotation(const Animation& a, double t, std::uint32_t* hint) {
@@ -281,13 +287,14 @@ void KeyframedAnimationSet::sample_many(double periodic_position_s,
   }
 }
 
-Status KeyframedAnimationSet::sample_srt(double periodic_position_s, std::size_t animation,
-                                         Srt* out) const {
+D3dxStatus KeyframedAnimationSet::sample_srt(double periodic_position_s, std::size_t animation,
+                                             Srt* out) const {
   return sample(periodic_position_s, animation, out, nullptr);
 }
 
-Status KeyframedAnimationSet::sample_srt_hinted(double periodic_position_s, std::size_t animation,
-                                                Srt* out, SampleHint* hint) const {
+D3dxStatus KeyframedAnimationSet::sample_srt_hinted(double periodic_position_s,
+                                                    std::size_t animation, Srt* out,
+                                                    SampleHint* hint) const {
   return sample(periodic_position_s, animation, out, hint);
 }
 
@@ -300,11 +307,11 @@ Status KeyframedAnimationSet::sample_srt_hinted(double periodic_position_s, std:
 // (keys at 0 and at P are turning points: they occur once per reflection, in the forward half).
 // Each run below is sorted by (position, ordinal), so the first occurrence past the cursor is a
 // binary search per run; only the runs of the cycles around the cursor can hold it.
-Status KeyframedAnimationSet::find_occurrence(CallbackCursor from, Direction direction,
-                                              CallbackOccurrence* out) const {
-  if (out == nullptr || std::isnan(from.position_s)) return Status::invalid_call;
+D3dxStatus KeyframedAnimationSet::find_occurrence(CallbackCursor from, Direction direction,
+                                                  CallbackOccurrence* out) const {
+  if (out == nullptr || std::isnan(from.position_s)) return D3dxStatus::invalid_call;
   const std::size_t k_count = sorted_callbacks_.size();
-  if (k_count == 0) return Status::not_found;
+  if (k_count == 0) return D3dxStatus::not_found;
   const auto k = static_cast<std::int64_t>(k_count);
   const double period = period_s();
   const bool forward = direction == Direction::forward;
@@ -400,18 +407,18 @@ Status KeyframedAnimationSet::find_occurrence(CallbackCursor from, Direction dir
       });
     }
   }
-  if (!found) return Status::not_found;
+  if (!found) return D3dxStatus::not_found;
   *out = best;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status KeyframedAnimationSet::next_callback_occurrence(CallbackCursor from, Direction direction,
-                                                       CallbackOccurrence* out) const {
+D3dxStatus KeyframedAnimationSet::next_callback_occurrence(CallbackCursor from, Direction direction,
+                                                           CallbackOccurrence* out) const {
   return find_occurrence(from, direction, out);
 }
 
-Status KeyframedAnimationSet::next_callback(double position_s, CallbackSearch flags,
-                                            double* callback_position_s, void** payload) const {
+D3dxStatus KeyframedAnimationSet::next_callback(double position_s, CallbackSearch flags,
+                                                double* callback_position_s, void** payload) const {
   const bool backward = has_flag(flags, CallbackSearch::behind_initial_position);
   const bool excluding = has_flag(flags, CallbackSearch::excluding_initial_position);
   CallbackCursor from;
@@ -423,22 +430,22 @@ Status KeyframedAnimationSet::next_callback(double position_s, CallbackSearch fl
                      : CallbackCursor::after_all_at(position_s);
   }
   CallbackOccurrence occ;
-  const Status s = find_occurrence(from, backward ? Direction::backward : Direction::forward, &occ);
-  if (s != Status::ok) return s;
+  const D3dxStatus s =
+      find_occurrence(from, backward ? Direction::backward : Direction::forward, &occ);
+  if (s != D3dxStatus::ok) return s;
   if (callback_position_s != nullptr) *callback_position_s = occ.position_s;
   if (payload != nullptr) *payload = occ.payload;
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status KeyframedAnimationSet::register_animation_srt_keys(std::string_view name,
-                                                          std::span<const VectorKey> scale,
-                                                          std::span<const QuaternionKey> rotation,
-                                                          std::span<const VectorKey> translation,
-                                                          std::size_t* index) {
-  if (animations_.size() >= max_animations_) return Status::invalid_call;
-  if (animation_index(name, nullptr) == Status::ok) return Status::invalid_call;
+D3dxStatus KeyframedAnimationSet::register_animation_srt_keys(
+    std::string_view name, std::span<const VectorKey> scale,
+    std::span<const QuaternionKey> rotation, std::span<const VectorKey> translation,
+    std::size_t* index) {
+  if (animations_.size() >= max_animations_) return D3dxStatus::invalid_call;
+  if (animation_index(name, nullptr) == D3dxStatus::ok) return D3dxStatus::invalid_call;
   if (!valid_keys(scale) || !valid_keys(rotation) || !valid_keys(translation)) {
-    return Status::invalid_call;
+    return D3dxStatus::invalid_call;
   }
   animations_.push_back(
       {std::string(name), sorted_copy(scale), sorted_copy(rotation), sorted_copy(translation), {}});
@@ -446,15 +453,15 @@ Status KeyframedAnimationSet::register_animation_srt_keys(std::string_view name,
   if (index != nullptr) *index = animations_.size() - 1;
   ++layout_revision_;
   on_keys_changed();
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status KeyframedAnimationSet::unregister_animation(std::size_t animation) {
-  if (animation >= animations_.size()) return Status::invalid_call;
+D3dxStatus KeyframedAnimationSet::unregister_animation(std::size_t animation) {
+  if (animation >= animations_.size()) return D3dxStatus::invalid_call;
   animations_.erase(animations_.begin() + static_cast<std::ptrdiff_t>(animation));
   ++layout_revision_;
   on_keys_changed();
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 std::size_t KeyframedAnimationSet::scale_key_count(std::size_t animation) const {
@@ -467,19 +474,19 @@ std::size_t KeyframedAnimationSet::translation_key_count(std::size_t animation) 
   return animation < animations_.size() ? animations_[animation].translation.size() : 0;
 }
 
-Status KeyframedAnimationSet::get_scale_keys(std::size_t animation,
-                                             std::span<VectorKey> out) const {
-  if (animation >= animations_.size()) return Status::invalid_call;
+D3dxStatus KeyframedAnimationSet::get_scale_keys(std::size_t animation,
+                                                 std::span<VectorKey> out) const {
+  if (animation >= animations_.size()) return D3dxStatus::invalid_call;
   return copy_keys(animations_[animation].scale, out);
 }
-Status KeyframedAnimationSet::get_rotation_keys(std::size_t animation,
-                                                std::span<QuaternionKey> out) const {
-  if (animation >= animations_.size()) return Status::invalid_call;
+D3dxStatus KeyframedAnimationSet::get_rotation_keys(std::size_t animation,
+                                                    std::span<QuaternionKey> out) const {
+  if (animation >= animations_.size()) return D3dxStatus::invalid_call;
   return copy_keys(animations_[animation].rotation, out);
 }
-Status KeyframedAnimationSet::get_translation_keys(std::size_t animation,
-                                                   std::span<VectorKey> out) const {
-  if (animation >= animations_.size()) return Status::invalid_call;
+D3dxStatus KeyframedAnimationSet::get_translation_keys(std::size_t animation,
+                                                       std::span<VectorKey> out) const {
+  if (animation >= animations_.size()) return D3dxStatus::invalid_call;
   return copy_keys(animations_[animation].translation, out);
 }
 
@@ -496,84 +503,86 @@ std::span<const VectorKey> KeyframedAnimationSet::translation_keys(std::size_t a
   return animations_[animation].translation;
 }
 
-Status KeyframedAnimationSet::get_scale_key(std::size_t animation, std::size_t key,
-                                            VectorKey* out) const {
-  if (animation >= animations_.size()) return Status::invalid_call;
+D3dxStatus KeyframedAnimationSet::get_scale_key(std::size_t animation, std::size_t key,
+                                                VectorKey* out) const {
+  if (animation >= animations_.size()) return D3dxStatus::invalid_call;
   return get_key(animations_[animation].scale, key, out);
 }
-Status KeyframedAnimationSet::get_rotation_key(std::size_t animation, std::size_t key,
-                                               QuaternionKey* out) const {
-  if (animation >= animations_.size()) return Status::invalid_call;
+D3dxStatus KeyframedAnimationSet::get_rotation_key(std::size_t animation, std::size_t key,
+                                                   QuaternionKey* out) const {
+  if (animation >= animations_.size()) return D3dxStatus::invalid_call;
   return get_key(animations_[animation].rotation, key, out);
 }
-Status KeyframedAnimationSet::get_translation_key(std::size_t animation, std::size_t key,
-                                                  VectorKey* out) const {
-  if (animation >= animations_.size()) return Status::invalid_call;
+D3dxStatus KeyframedAnimationSet::get_translation_key(std::size_t animation, std::size_t key,
+                                                      VectorKey* out) const {
+  if (animation >= animations_.size()) return D3dxStatus::invalid_call;
   return get_key(animations_[animation].translation, key, out);
 }
 
-Status KeyframedAnimationSet::set_scale_key(std::size_t animation, std::size_t key,
-                                            const VectorKey& value) {
-  if (animation >= animations_.size()) return Status::invalid_call;
-  const Status s = set_key(animations_[animation].scale, key, value);
-  if (s == Status::ok) on_keys_changed();
+D3dxStatus KeyframedAnimationSet::set_scale_key(std::size_t animation, std::size_t key,
+                                                const VectorKey& value) {
+  if (animation >= animations_.size()) return D3dxStatus::invalid_call;
+  const D3dxStatus s = set_key(animations_[animation].scale, key, value);
+  if (s == D3dxStatus::ok) on_keys_changed();
   return s;
 }
-Status KeyframedAnimationSet::set_rotation_key(std::size_t animation, std::size_t key,
-                                               const QuaternionKey& value) {
-  if (animation >= animations_.size()) return Status::invalid_call;
-  const Status s = set_key(animations_[animation].rotation, key, value);
-  if (s == Status::ok) {
+D3dxStatus KeyframedAnimationSet::set_rotation_key(std::size_t animation, std::size_t key,
+                                                   const QuaternionKey& value) {
+  if (animation >= animations_.size()) return D3dxStatus::invalid_call;
+  const D3dxStatus s = set_key(animations_[animation].rotation, key, value);
+  if (s == D3dxStatus::ok) {
     prepare_arcs(animations_[animation]);
     on_keys_changed();
   }
   return s;
 }
-Status KeyframedAnimationSet::set_translation_key(std::size_t animation, std::size_t key,
-                                                  const VectorKey& value) {
-  if (animation >= animations_.size()) return Status::invalid_call;
-  const Status s = set_key(animations_[animation].translation, key, value);
-  if (s == Status::ok) on_keys_changed();
+D3dxStatus KeyframedAnimationSet::set_translation_key(std::size_t animation, std::size_t key,
+                                                      const VectorKey& value) {
+  if (animation >= animations_.size()) return D3dxStatus::invalid_call;
+  const D3dxStatus s = set_key(animations_[animation].translation, key, value);
+  if (s == D3dxStatus::ok) on_keys_changed();
   return s;
 }
 
-Status KeyframedAnimationSet::unregister_scale_key(std::size_t animation, std::size_t key) {
-  if (animation >= animations_.size()) return Status::invalid_call;
-  const Status s = erase_key(animations_[animation].scale, key);
-  if (s == Status::ok) on_keys_changed();
+D3dxStatus KeyframedAnimationSet::unregister_scale_key(std::size_t animation, std::size_t key) {
+  if (animation >= animations_.size()) return D3dxStatus::invalid_call;
+  const D3dxStatus s = erase_key(animations_[animation].scale, key);
+  if (s == D3dxStatus::ok) on_keys_changed();
   return s;
 }
-Status KeyframedAnimationSet::unregister_rotation_key(std::size_t animation, std::size_t key) {
-  if (animation >= animations_.size()) return Status::invalid_call;
-  const Status s = erase_key(animations_[animation].rotation, key);
-  if (s == Status::ok) {
+D3dxStatus KeyframedAnimationSet::unregister_rotation_key(std::size_t animation, std::size_t key) {
+  if (animation >= animations_.size()) return D3dxStatus::invalid_call;
+  const D3dxStatus s = erase_key(animations_[animation].rotation, key);
+  if (s == D3dxStatus::ok) {
     prepare_arcs(animations_[animation]);
     on_keys_changed();
   }
   return s;
 }
-Status KeyframedAnimationSet::unregister_translation_key(std::size_t animation, std::size_t key) {
-  if (animation >= animations_.size()) return Status::invalid_call;
-  const Status s = erase_key(animations_[animation].translation, key);
-  if (s == Status::ok) on_keys_changed();
+D3dxStatus KeyframedAnimationSet::unregister_translation_key(std::size_t animation,
+                                                             std::size_t key) {
+  if (animation >= animations_.size()) return D3dxStatus::invalid_call;
+  const D3dxStatus s = erase_key(animations_[animation].translation, key);
+  if (s == D3dxStatus::ok) on_keys_changed();
   return s;
 }
 
-Status KeyframedAnimationSet::get_callback_keys(std::span<CallbackKey> out) const {
+D3dxStatus KeyframedAnimationSet::get_callback_keys(std::span<CallbackKey> out) const {
   return copy_keys(callback_keys_, out);
 }
 
-Status KeyframedAnimationSet::get_callback_key(std::size_t key, CallbackKey* out) const {
-  if (out == nullptr || key >= callback_keys_.size()) return Status::invalid_call;
+D3dxStatus KeyframedAnimationSet::get_callback_key(std::size_t key, CallbackKey* out) const {
+  if (out == nullptr || key >= callback_keys_.size()) return D3dxStatus::invalid_call;
   *out = callback_keys_[key];
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
-Status KeyframedAnimationSet::set_callback_key(std::size_t key, const CallbackKey& value) {
-  if (key >= callback_keys_.size() || !valid_time(value.time_ticks)) return Status::invalid_call;
+D3dxStatus KeyframedAnimationSet::set_callback_key(std::size_t key, const CallbackKey& value) {
+  if (key >= callback_keys_.size() || !valid_time(value.time_ticks))
+    return D3dxStatus::invalid_call;
   callback_keys_[key] = value;
   on_callbacks_changed();
-  return Status::ok;
+  return D3dxStatus::ok;
 }
 
 }  // namespace xanim::anim

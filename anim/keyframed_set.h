@@ -5,8 +5,8 @@
 #pragma once
 
 #include "anim/animation_set.h"
-#include "anim/expected.h"
 #include "anim/keys.h"
+#include "base/expected.h"
 
 #include <memory>
 #include <span>
@@ -21,8 +21,9 @@ class KeyframedAnimationSet final : public AnimationSet {
   // `max_animations` (the capacity for RegisterAnimationSRTKeys) must be > 0; every callback key
   // needs a finite time ≥ 0. The callback keys are copied; their number is fixed for the set's
   // life (D3DX allocates them at creation) and their values can be changed with
-  // set_callback_key. Fails with invalid_call.
-  static Expected<std::shared_ptr<KeyframedAnimationSet>, Status> create(
+  // set_callback_key. Fails with an Error whose message starts with "invalid_call: " and says
+  // which argument was invalid.
+  static Expected<std::shared_ptr<KeyframedAnimationSet>> create(
       std::string name, double ticks_per_second, Playback playback, std::size_t max_animations,
       std::span<const CallbackKey> callback_keys = {});
 
@@ -31,22 +32,22 @@ class KeyframedAnimationSet final : public AnimationSet {
   double period_s() const override { return period_ticks_ / ticks_per_second_; }
   double periodic_position_s(double position_s) const override;
   std::size_t animation_count() const override { return animations_.size(); }
-  Status animation_index(std::string_view name, std::size_t* index) const override;
-  Status animation_name(std::size_t index, std::string_view* name) const override;
+  D3dxStatus animation_index(std::string_view name, std::size_t* index) const override;
+  D3dxStatus animation_name(std::size_t index, std::string_view* name) const override;
   // SEMANTICS 1.4: per channel, clamp outside the keys, lerp (S, T) or shortest-arc slerp (R)
   // between the keys found by binary search; a channel without keys gives its identity
   // component; equal key times give a step. The rotation written is the conjugate of the
   // interpolated stored quaternion (SEMANTICS 1.5).
-  Status sample_srt(double periodic_position_s, std::size_t animation, Srt* out) const override;
-  Status sample_srt_hinted(double periodic_position_s, std::size_t animation, Srt* out,
-                           SampleHint* hint) const override;
+  D3dxStatus sample_srt(double periodic_position_s, std::size_t animation, Srt* out) const override;
+  D3dxStatus sample_srt_hinted(double periodic_position_s, std::size_t animation, Srt* out,
+                               SampleHint* hint) const override;
   void sample_many(double periodic_position_s, std::span<const std::int64_t> animations,
                    std::span<Srt> out, std::span<SampleHint> hints,
                    std::span<std::uint8_t> valid) const override;
-  Status next_callback(double position_s, CallbackSearch flags, double* callback_position_s,
-                       void** payload) const override;
-  Status next_callback_occurrence(CallbackCursor from, Direction direction,
-                                  CallbackOccurrence* out) const override;
+  D3dxStatus next_callback(double position_s, CallbackSearch flags, double* callback_position_s,
+                           void** payload) const override;
+  D3dxStatus next_callback_occurrence(CallbackCursor from, Direction direction,
+                                      CallbackOccurrence* out) const override;
   double reset_position_s(double position_s) const override;
   std::uint64_t layout_revision() const override { return layout_revision_; }
 
@@ -65,13 +66,13 @@ class KeyframedAnimationSet final : public AnimationSet {
   // invalid_call when the set is at capacity, `name` is already used by another animation, or a
   // key has a non-finite or negative time or a non-finite value. *index (optional) receives the
   // new animation's index, which is the previous animation_count().
-  Status register_animation_srt_keys(std::string_view name, std::span<const VectorKey> scale,
-                                     std::span<const QuaternionKey> rotation,
-                                     std::span<const VectorKey> translation,
-                                     std::size_t* index = nullptr);
+  D3dxStatus register_animation_srt_keys(std::string_view name, std::span<const VectorKey> scale,
+                                         std::span<const QuaternionKey> rotation,
+                                         std::span<const VectorKey> translation,
+                                         std::size_t* index = nullptr);
 
   // UnregisterAnimation: removes it; later animations move down one index.
-  Status unregister_animation(std::size_t animation);
+  D3dxStatus unregister_animation(std::size_t animation);
 
   // GetNum{Scale,Rotation,Translation}Keys. 0 for an index out of range (as a UINT return can't
   // fail).
@@ -81,9 +82,9 @@ class KeyframedAnimationSet final : public AnimationSet {
 
   // Get{Scale,Rotation,Translation}Keys: copies every key into `out`, which must hold at least
   // the key count (extra entries are left untouched). invalid_call otherwise.
-  Status get_scale_keys(std::size_t animation, std::span<VectorKey> out) const;
-  Status get_rotation_keys(std::size_t animation, std::span<QuaternionKey> out) const;
-  Status get_translation_keys(std::size_t animation, std::span<VectorKey> out) const;
+  D3dxStatus get_scale_keys(std::size_t animation, std::span<VectorKey> out) const;
+  D3dxStatus get_rotation_keys(std::size_t animation, std::span<QuaternionKey> out) const;
+  D3dxStatus get_translation_keys(std::size_t animation, std::span<VectorKey> out) const;
 
   // Read-only views of the same keys (valid until the set is edited or destroyed).
   std::span<const VectorKey> scale_keys(std::size_t animation) const;
@@ -91,28 +92,28 @@ class KeyframedAnimationSet final : public AnimationSet {
   std::span<const VectorKey> translation_keys(std::size_t animation) const;
 
   // Get{Scale,Rotation,Translation}Key: one key by index. invalid_call on a bad index or null out.
-  Status get_scale_key(std::size_t animation, std::size_t key, VectorKey* out) const;
-  Status get_rotation_key(std::size_t animation, std::size_t key, QuaternionKey* out) const;
-  Status get_translation_key(std::size_t animation, std::size_t key, VectorKey* out) const;
+  D3dxStatus get_scale_key(std::size_t animation, std::size_t key, VectorKey* out) const;
+  D3dxStatus get_rotation_key(std::size_t animation, std::size_t key, QuaternionKey* out) const;
+  D3dxStatus get_translation_key(std::size_t animation, std::size_t key, VectorKey* out) const;
 
   // Set{Scale,Rotation,Translation}Key: replaces an existing key. The new time must keep the list
   // sorted (between its neighbours' times, inclusive) so that indices stay meaningful;
   // invalid_call otherwise, and for a bad index or a non-finite value.
-  Status set_scale_key(std::size_t animation, std::size_t key, const VectorKey& value);
-  Status set_rotation_key(std::size_t animation, std::size_t key, const QuaternionKey& value);
-  Status set_translation_key(std::size_t animation, std::size_t key, const VectorKey& value);
+  D3dxStatus set_scale_key(std::size_t animation, std::size_t key, const VectorKey& value);
+  D3dxStatus set_rotation_key(std::size_t animation, std::size_t key, const QuaternionKey& value);
+  D3dxStatus set_translation_key(std::size_t animation, std::size_t key, const VectorKey& value);
 
   // Unregister{Scale,Rotation,Translation}Key: removes one key; later keys move down one index.
-  Status unregister_scale_key(std::size_t animation, std::size_t key);
-  Status unregister_rotation_key(std::size_t animation, std::size_t key);
-  Status unregister_translation_key(std::size_t animation, std::size_t key);
+  D3dxStatus unregister_scale_key(std::size_t animation, std::size_t key);
+  D3dxStatus unregister_rotation_key(std::size_t animation, std::size_t key);
+  D3dxStatus unregister_translation_key(std::size_t animation, std::size_t key);
 
   // --- Callback keys (section 10.10.4) ----------------------------------------------------------
   std::size_t callback_key_count() const { return callback_keys_.size(); }
-  Status get_callback_keys(std::span<CallbackKey> out) const;
-  Status get_callback_key(std::size_t key, CallbackKey* out) const;
+  D3dxStatus get_callback_keys(std::span<CallbackKey> out) const;
+  D3dxStatus get_callback_key(std::size_t key, CallbackKey* out) const;
   // Any finite time ≥ 0 (it may move the key past others and change the period).
-  Status set_callback_key(std::size_t key, const CallbackKey& value);
+  D3dxStatus set_callback_key(std::size_t key, const CallbackKey& value);
 
  private:
   // The slerp between rotation keys i and i + 1, prepared when the keys change.
@@ -130,8 +131,8 @@ class KeyframedAnimationSet final : public AnimationSet {
     std::vector<Arc> arcs;  // rotation.size() − 1 entries
   };
   static void prepare_arcs(Animation& a);
-  Status sample(double periodic_position_s, std::size_t animation, Srt* out,
-                SampleHint* hint) const;
+  D3dxStatus sample(double periodic_position_s, std::size_t animation, Srt* out,
+                    SampleHint* hint) const;
   static Quat sample_rotation(const Animation& a, double t, std::uint32_t* hint);
 
   KeyframedAnimationSet(std::string name, double ticks_per_second, Playback playback,
@@ -139,7 +140,8 @@ class KeyframedAnimationSet final : public AnimationSet {
 
   void on_keys_changed();
   void on_callbacks_changed();
-  Status find_occurrence(CallbackCursor from, Direction direction, CallbackOccurrence* out) const;
+  D3dxStatus find_occurrence(CallbackCursor from, Direction direction,
+                             CallbackOccurrence* out) const;
 
   std::string name_;
   double ticks_per_second_;

@@ -124,22 +124,6 @@ class Progress : public scenes::JobObserver {
   long rendered_ = 0;
 };
 
-int ExitFor(scenes::JobErrorKind kind) {
-  switch (kind) {
-    case scenes::JobErrorKind::invalid:
-      return kExitUsage;
-    case scenes::JobErrorKind::input:
-      return kExitInput;
-    case scenes::JobErrorKind::output:
-      return kExitOutput;
-    case scenes::JobErrorKind::frame:
-      return kExitFailed;
-    case scenes::JobErrorKind::cancelled:
-      return kExitInterrupted;
-  }
-  return kExitFailed;
-}
-
 // Fills the job's remaining fields from the text-valued flags (already validated).
 void FinishJob(RenderOptions& o) {
   scenes::RenderJob& job = o.job;
@@ -227,7 +211,7 @@ void setup_render(CLI::App& app, RenderOptions& o) {
   auto range_check = CLI::Validator(
       [](std::string& v) -> std::string {
         auto r = scenes::parse_frame_range(v);
-        return r ? std::string() : r.error();
+        return r ? std::string() : r.error().message;
       },
       "A-B");
   CLI::Option* frames = sub->add_option("--frames", o.frames,
@@ -392,14 +376,13 @@ scenes::RenderJob SceneJobWithFlags(const RenderOptions& o, scenes::RenderJob jo
 }
 
 // Up to 24 frames spread over the range, each labelled with its frame, time and callbacks.
-std::optional<std::string> WriteContactSheet(const RenderOptions& o,
-                                             const scenes::Timeline& timeline) {
+Expected<void> WriteContactSheet(const RenderOptions& o, const scenes::Timeline& timeline) {
   const auto& frames = timeline.frames;
-  if (frames.empty()) return "no frames to put on the contact sheet";
+  if (frames.empty()) return unexpected("no frames to put on the contact sheet");
   constexpr std::size_t kMaxTiles = 24;
   const std::size_t n = std::min(frames.size(), kMaxTiles);
   auto pattern = scenes::OutputPattern::parse(o.job.render.out);
-  if (!pattern) return pattern.error();
+  if (!pattern) return unexpected(pattern.error());
   std::vector<scenes::SheetFrame> tiles;
   std::size_t previous = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -419,14 +402,14 @@ std::optional<std::string> WriteContactSheet(const RenderOptions& o,
     auto tile = scenes::read_sheet_frame(
         pattern->exr_path(frames[index].frame),
         {head, std::string("callbacks: ").append(fired.empty() ? "none" : fired)});
-    if (!tile) return tile.error();
+    if (!tile) return unexpected(tile.error());
     tiles.push_back(std::move(*tile));
   }
   scenes::ContactSheetOptions options;
   options.tile_width = std::min(320, o.job.render.width);
   auto written = scenes::write_contact_sheet(o.contact_sheet, tiles, options);
-  if (!written) return written.error();
-  return std::nullopt;
+  if (!written) return unexpected(written.error());
+  return ok();
 }
 
 // timeline.json beside the images: written to a temporary and renamed, like the frames.
@@ -475,8 +458,8 @@ int run_render(RenderOptions& o) {
     o.job.hook = model_hook.get();
   }
   const scenes::TimelineHook& hook = scene ? scene->timeline_hook() : *model_hook;
-  if (auto problem = scenes::validate(o.job)) {
-    std::fprintf(stderr, "xanim render: %s\n", problem->c_str());
+  if (auto valid = scenes::validate(o.job); !valid) {
+    std::fprintf(stderr, "xanim render: %s\n", valid.error().message.c_str());
     return kExitUsage;
   }
   if (!o.pixel.empty()) return RunPixel(o);
@@ -499,8 +482,8 @@ int run_render(RenderOptions& o) {
     return kExitOutput;
   }
   if (!o.contact_sheet.empty()) {
-    if (auto problem = WriteContactSheet(o, hook.timeline())) {
-      std::fprintf(stderr, "xanim render: contact sheet: %s\n", problem->c_str());
+    if (auto written = WriteContactSheet(o, hook.timeline()); !written) {
+      std::fprintf(stderr, "xanim render: contact sheet: %s\n", written.error().message.c_str());
       return kExitOutput;
     }
   }

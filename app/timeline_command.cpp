@@ -53,7 +53,7 @@ void setup_timeline(CLI::App& app, TimelineOptions& o) {
       ->check(CLI::Validator(
           [](std::string& s) {
             auto r = scenes::parse_frame_range(s);
-            return r ? std::string() : r.error();
+            return r ? std::string() : r.error().message;
           },
           "A-B"));
   sub->add_option("--fps", o.fps, "frames per second (default: the scene's, else 30)")
@@ -77,8 +77,7 @@ int run_timeline(const TimelineOptions& o) {
     overrides.first_frame = range.first;
     overrides.last_frame = range.last;
   }
-  anim::Expected<scenes::PreparedScene, anim::Error> prepared =
-      anim::unexpected(anim::Error{"no input"});
+  xanim::Expected<scenes::PreparedScene> prepared = xanim::unexpected(xanim::Error{"no input"});
   if (is_scene_file(o.input)) {
     auto spec = scenes::load_scene_file(o.input);
     if (!spec) {

@@ -28,22 +28,55 @@ struct FileLocation {
   friend bool operator==(const FileLocation&, const FileLocation&) = default;
 };
 
+// What caused a failure, for the few callers that act on the cause rather than just show the
+// message (the CLI maps it to its exit codes in app/; nothing below app/ knows those codes).
+// Classified by cause, not by consumer:
+enum class ErrorKind {
+  input,      // bad input: a file, a scene, an image, a mesh, an argument value (the default)
+  usage,      // a request that contradicts itself or the program's limits (a flag, a job spec)
+  output,     // a result could not be written (a folder, a file, a full disk)
+  runtime,    // the work itself failed on good input (a frame that could not be rendered)
+  cancelled,  // stopped on request (an interrupt) before it finished
+};
+
+// "input", "usage", "output", "runtime", "cancelled".
+constexpr const char* to_string(ErrorKind kind) {
+  switch (kind) {
+    case ErrorKind::input:
+      return "input";
+    case ErrorKind::usage:
+      return "usage";
+    case ErrorKind::output:
+      return "output";
+    case ErrorKind::runtime:
+      return "runtime";
+    case ErrorKind::cancelled:
+      return "cancelled";
+  }
+  return "?";
+}
+
 // Bad external input: a message a user can act on and, where known, the place it refers to.
 // `message` never repeats the location; to_string() puts them together as compilers do
-// ("scene.json:3:14: timeline.fps must be > 0").
+// ("scene.json:3:14: timeline.fps must be > 0"). `kind` is not part of the text.
 struct Error {
   std::string message;
   FileLocation where;
+  ErrorKind kind = ErrorKind::input;
 
   Error() = default;
   Error(std::string message_text) : message(std::move(message_text)) {}  // NOLINT: implicit
   Error(std::string message_text, FileLocation location)
       : message(std::move(message_text)), where(std::move(location)) {}
+  Error(std::string message_text, ErrorKind error_kind)
+      : message(std::move(message_text)), kind(error_kind) {}
+  Error(std::string message_text, FileLocation location, ErrorKind error_kind)
+      : message(std::move(message_text)), where(std::move(location)), kind(error_kind) {}
 
-  // Returns this error with "`context`: " put before the message (the location is kept), for
-  // callers that add what they were doing ("frame 12: ...").
+  // Returns this error with "`context`: " put before the message (the location and the kind
+  // are kept), for callers that add what they were doing ("frame 12: ...").
   Error with_context(const std::string& context) const& {
-    return Error(context + ": " + message, where);
+    return Error(context + ": " + message, where, kind);
   }
   Error with_context(const std::string& context) && {
     message = context + ": " + message;
@@ -83,6 +116,9 @@ inline Unexpected unexpected(std::string message) { return Unexpected(Error(std:
 inline Unexpected unexpected(const char* message) { return Unexpected(Error(message)); }
 inline Unexpected unexpected(std::string message, FileLocation where) {
   return Unexpected(Error(std::move(message), std::move(where)));
+}
+inline Unexpected unexpected(std::string message, ErrorKind kind) {
+  return Unexpected(Error(std::move(message), kind));
 }
 
 // Either a T or an Error. `Expected<void>` is "nothing, or an error"; default-constructed it is

@@ -23,25 +23,24 @@ int label_lines(const std::vector<SheetFrame>& frames) {
   return static_cast<int>(lines);
 }
 
-anim::Expected<ContactSheetLayout, std::string> layout_with_lines(int count, int width, int height,
-                                                                  int lines,
-                                                                  const ContactSheetOptions& o) {
-  if (count < 1) return anim::unexpected(std::string("contact sheet: no frames"));
+xanim::Expected<ContactSheetLayout> layout_with_lines(int count, int width, int height, int lines,
+                                                      const ContactSheetOptions& o) {
+  if (count < 1) return xanim::unexpected(std::string("contact sheet: no frames"));
   if (width < 1 || height < 1) {
-    return anim::unexpected(std::string("contact sheet: frames must be at least 1x1 pixels"));
+    return xanim::unexpected(std::string("contact sheet: frames must be at least 1x1 pixels"));
   }
-  if (o.columns < 0) return anim::unexpected(std::string("contact sheet: columns must be >= 0"));
+  if (o.columns < 0) return xanim::unexpected(std::string("contact sheet: columns must be >= 0"));
   if (o.tile_width < 16 || o.tile_width > 8192) {
-    return anim::unexpected(std::string("contact sheet: tile width must be in [16, 8192]"));
+    return xanim::unexpected(std::string("contact sheet: tile width must be in [16, 8192]"));
   }
   if (o.gap < 0 || o.gap > 1024) {
-    return anim::unexpected(std::string("contact sheet: gap must be in [0, 1024]"));
+    return xanim::unexpected(std::string("contact sheet: gap must be in [0, 1024]"));
   }
   if (!(o.background >= 0.0f && o.background <= 1.0f)) {
-    return anim::unexpected(std::string("contact sheet: background must be in [0, 1]"));
+    return xanim::unexpected(std::string("contact sheet: background must be in [0, 1]"));
   }
   if (o.font_size < 0)
-    return anim::unexpected(std::string("contact sheet: font size must be >= 0"));
+    return xanim::unexpected(std::string("contact sheet: font size must be >= 0"));
 
   ContactSheetLayout l;
   l.gap = o.gap;
@@ -74,15 +73,15 @@ anim::Expected<ContactSheetLayout, std::string> layout_with_lines(int count, int
 
 }  // namespace
 
-anim::Expected<ContactSheetLayout, std::string> contact_sheet_layout(
-    int count, int width, int height, const ContactSheetOptions& options) {
+xanim::Expected<ContactSheetLayout> contact_sheet_layout(int count, int width, int height,
+                                                         const ContactSheetOptions& options) {
   return layout_with_lines(count, width, height, 0, options);
 }
 
-anim::Expected<ContactSheetLayout, std::string> write_contact_sheet(
-    const std::string& png_path, const std::vector<SheetFrame>& frames,
-    const ContactSheetOptions& options) {
-  if (frames.empty()) return anim::unexpected(std::string("contact sheet: no frames"));
+xanim::Expected<ContactSheetLayout> write_contact_sheet(const std::string& png_path,
+                                                        const std::vector<SheetFrame>& frames,
+                                                        const ContactSheetOptions& options) {
+  if (frames.empty()) return xanim::unexpected(std::string("contact sheet: no frames"));
   const int w = frames[0].width, h = frames[0].height;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const SheetFrame& f = frames[i];
@@ -91,14 +90,14 @@ anim::Expected<ContactSheetLayout, std::string> write_contact_sheet(
       m.append(std::to_string(i)).append(" is ").append(std::to_string(f.width)).append("x");
       m.append(std::to_string(f.height)).append(", frame 0 is ").append(std::to_string(w));
       m.append("x").append(std::to_string(h)).append(" (all frames must have one size)");
-      return anim::unexpected(std::move(m));
+      return xanim::unexpected(std::move(m));
     }
     if (f.width < 1 || f.height < 1 ||
         f.rgba.size() != static_cast<std::size_t>(f.width) * f.height * 4) {
       std::string m = "contact sheet: frame ";
       m.append(std::to_string(i)).append(" has ").append(std::to_string(f.rgba.size()));
       m.append(" values, expected width x height x 4");
-      return anim::unexpected(std::move(m));
+      return xanim::unexpected(std::move(m));
     }
   }
   auto layout =
@@ -110,14 +109,14 @@ anim::Expected<ContactSheetLayout, std::string> write_contact_sheet(
   if (!std::filesystem::is_regular_file(options.font, ec)) {
     std::string m = "contact sheet: font not found: ";
     m.append(options.font).append(" (install Debian's fonts-dejavu-core)");
-    return anim::unexpected(std::move(m));
+    return xanim::unexpected(std::move(m));
   }
   const std::filesystem::path out(png_path);
   const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : ".";
   if (!std::filesystem::is_directory(dir, ec)) {
     std::string m = "contact sheet: cannot write ";
     m.append(png_path).append(": no such directory ").append(dir.string());
-    return anim::unexpected(std::move(m));
+    return xanim::unexpected(std::move(m));
   }
 
   // The sheet is composed in linear light and converted to sRGB once; the text is drawn
@@ -143,7 +142,7 @@ anim::Expected<ContactSheetLayout, std::string> write_contact_sheet(
       std::string m = "contact sheet: compositing frame ";
       m.append(std::to_string(i)).append(" failed: ").append(over.geterror());
       m.append(sheet.geterror());
-      return anim::unexpected(std::move(m));
+      return xanim::unexpected(std::move(m));
     }
     if (l.label_height > 0) {
       const OIIO::ROI band_roi(l.tile_x(ii), l.tile_x(ii) + l.tile_width, l.label_y(ii),
@@ -155,7 +154,7 @@ anim::Expected<ContactSheetLayout, std::string> write_contact_sheet(
   if (display.has_error()) {
     std::string m = "contact sheet: colour conversion failed: ";
     m.append(display.geterror());
-    return anim::unexpected(std::move(m));
+    return xanim::unexpected(std::move(m));
   }
   const int font_size = derived_font_size(options);
   const int line_height = font_size * 5 / 4;
@@ -175,25 +174,25 @@ anim::Expected<ContactSheetLayout, std::string> write_contact_sheet(
                                            OIIO::ImageBufAlgo::TextAlignY::Baseline, 0, band_roi)) {
         std::string m = "contact sheet: drawing the label of frame ";
         m.append(std::to_string(i)).append(" failed: ").append(display.geterror());
-        return anim::unexpected(std::move(m));
+        return xanim::unexpected(std::move(m));
       }
     }
   }
   if (!display.write(png_path, OIIO::TypeDesc::UINT8, "png")) {
     std::string m = "contact sheet: cannot write ";
     m.append(png_path).append(": ").append(display.geterror());
-    return anim::unexpected(std::move(m));
+    return xanim::unexpected(std::move(m));
   }
   return layout;
 }
 
-anim::Expected<SheetFrame, std::string> read_sheet_frame(const std::string& path,
-                                                         std::vector<std::string> label) {
+xanim::Expected<SheetFrame> read_sheet_frame(const std::string& path,
+                                             std::vector<std::string> label) {
   OIIO::ImageBuf in(path);
   if (!in.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
     std::string m = "contact sheet: cannot read ";
     m.append(path).append(": ").append(in.geterror());
-    return anim::unexpected(std::move(m));
+    return xanim::unexpected(std::move(m));
   }
   const OIIO::ImageSpec& spec = in.spec();
   const int r = spec.channelindex("R"), g = spec.channelindex("G"), b = spec.channelindex("B");
@@ -201,7 +200,7 @@ anim::Expected<SheetFrame, std::string> read_sheet_frame(const std::string& path
   if (r < 0 || g < 0 || b < 0) {
     std::string m = "contact sheet: ";
     m.append(path).append(" has no R, G, B channels");
-    return anim::unexpected(std::move(m));
+    return xanim::unexpected(std::move(m));
   }
   // A missing alpha channel is opaque: -1 in the order with a fill value of 1.
   const int order[4] = {r, g, b, a};
@@ -210,7 +209,7 @@ anim::Expected<SheetFrame, std::string> read_sheet_frame(const std::string& path
   if (rgba.has_error()) {
     std::string m = "contact sheet: ";
     m.append(path).append(": ").append(rgba.geterror());
-    return anim::unexpected(std::move(m));
+    return xanim::unexpected(std::move(m));
   }
   SheetFrame f;
   f.width = spec.width;

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "anim/expected.h"
+#include "base/expected.h"
 
 namespace xanim::scenes {
 
@@ -51,19 +51,19 @@ struct ContactSheetLayout {
 
 // The grid for `count` frames of width × height with these options (no drawing). Errors on
 // count < 1, non-positive sizes and out-of-range options.
-anim::Expected<ContactSheetLayout, std::string> contact_sheet_layout(
-    int count, int width, int height, const ContactSheetOptions& options = {});
+xanim::Expected<ContactSheetLayout> contact_sheet_layout(int count, int width, int height,
+                                                         const ContactSheetOptions& options = {});
 
 // Writes the sheet to `png_path` (replaced if it exists). Errors (returned, nothing thrown):
 // no frames, frames of different sizes or with the wrong number of values, a missing font
 // file, a PNG that cannot be written (the message names the path and the cause).
-anim::Expected<ContactSheetLayout, std::string> write_contact_sheet(
-    const std::string& png_path, const std::vector<SheetFrame>& frames,
-    const ContactSheetOptions& options = {});
+xanim::Expected<ContactSheetLayout> write_contact_sheet(const std::string& png_path,
+                                                        const std::vector<SheetFrame>& frames,
+                                                        const ContactSheetOptions& options = {});
 
 // Reads the R, G, B, A channels of an image file (an xanim EXR; other channels are ignored,
 // a missing A is opaque) into a SheetFrame with the given label.
-anim::Expected<SheetFrame, std::string> read_sheet_frame(const std::string& path,
-                                                         std::vector<std::string> label = {});
+xanim::Expected<SheetFrame> read_sheet_frame(const std::string& path,
+                                             std::vector<std::string> label = {});
 
 }  // namespace xanim::scenes

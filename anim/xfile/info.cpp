@@ -83,7 +83,7 @@ InfoReport make_info(const Model& model) {
   return r;
 }
 
-Expected<std::string, Error> info_to_json(const InfoReport& r, int indent) {
+Expected<std::string> info_to_json(const InfoReport& r, int indent) {
   try {
     using nlohmann::ordered_json;
     ordered_json j;

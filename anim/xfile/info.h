@@ -5,8 +5,8 @@
 // tiny.x as the example.
 #pragma once
 
-#include "anim/expected.h"
 #include "anim/xfile/model.h"
+#include "base/expected.h"
 
 #include <cstddef>
 #include <string>
@@ -59,6 +59,6 @@ struct InfoReport {
 InfoReport make_info(const Model& model);
 
 // The report as JSON text (see INFO-JSON.md); `indent` < 0 gives one line.
-Expected<std::string, Error> info_to_json(const InfoReport& report, int indent = 2);
+Expected<std::string> info_to_json(const InfoReport& report, int indent = 2);
 
 }  // namespace xanim::anim::xfile

@@ -137,7 +137,7 @@ class Builder {
   Builder(const Source& src, const ParsedFile& parsed, const LoadOptions& options)
       : src_(src), parsed_(parsed), options_(options), std_(StandardTypes::get()) {}
 
-  Expected<Model, Error> run() {
+  Expected<Model> run() {
     model_.format = src_.format();
     model_.source_name = src_.display_name();
     if (!((model_.format.major_version == 3 && model_.format.minor_version == 2) ||
@@ -177,8 +177,8 @@ class Builder {
     std::vector<std::size_t> builder_to_frame;
     auto built = frames_.build(&builder_to_frame);
     if (!built)
-      return unexpected(src_.error("the frame hierarchy could not be built (" +
-                                   std::string(to_string(built.error())) + ")"));
+      return unexpected(
+          src_.error("the frame hierarchy could not be built (" + built.error().message + ")"));
     model_.hierarchy = std::move(*built);
     model_.file_parent_from_local.assign(model_.hierarchy.parent_from_local_all().begin(),
                                          model_.hierarchy.parent_from_local_all().end());
@@ -192,15 +192,16 @@ class Builder {
     collect_animation(parsed_.objects);
     if (!build_sets()) return fail();
     if (!model_.animation_sets.empty()) {
-      if (rebuild_controller(model_) != Status::ok) {
-        return unexpected(src_.error("the animation controller could not be made"));
+      if (auto rebuilt = rebuild_controller(model_); !rebuilt) {
+        return unexpected(src_.error("the animation controller could not be made (" +
+                                     rebuilt.error().message + ")"));
       }
     }
     return std::move(model_);
   }
 
  private:
-  Unexpected<Error> fail() { return unexpected(error_ ? *error_ : src_.error("load failed")); }
+  Unexpected fail() { return unexpected(error_ ? *error_ : src_.error("load failed")); }
 
   bool fail_at(std::size_t offset, const std::string& message) {
     if (!error_) error_ = src_.error_at(offset, message);
@@ -786,8 +787,7 @@ class Builder {
                                                  std::max<std::size_t>(1, animations));
     if (!created) {
       return fail_at(so.offset, std::string("AnimationSet '") + so.name +
-                                    "' could not be created (" +
-                                    std::string(to_string(created.error())) + ")");
+                                    "' could not be created (" + created.error().message + ")");
     }
     std::shared_ptr<KeyframedAnimationSet> set = std::move(*created);
     const std::string set_label = so.name.empty() ? "the unnamed AnimationSet"
@@ -900,7 +900,7 @@ class Builder {
     const std::string anim_label =
         std::string("animation '") + target + std::string("' of ") + set_label;
     std::size_t existing = 0;
-    if (set.animation_index(target, &existing) == Status::ok) {
+    if (set.animation_index(target, &existing) == D3dxStatus::ok) {
       warn_at(WarningKind::duplicate_animation, a.offset,
               std::string("a second ") + anim_label + " is dropped (the first one is kept)");
       return true;
@@ -909,8 +909,8 @@ class Builder {
     std::stable_sort(scale.begin(), scale.end(), by_time);
     std::stable_sort(rotation.begin(), rotation.end(), by_time);
     std::stable_sort(translation.begin(), translation.end(), by_time);
-    Status st = set.register_animation_srt_keys(target, scale, rotation, translation);
-    if (st != Status::ok) {
+    D3dxStatus st = set.register_animation_srt_keys(target, scale, rotation, translation);
+    if (st != D3dxStatus::ok) {
       return fail_at(a.offset, std::string("the keys of ") + anim_label + " were rejected (" +
                                    std::string(to_string(st)) + ")");
     }
@@ -963,7 +963,7 @@ class Builder {
   std::size_t sequence_ = 0;
 };
 
-Expected<Model, Error> load_source(const Source& src, const LoadOptions& options) {
+Expected<Model> load_source(const Source& src, const LoadOptions& options) {
   ParseOptions po;
   po.max_depth = options.max_depth;
   auto parsed = parse(src, po);
@@ -974,23 +974,23 @@ Expected<Model, Error> load_source(const Source& src, const LoadOptions& options
 
 }  // namespace
 
-Status rebuild_controller(Model& model) {
+Expected<void> rebuild_controller(Model& model) {
   model.controller.reset();
   for (std::size_t i = 0; i < model.file_parent_from_local.size() && i < model.hierarchy.size();
        ++i) {
     model.hierarchy.parent_from_local(i) = model.file_parent_from_local[i];
   }
-  if (model.animation_sets.empty()) return Status::ok;
+  if (model.animation_sets.empty()) return ok();
   std::vector<std::shared_ptr<AnimationSet>> sets(model.animation_sets.begin(),
                                                   model.animation_sets.end());
   auto c = make_file_controller(model.hierarchy, sets);
-  if (!c) return c.error();
+  if (!c) return unexpected(std::move(c).error());
   model.controller = std::move(*c);
-  return Status::ok;
+  return ok();
 }
 
-Expected<Model, Error> load_memory(std::string bytes, std::string display_name,
-                                   const LoadOptions& options) {
+Expected<Model> load_memory(std::string bytes, std::string display_name,
+                            const LoadOptions& options) {
   try {
     SourceLimits limits;
     limits.max_decompressed_bytes = options.max_decompressed_bytes;
@@ -1004,7 +1004,7 @@ Expected<Model, Error> load_memory(std::string bytes, std::string display_name,
   }
 }
 
-Expected<Model, Error> load_file(const std::filesystem::path& path, const LoadOptions& options) {
+Expected<Model> load_file(const std::filesystem::path& path, const LoadOptions& options) {
   std::string name = path.string();
   try {
     std::error_code ec;

@@ -33,9 +33,9 @@
 //   non-identity component there (the channel plays as identity, SEMANTICS 1.4).
 #pragma once
 
-#include "anim/expected.h"
-#include "anim/status.h"
+#include "anim/d3dx_status.h"
 #include "anim/xfile/model.h"
+#include "base/expected.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -57,16 +57,15 @@ struct LoadOptions {
 
 // Reads and loads a file. The error message names the file and, for bad content, the line:column
 // (text) or byte offset (binary, compressed) and what was expected.
-Expected<Model, Error> load_file(const std::filesystem::path& path,
-                                 const LoadOptions& options = {});
+Expected<Model> load_file(const std::filesystem::path& path, const LoadOptions& options = {});
 
 // The same for bytes in memory; `display_name` stands for the file in messages.
-Expected<Model, Error> load_memory(std::string bytes, std::string display_name,
-                                   const LoadOptions& options = {});
+Expected<Model> load_memory(std::string bytes, std::string display_name,
+                            const LoadOptions& options = {});
 
 // Replaces model.controller by make_file_controller(model.hierarchy, model.animation_sets) (null
 // when there are no sets), after the sets were edited or replaced. Frame matrices are reset to
-// file_parent_from_local first. invalid_call if the controller cannot be made.
-Status rebuild_controller(Model& model);
+// file_parent_from_local first. An error (make_file_controller's) if the controller cannot be made.
+Expected<void> rebuild_controller(Model& model);
 
 }  // namespace xanim::anim::xfile

@@ -138,7 +138,7 @@ class Parser {
     out_.templates = std::move(templates);
   }
 
-  Expected<ParsedFile, Error> run() {
+  Expected<ParsedFile> run() {
     if (!parse_file()) return unexpected(error());
     for (const auto& [name, u] : unknown_) {
       std::string msg =
@@ -726,7 +726,7 @@ const TemplateRegistry& standard_templates() {
   return registry;
 }
 
-Expected<ParsedFile, Error> parse(const Source& source, const ParseOptions& options) {
+Expected<ParsedFile> parse(const Source& source, const ParseOptions& options) {
   Parser p(source, standard_templates(), options);
   return p.run();
 }

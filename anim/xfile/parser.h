@@ -8,10 +8,10 @@
 // (a warning per type name). Nothing is interpreted here: see loader.h.
 #pragma once
 
-#include "anim/expected.h"
 #include "anim/xfile/raw.h"
 #include "anim/xfile/source.h"
 #include "anim/xfile/templates.h"
+#include "base/expected.h"
 
 #include <cstddef>
 #include <vector>
@@ -34,6 +34,6 @@ struct ParsedFile {
 // The built-in registry of standard templates.
 const TemplateRegistry& standard_templates();
 
-Expected<ParsedFile, Error> parse(const Source& source, const ParseOptions& options = {});
+Expected<ParsedFile> parse(const Source& source, const ParseOptions& options = {});
 
 }  // namespace xanim::anim::xfile

@@ -98,8 +98,8 @@ Error Source::error(std::string_view message) const {
   return Error{display_name_ + std::string(": ") + std::string(message)};
 }
 
-Expected<Source, Error> open_source(std::string bytes, std::string display_name,
-                                    const SourceLimits& limits) {
+Expected<Source> open_source(std::string bytes, std::string display_name,
+                             const SourceLimits& limits) {
   Source src;
   src.display_name_ = std::move(display_name);
   src.format_.file_bytes = bytes.size();

@@ -4,7 +4,7 @@
 // Produces the body bytes the tokenizer reads and formats source locations for error messages.
 #pragma once
 
-#include "anim/expected.h"
+#include "base/expected.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -54,8 +54,8 @@ class Source {
   Error error(std::string_view message) const;
 
  private:
-  friend Expected<Source, Error> open_source(std::string bytes, std::string display_name,
-                                             const SourceLimits& limits);
+  friend Expected<Source> open_source(std::string bytes, std::string display_name,
+                                      const SourceLimits& limits);
   std::string display_name_;
   FormatInfo format_;
   std::string data_;
@@ -66,7 +66,7 @@ class Source {
 // offset): a short or unknown header, a truncated or corrupt MSZIP chunk, chunk sizes that do not
 // add up to the declared size, a declared size above `limits`. A 0302/0303 version is accepted;
 // other versions are accepted as well (loaders never checked them) and flagged by the caller.
-Expected<Source, Error> open_source(std::string bytes, std::string display_name,
-                                    const SourceLimits& limits = {});
+Expected<Source> open_source(std::string bytes, std::string display_name,
+                             const SourceLimits& limits = {});
 
 }  // namespace xanim::anim::xfile

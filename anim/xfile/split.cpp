@@ -45,7 +45,7 @@ std::vector<Key> slice(std::span<const Key> keys, double start_ticks, double end
 
 }  // namespace
 
-Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>, Error> split_animation_set(
+Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>> split_animation_set(
     const KeyframedAnimationSet& source, std::span<const SplitRange> ranges,
     const SplitOptions& options) {
   try {
@@ -89,8 +89,8 @@ Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>, Error> split_anima
       auto created = KeyframedAnimationSet::create(
           r.name, tps, source.playback(), std::max<std::size_t>(1, source.animation_count()), kept);
       if (!created) {
-        return unexpected(
-            Error{src_label + std::string(": set '") + r.name + "' could not be created"});
+        return unexpected(Error{src_label + std::string(": set '") + r.name +
+                                "' could not be created (" + created.error().message + ")"});
       }
       std::shared_ptr<KeyframedAnimationSet> set = std::move(*created);
       for (std::size_t a = 0; a < source.animation_count(); ++a) {
@@ -109,8 +109,8 @@ Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>, Error> split_anima
                              {0.0, s0.translation}, {length_ticks, s1.translation});
         std::string_view name;
         source.animation_name(a, &name);
-        Status st = set->register_animation_srt_keys(name, scale, rotation, translation);
-        if (st != Status::ok) {
+        D3dxStatus st = set->register_animation_srt_keys(name, scale, rotation, translation);
+        if (st != D3dxStatus::ok) {
           return unexpected(Error{src_label + std::string(": animation '") + std::string(name) +
                                   std::string("' could not be added to set '") + r.name + "' (" +
                                   std::string(to_string(st)) + ")"});
@@ -124,8 +124,8 @@ Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>, Error> split_anima
   }
 }
 
-Expected<std::size_t, Error> split_model_set(Model& model, std::size_t set_index,
-                                             std::span<const SplitRange> ranges, bool keep_source) {
+Expected<std::size_t> split_model_set(Model& model, std::size_t set_index,
+                                      std::span<const SplitRange> ranges, bool keep_source) {
   if (set_index >= model.animation_sets.size() || !model.animation_sets[set_index]) {
     return unexpected(Error{model.source_name + std::string(": split: set index ") +
                             std::to_string(set_index) + std::string(" is out of range (") +
@@ -156,15 +156,16 @@ Expected<std::size_t, Error> split_model_set(Model& model, std::size_t set_index
   } catch (const std::bad_alloc&) {
     return unexpected(Error{"split: out of memory"});
   }
-  if (rebuild_controller(model) != Status::ok) {
-    return unexpected(Error{model.source_name + ": split: the controller could not be rebuilt"});
+  if (auto rebuilt = rebuild_controller(model); !rebuilt) {
+    return unexpected(Error{model.source_name + ": split: the controller could not be rebuilt (" +
+                            rebuilt.error().message + ")"});
   }
   return sets->size();
 }
 
-Expected<std::size_t, Error> split_and_save(Model& model, std::size_t set_index,
-                                            std::span<const SplitRange> ranges,
-                                            const std::filesystem::path& path, bool keep_source) {
+Expected<std::size_t> split_and_save(Model& model, std::size_t set_index,
+                                     std::span<const SplitRange> ranges,
+                                     const std::filesystem::path& path, bool keep_source) {
   auto added = split_model_set(model, set_index, ranges, keep_source);
   if (!added) return unexpected(added.error());
   return save_text_file(model, path);

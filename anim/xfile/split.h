@@ -3,9 +3,9 @@
 // Lab 10.2: split one animation set into several named sets by time range, then save.
 #pragma once
 
-#include "anim/expected.h"
 #include "anim/keyframed_set.h"
 #include "anim/xfile/model.h"
+#include "base/expected.h"
 
 #include <cstddef>
 #include <filesystem>
@@ -41,7 +41,7 @@ struct SplitOptions {
 // rounding), and the new period is end − start (0 when the source has no keys). Callback keys
 // in [start, end) are kept, re-based. Errors: no ranges, an empty or repeated name, a range
 // outside [0, period] or with start > end, non-finite values.
-Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>, Error> split_animation_set(
+Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>> split_animation_set(
     const KeyframedAnimationSet& source, std::span<const SplitRange> ranges,
     const SplitOptions& options = {});
 
@@ -49,14 +49,12 @@ Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>, Error> split_anima
 // sets replace it at its place (or follow it when keep_source), their AnimationSetSource copies
 // the source's, and the controller is rebuilt (rebuild_controller). Returns the number of sets
 // added. The model is unchanged on error.
-Expected<std::size_t, Error> split_model_set(Model& model, std::size_t set_index,
-                                             std::span<const SplitRange> ranges,
-                                             bool keep_source = false);
+Expected<std::size_t> split_model_set(Model& model, std::size_t set_index,
+                                      std::span<const SplitRange> ranges, bool keep_source = false);
 
 // split_model_set, then save_text_file(model, path). Returns the bytes written.
-Expected<std::size_t, Error> split_and_save(Model& model, std::size_t set_index,
-                                            std::span<const SplitRange> ranges,
-                                            const std::filesystem::path& path,
-                                            bool keep_source = false);
+Expected<std::size_t> split_and_save(Model& model, std::size_t set_index,
+                                     std::span<const SplitRange> ranges,
+                                     const std::filesystem::path& path, bool keep_source = false);
 
 }  // namespace xanim::anim::xfile

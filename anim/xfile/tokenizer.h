@@ -17,9 +17,9 @@
 // when one runs out: lists are cut wherever the member type changes, not per member.
 #pragma once
 
-#include "anim/expected.h"
 #include "anim/xfile/raw.h"
 #include "anim/xfile/source.h"
+#include "base/expected.h"
 
 #include <cstddef>
 #include <cstdint>

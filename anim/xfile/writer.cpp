@@ -67,7 +67,7 @@ class Writer {
  public:
   explicit Writer(const Model& model) : m_(model) {}
 
-  Expected<std::string, Error> run() {
+  Expected<std::string> run() {
     float32_ = all_float_exact();
     out_ += float32_ ? "xof 0303txt 0032\n" : "xof 0303txt 0064\n";
     out_ += "// Written by xanim.\n\n";
@@ -108,7 +108,7 @@ class Writer {
   }
 
  private:
-  Unexpected<Error> fail() { return unexpected(Error{std::string("cannot write .X: ") + error_}); }
+  Unexpected fail() { return unexpected(Error{std::string("cannot write .X: ") + error_}); }
 
   static bool whole_u32(double v) { return v >= 0 && v <= 4294967295.0 && v == std::floor(v); }
   static std::string uint(double v) { return std::to_string(static_cast<std::uint64_t>(v)); }
@@ -574,7 +574,7 @@ class Writer {
 
 }  // namespace
 
-Expected<std::string, Error> write_text(const Model& model) {
+Expected<std::string> write_text(const Model& model) {
   try {
     Writer w(model);
     return w.run();
@@ -583,7 +583,7 @@ Expected<std::string, Error> write_text(const Model& model) {
   }
 }
 
-Expected<std::size_t, Error> save_text_file(const Model& model, const std::filesystem::path& path) {
+Expected<std::size_t> save_text_file(const Model& model, const std::filesystem::path& path) {
   auto text = write_text(model);
   if (!text) return unexpected(text.error());
   try {

@@ -25,8 +25,8 @@
 // [0, 2^32), more than 8 texture coordinate sets beyond the leading 2-component ones.
 #pragma once
 
-#include "anim/expected.h"
 #include "anim/xfile/model.h"
+#include "base/expected.h"
 
 #include <cstddef>
 #include <filesystem>
@@ -35,9 +35,9 @@
 namespace xanim::anim::xfile {
 
 // The file's text.
-Expected<std::string, Error> write_text(const Model& model);
+Expected<std::string> write_text(const Model& model);
 
 // Writes write_text(model) to `path` (replacing it). Returns the number of bytes written.
-Expected<std::size_t, Error> save_text_file(const Model& model, const std::filesystem::path& path);
+Expected<std::size_t> save_text_file(const Model& model, const std::filesystem::path& path);
 
 }  // namespace xanim::anim::xfile

@@ -168,7 +168,8 @@ anim::xfile::Model HierarchyModel(int rings, int segments) {
       rot.push_back({k * 15.0, glm::conjugate(glm::angleAxis(a, anim::Vec3(0, 0, 1)))});
     }
     const std::vector<anim::VectorKey> t = {{0, offsets[i]}, {120, offsets[i]}};
-    if ((*set)->register_animation_srt_keys(names[i], {}, rot, t) != anim::Status::ok) Die("keys");
+    if ((*set)->register_animation_srt_keys(names[i], {}, rot, t) != anim::D3dxStatus::ok)
+      Die("keys");
   }
   model.animation_sets.push_back(*set);
   model.animation_set_sources.emplace_back();
@@ -315,8 +316,8 @@ int main(int argc, char** argv) {
   scenes::ModelScene scene = Check(scenes::ModelScene::Create(device, converted), "scene");
   std::vector<anim::Mat4> world(model.hierarchy.size());
   scenes::FrameLoop loop(*model.controller, {30.0, 0.0, std::nullopt});
-  if (loop.next() != anim::Status::ok) Die("advance");
-  if (model.hierarchy.compute_world_from_local(world) != anim::Status::ok) Die("world");
+  if (!loop.next()) Die("advance");
+  if (!model.hierarchy.compute_world_from_local(world)) Die("world");
   Check(scene.Pose(world), "first pose");
   const render::Sphere bound = scene.scene().WorldBounds().BoundingSphere();
   const render::Camera camera = render::Turntable(bound, 30.0f, 25.0f, 40.0f, 16.0f / 9.0f, 0.05f);
@@ -367,9 +368,9 @@ int main(int argc, char** argv) {
     std::vector<double> update_ms, render_ms;
     const int frames = quick ? 6 : 24;
     for (int f = 0; f < frames; ++f) {
-      if (loop.next() != anim::Status::ok) Die("advance");
+      if (!loop.next()) Die("advance");
       const auto t0 = Clock::now();
-      if (model.hierarchy.compute_world_from_local(world) != anim::Status::ok) Die("world");
+      if (!model.hierarchy.compute_world_from_local(world)) Die("world");
       Check(scene.Pose(world), "pose");
       update_ms.push_back(Ms(t0, Clock::now()));
       const render::RenderStats st =
@@ -391,9 +392,9 @@ int main(int argc, char** argv) {
     }
     std::vector<double> flat_ms;
     for (int f = 0; f < std::max(3, frames / 4); ++f) {
-      if (loop.next() != anim::Status::ok) Die("advance");
+      if (!loop.next()) Die("advance");
       const auto t0 = Clock::now();
-      if (model.hierarchy.compute_world_from_local(world) != anim::Status::ok) Die("world");
+      if (!model.hierarchy.compute_world_from_local(world)) Die("world");
       tbb::parallel_for(std::size_t{0}, converted.meshes.size(), [&](std::size_t k) {
         const scenes::ConvertedMesh& m = converted.meshes[k];
         const glm::mat4 w = scenes::ToRender(world[m.frame]);

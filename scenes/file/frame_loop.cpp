@@ -7,19 +7,23 @@
 
 namespace xanim::scenes {
 
-std::optional<std::string> validate(const FrameLoopSpec& spec) {
-  if (!std::isfinite(spec.fps) || !(spec.fps > 0.0)) return "fps must be a number > 0";
-  if (!std::isfinite(spec.start_s) || spec.start_s < 0.0) return "start must be a number >= 0";
+xanim::Expected<void> validate(const FrameLoopSpec& spec) {
+  if (!std::isfinite(spec.fps) || !(spec.fps > 0.0)) {
+    return xanim::unexpected("fps must be a number > 0");
+  }
+  if (!std::isfinite(spec.start_s) || spec.start_s < 0.0) {
+    return xanim::unexpected("start must be a number >= 0");
+  }
   if (spec.reset_time_at_s &&
       (!std::isfinite(*spec.reset_time_at_s) || !(*spec.reset_time_at_s > 0.0))) {
-    return "reset_time_at must be a number > 0";
+    return xanim::unexpected("reset_time_at must be a number > 0");
   }
-  return std::nullopt;
+  return xanim::ok();
 }
 
-anim::Expected<FrameRange, std::string> parse_frame_range(std::string_view text) {
+xanim::Expected<FrameRange> parse_frame_range(std::string_view text) {
   auto bad = [&](const std::string& why) {
-    return anim::unexpected("frame range '" + std::string(text) + "': " + why);
+    return xanim::unexpected("frame range '" + std::string(text) + "': " + why);
   };
   auto number = [](std::string_view s, long* out) {
     if (s.empty()) return false;
@@ -45,30 +49,37 @@ double frame_time_s(const FrameLoopSpec& spec, long frame) {
 
 FrameLoop::FrameLoop(anim::AnimationController& controller, FrameLoopSpec spec)
     : controller_(controller), spec_(spec) {
-  assert(!validate(spec_));
+  assert(validate(spec_));
 }
 
-anim::Status FrameLoop::next(anim::CallbackHandler* handler) {
+xanim::Expected<void> FrameLoop::next(anim::CallbackHandler* handler) {
   reset_ = false;
+  const std::string next_frame = std::to_string(frame_ + 1);
   if (spec_.reset_time_at_s && controller_.time_s() >= *spec_.reset_time_at_s) {
-    if (const anim::Status s = controller_.reset_time(); s != anim::Status::ok) return s;
+    if (const anim::D3dxStatus s = controller_.reset_time(); s != anim::D3dxStatus::ok) {
+      return xanim::unexpected("the controller refused to reset before frame " + next_frame + " (" +
+                               std::string(anim::to_string(s)) + ")");
+    }
     reset_ = true;
   }
   const double t = frame_time_s(spec_, frame_ + 1);
   // Steps come from t_k − t_{k−1} of directly computed times, so rounding never accumulates.
-  const anim::Status s = controller_.advance_time(std::max(t - previous_s_, 0.0), handler);
-  if (s != anim::Status::ok) return s;
+  const anim::D3dxStatus s = controller_.advance_time(std::max(t - previous_s_, 0.0), handler);
+  if (s != anim::D3dxStatus::ok) {
+    return xanim::unexpected("the controller refused to advance to frame " + next_frame + " (" +
+                             std::string(anim::to_string(s)) + ")");
+  }
   previous_s_ = t;
   ++frame_;
-  return anim::Status::ok;
+  return xanim::ok();
 }
 
-anim::Status FrameLoop::skip_to(long frame) {
+xanim::Expected<void> FrameLoop::skip_to(long frame) {
   assert(frame >= frame_);
   while (frame_ < frame) {
-    if (const anim::Status s = next(nullptr); s != anim::Status::ok) return s;
+    if (auto advanced = next(nullptr); !advanced) return advanced;
   }
-  return anim::Status::ok;
+  return xanim::ok();
 }
 
 }  // namespace xanim::scenes

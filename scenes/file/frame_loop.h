@@ -9,7 +9,7 @@
 #pragma once
 
 #include "anim/controller.h"
-#include "anim/expected.h"
+#include "base/expected.h"
 
 #include <optional>
 #include <string>
@@ -27,7 +27,7 @@ struct FrameRange {
 
 // "A-B" (inclusive) or "A". An error message naming the text, or the range. Rejects negative,
 // inverted (B < A) and malformed ranges.
-anim::Expected<FrameRange, std::string> parse_frame_range(std::string_view text);
+xanim::Expected<FrameRange> parse_frame_range(std::string_view text);
 
 struct FrameLoopSpec {
   double fps = 30.0;                      // > 0, finite
@@ -35,8 +35,8 @@ struct FrameLoopSpec {
   std::optional<double> reset_time_at_s;  // > 0, finite (the chapter's "if GetTime() ≥ T: Reset")
 };
 
-// An error message naming the bad field, or nothing.
-std::optional<std::string> validate(const FrameLoopSpec& spec);
+// Nothing, or an error naming the bad field.
+xanim::Expected<void> validate(const FrameLoopSpec& spec);
 
 // t_k, computed from k directly (never by summing steps).
 double frame_time_s(const FrameLoopSpec& spec, long frame);
@@ -48,13 +48,14 @@ class FrameLoop {
   FrameLoop(anim::AnimationController& controller, FrameLoopSpec spec);
 
   // Advances to the next frame (0 on the first call). `handler` receives the callbacks of this
-  // advance. Returns the controller's status (invalid_call only on a broken contract, e.g. a
-  // handler calling advance_time).
-  anim::Status next(anim::CallbackHandler* handler = nullptr);
+  // advance. Fails only when the controller refuses (invalid_call, only on a broken contract,
+  // e.g. a handler calling advance_time): "the controller refused to advance to frame 7
+  // (invalid-call)"; the loop then stays at the frame before.
+  xanim::Expected<void> next(anim::CallbackHandler* handler = nullptr);
 
   // Advances without reporting callbacks until `frame` is the current frame (no-op if it is
-  // already, a broken contract if it is in the past).
-  anim::Status skip_to(long frame);
+  // already, a broken contract if it is in the past). Fails as next() does.
+  xanim::Expected<void> skip_to(long frame);
 
   long frame() const { return frame_; }  // the current frame, −1 before the first next()
   double time_s() const { return frame_ < 0 ? 0.0 : frame_time_s(spec_, frame_); }

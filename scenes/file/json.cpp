@@ -38,16 +38,16 @@ class JsonParser {
   JsonParser(std::string_view text, std::string_view name, std::size_t max_depth)
       : text_(text), name_(name), max_depth_(max_depth) {}
 
-  anim::Expected<JsonValue, anim::Error> run() {
+  xanim::Expected<JsonValue> run() {
     skip_space();
-    if (!error_.empty()) return anim::unexpected(anim::Error{error_});
+    if (!error_.empty()) return xanim::unexpected(xanim::Error{error_});
     JsonValue root;
-    if (!value(root, 0)) return anim::unexpected(anim::Error{error_});
+    if (!value(root, 0)) return xanim::unexpected(xanim::Error{error_});
     skip_space();
-    if (!error_.empty()) return anim::unexpected(anim::Error{error_});
+    if (!error_.empty()) return xanim::unexpected(xanim::Error{error_});
     if (i_ < text_.size()) {
       fail("expected the end of the file after the top-level value");
-      return anim::unexpected(anim::Error{error_});
+      return xanim::unexpected(xanim::Error{error_});
     }
     return root;
   }
@@ -348,8 +348,8 @@ class JsonParser {
   std::string error_;
 };
 
-anim::Expected<JsonValue, anim::Error> parse_json(std::string_view text, std::string_view name,
-                                                  std::size_t max_depth) {
+xanim::Expected<JsonValue> parse_json(std::string_view text, std::string_view name,
+                                      std::size_t max_depth) {
   return JsonParser(text, name, max_depth).run();
 }
 

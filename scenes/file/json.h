@@ -6,7 +6,7 @@
 // written by hand). Numbers are doubles; integers up to 2^53 are exact.
 #pragma once
 
-#include "anim/expected.h"
+#include "base/expected.h"
 
 #include <cstddef>
 #include <map>
@@ -62,8 +62,8 @@ struct JsonValue::Member {
 
 // Parses `text`; errors read "<name>:<line>:<column>: <what was expected>". Nesting deeper than
 // `max_depth` is an error.
-anim::Expected<JsonValue, anim::Error> parse_json(std::string_view text, std::string_view name,
-                                                  std::size_t max_depth = 64);
+xanim::Expected<JsonValue> parse_json(std::string_view text, std::string_view name,
+                                      std::size_t max_depth = 64);
 
 // Writes a double so that it reads back identically (shortest round-trip form, as JSON allows;
 // non-finite values are written as null).

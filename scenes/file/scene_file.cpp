@@ -558,31 +558,32 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
 
 }  // namespace
 
-anim::Expected<SceneSpec, anim::Error> parse_scene(std::string_view text, std::string_view name,
-                                                   const std::filesystem::path& base_dir) {
+xanim::Expected<SceneSpec> parse_scene(std::string_view text, std::string_view name,
+                                       const std::filesystem::path& base_dir) {
   auto parsed = parse_json(text, name);
-  if (!parsed) return anim::unexpected(parsed.error());
+  if (!parsed) return xanim::unexpected(parsed.error());
   const JsonValue& root = *parsed;
   SceneSpec spec;
   spec.file = std::filesystem::path(name);
   spec.base_dir = base_dir;
   Reader r(spec);
-  if (!r.expect(root, "", Kind::object)) return anim::unexpected(anim::Error{r.error()});
+  if (!r.expect(root, "", Kind::object)) return xanim::unexpected(xanim::Error{r.error()});
   if (!r.only_fields(root, "",
                      {"model", "ticks_per_second", "controller", "sets", "callbacks", "tracks",
                       "events", "reset_time_at", "timeline", "camera", "render"})) {
-    return anim::unexpected(anim::Error{r.error()});
+    return xanim::unexpected(xanim::Error{r.error()});
   }
   const auto* model = root.find("model");
   if (model == nullptr) {
     r.fail(root.pos(), "model", "missing: the .X file to play (relative to the scene file)");
-    return anim::unexpected(anim::Error{r.error()});
+    return xanim::unexpected(xanim::Error{r.error()});
   }
   std::string model_path;
-  if (!r.string(model->value, "model", model_path)) return anim::unexpected(anim::Error{r.error()});
+  if (!r.string(model->value, "model", model_path))
+    return xanim::unexpected(xanim::Error{r.error()});
   if (model_path.empty()) {
     r.fail(model->value.pos(), "model", "empty path");
-    return anim::unexpected(anim::Error{r.error()});
+    return xanim::unexpected(xanim::Error{r.error()});
   }
   const std::filesystem::path mp(model_path);
   spec.model = (mp.is_absolute() ? mp : base_dir / mp).lexically_normal();
@@ -607,16 +608,16 @@ anim::Expected<SceneSpec, anim::Error> parse_scene(std::string_view text, std::s
   if (const auto* m = root.find("timeline"); good && m) good = read_timeline(r, m->value, spec);
   if (const auto* m = root.find("camera"); good && m) good = read_camera(r, m->value, spec);
   if (const auto* m = root.find("render"); good && m) good = read_render(r, m->value, spec);
-  if (!good) return anim::unexpected(anim::Error{r.error()});
+  if (!good) return xanim::unexpected(xanim::Error{r.error()});
   return spec;
 }
 
-anim::Expected<SceneSpec, anim::Error> load_scene_file(const std::filesystem::path& path) {
+xanim::Expected<SceneSpec> load_scene_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return anim::unexpected(anim::Error{path.string() + ": cannot open the scene file"});
+  if (!in) return xanim::unexpected(xanim::Error{path.string() + ": cannot open the scene file"});
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) return anim::unexpected(anim::Error{path.string() + ": read error"});
+  if (in.bad()) return xanim::unexpected(xanim::Error{path.string() + ": read error"});
   return parse_scene(text.str(), path.string(), path.parent_path());
 }
 

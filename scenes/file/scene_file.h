@@ -10,8 +10,8 @@
 
 #include "anim/animation_set.h"
 #include "anim/controller.h"
-#include "anim/expected.h"
 #include "anim/math.h"
+#include "base/expected.h"
 #include "scenes/file/json.h"
 
 #include <cstddef>
@@ -125,11 +125,11 @@ struct SceneSpec {
 
 // Parses scene text. `name` stands for the file in messages; relative paths resolve against
 // `base_dir`.
-anim::Expected<SceneSpec, anim::Error> parse_scene(std::string_view text, std::string_view name,
-                                                   const std::filesystem::path& base_dir);
+xanim::Expected<SceneSpec> parse_scene(std::string_view text, std::string_view name,
+                                       const std::filesystem::path& base_dir);
 
 // Reads and parses a scene file.
-anim::Expected<SceneSpec, anim::Error> load_scene_file(const std::filesystem::path& path);
+xanim::Expected<SceneSpec> load_scene_file(const std::filesystem::path& path);
 
 // "<file>:<line>:<column>: <field>: <what>", the form every scene error takes.
 std::string scene_error(const SceneSpec& spec, SourcePos pos, std::string_view field,

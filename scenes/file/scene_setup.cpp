@@ -48,7 +48,7 @@ double longest_enabled_period(const anim::AnimationController& c) {
   for (std::size_t t = 0; t < c.maxima().tracks; ++t) {
     anim::TrackDesc d;
     auto set = c.track_animation_set(t);
-    if (set && c.get_track_desc(t, &d) == anim::Status::ok && d.enable) {
+    if (set && c.get_track_desc(t, &d) == anim::D3dxStatus::ok && d.enable) {
       longest = std::max(longest, set->period_s());
     }
   }
@@ -58,11 +58,11 @@ double longest_enabled_period(const anim::AnimationController& c) {
 // Builds the controller of SEMANTICS 5.2 with the given maxima (the loaded controller cloned to
 // them): every named frame an output (matrix into the hierarchy, S/R/T into `outputs`), the sets
 // in order, the last file set on track 0, enabled.
-anim::Expected<std::unique_ptr<anim::AnimationController>, std::string> build_controller(
+xanim::Expected<std::unique_ptr<anim::AnimationController>> build_controller(
     anim::xfile::Model& model, std::deque<OutputSrt>& outputs, const std::vector<SetPtr>& sets,
     std::size_t file_set_count, anim::ControllerMaxima maxima) {
   auto created = anim::AnimationController::create(maxima);
-  if (!created) return anim::unexpected(std::string("the controller maxima must all be > 0"));
+  if (!created) return xanim::unexpected(std::move(created).error());
   auto c = std::move(*created);
   anim::FrameHierarchy& h = model.hierarchy;
   for (std::size_t f = 0; f < h.size(); ++f) {
@@ -71,19 +71,19 @@ anim::Expected<std::unique_ptr<anim::AnimationController>, std::string> build_co
     o.name = std::string(h.name(f));
     o.frame = f;
     o.srt = anim::srt_from_matrix(h.parent_from_local(f));
-    const anim::Status s = c->register_output(
+    const anim::D3dxStatus s = c->register_output(
         o.name, {&h.parent_from_local(f), &o.srt.scale, &o.srt.rotation, &o.srt.translation});
-    if (s != anim::Status::ok) {
+    if (s != anim::D3dxStatus::ok) {
       outputs.pop_back();
-      return anim::unexpected("the model has more named frames than max_outputs (" +
-                              std::to_string(maxima.outputs) + ")");
+      return xanim::unexpected("the model has more named frames than max_outputs (" +
+                               std::to_string(maxima.outputs) + ")");
     }
   }
   for (const auto& s : sets) {
-    if (c->register_animation_set(s) != anim::Status::ok) {
-      return anim::unexpected("the model and the scene have " + std::to_string(sets.size()) +
-                              " animation sets, more than max_sets (" +
-                              std::to_string(maxima.sets) + ")");
+    if (c->register_animation_set(s) != anim::D3dxStatus::ok) {
+      return xanim::unexpected("the model and the scene have " + std::to_string(sets.size()) +
+                               " animation sets, more than max_sets (" +
+                               std::to_string(maxima.sets) + ")");
     }
   }
   if (file_set_count > 0) {
@@ -114,11 +114,10 @@ SetPtr copy_set(const KeyframedAnimationSet& source, double ticks_per_second,
   return copy;
 }
 
-anim::Expected<bool, anim::Error> apply_scene(const SceneSpec& spec,
-                                              const SceneOverrides& overrides,
-                                              anim::xfile::Model& model, SceneBindings& out) {
+xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& overrides,
+                                  anim::xfile::Model& model, SceneBindings& out) {
   auto fail = [&](SourcePos pos, std::string_view field, std::string_view what) {
-    return anim::unexpected(anim::Error{scene_error(spec, pos, field, what)});
+    return xanim::unexpected(xanim::Error{scene_error(spec, pos, field, what)});
   };
   model.controller.reset();  // replaced by the scene's below
 
@@ -183,7 +182,7 @@ anim::Expected<bool, anim::Error> apply_scene(const SceneSpec& spec,
   maxima.tracks = spec.controller.max_tracks.value_or(2);
   maxima.events = spec.controller.max_events.value_or(30);
   auto built = build_controller(model, out.outputs, sets, file_sets, maxima);
-  if (!built) return fail(spec.controller.pos, "controller", built.error());
+  if (!built) return fail(spec.controller.pos, "controller", built.error().message);
   model.controller = std::move(*built);
   model.animation_sets = sets;
   anim::AnimationController& c = *model.controller;
@@ -215,7 +214,7 @@ anim::Expected<bool, anim::Error> apply_scene(const SceneSpec& spec,
       if (t.speed) d.speed = *t.speed;
       if (t.position_s) d.position_s = *t.position_s;
       if (t.priority) d.priority = *t.priority;
-      if (c.set_track_desc(t.track, d) != anim::Status::ok) {
+      if (c.set_track_desc(t.track, d) != anim::D3dxStatus::ok) {
         return fail(t.pos, t.field, "invalid track values");
       }
     }
@@ -258,7 +257,7 @@ anim::Expected<bool, anim::Error> apply_scene(const SceneSpec& spec,
   out.loop.fps = overrides.fps.value_or(spec.timeline.fps);
   out.loop.start_s = spec.timeline.start_s;
   out.loop.reset_time_at_s = spec.reset_time_at_s;
-  if (auto bad = validate(out.loop)) return fail({}, "timeline", *bad);
+  if (auto valid = validate(out.loop); !valid) return fail({}, "timeline", valid.error().message);
   out.first_frame = overrides.first_frame.value_or(spec.timeline.first_frame.value_or(0));
   if (overrides.last_frame || spec.timeline.last_frame) {
     out.last_frame = overrides.last_frame.value_or(spec.timeline.last_frame.value_or(0));
@@ -269,30 +268,29 @@ anim::Expected<bool, anim::Error> apply_scene(const SceneSpec& spec,
   if (out.last_frame < out.first_frame) {
     return fail({}, "timeline.frames", "the last frame comes before the first");
   }
-  return true;
+  return xanim::ok();
 }
 
-anim::Expected<PreparedScene, anim::Error> prepare_scene(SceneSpec spec,
-                                                         const SceneOverrides& overrides) {
+xanim::Expected<PreparedScene> prepare_scene(SceneSpec spec, const SceneOverrides& overrides) {
   anim::xfile::LoadOptions load;
   load.ticks_per_second = overrides.ticks_per_second;
   auto loaded = anim::xfile::load_file(spec.model, load);
   if (!loaded) {
-    if (spec.file == spec.model) return anim::unexpected(loaded.error());  // no scene file
-    return anim::unexpected(
-        anim::Error{scene_error(spec, spec.model_pos, "model", loaded.error().message)});
+    if (spec.file == spec.model) return xanim::unexpected(loaded.error());  // no scene file
+    return xanim::unexpected(
+        xanim::Error{scene_error(spec, spec.model_pos, "model", loaded.error().message)});
   }
   PreparedScene out;
   out.model = std::move(*loaded);
   if (auto applied = apply_scene(spec, overrides, out.model, out); !applied) {
-    return anim::unexpected(applied.error());
+    return xanim::unexpected(applied.error());
   }
   out.spec = std::move(spec);
   return out;
 }
 
-anim::Expected<PreparedScene, anim::Error> prepare_model(const std::filesystem::path& model,
-                                                         const SceneOverrides& overrides) {
+xanim::Expected<PreparedScene> prepare_model(const std::filesystem::path& model,
+                                             const SceneOverrides& overrides) {
   SceneSpec spec;
   spec.file = model;
   spec.base_dir = model.parent_path();

@@ -6,9 +6,9 @@
 #pragma once
 
 #include "anim/controller.h"
-#include "anim/expected.h"
 #include "anim/keyframed_set.h"
 #include "anim/xfile/model.h"
+#include "base/expected.h"
 #include "scenes/file/frame_loop.h"
 #include "scenes/file/scene_file.h"
 
@@ -62,20 +62,18 @@ struct SceneOverrides {
 };
 
 // Applies a scene to a model already loaded from spec.model: replaces model.controller by the
-// scene's and fills `bindings`. Errors as prepare_scene's.
-anim::Expected<bool, anim::Error> apply_scene(const SceneSpec& spec,
-                                              const SceneOverrides& overrides,
-                                              anim::xfile::Model& model, SceneBindings& bindings);
+// scene's and fills `bindings`. Nothing, or an error as prepare_scene's.
+xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& overrides,
+                                  anim::xfile::Model& model, SceneBindings& bindings);
 
 // Loads spec.model and sets everything up (apply_scene). Errors name the scene file, line, column
 // and field
 // ("scene.json:14:9: tracks[0].set: no animation set named "Run" (the model has: Walk, Jog)").
-anim::Expected<PreparedScene, anim::Error> prepare_scene(SceneSpec spec,
-                                                         const SceneOverrides& overrides = {});
+xanim::Expected<PreparedScene> prepare_scene(SceneSpec spec, const SceneOverrides& overrides = {});
 
 // A scene for a bare model (`xanim timeline MODEL.x`): the file's controller as loaded.
-anim::Expected<PreparedScene, anim::Error> prepare_model(const std::filesystem::path& model,
-                                                         const SceneOverrides& overrides = {});
+xanim::Expected<PreparedScene> prepare_model(const std::filesystem::path& model,
+                                             const SceneOverrides& overrides = {});
 
 // A copy of `source` with another ticks per second and extra callback keys (the set's own keys
 // first). Used for the scene's "ticks_per_second" and "callbacks"; exposed for tests.

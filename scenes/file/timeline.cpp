@@ -89,21 +89,21 @@ FrameRecord capture_frame(const anim::AnimationController& c, const SceneBinding
   return r;
 }
 
-anim::Expected<Timeline, anim::Error> record_timeline(PreparedScene& scene, bool with_outputs) {
+xanim::Expected<Timeline> record_timeline(PreparedScene& scene, bool with_outputs) {
   Timeline tl;
   tl.fps = scene.loop.fps;
   tl.start_s = scene.loop.start_s;
   FrameLoop loop(scene.controller(), scene.loop);
-  if (scene.first_frame > 0 && loop.skip_to(scene.first_frame - 1) != anim::Status::ok) {
-    return anim::unexpected(
-        anim::Error{scene.spec.file.string() + ": the controller refused to advance"});
+  if (scene.first_frame > 0) {
+    if (auto advanced = loop.skip_to(scene.first_frame - 1); !advanced) {
+      return xanim::unexpected(std::move(advanced).error().with_context(scene.spec.file.string()));
+    }
   }
   for (long k = scene.first_frame; k <= scene.last_frame; ++k) {
     CallbackCollector collector(scene);
-    if (loop.next(&collector) != anim::Status::ok) {
-      return anim::unexpected(anim::Error{scene.spec.file.string() + ": frame " +
-                                          std::to_string(k) +
-                                          ": the controller refused to advance"});
+    if (auto advanced = loop.next(&collector); !advanced) {
+      return xanim::unexpected(std::move(advanced).error().with_context(
+          scene.spec.file.string() + ": frame " + std::to_string(k)));
     }
     FrameRecord r = capture_frame(scene, k, loop.time_s(), collector.take(), with_outputs);
     r.reset_before = loop.reset_before_current();

@@ -6,7 +6,7 @@
 #pragma once
 
 #include "anim/controller.h"
-#include "anim/expected.h"
+#include "base/expected.h"
 #include "scenes/file/scene_setup.h"
 
 #include <optional>
@@ -80,7 +80,7 @@ struct Timeline {
 
 // Plays frames first_frame … last_frame of the scene (earlier frames are simulated, not
 // recorded) on its controller, which must be fresh.
-anim::Expected<Timeline, anim::Error> record_timeline(PreparedScene& scene, bool with_outputs);
+xanim::Expected<Timeline> record_timeline(PreparedScene& scene, bool with_outputs);
 
 // The documented JSON (SCENE-AND-TIMELINE.md); numbers round-trip doubles.
 std::string timeline_json(const Timeline& timeline, bool with_outputs);

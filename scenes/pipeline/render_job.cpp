@@ -32,14 +32,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-using anim::unexpected;
 
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-JobError Fail(JobErrorKind kind, std::string message) {
-  return {kind, std::move(message)};
+Error Fail(ErrorKind kind, std::string message) {
+  return Error(std::move(message), kind);
 }
 
 bool FiniteVec(const glm::vec3& v) {
@@ -50,13 +49,13 @@ std::string SetLabel(std::string_view name) {
   return name.empty() ? std::string("(unnamed)") : "'" + std::string(name) + "'";
 }
 
-std::optional<std::string> ValidateRange(const FrameRange& r, const char* what) {
-  if (r.first < 0) return std::string(what) + ": frame numbers must be >= 0";
+Expected<void> ValidateRange(const FrameRange& r, const char* what) {
+  if (r.first < 0) return unexpected(std::string(what) + ": frame numbers must be >= 0");
   if (r.last < r.first) {
-    return std::string(what) + ": range " + std::to_string(r.first) + "-" + std::to_string(r.last) +
-           " is inverted (empty)";
+    return unexpected(std::string(what) + ": range " + std::to_string(r.first) + "-" +
+                      std::to_string(r.last) + " is inverted (empty)");
   }
-  return std::nullopt;
+  return ok();
 }
 
 // Reads an EXR's RGBA back (the preview GIF of a resumed render needs the frames it skipped).
@@ -104,20 +103,28 @@ void RemoveStaleTemporaries(const fs::path& dir, const std::set<std::string>& st
 }
 
 // Creates `dir` and checks that a file can be created in it.
-std::optional<std::string> PrepareOutputDir(const fs::path& dir) {
+// Fails with an output error.
+Expected<void> PrepareOutputDir(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) return "cannot create output folder " + dir.string() + ": " + ec.message();
-  if (!fs::is_directory(dir, ec)) return "output folder " + dir.string() + " is not a folder";
+  if (ec) {
+    return unexpected(Fail(ErrorKind::output,
+                           "cannot create output folder " + dir.string() + ": " + ec.message()));
+  }
+  if (!fs::is_directory(dir, ec)) {
+    return unexpected(
+        Fail(ErrorKind::output, "output folder " + dir.string() + " is not a folder"));
+  }
   const fs::path probe = dir / (".xanim-probe-" + std::to_string(::getpid()));
   {
     std::ofstream f(probe);
     if (!f) {
-      return "cannot write in output folder " + dir.string() + ": " + std::strerror(errno);
+      return unexpected(Fail(ErrorKind::output, "cannot write in output folder " + dir.string() +
+                                                    ": " + std::strerror(errno)));
     }
   }
   fs::remove(probe, ec);
-  return std::nullopt;
+  return ok();
 }
 
 fs::path ParentOrDot(const fs::path& p) {
@@ -151,11 +158,12 @@ struct Prepared {
                              c.elevation_deg, c.fov_deg, aspect, c.margin);
   }
 
-  render::Status WorldMatrices() {
-    if (model.hierarchy.compute_world_from_local(world_from_local) != anim::Status::ok) {
-      return render::Status::Error("world matrix pass failed");
+  // The anim error passes through: it says what was wrong with the matrices' storage.
+  Expected<void> WorldMatrices() {
+    if (auto world = model.hierarchy.compute_world_from_local(world_from_local); !world) {
+      return unexpected(std::move(world).error().with_context("world matrix pass"));
     }
-    return render::Status::Ok();
+    return ok();
   }
 };
 
@@ -164,10 +172,10 @@ void Warn(JobObserver* observer, const std::string& message) {
 }
 
 // Puts `name` alone on track 0 (RenderJob::set).
-std::optional<std::string> SelectSet(anim::xfile::Model& model, const std::string& name) {
+Expected<void> SelectSet(anim::xfile::Model& model, const std::string& name) {
   const std::string file = model.source_name;
   if (!model.controller || model.animation_sets.empty()) {
-    return file + ": --set " + SetLabel(name) + ": the file has no animation sets";
+    return unexpected(file + ": --set " + SetLabel(name) + ": the file has no animation sets");
   }
   std::shared_ptr<anim::AnimationSet> chosen;
   for (const auto& set : model.animation_sets) {
@@ -181,22 +189,24 @@ std::optional<std::string> SelectSet(anim::xfile::Model& model, const std::strin
     for (const auto& set : model.animation_sets) {
       list += (list.empty() ? "" : ", ") + SetLabel(set->name());
     }
-    return file + ": no animation set named " + SetLabel(name) + "; the file has: " + list;
+    return unexpected(file + ": no animation set named " + SetLabel(name) +
+                      "; the file has: " + list);
   }
   anim::AnimationController& c = *model.controller;
   for (std::size_t t = 1; t < c.maxima().tracks; ++t) {
-    if (c.set_track_animation_set(t, std::shared_ptr<anim::AnimationSet>()) != anim::Status::ok ||
-        c.set_track_enable(t, false) != anim::Status::ok) {
-      return file + ": cannot clear track " + std::to_string(t);
+    if (c.set_track_animation_set(t, std::shared_ptr<anim::AnimationSet>()) !=
+            anim::D3dxStatus::ok ||
+        c.set_track_enable(t, false) != anim::D3dxStatus::ok) {
+      return unexpected(file + ": cannot clear track " + std::to_string(t));
     }
   }
   anim::TrackDesc desc;
   desc.enable = true;
-  if (c.set_track_animation_set(0, chosen) != anim::Status::ok ||
-      c.set_track_desc(0, desc) != anim::Status::ok) {
-    return file + ": cannot put set " + SetLabel(name) + " on track 0";
+  if (c.set_track_animation_set(0, chosen) != anim::D3dxStatus::ok ||
+      c.set_track_desc(0, desc) != anim::D3dxStatus::ok) {
+    return unexpected(file + ": cannot put set " + SetLabel(name) + " on track 0");
   }
-  return std::nullopt;
+  return ok();
 }
 
 // The default range: one period of the longest set on an enabled track.
@@ -207,7 +217,7 @@ FrameRange DefaultRange(const RenderJob& job, const anim::xfile::Model& model) {
     for (std::size_t t = 0; t < c.maxima().tracks; ++t) {
       anim::TrackDesc d;
       const auto set = c.track_animation_set(t);
-      if (set && c.get_track_desc(t, &d) == anim::Status::ok && d.enable) {
+      if (set && c.get_track_desc(t, &d) == anim::D3dxStatus::ok && d.enable) {
         period_s = std::max(period_s, set->period_s());
       }
     }
@@ -219,27 +229,24 @@ FrameRange DefaultRange(const RenderJob& job, const anim::xfile::Model& model) {
 
 // The framing pass: bounds of the posed meshes over the framing range, on a clone of the
 // controller so the real one stays fresh.
-anim::Expected<render::Box, JobError> FramingBounds(const RenderJob& job, Prepared& p) {
+xanim::Expected<render::Box> FramingBounds(const RenderJob& job, Prepared& p) {
   render::Box box;
   anim::xfile::Model& model = p.model;
   if (!model.controller) {
-    if (render::Status s = p.WorldMatrices(); !s.ok())
-      return unexpected(Fail(JobErrorKind::input, s.message()));
+    if (auto world = p.WorldMatrices(); !world) return unexpected(std::move(world).error());
     return PosedBounds(p.converted, p.world_from_local);
   }
   auto clone = model.controller->clone(model.controller->maxima());
   if (!clone) {
     return unexpected(
-        Fail(JobErrorKind::input, model.source_name + ": cannot clone the controller"));
+        std::move(clone).error().with_context(model.source_name + ": cannot clone the controller"));
   }
   FrameLoop loop(**clone, job.timeline);
   for (long k = p.plan.framing.first; k <= p.plan.framing.last; ++k) {
-    if (loop.skip_to(k) != anim::Status::ok) {
-      return unexpected(Fail(JobErrorKind::input,
-                             "framing pass: advance to frame " + std::to_string(k) + " failed"));
+    if (auto advanced = loop.skip_to(k); !advanced) {
+      return unexpected(std::move(advanced).error().with_context("framing pass"));
     }
-    if (render::Status s = p.WorldMatrices(); !s.ok())
-      return unexpected(Fail(JobErrorKind::input, s.message()));
+    if (auto world = p.WorldMatrices(); !world) return unexpected(std::move(world).error());
     box.Extend(PosedBounds(p.converted, p.world_from_local));
   }
   // The clone wrote into the shared hierarchy: restore the file's matrices so the real run starts
@@ -250,25 +257,24 @@ anim::Expected<render::Box, JobError> FramingBounds(const RenderJob& job, Prepar
   return box;
 }
 
-anim::Expected<std::unique_ptr<Prepared>, JobError> Prepare(const RenderJob& job,
-                                                            JobObserver* observer) {
-  if (auto problem = validate(job)) return unexpected(Fail(JobErrorKind::invalid, *problem));
+xanim::Expected<std::unique_ptr<Prepared>> Prepare(const RenderJob& job, JobObserver* observer) {
+  if (auto valid = validate(job); !valid) {
+    return unexpected(Fail(ErrorKind::usage, std::move(valid).error().message));
+  }
   anim::xfile::LoadOptions load;
   load.ticks_per_second = job.ticks_per_second;
   auto loaded = anim::xfile::load_file(job.model, load);
-  if (!loaded) return unexpected(Fail(JobErrorKind::input, loaded.error().message));
+  if (!loaded) return unexpected(std::move(loaded).error());
   auto p = std::make_unique<Prepared>();
   p->model = std::move(loaded).value();
   anim::xfile::Model& model = p->model;
   for (const anim::xfile::Warning& w : model.warnings) Warn(observer, w.message);
 
   if (job.set) {
-    if (auto problem = SelectSet(model, *job.set)) {
-      return unexpected(Fail(JobErrorKind::input, *problem));
-    }
+    if (auto selected = SelectSet(model, *job.set); !selected) return unexpected(selected.error());
   }
   if (job.configure) {
-    if (auto problem = job.configure(model)) return unexpected(Fail(JobErrorKind::input, *problem));
+    if (auto configured = job.configure(model); !configured) return unexpected(configured.error());
   }
   p->plan.animated = model.controller != nullptr;
   if (model.controller) {
@@ -279,16 +285,16 @@ anim::Expected<std::unique_ptr<Prepared>, JobError> Prepare(const RenderJob& job
 
   // Output pattern before any heavy work, so a bad path fails fast.
   if (auto pattern = OutputPattern::parse(job.render.out); !pattern) {
-    return unexpected(Fail(JobErrorKind::invalid, pattern.error()));
+    return unexpected(Fail(ErrorKind::usage, pattern.error().message));
   } else {
     p->pattern = *pattern;
   }
   if (!p->pattern->has_placeholder() && p->plan.frames.count() > 1) {
-    return unexpected(Fail(JobErrorKind::invalid, "--out " + job.render.out +
-                                                      " has no frame number placeholder ('#' or "
-                                                      "'%04d') but " +
-                                                      std::to_string(p->plan.frames.count()) +
-                                                      " frames are rendered"));
+    return unexpected(Fail(ErrorKind::usage, "--out " + job.render.out +
+                                                 " has no frame number placeholder ('#' or "
+                                                 "'%04d') but " +
+                                                 std::to_string(p->plan.frames.count()) +
+                                                 " frames are rendered"));
   }
 
   std::vector<std::string> warnings;
@@ -296,7 +302,7 @@ anim::Expected<std::unique_ptr<Prepared>, JobError> Prepare(const RenderJob& job
   convert.texture_dir = ParentOrDot(job.model);
   auto converted = ConvertModel(model, convert, &warnings);
   for (const std::string& w : warnings) Warn(observer, w);
-  if (!converted.ok()) return unexpected(Fail(JobErrorKind::input, converted.message()));
+  if (!converted.ok()) return unexpected(Fail(ErrorKind::input, converted.message()));
   p->converted = std::move(converted).value();
   p->plan.meshes = p->converted.meshes.size();
   for (const ConvertedMesh& m : p->converted.meshes) p->plan.skinned_meshes += m.data.skin ? 1 : 0;
@@ -330,13 +336,13 @@ anim::Expected<std::unique_ptr<Prepared>, JobError> Prepare(const RenderJob& job
   s.ground.height = p->plan.ground_height;
   s.aov_depth = s.aov_normal = s.aov_id = job.render.aovs;
   if (render::Status st = render::ValidateSettings(s); !st.ok()) {
-    return unexpected(Fail(JobErrorKind::invalid, st.message()));
+    return unexpected(Fail(ErrorKind::usage, st.message()));
   }
   // The camera is checked at its first and last frame (a turntable only turns in between).
   for (long k : {p->plan.frames.first, p->plan.frames.last}) {
     if (render::Status st = render::ValidateCamera(p->CameraAt(job, k)); !st.ok()) {
-      return unexpected(Fail(JobErrorKind::invalid,
-                             "camera at frame " + std::to_string(k) + ": " + st.message()));
+      return unexpected(
+          Fail(ErrorKind::usage, "camera at frame " + std::to_string(k) + ": " + st.message()));
     }
   }
   if (observer) observer->on_plan(p->plan);
@@ -359,7 +365,7 @@ render::Metadata FrameMetadata(const RenderJob& job, const Prepared& p, long fra
 
 }  // namespace
 
-anim::Expected<OutputPattern, std::string> OutputPattern::parse(std::string pattern) {
+xanim::Expected<OutputPattern> OutputPattern::parse(std::string pattern) {
   auto bad = [&](const std::string& why) { return unexpected("--out " + pattern + ": " + why); };
   const std::string ext = ".exr";
   if (pattern.size() <= ext.size() ||
@@ -423,57 +429,62 @@ std::string OutputPattern::png_path(long frame) const {
   return p.substr(0, p.size() - 4) + ".png";
 }
 
-std::optional<std::string> validate(const RenderJob& job) {
-  if (job.model.empty()) return "no model file given";
-  if (auto problem = scenes::validate(job.timeline)) return *problem;
+Expected<void> validate(const RenderJob& job) {
+  if (job.model.empty()) return unexpected("no model file given");
+  if (auto valid = scenes::validate(job.timeline); !valid) return valid;
   if (job.ticks_per_second &&
       !(std::isfinite(*job.ticks_per_second) && *job.ticks_per_second > 0)) {
-    return "ticks per second must be a number > 0";
+    return unexpected("ticks per second must be a number > 0");
   }
-  if (job.frames && job.duration_s) return "give either a frame range or a duration, not both";
+  if (job.frames && job.duration_s)
+    return unexpected("give either a frame range or a duration, not both");
   if (job.frames) {
-    if (auto problem = ValidateRange(*job.frames, "frames")) return problem;
+    if (auto valid = ValidateRange(*job.frames, "frames"); !valid) return valid;
   }
   if (job.framing) {
-    if (auto problem = ValidateRange(*job.framing, "framing")) return problem;
+    if (auto valid = ValidateRange(*job.framing, "framing"); !valid) return valid;
   }
   if (job.duration_s && !(std::isfinite(*job.duration_s) && *job.duration_s > 0.0)) {
-    return "duration must be a number of seconds > 0";
+    return unexpected("duration must be a number of seconds > 0");
   }
   const CameraOptions& c = job.camera;
-  if (!(c.fov_deg > 0.0f && c.fov_deg <= 179.0f)) return "fov must be in (0, 179] degrees";
-  if (c.to && !c.from) return "a camera target needs a camera position (--camera-from)";
-  if (c.from && !FiniteVec(*c.from)) return "camera position must be finite";
-  if (c.to && !FiniteVec(*c.to)) return "camera target must be finite";
-  if (!FiniteVec(c.up) || glm::length(c.up) == 0.0f) return "up must be a finite non-zero vector";
+  if (!(c.fov_deg > 0.0f && c.fov_deg <= 179.0f))
+    return unexpected("fov must be in (0, 179] degrees");
+  if (c.to && !c.from) return unexpected("a camera target needs a camera position (--camera-from)");
+  if (c.from && !FiniteVec(*c.from)) return unexpected("camera position must be finite");
+  if (c.to && !FiniteVec(*c.to)) return unexpected("camera target must be finite");
+  if (!FiniteVec(c.up) || glm::length(c.up) == 0.0f)
+    return unexpected("up must be a finite non-zero vector");
   if (c.from && (c.turntable_deg != 0.0f || c.elevation_deg != 0.0f || c.azimuth_deg != 0.0f)) {
-    return "turntable, azimuth and elevation apply to the automatic camera, not to an explicit "
-           "--camera-from";
+    return unexpected(
+        "turntable, azimuth and elevation apply to the automatic camera, not to an explicit "
+        "--camera-from");
   }
   if (!std::isfinite(c.turntable_deg) || !std::isfinite(c.azimuth_deg)) {
-    return "turntable and azimuth must be finite";
+    return unexpected("turntable and azimuth must be finite");
   }
   if (!(c.elevation_deg > -89.0f && c.elevation_deg < 89.0f)) {
-    return "elevation must be in (-89, 89) degrees";
+    return unexpected("elevation must be in (-89, 89) degrees");
   }
-  if (!(c.margin >= 0.0f && std::isfinite(c.margin))) return "margin must be >= 0";
+  if (!(c.margin >= 0.0f && std::isfinite(c.margin))) return unexpected("margin must be >= 0");
   const RenderOptions& r = job.render;
   if (r.width < 1 || r.width > 16384 || r.height < 1 || r.height > 16384) {
-    return "image size must be in [1, 16384] per side";
+    return unexpected("image size must be in [1, 16384] per side");
   }
-  if (r.spp < 1 || r.spp > 4096) return "spp must be in [1, 4096]";
-  if (r.threads < 0) return "threads must be >= 0";
+  if (r.spp < 1 || r.spp > 4096) return unexpected("spp must be in [1, 4096]");
+  if (r.threads < 0) return unexpected("threads must be >= 0");
   if (!r.preview_gif.empty()) {
     if (!(job.timeline.fps <= 100.0))
-      return "a GIF preview needs fps <= 100 (GIF delays are 1/100 s)";
-    if (fs::path(r.preview_gif).extension() != ".gif") return "the preview file must end in .gif";
+      return unexpected("a GIF preview needs fps <= 100 (GIF delays are 1/100 s)");
+    if (fs::path(r.preview_gif).extension() != ".gif")
+      return unexpected("the preview file must end in .gif");
   }
-  if (auto pattern = OutputPattern::parse(r.out); !pattern) return pattern.error();
-  return std::nullopt;
+  if (auto pattern = OutputPattern::parse(r.out); !pattern) return unexpected(pattern.error());
+  return ok();
 }
 
-anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job, JobObserver* observer,
-                                                    const std::atomic<bool>* cancel) {
+xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* observer,
+                                           const std::atomic<bool>* cancel) {
   const auto setup_start = Clock::now();
   auto prepared = Prepare(job, observer);
   if (!prepared) return unexpected(prepared.error());
@@ -484,9 +495,8 @@ anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job, JobObs
 
   // Output folders are made and probed before the device exists, so a bad path costs nothing.
   const fs::path out_dir = ParentOrDot(pattern.exr_path(range.first));
-  if (auto problem = PrepareOutputDir(out_dir)) {
-    return unexpected(Fail(JobErrorKind::output, *problem));
-  }
+  if (auto prepared_dir = PrepareOutputDir(out_dir); !prepared_dir)
+    return unexpected(prepared_dir.error());
   {
     std::set<std::string> stems;
     for (long k = range.first; k <= range.last; ++k) {
@@ -497,24 +507,24 @@ anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job, JobObs
   }
   std::unique_ptr<render::GifWriter> gif;
   if (!job.render.preview_gif.empty()) {
-    if (auto problem = PrepareOutputDir(ParentOrDot(job.render.preview_gif))) {
-      return unexpected(Fail(JobErrorKind::output, *problem));
+    if (auto prepared_dir = PrepareOutputDir(ParentOrDot(job.render.preview_gif)); !prepared_dir) {
+      return unexpected(prepared_dir.error());
     }
     auto opened = render::GifWriter::Open(job.render.preview_gif, p.settings.width,
                                           p.settings.height, static_cast<float>(job.timeline.fps));
-    if (!opened.ok()) return unexpected(Fail(JobErrorKind::output, opened.message()));
+    if (!opened.ok()) return unexpected(Fail(ErrorKind::output, opened.message()));
     gif = std::make_unique<render::GifWriter>(std::move(opened).value());
   }
 
   render::DeviceOptions device_options;
   device_options.isa = job.render.isa;
   auto device = render::Device::Create(device_options);
-  if (!device.ok()) return unexpected(Fail(JobErrorKind::input, device.message()));
+  if (!device.ok()) return unexpected(Fail(ErrorKind::input, device.message()));
   std::vector<std::string> warnings;
   auto scene = ModelScene::Create(*device, p.converted, &warnings);
   for (const std::string& w : warnings) Warn(observer, model.source_name + ": " + w);
   if (!scene.ok())
-    return unexpected(Fail(JobErrorKind::input, model.source_name + ": " + scene.message()));
+    return unexpected(Fail(ErrorKind::input, model.source_name + ": " + scene.message()));
 
   JobSummary summary;
   summary.plan = p.plan;
@@ -525,7 +535,7 @@ anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job, JobObs
   render::WriterQueue queue(2);
   auto frame_error = [&](long k, const std::string& message) {
     (void)queue.Drain();  // let writes of earlier frames finish; their errors are secondary
-    return unexpected(Fail(JobErrorKind::frame, "frame " + std::to_string(k) + ": " + message));
+    return unexpected(Fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + message));
   };
 
   for (long k = range.first; k <= range.last; ++k) {
@@ -537,12 +547,13 @@ anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job, JobObs
                    " are complete";
       }
       if (!drained.ok()) message += " (" + drained.message() + ")";
-      return unexpected(Fail(JobErrorKind::cancelled, message));
+      return unexpected(Fail(ErrorKind::cancelled, message));
     }
     // Frames before k are advanced silently; frame k's own advance reports to the hook.
-    if (loop && (loop->skip_to(k - 1) != anim::Status::ok ||
-                 loop->next(job.hook ? job.hook->callbacks_for(k) : nullptr) != anim::Status::ok)) {
-      return frame_error(k, "the controller refused to advance");
+    if (loop) {
+      auto advanced = loop->skip_to(k - 1);
+      if (advanced) advanced = loop->next(job.hook ? job.hook->callbacks_for(k) : nullptr);
+      if (!advanced) return frame_error(k, advanced.error().message);
     }
     render::Metadata hook_metadata;
     if (job.hook) job.hook->after_advance(k, frame_time_s(job.timeline, k), model, hook_metadata);
@@ -579,7 +590,7 @@ anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job, JobObs
     }
 
     const auto update_start = Clock::now();
-    if (render::Status s = p.WorldMatrices(); !s.ok()) return frame_error(k, s.message());
+    if (auto world = p.WorldMatrices(); !world) return frame_error(k, world.error().message);
     if (render::Status s = scene->Pose(p.world_from_local); !s.ok())
       return frame_error(k, s.message());
     report.update_s = Seconds(update_start, Clock::now());
@@ -599,7 +610,7 @@ anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job, JobObs
     // The previous frame's write ran while this one rendered; collect its result before
     // queueing the next, so an error stops the job one frame later at most.
     if (render::Status s = queue.Drain(); !s.ok()) {
-      return unexpected(Fail(JobErrorKind::frame, s.message()));
+      return unexpected(Fail(ErrorKind::runtime, s.message()));
     }
     render::ExrOptions exr;
     exr.software = std::string("xanim ") + XANIM_VERSION;
@@ -624,44 +635,45 @@ anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job, JobObs
     if (observer) observer->on_frame(report);
   }
   if (render::Status s = queue.Drain(); !s.ok()) {
-    return unexpected(Fail(JobErrorKind::frame, s.message()));
+    return unexpected(Fail(ErrorKind::runtime, s.message()));
   }
   if (gif) {
     if (render::Status s = gif->Close(); !s.ok()) {
-      return unexpected(Fail(JobErrorKind::output, s.message()));
+      return unexpected(Fail(ErrorKind::output, s.message()));
     }
   }
   summary.wall_s = Seconds(start, Clock::now());
   return summary;
 }
 
-anim::Expected<PixelReport, JobError> trace_job_pixel(const RenderJob& job, int x, int y,
-                                                      JobObserver* observer) {
+xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,
+                                             JobObserver* observer) {
   auto prepared = Prepare(job, observer);
   if (!prepared) return unexpected(prepared.error());
   Prepared& p = **prepared;
   if (x < 0 || y < 0 || x >= p.settings.width || y >= p.settings.height) {
-    return unexpected(
-        Fail(JobErrorKind::invalid, "pixel " + std::to_string(x) + "," + std::to_string(y) +
-                                        " is outside the " + std::to_string(p.settings.width) +
-                                        "x" + std::to_string(p.settings.height) + " image"));
+    return unexpected(Fail(ErrorKind::usage, "pixel " + std::to_string(x) + "," +
+                                                 std::to_string(y) + " is outside the " +
+                                                 std::to_string(p.settings.width) + "x" +
+                                                 std::to_string(p.settings.height) + " image"));
   }
   const long k = p.plan.frames.first;
   if (p.model.controller) {
     FrameLoop loop(*p.model.controller, job.timeline);
-    if (loop.skip_to(k) != anim::Status::ok) {
+    if (auto advanced = loop.skip_to(k); !advanced) {
       return unexpected(
-          Fail(JobErrorKind::frame, "frame " + std::to_string(k) + ": advance failed"));
+          Fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + advanced.error().message));
     }
   }
   auto device = render::Device::Create({job.render.isa, ""});
-  if (!device.ok()) return unexpected(Fail(JobErrorKind::input, device.message()));
+  if (!device.ok()) return unexpected(Fail(ErrorKind::input, device.message()));
   auto scene = ModelScene::Create(*device, p.converted);
-  if (!scene.ok()) return unexpected(Fail(JobErrorKind::input, scene.message()));
-  if (render::Status s = p.WorldMatrices(); !s.ok())
-    return unexpected(Fail(JobErrorKind::frame, s.message()));
+  if (!scene.ok()) return unexpected(Fail(ErrorKind::input, scene.message()));
+  if (auto world = p.WorldMatrices(); !world) {
+    return unexpected(Fail(ErrorKind::runtime, world.error().message));
+  }
   if (render::Status s = scene->Pose(p.world_from_local); !s.ok()) {
-    return unexpected(Fail(JobErrorKind::frame, "frame " + std::to_string(k) + ": " + s.message()));
+    return unexpected(Fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + s.message()));
   }
   PixelReport report;
   report.frame = k;
@@ -670,7 +682,7 @@ anim::Expected<PixelReport, JobError> trace_job_pixel(const RenderJob& job, int 
   report.camera = p.CameraAt(job, k);
   auto samples =
       render::TracePixel(scene->scene(), report.camera, p.settings, static_cast<uint32_t>(k), x, y);
-  if (!samples.ok()) return unexpected(Fail(JobErrorKind::frame, samples.message()));
+  if (!samples.ok()) return unexpected(Fail(ErrorKind::runtime, samples.message()));
   report.samples = std::move(samples).value();
   // TracePixel's contract: the pixel is the in-order sum times 1/spp.
   for (const render::SampleTrace& s : report.samples) report.rgba += s.rgba;

@@ -32,8 +32,8 @@
 
 #include <glm/glm.hpp>
 
-#include "anim/expected.h"
 #include "anim/xfile/model.h"
+#include "base/expected.h"
 #include "render/camera.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
@@ -47,7 +47,7 @@ namespace xanim::scenes {
 // folder holds the range). The pattern must end in ".exr".
 class OutputPattern {
  public:
-  static anim::Expected<OutputPattern, std::string> parse(std::string pattern);
+  static xanim::Expected<OutputPattern> parse(std::string pattern);
   std::string exr_path(long frame) const;
   std::string png_path(long frame) const;  // the EXR path with ".png" for ".exr"
   bool has_placeholder() const { return width_ > 0; }
@@ -114,8 +114,8 @@ struct RenderJob {
   // loaded (SEMANTICS 5.2: the last set on track 0).
   std::optional<std::string> set;
   // Runs after loading and the set choice, before anything is played (a scene file's tracks
-  // and events). Returns an error message or nothing.
-  std::function<std::optional<std::string>(anim::xfile::Model&)> configure;
+  // and events). Returns nothing or an error (an input error: the job fails with it).
+  std::function<xanim::Expected<void>(anim::xfile::Model&)> configure;
   FrameLoopSpec timeline;
   // The rendered frames: `frames`, else frames 0 .. round(duration_s · fps) − 1, else one
   // period of the longest set on an enabled track (one frame when nothing is animated).
@@ -127,21 +127,15 @@ struct RenderJob {
   FrameHook* hook = nullptr;  // optional; not owned, must outlive run_render_job
 };
 
-// The first problem with the job's values (ranges, combinations), or nothing. Touches no file.
-std::optional<std::string> validate(const RenderJob& job);
+// Nothing, or the first problem with the job's values (ranges, combinations). Touches no file.
+xanim::Expected<void> validate(const RenderJob& job);
 
-enum class JobErrorKind {
-  invalid,    // the job's values (validate)
-  input,      // the model cannot be loaded or does not fit the job (unknown set, ...)
-  output,     // an output location cannot be created or written
-  frame,      // a frame failed to render or write (the message names it)
-  cancelled,  // the cancel flag was raised; completed frames are kept
-};
-
-struct JobError {
-  JobErrorKind kind = JobErrorKind::input;
-  std::string message;
-};
+// The job's failures carry an ErrorKind (base/expected.h) saying what went wrong:
+//   usage      the job's values (validate), the output pattern, a pixel outside the image
+//   input      the model cannot be loaded or does not fit the job (unknown set, ...)
+//   output     an output location cannot be created or written
+//   runtime    a frame failed to render or write (the message names it)
+//   cancelled  the cancel flag was raised; completed frames are kept
 
 // What the job resolved before rendering.
 struct JobPlan {
@@ -191,9 +185,8 @@ class JobObserver {
 // handler). Output files appear only complete, under their final names (render/image_io.h);
 // hidden temporaries left by a killed earlier run of the same pattern are removed when their
 // process is gone.
-anim::Expected<JobSummary, JobError> run_render_job(const RenderJob& job,
-                                                    JobObserver* observer = nullptr,
-                                                    const std::atomic<bool>* cancel = nullptr);
+xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* observer = nullptr,
+                                           const std::atomic<bool>* cancel = nullptr);
 
 struct PixelReport {
   long frame = 0;
@@ -205,7 +198,7 @@ struct PixelReport {
 
 // Traces pixel (x, y) of the first frame of the job's range (render::TracePixel) and writes no
 // file.
-anim::Expected<PixelReport, JobError> trace_job_pixel(const RenderJob& job, int x, int y,
-                                                      JobObserver* observer = nullptr);
+xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,
+                                             JobObserver* observer = nullptr);
 
 }  // namespace xanim::scenes

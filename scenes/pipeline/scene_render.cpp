@@ -30,8 +30,8 @@ void TimelineHook::after_advance(long frame, double time_s, const anim::xfile::M
   timeline_.frames.push_back(std::move(r));
 }
 
-anim::Expected<std::unique_ptr<SceneRender>, anim::Error> SceneRender::create(
-    SceneSpec spec, const SceneOverrides& overrides) {
+xanim::Expected<std::unique_ptr<SceneRender>> SceneRender::create(SceneSpec spec,
+                                                                  const SceneOverrides& overrides) {
   std::unique_ptr<SceneRender> r(new SceneRender());
   r->spec_ = std::move(spec);
   r->overrides_ = overrides;
@@ -74,12 +74,10 @@ anim::Expected<std::unique_ptr<SceneRender>, anim::Error> SceneRender::create(
 
   // The scene's controller set-up runs on the job's own model; its callback labels live in the
   // shared bindings, which the job (and so the controller) never outlives.
-  job.configure = [spec = &r->spec_, over = &r->overrides_, bindings = r->bindings_](
-                      anim::xfile::Model& model) -> std::optional<std::string> {
+  job.configure = [spec = &r->spec_, over = &r->overrides_,
+                   bindings = r->bindings_](anim::xfile::Model& model) -> xanim::Expected<void> {
     *bindings = SceneBindings{};
-    auto applied = apply_scene(*spec, *over, model, *bindings);
-    if (!applied) return applied.error().message;
-    return std::nullopt;
+    return apply_scene(*spec, *over, model, *bindings);
   };
   return r;
 }

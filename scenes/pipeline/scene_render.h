@@ -6,11 +6,11 @@
 // configure step (apply_scene). Command-line flags may then override any job field.
 #pragma once
 
-#include "anim/expected.h"
-#include "scenes/pipeline/render_job.h"
+#include "base/expected.h"
 #include "scenes/file/scene_file.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
+#include "scenes/pipeline/render_job.h"
 
 #include <memory>
 #include <optional>
@@ -38,8 +38,8 @@ class TimelineHook final : public FrameHook {
 class SceneRender {
  public:
   // The job for `spec`; fails only on values a job cannot take (validate(job) runs at render).
-  static anim::Expected<std::unique_ptr<SceneRender>, anim::Error> create(
-      SceneSpec spec, const SceneOverrides& overrides = {});
+  static xanim::Expected<std::unique_ptr<SceneRender>> create(SceneSpec spec,
+                                                              const SceneOverrides& overrides = {});
 
   RenderJob& job() { return job_; }
   const SceneSpec& spec() const { return spec_; }

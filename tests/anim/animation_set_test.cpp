@@ -25,23 +25,24 @@ class SineSet final : public AnimationSet {
     return periodic_position(Playback::loop, period_s(), x);
   }
   std::size_t animation_count() const override { return 1; }
-  Status animation_index(std::string_view n, std::size_t* index) const override {
-    if (n != "spinner") return Status::not_found;
+  D3dxStatus animation_index(std::string_view n, std::size_t* index) const override {
+    if (n != "spinner") return D3dxStatus::not_found;
     if (index != nullptr) *index = 0;
-    return Status::ok;
+    return D3dxStatus::ok;
   }
-  Status animation_name(std::size_t index, std::string_view* n) const override {
-    if (index != 0 || n == nullptr) return Status::invalid_call;
+  D3dxStatus animation_name(std::size_t index, std::string_view* n) const override {
+    if (index != 0 || n == nullptr) return D3dxStatus::invalid_call;
     *n = "spinner";
-    return Status::ok;
+    return D3dxStatus::ok;
   }
-  Status sample_srt(double p, std::size_t animation, Srt* out) const override {
-    if (animation != 0 || out == nullptr) return Status::invalid_call;
+  D3dxStatus sample_srt(double p, std::size_t animation, Srt* out) const override {
+    if (animation != 0 || out == nullptr) return D3dxStatus::invalid_call;
     *out = Srt{};
     out->translation.x = std::sin(p);
-    return Status::ok;
+    return D3dxStatus::ok;
   }
-  Status next_callback(double x, CallbackSearch flags, double* pos, void** payload) const override {
+  D3dxStatus next_callback(double x, CallbackSearch flags, double* pos,
+                           void** payload) const override {
     // Key at π in every loop: positions π + 2πk.
     const double period = period_s();
     const bool backward = has_flag(flags, CallbackSearch::behind_initial_position);
@@ -53,26 +54,26 @@ class SineSet final : public AnimationSet {
       if (ok) {
         if (pos != nullptr) *pos = p;
         if (payload != nullptr) *payload = nullptr;
-        return Status::ok;
+        return D3dxStatus::ok;
       }
     }
-    return Status::not_found;
+    return D3dxStatus::not_found;
   }
 };
 
 TEST(CustomSet, DrivesTheControllerThroughTheBaseMethods) {
   auto c = *AnimationController::create({1, 1, 1, 1});
   Vec3 t(9.0);
-  ASSERT_EQ(c->register_output("spinner", {nullptr, nullptr, nullptr, &t}), Status::ok);
+  ASSERT_EQ(c->register_output("spinner", {nullptr, nullptr, nullptr, &t}), D3dxStatus::ok);
   auto set = std::make_shared<SineSet>();
-  ASSERT_EQ(c->register_animation_set(set), Status::ok);
-  ASSERT_EQ(c->set_track_animation_set(0, set), Status::ok);
-  ASSERT_EQ(c->set_track_enable(0, true), Status::ok);
+  ASSERT_EQ(c->register_animation_set(set), D3dxStatus::ok);
+  ASSERT_EQ(c->set_track_animation_set(0, set), D3dxStatus::ok);
+  ASSERT_EQ(c->set_track_enable(0, true), D3dxStatus::ok);
   Recorder r;
-  ASSERT_EQ(c->advance_time(M_PI / 2, &r), Status::ok);
+  ASSERT_EQ(c->advance_time(M_PI / 2, &r), D3dxStatus::ok);
   EXPECT_NEAR(t.x, 1.0, 1e-12);
   EXPECT_TRUE(r.events.empty());
-  ASSERT_EQ(c->advance_time(3.0 * M_PI, &r), Status::ok);  // to 3.5π: crosses π and 3π
+  ASSERT_EQ(c->advance_time(3.0 * M_PI, &r), D3dxStatus::ok);  // to 3.5π: crosses π and 3π
   ASSERT_EQ(r.events.size(), 2u);
   EXPECT_NEAR(r.events[0].position_s, M_PI, 1e-12);
   EXPECT_NEAR(r.events[1].position_s, 3.0 * M_PI, 1e-12);
@@ -86,22 +87,22 @@ TEST(DefaultOccurrence, UsesNextCallbackWithTheRightFlags) {
   CallbackOccurrence occ;
   EXPECT_EQ(set.next_callback_occurrence(CallbackCursor::before_all_at(M_PI), Direction::forward,
                                          nullptr),
-            Status::invalid_call);
+            D3dxStatus::invalid_call);
   ASSERT_EQ(
       set.next_callback_occurrence(CallbackCursor::before_all_at(M_PI), Direction::forward, &occ),
-      Status::ok);
+      D3dxStatus::ok);
   EXPECT_EQ(occ.position_s, M_PI);  // inclusive
   ASSERT_EQ(
       set.next_callback_occurrence(CallbackCursor::after_all_at(M_PI), Direction::forward, &occ),
-      Status::ok);
+      D3dxStatus::ok);
   EXPECT_NEAR(occ.position_s, 3.0 * M_PI, 1e-12);  // exclusive
   ASSERT_EQ(
       set.next_callback_occurrence(CallbackCursor::after_all_at(M_PI), Direction::backward, &occ),
-      Status::ok);
+      D3dxStatus::ok);
   EXPECT_EQ(occ.position_s, M_PI);  // inclusive backwards
   ASSERT_EQ(
       set.next_callback_occurrence(CallbackCursor::before_all_at(M_PI), Direction::backward, &occ),
-      Status::ok);
+      D3dxStatus::ok);
   EXPECT_NEAR(occ.position_s, -M_PI, 1e-12);
 }
 

@@ -30,9 +30,9 @@ TEST(Chapter, BallAtEightSeconds) {
                           {6.0, Vec3(40, 0, 0)},
                           {10.0, Vec3(50, 20, 0)},
                           {20.0, Vec3(100, 0, 0)}};
-  ASSERT_EQ(set->register_animation_srt_keys("Ball_Frame", {}, {}, t), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("Ball_Frame", {}, {}, t), D3dxStatus::ok);
   Srt srt;
-  ASSERT_EQ(set->sample_srt(8.0, 0, &srt), Status::ok);
+  ASSERT_EQ(set->sample_srt(8.0, 0, &srt), D3dxStatus::ok);
   EXPECT_TRUE(vec_near(srt.translation, Vec3(45, 10, 0), 1e-12));
 }
 
@@ -48,7 +48,7 @@ TEST(Chapter, TenAndThirtySecondLoopsAtThirtyFive) {
   Rig rig;
   rig.play(0, translation_set("Ten", "box", Vec3(0.0), Vec3(1.0), 10.0));
   rig.play(1, translation_set("Thirty", "box", Vec3(0.0), Vec3(1.0), 30.0));
-  ASSERT_EQ(rig->advance_time(35.0), Status::ok);
+  ASSERT_EQ(rig->advance_time(35.0), D3dxStatus::ok);
   EXPECT_DOUBLE_EQ(rig->track_animation_set(0)->periodic_position_s(rig.position(0)), 5.0);
   EXPECT_DOUBLE_EQ(rig->track_animation_set(1)->periodic_position_s(rig.position(1)), 5.0);
 }
@@ -71,7 +71,7 @@ TEST(Chapter, PeriodFromTheLatestKey) {
   auto set = *KeyframedAnimationSet::create("s", 4800.0, Playback::loop, 1);
   const VectorKey s{50.0, Vec3(1.0)}, t{20.0, Vec3(0.0)};
   const QuaternionKey r{150.0, Quat(1, 0, 0, 0)};
-  ASSERT_EQ(set->register_animation_srt_keys("a", {&s, 1}, {&r, 1}, {&t, 1}), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", {&s, 1}, {&r, 1}, {&t, 1}), D3dxStatus::ok);
   EXPECT_DOUBLE_EQ(set->period_s(), 150.0 / 4800.0);
 }
 
@@ -79,7 +79,7 @@ TEST(Chapter, PeriodFromTheLatestKey) {
 TEST(Chapter, DefaultTicksPerSecond) {
   auto set = *KeyframedAnimationSet::create("s", 4800.0, Playback::loop, 1);
   const VectorKey t[2] = {{0.0, Vec3(0.0)}, {67200.0, Vec3(1.0)}};
-  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, t), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, t), D3dxStatus::ok);
   EXPECT_DOUBLE_EQ(set->period_s(), 14.0);
 }
 
@@ -87,10 +87,10 @@ TEST(Chapter, DefaultTicksPerSecond) {
 TEST(Chapter, ManuallyPopulatedScaleKeys) {
   auto set = *KeyframedAnimationSet::create("Anim1", 100.0, Playback::loop, 1);
   const VectorKey s[2] = {{0.0, Vec3(5.0)}, {2000.0, Vec3(10.0)}};
-  ASSERT_EQ(set->register_animation_srt_keys("MyFrame", s, {}, {}), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("MyFrame", s, {}, {}), D3dxStatus::ok);
   EXPECT_DOUBLE_EQ(set->period_s(), 20.0);
   Srt srt;
-  ASSERT_EQ(set->sample_srt(10.0, 0, &srt), Status::ok);
+  ASSERT_EQ(set->sample_srt(10.0, 0, &srt), D3dxStatus::ok);
   EXPECT_TRUE(vec_near(srt.scale, Vec3(7.5), 1e-12));
 }
 
@@ -98,8 +98,8 @@ TEST(Chapter, ManuallyPopulatedScaleKeys) {
 TEST(Chapter, QuarterSpeed) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 100.0));
-  ASSERT_EQ(rig->set_track_speed(0, 0.25), Status::ok);
-  ASSERT_EQ(rig->advance_time(20.0), Status::ok);
+  ASSERT_EQ(rig->set_track_speed(0, 0.25), D3dxStatus::ok);
+  ASSERT_EQ(rig->advance_time(20.0), D3dxStatus::ok);
   EXPECT_DOUBLE_EQ(rig.position(0), 5.0);
 }
 
@@ -109,7 +109,7 @@ TEST(Chapter, DisabledTrackDoesNotAdvance) {
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 100.0));
   ASSERT_NE(rig->key_track_enable(0, false, 10.0), kNullEvent);
   ASSERT_NE(rig->key_track_enable(0, true, 20.0), kNullEvent);
-  for (int i = 0; i < 25; ++i) ASSERT_EQ(rig->advance_time(1.0), Status::ok);
+  for (int i = 0; i < 25; ++i) ASSERT_EQ(rig->advance_time(1.0), D3dxStatus::ok);
   EXPECT_DOUBLE_EQ(rig->time_s(), 25.0);
   EXPECT_DOUBLE_EQ(rig.position(0), 15.0);
 }
@@ -122,7 +122,9 @@ TEST(Chapter, NonLoopingSetRestartedBySequencer) {
   rig.play(0, set);
   ASSERT_NE(rig->key_track_position(0, 0.0, 20.0), kNullEvent);
   ASSERT_NE(rig->key_track_position(0, 0.0, 100.0), kNullEvent);
-  auto advance_to = [&](double t) { ASSERT_EQ(rig->advance_time(t - rig->time_s()), Status::ok); };
+  auto advance_to = [&](double t) {
+    ASSERT_EQ(rig->advance_time(t - rig->time_s()), D3dxStatus::ok);
+  };
   advance_to(30.0);
   EXPECT_DOUBLE_EQ(rig.position(0), 10.0);
   EXPECT_DOUBLE_EQ(set->periodic_position_s(rig.position(0)), 10.0);
@@ -174,9 +176,9 @@ void run_space_ship_schedule(double dt) {
     const double cycle_start = elapsed;
     while (elapsed - cycle_start < 200.0 - 1e-9) {
       if (rig->time_s() >= 200.0) {
-        ASSERT_EQ(rig->reset_time(), Status::ok);
+        ASSERT_EQ(rig->reset_time(), D3dxStatus::ok);
       }
-      ASSERT_EQ(rig->advance_time(dt), Status::ok);
+      ASSERT_EQ(rig->advance_time(dt), D3dxStatus::ok);
       elapsed += dt;
       const double g = rig->time_s();
       while (next_check < std::size(checks) && std::abs(g - checks[next_check].global) < 1e-9) {
@@ -191,7 +193,7 @@ void run_space_ship_schedule(double dt) {
     // At 200 the track has 140 s of play; ResetTime wraps it to 0, the global time to 0.
     EXPECT_NEAR(rig.position(1), 140.0, 1e-9);
     if (cycle == 0) {
-      ASSERT_EQ(rig->reset_time(), Status::ok);
+      ASSERT_EQ(rig->reset_time(), D3dxStatus::ok);
       EXPECT_EQ(rig->time_s(), 0.0);
       EXPECT_NEAR(rig.position(1), 0.0, 1e-9);
       EXPECT_TRUE(rig.enabled(1));  // re-enabled at 180: "would actually play twice"
@@ -213,7 +215,7 @@ TEST(Chapter, CallbacksTenAndTwelveInOneStep) {
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 20.0, Playback::once,
                               {{10.0, &a}, {12.0, &b}}));
   Recorder r;
-  ASSERT_EQ(rig->advance_time(13.0, &r), Status::ok);
+  ASSERT_EQ(rig->advance_time(13.0, &r), D3dxStatus::ok);
   ASSERT_EQ(r.events.size(), 2u);
   EXPECT_EQ(r.events[0].global_time_s, 10.0);
   EXPECT_EQ(r.events[1].global_time_s, 12.0);
@@ -223,8 +225,8 @@ TEST(Chapter, CallbacksTenAndTwelveInOneStep) {
 TEST(Chapter, ResetTimeAtThirtyFive) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0));
-  ASSERT_EQ(rig->advance_time(35.0), Status::ok);
-  ASSERT_EQ(rig->reset_time(), Status::ok);
+  ASSERT_EQ(rig->advance_time(35.0), D3dxStatus::ok);
+  ASSERT_EQ(rig->reset_time(), D3dxStatus::ok);
   EXPECT_EQ(rig->time_s(), 0.0);
   EXPECT_DOUBLE_EQ(rig.position(0), 5.0);
 }
@@ -237,10 +239,10 @@ TEST(Chapter, MixerExamples) {
     Rig rig;
     rig.play(0, constant_set("R", "box", translated(100)), 1.0);
     rig.play(1, constant_set("L", "box", translated(-100)), 1.0);
-    ASSERT_EQ(rig->advance_time(0.0), Status::ok);
+    ASSERT_EQ(rig->advance_time(0.0), D3dxStatus::ok);
     EXPECT_NEAR(rig.translation.x, 0.0, 1e-12);
-    ASSERT_EQ(rig->set_track_weight(0, 0.4), Status::ok);
-    ASSERT_EQ(rig->advance_time(0.0), Status::ok);
+    ASSERT_EQ(rig->set_track_weight(0, 0.4), D3dxStatus::ok);
+    ASSERT_EQ(rig->advance_time(0.0), D3dxStatus::ok);
     EXPECT_NEAR(rig.translation.x, -42.857142857, 1e-9);
   }
   {
@@ -248,15 +250,15 @@ TEST(Chapter, MixerExamples) {
     rig.play(0, constant_set("H", "box", translated(100)), 1.0, Priority::high);
     rig.play(1, constant_set("L", "box", translated(-100)), 1.0, Priority::low);
     for (auto [blend, expect] : {std::pair{0.25, 50.0}, {0.5, 0.0}, {0.75, -50.0}}) {
-      ASSERT_EQ(rig->set_priority_blend(blend), Status::ok);
-      ASSERT_EQ(rig->advance_time(0.0), Status::ok);
+      ASSERT_EQ(rig->set_priority_blend(blend), D3dxStatus::ok);
+      ASSERT_EQ(rig->advance_time(0.0), D3dxStatus::ok);
       EXPECT_NEAR(rig.translation.x, expect, 1e-12);
     }
   }
   {
     Rig rig;
     rig.play(0, constant_set("A", "box", translated(100)), 0.5);
-    ASSERT_EQ(rig->advance_time(0.0), Status::ok);
+    ASSERT_EQ(rig->advance_time(0.0), D3dxStatus::ok);
     EXPECT_NEAR(rig.translation.x, 100.0, 1e-12);
   }
 }

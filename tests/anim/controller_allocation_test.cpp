@@ -63,12 +63,12 @@ TEST(AdvanceTime, DoesNotAllocateOnceSetUp) {
     ASSERT_NE(rig->key_priority_blend(0.125 * i, 1.75 + i, 0.25, Transition::linear), kNullEvent);
   }
   Counter counter;
-  ASSERT_EQ(rig->advance_time(0.0, &counter), Status::ok);  // first advance: bindings resolved
+  ASSERT_EQ(rig->advance_time(0.0, &counter), D3dxStatus::ok);  // first advance: bindings resolved
   const long before = g_allocations.load();
   for (int i = 0; i < 200; ++i) {
-    ASSERT_EQ(rig->advance_time(i % 10 == 0 ? 3.7 : 0.05, &counter), Status::ok);
+    ASSERT_EQ(rig->advance_time(i % 10 == 0 ? 3.7 : 0.05, &counter), D3dxStatus::ok);
     if (i == 100) {
-      ASSERT_EQ(rig->reset_time(), Status::ok);
+      ASSERT_EQ(rig->reset_time(), D3dxStatus::ok);
     }
   }
   EXPECT_EQ(g_allocations.load() - before, 0);

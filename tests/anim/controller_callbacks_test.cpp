@@ -35,7 +35,7 @@ TEST(Callbacks, OneBigStepFiresEveryKeyInOrder) {
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 20.0, Playback::once,
                               {{12.0, &cue_b}, {10.0, &cue_a}}));
   Recorder r;
-  ASSERT_EQ(rig->advance_time(13.0, &r), Status::ok);
+  ASSERT_EQ(rig->advance_time(13.0, &r), D3dxStatus::ok);
   ASSERT_EQ(r.events.size(), 2u);
   EXPECT_EQ(r.events[0].payload, &cue_a);
   EXPECT_EQ(r.events[1].payload, &cue_b);
@@ -51,12 +51,12 @@ TEST(Callbacks, HalfOpenIntervalsAndKeyAtZero) {
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop,
                               {{0.0, &cue_a}, {5.0, &cue_b}}));
   Recorder r;
-  ASSERT_EQ(rig->advance_time(5.0, &r), Status::ok);
+  ASSERT_EQ(rig->advance_time(5.0, &r), D3dxStatus::ok);
   EXPECT_EQ(positions(r), (std::vector<double>{0.0, 5.0}));
   r.events.clear();
-  ASSERT_EQ(rig->advance_time(0.0, &r), Status::ok);
+  ASSERT_EQ(rig->advance_time(0.0, &r), D3dxStatus::ok);
   EXPECT_TRUE(r.events.empty());
-  ASSERT_EQ(rig->advance_time(5.0, &r), Status::ok);  // the loop wraps at 10: key 0 again
+  ASSERT_EQ(rig->advance_time(5.0, &r), D3dxStatus::ok);  // the loop wraps at 10: key 0 again
   EXPECT_EQ(positions(r), (std::vector<double>{10.0}));
 }
 
@@ -66,7 +66,7 @@ TEST(Callbacks, SeveralLoopsInOneAdvance) {
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 4.0, Playback::loop,
                               {{1.0, &cue_a}, {3.0, &cue_b}}));
   Recorder r;
-  ASSERT_EQ(rig->advance_time(10.0, &r), Status::ok);
+  ASSERT_EQ(rig->advance_time(10.0, &r), D3dxStatus::ok);
   EXPECT_EQ(positions(r), (std::vector<double>{1, 3, 5, 7, 9}));
 }
 
@@ -75,9 +75,9 @@ TEST(Callbacks, GlobalTimesFollowTheSpeed) {
   Rig rig;
   rig.play(
       0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop, {{2.0, &cue_a}}));
-  ASSERT_EQ(rig->set_track_speed(0, 4.0), Status::ok);
+  ASSERT_EQ(rig->set_track_speed(0, 4.0), D3dxStatus::ok);
   Recorder r;
-  ASSERT_EQ(rig->advance_time(3.0, &r), Status::ok);  // positions 2, 12 at times 0.5, 3
+  ASSERT_EQ(rig->advance_time(3.0, &r), D3dxStatus::ok);  // positions 2, 12 at times 0.5, 3
   EXPECT_EQ(positions(r), (std::vector<double>{2.0, 12.0}));
   EXPECT_EQ(times(r), (std::vector<double>{0.5, 3.0}));
 }
@@ -87,13 +87,13 @@ TEST(Callbacks, BackwardsPlayFiresInReverse) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop,
                               {{2.0, &cue_a}, {6.0, &cue_b}}));
-  ASSERT_EQ(rig->set_track_position(0, 6.0), Status::ok);
-  ASSERT_EQ(rig->set_track_speed(0, -1.0), Status::ok);
+  ASSERT_EQ(rig->set_track_position(0, 6.0), D3dxStatus::ok);
+  ASSERT_EQ(rig->set_track_speed(0, -1.0), D3dxStatus::ok);
   Recorder r;
-  ASSERT_EQ(rig->advance_time(5.0, &r), Status::ok);  // 6 (jump: fires) → 1
+  ASSERT_EQ(rig->advance_time(5.0, &r), D3dxStatus::ok);  // 6 (jump: fires) → 1
   EXPECT_EQ(positions(r), (std::vector<double>{6.0, 2.0}));
   r.events.clear();
-  ASSERT_EQ(rig->advance_time(5.0, &r), Status::ok);  // 1 → −4: wraps to the previous loop
+  ASSERT_EQ(rig->advance_time(5.0, &r), D3dxStatus::ok);  // 1 → −4: wraps to the previous loop
   EXPECT_EQ(positions(r), (std::vector<double>{-4.0}));
   EXPECT_EQ(r.events[0].payload, &cue_b);
 }
@@ -107,7 +107,7 @@ TEST(Callbacks, SpeedRampThroughZeroTurnsAround) {
   // at 4.
   ASSERT_NE(rig->key_track_speed(0, -1.0, 0.0, 4.0, Transition::linear), kNullEvent);
   Recorder r;
-  ASSERT_EQ(rig->advance_time(4.0, &r), Status::ok);
+  ASSERT_EQ(rig->advance_time(4.0, &r), D3dxStatus::ok);
   EXPECT_NEAR(rig.position(0), 0.0, 1e-12);
   ASSERT_EQ(r.events.size(), 3u);  // 0.5 up, 1 at the top, 0.5 down; never 1.5
   EXPECT_EQ(r.events[0].payload, &cue_c);
@@ -125,19 +125,19 @@ TEST(Callbacks, JumpsFireTheKeyAtTheNewPosition) {
   rig.play(
       0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop, {{3.0, &cue_a}}));
   Recorder r;
-  ASSERT_EQ(rig->advance_time(4.0, &r), Status::ok);
+  ASSERT_EQ(rig->advance_time(4.0, &r), D3dxStatus::ok);
   ASSERT_EQ(r.events.size(), 1u);
   r.events.clear();
-  ASSERT_EQ(rig->set_track_position(0, 3.0), Status::ok);
-  ASSERT_EQ(rig->advance_time(0.0, &r), Status::ok);
+  ASSERT_EQ(rig->set_track_position(0, 3.0), D3dxStatus::ok);
+  ASSERT_EQ(rig->advance_time(0.0, &r), D3dxStatus::ok);
   ASSERT_EQ(r.events.size(), 1u);
   EXPECT_EQ(r.events[0].global_time_s, 4.0);
   r.events.clear();
-  ASSERT_EQ(rig->advance_time(1.0, &r), Status::ok);
+  ASSERT_EQ(rig->advance_time(1.0, &r), D3dxStatus::ok);
   EXPECT_TRUE(r.events.empty());  // not twice
   // The same by a sequencer event, mid-step.
   ASSERT_NE(rig->key_track_position(0, 3.0, 6.5), kNullEvent);
-  ASSERT_EQ(rig->advance_time(2.0, &r), Status::ok);
+  ASSERT_EQ(rig->advance_time(2.0, &r), D3dxStatus::ok);
   ASSERT_EQ(r.events.size(), 1u);
   EXPECT_EQ(r.events[0].global_time_s, 6.5);
   EXPECT_EQ(r.events[0].position_s, 3.0);
@@ -149,11 +149,11 @@ TEST(Callbacks, ResetTimeIsNotAJump) {
   rig.play(
       0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop, {{5.0, &cue_a}}));
   Recorder r;
-  ASSERT_EQ(rig->advance_time(15.0, &r), Status::ok);
+  ASSERT_EQ(rig->advance_time(15.0, &r), D3dxStatus::ok);
   EXPECT_EQ(positions(r), (std::vector<double>{5.0, 15.0}));
   r.events.clear();
-  ASSERT_EQ(rig->reset_time(), Status::ok);  // position 15 → 5
-  ASSERT_EQ(rig->advance_time(1.0, &r), Status::ok);
+  ASSERT_EQ(rig->reset_time(), D3dxStatus::ok);  // position 15 → 5
+  ASSERT_EQ(rig->advance_time(1.0, &r), D3dxStatus::ok);
   EXPECT_TRUE(r.events.empty());
 }
 
@@ -165,7 +165,7 @@ TEST(Callbacks, TracksAreMergedInTimeOrder) {
   rig.play(1, translation_set("B", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop,
                               {{2.0, &cue_b}, {3.0, &cue_c}}));
   Recorder r;
-  ASSERT_EQ(rig->advance_time(4.0, &r), Status::ok);
+  ASSERT_EQ(rig->advance_time(4.0, &r), D3dxStatus::ok);
   ASSERT_EQ(r.events.size(), 3u);
   EXPECT_EQ(r.events[0].payload, &cue_b);
   EXPECT_EQ(r.events[1].payload, &cue_a);  // t = 3 on track 0 before track 1
@@ -179,7 +179,7 @@ TEST(Callbacks, KeysAtTheSameTimeBothFire) {
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop,
                               {{4.0, &cue_a}, {4.0, &cue_b}}));
   Recorder r;
-  ASSERT_EQ(rig->advance_time(4.0, &r), Status::ok);
+  ASSERT_EQ(rig->advance_time(4.0, &r), D3dxStatus::ok);
   ASSERT_EQ(r.events.size(), 2u);
   EXPECT_EQ(r.events[0].payload, &cue_a);
   EXPECT_EQ(r.events[1].payload, &cue_b);
@@ -191,11 +191,11 @@ struct Reentrant final : CallbackHandler {
   AnimationController* c = nullptr;
   const Vec3* translation = nullptr;
   double seen_x = -1.0;
-  Status nested = Status::ok;
+  D3dxStatus nested = D3dxStatus::ok;
   void handle_callback(const CallbackEvent&) override {
     seen_x = translation->x;
     nested = c->advance_time(1.0);
-    EXPECT_EQ(c->set_track_speed(0, 2.0), Status::ok);
+    EXPECT_EQ(c->set_track_speed(0, 2.0), D3dxStatus::ok);
   }
 };
 
@@ -206,11 +206,11 @@ TEST(Callbacks, DeliveredAfterThePoseAndGuardedAgainstReentry) {
   Reentrant h;
   h.c = rig.controller.get();
   h.translation = &rig.translation;
-  ASSERT_EQ(rig->advance_time(6.0, &h), Status::ok);
+  ASSERT_EQ(rig->advance_time(6.0, &h), D3dxStatus::ok);
   EXPECT_NEAR(h.seen_x, 6.0, 1e-12);  // the pose at the end of the advance
-  EXPECT_EQ(h.nested, Status::invalid_call);
+  EXPECT_EQ(h.nested, D3dxStatus::invalid_call);
   EXPECT_EQ(rig->time_s(), 6.0);
-  ASSERT_EQ(rig->advance_time(1.0), Status::ok);  // the handler's speed change took effect
+  ASSERT_EQ(rig->advance_time(1.0), D3dxStatus::ok);  // the handler's speed change took effect
   EXPECT_DOUBLE_EQ(rig.position(0), 8.0);
 }
 

@@ -21,7 +21,7 @@ inline std::shared_ptr<KeyframedAnimationSet> translation_set(
   auto set = KeyframedAnimationSet::create(name, 1.0, playback, 4, callbacks);
   EXPECT_TRUE(set);
   const VectorKey t[2] = {{0.0, from}, {period_s, to}};
-  EXPECT_EQ((*set)->register_animation_srt_keys(output, {}, {}, t), Status::ok);
+  EXPECT_EQ((*set)->register_animation_srt_keys(output, {}, {}, t), D3dxStatus::ok);
   return *set;
 }
 
@@ -36,7 +36,7 @@ inline std::shared_ptr<KeyframedAnimationSet> constant_set(const std::string& na
   const QuaternionKey r[2] = {{0.0, glm::conjugate(srt.rotation)},
                               {period_s, glm::conjugate(srt.rotation)}};
   const VectorKey t[2] = {{0.0, srt.translation}, {period_s, srt.translation}};
-  EXPECT_EQ((*set)->register_animation_srt_keys(output, s, r, t), Status::ok);
+  EXPECT_EQ((*set)->register_animation_srt_keys(output, s, r, t), D3dxStatus::ok);
   return *set;
 }
 
@@ -59,7 +59,7 @@ struct Rig {
     EXPECT_TRUE(c);
     controller = std::move(*c);
     EXPECT_EQ(controller->register_output("box", {&matrix, &scale, &rotation, &translation}),
-              Status::ok);
+              D3dxStatus::ok);
   }
   AnimationController& operator*() { return *controller; }
   AnimationController* operator->() { return controller.get(); }
@@ -68,22 +68,22 @@ struct Rig {
   void play(std::size_t track, const std::shared_ptr<AnimationSet>& set, double weight = 1.0,
             Priority priority = Priority::low) {
     if (controller->animation_set_by_name(set->name()) != set) {
-      EXPECT_EQ(controller->register_animation_set(set), Status::ok);
+      EXPECT_EQ(controller->register_animation_set(set), D3dxStatus::ok);
     }
-    EXPECT_EQ(controller->set_track_animation_set(track, set), Status::ok);
-    EXPECT_EQ(controller->set_track_enable(track, true), Status::ok);
-    EXPECT_EQ(controller->set_track_weight(track, weight), Status::ok);
-    EXPECT_EQ(controller->set_track_priority(track, priority), Status::ok);
+    EXPECT_EQ(controller->set_track_animation_set(track, set), D3dxStatus::ok);
+    EXPECT_EQ(controller->set_track_enable(track, true), D3dxStatus::ok);
+    EXPECT_EQ(controller->set_track_weight(track, weight), D3dxStatus::ok);
+    EXPECT_EQ(controller->set_track_priority(track, priority), D3dxStatus::ok);
   }
 
   double position(std::size_t track) {
     TrackDesc d;
-    EXPECT_EQ(controller->get_track_desc(track, &d), Status::ok);
+    EXPECT_EQ(controller->get_track_desc(track, &d), D3dxStatus::ok);
     return d.position_s;
   }
   bool enabled(std::size_t track) {
     TrackDesc d;
-    EXPECT_EQ(controller->get_track_desc(track, &d), Status::ok);
+    EXPECT_EQ(controller->get_track_desc(track, &d), D3dxStatus::ok);
     return d.enable;
   }
 };

@@ -71,7 +71,7 @@ Scenario make_scenario(std::mt19937& rng) {
         rk.push_back({t, glm::normalize(Quat(uni(-1, 1), uni(-1, 1), uni(-1, 1), uni(-1, 1)))});
       }
       EXPECT_EQ(set->register_animation_srt_keys("out" + std::to_string(o), sk, rk, tk),
-                Status::ok);
+                D3dxStatus::ok);
     }
     sc.sets.push_back(set);
   }
@@ -124,7 +124,7 @@ struct Run {
 
   // An output no enabled track animates keeps whatever it held (SEMANTICS 3.4), which depends on
   // history; a NaN sentinel before every advance makes the comparison about the last pose only.
-  Status advance(double dt) {
+  D3dxStatus advance(double dt) {
     for (Srt& s : outputs) s.translation.x = std::numeric_limits<double>::quiet_NaN();
     return controller->advance_time(dt, &callbacks);
   }
@@ -138,14 +138,14 @@ std::unique_ptr<Run> start(const Scenario& sc) {
     Srt& s = run->outputs[o];
     EXPECT_EQ(c.register_output("out" + std::to_string(o),
                                 {nullptr, &s.scale, &s.rotation, &s.translation}),
-              Status::ok);
+              D3dxStatus::ok);
   }
-  for (const auto& set : sc.sets) EXPECT_EQ(c.register_animation_set(set), Status::ok);
+  for (const auto& set : sc.sets) EXPECT_EQ(c.register_animation_set(set), D3dxStatus::ok);
   for (std::size_t t = 0; t < kTracks; ++t) {
-    EXPECT_EQ(c.set_track_animation_set(t, sc.sets[sc.tracks[t].set]), Status::ok);
-    EXPECT_EQ(c.set_track_desc(t, sc.tracks[t].desc), Status::ok);
+    EXPECT_EQ(c.set_track_animation_set(t, sc.sets[sc.tracks[t].set]), D3dxStatus::ok);
+    EXPECT_EQ(c.set_track_desc(t, sc.tracks[t].desc), D3dxStatus::ok);
   }
-  EXPECT_EQ(c.set_priority_blend(sc.blend), Status::ok);
+  EXPECT_EQ(c.set_priority_blend(sc.blend), D3dxStatus::ok);
   for (const auto& e : sc.events) {
     EventHandle h = kNullEvent;
     switch (e.type) {
@@ -182,8 +182,8 @@ void expect_same(const Run& a, const Run& b, const char* label) {
   EXPECT_TRUE(close(ca.priority_blend(), cb.priority_blend()));
   for (std::size_t t = 0; t < kTracks; ++t) {
     TrackDesc da, db;
-    ASSERT_EQ(ca.get_track_desc(t, &da), Status::ok);
-    ASSERT_EQ(cb.get_track_desc(t, &db), Status::ok);
+    ASSERT_EQ(ca.get_track_desc(t, &da), D3dxStatus::ok);
+    ASSERT_EQ(cb.get_track_desc(t, &db), D3dxStatus::ok);
     EXPECT_TRUE(close(da.position_s, db.position_s)) << da.position_s << " vs " << db.position_s;
     EXPECT_TRUE(close(da.weight, db.weight)) << t;
     EXPECT_TRUE(close(da.speed, db.speed)) << t;
@@ -219,25 +219,25 @@ TEST(StepIndependence, OneStepFixedStepsAndRandomStepsAgree) {
     const Scenario sc = make_scenario(rng);
 
     auto one = start(sc);
-    ASSERT_EQ(one->advance(kDuration), Status::ok);
+    ASSERT_EQ(one->advance(kDuration), D3dxStatus::ok);
 
     auto fixed = start(sc);
     const int steps = 5000;
     for (int i = 0; i < steps; ++i) {
       // Land exactly on kDuration at the end, as a frame loop computing t_k − t_{k−1} does.
       const double t0 = kDuration * i / steps, t1 = kDuration * (i + 1) / steps;
-      ASSERT_EQ(fixed->advance(t1 - t0), Status::ok);
+      ASSERT_EQ(fixed->advance(t1 - t0), D3dxStatus::ok);
     }
     // Summed steps drift from kDuration by rounding; close the gap so every run ends at the same
     // global time.
     const double gap = kDuration - fixed->controller->time_s();
-    ASSERT_EQ(fixed->advance(std::max(gap, 0.0)), Status::ok);
+    ASSERT_EQ(fixed->advance(std::max(gap, 0.0)), D3dxStatus::ok);
 
     auto random = start(sc);
     std::uniform_real_distribution<double> step(0.0, 1.5);
     while (random->controller->time_s() < kDuration) {
       const double dt = std::min(step(rng), kDuration - random->controller->time_s());
-      ASSERT_EQ(random->advance(std::max(dt, 0.0)), Status::ok);
+      ASSERT_EQ(random->advance(std::max(dt, 0.0)), D3dxStatus::ok);
       if (dt <= 0.0) break;
     }
 

@@ -16,6 +16,7 @@ namespace {
 
 using testing::axis_angle;
 using testing::constant_set;
+using testing::fails_with_invalid_call;
 using testing::Rig;
 using testing::rotation_near;
 using testing::translated;
@@ -32,10 +33,10 @@ constexpr double kPi = std::numbers::pi;
 
 // SEMANTICS 5.1: zero maxima are invalid.
 TEST(Create, RejectsZeroMaxima) {
-  EXPECT_EQ(AnimationController::create({0, 1, 1, 1}).error(), Status::invalid_call);
-  EXPECT_EQ(AnimationController::create({1, 0, 1, 1}).error(), Status::invalid_call);
-  EXPECT_EQ(AnimationController::create({1, 1, 0, 1}).error(), Status::invalid_call);
-  EXPECT_EQ(AnimationController::create({1, 1, 1, 0}).error(), Status::invalid_call);
+  EXPECT_TRUE(fails_with_invalid_call(AnimationController::create({0, 1, 1, 1})));
+  EXPECT_TRUE(fails_with_invalid_call(AnimationController::create({1, 0, 1, 1})));
+  EXPECT_TRUE(fails_with_invalid_call(AnimationController::create({1, 1, 0, 1})));
+  EXPECT_TRUE(fails_with_invalid_call(AnimationController::create({1, 1, 1, 0})));
   auto c = AnimationController::create({100, 101, 102, 103});
   ASSERT_TRUE(c);
   EXPECT_EQ((*c)->maxima().outputs, 100u);
@@ -47,14 +48,14 @@ TEST(Create, RejectsZeroMaxima) {
 TEST(Outputs, RejectBadRegistrations) {
   auto c = *AnimationController::create({2, 1, 1, 1});
   Mat4 m(1.0);
-  EXPECT_EQ(c->register_output("", {&m}), Status::invalid_call);
-  EXPECT_EQ(c->register_output("a", {}), Status::invalid_call);  // nothing to write
-  EXPECT_EQ(c->register_output("a", {&m}), Status::ok);
-  EXPECT_EQ(c->register_output("a", {&m}), Status::invalid_call);  // duplicate
-  EXPECT_EQ(c->register_output("b", {&m}), Status::ok);
-  EXPECT_EQ(c->register_output("c", {&m}), Status::invalid_call);  // full
-  EXPECT_EQ(c->unregister_output("zz"), Status::not_found);
-  EXPECT_EQ(c->unregister_output("a"), Status::ok);
+  EXPECT_EQ(c->register_output("", {&m}), D3dxStatus::invalid_call);
+  EXPECT_EQ(c->register_output("a", {}), D3dxStatus::invalid_call);  // nothing to write
+  EXPECT_EQ(c->register_output("a", {&m}), D3dxStatus::ok);
+  EXPECT_EQ(c->register_output("a", {&m}), D3dxStatus::invalid_call);  // duplicate
+  EXPECT_EQ(c->register_output("b", {&m}), D3dxStatus::ok);
+  EXPECT_EQ(c->register_output("c", {&m}), D3dxStatus::invalid_call);  // full
+  EXPECT_EQ(c->unregister_output("zz"), D3dxStatus::not_found);
+  EXPECT_EQ(c->unregister_output("a"), D3dxStatus::ok);
   EXPECT_EQ(c->output_count(), 1u);
   EXPECT_EQ(c->output_name(0), "b");
   EXPECT_EQ(c->output_name(5), "");
@@ -65,18 +66,18 @@ TEST(Sets, RejectBadRegistrations) {
   auto a = translation_set("A", "box", Vec3(0.0), Vec3(1.0), 1.0);
   auto b = translation_set("B", "box", Vec3(0.0), Vec3(1.0), 1.0);
   auto d = translation_set("D", "box", Vec3(0.0), Vec3(1.0), 1.0);
-  EXPECT_EQ(c->register_animation_set(nullptr), Status::invalid_call);
-  EXPECT_EQ(c->register_animation_set(a), Status::ok);
-  EXPECT_EQ(c->register_animation_set(a), Status::invalid_call);  // already registered
-  EXPECT_EQ(c->register_animation_set(b), Status::ok);
-  EXPECT_EQ(c->register_animation_set(d), Status::invalid_call);  // full
-  EXPECT_EQ(c->unregister_animation_set(d.get()), Status::not_found);
-  EXPECT_EQ(c->set_track_animation_set(0, d), Status::invalid_call);  // not registered
-  EXPECT_EQ(c->set_track_animation_set(0, 5), Status::invalid_call);
+  EXPECT_EQ(c->register_animation_set(nullptr), D3dxStatus::invalid_call);
+  EXPECT_EQ(c->register_animation_set(a), D3dxStatus::ok);
+  EXPECT_EQ(c->register_animation_set(a), D3dxStatus::invalid_call);  // already registered
+  EXPECT_EQ(c->register_animation_set(b), D3dxStatus::ok);
+  EXPECT_EQ(c->register_animation_set(d), D3dxStatus::invalid_call);  // full
+  EXPECT_EQ(c->unregister_animation_set(d.get()), D3dxStatus::not_found);
+  EXPECT_EQ(c->set_track_animation_set(0, d), D3dxStatus::invalid_call);  // not registered
+  EXPECT_EQ(c->set_track_animation_set(0, 5), D3dxStatus::invalid_call);
   std::shared_ptr<AnimationSet> out;
-  EXPECT_EQ(c->get_animation_set(2, &out), Status::invalid_call);
-  EXPECT_EQ(c->get_animation_set(0, nullptr), Status::invalid_call);
-  EXPECT_EQ(c->get_animation_set_by_name("nope", &out), Status::not_found);
+  EXPECT_EQ(c->get_animation_set(2, &out), D3dxStatus::invalid_call);
+  EXPECT_EQ(c->get_animation_set(0, nullptr), D3dxStatus::invalid_call);
+  EXPECT_EQ(c->get_animation_set_by_name("nope", &out), D3dxStatus::not_found);
   EXPECT_EQ(c->animation_set(9), nullptr);
   EXPECT_EQ(c->animation_set_by_name("nope"), nullptr);
 }
@@ -87,35 +88,35 @@ TEST(Sets, UnregisterShiftsIndicesAndEmptiesTracks) {
   auto a = translation_set("A", "box", Vec3(0.0), Vec3(1.0), 1.0);
   auto b = translation_set("B", "box", Vec3(0.0), Vec3(1.0), 1.0);
   auto d = translation_set("D", "box", Vec3(0.0), Vec3(1.0), 1.0);
-  for (auto& s : {a, b, d}) ASSERT_EQ(c->register_animation_set(s), Status::ok);
-  ASSERT_EQ(c->set_track_animation_set(1, b), Status::ok);
+  for (auto& s : {a, b, d}) ASSERT_EQ(c->register_animation_set(s), D3dxStatus::ok);
+  ASSERT_EQ(c->set_track_animation_set(1, b), D3dxStatus::ok);
   EXPECT_EQ(c->animation_set(1), b);
-  ASSERT_EQ(c->unregister_animation_set(b.get()), Status::ok);
+  ASSERT_EQ(c->unregister_animation_set(b.get()), D3dxStatus::ok);
   EXPECT_EQ(c->animation_set(1), d);
   EXPECT_EQ(c->animation_set_count(), 2u);
   EXPECT_EQ(c->track_animation_set(1), nullptr);
   std::shared_ptr<AnimationSet> out;
-  EXPECT_EQ(c->get_animation_set_by_name("D", &out), Status::ok);
+  EXPECT_EQ(c->get_animation_set_by_name("D", &out), D3dxStatus::ok);
   EXPECT_EQ(out, d);
 }
 
 TEST(Tracks, RejectBadIndicesAndValues) {
   auto c = *AnimationController::create({1, 1, 2, 1});
-  EXPECT_EQ(c->set_track_enable(2, true), Status::invalid_call);
-  EXPECT_EQ(c->set_track_weight(2, 1.0), Status::invalid_call);
-  EXPECT_EQ(c->set_track_weight(0, kNaN), Status::invalid_call);
-  EXPECT_EQ(c->set_track_speed(0, kInf), Status::invalid_call);
-  EXPECT_EQ(c->set_track_position(0, kNaN), Status::invalid_call);
-  EXPECT_EQ(c->set_track_priority(0, static_cast<Priority>(5)), Status::invalid_call);
-  EXPECT_EQ(c->set_track_animation_set(2, nullptr), Status::invalid_call);
+  EXPECT_EQ(c->set_track_enable(2, true), D3dxStatus::invalid_call);
+  EXPECT_EQ(c->set_track_weight(2, 1.0), D3dxStatus::invalid_call);
+  EXPECT_EQ(c->set_track_weight(0, kNaN), D3dxStatus::invalid_call);
+  EXPECT_EQ(c->set_track_speed(0, kInf), D3dxStatus::invalid_call);
+  EXPECT_EQ(c->set_track_position(0, kNaN), D3dxStatus::invalid_call);
+  EXPECT_EQ(c->set_track_priority(0, static_cast<Priority>(5)), D3dxStatus::invalid_call);
+  EXPECT_EQ(c->set_track_animation_set(2, nullptr), D3dxStatus::invalid_call);
   TrackDesc d;
-  EXPECT_EQ(c->get_track_desc(2, &d), Status::invalid_call);
-  EXPECT_EQ(c->get_track_desc(0, nullptr), Status::invalid_call);
+  EXPECT_EQ(c->get_track_desc(2, &d), D3dxStatus::invalid_call);
+  EXPECT_EQ(c->get_track_desc(0, nullptr), D3dxStatus::invalid_call);
   d.speed = kNaN;
-  EXPECT_EQ(c->set_track_desc(0, d), Status::invalid_call);
-  EXPECT_EQ(c->set_priority_blend(1.5), Status::invalid_call);
-  EXPECT_EQ(c->set_priority_blend(-0.1), Status::invalid_call);
-  EXPECT_EQ(c->set_priority_blend(kNaN), Status::invalid_call);
+  EXPECT_EQ(c->set_track_desc(0, d), D3dxStatus::invalid_call);
+  EXPECT_EQ(c->set_priority_blend(1.5), D3dxStatus::invalid_call);
+  EXPECT_EQ(c->set_priority_blend(-0.1), D3dxStatus::invalid_call);
+  EXPECT_EQ(c->set_priority_blend(kNaN), D3dxStatus::invalid_call);
   EXPECT_EQ(c->track_animation_set(7), nullptr);
 }
 
@@ -124,7 +125,7 @@ TEST(Tracks, Defaults) {
   auto c = *AnimationController::create({1, 1, 3, 1});
   for (std::size_t t = 0; t < 3; ++t) {
     TrackDesc d;
-    ASSERT_EQ(c->get_track_desc(t, &d), Status::ok);
+    ASSERT_EQ(c->get_track_desc(t, &d), D3dxStatus::ok);
     EXPECT_FALSE(d.enable);
     EXPECT_EQ(d.weight, 1.0);
     EXPECT_EQ(d.speed, 1.0);
@@ -139,9 +140,9 @@ TEST(Tracks, Defaults) {
 TEST(Tracks, DescRoundTrips) {
   auto c = *AnimationController::create({1, 1, 1, 1});
   const TrackDesc in{Priority::high, 0.25, -2.0, 12.0, true};
-  ASSERT_EQ(c->set_track_desc(0, in), Status::ok);
+  ASSERT_EQ(c->set_track_desc(0, in), D3dxStatus::ok);
   TrackDesc out;
-  ASSERT_EQ(c->get_track_desc(0, &out), Status::ok);
+  ASSERT_EQ(c->get_track_desc(0, &out), D3dxStatus::ok);
   EXPECT_EQ(out.priority, Priority::high);
   EXPECT_EQ(out.weight, 0.25);
   EXPECT_EQ(out.speed, -2.0);
@@ -153,9 +154,9 @@ TEST(Tracks, DescRoundTrips) {
 TEST(AdvanceTime, RejectsBadSteps) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 10.0));
-  ASSERT_EQ(rig->advance_time(2.0), Status::ok);
+  ASSERT_EQ(rig->advance_time(2.0), D3dxStatus::ok);
   for (double dt : {-1.0, -1e-300, kNaN, kInf, -kInf}) {
-    EXPECT_EQ(rig->advance_time(dt), Status::invalid_call) << dt;
+    EXPECT_EQ(rig->advance_time(dt), D3dxStatus::invalid_call) << dt;
   }
   EXPECT_EQ(rig->time_s(), 2.0);
   EXPECT_EQ(rig.position(0), 2.0);
@@ -169,7 +170,7 @@ TEST(AdvanceTime, RejectsBadSteps) {
 TEST(Mixer, SingleTrackIsFullStrengthWhateverItsWeight) {
   Rig rig;
   rig.play(0, constant_set("A", "box", translated(100)), 0.5);
-  ASSERT_EQ(rig->advance_time(0.1), Status::ok);
+  ASSERT_EQ(rig->advance_time(0.1), D3dxStatus::ok);
   EXPECT_TRUE(vec_near(rig.translation, Vec3(100, 0, 0), 1e-12));
 }
 
@@ -179,10 +180,10 @@ TEST(Mixer, SameGroupIsANormalisedWeightedAverage) {
   Rig rig;
   rig.play(0, constant_set("R", "box", translated(100)), 1.0);
   rig.play(1, constant_set("L", "box", translated(-100)), 1.0);
-  ASSERT_EQ(rig->advance_time(0.1), Status::ok);
+  ASSERT_EQ(rig->advance_time(0.1), D3dxStatus::ok);
   EXPECT_TRUE(vec_near(rig.translation, Vec3(0, 0, 0), 1e-12));
-  ASSERT_EQ(rig->set_track_weight(0, 0.4), Status::ok);
-  ASSERT_EQ(rig->advance_time(0.1), Status::ok);
+  ASSERT_EQ(rig->set_track_weight(0, 0.4), D3dxStatus::ok);
+  ASSERT_EQ(rig->advance_time(0.1), D3dxStatus::ok);
   EXPECT_NEAR(rig.translation.x, (100 * 0.4 - 100 * 1.0) / 1.4, 1e-12);
   EXPECT_NEAR(rig.translation.x, -42.857142857142857, 1e-12);
 }
@@ -193,7 +194,7 @@ TEST(Mixer, ThreeContributionsAverageInTrackOrder) {
   rig.play(0, constant_set("A", "box", translated(0)), 1.0);
   rig.play(1, constant_set("B", "box", translated(10)), 2.0);
   rig.play(2, constant_set("C", "box", translated(40)), 1.0);
-  ASSERT_EQ(rig->advance_time(0.1), Status::ok);
+  ASSERT_EQ(rig->advance_time(0.1), D3dxStatus::ok);
   EXPECT_NEAR(rig.translation.x, (0 * 1 + 10 * 2 + 40 * 1) / 4.0, 1e-12);
 }
 
@@ -205,8 +206,8 @@ TEST(Mixer, PriorityBlendIsTheShareOfTheLowGroup) {
   const double blends[] = {0.25, 0.5, 0.75};
   const double expect[] = {50.0, 0.0, -50.0};
   for (int i = 0; i < 3; ++i) {
-    ASSERT_EQ(rig->set_priority_blend(blends[i]), Status::ok);
-    ASSERT_EQ(rig->advance_time(0.1), Status::ok);
+    ASSERT_EQ(rig->set_priority_blend(blends[i]), D3dxStatus::ok);
+    ASSERT_EQ(rig->advance_time(0.1), D3dxStatus::ok);
     EXPECT_NEAR(rig.translation.x, expect[i], 1e-12) << blends[i];
   }
 }
@@ -215,8 +216,8 @@ TEST(Mixer, PriorityBlendIsTheShareOfTheLowGroup) {
 TEST(Mixer, LoneGroupIgnoresTheBlend) {
   Rig rig;
   rig.play(0, constant_set("H", "box", translated(100)), 1.0, Priority::high);
-  ASSERT_EQ(rig->set_priority_blend(1.0), Status::ok);
-  ASSERT_EQ(rig->advance_time(0.1), Status::ok);
+  ASSERT_EQ(rig->set_priority_blend(1.0), D3dxStatus::ok);
+  ASSERT_EQ(rig->advance_time(0.1), D3dxStatus::ok);
   EXPECT_NEAR(rig.translation.x, 100.0, 1e-12);
 }
 
@@ -227,8 +228,8 @@ TEST(Mixer, NonPositiveWeightsAndDisabledTracksDropOut) {
   rig.play(1, constant_set("B", "box", translated(-100)), 0.0);
   rig.play(2, constant_set("C", "box", translated(50)), -1.0);
   rig.play(3, constant_set("D", "box", translated(7)), 1.0);
-  ASSERT_EQ(rig->set_track_enable(3, false), Status::ok);
-  ASSERT_EQ(rig->advance_time(0.1), Status::ok);
+  ASSERT_EQ(rig->set_track_enable(3, false), D3dxStatus::ok);
+  ASSERT_EQ(rig->advance_time(0.1), D3dxStatus::ok);
   EXPECT_NEAR(rig.translation.x, 100.0, 1e-12);
 }
 
@@ -237,7 +238,7 @@ TEST(Mixer, OutputWithoutContributionIsUntouched) {
   Rig rig;
   rig.play(0, constant_set("A", "elsewhere", translated(100)), 1.0);
   rig.matrix[3][0] = 42.0;
-  ASSERT_EQ(rig->advance_time(0.1), Status::ok);
+  ASSERT_EQ(rig->advance_time(0.1), D3dxStatus::ok);
   EXPECT_EQ(rig.matrix[3][0], 42.0);
 }
 
@@ -248,7 +249,7 @@ TEST(Mixer, RotationsBlendOnTheArc) {
   turned.rotation = axis_angle(Vec3(0, 1, 0), kPi / 2);
   rig.play(0, constant_set("Id", "box", Srt{}), 0.75);
   rig.play(1, constant_set("Turn", "box", turned), 0.25);
-  ASSERT_EQ(rig->advance_time(0.1), Status::ok);
+  ASSERT_EQ(rig->advance_time(0.1), D3dxStatus::ok);
   EXPECT_TRUE(rotation_near(rig.rotation, axis_angle(Vec3(0, 1, 0), kPi / 8), 1e-12));
   Srt expect;
   expect.rotation = rig.rotation;
@@ -260,18 +261,18 @@ TEST(Mixer, RewritesOutputsAbsolutelyAndPartially) {
   auto c = *AnimationController::create({2, 1, 1, 1});
   Quat rotation_only(0, 0, 0, 0);
   Mat4 matrix(1.0);
-  ASSERT_EQ(c->register_output("box", {&matrix}), Status::ok);
-  ASSERT_EQ(c->register_output("lid", {nullptr, nullptr, &rotation_only, nullptr}), Status::ok);
+  ASSERT_EQ(c->register_output("box", {&matrix}), D3dxStatus::ok);
+  ASSERT_EQ(c->register_output("lid", {nullptr, nullptr, &rotation_only, nullptr}), D3dxStatus::ok);
   auto set = *KeyframedAnimationSet::create("S", 1.0, Playback::loop, 2);
   const VectorKey t[2] = {{0.0, Vec3(0.0)}, {10.0, Vec3(10, 0, 0)}};
   const QuaternionKey r{0.0, glm::conjugate(axis_angle(Vec3(1, 0, 0), 0.3))};
-  ASSERT_EQ(set->register_animation_srt_keys("box", {}, {}, t), Status::ok);
-  ASSERT_EQ(set->register_animation_srt_keys("lid", {}, {&r, 1}, {}), Status::ok);
-  ASSERT_EQ(c->register_animation_set(set), Status::ok);
-  ASSERT_EQ(c->set_track_animation_set(0, set), Status::ok);
-  ASSERT_EQ(c->set_track_enable(0, true), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("box", {}, {}, t), D3dxStatus::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("lid", {}, {&r, 1}, {}), D3dxStatus::ok);
+  ASSERT_EQ(c->register_animation_set(set), D3dxStatus::ok);
+  ASSERT_EQ(c->set_track_animation_set(0, set), D3dxStatus::ok);
+  ASSERT_EQ(c->set_track_enable(0, true), D3dxStatus::ok);
   for (int i = 1; i <= 3; ++i) {
-    ASSERT_EQ(c->advance_time(1.0), Status::ok);
+    ASSERT_EQ(c->advance_time(1.0), D3dxStatus::ok);
     EXPECT_NEAR(matrix[3][0], double(i), 1e-12);
   }
   EXPECT_TRUE(rotation_near(rotation_only, axis_angle(Vec3(1, 0, 0), 0.3), 1e-12));
@@ -281,21 +282,21 @@ TEST(Mixer, RewritesOutputsAbsolutelyAndPartially) {
 TEST(Mixer, FollowsAnimationsUnregisteredFromARegisteredSet) {
   auto c = *AnimationController::create({2, 1, 1, 1});
   Vec3 a(0.0), b(0.0);
-  ASSERT_EQ(c->register_output("a", {nullptr, nullptr, nullptr, &a}), Status::ok);
-  ASSERT_EQ(c->register_output("b", {nullptr, nullptr, nullptr, &b}), Status::ok);
+  ASSERT_EQ(c->register_output("a", {nullptr, nullptr, nullptr, &a}), D3dxStatus::ok);
+  ASSERT_EQ(c->register_output("b", {nullptr, nullptr, nullptr, &b}), D3dxStatus::ok);
   auto set = *KeyframedAnimationSet::create("S", 1.0, Playback::loop, 2);
   const VectorKey ta{0.0, Vec3(1, 0, 0)}, tb{0.0, Vec3(2, 0, 0)};
-  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, {&ta, 1}), Status::ok);
-  ASSERT_EQ(set->register_animation_srt_keys("b", {}, {}, {&tb, 1}), Status::ok);
-  ASSERT_EQ(c->register_animation_set(set), Status::ok);
-  ASSERT_EQ(c->set_track_animation_set(0, set), Status::ok);
-  ASSERT_EQ(c->set_track_enable(0, true), Status::ok);
-  ASSERT_EQ(c->advance_time(0.0), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, {&ta, 1}), D3dxStatus::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("b", {}, {}, {&tb, 1}), D3dxStatus::ok);
+  ASSERT_EQ(c->register_animation_set(set), D3dxStatus::ok);
+  ASSERT_EQ(c->set_track_animation_set(0, set), D3dxStatus::ok);
+  ASSERT_EQ(c->set_track_enable(0, true), D3dxStatus::ok);
+  ASSERT_EQ(c->advance_time(0.0), D3dxStatus::ok);
   EXPECT_EQ(a.x, 1.0);
   EXPECT_EQ(b.x, 2.0);
-  ASSERT_EQ(set->unregister_animation(0), Status::ok);  // "b" is now index 0
+  ASSERT_EQ(set->unregister_animation(0), D3dxStatus::ok);  // "b" is now index 0
   a = b = Vec3(0.0);
-  ASSERT_EQ(c->advance_time(0.0), Status::ok);
+  ASSERT_EQ(c->advance_time(0.0), D3dxStatus::ok);
   EXPECT_EQ(a.x, 0.0);
   EXPECT_EQ(b.x, 2.0);
 }
@@ -308,9 +309,9 @@ TEST(Clone, RejectsMaximaBelowUse) {
   rig.play(2, set);
   ASSERT_NE(rig->key_track_enable(0, false, 5.0), kNullEvent);
   ASSERT_NE(rig->key_track_enable(0, true, 6.0), kNullEvent);
-  EXPECT_EQ(rig->clone({0, 2, 3, 4}).error(), Status::invalid_call);
-  EXPECT_EQ(rig->clone({2, 2, 2, 4}).error(), Status::invalid_call);  // track 2 holds a set
-  EXPECT_EQ(rig->clone({2, 2, 3, 1}).error(), Status::invalid_call);  // 2 events registered
+  EXPECT_TRUE(fails_with_invalid_call(rig->clone({0, 2, 3, 4})));
+  EXPECT_TRUE(fails_with_invalid_call(rig->clone({2, 2, 2, 4})));     // track 2 holds a set
+  EXPECT_TRUE(fails_with_invalid_call(rig->clone({2, 2, 3, 1})));     // 2 events registered
   auto ok = rig->clone({1, 1, 3, 2});                                 // exactly what is in use
   EXPECT_TRUE(ok);
 }
@@ -319,8 +320,8 @@ TEST(Clone, CopiesStateAndSharesSets) {
   Rig rig({4, 4, 2, 8});
   auto set = translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 10.0);
   rig.play(1, set, 0.5, Priority::high);
-  ASSERT_EQ(rig->set_priority_blend(0.3), Status::ok);
-  ASSERT_EQ(rig->advance_time(3.0), Status::ok);
+  ASSERT_EQ(rig->set_priority_blend(0.3), D3dxStatus::ok);
+  ASSERT_EQ(rig->advance_time(3.0), D3dxStatus::ok);
   const EventHandle h = rig->key_track_speed(1, 2.0, 4.0, 0.0, Transition::linear);
   ASSERT_NE(h, kNullEvent);
 
@@ -332,20 +333,20 @@ TEST(Clone, CopiesStateAndSharesSets) {
   EXPECT_EQ(c.priority_blend(), 0.3);
   EXPECT_EQ(c.track_animation_set(1), set);  // the same object
   TrackDesc d;
-  ASSERT_EQ(c.get_track_desc(1, &d), Status::ok);
+  ASSERT_EQ(c.get_track_desc(1, &d), D3dxStatus::ok);
   EXPECT_EQ(d.position_s, 3.0);
   EXPECT_EQ(d.weight, 0.5);
   EXPECT_EQ(d.priority, Priority::high);
-  EXPECT_EQ(c.validate_event(h), Status::ok);  // same handle
+  EXPECT_EQ(c.validate_event(h), D3dxStatus::ok);  // same handle
   EXPECT_EQ(c.output_count(), 1u);
 
   // Both controllers advance independently; an edit of the shared set shows in both.
-  ASSERT_EQ(c.advance_time(2.0), Status::ok);  // speed 2 from 4 s: 3 + 1 + 2 = 6
-  ASSERT_EQ(c.get_track_desc(1, &d), Status::ok);
+  ASSERT_EQ(c.advance_time(2.0), D3dxStatus::ok);  // speed 2 from 4 s: 3 + 1 + 2 = 6
+  ASSERT_EQ(c.get_track_desc(1, &d), D3dxStatus::ok);
   EXPECT_DOUBLE_EQ(d.position_s, 6.0);
   EXPECT_EQ(rig.position(1), 3.0);
-  ASSERT_EQ(set->set_translation_key(0, 1, {10.0, Vec3(20, 0, 0)}), Status::ok);
-  ASSERT_EQ(rig->advance_time(0.0), Status::ok);
+  ASSERT_EQ(set->set_translation_key(0, 1, {10.0, Vec3(20, 0, 0)}), D3dxStatus::ok);
+  ASSERT_EQ(rig->advance_time(0.0), D3dxStatus::ok);
   EXPECT_NEAR(rig.translation.x, 6.0, 1e-12);  // outputs are shared too: 3 s of 20 over 10 s
 }
 

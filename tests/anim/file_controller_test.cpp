@@ -3,12 +3,14 @@
 
 #include "anim/keyframed_set.h"
 #include "tests/anim/controller_fixture.h"
+#include "tests/anim/test_helpers.h"
 
 #include <gtest/gtest.h>
 
 namespace xanim::anim {
 namespace {
 
+using testing::fails_with_invalid_call;
 using testing::translation_set;
 
 FrameHierarchy hierarchy() {
@@ -21,9 +23,9 @@ FrameHierarchy hierarchy() {
 
 TEST(FileController, RejectsNoSetsAndNullSets) {
   FrameHierarchy h = hierarchy();
-  EXPECT_EQ(make_file_controller(h, {}).error(), Status::invalid_call);
+  EXPECT_TRUE(fails_with_invalid_call(make_file_controller(h, {})));
   const std::shared_ptr<AnimationSet> null_set;
-  EXPECT_EQ(make_file_controller(h, {&null_set, 1}).error(), Status::invalid_call);
+  EXPECT_TRUE(fails_with_invalid_call(make_file_controller(h, {&null_set, 1})));
 }
 
 // SEMANTICS 5.2: outputs = named frames, sets = the file's, 2 tracks, 30 events, the last set on
@@ -45,12 +47,12 @@ TEST(FileController, MatchesWhatD3dxLoadMeshHierarchyFromXCreates) {
   EXPECT_EQ(ctl.track_animation_set(0), sets[1]);
   EXPECT_EQ(ctl.track_animation_set(1), nullptr);
   TrackDesc d0, d1;
-  ASSERT_EQ(ctl.get_track_desc(0, &d0), Status::ok);
-  ASSERT_EQ(ctl.get_track_desc(1, &d1), Status::ok);
+  ASSERT_EQ(ctl.get_track_desc(0, &d0), D3dxStatus::ok);
+  ASSERT_EQ(ctl.get_track_desc(1, &d1), D3dxStatus::ok);
   EXPECT_TRUE(d0.enable);
   EXPECT_FALSE(d1.enable);
   // It animates the hierarchy's own matrices.
-  ASSERT_EQ(ctl.advance_time(0.5), Status::ok);
+  ASSERT_EQ(ctl.advance_time(0.5), D3dxStatus::ok);
   EXPECT_NEAR(h.parent_from_local(h.find("box"))[3][0], 1.0, 1e-12);
 }
 

@@ -11,6 +11,7 @@
 namespace xanim::anim {
 namespace {
 
+using testing::fails_with_invalid_call;
 using testing::mat_near;
 
 Mat4 translation(double x, double y, double z) {
@@ -24,7 +25,7 @@ TEST(Build, RejectsNonFiniteMatrices) {
   Mat4 bad(1.0);
   bad[1][2] = std::numeric_limits<double>::quiet_NaN();
   b.add_frame(kNoFrame, "root", bad);
-  EXPECT_EQ(b.build().error(), Status::invalid_call);
+  EXPECT_TRUE(fails_with_invalid_call(b.build()));
 }
 
 TEST(Build, EmptyBuilderGivesEmptyHierarchy) {
@@ -94,9 +95,9 @@ TEST(WorldPass, ComposesParentsFirst) {
   auto h = b.build();
   ASSERT_TRUE(h);
   std::vector<Mat4> world(2);
-  EXPECT_EQ(h->compute_world_from_local(world), Status::invalid_call);  // too small
+  EXPECT_TRUE(fails_with_invalid_call(h->compute_world_from_local(world)));  // too small
   world.assign(4, Mat4(5.0));
-  ASSERT_EQ(h->compute_world_from_local(world, translation(10, 0, 0)), Status::ok);
+  ASSERT_TRUE(h->compute_world_from_local(world, translation(10, 0, 0)));
   EXPECT_TRUE(mat_near(world[2], translation(11, 2, 3), 1e-15));
   EXPECT_EQ(world[3], Mat4(5.0));  // extra entries untouched
 }
@@ -112,7 +113,7 @@ TEST(RegisterNamedOutputs, RegistersEveryNamedFrameOnce) {
   auto c = AnimationController::create({h->named_count(), 1, 1, 1});
   ASSERT_TRUE(c);
   std::size_t skipped = 0;
-  ASSERT_EQ(h->register_named_outputs(**c, &skipped), Status::ok);
+  ASSERT_TRUE(h->register_named_outputs(**c, &skipped));
   EXPECT_EQ(skipped, 1u);
   EXPECT_EQ((*c)->output_count(), 2u);
   EXPECT_EQ((*c)->output_name(0), "root");
@@ -127,7 +128,7 @@ TEST(RegisterNamedOutputs, FailsWhenTheControllerIsFull) {
   ASSERT_TRUE(h);
   auto c = AnimationController::create({1, 1, 1, 1});
   ASSERT_TRUE(c);
-  EXPECT_EQ(h->register_named_outputs(**c), Status::invalid_call);
+  EXPECT_TRUE(fails_with_invalid_call(h->register_named_outputs(**c)));
   EXPECT_EQ((*c)->output_count(), 1u);
 }
 

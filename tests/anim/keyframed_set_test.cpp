@@ -15,6 +15,7 @@ namespace xanim::anim {
 namespace {
 
 using testing::axis_angle;
+using testing::fails_with_invalid_call;
 using testing::rotation_near;
 using testing::vec_near;
 
@@ -33,25 +34,21 @@ std::shared_ptr<KeyframedAnimationSet> make_set(double tps = 1.0, Playback pb = 
 // --- Invalid input first ----------------------------------------------------------------------
 
 TEST(Create, RejectsBadArguments) {
-  EXPECT_EQ(KeyframedAnimationSet::create("a", 0.0, Playback::loop, 1).error(),
-            Status::invalid_call);
-  EXPECT_EQ(KeyframedAnimationSet::create("a", -30.0, Playback::loop, 1).error(),
-            Status::invalid_call);
-  EXPECT_EQ(KeyframedAnimationSet::create("a", kNaN, Playback::loop, 1).error(),
-            Status::invalid_call);
-  EXPECT_EQ(KeyframedAnimationSet::create("a", kInf, Playback::loop, 1).error(),
-            Status::invalid_call);
+  EXPECT_TRUE(fails_with_invalid_call(KeyframedAnimationSet::create("a", 0.0, Playback::loop, 1)));
+  EXPECT_TRUE(
+      fails_with_invalid_call(KeyframedAnimationSet::create("a", -30.0, Playback::loop, 1)));
+  EXPECT_TRUE(fails_with_invalid_call(KeyframedAnimationSet::create("a", kNaN, Playback::loop, 1)));
+  EXPECT_TRUE(fails_with_invalid_call(KeyframedAnimationSet::create("a", kInf, Playback::loop, 1)));
   // d3dx-behaviour 1.3: NumAnimations == 0 is D3DERR_INVALIDCALL.
-  EXPECT_EQ(KeyframedAnimationSet::create("a", 30.0, Playback::loop, 0).error(),
-            Status::invalid_call);
-  EXPECT_EQ(KeyframedAnimationSet::create("a", 30.0, static_cast<Playback>(7), 1).error(),
-            Status::invalid_call);
+  EXPECT_TRUE(fails_with_invalid_call(KeyframedAnimationSet::create("a", 30.0, Playback::loop, 0)));
+  EXPECT_TRUE(fails_with_invalid_call(
+      KeyframedAnimationSet::create("a", 30.0, static_cast<Playback>(7), 1)));
   const CallbackKey nan_key{kNaN, nullptr};
-  EXPECT_EQ(KeyframedAnimationSet::create("a", 30.0, Playback::loop, 1, {&nan_key, 1}).error(),
-            Status::invalid_call);
+  EXPECT_TRUE(fails_with_invalid_call(
+      KeyframedAnimationSet::create("a", 30.0, Playback::loop, 1, {&nan_key, 1})));
   const CallbackKey negative_key{-1.0, nullptr};
-  EXPECT_EQ(KeyframedAnimationSet::create("a", 30.0, Playback::loop, 1, {&negative_key, 1}).error(),
-            Status::invalid_call);
+  EXPECT_TRUE(fails_with_invalid_call(
+      KeyframedAnimationSet::create("a", 30.0, Playback::loop, 1, {&negative_key, 1})));
 }
 
 TEST(Create, CapacityIsNotCount) {
@@ -72,59 +69,62 @@ TEST(RegisterAnimationSrtKeys, RejectsBadInput) {
   const VectorKey negative_time{-1.0, Vec3(1.0)};
   const VectorKey nan_value{1.0, Vec3(kNaN, 0, 0)};
   const QuaternionKey inf_rotation{1.0, Quat(kInf, 0, 0, 0)};
-  EXPECT_EQ(set->register_animation_srt_keys("a", {&nan_time, 1}, {}, {}), Status::invalid_call);
+  EXPECT_EQ(set->register_animation_srt_keys("a", {&nan_time, 1}, {}, {}),
+            D3dxStatus::invalid_call);
   EXPECT_EQ(set->register_animation_srt_keys("a", {}, {}, {&negative_time, 1}),
-            Status::invalid_call);
-  EXPECT_EQ(set->register_animation_srt_keys("a", {&nan_value, 1}, {}, {}), Status::invalid_call);
+            D3dxStatus::invalid_call);
+  EXPECT_EQ(set->register_animation_srt_keys("a", {&nan_value, 1}, {}, {}),
+            D3dxStatus::invalid_call);
   EXPECT_EQ(set->register_animation_srt_keys("a", {}, {&inf_rotation, 1}, {}),
-            Status::invalid_call);
+            D3dxStatus::invalid_call);
   EXPECT_EQ(set->animation_count(), 0u);
 
   std::size_t index = 99;
-  EXPECT_EQ(set->register_animation_srt_keys("a", {&good, 1}, {}, {}, &index), Status::ok);
+  EXPECT_EQ(set->register_animation_srt_keys("a", {&good, 1}, {}, {}, &index), D3dxStatus::ok);
   EXPECT_EQ(index, 0u);
-  EXPECT_EQ(set->register_animation_srt_keys("a", {}, {}, {}), Status::invalid_call);  // name taken
-  EXPECT_EQ(set->register_animation_srt_keys("b", {}, {}, {}, &index), Status::ok);
+  EXPECT_EQ(set->register_animation_srt_keys("a", {}, {}, {}),
+            D3dxStatus::invalid_call);  // name taken
+  EXPECT_EQ(set->register_animation_srt_keys("b", {}, {}, {}, &index), D3dxStatus::ok);
   EXPECT_EQ(index, 1u);
-  EXPECT_EQ(set->register_animation_srt_keys("c", {}, {}, {}), Status::invalid_call);  // full
+  EXPECT_EQ(set->register_animation_srt_keys("c", {}, {}, {}), D3dxStatus::invalid_call);  // full
   EXPECT_EQ(set->animation_count(), 2u);
 }
 
 TEST(KeyAccess, RejectsBadIndices) {
   auto set = make_set();
   const VectorKey k[2] = {{0.0, Vec3(1.0)}, {10.0, Vec3(2.0)}};
-  ASSERT_EQ(set->register_animation_srt_keys("a", k, {}, k), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", k, {}, k), D3dxStatus::ok);
 
   EXPECT_EQ(set->scale_key_count(1), 0u);
   EXPECT_EQ(set->rotation_key_count(1), 0u);
   EXPECT_EQ(set->translation_key_count(1), 0u);
   VectorKey vk;
   QuaternionKey qk;
-  EXPECT_EQ(set->get_scale_key(1, 0, &vk), Status::invalid_call);
-  EXPECT_EQ(set->get_scale_key(0, 2, &vk), Status::invalid_call);
-  EXPECT_EQ(set->get_scale_key(0, 0, nullptr), Status::invalid_call);
-  EXPECT_EQ(set->get_rotation_key(0, 0, &qk), Status::invalid_call);  // no rotation keys
-  EXPECT_EQ(set->get_translation_key(0, 5, &vk), Status::invalid_call);
+  EXPECT_EQ(set->get_scale_key(1, 0, &vk), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->get_scale_key(0, 2, &vk), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->get_scale_key(0, 0, nullptr), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->get_rotation_key(0, 0, &qk), D3dxStatus::invalid_call);  // no rotation keys
+  EXPECT_EQ(set->get_translation_key(0, 5, &vk), D3dxStatus::invalid_call);
   std::vector<VectorKey> small(1);
-  EXPECT_EQ(set->get_scale_keys(0, small), Status::invalid_call);
-  EXPECT_EQ(set->get_translation_keys(3, small), Status::invalid_call);
-  EXPECT_EQ(set->set_scale_key(0, 2, vk), Status::invalid_call);
-  EXPECT_EQ(set->set_rotation_key(0, 0, qk), Status::invalid_call);
-  EXPECT_EQ(set->unregister_scale_key(0, 2), Status::invalid_call);
-  EXPECT_EQ(set->unregister_rotation_key(0, 0), Status::invalid_call);
-  EXPECT_EQ(set->unregister_translation_key(1, 0), Status::invalid_call);
-  EXPECT_EQ(set->unregister_animation(1), Status::invalid_call);
+  EXPECT_EQ(set->get_scale_keys(0, small), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->get_translation_keys(3, small), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->set_scale_key(0, 2, vk), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->set_rotation_key(0, 0, qk), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->unregister_scale_key(0, 2), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->unregister_rotation_key(0, 0), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->unregister_translation_key(1, 0), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->unregister_animation(1), D3dxStatus::invalid_call);
   std::string_view name;
-  EXPECT_EQ(set->animation_name(1, &name), Status::invalid_call);
-  EXPECT_EQ(set->animation_name(0, nullptr), Status::invalid_call);
+  EXPECT_EQ(set->animation_name(1, &name), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->animation_name(0, nullptr), D3dxStatus::invalid_call);
   std::size_t index = 0;
-  EXPECT_EQ(set->animation_index("nope", &index), Status::not_found);
+  EXPECT_EQ(set->animation_index("nope", &index), D3dxStatus::not_found);
   Srt srt;
-  EXPECT_EQ(set->sample_srt(0.0, 1, &srt), Status::invalid_call);
-  EXPECT_EQ(set->sample_srt(0.0, 0, nullptr), Status::invalid_call);
+  EXPECT_EQ(set->sample_srt(0.0, 1, &srt), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->sample_srt(0.0, 0, nullptr), D3dxStatus::invalid_call);
   CallbackKey ck;
-  EXPECT_EQ(set->get_callback_key(0, &ck), Status::invalid_call);
-  EXPECT_EQ(set->set_callback_key(0, ck), Status::invalid_call);
+  EXPECT_EQ(set->get_callback_key(0, &ck), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->set_callback_key(0, ck), D3dxStatus::invalid_call);
 }
 
 // Set*Key changes values; a new time must stay between its neighbours (SEMANTICS 1.1).
@@ -132,49 +132,49 @@ TEST(KeyAccess, SetKeyKeepsTheListSorted) {
   auto set = make_set();
   //  scale:  0 ---- 10 ---- 20   (ticks)
   const VectorKey k[3] = {{0.0, Vec3(1.0)}, {10.0, Vec3(2.0)}, {20.0, Vec3(3.0)}};
-  ASSERT_EQ(set->register_animation_srt_keys("a", k, {}, {}), Status::ok);
-  EXPECT_EQ(set->set_scale_key(0, 1, {25.0, Vec3(9.0)}), Status::invalid_call);
-  EXPECT_EQ(set->set_scale_key(0, 1, {-1.0, Vec3(9.0)}), Status::invalid_call);
-  EXPECT_EQ(set->set_scale_key(0, 1, {5.0, Vec3(kNaN)}), Status::invalid_call);
-  EXPECT_EQ(set->set_scale_key(0, 1, {20.0, Vec3(9.0)}), Status::ok);  // equal times are fine
+  ASSERT_EQ(set->register_animation_srt_keys("a", k, {}, {}), D3dxStatus::ok);
+  EXPECT_EQ(set->set_scale_key(0, 1, {25.0, Vec3(9.0)}), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->set_scale_key(0, 1, {-1.0, Vec3(9.0)}), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->set_scale_key(0, 1, {5.0, Vec3(kNaN)}), D3dxStatus::invalid_call);
+  EXPECT_EQ(set->set_scale_key(0, 1, {20.0, Vec3(9.0)}), D3dxStatus::ok);  // equal times are fine
   VectorKey got;
-  ASSERT_EQ(set->get_scale_key(0, 1, &got), Status::ok);
+  ASSERT_EQ(set->get_scale_key(0, 1, &got), D3dxStatus::ok);
   EXPECT_EQ(got.time_ticks, 20.0);
   EXPECT_EQ(got.value, Vec3(9.0));
   // Keys are copies: changing `got` changes nothing.
   got.value = Vec3(100.0);
-  ASSERT_EQ(set->get_scale_key(0, 1, &got), Status::ok);
+  ASSERT_EQ(set->get_scale_key(0, 1, &got), D3dxStatus::ok);
   EXPECT_EQ(got.value, Vec3(9.0));
 }
 
 TEST(KeyAccess, UnregisterShiftsLaterKeysAndAnimations) {
   auto set = make_set();
   const VectorKey k[3] = {{0.0, Vec3(1.0)}, {10.0, Vec3(2.0)}, {20.0, Vec3(3.0)}};
-  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, k), Status::ok);
-  ASSERT_EQ(set->register_animation_srt_keys("b", k, {}, {}), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, k), D3dxStatus::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("b", k, {}, {}), D3dxStatus::ok);
   EXPECT_EQ(set->period_s(), 20.0);
-  ASSERT_EQ(set->unregister_translation_key(0, 0), Status::ok);
+  ASSERT_EQ(set->unregister_translation_key(0, 0), D3dxStatus::ok);
   EXPECT_EQ(set->translation_key_count(0), 2u);
   EXPECT_EQ(set->translation_keys(0)[0].time_ticks, 10.0);
 
   const std::uint64_t revision = set->layout_revision();
-  ASSERT_EQ(set->unregister_animation(0), Status::ok);
+  ASSERT_EQ(set->unregister_animation(0), D3dxStatus::ok);
   EXPECT_NE(set->layout_revision(), revision);
   EXPECT_EQ(set->animation_count(), 1u);
   std::size_t index = 9;
-  EXPECT_EQ(set->animation_index("b", &index), Status::ok);
+  EXPECT_EQ(set->animation_index("b", &index), D3dxStatus::ok);
   EXPECT_EQ(index, 0u);
   // The period follows the keys that are left.
-  ASSERT_EQ(set->unregister_scale_key(0, 2), Status::ok);
+  ASSERT_EQ(set->unregister_scale_key(0, 2), D3dxStatus::ok);
   EXPECT_EQ(set->period_s(), 10.0);
 }
 
 TEST(KeyAccess, GetAllKeysCopiesAndLeavesExtraEntries) {
   auto set = make_set();
   const QuaternionKey r[2] = {{0.0, Quat(1, 0, 0, 0)}, {5.0, Quat(0, 1, 0, 0)}};
-  ASSERT_EQ(set->register_animation_srt_keys("a", {}, r, {}), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", {}, r, {}), D3dxStatus::ok);
   std::vector<QuaternionKey> out(3, QuaternionKey{-7.0, Quat(0, 0, 0, 0)});
-  ASSERT_EQ(set->get_rotation_keys(0, out), Status::ok);
+  ASSERT_EQ(set->get_rotation_keys(0, out), D3dxStatus::ok);
   EXPECT_EQ(out[0].time_ticks, 0.0);
   EXPECT_EQ(out[1].time_ticks, 5.0);
   EXPECT_EQ(out[2].time_ticks, -7.0);  // untouched
@@ -185,7 +185,7 @@ TEST(RegisterAnimationSrtKeys, SortsKeysStably) {
   auto set = make_set();
   const VectorKey k[4] = {
       {30.0, Vec3(3.0)}, {10.0, Vec3(1.0)}, {20.0, Vec3(2.0)}, {10.0, Vec3(1.5)}};
-  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, k), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, k), D3dxStatus::ok);
   const auto keys = set->translation_keys(0);
   ASSERT_EQ(keys.size(), 4u);
   EXPECT_EQ(keys[0].value, Vec3(1.0));
@@ -202,7 +202,7 @@ TEST(Period, IsTheLatestKeyOfAnyChannel) {
   const VectorKey s{50.0, Vec3(1.0)};
   const QuaternionKey r{150.0, Quat(1, 0, 0, 0)};
   const VectorKey t{20.0, Vec3(0.0)};
-  ASSERT_EQ(set->register_animation_srt_keys("a", {&s, 1}, {&r, 1}, {&t, 1}), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", {&s, 1}, {&r, 1}, {&t, 1}), D3dxStatus::ok);
   EXPECT_DOUBLE_EQ(set->period_s(), 150.0 / 30.0);
 }
 
@@ -212,9 +212,9 @@ TEST(Period, CountsCallbackKeys) {
   const CallbackKey cb{25.0, nullptr};
   auto set = make_set(1.0, Playback::loop, 1, {cb});
   const VectorKey t[2] = {{0.0, Vec3(0.0)}, {20.0, Vec3(1.0)}};
-  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, t), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, t), D3dxStatus::ok);
   EXPECT_EQ(set->period_s(), 25.0);
-  ASSERT_EQ(set->set_callback_key(0, {5.0, nullptr}), Status::ok);
+  ASSERT_EQ(set->set_callback_key(0, {5.0, nullptr}), D3dxStatus::ok);
   EXPECT_EQ(set->period_s(), 20.0);
 }
 
@@ -277,10 +277,10 @@ TEST(ResetPosition, WrapsKeepingPeriodicPositionAndDirection) {
 
 TEST(SampleSrt, EmptyChannelsAreIdentity) {
   auto set = make_set();
-  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, {}), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, {}), D3dxStatus::ok);
   Srt srt;
   srt.scale = Vec3(7.0);
-  ASSERT_EQ(set->sample_srt(3.0, 0, &srt), Status::ok);
+  ASSERT_EQ(set->sample_srt(3.0, 0, &srt), D3dxStatus::ok);
   EXPECT_EQ(srt.scale, Vec3(1.0));
   EXPECT_EQ(srt.rotation, Quat(1, 0, 0, 0));
   EXPECT_EQ(srt.translation, Vec3(0.0));
@@ -291,13 +291,13 @@ TEST(SampleSrt, EmptyChannelsAreIdentity) {
 TEST(SampleSrt, ClampsOutsideAndLerpsInside) {
   auto set = make_set(2.0);
   const VectorKey t[2] = {{2.0, Vec3(1, 0, 0)}, {6.0, Vec3(3, 0, 0)}};
-  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, t), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, t), D3dxStatus::ok);
   Srt srt;
-  ASSERT_EQ(set->sample_srt(0.5, 0, &srt), Status::ok);  // tick 1
+  ASSERT_EQ(set->sample_srt(0.5, 0, &srt), D3dxStatus::ok);  // tick 1
   EXPECT_EQ(srt.translation, Vec3(1, 0, 0));
-  ASSERT_EQ(set->sample_srt(2.0, 0, &srt), Status::ok);  // tick 4: halfway
+  ASSERT_EQ(set->sample_srt(2.0, 0, &srt), D3dxStatus::ok);  // tick 4: halfway
   EXPECT_TRUE(vec_near(srt.translation, Vec3(2, 0, 0), 1e-15));
-  ASSERT_EQ(set->sample_srt(10.0, 0, &srt), Status::ok);
+  ASSERT_EQ(set->sample_srt(10.0, 0, &srt), D3dxStatus::ok);
   EXPECT_EQ(srt.translation, Vec3(3, 0, 0));
 }
 
@@ -306,13 +306,13 @@ TEST(SampleSrt, EqualTimesStepToTheLaterKey) {
   auto set = make_set();
   const VectorKey s[4] = {
       {0.0, Vec3(1.0)}, {10.0, Vec3(2.0)}, {10.0, Vec3(5.0)}, {20.0, Vec3(6.0)}};
-  ASSERT_EQ(set->register_animation_srt_keys("a", s, {}, {}), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", s, {}, {}), D3dxStatus::ok);
   Srt srt;
-  ASSERT_EQ(set->sample_srt(std::nextafter(10.0, 0.0), 0, &srt), Status::ok);
+  ASSERT_EQ(set->sample_srt(std::nextafter(10.0, 0.0), 0, &srt), D3dxStatus::ok);
   EXPECT_NEAR(srt.scale.x, 2.0, 1e-12);
-  ASSERT_EQ(set->sample_srt(10.0, 0, &srt), Status::ok);
+  ASSERT_EQ(set->sample_srt(10.0, 0, &srt), D3dxStatus::ok);
   EXPECT_EQ(srt.scale.x, 5.0);
-  ASSERT_EQ(set->sample_srt(15.0, 0, &srt), Status::ok);
+  ASSERT_EQ(set->sample_srt(15.0, 0, &srt), D3dxStatus::ok);
   EXPECT_DOUBLE_EQ(srt.scale.x, 5.5);
 }
 
@@ -321,13 +321,13 @@ TEST(SampleSrt, RotationIsTheConjugateOfTheStoredKey) {
   auto set = make_set();
   const Quat stored = axis_angle(Vec3(0, 1, 0), 0.5);
   const QuaternionKey r{0.0, stored};
-  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {&r, 1}, {}), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {&r, 1}, {}), D3dxStatus::ok);
   Srt srt;
-  ASSERT_EQ(set->sample_srt(0.0, 0, &srt), Status::ok);
+  ASSERT_EQ(set->sample_srt(0.0, 0, &srt), D3dxStatus::ok);
   EXPECT_TRUE(rotation_near(srt.rotation, glm::conjugate(stored), 1e-15));
   // And the stored key reads back unchanged.
   QuaternionKey back;
-  ASSERT_EQ(set->get_rotation_key(0, 0, &back), Status::ok);
+  ASSERT_EQ(set->get_rotation_key(0, 0, &back), D3dxStatus::ok);
   EXPECT_EQ(back.value, stored);
 }
 
@@ -336,9 +336,9 @@ TEST(SampleSrt, SlerpsRotations) {
   auto set = make_set();
   const QuaternionKey r[2] = {{0.0, Quat(1, 0, 0, 0)},
                               {4.0, glm::conjugate(axis_angle(Vec3(0, 1, 0), kPi / 2))}};
-  ASSERT_EQ(set->register_animation_srt_keys("a", {}, r, {}), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", {}, r, {}), D3dxStatus::ok);
   Srt srt;
-  ASSERT_EQ(set->sample_srt(1.0, 0, &srt), Status::ok);
+  ASSERT_EQ(set->sample_srt(1.0, 0, &srt), D3dxStatus::ok);
   EXPECT_TRUE(rotation_near(srt.rotation, axis_angle(Vec3(0, 1, 0), kPi / 8), 1e-12));
 }
 
@@ -353,7 +353,7 @@ TEST(SampleSrt, MatchesALinearScan) {
     t += (i % 7 == 3) ? 0.0 : std::uniform_real_distribution<double>(0.1, 3.0)(rng);
     keys.push_back({t, Vec3(value(rng), value(rng), value(rng))});
   }
-  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, keys), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, keys), D3dxStatus::ok);
   for (int i = 0; i < 2000; ++i) {
     const double p = std::uniform_real_distribution<double>(-1.0, t + 1.0)(rng);
     Vec3 expect;
@@ -368,7 +368,7 @@ TEST(SampleSrt, MatchesALinearScan) {
       expect = keys[j].value + (keys[j + 1].value - keys[j].value) * s;
     }
     Srt srt;
-    ASSERT_EQ(set->sample_srt(p, 0, &srt), Status::ok);
+    ASSERT_EQ(set->sample_srt(p, 0, &srt), D3dxStatus::ok);
     EXPECT_TRUE(vec_near(srt.translation, expect, 1e-12)) << "p = " << p;
   }
 }
@@ -383,36 +383,36 @@ int payload_a = 1, payload_b = 2, payload_c = 3;
 TEST(NextCallback, LoopWrapsAndReturnsTrackPositions) {
   auto set = make_set(1.0, Playback::loop, 1, {{7.0, &payload_b}, {2.0, &payload_a}});
   const VectorKey t{10.0, Vec3(0.0)};
-  ASSERT_EQ(set->register_animation_srt_keys("x", {}, {}, {&t, 1}), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("x", {}, {}, {&t, 1}), D3dxStatus::ok);
   double pos = 0.0;
   void* data = nullptr;
-  ASSERT_EQ(set->next_callback(0.0, CallbackSearch::none, &pos, &data), Status::ok);
+  ASSERT_EQ(set->next_callback(0.0, CallbackSearch::none, &pos, &data), D3dxStatus::ok);
   EXPECT_EQ(pos, 2.0);
   EXPECT_EQ(data, &payload_a);
-  ASSERT_EQ(set->next_callback(2.0, CallbackSearch::none, &pos, &data), Status::ok);
+  ASSERT_EQ(set->next_callback(2.0, CallbackSearch::none, &pos, &data), D3dxStatus::ok);
   EXPECT_EQ(pos, 2.0);  // included
   ASSERT_EQ(set->next_callback(2.0, CallbackSearch::excluding_initial_position, &pos, &data),
-            Status::ok);
+            D3dxStatus::ok);
   EXPECT_EQ(pos, 7.0);
   EXPECT_EQ(data, &payload_b);
-  ASSERT_EQ(set->next_callback(8.0, CallbackSearch::none, &pos, &data), Status::ok);
+  ASSERT_EQ(set->next_callback(8.0, CallbackSearch::none, &pos, &data), D3dxStatus::ok);
   EXPECT_EQ(pos, 12.0);  // wrapped into the second loop
   // The chapter's example: period 10, position 55, key at 8 → 58.
-  ASSERT_EQ(set->set_callback_key(0, {8.0, &payload_b}), Status::ok);  // keys 8 and 2
-  ASSERT_EQ(set->next_callback(55.0, CallbackSearch::none, &pos, &data), Status::ok);
+  ASSERT_EQ(set->set_callback_key(0, {8.0, &payload_b}), D3dxStatus::ok);  // keys 8 and 2
+  ASSERT_EQ(set->next_callback(55.0, CallbackSearch::none, &pos, &data), D3dxStatus::ok);
   EXPECT_EQ(pos, 58.0);
   // Backwards.
   ASSERT_EQ(set->next_callback(11.0, CallbackSearch::behind_initial_position, &pos, &data),
-            Status::ok);
+            D3dxStatus::ok);
   EXPECT_EQ(pos, 8.0);
   ASSERT_EQ(
       set->next_callback(
           8.0, CallbackSearch::behind_initial_position | CallbackSearch::excluding_initial_position,
           &pos, &data),
-      Status::ok);
+      D3dxStatus::ok);
   EXPECT_EQ(pos, 2.0);
   ASSERT_EQ(set->next_callback(-3.0, CallbackSearch::behind_initial_position, &pos, &data),
-            Status::ok);
+            D3dxStatus::ok);
   EXPECT_EQ(pos, -8.0);  // negative track positions wrap too
 }
 
@@ -421,13 +421,13 @@ TEST(NextCallback, OnceDoesNotWrap) {
   auto set = make_set(1.0, Playback::once, 1, {{10.0, &payload_a}, {12.0, &payload_b}});
   double pos = 0.0;
   ASSERT_EQ(set->next_callback(10.0, CallbackSearch::excluding_initial_position, &pos, nullptr),
-            Status::ok);
+            D3dxStatus::ok);
   EXPECT_EQ(pos, 12.0);
   EXPECT_EQ(set->next_callback(12.0, CallbackSearch::excluding_initial_position, &pos, nullptr),
-            Status::not_found);
-  EXPECT_EQ(set->next_callback(13.0, CallbackSearch::none, &pos, nullptr), Status::not_found);
+            D3dxStatus::not_found);
+  EXPECT_EQ(set->next_callback(13.0, CallbackSearch::none, &pos, nullptr), D3dxStatus::not_found);
   ASSERT_EQ(set->next_callback(30.0, CallbackSearch::behind_initial_position, &pos, nullptr),
-            Status::ok);
+            D3dxStatus::ok);
   EXPECT_EQ(pos, 12.0);
 }
 
@@ -443,7 +443,7 @@ TEST(NextCallback, PingPongFollowsTheDirectionOfTravel) {
   void* d = nullptr;
   CallbackSearch flags = CallbackSearch::none;
   for (int i = 0; i < 8; ++i) {
-    ASSERT_EQ(set->next_callback(pos, flags, &pos, &d), Status::ok);
+    ASSERT_EQ(set->next_callback(pos, flags, &pos, &d), D3dxStatus::ok);
     seen.push_back(pos);
     data.push_back(d);
     flags = CallbackSearch::excluding_initial_position;
@@ -457,34 +457,35 @@ TEST(NextCallback, PingPongFollowsTheDirectionOfTravel) {
 
 TEST(NextCallback, NoKeysIsNotFound) {
   auto set = make_set();
-  EXPECT_EQ(set->next_callback(0.0, CallbackSearch::none, nullptr, nullptr), Status::not_found);
-  EXPECT_EQ(set->next_callback(kNaN, CallbackSearch::none, nullptr, nullptr), Status::invalid_call);
+  EXPECT_EQ(set->next_callback(0.0, CallbackSearch::none, nullptr, nullptr), D3dxStatus::not_found);
+  EXPECT_EQ(set->next_callback(kNaN, CallbackSearch::none, nullptr, nullptr),
+            D3dxStatus::invalid_call);
 }
 
 // Two keys at the same tick are two occurrences, told apart by their ordinal.
 TEST(NextCallbackOccurrence, SeparatesKeysAtTheSameTime) {
   auto set = make_set(1.0, Playback::loop, 1, {{4.0, &payload_a}, {4.0, &payload_b}});
-  ASSERT_EQ(set->register_animation_srt_keys("x", {}, {}, {}), Status::ok);
+  ASSERT_EQ(set->register_animation_srt_keys("x", {}, {}, {}), D3dxStatus::ok);
   CallbackOccurrence first, second, third;
   ASSERT_EQ(
       set->next_callback_occurrence(CallbackCursor::before_all_at(4.0), Direction::forward, &first),
-      Status::ok);
+      D3dxStatus::ok);
   ASSERT_EQ(
       set->next_callback_occurrence({first.position_s, first.ordinal}, Direction::forward, &second),
-      Status::ok);
+      D3dxStatus::ok);
   EXPECT_EQ(first.position_s, 4.0);
   EXPECT_EQ(second.position_s, 4.0);
   EXPECT_EQ(first.payload, &payload_a);
   EXPECT_EQ(second.payload, &payload_b);
   ASSERT_EQ(set->next_callback_occurrence({second.position_s, second.ordinal}, Direction::forward,
                                           &third),
-            Status::ok);
+            D3dxStatus::ok);
   EXPECT_EQ(third.position_s, 8.0);  // P = 4: the next loop
   // And backwards from the second, the first.
   CallbackOccurrence back;
   ASSERT_EQ(set->next_callback_occurrence({second.position_s, second.ordinal}, Direction::backward,
                                           &back),
-            Status::ok);
+            D3dxStatus::ok);
   EXPECT_EQ(back.payload, &payload_a);
 }
 

@@ -3,12 +3,22 @@
 #pragma once
 
 #include "anim/math.h"
+#include "base/expected.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 namespace xanim::anim::testing {
+
+// SEMANTICS 6 for the factories and the frame hierarchy, which return Expected: the call failed
+// with what D3DX reports as D3DERR_INVALIDCALL, named at the front of the message.
+template <class T>
+::testing::AssertionResult fails_with_invalid_call(const Expected<T>& result) {
+  if (result.has_value()) return ::testing::AssertionFailure() << "succeeded";
+  if (result.error().message.starts_with("invalid_call: ")) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "failed otherwise: " << result.error().message;
+}
 
 inline ::testing::AssertionResult vec_near(const Vec3& a, const Vec3& b, double tol) {
   const double d = glm::length(a - b);

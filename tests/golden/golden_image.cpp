@@ -11,12 +11,12 @@
 
 namespace xanim::golden {
 
-std::optional<std::string> read_exr(const std::string& path, ExrFrame& out) {
+Expected<void> read_exr(const std::string& path, ExrFrame& out) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) {
     std::string m = "cannot open ";
     m.append(path).append(": ").append(OIIO::geterror());
-    return m;
+    return unexpected(m);
   }
   const OIIO::ImageSpec spec = in->spec();
   out = ExrFrame{};
@@ -27,13 +27,13 @@ std::optional<std::string> read_exr(const std::string& path, ExrFrame& out) {
   if (r < 0 || g < 0 || b < 0 || a < 0) {
     std::string m = path;
     m.append(": no R, G, B, A channels");
-    return m;
+    return unexpected(m);
   }
   std::vector<float> all(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data())) {
     std::string m = "cannot read ";
     m.append(path).append(": ").append(in->geterror());
-    return m;
+    return unexpected(m);
   }
   const std::size_t n = static_cast<std::size_t>(spec.width) * spec.height;
   out.rgba.resize(n * 4);
@@ -51,7 +51,7 @@ std::optional<std::string> read_exr(const std::string& path, ExrFrame& out) {
     if (!in->read_image(0, 0, id, id + 1, OIIO::TypeDesc::UINT32, out.id.data())) {
       std::string m = "cannot read the id channel of ";
       m.append(path).append(": ").append(in->geterror());
-      return m;
+      return unexpected(m);
     }
   }
   // OpenEXR's worldToNDC arrives as OIIO's "worldtoNDC" (a row-vector matrix: the same 16
@@ -62,7 +62,7 @@ std::optional<std::string> read_exr(const std::string& path, ExrFrame& out) {
     std::memcpy(&m[0][0], p->data(), sizeof(float) * 16);
     out.ndc_from_world = m;
   }
-  return std::nullopt;
+  return ok();
 }
 
 glm::dvec2 project(const glm::mat4& ndc_from_world, int width, int height, const glm::dvec3& p) {
@@ -119,16 +119,16 @@ Comparison compare(const ExrFrame& fresh, const ExrFrame& ref, const Thresholds&
 
 namespace {
 
-std::optional<std::string> write_rgba8(const std::string& path, int w, int h,
-                                       const std::vector<float>& srgb_rgba) {
+Expected<void> write_rgba8(const std::string& path, int w, int h,
+                           const std::vector<float>& srgb_rgba) {
   OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::FLOAT);
   OIIO::ImageBuf buf(spec, const_cast<float*>(srgb_rgba.data()));
   if (!buf.write(path, OIIO::TypeDesc::UINT8, "png")) {
     std::string m = "cannot write ";
     m.append(path).append(": ").append(buf.geterror());
-    return m;
+    return unexpected(m);
   }
-  return std::nullopt;
+  return ok();
 }
 
 double to_srgb(double v) {
@@ -138,7 +138,7 @@ double to_srgb(double v) {
 
 }  // namespace
 
-std::optional<std::string> write_display_png(const std::string& path, const ExrFrame& f) {
+Expected<void> write_display_png(const std::string& path, const ExrFrame& f) {
   std::vector<float> out(f.rgba.size());
   for (int y = 0; y < f.height; ++y) {
     for (int x = 0; x < f.width; ++x) {
@@ -155,8 +155,7 @@ std::optional<std::string> write_display_png(const std::string& path, const ExrF
   return write_rgba8(path, f.width, f.height, out);
 }
 
-std::optional<std::string> write_diff_png(const std::string& path, const ExrFrame& a,
-                                          const ExrFrame& b) {
+Expected<void> write_diff_png(const std::string& path, const ExrFrame& a, const ExrFrame& b) {
   std::vector<float> out(a.rgba.size());
   for (std::size_t i = 0; i < a.rgba.size() / 4; ++i) {
     for (int c = 0; c < 3; ++c) {

@@ -12,6 +12,7 @@
 
 #include <glm/glm.hpp>
 
+#include "base/expected.h"
 #include "tests/golden/golden_cases.h"
 
 namespace xanim::golden {
@@ -24,8 +25,8 @@ struct ExrFrame {
   std::optional<glm::mat4> ndc_from_world;  // the file's worldToNDC (column-vector form)
 };
 
-// An error message, or the frame.
-std::optional<std::string> read_exr(const std::string& path, ExrFrame& out);
+// Fills `out` with the frame, or fails with a message naming the file.
+Expected<void> read_exr(const std::string& path, ExrFrame& out);
 
 // Pixel coordinates (top-left corner (0, 0), pixel centres at +0.5) of a world point through
 // the frame's worldToNDC.
@@ -52,8 +53,7 @@ Comparison compare(const ExrFrame& fresh, const ExrFrame& ref, const Thresholds&
 
 // The report's PNGs (8-bit sRGB over a checkerboard, so alpha reads). `diff` writes
 // |a − b| × 16 of the RGBA values, opaque.
-std::optional<std::string> write_display_png(const std::string& path, const ExrFrame& frame);
-std::optional<std::string> write_diff_png(const std::string& path, const ExrFrame& a,
-                                          const ExrFrame& b);
+Expected<void> write_display_png(const std::string& path, const ExrFrame& frame);
+Expected<void> write_diff_png(const std::string& path, const ExrFrame& a, const ExrFrame& b);
 
 }  // namespace xanim::golden

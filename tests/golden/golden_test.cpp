@@ -74,12 +74,12 @@ const GoldenCase* find_case(const std::string& name) {
 // Renders one frame of a case's scene at the golden size (one job per frame: the job renders a
 // contiguous range, and frames before it are only advanced, so frame k is the same picture as
 // in a full render of the scene).
-std::optional<std::string> render_frame(const GoldenCase& c, long frame, const fs::path& dir,
-                                        const std::string& stem_name, int threads) {
+Expected<void> render_frame(const GoldenCase& c, long frame, const fs::path& dir,
+                            const std::string& stem_name, int threads) {
   auto spec = scenes::load_scene_file(scene_file(c));
-  if (!spec) return spec.error().message;
+  if (!spec) return unexpected(spec.error());
   auto sr = scenes::SceneRender::create(std::move(*spec));
-  if (!sr) return sr.error().message;
+  if (!sr) return unexpected(sr.error());
   scenes::RenderJob& job = (*sr)->job();
   job.frames = scenes::FrameRange{frame, frame};
   job.render.width = kWidth;
@@ -92,8 +92,8 @@ std::optional<std::string> render_frame(const GoldenCase& c, long frame, const f
   job.render.skip_existing = false;
   job.render.out = (dir / (stem_name + ".####.exr")).string();
   auto done = scenes::run_render_job(job);
-  if (!done) return done.error().message;
-  return std::nullopt;
+  if (!done) return unexpected(done.error());
+  return ok();
 }
 
 // The child: renders every frame of the case into `dir`; exit code 0 or 1 (message on stderr).
@@ -104,8 +104,8 @@ int render_case_child(const std::string& name, const std::string& dir) {
     return 1;
   }
   for (const FrameCheck& f : c->frames) {
-    if (auto err = render_frame(*c, f.frame, dir, c->name, 0)) {
-      std::cerr << name << " frame " << f.frame << ": " << *err << "\n";
+    if (auto rendered = render_frame(*c, f.frame, dir, c->name, 0); !rendered) {
+      std::cerr << name << " frame " << f.frame << ": " << rendered.error().message << "\n";
       return 1;
     }
   }
@@ -223,7 +223,6 @@ TEST_P(GoldenTest, FramesMatchPredictionsAndReferences) {
     const std::string stem = frame_stem(c.name, f.frame);
     const fs::path exr = dir / (stem + ".exr");
     ExrFrame fresh;
-    std::optional<std::string> read_error;
     if (!fs::exists(exr)) {
       worsen(row, child.signalled ? Outcome::crash : Outcome::no_output);
       std::string why = child.signalled
@@ -237,15 +236,17 @@ TEST_P(GoldenTest, FramesMatchPredictionsAndReferences) {
       g_rows.push_back(row);
       continue;
     }
-    if ((read_error = read_exr(exr.string(), fresh))) {
+    if (auto read = read_exr(exr.string(), fresh); !read) {
       worsen(row, Outcome::no_output);
-      row.notes.push_back(*read_error);
-      ADD_FAILURE() << *read_error;
+      row.notes.push_back(read.error().message);
+      ADD_FAILURE() << read.error().message;
       g_rows.push_back(row);
       continue;
     }
     row.new_png = "out/" + c.name + "/" + stem + ".new.png";
-    if (auto e = write_display_png((kGolden / row.new_png).string(), fresh)) ADD_FAILURE() << *e;
+    if (auto w = write_display_png((kGolden / row.new_png).string(), fresh); !w) {
+      ADD_FAILURE() << w.error().message;
+    }
     if (fresh.width != kWidth || fresh.height != kHeight) {
       worsen(row, Outcome::verify);
       row.notes.push_back("size " + std::to_string(fresh.width) + "x" +
@@ -335,10 +336,10 @@ TEST_P(GoldenTest, FramesMatchPredictionsAndReferences) {
       row.notes.push_back("no reference " + ref.string());
       ADD_FAILURE() << c.name << " frame " << f.frame << ": no reference " << ref
                     << " (run with XANIM_UPDATE_GOLDEN=1 to write it)";
-    } else if (auto e = read_exr(ref.string(), reference)) {
+    } else if (auto read = read_exr(ref.string(), reference); !read) {
       worsen(row, Outcome::no_reference);
-      row.notes.push_back(*e);
-      ADD_FAILURE() << *e;
+      row.notes.push_back(read.error().message);
+      ADD_FAILURE() << read.error().message;
     } else if (reference.width != fresh.width || reference.height != fresh.height) {
       worsen(row, Outcome::failed);
       row.notes.push_back("the reference has another size");
@@ -346,10 +347,11 @@ TEST_P(GoldenTest, FramesMatchPredictionsAndReferences) {
     } else {
       row.ref_png = "out/" + c.name + "/" + stem + ".ref.png";
       row.diff_png = "out/" + c.name + "/" + stem + ".diff.png";
-      if (auto werr = write_display_png((kGolden / row.ref_png).string(), reference))
-        ADD_FAILURE() << *werr;
-      if (auto derr = write_diff_png((kGolden / row.diff_png).string(), fresh, reference)) {
-        ADD_FAILURE() << *derr;
+      if (auto w = write_display_png((kGolden / row.ref_png).string(), reference); !w) {
+        ADD_FAILURE() << w.error().message;
+      }
+      if (auto d = write_diff_png((kGolden / row.diff_png).string(), fresh, reference); !d) {
+        ADD_FAILURE() << d.error().message;
       }
       const Comparison cmp = compare(fresh, reference, c.thresholds);
       row.compared = true;
@@ -384,14 +386,14 @@ TEST(GoldenDeterminism, ThreadCountDoesNotChangeTheImage) {
   fs::create_directories(dir);
   const long frame = c->frames.front().frame;
   for (int threads : {1, 2}) {
-    auto err = render_frame(*c, frame, dir, "threads" + std::to_string(threads), threads);
-    ASSERT_FALSE(err.has_value()) << *err;
+    auto rendered = render_frame(*c, frame, dir, "threads" + std::to_string(threads), threads);
+    ASSERT_TRUE(rendered) << rendered.error().message;
   }
   ExrFrame one, two;
-  auto err1 = read_exr((dir / (frame_stem("threads1", frame) + ".exr")).string(), one);
-  auto err2 = read_exr((dir / (frame_stem("threads2", frame) + ".exr")).string(), two);
-  ASSERT_FALSE(err1.has_value()) << *err1;
-  ASSERT_FALSE(err2.has_value()) << *err2;
+  auto read1 = read_exr((dir / (frame_stem("threads1", frame) + ".exr")).string(), one);
+  auto read2 = read_exr((dir / (frame_stem("threads2", frame) + ".exr")).string(), two);
+  ASSERT_TRUE(read1) << read1.error().message;
+  ASSERT_TRUE(read2) << read2.error().message;
   EXPECT_EQ(one.rgba, two.rgba);
   EXPECT_EQ(one.id, two.id);
 }

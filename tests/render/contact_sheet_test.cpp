@@ -76,7 +76,7 @@ TEST(ContactSheet, GridSizeFollowsColumnsTileWidthAndGap) {
   o.gap = 4;
   o.columns = 2;
   auto l = xanim::scenes::contact_sheet_layout(5, 32, 18, o);
-  ASSERT_TRUE(l.has_value()) << l.error();
+  ASSERT_TRUE(l.has_value()) << l.error().message;
   EXPECT_EQ(l->columns, 2);
   EXPECT_EQ(l->rows, 3);
   EXPECT_EQ(l->tile_height, 36);
@@ -107,7 +107,7 @@ TEST(ContactSheet, WritesTheGridWithFramesOverTheBackgroundAndLabels) {
   o.columns = 2;
   const fs::path png = dir / "sheet.png";
   auto l = xanim::scenes::write_contact_sheet(png.string(), frames, o);
-  ASSERT_TRUE(l.has_value()) << l.error();
+  ASSERT_TRUE(l.has_value()) << l.error().message;
   const Png p = read_png(png);
   EXPECT_EQ(p.width, l->width);
   EXPECT_EQ(p.height, l->height);
@@ -142,30 +142,31 @@ TEST(ContactSheet, BadInputsAreClearErrors) {
   const std::string png = (dir / "bad.png").string();
   auto none = xanim::scenes::write_contact_sheet(png, {});
   ASSERT_FALSE(none.has_value());
-  EXPECT_NE(none.error().find("no frames"), std::string::npos) << none.error();
+  EXPECT_NE(none.error().message.find("no frames"), std::string::npos) << none.error().message;
 
   auto mixed = xanim::scenes::write_contact_sheet(
       png, {solid(32, 18, 1, 1, 1, 1, {}), solid(16, 9, 1, 1, 1, 1, {})});
   ASSERT_FALSE(mixed.has_value());
-  EXPECT_NE(mixed.error().find("frame 1 is 16x9, frame 0 is 32x18"), std::string::npos)
-      << mixed.error();
+  EXPECT_NE(mixed.error().message.find("frame 1 is 16x9, frame 0 is 32x18"), std::string::npos)
+      << mixed.error().message;
 
   SheetFrame short_data = solid(32, 18, 1, 1, 1, 1, {});
   short_data.rgba.pop_back();
   auto bad_size = xanim::scenes::write_contact_sheet(png, {short_data});
   ASSERT_FALSE(bad_size.has_value());
-  EXPECT_NE(bad_size.error().find("values"), std::string::npos) << bad_size.error();
+  EXPECT_NE(bad_size.error().message.find("values"), std::string::npos) << bad_size.error().message;
 
   const std::string unwritable = (dir / "missing" / "sheet.png").string();
   auto nowhere = xanim::scenes::write_contact_sheet(unwritable, {solid(32, 18, 1, 1, 1, 1, {"x"})});
   ASSERT_FALSE(nowhere.has_value());
-  EXPECT_NE(nowhere.error().find(unwritable), std::string::npos) << nowhere.error();
+  EXPECT_NE(nowhere.error().message.find(unwritable), std::string::npos) << nowhere.error().message;
 
   ContactSheetOptions o;
   o.font = (dir / "NoSuchFont.ttf").string();
   auto no_font = xanim::scenes::write_contact_sheet(png, {solid(32, 18, 1, 1, 1, 1, {"x"})}, o);
   ASSERT_FALSE(no_font.has_value());
-  EXPECT_NE(no_font.error().find("font not found"), std::string::npos) << no_font.error();
+  EXPECT_NE(no_font.error().message.find("font not found"), std::string::npos)
+      << no_font.error().message;
   EXPECT_FALSE(fs::exists(png));
 
   ContactSheetOptions tiny;

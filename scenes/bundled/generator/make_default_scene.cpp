@@ -162,18 +162,18 @@ int main(int argc, char** argv) {
   auto fixed_at = [](Vec3 t) { return std::vector<VectorKey>{{0, t}, {kLoopTicks, t}}; };
   bool ok = true;
   ok &= s.register_animation_srt_keys("Tower", none, FullTurns(1, {0, 1, 0}),
-                                      fixed_at({-1.2, 0, 0.5})) == Status::ok;
+                                      fixed_at({-1.2, 0, 0.5})) == D3dxStatus::ok;
   std::vector<QuaternionKey> swing;
   for (int i = 0; i <= 8; ++i) {
     swing.push_back(Turn(i * kLoopTicks / 8, 0.6 * std::sin(i * kPi / 2), {0, 0, 1}));
   }
-  ok &= s.register_animation_srt_keys("Arm", none, swing, fixed_at({0, 1.9, 0})) == Status::ok;
+  ok &= s.register_animation_srt_keys("Arm", none, swing, fixed_at({0, 1.9, 0})) == D3dxStatus::ok;
   ok &= s.register_animation_srt_keys("Hand", none, FullTurns(-3, {1, 1, 0}),
-                                      fixed_at({1.6, 0, 0})) == Status::ok;
+                                      fixed_at({1.6, 0, 0})) == D3dxStatus::ok;
   // The mirror's scale key keeps its negative X through the animation.
   const std::vector<VectorKey> mirror_scale = {{0, {-1, 1, 1}}, {kLoopTicks, {-1, 1, 1}}};
   ok &= s.register_animation_srt_keys("Mirror", mirror_scale, FullTurns(0.5, {0, 1, 0}),
-                                      fixed_at({1.2, 0, -1.2})) == Status::ok;
+                                      fixed_at({1.2, 0, -1.2})) == D3dxStatus::ok;
   std::vector<VectorKey> hop, squash;
   for (int i = 0; i <= 20; ++i) {  // keys every 6 ticks (whole ticks, as .X stores them)
     const double ticks = i * kLoopTicks / 20;
@@ -182,7 +182,7 @@ int main(int argc, char** argv) {
     const double squashed = phase == 0.0 ? 0.7 : 1.0;  // squashed on landing
     squash.push_back({ticks, {1.0 / std::sqrt(squashed), squashed, 1.0 / std::sqrt(squashed)}});
   }
-  ok &= s.register_animation_srt_keys("Bouncer", squash, {}, hop) == Status::ok;
+  ok &= s.register_animation_srt_keys("Bouncer", squash, {}, hop) == D3dxStatus::ok;
   if (!ok) {
     std::fprintf(stderr, "could not register the animations\n");
     return 1;

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   for (const std::string& name : names) {
     auto model = gen::make_model(name);
     if (!model) {
-      std::fprintf(stderr, "%s: %s\n", name.c_str(), model.error().c_str());
+      std::fprintf(stderr, "%s: %s\n", name.c_str(), model.error().message.c_str());
       return 1;
     }
     const std::filesystem::path folder = dir / name;

@@ -206,22 +206,23 @@ void ModelBuilder::animate(anim::KeyframedAnimationSet& set, std::string_view fr
                            std::vector<anim::VectorKey> scale,
                            std::vector<anim::QuaternionKey> rotation,
                            std::vector<anim::VectorKey> translation) {
-  if (set.register_animation_srt_keys(frame, scale, rotation, translation) != anim::Status::ok &&
+  if (set.register_animation_srt_keys(frame, scale, rotation, translation) !=
+          anim::D3dxStatus::ok &&
       error_.empty()) {
     error_.append("set ").append(set.name()).append(": cannot register the animation of ");
     error_.append(frame);
   }
 }
 
-anim::Expected<anim::xfile::Model, std::string> ModelBuilder::build() && {
-  if (!error_.empty()) return anim::unexpected(error_);
+xanim::Expected<anim::xfile::Model> ModelBuilder::build() && {
+  if (!error_.empty()) return xanim::unexpected(error_);
   anim::xfile::Model model;
   for (const PendingMesh& m : meshes_) {
     frames_.attach_mesh(m.frame, static_cast<anim::MeshHandle>(&m - meshes_.data()));
   }
   std::vector<std::size_t> to_frame;
   auto built = frames_.build(&to_frame);
-  if (!built) return anim::unexpected(std::string("the frame hierarchy could not be built"));
+  if (!built) return xanim::unexpected(std::string("the frame hierarchy could not be built"));
   model.hierarchy = std::move(*built);
   for (std::size_t f = 0; f < model.hierarchy.size(); ++f) {
     model.file_parent_from_local.push_back(model.hierarchy.parent_from_local(f));

@@ -88,7 +88,7 @@ class ModelBuilder {
                std::vector<anim::VectorKey> translation);
 
   // The model, or a message saying what went wrong.
-  anim::Expected<anim::xfile::Model, std::string> build() &&;
+  xanim::Expected<anim::xfile::Model> build() &&;
 
  private:
   struct PendingMesh {

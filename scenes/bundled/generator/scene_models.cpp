@@ -77,7 +77,7 @@ anim::xfile::Mesh rail_mesh(std::size_t rail, std::span<const Marker> markers) {
   return std::move(m).finish();
 }
 
-anim::Expected<anim::xfile::Model, std::string> spaceport() {
+xanim::Expected<anim::xfile::Model> spaceport() {
   ModelBuilder mb;
   const std::size_t concrete = mb.material("Concrete", {0.42, 0.43, 0.45});
   const std::size_t runway = mb.material("Runway", {0.2, 0.2, 0.22});
@@ -173,7 +173,7 @@ anim::Expected<anim::xfile::Model, std::string> spaceport() {
   return std::move(mb).build();
 }
 
-anim::Expected<anim::xfile::Model, std::string> blending() {
+xanim::Expected<anim::xfile::Model> blending() {
   ModelBuilder mb;
   const std::size_t rail = mb.material("Rail", {0.4, 0.4, 0.42});
   const std::size_t mark = mb.material("Marker", {0.85, 0.85, 0.85});
@@ -216,7 +216,7 @@ anim::Expected<anim::xfile::Model, std::string> blending() {
   return std::move(mb).build();
 }
 
-anim::Expected<anim::xfile::Model, std::string> priority() {
+xanim::Expected<anim::xfile::Model> priority() {
   ModelBuilder mb;
   const std::size_t rail = mb.material("Rail", {0.4, 0.4, 0.42});
   const std::size_t mark = mb.material("Marker", {0.85, 0.85, 0.85});
@@ -242,7 +242,7 @@ anim::Expected<anim::xfile::Model, std::string> priority() {
   return std::move(mb).build();
 }
 
-anim::Expected<anim::xfile::Model, std::string> pingpong() {
+xanim::Expected<anim::xfile::Model> pingpong() {
   ModelBuilder mb;
   const std::size_t beam = mb.material("Beam", {0.45, 0.4, 0.35});
   const std::size_t rod = mb.material("Rod", {0.3, 0.3, 0.32}, 20.0, {0.3, 0.3, 0.3});
@@ -289,7 +289,7 @@ anim::Expected<anim::xfile::Model, std::string> pingpong() {
   return std::move(mb).build();
 }
 
-anim::Expected<anim::xfile::Model, std::string> sequencer() {
+xanim::Expected<anim::xfile::Model> sequencer() {
   ModelBuilder mb;
   const std::size_t hub = mb.material("StationHub", {0.7, 0.72, 0.75}, 30.0, {0.4, 0.4, 0.4});
   const std::size_t spoke = mb.material("StationSpoke", {0.35, 0.37, 0.4});
@@ -344,7 +344,7 @@ anim::Expected<anim::xfile::Model, std::string> sequencer() {
   return std::move(mb).build();
 }
 
-anim::Expected<anim::xfile::Model, std::string> callbacks() {
+xanim::Expected<anim::xfile::Model> callbacks() {
   ModelBuilder mb;
   const std::size_t plate = mb.material("DialPlate", {0.2, 0.22, 0.26});
   const std::size_t twelve = mb.material("MarkTwelve", {0.9, 0.9, 0.9});
@@ -396,7 +396,7 @@ const std::vector<std::string>& bundled_model_names() {
   return names;
 }
 
-anim::Expected<anim::xfile::Model, std::string> make_model(std::string_view name) {
+xanim::Expected<anim::xfile::Model> make_model(std::string_view name) {
   if (name == "spaceport") return spaceport();
   if (name == "blending") return blending();
   if (name == "priority") return priority();
@@ -405,7 +405,7 @@ anim::Expected<anim::xfile::Model, std::string> make_model(std::string_view name
   if (name == "callbacks") return callbacks();
   std::string message("no bundled scene named \"");
   message.append(name).append("\"");
-  return anim::unexpected(message);
+  return xanim::unexpected(message);
 }
 
 }  // namespace xanim::scenes::generator

@@ -5,8 +5,8 @@
 // times, angles), which the timeline tests (tests/scenes/bundled/bundled_scenes_test.cpp) assert by hand.
 #pragma once
 
-#include "anim/expected.h"
 #include "anim/xfile/model.h"
+#include "base/expected.h"
 
 #include <string>
 #include <string_view>
@@ -19,6 +19,6 @@ namespace xanim::scenes::generator {
 const std::vector<std::string>& bundled_model_names();
 
 // The model of one bundled scene, or a message (an unknown name, or a bug in the builder).
-anim::Expected<anim::xfile::Model, std::string> make_model(std::string_view name);
+xanim::Expected<anim::xfile::Model> make_model(std::string_view name);
 
 }  // namespace xanim::scenes::generator

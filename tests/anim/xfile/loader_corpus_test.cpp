@@ -192,7 +192,7 @@ TEST(LoaderCorpusTest, EpilepticFirstKeysReproduceTheBindPose) {
   std::size_t checked = 0;
   for (std::size_t a = 0; a < set.animation_count(); ++a) {
     std::string_view name;
-    ASSERT_EQ(set.animation_name(a, &name), Status::ok);
+    ASSERT_EQ(set.animation_name(a, &name), D3dxStatus::ok);
     std::size_t frame = m->hierarchy.find(name);
     ASSERT_NE(frame, kNoFrame) << name;
     double first = 1e300;
@@ -201,7 +201,7 @@ TEST(LoaderCorpusTest, EpilepticFirstKeysReproduceTheBindPose) {
     for (const auto& k : set.translation_keys(a)) first = std::min(first, k.time_ticks);
     ASSERT_LT(first, 1e300) << name;
     Srt srt;
-    ASSERT_EQ(set.sample_srt(first / set.ticks_per_second(), a, &srt), Status::ok);
+    ASSERT_EQ(set.sample_srt(first / set.ticks_per_second(), a, &srt), D3dxStatus::ok);
     Mat4 pose = matrix_from_srt(srt);
     const double* p = glm::value_ptr(pose);
     const double* f = glm::value_ptr(m->hierarchy.parent_from_local(frame));
@@ -236,7 +236,7 @@ TEST(LoaderCorpusTest, TinyMatrixKeysRebuildFromTheirDecomposition) {
               if (c.is_reference) target = c.name;
             }
             std::size_t a = 0;
-            ASSERT_EQ(set.animation_index(target, &a), Status::ok) << target;
+            ASSERT_EQ(set.animation_index(target, &a), D3dxStatus::ok) << target;
             for (const DataObject& c : o.children) {
               if (c.is_reference || c.type != "AnimationKey") continue;
               ASSERT_EQ(c.numbers[0], 4.0);

@@ -271,7 +271,7 @@ TEST(LoaderTest, AnimatedFixture) {
 
   // The GUID reference names Root; the type-3 keys are sorted and decomposed (SEMANTICS 1.6).
   std::size_t root = 0;
-  ASSERT_EQ(clip.animation_index("Root", &root), Status::ok);
+  ASSERT_EQ(clip.animation_index("Root", &root), D3dxStatus::ok);
   auto t = clip.translation_keys(root);
   ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t[0].time_ticks, 0.0);
@@ -280,7 +280,7 @@ TEST(LoaderTest, AnimatedFixture) {
   EXPECT_EQ(t[1].value, Vec3(2, 0, 0));
   EXPECT_EQ(clip.scale_keys(root)[1].value, Vec3(-1, 1, 1));  // mirrored key: s_x negated
   Srt mid;
-  ASSERT_EQ(clip.sample_srt(10.0 / 20.0, root, &mid), Status::ok);
+  ASSERT_EQ(clip.sample_srt(10.0 / 20.0, root, &mid), D3dxStatus::ok);
   Mat4 mirrored(1.0);
   mirrored[0][0] = -1;
   mirrored[3] = glm::dvec4(2, 0, 0, 1);
@@ -290,7 +290,7 @@ TEST(LoaderTest, AnimatedFixture) {
 
   // SRT keys out of order are sorted; the rotation key is stored as written (w, x, y, z).
   std::size_t arm = 0;
-  ASSERT_EQ(clip.animation_index("Arm", &arm), Status::ok);
+  ASSERT_EQ(clip.animation_index("Arm", &arm), D3dxStatus::ok);
   auto r = clip.rotation_keys(arm);
   ASSERT_EQ(r.size(), 3u);
   EXPECT_EQ(r[0].time_ticks, 0.0);
@@ -304,7 +304,7 @@ TEST(LoaderTest, AnimatedFixture) {
 
   // The missing target is kept and reported.
   std::size_t ghost = 0;
-  EXPECT_EQ(clip.animation_index("Ghost", &ghost), Status::ok);
+  EXPECT_EQ(clip.animation_index("Ghost", &ghost), D3dxStatus::ok);
   EXPECT_EQ(m->animation_set_sources[0].missing_targets, (std::vector<std::string>{"Ghost"}));
   EXPECT_TRUE(has_warning(*m, WarningKind::missing_animation_target, "'Ghost'"));
 
@@ -328,8 +328,8 @@ TEST(LoaderTest, ControllerPosesTheHierarchy) {
   auto m = load_file(fixture("animated.x"));
   ASSERT_TRUE(m) << m.error().message;
   AnimationController& c = *m->controller;
-  ASSERT_EQ(c.set_track_animation_set(0, m->animation_sets[0]), Status::ok);
-  ASSERT_EQ(c.advance_time(0.5), Status::ok);  // tick 10: the mirrored key
+  ASSERT_EQ(c.set_track_animation_set(0, m->animation_sets[0]), D3dxStatus::ok);
+  ASSERT_EQ(c.advance_time(0.5), D3dxStatus::ok);  // tick 10: the mirrored key
   Mat4 expected(1.0);
   expected[0][0] = -1;
   expected[3] = glm::dvec4(2, 0, 0, 1);

@@ -10,7 +10,7 @@ namespace {
 
 using test::BinaryWriter;
 
-Expected<ParsedFile, Error> parse_text(std::string body, ParseOptions options = {}) {
+Expected<ParsedFile> parse_text(std::string body, ParseOptions options = {}) {
   static std::vector<std::unique_ptr<Source>> keep;  // parsed objects outlive the call
   auto s = open_source("xof 0303txt 0032\n" + body, "p.x");
   if (!s) return unexpected(s.error());

@@ -34,8 +34,8 @@ void expect_splits_match(const KeyframedAnimationSet& source,
       double t = length_s * step / 16.0;
       for (std::size_t a = 0; a < n.animation_count(); ++a) {
         Srt got, want;
-        ASSERT_EQ(n.sample_srt(t, a, &got), Status::ok);
-        ASSERT_EQ(source.sample_srt(start_s + t, a, &want), Status::ok);
+        ASSERT_EQ(n.sample_srt(t, a, &got), D3dxStatus::ok);
+        ASSERT_EQ(source.sample_srt(start_s + t, a, &want), D3dxStatus::ok);
         EXPECT_NEAR(glm::length(got.scale - want.scale), 0.0, 1e-9)
             << "set " << s << " anim " << a << " t " << t;
         EXPECT_NEAR(glm::length(got.translation - want.translation), 0.0, 1e-9)

@@ -41,7 +41,7 @@ inline std::string read_bytes(const std::filesystem::path& p) {
 }
 
 // Loads text given inline (the header is added unless `text` starts with "xof ").
-inline Expected<Model, Error> load_text(std::string text, const LoadOptions& options = {}) {
+inline Expected<Model> load_text(std::string text, const LoadOptions& options = {}) {
   if (!text.starts_with("xof ")) text = "xof 0303txt 0032\n" + text;
   return load_memory(std::move(text), "test.x", options);
 }

@@ -108,7 +108,7 @@ TEST(WriterTest, FractionalKeyTimesAndTicksAreErrors) {
   ASSERT_TRUE(set);
   VectorKey k{2.5, Vec3(1, 2, 3)};
   ASSERT_EQ((*set)->register_animation_srt_keys("F", {}, {}, std::span<const VectorKey>(&k, 1)),
-            Status::ok);
+            D3dxStatus::ok);
   Model m;
   m.animation_sets.push_back(*set);
   EXPECT_NE(write_error(m).find("key time 2.5 is not a whole number"), std::string::npos)
@@ -139,9 +139,9 @@ TEST(WriterTest, AnimatedFixtureRoundTripsAtSixtyFourBits) {
   EXPECT_TRUE(text32->starts_with("xof 0303txt 0032\n"));  // every value is still a float
   expect_round_trip(*m);
   VectorKey k;
-  ASSERT_EQ(m->animation_sets[0]->get_translation_key(0, 1, &k), Status::ok);
+  ASSERT_EQ(m->animation_sets[0]->get_translation_key(0, 1, &k), D3dxStatus::ok);
   k.value.x = 0.1;  // not a float
-  ASSERT_EQ(m->animation_sets[0]->set_translation_key(0, 1, k), Status::ok);
+  ASSERT_EQ(m->animation_sets[0]->set_translation_key(0, 1, k), D3dxStatus::ok);
   auto text = write_text(*m);
   ASSERT_TRUE(text);
   EXPECT_TRUE(text->starts_with("xof 0303txt 0064\n"));

@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
     cb_line.append(fired.empty() ? "none" : fired);
     OutputPattern pattern = *OutputPattern::parse(job.render.out);
     auto frame = read_sheet_frame(pattern.exr_path(k), {line, cb_line});
-    if (!frame) return fail(frame.error());
+    if (!frame) return fail(frame.error().message);
     frames.push_back(std::move(*frame));
     std::cout << line << "  " << cb_line << "\n";
   }
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
   options.tile_width = tile_width;
   auto sheet = write_contact_sheet(out_png, frames, options);
   fs::remove_all(tmp);
-  if (!sheet) return fail(sheet.error());
+  if (!sheet) return fail(sheet.error().message);
   std::cout << "wrote " << out_png << " (" << sheet->width << "x" << sheet->height << ", "
             << sheet->columns << " x " << sheet->rows << " tiles)\n";
   return 0;

@@ -283,9 +283,9 @@ TEST(BundledModels, SpaceportHasOneSetOfFiveEquallyLongAnimations) {
                                              "RadarDomeB", "Ship"}));
   // The domes turn many times in those 20 s: 5 and 4 turns, one key per 45°.
   std::size_t a = 0;
-  ASSERT_EQ(set.animation_index("RadarDomeA", &a), anim::Status::ok);
+  ASSERT_EQ(set.animation_index("RadarDomeA", &a), anim::D3dxStatus::ok);
   EXPECT_EQ(set.rotation_key_count(a), 41u);
-  ASSERT_EQ(set.animation_index("RadarDomeB", &a), anim::Status::ok);
+  ASSERT_EQ(set.animation_index("RadarDomeB", &a), anim::D3dxStatus::ok);
   EXPECT_EQ(set.rotation_key_count(a), 33u);
 }
 
@@ -447,9 +447,9 @@ TEST(BundledScenes, PingpongThreePlaybackTypes) {
   std::vector<anim::Mat4> world(scene.model.hierarchy.size());
   int checked = 0;
   for (long k = 0; k <= 63; ++k) {
-    ASSERT_EQ(frames.next(), anim::Status::ok);
+    ASSERT_TRUE(frames.next());
     const double t = k / 8.0;
-    ASSERT_EQ(scene.model.hierarchy.compute_world_from_local(world), anim::Status::ok);
+    ASSERT_TRUE(scene.model.hierarchy.compute_world_from_local(world));
     anim::TrackDesc d;
     for (int i = 0; i < 3; ++i) {
       const double p = periodic(i, t);

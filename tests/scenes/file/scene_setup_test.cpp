@@ -12,10 +12,10 @@ namespace {
 using testing::kTwoSetModel;
 using testing::TempDir;
 
-anim::Expected<PreparedScene, anim::Error> prepare(const TempDir& dir, const std::string& scene) {
+xanim::Expected<PreparedScene> prepare(const TempDir& dir, const std::string& scene) {
   dir.write("model.x", kTwoSetModel);
   auto spec = load_scene_file(dir.write("scene.json", scene));
-  if (!spec) return anim::unexpected(spec.error());
+  if (!spec) return xanim::unexpected(spec.error());
   return prepare_scene(std::move(*spec));
 }
 
@@ -120,9 +120,9 @@ TEST(PrepareScene, TracksStartFromDefaultsThenApplyTheScene) {
   anim::AnimationController& c = r->controller();
   EXPECT_EQ(c.track_animation_set(0), nullptr);  // the file's track 0 was reset
   anim::TrackDesc d;
-  ASSERT_EQ(c.get_track_desc(0, &d), anim::Status::ok);
+  ASSERT_EQ(c.get_track_desc(0, &d), anim::D3dxStatus::ok);
   EXPECT_FALSE(d.enable);
-  ASSERT_EQ(c.get_track_desc(2, &d), anim::Status::ok);
+  ASSERT_EQ(c.get_track_desc(2, &d), anim::D3dxStatus::ok);
   EXPECT_TRUE(d.enable);
   EXPECT_EQ(d.weight, 0.5);
   EXPECT_EQ(d.speed, 2.0);
@@ -145,9 +145,9 @@ TEST(PrepareScene, SplitsASetFromARange) {
   ASSERT_TRUE(middle);
   EXPECT_DOUBLE_EQ(middle->period_s(), 4.0);
   std::size_t a = 0;
-  ASSERT_EQ(middle->animation_index("Box", &a), anim::Status::ok);
+  ASSERT_EQ(middle->animation_index("Box", &a), anim::D3dxStatus::ok);
   anim::Srt srt;
-  ASSERT_EQ(middle->sample_srt(1.0, a, &srt), anim::Status::ok);
+  ASSERT_EQ(middle->sample_srt(1.0, a, &srt), anim::D3dxStatus::ok);
   EXPECT_NEAR(srt.translation.x, 30.0, 1e-9);  // Slide at 3 s
 }
 

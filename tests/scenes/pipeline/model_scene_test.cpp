@@ -120,7 +120,7 @@ TEST(ModelSceneConvert, SkinWeightsBecomeInfluencesAndPoseBounds) {
   EXPECT_NE(warnings[0].find("'Ghost'"), std::string::npos);
 
   std::vector<anim::Mat4> world(model.hierarchy.size());
-  ASSERT_EQ(model.hierarchy.compute_world_from_local(world), anim::Status::ok);
+  ASSERT_TRUE(model.hierarchy.compute_world_from_local(world));
   render::Box bind = PosedBounds(*converted, world);
   EXPECT_EQ(bind.lo, glm::vec3(0, 0, 0));
   EXPECT_EQ(bind.hi, glm::vec3(1, 1, 0));
@@ -139,7 +139,7 @@ TEST(ModelSceneConvert, ZeroScaleHidesARigidMeshInBoundsAndScene) {
   auto converted = ConvertModel(model, {});
   ASSERT_TRUE(converted.ok());
   std::vector<anim::Mat4> world(model.hierarchy.size());
-  ASSERT_EQ(model.hierarchy.compute_world_from_local(world), anim::Status::ok);
+  ASSERT_TRUE(model.hierarchy.compute_world_from_local(world));
   const render::Box box = PosedBounds(*converted, world);
   EXPECT_EQ(box.lo, glm::vec3(2));
   auto device = render::Device::Create();

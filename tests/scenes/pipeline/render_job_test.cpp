@@ -454,7 +454,7 @@ TEST(RenderJobOutput, SkipExistingKeepsFilesAndRendersTheRest) {
 
 TEST(RenderJobErrors, FrameRangesAndPatterns) {
   EXPECT_FALSE(parse_frame_range("5-2"));
-  EXPECT_NE(parse_frame_range("5-2").error().find("inverted"), std::string::npos);
+  EXPECT_NE(parse_frame_range("5-2").error().message.find("inverted"), std::string::npos);
   EXPECT_FALSE(parse_frame_range(""));
   EXPECT_FALSE(parse_frame_range("-3"));
   EXPECT_FALSE(parse_frame_range("1-x"));
@@ -480,19 +480,21 @@ TEST(RenderJobErrors, InvalidJobsAreRejectedBeforeAnyWork) {
   job.frames = FrameRange{4, 2};
   auto r = run_render_job(job);
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().kind, JobErrorKind::invalid);
+  EXPECT_EQ(r.error().kind, ErrorKind::usage);
   EXPECT_NE(r.error().message.find("inverted"), std::string::npos);
   job.frames.reset();
   job.camera.to = glm::vec3(0.0f);
-  EXPECT_EQ(validate(job).value_or(""), "a camera target needs a camera position (--camera-from)");
+  ASSERT_FALSE(validate(job));
+  EXPECT_EQ(validate(job).error().message,
+            "a camera target needs a camera position (--camera-from)");
   job.camera.to.reset();
   job.render.spp = 0;
-  EXPECT_TRUE(validate(job));
+  EXPECT_FALSE(validate(job));
   job.render.spp = 1;
   // A missing model is an input error naming the file.
   r = run_render_job(job);
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().kind, JobErrorKind::input);
+  EXPECT_EQ(r.error().kind, ErrorKind::input);
   EXPECT_NE(r.error().message.find("missing.x"), std::string::npos);
   EXPECT_TRUE(dir.Entries().empty());
 }
@@ -505,7 +507,7 @@ TEST(RenderJobErrors, MultipleFramesNeedAPlaceholder) {
   job.frames = FrameRange{0, 1};
   auto r = run_render_job(job);
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().kind, JobErrorKind::invalid);
+  EXPECT_EQ(r.error().kind, ErrorKind::usage);
   EXPECT_NE(r.error().message.find("placeholder"), std::string::npos);
 }
 
@@ -518,7 +520,7 @@ TEST(RenderJobErrors, UnwritableOutputFailsBeforeRendering) {
   Collect c;
   auto r = run_render_job(job, &c);
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().kind, JobErrorKind::output);
+  EXPECT_EQ(r.error().kind, ErrorKind::output);
   EXPECT_NE(r.error().message.find(dir / "file"), std::string::npos) << r.error().message;
   EXPECT_TRUE(c.frames.empty());
 }
@@ -533,7 +535,7 @@ TEST(RenderJobErrors, AFailedFrameWriteNamesTheFrame) {
   fs::create_directories(dir.path() / "f.0002.exr" / "occupied");  // a folder where frame 2 goes
   auto r = run_render_job(job);
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().kind, JobErrorKind::frame);
+  EXPECT_EQ(r.error().kind, ErrorKind::runtime);
   EXPECT_EQ(r.error().message.rfind("frame 2: ", 0), 0u) << r.error().message;
   EXPECT_TRUE(test::ReadExr(dir / "f.0000.exr").has_value());
   EXPECT_TRUE(test::ReadExr(dir / "f.0001.exr").has_value());
@@ -549,7 +551,7 @@ TEST(RenderJobErrors, UnknownSetListsTheSets) {
   job.set = "Run";
   auto r = run_render_job(job);
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().kind, JobErrorKind::input);
+  EXPECT_EQ(r.error().kind, ErrorKind::input);
   EXPECT_NE(r.error().message.find("no animation set named 'Run'; the file has: 'Move'"),
             std::string::npos)
       << r.error().message;

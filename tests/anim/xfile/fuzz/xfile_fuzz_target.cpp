@@ -176,18 +176,18 @@ void check_animation(Model& model) {
       }
       // Names are unique within a set: the name finds this very animation.
       std::string_view name;
-      XFUZZ_CHECK(set->animation_name(a, &name) == Status::ok, a);
+      XFUZZ_CHECK(set->animation_name(a, &name) == D3dxStatus::ok, a);
       std::size_t found = kNoFrame;
-      XFUZZ_CHECK(set->animation_index(name, &found) == Status::ok && found == a, a, found);
+      XFUZZ_CHECK(set->animation_index(name, &found) == D3dxStatus::ok && found == a, a, found);
     }
   }
   if (model.controller) {
     // Play a little: sampling and writing the frame matrices must not crash on what loaded.
-    XFUZZ_CHECK(model.controller->advance_time(0.25) == Status::ok);
-    XFUZZ_CHECK(model.controller->advance_time(1000.0) == Status::ok);
+    XFUZZ_CHECK(model.controller->advance_time(0.25) == D3dxStatus::ok);
+    XFUZZ_CHECK(model.controller->advance_time(1000.0) == D3dxStatus::ok);
   }
   std::vector<Mat4> world(model.hierarchy.size());
-  XFUZZ_CHECK(model.hierarchy.compute_world_from_local(world) == Status::ok);
+  XFUZZ_CHECK(model.hierarchy.compute_world_from_local(world).has_value());
 }
 
 void check_round_trip(const Model& model) {
