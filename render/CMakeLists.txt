@@ -24,7 +24,6 @@ add_library(xanim_render STATIC
   scene.cpp
   scene.h
   scene_internal.h
-  status.h
   texture.cpp
   texture.h
   writer_queue.cpp
@@ -38,8 +37,8 @@ target_link_libraries(xanim_render
   PUBLIC xanim::base embree glm::glm Threads::Threads
   PRIVATE TBB::tbb OpenEXR::OpenEXR PkgConfig::OIIO xanim_warnings)
 
-# Contact sheets of rendered frames (a labelled PNG grid). Still on anim's Expected until the
-# vocabulary moves to base/; then it joins xanim_render.
+# Contact sheets of rendered frames (a labelled PNG grid). Needs only base's Expected, not the
+# renderer, so it stays a library of its own.
 add_library(xanim_contact_sheet contact_sheet.cpp contact_sheet.h)
 add_library(xanim::contact_sheet ALIAS xanim_contact_sheet)
-target_link_libraries(xanim_contact_sheet PUBLIC xanim::anim PRIVATE PkgConfig::OIIO xanim_warnings)
+target_link_libraries(xanim_contact_sheet PUBLIC xanim::base PRIVATE PkgConfig::OIIO xanim_warnings)

@@ -33,26 +33,26 @@ Basis MakeBasis(const Camera& camera) {
 
 }  // namespace
 
-Status ValidateCamera(const Camera& camera) {
+Expected<void> ValidateCamera(const Camera& camera) {
   if (!Finite(camera.from) || !Finite(camera.to) || !Finite(camera.up)) {
-    return Status::Error("camera: from/to/up must be finite");
+    return unexpected("camera: from/to/up must be finite");
   }
   const glm::vec3 view = camera.to - camera.from;
   const float view_len = glm::length(view);
-  if (!(view_len > 0.0f)) return Status::Error("camera: from and to are the same point");
+  if (!(view_len > 0.0f)) return unexpected("camera: from and to are the same point");
   const float up_len = glm::length(camera.up);
-  if (!(up_len > 0.0f)) return Status::Error("camera: up is zero");
+  if (!(up_len > 0.0f)) return unexpected("camera: up is zero");
   const float sin_angle = glm::length(glm::cross(view / view_len, camera.up / up_len));
-  if (!(sin_angle > 1e-4f)) return Status::Error("camera: up is parallel to the view direction");
+  if (!(sin_angle > 1e-4f)) return unexpected("camera: up is parallel to the view direction");
   if (!(camera.vertical_fov_deg > 0.0f && camera.vertical_fov_deg <= 179.0f)) {
-    return Status::Error("camera: vertical_fov_deg " + std::to_string(camera.vertical_fov_deg) +
-                         " outside (0, 179]");
+    return unexpected("camera: vertical_fov_deg " + std::to_string(camera.vertical_fov_deg) +
+                      " outside (0, 179]");
   }
-  return Status::Ok();
+  return ok();
 }
 
 glm::mat4 CameraFromWorld(const Camera& camera) {
-  assert(ValidateCamera(camera).ok());
+  assert(ValidateCamera(camera).has_value());
   const Basis b = MakeBasis(camera);
   glm::mat4 m(1.0f);
   // Rows of the rotation are the camera axes; glm indexes [column][row].

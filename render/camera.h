@@ -15,7 +15,7 @@
 
 #include <glm/glm.hpp>
 
-#include "render/status.h"
+#include "base/expected.h"
 
 namespace xanim::render {
 
@@ -34,7 +34,7 @@ struct Sphere {
 };
 
 // Checks finiteness, from != to, up not parallel to the view direction, and the fov range.
-Status ValidateCamera(const Camera& camera);
+Expected<void> ValidateCamera(const Camera& camera);
 
 // World to camera space (rigid, right/up/forward rows). Precondition: ValidateCamera is ok.
 glm::mat4 CameraFromWorld(const Camera& camera);

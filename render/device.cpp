@@ -26,7 +26,7 @@ const char* ErrorName(RTCError code) {
 
 }  // namespace
 
-Result<std::shared_ptr<Device>> Device::Create(const DeviceOptions& options) {
+Expected<std::shared_ptr<Device>> Device::Create(const DeviceOptions& options) {
   std::string config;
   if (!options.isa.empty()) config = "isa=" + options.isa;
   if (!options.extra_config.empty()) {
@@ -38,8 +38,8 @@ Result<std::shared_ptr<Device>> Device::Create(const DeviceOptions& options) {
     // A failed rtcNewDevice has no device to attach a callback to; its code is kept in the
     // thread-local slot read by rtcGetDeviceError(NULL).
     const RTCError code = rtcGetDeviceError(nullptr);
-    return Status::Error(std::string("embree: cannot create device with config \"") + config +
-                         "\": " + ErrorName(code));
+    return unexpected(std::string("embree: cannot create device with config \"") + config +
+                      "\": " + ErrorName(code));
   }
   std::shared_ptr<Device> result(new Device());
   result->device_ = device;
@@ -51,8 +51,8 @@ Result<std::shared_ptr<Device>> Device::Create(const DeviceOptions& options) {
   } else if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED)) {
     result->native_packet_width_ = 4;
   }
-  Status s = result->TakeError("embree: device setup");
-  if (!s.ok()) return s;
+  Expected<void> s = result->TakeError("embree: device setup");
+  if (!s.has_value()) return unexpected(s.error());
   return result;
 }
 
@@ -76,14 +76,14 @@ void Device::OnError(void* user, RTCError code, const char* message) {
   }
 }
 
-Status Device::TakeError(const std::string& context) {
+Expected<void> Device::TakeError(const std::string& context) {
   std::string error;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     error.swap(first_error_);
   }
-  if (error.empty()) return Status::Ok();
-  return Status::Error(context + ": embree " + error);
+  if (error.empty()) return ok();
+  return unexpected(context + ": embree " + error);
 }
 
 }  // namespace xanim::render

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Owner of the Embree device and the bridge from Embree's error callback to Status.
+// Owner of the Embree device and the bridge from Embree's error callback to Expected<void>.
 //
 // One Device may serve many scenes; scenes keep it alive through a shared_ptr. Embree reports
 // errors through a callback that can run on any thread (TBB workers during builds). The
@@ -16,7 +16,7 @@
 
 #include <embree3/rtcore.h>
 
-#include "render/status.h"
+#include "base/expected.h"
 
 namespace xanim::render {
 
@@ -33,7 +33,7 @@ class Device {
  public:
   // Creates the Embree device and installs the error callback. Fails with Embree's message
   // for an unknown ISA or an unsupported CPU.
-  static Result<std::shared_ptr<Device>> Create(const DeviceOptions& options = {});
+  static Expected<std::shared_ptr<Device>> Create(const DeviceOptions& options = {});
 
   ~Device();
   Device(const Device&) = delete;
@@ -43,7 +43,7 @@ class Device {
 
   // Returns the first Embree error recorded since the previous call, prefixed by `context`,
   // and clears it; ok when there was none. Thread-safe.
-  Status TakeError(const std::string& context);
+  Expected<void> TakeError(const std::string& context);
 
   // Widest ray packet (16, 8, 4 or 1) the selected kernels trace natively.
   int native_packet_width() const { return native_packet_width_; }

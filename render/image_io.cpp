@@ -34,25 +34,24 @@ std::atomic<uint64_t> g_temp_counter{0};
 
 // Checks the destination and picks a temporary name next to it. The temporary keeps the
 // final extension because OpenImageIO chooses the format from it.
-Result<std::string> TemporaryPathFor(const std::string& path) {
-  if (path.empty()) return Status::Error("output path is empty");
+Expected<std::string> TemporaryPathFor(const std::string& path) {
+  if (path.empty()) return unexpected("output path is empty");
   const fs::path final_path(path);
   if (!final_path.has_filename()) {
-    return Status::Error("output path \"" + path + "\" names no file");
+    return unexpected("output path \"" + path + "\" names no file");
   }
   const fs::path dir = final_path.has_parent_path() ? final_path.parent_path() : fs::path(".");
   std::error_code ec;
   const fs::file_status dir_status = fs::status(dir, ec);
   if (!fs::exists(dir_status)) {
-    return Status::Error("cannot write \"" + path + "\": directory \"" + dir.string() +
-                         "\" does not exist");
+    return unexpected("cannot write \"" + path + "\": directory \"" + dir.string() +
+                      "\" does not exist");
   }
   if (!fs::is_directory(dir_status)) {
-    return Status::Error("cannot write \"" + path + "\": \"" + dir.string() +
-                         "\" is not a directory");
+    return unexpected("cannot write \"" + path + "\": \"" + dir.string() + "\" is not a directory");
   }
   if (fs::is_directory(fs::status(final_path, ec))) {
-    return Status::Error("cannot write \"" + path + "\": it is a directory");
+    return unexpected("cannot write \"" + path + "\": it is a directory");
   }
   // Built by appending: "." + string&& trips a g++ 12 -Wrestrict false positive.
   std::string name(".");
@@ -70,30 +69,30 @@ void RemoveQuietly(const std::string& path) {
   fs::remove(path, ec);
 }
 
-Status RenameIntoPlace(const std::string& temporary, const std::string& path) {
+Expected<void> RenameIntoPlace(const std::string& temporary, const std::string& path) {
   std::error_code ec;
   fs::rename(temporary, path, ec);
   if (ec) {
     RemoveQuietly(temporary);
-    return Status::Error("cannot write \"" + path + "\": rename failed: " + ec.message());
+    return unexpected("cannot write \"" + path + "\": rename failed: " + ec.message());
   }
-  return Status::Ok();
+  return ok();
 }
 
-Status CheckFrame(const Framebuffer& frame) {
-  if (frame.width <= 0 || frame.height <= 0) return Status::Error("frame has no pixels");
+Expected<void> CheckFrame(const Framebuffer& frame) {
+  if (frame.width <= 0 || frame.height <= 0) return unexpected("frame has no pixels");
   const size_t n = static_cast<size_t>(frame.width) * frame.height;
-  if (frame.rgba.size() != n) return Status::Error("frame rgba size does not match its size");
+  if (frame.rgba.size() != n) return unexpected("frame rgba size does not match its size");
   if (!frame.depth.empty() && frame.depth.size() != n) {
-    return Status::Error("frame depth AOV size does not match its size");
+    return unexpected("frame depth AOV size does not match its size");
   }
   if (!frame.normal.empty() && frame.normal.size() != n) {
-    return Status::Error("frame normal AOV size does not match its size");
+    return unexpected("frame normal AOV size does not match its size");
   }
   if (!frame.id.empty() && frame.id.size() != n) {
-    return Status::Error("frame id AOV size does not match its size");
+    return unexpected("frame id AOV size does not match its size");
   }
-  return Status::Ok();
+  return ok();
 }
 
 Imath::M44f ToImath(const glm::mat4& column_vector) {
@@ -120,7 +119,7 @@ Imf::Compression ToImf(ExrCompression c) {
   return Imf::PIZ_COMPRESSION;
 }
 
-Status ValidateMetadata(const Metadata& metadata) {
+Expected<void> ValidateMetadata(const Metadata& metadata) {
   static const std::set<std::string> kReserved = {"channels",
                                                   "compression",
                                                   "dataWindow",
@@ -139,13 +138,13 @@ Status ValidateMetadata(const Metadata& metadata) {
                                                   "software"};
   std::set<std::string> seen;
   for (const auto& [key, value] : metadata) {
-    if (key.empty()) return Status::Error("metadata key is empty");
-    if (kReserved.count(key)) return Status::Error("metadata key \"" + key + "\" is reserved");
+    if (key.empty()) return unexpected("metadata key is empty");
+    if (kReserved.count(key)) return unexpected("metadata key \"" + key + "\" is reserved");
     if (!seen.insert(key).second) {
-      return Status::Error("metadata key \"" + key + "\" appears twice");
+      return unexpected("metadata key \"" + key + "\" appears twice");
     }
   }
-  return Status::Ok();
+  return ok();
 }
 
 unsigned char Quantize(float v) {
@@ -155,12 +154,13 @@ unsigned char Quantize(float v) {
 
 }  // namespace
 
-Status WriteAtomically(const std::string& path,
-                       const std::function<Status(const std::string& temporary_path)>& write) {
-  Result<std::string> temporary = TemporaryPathFor(path);
-  if (!temporary.ok()) return temporary.status();
-  Status s = write(*temporary);
-  if (!s.ok()) {
+Expected<void> WriteAtomically(
+    const std::string& path,
+    const std::function<Expected<void>(const std::string& temporary_path)>& write) {
+  Expected<std::string> temporary = TemporaryPathFor(path);
+  if (!temporary.has_value()) return unexpected(temporary.error());
+  Expected<void> s = write(*temporary);
+  if (!s.has_value()) {
     RemoveQuietly(*temporary);
     return s;
   }
@@ -172,11 +172,12 @@ void SetCameraMatrices(ExrOptions& options, const Camera& camera, int width, int
   options.ndc_from_world = NdcFromWorld(camera, width, height);
 }
 
-Status WriteExr(const std::string& path, const Framebuffer& frame, const ExrOptions& options) {
-  Status s = CheckFrame(frame);
-  if (!s.ok()) return s.WithContext("cannot write \"" + path + "\"");
+Expected<void> WriteExr(const std::string& path, const Framebuffer& frame,
+                        const ExrOptions& options) {
+  Expected<void> s = CheckFrame(frame);
+  if (!s.has_value()) return unexpected(s.error().with_context("cannot write \"" + path + "\""));
   s = ValidateMetadata(options.metadata);
-  if (!s.ok()) return s.WithContext("cannot write \"" + path + "\"");
+  if (!s.has_value()) return unexpected(s.error().with_context("cannot write \"" + path + "\""));
   const size_t n = static_cast<size_t>(frame.width) * frame.height;
   std::vector<Imath::half> rgba(4 * n);
   for (size_t i = 0; i < n; ++i) {
@@ -186,7 +187,7 @@ Status WriteExr(const std::string& path, const Framebuffer& frame, const ExrOpti
   for (size_t i = 0; i < frame.normal.size(); ++i) {
     for (int c = 0; c < 3; ++c) normal[3 * i + c] = Imath::half(frame.normal[i][c]);
   }
-  return WriteAtomically(path, [&](const std::string& temporary) -> Status {
+  return WriteAtomically(path, [&](const std::string& temporary) -> Expected<void> {
     try {
       Imf::Header header(frame.width, frame.height);
       header.compression() = ToImf(options.compression);
@@ -238,9 +239,9 @@ Status WriteExr(const std::string& path, const Framebuffer& frame, const ExrOpti
       file.setFrameBuffer(fb);
       file.writePixels(frame.height);
     } catch (const std::exception& e) {
-      return Status::Error("cannot write \"" + path + "\": " + e.what());
+      return unexpected("cannot write \"" + path + "\": " + e.what());
     }
-    return Status::Ok();
+    return ok();
   });
 }
 
@@ -270,18 +271,18 @@ OIIO::ImageSpec Srgb8Spec(int width, int height) {
 
 }  // namespace
 
-Status WritePng(const std::string& path, const Framebuffer& frame) {
-  Status s = CheckFrame(frame);
-  if (!s.ok()) return s.WithContext("cannot write \"" + path + "\"");
+Expected<void> WritePng(const std::string& path, const Framebuffer& frame) {
+  Expected<void> s = CheckFrame(frame);
+  if (!s.has_value()) return unexpected(s.error().with_context("cannot write \"" + path + "\""));
   const std::vector<unsigned char> pixels = ToSrgb8(frame);
-  return WriteAtomically(path, [&](const std::string& temporary) -> Status {
+  return WriteAtomically(path, [&](const std::string& temporary) -> Expected<void> {
     auto out = OIIO::ImageOutput::create(temporary);
-    if (!out) return Status::Error("cannot write \"" + path + "\": " + OIIO::geterror());
+    if (!out) return unexpected("cannot write \"" + path + "\": " + OIIO::geterror());
     if (!out->open(temporary, Srgb8Spec(frame.width, frame.height)) ||
         !out->write_image(OIIO::TypeDesc::UINT8, pixels.data()) || !out->close()) {
-      return Status::Error("cannot write \"" + path + "\": " + out->geterror());
+      return unexpected("cannot write \"" + path + "\": " + out->geterror());
     }
-    return Status::Ok();
+    return ok();
   });
 }
 
@@ -312,16 +313,16 @@ int GifWriter::frame_count() const {
   return impl_ ? impl_->frames : 0;
 }
 
-Result<GifWriter> GifWriter::Open(const std::string& path, int width, int height, float fps) {
+Expected<GifWriter> GifWriter::Open(const std::string& path, int width, int height, float fps) {
   if (width < 1 || width > 16384 || height < 1 || height > 16384) {
-    return Status::Error("cannot write \"" + path + "\": gif size outside [1, 16384]");
+    return unexpected("cannot write \"" + path + "\": gif size outside [1, 16384]");
   }
   if (!(fps > 0.0f && fps <= 100.0f)) {
-    return Status::Error("cannot write \"" + path + "\": gif fps " + std::to_string(fps) +
-                         " outside (0, 100]");
+    return unexpected("cannot write \"" + path + "\": gif fps " + std::to_string(fps) +
+                      " outside (0, 100]");
   }
-  Result<std::string> temporary = TemporaryPathFor(path);
-  if (!temporary.ok()) return temporary.status();
+  Expected<std::string> temporary = TemporaryPathFor(path);
+  if (!temporary.has_value()) return unexpected(temporary.error());
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->temporary = *temporary;
@@ -330,26 +331,24 @@ Result<GifWriter> GifWriter::Open(const std::string& path, int width, int height
   impl->fps = fps;
   impl->out = OIIO::ImageOutput::create(impl->temporary);
   if (!impl->out) {
-    return Status::Error("cannot write \"" + path + "\": " + OIIO::geterror());
+    return unexpected("cannot write \"" + path + "\": " + OIIO::geterror());
   }
   if (!impl->out->supports("appendsubimage")) {
-    return Status::Error("cannot write \"" + path +
-                         "\": this OpenImageIO cannot append gif frames");
+    return unexpected("cannot write \"" + path + "\": this OpenImageIO cannot append gif frames");
   }
   return GifWriter(std::move(impl));
 }
 
-Status GifWriter::Append(const Framebuffer& frame) {
-  if (!impl_ || impl_->closed) return Status::Error("gif: append after close");
+Expected<void> GifWriter::Append(const Framebuffer& frame) {
+  if (!impl_ || impl_->closed) return unexpected("gif: append after close");
   Impl& g = *impl_;
-  if (g.failed) return Status::Error("cannot write \"" + g.path + "\": an earlier frame failed");
-  Status s = CheckFrame(frame);
-  if (!s.ok()) return s.WithContext("cannot write \"" + g.path + "\"");
+  if (g.failed) return unexpected("cannot write \"" + g.path + "\": an earlier frame failed");
+  Expected<void> s = CheckFrame(frame);
+  if (!s.has_value()) return unexpected(s.error().with_context("cannot write \"" + g.path + "\""));
   if (frame.width != g.width || frame.height != g.height) {
-    return Status::Error("cannot write \"" + g.path + "\": frame is " +
-                         std::to_string(frame.width) + "x" + std::to_string(frame.height) +
-                         ", the gif is " + std::to_string(g.width) + "x" +
-                         std::to_string(g.height));
+    return unexpected("cannot write \"" + g.path + "\": frame is " + std::to_string(frame.width) +
+                      "x" + std::to_string(frame.height) + ", the gif is " +
+                      std::to_string(g.width) + "x" + std::to_string(g.height));
   }
   OIIO::ImageSpec spec = Srgb8Spec(g.width, g.height);
   spec.attribute("FramesPerSecond", g.fps);
@@ -360,24 +359,24 @@ Status GifWriter::Append(const Framebuffer& frame) {
   if (!g.out->open(g.temporary, spec, mode) ||
       !g.out->write_image(OIIO::TypeDesc::UINT8, pixels.data())) {
     g.failed = true;
-    return Status::Error("cannot write \"" + g.path + "\": " + g.out->geterror());
+    return unexpected("cannot write \"" + g.path + "\": " + g.out->geterror());
   }
   ++g.frames;
-  return Status::Ok();
+  return ok();
 }
 
-Status GifWriter::Close() {
-  if (!impl_ || impl_->closed) return Status::Error("gif: closed twice");
+Expected<void> GifWriter::Close() {
+  if (!impl_ || impl_->closed) return unexpected("gif: closed twice");
   Impl& g = *impl_;
-  if (g.failed) return Status::Error("cannot write \"" + g.path + "\": an earlier frame failed");
-  if (g.frames == 0) return Status::Error("cannot write \"" + g.path + "\": no frames");
+  if (g.failed) return unexpected("cannot write \"" + g.path + "\": an earlier frame failed");
+  if (g.frames == 0) return unexpected("cannot write \"" + g.path + "\": no frames");
   const bool ok = g.out->close();
   const std::string error = ok ? std::string() : g.out->geterror();
   g.out.reset();
   g.closed = true;
   if (!ok) {
     RemoveQuietly(g.temporary);
-    return Status::Error("cannot write \"" + g.path + "\": " + error);
+    return unexpected("cannot write \"" + g.path + "\": " + error);
   }
   return RenameIntoPlace(g.temporary, g.path);
 }

@@ -21,9 +21,9 @@
 
 #include <glm/glm.hpp>
 
+#include "base/expected.h"
 #include "render/camera.h"
 #include "render/framebuffer.h"
-#include "render/status.h"
 
 namespace xanim::render {
 
@@ -57,11 +57,12 @@ void SetCameraMatrices(ExrOptions& options, const Camera& camera, int width, int
 // Writes R, G, B, A as half (premultiplied linear; alpha = coverage), plus every AOV the
 // framebuffer holds: Z (float, camera distance, +inf where empty), N.X/N.Y/N.Z (half, world
 // normal) and id (uint). No capture date is stamped, so identical frames give identical files.
-Status WriteExr(const std::string& path, const Framebuffer& frame, const ExrOptions& options = {});
+Expected<void> WriteExr(const std::string& path, const Framebuffer& frame,
+                        const ExrOptions& options = {});
 
 // Writes 8-bit sRGB RGBA with straight (unassociated) alpha, as PNG expects: colour is divided
 // by alpha, clamped to [0,1], encoded with the sRGB curve and rounded.
-Status WritePng(const std::string& path, const Framebuffer& frame);
+Expected<void> WritePng(const std::string& path, const Framebuffer& frame);
 
 // Converts a frame to 8-bit straight-alpha sRGB RGBA, row-major (what WritePng writes).
 std::vector<unsigned char> ToSrgb8(const Framebuffer& frame);
@@ -74,7 +75,7 @@ std::vector<unsigned char> ToSrgb8(const Framebuffer& frame);
 class GifWriter {
  public:
   // width, height in [1, 16384] (GIF's limit is 65535); fps in (0, 100].
-  static Result<GifWriter> Open(const std::string& path, int width, int height, float fps);
+  static Expected<GifWriter> Open(const std::string& path, int width, int height, float fps);
 
   GifWriter(GifWriter&&) noexcept;
   GifWriter& operator=(GifWriter&&) noexcept;
@@ -82,9 +83,9 @@ class GifWriter {
 
   // Appends a frame of the size given to Open. Errors on a size mismatch, after Close, or
   // when the encoder fails (which also abandons the file).
-  Status Append(const Framebuffer& frame);
+  Expected<void> Append(const Framebuffer& frame);
   // Finishes the file and renames it into place. Errors when no frame was appended.
-  Status Close();
+  Expected<void> Close();
   int frame_count() const;
 
  private:
@@ -95,7 +96,8 @@ class GifWriter {
 
 // Runs `write(temporary_path)` and renames the result to `path` if it returned ok, following
 // the rules at the top of this file. Exposed for callers that write other formats.
-Status WriteAtomically(const std::string& path,
-                       const std::function<Status(const std::string& temporary_path)>& write);
+Expected<void> WriteAtomically(
+    const std::string& path,
+    const std::function<Expected<void>(const std::string& temporary_path)>& write);
 
 }  // namespace xanim::render

@@ -30,76 +30,75 @@ std::string Str(const glm::vec3& v) {
   return s;
 }
 
-Status ValidateMaterial(const Material& m, size_t index) {
+Expected<void> ValidateMaterial(const Material& m, size_t index) {
   const std::string where = "material " + std::to_string(index);
   if (!Finite(m.diffuse) || !NonNegative(glm::vec3(m.diffuse))) {
-    return Status::Error(where + ": diffuse must be finite and >= 0");
+    return unexpected(where + ": diffuse must be finite and >= 0");
   }
   if (!(m.diffuse.a >= 0.0f && m.diffuse.a <= 1.0f)) {
-    return Status::Error(where + ": diffuse alpha " + std::to_string(m.diffuse.a) +
-                         " outside [0, 1]");
+    return unexpected(where + ": diffuse alpha " + std::to_string(m.diffuse.a) + " outside [0, 1]");
   }
   if (!Finite(m.specular) || !NonNegative(m.specular)) {
-    return Status::Error(where + ": specular must be finite and >= 0");
+    return unexpected(where + ": specular must be finite and >= 0");
   }
   if (!std::isfinite(m.power) || m.power < 0.0f) {
-    return Status::Error(where + ": specular power must be finite and >= 0");
+    return unexpected(where + ": specular power must be finite and >= 0");
   }
   if (!Finite(m.emissive) || !NonNegative(m.emissive)) {
-    return Status::Error(where + ": emissive must be finite and >= 0");
+    return unexpected(where + ": emissive must be finite and >= 0");
   }
-  return Status::Ok();
+  return ok();
 }
 
-Status ValidateSkin(const Skin& skin, size_t vertex_count) {
-  if (skin.bone_from_mesh.empty()) return Status::Error("skin: no bones");
+Expected<void> ValidateSkin(const Skin& skin, size_t vertex_count) {
+  if (skin.bone_from_mesh.empty()) return unexpected("skin: no bones");
   for (size_t b = 0; b < skin.bone_from_mesh.size(); ++b) {
-    Status s = ValidateAffine(skin.bone_from_mesh[b],
-                              "skin: bone " + std::to_string(b) + " bone_from_mesh");
-    if (!s.ok()) return s;
+    Expected<void> s = ValidateAffine(skin.bone_from_mesh[b],
+                                      "skin: bone " + std::to_string(b) + " bone_from_mesh");
+    if (!s.has_value()) return unexpected(s.error());
   }
   if (skin.influence_begin.size() != vertex_count + 1) {
-    return Status::Error("skin: influence_begin has " +
-                         std::to_string(skin.influence_begin.size()) + " entries, expected " +
-                         std::to_string(vertex_count + 1) + " (vertex count + 1)");
+    return unexpected("skin: influence_begin has " + std::to_string(skin.influence_begin.size()) +
+                      " entries, expected " + std::to_string(vertex_count + 1) +
+                      " (vertex count + 1)");
   }
   if (skin.influence_begin.front() != 0) {
-    return Status::Error("skin: influence_begin[0] must be 0");
+    return unexpected("skin: influence_begin[0] must be 0");
   }
   if (skin.influence_begin.back() != skin.influences.size()) {
-    return Status::Error("skin: influence_begin ends at " +
-                         std::to_string(skin.influence_begin.back()) + " but there are " +
-                         std::to_string(skin.influences.size()) + " influences");
+    return unexpected("skin: influence_begin ends at " +
+                      std::to_string(skin.influence_begin.back()) + " but there are " +
+                      std::to_string(skin.influences.size()) + " influences");
   }
   for (size_t v = 0; v < vertex_count; ++v) {
     if (skin.influence_begin[v + 1] < skin.influence_begin[v]) {
-      return Status::Error("skin: influence_begin decreases at vertex " + std::to_string(v));
+      return unexpected("skin: influence_begin decreases at vertex " + std::to_string(v));
     }
   }
   for (size_t i = 0; i < skin.influences.size(); ++i) {
     const SkinInfluence& inf = skin.influences[i];
     if (inf.bone >= skin.bone_from_mesh.size()) {
-      return Status::Error("skin: influence " + std::to_string(i) + " bone " +
-                           std::to_string(inf.bone) + " out of range (" +
-                           std::to_string(skin.bone_from_mesh.size()) + " bones)");
+      return unexpected("skin: influence " + std::to_string(i) + " bone " +
+                        std::to_string(inf.bone) + " out of range (" +
+                        std::to_string(skin.bone_from_mesh.size()) + " bones)");
     }
     if (!std::isfinite(inf.weight) || inf.weight < 0.0f) {
-      return Status::Error("skin: influence " + std::to_string(i) + " weight " +
-                           std::to_string(inf.weight) + " must be finite and >= 0");
+      return unexpected("skin: influence " + std::to_string(i) + " weight " +
+                        std::to_string(inf.weight) + " must be finite and >= 0");
     }
   }
-  return Status::Ok();
+  return ok();
 }
 
 }  // namespace
 
-Status ValidateAffine(const glm::mat4& m, const std::string& what) {
+Expected<void> ValidateAffine(const glm::mat4& m, const std::string& what) {
   for (int c = 0; c < 4; ++c) {
-    if (!Finite(m[c])) return Status::Error(what + ": matrix has a non-finite element");
+    if (!Finite(m[c])) return unexpected(what + ": matrix has a non-finite element");
   }
   // glm is column-major: m[c][3] is the bottom row.
   if (m[0][3] != 0.0f || m[1][3] != 0.0f || m[2][3] != 0.0f || m[3][3] != 1.0f) {
-    return Status::Error(what + ": matrix is not affine (bottom row must be 0 0 0 1)");
+    return unexpected(what + ": matrix is not affine (bottom row must be 0 0 0 1)");
   }
   const glm::mat3 linear(m);
   // Compare the determinant with the cube of the largest column length so the test is
@@ -108,79 +107,79 @@ Status ValidateAffine(const glm::mat4& m, const std::string& what) {
   for (int c = 0; c < 3; ++c) scale = std::fmax(scale, glm::length(linear[c]));
   const float det = glm::determinant(linear);
   if (!(scale > 0.0f) || !(std::fabs(det) > 1e-12f * scale * scale * scale)) {
-    return Status::Error(what + ": matrix is singular (determinant " + std::to_string(det) + ")");
+    return unexpected(what + ": matrix is singular (determinant " + std::to_string(det) + ")");
   }
-  return Status::Ok();
+  return ok();
 }
 
-Status ValidateMesh(const MeshData& mesh) {
+Expected<void> ValidateMesh(const MeshData& mesh) {
   const size_t n = mesh.positions.size();
-  if (n == 0) return Status::Error("mesh has no vertices");
-  if (mesh.triangles.empty()) return Status::Error("mesh has no triangles");
+  if (n == 0) return unexpected("mesh has no vertices");
+  if (mesh.triangles.empty()) return unexpected("mesh has no triangles");
   // Embree keeps indices and our shading code keeps vertex ids as 32-bit values.
   if (n > 0xffffffffull || mesh.triangles.size() > 0xffffffffull) {
-    return Status::Error("mesh is too large (more than 2^32 - 1 vertices or triangles)");
+    return unexpected("mesh is too large (more than 2^32 - 1 vertices or triangles)");
   }
   for (size_t i = 0; i < n; ++i) {
     if (!Finite(mesh.positions[i])) {
-      return Status::Error("vertex " + std::to_string(i) + " position " + Str(mesh.positions[i]) +
-                           " is not finite");
+      return unexpected("vertex " + std::to_string(i) + " position " + Str(mesh.positions[i]) +
+                        " is not finite");
     }
   }
   if (!mesh.normals.empty()) {
     if (mesh.normals.size() != n) {
-      return Status::Error("mesh has " + std::to_string(mesh.normals.size()) + " normals for " +
-                           std::to_string(n) + " vertices");
+      return unexpected("mesh has " + std::to_string(mesh.normals.size()) + " normals for " +
+                        std::to_string(n) + " vertices");
     }
     for (size_t i = 0; i < n; ++i) {
       const glm::vec3& nv = mesh.normals[i];
       if (!Finite(nv) || glm::dot(nv, nv) == 0.0f) {
-        return Status::Error("vertex " + std::to_string(i) + " normal " + Str(nv) +
-                             " is not finite and non-zero");
+        return unexpected("vertex " + std::to_string(i) + " normal " + Str(nv) +
+                          " is not finite and non-zero");
       }
     }
   }
   if (!mesh.uvs.empty()) {
     if (mesh.uvs.size() != n) {
-      return Status::Error("mesh has " + std::to_string(mesh.uvs.size()) + " uvs for " +
-                           std::to_string(n) + " vertices");
+      return unexpected("mesh has " + std::to_string(mesh.uvs.size()) + " uvs for " +
+                        std::to_string(n) + " vertices");
     }
     for (size_t i = 0; i < n; ++i) {
       if (!std::isfinite(mesh.uvs[i].x) || !std::isfinite(mesh.uvs[i].y)) {
-        return Status::Error("vertex " + std::to_string(i) + " uv is not finite");
+        return unexpected("vertex " + std::to_string(i) + " uv is not finite");
       }
     }
   }
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     for (int k = 0; k < 3; ++k) {
       if (mesh.triangles[t][k] >= n) {
-        return Status::Error("triangle " + std::to_string(t) + ": index " +
-                             std::to_string(mesh.triangles[t][k]) + " out of range (" +
-                             std::to_string(n) + " vertices)");
+        return unexpected("triangle " + std::to_string(t) + ": index " +
+                          std::to_string(mesh.triangles[t][k]) + " out of range (" +
+                          std::to_string(n) + " vertices)");
       }
     }
   }
-  if (mesh.materials.empty()) return Status::Error("mesh has no materials");
+  if (mesh.materials.empty()) return unexpected("mesh has no materials");
   for (size_t i = 0; i < mesh.materials.size(); ++i) {
-    Status s = ValidateMaterial(mesh.materials[i], i);
-    if (!s.ok()) return s;
+    Expected<void> s = ValidateMaterial(mesh.materials[i], i);
+    if (!s.has_value()) return unexpected(s.error());
   }
   if (!mesh.triangle_materials.empty()) {
     if (mesh.triangle_materials.size() != mesh.triangles.size()) {
-      return Status::Error("mesh has " + std::to_string(mesh.triangle_materials.size()) +
-                           " triangle materials for " + std::to_string(mesh.triangles.size()) +
-                           " triangles");
+      return unexpected("mesh has " + std::to_string(mesh.triangle_materials.size()) +
+                        " triangle materials for " + std::to_string(mesh.triangles.size()) +
+                        " triangles");
     }
     for (size_t t = 0; t < mesh.triangle_materials.size(); ++t) {
       if (mesh.triangle_materials[t] >= mesh.materials.size()) {
-        return Status::Error("triangle " + std::to_string(t) + ": material " +
-                             std::to_string(mesh.triangle_materials[t]) + " out of range (" +
-                             std::to_string(mesh.materials.size()) + " materials)");
+        return unexpected("triangle " + std::to_string(t) + ": material " +
+                          std::to_string(mesh.triangle_materials[t]) + " out of range (" +
+                          std::to_string(mesh.materials.size()) + " materials)");
       }
     }
   }
   if (mesh.skin.has_value()) return ValidateSkin(*mesh.skin, n);
-  return Status::Ok();
+  return ok();
 }
 
 }  // namespace xanim::render

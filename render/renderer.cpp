@@ -38,18 +38,18 @@ bool IsBlack(const glm::vec3& v) {
   return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
 }
 
-Status ValidateLight(const DirectionalLight& light, const char* name, bool cone) {
+Expected<void> ValidateLight(const DirectionalLight& light, const char* name, bool cone) {
   if (!Finite(light.direction_to_light) || glm::length(light.direction_to_light) == 0.0f) {
-    return Status::Error(std::string("settings: ") + name + " direction must be finite, non-zero");
+    return unexpected(std::string("settings: ") + name + " direction must be finite, non-zero");
   }
   if (!Finite(light.radiance) || !NonNegative(light.radiance)) {
-    return Status::Error(std::string("settings: ") + name + " radiance must be finite, >= 0");
+    return unexpected(std::string("settings: ") + name + " radiance must be finite, >= 0");
   }
   if (cone && !(light.angular_diameter_deg >= 0.0f && light.angular_diameter_deg <= 30.0f)) {
-    return Status::Error(std::string("settings: ") + name + " angular_diameter_deg " +
-                         std::to_string(light.angular_diameter_deg) + " outside [0, 30]");
+    return unexpected(std::string("settings: ") + name + " angular_diameter_deg " +
+                      std::to_string(light.angular_diameter_deg) + " outside [0, 30]");
   }
-  return Status::Ok();
+  return ok();
 }
 
 // Duff et al. 2017, "Building an Orthonormal Basis, Revisited": branch-free and continuous
@@ -521,63 +521,64 @@ void RenderTile(const FrameContext& f, const TileRect& r, int packet_width, Fram
 
 }  // namespace
 
-Status ValidateSettings(const RenderSettings& s) {
+Expected<void> ValidateSettings(const RenderSettings& s) {
   if (s.width < 1 || s.width > 16384 || s.height < 1 || s.height > 16384) {
-    return Status::Error("settings: image size " + std::to_string(s.width) + "x" +
-                         std::to_string(s.height) + " outside [1, 16384]");
+    return unexpected("settings: image size " + std::to_string(s.width) + "x" +
+                      std::to_string(s.height) + " outside [1, 16384]");
   }
   if (s.spp < 1 || s.spp > 4096) {
-    return Status::Error("settings: spp " + std::to_string(s.spp) + " outside [1, 4096]");
+    return unexpected("settings: spp " + std::to_string(s.spp) + " outside [1, 4096]");
   }
-  if (s.threads < 0) return Status::Error("settings: threads must be >= 0");
+  if (s.threads < 0) return unexpected("settings: threads must be >= 0");
   if (s.tile_size != 4 && s.tile_size != 8 && s.tile_size != 16 && s.tile_size != 32) {
-    return Status::Error("settings: tile_size " + std::to_string(s.tile_size) +
-                         " is not 4, 8, 16 or 32");
+    return unexpected("settings: tile_size " + std::to_string(s.tile_size) +
+                      " is not 4, 8, 16 or 32");
   }
   for (int k = 0; k < 4; ++k) {
     if (!std::isfinite(s.background[k]) || s.background[k] < 0.0f) {
-      return Status::Error("settings: background must be finite and >= 0");
+      return unexpected("settings: background must be finite and >= 0");
     }
   }
-  if (s.background.a > 1.0f) return Status::Error("settings: background alpha above 1");
-  Status light = ValidateLight(s.lighting.key, "key light", true);
-  if (!light.ok()) return light;
+  if (s.background.a > 1.0f) return unexpected("settings: background alpha above 1");
+  Expected<void> light = ValidateLight(s.lighting.key, "key light", true);
+  if (!light.has_value()) return unexpected(light.error());
   light = ValidateLight(s.lighting.fill, "fill light", false);
-  if (!light.ok()) return light;
+  if (!light.has_value()) return unexpected(light.error());
   if (!Finite(s.lighting.sky) || !NonNegative(s.lighting.sky)) {
-    return Status::Error("settings: sky must be finite and >= 0");
+    return unexpected("settings: sky must be finite and >= 0");
   }
   if (s.lighting.ao_samples < 0 || s.lighting.ao_samples > 64) {
-    return Status::Error("settings: ao_samples " + std::to_string(s.lighting.ao_samples) +
-                         " outside [0, 64]");
+    return unexpected("settings: ao_samples " + std::to_string(s.lighting.ao_samples) +
+                      " outside [0, 64]");
   }
   if (!std::isfinite(s.lighting.ao_distance) || s.lighting.ao_distance < 0.0f) {
-    return Status::Error("settings: ao_distance must be finite and >= 0");
+    return unexpected("settings: ao_distance must be finite and >= 0");
   }
   if (!std::isfinite(s.ground.height) || !Finite(s.ground.albedo) ||
       !NonNegative(s.ground.albedo)) {
-    return Status::Error("settings: ground height and albedo must be finite (albedo >= 0)");
+    return unexpected("settings: ground height and albedo must be finite (albedo >= 0)");
   }
   if (!(s.ground.shadow_opacity >= 0.0f && s.ground.shadow_opacity <= 1.0f)) {
-    return Status::Error("settings: ground shadow_opacity outside [0, 1]");
+    return unexpected("settings: ground shadow_opacity outside [0, 1]");
   }
   if (s.max_transparent_layers < 0 || s.max_transparent_layers > 64) {
-    return Status::Error("settings: max_transparent_layers outside [0, 64]");
+    return unexpected("settings: max_transparent_layers outside [0, 64]");
   }
-  return Status::Ok();
+  return ok();
 }
 
 namespace {
 
 // Validates the inputs and derives the per-render constants.
-Status PrepareFrame(const Scene& scene, const Camera& camera, const RenderSettings& settings,
-                    uint32_t frame, FrameContext& f, int& packet_width) {
-  Status s = ValidateSettings(settings);
-  if (!s.ok()) return s;
+Expected<void> PrepareFrame(const Scene& scene, const Camera& camera,
+                            const RenderSettings& settings, uint32_t frame, FrameContext& f,
+                            int& packet_width) {
+  Expected<void> s = ValidateSettings(settings);
+  if (!s.has_value()) return unexpected(s.error());
   s = ValidateCamera(camera);
-  if (!s.ok()) return s;
+  if (!s.has_value()) return unexpected(s.error());
   if (!scene.committed()) {
-    return Status::Error("render: the scene has changes that were not committed");
+    return unexpected("render: the scene has changes that were not committed");
   }
   const SceneData& data = scene.data();
   packet_width = 1;
@@ -632,18 +633,18 @@ Status PrepareFrame(const Scene& scene, const Camera& camera, const RenderSettin
   f.eps = 1e-4f * std::fmax(radius, glm::length(bounds.center) * 0.01f);
   f.aovs = settings.aov_depth || settings.aov_normal || settings.aov_id;
 
-  return Status::Ok();
+  return ok();
 }
 
 }  // namespace
 
-Result<RenderStats> Render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
-                           uint32_t frame, Framebuffer& out) {
+Expected<RenderStats> Render(const Scene& scene, const Camera& camera,
+                             const RenderSettings& settings, uint32_t frame, Framebuffer& out) {
   const auto start = std::chrono::steady_clock::now();
   FrameContext f;
   int packet_width = 1;
-  Status s = PrepareFrame(scene, camera, settings, frame, f, packet_width);
-  if (!s.ok()) return s;
+  Expected<void> s = PrepareFrame(scene, camera, settings, frame, f, packet_width);
+  if (!s.has_value()) return unexpected(s.error());
   const SceneData& data = scene.data();
 
   const size_t pixels = static_cast<size_t>(settings.width) * settings.height;
@@ -708,10 +709,10 @@ Result<RenderStats> Render(const Scene& scene, const Camera& camera, const Rende
           tbb::simple_partitioner());
     });
   } catch (const std::exception& e) {
-    return Status::Error(std::string("render: ") + e.what());
+    return unexpected(std::string("render: ") + e.what());
   }
   s = data.device->TakeError("render: tracing");
-  if (!s.ok()) return s;
+  if (!s.has_value()) return unexpected(s.error());
   RenderStats stats;
   stats.primary_rays = primary.load();
   stats.shadow_rays = shadow.load();
@@ -726,17 +727,17 @@ Result<RenderStats> Render(const Scene& scene, const Camera& camera, const Rende
   return stats;
 }
 
-Result<std::vector<SampleTrace>> TracePixel(const Scene& scene, const Camera& camera,
-                                            const RenderSettings& settings, uint32_t frame, int x,
-                                            int y) {
+Expected<std::vector<SampleTrace>> TracePixel(const Scene& scene, const Camera& camera,
+                                              const RenderSettings& settings, uint32_t frame, int x,
+                                              int y) {
   FrameContext f;
   int packet_width = 1;
-  Status s = PrepareFrame(scene, camera, settings, frame, f, packet_width);
-  if (!s.ok()) return s;
+  Expected<void> s = PrepareFrame(scene, camera, settings, frame, f, packet_width);
+  if (!s.has_value()) return unexpected(s.error());
   if (x < 0 || y < 0 || x >= settings.width || y >= settings.height) {
-    return Status::Error("trace: pixel (" + std::to_string(x) + ", " + std::to_string(y) +
-                         ") outside the " + std::to_string(settings.width) + "x" +
-                         std::to_string(settings.height) + " image");
+    return unexpected("trace: pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                      ") outside the " + std::to_string(settings.width) + "x" +
+                      std::to_string(settings.height) + " image");
   }
   (void)scene.data().device->TakeError("trace: stale");
   std::vector<SampleTrace> samples;
@@ -753,7 +754,7 @@ Result<std::vector<SampleTrace>> TracePixel(const Scene& scene, const Camera& ca
     samples.push_back(SampleTrace{position, dir, v.rgba, v.depth, v.id});
   }
   s = scene.data().device->TakeError("trace: tracing");
-  if (!s.ok()) return s;
+  if (!s.has_value()) return unexpected(s.error());
   return samples;
 }
 

@@ -26,10 +26,10 @@
 
 #include <glm/glm.hpp>
 
+#include "base/expected.h"
 #include "render/camera.h"
 #include "render/framebuffer.h"
 #include "render/scene.h"
-#include "render/status.h"
 
 namespace xanim::render {
 
@@ -103,7 +103,7 @@ struct RenderSettings {
 };
 
 // Checks every range stated above.
-Status ValidateSettings(const RenderSettings& settings);
+Expected<void> ValidateSettings(const RenderSettings& settings);
 
 struct RenderStats {
   uint64_t primary_rays = 0;  // camera rays, including continuations through transparency
@@ -122,8 +122,8 @@ struct RenderStats {
 // seen through `camera` into `out`, which is resized as needed and may be reused across
 // frames. Errors: invalid settings or camera, uncommitted scene, or an Embree error reported
 // during tracing. On error `out` holds unspecified pixels.
-Result<RenderStats> Render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
-                           uint32_t frame, Framebuffer& out);
+Expected<RenderStats> Render(const Scene& scene, const Camera& camera,
+                             const RenderSettings& settings, uint32_t frame, Framebuffer& out);
 
 // One camera sample of a traced pixel.
 struct SampleTrace {
@@ -138,8 +138,8 @@ struct SampleTrace {
 // rays) and returns them in sample order. Their sum in sample order times (1.0f / spp) is the
 // pixel Render writes with PacketMode::kSingle, bit for bit. Errors like Render, plus a pixel
 // outside the image.
-Result<std::vector<SampleTrace>> TracePixel(const Scene& scene, const Camera& camera,
-                                            const RenderSettings& settings, uint32_t frame, int x,
-                                            int y);
+Expected<std::vector<SampleTrace>> TracePixel(const Scene& scene, const Camera& camera,
+                                              const RenderSettings& settings, uint32_t frame, int x,
+                                              int y);
 
 }  // namespace xanim::render

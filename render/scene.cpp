@@ -120,23 +120,24 @@ Scene::Scene(Scene&&) noexcept = default;
 Scene& Scene::operator=(Scene&&) noexcept = default;
 Scene::~Scene() = default;
 
-Result<Scene> Scene::Create(std::shared_ptr<Device> device) {
-  if (!device) return Status::Error("scene: device is null");
+Expected<Scene> Scene::Create(std::shared_ptr<Device> device) {
+  if (!device) return unexpected("scene: device is null");
   auto data = std::make_unique<SceneData>();
   data->device = std::move(device);
   data->top = rtcNewScene(data->device->handle());
-  Status s = data->device->TakeError("scene: creating the top-level scene");
-  if (!s.ok()) return s;
-  if (data->top == nullptr) return Status::Error("scene: cannot create the top-level scene");
+  Expected<void> s = data->device->TakeError("scene: creating the top-level scene");
+  if (!s.has_value()) return unexpected(s.error());
+  if (data->top == nullptr) return unexpected("scene: cannot create the top-level scene");
   // The top level holds one instance per mesh occurrence and is rebuilt from scratch each
   // frame; a non-dynamic MEDIUM build of a few hundred boxes costs microseconds.
   rtcSetSceneBuildQuality(data->top, RTC_BUILD_QUALITY_MEDIUM);
   return Scene(std::move(data));
 }
 
-Result<MeshId> Scene::AddMesh(const MeshData& mesh, std::vector<std::string>* warnings) {
-  Status valid = ValidateMesh(mesh);
-  if (!valid.ok()) return valid.WithContext("mesh " + std::to_string(data_->meshes.size()));
+Expected<MeshId> Scene::AddMesh(const MeshData& mesh, std::vector<std::string>* warnings) {
+  Expected<void> valid = ValidateMesh(mesh);
+  if (!valid.has_value())
+    return unexpected(valid.error().with_context("mesh " + std::to_string(data_->meshes.size())));
   auto record = std::make_unique<MeshRecord>();
   record->positions = mesh.positions;
   record->normals = mesh.normals;
@@ -157,12 +158,12 @@ Result<MeshId> Scene::AddMesh(const MeshData& mesh, std::vector<std::string>* wa
       if (cached != data_->textures.end()) {
         sm.texture = cached->second;
       } else {
-        Result<Texture> tex = Texture::Load(path);
-        if (tex.ok()) {
+        Expected<Texture> tex = Texture::Load(path);
+        if (tex.has_value()) {
           sm.texture = std::make_shared<const Texture>(std::move(tex).value());
         } else if (warnings) {
           warnings->push_back("mesh " + std::to_string(data_->meshes.size()) + " material " +
-                              std::to_string(i) + ": " + tex.message() +
+                              std::to_string(i) + ": " + tex.error().message +
                               "; using the diffuse colour");
         }
         // A failed load is cached too (as null) so it is reported once per scene, not per
@@ -181,15 +182,15 @@ Result<MeshId> Scene::AddMesh(const MeshData& mesh, std::vector<std::string>* wa
   return static_cast<MeshId>(data_->meshes.size() - 1);
 }
 
-Result<InstanceId> Scene::AddInstance(MeshId mesh_id, const glm::mat4& world_from_object,
-                                      uint32_t id) {
+Expected<InstanceId> Scene::AddInstance(MeshId mesh_id, const glm::mat4& world_from_object,
+                                        uint32_t id) {
   if (mesh_id >= data_->meshes.size()) {
-    return Status::Error("instance: unknown mesh " + std::to_string(mesh_id) + " (" +
-                         std::to_string(data_->meshes.size()) + " meshes)");
+    return unexpected("instance: unknown mesh " + std::to_string(mesh_id) + " (" +
+                      std::to_string(data_->meshes.size()) + " meshes)");
   }
-  if (id == kNoInstanceId) return Status::Error("instance: id 0xffffffff is reserved");
-  Status s = ValidateAffine(world_from_object, "instance world_from_object");
-  if (!s.ok()) return s;
+  if (id == kNoInstanceId) return unexpected("instance: id 0xffffffff is reserved");
+  Expected<void> s = ValidateAffine(world_from_object, "instance world_from_object");
+  if (!s.has_value()) return unexpected(s.error());
   MeshRecord& mesh = *data_->meshes[mesh_id];
   RTCDevice device = data_->device->handle();
   if (mesh.rtc_scene == nullptr) {
@@ -205,10 +206,11 @@ Result<InstanceId> Scene::AddInstance(MeshId mesh_id, const glm::mat4& world_fro
       rtcAttachGeometry(proto, geom);
       rtcReleaseGeometry(geom);
     }
-    Status err = data_->device->TakeError("instance: creating the mesh prototype");
-    if (!err.ok() || geom == nullptr) {
+    Expected<void> err = data_->device->TakeError("instance: creating the mesh prototype");
+    if (!err.has_value() || geom == nullptr) {
       if (proto) rtcReleaseScene(proto);
-      return err.ok() ? Status::Error("instance: cannot create the mesh prototype") : err;
+      return err.has_value() ? unexpected("instance: cannot create the mesh prototype")
+                             : unexpected(err.error());
     }
     mesh.rtc_scene = proto;
   }
@@ -217,10 +219,11 @@ Result<InstanceId> Scene::AddInstance(MeshId mesh_id, const glm::mat4& world_fro
     rtcSetGeometryInstancedScene(inst, mesh.rtc_scene);
     rtcAttachGeometryByID(data_->top, inst, static_cast<unsigned>(data_->instances.size()));
   }
-  Status err = data_->device->TakeError("instance: creating the instance");
-  if (!err.ok() || inst == nullptr) {
+  Expected<void> err = data_->device->TakeError("instance: creating the instance");
+  if (!err.has_value() || inst == nullptr) {
     if (inst) rtcReleaseGeometry(inst);
-    return err.ok() ? Status::Error("instance: cannot create the instance") : err;
+    return err.has_value() ? unexpected("instance: cannot create the instance")
+                           : unexpected(err.error());
   }
   InstanceRecord rec;
   rec.mesh = &mesh;
@@ -233,15 +236,15 @@ Result<InstanceId> Scene::AddInstance(MeshId mesh_id, const glm::mat4& world_fro
   return static_cast<InstanceId>(data_->instances.size() - 1);
 }
 
-Result<InstanceId> Scene::AddSkinnedInstance(MeshId mesh_id, uint32_t id) {
+Expected<InstanceId> Scene::AddSkinnedInstance(MeshId mesh_id, uint32_t id) {
   if (mesh_id >= data_->meshes.size()) {
-    return Status::Error("skinned instance: unknown mesh " + std::to_string(mesh_id) + " (" +
-                         std::to_string(data_->meshes.size()) + " meshes)");
+    return unexpected("skinned instance: unknown mesh " + std::to_string(mesh_id) + " (" +
+                      std::to_string(data_->meshes.size()) + " meshes)");
   }
-  if (id == kNoInstanceId) return Status::Error("skinned instance: id 0xffffffff is reserved");
+  if (id == kNoInstanceId) return unexpected("skinned instance: id 0xffffffff is reserved");
   const MeshRecord& mesh = *data_->meshes[mesh_id];
   if (!mesh.skin.has_value()) {
-    return Status::Error("skinned instance: mesh " + std::to_string(mesh_id) + " has no skin data");
+    return unexpected("skinned instance: mesh " + std::to_string(mesh_id) + " has no skin data");
   }
   RTCDevice device = data_->device->handle();
   RTCScene scene = rtcNewScene(device);
@@ -261,12 +264,13 @@ Result<InstanceId> Scene::AddSkinnedInstance(MeshId mesh_id, uint32_t id) {
       rtcAttachGeometryByID(data_->top, inst, static_cast<unsigned>(data_->instances.size()));
     }
   }
-  Status err = data_->device->TakeError("skinned instance: creating the dynamic mesh");
-  if (!err.ok() || geom == nullptr || inst == nullptr) {
+  Expected<void> err = data_->device->TakeError("skinned instance: creating the dynamic mesh");
+  if (!err.has_value() || geom == nullptr || inst == nullptr) {
     if (inst) rtcReleaseGeometry(inst);
     if (geom) rtcReleaseGeometry(geom);
     if (scene) rtcReleaseScene(scene);
-    return err.ok() ? Status::Error("skinned instance: cannot create the dynamic mesh") : err;
+    return err.has_value() ? unexpected("skinned instance: cannot create the dynamic mesh")
+                           : unexpected(err.error());
   }
   InstanceRecord rec;
   rec.mesh = &mesh;
@@ -284,13 +288,13 @@ Result<InstanceId> Scene::AddSkinnedInstance(MeshId mesh_id, uint32_t id) {
   return static_cast<InstanceId>(data_->instances.size() - 1);
 }
 
-Status Scene::SetTransform(InstanceId instance, const glm::mat4& world_from_object) {
+Expected<void> Scene::SetTransform(InstanceId instance, const glm::mat4& world_from_object) {
   if (instance >= data_->instances.size()) {
-    return Status::Error("set transform: unknown instance " + std::to_string(instance));
+    return unexpected("set transform: unknown instance " + std::to_string(instance));
   }
-  Status s = ValidateAffine(world_from_object,
-                            "instance " + std::to_string(instance) + " world_from_object");
-  if (!s.ok()) return s;
+  Expected<void> s = ValidateAffine(world_from_object,
+                                    "instance " + std::to_string(instance) + " world_from_object");
+  if (!s.has_value()) return unexpected(s.error());
   InstanceRecord& inst = data_->instances[instance];
   inst.world_from_object = world_from_object;
   if (inst.skinned) {
@@ -300,22 +304,23 @@ Status Scene::SetTransform(InstanceId instance, const glm::mat4& world_from_obje
     inst.transform_dirty = true;
   }
   data_->committed = false;
-  return Status::Ok();
+  return ok();
 }
 
-Status Scene::SetBoneMatrices(InstanceId instance, std::span<const glm::mat4> world_from_bone) {
+Expected<void> Scene::SetBoneMatrices(InstanceId instance,
+                                      std::span<const glm::mat4> world_from_bone) {
   if (instance >= data_->instances.size()) {
-    return Status::Error("set bones: unknown instance " + std::to_string(instance));
+    return unexpected("set bones: unknown instance " + std::to_string(instance));
   }
   InstanceRecord& inst = data_->instances[instance];
   if (!inst.skinned) {
-    return Status::Error("set bones: instance " + std::to_string(instance) + " is not skinned");
+    return unexpected("set bones: instance " + std::to_string(instance) + " is not skinned");
   }
   const size_t bones = inst.mesh->skin->bone_from_mesh.size();
   if (world_from_bone.size() != bones) {
-    return Status::Error("set bones: instance " + std::to_string(instance) + " has " +
-                         std::to_string(bones) + " bones, got " +
-                         std::to_string(world_from_bone.size()) + " matrices");
+    return unexpected("set bones: instance " + std::to_string(instance) + " has " +
+                      std::to_string(bones) + " bones, got " +
+                      std::to_string(world_from_bone.size()) + " matrices");
   }
   for (size_t b = 0; b < bones; ++b) {
     // Singular bone matrices are legal (a bone scaled to zero collapses its vertices), so only
@@ -324,24 +329,24 @@ Status Scene::SetBoneMatrices(InstanceId instance, std::span<const glm::mat4> wo
       const glm::vec4& col = world_from_bone[b][c];
       if (!std::isfinite(col.x) || !std::isfinite(col.y) || !std::isfinite(col.z) ||
           !std::isfinite(col.w)) {
-        return Status::Error("set bones: bone " + std::to_string(b) +
-                             " matrix has a non-finite element");
+        return unexpected("set bones: bone " + std::to_string(b) +
+                          " matrix has a non-finite element");
       }
     }
     const glm::mat4& m = world_from_bone[b];
     if (m[0][3] != 0.0f || m[1][3] != 0.0f || m[2][3] != 0.0f || m[3][3] != 1.0f) {
-      return Status::Error("set bones: bone " + std::to_string(b) + " matrix is not affine");
+      return unexpected("set bones: bone " + std::to_string(b) + " matrix is not affine");
     }
   }
   inst.world_from_bone.assign(world_from_bone.begin(), world_from_bone.end());
   inst.pose_dirty = true;
   data_->committed = false;
-  return Status::Ok();
+  return ok();
 }
 
-Status Scene::SetVisible(InstanceId instance, bool visible) {
+Expected<void> Scene::SetVisible(InstanceId instance, bool visible) {
   if (instance >= data_->instances.size()) {
-    return Status::Error("set visible: unknown instance " + std::to_string(instance));
+    return unexpected("set visible: unknown instance " + std::to_string(instance));
   }
   InstanceRecord& inst = data_->instances[instance];
   if (inst.visible != visible) {
@@ -356,7 +361,7 @@ Status Scene::SetVisible(InstanceId instance, bool visible) {
   return data_->device->TakeError("set visible");
 }
 
-Status Scene::Commit() {
+Expected<void> Scene::Commit() {
   SceneData& d = *data_;
   std::vector<MeshRecord*> to_build;
   for (auto& mesh : d.meshes) {
@@ -366,8 +371,8 @@ Status Scene::Commit() {
   // concurrent TBB tasks; small meshes build far better side by side than one after another.
   tbb::parallel_for(size_t{0}, to_build.size(),
                     [&](size_t i) { rtcCommitScene(to_build[i]->rtc_scene); });
-  Status err = d.device->TakeError("commit: building mesh prototypes");
-  if (!err.ok()) return err;
+  Expected<void> err = d.device->TakeError("commit: building mesh prototypes");
+  if (!err.has_value()) return unexpected(err.error());
   for (MeshRecord* mesh : to_build) mesh->built = true;
 
   for (size_t i = 0; i < d.instances.size(); ++i) {
@@ -375,7 +380,7 @@ Status Scene::Commit() {
     if (inst.skinned && inst.pose_dirty) {
       auto* vertices = static_cast<float*>(
           rtcGetGeometryBufferData(inst.skin_geometry, RTC_BUFFER_TYPE_VERTEX, 0));
-      if (vertices == nullptr) return Status::Error("commit: skinned vertex buffer missing");
+      if (vertices == nullptr) return unexpected("commit: skinned vertex buffer missing");
       PoseSkinnedInstance(inst, vertices);
       rtcUpdateGeometryBuffer(inst.skin_geometry, RTC_BUFFER_TYPE_VERTEX, 0);
       rtcCommitGeometry(inst.skin_geometry);
@@ -392,13 +397,13 @@ Status Scene::Commit() {
       rtcCommitGeometry(inst.rtc_instance);
     }
     err = d.device->TakeError("commit: instance " + std::to_string(i));
-    if (!err.ok()) return err;
+    if (!err.has_value()) return unexpected(err.error());
     inst.pose_dirty = false;
     inst.transform_dirty = false;
   }
   rtcCommitScene(d.top);
   err = d.device->TakeError("commit: top-level scene");
-  if (!err.ok()) return err;
+  if (!err.has_value()) return unexpected(err.error());
 
   d.world_bounds = Box();
   for (const InstanceRecord& inst : d.instances) {
@@ -408,7 +413,7 @@ Status Scene::Commit() {
                               : TransformBox(inst.mesh->object_bounds, inst.world_from_object));
   }
   d.committed = true;
-  return Status::Ok();
+  return ok();
 }
 
 bool Scene::committed() const {

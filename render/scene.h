@@ -29,11 +29,11 @@
 
 #include <glm/glm.hpp>
 
+#include "base/expected.h"
 #include "render/camera.h"
 #include "render/device.h"
 #include "render/framebuffer.h"
 #include "render/mesh.h"
-#include "render/status.h"
 
 namespace xanim::render {
 
@@ -63,7 +63,7 @@ struct SceneData;  // internal, see scene_internal.h
 class Scene {
  public:
   // `device` must be non-null; the scene keeps it alive.
-  static Result<Scene> Create(std::shared_ptr<Device> device);
+  static Expected<Scene> Create(std::shared_ptr<Device> device);
 
   Scene(Scene&&) noexcept;
   Scene& operator=(Scene&&) noexcept;
@@ -73,33 +73,33 @@ class Scene {
   // once per distinct path for the whole scene; a texture that fails to load is not an error:
   // its message is appended to `*warnings` (when non-null) and the material's diffuse colour
   // is used alone.
-  Result<MeshId> AddMesh(const MeshData& mesh, std::vector<std::string>* warnings = nullptr);
+  Expected<MeshId> AddMesh(const MeshData& mesh, std::vector<std::string>* warnings = nullptr);
 
   // Places mesh `mesh` rigidly. `id` is reported in the id AOV for this instance's pixels (any
   // value but kNoInstanceId, e.g. the index of the .X frame the mesh hangs from). Errors for an
   // unknown mesh, a reserved id, or a matrix that ValidateAffine rejects.
-  Result<InstanceId> AddInstance(MeshId mesh, const glm::mat4& world_from_object, uint32_t id);
+  Expected<InstanceId> AddInstance(MeshId mesh, const glm::mat4& world_from_object, uint32_t id);
 
   // Creates a skinned occurrence of `mesh`, which must have skin data. Until SetBoneMatrices
   // is called it shows the bind pose (world_from_bone = inverse(bone_from_mesh)) placed by an
   // identity world_from_object.
-  Result<InstanceId> AddSkinnedInstance(MeshId mesh, uint32_t id);
+  Expected<InstanceId> AddSkinnedInstance(MeshId mesh, uint32_t id);
 
   // Rigid instances: the new world_from_object. Skinned instances: the matrix applied to
   // vertices with no bone weight. Validated like AddInstance.
-  Status SetTransform(InstanceId instance, const glm::mat4& world_from_object);
+  Expected<void> SetTransform(InstanceId instance, const glm::mat4& world_from_object);
 
   // Skinned instances only: one finite affine matrix per bone of the mesh (exactly
   // bone_from_mesh.size() of them), mapping bone space to world space (D3DX's "combined"
   // frame matrix). The span is copied.
-  Status SetBoneMatrices(InstanceId instance, std::span<const glm::mat4> world_from_bone);
+  Expected<void> SetBoneMatrices(InstanceId instance, std::span<const glm::mat4> world_from_bone);
 
   // Hidden instances are neither seen nor cast shadows. Instances start visible.
-  Status SetVisible(InstanceId instance, bool visible);
+  Expected<void> SetVisible(InstanceId instance, bool visible);
 
   // Makes all changes since the previous Commit visible to Render. Errors carry Embree's
   // message (e.g. out of memory). After an error the scene stays uncommitted.
-  Status Commit();
+  Expected<void> Commit();
 
   // True when nothing changed since the last successful Commit.
   bool committed() const;

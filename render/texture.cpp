@@ -20,14 +20,14 @@ float LinearToSrgb(float v) {
   return 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
 }
 
-Result<Texture> Texture::FromPixels(int width, int height, std::vector<glm::vec4> pixels) {
+Expected<Texture> Texture::FromPixels(int width, int height, std::vector<glm::vec4> pixels) {
   if (width <= 0 || height <= 0) {
-    return Status::Error("texture: size " + std::to_string(width) + "x" + std::to_string(height) +
-                         " is not positive");
+    return unexpected("texture: size " + std::to_string(width) + "x" + std::to_string(height) +
+                      " is not positive");
   }
   if (pixels.size() != static_cast<size_t>(width) * static_cast<size_t>(height)) {
-    return Status::Error("texture: " + std::to_string(pixels.size()) + " pixels for " +
-                         std::to_string(width) + "x" + std::to_string(height));
+    return unexpected("texture: " + std::to_string(pixels.size()) + " pixels for " +
+                      std::to_string(width) + "x" + std::to_string(height));
   }
   Texture t;
   t.width_ = width;
@@ -36,11 +36,11 @@ Result<Texture> Texture::FromPixels(int width, int height, std::vector<glm::vec4
   return t;
 }
 
-Result<Texture> Texture::Load(const std::string& path) {
+Expected<Texture> Texture::Load(const std::string& path) {
   const std::string where = "texture \"" + path + "\"";
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
-    return Status::Error(where + ": file not found");
+    return unexpected(where + ": file not found");
   }
   // Ask for straight alpha: readers of unassociated formats (PNG, TGA) would otherwise
   // premultiply, and in sRGB space at that.
@@ -48,16 +48,16 @@ Result<Texture> Texture::Load(const std::string& path) {
   config.attribute("oiio:UnassociatedAlpha", 1);
   auto in = OIIO::ImageInput::open(path, &config);
   if (!in) {
-    return Status::Error(where + ": cannot read: " + OIIO::geterror());
+    return unexpected(where + ": cannot read: " + OIIO::geterror());
   }
   const OIIO::ImageSpec& spec = in->spec();
   const int64_t w = spec.width, h = spec.height;
   const int nc = spec.nchannels;
-  if (w <= 0 || h <= 0 || nc <= 0) return Status::Error(where + ": image has no pixels");
-  if (w * h > (int64_t{1} << 28)) return Status::Error(where + ": image is too large");
+  if (w <= 0 || h <= 0 || nc <= 0) return unexpected(where + ": image has no pixels");
+  if (w * h > (int64_t{1} << 28)) return unexpected(where + ": image is too large");
   std::vector<float> raw(static_cast<size_t>(w * h * nc));
   if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, raw.data())) {
-    return Status::Error(where + ": cannot decode: " + in->geterror());
+    return unexpected(where + ": cannot decode: " + in->geterror());
   }
   in->close();
   const std::string colorspace = spec.get_string_attribute("oiio:ColorSpace");
@@ -90,8 +90,8 @@ Result<Texture> Texture::Load(const std::string& path) {
     }
     pixels[i] = c;
   }
-  Result<Texture> t = FromPixels(static_cast<int>(w), static_cast<int>(h), std::move(pixels));
-  if (t.ok()) t->path_ = path;
+  Expected<Texture> t = FromPixels(static_cast<int>(w), static_cast<int>(h), std::move(pixels));
+  if (t.has_value()) t->path_ = path;
   return t;
 }
 

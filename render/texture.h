@@ -7,7 +7,7 @@
 
 #include <glm/glm.hpp>
 
-#include "render/status.h"
+#include "base/expected.h"
 
 namespace xanim::render {
 
@@ -19,11 +19,11 @@ class Texture {
   // tagged sRGB, are decoded from sRGB to linear; float images are taken as linear. Alpha is
   // never decoded. Errors: missing or unreadable file, undecodable data, zero size, or more
   // than 2^28 pixels.
-  static Result<Texture> Load(const std::string& path);
+  static Expected<Texture> Load(const std::string& path);
 
   // Builds a texture from linear, straight (not premultiplied) RGBA pixels, row-major from the
   // top-left. Errors when width or height is not positive or the pixel count does not match.
-  static Result<Texture> FromPixels(int width, int height, std::vector<glm::vec4> pixels);
+  static Expected<Texture> FromPixels(int width, int height, std::vector<glm::vec4> pixels);
 
   int width() const { return width_; }
   int height() const { return height_; }

@@ -20,7 +20,7 @@ WriterQueue::~WriterQueue() {
   worker_.join();
 }
 
-void WriterQueue::Submit(std::function<Status()> job) {
+void WriterQueue::Submit(std::function<Expected<void>()> job) {
   assert(job);
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [this] { return jobs_.size() < capacity_; });
@@ -29,17 +29,17 @@ void WriterQueue::Submit(std::function<Status()> job) {
   changed_.notify_all();
 }
 
-Status WriterQueue::Drain() {
+Expected<void> WriterQueue::Drain() {
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [this] { return jobs_.empty() && !running_job_; });
-  if (first_error_.empty()) return Status::Ok();
+  if (first_error_.empty()) return ok();
   std::string message = std::move(first_error_);
   if (further_errors_ > 0) {
     message += " (and " + std::to_string(further_errors_) + " more failed writes)";
   }
   first_error_.clear();
   further_errors_ = 0;
-  return Status::Error(std::move(message));
+  return unexpected(std::move(message));
 }
 
 void WriterQueue::Run() {
@@ -47,25 +47,25 @@ void WriterQueue::Run() {
   for (;;) {
     changed_.wait(lock, [this] { return stopping_ || !jobs_.empty(); });
     if (jobs_.empty()) return;  // stopping, and everything submitted has run
-    std::function<Status()> job = std::move(jobs_.front());
+    std::function<Expected<void>()> job = std::move(jobs_.front());
     jobs_.pop_front();
     running_job_ = true;
     lock.unlock();
     changed_.notify_all();  // a slot is free for Submit
-    Status result;
+    Expected<void> result;
     try {
       result = job();
     } catch (const std::exception& e) {
-      result = Status::Error(std::string("write job threw: ") + e.what());
+      result = unexpected(std::string("write job threw: ") + e.what());
     } catch (...) {
-      result = Status::Error("write job threw an unknown exception");
+      result = unexpected("write job threw an unknown exception");
     }
     job = nullptr;  // free the job's frame before taking the lock
     lock.lock();
     running_job_ = false;
-    if (!result.ok()) {
+    if (!result.has_value()) {
       if (first_error_.empty()) {
-        first_error_ = result.message();
+        first_error_ = result.error().message;
       } else {
         ++further_errors_;
       }

@@ -4,7 +4,7 @@
 // One worker thread runs submitted jobs strictly in submission order (so appending frames to
 // one GifWriter from successive jobs is safe). Submit blocks while `capacity` jobs are
 // waiting, which bounds the memory held by queued frames. Jobs report failure through their
-// Status; the queue keeps the first error and a count of the others until Drain().
+// Expected<void>; the queue keeps the first error and a count of the others until Drain().
 //
 // Usage: move the Framebuffer into the job's lambda so the render loop can reuse nothing it
 // shares with the writer:
@@ -22,7 +22,7 @@
 #include <string>
 #include <thread>
 
-#include "render/status.h"
+#include "base/expected.h"
 
 namespace xanim::render {
 
@@ -38,11 +38,11 @@ class WriterQueue {
 
   // Queues `job` (non-empty); blocks while the queue is full. A job that throws counts as a
   // failed job with the exception's message.
-  void Submit(std::function<Status()> job);
+  void Submit(std::function<Expected<void>()> job);
 
   // Waits until every submitted job has run. Returns ok, or the first error followed by the
   // number of further failures; then forgets the errors.
-  Status Drain();
+  Expected<void> Drain();
 
  private:
   void Run();
@@ -50,7 +50,7 @@ class WriterQueue {
   const size_t capacity_;
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::deque<std::function<Status()>> jobs_;
+  std::deque<std::function<Expected<void>()>> jobs_;
   bool running_job_ = false;
   bool stopping_ = false;
   std::string first_error_;

@@ -76,12 +76,12 @@ std::string LoadAverage() {
 }
 
 template <typename T>
-T Check(render::Result<T> r, const char* what) {
-  if (!r.ok()) Die(std::string(what) + ": " + r.message());
+T Check(Expected<T> r, const char* what) {
+  if (!r.has_value()) Die(std::string(what) + ": " + r.error().message);
   return std::move(r).value();
 }
-void Check(const render::Status& s, const char* what) {
-  if (!s.ok()) Die(std::string(what) + ": " + s.message());
+void Check(const Expected<void>& s, const char* what) {
+  if (!s.has_value()) Die(std::string(what) + ": " + s.error().message);
 }
 
 // A bumpy UV sphere of radius ~0.4 as an .X mesh (2 * rings * segments triangles as quads).

@@ -30,6 +30,7 @@
 namespace {
 
 using namespace xanim::render;
+using xanim::Expected;
 using Clock = std::chrono::steady_clock;
 constexpr float kPi = 3.14159265358979323846f;
 
@@ -43,17 +44,17 @@ double Median(std::vector<double> v) {
 }
 
 template <typename T>
-T Check(Result<T> r, const char* what) {
-  if (!r.ok()) {
-    std::fprintf(stderr, "%s: %s\n", what, r.message().c_str());
+T Check(Expected<T> r, const char* what) {
+  if (!r.has_value()) {
+    std::fprintf(stderr, "%s: %s\n", what, r.error().message.c_str());
     std::exit(1);  // a benchmark tool may exit; the library never does
   }
   return std::move(r).value();
 }
 
-void Check(const Status& s, const char* what) {
-  if (!s.ok()) {
-    std::fprintf(stderr, "%s: %s\n", what, s.message().c_str());
+void Check(const Expected<void>& s, const char* what) {
+  if (!s.has_value()) {
+    std::fprintf(stderr, "%s: %s\n", what, s.error().message.c_str());
     std::exit(1);
   }
 }

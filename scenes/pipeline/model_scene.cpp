@@ -96,9 +96,9 @@ glm::vec3 FlatNormal(const std::vector<glm::vec3>& p, const glm::uvec3& t) {
   return len > 0.0f && std::isfinite(len) ? n / len : glm::vec3(0.0f, 1.0f, 0.0f);
 }
 
-render::Result<ConvertedMesh> ConvertMesh(const Model& model, std::size_t index,
-                                          const std::vector<render::Material>& model_materials,
-                                          std::vector<std::string>* warnings) {
+Expected<ConvertedMesh> ConvertMesh(const Model& model, std::size_t index,
+                                    const std::vector<render::Material>& model_materials,
+                                    std::vector<std::string>* warnings) {
   const anim::xfile::Mesh& mesh = model.meshes[index];
   const std::string where = model.source_name + ": " + MeshLabel(model, index);
   ConvertedMesh out;
@@ -225,8 +225,8 @@ render::Result<ConvertedMesh> ConvertMesh(const Model& model, std::size_t index,
     }
   }
 
-  if (render::Status s = render::ValidateMesh(data); !s.ok()) {
-    return render::Status::Error(where + ": " + s.message());
+  if (Expected<void> s = render::ValidateMesh(data); !s.has_value()) {
+    return unexpected(where + ": " + s.error().message);
   }
   return out;
 }
@@ -238,11 +238,11 @@ glm::vec3 Transform(const glm::mat4& m, const glm::vec3& p) {
 }  // namespace
 
 bool IsRenderableAffine(const glm::mat4& m) {
-  return render::ValidateAffine(m, "m").ok();
+  return render::ValidateAffine(m, "m").has_value();
 }
 
-render::Result<ConvertedModel> ConvertModel(const Model& model, const ConvertOptions& options,
-                                            std::vector<std::string>* warnings) {
+Expected<ConvertedModel> ConvertModel(const Model& model, const ConvertOptions& options,
+                                      std::vector<std::string>* warnings) {
   ConvertedModel out;
   out.frame_count = model.hierarchy.size();
   std::vector<render::Material> materials;
@@ -261,11 +261,10 @@ render::Result<ConvertedModel> ConvertModel(const Model& model, const ConvertOpt
       continue;
     }
     if (mesh.frame >= model.hierarchy.size()) {
-      return render::Status::Error(model.source_name + ": " + MeshLabel(model, i) +
-                                   " hangs from no frame");
+      return unexpected(model.source_name + ": " + MeshLabel(model, i) + " hangs from no frame");
     }
-    render::Result<ConvertedMesh> converted = ConvertMesh(model, i, materials, warnings);
-    if (!converted.ok()) return converted.status();
+    Expected<ConvertedMesh> converted = ConvertMesh(model, i, materials, warnings);
+    if (!converted.has_value()) return unexpected(converted.error());
     out.meshes.push_back(std::move(converted).value());
   }
   return out;
@@ -320,27 +319,27 @@ render::Box PosedBounds(const ConvertedModel& model, std::span<const anim::Mat4>
   return box;
 }
 
-render::Result<ModelScene> ModelScene::Create(std::shared_ptr<render::Device> device,
-                                              const ConvertedModel& model,
-                                              std::vector<std::string>* warnings) {
-  render::Result<render::Scene> scene = render::Scene::Create(std::move(device));
-  if (!scene.ok()) return scene.status();
+Expected<ModelScene> ModelScene::Create(std::shared_ptr<render::Device> device,
+                                        const ConvertedModel& model,
+                                        std::vector<std::string>* warnings) {
+  Expected<render::Scene> scene = render::Scene::Create(std::move(device));
+  if (!scene.has_value()) return unexpected(scene.error());
   ModelScene out(std::move(scene).value());
   for (const ConvertedMesh& mesh : model.meshes) {
     std::vector<std::string> mesh_warnings;
-    render::Result<render::MeshId> id = out.scene_.AddMesh(mesh.data, &mesh_warnings);
+    Expected<render::MeshId> id = out.scene_.AddMesh(mesh.data, &mesh_warnings);
     if (warnings) {
       for (std::string& w : mesh_warnings) warnings->push_back(mesh.label + ": " + w);
     }
-    if (!id.ok()) return id.status().WithContext(mesh.label);
+    if (!id.has_value()) return unexpected(id.error().with_context(mesh.label));
     Placed placed;
     placed.frame = mesh.frame;
     placed.skinned = mesh.data.skin.has_value();
     const std::uint32_t frame_id = static_cast<std::uint32_t>(mesh.frame);
-    render::Result<render::InstanceId> instance =
+    Expected<render::InstanceId> instance =
         placed.skinned ? out.scene_.AddSkinnedInstance(*id, frame_id)
                        : out.scene_.AddInstance(*id, glm::mat4(1.0f), frame_id);
-    if (!instance.ok()) return instance.status().WithContext(mesh.label);
+    if (!instance.has_value()) return unexpected(instance.error().with_context(mesh.label));
     placed.instance = *instance;
     placed.bone_frames = mesh.bone_frames;
     placed.mesh_from_bone = mesh.mesh_from_bone;
@@ -348,37 +347,39 @@ render::Result<ModelScene> ModelScene::Create(std::shared_ptr<render::Device> de
   }
   // Builds every prototype BVH now (in parallel, inside Embree), so the per-frame Pose only
   // moves instances, refits skins and rebuilds the top level.
-  if (render::Status s = out.scene_.Commit(); !s.ok()) return s;
+  if (Expected<void> s = out.scene_.Commit(); !s.has_value()) return unexpected(s.error());
   return out;
 }
 
-render::Status ModelScene::Pose(std::span<const anim::Mat4> world_from_local) {
+Expected<void> ModelScene::Pose(std::span<const anim::Mat4> world_from_local) {
   for (Placed& p : placed_) {
     const glm::mat4 world_from_object = ToRender(world_from_local[p.frame]);
     for (int c = 0; c < 4; ++c) {
       if (!Finite(glm::vec3(world_from_object[c])) || !std::isfinite(world_from_object[c][3])) {
-        return render::Status::Error("frame " + std::to_string(p.frame) +
-                                     ": world matrix has a non-finite element");
+        return unexpected("frame " + std::to_string(p.frame) +
+                          ": world matrix has a non-finite element");
       }
     }
     const bool renderable = IsRenderableAffine(world_from_object);
     if (p.skinned) {
       if (renderable) {
-        if (render::Status s = scene_.SetTransform(p.instance, world_from_object); !s.ok())
+        if (Expected<void> s = scene_.SetTransform(p.instance, world_from_object); !s.has_value())
           return s;
       }
       WorldFromBones(p.frame, p.bone_frames, p.mesh_from_bone, world_from_local, bones_);
-      if (render::Status s = scene_.SetBoneMatrices(p.instance, bones_); !s.ok()) {
-        return s.WithContext("frame " + std::to_string(p.frame));
+      if (Expected<void> s = scene_.SetBoneMatrices(p.instance, bones_); !s.has_value()) {
+        return unexpected(s.error().with_context("frame " + std::to_string(p.frame)));
       }
       continue;
     }
     if (renderable) {
-      if (render::Status s = scene_.SetTransform(p.instance, world_from_object); !s.ok()) return s;
+      if (Expected<void> s = scene_.SetTransform(p.instance, world_from_object); !s.has_value())
+        return unexpected(s.error());
     }
     // An animated zero scale collapses the mesh: it is not there, rather than an error.
     if (renderable != p.visible) {
-      if (render::Status s = scene_.SetVisible(p.instance, renderable); !s.ok()) return s;
+      if (Expected<void> s = scene_.SetVisible(p.instance, renderable); !s.has_value())
+        return unexpected(s.error());
       p.visible = renderable;
     }
   }

@@ -39,10 +39,10 @@
 
 #include "anim/math.h"
 #include "anim/xfile/model.h"
+#include "base/expected.h"
 #include "render/device.h"
 #include "render/mesh.h"
 #include "render/scene.h"
-#include "render/status.h"
 
 namespace xanim::scenes {
 
@@ -73,9 +73,9 @@ struct ConvertOptions {
 // Converts every mesh of `model`. Warnings (skipped meshes, missing textures, odd weights) are
 // appended to `*warnings` (when non-null), each naming the model and the mesh. Errors: a mesh
 // render/ rejects after conversion (the message names the mesh and the element).
-render::Result<ConvertedModel> ConvertModel(const anim::xfile::Model& model,
-                                            const ConvertOptions& options,
-                                            std::vector<std::string>* warnings = nullptr);
+Expected<ConvertedModel> ConvertModel(const anim::xfile::Model& model,
+                                      const ConvertOptions& options,
+                                      std::vector<std::string>* warnings = nullptr);
 
 // Per skinned mesh bone: world_from_bone from the frames' world matrices (see above). `frame`
 // is the mesh's frame; `world_from_bone` is resized to bone_frames.size().
@@ -99,16 +99,16 @@ class ModelScene {
   // freed afterwards). Texture load failures are warnings (appended to `*warnings`). Errors
   // name the mesh. Every mesh's BVH is built here (the scene is committed once, in the bind
   // pose at identity placements); Pose then only updates.
-  static render::Result<ModelScene> Create(std::shared_ptr<render::Device> device,
-                                           const ConvertedModel& model,
-                                           std::vector<std::string>* warnings = nullptr);
+  static Expected<ModelScene> Create(std::shared_ptr<render::Device> device,
+                                     const ConvertedModel& model,
+                                     std::vector<std::string>* warnings = nullptr);
 
   // Places every instance for one pose and commits. `world_from_local` holds one matrix per
   // hierarchy frame (FrameHierarchy::compute_world_from_local). A rigid mesh whose matrix is
   // singular (an animated zero scale) is hidden for this pose; a non-finite matrix is an error
   // naming the frame. A skinned mesh whose own frame matrix is singular keeps the last valid
   // one for its unweighted vertices.
-  render::Status Pose(std::span<const anim::Mat4> world_from_local);
+  Expected<void> Pose(std::span<const anim::Mat4> world_from_local);
 
   const render::Scene& scene() const { return scene_; }
   render::Scene& scene() { return scene_; }

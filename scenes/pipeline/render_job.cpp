@@ -59,7 +59,7 @@ Expected<void> ValidateRange(const FrameRange& r, const char* what) {
 }
 
 // Reads an EXR's RGBA back (the preview GIF of a resumed render needs the frames it skipped).
-render::Result<render::Framebuffer> ReadExrRgba(const std::string& path) {
+Expected<render::Framebuffer> ReadExrRgba(const std::string& path) {
   try {
     Imf::RgbaInputFile file(path.c_str());
     const Imath::Box2i dw = file.dataWindow();
@@ -79,7 +79,7 @@ render::Result<render::Framebuffer> ReadExrRgba(const std::string& path) {
     }
     return fb;
   } catch (const std::exception& e) {
-    return render::Status::Error(path + ": " + e.what());
+    return unexpected(path + ": " + e.what());
   }
 }
 
@@ -302,7 +302,7 @@ xanim::Expected<std::unique_ptr<Prepared>> Prepare(const RenderJob& job, JobObse
   convert.texture_dir = ParentOrDot(job.model);
   auto converted = ConvertModel(model, convert, &warnings);
   for (const std::string& w : warnings) Warn(observer, w);
-  if (!converted.ok()) return unexpected(Fail(ErrorKind::input, converted.message()));
+  if (!converted.has_value()) return unexpected(Fail(ErrorKind::input, converted.error().message));
   p->converted = std::move(converted).value();
   p->plan.meshes = p->converted.meshes.size();
   for (const ConvertedMesh& m : p->converted.meshes) p->plan.skinned_meshes += m.data.skin ? 1 : 0;
@@ -335,14 +335,14 @@ xanim::Expected<std::unique_ptr<Prepared>> Prepare(const RenderJob& job, JobObse
   s.ground.mode = job.render.ground;
   s.ground.height = p->plan.ground_height;
   s.aov_depth = s.aov_normal = s.aov_id = job.render.aovs;
-  if (render::Status st = render::ValidateSettings(s); !st.ok()) {
-    return unexpected(Fail(ErrorKind::usage, st.message()));
+  if (Expected<void> st = render::ValidateSettings(s); !st.has_value()) {
+    return unexpected(Fail(ErrorKind::usage, st.error().message));
   }
   // The camera is checked at its first and last frame (a turntable only turns in between).
   for (long k : {p->plan.frames.first, p->plan.frames.last}) {
-    if (render::Status st = render::ValidateCamera(p->CameraAt(job, k)); !st.ok()) {
-      return unexpected(
-          Fail(ErrorKind::usage, "camera at frame " + std::to_string(k) + ": " + st.message()));
+    if (Expected<void> st = render::ValidateCamera(p->CameraAt(job, k)); !st.has_value()) {
+      return unexpected(Fail(ErrorKind::usage,
+                             "camera at frame " + std::to_string(k) + ": " + st.error().message));
     }
   }
   if (observer) observer->on_plan(p->plan);
@@ -512,19 +512,19 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     }
     auto opened = render::GifWriter::Open(job.render.preview_gif, p.settings.width,
                                           p.settings.height, static_cast<float>(job.timeline.fps));
-    if (!opened.ok()) return unexpected(Fail(ErrorKind::output, opened.message()));
+    if (!opened.has_value()) return unexpected(Fail(ErrorKind::output, opened.error().message));
     gif = std::make_unique<render::GifWriter>(std::move(opened).value());
   }
 
   render::DeviceOptions device_options;
   device_options.isa = job.render.isa;
   auto device = render::Device::Create(device_options);
-  if (!device.ok()) return unexpected(Fail(ErrorKind::input, device.message()));
+  if (!device.has_value()) return unexpected(Fail(ErrorKind::input, device.error().message));
   std::vector<std::string> warnings;
   auto scene = ModelScene::Create(*device, p.converted, &warnings);
   for (const std::string& w : warnings) Warn(observer, model.source_name + ": " + w);
-  if (!scene.ok())
-    return unexpected(Fail(ErrorKind::input, model.source_name + ": " + scene.message()));
+  if (!scene.has_value())
+    return unexpected(Fail(ErrorKind::input, model.source_name + ": " + scene.error().message));
 
   JobSummary summary;
   summary.plan = p.plan;
@@ -540,13 +540,13 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
 
   for (long k = range.first; k <= range.last; ++k) {
     if (cancel && cancel->load()) {
-      render::Status drained = queue.Drain();
+      Expected<void> drained = queue.Drain();
       std::string message = "interrupted before frame " + std::to_string(k);
       if (k > range.first) {
         message += "; frames " + std::to_string(range.first) + "-" + std::to_string(k - 1) +
                    " are complete";
       }
-      if (!drained.ok()) message += " (" + drained.message() + ")";
+      if (!drained.has_value()) message += " (" + drained.error().message + ")";
       return unexpected(Fail(ErrorKind::cancelled, message));
     }
     // Frames before k are advanced silently; frame k's own advance reports to the hook.
@@ -573,16 +573,20 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
       ++summary.skipped;
       if (gif) {
         const int width = p.settings.width, height = p.settings.height;
-        queue.Submit([path = report.path, g = gif.get(), k, width, height] {
+        queue.Submit([path = report.path, g = gif.get(), k, width, height]() -> Expected<void> {
           auto fb = ReadExrRgba(path);
-          if (!fb.ok()) return fb.status().WithContext("frame " + std::to_string(k));
+          if (!fb.has_value())
+            return unexpected(fb.error().with_context("frame " + std::to_string(k)));
           if (fb->width != width || fb->height != height) {
-            return render::Status::Error("frame " + std::to_string(k) + ": existing " + path +
-                                         " is " + std::to_string(fb->width) + "x" +
-                                         std::to_string(fb->height) + ", not " +
-                                         std::to_string(width) + "x" + std::to_string(height));
+            return unexpected("frame " + std::to_string(k) + ": existing " + path + " is " +
+                              std::to_string(fb->width) + "x" + std::to_string(fb->height) +
+                              ", not " + std::to_string(width) + "x" + std::to_string(height));
           }
-          return g->Append(*fb).WithContext("frame " + std::to_string(k) + ": preview");
+          if (auto appended = g->Append(*fb); !appended) {
+            return unexpected(
+                appended.error().with_context("frame " + std::to_string(k) + ": preview"));
+          }
+          return ok();
         });
       }
       if (observer) observer->on_frame(report);
@@ -591,14 +595,14 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
 
     const auto update_start = Clock::now();
     if (auto world = p.WorldMatrices(); !world) return frame_error(k, world.error().message);
-    if (render::Status s = scene->Pose(p.world_from_local); !s.ok())
-      return frame_error(k, s.message());
+    if (Expected<void> s = scene->Pose(p.world_from_local); !s.has_value())
+      return frame_error(k, s.error().message);
     report.update_s = Seconds(update_start, Clock::now());
 
     const render::Camera camera = p.CameraAt(job, k);
     render::Framebuffer fb;
     auto stats = render::Render(scene->scene(), camera, p.settings, static_cast<uint32_t>(k), fb);
-    if (!stats.ok()) return frame_error(k, stats.message());
+    if (!stats.has_value()) return frame_error(k, stats.error().message);
     report.render_s = stats->seconds;
     report.rays = stats->primary_rays + stats->shadow_rays + stats->occlusion_rays;
     if (stats->nonfinite_pixels > 0) {
@@ -609,37 +613,41 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     }
     // The previous frame's write ran while this one rendered; collect its result before
     // queueing the next, so an error stops the job one frame later at most.
-    if (render::Status s = queue.Drain(); !s.ok()) {
-      return unexpected(Fail(ErrorKind::runtime, s.message()));
+    if (Expected<void> s = queue.Drain(); !s.has_value()) {
+      return unexpected(Fail(ErrorKind::runtime, s.error().message));
     }
     render::ExrOptions exr;
     exr.software = std::string("xanim ") + XANIM_VERSION;
     render::SetCameraMatrices(exr, camera, fb.width, fb.height);
     exr.metadata = FrameMetadata(job, p, k, report.time_s, report.global_time_s);
     exr.metadata.insert(exr.metadata.end(), hook_metadata.begin(), hook_metadata.end());
-    queue.Submit(
-        [fb = std::move(fb), exr = std::move(exr), path = report.path, png_path, g = gif.get(), k] {
-          const std::string where = "frame " + std::to_string(k);
-          if (render::Status s = render::WriteExr(path, fb, exr); !s.ok())
-            return s.WithContext(where);
-          if (!png_path.empty()) {
-            if (render::Status s = render::WritePng(png_path, fb); !s.ok())
-              return s.WithContext(where);
-          }
-          if (g) return g->Append(fb).WithContext(where + ": preview");
-          return render::Status::Ok();
-        });
+    queue.Submit([fb = std::move(fb), exr = std::move(exr), path = report.path, png_path,
+                  g = gif.get(), k]() -> Expected<void> {
+      const std::string where = "frame " + std::to_string(k);
+      if (Expected<void> s = render::WriteExr(path, fb, exr); !s.has_value())
+        return unexpected(s.error().with_context(where));
+      if (!png_path.empty()) {
+        if (Expected<void> s = render::WritePng(png_path, fb); !s.has_value())
+          return unexpected(s.error().with_context(where));
+      }
+      if (g) {
+        if (auto appended = g->Append(fb); !appended) {
+          return unexpected(appended.error().with_context(where + ": preview"));
+        }
+      }
+      return ok();
+    });
     ++summary.rendered;
     summary.render_s += report.render_s;
     summary.rays += report.rays;
     if (observer) observer->on_frame(report);
   }
-  if (render::Status s = queue.Drain(); !s.ok()) {
-    return unexpected(Fail(ErrorKind::runtime, s.message()));
+  if (Expected<void> s = queue.Drain(); !s.has_value()) {
+    return unexpected(Fail(ErrorKind::runtime, s.error().message));
   }
   if (gif) {
-    if (render::Status s = gif->Close(); !s.ok()) {
-      return unexpected(Fail(ErrorKind::output, s.message()));
+    if (Expected<void> s = gif->Close(); !s.has_value()) {
+      return unexpected(Fail(ErrorKind::output, s.error().message));
     }
   }
   summary.wall_s = Seconds(start, Clock::now());
@@ -666,14 +674,15 @@ xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,
     }
   }
   auto device = render::Device::Create({job.render.isa, ""});
-  if (!device.ok()) return unexpected(Fail(ErrorKind::input, device.message()));
+  if (!device.has_value()) return unexpected(Fail(ErrorKind::input, device.error().message));
   auto scene = ModelScene::Create(*device, p.converted);
-  if (!scene.ok()) return unexpected(Fail(ErrorKind::input, scene.message()));
+  if (!scene.has_value()) return unexpected(Fail(ErrorKind::input, scene.error().message));
   if (auto world = p.WorldMatrices(); !world) {
     return unexpected(Fail(ErrorKind::runtime, world.error().message));
   }
-  if (render::Status s = scene->Pose(p.world_from_local); !s.ok()) {
-    return unexpected(Fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + s.message()));
+  if (Expected<void> s = scene->Pose(p.world_from_local); !s.has_value()) {
+    return unexpected(
+        Fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + s.error().message));
   }
   PixelReport report;
   report.frame = k;
@@ -682,7 +691,7 @@ xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,
   report.camera = p.CameraAt(job, k);
   auto samples =
       render::TracePixel(scene->scene(), report.camera, p.settings, static_cast<uint32_t>(k), x, y);
-  if (!samples.ok()) return unexpected(Fail(ErrorKind::runtime, samples.message()));
+  if (!samples.has_value()) return unexpected(Fail(ErrorKind::runtime, samples.error().message));
   report.samples = std::move(samples).value();
   // TracePixel's contract: the pixel is the in-order sum times 1/spp.
   for (const render::SampleTrace& s : report.samples) report.rgba += s.rgba;

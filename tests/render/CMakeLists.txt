@@ -12,7 +12,6 @@ add_executable(xanim_render_tests
   renderer_test.cpp
   sampling_test.cpp
   scene_test.cpp
-  status_test.cpp
   test_scenes.cpp
   test_scenes.h
   texture_test.cpp

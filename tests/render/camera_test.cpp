@@ -11,22 +11,22 @@ namespace {
 constexpr float kPi = 3.14159265358979323846f;
 
 TEST(CameraValidity, RejectsDegenerateCameras) {
-  EXPECT_TRUE(ValidateCamera(Camera{}).ok());
+  EXPECT_TRUE(ValidateCamera(Camera{}).has_value());
   Camera c;
   c.to = c.from;
-  EXPECT_NE(ValidateCamera(c).message().find("same point"), std::string::npos);
+  EXPECT_NE(ValidateCamera(c).error().message.find("same point"), std::string::npos);
   c = Camera{};
   c.up = glm::vec3(0.0f);
-  EXPECT_FALSE(ValidateCamera(c).ok());
+  EXPECT_FALSE(ValidateCamera(c).has_value());
   c.up = glm::vec3(0.0f, 0.0f, 2.0f);  // parallel to the view direction
-  EXPECT_NE(ValidateCamera(c).message().find("parallel"), std::string::npos);
+  EXPECT_NE(ValidateCamera(c).error().message.find("parallel"), std::string::npos);
   c = Camera{};
   c.from.x = NAN;
-  EXPECT_FALSE(ValidateCamera(c).ok());
+  EXPECT_FALSE(ValidateCamera(c).has_value());
   for (float fov : {0.0f, -10.0f, 180.0f, NAN}) {
     c = Camera{};
     c.vertical_fov_deg = fov;
-    EXPECT_FALSE(ValidateCamera(c).ok()) << fov;
+    EXPECT_FALSE(ValidateCamera(c).has_value()) << fov;
   }
 }
 
@@ -65,7 +65,7 @@ TEST(CameraFraming, FrameSphereFitsTheNarrowerFieldWithMargin) {
   const Sphere s{glm::vec3(1, 2, 3), 2.0f};
   for (float aspect : {0.5f, 1.0f, 16.0f / 9.0f}) {
     const Camera c = FrameSphere(s, 40.0f, aspect, 0.1f);
-    ASSERT_TRUE(ValidateCamera(c).ok());
+    ASSERT_TRUE(ValidateCamera(c).has_value());
     EXPECT_EQ(c.to, s.center);
     EXPECT_LT(c.from.z, s.center.z);  // front camera
     const float half_y = 20.0f * kPi / 180.0f;
@@ -97,7 +97,7 @@ TEST(CameraFraming, TurntableOrbitsAroundY) {
   const Camera high = Turntable(s, 0.0f, 30.0f, 40.0f, 1.0f, 0.0f);
   EXPECT_GT(high.from.y, 1.0f);
   EXPECT_NEAR(glm::length(high.from - s.center), glm::length(front.from - s.center), 1e-4f);
-  EXPECT_TRUE(ValidateCamera(high).ok());
+  EXPECT_TRUE(ValidateCamera(high).has_value());
 
   EXPECT_FLOAT_EQ(TurntableAzimuth(0, 48), 0.0f);
   EXPECT_FLOAT_EQ(TurntableAzimuth(12, 48), 90.0f);

@@ -46,34 +46,34 @@ std::string ReadFile(const std::string& path) {
 TEST(ImageIoValidity, UnwritableDestinationsFailClearlyAndLeaveNothing) {
   test::TempDir dir;
   const Framebuffer fb = SmallFrame(false);
-  Status s = WriteExr(dir.file("missing/sub/out.exr"), fb);
-  ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("does not exist"), std::string::npos) << s.message();
+  Expected<void> s = WriteExr(dir.file("missing/sub/out.exr"), fb);
+  ASSERT_FALSE(s.has_value());
+  EXPECT_NE(s.error().message.find("does not exist"), std::string::npos) << s.error().message;
 
   { std::ofstream(dir.file("plain_file")) << "x"; }
   s = WritePng(dir.file("plain_file/out.png"), fb);
-  ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("is not a directory"), std::string::npos) << s.message();
+  ASSERT_FALSE(s.has_value());
+  EXPECT_NE(s.error().message.find("is not a directory"), std::string::npos) << s.error().message;
 
   std::filesystem::create_directory(dir.file("taken.exr"));
   s = WriteExr(dir.file("taken.exr"), fb);
-  ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("is a directory"), std::string::npos) << s.message();
+  ASSERT_FALSE(s.has_value());
+  EXPECT_NE(s.error().message.find("is a directory"), std::string::npos) << s.error().message;
 
-  EXPECT_FALSE(WriteExr("", fb).ok());
+  EXPECT_FALSE(WriteExr("", fb).has_value());
   EXPECT_EQ(dir.Entries(), (std::vector<std::string>{"plain_file", "taken.exr"}));
 
   // /proc refuses new files even for root: the failure comes from the encoder opening the
   // temporary, after every up-front check passed.
   for (const std::string path : {"/proc/xanim_render_test.exr", "/proc/xanim_render_test.png"}) {
     s = path.back() == 'r' ? WriteExr(path, fb) : WritePng(path, fb);
-    ASSERT_FALSE(s.ok()) << path;
-    EXPECT_NE(s.message().find(path), std::string::npos) << s.message();
+    ASSERT_FALSE(s.has_value()) << path;
+    EXPECT_NE(s.error().message.find(path), std::string::npos) << s.error().message;
     EXPECT_FALSE(std::filesystem::exists(path));
   }
-  Result<GifWriter> gif = GifWriter::Open("/proc/xanim_render_test.gif", 4, 2, 10.0f);
-  if (gif.ok()) {
-    EXPECT_FALSE(gif->Append(fb).ok());  // the file is created on the first frame
+  Expected<GifWriter> gif = GifWriter::Open("/proc/xanim_render_test.gif", 4, 2, 10.0f);
+  if (gif.has_value()) {
+    EXPECT_FALSE(gif->Append(fb).has_value());  // the file is created on the first frame
   }
   EXPECT_FALSE(std::filesystem::exists("/proc/xanim_render_test.gif"));
 
@@ -83,8 +83,8 @@ TEST(ImageIoValidity, UnwritableDestinationsFailClearlyAndLeaveNothing) {
     std::filesystem::permissions(dir.file("locked"), std::filesystem::perms::owner_read |
                                                          std::filesystem::perms::owner_exec);
     s = WriteExr(dir.file("locked/out.exr"), fb);
-    EXPECT_FALSE(s.ok());
-    EXPECT_NE(s.message().find("locked/out.exr"), std::string::npos) << s.message();
+    EXPECT_FALSE(s.has_value());
+    EXPECT_NE(s.error().message.find("locked/out.exr"), std::string::npos) << s.error().message;
     std::filesystem::permissions(dir.file("locked"), std::filesystem::perms::owner_all);
     EXPECT_TRUE(std::filesystem::is_empty(dir.file("locked")));
   }
@@ -94,16 +94,16 @@ TEST(ImageIoValidity, BadFramesAndMetadataAreRejected) {
   test::TempDir dir;
   Framebuffer fb = SmallFrame(true);
   fb.depth.pop_back();
-  EXPECT_NE(WriteExr(dir.file("a.exr"), fb).message().find("depth"), std::string::npos);
+  EXPECT_NE(WriteExr(dir.file("a.exr"), fb).error().message.find("depth"), std::string::npos);
   fb = SmallFrame(false);
   fb.width = 0;
-  EXPECT_FALSE(WritePng(dir.file("a.png"), fb).ok());
+  EXPECT_FALSE(WritePng(dir.file("a.png"), fb).has_value());
   const auto bad_meta = [&](Metadata meta, const std::string& fragment) {
     ExrOptions o;
     o.metadata = std::move(meta);
-    const Status st = WriteExr(dir.file("a.exr"), SmallFrame(false), o);
-    ASSERT_FALSE(st.ok());
-    EXPECT_NE(st.message().find(fragment), std::string::npos) << st.message();
+    const Expected<void> st = WriteExr(dir.file("a.exr"), SmallFrame(false), o);
+    ASSERT_FALSE(st.has_value());
+    EXPECT_NE(st.error().message.find(fragment), std::string::npos) << st.error().message;
   };
   bad_meta({{"", 1}}, "empty");
   bad_meta({{"channels", "x"}}, "reserved");
@@ -117,13 +117,13 @@ TEST(ImageIoAtomic, FailedWriteRemovesTheTemporaryAndKeepsTheOldFile) {
   const std::string path = dir.file("frame.exr");
   { std::ofstream(path) << "previous"; }
   std::string seen_temporary;
-  const Status s = WriteAtomically(path, [&](const std::string& temporary) {
+  const Expected<void> s = WriteAtomically(path, [&](const std::string& temporary) {
     seen_temporary = temporary;
     std::ofstream(temporary) << "half a fi";  // a partial file, then failure
-    return Status::Error("encoder gave up");
+    return unexpected("encoder gave up");
   });
-  ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.message(), "encoder gave up");
+  ASSERT_FALSE(s.has_value());
+  EXPECT_EQ(s.error().message, "encoder gave up");
   // The temporary lived next to the target, hidden, with the same extension.
   EXPECT_EQ(std::filesystem::path(seen_temporary).parent_path(), dir.path());
   EXPECT_EQ(std::filesystem::path(seen_temporary).filename().string().front(), '.');
@@ -131,7 +131,7 @@ TEST(ImageIoAtomic, FailedWriteRemovesTheTemporaryAndKeepsTheOldFile) {
   EXPECT_EQ(dir.Entries(), std::vector<std::string>{"frame.exr"});
   EXPECT_EQ(ReadFile(path), "previous");
   // A successful write replaces the file and leaves no temporary behind.
-  ASSERT_TRUE(WriteExr(path, SmallFrame(false)).ok());
+  ASSERT_TRUE(WriteExr(path, SmallFrame(false)).has_value());
   EXPECT_EQ(dir.Entries(), std::vector<std::string>{"frame.exr"});
   EXPECT_NE(ReadFile(path), "previous");
 }
@@ -145,7 +145,7 @@ TEST(ImageIoExr, ReadsBackChannelsPixelsAndMetadata) {
   ExrOptions o;
   SetCameraMatrices(o, cam, fb.width, fb.height);
   o.metadata = {{"xanim:frame", 12}, {"xanim:time_s", 0.5}, {"xanim:animation", "Walk"}};
-  ASSERT_TRUE(WriteExr(path, fb, o).ok());
+  ASSERT_TRUE(WriteExr(path, fb, o).has_value());
 
   Imf::InputFile in(path.c_str());
   const Imf::Header& h = in.header();
@@ -189,8 +189,8 @@ TEST(ImageIoExr, ReadsBackChannelsPixelsAndMetadata) {
 
 TEST(ImageIoExr, IdenticalFramesGiveIdenticalFiles) {
   test::TempDir dir;
-  ASSERT_TRUE(WriteExr(dir.file("a.exr"), SmallFrame(true)).ok());
-  ASSERT_TRUE(WriteExr(dir.file("b.exr"), SmallFrame(true)).ok());
+  ASSERT_TRUE(WriteExr(dir.file("a.exr"), SmallFrame(true)).has_value());
+  ASSERT_TRUE(WriteExr(dir.file("b.exr"), SmallFrame(true)).has_value());
   EXPECT_EQ(ReadFile(dir.file("a.exr")), ReadFile(dir.file("b.exr")));
 }
 
@@ -200,7 +200,7 @@ TEST(ImageIoPng, WritesStraightAlphaSrgb) {
   fb.width = 3;
   fb.height = 1;
   fb.rgba = {{0.25f, 0.25f, 0.25f, 0.5f}, {1.0f, 0.0f, 0.0f, 1.0f}, {2.0f, 0.0f, 0.0f, 0.0f}};
-  ASSERT_TRUE(WritePng(dir.file("p.png"), fb).ok());
+  ASSERT_TRUE(WritePng(dir.file("p.png"), fb).has_value());
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
   auto in = OIIO::ImageInput::open(dir.file("p.png"), &config);
@@ -221,23 +221,23 @@ TEST(ImageIoPng, WritesStraightAlphaSrgb) {
 TEST(ImageIoGif, AppendsFramesAtTheRequestedRate) {
   test::TempDir dir;
   const std::string path = dir.file("anim.gif");
-  EXPECT_FALSE(GifWriter::Open(path, 0, 8, 25.0f).ok());
-  EXPECT_FALSE(GifWriter::Open(path, 8, 8, 0.0f).ok());
-  EXPECT_FALSE(GifWriter::Open(dir.file("nowhere/anim.gif"), 8, 8, 25.0f).ok());
-  Result<GifWriter> gif = GifWriter::Open(path, 4, 2, 25.0f);
-  ASSERT_TRUE(gif.ok()) << gif.message();
+  EXPECT_FALSE(GifWriter::Open(path, 0, 8, 25.0f).has_value());
+  EXPECT_FALSE(GifWriter::Open(path, 8, 8, 0.0f).has_value());
+  EXPECT_FALSE(GifWriter::Open(dir.file("nowhere/anim.gif"), 8, 8, 25.0f).has_value());
+  Expected<GifWriter> gif = GifWriter::Open(path, 4, 2, 25.0f);
+  ASSERT_TRUE(gif.has_value()) << gif.error().message;
   for (int k = 0; k < 3; ++k) {
     Framebuffer fb = SmallFrame(false);
     for (auto& p : fb.rgba) p = glm::vec4(0.3f * k, 0.2f, 0.1f, 1.0f);
-    ASSERT_TRUE(gif->Append(fb).ok());
+    ASSERT_TRUE(gif->Append(fb).has_value());
   }
   Framebuffer wrong = SmallFrame(false);
   wrong.width = 2;
   wrong.rgba.resize(4);
-  EXPECT_NE(gif->Append(wrong).message().find("2x2"), std::string::npos);
+  EXPECT_NE(gif->Append(wrong).error().message.find("2x2"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(path));  // not before Close
-  ASSERT_TRUE(gif->Close().ok());
-  EXPECT_FALSE(gif->Close().ok());
+  ASSERT_TRUE(gif->Close().has_value());
+  EXPECT_FALSE(gif->Close().has_value());
   EXPECT_EQ(dir.Entries(), std::vector<std::string>{"anim.gif"});
 
   auto in = OIIO::ImageInput::open(path);
@@ -252,14 +252,14 @@ TEST(ImageIoGif, AppendsFramesAtTheRequestedRate) {
 TEST(ImageIoGif, AbandonedOrEmptyGifLeavesNoFile) {
   test::TempDir dir;
   {
-    Result<GifWriter> gif = GifWriter::Open(dir.file("a.gif"), 4, 2, 10.0f);
-    ASSERT_TRUE(gif.ok());
-    ASSERT_TRUE(gif->Append(SmallFrame(false)).ok());
+    Expected<GifWriter> gif = GifWriter::Open(dir.file("a.gif"), 4, 2, 10.0f);
+    ASSERT_TRUE(gif.has_value());
+    ASSERT_TRUE(gif->Append(SmallFrame(false)).has_value());
   }  // destroyed without Close
   {
-    Result<GifWriter> gif = GifWriter::Open(dir.file("b.gif"), 4, 2, 10.0f);
-    ASSERT_TRUE(gif.ok());
-    EXPECT_NE(gif->Close().message().find("no frames"), std::string::npos);
+    Expected<GifWriter> gif = GifWriter::Open(dir.file("b.gif"), 4, 2, 10.0f);
+    ASSERT_TRUE(gif.has_value());
+    EXPECT_NE(gif->Close().error().message.find("no frames"), std::string::npos);
   }
   EXPECT_TRUE(dir.Entries().empty());
 }

@@ -25,16 +25,16 @@ MeshData SkinnedTriangle() {
 }
 
 void ExpectInvalid(const MeshData& m, const std::string& fragment) {
-  const Status s = ValidateMesh(m);
-  ASSERT_FALSE(s.ok()) << "expected an error mentioning \"" << fragment << "\"";
-  EXPECT_NE(s.message().find(fragment), std::string::npos) << s.message();
+  const Expected<void> s = ValidateMesh(m);
+  ASSERT_FALSE(s.has_value()) << "expected an error mentioning \"" << fragment << "\"";
+  EXPECT_NE(s.error().message.find(fragment), std::string::npos) << s.error().message;
 }
 
 TEST(MeshValidity, AcceptsTheTestMeshes) {
-  EXPECT_TRUE(ValidateMesh(test::Quad(1.0f)).ok());
-  EXPECT_TRUE(ValidateMesh(test::UvSphere(1.0f, 4, 8)).ok());
-  EXPECT_TRUE(ValidateMesh(test::LShape()).ok());
-  EXPECT_TRUE(ValidateMesh(SkinnedTriangle()).ok());
+  EXPECT_TRUE(ValidateMesh(test::Quad(1.0f)).has_value());
+  EXPECT_TRUE(ValidateMesh(test::UvSphere(1.0f, 4, 8)).has_value());
+  EXPECT_TRUE(ValidateMesh(test::LShape()).has_value());
+  EXPECT_TRUE(ValidateMesh(SkinnedTriangle()).has_value());
 }
 
 TEST(MeshValidity, RejectsEveryBadField) {
@@ -116,20 +116,20 @@ TEST(MeshValidity, RejectsEveryBadSkinField) {
 }
 
 TEST(AffineValidity, RejectsNonFiniteProjectiveAndSingular) {
-  EXPECT_TRUE(ValidateAffine(glm::mat4(1.0f), "m").ok());
+  EXPECT_TRUE(ValidateAffine(glm::mat4(1.0f), "m").has_value());
   // Mirrors and tiny (but regular) scales are fine at any unit.
-  EXPECT_TRUE(ValidateAffine(glm::scale(glm::mat4(1.0f), glm::vec3(-1, 1, 1)), "m").ok());
-  EXPECT_TRUE(ValidateAffine(glm::scale(glm::mat4(1.0f), glm::vec3(1e-3f)), "m").ok());
+  EXPECT_TRUE(ValidateAffine(glm::scale(glm::mat4(1.0f), glm::vec3(-1, 1, 1)), "m").has_value());
+  EXPECT_TRUE(ValidateAffine(glm::scale(glm::mat4(1.0f), glm::vec3(1e-3f)), "m").has_value());
   glm::mat4 m(1.0f);
   m[3][0] = NAN;
-  EXPECT_FALSE(ValidateAffine(m, "m").ok());
+  EXPECT_FALSE(ValidateAffine(m, "m").has_value());
   m = glm::mat4(1.0f);
   m[0][3] = 0.5f;
-  EXPECT_NE(ValidateAffine(m, "world").message().find("world: matrix is not affine"),
+  EXPECT_NE(ValidateAffine(m, "world").error().message.find("world: matrix is not affine"),
             std::string::npos);
   m = glm::mat4(1.0f);
   m[2] = m[1];  // two equal columns
-  EXPECT_NE(ValidateAffine(m, "m").message().find("singular"), std::string::npos);
+  EXPECT_NE(ValidateAffine(m, "m").error().message.find("singular"), std::string::npos);
 }
 
 }  // namespace

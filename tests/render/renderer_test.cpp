@@ -47,13 +47,13 @@ const glm::vec4& At(const Framebuffer& fb, int x, int y) {
 
 TEST(RendererValidity, RejectsEveryBadSetting) {
   const RenderSettings good = PlainSettings(16, 16, 1);
-  ASSERT_TRUE(ValidateSettings(good).ok());
+  ASSERT_TRUE(ValidateSettings(good).has_value());
   auto bad = [&](auto mutate) {
     RenderSettings s = good;
     mutate(s);
-    const Status st = ValidateSettings(s);
-    EXPECT_FALSE(st.ok());
-    EXPECT_FALSE(st.message().empty());
+    const Expected<void> st = ValidateSettings(s);
+    EXPECT_FALSE(st.has_value());
+    EXPECT_FALSE(st.error().message.empty());
   };
   bad([](RenderSettings& s) { s.width = 0; });
   bad([](RenderSettings& s) { s.height = -3; });
@@ -83,24 +83,25 @@ TEST(RendererValidity, RejectsBadCameraAndUncommittedScene) {
   Framebuffer fb;
   Camera cam = FrontCamera(3.0f);
   cam.to = cam.from;
-  Result<RenderStats> r = Render(scene, cam, PlainSettings(8, 8, 1), 0, fb);
-  ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.message().find("camera"), std::string::npos) << r.message();
+  Expected<RenderStats> r = Render(scene, cam, PlainSettings(8, 8, 1), 0, fb);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(r.error().message.find("camera"), std::string::npos) << r.error().message;
 
-  ASSERT_TRUE(scene.SetTransform(0, glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0))).ok());
+  ASSERT_TRUE(
+      scene.SetTransform(0, glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0))).has_value());
   r = Render(scene, FrontCamera(3.0f), PlainSettings(8, 8, 1), 0, fb);
-  ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.message().find("commit"), std::string::npos) << r.message();
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(r.error().message.find("commit"), std::string::npos) << r.error().message;
 
-  Result<Scene> never = Scene::Create(test::SharedDevice());
-  ASSERT_TRUE(never.ok());
-  EXPECT_FALSE(Render(*never, FrontCamera(3.0f), PlainSettings(8, 8, 1), 0, fb).ok());
+  Expected<Scene> never = Scene::Create(test::SharedDevice());
+  ASSERT_TRUE(never.has_value());
+  EXPECT_FALSE(Render(*never, FrontCamera(3.0f), PlainSettings(8, 8, 1), 0, fb).has_value());
 }
 
 TEST(RendererValidity, EmptyCommittedSceneIsBackground) {
-  Result<Scene> scene = Scene::Create(test::SharedDevice());
-  ASSERT_TRUE(scene.ok());
-  ASSERT_TRUE(scene->Commit().ok());
+  Expected<Scene> scene = Scene::Create(test::SharedDevice());
+  ASSERT_TRUE(scene.has_value());
+  ASSERT_TRUE(scene->Commit().has_value());
   RenderSettings s = PlainSettings(8, 4, 2);
   s.background = glm::vec4(0.1f, 0.2f, 0.3f, 1.0f);
   const Framebuffer fb = test::RenderOrDie(*scene, FrontCamera(3.0f), s);
@@ -334,17 +335,17 @@ TEST(RendererMaterials, DiffuseTextureModulatesTheColour) {
   Framebuffer texels;
   texels.width = texels.height = 2;
   texels.rgba = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {0.5f, 0.5f, 0.5f, 1}};
-  ASSERT_TRUE(WriteExr(dir.file("tex.exr"), texels).ok());
+  ASSERT_TRUE(WriteExr(dir.file("tex.exr"), texels).has_value());
   MeshData quad = test::Quad(1.0f);
   quad.materials[0].diffuse = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
   quad.materials[0].diffuse_texture = dir.file("tex.exr");
   std::vector<std::string> warnings;
-  Result<Scene> scene = Scene::Create(test::SharedDevice());
-  ASSERT_TRUE(scene.ok());
+  Expected<Scene> scene = Scene::Create(test::SharedDevice());
+  ASSERT_TRUE(scene.has_value());
   const MeshId id = *scene->AddMesh(quad, &warnings);
   EXPECT_TRUE(warnings.empty()) << warnings.front();
-  ASSERT_TRUE(scene->AddInstance(id, glm::mat4(1.0f), 0).ok());
-  ASSERT_TRUE(scene->Commit().ok());
+  ASSERT_TRUE(scene->AddInstance(id, glm::mat4(1.0f), 0).has_value());
+  ASSERT_TRUE(scene->Commit().has_value());
   RenderSettings s = PlainSettings(80, 80, 1);
   s.lighting.key.direction_to_light = glm::vec3(0.0f, 0.0f, -1.0f);  // head-on: N.L = 1
   const Camera cam = FrontCamera(4.0f);
@@ -413,20 +414,20 @@ TEST(RendererLighting, SoftShadowHasAPenumbra) {
 // --- Determinism ----------------------------------------------------------------------------
 
 Scene BusyScene() {
-  Result<Scene> scene = Scene::Create(test::SharedDevice());
-  EXPECT_TRUE(scene.ok());
+  Expected<Scene> scene = Scene::Create(test::SharedDevice());
+  EXPECT_TRUE(scene.has_value());
   const MeshId sphere = *scene->AddMesh(test::UvSphere(0.5f, 16, 32));
   const MeshId cube = *scene->AddMesh(test::Cube());
-  EXPECT_TRUE(
-      scene->AddInstance(sphere, glm::translate(glm::mat4(1.0f), glm::vec3(-0.6f, 0, 0)), 1).ok());
+  EXPECT_TRUE(scene->AddInstance(sphere, glm::translate(glm::mat4(1.0f), glm::vec3(-0.6f, 0, 0)), 1)
+                  .has_value());
   EXPECT_TRUE(
       scene
           ->AddInstance(cube,
                         glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0.6f, 0, 0.3f)), 0.7f,
                                     glm::vec3(1, 1, 0)),
                         2)
-          .ok());
-  EXPECT_TRUE(scene->Commit().ok());
+          .has_value());
+  EXPECT_TRUE(scene->Commit().has_value());
   return std::move(scene).value();
 }
 
@@ -475,15 +476,15 @@ TEST(RendererDeterminism, PacketsMatchSingleRays) {
   RenderSettings s = BusySettings();
   s.packets = PacketMode::kSingle;
   Framebuffer single;
-  Result<RenderStats> stats = Render(scene, cam, s, 0, single);
-  ASSERT_TRUE(stats.ok());
+  Expected<RenderStats> stats = Render(scene, cam, s, 0, single);
+  ASSERT_TRUE(stats.has_value());
   EXPECT_EQ(stats->packet_width, 1);
   EXPECT_EQ(stats->primary_rays, 72u * 40u * 3u);
   for (PacketMode mode : {PacketMode::kPacket8, PacketMode::kPacket16, PacketMode::kAuto}) {
     s.packets = mode;
     Framebuffer packets;
     stats = Render(scene, cam, s, 0, packets);
-    ASSERT_TRUE(stats.ok());
+    ASSERT_TRUE(stats.has_value());
     const test::Difference d = test::Compare(single, packets, 1e-3f);
     // Packet and single-ray kernels may round a grazing hit differently.
     EXPECT_LE(d.pixels_over, 2) << "width " << stats->packet_width << " max " << d.max_error;
@@ -497,8 +498,8 @@ TEST(RendererDebugging, TracePixelReproducesTheRenderedPixel) {
   s.packets = PacketMode::kSingle;
   const Framebuffer fb = test::RenderOrDie(scene, cam, s, 9);
   for (const glm::ivec2 p : {glm::ivec2(36, 20), glm::ivec2(0, 0), glm::ivec2(71, 39)}) {
-    Result<std::vector<SampleTrace>> trace = TracePixel(scene, cam, s, 9, p.x, p.y);
-    ASSERT_TRUE(trace.ok()) << trace.message();
+    Expected<std::vector<SampleTrace>> trace = TracePixel(scene, cam, s, 9, p.x, p.y);
+    ASSERT_TRUE(trace.has_value()) << trace.error().message;
     ASSERT_EQ(trace->size(), 3u);
     glm::vec4 sum(0.0f);
     for (const SampleTrace& t : *trace) {
@@ -508,24 +509,24 @@ TEST(RendererDebugging, TracePixelReproducesTheRenderedPixel) {
     }
     EXPECT_EQ(sum * (1.0f / 3.0f), At(fb, p.x, p.y)) << p.x << "," << p.y;
   }
-  EXPECT_FALSE(TracePixel(scene, cam, s, 9, 72, 0).ok());
-  EXPECT_FALSE(TracePixel(scene, cam, s, 9, 0, -1).ok());
+  EXPECT_FALSE(TracePixel(scene, cam, s, 9, 72, 0).has_value());
+  EXPECT_FALSE(TracePixel(scene, cam, s, 9, 0, -1).has_value());
 }
 
 TEST(RendererDebugging, NonFinitePixelsAreCountedAndLocated) {
   Scene scene = SceneWithMesh(test::Quad(0.5f));
   RenderSettings s = PlainSettings(16, 16, 1);
   Framebuffer fb;
-  Result<RenderStats> ok = Render(scene, FrontCamera(3.0f), s, 0, fb);
-  ASSERT_TRUE(ok.ok());
+  Expected<RenderStats> ok = Render(scene, FrontCamera(3.0f), s, 0, fb);
+  ASSERT_TRUE(ok.has_value());
   EXPECT_EQ(ok->nonfinite_pixels, 0u);
   EXPECT_EQ(ok->first_nonfinite, glm::ivec2(-1, -1));
   // Each light alone is finite; their sum overflows to infinity on the quad.
   s.lighting.key.direction_to_light = s.lighting.fill.direction_to_light = glm::vec3(0, 0, -1);
   s.lighting.key.radiance = s.lighting.fill.radiance = glm::vec3(3e38f);
   s.threads = 2;
-  Result<RenderStats> bad = Render(scene, FrontCamera(3.0f), s, 0, fb);
-  ASSERT_TRUE(bad.ok());
+  Expected<RenderStats> bad = Render(scene, FrontCamera(3.0f), s, 0, fb);
+  ASSERT_TRUE(bad.has_value());
   size_t expected = 0;
   glm::ivec2 first(-1, -1);
   for (int i = 0; i < 256; ++i) {

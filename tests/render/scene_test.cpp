@@ -13,8 +13,8 @@ namespace xanim::render {
 namespace {
 
 Scene EmptyScene() {
-  Result<Scene> s = Scene::Create(test::SharedDevice());
-  EXPECT_TRUE(s.ok()) << s.message();
+  Expected<Scene> s = Scene::Create(test::SharedDevice());
+  EXPECT_TRUE(s.has_value()) << s.error().message;
   return std::move(s).value();
 }
 
@@ -80,72 +80,75 @@ TEST(SceneValidity, RejectsBadMeshesAndInstances) {
   Scene scene = EmptyScene();
   MeshData bad = test::Quad(1.0f);
   bad.triangles[0].x = 9;
-  Result<MeshId> m = scene.AddMesh(bad);
-  ASSERT_FALSE(m.ok());
-  EXPECT_NE(m.message().find("mesh 0: triangle 0: index 9 out of range"), std::string::npos)
-      << m.message();
+  Expected<MeshId> m = scene.AddMesh(bad);
+  ASSERT_FALSE(m.has_value());
+  EXPECT_NE(m.error().message.find("mesh 0: triangle 0: index 9 out of range"), std::string::npos)
+      << m.error().message;
   EXPECT_EQ(scene.mesh_count(), 0u);
 
   const MeshId quad = *scene.AddMesh(test::Quad(1.0f));
-  EXPECT_FALSE(scene.AddInstance(quad + 1, glm::mat4(1.0f), 0).ok());
-  EXPECT_FALSE(scene.AddInstance(quad, glm::mat4(1.0f), kNoInstanceId).ok());
-  EXPECT_FALSE(scene.AddInstance(quad, glm::mat4(0.0f), 0).ok());
+  EXPECT_FALSE(scene.AddInstance(quad + 1, glm::mat4(1.0f), 0).has_value());
+  EXPECT_FALSE(scene.AddInstance(quad, glm::mat4(1.0f), kNoInstanceId).has_value());
+  EXPECT_FALSE(scene.AddInstance(quad, glm::mat4(0.0f), 0).has_value());
   glm::mat4 nan(1.0f);
   nan[3][1] = NAN;
-  EXPECT_FALSE(scene.AddInstance(quad, nan, 0).ok());
-  EXPECT_FALSE(scene.AddSkinnedInstance(quad, 0).ok());  // no skin data
-  EXPECT_FALSE(scene.AddSkinnedInstance(quad + 5, 0).ok());
+  EXPECT_FALSE(scene.AddInstance(quad, nan, 0).has_value());
+  EXPECT_FALSE(scene.AddSkinnedInstance(quad, 0).has_value());  // no skin data
+  EXPECT_FALSE(scene.AddSkinnedInstance(quad + 5, 0).has_value());
   EXPECT_EQ(scene.instance_count(), 0u);
 
   const InstanceId rigid = *scene.AddInstance(quad, glm::mat4(1.0f), 3);
-  EXPECT_FALSE(scene.SetTransform(rigid + 1, glm::mat4(1.0f)).ok());
-  EXPECT_FALSE(scene.SetTransform(rigid, glm::scale(glm::mat4(1.0f), glm::vec3(0, 1, 1))).ok());
-  EXPECT_FALSE(scene.SetVisible(rigid + 1, false).ok());
+  EXPECT_FALSE(scene.SetTransform(rigid + 1, glm::mat4(1.0f)).has_value());
+  EXPECT_FALSE(
+      scene.SetTransform(rigid, glm::scale(glm::mat4(1.0f), glm::vec3(0, 1, 1))).has_value());
+  EXPECT_FALSE(scene.SetVisible(rigid + 1, false).has_value());
   const std::vector<glm::mat4> bones(2, glm::mat4(1.0f));
-  EXPECT_NE(scene.SetBoneMatrices(rigid, bones).message().find("not skinned"), std::string::npos);
-  EXPECT_FALSE(scene.SetBoneMatrices(rigid + 1, bones).ok());
+  EXPECT_NE(scene.SetBoneMatrices(rigid, bones).error().message.find("not skinned"),
+            std::string::npos);
+  EXPECT_FALSE(scene.SetBoneMatrices(rigid + 1, bones).has_value());
 
   const MeshId tube = *scene.AddMesh(SkinnedTube());
   const InstanceId skinned = *scene.AddSkinnedInstance(tube, 4);
   EXPECT_NE(scene.SetBoneMatrices(skinned, std::vector<glm::mat4>(3, glm::mat4(1.0f)))
-                .message()
-                .find("has 2 bones, got 3"),
+                .error()
+                .message.find("has 2 bones, got 3"),
             std::string::npos);
   std::vector<glm::mat4> bad_bones = bones;
   bad_bones[1][0][0] = INFINITY;
-  EXPECT_FALSE(scene.SetBoneMatrices(skinned, bad_bones).ok());
+  EXPECT_FALSE(scene.SetBoneMatrices(skinned, bad_bones).has_value());
   bad_bones = bones;
   bad_bones[0][2][3] = 1.0f;
-  EXPECT_FALSE(scene.SetBoneMatrices(skinned, bad_bones).ok());
+  EXPECT_FALSE(scene.SetBoneMatrices(skinned, bad_bones).has_value());
   // A bone collapsed to a point is legal.
   std::vector<glm::mat4> collapsed = bones;
   collapsed[1] = glm::scale(glm::mat4(1.0f), glm::vec3(0.0f));
   collapsed[1][3][3] = 1.0f;
-  EXPECT_TRUE(scene.SetBoneMatrices(skinned, collapsed).ok());
-  EXPECT_TRUE(scene.Commit().ok());
+  EXPECT_TRUE(scene.SetBoneMatrices(skinned, collapsed).has_value());
+  EXPECT_TRUE(scene.Commit().has_value());
 
-  EXPECT_FALSE(Scene::Create(nullptr).ok());
+  EXPECT_FALSE(Scene::Create(nullptr).has_value());
 }
 
 TEST(SceneCommit, TracksChangesAndBounds) {
   Scene scene = EmptyScene();
   EXPECT_FALSE(scene.committed());
-  ASSERT_TRUE(scene.Commit().ok());
+  ASSERT_TRUE(scene.Commit().has_value());
   EXPECT_TRUE(scene.committed());
   EXPECT_TRUE(scene.WorldBounds().empty());
   const MeshId cube = *scene.AddMesh(test::Cube());
   const InstanceId a =
       *scene.AddInstance(cube, glm::translate(glm::mat4(1.0f), glm::vec3(2, 0, 0)), 0);
   EXPECT_FALSE(scene.committed());
-  ASSERT_TRUE(scene.Commit().ok());
+  ASSERT_TRUE(scene.Commit().has_value());
   EXPECT_NEAR(scene.WorldBounds().lo.x, 1.5f, 1e-6f);
   EXPECT_NEAR(scene.WorldBounds().hi.x, 2.5f, 1e-6f);
-  ASSERT_TRUE(scene.SetTransform(a, glm::translate(glm::mat4(1.0f), glm::vec3(0, 3, 0))).ok());
-  ASSERT_TRUE(scene.Commit().ok());
+  ASSERT_TRUE(
+      scene.SetTransform(a, glm::translate(glm::mat4(1.0f), glm::vec3(0, 3, 0))).has_value());
+  ASSERT_TRUE(scene.Commit().has_value());
   EXPECT_NEAR(scene.WorldBounds().lo.y, 2.5f, 1e-6f);
-  ASSERT_TRUE(scene.SetVisible(a, false).ok());
+  ASSERT_TRUE(scene.SetVisible(a, false).has_value());
   EXPECT_FALSE(scene.committed());
-  ASSERT_TRUE(scene.Commit().ok());
+  ASSERT_TRUE(scene.Commit().has_value());
   EXPECT_TRUE(scene.WorldBounds().empty());
 }
 
@@ -156,7 +159,7 @@ TEST(SceneInstances, HiddenInstancesDisappearAndSharedPrototypesRenderTwice) {
       *scene.AddInstance(cube, glm::translate(glm::mat4(1.0f), glm::vec3(-1, 0, 0)), 10);
   const InstanceId right =
       *scene.AddInstance(cube, glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0)), 11);
-  ASSERT_TRUE(scene.Commit().ok());
+  ASSERT_TRUE(scene.Commit().has_value());
   Camera cam;
   RenderSettings s = test::PlainSettings(48, 24, 2);
   s.aov_id = true;
@@ -168,8 +171,8 @@ TEST(SceneInstances, HiddenInstancesDisappearAndSharedPrototypesRenderTwice) {
   }
   EXPECT_GT(ids[0], 20);
   EXPECT_NEAR(ids[0], ids[1], 6);  // mirror-symmetric placement, up to edge sampling
-  ASSERT_TRUE(scene.SetVisible(left, false).ok());
-  ASSERT_TRUE(scene.Commit().ok());
+  ASSERT_TRUE(scene.SetVisible(left, false).has_value());
+  ASSERT_TRUE(scene.Commit().has_value());
   const Framebuffer one = test::RenderOrDie(scene, cam, s);
   EXPECT_NEAR(test::Coverage(one) * 2.0, test::Coverage(both), 4.0);
   for (uint32_t id : one.id) EXPECT_NE(id, 10u);
@@ -190,8 +193,8 @@ TEST(SceneSkinning, RefitPosesMatchRigidReferences) {
   const float angles[2] = {0.6f, -0.9f};
   for (int k = 0; k < 2; ++k) {
     const std::vector<glm::mat4> pose = BentPose(angles[k]);
-    ASSERT_TRUE(scene.SetBoneMatrices(skinned, pose).ok());
-    ASSERT_TRUE(scene.Commit().ok());
+    ASSERT_TRUE(scene.SetBoneMatrices(skinned, pose).has_value());
+    ASSERT_TRUE(scene.Commit().has_value());
     poses[k] = test::RenderOrDie(scene, cam, s);
     const Framebuffer reference =
         test::RenderOrDie(test::SceneWithMesh(BakePose(tube, pose)), cam, s);
@@ -201,8 +204,8 @@ TEST(SceneSkinning, RefitPosesMatchRigidReferences) {
   // The two poses differ visibly.
   EXPECT_GT(test::Compare(poses[0], poses[1], 0.1f).pixels_over, 100);
   // Refitting back to the first pose reproduces it exactly.
-  ASSERT_TRUE(scene.SetBoneMatrices(skinned, BentPose(angles[0])).ok());
-  ASSERT_TRUE(scene.Commit().ok());
+  ASSERT_TRUE(scene.SetBoneMatrices(skinned, BentPose(angles[0])).has_value());
+  ASSERT_TRUE(scene.Commit().has_value());
   EXPECT_EQ(test::Compare(poses[0], test::RenderOrDie(scene, cam, s), 0.0f).pixels_over, 0);
 }
 
@@ -211,7 +214,7 @@ TEST(SceneSkinning, BindPoseByDefaultAndUnweightedVerticesFollowTheTransform) {
   Scene scene = EmptyScene();
   const MeshId mesh = *scene.AddMesh(tube);
   const InstanceId skinned = *scene.AddSkinnedInstance(mesh, 1);
-  ASSERT_TRUE(scene.Commit().ok());
+  ASSERT_TRUE(scene.Commit().has_value());
   EXPECT_NEAR(scene.WorldBounds().lo.y, -1.0f, 1e-5f);
   EXPECT_NEAR(scene.WorldBounds().hi.y, 1.0f, 1e-5f);
 
@@ -219,9 +222,9 @@ TEST(SceneSkinning, BindPoseByDefaultAndUnweightedVerticesFollowTheTransform) {
   for (auto& inf : tube.skin->influences) inf.weight = 0.0f;
   Scene unweighted = EmptyScene();
   const InstanceId inst = *unweighted.AddSkinnedInstance(*unweighted.AddMesh(tube), 1);
-  ASSERT_TRUE(
-      unweighted.SetTransform(inst, glm::translate(glm::mat4(1.0f), glm::vec3(0, 5, 0))).ok());
-  ASSERT_TRUE(unweighted.Commit().ok());
+  ASSERT_TRUE(unweighted.SetTransform(inst, glm::translate(glm::mat4(1.0f), glm::vec3(0, 5, 0)))
+                  .has_value());
+  ASSERT_TRUE(unweighted.Commit().has_value());
   EXPECT_NEAR(unweighted.WorldBounds().lo.y, 4.0f, 1e-5f);
   (void)skinned;
 }
@@ -233,16 +236,16 @@ TEST(SceneTextures, MissingTextureIsAWarningAndTheColourIsUsed) {
   textured.materials[0].diffuse_texture = "/nonexistent/dir/skin.png";
   Scene scene = EmptyScene();
   std::vector<std::string> warnings;
-  Result<MeshId> id = scene.AddMesh(textured, &warnings);
-  ASSERT_TRUE(id.ok()) << id.message();
+  Expected<MeshId> id = scene.AddMesh(textured, &warnings);
+  ASSERT_TRUE(id.has_value()) << id.error().message;
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("/nonexistent/dir/skin.png"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[0].find("not found"), std::string::npos) << warnings[0];
   // The same path again is reported once per scene.
-  ASSERT_TRUE(scene.AddMesh(textured, &warnings).ok());
+  ASSERT_TRUE(scene.AddMesh(textured, &warnings).has_value());
   EXPECT_EQ(warnings.size(), 1u);
-  ASSERT_TRUE(scene.AddInstance(*id, glm::mat4(1.0f), 0).ok());
-  ASSERT_TRUE(scene.Commit().ok());
+  ASSERT_TRUE(scene.AddInstance(*id, glm::mat4(1.0f), 0).has_value());
+  ASSERT_TRUE(scene.Commit().has_value());
   Camera cam;
   cam.from = glm::vec3(0, 0, -3);
   const RenderSettings s = test::PlainSettings(16, 16, 1);

@@ -15,9 +15,9 @@ constexpr float kPi = 3.14159265358979323846f;
 
 std::shared_ptr<Device> SharedDevice() {
   static std::shared_ptr<Device> device = [] {
-    Result<std::shared_ptr<Device>> d = Device::Create();
-    EXPECT_TRUE(d.ok()) << d.message();
-    return d.ok() ? *d : nullptr;
+    Expected<std::shared_ptr<Device>> d = Device::Create();
+    EXPECT_TRUE(d.has_value()) << d.error().message;
+    return d.has_value() ? *d : nullptr;
   }();
   return device;
 }
@@ -105,22 +105,22 @@ RenderSettings PlainSettings(int width, int height, int spp) {
 }
 
 Scene SceneWithMesh(const MeshData& mesh, const glm::mat4& world_from_object, uint32_t id) {
-  Result<Scene> scene = Scene::Create(SharedDevice());
-  EXPECT_TRUE(scene.ok()) << scene.message();
-  Result<MeshId> m = scene->AddMesh(mesh);
-  EXPECT_TRUE(m.ok()) << m.message();
-  Result<InstanceId> i = scene->AddInstance(*m, world_from_object, id);
-  EXPECT_TRUE(i.ok()) << i.message();
-  Status c = scene->Commit();
-  EXPECT_TRUE(c.ok()) << c.message();
+  Expected<Scene> scene = Scene::Create(SharedDevice());
+  EXPECT_TRUE(scene.has_value()) << scene.error().message;
+  Expected<MeshId> m = scene->AddMesh(mesh);
+  EXPECT_TRUE(m.has_value()) << m.error().message;
+  Expected<InstanceId> i = scene->AddInstance(*m, world_from_object, id);
+  EXPECT_TRUE(i.has_value()) << i.error().message;
+  Expected<void> c = scene->Commit();
+  EXPECT_TRUE(c.has_value()) << c.error().message;
   return std::move(scene).value();
 }
 
 Framebuffer RenderOrDie(const Scene& scene, const Camera& camera, const RenderSettings& s,
                         uint32_t frame) {
   Framebuffer fb;
-  Result<RenderStats> r = Render(scene, camera, s, frame, fb);
-  EXPECT_TRUE(r.ok()) << r.message();
+  Expected<RenderStats> r = Render(scene, camera, s, frame, fb);
+  EXPECT_TRUE(r.has_value()) << r.error().message;
   return fb;
 }
 

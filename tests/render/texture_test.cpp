@@ -26,23 +26,23 @@ std::string WriteTestPng(const test::TempDir& dir) {
 }
 
 TEST(TextureValidity, ReportsMissingCorruptAndBadPixels) {
-  Result<Texture> t = Texture::Load("/nonexistent/x.png");
-  ASSERT_FALSE(t.ok());
-  EXPECT_NE(t.message().find("file not found"), std::string::npos) << t.message();
+  Expected<Texture> t = Texture::Load("/nonexistent/x.png");
+  ASSERT_FALSE(t.has_value());
+  EXPECT_NE(t.error().message.find("file not found"), std::string::npos) << t.error().message;
   test::TempDir dir;
   { std::ofstream(dir.file("bad.png")) << "this is not a png"; }
   t = Texture::Load(dir.file("bad.png"));
-  ASSERT_FALSE(t.ok());
-  EXPECT_NE(t.message().find("bad.png"), std::string::npos) << t.message();
-  EXPECT_FALSE(Texture::Load(dir.path().string()).ok());  // a directory
-  EXPECT_FALSE(Texture::FromPixels(0, 1, {}).ok());
-  EXPECT_FALSE(Texture::FromPixels(2, 2, std::vector<glm::vec4>(3)).ok());
+  ASSERT_FALSE(t.has_value());
+  EXPECT_NE(t.error().message.find("bad.png"), std::string::npos) << t.error().message;
+  EXPECT_FALSE(Texture::Load(dir.path().string()).has_value());  // a directory
+  EXPECT_FALSE(Texture::FromPixels(0, 1, {}).has_value());
+  EXPECT_FALSE(Texture::FromPixels(2, 2, std::vector<glm::vec4>(3)).has_value());
 }
 
 TEST(TextureLoad, DecodesSrgbAndKeepsAlphaLinear) {
   test::TempDir dir;
-  Result<Texture> t = Texture::Load(WriteTestPng(dir));
-  ASSERT_TRUE(t.ok()) << t.message();
+  Expected<Texture> t = Texture::Load(WriteTestPng(dir));
+  ASSERT_TRUE(t.has_value()) << t.error().message;
   EXPECT_EQ(t->width(), 2);
   EXPECT_EQ(t->height(), 2);
   EXPECT_EQ(t->Texel(0, 0), glm::vec4(1, 0, 0, 1));
@@ -53,8 +53,8 @@ TEST(TextureLoad, DecodesSrgbAndKeepsAlphaLinear) {
 }
 
 TEST(TextureSample, BilinearWrapsInBothDirections) {
-  Result<Texture> t = Texture::FromPixels(2, 1, {glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 1)});
-  ASSERT_TRUE(t.ok());
+  Expected<Texture> t = Texture::FromPixels(2, 1, {glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 1)});
+  ASSERT_TRUE(t.has_value());
   EXPECT_EQ(t->Sample({0.25f, 0.5f}).r, 0.0f);  // texel centres
   EXPECT_EQ(t->Sample({0.75f, 0.5f}).r, 1.0f);
   EXPECT_NEAR(t->Sample({0.5f, 0.5f}).r, 0.5f, 1e-6f);

@@ -19,24 +19,24 @@ TEST(WriterQueue, RunsJobsInOrderAndDrainWaitsForThem) {
     queue.Submit([&order, i] {
       std::this_thread::sleep_for(std::chrono::microseconds(200));
       order.push_back(i);
-      return Status::Ok();
+      return ok();
     });
   }
-  EXPECT_TRUE(queue.Drain().ok());
+  EXPECT_TRUE(queue.Drain().has_value());
   ASSERT_EQ(order.size(), 20u);
   for (int i = 0; i < 20; ++i) EXPECT_EQ(order[i], i);
 }
 
 TEST(WriterQueue, CollectsTheFirstErrorAndCountsTheRest) {
   WriterQueue queue(1);
-  queue.Submit([] { return Status::Ok(); });
-  queue.Submit([] { return Status::Error("disk full on frame 3"); });
-  queue.Submit([] { return Status::Error("disk full on frame 4"); });
-  queue.Submit([]() -> Status { throw std::runtime_error("boom"); });
-  const Status s = queue.Drain();
-  ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.message(), "disk full on frame 3 (and 2 more failed writes)");
-  EXPECT_TRUE(queue.Drain().ok());  // errors are reported once
+  queue.Submit([] { return ok(); });
+  queue.Submit([] { return unexpected("disk full on frame 3"); });
+  queue.Submit([] { return unexpected("disk full on frame 4"); });
+  queue.Submit([]() -> Expected<void> { throw std::runtime_error("boom"); });
+  const Expected<void> s = queue.Drain();
+  ASSERT_FALSE(s.has_value());
+  EXPECT_EQ(s.error().message, "disk full on frame 3 (and 2 more failed writes)");
+  EXPECT_TRUE(queue.Drain().has_value());  // errors are reported once
 }
 
 TEST(WriterQueue, SubmitBlocksWhenFull) {
@@ -46,19 +46,19 @@ TEST(WriterQueue, SubmitBlocksWhenFull) {
   queue.Submit([&] {
     while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     ++done;
-    return Status::Ok();
+    return ok();
   });
   // Wait for the worker to take the first job, then fill the single waiting slot.
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   queue.Submit([&] {
     ++done;
-    return Status::Ok();
+    return ok();
   });
   std::atomic<bool> third_submitted{false};
   std::thread producer([&] {
     queue.Submit([&] {
       ++done;
-      return Status::Ok();
+      return ok();
     });
     third_submitted = true;
   });
@@ -66,7 +66,7 @@ TEST(WriterQueue, SubmitBlocksWhenFull) {
   EXPECT_FALSE(third_submitted.load());
   release = true;
   producer.join();
-  EXPECT_TRUE(queue.Drain().ok());
+  EXPECT_TRUE(queue.Drain().has_value());
   EXPECT_EQ(done.load(), 3);
 }
 
@@ -77,7 +77,7 @@ TEST(WriterQueue, DestructorFinishesPendingJobs) {
     for (int i = 0; i < 4; ++i)
       queue.Submit([&] {
         ++done;
-        return Status::Ok();
+        return ok();
       });
   }
   EXPECT_EQ(done.load(), 4);

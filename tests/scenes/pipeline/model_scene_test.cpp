@@ -47,7 +47,7 @@ TEST(ModelSceneConvert, SplitsVerticesPerNormalAndMapsFaceMaterials) {
   ASSERT_TRUE(model) << model.error().message;
   std::vector<std::string> warnings;
   auto converted = ConvertModel(*model, {}, &warnings);
-  ASSERT_TRUE(converted.ok()) << converted.message();
+  ASSERT_TRUE(converted.has_value()) << converted.error().message;
   ASSERT_EQ(converted->meshes.size(), 1u);
   const render::MeshData& d = converted->meshes[0].data;
   EXPECT_EQ(d.positions.size(), 24u);
@@ -81,7 +81,7 @@ TEST(ModelSceneConvert, MeshWithoutMaterialsOrTrianglesAndZeroNormals) {
   anim::xfile::Model model = Load(f);
   std::vector<std::string> warnings;
   auto converted = ConvertModel(model, {}, &warnings);
-  ASSERT_TRUE(converted.ok()) << converted.message();
+  ASSERT_TRUE(converted.has_value()) << converted.error().message;
   ASSERT_EQ(converted->meshes.size(), 1u);  // the line has no triangle
   const render::MeshData& d = converted->meshes[0].data;
   ASSERT_EQ(d.materials.size(), 1u);
@@ -110,7 +110,7 @@ TEST(ModelSceneConvert, SkinWeightsBecomeInfluencesAndPoseBounds) {
   anim::xfile::Model model = Load(f);
   std::vector<std::string> warnings;
   auto converted = ConvertModel(model, {}, &warnings);
-  ASSERT_TRUE(converted.ok()) << converted.message();
+  ASSERT_TRUE(converted.has_value()) << converted.error().message;
   const ConvertedMesh& mesh = converted->meshes[0];
   ASSERT_TRUE(mesh.data.skin.has_value());
   EXPECT_EQ(mesh.data.skin->bone_from_mesh.size(), 3u);
@@ -137,22 +137,22 @@ TEST(ModelSceneConvert, ZeroScaleHidesARigidMeshInBoundsAndScene) {
   f.frames.push_back({"Here", glm::dmat4(1.0), {test::Box({2, 2, 2}, {3, 3, 3})}, {}});
   anim::xfile::Model model = Load(f);
   auto converted = ConvertModel(model, {});
-  ASSERT_TRUE(converted.ok());
+  ASSERT_TRUE(converted.has_value());
   std::vector<anim::Mat4> world(model.hierarchy.size());
   ASSERT_TRUE(model.hierarchy.compute_world_from_local(world));
   const render::Box box = PosedBounds(*converted, world);
   EXPECT_EQ(box.lo, glm::vec3(2));
   auto device = render::Device::Create();
-  ASSERT_TRUE(device.ok());
+  ASSERT_TRUE(device.has_value());
   auto scene = ModelScene::Create(*device, *converted);
-  ASSERT_TRUE(scene.ok()) << scene.message();
-  ASSERT_TRUE(scene->Pose(world).ok());
+  ASSERT_TRUE(scene.has_value()) << scene.error().message;
+  ASSERT_TRUE(scene->Pose(world).has_value());
   EXPECT_EQ(scene->scene().WorldBounds().lo, glm::vec3(2));
   // A non-finite matrix is an error naming the frame.
   world[0][3][0] = std::numeric_limits<double>::quiet_NaN();
-  const render::Status s = scene->Pose(world);
-  EXPECT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("frame 0"), std::string::npos) << s.message();
+  const Expected<void> s = scene->Pose(world);
+  EXPECT_FALSE(s.has_value());
+  EXPECT_NE(s.error().message.find("frame 0"), std::string::npos) << s.error().message;
 }
 
 }  // namespace
