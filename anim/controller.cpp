@@ -881,7 +881,7 @@ void AnimationController::start_generator(Generator& g, const Piece& p) {
                           (p.ramp && p.speed_ramp.from == 0.0 && p.speed_ramp.to == 0.0);
   if (stationary) {
     if (p.include_start) {
-      g.parts[0] = {p.t0, p.x0, p.t0, p.x0, Part::kStationary, true};
+      g.parts[0] = {p.t0, p.x0, p.t0, p.x0, Part::stationary, true};
       g.part_count = 1;
     }
   } else {
@@ -906,13 +906,11 @@ void AnimationController::start_generator(Generator& g, const Piece& p) {
     if (t_turn < p.t1) {
       const double x_turn = position_at(p, t_turn);
       g.parts[0] = {
-          p.t0,           p.x0, t_turn, x_turn, dir0 > 0.0 ? Part::kForward : Part::kBackward,
-          p.include_start};
-      g.parts[1] = {t_turn, x_turn, p.t1, p.x1, dir0 > 0.0 ? Part::kBackward : Part::kForward,
-                    false};
+          p.t0, p.x0, t_turn, x_turn, dir0 > 0.0 ? Part::forward : Part::backward, p.include_start};
+      g.parts[1] = {t_turn, x_turn, p.t1, p.x1, dir0 > 0.0 ? Part::backward : Part::forward, false};
       g.part_count = 2;
     } else {
-      g.parts[0] = {p.t0,           p.x0, p.t1, p.x1, dir0 > 0.0 ? Part::kForward : Part::kBackward,
+      g.parts[0] = {p.t0,           p.x0, p.t1, p.x1, dir0 > 0.0 ? Part::forward : Part::backward,
                     p.include_start};
       g.part_count = 1;
     }
@@ -927,9 +925,9 @@ void AnimationController::advance_generator(Generator& g) {
   while (g.part < g.part_count) {
     const Part& part = g.parts[g.part];
     const Piece& p = *g.piece;
-    const bool backward = part.direction == Part::kBackward;
+    const bool backward = part.direction == Part::backward;
     if (g.fresh_part) {
-      if (part.direction == Part::kStationary || !backward) {
+      if (part.direction == Part::stationary || !backward) {
         g.cursor = part.include_start ? CallbackCursor::before_all_at(part.xa)
                                       : CallbackCursor::after_all_at(part.xa);
       } else {
@@ -944,13 +942,13 @@ void AnimationController::advance_generator(Generator& g) {
     bool inside = false;
     if (s == D3dxStatus::ok) {
       switch (part.direction) {
-        case Part::kStationary:
+        case Part::stationary:
           inside = occ.position_s == part.xa;
           break;
-        case Part::kForward:
+        case Part::forward:
           inside = occ.position_s <= part.xb;
           break;
-        case Part::kBackward:
+        case Part::backward:
           inside = occ.position_s >= part.xb;
           break;
       }
@@ -958,7 +956,7 @@ void AnimationController::advance_generator(Generator& g) {
     if (inside) {
       g.cursor = {occ.position_s, occ.ordinal};
       g.next = occ;
-      g.next_time = part.direction == Part::kStationary
+      g.next_time = part.direction == Part::stationary
                         ? part.ta
                         : time_of(p, part.ta, part.xa, part.tb, part.xb, occ.position_s);
       g.has_next = true;

@@ -286,9 +286,9 @@ class AnimationController {
 
   // A monotone part of a piece, and the lazy enumeration of the callback keys it crosses.
   struct Part {
-    enum Direction { kForward, kBackward, kStationary };
+    enum Direction { forward, backward, stationary };
     double ta = 0.0, xa = 0.0, tb = 0.0, xb = 0.0;
-    Direction direction = kForward;
+    Direction direction = forward;
     bool include_start = false;
   };
   struct Generator {

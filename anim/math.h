@@ -79,22 +79,22 @@ inline Quat quat_from_xyzw(double x, double y, double z, double w) {
 inline double sin_quarter_turn(double x) {
   // sin x = x − x³·p(x²), p evaluated by Estrin's scheme: the same sum as Horner's but with a
   // short dependency chain, which matters more than the operation count here.
-  constexpr double c0 = 1.0 / 6.0;                      //  1/3!
-  constexpr double c1 = -1.0 / 120.0;                   // −1/5!
-  constexpr double c2 = 1.0 / 5040.0;                   //  1/7!
-  constexpr double c3 = -1.0 / 362880.0;                // −1/9!
-  constexpr double c4 = 1.0 / 39916800.0;               //  1/11!
-  constexpr double c5 = -1.0 / 6227020800.0;            // −1/13!
-  constexpr double c6 = 1.0 / 1307674368000.0;          //  1/15!
-  constexpr double c7 = -1.0 / 355687428096000.0;       // −1/17!
-  constexpr double c8 = 1.0 / 121645100408832000.0;     //  1/19!
-  constexpr double c9 = -1.0 / 51090942171709440000.0;  // −1/21!
+  constexpr double kC0 = 1.0 / 6.0;                      //  1/3!
+  constexpr double kC1 = -1.0 / 120.0;                   // −1/5!
+  constexpr double kC2 = 1.0 / 5040.0;                   //  1/7!
+  constexpr double kC3 = -1.0 / 362880.0;                // −1/9!
+  constexpr double kC4 = 1.0 / 39916800.0;               //  1/11!
+  constexpr double kC5 = -1.0 / 6227020800.0;            // −1/13!
+  constexpr double kC6 = 1.0 / 1307674368000.0;          //  1/15!
+  constexpr double kC7 = -1.0 / 355687428096000.0;       // −1/17!
+  constexpr double kC8 = 1.0 / 121645100408832000.0;     //  1/19!
+  constexpr double kC9 = -1.0 / 51090942171709440000.0;  // −1/21!
   const double y = x * x;
   const double y2 = y * y;
   const double y4 = y2 * y2;
   const double y8 = y4 * y4;
-  const double p = ((c0 + c1 * y) + y2 * (c2 + c3 * y)) +
-                   y4 * ((c4 + c5 * y) + y2 * (c6 + c7 * y)) + y8 * (c8 + c9 * y);
+  const double p = ((kC0 + kC1 * y) + y2 * (kC2 + kC3 * y)) +
+                   y4 * ((kC4 + kC5 * y) + y2 * (kC6 + kC7 * y)) + y8 * (kC8 + kC9 * y);
   return x - x * y * p;
 }
 

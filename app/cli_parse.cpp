@@ -9,14 +9,14 @@
 namespace xanim::app {
 namespace {
 
-std::string_view Trim(std::string_view s) {
+std::string_view trim(std::string_view s) {
   while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
   while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
   return s;
 }
 
-bool ParseFloat(std::string_view s, float* out) {
-  s = Trim(s);
+bool parse_float(std::string_view s, float* out) {
+  s = trim(s);
   if (s.empty()) return false;
   // strtof accepts forms from_chars<float> on g++ 12 also accepts, and is locale-independent
   // enough for the C locale the tool runs in.
@@ -28,18 +28,18 @@ bool ParseFloat(std::string_view s, float* out) {
   return true;
 }
 
-bool ParseInt(std::string_view s, int* out) {
-  s = Trim(s);
+bool parse_int(std::string_view s, int* out) {
+  s = trim(s);
   if (s.empty()) return false;
   const auto [end, err] = std::from_chars(s.data(), s.data() + s.size(), *out);
   return err == std::errc() && end == s.data() + s.size();
 }
 
-std::optional<std::array<int, 2>> ParseIntPair(std::string_view text, char separator) {
+std::optional<std::array<int, 2>> parse_int_pair(std::string_view text, char separator) {
   const std::size_t at = text.find(separator);
   if (at == std::string_view::npos) return std::nullopt;
   std::array<int, 2> v{};
-  if (!ParseInt(text.substr(0, at), &v[0]) || !ParseInt(text.substr(at + 1), &v[1])) {
+  if (!parse_int(text.substr(0, at), &v[0]) || !parse_int(text.substr(at + 1), &v[1])) {
     return std::nullopt;
   }
   return v;
@@ -54,7 +54,7 @@ std::optional<std::array<float, N>> parse_floats(std::string_view text) {
     const std::size_t comma = text.find(',');
     const bool last = i + 1 == N;
     if (last != (comma == std::string_view::npos)) return std::nullopt;
-    if (!ParseFloat(last ? text : text.substr(0, comma), &out[i])) return std::nullopt;
+    if (!parse_float(last ? text : text.substr(0, comma), &out[i])) return std::nullopt;
     if (!last) text.remove_prefix(comma + 1);
   }
   return out;
@@ -63,13 +63,13 @@ template std::optional<std::array<float, 3>> parse_floats<3>(std::string_view);
 template std::optional<std::array<float, 4>> parse_floats<4>(std::string_view);
 
 std::optional<std::array<int, 2>> parse_size(std::string_view text) {
-  auto v = ParseIntPair(text, 'x');
+  auto v = parse_int_pair(text, 'x');
   if (!v || (*v)[0] < 1 || (*v)[1] < 1 || (*v)[0] > 16384 || (*v)[1] > 16384) return std::nullopt;
   return v;
 }
 
 std::optional<std::array<int, 2>> parse_pixel(std::string_view text) {
-  auto v = ParseIntPair(text, ',');
+  auto v = parse_int_pair(text, ',');
   if (!v || (*v)[0] < 0 || (*v)[1] < 0) return std::nullopt;
   return v;
 }
@@ -108,7 +108,7 @@ CLI::Validator positive_finite_validator() {
   return CLI::Validator(
       [](std::string& value) -> std::string {
         float v = 0;
-        return ParseFloat(value, &v) && v > 0.0f
+        return parse_float(value, &v) && v > 0.0f
                    ? std::string()
                    : "expected a finite number > 0, got '" + value + "'";
       },
@@ -119,8 +119,8 @@ CLI::Validator finite_validator() {
   return CLI::Validator(
       [](std::string& value) -> std::string {
         float v = 0;
-        return ParseFloat(value, &v) ? std::string()
-                                     : "expected a finite number, got '" + value + "'";
+        return parse_float(value, &v) ? std::string()
+                                      : "expected a finite number, got '" + value + "'";
       },
       "NUMBER");
 }

@@ -6,17 +6,17 @@
 
 namespace xanim::app {
 
-enum ExitCode : int {
-  kExitOk = 0,
-  kExitFailed = 1,       // a frame failed to render or write (the message names the frame)
-  kExitUsage = 2,        // bad command line: unknown flag, bad value, impossible combination
-  kExitInput = 3,        // the input cannot be used: unreadable or invalid file, unknown set
-  kExitOutput = 4,       // an output file or folder cannot be created or written
-  kExitInterrupted = 5,  // SIGINT/SIGTERM: stopped between frames, finished frames kept
-};
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailed = 1;  // a frame failed to render or write (the message names it)
+inline constexpr int kExitUsage =
+    2;  // bad command line: unknown flag, bad value, impossible combination
+inline constexpr int kExitInput =
+    3;  // the input cannot be used: unreadable or invalid file, unknown set
+inline constexpr int kExitOutput = 4;       // an output file or folder cannot be created or written
+inline constexpr int kExitInterrupted = 5;  // SIGINT/SIGTERM: stopped between frames, frames kept
 
 // The exit status for a failure of this cause (the only place that maps ErrorKind to codes).
-constexpr int ExitFor(ErrorKind kind) {
+constexpr int exit_for(ErrorKind kind) {
   switch (kind) {
     case ErrorKind::usage:
       return kExitUsage;

@@ -13,7 +13,7 @@ namespace {
 
 using namespace anim::xfile;
 
-void PrintText(const InfoReport& r) {
+void print_text(const InfoReport& r) {
   std::printf("%s: .X %d.%d %.*s, %d-bit floats, %llu bytes\n", r.file.c_str(),
               r.format.major_version, r.format.minor_version,
               static_cast<int>(format_name(r.format).size()), format_name(r.format).data(),
@@ -67,7 +67,7 @@ int run_info(const InfoOptions& o) {
   }
   const InfoReport report = make_info(*model);
   if (!o.json) {
-    PrintText(report);
+    print_text(report);
     return kExitOk;
   }
   auto json = info_to_json(report);

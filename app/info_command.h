@@ -17,6 +17,6 @@ struct InfoOptions {
 };
 
 void setup_info(CLI::App& app, InfoOptions& options);
-int run_info(const InfoOptions& options);  // an ExitCode
+int run_info(const InfoOptions& options);  // an exit code (app/exit_codes.h)
 
 }  // namespace xanim::app

@@ -26,18 +26,18 @@ using Clock = std::chrono::steady_clock;
 // Set by SIGINT/SIGTERM; the job stops before its next frame.
 std::atomic<bool> g_cancel{false};
 
-extern "C" void OnSignal(int signal_number) {
+extern "C" void on_signal(int signal_number) {
   g_cancel.store(true);
   // A second signal ends the process the default way.
   std::signal(signal_number, SIG_DFL);
 }
 
-glm::vec3 Vec3Of(const std::string& text) {
+glm::vec3 vec3_of(const std::string& text) {
   const auto v = *parse_floats<3>(text);  // checked by the validator
   return {v[0], v[1], v[2]};
 }
 
-std::string Clock_(double seconds) {
+std::string clock(double seconds) {
   const long s = static_cast<long>(seconds + 0.5);
   char buf[32];
   std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
@@ -52,7 +52,7 @@ class Progress : public scenes::JobObserver {
   void on_warning(const std::string& message) override {
     ++warnings_;
     if (warnings_ <= kMaxWarnings) {
-      EndBar();
+      end_bar();
       std::fprintf(stderr, "warning: %s\n", message.c_str());
     }
   }
@@ -81,11 +81,11 @@ class Progress : public scenes::JobObserver {
       const int filled = static_cast<int>(kWidth * done / r.count);
       std::printf("\r[%.*s%.*s] %ld/%ld frames  elapsed %s  ETA %s  %.1f Mrays/s ", filled,
                   "##############################", kWidth - filled,
-                  "..............................", done, r.count, Clock_(elapsed).c_str(),
-                  Clock_(eta).c_str(), mrays);
+                  "..............................", done, r.count, clock(elapsed).c_str(),
+                  clock(eta).c_str(), mrays);
       std::fflush(stdout);
       bar_open_ = true;
-      if (done == r.count) EndBar();
+      if (done == r.count) end_bar();
     } else if (r.skipped) {
       std::printf("frame %ld (%ld/%ld) t=%.4fs: exists, skipped %s\n", r.frame, done, r.count,
                   r.time_s, r.path.c_str());
@@ -98,15 +98,15 @@ class Progress : public scenes::JobObserver {
     if (!terminal_) std::fflush(stdout);
   }
 
-  void EndBar() {
+  void end_bar() {
     if (bar_open_) std::printf("\n");
     bar_open_ = false;
     std::fflush(stdout);
   }
 
   // Ends the bar and reports the warnings that were not shown.
-  void Finish() {
-    EndBar();
+  void finish() {
+    end_bar();
     if (warnings_ > kMaxWarnings) {
       std::fprintf(stderr, "warning: ... and %zu more warnings\n", warnings_ - kMaxWarnings);
     }
@@ -125,7 +125,7 @@ class Progress : public scenes::JobObserver {
 };
 
 // Fills the job's remaining fields from the text-valued flags (already validated).
-void FinishJob(RenderOptions& o) {
+void finish_job(RenderOptions& o) {
   scenes::RenderJob& job = o.job;
   job.model = o.model;
   if (!o.frames.empty()) job.frames = *scenes::parse_frame_range(o.frames);
@@ -133,17 +133,17 @@ void FinishJob(RenderOptions& o) {
   const auto size = *parse_size(o.size);
   job.render.width = size[0];
   job.render.height = size[1];
-  if (!o.camera_from.empty()) job.camera.from = Vec3Of(o.camera_from);
-  if (!o.camera_to.empty()) job.camera.to = Vec3Of(o.camera_to);
-  if (!o.up.empty()) job.camera.up = Vec3Of(o.up);
-  job.render.ground = o.ground == "shadow"    ? render::GroundMode::kShadowCatcher
-                      : o.ground == "visible" ? render::GroundMode::kVisible
-                                              : render::GroundMode::kNone;
+  if (!o.camera_from.empty()) job.camera.from = vec3_of(o.camera_from);
+  if (!o.camera_to.empty()) job.camera.to = vec3_of(o.camera_to);
+  if (!o.up.empty()) job.camera.up = vec3_of(o.up);
+  job.render.ground = o.ground == "shadow"    ? render::GroundMode::shadow_catcher
+                      : o.ground == "visible" ? render::GroundMode::visible
+                                              : render::GroundMode::none;
   render::Lighting& l = job.render.lighting;
-  if (!o.key_dir.empty()) l.key.direction_to_light = Vec3Of(o.key_dir);
-  if (!o.key_radiance.empty()) l.key.radiance = Vec3Of(o.key_radiance);
-  if (!o.fill_radiance.empty()) l.fill.radiance = Vec3Of(o.fill_radiance);
-  if (!o.sky.empty()) l.sky = Vec3Of(o.sky);
+  if (!o.key_dir.empty()) l.key.direction_to_light = vec3_of(o.key_dir);
+  if (!o.key_radiance.empty()) l.key.radiance = vec3_of(o.key_radiance);
+  if (!o.fill_radiance.empty()) l.fill.radiance = vec3_of(o.fill_radiance);
+  if (!o.sky.empty()) l.sky = vec3_of(o.sky);
   if (!o.background.empty()) {
     const auto b = *parse_floats<4>(o.background);
     // Given straight (unpremultiplied); the renderer takes premultiplied colour.
@@ -154,13 +154,13 @@ void FinishJob(RenderOptions& o) {
   }
 }
 
-int RunPixel(RenderOptions& o) {
+int run_pixel(RenderOptions& o) {
   const auto xy = *parse_pixel(o.pixel);
   Progress progress(/*quiet=*/true);
   auto report = scenes::trace_job_pixel(o.job, xy[0], xy[1], &progress);
   if (!report) {
     std::fprintf(stderr, "xanim render: %s\n", report.error().message.c_str());
-    return ExitFor(report.error().kind);
+    return exit_for(report.error().kind);
   }
   const scenes::PixelReport& r = *report;
   std::printf("pixel %d,%d of frame %ld (%dx%d, %d spp)\n", r.x, r.y, r.frame, o.job.render.width,
@@ -320,12 +320,12 @@ void setup_render(CLI::App& app, RenderOptions& o) {
 
 namespace {
 
-bool IsSceneFile(const std::string& path) {
+bool is_scene_file(const std::string& path) {
   return path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
 }
 
 // A scene's job with the flags that were given on the command line applied over it.
-scenes::RenderJob SceneJobWithFlags(const RenderOptions& o, scenes::RenderJob job) {
+scenes::RenderJob scene_job_with_flags(const RenderOptions& o, scenes::RenderJob job) {
   const scenes::RenderJob& flags = o.job;  // FinishJob has run: defaults + given flags
   auto given = [&](const char* name) { return o.command->count(name) > 0; };
   if (given("--set")) job.set = flags.set;
@@ -376,7 +376,7 @@ scenes::RenderJob SceneJobWithFlags(const RenderOptions& o, scenes::RenderJob jo
 }
 
 // Up to 24 frames spread over the range, each labelled with its frame, time and callbacks.
-Expected<void> WriteContactSheet(const RenderOptions& o, const scenes::Timeline& timeline) {
+Expected<void> write_contact_sheet(const RenderOptions& o, const scenes::Timeline& timeline) {
   const auto& frames = timeline.frames;
   if (frames.empty()) return unexpected("no frames to put on the contact sheet");
   constexpr std::size_t kMaxTiles = 24;
@@ -413,7 +413,7 @@ Expected<void> WriteContactSheet(const RenderOptions& o, const scenes::Timeline&
 }
 
 // timeline.json beside the images: written to a temporary and renamed, like the frames.
-bool WriteTimelineFile(const scenes::RenderJob& job, const scenes::Timeline& timeline) {
+bool write_timeline_file(const scenes::RenderJob& job, const scenes::Timeline& timeline) {
   const std::filesystem::path dir = std::filesystem::path(job.render.out).parent_path();
   const std::filesystem::path path = (dir.empty() ? "." : dir) / "timeline.json";
   const std::filesystem::path temporary = path.string() + ".tmp";
@@ -431,10 +431,10 @@ bool WriteTimelineFile(const scenes::RenderJob& job, const scenes::Timeline& tim
 }  // namespace
 
 int run_render(RenderOptions& o) {
-  FinishJob(o);
+  finish_job(o);
   std::unique_ptr<scenes::SceneRender> scene;
   std::unique_ptr<scenes::TimelineHook> model_hook;
-  if (IsSceneFile(o.model)) {
+  if (is_scene_file(o.model)) {
     auto spec = scenes::load_scene_file(o.model);
     if (!spec) {
       std::fprintf(stderr, "xanim render: %s\n", spec.error().message.c_str());
@@ -451,7 +451,7 @@ int run_render(RenderOptions& o) {
       return kExitInput;
     }
     scene = std::move(*created);
-    o.job = SceneJobWithFlags(o, scene->job());
+    o.job = scene_job_with_flags(o, scene->job());
   } else {
     model_hook =
         std::make_unique<scenes::TimelineHook>(nullptr, o.job.timeline.fps, o.job.timeline.start_s);
@@ -462,27 +462,27 @@ int run_render(RenderOptions& o) {
     std::fprintf(stderr, "xanim render: %s\n", valid.error().message.c_str());
     return kExitUsage;
   }
-  if (!o.pixel.empty()) return RunPixel(o);
+  if (!o.pixel.empty()) return run_pixel(o);
 
   g_cancel.store(false);
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   Progress progress(o.quiet);
   auto summary = scenes::run_render_job(o.job, &progress, &g_cancel);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  progress.Finish();
+  progress.finish();
   if (!summary) {
     std::fprintf(stderr, "xanim render: %s\n", summary.error().message.c_str());
-    return ExitFor(summary.error().kind);
+    return exit_for(summary.error().kind);
   }
-  if (!WriteTimelineFile(o.job, hook.timeline())) {
+  if (!write_timeline_file(o.job, hook.timeline())) {
     std::fprintf(stderr, "xanim render: cannot write timeline.json beside %s\n",
                  o.job.render.out.c_str());
     return kExitOutput;
   }
   if (!o.contact_sheet.empty()) {
-    if (auto written = WriteContactSheet(o, hook.timeline()); !written) {
+    if (auto written = write_contact_sheet(o, hook.timeline()); !written) {
       std::fprintf(stderr, "xanim render: contact sheet: %s\n", written.error().message.c_str());
       return kExitOutput;
     }

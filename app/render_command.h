@@ -31,7 +31,7 @@ struct RenderOptions {
 };
 
 void setup_render(CLI::App& app, RenderOptions& options);
-// Returns an ExitCode (app/exit_codes.h).
+// Returns an exit code (app/exit_codes.h).
 int run_render(RenderOptions& options);
 
 }  // namespace xanim::app

@@ -16,7 +16,7 @@ namespace {
 
 using namespace anim::xfile;
 
-bool ParseSeconds(const std::string& s, double* out) {
+bool parse_seconds(const std::string& s, double* out) {
   if (s.empty()) return false;
   char* end = nullptr;
   *out = std::strtod(s.c_str(), &end);
@@ -24,7 +24,7 @@ bool ParseSeconds(const std::string& s, double* out) {
 }
 
 // NAME=START:END with seconds START <= END.
-std::optional<SplitRange> ParseRange(const std::string& text, std::string* why) {
+std::optional<SplitRange> parse_range(const std::string& text, std::string* why) {
   const std::size_t eq = text.rfind('=');
   const std::size_t colon = text.rfind(':');
   if (eq == std::string::npos || eq == 0 || colon == std::string::npos || colon < eq) {
@@ -33,8 +33,8 @@ std::optional<SplitRange> ParseRange(const std::string& text, std::string* why) 
   }
   SplitRange r;
   r.name = text.substr(0, eq);
-  if (!ParseSeconds(text.substr(eq + 1, colon - eq - 1), &r.start_s) ||
-      !ParseSeconds(text.substr(colon + 1), &r.end_s)) {
+  if (!parse_seconds(text.substr(eq + 1, colon - eq - 1), &r.start_s) ||
+      !parse_seconds(text.substr(colon + 1), &r.end_s)) {
     *why = "range '" + text + "': START and END must be numbers of seconds >= 0";
     return std::nullopt;
   }
@@ -45,7 +45,7 @@ std::optional<SplitRange> ParseRange(const std::string& text, std::string* why) 
   return r;
 }
 
-std::string SetList(const Model& m) {
+std::string set_list(const Model& m) {
   std::string list;
   for (const auto& s : m.animation_sets) {
     list += (list.empty() ? "" : ", ") +
@@ -66,7 +66,7 @@ void setup_split(CLI::App& app, SplitOptions& o) {
       ->check(CLI::Validator(
           [](std::string& v) -> std::string {
             std::string why;
-            return ParseRange(v, &why) ? std::string() : why;
+            return parse_range(v, &why) ? std::string() : why;
           },
           "NAME=START:END"));
   sub->add_option_function<std::string>(
@@ -84,7 +84,7 @@ int run_split(const SplitOptions& o) {
   std::vector<SplitRange> ranges;
   for (const std::string& text : o.ranges) {
     std::string why;
-    auto r = ParseRange(text, &why);
+    auto r = parse_range(text, &why);
     if (!r) {
       std::fprintf(stderr, "xanim split: %s\n", why.c_str());
       return kExitUsage;
@@ -114,12 +114,12 @@ int run_split(const SplitOptions& o) {
     }
     if (index == m.animation_sets.size()) {
       std::fprintf(stderr, "xanim split: %s: no animation set named '%s'; the file has: %s\n",
-                   o.file.c_str(), o.set->c_str(), SetList(m).c_str());
+                   o.file.c_str(), o.set->c_str(), set_list(m).c_str());
       return kExitInput;
     }
   } else if (m.animation_sets.size() > 1) {
     std::fprintf(stderr, "xanim split: %s has %zu animation sets (%s): choose one with --set\n",
-                 o.file.c_str(), m.animation_sets.size(), SetList(m).c_str());
+                 o.file.c_str(), m.animation_sets.size(), set_list(m).c_str());
     return kExitUsage;
   }
   const double period_s = m.animation_sets[index]->period_s();

@@ -22,6 +22,6 @@ struct SplitOptions {
 };
 
 void setup_split(CLI::App& app, SplitOptions& options);
-int run_split(const SplitOptions& options);  // an ExitCode
+int run_split(const SplitOptions& options);  // an exit code (app/exit_codes.h)
 
 }  // namespace xanim::app

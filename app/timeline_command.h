@@ -24,6 +24,6 @@ struct TimelineOptions {
 };
 
 void setup_timeline(CLI::App& app, TimelineOptions& options);
-int run_timeline(const TimelineOptions& options);  // an ExitCode
+int run_timeline(const TimelineOptions& options);  // an exit code (app/exit_codes.h)
 
 }  // namespace xanim::app

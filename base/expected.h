@@ -126,7 +126,7 @@ inline Unexpected unexpected(std::string message, ErrorKind kind) {
 template <class T>
 class [[nodiscard]] Expected {
  public:
-  using value_type = T;
+  using value_type = T;  // NOLINT(readability-identifier-naming): std::expected's name
 
   Expected()
     requires std::is_default_constructible_v<T>
@@ -182,7 +182,7 @@ class [[nodiscard]] Expected {
 template <>
 class [[nodiscard]] Expected<void> {
  public:
-  using value_type = void;
+  using value_type = void;  // NOLINT(readability-identifier-naming): as std::expected
 
   Expected() = default;
   Expected(Unexpected u) : error_(std::move(u).error()), failed_(true) {}  // NOLINT: implicit

@@ -61,7 +61,7 @@ bool animates(bool shared, int track, int output) {
   return shared || output / (kOutputs / kTracks) == track;
 }
 
-void BM_XanimAdvanceTime(benchmark::State& state) {
+void bm_xanim_advance_time(benchmark::State& state) {
   const bool shared = state.range(0) != 0;
   auto controller = std::move(*anim::AnimationController::create({kOutputs, kTracks, kTracks, 30}));
   std::vector<anim::Mat4> matrices(kOutputs, anim::Mat4(1.0));
@@ -87,9 +87,9 @@ void BM_XanimAdvanceTime(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_XanimAdvanceTime)->Arg(1)->Arg(0);
+BENCHMARK(bm_xanim_advance_time)->Arg(1)->Arg(0);
 
-void BM_ChapterAdvanceTime(benchmark::State& state) {
+void bm_chapter_advance_time(benchmark::State& state) {
   const bool shared = state.range(0) != 0;
   std::vector<bench::ChapterKeyframedSet> sets(kTracks);
   for (int t = 0; t < kTracks; ++t) {
@@ -126,7 +126,7 @@ void BM_ChapterAdvanceTime(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_ChapterAdvanceTime)->Arg(1)->Arg(0);
+BENCHMARK(bm_chapter_advance_time)->Arg(1)->Arg(0);
 
 // Collects each benchmark's time per iteration while printing the usual console output.
 class RatioReporter : public benchmark::ConsoleReporter {

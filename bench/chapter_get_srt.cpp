@@ -5,26 +5,26 @@
 
 namespace xanim::bench {
 
-double ChapterKeyframedSet::GetPeriodicPosition(double position) const {
+double ChapterKeyframedSet::get_periodic_position(double position) const {
   double p = std::fmod(position, period_s);
   return p < 0 ? p + period_s : p;
 }
-unsigned ChapterKeyframedSet::GetNumScaleKeys(unsigned a) const {
+unsigned ChapterKeyframedSet::get_num_scale_keys(unsigned a) const {
   return static_cast<unsigned>(animations[a].scale.size());
 }
-unsigned ChapterKeyframedSet::GetNumRotationKeys(unsigned a) const {
+unsigned ChapterKeyframedSet::get_num_rotation_keys(unsigned a) const {
   return static_cast<unsigned>(animations[a].rotation.size());
 }
-unsigned ChapterKeyframedSet::GetNumTranslationKeys(unsigned a) const {
+unsigned ChapterKeyframedSet::get_num_translation_keys(unsigned a) const {
   return static_cast<unsigned>(animations[a].translation.size());
 }
-void ChapterKeyframedSet::GetScaleKeys(unsigned a, D3dxKeyVector3* out) const {
+void ChapterKeyframedSet::get_scale_keys(unsigned a, D3dxKeyVector3* out) const {
   for (const auto& k : animations[a].scale) *out++ = k;
 }
-void ChapterKeyframedSet::GetRotationKeys(unsigned a, D3dxKeyQuaternion* out) const {
+void ChapterKeyframedSet::get_rotation_keys(unsigned a, D3dxKeyQuaternion* out) const {
   for (const auto& k : animations[a].rotation) *out++ = k;
 }
-void ChapterKeyframedSet::GetTranslationKeys(unsigned a, D3dxKeyVector3* out) const {
+void ChapterKeyframedSet::get_translation_keys(unsigned a, D3dxKeyVector3* out) const {
   for (const auto& k : animations[a].translation) *out++ = k;
 }
 
@@ -62,90 +62,90 @@ void quaternion_slerp(D3dxQuaternion* out, const D3dxQuaternion* a, const D3dxQu
 
 }  // namespace
 
-int chapter_get_srt(double Time, unsigned Index, D3dxVector3* pScale, D3dxQuaternion* pRotate,
-                    D3dxVector3* pTranslate, const ChapterKeyframedSet* pSet) {
+int chapter_get_srt(double time, unsigned index, D3dxVector3* p_scale, D3dxQuaternion* p_rotate,
+                    D3dxVector3* p_translate, const ChapterKeyframedSet* p_set) {
   unsigned i;
-  double fInterpVal;
-  D3dxKeyVector3 *pKeyVec1, *pKeyVec2;
-  D3dxKeyQuaternion *pKeyQuat1, *pKeyQuat2;
+  double f_interp_val;
+  D3dxKeyVector3 *p_key_vec1, *p_key_vec2;
+  D3dxKeyQuaternion *p_key_quat1, *p_key_quat2;
   D3dxVector3 v1, v2;
   D3dxQuaternion q1, q2;
-  if (!pScale || !pRotate || !pTranslate) return -1;
-  *pScale = {0.0f, 0.0f, 0.0f};
-  *pTranslate = {0.0f, 0.0f, 0.0f};
-  *pRotate = {0.0f, 0.0f, 0.0f, 1.0f};
-  const unsigned ScaleKeyCount = pSet->GetNumScaleKeys(Index);
-  const unsigned RotationKeyCount = pSet->GetNumRotationKeys(Index);
-  const unsigned TranslationKeyCount = pSet->GetNumTranslationKeys(Index);
-  const double TicksPerSecond = pSet->GetSourceTicksPerSecond();
-  const double CurrentTick = Time * TicksPerSecond;
+  if (!p_scale || !p_rotate || !p_translate) return -1;
+  *p_scale = {0.0f, 0.0f, 0.0f};
+  *p_translate = {0.0f, 0.0f, 0.0f};
+  *p_rotate = {0.0f, 0.0f, 0.0f, 1.0f};
+  const unsigned scale_key_count = p_set->get_num_scale_keys(index);
+  const unsigned rotation_key_count = p_set->get_num_rotation_keys(index);
+  const unsigned translation_key_count = p_set->get_num_translation_keys(index);
+  const double ticks_per_second = p_set->get_source_ticks_per_second();
+  const double current_tick = time * ticks_per_second;
 
-  D3dxKeyVector3* ScaleKeys = ScaleKeyCount ? new D3dxKeyVector3[ScaleKeyCount] : nullptr;
-  D3dxKeyQuaternion* RotateKeys =
-      RotationKeyCount ? new D3dxKeyQuaternion[RotationKeyCount] : nullptr;
-  D3dxKeyVector3* TranslateKeys =
-      TranslationKeyCount ? new D3dxKeyVector3[TranslationKeyCount] : nullptr;
-  if (ScaleKeys) pSet->GetScaleKeys(Index, ScaleKeys);
-  if (RotateKeys) pSet->GetRotationKeys(Index, RotateKeys);
-  if (TranslateKeys) pSet->GetTranslationKeys(Index, TranslateKeys);
+  D3dxKeyVector3* scale_keys = scale_key_count ? new D3dxKeyVector3[scale_key_count] : nullptr;
+  D3dxKeyQuaternion* rotate_keys =
+      rotation_key_count ? new D3dxKeyQuaternion[rotation_key_count] : nullptr;
+  D3dxKeyVector3* translate_keys =
+      translation_key_count ? new D3dxKeyVector3[translation_key_count] : nullptr;
+  if (scale_keys) p_set->get_scale_keys(index, scale_keys);
+  if (rotate_keys) p_set->get_rotation_keys(index, rotate_keys);
+  if (translate_keys) p_set->get_translation_keys(index, translate_keys);
 
-  pKeyVec1 = pKeyVec2 = nullptr;
-  for (i = 0; i + 1 < ScaleKeyCount; ++i) {
-    D3dxKeyVector3* pKey = &ScaleKeys[i];
-    D3dxKeyVector3* pNextKey = &ScaleKeys[i + 1];
-    if (CurrentTick >= pKey->Time && CurrentTick <= pNextKey->Time) {
-      pKeyVec1 = pKey;
-      pKeyVec2 = pNextKey;
+  p_key_vec1 = p_key_vec2 = nullptr;
+  for (i = 0; i + 1 < scale_key_count; ++i) {
+    D3dxKeyVector3* p_key = &scale_keys[i];
+    D3dxKeyVector3* p_next_key = &scale_keys[i + 1];
+    if (current_tick >= p_key->time && current_tick <= p_next_key->time) {
+      p_key_vec1 = p_key;
+      p_key_vec2 = p_next_key;
       break;
     }
   }
-  if (pKeyVec1 && pKeyVec2) {
-    v1 = pKeyVec1->Value;
-    v2 = pKeyVec2->Value;
-    fInterpVal = CurrentTick - pKeyVec1->Time;
-    fInterpVal /= (pKeyVec2->Time - pKeyVec1->Time);
-    vec3_lerp(pScale, &v1, &v2, static_cast<float>(fInterpVal));
+  if (p_key_vec1 && p_key_vec2) {
+    v1 = p_key_vec1->value;
+    v2 = p_key_vec2->value;
+    f_interp_val = current_tick - p_key_vec1->time;
+    f_interp_val /= (p_key_vec2->time - p_key_vec1->time);
+    vec3_lerp(p_scale, &v1, &v2, static_cast<float>(f_interp_val));
   }
 
-  pKeyQuat1 = pKeyQuat2 = nullptr;
-  for (i = 0; i + 1 < RotationKeyCount; ++i) {
-    D3dxKeyQuaternion* pKey = &RotateKeys[i];
-    D3dxKeyQuaternion* pNextKey = &RotateKeys[i + 1];
-    if (CurrentTick >= pKey->Time && CurrentTick <= pNextKey->Time) {
-      pKeyQuat1 = pKey;
-      pKeyQuat2 = pNextKey;
+  p_key_quat1 = p_key_quat2 = nullptr;
+  for (i = 0; i + 1 < rotation_key_count; ++i) {
+    D3dxKeyQuaternion* p_key = &rotate_keys[i];
+    D3dxKeyQuaternion* p_next_key = &rotate_keys[i + 1];
+    if (current_tick >= p_key->time && current_tick <= p_next_key->time) {
+      p_key_quat1 = p_key;
+      p_key_quat2 = p_next_key;
       break;
     }
   }
-  if (pKeyQuat1 && pKeyQuat2) {
-    quaternion_conjugate(&q1, &pKeyQuat1->Value);
-    quaternion_conjugate(&q2, &pKeyQuat2->Value);
-    fInterpVal = CurrentTick - pKeyQuat1->Time;
-    fInterpVal /= (pKeyQuat2->Time - pKeyQuat1->Time);
-    quaternion_slerp(pRotate, &q1, &q2, static_cast<float>(fInterpVal));
+  if (p_key_quat1 && p_key_quat2) {
+    quaternion_conjugate(&q1, &p_key_quat1->value);
+    quaternion_conjugate(&q2, &p_key_quat2->value);
+    f_interp_val = current_tick - p_key_quat1->time;
+    f_interp_val /= (p_key_quat2->time - p_key_quat1->time);
+    quaternion_slerp(p_rotate, &q1, &q2, static_cast<float>(f_interp_val));
   }
 
-  pKeyVec1 = pKeyVec2 = nullptr;
-  for (i = 0; i + 1 < TranslationKeyCount; ++i) {
-    D3dxKeyVector3* pKey = &TranslateKeys[i];
-    D3dxKeyVector3* pNextKey = &TranslateKeys[i + 1];
-    if (CurrentTick >= pKey->Time && CurrentTick <= pNextKey->Time) {
-      pKeyVec1 = pKey;
-      pKeyVec2 = pNextKey;
+  p_key_vec1 = p_key_vec2 = nullptr;
+  for (i = 0; i + 1 < translation_key_count; ++i) {
+    D3dxKeyVector3* p_key = &translate_keys[i];
+    D3dxKeyVector3* p_next_key = &translate_keys[i + 1];
+    if (current_tick >= p_key->time && current_tick <= p_next_key->time) {
+      p_key_vec1 = p_key;
+      p_key_vec2 = p_next_key;
       break;
     }
   }
-  if (pKeyVec1 && pKeyVec2) {
-    v1 = pKeyVec1->Value;
-    v2 = pKeyVec2->Value;
-    fInterpVal = CurrentTick - pKeyVec1->Time;
-    fInterpVal /= (pKeyVec2->Time - pKeyVec1->Time);
-    vec3_lerp(pTranslate, &v1, &v2, static_cast<float>(fInterpVal));
+  if (p_key_vec1 && p_key_vec2) {
+    v1 = p_key_vec1->value;
+    v2 = p_key_vec2->value;
+    f_interp_val = current_tick - p_key_vec1->time;
+    f_interp_val /= (p_key_vec2->time - p_key_vec1->time);
+    vec3_lerp(p_translate, &v1, &v2, static_cast<float>(f_interp_val));
   }
 
-  delete[] ScaleKeys;
-  delete[] RotateKeys;
-  delete[] TranslateKeys;
+  delete[] scale_keys;
+  delete[] rotate_keys;
+  delete[] translate_keys;
   return 0;
 }
 
@@ -172,8 +172,8 @@ void chapter_advance_time(double elapsed, std::vector<ChapterTrack>& tracks,
                           std::vector<D3dxMatrix>& outputs) {
   for (ChapterTrack& track : tracks) {
     track.position += elapsed * track.speed;
-    const double periodic = track.set->GetPeriodicPosition(track.position);
-    const unsigned n = track.set->GetNumAnimations();
+    const double periodic = track.set->get_periodic_position(track.position);
+    const unsigned n = track.set->get_num_animations();
     for (unsigned a = 0; a < n; ++a) {
       D3dxVector3 scale, translate;
       D3dxQuaternion rotate;

@@ -17,12 +17,12 @@ struct D3dxQuaternion {
   float x, y, z, w;
 };
 struct D3dxKeyVector3 {
-  float Time;
-  D3dxVector3 Value;
+  float time;
+  D3dxVector3 value;
 };
 struct D3dxKeyQuaternion {
-  float Time;
-  D3dxQuaternion Value;
+  float time;
+  D3dxQuaternion value;
 };
 struct D3dxMatrix {
   float m[4][4];
@@ -40,15 +40,15 @@ class ChapterKeyframedSet {
   double period_s = 1.0;
   std::vector<Animation> animations;
 
-  double GetSourceTicksPerSecond() const { return ticks_per_second; }
-  double GetPeriodicPosition(double position) const;  // looping
-  unsigned GetNumAnimations() const { return static_cast<unsigned>(animations.size()); }
-  unsigned GetNumScaleKeys(unsigned a) const;
-  unsigned GetNumRotationKeys(unsigned a) const;
-  unsigned GetNumTranslationKeys(unsigned a) const;
-  void GetScaleKeys(unsigned a, D3dxKeyVector3* out) const;
-  void GetRotationKeys(unsigned a, D3dxKeyQuaternion* out) const;
-  void GetTranslationKeys(unsigned a, D3dxKeyVector3* out) const;
+  double get_source_ticks_per_second() const { return ticks_per_second; }
+  double get_periodic_position(double position) const;  // looping
+  unsigned get_num_animations() const { return static_cast<unsigned>(animations.size()); }
+  unsigned get_num_scale_keys(unsigned a) const;
+  unsigned get_num_rotation_keys(unsigned a) const;
+  unsigned get_num_translation_keys(unsigned a) const;
+  void get_scale_keys(unsigned a, D3dxKeyVector3* out) const;
+  void get_rotation_keys(unsigned a, D3dxKeyQuaternion* out) const;
+  void get_translation_keys(unsigned a, D3dxKeyVector3* out) const;
 };
 
 // Section 10.6.2, with its one slip fixed: the chapter interpolates rotations with the scale

@@ -9,11 +9,11 @@ namespace xanim::render {
 namespace {
 
 constexpr float kPi = 3.14159265358979323846f;
-float Radians(float deg) {
+float radians(float deg) {
   return deg * (kPi / 180.0f);
 }
 
-bool Finite(const glm::vec3& v) {
+bool finite(const glm::vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
@@ -21,7 +21,7 @@ struct Basis {
   glm::vec3 right, up, forward;
 };
 
-Basis MakeBasis(const Camera& camera) {
+Basis make_basis(const Camera& camera) {
   Basis b;
   b.forward = glm::normalize(camera.to - camera.from);
   // cross(up, forward) is +X for up = +Y and forward = +Z: in a left-handed world this is the
@@ -33,8 +33,8 @@ Basis MakeBasis(const Camera& camera) {
 
 }  // namespace
 
-Expected<void> ValidateCamera(const Camera& camera) {
-  if (!Finite(camera.from) || !Finite(camera.to) || !Finite(camera.up)) {
+Expected<void> validate_camera(const Camera& camera) {
+  if (!finite(camera.from) || !finite(camera.to) || !finite(camera.up)) {
     return unexpected("camera: from/to/up must be finite");
   }
   const glm::vec3 view = camera.to - camera.from;
@@ -51,9 +51,9 @@ Expected<void> ValidateCamera(const Camera& camera) {
   return ok();
 }
 
-glm::mat4 CameraFromWorld(const Camera& camera) {
+glm::mat4 camera_from_world(const Camera& camera) {
   assert(ValidateCamera(camera).has_value());
-  const Basis b = MakeBasis(camera);
+  const Basis b = make_basis(camera);
   glm::mat4 m(1.0f);
   // Rows of the rotation are the camera axes; glm indexes [column][row].
   for (int c = 0; c < 3; ++c) {
@@ -67,9 +67,9 @@ glm::mat4 CameraFromWorld(const Camera& camera) {
   return m;
 }
 
-glm::mat4 NdcFromWorld(const Camera& camera, int width, int height) {
+glm::mat4 ndc_from_world(const Camera& camera, int width, int height) {
   assert(width > 0 && height > 0);
-  const float tan_y = std::tan(Radians(camera.vertical_fov_deg) * 0.5f);
+  const float tan_y = std::tan(radians(camera.vertical_fov_deg) * 0.5f);
   const float tan_x = tan_y * static_cast<float>(width) / static_cast<float>(height);
   // Homogeneous form of ndc = (0.5 + 0.5 x / (z tan_x), 0.5 - 0.5 y / (z tan_y)) with w = z.
   glm::mat4 ndc_from_camera(0.0f);
@@ -79,21 +79,21 @@ glm::mat4 NdcFromWorld(const Camera& camera, int width, int height) {
   ndc_from_camera[2][1] = 0.5f;
   ndc_from_camera[3][2] = 1.0f;
   ndc_from_camera[2][3] = 1.0f;
-  return ndc_from_camera * CameraFromWorld(camera);
+  return ndc_from_camera * camera_from_world(camera);
 }
 
-std::optional<glm::vec2> ProjectToPixel(const Camera& camera, int width, int height,
-                                        const glm::vec3& world_point) {
-  const glm::vec4 p = NdcFromWorld(camera, width, height) * glm::vec4(world_point, 1.0f);
+std::optional<glm::vec2> project_to_pixel(const Camera& camera, int width, int height,
+                                          const glm::vec3& world_point) {
+  const glm::vec4 p = ndc_from_world(camera, width, height) * glm::vec4(world_point, 1.0f);
   if (!(p.w > 0.0f)) return std::nullopt;
   return glm::vec2(p.x / p.w * static_cast<float>(width), p.y / p.w * static_cast<float>(height));
 }
 
-Camera FrameSphere(const Sphere& sphere, float vertical_fov_deg, float aspect, float margin,
-                   const glm::vec3& view_dir) {
+Camera frame_sphere(const Sphere& sphere, float vertical_fov_deg, float aspect, float margin,
+                    const glm::vec3& view_dir) {
   assert(aspect > 0.0f && margin >= 0.0f && vertical_fov_deg > 0.0f);
   const float radius = sphere.radius > 0.0f ? sphere.radius : 1.0f;
-  const float half_y = Radians(vertical_fov_deg) * 0.5f;
+  const float half_y = radians(vertical_fov_deg) * 0.5f;
   const float half_x = std::atan(std::tan(half_y) * aspect);
   const float half_min = std::fmin(half_y, half_x);
   // The sphere's silhouette cone has half-angle asin(r / d); it must fit inside the narrower
@@ -111,16 +111,16 @@ Camera FrameSphere(const Sphere& sphere, float vertical_fov_deg, float aspect, f
   return camera;
 }
 
-Camera Turntable(const Sphere& sphere, float azimuth_deg, float elevation_deg,
+Camera turntable(const Sphere& sphere, float azimuth_deg, float elevation_deg,
                  float vertical_fov_deg, float aspect, float margin) {
   assert(elevation_deg > -89.0f && elevation_deg < 89.0f);
-  const float az = Radians(azimuth_deg);
-  const float el = Radians(elevation_deg);
+  const float az = radians(azimuth_deg);
+  const float el = radians(elevation_deg);
   const glm::vec3 eye_dir(std::sin(az) * std::cos(el), std::sin(el), -std::cos(az) * std::cos(el));
-  return FrameSphere(sphere, vertical_fov_deg, aspect, margin, -eye_dir);
+  return frame_sphere(sphere, vertical_fov_deg, aspect, margin, -eye_dir);
 }
 
-float TurntableAzimuth(int frame, int frames_per_turn, float start_deg) {
+float turntable_azimuth(int frame, int frames_per_turn, float start_deg) {
   assert(frames_per_turn > 0);
   // Reduce the frame first so long sequences do not lose precision in the float product.
   const int in_turn = ((frame % frames_per_turn) + frames_per_turn) % frames_per_turn;

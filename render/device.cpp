@@ -4,7 +4,7 @@
 namespace xanim::render {
 namespace {
 
-const char* ErrorName(RTCError code) {
+const char* error_name(RTCError code) {
   switch (code) {
     case RTC_ERROR_NONE:
       return "none";
@@ -26,7 +26,7 @@ const char* ErrorName(RTCError code) {
 
 }  // namespace
 
-Expected<std::shared_ptr<Device>> Device::Create(const DeviceOptions& options) {
+Expected<std::shared_ptr<Device>> Device::create(const DeviceOptions& options) {
   std::string config;
   if (!options.isa.empty()) config = "isa=" + options.isa;
   if (!options.extra_config.empty()) {
@@ -39,11 +39,11 @@ Expected<std::shared_ptr<Device>> Device::Create(const DeviceOptions& options) {
     // thread-local slot read by rtcGetDeviceError(NULL).
     const RTCError code = rtcGetDeviceError(nullptr);
     return unexpected(std::string("embree: cannot create device with config \"") + config +
-                      "\": " + ErrorName(code));
+                      "\": " + error_name(code));
   }
   std::shared_ptr<Device> result(new Device());
   result->device_ = device;
-  rtcSetDeviceErrorFunction(device, &Device::OnError, result.get());
+  rtcSetDeviceErrorFunction(device, &Device::on_error, result.get());
   if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) {
     result->native_packet_width_ = 16;
   } else if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) {
@@ -51,7 +51,7 @@ Expected<std::shared_ptr<Device>> Device::Create(const DeviceOptions& options) {
   } else if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED)) {
     result->native_packet_width_ = 4;
   }
-  Expected<void> s = result->TakeError("embree: device setup");
+  Expected<void> s = result->take_error("embree: device setup");
   if (!s.has_value()) return unexpected(s.error());
   return result;
 }
@@ -60,23 +60,23 @@ Device::~Device() {
   if (device_ != nullptr) rtcReleaseDevice(device_);
 }
 
-void Device::OnError(void* user, RTCError code, const char* message) {
+void Device::on_error(void* user, RTCError code, const char* message) {
   // Runs inside Embree, possibly on a TBB worker: record and return, never throw.
   auto* self = static_cast<Device*>(user);
   try {
     std::lock_guard<std::mutex> lock(self->mutex_);
     if (self->first_error_.empty()) {
       self->first_error_ =
-          std::string(ErrorName(code)) + (message ? ": " : "") + (message ? message : "");
+          std::string(error_name(code)) + (message ? ": " : "") + (message ? message : "");
     }
   } catch (...) {
     // Out of memory while formatting: the error code alone still fails the operation.
     std::lock_guard<std::mutex> lock(self->mutex_);
-    if (self->first_error_.empty()) self->first_error_.assign(ErrorName(code));
+    if (self->first_error_.empty()) self->first_error_.assign(error_name(code));
   }
 }
 
-Expected<void> Device::TakeError(const std::string& context) {
+Expected<void> Device::take_error(const std::string& context) {
   std::string error;
   {
     std::lock_guard<std::mutex> lock(mutex_);

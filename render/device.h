@@ -3,7 +3,7 @@
 //
 // One Device may serve many scenes; scenes keep it alive through a shared_ptr. Embree reports
 // errors through a callback that can run on any thread (TBB workers during builds). The
-// callback only records the first message; library code collects it with TakeError() after
+// callback only records the first message; library code collects it with take_error() after
 // each group of Embree calls, so no exception ever travels through Embree or a render loop.
 // The record is per device: if two threads drive scenes of one device at the same time, an
 // error may be reported by the other thread's operation. Give each such thread its own Device
@@ -33,7 +33,7 @@ class Device {
  public:
   // Creates the Embree device and installs the error callback. Fails with Embree's message
   // for an unknown ISA or an unsupported CPU.
-  static Expected<std::shared_ptr<Device>> Create(const DeviceOptions& options = {});
+  static Expected<std::shared_ptr<Device>> create(const DeviceOptions& options = {});
 
   ~Device();
   Device(const Device&) = delete;
@@ -43,14 +43,14 @@ class Device {
 
   // Returns the first Embree error recorded since the previous call, prefixed by `context`,
   // and clears it; ok when there was none. Thread-safe.
-  Expected<void> TakeError(const std::string& context);
+  Expected<void> take_error(const std::string& context);
 
   // Widest ray packet (16, 8, 4 or 1) the selected kernels trace natively.
   int native_packet_width() const { return native_packet_width_; }
 
  private:
   Device() = default;
-  static void OnError(void* user, RTCError code, const char* message);
+  static void on_error(void* user, RTCError code, const char* message);
 
   RTCDevice device_ = nullptr;
   int native_packet_width_ = 1;

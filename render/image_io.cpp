@@ -34,7 +34,7 @@ std::atomic<uint64_t> g_temp_counter{0};
 
 // Checks the destination and picks a temporary name next to it. The temporary keeps the
 // final extension because OpenImageIO chooses the format from it.
-Expected<std::string> TemporaryPathFor(const std::string& path) {
+Expected<std::string> temporary_path_for(const std::string& path) {
   if (path.empty()) return unexpected("output path is empty");
   const fs::path final_path(path);
   if (!final_path.has_filename()) {
@@ -64,22 +64,22 @@ Expected<std::string> TemporaryPathFor(const std::string& path) {
   return (dir / name).string();
 }
 
-void RemoveQuietly(const std::string& path) {
+void remove_quietly(const std::string& path) {
   std::error_code ec;
   fs::remove(path, ec);
 }
 
-Expected<void> RenameIntoPlace(const std::string& temporary, const std::string& path) {
+Expected<void> rename_into_place(const std::string& temporary, const std::string& path) {
   std::error_code ec;
   fs::rename(temporary, path, ec);
   if (ec) {
-    RemoveQuietly(temporary);
+    remove_quietly(temporary);
     return unexpected("cannot write \"" + path + "\": rename failed: " + ec.message());
   }
   return ok();
 }
 
-Expected<void> CheckFrame(const Framebuffer& frame) {
+Expected<void> check_frame(const Framebuffer& frame) {
   if (frame.width <= 0 || frame.height <= 0) return unexpected("frame has no pixels");
   const size_t n = static_cast<size_t>(frame.width) * frame.height;
   if (frame.rgba.size() != n) return unexpected("frame rgba size does not match its size");
@@ -95,7 +95,7 @@ Expected<void> CheckFrame(const Framebuffer& frame) {
   return ok();
 }
 
-Imath::M44f ToImath(const glm::mat4& column_vector) {
+Imath::M44f to_imath(const glm::mat4& column_vector) {
   // glm stores column-major M; Imath stores row-major M^T (row-vector convention). Both are
   // the same 16 floats in the same order.
   Imath::M44f m;
@@ -103,23 +103,23 @@ Imath::M44f ToImath(const glm::mat4& column_vector) {
   return m;
 }
 
-Imf::Compression ToImf(ExrCompression c) {
+Imf::Compression to_imf(ExrCompression c) {
   switch (c) {
-    case ExrCompression::kNone:
+    case ExrCompression::none:
       return Imf::NO_COMPRESSION;
-    case ExrCompression::kRle:
+    case ExrCompression::rle:
       return Imf::RLE_COMPRESSION;
-    case ExrCompression::kZips:
+    case ExrCompression::zips:
       return Imf::ZIPS_COMPRESSION;
-    case ExrCompression::kZip:
+    case ExrCompression::zip:
       return Imf::ZIP_COMPRESSION;
-    case ExrCompression::kPiz:
+    case ExrCompression::piz:
       return Imf::PIZ_COMPRESSION;
   }
   return Imf::PIZ_COMPRESSION;
 }
 
-Expected<void> ValidateMetadata(const Metadata& metadata) {
+Expected<void> validate_metadata(const Metadata& metadata) {
   static const std::set<std::string> kReserved = {"channels",
                                                   "compression",
                                                   "dataWindow",
@@ -147,36 +147,36 @@ Expected<void> ValidateMetadata(const Metadata& metadata) {
   return ok();
 }
 
-unsigned char Quantize(float v) {
+unsigned char quantize(float v) {
   const float c = std::clamp(v, 0.0f, 1.0f);
   return static_cast<unsigned char>(std::lround(c * 255.0f));
 }
 
 }  // namespace
 
-Expected<void> WriteAtomically(
+Expected<void> write_atomically(
     const std::string& path,
     const std::function<Expected<void>(const std::string& temporary_path)>& write) {
-  Expected<std::string> temporary = TemporaryPathFor(path);
+  Expected<std::string> temporary = temporary_path_for(path);
   if (!temporary.has_value()) return unexpected(temporary.error());
   Expected<void> s = write(*temporary);
   if (!s.has_value()) {
-    RemoveQuietly(*temporary);
+    remove_quietly(*temporary);
     return s;
   }
-  return RenameIntoPlace(*temporary, path);
+  return rename_into_place(*temporary, path);
 }
 
-void SetCameraMatrices(ExrOptions& options, const Camera& camera, int width, int height) {
-  options.camera_from_world = CameraFromWorld(camera);
-  options.ndc_from_world = NdcFromWorld(camera, width, height);
+void set_camera_matrices(ExrOptions& options, const Camera& camera, int width, int height) {
+  options.camera_from_world = camera_from_world(camera);
+  options.ndc_from_world = ndc_from_world(camera, width, height);
 }
 
-Expected<void> WriteExr(const std::string& path, const Framebuffer& frame,
-                        const ExrOptions& options) {
-  Expected<void> s = CheckFrame(frame);
+Expected<void> write_exr(const std::string& path, const Framebuffer& frame,
+                         const ExrOptions& options) {
+  Expected<void> s = check_frame(frame);
   if (!s.has_value()) return unexpected(s.error().with_context("cannot write \"" + path + "\""));
-  s = ValidateMetadata(options.metadata);
+  s = validate_metadata(options.metadata);
   if (!s.has_value()) return unexpected(s.error().with_context("cannot write \"" + path + "\""));
   const size_t n = static_cast<size_t>(frame.width) * frame.height;
   std::vector<Imath::half> rgba(4 * n);
@@ -187,14 +187,14 @@ Expected<void> WriteExr(const std::string& path, const Framebuffer& frame,
   for (size_t i = 0; i < frame.normal.size(); ++i) {
     for (int c = 0; c < 3; ++c) normal[3 * i + c] = Imath::half(frame.normal[i][c]);
   }
-  return WriteAtomically(path, [&](const std::string& temporary) -> Expected<void> {
+  return write_atomically(path, [&](const std::string& temporary) -> Expected<void> {
     try {
       Imf::Header header(frame.width, frame.height);
-      header.compression() = ToImf(options.compression);
+      header.compression() = to_imf(options.compression);
       if (options.camera_from_world) {
-        Imf::addWorldToCamera(header, ToImath(*options.camera_from_world));
+        Imf::addWorldToCamera(header, to_imath(*options.camera_from_world));
       }
-      if (options.ndc_from_world) Imf::addWorldToNDC(header, ToImath(*options.ndc_from_world));
+      if (options.ndc_from_world) Imf::addWorldToNDC(header, to_imath(*options.ndc_from_world));
       if (!options.software.empty()) {
         header.insert("software", Imf::StringAttribute(options.software));
       }
@@ -245,23 +245,23 @@ Expected<void> WriteExr(const std::string& path, const Framebuffer& frame,
   });
 }
 
-std::vector<unsigned char> ToSrgb8(const Framebuffer& frame) {
+std::vector<unsigned char> to_srgb8(const Framebuffer& frame) {
   std::vector<unsigned char> out(frame.rgba.size() * 4);
   for (size_t i = 0; i < frame.rgba.size(); ++i) {
     const glm::vec4 p = frame.rgba[i];
     const float a = std::clamp(p.a, 0.0f, 1.0f);
     for (int c = 0; c < 3; ++c) {
       const float straight = a > 0.0f ? p[c] / a : 0.0f;
-      out[4 * i + c] = Quantize(LinearToSrgb(std::clamp(straight, 0.0f, 1.0f)));
+      out[4 * i + c] = quantize(linear_to_srgb(std::clamp(straight, 0.0f, 1.0f)));
     }
-    out[4 * i + 3] = Quantize(a);
+    out[4 * i + 3] = quantize(a);
   }
   return out;
 }
 
 namespace {
 
-OIIO::ImageSpec Srgb8Spec(int width, int height) {
+OIIO::ImageSpec srgb8_spec(int width, int height) {
   OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");
   // Our bytes are already straight alpha; without this OIIO would divide by alpha again.
@@ -271,14 +271,14 @@ OIIO::ImageSpec Srgb8Spec(int width, int height) {
 
 }  // namespace
 
-Expected<void> WritePng(const std::string& path, const Framebuffer& frame) {
-  Expected<void> s = CheckFrame(frame);
+Expected<void> write_png(const std::string& path, const Framebuffer& frame) {
+  Expected<void> s = check_frame(frame);
   if (!s.has_value()) return unexpected(s.error().with_context("cannot write \"" + path + "\""));
-  const std::vector<unsigned char> pixels = ToSrgb8(frame);
-  return WriteAtomically(path, [&](const std::string& temporary) -> Expected<void> {
+  const std::vector<unsigned char> pixels = to_srgb8(frame);
+  return write_atomically(path, [&](const std::string& temporary) -> Expected<void> {
     auto out = OIIO::ImageOutput::create(temporary);
     if (!out) return unexpected("cannot write \"" + path + "\": " + OIIO::geterror());
-    if (!out->open(temporary, Srgb8Spec(frame.width, frame.height)) ||
+    if (!out->open(temporary, srgb8_spec(frame.width, frame.height)) ||
         !out->write_image(OIIO::TypeDesc::UINT8, pixels.data()) || !out->close()) {
       return unexpected("cannot write \"" + path + "\": " + out->geterror());
     }
@@ -299,7 +299,7 @@ struct GifWriter::Impl {
   ~Impl() {
     if (!closed) {
       if (out) out->close();
-      RemoveQuietly(temporary);
+      remove_quietly(temporary);
     }
   }
 };
@@ -313,7 +313,7 @@ int GifWriter::frame_count() const {
   return impl_ ? impl_->frames : 0;
 }
 
-Expected<GifWriter> GifWriter::Open(const std::string& path, int width, int height, float fps) {
+Expected<GifWriter> GifWriter::open(const std::string& path, int width, int height, float fps) {
   if (width < 1 || width > 16384 || height < 1 || height > 16384) {
     return unexpected("cannot write \"" + path + "\": gif size outside [1, 16384]");
   }
@@ -321,7 +321,7 @@ Expected<GifWriter> GifWriter::Open(const std::string& path, int width, int heig
     return unexpected("cannot write \"" + path + "\": gif fps " + std::to_string(fps) +
                       " outside (0, 100]");
   }
-  Expected<std::string> temporary = TemporaryPathFor(path);
+  Expected<std::string> temporary = temporary_path_for(path);
   if (!temporary.has_value()) return unexpected(temporary.error());
   auto impl = std::make_unique<Impl>();
   impl->path = path;
@@ -339,20 +339,20 @@ Expected<GifWriter> GifWriter::Open(const std::string& path, int width, int heig
   return GifWriter(std::move(impl));
 }
 
-Expected<void> GifWriter::Append(const Framebuffer& frame) {
+Expected<void> GifWriter::append(const Framebuffer& frame) {
   if (!impl_ || impl_->closed) return unexpected("gif: append after close");
   Impl& g = *impl_;
   if (g.failed) return unexpected("cannot write \"" + g.path + "\": an earlier frame failed");
-  Expected<void> s = CheckFrame(frame);
+  Expected<void> s = check_frame(frame);
   if (!s.has_value()) return unexpected(s.error().with_context("cannot write \"" + g.path + "\""));
   if (frame.width != g.width || frame.height != g.height) {
     return unexpected("cannot write \"" + g.path + "\": frame is " + std::to_string(frame.width) +
                       "x" + std::to_string(frame.height) + ", the gif is " +
                       std::to_string(g.width) + "x" + std::to_string(g.height));
   }
-  OIIO::ImageSpec spec = Srgb8Spec(g.width, g.height);
+  OIIO::ImageSpec spec = srgb8_spec(g.width, g.height);
   spec.attribute("FramesPerSecond", g.fps);
-  const std::vector<unsigned char> pixels = ToSrgb8(frame);
+  const std::vector<unsigned char> pixels = to_srgb8(frame);
   // The first frame creates the file, later ones append subimages; the gif writer does not
   // need the frame count up front.
   const auto mode = g.frames == 0 ? OIIO::ImageOutput::Create : OIIO::ImageOutput::AppendSubimage;
@@ -365,7 +365,7 @@ Expected<void> GifWriter::Append(const Framebuffer& frame) {
   return ok();
 }
 
-Expected<void> GifWriter::Close() {
+Expected<void> GifWriter::close() {
   if (!impl_ || impl_->closed) return unexpected("gif: closed twice");
   Impl& g = *impl_;
   if (g.failed) return unexpected("cannot write \"" + g.path + "\": an earlier frame failed");
@@ -375,10 +375,10 @@ Expected<void> GifWriter::Close() {
   g.out.reset();
   g.closed = true;
   if (!ok) {
-    RemoveQuietly(g.temporary);
+    remove_quietly(g.temporary);
     return unexpected("cannot write \"" + g.path + "\": " + error);
   }
-  return RenameIntoPlace(g.temporary, g.path);
+  return rename_into_place(g.temporary, g.path);
 }
 
 }  // namespace xanim::render

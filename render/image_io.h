@@ -32,11 +32,11 @@ namespace xanim::render {
 using MetadataValue = std::variant<std::string, double, int>;
 using Metadata = std::vector<std::pair<std::string, MetadataValue>>;
 
-enum class ExrCompression { kNone, kRle, kZips, kZip, kPiz };
+enum class ExrCompression { none, rle, zips, zip, piz };
 
 struct ExrOptions {
   // PIZ is lossless and about as small as ZIP for rendered frames, at half ZIP's write time.
-  ExrCompression compression = ExrCompression::kPiz;
+  ExrCompression compression = ExrCompression::piz;
   // Written as the OpenEXR standard worldToCamera / worldToNDC attributes when set (see
   // camera.h for the spaces; the column-vector matrices are stored in OpenEXR's row-vector
   // convention, i.e. transposed, which is the same 16 floats in memory).
@@ -52,30 +52,30 @@ struct ExrOptions {
 };
 
 // Fills camera_from_world and ndc_from_world for `camera` and an image of width x height.
-void SetCameraMatrices(ExrOptions& options, const Camera& camera, int width, int height);
+void set_camera_matrices(ExrOptions& options, const Camera& camera, int width, int height);
 
 // Writes R, G, B, A as half (premultiplied linear; alpha = coverage), plus every AOV the
 // framebuffer holds: Z (float, camera distance, +inf where empty), N.X/N.Y/N.Z (half, world
 // normal) and id (uint). No capture date is stamped, so identical frames give identical files.
-Expected<void> WriteExr(const std::string& path, const Framebuffer& frame,
-                        const ExrOptions& options = {});
+Expected<void> write_exr(const std::string& path, const Framebuffer& frame,
+                         const ExrOptions& options = {});
 
 // Writes 8-bit sRGB RGBA with straight (unassociated) alpha, as PNG expects: colour is divided
 // by alpha, clamped to [0,1], encoded with the sRGB curve and rounded.
-Expected<void> WritePng(const std::string& path, const Framebuffer& frame);
+Expected<void> write_png(const std::string& path, const Framebuffer& frame);
 
 // Converts a frame to 8-bit straight-alpha sRGB RGBA, row-major (what WritePng writes).
-std::vector<unsigned char> ToSrgb8(const Framebuffer& frame);
+std::vector<unsigned char> to_srgb8(const Framebuffer& frame);
 
 // An animated GIF written one frame at a time through OpenImageIO. GIF stores 8-bit palette
 // colour with 1-bit transparency and frame delays in 1/100 s, so the stored rate is
 // 100 / round_down(100 / fps) (exact for 10, 20, 25, 50 fps; 24 fps plays at 25). The file
-// appears under its final name only after Close() succeeds; destroying an unclosed writer
+// appears under its final name only after close() succeeds; destroying an unclosed writer
 // discards it.
 class GifWriter {
  public:
   // width, height in [1, 16384] (GIF's limit is 65535); fps in (0, 100].
-  static Expected<GifWriter> Open(const std::string& path, int width, int height, float fps);
+  static Expected<GifWriter> open(const std::string& path, int width, int height, float fps);
 
   GifWriter(GifWriter&&) noexcept;
   GifWriter& operator=(GifWriter&&) noexcept;
@@ -83,9 +83,9 @@ class GifWriter {
 
   // Appends a frame of the size given to Open. Errors on a size mismatch, after Close, or
   // when the encoder fails (which also abandons the file).
-  Expected<void> Append(const Framebuffer& frame);
+  Expected<void> append(const Framebuffer& frame);
   // Finishes the file and renames it into place. Errors when no frame was appended.
-  Expected<void> Close();
+  Expected<void> close();
   int frame_count() const;
 
  private:
@@ -96,7 +96,7 @@ class GifWriter {
 
 // Runs `write(temporary_path)` and renames the result to `path` if it returned ok, following
 // the rules at the top of this file. Exposed for callers that write other formats.
-Expected<void> WriteAtomically(
+Expected<void> write_atomically(
     const std::string& path,
     const std::function<Expected<void>(const std::string& temporary_path)>& write);
 

@@ -7,17 +7,17 @@
 namespace xanim::render {
 namespace {
 
-bool Finite(const glm::vec3& v) {
+bool finite(const glm::vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
-bool Finite(const glm::vec4& v) {
-  return Finite(glm::vec3(v)) && std::isfinite(v.w);
+bool finite(const glm::vec4& v) {
+  return finite(glm::vec3(v)) && std::isfinite(v.w);
 }
-bool NonNegative(const glm::vec3& v) {
+bool non_negative(const glm::vec3& v) {
   return v.x >= 0.0f && v.y >= 0.0f && v.z >= 0.0f;
 }
 
-std::string Str(const glm::vec3& v) {
+std::string str(const glm::vec3& v) {
   // Appending (rather than "(" + std::to_string(...)) sidesteps a g++ 12 -Wrestrict false
   // positive on operator+(const char*, string&&).
   std::string s("(");
@@ -30,31 +30,31 @@ std::string Str(const glm::vec3& v) {
   return s;
 }
 
-Expected<void> ValidateMaterial(const Material& m, size_t index) {
+Expected<void> validate_material(const Material& m, size_t index) {
   const std::string where = "material " + std::to_string(index);
-  if (!Finite(m.diffuse) || !NonNegative(glm::vec3(m.diffuse))) {
+  if (!finite(m.diffuse) || !non_negative(glm::vec3(m.diffuse))) {
     return unexpected(where + ": diffuse must be finite and >= 0");
   }
   if (!(m.diffuse.a >= 0.0f && m.diffuse.a <= 1.0f)) {
     return unexpected(where + ": diffuse alpha " + std::to_string(m.diffuse.a) + " outside [0, 1]");
   }
-  if (!Finite(m.specular) || !NonNegative(m.specular)) {
+  if (!finite(m.specular) || !non_negative(m.specular)) {
     return unexpected(where + ": specular must be finite and >= 0");
   }
   if (!std::isfinite(m.power) || m.power < 0.0f) {
     return unexpected(where + ": specular power must be finite and >= 0");
   }
-  if (!Finite(m.emissive) || !NonNegative(m.emissive)) {
+  if (!finite(m.emissive) || !non_negative(m.emissive)) {
     return unexpected(where + ": emissive must be finite and >= 0");
   }
   return ok();
 }
 
-Expected<void> ValidateSkin(const Skin& skin, size_t vertex_count) {
+Expected<void> validate_skin(const Skin& skin, size_t vertex_count) {
   if (skin.bone_from_mesh.empty()) return unexpected("skin: no bones");
   for (size_t b = 0; b < skin.bone_from_mesh.size(); ++b) {
-    Expected<void> s = ValidateAffine(skin.bone_from_mesh[b],
-                                      "skin: bone " + std::to_string(b) + " bone_from_mesh");
+    Expected<void> s = validate_affine(skin.bone_from_mesh[b],
+                                       "skin: bone " + std::to_string(b) + " bone_from_mesh");
     if (!s.has_value()) return unexpected(s.error());
   }
   if (skin.influence_begin.size() != vertex_count + 1) {
@@ -92,9 +92,9 @@ Expected<void> ValidateSkin(const Skin& skin, size_t vertex_count) {
 
 }  // namespace
 
-Expected<void> ValidateAffine(const glm::mat4& m, const std::string& what) {
+Expected<void> validate_affine(const glm::mat4& m, const std::string& what) {
   for (int c = 0; c < 4; ++c) {
-    if (!Finite(m[c])) return unexpected(what + ": matrix has a non-finite element");
+    if (!finite(m[c])) return unexpected(what + ": matrix has a non-finite element");
   }
   // glm is column-major: m[c][3] is the bottom row.
   if (m[0][3] != 0.0f || m[1][3] != 0.0f || m[2][3] != 0.0f || m[3][3] != 1.0f) {
@@ -112,7 +112,7 @@ Expected<void> ValidateAffine(const glm::mat4& m, const std::string& what) {
   return ok();
 }
 
-Expected<void> ValidateMesh(const MeshData& mesh) {
+Expected<void> validate_mesh(const MeshData& mesh) {
   const size_t n = mesh.positions.size();
   if (n == 0) return unexpected("mesh has no vertices");
   if (mesh.triangles.empty()) return unexpected("mesh has no triangles");
@@ -121,8 +121,8 @@ Expected<void> ValidateMesh(const MeshData& mesh) {
     return unexpected("mesh is too large (more than 2^32 - 1 vertices or triangles)");
   }
   for (size_t i = 0; i < n; ++i) {
-    if (!Finite(mesh.positions[i])) {
-      return unexpected("vertex " + std::to_string(i) + " position " + Str(mesh.positions[i]) +
+    if (!finite(mesh.positions[i])) {
+      return unexpected("vertex " + std::to_string(i) + " position " + str(mesh.positions[i]) +
                         " is not finite");
     }
   }
@@ -133,8 +133,8 @@ Expected<void> ValidateMesh(const MeshData& mesh) {
     }
     for (size_t i = 0; i < n; ++i) {
       const glm::vec3& nv = mesh.normals[i];
-      if (!Finite(nv) || glm::dot(nv, nv) == 0.0f) {
-        return unexpected("vertex " + std::to_string(i) + " normal " + Str(nv) +
+      if (!finite(nv) || glm::dot(nv, nv) == 0.0f) {
+        return unexpected("vertex " + std::to_string(i) + " normal " + str(nv) +
                           " is not finite and non-zero");
       }
     }
@@ -161,7 +161,7 @@ Expected<void> ValidateMesh(const MeshData& mesh) {
   }
   if (mesh.materials.empty()) return unexpected("mesh has no materials");
   for (size_t i = 0; i < mesh.materials.size(); ++i) {
-    Expected<void> s = ValidateMaterial(mesh.materials[i], i);
+    Expected<void> s = validate_material(mesh.materials[i], i);
     if (!s.has_value()) return unexpected(s.error());
   }
   if (!mesh.triangle_materials.empty()) {
@@ -178,7 +178,7 @@ Expected<void> ValidateMesh(const MeshData& mesh) {
       }
     }
   }
-  if (mesh.skin.has_value()) return ValidateSkin(*mesh.skin, n);
+  if (mesh.skin.has_value()) return validate_skin(*mesh.skin, n);
   return ok();
 }
 

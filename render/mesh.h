@@ -84,10 +84,10 @@ struct MeshData {
 
 // Checks every rule stated above and returns the first violation, naming the element
 // ("triangle 3: index 9 out of range (4 vertices)"). Does not touch texture files.
-Expected<void> ValidateMesh(const MeshData& mesh);
+Expected<void> validate_mesh(const MeshData& mesh);
 
 // Checks that `m` is finite, affine (last row 0 0 0 1) and invertible (|det| > 1e-12 relative
 // to its scale). `what` names the matrix in the message.
-Expected<void> ValidateAffine(const glm::mat4& m, const std::string& what);
+Expected<void> validate_affine(const glm::mat4& m, const std::string& what);
 
 }  // namespace xanim::render

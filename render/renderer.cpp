@@ -26,23 +26,23 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kMaxTile = 32;
 
 // Sampling dimensions; each gets its own stratification key per pixel.
-enum Dim : uint32_t { kDimPixel = 1, kDimKeyLight = 2, kDimOcclusion = 3, kDimOpacity = 4 };
+constexpr uint32_t kDimPixel = 1, kDimKeyLight = 2, kDimOcclusion = 3, kDimOpacity = 4;
 
-bool Finite(const glm::vec3& v) {
+bool finite(const glm::vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
-bool NonNegative(const glm::vec3& v) {
+bool non_negative(const glm::vec3& v) {
   return v.x >= 0.0f && v.y >= 0.0f && v.z >= 0.0f;
 }
-bool IsBlack(const glm::vec3& v) {
+bool is_black(const glm::vec3& v) {
   return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
 }
 
-Expected<void> ValidateLight(const DirectionalLight& light, const char* name, bool cone) {
-  if (!Finite(light.direction_to_light) || glm::length(light.direction_to_light) == 0.0f) {
+Expected<void> validate_light(const DirectionalLight& light, const char* name, bool cone) {
+  if (!finite(light.direction_to_light) || glm::length(light.direction_to_light) == 0.0f) {
     return unexpected(std::string("settings: ") + name + " direction must be finite, non-zero");
   }
-  if (!Finite(light.radiance) || !NonNegative(light.radiance)) {
+  if (!finite(light.radiance) || !non_negative(light.radiance)) {
     return unexpected(std::string("settings: ") + name + " radiance must be finite, >= 0");
   }
   if (cone && !(light.angular_diameter_deg >= 0.0f && light.angular_diameter_deg <= 30.0f)) {
@@ -54,7 +54,7 @@ Expected<void> ValidateLight(const DirectionalLight& light, const char* name, bo
 
 // Duff et al. 2017, "Building an Orthonormal Basis, Revisited": branch-free and continuous
 // except at n.z = 0's sign change, where it stays orthonormal.
-void OrthonormalBasis(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
+void orthonormal_basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
   const float sign = std::copysign(1.0f, n.z);
   const float a = -1.0f / (sign + n.z);
   const float c = n.x * n.y * a;
@@ -104,7 +104,7 @@ struct SampleValue {
   uint32_t id = kNoInstanceId;
 };
 
-Hit Intersect1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float tnear) {
+Hit intersect1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float tnear) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
@@ -135,7 +135,7 @@ Hit Intersect1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir
   return h;
 }
 
-bool Occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float tfar) {
+bool occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float tfar) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay ray;
@@ -157,20 +157,20 @@ bool Occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir
 }
 
 // Distance along the ray to the ground plane, or +inf when it is not hit from above.
-float GroundDistance(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir) {
-  if (f.ground.mode == GroundMode::kNone) return kInf;
+float ground_distance(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir) {
+  if (f.ground.mode == GroundMode::none) return kInf;
   if (!(dir.y < 0.0f) || !(org.y > f.ground.height)) return kInf;
   return (f.ground.height - org.y) / dir.y;
 }
 
 // 1 when the key light reaches `p` (already offset off the surface), else 0. `ng` is the
 // viewer-facing geometric normal: a light below the surface is blocked by the surface itself.
-float KeyVisibility(const FrameContext& f, const glm::vec3& p, const glm::vec3& ng,
-                    uint32_t pixel_key, uint32_t sample, Counters& c) {
+float key_visibility(const FrameContext& f, const glm::vec3& p, const glm::vec3& ng,
+                     uint32_t pixel_key, uint32_t sample, Counters& c) {
   glm::vec3 dir = f.key_dir;
   if (f.key_cos_max < 1.0f) {
-    const sampling::Sample2D s = sampling::Stratified2D(sample, static_cast<uint32_t>(f.spp),
-                                                        sampling::Hash(pixel_key, kDimKeyLight));
+    const sampling::Sample2D s = sampling::stratified_2d(sample, static_cast<uint32_t>(f.spp),
+                                                         sampling::hash(pixel_key, kDimKeyLight));
     const float cos_theta = 1.0f - s.x * (1.0f - f.key_cos_max);
     const float sin_theta = std::sqrt(std::fmax(0.0f, 1.0f - cos_theta * cos_theta));
     const float phi = 2.0f * kPi * s.y;
@@ -178,49 +178,49 @@ float KeyVisibility(const FrameContext& f, const glm::vec3& p, const glm::vec3& 
   }
   if (glm::dot(ng, dir) <= 0.0f) return 0.0f;
   ++c.shadow;
-  return Occluded1(f, p, dir, kInf) ? 0.0f : 1.0f;
+  return occluded1(f, p, dir, kInf) ? 0.0f : 1.0f;
 }
 
 // Fraction of cosine-distributed sky directions around `ns` that escape within ao_distance.
-float SkyVisibility(const FrameContext& f, const glm::vec3& p, const glm::vec3& ns,
-                    const glm::vec3& ng, uint32_t pixel_key, uint32_t sample, Counters& c) {
+float sky_visibility(const FrameContext& f, const glm::vec3& p, const glm::vec3& ns,
+                     const glm::vec3& ng, uint32_t pixel_key, uint32_t sample, Counters& c) {
   if (f.ao_samples == 0) return 1.0f;
   glm::vec3 t, b;
-  OrthonormalBasis(ns, t, b);
+  orthonormal_basis(ns, t, b);
   const uint32_t n = static_cast<uint32_t>(f.ao_samples);
   const uint32_t total = n * static_cast<uint32_t>(f.spp);
-  const uint32_t key = sampling::Hash(pixel_key, kDimOcclusion);
+  const uint32_t key = sampling::hash(pixel_key, kDimOcclusion);
   int open = 0;
   for (uint32_t j = 0; j < n; ++j) {
-    const sampling::Sample2D s = sampling::Stratified2D(sample * n + j, total, key);
+    const sampling::Sample2D s = sampling::stratified_2d(sample * n + j, total, key);
     const float r = std::sqrt(s.x);
     const float phi = 2.0f * kPi * s.y;
     const glm::vec3 dir =
         r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(std::fmax(0.0f, 1.0f - s.x)) * ns;
     // A shading normal tilted away from the geometric one can send rays into the surface.
     if (glm::dot(dir, ng) <= 0.0f) continue;
-    if (GroundDistance(f, p, dir) < f.ao_distance) continue;
+    if (ground_distance(f, p, dir) < f.ao_distance) continue;
     ++c.occlusion;
-    if (!Occluded1(f, p, dir, f.ao_distance)) ++open;
+    if (!occluded1(f, p, dir, f.ao_distance)) ++open;
   }
   return static_cast<float>(open) / static_cast<float>(n);
 }
 
-glm::vec3 DirectLight(const glm::vec3& ns, const glm::vec3& view, const glm::vec3& l,
-                      const glm::vec3& radiance, const glm::vec3& albedo, const Material& m) {
+glm::vec3 direct_light(const glm::vec3& ns, const glm::vec3& view, const glm::vec3& l,
+                       const glm::vec3& radiance, const glm::vec3& albedo, const Material& m) {
   const float ndl = glm::dot(ns, l);
   if (ndl <= 0.0f) return glm::vec3(0.0f);
   glm::vec3 result = albedo * ndl;
-  if (m.power > 0.0f && !IsBlack(m.specular)) {
+  if (m.power > 0.0f && !is_black(m.specular)) {
     const glm::vec3 h = glm::normalize(l + view);
     result += m.specular * std::pow(std::fmax(0.0f, glm::dot(ns, h)), m.power);
   }
   return result * radiance;
 }
 
-SampleValue ShadeSurface(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir,
-                         const Hit& hit, const ShadeMaterial& sm, const glm::vec4& texel,
-                         uint32_t pixel_key, uint32_t sample, Counters& c) {
+SampleValue shade_surface(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir,
+                          const Hit& hit, const ShadeMaterial& sm, const glm::vec4& texel,
+                          uint32_t pixel_key, uint32_t sample, Counters& c) {
   const InstanceRecord& inst = f.scene->instances[hit.instance];
   const MeshRecord& mesh = *inst.mesh;
   const glm::uvec3 tri = mesh.triangles[hit.prim];
@@ -248,15 +248,15 @@ SampleValue ShadeSurface(const FrameContext& f, const glm::vec3& org, const glm:
   const glm::vec3 view = -dir;
 
   glm::vec3 color = m.emissive;
-  if (!IsBlack(f.key_radiance) && glm::dot(ns, f.key_dir) > 0.0f) {
-    const float vis = KeyVisibility(f, p_off, ng, pixel_key, sample, c);
-    if (vis > 0.0f) color += vis * DirectLight(ns, view, f.key_dir, f.key_radiance, albedo, m);
+  if (!is_black(f.key_radiance) && glm::dot(ns, f.key_dir) > 0.0f) {
+    const float vis = key_visibility(f, p_off, ng, pixel_key, sample, c);
+    if (vis > 0.0f) color += vis * direct_light(ns, view, f.key_dir, f.key_radiance, albedo, m);
   }
-  if (!IsBlack(f.fill_radiance) && glm::dot(ng, f.fill_dir) > 0.0f) {
-    color += DirectLight(ns, view, f.fill_dir, f.fill_radiance, albedo, m);
+  if (!is_black(f.fill_radiance) && glm::dot(ng, f.fill_dir) > 0.0f) {
+    color += direct_light(ns, view, f.fill_dir, f.fill_radiance, albedo, m);
   }
-  if (!IsBlack(f.sky)) {
-    color += f.sky * albedo * SkyVisibility(f, p_off, ns, ng, pixel_key, sample, c);
+  if (!is_black(f.sky)) {
+    color += f.sky * albedo * sky_visibility(f, p_off, ns, ng, pixel_key, sample, c);
   }
   SampleValue out;
   out.rgba = glm::vec4(color, 1.0f);
@@ -266,15 +266,15 @@ SampleValue ShadeSurface(const FrameContext& f, const glm::vec3& org, const glm:
   return out;
 }
 
-SampleValue ShadeGround(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float t,
-                        uint32_t pixel_key, uint32_t sample, Counters& c) {
+SampleValue shade_ground(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float t,
+                         uint32_t pixel_key, uint32_t sample, Counters& c) {
   const glm::vec3 up(0.0f, 1.0f, 0.0f);
   const glm::vec3 p = org + t * dir;
   const glm::vec3 p_off = p + up * f.eps;
-  const bool key_above = f.key_dir.y > 0.0f && !IsBlack(f.key_radiance);
-  const float key_vis = key_above ? KeyVisibility(f, p_off, up, pixel_key, sample, c) : 0.0f;
+  const bool key_above = f.key_dir.y > 0.0f && !is_black(f.key_radiance);
+  const float key_vis = key_above ? key_visibility(f, p_off, up, pixel_key, sample, c) : 0.0f;
   SampleValue out;
-  if (f.ground.mode == GroundMode::kShadowCatcher) {
+  if (f.ground.mode == GroundMode::shadow_catcher) {
     const float shadow = key_above ? (1.0f - key_vis) * f.ground.shadow_opacity : 0.0f;
     out.rgba = glm::vec4(0.0f, 0.0f, 0.0f, shadow) + (1.0f - shadow) * f.background;
     return out;
@@ -282,18 +282,18 @@ SampleValue ShadeGround(const FrameContext& f, const glm::vec3& org, const glm::
   glm::vec3 color(0.0f);
   if (key_above) color += key_vis * f.key_radiance * f.key_dir.y;
   if (f.fill_dir.y > 0.0f) color += f.fill_radiance * f.fill_dir.y;
-  if (!IsBlack(f.sky)) color += f.sky * SkyVisibility(f, p_off, up, up, pixel_key, sample, c);
+  if (!is_black(f.sky)) color += f.sky * sky_visibility(f, p_off, up, up, pixel_key, sample, c);
   out.rgba = glm::vec4(color * f.ground.albedo, 1.0f);
   return out;
 }
 
 // Follows one camera ray from its first object hit (or miss) through stochastically skipped
 // transparent surfaces to the sample's value.
-SampleValue ShadeCameraRay(const FrameContext& f, const glm::vec3& dir, Hit hit, uint32_t pixel_key,
-                           uint32_t sample, Counters& c) {
+SampleValue shade_camera_ray(const FrameContext& f, const glm::vec3& dir, Hit hit,
+                             uint32_t pixel_key, uint32_t sample, Counters& c) {
   const glm::vec3& org = f.eye;
   for (int layer = 0;; ++layer) {
-    const float t_ground = GroundDistance(f, org, dir);
+    const float t_ground = ground_distance(f, org, dir);
     if (hit.valid() && hit.t < t_ground) {
       const InstanceRecord& inst = f.scene->instances[hit.instance];
       const MeshRecord& mesh = *inst.mesh;
@@ -306,30 +306,30 @@ SampleValue ShadeCameraRay(const FrameContext& f, const glm::vec3& dir, Hit hit,
           uv = (1.0f - hit.u - hit.v) * mesh.uvs[tri.x] + hit.u * mesh.uvs[tri.y] +
                hit.v * mesh.uvs[tri.z];
         }
-        texel = sm.texture->Sample(uv);
+        texel = sm.texture->sample(uv);
       }
       const float opacity = sm.material.diffuse.a * texel.a;
       if (opacity < 1.0f && layer < f.max_layers) {
-        const float xi = sampling::ToUnitFloat(
-            sampling::Hash(pixel_key, sample, kDimOpacity, static_cast<uint32_t>(layer)));
+        const float xi = sampling::to_unit_float(
+            sampling::hash(pixel_key, sample, kDimOpacity, static_cast<uint32_t>(layer)));
         if (xi >= opacity) {
           // Continue the same ray past this surface; the same eye origin keeps the
           // distances comparable to the first segment.
           ++c.primary;
-          hit = Intersect1(f, org, dir, hit.t + f.eps);
+          hit = intersect1(f, org, dir, hit.t + f.eps);
           continue;
         }
       }
-      return ShadeSurface(f, org, dir, hit, sm, texel, pixel_key, sample, c);
+      return shade_surface(f, org, dir, hit, sm, texel, pixel_key, sample, c);
     }
-    if (t_ground < kInf) return ShadeGround(f, org, dir, t_ground, pixel_key, sample, c);
+    if (t_ground < kInf) return shade_ground(f, org, dir, t_ground, pixel_key, sample, c);
     SampleValue miss;
     miss.rgba = f.background;
     return miss;
   }
 }
 
-glm::vec3 PrimaryDirection(const FrameContext& f, float px, float py) {
+glm::vec3 primary_direction(const FrameContext& f, float px, float py) {
   const float sx = (2.0f * px / static_cast<float>(f.width) - 1.0f) * f.tan_x;
   const float sy = (1.0f - 2.0f * py / static_cast<float>(f.height)) * f.tan_y;
   return glm::normalize(f.forward + sx * f.right + sy * f.up);
@@ -341,7 +341,7 @@ template <>
 struct Packet<8> {
   using RayHit = RTCRayHit8;
   static constexpr int kW = 4, kH = 2;
-  static void Intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) {
+  static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) {
     rtcIntersect8(valid, s, c, r);
   }
 };
@@ -349,7 +349,7 @@ template <>
 struct Packet<16> {
   using RayHit = RTCRayHit16;
   static constexpr int kW = 4, kH = 4;
-  static void Intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) {
+  static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) {
     rtcIntersect16(valid, s, c, r);
   }
 };
@@ -366,7 +366,7 @@ struct TileRect {
   int x0, y0, w, h;
 };
 
-inline void Accumulate(TileAccum& acc, int local, const SampleValue& v, bool aovs) {
+inline void accumulate(TileAccum& acc, int local, const SampleValue& v, bool aovs) {
   acc.rgba[local] += v.rgba;
   if (aovs && v.depth < acc.depth[local]) {
     acc.depth[local] = v.depth;
@@ -375,35 +375,35 @@ inline void Accumulate(TileAccum& acc, int local, const SampleValue& v, bool aov
   }
 }
 
-inline uint32_t PixelKey(const FrameContext& f, int x, int y) {
-  return sampling::Hash(f.frame_key, static_cast<uint32_t>(x), static_cast<uint32_t>(y));
+inline uint32_t pixel_key(const FrameContext& f, int x, int y) {
+  return sampling::hash(f.frame_key, static_cast<uint32_t>(x), static_cast<uint32_t>(y));
 }
 
-inline glm::vec2 PixelJitter(uint32_t pixel_key, uint32_t sample, int spp) {
-  const sampling::Sample2D s = sampling::Stratified2D(sample, static_cast<uint32_t>(spp),
-                                                      sampling::Hash(pixel_key, kDimPixel));
+inline glm::vec2 pixel_jitter(uint32_t pixel_key, uint32_t sample, int spp) {
+  const sampling::Sample2D s = sampling::stratified_2d(sample, static_cast<uint32_t>(spp),
+                                                       sampling::hash(pixel_key, kDimPixel));
   return glm::vec2(s.x, s.y);
 }
 
-void TraceTileSingle(const FrameContext& f, const TileRect& r, uint32_t sample, TileAccum& acc,
-                     Counters& c) {
+void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample, TileAccum& acc,
+                       Counters& c) {
   for (int y = 0; y < r.h; ++y) {
     for (int x = 0; x < r.w; ++x) {
       const int px = r.x0 + x, py = r.y0 + y;
-      const uint32_t key = PixelKey(f, px, py);
-      const glm::vec2 j = PixelJitter(key, sample, f.spp);
+      const uint32_t key = pixel_key(f, px, py);
+      const glm::vec2 j = pixel_jitter(key, sample, f.spp);
       const glm::vec3 dir =
-          PrimaryDirection(f, static_cast<float>(px) + j.x, static_cast<float>(py) + j.y);
+          primary_direction(f, static_cast<float>(px) + j.x, static_cast<float>(py) + j.y);
       ++c.primary;
-      const Hit hit = Intersect1(f, f.eye, dir, 0.0f);
-      Accumulate(acc, y * kMaxTile + x, ShadeCameraRay(f, dir, hit, key, sample, c), f.aovs);
+      const Hit hit = intersect1(f, f.eye, dir, 0.0f);
+      accumulate(acc, y * kMaxTile + x, shade_camera_ray(f, dir, hit, key, sample, c), f.aovs);
     }
   }
 }
 
 template <int N>
-void TraceTilePackets(const FrameContext& f, const TileRect& r, uint32_t sample, TileAccum& acc,
-                      Counters& c) {
+void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sample, TileAccum& acc,
+                        Counters& c) {
   using P = Packet<N>;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -420,9 +420,9 @@ void TraceTilePackets(const FrameContext& f, const TileRect& r, uint32_t sample,
         glm::vec3 dir = f.forward;
         if (active) {
           const int px = r.x0 + x, py = r.y0 + y;
-          keys[lane] = PixelKey(f, px, py);
-          const glm::vec2 j = PixelJitter(keys[lane], sample, f.spp);
-          dir = PrimaryDirection(f, static_cast<float>(px) + j.x, static_cast<float>(py) + j.y);
+          keys[lane] = pixel_key(f, px, py);
+          const glm::vec2 j = pixel_jitter(keys[lane], sample, f.spp);
+          dir = primary_direction(f, static_cast<float>(px) + j.x, static_cast<float>(py) + j.y);
         }
         dirs[lane] = dir;
         valid[lane] = active ? -1 : 0;
@@ -443,7 +443,7 @@ void TraceTilePackets(const FrameContext& f, const TileRect& r, uint32_t sample,
         rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
       }
-      P::Intersect(valid, f.top, &ctx, &rh);
+      P::intersect(valid, f.top, &ctx, &rh);
       for (int lane = 0; lane < N; ++lane) {
         if (!valid[lane]) continue;
         ++c.primary;
@@ -458,8 +458,8 @@ void TraceTilePackets(const FrameContext& f, const TileRect& r, uint32_t sample,
           hit.instance = rh.hit.instID[0][lane];
         }
         const int x = bx + lane % P::kW, y = by + lane / P::kW;
-        Accumulate(acc, y * kMaxTile + x, ShadeCameraRay(f, dirs[lane], hit, keys[lane], sample, c),
-                   f.aovs);
+        accumulate(acc, y * kMaxTile + x,
+                   shade_camera_ray(f, dirs[lane], hit, keys[lane], sample, c), f.aovs);
       }
     }
   }
@@ -481,8 +481,8 @@ class ScopedFtzDaz {
   unsigned int saved_;
 };
 
-void RenderTile(const FrameContext& f, const TileRect& r, int packet_width, Framebuffer& out,
-                Counters& c) {
+void render_tile(const FrameContext& f, const TileRect& r, int packet_width, Framebuffer& out,
+                 Counters& c) {
   ScopedFtzDaz fp_mode;
   TileAccum acc;
   for (int y = 0; y < r.h; ++y) {
@@ -499,11 +499,11 @@ void RenderTile(const FrameContext& f, const TileRect& r, int packet_width, Fram
   for (int s = 0; s < f.spp; ++s) {
     const uint32_t sample = static_cast<uint32_t>(s);
     if (packet_width == 16) {
-      TraceTilePackets<16>(f, r, sample, acc, c);
+      trace_tile_packets<16>(f, r, sample, acc, c);
     } else if (packet_width == 8) {
-      TraceTilePackets<8>(f, r, sample, acc, c);
+      trace_tile_packets<8>(f, r, sample, acc, c);
     } else {
-      TraceTileSingle(f, r, sample, acc, c);
+      trace_tile_single(f, r, sample, acc, c);
     }
   }
   const float inv_spp = 1.0f / static_cast<float>(f.spp);
@@ -521,7 +521,7 @@ void RenderTile(const FrameContext& f, const TileRect& r, int packet_width, Fram
 
 }  // namespace
 
-Expected<void> ValidateSettings(const RenderSettings& s) {
+Expected<void> validate_settings(const RenderSettings& s) {
   if (s.width < 1 || s.width > 16384 || s.height < 1 || s.height > 16384) {
     return unexpected("settings: image size " + std::to_string(s.width) + "x" +
                       std::to_string(s.height) + " outside [1, 16384]");
@@ -540,11 +540,11 @@ Expected<void> ValidateSettings(const RenderSettings& s) {
     }
   }
   if (s.background.a > 1.0f) return unexpected("settings: background alpha above 1");
-  Expected<void> light = ValidateLight(s.lighting.key, "key light", true);
+  Expected<void> light = validate_light(s.lighting.key, "key light", true);
   if (!light.has_value()) return unexpected(light.error());
-  light = ValidateLight(s.lighting.fill, "fill light", false);
+  light = validate_light(s.lighting.fill, "fill light", false);
   if (!light.has_value()) return unexpected(light.error());
-  if (!Finite(s.lighting.sky) || !NonNegative(s.lighting.sky)) {
+  if (!finite(s.lighting.sky) || !non_negative(s.lighting.sky)) {
     return unexpected("settings: sky must be finite and >= 0");
   }
   if (s.lighting.ao_samples < 0 || s.lighting.ao_samples > 64) {
@@ -554,8 +554,8 @@ Expected<void> ValidateSettings(const RenderSettings& s) {
   if (!std::isfinite(s.lighting.ao_distance) || s.lighting.ao_distance < 0.0f) {
     return unexpected("settings: ao_distance must be finite and >= 0");
   }
-  if (!std::isfinite(s.ground.height) || !Finite(s.ground.albedo) ||
-      !NonNegative(s.ground.albedo)) {
+  if (!std::isfinite(s.ground.height) || !finite(s.ground.albedo) ||
+      !non_negative(s.ground.albedo)) {
     return unexpected("settings: ground height and albedo must be finite (albedo >= 0)");
   }
   if (!(s.ground.shadow_opacity >= 0.0f && s.ground.shadow_opacity <= 1.0f)) {
@@ -570,12 +570,12 @@ Expected<void> ValidateSettings(const RenderSettings& s) {
 namespace {
 
 // Validates the inputs and derives the per-render constants.
-Expected<void> PrepareFrame(const Scene& scene, const Camera& camera,
-                            const RenderSettings& settings, uint32_t frame, FrameContext& f,
-                            int& packet_width) {
-  Expected<void> s = ValidateSettings(settings);
+Expected<void> prepare_frame(const Scene& scene, const Camera& camera,
+                             const RenderSettings& settings, uint32_t frame, FrameContext& f,
+                             int& packet_width) {
+  Expected<void> s = validate_settings(settings);
   if (!s.has_value()) return unexpected(s.error());
-  s = ValidateCamera(camera);
+  s = validate_camera(camera);
   if (!s.has_value()) return unexpected(s.error());
   if (!scene.committed()) {
     return unexpected("render: the scene has changes that were not committed");
@@ -583,18 +583,18 @@ Expected<void> PrepareFrame(const Scene& scene, const Camera& camera,
   const SceneData& data = scene.data();
   packet_width = 1;
   switch (settings.packets) {
-    case PacketMode::kAuto:
+    case PacketMode::automatic:
       packet_width = data.device->native_packet_width() >= 16  ? 16
                      : data.device->native_packet_width() >= 8 ? 8
                                                                : 1;
       break;
-    case PacketMode::kSingle:
+    case PacketMode::single:
       packet_width = 1;
       break;
-    case PacketMode::kPacket8:
+    case PacketMode::packet8:
       packet_width = 8;
       break;
-    case PacketMode::kPacket16:
+    case PacketMode::packet16:
       packet_width = 16;
       break;
   }
@@ -604,7 +604,7 @@ Expected<void> PrepareFrame(const Scene& scene, const Camera& camera,
   f.width = settings.width;
   f.height = settings.height;
   f.spp = settings.spp;
-  const glm::mat4 camera_from_world = CameraFromWorld(camera);
+  const glm::mat4 camera_from_world = render::camera_from_world(camera);
   const glm::mat3 world_from_camera = glm::transpose(glm::mat3(camera_from_world));
   f.eye = camera.from;
   f.right = world_from_camera[0];
@@ -612,20 +612,20 @@ Expected<void> PrepareFrame(const Scene& scene, const Camera& camera,
   f.forward = world_from_camera[2];
   f.tan_y = std::tan(camera.vertical_fov_deg * (kPi / 180.0f) * 0.5f);
   f.tan_x = f.tan_y * static_cast<float>(settings.width) / static_cast<float>(settings.height);
-  f.frame_key = sampling::Hash(settings.seed, frame);
-  const Lighting& L = settings.lighting;
-  f.key_dir = glm::normalize(world_from_camera * L.key.direction_to_light);
-  OrthonormalBasis(f.key_dir, f.key_t, f.key_b);
-  f.key_radiance = L.key.radiance;
-  f.key_cos_max = std::cos(L.key.angular_diameter_deg * 0.5f * (kPi / 180.0f));
-  if (L.key.angular_diameter_deg == 0.0f) f.key_cos_max = 1.0f;
-  f.fill_dir = glm::normalize(world_from_camera * L.fill.direction_to_light);
-  f.fill_radiance = L.fill.radiance;
-  f.sky = L.sky;
-  f.ao_samples = L.ao_samples;
-  const Sphere bounds = data.world_bounds.BoundingSphere();
+  f.frame_key = sampling::hash(settings.seed, frame);
+  const Lighting& l = settings.lighting;
+  f.key_dir = glm::normalize(world_from_camera * l.key.direction_to_light);
+  orthonormal_basis(f.key_dir, f.key_t, f.key_b);
+  f.key_radiance = l.key.radiance;
+  f.key_cos_max = std::cos(l.key.angular_diameter_deg * 0.5f * (kPi / 180.0f));
+  if (l.key.angular_diameter_deg == 0.0f) f.key_cos_max = 1.0f;
+  f.fill_dir = glm::normalize(world_from_camera * l.fill.direction_to_light);
+  f.fill_radiance = l.fill.radiance;
+  f.sky = l.sky;
+  f.ao_samples = l.ao_samples;
+  const Sphere bounds = data.world_bounds.bounding_sphere();
   const float radius = std::fmax(bounds.radius, 1e-6f);
-  f.ao_distance = L.ao_distance > 0.0f ? L.ao_distance : radius;
+  f.ao_distance = l.ao_distance > 0.0f ? l.ao_distance : radius;
   f.ground = settings.ground;
   f.background = settings.background;
   f.max_layers = settings.max_transparent_layers;
@@ -638,12 +638,12 @@ Expected<void> PrepareFrame(const Scene& scene, const Camera& camera,
 
 }  // namespace
 
-Expected<RenderStats> Render(const Scene& scene, const Camera& camera,
+Expected<RenderStats> render(const Scene& scene, const Camera& camera,
                              const RenderSettings& settings, uint32_t frame, Framebuffer& out) {
   const auto start = std::chrono::steady_clock::now();
   FrameContext f;
   int packet_width = 1;
-  Expected<void> s = PrepareFrame(scene, camera, settings, frame, f, packet_width);
+  Expected<void> s = prepare_frame(scene, camera, settings, frame, f, packet_width);
   if (!s.has_value()) return unexpected(s.error());
   const SceneData& data = scene.data();
 
@@ -672,7 +672,7 @@ Expected<RenderStats> Render(const Scene& scene, const Camera& camera,
   const int tiles_y = (settings.height + ts - 1) / ts;
   std::atomic<uint64_t> primary{0}, shadow{0}, occlusion{0}, nonfinite{0};
   std::atomic<size_t> first_nonfinite{pixels};
-  (void)data.device->TakeError("render: stale");  // errors before this call are not ours
+  (void)data.device->take_error("render: stale");  // errors before this call are not ours
   try {
     tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
     arena.execute([&] {
@@ -686,7 +686,7 @@ Expected<RenderStats> Render(const Scene& scene, const Camera& camera,
               r.y0 = (t / tiles_x) * ts;
               r.w = std::min(ts, settings.width - r.x0);
               r.h = std::min(ts, settings.height - r.y0);
-              RenderTile(f, r, packet_width, out, c);
+              render_tile(f, r, packet_width, out, c);
               for (int y = 0; y < r.h; ++y) {
                 for (int x = 0; x < r.w; ++x) {
                   const size_t o = static_cast<size_t>(r.y0 + y) * f.width + (r.x0 + x);
@@ -711,7 +711,7 @@ Expected<RenderStats> Render(const Scene& scene, const Camera& camera,
   } catch (const std::exception& e) {
     return unexpected(std::string("render: ") + e.what());
   }
-  s = data.device->TakeError("render: tracing");
+  s = data.device->take_error("render: tracing");
   if (!s.has_value()) return unexpected(s.error());
   RenderStats stats;
   stats.primary_rays = primary.load();
@@ -727,33 +727,33 @@ Expected<RenderStats> Render(const Scene& scene, const Camera& camera,
   return stats;
 }
 
-Expected<std::vector<SampleTrace>> TracePixel(const Scene& scene, const Camera& camera,
-                                              const RenderSettings& settings, uint32_t frame, int x,
-                                              int y) {
+Expected<std::vector<SampleTrace>> trace_pixel(const Scene& scene, const Camera& camera,
+                                               const RenderSettings& settings, uint32_t frame,
+                                               int x, int y) {
   FrameContext f;
   int packet_width = 1;
-  Expected<void> s = PrepareFrame(scene, camera, settings, frame, f, packet_width);
+  Expected<void> s = prepare_frame(scene, camera, settings, frame, f, packet_width);
   if (!s.has_value()) return unexpected(s.error());
   if (x < 0 || y < 0 || x >= settings.width || y >= settings.height) {
     return unexpected("trace: pixel (" + std::to_string(x) + ", " + std::to_string(y) +
                       ") outside the " + std::to_string(settings.width) + "x" +
                       std::to_string(settings.height) + " image");
   }
-  (void)scene.data().device->TakeError("trace: stale");
+  (void)scene.data().device->take_error("trace: stale");
   std::vector<SampleTrace> samples;
   samples.reserve(static_cast<size_t>(settings.spp));
   ScopedFtzDaz fp_mode;  // the same floating-point mode as a render tile
   Counters c;
-  const uint32_t key = PixelKey(f, x, y);
+  const uint32_t key = pixel_key(f, x, y);
   for (int i = 0; i < settings.spp; ++i) {
     const uint32_t sample = static_cast<uint32_t>(i);
-    const glm::vec2 j = PixelJitter(key, sample, f.spp);
+    const glm::vec2 j = pixel_jitter(key, sample, f.spp);
     const glm::vec2 position(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
-    const glm::vec3 dir = PrimaryDirection(f, position.x, position.y);
-    const SampleValue v = ShadeCameraRay(f, dir, Intersect1(f, f.eye, dir, 0.0f), key, sample, c);
+    const glm::vec3 dir = primary_direction(f, position.x, position.y);
+    const SampleValue v = shade_camera_ray(f, dir, intersect1(f, f.eye, dir, 0.0f), key, sample, c);
     samples.push_back(SampleTrace{position, dir, v.rgba, v.depth, v.id});
   }
-  s = scene.data().device->TakeError("trace: tracing");
+  s = scene.data().device->take_error("trace: tracing");
   if (!s.has_value()) return unexpected(s.error());
   return samples;
 }

@@ -57,25 +57,26 @@ struct Lighting {
 };
 
 enum class GroundMode {
-  kNone,           // no ground
-  kShadowCatcher,  // invisible ground whose key-light shadow darkens the image: it adds black
+  none,            // no ground
+  shadow_catcher,  // invisible ground whose key-light shadow darkens the image: it adds black
                    // with alpha = shadow * shadow_opacity, so it composites over anything
-  kVisible,        // an opaque lit ground plane of colour `albedo`
+  visible,         // an opaque lit ground plane of colour `albedo`
 };
 
 // An infinite horizontal plane y = height, seen only from above.
 struct Ground {
-  GroundMode mode = GroundMode::kNone;
-  float height = 0.0f;  // world units; e.g. Scene::WorldBounds().lo.y
+  GroundMode mode = GroundMode::none;
+  float height = 0.0f;  // world units; e.g. Scene::world_bounds().lo.y
   glm::vec3 albedo{0.5f};
-  float shadow_opacity = 0.6f;  // [0, 1], kShadowCatcher only
+  float shadow_opacity = 0.6f;  // [0, 1], shadow_catcher only
 };
 
 enum class PacketMode {
-  kAuto,    // the widest packet the CPU traces natively (16 with AVX-512, 8 with AVX2), else single
-  kSingle,  // rtcIntersect1 per primary ray
-  kPacket8,   // rtcIntersect8
-  kPacket16,  // rtcIntersect16 (emulated, and slower, where not native)
+  automatic,  // the widest packet the CPU traces natively (16 with AVX-512, 8 with AVX2), else
+              // single
+  single,     // rtcIntersect1 per primary ray
+  packet8,    // rtcIntersect8
+  packet16,   // rtcIntersect16 (emulated, and slower, where not native)
 };
 
 struct RenderSettings {
@@ -87,7 +88,7 @@ struct RenderSettings {
   int threads = 0;
   // Square tile edge in pixels: 4, 8, 16 or 32. Never changes the image.
   int tile_size = 16;
-  PacketMode packets = PacketMode::kAuto;
+  PacketMode packets = PacketMode::automatic;
   // Premultiplied linear RGBA behind everything; transparent (alpha 0) by default, so output
   // alpha is coverage.
   glm::vec4 background{0.0f};
@@ -103,7 +104,7 @@ struct RenderSettings {
 };
 
 // Checks every range stated above.
-Expected<void> ValidateSettings(const RenderSettings& settings);
+Expected<void> validate_settings(const RenderSettings& settings);
 
 struct RenderStats {
   uint64_t primary_rays = 0;  // camera rays, including continuations through transparency
@@ -122,7 +123,7 @@ struct RenderStats {
 // seen through `camera` into `out`, which is resized as needed and may be reused across
 // frames. Errors: invalid settings or camera, uncommitted scene, or an Embree error reported
 // during tracing. On error `out` holds unspecified pixels.
-Expected<RenderStats> Render(const Scene& scene, const Camera& camera,
+Expected<RenderStats> render(const Scene& scene, const Camera& camera,
                              const RenderSettings& settings, uint32_t frame, Framebuffer& out);
 
 // One camera sample of a traced pixel.
@@ -136,10 +137,10 @@ struct SampleTrace {
 
 // Debugging aid: re-traces every sample of pixel (x, y) exactly as Render computes it (single
 // rays) and returns them in sample order. Their sum in sample order times (1.0f / spp) is the
-// pixel Render writes with PacketMode::kSingle, bit for bit. Errors like Render, plus a pixel
+// pixel Render writes with PacketMode::single, bit for bit. Errors like Render, plus a pixel
 // outside the image.
-Expected<std::vector<SampleTrace>> TracePixel(const Scene& scene, const Camera& camera,
-                                              const RenderSettings& settings, uint32_t frame, int x,
-                                              int y);
+Expected<std::vector<SampleTrace>> trace_pixel(const Scene& scene, const Camera& camera,
+                                               const RenderSettings& settings, uint32_t frame,
+                                               int x, int y);
 
 }  // namespace xanim::render

@@ -12,7 +12,7 @@
 namespace xanim::render::sampling {
 
 // A 32-bit integer hash with good avalanche (xor-shift-multiply rounds).
-constexpr uint32_t Hash(uint32_t x) {
+constexpr uint32_t hash(uint32_t x) {
   x ^= x >> 16;
   x *= 0x7feb352du;
   x ^= x >> 15;
@@ -22,18 +22,18 @@ constexpr uint32_t Hash(uint32_t x) {
 }
 
 // Hash of a sequence: folds each value into the running state.
-constexpr uint32_t Hash(uint32_t a, uint32_t b) {
-  return Hash(a ^ (Hash(b) + 0x9e3779b9u + (a << 6) + (a >> 2)));
+constexpr uint32_t hash(uint32_t a, uint32_t b) {
+  return hash(a ^ (hash(b) + 0x9e3779b9u + (a << 6) + (a >> 2)));
 }
-constexpr uint32_t Hash(uint32_t a, uint32_t b, uint32_t c) {
-  return Hash(Hash(a, b), c);
+constexpr uint32_t hash(uint32_t a, uint32_t b, uint32_t c) {
+  return hash(hash(a, b), c);
 }
-constexpr uint32_t Hash(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
-  return Hash(Hash(a, b, c), d);
+constexpr uint32_t hash(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+  return hash(hash(a, b, c), d);
 }
 
 // Maps 32 random bits to a float in [0, 1) (24 bits of mantissa, never 1.0).
-constexpr float ToUnitFloat(uint32_t bits) {
+constexpr float to_unit_float(uint32_t bits) {
   return static_cast<float>(bits >> 8) * (1.0f / 16777216.0f);
 }
 
@@ -41,7 +41,7 @@ constexpr float ToUnitFloat(uint32_t bits) {
 // invertible mix on the next power-of-two domain and cycle-walking back into [0, n); every
 // step (xor, odd multiply, xor-shift-right, add, all modulo 2^k) is invertible, so the walk
 // always returns into the range.
-constexpr uint32_t Permute(uint32_t index, uint32_t n, uint32_t key) {
+constexpr uint32_t permute(uint32_t index, uint32_t n, uint32_t key) {
   if (n <= 1) return 0;
   const uint32_t mask = std::bit_ceil(n) - 1u;
   const int bits = std::popcount(mask);
@@ -67,11 +67,11 @@ constexpr uint32_t Permute(uint32_t index, uint32_t n, uint32_t key) {
 struct Sample2D {
   float x, y;
 };
-constexpr Sample2D Stratified2D(uint32_t index, uint32_t count, uint32_t key) {
-  const uint32_t sx = Permute(index, count, Hash(key, 0x68bc21ebu));
-  const uint32_t sy = Permute(index, count, Hash(key, 0x02e5be93u));
-  const float jx = ToUnitFloat(Hash(key, index, 0x1u));
-  const float jy = ToUnitFloat(Hash(key, index, 0x2u));
+constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, uint32_t key) {
+  const uint32_t sx = permute(index, count, hash(key, 0x68bc21ebu));
+  const uint32_t sy = permute(index, count, hash(key, 0x02e5be93u));
+  const float jx = to_unit_float(hash(key, index, 0x1u));
+  const float jy = to_unit_float(hash(key, index, 0x2u));
   const float inv = 1.0f / static_cast<float>(count);
   // Guard against (count - 1 + ~1) * inv rounding up to exactly 1.
   float x = (static_cast<float>(sx) + jx) * inv;

@@ -15,23 +15,23 @@
 namespace xanim::render {
 namespace {
 
-glm::mat3 NormalMatrix(const glm::mat4& m) {
+glm::mat3 normal_matrix(const glm::mat4& m) {
   return glm::transpose(glm::inverse(glm::mat3(m)));
 }
 
-Box TransformBox(const Box& b, const glm::mat4& m) {
+Box transform_box(const Box& b, const glm::mat4& m) {
   Box out;
   for (int i = 0; i < 8; ++i) {
     const glm::vec3 corner((i & 1) ? b.hi.x : b.lo.x, (i & 2) ? b.hi.y : b.lo.y,
                            (i & 4) ? b.hi.z : b.lo.z);
-    out.Extend(glm::vec3(m * glm::vec4(corner, 1.0f)));
+    out.extend(glm::vec3(m * glm::vec4(corner, 1.0f)));
   }
   return out;
 }
 
 // Fills a new triangle geometry's index buffer from the mesh; returns null on Embree failure
 // (the device callback has the reason).
-RTCGeometry NewTriangleGeometry(RTCDevice device, const MeshRecord& mesh, float** vertex_out) {
+RTCGeometry new_triangle_geometry(RTCDevice device, const MeshRecord& mesh, float** vertex_out) {
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   if (geom == nullptr) return nullptr;
   // Embree-owned buffers come padded for its 16-byte vertex loads.
@@ -52,7 +52,7 @@ RTCGeometry NewTriangleGeometry(RTCDevice device, const MeshRecord& mesh, float*
 }
 
 // Linear blend skinning of one instance into Embree's vertex buffer and the posed normals.
-void PoseSkinnedInstance(InstanceRecord& inst, float* vertices) {
+void pose_skinned_instance(InstanceRecord& inst, float* vertices) {
   const MeshRecord& mesh = *inst.mesh;
   const Skin& skin = *mesh.skin;
   const size_t bones = skin.bone_from_mesh.size();
@@ -60,9 +60,9 @@ void PoseSkinnedInstance(InstanceRecord& inst, float* vertices) {
   std::vector<glm::mat3> normal_from_mesh(bones);
   for (size_t b = 0; b < bones; ++b) {
     world_from_mesh[b] = inst.world_from_bone[b] * skin.bone_from_mesh[b];
-    normal_from_mesh[b] = NormalMatrix(world_from_mesh[b]);
+    normal_from_mesh[b] = normal_matrix(world_from_mesh[b]);
   }
-  const glm::mat3 fallback_normals = NormalMatrix(inst.world_from_object);
+  const glm::mat3 fallback_normals = normal_matrix(inst.world_from_object);
   const bool has_normals = !mesh.normals.empty();
   if (has_normals) inst.posed_normals.resize(mesh.positions.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh.positions.size(), 4096),
@@ -92,13 +92,13 @@ void PoseSkinnedInstance(InstanceRecord& inst, float* vertices) {
                     });
   inst.posed_bounds = Box();
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
-    inst.posed_bounds.Extend(glm::vec3(vertices[3 * v], vertices[3 * v + 1], vertices[3 * v + 2]));
+    inst.posed_bounds.extend(glm::vec3(vertices[3 * v], vertices[3 * v + 1], vertices[3 * v + 2]));
   }
 }
 
 }  // namespace
 
-Sphere Box::BoundingSphere() const {
+Sphere Box::bounding_sphere() const {
   if (empty()) return Sphere{glm::vec3(0.0f), 1.0f};
   return Sphere{(lo + hi) * 0.5f, glm::length(hi - lo) * 0.5f};
 }
@@ -120,12 +120,12 @@ Scene::Scene(Scene&&) noexcept = default;
 Scene& Scene::operator=(Scene&&) noexcept = default;
 Scene::~Scene() = default;
 
-Expected<Scene> Scene::Create(std::shared_ptr<Device> device) {
+Expected<Scene> Scene::create(std::shared_ptr<Device> device) {
   if (!device) return unexpected("scene: device is null");
   auto data = std::make_unique<SceneData>();
   data->device = std::move(device);
   data->top = rtcNewScene(data->device->handle());
-  Expected<void> s = data->device->TakeError("scene: creating the top-level scene");
+  Expected<void> s = data->device->take_error("scene: creating the top-level scene");
   if (!s.has_value()) return unexpected(s.error());
   if (data->top == nullptr) return unexpected("scene: cannot create the top-level scene");
   // The top level holds one instance per mesh occurrence and is rebuilt from scratch each
@@ -134,8 +134,8 @@ Expected<Scene> Scene::Create(std::shared_ptr<Device> device) {
   return Scene(std::move(data));
 }
 
-Expected<MeshId> Scene::AddMesh(const MeshData& mesh, std::vector<std::string>* warnings) {
-  Expected<void> valid = ValidateMesh(mesh);
+Expected<MeshId> Scene::add_mesh(const MeshData& mesh, std::vector<std::string>* warnings) {
+  Expected<void> valid = validate_mesh(mesh);
   if (!valid.has_value())
     return unexpected(valid.error().with_context("mesh " + std::to_string(data_->meshes.size())));
   auto record = std::make_unique<MeshRecord>();
@@ -147,7 +147,7 @@ Expected<MeshId> Scene::AddMesh(const MeshData& mesh, std::vector<std::string>* 
   if (record->triangle_materials.empty())
     record->triangle_materials.assign(mesh.triangles.size(), 0);
   record->skin = mesh.skin;
-  for (const glm::vec3& p : mesh.positions) record->object_bounds.Extend(p);
+  for (const glm::vec3& p : mesh.positions) record->object_bounds.extend(p);
   const bool has_uvs = !mesh.uvs.empty();
   for (size_t i = 0; i < mesh.materials.size(); ++i) {
     ShadeMaterial sm;
@@ -158,7 +158,7 @@ Expected<MeshId> Scene::AddMesh(const MeshData& mesh, std::vector<std::string>* 
       if (cached != data_->textures.end()) {
         sm.texture = cached->second;
       } else {
-        Expected<Texture> tex = Texture::Load(path);
+        Expected<Texture> tex = Texture::load(path);
         if (tex.has_value()) {
           sm.texture = std::make_shared<const Texture>(std::move(tex).value());
         } else if (warnings) {
@@ -182,21 +182,21 @@ Expected<MeshId> Scene::AddMesh(const MeshData& mesh, std::vector<std::string>* 
   return static_cast<MeshId>(data_->meshes.size() - 1);
 }
 
-Expected<InstanceId> Scene::AddInstance(MeshId mesh_id, const glm::mat4& world_from_object,
-                                        uint32_t id) {
+Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_from_object,
+                                         uint32_t id) {
   if (mesh_id >= data_->meshes.size()) {
     return unexpected("instance: unknown mesh " + std::to_string(mesh_id) + " (" +
                       std::to_string(data_->meshes.size()) + " meshes)");
   }
   if (id == kNoInstanceId) return unexpected("instance: id 0xffffffff is reserved");
-  Expected<void> s = ValidateAffine(world_from_object, "instance world_from_object");
+  Expected<void> s = validate_affine(world_from_object, "instance world_from_object");
   if (!s.has_value()) return unexpected(s.error());
   MeshRecord& mesh = *data_->meshes[mesh_id];
   RTCDevice device = data_->device->handle();
   if (mesh.rtc_scene == nullptr) {
     RTCScene proto = rtcNewScene(device);
     float* vertices = nullptr;
-    RTCGeometry geom = proto ? NewTriangleGeometry(device, mesh, &vertices) : nullptr;
+    RTCGeometry geom = proto ? new_triangle_geometry(device, mesh, &vertices) : nullptr;
     if (geom != nullptr) {
       // Rigid prototypes are built once and traced for the whole sequence: spend the build
       // time on spatial splits.
@@ -206,7 +206,7 @@ Expected<InstanceId> Scene::AddInstance(MeshId mesh_id, const glm::mat4& world_f
       rtcAttachGeometry(proto, geom);
       rtcReleaseGeometry(geom);
     }
-    Expected<void> err = data_->device->TakeError("instance: creating the mesh prototype");
+    Expected<void> err = data_->device->take_error("instance: creating the mesh prototype");
     if (!err.has_value() || geom == nullptr) {
       if (proto) rtcReleaseScene(proto);
       return err.has_value() ? unexpected("instance: cannot create the mesh prototype")
@@ -219,7 +219,7 @@ Expected<InstanceId> Scene::AddInstance(MeshId mesh_id, const glm::mat4& world_f
     rtcSetGeometryInstancedScene(inst, mesh.rtc_scene);
     rtcAttachGeometryByID(data_->top, inst, static_cast<unsigned>(data_->instances.size()));
   }
-  Expected<void> err = data_->device->TakeError("instance: creating the instance");
+  Expected<void> err = data_->device->take_error("instance: creating the instance");
   if (!err.has_value() || inst == nullptr) {
     if (inst) rtcReleaseGeometry(inst);
     return err.has_value() ? unexpected("instance: cannot create the instance")
@@ -229,14 +229,14 @@ Expected<InstanceId> Scene::AddInstance(MeshId mesh_id, const glm::mat4& world_f
   rec.mesh = &mesh;
   rec.user_id = id;
   rec.world_from_object = world_from_object;
-  rec.world_from_object_normals = NormalMatrix(world_from_object);
+  rec.world_from_object_normals = normal_matrix(world_from_object);
   rec.rtc_instance = inst;
   data_->instances.push_back(std::move(rec));
   data_->committed = false;
   return static_cast<InstanceId>(data_->instances.size() - 1);
 }
 
-Expected<InstanceId> Scene::AddSkinnedInstance(MeshId mesh_id, uint32_t id) {
+Expected<InstanceId> Scene::add_skinned_instance(MeshId mesh_id, uint32_t id) {
   if (mesh_id >= data_->meshes.size()) {
     return unexpected("skinned instance: unknown mesh " + std::to_string(mesh_id) + " (" +
                       std::to_string(data_->meshes.size()) + " meshes)");
@@ -249,7 +249,7 @@ Expected<InstanceId> Scene::AddSkinnedInstance(MeshId mesh_id, uint32_t id) {
   RTCDevice device = data_->device->handle();
   RTCScene scene = rtcNewScene(device);
   float* vertices = nullptr;
-  RTCGeometry geom = scene ? NewTriangleGeometry(device, mesh, &vertices) : nullptr;
+  RTCGeometry geom = scene ? new_triangle_geometry(device, mesh, &vertices) : nullptr;
   RTCGeometry inst = nullptr;
   if (geom != nullptr) {
     // A refit only happens for scene LOW + DYNAMIC with REFIT geometry; any other
@@ -264,7 +264,7 @@ Expected<InstanceId> Scene::AddSkinnedInstance(MeshId mesh_id, uint32_t id) {
       rtcAttachGeometryByID(data_->top, inst, static_cast<unsigned>(data_->instances.size()));
     }
   }
-  Expected<void> err = data_->device->TakeError("skinned instance: creating the dynamic mesh");
+  Expected<void> err = data_->device->take_error("skinned instance: creating the dynamic mesh");
   if (!err.has_value() || geom == nullptr || inst == nullptr) {
     if (inst) rtcReleaseGeometry(inst);
     if (geom) rtcReleaseGeometry(geom);
@@ -288,27 +288,27 @@ Expected<InstanceId> Scene::AddSkinnedInstance(MeshId mesh_id, uint32_t id) {
   return static_cast<InstanceId>(data_->instances.size() - 1);
 }
 
-Expected<void> Scene::SetTransform(InstanceId instance, const glm::mat4& world_from_object) {
+Expected<void> Scene::set_transform(InstanceId instance, const glm::mat4& world_from_object) {
   if (instance >= data_->instances.size()) {
     return unexpected("set transform: unknown instance " + std::to_string(instance));
   }
-  Expected<void> s = ValidateAffine(world_from_object,
-                                    "instance " + std::to_string(instance) + " world_from_object");
+  Expected<void> s = validate_affine(world_from_object,
+                                     "instance " + std::to_string(instance) + " world_from_object");
   if (!s.has_value()) return unexpected(s.error());
   InstanceRecord& inst = data_->instances[instance];
   inst.world_from_object = world_from_object;
   if (inst.skinned) {
     inst.pose_dirty = true;
   } else {
-    inst.world_from_object_normals = NormalMatrix(world_from_object);
+    inst.world_from_object_normals = normal_matrix(world_from_object);
     inst.transform_dirty = true;
   }
   data_->committed = false;
   return ok();
 }
 
-Expected<void> Scene::SetBoneMatrices(InstanceId instance,
-                                      std::span<const glm::mat4> world_from_bone) {
+Expected<void> Scene::set_bone_matrices(InstanceId instance,
+                                        std::span<const glm::mat4> world_from_bone) {
   if (instance >= data_->instances.size()) {
     return unexpected("set bones: unknown instance " + std::to_string(instance));
   }
@@ -344,7 +344,7 @@ Expected<void> Scene::SetBoneMatrices(InstanceId instance,
   return ok();
 }
 
-Expected<void> Scene::SetVisible(InstanceId instance, bool visible) {
+Expected<void> Scene::set_visible(InstanceId instance, bool visible) {
   if (instance >= data_->instances.size()) {
     return unexpected("set visible: unknown instance " + std::to_string(instance));
   }
@@ -358,10 +358,10 @@ Expected<void> Scene::SetVisible(InstanceId instance, bool visible) {
     }
     data_->committed = false;
   }
-  return data_->device->TakeError("set visible");
+  return data_->device->take_error("set visible");
 }
 
-Expected<void> Scene::Commit() {
+Expected<void> Scene::commit() {
   SceneData& d = *data_;
   std::vector<MeshRecord*> to_build;
   for (auto& mesh : d.meshes) {
@@ -371,7 +371,7 @@ Expected<void> Scene::Commit() {
   // concurrent TBB tasks; small meshes build far better side by side than one after another.
   tbb::parallel_for(size_t{0}, to_build.size(),
                     [&](size_t i) { rtcCommitScene(to_build[i]->rtc_scene); });
-  Expected<void> err = d.device->TakeError("commit: building mesh prototypes");
+  Expected<void> err = d.device->take_error("commit: building mesh prototypes");
   if (!err.has_value()) return unexpected(err.error());
   for (MeshRecord* mesh : to_build) mesh->built = true;
 
@@ -381,7 +381,7 @@ Expected<void> Scene::Commit() {
       auto* vertices = static_cast<float*>(
           rtcGetGeometryBufferData(inst.skin_geometry, RTC_BUFFER_TYPE_VERTEX, 0));
       if (vertices == nullptr) return unexpected("commit: skinned vertex buffer missing");
-      PoseSkinnedInstance(inst, vertices);
+      pose_skinned_instance(inst, vertices);
       rtcUpdateGeometryBuffer(inst.skin_geometry, RTC_BUFFER_TYPE_VERTEX, 0);
       rtcCommitGeometry(inst.skin_geometry);
       rtcCommitScene(inst.skin_scene);
@@ -396,21 +396,21 @@ Expected<void> Scene::Commit() {
                               glm::value_ptr(xfm));
       rtcCommitGeometry(inst.rtc_instance);
     }
-    err = d.device->TakeError("commit: instance " + std::to_string(i));
+    err = d.device->take_error("commit: instance " + std::to_string(i));
     if (!err.has_value()) return unexpected(err.error());
     inst.pose_dirty = false;
     inst.transform_dirty = false;
   }
   rtcCommitScene(d.top);
-  err = d.device->TakeError("commit: top-level scene");
+  err = d.device->take_error("commit: top-level scene");
   if (!err.has_value()) return unexpected(err.error());
 
   d.world_bounds = Box();
   for (const InstanceRecord& inst : d.instances) {
     if (!inst.visible) continue;
-    d.world_bounds.Extend(inst.skinned
+    d.world_bounds.extend(inst.skinned
                               ? inst.posed_bounds
-                              : TransformBox(inst.mesh->object_bounds, inst.world_from_object));
+                              : transform_box(inst.mesh->object_bounds, inst.world_from_object));
   }
   d.committed = true;
   return ok();
@@ -419,7 +419,7 @@ Expected<void> Scene::Commit() {
 bool Scene::committed() const {
   return data_->committed;
 }
-Box Scene::WorldBounds() const {
+Box Scene::world_bounds() const {
   return data_->world_bounds;
 }
 size_t Scene::mesh_count() const {

@@ -7,7 +7,7 @@
 // instance owns a private copy of a skinned prototype's vertices, posed every frame by linear
 // blend skinning from `world_from_bone` matrices.
 //
-// Per frame the caller changes transforms, bone matrices and visibility, then calls Commit().
+// Per frame the caller changes transforms, bone matrices and visibility, then calls commit().
 // Commit builds each rigid prototype the first time it is used (Embree HIGH quality, in
 // parallel), refits skinned meshes whose pose changed (a dynamic scene with REFIT geometry,
 // so the BVH topology from the first pose is kept), and rebuilds only the small top-level
@@ -46,16 +46,16 @@ struct Box {
   glm::vec3 hi{-std::numeric_limits<float>::infinity()};
 
   bool empty() const { return lo.x > hi.x || lo.y > hi.y || lo.z > hi.z; }
-  void Extend(const glm::vec3& p) {
+  void extend(const glm::vec3& p) {
     lo = glm::min(lo, p);
     hi = glm::max(hi, p);
   }
-  void Extend(const Box& b) {
+  void extend(const Box& b) {
     lo = glm::min(lo, b.lo);
     hi = glm::max(hi, b.hi);
   }
   // The sphere through the box corners; the unit sphere at the origin for an empty box.
-  Sphere BoundingSphere() const;
+  Sphere bounding_sphere() const;
 };
 
 struct SceneData;  // internal, see scene_internal.h
@@ -63,7 +63,7 @@ struct SceneData;  // internal, see scene_internal.h
 class Scene {
  public:
   // `device` must be non-null; the scene keeps it alive.
-  static Expected<Scene> Create(std::shared_ptr<Device> device);
+  static Expected<Scene> create(std::shared_ptr<Device> device);
 
   Scene(Scene&&) noexcept;
   Scene& operator=(Scene&&) noexcept;
@@ -73,33 +73,33 @@ class Scene {
   // once per distinct path for the whole scene; a texture that fails to load is not an error:
   // its message is appended to `*warnings` (when non-null) and the material's diffuse colour
   // is used alone.
-  Expected<MeshId> AddMesh(const MeshData& mesh, std::vector<std::string>* warnings = nullptr);
+  Expected<MeshId> add_mesh(const MeshData& mesh, std::vector<std::string>* warnings = nullptr);
 
   // Places mesh `mesh` rigidly. `id` is reported in the id AOV for this instance's pixels (any
   // value but kNoInstanceId, e.g. the index of the .X frame the mesh hangs from). Errors for an
   // unknown mesh, a reserved id, or a matrix that ValidateAffine rejects.
-  Expected<InstanceId> AddInstance(MeshId mesh, const glm::mat4& world_from_object, uint32_t id);
+  Expected<InstanceId> add_instance(MeshId mesh, const glm::mat4& world_from_object, uint32_t id);
 
   // Creates a skinned occurrence of `mesh`, which must have skin data. Until SetBoneMatrices
   // is called it shows the bind pose (world_from_bone = inverse(bone_from_mesh)) placed by an
   // identity world_from_object.
-  Expected<InstanceId> AddSkinnedInstance(MeshId mesh, uint32_t id);
+  Expected<InstanceId> add_skinned_instance(MeshId mesh, uint32_t id);
 
   // Rigid instances: the new world_from_object. Skinned instances: the matrix applied to
   // vertices with no bone weight. Validated like AddInstance.
-  Expected<void> SetTransform(InstanceId instance, const glm::mat4& world_from_object);
+  Expected<void> set_transform(InstanceId instance, const glm::mat4& world_from_object);
 
   // Skinned instances only: one finite affine matrix per bone of the mesh (exactly
   // bone_from_mesh.size() of them), mapping bone space to world space (D3DX's "combined"
   // frame matrix). The span is copied.
-  Expected<void> SetBoneMatrices(InstanceId instance, std::span<const glm::mat4> world_from_bone);
+  Expected<void> set_bone_matrices(InstanceId instance, std::span<const glm::mat4> world_from_bone);
 
   // Hidden instances are neither seen nor cast shadows. Instances start visible.
-  Expected<void> SetVisible(InstanceId instance, bool visible);
+  Expected<void> set_visible(InstanceId instance, bool visible);
 
   // Makes all changes since the previous Commit visible to Render. Errors carry Embree's
   // message (e.g. out of memory). After an error the scene stays uncommitted.
-  Expected<void> Commit();
+  Expected<void> commit();
 
   // True when nothing changed since the last successful Commit.
   bool committed() const;
@@ -107,7 +107,7 @@ class Scene {
   // World-space bounds of the visible instances at the last Commit: exact for skinned
   // instances, the transformed object box (conservative) for rigid ones. Empty when nothing
   // is visible.
-  Box WorldBounds() const;
+  Box world_bounds() const;
 
   size_t mesh_count() const;
   size_t instance_count() const;

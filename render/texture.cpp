@@ -10,17 +10,17 @@
 
 namespace xanim::render {
 
-float SrgbToLinear(float v) {
+float srgb_to_linear(float v) {
   if (v <= 0.04045f) return v / 12.92f;
   return std::pow((v + 0.055f) / 1.055f, 2.4f);
 }
 
-float LinearToSrgb(float v) {
+float linear_to_srgb(float v) {
   if (v <= 0.0031308f) return v * 12.92f;
   return 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
 }
 
-Expected<Texture> Texture::FromPixels(int width, int height, std::vector<glm::vec4> pixels) {
+Expected<Texture> Texture::from_pixels(int width, int height, std::vector<glm::vec4> pixels) {
   if (width <= 0 || height <= 0) {
     return unexpected("texture: size " + std::to_string(width) + "x" + std::to_string(height) +
                       " is not positive");
@@ -36,7 +36,7 @@ Expected<Texture> Texture::FromPixels(int width, int height, std::vector<glm::ve
   return t;
 }
 
-Expected<Texture> Texture::Load(const std::string& path) {
+Expected<Texture> Texture::load(const std::string& path) {
   const std::string where = "texture \"" + path + "\"";
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
@@ -86,16 +86,16 @@ Expected<Texture> Texture::Load(const std::string& path) {
       for (int k = 0; k < 3; ++k) c[k] /= c.a;
     }
     if (srgb) {
-      for (int k = 0; k < 3; ++k) c[k] = SrgbToLinear(c[k]);
+      for (int k = 0; k < 3; ++k) c[k] = srgb_to_linear(c[k]);
     }
     pixels[i] = c;
   }
-  Expected<Texture> t = FromPixels(static_cast<int>(w), static_cast<int>(h), std::move(pixels));
+  Expected<Texture> t = from_pixels(static_cast<int>(w), static_cast<int>(h), std::move(pixels));
   if (t.has_value()) t->path_ = path;
   return t;
 }
 
-glm::vec4 Texture::Sample(glm::vec2 uv) const {
+glm::vec4 Texture::sample(glm::vec2 uv) const {
   // Texel centres sit at (i + 0.5) / size, so subtract half a texel before splitting into the
   // integer cell and the blend fractions.
   const float fx = uv.x * static_cast<float>(width_) - 0.5f;
@@ -112,8 +112,8 @@ glm::vec4 Texture::Sample(glm::vec2 uv) const {
   const int x0 = wrap(x0f, width_), y0 = wrap(y0f, height_);
   const int x1 = x0 + 1 == width_ ? 0 : x0 + 1;
   const int y1 = y0 + 1 == height_ ? 0 : y0 + 1;
-  const glm::vec4 top = Texel(x0, y0) * (1.0f - tx) + Texel(x1, y0) * tx;
-  const glm::vec4 bottom = Texel(x0, y1) * (1.0f - tx) + Texel(x1, y1) * tx;
+  const glm::vec4 top = texel(x0, y0) * (1.0f - tx) + texel(x1, y0) * tx;
+  const glm::vec4 bottom = texel(x0, y1) * (1.0f - tx) + texel(x1, y1) * tx;
   return top * (1.0f - ty) + bottom * ty;
 }
 

@@ -19,11 +19,11 @@ class Texture {
   // tagged sRGB, are decoded from sRGB to linear; float images are taken as linear. Alpha is
   // never decoded. Errors: missing or unreadable file, undecodable data, zero size, or more
   // than 2^28 pixels.
-  static Expected<Texture> Load(const std::string& path);
+  static Expected<Texture> load(const std::string& path);
 
   // Builds a texture from linear, straight (not premultiplied) RGBA pixels, row-major from the
   // top-left. Errors when width or height is not positive or the pixel count does not match.
-  static Expected<Texture> FromPixels(int width, int height, std::vector<glm::vec4> pixels);
+  static Expected<Texture> from_pixels(int width, int height, std::vector<glm::vec4> pixels);
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -31,10 +31,10 @@ class Texture {
 
   // Bilinear lookup with wrapping in both directions. uv (0,0) is the top-left corner of the
   // image and (1,1) the bottom-right (D3D convention); any finite uv is valid.
-  glm::vec4 Sample(glm::vec2 uv) const;
+  glm::vec4 sample(glm::vec2 uv) const;
 
   // The stored texel at integer coordinates (0 <= x < width, 0 <= y < height).
-  const glm::vec4& Texel(int x, int y) const {
+  const glm::vec4& texel(int x, int y) const {
     return pixels_[static_cast<size_t>(y) * width_ + x];
   }
 
@@ -47,7 +47,7 @@ class Texture {
 };
 
 // sRGB transfer functions on one channel value (the IEC 61966-2-1 piecewise curve).
-float SrgbToLinear(float v);
-float LinearToSrgb(float v);
+float srgb_to_linear(float v);
+float linear_to_srgb(float v);
 
 }  // namespace xanim::render

@@ -7,7 +7,7 @@
 
 namespace xanim::render {
 
-WriterQueue::WriterQueue(size_t capacity) : capacity_(capacity), worker_([this] { Run(); }) {
+WriterQueue::WriterQueue(size_t capacity) : capacity_(capacity), worker_([this] { run(); }) {
   assert(capacity >= 1);
 }
 
@@ -20,7 +20,7 @@ WriterQueue::~WriterQueue() {
   worker_.join();
 }
 
-void WriterQueue::Submit(std::function<Expected<void>()> job) {
+void WriterQueue::submit(std::function<Expected<void>()> job) {
   assert(job);
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [this] { return jobs_.size() < capacity_; });
@@ -29,7 +29,7 @@ void WriterQueue::Submit(std::function<Expected<void>()> job) {
   changed_.notify_all();
 }
 
-Expected<void> WriterQueue::Drain() {
+Expected<void> WriterQueue::drain() {
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [this] { return jobs_.empty() && !running_job_; });
   if (first_error_.empty()) return ok();
@@ -42,7 +42,7 @@ Expected<void> WriterQueue::Drain() {
   return unexpected(std::move(message));
 }
 
-void WriterQueue::Run() {
+void WriterQueue::run() {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
     changed_.wait(lock, [this] { return stopping_ || !jobs_.empty(); });

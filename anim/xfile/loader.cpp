@@ -55,7 +55,7 @@ struct StandardTypes {
   const Template* animation_options;
 
   static const StandardTypes& get() {
-    static const StandardTypes s = [] {
+    static const StandardTypes kS = [] {
       const TemplateRegistry& r = standard_templates();
       StandardTypes t{};
       t.frame = r.find("Frame");
@@ -83,7 +83,7 @@ struct StandardTypes {
       t.animation_options = r.find("AnimationOptions");
       return t;
     }();
-    return s;
+    return kS;
   }
 };
 

@@ -368,7 +368,7 @@ class Parser {
       return true;
     }
     // A redeclared replaceable standard template (Header, Boolean, …) stays standard.
-    t.builtin = building_standard_ || (existing && existing->builtin);
+    t.builtin = building_standard || (existing && existing->builtin);
     out_.templates.add(std::move(t));
     return true;
   }
@@ -708,22 +708,22 @@ class Parser {
   std::vector<std::string> unusable_;
 
  public:
-  bool building_standard_ = false;
+  bool building_standard = false;
 };
 
 }  // namespace
 
 const TemplateRegistry& standard_templates() {
-  static const TemplateRegistry registry = [] {
+  static const TemplateRegistry kRegistry = [] {
     auto src = open_source("xof 0303txt 0032\n" + std::string(standard_template_text()),
                            "<standard templates>");
     if (!src) return TemplateRegistry{};
     Parser p(*src, TemplateRegistry{}, ParseOptions{});
-    p.building_standard_ = true;
+    p.building_standard = true;
     if (!p.parse_declarations_only()) return TemplateRegistry{};
     return p.take_templates();
   }();
-  return registry;
+  return kRegistry;
 }
 
 Expected<ParsedFile> parse(const Source& source, const ParseOptions& options) {

@@ -426,11 +426,11 @@ Token Tokenizer::lex_binary() {
     case 18:
     case 19:
     case 20: {
-      static const TokenKind kinds[] = {TokenKind::lbrace, TokenKind::rbrace,   TokenKind::lparen,
+      static const TokenKind kInds[] = {TokenKind::lbrace, TokenKind::rbrace,   TokenKind::lparen,
                                         TokenKind::rparen, TokenKind::lbracket, TokenKind::rbracket,
                                         TokenKind::lt,     TokenKind::gt,       TokenKind::dot,
                                         TokenKind::comma,  TokenKind::semicolon};
-      t.kind = kinds[id - 10];
+      t.kind = kInds[id - 10];
       pos_ = p;
       return t;
     }

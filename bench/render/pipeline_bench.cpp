@@ -48,18 +48,18 @@ using namespace xanim;
 using Clock = std::chrono::steady_clock;
 constexpr double kPi = 3.14159265358979323846;
 
-double Ms(Clock::time_point a, Clock::time_point b) {
+double elapsed_ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-double Median(std::vector<double> v) {
+double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
 
 // The 1-minute load average: the machine is shared, and ratios (thread scaling above all) are
 // only meaningful when it is near the bench's own thread count.
-std::string LoadAverage() {
+std::string load_average() {
   std::FILE* f = std::fopen("/proc/loadavg", "r");
   if (!f) return "?";
   char buf[64] = {0};
@@ -70,22 +70,22 @@ std::string LoadAverage() {
   return s.substr(0, s.find(' '));
 }
 
-[[noreturn]] void Die(const std::string& what) {
+[[noreturn]] void die(const std::string& what) {
   std::fprintf(stderr, "xanim_pipeline_bench: %s\n", what.c_str());
   std::exit(1);  // a benchmark tool may exit; the libraries never do
 }
 
 template <typename T>
-T Check(Expected<T> r, const char* what) {
-  if (!r.has_value()) Die(std::string(what) + ": " + r.error().message);
+T check(Expected<T> r, const char* what) {
+  if (!r.has_value()) die(std::string(what) + ": " + r.error().message);
   return std::move(r).value();
 }
-void Check(const Expected<void>& s, const char* what) {
-  if (!s.has_value()) Die(std::string(what) + ": " + s.error().message);
+void check(const Expected<void>& s, const char* what) {
+  if (!s.has_value()) die(std::string(what) + ": " + s.error().message);
 }
 
 // A bumpy UV sphere of radius ~0.4 as an .X mesh (2 * rings * segments triangles as quads).
-anim::xfile::Mesh Sphere(int rings, int segments, std::size_t material) {
+anim::xfile::Mesh sphere(int rings, int segments, std::size_t material) {
   anim::xfile::Mesh m;
   for (int r = 0; r <= rings; ++r) {
     const double theta = kPi * r / rings;
@@ -120,7 +120,7 @@ anim::xfile::Mesh Sphere(int rings, int segments, std::size_t material) {
 
 // 8 arms × 8 chained frames = 64 meshes; every frame turns, so world matrices compose down the
 // chains. One 4 s loop at 30 ticks per second.
-anim::xfile::Model HierarchyModel(int rings, int segments) {
+anim::xfile::Model hierarchy_model(int rings, int segments) {
   anim::xfile::Model model;
   anim::xfile::Material grey;
   grey.face_color = {0.7, 0.7, 0.7, 1.0};
@@ -146,12 +146,12 @@ anim::xfile::Model HierarchyModel(int rings, int segments) {
       parent = b.add_frame(parent, names.back(), m);
       mesh_frames.push_back(parent);
       b.attach_mesh(parent, static_cast<anim::MeshHandle>(model.meshes.size()));
-      model.meshes.push_back(Sphere(rings, segments, 0));
+      model.meshes.push_back(sphere(rings, segments, 0));
     }
   }
   std::vector<std::size_t> to_frame;
   auto h = b.build(&to_frame);
-  if (!h) Die("hierarchy");
+  if (!h) die("hierarchy");
   model.hierarchy = std::move(h).value();
   for (std::size_t m = 0; m < model.meshes.size(); ++m) {
     model.meshes[m].frame = to_frame[mesh_frames[m]];
@@ -160,7 +160,7 @@ anim::xfile::Model HierarchyModel(int rings, int segments) {
     model.file_parent_from_local.push_back(model.hierarchy.parent_from_local(f));
   }
   auto set = anim::KeyframedAnimationSet::create("Wave", 30, anim::Playback::loop, 64);
-  if (!set) Die("set");
+  if (!set) die("set");
   for (std::size_t i = 0; i < names.size(); ++i) {
     std::vector<anim::QuaternionKey> rot;
     for (int k = 0; k <= 8; ++k) {
@@ -169,20 +169,20 @@ anim::xfile::Model HierarchyModel(int rings, int segments) {
     }
     const std::vector<anim::VectorKey> t = {{0, offsets[i]}, {120, offsets[i]}};
     if ((*set)->register_animation_srt_keys(names[i], {}, rot, t) != anim::D3dxStatus::ok)
-      Die("keys");
+      die("keys");
   }
   model.animation_sets.push_back(*set);
   model.animation_set_sources.emplace_back();
   const std::vector<std::shared_ptr<anim::AnimationSet>> sets(model.animation_sets.begin(),
                                                               model.animation_sets.end());
   auto controller = anim::make_file_controller(model.hierarchy, sets);
-  if (!controller) Die("controller");
+  if (!controller) die("controller");
   model.controller = std::move(controller).value();
   return model;
 }
 
 // Lambert + one hard shadow ray per sample: what the bare loop below also traces.
-render::RenderSettings PrimaryAndShadow(int width, int height, int spp) {
+render::RenderSettings primary_and_shadow(int width, int height, int spp) {
   render::RenderSettings s;
   s.width = width;
   s.height = height;
@@ -191,7 +191,7 @@ render::RenderSettings PrimaryAndShadow(int width, int height, int spp) {
   s.lighting.sky = glm::vec3(0.0f);
   s.lighting.ao_samples = 0;
   s.lighting.key.angular_diameter_deg = 0.0f;
-  s.packets = render::PacketMode::kPacket16;
+  s.packets = render::PacketMode::packet16;
   return s;
 }
 
@@ -201,8 +201,8 @@ render::RenderSettings PrimaryAndShadow(int width, int height, int spp) {
 // hit. Returns the number of rays traced.
 // With `single_shadows`, the shadow rays go one by one through rtcOccluded1 (what render/
 // does), to attribute the gap between production and the packet loop.
-uint64_t BareLoop(RTCScene top, const render::Camera& cam, const render::RenderSettings& s,
-                  double* ms, int threads, bool single_shadows = false) {
+uint64_t bare_loop(RTCScene top, const render::Camera& cam, const render::RenderSettings& s,
+                   double* ms, int threads, bool single_shadows = false) {
   const glm::vec3 forward = glm::normalize(cam.to - cam.from);
   const glm::vec3 right = glm::normalize(glm::cross(cam.up, forward));
   const glm::vec3 up = glm::cross(forward, right);
@@ -301,7 +301,7 @@ uint64_t BareLoop(RTCScene top, const render::Camera& cam, const render::RenderS
       rays += local;
     });
   });
-  *ms = Ms(t0, Clock::now());
+  *ms = elapsed_ms(t0, Clock::now());
   return rays.load();
 }
 
@@ -310,52 +310,52 @@ uint64_t BareLoop(RTCScene top, const render::Camera& cam, const render::RenderS
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
   const int reps = quick ? 2 : 5;
-  anim::xfile::Model model = HierarchyModel(50, 50);  // 64 × 5,000 triangles
-  auto converted = Check(scenes::ConvertModel(model, {}), "convert");
-  auto device = Check(render::Device::Create(), "device");
-  scenes::ModelScene scene = Check(scenes::ModelScene::Create(device, converted), "scene");
+  anim::xfile::Model model = hierarchy_model(50, 50);  // 64 × 5,000 triangles
+  auto converted = check(scenes::convert_model(model, {}), "convert");
+  auto device = check(render::Device::create(), "device");
+  scenes::ModelScene scene = check(scenes::ModelScene::create(device, converted), "scene");
   std::vector<anim::Mat4> world(model.hierarchy.size());
   scenes::FrameLoop loop(*model.controller, {30.0, 0.0, std::nullopt});
-  if (!loop.next()) Die("advance");
-  if (!model.hierarchy.compute_world_from_local(world)) Die("world");
-  Check(scene.Pose(world), "first pose");
-  const render::Sphere bound = scene.scene().WorldBounds().BoundingSphere();
-  const render::Camera camera = render::Turntable(bound, 30.0f, 25.0f, 40.0f, 16.0f / 9.0f, 0.05f);
+  if (!loop.next()) die("advance");
+  if (!model.hierarchy.compute_world_from_local(world)) die("world");
+  check(scene.pose(world), "first pose");
+  const render::Sphere bound = scene.scene().world_bounds().bounding_sphere();
+  const render::Camera camera = render::turntable(bound, 30.0f, 25.0f, 40.0f, 16.0f / 9.0f, 0.05f);
   std::printf(
       "xanim_pipeline_bench: %zu meshes x %zu triangles, native packet width %d%s, load average "
       "%s\n",
       converted.meshes.size(), converted.meshes[0].data.triangles.size(),
-      device->native_packet_width(), quick ? " (quick)" : "", LoadAverage().c_str());
+      device->native_packet_width(), quick ? " (quick)" : "", load_average().c_str());
 
   // 1. Throughput.
   {
-    const render::RenderSettings s = PrimaryAndShadow(640, 360, 4);
+    const render::RenderSettings s = primary_and_shadow(640, 360, 4);
     render::Framebuffer fb;
     std::vector<double> prod, bare, bare_single;
     uint64_t prod_rays = 0, bare_rays = 0;
     for (int r = 0; r < reps; ++r) {
       const render::RenderStats st =
-          Check(render::Render(scene.scene(), camera, s, 0, fb), "render");
+          check(render::render(scene.scene(), camera, s, 0, fb), "render");
       prod_rays = st.primary_rays + st.shadow_rays + st.occlusion_rays;
       prod.push_back(static_cast<double>(prod_rays) / st.seconds * 1e-6);
       double ms = 0;
-      bare_rays = BareLoop(scene.scene().data().top, camera, s, &ms, tbb::task_arena::automatic);
+      bare_rays = bare_loop(scene.scene().data().top, camera, s, &ms, tbb::task_arena::automatic);
       bare.push_back(static_cast<double>(bare_rays) / ms * 1e-3);
       const uint64_t n =
-          BareLoop(scene.scene().data().top, camera, s, &ms, tbb::task_arena::automatic, true);
+          bare_loop(scene.scene().data().top, camera, s, &ms, tbb::task_arena::automatic, true);
       bare_single.push_back(static_cast<double>(n) / ms * 1e-3);
     }
     std::printf("\n[1] throughput, 640x360, 4 spp, primary + 1 shadow ray, Lambert\n");
-    std::printf("  production Render:   %6.1f Mrays/s (%llu rays)\n", Median(prod),
+    std::printf("  production Render:   %6.1f Mrays/s (%llu rays)\n", median(prod),
                 static_cast<unsigned long long>(prod_rays));
     std::printf("  bare rtcIntersect16/rtcOccluded16 loop: %6.1f Mrays/s (%llu rays)\n",
-                Median(bare), static_cast<unsigned long long>(bare_rays));
+                median(bare), static_cast<unsigned long long>(bare_rays));
     std::printf("  the same loop with rtcOccluded1 shadow rays (render/'s choice): %6.1f Mrays/s\n",
-                Median(bare_single));
+                median(bare_single));
     std::printf(
         "  ratio production / bare: %.3f (target >= 0.9); against the single-shadow loop "
         "%.3f\n",
-        Median(prod) / Median(bare), Median(prod) / Median(bare_single));
+        median(prod) / median(bare), median(prod) / median(bare_single));
   }
 
   // 2. Scene update vs render, and vs a flat rebuild.
@@ -368,13 +368,13 @@ int main(int argc, char** argv) {
     std::vector<double> update_ms, render_ms;
     const int frames = quick ? 6 : 24;
     for (int f = 0; f < frames; ++f) {
-      if (!loop.next()) Die("advance");
+      if (!loop.next()) die("advance");
       const auto t0 = Clock::now();
-      if (!model.hierarchy.compute_world_from_local(world)) Die("world");
-      Check(scene.Pose(world), "pose");
-      update_ms.push_back(Ms(t0, Clock::now()));
+      if (!model.hierarchy.compute_world_from_local(world)) die("world");
+      check(scene.pose(world), "pose");
+      update_ms.push_back(elapsed_ms(t0, Clock::now()));
       const render::RenderStats st =
-          Check(render::Render(scene.scene(), camera, s, static_cast<uint32_t>(f), fb), "render");
+          check(render::render(scene.scene(), camera, s, static_cast<uint32_t>(f), fb), "render");
       render_ms.push_back(st.seconds * 1e3);
     }
     // The alternative: re-pose every mesh's vertices on the CPU and rebuild one flat BVH.
@@ -392,12 +392,12 @@ int main(int argc, char** argv) {
     }
     std::vector<double> flat_ms;
     for (int f = 0; f < std::max(3, frames / 4); ++f) {
-      if (!loop.next()) Die("advance");
+      if (!loop.next()) die("advance");
       const auto t0 = Clock::now();
-      if (!model.hierarchy.compute_world_from_local(world)) Die("world");
+      if (!model.hierarchy.compute_world_from_local(world)) die("world");
       tbb::parallel_for(std::size_t{0}, converted.meshes.size(), [&](std::size_t k) {
         const scenes::ConvertedMesh& m = converted.meshes[k];
-        const glm::mat4 w = scenes::ToRender(world[m.frame]);
+        const glm::mat4 w = scenes::to_render(world[m.frame]);
         auto* v =
             static_cast<float*>(rtcGetGeometryBufferData(geoms[k], RTC_BUFFER_TYPE_VERTEX, 0));
         for (std::size_t i = 0; i < m.data.positions.size(); ++i) {
@@ -412,12 +412,12 @@ int main(int argc, char** argv) {
         rtcCommitGeometry(g);
       }
       rtcCommitScene(flat);
-      flat_ms.push_back(Ms(t0, Clock::now()));
+      flat_ms.push_back(elapsed_ms(t0, Clock::now()));
     }
     for (RTCGeometry g : geoms) rtcReleaseGeometry(g);
     rtcReleaseScene(flat);
-    Check(device->TakeError("flat rebuild"), "flat rebuild");
-    const double up = Median(update_ms), rend = Median(render_ms), fl = Median(flat_ms);
+    check(device->take_error("flat rebuild"), "flat rebuild");
+    const double up = median(update_ms), rend = median(render_ms), fl = median(flat_ms);
     std::printf("\n[2] scene update, 64-mesh rigid hierarchy, 640x360, 4 spp (default lighting)\n");
     std::printf("  per-frame update (world pass + 64 transforms + top-level commit): %.3f ms\n",
                 up);
@@ -439,9 +439,9 @@ int main(int argc, char** argv) {
       s.threads = t;
       std::vector<double> v;
       for (int r = 0; r < reps; ++r) {
-        v.push_back(Check(render::Render(scene.scene(), camera, s, 0, fb), "render").seconds);
+        v.push_back(check(render::render(scene.scene(), camera, s, 0, fb), "render").seconds);
       }
-      seconds[t - 1] = Median(v);
+      seconds[t - 1] = median(v);
     }
     std::printf("\n[3] thread scaling, 640x360, 4 spp\n");
     std::printf("  1 thread: %.1f ms, 2 threads: %.1f ms\n", seconds[0] * 1e3, seconds[1] * 1e3);
@@ -454,8 +454,8 @@ int main(int argc, char** argv) {
                                       ("xanim_pipeline_bench_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     // The model is the same hierarchy, written as .X (the job loads a file).
-    anim::xfile::Model small = HierarchyModel(16, 16);
-    if (auto w = anim::xfile::save_text_file(small, dir / "h.x"); !w) Die(w.error().message);
+    anim::xfile::Model small = hierarchy_model(16, 16);
+    if (auto w = anim::xfile::save_text_file(small, dir / "h.x"); !w) die(w.error().message);
     scenes::RenderJob job;
     job.model = dir / "h.x";
     job.frames = scenes::FrameRange{0, quick ? 29 : 119};
@@ -466,7 +466,7 @@ int main(int argc, char** argv) {
     job.camera.turntable_deg = 90;
     job.camera.elevation_deg = 20;
     auto summary = scenes::run_render_job(job);
-    if (!summary) Die(summary.error().message);
+    if (!summary) die(summary.error().message);
     std::filesystem::remove_all(dir);
     std::printf("\n[4] end to end, %ld frames 320x180 4 spp (64 meshes x %zu triangles), EXR PIZ\n",
                 summary->rendered, static_cast<std::size_t>(2 * 16 * 16));
@@ -475,6 +475,6 @@ int main(int argc, char** argv) {
                 summary->wall_s, summary->render_s, summary->render_s * 1e3 / summary->rendered);
     std::printf("  wall / render: %.3f (target <= 1.05)\n", summary->wall_s / summary->render_s);
   }
-  std::printf("\nload average at the end: %s (2 cores)\n", LoadAverage().c_str());
+  std::printf("\nload average at the end: %s (2 cores)\n", load_average().c_str());
   return 0;
 }

@@ -34,17 +34,17 @@ using xanim::Expected;
 using Clock = std::chrono::steady_clock;
 constexpr float kPi = 3.14159265358979323846f;
 
-double Ms(Clock::time_point a, Clock::time_point b) {
+double ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-double Median(std::vector<double> v) {
+double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
 
 template <typename T>
-T Check(Expected<T> r, const char* what) {
+T check(Expected<T> r, const char* what) {
   if (!r.has_value()) {
     std::fprintf(stderr, "%s: %s\n", what, r.error().message.c_str());
     std::exit(1);  // a benchmark tool may exit; the library never does
@@ -52,7 +52,7 @@ T Check(Expected<T> r, const char* what) {
   return std::move(r).value();
 }
 
-void Check(const Expected<void>& s, const char* what) {
+void check(const Expected<void>& s, const char* what) {
   if (!s.has_value()) {
     std::fprintf(stderr, "%s: %s\n", what, s.error().message.c_str());
     std::exit(1);
@@ -60,7 +60,7 @@ void Check(const Expected<void>& s, const char* what) {
 }
 
 // A bumpy sphere of about 2 * rings * segments triangles.
-MeshData BumpySphere(int rings, int segments, float bumps) {
+MeshData bumpy_sphere(int rings, int segments, float bumps) {
   MeshData m;
   for (int r = 0; r <= rings; ++r) {
     const float theta = kPi * r / rings;
@@ -85,7 +85,7 @@ MeshData BumpySphere(int rings, int segments, float bumps) {
   return m;
 }
 
-glm::mat4 GridPlacement(int k, int frame) {
+glm::mat4 grid_placement(int k, int frame) {
   const float x = static_cast<float>(k % 8) * 2.5f - 8.75f;
   const float y = static_cast<float>(k / 8) * 2.5f - 8.75f;
   const float angle = 0.05f * static_cast<float>(frame) + 0.3f * static_cast<float>(k);
@@ -100,7 +100,7 @@ struct FlatRebuild {
   const MeshData* mesh;
 
   // Re-poses every mesh on the CPU and rebuilds one flat BVH (scene MEDIUM, non-dynamic).
-  void Frame(int count, int frame) {
+  void frame(int count, int frame) {
     if (scene == nullptr) {
       scene = rtcNewScene(device);
       for (int k = 0; k < count; ++k) {
@@ -115,7 +115,7 @@ struct FlatRebuild {
       }
     }
     tbb::parallel_for(0, count, [&](int k) {
-      const glm::mat4 m = GridPlacement(k, frame);
+      const glm::mat4 m = grid_placement(k, frame);
       auto* v = static_cast<float*>(rtcGetGeometryBufferData(geoms[k], RTC_BUFFER_TYPE_VERTEX, 0));
       for (size_t i = 0; i < mesh->positions.size(); ++i) {
         const glm::vec3 p = glm::vec3(m * glm::vec4(mesh->positions[i], 1.0f));
@@ -141,53 +141,53 @@ struct FlatRebuild {
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
   const int frames = quick ? 6 : 24;
-  std::shared_ptr<Device> device = Check(Device::Create(), "device");
+  std::shared_ptr<Device> device = check(Device::create(), "device");
   std::printf("xanim_render_bench: native packet width %d%s\n", device->native_packet_width(),
               quick ? " (quick)" : "");
 
   // 1. 64 moving rigid meshes.
-  const int kMeshes = 64;
-  const MeshData sphere = BumpySphere(100, 100, 0.05f);  // 20,000 triangles
+  constexpr int kMeshes = 64;
+  const MeshData sphere = bumpy_sphere(100, 100, 0.05f);  // 20,000 triangles
   std::printf("\n[1] %d rigid meshes x %zu triangles, moving every frame, %d frames\n", kMeshes,
               sphere.triangles.size(), frames);
-  Scene scene = Check(Scene::Create(device), "scene");
+  Scene scene = check(Scene::create(device), "scene");
   std::vector<InstanceId> instances;
   for (int k = 0; k < kMeshes; ++k) {
-    const MeshId id = Check(scene.AddMesh(sphere), "mesh");
-    instances.push_back(Check(scene.AddInstance(id, GridPlacement(k, 0), k), "instance"));
+    const MeshId id = check(scene.add_mesh(sphere), "mesh");
+    instances.push_back(check(scene.add_instance(id, grid_placement(k, 0), k), "instance"));
   }
   auto t0 = Clock::now();
-  Check(scene.Commit(), "commit");
-  const double prototype_ms = Ms(t0, Clock::now());
+  check(scene.commit(), "commit");
+  const double prototype_ms = ms(t0, Clock::now());
   std::vector<double> instanced_ms, flat_ms;
   for (int f = 1; f <= frames; ++f) {
     t0 = Clock::now();
     for (int k = 0; k < kMeshes; ++k)
-      Check(scene.SetTransform(instances[k], GridPlacement(k, f)), "move");
-    Check(scene.Commit(), "commit");
-    instanced_ms.push_back(Ms(t0, Clock::now()));
+      check(scene.set_transform(instances[k], grid_placement(k, f)), "move");
+    check(scene.commit(), "commit");
+    instanced_ms.push_back(ms(t0, Clock::now()));
   }
   {
     FlatRebuild flat{device->handle(), nullptr, {}, &sphere};
-    flat.Frame(kMeshes, 0);
+    flat.frame(kMeshes, 0);
     for (int f = 1; f <= frames; ++f) {
       t0 = Clock::now();
-      flat.Frame(kMeshes, f);
-      flat_ms.push_back(Ms(t0, Clock::now()));
+      flat.frame(kMeshes, f);
+      flat_ms.push_back(ms(t0, Clock::now()));
     }
-    Check(device->TakeError("flat rebuild"), "flat rebuild");
+    check(device->take_error("flat rebuild"), "flat rebuild");
   }
   std::printf("  one-time prototype build (HIGH, parallel): %8.1f ms\n", prototype_ms);
   std::printf("  instanced update (64 transforms + top-level commit): %8.3f ms/frame\n",
-              Median(instanced_ms));
+              median(instanced_ms));
   std::printf("  flat re-pose + full MEDIUM rebuild:                 %8.1f ms/frame\n",
-              Median(flat_ms));
+              median(flat_ms));
   std::printf("  ratio full rebuild / top-level rebuild: %.0fx\n",
-              Median(flat_ms) / Median(instanced_ms));
+              median(flat_ms) / median(instanced_ms));
 
   // 2. A skinned mesh of ~320k triangles: refit per frame.
   {
-    MeshData skinned = BumpySphere(400, 400, 0.02f);
+    MeshData skinned = bumpy_sphere(400, 400, 0.02f);
     Skin skin;
     skin.bone_from_mesh = {glm::mat4(1.0f), glm::mat4(1.0f)};
     skin.influence_begin.push_back(0);
@@ -198,46 +198,46 @@ int main(int argc, char** argv) {
       skin.influence_begin.push_back(static_cast<uint32_t>(skin.influences.size()));
     }
     skinned.skin = skin;
-    Scene s = Check(Scene::Create(device), "scene");
-    const MeshId mesh = Check(s.AddMesh(skinned), "skinned mesh");
-    const InstanceId inst = Check(s.AddSkinnedInstance(mesh, 0), "skinned instance");
+    Scene s = check(Scene::create(device), "scene");
+    const MeshId mesh = check(s.add_mesh(skinned), "skinned mesh");
+    const InstanceId inst = check(s.add_skinned_instance(mesh, 0), "skinned instance");
     t0 = Clock::now();
-    Check(s.Commit(), "commit");
-    const double first_ms = Ms(t0, Clock::now());
+    check(s.commit(), "commit");
+    const double first_ms = ms(t0, Clock::now());
     std::vector<double> refit_ms;
     for (int f = 1; f <= frames; ++f) {
       const std::vector<glm::mat4> bones = {
           glm::mat4(1.0f), glm::rotate(glm::mat4(1.0f), 0.03f * f, glm::vec3(0, 0, 1))};
-      Check(s.SetBoneMatrices(inst, bones), "bones");
+      check(s.set_bone_matrices(inst, bones), "bones");
       t0 = Clock::now();
-      Check(s.Commit(), "commit");
-      refit_ms.push_back(Ms(t0, Clock::now()));
+      check(s.commit(), "commit");
+      refit_ms.push_back(ms(t0, Clock::now()));
     }
     // The same geometry built from scratch, as a non-dynamic scene would every frame.
     MeshData rigid = skinned;
     rigid.skin.reset();
     std::vector<double> rebuild_ms;
     for (int f = 1; f <= std::max(2, frames / 4); ++f) {
-      Scene fresh = Check(Scene::Create(device), "scene");
-      const MeshId m = Check(fresh.AddMesh(rigid), "mesh");
-      Check(fresh.AddInstance(m, glm::mat4(1.0f), 0), "instance");
+      Scene fresh = check(Scene::create(device), "scene");
+      const MeshId m = check(fresh.add_mesh(rigid), "mesh");
+      check(fresh.add_instance(m, glm::mat4(1.0f), 0), "instance");
       t0 = Clock::now();
-      Check(fresh.Commit(), "commit");
-      rebuild_ms.push_back(Ms(t0, Clock::now()));
+      check(fresh.commit(), "commit");
+      rebuild_ms.push_back(ms(t0, Clock::now()));
     }
     std::printf("\n[2] skinned mesh, %zu triangles, %zu vertices, 2 bones\n",
                 skinned.triangles.size(), skinned.positions.size());
     std::printf("  first commit (skin + initial dynamic build): %8.1f ms\n", first_ms);
     std::printf("  per-frame skin + refit + top-level commit:   %8.1f ms/frame\n",
-                Median(refit_ms));
-    std::printf("  rigid HIGH build of the same mesh:           %8.1f ms\n", Median(rebuild_ms));
-    std::printf("  ratio HIGH rebuild / refit: %.1fx\n", Median(rebuild_ms) / Median(refit_ms));
+                median(refit_ms));
+    std::printf("  rigid HIGH build of the same mesh:           %8.1f ms\n", median(rebuild_ms));
+    std::printf("  ratio HIGH rebuild / refit: %.1fx\n", median(rebuild_ms) / median(refit_ms));
   }
 
   // 3. Primary rays only, packets vs single rays: the 64-instance grid, then one big mesh
   // filling the frame (the coherent case packets are made for).
-  const Box bounds = scene.WorldBounds();
-  const Camera camera = FrameSphere(bounds.BoundingSphere(), 40.0f, 16.0f / 9.0f, 0.05f);
+  const Box bounds = scene.world_bounds();
+  const Camera camera = frame_sphere(bounds.bounding_sphere(), 40.0f, 16.0f / 9.0f, 0.05f);
   RenderSettings primary;
   primary.width = quick ? 640 : 1280;
   primary.height = quick ? 360 : 720;
@@ -247,12 +247,12 @@ int main(int argc, char** argv) {
   primary.lighting.sky = glm::vec3(0.0f);
   primary.lighting.ao_samples = 0;
   Framebuffer fb;
-  Scene big = Check(Scene::Create(device), "scene");
-  Check(big.AddInstance(Check(big.AddMesh(BumpySphere(500, 1000, 0.03f)), "mesh"), glm::mat4(1.0f),
-                        0),
+  Scene big = check(Scene::create(device), "scene");
+  check(big.add_instance(check(big.add_mesh(bumpy_sphere(500, 1000, 0.03f)), "mesh"),
+                         glm::mat4(1.0f), 0),
         "instance");
-  Check(big.Commit(), "commit");
-  const Camera close_up = FrameSphere(Sphere{glm::vec3(0.0f), 0.6f}, 40.0f, 16.0f / 9.0f, 0.0f);
+  check(big.commit(), "commit");
+  const Camera close_up = frame_sphere(Sphere{glm::vec3(0.0f), 0.6f}, 40.0f, 16.0f / 9.0f, 0.0f);
   const struct {
     const char* name;
     const Scene* scene;
@@ -263,16 +263,16 @@ int main(int argc, char** argv) {
   for (const auto& c : cases) {
     std::printf("  %s\n", c.name);
     double single_mrays = 0.0;
-    for (PacketMode mode : {PacketMode::kSingle, PacketMode::kPacket8, PacketMode::kPacket16}) {
+    for (PacketMode mode : {PacketMode::single, PacketMode::packet8, PacketMode::packet16}) {
       primary.packets = mode;
       std::vector<double> rates;
       RenderStats st;
       for (int rep = 0; rep < 3; ++rep) {
-        st = Check(Render(*c.scene, *c.camera, primary, 0, fb), "render");
+        st = check(render(*c.scene, *c.camera, primary, 0, fb), "render");
         rates.push_back(static_cast<double>(st.primary_rays) / st.seconds * 1e-6);
       }
-      const double mrays = Median(rates);
-      if (mode == PacketMode::kSingle) single_mrays = mrays;
+      const double mrays = median(rates);
+      if (mode == PacketMode::single) single_mrays = mrays;
       std::printf("    width %2d: %6.1f Mrays/s  (%.2fx single)\n", st.packet_width, mrays,
                   mrays / single_mrays);
     }
@@ -283,7 +283,7 @@ int main(int argc, char** argv) {
   shaded.width = 640;
   shaded.height = 360;
   shaded.spp = 4;
-  shaded.ground.mode = GroundMode::kShadowCatcher;
+  shaded.ground.mode = GroundMode::shadow_catcher;
   shaded.ground.height = bounds.lo.y;
   shaded.aov_depth = shaded.aov_normal = shaded.aov_id = true;
   const int shaded_frames = quick ? 3 : 8;
@@ -293,30 +293,30 @@ int main(int argc, char** argv) {
   double rays = 0, render_s = 0;
   t0 = Clock::now();
   for (int f = 0; f < shaded_frames; ++f) {
-    const RenderStats st = Check(Render(scene, camera, shaded, f, fb), "render");
+    const RenderStats st = check(render(scene, camera, shaded, f, fb), "render");
     rays += static_cast<double>(st.primary_rays + st.shadow_rays + st.occlusion_rays);
     render_s += st.seconds;
     ExrOptions o;
-    SetCameraMatrices(o, camera, fb.width, fb.height);
-    Check(WriteExr((dir / ("inline." + std::to_string(f) + ".exr")).string(), fb, o), "exr");
+    set_camera_matrices(o, camera, fb.width, fb.height);
+    check(write_exr((dir / ("inline." + std::to_string(f) + ".exr")).string(), fb, o), "exr");
   }
-  const double inline_ms = Ms(t0, Clock::now());
+  const double inline_ms = ms(t0, Clock::now());
   t0 = Clock::now();
   {
     WriterQueue queue(2);
     for (int f = 0; f < shaded_frames; ++f) {
       Framebuffer frame;
-      Check(Render(scene, camera, shaded, f, frame), "render");
+      check(render(scene, camera, shaded, f, frame), "render");
       const std::string path = (dir / ("queued." + std::to_string(f) + ".exr")).string();
-      queue.Submit([frame = std::move(frame), path, camera] {
+      queue.submit([frame = std::move(frame), path, camera] {
         ExrOptions o;
-        SetCameraMatrices(o, camera, frame.width, frame.height);
-        return WriteExr(path, frame, o);
+        set_camera_matrices(o, camera, frame.width, frame.height);
+        return write_exr(path, frame, o);
       });
     }
-    Check(queue.Drain(), "queued writes");
+    check(queue.drain(), "queued writes");
   }
-  const double queued_ms = Ms(t0, Clock::now());
+  const double queued_ms = ms(t0, Clock::now());
   std::filesystem::remove_all(dir);
   std::printf("\n[4] shaded 640x360, 4 spp, key shadows + 2 AO rays, shadow catcher, AOVs\n");
   std::printf("  all rays: %.1f Mrays/s, %.1f ms/frame render\n", rays / render_s * 1e-6,

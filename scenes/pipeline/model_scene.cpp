@@ -12,11 +12,11 @@ namespace {
 namespace fs = std::filesystem;
 using anim::xfile::Model;
 
-bool Finite(const glm::vec3& v) {
+bool finite(const glm::vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-glm::vec3 ClampColour(const anim::Vec3& c) {
+glm::vec3 clamp_colour(const anim::Vec3& c) {
   // render/ accepts values above 1 (over-bright materials exist in real files) but no negative
   // or non-finite ones.
   glm::vec3 out(c);
@@ -24,21 +24,21 @@ glm::vec3 ClampColour(const anim::Vec3& c) {
   return out;
 }
 
-std::string MeshLabel(const Model& model, std::size_t index) {
+std::string mesh_label(const Model& model, std::size_t index) {
   const std::string& name = model.meshes[index].name;
   return "mesh " + (name.empty() ? std::string("(unnamed)") : "'" + name + "'") + " (#" +
          std::to_string(index) + ")";
 }
 
-std::string MaterialLabel(const anim::xfile::Material& m, std::size_t index) {
+std::string material_label(const anim::xfile::Material& m, std::size_t index) {
   return "material " + (m.name.empty() ? std::string("(unnamed)") : "'" + m.name + "'") + " (#" +
          std::to_string(index) + ")";
 }
 
 // The texture a material names, resolved to an existing file, or "" with a warning.
-std::string ResolveTexture(const anim::xfile::Material& material, std::size_t index,
-                           const ConvertOptions& options, const std::string& where,
-                           std::vector<std::string>* warnings) {
+std::string resolve_texture(const anim::xfile::Material& material, std::size_t index,
+                            const ConvertOptions& options, const std::string& where,
+                            std::vector<std::string>* warnings) {
   std::string name;
   if (!material.texture_filenames.empty()) {
     name = material.texture_filenames.front();
@@ -69,41 +69,41 @@ std::string ResolveTexture(const anim::xfile::Material& material, std::size_t in
     if (fs::is_regular_file(c, ec)) return c.string();
   }
   if (warnings) {
-    warnings->push_back(where + ": " + MaterialLabel(material, index) + ": texture '" + name +
+    warnings->push_back(where + ": " + material_label(material, index) + ": texture '" + name +
                         "' not found (looked for " + candidates.front().string() +
                         "); using the diffuse colour");
   }
   return "";
 }
 
-render::Material ConvertMaterial(const anim::xfile::Material& m, std::size_t index,
-                                 const ConvertOptions& options, const std::string& where,
-                                 std::vector<std::string>* warnings) {
+render::Material convert_material(const anim::xfile::Material& m, std::size_t index,
+                                  const ConvertOptions& options, const std::string& where,
+                                  std::vector<std::string>* warnings) {
   render::Material out;
-  const glm::vec3 rgb = ClampColour(anim::Vec3(m.face_color));
+  const glm::vec3 rgb = clamp_colour(anim::Vec3(m.face_color));
   const double a = std::isfinite(m.face_color.a) ? std::clamp(m.face_color.a, 0.0, 1.0) : 1.0;
   out.diffuse = glm::vec4(rgb, static_cast<float>(a));
-  out.specular = ClampColour(m.specular);
+  out.specular = clamp_colour(m.specular);
   out.power = std::isfinite(m.power) ? static_cast<float>(std::max(m.power, 0.0)) : 0.0f;
-  out.emissive = ClampColour(m.emissive);
-  out.diffuse_texture = ResolveTexture(m, index, options, where, warnings);
+  out.emissive = clamp_colour(m.emissive);
+  out.diffuse_texture = resolve_texture(m, index, options, where, warnings);
   return out;
 }
 
-glm::vec3 FlatNormal(const std::vector<glm::vec3>& p, const glm::uvec3& t) {
+glm::vec3 flat_normal(const std::vector<glm::vec3>& p, const glm::uvec3& t) {
   const glm::vec3 n = glm::cross(p[t.y] - p[t.x], p[t.z] - p[t.x]);
   const float len = glm::length(n);
   return len > 0.0f && std::isfinite(len) ? n / len : glm::vec3(0.0f, 1.0f, 0.0f);
 }
 
-Expected<ConvertedMesh> ConvertMesh(const Model& model, std::size_t index,
-                                    const std::vector<render::Material>& model_materials,
-                                    std::vector<std::string>* warnings) {
+Expected<ConvertedMesh> convert_mesh(const Model& model, std::size_t index,
+                                     const std::vector<render::Material>& model_materials,
+                                     std::vector<std::string>* warnings) {
   const anim::xfile::Mesh& mesh = model.meshes[index];
-  const std::string where = model.source_name + ": " + MeshLabel(model, index);
+  const std::string where = model.source_name + ": " + mesh_label(model, index);
   ConvertedMesh out;
   out.model_mesh = index;
-  out.label = MeshLabel(model, index);
+  out.label = mesh_label(model, index);
   out.frame = mesh.frame;
   render::MeshData& data = out.data;
 
@@ -168,8 +168,8 @@ Expected<ConvertedMesh> ConvertMesh(const Model& model, std::size_t index,
     for (const glm::uvec3& t : data.triangles) {
       for (int c = 0; c < 3; ++c) {
         glm::vec3& n = data.normals[t[c]];
-        if (fixed[t[c]] || !Finite(n) || glm::length(n) == 0.0f) {
-          if (!fixed[t[c]]) n = FlatNormal(data.positions, t);
+        if (fixed[t[c]] || !finite(n) || glm::length(n) == 0.0f) {
+          if (!fixed[t[c]]) n = flat_normal(data.positions, t);
           fixed[t[c]] = true;
           any = true;
         }
@@ -180,7 +180,7 @@ Expected<ConvertedMesh> ConvertMesh(const Model& model, std::size_t index,
     }
   }
 
-  for (const glm::vec3& p : data.positions) out.object_box.Extend(p);
+  for (const glm::vec3& p : data.positions) out.object_box.extend(p);
 
   if (!mesh.skin.empty()) {
     render::Skin skin;
@@ -188,8 +188,8 @@ Expected<ConvertedMesh> ConvertMesh(const Model& model, std::size_t index,
     std::vector<std::vector<render::SkinInfluence>> by_position(mesh.positions.size());
     for (std::size_t b = 0; b < mesh.skin.size(); ++b) {
       const anim::xfile::SkinWeights& w = mesh.skin[b];
-      const glm::mat4 bone_from_mesh = ToRender(w.bone_from_mesh);
-      if (!IsRenderableAffine(bone_from_mesh)) singular = true;
+      const glm::mat4 bone_from_mesh = to_render(w.bone_from_mesh);
+      if (!is_renderable_affine(bone_from_mesh)) singular = true;
       skin.bone_from_mesh.push_back(bone_from_mesh);
       out.bone_frames.push_back(w.bone_frame);
       out.mesh_from_bone.push_back(singular ? glm::mat4(1.0f) : glm::inverse(bone_from_mesh));
@@ -225,82 +225,83 @@ Expected<ConvertedMesh> ConvertMesh(const Model& model, std::size_t index,
     }
   }
 
-  if (Expected<void> s = render::ValidateMesh(data); !s.has_value()) {
+  if (Expected<void> s = render::validate_mesh(data); !s.has_value()) {
     return unexpected(where + ": " + s.error().message);
   }
   return out;
 }
 
-glm::vec3 Transform(const glm::mat4& m, const glm::vec3& p) {
+glm::vec3 transform(const glm::mat4& m, const glm::vec3& p) {
   return glm::vec3(m * glm::vec4(p, 1.0f));
 }
 
 }  // namespace
 
-bool IsRenderableAffine(const glm::mat4& m) {
-  return render::ValidateAffine(m, "m").has_value();
+bool is_renderable_affine(const glm::mat4& m) {
+  return render::validate_affine(m, "m").has_value();
 }
 
-Expected<ConvertedModel> ConvertModel(const Model& model, const ConvertOptions& options,
-                                      std::vector<std::string>* warnings) {
+Expected<ConvertedModel> convert_model(const Model& model, const ConvertOptions& options,
+                                       std::vector<std::string>* warnings) {
   ConvertedModel out;
   out.frame_count = model.hierarchy.size();
   std::vector<render::Material> materials;
   materials.reserve(model.materials.size());
   for (std::size_t m = 0; m < model.materials.size(); ++m) {
     materials.push_back(
-        ConvertMaterial(model.materials[m], m, options, model.source_name, warnings));
+        convert_material(model.materials[m], m, options, model.source_name, warnings));
   }
   for (std::size_t i = 0; i < model.meshes.size(); ++i) {
     const anim::xfile::Mesh& mesh = model.meshes[i];
     if (mesh.triangles.empty() || mesh.positions.empty()) {
       if (warnings) {
-        warnings->push_back(model.source_name + ": " + MeshLabel(model, i) +
+        warnings->push_back(model.source_name + ": " + mesh_label(model, i) +
                             " has no triangles; not rendered");
       }
       continue;
     }
     if (mesh.frame >= model.hierarchy.size()) {
-      return unexpected(model.source_name + ": " + MeshLabel(model, i) + " hangs from no frame");
+      return unexpected(model.source_name + ": " + mesh_label(model, i) + " hangs from no frame");
     }
-    Expected<ConvertedMesh> converted = ConvertMesh(model, i, materials, warnings);
+    Expected<ConvertedMesh> converted = convert_mesh(model, i, materials, warnings);
     if (!converted.has_value()) return unexpected(converted.error());
     out.meshes.push_back(std::move(converted).value());
   }
   return out;
 }
 
-void WorldFromBones(std::size_t frame, std::span<const std::size_t> bone_frames,
-                    std::span<const glm::mat4> mesh_from_bone,
-                    std::span<const anim::Mat4> world_from_local,
-                    std::vector<glm::mat4>& world_from_bone) {
+void world_from_bones(std::size_t frame, std::span<const std::size_t> bone_frames,
+                      std::span<const glm::mat4> mesh_from_bone,
+                      std::span<const anim::Mat4> world_from_local,
+                      std::vector<glm::mat4>& world_from_bone) {
   world_from_bone.resize(bone_frames.size());
   for (std::size_t b = 0; b < bone_frames.size(); ++b) {
     world_from_bone[b] = bone_frames[b] == anim::kNoFrame
-                             ? ToRender(world_from_local[frame]) * mesh_from_bone[b]
-                             : ToRender(world_from_local[bone_frames[b]]);
+                             ? to_render(world_from_local[frame]) * mesh_from_bone[b]
+                             : to_render(world_from_local[bone_frames[b]]);
   }
 }
 
-render::Box PosedBounds(const ConvertedModel& model, std::span<const anim::Mat4> world_from_local) {
+render::Box posed_bounds(const ConvertedModel& model,
+                         std::span<const anim::Mat4> world_from_local) {
   render::Box box;
   std::vector<glm::mat4> world_from_bone;
   for (const ConvertedMesh& mesh : model.meshes) {
-    const glm::mat4 world_from_object = ToRender(world_from_local[mesh.frame]);
+    const glm::mat4 world_from_object = to_render(world_from_local[mesh.frame]);
     if (!mesh.data.skin) {
-      if (!IsRenderableAffine(world_from_object)) continue;  // hidden, as Pose does
+      if (!is_renderable_affine(world_from_object)) continue;  // hidden, as Pose does
       for (int corner = 0; corner < 8; ++corner) {
         const glm::vec3 p(corner & 1 ? mesh.object_box.hi.x : mesh.object_box.lo.x,
                           corner & 2 ? mesh.object_box.hi.y : mesh.object_box.lo.y,
                           corner & 4 ? mesh.object_box.hi.z : mesh.object_box.lo.z);
-        box.Extend(Transform(world_from_object, p));
+        box.extend(transform(world_from_object, p));
       }
       continue;
     }
     // The same linear blend skinning render/ applies (render/mesh.h, Skin).
     const render::Skin& skin = *mesh.data.skin;
-    WorldFromBones(mesh.frame, mesh.bone_frames, mesh.mesh_from_bone, world_from_local,
-                   world_from_bone);
+    world_from_bones(mesh.frame, mesh.bone_frames, mesh.mesh_from_bone, world_from_local,
+                     world_from_bone);
     for (std::size_t b = 0; b < world_from_bone.size(); ++b) {
       world_from_bone[b] = world_from_bone[b] * skin.bone_from_mesh[b];  // world_from_mesh
     }
@@ -310,24 +311,24 @@ render::Box PosedBounds(const ConvertedModel& model, std::span<const anim::Mat4>
       float total = 0.0f;
       for (std::uint32_t i = skin.influence_begin[v]; i < skin.influence_begin[v + 1]; ++i) {
         const render::SkinInfluence& inf = skin.influences[i];
-        posed += inf.weight * Transform(world_from_bone[inf.bone], p);
+        posed += inf.weight * transform(world_from_bone[inf.bone], p);
         total += inf.weight;
       }
-      box.Extend(total == 0.0f ? Transform(world_from_object, p) : posed);
+      box.extend(total == 0.0f ? transform(world_from_object, p) : posed);
     }
   }
   return box;
 }
 
-Expected<ModelScene> ModelScene::Create(std::shared_ptr<render::Device> device,
+Expected<ModelScene> ModelScene::create(std::shared_ptr<render::Device> device,
                                         const ConvertedModel& model,
                                         std::vector<std::string>* warnings) {
-  Expected<render::Scene> scene = render::Scene::Create(std::move(device));
+  Expected<render::Scene> scene = render::Scene::create(std::move(device));
   if (!scene.has_value()) return unexpected(scene.error());
   ModelScene out(std::move(scene).value());
   for (const ConvertedMesh& mesh : model.meshes) {
     std::vector<std::string> mesh_warnings;
-    Expected<render::MeshId> id = out.scene_.AddMesh(mesh.data, &mesh_warnings);
+    Expected<render::MeshId> id = out.scene_.add_mesh(mesh.data, &mesh_warnings);
     if (warnings) {
       for (std::string& w : mesh_warnings) warnings->push_back(mesh.label + ": " + w);
     }
@@ -337,8 +338,8 @@ Expected<ModelScene> ModelScene::Create(std::shared_ptr<render::Device> device,
     placed.skinned = mesh.data.skin.has_value();
     const std::uint32_t frame_id = static_cast<std::uint32_t>(mesh.frame);
     Expected<render::InstanceId> instance =
-        placed.skinned ? out.scene_.AddSkinnedInstance(*id, frame_id)
-                       : out.scene_.AddInstance(*id, glm::mat4(1.0f), frame_id);
+        placed.skinned ? out.scene_.add_skinned_instance(*id, frame_id)
+                       : out.scene_.add_instance(*id, glm::mat4(1.0f), frame_id);
     if (!instance.has_value()) return unexpected(instance.error().with_context(mesh.label));
     placed.instance = *instance;
     placed.bone_frames = mesh.bone_frames;
@@ -347,43 +348,43 @@ Expected<ModelScene> ModelScene::Create(std::shared_ptr<render::Device> device,
   }
   // Builds every prototype BVH now (in parallel, inside Embree), so the per-frame Pose only
   // moves instances, refits skins and rebuilds the top level.
-  if (Expected<void> s = out.scene_.Commit(); !s.has_value()) return unexpected(s.error());
+  if (Expected<void> s = out.scene_.commit(); !s.has_value()) return unexpected(s.error());
   return out;
 }
 
-Expected<void> ModelScene::Pose(std::span<const anim::Mat4> world_from_local) {
+Expected<void> ModelScene::pose(std::span<const anim::Mat4> world_from_local) {
   for (Placed& p : placed_) {
-    const glm::mat4 world_from_object = ToRender(world_from_local[p.frame]);
+    const glm::mat4 world_from_object = to_render(world_from_local[p.frame]);
     for (int c = 0; c < 4; ++c) {
-      if (!Finite(glm::vec3(world_from_object[c])) || !std::isfinite(world_from_object[c][3])) {
+      if (!finite(glm::vec3(world_from_object[c])) || !std::isfinite(world_from_object[c][3])) {
         return unexpected("frame " + std::to_string(p.frame) +
                           ": world matrix has a non-finite element");
       }
     }
-    const bool renderable = IsRenderableAffine(world_from_object);
+    const bool renderable = is_renderable_affine(world_from_object);
     if (p.skinned) {
       if (renderable) {
-        if (Expected<void> s = scene_.SetTransform(p.instance, world_from_object); !s.has_value())
+        if (Expected<void> s = scene_.set_transform(p.instance, world_from_object); !s.has_value())
           return s;
       }
-      WorldFromBones(p.frame, p.bone_frames, p.mesh_from_bone, world_from_local, bones_);
-      if (Expected<void> s = scene_.SetBoneMatrices(p.instance, bones_); !s.has_value()) {
+      world_from_bones(p.frame, p.bone_frames, p.mesh_from_bone, world_from_local, bones_);
+      if (Expected<void> s = scene_.set_bone_matrices(p.instance, bones_); !s.has_value()) {
         return unexpected(s.error().with_context("frame " + std::to_string(p.frame)));
       }
       continue;
     }
     if (renderable) {
-      if (Expected<void> s = scene_.SetTransform(p.instance, world_from_object); !s.has_value())
+      if (Expected<void> s = scene_.set_transform(p.instance, world_from_object); !s.has_value())
         return unexpected(s.error());
     }
     // An animated zero scale collapses the mesh: it is not there, rather than an error.
     if (renderable != p.visible) {
-      if (Expected<void> s = scene_.SetVisible(p.instance, renderable); !s.has_value())
+      if (Expected<void> s = scene_.set_visible(p.instance, renderable); !s.has_value())
         return unexpected(s.error());
       p.visible = renderable;
     }
   }
-  return scene_.Commit();
+  return scene_.commit();
 }
 
 }  // namespace xanim::scenes

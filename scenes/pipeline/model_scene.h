@@ -73,22 +73,22 @@ struct ConvertOptions {
 // Converts every mesh of `model`. Warnings (skipped meshes, missing textures, odd weights) are
 // appended to `*warnings` (when non-null), each naming the model and the mesh. Errors: a mesh
 // render/ rejects after conversion (the message names the mesh and the element).
-Expected<ConvertedModel> ConvertModel(const anim::xfile::Model& model,
-                                      const ConvertOptions& options,
-                                      std::vector<std::string>* warnings = nullptr);
+Expected<ConvertedModel> convert_model(const anim::xfile::Model& model,
+                                       const ConvertOptions& options,
+                                       std::vector<std::string>* warnings = nullptr);
 
 // Per skinned mesh bone: world_from_bone from the frames' world matrices (see above). `frame`
 // is the mesh's frame; `world_from_bone` is resized to bone_frames.size().
-void WorldFromBones(std::size_t frame, std::span<const std::size_t> bone_frames,
-                    std::span<const glm::mat4> mesh_from_bone,
-                    std::span<const anim::Mat4> world_from_local,
-                    std::vector<glm::mat4>& world_from_bone);
+void world_from_bones(std::size_t frame, std::span<const std::size_t> bone_frames,
+                      std::span<const glm::mat4> mesh_from_bone,
+                      std::span<const anim::Mat4> world_from_local,
+                      std::vector<glm::mat4>& world_from_bone);
 
 // World bounds of the posed model without Embree (the camera's framing pass): the transformed
 // object box of rigid meshes (conservative), the exactly skinned vertices of skinned meshes.
 // `world_from_local` holds one matrix per hierarchy frame. Meshes whose matrix is singular are
 // invisible (see ModelScene::Pose) and not counted. Empty when nothing is visible.
-render::Box PosedBounds(const ConvertedModel& model, std::span<const anim::Mat4> world_from_local);
+render::Box posed_bounds(const ConvertedModel& model, std::span<const anim::Mat4> world_from_local);
 
 // The Embree scene of a converted model: every mesh built once as its own prototype, placed as
 // one instance; Pose moves instances and re-skins skinned meshes, then commits (which rebuilds
@@ -99,7 +99,7 @@ class ModelScene {
   // freed afterwards). Texture load failures are warnings (appended to `*warnings`). Errors
   // name the mesh. Every mesh's BVH is built here (the scene is committed once, in the bind
   // pose at identity placements); Pose then only updates.
-  static Expected<ModelScene> Create(std::shared_ptr<render::Device> device,
+  static Expected<ModelScene> create(std::shared_ptr<render::Device> device,
                                      const ConvertedModel& model,
                                      std::vector<std::string>* warnings = nullptr);
 
@@ -108,7 +108,7 @@ class ModelScene {
   // singular (an animated zero scale) is hidden for this pose; a non-finite matrix is an error
   // naming the frame. A skinned mesh whose own frame matrix is singular keeps the last valid
   // one for its unweighted vertices.
-  Expected<void> Pose(std::span<const anim::Mat4> world_from_local);
+  Expected<void> pose(std::span<const anim::Mat4> world_from_local);
 
   const render::Scene& scene() const { return scene_; }
   render::Scene& scene() { return scene_; }
@@ -131,7 +131,7 @@ class ModelScene {
 
 // The float matrix render/ takes for a double hierarchy matrix. The bottom row is set to exactly
 // 0 0 0 1: world matrices are affine in D3D, and files round it (e.g. 1e-8 instead of 0).
-inline glm::mat4 ToRender(const anim::Mat4& m) {
+inline glm::mat4 to_render(const anim::Mat4& m) {
   glm::mat4 out(m);
   out[0][3] = out[1][3] = out[2][3] = 0.0f;
   out[3][3] = 1.0f;
@@ -139,6 +139,6 @@ inline glm::mat4 ToRender(const anim::Mat4& m) {
 }
 
 // True when `m` is finite, affine and invertible enough for render/ (ValidateAffine).
-bool IsRenderableAffine(const glm::mat4& m);
+bool is_renderable_affine(const glm::mat4& m);
 
 }  // namespace xanim::scenes

@@ -33,23 +33,23 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point a, Clock::time_point b) {
+double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-Error Fail(ErrorKind kind, std::string message) {
+Error fail(ErrorKind kind, std::string message) {
   return Error(std::move(message), kind);
 }
 
-bool FiniteVec(const glm::vec3& v) {
+bool finite_vec(const glm::vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-std::string SetLabel(std::string_view name) {
+std::string set_label(std::string_view name) {
   return name.empty() ? std::string("(unnamed)") : "'" + std::string(name) + "'";
 }
 
-Expected<void> ValidateRange(const FrameRange& r, const char* what) {
+Expected<void> validate_range(const FrameRange& r, const char* what) {
   if (r.first < 0) return unexpected(std::string(what) + ": frame numbers must be >= 0");
   if (r.last < r.first) {
     return unexpected(std::string(what) + ": range " + std::to_string(r.first) + "-" +
@@ -59,7 +59,7 @@ Expected<void> ValidateRange(const FrameRange& r, const char* what) {
 }
 
 // Reads an EXR's RGBA back (the preview GIF of a resumed render needs the frames it skipped).
-Expected<render::Framebuffer> ReadExrRgba(const std::string& path) {
+Expected<render::Framebuffer> read_exr_rgba(const std::string& path) {
   try {
     Imf::RgbaInputFile file(path.c_str());
     const Imath::Box2i dw = file.dataWindow();
@@ -85,7 +85,7 @@ Expected<render::Framebuffer> ReadExrRgba(const std::string& path) {
 
 // Removes hidden temporaries (render/image_io.h: ".<stem>.tmp-<pid>-<n><ext>") of the given
 // stems whose writing process no longer exists: what a killed run leaves behind.
-void RemoveStaleTemporaries(const fs::path& dir, const std::set<std::string>& stems) {
+void remove_stale_temporaries(const fs::path& dir, const std::set<std::string>& stems) {
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
@@ -104,22 +104,22 @@ void RemoveStaleTemporaries(const fs::path& dir, const std::set<std::string>& st
 
 // Creates `dir` and checks that a file can be created in it.
 // Fails with an output error.
-Expected<void> PrepareOutputDir(const fs::path& dir) {
+Expected<void> prepare_output_dir(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) {
-    return unexpected(Fail(ErrorKind::output,
+    return unexpected(fail(ErrorKind::output,
                            "cannot create output folder " + dir.string() + ": " + ec.message()));
   }
   if (!fs::is_directory(dir, ec)) {
     return unexpected(
-        Fail(ErrorKind::output, "output folder " + dir.string() + " is not a folder"));
+        fail(ErrorKind::output, "output folder " + dir.string() + " is not a folder"));
   }
   const fs::path probe = dir / (".xanim-probe-" + std::to_string(::getpid()));
   {
     std::ofstream f(probe);
     if (!f) {
-      return unexpected(Fail(ErrorKind::output, "cannot write in output folder " + dir.string() +
+      return unexpected(fail(ErrorKind::output, "cannot write in output folder " + dir.string() +
                                                     ": " + std::strerror(errno)));
     }
   }
@@ -127,7 +127,7 @@ Expected<void> PrepareOutputDir(const fs::path& dir) {
   return ok();
 }
 
-fs::path ParentOrDot(const fs::path& p) {
+fs::path parent_or_dot(const fs::path& p) {
   return p.has_parent_path() ? p.parent_path() : fs::path(".");
 }
 
@@ -140,7 +140,7 @@ struct Prepared {
   std::optional<OutputPattern> pattern;
   std::vector<anim::Mat4> world_from_local;  // scratch, one per frame
 
-  render::Camera CameraAt(const RenderJob& job, long frame) const {
+  render::Camera camera_at(const RenderJob& job, long frame) const {
     const CameraOptions& c = job.camera;
     if (c.from) {
       render::Camera cam;
@@ -154,12 +154,12 @@ struct Prepared {
                           static_cast<double>(frame - plan.framing.first) /
                           static_cast<double>(plan.framing.count());
     const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-    return render::Turntable(plan.bound, static_cast<float>(c.azimuth_deg + turned),
+    return render::turntable(plan.bound, static_cast<float>(c.azimuth_deg + turned),
                              c.elevation_deg, c.fov_deg, aspect, c.margin);
   }
 
   // The anim error passes through: it says what was wrong with the matrices' storage.
-  Expected<void> WorldMatrices() {
+  Expected<void> world_matrices() {
     if (auto world = model.hierarchy.compute_world_from_local(world_from_local); !world) {
       return unexpected(std::move(world).error().with_context("world matrix pass"));
     }
@@ -167,15 +167,15 @@ struct Prepared {
   }
 };
 
-void Warn(JobObserver* observer, const std::string& message) {
+void warn(JobObserver* observer, const std::string& message) {
   if (observer) observer->on_warning(message);
 }
 
 // Puts `name` alone on track 0 (RenderJob::set).
-Expected<void> SelectSet(anim::xfile::Model& model, const std::string& name) {
+Expected<void> select_set(anim::xfile::Model& model, const std::string& name) {
   const std::string file = model.source_name;
   if (!model.controller || model.animation_sets.empty()) {
-    return unexpected(file + ": --set " + SetLabel(name) + ": the file has no animation sets");
+    return unexpected(file + ": --set " + set_label(name) + ": the file has no animation sets");
   }
   std::shared_ptr<anim::AnimationSet> chosen;
   for (const auto& set : model.animation_sets) {
@@ -187,9 +187,9 @@ Expected<void> SelectSet(anim::xfile::Model& model, const std::string& name) {
   if (!chosen) {
     std::string list;
     for (const auto& set : model.animation_sets) {
-      list += (list.empty() ? "" : ", ") + SetLabel(set->name());
+      list += (list.empty() ? "" : ", ") + set_label(set->name());
     }
-    return unexpected(file + ": no animation set named " + SetLabel(name) +
+    return unexpected(file + ": no animation set named " + set_label(name) +
                       "; the file has: " + list);
   }
   anim::AnimationController& c = *model.controller;
@@ -204,13 +204,13 @@ Expected<void> SelectSet(anim::xfile::Model& model, const std::string& name) {
   desc.enable = true;
   if (c.set_track_animation_set(0, chosen) != anim::D3dxStatus::ok ||
       c.set_track_desc(0, desc) != anim::D3dxStatus::ok) {
-    return unexpected(file + ": cannot put set " + SetLabel(name) + " on track 0");
+    return unexpected(file + ": cannot put set " + set_label(name) + " on track 0");
   }
   return ok();
 }
 
 // The default range: one period of the longest set on an enabled track.
-FrameRange DefaultRange(const RenderJob& job, const anim::xfile::Model& model) {
+FrameRange default_range(const RenderJob& job, const anim::xfile::Model& model) {
   double period_s = 0.0;
   if (model.controller) {
     const anim::AnimationController& c = *model.controller;
@@ -229,12 +229,12 @@ FrameRange DefaultRange(const RenderJob& job, const anim::xfile::Model& model) {
 
 // The framing pass: bounds of the posed meshes over the framing range, on a clone of the
 // controller so the real one stays fresh.
-xanim::Expected<render::Box> FramingBounds(const RenderJob& job, Prepared& p) {
+xanim::Expected<render::Box> framing_bounds(const RenderJob& job, Prepared& p) {
   render::Box box;
   anim::xfile::Model& model = p.model;
   if (!model.controller) {
-    if (auto world = p.WorldMatrices(); !world) return unexpected(std::move(world).error());
-    return PosedBounds(p.converted, p.world_from_local);
+    if (auto world = p.world_matrices(); !world) return unexpected(std::move(world).error());
+    return posed_bounds(p.converted, p.world_from_local);
   }
   auto clone = model.controller->clone(model.controller->maxima());
   if (!clone) {
@@ -246,8 +246,8 @@ xanim::Expected<render::Box> FramingBounds(const RenderJob& job, Prepared& p) {
     if (auto advanced = loop.skip_to(k); !advanced) {
       return unexpected(std::move(advanced).error().with_context("framing pass"));
     }
-    if (auto world = p.WorldMatrices(); !world) return unexpected(std::move(world).error());
-    box.Extend(PosedBounds(p.converted, p.world_from_local));
+    if (auto world = p.world_matrices(); !world) return unexpected(std::move(world).error());
+    box.extend(posed_bounds(p.converted, p.world_from_local));
   }
   // The clone wrote into the shared hierarchy: restore the file's matrices so the real run starts
   // from the state a fresh load has.
@@ -257,9 +257,9 @@ xanim::Expected<render::Box> FramingBounds(const RenderJob& job, Prepared& p) {
   return box;
 }
 
-xanim::Expected<std::unique_ptr<Prepared>> Prepare(const RenderJob& job, JobObserver* observer) {
+xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObserver* observer) {
   if (auto valid = validate(job); !valid) {
-    return unexpected(Fail(ErrorKind::usage, std::move(valid).error().message));
+    return unexpected(fail(ErrorKind::usage, std::move(valid).error().message));
   }
   anim::xfile::LoadOptions load;
   load.ticks_per_second = job.ticks_per_second;
@@ -268,10 +268,10 @@ xanim::Expected<std::unique_ptr<Prepared>> Prepare(const RenderJob& job, JobObse
   auto p = std::make_unique<Prepared>();
   p->model = std::move(loaded).value();
   anim::xfile::Model& model = p->model;
-  for (const anim::xfile::Warning& w : model.warnings) Warn(observer, w.message);
+  for (const anim::xfile::Warning& w : model.warnings) warn(observer, w.message);
 
   if (job.set) {
-    if (auto selected = SelectSet(model, *job.set); !selected) return unexpected(selected.error());
+    if (auto selected = select_set(model, *job.set); !selected) return unexpected(selected.error());
   }
   if (job.configure) {
     if (auto configured = job.configure(model); !configured) return unexpected(configured.error());
@@ -280,17 +280,17 @@ xanim::Expected<std::unique_ptr<Prepared>> Prepare(const RenderJob& job, JobObse
   if (model.controller) {
     if (auto set = model.controller->track_animation_set(0)) p->plan.set_name = set->name();
   }
-  p->plan.frames = job.frames ? *job.frames : DefaultRange(job, model);
+  p->plan.frames = job.frames ? *job.frames : default_range(job, model);
   p->plan.framing = job.framing ? *job.framing : p->plan.frames;
 
   // Output pattern before any heavy work, so a bad path fails fast.
   if (auto pattern = OutputPattern::parse(job.render.out); !pattern) {
-    return unexpected(Fail(ErrorKind::usage, pattern.error().message));
+    return unexpected(fail(ErrorKind::usage, pattern.error().message));
   } else {
     p->pattern = *pattern;
   }
   if (!p->pattern->has_placeholder() && p->plan.frames.count() > 1) {
-    return unexpected(Fail(ErrorKind::usage, "--out " + job.render.out +
+    return unexpected(fail(ErrorKind::usage, "--out " + job.render.out +
                                                  " has no frame number placeholder ('#' or "
                                                  "'%04d') but " +
                                                  std::to_string(p->plan.frames.count()) +
@@ -299,27 +299,27 @@ xanim::Expected<std::unique_ptr<Prepared>> Prepare(const RenderJob& job, JobObse
 
   std::vector<std::string> warnings;
   ConvertOptions convert;
-  convert.texture_dir = ParentOrDot(job.model);
-  auto converted = ConvertModel(model, convert, &warnings);
-  for (const std::string& w : warnings) Warn(observer, w);
-  if (!converted.has_value()) return unexpected(Fail(ErrorKind::input, converted.error().message));
+  convert.texture_dir = parent_or_dot(job.model);
+  auto converted = convert_model(model, convert, &warnings);
+  for (const std::string& w : warnings) warn(observer, w);
+  if (!converted.has_value()) return unexpected(fail(ErrorKind::input, converted.error().message));
   p->converted = std::move(converted).value();
   p->plan.meshes = p->converted.meshes.size();
   for (const ConvertedMesh& m : p->converted.meshes) p->plan.skinned_meshes += m.data.skin ? 1 : 0;
-  if (p->converted.meshes.empty()) Warn(observer, model.source_name + ": no mesh to render");
+  if (p->converted.meshes.empty()) warn(observer, model.source_name + ": no mesh to render");
   p->world_from_local.resize(model.hierarchy.size());
 
   const bool needs_bound =
-      !job.camera.from || !job.camera.to || job.render.ground != render::GroundMode::kNone;
+      !job.camera.from || !job.camera.to || job.render.ground != render::GroundMode::none;
   if (needs_bound) {
-    auto box = FramingBounds(job, *p);
+    auto box = framing_bounds(job, *p);
     if (!box) return unexpected(box.error());
     if (box->empty()) {
-      Warn(observer, model.source_name + ": nothing visible in frames " +
+      warn(observer, model.source_name + ": nothing visible in frames " +
                          std::to_string(p->plan.framing.first) + "-" +
                          std::to_string(p->plan.framing.last) + "; framing the unit sphere");
     }
-    p->plan.bound = box->BoundingSphere();
+    p->plan.bound = box->bounding_sphere();
     p->plan.ground_height = box->empty() ? 0.0f : box->lo.y;
   }
 
@@ -335,13 +335,13 @@ xanim::Expected<std::unique_ptr<Prepared>> Prepare(const RenderJob& job, JobObse
   s.ground.mode = job.render.ground;
   s.ground.height = p->plan.ground_height;
   s.aov_depth = s.aov_normal = s.aov_id = job.render.aovs;
-  if (Expected<void> st = render::ValidateSettings(s); !st.has_value()) {
-    return unexpected(Fail(ErrorKind::usage, st.error().message));
+  if (Expected<void> st = render::validate_settings(s); !st.has_value()) {
+    return unexpected(fail(ErrorKind::usage, st.error().message));
   }
   // The camera is checked at its first and last frame (a turntable only turns in between).
   for (long k : {p->plan.frames.first, p->plan.frames.last}) {
-    if (Expected<void> st = render::ValidateCamera(p->CameraAt(job, k)); !st.has_value()) {
-      return unexpected(Fail(ErrorKind::usage,
+    if (Expected<void> st = render::validate_camera(p->camera_at(job, k)); !st.has_value()) {
+      return unexpected(fail(ErrorKind::usage,
                              "camera at frame " + std::to_string(k) + ": " + st.error().message));
     }
   }
@@ -349,8 +349,8 @@ xanim::Expected<std::unique_ptr<Prepared>> Prepare(const RenderJob& job, JobObse
   return p;
 }
 
-render::Metadata FrameMetadata(const RenderJob& job, const Prepared& p, long frame, double time_s,
-                               double global_time_s) {
+render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long frame, double time_s,
+                                double global_time_s) {
   render::Metadata m;
   m.emplace_back("xanim:frame", static_cast<int>(frame));
   m.emplace_back("xanim:time_s", time_s);
@@ -439,10 +439,10 @@ Expected<void> validate(const RenderJob& job) {
   if (job.frames && job.duration_s)
     return unexpected("give either a frame range or a duration, not both");
   if (job.frames) {
-    if (auto valid = ValidateRange(*job.frames, "frames"); !valid) return valid;
+    if (auto valid = validate_range(*job.frames, "frames"); !valid) return valid;
   }
   if (job.framing) {
-    if (auto valid = ValidateRange(*job.framing, "framing"); !valid) return valid;
+    if (auto valid = validate_range(*job.framing, "framing"); !valid) return valid;
   }
   if (job.duration_s && !(std::isfinite(*job.duration_s) && *job.duration_s > 0.0)) {
     return unexpected("duration must be a number of seconds > 0");
@@ -451,9 +451,9 @@ Expected<void> validate(const RenderJob& job) {
   if (!(c.fov_deg > 0.0f && c.fov_deg <= 179.0f))
     return unexpected("fov must be in (0, 179] degrees");
   if (c.to && !c.from) return unexpected("a camera target needs a camera position (--camera-from)");
-  if (c.from && !FiniteVec(*c.from)) return unexpected("camera position must be finite");
-  if (c.to && !FiniteVec(*c.to)) return unexpected("camera target must be finite");
-  if (!FiniteVec(c.up) || glm::length(c.up) == 0.0f)
+  if (c.from && !finite_vec(*c.from)) return unexpected("camera position must be finite");
+  if (c.to && !finite_vec(*c.to)) return unexpected("camera target must be finite");
+  if (!finite_vec(c.up) || glm::length(c.up) == 0.0f)
     return unexpected("up must be a finite non-zero vector");
   if (c.from && (c.turntable_deg != 0.0f || c.elevation_deg != 0.0f || c.azimuth_deg != 0.0f)) {
     return unexpected(
@@ -486,7 +486,7 @@ Expected<void> validate(const RenderJob& job) {
 xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* observer,
                                            const std::atomic<bool>* cancel) {
   const auto setup_start = Clock::now();
-  auto prepared = Prepare(job, observer);
+  auto prepared = prepare(job, observer);
   if (!prepared) return unexpected(prepared.error());
   Prepared& p = **prepared;
   anim::xfile::Model& model = p.model;
@@ -494,8 +494,8 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
   const OutputPattern& pattern = *p.pattern;
 
   // Output folders are made and probed before the device exists, so a bad path costs nothing.
-  const fs::path out_dir = ParentOrDot(pattern.exr_path(range.first));
-  if (auto prepared_dir = PrepareOutputDir(out_dir); !prepared_dir)
+  const fs::path out_dir = parent_or_dot(pattern.exr_path(range.first));
+  if (auto prepared_dir = prepare_output_dir(out_dir); !prepared_dir)
     return unexpected(prepared_dir.error());
   {
     std::set<std::string> stems;
@@ -503,51 +503,52 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
       stems.insert(fs::path(pattern.exr_path(k)).stem().string());
       if (job.render.png) stems.insert(fs::path(pattern.png_path(k)).stem().string());
     }
-    RemoveStaleTemporaries(out_dir, stems);
+    remove_stale_temporaries(out_dir, stems);
   }
   std::unique_ptr<render::GifWriter> gif;
   if (!job.render.preview_gif.empty()) {
-    if (auto prepared_dir = PrepareOutputDir(ParentOrDot(job.render.preview_gif)); !prepared_dir) {
+    if (auto prepared_dir = prepare_output_dir(parent_or_dot(job.render.preview_gif));
+        !prepared_dir) {
       return unexpected(prepared_dir.error());
     }
-    auto opened = render::GifWriter::Open(job.render.preview_gif, p.settings.width,
+    auto opened = render::GifWriter::open(job.render.preview_gif, p.settings.width,
                                           p.settings.height, static_cast<float>(job.timeline.fps));
-    if (!opened.has_value()) return unexpected(Fail(ErrorKind::output, opened.error().message));
+    if (!opened.has_value()) return unexpected(fail(ErrorKind::output, opened.error().message));
     gif = std::make_unique<render::GifWriter>(std::move(opened).value());
   }
 
   render::DeviceOptions device_options;
   device_options.isa = job.render.isa;
-  auto device = render::Device::Create(device_options);
-  if (!device.has_value()) return unexpected(Fail(ErrorKind::input, device.error().message));
+  auto device = render::Device::create(device_options);
+  if (!device.has_value()) return unexpected(fail(ErrorKind::input, device.error().message));
   std::vector<std::string> warnings;
-  auto scene = ModelScene::Create(*device, p.converted, &warnings);
-  for (const std::string& w : warnings) Warn(observer, model.source_name + ": " + w);
+  auto scene = ModelScene::create(*device, p.converted, &warnings);
+  for (const std::string& w : warnings) warn(observer, model.source_name + ": " + w);
   if (!scene.has_value())
-    return unexpected(Fail(ErrorKind::input, model.source_name + ": " + scene.error().message));
+    return unexpected(fail(ErrorKind::input, model.source_name + ": " + scene.error().message));
 
   JobSummary summary;
   summary.plan = p.plan;
   const auto start = Clock::now();
-  summary.setup_s = Seconds(setup_start, start);
+  summary.setup_s = seconds(setup_start, start);
   std::optional<FrameLoop> loop;
   if (model.controller) loop.emplace(*model.controller, job.timeline);
   render::WriterQueue queue(2);
   auto frame_error = [&](long k, const std::string& message) {
-    (void)queue.Drain();  // let writes of earlier frames finish; their errors are secondary
-    return unexpected(Fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + message));
+    (void)queue.drain();  // let writes of earlier frames finish; their errors are secondary
+    return unexpected(fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + message));
   };
 
   for (long k = range.first; k <= range.last; ++k) {
     if (cancel && cancel->load()) {
-      Expected<void> drained = queue.Drain();
+      Expected<void> drained = queue.drain();
       std::string message = "interrupted before frame " + std::to_string(k);
       if (k > range.first) {
         message += "; frames " + std::to_string(range.first) + "-" + std::to_string(k - 1) +
                    " are complete";
       }
       if (!drained.has_value()) message += " (" + drained.error().message + ")";
-      return unexpected(Fail(ErrorKind::cancelled, message));
+      return unexpected(fail(ErrorKind::cancelled, message));
     }
     // Frames before k are advanced silently; frame k's own advance reports to the hook.
     if (loop) {
@@ -573,8 +574,8 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
       ++summary.skipped;
       if (gif) {
         const int width = p.settings.width, height = p.settings.height;
-        queue.Submit([path = report.path, g = gif.get(), k, width, height]() -> Expected<void> {
-          auto fb = ReadExrRgba(path);
+        queue.submit([path = report.path, g = gif.get(), k, width, height]() -> Expected<void> {
+          auto fb = read_exr_rgba(path);
           if (!fb.has_value())
             return unexpected(fb.error().with_context("frame " + std::to_string(k)));
           if (fb->width != width || fb->height != height) {
@@ -582,7 +583,7 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
                               std::to_string(fb->width) + "x" + std::to_string(fb->height) +
                               ", not " + std::to_string(width) + "x" + std::to_string(height));
           }
-          if (auto appended = g->Append(*fb); !appended) {
+          if (auto appended = g->append(*fb); !appended) {
             return unexpected(
                 appended.error().with_context("frame " + std::to_string(k) + ": preview"));
           }
@@ -594,44 +595,44 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     }
 
     const auto update_start = Clock::now();
-    if (auto world = p.WorldMatrices(); !world) return frame_error(k, world.error().message);
-    if (Expected<void> s = scene->Pose(p.world_from_local); !s.has_value())
+    if (auto world = p.world_matrices(); !world) return frame_error(k, world.error().message);
+    if (Expected<void> s = scene->pose(p.world_from_local); !s.has_value())
       return frame_error(k, s.error().message);
-    report.update_s = Seconds(update_start, Clock::now());
+    report.update_s = seconds(update_start, Clock::now());
 
-    const render::Camera camera = p.CameraAt(job, k);
+    const render::Camera camera = p.camera_at(job, k);
     render::Framebuffer fb;
-    auto stats = render::Render(scene->scene(), camera, p.settings, static_cast<uint32_t>(k), fb);
+    auto stats = render::render(scene->scene(), camera, p.settings, static_cast<uint32_t>(k), fb);
     if (!stats.has_value()) return frame_error(k, stats.error().message);
     report.render_s = stats->seconds;
     report.rays = stats->primary_rays + stats->shadow_rays + stats->occlusion_rays;
     if (stats->nonfinite_pixels > 0) {
-      Warn(observer, "frame " + std::to_string(k) + ": " + std::to_string(stats->nonfinite_pixels) +
+      warn(observer, "frame " + std::to_string(k) + ": " + std::to_string(stats->nonfinite_pixels) +
                          " non-finite pixels, the first at " +
                          std::to_string(stats->first_nonfinite.x) + "," +
                          std::to_string(stats->first_nonfinite.y) + " (see --pixel)");
     }
     // The previous frame's write ran while this one rendered; collect its result before
     // queueing the next, so an error stops the job one frame later at most.
-    if (Expected<void> s = queue.Drain(); !s.has_value()) {
-      return unexpected(Fail(ErrorKind::runtime, s.error().message));
+    if (Expected<void> s = queue.drain(); !s.has_value()) {
+      return unexpected(fail(ErrorKind::runtime, s.error().message));
     }
     render::ExrOptions exr;
     exr.software = std::string("xanim ") + XANIM_VERSION;
-    render::SetCameraMatrices(exr, camera, fb.width, fb.height);
-    exr.metadata = FrameMetadata(job, p, k, report.time_s, report.global_time_s);
+    render::set_camera_matrices(exr, camera, fb.width, fb.height);
+    exr.metadata = frame_metadata(job, p, k, report.time_s, report.global_time_s);
     exr.metadata.insert(exr.metadata.end(), hook_metadata.begin(), hook_metadata.end());
-    queue.Submit([fb = std::move(fb), exr = std::move(exr), path = report.path, png_path,
+    queue.submit([fb = std::move(fb), exr = std::move(exr), path = report.path, png_path,
                   g = gif.get(), k]() -> Expected<void> {
       const std::string where = "frame " + std::to_string(k);
-      if (Expected<void> s = render::WriteExr(path, fb, exr); !s.has_value())
+      if (Expected<void> s = render::write_exr(path, fb, exr); !s.has_value())
         return unexpected(s.error().with_context(where));
       if (!png_path.empty()) {
-        if (Expected<void> s = render::WritePng(png_path, fb); !s.has_value())
+        if (Expected<void> s = render::write_png(png_path, fb); !s.has_value())
           return unexpected(s.error().with_context(where));
       }
       if (g) {
-        if (auto appended = g->Append(fb); !appended) {
+        if (auto appended = g->append(fb); !appended) {
           return unexpected(appended.error().with_context(where + ": preview"));
         }
       }
@@ -642,25 +643,25 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     summary.rays += report.rays;
     if (observer) observer->on_frame(report);
   }
-  if (Expected<void> s = queue.Drain(); !s.has_value()) {
-    return unexpected(Fail(ErrorKind::runtime, s.error().message));
+  if (Expected<void> s = queue.drain(); !s.has_value()) {
+    return unexpected(fail(ErrorKind::runtime, s.error().message));
   }
   if (gif) {
-    if (Expected<void> s = gif->Close(); !s.has_value()) {
-      return unexpected(Fail(ErrorKind::output, s.error().message));
+    if (Expected<void> s = gif->close(); !s.has_value()) {
+      return unexpected(fail(ErrorKind::output, s.error().message));
     }
   }
-  summary.wall_s = Seconds(start, Clock::now());
+  summary.wall_s = seconds(start, Clock::now());
   return summary;
 }
 
 xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,
                                              JobObserver* observer) {
-  auto prepared = Prepare(job, observer);
+  auto prepared = prepare(job, observer);
   if (!prepared) return unexpected(prepared.error());
   Prepared& p = **prepared;
   if (x < 0 || y < 0 || x >= p.settings.width || y >= p.settings.height) {
-    return unexpected(Fail(ErrorKind::usage, "pixel " + std::to_string(x) + "," +
+    return unexpected(fail(ErrorKind::usage, "pixel " + std::to_string(x) + "," +
                                                  std::to_string(y) + " is outside the " +
                                                  std::to_string(p.settings.width) + "x" +
                                                  std::to_string(p.settings.height) + " image"));
@@ -670,28 +671,28 @@ xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,
     FrameLoop loop(*p.model.controller, job.timeline);
     if (auto advanced = loop.skip_to(k); !advanced) {
       return unexpected(
-          Fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + advanced.error().message));
+          fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + advanced.error().message));
     }
   }
-  auto device = render::Device::Create({job.render.isa, ""});
-  if (!device.has_value()) return unexpected(Fail(ErrorKind::input, device.error().message));
-  auto scene = ModelScene::Create(*device, p.converted);
-  if (!scene.has_value()) return unexpected(Fail(ErrorKind::input, scene.error().message));
-  if (auto world = p.WorldMatrices(); !world) {
-    return unexpected(Fail(ErrorKind::runtime, world.error().message));
+  auto device = render::Device::create({job.render.isa, ""});
+  if (!device.has_value()) return unexpected(fail(ErrorKind::input, device.error().message));
+  auto scene = ModelScene::create(*device, p.converted);
+  if (!scene.has_value()) return unexpected(fail(ErrorKind::input, scene.error().message));
+  if (auto world = p.world_matrices(); !world) {
+    return unexpected(fail(ErrorKind::runtime, world.error().message));
   }
-  if (Expected<void> s = scene->Pose(p.world_from_local); !s.has_value()) {
+  if (Expected<void> s = scene->pose(p.world_from_local); !s.has_value()) {
     return unexpected(
-        Fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + s.error().message));
+        fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + s.error().message));
   }
   PixelReport report;
   report.frame = k;
   report.x = x;
   report.y = y;
-  report.camera = p.CameraAt(job, k);
-  auto samples =
-      render::TracePixel(scene->scene(), report.camera, p.settings, static_cast<uint32_t>(k), x, y);
-  if (!samples.has_value()) return unexpected(Fail(ErrorKind::runtime, samples.error().message));
+  report.camera = p.camera_at(job, k);
+  auto samples = render::trace_pixel(scene->scene(), report.camera, p.settings,
+                                     static_cast<uint32_t>(k), x, y);
+  if (!samples.has_value()) return unexpected(fail(ErrorKind::runtime, samples.error().message));
   report.samples = std::move(samples).value();
   // TracePixel's contract: the pixel is the in-order sum times 1/spp.
   for (const render::SampleTrace& s : report.samples) report.rgba += s.rgba;

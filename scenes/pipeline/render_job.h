@@ -86,9 +86,9 @@ struct RenderOptions {
   std::string preview_gif;                 // an animated GIF of the range at the fps; "" = none
   bool skip_existing = false;              // keep frames whose outputs exist (resume)
   render::Lighting lighting;               // key (shadows), fill, sky ambient occlusion
-  render::GroundMode ground = render::GroundMode::kNone;  // at the bound's lowest point
+  render::GroundMode ground = render::GroundMode::none;  // at the bound's lowest point
   glm::vec4 background{0.0f};  // premultiplied; transparent, so alpha = coverage
-  render::PacketMode packets = render::PacketMode::kAuto;
+  render::PacketMode packets = render::PacketMode::automatic;
   std::string isa;  // pins Embree's kernels (render/device.h); "" = the best available
 };
 
@@ -156,7 +156,7 @@ struct FrameReport {
   double time_s = 0.0;         // t_k
   double global_time_s = 0.0;  // the controller's time after the advance
   bool skipped = false;        // --skip-existing found its outputs
-  double render_s = 0.0;       // Render() wall time
+  double render_s = 0.0;       // render() wall time
   double update_s = 0.0;       // pose + Embree commit
   uint64_t rays = 0;           // primary + shadow + occlusion
   std::string path;            // the EXR (written by the time the job returns)
@@ -196,7 +196,7 @@ struct PixelReport {
   glm::vec4 rgba{0.0f};  // the pixel as Render computes it with single rays
 };
 
-// Traces pixel (x, y) of the first frame of the job's range (render::TracePixel) and writes no
+// Traces pixel (x, y) of the first frame of the job's range (render::trace_pixel) and writes no
 // file.
 xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,
                                              JobObserver* observer = nullptr);

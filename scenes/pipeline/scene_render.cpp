@@ -69,7 +69,7 @@ xanim::Expected<std::unique_ptr<SceneRender>> SceneRender::create(SceneSpec spec
   if (rs.png) job.render.png = *rs.png;
   if (rs.preview) job.render.preview_gif = *rs.preview;
   if (rs.ground) {
-    job.render.ground = *rs.ground ? render::GroundMode::kShadowCatcher : render::GroundMode::kNone;
+    job.render.ground = *rs.ground ? render::GroundMode::shadow_catcher : render::GroundMode::none;
   }
 
   // The scene's controller set-up runs on the job's own model; its callback labels live in the

@@ -35,7 +35,7 @@ struct CliRun {
 };
 
 // Starts the binary with stdout/stderr to files in `dir`; returns the pid.
-pid_t Spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
+pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
   std::vector<std::string> all = {XANIM_BINARY};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -55,41 +55,41 @@ pid_t Spawn(const std::vector<std::string>& args, const fs::path& out, const fs:
   return rc == 0 ? pid : -1;
 }
 
-int Wait(pid_t pid) {
+int wait(pid_t pid) {
   int status = 0;
   if (waitpid(pid, &status, 0) != pid) return -1;
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return 128 + WTERMSIG(status);
 }
 
-void WriteText(const fs::path& path, const std::string& text) {
+void write_text(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-CliRun Xanim(const std::vector<std::string>& args) {
+CliRun xanim(const std::vector<std::string>& args) {
   static int counter = 0;
   const fs::path base = fs::temp_directory_path() / ("xanim-cli-" + std::to_string(::getpid()) +
                                                      "-" + std::to_string(counter++));
   CliRun r;
-  const pid_t pid = Spawn(args, base.string() + ".out", base.string() + ".err");
+  const pid_t pid = spawn(args, base.string() + ".out", base.string() + ".err");
   if (pid < 0) return r;
-  r.code = Wait(pid);
-  r.out = xanim::test::ReadBytes(base.string() + ".out");
-  r.err = xanim::test::ReadBytes(base.string() + ".err");
+  r.code = wait(pid);
+  r.out = xanim::test::read_bytes(base.string() + ".out");
+  r.err = xanim::test::read_bytes(base.string() + ".err");
   fs::remove(base.string() + ".out");
   fs::remove(base.string() + ".err");
   return r;
 }
 
-bool Contains(const std::string& text, const std::string& part) {
+bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
 // One box moving along +X for 2 s (60 ticks at 30/s), under a root.
-XFile Animated() {
+XFile animated() {
   XFile f;
   XFrame root{"Root", glm::dmat4(1.0), {}, {}};
-  XFrame box{"Box", glm::dmat4(1.0), {xanim::test::Box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5})}, {}};
+  XFrame box{"Box", glm::dmat4(1.0), {xanim::test::box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5})}, {}};
   root.children.push_back(box);
   f.frames.push_back(root);
   xanim::test::XAnimationSet set{"Slide", 30.0, {}};
@@ -102,13 +102,13 @@ XFile Animated() {
 
 TEST(CliInfo, TextAndJsonDescribeTheFile) {
   TempDir dir;
-  xanim::test::Write(dir / "a.x", Animated());
-  CliRun r = Xanim({"info", dir / "a.x"});
+  xanim::test::write(dir / "a.x", animated());
+  CliRun r = xanim({"info", dir / "a.x"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(Contains(r.out, "frames: 2 (2 named, 0 unnamed)")) << r.out;
-  EXPECT_TRUE(Contains(r.out, "meshes: 1")) << r.out;
-  EXPECT_TRUE(Contains(r.out, "Slide: 2 s (60 ticks at 30/s)")) << r.out;
-  r = Xanim({"info", dir / "a.x", "--json"});
+  EXPECT_TRUE(contains(r.out, "frames: 2 (2 named, 0 unnamed)")) << r.out;
+  EXPECT_TRUE(contains(r.out, "meshes: 1")) << r.out;
+  EXPECT_TRUE(contains(r.out, "Slide: 2 s (60 ticks at 30/s)")) << r.out;
+  r = xanim({"info", dir / "a.x", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["frames"]["total"], 2);
@@ -116,7 +116,7 @@ TEST(CliInfo, TextAndJsonDescribeTheFile) {
   ASSERT_EQ(j["animation_sets"].size(), 1u);
   EXPECT_EQ(j["animation_sets"][0]["name"], "Slide");
   EXPECT_DOUBLE_EQ(j["animation_sets"][0]["period_s"].get<double>(), 2.0);
-  r = Xanim({"info", dir / "a.x", "--json", "--ticks-per-second", "60"});
+  r = xanim({"info", dir / "a.x", "--json", "--ticks-per-second", "60"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["animation_sets"][0]["period_s"].get<double>(),
                    1.0);
@@ -124,26 +124,26 @@ TEST(CliInfo, TextAndJsonDescribeTheFile) {
 
 TEST(CliInfo, BadPathsFailWithClearMessages) {
   TempDir dir;
-  CliRun r = Xanim({"info", dir / "nothing.x"});
+  CliRun r = xanim({"info", dir / "nothing.x"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Contains(r.err, "nothing.x")) << r.err;
-  xanim::test::WriteText(dir / "empty.x", "");
-  r = Xanim({"info", dir / "empty.x"});
+  EXPECT_TRUE(contains(r.err, "nothing.x")) << r.err;
+  xanim::test::write_text(dir / "empty.x", "");
+  r = xanim({"info", dir / "empty.x"});
   EXPECT_EQ(r.code, 3);
-  EXPECT_TRUE(Contains(r.err, "empty.x")) << r.err;
-  xanim::test::WriteText(dir / "bad.x",
-                         "xof 0303txt 0032\nFrame A { FrameTransformMatrix { 1,2; } }");
-  r = Xanim({"info", dir / "bad.x"});
+  EXPECT_TRUE(contains(r.err, "empty.x")) << r.err;
+  xanim::test::write_text(dir / "bad.x",
+                          "xof 0303txt 0032\nFrame A { FrameTransformMatrix { 1,2; } }");
+  r = xanim({"info", dir / "bad.x"});
   EXPECT_EQ(r.code, 3);
-  EXPECT_TRUE(Contains(r.err, "bad.x:")) << r.err;
-  r = Xanim({"info", dir / "bad.x", "--ticks-per-second", "-4"});
+  EXPECT_TRUE(contains(r.err, "bad.x:")) << r.err;
+  r = xanim({"info", dir / "bad.x", "--ticks-per-second", "-4"});
   EXPECT_EQ(r.code, 2);
 }
 
 TEST(CliInfo, RealFileWhenTheCorpusIsPresent) {
-  const auto cube = xanim::test::CorpusFile("assimp/test_cube_text.x");
+  const auto cube = xanim::test::corpus_file("assimp/test_cube_text.x");
   if (!cube) GTEST_SKIP() << "shared corpus (assimp/test_cube_text.x) not present";
-  CliRun r = Xanim({"info", cube->string(), "--json"});
+  CliRun r = xanim({"info", cube->string(), "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["meshes"]["skinned"], 1);
 }
@@ -152,12 +152,12 @@ TEST(CliInfo, RealFileWhenTheCorpusIsPresent) {
 
 TEST(CliSplit, SplitsIntoNamedSetsAndSaves) {
   TempDir dir;
-  xanim::test::Write(dir / "a.x", Animated());
-  CliRun r = Xanim(
+  xanim::test::write(dir / "a.x", animated());
+  CliRun r = xanim(
       {"split", dir / "a.x", "--range", "Go=0:1", "--range", "Back=1:2", "-o", dir / "out.x"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(Contains(r.out, "into 2 sets")) << r.out;
-  r = Xanim({"info", dir / "out.x", "--json"});
+  EXPECT_TRUE(contains(r.out, "into 2 sets")) << r.out;
+  r = xanim({"info", dir / "out.x", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["animation_sets"].size(), 2u);
@@ -166,37 +166,37 @@ TEST(CliSplit, SplitsIntoNamedSetsAndSaves) {
   EXPECT_DOUBLE_EQ(j["animation_sets"][0]["period_s"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(j["animation_sets"][1]["period_s"].get<double>(), 1.0);
   // --keep-source keeps the original after the new ones; --set picks by name.
-  r = Xanim({"split", dir / "a.x", "--set", "Slide", "--range", "Half=0:1", "--keep-source", "-o",
+  r = xanim({"split", dir / "a.x", "--set", "Slide", "--range", "Half=0:1", "--keep-source", "-o",
              dir / "kept.x"});
   ASSERT_EQ(r.code, 0) << r.err;
-  r = Xanim({"info", dir / "kept.x", "--json"});
+  r = xanim({"info", dir / "kept.x", "--json"});
   EXPECT_EQ(nlohmann::json::parse(r.out)["animation_sets"].size(), 2u);
 }
 
 TEST(CliSplit, BadInputFailsWithClearMessages) {
   TempDir dir;
-  xanim::test::Write(dir / "a.x", Animated());
-  CliRun r = Xanim({"split", dir / "a.x", "--range", "Go=1:0.5", "-o", dir / "o.x"});
+  xanim::test::write(dir / "a.x", animated());
+  CliRun r = xanim({"split", dir / "a.x", "--range", "Go=1:0.5", "-o", dir / "o.x"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Contains(r.err, "END is before START")) << r.err;
-  r = Xanim({"split", dir / "a.x", "--range", "nonsense", "-o", dir / "o.x"});
+  EXPECT_TRUE(contains(r.err, "END is before START")) << r.err;
+  r = xanim({"split", dir / "a.x", "--range", "nonsense", "-o", dir / "o.x"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Contains(r.err, "NAME=START:END")) << r.err;
-  r = Xanim({"split", dir / "a.x", "--range", "Go=0:1"});
+  EXPECT_TRUE(contains(r.err, "NAME=START:END")) << r.err;
+  r = xanim({"split", dir / "a.x", "--range", "Go=0:1"});
   EXPECT_EQ(r.code, 2);  // -o is required
-  r = Xanim({"split", dir / "a.x", "--set", "Walk", "--range", "Go=0:1", "-o", dir / "o.x"});
+  r = xanim({"split", dir / "a.x", "--set", "Walk", "--range", "Go=0:1", "-o", dir / "o.x"});
   EXPECT_EQ(r.code, 3);
-  EXPECT_TRUE(Contains(r.err, "no animation set named 'Walk'; the file has: 'Slide'")) << r.err;
-  r = Xanim({"split", dir / "a.x", "--range", "Go=0:5", "-o", dir / "o.x"});
+  EXPECT_TRUE(contains(r.err, "no animation set named 'Walk'; the file has: 'Slide'")) << r.err;
+  r = xanim({"split", dir / "a.x", "--range", "Go=0:5", "-o", dir / "o.x"});
   EXPECT_EQ(r.code, 3);  // beyond the 2 s period
-  EXPECT_TRUE(Contains(r.err, "a.x")) << r.err;
-  r = Xanim({"split", dir / "missing.x", "--range", "Go=0:1", "-o", dir / "o.x"});
+  EXPECT_TRUE(contains(r.err, "a.x")) << r.err;
+  r = xanim({"split", dir / "missing.x", "--range", "Go=0:1", "-o", dir / "o.x"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Contains(r.err, "missing.x")) << r.err;
-  xanim::test::WriteText(dir / "file", "x");
-  r = Xanim({"split", dir / "a.x", "--range", "Go=0:1", "-o", dir / "file/o.x"});
+  EXPECT_TRUE(contains(r.err, "missing.x")) << r.err;
+  xanim::test::write_text(dir / "file", "x");
+  r = xanim({"split", dir / "a.x", "--range", "Go=0:1", "-o", dir / "file/o.x"});
   EXPECT_EQ(r.code, 4);
-  EXPECT_TRUE(Contains(r.err, "o.x")) << r.err;
+  EXPECT_TRUE(contains(r.err, "o.x")) << r.err;
   EXPECT_FALSE(fs::exists(dir / "o.x"));
 }
 
@@ -205,16 +205,16 @@ TEST(CliSplit, BadInputFailsWithClearMessages) {
 
 TEST(CliRender, RendersFramesWithPlainProgressLines) {
   TempDir dir;
-  xanim::test::Write(dir / "a.x", Animated());
-  CliRun r = Xanim({"render", dir / "a.x", "--frames", "0-2", "--size", "32x24", "--spp", "1",
+  xanim::test::write(dir / "a.x", animated());
+  CliRun r = xanim({"render", dir / "a.x", "--frames", "0-2", "--size", "32x24", "--spp", "1",
                     "--out", dir / "o/a.####.exr", "--png"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(Contains(r.out, "frame 1 (2/3)")) << r.out;
-  EXPECT_TRUE(Contains(r.out, "rendered 3 frames")) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 1 (2/3)")) << r.out;
+  EXPECT_TRUE(contains(r.out, "rendered 3 frames")) << r.out;
   for (const char* f : {"a.0000.exr", "a.0001.exr", "a.0002.exr", "a.0002.png"}) {
     EXPECT_TRUE(fs::exists(dir.path() / "o" / f)) << f;
   }
-  r = Xanim({"render", dir / "a.x", "--frames", "0", "--size", "32x24", "--spp", "1", "--out",
+  r = xanim({"render", dir / "a.x", "--frames", "0", "--size", "32x24", "--spp", "1", "--out",
              dir / "q.exr", "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
@@ -223,7 +223,7 @@ TEST(CliRender, RendersFramesWithPlainProgressLines) {
 
 TEST(CliRender, FlagsAreValidatedBeforeAnyWork) {
   TempDir dir;
-  xanim::test::Write(dir / "a.x", Animated());
+  xanim::test::write(dir / "a.x", animated());
   const std::string out = dir / "o/a.####.exr";
   struct Case {
     std::vector<std::string> flags;
@@ -249,60 +249,60 @@ TEST(CliRender, FlagsAreValidatedBeforeAnyWork) {
     std::vector<std::string> args = {"render", dir / "a.x"};
     if (c.flags[0] != "--out") args.insert(args.end(), {"--out", out});
     args.insert(args.end(), c.flags.begin(), c.flags.end());
-    const CliRun r = Xanim(args);
+    const CliRun r = xanim(args);
     EXPECT_EQ(r.code, 2) << c.flags[0] << ": " << r.err;
-    EXPECT_TRUE(Contains(r.err, c.message)) << c.flags[0] << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, c.message)) << c.flags[0] << ": " << r.err;
   }
   EXPECT_FALSE(fs::exists(dir / "o"));
 }
 
 TEST(CliRender, InputAndOutputErrorsHaveTheirExitCodes) {
   TempDir dir;
-  xanim::test::Write(dir / "a.x", Animated());
-  CliRun r = Xanim({"render", dir / "a.x", "--set", "Run", "--out", dir / "a.####.exr"});
+  xanim::test::write(dir / "a.x", animated());
+  CliRun r = xanim({"render", dir / "a.x", "--set", "Run", "--out", dir / "a.####.exr"});
   EXPECT_EQ(r.code, 3);
-  EXPECT_TRUE(Contains(r.err, "no animation set named 'Run'; the file has: 'Slide'")) << r.err;
-  xanim::test::WriteText(dir / "file", "x");
-  r = Xanim({"render", dir / "a.x", "--out", dir / "file/a.####.exr"});
+  EXPECT_TRUE(contains(r.err, "no animation set named 'Run'; the file has: 'Slide'")) << r.err;
+  xanim::test::write_text(dir / "file", "x");
+  r = xanim({"render", dir / "a.x", "--out", dir / "file/a.####.exr"});
   EXPECT_EQ(r.code, 4);
-  EXPECT_TRUE(Contains(r.err, "cannot create output folder")) << r.err;
+  EXPECT_TRUE(contains(r.err, "cannot create output folder")) << r.err;
   fs::create_directories(dir / "o/a.0001.exr");  // frame 1 cannot be written
-  r = Xanim({"render", dir / "a.x", "--frames", "0-2", "--size", "16x16", "--spp", "1", "--out",
+  r = xanim({"render", dir / "a.x", "--frames", "0-2", "--size", "16x16", "--spp", "1", "--out",
              dir / "o/a.####.exr"});
   EXPECT_EQ(r.code, 1);
-  EXPECT_TRUE(Contains(r.err, "xanim render: frame 1: ")) << r.err;
-  r = Xanim({"render", dir / "a.x", "--out", dir / "one.exr"});  // 60 frames, one name
+  EXPECT_TRUE(contains(r.err, "xanim render: frame 1: ")) << r.err;
+  r = xanim({"render", dir / "a.x", "--out", dir / "one.exr"});  // 60 frames, one name
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Contains(r.err, "placeholder")) << r.err;
+  EXPECT_TRUE(contains(r.err, "placeholder")) << r.err;
 }
 
 TEST(CliRender, PixelPrintsTheSamples) {
   TempDir dir;
-  xanim::test::Write(dir / "a.x", Animated());
-  const CliRun r = Xanim({"render", dir / "a.x", "--frames", "15", "--size", "32x24", "--spp", "4",
+  xanim::test::write(dir / "a.x", animated());
+  const CliRun r = xanim({"render", dir / "a.x", "--frames", "15", "--size", "32x24", "--spp", "4",
                           "--pixel", "16,12", "--out", dir / "a.####.exr"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(Contains(r.out, "pixel 16,12 of frame 15")) << r.out;
-  EXPECT_TRUE(Contains(r.out, "sample 3:")) << r.out;
-  EXPECT_TRUE(Contains(r.out, "depth")) << r.out;  // frame 15: the box is at x = 0, centred
-  EXPECT_TRUE(Contains(r.out, "pixel rgba")) << r.out;
-  EXPECT_TRUE(dir.Entries().size() == 1u) << "--pixel writes no file";
-  const CliRun outside = Xanim(
+  EXPECT_TRUE(contains(r.out, "pixel 16,12 of frame 15")) << r.out;
+  EXPECT_TRUE(contains(r.out, "sample 3:")) << r.out;
+  EXPECT_TRUE(contains(r.out, "depth")) << r.out;  // frame 15: the box is at x = 0, centred
+  EXPECT_TRUE(contains(r.out, "pixel rgba")) << r.out;
+  EXPECT_TRUE(dir.entries().size() == 1u) << "--pixel writes no file";
+  const CliRun outside = xanim(
       {"render", dir / "a.x", "--size", "32x24", "--pixel", "40,0", "--out", dir / "a.####.exr"});
   EXPECT_EQ(outside.code, 2);
-  EXPECT_TRUE(Contains(outside.err, "outside the 32x24 image")) << outside.err;
+  EXPECT_TRUE(contains(outside.err, "outside the 32x24 image")) << outside.err;
 }
 
 // A render killed by a signal leaves only complete frames under final names; rerunning with
 // --skip-existing completes the range, and the frames equal an uninterrupted render's.
 TEST(CliRender, KilledRenderResumesWithSkipExisting) {
   TempDir dir;
-  xanim::test::Write(dir / "a.x", Animated());
+  xanim::test::write(dir / "a.x", animated());
   const std::vector<std::string> args = {"render",    dir / "a.x", "--frames", "0-29",
                                          "--size",    "160x120",   "--spp",    "16",
                                          "--threads", "1",         "--out",    dir / "o/a.####.exr",
                                          "--quiet"};
-  const pid_t pid = Spawn(args, dir / "log.out", dir / "log.err");
+  const pid_t pid = spawn(args, dir / "log.out", dir / "log.err");
   ASSERT_GT(pid, 0);
   // Wait for a few finished frames, then kill without warning.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -318,13 +318,13 @@ TEST(CliRender, KilledRenderResumesWithSkipExisting) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   ::kill(pid, SIGKILL);
-  EXPECT_EQ(Wait(pid), 128 + SIGKILL) << "the render finished before it could be killed";
+  EXPECT_EQ(wait(pid), 128 + SIGKILL) << "the render finished before it could be killed";
   int complete = 0;
   for (const auto& e : fs::directory_iterator(dir / "o")) {
     const std::string name = e.path().filename().string();
     if (name[0] == '.') continue;  // a temporary: not a final name
     std::string error;
-    const auto img = xanim::test::ReadExr(e.path(), &error);
+    const auto img = xanim::test::read_exr(e.path(), &error);
     ASSERT_TRUE(img.has_value()) << name << " is not a complete EXR: " << error;
     EXPECT_EQ(img->width, 160);
     ++complete;
@@ -335,9 +335,9 @@ TEST(CliRender, KilledRenderResumesWithSkipExisting) {
   // The same command without --quiet (to see the summary), plus --skip-existing.
   std::vector<std::string> resume(args.begin(), args.end() - 1);
   resume.push_back("--skip-existing");
-  const CliRun r = Xanim(resume);
+  const CliRun r = xanim(resume);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(Contains(r.out, "skipped " + std::to_string(complete))) << r.out;
+  EXPECT_TRUE(contains(r.out, "skipped " + std::to_string(complete))) << r.out;
   int frames = 0;
   for (const auto& e : fs::directory_iterator(dir / "o")) {
     const std::string name = e.path().filename().string();
@@ -349,17 +349,17 @@ TEST(CliRender, KilledRenderResumesWithSkipExisting) {
   // A resumed frame equals the same frame of an uninterrupted render of that chunk, given the
   // whole shot's framing (the automatic camera frames the framing range).
   const CliRun again =
-      Xanim({"render", dir / "a.x", "--frames", "28-29", "--framing", "0-29", "--size", "160x120",
+      xanim({"render", dir / "a.x", "--frames", "28-29", "--framing", "0-29", "--size", "160x120",
              "--spp", "16", "--out", dir / "p/a.####.exr", "--quiet"});
   ASSERT_EQ(again.code, 0) << again.err;
-  EXPECT_TRUE(xanim::test::ReadBytes(dir / "o/a.0029.exr") ==
-              xanim::test::ReadBytes(dir / "p/a.0029.exr"));
+  EXPECT_TRUE(xanim::test::read_bytes(dir / "o/a.0029.exr") ==
+              xanim::test::read_bytes(dir / "p/a.0029.exr"));
 }
 
 TEST(CliRender, InterruptStopsBetweenFramesWithItsExitCode) {
   TempDir dir;
-  xanim::test::Write(dir / "a.x", Animated());
-  const pid_t pid = Spawn({"render", dir / "a.x", "--frames", "0-59", "--size", "160x120", "--spp",
+  xanim::test::write(dir / "a.x", animated());
+  const pid_t pid = spawn({"render", dir / "a.x", "--frames", "0-59", "--size", "160x120", "--spp",
                            "16", "--threads", "1", "--out", dir / "o/a.####.exr"},
                           dir / "log.out", dir / "log.err");
   ASSERT_GT(pid, 0);
@@ -368,8 +368,8 @@ TEST(CliRender, InterruptStopsBetweenFramesWithItsExitCode) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   ::kill(pid, SIGTERM);
-  EXPECT_EQ(Wait(pid), 5);
-  EXPECT_TRUE(Contains(xanim::test::ReadBytes(dir / "log.err"), "interrupted before frame"));
+  EXPECT_EQ(wait(pid), 5);
+  EXPECT_TRUE(contains(xanim::test::read_bytes(dir / "log.err"), "interrupted before frame"));
   for (const auto& e : fs::directory_iterator(dir / "o")) {
     EXPECT_NE(e.path().filename().string()[0], '.') << "temporary left after a clean stop";
   }
@@ -380,12 +380,12 @@ TEST(CliRender, InterruptStopsBetweenFramesWithItsExitCode) {
 
 TEST(CliTimeline, PrintsTheDocumentedJsonForASceneOrAModel) {
   TempDir dir;
-  xanim::test::Write(dir / "a.x", Animated());
-  WriteText(dir / "s.json", R"({"model": "a.x", // a comment
+  xanim::test::write(dir / "a.x", animated());
+  write_text(dir / "s.json", R"({"model": "a.x", // a comment
     "callbacks": {"Slide": [{"time_s": 0.5, "label": "half"}]},
     "events": [{"type": "speed", "track": 0, "speed": 2, "start": 1, "duration": 0}],
     "timeline": {"fps": 4, "frames": "0-7"}})");
-  const CliRun scene = Xanim({"timeline", dir / "s.json", "--json", "--outputs"});
+  const CliRun scene = xanim({"timeline", dir / "s.json", "--json", "--outputs"});
   ASSERT_EQ(scene.code, 0) << scene.err;
   const auto j = nlohmann::json::parse(scene.out);
   ASSERT_EQ(j["frames"].size(), 8u);
@@ -394,68 +394,68 @@ TEST(CliTimeline, PrintsTheDocumentedJsonForASceneOrAModel) {
   EXPECT_EQ(j["frames"][6]["tracks"][0]["speed"], 2.0);
   EXPECT_TRUE(j["frames"][0]["outputs"].contains("Box"));
 
-  const CliRun model = Xanim({"timeline", dir / "a.x", "--frames", "2-3", "--fps", "2"});
+  const CliRun model = xanim({"timeline", dir / "a.x", "--frames", "2-3", "--fps", "2"});
   ASSERT_EQ(model.code, 0) << model.err;
-  EXPECT_TRUE(Contains(model.out, "Slide")) << model.out;
+  EXPECT_TRUE(contains(model.out, "Slide")) << model.out;
 
-  const CliRun csv = Xanim({"timeline", dir / "s.json", "--csv", "--plot", dir / "p.svg"});
+  const CliRun csv = xanim({"timeline", dir / "s.json", "--csv", "--plot", dir / "p.svg"});
   ASSERT_EQ(csv.code, 0) << csv.err;
-  EXPECT_TRUE(Contains(csv.out, "frame,time,global_time")) << csv.out;
-  EXPECT_TRUE(Contains(xanim::test::ReadBytes(dir / "p.svg"), "<svg"));
+  EXPECT_TRUE(contains(csv.out, "frame,time,global_time")) << csv.out;
+  EXPECT_TRUE(contains(xanim::test::read_bytes(dir / "p.svg"), "<svg"));
 }
 
 TEST(CliTimeline, BadScenesNameTheFileLineColumnAndField) {
   TempDir dir;
-  xanim::test::Write(dir / "a.x", Animated());
-  WriteText(dir / "s.json", "{\"model\": \"a.x\",\n  \"trakcs\": []}");
-  const CliRun r = Xanim({"timeline", dir / "s.json"});
+  xanim::test::write(dir / "a.x", animated());
+  write_text(dir / "s.json", "{\"model\": \"a.x\",\n  \"trakcs\": []}");
+  const CliRun r = xanim({"timeline", dir / "s.json"});
   EXPECT_EQ(r.code, 3);
-  EXPECT_TRUE(Contains(r.err, (dir / "s.json") + ":2:3: trakcs: unknown field")) << r.err;
-  WriteText(dir / "t.json", R"({"model": "a.x", "tracks": [{"track": 0, "set": "Run"}]})");
-  const CliRun t = Xanim({"timeline", dir / "t.json"});
+  EXPECT_TRUE(contains(r.err, (dir / "s.json") + ":2:3: trakcs: unknown field")) << r.err;
+  write_text(dir / "t.json", R"({"model": "a.x", "tracks": [{"track": 0, "set": "Run"}]})");
+  const CliRun t = xanim({"timeline", dir / "t.json"});
   EXPECT_EQ(t.code, 3);
-  EXPECT_TRUE(Contains(t.err, "tracks[0].set: no animation set named \"Run\"")) << t.err;
-  EXPECT_EQ(Xanim({"timeline", dir / "s.json", "--json", "--csv"}).code, 2);
-  EXPECT_EQ(Xanim({"timeline", dir / "missing.json"}).code, 2);
+  EXPECT_TRUE(contains(t.err, "tracks[0].set: no animation set named \"Run\"")) << t.err;
+  EXPECT_EQ(xanim({"timeline", dir / "s.json", "--json", "--csv"}).code, 2);
+  EXPECT_EQ(xanim({"timeline", dir / "missing.json"}).code, 2);
 }
 
 #if XANIM_HAVE_RENDER
 // A scene renders; its EXRs carry the frame's timeline and a timeline.json lands beside them.
 TEST(CliRender, ScenesRenderWithTheirTimeline) {
   TempDir dir;
-  xanim::test::Write(dir / "a.x", Animated());
-  WriteText(dir / "s.json", R"({"model": "a.x",
+  xanim::test::write(dir / "a.x", animated());
+  write_text(dir / "s.json", R"({"model": "a.x",
     "callbacks": {"Slide": [{"time_s": 0.5, "label": "half"}]},
     "timeline": {"fps": 4, "frames": "0-3"},
     "render": {"size": "64x36", "spp": 1, "out": "o/f.####.exr"}})");
-  const CliRun r = Xanim({"render", dir / "s.json", "--frames", "1-2", "--quiet"});
+  const CliRun r = xanim({"render", dir / "s.json", "--frames", "1-2", "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists(dir / "o/f.0000.exr"));  // --frames won over the scene's range
   std::string error;
-  const auto img = xanim::test::ReadExr(dir / "o/f.0002.exr", &error);
+  const auto img = xanim::test::read_exr(dir / "o/f.0002.exr", &error);
   ASSERT_TRUE(img.has_value()) << error;
   EXPECT_EQ(img->width, 64);  // the scene's size
   const auto meta = nlohmann::json::parse(img->attributes.at("xanim:timeline"));
   EXPECT_EQ(meta["frame"], 2);
   EXPECT_EQ(meta["callbacks"][0]["label"], "half");
-  const auto timeline = nlohmann::json::parse(xanim::test::ReadBytes(dir / "o/timeline.json"));
+  const auto timeline = nlohmann::json::parse(xanim::test::read_bytes(dir / "o/timeline.json"));
   ASSERT_EQ(timeline["frames"].size(), 2u);
   EXPECT_EQ(timeline["frames"][1]["frame"], 2);
   // A bad scene is an input error naming the place.
-  WriteText(dir / "bad.json", R"({"model": "a.x", "render": {"spp": "many"}})");
-  const CliRun bad = Xanim({"render", dir / "bad.json"});
+  write_text(dir / "bad.json", R"({"model": "a.x", "render": {"spp": "many"}})");
+  const CliRun bad = xanim({"render", dir / "bad.json"});
   EXPECT_EQ(bad.code, 3);
-  EXPECT_TRUE(Contains(bad.err, "render.spp: expected a number, found a string")) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "render.spp: expected a number, found a string")) << bad.err;
 }
 #endif
 
 TEST(Cli, HelpAndUnknownCommands) {
-  CliRun r = Xanim({"--help"});
+  CliRun r = xanim({"--help"});
   EXPECT_EQ(r.code, 0);
-  EXPECT_TRUE(Contains(r.out, "info")) << r.out;
-  r = Xanim({"frobnicate"});
+  EXPECT_TRUE(contains(r.out, "info")) << r.out;
+  r = xanim({"frobnicate"});
   EXPECT_EQ(r.code, 2);
-  r = Xanim({"demo", "--fps", "2", "--duration", "1"});
+  r = xanim({"demo", "--fps", "2", "--duration", "1"});
   EXPECT_EQ(r.code, 0) << r.err;
 }
 

@@ -65,8 +65,8 @@ bool update_mode() {
   return v && std::strcmp(v, "1") == 0;
 }
 const GoldenCase* find_case(const std::string& name) {
-  static const std::vector<GoldenCase> cases = golden_cases();
-  for (const GoldenCase& c : cases)
+  static const std::vector<GoldenCase> kCases = golden_cases();
+  for (const GoldenCase& c : kCases)
     if (c.name == name) return &c;
   return nullptr;
 }
@@ -182,7 +182,8 @@ class GoldenTest : public testing::TestWithParam<GoldenCase> {};
 
 }  // namespace
 
-// gtest prints a failing case by its name, not its bytes.
+// gtest prints a failing case by its name, not its bytes (PrintTo is GoogleTest's hook name).
+// NOLINTNEXTLINE(readability-identifier-naming)
 void PrintTo(const GoldenCase& c, std::ostream* os) {
   *os << c.name;
 }
@@ -281,7 +282,7 @@ TEST_P(GoldenTest, FramesMatchPredictionsAndReferences) {
         if (spec->camera.up) cam.up = glm::vec3(*spec->camera.up);
         if (spec->camera.fov_deg) cam.vertical_fov_deg = static_cast<float>(*spec->camera.fov_deg);
         for (const ObjectCheck& o : f.objects) {
-          const auto expect = render::ProjectToPixel(cam, kWidth, kHeight, glm::vec3(o.world));
+          const auto expect = render::project_to_pixel(cam, kWidth, kHeight, glm::vec3(o.world));
           const glm::dvec2 got = project(*fresh.ndc_from_world, kWidth, kHeight, o.world);
           if (!expect || glm::length(glm::dvec2(*expect) - got) > 1e-2) {
             worsen(row, Outcome::verify);

@@ -23,7 +23,7 @@
 namespace xanim::render {
 namespace {
 
-Framebuffer SmallFrame(bool aovs) {
+Framebuffer small_frame(bool aovs) {
   Framebuffer fb;
   fb.width = 4;
   fb.height = 2;
@@ -38,42 +38,42 @@ Framebuffer SmallFrame(bool aovs) {
   return fb;
 }
 
-std::string ReadFile(const std::string& path) {
+std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 TEST(ImageIoValidity, UnwritableDestinationsFailClearlyAndLeaveNothing) {
   test::TempDir dir;
-  const Framebuffer fb = SmallFrame(false);
-  Expected<void> s = WriteExr(dir.file("missing/sub/out.exr"), fb);
+  const Framebuffer fb = small_frame(false);
+  Expected<void> s = write_exr(dir.file("missing/sub/out.exr"), fb);
   ASSERT_FALSE(s.has_value());
   EXPECT_NE(s.error().message.find("does not exist"), std::string::npos) << s.error().message;
 
   { std::ofstream(dir.file("plain_file")) << "x"; }
-  s = WritePng(dir.file("plain_file/out.png"), fb);
+  s = write_png(dir.file("plain_file/out.png"), fb);
   ASSERT_FALSE(s.has_value());
   EXPECT_NE(s.error().message.find("is not a directory"), std::string::npos) << s.error().message;
 
   std::filesystem::create_directory(dir.file("taken.exr"));
-  s = WriteExr(dir.file("taken.exr"), fb);
+  s = write_exr(dir.file("taken.exr"), fb);
   ASSERT_FALSE(s.has_value());
   EXPECT_NE(s.error().message.find("is a directory"), std::string::npos) << s.error().message;
 
-  EXPECT_FALSE(WriteExr("", fb).has_value());
-  EXPECT_EQ(dir.Entries(), (std::vector<std::string>{"plain_file", "taken.exr"}));
+  EXPECT_FALSE(write_exr("", fb).has_value());
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"plain_file", "taken.exr"}));
 
   // /proc refuses new files even for root: the failure comes from the encoder opening the
   // temporary, after every up-front check passed.
   for (const std::string path : {"/proc/xanim_render_test.exr", "/proc/xanim_render_test.png"}) {
-    s = path.back() == 'r' ? WriteExr(path, fb) : WritePng(path, fb);
+    s = path.back() == 'r' ? write_exr(path, fb) : write_png(path, fb);
     ASSERT_FALSE(s.has_value()) << path;
     EXPECT_NE(s.error().message.find(path), std::string::npos) << s.error().message;
     EXPECT_FALSE(std::filesystem::exists(path));
   }
-  Expected<GifWriter> gif = GifWriter::Open("/proc/xanim_render_test.gif", 4, 2, 10.0f);
+  Expected<GifWriter> gif = GifWriter::open("/proc/xanim_render_test.gif", 4, 2, 10.0f);
   if (gif.has_value()) {
-    EXPECT_FALSE(gif->Append(fb).has_value());  // the file is created on the first frame
+    EXPECT_FALSE(gif->append(fb).has_value());  // the file is created on the first frame
   }
   EXPECT_FALSE(std::filesystem::exists("/proc/xanim_render_test.gif"));
 
@@ -82,7 +82,7 @@ TEST(ImageIoValidity, UnwritableDestinationsFailClearlyAndLeaveNothing) {
     std::filesystem::create_directory(dir.file("locked"));
     std::filesystem::permissions(dir.file("locked"), std::filesystem::perms::owner_read |
                                                          std::filesystem::perms::owner_exec);
-    s = WriteExr(dir.file("locked/out.exr"), fb);
+    s = write_exr(dir.file("locked/out.exr"), fb);
     EXPECT_FALSE(s.has_value());
     EXPECT_NE(s.error().message.find("locked/out.exr"), std::string::npos) << s.error().message;
     std::filesystem::permissions(dir.file("locked"), std::filesystem::perms::owner_all);
@@ -92,16 +92,16 @@ TEST(ImageIoValidity, UnwritableDestinationsFailClearlyAndLeaveNothing) {
 
 TEST(ImageIoValidity, BadFramesAndMetadataAreRejected) {
   test::TempDir dir;
-  Framebuffer fb = SmallFrame(true);
+  Framebuffer fb = small_frame(true);
   fb.depth.pop_back();
-  EXPECT_NE(WriteExr(dir.file("a.exr"), fb).error().message.find("depth"), std::string::npos);
-  fb = SmallFrame(false);
+  EXPECT_NE(write_exr(dir.file("a.exr"), fb).error().message.find("depth"), std::string::npos);
+  fb = small_frame(false);
   fb.width = 0;
-  EXPECT_FALSE(WritePng(dir.file("a.png"), fb).has_value());
+  EXPECT_FALSE(write_png(dir.file("a.png"), fb).has_value());
   const auto bad_meta = [&](Metadata meta, const std::string& fragment) {
     ExrOptions o;
     o.metadata = std::move(meta);
-    const Expected<void> st = WriteExr(dir.file("a.exr"), SmallFrame(false), o);
+    const Expected<void> st = write_exr(dir.file("a.exr"), small_frame(false), o);
     ASSERT_FALSE(st.has_value());
     EXPECT_NE(st.error().message.find(fragment), std::string::npos) << st.error().message;
   };
@@ -109,7 +109,7 @@ TEST(ImageIoValidity, BadFramesAndMetadataAreRejected) {
   bad_meta({{"channels", "x"}}, "reserved");
   bad_meta({{"worldToNDC", 1.0}}, "reserved");
   bad_meta({{"take", 1}, {"take", 2}}, "twice");
-  EXPECT_TRUE(dir.Entries().empty());
+  EXPECT_TRUE(dir.entries().empty());
 }
 
 TEST(ImageIoAtomic, FailedWriteRemovesTheTemporaryAndKeepsTheOldFile) {
@@ -117,7 +117,7 @@ TEST(ImageIoAtomic, FailedWriteRemovesTheTemporaryAndKeepsTheOldFile) {
   const std::string path = dir.file("frame.exr");
   { std::ofstream(path) << "previous"; }
   std::string seen_temporary;
-  const Expected<void> s = WriteAtomically(path, [&](const std::string& temporary) {
+  const Expected<void> s = write_atomically(path, [&](const std::string& temporary) {
     seen_temporary = temporary;
     std::ofstream(temporary) << "half a fi";  // a partial file, then failure
     return unexpected("encoder gave up");
@@ -128,24 +128,24 @@ TEST(ImageIoAtomic, FailedWriteRemovesTheTemporaryAndKeepsTheOldFile) {
   EXPECT_EQ(std::filesystem::path(seen_temporary).parent_path(), dir.path());
   EXPECT_EQ(std::filesystem::path(seen_temporary).filename().string().front(), '.');
   EXPECT_EQ(std::filesystem::path(seen_temporary).extension(), ".exr");
-  EXPECT_EQ(dir.Entries(), std::vector<std::string>{"frame.exr"});
-  EXPECT_EQ(ReadFile(path), "previous");
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"frame.exr"});
+  EXPECT_EQ(read_file(path), "previous");
   // A successful write replaces the file and leaves no temporary behind.
-  ASSERT_TRUE(WriteExr(path, SmallFrame(false)).has_value());
-  EXPECT_EQ(dir.Entries(), std::vector<std::string>{"frame.exr"});
-  EXPECT_NE(ReadFile(path), "previous");
+  ASSERT_TRUE(write_exr(path, small_frame(false)).has_value());
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"frame.exr"});
+  EXPECT_NE(read_file(path), "previous");
 }
 
 TEST(ImageIoExr, ReadsBackChannelsPixelsAndMetadata) {
   test::TempDir dir;
   const std::string path = dir.file("f.exr");
-  const Framebuffer fb = SmallFrame(true);
+  const Framebuffer fb = small_frame(true);
   Camera cam;
   cam.from = glm::vec3(1, 2, -5);
   ExrOptions o;
-  SetCameraMatrices(o, cam, fb.width, fb.height);
+  set_camera_matrices(o, cam, fb.width, fb.height);
   o.metadata = {{"xanim:frame", 12}, {"xanim:time_s", 0.5}, {"xanim:animation", "Walk"}};
-  ASSERT_TRUE(WriteExr(path, fb, o).has_value());
+  ASSERT_TRUE(write_exr(path, fb, o).has_value());
 
   Imf::InputFile in(path.c_str());
   const Imf::Header& h = in.header();
@@ -189,9 +189,9 @@ TEST(ImageIoExr, ReadsBackChannelsPixelsAndMetadata) {
 
 TEST(ImageIoExr, IdenticalFramesGiveIdenticalFiles) {
   test::TempDir dir;
-  ASSERT_TRUE(WriteExr(dir.file("a.exr"), SmallFrame(true)).has_value());
-  ASSERT_TRUE(WriteExr(dir.file("b.exr"), SmallFrame(true)).has_value());
-  EXPECT_EQ(ReadFile(dir.file("a.exr")), ReadFile(dir.file("b.exr")));
+  ASSERT_TRUE(write_exr(dir.file("a.exr"), small_frame(true)).has_value());
+  ASSERT_TRUE(write_exr(dir.file("b.exr"), small_frame(true)).has_value());
+  EXPECT_EQ(read_file(dir.file("a.exr")), read_file(dir.file("b.exr")));
 }
 
 TEST(ImageIoPng, WritesStraightAlphaSrgb) {
@@ -200,7 +200,7 @@ TEST(ImageIoPng, WritesStraightAlphaSrgb) {
   fb.width = 3;
   fb.height = 1;
   fb.rgba = {{0.25f, 0.25f, 0.25f, 0.5f}, {1.0f, 0.0f, 0.0f, 1.0f}, {2.0f, 0.0f, 0.0f, 0.0f}};
-  ASSERT_TRUE(WritePng(dir.file("p.png"), fb).has_value());
+  ASSERT_TRUE(write_png(dir.file("p.png"), fb).has_value());
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
   auto in = OIIO::ImageInput::open(dir.file("p.png"), &config);
@@ -221,24 +221,24 @@ TEST(ImageIoPng, WritesStraightAlphaSrgb) {
 TEST(ImageIoGif, AppendsFramesAtTheRequestedRate) {
   test::TempDir dir;
   const std::string path = dir.file("anim.gif");
-  EXPECT_FALSE(GifWriter::Open(path, 0, 8, 25.0f).has_value());
-  EXPECT_FALSE(GifWriter::Open(path, 8, 8, 0.0f).has_value());
-  EXPECT_FALSE(GifWriter::Open(dir.file("nowhere/anim.gif"), 8, 8, 25.0f).has_value());
-  Expected<GifWriter> gif = GifWriter::Open(path, 4, 2, 25.0f);
+  EXPECT_FALSE(GifWriter::open(path, 0, 8, 25.0f).has_value());
+  EXPECT_FALSE(GifWriter::open(path, 8, 8, 0.0f).has_value());
+  EXPECT_FALSE(GifWriter::open(dir.file("nowhere/anim.gif"), 8, 8, 25.0f).has_value());
+  Expected<GifWriter> gif = GifWriter::open(path, 4, 2, 25.0f);
   ASSERT_TRUE(gif.has_value()) << gif.error().message;
   for (int k = 0; k < 3; ++k) {
-    Framebuffer fb = SmallFrame(false);
+    Framebuffer fb = small_frame(false);
     for (auto& p : fb.rgba) p = glm::vec4(0.3f * k, 0.2f, 0.1f, 1.0f);
-    ASSERT_TRUE(gif->Append(fb).has_value());
+    ASSERT_TRUE(gif->append(fb).has_value());
   }
-  Framebuffer wrong = SmallFrame(false);
+  Framebuffer wrong = small_frame(false);
   wrong.width = 2;
   wrong.rgba.resize(4);
-  EXPECT_NE(gif->Append(wrong).error().message.find("2x2"), std::string::npos);
+  EXPECT_NE(gif->append(wrong).error().message.find("2x2"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(path));  // not before Close
-  ASSERT_TRUE(gif->Close().has_value());
-  EXPECT_FALSE(gif->Close().has_value());
-  EXPECT_EQ(dir.Entries(), std::vector<std::string>{"anim.gif"});
+  ASSERT_TRUE(gif->close().has_value());
+  EXPECT_FALSE(gif->close().has_value());
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"anim.gif"});
 
   auto in = OIIO::ImageInput::open(path);
   ASSERT_TRUE(in);
@@ -252,16 +252,16 @@ TEST(ImageIoGif, AppendsFramesAtTheRequestedRate) {
 TEST(ImageIoGif, AbandonedOrEmptyGifLeavesNoFile) {
   test::TempDir dir;
   {
-    Expected<GifWriter> gif = GifWriter::Open(dir.file("a.gif"), 4, 2, 10.0f);
+    Expected<GifWriter> gif = GifWriter::open(dir.file("a.gif"), 4, 2, 10.0f);
     ASSERT_TRUE(gif.has_value());
-    ASSERT_TRUE(gif->Append(SmallFrame(false)).has_value());
+    ASSERT_TRUE(gif->append(small_frame(false)).has_value());
   }  // destroyed without Close
   {
-    Expected<GifWriter> gif = GifWriter::Open(dir.file("b.gif"), 4, 2, 10.0f);
+    Expected<GifWriter> gif = GifWriter::open(dir.file("b.gif"), 4, 2, 10.0f);
     ASSERT_TRUE(gif.has_value());
-    EXPECT_NE(gif->Close().error().message.find("no frames"), std::string::npos);
+    EXPECT_NE(gif->close().error().message.find("no frames"), std::string::npos);
   }
-  EXPECT_TRUE(dir.Entries().empty());
+  EXPECT_TRUE(dir.entries().empty());
 }
 
 }  // namespace

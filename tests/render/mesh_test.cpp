@@ -11,7 +11,7 @@
 namespace xanim::render {
 namespace {
 
-MeshData SkinnedTriangle() {
+MeshData skinned_triangle() {
   MeshData m;
   m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   m.triangles = {{0, 1, 2}};
@@ -24,67 +24,67 @@ MeshData SkinnedTriangle() {
   return m;
 }
 
-void ExpectInvalid(const MeshData& m, const std::string& fragment) {
-  const Expected<void> s = ValidateMesh(m);
+void expect_invalid(const MeshData& m, const std::string& fragment) {
+  const Expected<void> s = validate_mesh(m);
   ASSERT_FALSE(s.has_value()) << "expected an error mentioning \"" << fragment << "\"";
   EXPECT_NE(s.error().message.find(fragment), std::string::npos) << s.error().message;
 }
 
 TEST(MeshValidity, AcceptsTheTestMeshes) {
-  EXPECT_TRUE(ValidateMesh(test::Quad(1.0f)).has_value());
-  EXPECT_TRUE(ValidateMesh(test::UvSphere(1.0f, 4, 8)).has_value());
-  EXPECT_TRUE(ValidateMesh(test::LShape()).has_value());
-  EXPECT_TRUE(ValidateMesh(SkinnedTriangle()).has_value());
+  EXPECT_TRUE(validate_mesh(test::quad(1.0f)).has_value());
+  EXPECT_TRUE(validate_mesh(test::uv_sphere(1.0f, 4, 8)).has_value());
+  EXPECT_TRUE(validate_mesh(test::l_shape()).has_value());
+  EXPECT_TRUE(validate_mesh(skinned_triangle()).has_value());
 }
 
 TEST(MeshValidity, RejectsEveryBadField) {
-  MeshData m = test::Quad(1.0f);
+  MeshData m = test::quad(1.0f);
   m.positions.clear();
-  ExpectInvalid(m, "no vertices");
+  expect_invalid(m, "no vertices");
 
-  m = test::Quad(1.0f);
+  m = test::quad(1.0f);
   m.triangles.clear();
-  ExpectInvalid(m, "no triangles");
+  expect_invalid(m, "no triangles");
 
-  m = test::Quad(1.0f);
+  m = test::quad(1.0f);
   m.positions[2].y = NAN;
-  ExpectInvalid(m, "vertex 2 position");
+  expect_invalid(m, "vertex 2 position");
   m.positions[2].y = INFINITY;
-  ExpectInvalid(m, "not finite");
+  expect_invalid(m, "not finite");
 
-  m = test::Quad(1.0f);
+  m = test::quad(1.0f);
   m.triangles[1].z = 4;
-  ExpectInvalid(m, "triangle 1: index 4 out of range (4 vertices)");
+  expect_invalid(m, "triangle 1: index 4 out of range (4 vertices)");
 
-  m = test::Quad(1.0f);
+  m = test::quad(1.0f);
   m.normals.pop_back();
-  ExpectInvalid(m, "3 normals for 4 vertices");
-  m = test::Quad(1.0f);
+  expect_invalid(m, "3 normals for 4 vertices");
+  m = test::quad(1.0f);
   m.normals[0] = glm::vec3(0.0f);
-  ExpectInvalid(m, "vertex 0 normal");
+  expect_invalid(m, "vertex 0 normal");
   m.normals[0] = glm::vec3(NAN, 0, 1);
-  ExpectInvalid(m, "vertex 0 normal");
+  expect_invalid(m, "vertex 0 normal");
 
-  m = test::Quad(1.0f);
+  m = test::quad(1.0f);
   m.uvs.resize(5);
-  ExpectInvalid(m, "5 uvs for 4 vertices");
-  m = test::Quad(1.0f);
+  expect_invalid(m, "5 uvs for 4 vertices");
+  m = test::quad(1.0f);
   m.uvs[3].x = NAN;
-  ExpectInvalid(m, "vertex 3 uv");
+  expect_invalid(m, "vertex 3 uv");
 
-  m = test::Quad(1.0f);
+  m = test::quad(1.0f);
   m.materials.clear();
-  ExpectInvalid(m, "no materials");
-  m = test::Quad(1.0f);
+  expect_invalid(m, "no materials");
+  m = test::quad(1.0f);
   m.triangle_materials = {0};
-  ExpectInvalid(m, "1 triangle materials for 2 triangles");
+  expect_invalid(m, "1 triangle materials for 2 triangles");
   m.triangle_materials = {0, 1};
-  ExpectInvalid(m, "triangle 1: material 1 out of range (1 materials)");
+  expect_invalid(m, "triangle 1: material 1 out of range (1 materials)");
 
   const auto bad_material = [](auto mutate, const std::string& fragment) {
-    MeshData q = test::Quad(1.0f);
+    MeshData q = test::quad(1.0f);
     mutate(q.materials[0]);
-    ExpectInvalid(q, fragment);
+    expect_invalid(q, fragment);
   };
   bad_material([](Material& x) { x.diffuse.r = NAN; }, "diffuse");
   bad_material([](Material& x) { x.diffuse.g = -0.1f; }, "diffuse");
@@ -97,9 +97,9 @@ TEST(MeshValidity, RejectsEveryBadField) {
 
 TEST(MeshValidity, RejectsEveryBadSkinField) {
   const auto bad_skin = [](auto mutate, const std::string& fragment) {
-    MeshData m = SkinnedTriangle();
+    MeshData m = skinned_triangle();
     mutate(*m.skin);
-    ExpectInvalid(m, fragment);
+    expect_invalid(m, fragment);
   };
   bad_skin([](Skin& s) { s.bone_from_mesh.clear(); }, "no bones");
   bad_skin([](Skin& s) { s.bone_from_mesh[1][3][3] = 2.0f; }, "not affine");
@@ -116,20 +116,20 @@ TEST(MeshValidity, RejectsEveryBadSkinField) {
 }
 
 TEST(AffineValidity, RejectsNonFiniteProjectiveAndSingular) {
-  EXPECT_TRUE(ValidateAffine(glm::mat4(1.0f), "m").has_value());
+  EXPECT_TRUE(validate_affine(glm::mat4(1.0f), "m").has_value());
   // Mirrors and tiny (but regular) scales are fine at any unit.
-  EXPECT_TRUE(ValidateAffine(glm::scale(glm::mat4(1.0f), glm::vec3(-1, 1, 1)), "m").has_value());
-  EXPECT_TRUE(ValidateAffine(glm::scale(glm::mat4(1.0f), glm::vec3(1e-3f)), "m").has_value());
+  EXPECT_TRUE(validate_affine(glm::scale(glm::mat4(1.0f), glm::vec3(-1, 1, 1)), "m").has_value());
+  EXPECT_TRUE(validate_affine(glm::scale(glm::mat4(1.0f), glm::vec3(1e-3f)), "m").has_value());
   glm::mat4 m(1.0f);
   m[3][0] = NAN;
-  EXPECT_FALSE(ValidateAffine(m, "m").has_value());
+  EXPECT_FALSE(validate_affine(m, "m").has_value());
   m = glm::mat4(1.0f);
   m[0][3] = 0.5f;
-  EXPECT_NE(ValidateAffine(m, "world").error().message.find("world: matrix is not affine"),
+  EXPECT_NE(validate_affine(m, "world").error().message.find("world: matrix is not affine"),
             std::string::npos);
   m = glm::mat4(1.0f);
   m[2] = m[1];  // two equal columns
-  EXPECT_NE(ValidateAffine(m, "m").error().message.find("singular"), std::string::npos);
+  EXPECT_NE(validate_affine(m, "m").error().message.find("singular"), std::string::npos);
 }
 
 }  // namespace

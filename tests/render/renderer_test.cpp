@@ -13,12 +13,12 @@
 namespace xanim::render {
 namespace {
 
-using test::PlainSettings;
-using test::SceneWithMesh;
+using test::plain_settings;
+using test::scene_with_mesh;
 
 constexpr float kPi = 3.14159265358979323846f;
 
-Camera FrontCamera(float distance, float fov_deg = 40.0f) {
+Camera front_camera(float distance, float fov_deg = 40.0f) {
   Camera c;
   c.from = glm::vec3(0.0f, 0.0f, -distance);
   c.to = glm::vec3(0.0f);
@@ -26,7 +26,7 @@ Camera FrontCamera(float distance, float fov_deg = 40.0f) {
   return c;
 }
 
-glm::vec2 AlphaCentroid(const Framebuffer& fb) {
+glm::vec2 alpha_centroid(const Framebuffer& fb) {
   double sx = 0, sy = 0, sw = 0;
   for (int y = 0; y < fb.height; ++y) {
     for (int x = 0; x < fb.width; ++x) {
@@ -39,19 +39,19 @@ glm::vec2 AlphaCentroid(const Framebuffer& fb) {
   return glm::vec2(static_cast<float>(sx / sw), static_cast<float>(sy / sw));
 }
 
-const glm::vec4& At(const Framebuffer& fb, int x, int y) {
+const glm::vec4& at(const Framebuffer& fb, int x, int y) {
   return fb.rgba[static_cast<size_t>(y) * fb.width + x];
 }
 
 // --- Invalid input --------------------------------------------------------------------------
 
 TEST(RendererValidity, RejectsEveryBadSetting) {
-  const RenderSettings good = PlainSettings(16, 16, 1);
-  ASSERT_TRUE(ValidateSettings(good).has_value());
+  const RenderSettings good = plain_settings(16, 16, 1);
+  ASSERT_TRUE(validate_settings(good).has_value());
   auto bad = [&](auto mutate) {
     RenderSettings s = good;
     mutate(s);
-    const Expected<void> st = ValidateSettings(s);
+    const Expected<void> st = validate_settings(s);
     EXPECT_FALSE(st.has_value());
     EXPECT_FALSE(st.error().message.empty());
   };
@@ -79,32 +79,32 @@ TEST(RendererValidity, RejectsEveryBadSetting) {
 }
 
 TEST(RendererValidity, RejectsBadCameraAndUncommittedScene) {
-  Scene scene = SceneWithMesh(test::Quad(1.0f));
+  Scene scene = scene_with_mesh(test::quad(1.0f));
   Framebuffer fb;
-  Camera cam = FrontCamera(3.0f);
+  Camera cam = front_camera(3.0f);
   cam.to = cam.from;
-  Expected<RenderStats> r = Render(scene, cam, PlainSettings(8, 8, 1), 0, fb);
+  Expected<RenderStats> r = render(scene, cam, plain_settings(8, 8, 1), 0, fb);
   ASSERT_FALSE(r.has_value());
   EXPECT_NE(r.error().message.find("camera"), std::string::npos) << r.error().message;
 
   ASSERT_TRUE(
-      scene.SetTransform(0, glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0))).has_value());
-  r = Render(scene, FrontCamera(3.0f), PlainSettings(8, 8, 1), 0, fb);
+      scene.set_transform(0, glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0))).has_value());
+  r = render(scene, front_camera(3.0f), plain_settings(8, 8, 1), 0, fb);
   ASSERT_FALSE(r.has_value());
   EXPECT_NE(r.error().message.find("commit"), std::string::npos) << r.error().message;
 
-  Expected<Scene> never = Scene::Create(test::SharedDevice());
+  Expected<Scene> never = Scene::create(test::shared_device());
   ASSERT_TRUE(never.has_value());
-  EXPECT_FALSE(Render(*never, FrontCamera(3.0f), PlainSettings(8, 8, 1), 0, fb).has_value());
+  EXPECT_FALSE(render(*never, front_camera(3.0f), plain_settings(8, 8, 1), 0, fb).has_value());
 }
 
 TEST(RendererValidity, EmptyCommittedSceneIsBackground) {
-  Expected<Scene> scene = Scene::Create(test::SharedDevice());
+  Expected<Scene> scene = Scene::create(test::shared_device());
   ASSERT_TRUE(scene.has_value());
-  ASSERT_TRUE(scene->Commit().has_value());
-  RenderSettings s = PlainSettings(8, 4, 2);
+  ASSERT_TRUE(scene->commit().has_value());
+  RenderSettings s = plain_settings(8, 4, 2);
   s.background = glm::vec4(0.1f, 0.2f, 0.3f, 1.0f);
-  const Framebuffer fb = test::RenderOrDie(*scene, FrontCamera(3.0f), s);
+  const Framebuffer fb = test::render_or_die(*scene, front_camera(3.0f), s);
   ASSERT_EQ(fb.rgba.size(), 32u);
   for (const auto& p : fb.rgba) EXPECT_EQ(p, s.background);
 }
@@ -115,39 +115,39 @@ TEST(RendererGeometry, SphereSilhouetteMatchesProjectedRadius) {
   const float radius = 1.0f, distance = 4.0f, fov = 40.0f;
   // A wide image: the vertical field of view and square pixels must both hold.
   const int width = 160, height = 90;
-  Scene scene = SceneWithMesh(test::UvSphere(radius, 96, 192));
+  Scene scene = scene_with_mesh(test::uv_sphere(radius, 96, 192));
   for (const glm::vec3 offset : {glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 2.0f)}) {
-    Camera cam = FrontCamera(distance, fov);
+    Camera cam = front_camera(distance, fov);
     cam.from -= offset;  // further away
     const float d = distance + offset.z;
-    const Framebuffer fb = test::RenderOrDie(scene, cam, PlainSettings(width, height, 16));
+    const Framebuffer fb = test::render_or_die(scene, cam, plain_settings(width, height, 16));
     // The silhouette of a sphere seen from its axis is a circle of angular radius asin(R / D).
     const double expected_px =
         std::tan(std::asin(radius / d)) / std::tan(fov * kPi / 360.0f) * (height / 2.0);
-    const double measured_px = std::sqrt(test::Coverage(fb) / kPi);
+    const double measured_px = std::sqrt(test::coverage(fb) / kPi);
     EXPECT_NEAR(measured_px, expected_px, 0.5) << "distance " << d;
-    const glm::vec2 c = AlphaCentroid(fb);
+    const glm::vec2 c = alpha_centroid(fb);
     EXPECT_NEAR(c.x, width / 2.0f, 0.5f);
     EXPECT_NEAR(c.y, height / 2.0f, 0.5f);
     // Horizontal and vertical extents agree (no aspect-ratio stretch).
     int row_px = 0, column_px = 0;
-    for (int x = 0; x < width; ++x) row_px += At(fb, x, height / 2).a > 0.5f;
-    for (int y = 0; y < height; ++y) column_px += At(fb, width / 2, y).a > 0.5f;
+    for (int x = 0; x < width; ++x) row_px += at(fb, x, height / 2).a > 0.5f;
+    for (int y = 0; y < height; ++y) column_px += at(fb, width / 2, y).a > 0.5f;
     EXPECT_NEAR(row_px, column_px, 2);
   }
 }
 
 TEST(RendererShading, PlaneUnderDirectionalLightIsLambertian) {
-  MeshData quad = test::Quad(4.0f);
+  MeshData quad = test::quad(4.0f);
   quad.materials[0].diffuse = glm::vec4(0.8f, 0.5f, 0.25f, 1.0f);
-  Scene scene = SceneWithMesh(quad);
+  Scene scene = scene_with_mesh(quad);
   for (float angle_deg : {0.0f, 30.0f, 60.0f, 80.0f}) {
-    RenderSettings s = PlainSettings(32, 32, 1);
+    RenderSettings s = plain_settings(32, 32, 1);
     const float a = angle_deg * kPi / 180.0f;
     // The quad faces -Z (towards the camera); tilt the light towards +Y from the normal.
     s.lighting.key.direction_to_light = glm::vec3(0.0f, std::sin(a), -std::cos(a));
     s.lighting.key.radiance = glm::vec3(1.0f, 0.5f, 2.0f);
-    const Framebuffer fb = test::RenderOrDie(scene, FrontCamera(3.0f), s);
+    const Framebuffer fb = test::render_or_die(scene, front_camera(3.0f), s);
     const glm::vec3 expected = glm::vec3(0.8f, 0.5f, 0.25f) * s.lighting.key.radiance * std::cos(a);
     for (const glm::vec4& p : fb.rgba) {
       ASSERT_EQ(p.a, 1.0f);
@@ -159,52 +159,52 @@ TEST(RendererShading, PlaneUnderDirectionalLightIsLambertian) {
 }
 
 TEST(RendererShading, OpenSkyGivesAlbedoTimesSky) {
-  MeshData quad = test::Quad(4.0f);
+  MeshData quad = test::quad(4.0f);
   quad.materials[0].diffuse = glm::vec4(0.6f, 0.6f, 0.6f, 1.0f);
-  Scene scene = SceneWithMesh(quad);
-  RenderSettings s = PlainSettings(16, 16, 4);
+  Scene scene = scene_with_mesh(quad);
+  RenderSettings s = plain_settings(16, 16, 4);
   s.lighting.key.radiance = glm::vec3(0.0f);
   s.lighting.sky = glm::vec3(0.5f);
   s.lighting.ao_samples = 4;
-  const Framebuffer fb = test::RenderOrDie(scene, FrontCamera(3.0f), s);
+  const Framebuffer fb = test::render_or_die(scene, front_camera(3.0f), s);
   for (const glm::vec4& p : fb.rgba) EXPECT_NEAR(p.r, 0.3f, 0.003f);
 }
 
 TEST(RendererShading, EmissiveAndSpecularAddUp) {
-  MeshData quad = test::Quad(4.0f);
+  MeshData quad = test::quad(4.0f);
   Material& m = quad.materials[0];
   m.diffuse = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
   m.emissive = glm::vec3(0.25f, 0.0f, 0.0f);
   m.specular = glm::vec3(0.0f, 0.5f, 0.0f);
   m.power = 8.0f;
-  Scene scene = SceneWithMesh(quad);
-  RenderSettings s = PlainSettings(9, 9, 1);
+  Scene scene = scene_with_mesh(quad);
+  RenderSettings s = plain_settings(9, 9, 1);
   // Light straight from the camera: at the centre pixel H = N, so the highlight is full.
   s.lighting.key.direction_to_light = glm::vec3(0.0f, 0.0f, -1.0f);
-  const Framebuffer fb = test::RenderOrDie(scene, FrontCamera(3.0f), s);
-  const glm::vec4 centre = At(fb, 4, 4);
+  const Framebuffer fb = test::render_or_die(scene, front_camera(3.0f), s);
+  const glm::vec4 centre = at(fb, 4, 4);
   EXPECT_NEAR(centre.r, 0.25f, 1e-5f);
   EXPECT_NEAR(centre.g, 0.5f, 1e-3f);
   // Off-centre the half vector tilts and the highlight falls off.
-  EXPECT_LT(At(fb, 0, 0).g, centre.g);
+  EXPECT_LT(at(fb, 0, 0).g, centre.g);
 }
 
 TEST(RendererGeometry, HandednessPlusXRightPlusYUp) {
-  MeshData marker = test::Cube();
+  MeshData marker = test::cube();
   for (auto& p : marker.positions) p *= 0.3f;
-  const Camera cam = FrontCamera(5.0f);
+  const Camera cam = front_camera(5.0f);
   const int w = 64, h = 48;
   {
-    Scene scene = SceneWithMesh(marker, glm::translate(glm::mat4(1.0f), glm::vec3(1.2f, 0, 0)));
-    const glm::vec2 c = AlphaCentroid(test::RenderOrDie(scene, cam, PlainSettings(w, h, 4)));
+    Scene scene = scene_with_mesh(marker, glm::translate(glm::mat4(1.0f), glm::vec3(1.2f, 0, 0)));
+    const glm::vec2 c = alpha_centroid(test::render_or_die(scene, cam, plain_settings(w, h, 4)));
     EXPECT_GT(c.x, w * 0.6f);
     EXPECT_NEAR(c.y, h / 2.0f, 1.0f);
-    const glm::vec2 projected = *ProjectToPixel(cam, w, h, glm::vec3(1.2f, 0, 0));
+    const glm::vec2 projected = *project_to_pixel(cam, w, h, glm::vec3(1.2f, 0, 0));
     EXPECT_NEAR(c.x, projected.x, 1.0f);
   }
   {
-    Scene scene = SceneWithMesh(marker, glm::translate(glm::mat4(1.0f), glm::vec3(0, 1.2f, 0)));
-    const glm::vec2 c = AlphaCentroid(test::RenderOrDie(scene, cam, PlainSettings(w, h, 4)));
+    Scene scene = scene_with_mesh(marker, glm::translate(glm::mat4(1.0f), glm::vec3(0, 1.2f, 0)));
+    const glm::vec2 c = alpha_centroid(test::render_or_die(scene, cam, plain_settings(w, h, 4)));
     EXPECT_LT(c.y, h * 0.4f);
     EXPECT_NEAR(c.x, w / 2.0f, 1.0f);
   }
@@ -220,22 +220,22 @@ TEST(RendererGeometry, MirroredInstanceMatchesBakedGeometry) {
   ASSERT_LT(glm::determinant(world_from_object), 0.0f);
   const glm::mat3 normals_from_object = glm::transpose(glm::inverse(glm::mat3(world_from_object)));
   for (bool vertex_normals : {true, false}) {
-    MeshData object = test::LShape();
+    MeshData object = test::l_shape();
     if (!vertex_normals) object.normals.clear();
     MeshData baked = object;
     for (auto& p : baked.positions) p = glm::vec3(world_from_object * glm::vec4(p, 1.0f));
     for (auto& n : baked.normals) n = glm::normalize(normals_from_object * n);
 
-    RenderSettings s = PlainSettings(64, 64, 4);
+    RenderSettings s = plain_settings(64, 64, 4);
     s.lighting.key.direction_to_light = glm::vec3(-0.4f, 0.8f, -0.5f);
     s.lighting.fill.radiance = glm::vec3(0.3f);
     s.aov_normal = true;
-    const Camera cam = FrontCamera(6.0f);
-    Scene instanced = SceneWithMesh(object, world_from_object);
-    Scene reference = SceneWithMesh(baked);
-    const Framebuffer a = test::RenderOrDie(instanced, cam, s);
-    const Framebuffer b = test::RenderOrDie(reference, cam, s);
-    const test::Difference d = test::Compare(a, b, 2e-3f);
+    const Camera cam = front_camera(6.0f);
+    Scene instanced = scene_with_mesh(object, world_from_object);
+    Scene reference = scene_with_mesh(baked);
+    const Framebuffer a = test::render_or_die(instanced, cam, s);
+    const Framebuffer b = test::render_or_die(reference, cam, s);
+    const test::Difference d = test::compare(a, b, 2e-3f);
     EXPECT_LE(d.pixels_over, 6) << "max error " << d.max_error;
     int covered = 0;
     for (size_t i = 0; i < a.rgba.size(); ++i) {
@@ -248,22 +248,24 @@ TEST(RendererGeometry, MirroredInstanceMatchesBakedGeometry) {
   }
   // And the mirror really mirrors: the L's heavier bar (-X in object space) moves to the
   // right, and the silhouette is the left-right flip of the original.
-  Scene plain = SceneWithMesh(test::LShape());
-  Scene mirrored = SceneWithMesh(test::LShape(), glm::scale(glm::mat4(1.0f), glm::vec3(-1, 1, 1)));
-  const Camera cam = FrontCamera(6.0f);
-  const glm::vec2 c_plain = AlphaCentroid(test::RenderOrDie(plain, cam, PlainSettings(64, 64, 8)));
+  Scene plain = scene_with_mesh(test::l_shape());
+  Scene mirrored =
+      scene_with_mesh(test::l_shape(), glm::scale(glm::mat4(1.0f), glm::vec3(-1, 1, 1)));
+  const Camera cam = front_camera(6.0f);
+  const glm::vec2 c_plain =
+      alpha_centroid(test::render_or_die(plain, cam, plain_settings(64, 64, 8)));
   const glm::vec2 c_mirror =
-      AlphaCentroid(test::RenderOrDie(mirrored, cam, PlainSettings(64, 64, 8)));
+      alpha_centroid(test::render_or_die(mirrored, cam, plain_settings(64, 64, 8)));
   EXPECT_LT(c_plain.x, 31.0f);
   EXPECT_NEAR(c_plain.x + c_mirror.x, 64.0f, 0.2f);
   EXPECT_NEAR(c_plain.y, c_mirror.y, 0.2f);
 }
 
 TEST(RendererAovs, DepthNormalAndIdOfASphere) {
-  Scene scene = SceneWithMesh(test::UvSphere(1.0f), glm::mat4(1.0f), 42);
-  RenderSettings s = PlainSettings(33, 33, 1);
+  Scene scene = scene_with_mesh(test::uv_sphere(1.0f), glm::mat4(1.0f), 42);
+  RenderSettings s = plain_settings(33, 33, 1);
   s.aov_depth = s.aov_normal = s.aov_id = true;
-  const Framebuffer fb = test::RenderOrDie(scene, FrontCamera(4.0f), s);
+  const Framebuffer fb = test::render_or_die(scene, front_camera(4.0f), s);
   const size_t centre = 16 * 33 + 16, corner = 0;
   EXPECT_NEAR(fb.depth[centre], 3.0f, 1e-3f);
   EXPECT_NEAR(fb.normal[centre].z, -1.0f, 1e-3f);
@@ -272,45 +274,45 @@ TEST(RendererAovs, DepthNormalAndIdOfASphere) {
   EXPECT_EQ(fb.normal[corner], glm::vec3(0.0f));
   EXPECT_EQ(fb.id[corner], kNoInstanceId);
   // AOVs off: the vectors are left empty.
-  const Framebuffer plain = test::RenderOrDie(scene, FrontCamera(4.0f), PlainSettings(8, 8, 1));
+  const Framebuffer plain = test::render_or_die(scene, front_camera(4.0f), plain_settings(8, 8, 1));
   EXPECT_TRUE(plain.depth.empty() && plain.normal.empty() && plain.id.empty());
 }
 
 // --- Ground plane ---------------------------------------------------------------------------
 
 TEST(RendererGround, ShadowCatcherDarkensOnlyTheShadow) {
-  Scene scene = SceneWithMesh(test::UvSphere(0.5f, 32, 64));
-  RenderSettings s = PlainSettings(64, 64, 4);
+  Scene scene = scene_with_mesh(test::uv_sphere(0.5f, 32, 64));
+  RenderSettings s = plain_settings(64, 64, 4);
   s.lighting.key.direction_to_light = glm::vec3(0.0f, 1.0f, 0.0f);  // straight down (camera level)
-  s.ground.mode = GroundMode::kShadowCatcher;
+  s.ground.mode = GroundMode::shadow_catcher;
   s.ground.height = -1.0f;
   s.ground.shadow_opacity = 0.6f;
-  const Camera cam = FrontCamera(4.0f, 50.0f);
-  const Framebuffer fb = test::RenderOrDie(scene, cam, s);
-  const glm::vec2 under = *ProjectToPixel(cam, 64, 64, glm::vec3(0.0f, -1.0f, 0.0f));
-  const glm::vec4 shadow = At(fb, static_cast<int>(under.x), static_cast<int>(under.y));
+  const Camera cam = front_camera(4.0f, 50.0f);
+  const Framebuffer fb = test::render_or_die(scene, cam, s);
+  const glm::vec2 under = *project_to_pixel(cam, 64, 64, glm::vec3(0.0f, -1.0f, 0.0f));
+  const glm::vec4 shadow = at(fb, static_cast<int>(under.x), static_cast<int>(under.y));
   EXPECT_NEAR(shadow.a, 0.6f, 1e-5f);
   EXPECT_EQ(glm::vec3(shadow), glm::vec3(0.0f));
-  const glm::vec2 aside = *ProjectToPixel(cam, 64, 64, glm::vec3(1.5f, -1.0f, 0.0f));
-  EXPECT_EQ(At(fb, static_cast<int>(aside.x), static_cast<int>(aside.y)), glm::vec4(0.0f));
+  const glm::vec2 aside = *project_to_pixel(cam, 64, 64, glm::vec3(1.5f, -1.0f, 0.0f));
+  EXPECT_EQ(at(fb, static_cast<int>(aside.x), static_cast<int>(aside.y)), glm::vec4(0.0f));
   // Above the horizon nothing changes.
-  EXPECT_EQ(At(fb, 2, 2), glm::vec4(0.0f));
+  EXPECT_EQ(at(fb, 2, 2), glm::vec4(0.0f));
 }
 
 TEST(RendererGround, VisibleGroundIsLitAndShadowed) {
-  Scene scene = SceneWithMesh(test::UvSphere(0.5f, 32, 64));
-  RenderSettings s = PlainSettings(64, 64, 1);
+  Scene scene = scene_with_mesh(test::uv_sphere(0.5f, 32, 64));
+  RenderSettings s = plain_settings(64, 64, 1);
   s.lighting.key.direction_to_light = glm::vec3(0.0f, 1.0f, 0.0f);
-  s.ground.mode = GroundMode::kVisible;
+  s.ground.mode = GroundMode::visible;
   s.ground.height = -1.0f;
   s.ground.albedo = glm::vec3(0.5f);
-  const Camera cam = FrontCamera(4.0f, 50.0f);
-  const Framebuffer fb = test::RenderOrDie(scene, cam, s);
-  const glm::vec2 under = *ProjectToPixel(cam, 64, 64, glm::vec3(0.0f, -1.0f, 0.0f));
-  const glm::vec2 aside = *ProjectToPixel(cam, 64, 64, glm::vec3(1.5f, -1.0f, 0.0f));
-  EXPECT_EQ(At(fb, static_cast<int>(under.x), static_cast<int>(under.y)),
+  const Camera cam = front_camera(4.0f, 50.0f);
+  const Framebuffer fb = test::render_or_die(scene, cam, s);
+  const glm::vec2 under = *project_to_pixel(cam, 64, 64, glm::vec3(0.0f, -1.0f, 0.0f));
+  const glm::vec2 aside = *project_to_pixel(cam, 64, 64, glm::vec3(1.5f, -1.0f, 0.0f));
+  EXPECT_EQ(at(fb, static_cast<int>(under.x), static_cast<int>(under.y)),
             glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
-  const glm::vec4 lit = At(fb, static_cast<int>(aside.x), static_cast<int>(aside.y));
+  const glm::vec4 lit = at(fb, static_cast<int>(aside.x), static_cast<int>(aside.y));
   EXPECT_NEAR(lit.r, 0.5f, 0.005f);
   EXPECT_EQ(lit.a, 1.0f);
 }
@@ -318,14 +320,14 @@ TEST(RendererGround, VisibleGroundIsLitAndShadowed) {
 // --- Materials ------------------------------------------------------------------------------
 
 TEST(RendererMaterials, HalfTransparentQuadCoversHalf) {
-  MeshData quad = test::Quad(4.0f);
+  MeshData quad = test::quad(4.0f);
   quad.materials[0].diffuse.a = 0.5f;
-  Scene scene = SceneWithMesh(quad);
-  const Framebuffer fb = test::RenderOrDie(scene, FrontCamera(3.0f), PlainSettings(24, 24, 64));
-  EXPECT_NEAR(test::Coverage(fb) / fb.rgba.size(), 0.5, 0.02);
-  RenderSettings opaque = PlainSettings(24, 24, 4);
+  Scene scene = scene_with_mesh(quad);
+  const Framebuffer fb = test::render_or_die(scene, front_camera(3.0f), plain_settings(24, 24, 64));
+  EXPECT_NEAR(test::coverage(fb) / fb.rgba.size(), 0.5, 0.02);
+  RenderSettings opaque = plain_settings(24, 24, 4);
   opaque.max_transparent_layers = 0;  // the first surface is taken as opaque
-  EXPECT_NEAR(test::Coverage(test::RenderOrDie(scene, FrontCamera(3.0f), opaque)), 24.0 * 24.0,
+  EXPECT_NEAR(test::coverage(test::render_or_die(scene, front_camera(3.0f), opaque)), 24.0 * 24.0,
               1e-3);
 }
 
@@ -335,21 +337,21 @@ TEST(RendererMaterials, DiffuseTextureModulatesTheColour) {
   Framebuffer texels;
   texels.width = texels.height = 2;
   texels.rgba = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {0.5f, 0.5f, 0.5f, 1}};
-  ASSERT_TRUE(WriteExr(dir.file("tex.exr"), texels).has_value());
-  MeshData quad = test::Quad(1.0f);
+  ASSERT_TRUE(write_exr(dir.file("tex.exr"), texels).has_value());
+  MeshData quad = test::quad(1.0f);
   quad.materials[0].diffuse = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
   quad.materials[0].diffuse_texture = dir.file("tex.exr");
   std::vector<std::string> warnings;
-  Expected<Scene> scene = Scene::Create(test::SharedDevice());
+  Expected<Scene> scene = Scene::create(test::shared_device());
   ASSERT_TRUE(scene.has_value());
-  const MeshId id = *scene->AddMesh(quad, &warnings);
+  const MeshId id = *scene->add_mesh(quad, &warnings);
   EXPECT_TRUE(warnings.empty()) << warnings.front();
-  ASSERT_TRUE(scene->AddInstance(id, glm::mat4(1.0f), 0).has_value());
-  ASSERT_TRUE(scene->Commit().has_value());
-  RenderSettings s = PlainSettings(80, 80, 1);
+  ASSERT_TRUE(scene->add_instance(id, glm::mat4(1.0f), 0).has_value());
+  ASSERT_TRUE(scene->commit().has_value());
+  RenderSettings s = plain_settings(80, 80, 1);
   s.lighting.key.direction_to_light = glm::vec3(0.0f, 0.0f, -1.0f);  // head-on: N.L = 1
-  const Camera cam = FrontCamera(4.0f);
-  const Framebuffer fb = test::RenderOrDie(*scene, cam, s);
+  const Camera cam = front_camera(4.0f);
+  const Framebuffer fb = test::render_or_die(*scene, cam, s);
   // Texel centres are at uv 0.25 / 0.75, i.e. object x, y = -0.5 / +0.5 (v grows downwards).
   const struct {
     glm::vec3 where, colour;
@@ -358,8 +360,8 @@ TEST(RendererMaterials, DiffuseTextureModulatesTheColour) {
                 {{-0.5f, -0.5f, 0}, {0, 0, 0.5f}},
                 {{0.5f, -0.5f, 0}, {0.25f, 0.25f, 0.25f}}};
   for (const auto& p : probes) {
-    const glm::vec2 px = *ProjectToPixel(cam, 80, 80, p.where);
-    const glm::vec4 c = At(fb, static_cast<int>(px.x), static_cast<int>(px.y));
+    const glm::vec2 px = *project_to_pixel(cam, 80, 80, p.where);
+    const glm::vec4 c = at(fb, static_cast<int>(px.x), static_cast<int>(px.y));
     for (int k = 0; k < 3; ++k)
       EXPECT_NEAR(c[k], p.colour[k], 0.03f) << p.where.x << "," << p.where.y;
   }
@@ -368,40 +370,40 @@ TEST(RendererMaterials, DiffuseTextureModulatesTheColour) {
 TEST(RendererLighting, LightsRideWithTheTurntableCamera) {
   // A sphere is symmetric about Y, so with camera-relative lights every turntable angle must
   // give the same image (up to tessellation); world-fixed lights would not.
-  Scene scene = SceneWithMesh(test::UvSphere(1.0f, 96, 192));
-  RenderSettings s = PlainSettings(48, 48, 4);
+  Scene scene = scene_with_mesh(test::uv_sphere(1.0f, 96, 192));
+  RenderSettings s = plain_settings(48, 48, 4);
   s.lighting.key.direction_to_light = glm::vec3(-0.6f, 0.5f, -0.6f);
   s.lighting.fill.radiance = glm::vec3(0.2f);
   const Sphere bounds{glm::vec3(0.0f), 1.0f};  // the box's sphere would frame it loosely
   const Framebuffer a =
-      test::RenderOrDie(scene, Turntable(bounds, 0.0f, 20.0f, 40.0f, 1.0f, 0.1f), s);
+      test::render_or_die(scene, turntable(bounds, 0.0f, 20.0f, 40.0f, 1.0f, 0.1f), s);
   const Framebuffer b =
-      test::RenderOrDie(scene, Turntable(bounds, 90.0f, 20.0f, 40.0f, 1.0f, 0.1f), s);
-  const test::Difference d = test::Compare(a, b, 0.01f);
+      test::render_or_die(scene, turntable(bounds, 90.0f, 20.0f, 40.0f, 1.0f, 0.1f), s);
+  const test::Difference d = test::compare(a, b, 0.01f);
   EXPECT_LE(d.pixels_over, 4) << d.max_error;
   // The lit side is the camera's upper left at both angles.
-  EXPECT_GT(At(a, 14, 14).r, At(a, 34, 34).r + 0.3f);
+  EXPECT_GT(at(a, 14, 14).r, at(a, 34, 34).r + 0.3f);
 }
 
 TEST(RendererLighting, SoftShadowHasAPenumbra) {
   // A quad blocks a key light straight above a visible ground: a hard light gives only 0 or
   // full light; a 20 degree disc gives intermediate values at the shadow's edge.
-  MeshData blocker = test::Quad(0.5f);
+  MeshData blocker = test::quad(0.5f);
   const glm::mat4 flat = glm::rotate(glm::mat4(1.0f), kPi / 2, glm::vec3(1, 0, 0));
-  Scene scene = SceneWithMesh(blocker, flat);
-  RenderSettings s = PlainSettings(64, 64, 16);
+  Scene scene = scene_with_mesh(blocker, flat);
+  RenderSettings s = plain_settings(64, 64, 16);
   s.lighting.key.direction_to_light = glm::vec3(0.0f, 1.0f, 0.0f);
-  s.ground.mode = GroundMode::kVisible;
+  s.ground.mode = GroundMode::visible;
   s.ground.height = -1.0f;
   s.ground.albedo = glm::vec3(1.0f);
-  const Camera cam = FrontCamera(4.0f, 50.0f);
+  const Camera cam = front_camera(4.0f, 50.0f);
   auto count_grey = [&](float diameter) {
     s.lighting.key.angular_diameter_deg = diameter;
-    const Framebuffer fb = test::RenderOrDie(scene, cam, s);
+    const Framebuffer fb = test::render_or_die(scene, cam, s);
     int grey = 0;
     for (int x = 0; x < 64; ++x) {
-      const glm::vec2 row = *ProjectToPixel(cam, 64, 64, glm::vec3(0.0f, -1.0f, 0.0f));
-      const float v = At(fb, x, static_cast<int>(row.y)).r;
+      const glm::vec2 row = *project_to_pixel(cam, 64, 64, glm::vec3(0.0f, -1.0f, 0.0f));
+      const float v = at(fb, x, static_cast<int>(row.y)).r;
       if (v > 0.1f && v < 0.9f) ++grey;
     }
     return grey;
@@ -413,37 +415,38 @@ TEST(RendererLighting, SoftShadowHasAPenumbra) {
 
 // --- Determinism ----------------------------------------------------------------------------
 
-Scene BusyScene() {
-  Expected<Scene> scene = Scene::Create(test::SharedDevice());
+Scene busy_scene() {
+  Expected<Scene> scene = Scene::create(test::shared_device());
   EXPECT_TRUE(scene.has_value());
-  const MeshId sphere = *scene->AddMesh(test::UvSphere(0.5f, 16, 32));
-  const MeshId cube = *scene->AddMesh(test::Cube());
-  EXPECT_TRUE(scene->AddInstance(sphere, glm::translate(glm::mat4(1.0f), glm::vec3(-0.6f, 0, 0)), 1)
-                  .has_value());
+  const MeshId sphere = *scene->add_mesh(test::uv_sphere(0.5f, 16, 32));
+  const MeshId cube = *scene->add_mesh(test::cube());
+  EXPECT_TRUE(
+      scene->add_instance(sphere, glm::translate(glm::mat4(1.0f), glm::vec3(-0.6f, 0, 0)), 1)
+          .has_value());
   EXPECT_TRUE(
       scene
-          ->AddInstance(cube,
-                        glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0.6f, 0, 0.3f)), 0.7f,
-                                    glm::vec3(1, 1, 0)),
-                        2)
+          ->add_instance(cube,
+                         glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0.6f, 0, 0.3f)),
+                                     0.7f, glm::vec3(1, 1, 0)),
+                         2)
           .has_value());
-  EXPECT_TRUE(scene->Commit().has_value());
+  EXPECT_TRUE(scene->commit().has_value());
   return std::move(scene).value();
 }
 
-RenderSettings BusySettings() {
+RenderSettings busy_settings() {
   RenderSettings s;
   s.width = 72;
   s.height = 40;  // not a multiple of any tile size
   s.spp = 3;
   s.lighting.ao_samples = 2;
-  s.ground.mode = GroundMode::kShadowCatcher;
+  s.ground.mode = GroundMode::shadow_catcher;
   s.ground.height = -0.6f;
   s.aov_depth = s.aov_normal = s.aov_id = true;
   return s;
 }
 
-bool BitIdentical(const Framebuffer& a, const Framebuffer& b) {
+bool bit_identical(const Framebuffer& a, const Framebuffer& b) {
   return a.rgba.size() == b.rgba.size() &&
          std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(glm::vec4)) == 0 &&
          std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0 &&
@@ -452,53 +455,53 @@ bool BitIdentical(const Framebuffer& a, const Framebuffer& b) {
 }
 
 TEST(RendererDeterminism, BitIdenticalForAnyThreadCountAndTileSize) {
-  Scene scene = BusyScene();
-  const Camera cam = FrontCamera(3.5f);
-  RenderSettings s = BusySettings();
+  Scene scene = busy_scene();
+  const Camera cam = front_camera(3.5f);
+  RenderSettings s = busy_settings();
   s.threads = 1;
   s.tile_size = 16;
-  const Framebuffer reference = test::RenderOrDie(scene, cam, s, 5);
+  const Framebuffer reference = test::render_or_die(scene, cam, s, 5);
   for (int threads : {1, 2}) {
     for (int tile : {4, 8, 32}) {
       s.threads = threads;
       s.tile_size = tile;
-      EXPECT_TRUE(BitIdentical(reference, test::RenderOrDie(scene, cam, s, 5)))
+      EXPECT_TRUE(bit_identical(reference, test::render_or_die(scene, cam, s, 5)))
           << threads << " threads, tile " << tile;
     }
   }
   // The frame number changes the noise, the same frame reproduces it.
-  EXPECT_FALSE(BitIdentical(reference, test::RenderOrDie(scene, cam, s, 6)));
+  EXPECT_FALSE(bit_identical(reference, test::render_or_die(scene, cam, s, 6)));
 }
 
 TEST(RendererDeterminism, PacketsMatchSingleRays) {
-  Scene scene = BusyScene();
-  const Camera cam = FrontCamera(3.5f);
-  RenderSettings s = BusySettings();
-  s.packets = PacketMode::kSingle;
+  Scene scene = busy_scene();
+  const Camera cam = front_camera(3.5f);
+  RenderSettings s = busy_settings();
+  s.packets = PacketMode::single;
   Framebuffer single;
-  Expected<RenderStats> stats = Render(scene, cam, s, 0, single);
+  Expected<RenderStats> stats = render(scene, cam, s, 0, single);
   ASSERT_TRUE(stats.has_value());
   EXPECT_EQ(stats->packet_width, 1);
   EXPECT_EQ(stats->primary_rays, 72u * 40u * 3u);
-  for (PacketMode mode : {PacketMode::kPacket8, PacketMode::kPacket16, PacketMode::kAuto}) {
+  for (PacketMode mode : {PacketMode::packet8, PacketMode::packet16, PacketMode::automatic}) {
     s.packets = mode;
     Framebuffer packets;
-    stats = Render(scene, cam, s, 0, packets);
+    stats = render(scene, cam, s, 0, packets);
     ASSERT_TRUE(stats.has_value());
-    const test::Difference d = test::Compare(single, packets, 1e-3f);
+    const test::Difference d = test::compare(single, packets, 1e-3f);
     // Packet and single-ray kernels may round a grazing hit differently.
     EXPECT_LE(d.pixels_over, 2) << "width " << stats->packet_width << " max " << d.max_error;
   }
 }
 
 TEST(RendererDebugging, TracePixelReproducesTheRenderedPixel) {
-  Scene scene = BusyScene();
-  const Camera cam = FrontCamera(3.5f);
-  RenderSettings s = BusySettings();
-  s.packets = PacketMode::kSingle;
-  const Framebuffer fb = test::RenderOrDie(scene, cam, s, 9);
+  Scene scene = busy_scene();
+  const Camera cam = front_camera(3.5f);
+  RenderSettings s = busy_settings();
+  s.packets = PacketMode::single;
+  const Framebuffer fb = test::render_or_die(scene, cam, s, 9);
   for (const glm::ivec2 p : {glm::ivec2(36, 20), glm::ivec2(0, 0), glm::ivec2(71, 39)}) {
-    Expected<std::vector<SampleTrace>> trace = TracePixel(scene, cam, s, 9, p.x, p.y);
+    Expected<std::vector<SampleTrace>> trace = trace_pixel(scene, cam, s, 9, p.x, p.y);
     ASSERT_TRUE(trace.has_value()) << trace.error().message;
     ASSERT_EQ(trace->size(), 3u);
     glm::vec4 sum(0.0f);
@@ -507,17 +510,17 @@ TEST(RendererDebugging, TracePixelReproducesTheRenderedPixel) {
       EXPECT_LT(t.position.x, static_cast<float>(p.x + 1));
       sum += t.rgba;
     }
-    EXPECT_EQ(sum * (1.0f / 3.0f), At(fb, p.x, p.y)) << p.x << "," << p.y;
+    EXPECT_EQ(sum * (1.0f / 3.0f), at(fb, p.x, p.y)) << p.x << "," << p.y;
   }
-  EXPECT_FALSE(TracePixel(scene, cam, s, 9, 72, 0).has_value());
-  EXPECT_FALSE(TracePixel(scene, cam, s, 9, 0, -1).has_value());
+  EXPECT_FALSE(trace_pixel(scene, cam, s, 9, 72, 0).has_value());
+  EXPECT_FALSE(trace_pixel(scene, cam, s, 9, 0, -1).has_value());
 }
 
 TEST(RendererDebugging, NonFinitePixelsAreCountedAndLocated) {
-  Scene scene = SceneWithMesh(test::Quad(0.5f));
-  RenderSettings s = PlainSettings(16, 16, 1);
+  Scene scene = scene_with_mesh(test::quad(0.5f));
+  RenderSettings s = plain_settings(16, 16, 1);
   Framebuffer fb;
-  Expected<RenderStats> ok = Render(scene, FrontCamera(3.0f), s, 0, fb);
+  Expected<RenderStats> ok = render(scene, front_camera(3.0f), s, 0, fb);
   ASSERT_TRUE(ok.has_value());
   EXPECT_EQ(ok->nonfinite_pixels, 0u);
   EXPECT_EQ(ok->first_nonfinite, glm::ivec2(-1, -1));
@@ -525,7 +528,7 @@ TEST(RendererDebugging, NonFinitePixelsAreCountedAndLocated) {
   s.lighting.key.direction_to_light = s.lighting.fill.direction_to_light = glm::vec3(0, 0, -1);
   s.lighting.key.radiance = s.lighting.fill.radiance = glm::vec3(3e38f);
   s.threads = 2;
-  Expected<RenderStats> bad = Render(scene, FrontCamera(3.0f), s, 0, fb);
+  Expected<RenderStats> bad = render(scene, front_camera(3.0f), s, 0, fb);
   ASSERT_TRUE(bad.has_value());
   size_t expected = 0;
   glm::ivec2 first(-1, -1);

@@ -14,7 +14,7 @@ TEST(Sampling, PermuteIsABijectionForEverySize) {
     for (uint32_t key : {0u, 1u, 0xdeadbeefu}) {
       std::vector<bool> seen(n, false);
       for (uint32_t i = 0; i < n; ++i) {
-        const uint32_t p = Permute(i, n, key);
+        const uint32_t p = permute(i, n, key);
         ASSERT_LT(p, n);
         ASSERT_FALSE(seen[p]) << "n " << n << " key " << key << " index " << i;
         seen[p] = true;
@@ -23,7 +23,7 @@ TEST(Sampling, PermuteIsABijectionForEverySize) {
   }
   // Different keys give different orders.
   int same = 0;
-  for (uint32_t i = 0; i < 64; ++i) same += Permute(i, 64, 1u) == Permute(i, 64, 2u);
+  for (uint32_t i = 0; i < 64; ++i) same += permute(i, 64, 1u) == permute(i, 64, 2u);
   EXPECT_LT(same, 16);
 }
 
@@ -31,7 +31,7 @@ TEST(Sampling, StratifiedSamplesFillEveryRowAndColumnOnce) {
   for (uint32_t n : {1u, 4u, 7u, 64u}) {
     std::vector<int> columns(n, 0), rows(n, 0);
     for (uint32_t i = 0; i < n; ++i) {
-      const Sample2D s = Stratified2D(i, n, 1234u);
+      const Sample2D s = stratified_2d(i, n, 1234u);
       ASSERT_GE(s.x, 0.0f);
       ASSERT_LT(s.x, 1.0f);
       ASSERT_GE(s.y, 0.0f);
@@ -45,13 +45,13 @@ TEST(Sampling, StratifiedSamplesFillEveryRowAndColumnOnce) {
 }
 
 TEST(Sampling, PureFunctionsOfTheirArguments) {
-  EXPECT_EQ(Hash(1u, 2u, 3u), Hash(1u, 2u, 3u));
-  EXPECT_NE(Hash(1u, 2u, 3u), Hash(1u, 3u, 2u));
-  const Sample2D a = Stratified2D(3, 8, 99u), b = Stratified2D(3, 8, 99u);
+  EXPECT_EQ(hash(1u, 2u, 3u), hash(1u, 2u, 3u));
+  EXPECT_NE(hash(1u, 2u, 3u), hash(1u, 3u, 2u));
+  const Sample2D a = stratified_2d(3, 8, 99u), b = stratified_2d(3, 8, 99u);
   EXPECT_EQ(a.x, b.x);
   EXPECT_EQ(a.y, b.y);
-  EXPECT_LT(ToUnitFloat(0xffffffffu), 1.0f);
-  EXPECT_EQ(ToUnitFloat(0u), 0.0f);
+  EXPECT_LT(to_unit_float(0xffffffffu), 1.0f);
+  EXPECT_EQ(to_unit_float(0u), 0.0f);
 }
 
 }  // namespace

@@ -12,15 +12,15 @@
 namespace xanim::render {
 namespace {
 
-Scene EmptyScene() {
-  Expected<Scene> s = Scene::Create(test::SharedDevice());
+Scene empty_scene() {
+  Expected<Scene> s = Scene::create(test::shared_device());
   EXPECT_TRUE(s.has_value()) << s.error().message;
   return std::move(s).value();
 }
 
 // An open tube along Y from -1 to 1 whose upper half follows bone 1 (a joint at y = 0.2)
 // and lower half bone 0, blended linearly over y in [-0.3, 0.7].
-MeshData SkinnedTube() {
+MeshData skinned_tube() {
   MeshData m;
   const int rings = 20, segments = 24;
   Skin skin;
@@ -51,13 +51,13 @@ MeshData SkinnedTube() {
   return m;
 }
 
-std::vector<glm::mat4> BentPose(float angle) {
+std::vector<glm::mat4> bent_pose(float angle) {
   return {glm::mat4(1.0f), glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0, 0.2f, 0)),
                                        angle, glm::vec3(0, 0, 1))};
 }
 
 // The same pose computed independently of the renderer: baked into a rigid mesh.
-MeshData BakePose(const MeshData& skinned, const std::vector<glm::mat4>& world_from_bone) {
+MeshData bake_pose(const MeshData& skinned, const std::vector<glm::mat4>& world_from_bone) {
   MeshData out = skinned;
   out.skin.reset();
   const Skin& skin = *skinned.skin;
@@ -77,93 +77,93 @@ MeshData BakePose(const MeshData& skinned, const std::vector<glm::mat4>& world_f
 }
 
 TEST(SceneValidity, RejectsBadMeshesAndInstances) {
-  Scene scene = EmptyScene();
-  MeshData bad = test::Quad(1.0f);
+  Scene scene = empty_scene();
+  MeshData bad = test::quad(1.0f);
   bad.triangles[0].x = 9;
-  Expected<MeshId> m = scene.AddMesh(bad);
+  Expected<MeshId> m = scene.add_mesh(bad);
   ASSERT_FALSE(m.has_value());
   EXPECT_NE(m.error().message.find("mesh 0: triangle 0: index 9 out of range"), std::string::npos)
       << m.error().message;
   EXPECT_EQ(scene.mesh_count(), 0u);
 
-  const MeshId quad = *scene.AddMesh(test::Quad(1.0f));
-  EXPECT_FALSE(scene.AddInstance(quad + 1, glm::mat4(1.0f), 0).has_value());
-  EXPECT_FALSE(scene.AddInstance(quad, glm::mat4(1.0f), kNoInstanceId).has_value());
-  EXPECT_FALSE(scene.AddInstance(quad, glm::mat4(0.0f), 0).has_value());
+  const MeshId quad = *scene.add_mesh(test::quad(1.0f));
+  EXPECT_FALSE(scene.add_instance(quad + 1, glm::mat4(1.0f), 0).has_value());
+  EXPECT_FALSE(scene.add_instance(quad, glm::mat4(1.0f), kNoInstanceId).has_value());
+  EXPECT_FALSE(scene.add_instance(quad, glm::mat4(0.0f), 0).has_value());
   glm::mat4 nan(1.0f);
   nan[3][1] = NAN;
-  EXPECT_FALSE(scene.AddInstance(quad, nan, 0).has_value());
-  EXPECT_FALSE(scene.AddSkinnedInstance(quad, 0).has_value());  // no skin data
-  EXPECT_FALSE(scene.AddSkinnedInstance(quad + 5, 0).has_value());
+  EXPECT_FALSE(scene.add_instance(quad, nan, 0).has_value());
+  EXPECT_FALSE(scene.add_skinned_instance(quad, 0).has_value());  // no skin data
+  EXPECT_FALSE(scene.add_skinned_instance(quad + 5, 0).has_value());
   EXPECT_EQ(scene.instance_count(), 0u);
 
-  const InstanceId rigid = *scene.AddInstance(quad, glm::mat4(1.0f), 3);
-  EXPECT_FALSE(scene.SetTransform(rigid + 1, glm::mat4(1.0f)).has_value());
+  const InstanceId rigid = *scene.add_instance(quad, glm::mat4(1.0f), 3);
+  EXPECT_FALSE(scene.set_transform(rigid + 1, glm::mat4(1.0f)).has_value());
   EXPECT_FALSE(
-      scene.SetTransform(rigid, glm::scale(glm::mat4(1.0f), glm::vec3(0, 1, 1))).has_value());
-  EXPECT_FALSE(scene.SetVisible(rigid + 1, false).has_value());
+      scene.set_transform(rigid, glm::scale(glm::mat4(1.0f), glm::vec3(0, 1, 1))).has_value());
+  EXPECT_FALSE(scene.set_visible(rigid + 1, false).has_value());
   const std::vector<glm::mat4> bones(2, glm::mat4(1.0f));
-  EXPECT_NE(scene.SetBoneMatrices(rigid, bones).error().message.find("not skinned"),
+  EXPECT_NE(scene.set_bone_matrices(rigid, bones).error().message.find("not skinned"),
             std::string::npos);
-  EXPECT_FALSE(scene.SetBoneMatrices(rigid + 1, bones).has_value());
+  EXPECT_FALSE(scene.set_bone_matrices(rigid + 1, bones).has_value());
 
-  const MeshId tube = *scene.AddMesh(SkinnedTube());
-  const InstanceId skinned = *scene.AddSkinnedInstance(tube, 4);
-  EXPECT_NE(scene.SetBoneMatrices(skinned, std::vector<glm::mat4>(3, glm::mat4(1.0f)))
+  const MeshId tube = *scene.add_mesh(skinned_tube());
+  const InstanceId skinned = *scene.add_skinned_instance(tube, 4);
+  EXPECT_NE(scene.set_bone_matrices(skinned, std::vector<glm::mat4>(3, glm::mat4(1.0f)))
                 .error()
                 .message.find("has 2 bones, got 3"),
             std::string::npos);
   std::vector<glm::mat4> bad_bones = bones;
   bad_bones[1][0][0] = INFINITY;
-  EXPECT_FALSE(scene.SetBoneMatrices(skinned, bad_bones).has_value());
+  EXPECT_FALSE(scene.set_bone_matrices(skinned, bad_bones).has_value());
   bad_bones = bones;
   bad_bones[0][2][3] = 1.0f;
-  EXPECT_FALSE(scene.SetBoneMatrices(skinned, bad_bones).has_value());
+  EXPECT_FALSE(scene.set_bone_matrices(skinned, bad_bones).has_value());
   // A bone collapsed to a point is legal.
   std::vector<glm::mat4> collapsed = bones;
   collapsed[1] = glm::scale(glm::mat4(1.0f), glm::vec3(0.0f));
   collapsed[1][3][3] = 1.0f;
-  EXPECT_TRUE(scene.SetBoneMatrices(skinned, collapsed).has_value());
-  EXPECT_TRUE(scene.Commit().has_value());
+  EXPECT_TRUE(scene.set_bone_matrices(skinned, collapsed).has_value());
+  EXPECT_TRUE(scene.commit().has_value());
 
-  EXPECT_FALSE(Scene::Create(nullptr).has_value());
+  EXPECT_FALSE(Scene::create(nullptr).has_value());
 }
 
 TEST(SceneCommit, TracksChangesAndBounds) {
-  Scene scene = EmptyScene();
+  Scene scene = empty_scene();
   EXPECT_FALSE(scene.committed());
-  ASSERT_TRUE(scene.Commit().has_value());
+  ASSERT_TRUE(scene.commit().has_value());
   EXPECT_TRUE(scene.committed());
-  EXPECT_TRUE(scene.WorldBounds().empty());
-  const MeshId cube = *scene.AddMesh(test::Cube());
+  EXPECT_TRUE(scene.world_bounds().empty());
+  const MeshId cube = *scene.add_mesh(test::cube());
   const InstanceId a =
-      *scene.AddInstance(cube, glm::translate(glm::mat4(1.0f), glm::vec3(2, 0, 0)), 0);
+      *scene.add_instance(cube, glm::translate(glm::mat4(1.0f), glm::vec3(2, 0, 0)), 0);
   EXPECT_FALSE(scene.committed());
-  ASSERT_TRUE(scene.Commit().has_value());
-  EXPECT_NEAR(scene.WorldBounds().lo.x, 1.5f, 1e-6f);
-  EXPECT_NEAR(scene.WorldBounds().hi.x, 2.5f, 1e-6f);
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_NEAR(scene.world_bounds().lo.x, 1.5f, 1e-6f);
+  EXPECT_NEAR(scene.world_bounds().hi.x, 2.5f, 1e-6f);
   ASSERT_TRUE(
-      scene.SetTransform(a, glm::translate(glm::mat4(1.0f), glm::vec3(0, 3, 0))).has_value());
-  ASSERT_TRUE(scene.Commit().has_value());
-  EXPECT_NEAR(scene.WorldBounds().lo.y, 2.5f, 1e-6f);
-  ASSERT_TRUE(scene.SetVisible(a, false).has_value());
+      scene.set_transform(a, glm::translate(glm::mat4(1.0f), glm::vec3(0, 3, 0))).has_value());
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_NEAR(scene.world_bounds().lo.y, 2.5f, 1e-6f);
+  ASSERT_TRUE(scene.set_visible(a, false).has_value());
   EXPECT_FALSE(scene.committed());
-  ASSERT_TRUE(scene.Commit().has_value());
-  EXPECT_TRUE(scene.WorldBounds().empty());
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_TRUE(scene.world_bounds().empty());
 }
 
 TEST(SceneInstances, HiddenInstancesDisappearAndSharedPrototypesRenderTwice) {
-  Scene scene = EmptyScene();
-  const MeshId cube = *scene.AddMesh(test::Cube());
+  Scene scene = empty_scene();
+  const MeshId cube = *scene.add_mesh(test::cube());
   const InstanceId left =
-      *scene.AddInstance(cube, glm::translate(glm::mat4(1.0f), glm::vec3(-1, 0, 0)), 10);
+      *scene.add_instance(cube, glm::translate(glm::mat4(1.0f), glm::vec3(-1, 0, 0)), 10);
   const InstanceId right =
-      *scene.AddInstance(cube, glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0)), 11);
-  ASSERT_TRUE(scene.Commit().has_value());
+      *scene.add_instance(cube, glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0)), 11);
+  ASSERT_TRUE(scene.commit().has_value());
   Camera cam;
-  RenderSettings s = test::PlainSettings(48, 24, 2);
+  RenderSettings s = test::plain_settings(48, 24, 2);
   s.aov_id = true;
-  const Framebuffer both = test::RenderOrDie(scene, cam, s);
+  const Framebuffer both = test::render_or_die(scene, cam, s);
   int ids[2] = {0, 0};
   for (uint32_t id : both.id) {
     if (id == 10) ++ids[0];
@@ -171,87 +171,87 @@ TEST(SceneInstances, HiddenInstancesDisappearAndSharedPrototypesRenderTwice) {
   }
   EXPECT_GT(ids[0], 20);
   EXPECT_NEAR(ids[0], ids[1], 6);  // mirror-symmetric placement, up to edge sampling
-  ASSERT_TRUE(scene.SetVisible(left, false).has_value());
-  ASSERT_TRUE(scene.Commit().has_value());
-  const Framebuffer one = test::RenderOrDie(scene, cam, s);
-  EXPECT_NEAR(test::Coverage(one) * 2.0, test::Coverage(both), 4.0);
+  ASSERT_TRUE(scene.set_visible(left, false).has_value());
+  ASSERT_TRUE(scene.commit().has_value());
+  const Framebuffer one = test::render_or_die(scene, cam, s);
+  EXPECT_NEAR(test::coverage(one) * 2.0, test::coverage(both), 4.0);
   for (uint32_t id : one.id) EXPECT_NE(id, 10u);
   (void)right;
 }
 
 TEST(SceneSkinning, RefitPosesMatchRigidReferences) {
-  const MeshData tube = SkinnedTube();
-  Scene scene = EmptyScene();
-  const InstanceId skinned = *scene.AddSkinnedInstance(*scene.AddMesh(tube), 1);
+  const MeshData tube = skinned_tube();
+  Scene scene = empty_scene();
+  const InstanceId skinned = *scene.add_skinned_instance(*scene.add_mesh(tube), 1);
   Camera cam;
   cam.from = glm::vec3(0.0f, 0.0f, -4.0f);
-  RenderSettings s = test::PlainSettings(48, 64, 2);
+  RenderSettings s = test::plain_settings(48, 64, 2);
   s.lighting.fill.radiance = glm::vec3(0.3f);
   s.aov_normal = true;
 
   Framebuffer poses[2];
   const float angles[2] = {0.6f, -0.9f};
   for (int k = 0; k < 2; ++k) {
-    const std::vector<glm::mat4> pose = BentPose(angles[k]);
-    ASSERT_TRUE(scene.SetBoneMatrices(skinned, pose).has_value());
-    ASSERT_TRUE(scene.Commit().has_value());
-    poses[k] = test::RenderOrDie(scene, cam, s);
+    const std::vector<glm::mat4> pose = bent_pose(angles[k]);
+    ASSERT_TRUE(scene.set_bone_matrices(skinned, pose).has_value());
+    ASSERT_TRUE(scene.commit().has_value());
+    poses[k] = test::render_or_die(scene, cam, s);
     const Framebuffer reference =
-        test::RenderOrDie(test::SceneWithMesh(BakePose(tube, pose)), cam, s);
-    const test::Difference d = test::Compare(poses[k], reference, 1e-3f);
+        test::render_or_die(test::scene_with_mesh(bake_pose(tube, pose)), cam, s);
+    const test::Difference d = test::compare(poses[k], reference, 1e-3f);
     EXPECT_LE(d.pixels_over, 4) << "pose " << k << " max error " << d.max_error;
   }
   // The two poses differ visibly.
-  EXPECT_GT(test::Compare(poses[0], poses[1], 0.1f).pixels_over, 100);
+  EXPECT_GT(test::compare(poses[0], poses[1], 0.1f).pixels_over, 100);
   // Refitting back to the first pose reproduces it exactly.
-  ASSERT_TRUE(scene.SetBoneMatrices(skinned, BentPose(angles[0])).has_value());
-  ASSERT_TRUE(scene.Commit().has_value());
-  EXPECT_EQ(test::Compare(poses[0], test::RenderOrDie(scene, cam, s), 0.0f).pixels_over, 0);
+  ASSERT_TRUE(scene.set_bone_matrices(skinned, bent_pose(angles[0])).has_value());
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_EQ(test::compare(poses[0], test::render_or_die(scene, cam, s), 0.0f).pixels_over, 0);
 }
 
 TEST(SceneSkinning, BindPoseByDefaultAndUnweightedVerticesFollowTheTransform) {
-  MeshData tube = SkinnedTube();
-  Scene scene = EmptyScene();
-  const MeshId mesh = *scene.AddMesh(tube);
-  const InstanceId skinned = *scene.AddSkinnedInstance(mesh, 1);
-  ASSERT_TRUE(scene.Commit().has_value());
-  EXPECT_NEAR(scene.WorldBounds().lo.y, -1.0f, 1e-5f);
-  EXPECT_NEAR(scene.WorldBounds().hi.y, 1.0f, 1e-5f);
+  MeshData tube = skinned_tube();
+  Scene scene = empty_scene();
+  const MeshId mesh = *scene.add_mesh(tube);
+  const InstanceId skinned = *scene.add_skinned_instance(mesh, 1);
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_NEAR(scene.world_bounds().lo.y, -1.0f, 1e-5f);
+  EXPECT_NEAR(scene.world_bounds().hi.y, 1.0f, 1e-5f);
 
   // Zero every weight: the whole tube follows world_from_object.
   for (auto& inf : tube.skin->influences) inf.weight = 0.0f;
-  Scene unweighted = EmptyScene();
-  const InstanceId inst = *unweighted.AddSkinnedInstance(*unweighted.AddMesh(tube), 1);
-  ASSERT_TRUE(unweighted.SetTransform(inst, glm::translate(glm::mat4(1.0f), glm::vec3(0, 5, 0)))
+  Scene unweighted = empty_scene();
+  const InstanceId inst = *unweighted.add_skinned_instance(*unweighted.add_mesh(tube), 1);
+  ASSERT_TRUE(unweighted.set_transform(inst, glm::translate(glm::mat4(1.0f), glm::vec3(0, 5, 0)))
                   .has_value());
-  ASSERT_TRUE(unweighted.Commit().has_value());
-  EXPECT_NEAR(unweighted.WorldBounds().lo.y, 4.0f, 1e-5f);
+  ASSERT_TRUE(unweighted.commit().has_value());
+  EXPECT_NEAR(unweighted.world_bounds().lo.y, 4.0f, 1e-5f);
   (void)skinned;
 }
 
 TEST(SceneTextures, MissingTextureIsAWarningAndTheColourIsUsed) {
-  MeshData quad = test::Quad(4.0f);
+  MeshData quad = test::quad(4.0f);
   quad.materials[0].diffuse = glm::vec4(0.2f, 0.4f, 0.6f, 1.0f);
   MeshData textured = quad;
   textured.materials[0].diffuse_texture = "/nonexistent/dir/skin.png";
-  Scene scene = EmptyScene();
+  Scene scene = empty_scene();
   std::vector<std::string> warnings;
-  Expected<MeshId> id = scene.AddMesh(textured, &warnings);
+  Expected<MeshId> id = scene.add_mesh(textured, &warnings);
   ASSERT_TRUE(id.has_value()) << id.error().message;
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("/nonexistent/dir/skin.png"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[0].find("not found"), std::string::npos) << warnings[0];
   // The same path again is reported once per scene.
-  ASSERT_TRUE(scene.AddMesh(textured, &warnings).has_value());
+  ASSERT_TRUE(scene.add_mesh(textured, &warnings).has_value());
   EXPECT_EQ(warnings.size(), 1u);
-  ASSERT_TRUE(scene.AddInstance(*id, glm::mat4(1.0f), 0).has_value());
-  ASSERT_TRUE(scene.Commit().has_value());
+  ASSERT_TRUE(scene.add_instance(*id, glm::mat4(1.0f), 0).has_value());
+  ASSERT_TRUE(scene.commit().has_value());
   Camera cam;
   cam.from = glm::vec3(0, 0, -3);
-  const RenderSettings s = test::PlainSettings(16, 16, 1);
-  const Framebuffer with_missing = test::RenderOrDie(scene, cam, s);
-  const Framebuffer plain = test::RenderOrDie(test::SceneWithMesh(quad), cam, s);
-  EXPECT_EQ(test::Compare(with_missing, plain, 0.0f).pixels_over, 0);
+  const RenderSettings s = test::plain_settings(16, 16, 1);
+  const Framebuffer with_missing = test::render_or_die(scene, cam, s);
+  const Framebuffer plain = test::render_or_die(test::scene_with_mesh(quad), cam, s);
+  EXPECT_EQ(test::compare(with_missing, plain, 0.0f).pixels_over, 0);
   EXPECT_GT(with_missing.rgba[0].b, 0.1f);
 }
 

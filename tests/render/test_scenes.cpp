@@ -13,16 +13,16 @@ namespace xanim::render::test {
 
 constexpr float kPi = 3.14159265358979323846f;
 
-std::shared_ptr<Device> SharedDevice() {
+std::shared_ptr<Device> shared_device() {
   static std::shared_ptr<Device> device = [] {
-    Expected<std::shared_ptr<Device>> d = Device::Create();
+    Expected<std::shared_ptr<Device>> d = Device::create();
     EXPECT_TRUE(d.has_value()) << d.error().message;
     return d.has_value() ? *d : nullptr;
   }();
   return device;
 }
 
-MeshData UvSphere(float radius, int rings, int segments) {
+MeshData uv_sphere(float radius, int rings, int segments) {
   MeshData m;
   for (int r = 0; r <= rings; ++r) {
     const float theta = kPi * static_cast<float>(r) / static_cast<float>(rings);
@@ -47,7 +47,7 @@ MeshData UvSphere(float radius, int rings, int segments) {
   return m;
 }
 
-MeshData Quad(float h) {
+MeshData quad(float h) {
   MeshData m;
   m.positions = {{-h, h, 0}, {h, h, 0}, {h, -h, 0}, {-h, -h, 0}};
   m.normals.assign(4, glm::vec3(0, 0, -1));
@@ -57,7 +57,7 @@ MeshData Quad(float h) {
   return m;
 }
 
-MeshData Cube() {
+MeshData cube() {
   MeshData m;
   const glm::vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   for (int a = 0; a < 3; ++a) {
@@ -79,9 +79,9 @@ MeshData Cube() {
   return m;
 }
 
-MeshData LShape() {
+MeshData l_shape() {
   // Union of two boxes: a tall bar at x in [-1,-0.4] and a foot along +X at the bottom.
-  MeshData bar = Cube(), foot = Cube();
+  MeshData bar = cube(), foot = cube();
   for (auto& p : bar.positions) p = p * glm::vec3(0.6f, 2.0f, 0.6f) + glm::vec3(-0.7f, 0.0f, 0.0f);
   for (auto& p : foot.positions) p = p * glm::vec3(1.4f, 0.6f, 0.6f) + glm::vec3(0.3f, -0.7f, 0.0f);
   MeshData m = bar;
@@ -92,7 +92,7 @@ MeshData LShape() {
   return m;
 }
 
-RenderSettings PlainSettings(int width, int height, int spp) {
+RenderSettings plain_settings(int width, int height, int spp) {
   RenderSettings s;
   s.width = width;
   s.height = height;
@@ -104,33 +104,33 @@ RenderSettings PlainSettings(int width, int height, int spp) {
   return s;
 }
 
-Scene SceneWithMesh(const MeshData& mesh, const glm::mat4& world_from_object, uint32_t id) {
-  Expected<Scene> scene = Scene::Create(SharedDevice());
+Scene scene_with_mesh(const MeshData& mesh, const glm::mat4& world_from_object, uint32_t id) {
+  Expected<Scene> scene = Scene::create(shared_device());
   EXPECT_TRUE(scene.has_value()) << scene.error().message;
-  Expected<MeshId> m = scene->AddMesh(mesh);
+  Expected<MeshId> m = scene->add_mesh(mesh);
   EXPECT_TRUE(m.has_value()) << m.error().message;
-  Expected<InstanceId> i = scene->AddInstance(*m, world_from_object, id);
+  Expected<InstanceId> i = scene->add_instance(*m, world_from_object, id);
   EXPECT_TRUE(i.has_value()) << i.error().message;
-  Expected<void> c = scene->Commit();
+  Expected<void> c = scene->commit();
   EXPECT_TRUE(c.has_value()) << c.error().message;
   return std::move(scene).value();
 }
 
-Framebuffer RenderOrDie(const Scene& scene, const Camera& camera, const RenderSettings& s,
-                        uint32_t frame) {
+Framebuffer render_or_die(const Scene& scene, const Camera& camera, const RenderSettings& s,
+                          uint32_t frame) {
   Framebuffer fb;
-  Expected<RenderStats> r = Render(scene, camera, s, frame, fb);
+  Expected<RenderStats> r = render(scene, camera, s, frame, fb);
   EXPECT_TRUE(r.has_value()) << r.error().message;
   return fb;
 }
 
-double Coverage(const Framebuffer& fb) {
+double coverage(const Framebuffer& fb) {
   double sum = 0.0;
   for (const auto& p : fb.rgba) sum += p.a;
   return sum;
 }
 
-Difference Compare(const Framebuffer& a, const Framebuffer& b, float tol) {
+Difference compare(const Framebuffer& a, const Framebuffer& b, float tol) {
   Difference d;
   EXPECT_EQ(a.rgba.size(), b.rgba.size());
   for (size_t i = 0; i < std::min(a.rgba.size(), b.rgba.size()); ++i) {
@@ -156,7 +156,7 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(path_, ec);
 }
 
-std::vector<std::string> TempDir::Entries() const {
+std::vector<std::string> TempDir::entries() const {
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(path_)) {
     names.push_back(e.path().filename().string());

@@ -17,41 +17,41 @@
 namespace xanim::render::test {
 
 // One Embree device for the whole test binary (creating devices is slow-ish).
-std::shared_ptr<Device> SharedDevice();
+std::shared_ptr<Device> shared_device();
 
 // A UV sphere with outward per-vertex normals, `rings` latitude bands, `segments` longitudes.
-MeshData UvSphere(float radius, int rings = 64, int segments = 128);
+MeshData uv_sphere(float radius, int rings = 64, int segments = 128);
 
 // A square in the z = 0 plane from (-h,-h) to (h,h), normals -Z (towards the default camera),
 // uvs with (0,0) at the top-left (-h, +h) corner.
-MeshData Quad(float half_size);
+MeshData quad(float half_size);
 
 // A unit cube [-0.5, 0.5]^3 with flat normals (24 vertices).
-MeshData Cube();
+MeshData cube();
 
 // An asymmetric "L" prism: obviously different from its mirror image.
-MeshData LShape();
+MeshData l_shape();
 
 // Settings that make shading easy to predict: no fill, no sky, hard key light of radiance 1.
-RenderSettings PlainSettings(int width, int height, int spp);
+RenderSettings plain_settings(int width, int height, int spp);
 
 // Builds a committed scene from one mesh placed at `world_from_object`.
-Scene SceneWithMesh(const MeshData& mesh, const glm::mat4& world_from_object = glm::mat4(1.0f),
-                    uint32_t id = 7);
+Scene scene_with_mesh(const MeshData& mesh, const glm::mat4& world_from_object = glm::mat4(1.0f),
+                      uint32_t id = 7);
 
 // Renders or fails the test.
-Framebuffer RenderOrDie(const Scene& scene, const Camera& camera, const RenderSettings& s,
-                        uint32_t frame = 0);
+Framebuffer render_or_die(const Scene& scene, const Camera& camera, const RenderSettings& s,
+                          uint32_t frame = 0);
 
 // Sum of alpha over the image (the covered area in pixels).
-double Coverage(const Framebuffer& fb);
+double coverage(const Framebuffer& fb);
 
 // Largest per-channel RGBA difference and the number of pixels differing by more than `tol`.
 struct Difference {
   float max_error = 0.0f;
   int pixels_over = 0;
 };
-Difference Compare(const Framebuffer& a, const Framebuffer& b, float tol);
+Difference compare(const Framebuffer& a, const Framebuffer& b, float tol);
 
 // A fresh empty directory under the system temp dir, removed by the destructor.
 class TempDir {
@@ -61,7 +61,7 @@ class TempDir {
   const std::filesystem::path& path() const { return path_; }
   std::string file(const std::string& name) const { return (path_ / name).string(); }
   // Names of all entries, including hidden ones.
-  std::vector<std::string> Entries() const;
+  std::vector<std::string> entries() const;
 
  private:
   std::filesystem::path path_;

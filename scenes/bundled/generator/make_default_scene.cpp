@@ -31,7 +31,7 @@ constexpr double kLoopTicks = 120.0;  // 4 s
 constexpr double kPi = 3.14159265358979323846;
 
 // Appends an axis-aligned box [lo, hi] (24 vertices, flat normals, quads) to `mesh`.
-void AddBox(Mesh& mesh, Vec3 lo, Vec3 hi) {
+void add_box(Mesh& mesh, Vec3 lo, Vec3 hi) {
   const Vec3 n[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   for (const Vec3& normal : n) {
     // Two axes spanning the face; corners listed clockwise seen from outside (D3D front faces;
@@ -62,16 +62,16 @@ void AddBox(Mesh& mesh, Vec3 lo, Vec3 hi) {
   }
 }
 
-Mesh BoxMesh(std::string name, Vec3 lo, Vec3 hi, std::size_t material) {
+Mesh box_mesh(std::string name, Vec3 lo, Vec3 hi, std::size_t material) {
   Mesh m;
   m.name = std::move(name);
-  AddBox(m, lo, hi);
+  add_box(m, lo, hi);
   m.materials = {material};
   return m;
 }
 
-xfile::Material MakeMaterial(std::string name, Vec3 rgb, double power, Vec3 specular,
-                             Vec3 emissive = {0, 0, 0}) {
+xfile::Material make_material(std::string name, Vec3 rgb, double power, Vec3 specular,
+                              Vec3 emissive = {0, 0, 0}) {
   xfile::Material m;
   m.name = std::move(name);
   m.face_color = xfile::Vec4(rgb, 1.0);
@@ -81,7 +81,7 @@ xfile::Material MakeMaterial(std::string name, Vec3 rgb, double power, Vec3 spec
   return m;
 }
 
-Mat4 Translation(Vec3 t) {
+Mat4 translation(Vec3 t) {
   Mat4 m(1.0);
   m[3] = glm::dvec4(t, 1.0);
   return m;
@@ -89,18 +89,18 @@ Mat4 Translation(Vec3 t) {
 
 // A stored rotation key for a turn of `radians` about `axis` (SEMANTICS 1.5: the stored
 // quaternion is the conjugate of the rotation sampling returns).
-QuaternionKey Turn(double ticks, double radians, Vec3 axis) {
+QuaternionKey turn(double ticks, double radians, Vec3 axis) {
   const Quat q = glm::angleAxis(radians, glm::normalize(axis));
   return {ticks, glm::conjugate(q)};
 }
 
 // Eight keys per full turn, so each slerp stays on the intended arc.
-std::vector<QuaternionKey> FullTurns(double turns, Vec3 axis) {
+std::vector<QuaternionKey> full_turns(double turns, Vec3 axis) {
   std::vector<QuaternionKey> keys;
   const int steps = static_cast<int>(std::ceil(std::fabs(turns) * 8));
   for (int i = 0; i <= steps; ++i) {
     const double s = static_cast<double>(i) / steps;
-    keys.push_back(Turn(s * kLoopTicks, s * turns * 2 * kPi, axis));
+    keys.push_back(turn(s * kLoopTicks, s * turns * 2 * kPi, axis));
   }
   return keys;
 }
@@ -114,33 +114,33 @@ int main(int argc, char** argv) {
   }
   Model model;
   model.materials = {
-      MakeMaterial("FloorGrey", {0.55, 0.55, 0.52}, 0, {0, 0, 0}),
-      MakeMaterial("TowerBlue", {0.15, 0.3, 0.75}, 20, {0.3, 0.3, 0.3}),
-      MakeMaterial("ArmOrange", {0.9, 0.45, 0.1}, 12, {0.2, 0.2, 0.2}),
-      MakeMaterial("HandWhite", {0.85, 0.85, 0.85}, 40, {0.5, 0.5, 0.5}),
-      MakeMaterial("MirrorGreen", {0.2, 0.65, 0.3}, 8, {0.1, 0.1, 0.1}),
-      MakeMaterial("BouncerRed", {0.8, 0.1, 0.12}, 30, {0.4, 0.4, 0.4}, {0.12, 0.0, 0.0}),
+      make_material("FloorGrey", {0.55, 0.55, 0.52}, 0, {0, 0, 0}),
+      make_material("TowerBlue", {0.15, 0.3, 0.75}, 20, {0.3, 0.3, 0.3}),
+      make_material("ArmOrange", {0.9, 0.45, 0.1}, 12, {0.2, 0.2, 0.2}),
+      make_material("HandWhite", {0.85, 0.85, 0.85}, 40, {0.5, 0.5, 0.5}),
+      make_material("MirrorGreen", {0.2, 0.65, 0.3}, 8, {0.1, 0.1, 0.1}),
+      make_material("BouncerRed", {0.8, 0.1, 0.12}, 30, {0.4, 0.4, 0.4}, {0.12, 0.0, 0.0}),
   };
-  model.meshes.push_back(BoxMesh("FloorMesh", {-4, -0.2, -3}, {4, 0, 3}, 0));
-  model.meshes.push_back(BoxMesh("TowerMesh", {-0.35, 0, -0.35}, {0.35, 2.2, 0.35}, 1));
-  model.meshes.push_back(BoxMesh("ArmMesh", {0, -0.15, -0.15}, {1.6, 0.15, 0.15}, 2));
-  model.meshes.push_back(BoxMesh("HandMesh", {-0.25, -0.25, -0.25}, {0.25, 0.25, 0.25}, 3));
-  Mesh ell = BoxMesh("MirrorMesh", {0, 0, -0.3}, {1.0, 0.3, 0.3}, 4);
-  AddBox(ell, {0, 0.3, -0.3}, {0.3, 1.2, 0.3});
+  model.meshes.push_back(box_mesh("FloorMesh", {-4, -0.2, -3}, {4, 0, 3}, 0));
+  model.meshes.push_back(box_mesh("TowerMesh", {-0.35, 0, -0.35}, {0.35, 2.2, 0.35}, 1));
+  model.meshes.push_back(box_mesh("ArmMesh", {0, -0.15, -0.15}, {1.6, 0.15, 0.15}, 2));
+  model.meshes.push_back(box_mesh("HandMesh", {-0.25, -0.25, -0.25}, {0.25, 0.25, 0.25}, 3));
+  Mesh ell = box_mesh("MirrorMesh", {0, 0, -0.3}, {1.0, 0.3, 0.3}, 4);
+  add_box(ell, {0, 0.3, -0.3}, {0.3, 1.2, 0.3});
   ell.face_materials.assign(ell.faces.size(), 0);
   model.meshes.push_back(std::move(ell));
-  model.meshes.push_back(BoxMesh("BouncerMesh", {-0.4, 0, -0.4}, {0.4, 0.8, 0.4}, 5));
+  model.meshes.push_back(box_mesh("BouncerMesh", {-0.4, 0, -0.4}, {0.4, 0.8, 0.4}, 5));
 
   FrameHierarchyBuilder b;
   const std::size_t root = b.add_frame(kNoFrame, "Scene", Mat4(1.0));
   const std::size_t floor = b.add_frame(root, "Floor", Mat4(1.0));
-  const std::size_t tower = b.add_frame(root, "Tower", Translation({-1.2, 0, 0.5}));
-  const std::size_t arm = b.add_frame(tower, "Arm", Translation({0, 1.9, 0}));
-  const std::size_t hand = b.add_frame(arm, "Hand", Translation({1.6, 0, 0}));
-  Mat4 mirrored = Translation({1.2, 0, -1.2});
+  const std::size_t tower = b.add_frame(root, "Tower", translation({-1.2, 0, 0.5}));
+  const std::size_t arm = b.add_frame(tower, "Arm", translation({0, 1.9, 0}));
+  const std::size_t hand = b.add_frame(arm, "Hand", translation({1.6, 0, 0}));
+  Mat4 mirrored = translation({1.2, 0, -1.2});
   mirrored[0][0] = -1.0;  // a mirror in X
   const std::size_t mirror = b.add_frame(root, "Mirror", mirrored);
-  const std::size_t bouncer = b.add_frame(root, "Bouncer", Translation({2.4, 0, 1.0}));
+  const std::size_t bouncer = b.add_frame(root, "Bouncer", translation({2.4, 0, 1.0}));
   const std::size_t frames[] = {floor, tower, arm, hand, mirror, bouncer};
   for (std::uint32_t m = 0; m < 6; ++m) b.attach_mesh(frames[m], m);
   std::vector<std::size_t> to_frame;
@@ -161,18 +161,18 @@ int main(int argc, char** argv) {
   const std::vector<VectorKey> none;
   auto fixed_at = [](Vec3 t) { return std::vector<VectorKey>{{0, t}, {kLoopTicks, t}}; };
   bool ok = true;
-  ok &= s.register_animation_srt_keys("Tower", none, FullTurns(1, {0, 1, 0}),
+  ok &= s.register_animation_srt_keys("Tower", none, full_turns(1, {0, 1, 0}),
                                       fixed_at({-1.2, 0, 0.5})) == D3dxStatus::ok;
   std::vector<QuaternionKey> swing;
   for (int i = 0; i <= 8; ++i) {
-    swing.push_back(Turn(i * kLoopTicks / 8, 0.6 * std::sin(i * kPi / 2), {0, 0, 1}));
+    swing.push_back(turn(i * kLoopTicks / 8, 0.6 * std::sin(i * kPi / 2), {0, 0, 1}));
   }
   ok &= s.register_animation_srt_keys("Arm", none, swing, fixed_at({0, 1.9, 0})) == D3dxStatus::ok;
-  ok &= s.register_animation_srt_keys("Hand", none, FullTurns(-3, {1, 1, 0}),
+  ok &= s.register_animation_srt_keys("Hand", none, full_turns(-3, {1, 1, 0}),
                                       fixed_at({1.6, 0, 0})) == D3dxStatus::ok;
   // The mirror's scale key keeps its negative X through the animation.
   const std::vector<VectorKey> mirror_scale = {{0, {-1, 1, 1}}, {kLoopTicks, {-1, 1, 1}}};
-  ok &= s.register_animation_srt_keys("Mirror", mirror_scale, FullTurns(0.5, {0, 1, 0}),
+  ok &= s.register_animation_srt_keys("Mirror", mirror_scale, full_turns(0.5, {0, 1, 0}),
                                       fixed_at({1.2, 0, -1.2})) == D3dxStatus::ok;
   std::vector<VectorKey> hop, squash;
   for (int i = 0; i <= 20; ++i) {  // keys every 6 ticks (whole ticks, as .X stores them)

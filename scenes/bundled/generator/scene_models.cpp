@@ -391,9 +391,9 @@ xanim::Expected<anim::xfile::Model> callbacks() {
 }  // namespace
 
 const std::vector<std::string>& bundled_model_names() {
-  static const std::vector<std::string> names = {"spaceport", "blending",  "priority",
-                                                 "pingpong",  "sequencer", "callbacks"};
-  return names;
+  static const std::vector<std::string> kNames = {"spaceport", "blending",  "priority",
+                                                  "pingpong",  "sequencer", "callbacks"};
+  return kNames;
 }
 
 xanim::Expected<anim::xfile::Model> make_model(std::string_view name) {

@@ -116,8 +116,8 @@ const OutputSrt& output(const FrameRecord& f, std::string_view name) {
     if (o.name == name) return o;
   }
   ADD_FAILURE() << "frame " << f.frame << " has no output named " << name;
-  static const OutputSrt none;
-  return none;
+  static const OutputSrt kNone;
+  return kNone;
 }
 
 // The angle in degrees, in (−180, 180], of a rotation about `axis` (0 x, 1 y, 2 z) as a

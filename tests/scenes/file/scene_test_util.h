@@ -41,7 +41,7 @@ class TempDir {
 //   Slide: Box translates (0,0,0)@0 → (100,0,0)@100 ticks (10 s)
 //   Back:  Box translates (0,0,0)@0 → (−100,0,0)@100 ticks, Lid scales 1 → 3
 // "Back" is the file's last set, so it starts on track 0 (SEMANTICS 5.2).
-inline const char* kTwoSetModel = R"(xof 0303txt 0032
+inline constexpr const char* kTwoSetModel = R"(xof 0303txt 0032
 AnimTicksPerSecond { 10; }
 Frame Root {
   FrameTransformMatrix { 1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.0, 0.0,0.0,0.0,1.0;; }

@@ -9,14 +9,14 @@
 namespace xanim::scenes {
 namespace {
 
-anim::xfile::Model Load(const test::XFile& f) {
-  auto m = anim::xfile::load_memory(test::ToText(f), "test.x");
+anim::xfile::Model load(const test::XFile& f) {
+  auto m = anim::xfile::load_memory(test::to_text(f), "test.x");
   EXPECT_TRUE(m.has_value()) << (m ? "" : m.error().message);
   return std::move(m).value();
 }
 
 // A cube of 8 shared positions with one normal per face: 24 render vertices.
-test::XMesh SharedCube() {
+test::XMesh shared_cube() {
   test::XMesh m;
   m.name = "Cube";
   for (int i = 0; i < 8; ++i)
@@ -27,7 +27,7 @@ test::XMesh SharedCube() {
 
 TEST(ModelSceneConvert, SplitsVerticesPerNormalAndMapsFaceMaterials) {
   test::XFile f;
-  test::XMesh cube = SharedCube();
+  test::XMesh cube = shared_cube();
   test::XMaterial red, blue;
   red.rgba = {1, 0, 0, 0.5};
   red.power = 8;
@@ -37,7 +37,7 @@ TEST(ModelSceneConvert, SplitsVerticesPerNormalAndMapsFaceMaterials) {
   cube.materials = {red, blue};
   cube.face_materials = {0, 1, 0, 1, 0, 1};
   f.frames.push_back({"F", glm::dmat4(1.0), {cube}, {}});
-  std::string text = test::ToText(f);
+  std::string text = test::to_text(f);
   // Add MeshNormals with one normal per face by hand (the builder writes per-vertex normals).
   const std::string normals =
       "MeshNormals { 6; 0;0;-1;, 0;0;1;, 0;-1;0;, 0;1;0;, -1;0;0;, 1;0;0;; "
@@ -46,7 +46,7 @@ TEST(ModelSceneConvert, SplitsVerticesPerNormalAndMapsFaceMaterials) {
   auto model = anim::xfile::load_memory(text, "cube.x");
   ASSERT_TRUE(model) << model.error().message;
   std::vector<std::string> warnings;
-  auto converted = ConvertModel(*model, {}, &warnings);
+  auto converted = convert_model(*model, {}, &warnings);
   ASSERT_TRUE(converted.has_value()) << converted.error().message;
   ASSERT_EQ(converted->meshes.size(), 1u);
   const render::MeshData& d = converted->meshes[0].data;
@@ -78,9 +78,9 @@ TEST(ModelSceneConvert, MeshWithoutMaterialsOrTrianglesAndZeroNormals) {
   line.positions = {{0, 0, 0}, {1, 1, 1}};
   line.faces = {{0, 1}};
   f.frames.push_back({"F", glm::dmat4(1.0), {tri, line}, {}});
-  anim::xfile::Model model = Load(f);
+  anim::xfile::Model model = load(f);
   std::vector<std::string> warnings;
-  auto converted = ConvertModel(model, {}, &warnings);
+  auto converted = convert_model(model, {}, &warnings);
   ASSERT_TRUE(converted.has_value()) << converted.error().message;
   ASSERT_EQ(converted->meshes.size(), 1u);  // the line has no triangle
   const render::MeshData& d = converted->meshes[0].data;
@@ -101,15 +101,15 @@ TEST(ModelSceneConvert, SkinWeightsBecomeInfluencesAndPoseBounds) {
   bar.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
   bar.faces = {{0, 1, 2, 3}};
   bar.skin = {{"A", {0, 3}, {1.0, 1.0}, glm::dmat4(1.0)},
-              {"B", {1, 2}, {1.0, 1.0}, test::Translate({-1, 0, 0})},
+              {"B", {1, 2}, {1.0, 1.0}, test::translate({-1, 0, 0})},
               {"Ghost", {2}, {0.0}, glm::dmat4(1.0)}};
   f.frames.push_back({"Root",
                       glm::dmat4(1.0),
                       {bar},
-                      {{"A", glm::dmat4(1.0), {}, {}}, {"B", test::Translate({1, 0, 0}), {}, {}}}});
-  anim::xfile::Model model = Load(f);
+                      {{"A", glm::dmat4(1.0), {}, {}}, {"B", test::translate({1, 0, 0}), {}, {}}}});
+  anim::xfile::Model model = load(f);
   std::vector<std::string> warnings;
-  auto converted = ConvertModel(model, {}, &warnings);
+  auto converted = convert_model(model, {}, &warnings);
   ASSERT_TRUE(converted.has_value()) << converted.error().message;
   const ConvertedMesh& mesh = converted->meshes[0];
   ASSERT_TRUE(mesh.data.skin.has_value());
@@ -121,36 +121,36 @@ TEST(ModelSceneConvert, SkinWeightsBecomeInfluencesAndPoseBounds) {
 
   std::vector<anim::Mat4> world(model.hierarchy.size());
   ASSERT_TRUE(model.hierarchy.compute_world_from_local(world));
-  render::Box bind = PosedBounds(*converted, world);
+  render::Box bind = posed_bounds(*converted, world);
   EXPECT_EQ(bind.lo, glm::vec3(0, 0, 0));
   EXPECT_EQ(bind.hi, glm::vec3(1, 1, 0));
   // Move bone B up by 2: its vertices (x = 1) follow.
-  world[model.hierarchy.find("B")] = test::Translate({1, 2, 0});
-  render::Box posed = PosedBounds(*converted, world);
+  world[model.hierarchy.find("B")] = test::translate({1, 2, 0});
+  render::Box posed = posed_bounds(*converted, world);
   EXPECT_EQ(posed.hi, glm::vec3(1, 3, 0));
   EXPECT_EQ(posed.lo, glm::vec3(0, 0, 0));
 }
 
 TEST(ModelSceneConvert, ZeroScaleHidesARigidMeshInBoundsAndScene) {
   test::XFile f;
-  f.frames.push_back({"Gone", test::Scale({0, 0, 0}), {test::Box({0, 0, 0}, {1, 1, 1})}, {}});
-  f.frames.push_back({"Here", glm::dmat4(1.0), {test::Box({2, 2, 2}, {3, 3, 3})}, {}});
-  anim::xfile::Model model = Load(f);
-  auto converted = ConvertModel(model, {});
+  f.frames.push_back({"Gone", test::scale({0, 0, 0}), {test::box({0, 0, 0}, {1, 1, 1})}, {}});
+  f.frames.push_back({"Here", glm::dmat4(1.0), {test::box({2, 2, 2}, {3, 3, 3})}, {}});
+  anim::xfile::Model model = load(f);
+  auto converted = convert_model(model, {});
   ASSERT_TRUE(converted.has_value());
   std::vector<anim::Mat4> world(model.hierarchy.size());
   ASSERT_TRUE(model.hierarchy.compute_world_from_local(world));
-  const render::Box box = PosedBounds(*converted, world);
+  const render::Box box = posed_bounds(*converted, world);
   EXPECT_EQ(box.lo, glm::vec3(2));
-  auto device = render::Device::Create();
+  auto device = render::Device::create();
   ASSERT_TRUE(device.has_value());
-  auto scene = ModelScene::Create(*device, *converted);
+  auto scene = ModelScene::create(*device, *converted);
   ASSERT_TRUE(scene.has_value()) << scene.error().message;
-  ASSERT_TRUE(scene->Pose(world).has_value());
-  EXPECT_EQ(scene->scene().WorldBounds().lo, glm::vec3(2));
+  ASSERT_TRUE(scene->pose(world).has_value());
+  EXPECT_EQ(scene->scene().world_bounds().lo, glm::vec3(2));
   // A non-finite matrix is an error naming the frame.
   world[0][3][0] = std::numeric_limits<double>::quiet_NaN();
-  const Expected<void> s = scene->Pose(world);
+  const Expected<void> s = scene->pose(world);
   EXPECT_FALSE(s.has_value());
   EXPECT_NE(s.error().message.find("frame 0"), std::string::npos) << s.error().message;
 }

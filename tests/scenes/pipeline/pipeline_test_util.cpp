@@ -26,26 +26,26 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string Num(double v) {
+std::string num(double v) {
   std::ostringstream s;
   s.precision(17);
   s << v;
   return s.str();
 }
 
-void WriteMatrix(std::ostringstream& out, const glm::dmat4& m) {
+void write_matrix(std::ostringstream& out, const glm::dmat4& m) {
   // GLM's column-major storage is the .X (D3D row-vector, row-major) element order.
   out << "FrameTransformMatrix {\n";
   for (int c = 0; c < 4; ++c) {
     for (int r = 0; r < 4; ++r) {
-      out << Num(m[c][r]) << ((c == 3 && r == 3) ? ";;\n" : ",");
+      out << num(m[c][r]) << ((c == 3 && r == 3) ? ";;\n" : ",");
     }
   }
   out << "}\n";
 }
 
 template <typename T, typename F>
-void List(std::ostringstream& out, const std::vector<T>& items, F&& one) {
+void list(std::ostringstream& out, const std::vector<T>& items, F&& one) {
   out << items.size() << ";\n";
   for (std::size_t i = 0; i < items.size(); ++i) {
     one(items[i]);
@@ -53,29 +53,29 @@ void List(std::ostringstream& out, const std::vector<T>& items, F&& one) {
   }
 }
 
-void WriteFaces(std::ostringstream& out, const std::vector<std::vector<uint32_t>>& faces) {
-  List(out, faces, [&](const std::vector<uint32_t>& f) {
+void write_faces(std::ostringstream& out, const std::vector<std::vector<uint32_t>>& faces) {
+  list(out, faces, [&](const std::vector<uint32_t>& f) {
     out << f.size() << ";";
     for (std::size_t i = 0; i < f.size(); ++i) out << f[i] << (i + 1 == f.size() ? ";" : ",");
   });
 }
 
-void WriteMesh(std::ostringstream& out, const XMesh& m) {
+void write_mesh(std::ostringstream& out, const XMesh& m) {
   out << "Mesh " << m.name << " {\n";
-  List(out, m.positions,
-       [&](const glm::dvec3& p) { out << Num(p.x) << ";" << Num(p.y) << ";" << Num(p.z) << ";"; });
-  WriteFaces(out, m.faces);
+  list(out, m.positions,
+       [&](const glm::dvec3& p) { out << num(p.x) << ";" << num(p.y) << ";" << num(p.z) << ";"; });
+  write_faces(out, m.faces);
   if (!m.normals.empty()) {
     out << "MeshNormals {\n";
-    List(out, m.normals, [&](const glm::dvec3& n) {
-      out << Num(n.x) << ";" << Num(n.y) << ";" << Num(n.z) << ";";
+    list(out, m.normals, [&](const glm::dvec3& n) {
+      out << num(n.x) << ";" << num(n.y) << ";" << num(n.z) << ";";
     });
-    WriteFaces(out, m.faces);
+    write_faces(out, m.faces);
     out << "}\n";
   }
   if (!m.uvs.empty()) {
     out << "MeshTextureCoords {\n";
-    List(out, m.uvs, [&](const glm::dvec2& uv) { out << Num(uv.x) << ";" << Num(uv.y) << ";"; });
+    list(out, m.uvs, [&](const glm::dvec2& uv) { out << num(uv.x) << ";" << num(uv.y) << ";"; });
     out << "}\n";
   }
   if (!m.materials.empty()) {
@@ -86,12 +86,12 @@ void WriteMesh(std::ostringstream& out, const XMesh& m) {
     }
     for (const XMaterial& mat : m.materials) {
       out << "Material {\n"
-          << Num(mat.rgba.r) << ";" << Num(mat.rgba.g) << ";" << Num(mat.rgba.b) << ";"
-          << Num(mat.rgba.a) << ";;\n"
-          << Num(mat.power) << ";\n"
-          << Num(mat.specular.r) << ";" << Num(mat.specular.g) << ";" << Num(mat.specular.b)
+          << num(mat.rgba.r) << ";" << num(mat.rgba.g) << ";" << num(mat.rgba.b) << ";"
+          << num(mat.rgba.a) << ";;\n"
+          << num(mat.power) << ";\n"
+          << num(mat.specular.r) << ";" << num(mat.specular.g) << ";" << num(mat.specular.b)
           << ";;\n"
-          << Num(mat.emissive.r) << ";" << Num(mat.emissive.g) << ";" << Num(mat.emissive.b)
+          << num(mat.emissive.r) << ";" << num(mat.emissive.g) << ";" << num(mat.emissive.b)
           << ";;\n";
       if (!mat.texture.empty()) out << "TextureFilename { \"" << mat.texture << "\"; }\n";
       out << "}\n";
@@ -106,11 +106,11 @@ void WriteMesh(std::ostringstream& out, const XMesh& m) {
         out << w.vertices[i] << (i + 1 == w.vertices.size() ? ";\n" : ",");
       }
       for (std::size_t i = 0; i < w.weights.size(); ++i) {
-        out << Num(w.weights[i]) << (i + 1 == w.weights.size() ? ";\n" : ",");
+        out << num(w.weights[i]) << (i + 1 == w.weights.size() ? ";\n" : ",");
       }
       for (int c = 0; c < 4; ++c) {
         for (int r = 0; r < 4; ++r) {
-          out << Num(w.bone_from_mesh[c][r]) << ((c == 3 && r == 3) ? ";;\n" : ",");
+          out << num(w.bone_from_mesh[c][r]) << ((c == 3 && r == 3) ? ";;\n" : ",");
         }
       }
       out << "}\n";
@@ -119,19 +119,19 @@ void WriteMesh(std::ostringstream& out, const XMesh& m) {
   out << "}\n";
 }
 
-void WriteFrame(std::ostringstream& out, const XFrame& f) {
+void write_frame(std::ostringstream& out, const XFrame& f) {
   out << "Frame " << f.name << " {\n";
-  WriteMatrix(out, f.parent_from_local);
-  for (const XMesh& m : f.meshes) WriteMesh(out, m);
-  for (const XFrame& c : f.children) WriteFrame(out, c);
+  write_matrix(out, f.parent_from_local);
+  for (const XMesh& m : f.meshes) write_mesh(out, m);
+  for (const XFrame& c : f.children) write_frame(out, c);
   out << "}\n";
 }
 
-void WriteVectorKeys(std::ostringstream& out, int type, const std::vector<XVectorKey>& keys) {
+void write_vector_keys(std::ostringstream& out, int type, const std::vector<XVectorKey>& keys) {
   if (keys.empty()) return;
   out << "AnimationKey {\n" << type << ";\n";
-  List(out, keys, [&](const XVectorKey& k) {
-    out << Num(k.ticks) << ";3;" << Num(k.value.x) << "," << Num(k.value.y) << "," << Num(k.value.z)
+  list(out, keys, [&](const XVectorKey& k) {
+    out << num(k.ticks) << ";3;" << num(k.value.x) << "," << num(k.value.y) << "," << num(k.value.z)
         << ";;";
   });
   out << "}\n";
@@ -139,25 +139,25 @@ void WriteVectorKeys(std::ostringstream& out, int type, const std::vector<XVecto
 
 }  // namespace
 
-std::string ToText(const XFile& file) {
+std::string to_text(const XFile& file) {
   std::ostringstream out;
   out << "xof 0303txt 0032\n";
-  for (const XFrame& f : file.frames) WriteFrame(out, f);
+  for (const XFrame& f : file.frames) write_frame(out, f);
   for (const XAnimationSet& set : file.sets) {
-    out << "AnimTicksPerSecond { " << Num(set.ticks_per_second) << "; }\n";
+    out << "AnimTicksPerSecond { " << num(set.ticks_per_second) << "; }\n";
     out << "AnimationSet " << set.name << " {\n";
     for (const XAnimation& a : set.animations) {
       out << "Animation {\n{ " << a.frame << " }\n";
-      WriteVectorKeys(out, 1, a.scale);
+      write_vector_keys(out, 1, a.scale);
       if (!a.rotation.empty()) {
         out << "AnimationKey {\n0;\n";
-        List(out, a.rotation, [&](const XRotationKey& k) {
-          out << Num(k.ticks) << ";4;" << Num(k.wxyz[0]) << "," << Num(k.wxyz[1]) << ","
-              << Num(k.wxyz[2]) << "," << Num(k.wxyz[3]) << ";;";
+        list(out, a.rotation, [&](const XRotationKey& k) {
+          out << num(k.ticks) << ";4;" << num(k.wxyz[0]) << "," << num(k.wxyz[1]) << ","
+              << num(k.wxyz[2]) << "," << num(k.wxyz[3]) << ";;";
         });
         out << "}\n";
       }
-      WriteVectorKeys(out, 2, a.translation);
+      write_vector_keys(out, 2, a.translation);
       out << "}\n";
     }
     out << "}\n";
@@ -165,11 +165,11 @@ std::string ToText(const XFile& file) {
   return out.str();
 }
 
-void WriteText(const std::filesystem::path& path, const std::string& text) {
+void write_text(const std::filesystem::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-XMesh UvSphere(double radius, int rings, int segments) {
+XMesh uv_sphere(double radius, int rings, int segments) {
   XMesh m;
   m.name = "Sphere";
   for (int r = 0; r <= rings; ++r) {
@@ -192,7 +192,7 @@ XMesh UvSphere(double radius, int rings, int segments) {
   return m;
 }
 
-XMesh Quad(double h) {
+XMesh quad(double h) {
   XMesh m;
   m.name = "Quad";
   m.positions = {{-h, h, 0}, {h, h, 0}, {h, -h, 0}, {-h, -h, 0}};
@@ -202,7 +202,7 @@ XMesh Quad(double h) {
   return m;
 }
 
-XMesh Box(glm::dvec3 lo, glm::dvec3 hi) {
+XMesh box(glm::dvec3 lo, glm::dvec3 hi) {
   XMesh m;
   m.name = "Box";
   for (int axis = 0; axis < 3; ++axis) {
@@ -226,10 +226,10 @@ XMesh Box(glm::dvec3 lo, glm::dvec3 hi) {
   return m;
 }
 
-XMesh LShape() {
+XMesh l_shape() {
   // An L in the XY plane (a long foot along +X, a post up +Y at the left), extruded in Z.
-  XMesh m = Box({0, 0, -0.2}, {1.5, 0.4, 0.2});
-  const XMesh post = Box({0, 0.4, -0.2}, {0.4, 1.2, 0.2});
+  XMesh m = box({0, 0, -0.2}, {1.5, 0.4, 0.2});
+  const XMesh post = box({0, 0.4, -0.2}, {0.4, 1.2, 0.2});
   const uint32_t base = static_cast<uint32_t>(m.positions.size());
   m.positions.insert(m.positions.end(), post.positions.begin(), post.positions.end());
   m.normals.insert(m.normals.end(), post.normals.begin(), post.normals.end());
@@ -241,13 +241,13 @@ XMesh LShape() {
   return m;
 }
 
-glm::dmat4 Translate(glm::dvec3 t) {
+glm::dmat4 translate(glm::dvec3 t) {
   glm::dmat4 m(1.0);
   m[3] = glm::dvec4(t, 1.0);
   return m;
 }
 
-glm::dmat4 Scale(glm::dvec3 s) {
+glm::dmat4 scale(glm::dvec3 s) {
   glm::dmat4 m(1.0);
   m[0][0] = s.x;
   m[1][1] = s.y;
@@ -255,7 +255,7 @@ glm::dmat4 Scale(glm::dvec3 s) {
   return m;
 }
 
-std::optional<ExrImage> ReadExr(const std::filesystem::path& path, std::string* error) {
+std::optional<ExrImage> read_exr(const std::filesystem::path& path, std::string* error) {
   try {
     Imf::InputFile file(path.string().c_str());
     const Imf::Header& h = file.header();
@@ -316,13 +316,13 @@ std::optional<ExrImage> ReadExr(const std::filesystem::path& path, std::string* 
   }
 }
 
-double Coverage(const ExrImage& image) {
+double coverage(const ExrImage& image) {
   double sum = 0;
   for (const auto& p : image.rgba) sum += p[3];
   return sum;
 }
 
-glm::dvec2 AlphaCentroid(const ExrImage& image) {
+glm::dvec2 alpha_centroid(const ExrImage& image) {
   double sx = 0, sy = 0, sa = 0;
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
@@ -335,7 +335,7 @@ glm::dvec2 AlphaCentroid(const ExrImage& image) {
   return sa > 0 ? glm::dvec2(sx / sa, sy / sa) : glm::dvec2(-1);
 }
 
-std::string ReadBytes(const std::filesystem::path& path) {
+std::string read_bytes(const std::filesystem::path& path) {
   std::ifstream f(path, std::ios::binary);
   std::ostringstream s;
   s << f.rdbuf();
@@ -355,7 +355,7 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(path_, ec);
 }
 
-std::vector<std::string> TempDir::Entries() const {
+std::vector<std::string> TempDir::entries() const {
   std::vector<std::string> out;
   for (const auto& e : std::filesystem::directory_iterator(path_)) {
     out.push_back(e.path().filename().string());
@@ -364,7 +364,7 @@ std::vector<std::string> TempDir::Entries() const {
   return out;
 }
 
-std::optional<std::filesystem::path> CorpusFile(const std::string& relative) {
+std::optional<std::filesystem::path> corpus_file(const std::string& relative) {
   const std::filesystem::path p = std::filesystem::path(XANIM_XFILE_CORPUS_DIR) / relative;
   std::error_code ec;
   if (std::string(XANIM_XFILE_CORPUS_DIR).empty() || !std::filesystem::is_regular_file(p, ec)) {

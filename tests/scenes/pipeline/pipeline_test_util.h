@@ -76,20 +76,20 @@ struct XFile {
   std::vector<XAnimationSet> sets;
 };
 
-std::string ToText(const XFile& file);
-void WriteText(const std::filesystem::path& path, const std::string& text);
-inline void Write(const std::filesystem::path& path, const XFile& file) {
-  WriteText(path, ToText(file));
+std::string to_text(const XFile& file);
+void write_text(const std::filesystem::path& path, const std::string& text);
+inline void write(const std::filesystem::path& path, const XFile& file) {
+  write_text(path, to_text(file));
 }
 
 // Geometry (positions in object space; normals outward).
-XMesh UvSphere(double radius, int rings, int segments);
-XMesh Quad(double half_size);  // in z = 0, facing -Z (the default camera); uvs 0..1
-XMesh Box(glm::dvec3 lo, glm::dvec3 hi);
-XMesh LShape();  // an asymmetric prism, different from its mirror image
+XMesh uv_sphere(double radius, int rings, int segments);
+XMesh quad(double half_size);  // in z = 0, facing -Z (the default camera); uvs 0..1
+XMesh box(glm::dvec3 lo, glm::dvec3 hi);
+XMesh l_shape();  // an asymmetric prism, different from its mirror image
 
-glm::dmat4 Translate(glm::dvec3 t);
-glm::dmat4 Scale(glm::dvec3 s);
+glm::dmat4 translate(glm::dvec3 t);
+glm::dmat4 scale(glm::dvec3 s);
 
 // --- EXR read-back -------------------------------------------------------------------------------
 
@@ -105,12 +105,12 @@ struct ExrImage {
 };
 
 // Reads an EXR (fails the calling test with a message if it cannot).
-std::optional<ExrImage> ReadExr(const std::filesystem::path& path, std::string* error = nullptr);
+std::optional<ExrImage> read_exr(const std::filesystem::path& path, std::string* error = nullptr);
 
-double Coverage(const ExrImage& image);  // sum of alpha
-glm::dvec2 AlphaCentroid(const ExrImage& image);
+double coverage(const ExrImage& image);  // sum of alpha
+glm::dvec2 alpha_centroid(const ExrImage& image);
 
-std::string ReadBytes(const std::filesystem::path& path);
+std::string read_bytes(const std::filesystem::path& path);
 
 // A fresh folder under the temp dir, removed with its contents on destruction.
 class TempDir {
@@ -121,13 +121,13 @@ class TempDir {
   TempDir& operator=(const TempDir&) = delete;
   const std::filesystem::path& path() const { return path_; }
   std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-  std::vector<std::string> Entries() const;  // sorted names, hidden ones included
+  std::vector<std::string> entries() const;  // sorted names, hidden ones included
 
  private:
   std::filesystem::path path_;
 };
 
 // The shared .X corpus (MANIFEST.md), or nullopt when the folder is absent.
-std::optional<std::filesystem::path> CorpusFile(const std::string& relative);
+std::optional<std::filesystem::path> corpus_file(const std::string& relative);
 
 }  // namespace xanim::test

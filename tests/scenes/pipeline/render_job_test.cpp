@@ -28,14 +28,14 @@ struct Collect : JobObserver {
 };
 
 // Settings that make shading predictable: key light only, hard, no ambient.
-void PlainLighting(RenderJob& job) {
+void plain_lighting(RenderJob& job) {
   job.render.lighting.fill.radiance = glm::vec3(0.0f);
   job.render.lighting.sky = glm::vec3(0.0f);
   job.render.lighting.ao_samples = 0;
   job.render.lighting.key.angular_diameter_deg = 0.0f;
 }
 
-RenderJob JobFor(const fs::path& model, const TempDir& dir, const std::string& name = "f") {
+RenderJob job_for(const fs::path& model, const TempDir& dir, const std::string& name = "f") {
   RenderJob job;
   job.model = model;
   job.render.out = dir / (name + ".####.exr");
@@ -45,27 +45,27 @@ RenderJob JobFor(const fs::path& model, const TempDir& dir, const std::string& n
   return job;
 }
 
-ExrImage ReadOrFail(const std::string& path) {
+ExrImage read_or_fail(const std::string& path) {
   std::string error;
-  auto img = test::ReadExr(path, &error);
+  auto img = test::read_exr(path, &error);
   EXPECT_TRUE(img.has_value()) << path << ": " << error;
   return img ? *img : ExrImage{};
 }
 
-JobSummary RunOrFail(const RenderJob& job, JobObserver* observer = nullptr) {
+JobSummary run_or_fail(const RenderJob& job, JobObserver* observer = nullptr) {
   auto result = run_render_job(job, observer);
   EXPECT_TRUE(result.has_value()) << (result ? "" : result.error().message);
   return result ? *result : JobSummary{};
 }
 
 // A file with one animated frame "Mover" translated along +X over 1 s at 30 ticks/s.
-XFile MovingBox() {
+XFile moving_box() {
   XFile f;
   XFrame root{"Root", glm::dmat4(1.0), {}, {}};
-  XFrame mover{"Mover", glm::dmat4(1.0), {test::Box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5})}, {}};
+  XFrame mover{"Mover", glm::dmat4(1.0), {test::box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5})}, {}};
   mover.meshes[0].materials = {test::XMaterial{}};
   root.children.push_back(mover);
-  XFrame still{"Still", test::Translate({0, -1.5, 0}), {test::Box({-2, -0.2, -2}, {2, 0, 2})}, {}};
+  XFrame still{"Still", test::translate({0, -1.5, 0}), {test::box({-2, -0.2, -2}, {2, 0, 2})}, {}};
   root.children.push_back(still);
   f.frames.push_back(root);
   test::XAnimationSet set{"Move", 30.0, {}};
@@ -79,9 +79,9 @@ XFile MovingBox() {
 TEST(RenderJobAnalytic, SphereSilhouetteMatchesProjectedRadius) {
   TempDir dir;
   XFile f;
-  f.frames.push_back({"Ball", glm::dmat4(1.0), {test::UvSphere(1.0, 96, 192)}, {}});
-  test::Write(dir / "sphere.x", f);
-  RenderJob job = JobFor(dir / "sphere.x", dir);
+  f.frames.push_back({"Ball", glm::dmat4(1.0), {test::uv_sphere(1.0, 96, 192)}, {}});
+  test::write(dir / "sphere.x", f);
+  RenderJob job = job_for(dir / "sphere.x", dir);
   job.render.width = 160;
   job.render.height = 90;
   job.render.spp = 16;
@@ -89,12 +89,12 @@ TEST(RenderJobAnalytic, SphereSilhouetteMatchesProjectedRadius) {
   job.camera.from = glm::vec3(0, 0, -distance);
   job.camera.to = glm::vec3(0.0f);
   job.camera.fov_deg = fov;
-  RunOrFail(job);
-  const ExrImage img = ReadOrFail(dir / "f.0000.exr");
+  run_or_fail(job);
+  const ExrImage img = read_or_fail(dir / "f.0000.exr");
   const double expected_px =
       std::tan(std::asin(1.0 / distance)) / std::tan(fov * kPi / 360.0) * (img.height / 2.0);
-  EXPECT_NEAR(std::sqrt(test::Coverage(img) / kPi), expected_px, 0.5);
-  const glm::dvec2 c = test::AlphaCentroid(img);
+  EXPECT_NEAR(std::sqrt(test::coverage(img) / kPi), expected_px, 0.5);
+  const glm::dvec2 c = test::alpha_centroid(img);
   EXPECT_NEAR(c.x, 80.0, 0.5);
   EXPECT_NEAR(c.y, 45.0, 0.5);
 }
@@ -102,16 +102,16 @@ TEST(RenderJobAnalytic, SphereSilhouetteMatchesProjectedRadius) {
 TEST(RenderJobAnalytic, DefaultCameraFramesTheBoundingSphereWithTheMargin) {
   TempDir dir;
   XFile f;
-  f.frames.push_back({"Ball", test::Translate({3, 1, 2}), {test::UvSphere(2.0, 48, 96)}, {}});
-  test::Write(dir / "sphere.x", f);
-  RenderJob job = JobFor(dir / "sphere.x", dir);
+  f.frames.push_back({"Ball", test::translate({3, 1, 2}), {test::uv_sphere(2.0, 48, 96)}, {}});
+  test::write(dir / "sphere.x", f);
+  RenderJob job = job_for(dir / "sphere.x", dir);
   job.render.width = 96;
   job.render.height = 96;
   job.render.spp = 4;
-  RunOrFail(job);
-  const ExrImage img = ReadOrFail(dir / "f.0000.exr");
+  run_or_fail(job);
+  const ExrImage img = read_or_fail(dir / "f.0000.exr");
   // Centred, and nothing touches the border (the margin).
-  const glm::dvec2 c = test::AlphaCentroid(img);
+  const glm::dvec2 c = test::alpha_centroid(img);
   EXPECT_NEAR(c.x, 48.0, 0.75);
   EXPECT_NEAR(c.y, 48.0, 0.75);
   for (int i = 0; i < 96; ++i) {
@@ -124,30 +124,30 @@ TEST(RenderJobAnalytic, DefaultCameraFramesTheBoundingSphereWithTheMargin) {
   const double bound_r = 2.0 * std::sqrt(3.0) * 1.1;
   const double d = bound_r / std::sin(40.0 * kPi / 360.0);
   const double expected_px = std::tan(std::asin(2.0 / d)) / std::tan(40.0 * kPi / 360.0) * 48.0;
-  EXPECT_NEAR(std::sqrt(test::Coverage(img) / kPi), expected_px, 0.5);
+  EXPECT_NEAR(std::sqrt(test::coverage(img) / kPi), expected_px, 0.5);
 }
 
 TEST(RenderJobAnalytic, PlaneUnderDirectionalLightIsLambertian) {
   TempDir dir;
   XFile f;
-  test::XMesh quad = test::Quad(4.0);
+  test::XMesh quad = test::quad(4.0);
   test::XMaterial m;
   m.rgba = {0.8, 0.5, 0.25, 1.0};
   quad.materials = {m};
   f.frames.push_back({"Wall", glm::dmat4(1.0), {quad}, {}});
-  test::Write(dir / "wall.x", f);
+  test::write(dir / "wall.x", f);
   for (float angle_deg : {0.0f, 30.0f, 60.0f}) {
-    RenderJob job = JobFor(dir / "wall.x", dir);
+    RenderJob job = job_for(dir / "wall.x", dir);
     job.render.width = job.render.height = 32;
     job.render.spp = 1;
     job.camera.from = glm::vec3(0, 0, -3);
     job.camera.to = glm::vec3(0.0f);
-    PlainLighting(job);
+    plain_lighting(job);
     const float a = angle_deg * static_cast<float>(kPi) / 180.0f;
     job.render.lighting.key.direction_to_light = glm::vec3(0.0f, std::sin(a), -std::cos(a));
     job.render.lighting.key.radiance = glm::vec3(1.0f, 0.5f, 2.0f);
-    RunOrFail(job);
-    const ExrImage img = ReadOrFail(dir / "f.0000.exr");
+    run_or_fail(job);
+    const ExrImage img = read_or_fail(dir / "f.0000.exr");
     const glm::vec3 expected =
         glm::vec3(0.8f, 0.5f, 0.25f) * glm::vec3(1.0f, 0.5f, 2.0f) * std::cos(a);
     for (const auto& p : img.rgba) {
@@ -168,17 +168,17 @@ TEST(RenderJobHandedness, DefaultFrontCameraPlusXRightPlusYUpMinusZNear) {
   TempDir dir;
   XFile f;
   XFrame root{"Root", glm::dmat4(1.0), {}, {}};
-  const test::XMesh cube = test::Box({-0.3, -0.3, -0.3}, {0.3, 0.3, 0.3});
-  root.children.push_back({"Right", test::Translate({1.5, 0, 0}), {cube}, {}});
-  root.children.push_back({"Up", test::Translate({0, 1.5, 0}), {cube}, {}});
-  root.children.push_back({"Near", test::Translate({-1.5, -1.5, -1.5}), {cube}, {}});
+  const test::XMesh cube = test::box({-0.3, -0.3, -0.3}, {0.3, 0.3, 0.3});
+  root.children.push_back({"Right", test::translate({1.5, 0, 0}), {cube}, {}});
+  root.children.push_back({"Up", test::translate({0, 1.5, 0}), {cube}, {}});
+  root.children.push_back({"Near", test::translate({-1.5, -1.5, -1.5}), {cube}, {}});
   f.frames.push_back(root);
-  test::Write(dir / "axes.x", f);
-  RenderJob job = JobFor(dir / "axes.x", dir);
+  test::write(dir / "axes.x", f);
+  RenderJob job = job_for(dir / "axes.x", dir);
   job.render.width = job.render.height = 96;
   job.render.aovs = true;
-  RunOrFail(job);
-  const ExrImage img = ReadOrFail(dir / "f.0000.exr");
+  run_or_fail(job);
+  const ExrImage img = read_or_fail(dir / "f.0000.exr");
   ASSERT_EQ(img.id.size(), img.rgba.size());
   ASSERT_EQ(img.z.size(), img.rgba.size());
   glm::dvec2 sum[4]{};
@@ -211,24 +211,24 @@ TEST(RenderJobHandedness, DefaultFrontCameraPlusXRightPlusYUpMinusZNear) {
 // A frame with a mirroring matrix renders exactly like the same geometry mirrored in the file.
 TEST(RenderJobHandedness, MirroredFrameMatchesMirroredGeometry) {
   TempDir dir;
-  test::XMesh ell = test::LShape();
+  test::XMesh ell = test::l_shape();
   XFile mirrored_frame;
-  mirrored_frame.frames.push_back({"M", test::Scale({-1, 1, 1}), {ell}, {}});
-  test::Write(dir / "a.x", mirrored_frame);
+  mirrored_frame.frames.push_back({"M", test::scale({-1, 1, 1}), {ell}, {}});
+  test::write(dir / "a.x", mirrored_frame);
   test::XMesh baked = ell;
   for (auto& p : baked.positions) p.x = -p.x;
   for (auto& n : baked.normals) n.x = -n.x;
   XFile baked_file;
   baked_file.frames.push_back({"M", glm::dmat4(1.0), {baked}, {}});
-  test::Write(dir / "b.x", baked_file);
-  RenderJob a = JobFor(dir / "a.x", dir, "a"), b = JobFor(dir / "b.x", dir, "b");
+  test::write(dir / "b.x", baked_file);
+  RenderJob a = job_for(dir / "a.x", dir, "a"), b = job_for(dir / "b.x", dir, "b");
   for (RenderJob* j : {&a, &b}) {
     j->camera.from = glm::vec3(0.5f, 1.0f, -4.0f);
     j->camera.to = glm::vec3(0.0f, 0.5f, 0.0f);
     j->render.spp = 4;
-    RunOrFail(*j);
+    run_or_fail(*j);
   }
-  const ExrImage ia = ReadOrFail(dir / "a.0000.exr"), ib = ReadOrFail(dir / "b.0000.exr");
+  const ExrImage ia = read_or_fail(dir / "a.0000.exr"), ib = read_or_fail(dir / "b.0000.exr");
   ASSERT_EQ(ia.rgba.size(), ib.rgba.size());
   int differing = 0;
   for (std::size_t i = 0; i < ia.rgba.size(); ++i) {
@@ -236,7 +236,7 @@ TEST(RenderJobHandedness, MirroredFrameMatchesMirroredGeometry) {
   }
   EXPECT_LE(differing, 3);  // rare grazing-edge pixels may round differently
   // The mirrored L's foot points to -X: most coverage left of the image centre.
-  EXPECT_LT(test::AlphaCentroid(ia).x, 32.0);
+  EXPECT_LT(test::alpha_centroid(ia).x, 32.0);
 }
 
 // --- Skinning
@@ -246,37 +246,37 @@ TEST(RenderJobHandedness, MirroredFrameMatchesMirroredGeometry) {
 // that bone, frame by frame.
 TEST(RenderJobSkinning, FullyWeightedSkinFollowsItsBone) {
   TempDir dir;
-  test::XMesh quad = test::Quad(0.5);
+  test::XMesh quad = test::quad(0.5);
   test::XAnimationSet set{"Move", 30.0, {}};
   set.animations.push_back({"Bone", {}, {{0, {-1, 0, 0}}, {30, {1, 0.5, 0}}}, {}});
   XFile rigid;
   rigid.frames.push_back({"Root", glm::dmat4(1.0), {}, {{"Bone", glm::dmat4(1.0), {quad}, {}}}});
   rigid.sets = {set};
-  test::Write(dir / "rigid.x", rigid);
+  test::write(dir / "rigid.x", rigid);
   XFile skinned;
   test::XMesh skin_quad = quad;
   // The bone's file matrix (+2 Y) is replaced by the animation; with an identity offset the
   // skinned vertices are world_from_bone · p, exactly the rigid quad's.
   skin_quad.skin = {{"Bone", {0, 1, 2, 3}, {1, 1, 1, 1}, glm::dmat4(1.0)}};
   skinned.frames.push_back(
-      {"Root", glm::dmat4(1.0), {skin_quad}, {{"Bone", test::Translate({0, 2, 0}), {}, {}}}});
+      {"Root", glm::dmat4(1.0), {skin_quad}, {{"Bone", test::translate({0, 2, 0}), {}, {}}}});
   skinned.sets = {set};
-  test::Write(dir / "skinned.x", skinned);
-  RenderJob a = JobFor(dir / "rigid.x", dir, "a"), b = JobFor(dir / "skinned.x", dir, "b");
+  test::write(dir / "skinned.x", skinned);
+  RenderJob a = job_for(dir / "rigid.x", dir, "a"), b = job_for(dir / "skinned.x", dir, "b");
   for (RenderJob* j : {&a, &b}) {
     j->frames = FrameRange{0, 3};
     j->timeline.fps = 10;
     j->camera.from = glm::vec3(0, 0, -4);
-    RunOrFail(*j);
+    run_or_fail(*j);
   }
   for (int k = 0; k <= 3; ++k) {
     char name[32];
     std::snprintf(name, sizeof name, ".%04d.exr", k);
-    const ExrImage ia = ReadOrFail(dir / ("a" + std::string(name)));
-    const ExrImage ib = ReadOrFail(dir / ("b" + std::string(name)));
+    const ExrImage ia = read_or_fail(dir / ("a" + std::string(name)));
+    const ExrImage ib = read_or_fail(dir / ("b" + std::string(name)));
     ASSERT_EQ(ia.rgba.size(), ib.rgba.size());
-    EXPECT_NEAR(test::Coverage(ia), test::Coverage(ib), 1.0) << "frame " << k;
-    const glm::dvec2 ca = test::AlphaCentroid(ia), cb = test::AlphaCentroid(ib);
+    EXPECT_NEAR(test::coverage(ia), test::coverage(ib), 1.0) << "frame " << k;
+    const glm::dvec2 ca = test::alpha_centroid(ia), cb = test::alpha_centroid(ib);
     EXPECT_NEAR(ca.x, cb.x, 0.05) << "frame " << k;
     EXPECT_NEAR(ca.y, cb.y, 0.05) << "frame " << k;
   }
@@ -287,21 +287,21 @@ TEST(RenderJobSkinning, FullyWeightedSkinFollowsItsBone) {
 
 TEST(RenderJobDeterminism, BitIdenticalFilesForAnyThreadCount) {
   TempDir dir;
-  test::Write(dir / "m.x", MovingBox());
-  RenderJob one = JobFor(dir / "m.x", dir, "one"), two = JobFor(dir / "m.x", dir, "two");
+  test::write(dir / "m.x", moving_box());
+  RenderJob one = job_for(dir / "m.x", dir, "one"), two = job_for(dir / "m.x", dir, "two");
   one.render.threads = 1;
   two.render.threads = 2;
   for (RenderJob* j : {&one, &two}) {
     j->frames = FrameRange{0, 2};
     j->render.spp = 3;
     j->render.aovs = true;
-    j->render.ground = render::GroundMode::kShadowCatcher;
+    j->render.ground = render::GroundMode::shadow_catcher;
     j->camera.elevation_deg = 20;
-    RunOrFail(*j);
+    run_or_fail(*j);
   }
   for (const char* k : {"0000", "0001", "0002"}) {
-    const std::string a = test::ReadBytes(dir / ("one." + std::string(k) + ".exr"));
-    const std::string b = test::ReadBytes(dir / ("two." + std::string(k) + ".exr"));
+    const std::string a = test::read_bytes(dir / ("one." + std::string(k) + ".exr"));
+    const std::string b = test::read_bytes(dir / ("two." + std::string(k) + ".exr"));
     ASSERT_GT(a.size(), 100u);
     EXPECT_TRUE(a == b) << "frame " << k << " differs between 1 and 2 threads";
   }
@@ -311,37 +311,37 @@ TEST(RenderJobDeterminism, BitIdenticalFilesForAnyThreadCount) {
 // frames of a full render, byte for byte, turntable included.
 TEST(RenderJobFrameLoop, ChunkEqualsTheSameFramesOfAFullRender) {
   TempDir dir;
-  test::Write(dir / "m.x", MovingBox());
-  RenderJob full = JobFor(dir / "m.x", dir, "full"), chunk = JobFor(dir / "m.x", dir, "chunk");
+  test::write(dir / "m.x", moving_box());
+  RenderJob full = job_for(dir / "m.x", dir, "full"), chunk = job_for(dir / "m.x", dir, "chunk");
   full.frames = FrameRange{0, 5};
   chunk.frames = FrameRange{3, 5};
   chunk.framing = FrameRange{0, 5};
   for (RenderJob* j : {&full, &chunk}) {
     j->camera.turntable_deg = 90;
     j->timeline.fps = 6;
-    RunOrFail(*j);
+    run_or_fail(*j);
   }
   EXPECT_FALSE(fs::exists(dir / "chunk.0002.exr"));
   for (const char* k : {"0003", "0004", "0005"}) {
-    EXPECT_TRUE(test::ReadBytes(dir / ("full." + std::string(k) + ".exr")) ==
-                test::ReadBytes(dir / ("chunk." + std::string(k) + ".exr")))
+    EXPECT_TRUE(test::read_bytes(dir / ("full." + std::string(k) + ".exr")) ==
+                test::read_bytes(dir / ("chunk." + std::string(k) + ".exr")))
         << "frame " << k;
   }
 }
 
 TEST(RenderJobFrameLoop, MetadataRecordsFrameTimesAndModel) {
   TempDir dir;
-  test::Write(dir / "m.x", MovingBox());
-  RenderJob job = JobFor(dir / "m.x", dir);
+  test::write(dir / "m.x", moving_box());
+  RenderJob job = job_for(dir / "m.x", dir);
   job.frames = FrameRange{2, 3};
   job.timeline.fps = 10;
   job.timeline.start_s = 0.25;
   Collect c;
-  const JobSummary s = RunOrFail(job, &c);
+  const JobSummary s = run_or_fail(job, &c);
   EXPECT_EQ(s.rendered, 2);
   ASSERT_EQ(c.frames.size(), 2u);
   EXPECT_DOUBLE_EQ(c.frames[0].time_s, 0.45);
-  const ExrImage img = ReadOrFail(dir / "f.0003.exr");
+  const ExrImage img = read_or_fail(dir / "f.0003.exr");
   EXPECT_EQ(img.attributes.at("xanim:frame"), "3");
   EXPECT_DOUBLE_EQ(std::stod(img.attributes.at("xanim:time_s")), 0.25 + 3 / 10.0);
   EXPECT_DOUBLE_EQ(std::stod(img.attributes.at("xanim:global_time_s")), 0.25 + 3 / 10.0);
@@ -353,15 +353,15 @@ TEST(RenderJobFrameLoop, MetadataRecordsFrameTimesAndModel) {
 
 TEST(RenderJobFrameLoop, DefaultRangeIsOnePeriodAndStillModelsRenderOneFrame) {
   TempDir dir;
-  test::Write(dir / "m.x", MovingBox());  // 1 s period
-  RenderJob job = JobFor(dir / "m.x", dir);
+  test::write(dir / "m.x", moving_box());  // 1 s period
+  RenderJob job = job_for(dir / "m.x", dir);
   job.timeline.fps = 8;
-  EXPECT_EQ(RunOrFail(job).rendered, 8);
+  EXPECT_EQ(run_or_fail(job).rendered, 8);
   XFile still;
-  still.frames.push_back({"Box", glm::dmat4(1.0), {test::Box({0, 0, 0}, {1, 1, 1})}, {}});
-  test::Write(dir / "still.x", still);
-  RenderJob s = JobFor(dir / "still.x", dir, "still");
-  const JobSummary summary = RunOrFail(s);
+  still.frames.push_back({"Box", glm::dmat4(1.0), {test::box({0, 0, 0}, {1, 1, 1})}, {}});
+  test::write(dir / "still.x", still);
+  RenderJob s = job_for(dir / "still.x", dir, "still");
+  const JobSummary summary = run_or_fail(s);
   EXPECT_EQ(summary.rendered, 1);
   EXPECT_FALSE(summary.plan.animated);
   EXPECT_TRUE(fs::exists(dir / "still.0000.exr"));
@@ -369,19 +369,19 @@ TEST(RenderJobFrameLoop, DefaultRangeIsOnePeriodAndStillModelsRenderOneFrame) {
 
 TEST(RenderJobFrameLoop, SetChoiceChangesThePose) {
   TempDir dir;
-  XFile f = MovingBox();
+  XFile f = moving_box();
   test::XAnimationSet other{"Stay", 30.0, {}};
   other.animations.push_back({"Mover", {}, {{0, {0, 2, 0}}, {30, {0, 2, 0}}}, {}});
   f.sets.insert(f.sets.begin(), other);  // "Move" is last: the file controller's track 0
-  test::Write(dir / "m.x", f);
-  RenderJob a = JobFor(dir / "m.x", dir, "a"), b = JobFor(dir / "m.x", dir, "b");
+  test::write(dir / "m.x", f);
+  RenderJob a = job_for(dir / "m.x", dir, "a"), b = job_for(dir / "m.x", dir, "b");
   b.set = "Stay";
   for (RenderJob* j : {&a, &b}) {
     j->frames = FrameRange{0, 0};
     j->camera.from = glm::vec3(0, 0, -10);
     j->camera.to = glm::vec3(0, 0, 0);
     j->render.aovs = true;
-    RunOrFail(*j);
+    run_or_fail(*j);
   }
   // The centroid of the Mover's pixels (frame 1 in the id AOV): "Move" starts at x = -1 (left
   // of centre, at the height of the centre), "Stay" holds y = 2 (above, centred).
@@ -395,8 +395,8 @@ TEST(RenderJobFrameLoop, SetChoiceChangesThePose) {
     }
     return n > 0 ? sum / n : glm::dvec2(-1);
   };
-  const glm::dvec2 ca = mover(ReadOrFail(dir / "a.0000.exr"));
-  const glm::dvec2 cb = mover(ReadOrFail(dir / "b.0000.exr"));
+  const glm::dvec2 ca = mover(read_or_fail(dir / "a.0000.exr"));
+  const glm::dvec2 cb = mover(read_or_fail(dir / "b.0000.exr"));
   EXPECT_LT(ca.x, 30);
   EXPECT_NEAR(ca.y, 24, 1);
   EXPECT_NEAR(cb.x, 32, 1);
@@ -405,48 +405,48 @@ TEST(RenderJobFrameLoop, SetChoiceChangesThePose) {
 
 TEST(RenderJobOutput, PngAndPreviewGif) {
   TempDir dir;
-  test::Write(dir / "m.x", MovingBox());
-  RenderJob job = JobFor(dir / "m.x", dir);
+  test::write(dir / "m.x", moving_box());
+  RenderJob job = job_for(dir / "m.x", dir);
   job.frames = FrameRange{0, 2};
   job.timeline.fps = 10;
   job.render.png = true;
   job.render.preview_gif = dir / "preview.gif";
-  RunOrFail(job);
+  run_or_fail(job);
   for (const char* k : {"0000", "0001", "0002"}) {
-    const std::string png = test::ReadBytes(dir / ("f." + std::string(k) + ".png"));
+    const std::string png = test::read_bytes(dir / ("f." + std::string(k) + ".png"));
     ASSERT_GT(png.size(), 8u);
     EXPECT_EQ(png.substr(1, 3), "PNG");
   }
-  const std::string gif = test::ReadBytes(dir / "preview.gif");
+  const std::string gif = test::read_bytes(dir / "preview.gif");
   EXPECT_EQ(gif.substr(0, 6), "GIF89a");
   // Resuming with every frame present still writes the preview (frames read back).
   fs::remove(dir / "preview.gif");
   job.render.skip_existing = true;
-  const JobSummary s = RunOrFail(job);
+  const JobSummary s = run_or_fail(job);
   EXPECT_EQ(s.skipped, 3);
-  EXPECT_EQ(test::ReadBytes(dir / "preview.gif").substr(0, 6), "GIF89a");
+  EXPECT_EQ(test::read_bytes(dir / "preview.gif").substr(0, 6), "GIF89a");
 }
 
 TEST(RenderJobOutput, SkipExistingKeepsFilesAndRendersTheRest) {
   TempDir dir;
-  test::Write(dir / "m.x", MovingBox());
-  RenderJob job = JobFor(dir / "m.x", dir);
+  test::write(dir / "m.x", moving_box());
+  RenderJob job = job_for(dir / "m.x", dir);
   job.frames = FrameRange{0, 3};
-  RunOrFail(job);
-  const std::string frame2 = test::ReadBytes(dir / "f.0002.exr");
+  run_or_fail(job);
+  const std::string frame2 = test::read_bytes(dir / "f.0002.exr");
   fs::remove(dir / "f.0001.exr");
   fs::remove(dir / "f.0003.exr");
   // A stale temporary of a process that no longer exists (pid 2^22 + 1 is above pid_max's
   // default) is cleaned up.
-  test::WriteText(dir / ".f.0001.tmp-4194305-0.exr", "partial");
+  test::write_text(dir / ".f.0001.tmp-4194305-0.exr", "partial");
   job.render.skip_existing = true;
   Collect c;
-  const JobSummary s = RunOrFail(job, &c);
+  const JobSummary s = run_or_fail(job, &c);
   EXPECT_EQ(s.rendered, 2);
   EXPECT_EQ(s.skipped, 2);
   EXPECT_TRUE(fs::exists(dir / "f.0001.exr"));
-  EXPECT_EQ(test::ReadBytes(dir / "f.0002.exr"), frame2);
-  for (const std::string& e : dir.Entries()) EXPECT_EQ(e.find(".tmp-"), std::string::npos) << e;
+  EXPECT_EQ(test::read_bytes(dir / "f.0002.exr"), frame2);
+  for (const std::string& e : dir.entries()) EXPECT_EQ(e.find(".tmp-"), std::string::npos) << e;
 }
 
 // --- Bad input
@@ -476,7 +476,7 @@ TEST(RenderJobErrors, FrameRangesAndPatterns) {
 
 TEST(RenderJobErrors, InvalidJobsAreRejectedBeforeAnyWork) {
   TempDir dir;
-  RenderJob job = JobFor(dir / "missing.x", dir);
+  RenderJob job = job_for(dir / "missing.x", dir);
   job.frames = FrameRange{4, 2};
   auto r = run_render_job(job);
   ASSERT_FALSE(r);
@@ -496,13 +496,13 @@ TEST(RenderJobErrors, InvalidJobsAreRejectedBeforeAnyWork) {
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().kind, ErrorKind::input);
   EXPECT_NE(r.error().message.find("missing.x"), std::string::npos);
-  EXPECT_TRUE(dir.Entries().empty());
+  EXPECT_TRUE(dir.entries().empty());
 }
 
 TEST(RenderJobErrors, MultipleFramesNeedAPlaceholder) {
   TempDir dir;
-  test::Write(dir / "m.x", MovingBox());
-  RenderJob job = JobFor(dir / "m.x", dir);
+  test::write(dir / "m.x", moving_box());
+  RenderJob job = job_for(dir / "m.x", dir);
   job.render.out = dir / "single.exr";
   job.frames = FrameRange{0, 1};
   auto r = run_render_job(job);
@@ -513,9 +513,9 @@ TEST(RenderJobErrors, MultipleFramesNeedAPlaceholder) {
 
 TEST(RenderJobErrors, UnwritableOutputFailsBeforeRendering) {
   TempDir dir;
-  test::Write(dir / "m.x", MovingBox());
-  test::WriteText(dir / "file", "not a folder");
-  RenderJob job = JobFor(dir / "m.x", dir);
+  test::write(dir / "m.x", moving_box());
+  test::write_text(dir / "file", "not a folder");
+  RenderJob job = job_for(dir / "m.x", dir);
   job.render.out = dir / "file/sub/f.####.exr";
   Collect c;
   auto r = run_render_job(job, &c);
@@ -529,25 +529,25 @@ TEST(RenderJobErrors, UnwritableOutputFailsBeforeRendering) {
 // complete and nothing partial is left under its name.
 TEST(RenderJobErrors, AFailedFrameWriteNamesTheFrame) {
   TempDir dir;
-  test::Write(dir / "m.x", MovingBox());
-  RenderJob job = JobFor(dir / "m.x", dir);
+  test::write(dir / "m.x", moving_box());
+  RenderJob job = job_for(dir / "m.x", dir);
   job.frames = FrameRange{0, 4};
   fs::create_directories(dir.path() / "f.0002.exr" / "occupied");  // a folder where frame 2 goes
   auto r = run_render_job(job);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().kind, ErrorKind::runtime);
   EXPECT_EQ(r.error().message.rfind("frame 2: ", 0), 0u) << r.error().message;
-  EXPECT_TRUE(test::ReadExr(dir / "f.0000.exr").has_value());
-  EXPECT_TRUE(test::ReadExr(dir / "f.0001.exr").has_value());
+  EXPECT_TRUE(test::read_exr(dir / "f.0000.exr").has_value());
+  EXPECT_TRUE(test::read_exr(dir / "f.0001.exr").has_value());
   EXPECT_TRUE(fs::is_directory(dir / "f.0002.exr"));
   EXPECT_FALSE(fs::exists(dir / "f.0004.exr"));
-  for (const std::string& e : dir.Entries()) EXPECT_EQ(e.find(".tmp-"), std::string::npos) << e;
+  for (const std::string& e : dir.entries()) EXPECT_EQ(e.find(".tmp-"), std::string::npos) << e;
 }
 
 TEST(RenderJobErrors, UnknownSetListsTheSets) {
   TempDir dir;
-  test::Write(dir / "m.x", MovingBox());
-  RenderJob job = JobFor(dir / "m.x", dir);
+  test::write(dir / "m.x", moving_box());
+  RenderJob job = job_for(dir / "m.x", dir);
   job.set = "Run";
   auto r = run_render_job(job);
   ASSERT_FALSE(r);
@@ -560,23 +560,23 @@ TEST(RenderJobErrors, UnknownSetListsTheSets) {
 TEST(RenderJobErrors, MissingTextureIsAWarningAndTheColourIsUsed) {
   TempDir dir;
   XFile f;
-  test::XMesh quad = test::Quad(4.0);
+  test::XMesh quad = test::quad(4.0);
   test::XMaterial m;
   m.rgba = {0.5, 0.25, 1.0, 1.0};
   m.texture = "textures\\nowhere.png";
   quad.materials = {m};
   f.frames.push_back({"Wall", glm::dmat4(1.0), {quad}, {}});
-  test::Write(dir / "wall.x", f);
-  RenderJob job = JobFor(dir / "wall.x", dir);
+  test::write(dir / "wall.x", f);
+  RenderJob job = job_for(dir / "wall.x", dir);
   job.camera.from = glm::vec3(0, 0, -3);
-  PlainLighting(job);
+  plain_lighting(job);
   job.render.lighting.key.direction_to_light = glm::vec3(0, 0, -1);
   Collect c;
-  RunOrFail(job, &c);
+  run_or_fail(job, &c);
   ASSERT_EQ(c.warnings.size(), 1u);
   EXPECT_NE(c.warnings[0].find("nowhere.png"), std::string::npos) << c.warnings[0];
   EXPECT_NE(c.warnings[0].find("not found"), std::string::npos) << c.warnings[0];
-  const ExrImage img = ReadOrFail(dir / "f.0000.exr");
+  const ExrImage img = read_or_fail(dir / "f.0000.exr");
   EXPECT_NEAR(img.rgba[24 * 64 + 32][0], 0.5f, 0.005f);
   EXPECT_NEAR(img.rgba[24 * 64 + 32][2], 1.0f, 0.005f);
 }
@@ -586,23 +586,23 @@ TEST(RenderJobTextures, TextureResolvesBesideTheModel) {
   // A 4x1 texture as a PPM (OpenImageIO reads it): left half red, right half blue, so the
   // bilinear lookups at u = 0.25 and 0.75 see one colour each.
   const char ppm[] = "P6 4 1 255\n\xff\x00\x00\xff\x00\x00\x00\x00\xff\x00\x00\xff";
-  test::WriteText(dir / "tex.ppm", std::string(ppm, sizeof ppm - 1));
+  test::write_text(dir / "tex.ppm", std::string(ppm, sizeof ppm - 1));
   XFile f;
-  test::XMesh quad = test::Quad(1.0);
+  test::XMesh quad = test::quad(1.0);
   test::XMaterial m;
   m.rgba = {1, 1, 1, 1};
   m.texture = "some\\artist\\folder\\tex.ppm";  // only the bare name exists
   quad.materials = {m};
   f.frames.push_back({"Wall", glm::dmat4(1.0), {quad}, {}});
-  test::Write(dir / "wall.x", f);
-  RenderJob job = JobFor(dir / "wall.x", dir);
+  test::write(dir / "wall.x", f);
+  RenderJob job = job_for(dir / "wall.x", dir);
   job.camera.from = glm::vec3(0, 0, -2);
-  PlainLighting(job);
+  plain_lighting(job);
   job.render.lighting.key.direction_to_light = glm::vec3(0, 0, -1);
   Collect c;
-  RunOrFail(job, &c);
+  run_or_fail(job, &c);
   for (const std::string& w : c.warnings) ADD_FAILURE() << w;
-  const ExrImage img = ReadOrFail(dir / "f.0000.exr");
+  const ExrImage img = read_or_fail(dir / "f.0000.exr");
   // World x = ∓0.5 (u = 0.25, 0.75) falls on pixel columns 15 and 48.
   const auto& left = img.rgba[24 * 64 + 15];
   const auto& right = img.rgba[24 * 64 + 48];
@@ -614,13 +614,13 @@ TEST(RenderJobTextures, TextureResolvesBesideTheModel) {
 
 TEST(RenderJobDebugging, TracePixelMatchesTheRenderedPixel) {
   TempDir dir;
-  test::Write(dir / "m.x", MovingBox());
-  RenderJob job = JobFor(dir / "m.x", dir);
+  test::write(dir / "m.x", moving_box());
+  RenderJob job = job_for(dir / "m.x", dir);
   job.frames = FrameRange{2, 2};
-  job.render.packets = render::PacketMode::kSingle;
+  job.render.packets = render::PacketMode::single;
   job.render.spp = 3;
-  RunOrFail(job);
-  const ExrImage img = ReadOrFail(dir / "f.0002.exr");
+  run_or_fail(job);
+  const ExrImage img = read_or_fail(dir / "f.0002.exr");
   // The first fully covered pixel in row-major order.
   std::size_t i = 0;
   while (i < img.rgba.size() && img.rgba[i][3] < 1.0f) ++i;
@@ -639,42 +639,42 @@ TEST(RenderJobDebugging, TracePixelMatchesTheRenderedPixel) {
 // -------------------------------------------------
 
 TEST(RenderJobCorpus, TinyWalksWithAChangingSilhouette) {
-  const auto tiny = test::CorpusFile("dxsdk/tiny.x");
+  const auto tiny = test::corpus_file("dxsdk/tiny.x");
   if (!tiny) GTEST_SKIP() << "shared corpus (dxsdk/tiny.x) not present";
   TempDir dir;
-  RenderJob job = JobFor(*tiny, dir, "tiny");
+  RenderJob job = job_for(*tiny, dir, "tiny");
   job.frames = FrameRange{0, 8};
   job.framing = FrameRange{0, 8};
   job.render.spp = 1;
   job.render.width = job.render.height = 64;
   Collect c;
-  const JobSummary s = RunOrFail(job, &c);
+  const JobSummary s = run_or_fail(job, &c);
   EXPECT_EQ(s.plan.skinned_meshes, 1u);
   // The texture is not in the corpus: a warning, not an error.
   EXPECT_FALSE(c.warnings.empty());
-  const ExrImage a = ReadOrFail(dir / "tiny.0000.exr"), b = ReadOrFail(dir / "tiny.0008.exr");
+  const ExrImage a = read_or_fail(dir / "tiny.0000.exr"), b = read_or_fail(dir / "tiny.0008.exr");
   ASSERT_EQ(a.rgba.size(), b.rgba.size());
   int changed = 0;
   for (std::size_t i = 0; i < a.rgba.size(); ++i)
     changed += (a.rgba[i][3] > 0.5f) != (b.rgba[i][3] > 0.5f);
   EXPECT_GT(changed, 20) << "the skinned walk should move the silhouette";
-  EXPECT_GT(test::Coverage(a), 100.0);
+  EXPECT_GT(test::coverage(a), 100.0);
 }
 
 TEST(RenderJobCorpus, TestwusonRendersEachOfItsThreeSets) {
-  const auto wuson = test::CorpusFile("assimp/Testwuson.X");
+  const auto wuson = test::corpus_file("assimp/Testwuson.X");
   if (!wuson) GTEST_SKIP() << "shared corpus (assimp/Testwuson.X) not present";
   TempDir dir;
   for (const char* set : {"Wuson_Run", "Wuson_Walk", "Wuson_Bind"}) {
-    RenderJob job = JobFor(*wuson, dir, set);
+    RenderJob job = job_for(*wuson, dir, set);
     job.set = set;
     job.frames = FrameRange{0, 1};
     job.render.spp = 1;
-    const JobSummary s = RunOrFail(job);
+    const JobSummary s = run_or_fail(job);
     EXPECT_EQ(s.plan.set_name, set);
     EXPECT_EQ(s.rendered, 2) << set;
-    const ExrImage img = ReadOrFail(dir / (std::string(set) + ".0001.exr"));
-    EXPECT_GT(test::Coverage(img), 50.0) << set;
+    const ExrImage img = read_or_fail(dir / (std::string(set) + ".0001.exr"));
+    EXPECT_GT(test::coverage(img), 50.0) << set;
   }
 }
 
