@@ -8,6 +8,7 @@ add_library(xanim_anim
   keyframed_set.cpp keyframed_set.h
   keys.h
   math.cpp math.h
+  names.h
   d3dx_status.h
 )
 add_library(xanim::anim ALIAS xanim_anim)

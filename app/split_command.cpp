@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "app/split_command.h"
 
+#include "anim/names.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -113,8 +115,8 @@ int run_split(const SplitOptions& o) {
       }
     }
     if (index == m.animation_sets.size()) {
-      std::fprintf(stderr, "xanim split: %s: no animation set named '%s'; the file has: %s\n",
-                   o.file.c_str(), o.set->c_str(), set_list(m).c_str());
+      std::fprintf(stderr, "xanim split: %s: %s\n", o.file.c_str(),
+                   anim::no_set_named(*o.set, m.animation_sets).c_str());
       return kExitInput;
     }
   } else if (m.animation_sets.size() > 1) {

@@ -1,22 +1,17 @@
 // SPDX-License-Identifier: MIT
 #include "anim/xfile/info.h"
 
+#include "anim/names.h"
+
 #include <nlohmann/json.hpp>
 
 namespace xanim::anim::xfile {
 
 namespace {
 
+// A value outside the enum reads as loop, the default.
 std::string_view playback_name(Playback p) {
-  switch (p) {
-    case Playback::loop:
-      return "loop";
-    case Playback::once:
-      return "once";
-    case Playback::pingpong:
-      return "pingpong";
-  }
-  return "loop";
+  return name_of(kPlaybackNames, p, "loop");
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "scenes/file/scene_file.h"
 
+#include "anim/names.h"
+
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -116,20 +119,14 @@ class Reader {
     return true;
   }
 
-  template <class Enum>
+  // One of the names of `table` (anim/names.h).
+  template <class Enum, std::size_t N>
   bool choice(const JsonValue& v, std::string_view field, Enum& out,
-              std::initializer_list<std::pair<std::string_view, Enum>> options) {
+              const std::array<anim::EnumName<Enum>, N>& table) {
     std::string s;
     if (!string(v, field, s)) return false;
-    std::string list;
-    for (const auto& [name, value] : options) {
-      if (name == s) {
-        out = value;
-        return true;
-      }
-      list += (list.empty() ? "" : ", ") + std::string(name);
-    }
-    return fail(v.pos(), field, "\"" + s + "\" is not one of: " + list);
+    if (anim::value_of(table, s, out)) return true;
+    return fail(v.pos(), field, "\"" + s + "\" is not one of: " + anim::name_list(table));
   }
 
   static std::string join(std::string_view parent, std::string_view child) {
@@ -178,10 +175,7 @@ bool read_controller(Reader& r, const JsonValue& v, SceneSpec& spec) {
 }
 
 bool read_playback(Reader& r, const JsonValue& v, const std::string& field, anim::Playback& out) {
-  return r.choice(v, field, out,
-                  {{"loop", anim::Playback::loop},
-                   {"once", anim::Playback::once},
-                   {"pingpong", anim::Playback::pingpong}});
+  return r.choice(v, field, out, anim::kPlaybackNames);
 }
 
 bool read_sets(Reader& r, const JsonValue& v, SceneSpec& spec) {
@@ -299,8 +293,7 @@ bool read_tracks(Reader& r, const JsonValue& v, SceneSpec& spec) {
     }
     if (const auto* m = e.find("priority")) {
       anim::Priority p = anim::Priority::low;
-      if (!r.choice(m->value, f + ".priority", p,
-                    {{"low", anim::Priority::low}, {"high", anim::Priority::high}})) {
+      if (!r.choice(m->value, f + ".priority", p, anim::kPriorityNames)) {
         return false;
       }
       t.priority = p;
@@ -331,12 +324,7 @@ bool read_events(Reader& r, const JsonValue& v, SceneSpec& spec) {
     EventSpec ev;
     ev.pos = e.pos();
     ev.field = f;
-    if (!r.choice(type->value, f + ".type", ev.type,
-                  {{"enable", anim::EventType::track_enable},
-                   {"position", anim::EventType::track_position},
-                   {"speed", anim::EventType::track_speed},
-                   {"weight", anim::EventType::track_weight},
-                   {"priority_blend", anim::EventType::priority_blend}})) {
+    if (!r.choice(type->value, f + ".type", ev.type, anim::kEventTypeNames)) {
       return false;
     }
     const char* value_key = nullptr;
@@ -395,9 +383,7 @@ bool read_events(Reader& r, const JsonValue& v, SceneSpec& spec) {
         if (!r.number(d->value, f + ".duration", ev.duration_s, 0.0, true)) return false;
       }
       if (const auto* t = e.find("transition")) {
-        if (!r.choice(t->value, f + ".transition", ev.transition,
-                      {{"linear", anim::Transition::linear},
-                       {"ease", anim::Transition::ease_in_ease_out}})) {
+        if (!r.choice(t->value, f + ".transition", ev.transition, anim::kTransitionNames)) {
           return false;
         }
       }

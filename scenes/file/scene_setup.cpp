@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "scenes/file/scene_setup.h"
 
+#include "anim/names.h"
 #include "anim/xfile/loader.h"
 #include "anim/xfile/split.h"
 
@@ -14,26 +15,6 @@ namespace {
 
 using anim::KeyframedAnimationSet;
 using SetPtr = std::shared_ptr<KeyframedAnimationSet>;
-
-std::string set_names(const std::vector<SetPtr>& sets) {
-  std::string out;
-  // Appends only: g++ 12 warns falsely (-Wrestrict) on some `"literal" + std::string` forms.
-  for (const auto& s : sets) {
-    if (!out.empty()) out.append(", ");
-    if (s->name().empty()) {
-      out.append("(unnamed)");
-    } else {
-      out.append("\"").append(s->name()).append("\"");
-    }
-  }
-  return out.empty() ? "no animation sets" : out;
-}
-
-std::string no_set_named(std::string_view name, const std::vector<SetPtr>& sets) {
-  std::string out("no animation set named \"");
-  out.append(name).append("\" (the model has: ").append(set_names(sets)).append(")");
-  return out;
-}
 
 SetPtr* find_set(std::vector<SetPtr>& sets, std::string_view name) {
   for (auto& s : sets) {
@@ -140,7 +121,7 @@ xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& o
     if (source == nullptr) {
       return fail(s.pos, s.field + ".from",
                   "no animation set named \"" + *s.from +
-                      "\" to split (the model has: " + set_names(sets) + ")");
+                      "\" to split (the model has: " + anim::set_name_list(sets) + ")");
     }
     if (find_set(sets, s.name) != nullptr) {
       return fail(s.pos, s.field, "a set named \"" + s.name + "\" exists already");
@@ -153,7 +134,7 @@ xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& o
   for (const SetSpec& s : spec.sets) {
     SetPtr* set = find_set(sets, s.name);
     if (set == nullptr) {
-      return fail(s.pos, s.field, no_set_named(s.name, sets));
+      return fail(s.pos, s.field, anim::no_set_named(s.name, sets));
     }
     if (s.playback) (*set)->set_playback(*s.playback);
   }
@@ -163,7 +144,7 @@ xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& o
   for (const CallbackSpec& c : spec.callbacks) {
     SetPtr* set = find_set(sets, c.set);
     if (set == nullptr) {
-      return fail(c.pos, c.field, no_set_named(c.set, sets));
+      return fail(c.pos, c.field, anim::no_set_named(c.set, sets));
     }
     out.labels.push_back({c.set, c.label});
     const double ticks = c.in_ticks ? c.time : c.time * (*set)->ticks_per_second();
@@ -203,7 +184,7 @@ xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& o
       if (t.set) {
         SetPtr* set = find_set(sets, *t.set);
         if (set == nullptr) {
-          return fail(t.pos, t.field + ".set", no_set_named(*t.set, sets));
+          return fail(t.pos, t.field + ".set", anim::no_set_named(*t.set, sets));
         }
         c.set_track_animation_set(t.track, *set);
       }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "scenes/file/timeline.h"
 
+#include "anim/names.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,31 +11,11 @@
 namespace xanim::scenes {
 
 std::string_view to_string(anim::EventType type) {
-  switch (type) {
-    case anim::EventType::track_speed:
-      return "speed";
-    case anim::EventType::track_weight:
-      return "weight";
-    case anim::EventType::track_position:
-      return "position";
-    case anim::EventType::track_enable:
-      return "enable";
-    case anim::EventType::priority_blend:
-      return "priority_blend";
-  }
-  return "?";
+  return anim::name_of(anim::kEventTypeNames, type);
 }
 
 std::string_view to_string(anim::EventState state) {
-  switch (state) {
-    case anim::EventState::pending:
-      return "pending";
-    case anim::EventState::running:
-      return "running";
-    case anim::EventState::completed:
-      return "completed";
-  }
-  return "?";
+  return anim::name_of(anim::kEventStateNames, state);
 }
 
 void CallbackCollector::handle_callback(const anim::CallbackEvent& e) {
@@ -147,7 +129,7 @@ void write_frame(std::ostringstream& o, const FrameRecord& f, bool with_outputs,
       << in3 << "{\"track\": " << t.track << ", \"set\": " << (t.set ? json_string(*t.set) : "null")
       << ", \"enable\": " << (t.enable ? "true" : "false") << ", \"weight\": " << num(t.weight)
       << ", \"speed\": " << num(t.speed) << ", \"priority\": \""
-      << (t.priority == anim::Priority::high ? "high" : "low")
+      << anim::name_of(anim::kPriorityNames, t.priority)
       << "\", \"position\": " << num(t.position_s) << ", \"periodic_position\": "
       << (t.periodic_position_s ? num(*t.periodic_position_s) : "null") << "}";
   }
@@ -242,7 +224,7 @@ std::string timeline_csv(const Timeline& timeline) {
       o << f.frame << "," << num(f.time_s) << "," << num(f.global_time_s) << ","
         << num(f.priority_blend) << "," << t.track << "," << (t.set ? csv(*t.set) : "") << ","
         << (t.enable ? "true" : "false") << "," << num(t.weight) << "," << num(t.speed) << ","
-        << (t.priority == anim::Priority::high ? "high" : "low") << "," << num(t.position_s) << ","
+        << anim::name_of(anim::kPriorityNames, t.priority) << "," << num(t.position_s) << ","
         << (t.periodic_position_s ? num(*t.periodic_position_s) : "") << "," << csv(fired) << "\n";
     }
   }

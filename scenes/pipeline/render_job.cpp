@@ -18,6 +18,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include "anim/names.h"
 #include "anim/xfile/loader.h"
 #include "render/image_io.h"
 #include "render/writer_queue.h"
@@ -184,14 +185,7 @@ Expected<void> select_set(anim::xfile::Model& model, const std::string& name) {
       break;
     }
   }
-  if (!chosen) {
-    std::string list;
-    for (const auto& set : model.animation_sets) {
-      list += (list.empty() ? "" : ", ") + set_label(set->name());
-    }
-    return unexpected(file + ": no animation set named " + set_label(name) +
-                      "; the file has: " + list);
-  }
+  if (!chosen) return unexpected(file + ": " + anim::no_set_named(name, model.animation_sets));
   anim::AnimationController& c = *model.controller;
   for (std::size_t t = 1; t < c.maxima().tracks; ++t) {
     if (c.set_track_animation_set(t, std::shared_ptr<anim::AnimationSet>()) !=

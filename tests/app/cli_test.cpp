@@ -186,7 +186,8 @@ TEST(CliSplit, BadInputFailsWithClearMessages) {
   EXPECT_EQ(r.code, 2);  // -o is required
   r = xanim({"split", dir / "a.x", "--set", "Walk", "--range", "Go=0:1", "-o", dir / "o.x"});
   EXPECT_EQ(r.code, 3);
-  EXPECT_TRUE(contains(r.err, "no animation set named 'Walk'; the file has: 'Slide'")) << r.err;
+  EXPECT_TRUE(contains(r.err, "no animation set named \"Walk\" (the model has: \"Slide\")"))
+      << r.err;
   r = xanim({"split", dir / "a.x", "--range", "Go=0:5", "-o", dir / "o.x"});
   EXPECT_EQ(r.code, 3);  // beyond the 2 s period
   EXPECT_TRUE(contains(r.err, "a.x")) << r.err;
@@ -261,7 +262,8 @@ TEST(CliRender, InputAndOutputErrorsHaveTheirExitCodes) {
   xanim::test::write(dir / "a.x", animated());
   CliRun r = xanim({"render", dir / "a.x", "--set", "Run", "--out", dir / "a.####.exr"});
   EXPECT_EQ(r.code, 3);
-  EXPECT_TRUE(contains(r.err, "no animation set named 'Run'; the file has: 'Slide'")) << r.err;
+  EXPECT_TRUE(contains(r.err, "no animation set named \"Run\" (the model has: \"Slide\")"))
+      << r.err;
   xanim::test::write_text(dir / "file", "x");
   r = xanim({"render", dir / "a.x", "--out", dir / "file/a.####.exr"});
   EXPECT_EQ(r.code, 4);

@@ -552,7 +552,7 @@ TEST(RenderJobErrors, UnknownSetListsTheSets) {
   auto r = run_render_job(job);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().kind, ErrorKind::input);
-  EXPECT_NE(r.error().message.find("no animation set named 'Run'; the file has: 'Move'"),
+  EXPECT_NE(r.error().message.find("no animation set named \"Run\" (the model has: \"Move\")"),
             std::string::npos)
       << r.error().message;
 }
