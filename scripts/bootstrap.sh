@@ -18,6 +18,7 @@ packages=(
   libembree-dev libopenimageio-dev libopenexr-dev openimageio-tools fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev  # the libFuzzer target of the .X loader (tests only)
+  clang-tidy-14                # the naming check (.clang-tidy; tests only)
   libassimp-dev                # the .X loading benchmark's baseline (benchmark only)
 )
 
@@ -46,6 +47,19 @@ fi
 cmake -S . -B build-test -G Ninja -DCMAKE_BUILD_TYPE=Release -DXANIM_WERROR=ON
 cmake --build build-test -j "$jobs"
 ctest --test-dir build-test --output-on-failure -j "$jobs"
+
+# The naming style (.clang-tidy: readability-identifier-naming only, WarningsAsErrors), over the
+# project's own translation units in the build's compile database; third-party headers are
+# outside the config's HeaderFilterRegex, and the build generates no sources.
+tidy_start=$SECONDS
+run-clang-tidy-14 -p build-test -j "$jobs" -quiet -clang-tidy-binary clang-tidy-14 \
+  -checks='-*,readability-identifier-naming' \
+  "^$PWD/(anim|app|base|bench|render|scenes|tests)/" > build-test/clang-tidy.log 2>&1 || {
+  grep -E "(warning|error):" build-test/clang-tidy.log | sort -u >&2
+  echo "bootstrap: the naming check failed (build-test/clang-tidy.log)" >&2
+  exit 1
+}
+echo "bootstrap: naming check clean in $((SECONDS - tidy_start)) s"
 
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DXANIM_WERROR=ON -DXANIM_SANITIZE=ON \
   -DXANIM_BUILD_RENDER=OFF -DXANIM_BUILD_BENCH=OFF

@@ -21,7 +21,7 @@
 #include <string_view>
 #include <vector>
 
-extern "C" int llvm_fuzzer_test_one_input(const std::uint8_t* data, std::size_t size);
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::printf("replay: %s (%zu bytes)\n", p.c_str(), bytes.size());
     std::fflush(stdout);
-    llvm_fuzzer_test_one_input(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+    LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
     if (must_load) {
       auto loaded = xanim::anim::xfile::load_memory(bytes, p.string());
       if (!loaded) {

@@ -218,7 +218,7 @@ void check_round_trip(const Model& model) {
 
 }  // namespace
 
-extern "C" int llvm_fuzzer_test_one_input(const std::uint8_t* data, std::size_t size) {
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string bytes(reinterpret_cast<const char*>(data), size);
   // Default options: the limits under test are the ones every caller gets.
   auto loaded = load_memory(std::move(bytes), "fuzz.x");
