@@ -3,6 +3,8 @@
 add_library(xanim_anim
   animation_set.cpp animation_set.h
   controller.cpp controller.h
+  controller_sequencer.cpp controller_mixer.cpp controller_callbacks.cpp
+  internal/controller_core.h
   file_controller.cpp file_controller.h
   frame_hierarchy.cpp frame_hierarchy.h
   keyframed_set.cpp keyframed_set.h

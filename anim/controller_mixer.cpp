@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: MIT
+#define XANIM_ANIM_INTERNAL  // anim/internal/ is private to anim/
+#include "anim/internal/controller_core.h"
+
+#include <cassert>
+
+namespace xanim::anim {
+
+using namespace internal;
+
+// --- The mixer ---------------------------------------------------------------------------------
+
+void AnimationController::resolve_bindings(SetEntry& entry) {
+  for (std::size_t o = 0; o < outputs_.size(); ++o) {
+    std::size_t index = 0;
+    entry.animation_of_output[o] =
+        entry.set->animation_index(outputs_[o].name, &index) == D3dxStatus::ok
+            ? static_cast<std::int64_t>(index)
+            : -1;
+  }
+  entry.layout_revision = entry.set->layout_revision();
+  entry.outputs_revision = outputs_revision_;
+}
+
+// SEMANTICS 3.3: a normalised weighted average built incrementally in track order.
+void AnimationController::GroupBlend::add(const Srt& v, double w) {
+  if (!any) {
+    acc = v;
+    weight_sum = w;
+    any = true;
+    return;
+  }
+  const double f = w / (weight_sum + w);
+  acc.scale = lerp(acc.scale, v.scale, f);
+  acc.rotation = slerp_shortest(acc.rotation, v.rotation, f);
+  acc.translation = lerp(acc.translation, v.translation, f);
+  weight_sum += w;
+}
+
+void AnimationController::mix_outputs() {
+  // Per track: the set's entry (bindings refreshed if the set or the outputs changed) and its
+  // periodic position, computed once for all outputs.
+  for (std::size_t k = 0; k < tracks_.size(); ++k) {
+    const Track& tr = tracks_[k];
+    track_entry_[k] = nullptr;
+    if (!tr.enable || !tr.set || !(tr.weight.value > 0.0)) continue;
+    SetEntry* entry = entry_of(tr.set.get());
+    assert(entry != nullptr);
+    if (entry->layout_revision != entry->set->layout_revision() ||
+        entry->outputs_revision != outputs_revision_) {
+      resolve_bindings(*entry);
+    }
+    track_entry_[k] = entry;
+    track_periodic_[k] = tr.set->periodic_position_s(tr.position);
+  }
+  // Sample every (track, output) first, then blend: two loops of independent iterations keep
+  // more work in flight than one loop that samples and blends each output in turn.
+  const std::size_t n_out = outputs_.size();
+  for (std::size_t k = 0; k < tracks_.size(); ++k) {
+    const SetEntry* entry = track_entry_[k];
+    if (entry == nullptr) continue;
+    const std::size_t base = k * maxima_.outputs;
+    entry->set->sample_many(
+        track_periodic_[k], std::span<const std::int64_t>(entry->animation_of_output.data(), n_out),
+        std::span<Srt>(&samples_[base], n_out), std::span<SampleHint>(&hints_[base], n_out),
+        std::span<std::uint8_t>(&sample_valid_[base], n_out));
+  }
+  // Blend track by track across all outputs (the order within an output is still track order,
+  // SEMANTICS 3.3): each inner iteration is one small independent slerp, so the processor
+  // overlaps many of them, where one loop per output would wait on each output's chain.
+  for (std::size_t o = 0; o < n_out; ++o) {
+    group_high_[o].any = false;
+    group_low_[o].any = false;
+  }
+  for (std::size_t k = 0; k < tracks_.size(); ++k) {
+    if (track_entry_[k] == nullptr) continue;
+    const Track& tr = tracks_[k];
+    GroupBlend* groups = tr.priority == Priority::high ? group_high_.data() : group_low_.data();
+    const Srt* samples = &samples_[k * maxima_.outputs];
+    const std::uint8_t* valid = &sample_valid_[k * maxima_.outputs];
+    const double w = tr.weight.value;
+    for (std::size_t o = 0; o < n_out; ++o) {
+      if (valid[o]) groups[o].add(samples[o], w);
+    }
+  }
+  const double b = blend_.value;
+  for (std::size_t o = 0; o < n_out; ++o) {
+    const GroupBlend& high = group_high_[o];
+    const GroupBlend& low = group_low_[o];
+    if (!high.any && !low.any) continue;  // 3.4: no contribution leaves the output as it was
+    Srt out;
+    if (high.any && low.any) {
+      out.scale = lerp(high.acc.scale, low.acc.scale, b);
+      out.rotation = slerp_shortest(high.acc.rotation, low.acc.rotation, b);
+      out.translation = lerp(high.acc.translation, low.acc.translation, b);
+    } else {
+      out = high.any ? high.acc : low.acc;
+    }
+    const OutputTargets& targets = outputs_[o].targets;
+    if (targets.parent_from_local != nullptr) *targets.parent_from_local = matrix_from_srt(out);
+    if (targets.scale != nullptr) *targets.scale = out.scale;
+    if (targets.rotation != nullptr) *targets.rotation = out.rotation;
+    if (targets.translation != nullptr) *targets.translation = out.translation;
+  }
+}
+
+}  // namespace xanim::anim
