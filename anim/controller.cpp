@@ -12,7 +12,7 @@ using namespace internal;
 
 // --- Creation and cloning ----------------------------------------------------------------------
 
-AnimationController::AnimationController(ControllerMaxima maxima) : maxima_(maxima) {
+ControllerCore::ControllerCore(ControllerMaxima maxima) : maxima_(maxima) {
   outputs_.reserve(maxima.outputs);
   sets_.reserve(maxima.sets);
   tracks_.resize(maxima.tracks);
@@ -32,8 +32,6 @@ AnimationController::AnimationController(ControllerMaxima maxima) : maxima_(maxi
   generators_.resize(maxima.tracks);
 }
 
-AnimationController::~AnimationController() = default;
-
 namespace {
 
 // "outputs 4, sets 1, tracks 2, events 30": the maxima as an error message shows them.
@@ -50,16 +48,7 @@ Unexpected invalid_call(const std::string& what) {
 
 }  // namespace
 
-Expected<std::unique_ptr<AnimationController>> AnimationController::create(
-    ControllerMaxima maxima) {
-  if (maxima.outputs == 0 || maxima.sets == 0 || maxima.tracks == 0 || maxima.events == 0) {
-    return invalid_call("a controller needs every maximum > 0 (" + describe(maxima) + ")");
-  }
-  return std::unique_ptr<AnimationController>(new AnimationController(maxima));
-}
-
-Expected<std::unique_ptr<AnimationController>> AnimationController::clone(
-    ControllerMaxima maxima) const {
+Expected<std::unique_ptr<ControllerCore>> ControllerCore::clone(ControllerMaxima maxima) const {
   if (in_callback_) return invalid_call("a controller cannot be cloned from inside a callback");
   if (maxima.outputs == 0 || maxima.sets == 0 || maxima.tracks == 0 || maxima.events == 0) {
     return invalid_call("a clone needs every maximum > 0 (" + describe(maxima) + ")");
@@ -76,7 +65,7 @@ Expected<std::unique_ptr<AnimationController>> AnimationController::clone(
                           ", which has a set or is enabled");
     }
   }
-  std::unique_ptr<AnimationController> c(new AnimationController(maxima));
+  auto c = std::make_unique<ControllerCore>(maxima);
   c->time_ = time_;
   c->blend_ = blend_;
   c->outputs_ = outputs_;
@@ -114,8 +103,7 @@ Expected<std::unique_ptr<AnimationController>> AnimationController::clone(
 
 // --- Outputs -----------------------------------------------------------------------------------
 
-D3dxStatus AnimationController::register_output(std::string_view name,
-                                                const OutputTargets& targets) {
+D3dxStatus ControllerCore::register_output(std::string_view name, const OutputTargets& targets) {
   if (name.empty() || outputs_.size() >= maxima_.outputs) return D3dxStatus::invalid_call;
   if (targets.parent_from_local == nullptr && targets.scale == nullptr &&
       targets.rotation == nullptr && targets.translation == nullptr) {
@@ -129,7 +117,7 @@ D3dxStatus AnimationController::register_output(std::string_view name,
   return D3dxStatus::ok;
 }
 
-D3dxStatus AnimationController::unregister_output(std::string_view name) {
+D3dxStatus ControllerCore::unregister_output(std::string_view name) {
   for (auto it = outputs_.begin(); it != outputs_.end(); ++it) {
     if (it->name == name) {
       outputs_.erase(it);
@@ -140,20 +128,20 @@ D3dxStatus AnimationController::unregister_output(std::string_view name) {
   return D3dxStatus::not_found;
 }
 
-std::string_view AnimationController::output_name(std::size_t output) const {
+std::string_view ControllerCore::output_name(std::size_t output) const {
   return output < outputs_.size() ? std::string_view(outputs_[output].name) : std::string_view();
 }
 
 // --- Sets --------------------------------------------------------------------------------------
 
-AnimationController::SetEntry* AnimationController::entry_of(const AnimationSet* set) {
+ControllerCore::SetEntry* ControllerCore::entry_of(const AnimationSet* set) {
   for (SetEntry& e : sets_) {
     if (e.set.get() == set) return &e;
   }
   return nullptr;
 }
 
-D3dxStatus AnimationController::register_animation_set(std::shared_ptr<AnimationSet> set) {
+D3dxStatus ControllerCore::register_animation_set(std::shared_ptr<AnimationSet> set) {
   if (in_callback_ || !set || sets_.size() >= maxima_.sets || entry_of(set.get()) != nullptr) {
     return D3dxStatus::invalid_call;
   }
@@ -165,7 +153,7 @@ D3dxStatus AnimationController::register_animation_set(std::shared_ptr<Animation
   return D3dxStatus::ok;
 }
 
-D3dxStatus AnimationController::unregister_animation_set(const AnimationSet* set) {
+D3dxStatus ControllerCore::unregister_animation_set(const AnimationSet* set) {
   if (in_callback_) return D3dxStatus::invalid_call;
   for (auto it = sets_.begin(); it != sets_.end(); ++it) {
     if (it->set.get() == set) {
@@ -179,27 +167,26 @@ D3dxStatus AnimationController::unregister_animation_set(const AnimationSet* set
   return D3dxStatus::not_found;
 }
 
-std::shared_ptr<AnimationSet> AnimationController::animation_set(std::size_t index) const {
+std::shared_ptr<AnimationSet> ControllerCore::animation_set(std::size_t index) const {
   return index < sets_.size() ? sets_[index].set : nullptr;
 }
 
-std::shared_ptr<AnimationSet> AnimationController::animation_set_by_name(
-    std::string_view name) const {
+std::shared_ptr<AnimationSet> ControllerCore::animation_set_by_name(std::string_view name) const {
   for (const SetEntry& e : sets_) {
     if (e.set->name() == name) return e.set;
   }
   return nullptr;
 }
 
-D3dxStatus AnimationController::get_animation_set(std::size_t index,
-                                                  std::shared_ptr<AnimationSet>* out) const {
+D3dxStatus ControllerCore::get_animation_set(std::size_t index,
+                                             std::shared_ptr<AnimationSet>* out) const {
   if (out == nullptr || index >= sets_.size()) return D3dxStatus::invalid_call;
   *out = sets_[index].set;
   return D3dxStatus::ok;
 }
 
-D3dxStatus AnimationController::get_animation_set_by_name(
-    std::string_view name, std::shared_ptr<AnimationSet>* out) const {
+D3dxStatus ControllerCore::get_animation_set_by_name(std::string_view name,
+                                                     std::shared_ptr<AnimationSet>* out) const {
   if (out == nullptr) return D3dxStatus::invalid_call;
   auto set = animation_set_by_name(name);
   if (!set) return D3dxStatus::not_found;
@@ -209,8 +196,8 @@ D3dxStatus AnimationController::get_animation_set_by_name(
 
 // --- Tracks ------------------------------------------------------------------------------------
 
-D3dxStatus AnimationController::set_track_animation_set(std::size_t track,
-                                                        const std::shared_ptr<AnimationSet>& set) {
+D3dxStatus ControllerCore::set_track_animation_set(std::size_t track,
+                                                   const std::shared_ptr<AnimationSet>& set) {
   if (track >= tracks_.size()) return D3dxStatus::invalid_call;
   if (set && entry_of(set.get()) == nullptr) return D3dxStatus::invalid_call;
   tracks_[track].set = set;
@@ -218,48 +205,48 @@ D3dxStatus AnimationController::set_track_animation_set(std::size_t track,
   return D3dxStatus::ok;
 }
 
-D3dxStatus AnimationController::set_track_animation_set(std::size_t track, std::size_t set_index) {
+D3dxStatus ControllerCore::set_track_animation_set(std::size_t track, std::size_t set_index) {
   if (set_index >= sets_.size()) return D3dxStatus::invalid_call;
   return set_track_animation_set(track, sets_[set_index].set);
 }
 
-std::shared_ptr<AnimationSet> AnimationController::track_animation_set(std::size_t track) const {
+std::shared_ptr<AnimationSet> ControllerCore::track_animation_set(std::size_t track) const {
   return track < tracks_.size() ? tracks_[track].set : nullptr;
 }
 
-D3dxStatus AnimationController::set_track_enable(std::size_t track, bool enable) {
+D3dxStatus ControllerCore::set_track_enable(std::size_t track, bool enable) {
   if (track >= tracks_.size()) return D3dxStatus::invalid_call;
   tracks_[track].enable = enable;
   return D3dxStatus::ok;
 }
 
-D3dxStatus AnimationController::set_track_weight(std::size_t track, double weight) {
+D3dxStatus ControllerCore::set_track_weight(std::size_t track, double weight) {
   if (track >= tracks_.size() || !finite(weight)) return D3dxStatus::invalid_call;
   tracks_[track].weight.value = weight;
   return D3dxStatus::ok;
 }
 
-D3dxStatus AnimationController::set_track_speed(std::size_t track, double speed) {
+D3dxStatus ControllerCore::set_track_speed(std::size_t track, double speed) {
   if (track >= tracks_.size() || !finite(speed)) return D3dxStatus::invalid_call;
   tracks_[track].speed.value = speed;
   return D3dxStatus::ok;
 }
 
-D3dxStatus AnimationController::set_track_position(std::size_t track, double position_s) {
+D3dxStatus ControllerCore::set_track_position(std::size_t track, double position_s) {
   if (track >= tracks_.size() || !finite(position_s)) return D3dxStatus::invalid_call;
   tracks_[track].position = position_s;
   tracks_[track].jump_pending = true;
   return D3dxStatus::ok;
 }
 
-D3dxStatus AnimationController::set_track_priority(std::size_t track, Priority priority) {
+D3dxStatus ControllerCore::set_track_priority(std::size_t track, Priority priority) {
   if (track >= tracks_.size()) return D3dxStatus::invalid_call;
   if (priority != Priority::low && priority != Priority::high) return D3dxStatus::invalid_call;
   tracks_[track].priority = priority;
   return D3dxStatus::ok;
 }
 
-D3dxStatus AnimationController::set_track_desc(std::size_t track, const TrackDesc& desc) {
+D3dxStatus ControllerCore::set_track_desc(std::size_t track, const TrackDesc& desc) {
   if (track >= tracks_.size() || !finite(desc.weight) || !finite(desc.speed) ||
       !finite(desc.position_s)) {
     return D3dxStatus::invalid_call;
@@ -277,7 +264,7 @@ D3dxStatus AnimationController::set_track_desc(std::size_t track, const TrackDes
   return D3dxStatus::ok;
 }
 
-D3dxStatus AnimationController::get_track_desc(std::size_t track, TrackDesc* out) const {
+D3dxStatus ControllerCore::get_track_desc(std::size_t track, TrackDesc* out) const {
   if (track >= tracks_.size() || out == nullptr) return D3dxStatus::invalid_call;
   const Track& t = tracks_[track];
   out->priority = t.priority;
@@ -288,10 +275,213 @@ D3dxStatus AnimationController::get_track_desc(std::size_t track, TrackDesc* out
   return D3dxStatus::ok;
 }
 
-D3dxStatus AnimationController::set_priority_blend(double blend) {
+D3dxStatus ControllerCore::set_priority_blend(double blend) {
   if (!finite(blend) || blend < 0.0 || blend > 1.0) return D3dxStatus::invalid_call;
   blend_.value = blend;
   return D3dxStatus::ok;
 }
 
+// --- AnimationController: the public face ------------------------------------------------------
+
+AnimationController::AnimationController(std::unique_ptr<ControllerCore> core)
+    : core_(std::move(core)) {}
+
+AnimationController::~AnimationController() = default;
+
+Expected<std::unique_ptr<AnimationController>> AnimationController::create(
+    ControllerMaxima maxima) {
+  if (maxima.outputs == 0 || maxima.sets == 0 || maxima.tracks == 0 || maxima.events == 0) {
+    return invalid_call("a controller needs every maximum > 0 (" + describe(maxima) + ")");
+  }
+  return std::unique_ptr<AnimationController>(
+      new AnimationController(std::make_unique<ControllerCore>(maxima)));
+}
+
+Expected<std::unique_ptr<AnimationController>> AnimationController::clone(
+    ControllerMaxima maxima) const {
+  auto core = core_->clone(maxima);
+  if (!core) return unexpected(std::move(core).error());
+  return std::unique_ptr<AnimationController>(new AnimationController(std::move(*core)));
+}
+
+const ControllerMaxima& AnimationController::maxima() const {
+  return core_->maxima();
+}
+
+D3dxStatus AnimationController::register_output(std::string_view name,
+                                                const OutputTargets& targets) {
+  return core_->register_output(name, targets);
+}
+
+D3dxStatus AnimationController::unregister_output(std::string_view name) {
+  return core_->unregister_output(name);
+}
+
+std::size_t AnimationController::output_count() const {
+  return core_->output_count();
+}
+
+std::string_view AnimationController::output_name(std::size_t output) const {
+  return core_->output_name(output);
+}
+
+D3dxStatus AnimationController::register_animation_set(std::shared_ptr<AnimationSet> set) {
+  return core_->register_animation_set(std::move(set));
+}
+
+D3dxStatus AnimationController::unregister_animation_set(const AnimationSet* set) {
+  return core_->unregister_animation_set(set);
+}
+
+std::size_t AnimationController::animation_set_count() const {
+  return core_->animation_set_count();
+}
+
+std::shared_ptr<AnimationSet> AnimationController::animation_set(std::size_t index) const {
+  return core_->animation_set(index);
+}
+
+std::shared_ptr<AnimationSet> AnimationController::animation_set_by_name(
+    std::string_view name) const {
+  return core_->animation_set_by_name(name);
+}
+
+D3dxStatus AnimationController::get_animation_set(std::size_t index,
+                                                  std::shared_ptr<AnimationSet>* out) const {
+  return core_->get_animation_set(index, out);
+}
+
+D3dxStatus AnimationController::get_animation_set_by_name(
+    std::string_view name, std::shared_ptr<AnimationSet>* out) const {
+  return core_->get_animation_set_by_name(name, out);
+}
+
+D3dxStatus AnimationController::set_track_animation_set(std::size_t track,
+                                                        const std::shared_ptr<AnimationSet>& set) {
+  return core_->set_track_animation_set(track, set);
+}
+
+D3dxStatus AnimationController::set_track_animation_set(std::size_t track, std::size_t set_index) {
+  return core_->set_track_animation_set(track, set_index);
+}
+
+std::shared_ptr<AnimationSet> AnimationController::track_animation_set(std::size_t track) const {
+  return core_->track_animation_set(track);
+}
+
+D3dxStatus AnimationController::set_track_enable(std::size_t track, bool enable) {
+  return core_->set_track_enable(track, enable);
+}
+
+D3dxStatus AnimationController::set_track_weight(std::size_t track, double weight) {
+  return core_->set_track_weight(track, weight);
+}
+
+D3dxStatus AnimationController::set_track_speed(std::size_t track, double speed) {
+  return core_->set_track_speed(track, speed);
+}
+
+D3dxStatus AnimationController::set_track_position(std::size_t track, double position_s) {
+  return core_->set_track_position(track, position_s);
+}
+
+D3dxStatus AnimationController::set_track_priority(std::size_t track, Priority priority) {
+  return core_->set_track_priority(track, priority);
+}
+
+D3dxStatus AnimationController::set_track_desc(std::size_t track, const TrackDesc& desc) {
+  return core_->set_track_desc(track, desc);
+}
+
+D3dxStatus AnimationController::get_track_desc(std::size_t track, TrackDesc* out) const {
+  return core_->get_track_desc(track, out);
+}
+
+D3dxStatus AnimationController::set_priority_blend(double blend) {
+  return core_->set_priority_blend(blend);
+}
+
+double AnimationController::priority_blend() const {
+  return core_->priority_blend();
+}
+
+D3dxStatus AnimationController::advance_time(double dt_s, CallbackHandler* handler) {
+  return core_->advance_time(dt_s, handler);
+}
+
+double AnimationController::time_s() const {
+  return core_->time_s();
+}
+
+D3dxStatus AnimationController::reset_time() {
+  return core_->reset_time();
+}
+
+EventHandle AnimationController::key_track_speed(std::size_t track, double speed, double start_s,
+                                                 double duration_s, Transition transition) {
+  return core_->key_track_speed(track, speed, start_s, duration_s, transition);
+}
+
+EventHandle AnimationController::key_track_weight(std::size_t track, double weight, double start_s,
+                                                  double duration_s, Transition transition) {
+  return core_->key_track_weight(track, weight, start_s, duration_s, transition);
+}
+
+EventHandle AnimationController::key_track_position(std::size_t track, double position_s,
+                                                    double start_s) {
+  return core_->key_track_position(track, position_s, start_s);
+}
+
+EventHandle AnimationController::key_track_enable(std::size_t track, bool enable, double start_s) {
+  return core_->key_track_enable(track, enable, start_s);
+}
+
+EventHandle AnimationController::key_priority_blend(double blend, double start_s, double duration_s,
+                                                    Transition transition) {
+  return core_->key_priority_blend(blend, start_s, duration_s, transition);
+}
+
+D3dxStatus AnimationController::unkey_event(EventHandle event) {
+  return core_->unkey_event(event);
+}
+
+D3dxStatus AnimationController::unkey_all_track_events(std::size_t track) {
+  return core_->unkey_all_track_events(track);
+}
+
+D3dxStatus AnimationController::unkey_all_priority_blends() {
+  return core_->unkey_all_priority_blends();
+}
+
+D3dxStatus AnimationController::validate_event(EventHandle event) const {
+  return core_->validate_event(event);
+}
+
+EventHandle AnimationController::current_track_event(std::size_t track, EventType type) const {
+  return core_->current_track_event(track, type);
+}
+
+EventHandle AnimationController::current_priority_blend() const {
+  return core_->current_priority_blend();
+}
+
+EventHandle AnimationController::upcoming_track_event(std::size_t track, EventHandle after) const {
+  return core_->upcoming_track_event(track, after);
+}
+
+EventHandle AnimationController::upcoming_priority_blend(EventHandle after) const {
+  return core_->upcoming_priority_blend(after);
+}
+
+D3dxStatus AnimationController::get_event_desc(EventHandle event, EventDesc* out) const {
+  return core_->get_event_desc(event, out);
+}
+
+std::size_t AnimationController::event_count() const {
+  return core_->event_count();
+}
+
+EventHandle AnimationController::event_handle(std::size_t i) const {
+  return core_->event_handle(i);
+}
 }  // namespace xanim::anim

@@ -33,19 +33,19 @@ class ScopedFlag {
 // turning point is fired by the part that reaches it. Pieces of the same stretch (one per moving
 // track) are merged by global time, ties by track order.
 
-double AnimationController::position_at(const Piece& p, double tau) {
+double ControllerCore::position_at(const Piece& p, double tau) {
   if (tau <= p.t0) return p.x0;
   if (tau >= p.t1) return p.x1;
   if (!p.ramp) return p.x0 + p.v * (tau - p.t0);
   return p.x0 + ramp_integral(p.speed_ramp, p.t0, tau);
 }
 
-double AnimationController::speed_at(const Piece& p, double tau) {
+double ControllerCore::speed_at(const Piece& p, double tau) {
   return p.ramp ? ramp_value(p.speed_ramp, tau) : p.v;
 }
 
 // The global time in [ta, tb] at which a monotone part reaches `target`, exact at the ends.
-double AnimationController::time_of(const Piece& p, double ta, double xa, double tb, double xb,
+double ControllerCore::time_of(const Piece& p, double ta, double xa, double tb, double xb,
                                     double target) {
   if (target == xa) return ta;
   if (target == xb) return tb;
@@ -68,7 +68,7 @@ double AnimationController::time_of(const Piece& p, double ta, double xa, double
   return 0.5 * (lo + hi);
 }
 
-void AnimationController::start_generator(Generator& g, const Piece& p) {
+void ControllerCore::start_generator(Generator& g, const Piece& p) {
   g = Generator{};
   g.piece = &p;
   g.part_count = 0;
@@ -117,7 +117,7 @@ void AnimationController::start_generator(Generator& g, const Piece& p) {
   advance_generator(g);
 }
 
-void AnimationController::advance_generator(Generator& g) {
+void ControllerCore::advance_generator(Generator& g) {
   g.has_next = false;
   while (g.part < g.part_count) {
     const Part& part = g.parts[g.part];
@@ -164,7 +164,7 @@ void AnimationController::advance_generator(Generator& g) {
   }
 }
 
-void AnimationController::deliver_callbacks(CallbackHandler& handler) {
+void ControllerCore::deliver_callbacks(CallbackHandler& handler) {
   ScopedFlag guard(in_callback_);
   std::size_t i = 0;
   while (i < pieces_.size()) {

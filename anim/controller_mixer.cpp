@@ -10,7 +10,7 @@ using namespace internal;
 
 // --- The mixer ---------------------------------------------------------------------------------
 
-void AnimationController::resolve_bindings(SetEntry& entry) {
+void ControllerCore::resolve_bindings(SetEntry& entry) {
   for (std::size_t o = 0; o < outputs_.size(); ++o) {
     std::size_t index = 0;
     entry.animation_of_output[o] =
@@ -23,7 +23,7 @@ void AnimationController::resolve_bindings(SetEntry& entry) {
 }
 
 // SEMANTICS 3.3: a normalised weighted average built incrementally in track order.
-void AnimationController::GroupBlend::add(const Srt& v, double w) {
+void ControllerCore::GroupBlend::add(const Srt& v, double w) {
   if (!any) {
     acc = v;
     weight_sum = w;
@@ -37,7 +37,7 @@ void AnimationController::GroupBlend::add(const Srt& v, double w) {
   weight_sum += w;
 }
 
-void AnimationController::mix_outputs() {
+void ControllerCore::mix_outputs() {
   // Per track: the set's entry (bindings refreshed if the set or the outputs changed) and its
   // periodic position, computed once for all outputs.
   for (std::size_t k = 0; k < tracks_.size(); ++k) {

@@ -13,7 +13,7 @@ using namespace internal;
 
 // --- The sequencer -----------------------------------------------------------------------------
 
-EventHandle AnimationController::key_event(EventType type, std::size_t track, double start,
+EventHandle ControllerCore::key_event(EventType type, std::size_t track, double start,
                                            double duration, Transition transition, double value,
                                            bool enable) {
   if (!finite(start) || !finite(duration) || duration < 0.0 || !finite(value)) return kNullEvent;
@@ -43,7 +43,7 @@ EventHandle AnimationController::key_event(EventType type, std::size_t track, do
   return e.handle;
 }
 
-void AnimationController::insert_sorted(std::size_t slot) {
+void ControllerCore::insert_sorted(std::size_t slot) {
   const auto it = std::upper_bound(
       event_sorted_.begin(), event_sorted_.end(), slot, [&](std::size_t a, std::size_t b) {
         const Event& ea = events_[a];
@@ -54,32 +54,32 @@ void AnimationController::insert_sorted(std::size_t slot) {
   event_sorted_.insert(it, slot);
 }
 
-EventHandle AnimationController::key_track_speed(std::size_t track, double speed, double start_s,
+EventHandle ControllerCore::key_track_speed(std::size_t track, double speed, double start_s,
                                                  double duration_s, Transition transition) {
   return key_event(EventType::track_speed, track, start_s, duration_s, transition, speed, false);
 }
 
-EventHandle AnimationController::key_track_weight(std::size_t track, double weight, double start_s,
+EventHandle ControllerCore::key_track_weight(std::size_t track, double weight, double start_s,
                                                   double duration_s, Transition transition) {
   return key_event(EventType::track_weight, track, start_s, duration_s, transition, weight, false);
 }
 
-EventHandle AnimationController::key_track_position(std::size_t track, double position_s,
+EventHandle ControllerCore::key_track_position(std::size_t track, double position_s,
                                                     double start_s) {
   return key_event(EventType::track_position, track, start_s, 0.0, Transition::linear, position_s,
                    false);
 }
 
-EventHandle AnimationController::key_track_enable(std::size_t track, bool enable, double start_s) {
+EventHandle ControllerCore::key_track_enable(std::size_t track, bool enable, double start_s) {
   return key_event(EventType::track_enable, track, start_s, 0.0, Transition::linear, 0.0, enable);
 }
 
-EventHandle AnimationController::key_priority_blend(double blend, double start_s, double duration_s,
+EventHandle ControllerCore::key_priority_blend(double blend, double start_s, double duration_s,
                                                     Transition transition) {
   return key_event(EventType::priority_blend, 0, start_s, duration_s, transition, blend, false);
 }
 
-AnimationController::Property* AnimationController::property_of(const EventDesc& desc) {
+ControllerCore::Property* ControllerCore::property_of(const EventDesc& desc) {
   switch (desc.type) {
     case EventType::track_speed:
       return &tracks_[desc.track].speed;
@@ -94,7 +94,7 @@ AnimationController::Property* AnimationController::property_of(const EventDesc&
   return nullptr;
 }
 
-void AnimationController::remove_event_slot(std::size_t slot) {
+void ControllerCore::remove_event_slot(std::size_t slot) {
   Event& e = events_[slot];
   if (Property* p = property_of(e.desc); p != nullptr && p->ramp.active && p->ramp.slot == slot) {
     // The property keeps the value the ramp had reached.
@@ -106,7 +106,7 @@ void AnimationController::remove_event_slot(std::size_t slot) {
   e = Event{};
 }
 
-D3dxStatus AnimationController::unkey_event(EventHandle event) {
+D3dxStatus ControllerCore::unkey_event(EventHandle event) {
   if (event == kNullEvent) return D3dxStatus::not_found;
   for (std::size_t slot = 0; slot < events_.size(); ++slot) {
     if (events_[slot].used && events_[slot].handle == event) {
@@ -117,7 +117,7 @@ D3dxStatus AnimationController::unkey_event(EventHandle event) {
   return D3dxStatus::not_found;
 }
 
-D3dxStatus AnimationController::unkey_all_track_events(std::size_t track) {
+D3dxStatus ControllerCore::unkey_all_track_events(std::size_t track) {
   if (track >= tracks_.size()) return D3dxStatus::invalid_call;
   for (std::size_t slot = 0; slot < events_.size(); ++slot) {
     const Event& e = events_[slot];
@@ -128,7 +128,7 @@ D3dxStatus AnimationController::unkey_all_track_events(std::size_t track) {
   return D3dxStatus::ok;
 }
 
-D3dxStatus AnimationController::unkey_all_priority_blends() {
+D3dxStatus ControllerCore::unkey_all_priority_blends() {
   for (std::size_t slot = 0; slot < events_.size(); ++slot) {
     if (events_[slot].used && events_[slot].desc.type == EventType::priority_blend) {
       remove_event_slot(slot);
@@ -137,7 +137,7 @@ D3dxStatus AnimationController::unkey_all_priority_blends() {
   return D3dxStatus::ok;
 }
 
-const AnimationController::Event* AnimationController::find_event(EventHandle event) const {
+const ControllerCore::Event* ControllerCore::find_event(EventHandle event) const {
   if (event == kNullEvent) return nullptr;
   for (const Event& e : events_) {
     if (e.used && e.handle == event) return &e;
@@ -145,13 +145,13 @@ const AnimationController::Event* AnimationController::find_event(EventHandle ev
   return nullptr;
 }
 
-D3dxStatus AnimationController::validate_event(EventHandle event) const {
+D3dxStatus ControllerCore::validate_event(EventHandle event) const {
   const Event* e = find_event(event);
   if (e == nullptr) return D3dxStatus::not_found;
   return e->desc.state == EventState::completed ? D3dxStatus::invalid_call : D3dxStatus::ok;
 }
 
-EventHandle AnimationController::current_track_event(std::size_t track, EventType type) const {
+EventHandle ControllerCore::current_track_event(std::size_t track, EventType type) const {
   if (track >= tracks_.size()) return kNullEvent;
   const Property* p = nullptr;
   if (type == EventType::track_speed) p = &tracks_[track].speed;
@@ -161,13 +161,13 @@ EventHandle AnimationController::current_track_event(std::size_t track, EventTyp
   return events_[p->ramp.slot].handle;
 }
 
-EventHandle AnimationController::current_priority_blend() const {
+EventHandle ControllerCore::current_priority_blend() const {
   if (!blend_.ramp.active) return kNullEvent;
   if (!(blend_.ramp.start <= time_ && time_ < ramp_end(blend_.ramp))) return kNullEvent;
   return events_[blend_.ramp.slot].handle;
 }
 
-EventHandle AnimationController::upcoming(bool blend_events, std::size_t track,
+EventHandle ControllerCore::upcoming(bool blend_events, std::size_t track,
                                           EventHandle after) const {
   auto matches = [&](const Event& e) {
     if (blend_events) return e.desc.type == EventType::priority_blend;
@@ -188,16 +188,16 @@ EventHandle AnimationController::upcoming(bool blend_events, std::size_t track,
   return kNullEvent;
 }
 
-EventHandle AnimationController::upcoming_track_event(std::size_t track, EventHandle after) const {
+EventHandle ControllerCore::upcoming_track_event(std::size_t track, EventHandle after) const {
   if (track >= tracks_.size()) return kNullEvent;
   return upcoming(false, track, after);
 }
 
-EventHandle AnimationController::upcoming_priority_blend(EventHandle after) const {
+EventHandle ControllerCore::upcoming_priority_blend(EventHandle after) const {
   return upcoming(true, 0, after);
 }
 
-D3dxStatus AnimationController::get_event_desc(EventHandle event, EventDesc* out) const {
+D3dxStatus ControllerCore::get_event_desc(EventHandle event, EventDesc* out) const {
   if (out == nullptr) return D3dxStatus::invalid_call;
   const Event* e = find_event(event);
   if (e == nullptr) return D3dxStatus::not_found;
@@ -205,13 +205,13 @@ D3dxStatus AnimationController::get_event_desc(EventHandle event, EventDesc* out
   return D3dxStatus::ok;
 }
 
-EventHandle AnimationController::event_handle(std::size_t i) const {
+EventHandle ControllerCore::event_handle(std::size_t i) const {
   return i < event_order_.size() ? events_[event_order_[i]].handle : kNullEvent;
 }
 
 // --- Time --------------------------------------------------------------------------------------
 
-D3dxStatus AnimationController::reset_time() {
+D3dxStatus ControllerCore::reset_time() {
   if (in_callback_) return D3dxStatus::invalid_call;
   for (Track& t : tracks_) {
     if (t.set) t.position = t.set->reset_position_s(t.position);
@@ -236,7 +236,7 @@ D3dxStatus AnimationController::reset_time() {
   return D3dxStatus::ok;
 }
 
-void AnimationController::complete_ramps_at(double t) {
+void ControllerCore::complete_ramps_at(double t) {
   auto complete = [&](Property& p) {
     if (p.ramp.active && ramp_end(p.ramp) <= t) {
       p.value = p.ramp.to;
@@ -251,7 +251,7 @@ void AnimationController::complete_ramps_at(double t) {
   }
 }
 
-void AnimationController::process_event(std::size_t slot, double t) {
+void ControllerCore::process_event(std::size_t slot, double t) {
   Event& e = events_[slot];
   const EventDesc& d = e.desc;
   switch (d.type) {
@@ -285,7 +285,7 @@ void AnimationController::process_event(std::size_t slot, double t) {
   e.desc.state = EventState::running;
 }
 
-double AnimationController::next_ramp_end_after(double t) const {
+double ControllerCore::next_ramp_end_after(double t) const {
   double next = std::numeric_limits<double>::infinity();
   auto consider = [&](const Property& p) {
     if (p.ramp.active && ramp_end(p.ramp) > t) next = std::min(next, ramp_end(p.ramp));
@@ -298,7 +298,7 @@ double AnimationController::next_ramp_end_after(double t) const {
   return next;
 }
 
-void AnimationController::integrate(double t0, double t1) {
+void ControllerCore::integrate(double t0, double t1) {
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     Track& tr = tracks_[i];
     if (!tr.enable || !tr.set) continue;
@@ -324,7 +324,7 @@ void AnimationController::integrate(double t0, double t1) {
   }
 }
 
-D3dxStatus AnimationController::advance_time(double dt_s, CallbackHandler* handler) {
+D3dxStatus ControllerCore::advance_time(double dt_s, CallbackHandler* handler) {
   if (in_callback_ || !finite(dt_s) || dt_s < 0.0) return D3dxStatus::invalid_call;
   const double t_begin = time_;
   const double t_end = t_begin + dt_s;
