@@ -46,7 +46,7 @@ double ControllerCore::speed_at(const Piece& p, double tau) {
 
 // The global time in [ta, tb] at which a monotone part reaches `target`, exact at the ends.
 double ControllerCore::time_of(const Piece& p, double ta, double xa, double tb, double xb,
-                                    double target) {
+                               double target) {
   if (target == xa) return ta;
   if (target == xb) return tb;
   if (!p.ramp) {

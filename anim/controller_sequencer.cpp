@@ -14,8 +14,8 @@ using namespace internal;
 // --- The sequencer -----------------------------------------------------------------------------
 
 EventHandle ControllerCore::key_event(EventType type, std::size_t track, double start,
-                                           double duration, Transition transition, double value,
-                                           bool enable) {
+                                      double duration, Transition transition, double value,
+                                      bool enable) {
   if (!finite(start) || !finite(duration) || duration < 0.0 || !finite(value)) return kNullEvent;
   if (transition != Transition::linear && transition != Transition::ease_in_ease_out) {
     return kNullEvent;
@@ -55,17 +55,17 @@ void ControllerCore::insert_sorted(std::size_t slot) {
 }
 
 EventHandle ControllerCore::key_track_speed(std::size_t track, double speed, double start_s,
-                                                 double duration_s, Transition transition) {
+                                            double duration_s, Transition transition) {
   return key_event(EventType::track_speed, track, start_s, duration_s, transition, speed, false);
 }
 
 EventHandle ControllerCore::key_track_weight(std::size_t track, double weight, double start_s,
-                                                  double duration_s, Transition transition) {
+                                             double duration_s, Transition transition) {
   return key_event(EventType::track_weight, track, start_s, duration_s, transition, weight, false);
 }
 
 EventHandle ControllerCore::key_track_position(std::size_t track, double position_s,
-                                                    double start_s) {
+                                               double start_s) {
   return key_event(EventType::track_position, track, start_s, 0.0, Transition::linear, position_s,
                    false);
 }
@@ -75,7 +75,7 @@ EventHandle ControllerCore::key_track_enable(std::size_t track, bool enable, dou
 }
 
 EventHandle ControllerCore::key_priority_blend(double blend, double start_s, double duration_s,
-                                                    Transition transition) {
+                                               Transition transition) {
   return key_event(EventType::priority_blend, 0, start_s, duration_s, transition, blend, false);
 }
 
@@ -168,7 +168,7 @@ EventHandle ControllerCore::current_priority_blend() const {
 }
 
 EventHandle ControllerCore::upcoming(bool blend_events, std::size_t track,
-                                          EventHandle after) const {
+                                     EventHandle after) const {
   auto matches = [&](const Event& e) {
     if (blend_events) return e.desc.type == EventType::priority_blend;
     return e.desc.type != EventType::priority_blend && e.desc.track == track;
