@@ -132,10 +132,21 @@ std::string_view ControllerCore::output_name(std::size_t output) const {
   return output < outputs_.size() ? std::string_view(outputs_[output].name) : std::string_view();
 }
 
+void ControllerCore::clear_output_targets() {
+  for (Output& o : outputs_) o.targets = OutputTargets{};
+}
+
 // --- Sets --------------------------------------------------------------------------------------
 
 ControllerCore::SetEntry* ControllerCore::entry_of(const AnimationSet* set) {
   for (SetEntry& e : sets_) {
+    if (e.set.get() == set) return &e;
+  }
+  return nullptr;
+}
+
+const ControllerCore::SetEntry* ControllerCore::entry_of(const AnimationSet* set) const {
+  for (const SetEntry& e : sets_) {
     if (e.set.get() == set) return &e;
   }
   return nullptr;
@@ -323,6 +334,18 @@ std::size_t AnimationController::output_count() const {
 
 std::string_view AnimationController::output_name(std::size_t output) const {
   return core_->output_name(output);
+}
+
+void AnimationController::clear_output_targets() {
+  core_->clear_output_targets();
+}
+
+D3dxStatus AnimationController::pose_outputs(std::span<Srt> local) const {
+  return core_->pose_outputs(local);
+}
+
+D3dxStatus AnimationController::pose_outputs(std::span<Mat4> parent_from_local) const {
+  return core_->pose_outputs(parent_from_local);
 }
 
 D3dxStatus AnimationController::register_animation_set(std::shared_ptr<AnimationSet> set) {

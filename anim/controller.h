@@ -140,6 +140,29 @@ class AnimationController {
   std::size_t output_count() const;
   std::string_view output_name(std::size_t output) const;  // "" when out of range
 
+  // Forgets where every output is written: the outputs stay registered by name (so bindings and
+  // the mix are unchanged) but advance_time writes through no pointer any more; read the pose
+  // with pose_outputs. For a clone that must not write into its original's storage (clone()
+  // copies the targets, SEMANTICS 5.3). Allowed from inside a callback.
+  void clear_output_targets();
+
+  // --- Poses into caller-owned storage ----------------------------------------------------------
+  // The mixer as a pure function of the controller's state (SEMANTICS 3.3, 3.4), for callers
+  // that own their pose storage (as ozz's blending job writes into the caller's span): out[o]
+  // receives the mix of output o (output_name(o)) for every output that an enabled track of
+  // weight > 0 animates; every other entry is left as the caller filled it (3.4: an output
+  // nothing drives keeps its value). Right after advance_time the entries written are exactly
+  // what the registered targets received, unless a setter ran since (in a callback handler,
+  // say). Changes no state and writes through no registered target. invalid_call (nothing
+  // written) when `out` holds fewer than output_count() entries; entries past output_count()
+  // are left untouched. Allowed from inside a callback. Never allocates. Works in the
+  // controller's scratch, so two threads must not pose the same controller at once (a clone is
+  // independent).
+  D3dxStatus pose_outputs(std::span<Srt> local) const;
+  // The same as parent_from_local matrices: matrix_from_srt of each mix, what
+  // OutputTargets::parent_from_local receives.
+  D3dxStatus pose_outputs(std::span<Mat4> parent_from_local) const;
+
   // --- Animation sets ---------------------------------------------------------------------------
 
   // RegisterAnimationSet. invalid_call for null, a set already registered, or a full table.

@@ -10,7 +10,7 @@ using namespace internal;
 
 // --- The mixer ---------------------------------------------------------------------------------
 
-void ControllerCore::resolve_bindings(SetEntry& entry) {
+void ControllerCore::resolve_bindings(const SetEntry& entry) const {
   for (std::size_t o = 0; o < outputs_.size(); ++o) {
     std::size_t index = 0;
     entry.animation_of_output[o] =
@@ -37,14 +37,15 @@ void ControllerCore::GroupBlend::add(const Srt& v, double w) {
   weight_sum += w;
 }
 
-void ControllerCore::mix_outputs() {
+template <class Write>
+void ControllerCore::mix(Write&& write) const {
   // Per track: the set's entry (bindings refreshed if the set or the outputs changed) and its
   // periodic position, computed once for all outputs.
   for (std::size_t k = 0; k < tracks_.size(); ++k) {
     const Track& tr = tracks_[k];
     track_entry_[k] = nullptr;
     if (!tr.enable || !tr.set || !(tr.weight.value > 0.0)) continue;
-    SetEntry* entry = entry_of(tr.set.get());
+    const SetEntry* entry = entry_of(tr.set.get());
     assert(entry != nullptr);
     if (entry->layout_revision != entry->set->layout_revision() ||
         entry->outputs_revision != outputs_revision_) {
@@ -96,12 +97,35 @@ void ControllerCore::mix_outputs() {
     } else {
       out = high.any ? high.acc : low.acc;
     }
+    write(o, out);
+  }
+}
+
+// RegisterAnimationOutput's pointers are an adapter on top of the pose: the same mix, written
+// through each output's targets. A template rather than a callback through a pointer, so the
+// write inlines into the blend loop and advance_time costs what it did before poses had a span.
+void ControllerCore::mix_outputs() {
+  mix([this](std::size_t o, const Srt& out) {
     const OutputTargets& targets = outputs_[o].targets;
     if (targets.parent_from_local != nullptr) *targets.parent_from_local = matrix_from_srt(out);
     if (targets.scale != nullptr) *targets.scale = out.scale;
     if (targets.rotation != nullptr) *targets.rotation = out.rotation;
     if (targets.translation != nullptr) *targets.translation = out.translation;
-  }
+  });
+}
+
+D3dxStatus ControllerCore::pose_outputs(std::span<Srt> local) const {
+  if (local.size() < outputs_.size()) return D3dxStatus::invalid_call;
+  mix([local](std::size_t o, const Srt& out) { local[o] = out; });
+  return D3dxStatus::ok;
+}
+
+D3dxStatus ControllerCore::pose_outputs(std::span<Mat4> parent_from_local) const {
+  if (parent_from_local.size() < outputs_.size()) return D3dxStatus::invalid_call;
+  mix([parent_from_local](std::size_t o, const Srt& out) {
+    parent_from_local[o] = matrix_from_srt(out);
+  });
+  return D3dxStatus::ok;
 }
 
 }  // namespace xanim::anim

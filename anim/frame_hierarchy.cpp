@@ -60,6 +60,50 @@ Expected<void> FrameHierarchy::compute_world_from_local(std::span<Mat4> out,
   return ok();
 }
 
+Expected<void> FrameHierarchy::compute_world_from_local(std::span<const Mat4> parent_from_local,
+                                                        std::span<Mat4> out,
+                                                        const Mat4& world_from_root) const {
+  if (parent_from_local.size() < frames_.size() || out.size() < frames_.size()) {
+    return unexpected("invalid_call: the world pass needs " + std::to_string(frames_.size()) +
+                      " matrices in and out, got " + std::to_string(parent_from_local.size()) +
+                      " and " + std::to_string(out.size()));
+  }
+  for (std::size_t i = 0; i < frames_.size(); ++i) {
+    const std::size_t p = frames_[i].parent;
+    out[i] = (p == kNoFrame ? world_from_root : out[p]) * parent_from_local[i];
+  }
+  return ok();
+}
+
+FramePose::FramePose(const FrameHierarchy& hierarchy, const AnimationController& controller)
+    : parent_from_local_(hierarchy.parent_from_local_all().begin(),
+                         hierarchy.parent_from_local_all().end()) {
+  const std::size_t n = controller.output_count();
+  output_pose_.assign(n, Mat4(1.0));
+  frame_of_output_.assign(n, kNoFrame);
+  for (std::size_t o = 0; o < n; ++o) {
+    const std::size_t frame = hierarchy.find(controller.output_name(o));
+    frame_of_output_[o] = frame;
+    // pose_outputs leaves an undriven output as it finds it: start each from its frame, so
+    // the scatter below hands an undriven frame its own matrix back.
+    if (frame != kNoFrame) output_pose_[o] = parent_from_local_[frame];
+  }
+}
+
+Expected<void> FramePose::update(const AnimationController& controller) {
+  if (controller.output_count() != output_pose_.size()) {
+    return unexpected("invalid_call: the pose was made for " + std::to_string(output_pose_.size()) +
+                      " outputs, the controller has " + std::to_string(controller.output_count()));
+  }
+  if (controller.pose_outputs(output_pose_) != D3dxStatus::ok) {
+    return unexpected("invalid_call: the controller refused to pose its outputs");
+  }
+  for (std::size_t o = 0; o < output_pose_.size(); ++o) {
+    if (frame_of_output_[o] != kNoFrame) parent_from_local_[frame_of_output_[o]] = output_pose_[o];
+  }
+  return ok();
+}
+
 std::size_t FrameHierarchyBuilder::add_frame(std::size_t parent, std::string name,
                                              const Mat4& parent_from_local) {
   assert(parent == kNoFrame || parent < frames_.size());

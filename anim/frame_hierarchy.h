@@ -68,6 +68,12 @@ class FrameHierarchy {
   // ("invalid_call: ...") otherwise.
   Expected<void> compute_world_from_local(std::span<Mat4> out,
                                           const Mat4& world_from_root = Mat4(1.0)) const;
+  // The same pass over a pose of the caller's instead of the hierarchy's own matrices:
+  // out[i] = world_from_root · … · parent_from_local[i]. Both spans must hold size() matrices;
+  // an error ("invalid_call: ...") otherwise.
+  Expected<void> compute_world_from_local(std::span<const Mat4> parent_from_local,
+                                          std::span<Mat4> out,
+                                          const Mat4& world_from_root = Mat4(1.0)) const;
 
  private:
   friend class FrameHierarchyBuilder;
@@ -81,6 +87,32 @@ class FrameHierarchy {
   std::vector<Frame> frames_;
   std::vector<Mat4> matrices_;  // sized once by the builder: addresses are stable
   std::vector<std::size_t> roots_;
+};
+
+// A pose of a hierarchy kept apart from it: one parent_from_local per frame, which a controller's
+// mix fills by output name (AnimationController::pose_outputs) without writing into the
+// hierarchy. For a controller that plays ahead of the one driving the hierarchy, as a clone does
+// in a framing pass. Neither the hierarchy nor the controller is kept: pass the same controller
+// (the same outputs) to every update.
+class FramePose {
+ public:
+  // Starts from the hierarchy's current matrices. Output o of `controller` is bound to the frame
+  // find(output_name(o)) names, the frame register_named_outputs would have given it; an output
+  // that names no frame is mixed and dropped.
+  FramePose(const FrameHierarchy& hierarchy, const AnimationController& controller);
+
+  // Writes the controller's current mix into the bound frames; a frame that no enabled track
+  // drives keeps its matrix (SEMANTICS 3.4). An error ("invalid_call: ...") when the controller
+  // has not the outputs the pose was made for.
+  Expected<void> update(const AnimationController& controller);
+
+  // Indexed by frame, as FrameHierarchy::compute_world_from_local takes it.
+  std::span<const Mat4> parent_from_local() const { return parent_from_local_; }
+
+ private:
+  std::vector<Mat4> parent_from_local_;  // per frame
+  std::vector<Mat4> output_pose_;        // per output, what pose_outputs last left there
+  std::vector<std::size_t> frame_of_output_;
 };
 
 // Builds a FrameHierarchy in any order of insertion (a tree as read from a file); build()

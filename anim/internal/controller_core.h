@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -72,6 +73,9 @@ class ControllerCore {
 
   D3dxStatus register_output(std::string_view name, const OutputTargets& targets);
   D3dxStatus unregister_output(std::string_view name);
+  void clear_output_targets();
+  D3dxStatus pose_outputs(std::span<Srt> local) const;
+  D3dxStatus pose_outputs(std::span<Mat4> parent_from_local) const;
   std::size_t output_count() const { return outputs_.size(); }
   std::string_view output_name(std::size_t output) const;
 
@@ -155,11 +159,14 @@ class ControllerCore {
     std::string name;
     OutputTargets targets;
   };
+  // The bindings (which of the set's animations drives each output) are a cache of the set's
+  // layout and the output table, refreshed by the mixer when either revision moved: mutable, so
+  // posing (a const query) may refresh them.
   struct SetEntry {
     std::shared_ptr<AnimationSet> set;
-    std::uint64_t layout_revision = 0;
-    std::uint64_t outputs_revision = 0;
-    std::vector<std::int64_t> animation_of_output;  // sized maxima.outputs; -1 = not animated
+    mutable std::uint64_t layout_revision = 0;
+    mutable std::uint64_t outputs_revision = 0;
+    mutable std::vector<std::int64_t> animation_of_output;  // sized maxima.outputs; -1 = none
   };
   // One stretch of an advance during which a track moved without events (see controller.cpp).
   struct Piece {
@@ -208,9 +215,14 @@ class ControllerCore {
   void process_event(std::size_t slot, double t);
   double next_ramp_end_after(double t) const;
   void integrate(double t0, double t1);
+  // The mix of every output at the current state, handed to write(output, srt) for each output
+  // some track contributes to (controller_mixer.cpp).
+  template <class Write>
+  void mix(Write&& write) const;
   void mix_outputs();
-  void resolve_bindings(SetEntry& entry);
+  void resolve_bindings(const SetEntry& entry) const;
   SetEntry* entry_of(const AnimationSet* set);
+  const SetEntry* entry_of(const AnimationSet* set) const;
   void deliver_callbacks(CallbackHandler& handler);
 
   ControllerMaxima maxima_;
@@ -225,20 +237,24 @@ class ControllerCore {
   std::vector<std::size_t> event_order_;   // used slots by keying order
   EventHandle next_handle_ = 1;
   std::uint64_t next_order_ = 0;
-  std::vector<Piece> pieces_;           // reserved at creation
-  std::vector<double> track_periodic_;  // per track, scratch for mix_outputs
-  std::vector<SetEntry*> track_entry_;  // per track, scratch for mix_outputs
-  std::vector<SampleHint> hints_;       // per track × output: key lookup hints
-  std::vector<Srt> samples_;            // per track × output, scratch for mix_outputs
+  std::vector<Piece> pieces_;  // reserved at creation
+  // The mixer's scratch, sized at creation so that neither advance_time nor pose_outputs
+  // allocates. Mutable: posing is a const query that works in it (and so must not run
+  // concurrently on one controller). The hints only make key lookups cheaper, never change a
+  // sample (AnimationSet::sample_srt_hinted).
+  mutable std::vector<double> track_periodic_;        // per track
+  mutable std::vector<const SetEntry*> track_entry_;  // per track
+  mutable std::vector<SampleHint> hints_;             // per track × output
+  mutable std::vector<Srt> samples_;                  // per track × output
   struct GroupBlend {
     Srt acc;
     double weight_sum = 0.0;
     bool any = false;
     void add(const Srt& v, double w);
   };
-  std::vector<GroupBlend> group_high_, group_low_;  // per output, scratch for mix_outputs
-  std::vector<std::uint8_t> sample_valid_;          // per track × output, scratch for mix_outputs
-  std::vector<Generator> generators_;               // per track, scratch for deliver_callbacks
+  mutable std::vector<GroupBlend> group_high_, group_low_;  // per output
+  mutable std::vector<std::uint8_t> sample_valid_;          // per track × output
+  std::vector<Generator> generators_;  // per track, scratch for deliver_callbacks
   bool in_callback_ = false;
 };
 

@@ -4,6 +4,7 @@ add_executable(xanim_anim_tests
   controller_fixture.h
   controller_sequencer_test.cpp
   controller_callbacks_test.cpp
+  controller_pose_test.cpp
   controller_step_independence_test.cpp
   chapter_examples_test.cpp
   controller_allocation_test.cpp

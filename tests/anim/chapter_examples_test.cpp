@@ -48,7 +48,7 @@ TEST(Chapter, TenAndThirtySecondLoopsAtThirtyFive) {
   Rig rig;
   rig.play(0, translation_set("Ten", "box", Vec3(0.0), Vec3(1.0), 10.0));
   rig.play(1, translation_set("Thirty", "box", Vec3(0.0), Vec3(1.0), 30.0));
-  ASSERT_EQ(rig->advance_time(35.0), D3dxStatus::ok);
+  ASSERT_EQ(rig.advance(35.0), D3dxStatus::ok);
   EXPECT_DOUBLE_EQ(rig->track_animation_set(0)->periodic_position_s(rig.position(0)), 5.0);
   EXPECT_DOUBLE_EQ(rig->track_animation_set(1)->periodic_position_s(rig.position(1)), 5.0);
 }
@@ -99,7 +99,7 @@ TEST(Chapter, QuarterSpeed) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 100.0));
   ASSERT_EQ(rig->set_track_speed(0, 0.25), D3dxStatus::ok);
-  ASSERT_EQ(rig->advance_time(20.0), D3dxStatus::ok);
+  ASSERT_EQ(rig.advance(20.0), D3dxStatus::ok);
   EXPECT_DOUBLE_EQ(rig.position(0), 5.0);
 }
 
@@ -109,7 +109,7 @@ TEST(Chapter, DisabledTrackDoesNotAdvance) {
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 100.0));
   ASSERT_NE(rig->key_track_enable(0, false, 10.0), kNullEvent);
   ASSERT_NE(rig->key_track_enable(0, true, 20.0), kNullEvent);
-  for (int i = 0; i < 25; ++i) ASSERT_EQ(rig->advance_time(1.0), D3dxStatus::ok);
+  for (int i = 0; i < 25; ++i) ASSERT_EQ(rig.advance(1.0), D3dxStatus::ok);
   EXPECT_DOUBLE_EQ(rig->time_s(), 25.0);
   EXPECT_DOUBLE_EQ(rig.position(0), 15.0);
 }
@@ -122,9 +122,7 @@ TEST(Chapter, NonLoopingSetRestartedBySequencer) {
   rig.play(0, set);
   ASSERT_NE(rig->key_track_position(0, 0.0, 20.0), kNullEvent);
   ASSERT_NE(rig->key_track_position(0, 0.0, 100.0), kNullEvent);
-  auto advance_to = [&](double t) {
-    ASSERT_EQ(rig->advance_time(t - rig->time_s()), D3dxStatus::ok);
-  };
+  auto advance_to = [&](double t) { ASSERT_EQ(rig.advance(t - rig->time_s()), D3dxStatus::ok); };
   advance_to(30.0);
   EXPECT_DOUBLE_EQ(rig.position(0), 10.0);
   EXPECT_DOUBLE_EQ(set->periodic_position_s(rig.position(0)), 10.0);
@@ -178,7 +176,7 @@ void run_space_ship_schedule(double dt) {
       if (rig->time_s() >= 200.0) {
         ASSERT_EQ(rig->reset_time(), D3dxStatus::ok);
       }
-      ASSERT_EQ(rig->advance_time(dt), D3dxStatus::ok);
+      ASSERT_EQ(rig.advance(dt), D3dxStatus::ok);
       elapsed += dt;
       const double g = rig->time_s();
       while (next_check < std::size(checks) && std::abs(g - checks[next_check].global) < 1e-9) {
@@ -215,7 +213,7 @@ TEST(Chapter, CallbacksTenAndTwelveInOneStep) {
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 20.0, Playback::once,
                               {{10.0, &a}, {12.0, &b}}));
   Recorder r;
-  ASSERT_EQ(rig->advance_time(13.0, &r), D3dxStatus::ok);
+  ASSERT_EQ(rig.advance(13.0, &r), D3dxStatus::ok);
   ASSERT_EQ(r.events.size(), 2u);
   EXPECT_EQ(r.events[0].global_time_s, 10.0);
   EXPECT_EQ(r.events[1].global_time_s, 12.0);
@@ -225,7 +223,7 @@ TEST(Chapter, CallbacksTenAndTwelveInOneStep) {
 TEST(Chapter, ResetTimeAtThirtyFive) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0));
-  ASSERT_EQ(rig->advance_time(35.0), D3dxStatus::ok);
+  ASSERT_EQ(rig.advance(35.0), D3dxStatus::ok);
   ASSERT_EQ(rig->reset_time(), D3dxStatus::ok);
   EXPECT_EQ(rig->time_s(), 0.0);
   EXPECT_DOUBLE_EQ(rig.position(0), 5.0);
@@ -239,10 +237,10 @@ TEST(Chapter, MixerExamples) {
     Rig rig;
     rig.play(0, constant_set("R", "box", translated(100)), 1.0);
     rig.play(1, constant_set("L", "box", translated(-100)), 1.0);
-    ASSERT_EQ(rig->advance_time(0.0), D3dxStatus::ok);
+    ASSERT_EQ(rig.advance(0.0), D3dxStatus::ok);
     EXPECT_NEAR(rig.translation.x, 0.0, 1e-12);
     ASSERT_EQ(rig->set_track_weight(0, 0.4), D3dxStatus::ok);
-    ASSERT_EQ(rig->advance_time(0.0), D3dxStatus::ok);
+    ASSERT_EQ(rig.advance(0.0), D3dxStatus::ok);
     EXPECT_NEAR(rig.translation.x, -42.857142857, 1e-9);
   }
   {
@@ -251,14 +249,14 @@ TEST(Chapter, MixerExamples) {
     rig.play(1, constant_set("L", "box", translated(-100)), 1.0, Priority::low);
     for (auto [blend, expect] : {std::pair{0.25, 50.0}, {0.5, 0.0}, {0.75, -50.0}}) {
       ASSERT_EQ(rig->set_priority_blend(blend), D3dxStatus::ok);
-      ASSERT_EQ(rig->advance_time(0.0), D3dxStatus::ok);
+      ASSERT_EQ(rig.advance(0.0), D3dxStatus::ok);
       EXPECT_NEAR(rig.translation.x, expect, 1e-12);
     }
   }
   {
     Rig rig;
     rig.play(0, constant_set("A", "box", translated(100)), 0.5);
-    ASSERT_EQ(rig->advance_time(0.0), D3dxStatus::ok);
+    ASSERT_EQ(rig.advance(0.0), D3dxStatus::ok);
     EXPECT_NEAR(rig.translation.x, 100.0, 1e-12);
   }
 }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// "No allocation inside AdvanceTime once the controller is set up": every operator new of this
-// test binary is counted, and a busy advance (ramps, jumps, enables, callbacks, two tracks
-// blending, several loops per step) must not move the count.
+// "No allocation inside AdvanceTime (nor pose_outputs) once the controller is set up": every
+// operator new of this test binary is counted, and a busy advance (ramps, jumps, enables,
+// callbacks, two tracks blending, several loops per step) must not move the count.
 #include "anim/controller.h"
 
 #include "tests/anim/controller_fixture.h"
@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <span>
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -25,8 +26,12 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 #endif
 
 namespace xanim::anim {
@@ -50,23 +55,28 @@ TEST(AdvanceTime, DoesNotAllocateOnceSetUp) {
   Rig rig({4, 4, 3, 32});
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 2.0, Playback::loop,
                               {{0.5, &cue_a}, {1.5, &cue_b}}));
-  rig.play(1, translation_set("B", "box", Vec3(0.0), Vec3(-10, 0, 0), 3.0, Playback::pingpong,
-                              {{1.0, &cue_a}}),
+  rig.play(1,
+           translation_set("B", "box", Vec3(0.0), Vec3(-10, 0, 0), 3.0, Playback::pingpong,
+                           {{1.0, &cue_a}}),
            0.5, Priority::high);
   for (int i = 0; i < 8; ++i) {
     ASSERT_NE(rig->key_track_speed(0, i % 2 ? -1.0 : 2.0, 1.0 + i, 0.5, Transition::linear),
               kNullEvent);
-    ASSERT_NE(rig->key_track_weight(1, 0.25 * (i % 4), 1.25 + i, 0.5,
-                                    Transition::ease_in_ease_out),
+    ASSERT_NE(rig->key_track_weight(1, 0.25 * (i % 4), 1.25 + i, 0.5, Transition::ease_in_ease_out),
               kNullEvent);
     ASSERT_NE(rig->key_track_position(0, 0.75 * i, 1.5 + i), kNullEvent);
     ASSERT_NE(rig->key_priority_blend(0.125 * i, 1.75 + i, 0.25, Transition::linear), kNullEvent);
   }
   Counter counter;
+  Srt pose[1];
+  Mat4 matrices[1];
   ASSERT_EQ(rig->advance_time(0.0, &counter), D3dxStatus::ok);  // first advance: bindings resolved
   const long before = g_allocations.load();
   for (int i = 0; i < 200; ++i) {
     ASSERT_EQ(rig->advance_time(i % 10 == 0 ? 3.7 : 0.05, &counter), D3dxStatus::ok);
+    // Posing into caller-owned storage works in the controller's scratch too.
+    ASSERT_EQ(rig->pose_outputs(std::span<Srt>(pose)), D3dxStatus::ok);
+    ASSERT_EQ(rig->pose_outputs(std::span<Mat4>(matrices)), D3dxStatus::ok);
     if (i == 100) {
       ASSERT_EQ(rig->reset_time(), D3dxStatus::ok);
     }

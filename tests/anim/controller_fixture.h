@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,25 @@ struct Rig {
     EXPECT_EQ(controller->set_track_enable(track, true), D3dxStatus::ok);
     EXPECT_EQ(controller->set_track_weight(track, weight), D3dxStatus::ok);
     EXPECT_EQ(controller->set_track_priority(track, priority), D3dxStatus::ok);
+  }
+
+  // advance_time, then checks that the mix posed into caller-owned spans
+  // (AnimationController::pose_outputs) is, bit for bit, what the registered pointers received.
+  // The spans start from the registered values, since an output nothing drives keeps its value
+  // in both (SEMANTICS 3.4).
+  D3dxStatus advance(double dt_s, CallbackHandler* handler = nullptr) {
+    const D3dxStatus s = controller->advance_time(dt_s, handler);
+    Srt srt[1];
+    srt[0] = {scale, rotation, translation};
+    Mat4 m[1] = {matrix};
+    EXPECT_EQ(controller->pose_outputs(std::span<Srt>(srt)), D3dxStatus::ok);
+    EXPECT_EQ(controller->pose_outputs(std::span<Mat4>(m)), D3dxStatus::ok);
+    EXPECT_TRUE(srt[0].scale == scale && srt[0].rotation == rotation &&
+                srt[0].translation == translation)
+        << "the span's pose differs from the registered targets at " << controller->time_s();
+    EXPECT_TRUE(m[0] == matrix) << "the span's matrix differs from the registered one at "
+                                << controller->time_s();
+    return s;
   }
 
   double position(std::size_t track) {

@@ -67,7 +67,7 @@ TEST(Keying, HandlesAreNeverReusedAndCompletedEventsKeepTheirSlot) {
   EXPECT_NE(a, b);
   ASSERT_EQ(rig->advance_time(5.0), D3dxStatus::ok);
   EXPECT_EQ(rig->validate_event(a), D3dxStatus::invalid_call);  // completed
-  EXPECT_EQ(rig->key_track_enable(0, true, 9.0), kNullEvent);  // still full
+  EXPECT_EQ(rig->key_track_enable(0, true, 9.0), kNullEvent);   // still full
   ASSERT_EQ(rig->unkey_event(a), D3dxStatus::ok);
   EXPECT_EQ(rig->validate_event(a), D3dxStatus::not_found);
   const EventHandle c = rig->key_track_enable(0, true, 9.0);

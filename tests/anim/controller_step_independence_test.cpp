@@ -124,9 +124,24 @@ struct Run {
 
   // An output no enabled track animates keeps whatever it held (SEMANTICS 3.4), which depends on
   // history; a NaN sentinel before every advance makes the comparison about the last pose only.
+  // Each advance also checks that the mix posed into a span of the caller's
+  // (AnimationController::pose_outputs) is, bit for bit, what the registered pointers received.
   D3dxStatus advance(double dt) {
     for (Srt& s : outputs) s.translation.x = std::numeric_limits<double>::quiet_NaN();
-    return controller->advance_time(dt, &callbacks);
+    const D3dxStatus status = controller->advance_time(dt, &callbacks);
+    std::vector<Srt> posed = outputs;
+    EXPECT_EQ(controller->pose_outputs(std::span<Srt>(posed)), D3dxStatus::ok);
+    for (int o = 0; o < kOutputs; ++o) {
+      const Srt& a = posed[o];
+      const Srt& b = outputs[o];
+      const bool same =
+          std::isnan(b.translation.x)
+              ? std::isnan(a.translation.x)
+              : a.scale == b.scale && a.rotation == b.rotation && a.translation == b.translation;
+      EXPECT_TRUE(same) << "output " << o << " at " << controller->time_s();
+      if (!same) return D3dxStatus::invalid_call;  // stop the run at the first difference
+    }
+    return status;
   }
 };
 

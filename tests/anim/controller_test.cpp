@@ -310,9 +310,9 @@ TEST(Clone, RejectsMaximaBelowUse) {
   ASSERT_NE(rig->key_track_enable(0, false, 5.0), kNullEvent);
   ASSERT_NE(rig->key_track_enable(0, true, 6.0), kNullEvent);
   EXPECT_TRUE(fails_with_invalid_call(rig->clone({0, 2, 3, 4})));
-  EXPECT_TRUE(fails_with_invalid_call(rig->clone({2, 2, 2, 4})));     // track 2 holds a set
-  EXPECT_TRUE(fails_with_invalid_call(rig->clone({2, 2, 3, 1})));     // 2 events registered
-  auto ok = rig->clone({1, 1, 3, 2});                                 // exactly what is in use
+  EXPECT_TRUE(fails_with_invalid_call(rig->clone({2, 2, 2, 4})));  // track 2 holds a set
+  EXPECT_TRUE(fails_with_invalid_call(rig->clone({2, 2, 3, 1})));  // 2 events registered
+  auto ok = rig->clone({1, 1, 3, 2});                              // exactly what is in use
   EXPECT_TRUE(ok);
 }
 

@@ -2,11 +2,14 @@
 #include "anim/frame_hierarchy.h"
 
 #include "anim/controller.h"
+#include "anim/keyframed_set.h"
 #include "tests/anim/test_helpers.h"
 
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <span>
+#include <vector>
 
 namespace xanim::anim {
 namespace {
@@ -100,6 +103,65 @@ TEST(WorldPass, ComposesParentsFirst) {
   ASSERT_TRUE(h->compute_world_from_local(world, translation(10, 0, 0)));
   EXPECT_TRUE(mat_near(world[2], translation(11, 2, 3), 1e-15));
   EXPECT_EQ(world[3], Mat4(5.0));  // extra entries untouched
+}
+
+TEST(WorldPass, OverAPoseOfTheCallersComposesParentsFirst) {
+  FrameHierarchyBuilder b;
+  const std::size_t root = b.add_frame(kNoFrame, "root", translation(1, 0, 0));
+  b.add_frame(root, "child", translation(0, 2, 0));
+  auto h = b.build();
+  ASSERT_TRUE(h);
+  const std::vector<Mat4> pose = {translation(0, 0, 4), translation(0, 5, 0)};
+  std::vector<Mat4> world(1);
+  EXPECT_TRUE(fails_with_invalid_call(h->compute_world_from_local(pose, world)));  // out short
+  world.resize(2);
+  EXPECT_TRUE(fails_with_invalid_call(
+      h->compute_world_from_local(std::span<const Mat4>(pose.data(), 1), world)));  // in short
+  ASSERT_TRUE(h->compute_world_from_local(pose, world, translation(10, 0, 0)));
+  EXPECT_TRUE(mat_near(world[1], translation(10, 5, 4), 1e-15));
+  EXPECT_EQ(h->parent_from_local(1), translation(0, 2, 0));  // the hierarchy's own: unused
+}
+
+// A pose kept apart from the hierarchy: a controller whose targets are cleared fills it by
+// output name, the hierarchy's matrices stay as they are, and a frame no track drives keeps its
+// matrix (SEMANTICS 3.4).
+//   root (output, undriven) ── arm (output, driven: x 0 → 10 over 10 s) ── "" (no output)
+TEST(FramePose, FillsTheFramesOfTheOutputsWithoutTouchingTheHierarchy) {
+  FrameHierarchyBuilder b;
+  const std::size_t root = b.add_frame(kNoFrame, "root", translation(1, 0, 0));
+  const std::size_t arm = b.add_frame(root, "arm", translation(0, 2, 0));
+  b.add_frame(arm, "", translation(0, 0, 3));
+  auto h = b.build();
+  ASSERT_TRUE(h);
+  auto c = AnimationController::create({h->named_count(), 1, 1, 1});
+  ASSERT_TRUE(c);
+  AnimationController& controller = **c;
+  ASSERT_TRUE(h->register_named_outputs(controller));
+  auto set = KeyframedAnimationSet::create("move", 1.0, Playback::loop, 1);
+  ASSERT_TRUE(set);
+  const VectorKey keys[2] = {{0.0, Vec3(0.0)}, {10.0, Vec3(10, 0, 0)}};
+  ASSERT_EQ((*set)->register_animation_srt_keys("arm", {}, {}, keys), D3dxStatus::ok);
+  ASSERT_EQ(controller.register_animation_set(*set), D3dxStatus::ok);
+  ASSERT_EQ(controller.set_track_animation_set(0, *set), D3dxStatus::ok);
+  ASSERT_EQ(controller.set_track_enable(0, true), D3dxStatus::ok);
+  controller.clear_output_targets();
+
+  FramePose pose(*h, controller);
+  ASSERT_EQ(pose.parent_from_local().size(), 3u);
+  ASSERT_EQ(controller.advance_time(4.0), D3dxStatus::ok);
+  ASSERT_TRUE(pose.update(controller));
+  EXPECT_EQ(pose.parent_from_local()[0], translation(1, 0, 0));  // undriven: its own matrix
+  EXPECT_TRUE(mat_near(pose.parent_from_local()[1], translation(4, 0, 0), 1e-12));
+  EXPECT_EQ(pose.parent_from_local()[2], translation(0, 0, 3));  // no output
+  EXPECT_EQ(h->parent_from_local(1), translation(0, 2, 0));      // the hierarchy is untouched
+  std::vector<Mat4> world(3);
+  ASSERT_TRUE(h->compute_world_from_local(pose.parent_from_local(), world));
+  EXPECT_TRUE(mat_near(world[2], translation(5, 0, 3), 1e-12));
+
+  // The pose was made for two outputs: a controller with another count is refused.
+  auto other = AnimationController::create({1, 1, 1, 1});
+  ASSERT_TRUE(other);
+  EXPECT_TRUE(fails_with_invalid_call(pose.update(**other)));
 }
 
 TEST(RegisterNamedOutputs, RegistersEveryNamedFrameOnce) {
