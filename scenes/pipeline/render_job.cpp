@@ -241,18 +241,21 @@ xanim::Expected<render::Box> FramingBounds(const RenderJob& job, Prepared& p) {
     return unexpected(
         std::move(clone).error().with_context(model.source_name + ": cannot clone the controller"));
   }
+  // The clone poses into its own copy of the frames' matrices, never into the live hierarchy.
+  (*clone)->clear_output_targets();
+  anim::FramePose pose(model.hierarchy, **clone);
   FrameLoop loop(**clone, job.timeline);
   for (long k = p.plan.framing.first; k <= p.plan.framing.last; ++k) {
     if (auto advanced = loop.skip_to(k); !advanced) {
       return unexpected(std::move(advanced).error().with_context("framing pass"));
     }
-    if (auto world = p.WorldMatrices(); !world) return unexpected(std::move(world).error());
+    if (auto posed = pose.update(**clone); !posed) return unexpected(std::move(posed).error());
+    if (auto world = model.hierarchy.compute_world_from_local(pose.parent_from_local(),
+                                                              p.world_from_local);
+        !world) {
+      return unexpected(std::move(world).error().with_context("world matrix pass"));
+    }
     box.Extend(PosedBounds(p.converted, p.world_from_local));
-  }
-  // The clone wrote into the shared hierarchy: restore the file's matrices so the real run starts
-  // from the state a fresh load has.
-  for (std::size_t i = 0; i < model.hierarchy.size(); ++i) {
-    model.hierarchy.parent_from_local(i) = model.file_parent_from_local[i];
   }
   return box;
 }
