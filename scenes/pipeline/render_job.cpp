@@ -250,8 +250,8 @@ xanim::Expected<render::Box> FramingBounds(const RenderJob& job, Prepared& p) {
       return unexpected(std::move(advanced).error().with_context("framing pass"));
     }
     if (auto posed = pose.update(**clone); !posed) return unexpected(std::move(posed).error());
-    if (auto world = model.hierarchy.compute_world_from_local(pose.parent_from_local(),
-                                                              p.world_from_local);
+    if (auto world =
+            model.hierarchy.compute_world_from_local(pose.parent_from_local(), p.world_from_local);
         !world) {
       return unexpected(std::move(world).error().with_context("world matrix pass"));
     }
