@@ -10,6 +10,8 @@ add_library(xanim_xfile
   parser.cpp parser.h
   model.h
   loader.cpp loader.h
+  loader_materials.cpp loader_frames.cpp loader_mesh.cpp loader_skin.cpp loader_animation.cpp
+  internal/loader_builder.h
   writer.cpp writer.h
   info.cpp info.h
   split.cpp split.h

@@ -1,0 +1,241 @@
+// SPDX-License-Identifier: MIT
+#define XANIM_XFILE_INTERNAL  // anim/xfile/internal/ is private to anim/xfile/
+#include "anim/xfile/internal/loader_builder.h"
+
+namespace xanim::anim::xfile::internal {
+
+void Builder::collect_animation(const std::vector<DataObject>& objects) {
+  for (const DataObject& o : objects) {
+    if (o.is_reference) continue;
+    if (o.type_template == std_.ticks) {
+      ticks_.push_back({sequence_++, o.numbers[0], o.offset});
+      continue;
+    }
+    if (o.type_template == std_.animation_set) {
+      sets_.push_back({sequence_++, &o});
+      continue;
+    }
+    if (o.type_template == std_.animation) {
+      warn_at(WarningKind::ignored_object, o.offset,
+              "an Animation outside any AnimationSet is ignored");
+      continue;
+    }
+    collect_animation(o.children);
+  }
+}
+
+bool Builder::build_sets() {
+  std::vector<TicksSeen> valid;
+  for (const TicksSeen& t : ticks_) {
+    if (t.value <= 0) {
+      warn_at(WarningKind::ticks_per_second, t.offset,
+              "AnimTicksPerSecond 0 is invalid and ignored");
+    } else {
+      valid.push_back(t);
+    }
+  }
+  for (const TicksSeen& t : valid) {
+    if (t.value != valid.front().value) {
+      warn_at(WarningKind::ticks_per_second, t.offset,
+              std::string("AnimTicksPerSecond ") + fmt(t.value) + " differs from the earlier " +
+                  fmt(valid.front().value) + "; each set uses the nearest one before it");
+      break;
+    }
+  }
+  if (options_.ticks_per_second &&
+      !(std::isfinite(*options_.ticks_per_second) && *options_.ticks_per_second > 0)) {
+    error_ = src_.error("the ticks-per-second override must be finite and > 0");
+    return false;
+  }
+  for (const SetSeen& s : sets_) {
+    AnimationSetSource info;
+    double tps = kDefaultTicksPerSecond;
+    const TicksSeen* chosen = nullptr;
+    for (const TicksSeen& t : valid) {
+      if (t.sequence < s.sequence) chosen = &t;
+    }
+    if (!chosen && !valid.empty()) chosen = &valid.front();
+    if (chosen) {
+      tps = chosen->value;
+    } else {
+      info.ticks_per_second_defaulted = true;
+    }
+    if (options_.ticks_per_second) {
+      tps = *options_.ticks_per_second;
+      info.ticks_per_second_overridden = true;
+    }
+    if (!build_set(*s.object, tps, info)) return false;
+  }
+  return true;
+}
+
+bool Builder::build_set(const DataObject& so, double tps, AnimationSetSource& info) {
+  std::size_t animations = 0;
+  for (const DataObject& c : so.children) {
+    if (!c.is_reference && c.type_template == std_.animation) ++animations;
+  }
+  auto created = KeyframedAnimationSet::create(so.name, tps, Playback::loop,
+                                               std::max<std::size_t>(1, animations));
+  if (!created) {
+    return fail_at(so.offset, std::string("AnimationSet '") + so.name + "' could not be created (" +
+                                  created.error().message + ")");
+  }
+  std::shared_ptr<KeyframedAnimationSet> set = std::move(*created);
+  const std::string set_label =
+      so.name.empty() ? "the unnamed AnimationSet" : std::string("AnimationSet '") + so.name + "'";
+  for (const DataObject& a : so.children) {
+    if (a.is_reference || a.type_template != std_.animation) {
+      warn_at(WarningKind::ignored_object, a.offset,
+              (a.is_reference ? std::string("a data reference") : label(a)) + " in " + set_label +
+                  " is ignored");
+      continue;
+    }
+    if (!build_animation(a, *set, set_label, info)) return false;
+  }
+  model_.animation_sets.push_back(std::move(set));
+  model_.animation_set_sources.push_back(std::move(info));
+  return true;
+}
+
+bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
+                              const std::string& set_label, AnimationSetSource& info) {
+  std::string target;
+  bool has_target = false;
+  std::vector<VectorKey> scale, translation;
+  std::vector<QuaternionKey> rotation;
+  std::vector<AnimationOptionsSeen> options;
+  for (const DataObject& c : a.children) {
+    if (c.is_reference) {
+      if (has_target) {
+        warn_at(WarningKind::ignored_object, c.offset,
+                std::string("a second frame reference in an Animation of ") + set_label +
+                    " is ignored");
+        continue;
+      }
+      has_target = true;
+      if (!c.name.empty()) {
+        target = c.name;
+      } else {
+        auto it = by_guid_.find(to_string(*c.guid));
+        if (it != by_guid_.end() && it->second->type_template == std_.frame) {
+          target = it->second->name;
+        } else {
+          warn_at(WarningKind::missing_animation_target, c.offset,
+                  std::string("reference <") + to_string(*c.guid) + std::string("> in ") +
+                      set_label + " names no Frame");
+        }
+      }
+      continue;
+    }
+    if (c.type_template == std_.animation_options) {
+      AnimationOptionsSeen seen;
+      seen.open_closed = static_cast<std::uint32_t>(c.numbers[0]);
+      seen.position_quality = static_cast<std::uint32_t>(c.numbers[1]);
+      options.push_back(seen);
+      continue;
+    }
+    if (c.type_template != std_.animation_key) continue;
+    Values v(c);
+    std::uint32_t type = v.next_u32();
+    std::uint32_t n = v.next_u32();
+    if (type > 4) {
+      warn_at(WarningKind::animation_key, c.offset,
+              std::string("AnimationKey type ") + std::to_string(type) + std::string(" in ") +
+                  set_label + " is not 0-4; its keys are ignored");
+      continue;
+    }
+    info.key_types |= 1u << type;
+    static constexpr std::uint32_t kValues[] = {4, 3, 3, 16, 16};
+    std::size_t dropped = 0;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      double time = v.next();
+      std::uint32_t count = v.next_u32();
+      if (count != kValues[type]) {
+        for (std::uint32_t i = 0; i < count; ++i) v.next();
+        ++dropped;
+        continue;
+      }
+      switch (type) {
+        case 0: {
+          double w = v.next(), x = v.next(), y = v.next(), z = v.next();
+          rotation.push_back({time, Quat(w, x, y, z)});
+          break;
+        }
+        case 1:
+          scale.push_back({time, v.vec3()});
+          break;
+        case 2:
+          translation.push_back({time, v.vec3()});
+          break;
+        default: {
+          Srt srt = srt_from_matrix(v.mat4());
+          scale.push_back({time, srt.scale});
+          rotation.push_back({time, glm::conjugate(srt.rotation)});
+          translation.push_back({time, srt.translation});
+          ++info.matrix_keys;
+          break;
+        }
+      }
+    }
+    if (dropped > 0) {
+      warn_at(WarningKind::animation_key, c.offset,
+              std::to_string(dropped) + std::string(" key(s) of type ") + std::to_string(type) +
+                  " in " + set_label + std::string(" do not have ") +
+                  std::to_string(kValues[type]) + " values and are ignored");
+    }
+  }
+  for (AnimationOptionsSeen& o : options) {
+    o.animation = target;
+    info.options.push_back(o);
+  }
+  const std::string anim_label =
+      std::string("animation '") + target + std::string("' of ") + set_label;
+  std::size_t existing = 0;
+  if (set.animation_index(target, &existing) == D3dxStatus::ok) {
+    warn_at(WarningKind::duplicate_animation, a.offset,
+            std::string("a second ") + anim_label + " is dropped (the first one is kept)");
+    return true;
+  }
+  auto by_time = [](const auto& x, const auto& y) { return x.time_ticks < y.time_ticks; };
+  std::stable_sort(scale.begin(), scale.end(), by_time);
+  std::stable_sort(rotation.begin(), rotation.end(), by_time);
+  std::stable_sort(translation.begin(), translation.end(), by_time);
+  D3dxStatus st = set.register_animation_srt_keys(target, scale, rotation, translation);
+  if (st != D3dxStatus::ok) {
+    return fail_at(a.offset, std::string("the keys of ") + anim_label + " were rejected (" +
+                                 std::string(to_string(st)) + ")");
+  }
+  std::size_t frame = model_.hierarchy.find(target);
+  if (frame == kNoFrame) {
+    info.missing_targets.push_back(target);
+    warn_at(WarningKind::missing_animation_target, a.offset,
+            has_target ? anim_label + " names no frame; it is kept and drives no output"
+                       : std::string("an Animation without a frame reference in ") + set_label +
+                             " is kept and drives no output");
+    return true;
+  }
+  Srt bind = srt_from_matrix(model_.file_parent_from_local[frame]);
+  auto missing = [&](const char* channel, const std::string& value) {
+    warn_at(WarningKind::missing_channel, a.offset,
+            anim_label + std::string(" has no ") + channel +
+                std::string(" keys but the frame's matrix has ") + channel + std::string(" ") +
+                value + "; the channel plays as identity");
+  };
+  if (scale.empty() && !is_identity_scale(bind.scale)) {
+    missing("scale", std::string("(") + fmt(bind.scale.x) + std::string(", ") + fmt(bind.scale.y) +
+                         ", " + fmt(bind.scale.z) + ")");
+  }
+  if (rotation.empty() && std::fabs(std::fabs(bind.rotation.w) - 1.0) > 1e-6) {
+    missing("rotation", std::string("(w ") + fmt(bind.rotation.w) + std::string(", x ") +
+                            fmt(bind.rotation.x) + ", y " + fmt(bind.rotation.y) +
+                            std::string(", z ") + fmt(bind.rotation.z) + ")");
+  }
+  if (translation.empty() && glm::length(bind.translation) > 1e-6) {
+    missing("translation", std::string("(") + fmt(bind.translation.x) + std::string(", ") +
+                               fmt(bind.translation.y) + std::string(", ") +
+                               fmt(bind.translation.z) + ")");
+  }
+  return true;
+}
+
+}  // namespace xanim::anim::xfile::internal

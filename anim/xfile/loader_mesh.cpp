@@ -1,0 +1,295 @@
+// SPDX-License-Identifier: MIT
+#define XANIM_XFILE_INTERNAL  // anim/xfile/internal/ is private to anim/xfile/
+#include "anim/xfile/internal/loader_builder.h"
+
+namespace xanim::anim::xfile::internal {
+
+bool Builder::read_polygons(Values& v, std::size_t count, std::uint32_t index_limit,
+                            PolygonList& out, const std::string& what) {
+  out.offsets.assign(1, 0);
+  out.indices.clear();
+  out.offsets.reserve(count + 1);
+  for (std::size_t f = 0; f < count; ++f) {
+    std::uint32_t n = v.next_u32();
+    for (std::uint32_t k = 0; k < n; ++k) {
+      std::uint32_t idx = v.next_u32();
+      if (idx >= index_limit) {
+        return fail_at(v.offset_of_last(),
+                       what + std::string(" face ") + std::to_string(f) + std::string(" corner ") +
+                           std::to_string(k) + std::string(": index ") + std::to_string(idx) +
+                           " is out of range (" + std::to_string(index_limit) + " available)");
+      }
+      out.indices.push_back(idx);
+    }
+    out.offsets.push_back(static_cast<std::uint32_t>(out.indices.size()));
+  }
+  return true;
+}
+
+bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool top_level) {
+  Mesh mesh;
+  mesh.name = o.name;
+  mesh.outside_frames = top_level;
+  const std::string what = std::string("mesh ") + label(o);
+  Values v(o);
+  std::uint32_t nv = v.next_u32();
+  mesh.positions.reserve(nv);
+  for (std::uint32_t i = 0; i < nv; ++i) mesh.positions.push_back(v.vec3());
+  std::uint32_t nf = v.next_u32();
+  if (!read_polygons(v, nf, nv, mesh.faces, what)) return false;
+  for (std::uint32_t f = 0; f < nf; ++f) {
+    std::uint32_t begin = mesh.faces.offsets[f], end = mesh.faces.offsets[f + 1];
+    for (std::uint32_t c = begin + 1; c + 1 < end; ++c) {
+      mesh.triangles.push_back(Triangle{f, {begin, c, c + 1}});
+    }
+  }
+
+  const DataObject* normals = nullptr;
+  const DataObject* materials = nullptr;
+  std::vector<const DataObject*> decls, fvfs;
+  for (const DataObject& c : o.children) {
+    if (c.is_reference) {
+      warn_at(WarningKind::ignored_object, c.offset,
+              std::string("a data reference inside ") + what + " is ignored");
+      continue;
+    }
+    const Template* t = c.type_template;
+    if (t == std_.mesh_normals) {
+      if (normals) {
+        warn_at(WarningKind::mesh, c.offset,
+                std::string("a second MeshNormals in ") + what + " is ignored");
+      } else {
+        normals = &c;
+      }
+    } else if (t == std_.mesh_texcoords) {
+      Values tv(c);
+      std::uint32_t n = tv.next_u32();
+      if (n < nv) {
+        return fail_at(c.offset, std::string("MeshTextureCoords of ") + what +
+                                     std::string(" has ") + std::to_string(n) +
+                                     std::string(" coordinates, the mesh has ") +
+                                     std::to_string(nv) + " vertices");
+      }
+      if (n > nv) {
+        warn_at(WarningKind::mesh, c.offset,
+                std::string("MeshTextureCoords of ") + what + std::string(" has ") +
+                    std::to_string(n) + std::string(" coordinates for ") + std::to_string(nv) +
+                    " vertices; the extra are ignored");
+      }
+      TexcoordSet set;
+      set.dimension = 2;
+      set.values.reserve(2 * std::size_t{nv});
+      for (std::uint32_t i = 0; i < 2 * nv; ++i) set.values.push_back(tv.next());
+      mesh.texcoord_sets.push_back(std::move(set));
+    } else if (t == std_.mesh_vertex_colors) {
+      Values cv(c);
+      std::uint32_t n = cv.next_u32();
+      mesh.vertex_colors.assign(nv, Vec4(1.0));
+      for (std::uint32_t i = 0; i < n; ++i) {
+        std::uint32_t idx = cv.next_u32();
+        if (idx >= nv) {
+          return fail_at(cv.offset_of_last(), std::string("MeshVertexColors of ") + what +
+                                                  ": vertex index " + std::to_string(idx) +
+                                                  " is out of range (" + std::to_string(nv) +
+                                                  " vertices)");
+        }
+        double r = cv.next(), g = cv.next(), b = cv.next(), a = cv.next();
+        mesh.vertex_colors[idx] = Vec4(r, g, b, a);
+      }
+    } else if (t == std_.mesh_material_list) {
+      if (materials) {
+        warn_at(WarningKind::mesh, c.offset,
+                std::string("a second MeshMaterialList in ") + what + " is ignored");
+      } else {
+        materials = &c;
+      }
+    } else if (t == std_.skin_header) {
+      Values hv(c);
+      SkinHeader h;
+      h.max_weights_per_vertex = hv.next_u32();
+      h.max_weights_per_face = hv.next_u32();
+      h.bones = hv.next_u32();
+      mesh.skin_header = h;
+    } else if (t == std_.skin_weights) {
+      Values sv(c);
+      SkinWeights w;
+      w.bone_name = c.strings.empty() ? std::string() : c.strings[0];
+      std::uint32_t n = sv.next_u32();
+      w.vertices.reserve(n);
+      for (std::uint32_t i = 0; i < n; ++i) {
+        std::uint32_t idx = sv.next_u32();
+        if (idx >= nv) {
+          return fail_at(sv.offset_of_last(),
+                         std::string("SkinWeights '") + w.bone_name + std::string("' of ") + what +
+                             ": vertex index " + std::to_string(idx) +
+                             std::string(" is out of range (") + std::to_string(nv) + " vertices)");
+        }
+        w.vertices.push_back(idx);
+      }
+      w.weights.reserve(n);
+      for (std::uint32_t i = 0; i < n; ++i) w.weights.push_back(sv.next());
+      w.bone_from_mesh = sv.mat4();
+      mesh.skin.push_back(std::move(w));
+    } else if (t == std_.duplication) {
+      Values dv(c);
+      std::uint32_t n = dv.next_u32();
+      mesh.original_vertex_count = dv.next_u32();
+      mesh.duplication_indices.reserve(n);
+      bool bad = false;
+      for (std::uint32_t i = 0; i < n; ++i) {
+        std::uint32_t idx = dv.next_u32();
+        bad = bad || idx >= nv;
+        mesh.duplication_indices.push_back(idx);
+      }
+      if (n != nv || bad) {
+        warn_at(WarningKind::mesh, c.offset,
+                std::string("VertexDuplicationIndices of ") + what +
+                    " does not match the mesh's vertices (kept as written; informational)");
+      }
+    } else if (t == std_.decl_data) {
+      decls.push_back(&c);
+    } else if (t == std_.fvf_data) {
+      fvfs.push_back(&c);
+    }
+  }
+
+  if (normals) {
+    Values nvv(*normals);
+    std::uint32_t nn = nvv.next_u32();
+    mesh.normals.reserve(nn);
+    for (std::uint32_t i = 0; i < nn; ++i) mesh.normals.push_back(nvv.vec3());
+    std::uint32_t nfn = nvv.next_u32();
+    if (nfn != nf) {
+      return fail_at(normals->offset, std::string("MeshNormals of ") + what + std::string(" has ") +
+                                          std::to_string(nfn) +
+                                          std::string(" faces, the mesh has ") +
+                                          std::to_string(nf));
+    }
+    if (!read_polygons(nvv, nfn, nn, mesh.normal_faces, std::string("MeshNormals of ") + what))
+      return false;
+    for (std::uint32_t f = 0; f < nf; ++f) {
+      if (mesh.normal_faces.face(f).size() != mesh.faces.face(f).size()) {
+        return fail_at(normals->offset, std::string("MeshNormals of ") + what +
+                                            std::string(": face ") + std::to_string(f) + " has " +
+                                            std::to_string(mesh.normal_faces.face(f).size()) +
+                                            " corners, the mesh face has " +
+                                            std::to_string(mesh.faces.face(f).size()));
+      }
+    }
+  }
+  for (const DataObject* d : decls) read_decl_data(*d, mesh, nv, what);
+  for (const DataObject* d : fvfs) read_fvf_data(*d, mesh, nv, what);
+  if (materials && !build_material_list(*materials, mesh, nf, what)) return false;
+
+  model_.meshes.push_back(std::move(mesh));
+  mesh_builder_frame_.push_back(frame_builder_id);
+  return true;
+}
+
+void Builder::read_decl_data(const DataObject& d, Mesh& mesh, std::uint32_t nv,
+                             const std::string& what) {
+  // D3DDECLTYPE sizes in bytes, indexed by type.
+  static constexpr std::uint32_t kTypeBytes[] = {4, 8, 12, 16, 4, 4, 4, 8, 4,
+                                                 4, 8, 4,  8,  4, 4, 4, 8};
+  constexpr std::uint32_t kUsageNormal = 3, kUsageTexcoord = 5;
+  Values v(d);
+  std::uint32_t ne = v.next_u32();
+  struct Element {
+    std::uint32_t type, usage, usage_index, offset_dwords;
+  };
+  std::vector<Element> elements;
+  std::uint32_t stride_bytes = 0;
+  bool known = true;
+  for (std::uint32_t i = 0; i < ne; ++i) {
+    std::uint32_t type = v.next_u32();
+    v.next_u32();  // method
+    std::uint32_t usage = v.next_u32();
+    std::uint32_t usage_index = v.next_u32();
+    if (type >= std::size(kTypeBytes)) {
+      known = false;
+      continue;
+    }
+    elements.push_back({type, usage, usage_index, stride_bytes / 4});
+    stride_bytes += kTypeBytes[type];
+  }
+  std::uint32_t ndw = v.next_u32();
+  std::uint64_t expect = std::uint64_t{stride_bytes / 4} * nv;
+  if (!known || ndw != expect) {
+    warn_at(WarningKind::mesh, d.offset,
+            std::string("DeclData of ") + what + std::string(" holds ") + std::to_string(ndw) +
+                " DWORDs, its " + std::to_string(ne) + std::string(" elements need ") +
+                std::to_string(expect) + "; ignored");
+    return;
+  }
+  std::size_t base = o_numbers_base(d, ne);
+  auto dword = [&](std::size_t vertex, std::uint32_t at) {
+    return std::bit_cast<float>(
+        static_cast<std::uint32_t>(d.numbers[base + vertex * (stride_bytes / 4) + at]));
+  };
+  for (const Element& e : elements) {
+    if (e.usage == kUsageNormal && e.type == 2 && mesh.normals.empty()) {
+      mesh.normals.reserve(nv);
+      for (std::uint32_t i = 0; i < nv; ++i) {
+        mesh.normals.push_back(Vec3(dword(i, e.offset_dwords), dword(i, e.offset_dwords + 1),
+                                    dword(i, e.offset_dwords + 2)));
+      }
+      mesh.normal_faces = mesh.faces;
+    } else if (e.usage == kUsageTexcoord && e.type <= 3) {
+      TexcoordSet set;
+      set.dimension = e.type + 1;
+      set.values.reserve(std::size_t{nv} * set.dimension);
+      for (std::uint32_t i = 0; i < nv; ++i) {
+        for (std::uint32_t k = 0; k < set.dimension; ++k) {
+          set.values.push_back(dword(i, e.offset_dwords + k));
+        }
+      }
+      mesh.texcoord_sets.push_back(std::move(set));
+    }
+  }
+}
+
+// Index of the first data DWORD: after nElements, 4 per element, nDWords.
+std::size_t Builder::o_numbers_base(const DataObject&, std::uint32_t ne) {
+  return 1 + 4 * std::size_t{ne} + 1;
+}
+
+void Builder::read_fvf_data(const DataObject& d, Mesh& mesh, std::uint32_t nv,
+                            const std::string& what) {
+  Values v(d);
+  std::uint32_t fvf = v.next_u32();
+  std::uint32_t ndw = v.next_u32();
+  std::uint32_t sets = (fvf >> 8) & 0xf;
+  std::vector<std::uint32_t> dims;
+  std::uint32_t stride = 0;
+  for (std::uint32_t i = 0; i < sets && i < 8; ++i) {
+    // D3DFVF_TEXCOORDSIZEn: 0 → 2 floats, 1 → 3, 2 → 4, 3 → 1.
+    static constexpr std::uint32_t kSize[] = {2, 3, 4, 1};
+    std::uint32_t dim = kSize[(fvf >> (16 + 2 * i)) & 3];
+    dims.push_back(dim);
+    stride += dim;
+  }
+  if (sets == 0 || sets > 8 || std::uint64_t{stride} * nv != ndw) {
+    warn_at(WarningKind::mesh, d.offset,
+            std::string("FVFData of ") + what + std::string(" (FVF ") + std::to_string(fvf) +
+                std::string(", ") + std::to_string(ndw) +
+                std::string(" DWORDs) does not hold texture coordinates for ") +
+                std::to_string(nv) + " vertices; ignored");
+    return;
+  }
+  std::uint32_t at = 0;
+  for (std::uint32_t dim : dims) {
+    TexcoordSet set;
+    set.dimension = dim;
+    set.values.reserve(std::size_t{nv} * dim);
+    for (std::uint32_t i = 0; i < nv; ++i) {
+      for (std::uint32_t k = 0; k < dim; ++k) {
+        set.values.push_back(std::bit_cast<float>(
+            static_cast<std::uint32_t>(d.numbers[2 + std::size_t{i} * stride + at + k])));
+      }
+    }
+    at += dim;
+    mesh.texcoord_sets.push_back(std::move(set));
+  }
+}
+
+}  // namespace xanim::anim::xfile::internal
