@@ -104,32 +104,9 @@ bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool
         materials = &c;
       }
     } else if (t == std_.skin_header) {
-      Values hv(c);
-      SkinHeader h;
-      h.max_weights_per_vertex = hv.next_u32();
-      h.max_weights_per_face = hv.next_u32();
-      h.bones = hv.next_u32();
-      mesh.skin_header = h;
+      read_skin_header(c, mesh);
     } else if (t == std_.skin_weights) {
-      Values sv(c);
-      SkinWeights w;
-      w.bone_name = c.strings.empty() ? std::string() : c.strings[0];
-      std::uint32_t n = sv.next_u32();
-      w.vertices.reserve(n);
-      for (std::uint32_t i = 0; i < n; ++i) {
-        std::uint32_t idx = sv.next_u32();
-        if (idx >= nv) {
-          return fail_at(sv.offset_of_last(),
-                         std::string("SkinWeights '") + w.bone_name + std::string("' of ") + what +
-                             ": vertex index " + std::to_string(idx) +
-                             std::string(" is out of range (") + std::to_string(nv) + " vertices)");
-        }
-        w.vertices.push_back(idx);
-      }
-      w.weights.reserve(n);
-      for (std::uint32_t i = 0; i < n; ++i) w.weights.push_back(sv.next());
-      w.bone_from_mesh = sv.mat4();
-      mesh.skin.push_back(std::move(w));
+      if (!read_skin_weights(c, mesh, nv, what)) return false;
     } else if (t == std_.duplication) {
       Values dv(c);
       std::uint32_t n = dv.next_u32();

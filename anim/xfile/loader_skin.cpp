@@ -4,6 +4,39 @@
 
 namespace xanim::anim::xfile::internal {
 
+void Builder::read_skin_header(const DataObject& c, Mesh& mesh) {
+  Values hv(c);
+  SkinHeader h;
+  h.max_weights_per_vertex = hv.next_u32();
+  h.max_weights_per_face = hv.next_u32();
+  h.bones = hv.next_u32();
+  mesh.skin_header = h;
+}
+
+bool Builder::read_skin_weights(const DataObject& c, Mesh& mesh, std::uint32_t nv,
+                                const std::string& what) {
+  Values sv(c);
+  SkinWeights w;
+  w.bone_name = c.strings.empty() ? std::string() : c.strings[0];
+  std::uint32_t n = sv.next_u32();
+  w.vertices.reserve(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    std::uint32_t idx = sv.next_u32();
+    if (idx >= nv) {
+      return fail_at(sv.offset_of_last(),
+                     std::string("SkinWeights '") + w.bone_name + std::string("' of ") + what +
+                         ": vertex index " + std::to_string(idx) +
+                         std::string(" is out of range (") + std::to_string(nv) + " vertices)");
+    }
+    w.vertices.push_back(idx);
+  }
+  w.weights.reserve(n);
+  for (std::uint32_t i = 0; i < n; ++i) w.weights.push_back(sv.next());
+  w.bone_from_mesh = sv.mat4();
+  mesh.skin.push_back(std::move(w));
+  return true;
+}
+
 void Builder::resolve_skin_bones() {
   std::map<std::string, bool> reported;
   for (Mesh& mesh : model_.meshes) {

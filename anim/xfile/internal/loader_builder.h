@@ -173,6 +173,9 @@ class Builder {
 
   std::size_t resolve_material(const DataObject& ref);
 
+  void read_skin_header(const DataObject& c, Mesh& mesh);
+  bool read_skin_weights(const DataObject& c, Mesh& mesh, std::uint32_t nv,
+                         const std::string& what);
   void resolve_skin_bones();
 
   // --- Animation -------------------------------------------------------------------------------
