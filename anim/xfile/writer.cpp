@@ -113,12 +113,22 @@ class Writer {
   static bool whole_u32(double v) { return v >= 0 && v <= 4294967295.0 && v == std::floor(v); }
   static std::string uint(double v) { return std::to_string(static_cast<std::uint64_t>(v)); }
 
+  // Fixed notation with the fewest digits that read back exactly, always with a decimal point.
+  // Other readers decide the form: D3DX's text reader takes a float only as [-]digits[.digits]
+  // (no exponent, no '+': Wine's d3dxof, which follows it, rejects anything else), and Assimp
+  // reads "1,0" as the decimal-comma number 1.0, so an integral value in a list ("1,0,0,")
+  // shifts every field after it: it must be "1.0,0.0,0.0,". (Assimp reads 15 decimals, so a
+  // magnitude below 1e-15 comes out as 0 there; ours reads every digit.)
   std::string num(double v) const {
     if (v == 0) v = 0;  // no "-0": both read back as 0, and "-0" confuses some readers
-    char buf[64];
-    std::to_chars_result r = float32_ ? std::to_chars(buf, buf + sizeof buf, static_cast<float>(v))
-                                      : std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
+    char buf[512];      // the longest fixed double, 5e-324, is 327 characters
+    std::to_chars_result r =
+        float32_
+            ? std::to_chars(buf, buf + sizeof buf, static_cast<float>(v), std::chars_format::fixed)
+            : std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
+    std::string text(buf, r.ptr);
+    if (text.find('.') == std::string::npos) text += ".0";
+    return text;
   }
 
   bool name_ok(std::string_view name, const std::string& what) {

@@ -17,7 +17,9 @@
 // Not written (the format has no place for them): playback types (sets load as LOOP), callback
 // keys, the controller's state.
 //
-// Numbers are written in the shortest form that reads back exactly. The float size is 32 when
+// Floats are written in fixed notation with the fewest digits that read back exactly and always
+// a decimal point ("1.0", "0.25", "-3.5"; never "1", "1e-05" or "-0"), the form D3DX and
+// Assimp both read (writer.cpp says why). The float size is 32 when
 // every floating value is exactly a float (so files from 32-bit sources stay 32-bit), else 64.
 //
 // Errors: a name the text encoding cannot carry (whitespace, `{}[]();,<>"`, a leading `#`, `//`),

@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <string>
+
 namespace xanim::anim::xfile {
 namespace {
 
@@ -146,6 +149,46 @@ TEST(WriterTest, AnimatedFixtureRoundTripsAtSixtyFourBits) {
   ASSERT_TRUE(text);
   EXPECT_TRUE(text->starts_with("xof 0303txt 0064\n"));
   expect_round_trip(*m);
+}
+
+// Issue 8: other readers must read what we write. D3DX's text reader takes a float only as
+// [-]digits[.digits] (Wine's d3dxof: no exponent, no '+'), and Assimp reads "1,0" as the
+// decimal-comma 1.0, so every float has a decimal point and none an exponent, and the values
+// still read back exactly (from the smallest subnormal double to 1e300). assimp_readback_test.cpp
+// reads every file we write with Assimp itself.
+TEST(WriterTest, FloatsHaveADecimalPointAndNoExponentAndReadBackExactly) {
+  auto m = load_file(fixture("animated.x"));
+  ASSERT_TRUE(m) << m.error().message;
+  VectorKey k;
+  ASSERT_EQ(m->animation_sets[0]->get_translation_key(0, 1, &k), D3dxStatus::ok);
+  const Vec3 values[] = {Vec3(1.0, 0.0, -0.0), Vec3(1e-7, 1e20, -3.5),
+                         Vec3(5e-324, 1e300, 123456789.125)};
+  for (const Vec3& v : values) {
+    k.value = v;
+    ASSERT_EQ(m->animation_sets[0]->set_translation_key(0, 1, k), D3dxStatus::ok);
+    auto text = write_text(*m);
+    ASSERT_TRUE(text);
+    const std::size_t set = text->find("\nAnimationSet");
+    ASSERT_NE(set, std::string::npos);
+    // After the templates (whose GUIDs hold letters), no number token has an exponent, and
+    // a float key's value is never a bare integer.
+    for (std::size_t i = set; i + 1 < text->size(); ++i) {
+      const char c = (*text)[i], next = (*text)[i + 1];
+      ASSERT_FALSE(std::isdigit(static_cast<unsigned char>(c)) && (next == 'e' || next == 'E'))
+          << text->substr(i - 20, 40);
+    }
+    EXPECT_EQ(text->find(";1,0,"), std::string::npos);
+    EXPECT_EQ(text->find("-0.0"), std::string::npos);  // -0 is written as 0.0
+    expect_round_trip(*m);
+  }
+  auto text = write_text(*m);
+  ASSERT_TRUE(text);
+  EXPECT_NE(text->find("3;0.0000000000000000000000000000000000"), std::string::npos);
+  EXPECT_NE(text->find(",123456789.125;"), std::string::npos);
+  // 1e300 is written as the double's exact integer (301 digits), with its point.
+  const std::size_t big = text->find(",1000000000000000052504760255204420248704468581108");
+  ASSERT_NE(big, std::string::npos);
+  EXPECT_EQ(text->substr(big + 1 + 301, 3), ".0,");
 }
 
 TEST(WriterTest, SaveToFile) {
