@@ -18,7 +18,7 @@ packages=(
   libembree-dev libopenimageio-dev libopenexr-dev openimageio-tools fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev  # the libFuzzer target of the .X loader (tests only)
-  libassimp-dev                # the .X loading benchmark's baseline (benchmark only)
+  libassimp-dev                # reads back every .X we write (tests/anim/xfile), the .X bench baseline
 )
 
 missing=()

@@ -493,18 +493,23 @@ class Writer {
       }
       out_ += q + std::string("SkinWeights {\n") + q + " ";
       if (!quoted(w.bone_name, "bone name", out_)) return false;
-      out_ += std::string(";\n") + q + std::string(" ") + std::to_string(w.vertices.size()) +
-              std::string(";\n") + q + " ";
-      for (std::size_t i = 0; i < w.vertices.size(); ++i) {
-        out_ += i ? "," : "";
-        out_ += std::to_string(w.vertices[i]);
+      out_ += std::string(";\n") + q + std::string(" ") + std::to_string(w.vertices.size()) + ";\n";
+      // A bone without weights: its two arrays are empty, and an empty array is written as
+      // nothing at all. A lone ";" for each (as written before) reads back here, but Assimp
+      // then reads the ';' where the matrix's first float should be.
+      if (!w.vertices.empty()) {
+        out_ += q + " ";
+        for (std::size_t i = 0; i < w.vertices.size(); ++i) {
+          out_ += i ? "," : "";
+          out_ += std::to_string(w.vertices[i]);
+        }
+        out_ += std::string(";\n") + q + " ";
+        for (std::size_t i = 0; i < w.weights.size(); ++i) {
+          out_ += i ? "," : "";
+          out_ += num(w.weights[i]);
+        }
+        out_ += ";\n";
       }
-      out_ += std::string(";\n") + q + " ";
-      for (std::size_t i = 0; i < w.weights.size(); ++i) {
-        out_ += i ? "," : "";
-        out_ += num(w.weights[i]);
-      }
-      out_ += ";\n";
       write_matrix(w.bone_from_mesh, q + " ");
       out_ += q + "}\n";
     }

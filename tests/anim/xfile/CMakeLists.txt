@@ -18,3 +18,23 @@ target_compile_definitions(xanim_xfile_tests PRIVATE
   XANIM_XFILE_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/xfiles"
   XANIM_XFILE_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 gtest_discover_tests(xanim_xfile_tests PROPERTIES LABELS "anim" DISCOVERY_TIMEOUT 60)
+
+# Assimp reads every .X file we write (assimp_readback_test.cpp): linked into this test only.
+# Without Debian's libassimp-dev the test is reported as skipped, never dropped.
+find_package(assimp CONFIG QUIET)
+if(TARGET assimp::assimp)
+  add_executable(xanim_xfile_assimp_tests assimp_readback_test.cpp test_util.h)
+  target_link_libraries(xanim_xfile_assimp_tests PRIVATE xanim_xfile assimp::assimp ZLIB::ZLIB
+                                                         GTest::gtest_main xanim_warnings)
+  target_compile_definitions(xanim_xfile_assimp_tests PRIVATE
+    XANIM_XFILE_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/xfiles"
+    XANIM_XFILE_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+    XANIM_BUNDLED_DIR="${PROJECT_SOURCE_DIR}/scenes/bundled")
+  gtest_discover_tests(xanim_xfile_assimp_tests PROPERTIES LABELS "anim" DISCOVERY_TIMEOUT 60)
+else()
+  message(WARNING "xanim: Assimp not found (libassimp-dev): the Assimp read-back test is SKIPPED")
+  add_test(NAME xfile_assimp_readback
+           COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: Assimp not found (install libassimp-dev)")
+  set_tests_properties(xfile_assimp_readback PROPERTIES LABELS "anim"
+                       SKIP_REGULAR_EXPRESSION "SKIPPED:")
+endif()

@@ -1,0 +1,219 @@
+// SPDX-License-Identifier: MIT
+// Issue 8 item 2: every .X file the project writes is read with Assimp (5.2, Debian's
+// libassimp-dev), the reader most other tools use, and what Assimp sees is compared with what
+// xanim reads from the same bytes. The files: the bundled scenes' models (scenes/bundled, written
+// by the generator), `xanim split` outputs (split_model_set + write_text, what split_and_save
+// saves), the writer's output for its test fixtures, and load → write_text round trips of every
+// good file of the shared corpus.
+//
+// Compared, with Assimp's conventions (code/AssetLib/X, read with no post-processing):
+// - Frames: Assimp's named nodes in pre-order are xanim's named frames in storage order (also
+//   pre-order, siblings in file order). Not comparable: Assimp's own nodes ("$dummy_root" above
+//   several root frames, "$dummy_node" for a file of meshes without frames), the unnamed frames
+//   (Assimp 5.2 keeps no node for them: dxsdk/arrow.x's two unnamed frames are gone from its
+//   scene) and xanim's unnamed frame for meshes outside any Frame (Model::top_level_frame).
+// - Meshes: Assimp splits each X mesh by material, one aiMesh per material slot that some face
+//   uses, and gives every face corner its own vertex. So the aiMesh count is compared with the
+//   number of used slots per mesh, the face count with xanim's face count (polygons are kept as
+//   written), and the vertex count with the number of face corners — not with the X vertex
+//   count, which Assimp does not keep.
+// - Animations: Assimp drops an AnimationSet without Animations and has one ticks-per-second
+//   for the whole file (the last AnimTicksPerSecond it read), so sets are compared in order
+//   among the non-empty ones, ticks per second where every set of the file has the same, and
+//   per channel (one per Animation, in order): the frame it names and the key times of each of
+//   position, rotation and scaling (ticks, as written: Assimp converts nothing; a channel the
+//   file leaves empty gets one key at time 0 from Assimp when it names a frame).
+#include "anim/xfile/loader.h"
+#include "anim/xfile/split.h"
+#include "anim/xfile/writer.h"
+#include "test_util.h"
+
+#include <assimp/scene.h>
+#include <gtest/gtest.h>
+#include <assimp/Importer.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace xanim::anim::xfile {
+namespace {
+
+namespace fs = std::filesystem;
+using test::corpus_dir;
+using test::fixture;
+using test::read_bytes;
+
+const fs::path kBundledDir = XANIM_BUNDLED_DIR;
+
+// The corpus files that must fail to load (MANIFEST.md, "Bad input"); every other one is good.
+const std::set<std::string> kBadCorpusFiles = {"assimp/invalid_empty.x", "assimp/OV_GetNextToken",
+                                               "assimp/malformed_skinweights_oob.x"};
+
+// Named frames in storage order.
+std::vector<std::string> xanim_frames(const Model& m) {
+  std::vector<std::string> names;
+  for (std::size_t f = 0; f < m.hierarchy.size(); ++f) {
+    if (!m.hierarchy.name(f).empty()) names.emplace_back(m.hierarchy.name(f));
+  }
+  return names;
+}
+
+void assimp_nodes(const aiNode* node, std::vector<std::string>& names) {
+  names.emplace_back(node->mName.C_Str());
+  for (unsigned c = 0; c < node->mNumChildren; ++c) assimp_nodes(node->mChildren[c], names);
+}
+
+// Reads `text` (a file we wrote, named `label`) with Assimp and with xanim and compares them.
+void expect_assimp_reads_as_xanim(const std::string& label, const std::string& text) {
+  SCOPED_TRACE(label);
+  auto model = load_memory(text, label);
+  ASSERT_TRUE(model) << model.error().message;
+  const Model& m = *model;
+
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFileFromMemory(text.data(), text.size(), 0, "x");
+  ASSERT_NE(scene, nullptr) << "Assimp: " << importer.GetErrorString();
+  ASSERT_NE(scene->mRootNode, nullptr);
+
+  // Frames.
+  std::vector<std::string> nodes;
+  assimp_nodes(scene->mRootNode, nodes);
+  std::erase_if(nodes, [](const std::string& n) { return n.empty() || n.starts_with("$dummy"); });
+  EXPECT_EQ(nodes, xanim_frames(m));
+
+  // Meshes.
+  std::size_t meshes = 0, faces = 0, corners = 0;
+  for (const Mesh& mesh : m.meshes) {
+    std::set<std::uint32_t> slots(mesh.face_materials.begin(), mesh.face_materials.end());
+    const std::size_t face_count = mesh.faces.offsets.empty() ? 0 : mesh.faces.offsets.size() - 1;
+    if (face_count > 0) meshes += std::max<std::size_t>(1, slots.size());
+    faces += face_count;
+    corners += mesh.faces.indices.size();
+  }
+  std::size_t a_faces = 0, a_vertices = 0;
+  for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
+    a_faces += scene->mMeshes[i]->mNumFaces;
+    a_vertices += scene->mMeshes[i]->mNumVertices;
+  }
+  EXPECT_EQ(scene->mNumMeshes, meshes) << "aiMeshes vs used material slots";
+  EXPECT_EQ(a_faces, faces);
+  EXPECT_EQ(a_vertices, corners) << "Assimp vertices vs xanim face corners";
+
+  // Animations.
+  std::vector<const KeyframedAnimationSet*> sets;
+  std::set<double> tps;
+  for (const auto& set : m.animation_sets) {
+    tps.insert(set->ticks_per_second());
+    if (set->animation_count() > 0) sets.push_back(set.get());
+  }
+  ASSERT_EQ(scene->mNumAnimations, sets.size());
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    const KeyframedAnimationSet& set = *sets[s];
+    const aiAnimation& anim = *scene->mAnimations[s];
+    SCOPED_TRACE("set " + std::string(set.name()));
+    EXPECT_EQ(std::string(anim.mName.C_Str()), set.name());
+    if (tps.size() == 1) {
+      EXPECT_EQ(anim.mTicksPerSecond, set.ticks_per_second());
+    }
+    ASSERT_EQ(anim.mNumChannels, set.animation_count());
+    for (std::size_t a = 0; a < set.animation_count(); ++a) {
+      const aiNodeAnim& channel = *anim.mChannels[a];
+      std::string_view name;
+      ASSERT_EQ(set.animation_name(a, &name), D3dxStatus::ok);
+      EXPECT_EQ(std::string(channel.mNodeName.C_Str()), name);
+      auto times = [](const auto* keys, unsigned n) {
+        std::vector<double> t;
+        for (unsigned k = 0; k < n; ++k) t.push_back(keys[k].mTime);
+        return t;
+      };
+      // Assimp gives a channel the file leaves empty one key at time 0, the value of the node
+      // it names; when no node has that name, none.
+      const bool names_a_frame = m.hierarchy.find(name) != kNoFrame;
+      auto ours = [names_a_frame](auto keys) {
+        std::vector<double> t;
+        for (const auto& k : keys) t.push_back(k.time_ticks);
+        if (t.empty() && names_a_frame) t.push_back(0.0);
+        return t;
+      };
+      EXPECT_EQ(times(channel.mPositionKeys, channel.mNumPositionKeys),
+                ours(set.translation_keys(a)))
+          << name;
+      EXPECT_EQ(times(channel.mRotationKeys, channel.mNumRotationKeys), ours(set.rotation_keys(a)))
+          << name;
+      EXPECT_EQ(times(channel.mScalingKeys, channel.mNumScalingKeys), ours(set.scale_keys(a)))
+          << name;
+    }
+  }
+}
+
+TEST(AssimpReadback, BundledSceneModels) {
+  std::size_t files = 0;
+  for (const auto& dir : fs::directory_iterator(kBundledDir)) {
+    if (!dir.is_directory()) continue;
+    for (const auto& entry : fs::directory_iterator(dir.path())) {
+      if (entry.path().extension() != ".x") continue;
+      expect_assimp_reads_as_xanim(entry.path().string(), read_bytes(entry.path()));
+      ++files;
+    }
+  }
+  EXPECT_GE(files, 7u);  // six generated scenes and default/boxes.x
+}
+
+// What `xanim split` saves: the set cut into named ranges, written out (chapter Lab 10.2).
+TEST(AssimpReadback, SplitOutputs) {
+  auto model = load_file(kBundledDir / "spaceport" / "spaceport.x");
+  ASSERT_TRUE(model) << model.error().message;
+  const double period_s = model->animation_sets[0]->period_s();
+  const SplitRange ranges[] = {{"First", 0.0, period_s / 3},
+                               {"Rest", period_s / 3, period_s},
+                               {"Still", period_s / 2, period_s / 2}};
+  auto added = split_model_set(*model, 0, ranges, /*keep_source=*/true);
+  ASSERT_TRUE(added) << added.error().message;
+  auto text = write_text(*model);
+  ASSERT_TRUE(text) << text.error().message;
+  expect_assimp_reads_as_xanim("spaceport split", *text);
+  if (test::have_corpus()) {
+    auto tiny = load_file(corpus_dir() / "dxsdk" / "tiny.x");
+    ASSERT_TRUE(tiny) << tiny.error().message;
+    const double p = tiny->animation_sets[0]->period_s();
+    const SplitRange halves[] = {{"A", 0.0, p / 2}, {"B", p / 2, p}};
+    ASSERT_TRUE(split_model_set(*tiny, 0, halves));
+    auto tiny_text = write_text(*tiny);
+    ASSERT_TRUE(tiny_text) << tiny_text.error().message;
+    expect_assimp_reads_as_xanim("tiny.x split", *tiny_text);
+  }
+}
+
+TEST(AssimpReadback, WriterOutputForItsFixtures) {
+  for (const char* name : {"meshes.x", "animated.x"}) {
+    auto model = load_file(fixture(name));
+    ASSERT_TRUE(model) << model.error().message;
+    auto text = write_text(*model);
+    ASSERT_TRUE(text) << text.error().message;
+    expect_assimp_reads_as_xanim(std::string("written ") + name, *text);
+  }
+}
+
+TEST(AssimpReadback, RoundTripsOfEveryGoodCorpusFile) {
+  XANIM_REQUIRE_CORPUS();
+  std::size_t files = 0;
+  for (const char* folder : {"assimp", "dxsdk"}) {
+    for (const auto& entry : fs::directory_iterator(corpus_dir() / folder)) {
+      const std::string rel = std::string(folder) + "/" + entry.path().filename().string();
+      if (kBadCorpusFiles.count(rel) != 0) continue;
+      auto model = load_file(entry.path());
+      ASSERT_TRUE(model) << rel << ": " << model.error().message;
+      auto text = write_text(*model);
+      ASSERT_TRUE(text) << rel << ": " << text.error().message;
+      expect_assimp_reads_as_xanim("round trip of " + rel, *text);
+      ++files;
+    }
+  }
+  EXPECT_EQ(files, 33u);  // 36 in MANIFEST.md, less the 3 bad ones
+}
+
+}  // namespace
+}  // namespace xanim::anim::xfile
