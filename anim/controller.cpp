@@ -79,7 +79,9 @@ Expected<std::unique_ptr<ControllerCore>> ControllerCore::clone(ControllerMaxima
   }
   const std::size_t shared_tracks = std::min(maxima.tracks, tracks_.size());
   for (std::size_t t = 0; t < shared_tracks; ++t) c->tracks_[t] = tracks_[t];
-  // Events keep their handles, keying order and state; only their slots are renumbered.
+  // The clone's slots are compacted to 0..n−1 in keying order; handles, keying order and states are
+  // copied, so validate_event, upcoming_* and get_event_desc answer the same on both
+  // (SEMANTICS 5.3), and running ramps are pointed at their events' new slots below.
   std::vector<std::size_t> new_slot(events_.size(), 0);
   for (std::size_t i = 0; i < event_order_.size(); ++i) {
     const std::size_t old = event_order_[i];
@@ -212,6 +214,8 @@ D3dxStatus ControllerCore::set_track_animation_set(std::size_t track,
   if (track >= tracks_.size()) return D3dxStatus::invalid_call;
   if (set && entry_of(set.get()) == nullptr) return D3dxStatus::invalid_call;
   tracks_[track].set = set;
+  // A new set is "arrived at" like a jump: a callback key exactly at the track's position fires on
+  // the next advance (SEMANTICS 2.3).
   tracks_[track].jump_pending = static_cast<bool>(set);
   return D3dxStatus::ok;
 }
@@ -269,6 +273,8 @@ D3dxStatus ControllerCore::set_track_desc(std::size_t track, const TrackDesc& de
   t.priority = desc.priority;
   t.weight.value = desc.weight;
   t.speed.value = desc.speed;
+  // Only a changed position is a jump: writing back a desc read with get_track_desc must not fire
+  // the key at the current position a second time.
   if (t.position != desc.position_s) t.jump_pending = true;
   t.position = desc.position_s;
   t.enable = desc.enable;

@@ -33,6 +33,9 @@ class ScopedFlag {
 // turning point is fired by the part that reaches it. Pieces of the same stretch (one per moving
 // track) are merged by global time, ties by track order.
 
+// The same closed form the sequencer moved the track with (ramp_integral from the piece's start),
+// so a key's crossing time is computed on the very function that produced the positions, and the
+// piece's ends are returned exactly.
 double ControllerCore::position_at(const Piece& p, double tau) {
   if (tau <= p.t0) return p.x0;
   if (tau >= p.t1) return p.x1;
@@ -44,6 +47,13 @@ double ControllerCore::speed_at(const Piece& p, double tau) {
   return p.ramp ? ramp_value(p.speed_ramp, tau) : p.v;
 }
 
+// Why invert the position function: a key crossed inside a step reports the global time it was
+// crossed (SEMANTICS 2.3, 2.4), not the step's end, so callbacks do not depend on how the caller
+// cut time (4.2). Constant speed inverts exactly. Under a ramp the position is a cubic (linear
+// shape) or a quartic (ease-in-out) in time; its closed-form roots are badly conditioned near a
+// turn, while the part is monotone, so bisection converges to the last representable double (the
+// loop stops when the midpoint stops moving; 200 halvings bound it). A key at either end of the
+// part returns that end's time bit for bit, so a key at a breakpoint gets the breakpoint's time.
 // The global time in [ta, tb] at which a monotone part reaches `target`, exact at the ends.
 double ControllerCore::time_of(const Piece& p, double ta, double xa, double tb, double xb,
                                double target) {
@@ -83,6 +93,13 @@ void ControllerCore::start_generator(Generator& g, const Piece& p) {
     const double v0 = speed_at(p, p.t0);
     const double v1 = speed_at(p, p.t1);
     double t_turn = p.t1;
+    // Why a ramp through zero is split at its turn: with speed going from +1 to −1 the track moves
+    // forward, stops and comes back over the same positions, so keys between the turn and the end
+    // are crossed twice, once each way, and the direction decides which end of a part is excluded
+    // ((x0, x1] forward, [x1, x0) backward: 2.3). Cut at the turn, each part is monotone; the
+    // turning position is fired by the first part, which reaches it, and excluded by the second,
+    // which starts there. The ramp's shape is monotone in time, so the speed changes sign at most
+    // once per piece and two parts always suffice.
     if ((v0 > 0.0 && v1 < 0.0) || (v0 < 0.0 && v1 > 0.0)) {
       // The ramp's shape is monotone, so speed crosses zero once: find it by bisection.
       double lo = p.t0, hi = p.t1;
@@ -123,6 +140,9 @@ void ControllerCore::advance_generator(Generator& g) {
     const Part& part = g.parts[g.part];
     const Piece& p = *g.piece;
     const bool backward = part.direction == Part::kBackward;
+    // The cursor is a (position, ordinal) pair: several keys at one position each fire once, in key
+    // order, and a part that starts on a key includes it (after a jump) or excludes it (it fired at
+    // the end of the previous part or step) by starting before or after all keys there.
     if (g.fresh_part) {
       if (part.direction == Part::kStationary || !backward) {
         g.cursor = part.include_start ? CallbackCursor::before_all_at(part.xa)
@@ -165,6 +185,9 @@ void ControllerCore::advance_generator(Generator& g) {
 }
 
 void ControllerCore::deliver_callbacks(CallbackHandler& handler) {
+  // While handlers run, pieces_ and generators_ are being walked: advance_time, reset_time, clone
+  // and set (un)registration would rebuild or invalidate them, so they refuse (controller.h);
+  // queries and track/event setters only touch state the next advance reads.
   ScopedFlag guard(in_callback_);
   std::size_t i = 0;
   while (i < pieces_.size()) {
@@ -175,6 +198,9 @@ void ControllerCore::deliver_callbacks(CallbackHandler& handler) {
     }
     const std::size_t count = j - i;
     for (std::size_t k = 0; k < count; ++k) start_generator(generators_[k], pieces_[i + k]);
+    // Merge the stretch's tracks by global time, ties by track order (the strict < keeps the lower
+    // track). A linear scan over the generators: there are maxima.tracks of them, a few, where a
+    // heap would cost more than it saves.
     for (;;) {
       std::size_t best = count;
       for (std::size_t k = 0; k < count; ++k) {

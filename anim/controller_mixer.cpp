@@ -10,6 +10,9 @@ using namespace internal;
 
 // --- The mixer ---------------------------------------------------------------------------------
 
+// Which of a set's animations drives each output is resolved by name here, once, and again only
+// when the set's layout (animations added or removed) or the output table changed: the
+// per-advance mix never compares a string.
 void ControllerCore::resolve_bindings(const SetEntry& entry) const {
   for (std::size_t o = 0; o < outputs_.size(); ++o) {
     std::size_t index = 0;
@@ -23,6 +26,10 @@ void ControllerCore::resolve_bindings(const SetEntry& entry) const {
 }
 
 // SEMANTICS 3.3: a normalised weighted average built incrementally in track order.
+// Incremental: after k tracks `acc` is the weighted average of the first k, and a new sample is
+// blended in with f = w / (Σw + w). For S and T this is Σ wᵢvᵢ / Σ wᵢ; for rotations it is the
+// chain of shortest-arc slerps SEMANTICS 3.3 specifies, which is order-dependent, hence track
+// order.
 void ControllerCore::GroupBlend::add(const Srt& v, double w) {
   if (!any) {
     acc = v;
@@ -44,6 +51,7 @@ void ControllerCore::mix(Write&& write) const {
   for (std::size_t k = 0; k < tracks_.size(); ++k) {
     const Track& tr = tracks_[k];
     track_entry_[k] = nullptr;
+    // A weight of 0 (or below) contributes nothing: a group of zero weights has no average (3.3).
     if (!tr.enable || !tr.set || !(tr.weight.value > 0.0)) continue;
     const SetEntry* entry = entry_of(tr.set.get());
     assert(entry != nullptr);

@@ -43,6 +43,10 @@ EventHandle ControllerCore::key_event(EventType type, std::size_t track, double 
   return e.handle;
 }
 
+// event_sorted_ holds the used slots in the order SEMANTICS 4.3 processes events: by start time,
+// ties by keying order. upper_bound puts a new event after every event with the same start, which
+// is "later keyed, later". Kept sorted when keying, so advance_time walks the events with one
+// cursor instead of scanning every slot at every breakpoint.
 void ControllerCore::insert_sorted(std::size_t slot) {
   const auto it = std::upper_bound(
       event_sorted_.begin(), event_sorted_.end(), slot, [&](std::size_t a, std::size_t b) {
@@ -87,6 +91,8 @@ ControllerCore::Property* ControllerCore::property_of(const EventDesc& desc) {
       return &tracks_[desc.track].weight;
     case EventType::priority_blend:
       return &blend_;
+    // A jump: the piece that starts here includes its start position, so a callback key exactly at
+    // the new position fires (SEMANTICS 2.3).
     case EventType::track_position:
     case EventType::track_enable:
       return nullptr;
@@ -229,6 +235,8 @@ D3dxStatus ControllerCore::reset_time() {
     freeze(t.speed);
     freeze(t.weight);
   }
+  // Events are re-armed rather than dropped because the chapter's schedules repeat after a reset
+  // (10.9's ship flies again after ResetTime at 200 s; SEMANTICS 4.5, 4.6).
   for (Event& e : events_) {
     if (e.used) e.desc.state = EventState::pending;
   }
@@ -276,6 +284,9 @@ void ControllerCore::process_event(std::size_t slot, double t) {
     p.ramp.active = false;
     events_[p.ramp.slot].desc.state = EventState::completed;
   }
+  // A ramp that is over by the time an advance reaches it (keyed with a start in the past, 4.3)
+  // just sets its end value; otherwise it starts from the value the property has now, not the one
+  // it had when keyed (4.3).
   if (d.duration_s <= 0.0 || d.start_s + d.duration_s <= t) {
     p.value = d.value;
     e.desc.state = EventState::completed;
@@ -285,6 +296,10 @@ void ControllerCore::process_event(std::size_t slot, double t) {
   e.desc.state = EventState::running;
 }
 
+// Every running ramp's end is a breakpoint: a speed ramp's because the speed changes form there
+// (ramp, then constant), so the position integral changes formula; the others' so that their
+// events complete at their exact end time (ValidateEvent turns invalid then, 4.5), whatever steps
+// the caller takes.
 double ControllerCore::next_ramp_end_after(double t) const {
   double next = std::numeric_limits<double>::infinity();
   auto consider = [&](const Property& p) {
@@ -298,6 +313,9 @@ double ControllerCore::next_ramp_end_after(double t) const {
   return next;
 }
 
+// One stretch between breakpoints: every enabled track moves by the exact integral of its speed
+// (constant, or one ramp: ramp_integral), and the stretch is recorded as a piece so the callback
+// scan can invert the same motion to find when each key was crossed (controller_callbacks.cpp).
 void ControllerCore::integrate(double t0, double t1) {
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     Track& tr = tracks_[i];
@@ -337,6 +355,8 @@ D3dxStatus ControllerCore::advance_time(double dt_s, CallbackHandler* handler) {
   double t = t_begin;
   std::size_t cursor = 0;  // into event_sorted_: everything before it was processed or skipped
   for (;;) {
+    // Ramps ending at t complete first, so an event starting at t takes over from the ramp's exact
+    // end value (4.4).
     complete_ramps_at(t);
     while (cursor < event_sorted_.size()) {
       const std::size_t slot = event_sorted_[cursor];
@@ -346,6 +366,9 @@ D3dxStatus ControllerCore::advance_time(double dt_s, CallbackHandler* handler) {
         continue;
       }
       if (e.desc.start_s > t) break;
+      // Events at the same breakpoint are applied in sorted order before any time passes: an event
+      // keyed "now" lands at the start of the next advance (4.3), and two events at one time act in
+      // keying order.
       time_ = t;  // ramps capture their start value "now"
       process_event(slot, t);
       ++cursor;
@@ -360,6 +383,8 @@ D3dxStatus ControllerCore::advance_time(double dt_s, CallbackHandler* handler) {
       }
     }
     next = std::min(next, next_ramp_end_after(t));
+    // The stretch ends at the next pending event's start, the next ramp end or T1, whichever is
+    // first; a stretch never spans a change of any speed's formula.
     integrate(t, next);
     t = next;
   }
@@ -381,6 +406,9 @@ D3dxStatus ControllerCore::advance_time(double dt_s, CallbackHandler* handler) {
     pieces_.push_back(piece);
   }
 
+  // Positions were integrated without evaluating the ramped values at every breakpoint; weights,
+  // speeds and the blend are settled once here, at T1, which is all the mixer and the getters
+  // read.
   // Current values of running ramps, so getters report the state at the new global time.
   auto settle = [&](Property& p) {
     if (p.ramp.active) p.value = ramp_value(p.ramp, t_end);

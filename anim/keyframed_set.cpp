@@ -35,6 +35,12 @@ std::vector<Key> sorted_copy(std::span<const Key> keys) {
   return out;
 }
 
+// Why a hint: a frame loop advances a little each time, so the next lookup almost always lands in
+// the same interval or the next one. Checking those two first makes playback O(1) per channel;
+// the binary search (SEMANTICS 1.4: never a linear scan) handles jumps, loops and ping-pong
+// turns. The hint only decides where to look: the checks are exact comparisons, so every hint
+// finds the same interval and hinted sampling equals unhinted sampling bit for bit (the contract
+// of AnimationSet::sample_srt_hinted that lets the controller keep hints as a cache).
 // The interval [i, i + 1] holding tick t, for t strictly inside the keys (so there are at
 // least two, and the later key's time is greater than the earlier's: no division by zero, and
 // equal times resolve to the later key, a step). `hint` is where the last lookup ended: checked
@@ -197,6 +203,12 @@ D3dxStatus KeyframedAnimationSet::animation_name(std::size_t index, std::string_
   return D3dxStatus::ok;
 }
 
+// Prepared arcs: what slerp_shortest decides per call depends only on the key pair: whether the
+// next key is taken negated (q and −q are one rotation; the shorter arc has a non-negative dot
+// product, SEMANTICS 1.4), θ, 1/sin θ, and whether the keys are so close to parallel that
+// 1/sin θ would amplify rounding and a linear blend is used instead. Done once whenever keys
+// change, a sample is left with two sines and a blend. After the sign flip cos θ ≥ 0, so θ ≤ π/2,
+// the range sin_quarter_turn covers.
 void KeyframedAnimationSet::prepare_arcs(Animation& a) {
   a.arcs.assign(a.rotation.empty() ? 0 : a.rotation.size() - 1, Arc{});
   for (std::size_t i = 0; i + 1 < a.rotation.size(); ++i) {
@@ -225,6 +237,10 @@ D3dxStatus KeyframedAnimationSet::sample(double periodic_position_s, std::size_t
   out->scale = sample_vector(a.scale, t, Vec3(1.0), hint != nullptr ? &hint->scale : nullptr);
   out->translation =
       sample_vector(a.translation, t, Vec3(0.0), hint != nullptr ? &hint->translation : nullptr);
+  // SEMANTICS 1.5: keys hold the file's quaternion and GetSRT returns the conjugate of the
+  // interpolated key. Conjugating after interpolating equals interpolating the conjugates
+  // (conjugation is linear and keeps dot products, so the arcs prepared from the stored keys are
+  // the conjugates' arcs too), and it is one sign flip per sample instead of one per key pair.
   out->rotation =  // SEMANTICS 1.5
       glm::conjugate(sample_rotation(a, t, hint != nullptr ? &hint->rotation : nullptr));
   return D3dxStatus::ok;

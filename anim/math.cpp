@@ -19,6 +19,10 @@ Srt srt_from_matrix(const Mat4& m) {
     zero[i] = !(out.scale[i] > 0.0);
     zero_count += zero[i] ? 1 : 0;
   }
+  // SEMANTICS 1.6: a mirrored matrix (negative determinant: dxsdk/tiny.x's matrix keys have them)
+  // is no positive scale times a proper rotation, and quat_cast of an improper matrix is not a
+  // rotation. The mirror goes into s_x (row 0 is divided by the negative length below, which flips
+  // it), leaving a proper rotation that rebuilds the matrix.
   if (det < 0.0) out.scale.x = -out.scale.x;
   for (int i = 0; i < 3; ++i) {
     if (!zero[i]) axis[i] /= out.scale[i];

@@ -42,12 +42,19 @@ inline double ramp_end(const Ramp& r) {
 }
 
 template <class Ramp>
+// s is clamped and s ≥ 1 returns `to` itself, so a finished ramp leaves its property at exactly
+// the keyed value (SEMANTICS 4.3), not at from + (to − from)·1 with its rounding.
 inline double ramp_value(const Ramp& r, double t) {
   const double s = std::clamp((t - r.start) / r.duration, 0.0, 1.0);
   if (s >= 1.0) return r.to;
   return r.from + (r.to - r.from) * shape(r.transition, s);
 }
 
+// Why closed form: a track's position is the integral of its speed (SEMANTICS 4.2), and under a
+// speed ramp that integral is from·(b − a) + (to − from)·d·(H(s_b) − H(s_a)), H = ∫ shape. Taken
+// exactly, cutting [a, b] anywhere and summing the parts gives the same position up to rounding,
+// so 1 step of 10 s and 1000 of 0.01 s agree; any per-step quadrature (Euler, midpoint) would make
+// the position depend on the caller's step size.
 // ∫ speed over [a, b] for a ramp active on the whole of [a, b].
 template <class Ramp>
 inline double ramp_integral(const Ramp& r, double a, double b) {

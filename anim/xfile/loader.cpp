@@ -76,6 +76,8 @@ Expected<Model> Builder::run() {
   }
   resolve_skin_bones();
 
+  // Frames before animation: an Animation is named after a frame (a missing target is reported,
+  // not fatal), and the missing-channel warnings read the frame's file matrix.
   // Animation: AnimTicksPerSecond and AnimationSet objects in file order, wherever they are.
   collect_animation(parsed_.objects);
   if (!build_sets()) return fail();

@@ -51,6 +51,9 @@ bool Builder::build_sets() {
     AnimationSetSource info;
     double tps = kDefaultTicksPerSecond;
     const TicksSeen* chosen = nullptr;
+    // Exporters write AnimTicksPerSecond once, at the top (before every set) or, some, after the
+    // sets: the nearest one before a set is what D3DX applies to it, and the first one after covers
+    // the second habit (loader.h).
     for (const TicksSeen& t : valid) {
       if (t.sequence < s.sequence) chosen = &t;
     }
@@ -170,6 +173,8 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
         default: {
           Srt srt = srt_from_matrix(v.mat4());
           scale.push_back({time, srt.scale});
+          // SEMANTICS 1.6 with 1.5: GetSRT returns the conjugate of the stored key, so the
+          // decomposed rotation is stored conjugated and sampling gives the matrix's rotation back.
           rotation.push_back({time, glm::conjugate(srt.rotation)});
           translation.push_back({time, srt.translation});
           ++info.matrix_keys;
@@ -214,6 +219,9 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
                              " is kept and drives no output");
     return true;
   }
+  // An animation without, say, translation keys plays translation as identity (SEMANTICS 1.4), not
+  // as the frame's own translation: the frame jumps to the origin when it plays. Legal, but rarely
+  // meant, so say so when the frame's matrix has something there.
   Srt bind = srt_from_matrix(model_.file_parent_from_local[frame]);
   auto missing = [&](const char* channel, const std::string& value) {
     warn_at(WarningKind::missing_channel, a.offset,

@@ -69,6 +69,9 @@ bool Builder::build_material_list(const DataObject& list, Mesh& mesh, std::uint3
   for (std::uint32_t i = 0; i < nidx; ++i) indices.push_back(v.next_u32());
   for (const DataObject& c : list.children) {
     if (c.is_reference) {
+      // A `{ name }` / `{ <guid> }` reference may point at a Material anywhere in the file, before
+      // or after the mesh; materials are collected in a first pass (collect_materials) for that
+      // reason.
       std::size_t index = resolve_material(c);
       if (index == kNoFrame) {
         warn_at(WarningKind::material, c.offset,
@@ -97,6 +100,9 @@ bool Builder::build_material_list(const DataObject& list, Mesh& mesh, std::uint3
         std::string("MeshMaterialList of ") + what + " has no face indices; material 0 is used");
     indices.push_back(0);
   }
+  // Real files disagree with the face count both ways, and files made for D3DX give one index
+  // for a one-material mesh (Assimp reads that the same way). So: one index covers every face, a
+  // short list is padded with its last index, a long one is cut, each reported (loader.h).
   if (indices.size() == 1 && nf > 1) {
     indices.assign(nf, indices[0]);  // one index = every face (assimp; D3DX files rely on it)
   } else if (indices.size() < nf) {

@@ -37,6 +37,8 @@ bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool
   for (std::uint32_t i = 0; i < nv; ++i) mesh.positions.push_back(v.vec3());
   std::uint32_t nf = v.next_u32();
   if (!read_polygons(v, nf, nv, mesh.faces, what)) return false;
+  // Polygons are kept as written (the writer, info and Assimp count them as the file has them)
+  // and also fanned into triangles around their first corner, which the renderer takes.
   for (std::uint32_t f = 0; f < nf; ++f) {
     std::uint32_t begin = mesh.faces.offsets[f], end = mesh.faces.offsets[f + 1];
     for (std::uint32_t c = begin + 1; c + 1 < end; ++c) {
@@ -64,6 +66,8 @@ bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool
     } else if (t == std_.mesh_texcoords) {
       Values tv(c);
       std::uint32_t n = tv.next_u32();
+      // Too few coordinates would leave vertices without one: an error. Too many is a common
+      // exporter slip that loses nothing: a warning.
       if (n < nv) {
         return fail_at(c.offset, std::string("MeshTextureCoords of ") + what +
                                      std::string(" has ") + std::to_string(n) +
@@ -136,6 +140,9 @@ bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool
     mesh.normals.reserve(nn);
     for (std::uint32_t i = 0; i < nn; ++i) mesh.normals.push_back(nvv.vec3());
     std::uint32_t nfn = nvv.next_u32();
+    // MeshNormals indexes its own normal list with its own faces, corner by corner against the
+    // mesh's faces (a normal per face corner, as the format allows): only the same face and corner
+    // counts make that pairing possible.
     if (nfn != nf) {
       return fail_at(normals->offset, std::string("MeshNormals of ") + what + std::string(" has ") +
                                           std::to_string(nfn) +
@@ -163,6 +170,11 @@ bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool
   return true;
 }
 
+// DeclData is a D3DVERTEXELEMENT9 list plus the raw vertex stream as DWORDs: elements are packed
+// in order, so each one's offset is the sum of the sizes before it, and a stream whose length is
+// not stride × vertices cannot be split into vertices at all (ignored, reported). Only what a
+// renderer needs is taken: FLOAT3 normals (when there is no MeshNormals: MeshNormals is the
+// format's own and wins) and FLOAT1–4 texture coordinates.
 void Builder::read_decl_data(const DataObject& d, Mesh& mesh, std::uint32_t nv,
                              const std::string& what) {
   // D3DDECLTYPE sizes in bytes, indexed by type.
@@ -200,6 +212,7 @@ void Builder::read_decl_data(const DataObject& d, Mesh& mesh, std::uint32_t nv,
   }
   std::size_t base = o_numbers_base(d, ne);
   auto dword = [&](std::size_t vertex, std::uint32_t at) {
+    // The stream's DWORDs hold IEEE floats bit for bit (they were parsed as integers).
     return std::bit_cast<float>(
         static_cast<std::uint32_t>(d.numbers[base + vertex * (stride_bytes / 4) + at]));
   };
@@ -230,6 +243,9 @@ std::size_t Builder::o_numbers_base(const DataObject&, std::uint32_t ne) {
   return 1 + 4 * std::size_t{ne} + 1;
 }
 
+// FVFData carries further texture coordinate sets after the leading 2D set of MeshTextureCoords:
+// D3DFVF_TEXCOUNT (bits 8–11) says how many, D3DFVF_TEXCOORDSIZEn (two bits per set from bit 16)
+// each one's width. Like DeclData, a stream that does not divide into vertices is ignored.
 void Builder::read_fvf_data(const DataObject& d, Mesh& mesh, std::uint32_t nv,
                             const std::string& what) {
   Values v(d);

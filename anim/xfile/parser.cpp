@@ -674,6 +674,11 @@ class Parser {
       if (per == 0) per = 1;
       std::uint64_t need_values =
           count > (std::uint64_t{1} << 52) / per ? (std::uint64_t{1} << 52) : count * per;
+      // Why counts are checked against the remaining bytes: an array's length is a DWORD of the
+      // file (up to 2^32 per dimension) and storage is reserved for it below, so a 20-byte file
+      // declaring four billion vertices would allocate gigabytes before failing. Every value takes
+      // at least min_value_bytes of input (4 in binary, 1 in text), so a count the rest of the file
+      // cannot hold is an error here, and what is reserved is bounded by the input's size.
       std::uint64_t can_hold =
           tok_.remaining_bytes() / tok_.min_value_bytes() + tok_.pending_values();
       if (need_values > can_hold) {

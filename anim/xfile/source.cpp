@@ -226,6 +226,11 @@ Expected<Source> open_source(std::string bytes, std::string display_name,
     }
     z_stream& z = inflater.z();
     if (inflateReset(&z) != Z_OK) return fail(at + ": zlib reset failed");
+    // MSZIP dictionary chaining: every chunk is its own deflate stream, but its back-references may
+    // reach into the previous chunk's output (as the writer's compressor saw it), so that output is
+    // the new stream's preset dictionary — only the previous chunk, not the whole history, hence a
+    // reset stream each time. Without it, any chunk after the first whose matches reach back fails
+    // to inflate (dxsdk/Dwarf.x has 24 chained chunks).
     std::size_t prev_size = out.size() - prev_begin;
     if (prev_size > 0 &&
         inflateSetDictionary(&z, reinterpret_cast<const Bytef*>(out.data() + prev_begin),

@@ -68,9 +68,15 @@ class Writer {
   explicit Writer(const Model& model) : m_(model) {}
 
   Expected<std::string> run() {
+    // One float size for the whole file (the header's 0032/0064 is all a reader has): 32 when every
+    // value survives a round trip through float, so files from 32-bit sources stay 32-bit, else 64
+    // so that nothing is rounded.
     float32_ = all_float_exact();
     out_ += float32_ ? "xof 0303txt 0032\n" : "xof 0303txt 0064\n";
     out_ += "// Written by xanim.\n\n";
+    // The templates used are declared in the file itself: a reader that checks data objects against
+    // the templates the file declares (the format lets a file carry its own) then needs none built
+    // in; a reader with the standard ones built in skips the declarations.
     for (std::string_view n : kDeclared) {
       out_ += declaration_of(n);
       out_ += '\n';
