@@ -30,7 +30,9 @@ if(TARGET assimp::assimp)
     XANIM_XFILE_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/xfiles"
     XANIM_XFILE_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
     XANIM_BUNDLED_DIR="${PROJECT_SOURCE_DIR}/scenes/bundled")
-  gtest_discover_tests(xanim_xfile_assimp_tests PROPERTIES LABELS "anim" DISCOVERY_TIMEOUT 60)
+  # Under LeakSanitizer: a leak inside libassimp itself is suppressed (assimp.lsan.supp says which).
+  gtest_discover_tests(xanim_xfile_assimp_tests PROPERTIES LABELS "anim" DISCOVERY_TIMEOUT 60
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/assimp.lsan.supp")
 else()
   message(WARNING "xanim: Assimp not found (libassimp-dev): the Assimp read-back test is SKIPPED")
   add_test(NAME xfile_assimp_readback
