@@ -19,7 +19,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev  # the libFuzzer target of the .X loader (tests only)
   clang-tidy-14                # the naming check (.clang-tidy; tests only)
-  libassimp-dev                # the .X loading benchmark's baseline (benchmark only)
+  libassimp-dev                # reads back every .X we write (tests/anim/xfile), the .X bench baseline
 )
 
 missing=()

@@ -68,9 +68,15 @@ class Writer {
   explicit Writer(const Model& model) : m_(model) {}
 
   Expected<std::string> run() {
+    // One float size for the whole file (the header's 0032/0064 is all a reader has): 32 when every
+    // value survives a round trip through float, so files from 32-bit sources stay 32-bit, else 64
+    // so that nothing is rounded.
     float32_ = all_float_exact();
     out_ += float32_ ? "xof 0303txt 0032\n" : "xof 0303txt 0064\n";
     out_ += "// Written by xanim.\n\n";
+    // The templates used are declared in the file itself: a reader that checks data objects against
+    // the templates the file declares (the format lets a file carry its own) then needs none built
+    // in; a reader with the standard ones built in skips the declarations.
     for (std::string_view n : kDeclared) {
       out_ += declaration_of(n);
       out_ += '\n';
@@ -113,12 +119,24 @@ class Writer {
   static bool whole_u32(double v) { return v >= 0 && v <= 4294967295.0 && v == std::floor(v); }
   static std::string uint(double v) { return std::to_string(static_cast<std::uint64_t>(v)); }
 
+  // Fixed notation with the fewest digits that read back exactly, always with a decimal point.
+  // Other readers decide the form: D3DX's text reader takes a float only as [-]digits[.digits]
+  // (no exponent, no '+': Wine's d3dxof, which follows it, rejects anything else), and Assimp
+  // reads "1,0" as the decimal-comma number 1.0, so an integral value in a list ("1,0,0,")
+  // shifts every field after it: it must be "1.0,0.0,0.0,". (Assimp reads 15 decimals, so a
+  // magnitude below 1e-15 comes out as 0 there; ours reads every digit.)
   std::string num(double v) const {
     if (v == 0) v = 0;  // no "-0": both read back as 0, and "-0" confuses some readers
-    char buf[64];
-    std::to_chars_result r = float32_ ? std::to_chars(buf, buf + sizeof buf, static_cast<float>(v))
-                                      : std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
+    char buf[512];      // the longest fixed double, 5e-324, is 327 characters
+    std::to_chars_result r =
+        float32_
+            ? std::to_chars(buf, buf + sizeof buf, static_cast<float>(v), std::chars_format::fixed)
+            : std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
+    std::string text(buf, r.ptr);
+    // Non-finite values stay "nan"/"inf" (the Visual C++ spellings every reader takes); "nan.0" is
+    // no number at all.
+    if (std::isfinite(v) && text.find('.') == std::string::npos) text += ".0";
+    return text;
   }
 
   bool name_ok(std::string_view name, const std::string& what) {
@@ -483,18 +501,23 @@ class Writer {
       }
       out_ += q + std::string("SkinWeights {\n") + q + " ";
       if (!quoted(w.bone_name, "bone name", out_)) return false;
-      out_ += std::string(";\n") + q + std::string(" ") + std::to_string(w.vertices.size()) +
-              std::string(";\n") + q + " ";
-      for (std::size_t i = 0; i < w.vertices.size(); ++i) {
-        out_ += i ? "," : "";
-        out_ += std::to_string(w.vertices[i]);
+      out_ += std::string(";\n") + q + std::string(" ") + std::to_string(w.vertices.size()) + ";\n";
+      // A bone without weights: its two arrays are empty, and an empty array is written as
+      // nothing at all. A lone ";" for each (as written before) reads back here, but Assimp
+      // then reads the ';' where the matrix's first float should be.
+      if (!w.vertices.empty()) {
+        out_ += q + " ";
+        for (std::size_t i = 0; i < w.vertices.size(); ++i) {
+          out_ += i ? "," : "";
+          out_ += std::to_string(w.vertices[i]);
+        }
+        out_ += std::string(";\n") + q + " ";
+        for (std::size_t i = 0; i < w.weights.size(); ++i) {
+          out_ += i ? "," : "";
+          out_ += num(w.weights[i]);
+        }
+        out_ += ";\n";
       }
-      out_ += std::string(";\n") + q + " ";
-      for (std::size_t i = 0; i < w.weights.size(); ++i) {
-        out_ += i ? "," : "";
-        out_ += num(w.weights[i]);
-      }
-      out_ += ";\n";
       write_matrix(w.bone_from_mesh, q + " ");
       out_ += q + "}\n";
     }
