@@ -43,3 +43,26 @@ target_link_libraries(xanim_render
 add_library(xanim_contact_sheet contact_sheet.cpp contact_sheet.h)
 add_library(xanim::contact_sheet ALIAS xanim_contact_sheet)
 target_link_libraries(xanim_contact_sheet PUBLIC xanim::anim PRIVATE PkgConfig::OIIO xanim_warnings)
+
+# Preview movies (display transform, GIF through giflib, MP4 through the ffmpeg program). A
+# target of its own, independent of Embree and OpenImageIO, so only the processes that write
+# previews link giflib; the MP4 encoder is a child process, so no FFmpeg library is linked.
+find_package(GIF 5 REQUIRED)
+add_library(xanim_movie STATIC
+  display.cpp
+  display.h
+  frame_rate.cpp
+  frame_rate.h
+  gif_encoder.cpp
+  gif_encoder.h
+  mp4_writer.cpp
+  mp4_writer.h
+  output_file.cpp
+  output_file.h
+  preview_writer.cpp
+  preview_writer.h
+)
+add_library(xanim::movie ALIAS xanim_movie)
+target_include_directories(xanim_movie PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(xanim_movie PUBLIC cxx_std_20)
+target_link_libraries(xanim_movie PUBLIC xanim::base glm::glm PRIVATE GIF::GIF xanim_warnings)

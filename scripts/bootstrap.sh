@@ -16,6 +16,8 @@ packages=(
   cmake ninja-build g++ pkg-config
   libglm-dev libtbb-dev zlib1g-dev libcli11-dev nlohmann-json3-dev
   libembree-dev libopenimageio-dev libopenexr-dev openimageio-tools fonts-dejavu-core
+  libgif-dev                   # preview GIFs (render/gif_encoder)
+  ffmpeg                       # preview MP4s (render/mp4_writer runs it; tests read with ffprobe)
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev  # the libFuzzer target of the .X loader (tests only)
   libassimp-dev                # the .X loading benchmark's baseline (benchmark only)

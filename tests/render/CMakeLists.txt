@@ -23,3 +23,26 @@ target_link_libraries(xanim_render_tests PRIVATE
 gtest_discover_tests(xanim_render_tests
   PROPERTIES LABELS render
   DISCOVERY_TIMEOUT 60)
+
+# The preview movies (render/display, frame_rate, gif_encoder, mp4_writer, preview_writer): an
+# executable of their own, since xanim::movie needs neither Embree nor OpenImageIO. The tests
+# read the files with giflib and with the ffprobe/ffmpeg programs (the ffmpeg package).
+find_package(GIF 5 REQUIRED)
+add_executable(xanim_movie_tests
+  display_test.cpp
+  frame_rate_test.cpp
+  gif_encoder_test.cpp
+  movie_test_support.cpp
+  movie_test_support.h
+  mp4_writer_test.cpp
+  preview_writer_test.cpp
+)
+target_link_libraries(xanim_movie_tests PRIVATE
+  xanim::movie GIF::GIF GTest::gtest GTest::gtest_main xanim_warnings)
+gtest_discover_tests(xanim_movie_tests
+  PROPERTIES LABELS "render;movie"
+  DISCOVERY_TIMEOUT 60)
+
+# A measuring tool (not a test): encodes rendered EXRs to a preview GIF and MP4 with timings.
+add_executable(xanim_movie_encode movie_encode_tool.cpp)
+target_link_libraries(xanim_movie_encode PRIVATE xanim::movie OpenEXR::OpenEXR xanim_warnings)

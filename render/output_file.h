@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: MIT
+// The atomic-write rule of the movie writers (the same rule as render/image_io.h's writers):
+// data goes to a hidden temporary file in the destination's folder,
+// ".<stem>.tmp-<pid>-<n><ext>", which is renamed over the final name only once complete. On
+// failure the temporary is removed and a file already under the final name is left as it was.
+#pragma once
+
+#include <string>
+
+#include "base/expected.h"
+
+namespace xanim::render {
+
+// Checks that `path` names a file in an existing folder (not a folder itself) and returns a
+// fresh temporary name beside it. Errors name the path and what is wrong with it. Thread-safe.
+Expected<std::string> temporary_path_for(const std::string& path);
+
+// Renames `temporary` to `path`, replacing it; on failure removes `temporary`.
+Expected<void> rename_into_place(const std::string& temporary, const std::string& path);
+
+// Removes `path` if it exists; ignores every error (cleanup after a failure).
+void remove_quietly(const std::string& path);
+
+}  // namespace xanim::render
