@@ -234,6 +234,9 @@ struct GifEncoder::Impl {
   int64_t pending_index = 0;
   // Per pixel, the colour it was last encoded from (what change detection compares with).
   std::vector<uint8_t> reference;
+  // What a player shows now, for the error statistics.
+  std::vector<uint8_t> shown;
+  double error_sum = 0.0;
   std::unique_ptr<Palette> global;
   // Scratch, kept to avoid reallocating per frame.
   std::vector<uint8_t> changed;
@@ -314,7 +317,12 @@ struct GifEncoder::Impl {
         if (EGifPutLine(gif, line.data(), width) != GIF_OK) return fail_gif("image data");
       }
       reference = frame.rgb;
-      ++stats.frames_written;
+      shown.resize(3 * n);
+      for (size_t i = 0; i < n; ++i) {
+        const Colour& c = global->colours()[global->nearest(pack(src + 3 * i))];
+        std::memcpy(shown.data() + 3 * i, c.data(), 3);
+      }
+      account(frame);
       return ok();
     }
 
@@ -344,7 +352,7 @@ struct GifEncoder::Impl {
       }
       GifPixelType index = static_cast<GifPixelType>(global->transparent_index());
       if (EGifPutLine(gif, &index, 1) != GIF_OK) return fail_gif("image data");
-      ++stats.frames_written;
+      account(frame);
       return ok();
     }
     const int rect_w = x1 - x0 + 1, rect_h = y1 - y0 + 1;
@@ -361,14 +369,25 @@ struct GifEncoder::Impl {
         }
       }
       if (!want_local) {
-        double error = 0.0;
+        // A local table costs its 3 * 256 bytes in every frame that has one, so only where
+        // the global table is poor (RMS over 3 codes) and a local one at least halves the error.
+        double global_error = 0.0;
         for (uint32_t key : keys) {
-          error += distance2(unpack(key), global->colours()[global->nearest(key)]);
+          global_error += distance2(unpack(key), global->colours()[global->nearest(key)]);
         }
-        want_local = error > kAutoLocalMse * 3.0 * static_cast<double>(keys.size());
+        const double count = 3.0 * static_cast<double>(keys.size());
+        if (global_error > kAutoLocalMse * count) {
+          local = std::make_unique<Palette>(median_cut(histogram(keys), 255));
+          double local_error = 0.0;
+          for (uint32_t key : keys) {
+            local_error += distance2(unpack(key), local->colours()[local->nearest(key)]);
+          }
+          if (2.0 * local_error > global_error) local.reset();
+        }
       }
-      if (want_local) {
+      if (want_local)
         local = std::make_unique<Palette>(median_cut(histogram(std::move(keys)), 255));
+      if (local) {
         palette = local.get();
         ++stats.local_palettes;
       }
@@ -386,14 +405,26 @@ struct GifEncoder::Impl {
         if (changed[i]) {
           line[x - x0] = palette->nearest(pack(src + 3 * i));
           std::memcpy(reference.data() + 3 * i, src + 3 * i, 3);
+          std::memcpy(shown.data() + 3 * i, palette->colours()[line[x - x0]].data(), 3);
         } else {
           line[x - x0] = transparent;
         }
       }
       if (EGifPutLine(gif, line.data(), rect_w) != GIF_OK) return fail_gif("image data");
     }
-    ++stats.frames_written;
+    account(frame);
     return ok();
+  }
+
+  // Counts a written frame and its error against what is shown now.
+  void account(const Rgb8Image& frame) {
+    ++stats.frames_written;
+    int64_t sum = 0;
+    for (size_t i = 0; i < shown.size(); ++i) sum += std::abs(int{shown[i]} - int{frame.rgb[i]});
+    const double frame_error = static_cast<double>(sum) / static_cast<double>(shown.size());
+    error_sum += frame_error;
+    stats.mean_abs_error = error_sum / stats.frames_written;
+    stats.worst_frame_error = std::max(stats.worst_frame_error, frame_error);
   }
 };
 

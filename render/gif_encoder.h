@@ -63,6 +63,10 @@ struct GifStats {
   int local_palettes = 0;  // frames with a local colour table
   int64_t delay_sum_cs = 0;
   int64_t bytes = 0;  // the file's size, after close()
+  // How far what a player shows is from the frames written: the mean absolute channel error in
+  // 8-bit codes over every pixel of every written frame, and the largest frame's mean.
+  double mean_abs_error = 0.0;
+  double worst_frame_error = 0.0;
 };
 
 class GifEncoder {

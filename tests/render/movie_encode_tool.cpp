@@ -3,7 +3,8 @@
 // preview GIF and MP4 and prints sizes and times per stage. Used to choose the GIF options and
 // to report the spaceport's numbers:
 //   xanim_movie_encode [--fps 30] [--tolerance 3] [--palette auto|global|per-frame]
-//                      [--preset medium] [--crf 18] [--no-mp4] [--no-gif] OUT_STEM FRAME.exr...
+//                      [--preset medium] [--crf 18] [--no-mp4] [--no-gif] [--raw FILE]
+//                      OUT_STEM FRAME.exr...
 // writes OUT_STEM.gif and OUT_STEM.mp4.
 #include <OpenEXR/ImfArray.h>
 #include <OpenEXR/ImfRgbaFile.h>
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
   GifOptions gif_options;
   Mp4Options mp4_options;
   bool want_gif = true, want_mp4 = true;
+  std::string raw_path;  // --raw FILE: the display frames as raw rgb24, for ffmpeg's psnr filter
   std::vector<std::string> args(argv + 1, argv + argc);
   size_t i = 0;
   for (; i < args.size() && args[i].rfind("--", 0) == 0; ++i) {
@@ -78,6 +80,8 @@ int main(int argc, char** argv) {
       mp4_options.preset = value, ++i;
     } else if (a == "--crf") {
       mp4_options.crf = std::stoi(value), ++i;
+    } else if (a == "--raw") {
+      raw_path = value, ++i;
     } else if (a == "--no-gif") {
       want_gif = false;
     } else if (a == "--no-mp4") {
@@ -110,6 +114,7 @@ int main(int argc, char** argv) {
     mp4.emplace(std::move(m).value());
   }
   const double open_s = seconds_since(start);
+  FILE* raw = raw_path.empty() ? nullptr : std::fopen(raw_path.c_str(), "wb");
   double read_s = 0, display_s = 0, gif_s = 0, mp4_s = 0;
   for (size_t k = 0; k < frames.size(); ++k) {
     start = Clock::now();
@@ -119,6 +124,7 @@ int main(int argc, char** argv) {
     auto image = display->apply(fb);
     if (!image) return std::fprintf(stderr, "%s\n", image.error().message.c_str()), 1;
     display_s += seconds_since(start);
+    if (raw) std::fwrite(image->rgb.data(), 1, image->rgb.size(), raw);
     if (mp4) {
       start = Clock::now();
       if (auto r = mp4->append(*image); !r)
@@ -145,6 +151,7 @@ int main(int argc, char** argv) {
       return std::fprintf(stderr, "%s\n", r.error().message.c_str()), 1;
     mp4_close_s = seconds_since(start);
   }
+  if (raw) std::fclose(raw);
   const double n = static_cast<double>(frames.size());
   std::printf("frames %zu  %dx%d  rate %s\n", frames.size(), fb.width, fb.height,
               rate.to_string().c_str());
@@ -154,9 +161,10 @@ int main(int argc, char** argv) {
     const GifStats& s = gif->stats();
     std::printf(
         "gif %lld bytes  written %d dropped %d local palettes %d  delay sum %lld cs  "
-        "append %.2f ms/frame  close %.3f s\n",
+        "append %.2f ms/frame  close %.3f s  error mean %.2f worst frame %.2f\n",
         static_cast<long long>(s.bytes), s.frames_written, s.frames_dropped, s.local_palettes,
-        static_cast<long long>(s.delay_sum_cs), 1e3 * gif_s / n, gif_close_s);
+        static_cast<long long>(s.delay_sum_cs), 1e3 * gif_s / n, gif_close_s, s.mean_abs_error,
+        s.worst_frame_error);
   }
   if (mp4) {
     std::printf("mp4 %lld bytes  append %.2f ms/frame (blocked on the encoder)  close %.3f s\n",
