@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -63,6 +64,18 @@ Expected<DisplayTransform> DisplayTransform::create(const DisplayOptions& option
     const double display = srgb_decode((i + 0.5) / 255.0);
     t.thresholds_[i] = static_cast<float>(curve_inverse(display) / scale);
   }
+  // Exact (binary search) codes of each bucket's smallest float, for the fast path.
+  t.bucket_codes_.resize(size_t{1} << 17);
+  for (uint32_t bucket = 0; bucket < (uint32_t{1} << 17); ++bucket) {
+    const uint32_t bits = bucket << 15;
+    float x;
+    std::memcpy(&x, &bits, sizeof x);
+    t.bucket_codes_[bucket] =
+        x > 0.0f
+            ? static_cast<uint8_t>(std::upper_bound(t.thresholds_.begin(), t.thresholds_.end(), x) -
+                                   t.thresholds_.begin())
+            : 0;
+  }
   for (int c = 0; c < 3; ++c) {
     const uint8_t code = options.background[c];
     // 255 has no finite preimage (the curve never reaches 1): take the lowest value that
@@ -75,9 +88,15 @@ Expected<DisplayTransform> DisplayTransform::create(const DisplayOptions& option
 }
 
 uint8_t DisplayTransform::encode(float x) const {
-  if (!(x > 0.0f)) return 0;  // also NaN
-  return static_cast<uint8_t>(std::upper_bound(thresholds_.begin(), thresholds_.end(), x) -
-                              thresholds_.begin());
+  // A bucket spans 2^-8 = 0.4 % of its value; neighbouring thresholds are >= 1 % apart (sRGB's
+  // steepest relative step, near code 255, is 2.4 / 255), so at most one lies inside a bucket
+  // and one step corrects the bucket's start. Negative values and NaN (sign bit or exponent
+  // all ones) land in buckets of code 0 and fail every comparison.
+  uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  int code = bucket_codes_[bits >> 15];
+  while (code < 255 && x >= thresholds_[code]) ++code;
+  return static_cast<uint8_t>(code);
 }
 
 std::array<uint8_t, 3> DisplayTransform::encode_pixel(const glm::vec4& rgba) const {

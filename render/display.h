@@ -95,6 +95,9 @@ class DisplayTransform {
   std::array<float, 3> background_linear_{};
   // thresholds_[i]: the smallest scene-linear value (exposure applied) whose code is i + 1.
   std::array<float, 255> thresholds_{};
+  // The code of the smallest float of each bucket of floats with equal top 17 bits (sign,
+  // exponent, 8 mantissa bits): a start that is at most one threshold short (see encode).
+  std::vector<uint8_t> bucket_codes_;
 };
 
 // The transform as one pure call: DisplayTransform::create(options)->apply(frame).

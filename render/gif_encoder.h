@@ -38,10 +38,14 @@
 
 namespace xanim::render {
 
+// The spaceport (600 frames, 640x360, tolerance 3): kGlobal 2.99 MB but the ship's blue and
+// red (hidden in the hangar in frame 0) show grey; kPerFrame 3.54 MB; kAuto 3.45 MB with 504
+// local tables and the colours right. Each local table costs 768 bytes.
 enum class GifPalette {
   kGlobal,    // every frame uses the first frame's colour table
   kPerFrame,  // every frame after the first gets a table of its changed pixels' colours
-  kAuto,      // the global table, and a local one where the global table's error is large
+  kAuto,      // the global table; a local one where the global table's RMS error over the
+              // changed pixels exceeds 3 codes and a local table at least halves it
 };
 
 struct GifOptions {
@@ -49,8 +53,9 @@ struct GifOptions {
   // In [-1, 65535].
   int loop_count = 0;
   // A pixel is re-encoded when one of its channels differs by more than this (8-bit codes,
-  // [0, 255]) from the colour it was last encoded from. 0 re-encodes every change; 3 hides
-  // the render noise of a static part (under 1 % of the 8-bit range) and halves the size.
+  // [0, 255]) from the colour it was last encoded from. 0 re-encodes every change; 3 (about
+  // 1 % of the range) hides the sample noise of static parts: the 600-frame 640x360 spaceport
+  // turntable is 5.7 MB at 0, 3.5 MB at 3, 2.7 MB at 6.
   int change_tolerance = 3;
   GifPalette palette = GifPalette::kAuto;
 };

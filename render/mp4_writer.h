@@ -2,12 +2,14 @@
 // H.264 MP4 previews, encoded while frames arrive, by the `ffmpeg` program (Debian's ffmpeg
 // package, which links libx264) reading raw RGB frames from a socket.
 //
-// Why the program and not the FFmpeg libraries: libavformat + libavcodec + libswscale
-// bring 134 shared libraries on Debian 12. Today OpenImageIO already loads them into every
-// xanim process (its FFmpeg reader links them), but issue 14 wants such trees out of the
-// processes that do not need them, and linking them here would pin them there for good. The
-// program costs one process start per movie (~40 ms beside minutes of rendering), runs its
-// encoder threads outside our process, is replaceable in tests (a PATH without it, a build
+// Why the program and not the FFmpeg libraries: libavformat + libavcodec + libswscale bring
+// 134 shared libraries on Debian 12; an empty program linked with them starts in ~75 ms
+// instead of ~4 ms (measured on the shared, loaded 2-core dev machine). Today OpenImageIO already
+// loads that tree into every xanim process (its FFmpeg reader links it; OIIO's 260 libraries cost
+// ~0.5 s per start), but issue 14 wants such trees out of the processes that do not need
+// them, and linking them here would pin them there. The program costs two starts per movie
+// (the encoder probe and the encoder, ~0.15 s each, beside minutes of rendering), runs its
+// encoder threads outside our process, can be replaced in tests (a PATH without it, a build
 // without libx264), and is the same FFmpeg the tests read the files back with (ffprobe).
 // Errors name what to install.
 //

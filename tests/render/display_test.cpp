@@ -4,6 +4,7 @@
 #include "render/display.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -95,6 +96,14 @@ TEST(Display, TablesRoundExactlyAsTheFormula) {
     // Values within 1e-4 of a half code could go either way in float; none of them here.
     if (std::fabs(exact - std::floor(exact) - 0.5) < 1e-4) continue;
     EXPECT_EQ(transform->encode(x), static_cast<int>(std::lround(exact))) << x;
+  }
+  // Every 4099th float from 1e-6 to 200 (the fast path starts from buckets of 2^15 floats).
+  for (uint32_t bits = 0x358637bdu; bits < 0x43480000u; bits += 4099) {
+    float x;
+    std::memcpy(&x, &bits, sizeof x);
+    const double exact = 255.0 * srgb_encode(display_curve(x));
+    if (std::fabs(exact - std::floor(exact) - 0.5) < 1e-4) continue;
+    ASSERT_EQ(transform->encode(x), static_cast<int>(std::lround(exact))) << x;
   }
 }
 

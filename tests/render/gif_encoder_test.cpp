@@ -5,6 +5,7 @@
 // extension).
 #include "render/gif_encoder.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -220,16 +221,51 @@ TEST(GifEncoder, FewColoursComeBackExactlyWithZeroTolerance) {
   }
 }
 
+TEST(GifEncoder, ToleranceBoundsTheErrorOfKeptPixels) {
+  // A flat frame brightening by 1 code per frame: with tolerance 3 it is re-encoded every
+  // 4th frame (when 4 codes off), so players show at most 3 codes of lag, and with the
+  // exact palette nothing else.
+  //   frame      0   1   2   3   4   5   6   7   8
+  //   source   100 101 102 103 104 105 106 107 108
+  //   shown    100 100 100 100 104 104 104 104 108
+  const std::string path = scratch_folder() + "/a.gif";
+  auto gif = GifEncoder::open(path, 8, 8, k30);
+  ASSERT_TRUE(gif);
+  for (int k = 0; k < 9; ++k) {
+    Rgb8Image flat;
+    flat.width = 8, flat.height = 8;
+    flat.rgb.assign(3 * 64, static_cast<uint8_t>(100 + k));
+    ASSERT_TRUE(gif->append(flat));
+  }
+  ASSERT_TRUE(gif->close());
+  auto decoded = decode_gif(path);
+  ASSERT_TRUE(decoded);
+  const int shown[9] = {100, 100, 100, 100, 104, 104, 104, 104, 108};
+  for (int k = 0; k < 9; ++k) EXPECT_EQ(decoded->frames[k].canvas.rgb[0], shown[k]) << k;
+  EXPECT_EQ(decoded->frames[2].width, 1);  // unchanged: the 1x1 transparent frame
+  EXPECT_EQ(decoded->frames[4].width, 8);
+  EXPECT_NEAR(gif->stats().mean_abs_error, (0 + 1 + 2 + 3 + 0 + 1 + 2 + 3 + 0) / 9.0, 1e-9);
+}
+
 TEST(GifEncoder, ManyColoursStayCloseOnFlatRegions) {
   const std::string path = scratch_folder() + "/a.gif";
-  const auto source = write_sequence(path, 96, 64, 12, k30);
+  GifStats stats;
+  const auto source = write_sequence(path, 96, 64, 12, k30, {}, false, &stats);
   auto gif = decode_gif(path);
   ASSERT_TRUE(gif);
   ASSERT_EQ(gif->frames.size(), source.size());
+  double sum = 0.0, worst = 0.0;
   for (size_t k = 0; k < source.size(); ++k) {
     EXPECT_LE(testing::mean_error(source[k], gif->frames[k].canvas, true), 2.0) << k;
-    EXPECT_LE(testing::mean_error(source[k], gif->frames[k].canvas, false), 4.0) << k;
+    const double error = testing::mean_error(source[k], gif->frames[k].canvas, false);
+    EXPECT_LE(error, 4.0) << k;
+    sum += error;
+    worst = std::max(worst, error);
   }
+  // The encoder's own account of its error is what giflib decodes.
+  EXPECT_GT(stats.mean_abs_error, 0.0);
+  EXPECT_NEAR(stats.mean_abs_error, sum / static_cast<double>(source.size()), 1e-9);
+  EXPECT_NEAR(stats.worst_frame_error, worst, 1e-9);
 }
 
 TEST(GifEncoder, LaterFramesEncodeOnlyTheChangedRectangle) {
