@@ -72,9 +72,10 @@ class Palette {
     }
     keys_[slot] = key;
     values_[slot] = static_cast<uint8_t>(best);
-    // Grow at half load; a cache of more than 2^21 colours starts afresh (bounded memory).
+    // Grow at half load; a cache of more than 2^19 colours (5 MB) starts afresh, which bounds
+    // the memory of long noisy sequences at the cost of some repeated searches.
     if (++used_ * 2 > keys_.size()) {
-      if (keys_.size() >= (size_t{1} << 22)) {
+      if (keys_.size() >= (size_t{1} << 20)) {
         clear_cache(keys_.size());
       } else {
         rehash(keys_.size() * 2);
@@ -250,12 +251,20 @@ struct GifEncoder::Impl {
     if (!closed && !temporary.empty()) remove_quietly(temporary);
   }
 
+  // Abandons the file (closed and removed now, not at destruction) and reports `what`.
   Expected<void> fail(const std::string& what) {
     failed = true;
+    if (gif) {
+      int error = 0;
+      EGifCloseFile(gif, &error);
+      gif = nullptr;
+    }
+    if (!temporary.empty()) remove_quietly(temporary);
     return unexpected("cannot write \"" + path + "\": " + what);
   }
   Expected<void> fail_gif(const std::string& what) {
-    return fail(what + ": " + gif_error(gif ? gif->Error : 0));
+    const std::string cause = gif_error(gif ? gif->Error : 0);
+    return fail(what + ": " + cause);
   }
 
   int64_t start_cs(int64_t index) const { return rate.frame_start_ticks(index, 100); }

@@ -5,7 +5,12 @@
 // extension).
 #include "render/gif_encoder.h"
 
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -130,6 +135,33 @@ TEST(GifEncoder, NoFramesOrNoCloseLeavesNoFileAndKeepsAnOldOne) {
   in >> text;
   EXPECT_EQ(text, "old");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+}
+
+TEST(GifEncoder, AFullDiskIsAnErrorAndLeavesNoFile) {
+  // A file size limit of 4 KiB stands in for a full disk (writes fail with EFBIG). It is set
+  // in a child process so the test runner's own files are not limited; the child reports by
+  // its exit status: 0 = an error naming the file, 1 = success, 2 = another error.
+  const std::string dir = scratch_folder();
+  const std::string path = dir + "/a.gif";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{4096, 4096};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    auto gif = GifEncoder::open(path, 256, 192, k30);  // the first frame alone is over 4 KiB
+    if (!gif) ::_exit(2);
+    Expected<void> result;
+    for (int k = 0; k < 10 && result; ++k) result = gif->append(synthetic_frame(256, 192, k, 7));
+    if (result) result = gif->close();
+    if (result) ::_exit(1);
+    ::_exit(result.error().message.rfind("cannot write \"" + path + "\": ", 0) == 0 ? 0 : 2);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_TRUE(fs::is_empty(dir));
 }
 
 TEST(GifEncoder, DelaysAt30FpsAddUpToTheDuration) {
