@@ -368,7 +368,9 @@ Expected<void> Mp4Writer::close() {
   }
   m.input.reset();  // end of stream: the encoder flushes, then rewrites for +faststart
   const int status = wait_for(m.child);
-  if (status != 0) return m.fail("the encoder failed");
+  if (status != 0) {
+    return m.fail("the encoder failed (ffmpeg exit status " + std::to_string(status) + ")");
+  }
   struct stat st {};
   if (::stat(m.temporary.c_str(), &st) != 0 || st.st_size == 0) {
     return m.fail("the encoder wrote no file");

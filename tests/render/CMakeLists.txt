@@ -40,7 +40,7 @@ add_executable(xanim_movie_tests
 target_link_libraries(xanim_movie_tests PRIVATE
   xanim::movie GIF::GIF GTest::gtest GTest::gtest_main xanim_warnings)
 gtest_discover_tests(xanim_movie_tests
-  PROPERTIES LABELS "render;movie"
+  PROPERTIES LABELS render
   DISCOVERY_TIMEOUT 60)
 
 # A measuring tool (not a test): encodes rendered EXRs to a preview GIF and MP4 with timings.
