@@ -43,3 +43,7 @@ target_link_libraries(xanim_render
 add_library(xanim_contact_sheet contact_sheet.cpp contact_sheet.h)
 add_library(xanim::contact_sheet ALIAS xanim_contact_sheet)
 target_link_libraries(xanim_contact_sheet PUBLIC xanim::anim PRIVATE PkgConfig::OIIO xanim_warnings)
+
+# Cryptomatte id mattes (names → ids, the ranking filter, the EXR layout). Added as sources of
+# xanim_render; appended here so the tree-wide rename can land without touching this list.
+target_sources(xanim_render PRIVATE cryptomatte.cpp cryptomatte.h)

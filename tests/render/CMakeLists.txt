@@ -23,3 +23,13 @@ target_link_libraries(xanim_render_tests PRIVATE
 gtest_discover_tests(xanim_render_tests
   PROPERTIES LABELS render
   DISCOVERY_TIMEOUT 60)
+
+# Cryptomatte: checks its EXRs with the OIIO tools users run (openimageio-tools) and parses the
+# manifest with nlohmann (an independent JSON reader).
+find_package(nlohmann_json 3 REQUIRED)
+find_program(XANIM_IINFO iinfo REQUIRED)
+find_program(XANIM_OIIOTOOL oiiotool REQUIRED)
+target_sources(xanim_render_tests PRIVATE cryptomatte_test.cpp)
+target_link_libraries(xanim_render_tests PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(xanim_render_tests PRIVATE
+  XANIM_IINFO="${XANIM_IINFO}" XANIM_OIIOTOOL="${XANIM_OIIOTOOL}")
