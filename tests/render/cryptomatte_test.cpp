@@ -539,12 +539,14 @@ TEST(CryptomatteRanking, TheHotPathNeverAllocates) {
 
 // --- End to end: a synthetic antialiased image ---------------------------------------------------
 //
-// Six discs (the frame hierarchy below gives their names), drawn front to back:
+// Eleven discs (the frame hierarchy below gives their names), drawn front to back:
 //   Root/Glass     centre (27.3, 15.1) r 8.2   half transparent (opacity 0.5), in front
 //   Root/Arm/Hand  centre (19.6, 11.4) r 6.9   opaque
 //   Root/Arm       centre (12.2, 14.7) r 8.9   opaque, behind Hand
 //   Root/Lan\xE7   centre (33.5,  4.5) r 3.1   opaque, isolated (a non-UTF-8 name)
 //   (unnamed root) centre ( 5.5, 24.5) r 1.3   opaque, isolated (the empty name)
+//   Root/Fan/Blade0..5: r 0.2, centres 0.3 from (36.5, 23.5) every 60°, opaque: six ids in
+//                  pixel (36, 23), so all three layers CryptoObject00..02 carry ranks
 // on a 40 x 28 image with 16 samples per pixel: a 4 x 4 grid of strata, one jittered sample
 // in each. A sample's hits carry its layering through transparency: Glass 0.5, then what is
 // behind 0.5 x its opacity.
@@ -567,10 +569,13 @@ struct Synthetic {
 Synthetic synthetic_scene() {
   //   0 Root ─┬─ 1 Arm ── 2 Hand
   //           ├─ 3 Glass
-  //           └─ 4 Lan\xE7
+  //           ├─ 4 Lan\xE7
+  //           └─ 6 Fan ── 7..12 Blade0..Blade5
   //   5 (unnamed root)
-  const std::vector<std::size_t> parents = {kNoParent, 0, 1, 0, 0, kNoParent};
-  const std::vector<std::string_view> names = {"Root", "Arm", "Hand", "Glass", "Lan\xe7", ""};
+  const std::vector<std::size_t> parents = {kNoParent, 0, 1, 0, 0, kNoParent, 0, 6, 6, 6, 6, 6, 6};
+  const std::vector<std::string_view> names = {"Root",   "Arm",    "Hand",   "Glass",  "Lan\xe7",
+                                               "",       "Fan",    "Blade0", "Blade1", "Blade2",
+                                               "Blade3", "Blade4", "Blade5"};
   Synthetic s;
   s.paths = frame_paths(parents, names).value();
   s.discs = {
@@ -580,6 +585,12 @@ Synthetic synthetic_scene() {
       {{33.5f, 4.5f}, 3.1f, 1.0f, {0.8f, 0.8f, 0.1f}, 4},
       {{5.5f, 24.5f}, 1.3f, 1.0f, {0.7f, 0.7f, 0.7f}, 5},
   };
+  for (std::size_t blade = 0; blade < 6; ++blade) {
+    const float angle = static_cast<float>(blade) * (std::numbers::pi_v<float> / 3.0f);
+    const glm::vec2 centre =
+        glm::vec2(36.5f, 23.5f) + 0.3f * glm::vec2(std::cos(angle), std::sin(angle));
+    s.discs.push_back({centre, 0.2f, 1.0f, glm::vec3(0.1f * static_cast<float>(blade)), 7 + blade});
+  }
   return s;
 }
 
@@ -701,6 +712,22 @@ std::vector<double> reference_coverage(const Synthetic& scene, std::size_t frame
   return coverage;
 }
 
+// How many distinct objects the samples of pixel (x, y) see.
+int distinct_ids(const Synthetic& scene, int x, int y) {
+  std::vector<std::size_t> seen;
+  for (int s = 0; s < kSpp; ++s) {
+    Hit hits[8];
+    glm::vec4 rgba;
+    const int n = trace(scene, sample_position(x, y, s), hits, rgba);
+    for (int k = 0; k < n; ++k) {
+      if (std::find(seen.begin(), seen.end(), hits[k].frame) == seen.end()) {
+        seen.push_back(hits[k].frame);
+      }
+    }
+  }
+  return static_cast<int>(seen.size());
+}
+
 // Area of the disc (centre c, radius r) inside the box [x0, x1] x [y0, y1], exactly: the
 // integral over x of the clipped chord length, split where the chord's ends cross y0 or y1.
 double disc_box_area(glm::dvec2 c, double r, double x0, double x1, double y0, double y1) {
@@ -812,8 +839,9 @@ float hex_to_float(const std::string& hex) {
 }
 
 // The issue's test: "extracting a name's matte from the file reproduces that object's
-// coverage from a 1-spp id render within 1/spp at every pixel". Here every pixel holds at most
-// four ids, so nothing is truncated and the agreement is exact up to float rounding.
+// coverage from a 1-spp id render within 1/spp at every pixel". Here no pixel sees more than
+// six ids (pixel (36, 23) sees exactly six), so nothing is truncated and the agreement is exact
+// up to float rounding.
 TEST(CryptomatteExr, ExtractedMattesReproduceTheCoverageOfOneSampleIdRenders) {
   ScratchDir dir;
   const Synthetic scene = synthetic_scene();
@@ -842,10 +870,18 @@ TEST(CryptomatteExr, ExtractedMattesReproduceTheCoverageOfOneSampleIdRenders) {
     EXPECT_EQ(exr.spec.get_string_attribute(key), value) << key;
   }
 
+  int most_ids = 0;
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) most_ids = std::max(most_ids, distinct_ids(scene, x, y));
+  }
+  ASSERT_EQ(most_ids, kCryptomatteRanks);
+  ASSERT_EQ(distinct_ids(scene, 36, 23), kCryptomatteRanks);
+  EXPECT_GT(exr.at(36, 23, exr.channel("CryptoObject02.A")), 0.0f);  // rank 5 is in the file
+
   // Names as a compositor sees them: from the manifest in the header.
   const nlohmann::json manifest =
       nlohmann::json::parse(exr.spec.get_string_attribute("cryptomatte/3ae39a5/manifest"));
-  ASSERT_EQ(manifest.size(), 6u);
+  ASSERT_EQ(manifest.size(), scene.paths.size());
   const float tolerance = 1.0f / kSpp;
   for (std::size_t frame = 0; frame < scene.paths.size(); ++frame) {
     const std::string name = to_valid_utf8(scene.paths[frame]);
@@ -862,11 +898,12 @@ TEST(CryptomatteExr, ExtractedMattesReproduceTheCoverageOfOneSampleIdRenders) {
           << name << " at pixel (" << i % kWidth << ", " << i / kWidth << ")";
     }
     EXPECT_LE(worst, 1e-6) << name;
-    // Frame 0 (Root) owns no disc; every other frame shows up.
-    if (frame == 0) {
-      EXPECT_EQ(total, 0.0);
+    RecordProperty("worst_error_frame_" + std::to_string(frame), std::to_string(worst));
+    // Root (0) and Root/Fan (6) own no disc; every other frame shows up.
+    if (frame == 0 || frame == 6) {
+      EXPECT_EQ(total, 0.0) << name;
     } else {
-      EXPECT_GT(total, 1.0) << name;
+      EXPECT_GE(total, frame > 6 ? 1.0 / kSpp : 1.0) << name;
     }
   }
   // An id no pixel holds extracts nothing.
@@ -900,7 +937,7 @@ TEST(CryptomatteExr, IsolatedDiscsMatchTheirExactAreaWithinTheStratificationBoun
     const Disc& d = scene.discs[disc];
     const std::vector<float> matte =
         extract_matte(exr, "CryptoObject", id_of(scene.paths[d.frame]));
-    double sum = 0.0;
+    double sum = 0.0, worst_pixel = 0.0;
     int edge_strata = 0;
     for (int y = 0; y < kHeight; ++y) {
       for (int x = 0; x < kWidth; ++x) {
@@ -911,10 +948,15 @@ TEST(CryptomatteExr, IsolatedDiscsMatchTheirExactAreaWithinTheStratificationBoun
             << scene.paths[d.frame] << " at (" << x << ", " << y << ")";
         sum += m;
         edge_strata += edge;
+        worst_pixel = std::max(worst_pixel, std::abs(m - area));
       }
     }
     const double disc_area = std::numbers::pi * d.radius * d.radius;
     EXPECT_LE(std::abs(sum - disc_area), edge_strata / double{kSpp});
+    RecordProperty("area_error_disc_" + std::to_string(disc), std::to_string(sum - disc_area));
+    RecordProperty("worst_pixel_error_disc_" + std::to_string(disc), std::to_string(worst_pixel));
+    RecordProperty("area_bound_disc_" + std::to_string(disc),
+                   std::to_string(edge_strata / double{kSpp}));
     EXPECT_LT(std::abs(sum - disc_area), 0.02 * disc_area) << "the bound is not vacuous";
   }
   // The exact area itself, on a box holding the whole disc and on a quarter of it.
