@@ -11,6 +11,8 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 add_library(xanim_render STATIC
   camera.cpp
   camera.h
+  cryptomatte.cpp
+  cryptomatte.h
   device.cpp
   device.h
   framebuffer.h
