@@ -80,6 +80,26 @@ InfoReport make_info(const Model& model) {
     r.sets.push_back(std::move(si));
   }
   r.warnings = model.warnings;
+  for (std::size_t f = 0; f < model.hierarchy.size(); ++f) {
+    FrameInfo fi;
+    fi.name = std::string(model.hierarchy.name(f));
+    // The hierarchy's storage order is the report's order, so its indices carry over as they are.
+    if (model.hierarchy.parent(f) != kNoFrame) fi.parent = model.hierarchy.parent(f);
+    fi.meshes = model.hierarchy.meshes(f).size();
+    fi.synthetic = f == model.top_level_frame;
+    r.frame_tree.push_back(std::move(fi));
+  }
+  for (const Mesh& m : model.meshes) {
+    MeshInfo mi;
+    mi.name = m.name;
+    if (m.frame != kNoFrame) mi.frame = m.frame;
+    mi.outside_frames = m.outside_frames;
+    mi.vertices = m.positions.size();
+    mi.faces = m.faces.size();
+    mi.triangles = m.triangles.size();
+    mi.skin_weights = m.skin.size();
+    r.mesh_list.push_back(std::move(mi));
+  }
   return r;
 }
 
@@ -139,6 +159,30 @@ Expected<std::string, Error> info_to_json(const InfoReport& r, int indent) {
       warnings.push_back({{"kind", std::string(to_string(w.kind))}, {"message", w.message}});
     }
     j["warnings"] = std::move(warnings);
+    // Appended after every earlier key: the schema only ever grows at the end.
+    ordered_json tree = ordered_json::array();
+    for (const FrameInfo& frame : r.frame_tree) {
+      ordered_json o;
+      o["name"] = frame.name;
+      o["parent"] = frame.parent ? ordered_json(*frame.parent) : ordered_json(nullptr);
+      o["meshes"] = frame.meshes;
+      o["synthetic"] = frame.synthetic;
+      tree.push_back(std::move(o));
+    }
+    j["frame_tree"] = std::move(tree);
+    ordered_json meshes = ordered_json::array();
+    for (const MeshInfo& m : r.mesh_list) {
+      ordered_json o;
+      o["name"] = m.name;
+      o["frame"] = m.frame ? ordered_json(*m.frame) : ordered_json(nullptr);
+      o["outside_frames"] = m.outside_frames;
+      o["vertices"] = m.vertices;
+      o["faces"] = m.faces;
+      o["triangles"] = m.triangles;
+      o["skin_weights"] = m.skin_weights;
+      meshes.push_back(std::move(o));
+    }
+    j["mesh_list"] = std::move(meshes);
     // Names come from files and may hold any bytes: replace invalid UTF-8 instead of throwing.
     return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
   } catch (const std::exception& e) {

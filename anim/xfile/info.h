@@ -9,6 +9,7 @@
 #include "anim/xfile/model.h"
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,30 @@ struct SetInfo {
   std::vector<std::string> missing_targets;
 };
 
+// One frame of the hierarchy, in the hierarchy's storage order (parents first, depth-first
+// pre-order, children in file order), so `parent` is always a smaller index.
+struct FrameInfo {
+  std::string name;                   // may be empty (an unnamed Frame)
+  std::optional<std::size_t> parent;  // index into InfoReport::frame_tree; nullopt for a root
+  std::size_t meshes = 0;             // meshes hanging from this frame
+  // The loader's extra unnamed root for meshes written outside any Frame (Model::top_level_frame);
+  // not a Frame object of the file, so not counted in InfoReport::frames.
+  bool synthetic = false;
+};
+
+// One mesh, in file order (the model's mesh handles).
+struct MeshInfo {
+  std::string name;  // may be empty
+  // Index into InfoReport::frame_tree of the frame it hangs from; nullopt only for a model built
+  // by hand without one (the loader always hangs a mesh from a frame).
+  std::optional<std::size_t> frame;
+  bool outside_frames = false;
+  std::size_t vertices = 0;
+  std::size_t faces = 0;      // polygons as written
+  std::size_t triangles = 0;  // after fan triangulation
+  std::size_t skin_weights = 0;
+};
+
 struct InfoReport {
   std::string file;
   FormatInfo format;
@@ -54,6 +79,10 @@ struct InfoReport {
   std::size_t texture_references = 0;  // TextureFilename objects + effect texture parameters
   std::vector<SetInfo> sets;
   std::vector<Warning> warnings;
+  // The hierarchy itself (JSON "frame_tree"): every frame including the synthetic one, so the
+  // per-frame mesh counts add up to `meshes`.
+  std::vector<FrameInfo> frame_tree;
+  std::vector<MeshInfo> mesh_list;  // JSON "mesh_list"
 };
 
 InfoReport make_info(const Model& model);

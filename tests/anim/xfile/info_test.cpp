@@ -40,6 +40,70 @@ TEST(InfoTest, MeshesFixtureCounts) {
   EXPECT_TRUE(r.sets.empty());
 }
 
+// meshes.x (INFO-JSON.md "frame_tree", "mesh_list"):
+//   [0] Body        meshes Poly, Skinned
+//     [1] Bone      (child of Body, no mesh)
+//   [2] (synthetic) mesh Loose, written outside any Frame
+TEST(InfoTest, MeshesFixtureFrameTreeAndMeshList) {
+  auto m = load_file(fixture("meshes.x"));
+  ASSERT_TRUE(m) << m.error().message;
+  InfoReport r = make_info(*m);
+  ASSERT_EQ(r.frame_tree.size(), 3u);
+  EXPECT_EQ(r.frame_tree[0].name, "Body");
+  EXPECT_EQ(r.frame_tree[0].parent, std::nullopt);
+  EXPECT_EQ(r.frame_tree[0].meshes, 2u);
+  EXPECT_FALSE(r.frame_tree[0].synthetic);
+  EXPECT_EQ(r.frame_tree[1].name, "Bone");
+  EXPECT_EQ(r.frame_tree[1].parent, std::optional<std::size_t>(0));
+  EXPECT_EQ(r.frame_tree[1].meshes, 0u);
+  EXPECT_EQ(r.frame_tree[2].name, "");
+  EXPECT_EQ(r.frame_tree[2].parent, std::nullopt);
+  EXPECT_EQ(r.frame_tree[2].meshes, 1u);
+  EXPECT_TRUE(r.frame_tree[2].synthetic);
+  ASSERT_EQ(r.mesh_list.size(), 3u);
+  EXPECT_EQ(r.mesh_list[0].name, "Poly");
+  EXPECT_EQ(r.mesh_list[0].frame, std::optional<std::size_t>(0));
+  EXPECT_EQ(r.mesh_list[0].vertices, 5u);
+  EXPECT_EQ(r.mesh_list[0].faces, 2u);
+  EXPECT_EQ(r.mesh_list[0].triangles, 3u);
+  EXPECT_EQ(r.mesh_list[1].name, "Skinned");
+  EXPECT_EQ(r.mesh_list[1].skin_weights, 2u);
+  EXPECT_EQ(r.mesh_list[2].name, "Loose");
+  EXPECT_EQ(r.mesh_list[2].frame, std::optional<std::size_t>(2));
+  EXPECT_TRUE(r.mesh_list[2].outside_frames);
+
+  auto json = info_to_json(r);
+  ASSERT_TRUE(json) << json.error().message;
+  auto j = nlohmann::json::parse(*json);
+  EXPECT_EQ(j["schema"], "xanim-info/1");  // additive: the schema stays
+  ASSERT_EQ(j["frame_tree"].size(), 3u);
+  EXPECT_EQ(j["frame_tree"][0]["name"], "Body");
+  EXPECT_TRUE(j["frame_tree"][0]["parent"].is_null());
+  EXPECT_EQ(j["frame_tree"][1]["parent"], 0);
+  EXPECT_EQ(j["frame_tree"][0]["meshes"], 2);
+  EXPECT_EQ(j["frame_tree"][2]["synthetic"], true);
+  EXPECT_EQ(j["mesh_list"][2]["frame"], 2);
+  EXPECT_EQ(j["mesh_list"][2]["outside_frames"], true);
+  EXPECT_EQ(j["mesh_list"][1]["skin_weights"], 2);
+  // The new keys come after every key of the first version.
+  EXPECT_LT(json->find("\"warnings\""), json->find("\"frame_tree\""));
+  EXPECT_LT(json->find("\"frame_tree\""), json->find("\"mesh_list\""));
+  // The per-frame counts add up to the meshes.
+  std::size_t sum = 0;
+  for (const auto& f : j["frame_tree"]) sum += f["meshes"].get<std::size_t>();
+  EXPECT_EQ(sum, j["meshes"]["total"].get<std::size_t>());
+}
+
+TEST(InfoTest, HandBuiltMeshWithoutFrameHasNullFrame) {
+  InfoReport r;
+  r.mesh_list.push_back(MeshInfo{});
+  auto json = info_to_json(r);
+  ASSERT_TRUE(json) << json.error().message;
+  auto j = nlohmann::json::parse(*json);
+  EXPECT_TRUE(j["mesh_list"][0]["frame"].is_null());
+  EXPECT_TRUE(j["frame_tree"].empty());
+}
+
 TEST(InfoTest, AnimatedFixtureSetsAndWarnings) {
   auto m = load_file(fixture("animated.x"));
   ASSERT_TRUE(m) << m.error().message;
@@ -100,6 +164,18 @@ TEST(InfoTest, CorpusTinyReportsDefaultedTicksAndMatrixKeys) {
   EXPECT_NEAR(r.sets[0].period_s, 4960.0 / 4800.0, 1e-12);
   EXPECT_GT(r.sets[0].matrix_keys, 0u);
   EXPECT_EQ(r.sets[0].keys.scale, r.sets[0].matrix_keys);
+  // tiny.x has no mesh outside frames: the tree is exactly its Frame objects, parents first.
+  ASSERT_EQ(r.frame_tree.size(), r.frames);
+  std::size_t meshes = 0;
+  for (std::size_t f = 0; f < r.frame_tree.size(); ++f) {
+    if (r.frame_tree[f].parent) {
+      EXPECT_LT(*r.frame_tree[f].parent, f);
+    }
+    EXPECT_FALSE(r.frame_tree[f].synthetic);
+    meshes += r.frame_tree[f].meshes;
+  }
+  EXPECT_EQ(meshes, r.meshes);
+  EXPECT_EQ(r.frame_tree[0].parent, std::nullopt);
 }
 
 }  // namespace
