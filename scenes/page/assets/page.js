@@ -1,0 +1,1048 @@
+// The xanim behaviour page: draws everything from window.xanimPage (data.js, written by
+// scenes/page/page_writer.cpp). Plain browser JavaScript, no libraries, no network: the page
+// must work from file:// and from any static server.
+//
+// Test hooks (documented in scenes/page/README.md): `?frame=N` or `#frame=N` opens frame N;
+// <body data-ready="1"> once drawn; window.xanimPageView = { seek(frame), frame(), index() }.
+// Every value of the controller state carries data-field (and data-track for track rows) and
+// data-value = the JSON text of the value, so a test can compare it with the timeline JSON.
+
+(function () {
+  'use strict';
+
+  const data = window.xanimPage;
+  if (!data || !data.timeline || !data.timeline.frames || data.timeline.frames.length === 0) {
+    document.getElementById('main').textContent = 'data.js is missing or holds no frames.';
+    return;
+  }
+
+  const SVG = 'http://www.w3.org/2000/svg';
+  const timeline = data.timeline;
+  const frames = timeline.frames;
+  const fps = timeline.fps;
+  const trackCount = frames[0].tracks.length;
+  const COLORS = ['#2f6fde', '#e8590c', '#0ca678', '#ae3ec9', '#f59f00', '#1098ad', '#d6336c',
+                  '#5c7cfa'];
+  const EVENT_COLORS = { enable: '#475467', speed: '#2f6fde', weight: '#0ca678',
+                         position: '#ae3ec9', priority_blend: '#f59f00' };
+  const trackColor = (t) => COLORS[t % COLORS.length];
+
+  // ---- small helpers ---------------------------------------------------------------------
+
+  // Every number is shown as JavaScript prints it: the shortest text that reads back as the
+  // same double, i.e. every digit the JSON holds.
+  function show(v) {
+    if (v === null || v === undefined) return '\u2014';
+    return String(v);
+  }
+
+  function h(tag, attrs, ...children) {
+    const e = document.createElement(tag);
+    for (const [k, v] of Object.entries(attrs || {})) {
+      if (v === null || v === undefined || v === false) continue;
+      if (k === 'class') e.className = v;
+      else if (k === 'text') e.textContent = v;
+      else if (k.startsWith('on')) e.addEventListener(k.slice(2), v);
+      else e.setAttribute(k, v === true ? '' : v);
+    }
+    for (const c of children) {
+      if (c === null || c === undefined) continue;
+      e.append(c instanceof Node ? c : String(c));
+    }
+    return e;
+  }
+
+  function s(tag, attrs, parent) {
+    const e = document.createElementNS(SVG, tag);
+    for (const [k, v] of Object.entries(attrs || {})) {
+      if (v === null || v === undefined) continue;
+      if (k === 'text') e.textContent = v;
+      else e.setAttribute(k, v);
+    }
+    if (parent) parent.appendChild(e);
+    return e;
+  }
+
+  // A value cell of the state panel: visible text plus the exact JSON value for tests.
+  function valueCell(tag, field, value, extra) {
+    const attrs = Object.assign({ 'data-field': field, 'data-value': JSON.stringify(value) },
+                                extra || {});
+    return h(tag, attrs);
+  }
+
+  function chip(text, cls) { return h('span', { class: 'chip ' + (cls || '') , text: text }); }
+
+  function frameLink(frame, text) {
+    return h('a', { href: '#frame=' + frame, 'data-frame': frame, text: text === undefined ?
+      String(frame) : text });
+  }
+
+  // A nice step for an axis over `span` with about `count` ticks.
+  function niceStep(span, count) {
+    const raw = span / Math.max(1, count);
+    const p = Math.pow(10, Math.floor(Math.log10(raw)));
+    for (const m of [1, 2, 2.5, 5, 10]) if (m * p >= raw) return m * p;
+    return 10 * p;
+  }
+
+  function ticks(lo, hi, count) {
+    if (!(hi > lo)) return [lo];
+    const step = niceStep(hi - lo, count);
+    const out = [];
+    for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) {
+      out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+    }
+    return out;
+  }
+
+  function tickText(v) {
+    const r = Math.round(v * 1000) / 1000;
+    return String(r);
+  }
+
+  // ---- derived facts -------------------------------------------------------------------
+
+  const frameIndex = new Map(frames.map((f, i) => [f.frame, i]));
+  const times = frames.map((f) => f.time);
+  const images = new Map((data.images || []).map((im) => [im.frame, im]));
+  const imagedIndices = frames.map((f, i) => (images.has(f.frame) ? i : -1)).filter((i) => i >= 0);
+  const transitions = new Map((data.events || []).map((e) => [e.handle, e.transition]));
+
+  // Between resets the controller's global time advances with the frame time, so a global time
+  // g seen in frame i happened at frame time g + offset[i].
+  const offset = frames.map((f) => f.time - f.global_time);
+  const resets = [];
+  frames.forEach((f, i) => {
+    if (f.reset_before && i > 0) resets.push({ index: i, time: frames[i - 1].time,
+                                               global: frames[i - 1].global_time });
+  });
+
+  // Each event's occurrences: the frames where it leaves "pending" (a reset re-arms it).
+  const eventOccurrences = [];  // {handle, desc (the JSON of that frame), index, startTime}
+  const eventDescs = new Map();
+  {
+    const previous = new Map();
+    frames.forEach((f, i) => {
+      const present = new Set();
+      for (const e of f.events) {
+        present.add(e.handle);
+        if (!eventDescs.has(e.handle)) eventDescs.set(e.handle, e);
+        const before = previous.get(e.handle);
+        if (e.state !== 'pending' && (before === undefined || before === 'pending' ||
+                                      (f.reset_before && i > 0))) {
+          eventOccurrences.push({ handle: e.handle, desc: e, index: i,
+                                  startTime: e.start + offset[i] });
+        }
+        previous.set(e.handle, e.state);
+      }
+      for (const k of [...previous.keys()]) if (!present.has(k)) previous.delete(k);
+    });
+  }
+  const eventHandles = [...eventDescs.keys()];
+
+  const callbacks = [];  // {index, frame, cb, time}
+  frames.forEach((f, i) => {
+    for (const cb of f.callbacks) {
+      callbacks.push({ index: i, frame: f.frame, cb: cb, time: cb.global_time + offset[i] });
+    }
+  });
+  const labels = [...new Set(callbacks.map((c) => c.cb.label === null ? '(key of the model)' :
+    c.cb.label))];
+  const labelColor = (label) => COLORS[(labels.indexOf(label) + 3) % COLORS.length];
+  const cbLabel = (cb) => (cb.label === null ? '(key of the model)' : cb.label);
+
+  const t0 = times[0];
+  const t1 = times.length > 1 ? times[times.length - 1] : times[0] + 1 / fps;
+
+  function nearestIndex(t) {
+    let lo = 0, hi = times.length - 1;
+    while (hi - lo > 1) {
+      const mid = (lo + hi) >> 1;
+      if (times[mid] <= t) lo = mid; else hi = mid;
+    }
+    return Math.abs(times[hi] - t) < Math.abs(t - times[lo]) ? hi : lo;
+  }
+
+  // ---- state -----------------------------------------------------------------------------
+
+  const view = { index: 0, playing: false, speed: 1, positionMode: 'periodic_position' };
+  const listeners = [];  // called with the index after every seek
+
+  // ---- header ------------------------------------------------------------------------------
+
+  function drawHeader() {
+    const facts = document.getElementById('facts');
+    const add = (k, v) => { if (v !== '' && v !== null && v !== undefined) facts.append(
+      h('div', null, h('dt', { text: k }), h('dd', { text: v }))); };
+    add('source', data.source);
+    add('model', data.model);
+    add('fps', show(fps));
+    add('frames', frames[0].frame + '\u2013' + frames[frames.length - 1].frame + ' (' +
+      frames.length + ')');
+    add('time', show(t0) + ' \u2013 ' + show(times[times.length - 1]) + ' s');
+    add('tracks', String(trackCount));
+    if (data.reset_time_at !== null) add('reset_time_at', show(data.reset_time_at) + ' s');
+    add('images', imagedIndices.length === frames.length ? 'every frame' :
+      imagedIndices.length + ' of ' + frames.length + ' frames');
+  }
+
+  // ---- viewer ------------------------------------------------------------------------------
+
+  const img = document.getElementById('frame-image');
+  const movie = document.getElementById('movie');
+  const noImage = document.getElementById('no-image');
+  const badge = document.getElementById('frame-badge');
+  const scrubber = document.getElementById('scrubber');
+  const readout = document.getElementById('readout');
+  const media = document.getElementById('media');
+
+  if (data.images && data.images.length) {
+    media.style.aspectRatio = data.images[0].width + ' / ' + data.images[0].height;
+  }
+  if (data.movie) movie.src = data.movie.src;
+
+  function showImage(i) {
+    const f = frames[i];
+    const im = images.get(f.frame);
+    badge.textContent = 'frame ' + f.frame + '  \u00b7  t = ' + show(f.time) + ' s';
+    if (im) {
+      img.hidden = false;
+      movie.hidden = true;
+      noImage.hidden = true;
+      if (img.getAttribute('src') !== im.src) img.setAttribute('src', im.src);
+      img.alt = 'frame ' + f.frame;
+      img.dataset.frame = f.frame;
+      return;
+    }
+    img.hidden = true;
+    img.removeAttribute('src');
+    delete img.dataset.frame;
+    if (data.movie) {
+      movie.hidden = false;
+      noImage.hidden = true;
+      movie.dataset.frame = f.frame;
+      // The middle of the movie's frame: a seek to its start may land on the previous one.
+      const target = (f.frame - data.movie.first_frame + 0.5) / fps;
+      if (!view.playing && Math.abs(movie.currentTime - target) > 0.25 / fps) {
+        movie.currentTime = target;
+      }
+      return;
+    }
+    movie.hidden = true;
+    noImage.hidden = false;
+    noImage.replaceChildren();
+    const before = [...imagedIndices].reverse().find((k) => k < i);
+    const after = imagedIndices.find((k) => k > i);
+    noImage.append(h('div', { text: 'Frame ' + f.frame + ' was not rendered.' }));
+    if (before !== undefined || after !== undefined) {
+      const line = h('div', null, 'Nearest rendered: ');
+      if (before !== undefined) line.append(frameLink(frames[before].frame, '\u25c0 frame ' +
+        frames[before].frame));
+      if (before !== undefined && after !== undefined) line.append('  \u00b7  ');
+      if (after !== undefined) line.append(frameLink(frames[after].frame, 'frame ' +
+        frames[after].frame + ' \u25b6'));
+      noImage.append(line);
+    }
+  }
+
+  function drawReadout(i) {
+    const f = frames[i];
+    readout.replaceChildren(
+      h('b', { text: 'frame ' + f.frame }), '  (' + (i + 1) + ' of ' + frames.length + ')   ',
+      't = ' + show(f.time) + ' s   global time = ' + show(f.global_time) + ' s');
+  }
+
+  // ---- state panel -------------------------------------------------------------------------
+
+  function drawState(i) {
+    const f = frames[i];
+    document.getElementById('state-frame').textContent = String(f.frame);
+    const globals = document.getElementById('state-globals');
+    globals.replaceChildren();
+    const kv = (k, field, v, text) => {
+      const dd = valueCell('dd', field, v);
+      dd.textContent = text === undefined ? show(v) : text;
+      globals.append(h('dt', { text: k }), dd);
+    };
+    kv('frame', 'frame', f.frame);
+    kv('time (t\u2096)', 'time', f.time, show(f.time) + ' s');
+    kv('global time', 'global_time', f.global_time, show(f.global_time) + ' s');
+    kv('priority blend', 'priority_blend', f.priority_blend);
+    kv('reset before', 'reset_before', f.reset_before,
+      f.reset_before ? 'yes \u2014 ResetTime ran before this advance' : 'no');
+
+    const table = document.getElementById('tracks-table');
+    table.replaceChildren();
+    table.append(h('thead', null, h('tr', null, h('th', { text: 'track' }), h('th', { text: 'set' }),
+      h('th', { text: 'enable' }), h('th', { class: 'num', text: 'weight' }),
+      h('th', { class: 'num', text: 'speed' }), h('th', { text: 'priority' }),
+      h('th', { class: 'num' }, 'position', h('br'), '(s)'),
+      h('th', { class: 'num' }, 'periodic', h('br'), 'position (s)'))));
+    const body = h('tbody');
+    for (const t of f.tracks) {
+      const tr = h('tr', { 'data-track': t.track, class: t.set === null ? 'dim' : null });
+      const cell = (field, cls, content) => {
+        const td = valueCell('td', field, t[field], { 'data-track': t.track, class: cls });
+        if (content instanceof Node) td.append(content); else td.textContent = content;
+        tr.append(td);
+      };
+      cell('track', null, h('span', null, h('span', { class: 'swatch',
+        style: 'background:' + trackColor(t.track) }), String(t.track)));
+      cell('set', null, t.set === null ? h('span', { class: 'empty', text: 'empty' }) : t.set);
+      cell('enable', null, chip(t.enable ? 'on' : 'off', t.enable ? 'on' : 'off'));
+      cell('weight', 'num', show(t.weight));
+      cell('speed', 'num', show(t.speed));
+      cell('priority', null, chip(t.priority, t.priority));
+      cell('position', 'num', show(t.position));
+      cell('periodic_position', 'num', show(t.periodic_position));
+      body.append(tr);
+    }
+    table.append(body);
+
+    const fired = document.getElementById('callbacks-now');
+    fired.replaceChildren();
+    if (f.callbacks.length === 0) {
+      fired.append(h('p', { class: 'empty', 'data-field': 'callbacks', 'data-value': '[]',
+        text: 'none' }));
+    } else {
+      const list = h('ul', { class: 'fired', 'data-field': 'callbacks',
+        'data-value': JSON.stringify(f.callbacks) });
+      f.callbacks.forEach((cb, k) => {
+        const li = h('li', { 'data-callback': k, style: 'border-left-color:' +
+          labelColor(cbLabel(cb)) });
+        const field = (name, text) => {
+          const e = valueCell('span', name, cb[name]);
+          e.textContent = text;
+          return e;
+        };
+        li.append(h('div', { class: 'label' }, field('label', cbLabel(cb))));
+        li.append(h('div', { class: 'sub' }, 'track ', field('track', String(cb.track)),
+          ' \u00b7 set ', field('set', cb.set), ' \u00b7 global time ',
+          field('global_time', show(cb.global_time)), ' s \u00b7 position ',
+          field('position', show(cb.position)), ' s'));
+        list.append(li);
+      });
+      fired.append(list);
+    }
+
+    const events = document.getElementById('events-now');
+    events.replaceChildren();
+    if (f.events.length === 0) {
+      events.append(h('tbody', null, h('tr', null, h('td', { class: 'empty', text: 'none' }))));
+    } else {
+      events.append(h('thead', null, h('tr', null, h('th', { text: '#' }), h('th', { text: 'type' }),
+        h('th', { text: 'track' }), h('th', { class: 'num', text: 'value' }),
+        h('th', { class: 'num', text: 'start (s)' }), h('th', { class: 'num', text: 'duration (s)' }),
+        h('th', { text: 'state' }))));
+      const tb = h('tbody');
+      for (const e of f.events) {
+        const tr = h('tr', { 'data-event': e.handle, class: e.state === 'running' ? 'current' : null });
+        const cell = (field, cls, content) => {
+          const td = valueCell('td', field, e[field], { class: cls });
+          if (content instanceof Node) td.append(content); else td.textContent = content;
+          tr.append(td);
+        };
+        cell('handle', null, String(e.handle));
+        cell('type', null, e.type);
+        cell('track', null, e.track === null ? '\u2014' : String(e.track));
+        cell('value', 'num', show(e.value));
+        cell('start', 'num', show(e.start));
+        cell('duration', 'num', show(e.duration));
+        cell('state', null, chip(e.state, e.state));
+        tb.append(tr);
+      }
+      events.append(tb);
+    }
+  }
+
+  // ---- the timeline plot -------------------------------------------------------------------
+
+  const plotBox = document.getElementById('plot');
+  const LEFT = 150, RIGHT = 18;
+  let plot = null;  // {svg, width, x(t), cursor, cursorLabel, hover}
+
+  function xOf(t, width) { return LEFT + (t - t0) / (t1 - t0) * (width - LEFT - RIGHT); }
+  function tOf(x, width) { return t0 + (x - LEFT) / (width - LEFT - RIGHT) * (t1 - t0); }
+
+  function domain(values, lo, hi) {
+    let a = lo, b = hi;
+    for (const v of values) if (v !== null && Number.isFinite(v)) { a = Math.min(a, v); b = Math.max(b, v); }
+    if (!(b > a)) { a -= 0.5; b += 0.5; }
+    const pad = (b - a) * 0.06;
+    return [a - pad, b + pad];
+  }
+
+  // A chart lane: horizontal grid, y labels, one polyline per series (broken at nulls).
+  function chartLane(g, width, y, height, title, series, lo, hi) {
+    const all = [];
+    for (const sr of series) for (const v of sr.values) all.push(v);
+    const [a, b] = domain(all, lo, hi);
+    const yOf = (v) => y + height - (v - a) / (b - a) * height;
+    s('rect', { class: 'lane-bg', x: LEFT, y: y, width: width - LEFT - RIGHT, height: height }, g);
+    for (const v of ticks(a, b, 3)) {
+      s('line', { x1: LEFT, x2: width - RIGHT, y1: yOf(v), y2: yOf(v), stroke: '#eaecf0' }, g);
+      s('text', { x: LEFT - 6, y: yOf(v) + 3.5, 'text-anchor': 'end', text: tickText(v) }, g);
+    }
+    s('text', { class: 'lane-label', x: 8, y: y + height / 2 + 4, text: title }, g);
+    for (const sr of series) {
+      let d = '';
+      let pen = false;
+      sr.values.forEach((v, i) => {
+        if (v === null || !Number.isFinite(v)) { pen = false; return; }
+        d += (pen ? 'L' : 'M') + xOf(times[i], width).toFixed(2) + ' ' + yOf(v).toFixed(2);
+        pen = true;
+      });
+      if (d) {
+        s('path', { d: d, fill: 'none', stroke: sr.color, 'stroke-width': sr.width || 1.6,
+          'stroke-dasharray': sr.dash || null, 'stroke-linejoin': 'round',
+          'data-series': sr.name }, g);
+      }
+    }
+    return y + height;
+  }
+
+  function drawPlot() {
+    const width = Math.max(600, Math.floor(plotBox.clientWidth || 1000));
+    plotBox.replaceChildren();
+    const svg = s('svg', { width: width, 'data-t0': t0, 'data-t1': t1, 'data-left': LEFT,
+      'data-right': RIGHT, role: 'img', 'aria-label': 'timeline plot' });
+    plotBox.append(svg);
+    const g = s('g', null, svg);
+    let y = 8;
+    const gap = 10;
+
+    // Rendered frames (only when not every frame has an image).
+    if (imagedIndices.length && imagedIndices.length < frames.length) {
+      s('text', { class: 'lane-label', x: 8, y: y + 9, text: 'rendered' }, g);
+      for (const i of imagedIndices) {
+        s('rect', { x: xOf(times[i], width) - 1.5, y: y + 2, width: 3, height: 9, rx: 1,
+          fill: '#98a2b3', 'data-rendered': frames[i].frame }, g);
+      }
+      y += 14 + gap;
+    }
+
+    // Enable: one row per track, a bar where enabled.
+    s('text', { class: 'lane-label', x: 8, y: y + 10, text: 'enabled' }, g);
+    const row = 11;
+    for (let t = 0; t < trackCount; ++t) {
+      const yy = y + t * (row + 3);
+      s('rect', { class: 'lane-bg', x: LEFT, y: yy, width: width - LEFT - RIGHT, height: row }, g);
+      s('text', { x: LEFT - 6, y: yy + 9, 'text-anchor': 'end', text: 'T' + t }, g);
+      let start = -1;
+      const dt = frames.length > 1 ? (t1 - t0) / (frames.length - 1) : 1 / fps;
+      for (let i = 0; i <= frames.length; ++i) {
+        const on = i < frames.length && frames[i].tracks[t] && frames[i].tracks[t].enable &&
+          frames[i].tracks[t].set !== null;
+        if (on && start < 0) start = i;
+        if (!on && start >= 0) {
+          const xa = xOf(times[start] - (start === 0 ? 0 : dt / 2), width);
+          const xb = xOf(i >= frames.length ? times[frames.length - 1] : times[i] - dt / 2, width);
+          s('rect', { x: xa, y: yy + 1, width: Math.max(1, xb - xa), height: row - 2, rx: 2,
+            fill: trackColor(t), opacity: 0.85 }, g);
+          start = -1;
+        }
+      }
+    }
+    y += trackCount * (row + 3) + gap;
+
+    const perTrack = (field) => {
+      const out = [];
+      for (let t = 0; t < trackCount; ++t) {
+        // Earlier tracks drawn wider underneath, so equal values show every track's colour.
+        out.push({ name: 'T' + t + ' ' + field, color: trackColor(t),
+          width: 1.5 + 1.1 * (trackCount - 1 - t),
+          values: frames.map((f) => (f.tracks[t] && f.tracks[t].set !== null ? f.tracks[t][field] :
+            null)) });
+      }
+      return out;
+    };
+    y = chartLane(g, width, y, 70, 'weight', perTrack('weight'), 0, 1) + gap;
+    y = chartLane(g, width, y, 70, 'speed', perTrack('speed'), 0, 1) + gap;
+    y = chartLane(g, width, y, 96, view.positionMode === 'position' ? 'position (s)' :
+      'periodic pos. (s)', perTrack(view.positionMode), 0, 0) + gap;
+    const blends = frames.map((f) => f.priority_blend);
+    if (blends.some((b) => b !== blends[0])) {
+      y = chartLane(g, width, y, 50, 'priority blend', [{ name: 'blend', color: '#f59f00',
+        values: blends }], 0, 1) + gap;
+    }
+
+    // Sequencer events: one row per event, a span from start to start + duration per
+    // occurrence, a diamond for an instant event.
+    if (eventHandles.length) {
+      s('text', { class: 'lane-label', x: 8, y: y + 10, text: 'events' }, g);
+      const erow = 13;
+      eventHandles.forEach((handle, k) => {
+        const e = eventDescs.get(handle);
+        const yy = y + k * (erow + 2);
+        s('rect', { class: 'lane-bg', x: LEFT, y: yy, width: width - LEFT - RIGHT, height: erow }, g);
+        s('text', { x: LEFT - 6, y: yy + 10, 'text-anchor': 'end',
+          text: '#' + handle + ' ' + e.type + (e.track === null ? '' : ' T' + e.track) }, g);
+        const color = EVENT_COLORS[e.type] || '#475467';
+        for (const occ of eventOccurrences.filter((o) => o.handle === handle)) {
+          const xa = xOf(occ.startTime, width);
+          const text = describeEvent(occ.desc);
+          if (occ.desc.duration > 0) {
+            const xb = xOf(occ.startTime + occ.desc.duration, width);
+            const r = s('rect', { x: xa, y: yy + 1, width: Math.max(2, xb - xa), height: erow - 2,
+              rx: 3, fill: color, opacity: 0.8, 'data-event': handle }, g);
+            s('title', { text: text }, r);
+          } else {
+            const c = yy + erow / 2;
+            const d = s('path', { d: 'M' + xa + ' ' + (c - 5) + 'L' + (xa + 5) + ' ' + c + 'L' + xa +
+              ' ' + (c + 5) + 'L' + (xa - 5) + ' ' + c + 'Z', fill: color, 'data-event': handle }, g);
+            s('title', { text: text }, d);
+          }
+          // The label after the span (or the diamond), in ink: it never hides in the bar.
+          const xEnd = occ.desc.duration > 0 ? xOf(occ.startTime + occ.desc.duration, width) : xa;
+          s('text', { x: xEnd + (occ.desc.duration > 0 ? 4 : 8), y: yy + 10,
+            text: shortEvent(occ.desc) }, g);
+        }
+      });
+      y += eventHandles.length * (erow + 2) + gap;
+    }
+
+    // Callback keys: a marker at the exact time each fired, labels staggered on three rows.
+    if (callbacks.length) {
+      s('text', { class: 'lane-label', x: 8, y: y + 20, text: 'callbacks' }, g);
+      const lane = 40;
+      s('rect', { class: 'lane-bg', x: LEFT, y: y, width: width - LEFT - RIGHT, height: lane }, g);
+      callbacks.forEach((c, k) => {
+        const x = xOf(c.time, width);
+        const color = labelColor(cbLabel(c.cb));
+        s('line', { x1: x, x2: x, y1: y, y2: y + lane, stroke: color, 'stroke-width': 1.5 }, g);
+        const m = s('path', { d: 'M' + (x - 4.5) + ' ' + y + 'L' + (x + 4.5) + ' ' + y + 'L' + x +
+          ' ' + (y + 7) + 'Z', fill: color, 'data-callback-time': c.time }, g);
+        s('title', { text: cbLabel(c.cb) + ' at global time ' + show(c.cb.global_time) +
+          ' s (frame ' + c.frame + ')' }, m);
+        s('text', { x: x + 3, y: y + 17 + (k % 3) * 10, style: 'font-size:10px;fill:' + color,
+          text: cbLabel(c.cb) }, g);
+      });
+      y += lane + gap;
+    }
+
+    // Time axis.
+    const axisY = y;
+    const ax = s('g', { class: 'axis' }, g);
+    for (const v of ticks(t0, t1, Math.max(4, Math.floor((width - LEFT) / 90)))) {
+      const x = xOf(v, width);
+      s('line', { x1: x, x2: x, y1: 4, y2: axisY, stroke: '#f0f2f5' }, ax);
+      s('text', { x: x, y: axisY + 14, 'text-anchor': 'middle', text: tickText(v) }, ax);
+    }
+    s('text', { class: 'lane-label', x: 8, y: axisY + 14, text: 'time (s)' }, g);
+    g.insertBefore(ax, g.firstChild);
+
+    // reset_time_at: a rule where ResetTime ran (after the frame whose global time reached it).
+    for (const r of resets) {
+      const x = xOf(r.time, width);
+      s('line', { class: 'reset', x1: x, x2: x, y1: 2, y2: axisY }, g);
+      s('text', { class: 'reset-label', x: x + 4, y: 12,
+        text: 'ResetTime (global time ' + show(r.global) + ' s \u2265 reset_time_at ' +
+          show(data.reset_time_at) + ' s)' }, g);
+    }
+    if (data.reset_time_at !== null && resets.length === 0) {
+      // Never reached in these frames: where it would be, in the first cycle, if in range.
+      const t = data.reset_time_at + offset[0];
+      if (t >= t0 && t <= t1) {
+        const x = xOf(t, width);
+        s('line', { class: 'reset', x1: x, x2: x, y1: 2, y2: axisY }, g);
+        s('text', { class: 'reset-label', x: x + 4, y: 12, text: 'reset_time_at ' +
+          show(data.reset_time_at) + ' s' }, g);
+      }
+    }
+
+    const height = axisY + 22;
+    svg.setAttribute('height', height);
+    svg.setAttribute('viewBox', '0 0 ' + width + ' ' + height);
+    const hover = s('line', { class: 'hover', x1: -10, x2: -10, y1: 0, y2: axisY, visibility: 'hidden' }, g);
+    const cursor = s('line', { class: 'cursor', id: 'plot-cursor', x1: 0, x2: 0, y1: 0, y2: axisY }, g);
+    const cursorLabel = s('text', { class: 'cursor-label', x: 0, y: axisY - 4, text: '' }, g);
+    plot = { svg: svg, width: width, cursor: cursor, cursorLabel: cursorLabel, hover: hover };
+
+    svg.addEventListener('click', (ev) => {
+      const t = tOf(svgX(svg, ev), width);
+      seek(nearestIndex(t));
+    });
+    svg.addEventListener('mousemove', (ev) => {
+      const x = svgX(svg, ev);
+      if (x < LEFT || x > width - RIGHT) { hover.setAttribute('visibility', 'hidden'); return; }
+      hover.setAttribute('x1', x);
+      hover.setAttribute('x2', x);
+      hover.setAttribute('visibility', 'visible');
+      const i = nearestIndex(tOf(x, width));
+      svg.dataset.hoverFrame = frames[i].frame;
+    });
+    svg.addEventListener('mouseleave', () => hover.setAttribute('visibility', 'hidden'));
+    placeCursor(view.index);
+
+    const note = document.getElementById('plot-note');
+    note.textContent = 'Lines are sampled at the frames (' + show(fps) + ' fps). Event spans ' +
+      'and callback markers are at their exact times' + (resets.length ?
+      '; each ResetTime re-arms the events, so they recur.' : '.') +
+      ' Click anywhere to seek to the nearest frame.';
+  }
+
+  function svgX(svg, ev) {
+    const r = svg.getBoundingClientRect();
+    return (ev.clientX - r.left) * (Number(svg.getAttribute('width')) / r.width);
+  }
+
+  function placeCursor(i) {
+    if (!plot) return;
+    const x = xOf(times[i], plot.width);
+    plot.cursor.setAttribute('x1', x);
+    plot.cursor.setAttribute('x2', x);
+    plot.cursor.dataset.frame = frames[i].frame;
+    const label = 'frame ' + frames[i].frame;
+    plot.cursorLabel.textContent = label;
+    const right = x > plot.width - 120;
+    plot.cursorLabel.setAttribute('x', right ? x - 5 : x + 5);
+    plot.cursorLabel.setAttribute('text-anchor', right ? 'end' : 'start');
+  }
+
+  function describeEvent(e) {
+    let v = e.type === 'enable' ? (e.value ? 'enable' : 'disable') : e.type + ' \u2192 ' + show(e.value);
+    if (e.track !== null) v = 'track ' + e.track + ': ' + v;
+    v += ' at ' + show(e.start) + ' s';
+    if (e.duration > 0) v += ' over ' + show(e.duration) + ' s (' + (transitions.get(e.handle) ||
+      '') + ')';
+    return v;
+  }
+
+  function shortEvent(e) {
+    if (e.type === 'enable') return e.value ? 'on' : 'off';
+    return '\u2192 ' + show(e.value) + (e.duration > 0 && transitions.get(e.handle) ?
+      ' ' + (transitions.get(e.handle) === 'linear' ? 'linear' : 'ease') : '');
+  }
+
+  // ---- outputs -----------------------------------------------------------------------------
+
+  // D3DX's yaw (about Y), pitch (about X), roll (about Z) in degrees: the rotation is
+  // roll, then pitch, then yaw (D3DXMatrixRotationYawPitchRoll). From the quaternion's matrix
+  // R = Ry(yaw) Rx(pitch) Rz(roll) (column vectors): pitch = asin(-R12), yaw = atan2(R02, R22),
+  // roll = atan2(R10, R11); at pitch = ±90° roll is folded into yaw.
+  function eulerDeg(q) {
+    const n = Math.hypot(q[0], q[1], q[2], q[3]) || 1;
+    const x = q[0] / n, y = q[1] / n, z = q[2] / n, w = q[3] / n;
+    const r02 = 2 * (x * z + y * w), r22 = 1 - 2 * (x * x + y * y);
+    const r10 = 2 * (x * y + z * w), r11 = 1 - 2 * (x * x + z * z);
+    const r12 = 2 * (y * z - x * w);
+    const r00 = 1 - 2 * (y * y + z * z), r20 = 2 * (x * z - y * w);
+    const deg = 180 / Math.PI;
+    const sp = Math.max(-1, Math.min(1, -r12));
+    if (Math.abs(sp) > 0.999999) {
+      return [Math.atan2(-r20, r00) * deg, Math.asin(sp) * deg, 0];
+    }
+    return [Math.atan2(r02, r22) * deg, Math.asin(sp) * deg, Math.atan2(r10, r11) * deg];
+  }
+
+  const outputCharts = [];  // {svg, width, cursor}
+
+  function drawOutputs() {
+    const card = document.getElementById('outputs-card');
+    const box = document.getElementById('outputs');
+    box.replaceChildren();
+    outputCharts.length = 0;
+    if (!data.outputs || data.outputs.length === 0) {
+      box.append(h('p', { class: 'empty', text: 'No per-output curves on this page: ask for ' +
+        'them with --outputs NAME,\u2026 (the names are the model\u2019s animated frames).' }));
+      card.classList.add('quiet');
+      return;
+    }
+    for (const out of data.outputs) {
+      const block = h('div', { class: 'output-block', 'data-output': out.name });
+      block.append(h('h3', { text: out.name }));
+      const current = h('div', { class: 'table-wrap' }, h('table', { class: 'data compact values',
+        'data-output-values': out.name }));
+      block.append(current);
+      const grid = h('div', { class: 'output-grid' });
+      block.append(grid);
+      const euler = out.rotation.map(eulerDeg);
+      const comp = (arr, k) => arr.map((v) => v[k]);
+      const xyz = ['#d92d20', '#0ca678', '#2f6fde', '#475467'];
+      const charts = [
+        ['scale S', ['x', 'y', 'z'], [0, 1, 2].map((k) => comp(out.scale, k))],
+        ['rotation R: yaw / pitch / roll (\u00b0)', ['yaw (Y)', 'pitch (X)', 'roll (Z)'],
+          [0, 1, 2].map((k) => comp(euler, k))],
+        ['rotation R: quaternion', ['x', 'y', 'z', 'w'], [0, 1, 2, 3].map((k) => comp(out.rotation, k))],
+        ['translation T', ['x', 'y', 'z'], [0, 1, 2].map((k) => comp(out.translation, k))],
+      ];
+      for (const [title, names, values] of charts) {
+        const cell = h('div', { class: 'output-chart' });
+        grid.append(cell);
+        cell.append(h('div', { class: 'legend' }, h('b', { text: title + '  ' }),
+          ...names.map((n, k) => h('span', null, h('span', { class: 'swatch',
+            style: 'background:' + xyz[k] }), n))));
+        const holder = h('div', { class: 'plot' });
+        cell.append(holder);
+        outputCharts.push({ holder: holder, names: names, values: values, colors: xyz,
+          title: title });
+      }
+      box.append(block);
+      out.euler = euler;
+    }
+    layoutOutputCharts();
+  }
+
+  function layoutOutputCharts() {
+    for (const c of outputCharts) {
+      const width = Math.max(300, Math.floor(c.holder.clientWidth || 500));
+      c.holder.replaceChildren();
+      const svg = s('svg', { width: width, height: 130, viewBox: '0 0 ' + width + ' 130' });
+      c.holder.append(svg);
+      const g = s('g', null, svg);
+      const series = c.values.map((v, k) => ({ name: c.names[k], color: c.colors[k], values: v,
+        width: 1.4 }));
+      const bottom = chartLane(g, width, 6, 100, '', series, 0, 0);
+      for (const v of ticks(t0, t1, Math.max(3, Math.floor((width - LEFT) / 90)))) {
+        s('text', { x: xOf(v, width), y: bottom + 14, 'text-anchor': 'middle', text: tickText(v) }, g);
+      }
+      const cursor = s('line', { class: 'cursor', x1: 0, x2: 0, y1: 6, y2: bottom }, g);
+      c.svg = svg;
+      c.width = width;
+      c.cursor = cursor;
+      svg.addEventListener('click', (ev) => seek(nearestIndex(tOf(svgX(svg, ev), width))));
+    }
+    placeOutputCursors(view.index);
+  }
+
+  function placeOutputCursors(i) {
+    for (const c of outputCharts) {
+      if (!c.cursor) continue;
+      const x = xOf(times[i], c.width);
+      c.cursor.setAttribute('x1', x);
+      c.cursor.setAttribute('x2', x);
+    }
+    for (const out of data.outputs || []) {
+      const table = document.querySelector('table[data-output-values="' + CSS.escape(out.name) + '"]');
+      if (!table) continue;
+      table.replaceChildren();
+      const row = (name, field, values, unit) => {
+        const td = h('td', { class: 'num', 'data-field': field, 'data-value': JSON.stringify(values),
+          text: values.map(show).join(',  ') + (unit || '') });
+        table.append(h('tr', null, h('th', { text: name }), td));
+      };
+      row('S', 'scale', out.scale[i]);
+      row('R quaternion (x, y, z, w)', 'rotation', out.rotation[i]);
+      row('R yaw, pitch, roll', 'euler', out.euler[i], '  \u00b0');
+      row('T', 'translation', out.translation[i]);
+    }
+  }
+
+  // ---- tables ------------------------------------------------------------------------------
+
+  function drawEventsTable() {
+    const table = document.getElementById('events-table');
+    if (eventDescs.size === 0) {
+      table.append(h('tbody', null, h('tr', null, h('td', { class: 'empty',
+        text: 'The scene keys no sequencer events.' }))));
+      return;
+    }
+    table.append(h('thead', null, h('tr', null, ...['#', 'type', 'track', 'value', 'start (s)',
+      'duration (s)', 'transition', 'at t (s)', 'frame'].map((t, k) =>
+      h('th', { class: k === 3 || k === 4 || k === 5 || k === 7 ? 'num' : null, text: t })))));
+    const body = h('tbody');
+    const rows = eventOccurrences.slice().sort((a, b) => a.startTime - b.startTime ||
+      a.handle - b.handle);
+    for (const occ of rows) {
+      const e = occ.desc;
+      body.append(h('tr', { 'data-event': e.handle, 'data-frame': frames[occ.index].frame },
+        h('td', { text: String(e.handle) }),
+        h('td', null, h('span', { class: 'swatch', style: 'background:' +
+          (EVENT_COLORS[e.type] || '#475467') }), e.type),
+        h('td', { text: e.track === null ? '\u2014' : String(e.track) }),
+        h('td', { class: 'num', text: show(e.value) }),
+        h('td', { class: 'num', text: show(e.start) }),
+        h('td', { class: 'num', text: show(e.duration) }),
+        h('td', { text: e.duration > 0 ? (transitions.get(e.handle) || '') : '\u2014' }),
+        h('td', { class: 'num', text: show(occ.startTime) }),
+        h('td', null, frameLink(frames[occ.index].frame))));
+    }
+    // Events that never left "pending" in these frames.
+    for (const [handle, e] of eventDescs) {
+      if (eventOccurrences.some((o) => o.handle === handle)) continue;
+      body.append(h('tr', { class: 'dim', 'data-event': handle },
+        h('td', { text: String(handle) }), h('td', { text: e.type }),
+        h('td', { text: e.track === null ? '\u2014' : String(e.track) }),
+        h('td', { class: 'num', text: show(e.value) }), h('td', { class: 'num', text: show(e.start) }),
+        h('td', { class: 'num', text: show(e.duration) }),
+        h('td', { text: e.duration > 0 ? (transitions.get(handle) || '') : '\u2014' }),
+        h('td', { colspan: 2, class: 'empty', text: 'not reached in these frames' })));
+    }
+    table.append(body);
+  }
+
+  function drawCallbacksTable() {
+    const table = document.getElementById('callbacks-table');
+    if (callbacks.length === 0) {
+      table.append(h('tbody', null, h('tr', null, h('td', { class: 'empty',
+        text: 'No callback key fired in these frames.' }))));
+      return;
+    }
+    table.append(h('thead', null, h('tr', null, ...['frame', 'label', 'track', 'set',
+      'global time (s)', 'position (s)', 'at t (s)'].map((t, k) =>
+      h('th', { class: k >= 4 ? 'num' : null, text: t })))));
+    const body = h('tbody');
+    for (const c of callbacks) {
+      body.append(h('tr', { 'data-frame': c.frame },
+        h('td', null, frameLink(c.frame)),
+        h('td', null, h('span', { class: 'swatch', style: 'background:' + labelColor(cbLabel(c.cb)) }),
+          cbLabel(c.cb)),
+        h('td', { text: String(c.cb.track) }),
+        h('td', { text: c.cb.set }),
+        h('td', { class: 'num', text: show(c.cb.global_time) }),
+        h('td', { class: 'num', text: show(c.cb.position) }),
+        h('td', { class: 'num', text: show(c.time) })));
+    }
+    table.append(body);
+  }
+
+  function drawModel() {
+    const box = document.getElementById('model');
+    const info = data.info;
+    if (!info) {
+      box.append(h('p', { class: 'empty', text: 'No model report on this page.' }));
+      return;
+    }
+    const grid = h('div', { class: 'model-grid' });
+    box.append(grid);
+    const left = h('div');
+    const right = h('div');
+    grid.append(left, right);
+
+    const kv = h('dl', { class: 'kv' });
+    const add = (k, v) => kv.append(h('dt', { text: k }), h('dd', { text: v }));
+    add('file', info.file);
+    add('format', info.format.name + ' ' + info.format.version + ', ' + info.format.float_bits +
+      '-bit floats, ' + info.format.file_bytes + ' bytes');
+    add('frames', info.frames.total + ' (' + info.frames.named + ' named)');
+    add('meshes', info.meshes.total + ' (' + info.meshes.skinned + ' skinned), ' +
+      info.meshes.vertices + ' vertices, ' + info.meshes.triangles + ' triangles');
+    add('materials', String(info.materials));
+    left.append(h('h3', { text: 'File' }), kv);
+
+    // The hierarchy, from frame_tree's parent indices (parents come first).
+    left.append(h('h3', { text: 'Hierarchy' }));
+    const tree = info.frame_tree || [];
+    const meshes = info.mesh_list || [];
+    if (tree.length === 0) {
+      left.append(h('p', { class: 'empty', text: 'This report has no frame tree.' }));
+    } else {
+      const items = tree.map((f, i) => {
+        const li = h('li', { 'data-frame-index': i });
+        li.append(h('span', { class: 'fname' + (f.name === '' ? ' unnamed' : ''),
+          text: f.name === '' ? '(unnamed)' : f.name }));
+        if (f.synthetic) li.append(h('span', { class: 'synthetic', text: 'meshes outside frames' }));
+        const own = meshes.filter((m) => m.frame === i);
+        for (const m of own) {
+          li.append(h('span', { class: 'mesh', title: m.vertices + ' vertices, ' + m.triangles +
+            ' triangles' + (m.skin_weights ? ', ' + m.skin_weights + ' skin weights' : ''),
+            text: '\u25a3 ' + (m.name || 'mesh') + ' (' + m.triangles + ' tris' +
+              (m.skin_weights ? ', skinned' : '') + ')' }));
+        }
+        if (own.length === 0 && f.meshes > 0) {
+          li.append(h('span', { class: 'mesh', text: f.meshes + ' mesh' + (f.meshes > 1 ? 'es' : '') }));
+        }
+        return li;
+      });
+      const root = h('ul', { class: 'tree' });
+      const lists = new Map();
+      tree.forEach((f, i) => {
+        const parentList = f.parent === null ? root : (() => {
+          if (!lists.has(f.parent)) {
+            const ul = h('ul');
+            lists.set(f.parent, ul);
+            items[f.parent].append(ul);
+          }
+          return lists.get(f.parent);
+        })();
+        parentList.append(items[i]);
+      });
+      left.append(root);
+    }
+
+    right.append(h('h3', { text: 'Animation sets' }));
+    const sets = h('table', { class: 'data', id: 'sets-table' });
+    sets.append(h('thead', null, h('tr', null, ...['set', 'period (s)', 'period (ticks)',
+      'ticks / s', 'playback', 'animations', 'keys S / R / T', 'key types'].map((t, k) =>
+      h('th', { class: k === 0 || k === 4 || k === 7 ? null : 'num', text: t })))));
+    const sb = h('tbody');
+    for (const st of info.animation_sets) {
+      sb.append(h('tr', { 'data-set': st.name },
+        h('td', { class: st.name === '' ? 'empty' : null, text: st.name === '' ? '(unnamed)' : st.name }),
+        h('td', { class: 'num', text: show(st.period_s) }),
+        h('td', { class: 'num', text: show(st.period_ticks) }),
+        h('td', { class: 'num', text: show(st.ticks_per_second) +
+          (st.ticks_per_second_defaulted ? ' (default)' : '') +
+          (st.ticks_per_second_overridden ? ' (override)' : '') }),
+        h('td', { text: st.playback }),
+        h('td', { class: 'num', text: String(st.animations) }),
+        h('td', { class: 'num', text: st.keys.scale + ' / ' + st.keys.rotation + ' / ' +
+          st.keys.translation }),
+        h('td', { text: st.key_types.join(', ') })));
+    }
+    if (info.animation_sets.length === 0) {
+      sb.append(h('tr', null, h('td', { colspan: 8, class: 'empty', text: 'no animation sets' })));
+    }
+    sets.append(sb);
+    right.append(h('div', { class: 'table-wrap' }, sets));
+    right.append(h('p', { class: 'note', text: 'As the file defines them; the scene may set ' +
+      'another playback type or add callback keys (see the tracks above).' }));
+
+    right.append(h('h3', { text: 'Loader warnings' }));
+    if (info.warnings.length === 0) {
+      right.append(h('p', { class: 'empty', text: 'none' }));
+    } else {
+      right.append(h('ul', { class: 'warnings' }, ...info.warnings.map((w) =>
+        h('li', null, h('b', { text: w.kind + ': ' }), w.message))));
+    }
+  }
+
+  function drawLegend() {
+    const legend = document.getElementById('track-legend');
+    for (let t = 0; t < trackCount; ++t) {
+      const set = frames[0].tracks[t].set;
+      legend.append(h('span', null, h('span', { class: 'swatch', style: 'background:' +
+        trackColor(t) }), 'T' + t + ' ' + (set === null ? '(empty)' : set)));
+    }
+  }
+
+  // ---- seeking and playing -----------------------------------------------------------------
+
+  function seek(i) {
+    i = Math.max(0, Math.min(frames.length - 1, i | 0));
+    view.index = i;
+    scrubber.value = String(i);
+    showImage(i);
+    drawReadout(i);
+    drawState(i);
+    placeCursor(i);
+    placeOutputCursors(i);
+    document.body.dataset.frame = frames[i].frame;
+    for (const l of listeners) l(i);
+  }
+
+  function seekFrame(frame) {
+    if (frameIndex.has(frame)) seek(frameIndex.get(frame));
+  }
+
+  const playButton = document.getElementById('play');
+  let lastTick = 0;
+  let carry = 0;
+
+  function setPlaying(on) {
+    view.playing = on;
+    playButton.innerHTML = on ? '&#10074;&#10074;' : '&#9654;';
+    playButton.setAttribute('aria-label', on ? 'Pause' : 'Play');
+    if (on) {
+      if (view.index >= frames.length - 1) seek(0);
+      lastTick = performance.now();
+      carry = 0;
+      if (data.movie && !images.has(frames[view.index].frame)) {
+        movie.playbackRate = view.speed;
+        movie.play().catch(() => {});
+      }
+      requestAnimationFrame(tick);
+    } else {
+      movie.pause();
+    }
+  }
+
+  // Steps at the timeline's fps (times the speed), however often the browser paints.
+  function tick(now) {
+    if (!view.playing) return;
+    carry += (now - lastTick) / 1000 * fps * view.speed;
+    lastTick = now;
+    const steps = Math.floor(carry);
+    if (steps > 0) {
+      carry -= steps;
+      if (view.index + steps > frames.length - 1) {
+        seek(frames.length - 1);
+        setPlaying(false);
+        return;
+      }
+      seek(view.index + steps);
+    }
+    requestAnimationFrame(tick);
+  }
+
+  function onKey(ev) {
+    const tag = ev.target && ev.target.tagName;
+    if (tag === 'SELECT' || tag === 'TEXTAREA' || (tag === 'INPUT' && ev.target.type !== 'range')) {
+      return;
+    }
+    const step = ev.shiftKey ? 10 : 1;
+    if (ev.key === 'ArrowRight') { seek(view.index + step); ev.preventDefault(); }
+    else if (ev.key === 'ArrowLeft') { seek(view.index - step); ev.preventDefault(); }
+    else if (ev.key === 'Home') { seek(0); ev.preventDefault(); }
+    else if (ev.key === 'End') { seek(frames.length - 1); ev.preventDefault(); }
+    else if (ev.key === ' ' || ev.code === 'Space') { setPlaying(!view.playing); ev.preventDefault(); }
+  }
+
+  function frameFromUrl() {
+    const fromQuery = new URLSearchParams(location.search).get('frame');
+    const hash = /(?:^#|&)frame=(-?\d+)/.exec(location.hash);
+    const text = hash ? hash[1] : fromQuery;
+    if (text === null || text === undefined || !/^-?\d+$/.test(text)) return null;
+    return Number(text);
+  }
+
+  function start() {
+    drawHeader();
+    drawLegend();
+    scrubber.max = String(frames.length - 1);
+    scrubber.addEventListener('input', () => seek(Number(scrubber.value)));
+    document.getElementById('prev').addEventListener('click', () => seek(view.index - 1));
+    document.getElementById('next').addEventListener('click', () => seek(view.index + 1));
+    playButton.addEventListener('click', () => setPlaying(!view.playing));
+    document.getElementById('speed').addEventListener('change', (ev) => {
+      view.speed = Number(ev.target.value);
+      movie.playbackRate = view.speed;
+    });
+    document.getElementById('position-mode').addEventListener('change', (ev) => {
+      view.positionMode = ev.target.value;
+      drawPlot();
+    });
+    document.addEventListener('keydown', onKey);
+    // Links to frames (tables, placeholders) seek in place instead of reloading.
+    document.addEventListener('click', (ev) => {
+      const a = ev.target.closest && ev.target.closest('a[data-frame]');
+      if (!a) return;
+      ev.preventDefault();
+      seekFrame(Number(a.dataset.frame));
+      document.getElementById('main').scrollIntoView({ behavior: 'smooth' });
+    });
+    movie.addEventListener('timeupdate', () => {
+      if (!view.playing || !data.movie) return;
+      const frame = data.movie.first_frame + Math.floor(movie.currentTime * fps);
+      if (frameIndex.has(frame)) seek(frameIndex.get(frame));
+    });
+    window.addEventListener('hashchange', () => {
+      const f = frameFromUrl();
+      if (f !== null) seekFrame(f);
+    });
+
+    drawPlot();
+    drawOutputs();
+    drawEventsTable();
+    drawCallbacksTable();
+    drawModel();
+
+    const wanted = frameFromUrl();
+    seek(wanted !== null && frameIndex.has(wanted) ? frameIndex.get(wanted) : 0);
+
+    let resizeTimer = 0;
+    window.addEventListener('resize', () => {
+      clearTimeout(resizeTimer);
+      resizeTimer = setTimeout(() => { drawPlot(); layoutOutputCharts(); }, 100);
+    });
+
+    window.xanimPageView = {
+      seek: (frame) => seekFrame(frame),
+      frame: () => frames[view.index].frame,
+      index: () => view.index,
+    };
+    document.body.dataset.ready = '1';
+  }
+
+  start();
+})();

@@ -1,0 +1,454 @@
+// SPDX-License-Identifier: MIT
+#include "scenes/page/page_writer.h"
+
+#include "scenes/file/json.h"
+#include "scenes/page/page_assets.h"
+
+#include <unistd.h>
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cctype>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+namespace xanim::scenes {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Names come from .X files and may hold any bytes; the page's data must be valid UTF-8 (a
+// browser would decode invalid bytes to U+FFFD anyway, but then the page and data.js disagree).
+std::string valid_utf8(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  const std::size_t n = s.size();
+  std::size_t i = 0;
+  while (i < n) {
+    const unsigned char c = p[i];
+    std::size_t len = 0;
+    unsigned int cp = 0;
+    if (c < 0x80) {
+      len = 1;
+      cp = c;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+      cp = c & 0x1Fu;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      cp = c & 0x0Fu;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      cp = c & 0x07u;
+    }
+    bool ok = len > 0 && i + len <= n;
+    for (std::size_t k = 1; ok && k < len; ++k) {
+      ok = (p[i + k] & 0xC0u) == 0x80u;
+      cp = (cp << 6) | (p[i + k] & 0x3Fu);
+    }
+    // Overlong forms, surrogates and code points past U+10FFFF are invalid too.
+    if (ok && len == 3 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) ok = false;
+    if (ok && len == 4 && (cp < 0x10000 || cp > 0x10FFFF)) ok = false;
+    if (ok) {
+      out.append(s.substr(i, len));
+      i += len;
+    } else {
+      out.append("\xEF\xBF\xBD");
+      ++i;
+    }
+  }
+  return out;
+}
+
+std::string str(std::string_view s) {
+  return json_string(valid_utf8(s));
+}
+
+// A relative URL for a relative path: '/' separators, every byte outside the unreserved set
+// percent-encoded (a '#' or '?' or space in a file name must not end the path).
+std::string url_for(const fs::path& relative) {
+  std::string out;
+  static const char* const kHex = "0123456789ABCDEF";
+  for (const unsigned char c : relative.generic_string()) {
+    if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~' || c == '/') {
+      out += static_cast<char>(c);
+    } else {
+      out += '%';
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out;
+}
+
+std::string frame_file_name(long frame) {
+  std::string digits = std::to_string(frame);
+  if (digits.size() < 4) digits.insert(0, 4 - digits.size(), '0');
+  return digits + ".png";
+}
+
+// A hidden name beside `path`, unique to this process. (Built by appending: g++ 12 warns
+// falsely (-Wrestrict) on "." + std::string.)
+fs::path temporary_for(const fs::path& path) {
+  std::string name(".");
+  name.append(path.filename().string()).append(".tmp-").append(std::to_string(getpid()));
+  return path.parent_path() / name;
+}
+
+// Writes under a temporary name in the same folder, then renames: a file that exists under its
+// final name is complete.
+Expected<void> write_file(const fs::path& path, std::string_view bytes) {
+  const fs::path temporary = temporary_for(path);
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) return xanim::unexpected(Error("cannot create the file", {temporary.string()}));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(temporary, ignored);
+      return xanim::unexpected(Error("cannot write the file", {temporary.string()}));
+    }
+  }
+  std::error_code ec;
+  fs::rename(temporary, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    return xanim::unexpected(Error("cannot rename into place: " + ec.message(), {path.string()}));
+  }
+  return ok();
+}
+
+Expected<void> copy_into_place(const fs::path& from, const fs::path& to) {
+  const fs::path temporary = temporary_for(to);
+  std::error_code ec;
+  fs::copy_file(from, temporary, fs::copy_options::overwrite_existing, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    return xanim::unexpected(
+        Error("cannot copy to " + to.string() + ": " + ec.message(), {from.string()}));
+  }
+  fs::rename(temporary, to, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    return xanim::unexpected(Error("cannot rename into place: " + ec.message(), {to.string()}));
+  }
+  return ok();
+}
+
+// `path` inside `dir` (after resolving . and .. and symlinks of the existing part): the relative
+// path, else nullopt.
+std::optional<fs::path> inside(const fs::path& path, const fs::path& dir) {
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(fs::absolute(path), ec);
+  if (ec) return std::nullopt;
+  const fs::path d = fs::weakly_canonical(fs::absolute(dir), ec);
+  if (ec) return std::nullopt;
+  const fs::path rel = p.lexically_relative(d);
+  if (rel.empty() || *rel.begin() == "..") return std::nullopt;
+  return rel;
+}
+
+std::string default_title(const PageInput& input) {
+  if (!input.title.empty()) return input.title;
+  const fs::path source(input.source);
+  // Scene files are all called scene.json; their folder names the scene.
+  if (source.filename() == "scene.json" && source.has_parent_path()) {
+    return source.parent_path().filename().string();
+  }
+  const std::string stem = source.stem().string();
+  return stem.empty() ? std::string("xanim page") : stem;
+}
+
+std::string_view transition_name(anim::Transition t) {
+  return t == anim::Transition::linear ? "linear" : "ease_in_ease_out";
+}
+
+std::string vec_json(std::initializer_list<double> values) {
+  std::string out = "[";
+  bool first = true;
+  for (const double v : values) {
+    if (!first) out += ", ";
+    first = false;
+    out += json_number(v);
+  }
+  return out + "]";
+}
+
+// Fills in the page's title in the template's one placeholder.
+std::string render_index(std::string_view tmpl, const std::string& title) {
+  static constexpr std::string_view kPlaceholder = "{{title}}";
+  std::string out;
+  std::size_t from = 0;
+  for (std::size_t at = tmpl.find(kPlaceholder); at != std::string_view::npos;
+       at = tmpl.find(kPlaceholder, from)) {
+    out.append(tmpl.substr(from, at - from));
+    out.append(markup_escape(valid_utf8(title)));
+    from = at + kPlaceholder.size();
+  }
+  out.append(tmpl.substr(from));
+  return out;
+}
+
+const PageAsset* find_asset(std::string_view name) {
+  for (const PageAsset& a : page_assets()) {
+    if (a.name == name) return &a;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+Expected<std::pair<int, int>> read_png_size(const fs::path& png) {
+  std::ifstream in(png, std::ios::binary);
+  if (!in) return xanim::unexpected(Error("cannot open the image", {png.string()}));
+  std::array<unsigned char, 24> head{};
+  in.read(reinterpret_cast<char*>(head.data()), head.size());
+  static constexpr std::array<unsigned char, 8> kSignature = {0x89, 'P',  'N',  'G',
+                                                              '\r', '\n', 0x1A, '\n'};
+  // PNG (ISO 15948) 5.2 and 11.2.2: the signature, then IHDR first, width and height
+  // big-endian.
+  if (in.gcount() != static_cast<std::streamsize>(head.size()) ||
+      !std::equal(kSignature.begin(), kSignature.end(), head.begin()) ||
+      std::string_view(reinterpret_cast<const char*>(head.data() + 12), 4) != "IHDR") {
+    return xanim::unexpected(Error("not a PNG file", {png.string()}));
+  }
+  auto be32 = [&](std::size_t at) {
+    return (static_cast<std::uint32_t>(head[at]) << 24) |
+           (static_cast<std::uint32_t>(head[at + 1]) << 16) |
+           (static_cast<std::uint32_t>(head[at + 2]) << 8) |
+           static_cast<std::uint32_t>(head[at + 3]);
+  };
+  const std::uint32_t width = be32(16), height = be32(20);
+  if (width == 0 || height == 0 || width > (1u << 30) || height > (1u << 30)) {
+    return xanim::unexpected(Error("PNG with an impossible size", {png.string()}));
+  }
+  return std::pair<int, int>(static_cast<int>(width), static_cast<int>(height));
+}
+
+Expected<std::string> page_data_js(const PageInput& input,
+                                   const std::vector<std::string>& image_src,
+                                   const std::vector<std::pair<int, int>>& image_size,
+                                   const std::optional<std::string>& movie_src) {
+  assert(image_src.size() == input.images.size() && image_size.size() == input.images.size());
+  if (input.timeline == nullptr || input.timeline->frames.empty()) {
+    return xanim::unexpected("the page needs a timeline with at least one frame");
+  }
+  const Timeline& timeline = *input.timeline;
+
+  std::ostringstream o;
+  o << "// The data of an xanim behaviour page (schema xanim-page/1); written by xanim, read by\n"
+       "// page.js. \"timeline\" is exactly what `xanim timeline --json` prints for the scene.\n"
+       "window.xanimPage = {\n";
+  o << "\"schema\": \"xanim-page/1\",\n";
+  o << "\"title\": " << str(default_title(input)) << ",\n";
+  o << "\"source\": " << str(input.source) << ",\n";
+  o << "\"model\": " << str(input.model) << ",\n";
+  o << "\"reset_time_at\": "
+    << (input.reset_time_at_s ? json_number(*input.reset_time_at_s) : std::string("null")) << ",\n";
+
+  o << "\"images\": [";
+  for (std::size_t i = 0; i < input.images.size(); ++i) {
+    o << (i ? ",\n  " : "\n  ") << "{\"frame\": " << input.images[i].frame
+      << ", \"src\": " << str(image_src[i]) << ", \"width\": " << image_size[i].first
+      << ", \"height\": " << image_size[i].second << "}";
+  }
+  o << "],\n";
+  o << "\"movie\": ";
+  if (movie_src) {
+    o << "{\"src\": " << str(*movie_src) << ", \"first_frame\": " << timeline.frames.front().frame
+      << "}";
+  } else {
+    o << "null";
+  }
+  o << ",\n";
+
+  // What the timeline JSON leaves out of its events: the transition. One entry per handle, in
+  // the order the events were first seen.
+  o << "\"events\": [";
+  std::set<anim::EventHandle> seen;
+  bool first_event = true;
+  for (const FrameRecord& f : timeline.frames) {
+    for (const EventRecord& e : f.events) {
+      if (!seen.insert(e.handle).second) continue;
+      o << (first_event ? "\n  " : ",\n  ") << "{\"handle\": " << e.handle << ", \"transition\": \""
+        << transition_name(e.desc.transition) << "\"}";
+      first_event = false;
+    }
+  }
+  o << "],\n";
+
+  // Per-output curves: for each requested output, per frame (in timeline order) S, R (x, y, z,
+  // w as the mixer wrote it) and T, with the digits of `timeline --json --outputs`.
+  o << "\"outputs\": [";
+  for (std::size_t n = 0; n < input.outputs.size(); ++n) {
+    const std::string& name = input.outputs[n];
+    std::string scale, rotation, translation;
+    for (std::size_t i = 0; i < timeline.frames.size(); ++i) {
+      const FrameRecord& f = timeline.frames[i];
+      const auto it = std::find_if(f.outputs.begin(), f.outputs.end(),
+                                   [&](const OutputSrt& s) { return s.name == name; });
+      if (it == f.outputs.end()) {
+        std::string held;
+        for (const OutputSrt& s : f.outputs) {
+          if (!held.empty()) held.append(", ");
+          held.append(s.name);
+        }
+        return xanim::unexpected(
+            f.outputs.empty()
+                ? Error("--outputs " + name + ": the timeline was recorded without outputs")
+                : Error("--outputs " + name + ": frame " + std::to_string(f.frame) +
+                        " has no output of that name (the timeline has: " + held + ")"));
+      }
+      const anim::Srt& srt = it->srt;
+      if (i > 0) {
+        scale.append(", ");
+        rotation.append(", ");
+        translation.append(", ");
+      }
+      scale.append(vec_json({srt.scale.x, srt.scale.y, srt.scale.z}));
+      rotation.append(vec_json({srt.rotation.x, srt.rotation.y, srt.rotation.z, srt.rotation.w}));
+      translation.append(vec_json({srt.translation.x, srt.translation.y, srt.translation.z}));
+    }
+    o << (n ? ",\n  " : "\n  ") << "{\"name\": " << str(name) << ",\n   \"scale\": [" << scale
+      << "],\n   \"rotation\": [" << rotation << "],\n   \"translation\": [" << translation << "]}";
+  }
+  o << "],\n";
+
+  o << "\"info\": ";
+  if (input.info != nullptr) {
+    auto info = anim::xfile::info_to_json(*input.info, 1);
+    if (!info) return xanim::unexpected(info.error().message);
+    o << *info;
+  } else {
+    o << "null";
+  }
+  o << ",\n";
+  // Verbatim, so the page shows exactly what `xanim timeline --json` prints.
+  o << "\"timeline\": " << timeline_json(timeline, false);
+  o << "};\n";
+  return valid_utf8(o.str());
+}
+
+Expected<PageSummary> write_page(const PageInput& input, const fs::path& dir) {
+  if (input.timeline == nullptr || input.timeline->frames.empty()) {
+    return xanim::unexpected("the page needs a timeline with at least one frame");
+  }
+  const Timeline& timeline = *input.timeline;
+  std::map<long, std::size_t> frame_index;
+  for (std::size_t i = 0; i < timeline.frames.size(); ++i) {
+    frame_index.emplace(timeline.frames[i].frame, i);
+  }
+
+  // Everything about the inputs is checked before anything is written.
+  std::set<long> imaged;
+  std::vector<std::pair<int, int>> sizes;
+  for (const PageImage& image : input.images) {
+    if (!frame_index.contains(image.frame)) {
+      return xanim::unexpected(Error("an image of frame " + std::to_string(image.frame) +
+                                         ", which the timeline does not hold (frames " +
+                                         std::to_string(timeline.frames.front().frame) + "-" +
+                                         std::to_string(timeline.frames.back().frame) + ")",
+                                     {image.png.string()}));
+    }
+    if (!imaged.insert(image.frame).second) {
+      return xanim::unexpected(
+          Error("a second image of frame " + std::to_string(image.frame), {image.png.string()}));
+    }
+    auto size = read_png_size(image.png);
+    if (!size) return xanim::unexpected(size.error());
+    sizes.push_back(*size);
+  }
+  if (input.movie) {
+    std::error_code ec;
+    if (!fs::is_regular_file(*input.movie, ec)) {
+      return xanim::unexpected(Error("no such movie file", {input.movie->string()}));
+    }
+  }
+  const PageAsset* index = find_asset("index.html");
+  assert(index != nullptr && "index.html is one of the embedded assets (CMakeLists.txt)");
+
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    return xanim::unexpected(
+        Error("cannot create the page's folder" + (ec ? ": " + ec.message() : std::string()),
+              {dir.string()}));
+  }
+
+  PageSummary summary;
+  std::vector<std::string> sources;
+  bool frames_dir = false;
+  for (const PageImage& image : input.images) {
+    if (auto rel = inside(image.png, dir)) {
+      sources.push_back(url_for(*rel));
+      continue;
+    }
+    if (!frames_dir) {
+      fs::create_directories(dir / "frames", ec);
+      if (ec) {
+        return xanim::unexpected(
+            Error("cannot create the folder: " + ec.message(), {(dir / "frames").string()}));
+      }
+      frames_dir = true;
+    }
+    const std::string name = frame_file_name(image.frame);
+    if (auto copied = copy_into_place(image.png, dir / "frames" / name); !copied) {
+      return xanim::unexpected(copied.error());
+    }
+    summary.bytes += static_cast<std::size_t>(fs::file_size(dir / "frames" / name, ec));
+    sources.push_back("frames/" + name);
+  }
+  std::optional<std::string> movie_src;
+  if (input.movie) {
+    std::string ext = input.movie->extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext.empty()) ext = ".mp4";
+    const std::string name = "movie" + ext;
+    if (auto rel = inside(*input.movie, dir)) {
+      movie_src = url_for(*rel);
+    } else {
+      if (auto copied = copy_into_place(*input.movie, dir / name); !copied) {
+        return xanim::unexpected(copied.error());
+      }
+      summary.bytes += static_cast<std::size_t>(fs::file_size(dir / name, ec));
+      movie_src = url_for(name);
+    }
+  }
+
+  auto data = page_data_js(input, sources, sizes, movie_src);
+  if (!data) return xanim::unexpected(data.error());
+  if (auto written = write_file(dir / "data.js", *data); !written) {
+    return xanim::unexpected(written.error());
+  }
+  summary.bytes += data->size();
+  for (const PageAsset& asset : page_assets()) {
+    if (asset.name == "index.html") continue;
+    if (auto written = write_file(dir / asset.name, asset.bytes); !written) {
+      return xanim::unexpected(written.error());
+    }
+    summary.bytes += asset.bytes.size();
+  }
+  // Last: index.html appears only when everything it refers to is in place.
+  const std::string html = render_index(index->bytes, default_title(input));
+  if (auto written = write_file(dir / "index.html", html); !written) {
+    return xanim::unexpected(written.error());
+  }
+  summary.bytes += html.size();
+  summary.index_html = dir / "index.html";
+  summary.frames = timeline.frames.size();
+  summary.images = input.images.size();
+  return summary;
+}
+
+}  // namespace xanim::scenes

@@ -1,0 +1,664 @@
+// SPDX-License-Identifier: MIT
+//
+// The behaviour page in a real browser (issue 9): Debian's chromium, headless, driven through
+// the DevTools protocol (devtools.h). For the bundled sequencer and callbacks scenes the page is
+// written from the scene's own timeline, info report and a few rendered frames (160x90, 1 spp),
+// then, at the frames the scenes' READMEs name:
+//
+//   sequencer (chapter 10.9's schedule, 1 fps, reset_time_at 200 → frame 201 is reset):
+//     track 1 enable   on ──20┐off 30┌on──70┐off 100┌on──160┐off 180┌on── 200|reset 220┐off …
+//   callbacks (chapter 10.10, 4 fps at t_k = 0.125 + k/4): each cue fires in the first frame
+//     after its time:  Explosion 10 → frame 40, Splash 20 → 80, DoorOpen 30 → 120, …,
+//     Splash 40 + 10√3 ≈ 57.32 → 229, DoorOpen 62.5 → 250, …, DoorOpen 140 → 560
+//
+// the tests check that the state the page shows equals tests/scenes/bundled/expected/
+// <name>.timeline.json (what `xanim timeline --json` prints, kept exact by the bundled-scene
+// tests) for that frame, that the image shown is that frame's PNG (its pixels, over HTTP), that
+// a click on the plot at time t seeks to the frame nearest t, that the keyboard steps, that
+// playback runs at the timeline's fps, that a screenshot is not blank, and that the page logs
+// no console error or exception — from file:// and once from a local static server.
+//
+// XANIM_PAGE_SCREENS=DIR keeps full-page screenshots of those frames in DIR (for review).
+#include "anim/xfile/info.h"
+#include "anim/xfile/loader.h"
+#include "scenes/file/scene_file.h"
+#include "scenes/file/scene_setup.h"
+#include "scenes/file/timeline.h"
+#include "scenes/page/page_writer.h"
+#include "scenes/pipeline/render_job.h"
+#include "scenes/pipeline/scene_render.h"
+#include "tests/scenes/page/devtools.h"
+#include "tests/scenes/page/static_server.h"
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <memory>
+#include <set>
+
+namespace xanim {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const fs::path kSource = XANIM_SOURCE_DIR;
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// 8-bit RGBA pixels of a PNG (OIIO), for comparing with what the browser draws.
+struct Pixels {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgba;
+};
+
+Pixels read_png(const fs::path& p) {
+  Pixels out;
+  auto in = OIIO::ImageInput::open(p.string());
+  if (!in) return out;
+  const OIIO::ImageSpec& spec = in->spec();
+  out.width = spec.width;
+  out.height = spec.height;
+  std::vector<unsigned char> raw(static_cast<std::size_t>(spec.width) * spec.height *
+                                 spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, raw.data())) return {};
+  out.rgba.resize(static_cast<std::size_t>(spec.width) * spec.height * 4, 255);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(spec.width) * spec.height; ++i) {
+    for (int c = 0; c < std::min(4, spec.nchannels); ++c) {
+      out.rgba[i * 4 + c] = raw[i * spec.nchannels + c];
+    }
+    if (spec.nchannels == 3) out.rgba[i * 4 + 3] = 255;
+  }
+  return out;
+}
+
+// What one scene's page was made from.
+struct Built {
+  fs::path page_dir;
+  json expected;                      // tests/scenes/bundled/expected/<name>.timeline.json
+  std::map<long, fs::path> rendered;  // frame -> the PNG the renderer wrote
+  scenes::Timeline timeline;
+};
+
+// The page of a bundled scene, as `xanim page` will write it: the scene's timeline (with
+// outputs), the model's info report, PNGs of `frames` only (rendered one job each, so the
+// frames between are simulated, not rendered), and per-output curves of `outputs`.
+Built build_page(const std::string& name, const std::vector<long>& frames,
+                 const std::vector<std::string>& outputs, const fs::path& work) {
+  Built b;
+  const fs::path scene_file = kSource / "scenes/bundled" / name / "scene.json";
+  auto spec = scenes::load_scene_file(scene_file);
+  EXPECT_TRUE(spec) << spec.error().message;
+  if (!spec) return b;
+  auto prepared = scenes::prepare_scene(*spec);
+  EXPECT_TRUE(prepared) << prepared.error().message;
+  if (!prepared) return b;
+  auto timeline = scenes::record_timeline(*prepared, true);
+  EXPECT_TRUE(timeline) << timeline.error().message;
+  if (!timeline) return b;
+  b.timeline = std::move(*timeline);
+  auto model = anim::xfile::load_file(spec->model);
+  EXPECT_TRUE(model) << model.error().message;
+  if (!model) return b;
+  const anim::xfile::InfoReport info = anim::xfile::make_info(*model);
+
+  std::vector<scenes::PageImage> images;
+  for (const long k : frames) {
+    auto render = scenes::SceneRender::create(*spec);
+    EXPECT_TRUE(render) << render.error().message;
+    if (!render) return b;
+    scenes::RenderJob& job = (*render)->job();
+    job.frames = scenes::FrameRange{k, k};
+    job.render.width = 160;
+    job.render.height = 90;
+    job.render.spp = 1;
+    job.render.png = true;
+    job.render.out = (work / "render" / (name + ".####.exr")).string();
+    auto done = scenes::run_render_job(job);
+    EXPECT_TRUE(done) << (done ? "" : done.error().message);
+    if (!done) return b;
+    auto pattern = scenes::OutputPattern::parse(job.render.out);
+    b.rendered[k] = pattern->png_path(k);
+    images.push_back({k, pattern->png_path(k)});
+  }
+
+  scenes::PageInput input;
+  input.source = "scenes/bundled/" + name + "/scene.json";
+  input.model = "scenes/bundled/" + name + "/" + spec->model.filename().string();
+  input.timeline = &b.timeline;
+  input.reset_time_at_s = spec->reset_time_at_s;
+  input.info = &info;
+  input.images = images;
+  input.outputs = outputs;
+  b.page_dir = work / "page";
+  auto written = scenes::write_page(input, b.page_dir);
+  EXPECT_TRUE(written) << (written ? "" : to_string(written.error()));
+
+  std::ifstream in(kSource / "tests/scenes/bundled/expected" / (name + ".timeline.json"));
+  b.expected = json::parse(in);
+  return b;
+}
+
+// The state panel as the page shows it: every [data-field] value with its text.
+const char* const kReadState = R"JS((() => {
+  const q = (root, sel) => [...root.querySelectorAll(sel)];
+  const val = (e) => ({ value: JSON.parse(e.dataset.value), text: e.textContent });
+  const fields = (root) => Object.fromEntries(q(root, '[data-field]').map((e) => [e.dataset.field, val(e)]));
+  const img = document.getElementById('frame-image');
+  return {
+    frame: Number(document.body.dataset.frame),
+    scrubber: Number(document.getElementById('scrubber').value),
+    cursor: Number(document.getElementById('plot-cursor').dataset.frame),
+    globals: fields(document.getElementById('state-globals')),
+    tracks: q(document, '#tracks-table tbody tr').map(fields),
+    callbacks: q(document, '#callbacks-now li').map(fields),
+    callbacks_value: JSON.parse(document.querySelector('#callbacks-now [data-field=callbacks]').dataset.value),
+    events: q(document, '#events-now tbody tr[data-event]').map(fields),
+    image: { src: img.getAttribute('src'), hidden: img.hidden, complete: img.complete,
+             width: img.naturalWidth, height: img.naturalHeight, frame: img.dataset.frame || null },
+    badge: document.getElementById('frame-badge').textContent,
+  };
+})())JS";
+
+// The leading number of a shown text ("57.375 s" -> 57.375), NaN when there is none.
+double shown_number(const json& cell) {
+  const std::string text = cell["text"].get<std::string>();
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  return end == text.c_str() ? std::nan("") : v;
+}
+
+// The page's state for `frame` against the timeline JSON's object for it, field by field, in
+// value (data-value) and in the text shown (which must read back as the same double).
+void expect_state_matches(const json& shown, const json& want) {
+  const long frame = want["frame"].get<long>();
+  SCOPED_TRACE("frame " + std::to_string(frame));
+  EXPECT_EQ(shown["frame"], frame);
+  EXPECT_EQ(shown["cursor"], frame);
+  for (const char* key : {"frame", "time", "global_time", "priority_blend", "reset_before"}) {
+    ASSERT_TRUE(shown["globals"].contains(key)) << key;
+    EXPECT_EQ(shown["globals"][key]["value"], want[key]) << key;
+    if (want[key].is_number()) {
+      EXPECT_EQ(shown_number(shown["globals"][key]), want[key].get<double>()) << key;
+    }
+  }
+  ASSERT_EQ(shown["tracks"].size(), want["tracks"].size());
+  for (std::size_t t = 0; t < want["tracks"].size(); ++t) {
+    const json& w = want["tracks"][t];
+    const json& s = shown["tracks"][t];
+    for (const auto& [key, value] : w.items()) {
+      ASSERT_TRUE(s.contains(key)) << "track " << t << " " << key;
+      EXPECT_EQ(s[key]["value"], value) << "track " << t << " " << key;
+      if (value.is_number_float() || (value.is_number() && key != "track")) {
+        EXPECT_EQ(shown_number(s[key]), value.get<double>()) << "track " << t << " " << key;
+      }
+    }
+  }
+  EXPECT_EQ(shown["callbacks_value"], want["callbacks"]);
+  ASSERT_EQ(shown["callbacks"].size(), want["callbacks"].size());
+  for (std::size_t c = 0; c < want["callbacks"].size(); ++c) {
+    for (const auto& [key, value] : want["callbacks"][c].items()) {
+      EXPECT_EQ(shown["callbacks"][c][key]["value"], value) << "callback " << c << " " << key;
+      if (value.is_number() && key != "track") {
+        EXPECT_EQ(shown_number(shown["callbacks"][c][key]), value.get<double>()) << key;
+      }
+    }
+  }
+  ASSERT_EQ(shown["events"].size(), want["events"].size());
+  for (std::size_t e = 0; e < want["events"].size(); ++e) {
+    for (const auto& [key, value] : want["events"][e].items()) {
+      EXPECT_EQ(shown["events"][e][key]["value"], value) << "event " << e << " " << key;
+    }
+  }
+}
+
+std::string frame_png_name(long frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frames/%04ld.png", frame);
+  return name;
+}
+
+// A screenshot is a real page: a plausible size, many colours, mostly not the background.
+void expect_not_blank(const std::string& png_bytes, const fs::path& keep_as) {
+  ASSERT_GT(png_bytes.size(), 1000u);
+  const fs::path file = keep_as;
+  {
+    std::ofstream out(file, std::ios::binary);
+    out << png_bytes;
+  }
+  const Pixels p = read_png(file);
+  ASSERT_GE(p.width, 1400);
+  ASSERT_GE(p.height, 1000);
+  std::set<std::uint32_t> colours;
+  std::size_t not_background = 0;
+  const std::size_t n = static_cast<std::size_t>(p.width) * p.height;
+  for (std::size_t i = 0; i < n; i += 7) {
+    const unsigned char* px = &p.rgba[i * 4];
+    colours.insert((px[0] << 16) | (px[1] << 8) | px[2]);
+    // The page's background is #f4f5f7 and its cards #ffffff.
+    const bool bg = (px[0] == 0xf4 && px[1] == 0xf5 && px[2] == 0xf7) ||
+                    (px[0] == 0xff && px[1] == 0xff && px[2] == 0xff);
+    if (!bg) ++not_background;
+  }
+  EXPECT_GT(colours.size(), 200u);
+  EXPECT_GT(not_background, n / 7 / 10);  // more than 10 % drawn on
+}
+
+class PageBrowserTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    work_ = new fs::path(fs::temp_directory_path() /
+                         ("xanim_page_browser_" + std::to_string(getpid())));
+    fs::remove_all(*work_);
+    fs::create_directories(*work_);
+    // The frames where the 10.9 schedule switches track 1, in both 200 s cycles.
+    sequencer_ = new Built(build_page("sequencer", kSequencerFrames, {"Station", "Ship", "Probe"},
+                                      *work_ / "sequencer"));
+    // The frames where each of the twelve cues fires.
+    callbacks_ = new Built(
+        build_page("callbacks", kCallbackFrames, {"Hand", "HandTip"}, *work_ / "callbacks"));
+    auto browser = test::Chromium::launch(*work_ / "profile");
+    if (browser) {
+      browser_ = new test::Chromium(std::move(*browser));
+    } else {
+      launch_error_ = new std::string(to_string(browser.error()));
+    }
+  }
+  static void TearDownTestSuite() {
+    delete browser_;
+    browser_ = nullptr;
+    delete sequencer_;
+    delete callbacks_;
+    delete launch_error_;
+    launch_error_ = nullptr;
+    std::error_code ec;
+    if (std::getenv("XANIM_PAGE_KEEP") == nullptr) fs::remove_all(*work_, ec);
+    delete work_;
+  }
+
+  void SetUp() override {
+    ASSERT_EQ(launch_error_, nullptr) << *launch_error_;
+    ASSERT_NE(browser_, nullptr);
+    ASSERT_FALSE(sequencer_->page_dir.empty());
+    ASSERT_FALSE(callbacks_->page_dir.empty());
+  }
+
+  static test::BrowserPage open_page(int width = 1400, int height = 1000) {
+    auto page = test::BrowserPage::open(*browser_, width, height);
+    EXPECT_TRUE(page) << (page ? "" : to_string(page.error()));
+    return std::move(*page);
+  }
+
+  static std::string file_url(const Built& b, const std::string& query) {
+    return "file://" + (b.page_dir / "index.html").string() + query;
+  }
+
+  static json expected_frame(const Built& b, long frame) {
+    for (const json& f : b.expected["frames"]) {
+      if (f["frame"] == frame) return f;
+    }
+    ADD_FAILURE() << "no frame " << frame << " in the expected timeline";
+    return json::object();
+  }
+
+  // The frame whose time is nearest t (ties to the earlier), from the recorded timeline.
+  static long nearest_frame(const Built& b, double t) {
+    long best = b.timeline.frames.front().frame;
+    double best_d = INFINITY;
+    for (const scenes::FrameRecord& f : b.timeline.frames) {
+      const double d = std::fabs(f.time_s - t);
+      if (d < best_d) {
+        best_d = d;
+        best = f.frame;
+      }
+    }
+    return best;
+  }
+
+  // Opens `frame` through the documented test hook and checks the state, the image and that
+  // the page complained of nothing; optionally keeps a screenshot.
+  // The first frame opens the page with the query string, later ones seek in place through
+  // the fragment (#frame=N, no reload: the way the page's own links work).
+  static void check_frame(test::BrowserPage& page, const Built& b, const std::string& name,
+                          long frame, bool reload) {
+    SCOPED_TRACE(name + " frame " + std::to_string(frame));
+    const std::string shown_js =
+        "document.body.dataset.ready === '1' && "
+        "document.body.dataset.frame === '" +
+        std::to_string(frame) + "' && document.getElementById('frame-image').complete";
+    if (reload) {
+      auto nav = page.navigate(file_url(b, "?frame=" + std::to_string(frame)), shown_js);
+      ASSERT_TRUE(nav) << to_string(nav.error());
+    } else {
+      auto hash = page.eval("location.hash = '#frame=" + std::to_string(frame) + "'");
+      ASSERT_TRUE(hash) << to_string(hash.error());
+      auto seen = page.wait_for(shown_js);
+      ASSERT_TRUE(seen) << to_string(seen.error());
+    }
+    auto shown = page.eval(kReadState);
+    ASSERT_TRUE(shown) << to_string(shown.error());
+    expect_state_matches(*shown, expected_frame(b, frame));
+    const json& image = (*shown)["image"];
+    EXPECT_EQ(image["src"], frame_png_name(frame));
+    EXPECT_EQ(image["hidden"], false);
+    EXPECT_EQ(image["complete"], true);
+    EXPECT_EQ(image["width"], 160);
+    EXPECT_EQ(image["height"], 90);
+    EXPECT_EQ(image["frame"], std::to_string(frame));
+    // The file shown is the renderer's PNG of that frame, byte for byte.
+    EXPECT_EQ(read_bytes(b.page_dir / frame_png_name(frame)), read_bytes(b.rendered.at(frame)));
+    // The viewport (the image, the state, the top of the plot); the whole page for review.
+    const char* keep = std::getenv("XANIM_PAGE_SCREENS");
+    auto shot = page.screenshot(keep != nullptr);
+    ASSERT_TRUE(shot) << to_string(shot.error());
+    fs::path file = keep != nullptr ? fs::path(keep) : *work_;
+    fs::create_directories(file);
+    file /= name + "-frame-" + std::to_string(frame) + ".png";
+    expect_not_blank(*shot, file);
+    const auto problems = page.take_problems();
+    EXPECT_TRUE(problems.empty()) << problems.front();
+  }
+
+  static inline const std::vector<long> kSequencerFrames = {20,  30,  70,  100, 160,
+                                                            180, 201, 220, 230};
+  static inline const std::vector<long> kCallbackFrames = {40,  80,  120, 200, 229, 250,
+                                                           290, 310, 330, 400, 480, 560};
+
+  static inline fs::path* work_ = nullptr;
+  static inline Built* sequencer_ = nullptr;
+  static inline Built* callbacks_ = nullptr;
+  static inline test::Chromium* browser_ = nullptr;
+  static inline std::string* launch_error_ = nullptr;
+};
+
+// chapter 10.9: at each switch of track 1 (and the reset frame) the page shows the timeline
+// JSON's state, the frame's own image, and no error.
+TEST_F(PageBrowserTest, SequencerStateAndImageAtEveryScheduleSwitch) {
+  auto page = open_page();
+  for (const long frame : kSequencerFrames) {
+    check_frame(page, *sequencer_, "sequencer", frame, frame == kSequencerFrames.front());
+  }
+  // Analytic spot checks against the README, so the golden file itself is not the only oracle:
+  // track 1 is off at 20 (disable at 20 s) and on at 30; frame 201 follows the reset.
+  EXPECT_EQ(expected_frame(*sequencer_, 20)["tracks"][1]["enable"], false);
+  EXPECT_EQ(expected_frame(*sequencer_, 30)["tracks"][1]["enable"], true);
+  EXPECT_EQ(expected_frame(*sequencer_, 201)["reset_before"], true);
+  EXPECT_EQ(expected_frame(*sequencer_, 201)["global_time"], 1);
+}
+
+// chapter 10.10, SEMANTICS 2.3: in each cue's frame the page lists exactly that callback with
+// its exact global time (Splash at 40 + 10√3 s, DoorOpen at 62.49999999999999 s as computed).
+TEST_F(PageBrowserTest, CallbacksEveryCueFrameShowsItsCallbackExactly) {
+  auto page = open_page();
+  for (const long frame : kCallbackFrames) {
+    check_frame(page, *callbacks_, "callbacks", frame, frame == kCallbackFrames.front());
+  }
+  auto nav = page.navigate(file_url(*callbacks_, "?frame=229"), "document.body.dataset.ready");
+  ASSERT_TRUE(nav) << to_string(nav.error());
+  auto label = page.eval(
+      "[...document.querySelectorAll('#callbacks-now li [data-field]')].map(e => e.textContent)");
+  ASSERT_TRUE(label) << to_string(label.error());
+  // label, track, set, global time (every digit), position.
+  EXPECT_EQ(*label, json({"Splash.wav", "0", "Cues", "57.320508075688764", "60"}));
+  EXPECT_NEAR(std::stod(label->at(3).get<std::string>()), 40.0 + 10.0 * std::sqrt(3.0), 1e-12);
+}
+
+// A click on the plot at time t seeks to the frame nearest t; the cursor follows. Both scenes,
+// at switch times, near cue times (a cue itself lies half-way between two callbacks frames by
+// design), between frames and at both ends; a wide viewport so that every t is more than a
+// pixel away from the midpoint between two frames.
+TEST_F(PageBrowserTest, ClickOnThePlotSeeksTheNearestFrame) {
+  auto page = open_page(3200, 1000);
+  struct Case {
+    const Built* built;
+    double t;
+  };
+  const std::vector<Case> cases = {{sequencer_, 20.0},
+                                   {sequencer_, 30.3},
+                                   {sequencer_, 69.7},
+                                   {sequencer_, 100.0},
+                                   {sequencer_, 221.2},
+                                   {callbacks_, 10.16},
+                                   {callbacks_, 40.0 + 10.0 * std::sqrt(3.0)},
+                                   {callbacks_, 62.6},
+                                   {callbacks_, 139.9},
+                                   {callbacks_, 0.0},
+                                   {callbacks_, 149.875}};
+  const Built* loaded = nullptr;
+  for (const Case& c : cases) {
+    SCOPED_TRACE("t = " + std::to_string(c.t));
+    if (loaded != c.built) {
+      auto nav = page.navigate(file_url(*c.built, ""), "document.body.dataset.ready === '1'");
+      ASSERT_TRUE(nav) << to_string(nav.error());
+      loaded = c.built;
+    }
+    // The plot's own time axis: x = left + (t - t0) / (t1 - t0) * (width - left - right), in
+    // SVG units, which are CSS pixels (the SVG is drawn at its laid-out width).
+    auto where = page.eval(
+        "(() => { const svg = document.querySelector('#plot svg');"
+        " svg.scrollIntoView({block: 'center'});"
+        " const r = svg.getBoundingClientRect(); const d = svg.dataset;"
+        " const w = Number(svg.getAttribute('width'));"
+        " const x = Number(d.left) + (" +
+        std::to_string(c.t) +
+        " - Number(d.t0)) / (Number(d.t1) - Number(d.t0)) * (w - Number(d.left) - Number(d.right));"
+        " return { x: r.left + x * r.width / w, y: r.top + 40, px_per_s: (w - Number(d.left) -"
+        " Number(d.right)) / (Number(d.t1) - Number(d.t0)) }; })()");
+    ASSERT_TRUE(where) << to_string(where.error());
+    const double px_per_s = (*where)["px_per_s"].get<double>();
+    const long want = nearest_frame(*c.built, c.t);
+    // The nearest frame must be unambiguous at this pixel density (else the case is useless).
+    double margin_s = INFINITY;
+    const auto& fr = c.built->timeline.frames;
+    for (std::size_t i = 0; i + 1 < fr.size(); ++i) {
+      margin_s = std::min(margin_s, std::fabs(c.t - 0.5 * (fr[i].time_s + fr[i + 1].time_s)));
+    }
+    ASSERT_GT(margin_s * px_per_s, 1.0) << "t is within a pixel of a midpoint";
+    auto clicked = page.click((*where)["x"].get<double>(), (*where)["y"].get<double>());
+    ASSERT_TRUE(clicked) << to_string(clicked.error());
+    auto frame = page.eval(
+        "({ frame: Number(document.body.dataset.frame),"
+        "   cursor: Number(document.getElementById('plot-cursor').dataset.frame) })");
+    ASSERT_TRUE(frame) << to_string(frame.error());
+    EXPECT_EQ((*frame)["frame"], want);
+    EXPECT_EQ((*frame)["cursor"], want);
+  }
+  const auto problems = page.take_problems();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+}
+
+// ←/→ one frame, shift ±10, space play/pause; playback advances at the timeline's fps (4 for
+// callbacks: about 4 frames per second of wall time, measured in the page's own clock).
+TEST_F(PageBrowserTest, KeyboardStepsAndPlaysAtTheTimelineFps) {
+  auto page = open_page();
+  auto nav = page.navigate(file_url(*callbacks_, "?frame=40"), "document.body.dataset.ready");
+  ASSERT_TRUE(nav) << to_string(nav.error());
+  auto frame = [&]() {
+    auto f = page.eval("Number(document.body.dataset.frame)");
+    return f ? f->get<long>() : -1;
+  };
+  ASSERT_EQ(frame(), 40);
+  ASSERT_TRUE(page.key("ArrowRight", "ArrowRight", 39));
+  EXPECT_EQ(frame(), 41);
+  ASSERT_TRUE(page.key("ArrowRight", "ArrowRight", 39, true));
+  EXPECT_EQ(frame(), 51);
+  ASSERT_TRUE(page.key("ArrowLeft", "ArrowLeft", 37));
+  EXPECT_EQ(frame(), 50);
+  ASSERT_TRUE(page.key("ArrowLeft", "ArrowLeft", 37, true));
+  EXPECT_EQ(frame(), 40);
+  // Space plays; 1.5 s later (the page's clock) it has advanced 1.5 · 4 = 6 frames, give or
+  // take the frame in flight; space again pauses and the frame stays.
+  auto started = page.eval("performance.now()");
+  ASSERT_TRUE(page.key(" ", "Space", 32));
+  auto label = page.eval("document.getElementById('play').getAttribute('aria-label')");
+  EXPECT_EQ(*label, "Pause");
+  auto waited = page.eval("new Promise(r => setTimeout(() => r(performance.now()), 1500))");
+  ASSERT_TRUE(page.key(" ", "Space", 32));
+  const long after = frame();
+  const double elapsed_s = (waited->get<double>() - started->get<double>()) / 1000.0;
+  const double expected = elapsed_s * callbacks_->timeline.fps;
+  EXPECT_GE(after - 40, std::floor(expected) - 2) << elapsed_s << " s";
+  EXPECT_LE(after - 40, std::ceil(expected) + 1) << elapsed_s << " s";
+  auto paused =
+      page.eval("new Promise(r => setTimeout(() => r(Number(document.body.dataset.frame)), 600))");
+  EXPECT_EQ(*paused, after);
+  const auto problems = page.take_problems();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+}
+
+// The tables: every callback row links to its frame; events recur after the reset (a row per
+// occurrence); the model's hierarchy and sets are those of `info --json`.
+TEST_F(PageBrowserTest, TablesLinkToTheirFramesAndShowTheModel) {
+  auto page = open_page();
+  auto nav = page.navigate(file_url(*callbacks_, ""), "document.body.dataset.ready");
+  ASSERT_TRUE(nav) << to_string(nav.error());
+  auto rows = page.eval(
+      "[...document.querySelectorAll('#callbacks-table tbody tr')].map(tr =>"
+      " [Number(tr.dataset.frame), ...[...tr.cells].map(c => c.textContent)])");
+  ASSERT_TRUE(rows) << to_string(rows.error());
+  ASSERT_EQ(rows->size(), kCallbackFrames.size());
+  for (std::size_t i = 0; i < kCallbackFrames.size(); ++i) {
+    EXPECT_EQ((*rows)[i][0], kCallbackFrames[i]);
+    const json want = expected_frame(*callbacks_, kCallbackFrames[i]);
+    ASSERT_EQ(want["callbacks"].size(), 1u);
+    const json& cb = want["callbacks"][0];
+    EXPECT_EQ((*rows)[i][2], cb["label"]);
+    EXPECT_EQ(std::stod((*rows)[i][5].get<std::string>()), cb["global_time"].get<double>());
+  }
+  // Clicking the Splash row at 57.32 s opens frame 229.
+  auto clicked = page.eval(
+      "document.querySelector('#callbacks-table tr[data-frame=\"229\"] a').click();"
+      "Number(document.body.dataset.frame)");
+  EXPECT_EQ(*clicked, 229);
+
+  nav = page.navigate(file_url(*sequencer_, ""), "document.body.dataset.ready");
+  ASSERT_TRUE(nav) << to_string(nav.error());
+  auto events = page.eval(
+      "[...document.querySelectorAll('#events-table tbody tr')].map(tr =>"
+      " [Number(tr.dataset.event), Number(tr.dataset.frame)])");
+  ASSERT_TRUE(events);
+  // Ten events, each reached in both cycles: 20 rows; the disable at 20 s takes effect in
+  // frames 20 and 220, the enable at 30 s in 30 and 230.
+  EXPECT_EQ(events->size(), 20u);
+  std::set<std::pair<long, long>> occurrences;
+  for (const json& e : *events) occurrences.insert({e[0].get<long>(), e[1].get<long>()});
+  EXPECT_TRUE(occurrences.contains({1, 20}));
+  EXPECT_TRUE(occurrences.contains({1, 220}));
+  EXPECT_TRUE(occurrences.contains({2, 30}));
+  EXPECT_TRUE(occurrences.contains({2, 230}));
+  auto rule = page.eval("document.querySelectorAll('#plot .reset').length");
+  EXPECT_EQ(*rule, 1);  // one ResetTime, before frame 201
+  auto sets = page.eval(
+      "[...document.querySelectorAll('#sets-table tbody tr')].map(tr =>"
+      " [...tr.cells].slice(0, 5).map(c => c.textContent))");
+  ASSERT_TRUE(sets);
+  // sequencer.x: StationSpin 40 s, ShipFlight, ProbeDrift and ProbeLift 20 s (README).
+  ASSERT_EQ(sets->size(), 4u);
+  EXPECT_EQ((*sets)[0][0], "StationSpin");
+  EXPECT_EQ((*sets)[0][1], "40");
+  EXPECT_EQ((*sets)[1][0], "ShipFlight");
+  EXPECT_EQ((*sets)[1][1], "20");
+  auto tree =
+      page.eval("[...document.querySelectorAll('#model .tree .fname')].map(e => e.textContent)");
+  ASSERT_TRUE(tree);
+  for (const char* frame : {"Station", "Ship", "Probe"}) {
+    EXPECT_NE(std::find(tree->begin(), tree->end(), frame), tree->end()) << frame;
+  }
+  const auto problems = page.take_problems();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+}
+
+// Per-output curves: the values at the cursor are the timeline's --outputs values, and the
+// Euler angles read the README's motion: the station turns 9°·g about +Y (yaw 90° at g = 10),
+// the ship is at (p − 2)/16 · (160, 40, 80) = (80, 20, 40) at p = 10.
+TEST_F(PageBrowserTest, OutputCurvesShowTheMixedTransform) {
+  auto page = open_page();
+  auto nav = page.navigate(file_url(*sequencer_, "#frame=10"), "document.body.dataset.ready");
+  ASSERT_TRUE(nav) << to_string(nav.error());
+  auto values = page.eval(
+      "Object.fromEntries([...document.querySelectorAll('table[data-output-values]')].map(t =>"
+      " [t.dataset.outputValues, Object.fromEntries([...t.querySelectorAll('[data-field]')].map(e "
+      "=>"
+      " [e.dataset.field, JSON.parse(e.dataset.value)]))]))");
+  ASSERT_TRUE(values) << to_string(values.error());
+  const json want = expected_frame(*sequencer_, 10)["outputs"];
+  for (const char* name : {"Station", "Ship", "Probe"}) {
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(values->contains(name));
+    EXPECT_EQ((*values)[name]["scale"], want[name]["scale"]);
+    EXPECT_EQ((*values)[name]["rotation"], want[name]["rotation"]);
+    EXPECT_EQ((*values)[name]["translation"], want[name]["translation"]);
+  }
+  EXPECT_NEAR((*values)["Station"]["euler"][0].get<double>(), 90.0, 1e-9);  // yaw
+  EXPECT_NEAR((*values)["Station"]["euler"][1].get<double>(), 0.0, 1e-9);   // pitch
+  EXPECT_NEAR((*values)["Station"]["euler"][2].get<double>(), 0.0, 1e-9);   // roll
+  EXPECT_EQ((*values)["Ship"]["translation"], json({80, 20, 40}));
+  auto charts = page.eval("document.querySelectorAll('#outputs svg path[data-series]').length");
+  EXPECT_EQ(*charts, 3 * (3 + 3 + 4 + 3));  // S, Euler, quaternion, T curves per output
+  const auto problems = page.take_problems();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+}
+
+// The same folder from a static web server (any server: here a minimal one on 127.0.0.1): it
+// loads only its own files, and the image's pixels, read back through a canvas (allowed on
+// http://, not on file://), are the rendered PNG's.
+TEST_F(PageBrowserTest, WorksFromAStaticServerAndShowsTheFramesPixels) {
+  auto server = test::StaticServer::start(sequencer_->page_dir);
+  ASSERT_TRUE(server) << to_string(server.error());
+  auto page = open_page();
+  for (const long frame : {30L, 70L}) {
+    SCOPED_TRACE(frame);
+    auto nav = (*server)->url("index.html?frame=" + std::to_string(frame));
+    auto loaded = page.navigate(nav,
+                                "document.body.dataset.ready === '1' &&"
+                                " document.getElementById('frame-image').complete");
+    ASSERT_TRUE(loaded) << to_string(loaded.error());
+    auto shown = page.eval(kReadState);
+    ASSERT_TRUE(shown) << to_string(shown.error());
+    expect_state_matches(*shown, expected_frame(*sequencer_, frame));
+    auto pixels = page.eval(
+        "(() => { const img = document.getElementById('frame-image');"
+        " const c = document.createElement('canvas'); c.width = img.naturalWidth;"
+        " c.height = img.naturalHeight; const g = c.getContext('2d');"
+        " g.drawImage(img, 0, 0); return Array.from(g.getImageData(0, 0, c.width, c.height).data); "
+        "})()");
+    ASSERT_TRUE(pixels) << to_string(pixels.error());
+    const Pixels want = read_png(sequencer_->rendered.at(frame));
+    ASSERT_EQ(pixels->size(), want.rgba.size());
+    // Opaque pixels must match exactly; a canvas stores premultiplied colour, so where alpha is
+    // partial the colour may round by one step.
+    int worst = 0;
+    for (std::size_t i = 0; i < want.rgba.size(); i += 4) {
+      const int alpha = want.rgba[i + 3];
+      for (int ch = 0; ch < 4; ++ch) {
+        const int d = std::abs((*pixels)[i + ch].get<int>() - want.rgba[i + ch]);
+        if (alpha == 255 || alpha == 0 || ch == 3) worst = std::max(worst, alpha == 0 ? 0 : d);
+      }
+    }
+    EXPECT_EQ(worst, 0);
+    // And the other frame's image differs, so this comparison could fail.
+    const Pixels other = read_png(sequencer_->rendered.at(frame == 30 ? 70 : 30));
+    EXPECT_NE(other.rgba, want.rgba);
+  }
+  const auto problems = page.take_problems();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  std::set<std::string> served;
+  for (const std::string& r : (*server)->requests()) served.insert(r.substr(0, r.find(' ', 4)));
+  for (const char* file : {"GET /index.html?frame=30", "GET /data.js", "GET /page.js",
+                           "GET /page.css", "GET /frames/0030.png"}) {
+    EXPECT_TRUE(served.contains(file)) << file;
+  }
+}
+
+}  // namespace
+}  // namespace xanim
