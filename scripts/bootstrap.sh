@@ -19,6 +19,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev  # the libFuzzer target of the .X loader (tests only)
   libassimp-dev                # the .X loading benchmark's baseline (benchmark only)
+  chromium                     # headless, drives the behaviour page's browser tests (tests only)
 )
 
 missing=()

@@ -279,10 +279,14 @@
       h('th', { class: 'num' }, 'position', h('br'), '(s)'),
       h('th', { class: 'num' }, 'periodic', h('br'), 'position (s)'))));
     const body = h('tbody');
+    const before = i > 0 ? frames[i - 1] : null;
     for (const t of f.tracks) {
       const tr = h('tr', { 'data-track': t.track, class: t.set === null ? 'dim' : null });
+      const was = before ? before.tracks[t.track] : null;
       const cell = (field, cls, content) => {
-        const td = valueCell('td', field, t[field], { 'data-track': t.track, class: cls });
+        const changed = was && was[field] !== t[field] && field !== 'track';
+        const td = valueCell('td', field, t[field], { 'data-track': t.track,
+          class: [cls, changed ? 'changed' : null].filter(Boolean).join(' ') || null });
         if (content instanceof Node) td.append(content); else td.textContent = content;
         tr.append(td);
       };
@@ -335,8 +339,11 @@
         h('th', { class: 'num', text: 'start (s)' }), h('th', { class: 'num', text: 'duration (s)' }),
         h('th', { text: 'state' }))));
       const tb = h('tbody');
+      const was = new Map(i > 0 ? frames[i - 1].events.map((e) => [e.handle, e.state]) : []);
       for (const e of f.events) {
-        const tr = h('tr', { 'data-event': e.handle, class: e.state === 'running' ? 'current' : null });
+        const changed = i > 0 && was.get(e.handle) !== e.state;
+        const tr = h('tr', { 'data-event': e.handle, class: changed ? 'changed' :
+          (e.state === 'running' ? 'current' : null) });
         const cell = (field, cls, content) => {
           const td = valueCell('td', field, e[field], { class: cls });
           if (content instanceof Node) td.append(content); else td.textContent = content;
@@ -361,8 +368,9 @@
   const LEFT = 150, RIGHT = 18;
   let plot = null;  // {svg, width, x(t), cursor, cursorLabel, hover}
 
-  function xOf(t, width) { return LEFT + (t - t0) / (t1 - t0) * (width - LEFT - RIGHT); }
-  function tOf(x, width) { return t0 + (x - LEFT) / (width - LEFT - RIGHT) * (t1 - t0); }
+  // The time axis of a chart `width` wide whose plotting area starts at `left`.
+  function xOf(t, width, left = LEFT) { return left + (t - t0) / (t1 - t0) * (width - left - RIGHT); }
+  function tOf(x, width, left = LEFT) { return t0 + (x - left) / (width - left - RIGHT) * (t1 - t0); }
 
   function domain(values, lo, hi) {
     let a = lo, b = hi;
@@ -373,23 +381,23 @@
   }
 
   // A chart lane: horizontal grid, y labels, one polyline per series (broken at nulls).
-  function chartLane(g, width, y, height, title, series, lo, hi) {
+  function chartLane(g, width, y, height, title, series, lo, hi, left = LEFT) {
     const all = [];
     for (const sr of series) for (const v of sr.values) all.push(v);
     const [a, b] = domain(all, lo, hi);
     const yOf = (v) => y + height - (v - a) / (b - a) * height;
-    s('rect', { class: 'lane-bg', x: LEFT, y: y, width: width - LEFT - RIGHT, height: height }, g);
+    s('rect', { class: 'lane-bg', x: left, y: y, width: width - left - RIGHT, height: height }, g);
     for (const v of ticks(a, b, 3)) {
-      s('line', { x1: LEFT, x2: width - RIGHT, y1: yOf(v), y2: yOf(v), stroke: '#eaecf0' }, g);
-      s('text', { x: LEFT - 6, y: yOf(v) + 3.5, 'text-anchor': 'end', text: tickText(v) }, g);
+      s('line', { x1: left, x2: width - RIGHT, y1: yOf(v), y2: yOf(v), stroke: '#eaecf0' }, g);
+      s('text', { x: left - 6, y: yOf(v) + 3.5, 'text-anchor': 'end', text: tickText(v) }, g);
     }
-    s('text', { class: 'lane-label', x: 8, y: y + height / 2 + 4, text: title }, g);
+    if (title) s('text', { class: 'lane-label', x: 8, y: y + height / 2 + 4, text: title }, g);
     for (const sr of series) {
       let d = '';
       let pen = false;
       sr.values.forEach((v, i) => {
         if (v === null || !Number.isFinite(v)) { pen = false; return; }
-        d += (pen ? 'L' : 'M') + xOf(times[i], width).toFixed(2) + ' ' + yOf(v).toFixed(2);
+        d += (pen ? 'L' : 'M') + xOf(times[i], width, left).toFixed(2) + ' ' + yOf(v).toFixed(2);
         pen = true;
       });
       if (d) {
@@ -408,7 +416,9 @@
       'data-right': RIGHT, role: 'img', 'aria-label': 'timeline plot' });
     plotBox.append(svg);
     const g = s('g', null, svg);
-    let y = 8;
+    // A band on top for the labels of the cursor and the reset rules.
+    const band = 16;
+    let y = band + 4;
     const gap = 10;
 
     // Rendered frames (only when not every frame has an image).
@@ -506,7 +516,8 @@
       s('text', { class: 'lane-label', x: 8, y: y + 20, text: 'callbacks' }, g);
       const lane = 40;
       s('rect', { class: 'lane-bg', x: LEFT, y: y, width: width - LEFT - RIGHT, height: lane }, g);
-      callbacks.forEach((c, k) => {
+      const rowEnds = [-Infinity, -Infinity, -Infinity];
+      callbacks.forEach((c) => {
         const x = xOf(c.time, width);
         const color = labelColor(cbLabel(c.cb));
         s('line', { x1: x, x2: x, y1: y, y2: y + lane, stroke: color, 'stroke-width': 1.5 }, g);
@@ -514,8 +525,15 @@
           ' ' + (y + 7) + 'Z', fill: color, 'data-callback-time': c.time }, g);
         s('title', { text: cbLabel(c.cb) + ' at global time ' + show(c.cb.global_time) +
           ' s (frame ' + c.frame + ')' }, m);
-        s('text', { x: x + 3, y: y + 17 + (k % 3) * 10, style: 'font-size:10px;fill:' + color,
+        // The first of three rows where the label fits after the previous one; none fits: the
+        // marker's tooltip still names it.
+        const label = s('text', { x: x + 3, y: y + 17, style: 'font-size:10px;fill:' + color,
           text: cbLabel(c.cb) }, g);
+        const w = label.getComputedTextLength();
+        const row = rowEnds.findIndex((end) => x + 3 >= end + 4);
+        if (row < 0) { label.remove(); return; }
+        label.setAttribute('y', y + 17 + row * 10);
+        rowEnds[row] = x + 3 + w;
       });
       y += lane + gap;
     }
@@ -536,8 +554,8 @@
       const x = xOf(r.time, width);
       s('line', { class: 'reset', x1: x, x2: x, y1: 2, y2: axisY }, g);
       s('text', { class: 'reset-label', x: x + 4, y: 12,
-        text: 'ResetTime (global time ' + show(r.global) + ' s \u2265 reset_time_at ' +
-          show(data.reset_time_at) + ' s)' }, g);
+        text: 'ResetTime: global time ' + show(r.global) + ' s \u2265 reset_time_at ' +
+          show(data.reset_time_at) + ' s' }, g);
     }
     if (data.reset_time_at !== null && resets.length === 0) {
       // Never reached in these frames: where it would be, in the first cycle, if in range.
@@ -554,8 +572,8 @@
     svg.setAttribute('height', height);
     svg.setAttribute('viewBox', '0 0 ' + width + ' ' + height);
     const hover = s('line', { class: 'hover', x1: -10, x2: -10, y1: 0, y2: axisY, visibility: 'hidden' }, g);
-    const cursor = s('line', { class: 'cursor', id: 'plot-cursor', x1: 0, x2: 0, y1: 0, y2: axisY }, g);
-    const cursorLabel = s('text', { class: 'cursor-label', x: 0, y: axisY - 4, text: '' }, g);
+    const cursor = s('line', { class: 'cursor', id: 'plot-cursor', x1: 0, x2: 0, y1: band, y2: axisY }, g);
+    const cursorLabel = s('text', { class: 'cursor-label', x: 0, y: 12, text: '' }, g);
     plot = { svg: svg, width: width, cursor: cursor, cursorLabel: cursorLabel, hover: hover };
 
     svg.addEventListener('click', (ev) => {
@@ -636,6 +654,7 @@
   }
 
   const outputCharts = [];  // {svg, width, cursor}
+  const OUTPUT_LEFT = 56;
 
   function drawOutputs() {
     const card = document.getElementById('outputs-card');
@@ -692,15 +711,17 @@
       const g = s('g', null, svg);
       const series = c.values.map((v, k) => ({ name: c.names[k], color: c.colors[k], values: v,
         width: 1.4 }));
-      const bottom = chartLane(g, width, 6, 100, '', series, 0, 0);
-      for (const v of ticks(t0, t1, Math.max(3, Math.floor((width - LEFT) / 90)))) {
-        s('text', { x: xOf(v, width), y: bottom + 14, 'text-anchor': 'middle', text: tickText(v) }, g);
+      const bottom = chartLane(g, width, 6, 100, '', series, 0, 0, OUTPUT_LEFT);
+      for (const v of ticks(t0, t1, Math.max(3, Math.floor((width - OUTPUT_LEFT) / 90)))) {
+        s('text', { x: xOf(v, width, OUTPUT_LEFT), y: bottom + 14, 'text-anchor': 'middle',
+          text: tickText(v) }, g);
       }
       const cursor = s('line', { class: 'cursor', x1: 0, x2: 0, y1: 6, y2: bottom }, g);
       c.svg = svg;
       c.width = width;
       c.cursor = cursor;
-      svg.addEventListener('click', (ev) => seek(nearestIndex(tOf(svgX(svg, ev), width))));
+      svg.addEventListener('click', (ev) => seek(nearestIndex(tOf(svgX(svg, ev), width,
+        OUTPUT_LEFT))));
     }
     placeOutputCursors(view.index);
   }
@@ -708,7 +729,7 @@
   function placeOutputCursors(i) {
     for (const c of outputCharts) {
       if (!c.cursor) continue;
-      const x = xOf(times[i], c.width);
+      const x = xOf(times[i], c.width, OUTPUT_LEFT);
       c.cursor.setAttribute('x1', x);
       c.cursor.setAttribute('x2', x);
     }
@@ -785,8 +806,8 @@
     for (const c of callbacks) {
       body.append(h('tr', { 'data-frame': c.frame },
         h('td', null, frameLink(c.frame)),
-        h('td', null, h('span', { class: 'swatch', style: 'background:' + labelColor(cbLabel(c.cb)) }),
-          cbLabel(c.cb)),
+        h('td', { class: 'nowrap' }, h('span', { class: 'swatch', style: 'background:' +
+          labelColor(cbLabel(c.cb)) }), cbLabel(c.cb)),
         h('td', { text: String(c.cb.track) }),
         h('td', { text: c.cb.set }),
         h('td', { class: 'num', text: show(c.cb.global_time) }),

@@ -165,7 +165,12 @@ const char* const kReadState = R"JS((() => {
     callbacks_value: JSON.parse(document.querySelector('#callbacks-now [data-field=callbacks]').dataset.value),
     events: q(document, '#events-now tbody tr[data-event]').map(fields),
     image: { src: img.getAttribute('src'), hidden: img.hidden, complete: img.complete,
-             width: img.naturalWidth, height: img.naturalHeight, frame: img.dataset.frame || null },
+             width: img.naturalWidth, height: img.naturalHeight, frame: img.dataset.frame || null,
+             // Laid out: the image fills the viewer; the movie and the placeholder take no room.
+             fills: Math.abs(img.getBoundingClientRect().width -
+                             document.getElementById('media').getBoundingClientRect().width) < 1,
+             others_shown: ['movie', 'no-image'].filter((id) =>
+                 getComputedStyle(document.getElementById(id)).display !== 'none') },
     badge: document.getElementById('frame-badge').textContent,
   };
 })())JS";
@@ -355,6 +360,8 @@ class PageBrowserTest : public ::testing::Test {
     EXPECT_EQ(image["width"], 160);
     EXPECT_EQ(image["height"], 90);
     EXPECT_EQ(image["frame"], std::to_string(frame));
+    EXPECT_EQ(image["fills"], true);
+    EXPECT_EQ(image["others_shown"], json::array());
     // The file shown is the renderer's PNG of that frame, byte for byte.
     EXPECT_EQ(read_bytes(b.page_dir / frame_png_name(frame)), read_bytes(b.rendered.at(frame)));
     // The viewport (the image, the state, the top of the plot); the whole page for review.
