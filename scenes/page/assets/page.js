@@ -416,8 +416,9 @@
       'data-right': RIGHT, role: 'img', 'aria-label': 'timeline plot' });
     plotBox.append(svg);
     const g = s('g', null, svg);
-    // A band on top for the labels of the cursor and the reset rules.
-    const band = 16;
+    // A band on top for the labels: the cursor's on the first line, the reset rules' on the
+    // second, so they never cover each other.
+    const band = 30;
     let y = band + 4;
     const gap = 10;
 
@@ -553,7 +554,7 @@
     for (const r of resets) {
       const x = xOf(r.time, width);
       s('line', { class: 'reset', x1: x, x2: x, y1: 2, y2: axisY }, g);
-      s('text', { class: 'reset-label', x: x + 4, y: 12,
+      s('text', { class: 'reset-label', x: x + 4, y: 26,
         text: 'ResetTime: global time ' + show(r.global) + ' s \u2265 reset_time_at ' +
           show(data.reset_time_at) + ' s' }, g);
     }
@@ -563,7 +564,7 @@
       if (t >= t0 && t <= t1) {
         const x = xOf(t, width);
         s('line', { class: 'reset', x1: x, x2: x, y1: 2, y2: axisY }, g);
-        s('text', { class: 'reset-label', x: x + 4, y: 12, text: 'reset_time_at ' +
+        s('text', { class: 'reset-label', x: x + 4, y: 26, text: 'reset_time_at ' +
           show(data.reset_time_at) + ' s' }, g);
       }
     }
