@@ -575,6 +575,8 @@
     const hover = s('line', { class: 'hover', x1: -10, x2: -10, y1: 0, y2: axisY, visibility: 'hidden' }, g);
     const cursor = s('line', { class: 'cursor', id: 'plot-cursor', x1: 0, x2: 0, y1: band, y2: axisY }, g);
     const cursorLabel = s('text', { class: 'cursor-label', x: 0, y: 12, text: '' }, g);
+    const hoverLabel = s('text', { class: 'hover-label', x: width - RIGHT, y: 12,
+      'text-anchor': 'end', text: '' }, g);
     plot = { svg: svg, width: width, cursor: cursor, cursorLabel: cursorLabel, hover: hover };
 
     svg.addEventListener('click', (ev) => {
@@ -587,10 +589,16 @@
       hover.setAttribute('x1', x);
       hover.setAttribute('x2', x);
       hover.setAttribute('visibility', 'visible');
-      const i = nearestIndex(tOf(x, width));
+      const t = tOf(x, width);
+      const i = nearestIndex(t);
       svg.dataset.hoverFrame = frames[i].frame;
+      hoverLabel.textContent = 't \u2248 ' + tickText(t) + ' s \u2192 click for frame ' +
+        frames[i].frame + ' (t = ' + show(frames[i].time) + ' s)';
     });
-    svg.addEventListener('mouseleave', () => hover.setAttribute('visibility', 'hidden'));
+    svg.addEventListener('mouseleave', () => {
+      hover.setAttribute('visibility', 'hidden');
+      hoverLabel.textContent = '';
+    });
     placeCursor(view.index);
 
     const note = document.getElementById('plot-note');

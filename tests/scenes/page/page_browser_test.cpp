@@ -616,6 +616,50 @@ TEST_F(PageBrowserTest, OutputCurvesShowTheMixedTransform) {
   EXPECT_TRUE(problems.empty()) << problems.front();
 }
 
+// The smallest page: a timeline alone (the priority scene: priority-blend events, which have
+// no track), no image, no model report, no outputs. Frames show a placeholder, the state is
+// still the timeline JSON's, the blend gets its own lane, and nothing logs an error.
+TEST_F(PageBrowserTest, PageWithoutImagesOrModelStillShowsTheState) {
+  auto spec = scenes::load_scene_file(kSource / "scenes/bundled/priority/scene.json");
+  ASSERT_TRUE(spec) << spec.error().message;
+  auto prepared = scenes::prepare_scene(*spec);
+  ASSERT_TRUE(prepared) << prepared.error().message;
+  auto timeline = scenes::record_timeline(*prepared, false);
+  ASSERT_TRUE(timeline) << timeline.error().message;
+  scenes::PageInput input;
+  input.source = "scenes/bundled/priority/scene.json";
+  input.timeline = &*timeline;
+  const fs::path dir = *work_ / "priority" / "page";
+  auto written = scenes::write_page(input, dir);
+  ASSERT_TRUE(written) << to_string(written.error());
+  std::ifstream in(kSource / "tests/scenes/bundled/expected/priority.timeline.json");
+  const json expected = json::parse(in);
+
+  auto page = open_page();
+  // Frame 84: t = 10.5 s, inside the linear blend ramp 0 → 1 over 10-14 s.
+  auto nav = page.navigate("file://" + (dir / "index.html").string() + "?frame=84",
+                           "document.body.dataset.ready === '1'");
+  ASSERT_TRUE(nav) << to_string(nav.error());
+  auto shown = page.eval(kReadState);
+  ASSERT_TRUE(shown) << to_string(shown.error());
+  expect_state_matches(*shown, expected["frames"][84]);
+  EXPECT_EQ((*shown)["image"]["hidden"], true);
+  auto facts = page.eval(
+      "({ placeholder: getComputedStyle(document.getElementById('no-image')).display !== 'none',"
+      "   text: document.getElementById('no-image').textContent,"
+      "   blend_lane: document.querySelectorAll('#plot path[data-series=blend]').length,"
+      "   model: document.getElementById('model').textContent,"
+      "   outputs: document.getElementById('outputs').textContent })");
+  ASSERT_TRUE(facts) << to_string(facts.error());
+  EXPECT_EQ((*facts)["placeholder"], true);
+  EXPECT_EQ((*facts)["text"], "Frame 84 was not rendered.");
+  EXPECT_EQ((*facts)["blend_lane"], 1);
+  EXPECT_EQ((*facts)["model"], "No model report on this page.");
+  EXPECT_NE((*facts)["outputs"].get<std::string>().find("--outputs"), std::string::npos);
+  const auto problems = page.take_problems();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+}
+
 // The same folder from a static web server (any server: here a minimal one on 127.0.0.1): it
 // loads only its own files, and the image's pixels, read back through a canvas (allowed on
 // http://, not on file://), are the rendered PNG's.
