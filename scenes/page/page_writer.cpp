@@ -339,6 +339,18 @@ Expected<std::string> page_data_js(const PageInput& input,
   return valid_utf8(o.str());
 }
 
+PageInput page_input_for(const PreparedScene& scene, const Timeline& timeline,
+                         const anim::xfile::InfoReport* info) {
+  PageInput input;
+  // A bare model (prepare_model) is its own "scene file": then the header names it once.
+  input.source = scene.spec.file.empty() ? scene.spec.model.string() : scene.spec.file.string();
+  if (scene.spec.model != scene.spec.file) input.model = scene.spec.model.string();
+  input.timeline = &timeline;
+  input.reset_time_at_s = scene.loop.reset_time_at_s;
+  input.info = info;
+  return input;
+}
+
 Expected<PageSummary> write_page(const PageInput& input, const fs::path& dir) {
   if (input.timeline == nullptr || input.timeline->frames.empty()) {
     return xanim::unexpected("the page needs a timeline with at least one frame");

@@ -66,6 +66,12 @@ struct PageInput {
   std::vector<std::string> outputs;
 };
 
+// The header facts and the reset rule of a prepared scene (source = the scene file, model = its
+// model, reset_time_at_s from its frame loop), with `timeline` and `info` (not owned; may be
+// null) filled in. The caller adds images, the movie and the outputs.
+PageInput page_input_for(const PreparedScene& scene, const Timeline& timeline,
+                         const anim::xfile::InfoReport* info);
+
 struct PageSummary {
   std::filesystem::path index_html;  // DIR/index.html
   std::size_t frames = 0;            // timeline frames on the page

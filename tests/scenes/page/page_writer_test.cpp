@@ -366,6 +366,24 @@ TEST_F(PageWriterTest, TitleDefaultsToTheScenesFolder) {
   EXPECT_EQ(parse_data_js(read_bytes(dir_ / "b" / "data.js"))["title"], "walker");
 }
 
+TEST_F(PageWriterTest, PageInputForASceneAndForABareModel) {
+  auto spec = load_scene_file(fs::path(XANIM_SOURCE_DIR) / "scenes/bundled/sequencer/scene.json");
+  ASSERT_TRUE(spec) << spec.error().message;
+  auto scene = prepare_scene(*spec);
+  ASSERT_TRUE(scene) << scene.error().message;
+  const Timeline tl = small_timeline(false);
+  const PageInput input = page_input_for(*scene, tl, nullptr);
+  EXPECT_EQ(input.reset_time_at_s, std::optional<double>(200.0));  // chapter 10.9's reset
+  EXPECT_EQ(input.info, nullptr);
+  const fs::path model = fs::path(XANIM_SOURCE_DIR) / "scenes/bundled/sequencer/sequencer.x";
+  auto bare = prepare_model(model);
+  ASSERT_TRUE(bare) << bare.error().message;
+  const PageInput model_input = page_input_for(*bare, tl, nullptr);
+  EXPECT_EQ(model_input.source, model.string());
+  EXPECT_EQ(model_input.model, "");
+  EXPECT_EQ(model_input.reset_time_at_s, std::nullopt);
+}
+
 TEST_F(PageWriterTest, ReadPngSizeReadsTheHeader) {
   auto size = read_png_size(png("a.png", 640, 360));
   ASSERT_TRUE(size) << to_string(size.error());
@@ -382,10 +400,12 @@ TEST_F(PageWriterTest, BundledSceneDataMatchesItsTimeline) {
   auto tl = record_timeline(*prepared, false);
   ASSERT_TRUE(tl) << tl.error().message;
   const anim::xfile::InfoReport info = anim::xfile::make_info(prepared->model);
-  PageInput input;
-  input.source = "scenes/bundled/callbacks/scene.json";
-  input.timeline = &*tl;
-  input.info = &info;
+  PageInput input = page_input_for(*prepared, *tl, &info);
+  EXPECT_EQ(input.source, spec->file.string());
+  EXPECT_EQ(input.model, spec->model.string());
+  EXPECT_EQ(input.timeline, &*tl);
+  EXPECT_EQ(input.info, &info);
+  EXPECT_EQ(input.reset_time_at_s, std::nullopt);  // the callbacks scene has no reset rule
   auto r = write_page(input, dir_ / "page");
   ASSERT_TRUE(r) << to_string(r.error());
   const json data = parse_data_js(read_bytes(dir_ / "page" / "data.js"));
