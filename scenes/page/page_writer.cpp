@@ -380,6 +380,22 @@ Expected<PageSummary> write_page(const PageInput& input, const fs::path& dir) {
     if (!size) return xanim::unexpected(size.error());
     sizes.push_back(*size);
   }
+  // The outputs: page_data_js checks every frame; the first frame's names catch a typo here,
+  // before anything is written.
+  for (const std::string& name : input.outputs) {
+    const auto& held = timeline.frames.front().outputs;
+    if (std::none_of(held.begin(), held.end(),
+                     [&](const OutputSrt& o) { return o.name == name; })) {
+      Timeline first;
+      first.frames.push_back(timeline.frames.front());
+      PageInput probe;
+      probe.timeline = &first;
+      probe.outputs = {name};
+      auto message = page_data_js(probe, {}, {}, std::nullopt);
+      assert(!message);
+      return xanim::unexpected(message.error());
+    }
+  }
   if (input.movie) {
     std::error_code ec;
     if (!fs::is_regular_file(*input.movie, ec)) {

@@ -205,6 +205,7 @@ TEST_F(PageWriterTest, RejectsOutputsTheTimelineDoesNotHold) {
   auto r = write_page(input, dir_ / "page");
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("recorded without outputs"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "page"));
 
   const Timeline with = small_timeline(true);
   input.timeline = &with;
@@ -214,7 +215,7 @@ TEST_F(PageWriterTest, RejectsOutputsTheTimelineDoesNotHold) {
   EXPECT_NE(r.error().message.find("Tail"), std::string::npos);
   EXPECT_NE(r.error().message.find("(the timeline has: Bone, Tip)"), std::string::npos)
       << r.error().message;
-  EXPECT_FALSE(fs::exists(dir_ / "page" / "index.html"));
+  EXPECT_FALSE(fs::exists(dir_ / "page"));  // checked before anything is written
 }
 
 TEST_F(PageWriterTest, RejectsAFolderThatIsAFile) {
