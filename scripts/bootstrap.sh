@@ -22,6 +22,7 @@ packages=(
   clang-14 libclang-rt-14-dev  # the libFuzzer target of the .X loader (tests only)
   clang-tidy-14                # the naming check (.clang-tidy; tests only)
   libassimp-dev                # reads back every .X we write (tests/anim/xfile), the .X bench baseline
+  chromium                     # headless, drives the behaviour page's browser tests (tests only)
 )
 
 missing=()
