@@ -2,10 +2,12 @@
 #   file/      scene files, their setup on a loaded model, the frame loop and timelines (no render)
 #   pipeline/  model -> render scene, the render job and scene files as render jobs
 #   bundled/   the bundled scenes' data and the generator of their models
+#   farm/      frame chunks, render-farm batch scripts (Slurm), their submission and status
 if(XANIM_BUILD_XFILE)
   add_subdirectory(file)
   if(XANIM_BUILD_RENDER)
     add_subdirectory(pipeline)
+    add_subdirectory(farm)
   endif()
   add_subdirectory(bundled)
 endif()

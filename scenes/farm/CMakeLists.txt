@@ -1,0 +1,19 @@
+# xanim::farm: frame chunks for render farms, the Slurm batch scripts of a shot, submitting
+# them, and the status of a farm job from the frames on disk and Slurm's records. Pure
+# functions plus thin helpers that run Slurm's client programs; no daemon of its own.
+find_package(OpenEXR REQUIRED)
+find_package(nlohmann_json REQUIRED)
+add_library(xanim_farm
+  chunks.cpp chunks.h
+  farm_job.cpp farm_job.h
+  farm_status.cpp farm_status.h
+  frame_check.cpp frame_check.h
+  process.cpp process.h
+  shell.cpp shell.h
+  slurm.cpp slurm.h
+)
+add_library(xanim::farm ALIAS xanim_farm)
+# scene_file for FrameRange, pipeline for OutputPattern (the frame file names the renderer uses).
+target_link_libraries(xanim_farm
+  PUBLIC xanim::base xanim::scene_file
+  PRIVATE xanim::pipeline OpenEXR::OpenEXR nlohmann_json::nlohmann_json xanim_warnings)

@@ -1,0 +1,23 @@
+# Tests of scenes/farm/. Two binaries:
+#   xanim_farm_tests        the library alone (fake Slurm programs, bash, OpenEXR files)
+#   xanim_farm_slurm_tests  against a private real Slurm cluster that the tests start and stop
+#                           (label "farm"; skipped with the reason when not root or when
+#                           slurm-wlm, munge, slurmdbd or mariadb-server is missing)
+find_package(OpenEXR REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_library(xanim_farm_test_util STATIC farm_test_util.cpp farm_test_util.h)
+target_link_libraries(xanim_farm_test_util PUBLIC OpenEXR::OpenEXR PRIVATE xanim_warnings)
+
+add_executable(xanim_farm_tests
+  chunks_test.cpp
+  farm_job_test.cpp
+  farm_status_test.cpp
+  frame_check_test.cpp
+  process_test.cpp
+  shell_test.cpp
+  slurm_test.cpp
+)
+target_link_libraries(xanim_farm_tests PRIVATE
+  xanim::farm xanim_farm_test_util nlohmann_json::nlohmann_json GTest::gtest_main xanim_warnings)
+gtest_discover_tests(xanim_farm_tests PROPERTIES LABELS "scenes;farm" DISCOVERY_TIMEOUT 60)

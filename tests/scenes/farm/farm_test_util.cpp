@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: MIT
+#include "farm_test_util.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include <ImfArray.h>
+#include <ImfRgbaFile.h>
+
+namespace xanim::farm::test {
+
+namespace fs = std::filesystem;
+
+TempDir::TempDir(const std::string& tag) {
+  std::string pattern = (fs::temp_directory_path() / ("xanim-" + tag + "-XXXXXX")).string();
+  if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
+  path_ = pattern;
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+void write_file(const fs::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+void write_script(const fs::path& path, const std::string& text) {
+  write_file(path, text);
+  fs::permissions(path, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
+}
+
+void write_test_exr(const std::string& path, int width, int height, int seed) {
+  Imf::Header header(width, height);
+  header.compression() = Imf::PIZ_COMPRESSION;
+  Imf::RgbaOutputFile file(path.c_str(), header, Imf::WRITE_RGBA);
+  std::vector<Imf::Rgba> pixels(static_cast<std::size_t>(width) * height);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      // Varied values, so that PIZ cannot shrink the file to almost nothing and a truncation
+      // always cuts pixel data.
+      const float v = static_cast<float>((x * 7 + y * 13 + seed * 31) % 97) / 97.0f;
+      pixels[static_cast<std::size_t>(y) * width + x] = Imf::Rgba(v, 1.0f - v, v * v, 1.0f);
+    }
+  }
+  file.setFrameBuffer(pixels.data(), 1, width);
+  file.writePixels(height);
+}
+
+}  // namespace xanim::farm::test
