@@ -213,7 +213,10 @@ std::string status_text(const FarmStatus& s, bool every_chunk) {
       if (!c.task->exit_code.empty() && c.task->exit_code != "0:0") {
         note += " exit " + c.task->exit_code;
       }
-      if (!c.task->reason.empty()) note += " (" + c.task->reason + ")";
+      // Slurm keeps the last reason a job waited for; it only explains a job still waiting.
+      if (!c.task->reason.empty() && phase_of(c.task->state) == TaskPhase::waiting) {
+        note += " (" + c.task->reason + ")";
+      }
       notes.push_back(note);
     }
     if (c.state != ChunkState::done) {
@@ -236,7 +239,9 @@ std::string status_text(const FarmStatus& s, bool every_chunk) {
     out += "assembly job " + s.assembly_job + ": ";
     if (s.assembly) {
       out += s.assembly->state;
-      if (!s.assembly->reason.empty()) out += " (" + s.assembly->reason + ")";
+      if (!s.assembly->reason.empty() && phase_of(s.assembly->state) == TaskPhase::waiting) {
+        out += " (" + s.assembly->reason + ")";
+      }
     } else {
       out += "not known to Slurm";
     }

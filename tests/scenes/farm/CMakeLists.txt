@@ -21,3 +21,29 @@ add_executable(xanim_farm_tests
 target_link_libraries(xanim_farm_tests PRIVATE
   xanim::farm xanim_farm_test_util nlohmann_json::nlohmann_json GTest::gtest_main xanim_warnings)
 gtest_discover_tests(xanim_farm_tests PROPERTIES LABELS "scenes;farm" DISCOVERY_TIMEOUT 60)
+
+# One ctest test per suite (not per test case), so that a suite's tests share the time a
+# cluster takes to start; the real-Slurm render needs the xanim binary.
+add_executable(xanim_farm_slurm_tests
+  farm_slurm_test.cpp
+  slurm_behaviour_test.cpp
+  slurm_cluster.cpp slurm_cluster.h
+  slurm_test_main.cpp
+)
+target_link_libraries(xanim_farm_slurm_tests PRIVATE
+  xanim::farm xanim_farm_test_util GTest::gtest xanim_warnings)
+target_compile_definitions(xanim_farm_slurm_tests PRIVATE
+  XANIM_BINARY="$<TARGET_FILE:xanim>" XANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(xanim_farm_slurm_tests xanim)
+foreach(suite IN ITEMS slurm_behaviour render_on_slurm)
+  if(suite STREQUAL "slurm_behaviour")
+    set(filter "SlurmBehaviour.*:SlurmWithoutAccounting.*")
+  else()
+    set(filter "FarmOnSlurm.*")
+  endif()
+  add_test(NAME farm.${suite} COMMAND xanim_farm_slurm_tests --gtest_filter=${filter})
+  set_tests_properties(farm.${suite} PROPERTIES
+    LABELS "farm"
+    SKIP_REGULAR_EXPRESSION "xanim farm tests skipped: "
+    TIMEOUT 300)
+endforeach()

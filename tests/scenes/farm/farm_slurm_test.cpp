@@ -1,0 +1,409 @@
+// SPDX-License-Identifier: MIT
+// A shot rendered through the real Slurm with the farm's own scripts and the real `xanim
+// render`, on a private cluster of two one-CPU virtual nodes (slurm_cluster.h):
+//
+//   local:  xanim render sequencer/scene.json --frames 0-47 --framing 0-47   (one process)
+//   farm:   6 chunks of 8 frames, one array task each, on n1/n2
+//             chunk  8-15  SIGKILL to its xanim once frame 8 is written  -> FAILED 0:9
+//             chunk 24-31  scancel once frame 24 is written              -> CANCELLED
+//           the assembly job (afterok) waits: DependencyNeverSatisfied
+//           resubmit the failed chunks; the waiting assembly is pointed at them and runs once
+//
+// Checked: every frame present and byte-identical to the local render (EXRs carry no time
+// stamp), no file under a final frame name ever created or written in place (inotify on the
+// folder for the whole run: final names only ever appear by rename, and each is a complete EXR
+// when it appears), the dead renderer's hidden temporaries gone after the rerun, the assembly
+// ran exactly once. The assembly step is a placeholder here: it checks the frames and counts
+// its runs (`xanim assemble` comes with the CLI; see assemble_placeholder()).
+#include <poll.h>
+#include <signal.h>
+#include <sys/inotify.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "farm_test_util.h"
+#include "scenes/farm/farm_status.h"
+#include "scenes/farm/shell.h"
+#include "slurm_cluster.h"
+
+namespace xanim::farm {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using test::SlurmCluster;
+using test::wait_until;
+
+constexpr FrameRange kShot{0, 47};
+constexpr long kChunk = 8;
+// 160x90 at 16 spp: about 50 ms a frame on one thread here, so a chunk takes long enough
+// (~0.4 s) to be killed in the middle of a frame reliably.
+const std::vector<std::string> kRenderArgs = {"--size",    "160x90", "--spp",  "16",
+                                              "--framing", "0-47",   "--quiet"};
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string scene_path() {
+  return std::string(XANIM_SOURCE_DIR) + "/scenes/bundled/sequencer/scene.json";
+}
+
+// Watches a folder with inotify. A final frame name may only appear by rename (IN_MOVED_TO),
+// and must then be a complete EXR; creating or writing one in place is a violation.
+class FolderWatch {
+ public:
+  FolderWatch(const fs::path& dir, std::function<bool(const std::string&)> is_final)
+      : dir_(dir), is_final_(std::move(is_final)) {
+    fd_ = ::inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+    if (fd_ >= 0) {
+      ::inotify_add_watch(fd_, dir.c_str(), IN_CREATE | IN_MODIFY | IN_CLOSE_WRITE | IN_MOVED_TO);
+    }
+    thread_ = std::thread([this] { run(); });
+  }
+  ~FolderWatch() { finish(); }
+
+  void finish() {
+    if (!thread_.joinable()) return;
+    stop_ = true;
+    thread_.join();
+    if (fd_ >= 0) ::close(fd_);
+  }
+  bool ok() const { return fd_ >= 0; }
+  std::vector<std::string> violations() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return violations_;
+  }
+  long renamed_into_place() const { return renamed_; }
+  long temporaries_created() const { return temporaries_; }
+
+ private:
+  void run() {
+    alignas(inotify_event) char buffer[1 << 16];
+    while (!stop_) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 20) <= 0) continue;
+      const ssize_t n = ::read(fd_, buffer, sizeof buffer);
+      for (ssize_t at = 0; at < n;) {
+        const auto* e = reinterpret_cast<const inotify_event*>(buffer + at);
+        at += static_cast<ssize_t>(sizeof(inotify_event) + e->len);
+        const std::string name = e->len ? e->name : "";
+        // render/image_io.h: ".<stem>.tmp-<pid>-<n>.exr"
+        if (name.rfind(".frame.", 0) == 0 && name.find(".tmp-") != std::string::npos &&
+            (e->mask & IN_CREATE)) {
+          ++temporaries_;
+        }
+        if (!is_final_(name)) continue;
+        if (e->mask & IN_MOVED_TO) {
+          ++renamed_;
+          const FrameCheck c = check_frame(0, (dir_ / name).string(), ExrCheck::full);
+          if (c.state != FrameState::complete)
+            add(name + " appeared " + to_string(c.state) + ": " + c.problem);
+        } else {
+          add(name + ": " +
+              ((e->mask & IN_CREATE)   ? "created"
+               : (e->mask & IN_MODIFY) ? "written"
+                                       : "closed") +
+              " under its final name");
+        }
+      }
+    }
+  }
+  void add(const std::string& v) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    violations_.push_back(v);
+  }
+
+  fs::path dir_;
+  std::function<bool(const std::string&)> is_final_;
+  int fd_ = -1;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::atomic<long> renamed_{0}, temporaries_{0};
+  mutable std::mutex mutex_;
+  std::vector<std::string> violations_;
+};
+
+// The pid of the xanim process rendering `frames` ("8-15") of `pattern`, found in /proc.
+std::optional<pid_t> renderer_pid(const std::string& xanim, const std::string& pattern,
+                                  const std::string& frames) {
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string cmdline = test::read_file(entry.path() / "cmdline");
+    if (cmdline.rfind(xanim + std::string(1, '\0'), 0) == 0 &&
+        cmdline.find(std::string(1, '\0') + pattern + '\0') != std::string::npos &&
+        cmdline.find(std::string("\0--frames\0", 10) + frames + '\0') != std::string::npos) {
+      return static_cast<pid_t>(std::stol(name));
+    }
+  }
+  return std::nullopt;
+}
+
+// The assembly job of this test: the farm's own assemble.sbatch with its #SBATCH lines, whose
+// command is replaced by a check that every frame exists and a line appended to runs.txt.
+std::string assemble_placeholder(const FarmPlan& plan, const fs::path& runs) {
+  std::string script = assemble_script(plan);
+  script = script.substr(0, script.rfind("exec "));
+  script += "echo \"ran as $SLURM_JOB_ID\" >> " + shell_quote(runs.string()) + "\n";
+  for (long f = kShot.first; f <= kShot.last; ++f) {
+    script += "test -s " + shell_quote(plan.frame_path(f)) + "\n";
+  }
+  return script;
+}
+
+FarmPlan make_plan(const fs::path& out_dir) {
+  FarmRequest r;
+  r.xanim = XANIM_BINARY;
+  r.input = scene_path();
+  r.render_args = kRenderArgs;
+  r.out = (out_dir / "frame.####.exr").string();
+  r.frames = kShot;
+  r.chunk_size = kChunk;
+  r.partition = "farm";
+  r.cpus_per_task = 1;
+  auto plan = plan_farm(r);
+  EXPECT_TRUE(plan) << plan.error().message;
+  return plan ? *plan : FarmPlan{};
+}
+
+bool wait_gone(const SlurmCluster& cluster, const std::string& job, double timeout_s) {
+  return wait_until(
+      [&] {
+        auto q = cluster.run({"squeue", "-h", "-j", job, "-o", "%i"});
+        return q && (q->out.empty() || !q->succeeded());
+      },
+      timeout_s, 0.05);
+}
+
+std::vector<std::string> hidden_files(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name[0] == '.') names.push_back(name);
+  }
+  return names;
+}
+
+// One cluster for the suite: starting one with accounting takes ~5 s, stopping it ~5 s.
+class FarmOnSlurm : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (SlurmCluster::unavailable({})) return;
+    auto started = SlurmCluster::start({});
+    if (!started) {
+      start_error_ = new std::string(started.error().message);
+      return;
+    }
+    cluster_ = started->release();
+    std::printf("private Slurm cluster (2 nodes, accounting) up in %.2f s\n",
+                cluster_->startup_s());
+  }
+  static void TearDownTestSuite() {
+    if (!cluster_) return;
+    auto stopped = cluster_->stop();
+    EXPECT_TRUE(stopped) << stopped.error().message;
+    std::printf("stopped in %.2f s\n", cluster_->stop_s());
+    delete cluster_;
+    cluster_ = nullptr;
+  }
+  void SetUp() override {
+    if (auto reason = SlurmCluster::unavailable({})) GTEST_SKIP() << *reason;
+    ASSERT_TRUE(cluster_) << "the cluster did not start: " << *start_error_;
+  }
+  void TearDown() override {
+    if (cluster_ && HasFailure()) std::printf("%s\n", cluster_->log_tail().c_str());
+  }
+
+  static SlurmCluster* cluster_;
+  static std::string* start_error_;
+  test::TempDir work_{"farmrun"};
+};
+SlurmCluster* FarmOnSlurm::cluster_ = nullptr;
+std::string* FarmOnSlurm::start_error_ = nullptr;
+
+TEST_F(FarmOnSlurm, KilledChunksResubmittedGiveTheLocalRenderByteForByte) {
+  const SlurmTools tools = cluster_->tools();
+
+  // The local render of the same frames, for the bytes and the time.
+  const fs::path local = work_ / "local";
+  std::vector<std::string> local_argv = {XANIM_BINARY, "render", scene_path()};
+  local_argv.insert(local_argv.end(), kRenderArgs.begin(), kRenderArgs.end());
+  local_argv.insert(local_argv.end(), {"--frames", "0-47", "--threads", "2", "--out",
+                                       (local / "frame.####.exr").string()});
+  const auto local_t0 = Clock::now();
+  auto rendered = run_process(local_argv, {120, {}});
+  const double local_s = seconds_since(local_t0);
+  ASSERT_TRUE(rendered && rendered->succeeded())
+      << (rendered ? describe_failure(*rendered) : rendered.error().message);
+
+  // The farm run, into a folder whose name exercises every quoting path.
+  const fs::path out = work_ / "shot 'A' \"b\" $x";
+  const FarmPlan plan = make_plan(out);
+  auto written = write_farm_files(plan);
+  ASSERT_TRUE(written) << written.error().message;
+  FarmState state = *written;
+  const fs::path runs = plan.farm_dir() / "assembly-runs.txt";
+  test::write_script(plan.assemble_script_path(), assemble_placeholder(plan, runs));
+
+  const auto is_final = [](const std::string& name) {
+    return name.size() == std::string("frame.0000.exr").size() && name.rfind("frame.", 0) == 0 &&
+           name.substr(name.size() - 4) == ".exr";
+  };
+  FolderWatch watch(out, is_final);
+  ASSERT_TRUE(watch.ok());
+
+  const auto farm_t0 = Clock::now();
+  auto submitted = submit_farm(state, tools);
+  ASSERT_TRUE(submitted) << submitted.error().message;
+  const std::string job = submitted->render_job;
+  const std::string assembly = submitted->assemble_job;
+
+  // Kill chunk 8-15 (SIGKILL to its renderer) and cancel chunk 24-31 (scancel), each right
+  // after its first frame appeared: the next frame is being rendered then.
+  bool killed = false, cancelled = false;
+  std::string kill_note;
+  const bool kills_done = wait_until(
+      [&] {
+        if (!killed && fs::exists(plan.frame_path(8))) {
+          if (auto pid = renderer_pid(XANIM_BINARY, plan.request.out, "8-15")) {
+            ::kill(*pid, SIGKILL);
+            killed = true;
+            kill_note += "SIGKILL pid " + std::to_string(*pid) + " after " +
+                         std::to_string(seconds_since(farm_t0)) + " s; ";
+          }
+        }
+        if (!cancelled && fs::exists(plan.frame_path(24))) {
+          auto r = cluster_->run({"scancel", job + "_24"});
+          cancelled = r && r->succeeded();
+          kill_note +=
+              "scancel " + job + "_24 after " + std::to_string(seconds_since(farm_t0)) + " s; ";
+        }
+        return killed && cancelled;
+      },
+      90, 0.002);
+  ASSERT_TRUE(kills_done) << "the chunks to kill never started: " << kill_note;
+  ASSERT_TRUE(wait_gone(*cluster_, job, 90)) << "the render array did not finish";
+  const double first_pass_s = seconds_since(farm_t0);
+
+  FarmStatus status;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        status = farm_status(state, &tools);
+        return status.assembly && status.assembly->reason == "DependencyNeverSatisfied" &&
+               status.chunks[1].task && status.chunks[1].task->source == "sacct" &&
+               status.chunks[3].task && status.chunks[3].task->source == "sacct";
+      },
+      30, 0.2))
+      << status_text(status, true);
+  std::printf("after the kills (%s):\n%s", kill_note.c_str(), status_text(status, true).c_str());
+  const std::vector<std::string> temporaries_left = hidden_files(out);
+  ASSERT_EQ(status.to_resubmit(), (std::vector<long>{8, 24}))
+      << "a kill came after its chunk had finished: " << kill_note << "\n"
+      << status_text(status, true);
+  ASSERT_TRUE(status.chunks[1].task && status.chunks[3].task);
+  EXPECT_EQ(status.chunks[1].task->state, "FAILED");
+  EXPECT_EQ(status.chunks[1].task->exit_code, "0:9");
+  EXPECT_EQ(status.chunks[3].task->state, "CANCELLED");
+  EXPECT_GE(status.chunks[1].frames_complete, 1);
+  EXPECT_LT(status.chunks[1].frames_complete, 8);
+  EXPECT_GE(status.chunks[3].frames_complete, 1);
+  EXPECT_LT(status.chunks[3].frames_complete, 8);
+  for (int c : {0, 2, 4, 5}) {
+    EXPECT_EQ(status.chunks[c].state, ChunkState::done) << c;
+    ASSERT_TRUE(status.chunks[c].task) << c;
+    EXPECT_EQ(status.chunks[c].task->state, "COMPLETED") << c;
+  }
+  EXPECT_FALSE(fs::exists(runs)) << "the assembly ran although chunks had failed";
+
+  auto again = resubmit_failed(state, status, tools);
+  ASSERT_TRUE(again) << again.error().message;
+  EXPECT_EQ(again->chunk_firsts, (std::vector<long>{8, 24}));
+  EXPECT_EQ(again->assemble_job, assembly) << "the waiting assembly job was not reused";
+  ASSERT_TRUE(wait_gone(*cluster_, assembly, 90)) << "the assembly job did not run";
+  const double farm_s = seconds_since(farm_t0);
+  watch.finish();
+
+  status = farm_status(state, &tools);
+  std::printf("after the resubmission:\n%s", status_text(status, true).c_str());
+  EXPECT_TRUE(status.all_done()) << status_text(status, true);
+  // sacct learns of each job a few seconds after it ended, one job at a time.
+  const auto accounted = [](const std::optional<TaskRecord>& r) {
+    return r && r->source == "sacct" && r->state == "COMPLETED";
+  };
+  ASSERT_TRUE(wait_until(
+      [&] {
+        status = farm_status(state, &tools);
+        return accounted(status.assembly) && accounted(status.chunks[1].task) &&
+               accounted(status.chunks[3].task);
+      },
+      30, 0.2))
+      << status_text(status, true);
+  EXPECT_EQ(status.chunks[1].task->job_id, again->render_job);
+  EXPECT_EQ(status.chunks[3].task->job_id, again->render_job);
+
+  // Exactly one assembly run, and every frame equal to the local render's, byte for byte.
+  const std::string run_log = test::read_file(runs);
+  EXPECT_EQ(std::count(run_log.begin(), run_log.end(), '\n'), 1) << run_log;
+  for (long f = kShot.first; f <= kShot.last; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame.%04ld.exr", f);
+    const std::string farm_bytes = test::read_file(out / name);
+    ASSERT_FALSE(farm_bytes.empty()) << name;
+    EXPECT_TRUE(farm_bytes == test::read_file(local / name)) << name << " differs";
+  }
+  EXPECT_TRUE(watch.violations().empty()) << watch.violations().front();
+  EXPECT_GE(watch.renamed_into_place(), 48);
+  EXPECT_GE(watch.temporaries_created(), 48) << "the watch saw no temporaries: it saw nothing";
+  const std::vector<std::string> hidden = hidden_files(out);
+  EXPECT_TRUE(hidden.empty()) << "left behind: " << hidden.front();
+
+  std::string left;
+  for (const std::string& t : temporaries_left) left += " " + t;
+  std::printf(
+      "local render of 48 frames (2 threads): %.2f s\n"
+      "farm: first pass %.2f s, with resubmission and assembly %.2f s "
+      "(6 chunks of 8 on 2 one-CPU nodes)\n"
+      "hidden files after the kills:%s\n"
+      "frames renamed into place: %ld, temporaries created: %ld\n",
+      local_s, first_pass_s, farm_s, left.empty() ? " none" : left.c_str(),
+      watch.renamed_into_place(), watch.temporaries_created());
+  RecordProperty("local_render_s", std::to_string(local_s));
+  RecordProperty("farm_with_resubmission_s", std::to_string(farm_s));
+}
+
+// The same shot without interruptions: the farm's time against the local render's.
+TEST_F(FarmOnSlurm, CleanRunTime) {
+  const SlurmTools tools = cluster_->tools();
+  const fs::path out = work_ / "clean";
+  const FarmPlan plan = make_plan(out);
+  auto written = write_farm_files(plan);
+  ASSERT_TRUE(written) << written.error().message;
+  FarmState state = *written;
+  const fs::path runs = plan.farm_dir() / "assembly-runs.txt";
+  test::write_script(plan.assemble_script_path(), assemble_placeholder(plan, runs));
+  const auto t0 = Clock::now();
+  auto submitted = submit_farm(state, tools);
+  ASSERT_TRUE(submitted) << submitted.error().message;
+  ASSERT_TRUE(wait_gone(*cluster_, submitted->render_job, 90));
+  const double chunks_s = seconds_since(t0);
+  ASSERT_TRUE(wait_gone(*cluster_, submitted->assemble_job, 60));
+  const double assembled_s = seconds_since(t0);
+  const FarmStatus status = farm_status(state, &tools);
+  EXPECT_TRUE(status.all_done()) << status_text(status, true);
+  EXPECT_EQ(test::read_file(runs).size() > 0, true);
+  std::printf("clean farm run: chunks %.2f s, assembly done %.2f s\n", chunks_s, assembled_s);
+  RecordProperty("farm_clean_s", std::to_string(assembled_s));
+}
+
+}  // namespace
+}  // namespace xanim::farm
