@@ -19,6 +19,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev  # the libFuzzer target of the .X loader (tests only)
   libassimp-dev                # the .X loading benchmark's baseline (benchmark only)
+  # A private Slurm cluster for the farm tests (tests/scenes/farm/slurm_cluster.h): the daemons,
+  # the client programs, and slurmdbd on MariaDB so that sacct answers (tests only).
+  slurm-wlm slurm-client munge slurmdbd mariadb-server
 )
 
 missing=()

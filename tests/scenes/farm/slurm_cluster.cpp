@@ -149,7 +149,13 @@ Expected<pid_t> spawn_background(const std::vector<std::string>& argv, const fs:
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   std::vector<std::string> env_strings;
-  for (char** e = environ; *e; ++e) env_strings.emplace_back(*e);
+  for (char** e = environ; *e; ++e) {
+    const std::string entry(*e);
+    const std::string name = entry.substr(0, entry.find('=') + 1);
+    bool replaced = false;
+    for (const std::string& x : extra_env) replaced = replaced || x.rfind(name, 0) == 0;
+    if (!replaced) env_strings.push_back(entry);
+  }
   env_strings.insert(env_strings.end(), extra_env.begin(), extra_env.end());
   std::vector<char*> env;
   for (std::string& e : env_strings) env.push_back(e.data());
@@ -235,7 +241,8 @@ Expected<void> SlurmCluster::launch(const SlurmClusterOptions& o) {
   if (::pipe2(fds, O_CLOEXEC) != 0) return unexpected("pipe2 failed");
   const std::string d = shell_quote(dir_.string());
   const std::string guard =
-      "cat >/dev/null\n"
+      // The shell's own read: returns only at end of file, whatever is (not) in PATH.
+      "while read -r line; do :; done\n"
       "D=" +
       d +
       "\n"
@@ -251,7 +258,9 @@ Expected<void> SlurmCluster::launch(const SlurmClusterOptions& o) {
       "  [ $sig = TERM ] && sleep 3\n"
       "done\n"
       "rm -rf \"$D\"\n";
-  auto guard_pid = spawn_background({"/bin/sh", "-c", guard}, "/dev/null", {}, fds[0]);
+  // Its own PATH: it must work whatever the test's environment is.
+  auto guard_pid = spawn_background({"/bin/sh", "-c", guard}, "/dev/null",
+                                    {"PATH=/usr/sbin:/usr/bin:/sbin:/bin"}, fds[0]);
   ::close(fds[0]);
   if (!guard_pid) {
     ::close(fds[1]);
