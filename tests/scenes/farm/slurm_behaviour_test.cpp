@@ -177,6 +177,8 @@ TEST_F(SlurmBehaviour, ArrayTaskIdsEnvironmentAndThrottle) {
     });
     EXPECT_LE(overlapping, 2) << "more than %2 tasks ran at once";
   }
+  // Once squeue has forgotten the tasks, sacct may still lack the last one for a second or two.
+  ASSERT_TRUE(wait_accounted(cluster(), job, 6));
   auto records = records_of(cluster(), job);
   EXPECT_EQ(records.size(), 6u);
   for (const auto& [id, r] : records) EXPECT_EQ(r.state, "COMPLETED") << id;
