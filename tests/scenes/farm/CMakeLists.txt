@@ -1,5 +1,5 @@
 # Tests of scenes/farm/. Two binaries:
-#   xanim_farm_tests        the library alone (fake Slurm programs, bash, OpenEXR files)
+#   xanim_farm_tests        the library alone (fake Slurm programs, bash, OpenEXR files; label "farm")
 #   xanim_farm_slurm_tests  against a private real Slurm cluster that the tests start and stop
 #                           (label "farm"; skipped with the reason when not root or when
 #                           slurm-wlm, munge, slurmdbd or mariadb-server is missing)
@@ -20,7 +20,9 @@ add_executable(xanim_farm_tests
 )
 target_link_libraries(xanim_farm_tests PRIVATE
   xanim::farm xanim_farm_test_util nlohmann_json::nlohmann_json GTest::gtest_main xanim_warnings)
-gtest_discover_tests(xanim_farm_tests PROPERTIES LABELS "scenes;farm" DISCOVERY_TIMEOUT 60)
+# One label: gtest_discover_tests passes "a;b" on as two words, so only the first would stick
+# (the same happens to tests/scenes/pipeline's "scenes;render").
+gtest_discover_tests(xanim_farm_tests PROPERTIES LABELS "farm" DISCOVERY_TIMEOUT 60)
 
 # One ctest test per suite (not per test case), so that a suite's tests share the time a
 # cluster takes to start; the real-Slurm render needs the xanim binary.

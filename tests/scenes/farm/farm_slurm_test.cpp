@@ -20,6 +20,7 @@
 #include <sys/inotify.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -299,9 +300,12 @@ TEST_F(FarmOnSlurm, KilledChunksResubmittedGiveTheLocalRenderByteForByte) {
   ASSERT_TRUE(wait_until(
       [&] {
         status = farm_status(state, &tools);
-        return status.assembly && status.assembly->reason == "DependencyNeverSatisfied" &&
-               status.chunks[1].task && status.chunks[1].task->source == "sacct" &&
-               status.chunks[3].task && status.chunks[3].task->source == "sacct";
+        // sacct learns of each task a second or so after squeue forgets it.
+        const bool all_accounted =
+            std::all_of(status.chunks.begin(), status.chunks.end(),
+                        [](const ChunkStatus& c) { return c.task && c.task->source == "sacct"; });
+        return all_accounted && status.assembly &&
+               status.assembly->reason == "DependencyNeverSatisfied";
       },
       30, 0.2))
       << status_text(status, true);
