@@ -3,10 +3,12 @@
 #   pipeline/  model -> render scene, the render job and scene files as render jobs
 #   bundled/   the bundled scenes' data and the generator of their models
 #   page/      the behaviour page: a self-contained HTML folder documenting a timeline (no render)
+#   farm/      frame chunks, render-farm batch scripts (Slurm), their submission and status
 if(XANIM_BUILD_XFILE)
   add_subdirectory(file)
   if(XANIM_BUILD_RENDER)
     add_subdirectory(pipeline)
+    add_subdirectory(farm)
   endif()
   add_subdirectory(bundled)
   add_subdirectory(page)
