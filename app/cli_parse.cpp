@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "render/limits.h"
+
 namespace xanim::app {
 namespace {
 
@@ -64,7 +66,10 @@ template std::optional<std::array<float, 4>> parse_floats<4>(std::string_view);
 
 std::optional<std::array<int, 2>> parse_size(std::string_view text) {
   auto v = parse_int_pair(text, 'x');
-  if (!v || (*v)[0] < 1 || (*v)[1] < 1 || (*v)[0] > 16384 || (*v)[1] > 16384) return std::nullopt;
+  if (!v || (*v)[0] < 1 || (*v)[1] < 1 || (*v)[0] > render::kMaxImageSide ||
+      (*v)[1] > render::kMaxImageSide) {
+    return std::nullopt;
+  }
   return v;
 }
 
@@ -90,7 +95,9 @@ CLI::Validator size_validator() {
   return CLI::Validator(
       [](std::string& value) -> std::string {
         return parse_size(value) ? std::string()
-                                 : "expected WIDTHxHEIGHT, each in [1, 16384], got '" + value + "'";
+                                 : "expected WIDTHxHEIGHT, each in [1, " +
+                                       std::to_string(render::kMaxImageSide) + "], got '" + value +
+                                       "'";
       },
       "WxH");
 }

@@ -38,18 +38,26 @@ bool is_black(const glm::vec3& v) {
   return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
 }
 
-Expected<void> validate_light(const DirectionalLight& light, const char* name, bool cone) {
+// `field` is the light's path in RenderSettings ("settings.lighting.key").
+Expected<void> validate_light(const DirectionalLight& light, const std::string& field, bool cone) {
   if (!finite(light.direction_to_light) || glm::length(light.direction_to_light) == 0.0f) {
-    return unexpected(std::string("settings: ") + name + " direction must be finite, non-zero");
+    return unexpected(field + ".direction_to_light: must be finite and non-zero");
   }
   if (!finite(light.radiance) || !non_negative(light.radiance)) {
-    return unexpected(std::string("settings: ") + name + " radiance must be finite, >= 0");
+    return unexpected(field + ".radiance: must be finite and >= 0");
   }
-  if (cone && !(light.angular_diameter_deg >= 0.0f && light.angular_diameter_deg <= 30.0f)) {
-    return unexpected(std::string("settings: ") + name + " angular_diameter_deg " +
-                      std::to_string(light.angular_diameter_deg) + " outside [0, 30]");
+  if (cone && !(light.angular_diameter_deg >= 0.0f &&
+                light.angular_diameter_deg <= kMaxKeyAngularDiameterDeg)) {
+    return unexpected(field + ".angular_diameter_deg: " +
+                      std::to_string(light.angular_diameter_deg) + " is outside [0, " +
+                      std::to_string(static_cast<int>(kMaxKeyAngularDiameterDeg)) + "]");
   }
   return ok();
+}
+
+std::string outside(const char* field, long value, long lo, long hi) {
+  return std::string("settings.") + field + ": " + std::to_string(value) + " is outside [" +
+         std::to_string(lo) + ", " + std::to_string(hi) + "]";
 }
 
 // Duff et al. 2017, "Building an Orthonormal Basis, Revisited": branch-free and continuous
@@ -522,47 +530,53 @@ void render_tile(const FrameContext& f, const TileRect& r, int packet_width, Fra
 }  // namespace
 
 Expected<void> validate_settings(const RenderSettings& s) {
-  if (s.width < 1 || s.width > 16384 || s.height < 1 || s.height > 16384) {
-    return unexpected("settings: image size " + std::to_string(s.width) + "x" +
-                      std::to_string(s.height) + " outside [1, 16384]");
+  if (s.width < 1 || s.width > kMaxImageSide) {
+    return unexpected(outside("width", s.width, 1, kMaxImageSide));
   }
-  if (s.spp < 1 || s.spp > 4096) {
-    return unexpected("settings: spp " + std::to_string(s.spp) + " outside [1, 4096]");
+  if (s.height < 1 || s.height > kMaxImageSide) {
+    return unexpected(outside("height", s.height, 1, kMaxImageSide));
   }
-  if (s.threads < 0) return unexpected("settings: threads must be >= 0");
+  if (s.spp < 1 || s.spp > kMaxSpp) return unexpected(outside("spp", s.spp, 1, kMaxSpp));
+  if (s.threads < 0) {
+    return unexpected("settings.threads: " + std::to_string(s.threads) + " is below 0");
+  }
   if (s.tile_size != 4 && s.tile_size != 8 && s.tile_size != 16 && s.tile_size != 32) {
-    return unexpected("settings: tile_size " + std::to_string(s.tile_size) +
+    return unexpected("settings.tile_size: " + std::to_string(s.tile_size) +
                       " is not 4, 8, 16 or 32");
   }
   for (int k = 0; k < 4; ++k) {
     if (!std::isfinite(s.background[k]) || s.background[k] < 0.0f) {
-      return unexpected("settings: background must be finite and >= 0");
+      return unexpected("settings.background: must be finite and >= 0");
     }
   }
-  if (s.background.a > 1.0f) return unexpected("settings: background alpha above 1");
-  Expected<void> light = validate_light(s.lighting.key, "key light", true);
-  if (!light.has_value()) return unexpected(light.error());
-  light = validate_light(s.lighting.fill, "fill light", false);
-  if (!light.has_value()) return unexpected(light.error());
-  if (!finite(s.lighting.sky) || !non_negative(s.lighting.sky)) {
-    return unexpected("settings: sky must be finite and >= 0");
+  if (s.background.a > 1.0f) return unexpected("settings.background: alpha above 1");
+  if (auto light = validate_light(s.lighting.key, "settings.lighting.key", true); !light) {
+    return light;
   }
-  if (s.lighting.ao_samples < 0 || s.lighting.ao_samples > 64) {
-    return unexpected("settings: ao_samples " + std::to_string(s.lighting.ao_samples) +
-                      " outside [0, 64]");
+  if (auto light = validate_light(s.lighting.fill, "settings.lighting.fill", false); !light) {
+    return light;
+  }
+  if (!finite(s.lighting.sky) || !non_negative(s.lighting.sky)) {
+    return unexpected("settings.lighting.sky: must be finite and >= 0");
+  }
+  if (s.lighting.ao_samples < 0 || s.lighting.ao_samples > kMaxAoSamples) {
+    return unexpected(outside("lighting.ao_samples", s.lighting.ao_samples, 0, kMaxAoSamples));
   }
   if (!std::isfinite(s.lighting.ao_distance) || s.lighting.ao_distance < 0.0f) {
-    return unexpected("settings: ao_distance must be finite and >= 0");
+    return unexpected("settings.lighting.ao_distance: must be finite and >= 0");
   }
-  if (!std::isfinite(s.ground.height) || !finite(s.ground.albedo) ||
-      !non_negative(s.ground.albedo)) {
-    return unexpected("settings: ground height and albedo must be finite (albedo >= 0)");
+  if (!std::isfinite(s.ground.height)) {
+    return unexpected("settings.ground.height: must be finite");
+  }
+  if (!finite(s.ground.albedo) || !non_negative(s.ground.albedo)) {
+    return unexpected("settings.ground.albedo: must be finite and >= 0");
   }
   if (!(s.ground.shadow_opacity >= 0.0f && s.ground.shadow_opacity <= 1.0f)) {
-    return unexpected("settings: ground shadow_opacity outside [0, 1]");
+    return unexpected("settings.ground.shadow_opacity: must be in [0, 1]");
   }
-  if (s.max_transparent_layers < 0 || s.max_transparent_layers > 64) {
-    return unexpected("settings: max_transparent_layers outside [0, 64]");
+  if (s.max_transparent_layers < 0 || s.max_transparent_layers > kMaxTransparentLayers) {
+    return unexpected(
+        outside("max_transparent_layers", s.max_transparent_layers, 0, kMaxTransparentLayers));
   }
   return ok();
 }

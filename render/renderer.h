@@ -29,6 +29,7 @@
 #include "base/expected.h"
 #include "render/camera.h"
 #include "render/framebuffer.h"
+#include "render/limits.h"
 #include "render/scene.h"
 
 namespace xanim::render {
@@ -40,7 +41,8 @@ struct DirectionalLight {
   glm::vec3 direction_to_light{-0.5f, 0.7f, -0.6f};
   // Linear RGB radiance scale (>= 0); see the shading model above. Zero disables the light.
   glm::vec3 radiance{1.0f};
-  // Key light only: full angular diameter in degrees of the light's disc, in [0, 30]. 0 gives
+  // Key light only: full angular diameter in degrees of the light's disc, in
+  // [0, kMaxKeyAngularDiameterDeg]. 0 gives
   // hard shadows; larger values soften them (shading itself uses the central direction).
   float angular_diameter_deg = 2.0f;
 };
@@ -50,7 +52,7 @@ struct Lighting {
   DirectionalLight fill{{0.7f, 0.1f, -0.6f}, glm::vec3(0.2f), 0.0f};  // no shadows
   // Uniform sky radiance (>= 0) seen by the ambient-occlusion rays.
   glm::vec3 sky{0.25f};
-  // Occlusion rays per camera sample, in [0, 64]; 0 applies the sky unoccluded.
+  // Occlusion rays per camera sample, in [0, kMaxAoSamples]; 0 applies the sky unoccluded.
   int ao_samples = 2;
   // Maximum occluder distance in world units; 0 means the scene's bounding-sphere radius.
   float ao_distance = 0.0f;
@@ -80,9 +82,9 @@ enum class PacketMode {
 };
 
 struct RenderSettings {
-  int width = 640;    // pixels, [1, 16384]
-  int height = 360;   // pixels, [1, 16384]
-  int spp = 4;        // samples per pixel, [1, 4096]
+  int width = 640;    // pixels, [1, kMaxImageSide] (render/limits.h)
+  int height = 360;   // pixels, [1, kMaxImageSide]
+  int spp = 4;        // samples per pixel, [1, kMaxSpp]
   uint32_t seed = 0;  // changes the noise pattern only
   // Worker threads, 0 = all available. Never changes the image.
   int threads = 0;
@@ -94,7 +96,8 @@ struct RenderSettings {
   glm::vec4 background{0.0f};
   Lighting lighting;
   Ground ground;
-  // Camera rays pass at most this many partly transparent surfaces ([0, 64]); after that the
+  // Camera rays pass at most this many partly transparent surfaces
+  // ([0, kMaxTransparentLayers]); after that the
   // next surface is taken as opaque.
   int max_transparent_layers = 8;
   // Which optional AOVs to fill (see Framebuffer).
@@ -103,7 +106,9 @@ struct RenderSettings {
   bool aov_id = false;
 };
 
-// Checks every range stated above.
+// The one check of a RenderSettings: every range stated above. The error names the first bad
+// field as a path from the settings ("settings.lighting.key.radiance: ..."), so front ends can
+// pass it on unchanged.
 Expected<void> validate_settings(const RenderSettings& settings);
 
 struct RenderStats {

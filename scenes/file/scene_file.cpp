@@ -487,8 +487,8 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
     const JsonValue& s = m->value;
     int w = 0, h = 0;
     if (s.is(Kind::array) && s.array().size() == 2) {
-      if (!r.integer(s.array()[0], "render.size[0]", w, 1, 16384) ||
-          !r.integer(s.array()[1], "render.size[1]", h, 1, 16384)) {
+      if (!r.integer(s.array()[0], "render.size[0]", w, 1, kMaxSceneImageSide) ||
+          !r.integer(s.array()[1], "render.size[1]", h, 1, kMaxSceneImageSide)) {
         return false;
       }
     } else if (s.is(Kind::string)) {
@@ -502,8 +502,9 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
           !whole(std::string_view(text).substr(x + 1), h)) {
         return r.fail(s.pos(), "render.size", "expected \"WxH\", e.g. \"640x360\"");
       }
-      if (w < 1 || h < 1 || w > 16384 || h > 16384) {
-        return r.fail(s.pos(), "render.size", "width and height must be 1 to 16384");
+      if (w < 1 || h < 1 || w > kMaxSceneImageSide || h > kMaxSceneImageSide) {
+        return r.fail(s.pos(), "render.size",
+                      "width and height must be 1 to " + std::to_string(kMaxSceneImageSide));
       }
     } else {
       return r.fail(s.pos(), "render.size", "expected \"WxH\" or [width, height]");

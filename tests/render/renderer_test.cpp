@@ -45,6 +45,65 @@ const glm::vec4& at(const Framebuffer& fb, int x, int y) {
 
 // --- Invalid input --------------------------------------------------------------------------
 
+// The one validator names the field it rejects, as a path from the settings, and states the
+// limit from render/limits.h.
+TEST(RendererValidity, NamesTheBadField) {
+  const RenderSettings good = plain_settings(16, 16, 1);
+  ASSERT_TRUE(validate_settings(good).has_value());
+  auto message = [&](auto mutate) {
+    RenderSettings s = good;
+    mutate(s);
+    const Expected<void> st = validate_settings(s);
+    return st.has_value() ? std::string("(accepted)") : st.error().message;
+  };
+  EXPECT_EQ(message([](RenderSettings& s) { s.width = 0; }),
+            "settings.width: 0 is outside [1, 16384]");
+  EXPECT_EQ(message([](RenderSettings& s) { s.width = kMaxImageSide + 1; }),
+            "settings.width: 16385 is outside [1, 16384]");
+  EXPECT_EQ(message([](RenderSettings& s) { s.height = -3; }),
+            "settings.height: -3 is outside [1, 16384]");
+  EXPECT_EQ(message([](RenderSettings& s) { s.spp = kMaxSpp + 1; }),
+            "settings.spp: 4097 is outside [1, 4096]");
+  EXPECT_EQ(message([](RenderSettings& s) { s.threads = -1; }), "settings.threads: -1 is below 0");
+  EXPECT_EQ(message([](RenderSettings& s) { s.tile_size = 12; }),
+            "settings.tile_size: 12 is not 4, 8, 16 or 32");
+  EXPECT_EQ(message([](RenderSettings& s) { s.background.r = -1.0f; }),
+            "settings.background: must be finite and >= 0");
+  EXPECT_EQ(message([](RenderSettings& s) { s.background.a = 1.5f; }),
+            "settings.background: alpha above 1");
+  EXPECT_EQ(message([](RenderSettings& s) { s.lighting.key.direction_to_light = glm::vec3(0); }),
+            "settings.lighting.key.direction_to_light: must be finite and non-zero");
+  EXPECT_EQ(message([](RenderSettings& s) { s.lighting.key.radiance = glm::vec3(-1.0f); }),
+            "settings.lighting.key.radiance: must be finite and >= 0");
+  EXPECT_EQ(message([](RenderSettings& s) { s.lighting.key.angular_diameter_deg = 31.0f; }),
+            "settings.lighting.key.angular_diameter_deg: 31.000000 is outside [0, 30]");
+  EXPECT_EQ(message([](RenderSettings& s) { s.lighting.fill.radiance = glm::vec3(NAN); }),
+            "settings.lighting.fill.radiance: must be finite and >= 0");
+  EXPECT_EQ(message([](RenderSettings& s) { s.lighting.sky = glm::vec3(-0.1f); }),
+            "settings.lighting.sky: must be finite and >= 0");
+  EXPECT_EQ(message([](RenderSettings& s) { s.lighting.ao_samples = kMaxAoSamples + 1; }),
+            "settings.lighting.ao_samples: 65 is outside [0, 64]");
+  EXPECT_EQ(message([](RenderSettings& s) { s.lighting.ao_distance = INFINITY; }),
+            "settings.lighting.ao_distance: must be finite and >= 0");
+  EXPECT_EQ(message([](RenderSettings& s) { s.ground.height = NAN; }),
+            "settings.ground.height: must be finite");
+  EXPECT_EQ(message([](RenderSettings& s) { s.ground.albedo = glm::vec3(-1.0f); }),
+            "settings.ground.albedo: must be finite and >= 0");
+  EXPECT_EQ(message([](RenderSettings& s) { s.ground.shadow_opacity = 2.0f; }),
+            "settings.ground.shadow_opacity: must be in [0, 1]");
+  EXPECT_EQ(message([](RenderSettings& s) { s.max_transparent_layers = kMaxTransparentLayers + 1; }),
+            "settings.max_transparent_layers: 65 is outside [0, 64]");
+  // The edges themselves are valid.
+  EXPECT_EQ(message([](RenderSettings& s) {
+              s.width = s.height = kMaxImageSide;
+              s.spp = kMaxSpp;
+              s.lighting.ao_samples = kMaxAoSamples;
+              s.lighting.key.angular_diameter_deg = kMaxKeyAngularDiameterDeg;
+              s.max_transparent_layers = kMaxTransparentLayers;
+            }),
+            "(accepted)");
+}
+
 TEST(RendererValidity, RejectsEveryBadSetting) {
   const RenderSettings good = plain_settings(16, 16, 1);
   ASSERT_TRUE(validate_settings(good).has_value());

@@ -1,0 +1,20 @@
+// SPDX-License-Identifier: MIT
+// The ranges render::RenderSettings accepts (renderer.h, validate_settings). Front ends (the
+// command line, the render job) check against these constants instead of repeating numbers.
+// Dependency-free so that any layer's parser can name them in its own messages.
+#pragma once
+
+namespace xanim::render {
+
+// Width and height of an image, pixels: [1, kMaxImageSide]. Also the GIF writer's limit.
+inline constexpr int kMaxImageSide = 16384;
+// Stratified samples per pixel: [1, kMaxSpp].
+inline constexpr int kMaxSpp = 4096;
+// Ambient-occlusion rays per camera sample: [0, kMaxAoSamples].
+inline constexpr int kMaxAoSamples = 64;
+// Partly transparent surfaces a camera ray passes: [0, kMaxTransparentLayers].
+inline constexpr int kMaxTransparentLayers = 64;
+// The key light's full angular diameter, degrees: [0, kMaxKeyAngularDiameterDeg].
+inline constexpr float kMaxKeyAngularDiameterDeg = 30.0f;
+
+}  // namespace xanim::render
