@@ -5,26 +5,20 @@
 
 #include <CLI/CLI.hpp>
 
-#include "scenes/pipeline/render_job.h"
+#include "scenes/pipeline/job_overrides.h"
 
 namespace xanim::app {
 
-// `xanim render MODEL.x ...`: renders a frame range of a model's animation to an EXR sequence
-// (scenes/render_job.h does the work). Vector-valued flags are kept as text until run time;
-// their validators have checked them by then.
 // `xanim render MODEL.x|SCENE.json …`: a model played with its own controller, or a scene file
 // (SCENE-AND-TIMELINE.md) whose fields set up the job; flags given on the command line override
-// the scene's. Every frame's EXR carries the controller's state as `xanim:timeline` (one frame
-// of the timeline JSON), and a `timeline.json` of the rendered frames is written beside them.
+// the scene's (scenes/pipeline/job_overrides.h: every flag writes straight into its optional
+// field, so a flag that was not given changes nothing). Every frame's EXR carries the
+// controller's state as `xanim:timeline` (one frame of the timeline JSON), and a
+// `timeline.json` of the rendered frames is written beside them (scenes/pipeline/job_outputs.h).
 struct RenderOptions {
-  scenes::RenderJob job;
-  std::string model;            // the .X file or the scene file (.json)
-  CLI::App* command = nullptr;  // set by setup_render: which flags were given
-  std::string frames, framing, size = "640x360";
-  std::string camera_from, camera_to, up;
-  std::string ground = "none";
-  std::string key_dir, key_radiance, fill_radiance, sky, background;
-  std::string pixel;
+  std::string model;           // the .X file or the scene file (.json)
+  scenes::JobOverrides flags;  // the flags given
+  std::string pixel;           // "X,Y": trace one pixel
   bool quiet = false;
   // A labelled grid PNG of up to 24 frames spread evenly over the range (frame, time, callbacks).
   std::string contact_sheet;

@@ -16,6 +16,7 @@ add_library(xanim_render STATIC
   framebuffer.h
   image_io.cpp
   image_io.h
+  limits.h
   mesh.cpp
   mesh.h
   renderer.cpp
@@ -24,6 +25,8 @@ add_library(xanim_render STATIC
   scene.cpp
   scene.h
   scene_internal.h
+  skinning.cpp
+  skinning.h
   texture.cpp
   texture.h
   writer_queue.cpp

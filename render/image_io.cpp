@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -13,17 +14,20 @@
 
 #include <Imath/ImathMatrix.h>
 #include <Imath/half.h>
+#include <OpenEXR/ImfArray.h>
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfDoubleAttribute.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfIntAttribute.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfRgbaFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenImageIO/imageio.h>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "render/limits.h"
 #include "render/texture.h"
 
 namespace xanim::render {
@@ -271,6 +275,34 @@ OIIO::ImageSpec srgb8_spec(int width, int height) {
 
 }  // namespace
 
+Expected<Framebuffer> read_exr(const std::string& path) {
+  // OpenEXR reports every problem (no file, not an EXR, truncated data) by throwing; nothing
+  // escapes this function.
+  try {
+    Imf::RgbaInputFile file(path.c_str());
+    const Imath::Box2i dw = file.dataWindow();
+    const int width = dw.max.x - dw.min.x + 1, height = dw.max.y - dw.min.y + 1;
+    Imf::Array2D<Imf::Rgba> pixels(height, width);
+    // The frame buffer is addressed by absolute data-window coordinates, hence the offset.
+    file.setFrameBuffer(&pixels[0][0] - dw.min.x - static_cast<std::ptrdiff_t>(dw.min.y) * width, 1,
+                        width);
+    file.readPixels(dw.min.y, dw.max.y);
+    Framebuffer fb;
+    fb.width = width;
+    fb.height = height;
+    fb.rgba.resize(static_cast<std::size_t>(width) * height);
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        const Imf::Rgba& p = pixels[y][x];
+        fb.rgba[static_cast<std::size_t>(y) * width + x] = glm::vec4(p.r, p.g, p.b, p.a);
+      }
+    }
+    return fb;
+  } catch (const std::exception& e) {
+    return unexpected("cannot read \"" + path + "\": " + e.what());
+  }
+}
+
 Expected<void> write_png(const std::string& path, const Framebuffer& frame) {
   Expected<void> s = check_frame(frame);
   if (!s.has_value()) return unexpected(s.error().with_context("cannot write \"" + path + "\""));
@@ -314,8 +346,9 @@ int GifWriter::frame_count() const {
 }
 
 Expected<GifWriter> GifWriter::open(const std::string& path, int width, int height, float fps) {
-  if (width < 1 || width > 16384 || height < 1 || height > 16384) {
-    return unexpected("cannot write \"" + path + "\": gif size outside [1, 16384]");
+  if (width < 1 || width > kMaxImageSide || height < 1 || height > kMaxImageSide) {
+    return unexpected("cannot write \"" + path + "\": gif size outside [1, " +
+                      std::to_string(kMaxImageSide) + "]");
   }
   if (!(fps > 0.0f && fps <= 100.0f)) {
     return unexpected("cannot write \"" + path + "\": gif fps " + std::to_string(fps) +

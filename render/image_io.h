@@ -60,6 +60,11 @@ void set_camera_matrices(ExrOptions& options, const Camera& camera, int width, i
 Expected<void> write_exr(const std::string& path, const Framebuffer& frame,
                          const ExrOptions& options = {});
 
+// Reads an EXR's R, G, B and A channels (any pixel type) back into `rgba`, e.g. the frames a
+// resumed render skipped. Missing colour channels read as 0, a missing A as 1 (opaque); other
+// channels (AOVs) are ignored, so the result has no AOVs. Errors name the file and the cause.
+Expected<Framebuffer> read_exr(const std::string& path);
+
 // Writes 8-bit sRGB RGBA with straight (unassociated) alpha, as PNG expects: colour is divided
 // by alpha, clamped to [0,1], encoded with the sRGB curve and rounded.
 Expected<void> write_png(const std::string& path, const Framebuffer& frame);
@@ -74,7 +79,8 @@ std::vector<unsigned char> to_srgb8(const Framebuffer& frame);
 // discards it.
 class GifWriter {
  public:
-  // width, height in [1, 16384] (GIF's limit is 65535); fps in (0, 100].
+  // width, height in [1, kMaxImageSide] (render/limits.h; GIF's own limit is 65535); fps in
+  // (0, 100].
   static Expected<GifWriter> open(const std::string& path, int width, int height, float fps);
 
   GifWriter(GifWriter&&) noexcept;

@@ -11,6 +11,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "render/scene_internal.h"
+#include "render/skinning.h"
 
 namespace xanim::render {
 namespace {
@@ -51,52 +52,25 @@ RTCGeometry new_triangle_geometry(RTCDevice device, const MeshRecord& mesh, floa
   return geom;
 }
 
-// Linear blend skinning of one instance into Embree's vertex buffer and the posed normals.
+// Linear blend skinning of one instance (render/skinning.h) into Embree's vertex buffer, which
+// holds packed xyz floats: the layout of glm::vec3.
 void pose_skinned_instance(InstanceRecord& inst, float* vertices) {
+  static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
   const MeshRecord& mesh = *inst.mesh;
-  const Skin& skin = *mesh.skin;
-  const size_t bones = skin.bone_from_mesh.size();
-  std::vector<glm::mat4> world_from_mesh(bones);
-  std::vector<glm::mat3> normal_from_mesh(bones);
-  for (size_t b = 0; b < bones; ++b) {
-    world_from_mesh[b] = inst.world_from_bone[b] * skin.bone_from_mesh[b];
-    normal_from_mesh[b] = normal_matrix(world_from_mesh[b]);
-  }
-  const glm::mat3 fallback_normals = normal_matrix(inst.world_from_object);
-  const bool has_normals = !mesh.normals.empty();
-  if (has_normals) inst.posed_normals.resize(mesh.positions.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh.positions.size(), 4096),
-                    [&](const tbb::blocked_range<size_t>& range) {
-                      for (size_t v = range.begin(); v != range.end(); ++v) {
-                        const glm::vec4 p(mesh.positions[v], 1.0f);
-                        glm::vec3 posed(0.0f), normal(0.0f);
-                        float weight_sum = 0.0f;
-                        for (uint32_t i = skin.influence_begin[v]; i < skin.influence_begin[v + 1];
-                             ++i) {
-                          const SkinInfluence& inf = skin.influences[i];
-                          if (inf.weight == 0.0f) continue;
-                          weight_sum += inf.weight;
-                          posed += inf.weight * glm::vec3(world_from_mesh[inf.bone] * p);
-                          if (has_normals)
-                            normal += inf.weight * (normal_from_mesh[inf.bone] * mesh.normals[v]);
-                        }
-                        if (weight_sum == 0.0f) {
-                          posed = glm::vec3(inst.world_from_object * p);
-                          if (has_normals) normal = fallback_normals * mesh.normals[v];
-                        }
-                        vertices[3 * v + 0] = posed.x;
-                        vertices[3 * v + 1] = posed.y;
-                        vertices[3 * v + 2] = posed.z;
-                        if (has_normals) inst.posed_normals[v] = normal;
-                      }
-                    });
+  const size_t count = mesh.positions.size();
+  if (!mesh.normals.empty()) inst.posed_normals.resize(count);
+  const std::span<glm::vec3> posed(reinterpret_cast<glm::vec3*>(vertices), count);
+  skin_vertices(*mesh.skin, inst.world_from_bone, inst.world_from_object, mesh.positions,
+                mesh.normals, posed, inst.posed_normals);
   inst.posed_bounds = Box();
-  for (size_t v = 0; v < mesh.positions.size(); ++v) {
-    inst.posed_bounds.extend(glm::vec3(vertices[3 * v], vertices[3 * v + 1], vertices[3 * v + 2]));
-  }
+  for (const glm::vec3& p : posed) inst.posed_bounds.extend(p);
 }
 
 }  // namespace
+
+RTCScene Scene::embree_scene() const {
+  return data_->committed ? data_->top : nullptr;
+}
 
 Sphere Box::bounding_sphere() const {
   if (empty()) return Sphere{glm::vec3(0.0f), 1.0f};

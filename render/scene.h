@@ -112,6 +112,11 @@ class Scene {
   size_t mesh_count() const;
   size_t instance_count() const;
 
+  // The top-level Embree scene of the last commit, for code that traces it directly (the
+  // pipeline benchmark's bare-Embree baseline). Owned by the Scene; valid until the next
+  // change, move or destruction; null while there are uncommitted changes. Never modify it.
+  RTCScene embree_scene() const;
+
   // For the renderer's internals; not part of the stable API.
   const SceneData& data() const { return *data_; }
 

@@ -37,7 +37,6 @@
 #include "anim/xfile/writer.h"
 #include "render/device.h"
 #include "render/renderer.h"
-#include "render/scene_internal.h"
 #include "scenes/file/frame_loop.h"
 #include "scenes/pipeline/model_scene.h"
 #include "scenes/pipeline/render_job.h"
@@ -339,10 +338,11 @@ int main(int argc, char** argv) {
       prod_rays = st.primary_rays + st.shadow_rays + st.occlusion_rays;
       prod.push_back(static_cast<double>(prod_rays) / st.seconds * 1e-6);
       double ms = 0;
-      bare_rays = bare_loop(scene.scene().data().top, camera, s, &ms, tbb::task_arena::automatic);
+      bare_rays =
+          bare_loop(scene.scene().embree_scene(), camera, s, &ms, tbb::task_arena::automatic);
       bare.push_back(static_cast<double>(bare_rays) / ms * 1e-3);
       const uint64_t n =
-          bare_loop(scene.scene().data().top, camera, s, &ms, tbb::task_arena::automatic, true);
+          bare_loop(scene.scene().embree_scene(), camera, s, &ms, tbb::task_arena::automatic, true);
       bare_single.push_back(static_cast<double>(n) / ms * 1e-3);
     }
     std::printf("\n[1] throughput, 640x360, 4 spp, primary + 1 shadow ray, Lambert\n");
@@ -459,10 +459,10 @@ int main(int argc, char** argv) {
     scenes::RenderJob job;
     job.model = dir / "h.x";
     job.frames = scenes::FrameRange{0, quick ? 29 : 119};
-    job.render.width = 320;
-    job.render.height = 180;
-    job.render.spp = 4;
-    job.render.out = (dir / "f.####.exr").string();
+    job.settings.width = 320;
+    job.settings.height = 180;
+    job.settings.spp = 4;
+    job.output.pattern = (dir / "f.####.exr").string();
     job.camera.turntable_deg = 90;
     job.camera.elevation_deg = 20;
     auto summary = scenes::run_render_job(job);

@@ -1,7 +1,8 @@
 # xanim::pipeline: a loaded model as a render scene, the render job (the frame loop, framing,
 # outputs) and scene files as render jobs.
-find_package(OpenEXR REQUIRED)
 add_library(xanim_pipeline
+  job_outputs.cpp job_outputs.h
+  job_overrides.cpp job_overrides.h
   model_scene.cpp model_scene.h
   render_job.cpp render_job.h
   scene_render.cpp scene_render.h
@@ -9,5 +10,5 @@ add_library(xanim_pipeline
 add_library(xanim::pipeline ALIAS xanim_pipeline)
 target_link_libraries(xanim_pipeline
   PUBLIC xanim::scene_file xanim::xfile xanim::render
-  PRIVATE OpenEXR::OpenEXR xanim_warnings)
+  PRIVATE xanim::contact_sheet xanim_warnings)
 target_compile_definitions(xanim_pipeline PRIVATE XANIM_VERSION="${PROJECT_VERSION}")

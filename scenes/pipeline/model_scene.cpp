@@ -6,6 +6,8 @@
 #include <system_error>
 #include <unordered_map>
 
+#include "render/skinning.h"
+
 namespace xanim::scenes {
 namespace {
 
@@ -286,6 +288,7 @@ render::Box posed_bounds(const ConvertedModel& model,
                          std::span<const anim::Mat4> world_from_local) {
   render::Box box;
   std::vector<glm::mat4> world_from_bone;
+  std::vector<glm::vec3> posed;
   for (const ConvertedMesh& mesh : model.meshes) {
     const glm::mat4 world_from_object = to_render(world_from_local[mesh.frame]);
     if (!mesh.data.skin) {
@@ -298,24 +301,13 @@ render::Box posed_bounds(const ConvertedModel& model,
       }
       continue;
     }
-    // The same linear blend skinning render/ applies (render/mesh.h, Skin).
-    const render::Skin& skin = *mesh.data.skin;
+    // The renderer's own skinning, so the bound holds exactly the vertices that are rendered.
     world_from_bones(mesh.frame, mesh.bone_frames, mesh.mesh_from_bone, world_from_local,
                      world_from_bone);
-    for (std::size_t b = 0; b < world_from_bone.size(); ++b) {
-      world_from_bone[b] = world_from_bone[b] * skin.bone_from_mesh[b];  // world_from_mesh
-    }
-    for (std::size_t v = 0; v < mesh.data.positions.size(); ++v) {
-      const glm::vec3& p = mesh.data.positions[v];
-      glm::vec3 posed(0.0f);
-      float total = 0.0f;
-      for (std::uint32_t i = skin.influence_begin[v]; i < skin.influence_begin[v + 1]; ++i) {
-        const render::SkinInfluence& inf = skin.influences[i];
-        posed += inf.weight * transform(world_from_bone[inf.bone], p);
-        total += inf.weight;
-      }
-      box.extend(total == 0.0f ? transform(world_from_object, p) : posed);
-    }
+    posed.resize(mesh.data.positions.size());
+    render::skin_vertices(*mesh.data.skin, world_from_bone, world_from_object, mesh.data.positions,
+                          {}, posed, {});
+    for (const glm::vec3& p : posed) box.extend(p);
   }
   return box;
 }

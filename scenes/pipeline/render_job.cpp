@@ -13,8 +13,6 @@
 #include <set>
 #include <system_error>
 
-#include <ImfArray.h>
-#include <ImfRgbaFile.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -57,31 +55,6 @@ Expected<void> validate_range(const FrameRange& r, const char* what) {
                       std::to_string(r.last) + " is inverted (empty)");
   }
   return ok();
-}
-
-// Reads an EXR's RGBA back (the preview GIF of a resumed render needs the frames it skipped).
-Expected<render::Framebuffer> read_exr_rgba(const std::string& path) {
-  try {
-    Imf::RgbaInputFile file(path.c_str());
-    const Imath::Box2i dw = file.dataWindow();
-    const int width = dw.max.x - dw.min.x + 1, height = dw.max.y - dw.min.y + 1;
-    Imf::Array2D<Imf::Rgba> pixels(height, width);
-    file.setFrameBuffer(&pixels[0][0] - dw.min.x - dw.min.y * width, 1, width);
-    file.readPixels(dw.min.y, dw.max.y);
-    render::Framebuffer fb;
-    fb.width = width;
-    fb.height = height;
-    fb.rgba.resize(static_cast<std::size_t>(width) * height);
-    for (int y = 0; y < height; ++y) {
-      for (int x = 0; x < width; ++x) {
-        const Imf::Rgba& p = pixels[y][x];
-        fb.rgba[static_cast<std::size_t>(y) * width + x] = glm::vec4(p.r, p.g, p.b, p.a);
-      }
-    }
-    return fb;
-  } catch (const std::exception& e) {
-    return unexpected(path + ": " + e.what());
-  }
 }
 
 // Removes hidden temporaries (render/image_io.h: ".<stem>.tmp-<pid>-<n><ext>") of the given
@@ -281,13 +254,13 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   p->plan.framing = job.framing ? *job.framing : p->plan.frames;
 
   // Output pattern before any heavy work, so a bad path fails fast.
-  if (auto pattern = OutputPattern::parse(job.render.out); !pattern) {
+  if (auto pattern = OutputPattern::parse(job.output.pattern); !pattern) {
     return unexpected(fail(ErrorKind::usage, pattern.error().message));
   } else {
     p->pattern = *pattern;
   }
   if (!p->pattern->has_placeholder() && p->plan.frames.count() > 1) {
-    return unexpected(fail(ErrorKind::usage, "--out " + job.render.out +
+    return unexpected(fail(ErrorKind::usage, "--out " + job.output.pattern +
                                                  " has no frame number placeholder ('#' or "
                                                  "'%04d') but " +
                                                  std::to_string(p->plan.frames.count()) +
@@ -307,7 +280,7 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   p->world_from_local.resize(model.hierarchy.size());
 
   const bool needs_bound =
-      !job.camera.from || !job.camera.to || job.render.ground != render::GroundMode::none;
+      !job.camera.from || !job.camera.to || job.settings.ground.mode != render::GroundMode::none;
   if (needs_bound) {
     auto box = framing_bounds(job, *p);
     if (!box) return unexpected(box.error());
@@ -321,17 +294,8 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   }
 
   render::RenderSettings& s = p->settings;
-  s.width = job.render.width;
-  s.height = job.render.height;
-  s.spp = job.render.spp;
-  s.seed = job.render.seed;
-  s.threads = job.render.threads;
-  s.packets = job.render.packets;
-  s.background = job.render.background;
-  s.lighting = job.render.lighting;
-  s.ground.mode = job.render.ground;
+  s = job.settings;
   s.ground.height = p->plan.ground_height;
-  s.aov_depth = s.aov_normal = s.aov_id = job.render.aovs;
   if (Expected<void> st = render::validate_settings(s); !st.has_value()) {
     return unexpected(fail(ErrorKind::usage, st.error().message));
   }
@@ -356,7 +320,7 @@ render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long fr
   m.emplace_back("xanim:model", job.model.string());
   if (!job.scene.empty()) m.emplace_back("xanim:scene", job.scene);
   if (p.plan.animated) m.emplace_back("xanim:set", p.plan.set_name);
-  m.emplace_back("xanim:spp", job.render.spp);
+  m.emplace_back("xanim:spp", job.settings.spp);
   return m;
 }
 
@@ -426,6 +390,12 @@ std::string OutputPattern::png_path(long frame) const {
   return p.substr(0, p.size() - 4) + ".png";
 }
 
+render::RenderSettings default_job_settings() {
+  render::RenderSettings settings;
+  settings.spp = 16;
+  return settings;
+}
+
 Expected<void> validate(const RenderJob& job) {
   if (job.model.empty()) return unexpected("no model file given");
   if (auto valid = scenes::validate(job.timeline); !valid) return valid;
@@ -464,19 +434,16 @@ Expected<void> validate(const RenderJob& job) {
     return unexpected("elevation must be in (-89, 89) degrees");
   }
   if (!(c.margin >= 0.0f && std::isfinite(c.margin))) return unexpected("margin must be >= 0");
-  const RenderOptions& r = job.render;
-  if (r.width < 1 || r.width > 16384 || r.height < 1 || r.height > 16384) {
-    return unexpected("image size must be in [1, 16384] per side");
-  }
-  if (r.spp < 1 || r.spp > 4096) return unexpected("spp must be in [1, 4096]");
-  if (r.threads < 0) return unexpected("threads must be >= 0");
+  // The settings' own ranges: the renderer's one validator (the ground height comes later).
+  if (auto valid = render::validate_settings(job.settings); !valid) return valid;
+  const OutputOptions& r = job.output;
   if (!r.preview_gif.empty()) {
     if (!(job.timeline.fps <= 100.0))
       return unexpected("a GIF preview needs fps <= 100 (GIF delays are 1/100 s)");
     if (fs::path(r.preview_gif).extension() != ".gif")
       return unexpected("the preview file must end in .gif");
   }
-  if (auto pattern = OutputPattern::parse(r.out); !pattern) return unexpected(pattern.error());
+  if (auto pattern = OutputPattern::parse(r.pattern); !pattern) return unexpected(pattern.error());
   return ok();
 }
 
@@ -498,24 +465,24 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     std::set<std::string> stems;
     for (long k = range.first; k <= range.last; ++k) {
       stems.insert(fs::path(pattern.exr_path(k)).stem().string());
-      if (job.render.png) stems.insert(fs::path(pattern.png_path(k)).stem().string());
+      if (job.output.png) stems.insert(fs::path(pattern.png_path(k)).stem().string());
     }
     remove_stale_temporaries(out_dir, stems);
   }
   std::unique_ptr<render::GifWriter> gif;
-  if (!job.render.preview_gif.empty()) {
-    if (auto prepared_dir = prepare_output_dir(parent_or_dot(job.render.preview_gif));
+  if (!job.output.preview_gif.empty()) {
+    if (auto prepared_dir = prepare_output_dir(parent_or_dot(job.output.preview_gif));
         !prepared_dir) {
       return unexpected(prepared_dir.error());
     }
-    auto opened = render::GifWriter::open(job.render.preview_gif, p.settings.width,
+    auto opened = render::GifWriter::open(job.output.preview_gif, p.settings.width,
                                           p.settings.height, static_cast<float>(job.timeline.fps));
     if (!opened.has_value()) return unexpected(fail(ErrorKind::output, opened.error().message));
     gif = std::make_unique<render::GifWriter>(std::move(opened).value());
   }
 
   render::DeviceOptions device_options;
-  device_options.isa = job.render.isa;
+  device_options.isa = job.isa;
   auto device = render::Device::create(device_options);
   if (!device.has_value()) return unexpected(fail(ErrorKind::input, device.error().message));
   std::vector<std::string> warnings;
@@ -562,17 +529,17 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     report.time_s = frame_time_s(job.timeline, k);
     report.global_time_s = model.controller ? model.controller->time_s() : 0.0;
     report.path = pattern.exr_path(k);
-    const std::string png_path = job.render.png ? pattern.png_path(k) : std::string();
+    const std::string png_path = job.output.png ? pattern.png_path(k) : std::string();
 
     std::error_code ec;
-    if (job.render.skip_existing && fs::exists(report.path, ec) &&
+    if (job.output.skip_existing && fs::exists(report.path, ec) &&
         (png_path.empty() || fs::exists(png_path, ec))) {
       report.skipped = true;
       ++summary.skipped;
       if (gif) {
         const int width = p.settings.width, height = p.settings.height;
         queue.submit([path = report.path, g = gif.get(), k, width, height]() -> Expected<void> {
-          auto fb = read_exr_rgba(path);
+          auto fb = render::read_exr(path);
           if (!fb.has_value())
             return unexpected(fb.error().with_context("frame " + std::to_string(k)));
           if (fb->width != width || fb->height != height) {
@@ -671,7 +638,7 @@ xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,
           fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + advanced.error().message));
     }
   }
-  auto device = render::Device::create({job.render.isa, ""});
+  auto device = render::Device::create({job.isa, ""});
   if (!device.has_value()) return unexpected(fail(ErrorKind::input, device.error().message));
   auto scene = ModelScene::create(*device, p.converted);
   if (!scene.has_value()) return unexpected(fail(ErrorKind::input, scene.error().message));

@@ -17,8 +17,9 @@
 // so a 360° turntable over a loop of N frames comes back to the start on frame N. The bound is
 // found by a first cheap pass over the framing range on a clone of the controller (no Embree).
 //
-// Every option below is a plain value so that a scene file's "camera" and "render" blocks can
-// fill the same structs later. Units: seconds, degrees, pixels, world units.
+// Every option below is a plain value; a scene file's blocks and the command line's flags change
+// them through one struct of optional fields (job_overrides.h). Units: seconds, degrees, pixels,
+// world units.
 #pragma once
 
 #include <atomic>
@@ -74,23 +75,16 @@ struct CameraOptions {
   float margin = 0.1f;         // extra room around the bound, a fraction of its radius, >= 0
 };
 
-struct RenderOptions {
-  int width = 640;   // [1, 16384]
-  int height = 360;  // [1, 16384]
-  int spp = 16;      // samples per pixel, stratified, [1, 4096]
-  int threads = 0;   // 0 = all cores; never changes the image
-  uint32_t seed = 0;
-  std::string out = "out/frame.####.exr";  // OutputPattern
-  bool aovs = false;                       // Z, N.X/N.Y/N.Z and id channels
-  bool png = false;                        // an 8-bit sRGB PNG beside every EXR
-  std::string preview_gif;                 // an animated GIF of the range at the fps; "" = none
-  bool skip_existing = false;              // keep frames whose outputs exist (resume)
-  render::Lighting lighting;               // key (shadows), fill, sky ambient occlusion
-  render::GroundMode ground = render::GroundMode::none;  // at the bound's lowest point
-  glm::vec4 background{0.0f};  // premultiplied; transparent, so alpha = coverage
-  render::PacketMode packets = render::PacketMode::automatic;
-  std::string isa;  // pins Embree's kernels (render/device.h); "" = the best available
+// Where the frames go.
+struct OutputOptions {
+  std::string pattern = "out/frame.####.exr";  // OutputPattern
+  bool png = false;                            // an 8-bit sRGB PNG beside every EXR
+  std::string preview_gif;                     // an animated GIF of the range at the fps; "" = none
+  bool skip_existing = false;                  // keep frames whose outputs exist (resume)
 };
+
+// The job's render settings start from RenderSettings' defaults with 16 samples per pixel.
+render::RenderSettings default_job_settings();
 
 // Per-frame observation of the controller, for reports that follow the animation (the timeline
 // in EXR metadata). Called from the job's thread, in frame order, for every frame of the range
@@ -123,7 +117,11 @@ struct RenderJob {
   std::optional<double> duration_s;   // > 0
   std::optional<FrameRange> framing;  // default: the rendered frames
   CameraOptions camera;
-  RenderOptions render;
+  // Size, samples, seed, threads, lighting, ground mode, background, packets and AOVs, checked
+  // by render::validate_settings. ground.height is the job's: the lowest posed point (set by it).
+  render::RenderSettings settings = default_job_settings();
+  OutputOptions output;
+  std::string isa;            // pins Embree's kernels (render/device.h); "" = the best available
   FrameHook* hook = nullptr;  // optional; not owned, must outlive run_render_job
 };
 

@@ -1,7 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "scenes/pipeline/scene_render.h"
 
+#include "scenes/pipeline/job_overrides.h"
+
 namespace xanim::scenes {
+
+// The scene parser checks "render.size" itself (to report the line and column) against its own
+// copy of the renderer's limit; this keeps the two from drifting apart.
+static_assert(kMaxSceneImageSide == render::kMaxImageSide);
 
 TimelineHook::TimelineHook(const SceneBindings* bindings, double fps, double start_s)
     : bindings_(bindings) {
@@ -43,34 +49,15 @@ xanim::Expected<std::unique_ptr<SceneRender>> SceneRender::create(SceneSpec spec
   job.hook = r->hook_.get();
   job.model = s.model;
   job.scene = s.file.string();
+  r->from_scene_ = scene_overrides(s);
+  apply(r->from_scene_, job);
+  // The command line's fps, ticks and range reach the controller set-up too (apply_scene), so
+  // they are applied here as well as by the caller's flags.
   job.ticks_per_second = overrides.ticks_per_second;
-  job.timeline.fps = overrides.fps.value_or(s.timeline.fps);
-  job.timeline.start_s = s.timeline.start_s;
-  job.timeline.reset_time_at_s = s.reset_time_at_s;
+  if (overrides.fps) job.timeline.fps = *overrides.fps;
   const auto first = overrides.first_frame ? overrides.first_frame : s.timeline.first_frame;
   const auto last = overrides.last_frame ? overrides.last_frame : s.timeline.last_frame;
   if (first && last) job.frames = FrameRange{*first, *last};
-
-  const CameraSpec& c = s.camera;
-  if (c.turntable_deg) job.camera.turntable_deg = static_cast<float>(*c.turntable_deg);
-  if (c.elevation_deg) job.camera.elevation_deg = static_cast<float>(*c.elevation_deg);
-  if (c.fov_deg) job.camera.fov_deg = static_cast<float>(*c.fov_deg);
-  if (c.from) job.camera.from = glm::vec3(*c.from);
-  if (c.to) job.camera.to = glm::vec3(*c.to);
-  if (c.up) job.camera.up = glm::vec3(*c.up);
-
-  const RenderSpec& rs = s.render;
-  if (rs.width) job.render.width = *rs.width;
-  if (rs.height) job.render.height = *rs.height;
-  if (rs.spp) job.render.spp = *rs.spp;
-  if (rs.threads) job.render.threads = *rs.threads;
-  if (rs.out) job.render.out = *rs.out;
-  if (rs.aovs) job.render.aovs = *rs.aovs;
-  if (rs.png) job.render.png = *rs.png;
-  if (rs.preview) job.render.preview_gif = *rs.preview;
-  if (rs.ground) {
-    job.render.ground = *rs.ground ? render::GroundMode::shadow_catcher : render::GroundMode::none;
-  }
 
   // The scene's controller set-up runs on the job's own model; its callback labels live in the
   // shared bindings, which the job (and so the controller) never outlives.

@@ -10,6 +10,7 @@
 #include "scenes/file/scene_file.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
+#include "scenes/pipeline/job_overrides.h"
 #include "scenes/pipeline/render_job.h"
 
 #include <memory>
@@ -42,6 +43,8 @@ class SceneRender {
                                                               const SceneOverrides& overrides = {});
 
   RenderJob& job() { return job_; }
+  // What the scene file itself set in the job (its timeline, camera and render blocks).
+  const JobOverrides& from_scene() const { return from_scene_; }
   const SceneSpec& spec() const { return spec_; }
   // Valid once the job has configured the model (during run_render_job).
   const SceneBindings& bindings() const { return *bindings_; }
@@ -52,6 +55,7 @@ class SceneRender {
   SceneRender() = default;
   SceneSpec spec_;
   SceneOverrides overrides_;
+  JobOverrides from_scene_;
   std::shared_ptr<SceneBindings> bindings_;
   std::unique_ptr<TimelineHook> hook_;
   RenderJob job_;

@@ -12,6 +12,7 @@ add_executable(xanim_render_tests
   renderer_test.cpp
   sampling_test.cpp
   scene_test.cpp
+  skinning_test.cpp
   test_scenes.cpp
   test_scenes.h
   texture_test.cpp

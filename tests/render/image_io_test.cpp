@@ -187,6 +187,59 @@ TEST(ImageIoExr, ReadsBackChannelsPixelsAndMetadata) {
   }
 }
 
+// read_exr: every failure names the file; a missing A reads as opaque; AOVs are dropped.
+TEST(ImageIoExrRead, BadFilesNameTheFile) {
+  test::TempDir dir;
+  auto missing = read_exr(dir.file("none.exr"));
+  ASSERT_FALSE(missing.has_value());
+  EXPECT_NE(missing.error().message.find("cannot read \"" + dir.file("none.exr") + "\""),
+            std::string::npos)
+      << missing.error().message;
+  { std::ofstream(dir.file("text.exr")) << "not an image"; }
+  auto text = read_exr(dir.file("text.exr"));
+  ASSERT_FALSE(text.has_value());
+  EXPECT_NE(text.error().message.find(dir.file("text.exr")), std::string::npos)
+      << text.error().message;
+  // A truncated EXR: the header survives, the pixels do not.
+  ASSERT_TRUE(write_exr(dir.file("whole.exr"), small_frame(false)).has_value());
+  const std::string bytes = read_file(dir.file("whole.exr"));
+  { std::ofstream(dir.file("cut.exr"), std::ios::binary) << bytes.substr(0, bytes.size() / 2); }
+  auto cut = read_exr(dir.file("cut.exr"));
+  ASSERT_FALSE(cut.has_value());
+  EXPECT_NE(cut.error().message.find(dir.file("cut.exr")), std::string::npos)
+      << cut.error().message;
+}
+
+TEST(ImageIoExrRead, ReadsBackWhatWriteExrWrote) {
+  test::TempDir dir;
+  // Every value is a multiple of 1/8 in [0, 1]: exact in half, so the round trip is exact.
+  const Framebuffer fb = small_frame(true);
+  ASSERT_TRUE(write_exr(dir.file("f.exr"), fb).has_value());
+  auto back = read_exr(dir.file("f.exr"));
+  ASSERT_TRUE(back.has_value()) << back.error().message;
+  EXPECT_EQ(back->width, 4);
+  EXPECT_EQ(back->height, 2);
+  ASSERT_EQ(back->rgba.size(), fb.rgba.size());
+  for (std::size_t i = 0; i < fb.rgba.size(); ++i) EXPECT_EQ(back->rgba[i], fb.rgba[i]) << i;
+  EXPECT_TRUE(back->depth.empty() && back->normal.empty() && back->id.empty());
+
+  // No alpha channel: opaque. Written with OpenImageIO, an independent writer.
+  const std::string rgb = dir.file("rgb.exr");
+  {
+    auto out = OIIO::ImageOutput::create(rgb);
+    ASSERT_TRUE(out);
+    const float pixels[2 * 3] = {0.25f, 0.5f, 0.75f, 1.0f, 0.0f, 0.125f};
+    ASSERT_TRUE(out->open(rgb, OIIO::ImageSpec(2, 1, 3, OIIO::TypeDesc::HALF)));
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, pixels));
+    ASSERT_TRUE(out->close());
+  }
+  auto opaque = read_exr(rgb);
+  ASSERT_TRUE(opaque.has_value()) << opaque.error().message;
+  ASSERT_EQ(opaque->rgba.size(), 2u);
+  EXPECT_EQ(opaque->rgba[0], glm::vec4(0.25f, 0.5f, 0.75f, 1.0f));
+  EXPECT_EQ(opaque->rgba[1], glm::vec4(1.0f, 0.0f, 0.125f, 1.0f));
+}
+
 TEST(ImageIoExr, IdenticalFramesGiveIdenticalFiles) {
   test::TempDir dir;
   ASSERT_TRUE(write_exr(dir.file("a.exr"), small_frame(true)).has_value());

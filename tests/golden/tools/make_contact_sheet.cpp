@@ -16,9 +16,9 @@
 
 #include "render/contact_sheet.h"
 #include "scenes/file/scene_file.h"
-#include "scenes/pipeline/scene_render.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
+#include "scenes/pipeline/scene_render.h"
 
 namespace fs = std::filesystem;
 using namespace xanim::scenes;
@@ -72,13 +72,13 @@ int main(int argc, char** argv) {
     // Frame every tile over the whole shot, so the camera (a turntable for spaceport) is the
     // one a full render would use at frame k.
     job.framing = FrameRange{first, last};
-    job.render.width = width;
-    job.render.height = height;
-    job.render.spp = spp;
-    job.render.aovs = false;
-    job.render.png = false;
-    job.render.preview_gif.clear();
-    job.render.out = (tmp / "frame.####.exr").string();
+    job.settings.width = width;
+    job.settings.height = height;
+    job.settings.spp = spp;
+    job.settings.aov_depth = job.settings.aov_normal = job.settings.aov_id = false;
+    job.output.png = false;
+    job.output.preview_gif.clear();
+    job.output.pattern = (tmp / "frame.####.exr").string();
     auto done = run_render_job(job);
     if (!done) return fail(done.error().message);
 
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
     previous = k;
     std::string cb_line = "callbacks: ";
     cb_line.append(fired.empty() ? "none" : fired);
-    OutputPattern pattern = *OutputPattern::parse(job.render.out);
+    OutputPattern pattern = *OutputPattern::parse(job.output.pattern);
     auto frame = read_sheet_frame(pattern.exr_path(k), {line, cb_line});
     if (!frame) return fail(frame.error().message);
     frames.push_back(std::move(*frame));

@@ -1,6 +1,7 @@
 # Tests of scenes/pipeline/: the model -> render conversion and the render job.
 find_package(OpenEXR REQUIRED)
 add_executable(xanim_pipeline_tests
+  job_overrides_test.cpp
   model_scene_test.cpp
   render_job_test.cpp
   pipeline_test_util.cpp pipeline_test_util.h

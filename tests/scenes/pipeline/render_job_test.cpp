@@ -29,19 +29,19 @@ struct Collect : JobObserver {
 
 // Settings that make shading predictable: key light only, hard, no ambient.
 void plain_lighting(RenderJob& job) {
-  job.render.lighting.fill.radiance = glm::vec3(0.0f);
-  job.render.lighting.sky = glm::vec3(0.0f);
-  job.render.lighting.ao_samples = 0;
-  job.render.lighting.key.angular_diameter_deg = 0.0f;
+  job.settings.lighting.fill.radiance = glm::vec3(0.0f);
+  job.settings.lighting.sky = glm::vec3(0.0f);
+  job.settings.lighting.ao_samples = 0;
+  job.settings.lighting.key.angular_diameter_deg = 0.0f;
 }
 
 RenderJob job_for(const fs::path& model, const TempDir& dir, const std::string& name = "f") {
   RenderJob job;
   job.model = model;
-  job.render.out = dir / (name + ".####.exr");
-  job.render.width = 64;
-  job.render.height = 48;
-  job.render.spp = 2;
+  job.output.pattern = dir / (name + ".####.exr");
+  job.settings.width = 64;
+  job.settings.height = 48;
+  job.settings.spp = 2;
   return job;
 }
 
@@ -82,9 +82,9 @@ TEST(RenderJobAnalytic, SphereSilhouetteMatchesProjectedRadius) {
   f.frames.push_back({"Ball", glm::dmat4(1.0), {test::uv_sphere(1.0, 96, 192)}, {}});
   test::write(dir / "sphere.x", f);
   RenderJob job = job_for(dir / "sphere.x", dir);
-  job.render.width = 160;
-  job.render.height = 90;
-  job.render.spp = 16;
+  job.settings.width = 160;
+  job.settings.height = 90;
+  job.settings.spp = 16;
   const float distance = 4.0f, fov = 40.0f;
   job.camera.from = glm::vec3(0, 0, -distance);
   job.camera.to = glm::vec3(0.0f);
@@ -105,9 +105,9 @@ TEST(RenderJobAnalytic, DefaultCameraFramesTheBoundingSphereWithTheMargin) {
   f.frames.push_back({"Ball", test::translate({3, 1, 2}), {test::uv_sphere(2.0, 48, 96)}, {}});
   test::write(dir / "sphere.x", f);
   RenderJob job = job_for(dir / "sphere.x", dir);
-  job.render.width = 96;
-  job.render.height = 96;
-  job.render.spp = 4;
+  job.settings.width = 96;
+  job.settings.height = 96;
+  job.settings.spp = 4;
   run_or_fail(job);
   const ExrImage img = read_or_fail(dir / "f.0000.exr");
   // Centred, and nothing touches the border (the margin).
@@ -138,14 +138,14 @@ TEST(RenderJobAnalytic, PlaneUnderDirectionalLightIsLambertian) {
   test::write(dir / "wall.x", f);
   for (float angle_deg : {0.0f, 30.0f, 60.0f}) {
     RenderJob job = job_for(dir / "wall.x", dir);
-    job.render.width = job.render.height = 32;
-    job.render.spp = 1;
+    job.settings.width = job.settings.height = 32;
+    job.settings.spp = 1;
     job.camera.from = glm::vec3(0, 0, -3);
     job.camera.to = glm::vec3(0.0f);
     plain_lighting(job);
     const float a = angle_deg * static_cast<float>(kPi) / 180.0f;
-    job.render.lighting.key.direction_to_light = glm::vec3(0.0f, std::sin(a), -std::cos(a));
-    job.render.lighting.key.radiance = glm::vec3(1.0f, 0.5f, 2.0f);
+    job.settings.lighting.key.direction_to_light = glm::vec3(0.0f, std::sin(a), -std::cos(a));
+    job.settings.lighting.key.radiance = glm::vec3(1.0f, 0.5f, 2.0f);
     run_or_fail(job);
     const ExrImage img = read_or_fail(dir / "f.0000.exr");
     const glm::vec3 expected =
@@ -175,8 +175,8 @@ TEST(RenderJobHandedness, DefaultFrontCameraPlusXRightPlusYUpMinusZNear) {
   f.frames.push_back(root);
   test::write(dir / "axes.x", f);
   RenderJob job = job_for(dir / "axes.x", dir);
-  job.render.width = job.render.height = 96;
-  job.render.aovs = true;
+  job.settings.width = job.settings.height = 96;
+  job.settings.aov_depth = job.settings.aov_normal = job.settings.aov_id = true;
   run_or_fail(job);
   const ExrImage img = read_or_fail(dir / "f.0000.exr");
   ASSERT_EQ(img.id.size(), img.rgba.size());
@@ -225,7 +225,7 @@ TEST(RenderJobHandedness, MirroredFrameMatchesMirroredGeometry) {
   for (RenderJob* j : {&a, &b}) {
     j->camera.from = glm::vec3(0.5f, 1.0f, -4.0f);
     j->camera.to = glm::vec3(0.0f, 0.5f, 0.0f);
-    j->render.spp = 4;
+    j->settings.spp = 4;
     run_or_fail(*j);
   }
   const ExrImage ia = read_or_fail(dir / "a.0000.exr"), ib = read_or_fail(dir / "b.0000.exr");
@@ -289,13 +289,13 @@ TEST(RenderJobDeterminism, BitIdenticalFilesForAnyThreadCount) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
   RenderJob one = job_for(dir / "m.x", dir, "one"), two = job_for(dir / "m.x", dir, "two");
-  one.render.threads = 1;
-  two.render.threads = 2;
+  one.settings.threads = 1;
+  two.settings.threads = 2;
   for (RenderJob* j : {&one, &two}) {
     j->frames = FrameRange{0, 2};
-    j->render.spp = 3;
-    j->render.aovs = true;
-    j->render.ground = render::GroundMode::shadow_catcher;
+    j->settings.spp = 3;
+    j->settings.aov_depth = j->settings.aov_normal = j->settings.aov_id = true;
+    j->settings.ground.mode = render::GroundMode::shadow_catcher;
     j->camera.elevation_deg = 20;
     run_or_fail(*j);
   }
@@ -380,7 +380,7 @@ TEST(RenderJobFrameLoop, SetChoiceChangesThePose) {
     j->frames = FrameRange{0, 0};
     j->camera.from = glm::vec3(0, 0, -10);
     j->camera.to = glm::vec3(0, 0, 0);
-    j->render.aovs = true;
+    j->settings.aov_depth = j->settings.aov_normal = j->settings.aov_id = true;
     run_or_fail(*j);
   }
   // The centroid of the Mover's pixels (frame 1 in the id AOV): "Move" starts at x = -1 (left
@@ -409,8 +409,8 @@ TEST(RenderJobOutput, PngAndPreviewGif) {
   RenderJob job = job_for(dir / "m.x", dir);
   job.frames = FrameRange{0, 2};
   job.timeline.fps = 10;
-  job.render.png = true;
-  job.render.preview_gif = dir / "preview.gif";
+  job.output.png = true;
+  job.output.preview_gif = dir / "preview.gif";
   run_or_fail(job);
   for (const char* k : {"0000", "0001", "0002"}) {
     const std::string png = test::read_bytes(dir / ("f." + std::string(k) + ".png"));
@@ -421,7 +421,7 @@ TEST(RenderJobOutput, PngAndPreviewGif) {
   EXPECT_EQ(gif.substr(0, 6), "GIF89a");
   // Resuming with every frame present still writes the preview (frames read back).
   fs::remove(dir / "preview.gif");
-  job.render.skip_existing = true;
+  job.output.skip_existing = true;
   const JobSummary s = run_or_fail(job);
   EXPECT_EQ(s.skipped, 3);
   EXPECT_EQ(test::read_bytes(dir / "preview.gif").substr(0, 6), "GIF89a");
@@ -439,7 +439,7 @@ TEST(RenderJobOutput, SkipExistingKeepsFilesAndRendersTheRest) {
   // A stale temporary of a process that no longer exists (pid 2^22 + 1 is above pid_max's
   // default) is cleaned up.
   test::write_text(dir / ".f.0001.tmp-4194305-0.exr", "partial");
-  job.render.skip_existing = true;
+  job.output.skip_existing = true;
   Collect c;
   const JobSummary s = run_or_fail(job, &c);
   EXPECT_EQ(s.rendered, 2);
@@ -488,9 +488,9 @@ TEST(RenderJobErrors, InvalidJobsAreRejectedBeforeAnyWork) {
   EXPECT_EQ(validate(job).error().message,
             "a camera target needs a camera position (--camera-from)");
   job.camera.to.reset();
-  job.render.spp = 0;
+  job.settings.spp = 0;
   EXPECT_FALSE(validate(job));
-  job.render.spp = 1;
+  job.settings.spp = 1;
   // A missing model is an input error naming the file.
   r = run_render_job(job);
   ASSERT_FALSE(r);
@@ -503,7 +503,7 @@ TEST(RenderJobErrors, MultipleFramesNeedAPlaceholder) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
   RenderJob job = job_for(dir / "m.x", dir);
-  job.render.out = dir / "single.exr";
+  job.output.pattern = dir / "single.exr";
   job.frames = FrameRange{0, 1};
   auto r = run_render_job(job);
   ASSERT_FALSE(r);
@@ -516,7 +516,7 @@ TEST(RenderJobErrors, UnwritableOutputFailsBeforeRendering) {
   test::write(dir / "m.x", moving_box());
   test::write_text(dir / "file", "not a folder");
   RenderJob job = job_for(dir / "m.x", dir);
-  job.render.out = dir / "file/sub/f.####.exr";
+  job.output.pattern = dir / "file/sub/f.####.exr";
   Collect c;
   auto r = run_render_job(job, &c);
   ASSERT_FALSE(r);
@@ -570,7 +570,7 @@ TEST(RenderJobErrors, MissingTextureIsAWarningAndTheColourIsUsed) {
   RenderJob job = job_for(dir / "wall.x", dir);
   job.camera.from = glm::vec3(0, 0, -3);
   plain_lighting(job);
-  job.render.lighting.key.direction_to_light = glm::vec3(0, 0, -1);
+  job.settings.lighting.key.direction_to_light = glm::vec3(0, 0, -1);
   Collect c;
   run_or_fail(job, &c);
   ASSERT_EQ(c.warnings.size(), 1u);
@@ -598,7 +598,7 @@ TEST(RenderJobTextures, TextureResolvesBesideTheModel) {
   RenderJob job = job_for(dir / "wall.x", dir);
   job.camera.from = glm::vec3(0, 0, -2);
   plain_lighting(job);
-  job.render.lighting.key.direction_to_light = glm::vec3(0, 0, -1);
+  job.settings.lighting.key.direction_to_light = glm::vec3(0, 0, -1);
   Collect c;
   run_or_fail(job, &c);
   for (const std::string& w : c.warnings) ADD_FAILURE() << w;
@@ -617,8 +617,8 @@ TEST(RenderJobDebugging, TracePixelMatchesTheRenderedPixel) {
   test::write(dir / "m.x", moving_box());
   RenderJob job = job_for(dir / "m.x", dir);
   job.frames = FrameRange{2, 2};
-  job.render.packets = render::PacketMode::single;
-  job.render.spp = 3;
+  job.settings.packets = render::PacketMode::single;
+  job.settings.spp = 3;
   run_or_fail(job);
   const ExrImage img = read_or_fail(dir / "f.0002.exr");
   // The first fully covered pixel in row-major order.
@@ -645,8 +645,8 @@ TEST(RenderJobCorpus, TinyWalksWithAChangingSilhouette) {
   RenderJob job = job_for(*tiny, dir, "tiny");
   job.frames = FrameRange{0, 8};
   job.framing = FrameRange{0, 8};
-  job.render.spp = 1;
-  job.render.width = job.render.height = 64;
+  job.settings.spp = 1;
+  job.settings.width = job.settings.height = 64;
   Collect c;
   const JobSummary s = run_or_fail(job, &c);
   EXPECT_EQ(s.plan.skinned_meshes, 1u);
@@ -669,7 +669,7 @@ TEST(RenderJobCorpus, TestwusonRendersEachOfItsThreeSets) {
     RenderJob job = job_for(*wuson, dir, set);
     job.set = set;
     job.frames = FrameRange{0, 1};
-    job.render.spp = 1;
+    job.settings.spp = 1;
     const JobSummary s = run_or_fail(job);
     EXPECT_EQ(s.plan.set_name, set);
     EXPECT_EQ(s.rendered, 2) << set;

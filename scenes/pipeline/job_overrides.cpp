@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+#include "scenes/pipeline/job_overrides.h"
+
+namespace xanim::scenes {
+namespace {
+
+template <typename T, typename U>
+void set_if(const std::optional<T>& value, U& target) {
+  if (value) target = static_cast<U>(*value);
+}
+
+}  // namespace
+
+void apply(const JobOverrides& o, RenderJob& job) {
+  if (o.set) job.set = o.set;
+  if (o.ticks_per_second) job.ticks_per_second = o.ticks_per_second;
+  set_if(o.fps, job.timeline.fps);
+  set_if(o.start_s, job.timeline.start_s);
+  if (o.reset_time_at_s) job.timeline.reset_time_at_s = o.reset_time_at_s;
+  // A range and a duration exclude each other: the later source wins, whichever it gives.
+  if (o.frames) {
+    job.frames = o.frames;
+    job.duration_s.reset();
+  }
+  if (o.duration_s) {
+    job.duration_s = o.duration_s;
+    job.frames.reset();
+  }
+  if (o.framing) job.framing = o.framing;
+
+  CameraOptions& c = job.camera;
+  if (o.camera_from) c.from = o.camera_from;
+  if (o.camera_to) c.to = o.camera_to;
+  set_if(o.up, c.up);
+  set_if(o.fov_deg, c.fov_deg);
+  set_if(o.turntable_deg, c.turntable_deg);
+  set_if(o.azimuth_deg, c.azimuth_deg);
+  set_if(o.elevation_deg, c.elevation_deg);
+  set_if(o.margin, c.margin);
+
+  render::RenderSettings& s = job.settings;
+  set_if(o.width, s.width);
+  set_if(o.height, s.height);
+  set_if(o.spp, s.spp);
+  set_if(o.threads, s.threads);
+  set_if(o.seed, s.seed);
+  if (o.aovs) s.aov_depth = s.aov_normal = s.aov_id = *o.aovs;
+  set_if(o.ground, s.ground.mode);
+  set_if(o.key_direction, s.lighting.key.direction_to_light);
+  set_if(o.key_radiance, s.lighting.key.radiance);
+  set_if(o.key_angular_diameter_deg, s.lighting.key.angular_diameter_deg);
+  set_if(o.fill_radiance, s.lighting.fill.radiance);
+  set_if(o.sky, s.lighting.sky);
+  set_if(o.ao_samples, s.lighting.ao_samples);
+  set_if(o.background, s.background);
+
+  OutputOptions& out = job.output;
+  set_if(o.out, out.pattern);
+  set_if(o.preview_gif, out.preview_gif);
+  set_if(o.png, out.png);
+  set_if(o.skip_existing, out.skip_existing);
+}
+
+JobOverrides scene_overrides(const SceneSpec& spec) {
+  JobOverrides o;
+  o.fps = spec.timeline.fps;
+  o.start_s = spec.timeline.start_s;
+  o.reset_time_at_s = spec.reset_time_at_s;
+  if (spec.timeline.first_frame && spec.timeline.last_frame) {
+    o.frames = FrameRange{*spec.timeline.first_frame, *spec.timeline.last_frame};
+  }
+  const CameraSpec& c = spec.camera;
+  if (c.turntable_deg) o.turntable_deg = static_cast<float>(*c.turntable_deg);
+  if (c.elevation_deg) o.elevation_deg = static_cast<float>(*c.elevation_deg);
+  if (c.fov_deg) o.fov_deg = static_cast<float>(*c.fov_deg);
+  if (c.from) o.camera_from = glm::vec3(*c.from);
+  if (c.to) o.camera_to = glm::vec3(*c.to);
+  if (c.up) o.up = glm::vec3(*c.up);
+  const RenderSpec& r = spec.render;
+  o.width = r.width;
+  o.height = r.height;
+  o.spp = r.spp;
+  o.threads = r.threads;
+  o.out = r.out;
+  o.aovs = r.aovs;
+  o.png = r.png;
+  o.preview_gif = r.preview;
+  if (r.ground) {
+    o.ground = *r.ground ? render::GroundMode::shadow_catcher : render::GroundMode::none;
+  }
+  return o;
+}
+
+}  // namespace xanim::scenes

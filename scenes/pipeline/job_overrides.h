@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+//
+// What a scene file and then the command line change in a render job: one struct of optional
+// fields, one merge. An unset field leaves the job's value alone, so the order of application
+// is the order of precedence: defaults, then the scene file (scene_overrides), then the flags.
+// Values are taken as given; validate(job) checks them after the merge.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <glm/glm.hpp>
+
+#include "render/renderer.h"
+#include "scenes/file/frame_loop.h"
+#include "scenes/file/scene_file.h"
+#include "scenes/pipeline/render_job.h"
+
+namespace xanim::scenes {
+
+struct JobOverrides {
+  // What is played.
+  std::optional<std::string> set;  // RenderJob::set
+  std::optional<double> ticks_per_second;
+  std::optional<double> fps, start_s;  // the timeline
+  std::optional<double> reset_time_at_s;
+  // Setting one of `frames` and `duration_s` clears the other in the job.
+  std::optional<FrameRange> frames;
+  std::optional<double> duration_s;
+  std::optional<FrameRange> framing;
+  // The camera (CameraOptions).
+  std::optional<glm::vec3> camera_from, camera_to, up;
+  std::optional<float> fov_deg, turntable_deg, azimuth_deg, elevation_deg, margin;
+  // Render settings (render::RenderSettings).
+  std::optional<int> width, height, spp, threads;
+  std::optional<uint32_t> seed;
+  std::optional<bool> aovs;  // all three AOVs
+  std::optional<render::GroundMode> ground;
+  std::optional<glm::vec3> key_direction, key_radiance, fill_radiance, sky;
+  std::optional<int> ao_samples;
+  std::optional<float> key_angular_diameter_deg;
+  std::optional<glm::vec4> background;  // premultiplied
+  // Outputs (OutputOptions).
+  std::optional<std::string> out, preview_gif;
+  std::optional<bool> png, skip_existing;
+};
+
+// Writes every set field of `overrides` into `job`.
+void apply(const JobOverrides& overrides, RenderJob& job);
+
+// A scene file's "timeline", "reset_time_at", "camera" and "render" blocks as overrides (its
+// sets, tracks and events are the job's configure step, not overrides).
+JobOverrides scene_overrides(const SceneSpec& spec);
+
+}  // namespace xanim::scenes
