@@ -119,15 +119,15 @@ Built build_page(const std::string& name, const std::vector<long>& frames,
     if (!render) return b;
     scenes::RenderJob& job = (*render)->job();
     job.frames = scenes::FrameRange{k, k};
-    job.render.width = 160;
-    job.render.height = 90;
-    job.render.spp = 1;
-    job.render.png = true;
-    job.render.out = (work / "render" / (name + ".####.exr")).string();
+    job.settings.width = 160;
+    job.settings.height = 90;
+    job.settings.spp = 1;
+    job.output.png = true;
+    job.output.pattern = (work / "render" / (name + ".####.exr")).string();
     auto done = scenes::run_render_job(job);
     EXPECT_TRUE(done) << (done ? "" : done.error().message);
     if (!done) return b;
-    auto pattern = scenes::OutputPattern::parse(job.render.out);
+    auto pattern = scenes::OutputPattern::parse(job.output.pattern);
     b.rendered[k] = pattern->png_path(k);
     images.push_back({k, pattern->png_path(k)});
   }
