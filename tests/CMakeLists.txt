@@ -1,4 +1,5 @@
 # The test suites mirror the source tree: tests/<folder>/ tests <folder>/.
+add_subdirectory(support)  # shared helpers (tests/support/CMakeLists.txt)
 add_subdirectory(base)
 add_subdirectory(anim)
 if(XANIM_BUILD_XFILE)

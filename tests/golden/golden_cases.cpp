@@ -13,6 +13,8 @@
 //   errors are printed by the test and listed in the report).
 #include "tests/golden/golden_cases.h"
 
+#include "tests/support/sequencer_scene.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -77,63 +79,23 @@ FrameCheck pingpong(long k) {
 }
 
 // --- sequencer (README: ship, probe; frame k ≤ 200 at g = k, later g = k − 200) ---------------
-// The ship track's position at global time g of the first cycle: it grows only while enabled
-// (on 0-20, 30-70, 100-160, 180-200).
-double ship_position_cycle1(double g) {
-  const double on[][2] = {{0, 20}, {30, 70}, {100, 160}, {180, 200}};
-  double pos = 0.0;
-  for (const auto& r : on) pos += std::clamp(g - r[0], 0.0, r[1] - r[0]);
-  return pos;
-}
-// Probe track 2's position X(g) (speed ramps 40-50 linear, 120-130 ease) of the first cycle.
-double probe_position_cycle1(double g) {
-  if (g <= 40.0) return g;
-  if (g <= 50.0) {
-    const double tau = g - 40.0;
-    return 40.0 + tau + tau * tau / 20.0;
-  }
-  if (g <= 120.0) return 55.0 + 2.0 * (g - 50.0);
-  if (g <= 130.0) {
-    const double tau = g - 120.0, s = tau / 10.0;
-    return 195.0 + 2.0 * tau - 10.0 * (s * s * s - s * s * s * s / 2.0);
-  }
-  return 210.0 + (g - 130.0);
-}
-double probe_weight(double g) {
-  if (g <= 60.0) return 0.0;
-  if (g <= 70.0) return (g - 60.0) / 10.0;
-  if (g <= 140.0) return 1.0;
-  if (g <= 150.0) {
-    const double s = (g - 140.0) / 10.0;
-    return 1.0 - (3.0 * s * s - 2.0 * s * s * s);
-  }
-  return 0.0;
-}
 FrameCheck sequencer(long k) {
+  namespace seq = test_support::sequencer_scene;
   const bool second = k > 200;
   const double g = second ? k - 200.0 : static_cast<double>(k);
   // After the reset the positions go on from their 200 s values (140 and 280, both whole
   // multiples of the 20 s periods), and the 180 s enable still holds until the re-armed 20 s
   // disable: the ship's track runs 0-20 of the second cycle as well.
-  const double ship_pos = second ? 140.0 + ship_position_cycle1(g) : ship_position_cycle1(g);
+  const double ship_pos = (second ? 140.0 : 0.0) + seq::ship_position_s(g);
   const double p_ship = std::fmod(ship_pos, 20.0);
-  const glm::dvec3 far{160, 40, 80};
-  glm::dvec3 ship{0.0};
-  if (p_ship >= 18.0)
-    ship = far;
-  else if (p_ship > 2.0)
-    ship = (p_ship - 2.0) / 16.0 * far;
-  const double probe_pos = (second ? 280.0 : 0.0) + probe_position_cycle1(g);
+  const double probe_pos = (second ? 280.0 : 0.0) + seq::probe_drift_position_s(g);
   const double p_probe = std::fmod(probe_pos, 20.0);
-  const double drift_x = p_probe <= 10.0 ? -60.0 + 12.0 * p_probe : 60.0 - 12.0 * (p_probe - 10.0);
-  const glm::dvec3 drift{drift_x, -30, -40}, lift{0, 30, -40};
-  const double w = probe_weight(g);
-  const glm::dvec3 probe = drift + (lift - drift) * (w / (1.0 + w));
-  return {
-      k,
-      g,
-      {{"Ship", ship, "g = " + fmt(g) + ", p = " + fmt(p_ship)},
-       {"Probe", probe, "X = " + fmt(probe_pos) + ", p = " + fmt(p_probe) + ", w = " + fmt(w)}}};
+  const double w = seq::probe_lift_weight(g);
+  return {k,
+          g,
+          {{"Ship", seq::ship_flight(p_ship), "g = " + fmt(g) + ", p = " + fmt(p_ship)},
+           {"Probe", seq::probe_world(g),
+            "X = " + fmt(probe_pos) + ", p = " + fmt(p_probe) + ", w = " + fmt(w)}}};
 }
 
 // --- callbacks (README: t = 0.125 + k/4; track position x(t); tip at pivot + 40·(sin, cos)) --

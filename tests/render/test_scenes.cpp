@@ -142,27 +142,4 @@ Difference compare(const Framebuffer& a, const Framebuffer& b, float tol) {
   return d;
 }
 
-TempDir::TempDir() {
-  static std::atomic<int> counter{0};
-  path_ =
-      std::filesystem::temp_directory_path() / ("xanim_render_test_" + std::to_string(::getpid()) +
-                                                "_" + std::to_string(counter.fetch_add(1)));
-  std::filesystem::remove_all(path_);
-  std::filesystem::create_directories(path_);
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  std::filesystem::remove_all(path_, ec);
-}
-
-std::vector<std::string> TempDir::entries() const {
-  std::vector<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(path_)) {
-    names.push_back(e.path().filename().string());
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
 }  // namespace xanim::render::test

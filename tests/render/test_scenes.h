@@ -13,6 +13,7 @@
 #include "render/mesh.h"
 #include "render/renderer.h"
 #include "render/scene.h"
+#include "tests/support/files.h"
 
 namespace xanim::render::test {
 
@@ -53,18 +54,7 @@ struct Difference {
 };
 Difference compare(const Framebuffer& a, const Framebuffer& b, float tol);
 
-// A fresh empty directory under the system temp dir, removed by the destructor.
-class TempDir {
- public:
-  TempDir();
-  ~TempDir();
-  const std::filesystem::path& path() const { return path_; }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  // Names of all entries, including hidden ones.
-  std::vector<std::string> entries() const;
-
- private:
-  std::filesystem::path path_;
-};
+// A fresh empty folder per test (tests/support/files.h).
+using test_support::TempDir;
 
 }  // namespace xanim::render::test

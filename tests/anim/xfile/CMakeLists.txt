@@ -1,5 +1,3 @@
-find_package(ZLIB REQUIRED)
-
 add_executable(xanim_xfile_tests
   test_util.h
   source_test.cpp
@@ -12,10 +10,10 @@ add_executable(xanim_xfile_tests
   info_test.cpp
   split_test.cpp
 )
-target_link_libraries(xanim_xfile_tests PRIVATE xanim_xfile ZLIB::ZLIB GTest::gtest_main xanim_warnings)
-# The third-party corpus lives beside the repository (never copied into it); tests skip without it.
+# The shared corpus (tests skip without it), temp folders and .X encoders: tests/support.
+target_link_libraries(xanim_xfile_tests PRIVATE xanim_xfile xanim::test_support
+                      xanim::test_support_xfile GTest::gtest_main xanim_warnings)
 target_compile_definitions(xanim_xfile_tests PRIVATE
-  XANIM_XFILE_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/xfiles"
   XANIM_XFILE_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 gtest_discover_tests(xanim_xfile_tests PROPERTIES LABELS "anim" DISCOVERY_TIMEOUT 60)
 
@@ -24,10 +22,10 @@ gtest_discover_tests(xanim_xfile_tests PROPERTIES LABELS "anim" DISCOVERY_TIMEOU
 find_package(assimp CONFIG QUIET)
 if(TARGET assimp::assimp)
   add_executable(xanim_xfile_assimp_tests assimp_readback_test.cpp test_util.h)
-  target_link_libraries(xanim_xfile_assimp_tests PRIVATE xanim_xfile assimp::assimp ZLIB::ZLIB
-                                                         GTest::gtest_main xanim_warnings)
+  target_link_libraries(xanim_xfile_assimp_tests PRIVATE xanim_xfile assimp::assimp
+                        xanim::test_support xanim::test_support_xfile GTest::gtest_main
+                        xanim_warnings)
   target_compile_definitions(xanim_xfile_assimp_tests PRIVATE
-    XANIM_XFILE_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/xfiles"
     XANIM_XFILE_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
     XANIM_BUNDLED_DIR="${PROJECT_SOURCE_DIR}/scenes/bundled")
   # Under LeakSanitizer: a leak inside libassimp itself is suppressed (assimp.lsan.supp says which).

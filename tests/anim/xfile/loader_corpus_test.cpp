@@ -16,6 +16,7 @@ namespace xanim::anim::xfile {
 namespace {
 
 using test::corpus_dir;
+using test::expect_same_mesh_data;
 
 // Counts from shared/xfiles/MANIFEST.md: frames, meshes, meshes outside frames, SkinWeights,
 // animation sets, ticks per second (0: no animation; -1: absent, so 4800 is assumed).
@@ -132,16 +133,7 @@ void expect_same_model(const Model& a, const Model& b) {
   for (std::size_t i = 0; i < a.meshes.size(); ++i) {
     const Mesh& x = a.meshes[i];
     const Mesh& y = b.meshes[i];
-    EXPECT_EQ(x.positions, y.positions);
-    EXPECT_EQ(x.faces, y.faces);
-    EXPECT_EQ(x.triangles, y.triangles);
-    EXPECT_EQ(x.normals, y.normals);
-    EXPECT_EQ(x.normal_faces, y.normal_faces);
-    EXPECT_EQ(x.texcoord_sets, y.texcoord_sets);
-    EXPECT_EQ(x.vertex_colors, y.vertex_colors);
-    EXPECT_EQ(x.face_materials, y.face_materials);
-    EXPECT_EQ(x.skin, y.skin);
-    EXPECT_EQ(x.skin_header, y.skin_header);
+    expect_same_mesh_data(x, y);
     ASSERT_EQ(x.materials.size(), y.materials.size());
     for (std::size_t k = 0; k < x.materials.size(); ++k) {
       // The exporter printed material colours with 6 digits in the text twin but stored full

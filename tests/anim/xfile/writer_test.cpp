@@ -13,6 +13,7 @@ namespace xanim::anim::xfile {
 namespace {
 
 using test::corpus_dir;
+using test::expect_same_mesh_data;
 using test::fixture;
 
 std::string write_error(const Model& m) {
@@ -43,16 +44,7 @@ void expect_round_trip(const Model& a) {
     EXPECT_EQ(x.name, y.name);
     EXPECT_EQ(x.frame, y.frame);
     EXPECT_EQ(x.outside_frames, y.outside_frames);
-    EXPECT_EQ(x.positions, y.positions);
-    EXPECT_EQ(x.faces, y.faces);
-    EXPECT_EQ(x.triangles, y.triangles);
-    EXPECT_EQ(x.normals, y.normals);
-    EXPECT_EQ(x.normal_faces, y.normal_faces);
-    EXPECT_EQ(x.texcoord_sets, y.texcoord_sets);
-    EXPECT_EQ(x.vertex_colors, y.vertex_colors);
-    EXPECT_EQ(x.face_materials, y.face_materials);
-    EXPECT_EQ(x.skin, y.skin);
-    EXPECT_EQ(x.skin_header, y.skin_header);
+    expect_same_mesh_data(x, y);
     EXPECT_EQ(x.duplication_indices, y.duplication_indices);
     ASSERT_EQ(x.materials.size(), y.materials.size());
     for (std::size_t k = 0; k < x.materials.size(); ++k) {

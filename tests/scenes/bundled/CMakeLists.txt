@@ -6,7 +6,7 @@ add_executable(xanim_bundled_scenes_tests
   bundled_scenes_test.cpp
   bundled_json_diff.cpp bundled_json_diff.h
 )
-target_link_libraries(xanim_bundled_scenes_tests PRIVATE xanim::scene_file
+target_link_libraries(xanim_bundled_scenes_tests PRIVATE xanim::scene_file xanim::test_support
                       nlohmann_json::nlohmann_json GTest::gtest_main xanim_warnings)
 target_compile_definitions(xanim_bundled_scenes_tests PRIVATE
                            XANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

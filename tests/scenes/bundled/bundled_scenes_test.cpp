@@ -14,6 +14,8 @@
 #include "scenes/file/scene_file.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
+#include "tests/support/files.h"
+#include "tests/support/sequencer_scene.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -33,6 +35,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using anim::Vec3;
+using test_support::read_bytes;
+using test_support::TempDir;
 
 const fs::path kSourceDir = XANIM_SOURCE_DIR;
 const fs::path kScenesDir = kSourceDir / "scenes" / "bundled";
@@ -42,33 +46,6 @@ constexpr double kPi = 3.14159265358979323846;
 // The scenes whose models the generator writes (tiny plays the shared corpus's tiny.x).
 const std::vector<std::string> kGenerated = {"spaceport", "blending",  "priority",
                                              "pingpong",  "sequencer", "callbacks"};
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() /
-            std::string("xanim-bundled-").append(std::to_string(rd())).append(std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 fs::path scene_file(const std::string& name) {
   return kScenesDir / name / "scene.json";
@@ -206,7 +183,7 @@ TEST(BundledModels, GeneratorReproducesTheCommittedFiles) {
       .append("\" > \"")
       .append(log.string())
       .append("\" 2>&1");
-  ASSERT_EQ(std::system(command.c_str()), 0) << command << "\n" << read_file(log);
+  ASSERT_EQ(std::system(command.c_str()), 0) << command << "\n" << read_bytes(log);
   std::vector<std::string> written;
   for (const auto& entry : fs::directory_iterator(dir.path() / "out")) {
     written.push_back(entry.path().filename().string());
@@ -217,8 +194,8 @@ TEST(BundledModels, GeneratorReproducesTheCommittedFiles) {
   EXPECT_EQ(written, expected);
   for (const std::string& name : kGenerated) {
     const fs::path committed = kScenesDir / name / (name + ".x");
-    const std::string now = read_file(dir.path() / "out" / name / (name + ".x"));
-    const std::string then = read_file(committed);
+    const std::string now = read_bytes(dir.path() / "out" / name / (name + ".x"));
+    const std::string then = read_bytes(committed);
     if (now == then) continue;
     // Say where: the first differing line.
     std::istringstream a(then), b(now);
@@ -231,10 +208,11 @@ TEST(BundledModels, GeneratorReproducesTheCommittedFiles) {
       if (!ga && !gb) break;
       if (!ga || !gb || la != lb) break;
     }
-    ADD_FAILURE() << committed.string() << " differs from what xanim_make_scenes writes now (line "
-                  << line << ": committed \"" << la << "\", generated \"" << lb
-                  << "\"). Regenerate with `xanim_make_scenes scenes/bundled` from the repository root "
-                     "and commit the result.";
+    ADD_FAILURE()
+        << committed.string() << " differs from what xanim_make_scenes writes now (line " << line
+        << ": committed \"" << la << "\", generated \"" << lb
+        << "\"). Regenerate with `xanim_make_scenes scenes/bundled` from the repository root "
+           "and commit the result.";
   }
 }
 
@@ -314,7 +292,7 @@ TEST_P(BundledTimeline, MatchesTheExpectedFile) {
   }
   ASSERT_TRUE(fs::exists(expected_file))
       << expected_file.string() << " is missing: run with XANIM_UPDATE_GOLDEN=1 to write it";
-  const auto expected = nlohmann::json::parse(read_file(expected_file), nullptr, false);
+  const auto expected = nlohmann::json::parse(read_bytes(expected_file), nullptr, false);
   ASSERT_FALSE(expected.is_discarded()) << expected_file.string() << " is not valid JSON";
   const auto actual = nlohmann::json::parse(text, nullptr, false);
   ASSERT_FALSE(actual.is_discarded()) << "timeline_json wrote invalid JSON";
@@ -483,74 +461,7 @@ TEST(BundledScenes, PingpongThreePlaybackTypes) {
 // sequencer (chapter 10.9): the ship's track is enabled on [0, 20), [30, 70), [100, 160),
 // [180, 200] of each 200 s cycle; its position only grows while enabled, by 1 per second. The
 // global time resets before frame 201 (fps 1), and every event fires again.
-namespace seq {
-
-bool ship_enabled(double g) {
-  return g < 20 || (g >= 30 && g < 70) || (g >= 100 && g < 160) || g >= 180;
-}
-
-double ship_position(double g) {
-  double x = std::min(g, 20.0);
-  if (g > 30) x += std::min(g, 70.0) - 30;
-  if (g > 100) x += std::min(g, 160.0) - 100;
-  if (g > 180) x += g - 180;
-  return x;
-}
-
-Vec3 flight(double p) {
-  const Vec3 far(160, 40, 80);
-  if (p <= 2) return {0, 0, 0};
-  if (p >= 18) return far;
-  return far * ((p - 2) / 16);
-}
-
-// Track 2's position: speed 1, linear ramp to 2 over 40-50 s, 2, ease back to 1 over
-// 120-130 s, 1 (the integrals of SEMANTICS 4.3's transitions).
-double drift_position(double g) {
-  if (g <= 40) return g;
-  if (g <= 50) {
-    const double tau = g - 40;
-    return 40 + tau + tau * tau / 20;
-  }
-  if (g <= 120) return 55 + 2 * (g - 50);
-  if (g <= 130) {
-    const double tau = g - 120, s = tau / 10;
-    return 195 + 2 * tau - 10 * (s * s * s - s * s * s * s / 2);
-  }
-  return 210 + (g - 130);
-}
-
-double drift_speed(double g) {
-  if (g <= 40) return 1;
-  if (g <= 50) return 1 + (g - 40) / 10;
-  if (g <= 120) return 2;
-  if (g <= 130) {
-    const double s = (g - 120) / 10;
-    return 2 - (3 * s * s - 2 * s * s * s);
-  }
-  return 1;
-}
-
-double lift_weight(double g) {
-  if (g <= 60) return 0;
-  if (g <= 70) return (g - 60) / 10;
-  if (g <= 140) return 1;
-  if (g <= 150) {
-    const double s = (g - 140) / 10;
-    return 1 - (3 * s * s - 2 * s * s * s);
-  }
-  return 0;
-}
-
-Vec3 probe(double g) {
-  const double p = loop(drift_position(g), 20.0);
-  const double x = p <= 10 ? -60 + 12 * p : 60 - 12 * (p - 10);
-  const Vec3 drift(x, -30, -40), lift(0, 30, -40);
-  const double w = lift_weight(g);
-  return drift + (lift - drift) * (w / (1 + w));
-}
-
-}  // namespace seq
+namespace seq = test_support::sequencer_scene;  // tests/support/sequencer_scene.h
 
 TEST(BundledScenes, SequencerShipStationAndProbe) {
   auto r = record("sequencer");
@@ -569,22 +480,23 @@ TEST(BundledScenes, SequencerShipStationAndProbe) {
     const TrackState& ship = f.tracks[1];
     EXPECT_EQ(ship.enable, seq::ship_enabled(g)) << at_time(f);
     // In cycle 2 the position restarts from 140 mod 20 = 0 (ResetTime wraps it, SEMANTICS 4.6).
-    EXPECT_NEAR(ship.position_s, seq::ship_position(g), 1e-9) << at_time(f);
-    const double p = loop(seq::ship_position(g), 20.0);
+    EXPECT_NEAR(ship.position_s, seq::ship_position_s(g), 1e-9) << at_time(f);
+    const double p = loop(seq::ship_position_s(g), 20.0);
     ASSERT_TRUE(ship.periodic_position_s.has_value());
     EXPECT_NEAR(*ship.periodic_position_s, p, 1e-9) << at_time(f);
     // A disabled track leaves the ship where the last frame before the disable put it: each
     // disable falls on a 20 s boundary, so that is the far end of the flight (SEMANTICS 3.4).
     expect_vec(output(f, "Ship").srt.translation,
-               seq::ship_enabled(g) ? seq::flight(p) : seq::flight(19.0), 1e-9, at_time(f));
+               seq::ship_enabled(g) ? seq::ship_flight(p) : seq::ship_flight(19.0), 1e-9,
+               at_time(f));
     // Station: track 0, one turn per 40 s about +Y.
     EXPECT_NEAR(angle_diff(angle_about(output(f, "Station").srt.rotation, 1), 9.0 * g), 0.0, 1e-7)
         << at_time(f);
     // Probe: tracks 2 and 3.
-    EXPECT_NEAR(f.tracks[2].speed, seq::drift_speed(g), 1e-12) << at_time(f);
-    EXPECT_NEAR(f.tracks[2].position_s, seq::drift_position(g), 1e-9) << at_time(f);
-    EXPECT_NEAR(f.tracks[3].weight, seq::lift_weight(g), 1e-12) << at_time(f);
-    expect_vec(output(f, "Probe").srt.translation, seq::probe(g), 1e-9, at_time(f));
+    EXPECT_NEAR(f.tracks[2].speed, seq::probe_drift_speed(g), 1e-12) << at_time(f);
+    EXPECT_NEAR(f.tracks[2].position_s, seq::probe_drift_position_s(g), 1e-9) << at_time(f);
+    EXPECT_NEAR(f.tracks[3].weight, seq::probe_lift_weight(g), 1e-12) << at_time(f);
+    expect_vec(output(f, "Probe").srt.translation, seq::probe_world(g), 1e-9, at_time(f));
     ++checked;
   }
   EXPECT_EQ(checked, 43);

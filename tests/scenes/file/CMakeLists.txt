@@ -8,6 +8,6 @@ add_executable(xanim_scene_file_tests
   scene_test_util.h
   timeline_test.cpp
 )
-target_link_libraries(xanim_scene_file_tests PRIVATE xanim::scene_file nlohmann_json::nlohmann_json
+target_link_libraries(xanim_scene_file_tests PRIVATE xanim::scene_file xanim::test_support nlohmann_json::nlohmann_json
                       GTest::gtest_main xanim_warnings)
 gtest_discover_tests(xanim_scene_file_tests PROPERTIES LABELS "scenes" DISCOVERY_TIMEOUT 60)

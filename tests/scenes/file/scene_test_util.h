@@ -2,40 +2,11 @@
 // Scene tests write their own small models and scene files into a fresh temporary folder.
 #pragma once
 
-#include <gtest/gtest.h>
-
-#include <filesystem>
-#include <fstream>
-#include <random>
-#include <string>
+#include "tests/support/files.h"
 
 namespace xanim::scenes::testing {
 
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() /
-            ("xanim-scenes-" + std::to_string(rd()) + std::to_string(rd()));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  const std::filesystem::path& path() const { return path_; }
-  std::filesystem::path write(const std::string& name, const std::string& text) const {
-    const auto p = path_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-
- private:
-  std::filesystem::path path_;
-};
+using test_support::TempDir;  // tests/support/files.h
 
 // Frames Root > Box and Root > Lid; two sets at 10 ticks per second:
 //   Slide: Box translates (0,0,0)@0 → (100,0,0)@100 ticks (10 s)

@@ -6,7 +6,5 @@ add_executable(xanim_pipeline_tests
   pipeline_test_util.cpp pipeline_test_util.h
 )
 target_link_libraries(xanim_pipeline_tests PRIVATE
-  xanim::pipeline OpenEXR::OpenEXR GTest::gtest_main xanim_warnings)
-target_compile_definitions(xanim_pipeline_tests PRIVATE
-  XANIM_XFILE_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/xfiles")
+  xanim::pipeline xanim::test_support OpenEXR::OpenEXR GTest::gtest_main xanim_warnings)
 gtest_discover_tests(xanim_pipeline_tests PROPERTIES LABELS "scenes;render" DISCOVERY_TIMEOUT 60)

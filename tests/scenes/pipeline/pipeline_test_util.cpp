@@ -2,7 +2,6 @@
 #include "pipeline_test_util.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -15,11 +14,6 @@
 #include <ImfInputFile.h>
 #include <ImfIntAttribute.h>
 #include <ImfStringAttribute.h>
-#include <unistd.h>
-
-#ifndef XANIM_XFILE_CORPUS_DIR
-#define XANIM_XFILE_CORPUS_DIR ""
-#endif
 
 namespace xanim::test {
 namespace {
@@ -333,44 +327,6 @@ glm::dvec2 alpha_centroid(const ExrImage& image) {
     }
   }
   return sa > 0 ? glm::dvec2(sx / sa, sy / sa) : glm::dvec2(-1);
-}
-
-std::string read_bytes(const std::filesystem::path& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-TempDir::TempDir() {
-  static std::atomic<int> counter{0};
-  path_ = std::filesystem::temp_directory_path() /
-          ("xanim-pipeline-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-  std::filesystem::remove_all(path_);
-  std::filesystem::create_directories(path_);
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  std::filesystem::remove_all(path_, ec);
-}
-
-std::vector<std::string> TempDir::entries() const {
-  std::vector<std::string> out;
-  for (const auto& e : std::filesystem::directory_iterator(path_)) {
-    out.push_back(e.path().filename().string());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-std::optional<std::filesystem::path> corpus_file(const std::string& relative) {
-  const std::filesystem::path p = std::filesystem::path(XANIM_XFILE_CORPUS_DIR) / relative;
-  std::error_code ec;
-  if (std::string(XANIM_XFILE_CORPUS_DIR).empty() || !std::filesystem::is_regular_file(p, ec)) {
-    return std::nullopt;
-  }
-  return p;
 }
 
 }  // namespace xanim::test

@@ -3,6 +3,9 @@
 // description (so fixtures are made by the tests themselves), EXR read-back, temp folders.
 #pragma once
 
+#include "tests/support/corpus.h"
+#include "tests/support/files.h"
+
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -110,24 +113,9 @@ std::optional<ExrImage> read_exr(const std::filesystem::path& path, std::string*
 double coverage(const ExrImage& image);  // sum of alpha
 glm::dvec2 alpha_centroid(const ExrImage& image);
 
-std::string read_bytes(const std::filesystem::path& path);
-
-// A fresh folder under the temp dir, removed with its contents on destruction.
-class TempDir {
- public:
-  TempDir();
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-  std::vector<std::string> entries() const;  // sorted names, hidden ones included
-
- private:
-  std::filesystem::path path_;
-};
-
-// The shared .X corpus (MANIFEST.md), or nullopt when the folder is absent.
-std::optional<std::filesystem::path> corpus_file(const std::string& relative);
+// Temp folders, whole-file reads and the shared .X corpus are tests/support's.
+using test_support::corpus_file;
+using test_support::read_bytes;
+using test_support::TempDir;
 
 }  // namespace xanim::test

@@ -32,7 +32,7 @@ set(seeds_dir ${CMAKE_CURRENT_BINARY_DIR}/seeds)
 # --- g++ side: seeds, replay ----------------------------------------------------------------------
 
 add_executable(xanim_xfile_fuzz_seeds make_seeds.cpp)
-target_link_libraries(xanim_xfile_fuzz_seeds PRIVATE ZLIB::ZLIB xanim_warnings)
+target_link_libraries(xanim_xfile_fuzz_seeds PRIVATE xanim::test_support_xfile xanim_warnings)
 target_compile_features(xanim_xfile_fuzz_seeds PRIVATE cxx_std_20)
 add_custom_command(
   OUTPUT ${seeds_dir}/.stamp

@@ -7,18 +7,18 @@
 // encoding reaches far more of the loader than random bytes, which the header check rejects.
 //
 // Usage: xanim_xfile_fuzz_seeds <output directory>
-#include <zlib.h>
+#include "tests/support/xfile_bytes.h"
 
-#include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <initializer_list>
 #include <string>
 #include <string_view>
 
 namespace {
+
+using xanim::test_support::BinaryWriter;
+using xanim::test_support::mszip;
 
 // Text bodies (after the 16-byte header line).
 constexpr std::string_view kMeshExtras = R"(
@@ -77,87 +77,10 @@ Unknown U { 1 2 3 { nested { } } }
 Mesh Top { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;; }
 )";
 
-// Binary tokens (the format's ids).
-constexpr std::uint16_t kName = 1, kString = 2, kGuid = 5, kIntList = 6, kFloatList = 7, kOpen = 10,
-                        kClose = 11, kSemicolon = 20;
-
-class Binary {
- public:
-  explicit Binary(bool float64) : float64_(float64) {}
-  Binary& name(std::string_view n) {
-    u16(kName);
-    u32(static_cast<std::uint32_t>(n.size()));
-    out_ += n;
-    return *this;
-  }
-  Binary& string(std::string_view s) {
-    u16(kString);
-    u32(static_cast<std::uint32_t>(s.size()));
-    out_ += s;
-    u16(kSemicolon);
-    return *this;
-  }
-  Binary& guid_1234() {
-    u16(kGuid);
-    u32(0x11111111);
-    u16(0x2222);
-    u16(0x3333);
-    for (int i = 0; i < 8; ++i) out_ += static_cast<char>(0x44 + i);
-    return *this;
-  }
-  Binary& ints(std::initializer_list<std::uint32_t> v) {
-    u16(kIntList);
-    u32(static_cast<std::uint32_t>(v.size()));
-    for (std::uint32_t x : v) u32(x);
-    return *this;
-  }
-  Binary& floats(std::initializer_list<double> v) {
-    u16(kFloatList);
-    u32(static_cast<std::uint32_t>(v.size()));
-    for (double x : v) {
-      if (float64_) {
-        std::uint64_t bits;
-        std::memcpy(&bits, &x, 8);
-        u32(static_cast<std::uint32_t>(bits));
-        u32(static_cast<std::uint32_t>(bits >> 32));
-      } else {
-        float f = static_cast<float>(x);
-        std::uint32_t bits;
-        std::memcpy(&bits, &f, 4);
-        u32(bits);
-      }
-    }
-    return *this;
-  }
-  Binary& open() {
-    u16(kOpen);
-    return *this;
-  }
-  Binary& close() {
-    u16(kClose);
-    return *this;
-  }
-  std::string file() const {
-    return std::string(float64_ ? "xof 0303bin 0064" : "xof 0303bin 0032") + out_;
-  }
-
- private:
-  void u16(std::uint32_t v) {
-    out_ += static_cast<char>(v & 0xff);
-    out_ += static_cast<char>((v >> 8) & 0xff);
-  }
-  void u32(std::uint32_t v) {
-    u16(v & 0xffff);
-    u16(v >> 16);
-  }
-  bool float64_;
-  std::string out_;
-};
-
 // A frame with a skinned, textured quad and an animation set, as binary tokens.
 std::string binary_file(bool float64) {
-  Binary b(float64);
-  b.name("Frame").name("Root").open().guid_1234();
+  BinaryWriter b(float64);
+  b.name("Frame").name("Root").open().guid(0x11111111, 0x2222, 0x3333, 0x4445464748494a4b);
   b.name("FrameTransformMatrix").open();
   b.floats({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}).close();
   b.name("Mesh").name("Quad").open();
@@ -181,44 +104,6 @@ std::string binary_file(bool float64) {
   b.name("AnimationKey").open().ints({2, 1, 12, 3}).floats({1, 2, 3}).close();
   b.close().close();
   return b.file();
-}
-
-// MSZIP: u32 total size (header included), then per chunk u16 uncompressed size, u16 compressed
-// size counting 'CK', 'CK', raw deflate with the previous chunk's output as preset dictionary.
-std::string mszip(std::string_view header, std::string_view body, std::size_t chunk) {
-  std::string out(header);
-  auto put16 = [&](std::uint32_t v) {
-    out += static_cast<char>(v & 0xff);
-    out += static_cast<char>((v >> 8) & 0xff);
-  };
-  auto total = static_cast<std::uint32_t>(body.size() + 16);
-  put16(total & 0xffff);
-  put16(total >> 16);
-  std::string_view prev;
-  for (std::size_t at = 0; at < body.size(); at += chunk) {
-    std::string_view piece = body.substr(at, chunk);
-    z_stream z{};
-    if (deflateInit2(&z, 9, Z_DEFLATED, -MAX_WBITS, 8, Z_DEFAULT_STRATEGY) != Z_OK) return {};
-    if (!prev.empty()) {
-      deflateSetDictionary(&z, reinterpret_cast<const Bytef*>(prev.data()),
-                           static_cast<uInt>(prev.size()));
-    }
-    std::string packed(deflateBound(&z, static_cast<uLong>(piece.size())) + 16, '\0');
-    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(piece.data()));
-    z.avail_in = static_cast<uInt>(piece.size());
-    z.next_out = reinterpret_cast<Bytef*>(packed.data());
-    z.avail_out = static_cast<uInt>(packed.size());
-    int ret = deflate(&z, Z_FINISH);
-    packed.resize(packed.size() - z.avail_out);
-    deflateEnd(&z);
-    if (ret != Z_STREAM_END) return {};
-    put16(static_cast<std::uint32_t>(piece.size()));
-    put16(static_cast<std::uint32_t>(packed.size() + 2));
-    out += "CK";
-    out += packed;
-    prev = piece;
-  }
-  return out;
 }
 
 bool write(const std::filesystem::path& dir, const char* name, const std::string& bytes) {

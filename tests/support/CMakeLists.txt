@@ -1,0 +1,31 @@
+# Helpers shared by the test suites, so that no suite carries its own copy. Split by what each
+# piece needs, so that an anim-only test binary (the ASan build has no render/) never links more
+# than it uses:
+#   xanim::test_support       std, GoogleTest, glm: temporary folders and whole-file reads
+#                             (files.h), the shared .X corpus (corpus.h), the bundled sequencer
+#                             scene computed by hand (sequencer_scene.h)
+#   xanim::test_support_xfile + zlib: binary .X tokens and MSZIP compression (xfile_bytes.h),
+#                             for the .X tests and the fuzzer's seed writer
+# Headers are included as "tests/support/<name>.h".
+add_library(xanim_test_support STATIC
+  corpus.cpp corpus.h
+  files.cpp files.h
+  sequencer_scene.cpp sequencer_scene.h
+)
+add_library(xanim::test_support ALIAS xanim_test_support)
+target_include_directories(xanim_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xanim_test_support PUBLIC GTest::gtest glm::glm PRIVATE xanim_warnings)
+target_compile_features(xanim_test_support PUBLIC cxx_std_20)
+# The third-party corpus lives beside the repository (never copied into it); the one place that
+# names it. Tests skip with a message when it is absent (corpus.h).
+target_compile_definitions(xanim_test_support PRIVATE
+  XANIM_TEST_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/xfiles")
+
+if(XANIM_BUILD_XFILE)
+  find_package(ZLIB REQUIRED)
+  add_library(xanim_test_support_xfile STATIC xfile_bytes.cpp xfile_bytes.h)
+  add_library(xanim::test_support_xfile ALIAS xanim_test_support_xfile)
+  target_include_directories(xanim_test_support_xfile PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(xanim_test_support_xfile PRIVATE ZLIB::ZLIB xanim_warnings)
+  target_compile_features(xanim_test_support_xfile PUBLIC cxx_std_20)
+endif()
