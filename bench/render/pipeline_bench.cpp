@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -46,7 +47,6 @@ namespace {
 
 using namespace xanim;
 using Clock = std::chrono::steady_clock;
-constexpr double kPi = 3.14159265358979323846;
 
 double elapsed_ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
@@ -88,9 +88,9 @@ void check(const Expected<void>& s, const char* what) {
 anim::xfile::Mesh sphere(int rings, int segments, std::size_t material) {
   anim::xfile::Mesh m;
   for (int r = 0; r <= rings; ++r) {
-    const double theta = kPi * r / rings;
+    const double theta = std::numbers::pi * r / rings;
     for (int s = 0; s <= segments; ++s) {
-      const double phi = 2 * kPi * s / segments;
+      const double phi = 2 * std::numbers::pi * s / segments;
       const anim::Vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
                          std::sin(theta) * std::sin(phi));
       m.positions.push_back(0.4 * (1.0 + 0.05 * std::sin(7 * theta) * std::sin(5 * phi)) * n);
@@ -133,7 +133,7 @@ anim::xfile::Model hierarchy_model(int rings, int segments) {
   for (int arm = 0; arm < 8; ++arm) {
     std::size_t parent = root;
     for (int link = 0; link < 8; ++link) {
-      const double angle = 2 * kPi * arm / 8;
+      const double angle = 2 * std::numbers::pi * arm / 8;
       const anim::Vec3 offset = link == 0 ? anim::Vec3(std::cos(angle), 0, std::sin(angle)) * 0.5
                                           : anim::Vec3(0.9, 0.15, 0);
       anim::Mat4 m(1.0);
@@ -164,7 +164,7 @@ anim::xfile::Model hierarchy_model(int rings, int segments) {
   for (std::size_t i = 0; i < names.size(); ++i) {
     std::vector<anim::QuaternionKey> rot;
     for (int k = 0; k <= 8; ++k) {
-      const double a = 0.25 * std::sin(k * kPi / 4 + static_cast<double>(i));
+      const double a = 0.25 * std::sin(k * std::numbers::pi / 4 + static_cast<double>(i));
       rot.push_back({k * 15.0, glm::conjugate(glm::angleAxis(a, anim::Vec3(0, 0, 1)))});
     }
     const std::vector<anim::VectorKey> t = {{0, offsets[i]}, {120, offsets[i]}};

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,6 @@ namespace {
 using namespace xanim::render;
 using xanim::Expected;
 using Clock = std::chrono::steady_clock;
-constexpr float kPi = 3.14159265358979323846f;
 
 double ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
@@ -63,9 +63,9 @@ void check(const Expected<void>& s, const char* what) {
 MeshData bumpy_sphere(int rings, int segments, float bumps) {
   MeshData m;
   for (int r = 0; r <= rings; ++r) {
-    const float theta = kPi * r / rings;
+    const float theta = std::numbers::pi_v<float> * r / rings;
     for (int s = 0; s <= segments; ++s) {
-      const float phi = 2.0f * kPi * s / segments;
+      const float phi = 2.0f * std::numbers::pi_v<float> * s / segments;
       const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
                         std::sin(theta) * std::sin(phi));
       const float radius = 1.0f + bumps * std::sin(7.0f * theta) * std::sin(5.0f * phi);

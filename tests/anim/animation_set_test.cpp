@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace xanim::anim {
 namespace {
@@ -20,7 +21,7 @@ using testing::Recorder;
 class SineSet final : public AnimationSet {
  public:
   std::string_view name() const override { return "sine"; }
-  double period_s() const override { return 2.0 * M_PI; }
+  double period_s() const override { return 2.0 * std::numbers::pi; }
   double periodic_position_s(double x) const override {
     return periodic_position(Playback::loop, period_s(), x);
   }
@@ -47,9 +48,10 @@ class SineSet final : public AnimationSet {
     const double period = period_s();
     const bool backward = has_flag(flags, CallbackSearch::behind_initial_position);
     const bool excluding = has_flag(flags, CallbackSearch::excluding_initial_position);
-    double k = backward ? std::floor((x - M_PI) / period) + 1 : std::ceil((x - M_PI) / period) - 1;
+    double k = backward ? std::floor((x - std::numbers::pi) / period) + 1
+                        : std::ceil((x - std::numbers::pi) / period) - 1;
     for (int i = 0; i < 3; ++i, k += backward ? -1 : 1) {
-      const double p = M_PI + k * period;
+      const double p = std::numbers::pi + k * period;
       const bool ok = backward ? (excluding ? p < x : p <= x) : (excluding ? p > x : p >= x);
       if (ok) {
         if (pos != nullptr) *pos = p;
@@ -70,40 +72,41 @@ TEST(CustomSet, DrivesTheControllerThroughTheBaseMethods) {
   ASSERT_EQ(c->set_track_animation_set(0, set), D3dxStatus::ok);
   ASSERT_EQ(c->set_track_enable(0, true), D3dxStatus::ok);
   Recorder r;
-  ASSERT_EQ(c->advance_time(M_PI / 2, &r), D3dxStatus::ok);
+  ASSERT_EQ(c->advance_time(std::numbers::pi / 2, &r), D3dxStatus::ok);
   EXPECT_NEAR(t.x, 1.0, 1e-12);
   EXPECT_TRUE(r.events.empty());
-  ASSERT_EQ(c->advance_time(3.0 * M_PI, &r), D3dxStatus::ok);  // to 3.5π: crosses π and 3π
+  ASSERT_EQ(c->advance_time(3.0 * std::numbers::pi, &r),
+            D3dxStatus::ok);  // to 3.5π: crosses π and 3π
   ASSERT_EQ(r.events.size(), 2u);
-  EXPECT_NEAR(r.events[0].position_s, M_PI, 1e-12);
-  EXPECT_NEAR(r.events[1].position_s, 3.0 * M_PI, 1e-12);
-  EXPECT_NEAR(r.events[1].global_time_s, 3.0 * M_PI, 1e-12);
+  EXPECT_NEAR(r.events[0].position_s, std::numbers::pi, 1e-12);
+  EXPECT_NEAR(r.events[1].position_s, 3.0 * std::numbers::pi, 1e-12);
+  EXPECT_NEAR(r.events[1].global_time_s, 3.0 * std::numbers::pi, 1e-12);
   // The default ResetTime wrap is the periodic position.
-  EXPECT_NEAR(set->reset_position_s(7.0), 7.0 - 2.0 * M_PI, 1e-12);
+  EXPECT_NEAR(set->reset_position_s(7.0), 7.0 - 2.0 * std::numbers::pi, 1e-12);
 }
 
-TEST(DefaultOccurrence, UsesNextCallbackWithTheRightFlags) {
+TEST(AnimationSetDefaultOccurrence, UsesNextCallbackWithTheRightFlags) {
   SineSet set;
   CallbackOccurrence occ;
-  EXPECT_EQ(set.next_callback_occurrence(CallbackCursor::before_all_at(M_PI), Direction::forward,
-                                         nullptr),
+  EXPECT_EQ(set.next_callback_occurrence(CallbackCursor::before_all_at(std::numbers::pi),
+                                         Direction::forward, nullptr),
             D3dxStatus::invalid_call);
-  ASSERT_EQ(
-      set.next_callback_occurrence(CallbackCursor::before_all_at(M_PI), Direction::forward, &occ),
-      D3dxStatus::ok);
-  EXPECT_EQ(occ.position_s, M_PI);  // inclusive
-  ASSERT_EQ(
-      set.next_callback_occurrence(CallbackCursor::after_all_at(M_PI), Direction::forward, &occ),
-      D3dxStatus::ok);
-  EXPECT_NEAR(occ.position_s, 3.0 * M_PI, 1e-12);  // exclusive
-  ASSERT_EQ(
-      set.next_callback_occurrence(CallbackCursor::after_all_at(M_PI), Direction::backward, &occ),
-      D3dxStatus::ok);
-  EXPECT_EQ(occ.position_s, M_PI);  // inclusive backwards
-  ASSERT_EQ(
-      set.next_callback_occurrence(CallbackCursor::before_all_at(M_PI), Direction::backward, &occ),
-      D3dxStatus::ok);
-  EXPECT_NEAR(occ.position_s, -M_PI, 1e-12);
+  ASSERT_EQ(set.next_callback_occurrence(CallbackCursor::before_all_at(std::numbers::pi),
+                                         Direction::forward, &occ),
+            D3dxStatus::ok);
+  EXPECT_EQ(occ.position_s, std::numbers::pi);  // inclusive
+  ASSERT_EQ(set.next_callback_occurrence(CallbackCursor::after_all_at(std::numbers::pi),
+                                         Direction::forward, &occ),
+            D3dxStatus::ok);
+  EXPECT_NEAR(occ.position_s, 3.0 * std::numbers::pi, 1e-12);  // exclusive
+  ASSERT_EQ(set.next_callback_occurrence(CallbackCursor::after_all_at(std::numbers::pi),
+                                         Direction::backward, &occ),
+            D3dxStatus::ok);
+  EXPECT_EQ(occ.position_s, std::numbers::pi);  // inclusive backwards
+  ASSERT_EQ(set.next_callback_occurrence(CallbackCursor::before_all_at(std::numbers::pi),
+                                         Direction::backward, &occ),
+            D3dxStatus::ok);
+  EXPECT_NEAR(occ.position_s, -std::numbers::pi, 1e-12);
 }
 
 }  // namespace

@@ -25,7 +25,6 @@ using testing::vec_near;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = std::numbers::pi;
 
 // --- Invalid input first ----------------------------------------------------------------------
 // SEMANTICS 6: every call that can fail returns a status (ok, invalid-call, not-found) and changes
@@ -243,14 +242,14 @@ TEST(Mixer, OutputWithoutContributionIsUntouched) {
 }
 
 // Rotation blending: identity and 90° about Y at 0.75 / 0.25 give 22.5°.
-TEST(Mixer, RotationsBlendOnTheArc) {
+TEST(ControllerMixer, RotationsBlendOnTheArc) {
   Rig rig;
   Srt turned;
-  turned.rotation = axis_angle(Vec3(0, 1, 0), kPi / 2);
+  turned.rotation = axis_angle(Vec3(0, 1, 0), std::numbers::pi / 2);
   rig.play(0, constant_set("Id", "box", Srt{}), 0.75);
   rig.play(1, constant_set("Turn", "box", turned), 0.25);
   ASSERT_EQ(rig->advance_time(0.1), D3dxStatus::ok);
-  EXPECT_TRUE(rotation_near(rig.rotation, axis_angle(Vec3(0, 1, 0), kPi / 8), 1e-12));
+  EXPECT_TRUE(rotation_near(rig.rotation, axis_angle(Vec3(0, 1, 0), std::numbers::pi / 8), 1e-12));
   Srt expect;
   expect.rotation = rig.rotation;
   EXPECT_TRUE(testing::mat_near(rig.matrix, matrix_from_srt(expect), 1e-12));

@@ -21,7 +21,6 @@ using testing::vec_near;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = std::numbers::pi;
 
 std::shared_ptr<KeyframedAnimationSet> make_set(double tps = 1.0, Playback pb = Playback::loop,
                                                 std::size_t capacity = 4,
@@ -332,14 +331,15 @@ TEST(SampleSrt, RotationIsTheConjugateOfTheStoredKey) {
 }
 
 //  rotation (stored):  identity@0 -------- conj(90° about Y)@4     sample at 1 = a quarter
-TEST(SampleSrt, SlerpsRotations) {
+TEST(KeyframedSetSampleSrt, SlerpsRotations) {
   auto set = make_set();
-  const QuaternionKey r[2] = {{0.0, Quat(1, 0, 0, 0)},
-                              {4.0, glm::conjugate(axis_angle(Vec3(0, 1, 0), kPi / 2))}};
+  const QuaternionKey r[2] = {
+      {0.0, Quat(1, 0, 0, 0)},
+      {4.0, glm::conjugate(axis_angle(Vec3(0, 1, 0), std::numbers::pi / 2))}};
   ASSERT_EQ(set->register_animation_srt_keys("a", {}, r, {}), D3dxStatus::ok);
   Srt srt;
   ASSERT_EQ(set->sample_srt(1.0, 0, &srt), D3dxStatus::ok);
-  EXPECT_TRUE(rotation_near(srt.rotation, axis_angle(Vec3(0, 1, 0), kPi / 8), 1e-12));
+  EXPECT_TRUE(rotation_near(srt.rotation, axis_angle(Vec3(0, 1, 0), std::numbers::pi / 8), 1e-12));
 }
 
 // Binary search answers like the chapter's linear scan on random key lists.

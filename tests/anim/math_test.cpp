@@ -16,8 +16,6 @@ using testing::mat_near;
 using testing::rotation_near;
 using testing::vec_near;
 
-constexpr double kPi = std::numbers::pi;
-
 Vec3 apply(const Mat4& m, const Vec3& p) {
   return Vec3(m * glm::dvec4(p, 1.0));
 }
@@ -34,12 +32,13 @@ TEST(D3dxLayout, TranslationLandsInLastColumn) {
 
 // D3DXMatrixRotationY(90°) in row-vector form has m13 = −sin, m31 = +sin: +X goes to −Z.
 TEST(D3dxLayout, RotationMatchesD3dxMatrixRotationY) {
-  const double s = std::sin(kPi / 2), c = std::cos(kPi / 2);
+  const double s = std::sin(std::numbers::pi / 2), c = std::cos(std::numbers::pi / 2);
   const std::array<float, 16> d3dx = {float(c), 0, float(-s), 0, 0, 1, 0, 0,
                                       float(s), 0, float(c),  0, 0, 0, 0, 1};
   const Mat4 from_d3dx = mat4_from_d3dx(d3dx);
   Srt srt;
-  srt.rotation = axis_angle(Vec3(0, 1, 0), kPi / 2);  // D3DXQuaternionRotationAxis(Y, 90°)
+  srt.rotation =
+      axis_angle(Vec3(0, 1, 0), std::numbers::pi / 2);  // D3DXQuaternionRotationAxis(Y, 90°)
   EXPECT_TRUE(mat_near(matrix_from_srt(srt), from_d3dx, 1e-7));
   EXPECT_TRUE(vec_near(apply(from_d3dx, Vec3(1, 0, 0)), Vec3(0, 0, -1), 1e-7));
 }
@@ -49,7 +48,7 @@ TEST(D3dxLayout, RotationMatchesD3dxMatrixRotationY) {
 TEST(MatrixFromSrt, ScalesThenRotatesThenTranslates) {
   Srt srt;
   srt.scale = Vec3(2, 3, 4);
-  srt.rotation = axis_angle(Vec3(0, 1, 0), kPi / 2);
+  srt.rotation = axis_angle(Vec3(0, 1, 0), std::numbers::pi / 2);
   srt.translation = Vec3(5, 6, 7);
   const Mat4 m = matrix_from_srt(srt);
   EXPECT_TRUE(vec_near(apply(m, Vec3(1, 0, 0)), Vec3(5, 6, 5), 1e-12));  // (2,0,0) → (0,0,−2)
@@ -93,7 +92,7 @@ TEST(SrtFromMatrix, ChapterAmbiguousKeyIsARotation) {
   const std::array<float, 16> b = {-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1};
   const Srt srt = srt_from_matrix(mat4_from_d3dx(b));
   EXPECT_TRUE(vec_near(srt.scale, Vec3(1, 1, 1), 1e-12));
-  EXPECT_TRUE(rotation_near(srt.rotation, axis_angle(Vec3(0, 1, 0), kPi), 1e-12));
+  EXPECT_TRUE(rotation_near(srt.rotation, axis_angle(Vec3(0, 1, 0), std::numbers::pi), 1e-12));
 }
 
 TEST(SrtFromMatrix, FlattenedAxisKeepsTheOtherTwo) {
@@ -117,7 +116,8 @@ TEST(SrtFromMatrix, AllZeroMatrixIsZeroScaleNoRotation) {
 // d3dx-behaviour.md §3: identity → 90° about Y at 0.25 is (0, 0.195090, 0, 0.980785) for a
 // true slerp (a normalised lerp would give 0.187366).
 TEST(SlerpShortest, IsTheArcNotTheChord) {
-  const Quat q = slerp_shortest(Quat(1, 0, 0, 0), axis_angle(Vec3(0, 1, 0), kPi / 2), 0.25);
+  const Quat q =
+      slerp_shortest(Quat(1, 0, 0, 0), axis_angle(Vec3(0, 1, 0), std::numbers::pi / 2), 0.25);
   EXPECT_NEAR(q.y, 0.195090, 1e-6);
   EXPECT_NEAR(q.w, 0.980785, 1e-6);
 }

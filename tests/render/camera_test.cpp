@@ -2,13 +2,12 @@
 #include "render/camera.h"
 
 #include <cmath>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
 namespace xanim::render {
 namespace {
-
-constexpr float kPi = 3.14159265358979323846f;
 
 TEST(CameraValidity, RejectsDegenerateCameras) {
   EXPECT_TRUE(validate_camera(Camera{}).has_value());
@@ -68,13 +67,13 @@ TEST(CameraFraming, FrameSphereFitsTheNarrowerFieldWithMargin) {
     ASSERT_TRUE(validate_camera(c).has_value());
     EXPECT_EQ(c.to, s.center);
     EXPECT_LT(c.from.z, s.center.z);  // front camera
-    const float half_y = 20.0f * kPi / 180.0f;
+    const float half_y = 20.0f * std::numbers::pi_v<float> / 180.0f;
     const float half_min = std::fmin(half_y, std::atan(std::tan(half_y) * aspect));
     EXPECT_NEAR(glm::length(c.from - s.center), 2.2f / std::sin(half_min), 1e-4f);
     // Every silhouette point of the sphere projects inside the image.
     const int h = 100, w = static_cast<int>(std::lround(100 * aspect));
     for (int k = 0; k < 16; ++k) {
-      const float a = 2.0f * kPi * k / 16.0f;
+      const float a = 2.0f * std::numbers::pi_v<float> * k / 16.0f;
       const glm::vec3 p = s.center + 2.0f * glm::vec3(std::cos(a), std::sin(a), 0.0f);
       const glm::vec2 px = *project_to_pixel(c, w, h, p);
       EXPECT_GE(px.x, 0.0f);

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <numbers>
 
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -15,8 +16,6 @@ namespace {
 
 using test::plain_settings;
 using test::scene_with_mesh;
-
-constexpr float kPi = 3.14159265358979323846f;
 
 Camera front_camera(float distance, float fov_deg = 40.0f) {
   Camera c;
@@ -122,9 +121,9 @@ TEST(RendererGeometry, SphereSilhouetteMatchesProjectedRadius) {
     const float d = distance + offset.z;
     const Framebuffer fb = test::render_or_die(scene, cam, plain_settings(width, height, 16));
     // The silhouette of a sphere seen from its axis is a circle of angular radius asin(R / D).
-    const double expected_px =
-        std::tan(std::asin(radius / d)) / std::tan(fov * kPi / 360.0f) * (height / 2.0);
-    const double measured_px = std::sqrt(test::coverage(fb) / kPi);
+    const double expected_px = std::tan(std::asin(radius / d)) /
+                               std::tan(fov * std::numbers::pi_v<float> / 360.0f) * (height / 2.0);
+    const double measured_px = std::sqrt(test::coverage(fb) / std::numbers::pi_v<float>);
     EXPECT_NEAR(measured_px, expected_px, 0.5) << "distance " << d;
     const glm::vec2 c = alpha_centroid(fb);
     EXPECT_NEAR(c.x, width / 2.0f, 0.5f);
@@ -143,7 +142,7 @@ TEST(RendererShading, PlaneUnderDirectionalLightIsLambertian) {
   Scene scene = scene_with_mesh(quad);
   for (float angle_deg : {0.0f, 30.0f, 60.0f, 80.0f}) {
     RenderSettings s = plain_settings(32, 32, 1);
-    const float a = angle_deg * kPi / 180.0f;
+    const float a = angle_deg * std::numbers::pi_v<float> / 180.0f;
     // The quad faces -Z (towards the camera); tilt the light towards +Y from the normal.
     s.lighting.key.direction_to_light = glm::vec3(0.0f, std::sin(a), -std::cos(a));
     s.lighting.key.radiance = glm::vec3(1.0f, 0.5f, 2.0f);
@@ -389,7 +388,8 @@ TEST(RendererLighting, SoftShadowHasAPenumbra) {
   // A quad blocks a key light straight above a visible ground: a hard light gives only 0 or
   // full light; a 20 degree disc gives intermediate values at the shadow's edge.
   MeshData blocker = test::quad(0.5f);
-  const glm::mat4 flat = glm::rotate(glm::mat4(1.0f), kPi / 2, glm::vec3(1, 0, 0));
+  const glm::mat4 flat =
+      glm::rotate(glm::mat4(1.0f), std::numbers::pi_v<float> / 2, glm::vec3(1, 0, 0));
   Scene scene = scene_with_mesh(blocker, flat);
   RenderSettings s = plain_settings(64, 64, 16);
   s.lighting.key.direction_to_light = glm::vec3(0.0f, 1.0f, 0.0f);

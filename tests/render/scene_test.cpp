@@ -2,6 +2,7 @@
 #include "render/scene.h"
 
 #include <cmath>
+#include <numbers>
 
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -31,7 +32,7 @@ MeshData skinned_tube() {
     const float y = -1.0f + 2.0f * r / rings;
     const float w1 = glm::clamp((y + 0.3f) / 1.0f, 0.0f, 1.0f);
     for (int s = 0; s < segments; ++s) {
-      const float a = 2.0f * 3.14159265f * s / segments;
+      const float a = 2.0f * std::numbers::pi_v<float> * s / segments;
       m.positions.emplace_back(0.3f * std::cos(a), y, 0.3f * std::sin(a));
       m.normals.emplace_back(std::cos(a), 0.0f, std::sin(a));
       if (w1 < 1.0f) skin.influences.push_back({0, 1.0f - w1});

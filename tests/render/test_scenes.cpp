@@ -1,17 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "test_scenes.h"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cmath>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
 namespace xanim::render::test {
-
-constexpr float kPi = 3.14159265358979323846f;
 
 std::shared_ptr<Device> shared_device() {
   static std::shared_ptr<Device> device = [] {
@@ -25,9 +21,11 @@ std::shared_ptr<Device> shared_device() {
 MeshData uv_sphere(float radius, int rings, int segments) {
   MeshData m;
   for (int r = 0; r <= rings; ++r) {
-    const float theta = kPi * static_cast<float>(r) / static_cast<float>(rings);
+    const float theta =
+        std::numbers::pi_v<float> * static_cast<float>(r) / static_cast<float>(rings);
     for (int s = 0; s <= segments; ++s) {
-      const float phi = 2.0f * kPi * static_cast<float>(s) / static_cast<float>(segments);
+      const float phi =
+          2.0f * std::numbers::pi_v<float> * static_cast<float>(s) / static_cast<float>(segments);
       const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
                         std::sin(theta) * std::sin(phi));
       m.positions.push_back(radius * n);

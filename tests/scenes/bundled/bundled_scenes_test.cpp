@@ -25,7 +25,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <random>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -41,7 +41,6 @@ using test_support::TempDir;
 const fs::path kSourceDir = XANIM_SOURCE_DIR;
 const fs::path kScenesDir = kSourceDir / "scenes" / "bundled";
 const fs::path kExpectedDir = kSourceDir / "tests" / "scenes" / "bundled" / "expected";
-constexpr double kPi = 3.14159265358979323846;
 
 // The scenes whose models the generator writes (tiny plays the shared corpus's tiny.x).
 const std::vector<std::string> kGenerated = {"spaceport", "blending",  "priority",
@@ -101,7 +100,7 @@ const OutputSrt& output(const FrameRecord& f, std::string_view name) {
 // quaternion in GetSRT's convention; q and −q are the same rotation.
 double angle_about(const anim::Quat& q, int axis) {
   const double s = axis == 0 ? q.x : axis == 1 ? q.y : q.z;
-  double deg = 2.0 * std::atan2(s, q.w) * 180.0 / kPi;
+  double deg = 2.0 * std::atan2(s, q.w) * 180.0 / std::numbers::pi;
   while (deg > 180.0) deg -= 360.0;
   while (deg <= -180.0) deg += 360.0;
   return deg;
@@ -444,7 +443,7 @@ TEST(BundledScenes, PingpongThreePlaybackTypes) {
       }
       const std::size_t bob = scene.model.hierarchy.find(std::string("Bob") + names[i]);
       ASSERT_NE(bob, anim::kNoFrame);
-      const double rad = theta * kPi / 180.0;
+      const double rad = theta * std::numbers::pi / 180.0;
       expect_vec(Vec3(world[bob][3]),
                  {pivot_x[i] + 30.0 * std::sin(rad), 40.0 - 30.0 * std::cos(rad), 0.0}, 1e-9, what);
       ++checked;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include <ImfChannelList.h>
@@ -17,8 +18,6 @@
 
 namespace xanim::test {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string num(double v) {
   std::ostringstream s;
@@ -167,9 +166,9 @@ XMesh uv_sphere(double radius, int rings, int segments) {
   XMesh m;
   m.name = "Sphere";
   for (int r = 0; r <= rings; ++r) {
-    const double theta = kPi * r / rings;
+    const double theta = std::numbers::pi * r / rings;
     for (int s = 0; s <= segments; ++s) {
-      const double phi = 2 * kPi * s / segments;
+      const double phi = 2 * std::numbers::pi * s / segments;
       const glm::dvec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
                          std::sin(theta) * std::sin(phi));
       m.positions.push_back(radius * n);

@@ -3,6 +3,7 @@
 // conversion → Embree → EXR files read back.
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -18,7 +19,6 @@ using test::ExrImage;
 using test::TempDir;
 using test::XFile;
 using test::XFrame;
-constexpr double kPi = 3.14159265358979323846;
 
 struct Collect : JobObserver {
   std::vector<std::string> warnings;
@@ -91,9 +91,9 @@ TEST(RenderJobAnalytic, SphereSilhouetteMatchesProjectedRadius) {
   job.camera.fov_deg = fov;
   run_or_fail(job);
   const ExrImage img = read_or_fail(dir / "f.0000.exr");
-  const double expected_px =
-      std::tan(std::asin(1.0 / distance)) / std::tan(fov * kPi / 360.0) * (img.height / 2.0);
-  EXPECT_NEAR(std::sqrt(test::coverage(img) / kPi), expected_px, 0.5);
+  const double expected_px = std::tan(std::asin(1.0 / distance)) /
+                             std::tan(fov * std::numbers::pi / 360.0) * (img.height / 2.0);
+  EXPECT_NEAR(std::sqrt(test::coverage(img) / std::numbers::pi), expected_px, 0.5);
   const glm::dvec2 c = test::alpha_centroid(img);
   EXPECT_NEAR(c.x, 80.0, 0.5);
   EXPECT_NEAR(c.y, 45.0, 0.5);
@@ -122,9 +122,10 @@ TEST(RenderJobAnalytic, DefaultCameraFramesTheBoundingSphereWithTheMargin) {
   // The framed sphere is the box's bounding sphere (radius 2·sqrt(3) for the sphere's cube), so
   // the sphere itself fills a predictable fraction: FrameSphere fits the grown sphere exactly.
   const double bound_r = 2.0 * std::sqrt(3.0) * 1.1;
-  const double d = bound_r / std::sin(40.0 * kPi / 360.0);
-  const double expected_px = std::tan(std::asin(2.0 / d)) / std::tan(40.0 * kPi / 360.0) * 48.0;
-  EXPECT_NEAR(std::sqrt(test::coverage(img) / kPi), expected_px, 0.5);
+  const double d = bound_r / std::sin(40.0 * std::numbers::pi / 360.0);
+  const double expected_px =
+      std::tan(std::asin(2.0 / d)) / std::tan(40.0 * std::numbers::pi / 360.0) * 48.0;
+  EXPECT_NEAR(std::sqrt(test::coverage(img) / std::numbers::pi), expected_px, 0.5);
 }
 
 TEST(RenderJobAnalytic, PlaneUnderDirectionalLightIsLambertian) {
@@ -143,7 +144,7 @@ TEST(RenderJobAnalytic, PlaneUnderDirectionalLightIsLambertian) {
     job.camera.from = glm::vec3(0, 0, -3);
     job.camera.to = glm::vec3(0.0f);
     plain_lighting(job);
-    const float a = angle_deg * static_cast<float>(kPi) / 180.0f;
+    const float a = angle_deg * std::numbers::pi_v<float> / 180.0f;
     job.render.lighting.key.direction_to_light = glm::vec3(0.0f, std::sin(a), -std::cos(a));
     job.render.lighting.key.radiance = glm::vec3(1.0f, 0.5f, 2.0f);
     run_or_fail(job);
