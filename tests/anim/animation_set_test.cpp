@@ -63,7 +63,7 @@ class SineSet final : public AnimationSet {
   }
 };
 
-TEST(CustomSet, DrivesTheControllerThroughTheBaseMethods) {
+TEST(AnimationSetCustom, DrivesTheControllerThroughTheBaseMethods) {
   auto c = *AnimationController::create({1, 1, 1, 1});
   Vec3 t(9.0);
   ASSERT_EQ(c->register_output("spinner", {nullptr, nullptr, nullptr, &t}), D3dxStatus::ok);

@@ -21,10 +21,11 @@ using testing::translated;
 using testing::translation_set;
 using testing::vec_near;
 
-// 10.2, figure 9.6: the ball's keys; at 8 s it is halfway between (40,0,0)@6 and (50,20,0)@10.
+// chapter 10.2, figure 9.6: the ball's keys; at 8 s it is halfway between (40,0,0)@6 and
+// (50,20,0)@10.
 //   t:  0 ──────── 6 ──── 10 ──────── 20
 //       (0,0,0)  (40,0,0) (50,20,0)  (100,0,0)
-TEST(Chapter, BallAtEightSeconds) {
+TEST(ChapterExamples, BallAtEightSeconds) {
   auto set = *KeyframedAnimationSet::create("ball", 1.0, Playback::once, 1);
   const VectorKey t[4] = {{0.0, Vec3(0, 0, 0)},
                           {6.0, Vec3(40, 0, 0)},
@@ -36,15 +37,15 @@ TEST(Chapter, BallAtEightSeconds) {
   EXPECT_TRUE(vec_near(srt.translation, Vec3(45, 10, 0), 1e-12));
 }
 
-// 10.1: a 15 s looping set at 18 s is 3 s in, at 31 s 1 s in.
-TEST(Chapter, FifteenSecondLoop) {
+// chapter 10.1: a 15 s looping set at 18 s is 3 s in, at 31 s 1 s in.
+TEST(ChapterExamples, FifteenSecondLoop) {
   EXPECT_DOUBLE_EQ(periodic_position(Playback::loop, 15.0, 18.0), 3.0);
   EXPECT_DOUBLE_EQ(periodic_position(Playback::loop, 15.0, 31.0), 1.0);
 }
 
-// 10.1: 10 s and 30 s looping sets at 35 s are both 5 s in (the chapter's "4 seconds" for the
-// second is a typo its own explanation corrects).
-TEST(Chapter, TenAndThirtySecondLoopsAtThirtyFive) {
+// chapter 10.1: 10 s and 30 s looping sets at 35 s are both 5 s in (the chapter's "4 seconds" for
+// the second is a typo its own explanation corrects).
+TEST(ChapterExamples, TenAndThirtySecondLoopsAtThirtyFive) {
   Rig rig;
   rig.play(0, translation_set("Ten", "box", Vec3(0.0), Vec3(1.0), 10.0));
   rig.play(1, translation_set("Thirty", "box", Vec3(0.0), Vec3(1.0), 30.0));
@@ -53,21 +54,21 @@ TEST(Chapter, TenAndThirtySecondLoopsAtThirtyFive) {
   EXPECT_DOUBLE_EQ(rig->track_animation_set(1)->periodic_position_s(rig.position(1)), 5.0);
 }
 
-// 10.6.1: track time 155 s on a 50 s set → 5 s looping, 45 s ping-ponging.
-TEST(Chapter, OneFiftyFiveOnAFiftySecondSet) {
+// chapter 10.6.1: track time 155 s on a 50 s set → 5 s looping, 45 s ping-ponging.
+TEST(ChapterExamples, OneFiftyFiveOnAFiftySecondSet) {
   EXPECT_DOUBLE_EQ(periodic_position(Playback::loop, 50.0, 155.0), 5.0);
   EXPECT_DOUBLE_EQ(periodic_position(Playback::pingpong, 50.0, 155.0), 45.0);
 }
 
-// 10.6.3: a 25 s set at 30 s → 5 (loop), 25 (once, frozen at the end), 20 (ping-pong).
-TEST(Chapter, TwentyFiveSecondSetAtThirty) {
+// chapter 10.6.3: a 25 s set at 30 s → 5 (loop), 25 (once, frozen at the end), 20 (ping-pong).
+TEST(ChapterExamples, TwentyFiveSecondSetAtThirty) {
   EXPECT_DOUBLE_EQ(periodic_position(Playback::loop, 25.0, 30.0), 5.0);
   EXPECT_DOUBLE_EQ(periodic_position(Playback::once, 25.0, 30.0), 25.0);
   EXPECT_DOUBLE_EQ(periodic_position(Playback::pingpong, 25.0, 30.0), 20.0);
 }
 
-// 10.6.1: keys at 50, 150 and 20 ticks → a period of 150 / tps.
-TEST(Chapter, PeriodFromTheLatestKey) {
+// chapter 10.6.1: keys at 50, 150 and 20 ticks → a period of 150 / tps.
+TEST(ChapterExamples, PeriodFromTheLatestKey) {
   auto set = *KeyframedAnimationSet::create("s", 4800.0, Playback::loop, 1);
   const VectorKey s{50.0, Vec3(1.0)}, t{20.0, Vec3(0.0)};
   const QuaternionKey r{150.0, Quat(1, 0, 0, 0)};
@@ -75,16 +76,17 @@ TEST(Chapter, PeriodFromTheLatestKey) {
   EXPECT_DOUBLE_EQ(set->period_s(), 150.0 / 4800.0);
 }
 
-// 10.3.1: a last key at 67200 ticks at the default 4800 ticks/s → 14 s.
-TEST(Chapter, DefaultTicksPerSecond) {
+// chapter 10.3.1: a last key at 67200 ticks at the default 4800 ticks/s → 14 s.
+TEST(ChapterExamples, DefaultTicksPerSecond) {
   auto set = *KeyframedAnimationSet::create("s", 4800.0, Playback::loop, 1);
   const VectorKey t[2] = {{0.0, Vec3(0.0)}, {67200.0, Vec3(1.0)}};
   ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, t), D3dxStatus::ok);
   EXPECT_DOUBLE_EQ(set->period_s(), 14.0);
 }
 
-// 10.6.3: "Anim1", 100 ticks/s, scale keys 5× at 0 and 10× at 2000 ticks → the second at 20 s.
-TEST(Chapter, ManuallyPopulatedScaleKeys) {
+// chapter 10.6.3: "Anim1", 100 ticks/s, scale keys 5× at 0 and 10× at 2000 ticks → the second at 20
+// s.
+TEST(ChapterExamples, ManuallyPopulatedScaleKeys) {
   auto set = *KeyframedAnimationSet::create("Anim1", 100.0, Playback::loop, 1);
   const VectorKey s[2] = {{0.0, Vec3(5.0)}, {2000.0, Vec3(10.0)}};
   ASSERT_EQ(set->register_animation_srt_keys("MyFrame", s, {}, {}), D3dxStatus::ok);
@@ -94,8 +96,8 @@ TEST(Chapter, ManuallyPopulatedScaleKeys) {
   EXPECT_TRUE(vec_near(srt.scale, Vec3(7.5), 1e-12));
 }
 
-// 10.8.2: speed 0.25 → at 20 s of global time the track is at 5 s.
-TEST(Chapter, QuarterSpeed) {
+// chapter 10.8.2: speed 0.25 → at 20 s of global time the track is at 5 s.
+TEST(ChapterExamples, QuarterSpeed) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 100.0));
   ASSERT_EQ(rig->set_track_speed(0, 0.25), D3dxStatus::ok);
@@ -103,8 +105,8 @@ TEST(Chapter, QuarterSpeed) {
   EXPECT_DOUBLE_EQ(rig.position(0), 5.0);
 }
 
-// 10.7: a track disabled from 10 s to 20 s has 15 s of track time at 25 s.
-TEST(Chapter, DisabledTrackDoesNotAdvance) {
+// chapter 10.7: a track disabled from 10 s to 20 s has 15 s of track time at 25 s.
+TEST(ChapterExamples, DisabledTrackDoesNotAdvance) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 100.0));
   ASSERT_NE(rig->key_track_enable(0, false, 10.0), kNullEvent);
@@ -114,9 +116,9 @@ TEST(Chapter, DisabledTrackDoesNotAdvance) {
   EXPECT_DOUBLE_EQ(rig.position(0), 15.0);
 }
 
-// 10.7: a non-looping 20 s set, its track position keyed back to 0 at 20 s and at 100 s:
+// chapter 10.7: a non-looping 20 s set, its track position keyed back to 0 at 20 s and at 100 s:
 // 10 s into its second play at 30 s, finished by 41 s, replayed from 100 s to 120 s.
-TEST(Chapter, NonLoopingSetRestartedBySequencer) {
+TEST(ChapterExamples, NonLoopingSetRestartedBySequencer) {
   Rig rig;
   auto set = translation_set("Once", "box", Vec3(0.0), Vec3(20, 0, 0), 20.0, Playback::once);
   rig.play(0, set);
@@ -199,15 +201,15 @@ void run_space_ship_schedule(double dt) {
   }
 }
 
-TEST(Chapter, SpaceShipScheduleOneSecondSteps) {
+TEST(ChapterExamples, SpaceShipScheduleOneSecondSteps) {
   run_space_ship_schedule(1.0);
 }
-TEST(Chapter, SpaceShipScheduleQuarterSecondSteps) {
+TEST(ChapterExamples, SpaceShipScheduleQuarterSecondSteps) {
   run_space_ship_schedule(0.25);
 }
 
-// 10.10.2: callback keys at 10 and 12 s crossed by one 13 s step both fire (SEMANTICS 2.3).
-TEST(Chapter, CallbacksTenAndTwelveInOneStep) {
+// chapter 10.10.2: callback keys at 10 and 12 s crossed by one 13 s step both fire (SEMANTICS 2.3).
+TEST(ChapterExamples, CallbacksTenAndTwelveInOneStep) {
   Rig rig;
   int a = 0, b = 0;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 20.0, Playback::once,
@@ -219,8 +221,8 @@ TEST(Chapter, CallbacksTenAndTwelveInOneStep) {
   EXPECT_EQ(r.events[1].global_time_s, 12.0);
 }
 
-// 10.8.5: ResetTime at 35 s on a 10 s looping set → track position 5, global time 0.
-TEST(Chapter, ResetTimeAtThirtyFive) {
+// chapter 10.8.5: ResetTime at 35 s on a 10 s looping set → track position 5, global time 0.
+TEST(ChapterExamples, ResetTimeAtThirtyFive) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0));
   ASSERT_EQ(rig.advance(35.0), D3dxStatus::ok);
@@ -229,10 +231,10 @@ TEST(Chapter, ResetTimeAtThirtyFive) {
   EXPECT_DOUBLE_EQ(rig.position(0), 5.0);
 }
 
-// 10.8.2 / 10.8.3: +100 and −100, weights 1 and 1 → 0; 0.4 and 1 → −42.857 (SEMANTICS 3.3
-// overrides the chapter's additive −60); priority blend 0.25 / 0.5 / 0.75 → 50 / 0 / −50;
-// a single track of weight 0.5 → full strength.
-TEST(Chapter, MixerExamples) {
+// chapter 10.8.2 / chapter 10.8.3: +100 and −100, weights 1 and 1 → 0; 0.4 and 1 → −42.857
+// (SEMANTICS 3.3 overrides the chapter's additive −60); priority blend 0.25 / 0.5 / 0.75 → 50 / 0 /
+// −50; a single track of weight 0.5 → full strength.
+TEST(ChapterExamples, MixerExamples) {
   {
     Rig rig;
     rig.play(0, constant_set("R", "box", translated(100)), 1.0);

@@ -48,7 +48,7 @@ struct Counter final : CallbackHandler {
 
 int cue_a = 1, cue_b = 2;
 
-TEST(AdvanceTime, DoesNotAllocateOnceSetUp) {
+TEST(ControllerAllocation, DoesNotAllocateOnceSetUp) {
 #ifndef XANIM_COUNT_ALLOCATIONS
   GTEST_SKIP() << "allocations are counted in the builds without AddressSanitizer";
 #endif

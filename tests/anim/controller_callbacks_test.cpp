@@ -30,7 +30,7 @@ std::vector<double> positions(const Recorder& r) {
 
 // SEMANTICS 2.3: keys at 10 and 12 s of a non-looping set crossed by one 13 s step both fire,
 // in order, with their exact times (D3DX would fire one and lag).
-TEST(Callbacks, OneBigStepFiresEveryKeyInOrder) {
+TEST(ControllerCallbacks, OneBigStepFiresEveryKeyInOrder) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 20.0, Playback::once,
                               {{12.0, &cue_b}, {10.0, &cue_a}}));
@@ -46,7 +46,7 @@ TEST(Callbacks, OneBigStepFiresEveryKeyInOrder) {
 
 // SEMANTICS 2.3: a first advance fires a key at 0; then (x0, x1] per advance — a key exactly at
 // the end of a step fires in that step and not again.
-TEST(Callbacks, HalfOpenIntervalsAndKeyAtZero) {
+TEST(ControllerCallbacks, HalfOpenIntervalsAndKeyAtZero) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop,
                               {{0.0, &cue_a}, {5.0, &cue_b}}));
@@ -61,7 +61,7 @@ TEST(Callbacks, HalfOpenIntervalsAndKeyAtZero) {
 }
 
 // SEMANTICS 2.3: several loops in one advance fire every key once per loop.
-TEST(Callbacks, SeveralLoopsInOneAdvance) {
+TEST(ControllerCallbacks, SeveralLoopsInOneAdvance) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 4.0, Playback::loop,
                               {{1.0, &cue_a}, {3.0, &cue_b}}));
@@ -71,7 +71,7 @@ TEST(Callbacks, SeveralLoopsInOneAdvance) {
 }
 
 // Speed scales the global time at which track positions are reached.
-TEST(Callbacks, GlobalTimesFollowTheSpeed) {
+TEST(ControllerCallbacks, GlobalTimesFollowTheSpeed) {
   Rig rig;
   rig.play(
       0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop, {{2.0, &cue_a}}));
@@ -83,7 +83,7 @@ TEST(Callbacks, GlobalTimesFollowTheSpeed) {
 }
 
 // Negative speed: keys in [x1, x0), in the order they are met.
-TEST(Callbacks, BackwardsPlayFiresInReverse) {
+TEST(ControllerCallbacks, BackwardsPlayFiresInReverse) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop,
                               {{2.0, &cue_a}, {6.0, &cue_b}}));
@@ -99,7 +99,7 @@ TEST(Callbacks, BackwardsPlayFiresInReverse) {
 }
 
 // A speed ramp that reverses direction: the turning point fires once.
-TEST(Callbacks, SpeedRampThroughZeroTurnsAround) {
+TEST(ControllerCallbacks, SpeedRampThroughZeroTurnsAround) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 100.0, Playback::loop,
                               {{1.0, &cue_a}, {1.5, &cue_b}, {0.5, &cue_c}}));
@@ -120,7 +120,7 @@ TEST(Callbacks, SpeedRampThroughZeroTurnsAround) {
 }
 
 // SEMANTICS 2.3: after a jump a key exactly at the new position fires once.
-TEST(Callbacks, JumpsFireTheKeyAtTheNewPosition) {
+TEST(ControllerCallbacks, JumpsFireTheKeyAtTheNewPosition) {
   Rig rig;
   rig.play(
       0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop, {{3.0, &cue_a}}));
@@ -144,7 +144,7 @@ TEST(Callbacks, JumpsFireTheKeyAtTheNewPosition) {
 }
 
 // SEMANTICS 4.6: ResetTime is not a jump — a key at the wrapped position does not fire again.
-TEST(Callbacks, ResetTimeIsNotAJump) {
+TEST(ControllerCallbacks, ResetTimeIsNotAJump) {
   Rig rig;
   rig.play(
       0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop, {{5.0, &cue_a}}));
@@ -158,7 +158,7 @@ TEST(Callbacks, ResetTimeIsNotAJump) {
 }
 
 // Two tracks: callbacks are merged by global time, ties by track.
-TEST(Callbacks, TracksAreMergedInTimeOrder) {
+TEST(ControllerCallbacks, TracksAreMergedInTimeOrder) {
   Rig rig;
   rig.play(
       0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop, {{3.0, &cue_a}}));
@@ -174,7 +174,7 @@ TEST(Callbacks, TracksAreMergedInTimeOrder) {
 }
 
 // Two keys at the same tick both fire.
-TEST(Callbacks, KeysAtTheSameTimeBothFire) {
+TEST(ControllerCallbacks, KeysAtTheSameTimeBothFire) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(1.0), 10.0, Playback::loop,
                               {{4.0, &cue_a}, {4.0, &cue_b}}));
@@ -199,7 +199,7 @@ struct Reentrant final : CallbackHandler {
   }
 };
 
-TEST(Callbacks, DeliveredAfterThePoseAndGuardedAgainstReentry) {
+TEST(ControllerCallbacks, DeliveredAfterThePoseAndGuardedAgainstReentry) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 10.0, Playback::loop,
                               {{2.0, &cue_a}}));

@@ -33,7 +33,7 @@ Srt sentinel() {
   return s;
 }
 
-TEST(PoseOutputs, RefusesASpanShorterThanTheOutputsAndWritesNothing) {
+TEST(ControllerPoseOutputs, RefusesASpanShorterThanTheOutputsAndWritesNothing) {
   Rig rig;  // output "box"
   Vec3 other(0.0);
   ASSERT_EQ(rig->register_output("other", {nullptr, nullptr, nullptr, &other}), D3dxStatus::ok);
@@ -48,15 +48,15 @@ TEST(PoseOutputs, RefusesASpanShorterThanTheOutputsAndWritesNothing) {
   EXPECT_EQ(rig->pose_outputs(std::span<Srt>()), D3dxStatus::invalid_call);
 }
 
-TEST(PoseOutputs, AControllerWithoutOutputsPosesAnEmptySpan) {
+TEST(ControllerPoseOutputs, AControllerWithoutOutputsPosesAnEmptySpan) {
   auto c = AnimationController::create({1, 1, 1, 1});
   ASSERT_TRUE(c);
   EXPECT_EQ((*c)->pose_outputs(std::span<Srt>()), D3dxStatus::ok);
 }
 
-// 3.4: an output no enabled track (of weight > 0) animates is left as the caller filled it, in
-// the span as in the registered targets; entries past output_count() are never touched.
-TEST(PoseOutputs, LeavesUndrivenOutputsAndEntriesPastTheOutputsAsTheyWere) {
+// SEMANTICS 3.4: an output no enabled track (of weight > 0) animates is left as the caller filled
+// it, in the span as in the registered targets; entries past output_count() are never touched.
+TEST(ControllerPoseOutputs, LeavesUndrivenOutputsAndEntriesPastTheOutputsAsTheyWere) {
   Rig rig;
   Vec3 other(0.0);
   ASSERT_EQ(rig->register_output("other", {nullptr, nullptr, nullptr, &other}), D3dxStatus::ok);
@@ -73,10 +73,10 @@ TEST(PoseOutputs, LeavesUndrivenOutputsAndEntriesPastTheOutputsAsTheyWere) {
 }
 
 // A pure function of the state: a setter shows in the next pose at once, while the registered
-// targets keep what the last advance wrote (3.5: they are written by AdvanceTime only). Posing
-// changes no state. Chapter 10.8.2's weights: +100 and −100 at 1 and 1 → 0; 0.4 and 1 →
+// targets keep what the last advance wrote (SEMANTICS 3.5: they are written by AdvanceTime only).
+// Posing changes no state. chapter 10.8.2's weights: +100 and −100 at 1 and 1 → 0; 0.4 and 1 →
 // −42.857 (SEMANTICS 3.3).
-TEST(PoseOutputs, IsAPureFunctionOfTheStateAndWritesNoRegisteredTarget) {
+TEST(ControllerPoseOutputs, IsAPureFunctionOfTheStateAndWritesNoRegisteredTarget) {
   Rig rig;
   rig.play(0, constant_set("R", "box", translated(100)), 1.0);
   rig.play(1, constant_set("L", "box", translated(-100)), 1.0);
@@ -97,7 +97,7 @@ TEST(PoseOutputs, IsAPureFunctionOfTheStateAndWritesNoRegisteredTarget) {
 }
 
 // Each output's matrix is matrix_from_srt of its mix, as OutputTargets::parent_from_local gets.
-TEST(PoseOutputs, MatricesAreTheMatrixOfEachMix) {
+TEST(ControllerPoseOutputs, MatricesAreTheMatrixOfEachMix) {
   Rig rig;
   Srt srt;
   srt.scale = Vec3(2.0, 1.0, 0.5);
@@ -114,7 +114,7 @@ TEST(PoseOutputs, MatricesAreTheMatrixOfEachMix) {
 
 // With its targets cleared a controller keeps its outputs (names, bindings, the mix) but
 // advance_time writes through no pointer.
-TEST(ClearOutputTargets, AdvanceWritesNothingAndThePoseGoesOn) {
+TEST(ControllerClearOutputTargets, AdvanceWritesNothingAndThePoseGoesOn) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 10.0));
   ASSERT_EQ(rig->advance_time(2.0), D3dxStatus::ok);
@@ -134,7 +134,7 @@ TEST(ClearOutputTargets, AdvanceWritesNothingAndThePoseGoesOn) {
 // writes into its original's storage (the control below) unless it poses into a span of its own.
 //   original: 0 ── 2 s          (translation 0 → 10 over 10 s: x = 2)
 //   clone:    0 ── 2 ──── 5 s   (x = 5, into its own span)
-TEST(ClonePose, AClonePosingIntoASpanLeavesTheOriginalsOutputsUntouched) {
+TEST(ControllerClonePose, AClonePosingIntoASpanLeavesTheOriginalsOutputsUntouched) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 10.0));
   ASSERT_EQ(rig->advance_time(2.0), D3dxStatus::ok);
@@ -164,7 +164,7 @@ TEST(ClonePose, AClonePosingIntoASpanLeavesTheOriginalsOutputsUntouched) {
 
 // A handler may pose (a query): it sees the pose of the advance that calls it (SEMANTICS 2.4:
 // callbacks come after the pose has been written).
-TEST(PoseOutputs, AHandlerMayPoseAndSeesThePoseOfItsAdvance) {
+TEST(ControllerPoseOutputs, AHandlerMayPoseAndSeesThePoseOfItsAdvance) {
   Rig rig;
   int cue = 0;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 10.0, Playback::loop,

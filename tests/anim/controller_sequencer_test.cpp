@@ -27,7 +27,7 @@ TrackDesc desc(Rig& rig, std::size_t track) {
 
 // --- Invalid input first ----------------------------------------------------------------------
 
-TEST(Keying, RejectsBadEvents) {
+TEST(ControllerSequencerKeying, RejectsBadEvents) {
   Rig rig({1, 1, 2, 30});
   EXPECT_EQ(rig->key_track_speed(2, 1.0, 0.0, 1.0, Transition::linear), kNullEvent);
   EXPECT_EQ(rig->key_track_weight(0, kNaN, 0.0, 1.0, Transition::linear), kNullEvent);
@@ -50,7 +50,7 @@ TEST(Keying, RejectsBadEvents) {
 }
 
 // The example: a 31st event on a 30-event controller gets a null handle.
-TEST(Keying, ThirtyFirstEventOnThirtySlotsIsNull) {
+TEST(ControllerSequencerKeying, ThirtyFirstEventOnThirtySlotsIsNull) {
   Rig rig({1, 1, 2, 30});
   for (int i = 0; i < 30; ++i) ASSERT_NE(rig->key_track_enable(0, true, 5.0), kNullEvent) << i;
   EXPECT_EQ(rig->key_track_enable(0, true, 5.0), kNullEvent);
@@ -58,7 +58,7 @@ TEST(Keying, ThirtyFirstEventOnThirtySlotsIsNull) {
 }
 
 // SEMANTICS 4.5: handles are never reused, completed events keep their slot until unkeyed.
-TEST(Keying, HandlesAreNeverReusedAndCompletedEventsKeepTheirSlot) {
+TEST(ControllerSequencerKeying, HandlesAreNeverReusedAndCompletedEventsKeepTheirSlot) {
   Rig rig({1, 1, 1, 2});
   const EventHandle a = rig->key_track_enable(0, true, 1.0);
   const EventHandle b = rig->key_track_enable(0, false, 2.0);
@@ -80,7 +80,7 @@ TEST(Keying, HandlesAreNeverReusedAndCompletedEventsKeepTheirSlot) {
 
 // SEMANTICS 4.3: an event keyed "now" (start = current global time) takes effect in the next
 // advance, at its exact start.
-TEST(Events, KeyedNowTakesEffectInTheNextAdvance) {
+TEST(ControllerSequencerEvents, KeyedNowTakesEffectInTheNextAdvance) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 10.0));
   ASSERT_EQ(rig->advance_time(2.0), D3dxStatus::ok);
@@ -90,7 +90,7 @@ TEST(Events, KeyedNowTakesEffectInTheNextAdvance) {
   EXPECT_EQ(rig.position(0), 8.0);  // jumped to 7 at 2 s, then 1 s
 }
 
-TEST(Events, EnableAndPositionApplyAtTheirExactTimes) {
+TEST(ControllerSequencerEvents, EnableAndPositionApplyAtTheirExactTimes) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(100, 0, 0), 100.0));
   ASSERT_NE(rig->key_track_enable(0, false, 2.5), kNullEvent);
@@ -106,7 +106,7 @@ TEST(Events, EnableAndPositionApplyAtTheirExactTimes) {
 //  speed:  1 ──────┐ 2 s  linear ramp to 3 over 2 s   ┌───── 3
 //                  └──────────────────────────────────┘ 4 s
 //  position(5) = 2·1 + ∫₂⁴ (1 + 2s) dt + 1·3 = 2 + 4 + 3 = 9
-TEST(Ramps, SpeedRampIsIntegratedExactly) {
+TEST(ControllerSequencerRamps, SpeedRampIsIntegratedExactly) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(100, 0, 0), 100.0));
   ASSERT_NE(rig->key_track_speed(0, 3.0, 2.0, 2.0, Transition::linear), kNullEvent);
@@ -119,7 +119,7 @@ TEST(Ramps, SpeedRampIsIntegratedExactly) {
 }
 
 // EASEINEASEOUT: value = a + (b − a)(3s² − 2s³); ∫₀^½ (3s² − 2s³) ds = 1/8 − 1/32 = 3/32.
-TEST(Ramps, EaseInEaseOutSpeedRamp) {
+TEST(ControllerSequencerRamps, EaseInEaseOutSpeedRamp) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(100, 0, 0), 100.0));
   ASSERT_NE(rig->key_track_speed(0, 3.0, 2.0, 2.0, Transition::ease_in_ease_out), kNullEvent);
@@ -130,7 +130,7 @@ TEST(Ramps, EaseInEaseOutSpeedRamp) {
   EXPECT_DOUBLE_EQ(rig.position(0), 9.0);  // both shapes integrate to the same area
 }
 
-TEST(Ramps, WeightRampValues) {
+TEST(ControllerSequencerRamps, WeightRampValues) {
   Rig rig;
   rig.play(0, constant_set("A", "box", translated(1)));
   ASSERT_NE(rig->key_track_weight(0, 0.0, 1.0, 4.0, Transition::ease_in_ease_out), kNullEvent);
@@ -146,7 +146,7 @@ TEST(Ramps, WeightRampValues) {
 }
 
 // SEMANTICS 4.3: d = 0 sets b at start.
-TEST(Ramps, ZeroDurationSetsTheValueAtStart) {
+TEST(ControllerSequencerRamps, ZeroDurationSetsTheValueAtStart) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(100, 0, 0), 100.0));
   ASSERT_NE(rig->key_track_speed(0, 4.0, 1.0, 0.0, Transition::linear), kNullEvent);
@@ -156,7 +156,7 @@ TEST(Ramps, ZeroDurationSetsTheValueAtStart) {
 
 // SEMANTICS 4.3: a ramp's start value is the property's value when the ramp begins, not when it
 // was keyed.
-TEST(Ramps, StartValueIsTakenWhenTheRampBegins) {
+TEST(ControllerSequencerRamps, StartValueIsTakenWhenTheRampBegins) {
   Rig rig;
   rig.play(0, constant_set("A", "box", translated(1)));
   ASSERT_NE(rig->key_track_weight(0, 0.0, 5.0, 1.0, Transition::linear), kNullEvent);
@@ -168,7 +168,7 @@ TEST(Ramps, StartValueIsTakenWhenTheRampBegins) {
 
 // SEMANTICS 4.3: a ramp keyed with a start in the past keeps its start and duration and takes
 // its start value at the beginning of the advance that processes it.
-TEST(Ramps, RampKeyedInThePastIsPartlyDone) {
+TEST(ControllerSequencerRamps, RampKeyedInThePastIsPartlyDone) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(100, 0, 0), 100.0));
   ASSERT_EQ(rig->advance_time(10.0), D3dxStatus::ok);
@@ -182,7 +182,7 @@ TEST(Ramps, RampKeyedInThePastIsPartlyDone) {
 
 // SEMANTICS 4.4: a later-starting ramp of the same (track, type) takes over from the value it
 // finds; ties go to the later keyed.
-TEST(Ramps, LaterRampTakesOver) {
+TEST(ControllerSequencerRamps, LaterRampTakesOver) {
   Rig rig;
   rig.play(0, constant_set("A", "box", translated(1)));
   const EventHandle first = rig->key_track_weight(0, 0.0, 0.0, 10.0, Transition::linear);
@@ -203,7 +203,7 @@ TEST(Ramps, LaterRampTakesOver) {
 }
 
 // GetCurrentTrackEvent: start ≤ T < start + d, of that type; position/enable are never current.
-TEST(Ramps, CurrentEventIsTheRunningRamp) {
+TEST(ControllerSequencerRamps, CurrentEventIsTheRunningRamp) {
   Rig rig;
   rig.play(0, constant_set("A", "box", translated(1)));
   const EventHandle speed = rig->key_track_speed(0, 2.0, 1.0, 2.0, Transition::linear);
@@ -227,7 +227,7 @@ TEST(Ramps, CurrentEventIsTheRunningRamp) {
   EXPECT_EQ(rig->validate_event(speed), D3dxStatus::invalid_call);
 }
 
-TEST(Ramps, PriorityBlendRamp) {
+TEST(ControllerSequencerRamps, PriorityBlendRamp) {
   Rig rig;
   rig.play(0, constant_set("H", "box", translated(100)), 1.0, Priority::high);
   rig.play(1, constant_set("L", "box", translated(-100)), 1.0, Priority::low);
@@ -245,7 +245,7 @@ TEST(Ramps, PriorityBlendRamp) {
 }
 
 // Unkeying a running ramp leaves the property where the ramp had taken it.
-TEST(Ramps, UnkeyingARunningRampFreezesItsValue) {
+TEST(ControllerSequencerRamps, UnkeyingARunningRampFreezesItsValue) {
   Rig rig;
   rig.play(0, constant_set("A", "box", translated(1)));
   const EventHandle h = rig->key_track_weight(0, 0.0, 0.0, 4.0, Transition::linear);
@@ -259,7 +259,7 @@ TEST(Ramps, UnkeyingARunningRampFreezesItsValue) {
 // --------------------------------------------------------------------------------------
 
 // SEMANTICS 4.5: upcoming events by start time, then keying order.
-TEST(Queries, UpcomingEventsIterateInScheduleOrder) {
+TEST(ControllerSequencerQueries, UpcomingEventsIterateInScheduleOrder) {
   Rig rig({1, 1, 2, 30});
   const EventHandle e300 = rig->key_track_enable(0, true, 300.0);
   const EventHandle other = rig->key_track_enable(1, false, 200.0);
@@ -295,7 +295,7 @@ TEST(Queries, UpcomingEventsIterateInScheduleOrder) {
 // ---------------------------------------------------------------------
 
 // The chapter: a 10 s looping set reset at 35 s → track position 5, global time 0.
-TEST(ResetTime, WrapsTracksAndRearmsEvents) {
+TEST(ControllerSequencerResetTime, WrapsTracksAndRearmsEvents) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 10.0));
   const EventHandle h = rig->key_track_speed(0, 1.0, 20.0, 0.0, Transition::linear);
@@ -311,7 +311,7 @@ TEST(ResetTime, WrapsTracksAndRearmsEvents) {
   EXPECT_EQ(d.start_s, 20.0);  // same start, in the new timeframe
 }
 
-TEST(ResetTime, PingPongKeepsItsDirection) {
+TEST(ControllerSequencerResetTime, PingPongKeepsItsDirection) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 10.0, Playback::pingpong));
   ASSERT_EQ(rig->advance_time(35.0), D3dxStatus::ok);  // periodic 5, going back

@@ -227,7 +227,7 @@ void expect_same(const Run& a, const Run& b, const char* label) {
   }
 }
 
-TEST(StepIndependence, OneStepFixedStepsAndRandomStepsAgree) {
+TEST(ControllerStepIndependence, OneStepFixedStepsAndRandomStepsAgree) {
   for (unsigned seed = 1; seed <= 25; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     std::mt19937 rng(seed);

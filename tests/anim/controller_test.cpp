@@ -31,7 +31,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // nothing when it fails; none of these throws.
 
 // SEMANTICS 5.1: zero maxima are invalid.
-TEST(Create, RejectsZeroMaxima) {
+TEST(ControllerCreate, RejectsZeroMaxima) {
   EXPECT_TRUE(fails_with_invalid_call(AnimationController::create({0, 1, 1, 1})));
   EXPECT_TRUE(fails_with_invalid_call(AnimationController::create({1, 0, 1, 1})));
   EXPECT_TRUE(fails_with_invalid_call(AnimationController::create({1, 1, 0, 1})));
@@ -44,7 +44,7 @@ TEST(Create, RejectsZeroMaxima) {
   EXPECT_EQ((*c)->maxima().events, 103u);
 }
 
-TEST(Outputs, RejectBadRegistrations) {
+TEST(ControllerOutputs, RejectBadRegistrations) {
   auto c = *AnimationController::create({2, 1, 1, 1});
   Mat4 m(1.0);
   EXPECT_EQ(c->register_output("", {&m}), D3dxStatus::invalid_call);
@@ -60,7 +60,7 @@ TEST(Outputs, RejectBadRegistrations) {
   EXPECT_EQ(c->output_name(5), "");
 }
 
-TEST(Sets, RejectBadRegistrations) {
+TEST(ControllerSets, RejectBadRegistrations) {
   auto c = *AnimationController::create({1, 2, 2, 1});
   auto a = translation_set("A", "box", Vec3(0.0), Vec3(1.0), 1.0);
   auto b = translation_set("B", "box", Vec3(0.0), Vec3(1.0), 1.0);
@@ -81,8 +81,8 @@ TEST(Sets, RejectBadRegistrations) {
   EXPECT_EQ(c->animation_set_by_name("nope"), nullptr);
 }
 
-// Chapter 10.7.2: unregistering shifts later sets down and removes the set from its tracks.
-TEST(Sets, UnregisterShiftsIndicesAndEmptiesTracks) {
+// chapter 10.7.2: unregistering shifts later sets down and removes the set from its tracks.
+TEST(ControllerSets, UnregisterShiftsIndicesAndEmptiesTracks) {
   auto c = *AnimationController::create({1, 3, 2, 1});
   auto a = translation_set("A", "box", Vec3(0.0), Vec3(1.0), 1.0);
   auto b = translation_set("B", "box", Vec3(0.0), Vec3(1.0), 1.0);
@@ -99,7 +99,7 @@ TEST(Sets, UnregisterShiftsIndicesAndEmptiesTracks) {
   EXPECT_EQ(out, d);
 }
 
-TEST(Tracks, RejectBadIndicesAndValues) {
+TEST(ControllerTracks, RejectBadIndicesAndValues) {
   auto c = *AnimationController::create({1, 1, 2, 1});
   EXPECT_EQ(c->set_track_enable(2, true), D3dxStatus::invalid_call);
   EXPECT_EQ(c->set_track_weight(2, 1.0), D3dxStatus::invalid_call);
@@ -120,7 +120,7 @@ TEST(Tracks, RejectBadIndicesAndValues) {
 }
 
 // SEMANTICS 3.1: track and controller defaults.
-TEST(Tracks, Defaults) {
+TEST(ControllerTracks, Defaults) {
   auto c = *AnimationController::create({1, 1, 3, 1});
   for (std::size_t t = 0; t < 3; ++t) {
     TrackDesc d;
@@ -136,7 +136,7 @@ TEST(Tracks, Defaults) {
   EXPECT_EQ(c->time_s(), 0.0);
 }
 
-TEST(Tracks, DescRoundTrips) {
+TEST(ControllerTracks, DescRoundTrips) {
   auto c = *AnimationController::create({1, 1, 1, 1});
   const TrackDesc in{Priority::high, 0.25, -2.0, 12.0, true};
   ASSERT_EQ(c->set_track_desc(0, in), D3dxStatus::ok);
@@ -150,7 +150,7 @@ TEST(Tracks, DescRoundTrips) {
 }
 
 // SEMANTICS 4.1: negative (or non-finite) dt is invalid and changes nothing.
-TEST(AdvanceTime, RejectsBadSteps) {
+TEST(ControllerAdvanceTime, RejectsBadSteps) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 10.0));
   ASSERT_EQ(rig->advance_time(2.0), D3dxStatus::ok);
@@ -165,8 +165,8 @@ TEST(AdvanceTime, RejectsBadSteps) {
 // --- The mixer (SEMANTICS 3) --------------------------------------------------------------------
 
 // The chapter: "if you have only one track and set its weight to 0.5, it will essentially have a
-// weight of 1.0 anyway" (3.3: one contribution alone is used as is).
-TEST(Mixer, SingleTrackIsFullStrengthWhateverItsWeight) {
+// weight of 1.0 anyway" (SEMANTICS 3.3: one contribution alone is used as is).
+TEST(ControllerMixer, SingleTrackIsFullStrengthWhateverItsWeight) {
   Rig rig;
   rig.play(0, constant_set("A", "box", translated(100)), 0.5);
   ASSERT_EQ(rig->advance_time(0.1), D3dxStatus::ok);
@@ -175,7 +175,7 @@ TEST(Mixer, SingleTrackIsFullStrengthWhateverItsWeight) {
 
 // SEMANTICS 3.3: +100 and −100 with weights 1 and 1 → 0; with 0.4 and 1 → −42.857 (the
 // chapter's additive "−60" is overruled by its own normalisation rule).
-TEST(Mixer, SameGroupIsANormalisedWeightedAverage) {
+TEST(ControllerMixer, SameGroupIsANormalisedWeightedAverage) {
   Rig rig;
   rig.play(0, constant_set("R", "box", translated(100)), 1.0);
   rig.play(1, constant_set("L", "box", translated(-100)), 1.0);
@@ -188,7 +188,7 @@ TEST(Mixer, SameGroupIsANormalisedWeightedAverage) {
 }
 
 // SEMANTICS 3.3, incremental form with three tracks: weights 1, 2, 1 on 0, 10, 40 → 15.
-TEST(Mixer, ThreeContributionsAverageInTrackOrder) {
+TEST(ControllerMixer, ThreeContributionsAverageInTrackOrder) {
   Rig rig;
   rig.play(0, constant_set("A", "box", translated(0)), 1.0);
   rig.play(1, constant_set("B", "box", translated(10)), 2.0);
@@ -198,7 +198,7 @@ TEST(Mixer, ThreeContributionsAverageInTrackOrder) {
 }
 
 // SEMANTICS 3.4: priority blend 0.25 / 0.5 / 0.75 with +100 HIGH and −100 LOW → 50 / 0 / −50.
-TEST(Mixer, PriorityBlendIsTheShareOfTheLowGroup) {
+TEST(ControllerMixer, PriorityBlendIsTheShareOfTheLowGroup) {
   Rig rig;
   rig.play(0, constant_set("H", "box", translated(100)), 1.0, Priority::high);
   rig.play(1, constant_set("L", "box", translated(-100)), 1.0, Priority::low);
@@ -212,7 +212,7 @@ TEST(Mixer, PriorityBlendIsTheShareOfTheLowGroup) {
 }
 
 // SEMANTICS 3.4: a group alone is used fully, whatever the blend.
-TEST(Mixer, LoneGroupIgnoresTheBlend) {
+TEST(ControllerMixer, LoneGroupIgnoresTheBlend) {
   Rig rig;
   rig.play(0, constant_set("H", "box", translated(100)), 1.0, Priority::high);
   ASSERT_EQ(rig->set_priority_blend(1.0), D3dxStatus::ok);
@@ -221,7 +221,7 @@ TEST(Mixer, LoneGroupIgnoresTheBlend) {
 }
 
 // SEMANTICS 3.2: weight ≤ 0 contributes nothing; disabled tracks contribute nothing.
-TEST(Mixer, NonPositiveWeightsAndDisabledTracksDropOut) {
+TEST(ControllerMixer, NonPositiveWeightsAndDisabledTracksDropOut) {
   Rig rig;
   rig.play(0, constant_set("A", "box", translated(100)), 1.0);
   rig.play(1, constant_set("B", "box", translated(-100)), 0.0);
@@ -233,7 +233,7 @@ TEST(Mixer, NonPositiveWeightsAndDisabledTracksDropOut) {
 }
 
 // SEMANTICS 3.4: an output with no contribution is left as it was.
-TEST(Mixer, OutputWithoutContributionIsUntouched) {
+TEST(ControllerMixer, OutputWithoutContributionIsUntouched) {
   Rig rig;
   rig.play(0, constant_set("A", "elsewhere", translated(100)), 1.0);
   rig.matrix[3][0] = 42.0;
@@ -256,7 +256,7 @@ TEST(ControllerMixer, RotationsBlendOnTheArc) {
 }
 
 // SEMANTICS 3.5: outputs are rewritten absolutely, never accumulated; partial targets work.
-TEST(Mixer, RewritesOutputsAbsolutelyAndPartially) {
+TEST(ControllerMixer, RewritesOutputsAbsolutelyAndPartially) {
   auto c = *AnimationController::create({2, 1, 1, 1});
   Quat rotation_only(0, 0, 0, 0);
   Mat4 matrix(1.0);
@@ -278,7 +278,7 @@ TEST(Mixer, RewritesOutputsAbsolutelyAndPartially) {
 }
 
 // Editing a registered set's animations re-resolves which animation drives which output.
-TEST(Mixer, FollowsAnimationsUnregisteredFromARegisteredSet) {
+TEST(ControllerMixer, FollowsAnimationsUnregisteredFromARegisteredSet) {
   auto c = *AnimationController::create({2, 1, 1, 1});
   Vec3 a(0.0), b(0.0);
   ASSERT_EQ(c->register_output("a", {nullptr, nullptr, nullptr, &a}), D3dxStatus::ok);
@@ -302,7 +302,7 @@ TEST(Mixer, FollowsAnimationsUnregisteredFromARegisteredSet) {
 
 // --- Cloning (SEMANTICS 5.3) --------------------------------------------------------------------
 
-TEST(Clone, RejectsMaximaBelowUse) {
+TEST(ControllerClone, RejectsMaximaBelowUse) {
   Rig rig({2, 2, 3, 4});
   auto set = translation_set("A", "box", Vec3(0.0), Vec3(1.0), 1.0);
   rig.play(2, set);
@@ -315,7 +315,7 @@ TEST(Clone, RejectsMaximaBelowUse) {
   EXPECT_TRUE(ok);
 }
 
-TEST(Clone, CopiesStateAndSharesSets) {
+TEST(ControllerClone, CopiesStateAndSharesSets) {
   Rig rig({4, 4, 2, 8});
   auto set = translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 10.0);
   rig.play(1, set, 0.5, Priority::high);

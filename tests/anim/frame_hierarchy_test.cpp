@@ -23,7 +23,7 @@ Mat4 translation(double x, double y, double z) {
   return matrix_from_srt(s);
 }
 
-TEST(Build, RejectsNonFiniteMatrices) {
+TEST(FrameHierarchyBuild, RejectsNonFiniteMatrices) {
   FrameHierarchyBuilder b;
   Mat4 bad(1.0);
   bad[1][2] = std::numeric_limits<double>::quiet_NaN();
@@ -31,7 +31,7 @@ TEST(Build, RejectsNonFiniteMatrices) {
   EXPECT_TRUE(fails_with_invalid_call(b.build()));
 }
 
-TEST(Build, EmptyBuilderGivesEmptyHierarchy) {
+TEST(FrameHierarchyBuild, EmptyBuilderGivesEmptyHierarchy) {
   auto h = FrameHierarchyBuilder().build();
   ASSERT_TRUE(h);
   EXPECT_TRUE(h->empty());
@@ -46,7 +46,7 @@ TEST(Build, EmptyBuilderGivesEmptyHierarchy) {
 //    3  │  └ b1                3  ├ b
 //    4  └ a1 (child of a)      4  │  └ b1
 //    5 root2 (second root)     5 root2
-TEST(Build, StoresParentsFirstInSiblingOrder) {
+TEST(FrameHierarchyBuild, StoresParentsFirstInSiblingOrder) {
   FrameHierarchyBuilder b;
   const std::size_t root = b.add_frame(kNoFrame, "root", Mat4(1.0));
   const std::size_t a = b.add_frame(root, "a", Mat4(1.0));
@@ -77,7 +77,7 @@ TEST(Build, StoresParentsFirstInSiblingOrder) {
   EXPECT_EQ(h->find("b1"), 4u);
 }
 
-TEST(Names, CountsNamedAndFindsTheFirst) {
+TEST(FrameHierarchyNames, CountsNamedAndFindsTheFirst) {
   FrameHierarchyBuilder b;
   const std::size_t root = b.add_frame(kNoFrame, "", Mat4(1.0));
   b.add_frame(root, "dup", translation(1, 0, 0));
@@ -90,7 +90,7 @@ TEST(Names, CountsNamedAndFindsTheFirst) {
   EXPECT_EQ(h->find("dup"), 1u);
 }
 
-TEST(WorldPass, ComposesParentsFirst) {
+TEST(FrameHierarchyWorldPass, ComposesParentsFirst) {
   FrameHierarchyBuilder b;
   const std::size_t root = b.add_frame(kNoFrame, "root", translation(1, 0, 0));
   const std::size_t child = b.add_frame(root, "child", translation(0, 2, 0));
@@ -105,7 +105,7 @@ TEST(WorldPass, ComposesParentsFirst) {
   EXPECT_EQ(world[3], Mat4(5.0));  // extra entries untouched
 }
 
-TEST(WorldPass, OverAPoseOfTheCallersComposesParentsFirst) {
+TEST(FrameHierarchyWorldPass, OverAPoseOfTheCallersComposesParentsFirst) {
   FrameHierarchyBuilder b;
   const std::size_t root = b.add_frame(kNoFrame, "root", translation(1, 0, 0));
   b.add_frame(root, "child", translation(0, 2, 0));
@@ -126,7 +126,7 @@ TEST(WorldPass, OverAPoseOfTheCallersComposesParentsFirst) {
 // output name, the hierarchy's matrices stay as they are, and a frame no track drives keeps its
 // matrix (SEMANTICS 3.4).
 //   root (output, undriven) ── arm (output, driven: x 0 → 10 over 10 s) ── "" (no output)
-TEST(FramePose, FillsTheFramesOfTheOutputsWithoutTouchingTheHierarchy) {
+TEST(FrameHierarchyFramePose, FillsTheFramesOfTheOutputsWithoutTouchingTheHierarchy) {
   FrameHierarchyBuilder b;
   const std::size_t root = b.add_frame(kNoFrame, "root", translation(1, 0, 0));
   const std::size_t arm = b.add_frame(root, "arm", translation(0, 2, 0));
@@ -164,7 +164,7 @@ TEST(FramePose, FillsTheFramesOfTheOutputsWithoutTouchingTheHierarchy) {
   EXPECT_TRUE(fails_with_invalid_call(pose.update(**other)));
 }
 
-TEST(RegisterNamedOutputs, RegistersEveryNamedFrameOnce) {
+TEST(FrameHierarchyRegisterNamedOutputs, RegistersEveryNamedFrameOnce) {
   FrameHierarchyBuilder b;
   const std::size_t root = b.add_frame(kNoFrame, "root", Mat4(1.0));
   b.add_frame(root, "", Mat4(1.0));
@@ -182,7 +182,7 @@ TEST(RegisterNamedOutputs, RegistersEveryNamedFrameOnce) {
   EXPECT_EQ((*c)->output_name(1), "arm");
 }
 
-TEST(RegisterNamedOutputs, FailsWhenTheControllerIsFull) {
+TEST(FrameHierarchyRegisterNamedOutputs, FailsWhenTheControllerIsFull) {
   FrameHierarchyBuilder b;
   const std::size_t root = b.add_frame(kNoFrame, "root", Mat4(1.0));
   b.add_frame(root, "a", Mat4(1.0));

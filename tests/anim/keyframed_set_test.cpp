@@ -32,7 +32,7 @@ std::shared_ptr<KeyframedAnimationSet> make_set(double tps = 1.0, Playback pb = 
 
 // --- Invalid input first ----------------------------------------------------------------------
 
-TEST(Create, RejectsBadArguments) {
+TEST(KeyframedSetCreate, RejectsBadArguments) {
   EXPECT_TRUE(fails_with_invalid_call(KeyframedAnimationSet::create("a", 0.0, Playback::loop, 1)));
   EXPECT_TRUE(
       fails_with_invalid_call(KeyframedAnimationSet::create("a", -30.0, Playback::loop, 1)));
@@ -50,7 +50,7 @@ TEST(Create, RejectsBadArguments) {
       KeyframedAnimationSet::create("a", 30.0, Playback::loop, 1, {&negative_key, 1})));
 }
 
-TEST(Create, CapacityIsNotCount) {
+TEST(KeyframedSetCreate, CapacityIsNotCount) {
   auto set = KeyframedAnimationSet::create("wine_bottle", 5.0, Playback::loop, 10);
   ASSERT_TRUE(set);
   EXPECT_EQ((*set)->name(), "wine_bottle");
@@ -61,7 +61,7 @@ TEST(Create, CapacityIsNotCount) {
   EXPECT_EQ((*set)->period_s(), 0.0);  // SEMANTICS 1.2: no keys, P = 0
 }
 
-TEST(RegisterAnimationSrtKeys, RejectsBadInput) {
+TEST(KeyframedSetRegisterAnimationSrtKeys, RejectsBadInput) {
   auto set = make_set(1.0, Playback::loop, 2);
   const VectorKey good{1.0, Vec3(1.0)};
   const VectorKey nan_time{kNaN, Vec3(1.0)};
@@ -89,7 +89,7 @@ TEST(RegisterAnimationSrtKeys, RejectsBadInput) {
   EXPECT_EQ(set->animation_count(), 2u);
 }
 
-TEST(KeyAccess, RejectsBadIndices) {
+TEST(KeyframedSetKeyAccess, RejectsBadIndices) {
   auto set = make_set();
   const VectorKey k[2] = {{0.0, Vec3(1.0)}, {10.0, Vec3(2.0)}};
   ASSERT_EQ(set->register_animation_srt_keys("a", k, {}, k), D3dxStatus::ok);
@@ -127,7 +127,7 @@ TEST(KeyAccess, RejectsBadIndices) {
 }
 
 // Set*Key changes values; a new time must stay between its neighbours (SEMANTICS 1.1).
-TEST(KeyAccess, SetKeyKeepsTheListSorted) {
+TEST(KeyframedSetKeyAccess, SetKeyKeepsTheListSorted) {
   auto set = make_set();
   //  scale:  0 ---- 10 ---- 20   (ticks)
   const VectorKey k[3] = {{0.0, Vec3(1.0)}, {10.0, Vec3(2.0)}, {20.0, Vec3(3.0)}};
@@ -146,7 +146,7 @@ TEST(KeyAccess, SetKeyKeepsTheListSorted) {
   EXPECT_EQ(got.value, Vec3(9.0));
 }
 
-TEST(KeyAccess, UnregisterShiftsLaterKeysAndAnimations) {
+TEST(KeyframedSetKeyAccess, UnregisterShiftsLaterKeysAndAnimations) {
   auto set = make_set();
   const VectorKey k[3] = {{0.0, Vec3(1.0)}, {10.0, Vec3(2.0)}, {20.0, Vec3(3.0)}};
   ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, k), D3dxStatus::ok);
@@ -168,7 +168,7 @@ TEST(KeyAccess, UnregisterShiftsLaterKeysAndAnimations) {
   EXPECT_EQ(set->period_s(), 10.0);
 }
 
-TEST(KeyAccess, GetAllKeysCopiesAndLeavesExtraEntries) {
+TEST(KeyframedSetKeyAccess, GetAllKeysCopiesAndLeavesExtraEntries) {
   auto set = make_set();
   const QuaternionKey r[2] = {{0.0, Quat(1, 0, 0, 0)}, {5.0, Quat(0, 1, 0, 0)}};
   ASSERT_EQ(set->register_animation_srt_keys("a", {}, r, {}), D3dxStatus::ok);
@@ -180,7 +180,7 @@ TEST(KeyAccess, GetAllKeysCopiesAndLeavesExtraEntries) {
 }
 
 // SEMANTICS 1.1: out-of-order keys are sorted, stably.
-TEST(RegisterAnimationSrtKeys, SortsKeysStably) {
+TEST(KeyframedSetRegisterAnimationSrtKeys, SortsKeysStably) {
   auto set = make_set();
   const VectorKey k[4] = {
       {30.0, Vec3(3.0)}, {10.0, Vec3(1.0)}, {20.0, Vec3(2.0)}, {10.0, Vec3(1.5)}};
@@ -195,8 +195,8 @@ TEST(RegisterAnimationSrtKeys, SortsKeysStably) {
 
 // --- SEMANTICS 1.2: the period ---------------------------------------------------------------
 
-// Chapter 10.6.1: scale, rotation and translation keys at 50, 150 and 20 ticks → 150 / tps.
-TEST(Period, IsTheLatestKeyOfAnyChannel) {
+// chapter 10.6.1: scale, rotation and translation keys at 50, 150 and 20 ticks → 150 / tps.
+TEST(KeyframedSetPeriod, IsTheLatestKeyOfAnyChannel) {
   auto set = make_set(30.0);
   const VectorKey s{50.0, Vec3(1.0)};
   const QuaternionKey r{150.0, Quat(1, 0, 0, 0)};
@@ -207,7 +207,7 @@ TEST(Period, IsTheLatestKeyOfAnyChannel) {
 
 // SEMANTICS 2.1: callback keys count towards the period (the chapter's 20 s set with a callback
 // at 25 s has a period of 25 s).
-TEST(Period, CountsCallbackKeys) {
+TEST(KeyframedSetPeriod, CountsCallbackKeys) {
   const CallbackKey cb{25.0, nullptr};
   auto set = make_set(1.0, Playback::loop, 1, {cb});
   const VectorKey t[2] = {{0.0, Vec3(0.0)}, {20.0, Vec3(1.0)}};
@@ -219,7 +219,7 @@ TEST(Period, CountsCallbackKeys) {
 
 // --- SEMANTICS 1.3: periodic positions -------------------------------------------------------
 
-TEST(PeriodicPosition, ZeroPeriodIsAlwaysZero) {
+TEST(KeyframedSetPeriodicPosition, ZeroPeriodIsAlwaysZero) {
   for (Playback pb : {Playback::loop, Playback::once, Playback::pingpong}) {
     auto set = make_set(1.0, pb);
     EXPECT_EQ(set->periodic_position_s(0.0), 0.0);
@@ -232,7 +232,7 @@ TEST(PeriodicPosition, ZeroPeriodIsAlwaysZero) {
 //  LOOP        0.75   0   0.75   0  0.25  0   0.25  0.75  0   0.25
 //  ONCE        0      0   0      0  0.25  1   1     1     1   1
 //  PINGPONG    0.75   1   0.25   0  0.25  1   0.75  0.25  0   0.25
-TEST(PeriodicPosition, FollowsTheFormulas) {
+TEST(KeyframedSetPeriodicPosition, FollowsTheFormulas) {
   const double xs[] = {-1.25, -1.0, -0.25, 0.0, 0.25, 1.0, 1.25, 1.75, 2.0, 2.25};
   const double loop[] = {0.75, 0.0, 0.75, 0.0, 0.25, 0.0, 0.25, 0.75, 0.0, 0.25};
   const double once[] = {0.0, 0.0, 0.0, 0.0, 0.25, 1.0, 1.0, 1.0, 1.0, 1.0};
@@ -244,7 +244,7 @@ TEST(PeriodicPosition, FollowsTheFormulas) {
   }
 }
 
-TEST(PeriodicPosition, LoopStaysBelowThePeriod) {
+TEST(KeyframedSetPeriodicPosition, LoopStaysBelowThePeriod) {
   // x just below a multiple of P must not round up to P (which would show the first key).
   const double p = 0.1;
   for (int n = 1; n < 2000; ++n) {
@@ -255,7 +255,7 @@ TEST(PeriodicPosition, LoopStaysBelowThePeriod) {
   }
 }
 
-TEST(ResetPosition, WrapsKeepingPeriodicPositionAndDirection) {
+TEST(KeyframedSetResetPosition, WrapsKeepingPeriodicPositionAndDirection) {
   // SEMANTICS 4.6: LOOP x mod P, PINGPONG x mod 2P, ONCE min(x, P).
   EXPECT_DOUBLE_EQ(reset_position(Playback::loop, 10.0, 35.0), 5.0);
   EXPECT_DOUBLE_EQ(reset_position(Playback::pingpong, 10.0, 35.0), 15.0);
@@ -274,7 +274,7 @@ TEST(ResetPosition, WrapsKeepingPeriodicPositionAndDirection) {
 
 // --- SEMANTICS 1.4: sampling -----------------------------------------------------------------
 
-TEST(SampleSrt, EmptyChannelsAreIdentity) {
+TEST(KeyframedSetSampleSrt, EmptyChannelsAreIdentity) {
   auto set = make_set();
   ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, {}), D3dxStatus::ok);
   Srt srt;
@@ -287,7 +287,7 @@ TEST(SampleSrt, EmptyChannelsAreIdentity) {
 
 //  translation:  (1,0,0)@2 ------- (3,0,0)@6     ticks, tps = 2
 //  sample at p (s):  0.5 → clamp first; 2 → 2 + (4−2)/4·… ; 10 → clamp last
-TEST(SampleSrt, ClampsOutsideAndLerpsInside) {
+TEST(KeyframedSetSampleSrt, ClampsOutsideAndLerpsInside) {
   auto set = make_set(2.0);
   const VectorKey t[2] = {{2.0, Vec3(1, 0, 0)}, {6.0, Vec3(3, 0, 0)}};
   ASSERT_EQ(set->register_animation_srt_keys("a", {}, {}, t), D3dxStatus::ok);
@@ -301,7 +301,7 @@ TEST(SampleSrt, ClampsOutsideAndLerpsInside) {
 }
 
 //  scale:  1@0 ---- 2@10 | 5@10 ---- 6@20     two keys at tick 10: a step
-TEST(SampleSrt, EqualTimesStepToTheLaterKey) {
+TEST(KeyframedSetSampleSrt, EqualTimesStepToTheLaterKey) {
   auto set = make_set();
   const VectorKey s[4] = {
       {0.0, Vec3(1.0)}, {10.0, Vec3(2.0)}, {10.0, Vec3(5.0)}, {20.0, Vec3(6.0)}};
@@ -316,7 +316,7 @@ TEST(SampleSrt, EqualTimesStepToTheLaterKey) {
 }
 
 // SEMANTICS 1.5: sample_srt returns the conjugate of the interpolated stored quaternion.
-TEST(SampleSrt, RotationIsTheConjugateOfTheStoredKey) {
+TEST(KeyframedSetSampleSrt, RotationIsTheConjugateOfTheStoredKey) {
   auto set = make_set();
   const Quat stored = axis_angle(Vec3(0, 1, 0), 0.5);
   const QuaternionKey r{0.0, stored};
@@ -343,7 +343,7 @@ TEST(KeyframedSetSampleSrt, SlerpsRotations) {
 }
 
 // Binary search answers like the chapter's linear scan on random key lists.
-TEST(SampleSrt, MatchesALinearScan) {
+TEST(KeyframedSetSampleSrt, MatchesALinearScan) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> value(-10.0, 10.0);
   auto set = make_set(1.0, Playback::loop, 1);
@@ -380,7 +380,7 @@ int payload_a = 1, payload_b = 2, payload_c = 3;
 // LOOP, P = 10 s, keys at 2 and 7 s:
 //   track:  0    2         7   10   12        17   20
 //           |----a---------b----|----a---------b----|
-TEST(NextCallback, LoopWrapsAndReturnsTrackPositions) {
+TEST(KeyframedSetNextCallback, LoopWrapsAndReturnsTrackPositions) {
   auto set = make_set(1.0, Playback::loop, 1, {{7.0, &payload_b}, {2.0, &payload_a}});
   const VectorKey t{10.0, Vec3(0.0)};
   ASSERT_EQ(set->register_animation_srt_keys("x", {}, {}, {&t, 1}), D3dxStatus::ok);
@@ -417,7 +417,7 @@ TEST(NextCallback, LoopWrapsAndReturnsTrackPositions) {
 }
 
 // ONCE does not wrap: keys at 10 and 12 s (the chapter's non-looping example).
-TEST(NextCallback, OnceDoesNotWrap) {
+TEST(KeyframedSetNextCallback, OnceDoesNotWrap) {
   auto set = make_set(1.0, Playback::once, 1, {{10.0, &payload_a}, {12.0, &payload_b}});
   double pos = 0.0;
   ASSERT_EQ(set->next_callback(10.0, CallbackSearch::excluding_initial_position, &pos, nullptr),
@@ -434,7 +434,7 @@ TEST(NextCallback, OnceDoesNotWrap) {
 // PINGPONG, P = 10, keys at 0, 3 and 10:
 //   track:  0  3      10      17   20  23      30
 //           a  b      c       b    a   b       c      (the ends occur once per reflection)
-TEST(NextCallback, PingPongFollowsTheDirectionOfTravel) {
+TEST(KeyframedSetNextCallback, PingPongFollowsTheDirectionOfTravel) {
   auto set = make_set(1.0, Playback::pingpong, 1,
                       {{0.0, &payload_a}, {3.0, &payload_b}, {10.0, &payload_c}});
   std::vector<double> seen;
@@ -455,7 +455,7 @@ TEST(NextCallback, PingPongFollowsTheDirectionOfTravel) {
   EXPECT_EQ(data, expect_data);
 }
 
-TEST(NextCallback, NoKeysIsNotFound) {
+TEST(KeyframedSetNextCallback, NoKeysIsNotFound) {
   auto set = make_set();
   EXPECT_EQ(set->next_callback(0.0, CallbackSearch::none, nullptr, nullptr), D3dxStatus::not_found);
   EXPECT_EQ(set->next_callback(kNaN, CallbackSearch::none, nullptr, nullptr),
@@ -463,7 +463,7 @@ TEST(NextCallback, NoKeysIsNotFound) {
 }
 
 // Two keys at the same tick are two occurrences, told apart by their ordinal.
-TEST(NextCallbackOccurrence, SeparatesKeysAtTheSameTime) {
+TEST(KeyframedSetNextCallbackOccurrence, SeparatesKeysAtTheSameTime) {
   auto set = make_set(1.0, Playback::loop, 1, {{4.0, &payload_a}, {4.0, &payload_b}});
   ASSERT_EQ(set->register_animation_srt_keys("x", {}, {}, {}), D3dxStatus::ok);
   CallbackOccurrence first, second, third;

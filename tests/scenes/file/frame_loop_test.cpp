@@ -21,7 +21,7 @@ std::unique_ptr<anim::AnimationController> controller_with_one_track() {
   return c;
 }
 
-TEST(Validate, RejectsBadSpecs) {
+TEST(FrameLoopValidate, RejectsBadSpecs) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(validate({0.0, 0.0, {}}));
   EXPECT_FALSE(validate({-30.0, 0.0, {}}));
