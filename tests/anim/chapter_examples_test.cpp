@@ -144,8 +144,8 @@ TEST(ChapterExamples, NonLoopingSetRestartedBySequencer) {
   EXPECT_NEAR(rig.translation.x, 20.0, 1e-12);
 }
 
-// 10.9: the space station and the 20 s ship flight. Ship track events: disable 20, enable 30,
-// disable 70, enable 100, disable 160, enable 180; ResetTime when global time reaches 200.
+// chapter 10.9: the space station and the 20 s ship flight. Ship track events: disable 20, enable
+// 30, disable 70, enable 100, disable 160, enable 180; ResetTime when global time reaches 200.
 //
 //  global:  0    20   30        70       100            160   180   200=0  20
 //  ship:    ▶▶▶▶▶ ■■■■ ▶▶▶▶▶▶▶▶▶▶ ■■■■■■■■ ▶▶▶▶▶▶▶▶▶▶▶▶▶▶ ■■■■■ ▶▶▶▶▶ ▶▶▶▶▶ ■

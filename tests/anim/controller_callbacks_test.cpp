@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Callback keys fired by AdvanceTime (SEMANTICS 2.3, 2.4).
+// Callback keys fired by AdvanceTime (SEMANTICS 2.3, SEMANTICS 2.4).
 #include "anim/controller.h"
 
 #include "tests/anim/controller_fixture.h"

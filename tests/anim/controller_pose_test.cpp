@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Poses mixed into caller-owned spans (AnimationController::pose_outputs): the mixer as a pure
 // function of the controller's state, with RegisterAnimationOutput's pointers as an adapter on
-// top (SEMANTICS 3.3–3.5). That the span equals what the pointers receive after every advance is
-// checked in every chapter example (Rig::advance, chapter_examples_test.cpp) and every
-// step-independence scenario (Run::advance, controller_step_independence_test.cpp); this file
-// holds the contract's edges and the clone that poses apart from its original (SEMANTICS 5.3).
+// top (SEMANTICS 3.3, SEMANTICS 3.4, SEMANTICS 3.5). That the span equals what the pointers receive
+// after every advance is checked in every chapter example (Rig::advance, chapter_examples_test.cpp)
+// and every step-independence scenario (Run::advance, controller_step_independence_test.cpp); this
+// file holds the contract's edges and the clone that poses apart from its original (SEMANTICS 5.3).
 #include "anim/controller.h"
 #include "anim/keyframed_set.h"
 

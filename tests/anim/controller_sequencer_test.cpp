@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The sequencer: keyed events, ramps and their exact timing (SEMANTICS 4.3–4.6).
+// The sequencer: keyed events, ramps and their exact timing (SEMANTICS 4.3, SEMANTICS 4.4,
+// SEMANTICS 4.5, SEMANTICS 4.6).
 #include "anim/controller.h"
 
 #include "tests/anim/controller_fixture.h"

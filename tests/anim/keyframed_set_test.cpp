@@ -38,7 +38,7 @@ TEST(KeyframedSetCreate, RejectsBadArguments) {
       fails_with_invalid_call(KeyframedAnimationSet::create("a", -30.0, Playback::loop, 1)));
   EXPECT_TRUE(fails_with_invalid_call(KeyframedAnimationSet::create("a", kNaN, Playback::loop, 1)));
   EXPECT_TRUE(fails_with_invalid_call(KeyframedAnimationSet::create("a", kInf, Playback::loop, 1)));
-  // d3dx-behaviour 1.3: NumAnimations == 0 is D3DERR_INVALIDCALL.
+  // d3dx-behaviour.md §1.3: NumAnimations == 0 is D3DERR_INVALIDCALL.
   EXPECT_TRUE(fails_with_invalid_call(KeyframedAnimationSet::create("a", 30.0, Playback::loop, 0)));
   EXPECT_TRUE(fails_with_invalid_call(
       KeyframedAnimationSet::create("a", 30.0, static_cast<Playback>(7), 1)));

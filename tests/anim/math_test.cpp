@@ -86,8 +86,8 @@ TEST(SrtFromMatrix, MirroredMatrixGetsNegativeScaleX) {
   EXPECT_TRUE(mat_near(matrix_from_srt(back), m, 1e-12));
 }
 
-// The chapter's MatrixB/MatrixC (10.5): scale (−1, 1, −1) and 180° about Y are one matrix; the
-// decomposition (positive determinant) calls it a rotation, as D3DX does.
+// The chapter's MatrixB/MatrixC (chapter 10.5): scale (−1, 1, −1) and 180° about Y are one matrix;
+// the decomposition (positive determinant) calls it a rotation, as D3DX does.
 TEST(SrtFromMatrix, ChapterAmbiguousKeyIsARotation) {
   const std::array<float, 16> b = {-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1};
   const Srt srt = srt_from_matrix(mat4_from_d3dx(b));

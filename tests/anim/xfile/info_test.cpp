@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+// `xanim info`: what an .X file holds, as text and as the JSON of anim/xfile/INFO-JSON.md.
 #include "anim/xfile/info.h"
 
 #include "anim/xfile/loader.h"

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+// The loader: .X objects into frames, meshes, materials, skins and animation sets
+// (xfile-format.md §7 for the templates, §8 for the animation objects, §9 for placement).
 #include "anim/xfile/loader.h"
 
 #include "test_util.h"
@@ -41,6 +43,7 @@ TEST(LoaderTest, MissingFileIsAnError) {
   EXPECT_NE(m.error().message.find("/nonexistent/dir/none.x: cannot open"), std::string::npos);
 }
 
+// xfile-format.md §7 (Mesh): face indices index the vertex list.
 TEST(LoaderTest, FaceIndexOutOfRangeIsAnError) {
   std::string e = load_error("Mesh M {\n 3; 0;0;0;, 1;0;0;, 0;1;0;;\n 1;\n 3;0,1,3;;\n}");
   EXPECT_NE(e.find("test.x:5:8: mesh 'Mesh M' face 0 corner 2: index 3 is out of range"),
@@ -48,6 +51,7 @@ TEST(LoaderTest, FaceIndexOutOfRangeIsAnError) {
       << e;
 }
 
+// xfile-format.md §7 (MeshNormals): nFaceNormals must equal nFaces.
 TEST(LoaderTest, NormalFaceMismatchIsAnError) {
   std::string base = "Mesh { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;; ";
   EXPECT_NE(load_error(base + "MeshNormals { 1; 0;0;1;; 2; 3;0,0,0;, 3;0,0,0;; } }")
@@ -200,6 +204,8 @@ TEST(LoaderTest, MeshesFixture) {
   EXPECT_EQ(m->controller, nullptr);  // no sets, no controller
 }
 
+// xfile-format.md §7 (Frame): no FrameTransformMatrix means identity; xfile-format.md §6: the
+// translation is elements 12-14.
 TEST(LoaderTest, FrameWithoutMatrixIsIdentityAndFileMatricesAreKept) {
   auto m = load_text(
       "Frame A { Frame B { FrameTransformMatrix { 1,0,0,0,0,1,0,0,0,0,1,0,7,8,9,1;; } } }");
@@ -211,6 +217,8 @@ TEST(LoaderTest, FrameWithoutMatrixIsIdentityAndFileMatricesAreKept) {
   EXPECT_EQ(m->top_level_frame, kNoFrame);
 }
 
+// xfile-format.md §7 (MeshMaterialList): one face index applies to every face; an unresolved
+// material reference is a warning.
 TEST(LoaderTest, MaterialListQuirks) {
   std::string mat = "Material { 1;1;1;1;; 0; 0;0;0;; 0;0;0;; }";
   auto one = load_text(
@@ -225,6 +233,7 @@ TEST(LoaderTest, MaterialListQuirks) {
   EXPECT_EQ(unresolved->materials.size(), 1u);
 }
 
+// xfile-format.md §7 (DeclData, FVFData): per-vertex DWORDs are float bits, bit-cast.
 TEST(LoaderTest, DeclDataAndFvfDataGiveNormalsAndTexcoords) {
   // DeclData: NORMAL FLOAT3 then TEXCOORD FLOAT2 per vertex, as float bits.
   auto bits = [](float f) { return std::to_string(std::bit_cast<std::uint32_t>(f)); };
@@ -336,6 +345,8 @@ TEST(LoaderTest, ControllerPosesTheHierarchy) {
   expect_near(m->hierarchy.parent_from_local(m->hierarchy.find("Root")), expected, 1e-9);
 }
 
+// xfile-format.md §8.4: without AnimTicksPerSecond, 4800 ticks per second; the last one read
+// before a set applies to it.
 TEST(LoaderTest, TicksPerSecondDefaultAndOverride) {
   std::string set =
       "Frame F {} AnimationSet S { Animation { { F } AnimationKey { 2; 1; 9600;3; 1,2,3;;; } } }";
@@ -359,6 +370,8 @@ TEST(LoaderTest, TicksPerSecondDefaultAndOverride) {
   EXPECT_TRUE(has_warning(*two, WarningKind::ticks_per_second, "differs"));
 }
 
+// xfile-format.md §8.1: unknown key types and wrong value counts are dropped with a warning;
+// xfile-format.md §8.3: an Animation without a frame reference is kept and reported.
 TEST(LoaderTest, BadKeysAreDroppedAndDuplicatesReported) {
   auto m = load_text(R"(Frame F {}
 AnimationSet S {
@@ -376,6 +389,7 @@ AnimationSet S {
   EXPECT_TRUE(has_warning(*m, WarningKind::missing_animation_target, "without a frame reference"));
 }
 
+// xfile-format.md §4: in a 0064 binary file float lists hold doubles.
 TEST(LoaderTest, BinarySixtyFourBitFileLoads) {
   BinaryWriter b(true);
   b.name("Frame").name("Root").open();
@@ -409,6 +423,7 @@ TEST(LoaderTest, BinarySixtyFourBitFileLoads) {
   EXPECT_DOUBLE_EQ(m->animation_sets[0]->period_s(), 2.0);
 }
 
+// xfile-format.md §5: tzip is MSZIP-compressed text.
 TEST(LoaderTest, TzipFileLoadsLikeItsTextTwin) {
   std::string text = test::read_bytes(fixture("animated.x"));
   ASSERT_GT(text.size(), 16u);
@@ -449,6 +464,7 @@ TEST(LoaderTest, TzipFileLoadsLikeItsTextTwin) {
 namespace xanim::anim::xfile {
 namespace {
 
+// xfile-format.md §2: a reference may name its object by GUID (case-insensitive hex).
 TEST(LoaderTest, MaterialReferenceByGuid) {
   auto m = test::load_text(R"(
 Material Red { <12345678-1234-1234-1234-123456789ABC> 1;0;0;1;; 0; 0;0;0;; 0;0;0;; }

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+// The parser: data objects, child objects and references (xfile-format.md §2), template
+// declarations and the standard templates (xfile-format.md §7), names (xfile-format.md §3).
 #include "anim/xfile/parser.h"
 
 #include "test_util.h"
@@ -149,6 +151,7 @@ Sealed s { 7; Frame g { } }
   EXPECT_TRUE(has_warning(*p, WarningKind::unknown_template, "non-standard template 'Holder'"));
 }
 
+// xfile-format.md §2: objects of unknown templates are skipped by brace matching.
 TEST(ParserTest, UnknownObjectsAreSkippedByBraceMatchingWithOneWarningPerType) {
   auto p = parse_text(R"(
 FrameMeshName { 1; "x"; { nested { } } }
@@ -163,6 +166,7 @@ Frame Root { BumpMapFilename { "b.png"; } }
   EXPECT_TRUE(has_warning(*p, WarningKind::unknown_template, "'BumpMapFilename'"));
 }
 
+// xfile-format.md §2: names match case-insensitively; references take a name, a GUID or both.
 TEST(ParserTest, NamesAreCaseInsensitiveAndReferencesTakeNamesAndGuids) {
   auto p = parse_text(R"(
 frame Root { <AAAAAAAA-BBBB-CCCC-DDDD-EEEEEEEEEEEE>
@@ -186,6 +190,7 @@ frame Root { <AAAAAAAA-BBBB-CCCC-DDDD-EEEEEEEEEEEE>
   EXPECT_NE(parse_error("Frame { { } }").find("empty data reference"), std::string::npos);
 }
 
+// xfile-format.md §3 ("Separators"): parsing is driven by counts, separators are optional.
 TEST(ParserTest, SeparatorsAreOptionalAndExtraValuesAreReported) {
   // Real-exporter deviations: single ';' after a list, extra ';' before children, a missing
   // separator pair, an extra value at the end of members.
@@ -228,6 +233,7 @@ TEST(ParserTest, BinaryObjectsWithTemplatesAndEmptyNames) {
   EXPECT_EQ(t->openness, Openness::open);
 }
 
+// xfile-format.md §7: the standard templates need no declaration in the file.
 TEST(ParserTest, StandardTemplatesAreBuiltIn) {
   const TemplateRegistry& r = standard_templates();
   for (const char* name : {"Frame", "Mesh", "MeshNormals", "AnimationKey", "SkinWeights",

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The header and MSZIP layer: every invalid input first, then what must work.
+// The 16-byte header (xfile-format.md §1) and the MSZIP layer (xfile-format.md §5): every invalid
+// input first, then what must work.
 #include "anim/xfile/source.h"
 
 #include "test_util.h"

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+// Splitting one animation set into named sets by time range (`xanim split`).
 #include "anim/xfile/split.h"
 
 #include "anim/xfile/loader.h"
@@ -20,7 +21,7 @@ double quat_distance(const Quat& a, const Quat& b) {
                   glm::length(glm::dvec4(a.w + b.w, a.x + b.x, a.y + b.y, a.z + b.z)));
 }
 
-// The Lab 10.2 property: new.sample(t) == source.sample(start + t) for t in [0, length].
+// The chapter Lab 10.2 property: new.sample(t) == source.sample(start + t) for t in [0, length].
 void expect_splits_match(const KeyframedAnimationSet& source,
                          const std::vector<std::shared_ptr<KeyframedAnimationSet>>& sets,
                          const std::vector<double>& starts_ticks) {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Helpers for the xfile tests: corpus and fixture paths, a binary .X encoder, an MSZIP encoder.
+// Helpers for the xfile tests: fixture paths and loading inline text; the corpus, whole-file
+// reads and the binary .X and MSZIP encoders are tests/support's, named here for brevity.
 #pragma once
 
 #include "anim/xfile/loader.h"

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+// The tokenizer: text tokens, separators and comments (xfile-format.md §3) and binary tokens
+// (xfile-format.md §4); every invalid input first.
 #include "anim/xfile/tokenizer.h"
 
 #include "test_util.h"
@@ -64,6 +66,7 @@ TEST(TokenizerTest, NegativeValueForAnUnsignedMemberIsAnError) {
   EXPECT_NE(t.error()->message.find("out of range"), std::string::npos);
 }
 
+// xfile-format.md §4: token ids outside the table are an error.
 TEST(TokenizerTest, UnknownBinaryTokenIsAnError) {
   BinaryWriter b;
   b.token(99);
@@ -99,6 +102,7 @@ TEST(TokenizerTest, HugeBinaryListCountIsAnErrorNotAnAllocation) {
   EXPECT_NE(t.error()->message.find("truncated float list"), std::string::npos);
 }
 
+// xfile-format.md §3: `//` and `#` comments, `;` and `,` as interchangeable separators.
 TEST(TokenizerTest, TextCommentsSeparatorsAndWords) {
   Source s = text_source(
       "// comment\n# another\nFrame Root{ 1.5;-2,\"a\\\\b\"; "
@@ -165,6 +169,8 @@ TEST(TokenizerTest, StringsCollapseDoubledBackslashes) {
   EXPECT_EQ(out, "tiny\\Tiny_skin.dds");
 }
 
+// xfile-format.md §4: numbers come in lists cut wherever the member type changes, not per
+// member.
 TEST(TokenizerTest, BinaryListsAreWalkedAcrossMembers) {
   BinaryWriter b;
   b.ints({3, 7}).floats({1.5, 2.5}).token(20).ints({9});
@@ -198,6 +204,8 @@ TEST(TokenizerTest, BinaryFloatWhereAnIntegerIsNeededIsAnError) {
   EXPECT_NE(t.error()->message.find("expected an integer value"), std::string::npos);
 }
 
+// xfile-format.md §1 and xfile-format.md §4: the header's float size sets the width of binary float
+// lists.
 TEST(TokenizerTest, BinarySixtyFourBitFloatsAreDoubles) {
   BinaryWriter b(true);
   b.floats({0.1, -2.25});
@@ -211,6 +219,8 @@ TEST(TokenizerTest, BinarySixtyFourBitFloatsAreDoubles) {
   EXPECT_EQ(v, -2.25);
 }
 
+// xfile-format.md §4: a STRING ends in a 2-byte terminator token; GUIDs are DWORD, WORD, WORD,
+// 8 bytes.
 TEST(TokenizerTest, BinaryNamesStringsAndGuids) {
   BinaryWriter b;
   b.name("")

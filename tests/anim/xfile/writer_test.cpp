@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+// The writer: text .X (xfile-format.md §3) that our loader, D3DX's reader and Assimp all read
+// back as written.
 #include "anim/xfile/writer.h"
 
 #include "anim/xfile/loader.h"

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 //
-// The bundled scenes (scenes/bundled/<name>/): the generator reproduces the committed models, the models
-// load cleanly, each scene's timeline matches its committed expected JSON, and the key facts each
-// scene's README states hold, computed here by hand from the scene's numbers (not through the
+// The bundled scenes (scenes/bundled/<name>/): the generator reproduces the committed models, the
+// models load cleanly, each scene's timeline matches its committed expected JSON, and the key facts
+// each scene's README states hold, computed here by hand from the scene's numbers (not through the
 // controller).
 //
-// Expected timelines: tests/scenes/bundled/expected/<name>.timeline.json. To regenerate them after a
-// deliberate change, run these tests with XANIM_UPDATE_GOLDEN=1 (they then write the files and
+// Expected timelines: tests/scenes/bundled/expected/<name>.timeline.json. To regenerate them after
+// a deliberate change, run these tests with XANIM_UPDATE_GOLDEN=1 (they then write the files and
 // fail, so an update never passes silently) and commit the files on their own.
 #include "anim/xfile/loader.h"
 #include "bundled_json_diff.h"
@@ -234,8 +234,8 @@ TEST(BundledModels, CommittedFilesLoadWithoutWarnings) {
   }
 }
 
-// Lab 10.1: one set, five animations, one per animated frame, every one as long as the ship's
-// (the chapter's note on the 2003 SDK: the radar domes' keys run the whole 20 s).
+// chapter Lab 10.1: one set, five animations, one per animated frame, every one as long as the
+// ship's (the chapter's note on the 2003 SDK: the radar domes' keys run the whole 20 s).
 TEST(BundledModels, SpaceportHasOneSetOfFiveEquallyLongAnimations) {
   auto model = anim::xfile::load_file(kScenesDir / "spaceport" / "spaceport.x");
   ASSERT_TRUE(model) << model.error().message;

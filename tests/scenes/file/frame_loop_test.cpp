@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+// The frame loop shared by `render` and `timeline` (SCENE-AND-TIMELINE.md "The frame loop").
 #include "scenes/file/frame_loop.h"
 
 #include "anim/keyframed_set.h"
@@ -31,7 +32,7 @@ TEST(FrameLoopValidate, RejectsBadSpecs) {
   EXPECT_TRUE(validate({30.0, 0.5, 200.0}));
 }
 
-// t_k = start + k / fps; the first advance is t_0 − 0.
+// SCENE-AND-TIMELINE.md "The frame loop": t_k = start + k / fps; the first advance is t_0 − 0.
 TEST(FrameLoop, AdvancesToEachFrameTime) {
   auto c = controller_with_one_track();
   FrameLoop loop(*c, {4.0, 1.0, {}});
@@ -44,7 +45,8 @@ TEST(FrameLoop, AdvancesToEachFrameTime) {
   EXPECT_EQ(loop.time_s(), 1.0 + 1000 / 4.0);
 }
 
-// The chapter's pattern: ResetTime before an advance once global time has reached the reset time.
+// SCENE-AND-TIMELINE.md "The frame loop" (the chapter's pattern, chapter 10.9): ResetTime before
+// an advance once global time has reached the reset time.
 TEST(FrameLoop, ResetsBeforeTheAdvanceThatFollowsTheResetTime) {
   auto c = controller_with_one_track();
   FrameLoop loop(*c, {1.0, 0.0, 3.0});
@@ -58,7 +60,8 @@ TEST(FrameLoop, ResetsBeforeTheAdvanceThatFollowsTheResetTime) {
   EXPECT_EQ(c->time_s(), 1.0);
 }
 
-// Skipping frames simulates them: the state at frame k is the same as after stepping to it.
+// SCENE-AND-TIMELINE.md "The frame loop": frames before the range are advanced, not skipped:
+// the state at frame k is the same as after stepping to it.
 TEST(FrameLoop, SkipToEqualsStepping) {
   auto a = controller_with_one_track();
   auto b = controller_with_one_track();

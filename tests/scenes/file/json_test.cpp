@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+// The scene files' JSON reader: comments allowed (SCENE-AND-TIMELINE.md "Scene file"), errors
+// with line and column.
 #include "scenes/file/json.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+// Scene files (SCENE-AND-TIMELINE.md "Scene file"): every field, and unknown or bad fields as
+// errors naming the file, line, column and field.
 #include "scenes/file/scene_file.h"
 
 #include <gtest/gtest.h>

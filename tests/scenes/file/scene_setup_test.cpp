@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+// A scene file applied to its model: sets, callbacks, tracks, events and the controller.
 #include "scenes/file/scene_setup.h"
 
 #include "scenes/file/timeline.h"
@@ -98,6 +99,7 @@ TEST(PrepareScene, EventOverCapacityIsAnError) {
 
 // --- What a scene sets up --------------------------------------------------------------------
 
+// Without "tracks" the controller is the file's (SEMANTICS 5.2).
 TEST(PrepareScene, WithoutTracksKeepsTheFileController) {
   TempDir dir;
   auto r = prepare(dir, R"({"model": "model.x"})");
@@ -110,6 +112,8 @@ TEST(PrepareScene, WithoutTracksKeepsTheFileController) {
   EXPECT_EQ(r->last_frame, 300);  // 10 s at 30 fps
 }
 
+// SCENE-AND-TIMELINE.md "Scene file": with "tracks" every track starts from the defaults of
+// SEMANTICS 3.1 before the scene's values are applied.
 TEST(PrepareScene, TracksStartFromDefaultsThenApplyTheScene) {
   TempDir dir;
   auto r =
@@ -134,7 +138,7 @@ TEST(PrepareScene, TracksStartFromDefaultsThenApplyTheScene) {
   EXPECT_EQ(set->playback(), anim::Playback::pingpong);
 }
 
-// Lab 10.2 in a scene: the split set samples like its source shifted by start_s.
+// chapter Lab 10.2 in a scene: the split set samples like its source shifted by start_s.
 TEST(PrepareScene, SplitsASetFromARange) {
   TempDir dir;
   auto r = prepare(dir, R"({"model": "model.x",

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+// Timelines: JSON, CSV and SVG of the frame-by-frame controller state (SCENE-AND-TIMELINE.md
+// "xanim timeline").
 #include "scenes/file/timeline.h"
 
 #include "tests/scenes/file/scene_test_util.h"
@@ -21,7 +23,7 @@ PreparedScene prepare(const TempDir& dir, const std::string& scene) {
   return std::move(*prepared);
 }
 
-// The schema of SCENE-AND-TIMELINE.md, field by field.
+// The schema of SCENE-AND-TIMELINE.md "xanim timeline", field by field.
 TEST(TimelineJson, FollowsTheDocumentedSchema) {
   TempDir dir;
   PreparedScene scene = prepare(dir, R"({"model": "model.x",
@@ -74,8 +76,8 @@ TEST(TimelineJson, FollowsTheDocumentedSchema) {
   EXPECT_FALSE(plain["frames"][0].contains("outputs"));
 }
 
-// Frames before the range are simulated: frames 5-7 of a run equal frames 5-7 of 0-7, across a
-// ResetTime (before frame 6: global time 1.25 ≥ 1.2).
+// SCENE-AND-TIMELINE.md "The frame loop": frames before the range are simulated: frames 5-7 of
+// a run equal frames 5-7 of 0-7, across a ResetTime (before frame 6: global time 1.25 ≥ 1.2).
 TEST(RecordTimeline, ChunksEqualTheSameFramesOfAFullRun) {
   TempDir dir;
   const std::string scene = R"({"model": "model.x", "reset_time_at": 1.2,

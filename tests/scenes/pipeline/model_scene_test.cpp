@@ -25,6 +25,8 @@ test::XMesh shared_cube() {
   return m;
 }
 
+// xfile-format.md §7 (MeshNormals, MeshMaterialList): normal indices are per face corner,
+// independent of the positions'; material indices refer to the original polygons.
 TEST(ModelSceneConvert, SplitsVerticesPerNormalAndMapsFaceMaterials) {
   test::XFile f;
   test::XMesh cube = shared_cube();
@@ -93,7 +95,8 @@ TEST(ModelSceneConvert, MeshWithoutMaterialsOrTrianglesAndZeroNormals) {
 }
 
 // Two bones: vertex weights go to the render vertices of their positions; PosedBounds skins
-// exactly; a bone without a frame keeps its bind pose.
+// exactly (xfile-format.md §7, SkinWeights: Σ w · v · offset · boneWorld); a bone without a
+// frame keeps its bind pose.
 TEST(ModelSceneConvert, SkinWeightsBecomeInfluencesAndPoseBounds) {
   test::XFile f;
   test::XMesh bar;
