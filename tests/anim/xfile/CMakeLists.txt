@@ -29,7 +29,9 @@ if(TARGET assimp::assimp)
     XANIM_XFILE_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
     XANIM_BUNDLED_DIR="${PROJECT_SOURCE_DIR}/scenes/bundled")
   # Under LeakSanitizer: a leak inside libassimp itself is suppressed (assimp.lsan.supp says which).
-  gtest_discover_tests(xanim_xfile_assimp_tests PROPERTIES LABELS "anim" DISCOVERY_TIMEOUT 60
+  # DISCOVERY_TIMEOUT goes first: after it, words are no longer read as PROPERTIES, so an
+  # ENVIRONMENT written after it was dropped without a word and the suppression never applied.
+  gtest_discover_tests(xanim_xfile_assimp_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "anim"
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/assimp.lsan.supp")
 else()
   message(WARNING "xanim: Assimp not found (libassimp-dev): the Assimp read-back test is SKIPPED")
