@@ -25,14 +25,13 @@ using testing::vec_near;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = std::numbers::pi;
 
 // --- Invalid input first ----------------------------------------------------------------------
 // SEMANTICS 6: every call that can fail returns a status (ok, invalid-call, not-found) and changes
 // nothing when it fails; none of these throws.
 
 // SEMANTICS 5.1: zero maxima are invalid.
-TEST(Create, RejectsZeroMaxima) {
+TEST(ControllerCreate, RejectsZeroMaxima) {
   EXPECT_TRUE(fails_with_invalid_call(AnimationController::create({0, 1, 1, 1})));
   EXPECT_TRUE(fails_with_invalid_call(AnimationController::create({1, 0, 1, 1})));
   EXPECT_TRUE(fails_with_invalid_call(AnimationController::create({1, 1, 0, 1})));
@@ -45,7 +44,7 @@ TEST(Create, RejectsZeroMaxima) {
   EXPECT_EQ((*c)->maxima().events, 103u);
 }
 
-TEST(Outputs, RejectBadRegistrations) {
+TEST(ControllerOutputs, RejectBadRegistrations) {
   auto c = *AnimationController::create({2, 1, 1, 1});
   Mat4 m(1.0);
   EXPECT_EQ(c->register_output("", {&m}), D3dxStatus::invalid_call);
@@ -61,7 +60,7 @@ TEST(Outputs, RejectBadRegistrations) {
   EXPECT_EQ(c->output_name(5), "");
 }
 
-TEST(Sets, RejectBadRegistrations) {
+TEST(ControllerSets, RejectBadRegistrations) {
   auto c = *AnimationController::create({1, 2, 2, 1});
   auto a = translation_set("A", "box", Vec3(0.0), Vec3(1.0), 1.0);
   auto b = translation_set("B", "box", Vec3(0.0), Vec3(1.0), 1.0);
@@ -82,8 +81,8 @@ TEST(Sets, RejectBadRegistrations) {
   EXPECT_EQ(c->animation_set_by_name("nope"), nullptr);
 }
 
-// Chapter 10.7.2: unregistering shifts later sets down and removes the set from its tracks.
-TEST(Sets, UnregisterShiftsIndicesAndEmptiesTracks) {
+// chapter 10.7.2: unregistering shifts later sets down and removes the set from its tracks.
+TEST(ControllerSets, UnregisterShiftsIndicesAndEmptiesTracks) {
   auto c = *AnimationController::create({1, 3, 2, 1});
   auto a = translation_set("A", "box", Vec3(0.0), Vec3(1.0), 1.0);
   auto b = translation_set("B", "box", Vec3(0.0), Vec3(1.0), 1.0);
@@ -100,7 +99,7 @@ TEST(Sets, UnregisterShiftsIndicesAndEmptiesTracks) {
   EXPECT_EQ(out, d);
 }
 
-TEST(Tracks, RejectBadIndicesAndValues) {
+TEST(ControllerTracks, RejectBadIndicesAndValues) {
   auto c = *AnimationController::create({1, 1, 2, 1});
   EXPECT_EQ(c->set_track_enable(2, true), D3dxStatus::invalid_call);
   EXPECT_EQ(c->set_track_weight(2, 1.0), D3dxStatus::invalid_call);
@@ -121,7 +120,7 @@ TEST(Tracks, RejectBadIndicesAndValues) {
 }
 
 // SEMANTICS 3.1: track and controller defaults.
-TEST(Tracks, Defaults) {
+TEST(ControllerTracks, Defaults) {
   auto c = *AnimationController::create({1, 1, 3, 1});
   for (std::size_t t = 0; t < 3; ++t) {
     TrackDesc d;
@@ -137,7 +136,7 @@ TEST(Tracks, Defaults) {
   EXPECT_EQ(c->time_s(), 0.0);
 }
 
-TEST(Tracks, DescRoundTrips) {
+TEST(ControllerTracks, DescRoundTrips) {
   auto c = *AnimationController::create({1, 1, 1, 1});
   const TrackDesc in{Priority::high, 0.25, -2.0, 12.0, true};
   ASSERT_EQ(c->set_track_desc(0, in), D3dxStatus::ok);
@@ -151,7 +150,7 @@ TEST(Tracks, DescRoundTrips) {
 }
 
 // SEMANTICS 4.1: negative (or non-finite) dt is invalid and changes nothing.
-TEST(AdvanceTime, RejectsBadSteps) {
+TEST(ControllerAdvanceTime, RejectsBadSteps) {
   Rig rig;
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 10.0));
   ASSERT_EQ(rig->advance_time(2.0), D3dxStatus::ok);
@@ -166,8 +165,8 @@ TEST(AdvanceTime, RejectsBadSteps) {
 // --- The mixer (SEMANTICS 3) --------------------------------------------------------------------
 
 // The chapter: "if you have only one track and set its weight to 0.5, it will essentially have a
-// weight of 1.0 anyway" (3.3: one contribution alone is used as is).
-TEST(Mixer, SingleTrackIsFullStrengthWhateverItsWeight) {
+// weight of 1.0 anyway" (SEMANTICS 3.3: one contribution alone is used as is).
+TEST(ControllerMixer, SingleTrackIsFullStrengthWhateverItsWeight) {
   Rig rig;
   rig.play(0, constant_set("A", "box", translated(100)), 0.5);
   ASSERT_EQ(rig->advance_time(0.1), D3dxStatus::ok);
@@ -176,7 +175,7 @@ TEST(Mixer, SingleTrackIsFullStrengthWhateverItsWeight) {
 
 // SEMANTICS 3.3: +100 and −100 with weights 1 and 1 → 0; with 0.4 and 1 → −42.857 (the
 // chapter's additive "−60" is overruled by its own normalisation rule).
-TEST(Mixer, SameGroupIsANormalisedWeightedAverage) {
+TEST(ControllerMixer, SameGroupIsANormalisedWeightedAverage) {
   Rig rig;
   rig.play(0, constant_set("R", "box", translated(100)), 1.0);
   rig.play(1, constant_set("L", "box", translated(-100)), 1.0);
@@ -189,7 +188,7 @@ TEST(Mixer, SameGroupIsANormalisedWeightedAverage) {
 }
 
 // SEMANTICS 3.3, incremental form with three tracks: weights 1, 2, 1 on 0, 10, 40 → 15.
-TEST(Mixer, ThreeContributionsAverageInTrackOrder) {
+TEST(ControllerMixer, ThreeContributionsAverageInTrackOrder) {
   Rig rig;
   rig.play(0, constant_set("A", "box", translated(0)), 1.0);
   rig.play(1, constant_set("B", "box", translated(10)), 2.0);
@@ -199,7 +198,7 @@ TEST(Mixer, ThreeContributionsAverageInTrackOrder) {
 }
 
 // SEMANTICS 3.4: priority blend 0.25 / 0.5 / 0.75 with +100 HIGH and −100 LOW → 50 / 0 / −50.
-TEST(Mixer, PriorityBlendIsTheShareOfTheLowGroup) {
+TEST(ControllerMixer, PriorityBlendIsTheShareOfTheLowGroup) {
   Rig rig;
   rig.play(0, constant_set("H", "box", translated(100)), 1.0, Priority::high);
   rig.play(1, constant_set("L", "box", translated(-100)), 1.0, Priority::low);
@@ -213,7 +212,7 @@ TEST(Mixer, PriorityBlendIsTheShareOfTheLowGroup) {
 }
 
 // SEMANTICS 3.4: a group alone is used fully, whatever the blend.
-TEST(Mixer, LoneGroupIgnoresTheBlend) {
+TEST(ControllerMixer, LoneGroupIgnoresTheBlend) {
   Rig rig;
   rig.play(0, constant_set("H", "box", translated(100)), 1.0, Priority::high);
   ASSERT_EQ(rig->set_priority_blend(1.0), D3dxStatus::ok);
@@ -222,7 +221,7 @@ TEST(Mixer, LoneGroupIgnoresTheBlend) {
 }
 
 // SEMANTICS 3.2: weight ≤ 0 contributes nothing; disabled tracks contribute nothing.
-TEST(Mixer, NonPositiveWeightsAndDisabledTracksDropOut) {
+TEST(ControllerMixer, NonPositiveWeightsAndDisabledTracksDropOut) {
   Rig rig;
   rig.play(0, constant_set("A", "box", translated(100)), 1.0);
   rig.play(1, constant_set("B", "box", translated(-100)), 0.0);
@@ -234,7 +233,7 @@ TEST(Mixer, NonPositiveWeightsAndDisabledTracksDropOut) {
 }
 
 // SEMANTICS 3.4: an output with no contribution is left as it was.
-TEST(Mixer, OutputWithoutContributionIsUntouched) {
+TEST(ControllerMixer, OutputWithoutContributionIsUntouched) {
   Rig rig;
   rig.play(0, constant_set("A", "elsewhere", translated(100)), 1.0);
   rig.matrix[3][0] = 42.0;
@@ -243,21 +242,21 @@ TEST(Mixer, OutputWithoutContributionIsUntouched) {
 }
 
 // Rotation blending: identity and 90° about Y at 0.75 / 0.25 give 22.5°.
-TEST(Mixer, RotationsBlendOnTheArc) {
+TEST(ControllerMixer, RotationsBlendOnTheArc) {
   Rig rig;
   Srt turned;
-  turned.rotation = axis_angle(Vec3(0, 1, 0), kPi / 2);
+  turned.rotation = axis_angle(Vec3(0, 1, 0), std::numbers::pi / 2);
   rig.play(0, constant_set("Id", "box", Srt{}), 0.75);
   rig.play(1, constant_set("Turn", "box", turned), 0.25);
   ASSERT_EQ(rig->advance_time(0.1), D3dxStatus::ok);
-  EXPECT_TRUE(rotation_near(rig.rotation, axis_angle(Vec3(0, 1, 0), kPi / 8), 1e-12));
+  EXPECT_TRUE(rotation_near(rig.rotation, axis_angle(Vec3(0, 1, 0), std::numbers::pi / 8), 1e-12));
   Srt expect;
   expect.rotation = rig.rotation;
   EXPECT_TRUE(testing::mat_near(rig.matrix, matrix_from_srt(expect), 1e-12));
 }
 
 // SEMANTICS 3.5: outputs are rewritten absolutely, never accumulated; partial targets work.
-TEST(Mixer, RewritesOutputsAbsolutelyAndPartially) {
+TEST(ControllerMixer, RewritesOutputsAbsolutelyAndPartially) {
   auto c = *AnimationController::create({2, 1, 1, 1});
   Quat rotation_only(0, 0, 0, 0);
   Mat4 matrix(1.0);
@@ -279,7 +278,7 @@ TEST(Mixer, RewritesOutputsAbsolutelyAndPartially) {
 }
 
 // Editing a registered set's animations re-resolves which animation drives which output.
-TEST(Mixer, FollowsAnimationsUnregisteredFromARegisteredSet) {
+TEST(ControllerMixer, FollowsAnimationsUnregisteredFromARegisteredSet) {
   auto c = *AnimationController::create({2, 1, 1, 1});
   Vec3 a(0.0), b(0.0);
   ASSERT_EQ(c->register_output("a", {nullptr, nullptr, nullptr, &a}), D3dxStatus::ok);
@@ -303,7 +302,7 @@ TEST(Mixer, FollowsAnimationsUnregisteredFromARegisteredSet) {
 
 // --- Cloning (SEMANTICS 5.3) --------------------------------------------------------------------
 
-TEST(Clone, RejectsMaximaBelowUse) {
+TEST(ControllerClone, RejectsMaximaBelowUse) {
   Rig rig({2, 2, 3, 4});
   auto set = translation_set("A", "box", Vec3(0.0), Vec3(1.0), 1.0);
   rig.play(2, set);
@@ -316,7 +315,7 @@ TEST(Clone, RejectsMaximaBelowUse) {
   EXPECT_TRUE(ok);
 }
 
-TEST(Clone, CopiesStateAndSharesSets) {
+TEST(ControllerClone, CopiesStateAndSharesSets) {
   Rig rig({4, 4, 2, 8});
   auto set = translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 10.0);
   rig.play(1, set, 0.5, Priority::high);

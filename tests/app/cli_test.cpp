@@ -449,6 +449,53 @@ TEST(CliRender, ScenesRenderWithTheirTimeline) {
   EXPECT_EQ(bad.code, 3);
   EXPECT_TRUE(contains(bad.err, "render.spp: expected a number, found a string")) << bad.err;
 }
+
+// Issue 9: `xanim page` renders the frames into DIR/frames/ and writes DIR/index.html whose data
+// holds exactly what `xanim timeline --json` prints for the rendered range (the browser tests in
+// tests/scenes/page check what the page shows).
+TEST(CliPage, WritesThePageWithTheTimelineOfTheRenderedFrames) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  write_text(dir / "s.json", R"({"model": "a.x",
+    "callbacks": {"Slide": [{"time_s": 0.5, "label": "half"}]},
+    "timeline": {"fps": 4, "frames": "0-3"},
+    "render": {"size": "64x36", "spp": 1}})");
+  const CliRun r = xanim({"page", dir / "s.json", "-o", dir / "pg", "--frames", "1-2", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(dir / "pg/index.html"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "pg/frames/" + fs::path(dir.path()).filename().string() +
+                                  ".0001.png"));
+  const std::string data = xanim::test::read_bytes(dir / "pg/data.js");
+  const CliRun tl = xanim({"timeline", dir / "s.json", "--json", "--frames", "1-2"});
+  ASSERT_EQ(tl.code, 0) << tl.err;
+  const auto expected = nlohmann::json::parse(tl.out);
+  const std::size_t at = data.find("\"timeline\": ");
+  ASSERT_NE(at, std::string::npos) << data.substr(0, 400);
+  // data.js goes on after the timeline object: read that one JSON value.
+  std::istringstream in(data.substr(at + 12));
+  nlohmann::json shown;
+  in >> shown;
+  EXPECT_EQ(shown["frames"], expected["frames"]);
+
+  // `render --page` does the same beside a normal render, with the outputs' curves.
+  const CliRun r2 = xanim({"render", dir / "s.json", "--page", dir / "pg2", "--outputs", "Box",
+                           "--out", dir / "o/f.####.exr", "--quiet"});
+  EXPECT_EQ(r2.code, 0) << r2.err;
+  EXPECT_TRUE(fs::is_regular_file(dir / "o/f.0000.png"));  // --page implies --png
+  EXPECT_TRUE(fs::is_regular_file(dir / "pg2/index.html"));
+
+  // Usage errors: no folder, an unknown output, --set on a bare model, --pixel.
+  EXPECT_EQ(xanim({"page", dir / "s.json"}).code, 2);
+  const CliRun unknown =
+      xanim({"page", dir / "s.json", "-o", dir / "pg3", "--outputs", "Nope", "--quiet"});
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_TRUE(contains(unknown.err, "--outputs Nope")) << unknown.err;
+  EXPECT_FALSE(fs::exists(dir / "pg3/index.html"));
+  const CliRun set = xanim({"page", dir / "a.x", "-o", dir / "pg4", "--set", "Slide"});
+  EXPECT_EQ(set.code, 2);
+  EXPECT_TRUE(contains(set.err, "--set")) << set.err;
+  EXPECT_EQ(xanim({"page", dir / "s.json", "-o", dir / "pg5", "--pixel", "1,1"}).code, 2);
+}
 #endif
 
 TEST(Cli, HelpAndUnknownCommands) {

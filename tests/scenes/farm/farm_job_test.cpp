@@ -21,8 +21,8 @@ using test::TempDir;
 // A folder with a fake xanim (records its arguments NUL-separated in $XANIM_FAKE_OUT) and a
 // scene file, both under awkward names, as users' paths can be.
 struct Fixture {
-  TempDir dir{"farmjob"};
-  fs::path root = dir / "shot 'A' \"b\" $x `y`";
+  TempDir dir;
+  fs::path root = dir.path() / "shot 'A' \"b\" $x `y`";
   fs::path xanim = root / "bin dir" / "xanim";
   fs::path scene = root / "scenes" / "it's.json";
 
@@ -235,7 +235,7 @@ TEST(RenderScript, EveryTaskRendersItsChunkWithAwkwardPaths) {
   r.render_args.push_back("a 'quoted' \"arg\" $HOME");
   const FarmPlan plan = f.plan(r);
   const std::string script = render_script(plan);
-  const fs::path record = f.dir / "argv";
+  const fs::path record = f.dir.path() / "argv";
   for (const Chunk& c : plan.chunks) {
     const ProcessResult result = run_script(
         script, record,
@@ -257,7 +257,7 @@ TEST(RenderScript, OneFrameChunkRendersAToARange) {
   FarmRequest r = f.request();
   r.frames = {0, 8};  // chunks 0-7 and 8 (a single frame)
   const FarmPlan plan = f.plan(r);
-  const fs::path record = f.dir / "argv";
+  const fs::path record = f.dir.path() / "argv";
   const ProcessResult result =
       run_script(render_script(plan), record, {{"SLURM_ARRAY_TASK_ID", "8"}});
   ASSERT_TRUE(result.succeeded()) << describe_failure(result);
@@ -270,7 +270,7 @@ TEST(RenderScript, OneFrameChunkRendersAToARange) {
 TEST(RenderScript, ThreadsDefaultToOneWithoutCpusPerTask) {
   Fixture f;
   const FarmPlan plan = f.plan();
-  const fs::path record = f.dir / "argv";
+  const fs::path record = f.dir.path() / "argv";
   const ProcessResult result =
       run_script(render_script(plan), record, {{"SLURM_ARRAY_TASK_ID", "40"}});
   ASSERT_TRUE(result.succeeded()) << describe_failure(result);
@@ -283,7 +283,7 @@ TEST(RenderScript, ThreadsDefaultToOneWithoutCpusPerTask) {
 TEST(RenderScript, RefusesTaskIdsThatAreNotFirstFramesOfChunks) {
   Fixture f;
   const FarmPlan plan = f.plan();  // frames 0-47, chunk 8
-  const fs::path record = f.dir / "argv";
+  const fs::path record = f.dir.path() / "argv";
   for (const std::string& id : std::vector<std::string>{"3", "-8", "48", "56", "7"}) {
     std::filesystem::remove(record);
     const ProcessResult result =
@@ -298,7 +298,7 @@ TEST(RenderScript, RefusesTaskIdsThatAreNotFirstFramesOfChunks) {
 
 TEST(RenderScript, FailsOutsideAnArrayTask) {
   Fixture f;
-  const fs::path record = f.dir / "argv";
+  const fs::path record = f.dir.path() / "argv";
   ProcessOptions options;
   options.env = {{"XANIM_FAKE_OUT", record.string()}};
   auto result = run_process(
@@ -317,7 +317,7 @@ TEST(AssembleScript, RunsAssembleOnTheOutputFolder) {
   const std::string script = assemble_script(plan);
   EXPECT_NE(script.find("#SBATCH --job-name=\"xanim-frame-assemble\"\n"), std::string::npos);
   EXPECT_EQ(script.find("--array"), std::string::npos);
-  const fs::path record = f.dir / "argv";
+  const fs::path record = f.dir.path() / "argv";
   const ProcessResult result = run_script(script, record, {});
   ASSERT_TRUE(result.succeeded()) << describe_failure(result);
   EXPECT_EQ(split_nul(test::read_file(record)),
@@ -366,15 +366,15 @@ TEST(FarmFiles, WritesScriptsLogsAndARecordThatReadsBack) {
 
 TEST(FarmFiles, LoadErrorsNameTheFileAndField) {
   TempDir dir;
-  const fs::path file = dir / "farm.json";
+  const fs::path file = dir.path() / "farm.json";
   auto message = [&](const std::string& text) {
     test::write_file(file, text);
     auto loaded = load_farm(file);
     return loaded ? std::string("(loaded)") : to_string(loaded.error());
   };
   const std::string name = file.string();
-  EXPECT_EQ(to_string(load_farm(dir / "none.json").error()),
-            (dir / "none.json").string() +
+  EXPECT_EQ(to_string(load_farm(dir.path() / "none.json").error()),
+            (dir.path() / "none.json").string() +
                 ": cannot read the farm job record (was the shot submitted with xanim farm?)");
   EXPECT_EQ(message("{"), name + ": not valid JSON");
   EXPECT_EQ(message("{\"format\": \"other\"}"),

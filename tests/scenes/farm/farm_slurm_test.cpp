@@ -227,7 +227,7 @@ class FarmOnSlurm : public ::testing::Test {
 
   static SlurmCluster* suite_cluster;
   static std::string* suite_start_error;
-  test::TempDir work_{"farmrun"};
+  test::TempDir work_;
 };
 SlurmCluster* FarmOnSlurm::suite_cluster = nullptr;
 std::string* FarmOnSlurm::suite_start_error = nullptr;
@@ -236,7 +236,7 @@ TEST_F(FarmOnSlurm, KilledChunksResubmittedGiveTheLocalRenderByteForByte) {
   const SlurmTools tools = suite_cluster->tools();
 
   // The local render of the same frames, for the bytes and the time.
-  const fs::path local = work_ / "local";
+  const fs::path local = work_.path() / "local";
   std::vector<std::string> local_argv = {XANIM_BINARY, "render", scene_path()};
   local_argv.insert(local_argv.end(), kRenderArgs.begin(), kRenderArgs.end());
   local_argv.insert(local_argv.end(), {"--frames", "0-47", "--threads", "2", "--out",
@@ -248,7 +248,7 @@ TEST_F(FarmOnSlurm, KilledChunksResubmittedGiveTheLocalRenderByteForByte) {
       << (rendered ? describe_failure(*rendered) : rendered.error().message);
 
   // The farm run, into a folder whose name exercises every quoting path.
-  const fs::path out = work_ / "shot 'A' \"b\" $x";
+  const fs::path out = work_.path() / "shot 'A' \"b\" $x";
   const FarmPlan plan = make_plan(out);
   auto written = write_farm_files(plan);
   ASSERT_TRUE(written) << written.error().message;
@@ -388,7 +388,7 @@ TEST_F(FarmOnSlurm, KilledChunksResubmittedGiveTheLocalRenderByteForByte) {
 // The same shot without interruptions: the farm's time against the local render's.
 TEST_F(FarmOnSlurm, CleanRunTime) {
   const SlurmTools tools = suite_cluster->tools();
-  const fs::path out = work_ / "clean";
+  const fs::path out = work_.path() / "clean";
   const FarmPlan plan = make_plan(out);
   auto written = write_farm_files(plan);
   ASSERT_TRUE(written) << written.error().message;

@@ -16,16 +16,16 @@ using test::TempDir;
 
 // frames 0-23 in chunks of 8:  [0-7] [8-15] [16-23]
 struct Shot {
-  TempDir dir{"farmstatus"};
+  TempDir dir;
   FarmState state;
 
   Shot() {
-    test::write_script(dir / "xanim", "#!/bin/sh\n");
-    test::write_file(dir / "s.json", "{}");
+    test::write_script(dir.path() / "xanim", "#!/bin/sh\n");
+    test::write_file(dir.path() / "s.json", "{}");
     FarmRequest r;
-    r.xanim = dir / "xanim";
-    r.input = dir / "s.json";
-    r.out = (dir / "out" / "f.####.exr").string();
+    r.xanim = dir.path() / "xanim";
+    r.input = dir.path() / "s.json";
+    r.out = (dir.path() / "out" / "f.####.exr").string();
     r.frames = {0, 23};
     r.chunk_size = 8;
     auto plan = plan_farm(r);
@@ -209,7 +209,7 @@ TEST(FarmStatus, FromDiskWhenSlurmCannotBeAsked) {
   EXPECT_EQ(disk_only.slurm_problem, "");
 
   SlurmTools tools;
-  tools.squeue = (shot.dir / "no-squeue").string();
+  tools.squeue = (shot.dir.path() / "no-squeue").string();
   const FarmStatus s = farm_status(shot.state, &tools);
   EXPECT_EQ(states(s), states(disk_only));
   EXPECT_NE(s.slurm_problem.find("no-squeue: command not found"), std::string::npos)

@@ -14,17 +14,6 @@ namespace xanim::farm::test {
 
 namespace fs = std::filesystem;
 
-TempDir::TempDir(const std::string& tag) {
-  std::string pattern = (fs::temp_directory_path() / ("xanim-" + tag + "-XXXXXX")).string();
-  if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-  path_ = pattern;
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  fs::remove_all(path_, ec);
-}
-
 void write_file(const fs::path& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);
   f << text;

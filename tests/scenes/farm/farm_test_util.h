@@ -5,21 +5,12 @@
 #include <filesystem>
 #include <string>
 
+#include "tests/support/files.h"
+
 namespace xanim::farm::test {
 
-// A fresh folder under /tmp, removed with everything in it on destruction.
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag = "farm");
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
-};
+// Temporary folders come from the one test-support library.
+using TempDir = xanim::test_support::TempDir;
 
 void write_file(const std::filesystem::path& path, const std::string& text);
 std::string read_file(const std::filesystem::path& path);

@@ -17,24 +17,24 @@ using test::TempDir;
 
 TEST(CheckFrame, MissingFile) {
   TempDir dir;
-  const FrameCheck c = check_frame(3, (dir / "f.0003.exr").string());
+  const FrameCheck c = check_frame(3, (dir.path() / "f.0003.exr").string());
   EXPECT_EQ(c.state, FrameState::missing);
   EXPECT_EQ(c.frame, 3);
-  EXPECT_EQ(c.path, (dir / "f.0003.exr").string());
+  EXPECT_EQ(c.path, (dir.path() / "f.0003.exr").string());
   EXPECT_EQ(c.problem, "");
 }
 
 TEST(CheckFrame, NotAnExr) {
   TempDir dir;
-  fs::create_directory(dir / "folder.exr");
-  test::write_file(dir / "empty.exr", "");
-  test::write_file(dir / "text.exr", "this is not an image\n");
+  fs::create_directory(dir.path() / "folder.exr");
+  test::write_file(dir.path() / "empty.exr", "");
+  test::write_file(dir.path() / "text.exr", "this is not an image\n");
   for (ExrCheck mode : {ExrCheck::full, ExrCheck::structure}) {
-    const FrameCheck folder = check_frame(0, (dir / "folder.exr").string(), mode);
+    const FrameCheck folder = check_frame(0, (dir.path() / "folder.exr").string(), mode);
     EXPECT_EQ(folder.state, FrameState::incomplete);
     EXPECT_EQ(folder.problem, "not a regular file");
     for (const char* name : {"empty.exr", "text.exr"}) {
-      const FrameCheck c = check_frame(0, (dir / name).string(), mode);
+      const FrameCheck c = check_frame(0, (dir.path() / name).string(), mode);
       EXPECT_EQ(c.state, FrameState::incomplete) << name;
       EXPECT_FALSE(c.problem.empty()) << name;
     }
@@ -43,7 +43,7 @@ TEST(CheckFrame, NotAnExr) {
 
 TEST(CheckFrame, CompleteExr) {
   TempDir dir;
-  const std::string path = (dir / "f.exr").string();
+  const std::string path = (dir.path() / "f.exr").string();
   test::write_test_exr(path, 160, 90, 1);
   for (ExrCheck mode : {ExrCheck::full, ExrCheck::structure}) {
     const FrameCheck c = check_frame(0, path, mode);
@@ -55,13 +55,13 @@ TEST(CheckFrame, CompleteExr) {
 // pixel data and one byte before the end: every cut is found, in both modes.
 TEST(CheckFrame, TruncatedExrIsIncompleteWhereverItIsCut) {
   TempDir dir;
-  const std::string whole = (dir / "whole.exr").string();
+  const std::string whole = (dir.path() / "whole.exr").string();
   test::write_test_exr(whole, 160, 90, 2);
   const std::string bytes = test::read_file(whole);
   ASSERT_GT(bytes.size(), 2000u);
   for (std::size_t size :
        {std::size_t{4}, std::size_t{100}, std::size_t{400}, bytes.size() / 2, bytes.size() - 1}) {
-    const std::string cut = (dir / ("cut" + std::to_string(size) + ".exr")).string();
+    const std::string cut = (dir.path() / ("cut" + std::to_string(size) + ".exr")).string();
     test::write_file(cut, bytes.substr(0, size));
     for (ExrCheck mode : {ExrCheck::full, ExrCheck::structure}) {
       const FrameCheck c = check_frame(0, cut, mode);

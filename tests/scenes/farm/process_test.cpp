@@ -30,10 +30,10 @@ TEST(RunProcess, MissingProgramIsAnErrorNamingIt) {
 
 TEST(RunProcess, NonExecutableFileIsAnError) {
   test::TempDir dir;
-  test::write_file(dir / "tool", "#!/bin/sh\necho hi\n");  // not executable
-  auto result = run_process({(dir / "tool").string()});
+  test::write_file(dir.path() / "tool", "#!/bin/sh\necho hi\n");  // not executable
+  auto result = run_process({(dir.path() / "tool").string()});
   ASSERT_FALSE(result);
-  EXPECT_EQ(result.error().message, (dir / "tool").string() + ": cannot run: Permission denied");
+  EXPECT_EQ(result.error().message, (dir.path() / "tool").string() + ": cannot run: Permission denied");
 }
 
 TEST(RunProcess, CapturesBothStreamsAndTheExitCode) {

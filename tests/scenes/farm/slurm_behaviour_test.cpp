@@ -124,7 +124,7 @@ class SlurmBehaviour : public ::testing::Test {
   static SlurmCluster* suite_cluster;
   static std::string* suite_skip_reason;
   static std::string* suite_start_error;
-  test::TempDir work_{"slurmwork"};
+  test::TempDir work_;
 };
 SlurmCluster* SlurmBehaviour::suite_cluster = nullptr;
 std::string* SlurmBehaviour::suite_skip_reason = nullptr;
@@ -187,7 +187,7 @@ TEST_F(SlurmBehaviour, ArrayTaskIdsEnvironmentAndThrottle) {
 }
 
 TEST_F(SlurmBehaviour, CpusPerTaskIsUnsetWithoutDashC) {
-  const fs::path file = work_ / "env";
+  const fs::path file = work_.path() / "env";
   const std::string job =
       submit(cluster(), {"--output=/dev/null", "--wrap", "env > " + shell_quote(file.string())});
   ASSERT_TRUE(wait_gone(cluster(), job));
@@ -321,15 +321,15 @@ TEST_F(SlurmBehaviour, AfterOkOnSingleTasks) {
 // sbatch's own parser of #SBATCH lines: double quotes carry spaces and single quotes, \" a
 // double quote, %% a percent sign (sbatch_directive_quote, slurm_filename_escape).
 TEST_F(SlurmBehaviour, DirectiveQuotingAsSbatchReadsIt) {
-  const fs::path dir = work_ / "a dir 'with' \"quotes\" 100%";
+  const fs::path dir = work_.path() / "a dir 'with' \"quotes\" 100%";
   fs::create_directories(dir);
   const std::string output =
       *sbatch_directive_quote(slurm_filename_escape(dir.string()) + "/log-%A_%a.txt");
   const std::string chdir = *sbatch_directive_quote(dir.string());
-  test::write_script(work_ / "quoted.sh", "#!/bin/bash\n#SBATCH --output=" + output +
+  test::write_script(work_.path() / "quoted.sh", "#!/bin/bash\n#SBATCH --output=" + output +
                                               "\n#SBATCH --chdir=" + chdir +
                                               "\n#SBATCH --job-name=\"a b\"\npwd\n");
-  const std::string job = submit(cluster(), {"--array=5", (work_ / "quoted.sh").string()});
+  const std::string job = submit(cluster(), {"--array=5", (work_.path() / "quoted.sh").string()});
   ASSERT_TRUE(wait_gone(cluster(), job));
   const fs::path log = dir / ("log-" + job + "_5.txt");
   ASSERT_TRUE(wait_until([&] { return fs::exists(log); }, 10)) << log;
@@ -362,7 +362,7 @@ TEST_F(SlurmBehaviour, SbatchErrors) {
 // OUTDIR/farm/logs before submitting.
 TEST_F(SlurmBehaviour, MissingOutputFolderFailsTheTask) {
   const std::string job =
-      submit(cluster(), {"--output=" + (work_ / "no" / "log").string(), "--wrap", "true"});
+      submit(cluster(), {"--output=" + (work_.path() / "no" / "log").string(), "--wrap", "true"});
   ASSERT_TRUE(wait_gone(cluster(), job));
   ASSERT_TRUE(wait_accounted(cluster(), job, 1));
   auto records = records_of(cluster(), job);

@@ -124,10 +124,10 @@ TEST(TaskPhase, SlurmStates) {
 // Fake Slurm programs in a folder: each appends its name and arguments to `calls` (one line,
 // '|'-separated) and then runs the shell snippet the test gives it.
 struct FakeSlurm {
-  TempDir dir{"fakeslurm"};
-  fs::path calls = dir / "calls";
-  fs::path xanim = dir / "xanim";
-  fs::path scene = dir / "scene.json";
+  TempDir dir;
+  fs::path calls = dir.path() / "calls";
+  fs::path xanim = dir.path() / "xanim";
+  fs::path scene = dir.path() / "scene.json";
 
   FakeSlurm() {
     test::write_script(xanim, "#!/bin/sh\nexit 0\n");
@@ -136,16 +136,16 @@ struct FakeSlurm {
   }
 
   void program(const std::string& name, const std::string& body) {
-    test::write_script(dir / name, "#!/bin/bash\n(IFS='|'; echo \"" + name + "|$*\") >> '" +
+    test::write_script(dir.path() / name, "#!/bin/bash\n(IFS='|'; echo \"" + name + "|$*\") >> '" +
                                        calls.string() + "'\n" + body + "\n");
   }
 
   SlurmTools tools() const {
     SlurmTools t;
-    t.sbatch = (dir / "sbatch").string();
-    t.squeue = (dir / "squeue").string();
-    t.sacct = (dir / "sacct").string();
-    t.scontrol = (dir / "scontrol").string();
+    t.sbatch = (dir.path() / "sbatch").string();
+    t.squeue = (dir.path() / "squeue").string();
+    t.sacct = (dir.path() / "sacct").string();
+    t.scontrol = (dir.path() / "scontrol").string();
     t.process.timeout_s = 20;
     return t;
   }
@@ -154,7 +154,7 @@ struct FakeSlurm {
     FarmRequest r;
     r.xanim = xanim;
     r.input = scene;
-    r.out = (dir / "out" / "f.####.exr").string();
+    r.out = (dir.path() / "out" / "f.####.exr").string();
     r.frames = {0, 47};
     r.chunk_size = 8;
     r.max_running = 2;

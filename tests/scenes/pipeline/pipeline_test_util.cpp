@@ -2,10 +2,10 @@
 #include "pipeline_test_util.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include <ImfChannelList.h>
@@ -15,16 +15,9 @@
 #include <ImfInputFile.h>
 #include <ImfIntAttribute.h>
 #include <ImfStringAttribute.h>
-#include <unistd.h>
-
-#ifndef XANIM_XFILE_CORPUS_DIR
-#define XANIM_XFILE_CORPUS_DIR ""
-#endif
 
 namespace xanim::test {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string num(double v) {
   std::ostringstream s;
@@ -173,9 +166,9 @@ XMesh uv_sphere(double radius, int rings, int segments) {
   XMesh m;
   m.name = "Sphere";
   for (int r = 0; r <= rings; ++r) {
-    const double theta = kPi * r / rings;
+    const double theta = std::numbers::pi * r / rings;
     for (int s = 0; s <= segments; ++s) {
-      const double phi = 2 * kPi * s / segments;
+      const double phi = 2 * std::numbers::pi * s / segments;
       const glm::dvec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
                          std::sin(theta) * std::sin(phi));
       m.positions.push_back(radius * n);
@@ -333,44 +326,6 @@ glm::dvec2 alpha_centroid(const ExrImage& image) {
     }
   }
   return sa > 0 ? glm::dvec2(sx / sa, sy / sa) : glm::dvec2(-1);
-}
-
-std::string read_bytes(const std::filesystem::path& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-TempDir::TempDir() {
-  static std::atomic<int> counter{0};
-  path_ = std::filesystem::temp_directory_path() /
-          ("xanim-pipeline-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-  std::filesystem::remove_all(path_);
-  std::filesystem::create_directories(path_);
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  std::filesystem::remove_all(path_, ec);
-}
-
-std::vector<std::string> TempDir::entries() const {
-  std::vector<std::string> out;
-  for (const auto& e : std::filesystem::directory_iterator(path_)) {
-    out.push_back(e.path().filename().string());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-std::optional<std::filesystem::path> corpus_file(const std::string& relative) {
-  const std::filesystem::path p = std::filesystem::path(XANIM_XFILE_CORPUS_DIR) / relative;
-  std::error_code ec;
-  if (std::string(XANIM_XFILE_CORPUS_DIR).empty() || !std::filesystem::is_regular_file(p, ec)) {
-    return std::nullopt;
-  }
-  return p;
 }
 
 }  // namespace xanim::test
