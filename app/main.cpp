@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
 #if XANIM_HAVE_RENDER
   xanim::app::RenderOptions render;
   xanim::app::setup_render(app, render);
+  xanim::app::RenderOptions page;
+  xanim::app::setup_page(app, page);
 #endif
   try {
     app.parse(argc, argv);
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
 #endif
 #if XANIM_HAVE_RENDER
   if (app.got_subcommand("render")) return xanim::app::run_render(render);
+  if (app.got_subcommand("page")) return xanim::app::run_render(page);
 #endif
   return xanim::app::kExitUsage;
 }

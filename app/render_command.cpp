@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "app/render_command.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cinttypes>
@@ -14,9 +15,13 @@
 
 #include <unistd.h>
 
+#include "anim/xfile/info.h"
+#include "anim/xfile/loader.h"
 #include "app/cli_parse.h"
 #include "app/exit_codes.h"
+#include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
+#include "scenes/page/page_writer.h"
 #include "scenes/pipeline/job_outputs.h"
 #include "scenes/pipeline/scene_render.h"
 
@@ -180,9 +185,10 @@ CLI::Option* add_bool_flag(CLI::App* sub, const std::string& name, std::optional
 
 }  // namespace
 
-void setup_render(CLI::App& app, RenderOptions& o) {
-  CLI::App* sub = app.add_subcommand(
-      "render", "Render a model's animation to an OpenEXR sequence (Embree ray tracer)");
+namespace {
+
+// The flags `render` and `page` share.
+void add_render_flags(CLI::App* sub, RenderOptions& o) {
   scenes::JobOverrides& f = o.flags;
   const scenes::RenderJob defaults;
   auto text = [](auto value) {
@@ -332,10 +338,109 @@ void setup_render(CLI::App& app, RenderOptions& o) {
   sub->add_flag("--quiet,-q", o.quiet, "no progress output");
 }
 
+CLI::Option* add_page_outputs(CLI::App* sub, RenderOptions& o) {
+  return sub
+      ->add_option("--outputs", o.page_outputs,
+                   "outputs (animated frame names) whose S, R and T the page plots over time")
+      ->delimiter(',');
+}
+
+}  // namespace
+
+void setup_render(CLI::App& app, RenderOptions& o) {
+  CLI::App* sub = app.add_subcommand(
+      "render", "Render a model's animation to an OpenEXR sequence (Embree ray tracer)");
+  add_render_flags(sub, o);
+  CLI::Option* page = sub->add_option(
+      "--page", o.page,
+      "also write the behaviour page: DIR/index.html with the frames, the controller's state "
+      "at each, the timeline plot and the model's tables (implies --png)");
+  add_page_outputs(sub, o)->needs(page);
+}
+
+void setup_page(CLI::App& app, RenderOptions& o) {
+  CLI::App* sub = app.add_subcommand(
+      "page",
+      "Render a model's animation and write its behaviour page (DIR/index.html): the frames "
+      "with a scrubber, the controller's state at each frame, the timeline plot, the tables");
+  o.frames_in_page = true;
+  add_render_flags(sub, o);
+  sub->add_option("-o,--output-dir", o.page, "the page's folder (frames go to DIR/frames/)")
+      ->required();
+  add_page_outputs(sub, o);
+}
+
 namespace {
 
 bool is_scene_file(const std::string& path) {
   return path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
+}
+
+// The behaviour page of a finished render. The frame states are recorded again on a fresh set-up
+// of the same scene (the path `xanim timeline --json` takes) with the job's frame loop and range,
+// so the page shows exactly what `timeline --json` prints for those frames, outputs included.
+int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
+                         const scenes::JobSummary& summary, const scenes::OutputPattern& pattern) {
+  scenes::SceneOverrides overrides;
+  overrides.ticks_per_second = o.flags.ticks_per_second;
+  overrides.fps = job.timeline.fps;
+  overrides.first_frame = summary.plan.frames.first;
+  overrides.last_frame = summary.plan.frames.last;
+  auto prepared = [&]() -> xanim::Expected<scenes::PreparedScene> {
+    if (!is_scene_file(o.model)) return scenes::prepare_model(job.model, overrides);
+    auto spec = scenes::load_scene_file(o.model);
+    if (!spec) return xanim::unexpected(std::move(spec).error());
+    return scenes::prepare_scene(std::move(*spec), overrides);
+  }();
+  if (!prepared) {
+    std::fprintf(stderr, "xanim: page: %s\n", prepared.error().message.c_str());
+    return kExitInput;
+  }
+  prepared->loop = job.timeline;
+  prepared->first_frame = summary.plan.frames.first;
+  prepared->last_frame = summary.plan.frames.last;
+  auto timeline = scenes::record_timeline(*prepared, !o.page_outputs.empty());
+  if (!timeline) {
+    std::fprintf(stderr, "xanim: page: %s\n", timeline.error().message.c_str());
+    return kExitInput;
+  }
+  for (const std::string& name : o.page_outputs) {
+    if (timeline->frames.empty()) break;  // write_page refuses an empty timeline
+    const std::vector<scenes::OutputSrt>& held = timeline->frames.front().outputs;
+    if (std::none_of(held.begin(), held.end(),
+                     [&](const scenes::OutputSrt& out) { return out.name == name; })) {
+      std::string names;
+      for (const scenes::OutputSrt& out : held) names += (names.empty() ? "" : ", ") + out.name;
+      std::fprintf(stderr, "xanim: page: --outputs %s: the model has no output of that name (%s)\n",
+                   name.c_str(), names.empty() ? "it has none" : ("it has: " + names).c_str());
+      return kExitUsage;
+    }
+  }
+  auto file_model = anim::xfile::load_file(prepared->spec.model);
+  if (!file_model) {
+    std::fprintf(stderr, "xanim: page: %s\n", file_model.error().message.c_str());
+    return kExitInput;
+  }
+  const anim::xfile::InfoReport info = anim::xfile::make_info(*file_model);
+  scenes::PageInput input = scenes::page_input_for(*prepared, *timeline, &info);
+  for (long k = summary.plan.frames.first; k <= summary.plan.frames.last; ++k) {
+    const std::filesystem::path png = pattern.png_path(k);
+    if (std::filesystem::is_regular_file(png)) input.images.push_back({k, png});
+  }
+  if (!job.output.preview_gif.empty() && std::filesystem::is_regular_file(job.output.preview_gif)) {
+    input.movie = job.output.preview_gif;
+  }
+  input.outputs = o.page_outputs;
+  auto written = scenes::write_page(input, o.page);
+  if (!written) {
+    std::fprintf(stderr, "xanim: page: %s: %s\n", o.page.c_str(), written.error().message.c_str());
+    return kExitOutput;
+  }
+  if (!o.quiet) {
+    std::printf("page: %s (%zu frames, %zu images)\n", written->index_html.c_str(), written->frames,
+                written->images);
+  }
+  return kExitOk;
 }
 
 }  // namespace
@@ -372,7 +477,28 @@ int run_render(RenderOptions& o) {
     default_name = std::filesystem::path(o.model).stem().string();
   }
   scenes::apply(o.flags, job);
-  if (!out_given) job.output.pattern = "out/" + default_name + ".####.exr";
+  if (!out_given) {
+    job.output.pattern =
+        o.frames_in_page
+            ? (std::filesystem::path(o.page) / "frames" / (default_name + ".####.exr")).string()
+            : "out/" + default_name + ".####.exr";
+  }
+  if (!o.page.empty()) {
+    if (!o.pixel.empty()) {
+      std::fprintf(stderr, "xanim: --pixel writes nothing, so it cannot make a page\n");
+      return kExitUsage;
+    }
+    // The page records the frames' states on the file's own controller or the scene's; --set
+    // replaces that controller, which only a scene file can say the same way.
+    if (!scene && job.set) {
+      std::fprintf(stderr,
+                   "xanim: the page documents the model's own controller or a scene file's; "
+                   "--set cannot be combined with it (write a scene file with the set on a "
+                   "track)\n");
+      return kExitUsage;
+    }
+    job.output.png = true;
+  }
   if (!scene) {
     model_hook =
         std::make_unique<scenes::TimelineHook>(nullptr, job.timeline.fps, job.timeline.start_s);
@@ -410,6 +536,9 @@ int run_render(RenderOptions& o) {
       std::fprintf(stderr, "xanim render: contact sheet: %s\n", written.error().message.c_str());
       return kExitOutput;
     }
+  }
+  if (!o.page.empty()) {
+    if (int code = write_behaviour_page(o, job, *summary, pattern); code != kExitOk) return code;
   }
   if (!o.quiet) {
     const scenes::JobSummary& s = *summary;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -22,9 +23,19 @@ struct RenderOptions {
   bool quiet = false;
   // A labelled grid PNG of up to 24 frames spread evenly over the range (frame, time, callbacks).
   std::string contact_sheet;
+  // The behaviour page (scenes/page/page_writer.h): a folder with index.html documenting the
+  // rendered frames; "" = none. PNGs are written beside the EXRs (--png is implied); the frame
+  // states are those of `xanim timeline --json` for the rendered range.
+  std::string page;
+  std::vector<std::string> page_outputs;  // outputs whose S, R, T the page plots
+  bool frames_in_page = false;  // `xanim page`: the default output pattern is DIR/frames/…
 };
 
+// `xanim render …`.
 void setup_render(CLI::App& app, RenderOptions& options);
+// `xanim page MODEL|SCENE -o DIR [render flags]`: `render --page DIR` whose frames go to
+// DIR/frames/ unless --out says otherwise.
+void setup_page(CLI::App& app, RenderOptions& options);
 // Returns an exit code (app/exit_codes.h).
 int run_render(RenderOptions& options);
 
