@@ -48,6 +48,7 @@ if(XANIM_BUILD_RENDER)
 endif()
 add_subdirectory(scenes)
 add_subdirectory(app)
+add_subdirectory(docs)
 
 if(XANIM_BUILD_TESTS)
   enable_testing()
