@@ -9,6 +9,7 @@ add_executable(xanim
   demo_command.cpp demo_command.h
 )
 target_link_libraries(xanim PRIVATE xanim::anim CLI11::CLI11 xanim_warnings)
+target_compile_definitions(xanim PRIVATE XANIM_VERSION="${PROJECT_VERSION}")
 if(TARGET xanim_xfile)
   target_sources(xanim PRIVATE info_command.cpp info_command.h split_command.cpp split_command.h
                                timeline_command.cpp timeline_command.h)

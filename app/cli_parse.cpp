@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "app/cli_parse.h"
 
+#include <algorithm>
+
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -94,10 +96,10 @@ CLI::Validator floats_validator(std::size_t count, std::string what) {
 CLI::Validator size_validator() {
   return CLI::Validator(
       [](std::string& value) -> std::string {
-        return parse_size(value) ? std::string()
-                                 : "expected WIDTHxHEIGHT, each in [1, " +
-                                       std::to_string(render::kMaxImageSide) + "], got '" + value +
-                                       "'";
+        return parse_size(value)
+                   ? std::string()
+                   : "expected WIDTHxHEIGHT, each in [1, " + std::to_string(render::kMaxImageSide) +
+                         "], got '" + value + "'";
       },
       "WxH");
 }
@@ -130,6 +132,52 @@ CLI::Validator finite_validator() {
                                       : "expected a finite number, got '" + value + "'";
       },
       "NUMBER");
+}
+
+std::string nearest_name(std::string_view word, const std::vector<std::string>& candidates) {
+  // Optimal string alignment distance: a typo is usually one slip of one key or two swapped keys.
+  auto distance = [](std::string_view a, std::string_view b) {
+    std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+        d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+          d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+        }
+      }
+    }
+    return d[a.size()][b.size()];
+  };
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const std::string& candidate : candidates) {
+    const std::size_t dist = distance(word, candidate);
+    if (dist < best_distance) {
+      best_distance = dist;
+      best = candidate;
+    }
+  }
+  return best;
+}
+
+std::string did_you_mean(const CLI::App& command, std::string_view argument) {
+  std::vector<std::string> names;
+  if (argument.starts_with("-")) {
+    const std::string_view flag = argument.substr(0, argument.find('='));
+    for (const CLI::Option* option : command.get_options()) {
+      for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+    }
+    const std::string near = nearest_name(flag, names);
+    return near.empty() ? "" : "; did you mean '" + near + "'?";
+  }
+  for (const CLI::App* sub : command.get_subcommands([](const CLI::App*) { return true; })) {
+    names.push_back(sub->get_name());
+  }
+  const std::string near = nearest_name(argument, names);
+  return near.empty() ? "" : "; did you mean '" + near + "'?";
 }
 
 }  // namespace xanim::app

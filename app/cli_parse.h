@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -29,5 +30,14 @@ CLI::Validator pixel_validator();
 // A finite number > 0 (CLI11's PositiveNumber accepts inf).
 CLI::Validator positive_finite_validator();
 CLI::Validator finite_validator();
+
+// The candidate nearest to `word` by edit distance (insertions, deletions, substitutions and
+// swaps of neighbours each cost 1), if it is within max(2, |word| / 3) edits; "" otherwise.
+// For "did you mean" hints on unknown commands and flags.
+std::string nearest_name(std::string_view word, const std::vector<std::string>& candidates);
+
+// The hint for an argument CLI11 did not expect in `command` (a subcommand, or the app itself):
+// "; did you mean 'render'?" for a near command name or "--frames" for a near flag, else "".
+std::string did_you_mean(const CLI::App& command, std::string_view argument);
 
 }  // namespace xanim::app

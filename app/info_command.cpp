@@ -49,7 +49,7 @@ void print_text(const InfoReport& r) {
 
 void setup_info(CLI::App& app, InfoOptions& o) {
   CLI::App* sub = app.add_subcommand("info", "Describe an .X file: hierarchy, meshes, sets");
-  sub->add_option("file", o.file, "the .X file")->required()->check(CLI::ExistingFile);
+  sub->add_option("file", o.file, "the .X file")->required();
   sub->add_flag("--json", o.json, "print the report as JSON (anim/xfile/INFO-JSON.md)");
   sub->add_option_function<double>(
          "--ticks-per-second", [&o](double v) { o.ticks_per_second = v; },

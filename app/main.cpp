@@ -14,11 +14,16 @@
 #include "app/render_command.h"
 #endif
 
+#include <cstdio>
+#include <string>
+
 #include <CLI/CLI.hpp>
+#include "app/cli_parse.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"xanim: render and document D3DX9-style animation sequences"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "xanim " XANIM_VERSION);
   xanim::app::DemoOptions demo;
   xanim::app::setup_demo(app, demo);
 #if XANIM_HAVE_XFILE
@@ -37,6 +42,29 @@ int main(int argc, char** argv) {
 #endif
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ExtrasError& e) {
+    // An argument nobody takes: usually a mistyped command or flag. Name the nearest one.
+    const CLI::App* where = &app;
+    for (const CLI::App* sub : app.get_subcommands()) where = sub;
+    std::string extra;
+    for (int i = 1; i < argc; ++i) {
+      if (std::string(e.what()).find(argv[i]) != std::string::npos) {
+        extra = argv[i];
+        break;
+      }
+    }
+    std::fprintf(stderr, "%s%s\n", e.what(), xanim::app::did_you_mean(*where, extra).c_str());
+    return xanim::app::kExitUsage;
+  } catch (const CLI::RequiredError& e) {
+    // `xanim rendr`: no subcommand matched, and the word is near one.
+    if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-') {
+      const std::string hint = xanim::app::did_you_mean(app, argv[1]);
+      if (!hint.empty()) {
+        std::fprintf(stderr, "xanim: unknown command '%s'%s\n", argv[1], hint.c_str());
+        return xanim::app::kExitUsage;
+      }
+    }
+    return app.exit(e) == 0 ? xanim::app::kExitOk : xanim::app::kExitUsage;
   } catch (const CLI::ParseError& e) {
     // Help and version requests exit 0; every other parse error is a usage error.
     return app.exit(e) == 0 ? xanim::app::kExitOk : xanim::app::kExitUsage;

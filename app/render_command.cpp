@@ -197,8 +197,7 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
     return out.str();
   };
   sub->add_option("model", o.model, "the .X file, or a scene file (.json)")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   add_optional(sub, "--set", f.set,
                "play this animation set alone on track 0 (default: the file's controller as "
                "loaded)");

@@ -61,7 +61,7 @@ std::string set_list(const Model& m) {
 void setup_split(CLI::App& app, SplitOptions& o) {
   CLI::App* sub = app.add_subcommand(
       "split", "Split an animation set into named sets by time range and save a text .X");
-  sub->add_option("file", o.file, "the .X file")->required()->check(CLI::ExistingFile);
+  sub->add_option("file", o.file, "the .X file")->required();
   sub->add_option("--range", o.ranges,
                   "a new set NAME=START:END, in seconds of the source set (repeatable)")
       ->required()

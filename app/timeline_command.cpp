@@ -47,8 +47,7 @@ void setup_timeline(CLI::App& app, TimelineOptions& o) {
   CLI::App* sub = app.add_subcommand(
       "timeline", "Print the controller's state frame by frame for a scene file or a model");
   sub->add_option("input", o.input, "a scene file (.json) or an .X model")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   sub->add_option("--frames", o.frames, "frames to print, \"A-B\" (inclusive) or \"A\"")
       ->check(CLI::Validator(
           [](std::string& s) {

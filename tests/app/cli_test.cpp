@@ -124,8 +124,9 @@ TEST(CliInfo, TextAndJsonDescribeTheFile) {
 
 TEST(CliInfo, BadPathsFailWithClearMessages) {
   TempDir dir;
+  // A missing input is an input error (3), as the README says, naming the file.
   CliRun r = xanim({"info", dir / "nothing.x"});
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.code, 3);
   EXPECT_TRUE(contains(r.err, "nothing.x")) << r.err;
   xanim::test::write_text(dir / "empty.x", "");
   r = xanim({"info", dir / "empty.x"});
@@ -192,7 +193,7 @@ TEST(CliSplit, BadInputFailsWithClearMessages) {
   EXPECT_EQ(r.code, 3);  // beyond the 2 s period
   EXPECT_TRUE(contains(r.err, "a.x")) << r.err;
   r = xanim({"split", dir / "missing.x", "--range", "Go=0:1", "-o", dir / "o.x"});
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.code, 3);
   EXPECT_TRUE(contains(r.err, "missing.x")) << r.err;
   xanim::test::write_text(dir / "file", "x");
   r = xanim({"split", dir / "a.x", "--range", "Go=0:1", "-o", dir / "file/o.x"});
@@ -418,7 +419,12 @@ TEST(CliTimeline, BadScenesNameTheFileLineColumnAndField) {
   EXPECT_EQ(t.code, 3);
   EXPECT_TRUE(contains(t.err, "tracks[0].set: no animation set named \"Run\"")) << t.err;
   EXPECT_EQ(xanim({"timeline", dir / "s.json", "--json", "--csv"}).code, 2);
-  EXPECT_EQ(xanim({"timeline", dir / "missing.json"}).code, 2);
+  const CliRun missing = xanim({"timeline", dir / "missing.json"});
+  EXPECT_EQ(missing.code, 3);
+  EXPECT_TRUE(contains(missing.err, "missing.json")) << missing.err;
+  const CliRun missing_model = xanim({"render", dir / "missing.x"});
+  EXPECT_EQ(missing_model.code, 3);
+  EXPECT_TRUE(contains(missing_model.err, "missing.x")) << missing_model.err;
 }
 
 #if XANIM_HAVE_RENDER
@@ -504,8 +510,21 @@ TEST(Cli, HelpAndUnknownCommands) {
   EXPECT_TRUE(contains(r.out, "info")) << r.out;
   r = xanim({"frobnicate"});
   EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(contains(r.err, "did you mean")) << r.err;  // nothing is near
   r = xanim({"demo", "--fps", "2", "--duration", "1"});
   EXPECT_EQ(r.code, 0) << r.err;
+  r = xanim({"--version"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(contains(r.out, "xanim ")) << r.out;
+  // Typos get the nearest name (one slip, or two neighbouring keys swapped).
+  r = xanim({"rendr"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "did you mean 'render'?")) << r.err;
+  r = xanim({"tiemline"});
+  EXPECT_TRUE(contains(r.err, "did you mean 'timeline'?")) << r.err;
+  r = xanim({"demo", "--fsp", "2"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "did you mean '--fps'?")) << r.err;
 }
 
 }  // namespace
