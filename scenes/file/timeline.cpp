@@ -183,7 +183,7 @@ std::string frame_json(const FrameRecord& frame, bool with_outputs) {
 
 std::string timeline_json(const Timeline& timeline, bool with_outputs) {
   std::ostringstream o;
-  o << "{\n  \"fps\": " << num(timeline.fps) << ",\n  \"start\": " << num(timeline.start_s)
+  o << "{\n  \"schema\": \"xanim-timeline/1\",\n  \"fps\": " << num(timeline.fps) << ",\n  \"start\": " << num(timeline.start_s)
     << ",\n  \"frames\": [";
   for (std::size_t i = 0; i < timeline.frames.size(); ++i) {
     o << (i ? "," : "") << "\n";

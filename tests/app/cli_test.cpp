@@ -381,6 +381,24 @@ TEST(CliRender, InterruptStopsBetweenFramesWithItsExitCode) {
 
 // --- timeline and scene files ------------------------------------------------------------------
 
+// Python's json module (what most users read the JSON with) loads a timeline whose set name is
+// not UTF-8 (Latin-1 "Lan\xE7"): the byte arrives as U+FFFD; the document names its schema.
+TEST(CliTimeline, JsonIsUtf8ForAnyNameAndNamesItsSchema) {
+  TempDir dir;
+  XFile f = animated();
+  f.sets[0].name = "Lan\xE7";
+  xanim::test::write(dir / "a.x", f);
+  const CliRun r = xanim({"timeline", dir / "a.x", "--json", "--frames", "0-1"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  write_text(dir / "t.json", r.out);
+  const std::string cmd =
+      "python3 -c 'import json,sys; d=json.load(open(sys.argv[1], encoding=\"utf-8\"));"
+      " print(d[\"schema\"], ascii(d[\"frames\"][0][\"tracks\"][0][\"set\"]))' " +
+      (dir / "t.json") + " > " + (dir / "py.txt") + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << xanim::test::read_bytes(dir / "py.txt");
+  EXPECT_EQ(xanim::test::read_bytes(dir / "py.txt"), "xanim-timeline/1 'Lan\\ufffd'\n");
+}
+
 TEST(CliTimeline, PrintsTheDocumentedJsonForASceneOrAModel) {
   TempDir dir;
   xanim::test::write(dir / "a.x", animated());
