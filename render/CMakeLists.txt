@@ -26,7 +26,7 @@ add_library(xanim_render STATIC
   sampling.h
   scene.cpp
   scene.h
-  scene_internal.h
+  internal/scene_internal.h
   skinning.cpp
   skinning.h
   texture.cpp

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+#define XANIM_RENDER_INTERNAL  // render/internal/ is private to render/
 #include "render/renderer.h"
 
 #include <atomic>
@@ -15,8 +16,8 @@
 #include <tbb/task_arena.h>
 #include <xmmintrin.h>
 
+#include "render/internal/scene_internal.h"
 #include "render/sampling.h"
-#include "render/scene_internal.h"
 
 namespace xanim::render {
 namespace {
@@ -48,9 +49,9 @@ Expected<void> validate_light(const DirectionalLight& light, const std::string& 
   }
   if (cone && !(light.angular_diameter_deg >= 0.0f &&
                 light.angular_diameter_deg <= kMaxKeyAngularDiameterDeg)) {
-    return unexpected(field + ".angular_diameter_deg: " +
-                      std::to_string(light.angular_diameter_deg) + " is outside [0, " +
-                      std::to_string(static_cast<int>(kMaxKeyAngularDiameterDeg)) + "]");
+    return unexpected(
+        field + ".angular_diameter_deg: " + std::to_string(light.angular_diameter_deg) +
+        " is outside [0, " + std::to_string(static_cast<int>(kMaxKeyAngularDiameterDeg)) + "]");
   }
   return ok();
 }

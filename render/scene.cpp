@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+#define XANIM_RENDER_INTERNAL  // render/internal/ is private to render/
 #include "render/scene.h"
 
 #include <algorithm>
@@ -10,7 +11,7 @@
 #include <tbb/parallel_for.h>
 #include <glm/gtc/type_ptr.hpp>
 
-#include "render/scene_internal.h"
+#include "render/internal/scene_internal.h"
 #include "render/skinning.h"
 
 namespace xanim::render {

@@ -58,7 +58,7 @@ struct Box {
   Sphere bounding_sphere() const;
 };
 
-struct SceneData;  // internal, see scene_internal.h
+struct SceneData;  // internal, see render/internal/scene_internal.h
 
 class Scene {
  public:

@@ -1,6 +1,13 @@
 // SPDX-License-Identifier: MIT
-// Private: the data a Scene shares with the renderer. Include only from render/*.cpp.
+// PRIVATE to render/: the data a Scene shares with the renderer. Not part of the library's API;
+// only render/scene.cpp and render/renderer.cpp include it (each defines XANIM_RENDER_INTERNAL
+// first, as anim/internal/ does), and it refuses to compile anywhere else. Code outside render/
+// reaches Embree through Scene::embree_scene().
 #pragma once
+
+#ifndef XANIM_RENDER_INTERNAL
+#error "render/internal/ headers are private to render/: include render/scene.h instead"
+#endif
 
 #include <memory>
 #include <string>
