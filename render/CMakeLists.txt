@@ -11,6 +11,8 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 add_library(xanim_render STATIC
   camera.cpp
   camera.h
+  contact_sheet.cpp
+  contact_sheet.h
   cryptomatte.cpp
   cryptomatte.h
   device.cpp
@@ -41,12 +43,6 @@ target_compile_features(xanim_render PUBLIC cxx_std_20)
 target_link_libraries(xanim_render
   PUBLIC xanim::base embree glm::glm Threads::Threads
   PRIVATE TBB::tbb OpenEXR::OpenEXR PkgConfig::OIIO xanim_warnings)
-
-# Contact sheets of rendered frames (a labelled PNG grid). Needs only base's Expected, not the
-# renderer, so it stays a library of its own.
-add_library(xanim_contact_sheet contact_sheet.cpp contact_sheet.h)
-add_library(xanim::contact_sheet ALIAS xanim_contact_sheet)
-target_link_libraries(xanim_contact_sheet PUBLIC xanim::base PRIVATE PkgConfig::OIIO xanim_warnings)
 
 # Preview movies (display transform, GIF through giflib, MP4 through the ffmpeg program). A
 # target of its own, independent of Embree and OpenImageIO, so only the processes that write

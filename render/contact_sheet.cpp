@@ -9,7 +9,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
-namespace xanim::scenes {
+namespace xanim::render {
 namespace {
 
 int derived_font_size(const ContactSheetOptions& options) {
@@ -221,4 +221,4 @@ xanim::Expected<SheetFrame> read_sheet_frame(const std::string& path,
   return f;
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::render

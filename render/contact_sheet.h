@@ -12,7 +12,7 @@
 
 #include "base/expected.h"
 
-namespace xanim::scenes {
+namespace xanim::render {
 
 // One frame of the sheet: premultiplied linear RGBA (as the renderer's EXRs hold it), row-major
 // from the top-left pixel, 4 floats per pixel, and its label: one string per text line (may be
@@ -66,4 +66,4 @@ xanim::Expected<ContactSheetLayout> write_contact_sheet(const std::string& png_p
 xanim::Expected<SheetFrame> read_sheet_frame(const std::string& path,
                                              std::vector<std::string> label = {});
 
-}  // namespace xanim::scenes
+}  // namespace xanim::render

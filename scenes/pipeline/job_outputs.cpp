@@ -44,7 +44,7 @@ xanim::Expected<void> write_job_contact_sheet(const std::string& png_path,
   }
   constexpr std::size_t kMaxTiles = 24;
   const std::size_t n = std::min(frames.size(), kMaxTiles);
-  std::vector<SheetFrame> tiles;
+  std::vector<render::SheetFrame> tiles;
   std::size_t previous = 0;
   for (std::size_t i = 0; i < n; ++i) {
     // Evenly spread, first and last frame included.
@@ -61,15 +61,15 @@ xanim::Expected<void> write_job_contact_sheet(const std::string& png_path,
     char head[96];
     std::snprintf(head, sizeof head, "frame %ld   t = %.3f s", frames[index].frame,
                   frames[index].time_s);
-    auto tile =
-        read_sheet_frame(pattern.exr_path(frames[index].frame),
-                         {head, std::string("callbacks: ").append(fired.empty() ? "none" : fired)});
+    auto tile = render::read_sheet_frame(
+        pattern.exr_path(frames[index].frame),
+        {head, std::string("callbacks: ").append(fired.empty() ? "none" : fired)});
     if (!tile) return unexpected(Error(tile.error().message, ErrorKind::output));
     tiles.push_back(std::move(*tile));
   }
-  ContactSheetOptions options;
+  render::ContactSheetOptions options;
   options.tile_width = std::min(320, image_width);
-  if (auto written = write_contact_sheet(png_path, tiles, options); !written) {
+  if (auto written = render::write_contact_sheet(png_path, tiles, options); !written) {
     return unexpected(Error(written.error().message, ErrorKind::output));
   }
   return ok();

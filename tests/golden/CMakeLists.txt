@@ -21,6 +21,5 @@ if(TARGET xanim_pipeline)
   # docs/spaceport-contact-sheet.png:
   #   xanim_make_contact_sheet scenes/bundled/spaceport/scene.json docs/spaceport-contact-sheet.png
   add_executable(xanim_make_contact_sheet tools/make_contact_sheet.cpp)
-  target_link_libraries(xanim_make_contact_sheet PRIVATE xanim::contact_sheet xanim::pipeline
-                        xanim_warnings)
+  target_link_libraries(xanim_make_contact_sheet PRIVATE xanim::pipeline xanim_warnings)
 endif()

@@ -19,7 +19,7 @@ add_executable(xanim_render_tests
   writer_queue_test.cpp
 )
 target_link_libraries(xanim_render_tests PRIVATE
-  xanim::render xanim::contact_sheet OpenEXR::OpenEXR PkgConfig::OIIO GTest::gtest GTest::gtest_main xanim_warnings)
+  xanim::render OpenEXR::OpenEXR PkgConfig::OIIO GTest::gtest GTest::gtest_main xanim_warnings)
 gtest_discover_tests(xanim_render_tests
   PROPERTIES LABELS render
   DISCOVERY_TIMEOUT 60)

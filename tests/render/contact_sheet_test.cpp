@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// scenes/contact_sheet.h: grid geometry, compositing over the background, labels drawn in the
+// render/contact_sheet.h: grid geometry, compositing over the background, labels drawn in the
 // label band, and clear errors for bad input.
 #include "render/contact_sheet.h"
 
@@ -12,9 +12,9 @@
 #include <OpenImageIO/imagebuf.h>
 
 namespace fs = std::filesystem;
-using xanim::scenes::ContactSheetLayout;
-using xanim::scenes::ContactSheetOptions;
-using xanim::scenes::SheetFrame;
+using xanim::render::ContactSheetLayout;
+using xanim::render::ContactSheetOptions;
+using xanim::render::SheetFrame;
 
 namespace {
 
@@ -75,7 +75,7 @@ TEST(ContactSheet, GridSizeFollowsColumnsTileWidthAndGap) {
   o.tile_width = 64;
   o.gap = 4;
   o.columns = 2;
-  auto l = xanim::scenes::contact_sheet_layout(5, 32, 18, o);
+  auto l = xanim::render::contact_sheet_layout(5, 32, 18, o);
   ASSERT_TRUE(l.has_value()) << l.error().message;
   EXPECT_EQ(l->columns, 2);
   EXPECT_EQ(l->rows, 3);
@@ -84,13 +84,13 @@ TEST(ContactSheet, GridSizeFollowsColumnsTileWidthAndGap) {
   EXPECT_EQ(l->height, 3 * (36 + 4) + 4);
   // Automatic columns: 12 16:9 frames make a 4 × 3 sheet (closest to 16:9 overall).
   o.columns = 0;
-  auto a = xanim::scenes::contact_sheet_layout(12, 160, 90, o);
+  auto a = xanim::render::contact_sheet_layout(12, 160, 90, o);
   ASSERT_TRUE(a.has_value());
   EXPECT_EQ(a->columns, 4);
   EXPECT_EQ(a->rows, 3);
   // More columns than frames: one row.
   o.columns = 10;
-  auto one = xanim::scenes::contact_sheet_layout(3, 160, 90, o);
+  auto one = xanim::render::contact_sheet_layout(3, 160, 90, o);
   ASSERT_TRUE(one.has_value());
   EXPECT_EQ(one->columns, 3);
   EXPECT_EQ(one->rows, 1);
@@ -106,7 +106,7 @@ TEST(ContactSheet, WritesTheGridWithFramesOverTheBackgroundAndLabels) {
   o.tile_width = 96;
   o.columns = 2;
   const fs::path png = dir / "sheet.png";
-  auto l = xanim::scenes::write_contact_sheet(png.string(), frames, o);
+  auto l = xanim::render::write_contact_sheet(png.string(), frames, o);
   ASSERT_TRUE(l.has_value()) << l.error().message;
   const Png p = read_png(png);
   EXPECT_EQ(p.width, l->width);
@@ -140,11 +140,11 @@ TEST(ContactSheet, WritesTheGridWithFramesOverTheBackgroundAndLabels) {
 TEST(ContactSheet, BadInputsAreClearErrors) {
   const fs::path dir = temp_dir();
   const std::string png = (dir / "bad.png").string();
-  auto none = xanim::scenes::write_contact_sheet(png, {});
+  auto none = xanim::render::write_contact_sheet(png, {});
   ASSERT_FALSE(none.has_value());
   EXPECT_NE(none.error().message.find("no frames"), std::string::npos) << none.error().message;
 
-  auto mixed = xanim::scenes::write_contact_sheet(
+  auto mixed = xanim::render::write_contact_sheet(
       png, {solid(32, 18, 1, 1, 1, 1, {}), solid(16, 9, 1, 1, 1, 1, {})});
   ASSERT_FALSE(mixed.has_value());
   EXPECT_NE(mixed.error().message.find("frame 1 is 16x9, frame 0 is 32x18"), std::string::npos)
@@ -152,18 +152,18 @@ TEST(ContactSheet, BadInputsAreClearErrors) {
 
   SheetFrame short_data = solid(32, 18, 1, 1, 1, 1, {});
   short_data.rgba.pop_back();
-  auto bad_size = xanim::scenes::write_contact_sheet(png, {short_data});
+  auto bad_size = xanim::render::write_contact_sheet(png, {short_data});
   ASSERT_FALSE(bad_size.has_value());
   EXPECT_NE(bad_size.error().message.find("values"), std::string::npos) << bad_size.error().message;
 
   const std::string unwritable = (dir / "missing" / "sheet.png").string();
-  auto nowhere = xanim::scenes::write_contact_sheet(unwritable, {solid(32, 18, 1, 1, 1, 1, {"x"})});
+  auto nowhere = xanim::render::write_contact_sheet(unwritable, {solid(32, 18, 1, 1, 1, 1, {"x"})});
   ASSERT_FALSE(nowhere.has_value());
   EXPECT_NE(nowhere.error().message.find(unwritable), std::string::npos) << nowhere.error().message;
 
   ContactSheetOptions o;
   o.font = (dir / "NoSuchFont.ttf").string();
-  auto no_font = xanim::scenes::write_contact_sheet(png, {solid(32, 18, 1, 1, 1, 1, {"x"})}, o);
+  auto no_font = xanim::render::write_contact_sheet(png, {solid(32, 18, 1, 1, 1, 1, {"x"})}, o);
   ASSERT_FALSE(no_font.has_value());
   EXPECT_NE(no_font.error().message.find("font not found"), std::string::npos)
       << no_font.error().message;
@@ -171,7 +171,7 @@ TEST(ContactSheet, BadInputsAreClearErrors) {
 
   ContactSheetOptions tiny;
   tiny.tile_width = 4;
-  EXPECT_FALSE(xanim::scenes::contact_sheet_layout(1, 32, 18, tiny).has_value());
+  EXPECT_FALSE(xanim::render::contact_sheet_layout(1, 32, 18, tiny).has_value());
   fs::remove_all(dir);
 }
 

@@ -22,6 +22,10 @@
 
 namespace fs = std::filesystem;
 using namespace xanim::scenes;
+using xanim::render::ContactSheetOptions;
+using xanim::render::read_sheet_frame;
+using xanim::render::SheetFrame;
+using xanim::render::write_contact_sheet;
 
 namespace {
 
