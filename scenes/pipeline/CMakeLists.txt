@@ -1,9 +1,11 @@
 # xanim::pipeline: a loaded model as a render scene, the render job (the frame loop, framing,
 # outputs) and scene files as render jobs.
 add_library(xanim_pipeline
+  framing.cpp internal/render_job_parts.h
   job_outputs.cpp job_outputs.h
   job_overrides.cpp job_overrides.h
   model_scene.cpp model_scene.h
+  output_pattern.cpp output_pattern.h
   render_job.cpp render_job.h
   scene_render.cpp scene_render.h
 )

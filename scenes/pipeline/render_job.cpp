@@ -1,25 +1,23 @@
 // SPDX-License-Identifier: MIT
+//
+// The render job: its checks, its preparation (load, set choice, range, conversion, framing) and
+// the frame loop. The framing pass is in framing.cpp, output patterns and folders in
+// output_pattern.cpp.
+#define XANIM_PIPELINE_INTERNAL  // scenes/pipeline/internal/ is private to scenes/pipeline/
 #include "scenes/pipeline/render_job.h"
 
 #include <algorithm>
-#include <cerrno>
-#include <charconv>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
 #include <memory>
 #include <set>
 #include <system_error>
-
-#include <signal.h>
-#include <unistd.h>
 
 #include "anim/names.h"
 #include "anim/xfile/loader.h"
 #include "render/image_io.h"
 #include "render/writer_queue.h"
+#include "scenes/pipeline/internal/render_job_parts.h"
 #include "scenes/pipeline/model_scene.h"
 
 #ifndef XANIM_VERSION
@@ -30,14 +28,16 @@ namespace xanim::scenes {
 namespace {
 
 namespace fs = std::filesystem;
+using internal::fail;
+using internal::framing_bounds;
+using internal::parent_or_dot;
+using internal::prepare_output_dir;
+using internal::Prepared;
+using internal::remove_stale_temporaries;
 using Clock = std::chrono::steady_clock;
 
 double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
-}
-
-Error fail(ErrorKind kind, std::string message) {
-  return Error(std::move(message), kind);
 }
 
 bool finite_vec(const glm::vec3& v) {
@@ -56,90 +56,6 @@ Expected<void> validate_range(const FrameRange& r, const char* what) {
   }
   return ok();
 }
-
-// Removes hidden temporaries (render/image_io.h: ".<stem>.tmp-<pid>-<n><ext>") of the given
-// stems whose writing process no longer exists: what a killed run leaves behind.
-void remove_stale_temporaries(const fs::path& dir, const std::set<std::string>& stems) {
-  std::error_code ec;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.size() < 2 || name[0] != '.') continue;
-    const std::size_t tmp = name.find(".tmp-", 1);
-    if (tmp == std::string::npos || !stems.count(name.substr(1, tmp - 1))) continue;
-    long pid = 0;
-    const char* begin = name.c_str() + tmp + 5;
-    const auto [end_ptr, err] = std::from_chars(begin, name.c_str() + name.size(), pid);
-    if (err != std::errc() || end_ptr == begin || *end_ptr != '-' || pid <= 0) continue;
-    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
-    std::error_code ignored;
-    fs::remove(it->path(), ignored);
-  }
-}
-
-// Creates `dir` and checks that a file can be created in it.
-// Fails with an output error.
-Expected<void> prepare_output_dir(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) {
-    return unexpected(fail(ErrorKind::output,
-                           "cannot create output folder " + dir.string() + ": " + ec.message()));
-  }
-  if (!fs::is_directory(dir, ec)) {
-    return unexpected(
-        fail(ErrorKind::output, "output folder " + dir.string() + " is not a folder"));
-  }
-  const fs::path probe = dir / (".xanim-probe-" + std::to_string(::getpid()));
-  {
-    std::ofstream f(probe);
-    if (!f) {
-      return unexpected(fail(ErrorKind::output, "cannot write in output folder " + dir.string() +
-                                                    ": " + std::strerror(errno)));
-    }
-  }
-  fs::remove(probe, ec);
-  return ok();
-}
-
-fs::path parent_or_dot(const fs::path& p) {
-  return p.has_parent_path() ? p.parent_path() : fs::path(".");
-}
-
-// Everything resolved before the first rendered frame.
-struct Prepared {
-  anim::xfile::Model model;
-  ConvertedModel converted;
-  JobPlan plan;
-  render::RenderSettings settings;
-  std::optional<OutputPattern> pattern;
-  std::vector<anim::Mat4> world_from_local;  // scratch, one per frame
-
-  render::Camera camera_at(const RenderJob& job, long frame) const {
-    const CameraOptions& c = job.camera;
-    if (c.from) {
-      render::Camera cam;
-      cam.from = *c.from;
-      cam.to = c.to ? *c.to : plan.bound.center;
-      cam.up = c.up;
-      cam.vertical_fov_deg = c.fov_deg;
-      return cam;
-    }
-    const double turned = static_cast<double>(c.turntable_deg) *
-                          static_cast<double>(frame - plan.framing.first) /
-                          static_cast<double>(plan.framing.count());
-    const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-    return render::turntable(plan.bound, static_cast<float>(c.azimuth_deg + turned),
-                             c.elevation_deg, c.fov_deg, aspect, c.margin);
-  }
-
-  // The anim error passes through: it says what was wrong with the matrices' storage.
-  Expected<void> world_matrices() {
-    if (auto world = model.hierarchy.compute_world_from_local(world_from_local); !world) {
-      return unexpected(std::move(world).error().with_context("world matrix pass"));
-    }
-    return ok();
-  }
-};
 
 void warn(JobObserver* observer, const std::string& message) {
   if (observer) observer->on_warning(message);
@@ -192,39 +108,6 @@ FrameRange default_range(const RenderJob& job, const anim::xfile::Model& model) 
   const double seconds = job.duration_s ? *job.duration_s : period_s;
   const long count = std::max(1L, std::lround(seconds * job.timeline.fps));
   return {0, count - 1};
-}
-
-// The framing pass: bounds of the posed meshes over the framing range, on a clone of the
-// controller so the real one stays fresh.
-xanim::Expected<render::Box> framing_bounds(const RenderJob& job, Prepared& p) {
-  render::Box box;
-  anim::xfile::Model& model = p.model;
-  if (!model.controller) {
-    if (auto world = p.world_matrices(); !world) return unexpected(std::move(world).error());
-    return posed_bounds(p.converted, p.world_from_local);
-  }
-  auto clone = model.controller->clone(model.controller->maxima());
-  if (!clone) {
-    return unexpected(
-        std::move(clone).error().with_context(model.source_name + ": cannot clone the controller"));
-  }
-  // The clone poses into its own copy of the frames' matrices, never into the live hierarchy.
-  (*clone)->clear_output_targets();
-  anim::FramePose pose(model.hierarchy, **clone);
-  FrameLoop loop(**clone, job.timeline);
-  for (long k = p.plan.framing.first; k <= p.plan.framing.last; ++k) {
-    if (auto advanced = loop.skip_to(k); !advanced) {
-      return unexpected(std::move(advanced).error().with_context("framing pass"));
-    }
-    if (auto posed = pose.update(**clone); !posed) return unexpected(std::move(posed).error());
-    if (auto world =
-            model.hierarchy.compute_world_from_local(pose.parent_from_local(), p.world_from_local);
-        !world) {
-      return unexpected(std::move(world).error().with_context("world matrix pass"));
-    }
-    box.extend(posed_bounds(p.converted, p.world_from_local));
-  }
-  return box;
 }
 
 xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObserver* observer) {
@@ -325,70 +208,6 @@ render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long fr
 }
 
 }  // namespace
-
-xanim::Expected<OutputPattern> OutputPattern::parse(std::string pattern) {
-  auto bad = [&](const std::string& why) { return unexpected("--out " + pattern + ": " + why); };
-  const std::string ext = ".exr";
-  if (pattern.size() <= ext.size() ||
-      !std::equal(ext.rbegin(), ext.rend(), pattern.rbegin(), [](char a, char b) {
-        return a == std::tolower(static_cast<unsigned char>(b));
-      })) {
-    return bad("must end in .exr");
-  }
-  if (fs::path(pattern).filename().string().size() <= ext.size()) return bad("has no file name");
-  OutputPattern out;
-  out.pattern_ = pattern;
-  const std::string body = pattern.substr(0, pattern.size() - ext.size());
-  std::size_t begin = std::string::npos, length = 0;
-  // '#' runs.
-  for (std::size_t i = 0; i < body.size(); ++i) {
-    if (body[i] != '#') continue;
-    if (begin != std::string::npos) return bad("more than one frame number placeholder");
-    begin = i;
-    while (i < body.size() && body[i] == '#') ++i;
-    length = i - begin;
-    out.width_ = static_cast<int>(length);
-  }
-  // printf forms: %d, %0Nd.
-  for (std::size_t i = body.find('%'); i != std::string::npos; i = body.find('%', i + 1)) {
-    std::size_t j = i + 1;
-    int width = 0;
-    while (j < body.size() && std::isdigit(static_cast<unsigned char>(body[j]))) {
-      width = width * 10 + (body[j] - '0');
-      ++j;
-    }
-    if (j >= body.size() || body[j] != 'd') return bad("only %d or %0Nd placeholders are allowed");
-    if (begin != std::string::npos) return bad("more than one frame number placeholder");
-    if (width > 18) return bad("placeholder width above 18");
-    begin = i;
-    length = j + 1 - i;
-    out.width_ = std::max(width, 1);
-    i = j;
-  }
-  if (begin == std::string::npos) {
-    out.prefix_ = body;
-  } else {
-    out.prefix_ = body.substr(0, begin);
-    out.suffix_ = body.substr(begin + length);
-    // One output folder for the whole range: it is created and checked before rendering.
-    if (out.suffix_.find('/') != std::string::npos) {
-      return bad("the frame number must be in the file name, not in a folder name");
-    }
-  }
-  return out;
-}
-
-std::string OutputPattern::exr_path(long frame) const {
-  if (width_ == 0) return pattern_;
-  char digits[32];
-  std::snprintf(digits, sizeof digits, "%0*ld", width_, frame);
-  return prefix_ + digits + suffix_ + ".exr";
-}
-
-std::string OutputPattern::png_path(long frame) const {
-  std::string p = exr_path(frame);
-  return p.substr(0, p.size() - 4) + ".png";
-}
 
 render::RenderSettings default_job_settings() {
   render::RenderSettings settings;

@@ -39,27 +39,9 @@
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "scenes/file/frame_loop.h"
+#include "scenes/pipeline/output_pattern.h"
 
 namespace xanim::scenes {
-
-// "out/name.####.exr": a run of '#' is the zero-padded frame number (width = the run's length);
-// printf's "%04d" or "%d" is accepted instead. At most one placeholder; none is allowed only
-// for single-frame renders (checked by the job). The placeholder must be in the file name (one
-// folder holds the range). The pattern must end in ".exr".
-class OutputPattern {
- public:
-  static xanim::Expected<OutputPattern> parse(std::string pattern);
-  std::string exr_path(long frame) const;
-  std::string png_path(long frame) const;  // the EXR path with ".png" for ".exr"
-  bool has_placeholder() const { return width_ > 0; }
-  const std::string& pattern() const { return pattern_; }
-
- private:
-  std::string pattern_;
-  std::string prefix_;
-  std::string suffix_;  // without the ".exr"
-  int width_ = 0;       // 0: no placeholder
-};
 
 struct CameraOptions {
   // Explicit camera: eye position (world). Unset: the turntable camera.
@@ -77,7 +59,7 @@ struct CameraOptions {
 
 // Where the frames go.
 struct OutputOptions {
-  std::string pattern = "out/frame.####.exr";  // OutputPattern
+  std::string pattern = "out/frame.####.exr";  // OutputPattern (output_pattern.h)
   bool png = false;                            // an 8-bit sRGB PNG beside every EXR
   std::string preview_gif;                     // an animated GIF of the range at the fps; "" = none
   bool skip_existing = false;                  // keep frames whose outputs exist (resume)

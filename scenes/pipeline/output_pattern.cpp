@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: MIT
+//
+// Output patterns (render_job.h) and the output folder of a job: created and probed before any
+// rendering, and cleared of the temporaries a killed earlier run left behind.
+#define XANIM_PIPELINE_INTERNAL  // scenes/pipeline/internal/ is private to scenes/pipeline/
+#include "scenes/pipeline/output_pattern.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <system_error>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include "scenes/pipeline/internal/render_job_parts.h"
+
+namespace xanim::scenes {
+
+namespace fs = std::filesystem;
+
+xanim::Expected<OutputPattern> OutputPattern::parse(std::string pattern) {
+  auto bad = [&](const std::string& why) { return unexpected("--out " + pattern + ": " + why); };
+  const std::string ext = ".exr";
+  if (pattern.size() <= ext.size() ||
+      !std::equal(ext.rbegin(), ext.rend(), pattern.rbegin(), [](char a, char b) {
+        return a == std::tolower(static_cast<unsigned char>(b));
+      })) {
+    return bad("must end in .exr");
+  }
+  if (fs::path(pattern).filename().string().size() <= ext.size()) return bad("has no file name");
+  OutputPattern out;
+  out.pattern_ = pattern;
+  const std::string body = pattern.substr(0, pattern.size() - ext.size());
+  std::size_t begin = std::string::npos, length = 0;
+  // '#' runs.
+  for (std::size_t i = 0; i < body.size(); ++i) {
+    if (body[i] != '#') continue;
+    if (begin != std::string::npos) return bad("more than one frame number placeholder");
+    begin = i;
+    while (i < body.size() && body[i] == '#') ++i;
+    length = i - begin;
+    out.width_ = static_cast<int>(length);
+  }
+  // printf forms: %d, %0Nd.
+  for (std::size_t i = body.find('%'); i != std::string::npos; i = body.find('%', i + 1)) {
+    std::size_t j = i + 1;
+    int width = 0;
+    while (j < body.size() && std::isdigit(static_cast<unsigned char>(body[j]))) {
+      width = width * 10 + (body[j] - '0');
+      ++j;
+    }
+    if (j >= body.size() || body[j] != 'd') return bad("only %d or %0Nd placeholders are allowed");
+    if (begin != std::string::npos) return bad("more than one frame number placeholder");
+    if (width > 18) return bad("placeholder width above 18");
+    begin = i;
+    length = j + 1 - i;
+    out.width_ = std::max(width, 1);
+    i = j;
+  }
+  if (begin == std::string::npos) {
+    out.prefix_ = body;
+  } else {
+    out.prefix_ = body.substr(0, begin);
+    out.suffix_ = body.substr(begin + length);
+    // One output folder for the whole range: it is created and checked before rendering.
+    if (out.suffix_.find('/') != std::string::npos) {
+      return bad("the frame number must be in the file name, not in a folder name");
+    }
+  }
+  return out;
+}
+
+std::string OutputPattern::exr_path(long frame) const {
+  if (width_ == 0) return pattern_;
+  char digits[32];
+  std::snprintf(digits, sizeof digits, "%0*ld", width_, frame);
+  return prefix_ + digits + suffix_ + ".exr";
+}
+
+std::string OutputPattern::png_path(long frame) const {
+  std::string p = exr_path(frame);
+  return p.substr(0, p.size() - 4) + ".png";
+}
+
+namespace internal {
+
+// A temporary's name carries its writer's pid, so a run can tell a file another live process is
+// still writing (kill(pid, 0) succeeds, or fails other than ESRCH) from one nobody will finish.
+void remove_stale_temporaries(const fs::path& dir, const std::set<std::string>& stems) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() < 2 || name[0] != '.') continue;
+    const std::size_t tmp = name.find(".tmp-", 1);
+    if (tmp == std::string::npos || !stems.count(name.substr(1, tmp - 1))) continue;
+    long pid = 0;
+    const char* begin = name.c_str() + tmp + 5;
+    const auto [end_ptr, err] = std::from_chars(begin, name.c_str() + name.size(), pid);
+    if (err != std::errc() || end_ptr == begin || *end_ptr != '-' || pid <= 0) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
+    std::error_code ignored;
+    fs::remove(it->path(), ignored);
+  }
+}
+
+Expected<void> prepare_output_dir(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    return unexpected(fail(ErrorKind::output,
+                           "cannot create output folder " + dir.string() + ": " + ec.message()));
+  }
+  if (!fs::is_directory(dir, ec)) {
+    return unexpected(
+        fail(ErrorKind::output, "output folder " + dir.string() + " is not a folder"));
+  }
+  const fs::path probe = dir / (".xanim-probe-" + std::to_string(::getpid()));
+  {
+    std::ofstream f(probe);
+    if (!f) {
+      return unexpected(fail(ErrorKind::output, "cannot write in output folder " + dir.string() +
+                                                    ": " + std::strerror(errno)));
+    }
+  }
+  fs::remove(probe, ec);
+  return ok();
+}
+
+fs::path parent_or_dot(const fs::path& p) {
+  return p.has_parent_path() ? p.parent_path() : fs::path(".");
+}
+
+}  // namespace internal
+}  // namespace xanim::scenes
