@@ -23,17 +23,12 @@ SetPtr* find_set(std::vector<SetPtr>& sets, std::string_view name) {
   return nullptr;
 }
 
-// The longest period of the sets on enabled tracks: the default length of a timeline.
-double longest_enabled_period(const anim::AnimationController& c) {
-  double longest = 0.0;
-  for (std::size_t t = 0; t < c.maxima().tracks; ++t) {
-    anim::TrackDesc d;
-    auto set = c.track_animation_set(t);
-    if (set && c.get_track_desc(t, &d) == anim::D3dxStatus::ok && d.enable) {
-      longest = std::max(longest, set->period_s());
-    }
-  }
-  return longest;
+std::string set_label(std::string_view name) {
+  if (name.empty()) return "(unnamed)";
+  // Appends only: g++ 12 warns falsely (-Wrestrict) on `"'" + std::string(name)` here.
+  std::string out("'");
+  out.append(name).append("'");
+  return out;
 }
 
 // Builds the controller of SEMANTICS 5.2 with the given maxima (the loaded controller cloned to
@@ -119,9 +114,7 @@ xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& o
     if (!s.from) continue;
     SetPtr* source = find_set(sets, *s.from);
     if (source == nullptr) {
-      return fail(s.pos, s.field + ".from",
-                  "no animation set named \"" + *s.from +
-                      "\" to split (the model has: " + anim::set_name_list(sets) + ")");
+      return fail(s.pos, s.field + ".from", anim::no_set_named(*s.from, sets));
     }
     if (find_set(sets, s.name) != nullptr) {
       return fail(s.pos, s.field, "a set named \"" + s.name + "\" exists already");
@@ -248,6 +241,43 @@ xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& o
   }
   if (out.last_frame < out.first_frame) {
     return fail({}, "timeline.frames", "the last frame comes before the first");
+  }
+  return xanim::ok();
+}
+
+double longest_enabled_period(const anim::AnimationController& c) {
+  double longest = 0.0;
+  for (std::size_t t = 0; t < c.maxima().tracks; ++t) {
+    anim::TrackDesc d;
+    auto set = c.track_animation_set(t);
+    if (set && c.get_track_desc(t, &d) == anim::D3dxStatus::ok && d.enable) {
+      longest = std::max(longest, set->period_s());
+    }
+  }
+  return longest;
+}
+
+xanim::Expected<void> select_set(anim::xfile::Model& model, const std::string& name) {
+  const std::string file = model.source_name;
+  // The loader makes a controller exactly when the file has sets, so a missing one is the same
+  // unknown set (anim::no_set_named then says the model has none).
+  SetPtr* chosen = model.controller ? find_set(model.animation_sets, name) : nullptr;
+  if (chosen == nullptr) {
+    return xanim::unexpected(file + ": " + anim::no_set_named(name, model.animation_sets));
+  }
+  anim::AnimationController& c = *model.controller;
+  for (std::size_t t = 1; t < c.maxima().tracks; ++t) {
+    if (c.set_track_animation_set(t, std::shared_ptr<anim::AnimationSet>()) !=
+            anim::D3dxStatus::ok ||
+        c.set_track_enable(t, false) != anim::D3dxStatus::ok) {
+      return xanim::unexpected(file + ": cannot clear track " + std::to_string(t));
+    }
+  }
+  anim::TrackDesc desc;
+  desc.enable = true;
+  if (c.set_track_animation_set(0, *chosen) != anim::D3dxStatus::ok ||
+      c.set_track_desc(0, desc) != anim::D3dxStatus::ok) {
+    return xanim::unexpected(file + ": cannot put set " + set_label(name) + " on track 0");
   }
   return xanim::ok();
 }

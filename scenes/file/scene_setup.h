@@ -75,6 +75,17 @@ xanim::Expected<PreparedScene> prepare_scene(SceneSpec spec, const SceneOverride
 xanim::Expected<PreparedScene> prepare_model(const std::filesystem::path& model,
                                              const SceneOverrides& overrides = {});
 
+// The longest period (seconds) of the sets on the controller's enabled tracks; 0 when no track
+// is enabled. The default length of a timeline (frames 0 .. ceil(period · fps), the frame at the
+// period's end included) and of a render job (round(period · fps) frames, that frame left out).
+double longest_enabled_period(const anim::AnimationController& controller);
+
+// Puts the set named `name` ("" for an unnamed one) alone on track 0 of model.controller:
+// enabled, weight 1, speed 1, position 0; the other tracks are emptied and disabled (a render
+// job's --set). Errors name model.source_name: an unknown set (anim::no_set_named, listing the
+// model's sets; a model without sets has none), or a track that cannot be changed.
+xanim::Expected<void> select_set(anim::xfile::Model& model, const std::string& name);
+
 // A copy of `source` with another ticks per second and extra callback keys (the set's own keys
 // first). Used for the scene's "ticks_per_second" and "callbacks"; exposed for tests.
 std::shared_ptr<anim::KeyframedAnimationSet> copy_set(const anim::KeyframedAnimationSet& source,

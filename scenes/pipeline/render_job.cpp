@@ -13,10 +13,10 @@
 #include <set>
 #include <system_error>
 
-#include "anim/names.h"
 #include "anim/xfile/loader.h"
 #include "render/image_io.h"
 #include "render/writer_queue.h"
+#include "scenes/file/scene_setup.h"
 #include "scenes/pipeline/internal/render_job_parts.h"
 #include "scenes/pipeline/model_scene.h"
 
@@ -44,10 +44,6 @@ bool finite_vec(const glm::vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-std::string set_label(std::string_view name) {
-  return name.empty() ? std::string("(unnamed)") : "'" + std::string(name) + "'";
-}
-
 Expected<void> validate_range(const FrameRange& r, const char* what) {
   if (r.first < 0) return unexpected(std::string(what) + ": frame numbers must be >= 0");
   if (r.last < r.first) {
@@ -61,50 +57,11 @@ void warn(JobObserver* observer, const std::string& message) {
   if (observer) observer->on_warning(message);
 }
 
-// Puts `name` alone on track 0 (RenderJob::set).
-Expected<void> select_set(anim::xfile::Model& model, const std::string& name) {
-  const std::string file = model.source_name;
-  if (!model.controller || model.animation_sets.empty()) {
-    return unexpected(file + ": --set " + set_label(name) + ": the file has no animation sets");
-  }
-  std::shared_ptr<anim::AnimationSet> chosen;
-  for (const auto& set : model.animation_sets) {
-    if (set->name() == name) {
-      chosen = set;
-      break;
-    }
-  }
-  if (!chosen) return unexpected(file + ": " + anim::no_set_named(name, model.animation_sets));
-  anim::AnimationController& c = *model.controller;
-  for (std::size_t t = 1; t < c.maxima().tracks; ++t) {
-    if (c.set_track_animation_set(t, std::shared_ptr<anim::AnimationSet>()) !=
-            anim::D3dxStatus::ok ||
-        c.set_track_enable(t, false) != anim::D3dxStatus::ok) {
-      return unexpected(file + ": cannot clear track " + std::to_string(t));
-    }
-  }
-  anim::TrackDesc desc;
-  desc.enable = true;
-  if (c.set_track_animation_set(0, chosen) != anim::D3dxStatus::ok ||
-      c.set_track_desc(0, desc) != anim::D3dxStatus::ok) {
-    return unexpected(file + ": cannot put set " + set_label(name) + " on track 0");
-  }
-  return ok();
-}
-
 // The default range: one period of the longest set on an enabled track.
 FrameRange default_range(const RenderJob& job, const anim::xfile::Model& model) {
-  double period_s = 0.0;
-  if (model.controller) {
-    const anim::AnimationController& c = *model.controller;
-    for (std::size_t t = 0; t < c.maxima().tracks; ++t) {
-      anim::TrackDesc d;
-      const auto set = c.track_animation_set(t);
-      if (set && c.get_track_desc(t, &d) == anim::D3dxStatus::ok && d.enable) {
-        period_s = std::max(period_s, set->period_s());
-      }
-    }
-  }
+  // Frames 0 .. round(period · fps) − 1: the frame at the period's end is the loop's first
+  // again, so it is not rendered (a timeline, scene_setup.h, includes it).
+  const double period_s = model.controller ? longest_enabled_period(*model.controller) : 0.0;
   const double seconds = job.duration_s ? *job.duration_s : period_s;
   const long count = std::max(1L, std::lround(seconds * job.timeline.fps));
   return {0, count - 1};

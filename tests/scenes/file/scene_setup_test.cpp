@@ -50,8 +50,8 @@ TEST(PrepareScene, NamesTheFieldThatDoesNotFitTheModel) {
       error_of(
           dir,
           R"({"model": "model.x", "sets": {"Part": {"from": "Nope", "start_s": 0, "end_s": 1}}})"),
-      "scene.json:1:31: sets.Part.from: no animation set named \"Nope\" to split (the model "
-      "has: \"Slide\", \"Back\")");
+      "scene.json:1:31: sets.Part.from: no animation set named \"Nope\" (the model has: "
+      "\"Slide\", \"Back\")");
   EXPECT_EQ(
       error_of(
           dir,
