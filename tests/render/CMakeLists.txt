@@ -56,3 +56,11 @@ target_sources(xanim_render_tests PRIVATE cryptomatte_test.cpp)
 target_link_libraries(xanim_render_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(xanim_render_tests PRIVATE
   XANIM_IINFO="${XANIM_IINFO}" XANIM_OIIOTOOL="${XANIM_OIIOTOOL}")
+
+# render/internal/ is private to render/: a file outside it that includes scene_internal.h must
+# stop at the header's #error (the test fails if the guard goes).
+add_test(NAME RenderInternalHeaderIsPrivate
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}
+          -include render/internal/scene_internal.h -x c++ /dev/null)
+set_tests_properties(RenderInternalHeaderIsPrivate PROPERTIES
+  PASS_REGULAR_EXPRESSION "headers are private to render/" LABELS render)

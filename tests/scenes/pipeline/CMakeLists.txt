@@ -11,3 +11,11 @@ target_link_libraries(xanim_pipeline_tests PRIVATE
 target_compile_definitions(xanim_pipeline_tests PRIVATE
   XANIM_XFILE_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/xfiles")
 gtest_discover_tests(xanim_pipeline_tests PROPERTIES LABELS "scenes;render" DISCOVERY_TIMEOUT 60)
+
+# scenes/pipeline/internal/ is private to scenes/pipeline/: a file outside it that includes
+# render_job_parts.h must stop at the header's #error (the test fails if the guard goes).
+add_test(NAME PipelineInternalHeaderIsPrivate
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}
+          -include scenes/pipeline/internal/render_job_parts.h -x c++ /dev/null)
+set_tests_properties(PipelineInternalHeaderIsPrivate PROPERTIES
+  PASS_REGULAR_EXPRESSION "headers are private to scenes/pipeline/" LABELS "scenes;render")
