@@ -42,7 +42,7 @@ target_include_directories(xanim_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(xanim_render PUBLIC cxx_std_20)
 target_link_libraries(xanim_render
   PUBLIC xanim::base embree glm::glm Threads::Threads
-  PRIVATE TBB::tbb OpenEXR::OpenEXR PkgConfig::OIIO xanim_warnings)
+  PRIVATE xanim::movie TBB::tbb OpenEXR::OpenEXR PkgConfig::OIIO xanim_warnings)
 
 # Preview movies (display transform, GIF through giflib, MP4 through the ffmpeg program). A
 # target of its own, independent of Embree and OpenImageIO, so only the processes that write

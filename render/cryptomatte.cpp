@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "render/cryptomatte.h"
 
+#include "base/json_text.h"
+#include "render/output_file.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -79,43 +82,7 @@ std::size_t utf8_sequence(std::string_view s, std::size_t i, bool& complete) {
 }
 
 void append_json_string(std::string& out, std::string_view s) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  out += '"';
-  for (const char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\b':
-        out += "\\b";
-        break;
-      case '\f':
-        out += "\\f";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (u < 0x20) {
-          out += "\\u00";
-          out += kHex[u >> 4];
-          out += kHex[u & 15];
-        } else {
-          out += c;
-        }
-    }
-  }
-  out += '"';
+  out += xanim::json_string(s);
 }
 
 // Rank order: more weight first, then lower id bits, so equal coverages never depend on the
@@ -125,8 +92,6 @@ bool ranks_before(const E& a, const E& b) {
   if (a.weight != b.weight) return a.weight > b.weight;
   return a.id_bits < b.id_bits;
 }
-
-std::atomic<uint64_t> g_temp_counter{0};
 
 }  // namespace
 
@@ -447,20 +412,10 @@ Expected<void> write_cryptomatte_exr(const std::string& path, int width, int hei
                       std::to_string(image.height) + ", the RGBA image " + std::to_string(width) +
                       "x" + std::to_string(height));
   }
-  const fs::path final_path(path);
-  const fs::path dir = final_path.has_parent_path() ? final_path.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    return unexpected(where + "directory \"" + dir.string() + "\" does not exist");
-  }
-  if (fs::is_directory(final_path, ec)) return unexpected(where + "it is a directory");
-  // A hidden temporary beside the target, renamed over it once complete: a reader never sees
-  // a partial file under the final name (image_io.h's rule for every writer).
-  std::string temp_name(".");
-  temp_name += final_path.stem().string();
-  temp_name += ".tmp-" + std::to_string(static_cast<long>(::getpid())) + "-" +
-               std::to_string(g_temp_counter.fetch_add(1)) + ".exr";
-  const std::string temp = (dir / temp_name).string();
+  // A hidden temporary beside the target, renamed over it once complete (render/output_file.h).
+  Expected<std::string> temporary = temporary_path_for(path);
+  if (!temporary) return unexpected(std::move(temporary).error());
+  const std::string temp = *temporary;
 
   std::vector<half> rgba_half(pixels * 4);
   for (std::size_t i = 0; i < pixels; ++i) {
@@ -493,16 +448,10 @@ Expected<void> write_cryptomatte_exr(const std::string& path, int width, int hei
     file.setFrameBuffer(frame_buffer);
     file.writePixels(height);
   } catch (const std::exception& e) {
-    fs::remove(temp, ec);
+    remove_quietly(temp);
     return unexpected(where + e.what());
   }
-  fs::rename(temp, final_path, ec);
-  if (ec) {
-    const std::string cause = ec.message();
-    fs::remove(temp, ec);
-    return unexpected(where + "rename failed: " + cause);
-  }
-  return ok();
+  return rename_into_place(temp, path);
 }
 
 }  // namespace xanim::render

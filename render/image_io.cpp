@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "render/image_io.h"
 
+#include "render/output_file.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -33,55 +35,6 @@
 namespace xanim::render {
 namespace fs = std::filesystem;
 namespace {
-
-std::atomic<uint64_t> g_temp_counter{0};
-
-// Checks the destination and picks a temporary name next to it. The temporary keeps the
-// final extension because OpenImageIO chooses the format from it.
-Expected<std::string> temporary_path_for(const std::string& path) {
-  if (path.empty()) return unexpected("output path is empty");
-  const fs::path final_path(path);
-  if (!final_path.has_filename()) {
-    return unexpected("output path \"" + path + "\" names no file");
-  }
-  const fs::path dir = final_path.has_parent_path() ? final_path.parent_path() : fs::path(".");
-  std::error_code ec;
-  const fs::file_status dir_status = fs::status(dir, ec);
-  if (!fs::exists(dir_status)) {
-    return unexpected("cannot write \"" + path + "\": directory \"" + dir.string() +
-                      "\" does not exist");
-  }
-  if (!fs::is_directory(dir_status)) {
-    return unexpected("cannot write \"" + path + "\": \"" + dir.string() + "\" is not a directory");
-  }
-  if (fs::is_directory(fs::status(final_path, ec))) {
-    return unexpected("cannot write \"" + path + "\": it is a directory");
-  }
-  // Built by appending: "." + string&& trips a g++ 12 -Wrestrict false positive.
-  std::string name(".");
-  name += final_path.stem().string();
-  name += ".tmp-";
-  name += std::to_string(static_cast<long>(::getpid()));
-  name += "-";
-  name += std::to_string(g_temp_counter.fetch_add(1));
-  name += final_path.extension().string();
-  return (dir / name).string();
-}
-
-void remove_quietly(const std::string& path) {
-  std::error_code ec;
-  fs::remove(path, ec);
-}
-
-Expected<void> rename_into_place(const std::string& temporary, const std::string& path) {
-  std::error_code ec;
-  fs::rename(temporary, path, ec);
-  if (ec) {
-    remove_quietly(temporary);
-    return unexpected("cannot write \"" + path + "\": rename failed: " + ec.message());
-  }
-  return ok();
-}
 
 Expected<void> check_frame(const Framebuffer& frame) {
   if (frame.width <= 0 || frame.height <= 0) return unexpected("frame has no pixels");

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The atomic-write rule of the movie writers (the same rule as render/image_io.h's writers):
+// The atomic-write rule of every writer in render/ (image_io's EXR/PNG writers, Cryptomatte, the
+// movie writers):
 // data goes to a hidden temporary file in the destination's folder,
 // ".<stem>.tmp-<pid>-<n><ext>", which is renamed over the final name only once complete. On
 // failure the temporary is removed and a file already under the final name is left as it was.

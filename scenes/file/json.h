@@ -7,6 +7,7 @@
 #pragma once
 
 #include "base/expected.h"
+#include "base/json_text.h"
 
 #include <cstddef>
 #include <map>
@@ -68,12 +69,10 @@ xanim::Expected<JsonValue> parse_json(std::string_view text, std::string_view na
 // Writes a double so that it reads back identically (shortest round-trip form, as JSON allows;
 // non-finite values are written as null).
 std::string json_number(double v);
-// `s` with every byte that does not start or continue a valid UTF-8 sequence (overlong forms,
-// surrogates and code points past U+10FFFF included) replaced by U+FFFD.
-std::string valid_utf8(std::string_view s);
-// A JSON string literal with the escapes JSON requires; invalid UTF-8 becomes U+FFFD first
-// (valid_utf8), so the text is valid JSON for any bytes.
-std::string json_string(std::string_view s);
+// base/json_text.h: valid_utf8 (invalid bytes → U+FFFD) and json_string (a JSON string literal
+// for any bytes).
+using xanim::json_string;
+using xanim::valid_utf8;
 // Text for XML / HTML content and attribute values: < > & " escaped.
 std::string markup_escape(std::string_view s);
 

@@ -167,7 +167,7 @@ TEST(CryptomatteValidity, ExrWriterRefusesBadInputAndLeavesNothingBehind) {
   const Case cases[] = {
       {"", 3, 2, 6, "output path is empty"},
       {dir.file("missing/out.exr"), 3, 2, 6, "does not exist"},
-      {dir.file("taken.exr"), 3, 2, 6, "it is a directory"},
+      {dir.file("taken.exr"), 3, 2, 6, "it is a folder"},
       {dir.file("a.exr"), 0, 2, 0, "has no pixels"},
       {dir.file("a.exr"), 3, 2, 5, "5 RGBA pixels for a 3x2 image"},
       {dir.file("a.exr"), 2, 3, 6, "the cryptomatte image is 3x2, the RGBA image 2x3"},

@@ -53,12 +53,12 @@ TEST(ImageIoValidity, UnwritableDestinationsFailClearlyAndLeaveNothing) {
   { std::ofstream(dir.file("plain_file")) << "x"; }
   s = write_png(dir.file("plain_file/out.png"), fb);
   ASSERT_FALSE(s.has_value());
-  EXPECT_NE(s.error().message.find("is not a directory"), std::string::npos) << s.error().message;
+  EXPECT_NE(s.error().message.find("is not a folder"), std::string::npos) << s.error().message;
 
   std::filesystem::create_directory(dir.file("taken.exr"));
   s = write_exr(dir.file("taken.exr"), fb);
   ASSERT_FALSE(s.has_value());
-  EXPECT_NE(s.error().message.find("is a directory"), std::string::npos) << s.error().message;
+  EXPECT_NE(s.error().message.find("is a folder"), std::string::npos) << s.error().message;
 
   EXPECT_FALSE(write_exr("", fb).has_value());
   EXPECT_EQ(dir.entries(), (std::vector<std::string>{"plain_file", "taken.exr"}));

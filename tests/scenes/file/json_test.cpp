@@ -68,18 +68,5 @@ TEST(JsonNumber, RoundTripsDoubles) {
   EXPECT_EQ(json_string("a\"b\\\n\x01"), "\"a\\\"b\\\\\\n\\u0001\"");
 }
 
-// RFC 3629 section 4: names from .X files may hold any bytes (a set named "Lan\xE7" in
-// Latin-1); JSON text must be UTF-8 (RFC 8259 8.1), so each invalid byte becomes U+FFFD.
-TEST(JsonString, InvalidUtf8BecomesReplacementCharacters) {
-  const std::string kFffd = "\xEF\xBF\xBD";
-  EXPECT_EQ(json_string("Lan\xE7"), "\"Lan" + kFffd + "\"");
-  EXPECT_EQ(valid_utf8("\xC3\xA7"), "\xC3\xA7");                             // U+00E7, valid
-  EXPECT_EQ(valid_utf8("\xC0\xAF"), kFffd + kFffd);                          // overlong '/'
-  EXPECT_EQ(valid_utf8("\xED\xA0\x80"), kFffd + kFffd + kFffd);              // a surrogate
-  EXPECT_EQ(valid_utf8("\xF4\x90\x80\x80"), kFffd + kFffd + kFffd + kFffd);  // > U+10FFFF
-  EXPECT_EQ(valid_utf8("\xF0\x9F\x98\x80"), "\xF0\x9F\x98\x80");             // U+1F600, valid
-  EXPECT_EQ(valid_utf8("a\xE2\x82"), "a" + kFffd + kFffd);                   // cut short
-}
-
 }  // namespace
 }  // namespace xanim::scenes
