@@ -15,6 +15,7 @@
 #endif
 
 #include <cstdio>
+#include <sstream>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -46,12 +47,14 @@ int main(int argc, char** argv) {
     // An argument nobody takes: usually a mistyped command or flag. Name the nearest one.
     const CLI::App* where = &app;
     for (const CLI::App* sub : app.get_subcommands()) where = sub;
-    std::string extra;
-    for (int i = 1; i < argc; ++i) {
-      if (std::string(e.what()).find(argv[i]) != std::string::npos) {
-        extra = argv[i];
-        break;
-      }
+    // CLI11 lists them after the colon, separated by spaces; hint at the first flag among them,
+    // else the first word.
+    const std::string what = e.what();
+    std::istringstream listed(
+        what.substr(what.find(':') == std::string::npos ? 0 : what.find(':') + 1));
+    std::string word, extra;
+    while (listed >> word) {
+      if (extra.empty() || (word.starts_with("-") && !extra.starts_with("-"))) extra = word;
     }
     std::fprintf(stderr, "%s%s\n", e.what(), xanim::app::did_you_mean(*where, extra).c_str());
     return xanim::app::kExitUsage;
