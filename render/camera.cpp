@@ -3,14 +3,14 @@
 
 #include <cassert>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 namespace xanim::render {
 namespace {
 
-constexpr float kPi = 3.14159265358979323846f;
 float radians(float deg) {
-  return deg * (kPi / 180.0f);
+  return deg * (std::numbers::pi_v<float> / 180.0f);
 }
 
 bool finite(const glm::vec3& v) {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 
 #include <embree3/rtcore.h>
@@ -22,7 +23,6 @@
 namespace xanim::render {
 namespace {
 
-constexpr float kPi = 3.14159265358979323846f;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kMaxTile = 32;
 
@@ -182,7 +182,7 @@ float key_visibility(const FrameContext& f, const glm::vec3& p, const glm::vec3&
                                                          sampling::hash(pixel_key, kDimKeyLight));
     const float cos_theta = 1.0f - s.x * (1.0f - f.key_cos_max);
     const float sin_theta = std::sqrt(std::fmax(0.0f, 1.0f - cos_theta * cos_theta));
-    const float phi = 2.0f * kPi * s.y;
+    const float phi = 2.0f * std::numbers::pi_v<float> * s.y;
     dir = cos_theta * f.key_dir + sin_theta * (std::cos(phi) * f.key_t + std::sin(phi) * f.key_b);
   }
   if (glm::dot(ng, dir) <= 0.0f) return 0.0f;
@@ -203,7 +203,7 @@ float sky_visibility(const FrameContext& f, const glm::vec3& p, const glm::vec3&
   for (uint32_t j = 0; j < n; ++j) {
     const sampling::Sample2D s = sampling::stratified_2d(sample * n + j, total, key);
     const float r = std::sqrt(s.x);
-    const float phi = 2.0f * kPi * s.y;
+    const float phi = 2.0f * std::numbers::pi_v<float> * s.y;
     const glm::vec3 dir =
         r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(std::fmax(0.0f, 1.0f - s.x)) * ns;
     // A shading normal tilted away from the geometric one can send rays into the surface.
@@ -625,14 +625,15 @@ Expected<void> prepare_frame(const Scene& scene, const Camera& camera,
   f.right = world_from_camera[0];
   f.up = world_from_camera[1];
   f.forward = world_from_camera[2];
-  f.tan_y = std::tan(camera.vertical_fov_deg * (kPi / 180.0f) * 0.5f);
+  f.tan_y = std::tan(camera.vertical_fov_deg * (std::numbers::pi_v<float> / 180.0f) * 0.5f);
   f.tan_x = f.tan_y * static_cast<float>(settings.width) / static_cast<float>(settings.height);
   f.frame_key = sampling::hash(settings.seed, frame);
   const Lighting& l = settings.lighting;
   f.key_dir = glm::normalize(world_from_camera * l.key.direction_to_light);
   orthonormal_basis(f.key_dir, f.key_t, f.key_b);
   f.key_radiance = l.key.radiance;
-  f.key_cos_max = std::cos(l.key.angular_diameter_deg * 0.5f * (kPi / 180.0f));
+  f.key_cos_max =
+      std::cos(l.key.angular_diameter_deg * 0.5f * (std::numbers::pi_v<float> / 180.0f));
   if (l.key.angular_diameter_deg == 0.0f) f.key_cos_max = 1.0f;
   f.fill_dir = glm::normalize(world_from_camera * l.fill.direction_to_light);
   f.fill_radiance = l.fill.radiance;

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <glm/gtc/quaternion.hpp>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,6 @@ using xanim::anim::xfile::Model;
 
 constexpr double kTicksPerSecond = 30.0;
 constexpr double kLoopTicks = 120.0;  // 4 s
-constexpr double kPi = 3.14159265358979323846;
 
 // Appends an axis-aligned box [lo, hi] (24 vertices, flat normals, quads) to `mesh`.
 void add_box(Mesh& mesh, Vec3 lo, Vec3 hi) {
@@ -100,7 +100,7 @@ std::vector<QuaternionKey> full_turns(double turns, Vec3 axis) {
   const int steps = static_cast<int>(std::ceil(std::fabs(turns) * 8));
   for (int i = 0; i <= steps; ++i) {
     const double s = static_cast<double>(i) / steps;
-    keys.push_back(turn(s * kLoopTicks, s * turns * 2 * kPi, axis));
+    keys.push_back(turn(s * kLoopTicks, s * turns * 2 * std::numbers::pi, axis));
   }
   return keys;
 }
@@ -165,7 +165,7 @@ int main(int argc, char** argv) {
                                       fixed_at({-1.2, 0, 0.5})) == D3dxStatus::ok;
   std::vector<QuaternionKey> swing;
   for (int i = 0; i <= 8; ++i) {
-    swing.push_back(turn(i * kLoopTicks / 8, 0.6 * std::sin(i * kPi / 2), {0, 0, 1}));
+    swing.push_back(turn(i * kLoopTicks / 8, 0.6 * std::sin(i * std::numbers::pi / 2), {0, 0, 1}));
   }
   ok &= s.register_animation_srt_keys("Arm", none, swing, fixed_at({0, 1.9, 0})) == D3dxStatus::ok;
   ok &= s.register_animation_srt_keys("Hand", none, full_turns(-3, {1, 1, 0}),
@@ -178,7 +178,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i <= 20; ++i) {  // keys every 6 ticks (whole ticks, as .X stores them)
     const double ticks = i * kLoopTicks / 20;
     const double phase = std::fmod(i / 5.0, 1.0);  // four hops per loop
-    hop.push_back({ticks, {2.4, 1.4 * std::sin(phase * kPi), 1.0}});
+    hop.push_back({ticks, {2.4, 1.4 * std::sin(phase * std::numbers::pi), 1.0}});
     const double squashed = phase == 0.0 ? 0.7 : 1.0;  // squashed on landing
     squash.push_back({ticks, {1.0 / std::sqrt(squashed), squashed, 1.0 / std::sqrt(squashed)}});
   }
