@@ -55,12 +55,14 @@ cmake --build build-test -j "$jobs"
 ctest --test-dir build-test --output-on-failure -j "$jobs"
 
 # The naming style (.clang-tidy: readability-identifier-naming only, WarningsAsErrors), over the
-# project's own translation units in the build's compile database; third-party headers are
-# outside the config's HeaderFilterRegex, and the build generates no sources.
+# libraries', the CLI's, the benchmarks' and the test-support library's translation units (every
+# header they include is checked too); third-party headers are outside the config's
+# HeaderFilterRegex. The test suites' own .cpp files are left out here: on two cores they double
+# the check to 8 minutes. `scripts/check-naming.sh` checks the whole tree.
 tidy_start=$SECONDS
 run-clang-tidy-14 -p build-test -j "$jobs" -quiet -clang-tidy-binary clang-tidy-14 \
   -checks='-*,readability-identifier-naming' \
-  "^$PWD/(anim|app|base|bench|render|scenes|tests)/" > build-test/clang-tidy.log 2>&1 || {
+  "^$PWD/(anim|app|base|bench|render|scenes|tests/support)/" > build-test/clang-tidy.log 2>&1 || {
   grep -E "(warning|error):" build-test/clang-tidy.log | sort -u >&2
   echo "bootstrap: the naming check failed (build-test/clang-tidy.log)" >&2
   exit 1
