@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "render/gif_encoder.h"
 
+#include "render/limits.h"
+
 #include <fcntl.h>
 #include <gif_lib.h>
 #include <sys/stat.h>
@@ -21,7 +23,6 @@ namespace {
 // Browsers show a GIF delay of 0 or 1 cs as 10 cs.
 constexpr int64_t kMinDelayCs = 2;
 constexpr int64_t kMaxDelayCs = 65535;
-constexpr int kMaxSide = 16384;
 // A frame whose changed pixels the global table maps with a mean squared error above this
 // (per channel, in 8-bit codes squared: an RMS error of 3 codes) gets a local table.
 constexpr double kAutoLocalMse = 9.0;
@@ -454,9 +455,9 @@ Expected<GifEncoder> GifEncoder::open(const std::string& path, int width, int he
   const auto bad = [&](const std::string& why) {
     return unexpected("cannot write \"" + path + "\": " + why);
   };
-  if (width < 1 || width > kMaxSide || height < 1 || height > kMaxSide) {
+  if (width < 1 || width > kMaxImageSide || height < 1 || height > kMaxImageSide) {
     return bad("GIF size " + std::to_string(width) + "x" + std::to_string(height) +
-               " is outside [1, 16384] per side");
+               " is outside [1, " + std::to_string(kMaxImageSide) + "] per side");
   }
   if (auto valid = validate(rate); !valid) return bad(valid.error().message);
   // The longest frame at the lowest rate must fit GIF's 16-bit delay.

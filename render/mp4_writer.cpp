@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "render/mp4_writer.h"
 
+#include "render/limits.h"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -25,7 +27,6 @@ extern char** environ;
 namespace xanim::render {
 namespace {
 
-constexpr int kMaxSide = 16384;
 constexpr std::string_view kInstall =
     "install Debian's ffmpeg package (apt-get install ffmpeg), which includes libx264";
 
@@ -223,9 +224,9 @@ Expected<Mp4Writer> Mp4Writer::open(const std::string& path, int width, int heig
   const auto bad = [&](const std::string& why) {
     return unexpected("cannot write \"" + path + "\": " + why);
   };
-  if (width < 1 || width > kMaxSide || height < 1 || height > kMaxSide) {
+  if (width < 1 || width > kMaxImageSide || height < 1 || height > kMaxImageSide) {
     return bad("MP4 size " + std::to_string(width) + "x" + std::to_string(height) +
-               " is outside [1, 16384] per side");
+               " is outside [1, " + std::to_string(kMaxImageSide) + "] per side");
   }
   if (auto valid = validate(rate); !valid) return bad(valid.error().message);
   if (options.crf < 0 || options.crf > 51) {
