@@ -124,6 +124,37 @@ CLI::Validator positive_finite_validator() {
       "NUMBER>0");
 }
 
+std::optional<double> parse_fps(std::string_view text) {
+  text = trim(text);
+  if (const auto slash = text.find('/'); slash != std::string_view::npos) {
+    long long numerator = 0, denominator = 0;
+    auto whole = [](std::string_view part, long long& out) {
+      const auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), out);
+      return ec == std::errc() && ptr == part.data() + part.size() && !part.empty() && out > 0;
+    };
+    if (!whole(text.substr(0, slash), numerator) || !whole(text.substr(slash + 1), denominator)) {
+      return std::nullopt;
+    }
+    return static_cast<double>(numerator) / static_cast<double>(denominator);
+  }
+  float v = 0;
+  if (!parse_float(text, &v) || !(v > 0.0f)) return std::nullopt;
+  // The decimal as written, not the float nearest it: 23.976 must stay 23.976 exactly enough
+  // for the movie writers to recover 2997/125.
+  return std::strtod(std::string(text).c_str(), nullptr);
+}
+
+CLI::Validator fps_validator() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        return parse_fps(value) ? std::string()
+                                : "expected frames per second: a number > 0 or a fraction such "
+                                  "as 30000/1001, got '" +
+                                      value + "'";
+      },
+      "FPS");
+}
+
 CLI::Validator finite_validator() {
   return CLI::Validator(
       [](std::string& value) -> std::string {

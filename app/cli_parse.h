@@ -23,6 +23,11 @@ std::optional<std::array<int, 2>> parse_size(std::string_view text);
 // "12,34" → {x, y}, each >= 0.
 std::optional<std::array<int, 2>> parse_pixel(std::string_view text);
 
+// A frame rate: a finite number > 0 ("30", "23.976") or a fraction of two whole numbers > 0
+// ("30000/1001", NTSC's 29.97), whose exact value the preview movies recover
+// (render/frame_rate.h).
+std::optional<double> parse_fps(std::string_view text);
+
 // Validators naming what was expected.
 CLI::Validator floats_validator(std::size_t count, std::string what);
 CLI::Validator size_validator();
@@ -30,6 +35,7 @@ CLI::Validator pixel_validator();
 // A finite number > 0 (CLI11's PositiveNumber accepts inf).
 CLI::Validator positive_finite_validator();
 CLI::Validator finite_validator();
+CLI::Validator fps_validator();
 
 // The candidate nearest to `word` by edit distance (insertions, deletions, substitutions and
 // swaps of neighbours each cost 1), if it is within max(2, |word| / 3) edits; "" otherwise.

@@ -19,6 +19,7 @@
 #include "anim/xfile/loader.h"
 #include "app/cli_parse.h"
 #include "app/exit_codes.h"
+#include "render/preview_writer.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
 #include "scenes/page/page_writer.h"
@@ -196,16 +197,17 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
     out << value;
     return out.str();
   };
-  sub->add_option("model", o.model, "the .X file, or a scene file (.json)")
-      ->required();
+  sub->add_option("model", o.model, "the .X file, or a scene file (.json)")->required();
   add_optional(sub, "--set", f.set,
                "play this animation set alone on track 0 (default: the file's controller as "
                "loaded)");
   add_optional(sub, "--ticks-per-second", f.ticks_per_second,
                "override every set's ticks per second")
       ->check(positive_finite_validator());
-  add_optional(sub, "--fps", f.fps, "frames per second of the timeline")
-      ->check(positive_finite_validator())
+  sub->add_option_function<std::string>(
+         "--fps", [&f](const std::string& v) { f.fps = *parse_fps(v); },
+         "frames per second of the timeline, a number or a fraction such as 30000/1001")
+      ->check(fps_validator())
       ->default_str(text(defaults.timeline.fps));
   add_optional(sub, "--start", f.start_s, "time of frame 0 in seconds")
       ->check(CLI::NonNegativeNumber)
@@ -257,8 +259,24 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
                "(default out/<model>.####.exr)");
   add_bool_flag(sub, "--aovs", f.aovs, "add Z, N and id (frame index) channels");
   CLI::Option* png = add_bool_flag(sub, "--png", f.png, "also write 8-bit sRGB PNGs");
-  CLI::Option* preview = add_optional(sub, "--preview", f.preview_gif,
-                                      "write an animated GIF of the range at the fps");
+  CLI::Option* preview =
+      sub->add_option_function<std::vector<std::string>>(
+             "--preview",
+             [&f](const std::vector<std::string>& movies) {
+               if (!f.previews) f.previews.emplace();
+               f.previews->insert(f.previews->end(), movies.begin(), movies.end());
+             },
+             "write a preview movie of the range at the fps: F.mp4 (H.264) or F.gif, by the "
+             "extension; repeat for both")
+          ->expected(1)
+          ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+          ->check(CLI::Validator(
+              [](std::string& v) -> std::string {
+                return render::is_preview_path(v)
+                           ? std::string()
+                           : "a preview movie must end in .mp4 or .gif, got '" + v + "'";
+              },
+              "F.mp4|F.gif"));
   CLI::Option* skip = add_bool_flag(sub, "--skip-existing", f.skip_existing,
                                     "keep frames whose files exist (resume a render)");
 
@@ -426,8 +444,10 @@ int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
     const std::filesystem::path png = pattern.png_path(k);
     if (std::filesystem::is_regular_file(png)) input.images.push_back({k, png});
   }
-  if (!job.output.preview_gif.empty() && std::filesystem::is_regular_file(job.output.preview_gif)) {
-    input.movie = job.output.preview_gif;
+  // The page shows one movie: the MP4 when there is one (it is the smaller and sharper).
+  for (const std::string& movie : job.output.previews) {
+    if (!std::filesystem::is_regular_file(movie)) continue;
+    if (!input.movie || std::filesystem::path(movie).extension() == ".mp4") input.movie = movie;
   }
   input.outputs = o.page_outputs;
   auto written = scenes::write_page(input, o.page);

@@ -46,8 +46,7 @@ void print_table(const scenes::Timeline& tl) {
 void setup_timeline(CLI::App& app, TimelineOptions& o) {
   CLI::App* sub = app.add_subcommand(
       "timeline", "Print the controller's state frame by frame for a scene file or a model");
-  sub->add_option("input", o.input, "a scene file (.json) or an .X model")
-      ->required();
+  sub->add_option("input", o.input, "a scene file (.json) or an .X model")->required();
   sub->add_option("--frames", o.frames, "frames to print, \"A-B\" (inclusive) or \"A\"")
       ->check(CLI::Validator(
           [](std::string& s) {
@@ -55,8 +54,11 @@ void setup_timeline(CLI::App& app, TimelineOptions& o) {
             return r ? std::string() : r.error().message;
           },
           "A-B"));
-  sub->add_option("--fps", o.fps, "frames per second (default: the scene's, else 30)")
-      ->check(positive_finite_validator());
+  sub->add_option_function<std::string>(
+         "--fps", [&o](const std::string& v) { o.fps = *parse_fps(v); },
+         "frames per second, a number or a fraction such as 30000/1001 (default: the scene's, "
+         "else 30)")
+      ->check(fps_validator());
   sub->add_option("--ticks-per-second", o.ticks_per_second,
                   "replace every animation set's ticks per second")
       ->check(positive_finite_validator());

@@ -271,100 +271,12 @@ Expected<void> write_png(const std::string& path, const Framebuffer& frame) {
   });
 }
 
-struct GifWriter::Impl {
-  std::string path;
-  std::string temporary;
-  int width = 0, height = 0;
-  float fps = 0.0f;
-  int frames = 0;
-  bool closed = false;
-  bool failed = false;
-  std::unique_ptr<OIIO::ImageOutput> out;
-
-  ~Impl() {
-    if (!closed) {
-      if (out) out->close();
-      remove_quietly(temporary);
-    }
+void round_to_exr_precision(Framebuffer& frame) {
+  // The same conversion write_exr applies (Imath's round-to-nearest-even), so a frame fed to a
+  // preview straight from the renderer equals the frame read back from its EXR.
+  for (glm::vec4& p : frame.rgba) {
+    for (int c = 0; c < 4; ++c) p[c] = static_cast<float>(Imath::half(p[c]));
   }
-};
-
-GifWriter::GifWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-GifWriter::GifWriter(GifWriter&&) noexcept = default;
-GifWriter& GifWriter::operator=(GifWriter&&) noexcept = default;
-GifWriter::~GifWriter() = default;
-
-int GifWriter::frame_count() const {
-  return impl_ ? impl_->frames : 0;
-}
-
-Expected<GifWriter> GifWriter::open(const std::string& path, int width, int height, float fps) {
-  if (width < 1 || width > kMaxImageSide || height < 1 || height > kMaxImageSide) {
-    return unexpected("cannot write \"" + path + "\": gif size outside [1, " +
-                      std::to_string(kMaxImageSide) + "]");
-  }
-  if (!(fps > 0.0f && fps <= 100.0f)) {
-    return unexpected("cannot write \"" + path + "\": gif fps " + std::to_string(fps) +
-                      " outside (0, 100]");
-  }
-  Expected<std::string> temporary = temporary_path_for(path);
-  if (!temporary.has_value()) return unexpected(temporary.error());
-  auto impl = std::make_unique<Impl>();
-  impl->path = path;
-  impl->temporary = *temporary;
-  impl->width = width;
-  impl->height = height;
-  impl->fps = fps;
-  impl->out = OIIO::ImageOutput::create(impl->temporary);
-  if (!impl->out) {
-    return unexpected("cannot write \"" + path + "\": " + OIIO::geterror());
-  }
-  if (!impl->out->supports("appendsubimage")) {
-    return unexpected("cannot write \"" + path + "\": this OpenImageIO cannot append gif frames");
-  }
-  return GifWriter(std::move(impl));
-}
-
-Expected<void> GifWriter::append(const Framebuffer& frame) {
-  if (!impl_ || impl_->closed) return unexpected("gif: append after close");
-  Impl& g = *impl_;
-  if (g.failed) return unexpected("cannot write \"" + g.path + "\": an earlier frame failed");
-  Expected<void> s = check_frame(frame);
-  if (!s.has_value()) return unexpected(s.error().with_context("cannot write \"" + g.path + "\""));
-  if (frame.width != g.width || frame.height != g.height) {
-    return unexpected("cannot write \"" + g.path + "\": frame is " + std::to_string(frame.width) +
-                      "x" + std::to_string(frame.height) + ", the gif is " +
-                      std::to_string(g.width) + "x" + std::to_string(g.height));
-  }
-  OIIO::ImageSpec spec = srgb8_spec(g.width, g.height);
-  spec.attribute("FramesPerSecond", g.fps);
-  const std::vector<unsigned char> pixels = to_srgb8(frame);
-  // The first frame creates the file, later ones append subimages; the gif writer does not
-  // need the frame count up front.
-  const auto mode = g.frames == 0 ? OIIO::ImageOutput::Create : OIIO::ImageOutput::AppendSubimage;
-  if (!g.out->open(g.temporary, spec, mode) ||
-      !g.out->write_image(OIIO::TypeDesc::UINT8, pixels.data())) {
-    g.failed = true;
-    return unexpected("cannot write \"" + g.path + "\": " + g.out->geterror());
-  }
-  ++g.frames;
-  return ok();
-}
-
-Expected<void> GifWriter::close() {
-  if (!impl_ || impl_->closed) return unexpected("gif: closed twice");
-  Impl& g = *impl_;
-  if (g.failed) return unexpected("cannot write \"" + g.path + "\": an earlier frame failed");
-  if (g.frames == 0) return unexpected("cannot write \"" + g.path + "\": no frames");
-  const bool ok = g.out->close();
-  const std::string error = ok ? std::string() : g.out->geterror();
-  g.out.reset();
-  g.closed = true;
-  if (!ok) {
-    remove_quietly(g.temporary);
-    return unexpected("cannot write \"" + g.path + "\": " + error);
-  }
-  return rename_into_place(g.temporary, g.path);
 }
 
 }  // namespace xanim::render

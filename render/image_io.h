@@ -72,33 +72,12 @@ Expected<void> write_png(const std::string& path, const Framebuffer& frame);
 // Converts a frame to 8-bit straight-alpha sRGB RGBA, row-major (what WritePng writes).
 std::vector<unsigned char> to_srgb8(const Framebuffer& frame);
 
-// An animated GIF written one frame at a time through OpenImageIO. GIF stores 8-bit palette
-// colour with 1-bit transparency and frame delays in 1/100 s, so the stored rate is
-// 100 / round_down(100 / fps) (exact for 10, 20, 25, 50 fps; 24 fps plays at 25). The file
-// appears under its final name only after close() succeeds; destroying an unclosed writer
-// discards it.
-class GifWriter {
- public:
-  // width, height in [1, kMaxImageSide] (render/limits.h; GIF's own limit is 65535); fps in
-  // (0, 100].
-  static Expected<GifWriter> open(const std::string& path, int width, int height, float fps);
-
-  GifWriter(GifWriter&&) noexcept;
-  GifWriter& operator=(GifWriter&&) noexcept;
-  ~GifWriter();
-
-  // Appends a frame of the size given to Open. Errors on a size mismatch, after Close, or
-  // when the encoder fails (which also abandons the file).
-  Expected<void> append(const Framebuffer& frame);
-  // Finishes the file and renames it into place. Errors when no frame was appended.
-  Expected<void> close();
-  int frame_count() const;
-
- private:
-  struct Impl;
-  explicit GifWriter(std::unique_ptr<Impl> impl);
-  std::unique_ptr<Impl> impl_;
-};
+// Rounds `frame.rgba` to the half precision write_exr stores (round to nearest even; values
+// beyond half's range become +-inf as they do in the file), leaving the AOVs alone. After it,
+// the colour equals what read_exr returns for the written file, bit for bit: the preview
+// movies are fed rounded frames so that a resumed or farm-assembled preview, built from EXRs
+// on disk, is byte-identical to one made while rendering.
+void round_to_exr_precision(Framebuffer& frame);
 
 // Runs `write(temporary_path)` and renames the result to `path` if it returned ok, following
 // the rules at the top of this file. Exposed for callers that write other formats.

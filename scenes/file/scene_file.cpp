@@ -531,7 +531,29 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
     }
     return true;
   };
-  if (!path("out", rs.out) || !path("preview", rs.preview)) return false;
+  if (!path("out", rs.out)) return false;
+  if (const auto* m = v.find("preview")) {
+    // One movie or a list of them.
+    std::vector<const JsonValue*> items;
+    if (m->value.is(Kind::array)) {
+      for (const JsonValue& item : m->value.array()) items.push_back(&item);
+      if (items.empty()) return r.fail(m->value.pos(), "render.preview", "empty list");
+    } else {
+      items.push_back(&m->value);
+    }
+    std::vector<std::string> movies;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string field = m->value.is(Kind::array)
+                                    ? "render.preview[" + std::to_string(i) + "]"
+                                    : std::string("render.preview");
+      std::string s;
+      if (!r.string(*items[i], field, s)) return false;
+      if (s.empty()) return r.fail(items[i]->pos(), field, "empty path");
+      const std::filesystem::path p(s);
+      movies.push_back((p.is_absolute() ? p : spec.base_dir / p).lexically_normal().string());
+    }
+    rs.previews = std::move(movies);
+  }
   auto flag = [&](const char* key, std::optional<bool>& out) {
     if (const auto* m = v.find(key)) {
       bool b = false;

@@ -106,7 +106,9 @@ struct RenderSpec {
   std::optional<std::string> out;  // relative to the scene file's folder
   std::optional<bool> aovs;
   std::optional<bool> png;
-  std::optional<std::string> preview;  // relative to the scene file's folder
+  // "preview": one movie path or a list of them (.mp4 / .gif), relative to the scene file's
+  // folder.
+  std::optional<std::vector<std::string>> previews;
   std::optional<bool> ground;
 };
 

@@ -12,5 +12,5 @@ add_library(xanim_pipeline
 add_library(xanim::pipeline ALIAS xanim_pipeline)
 target_link_libraries(xanim_pipeline
   PUBLIC xanim::scene_file xanim::xfile xanim::render
-  PRIVATE xanim_warnings)
+  PRIVATE xanim::movie xanim_warnings)
 target_compile_definitions(xanim_pipeline PRIVATE XANIM_VERSION="${PROJECT_VERSION}")

@@ -56,7 +56,7 @@ void apply(const JobOverrides& o, RenderJob& job) {
 
   OutputOptions& out = job.output;
   set_if(o.out, out.pattern);
-  set_if(o.preview_gif, out.preview_gif);
+  set_if(o.previews, out.previews);
   set_if(o.png, out.png);
   set_if(o.skip_existing, out.skip_existing);
 }
@@ -84,7 +84,7 @@ JobOverrides scene_overrides(const SceneSpec& spec) {
   o.out = r.out;
   o.aovs = r.aovs;
   o.png = r.png;
-  o.preview_gif = r.preview;
+  o.previews = r.previews;
   if (r.ground) {
     o.ground = *r.ground ? render::GroundMode::shadow_catcher : render::GroundMode::none;
   }

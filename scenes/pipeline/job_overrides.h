@@ -42,7 +42,8 @@ struct JobOverrides {
   std::optional<float> key_angular_diameter_deg;
   std::optional<glm::vec4> background;  // premultiplied
   // Outputs (OutputOptions).
-  std::optional<std::string> out, preview_gif;
+  std::optional<std::string> out;
+  std::optional<std::vector<std::string>> previews;
   std::optional<bool> png, skip_existing;
 };
 

@@ -15,6 +15,7 @@
 
 #include "anim/xfile/loader.h"
 #include "render/image_io.h"
+#include "render/preview_writer.h"
 #include "render/writer_queue.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/pipeline/internal/render_job_parts.h"
@@ -213,11 +214,19 @@ Expected<void> validate(const RenderJob& job) {
   // The settings' own ranges: the renderer's one validator (the ground height comes later).
   if (auto valid = render::validate_settings(job.settings); !valid) return valid;
   const OutputOptions& r = job.output;
-  if (!r.preview_gif.empty()) {
-    if (!(job.timeline.fps <= 100.0))
-      return unexpected("a GIF preview needs fps <= 100 (GIF delays are 1/100 s)");
-    if (fs::path(r.preview_gif).extension() != ".gif")
-      return unexpected("the preview file must end in .gif");
+  if (!r.previews.empty()) {
+    std::set<std::string> seen;
+    for (const std::string& movie : r.previews) {
+      if (!render::is_preview_path(movie)) {
+        return unexpected("preview \"" + movie + "\": the file must end in .mp4 or .gif");
+      }
+      if (!seen.insert(fs::path(movie).lexically_normal().string()).second) {
+        return unexpected("preview \"" + movie + "\" is given twice");
+      }
+    }
+    if (auto rate = render::frame_rate_from_fps(job.timeline.fps); !rate) {
+      return unexpected(rate.error().with_context("preview"));
+    }
   }
   if (auto pattern = OutputPattern::parse(r.pattern); !pattern) return unexpected(pattern.error());
   return ok();
@@ -245,16 +254,19 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     }
     remove_stale_temporaries(out_dir, stems);
   }
-  std::unique_ptr<render::GifWriter> gif;
-  if (!job.output.preview_gif.empty()) {
-    if (auto prepared_dir = prepare_output_dir(parent_or_dot(job.output.preview_gif));
-        !prepared_dir) {
-      return unexpected(prepared_dir.error());
+  std::unique_ptr<render::PreviewWriter> preview;
+  if (!job.output.previews.empty()) {
+    for (const std::string& movie : job.output.previews) {
+      if (auto prepared_dir = prepare_output_dir(parent_or_dot(movie)); !prepared_dir) {
+        return unexpected(prepared_dir.error());
+      }
     }
-    auto opened = render::GifWriter::open(job.output.preview_gif, p.settings.width,
-                                          p.settings.height, static_cast<float>(job.timeline.fps));
+    // validate() checked that the rate is one a movie can hold.
+    const render::FrameRate rate = *render::frame_rate_from_fps(job.timeline.fps);
+    auto opened =
+        render::PreviewWriter::open(job.output.previews, p.settings.width, p.settings.height, rate);
     if (!opened.has_value()) return unexpected(fail(ErrorKind::output, opened.error().message));
-    gif = std::make_unique<render::GifWriter>(std::move(opened).value());
+    preview = std::make_unique<render::PreviewWriter>(std::move(opened).value());
   }
 
   render::DeviceOptions device_options;
@@ -312,9 +324,9 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
         (png_path.empty() || fs::exists(png_path, ec))) {
       report.skipped = true;
       ++summary.skipped;
-      if (gif) {
+      if (preview) {
         const int width = p.settings.width, height = p.settings.height;
-        queue.submit([path = report.path, g = gif.get(), k, width, height]() -> Expected<void> {
+        queue.submit([path = report.path, g = preview.get(), k, width, height]() -> Expected<void> {
           auto fb = render::read_exr(path);
           if (!fb.has_value())
             return unexpected(fb.error().with_context("frame " + std::to_string(k)));
@@ -363,7 +375,7 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     exr.metadata = frame_metadata(job, p, k, report.time_s, report.global_time_s);
     exr.metadata.insert(exr.metadata.end(), hook_metadata.begin(), hook_metadata.end());
     queue.submit([fb = std::move(fb), exr = std::move(exr), path = report.path, png_path,
-                  g = gif.get(), k]() -> Expected<void> {
+                  g = preview.get(), k]() mutable -> Expected<void> {
       const std::string where = "frame " + std::to_string(k);
       if (Expected<void> s = render::write_exr(path, fb, exr); !s.has_value())
         return unexpected(s.error().with_context(where));
@@ -372,6 +384,9 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
           return unexpected(s.error().with_context(where));
       }
       if (g) {
+        // The movies get the frame as the EXR holds it, so a resume or an assembly from the
+        // files on disk encodes the same pictures.
+        render::round_to_exr_precision(fb);
         if (auto appended = g->append(fb); !appended) {
           return unexpected(appended.error().with_context(where + ": preview"));
         }
@@ -386,8 +401,8 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
   if (Expected<void> s = queue.drain(); !s.has_value()) {
     return unexpected(fail(ErrorKind::runtime, s.error().message));
   }
-  if (gif) {
-    if (Expected<void> s = gif->close(); !s.has_value()) {
+  if (preview) {
+    if (Expected<void> s = preview->close(); !s.has_value()) {
       return unexpected(fail(ErrorKind::output, s.error().message));
     }
   }

@@ -2,7 +2,7 @@
 //
 // The render pipeline behind `xanim render`: load a model, play it through the shared frame
 // loop (frame_loop.h), pose and ray-trace every frame of a range and write an EXR sequence
-// (optionally PNGs and a preview GIF).
+// (optionally PNGs and preview movies, MP4 or GIF).
 //
 // Per rendered frame k (t_k = start + k / fps): advance the controller (frames before the range
 // are advanced, not rendered, so a chunk equals the same frames of a full render), world
@@ -61,8 +61,12 @@ struct CameraOptions {
 struct OutputOptions {
   std::string pattern = "out/frame.####.exr";  // OutputPattern (output_pattern.h)
   bool png = false;                            // an 8-bit sRGB PNG beside every EXR
-  std::string preview_gif;                     // an animated GIF of the range at the fps; "" = none
-  bool skip_existing = false;                  // keep frames whose outputs exist (resume)
+  // Preview movies of the range at the timeline's fps, each ".mp4" (H.264) or ".gif" by its
+  // extension (render/preview_writer.h); none by default. They are encoded while the frames
+  // render, from the frames as their EXRs store them (half precision), and frames a resume
+  // skips are read back from their EXRs, so a resumed render ends with the same movies.
+  std::vector<std::string> previews;
+  bool skip_existing = false;  // keep frames whose outputs exist (resume)
 };
 
 // The job's render settings start from RenderSettings' defaults with 16 samples per pixel.

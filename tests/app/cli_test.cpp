@@ -244,7 +244,10 @@ TEST(CliRender, FlagsAreValidatedBeforeAnyWork) {
       {{"--elevation", "95"}, "elevation"},
       {{"--pixel", "3,4", "--png"}, "excludes"},
       {{"--ground", "mud"}, "ground"},
-      {{"--preview", dir / "p.gif", "--fps", "200"}, "fps <= 100"},
+      {{"--preview", dir / "p.avi"}, "must end in .mp4 or .gif"},
+      {{"--preview", dir / "p.gif", "--preview", dir / "p.gif"}, "given twice"},
+      {{"--preview", dir / "p.gif", "--fps", "2000"}, "fps"},
+      {{"--fps", "30000/0"}, "fraction such as 30000/1001"},
       {{"--out", dir / "a.png"}, ".exr"},
   };
   for (const Case& c : cases) {

@@ -88,7 +88,7 @@ Expected<void> render_frame(const GoldenCase& c, long frame, const fs::path& dir
   job.settings.threads = threads;
   job.settings.aov_depth = job.settings.aov_normal = job.settings.aov_id = true;
   job.output.png = false;
-  job.output.preview_gif.clear();
+  job.output.previews.clear();
   job.output.skip_existing = false;
   job.output.pattern = (dir / (stem_name + ".####.exr")).string();
   auto done = scenes::run_render_job(job);

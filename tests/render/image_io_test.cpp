@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <bit>
 #include <cmath>
 #include <fstream>
 
@@ -71,11 +72,6 @@ TEST(ImageIoValidity, UnwritableDestinationsFailClearlyAndLeaveNothing) {
     EXPECT_NE(s.error().message.find(path), std::string::npos) << s.error().message;
     EXPECT_FALSE(std::filesystem::exists(path));
   }
-  Expected<GifWriter> gif = GifWriter::open("/proc/xanim_render_test.gif", 4, 2, 10.0f);
-  if (gif.has_value()) {
-    EXPECT_FALSE(gif->append(fb).has_value());  // the file is created on the first frame
-  }
-  EXPECT_FALSE(std::filesystem::exists("/proc/xanim_render_test.gif"));
 
   if (::geteuid() != 0) {
     // Permissions do not stop root, so this part only runs for ordinary users.
@@ -271,50 +267,29 @@ TEST(ImageIoPng, WritesStraightAlphaSrgb) {
   EXPECT_EQ(px[11], 0);
 }
 
-TEST(ImageIoGif, AppendsFramesAtTheRequestedRate) {
+// write_exr stores half; round_to_exr_precision gives exactly what read_exr returns.
+TEST(ImageIoRounding, RoundedFrameEqualsTheFrameReadBack) {
   test::TempDir dir;
-  const std::string path = dir.file("anim.gif");
-  EXPECT_FALSE(GifWriter::open(path, 0, 8, 25.0f).has_value());
-  EXPECT_FALSE(GifWriter::open(path, 8, 8, 0.0f).has_value());
-  EXPECT_FALSE(GifWriter::open(dir.file("nowhere/anim.gif"), 8, 8, 25.0f).has_value());
-  Expected<GifWriter> gif = GifWriter::open(path, 4, 2, 25.0f);
-  ASSERT_TRUE(gif.has_value()) << gif.error().message;
-  for (int k = 0; k < 3; ++k) {
-    Framebuffer fb = small_frame(false);
-    for (auto& p : fb.rgba) p = glm::vec4(0.3f * k, 0.2f, 0.1f, 1.0f);
-    ASSERT_TRUE(gif->append(fb).has_value());
+  Framebuffer fb = small_frame(true);
+  const float odd[] = {0.1f, 1.0f / 3.0f, 65519.0f, 70000.0f, -2.5e-8f, 1e-3f, 0.7777f, 4.2e4f};
+  for (std::size_t i = 0; i < fb.rgba.size(); ++i) {
+    fb.rgba[i] = glm::vec4(odd[i % 8], odd[(i + 1) % 8], odd[(i + 3) % 8], 0.5f + 0.01f * i);
   }
-  Framebuffer wrong = small_frame(false);
-  wrong.width = 2;
-  wrong.rgba.resize(4);
-  EXPECT_NE(gif->append(wrong).error().message.find("2x2"), std::string::npos);
-  EXPECT_FALSE(std::filesystem::exists(path));  // not before Close
-  ASSERT_TRUE(gif->close().has_value());
-  EXPECT_FALSE(gif->close().has_value());
-  EXPECT_EQ(dir.entries(), std::vector<std::string>{"anim.gif"});
-
-  auto in = OIIO::ImageInput::open(path);
-  ASSERT_TRUE(in);
-  int frames = 0;
-  while (in->seek_subimage(frames, 0)) ++frames;
-  EXPECT_EQ(frames, 3);
-  ASSERT_TRUE(in->seek_subimage(0, 0));
-  EXPECT_NEAR(in->spec().get_float_attribute("FramesPerSecond"), 25.0f, 1e-3f);
-}
-
-TEST(ImageIoGif, AbandonedOrEmptyGifLeavesNoFile) {
-  test::TempDir dir;
-  {
-    Expected<GifWriter> gif = GifWriter::open(dir.file("a.gif"), 4, 2, 10.0f);
-    ASSERT_TRUE(gif.has_value());
-    ASSERT_TRUE(gif->append(small_frame(false)).has_value());
-  }  // destroyed without Close
-  {
-    Expected<GifWriter> gif = GifWriter::open(dir.file("b.gif"), 4, 2, 10.0f);
-    ASSERT_TRUE(gif.has_value());
-    EXPECT_NE(gif->close().error().message.find("no frames"), std::string::npos);
+  ASSERT_TRUE(write_exr(dir.file("r.exr"), fb).has_value());
+  Expected<Framebuffer> back = read_exr(dir.file("r.exr"));
+  ASSERT_TRUE(back.has_value()) << back.error().message;
+  const std::vector<float> depth = fb.depth;
+  round_to_exr_precision(fb);
+  ASSERT_EQ(back->rgba.size(), fb.rgba.size());
+  for (std::size_t i = 0; i < fb.rgba.size(); ++i) {
+    for (int c = 0; c < 4; ++c) {
+      EXPECT_EQ(std::bit_cast<uint32_t>(back->rgba[i][c]), std::bit_cast<uint32_t>(fb.rgba[i][c]))
+          << "pixel " << i << " channel " << c;
+    }
   }
-  EXPECT_TRUE(dir.entries().empty());
+  EXPECT_NE(fb.rgba[0].x, 0.1f);          // 0.1 is not a half
+  EXPECT_TRUE(std::isinf(fb.rgba[3].x));  // 70000 is beyond half's 65504
+  EXPECT_EQ(fb.depth, depth);             // AOVs untouched
 }
 
 }  // namespace

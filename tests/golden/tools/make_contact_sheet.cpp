@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     job.settings.spp = spp;
     job.settings.aov_depth = job.settings.aov_normal = job.settings.aov_id = false;
     job.output.png = false;
-    job.output.preview_gif.clear();
+    job.output.previews.clear();
     job.output.pattern = (tmp / "frame.####.exr").string();
     auto done = run_render_job(job);
     if (!done) return fail(done.error().message);

@@ -83,6 +83,12 @@ TEST(ParseScene, RejectsBadFilesWithFileLineColumnAndField) {
             "s.json:1:37: render.size: expected \"WxH\", e.g. \"640x360\"");
   EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"spp": 0}})"),
             "s.json:1:36: render.spp: expected a whole number from 1 to 65536, found 0");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"preview": []}})"),
+            "s.json:1:40: render.preview: empty list");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"preview": ["a.mp4", 3]}})"),
+            "s.json:1:50: render.preview[1]: expected a string, found a number");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"preview": ""}})"),
+            "s.json:1:40: render.preview: empty path");
 }
 
 // --- A complete scene -------------------------------------------------------------------------
@@ -146,6 +152,15 @@ TEST(ParseScene, ReadsEveryField) {
   EXPECT_EQ(*s.render.width, 320);
   EXPECT_EQ(*s.render.height, 180);
   EXPECT_EQ(*s.render.out, "dir/out/f.####.exr");
+  EXPECT_EQ(*s.render.previews, std::vector<std::string>{"dir/p.gif"});
+}
+
+// "preview" also takes a list: one movie per format.
+TEST(ParseScene, PreviewTakesAListOfMovies) {
+  auto r = parse_scene(R"({"model": "a.x", "render": {"preview": ["m/p.mp4", "/abs/p.gif"]}})",
+                       "dir/s.json", "dir");
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(*r->render.previews, (std::vector<std::string>{"dir/m/p.mp4", "/abs/p.gif"}));
 }
 
 }  // namespace

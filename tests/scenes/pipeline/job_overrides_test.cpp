@@ -54,7 +54,7 @@ void expect_same(const RenderJob& a, const RenderJob& b) {
   EXPECT_EQ(s.background, t.background);
   EXPECT_EQ(a.output.pattern, b.output.pattern);
   EXPECT_EQ(a.output.png, b.output.png);
-  EXPECT_EQ(a.output.preview_gif, b.output.preview_gif);
+  EXPECT_EQ(a.output.previews, b.output.previews);
   EXPECT_EQ(a.output.skip_existing, b.output.skip_existing);
 }
 
@@ -92,7 +92,7 @@ TEST(JobOverrides, SceneValuesReachTheJob) {
   EXPECT_EQ(job.settings.ground.mode, render::GroundMode::shadow_catcher);
   // Paths resolve against the scene file's folder.
   EXPECT_EQ(job.output.pattern, "/scenes/s/o/f.####.exr");
-  EXPECT_EQ(job.output.preview_gif, "/scenes/s/p.gif");
+  EXPECT_EQ(job.output.previews, std::vector<std::string>{"/scenes/s/p.gif"});
   EXPECT_TRUE(job.output.png);
 }
 

@@ -2,6 +2,7 @@
 // End-to-end tests of the render pipeline: .X text written by the test → load → frame loop →
 // conversion → Embree → EXR files read back.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <string>
@@ -404,28 +405,69 @@ TEST(RenderJobFrameLoop, SetChoiceChangesThePose) {
   EXPECT_LT(cb.y, 15);
 }
 
-TEST(RenderJobOutput, PngAndPreviewGif) {
+// ffprobe's answer for one stream field ("nb_read_frames", "r_frame_rate") of a movie.
+std::string probe_field(const fs::path& movie, const std::string& key) {
+  const std::string command =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=" +
+      key + " -of default=nw=1:nk=1 '" + movie.string() + "' 2>&1";
+  std::string out;
+  if (FILE* pipe = ::popen(command.c_str(), "r")) {
+    char buf[256];
+    while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+    ::pclose(pipe);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+// The movies are fed while the frames render; a resume that finds every frame on disk feeds
+// them from the EXRs instead. Both must give the same files, byte for byte (the farm's
+// assembly step relies on it), at the exact NTSC rate.
+TEST(RenderJobOutput, PngAndPreviewMoviesAreTheSameFromARenderAndFromTheFiles) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
   RenderJob job = job_for(dir / "m.x", dir);
-  job.frames = FrameRange{0, 2};
-  job.timeline.fps = 10;
+  job.frames = FrameRange{0, 3};
+  job.timeline.fps = 30000.0 / 1001.0;
   job.output.png = true;
-  job.output.preview_gif = dir / "preview.gif";
+  job.output.previews = {dir / "preview.mp4", dir / "preview.gif"};
   run_or_fail(job);
-  for (const char* k : {"0000", "0001", "0002"}) {
+  for (const char* k : {"0000", "0001", "0002", "0003"}) {
     const std::string png = test::read_bytes(dir / ("f." + std::string(k) + ".png"));
     ASSERT_GT(png.size(), 8u);
     EXPECT_EQ(png.substr(1, 3), "PNG");
   }
   const std::string gif = test::read_bytes(dir / "preview.gif");
+  const std::string mp4 = test::read_bytes(dir / "preview.mp4");
   EXPECT_EQ(gif.substr(0, 6), "GIF89a");
-  // Resuming with every frame present still writes the preview (frames read back).
+  EXPECT_EQ(probe_field(dir / "preview.mp4", "nb_read_frames"), "4");
+  EXPECT_EQ(probe_field(dir / "preview.mp4", "r_frame_rate"), "30000/1001");
+  EXPECT_EQ(probe_field(dir / "preview.gif", "nb_read_frames"), "4");
+
   fs::remove(dir / "preview.gif");
+  fs::remove(dir / "preview.mp4");
   job.output.skip_existing = true;
   const JobSummary s = run_or_fail(job);
-  EXPECT_EQ(s.skipped, 3);
-  EXPECT_EQ(test::read_bytes(dir / "preview.gif").substr(0, 6), "GIF89a");
+  EXPECT_EQ(s.skipped, 4);
+  EXPECT_EQ(test::read_bytes(dir / "preview.gif"), gif);
+  EXPECT_EQ(test::read_bytes(dir / "preview.mp4"), mp4);
+}
+
+TEST(RenderJobErrors, PreviewMoviesAreCheckedBeforeAnyWork) {
+  TempDir dir;
+  test::write(dir / "m.x", moving_box());
+  RenderJob job = job_for(dir / "m.x", dir);
+  job.output.previews = {dir / "p.avi"};
+  EXPECT_NE(validate(job).error().message.find("must end in .mp4 or .gif"), std::string::npos);
+  job.output.previews = {dir / "p.gif", dir / "./p.gif"};
+  EXPECT_NE(validate(job).error().message.find("given twice"), std::string::npos);
+  job.output.previews = {dir / "p.gif"};
+  job.timeline.fps = 5000;  // a movie holds at most 1000 fps
+  ASSERT_FALSE(validate(job).has_value());
+  EXPECT_NE(validate(job).error().message.find("preview"), std::string::npos);
+  EXPECT_FALSE(run_render_job(job).has_value());
+  EXPECT_FALSE(fs::exists(dir / "f.0000.exr"));
 }
 
 TEST(RenderJobOutput, SkipExistingKeepsFilesAndRendersTheRest) {
