@@ -293,14 +293,16 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
       ->default_str(text(defaults.camera.fov_deg));
   CLI::Option* turntable = add_optional(sub, "--turntable", f.turntable_deg,
                                         "degrees the automatic camera turns around the model "
-                                        "over the framing range (0 = still)")
+                                        "over the framing range (0 = still; default 360 for a "
+                                        "model without animation, else 0)")
                                ->check(finite_validator());
   CLI::Option* azimuth = add_optional(sub, "--azimuth", f.azimuth_deg,
                                       "automatic camera's start azimuth (0 = front, from -Z)")
                              ->check(finite_validator());
   CLI::Option* elevation = add_optional(sub, "--elevation", f.elevation_deg,
                                         "automatic camera's elevation in degrees, in (-89, 89)")
-                               ->check(CLI::Range(-88.999f, 88.999f));
+                               ->check(CLI::Range(-88.999f, 88.999f))
+                               ->default_str(text(scenes::kDefaultElevationDeg));
   CLI::Option* margin =
       add_optional(sub, "--margin", f.margin, "room around the bound, a fraction of its radius")
           ->check(CLI::NonNegativeNumber)
@@ -318,7 +320,7 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
          "ground plane at the bound's lowest point: none, shadow (catches shadows, otherwise "
          "transparent) or visible")
       ->check(CLI::IsMember({"none", "shadow", "visible"}))
-      ->default_str("none");
+      ->default_str("shadow");
   add_vec3(sub, "--key-dir", f.key_direction,
            "direction to the key light in camera space X,Y,Z (+X right, +Y up, +Z forward)",
            "X,Y,Z");

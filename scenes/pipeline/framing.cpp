@@ -22,11 +22,11 @@ render::Camera Prepared::camera_at(const RenderJob& job, long frame) const {
     cam.vertical_fov_deg = c.fov_deg;
     return cam;
   }
-  const double turned = static_cast<double>(c.turntable_deg) *
+  const double turned = static_cast<double>(plan.turntable_deg) *
                         static_cast<double>(frame - plan.framing.first) /
                         static_cast<double>(plan.framing.count());
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-  return render::turntable(plan.bound, static_cast<float>(c.azimuth_deg + turned), c.elevation_deg,
+  return render::turntable(plan.bound, static_cast<float>(c.azimuth_deg + turned), c.elevation(),
                            c.fov_deg, aspect, c.margin);
 }
 

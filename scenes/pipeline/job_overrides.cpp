@@ -27,15 +27,16 @@ void apply(const JobOverrides& o, RenderJob& job) {
     job.frames.reset();
   }
   if (o.framing) job.framing = o.framing;
+  if (o.shot) job.shot = o.shot;
 
   CameraOptions& c = job.camera;
   if (o.camera_from) c.from = o.camera_from;
   if (o.camera_to) c.to = o.camera_to;
   set_if(o.up, c.up);
   set_if(o.fov_deg, c.fov_deg);
-  set_if(o.turntable_deg, c.turntable_deg);
+  if (o.turntable_deg) c.turntable_deg = o.turntable_deg;
   set_if(o.azimuth_deg, c.azimuth_deg);
-  set_if(o.elevation_deg, c.elevation_deg);
+  if (o.elevation_deg) c.elevation_deg = o.elevation_deg;
   set_if(o.margin, c.margin);
 
   render::RenderSettings& s = job.settings;
@@ -68,6 +69,7 @@ JobOverrides scene_overrides(const SceneSpec& spec) {
   o.reset_time_at_s = spec.reset_time_at_s;
   if (spec.timeline.first_frame && spec.timeline.last_frame) {
     o.frames = FrameRange{*spec.timeline.first_frame, *spec.timeline.last_frame};
+    o.shot = o.frames;
   }
   const CameraSpec& c = spec.camera;
   if (c.turntable_deg) o.turntable_deg = static_cast<float>(*c.turntable_deg);

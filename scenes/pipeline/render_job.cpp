@@ -58,12 +58,19 @@ void warn(JobObserver* observer, const std::string& message) {
   if (observer) observer->on_warning(message);
 }
 
-// The default range: one period of the longest set on an enabled track.
+double period_of(const anim::xfile::Model& model) {
+  return model.controller ? longest_enabled_period(*model.controller) : 0.0;
+}
+
+// The default range: the duration, else one period of the longest set on an enabled track,
+// else (a still model) the still model's turntable.
 FrameRange default_range(const RenderJob& job, const anim::xfile::Model& model) {
   // Frames 0 .. round(period · fps) − 1: the frame at the period's end is the loop's first
   // again, so it is not rendered (a timeline, scene_setup.h, includes it).
-  const double period_s = model.controller ? longest_enabled_period(*model.controller) : 0.0;
-  const double seconds = job.duration_s ? *job.duration_s : period_s;
+  const double period_s = period_of(model);
+  const double seconds = job.duration_s ? *job.duration_s
+                         : period_s > 0 ? period_s
+                                        : kStillModelDurationS;
   const long count = std::max(1L, std::lround(seconds * job.timeline.fps));
   return {0, count - 1};
 }
@@ -92,7 +99,10 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
     if (auto set = model.controller->track_animation_set(0)) p->plan.set_name = set->name();
   }
   p->plan.frames = job.frames ? *job.frames : default_range(job, model);
-  p->plan.framing = job.framing ? *job.framing : p->plan.frames;
+  // The shot frames the camera, so a chunk's pictures do not depend on where the chunk lies.
+  p->plan.framing = job.framing ? *job.framing : job.shot ? *job.shot : default_range(job, model);
+  p->plan.turntable_deg =
+      job.camera.turntable_deg.value_or(period_of(model) > 0 ? 0.0f : kStillModelTurntableDeg);
 
   // Output pattern before any heavy work, so a bad path fails fast.
   if (auto pattern = OutputPattern::parse(job.output.pattern); !pattern) {
@@ -167,9 +177,16 @@ render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long fr
 
 }  // namespace
 
+float CameraOptions::elevation() const {
+  return elevation_deg.value_or(kDefaultElevationDeg);
+}
+
 render::RenderSettings default_job_settings() {
   render::RenderSettings settings;
   settings.spp = 16;
+  settings.ground.mode = render::GroundMode::shadow_catcher;
+  // A soft key: shadows with a visible penumbra read as studio light, not as noon sun.
+  settings.lighting.key.angular_diameter_deg = kStudioKeyAngularDiameterDeg;
   return settings;
 }
 
@@ -188,6 +205,9 @@ Expected<void> validate(const RenderJob& job) {
   if (job.framing) {
     if (auto valid = validate_range(*job.framing, "framing"); !valid) return valid;
   }
+  if (job.shot) {
+    if (auto valid = validate_range(*job.shot, "shot"); !valid) return valid;
+  }
   if (job.duration_s && !(std::isfinite(*job.duration_s) && *job.duration_s > 0.0)) {
     return unexpected("duration must be a number of seconds > 0");
   }
@@ -199,15 +219,17 @@ Expected<void> validate(const RenderJob& job) {
   if (c.to && !finite_vec(*c.to)) return unexpected("camera target must be finite");
   if (!finite_vec(c.up) || glm::length(c.up) == 0.0f)
     return unexpected("up must be a finite non-zero vector");
-  if (c.from && (c.turntable_deg != 0.0f || c.elevation_deg != 0.0f || c.azimuth_deg != 0.0f)) {
+  // A value that changes nothing (a still turntable, eye level) is no conflict.
+  if (c.from && (c.turntable_deg.value_or(0.0f) != 0.0f || c.elevation_deg.value_or(0.0f) != 0.0f ||
+                 c.azimuth_deg != 0.0f)) {
     return unexpected(
         "turntable, azimuth and elevation apply to the automatic camera, not to an explicit "
         "--camera-from");
   }
-  if (!std::isfinite(c.turntable_deg) || !std::isfinite(c.azimuth_deg)) {
+  if (!std::isfinite(c.turntable_deg.value_or(0.0f)) || !std::isfinite(c.azimuth_deg)) {
     return unexpected("turntable and azimuth must be finite");
   }
-  if (!(c.elevation_deg > -89.0f && c.elevation_deg < 89.0f)) {
+  if (!(c.elevation() > -89.0f && c.elevation() < 89.0f)) {
     return unexpected("elevation must be in (-89, 89) degrees");
   }
   if (!(c.margin >= 0.0f && std::isfinite(c.margin))) return unexpected("margin must be >= 0");

@@ -11,8 +11,8 @@
 // frame k is written while frame k+1 renders.
 //
 // The default camera is a turntable around the bounding sphere of the posed model over the
-// *framing range* (by default the rendered frames; set it to the whole shot when rendering it
-// in chunks so every chunk frames identically). Its azimuth at frame k is
+// *framing range* (by default the shot, whatever frames are rendered, so every chunk of a shot
+// frames identically). Its azimuth at frame k is
 //   azimuth_deg + turntable_deg · (k − framing.first) / framing.count()
 // so a 360° turntable over a loop of N frames comes back to the start on frame N. The bound is
 // found by a first cheap pass over the framing range on a clone of the controller (no Embree).
@@ -51,11 +51,25 @@ struct CameraOptions {
   glm::vec3 up{0.0f, 1.0f, 0.0f};  // explicit camera only; not parallel to to − from
   float fov_deg = 40.0f;           // full vertical field of view, (0, 179]
   // Turntable camera only:
-  float turntable_deg = 0.0f;  // degrees turned over the framing range; 0 = still camera
-  float azimuth_deg = 0.0f;    // at the first framing frame; 0 = front (−Z), 90 = from +X
-  float elevation_deg = 0.0f;  // (−89, 89); positive looks down from above
-  float margin = 0.1f;         // extra room around the bound, a fraction of its radius, >= 0
+  // Degrees turned over the framing range; 0 = still camera. Unset: a full turn
+  // (kStillModelTurntableDeg) for a still model (no animation, or a zero period: a preview of a
+  // static export is a turntable), 0 for an animated one.
+  std::optional<float> turntable_deg;
+  float azimuth_deg = 0.0f;  // at the first framing frame; 0 = front (−Z), 90 = from +X
+  // (−89, 89); positive looks down from above. Unset: kDefaultElevationDeg, a little above
+  // eye level so flat and edge-on subjects show their top.
+  std::optional<float> elevation_deg;
+  float margin = 0.1f;  // extra room around the bound, a fraction of its radius, >= 0
+
+  float elevation() const;  // elevation_deg or its default
 };
+
+// The studio defaults of the automatic camera and of a still model's preview.
+inline constexpr float kDefaultElevationDeg = 20.0f;
+inline constexpr float kStillModelTurntableDeg = 360.0f;
+inline constexpr double kStillModelDurationS = 4.0;
+// The key light's angular diameter in the job's settings (render::DirectionalLight).
+inline constexpr float kStudioKeyAngularDiameterDeg = 8.0f;
 
 // Where the frames go.
 struct OutputOptions {
@@ -69,7 +83,8 @@ struct OutputOptions {
   bool skip_existing = false;  // keep frames whose outputs exist (resume)
 };
 
-// The job's render settings start from RenderSettings' defaults with 16 samples per pixel.
+// The job's render settings: RenderSettings' defaults with the studio look of a preview — 16
+// samples per pixel, a shadow-catching ground under the subject and a soft key light.
 render::RenderSettings default_job_settings();
 
 // Per-frame observation of the controller, for reports that follow the animation (the timeline
@@ -98,10 +113,16 @@ struct RenderJob {
   std::function<xanim::Expected<void>(anim::xfile::Model&)> configure;
   FrameLoopSpec timeline;
   // The rendered frames: `frames`, else frames 0 .. round(duration_s · fps) − 1, else one
-  // period of the longest set on an enabled track (one frame when nothing is animated).
+  // period of the longest set on an enabled track, else (a still model) kStillModelDurationS.
   std::optional<FrameRange> frames;
-  std::optional<double> duration_s;   // > 0
-  std::optional<FrameRange> framing;  // default: the rendered frames
+  std::optional<double> duration_s;  // > 0
+  // The shot: the frames a scene file's timeline names. Unset: the default range above as if
+  // `frames` were unset (the duration, else one period, else kStillModelDurationS).
+  std::optional<FrameRange> shot;
+  // The frames whose posed bound the automatic camera frames and over which the turntable turns.
+  // Default: the shot, whatever `frames` selects, so frames A-B of a chunk are the same
+  // pictures as frames A-B of the full render.
+  std::optional<FrameRange> framing;
   CameraOptions camera;
   // Size, samples, seed, threads, lighting, ground mode, background, packets and AOVs, checked
   // by render::validate_settings. ground.height is the job's: the lowest posed point (set by it).
@@ -125,12 +146,13 @@ xanim::Expected<void> validate(const RenderJob& job);
 struct JobPlan {
   FrameRange frames;
   FrameRange framing;
-  render::Sphere bound;  // of the posed meshes over the framing range
+  float turntable_deg = 0.0f;  // CameraOptions::turntable_deg resolved
+  render::Sphere bound;        // of the posed meshes over the framing range
   float ground_height = 0.0f;
   std::size_t meshes = 0;
   std::size_t skinned_meshes = 0;
-  std::string set_name;  // track 0's set after configuration; "" when none
-  bool animated = false;
+  std::string set_name;   // track 0's set after configuration; "" when none
+  bool animated = false;  // a controller drives the model (its period may still be 0)
 };
 
 struct FrameReport {

@@ -352,11 +352,10 @@ TEST(CliRender, KilledRenderResumesWithSkipExisting) {
   }
   EXPECT_EQ(frames, 30);
   EXPECT_TRUE(fs::exists(dir / "o/timeline.json"));  // the resumed run's timeline covers them all
-  // A resumed frame equals the same frame of an uninterrupted render of that chunk, given the
-  // whole shot's framing (the automatic camera frames the framing range).
-  const CliRun again =
-      xanim({"render", dir / "a.x", "--frames", "28-29", "--framing", "0-29", "--size", "160x120",
-             "--spp", "16", "--out", dir / "p/a.####.exr", "--quiet"});
+  // A resumed frame equals the same frame of an uninterrupted render of that chunk, with no
+  // extra flag: the automatic camera frames the shot, whatever frames are rendered.
+  const CliRun again = xanim({"render", dir / "a.x", "--frames", "28-29", "--size", "160x120",
+                              "--spp", "16", "--out", dir / "p/a.####.exr", "--quiet"});
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_TRUE(xanim::test::read_bytes(dir / "o/a.0029.exr") ==
               xanim::test::read_bytes(dir / "p/a.0029.exr"));

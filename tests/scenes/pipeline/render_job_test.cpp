@@ -43,6 +43,11 @@ RenderJob job_for(const fs::path& model, const TempDir& dir, const std::string& 
   job.settings.width = 64;
   job.settings.height = 48;
   job.settings.spp = 2;
+  // The analytic tests' camera: eye level, still, no ground (the studio defaults have tests of
+  // their own).
+  job.camera.elevation_deg = 0.0f;
+  job.camera.turntable_deg = 0.0f;
+  job.settings.ground.mode = render::GroundMode::none;
   return job;
 }
 
@@ -309,19 +314,20 @@ TEST(RenderJobDeterminism, BitIdenticalFilesForAnyThreadCount) {
   }
 }
 
-// Frames before a chunk are simulated, so a chunk (with the whole shot's framing) is the same
-// frames of a full render, byte for byte, turntable included.
+// Frames before a chunk are simulated and the camera frames the shot whatever frames are
+// rendered, so a chunk is the same frames of a full render, byte for byte, turntable, ground
+// and moving bound included, with no extra flag. The shot of a bare model is its default range
+// (one 1 s period = frames 0-5 at 6 fps); a scene file's is its timeline frames.
 TEST(RenderJobFrameLoop, ChunkEqualsTheSameFramesOfAFullRender) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
   RenderJob full = job_for(dir / "m.x", dir, "full"), chunk = job_for(dir / "m.x", dir, "chunk");
-  full.frames = FrameRange{0, 5};
   chunk.frames = FrameRange{3, 5};
-  chunk.framing = FrameRange{0, 5};
   for (RenderJob* j : {&full, &chunk}) {
     j->camera.turntable_deg = 90;
+    j->settings.ground.mode = render::GroundMode::shadow_catcher;
     j->timeline.fps = 6;
-    run_or_fail(*j);
+    EXPECT_EQ(run_or_fail(*j).plan.framing, (FrameRange{0, 5}));
   }
   EXPECT_FALSE(fs::exists(dir / "chunk.0002.exr"));
   for (const char* k : {"0003", "0004", "0005"}) {
@@ -329,6 +335,19 @@ TEST(RenderJobFrameLoop, ChunkEqualsTheSameFramesOfAFullRender) {
                 test::read_bytes(dir / ("chunk." + std::string(k) + ".exr")))
         << "frame " << k;
   }
+  // A shot given as such (a scene file's timeline frames) frames every chunk the same way, and
+  // --framing still overrides it.
+  RenderJob shot = job_for(dir / "m.x", dir, "shot");
+  shot.frames = FrameRange{4, 4};
+  shot.shot = FrameRange{0, 5};
+  shot.camera.turntable_deg = 90;
+  shot.settings.ground.mode = render::GroundMode::shadow_catcher;
+  shot.timeline.fps = 6;
+  run_or_fail(shot);
+  EXPECT_TRUE(test::read_bytes(dir / "full.0004.exr") == test::read_bytes(dir / "shot.0004.exr"));
+  shot.framing = FrameRange{4, 4};
+  EXPECT_EQ(run_or_fail(shot).plan.framing, (FrameRange{4, 4}));
+  EXPECT_FALSE(test::read_bytes(dir / "full.0004.exr") == test::read_bytes(dir / "shot.0004.exr"));
 }
 
 TEST(RenderJobFrameLoop, MetadataRecordsFrameTimesAndModel) {
@@ -353,20 +372,71 @@ TEST(RenderJobFrameLoop, MetadataRecordsFrameTimesAndModel) {
   EXPECT_EQ(img.channels.size(), 4u);  // R G B A without --aovs
 }
 
-TEST(RenderJobFrameLoop, DefaultRangeIsOnePeriodAndStillModelsRenderOneFrame) {
+// The default range is one period; a model without animation is a preview turntable: a full
+// turn over 4 s, which comes back to the start on the frame after the last.
+TEST(RenderJobFrameLoop, DefaultRangeIsOnePeriodAndStillModelsTurnAFullCircleIn4s) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());  // 1 s period
   RenderJob job = job_for(dir / "m.x", dir);
+  job.camera.turntable_deg.reset();
   job.timeline.fps = 8;
-  EXPECT_EQ(run_or_fail(job).rendered, 8);
+  const JobSummary animated = run_or_fail(job);
+  EXPECT_EQ(animated.rendered, 8);
+  EXPECT_EQ(animated.plan.turntable_deg, 0.0f);  // an animated model keeps a still camera
   XFile still;
   still.frames.push_back({"Box", glm::dmat4(1.0), {test::box({0, 0, 0}, {1, 1, 1})}, {}});
   test::write(dir / "still.x", still);
   RenderJob s = job_for(dir / "still.x", dir, "still");
+  s.camera.turntable_deg.reset();
+  s.timeline.fps = 2;
+  s.settings.width = s.settings.height = 16;
   const JobSummary summary = run_or_fail(s);
-  EXPECT_EQ(summary.rendered, 1);
+  EXPECT_EQ(summary.rendered, 8);  // 4 s at 2 fps
+  EXPECT_EQ(summary.plan.frames, (FrameRange{0, 7}));
+  EXPECT_EQ(summary.plan.turntable_deg, 360.0f);
   EXPECT_FALSE(summary.plan.animated);
-  EXPECT_TRUE(fs::exists(dir / "still.0000.exr"));
+  // The turntable circles the box, which stays in the middle of every frame.
+  for (const char* k : {"0000", "0004", "0007"}) {
+    const ExrImage img = read_or_fail(dir / ("still." + std::string(k) + ".exr"));
+    EXPECT_GT(img.rgba[8 * 16 + 8][3], 0.99f) << "frame " << k;
+  }
+  EXPECT_FALSE(fs::exists(dir / "still.0008.exr"));
+}
+
+// `xanim render MODEL` with nothing else: elevation 20°, a shadow-catching ground, a soft key.
+TEST(RenderJobDefaults, StudioLook) {
+  const RenderJob job;
+  EXPECT_EQ(job.camera.elevation(), 20.0f);
+  EXPECT_FALSE(job.camera.turntable_deg.has_value());
+  EXPECT_EQ(job.settings.ground.mode, render::GroundMode::shadow_catcher);
+  EXPECT_EQ(job.settings.lighting.key.angular_diameter_deg, 8.0f);
+  EXPECT_EQ(job.settings.spp, 16);
+  // A lit box over the catcher: its shadow adds coverage where the ground is (alpha beyond the
+  // box's own), and the top corner, above the horizon, stays transparent.
+  TempDir dir;
+  XFile still;
+  still.frames.push_back({"Box", glm::dmat4(1.0), {test::box({0, 0, 0}, {1, 1, 1})}, {}});
+  test::write(dir / "still.x", still);
+  RenderJob studio;
+  studio.model = dir / "still.x";
+  studio.output.pattern = dir / "s.####.exr";
+  studio.frames = FrameRange{0, 0};
+  studio.settings.width = 64;
+  studio.settings.height = 48;
+  studio.settings.spp = 4;
+  run_or_fail(studio);
+  studio.settings.ground.mode = render::GroundMode::none;
+  studio.output.pattern = dir / "n.####.exr";
+  run_or_fail(studio);
+  auto coverage = [](const ExrImage& img) {
+    double sum = 0;
+    for (const auto& p : img.rgba) sum += p[3];
+    return sum;
+  };
+  const ExrImage with_ground = read_or_fail(dir / "s.0000.exr");
+  const ExrImage without = read_or_fail(dir / "n.0000.exr");
+  EXPECT_GT(coverage(with_ground), coverage(without) + 5.0);  // several pixels of shadow
+  EXPECT_EQ(with_ground.rgba[0][3], 0.0f);
 }
 
 TEST(RenderJobFrameLoop, SetChoiceChangesThePose) {
