@@ -5,13 +5,16 @@
 #include <atomic>
 #include <chrono>
 #include <cinttypes>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include <unistd.h>
 
@@ -52,21 +55,27 @@ std::string clock(double seconds) {
   return buf;
 }
 
-// Progress: a redrawn bar on a terminal, one plain line per frame otherwise.
+// Progress: a redrawn bar on a terminal, one plain line per frame otherwise. On a terminal a
+// ticker thread also redraws the bar while a frame renders (from its finished tiles), so a long
+// frame shows movement; piped output stays one line per frame.
 class Progress : public scenes::JobObserver {
  public:
   explicit Progress(bool quiet) : quiet_(quiet), terminal_(::isatty(STDOUT_FILENO) == 1) {}
+  ~Progress() override { stop_ticker(); }
 
   void on_warning(const std::string& message) override {
+    std::lock_guard<std::mutex> lock(mutex_);
     ++warnings_;
     if (warnings_ <= kMaxWarnings) {
-      end_bar();
+      end_bar_locked();
       std::fprintf(stderr, "warning: %s\n", message.c_str());
     }
   }
 
   void on_plan(const scenes::JobPlan& plan) override {
+    std::lock_guard<std::mutex> lock(mutex_);
     start_ = Clock::now();
+    count_ = plan.frames.count();
     if (quiet_) return;
     std::printf("rendering frames %ld-%ld (%ld frames), %zu meshes (%zu skinned)%s%s\n",
                 plan.frames.first, plan.frames.last, plan.frames.count(), plan.meshes,
@@ -75,46 +84,41 @@ class Progress : public scenes::JobObserver {
     std::fflush(stdout);
   }
 
+  void on_frame_start(long /*frame*/, const render::RenderProgress& progress) override {
+    if (quiet_ || !terminal_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    current_ = &progress;
+    if (!ticker_.joinable()) ticker_ = std::thread([this] { tick(); });
+  }
+
   void on_frame(const scenes::FrameReport& r) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    current_ = nullptr;
     rays_ += r.rays;
     render_s_ += r.render_s;
-    if (!r.skipped) ++rendered_;
+    done_ = r.index + 1;
+    count_ = r.count;
     if (quiet_) return;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const double mrays = render_s_ > 0 ? static_cast<double>(rays_) / render_s_ * 1e-6 : 0.0;
-    const long done = r.index + 1;
     if (terminal_) {
-      const double eta = rendered_ > 0 ? elapsed / done * static_cast<double>(r.count - done) : 0;
-      constexpr int kWidth = 30;
-      const int filled = static_cast<int>(kWidth * done / r.count);
-      std::printf("\r[%.*s%.*s] %ld/%ld frames  elapsed %s  ETA %s  %.1f Mrays/s ", filled,
-                  "##############################", kWidth - filled,
-                  "..............................", done, r.count, clock(elapsed).c_str(),
-                  clock(eta).c_str(), mrays);
-      std::fflush(stdout);
-      bar_open_ = true;
-      if (done == r.count) end_bar();
+      draw_locked(static_cast<double>(done_));
+      if (done_ == r.count) end_bar_locked();
     } else if (r.skipped) {
-      std::printf("frame %ld (%ld/%ld) t=%.4fs: exists, skipped %s\n", r.frame, done, r.count,
+      std::printf("frame %ld (%ld/%ld) t=%.4fs: exists, skipped %s\n", r.frame, done_, r.count,
                   r.time_s, r.path.c_str());
     } else {
       const double frame_mrays =
           r.render_s > 0 ? static_cast<double>(r.rays) / r.render_s * 1e-6 : 0;
-      std::printf("frame %ld (%ld/%ld) t=%.4fs: render %.3fs, %.1f Mrays/s -> %s\n", r.frame, done,
+      std::printf("frame %ld (%ld/%ld) t=%.4fs: render %.3fs, %.1f Mrays/s -> %s\n", r.frame, done_,
                   r.count, r.time_s, r.render_s, frame_mrays, r.path.c_str());
     }
     if (!terminal_) std::fflush(stdout);
   }
 
-  void end_bar() {
-    if (bar_open_) std::printf("\n");
-    bar_open_ = false;
-    std::fflush(stdout);
-  }
-
   // Ends the bar and reports the warnings that were not shown.
   void finish() {
-    end_bar();
+    stop_ticker();
+    std::lock_guard<std::mutex> lock(mutex_);
+    end_bar_locked();
     if (warnings_ > kMaxWarnings) {
       std::fprintf(stderr, "warning: ... and %zu more warnings\n", warnings_ - kMaxWarnings);
     }
@@ -122,14 +126,67 @@ class Progress : public scenes::JobObserver {
 
  private:
   static constexpr std::size_t kMaxWarnings = 20;
+  static constexpr auto kTick = std::chrono::milliseconds(250);
+
+  void tick() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stopping_) {
+      wakeup_.wait_for(lock, kTick, [this] { return stopping_; });
+      if (stopping_ || !current_) continue;
+      const int64_t total = current_->tiles_total.load(std::memory_order_relaxed);
+      const int64_t tiles = current_->tiles_done.load(std::memory_order_relaxed);
+      if (total <= 0) continue;
+      draw_locked(static_cast<double>(done_) +
+                  static_cast<double>(std::min(tiles, total)) / static_cast<double>(total));
+    }
+  }
+
+  void stop_ticker() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wakeup_.notify_all();
+    if (ticker_.joinable()) ticker_.join();
+  }
+
+  // `frames` done so far, the current frame's part included.
+  void draw_locked(double frames) {
+    if (count_ <= 0) return;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double mrays = render_s_ > 0 ? static_cast<double>(rays_) / render_s_ * 1e-6 : 0.0;
+    const double eta = frames > 0 ? elapsed / frames * (static_cast<double>(count_) - frames) : 0;
+    constexpr int kWidth = 30;
+    const int filled =
+        std::clamp(static_cast<int>(kWidth * frames / static_cast<double>(count_)), 0, kWidth);
+    std::printf("\r[%.*s%.*s] %ld/%ld frames  elapsed %s  ETA %s  %.1f Mrays/s ", filled,
+                "##############################", kWidth - filled, "..............................",
+                done_, count_, clock(elapsed).c_str(), frames > 0 ? clock(eta).c_str() : "-:--",
+                mrays);
+    std::fflush(stdout);
+    bar_open_ = true;
+  }
+
+  void end_bar_locked() {
+    if (bar_open_) std::printf("\n");
+    bar_open_ = false;
+    std::fflush(stdout);
+  }
+
   bool quiet_;
   bool terminal_;
+  std::mutex mutex_;  // guards everything below; the ticker and the job's thread both draw
+  std::condition_variable wakeup_;
+  std::thread ticker_;
+  bool stopping_ = false;
+  const render::RenderProgress* current_ = nullptr;  // the frame rendering now, if any
   bool bar_open_ = false;
   std::size_t warnings_ = 0;
   Clock::time_point start_ = Clock::now();
   uint64_t rays_ = 0;
   double render_s_ = 0;
-  long rendered_ = 0;
+  long done_ = 0;
+  long count_ = 0;
 };
 
 int run_pixel(const RenderOptions& o, const scenes::RenderJob& job) {
@@ -347,8 +404,17 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
 
   CLI::Option* sheet = sub->add_option(
       "--contact-sheet", o.contact_sheet,
-      "also write a PNG grid of up to 24 frames of the range, each labelled with its "
-      "frame number, time and the callbacks that fired");
+      "also write a PNG grid of frames spread over the range (--tiles), each labelled with its "
+      "frame number and time, and the callbacks that fired where some did");
+  sub->add_option("--tiles", o.sheet.tiles, "frames on the contact sheet, at most")
+      ->check(CLI::Range(1, scenes::kMaxSheetTiles))
+      ->default_str(std::to_string(scenes::JobSheetOptions{}.tiles))
+      ->needs(sheet);
+  sub->add_option("--tile-size", o.sheet.tile_width,
+                  "contact sheet tile width in pixels (the height keeps the image's aspect; "
+                  "default min(320, image width))")
+      ->check(CLI::Range(16, render::kMaxSheetTileWidth))
+      ->needs(sheet);
   CLI::Option* pixel =
       sub->add_option("--pixel", o.pixel,
                       "trace pixel X,Y of the first frame, print its samples, write nothing")
@@ -551,8 +617,8 @@ int run_render(RenderOptions& o) {
     return kExitOutput;
   }
   if (!o.contact_sheet.empty()) {
-    if (auto written = scenes::write_job_contact_sheet(o.contact_sheet, pattern, hook.timeline(),
-                                                       job.settings.width);
+    if (auto written =
+            scenes::write_job_contact_sheet(o.contact_sheet, pattern, hook.timeline(), o.sheet);
         !written) {
       std::fprintf(stderr, "xanim render: contact sheet: %s\n", written.error().message.c_str());
       return kExitOutput;

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "scenes/pipeline/job_outputs.h"
 #include "scenes/pipeline/job_overrides.h"
 
 namespace xanim::app {
@@ -21,8 +22,9 @@ struct RenderOptions {
   scenes::JobOverrides flags;  // the flags given
   std::string pixel;           // "X,Y": trace one pixel
   bool quiet = false;
-  // A labelled grid PNG of up to 24 frames spread evenly over the range (frame, time, callbacks).
+  // A labelled grid PNG of frames spread evenly over the range (frame, time, callbacks).
   std::string contact_sheet;
+  scenes::JobSheetOptions sheet;  // --tiles, --tile-size
   // The behaviour page (scenes/page/page_writer.h): a folder with index.html documenting the
   // rendered frames; "" = none. PNGs are written beside the EXRs (--png is implied); the frame
   // states are those of `xanim timeline --json` for the rendered range.

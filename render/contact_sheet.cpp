@@ -30,8 +30,9 @@ xanim::Expected<ContactSheetLayout> layout_with_lines(int count, int width, int 
     return xanim::unexpected(std::string("contact sheet: frames must be at least 1x1 pixels"));
   }
   if (o.columns < 0) return xanim::unexpected(std::string("contact sheet: columns must be >= 0"));
-  if (o.tile_width < 16 || o.tile_width > 8192) {
-    return xanim::unexpected(std::string("contact sheet: tile width must be in [16, 8192]"));
+  if (o.tile_width < 16 || o.tile_width > kMaxSheetTileWidth) {
+    return xanim::unexpected("contact sheet: tile width must be in [16, " +
+                             std::to_string(kMaxSheetTileWidth) + "]");
   }
   if (o.gap < 0 || o.gap > 1024) {
     return xanim::unexpected(std::string("contact sheet: gap must be in [0, 1024]"));

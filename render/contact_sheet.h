@@ -24,10 +24,12 @@ struct SheetFrame {
   std::vector<std::string> label;
 };
 
+inline constexpr int kMaxSheetTileWidth = 8192;  // pixels
+
 struct ContactSheetOptions {
-  int columns = 0;           // 0: chosen so the sheet is about 16:9; otherwise ≥ 1
-  int tile_width = 320;      // pixels, ≥ 16; the tile height keeps the frames' aspect ratio
-  int gap = 4;               // pixels between tiles and around the sheet, ≥ 0
+  int columns = 0;       // 0: chosen so the sheet is about 16:9; otherwise ≥ 1
+  int tile_width = 320;  // pixels, [16, kMaxSheetTileWidth]; the height keeps the frames' aspect
+  int gap = 4;           // pixels between tiles and around the sheet, ≥ 0
   float background = 0.18f;  // linear grey behind the frames (and of the sheet), [0, 1]
   int font_size = 0;         // pixels; 0: derived from the tile width (at least 10)
   std::string font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";

@@ -655,7 +655,8 @@ Expected<void> prepare_frame(const Scene& scene, const Camera& camera,
 }  // namespace
 
 Expected<RenderStats> render(const Scene& scene, const Camera& camera,
-                             const RenderSettings& settings, uint32_t frame, Framebuffer& out) {
+                             const RenderSettings& settings, uint32_t frame, Framebuffer& out,
+                             RenderProgress* progress) {
   const auto start = std::chrono::steady_clock::now();
   FrameContext f;
   int packet_width = 1;
@@ -686,6 +687,10 @@ Expected<RenderStats> render(const Scene& scene, const Camera& camera,
   const int ts = settings.tile_size;
   const int tiles_x = (settings.width + ts - 1) / ts;
   const int tiles_y = (settings.height + ts - 1) / ts;
+  if (progress) {
+    progress->tiles_done.store(0, std::memory_order_relaxed);
+    progress->tiles_total.store(static_cast<int64_t>(tiles_x) * tiles_y, std::memory_order_relaxed);
+  }
   std::atomic<uint64_t> primary{0}, shadow{0}, occlusion{0}, nonfinite{0};
   std::atomic<size_t> first_nonfinite{pixels};
   (void)data.device->take_error("render: stale");  // errors before this call are not ours
@@ -717,6 +722,7 @@ Expected<RenderStats> render(const Scene& scene, const Camera& camera,
                   }
                 }
               }
+              if (progress) progress->tiles_done.fetch_add(1, std::memory_order_relaxed);
             }
             primary += c.primary;
             shadow += c.shadow;

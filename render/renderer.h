@@ -21,6 +21,7 @@
 // one. Packet and single-ray tracing give the same image up to rare grazing-angle pixels.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -124,12 +125,22 @@ struct RenderStats {
   glm::ivec2 first_nonfinite{-1, -1};
 };
 
+// How far a render call has come, for progress displays: readable from any thread while the
+// render runs. render() sets `tiles_total` before the first tile and counts finished tiles in
+// `tiles_done` (relaxed increments: a reader sees a value that was true recently).
+struct RenderProgress {
+  std::atomic<int64_t> tiles_done{0};
+  std::atomic<int64_t> tiles_total{0};
+};
+
 // Renders `frame` (any value; it only decorrelates noise between frames) of a committed scene
 // seen through `camera` into `out`, which is resized as needed and may be reused across
-// frames. Errors: invalid settings or camera, uncommitted scene, or an Embree error reported
-// during tracing. On error `out` holds unspecified pixels.
+// frames. `progress` (optional, not owned) is reset and then advanced tile by tile; it never
+// changes the image. Errors: invalid settings or camera, uncommitted scene, or an Embree error
+// reported during tracing. On error `out` holds unspecified pixels.
 Expected<RenderStats> render(const Scene& scene, const Camera& camera,
-                             const RenderSettings& settings, uint32_t frame, Framebuffer& out);
+                             const RenderSettings& settings, uint32_t frame, Framebuffer& out,
+                             RenderProgress* progress = nullptr);
 
 // One camera sample of a traced pixel.
 struct SampleTrace {

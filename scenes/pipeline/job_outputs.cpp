@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "render/contact_sheet.h"
+#include "render/output_file.h"
 
 namespace xanim::scenes {
 
@@ -17,34 +18,54 @@ xanim::Expected<fs::path> write_timeline_file(const OutputPattern& pattern,
                                               const Timeline& timeline) {
   const fs::path dir = fs::path(pattern.pattern()).parent_path();
   const fs::path path = (dir.empty() ? "." : dir) / "timeline.json";
-  // Like the frames: a reader never sees a half-written file under the final name.
-  const fs::path temporary = path.string() + ".tmp";
+  // The frames' rule (render/output_file.h): a reader never sees a half-written file under the
+  // final name, and the temporary's name is unique to this process and call, so two processes
+  // writing the same folder's timeline (farm tasks, an assembly) never share a temporary.
+  auto failed = [&](const std::string& why) {
+    return unexpected(Error("cannot write timeline.json beside " + pattern.pattern() + ": " + why,
+                            ErrorKind::output));
+  };
+  auto temporary = render::temporary_path_for(path.string());
+  if (!temporary) return failed(temporary.error().message);
   bool written = false;
   {
-    std::ofstream out(temporary, std::ios::binary);
+    std::ofstream out(*temporary, std::ios::binary);
     out << timeline_json(timeline, false);
+    out.close();
     written = static_cast<bool>(out);
   }
-  std::error_code ec;
-  if (written) fs::rename(temporary, path, ec);
-  if (!written || ec) {
-    fs::remove(temporary, ec);
-    return unexpected(
-        Error("cannot write timeline.json beside " + pattern.pattern(), ErrorKind::output));
+  if (!written) {
+    render::remove_quietly(*temporary);
+    return failed("the write failed");
+  }
+  if (auto renamed = render::rename_into_place(*temporary, path.string()); !renamed) {
+    return failed(renamed.error().message);
   }
   return path;
 }
 
-xanim::Expected<void> write_job_contact_sheet(const std::string& png_path,
-                                              const OutputPattern& pattern,
-                                              const Timeline& timeline, int image_width) {
+xanim::Expected<render::ContactSheetLayout> write_job_contact_sheet(
+    const std::string& png_path, const OutputPattern& pattern, const Timeline& timeline,
+    const JobSheetOptions& options) {
+  if (options.tiles < 1 || options.tiles > kMaxSheetTiles) {
+    return unexpected(Error("contact sheet: tiles " + std::to_string(options.tiles) +
+                                " is outside [1, " + std::to_string(kMaxSheetTiles) + "]",
+                            ErrorKind::usage));
+  }
+  if (options.tile_width != 0 &&
+      (options.tile_width < 16 || options.tile_width > render::kMaxSheetTileWidth)) {
+    return unexpected(Error("contact sheet: tile size " + std::to_string(options.tile_width) +
+                                " is outside [16, " + std::to_string(render::kMaxSheetTileWidth) +
+                                "]",
+                            ErrorKind::usage));
+  }
   const auto& frames = timeline.frames;
   if (frames.empty()) {
     return unexpected(Error("no frames to put on the contact sheet", ErrorKind::output));
   }
-  constexpr std::size_t kMaxTiles = 24;
-  const std::size_t n = std::min(frames.size(), kMaxTiles);
+  const std::size_t n = std::min(frames.size(), static_cast<std::size_t>(options.tiles));
   std::vector<render::SheetFrame> tiles;
+  std::vector<std::string> fired_per_tile;
   std::size_t previous = 0;
   for (std::size_t i = 0; i < n; ++i) {
     // Evenly spread, first and last frame included.
@@ -59,20 +80,27 @@ xanim::Expected<void> write_job_contact_sheet(const std::string& png_path,
     }
     previous = index;
     char head[96];
-    std::snprintf(head, sizeof head, "frame %ld   t = %.3f s", frames[index].frame,
+    std::snprintf(head, sizeof head, "frame %ld  %.3f s", frames[index].frame,
                   frames[index].time_s);
-    auto tile = render::read_sheet_frame(
-        pattern.exr_path(frames[index].frame),
-        {head, std::string("callbacks: ").append(fired.empty() ? "none" : fired)});
+    auto tile = render::read_sheet_frame(pattern.exr_path(frames[index].frame), {head});
     if (!tile) return unexpected(Error(tile.error().message, ErrorKind::output));
     tiles.push_back(std::move(*tile));
+    fired_per_tile.push_back(std::move(fired));
   }
-  render::ContactSheetOptions options;
-  options.tile_width = std::min(320, image_width);
-  if (auto written = render::write_contact_sheet(png_path, tiles, options); !written) {
-    return unexpected(Error(written.error().message, ErrorKind::output));
+  // The callback line only where the sheet has callbacks to show: a band repeating "none"
+  // under every tile spends the sheet's room on nothing.
+  if (std::any_of(fired_per_tile.begin(), fired_per_tile.end(),
+                  [](const std::string& f) { return !f.empty(); })) {
+    for (std::size_t i = 0; i < tiles.size(); ++i) tiles[i].label.push_back(fired_per_tile[i]);
   }
-  return ok();
+  render::ContactSheetOptions sheet;
+  sheet.tile_width =
+      options.tile_width > 0 ? options.tile_width : std::min(320, tiles.front().width);
+  // A small label: the frame is the subject, the label only names it.
+  sheet.font_size = std::max(9, sheet.tile_width / 28);
+  auto written = render::write_contact_sheet(png_path, tiles, sheet);
+  if (!written) return unexpected(Error(written.error().message, ErrorKind::output));
+  return *written;
 }
 
 }  // namespace xanim::scenes

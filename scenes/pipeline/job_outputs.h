@@ -9,6 +9,7 @@
 #include <string>
 
 #include "base/expected.h"
+#include "render/contact_sheet.h"
 #include "scenes/file/timeline.h"
 #include "scenes/pipeline/render_job.h"
 
@@ -20,12 +21,20 @@ namespace xanim::scenes {
 xanim::Expected<std::filesystem::path> write_timeline_file(const OutputPattern& pattern,
                                                            const Timeline& timeline);
 
-// A PNG grid of up to 24 of the timeline's frames spread evenly over it, read from the pattern's
-// EXRs, each labelled with its frame number, time and the callbacks fired since the previous
-// tile (so none is lost between tiles). Tiles are min(320, image_width) pixels wide. Fails with
-// an output error (an EXR that cannot be read, a sheet that cannot be written).
-xanim::Expected<void> write_job_contact_sheet(const std::string& png_path,
-                                              const OutputPattern& pattern,
-                                              const Timeline& timeline, int image_width);
+struct JobSheetOptions {
+  int tiles = 12;      // at most this many frames, [1, kMaxSheetTiles]
+  int tile_width = 0;  // pixels, [16, render::kMaxSheetTileWidth]; 0: min(320, frame width)
+};
+inline constexpr int kMaxSheetTiles = 1000;
+
+// A PNG grid of up to `options.tiles` of the timeline's frames spread evenly over it (first and
+// last included), read from the pattern's EXRs. Each tile is labelled in a small band: one line
+// with its frame number and time, and a second line naming the callbacks fired since the
+// previous tile (so none is lost between tiles) only on sheets where some fired. Fails with a
+// usage error for options out of range, an output error for an EXR that cannot be read or a
+// sheet that cannot be written. Returns the sheet's layout.
+xanim::Expected<render::ContactSheetLayout> write_job_contact_sheet(
+    const std::string& png_path, const OutputPattern& pattern, const Timeline& timeline,
+    const JobSheetOptions& options = {});
 
 }  // namespace xanim::scenes

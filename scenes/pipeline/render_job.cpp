@@ -308,6 +308,7 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
   std::optional<FrameLoop> loop;
   if (model.controller) loop.emplace(*model.controller, job.timeline);
   render::WriterQueue queue(2);
+  render::RenderProgress tile_progress;
   auto frame_error = [&](long k, const std::string& message) {
     (void)queue.drain();  // let writes of earlier frames finish; their errors are secondary
     return unexpected(fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + message));
@@ -376,7 +377,9 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
 
     const render::Camera camera = p.camera_at(job, k);
     render::Framebuffer fb;
-    auto stats = render::render(scene->scene(), camera, p.settings, static_cast<uint32_t>(k), fb);
+    if (observer) observer->on_frame_start(k, tile_progress);
+    auto stats = render::render(scene->scene(), camera, p.settings, static_cast<uint32_t>(k), fb,
+                                &tile_progress);
     if (!stats.has_value()) return frame_error(k, stats.error().message);
     report.render_s = stats->seconds;
     report.rays = stats->primary_rays + stats->shadow_rays + stats->occlusion_rays;

@@ -184,6 +184,10 @@ class JobObserver {
   virtual ~JobObserver() = default;
   virtual void on_warning(const std::string& /*message*/) {}
   virtual void on_plan(const JobPlan& /*plan*/) {}
+  // Just before `frame` renders (not for skipped frames): `progress` counts its tiles and may
+  // be read from any thread until on_frame reports that frame (progress bars that move within
+  // a long frame).
+  virtual void on_frame_start(long /*frame*/, const render::RenderProgress& /*progress*/) {}
   virtual void on_frame(const FrameReport& /*report*/) {}
 };
 

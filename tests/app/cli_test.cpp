@@ -3,8 +3,10 @@
 // tests write (tests/scenes/pipeline/pipeline_test_util.h).
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -223,6 +225,30 @@ TEST(CliRender, RendersFramesWithPlainProgressLines) {
   EXPECT_TRUE(fs::exists(dir / "q.exr"));
 }
 
+// On a terminal the bar moves within a long frame (by finished tiles), before the frame ends.
+// `script` (util-linux) gives the command a pseudo-terminal and records what it drew.
+TEST(CliRender, ProgressBarMovesWithinAFrameOnATerminal) {
+  if (std::system("command -v script > /dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1)";
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const std::string command = std::string(XANIM_BINARY) + " render " + (dir / "a.x") +
+                              " --frames 0 --size 320x240 --spp 48 --threads 1 --out " +
+                              (dir / "t.exr");
+  const fs::path transcript = dir / "typescript";
+  const std::string run = "script -qec '" + command + "' " + transcript.string() + " > /dev/null";
+  ASSERT_EQ(std::system(run.c_str()), 0);
+  const std::string out = xanim::test::read_bytes(transcript);
+  // Every redraw starts with a carriage return; those before the frame ends say 0/1.
+  std::set<std::string> partial;
+  for (std::size_t at = out.find("\r["); at != std::string::npos; at = out.find("\r[", at + 1)) {
+    const std::string bar = out.substr(at + 1, 32);
+    if (out.compare(at + 33, 11, " 0/1 frames") == 0) partial.insert(bar);
+  }
+  EXPECT_GE(partial.size(), 2u) << "no movement within the frame:\n" << out;
+  EXPECT_TRUE(contains(out, "1/1 frames")) << out;
+  EXPECT_TRUE(fs::exists(dir / "t.exr"));
+}
+
 TEST(CliRender, FlagsAreValidatedBeforeAnyWork) {
   TempDir dir;
   xanim::test::write(dir / "a.x", animated());
@@ -248,6 +274,9 @@ TEST(CliRender, FlagsAreValidatedBeforeAnyWork) {
       {{"--preview", dir / "p.gif", "--preview", dir / "p.gif"}, "given twice"},
       {{"--preview", dir / "p.gif", "--fps", "2000"}, "fps"},
       {{"--fps", "30000/0"}, "fraction such as 30000/1001"},
+      {{"--tiles", "6"}, "requires --contact-sheet"},
+      {{"--contact-sheet", dir / "s.png", "--tiles", "0"}, "--tiles"},
+      {{"--contact-sheet", dir / "s.png", "--tile-size", "8"}, "--tile-size"},
       {{"--out", dir / "a.png"}, ".exr"},
   };
   for (const Case& c : cases) {
