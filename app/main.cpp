@@ -11,10 +11,12 @@
 #include "app/timeline_command.h"
 #endif
 #if XANIM_HAVE_RENDER
+#include "app/farm_command.h"
 #include "app/render_command.h"
 #endif
 
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <string>
 
@@ -40,6 +42,13 @@ int main(int argc, char** argv) {
   xanim::app::setup_render(app, render);
   xanim::app::RenderOptions page;
   xanim::app::setup_page(app, page);
+  xanim::app::ChunksOptions chunks;
+  xanim::app::setup_chunks(app, chunks);
+  xanim::app::FarmSlurmOptions farm_slurm;
+  xanim::app::FarmStatusOptions farm_status;
+  xanim::app::setup_farm(app, farm_slurm, farm_status);
+  xanim::app::AssembleOptions assemble;
+  xanim::app::setup_assemble(app, assemble);
 #endif
   try {
     app.parse(argc, argv);
@@ -81,6 +90,18 @@ int main(int argc, char** argv) {
 #if XANIM_HAVE_RENDER
   if (app.got_subcommand("render")) return xanim::app::run_render(render);
   if (app.got_subcommand("page")) return xanim::app::run_render(page);
+  if (app.got_subcommand("chunks")) return xanim::app::run_chunks(chunks);
+  if (app.got_subcommand("assemble")) return xanim::app::run_assemble(assemble);
+  if (CLI::App* farm = app.get_subcommand("farm"); farm->parsed()) {
+    if (CLI::App* slurm = farm->get_subcommand("slurm"); slurm->parsed()) {
+      farm_slurm.raw = slurm->remaining();
+      // The tasks run this very binary.
+      std::error_code ec;
+      const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+      return xanim::app::run_farm_slurm(farm_slurm, ec ? std::string(argv[0]) : self.string());
+    }
+    return xanim::app::run_farm_status(farm_status);
+  }
 #endif
   return xanim::app::kExitUsage;
 }

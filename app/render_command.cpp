@@ -243,8 +243,6 @@ CLI::Option* add_bool_flag(CLI::App* sub, const std::string& name, std::optional
 
 }  // namespace
 
-namespace {
-
 // The flags `render` and `page` share.
 void add_render_flags(CLI::App* sub, RenderOptions& o) {
   scenes::JobOverrides& f = o.flags;
@@ -423,6 +421,8 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
   sub->add_flag("--quiet,-q", o.quiet, "no progress output");
 }
 
+namespace {
+
 CLI::Option* add_page_outputs(CLI::App* sub, RenderOptions& o) {
   return sub
       ->add_option("--outputs", o.page_outputs,
@@ -532,16 +532,14 @@ int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
 
 }  // namespace
 
-int run_render(RenderOptions& o) {
-  scenes::RenderJob job;
-  std::unique_ptr<scenes::SceneRender> scene;
-  std::unique_ptr<scenes::TimelineHook> model_hook;
+int make_job(RenderOptions& o, CommandJob& out) {
+  scenes::RenderJob& job = out.job;
   bool out_given = o.flags.out.has_value();
   std::string default_name;
   if (is_scene_file(o.model)) {
     auto spec = scenes::load_scene_file(o.model);
     if (!spec) {
-      std::fprintf(stderr, "xanim render: %s\n", spec.error().message.c_str());
+      std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), spec.error().message.c_str());
       return kExitInput;
     }
     // The controller set-up needs the flags' fps and ticks too (scene_setup.h).
@@ -550,12 +548,12 @@ int run_render(RenderOptions& o) {
     overrides.ticks_per_second = o.flags.ticks_per_second;
     auto created = scenes::SceneRender::create(std::move(*spec), overrides);
     if (!created) {
-      std::fprintf(stderr, "xanim render: %s\n", created.error().message.c_str());
+      std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), created.error().message.c_str());
       return kExitInput;
     }
-    scene = std::move(*created);
-    job = scene->job();
-    out_given = out_given || scene->from_scene().out.has_value();
+    out.scene = std::move(*created);
+    job = out.scene->job();
+    out_given = out_given || out.scene->from_scene().out.has_value();
     // Neither the scene nor a flag names the output: out/<the scene's folder>.####.exr.
     default_name = std::filesystem::path(o.model).parent_path().filename().string();
     if (default_name.empty()) default_name = "scene";
@@ -577,7 +575,7 @@ int run_render(RenderOptions& o) {
     }
     // The page records the frames' states on the file's own controller or the scene's; --set
     // replaces that controller, which only a scene file can say the same way.
-    if (!scene && job.set) {
+    if (!out.scene && job.set) {
       std::fprintf(stderr,
                    "xanim: the page documents the model's own controller or a scene file's; "
                    "--set cannot be combined with it (write a scene file with the set on a "
@@ -586,16 +584,25 @@ int run_render(RenderOptions& o) {
     }
     job.output.png = true;
   }
-  if (!scene) {
-    model_hook =
+  if (!out.scene) {
+    out.model_hook =
         std::make_unique<scenes::TimelineHook>(nullptr, job.timeline.fps, job.timeline.start_s);
-    job.hook = model_hook.get();
+    job.hook = out.model_hook.get();
   }
-  const scenes::TimelineHook& hook = scene ? scene->timeline_hook() : *model_hook;
+  out.hook = out.scene ? &out.scene->timeline_hook() : out.model_hook.get();
+  if (o.assemble_only) job.output.existing_only = true;
   if (auto valid = scenes::validate(job); !valid) {
-    std::fprintf(stderr, "xanim render: %s\n", valid.error().message.c_str());
+    std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), valid.error().message.c_str());
     return kExitUsage;
   }
+  return kExitOk;
+}
+
+int run_render(RenderOptions& o) {
+  CommandJob command;
+  if (int code = make_job(o, command); code != kExitOk) return code;
+  scenes::RenderJob& job = command.job;
+  const scenes::TimelineHook& hook = *command.hook;
   if (!o.pixel.empty()) return run_pixel(o, job);
 
   g_cancel.store(false);
@@ -607,20 +614,21 @@ int run_render(RenderOptions& o) {
   std::signal(SIGTERM, SIG_DFL);
   progress.finish();
   if (!summary) {
-    std::fprintf(stderr, "xanim render: %s\n", summary.error().message.c_str());
+    std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), summary.error().message.c_str());
     return exit_for(summary.error().kind);
   }
   // validate() has parsed the pattern already.
   const scenes::OutputPattern pattern = *scenes::OutputPattern::parse(job.output.pattern);
   if (auto written = scenes::write_timeline_file(pattern, hook.timeline()); !written) {
-    std::fprintf(stderr, "xanim render: %s\n", written.error().message.c_str());
+    std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), written.error().message.c_str());
     return kExitOutput;
   }
   if (!o.contact_sheet.empty()) {
     if (auto written =
             scenes::write_job_contact_sheet(o.contact_sheet, pattern, hook.timeline(), o.sheet);
         !written) {
-      std::fprintf(stderr, "xanim render: contact sheet: %s\n", written.error().message.c_str());
+      std::fprintf(stderr, "xanim %s: contact sheet: %s\n", o.verb.c_str(),
+                   written.error().message.c_str());
       return kExitOutput;
     }
   }

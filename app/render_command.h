@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,7 @@
 
 #include "scenes/pipeline/job_outputs.h"
 #include "scenes/pipeline/job_overrides.h"
+#include "scenes/pipeline/scene_render.h"
 
 namespace xanim::app {
 
@@ -31,7 +33,24 @@ struct RenderOptions {
   std::string page;
   std::vector<std::string> page_outputs;  // outputs whose S, R, T the page plots
   bool frames_in_page = false;  // `xanim page`: the default output pattern is DIR/frames/…
+  std::string verb = "render";  // names the command in messages
+  // `xanim assemble`: every frame must exist; nothing is rendered (RenderJob's existing_only).
+  bool assemble_only = false;
 };
+
+// The job a RenderOptions describes, and what keeps its scene set-up and timeline alive.
+struct CommandJob {
+  scenes::RenderJob job;
+  std::unique_ptr<scenes::SceneRender> scene;        // a scene file's set-up, or null
+  std::unique_ptr<scenes::TimelineHook> model_hook;  // a bare model's timeline, or null
+  const scenes::TimelineHook* hook = nullptr;        // whichever of the two records
+};
+
+// Every render flag (model, frames, camera, lighting, outputs, ...) on `sub`.
+void add_render_flags(CLI::App* sub, RenderOptions& options);
+// Builds and validates the job of `options` (loading a scene file, not the model). Returns
+// kExitOk, or an exit code after printing the error.
+int make_job(RenderOptions& options, CommandJob& out);
 
 // `xanim render …`.
 void setup_render(CLI::App& app, RenderOptions& options);

@@ -343,8 +343,28 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     const std::string png_path = job.output.png ? pattern.png_path(k) : std::string();
 
     std::error_code ec;
-    if (job.output.skip_existing && fs::exists(report.path, ec) &&
-        (png_path.empty() || fs::exists(png_path, ec))) {
+    const bool exr_exists = fs::exists(report.path, ec);
+    const bool png_missing = !png_path.empty() && !fs::exists(png_path, ec);
+    if (job.output.existing_only && !exr_exists) {
+      (void)queue.drain();
+      return unexpected(
+          fail(ErrorKind::input, "frame " + std::to_string(k) + ": " + report.path +
+                                     " is missing (assembly reads rendered frames only: render it "
+                                     "first; `xanim farm status` lists what is missing)"));
+    }
+    if (job.output.existing_only && png_missing) {
+      // An assembly that needs PNGs (a page) makes them from the EXRs: the same pixels a
+      // render would have written beside them, up to the EXR's half precision.
+      queue.submit([path = report.path, png_path, k]() -> Expected<void> {
+        auto fb = render::read_exr(path);
+        if (!fb.has_value())
+          return unexpected(fb.error().with_context("frame " + std::to_string(k)));
+        if (auto s = render::write_png(png_path, *fb); !s.has_value())
+          return unexpected(s.error().with_context("frame " + std::to_string(k)));
+        return ok();
+      });
+    }
+    if ((job.output.skip_existing && exr_exists && !png_missing) || job.output.existing_only) {
       report.skipped = true;
       ++summary.skipped;
       if (preview) {
@@ -433,6 +453,12 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
   }
   summary.wall_s = seconds(start, Clock::now());
   return summary;
+}
+
+xanim::Expected<JobPlan> plan_job(const RenderJob& job, JobObserver* observer) {
+  auto prepared = prepare(job, observer);
+  if (!prepared) return unexpected(prepared.error());
+  return (*prepared)->plan;
 }
 
 xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,

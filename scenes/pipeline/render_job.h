@@ -81,6 +81,10 @@ struct OutputOptions {
   // skips are read back from their EXRs, so a resumed render ends with the same movies.
   std::vector<std::string> previews;
   bool skip_existing = false;  // keep frames whose outputs exist (resume)
+  // Assembly (`xanim assemble`): render nothing; every frame of the range must exist (its EXR
+  // and, with `png`, its PNG) and is read back for the movies. A missing frame is an input
+  // error naming it. Implies skip_existing.
+  bool existing_only = false;
 };
 
 // The job's render settings: RenderSettings' defaults with the studio look of a preview — 16
@@ -197,6 +201,10 @@ class JobObserver {
 // process is gone.
 xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* observer = nullptr,
                                            const std::atomic<bool>* cancel = nullptr);
+
+// What run_render_job would render (the model loaded, the set chosen, the framing pass run),
+// without rendering or writing anything: e.g. the frame range of a default job, for chunking.
+xanim::Expected<JobPlan> plan_job(const RenderJob& job, JobObserver* observer = nullptr);
 
 struct PixelReport {
   long frame = 0;

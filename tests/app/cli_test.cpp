@@ -249,6 +249,55 @@ TEST(CliRender, ProgressBarMovesWithinAFrameOnATerminal) {
   EXPECT_TRUE(fs::exists(dir / "t.exr"));
 }
 
+// --- chunks, farm, assemble (the Slurm suites run them against a real cluster) ------------------
+
+// The shot of a bare model is one period of its set: 2 s at 30 fps = frames 0-59.
+TEST(CliChunks, PrintsTheShotsRanges) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  CliRun r = xanim({"chunks", dir / "a.x", "--chunk", "25"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "0-24\n25-49\n50-59\n");
+  r = xanim({"chunks", dir / "a.x", "--chunk", "40", "--frames", "10-50", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["count"], 2);
+  EXPECT_EQ(j["chunks"][1]["frames"], "50");
+  EXPECT_EQ(xanim({"chunks", dir / "a.x", "--chunk", "0"}).code, 2);
+  EXPECT_EQ(xanim({"chunks", dir / "a.x"}).code, 2);  // --chunk is required
+  EXPECT_EQ(xanim({"chunks", dir / "missing.x", "--chunk", "4"}).code, 3);
+}
+
+TEST(CliFarm, DryRunPrintsTheScriptsAndWritesNothing) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  CliRun r = xanim({"farm", "slurm", dir / "a.x", "--chunk", "20", "--size", "32x24", "--out",
+                    dir / "o/f.####.exr", "--preview", dir / "o/p.mp4", "--dry-run"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "#SBATCH --array=0-40:20")) << r.out;
+  EXPECT_TRUE(contains(r.out, "--size 32x24")) << r.out;
+  EXPECT_TRUE(contains(r.out, "assemble " + dir / "o" + " --preview " + dir / "o/p.mp4")) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "o"));
+  // A render flag the farm owns, and a bad render flag, are usage errors.
+  r = xanim({"farm", "slurm", dir / "a.x", "--chunk", "20", "--threads", "2", "--dry-run"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "--threads")) << r.err;
+  r = xanim({"farm", "slurm", dir / "a.x", "--chunk", "20", "--spp", "0", "--dry-run"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "spp")) << r.err;
+  r = xanim({"farm", "status", dir / "nowhere"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "farm.json")) << r.err;
+}
+
+TEST(CliAssemble, NeedsAFarmFolderWithEveryFrame) {
+  TempDir dir;
+  CliRun r = xanim({"assemble", dir / "o"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "farm.json")) << r.err;
+  EXPECT_TRUE(contains(r.err, "--skip-existing")) << r.err;
+}
+
 TEST(CliRender, FlagsAreValidatedBeforeAnyWork) {
   TempDir dir;
   xanim::test::write(dir / "a.x", animated());

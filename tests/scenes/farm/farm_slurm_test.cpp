@@ -2,7 +2,7 @@
 // A shot rendered through the real Slurm with the farm's own scripts and the real `xanim
 // render`, on a private cluster of two one-CPU virtual nodes (slurm_cluster.h):
 //
-//   local:  xanim render sequencer/scene.json --frames 0-47 --framing 0-47   (one process)
+//   local:  xanim render sequencer/scene.json --frames 0-47 --preview … --contact-sheet …
 //   farm:   6 chunks of 8 frames, one array task each, on n1/n2
 //             chunk  8-15  SIGKILL to its xanim once frame 8 is written  -> FAILED 0:9
 //             chunk 24-31  scancel once frame 24 is written              -> CANCELLED
@@ -13,8 +13,8 @@
 // stamp), no file under a final frame name ever created or written in place (inotify on the
 // folder for the whole run: final names only ever appear by rename, and each is a complete EXR
 // when it appears), the dead renderer's hidden temporaries gone after the rerun, the assembly
-// ran exactly once. The assembly step is a placeholder here: it checks the frames and counts
-// its runs (`xanim assemble` comes with the CLI; see assemble_placeholder()).
+// ran exactly once (`xanim assemble`, counting its runs) and its MP4, GIF, contact sheet and
+// timeline.json equal those of the local render.
 #include <poll.h>
 #include <signal.h>
 #include <sys/inotify.h>
@@ -48,8 +48,8 @@ constexpr FrameRange kShot{0, 47};
 constexpr long kChunk = 8;
 // 160x90 at 16 spp: about 50 ms a frame on one thread here, so a chunk takes long enough
 // (~0.4 s) to be killed in the middle of a frame reliably.
-const std::vector<std::string> kRenderArgs = {"--size",    "160x90", "--spp",  "16",
-                                              "--framing", "0-47",   "--quiet"};
+// No --framing: the camera frames the scene's shot whatever frames a task renders.
+const std::vector<std::string> kRenderArgs = {"--size", "160x90", "--spp", "16", "--quiet"};
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -150,20 +150,25 @@ std::optional<pid_t> renderer_pid(const std::string& xanim, const std::string& p
   return std::nullopt;
 }
 
-// The assembly job of this test: the farm's own assemble.sbatch with its #SBATCH lines, whose
-// command is replaced by a check that every frame exists and a line appended to runs.txt.
-std::string assemble_placeholder(const FarmPlan& plan, const fs::path& runs) {
+// The assembly job of this test: the farm's own assemble.sbatch (`xanim assemble`), which
+// first appends a line to runs.txt, so the test can count its runs.
+std::string counting_assembly(const FarmPlan& plan, const fs::path& runs) {
   std::string script = assemble_script(plan);
-  script = script.substr(0, script.rfind("exec "));
-  script += "echo \"ran as $SLURM_JOB_ID\" >> " + shell_quote(runs.string()) + "\n";
-  for (long f = kShot.first; f <= kShot.last; ++f) {
-    script += "test -s " + shell_quote(plan.frame_path(f)) + "\n";
-  }
-  return script;
+  const std::size_t exec = script.rfind("exec ");
+  return script.substr(0, exec) + "echo \"ran as $SLURM_JOB_ID\" >> " + shell_quote(runs.string()) +
+         "\n" + script.substr(exec);
 }
 
-FarmPlan make_plan(const fs::path& out_dir) {
+// The shot's outputs the assembly writes beside the frames.
+std::vector<std::string> shot_outputs(const fs::path& out_dir) {
+  return {"--preview",       (out_dir / "shot.mp4").string(),
+          "--preview",       (out_dir / "shot.gif").string(),
+          "--contact-sheet", (out_dir / "sheet.png").string()};
+}
+
+FarmPlan make_plan(const fs::path& out_dir, std::vector<std::string> assemble_args = {}) {
   FarmRequest r;
+  r.assemble_args = std::move(assemble_args);
   r.xanim = XANIM_BINARY;
   r.input = scene_path();
   r.render_args = kRenderArgs;
@@ -241,6 +246,7 @@ TEST_F(FarmOnSlurm, KilledChunksResubmittedGiveTheLocalRenderByteForByte) {
   local_argv.insert(local_argv.end(), kRenderArgs.begin(), kRenderArgs.end());
   local_argv.insert(local_argv.end(), {"--frames", "0-47", "--threads", "2", "--out",
                                        (local / "frame.####.exr").string()});
+  for (const std::string& arg : shot_outputs(local)) local_argv.push_back(arg);
   const auto local_t0 = Clock::now();
   auto rendered = run_process(local_argv, {120, {}});
   const double local_s = seconds_since(local_t0);
@@ -249,12 +255,12 @@ TEST_F(FarmOnSlurm, KilledChunksResubmittedGiveTheLocalRenderByteForByte) {
 
   // The farm run, into a folder whose name exercises every quoting path.
   const fs::path out = work_.path() / "shot 'A' \"b\" $x";
-  const FarmPlan plan = make_plan(out);
+  const FarmPlan plan = make_plan(out, shot_outputs(out));
   auto written = write_farm_files(plan);
   ASSERT_TRUE(written) << written.error().message;
   FarmState state = *written;
   const fs::path runs = plan.farm_dir() / "assembly-runs.txt";
-  test::write_script(plan.assemble_script_path(), assemble_placeholder(plan, runs));
+  test::write_script(plan.assemble_script_path(), counting_assembly(plan, runs));
 
   const auto is_final = [](const std::string& name) {
     return name.size() == std::string("frame.0000.exr").size() && name.rfind("frame.", 0) == 0 &&
@@ -365,6 +371,13 @@ TEST_F(FarmOnSlurm, KilledChunksResubmittedGiveTheLocalRenderByteForByte) {
     ASSERT_FALSE(farm_bytes.empty()) << name;
     EXPECT_TRUE(farm_bytes == test::read_file(local / name)) << name << " differs";
   }
+  // The assembly's outputs equal those of the local run, byte for byte: the movies are encoded
+  // from the frames as their EXRs hold them in both, the sheet and the timeline from the files.
+  for (const char* shot_file : {"shot.mp4", "shot.gif", "sheet.png", "timeline.json"}) {
+    const std::string farm_bytes = test::read_file(out / shot_file);
+    ASSERT_FALSE(farm_bytes.empty()) << shot_file << " was not assembled";
+    EXPECT_TRUE(farm_bytes == test::read_file(local / shot_file)) << shot_file << " differs";
+  }
   EXPECT_TRUE(watch.violations().empty()) << watch.violations().front();
   EXPECT_GE(watch.renamed_into_place(), 48);
   EXPECT_GE(watch.temporaries_created(), 48) << "the watch saw no temporaries: it saw nothing";
@@ -394,7 +407,7 @@ TEST_F(FarmOnSlurm, CleanRunTime) {
   ASSERT_TRUE(written) << written.error().message;
   FarmState state = *written;
   const fs::path runs = plan.farm_dir() / "assembly-runs.txt";
-  test::write_script(plan.assemble_script_path(), assemble_placeholder(plan, runs));
+  test::write_script(plan.assemble_script_path(), counting_assembly(plan, runs));
   const auto t0 = Clock::now();
   auto submitted = submit_farm(state, tools);
   ASSERT_TRUE(submitted) << submitted.error().message;

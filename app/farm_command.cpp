@@ -1,0 +1,307 @@
+// SPDX-License-Identifier: MIT
+#include "app/farm_command.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <string_view>
+#include <system_error>
+
+#include "app/exit_codes.h"
+#include "scenes/farm/chunks.h"
+#include "scenes/farm/farm_job.h"
+#include "scenes/farm/farm_status.h"
+#include "scenes/farm/slurm.h"
+#include "scenes/pipeline/render_job.h"
+
+namespace xanim::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Render flags that belong to the shot as a whole: the farm takes them off the tasks' command
+// line. The first group decides the shot (and the pattern the tasks write), the second makes
+// outputs of the whole shot, which the assembly job writes. Every one takes a value.
+constexpr std::string_view kShotFlags[] = {"--frames", "--duration", "--out"};
+constexpr std::string_view kAssemblyFlags[] = {"--preview",   "--contact-sheet", "--tiles",
+                                               "--tile-size", "--page",          "--outputs"};
+
+bool in(std::string_view flag, const auto& list) {
+  return std::find(std::begin(list), std::end(list), flag) != std::end(list);
+}
+
+// "--flag=value" → ("--flag", "value"); "--flag" → ("--flag", nullopt).
+std::pair<std::string, std::optional<std::string>> split_flag(const std::string& arg) {
+  if (!arg.starts_with("--")) return {arg, std::nullopt};
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos) return {arg, std::nullopt};
+  return {arg.substr(0, eq), arg.substr(eq + 1)};
+}
+
+// Parses `args` (the model first, then render flags) as `xanim render` would, into `o`.
+// Returns kExitOk or prints CLI11's message and returns the usage code.
+int parse_render_args(const std::string& verb, const std::vector<std::string>& args,
+                      RenderOptions& o) {
+  CLI::App parser{"xanim " + verb + " (render flags)"};
+  add_render_flags(&parser, o);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  try {
+    parser.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "xanim %s: %s\n", verb.c_str(), e.what());
+    return kExitUsage;
+  }
+  o.verb = verb;
+  return kExitOk;
+}
+
+// The frames a job renders (its --frames, else the shot), resolved by loading the model.
+int shot_of(RenderOptions& o, scenes::FrameRange& frames) {
+  CommandJob command;
+  if (int code = make_job(o, command); code != kExitOk) return code;
+  auto plan = scenes::plan_job(command.job);
+  if (!plan) {
+    std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), plan.error().message.c_str());
+    return exit_for(plan.error().kind);
+  }
+  frames = plan->frames;
+  return kExitOk;
+}
+
+// The record a farm folder keeps (or the file given), for messages that must name it.
+std::string manifest_named(const std::string& out_dir_or_manifest) {
+  const fs::path given(out_dir_or_manifest);
+  std::error_code ec;
+  return fs::is_regular_file(given, ec) ? given.string() : (given / "farm" / "farm.json").string();
+}
+
+void add_chunk_flag(CLI::App* sub, long& chunk) {
+  sub->add_option("--chunk", chunk, "frames per chunk (the last chunk may be shorter)")
+      ->required()
+      ->check(CLI::Range(1L, 1000000000L));
+}
+
+}  // namespace
+
+void setup_chunks(CLI::App& app, ChunksOptions& o) {
+  CLI::App* sub = app.add_subcommand(
+      "chunks", "Print the shot's frame ranges for a batch engine, one 'A-B' per line (or --json)");
+  add_render_flags(sub, o.render);
+  add_chunk_flag(sub, o.chunk);
+  sub->add_flag("--json", o.json, "print the chunks as JSON");
+}
+
+int run_chunks(ChunksOptions& o) {
+  o.render.verb = "chunks";
+  scenes::FrameRange frames;
+  if (int code = shot_of(o.render, frames); code != kExitOk) return code;
+  auto chunks = farm::make_chunks(frames, o.chunk);
+  if (!chunks) {
+    std::fprintf(stderr, "xanim chunks: %s\n", chunks.error().message.c_str());
+    return kExitUsage;
+  }
+  const std::string text =
+      o.json ? farm::chunks_json(frames, o.chunk, *chunks) : farm::chunks_text(*chunks);
+  std::fputs(text.c_str(), stdout);
+  return kExitOk;
+}
+
+void setup_farm(CLI::App& app, FarmSlurmOptions& s, FarmStatusOptions& st) {
+  CLI::App* farm = app.add_subcommand("farm", "Render a shot on a batch system in chunks");
+  farm->require_subcommand(1);
+
+  CLI::App* slurm = farm->add_subcommand(
+      "slurm",
+      "Submit the shot to Slurm: one job array of chunks (task id = first frame) and an "
+      "assembly job that runs after all of them succeeded");
+  slurm->add_option("model", s.render.model, "the .X file, or a scene file (.json)")->required();
+  add_chunk_flag(slurm, s.chunk);
+  slurm->add_option("--partition", s.partition, "Slurm partition (default: the cluster's)");
+  slurm->add_option("--cpus-per-task", s.cpus_per_task, "CPUs per task, also its --threads")
+      ->check(CLI::Range(1, 1024));
+  slurm->add_option("--max-running", s.max_running, "at most this many tasks at once (0: no cap)")
+      ->check(CLI::Range(0L, 1000000L));
+  slurm->add_flag("--dry-run", s.dry_run, "print the batch scripts; write and submit nothing");
+  // Everything else is a render flag, checked below by the render command's own parser.
+  slurm->allow_extras();
+  slurm->footer(
+      "Render flags (see `xanim render --help`) go to every task; --preview, --contact-sheet, "
+      "--tiles, --tile-size, --page and --outputs go to the assembly job.");
+
+  CLI::App* status = farm->add_subcommand(
+      "status", "Report a farm job's chunks from the frames on disk and from Slurm");
+  status->add_option("outdir", st.out_dir, "the folder of the frames (it holds farm/farm.json)")
+      ->required();
+  status->add_flag("--json", st.json, "print the status as JSON");
+  status->add_flag("--all", st.every_chunk, "list every chunk, not only those not done");
+  status->add_flag("--resubmit", st.resubmit,
+                   "submit the failed and missing chunks again (the assembly job follows them)");
+}
+
+int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
+  // The tasks' flags, the shot's and the assembly's, sorted out of the raw render flags.
+  std::vector<std::string> task_args, shot_args, assemble_args;
+  for (std::size_t i = 0; i < o.raw.size(); ++i) {
+    const auto [flag, inline_value] = split_flag(o.raw[i]);
+    std::vector<std::string>* to = &task_args;
+    if (in(flag, kShotFlags)) to = &shot_args;
+    if (in(flag, kAssemblyFlags)) to = &assemble_args;
+    to->push_back(o.raw[i]);
+    if (to != &task_args && !inline_value && i + 1 < o.raw.size()) to->push_back(o.raw[++i]);
+  }
+  // The whole command line must be one `xanim render` would take.
+  std::vector<std::string> all = {o.render.model};
+  all.insert(all.end(), o.raw.begin(), o.raw.end());
+  RenderOptions checked;
+  if (int code = parse_render_args("farm slurm", all, checked); code != kExitOk) return code;
+  scenes::FrameRange frames;
+  if (int code = shot_of(checked, frames); code != kExitOk) return code;
+  CommandJob command;
+  if (int code = make_job(checked, command); code != kExitOk) return code;
+
+  farm::FarmRequest request;
+  request.xanim = xanim_binary;
+  request.input = o.render.model;
+  request.render_args = task_args;
+  request.out = command.job.output.pattern;
+  request.frames = frames;
+  request.chunk_size = o.chunk;
+  request.partition = o.partition;
+  request.cpus_per_task = o.cpus_per_task;
+  request.max_running = o.max_running;
+  request.assemble_args = assemble_args;
+  auto plan = farm::plan_farm(std::move(request));
+  if (!plan) {
+    std::fprintf(stderr, "xanim farm slurm: %s\n", plan.error().message.c_str());
+    return kExitUsage;
+  }
+  if (o.dry_run) {
+    std::printf("# %s\n%s\n# %s\n%s", plan->render_script_path().c_str(),
+                farm::render_script(*plan).c_str(), plan->assemble_script_path().c_str(),
+                farm::assemble_script(*plan).c_str());
+    return kExitOk;
+  }
+  auto state = farm::write_farm_files(*plan);
+  if (!state) {
+    std::fprintf(stderr, "xanim farm slurm: %s\n", state.error().message.c_str());
+    return kExitOutput;
+  }
+  const farm::SlurmTools tools;
+  auto submitted = farm::submit_farm(*state, tools);
+  if (!submitted) {
+    std::fprintf(stderr, "xanim farm slurm: %s\n", submitted.error().message.c_str());
+    return kExitFailed;
+  }
+  std::printf("render array job %s (%zu chunks of %ld frames, frames %ld-%ld)\n",
+              submitted->render_job.c_str(), plan->chunks.size(), o.chunk, frames.first,
+              frames.last);
+  std::printf("assembly job %s (after the array succeeds)\n", submitted->assemble_job.c_str());
+  std::printf("status: xanim farm status %s\n", plan->out_dir.c_str());
+  return kExitOk;
+}
+
+int run_farm_status(const FarmStatusOptions& o) {
+  auto state = farm::load_farm(o.out_dir);
+  if (!state) {
+    std::fprintf(stderr, "xanim farm status: %s: %s\n", manifest_named(o.out_dir).c_str(),
+                 state.error().message.c_str());
+    return kExitInput;
+  }
+  const farm::SlurmTools tools;
+  const farm::FarmStatus status = farm::farm_status(*state, &tools);
+  const std::string report =
+      o.json ? farm::status_json(status) : farm::status_text(status, o.every_chunk);
+  std::fputs(report.c_str(), stdout);
+  if (o.resubmit) {
+    auto again = farm::resubmit_failed(*state, status, tools);
+    if (!again) {
+      std::fprintf(stderr, "xanim farm status: %s\n", again.error().message.c_str());
+      return kExitFailed;
+    }
+    std::printf("resubmitted %zu chunks as job %s; assembly job %s\n", again->chunk_firsts.size(),
+                again->render_job.c_str(), again->assemble_job.c_str());
+  }
+  return kExitOk;
+}
+
+void setup_assemble(CLI::App& app, AssembleOptions& o) {
+  CLI::App* sub = app.add_subcommand(
+      "assemble",
+      "Build a shot's timeline.json and previews (movies, contact sheet, behaviour page) from "
+      "frames already rendered, e.g. by a farm; nothing is rendered");
+  sub->add_option("outdir", o.out_dir, "the folder of the frames (it holds farm/farm.json)")
+      ->required();
+  RenderOptions& r = o.outputs;
+  sub->add_option_function<std::vector<std::string>>(
+         "--preview",
+         [&r](const std::vector<std::string>& movies) {
+           if (!r.flags.previews) r.flags.previews.emplace();
+           r.flags.previews->insert(r.flags.previews->end(), movies.begin(), movies.end());
+         },
+         "a preview movie of the shot: F.mp4 or F.gif; repeat for both")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  CLI::Option* sheet =
+      sub->add_option("--contact-sheet", r.contact_sheet, "a PNG grid of frames of the shot");
+  sub->add_option("--tiles", r.sheet.tiles, "frames on the contact sheet, at most")
+      ->check(CLI::Range(1, scenes::kMaxSheetTiles))
+      ->needs(sheet);
+  sub->add_option("--tile-size", r.sheet.tile_width, "contact sheet tile width in pixels")
+      ->check(CLI::Range(16, render::kMaxSheetTileWidth))
+      ->needs(sheet);
+  CLI::Option* page = sub->add_option("--page", r.page, "the behaviour page's folder");
+  sub->add_option("--outputs", r.page_outputs, "outputs whose S, R and T the page plots")
+      ->delimiter(',')
+      ->needs(page);
+  sub->add_flag("--quiet,-q", r.quiet, "no progress output");
+}
+
+int run_assemble(AssembleOptions& o) {
+  auto state = farm::load_farm(o.out_dir);
+  if (!state) {
+    std::fprintf(stderr,
+                 "xanim assemble: %s: %s (assemble works on a farm job's folder; for a render "
+                 "on one machine, run the same `xanim render` again with --skip-existing)\n",
+                 manifest_named(o.out_dir).c_str(), state.error().message.c_str());
+    return kExitInput;
+  }
+  const farm::FarmRequest& request = state->plan.request;
+  // Every frame first, so a damaged file is named before anything is written.
+  std::vector<std::string> problems;
+  for (const farm::FrameCheck& f : farm::check_frames(state->plan)) {
+    if (f.state != farm::FrameState::complete) {
+      problems.push_back("frame " + std::to_string(f.frame) + " (" + f.path + "): " +
+                         farm::to_string(f.state) + (f.problem.empty() ? "" : ", " + f.problem));
+    }
+  }
+  if (!problems.empty()) {
+    std::fprintf(stderr, "xanim assemble: %zu of %ld frames are not complete EXRs:\n",
+                 problems.size(), request.frames.count());
+    for (std::size_t i = 0; i < problems.size() && i < 20; ++i) {
+      std::fprintf(stderr, "  %s\n", problems[i].c_str());
+    }
+    if (problems.size() > 20) std::fprintf(stderr, "  ... and %zu more\n", problems.size() - 20);
+    std::fprintf(stderr, "render them first (xanim farm status %s --resubmit)\n",
+                 o.out_dir.c_str());
+    return kExitInput;
+  }
+  // The render of the whole shot as the tasks ran it, turned into an assembly: every frame is
+  // read back, none rendered.
+  std::vector<std::string> args = {request.input.string()};
+  args.insert(args.end(), request.render_args.begin(), request.render_args.end());
+  args.insert(args.end(),
+              {"--out", request.out, "--frames",
+               std::to_string(request.frames.first) + "-" + std::to_string(request.frames.last)});
+  RenderOptions r;
+  if (int code = parse_render_args("assemble", args, r); code != kExitOk) return code;
+  r.flags.previews = o.outputs.flags.previews;
+  r.contact_sheet = o.outputs.contact_sheet;
+  r.sheet = o.outputs.sheet;
+  r.page = o.outputs.page;
+  r.page_outputs = o.outputs.page_outputs;
+  r.quiet = r.quiet || o.outputs.quiet;
+  r.assemble_only = true;
+  return run_render(r);
+}
+
+}  // namespace xanim::app

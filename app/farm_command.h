@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: MIT
+// The verbs that split a shot for many machines and put it back together (scenes/farm/):
+//
+//   xanim chunks SCENE|MODEL --chunk N [render flags] [--json]
+//       the shot's frame ranges, one "A-B" per line, for any batch engine
+//   xanim farm slurm SCENE|MODEL --chunk N [--partition P] [--cpus-per-task C]
+//       [--max-running K] [--dry-run] [render flags]
+//       writes OUTDIR/farm/{render,assemble}.sbatch and farm.json, submits one job array and an
+//       afterok assembly job, prints the job ids (--dry-run prints the scripts instead)
+//   xanim farm status OUTDIR [--json] [--all] [--resubmit]
+//       chunks done / running / pending / failed / missing, from the frames on disk and Slurm
+//   xanim assemble OUTDIR [--preview F]... [--contact-sheet F [--tiles N] [--tile-size W]]
+//       [--page DIR [--outputs A,B]]
+//       builds the shot's timeline.json and its previews from the frames already rendered (the
+//       farm's assembly job runs it); every frame must be present and complete
+//
+// The shot is the render's: the frames `--frames` names, else the scene file's timeline, else
+// one period of the playing set (a still model: its 4 s turntable).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "app/render_command.h"
+
+namespace xanim::app {
+
+struct ChunksOptions {
+  RenderOptions render;  // the render flags decide the shot
+  long chunk = 0;
+  bool json = false;
+};
+
+struct FarmSlurmOptions {
+  RenderOptions render;
+  long chunk = 0;
+  std::string partition;
+  int cpus_per_task = 1;
+  long max_running = 0;
+  bool dry_run = false;
+  std::vector<std::string> raw;  // every render flag as given, in order
+};
+
+struct FarmStatusOptions {
+  std::string out_dir;
+  bool json = false;
+  bool every_chunk = false;
+  bool resubmit = false;
+};
+
+struct AssembleOptions {
+  std::string out_dir;
+  RenderOptions outputs;  // --preview, --contact-sheet, --tiles, --tile-size, --page, --outputs
+};
+
+void setup_chunks(CLI::App& app, ChunksOptions& options);
+void setup_farm(CLI::App& app, FarmSlurmOptions& slurm, FarmStatusOptions& status);
+void setup_assemble(CLI::App& app, AssembleOptions& options);
+
+// Each returns an exit code (app/exit_codes.h).
+int run_chunks(ChunksOptions& options);
+int run_farm_slurm(FarmSlurmOptions& options, const std::string& xanim_binary);
+int run_farm_status(const FarmStatusOptions& options);
+int run_assemble(AssembleOptions& options);
+
+}  // namespace xanim::app
