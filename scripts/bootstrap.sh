@@ -23,6 +23,7 @@ packages=(
   clang-tidy-14                # the naming check (.clang-tidy; tests only)
   libassimp-dev                # reads back every .X we write (tests/anim/xfile), the .X bench baseline
   chromium                     # headless, drives the behaviour page's browser tests (tests only)
+  parallel                     # GNU parallel: the README's farm recipe is run by a test
   # A private Slurm cluster for the farm tests (tests/scenes/farm/slurm_cluster.h): the daemons,
   # the client programs, and slurmdbd on MariaDB so that sacct answers (tests only).
   slurm-wlm slurm-client munge slurmdbd mariadb-server

@@ -12,7 +12,7 @@ if(TARGET xanim AND TARGET xanim_xfile)
     xanim::test_support OpenEXR::OpenEXR nlohmann_json::nlohmann_json glm::glm GTest::gtest_main
     xanim_warnings)
   target_compile_definitions(xanim_cli_tests PRIVATE
-    XANIM_BINARY="$<TARGET_FILE:xanim>"
+    XANIM_BINARY="$<TARGET_FILE:xanim>" XANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     XANIM_HAVE_RENDER=$<BOOL:$<TARGET_EXISTS:xanim_pipeline>>)
   add_dependencies(xanim_cli_tests xanim)
   gtest_discover_tests(xanim_cli_tests PROPERTIES LABELS "app" DISCOVERY_TIMEOUT 60)

@@ -290,6 +290,63 @@ TEST(CliFarm, DryRunPrintsTheScriptsAndWritesNothing) {
   EXPECT_TRUE(contains(r.err, "farm.json")) << r.err;
 }
 
+// The README's GNU parallel recipe, run as written but on this machine only (":"), for a small
+// generated model: every frame of the shot arrives, equal to a single render's, and the MP4.
+TEST(CliFarmRecipes, ReadmeGnuParallelRecipeRuns) {
+  if (std::system("command -v parallel > /dev/null 2>&1") != 0) GTEST_SKIP() << "no GNU parallel";
+  const std::string readme = xanim::test::read_bytes(std::string(XANIM_SOURCE_DIR) + "/README.md");
+  const std::string begin = "<!-- recipe: gnu-parallel -->\n```sh\n";
+  const std::size_t at = readme.find(begin);
+  ASSERT_NE(at, std::string::npos) << "the README lost its GNU parallel recipe";
+  const std::size_t end = readme.find("```", at + begin.size());
+  std::string recipe = readme.substr(at + begin.size(), end - at - begin.size());
+  auto replace_all = [&](const std::string& from, const std::string& to) {
+    int n = 0;
+    for (std::size_t p = recipe.find(from); p != std::string::npos;
+         p = recipe.find(from, p + to.size())) {
+      recipe.replace(p, from.size(), to);
+      ++n;
+    }
+    return n;
+  };
+  ASSERT_EQ(replace_all("--sshlogin :,2/render1,2/render2", "--sshlogin :"), 1) << recipe;
+  ASSERT_EQ(replace_all("scene.json", "a.x --size 32x24 --spp 1"), 3) << recipe;
+  ASSERT_EQ(replace_all("xanim ", std::string("'") + XANIM_BINARY + "' "), 3) << recipe;
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  write_text(dir / "recipe.sh", "set -euo pipefail\ncd '" + dir.path().string() + "'\n" + recipe);
+  ASSERT_EQ(std::system(("bash '" + dir / "recipe.sh" + "' > '" + dir / "log" + "' 2>&1").c_str()),
+            0)
+      << xanim::test::read_bytes(dir / "log");
+  for (int k = 0; k < 60; ++k) {  // the shot: one 2 s period at 30 fps
+    char name[32];
+    std::snprintf(name, sizeof name, "shot/frame.%04d.exr", k);
+    ASSERT_TRUE(fs::exists(dir / name)) << name;
+  }
+  EXPECT_FALSE(fs::exists(dir / "shot/frame.0060.exr"));
+  // The same shot in one process, from the same folder (the EXRs record the model's path as
+  // given).
+  ASSERT_EQ(std::system(("cd '" + dir.path().string() + "' && '" + XANIM_BINARY +
+                         "' render a.x --size 32x24 --spp 1 --quiet --out one/frame.####.exr")
+                            .c_str()),
+            0);
+  for (const char* k : {"0000", "0013", "0037", "0059"}) {
+    EXPECT_TRUE(xanim::test::read_bytes(dir / ("shot/frame." + std::string(k) + ".exr")) ==
+                xanim::test::read_bytes(dir / ("one/frame." + std::string(k) + ".exr")))
+        << "frame " << k;
+  }
+  std::FILE* probe = ::popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                              "stream=nb_read_frames -of default=nw=1:nk=1 '" +
+                              dir / "shot/shot.mp4" + "'")
+                                 .c_str(),
+                             "r");
+  ASSERT_NE(probe, nullptr);
+  char frames[32] = {0};
+  ASSERT_NE(std::fgets(frames, sizeof frames, probe), nullptr);
+  ::pclose(probe);
+  EXPECT_EQ(std::string(frames), "60\n");
+}
+
 TEST(CliAssemble, NeedsAFarmFolderWithEveryFrame) {
   TempDir dir;
   CliRun r = xanim({"assemble", dir / "o"});
