@@ -150,6 +150,22 @@ Expected<void> validate_mesh(const MeshData& mesh) {
       }
     }
   }
+  if (!mesh.colors.empty()) {
+    if (mesh.colors.size() != n) {
+      return unexpected("mesh has " + std::to_string(mesh.colors.size()) + " colours for " +
+                        std::to_string(n) + " vertices");
+    }
+    for (size_t i = 0; i < n; ++i) {
+      const glm::vec4& c = mesh.colors[i];
+      if (!finite(c) || !non_negative(glm::vec3(c))) {
+        return unexpected("vertex " + std::to_string(i) + " colour must be finite and >= 0");
+      }
+      if (!(c.a >= 0.0f && c.a <= 1.0f)) {
+        return unexpected("vertex " + std::to_string(i) + " colour alpha " + std::to_string(c.a) +
+                          " outside [0, 1]");
+      }
+    }
+  }
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     for (int k = 0; k < 3; ++k) {
       if (mesh.triangles[t][k] >= n) {

@@ -25,7 +25,9 @@ namespace xanim::render {
 struct Material {
   // Diffuse reflectance in [0,1] per channel; values above 1 are accepted (they make the
   // surface reflect more than it receives). `diffuse.a` is opacity in [0,1]: 1 is opaque,
-  // lower values let camera rays pass through stochastically (shadows treat it as opaque).
+  // lower values let light through. The opacity of a surface point is diffuse.a x texture
+  // alpha x vertex-colour alpha; camera rays pass it stochastically, and key-light shadow and
+  // ambient-occlusion rays are blocked with that probability (see renderer.h).
   glm::vec4 diffuse{0.8f, 0.8f, 0.8f, 1.0f};
   // Blinn-Phong specular colour (>= 0) and exponent (>= 0). Power 0 or a black specular colour
   // disables the highlight, as in D3D9 fixed-function lighting.
@@ -71,6 +73,13 @@ struct MeshData {
   // Optional per-vertex texture coordinates; empty, or one per position, finite. D3D
   // convention: (0,0) is the top-left of the image, v grows downwards; coordinates wrap.
   std::vector<glm::vec2> uvs;
+  // Optional per-vertex colours (linear RGBA, straight alpha); empty, or one per position.
+  // RGB finite and >= 0 (above 1 brightens), alpha in [0, 1]. Interpolated barycentrically,
+  // the colour multiplies the material's diffuse colour and opacity, as D3D9 fixed-function
+  // lighting does with D3DMCS_COLOR1 as the diffuse material source: albedo = diffuse.rgb x
+  // texture.rgb x colour.rgb, opacity = diffuse.a x texture.a x colour.a. Specular and emissive
+  // are not affected. Empty means white everywhere.
+  std::vector<glm::vec4> colors;
   // Required, non-empty. Each entry holds three indices into positions. Degenerate triangles
   // (repeated or collinear vertices) are allowed and never hit.
   std::vector<glm::uvec3> triangles;

@@ -27,7 +27,8 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kMaxTile = 32;
 
 // Sampling dimensions; each gets its own stratification key per pixel.
-constexpr uint32_t kDimPixel = 1, kDimKeyLight = 2, kDimOcclusion = 3, kDimOpacity = 4;
+constexpr uint32_t kDimPixel = 1, kDimKeyLight = 2, kDimOcclusion = 3, kDimOpacity = 4,
+                   kDimShadowOpacity = 5, kDimOcclusionOpacity = 6;
 
 bool finite(const glm::vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
@@ -82,6 +83,7 @@ struct FrameContext {
   glm::vec3 key_dir, key_t, key_b, key_radiance;
   float key_cos_max = 1.0f;
   glm::vec3 fill_dir, fill_radiance;
+  glm::vec3 rim_dir, rim_radiance;
   glm::vec3 sky;
   int ao_samples = 0;
   float ao_distance = 1.0f;
@@ -111,6 +113,44 @@ struct SampleValue {
   float depth = kInf;  // object hits only
   glm::vec3 normal{0.0f};
   uint32_t id = kNoInstanceId;
+};
+
+// Texture x vertex colour at barycentrics (u, v) of triangle `prim` (white when neither).
+glm::vec4 surface_tint(const MeshRecord& mesh, const ShadeMaterial& sm, uint32_t prim, float u,
+                       float v) {
+  const glm::uvec3 tri = mesh.triangles[prim];
+  const float w = 1.0f - u - v;
+  glm::vec4 tint(1.0f);
+  if (sm.texture) {
+    glm::vec2 uv(0.0f);
+    if (!mesh.uvs.empty()) uv = w * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] + v * mesh.uvs[tri.z];
+    tint = sm.texture->sample(uv);
+  }
+  if (!mesh.colors.empty()) {
+    tint *= w * mesh.colors[tri.x] + u * mesh.colors[tri.y] + v * mesh.colors[tri.z];
+  }
+  return tint;
+}
+
+// The pass-or-block key of the occlusion ray this thread is tracing, read by
+// transparent_occlusion_filter; null outside occluded1. Embree runs a single-ray query and its
+// filter calls on the calling thread, so a thread-local reaches the filter without extending
+// Embree's context (whose `filter` field Embree reserves for context filters: setting it on a
+// scene without RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION trips an assert in Debian's build). Anyone
+// tracing Scene::embree_scene() directly leaves it null and sees every surface as opaque.
+thread_local const uint32_t* occlusion_ray_key = nullptr;
+
+class ScopedOcclusionKey {
+ public:
+  explicit ScopedOcclusionKey(const uint32_t* key) : saved_(occlusion_ray_key) {
+    occlusion_ray_key = key;
+  }
+  ~ScopedOcclusionKey() { occlusion_ray_key = saved_; }
+  ScopedOcclusionKey(const ScopedOcclusionKey&) = delete;
+  ScopedOcclusionKey& operator=(const ScopedOcclusionKey&) = delete;
+
+ private:
+  const uint32_t* saved_;
 };
 
 Hit intersect1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float tnear) {
@@ -144,9 +184,13 @@ Hit intersect1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir
   return h;
 }
 
-bool occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float tfar) {
+// `key` drives the pass-or-block choices at partly transparent surfaces (one random number per
+// ray and surface, see transparent_occlusion_filter).
+bool occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float tfar,
+               uint32_t key) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
+  const ScopedOcclusionKey scoped_key(&key);
   RTCRay ray;
   ray.org_x = org.x;
   ray.org_y = org.y;
@@ -187,7 +231,8 @@ float key_visibility(const FrameContext& f, const glm::vec3& p, const glm::vec3&
   }
   if (glm::dot(ng, dir) <= 0.0f) return 0.0f;
   ++c.shadow;
-  return occluded1(f, p, dir, kInf) ? 0.0f : 1.0f;
+  return occluded1(f, p, dir, kInf, sampling::hash(pixel_key, sample, kDimShadowOpacity)) ? 0.0f
+                                                                                          : 1.0f;
 }
 
 // Fraction of cosine-distributed sky directions around `ns` that escape within ao_distance.
@@ -210,7 +255,8 @@ float sky_visibility(const FrameContext& f, const glm::vec3& p, const glm::vec3&
     if (glm::dot(dir, ng) <= 0.0f) continue;
     if (ground_distance(f, p, dir) < f.ao_distance) continue;
     ++c.occlusion;
-    if (!occluded1(f, p, dir, f.ao_distance)) ++open;
+    const uint32_t ray_key = sampling::hash(pixel_key, sample * n + j, kDimOcclusionOpacity);
+    if (!occluded1(f, p, dir, f.ao_distance, ray_key)) ++open;
   }
   return static_cast<float>(open) / static_cast<float>(n);
 }
@@ -227,8 +273,9 @@ glm::vec3 direct_light(const glm::vec3& ns, const glm::vec3& view, const glm::ve
   return result * radiance;
 }
 
+// `tint` is texture x vertex colour at the hit (render/mesh.h); it multiplies the diffuse.
 SampleValue shade_surface(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir,
-                          const Hit& hit, const ShadeMaterial& sm, const glm::vec4& texel,
+                          const Hit& hit, const ShadeMaterial& sm, const glm::vec4& tint,
                           uint32_t pixel_key, uint32_t sample, Counters& c) {
   const InstanceRecord& inst = f.scene->instances[hit.instance];
   const MeshRecord& mesh = *inst.mesh;
@@ -251,7 +298,7 @@ SampleValue shade_surface(const FrameContext& f, const glm::vec3& org, const glm
     }
   }
   const Material& m = sm.material;
-  const glm::vec3 albedo = glm::vec3(m.diffuse) * glm::vec3(texel);
+  const glm::vec3 albedo = glm::vec3(m.diffuse) * glm::vec3(tint);
   const glm::vec3 p = org + hit.t * dir;
   const glm::vec3 p_off = p + ng * f.eps;
   const glm::vec3 view = -dir;
@@ -263,6 +310,9 @@ SampleValue shade_surface(const FrameContext& f, const glm::vec3& org, const glm
   }
   if (!is_black(f.fill_radiance) && glm::dot(ng, f.fill_dir) > 0.0f) {
     color += direct_light(ns, view, f.fill_dir, f.fill_radiance, albedo, m);
+  }
+  if (!is_black(f.rim_radiance) && glm::dot(ng, f.rim_dir) > 0.0f) {
+    color += direct_light(ns, view, f.rim_dir, f.rim_radiance, albedo, m);
   }
   if (!is_black(f.sky)) {
     color += f.sky * albedo * sky_visibility(f, p_off, ns, ng, pixel_key, sample, c);
@@ -291,6 +341,7 @@ SampleValue shade_ground(const FrameContext& f, const glm::vec3& org, const glm:
   glm::vec3 color(0.0f);
   if (key_above) color += key_vis * f.key_radiance * f.key_dir.y;
   if (f.fill_dir.y > 0.0f) color += f.fill_radiance * f.fill_dir.y;
+  if (f.rim_dir.y > 0.0f) color += f.rim_radiance * f.rim_dir.y;
   if (!is_black(f.sky)) color += f.sky * sky_visibility(f, p_off, up, up, pixel_key, sample, c);
   out.rgba = glm::vec4(color * f.ground.albedo, 1.0f);
   return out;
@@ -307,17 +358,8 @@ SampleValue shade_camera_ray(const FrameContext& f, const glm::vec3& dir, Hit hi
       const InstanceRecord& inst = f.scene->instances[hit.instance];
       const MeshRecord& mesh = *inst.mesh;
       const ShadeMaterial& sm = mesh.materials[mesh.triangle_materials[hit.prim]];
-      glm::vec4 texel(1.0f);
-      if (sm.texture) {
-        glm::vec2 uv(0.0f);
-        if (!mesh.uvs.empty()) {
-          const glm::uvec3 tri = mesh.triangles[hit.prim];
-          uv = (1.0f - hit.u - hit.v) * mesh.uvs[tri.x] + hit.u * mesh.uvs[tri.y] +
-               hit.v * mesh.uvs[tri.z];
-        }
-        texel = sm.texture->sample(uv);
-      }
-      const float opacity = sm.material.diffuse.a * texel.a;
+      const glm::vec4 tint = surface_tint(mesh, sm, hit.prim, hit.u, hit.v);
+      const float opacity = sm.material.diffuse.a * tint.a;
       if (opacity < 1.0f && layer < f.max_layers) {
         const float xi = sampling::to_unit_float(
             sampling::hash(pixel_key, sample, kDimOpacity, static_cast<uint32_t>(layer)));
@@ -329,7 +371,7 @@ SampleValue shade_camera_ray(const FrameContext& f, const glm::vec3& dir, Hit hi
           continue;
         }
       }
-      return shade_surface(f, org, dir, hit, sm, texel, pixel_key, sample, c);
+      return shade_surface(f, org, dir, hit, sm, tint, pixel_key, sample, c);
     }
     if (t_ground < kInf) return shade_ground(f, org, dir, t_ground, pixel_key, sample, c);
     SampleValue miss;
@@ -530,6 +572,32 @@ void render_tile(const FrameContext& f, const TileRect& r, int packet_width, Fra
 
 }  // namespace
 
+float surface_opacity(const MeshRecord& mesh, uint32_t prim, float u, float v) {
+  const ShadeMaterial& sm = mesh.materials[mesh.triangle_materials[prim]];
+  return sm.material.diffuse.a * surface_tint(mesh, sm, prim, u, v).a;
+}
+
+// Shadow and AO rays treat a surface of opacity a as blocking with probability a: one random
+// number per (ray key, instance, triangle), compared with the opacity at the hit. Keying on the
+// triangle rather than on a call counter matters: Embree may call the filter more than once for
+// the same triangle (spatial-split BVHs reference a triangle from several leaves) and in any
+// order, and every call must reach the same verdict; the product of pass chances along the ray
+// is then the expected transmission, whatever the traversal order or thread count.
+void transparent_occlusion_filter(const RTCFilterFunctionNArguments* args) {
+  if (occlusion_ray_key == nullptr) return;
+  const uint32_t key = *occlusion_ray_key;
+  const auto* mesh = static_cast<const MeshRecord*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const uint32_t prim = RTCHitN_primID(args->hit, args->N, i);
+    const float opacity = surface_opacity(*mesh, prim, RTCHitN_u(args->hit, args->N, i),
+                                          RTCHitN_v(args->hit, args->N, i));
+    if (opacity >= 1.0f) continue;
+    const uint32_t instance = RTCHitN_instID(args->hit, args->N, i, 0);
+    if (sampling::to_unit_float(sampling::hash(key, instance, prim)) >= opacity) args->valid[i] = 0;
+  }
+}
+
 Expected<void> validate_settings(const RenderSettings& s) {
   if (s.width < 1 || s.width > kMaxImageSide) {
     return unexpected(outside("width", s.width, 1, kMaxImageSide));
@@ -555,6 +623,9 @@ Expected<void> validate_settings(const RenderSettings& s) {
     return light;
   }
   if (auto light = validate_light(s.lighting.fill, "settings.lighting.fill", false); !light) {
+    return light;
+  }
+  if (auto light = validate_light(s.lighting.rim, "settings.lighting.rim", false); !light) {
     return light;
   }
   if (!finite(s.lighting.sky) || !non_negative(s.lighting.sky)) {
@@ -637,6 +708,8 @@ Expected<void> prepare_frame(const Scene& scene, const Camera& camera,
   if (l.key.angular_diameter_deg == 0.0f) f.key_cos_max = 1.0f;
   f.fill_dir = glm::normalize(world_from_camera * l.fill.direction_to_light);
   f.fill_radiance = l.fill.radiance;
+  f.rim_dir = glm::normalize(world_from_camera * l.rim.direction_to_light);
+  f.rim_radiance = l.rim.radiance;
   f.sky = l.sky;
   f.ao_samples = l.ao_samples;
   const Sphere bounds = data.world_bounds.bounding_sphere();

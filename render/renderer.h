@@ -3,12 +3,21 @@
 //
 // Shading model (all values linear RGB, no tone mapping):
 //   colour = emissive
-//          + sum over {key, fill}:  visibility * radiance * (albedo * max(0, N.L)
+//          + sum over {key, fill, rim}:  visibility * radiance * (albedo * max(0, N.L)
 //                                   + specular * max(0, N.H)^power  [only where N.L > 0])
 //          + sky * albedo * (fraction of ambient-occlusion rays that escape)
-// with albedo = material diffuse * texture. `radiance` is what a white Lambertian surface
-// facing the light reflects (so its irradiance is pi * radiance). Only the key light casts
-// shadows; the fill light is unshadowed. Surfaces are two-sided: the normal is turned towards
+// with albedo = material diffuse * texture * vertex colour (render/mesh.h). `radiance` is what
+// a white Lambertian surface facing the light reflects (so its irradiance is pi * radiance).
+// Only the key light casts shadows; the fill and rim lights are unshadowed (visibility 1). The
+// rim light sits behind the subject (its direction points away from the camera) and so lights
+// only the edges facing away from the viewer; its default radiance is 0 (off). A visible ground
+// receives radiance * L.y from each light above it (shadowed for the key) plus sky * AO.
+// Transparency: a surface's opacity is diffuse.a * texture alpha * vertex-colour alpha. Camera
+// rays pass it with probability 1 - opacity; key-light shadow rays and AO rays are blocked by
+// it with probability opacity, decided by one random number per (ray, surface triangle), so a
+// shadow through a half-transparent surface has, on average, half the strength. Meshes that are
+// fully opaque are traced without any filter (Embree's occlusion filter is installed only on
+// meshes that can be see-through). Surfaces are two-sided: the normal is turned towards
 // the viewer, so winding and mirrored (negative-determinant) transforms never show back faces
 // darkened. Lights are given in camera space and so ride with the camera (a turntable keeps
 // its lighting).
@@ -50,6 +59,9 @@ struct DirectionalLight {
 struct Lighting {
   DirectionalLight key;                                               // casts shadows
   DirectionalLight fill{{0.7f, 0.1f, -0.6f}, glm::vec3(0.2f), 0.0f};  // no shadows
+  // Behind the subject, above it: lights silhouette edges facing away from the camera. No
+  // shadows. Off (radiance 0) by default; front ends choose its strength.
+  DirectionalLight rim{{0.0f, 0.6f, 0.8f}, glm::vec3(0.0f), 0.0f};
   // Uniform sky radiance (>= 0) seen by the ambient-occlusion rays.
   glm::vec3 sky{0.25f};
   // Occlusion rays per camera sample, in [0, kMaxAoSamples]; 0 applies the sky unoccluded.

@@ -49,6 +49,13 @@ RTCGeometry new_triangle_geometry(RTCDevice device, const MeshRecord& mesh, floa
   }
   std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
   std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
+  if (mesh.may_be_transparent) {
+    // Only see-through meshes pay for a filter call per candidate shadow/AO hit; camera rays
+    // handle transparency themselves (no intersect filter). The record outlives the geometry:
+    // both belong to the same SceneData.
+    rtcSetGeometryUserData(geom, const_cast<MeshRecord*>(&mesh));
+    rtcSetGeometryOccludedFilterFunction(geom, transparent_occlusion_filter);
+  }
   *vertex_out = vertices;
   return geom;
 }
@@ -117,6 +124,8 @@ Expected<MeshId> Scene::add_mesh(const MeshData& mesh, std::vector<std::string>*
   record->positions = mesh.positions;
   record->normals = mesh.normals;
   record->uvs = mesh.uvs;
+  record->colors = mesh.colors;
+  for (const glm::vec4& c : mesh.colors) record->may_be_transparent |= c.a < 1.0f;
   record->triangles = mesh.triangles;
   record->triangle_materials = mesh.triangle_materials;
   if (record->triangle_materials.empty())
@@ -151,6 +160,8 @@ Expected<MeshId> Scene::add_mesh(const MeshData& mesh, std::vector<std::string>*
                             "\" but the mesh has no uvs; texel (0,0) colours it");
       }
     }
+    record->may_be_transparent |=
+        sm.material.diffuse.a < 1.0f || (sm.texture && sm.texture->has_transparency());
     record->materials.push_back(std::move(sm));
   }
   data_->meshes.push_back(std::move(record));

@@ -33,6 +33,12 @@ Expected<Texture> Texture::from_pixels(int width, int height, std::vector<glm::v
   t.width_ = width;
   t.height_ = height;
   t.pixels_ = std::move(pixels);
+  for (const glm::vec4& p : t.pixels_) {
+    if (p.a < 1.0f) {
+      t.has_transparency_ = true;
+      break;
+    }
+  }
   return t;
 }
 

@@ -28,6 +28,8 @@ class Texture {
   int width() const { return width_; }
   int height() const { return height_; }
   const std::string& path() const { return path_; }
+  // True when some texel's alpha is below 1 (the texture can make a surface see-through).
+  bool has_transparency() const { return has_transparency_; }
 
   // Bilinear lookup with wrapping in both directions. uv (0,0) is the top-left corner of the
   // image and (1,1) the bottom-right (D3D convention); any finite uv is valid.
@@ -43,6 +45,7 @@ class Texture {
   int width_ = 0;
   int height_ = 0;
   std::string path_;
+  bool has_transparency_ = false;
   std::vector<glm::vec4> pixels_;
 };
 

@@ -34,11 +34,16 @@ struct MeshRecord {
   std::vector<glm::vec3> positions;  // object space
   std::vector<glm::vec3> normals;    // object space, empty when the mesh has none
   std::vector<glm::vec2> uvs;        // empty when absent
+  std::vector<glm::vec4> colors;     // empty when absent (white)
   std::vector<glm::uvec3> triangles;
   std::vector<uint32_t> triangle_materials;  // one per triangle (filled with 0 if absent)
   std::vector<ShadeMaterial> materials;
   std::optional<Skin> skin;
   Box object_bounds;
+  // Some material, texture or vertex colour has opacity below 1: the mesh's Embree geometry
+  // gets the occlusion filter that lets shadow and AO rays through (renderer.cpp). Opaque
+  // meshes have no filter, so their shadow rays cost what they always did.
+  bool may_be_transparent = false;
   // The rigid prototype, created on first rigid use; `built` once committed.
   RTCScene rtc_scene = nullptr;
   bool built = false;
@@ -64,6 +69,15 @@ struct InstanceRecord {
   std::vector<glm::vec3> posed_normals;  // world space, empty when the mesh has no normals
   Box posed_bounds;
 };
+
+// Opacity of a mesh's surface at barycentrics (u, v) of triangle `prim`: diffuse.a x texture
+// alpha x vertex-colour alpha (render/mesh.h). Defined in renderer.cpp; scene.cpp installs the
+// occlusion filter that calls it.
+float surface_opacity(const MeshRecord& mesh, uint32_t prim, float u, float v);
+
+// The Embree occluded-filter function installed on geometry of meshes that may be transparent
+// (geometry user data: the MeshRecord). Defined in renderer.cpp.
+void transparent_occlusion_filter(const RTCFilterFunctionNArguments* args);
 
 struct SceneData {
   std::shared_ptr<Device> device;

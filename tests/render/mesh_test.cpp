@@ -72,6 +72,30 @@ TEST(MeshValidity, RejectsEveryBadField) {
   m.uvs[3].x = NAN;
   expect_invalid(m, "vertex 3 uv");
 
+  // Vertex colours: one per vertex, RGB finite and >= 0, alpha in [0, 1].
+  m = test::quad(1.0f);
+  m.colors.assign(4, glm::vec4(1.0f));
+  EXPECT_TRUE(validate_mesh(m).has_value());
+  m.colors[1] = glm::vec4(2.0f, 0.0f, 0.5f, 0.0f);  // above 1 brightens; alpha 0 is allowed
+  EXPECT_TRUE(validate_mesh(m).has_value());
+  m.colors.pop_back();
+  expect_invalid(m, "mesh has 3 colours for 4 vertices");
+  m.colors.resize(5, glm::vec4(1.0f));
+  expect_invalid(m, "mesh has 5 colours for 4 vertices");
+  m.colors.assign(4, glm::vec4(1.0f));
+  m.colors[2].g = NAN;
+  expect_invalid(m, "vertex 2 colour must be finite and >= 0");
+  m.colors[2] = glm::vec4(1.0f, 1.0f, INFINITY, 1.0f);
+  expect_invalid(m, "vertex 2 colour must be finite and >= 0");
+  m.colors[2] = glm::vec4(1.0f, -0.25f, 1.0f, 1.0f);
+  expect_invalid(m, "vertex 2 colour must be finite and >= 0");
+  m.colors[2] = glm::vec4(1.0f, 1.0f, 1.0f, NAN);
+  expect_invalid(m, "vertex 2 colour must be finite and >= 0");
+  m.colors[2] = glm::vec4(1.0f, 1.0f, 1.0f, 1.5f);
+  expect_invalid(m, "vertex 2 colour alpha 1.500000 outside [0, 1]");
+  m.colors[2] = glm::vec4(1.0f, 1.0f, 1.0f, -0.5f);
+  expect_invalid(m, "vertex 2 colour alpha -0.500000 outside [0, 1]");
+
   m = test::quad(1.0f);
   m.materials.clear();
   expect_invalid(m, "no materials");

@@ -78,6 +78,15 @@ TEST(RendererValidity, NamesTheBadField) {
             "settings.lighting.key.angular_diameter_deg: 31.000000 is outside [0, 30]");
   EXPECT_EQ(message([](RenderSettings& s) { s.lighting.fill.radiance = glm::vec3(NAN); }),
             "settings.lighting.fill.radiance: must be finite and >= 0");
+  EXPECT_EQ(message([](RenderSettings& s) { s.lighting.rim.radiance = glm::vec3(-1.0f); }),
+            "settings.lighting.rim.radiance: must be finite and >= 0");
+  EXPECT_EQ(message([](RenderSettings& s) { s.lighting.rim.radiance = glm::vec3(INFINITY); }),
+            "settings.lighting.rim.radiance: must be finite and >= 0");
+  EXPECT_EQ(message([](RenderSettings& s) { s.lighting.rim.direction_to_light = glm::vec3(0); }),
+            "settings.lighting.rim.direction_to_light: must be finite and non-zero");
+  EXPECT_EQ(
+      message([](RenderSettings& s) { s.lighting.rim.direction_to_light = glm::vec3(NAN, 1, 0); }),
+      "settings.lighting.rim.direction_to_light: must be finite and non-zero");
   EXPECT_EQ(message([](RenderSettings& s) { s.lighting.sky = glm::vec3(-0.1f); }),
             "settings.lighting.sky: must be finite and >= 0");
   EXPECT_EQ(message([](RenderSettings& s) { s.lighting.ao_samples = kMaxAoSamples + 1; }),
@@ -90,8 +99,9 @@ TEST(RendererValidity, NamesTheBadField) {
             "settings.ground.albedo: must be finite and >= 0");
   EXPECT_EQ(message([](RenderSettings& s) { s.ground.shadow_opacity = 2.0f; }),
             "settings.ground.shadow_opacity: must be in [0, 1]");
-  EXPECT_EQ(message([](RenderSettings& s) { s.max_transparent_layers = kMaxTransparentLayers + 1; }),
-            "settings.max_transparent_layers: 65 is outside [0, 64]");
+  EXPECT_EQ(
+      message([](RenderSettings& s) { s.max_transparent_layers = kMaxTransparentLayers + 1; }),
+      "settings.max_transparent_layers: 65 is outside [0, 64]");
   // The edges themselves are valid.
   EXPECT_EQ(message([](RenderSettings& s) {
               s.width = s.height = kMaxImageSide;
@@ -470,6 +480,272 @@ TEST(RendererLighting, SoftShadowHasAPenumbra) {
   const int hard = count_grey(0.0f), soft = count_grey(20.0f);
   EXPECT_LE(hard, 2);
   EXPECT_GE(soft, hard + 4);
+}
+
+// --- Vertex colours -------------------------------------------------------------------------
+
+// render/mesh.h: vertex colours are interpolated barycentrically and multiply the material's
+// diffuse colour (D3DMCS_COLOR1 as the diffuse source). Triangle corners red, green, blue; a
+// grey 0.5 diffuse; a head-on light of radiance 1 (N.L = 1). At the point with barycentric
+// weight 0.8 on one corner and 0.1 on the others, the colour is 0.5 * (0.8, 0.1, 0.1) in that
+// corner's channel order: that channel is 8 times each other one.
+TEST(RendererVertexColours, CornersAreDominatedByTheirColour) {
+  MeshData tri;
+  const glm::vec3 corner[3] = {{-1.0f, -0.8f, 0.0f}, {1.0f, -0.8f, 0.0f}, {0.0f, 0.9f, 0.0f}};
+  tri.positions.assign(std::begin(corner), std::end(corner));
+  tri.colors = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}};
+  tri.triangles = {{0, 1, 2}};
+  Material m;
+  m.diffuse = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
+  tri.materials = {m};
+  Scene scene = scene_with_mesh(tri);
+  RenderSettings s = plain_settings(128, 128, 16);
+  s.lighting.key.direction_to_light = glm::vec3(0.0f, 0.0f, -1.0f);
+  const Camera cam = front_camera(3.0f);
+  const Framebuffer fb = test::render_or_die(scene, cam, s);
+  for (int k = 0; k < 3; ++k) {
+    const glm::vec3 p = 0.8f * corner[k] + 0.1f * corner[(k + 1) % 3] + 0.1f * corner[(k + 2) % 3];
+    const glm::vec2 px = *project_to_pixel(cam, 128, 128, p);
+    const glm::vec4 c = at(fb, static_cast<int>(px.x), static_cast<int>(px.y));
+    // One pixel spans about 1/60 of the triangle: the colour moves by < 0.01 across it.
+    EXPECT_NEAR(c[k], 0.4f, 0.01f) << "corner " << k;
+    EXPECT_NEAR(c[(k + 1) % 3], 0.05f, 0.01f) << "corner " << k;
+    EXPECT_NEAR(c[(k + 2) % 3], 0.05f, 0.01f) << "corner " << k;
+    EXPECT_GT(c[k], 6.0f * c[(k + 1) % 3]) << "corner " << k;
+    EXPECT_GT(c[k], 6.0f * c[(k + 2) % 3]) << "corner " << k;
+    EXPECT_EQ(c.a, 1.0f);
+  }
+  // The centroid mixes all three equally: 0.5 / 3 each.
+  const glm::vec2 centre =
+      *project_to_pixel(cam, 128, 128, (corner[0] + corner[1] + corner[2]) / 3.0f);
+  const glm::vec4 c = at(fb, static_cast<int>(centre.x), static_cast<int>(centre.y));
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(c[k], 0.5f / 3.0f, 0.01f);
+}
+
+// Vertex-colour alpha multiplies the material's opacity: 0.5 alone covers half, 0.5 x 0.5
+// a quarter (camera rays pass stochastically, as for diffuse.a).
+TEST(RendererVertexColours, AlphaMultipliesTheMaterialOpacity) {
+  MeshData quad = test::quad(4.0f);
+  quad.colors.assign(quad.positions.size(), glm::vec4(1.0f, 1.0f, 1.0f, 0.5f));
+  const Camera cam = front_camera(3.0f);
+  const RenderSettings s = plain_settings(24, 24, 64);
+  EXPECT_NEAR(test::coverage(test::render_or_die(scene_with_mesh(quad), cam, s)) / (24.0 * 24.0),
+              0.5, 0.02);
+  quad.materials[0].diffuse.a = 0.5f;
+  EXPECT_NEAR(test::coverage(test::render_or_die(scene_with_mesh(quad), cam, s)) / (24.0 * 24.0),
+              0.25, 0.02);
+}
+
+// --- Rim light ------------------------------------------------------------------------------
+
+TEST(RendererRimLight, OffByDefault) {
+  EXPECT_EQ(Lighting{}.rim.radiance, glm::vec3(0.0f));
+  EXPECT_EQ(RenderSettings{}.lighting.rim.radiance, glm::vec3(0.0f));
+  // Points away from the camera (+Z is into the picture) and up.
+  EXPECT_GT(Lighting{}.rim.direction_to_light.z, 0.0f);
+  EXPECT_GT(Lighting{}.rim.direction_to_light.y, 0.0f);
+}
+
+// The front camera's space is the world's (+X right, +Y up, +Z forward), so the rim direction
+// (0, 0.6, 0.8) is also the world direction. Lit by the rim alone:
+//   - a floor quad (normal +Y) seen from above gets albedo * radiance * N.L = albedo * r * 0.6;
+//   - a wall quad facing the camera (normal -Z) gets N.L = -0.8 < 0: black;
+//   - a visible ground gets albedo * r * L.y, like the fill.
+TEST(RendererRimLight, LightsSurfacesFacingAwayFromTheCamera) {
+  const glm::vec3 albedo(0.8f, 0.5f, 0.25f), radiance(1.0f, 2.0f, 0.5f);
+  RenderSettings s = plain_settings(32, 32, 1);
+  s.lighting.key.radiance = glm::vec3(0.0f);
+  s.lighting.rim.radiance = radiance;
+  s.lighting.rim.direction_to_light = glm::vec3(0.0f, 0.6f, 0.8f);
+  const Camera cam = front_camera(3.0f);
+
+  MeshData floor = test::quad(4.0f);
+  floor.materials[0].diffuse = glm::vec4(albedo, 1.0f);
+  const glm::mat4 flat =
+      glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -0.5f, 0.0f)) *
+      glm::rotate(glm::mat4(1.0f), std::numbers::pi_v<float> / 2, glm::vec3(1, 0, 0));
+  Framebuffer fb = test::render_or_die(scene_with_mesh(floor, flat), cam, s);
+  const glm::vec2 px = *project_to_pixel(cam, 32, 32, glm::vec3(0.0f, -0.5f, 0.5f));
+  const glm::vec4 lit = at(fb, static_cast<int>(px.x), static_cast<int>(px.y));
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(lit[k], albedo[k] * radiance[k] * 0.6f, 1e-4f) << k;
+  EXPECT_EQ(lit.a, 1.0f);
+
+  fb = test::render_or_die(scene_with_mesh(floor), cam, s);  // the wall: facing the camera
+  EXPECT_EQ(at(fb, 16, 16), glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+
+  // Normalised internally: any length gives the same light.
+  s.lighting.rim.direction_to_light *= 5.0f;
+  const Framebuffer longer = test::render_or_die(scene_with_mesh(floor, flat), cam, s);
+  EXPECT_NEAR(at(longer, static_cast<int>(px.x), static_cast<int>(px.y)).r, lit.r, 1e-6f);
+
+  Expected<Scene> empty = Scene::create(test::shared_device());
+  ASSERT_TRUE(empty.has_value() && empty->commit().has_value());
+  s.ground.mode = GroundMode::visible;
+  s.ground.height = -1.0f;
+  s.ground.albedo = albedo;
+  fb = test::render_or_die(*empty, cam, s);
+  const glm::vec2 g = *project_to_pixel(cam, 32, 32, glm::vec3(0.0f, -1.0f, 1.0f));
+  const glm::vec4 ground = at(fb, static_cast<int>(g.x), static_cast<int>(g.y));
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(ground[k], albedo[k] * radiance[k] * 0.6f, 1e-4f) << k;
+}
+
+// --- Transparent shadows and occlusion ------------------------------------------------------
+
+// How a test makes the occluder half transparent: each source multiplies into the opacity
+// (render/mesh.h: diffuse.a x texture alpha x vertex-colour alpha).
+enum class HalfBy { opaque, diffuse_alpha, vertex_alpha, texture_alpha };
+
+MeshData occluder(HalfBy how, float half_size, const std::string& texture_path) {
+  MeshData q = test::quad(half_size);
+  switch (how) {
+    case HalfBy::opaque:
+      break;
+    case HalfBy::diffuse_alpha:
+      q.materials[0].diffuse.a = 0.5f;
+      break;
+    case HalfBy::vertex_alpha:
+      q.colors.assign(q.positions.size(), glm::vec4(1.0f, 1.0f, 1.0f, 0.5f));
+      break;
+    case HalfBy::texture_alpha:
+      q.materials[0].diffuse_texture = texture_path;
+      break;
+  }
+  return q;
+}
+
+// A 2x2 texture of alpha 0.5 (white, straight alpha; EXR stores it premultiplied).
+std::string half_alpha_texture(const test::TempDir& dir) {
+  Framebuffer texels;
+  texels.width = texels.height = 2;
+  texels.rgba.assign(4, glm::vec4(0.5f, 0.5f, 0.5f, 0.5f));
+  EXPECT_TRUE(write_exr(dir.file("half.exr"), texels).has_value());
+  return dir.file("half.exr");
+}
+
+// A horizontal quad at y = 0 under a key light straight above (camera space (0,1,0) with the
+// front camera) throws its shadow onto a shadow catcher at y = -1. The catcher's alpha is
+// (1 - key visibility) * shadow_opacity: 0.6 under an opaque occluder, and half of that, 0.3,
+// under one of opacity 0.5, whose shadow rays pass with probability 0.5. Mean over a 5x5 patch
+// at 256 spp: 6400 shadow rays, standard error 0.6 * 0.5 / 80 = 0.004.
+TEST(RendererTransparentShadows, HalfTransparentOccluderCastsHalfTheShadow) {
+  test::TempDir dir;
+  const std::string texture = half_alpha_texture(dir);
+  const glm::mat4 flat =
+      glm::rotate(glm::mat4(1.0f), std::numbers::pi_v<float> / 2, glm::vec3(1, 0, 0));
+  RenderSettings s = plain_settings(64, 64, 256);
+  s.lighting.key.direction_to_light = glm::vec3(0.0f, 1.0f, 0.0f);
+  s.ground.mode = GroundMode::shadow_catcher;
+  s.ground.height = -1.0f;
+  s.ground.shadow_opacity = 0.6f;
+  const Camera cam = front_camera(4.0f, 50.0f);
+  const glm::vec2 under = *project_to_pixel(cam, 64, 64, glm::vec3(0.0f, -1.0f, 0.0f));
+  for (HalfBy how :
+       {HalfBy::opaque, HalfBy::diffuse_alpha, HalfBy::vertex_alpha, HalfBy::texture_alpha}) {
+    Expected<Scene> scene = Scene::create(test::shared_device());
+    ASSERT_TRUE(scene.has_value());
+    std::vector<std::string> warnings;
+    const Expected<MeshId> mesh = scene->add_mesh(occluder(how, 1.0f, texture), &warnings);
+    ASSERT_TRUE(mesh.has_value()) << mesh.error().message;
+    EXPECT_TRUE(warnings.empty()) << warnings.front();
+    ASSERT_TRUE(scene->add_instance(*mesh, flat, 1).has_value());
+    ASSERT_TRUE(scene->commit().has_value());
+    const Framebuffer fb = test::render_or_die(*scene, cam, s);
+    double sum = 0.0;
+    float lo = 1.0f, hi = 0.0f;
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) {
+        const glm::vec4 p = at(fb, static_cast<int>(under.x) + dx, static_cast<int>(under.y) + dy);
+        EXPECT_EQ(glm::vec3(p), glm::vec3(0.0f));
+        sum += p.a;
+        lo = std::min(lo, p.a);
+        hi = std::max(hi, p.a);
+      }
+    }
+    const double mean = sum / 25.0;
+    if (how == HalfBy::opaque) {
+      // Unchanged: every shadow ray is blocked, every pixel 0.6 (up to the sum's rounding).
+      EXPECT_NEAR(lo, 0.6f, 1e-5f);
+      EXPECT_NEAR(hi, 0.6f, 1e-5f);
+    } else {
+      EXPECT_NEAR(mean, 0.3, 0.02) << "source " << static_cast<int>(how);
+      // Each pixel is an average of 256 pass/block decisions, not all-or-nothing.
+      EXPECT_GT(lo, 0.15f) << "source " << static_cast<int>(how);
+      EXPECT_LT(hi, 0.45f) << "source " << static_cast<int>(how);
+    }
+  }
+}
+
+// Ambient occlusion under a large horizontal sheet: a visible ground at y = -1, lit by the sky
+// alone (radiance 1, albedo 1), under a 400 x 400 sheet at y = 0. Every cosine-distributed
+// occlusion ray from the ground meets the sheet within ao_distance (except for a fraction
+// below 1e-4 at grazing angles), so an opaque sheet leaves the ground black, and a sheet of
+// opacity 0.5 lets half of them escape: colour 0.5. The camera sits between ground and
+// sheet, looking down at the ground, so its own rays never meet the sheet there.
+TEST(RendererTransparentShadows, OcclusionRaysPassHalfTransparentSurfaces) {
+  const glm::mat4 flat =
+      glm::rotate(glm::mat4(1.0f), std::numbers::pi_v<float> / 2, glm::vec3(1, 0, 0));
+  RenderSettings s = plain_settings(16, 16, 64);
+  s.lighting.key.radiance = glm::vec3(0.0f);
+  s.lighting.sky = glm::vec3(1.0f);
+  s.lighting.ao_samples = 16;
+  s.lighting.ao_distance = 1000.0f;
+  s.ground.mode = GroundMode::visible;
+  s.ground.height = -1.0f;
+  s.ground.albedo = glm::vec3(1.0f);
+  Camera cam;
+  cam.from = glm::vec3(0.0f, -0.5f, -1.0f);
+  cam.to = glm::vec3(0.0f, -1.0f, 0.0f);
+  cam.vertical_fov_deg = 20.0f;
+  for (HalfBy how : {HalfBy::opaque, HalfBy::diffuse_alpha, HalfBy::vertex_alpha}) {
+    const Framebuffer fb =
+        test::render_or_die(scene_with_mesh(occluder(how, 200.0f, ""), flat), cam, s);
+    // The centre 4x4 pixels: 16 * 64 * 16 = 16384 occlusion rays, standard error 0.004.
+    double sum = 0.0;
+    for (int y = 6; y < 10; ++y) {
+      for (int x = 6; x < 10; ++x) {
+        EXPECT_EQ(at(fb, x, y).a, 1.0f);
+        sum += at(fb, x, y).r;
+      }
+    }
+    const double mean = sum / 16.0;
+    if (how == HalfBy::opaque) {
+      EXPECT_LT(mean, 0.002);
+    } else {
+      EXPECT_NEAR(mean, 0.5, 0.02) << "source " << static_cast<int>(how);
+    }
+  }
+}
+
+// The pass-or-block choices are a function of (pixel, sample, ray, triangle): the image is
+// bit-identical for any thread count and tile size, and differs from frame to frame.
+TEST(RendererTransparentShadows, DeterministicForAnyThreadCount) {
+  MeshData sheet = occluder(HalfBy::diffuse_alpha, 1.0f, "");
+  const glm::mat4 flat =
+      glm::rotate(glm::mat4(1.0f), std::numbers::pi_v<float> / 2, glm::vec3(1, 0, 0));
+  Scene scene = scene_with_mesh(sheet, flat);
+  RenderSettings s = plain_settings(40, 40, 4);
+  s.lighting.key.direction_to_light = glm::vec3(0.3f, 1.0f, 0.2f);
+  s.lighting.sky = glm::vec3(0.5f);
+  s.lighting.ao_samples = 2;
+  s.ground.mode = GroundMode::visible;
+  s.ground.height = -1.0f;
+  s.threads = 1;
+  const Camera cam = front_camera(4.0f, 50.0f);
+  const Framebuffer reference = test::render_or_die(scene, cam, s, 3);
+  for (int threads : {1, 2}) {
+    for (int tile : {4, 32}) {
+      s.threads = threads;
+      s.tile_size = tile;
+      const Framebuffer fb = test::render_or_die(scene, cam, s, 3);
+      EXPECT_EQ(
+          std::memcmp(fb.rgba.data(), reference.rgba.data(), fb.rgba.size() * sizeof(glm::vec4)), 0)
+          << threads << " threads, tile " << tile;
+    }
+  }
+  const Framebuffer other = test::render_or_die(scene, cam, s, 4);
+  EXPECT_NE(
+      std::memcmp(other.rgba.data(), reference.rgba.data(), other.rgba.size() * sizeof(glm::vec4)),
+      0);
 }
 
 // --- Determinism ----------------------------------------------------------------------------
