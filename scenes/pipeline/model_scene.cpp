@@ -58,22 +58,25 @@ std::string resolve_texture(const anim::xfile::Material& material, std::size_t i
   std::replace(portable.begin(), portable.end(), '\\', '/');
   const fs::path given(portable);
   std::vector<fs::path> candidates;
-  if (given.is_absolute()) {
-    candidates.push_back(given);
-  } else {
-    candidates.push_back(options.texture_dir / given);
+  if (given.is_absolute()) candidates.push_back(given);
+  // The model's folder first, then the extra folders in the order given. In each, the path as
+  // written and then, since exporters often keep the artist's folder structure while the
+  // texture ships beside the model (or in one textures folder), the bare file name.
+  std::vector<fs::path> folders{options.texture_dir};
+  folders.insert(folders.end(), options.texture_paths.begin(), options.texture_paths.end());
+  for (const fs::path& folder : folders) {
+    if (!given.is_absolute()) candidates.push_back(folder / given);
+    if (given.has_parent_path()) candidates.push_back(folder / given.filename());
   }
-  // Exporters often keep the artist's folder structure; the texture usually ships beside the
-  // model, so the bare file name is tried too.
-  if (given.has_parent_path()) candidates.push_back(options.texture_dir / given.filename());
   std::error_code ec;
   for (const fs::path& c : candidates) {
     if (fs::is_regular_file(c, ec)) return c.string();
   }
   if (warnings) {
+    std::string looked;
+    for (const fs::path& c : candidates) looked += (looked.empty() ? "" : ", ") + c.string();
     warnings->push_back(where + ": " + material_label(material, index) + ": texture '" + name +
-                        "' not found (looked for " + candidates.front().string() +
-                        "); using the diffuse colour");
+                        "' not found (looked for " + looked + "); using the diffuse colour");
   }
   return "";
 }
@@ -118,6 +121,31 @@ Expected<ConvertedMesh> convert_mesh(const Model& model, std::size_t index,
     }
   }
 
+  // Vertex colours are per position (MeshVertexColors indexes positions), like the uvs, so every
+  // render vertex split from a position carries that position's colour. A mesh whose colours are
+  // all opaque white passes none: it renders exactly as without the list.
+  std::vector<glm::vec4> colours;
+  bool bad_colour = false;
+  if (mesh.vertex_colors.size() == mesh.positions.size()) {
+    bool all_white = true;
+    colours.reserve(mesh.vertex_colors.size());
+    for (const anim::xfile::Vec4& c : mesh.vertex_colors) {
+      glm::vec4 colour(c);
+      for (int k = 0; k < 4; ++k) {
+        float clamped = std::isfinite(colour[k]) ? std::max(colour[k], 0.0f) : 1.0f;
+        if (k == 3) clamped = std::min(clamped, 1.0f);
+        bad_colour |= clamped != colour[k];
+        colour[k] = clamped;
+      }
+      all_white &= colour == glm::vec4(1.0f);
+      colours.push_back(colour);
+    }
+    if (all_white) colours.clear();
+  }
+  if (bad_colour && warnings) {
+    warnings->push_back(where + ": negative, non-finite or above-1 alpha vertex colours clamped");
+  }
+
   // A render vertex per distinct (position, normal) pair, numbered in first-use order so the
   // conversion is deterministic.
   std::unordered_map<std::uint64_t, std::uint32_t> vertex_of;
@@ -137,6 +165,7 @@ Expected<ConvertedMesh> convert_mesh(const Model& model, std::size_t index,
         const double* uv = &uv_set->values[static_cast<std::size_t>(p) * uv_set->dimension];
         data.uvs.emplace_back(static_cast<float>(uv[0]), static_cast<float>(uv[1]));
       }
+      if (!colours.empty()) data.colors.push_back(colours[p]);
     }
     return it->second;
   };

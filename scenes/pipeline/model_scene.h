@@ -17,10 +17,16 @@
 // - Materials: Material::face_color → diffuse RGB and opacity (clamped to [0, 1]), specular,
 //   power, emissive (negative values clamped to 0). The diffuse texture is the first
 //   TextureFilename, else the first effect texture parameter (is_texture_param); relative
-//   paths resolve against `texture_dir` (the .X file's folder), trying the file name alone
-//   there when the full relative path does not exist. A texture that is not found is a warning
-//   and the colour is used alone. A mesh without a material list uses render/'s default
-//   material (grey 0.8). Vertex colours are not rendered (render/ has no per-vertex colour).
+//   paths resolve against `texture_dir` (the .X file's folder), then against each of
+//   `texture_paths` in order; in each folder the path as written is tried, then the file name
+//   alone. A texture that is not found is a warning naming every place looked at, and the
+//   colour is used alone. A mesh without a material list uses render/'s default material
+//   (grey 0.8).
+// - Vertex colours (MeshVertexColors, per position; unlisted ones white) become render/'s
+//   per-vertex colours, which multiply the material's diffuse colour and opacity (render/mesh.h);
+//   every render vertex split from a position gets that position's colour. Non-finite values
+//   become 1, negative ones 0, alpha above 1 is 1 (reported). A list that is all opaque white is
+//   dropped.
 // - Skin: one render bone per SkinWeights, weights used as given (non-finite or negative
 //   weights become 0, reported). A bone whose frame does not exist keeps its bind pose relative
 //   to the mesh's frame (world_from_bone = world_from_mesh_frame · inverse(bone_from_mesh)). A
@@ -68,6 +74,9 @@ struct ConvertedModel {
 struct ConvertOptions {
   // Folder relative texture paths resolve against; usually the .X file's folder.
   std::filesystem::path texture_dir;
+  // Extra folders searched after texture_dir, in order (the CLI's --texture-path). Empty by
+  // default.
+  std::vector<std::filesystem::path> texture_paths;
 };
 
 // Converts every mesh of `model`. Warnings (skipped meshes, missing textures, odd weights) are

@@ -105,6 +105,8 @@ struct RenderJob {
   OutputOptions output;
   std::string isa;            // pins Embree's kernels (render/device.h); "" = the best available
   FrameHook* hook = nullptr;  // optional; not owned, must outlive run_render_job
+  // Extra texture folders, searched in order after the model's own (ConvertOptions::texture_paths).
+  std::vector<std::filesystem::path> texture_paths;
 };
 
 // Nothing, or the first problem with the job's values (ranges, combinations). Touches no file.

@@ -1,5 +1,9 @@
 # Tests of scenes/pipeline/: the model -> render conversion and the render job.
 find_package(OpenEXR REQUIRED)
+# The texture tests write BMP/TGA/PNG/JPEG with OpenImageIO (find_package fails on Debian 12:
+# render-anchors.md §1).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 add_executable(xanim_pipeline_tests
   job_overrides_test.cpp
   model_scene_test.cpp
@@ -7,7 +11,8 @@ add_executable(xanim_pipeline_tests
   pipeline_test_util.cpp pipeline_test_util.h
 )
 target_link_libraries(xanim_pipeline_tests PRIVATE
-  xanim::pipeline xanim::test_support OpenEXR::OpenEXR GTest::gtest_main xanim_warnings)
+  xanim::pipeline xanim::test_support OpenEXR::OpenEXR PkgConfig::OIIO GTest::gtest_main
+  xanim_warnings)
 gtest_discover_tests(xanim_pipeline_tests PROPERTIES LABELS "scenes;render" DISCOVERY_TIMEOUT 60)
 
 # scenes/pipeline/internal/ is private to scenes/pipeline/: a file outside it that includes

@@ -1,9 +1,15 @@
 // SPDX-License-Identifier: MIT
 // Model → render conversion: vertex splitting, materials, skin data, posed bounds.
+#include <cstring>
+#include <fstream>
+
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include "anim/xfile/loader.h"
 #include "pipeline_test_util.h"
+#include "render/renderer.h"
+#include "render/texture.h"
 #include "scenes/pipeline/model_scene.h"
 
 namespace xanim::scenes {
@@ -156,6 +162,230 @@ TEST(ModelSceneConvert, ZeroScaleHidesARigidMeshInBoundsAndScene) {
   const Expected<void> s = scene->pose(world);
   EXPECT_FALSE(s.has_value());
   EXPECT_NE(s.error().message.find("frame 0"), std::string::npos) << s.error().message;
+}
+
+// --- Vertex colours ---------------------------------------------------------------------------
+
+// xfile-format.md §7 (MeshVertexColors): colours are indexed by position, like the texture
+// coordinates, so every render vertex split from a position (here 8 positions, 24 render
+// vertices: one per face normal) carries that position's colour.
+TEST(ModelSceneVertexColours, FollowTheirPositionAcrossSplitVertices) {
+  test::XFile f;
+  test::XMesh cube = shared_cube();
+  for (int i = 0; i < 8; ++i)
+    cube.colors.push_back(
+        {i & 1 ? 1.0 : 0.0, i & 2 ? 1.0 : 0.25, i & 4 ? 0.5 : 0.0, 1.0 - 0.1 * i});
+  f.frames.push_back({"F", glm::dmat4(1.0), {cube}, {}});
+  std::string text = test::to_text(f);
+  const std::string normals =
+      "MeshNormals { 6; 0;0;-1;, 0;0;1;, 0;-1;0;, 0;1;0;, -1;0;0;, 1;0;0;; "
+      "6; 4;0,0,0,0;, 4;1,1,1,1;, 4;2,2,2,2;, 4;3,3,3,3;, 4;4,4,4,4;, 4;5,5,5,5;; }\n";
+  text.insert(text.find("MeshVertexColors"), normals);
+  auto model = anim::xfile::load_memory(text, "cube.x");
+  ASSERT_TRUE(model) << model.error().message;
+  std::vector<std::string> warnings;
+  auto converted = convert_model(*model, {}, &warnings);
+  ASSERT_TRUE(converted.has_value()) << converted.error().message;
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  const render::MeshData& d = converted->meshes[0].data;
+  ASSERT_EQ(d.positions.size(), 24u);
+  ASSERT_EQ(d.colors.size(), 24u);
+  for (std::size_t v = 0; v < d.positions.size(); ++v) {
+    const glm::vec3& p = d.positions[v];
+    const int i = (p.x > 0 ? 1 : 0) | (p.y > 0 ? 2 : 0) | (p.z > 0 ? 4 : 0);
+    EXPECT_EQ(d.colors[v], glm::vec4(cube.colors[i])) << "render vertex " << v;
+  }
+}
+
+// Out-of-range values are clamped (reported once), and a list that is all opaque white is
+// dropped: the mesh renders exactly as one without colours.
+TEST(ModelSceneVertexColours, ClampedAndDroppedWhenAllWhite) {
+  test::XFile f;
+  test::XMesh tri;
+  tri.name = "Tri";
+  tri.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  tri.faces = {{0, 1, 2}};
+  tri.colors = {{-1.0, 0.5, 2.0, 1.5}, {1, 1, 1, 1}, {1, 1, 1, -0.5}};
+  f.frames.push_back({"F", glm::dmat4(1.0), {tri}, {}});
+  std::vector<std::string> warnings;
+  auto converted = convert_model(load(f), {}, &warnings);
+  ASSERT_TRUE(converted.has_value()) << converted.error().message;
+  const render::MeshData& d = converted->meshes[0].data;
+  ASSERT_EQ(d.colors.size(), 3u);
+  auto colour_at = [&](const glm::vec3& p) {
+    for (std::size_t v = 0; v < d.positions.size(); ++v) {
+      if (d.positions[v] == p) return d.colors[v];
+    }
+    ADD_FAILURE() << "no render vertex at " << p.x << "," << p.y << "," << p.z;
+    return glm::vec4(-1.0f);
+  };
+  EXPECT_EQ(colour_at({0, 0, 0}), glm::vec4(0.0f, 0.5f, 2.0f, 1.0f));  // RGB above 1 is kept
+  EXPECT_EQ(colour_at({1, 0, 0}), glm::vec4(1.0f));
+  EXPECT_EQ(colour_at({0, 1, 0}), glm::vec4(1.0f, 1.0f, 1.0f, 0.0f));
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("vertex colours clamped"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("'Tri'"), std::string::npos) << warnings[0];
+
+  f.frames[0].meshes[0].colors = {{1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}};
+  converted = convert_model(load(f), {}, &warnings);
+  ASSERT_TRUE(converted.has_value());
+  EXPECT_TRUE(converted->meshes[0].data.colors.empty());
+}
+
+// --- Texture search ----------------------------------------------------------------------------
+
+// A uniform 4x4 image of 8-bit sRGB (200, 100, 50), written with OpenImageIO in `format`.
+constexpr unsigned char kTexel[3] = {200, 100, 50};
+
+void write_uniform_texture(const std::filesystem::path& path) {
+  std::vector<unsigned char> pixels(4 * 4 * 3);
+  for (std::size_t i = 0; i < pixels.size(); ++i) pixels[i] = kTexel[i % 3];
+  auto out = OIIO::ImageOutput::create(path.string());
+  ASSERT_TRUE(out) << path << ": " << OIIO::geterror();
+  OIIO::ImageSpec spec(4, 4, 3, OIIO::TypeDesc::UINT8);
+  ASSERT_TRUE(out->open(path.string(), spec)) << out->geterror();
+  ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, pixels.data())) << out->geterror();
+  ASSERT_TRUE(out->close());
+}
+
+// OpenImageIO reads DDS but cannot write it: an uncompressed 32-bit A8R8G8B8 DDS by hand
+// (DDS_HEADER: size 124, flags CAPS|HEIGHT|WIDTH|PITCH|PIXELFORMAT, pitch 16; DDS_PIXELFORMAT:
+// size 32, flags RGB|ALPHAPIXELS, 32 bits, masks R 0xff0000 G 0xff00 B 0xff A 0xff000000;
+// caps TEXTURE). Pixels are stored B, G, R, A in memory.
+void write_uniform_dds(const std::filesystem::path& path) {
+  std::uint32_t header[31] = {};
+  header[0] = 124;
+  header[1] = 0x1 | 0x2 | 0x4 | 0x8 | 0x1000;
+  header[2] = 4;   // height
+  header[3] = 4;   // width
+  header[4] = 16;  // pitch
+  header[18] = 32;
+  header[19] = 0x40 | 0x1;
+  header[21] = 32;
+  header[22] = 0x00ff0000u;
+  header[23] = 0x0000ff00u;
+  header[24] = 0x000000ffu;
+  header[25] = 0xff000000u;
+  header[26] = 0x1000;
+  std::string bytes = "DDS ";
+  bytes.append(reinterpret_cast<const char*>(header), sizeof header);
+  for (int i = 0; i < 16; ++i) {
+    bytes += static_cast<char>(kTexel[2]);
+    bytes += static_cast<char>(kTexel[1]);
+    bytes += static_cast<char>(kTexel[0]);
+    bytes += static_cast<char>(0xff);
+  }
+  test::write_text(path, bytes);
+}
+
+test::XFile textured_wall(const std::string& texture) {
+  test::XFile f;
+  test::XMesh quad = test::quad(1.0);
+  test::XMaterial m;
+  m.rgba = {0.5, 0.25, 1.0, 1.0};
+  m.texture = texture;
+  quad.materials = {m};
+  f.frames.push_back({"Wall", glm::dmat4(1.0), {quad}, {}});
+  return f;
+}
+
+// The centre pixel of the converted model seen head-on under a key light of radiance 1 along
+// the view axis (N.L = 1, no other light): diffuse x texel, exactly (the texture is uniform).
+glm::vec4 centre_pixel(const ConvertedModel& converted, std::vector<std::string>* warnings) {
+  auto device = render::Device::create();
+  EXPECT_TRUE(device.has_value());
+  auto scene = ModelScene::create(*device, converted, warnings);
+  EXPECT_TRUE(scene.has_value()) << scene.error().message;
+  render::Camera cam;
+  cam.from = glm::vec3(0.0f, 0.0f, -3.0f);
+  cam.to = glm::vec3(0.0f);
+  render::RenderSettings s;
+  s.width = s.height = 9;
+  s.spp = 1;
+  s.lighting.key.direction_to_light = glm::vec3(0.0f, 0.0f, -1.0f);
+  s.lighting.key.angular_diameter_deg = 0.0f;
+  s.lighting.fill.radiance = glm::vec3(0.0f);
+  s.lighting.sky = glm::vec3(0.0f);
+  s.lighting.ao_samples = 0;
+  render::Framebuffer fb;
+  EXPECT_TRUE(render::render(scene->scene(), cam, s, 0, fb).has_value());
+  return fb.rgba[4 * 9 + 4];
+}
+
+// model_scene.h: relative texture paths are looked for in the model's folder, then in each
+// extra folder in order; in each, the path as written, then the bare file name. Without the
+// extra folder the texture is not found (a warning naming it, the diffuse colour alone); with
+// it, the centre pixel is diffuse x the texel decoded from sRGB, for each format D3D exports
+// use (BMP, TGA, PNG, JPEG, DDS; JPEG within its quantisation error).
+TEST(ModelSceneTextures, ExtraFoldersAreSearchedForEveryFormat) {
+  test::TempDir model_dir, texture_dir, empty_dir;
+  const glm::vec3 diffuse(0.5f, 0.25f, 1.0f);
+  const glm::vec3 texel(render::srgb_to_linear(kTexel[0] / 255.0f),
+                        render::srgb_to_linear(kTexel[1] / 255.0f),
+                        render::srgb_to_linear(kTexel[2] / 255.0f));
+  for (const char* format : {"png", "tga", "bmp", "jpg", "dds"}) {
+    const std::string ext = format;
+    const std::string name = "wall." + ext;
+    if (ext == "dds") {
+      write_uniform_dds(texture_dir.path() / name);
+    } else {
+      write_uniform_texture(texture_dir.path() / name);
+    }
+    const anim::xfile::Model model = load(textured_wall("maps/" + name));
+    ConvertOptions options;
+    options.texture_dir = model_dir.path();
+
+    std::vector<std::string> warnings;
+    auto without = convert_model(model, options, &warnings);
+    ASSERT_TRUE(without.has_value()) << without.error().message;
+    EXPECT_EQ(without->meshes[0].data.materials[0].diffuse_texture, "");
+    ASSERT_EQ(warnings.size(), 1u) << ext;
+    EXPECT_NE(warnings[0].find("texture 'maps/" + name + "' not found"), std::string::npos)
+        << warnings[0];
+    EXPECT_NE(warnings[0].find((model_dir.path() / "maps" / name).string()), std::string::npos)
+        << warnings[0];
+    const glm::vec4 plain = centre_pixel(*without, nullptr);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(plain[k], diffuse[k], 1e-5f) << ext;
+
+    options.texture_paths = {empty_dir.path(), texture_dir.path()};
+    warnings.clear();
+    auto with = convert_model(model, options, &warnings);
+    ASSERT_TRUE(with.has_value()) << with.error().message;
+    EXPECT_TRUE(warnings.empty()) << warnings.front();
+    EXPECT_EQ(with->meshes[0].data.materials[0].diffuse_texture,
+              (texture_dir.path() / name).string());
+    const glm::vec4 textured = centre_pixel(*with, &warnings);
+    EXPECT_TRUE(warnings.empty()) << warnings.front();
+    const float tolerance = ext == "jpg" ? 0.02f : 1e-4f;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(textured[k], diffuse[k] * texel[k], tolerance) << ext << " channel " << k;
+    }
+    EXPECT_EQ(textured.a, 1.0f);
+  }
+}
+
+// The search order: the model's folder beats the extra folders, and the first extra folder
+// beats the second; in each folder the path as written beats the bare file name.
+TEST(ModelSceneTextures, SearchOrderIsModelFolderThenExtraFoldersInOrder) {
+  test::TempDir model_dir, first, second;
+  const anim::xfile::Model model = load(textured_wall("maps/t.png"));
+  ConvertOptions options;
+  options.texture_dir = model_dir.path();
+  options.texture_paths = {first.path(), second.path()};
+  auto resolved = [&] {
+    auto c = convert_model(model, options);
+    EXPECT_TRUE(c.has_value());
+    return c->meshes[0].data.materials[0].diffuse_texture;
+  };
+  write_uniform_texture(second.path() / "t.png");
+  EXPECT_EQ(resolved(), (second.path() / "t.png").string());
+  std::filesystem::create_directories(second.path() / "maps");
+  write_uniform_texture(second.path() / "maps" / "t.png");
+  EXPECT_EQ(resolved(), (second.path() / "maps" / "t.png").string());
+  write_uniform_texture(first.path() / "t.png");
+  EXPECT_EQ(resolved(), (first.path() / "t.png").string());
+  write_uniform_texture(model_dir.path() / "t.png");
+  EXPECT_EQ(resolved(), (model_dir.path() / "t.png").string());
 }
 
 }  // namespace

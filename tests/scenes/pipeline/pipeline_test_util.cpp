@@ -71,6 +71,16 @@ void write_mesh(std::ostringstream& out, const XMesh& m) {
     list(out, m.uvs, [&](const glm::dvec2& uv) { out << num(uv.x) << ";" << num(uv.y) << ";"; });
     out << "}\n";
   }
+  if (!m.colors.empty()) {
+    // IndexedColor: the position index, then RGBA.
+    out << "MeshVertexColors {\n" << m.colors.size() << ";\n";
+    for (std::size_t i = 0; i < m.colors.size(); ++i) {
+      const glm::dvec4& c = m.colors[i];
+      out << i << ";" << num(c.r) << ";" << num(c.g) << ";" << num(c.b) << ";" << num(c.a)
+          << (i + 1 == m.colors.size() ? ";;;\n" : ";;,\n");
+    }
+    out << "}\n";
+  }
   if (!m.materials.empty()) {
     out << "MeshMaterialList {\n" << m.materials.size() << ";\n" << m.faces.size() << ";\n";
     for (std::size_t f = 0; f < m.faces.size(); ++f) {

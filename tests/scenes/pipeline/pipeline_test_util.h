@@ -41,6 +41,7 @@ struct XMesh {
   std::vector<std::vector<uint32_t>> faces;
   std::vector<glm::dvec3> normals;   // per vertex (MeshNormals with the faces' indices), or empty
   std::vector<glm::dvec2> uvs;       // per vertex, or empty
+  std::vector<glm::dvec4> colors;    // per vertex (MeshVertexColors, RGBA), or empty
   std::vector<XMaterial> materials;  // empty: no MeshMaterialList
   std::vector<uint32_t> face_materials;  // empty: material 0 for all
   std::vector<XSkinWeights> skin;
