@@ -324,6 +324,14 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
          },
          "background R,G,B,A (straight alpha; default transparent)")
       ->check(floats_validator(4, "R,G,B,A"));
+  // One folder per occurrence (so it never swallows the model argument); a missing folder is a
+  // usage error naming it.
+  sub->add_option("--texture-path", o.texture_paths,
+                  "a folder to search for textures after the model's own; repeatable, searched "
+                  "in the order given")
+      ->check(CLI::ExistingDirectory)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   CLI::Option* sheet = sub->add_option(
       "--contact-sheet", o.contact_sheet,
@@ -476,6 +484,7 @@ int run_render(RenderOptions& o) {
     default_name = std::filesystem::path(o.model).stem().string();
   }
   scenes::apply(o.flags, job);
+  job.texture_paths.insert(job.texture_paths.end(), o.texture_paths.begin(), o.texture_paths.end());
   if (!out_given) {
     job.output.pattern =
         o.frames_in_page

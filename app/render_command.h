@@ -21,6 +21,7 @@ struct RenderOptions {
   scenes::JobOverrides flags;  // the flags given
   std::string pixel;           // "X,Y": trace one pixel
   bool quiet = false;
+  std::vector<std::string> texture_paths;  // --texture-path, in order (existing folders)
   // A labelled grid PNG of up to 24 frames spread evenly over the range (frame, time, callbacks).
   std::string contact_sheet;
   // The behaviour page (scenes/page/page_writer.h): a folder with index.html documenting the

@@ -2,6 +2,7 @@
 // The `xanim` binary run as a user would: exit codes, messages, files. Fixtures are .X text the
 // tests write (tests/scenes/pipeline/pipeline_test_util.h).
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -277,6 +278,62 @@ TEST(CliRender, InputAndOutputErrorsHaveTheirExitCodes) {
   r = xanim({"render", dir / "a.x", "--out", dir / "one.exr"});  // 60 frames, one name
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, "placeholder")) << r.err;
+}
+
+// --texture-path DIR (repeatable): extra folders searched for textures after the model's own.
+// A uniform texture (a PPM of 8-bit sRGB (200, 100, 50)) lives in a folder apart from the
+// model. Shading is linear in the albedo (no specular or emissive here), so with the same seed
+// the textured centre pixel is the untextured one times the texel decoded from sRGB, channel
+// by channel; EXR half precision bounds the error at ~1e-3 relative.
+TEST(CliRender, TexturePathFindsTexturesElsewhere) {
+  TempDir dir;
+  fs::create_directories(dir.path() / "model");
+  fs::create_directories(dir.path() / "maps");
+  std::string ppm = "P6 4 4 255\n";
+  for (int i = 0; i < 16; ++i) ppm += std::string{'\xc8', '\x64', '\x32'};
+  write_text(dir.path() / "maps" / "wall.ppm", ppm);
+  XFile f;
+  xanim::test::XMesh quad = xanim::test::quad(1.0);
+  xanim::test::XMaterial m;
+  m.rgba = {0.5, 0.5, 0.5, 1.0};
+  m.texture = "wall.ppm";
+  quad.materials = {m};
+  f.frames.push_back({"Wall", glm::dmat4(1.0), {quad}, {}});
+  xanim::test::write(dir.path() / "model" / "wall.x", f);
+  const std::vector<std::string> common = {"render",   (dir.path() / "model" / "wall.x").string(),
+                                           "--frames", "0",
+                                           "--size",   "33x33",
+                                           "--spp",    "2",
+                                           "--quiet"};
+  auto run = [&](const std::string& out, std::vector<std::string> extra) {
+    std::vector<std::string> args = common;
+    args.insert(args.end(), {"--out", dir / out});
+    args.insert(args.end(), extra.begin(), extra.end());
+    return xanim(args);
+  };
+  CliRun r = run("plain.exr", {});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "texture 'wall.ppm' not found")) << r.err;
+  r = run("textured.exr", {"--texture-path", dir / "nowhere", "--texture-path", dir / "maps"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, dir / "nowhere")) << r.err;
+  r = run("textured.exr", {"--texture-path", dir / "model", "--texture-path", dir / "maps"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(contains(r.err, "wall.ppm")) << r.err;
+  const auto plain = xanim::test::read_exr(dir / "plain.exr");
+  const auto textured = xanim::test::read_exr(dir / "textured.exr");
+  ASSERT_TRUE(plain && textured);
+  const std::size_t centre = 16 * 33 + 16;
+  auto srgb_to_linear = [](double v) {
+    return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+  };
+  const double texel[3] = {srgb_to_linear(200 / 255.0), srgb_to_linear(100 / 255.0),
+                           srgb_to_linear(50 / 255.0)};
+  for (int c = 0; c < 3; ++c) {
+    const double base = plain->rgba[centre][c];
+    ASSERT_GT(base, 0.01) << c;
+    EXPECT_NEAR(textured->rgba[centre][c] / base, texel[c], 2e-3 + 2e-3 * texel[c]) << c;
+  }
 }
 
 TEST(CliRender, PixelPrintsTheSamples) {
