@@ -90,6 +90,8 @@ struct FrameContext {
   Ground ground;
   glm::vec4 background;
   int max_layers = 0;
+  // Some mesh carries the transparent-occlusion filter: occlusion rays need their keys.
+  bool see_through = false;
   float eps = 1e-4f;
   bool aovs = false;
 };
@@ -127,7 +129,10 @@ glm::vec4 surface_tint(const MeshRecord& mesh, const ShadeMaterial& sm, uint32_t
     tint = sm.texture->sample(uv);
   }
   if (!mesh.colors.empty()) {
-    tint *= w * mesh.colors[tri.x] + u * mesh.colors[tri.y] + v * mesh.colors[tri.z];
+    // Written relative to the first corner so that equal corner values come out exactly (an
+    // opaque mesh stays exactly opaque, 1 - u - v + u + v need not be 1 in floats).
+    const glm::vec4& c0 = mesh.colors[tri.x];
+    tint *= c0 + u * (mesh.colors[tri.y] - c0) + v * (mesh.colors[tri.z] - c0);
   }
   return tint;
 }
@@ -190,7 +195,8 @@ bool occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir
                uint32_t key) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  const ScopedOcclusionKey scoped_key(&key);
+  // Opaque scenes skip the hand-over entirely (no filter would read it).
+  const ScopedOcclusionKey scoped_key(f.see_through ? &key : nullptr);
   RTCRay ray;
   ray.org_x = org.x;
   ray.org_y = org.y;
@@ -231,8 +237,9 @@ float key_visibility(const FrameContext& f, const glm::vec3& p, const glm::vec3&
   }
   if (glm::dot(ng, dir) <= 0.0f) return 0.0f;
   ++c.shadow;
-  return occluded1(f, p, dir, kInf, sampling::hash(pixel_key, sample, kDimShadowOpacity)) ? 0.0f
-                                                                                          : 1.0f;
+  const uint32_t ray_key =
+      f.see_through ? sampling::hash(pixel_key, sample, kDimShadowOpacity) : 0u;
+  return occluded1(f, p, dir, kInf, ray_key) ? 0.0f : 1.0f;
 }
 
 // Fraction of cosine-distributed sky directions around `ns` that escape within ao_distance.
@@ -255,7 +262,8 @@ float sky_visibility(const FrameContext& f, const glm::vec3& p, const glm::vec3&
     if (glm::dot(dir, ng) <= 0.0f) continue;
     if (ground_distance(f, p, dir) < f.ao_distance) continue;
     ++c.occlusion;
-    const uint32_t ray_key = sampling::hash(pixel_key, sample * n + j, kDimOcclusionOpacity);
+    const uint32_t ray_key =
+        f.see_through ? sampling::hash(pixel_key, sample * n + j, kDimOcclusionOpacity) : 0u;
     if (!occluded1(f, p, dir, f.ao_distance, ray_key)) ++open;
   }
   return static_cast<float>(open) / static_cast<float>(n);
@@ -718,6 +726,7 @@ Expected<void> prepare_frame(const Scene& scene, const Camera& camera,
   f.ground = settings.ground;
   f.background = settings.background;
   f.max_layers = settings.max_transparent_layers;
+  for (const auto& mesh : data.meshes) f.see_through |= mesh->may_be_transparent;
   // Ray offsets scale with the scene so any length unit works.
   f.eps = 1e-4f * std::fmax(radius, glm::length(bounds.center) * 0.01f);
   f.aovs = settings.aov_depth || settings.aov_normal || settings.aov_id;

@@ -115,6 +115,8 @@ class Scene {
   // The top-level Embree scene of the last commit, for code that traces it directly (the
   // pipeline benchmark's bare-Embree baseline). Owned by the Scene; valid until the next
   // change, move or destruction; null while there are uncommitted changes. Never modify it.
+  // Meshes that can be see-through carry an occlusion filter that only render() drives: a
+  // direct rtcOccluded query sees them as opaque.
   RTCScene embree_scene() const;
 
   // For the renderer's internals; not part of the stable API.
