@@ -15,6 +15,7 @@
 
 #include "anim/xfile/loader.h"
 #include "render/image_io.h"
+#include "render/preview_writer.h"
 #include "render/writer_queue.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/pipeline/internal/render_job_parts.h"
@@ -57,12 +58,19 @@ void warn(JobObserver* observer, const std::string& message) {
   if (observer) observer->on_warning(message);
 }
 
-// The default range: one period of the longest set on an enabled track.
+double period_of(const anim::xfile::Model& model) {
+  return model.controller ? longest_enabled_period(*model.controller) : 0.0;
+}
+
+// The default range: the duration, else one period of the longest set on an enabled track,
+// else (a still model) the still model's turntable.
 FrameRange default_range(const RenderJob& job, const anim::xfile::Model& model) {
   // Frames 0 .. round(period · fps) − 1: the frame at the period's end is the loop's first
   // again, so it is not rendered (a timeline, scene_setup.h, includes it).
-  const double period_s = model.controller ? longest_enabled_period(*model.controller) : 0.0;
-  const double seconds = job.duration_s ? *job.duration_s : period_s;
+  const double period_s = period_of(model);
+  const double seconds = job.duration_s ? *job.duration_s
+                         : period_s > 0 ? period_s
+                                        : kStillModelDurationS;
   const long count = std::max(1L, std::lround(seconds * job.timeline.fps));
   return {0, count - 1};
 }
@@ -91,7 +99,10 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
     if (auto set = model.controller->track_animation_set(0)) p->plan.set_name = set->name();
   }
   p->plan.frames = job.frames ? *job.frames : default_range(job, model);
-  p->plan.framing = job.framing ? *job.framing : p->plan.frames;
+  // The shot frames the camera, so a chunk's pictures do not depend on where the chunk lies.
+  p->plan.framing = job.framing ? *job.framing : job.shot ? *job.shot : default_range(job, model);
+  p->plan.turntable_deg =
+      job.camera.turntable_deg.value_or(period_of(model) > 0 ? 0.0f : kStillModelTurntableDeg);
 
   // Output pattern before any heavy work, so a bad path fails fast.
   if (auto pattern = OutputPattern::parse(job.output.pattern); !pattern) {
@@ -167,9 +178,16 @@ render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long fr
 
 }  // namespace
 
+float CameraOptions::elevation() const {
+  return elevation_deg.value_or(kDefaultElevationDeg);
+}
+
 render::RenderSettings default_job_settings() {
   render::RenderSettings settings;
   settings.spp = 16;
+  settings.ground.mode = render::GroundMode::shadow_catcher;
+  // A soft key: shadows with a visible penumbra read as studio light, not as noon sun.
+  settings.lighting.key.angular_diameter_deg = kStudioKeyAngularDiameterDeg;
   return settings;
 }
 
@@ -188,6 +206,9 @@ Expected<void> validate(const RenderJob& job) {
   if (job.framing) {
     if (auto valid = validate_range(*job.framing, "framing"); !valid) return valid;
   }
+  if (job.shot) {
+    if (auto valid = validate_range(*job.shot, "shot"); !valid) return valid;
+  }
   if (job.duration_s && !(std::isfinite(*job.duration_s) && *job.duration_s > 0.0)) {
     return unexpected("duration must be a number of seconds > 0");
   }
@@ -199,26 +220,36 @@ Expected<void> validate(const RenderJob& job) {
   if (c.to && !finite_vec(*c.to)) return unexpected("camera target must be finite");
   if (!finite_vec(c.up) || glm::length(c.up) == 0.0f)
     return unexpected("up must be a finite non-zero vector");
-  if (c.from && (c.turntable_deg != 0.0f || c.elevation_deg != 0.0f || c.azimuth_deg != 0.0f)) {
+  // A value that changes nothing (a still turntable, eye level) is no conflict.
+  if (c.from && (c.turntable_deg.value_or(0.0f) != 0.0f || c.elevation_deg.value_or(0.0f) != 0.0f ||
+                 c.azimuth_deg != 0.0f)) {
     return unexpected(
         "turntable, azimuth and elevation apply to the automatic camera, not to an explicit "
         "--camera-from");
   }
-  if (!std::isfinite(c.turntable_deg) || !std::isfinite(c.azimuth_deg)) {
+  if (!std::isfinite(c.turntable_deg.value_or(0.0f)) || !std::isfinite(c.azimuth_deg)) {
     return unexpected("turntable and azimuth must be finite");
   }
-  if (!(c.elevation_deg > -89.0f && c.elevation_deg < 89.0f)) {
+  if (!(c.elevation() > -89.0f && c.elevation() < 89.0f)) {
     return unexpected("elevation must be in (-89, 89) degrees");
   }
   if (!(c.margin >= 0.0f && std::isfinite(c.margin))) return unexpected("margin must be >= 0");
   // The settings' own ranges: the renderer's one validator (the ground height comes later).
   if (auto valid = render::validate_settings(job.settings); !valid) return valid;
   const OutputOptions& r = job.output;
-  if (!r.preview_gif.empty()) {
-    if (!(job.timeline.fps <= 100.0))
-      return unexpected("a GIF preview needs fps <= 100 (GIF delays are 1/100 s)");
-    if (fs::path(r.preview_gif).extension() != ".gif")
-      return unexpected("the preview file must end in .gif");
+  if (!r.previews.empty()) {
+    std::set<std::string> seen;
+    for (const std::string& movie : r.previews) {
+      if (!render::is_preview_path(movie)) {
+        return unexpected("preview \"" + movie + "\": the file must end in .mp4 or .gif");
+      }
+      if (!seen.insert(fs::path(movie).lexically_normal().string()).second) {
+        return unexpected("preview \"" + movie + "\" is given twice");
+      }
+    }
+    if (auto rate = render::frame_rate_from_fps(job.timeline.fps); !rate) {
+      return unexpected(rate.error().with_context("preview"));
+    }
   }
   if (auto pattern = OutputPattern::parse(r.pattern); !pattern) return unexpected(pattern.error());
   return ok();
@@ -246,16 +277,19 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     }
     remove_stale_temporaries(out_dir, stems);
   }
-  std::unique_ptr<render::GifWriter> gif;
-  if (!job.output.preview_gif.empty()) {
-    if (auto prepared_dir = prepare_output_dir(parent_or_dot(job.output.preview_gif));
-        !prepared_dir) {
-      return unexpected(prepared_dir.error());
+  std::unique_ptr<render::PreviewWriter> preview;
+  if (!job.output.previews.empty()) {
+    for (const std::string& movie : job.output.previews) {
+      if (auto prepared_dir = prepare_output_dir(parent_or_dot(movie)); !prepared_dir) {
+        return unexpected(prepared_dir.error());
+      }
     }
-    auto opened = render::GifWriter::open(job.output.preview_gif, p.settings.width,
-                                          p.settings.height, static_cast<float>(job.timeline.fps));
+    // validate() checked that the rate is one a movie can hold.
+    const render::FrameRate rate = *render::frame_rate_from_fps(job.timeline.fps);
+    auto opened =
+        render::PreviewWriter::open(job.output.previews, p.settings.width, p.settings.height, rate);
     if (!opened.has_value()) return unexpected(fail(ErrorKind::output, opened.error().message));
-    gif = std::make_unique<render::GifWriter>(std::move(opened).value());
+    preview = std::make_unique<render::PreviewWriter>(std::move(opened).value());
   }
 
   render::DeviceOptions device_options;
@@ -275,6 +309,7 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
   std::optional<FrameLoop> loop;
   if (model.controller) loop.emplace(*model.controller, job.timeline);
   render::WriterQueue queue(2);
+  render::RenderProgress tile_progress;
   auto frame_error = [&](long k, const std::string& message) {
     (void)queue.drain();  // let writes of earlier frames finish; their errors are secondary
     return unexpected(fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + message));
@@ -313,9 +348,9 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
         (png_path.empty() || fs::exists(png_path, ec))) {
       report.skipped = true;
       ++summary.skipped;
-      if (gif) {
+      if (preview) {
         const int width = p.settings.width, height = p.settings.height;
-        queue.submit([path = report.path, g = gif.get(), k, width, height]() -> Expected<void> {
+        queue.submit([path = report.path, g = preview.get(), k, width, height]() -> Expected<void> {
           auto fb = render::read_exr(path);
           if (!fb.has_value())
             return unexpected(fb.error().with_context("frame " + std::to_string(k)));
@@ -343,7 +378,9 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
 
     const render::Camera camera = p.camera_at(job, k);
     render::Framebuffer fb;
-    auto stats = render::render(scene->scene(), camera, p.settings, static_cast<uint32_t>(k), fb);
+    if (observer) observer->on_frame_start(k, tile_progress);
+    auto stats = render::render(scene->scene(), camera, p.settings, static_cast<uint32_t>(k), fb,
+                                &tile_progress);
     if (!stats.has_value()) return frame_error(k, stats.error().message);
     report.render_s = stats->seconds;
     report.rays = stats->primary_rays + stats->shadow_rays + stats->occlusion_rays;
@@ -364,7 +401,7 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     exr.metadata = frame_metadata(job, p, k, report.time_s, report.global_time_s);
     exr.metadata.insert(exr.metadata.end(), hook_metadata.begin(), hook_metadata.end());
     queue.submit([fb = std::move(fb), exr = std::move(exr), path = report.path, png_path,
-                  g = gif.get(), k]() -> Expected<void> {
+                  g = preview.get(), k]() mutable -> Expected<void> {
       const std::string where = "frame " + std::to_string(k);
       if (Expected<void> s = render::write_exr(path, fb, exr); !s.has_value())
         return unexpected(s.error().with_context(where));
@@ -373,6 +410,9 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
           return unexpected(s.error().with_context(where));
       }
       if (g) {
+        // The movies get the frame as the EXR holds it, so a resume or an assembly from the
+        // files on disk encodes the same pictures.
+        render::round_to_exr_precision(fb);
         if (auto appended = g->append(fb); !appended) {
           return unexpected(appended.error().with_context(where + ": preview"));
         }
@@ -387,8 +427,8 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
   if (Expected<void> s = queue.drain(); !s.has_value()) {
     return unexpected(fail(ErrorKind::runtime, s.error().message));
   }
-  if (gif) {
-    if (Expected<void> s = gif->close(); !s.has_value()) {
+  if (preview) {
+    if (Expected<void> s = preview->close(); !s.has_value()) {
       return unexpected(fail(ErrorKind::output, s.error().message));
     }
   }

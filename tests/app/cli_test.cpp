@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -224,6 +226,30 @@ TEST(CliRender, RendersFramesWithPlainProgressLines) {
   EXPECT_TRUE(fs::exists(dir / "q.exr"));
 }
 
+// On a terminal the bar moves within a long frame (by finished tiles), before the frame ends.
+// `script` (util-linux) gives the command a pseudo-terminal and records what it drew.
+TEST(CliRender, ProgressBarMovesWithinAFrameOnATerminal) {
+  if (std::system("command -v script > /dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1)";
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const std::string command = std::string(XANIM_BINARY) + " render " + (dir / "a.x") +
+                              " --frames 0 --size 320x240 --spp 48 --threads 1 --out " +
+                              (dir / "t.exr");
+  const fs::path transcript = dir / "typescript";
+  const std::string run = "script -qec '" + command + "' " + transcript.string() + " > /dev/null";
+  ASSERT_EQ(std::system(run.c_str()), 0);
+  const std::string out = xanim::test::read_bytes(transcript);
+  // Every redraw starts with a carriage return; those before the frame ends say 0/1.
+  std::set<std::string> partial;
+  for (std::size_t at = out.find("\r["); at != std::string::npos; at = out.find("\r[", at + 1)) {
+    const std::string bar = out.substr(at + 1, 32);
+    if (out.compare(at + 33, 11, " 0/1 frames") == 0) partial.insert(bar);
+  }
+  EXPECT_GE(partial.size(), 2u) << "no movement within the frame:\n" << out;
+  EXPECT_TRUE(contains(out, "1/1 frames")) << out;
+  EXPECT_TRUE(fs::exists(dir / "t.exr"));
+}
+
 TEST(CliRender, FlagsAreValidatedBeforeAnyWork) {
   TempDir dir;
   xanim::test::write(dir / "a.x", animated());
@@ -245,7 +271,13 @@ TEST(CliRender, FlagsAreValidatedBeforeAnyWork) {
       {{"--elevation", "95"}, "elevation"},
       {{"--pixel", "3,4", "--png"}, "excludes"},
       {{"--ground", "mud"}, "ground"},
-      {{"--preview", dir / "p.gif", "--fps", "200"}, "fps <= 100"},
+      {{"--preview", dir / "p.avi"}, "must end in .mp4 or .gif"},
+      {{"--preview", dir / "p.gif", "--preview", dir / "p.gif"}, "given twice"},
+      {{"--preview", dir / "p.gif", "--fps", "2000"}, "fps"},
+      {{"--fps", "30000/0"}, "fraction such as 30000/1001"},
+      {{"--tiles", "6"}, "requires --contact-sheet"},
+      {{"--contact-sheet", dir / "s.png", "--tiles", "0"}, "--tiles"},
+      {{"--contact-sheet", dir / "s.png", "--tile-size", "8"}, "--tile-size"},
       {{"--out", dir / "a.png"}, ".exr"},
   };
   for (const Case& c : cases) {
@@ -406,11 +438,10 @@ TEST(CliRender, KilledRenderResumesWithSkipExisting) {
   }
   EXPECT_EQ(frames, 30);
   EXPECT_TRUE(fs::exists(dir / "o/timeline.json"));  // the resumed run's timeline covers them all
-  // A resumed frame equals the same frame of an uninterrupted render of that chunk, given the
-  // whole shot's framing (the automatic camera frames the framing range).
-  const CliRun again =
-      xanim({"render", dir / "a.x", "--frames", "28-29", "--framing", "0-29", "--size", "160x120",
-             "--spp", "16", "--out", dir / "p/a.####.exr", "--quiet"});
+  // A resumed frame equals the same frame of an uninterrupted render of that chunk, with no
+  // extra flag: the automatic camera frames the shot, whatever frames are rendered.
+  const CliRun again = xanim({"render", dir / "a.x", "--frames", "28-29", "--size", "160x120",
+                              "--spp", "16", "--out", dir / "p/a.####.exr", "--quiet"});
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_TRUE(xanim::test::read_bytes(dir / "o/a.0029.exr") ==
               xanim::test::read_bytes(dir / "p/a.0029.exr"));
