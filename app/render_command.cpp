@@ -381,6 +381,10 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
            "X,Y,Z");
   add_vec3(sub, "--key-radiance", f.key_radiance, "key light R,G,B (>= 0)", "R,G,B");
   add_vec3(sub, "--fill-radiance", f.fill_radiance, "fill light R,G,B (>= 0)", "R,G,B");
+  add_vec3(sub, "--rim-radiance", f.rim_radiance,
+           "rim light from behind R,G,B (>= 0; default " + text(scenes::kStudioRimRadiance) +
+               " each)",
+           "R,G,B");
   add_vec3(sub, "--sky", f.sky, "sky ambient R,G,B (>= 0)", "R,G,B");
   add_optional(sub, "--ao-samples", f.ao_samples,
                "ambient occlusion rays per sample (0 = unoccluded sky)")
@@ -399,6 +403,14 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
          },
          "background R,G,B,A (straight alpha; default transparent)")
       ->check(floats_validator(4, "R,G,B,A"));
+  // One folder per occurrence (so it never swallows the model argument); a missing folder is a
+  // usage error naming it.
+  sub->add_option("--texture-path", o.texture_paths,
+                  "a folder to search for textures after the model's own; repeatable, searched "
+                  "in the order given")
+      ->check(CLI::ExistingDirectory)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   CLI::Option* sheet = sub->add_option(
       "--contact-sheet", o.contact_sheet,
@@ -562,6 +574,7 @@ int make_job(RenderOptions& o, CommandJob& out) {
     default_name = std::filesystem::path(o.model).stem().string();
   }
   scenes::apply(o.flags, job);
+  job.texture_paths.insert(job.texture_paths.end(), o.texture_paths.begin(), o.texture_paths.end());
   if (!out_given) {
     job.output.pattern =
         o.frames_in_page

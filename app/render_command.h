@@ -24,6 +24,7 @@ struct RenderOptions {
   scenes::JobOverrides flags;  // the flags given
   std::string pixel;           // "X,Y": trace one pixel
   bool quiet = false;
+  std::vector<std::string> texture_paths;  // --texture-path, in order (existing folders)
   // A labelled grid PNG of frames spread evenly over the range (frame, time, callbacks).
   std::string contact_sheet;
   scenes::JobSheetOptions sheet;  // --tiles, --tile-size

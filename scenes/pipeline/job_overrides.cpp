@@ -51,6 +51,7 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.key_radiance, s.lighting.key.radiance);
   set_if(o.key_angular_diameter_deg, s.lighting.key.angular_diameter_deg);
   set_if(o.fill_radiance, s.lighting.fill.radiance);
+  set_if(o.rim_radiance, s.lighting.rim.radiance);
   set_if(o.sky, s.lighting.sky);
   set_if(o.ao_samples, s.lighting.ao_samples);
   set_if(o.background, s.background);

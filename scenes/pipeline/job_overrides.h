@@ -37,7 +37,7 @@ struct JobOverrides {
   std::optional<uint32_t> seed;
   std::optional<bool> aovs;  // all three AOVs
   std::optional<render::GroundMode> ground;
-  std::optional<glm::vec3> key_direction, key_radiance, fill_radiance, sky;
+  std::optional<glm::vec3> key_direction, key_radiance, fill_radiance, rim_radiance, sky;
   std::optional<int> ao_samples;
   std::optional<float> key_angular_diameter_deg;
   std::optional<glm::vec4> background;  // premultiplied

@@ -121,6 +121,7 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   std::vector<std::string> warnings;
   ConvertOptions convert;
   convert.texture_dir = parent_or_dot(job.model);
+  convert.texture_paths = job.texture_paths;
   auto converted = convert_model(model, convert, &warnings);
   for (const std::string& w : warnings) warn(observer, w);
   if (!converted.has_value()) return unexpected(fail(ErrorKind::input, converted.error().message));
@@ -187,6 +188,8 @@ render::RenderSettings default_job_settings() {
   settings.ground.mode = render::GroundMode::shadow_catcher;
   // A soft key: shadows with a visible penumbra read as studio light, not as noon sun.
   settings.lighting.key.angular_diameter_deg = kStudioKeyAngularDiameterDeg;
+  // A rim from behind separates the silhouette from the background.
+  settings.lighting.rim.radiance = glm::vec3(kStudioRimRadiance);
   return settings;
 }
 

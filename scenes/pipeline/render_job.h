@@ -70,6 +70,8 @@ inline constexpr float kStillModelTurntableDeg = 360.0f;
 inline constexpr double kStillModelDurationS = 4.0;
 // The key light's angular diameter in the job's settings (render::DirectionalLight).
 inline constexpr float kStudioKeyAngularDiameterDeg = 8.0f;
+// The rim light's radiance in the job's settings (render::Lighting::rim, off at the render level).
+inline constexpr float kStudioRimRadiance = 0.35f;
 
 // Where the frames go.
 struct OutputOptions {
@@ -88,7 +90,7 @@ struct OutputOptions {
 };
 
 // The job's render settings: RenderSettings' defaults with the studio look of a preview — 16
-// samples per pixel, a shadow-catching ground under the subject and a soft key light.
+// samples per pixel, a shadow-catching ground under the subject, a soft key light and a rim.
 render::RenderSettings default_job_settings();
 
 // Per-frame observation of the controller, for reports that follow the animation (the timeline
@@ -134,6 +136,8 @@ struct RenderJob {
   OutputOptions output;
   std::string isa;            // pins Embree's kernels (render/device.h); "" = the best available
   FrameHook* hook = nullptr;  // optional; not owned, must outlive run_render_job
+  // Extra texture folders, searched in order after the model's own (ConvertOptions::texture_paths).
+  std::vector<std::filesystem::path> texture_paths;
 };
 
 // Nothing, or the first problem with the job's values (ranges, combinations). Touches no file.

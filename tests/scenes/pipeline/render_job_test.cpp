@@ -34,6 +34,7 @@ void plain_lighting(RenderJob& job) {
   job.settings.lighting.sky = glm::vec3(0.0f);
   job.settings.lighting.ao_samples = 0;
   job.settings.lighting.key.angular_diameter_deg = 0.0f;
+  job.settings.lighting.rim.radiance = glm::vec3(0.0f);
 }
 
 RenderJob job_for(const fs::path& model, const TempDir& dir, const std::string& name = "f") {
@@ -410,6 +411,7 @@ TEST(RenderJobDefaults, StudioLook) {
   EXPECT_FALSE(job.camera.turntable_deg.has_value());
   EXPECT_EQ(job.settings.ground.mode, render::GroundMode::shadow_catcher);
   EXPECT_EQ(job.settings.lighting.key.angular_diameter_deg, 8.0f);
+  EXPECT_EQ(job.settings.lighting.rim.radiance, glm::vec3(0.35f));
   EXPECT_EQ(job.settings.spp, 16);
   // A lit box over the catcher: its shadow adds coverage where the ground is (alpha beyond the
   // box's own), and the top corner, above the horizon, stays transparent.
