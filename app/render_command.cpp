@@ -196,8 +196,7 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
     out << value;
     return out.str();
   };
-  sub->add_option("model", o.model, "the .X file, or a scene file (.json)")
-      ->required();
+  sub->add_option("model", o.model, "the .X file, or a scene file (.json)")->required();
   add_optional(sub, "--set", f.set,
                "play this animation set alone on track 0 (default: the file's controller as "
                "loaded)");
@@ -288,6 +287,19 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
           ->check(CLI::NonNegativeNumber)
           ->default_str(text(defaults.camera.margin));
   for (CLI::Option* auto_only : {turntable, azimuth, elevation, margin}) from->excludes(auto_only);
+  sub->add_option_function<std::string>(
+         "--up-axis", [&f](const std::string& v) { f.up_axis = *scenes::parse_up_axis(v); },
+         "the model's axis that points up (" + std::string(scenes::kUpAxisValues) +
+             "): the model is turned so it points up (world +Y) before framing, the ground and "
+             "the turntable; +Z for Z-up exports (3ds Max)")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            return scenes::parse_up_axis(v) ? std::string()
+                                            : "'" + v + "' is not an axis: expected one of " +
+                                                  std::string(scenes::kUpAxisValues);
+          },
+          "AXIS"))
+      ->default_str("+Y");
 
   // Lighting and ground.
   sub->add_option_function<std::string>(

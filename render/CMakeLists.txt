@@ -18,6 +18,8 @@ add_library(xanim_render STATIC
   device.cpp
   device.h
   framebuffer.h
+  framing.cpp
+  framing.h
   image_io.cpp
   image_io.h
   limits.h

@@ -6,6 +6,7 @@ add_library(xanim_scene_file
   scene_file.cpp scene_file.h
   scene_setup.cpp scene_setup.h
   timeline.cpp timeline.h
+  up_axis.cpp up_axis.h
 )
 add_library(xanim::scene_file ALIAS xanim_scene_file)
 target_link_libraries(xanim_scene_file PUBLIC xanim::anim xanim::xfile PRIVATE xanim_warnings)

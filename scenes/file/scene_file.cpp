@@ -557,7 +557,7 @@ xanim::Expected<SceneSpec> parse_scene(std::string_view text, std::string_view n
   if (!r.expect(root, "", Kind::object)) return xanim::unexpected(xanim::Error{r.error()});
   if (!r.only_fields(root, "",
                      {"model", "ticks_per_second", "controller", "sets", "callbacks", "tracks",
-                      "events", "reset_time_at", "timeline", "camera", "render"})) {
+                      "events", "reset_time_at", "up_axis", "timeline", "camera", "render"})) {
     return xanim::unexpected(xanim::Error{r.error()});
   }
   const auto* model = root.find("model");
@@ -591,6 +591,18 @@ xanim::Expected<SceneSpec> parse_scene(std::string_view text, std::string_view n
     double t = 0.0;
     good = r.number(m->value, "reset_time_at", t, 0.0, false);
     spec.reset_time_at_s = t;
+  }
+  if (const auto* m = root.find("up_axis"); good && m) {
+    std::string axis;
+    good = r.string(m->value, "up_axis", axis);
+    if (good) {
+      spec.up_axis = parse_up_axis(axis);
+      if (!spec.up_axis) {
+        good = r.fail(
+            m->value.pos(), "up_axis",
+            "\"" + axis + "\" is not an axis: expected one of " + std::string(kUpAxisValues));
+      }
+    }
   }
   if (const auto* m = root.find("timeline"); good && m) good = read_timeline(r, m->value, spec);
   if (const auto* m = root.find("camera"); good && m) good = read_camera(r, m->value, spec);

@@ -13,6 +13,7 @@
 #include "anim/math.h"
 #include "base/expected.h"
 #include "scenes/file/json.h"
+#include "scenes/file/up_axis.h"
 
 #include <cstddef>
 #include <filesystem>
@@ -123,6 +124,7 @@ struct SceneSpec {
   std::optional<std::vector<TrackSpec>> tracks;
   std::vector<EventSpec> events;
   std::optional<double> reset_time_at_s;
+  std::optional<UpAxis> up_axis;  // "up_axis": "+Y" | "-Y" | "+Z" | "-Z" | "+X" | "-X"
   TimelineSpec timeline;
   CameraSpec camera;
   RenderSpec render;

@@ -37,6 +37,7 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.azimuth_deg, c.azimuth_deg);
   set_if(o.elevation_deg, c.elevation_deg);
   set_if(o.margin, c.margin);
+  set_if(o.up_axis, job.up_axis);
 
   render::RenderSettings& s = job.settings;
   set_if(o.width, s.width);
@@ -69,6 +70,7 @@ JobOverrides scene_overrides(const SceneSpec& spec) {
   if (spec.timeline.first_frame && spec.timeline.last_frame) {
     o.frames = FrameRange{*spec.timeline.first_frame, *spec.timeline.last_frame};
   }
+  o.up_axis = spec.up_axis;
   const CameraSpec& c = spec.camera;
   if (c.turntable_deg) o.turntable_deg = static_cast<float>(*c.turntable_deg);
   if (c.elevation_deg) o.elevation_deg = static_cast<float>(*c.elevation_deg);

@@ -32,6 +32,7 @@ struct JobOverrides {
   // The camera (CameraOptions).
   std::optional<glm::vec3> camera_from, camera_to, up;
   std::optional<float> fov_deg, turntable_deg, azimuth_deg, elevation_deg, margin;
+  std::optional<UpAxis> up_axis;  // RenderJob::up_axis
   // Render settings (render::RenderSettings).
   std::optional<int> width, height, spp, threads;
   std::optional<uint32_t> seed;

@@ -29,7 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using internal::fail;
-using internal::framing_bounds;
+using internal::framing_pass;
 using internal::parent_or_dot;
 using internal::prepare_output_dir;
 using internal::Prepared;
@@ -119,11 +119,14 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   if (p->converted.meshes.empty()) warn(observer, model.source_name + ": no mesh to render");
   p->world_from_local.resize(model.hierarchy.size());
 
+  p->world_from_model = world_from_model(job.up_axis);
   const bool needs_bound =
       !job.camera.from || !job.camera.to || job.settings.ground.mode != render::GroundMode::none;
   if (needs_bound) {
-    auto box = framing_bounds(job, *p);
-    if (!box) return unexpected(box.error());
+    auto pass = framing_pass(job, *p, /*fit=*/!job.camera.from);
+    if (!pass) return unexpected(pass.error());
+    const render::Box* box = &pass->box;
+    p->plan.orbit = pass->orbit;
     if (box->empty()) {
       warn(observer, model.source_name + ": nothing visible in frames " +
                          std::to_string(p->plan.framing.first) + "-" +

@@ -10,12 +10,16 @@
 // refitted, only the top level rebuilt), render, then hand the frame to a background writer so
 // frame k is written while frame k+1 renders.
 //
-// The default camera is a turntable around the bounding sphere of the posed model over the
-// *framing range* (by default the rendered frames; set it to the whole shot when rendering it
-// in chunks so every chunk frames identically). Its azimuth at frame k is
+// The default camera is a turntable fitted to the posed model over the *framing range* (by
+// default the rendered frames; set it to the whole shot when rendering it in chunks so every
+// chunk frames identically). Its azimuth at frame k is
 //   azimuth_deg + turntable_deg · (k − framing.first) / framing.count()
-// so a 360° turntable over a loop of N frames comes back to the start on frame N. The bound is
-// found by a first cheap pass over the framing range on a clone of the controller (no Embree).
+// so a 360° turntable over a loop of N frames comes back to the start on frame N. It orbits one
+// target at one distance (render/framing.h), the closest from which every framing frame's posed
+// vertices, seen from that frame's azimuth, are inside the image less the margin: the subject
+// reaches the margin at the limiting edge in one frame at least and leaves the image in none. The
+// vertices are found by a first cheap pass over the framing range on a clone of the controller
+// (no Embree).
 //
 // Every option below is a plain value; a scene file's blocks and the command line's flags change
 // them through one struct of optional fields (job_overrides.h). Units: seconds, degrees, pixels,
@@ -36,9 +40,11 @@
 #include "anim/xfile/model.h"
 #include "base/expected.h"
 #include "render/camera.h"
+#include "render/framing.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "scenes/file/frame_loop.h"
+#include "scenes/file/up_axis.h"
 #include "scenes/pipeline/output_pattern.h"
 
 namespace xanim::scenes {
@@ -54,7 +60,11 @@ struct CameraOptions {
   float turntable_deg = 0.0f;  // degrees turned over the framing range; 0 = still camera
   float azimuth_deg = 0.0f;    // at the first framing frame; 0 = front (−Z), 90 = from +X
   float elevation_deg = 0.0f;  // (−89, 89); positive looks down from above
-  float margin = 0.1f;         // extra room around the bound, a fraction of its radius, >= 0
+  // >= 0: room around the subject, a fraction of its projected half-extent: at the limiting
+  // image edge the subject reaches 1 / (1 + margin) of the way from the centre to the edge (0.1:
+  // a still camera's subject spans 1 / 1.1 = 91 % of the limiting image dimension in its
+  // largest frame; render/framing.h).
+  float margin = 0.1f;
 };
 
 // Where the frames go.
@@ -98,6 +108,10 @@ struct RenderJob {
   std::optional<FrameRange> frames;
   std::optional<double> duration_s;   // > 0
   std::optional<FrameRange> framing;  // default: the rendered frames
+  // The model axis that points up (scenes/file/up_axis.h): the model is turned by
+  // world_from_model(up_axis) before anything sees its world matrices (framing, ground,
+  // turntable, explicit cameras, the rendered frames).
+  UpAxis up_axis = UpAxis::pos_y;
   CameraOptions camera;
   // Size, samples, seed, threads, lighting, ground mode, background, packets and AOVs, checked
   // by render::validate_settings. ground.height is the job's: the lowest posed point (set by it).
@@ -122,6 +136,9 @@ struct JobPlan {
   FrameRange frames;
   FrameRange framing;
   render::Sphere bound;  // of the posed meshes over the framing range
+  // The automatic camera's orbit (render/framing.h), fitted to the posed vertices over the
+  // framing range; unused with an explicit camera.
+  render::OrbitFit orbit;
   float ground_height = 0.0f;
   std::size_t meshes = 0;
   std::size_t skinned_meshes = 0;

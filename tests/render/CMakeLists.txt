@@ -5,6 +5,7 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 add_executable(xanim_render_tests
   camera_test.cpp
+  framing_test.cpp
   contact_sheet_test.cpp
   device_test.cpp
   image_io_test.cpp

@@ -43,14 +43,17 @@ struct Prepared {
   render::RenderSettings settings;
   std::optional<OutputPattern> pattern;
   std::vector<anim::Mat4> world_from_local;  // scratch, one per frame
+  // The up axis's turn (scenes/file/up_axis.h), the root of every world matrix.
+  anim::Mat4 world_from_model{1.0};
 
-  // The job's camera at `frame`: the explicit one, else the turntable around the framing bound
-  // (framing.cpp).
+  // The job's camera at `frame`: the explicit one, else the turntable fitted over the framing
+  // range (framing.cpp).
   render::Camera camera_at(const RenderJob& job, long frame) const;
 
   // The anim error passes through: it says what was wrong with the matrices' storage.
   Expected<void> world_matrices() {
-    if (auto world = model.hierarchy.compute_world_from_local(world_from_local); !world) {
+    if (auto world = model.hierarchy.compute_world_from_local(world_from_local, world_from_model);
+        !world) {
       return unexpected(std::move(world).error().with_context("world matrix pass"));
     }
     return ok();
@@ -72,8 +75,17 @@ std::filesystem::path parent_or_dot(const std::filesystem::path& p);
 
 // framing.cpp
 
-// The framing pass: bounds of the posed meshes over the framing range, on a clone of the
-// controller so the real one stays fresh.
-xanim::Expected<render::Box> framing_bounds(const RenderJob& job, Prepared& p);
+// The automatic camera's viewing direction at `frame` (its turntable azimuth and elevation).
+glm::dvec3 view_forward(const RenderJob& job, const JobPlan& plan, long frame);
+
+struct FramingPass {
+  render::Box box;         // of the posed meshes over the framing range; empty when none shows
+  render::OrbitFit orbit;  // the automatic camera's fit (when `fit` was asked for)
+};
+
+// The framing pass over the framing range, on a clone of the controller so the real one stays
+// fresh: the bound of the posed meshes and, when `fit`, the automatic camera's orbit fitted to
+// their vertices as each frame's view sees them.
+xanim::Expected<FramingPass> framing_pass(const RenderJob& job, Prepared& p, bool fit);
 
 }  // namespace xanim::scenes::internal
