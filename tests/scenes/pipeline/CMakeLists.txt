@@ -1,6 +1,7 @@
 # Tests of scenes/pipeline/: the model -> render conversion and the render job.
 find_package(OpenEXR REQUIRED)
 add_executable(xanim_pipeline_tests
+  framing_test.cpp
   job_overrides_test.cpp
   model_scene_test.cpp
   render_job_test.cpp

@@ -99,7 +99,7 @@ TEST(RenderJobAnalytic, SphereSilhouetteMatchesProjectedRadius) {
   EXPECT_NEAR(c.y, 45.0, 0.5);
 }
 
-TEST(RenderJobAnalytic, DefaultCameraFramesTheBoundingSphereWithTheMargin) {
+TEST(RenderJobAnalytic, DefaultCameraFitsTheSilhouetteWithTheMargin) {
   TempDir dir;
   XFile f;
   f.frames.push_back({"Ball", test::translate({3, 1, 2}), {test::uv_sphere(2.0, 48, 96)}, {}});
@@ -119,13 +119,9 @@ TEST(RenderJobAnalytic, DefaultCameraFramesTheBoundingSphereWithTheMargin) {
     EXPECT_EQ(img.rgba[95 * 96 + i][3], 0.0f);  // bottom row
     EXPECT_EQ(img.rgba[i * 96][3], 0.0f);       // left column
   }
-  // The framed sphere is the box's bounding sphere (radius 2·sqrt(3) for the sphere's cube), so
-  // the sphere itself fills a predictable fraction: FrameSphere fits the grown sphere exactly.
-  const double bound_r = 2.0 * std::sqrt(3.0) * 1.1;
-  const double d = bound_r / std::sin(40.0 * std::numbers::pi / 360.0);
-  const double expected_px =
-      std::tan(std::asin(2.0 / d)) / std::tan(40.0 * std::numbers::pi / 360.0) * 48.0;
-  EXPECT_NEAR(std::sqrt(test::coverage(img) / std::numbers::pi), expected_px, 0.5);
+  // The fit is to the vertices (render/framing.h), which lie on the sphere: its silhouette
+  // circle reaches 1 / (1 + margin) of the half image, 48 / 1.1 = 43.6 pixels.
+  EXPECT_NEAR(std::sqrt(test::coverage(img) / std::numbers::pi), 48.0 / 1.1, 0.5);
 }
 
 TEST(RenderJobAnalytic, PlaneUnderDirectionalLightIsLambertian) {
