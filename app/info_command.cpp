@@ -24,6 +24,16 @@ void print_text(const InfoReport& r) {
   std::printf("geometry: %zu vertices, %zu faces, %zu triangles\n", r.vertices, r.faces,
               r.triangles);
   std::printf("materials: %zu, texture references: %zu\n", r.materials, r.texture_references);
+  if (r.bound_min && r.bound_max) {
+    const anim::Vec3 lo = *r.bound_min, hi = *r.bound_max, e = hi - lo;
+    // The tallest axis is usually up: +Y for D3DX files, +Z for 3ds Max exports (--up-axis).
+    const char* tallest = e.z > e.y && e.z >= e.x ? "Z" : e.x > e.y ? "X" : "Y";
+    std::printf("bind-pose bound: x %.6g .. %.6g, y %.6g .. %.6g, z %.6g .. %.6g\n", lo.x, hi.x,
+                lo.y, hi.y, lo.z, hi.z);
+    std::printf("extent: x %.6g, y %.6g, z %.6g (largest along %s)\n", e.x, e.y, e.z, tallest);
+  } else {
+    std::printf("bind-pose bound: none (no vertices)\n");
+  }
   std::printf("animation sets: %zu\n", r.sets.size());
   for (const SetInfo& s : r.sets) {
     std::printf(

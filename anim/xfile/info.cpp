@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <vector>
+
 namespace xanim::anim::xfile {
 
 namespace {
@@ -95,6 +97,36 @@ InfoReport make_info(const Model& model) {
     mi.skin_weights = m.skin.size();
     r.mesh_list.push_back(std::move(mi));
   }
+  std::vector<Mat4> world_from_local(model.hierarchy.size());
+  if (model.hierarchy.compute_world_from_local(world_from_local)) {
+    for (const Mesh& m : model.meshes) {
+      if (m.frame >= world_from_local.size()) continue;
+      const Mat4& world_from_mesh = world_from_local[m.frame];
+      // Skinned vertices as the renderer poses them in the file's pose: Σ weight ·
+      // world_from_bone · bone_from_mesh · p (a bone with no frame keeps its bind pose relative
+      // to the mesh's frame, so its term is world_from_mesh · p); unweighted ones ride the
+      // mesh's frame.
+      std::vector<Vec3> skinned(m.positions.size(), Vec3(0.0));
+      std::vector<double> weight(m.positions.size(), 0.0);
+      for (const SkinWeights& sw : m.skin) {
+        const Mat4 world_from_vertex = sw.bone_frame < world_from_local.size()
+                                           ? world_from_local[sw.bone_frame] * sw.bone_from_mesh
+                                           : world_from_mesh;
+        for (std::size_t i = 0; i < sw.vertices.size() && i < sw.weights.size(); ++i) {
+          const std::uint32_t v = sw.vertices[i];
+          if (v >= m.positions.size()) continue;
+          skinned[v] += sw.weights[i] * Vec3(world_from_vertex * glm::dvec4(m.positions[v], 1.0));
+          weight[v] += sw.weights[i];
+        }
+      }
+      for (std::size_t v = 0; v < m.positions.size(); ++v) {
+        const Vec3 w =
+            weight[v] != 0.0 ? skinned[v] : Vec3(world_from_mesh * glm::dvec4(m.positions[v], 1.0));
+        r.bound_min = r.bound_min ? glm::min(*r.bound_min, w) : w;
+        r.bound_max = r.bound_max ? glm::max(*r.bound_max, w) : w;
+      }
+    }
+  }
   return r;
 }
 
@@ -178,6 +210,14 @@ Expected<std::string> info_to_json(const InfoReport& r, int indent) {
       meshes.push_back(std::move(o));
     }
     j["mesh_list"] = std::move(meshes);
+    if (r.bound_min && r.bound_max) {
+      const Vec3 lo = *r.bound_min, hi = *r.bound_max;
+      j["bound"] = {{"min", {lo.x, lo.y, lo.z}},
+                    {"max", {hi.x, hi.y, hi.z}},
+                    {"extent", {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}}};
+    } else {
+      j["bound"] = nullptr;
+    }
     // Names come from files and may hold any bytes: replace invalid UTF-8 instead of throwing.
     return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
   } catch (const std::exception& e) {

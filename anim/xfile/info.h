@@ -83,6 +83,13 @@ struct InfoReport {
   // per-frame mesh counts add up to `meshes`.
   std::vector<FrameInfo> frame_tree;
   std::vector<MeshInfo> mesh_list;  // JSON "mesh_list"
+  // The bind-pose bound (JSON "bound"): every mesh vertex posed as the renderer poses it with
+  // the frames' own matrices (the file's pose, no animation): rigid vertices by their frame's
+  // world matrix, skinned ones by their bones' (Σ weight · world_from_bone · bone_from_mesh),
+  // in the file's units. Tells which axis is up: a figure is tallest along
+  // it (+Y in D3DX files, +Z in 3ds Max exports: `xanim render --up-axis`). Unset when the model
+  // has no vertex or a world matrix fails (a hierarchy the loader would not build).
+  std::optional<Vec3> bound_min, bound_max;
 };
 
 InfoReport make_info(const Model& model);

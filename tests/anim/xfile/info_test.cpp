@@ -179,5 +179,42 @@ TEST(InfoTest, CorpusTinyReportsDefaultedTicksAndMatrixKeys) {
   EXPECT_EQ(r.frame_tree[0].parent, std::nullopt);
 }
 
+// The bind-pose bound: a rigid mesh placed by its frame (scaled ×2, moved +10 y), and a skinned
+// mesh under a frame at +100 z whose bone (a child frame at +5 x, identity offset) carries two
+// vertices, while the third, unweighted, rides the mesh's frame.
+TEST(InfoTest, BoundPlacesRigidAndSkinnedVerticesAsTheRendererPosesThem) {
+  auto m = test::load_text(R"(xof 0303txt 0032
+Frame Rigid {
+  FrameTransformMatrix { 2,0,0,0, 0,2,0,0, 0,0,2,0, 0,10,0,1;; }
+  Mesh { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;; }
+}
+Frame Skinned {
+  FrameTransformMatrix { 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,100,1;; }
+  Frame Bone { FrameTransformMatrix { 1,0,0,0, 0,1,0,0, 0,0,1,0, 5,0,0,1;; } }
+  Mesh {
+    3; -1;-1;-1;, -2;0;0;, 0;0;-3;;
+    1; 3;0,1,2;;
+    XSkinMeshHeader { 1; 1; 1; }
+    SkinWeights { "Bone"; 2; 0, 1; 1.0, 1.0; 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1;; }
+  }
+}
+)");
+  ASSERT_TRUE(m) << m.error().message;
+  const InfoReport r = make_info(*m);
+  ASSERT_TRUE(r.bound_min && r.bound_max);
+  // Rigid: (0,10,0), (2,10,0), (0,12,0). Skinned: (4,−1,99), (3,0,100); unweighted (0,0,97).
+  EXPECT_EQ(*r.bound_min, Vec3(0, -1, 0));
+  EXPECT_EQ(*r.bound_max, Vec3(4, 12, 100));
+  auto j = info_to_json(r);
+  ASSERT_TRUE(j) << j.error().message;
+  const auto parsed = nlohmann::ordered_json::parse(*j);
+  EXPECT_EQ(parsed["bound"]["extent"], nlohmann::ordered_json::parse("[4.0, 13.0, 100.0]"));
+  EXPECT_EQ(parsed["bound"]["min"][1], -1.0);
+  // The key comes last (INFO-JSON.md: the schema only grows at the end).
+  EXPECT_EQ(std::prev(parsed.end()).key(), "bound");
+  // No vertex: null.
+  EXPECT_TRUE(nlohmann::json::parse(*info_to_json(InfoReport{}))["bound"].is_null());
+}
+
 }  // namespace
 }  // namespace xanim::anim::xfile
