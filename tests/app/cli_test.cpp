@@ -108,11 +108,13 @@ TEST(CliInfo, TextAndJsonDescribeTheFile) {
   EXPECT_TRUE(contains(r.out, "frames: 2 (2 named, 0 unnamed)")) << r.out;
   EXPECT_TRUE(contains(r.out, "meshes: 1")) << r.out;
   EXPECT_TRUE(contains(r.out, "Slide: 2 s (60 ticks at 30/s)")) << r.out;
+  EXPECT_TRUE(contains(r.out, "extent: x ")) << r.out;
   r = xanim({"info", dir / "a.x", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["frames"]["total"], 2);
   EXPECT_EQ(j["meshes"]["triangles"], 12);
+  ASSERT_EQ(j["bound"]["extent"].size(), 3u);
   ASSERT_EQ(j["animation_sets"].size(), 1u);
   EXPECT_EQ(j["animation_sets"][0]["name"], "Slide");
   EXPECT_DOUBLE_EQ(j["animation_sets"][0]["period_s"].get<double>(), 2.0);
@@ -244,6 +246,8 @@ TEST(CliRender, FlagsAreValidatedBeforeAnyWork) {
       {{"--elevation", "95"}, "elevation"},
       {{"--pixel", "3,4", "--png"}, "excludes"},
       {{"--ground", "mud"}, "ground"},
+      {{"--up-axis", "Z"}, "--up-axis: 'Z' is not an axis: expected one of +Y, -Y, +Z, -Z, +X, -X"},
+      {{"--up-axis", "+W"}, "--up-axis"},
       {{"--preview", dir / "p.gif", "--fps", "200"}, "fps <= 100"},
       {{"--out", dir / "a.png"}, ".exr"},
   };

@@ -7,6 +7,7 @@ add_executable(xanim_scene_file_tests
   scene_setup_test.cpp
   scene_test_util.h
   timeline_test.cpp
+  up_axis_test.cpp
 )
 target_link_libraries(xanim_scene_file_tests PRIVATE xanim::scene_file xanim::test_support nlohmann_json::nlohmann_json
                       GTest::gtest_main xanim_warnings)

@@ -22,8 +22,8 @@ TEST(ParseScene, RejectsBadFilesWithFileLineColumnAndField) {
   EXPECT_EQ(error_of("{\"model\": 3}"), "s.json:1:11: model: expected a string, found a number");
   EXPECT_EQ(error_of("{\"model\": \"a.x\",\n \"modle\": 1}"),
             "s.json:2:2: modle: unknown field (expected one of: model, ticks_per_second, "
-            "controller, sets, callbacks, tracks, events, reset_time_at, timeline, camera, "
-            "render)");
+            "controller, sets, callbacks, tracks, events, reset_time_at, up_axis, timeline, "
+            "camera, render)");
   EXPECT_EQ(error_of(R"({"model": "a.x", "ticks_per_second": 0})"),
             "s.json:1:38: ticks_per_second: expected a number > 0, found 0");
   EXPECT_EQ(error_of(R"({"model": "a.x", "controller": {"max_tracks": 2.5}})"),
@@ -86,6 +86,21 @@ TEST(ParseScene, RejectsBadFilesWithFileLineColumnAndField) {
 }
 
 // --- A complete scene -------------------------------------------------------------------------
+
+// "up_axis" (SCENE-AND-TIMELINE.md): one of six axis names; anything else names the field, its
+// place and the accepted values.
+TEST(ParseScene, UpAxis) {
+  EXPECT_EQ(error_of(R"({"model": "a.x", "up_axis": "Z"})"),
+            "s.json:1:29: up_axis: \"Z\" is not an axis: expected one of +Y, -Y, +Z, -Z, +X, -X");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "up_axis": 3})"),
+            "s.json:1:29: up_axis: expected a string, found a number");
+  auto s = parse_scene(R"({"model": "a.x", "up_axis": "+Z"})", "s.json", "/d");
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->up_axis, UpAxis::pos_z);
+  s = parse_scene(R"({"model": "a.x"})", "s.json", "/d");
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_FALSE(s->up_axis.has_value());
+}
 
 TEST(ParseScene, ReadsEveryField) {
   auto r = parse_scene(R"({

@@ -71,7 +71,7 @@ TEST(JobOverrides, NothingGivenChangesNothing) {
 TEST(JobOverrides, SceneValuesReachTheJob) {
   RenderJob job;
   apply(scene_overrides(scene(R"({"model": "a.x", "timeline": {"fps": 24, "frames": "3-9"},
-      "reset_time_at": 2.5,
+      "reset_time_at": 2.5, "up_axis": "-X",
       "camera": {"turntable": 90, "elevation": 20, "fov": 30},
       "render": {"size": "320x180", "spp": 4, "threads": 2, "out": "o/f.####.exr", "aovs": true,
                  "png": true, "preview": "p.gif", "ground": true}})")),
@@ -81,6 +81,7 @@ TEST(JobOverrides, SceneValuesReachTheJob) {
   EXPECT_EQ(job.frames->first, 3);
   EXPECT_EQ(job.frames->last, 9);
   EXPECT_EQ(job.timeline.reset_time_at_s, 2.5);
+  EXPECT_EQ(job.up_axis, UpAxis::neg_x);
   EXPECT_EQ(job.camera.turntable_deg, 90.0f);
   EXPECT_EQ(job.camera.elevation_deg, 20.0f);
   EXPECT_EQ(job.camera.fov_deg, 30.0f);

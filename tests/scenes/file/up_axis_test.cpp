@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+//
+// The up axis (scenes/file/up_axis.h): names, and the six rotations — each proper (det +1, no
+// mirroring in the left-handed world), each taking its axis to world +Y, +Z being the SDK's
+// D3DXMatrixRotationX(−90°).
+#include "scenes/file/up_axis.h"
+
+#include <gtest/gtest.h>
+
+namespace xanim::scenes {
+namespace {
+
+anim::Vec3 apply(const anim::Mat4& m, anim::Vec3 p) {
+  return anim::Vec3(m * glm::dvec4(p, 1.0));
+}
+
+TEST(UpAxis, ParsesTheSixNamesAndNothingElse) {
+  struct Case {
+    const char* text;
+    UpAxis axis;
+  };
+  for (const Case& c :
+       {Case{"+Y", UpAxis::pos_y}, Case{"-Y", UpAxis::neg_y}, Case{"+Z", UpAxis::pos_z},
+        Case{"-z", UpAxis::neg_z}, Case{"+x", UpAxis::pos_x}, Case{"-X", UpAxis::neg_x}}) {
+    ASSERT_TRUE(parse_up_axis(c.text).has_value()) << c.text;
+    EXPECT_EQ(*parse_up_axis(c.text), c.axis) << c.text;
+  }
+  for (const char* bad : {"", "Y", "Z", "+W", "++", "+Y ", " +Y", "up", "+YY", "*Z"}) {
+    EXPECT_FALSE(parse_up_axis(bad).has_value()) << '"' << bad << '"';
+  }
+  for (UpAxis a :
+       {UpAxis::pos_y, UpAxis::neg_y, UpAxis::pos_z, UpAxis::neg_z, UpAxis::pos_x, UpAxis::neg_x}) {
+    EXPECT_EQ(parse_up_axis(up_axis_name(a)), a);
+  }
+}
+
+TEST(UpAxis, EachRotationIsProperAndTakesItsAxisUp) {
+  struct Case {
+    UpAxis axis;
+    anim::Vec3 model_up;
+  };
+  for (const Case& c : {Case{UpAxis::pos_y, {0, 1, 0}}, Case{UpAxis::neg_y, {0, -1, 0}},
+                        Case{UpAxis::pos_z, {0, 0, 1}}, Case{UpAxis::neg_z, {0, 0, -1}},
+                        Case{UpAxis::pos_x, {1, 0, 0}}, Case{UpAxis::neg_x, {-1, 0, 0}}}) {
+    const anim::Mat4 m = world_from_model(c.axis);
+    EXPECT_EQ(glm::determinant(glm::dmat3(m)), 1.0) << up_axis_name(c.axis);
+    // Orthonormal: its transpose is its inverse.
+    EXPECT_EQ(glm::transpose(glm::dmat3(m)) * glm::dmat3(m), glm::dmat3(1.0));
+    EXPECT_EQ(apply(m, c.model_up), anim::Vec3(0, 1, 0)) << up_axis_name(c.axis);
+    EXPECT_EQ(m[3], glm::dvec4(0, 0, 0, 1));  // no translation
+  }
+  EXPECT_EQ(world_from_model(UpAxis::pos_y), anim::Mat4(1.0));
+}
+
+// D3DXMatrixRotationX(θ) in row-vector form: y' = y cos θ − z sin θ, z' = y sin θ + z cos θ; at
+// θ = −90°: (x, y, z) → (x, z, −y). So the model's −Y (a 3ds Max model's front) faces world +Z.
+TEST(UpAxis, PlusZIsTheSdkTurn) {
+  const anim::Mat4 m = world_from_model(UpAxis::pos_z);
+  EXPECT_EQ(apply(m, {1, 2, 3}), anim::Vec3(1, 3, -2));
+  EXPECT_EQ(apply(m, {0, -1, 0}), anim::Vec3(0, 0, 1));
+}
+
+}  // namespace
+}  // namespace xanim::scenes
