@@ -283,7 +283,9 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
                                         "automatic camera's elevation in degrees, in (-89, 89)")
                                ->check(CLI::Range(-88.999f, 88.999f));
   CLI::Option* margin =
-      add_optional(sub, "--margin", f.margin, "room around the bound, a fraction of its radius")
+      add_optional(sub, "--margin", f.margin,
+                   "room around the subject at the limiting image edge, a fraction of its "
+                   "projected half-size (it reaches 1/(1+F) of the way to the edge)")
           ->check(CLI::NonNegativeNumber)
           ->default_str(text(defaults.camera.margin));
   for (CLI::Option* auto_only : {turntable, azimuth, elevation, margin}) from->excludes(auto_only);

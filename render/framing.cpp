@@ -48,8 +48,8 @@ std::vector<Constraint> constraints(std::span<const FitView> views, double near_
   std::vector<Constraint> out;
   for (const FitView& v : views) {
     if (v.empty()) continue;
-    for (int j = 0; j <= FitView::kNear; ++j) {
-      const double h = v.support[j] + (j == FitView::kNear ? near_room : 0.0);
+    for (int j = 0; j <= FitView::near_depth; ++j) {
+      const double h = v.support[j] + (j == FitView::near_depth ? near_room : 0.0);
       out.push_back({v.direction[j], v.slope[j], h});
     }
   }
@@ -97,7 +97,7 @@ glm::dvec3 turntable_forward(double azimuth_deg, double elevation_deg) {
 }
 
 bool FitView::empty() const {
-  return !(support[kNear] > -kInf);
+  return !(support[near_depth] > -kInf);
 }
 
 void FitView::extend(const glm::dvec3& p) {
@@ -134,12 +134,12 @@ FitView make_fit_view(const glm::dvec3& forward, float vertical_fov_deg, float a
   v.right = glm::normalize(glm::cross(glm::dvec3(0.0, 1.0, 0.0), v.forward));
   v.up = glm::cross(v.forward, v.right);
   const glm::dvec2 a = slopes(vertical_fov_deg, aspect, margin);
-  v.direction[FitView::kRight] = v.right - a.x * v.forward;
-  v.direction[FitView::kLeft] = -v.right - a.x * v.forward;
-  v.direction[FitView::kTop] = v.up - a.y * v.forward;
-  v.direction[FitView::kBottom] = -v.up - a.y * v.forward;
-  v.direction[FitView::kNear] = -v.forward;
-  v.direction[FitView::kFar] = v.forward;
+  v.direction[FitView::right_edge] = v.right - a.x * v.forward;
+  v.direction[FitView::left_edge] = -v.right - a.x * v.forward;
+  v.direction[FitView::top_edge] = v.up - a.y * v.forward;
+  v.direction[FitView::bottom_edge] = -v.up - a.y * v.forward;
+  v.direction[FitView::near_depth] = -v.forward;
+  v.direction[FitView::far_depth] = v.forward;
   v.slope = {a.x, a.x, a.y, a.y, 1.0, 0.0};
   v.support.fill(-kInf);
   return v;
@@ -168,12 +168,14 @@ OrbitFit fit_orbit(std::span<const FitView> views, const Box& subject, float ver
         s.support[j] = std::max(s.support[j], v.support[j]);
     }
     const auto& h = s.support;
-    const double d_x = (h[FitView::kRight] + h[FitView::kLeft]) / (2.0 * s.slope[FitView::kRight]);
-    const double d_y = (h[FitView::kTop] + h[FitView::kBottom]) / (2.0 * s.slope[FitView::kTop]);
-    const double d_prime = std::max({d_x, d_y, h[FitView::kNear] + near_room});
-    const double t_r = (h[FitView::kRight] - h[FitView::kLeft]) * 0.5;
-    const double t_u = (h[FitView::kTop] - h[FitView::kBottom]) * 0.5;
-    const double t_f = (h[FitView::kFar] - h[FitView::kNear]) * 0.5;  // the middle depth
+    const double d_x =
+        (h[FitView::right_edge] + h[FitView::left_edge]) / (2.0 * s.slope[FitView::right_edge]);
+    const double d_y =
+        (h[FitView::top_edge] + h[FitView::bottom_edge]) / (2.0 * s.slope[FitView::top_edge]);
+    const double d_prime = std::max({d_x, d_y, h[FitView::near_depth] + near_room});
+    const double t_r = (h[FitView::right_edge] - h[FitView::left_edge]) * 0.5;
+    const double t_u = (h[FitView::top_edge] - h[FitView::bottom_edge]) * 0.5;
+    const double t_f = (h[FitView::far_depth] - h[FitView::near_depth]) * 0.5;  // the middle depth
     const glm::dvec3 target = t_r * s.right + t_u * s.up + t_f * s.forward;
     const double distance = d_prime + t_f;  // >= half the depth range + near_room > 0
     if (!std::isfinite(distance) || !(distance > 0.0) || !std::isfinite(glm::length(target))) {

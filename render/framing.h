@@ -55,11 +55,12 @@ glm::dvec3 turntable_forward(double azimuth_deg, double elevation_deg);
 
 // One view of the subject and the subject's supports along its six directions.
 struct FitView {
-  enum Plane : int { kRight = 0, kLeft, kTop, kBottom, kNear, kFar, kPlanes };
+  enum Plane : int { right_edge = 0, left_edge, top_edge, bottom_edge, near_depth, far_depth };
+  static constexpr int kPlanes = 6;
   glm::dvec3 forward{0.0, 0.0, 1.0};                   // unit
   glm::dvec3 right{1.0, 0.0, 0.0}, up{0.0, 1.0, 0.0};  // camera.h's basis for `forward`
-  // n_j and a_j of the header comment for the four image edges; kNear is −forward (a = 1) and
-  // kFar +forward (not a constraint: it only places T's depth).
+  // n_j and a_j of the header comment for the four image edges; near_depth is −forward (a = 1) and
+  // far_depth +forward (not a constraint: it only places T's depth).
   std::array<glm::dvec3, kPlanes> direction{};
   std::array<double, kPlanes> slope{};
   // max over the subject of direction[j]·p; −infinity while the view has seen no point.
