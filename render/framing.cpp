@@ -41,6 +41,7 @@ struct Constraint {
   glm::dvec3 n;
   double a;
   double h;
+  bool vertical;  // a top or bottom image edge
 };
 
 // The constraints of every non-empty view: the four image edges and the near distance.
@@ -50,7 +51,8 @@ std::vector<Constraint> constraints(std::span<const FitView> views, double near_
     if (v.empty()) continue;
     for (int j = 0; j <= FitView::near_depth; ++j) {
       const double h = v.support[j] + (j == FitView::near_depth ? near_room : 0.0);
-      out.push_back({v.direction[j], v.slope[j], h});
+      out.push_back(
+          {v.direction[j], v.slope[j], h, j == FitView::top_edge || j == FitView::bottom_edge});
     }
   }
   return out;
@@ -58,9 +60,11 @@ std::vector<Constraint> constraints(std::span<const FitView> views, double near_
 
 // For T = (axis.x, y, axis.z) and distance D: the heights y that satisfy every constraint, as
 // [lo, hi] (lo > hi when none does).
-glm::dvec2 feasible_heights(std::span<const Constraint> cs, const glm::dvec3& axis, double d) {
+glm::dvec2 feasible_heights(std::span<const Constraint> cs, const glm::dvec3& axis, double d,
+                            bool vertical_only = false) {
   double lo = -kInf, hi = kInf;
   for (const Constraint& c : cs) {
+    if (vertical_only && !c.vertical) continue;
     // n.y · y >= h − a·D − n.x·axis.x − n.z·axis.z
     const double rhs = c.h - c.a * d - c.n.x * axis.x - c.n.z * axis.z;
     if (std::abs(c.n.y) < 1e-12) {
@@ -237,12 +241,17 @@ OrbitFit fit_orbit(std::span<const FitView> views, const Box& subject, float ver
     }
     if (!moved) step *= 0.5;
   }
+  // T's height: where the top and bottom edges alone would fit the closest (the subject centred
+  // vertically over the shot, as a still camera centres it), within the heights that fit.
+  double v_lo = 0.0, v_hi = d;
+  for (int i = 0; i < 64 && v_hi - v_lo > 1e-10 * v_hi; ++i) {
+    const double mid = 0.5 * (v_lo + v_hi);
+    const glm::dvec2 y = feasible_heights(cs, axis, mid, /*vertical_only=*/true);
+    (y.x <= y.y ? v_hi : v_lo) = mid;
+  }
+  const glm::dvec2 centred = feasible_heights(cs, axis, v_hi, /*vertical_only=*/true);
   const glm::dvec2 heights = feasible_heights(cs, axis, d);
-  // The middle of the fitting heights, kept near the subject where the interval is wide (an
-  // edge along the image's width limits, so the height is free over a wide range).
-  const double y = 0.5 * (std::max(heights.x, static_cast<double>(subject.lo.y) - radius) +
-                          std::min(heights.y, static_cast<double>(subject.hi.y) + radius));
-  const double y_fit = std::clamp(y, heights.x, heights.y);
+  const double y_fit = std::clamp(0.5 * (centred.x + centred.y), heights.x, heights.y);
   return {
       glm::vec3(static_cast<float>(axis.x), static_cast<float>(y_fit), static_cast<float>(axis.z)),
       static_cast<float>(d)};
