@@ -359,10 +359,25 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
                                ->check(CLI::Range(-88.999f, 88.999f))
                                ->default_str(text(scenes::kDefaultElevationDeg));
   CLI::Option* margin =
-      add_optional(sub, "--margin", f.margin, "room around the bound, a fraction of its radius")
+      add_optional(sub, "--margin", f.margin,
+                   "room around the subject at the limiting image edge, a fraction of its "
+                   "projected half-size (it reaches 1/(1+F) of the way to the edge)")
           ->check(CLI::NonNegativeNumber)
           ->default_str(text(defaults.camera.margin));
   for (CLI::Option* auto_only : {turntable, azimuth, elevation, margin}) from->excludes(auto_only);
+  sub->add_option_function<std::string>(
+         "--up-axis", [&f](const std::string& v) { f.up_axis = *scenes::parse_up_axis(v); },
+         "the model's axis that points up (" + std::string(scenes::kUpAxisValues) +
+             "): the model is turned so it points up (world +Y) before framing, the ground and "
+             "the turntable; +Z for Z-up exports (3ds Max)")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            return scenes::parse_up_axis(v) ? std::string()
+                                            : "'" + v + "' is not an axis: expected one of " +
+                                                  std::string(scenes::kUpAxisValues);
+          },
+          "AXIS"))
+      ->default_str("+Y");
 
   // Lighting and ground.
   sub->add_option_function<std::string>(
