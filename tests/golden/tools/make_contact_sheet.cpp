@@ -3,29 +3,27 @@
 // xanim_make_contact_sheet SCENE.json OUT.png [COUNT [WIDTH HEIGHT SPP [TILE_WIDTH]]]
 //
 // Renders COUNT frames (default 12) spread evenly over the scene's frame range (first and last
-// included) and writes a contact sheet of them, each tile labelled with its frame number, time
-// and the callbacks fired since the previous tile (from record_timeline, the same controller
-// state the renders show). Made for docs/spaceport-contact-sheet.png:
+// included) and writes the contact sheet `xanim render --contact-sheet --tiles COUNT` would
+// write for a full render (scenes/pipeline/job_outputs.h), labels from record_timeline (the
+// same controller state the renders show), rendering only the frames on the sheet. Made for
+// docs/spaceport-contact-sheet.png:
 //   xanim_make_contact_sheet scenes/bundled/spaceport/scene.json docs/spaceport-contact-sheet.png
 #include <unistd.h>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
 
-#include "render/contact_sheet.h"
 #include "scenes/file/scene_file.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
+#include "scenes/pipeline/job_outputs.h"
 #include "scenes/pipeline/scene_render.h"
 
 namespace fs = std::filesystem;
 using namespace xanim::scenes;
-using xanim::render::ContactSheetOptions;
-using xanim::render::read_sheet_frame;
-using xanim::render::SheetFrame;
-using xanim::render::write_contact_sheet;
 
 namespace {
 
@@ -65,49 +63,32 @@ int main(int argc, char** argv) {
   const fs::path tmp = fs::temp_directory_path() /
                        ("xanim-contact-sheet-" + std::to_string(static_cast<long>(::getpid())));
   fs::create_directories(tmp);
-  std::vector<SheetFrame> frames;
-  long previous = first - 1;
-  for (int i = 0; i < count; ++i) {
-    const long k = count == 1 ? first : first + (last - first) * i / (count - 1);
+  const OutputPattern pattern = *OutputPattern::parse((tmp / "frame.####.exr").string());
+  // Only the frames the sheet shows are rendered: write_job_contact_sheet picks frame
+  // first + i·(last − first)/(count − 1), as below, so its tiles and labels are exactly those
+  // of `xanim render --contact-sheet` on a full render.
+  const long n = std::min<long>(count, static_cast<long>(records.size()));
+  for (long i = 0; i < n; ++i) {
+    const long k = n == 1 ? first : first + (last - first) * i / (n - 1);
     auto sr = SceneRender::create(*spec);
     if (!sr) return fail(sr.error().message);
     RenderJob& job = (*sr)->job();
-    job.frames = FrameRange{k, k};
-    // Frame every tile over the whole shot, so the camera (a turntable for spaceport) is the
-    // one a full render would use at frame k.
-    job.framing = FrameRange{first, last};
+    job.frames = FrameRange{k, k};  // framed on the shot by default: a full render's camera
     job.settings.width = width;
     job.settings.height = height;
     job.settings.spp = spp;
     job.settings.aov_depth = job.settings.aov_normal = job.settings.aov_id = false;
     job.output.png = false;
     job.output.previews.clear();
-    job.output.pattern = (tmp / "frame.####.exr").string();
+    job.output.pattern = pattern.pattern();
     auto done = run_render_job(job);
     if (!done) return fail(done.error().message);
-
-    const FrameRecord& rec = records[static_cast<std::size_t>(k - first)];
-    char line[96];
-    std::snprintf(line, sizeof line, "frame %ld   t = %.2f s", k, rec.time_s);
-    std::string fired;
-    for (long j = previous + 1; j <= k; ++j) {
-      for (const CallbackRecord& cb : records[static_cast<std::size_t>(j - first)].callbacks) {
-        if (!fired.empty()) fired.append(", ");
-        fired.append(cb.label.value_or("(model key)"));
-      }
-    }
-    previous = k;
-    std::string cb_line = "callbacks: ";
-    cb_line.append(fired.empty() ? "none" : fired);
-    OutputPattern pattern = *OutputPattern::parse(job.output.pattern);
-    auto frame = read_sheet_frame(pattern.exr_path(k), {line, cb_line});
-    if (!frame) return fail(frame.error().message);
-    frames.push_back(std::move(*frame));
-    std::cout << line << "  " << cb_line << "\n";
+    std::cout << "frame " << k << "\n";
   }
-  ContactSheetOptions options;
+  JobSheetOptions options;
+  options.tiles = static_cast<int>(n);
   options.tile_width = tile_width;
-  auto sheet = write_contact_sheet(out_png, frames, options);
+  auto sheet = write_job_contact_sheet(out_png, pattern, *timeline, options);
   fs::remove_all(tmp);
   if (!sheet) return fail(sheet.error().message);
   std::cout << "wrote " << out_png << " (" << sheet->width << "x" << sheet->height << ", "
