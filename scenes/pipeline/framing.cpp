@@ -28,12 +28,8 @@ void measure(const ConvertedModel& model, std::span<const anim::Mat4> world_from
       view.extend(world_from_object, mesh.data.positions);
       continue;
     }
-    world_from_bones(mesh.frame, mesh.bone_frames, mesh.mesh_from_bone, world_from_local,
-                     world_from_bone);
-    posed.resize(mesh.data.positions.size());
-    render::skin_vertices(*mesh.data.skin, world_from_bone, world_from_object, mesh.data.positions,
-                          {}, posed, {});
-    view.extend(glm::mat4(1.0f), posed);
+    view.extend(glm::mat4(1.0f),
+                skinned_world_positions(mesh, world_from_local, world_from_bone, posed));
   }
 }
 

@@ -2,6 +2,7 @@
 #include "scenes/pipeline/model_scene.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <system_error>
 #include <unordered_map>
@@ -313,6 +314,19 @@ void world_from_bones(std::size_t frame, std::span<const std::size_t> bone_frame
   }
 }
 
+std::span<const glm::vec3> skinned_world_positions(const ConvertedMesh& mesh,
+                                                   std::span<const anim::Mat4> world_from_local,
+                                                   std::vector<glm::mat4>& world_from_bone,
+                                                   std::vector<glm::vec3>& posed) {
+  assert(mesh.data.skin);
+  world_from_bones(mesh.frame, mesh.bone_frames, mesh.mesh_from_bone, world_from_local,
+                   world_from_bone);
+  posed.resize(mesh.data.positions.size());
+  render::skin_vertices(*mesh.data.skin, world_from_bone, to_render(world_from_local[mesh.frame]),
+                        mesh.data.positions, {}, posed, {});
+  return posed;
+}
+
 render::Box posed_bounds(const ConvertedModel& model,
                          std::span<const anim::Mat4> world_from_local) {
   render::Box box;
@@ -331,12 +345,10 @@ render::Box posed_bounds(const ConvertedModel& model,
       continue;
     }
     // The renderer's own skinning, so the bound holds exactly the vertices that are rendered.
-    world_from_bones(mesh.frame, mesh.bone_frames, mesh.mesh_from_bone, world_from_local,
-                     world_from_bone);
-    posed.resize(mesh.data.positions.size());
-    render::skin_vertices(*mesh.data.skin, world_from_bone, world_from_object, mesh.data.positions,
-                          {}, posed, {});
-    for (const glm::vec3& p : posed) box.extend(p);
+    for (const glm::vec3& p :
+         skinned_world_positions(mesh, world_from_local, world_from_bone, posed)) {
+      box.extend(p);
+    }
   }
   return box;
 }

@@ -93,6 +93,14 @@ void world_from_bones(std::size_t frame, std::span<const std::size_t> bone_frame
                       std::span<const anim::Mat4> world_from_local,
                       std::vector<glm::mat4>& world_from_bone);
 
+// A skinned mesh's vertices in world space for this pose, through the renderer's own skinning
+// (exactly what is rendered). Contract: `mesh.data.skin` is set. `world_from_bone` and `posed`
+// are scratch the caller reuses across calls; the result views `posed`.
+std::span<const glm::vec3> skinned_world_positions(const ConvertedMesh& mesh,
+                                                   std::span<const anim::Mat4> world_from_local,
+                                                   std::vector<glm::mat4>& world_from_bone,
+                                                   std::vector<glm::vec3>& posed);
+
 // World bounds of the posed model without Embree (the camera's framing pass): the transformed
 // object box of rigid meshes (conservative), the exactly skinned vertices of skinned meshes.
 // `world_from_local` holds one matrix per hierarchy frame. Meshes whose matrix is singular are
