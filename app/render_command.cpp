@@ -313,6 +313,20 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
                "output pattern; a run of # (or %04d) is the zero-padded frame number "
                "(default out/<model>.####.exr)");
   add_bool_flag(sub, "--aovs", f.aovs, "add Z, N and id (frame index) channels");
+  sub->add_option_function<std::string>(
+         "--compression",
+         [&f](const std::string& v) { f.compression = *render::exr_compression_named(v); },
+         "EXR compression: " + render::exr_compression_names() +
+             " (pxr24, b44, b44a, dwaa and dwab are lossy)")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            return render::exr_compression_named(v)
+                       ? std::string()
+                       : "'" + v + "' is not an EXR compression: expected one of " +
+                             render::exr_compression_names();
+          },
+          "NAME"))
+      ->default_str("piz");
   CLI::Option* png = add_bool_flag(sub, "--png", f.png, "also write 8-bit sRGB PNGs");
   CLI::Option* preview =
       sub->add_option_function<std::vector<std::string>>(
@@ -396,10 +410,10 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
            "X,Y,Z");
   add_vec3(sub, "--key-radiance", f.key_radiance, "key light R,G,B (>= 0)", "R,G,B");
   add_vec3(sub, "--fill-radiance", f.fill_radiance, "fill light R,G,B (>= 0)", "R,G,B");
-  add_vec3(sub, "--rim-radiance", f.rim_radiance,
-           "rim light from behind R,G,B (>= 0; default " + text(scenes::kStudioRimRadiance) +
-               " each)",
-           "R,G,B");
+  add_vec3(
+      sub, "--rim-radiance", f.rim_radiance,
+      "rim light from behind R,G,B (>= 0; default " + text(scenes::kStudioRimRadiance) + " each)",
+      "R,G,B");
   add_vec3(sub, "--sky", f.sky, "sky ambient R,G,B (>= 0)", "R,G,B");
   add_optional(sub, "--ao-samples", f.ao_samples,
                "ambient occlusion rays per sample (0 = unoccluded sky)")

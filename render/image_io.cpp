@@ -72,9 +72,27 @@ Imf::Compression to_imf(ExrCompression c) {
       return Imf::ZIP_COMPRESSION;
     case ExrCompression::piz:
       return Imf::PIZ_COMPRESSION;
+    case ExrCompression::pxr24:
+      return Imf::PXR24_COMPRESSION;
+    case ExrCompression::b44:
+      return Imf::B44_COMPRESSION;
+    case ExrCompression::b44a:
+      return Imf::B44A_COMPRESSION;
+    case ExrCompression::dwaa:
+      return Imf::DWAA_COMPRESSION;
+    case ExrCompression::dwab:
+      return Imf::DWAB_COMPRESSION;
   }
   return Imf::PIZ_COMPRESSION;
 }
+
+constexpr std::pair<const char*, ExrCompression> kCompressionNames[] = {
+    {"none", ExrCompression::none}, {"rle", ExrCompression::rle},
+    {"zips", ExrCompression::zips}, {"zip", ExrCompression::zip},
+    {"piz", ExrCompression::piz},   {"pxr24", ExrCompression::pxr24},
+    {"b44", ExrCompression::b44},   {"b44a", ExrCompression::b44a},
+    {"dwaa", ExrCompression::dwaa}, {"dwab", ExrCompression::dwab},
+};
 
 Expected<void> validate_metadata(const Metadata& metadata) {
   static const std::set<std::string> kReserved = {"channels",
@@ -92,7 +110,9 @@ Expected<void> validate_metadata(const Metadata& metadata) {
                                                   "chunkCount",
                                                   "worldToCamera",
                                                   "worldToNDC",
-                                                  "software"};
+                                                  "software",
+                                                  "chromaticities",
+                                                  "framesPerSecond"};
   std::set<std::string> seen;
   for (const auto& [key, value] : metadata) {
     if (key.empty()) return unexpected("metadata key is empty");
@@ -124,6 +144,22 @@ Expected<void> write_atomically(
   return rename_into_place(*temporary, path);
 }
 
+std::optional<ExrCompression> exr_compression_named(std::string_view name) {
+  for (const auto& [text, value] : kCompressionNames) {
+    if (name == text) return value;
+  }
+  return std::nullopt;
+}
+
+std::string exr_compression_names() {
+  std::string names;
+  for (const auto& [text, value] : kCompressionNames) {
+    (void)value;
+    names += (names.empty() ? "" : ", ") + std::string(text);
+  }
+  return names;
+}
+
 void set_camera_matrices(ExrOptions& options, const Camera& camera, int width, int height) {
   options.camera_from_world = camera_from_world(camera);
   options.ndc_from_world = ndc_from_world(camera, width, height);
@@ -148,6 +184,13 @@ Expected<void> write_exr(const std::string& path, const Framebuffer& frame,
     try {
       Imf::Header header(frame.width, frame.height);
       header.compression() = to_imf(options.compression);
+      // The renderer's RGB: linear, Rec.709 primaries, D65 (Imf::Chromaticities' default).
+      Imf::addChromaticities(header, Imf::Chromaticities());
+      if (options.frames_per_second) {
+        Imf::addFramesPerSecond(
+            header, Imf::Rational(options.frames_per_second->first,
+                                  static_cast<unsigned>(options.frames_per_second->second)));
+      }
       if (options.camera_from_world) {
         Imf::addWorldToCamera(header, to_imath(*options.camera_from_world));
       }

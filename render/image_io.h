@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -32,7 +33,15 @@ namespace xanim::render {
 using MetadataValue = std::variant<std::string, double, int>;
 using Metadata = std::vector<std::pair<std::string, MetadataValue>>;
 
-enum class ExrCompression { none, rle, zips, zip, piz };
+// OpenEXR's compressions. none, rle, zips, zip and piz are lossless; pxr24 rounds float
+// channels (Z) to 24 bits; b44/b44a and dwaa/dwab are lossy on the half channels (colour,
+// normals) and leave float and uint channels (Z, id) lossless.
+enum class ExrCompression { none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab };
+
+// "piz" → ExrCompression::piz; nullopt for a name that is not one of the enumerators.
+std::optional<ExrCompression> exr_compression_named(std::string_view name);
+// The enumerators' names, comma-separated ("none, rle, ..."), for messages.
+std::string exr_compression_names();
 
 struct ExrOptions {
   // PIZ is lossless and about as small as ZIP for rendered frames, at half ZIP's write time.
@@ -42,12 +51,15 @@ struct ExrOptions {
   // convention, i.e. transposed, which is the same 16 floats in memory).
   std::optional<glm::mat4> camera_from_world;
   std::optional<glm::mat4> ndc_from_world;
+  // The standard framesPerSecond attribute (a rational, as compositors read it) when set:
+  // numerator and denominator, both >= 1.
+  std::optional<std::pair<int, int>> frames_per_second;
   // The "software" string attribute; empty to omit.
   std::string software = "xanim";
   // Extra attributes, in order. Keys must be non-empty, unique, and not one of OpenEXR's
   // structural attribute names (channels, compression, dataWindow, displayWindow, lineOrder,
   // pixelAspectRatio, screenWindowCenter, screenWindowWidth, tiles, type, name, version,
-  // chunkCount) nor worldToCamera, worldToNDC or software.
+  // chunkCount) nor worldToCamera, worldToNDC, software, chromaticities or framesPerSecond.
   Metadata metadata;
 };
 
@@ -56,7 +68,9 @@ void set_camera_matrices(ExrOptions& options, const Camera& camera, int width, i
 
 // Writes R, G, B, A as half (premultiplied linear; alpha = coverage), plus every AOV the
 // framebuffer holds: Z (float, camera distance, +inf where empty), N.X/N.Y/N.Z (half, world
-// normal) and id (uint). No capture date is stamped, so identical frames give identical files.
+// normal) and id (uint). The standard chromaticities attribute says the colour is linear
+// Rec.709/sRGB primaries with a D65 white (what the renderer's RGB is). No capture date is
+// stamped, so identical frames give identical files.
 Expected<void> write_exr(const std::string& path, const Framebuffer& frame,
                          const ExrOptions& options = {});
 

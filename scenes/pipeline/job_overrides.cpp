@@ -61,6 +61,7 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.out, out.pattern);
   set_if(o.previews, out.previews);
   set_if(o.png, out.png);
+  set_if(o.compression, out.compression);
   set_if(o.skip_existing, out.skip_existing);
 }
 

@@ -44,6 +44,7 @@ struct JobOverrides {
   std::optional<glm::vec4> background;  // premultiplied
   // Outputs (OutputOptions).
   std::optional<std::string> out;
+  std::optional<render::ExrCompression> compression;
   std::optional<FrameRange> shot;  // a scene file's timeline frames
   std::optional<std::vector<std::string>> previews;
   std::optional<bool> png, skip_existing;

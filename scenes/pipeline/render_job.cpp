@@ -9,9 +9,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <set>
 #include <system_error>
+#include <utility>
 
 #include "anim/xfile/loader.h"
 #include "render/image_io.h"
@@ -315,6 +318,14 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
   if (model.controller) loop.emplace(*model.controller, job.timeline);
   render::WriterQueue queue(2);
   render::RenderProgress tile_progress;
+  // framesPerSecond as the rational the fps stands for (30000/1001 for 29.97); a rate no
+  // fraction matches, or one beyond int, leaves the attribute out (xanim:fps has it anyway).
+  std::optional<std::pair<int, int>> exr_rate;
+  if (auto rate = render::frame_rate_from_fps(job.timeline.fps);
+      rate && rate->numerator <= INT32_MAX && rate->denominator <= INT32_MAX) {
+    exr_rate =
+        std::pair<int, int>(static_cast<int>(rate->numerator), static_cast<int>(rate->denominator));
+  }
   auto frame_error = [&](long k, const std::string& message) {
     (void)queue.drain();  // let writes of earlier frames finish; their errors are secondary
     return unexpected(fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + message));
@@ -422,6 +433,8 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     }
     render::ExrOptions exr;
     exr.software = std::string("xanim ") + XANIM_VERSION;
+    exr.compression = job.output.compression;
+    if (exr_rate) exr.frames_per_second = exr_rate;
     render::set_camera_matrices(exr, camera, fb.width, fb.height);
     exr.metadata = frame_metadata(job, p, k, report.time_s, report.global_time_s);
     exr.metadata.insert(exr.metadata.end(), hook_metadata.begin(), hook_metadata.end());

@@ -93,6 +93,8 @@ struct OutputOptions {
   // skips are read back from their EXRs, so a resumed render ends with the same movies.
   std::vector<std::string> previews;
   bool skip_existing = false;  // keep frames whose outputs exist (resume)
+  // The EXRs' compression (render/image_io.h); PIZ is lossless, small and fast to write.
+  render::ExrCompression compression = render::ExrCompression::piz;
   // Assembly (`xanim assemble`): render nothing; every frame of the range must exist (its EXR
   // and, with `png`, its PNG) and is read back for the movies. A missing frame is an input
   // error naming it. Implies skip_existing.

@@ -388,6 +388,7 @@ TEST(CliRender, FlagsAreValidatedBeforeAnyWork) {
       {{"--contact-sheet", dir / "s.png", "--tile-size", "8"}, "--tile-size"},
       {{"--up-axis", "Z"}, "--up-axis: 'Z' is not an axis: expected one of +Y, -Y, +Z, -Z, +X, -X"},
       {{"--up-axis", "+W"}, "--up-axis"},
+      {{"--compression", "zip2"}, "not an EXR compression: expected one of none, rle"},
       {{"--out", dir / "a.png"}, ".exr"},
   };
   for (const Case& c : cases) {

@@ -5,6 +5,7 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include <Imath/ImathMatrix.h>
@@ -37,6 +38,17 @@ Framebuffer small_frame(bool aovs) {
     }
   }
   return fb;
+}
+
+// What a shell command prints (stdout and stderr).
+std::string run_command(const std::string& command) {
+  std::string out;
+  if (FILE* pipe = ::popen((command + " 2>&1").c_str(), "r")) {
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+    ::pclose(pipe);
+  }
+  return out;
 }
 
 std::string read_file(const std::string& path) {
@@ -265,6 +277,40 @@ TEST(ImageIoPng, WritesStraightAlphaSrgb) {
   EXPECT_EQ(px[7], 255);
   EXPECT_EQ(px[8], 0);  // nothing visible where alpha is 0
   EXPECT_EQ(px[11], 0);
+}
+
+// The conventions compositors read (OpenEXR standard attributes): framesPerSecond as a
+// rational, the Rec.709/D65 chromaticities, and the compression asked for; checked with
+// OpenEXR and with OIIO's iinfo, which users run.
+TEST(ImageIoConventions, FramesPerSecondChromaticitiesAndCompression) {
+  EXPECT_EQ(exr_compression_named("dwab"), ExrCompression::dwab);
+  EXPECT_FALSE(exr_compression_named("zip2").has_value());
+  EXPECT_EQ(exr_compression_names(), "none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab");
+  test::TempDir dir;
+  ExrOptions options;
+  options.frames_per_second = std::pair<int, int>(30000, 1001);
+  options.compression = ExrCompression::dwaa;
+  ASSERT_TRUE(write_exr(dir.file("c.exr"), small_frame(true), options).has_value());
+  Imf::InputFile in(dir.file("c.exr").c_str());
+  const Imf::Header& h = in.header();
+  ASSERT_TRUE(Imf::hasFramesPerSecond(h));
+  EXPECT_EQ(Imf::framesPerSecond(h).n, 30000);
+  EXPECT_EQ(Imf::framesPerSecond(h).d, 1001u);
+  ASSERT_TRUE(Imf::hasChromaticities(h));
+  const Imf::Chromaticities c = Imf::chromaticities(h);
+  EXPECT_NEAR(c.red.x, 0.64f, 1e-6f);
+  EXPECT_NEAR(c.green.y, 0.60f, 1e-6f);
+  EXPECT_NEAR(c.white.x, 0.3127f, 1e-6f);
+  EXPECT_EQ(h.compression(), Imf::DWAA_COMPRESSION);
+  const std::string info =
+      run_command(std::string(XANIM_IINFO) + " -v '" + dir.file("c.exr") + "'");
+  EXPECT_NE(info.find("framesPerSecond: 30000/1001"), std::string::npos) << info;
+  EXPECT_NE(info.find("chromaticities"), std::string::npos) << info;
+  EXPECT_NE(info.find("dwaa"), std::string::npos) << info;
+  // Both names are the writer's own: metadata cannot overwrite them.
+  ExrOptions clash;
+  clash.metadata = {{"framesPerSecond", 24.0}};
+  EXPECT_FALSE(write_exr(dir.file("d.exr"), small_frame(false), clash).has_value());
 }
 
 // write_exr stores half; round_to_exr_precision gives exactly what read_exr returns.
