@@ -56,9 +56,7 @@ int parse_render_args(const std::string& verb, const std::vector<std::string>& a
 }
 
 // The frames a job renders (its --frames, else the shot), resolved by loading the model.
-int shot_of(RenderOptions& o, scenes::FrameRange& frames) {
-  CommandJob command;
-  if (int code = make_job(o, command); code != kExitOk) return code;
+int shot_of(const RenderOptions& o, const CommandJob& command, scenes::FrameRange& frames) {
   auto plan = scenes::plan_job(command.job);
   if (!plan) {
     std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), plan.error().message.c_str());
@@ -93,8 +91,10 @@ void setup_chunks(CLI::App& app, ChunksOptions& o) {
 
 int run_chunks(ChunksOptions& o) {
   o.render.verb = "chunks";
+  CommandJob command;
+  if (int code = make_job(o.render, command); code != kExitOk) return code;
   scenes::FrameRange frames;
-  if (int code = shot_of(o.render, frames); code != kExitOk) return code;
+  if (int code = shot_of(o.render, command, frames); code != kExitOk) return code;
   auto chunks = farm::make_chunks(frames, o.chunk);
   if (!chunks) {
     std::fprintf(stderr, "xanim chunks: %s\n", chunks.error().message.c_str());
@@ -154,10 +154,10 @@ int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
   all.insert(all.end(), o.raw.begin(), o.raw.end());
   RenderOptions checked;
   if (int code = parse_render_args("farm slurm", all, checked); code != kExitOk) return code;
-  scenes::FrameRange frames;
-  if (int code = shot_of(checked, frames); code != kExitOk) return code;
   CommandJob command;
   if (int code = make_job(checked, command); code != kExitOk) return code;
+  scenes::FrameRange frames;
+  if (int code = shot_of(checked, command, frames); code != kExitOk) return code;
 
   farm::FarmRequest request;
   request.xanim = xanim_binary;
