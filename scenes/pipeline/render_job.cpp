@@ -7,6 +7,7 @@
 #include "scenes/pipeline/render_job.h"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -300,15 +301,21 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     preview = std::make_unique<render::PreviewWriter>(std::move(opened).value());
   }
 
-  render::DeviceOptions device_options;
-  device_options.isa = job.isa;
-  auto device = render::Device::create(device_options);
-  if (!device.has_value()) return unexpected(fail(ErrorKind::input, device.error().message));
-  std::vector<std::string> warnings;
-  auto scene = ModelScene::create(*device, p.converted, &warnings);
-  for (const std::string& w : warnings) warn(observer, model.source_name + ": " + w);
-  if (!scene.has_value())
-    return unexpected(fail(ErrorKind::input, model.source_name + ": " + scene.error().message));
+  // An assembly renders nothing, so it builds no Embree device or BVHs.
+  std::optional<ModelScene> scene;
+  if (!job.output.existing_only) {
+    render::DeviceOptions device_options;
+    device_options.isa = job.isa;
+    auto device = render::Device::create(device_options);
+    if (!device.has_value()) return unexpected(fail(ErrorKind::input, device.error().message));
+    std::vector<std::string> warnings;
+    auto created = ModelScene::create(*device, p.converted, &warnings);
+    for (const std::string& w : warnings) warn(observer, model.source_name + ": " + w);
+    if (!created.has_value()) {
+      return unexpected(fail(ErrorKind::input, model.source_name + ": " + created.error().message));
+    }
+    scene.emplace(std::move(created).value());
+  }
 
   JobSummary summary;
   summary.plan = p.plan;
@@ -406,6 +413,7 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
       continue;
     }
 
+    assert(scene);  // existing_only never gets here: every frame is read back or missing
     const auto update_start = Clock::now();
     if (auto world = p.world_matrices(); !world) return frame_error(k, world.error().message);
     if (Expected<void> s = scene->pose(p.world_from_local); !s.has_value())
