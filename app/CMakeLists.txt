@@ -18,7 +18,10 @@ if(TARGET xanim_xfile)
 endif()
 if(TARGET xanim_pipeline)
   target_sources(xanim PRIVATE render_command.cpp render_command.h
-                               farm_command.cpp farm_command.h)
-  target_link_libraries(xanim PRIVATE xanim::pipeline xanim::page xanim::movie xanim::farm)
+                               farm_command.cpp farm_command.h
+                               check_command.cpp check_command.h)
+  find_package(nlohmann_json 3 REQUIRED)
+  target_link_libraries(xanim PRIVATE xanim::pipeline xanim::page xanim::movie xanim::farm
+                                      xanim::check nlohmann_json::nlohmann_json)
   target_compile_definitions(xanim PRIVATE XANIM_HAVE_RENDER=1)
 endif()

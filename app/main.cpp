@@ -11,6 +11,7 @@
 #include "app/timeline_command.h"
 #endif
 #if XANIM_HAVE_RENDER
+#include "app/check_command.h"
 #include "app/farm_command.h"
 #include "app/render_command.h"
 #endif
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
   xanim::app::setup_farm(app, farm_slurm, farm_status);
   xanim::app::AssembleOptions assemble;
   xanim::app::setup_assemble(app, assemble);
+  xanim::app::CheckOptions check;
+  xanim::app::setup_check(app, check);
 #endif
   try {
     app.parse(argc, argv);
@@ -92,6 +95,7 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("page")) return xanim::app::run_render(page);
   if (app.got_subcommand("chunks")) return xanim::app::run_chunks(chunks);
   if (app.got_subcommand("assemble")) return xanim::app::run_assemble(assemble);
+  if (app.got_subcommand("check")) return xanim::app::run_check(check);
   if (CLI::App* farm = app.get_subcommand("farm"); farm->parsed()) {
     if (CLI::App* slurm = farm->get_subcommand("slurm"); slurm->parsed()) {
       farm_slurm.raw = slurm->remaining();

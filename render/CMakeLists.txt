@@ -20,6 +20,8 @@ add_library(xanim_render STATIC
   framebuffer.h
   framing.cpp
   framing.h
+  image_compare.cpp
+  image_compare.h
   image_io.cpp
   image_io.h
   limits.h

@@ -4,11 +4,13 @@
 #   bundled/   the bundled scenes' data and the generator of their models
 #   page/      the behaviour page: a self-contained HTML folder documenting a timeline (no render)
 #   farm/      frame chunks, render-farm batch scripts (Slurm), their submission and status
+#   check/     image checks against references (xanim check, the golden tests): compare, report, JUnit
 if(XANIM_BUILD_XFILE)
   add_subdirectory(file)
   if(XANIM_BUILD_RENDER)
     add_subdirectory(pipeline)
     add_subdirectory(farm)
+    add_subdirectory(check)
   endif()
   add_subdirectory(bundled)
   add_subdirectory(page)

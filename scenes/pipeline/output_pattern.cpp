@@ -11,6 +11,7 @@
 #include <charconv>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <system_error>
 
@@ -73,6 +74,30 @@ xanim::Expected<OutputPattern> OutputPattern::parse(std::string pattern) {
     }
   }
   return out;
+}
+
+std::optional<long> OutputPattern::frame_of(const std::string& file_name) const {
+  if (width_ == 0) return std::nullopt;
+  // ("out/" has the empty file name.)
+  const std::string lead = std::filesystem::path(prefix_).filename().string();
+  const std::string tail = suffix_ + ".exr";
+  if (file_name.size() < lead.size() + tail.size() + static_cast<std::size_t>(width_)) {
+    return std::nullopt;
+  }
+  if (file_name.compare(0, lead.size(), lead) != 0 ||
+      file_name.compare(file_name.size() - tail.size(), tail.size(), tail) != 0) {
+    return std::nullopt;
+  }
+  const std::string digits =
+      file_name.substr(lead.size(), file_name.size() - lead.size() - tail.size());
+  if (digits.size() > 18 ||
+      !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return std::nullopt;
+  }
+  const long frame = std::stol(digits);
+  // Only the spelling exr_path gives that frame (no extra leading zeros).
+  if (std::filesystem::path(exr_path(frame)).filename().string() != file_name) return std::nullopt;
+  return frame;
 }
 
 std::string OutputPattern::exr_path(long frame) const {

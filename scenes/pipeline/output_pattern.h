@@ -3,6 +3,7 @@
 // Output patterns: where a render job's frames go, one file name per frame number.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "base/expected.h"
@@ -19,6 +20,10 @@ class OutputPattern {
   std::string exr_path(long frame) const;
   std::string png_path(long frame) const;  // the EXR path with ".png" for ".exr"
   bool has_placeholder() const { return width_ > 0; }
+  // The frame number of the file name `file_name` (no folder) when it is one of this pattern's
+  // frames in the pattern's folder (the placeholder's digits, at least its width, as exr_path
+  // writes them; `name.0007.exr` and `name.12345.exr` for `name.####.exr`), else nullopt.
+  std::optional<long> frame_of(const std::string& file_name) const;
   const std::string& pattern() const { return pattern_; }
 
  private:

@@ -350,6 +350,154 @@ TEST(CliFarmRecipes, ReadmeGnuParallelRecipeRuns) {
   EXPECT_EQ(std::string(frames), "60\n");
 }
 
+// --- check ---------------------------------------------------------------------------------------
+
+// The README's CI recipe (README "Three uses"), run as written on a small generated model: the
+// first line writes the references, the second passes; after the model changes, the second
+// fails with exit 1, a JUnit file xmllint accepts and a report headless Chromium renders.
+TEST(CliCheck, ReadmeRecipeWritesReferencesThenCatchesARegression) {
+  const std::string readme = xanim::test::read_bytes(std::string(XANIM_SOURCE_DIR) + "/README.md");
+  const std::string begin = "<!-- recipe: ci-check -->\n```sh\n";
+  const std::size_t at = readme.find(begin);
+  ASSERT_NE(at, std::string::npos) << "the README lost its CI recipe";
+  const std::size_t end = readme.find("```", at + begin.size());
+  std::string recipe = readme.substr(at + begin.size(), end - at - begin.size());
+  auto replace_all = [&](std::string& text, const std::string& from, const std::string& to) {
+    int n = 0;
+    for (std::size_t p = text.find(from); p != std::string::npos;
+         p = text.find(from, p + to.size())) {
+      text.replace(p, from.size(), to);
+      ++n;
+    }
+    return n;
+  };
+  ASSERT_EQ(replace_all(recipe, "scene.json", "a.x"), 2) << recipe;
+  ASSERT_EQ(replace_all(recipe, "xanim ", std::string("'") + XANIM_BINARY + "' "), 2) << recipe;
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  auto run = [&](const std::string& script) {
+    write_text(dir / "recipe.sh", "set -euo pipefail\ncd '" + dir.path().string() + "'\n" + script);
+    const int status =
+        std::system(("bash '" + dir / "recipe.sh" + "' > '" + dir / "log" + "' 2>&1").c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  ASSERT_EQ(run(recipe), 0) << xanim::test::read_bytes(dir / "log");
+  for (const char* k : {"0000", "0031", "0059"}) {
+    EXPECT_TRUE(fs::exists(dir / ("ci/refs/a." + std::string(k) + ".exr"))) << k;
+  }
+  EXPECT_FALSE(fs::exists(dir / "ci/refs/a.0060.exr"));
+  EXPECT_TRUE(fs::exists(dir / "ci/refs/timeline.json"));
+  ASSERT_EQ(std::system(("xmllint --noout '" + dir / "check.xml" + "'").c_str()), 0);
+  std::string junit = xanim::test::read_bytes(dir / "check.xml");
+  EXPECT_TRUE(contains(junit, "tests=\"60\" failures=\"0\" errors=\"0\"")) << junit.substr(0, 300);
+
+  // The box now slides along +Y: every frame but the first changes.
+  XFile moved = animated();
+  moved.sets[0].animations[0].translation = {{0, {-1, 0, 0}}, {30, {-1, 1, 0}}, {60, {-1, 0, 0}}};
+  xanim::test::write(dir / "a.x", moved);
+  const std::string ci_line = recipe.substr(recipe.rfind(XANIM_BINARY) - 1);
+  EXPECT_EQ(run(ci_line), 1) << xanim::test::read_bytes(dir / "log");
+  const std::string log = xanim::test::read_bytes(dir / "log");
+  EXPECT_TRUE(contains(log, "frame 30: FAILED")) << log;
+  ASSERT_EQ(std::system(("xmllint --noout '" + dir / "check.xml" + "'").c_str()), 0);
+  junit = xanim::test::read_bytes(dir / "check.xml");
+  EXPECT_TRUE(contains(junit, "<failure message=\"FAILED")) << junit.substr(0, 600);
+  EXPECT_FALSE(contains(junit, "failures=\"0\"")) << junit.substr(0, 300);
+  // The references are untouched by a failing check.
+  EXPECT_TRUE(fs::exists(dir / "ci/refs/a.0030.exr"));
+
+  // The report, as a browser sees it: the banner counts the failures, every picture exists.
+  const std::string dom_file = dir / "dom.html";
+  const int browsed = std::system(
+      ("timeout 120 chromium --headless --no-sandbox --disable-gpu --dump-dom 'file://" +
+       (dir / "check/report.html") + "' > '" + dom_file + "' 2>/dev/null")
+          .c_str());
+  ASSERT_EQ(browsed, 0) << "chromium could not load the report";
+  const std::string dom = xanim::test::read_bytes(dom_file);
+  EXPECT_TRUE(contains(dom, "id=\"summary\">60 frames, ")) << dom.substr(0, 2000);
+  EXPECT_TRUE(contains(dom, "FAILED")) << dom.substr(0, 2000);
+  EXPECT_TRUE(contains(dom, "class=\"flicker\"")) << dom.substr(0, 2000);
+  for (const char* kind : {"new", "ref", "diff"}) {
+    EXPECT_TRUE(fs::exists(dir / ("check/png/a.0030." + std::string(kind) + ".png"))) << kind;
+  }
+}
+
+// Every way the references can be unusable is reported per frame (exit 3), a state difference
+// is a regression (exit 1), and nothing under --refs changes without --update.
+TEST(CliCheck, BadReferencesAreReportedAndNeverOverwritten) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const std::vector<std::string> small = {"--size", "32x24",    "--spp",
+                                          "1",      "--report", dir / "report"};
+  auto check = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"check", dir / "a.x", "--refs", dir / "refs"};
+    args.insert(args.end(), small.begin(), small.end());
+    args.insert(args.end(), extra.begin(), extra.end());
+    return xanim(args);
+  };
+  CliRun r = check({});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "refs does not exist (write it with --update)")) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "refs"));
+
+  r = check({"--update"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "wrote 60 references")) << r.out;
+  r = check({});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+
+  // A reference beyond the shot: extra.
+  fs::copy_file(dir / "refs/a.0001.exr", dir / "refs/a.0075.exr");
+  r = check({});
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 75: EXTRA REFERENCE")) << r.out;
+  // ... not when only some frames are checked.
+  r = check({"--frames", "0-3"});
+  EXPECT_EQ(r.code, 0) << r.out;
+
+  // Missing, unreadable, another size.
+  fs::remove(dir / "refs/a.0002.exr");
+  xanim::test::write_text(dir / "refs/a.0001.exr", "not an EXR");
+  ASSERT_EQ(xanim({"render", dir / "a.x", "--size", "16x12", "--spp", "1", "--frames", "3",
+                   "--quiet", "--out", dir / "small/a.####.exr"})
+                .code,
+            0);
+  fs::copy_file(dir / "small/a.0003.exr", dir / "refs/a.0003.exr",
+                fs::copy_options::overwrite_existing);
+  const std::string unreadable_before = xanim::test::read_bytes(dir / "refs/a.0001.exr");
+  r = check({"--frames", "0-3"});
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 0: OK")) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 1: UNREADABLE")) << r.out;
+  EXPECT_TRUE(contains(r.out, (dir / "refs/a.0001.exr") + ": cannot read")) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 2: NO REFERENCE")) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 3: MISMATCH")) << r.out;
+  EXPECT_TRUE(contains(r.out, "is 32x24 with R, G, B, A but the reference")) << r.out;
+  EXPECT_EQ(xanim::test::read_bytes(dir / "refs/a.0001.exr"), unreadable_before);
+  EXPECT_FALSE(fs::exists(dir / "refs/a.0002.exr"));
+
+  // A channel the files lack.
+  r = check({"--frames", "0", "--channels", "R,G,B,A,Z"});
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_TRUE(contains(r.out, "no channel 'Z' (the file has R, G, B, A)")) << r.out;
+
+  // The controller state: a weight edited in the reference timeline.
+  nlohmann::json t = nlohmann::json::parse(xanim::test::read_bytes(dir / "refs/timeline.json"));
+  t["frames"][0]["tracks"][0]["weight"] = 0.5;
+  write_text(dir / "refs/timeline.json", t.dump(2));
+  r = check({"--frames", "0"});
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 0: STATE")) << r.out;
+  EXPECT_TRUE(contains(r.out, "tracks[0].weight: 1 here, 0.5 in the reference")) << r.out;
+
+  // --images: the frames of an earlier render, here the references themselves.
+  r = xanim({"check", dir / "a.x", "--refs", dir / "refs", "--images", dir / "nowhere"});
+  EXPECT_EQ(r.code, 2) << r.err;  // CLI11: the folder must exist
+  r = check({"--images", dir / "refs", "--frames", "0"});
+  EXPECT_EQ(r.code, 1) << r.out;  // the edited state still differs; the image itself agrees
+  EXPECT_TRUE(contains(r.out, "frame 0: STATE (max error 0, 0.0000 % over)")) << r.out;
+}
+
 TEST(CliAssemble, NeedsAFarmFolderWithEveryFrame) {
   TempDir dir;
   CliRun r = xanim({"assemble", dir / "o"});

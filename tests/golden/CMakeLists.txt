@@ -10,9 +10,8 @@ if(TARGET xanim_pipeline)
     golden_test.cpp
     golden_cases.cpp golden_cases.h
     golden_image.cpp golden_image.h
-    golden_report.cpp golden_report.h
   )
-  target_link_libraries(xanim_golden_tests PRIVATE xanim::pipeline xanim::test_support PkgConfig::OIIO GTest::gtest
+  target_link_libraries(xanim_golden_tests PRIVATE xanim::pipeline xanim::check xanim::test_support PkgConfig::OIIO GTest::gtest
                         xanim_warnings)
   target_compile_definitions(xanim_golden_tests PRIVATE XANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME golden COMMAND xanim_golden_tests)

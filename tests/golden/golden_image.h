@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 //
-// Image side of the golden tests, through OpenImageIO: reading a rendered EXR (RGBA, the id
-// AOV, the worldToNDC matrix), comparing two frames with idiff-style thresholds, and writing
-// the report's PNGs.
+// Image side of the golden tests' analytic checks, through OpenImageIO: reading a rendered EXR
+// (RGBA, the id AOV, the worldToNDC matrix), projecting, id masks. Comparing frames with their
+// references and the report's PNGs are render/image_compare.h's, shared with `xanim check`.
 #pragma once
 
 #include <cstdint>
@@ -40,20 +40,5 @@ struct Mask {
 Mask id_mask(const ExrFrame& frame, uint32_t id);
 
 double coverage(const ExrFrame& frame);  // mean alpha
-
-struct Comparison {
-  double max_error = 0.0;    // largest |new − ref| over R, G, B, A
-  int max_x = 0, max_y = 0;  // where
-  long failed_pixels = 0;    // pixels with a channel over thresholds.fail
-  double failed_percent = 0.0;
-  bool pass = false;
-};
-// RGBA of two frames of the same size (the caller checks the size).
-Comparison compare(const ExrFrame& fresh, const ExrFrame& ref, const Thresholds& thresholds);
-
-// The report's PNGs (8-bit sRGB over a checkerboard, so alpha reads). `diff` writes
-// |a − b| × 16 of the RGBA values, opaque.
-Expected<void> write_display_png(const std::string& path, const ExrFrame& frame);
-Expected<void> write_diff_png(const std::string& path, const ExrFrame& a, const ExrFrame& b);
 
 }  // namespace xanim::golden

@@ -27,11 +27,12 @@
 
 #include "anim/xfile/loader.h"
 #include "render/camera.h"
+#include "render/image_compare.h"
+#include "scenes/check/report.h"
 #include "scenes/file/scene_file.h"
 #include "scenes/pipeline/scene_render.h"
 #include "tests/golden/golden_cases.h"
 #include "tests/golden/golden_image.h"
-#include "tests/golden/golden_report.h"
 
 extern char** environ;
 
@@ -39,6 +40,10 @@ namespace fs = std::filesystem;
 
 namespace xanim::golden {
 namespace {
+
+using check::label;
+using check::Outcome;
+using check::ReportRow;
 
 const fs::path kSource = XANIM_SOURCE_DIR;
 const fs::path kGolden = kSource / "tests" / "golden";
@@ -165,6 +170,17 @@ std::string thresholds_text(const Thresholds& t) {
   return buf;
 }
 
+// The case's thresholds in the shared comparison's terms (render/image_compare.h, idiff's).
+render::CompareThresholds compare_thresholds(const Thresholds& t) {
+  render::CompareThresholds c;
+  c.fail = t.fail;
+  c.fail_percent = t.fail_percent;
+  c.hard_fail = t.hard_fail;
+  return c;
+}
+
+const std::vector<std::string> kRgba{"R", "G", "B", "A"};
+
 ReportRow make_row(const GoldenCase& c, const FrameCheck& f, Outcome o) {
   ReportRow row;
   row.case_name = c.name;
@@ -244,8 +260,16 @@ TEST_P(GoldenTest, FramesMatchPredictionsAndReferences) {
       g_rows.push_back(row);
       continue;
     }
+    auto fresh_rgba = render::read_channels(exr.string(), kRgba);
+    if (!fresh_rgba) {
+      worsen(row, Outcome::unreadable);
+      row.notes.push_back(fresh_rgba.error().message);
+      ADD_FAILURE() << fresh_rgba.error().message;
+      g_rows.push_back(row);
+      continue;
+    }
     row.new_png = "out/" + c.name + "/" + stem + ".new.png";
-    if (auto w = write_display_png((kGolden / row.new_png).string(), fresh); !w) {
+    if (auto w = render::write_display_png((kGolden / row.new_png).string(), *fresh_rgba); !w) {
       ADD_FAILURE() << w.error().message;
     }
     if (fresh.width != kWidth || fresh.height != kHeight) {
@@ -331,36 +355,42 @@ TEST_P(GoldenTest, FramesMatchPredictionsAndReferences) {
       ADD_FAILURE() << "XANIM_UPDATE_GOLDEN=1: wrote " << ref
                     << "; review report.html and commit the references in a commit of their own";
     }
-    ExrFrame reference;
     if (!fs::exists(ref)) {
       worsen(row, Outcome::no_reference);
       row.notes.push_back("no reference " + ref.string());
       ADD_FAILURE() << c.name << " frame " << f.frame << ": no reference " << ref
                     << " (run with XANIM_UPDATE_GOLDEN=1 to write it)";
-    } else if (auto read = read_exr(ref.string(), reference); !read) {
-      worsen(row, Outcome::no_reference);
-      row.notes.push_back(read.error().message);
-      ADD_FAILURE() << read.error().message;
-    } else if (reference.width != fresh.width || reference.height != fresh.height) {
-      worsen(row, Outcome::failed);
-      row.notes.push_back("the reference has another size");
-      ADD_FAILURE() << c.name << " frame " << f.frame << ": the reference has another size";
+    } else if (auto reference = render::read_channels(ref.string(), kRgba); !reference) {
+      worsen(row, Outcome::unreadable);
+      row.notes.push_back(reference.error().message);
+      ADD_FAILURE() << reference.error().message;
+    } else if (auto comparable =
+                   render::check_comparable(*fresh_rgba, exr.string(), *reference, ref.string());
+               !comparable) {
+      worsen(row, Outcome::mismatch);
+      row.notes.push_back(comparable.error().message);
+      ADD_FAILURE() << c.name << " frame " << f.frame << ": " << comparable.error().message;
     } else {
       row.ref_png = "out/" + c.name + "/" + stem + ".ref.png";
       row.diff_png = "out/" + c.name + "/" + stem + ".diff.png";
-      if (auto w = write_display_png((kGolden / row.ref_png).string(), reference); !w) {
+      if (auto w = render::write_display_png((kGolden / row.ref_png).string(), *reference); !w) {
         ADD_FAILURE() << w.error().message;
       }
-      if (auto d = write_diff_png((kGolden / row.diff_png).string(), fresh, reference); !d) {
+      if (auto d =
+              render::write_diff_png((kGolden / row.diff_png).string(), *fresh_rgba, *reference);
+          !d) {
         ADD_FAILURE() << d.error().message;
       }
-      const Comparison cmp = compare(fresh, reference, c.thresholds);
+      const render::CompareResult cmp =
+          render::compare_images(*fresh_rgba, *reference, compare_thresholds(c.thresholds));
       row.compared = true;
       row.max_error = cmp.max_error;
       row.max_x = cmp.max_x;
       row.max_y = cmp.max_y;
+      row.max_channel = kRgba[cmp.max_channel];
       row.failed_percent = cmp.failed_percent;
-      if (!cmp.pass) {
+      row.nonfinite_mismatches = cmp.nonfinite_mismatches;
+      if (cmp.verdict == render::CompareVerdict::fail) {
         worsen(row, Outcome::failed);
         ADD_FAILURE() << c.name << " frame " << f.frame << ": differs from " << ref
                       << ": max error " << cmp.max_error << " at (" << cmp.max_x << ", "
@@ -405,7 +435,13 @@ class ReportEnvironment : public testing::Environment {
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - kStart).count();
     const std::string path = (kGolden / "report.html").string();
-    const std::string err = write_report(path, g_rows, s);
+    check::ReportText text;
+    text.title = "xanim golden images";
+    text.update_command = "XANIM_UPDATE_GOLDEN=1 ctest --test-dir <build> -L golden";
+    text.compared =
+        "RGBA compared (render/image_compare.h, idiff's semantics); the id AOV checked against "
+        "hand-computed positions.";
+    const std::string err = check::write_report(path, g_rows, s, text);
     if (!err.empty()) {
       std::cerr << err << "\n";
     } else {

@@ -1,0 +1,14 @@
+# xanim::check: image checks against references, as `xanim check` and the golden-image tests
+# run them: OIIO-style comparison per frame (render/image_compare.h), the controller state
+# against a reference timeline, the HTML report and JUnit XML.
+find_package(nlohmann_json REQUIRED)
+add_library(xanim_check STATIC
+  frame_check.cpp frame_check.h
+  junit.cpp junit.h
+  report.cpp report.h
+  state_compare.cpp state_compare.h
+)
+add_library(xanim::check ALIAS xanim_check)
+target_link_libraries(xanim_check
+  PUBLIC xanim::base xanim::render
+  PRIVATE xanim::scene_file nlohmann_json::nlohmann_json xanim_warnings)
