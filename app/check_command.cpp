@@ -171,7 +171,9 @@ void setup_check(CLI::App& app, CheckOptions& o) {
                   "this many failing pixels never fail the frame")
       ->check(CLI::NonNegativeNumber)
       ->default_str("0");
-  threshold("--warn", t.warn, "warning threshold (a passing frame is reported as a warning)");
+  threshold("--warn", t.warn,
+            "a frame with failing pixels within the fail limits is a warning when more than "
+            "--warnpercent of its pixels exceed this");
   threshold("--warnrelative", t.warn_relative, "relative warning threshold (0: off)");
   threshold("--warnpercent", t.warn_percent, "percentage of pixels that may be over --warn");
   sub->add_option("--hardwarn", t.hard_warn, "warn when any error exceeds this (default: off)")

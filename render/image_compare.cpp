@@ -91,10 +91,12 @@ bool agree_nonfinite(float a, float b) {
   return (std::isnan(a) && std::isnan(b)) || (std::isinf(a) && a == b);
 }
 
+// idiff's order: within allow_failures nothing else is looked at (so a frame without a failing
+// pixel is never a warning), then the fail limits, then the warn limits.
 CompareVerdict verdict_of(const CompareResult& r, const CompareThresholds& t, long pixels) {
-  if (r.failed_pixels > t.allow_failures &&
-      (static_cast<double>(r.failed_pixels) > t.fail_percent / 100.0 * pixels ||
-       r.max_error > t.hard_fail)) {
+  if (r.failed_pixels <= t.allow_failures) return CompareVerdict::pass;
+  if (static_cast<double>(r.failed_pixels) > t.fail_percent / 100.0 * pixels ||
+      r.max_error > t.hard_fail) {
     return CompareVerdict::fail;
   }
   if (static_cast<double>(r.warned_pixels) > t.warn_percent / 100.0 * pixels ||

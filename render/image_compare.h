@@ -9,9 +9,11 @@
 //     error exceeds T and, if a relative threshold R > 0 is given, also exceeds R × (|a| + |b|)/2.
 //   - `failed_pixels` counts pixels with at least one channel over `fail` (likewise `warned_pixels`
 //     with `warn`); `max_error` is the largest error, with its pixel and channel.
-//   - Verdict (idiff): FAIL when more than `fail_percent` % of the pixels failed or max_error >
-//     `hard_fail`, unless at most `allow_failures` pixels failed; else WARN likewise with the warn
-//     thresholds; else PASS.
+//   - Verdict (idiff): PASS when at most `allow_failures` pixels failed (0 by default: a frame
+//     with no failing pixel passes, whatever its warnings); else FAIL when more than
+//     `fail_percent` % of the pixels failed or max_error > `hard_fail`; else WARN when more than
+//     `warn_percent` % were over `warn` or max_error > `hard_warn`; else PASS. A warning is thus
+//     a frame whose failing pixels stay within the fail limits.
 //   - Non-finite values: a NaN matches a NaN and an infinity matches the same infinity (both
 //     sides agree: not an error, as in OIIO). Where they disagree (a silhouette moved across a
 //     `Z` = +inf background, a NaN appeared) OIIO sets max_error to +inf, which fails any
@@ -50,7 +52,7 @@ Expected<ChannelImage> read_channels(const std::string& path,
 // The thresholds, with idiff's flag names. The fail defaults are the project's (OIIO's own
 // testsuite values, tests/golden/README.md), not idiff's (fail 1e-6, no percentage, no hard
 // limit), because a render compared on another machine may differ in the last bits; the warn
-// defaults are idiff's, so any difference at all is reported as a warning.
+// defaults are idiff's, so a frame with failing pixels within the fail limits is a warning.
 struct CompareThresholds {
   double fail = 0.004;
   double fail_relative = 0.0;  // 0: absolute threshold only

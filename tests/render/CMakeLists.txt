@@ -7,6 +7,7 @@ add_executable(xanim_render_tests
   camera_test.cpp
   framing_test.cpp
   contact_sheet_test.cpp
+  image_compare_test.cpp
   device_test.cpp
   image_io_test.cpp
   mesh_test.cpp
