@@ -35,8 +35,7 @@ class CheckObserver : public scenes::JobObserver {
   }
   void on_plan(const scenes::JobPlan& plan) override {
     if (quiet_) return;
-    std::printf("check: frames %ld-%ld (%ld frames)\n", plan.frames.first, plan.frames.last,
-                plan.frames.count());
+    std::printf("check: frames %s (%ld frames)\n", plan.frames_text().c_str(), plan.frame_count());
     std::fflush(stdout);
   }
 
@@ -225,7 +224,8 @@ int run_check(CheckOptions& o) {
     std::fprintf(stderr, "xanim check: %s\n", summary.error().message.c_str());
     return exit_for(summary.error().kind);
   }
-  const scenes::FrameRange range = summary->plan.frames;
+  const scenes::JobPlan& plan = summary->plan;
+  const scenes::FrameRange range = plan.frames;
   const std::string fresh_timeline = scenes::timeline_json(command.hook->timeline(), false);
   const fs::path ref_timeline = refs / "timeline.json";
   const std::string case_name =
@@ -243,7 +243,8 @@ int run_check(CheckOptions& o) {
 
   if (o.update) {
     fs::create_directories(refs, ec);
-    for (long k = range.first; k <= range.last; ++k) {
+    for (long i = 0; i < plan.frame_count(); ++i) {
+      const long k = plan.frame_at(i);
       if (auto copied = copy_into_place(fresh_pattern->exr_path(k), ref_pattern->exr_path(k));
           !copied) {
         std::fprintf(stderr, "xanim check: %s\n", copied.error().message.c_str());
@@ -256,10 +257,11 @@ int run_check(CheckOptions& o) {
       std::fprintf(stderr, "xanim check: %s\n", written.error().message.c_str());
       return kExitOutput;
     }
-    std::printf(
-        "check: wrote %ld references and timeline.json to %s%s\n", range.count(), o.refs.c_str(),
-        extras.empty() ? ""
-                       : (", removed " + std::to_string(extras.size()) + " extra frames").c_str());
+    std::printf("check: wrote %ld references and timeline.json to %s%s\n", plan.frame_count(),
+                o.refs.c_str(),
+                extras.empty()
+                    ? ""
+                    : (", removed " + std::to_string(extras.size()) + " extra frames").c_str());
     return kExitOk;
   }
 
@@ -328,7 +330,8 @@ int run_check(CheckOptions& o) {
     rows.push_back(std::move(row));
   }
   const std::vector<std::string> no_differences;
-  for (long k = range.first; k <= range.last; ++k) {
+  for (long i = 0; i < plan.frame_count(); ++i) {
+    const long k = plan.frame_at(i);
     check::FrameFiles files;
     files.frame = k;
     files.time_s = scenes::frame_time_s(job.timeline, k);
@@ -369,7 +372,7 @@ int run_check(CheckOptions& o) {
   const long failing = std::count_if(rows.begin(), rows.end(), [](const check::ReportRow& r) {
     return check::is_failure(r.outcome);
   });
-  const long frames_checked = range.count();
+  const long frames_checked = plan.frame_count();
   check::ReportText text;
   text.title = "xanim check: " + case_name;
   text.update_command = "xanim check " + ro.model + " --refs " + o.refs + " --update";

@@ -57,6 +57,12 @@ int parse_render_args(const std::string& verb, const std::vector<std::string>& a
 
 // The frames a job renders (its --frames, else the shot), resolved by loading the model.
 int shot_of(const RenderOptions& o, const CommandJob& command, scenes::FrameRange& frames) {
+  if (!command.job.frame_list.empty()) {
+    std::fprintf(stderr,
+                 "xanim %s: chunks cover a range of frames: give --frames A-B, not a frame list\n",
+                 o.verb.c_str());
+    return kExitUsage;
+  }
   auto plan = scenes::plan_job(command.job);
   if (!plan) {
     std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), plan.error().message.c_str());

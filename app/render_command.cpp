@@ -75,11 +75,11 @@ class Progress : public scenes::JobObserver {
   void on_plan(const scenes::JobPlan& plan) override {
     std::lock_guard<std::mutex> lock(mutex_);
     start_ = Clock::now();
-    count_ = plan.frames.count();
+    count_ = plan.frame_count();
     if (quiet_) return;
-    std::printf("rendering frames %ld-%ld (%ld frames), %zu meshes (%zu skinned)%s%s\n",
-                plan.frames.first, plan.frames.last, plan.frames.count(), plan.meshes,
-                plan.skinned_meshes, plan.animated ? ", set " : ", no animation",
+    std::printf("rendering frames %s (%ld frames), %zu meshes (%zu skinned)%s%s\n",
+                plan.frames_text().c_str(), plan.frame_count(), plan.meshes, plan.skinned_meshes,
+                plan.animated ? ", set " : ", no animation",
                 plan.animated ? (plan.set_name.empty() ? "(unnamed)" : plan.set_name.c_str()) : "");
     std::fflush(stdout);
   }
@@ -274,6 +274,12 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
         return r ? std::string() : r.error().message;
       },
       "A-B");
+  auto list_check = CLI::Validator(
+      [](std::string& v) -> std::string {
+        auto r = scenes::parse_frame_list(v);
+        return r ? std::string() : r.error().message;
+      },
+      "LIST");
   auto add_range = [&](const std::string& name, std::optional<scenes::FrameRange>& field,
                        const std::string& help) {
     return sub
@@ -281,9 +287,22 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
             name, [&field](const std::string& v) { field = *scenes::parse_frame_range(v); }, help)
         ->check(range_check);
   };
-  CLI::Option* frames = add_range("--frames", f.frames,
-                                  "frames to render, inclusive (A-B or A); earlier frames are "
-                                  "simulated, not rendered");
+  CLI::Option* frames =
+      sub->add_option_function<std::string>(
+             "--frames",
+             [&f](const std::string& v) {
+               const std::vector<long> list = *scenes::parse_frame_list(v);
+               f.frames = scenes::FrameRange{list.front(), list.back()};
+               // A list of consecutive frames is just their range.
+               if (list.back() - list.front() + 1 == static_cast<long>(list.size())) {
+                 f.frame_list.reset();
+               } else {
+                 f.frame_list = list;
+               }
+             },
+             "frames to render: A-B (inclusive), A, a list 1,5,9-12 or a step 0-100x5; frames "
+             "in between are simulated, not rendered")
+          ->check(list_check);
   CLI::Option* duration =
       add_optional(sub, "--duration", f.duration_s,
                    "render frames 0 .. round(S * fps) - 1 (default: one period of the playing set)")

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "scenes/file/frame_loop.h"
 
+#include <algorithm>
 #include <cassert>
 #include <charconv>
 #include <cmath>
@@ -41,6 +42,57 @@ xanim::Expected<FrameRange> parse_frame_range(std::string_view text) {
   if (r.first < 0 || r.last < 0) return bad("frame numbers must be >= 0");
   if (r.last < r.first) return bad("inverted (the last frame is before the first): no frames");
   return r;
+}
+
+xanim::Expected<std::vector<long>> parse_frame_list(std::string_view text) {
+  auto bad = [&](std::string_view item, const std::string& why) {
+    return xanim::unexpected("frame list '" + std::string(text) + "': '" + std::string(item) +
+                             "': " + why);
+  };
+  auto number = [](std::string_view s, long* out) {
+    if (s.empty()) return false;
+    const auto [end, err] = std::from_chars(s.data(), s.data() + s.size(), *out);
+    return err == std::errc() && end == s.data() + s.size();
+  };
+  if (text.empty()) return xanim::unexpected("frame list '': no frames");
+  std::vector<long> frames;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    std::size_t comma = text.find(',', begin);
+    if (comma == std::string_view::npos) comma = text.size();
+    std::string_view item = text.substr(begin, comma - begin);
+    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
+    if (item.empty()) return bad(item, "an empty item (two commas, or one at an end)");
+    long step = 1;
+    std::string_view range_text = item;
+    if (const std::size_t x = item.find('x'); x != std::string_view::npos) {
+      if (!number(item.substr(x + 1), &step)) return bad(item, "expected A-BxN with a whole step");
+      if (step < 1) return bad(item, "the step must be at least 1");
+      range_text = item.substr(0, x);
+      if (range_text.find('-', 1) == std::string_view::npos) {
+        return bad(item, "a step needs a range (A-BxN)");
+      }
+    }
+    auto range = parse_frame_range(range_text);
+    if (!range) {
+      // parse_frame_range's reason, without its own quoting of the text.
+      const std::string& m = range.error().message;
+      return bad(item, m.substr(m.find("': ") == std::string::npos ? 0 : m.find("': ") + 3));
+    }
+    const long count = (range->last - range->first) / step + 1;
+    if (count > kMaxListedFrames - static_cast<long>(frames.size())) {
+      return bad(item, "more than " + std::to_string(kMaxListedFrames) + " frames in the list");
+    }
+    for (long k = range->first; k <= range->last; k += step) {
+      frames.push_back(k);
+      if (range->last - k < step) break;  // never overflow past LONG_MAX
+    }
+    begin = comma + 1;
+    if (comma == text.size()) break;
+  }
+  std::sort(frames.begin(), frames.end());
+  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+  return frames;
 }
 
 double frame_time_s(const FrameLoopSpec& spec, long frame) {

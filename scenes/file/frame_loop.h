@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace xanim::scenes {
 
@@ -28,6 +29,16 @@ struct FrameRange {
 // "A-B" (inclusive) or "A". An error message naming the text, or the range. Rejects negative,
 // inverted (B < A) and malformed ranges.
 xanim::Expected<FrameRange> parse_frame_range(std::string_view text);
+
+// At most this many frames in a list (64 MiB of frame numbers): a typo such as 0-1e9x1 is an
+// error, not an allocation.
+inline constexpr long kMaxListedFrames = 8L << 20;
+
+// A frame list as Blender, Nuke and oiiotool take them: comma-separated items, each "A", "A-B"
+// (inclusive) or "A-BxN" (every N-th frame from A up to B: "0-100x5" is 0, 5, …, 100); spaces
+// after commas are allowed. The frames sorted, each once. Errors name the text and the item:
+// negative or inverted ranges, a step below 1, more than kMaxListedFrames frames, malformed text.
+xanim::Expected<std::vector<long>> parse_frame_list(std::string_view text);
 
 struct FrameLoopSpec {
   double fps = 30.0;                      // > 0, finite

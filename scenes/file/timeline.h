@@ -82,7 +82,8 @@ struct Timeline {
 // recorded) on its controller, which must be fresh.
 xanim::Expected<Timeline> record_timeline(PreparedScene& scene, bool with_outputs);
 
-// The documented JSON (SCENE-AND-TIMELINE.md); numbers round-trip doubles.
+// The documented JSON (SCENE-AND-TIMELINE.md; schema xanim-timeline/1,
+// scenes/file/TIMELINE-JSON.md); numbers round-trip doubles.
 std::string timeline_json(const Timeline& timeline, bool with_outputs);
 // One frame's object, as stored in EXR metadata (`xanim:timeline`).
 std::string frame_json(const FrameRecord& frame, bool with_outputs);

@@ -20,11 +20,13 @@ void apply(const JobOverrides& o, RenderJob& job) {
   // A range and a duration exclude each other: the later source wins, whichever it gives.
   if (o.frames) {
     job.frames = o.frames;
+    job.frame_list = o.frame_list.value_or(std::vector<long>{});
     job.duration_s.reset();
   }
   if (o.duration_s) {
     job.duration_s = o.duration_s;
     job.frames.reset();
+    job.frame_list.clear();
   }
   if (o.framing) job.framing = o.framing;
   if (o.shot) job.shot = o.shot;

@@ -27,6 +27,9 @@ struct JobOverrides {
   std::optional<double> reset_time_at_s;
   // Setting one of `frames` and `duration_s` clears the other in the job.
   std::optional<FrameRange> frames;
+  // With `frames` (their covering range): only these frames of it (a list such as 1,5,9-12 or
+  // 0-100x5, sorted, unique). Unset or empty with `frames`: all of them.
+  std::optional<std::vector<long>> frame_list;
   std::optional<double> duration_s;
   std::optional<FrameRange> framing;
   // The camera (CameraOptions).

@@ -103,6 +103,7 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
     if (auto set = model.controller->track_animation_set(0)) p->plan.set_name = set->name();
   }
   p->plan.frames = job.frames ? *job.frames : default_range(job, model);
+  if (job.frames) p->plan.frame_list = job.frame_list;
   // The shot frames the camera, so a chunk's pictures do not depend on where the chunk lies.
   p->plan.framing = job.framing ? *job.framing : job.shot ? *job.shot : default_range(job, model);
   p->plan.turntable_deg =
@@ -114,11 +115,11 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   } else {
     p->pattern = *pattern;
   }
-  if (!p->pattern->has_placeholder() && p->plan.frames.count() > 1) {
+  if (!p->pattern->has_placeholder() && p->plan.frame_count() > 1) {
     return unexpected(fail(ErrorKind::usage, "--out " + job.output.pattern +
                                                  " has no frame number placeholder ('#' or "
                                                  "'%04d') but " +
-                                                 std::to_string(p->plan.frames.count()) +
+                                                 std::to_string(p->plan.frame_count()) +
                                                  " frames are rendered"));
   }
 
@@ -211,6 +212,21 @@ Expected<void> validate(const RenderJob& job) {
     return unexpected("give either a frame range or a duration, not both");
   if (job.frames) {
     if (auto valid = validate_range(*job.frames, "frames"); !valid) return valid;
+  }
+  if (!job.frame_list.empty()) {
+    if (!job.frames) return unexpected("a frame list needs its frame range");
+    if (!std::is_sorted(job.frame_list.begin(), job.frame_list.end()) ||
+        std::adjacent_find(job.frame_list.begin(), job.frame_list.end()) != job.frame_list.end() ||
+        job.frame_list.front() < job.frames->first || job.frame_list.back() > job.frames->last) {
+      return unexpected("a frame list must be sorted, unique and within its range");
+    }
+    const bool consecutive = job.frame_list.back() - job.frame_list.front() + 1 ==
+                             static_cast<long>(job.frame_list.size());
+    if (!consecutive && !job.output.previews.empty()) {
+      return unexpected(
+          "a preview movie shows consecutive frames at the fps: give a range A-B, not a frame "
+          "list, with --preview");
+    }
   }
   if (job.framing) {
     if (auto valid = validate_range(*job.framing, "framing"); !valid) return valid;
@@ -338,13 +354,16 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     return unexpected(fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + message));
   };
 
-  for (long k = range.first; k <= range.last; ++k) {
+  for (long index = 0; index < p.plan.frame_count(); ++index) {
+    const long k = p.plan.frame_at(index);
     if (cancel && cancel->load()) {
       Expected<void> drained = queue.drain();
       std::string message = "interrupted before frame " + std::to_string(k);
-      if (k > range.first) {
+      if (index > 0 && p.plan.frame_list.empty()) {
         message += "; frames " + std::to_string(range.first) + "-" + std::to_string(k - 1) +
                    " are complete";
+      } else if (index > 0) {
+        message += "; the " + std::to_string(index) + " listed frames before it are complete";
       }
       if (!drained.has_value()) message += " (" + drained.error().message + ")";
       return unexpected(fail(ErrorKind::cancelled, message));
@@ -359,8 +378,8 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     if (job.hook) job.hook->after_advance(k, frame_time_s(job.timeline, k), model, hook_metadata);
     FrameReport report;
     report.frame = k;
-    report.index = k - range.first;
-    report.count = range.count();
+    report.index = index;
+    report.count = p.plan.frame_count();
     report.time_s = frame_time_s(job.timeline, k);
     report.global_time_s = model.controller ? model.controller->time_s() : 0.0;
     report.path = pattern.exr_path(k);
@@ -480,6 +499,24 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
   }
   summary.wall_s = seconds(start, Clock::now());
   return summary;
+}
+
+std::string JobPlan::frames_text() const {
+  if (frame_list.empty()) {
+    return frames.first == frames.last
+               ? std::to_string(frames.first)
+               : std::to_string(frames.first) + "-" + std::to_string(frames.last);
+  }
+  std::string text;
+  for (std::size_t i = 0; i < frame_list.size();) {
+    std::size_t j = i;
+    while (j + 1 < frame_list.size() && frame_list[j + 1] == frame_list[j] + 1) ++j;
+    if (!text.empty()) text += ",";
+    text += std::to_string(frame_list[i]);
+    if (j > i) text += "-" + std::to_string(frame_list[j]);
+    i = j + 1;
+  }
+  return text;
 }
 
 xanim::Expected<JobPlan> plan_job(const RenderJob& job, JobObserver* observer) {

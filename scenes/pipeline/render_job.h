@@ -133,6 +133,9 @@ struct RenderJob {
   // The rendered frames: `frames`, else frames 0 .. round(duration_s · fps) − 1, else one
   // period of the longest set on an enabled track, else (a still model) kStillModelDurationS.
   std::optional<FrameRange> frames;
+  // Non-empty: only these frames of `frames` are rendered (sorted, unique, within `frames`; a
+  // list such as 1,5,9-12 or 0-100x5); the others are still simulated. Needs `frames`.
+  std::vector<long> frame_list;
   std::optional<double> duration_s;  // > 0
   // The shot: the frames a scene file's timeline names. Unset: the default range above as if
   // `frames` were unset (the duration, else one period, else kStillModelDurationS).
@@ -168,7 +171,18 @@ xanim::Expected<void> validate(const RenderJob& job);
 
 // What the job resolved before rendering.
 struct JobPlan {
-  FrameRange frames;
+  FrameRange frames;  // the rendered frames' range
+  // Non-empty: only these frames of `frames` are rendered (RenderJob::frame_list).
+  std::vector<long> frame_list;
+  long frame_count() const {
+    return frame_list.empty() ? frames.count() : static_cast<long>(frame_list.size());
+  }
+  // The i-th rendered frame, 0 <= i < frame_count().
+  long frame_at(long i) const {
+    return frame_list.empty() ? frames.first + i : frame_list[static_cast<std::size_t>(i)];
+  }
+  // "12-40", or "1,5,9-12" for a list (runs of consecutive frames joined).
+  std::string frames_text() const;
   FrameRange framing;
   float turntable_deg = 0.0f;  // CameraOptions::turntable_deg resolved
   render::Sphere bound;        // of the posed meshes over the framing range
@@ -184,8 +198,8 @@ struct JobPlan {
 
 struct FrameReport {
   long frame = 0;
-  long index = 0;              // 0-based position in the range
-  long count = 0;              // frames in the range
+  long index = 0;              // 0-based position among the rendered frames
+  long count = 0;              // frames rendered (JobPlan::frame_count)
   double time_s = 0.0;         // t_k
   double global_time_s = 0.0;  // the controller's time after the advance
   bool skipped = false;        // --skip-existing found its outputs

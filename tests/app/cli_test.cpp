@@ -498,6 +498,31 @@ TEST(CliCheck, BadReferencesAreReportedAndNeverOverwritten) {
   EXPECT_TRUE(contains(r.out, "frame 0: STATE (max error 0, 0.0000 % over)")) << r.out;
 }
 
+// --frames takes lists and steps as Blender, Nuke and oiiotool do; a farm needs a range.
+TEST(CliRender, FrameListsAndSteps) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  CliRun r = xanim({"render", dir / "a.x", "--size", "16x12", "--spp", "1", "--frames",
+                    "1,5,9-10,20-30x5", "--out", dir / "f.####.exr"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "rendering frames 1,5,9-10,20,25,30 (7 frames)")) << r.out;
+  std::set<std::string> written;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir.path())) {
+    if (e.path().extension() == ".exr") written.insert(e.path().filename().string());
+  }
+  EXPECT_EQ(written, (std::set<std::string>{"f.0001.exr", "f.0005.exr", "f.0009.exr", "f.0010.exr",
+                                            "f.0020.exr", "f.0025.exr", "f.0030.exr"}));
+  r = xanim({"render", dir / "a.x", "--frames", "1,,2"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "frame list '1,,2': '': an empty item")) << r.err;
+  r = xanim({"render", dir / "a.x", "--frames", "1,5", "--preview", dir / "p.mp4"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "not a frame list")) << r.err;
+  r = xanim({"chunks", dir / "a.x", "--chunk", "4", "--frames", "1,5"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "give --frames A-B, not a frame list")) << r.err;
+}
+
 TEST(CliAssemble, NeedsAFarmFolderWithEveryFrame) {
   TempDir dir;
   CliRun r = xanim({"assemble", dir / "o"});
@@ -516,7 +541,7 @@ TEST(CliRender, FlagsAreValidatedBeforeAnyWork) {
   };
   const Case cases[] = {
       {{"--frames", "5-2"}, "inverted"},
-      {{"--frames", ""}, "frame range"},
+      {{"--frames", ""}, "frame list '': no frames"},
       {{"--frames", "0-3", "--duration", "2"}, "excludes"},
       {{"--size", "0x10"}, "WIDTHxHEIGHT"},
       {{"--spp", "0"}, "spp"},

@@ -22,6 +22,46 @@ std::unique_ptr<anim::AnimationController> controller_with_one_track() {
   return c;
 }
 
+// --- frame lists (Blender's 1,5,9-12, Nuke's and oiiotool's 0-100x5) ---------------------------
+
+TEST(ParseFrameList, RejectsEveryMalformedItemNamingIt) {
+  struct Bad {
+    const char* text;
+    const char* says;
+  };
+  for (const Bad& b :
+       {Bad{"", "no frames"}, Bad{"1,,2", "'': an empty item"}, Bad{"1,", "'': an empty item"},
+        Bad{",1", "'': an empty item"}, Bad{"1,x", "'x': expected A-BxN"},
+        Bad{"5-2", "'5-2': inverted"}, Bad{"-3", "'-3': frame numbers must be >= 0"},
+        Bad{"0-10x0", "the step must be at least 1"}, Bad{"0-10x-2", "the step must be at least 1"},
+        Bad{"7x2", "a step needs a range"}, Bad{"1.5", "'1.5': expected A-B"},
+        Bad{"0-99999999999", "more than"}, Bad{"a-b", "'a-b': expected A-B"}}) {
+    auto r = parse_frame_list(b.text);
+    ASSERT_FALSE(r.has_value()) << b.text;
+    EXPECT_NE(r.error().message.find(b.says), std::string::npos)
+        << b.text << ": " << r.error().message;
+    EXPECT_EQ(r.error().message.rfind("frame list '" + std::string(b.text) + "'", 0), 0u)
+        << r.error().message;
+  }
+}
+
+TEST(ParseFrameList, ListsRangesAndSteps) {
+  using V = std::vector<long>;
+  EXPECT_EQ(*parse_frame_list("7"), V{7});
+  EXPECT_EQ(*parse_frame_list("3-6"), (V{3, 4, 5, 6}));
+  EXPECT_EQ(*parse_frame_list("1,5,9-12"), (V{1, 5, 9, 10, 11, 12}));
+  EXPECT_EQ(*parse_frame_list("1, 5, 9-12"), (V{1, 5, 9, 10, 11, 12}));
+  // 0-100x5: 0, 5, …, 100 (21 frames); a step that does not land on B stops before it.
+  const V steps = *parse_frame_list("0-100x5");
+  ASSERT_EQ(steps.size(), 21u);
+  EXPECT_EQ(steps.front(), 0);
+  EXPECT_EQ(steps.back(), 100);
+  EXPECT_EQ(*parse_frame_list("1-10x4"), (V{1, 5, 9}));
+  EXPECT_EQ(*parse_frame_list("4-4x3"), V{4});
+  // Sorted, each frame once.
+  EXPECT_EQ(*parse_frame_list("9,1,5,1-2"), (V{1, 2, 5, 9}));
+}
+
 TEST(FrameLoopValidate, RejectsBadSpecs) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(validate({0.0, 0.0, {}}));

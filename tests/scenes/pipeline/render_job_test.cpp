@@ -347,6 +347,49 @@ TEST(RenderJobFrameLoop, ChunkEqualsTheSameFramesOfAFullRender) {
   EXPECT_FALSE(test::read_bytes(dir / "full.0004.exr") == test::read_bytes(dir / "shot.0004.exr"));
 }
 
+// A frame list renders its frames only, each the same bytes as in a full render (the frames in
+// between are simulated), reported in order with their positions among the listed frames.
+TEST(RenderJobFrameLoop, AFrameListRendersTheSameFramesAsTheFullRange) {
+  TempDir dir;
+  test::write(dir / "m.x", moving_box());
+  RenderJob full = job_for(dir / "m.x", dir, "full"), listed = job_for(dir / "m.x", dir, "list");
+  listed.frames = FrameRange{1, 5};
+  listed.frame_list = {1, 4, 5};
+  for (RenderJob* j : {&full, &listed}) j->timeline.fps = 6;
+  run_or_fail(full);
+  Collect c;
+  const JobSummary s = run_or_fail(listed, &c);
+  EXPECT_EQ(s.plan.frame_count(), 3);
+  EXPECT_EQ(s.plan.frames_text(), "1,4-5");
+  ASSERT_EQ(c.frames.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(c.frames[i].frame, listed.frame_list[i]);
+    EXPECT_EQ(c.frames[i].index, static_cast<long>(i));
+    EXPECT_EQ(c.frames[i].count, 3);
+  }
+  for (const char* k : {"0000", "0002", "0003"}) {
+    EXPECT_FALSE(fs::exists(dir / ("list." + std::string(k) + ".exr"))) << k;
+  }
+  for (const char* k : {"0001", "0004", "0005"}) {
+    EXPECT_TRUE(test::read_bytes(dir / ("full." + std::string(k) + ".exr")) ==
+                test::read_bytes(dir / ("list." + std::string(k) + ".exr")))
+        << "frame " << k;
+  }
+  // A list outside its range, unsorted, or with a preview movie (which needs consecutive
+  // frames) is refused before anything is done.
+  RenderJob bad = listed;
+  bad.frame_list = {1, 7};
+  EXPECT_FALSE(validate(bad).has_value());
+  bad.frame_list = {4, 1};
+  EXPECT_FALSE(validate(bad).has_value());
+  bad.frame_list = {1, 4};
+  bad.output.previews = {(dir / "p.mp4")};
+  auto refused = validate(bad);
+  ASSERT_FALSE(refused.has_value());
+  EXPECT_NE(refused.error().message.find("not a frame list"), std::string::npos)
+      << refused.error().message;
+}
+
 TEST(RenderJobFrameLoop, MetadataRecordsFrameTimesAndModel) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
