@@ -49,6 +49,11 @@ Expected<void> check_frame(const Framebuffer& frame) {
   if (!frame.id.empty() && frame.id.size() != n) {
     return unexpected("frame id AOV size does not match its size");
   }
+  if (!frame.cryptomatte.pixels.empty() &&
+      (frame.cryptomatte.width != frame.width || frame.cryptomatte.height != frame.height ||
+       frame.cryptomatte.pixels.size() != n)) {
+    return unexpected("frame cryptomatte AOV size does not match its size");
+  }
   return ok();
 }
 
@@ -112,11 +117,14 @@ Expected<void> validate_metadata(const Metadata& metadata) {
                                                   "worldToNDC",
                                                   "software",
                                                   "chromaticities",
-                                                  "framesPerSecond"};
+                                                  "framesPerSecond",
+                                                  kZMeaningAttribute};
   std::set<std::string> seen;
   for (const auto& [key, value] : metadata) {
     if (key.empty()) return unexpected("metadata key is empty");
-    if (kReserved.count(key)) return unexpected("metadata key \"" + key + "\" is reserved");
+    if (kReserved.count(key) || key.starts_with("cryptomatte/")) {
+      return unexpected("metadata key \"" + key + "\" is reserved");
+    }
     if (!seen.insert(key).second) {
       return unexpected("metadata key \"" + key + "\" appears twice");
     }
@@ -144,11 +152,29 @@ Expected<void> write_atomically(
   return rename_into_place(*temporary, path);
 }
 
+bool keeps_float_bits(ExrCompression c) {
+  switch (c) {
+    case ExrCompression::pxr24:
+    case ExrCompression::dwaa:
+    case ExrCompression::dwab:
+      return false;
+    default:
+      return true;
+  }
+}
+
 std::optional<ExrCompression> exr_compression_named(std::string_view name) {
   for (const auto& [text, value] : kCompressionNames) {
     if (name == text) return value;
   }
   return std::nullopt;
+}
+
+std::string_view exr_compression_name(ExrCompression c) {
+  for (const auto& [text, value] : kCompressionNames) {
+    if (value == c) return text;
+  }
+  return "?";
 }
 
 std::string exr_compression_names() {
@@ -171,6 +197,16 @@ Expected<void> write_exr(const std::string& path, const Framebuffer& frame,
   if (!s.has_value()) return unexpected(s.error().with_context("cannot write \"" + path + "\""));
   s = validate_metadata(options.metadata);
   if (!s.has_value()) return unexpected(s.error().with_context("cannot write \"" + path + "\""));
+  const bool cryptomatte = !frame.cryptomatte.pixels.empty();
+  if (cryptomatte && !options.cryptomatte) {
+    return unexpected("cannot write \"" + path +
+                      "\": the frame has Cryptomatte ranks but no layer names them");
+  }
+  if (cryptomatte && !keeps_float_bits(options.compression)) {
+    return unexpected("cannot write \"" + path +
+                      "\": " + std::string(exr_compression_name(options.compression)) +
+                      " compression would change the Cryptomatte ids (32-bit float channels)");
+  }
   const size_t n = static_cast<size_t>(frame.width) * frame.height;
   std::vector<Imath::half> rgba(4 * n);
   for (size_t i = 0; i < n; ++i) {
@@ -216,6 +252,7 @@ Expected<void> write_exr(const std::string& path, const Framebuffer& frame,
                                        4 * sizeof(Imath::half), 4 * sizeof(Imath::half) * row));
       }
       if (!frame.depth.empty()) {
+        header.insert(kZMeaningAttribute, Imf::StringAttribute(kZMeaning));
         header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
         fb.insert("Z", Imf::Slice(Imf::FLOAT,
                                   reinterpret_cast<char*>(const_cast<float*>(frame.depth.data())),
@@ -234,6 +271,20 @@ Expected<void> write_exr(const std::string& path, const Framebuffer& frame,
         fb.insert("id", Imf::Slice(Imf::UINT,
                                    reinterpret_cast<char*>(const_cast<uint32_t*>(frame.id.data())),
                                    sizeof(uint32_t), sizeof(uint32_t) * row));
+      }
+      if (cryptomatte) {
+        for (const auto& [key, value] : options.cryptomatte->metadata()) {
+          header.insert(key, Imf::StringAttribute(value));
+        }
+        for (const CryptomatteExrChannel& channel :
+             cryptomatte_exr_channels(*options.cryptomatte, frame.cryptomatte)) {
+          header.channels().insert(channel.name, Imf::Channel(Imf::FLOAT));
+          // Slice takes a non-const base for reading and writing alike; writing only reads.
+          fb.insert(
+              channel.name,
+              Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(channel.base)),
+                         channel.x_stride, channel.y_stride));
+        }
       }
       Imf::OutputFile file(temporary.c_str(), header);
       file.setFrameBuffer(fb);

@@ -24,6 +24,7 @@
 
 #include "base/expected.h"
 #include "render/camera.h"
+#include "render/cryptomatte.h"
 #include "render/framebuffer.h"
 
 namespace xanim::render {
@@ -33,13 +34,23 @@ namespace xanim::render {
 using MetadataValue = std::variant<std::string, double, int>;
 using Metadata = std::vector<std::pair<std::string, MetadataValue>>;
 
-// OpenEXR's compressions. none, rle, zips, zip and piz are lossless; pxr24 rounds float
-// channels (Z) to 24 bits; b44/b44a and dwaa/dwab are lossy on the half channels (colour,
-// normals) and leave float and uint channels (Z, id) lossless.
+// OpenEXR's compressions (OpenEXR 3.1, checked bit for bit by tests/render/image_io_test.cpp):
+// none, rle, zips, zip and piz are lossless for every channel; pxr24 rounds FLOAT channels
+// (Z, the Cryptomatte layers) to 24 bits and is lossless on half; b44/b44a are lossy on HALF
+// channels (colour, normals) only and store FLOAT and UINT channels verbatim; dwaa/dwab
+// quantise the HALF and FLOAT channels whose names end in R, G, B or Y (colour and the
+// Cryptomatte ids and coverages) and keep the others (A, Z, N.X, ...) lossless.
 enum class ExrCompression { none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab };
+
+// True when `c` stores every 32-bit FLOAT channel bit for bit, whatever its name: what the
+// Cryptomatte layers need (an id is a bit pattern, and a rounded id names no object). False for
+// pxr24, dwaa and dwab.
+bool keeps_float_bits(ExrCompression c);
 
 // "piz" → ExrCompression::piz; nullopt for a name that is not one of the enumerators.
 std::optional<ExrCompression> exr_compression_named(std::string_view name);
+// The enumerator's name ("piz").
+std::string_view exr_compression_name(ExrCompression c);
 // The enumerators' names, comma-separated ("none, rle, ..."), for messages.
 std::string exr_compression_names();
 
@@ -56,21 +67,37 @@ struct ExrOptions {
   std::optional<std::pair<int, int>> frames_per_second;
   // The "software" string attribute; empty to omit.
   std::string software = "xanim";
+  // The Cryptomatte layer whose names and ids a frame's `cryptomatte` ranks use: required
+  // when the frame has them (its channels and manifest are written), ignored otherwise.
+  // Shared, not copied, since every frame of a job has the same one.
+  std::shared_ptr<const CryptomatteLayer> cryptomatte;
   // Extra attributes, in order. Keys must be non-empty, unique, and not one of OpenEXR's
   // structural attribute names (channels, compression, dataWindow, displayWindow, lineOrder,
   // pixelAspectRatio, screenWindowCenter, screenWindowWidth, tiles, type, name, version,
-  // chunkCount) nor worldToCamera, worldToNDC, software, chromaticities or framesPerSecond.
+  // chunkCount) nor worldToCamera, worldToNDC, software, chromaticities, framesPerSecond,
+  // kZMeaningAttribute or anything starting with "cryptomatte/".
   Metadata metadata;
 };
 
 // Fills camera_from_world and ndc_from_world for `camera` and an image of width x height.
 void set_camera_matrices(ExrOptions& options, const Camera& camera, int width, int height);
 
+// The string attribute that says what Z holds (written with every Z channel).
+inline constexpr char kZMeaningAttribute[] = "xanim:Z";
+inline constexpr char kZMeaning[] =
+    "view-axis depth: distance from the camera along its forward (viewing) axis, i.e. "
+    "camera-space z, not the distance along the ray; world units of the scene; +inf where no "
+    "object is hit";
+
 // Writes R, G, B, A as half (premultiplied linear; alpha = coverage), plus every AOV the
-// framebuffer holds: Z (float, camera distance, +inf where empty), N.X/N.Y/N.Z (half, world
-// normal) and id (uint). The standard chromaticities attribute says the colour is linear
-// Rec.709/sRGB primaries with a D65 white (what the renderer's RGB is). No capture date is
-// stamped, so identical frames give identical files.
+// framebuffer holds: Z (float, view-axis depth, +inf where empty; described by the
+// kZMeaningAttribute string), N.X/N.Y/N.Z (half, world normal), id (uint) and the Cryptomatte
+// layer (options.cryptomatte: <type>00.R ... <type>02.A as FLOAT and its four
+// cryptomatte/<key>/ attributes, name, hash, conversion and manifest). The standard
+// chromaticities attribute says the colour is linear Rec.709/sRGB primaries with a D65 white
+// (what the renderer's RGB is). No capture date is stamped, so identical frames give identical
+// files. Errors: sizes that disagree, bad metadata, Cryptomatte ranks without a layer or with a
+// compression that would change their bits (keeps_float_bits), a write failure.
 Expected<void> write_exr(const std::string& path, const Framebuffer& frame,
                          const ExrOptions& options = {});
 

@@ -12,11 +12,13 @@
 #include <embree3/rtcore.h>
 #include <pmmintrin.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 #include <xmmintrin.h>
 
+#include "render/cryptomatte.h"
 #include "render/internal/scene_internal.h"
 #include "render/sampling.h"
 
@@ -112,9 +114,10 @@ struct Hit {
 
 struct SampleValue {
   glm::vec4 rgba{0.0f};
-  float depth = kInf;  // object hits only
+  float depth = kInf;  // view-axis depth, object hits only
   glm::vec3 normal{0.0f};
   uint32_t id = kNoInstanceId;
+  uint32_t cryptomatte_id_bits = 0;  // 0: no named object
 };
 
 // Texture x vertex colour at barycentrics (u, v) of triangle `prim` (white when neither).
@@ -327,9 +330,12 @@ SampleValue shade_surface(const FrameContext& f, const glm::vec3& org, const glm
   }
   SampleValue out;
   out.rgba = glm::vec4(color, 1.0f);
-  out.depth = hit.t;
+  // View-axis depth, what compositors expect of Z: dir is unit length, so t * cos(angle to the
+  // forward axis) is the hit's camera-space z (the same for every pixel of a facing plane).
+  out.depth = hit.t * glm::dot(dir, f.forward);
   out.normal = ns;
   out.id = inst.user_id;
+  out.cryptomatte_id_bits = inst.cryptomatte_id_bits;
   return out;
 }
 
@@ -413,12 +419,15 @@ struct Packet<16> {
   }
 };
 
-// Per-tile accumulation, on the stack: no heap traffic per pixel.
+// Per-tile accumulation, on the stack: no heap traffic per pixel. `cryptomatte` is the
+// worker thread's accumulator (indexed like the arrays, y * kMaxTile + x), null when the
+// Cryptomatte AOV is off.
 struct TileAccum {
   glm::vec4 rgba[kMaxTile * kMaxTile];
   float depth[kMaxTile * kMaxTile];
   glm::vec3 normal[kMaxTile * kMaxTile];
   uint32_t id[kMaxTile * kMaxTile];
+  CryptomatteAccumulator* cryptomatte = nullptr;
 };
 
 struct TileRect {
@@ -427,6 +436,11 @@ struct TileRect {
 
 inline void accumulate(TileAccum& acc, int local, const SampleValue& v, bool aovs) {
   acc.rgba[local] += v.rgba;
+  // Box filter: every sample weighs 1, resolved with 1 / spp like the colour. Samples arrive
+  // in sample order for each pixel (render_tile), which the accumulator's sums need.
+  if (acc.cryptomatte != nullptr && v.cryptomatte_id_bits != 0) {
+    acc.cryptomatte->add(local, v.cryptomatte_id_bits, 1.0f);
+  }
   if (aovs && v.depth < acc.depth[local]) {
     acc.depth[local] = v.depth;
     acc.normal[local] = v.normal;
@@ -540,10 +554,12 @@ class ScopedFtzDaz {
   unsigned int saved_;
 };
 
-void render_tile(const FrameContext& f, const TileRect& r, int packet_width, Framebuffer& out,
-                 Counters& c) {
+void render_tile(const FrameContext& f, const TileRect& r, int packet_width,
+                 CryptomatteAccumulator* cryptomatte, Framebuffer& out, Counters& c) {
   ScopedFtzDaz fp_mode;
   TileAccum acc;
+  acc.cryptomatte = cryptomatte;
+  if (cryptomatte != nullptr) cryptomatte->clear((r.h - 1) * kMaxTile + r.w);
   for (int y = 0; y < r.h; ++y) {
     for (int x = 0; x < r.w; ++x) {
       const int i = y * kMaxTile + x;
@@ -574,6 +590,7 @@ void render_tile(const FrameContext& f, const TileRect& r, int packet_width, Fra
       if (!out.depth.empty()) out.depth[o] = acc.depth[i];
       if (!out.normal.empty()) out.normal[o] = acc.normal[i];
       if (!out.id.empty()) out.id[o] = acc.id[i];
+      if (cryptomatte != nullptr) out.cryptomatte.pixels[o] = cryptomatte->resolve(i, inv_spp);
     }
   }
 }
@@ -765,6 +782,16 @@ Expected<RenderStats> render(const Scene& scene, const Camera& camera,
   } else {
     out.id.clear();
   }
+  if (settings.aov_cryptomatte) {
+    out.cryptomatte.resize(settings.width, settings.height);
+  } else {
+    out.cryptomatte.resize(0, 0);
+  }
+  // One accumulator per worker thread, made on the thread's first tile and reused for all its
+  // tiles: the hot path never allocates. Sized for the largest tile (kMaxTile squared).
+  const int ids_per_pixel = cryptomatte_ids_per_pixel(settings.spp);
+  tbb::enumerable_thread_specific<CryptomatteAccumulator> accumulators(
+      [ids_per_pixel] { return CryptomatteAccumulator(kMaxTile * kMaxTile, ids_per_pixel); });
 
   const int ts = settings.tile_size;
   const int tiles_x = (settings.width + ts - 1) / ts;
@@ -783,13 +810,15 @@ Expected<RenderStats> render(const Scene& scene, const Camera& camera,
           tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
           [&](const tbb::blocked_range<int>& range) {
             Counters c;
+            CryptomatteAccumulator* cryptomatte =
+                settings.aov_cryptomatte ? &accumulators.local() : nullptr;
             for (int t = range.begin(); t != range.end(); ++t) {
               TileRect r;
               r.x0 = (t % tiles_x) * ts;
               r.y0 = (t / tiles_x) * ts;
               r.w = std::min(ts, settings.width - r.x0);
               r.h = std::min(ts, settings.height - r.y0);
-              render_tile(f, r, packet_width, out, c);
+              render_tile(f, r, packet_width, cryptomatte, out, c);
               for (int y = 0; y < r.h; ++y) {
                 for (int x = 0; x < r.w; ++x) {
                   const size_t o = static_cast<size_t>(r.y0 + y) * f.width + (r.x0 + x);
@@ -855,7 +884,7 @@ Expected<std::vector<SampleTrace>> trace_pixel(const Scene& scene, const Camera&
     const glm::vec2 position(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
     const glm::vec3 dir = primary_direction(f, position.x, position.y);
     const SampleValue v = shade_camera_ray(f, dir, intersect1(f, f.eye, dir, 0.0f), key, sample, c);
-    samples.push_back(SampleTrace{position, dir, v.rgba, v.depth, v.id});
+    samples.push_back(SampleTrace{position, dir, v.rgba, v.depth, v.id, v.cryptomatte_id_bits});
   }
   s = scene.data().device->take_error("trace: tracing");
   if (!s.has_value()) return unexpected(s.error());

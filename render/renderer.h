@@ -117,6 +117,12 @@ struct RenderSettings {
   bool aov_depth = false;
   bool aov_normal = false;
   bool aov_id = false;
+  // Framebuffer::cryptomatte: per pixel, the kCryptomatteRanks instances of most coverage,
+  // from every camera sample's final surface (a sample that passes transparent surfaces counts
+  // for the one it ends on, weight 1), coverage = samples / spp. Instances without a
+  // Cryptomatte id and the ground add nothing. Exact while a pixel sees at most
+  // cryptomatte_ids_per_pixel(spp) distinct instances. Deterministic like the colour.
+  bool aov_cryptomatte = false;
 };
 
 // The one check of a RenderSettings: every range stated above. The error names the first bad
@@ -156,11 +162,12 @@ Expected<RenderStats> render(const Scene& scene, const Camera& camera,
 
 // One camera sample of a traced pixel.
 struct SampleTrace {
-  glm::vec2 position;   // continuous pixel coordinates of the sample
-  glm::vec3 direction;  // world-space unit ray direction
-  glm::vec4 rgba;       // the sample's premultiplied value
-  float depth;          // object distance, +inf when no object
-  uint32_t id;          // instance id, kNoInstanceId when no object
+  glm::vec2 position;            // continuous pixel coordinates of the sample
+  glm::vec3 direction;           // world-space unit ray direction
+  glm::vec4 rgba;                // the sample's premultiplied value
+  float depth;                   // view-axis depth of the object hit (Framebuffer), +inf when none
+  uint32_t id;                   // instance id, kNoInstanceId when no object
+  uint32_t cryptomatte_id_bits;  // the instance's Cryptomatte id bits, 0 when none or no object
 };
 
 // Debugging aid: re-traces every sample of pixel (x, y) exactly as Render computes it (single

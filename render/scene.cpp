@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "render/cryptomatte.h"
 #include "render/internal/scene_internal.h"
 #include "render/skinning.h"
 
@@ -327,6 +328,20 @@ Expected<void> Scene::set_bone_matrices(InstanceId instance,
   inst.world_from_bone.assign(world_from_bone.begin(), world_from_bone.end());
   inst.pose_dirty = true;
   data_->committed = false;
+  return ok();
+}
+
+Expected<void> Scene::set_cryptomatte_id(InstanceId instance, uint32_t id_bits) {
+  if (instance >= data_->instances.size()) {
+    return unexpected("cryptomatte id: unknown instance " + std::to_string(instance));
+  }
+  const uint32_t exponent = (id_bits >> 23) & 0xffu;
+  if (id_bits != 0 && (exponent == 0 || exponent == 0xff)) {
+    return unexpected("cryptomatte id: " + cryptomatte_hex(id_bits) +
+                      " is a zero, denormal, infinite or NaN float, never a Cryptomatte id");
+  }
+  // Only the renderer's shading reads it: the Embree scene is unchanged, so no commit.
+  data_->instances[instance].cryptomatte_id_bits = id_bits;
   return ok();
 }
 

@@ -80,6 +80,13 @@ class Scene {
   // unknown mesh, a reserved id, or a matrix that ValidateAffine rejects.
   Expected<InstanceId> add_instance(MeshId mesh, const glm::mat4& world_from_object, uint32_t id);
 
+  // The Cryptomatte id of `instance`'s pixels (Framebuffer::cryptomatte): the bits a
+  // CryptomatteLayer::add returned for its name (so the EXR's manifest can name it), or 0 to
+  // leave the instance out of the mattes (the default). Errors for an unknown instance or bits
+  // that are no Cryptomatte id (cryptomatte_id_bits never returns an exponent of 0 or 255).
+  // Needs no commit.
+  Expected<void> set_cryptomatte_id(InstanceId instance, uint32_t id_bits);
+
   // Creates a skinned occurrence of `mesh`, which must have skin data. Until SetBoneMatrices
   // is called it shows the bind pose (world_from_bone = inverse(bone_from_mesh)) placed by an
   // identity world_from_object.

@@ -22,6 +22,7 @@
 #include <tbb/parallel_for.h>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "render/cryptomatte.h"
 #include "render/device.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
@@ -325,5 +326,41 @@ int main(int argc, char** argv) {
       "  render + EXR (PIZ) inline: %.1f ms/frame, with WriterQueue: %.1f ms/frame "
       "(%.2fx)\n",
       inline_ms / shaded_frames, queued_ms / shaded_frames, inline_ms / queued_ms);
+
+  // 5. The Cryptomatte AOV's cost: the same shaded frames with and without it (alternating, so
+  // a busy machine slows both alike), and the EXR write of its 12 float channels.
+  {
+    CryptomatteLayer layer = check(CryptomatteLayer::create(), "layer");
+    for (int k = 0; k < kMeshes; ++k) {
+      const uint32_t bits = layer.add("Root/Grid/Sphere" + std::to_string(k));
+      check(scene.set_cryptomatte_id(instances[k], bits), "cryptomatte id");
+    }
+    ExrOptions o;
+    set_camera_matrices(o, camera, shaded.width, shaded.height);
+    o.cryptomatte = std::make_shared<const CryptomatteLayer>(std::move(layer));
+    RenderSettings plain = shaded, crypto = shaded;
+    plain.aov_cryptomatte = false;
+    crypto.aov_cryptomatte = true;
+    std::vector<double> plain_ms, crypto_ms, plain_write_ms, crypto_write_ms;
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / "crypto.exr").string();
+    for (int f = 0; f < shaded_frames; ++f) {
+      for (const bool on : {false, true}) {
+        const RenderStats st = check(render(scene, camera, on ? crypto : plain, f, fb), "render");
+        (on ? crypto_ms : plain_ms).push_back(st.seconds * 1e3);
+        t0 = Clock::now();
+        check(write_exr(path, fb, o), "exr");
+        (on ? crypto_write_ms : plain_write_ms).push_back(ms(t0, Clock::now()));
+      }
+    }
+    std::filesystem::remove_all(dir);
+    std::printf("\n[5] Cryptomatte (CryptoObject, 6 ranks) on [4]'s frames, %d named instances\n",
+                kMeshes);
+    std::printf("  render: %.1f ms/frame without, %.1f ms/frame with (%.3fx)\n", median(plain_ms),
+                median(crypto_ms), median(crypto_ms) / median(plain_ms));
+    std::printf("  EXR write (PIZ): %.1f ms/frame without, %.1f ms/frame with (%.2fx)\n",
+                median(plain_write_ms), median(crypto_write_ms),
+                median(crypto_write_ms) / median(plain_write_ms));
+  }
   return 0;
 }

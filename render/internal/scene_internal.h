@@ -52,6 +52,7 @@ struct MeshRecord {
 struct InstanceRecord {
   const MeshRecord* mesh = nullptr;
   uint32_t user_id = 0;
+  uint32_t cryptomatte_id_bits = 0;  // 0: not in the mattes
   bool skinned = false;
   bool visible = true;
   bool transform_dirty = true;

@@ -30,7 +30,13 @@
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
+
+#include "render/image_io.h"
+#include "render/renderer.h"
+#include "render/scene.h"
+#include "test_scenes.h"
 
 // Counts every allocation of the test binary, so a test can show that the ranking filter's hot
 // path allocates nothing. Only counts: memory still comes from malloc. (g++ 12 takes a
@@ -1020,5 +1026,227 @@ TEST(CryptomatteExr, OiioToolsShowFloatChannelsAndTheMetadata) {
   }
 }
 
+// --- Through the renderer ---------------------------------------------------------------------
+//
+// The renderer's own Cryptomatte (RenderSettings::aov_cryptomatte), written by write_exr:
+//   Root/Ball   sphere r 0.5 at (-0.35, 0, 0.3)          opaque
+//   Root/Box    unit cube turned 0.7 rad, at (0.4, 0, 0.4) opaque, overlapping the ball
+//   Root/Veil   quad, half size 0.45, at (0.2, 0.25, -0.2) opacity 0.4, in front of both
+//   (none)      sphere r 0.3 at (0.9, 0.55, 0)           opaque, no Cryptomatte id
+// over a shadow-catching ground at y = -0.6 (not an object), seen from z = -3.5.
+struct RenderedScene {
+  Scene scene;
+  Camera camera;
+  std::vector<std::string> names;  // instance i's name ("" = not named)
+};
+
+RenderedScene crypto_scene() {
+  Expected<Scene> made = Scene::create(test::shared_device());
+  EXPECT_TRUE(made.has_value());
+  Scene& scene = *made;
+  MeshData veil = test::quad(0.45f);
+  veil.materials = {Material{}};
+  veil.materials[0].diffuse = glm::vec4(0.9f, 0.3f, 0.3f, 0.4f);
+  const MeshId ball = *scene.add_mesh(test::uv_sphere(0.5f, 24, 48));
+  const MeshId box = *scene.add_mesh(test::cube());
+  const MeshId quad = *scene.add_mesh(veil);
+  const MeshId other = *scene.add_mesh(test::uv_sphere(0.3f, 16, 32));
+  const glm::mat4 identity(1.0f);
+  EXPECT_TRUE(scene.add_instance(ball, glm::translate(identity, {-0.35f, 0.0f, 0.3f}), 1));
+  EXPECT_TRUE(scene.add_instance(
+      box, glm::rotate(glm::translate(identity, {0.4f, 0.0f, 0.4f}), 0.7f, {1.0f, 1.0f, 0.0f}), 2));
+  EXPECT_TRUE(scene.add_instance(quad, glm::translate(identity, {0.2f, 0.25f, -0.2f}), 3));
+  EXPECT_TRUE(scene.add_instance(other, glm::translate(identity, {0.9f, 0.55f, 0.0f}), 4));
+  RenderedScene out{std::move(scene), Camera{}, {"Root/Ball", "Root/Box", "Root/Veil", ""}};
+  for (InstanceId i = 0; i < 3; ++i) {
+    EXPECT_TRUE(out.scene.set_cryptomatte_id(i, cryptomatte_name_id_bits(out.names[i])));
+  }
+  EXPECT_TRUE(out.scene.commit().has_value());
+  out.camera.from = glm::vec3(0.0f, 0.0f, -3.5f);
+  out.camera.to = glm::vec3(0.0f);
+  out.camera.vertical_fov_deg = 40.0f;
+  return out;
+}
+
+RenderSettings crypto_settings(int spp) {
+  RenderSettings s = test::plain_settings(48, 32, spp);
+  s.ground.mode = GroundMode::shadow_catcher;
+  s.ground.height = -0.6f;
+  s.aov_cryptomatte = true;
+  return s;
+}
+
+std::shared_ptr<const CryptomatteLayer> layer_of(const RenderedScene& r) {
+  CryptomatteLayer layer = CryptomatteLayer::create().value();
+  for (const std::string& name : r.names) {
+    if (!name.empty()) layer.add(name);
+  }
+  return std::make_shared<const CryptomatteLayer>(std::move(layer));
+}
+
+// Scene::set_cryptomatte_id takes Cryptomatte ids or 0, for instances that exist.
+TEST(CryptomatteRender, SceneRefusesBitsThatAreNoIdAndUnknownInstances) {
+  RenderedScene r = crypto_scene();
+  EXPECT_TRUE(r.scene.set_cryptomatte_id(3, 0).has_value());
+  EXPECT_FALSE(r.scene.set_cryptomatte_id(4, cryptomatte_name_id_bits("x")).has_value());
+  for (const uint32_t bad : {0x00000001u, 0x007fffffu, 0x7f800000u, 0xffc00000u}) {
+    const Expected<void> s = r.scene.set_cryptomatte_id(0, bad);
+    ASSERT_FALSE(s.has_value()) << cryptomatte_hex(bad);
+    EXPECT_NE(s.error().message.find(cryptomatte_hex(bad)), std::string::npos) << s.error().message;
+  }
+  EXPECT_TRUE(r.scene.committed());  // ids are no Embree change
+}
+
+// The issue's test, through the renderer and the EXR writer: the matte a decoder extracts by
+// name from the file equals that object's coverage from 1-spp id renders (trace_pixel traces
+// sample s of a pixel alone, with single rays, and reports its object) within 1/spp at every
+// pixel. The render uses the CPU's widest packets: where a packet and a single ray round a
+// grazing hit differently, one sample may change object, hence 1/spp rather than 0.
+TEST(CryptomatteRender, ExtractedMattesReproduceOneSampleIdRendersOfTheRenderer) {
+  ScratchDir dir;
+  const RenderedScene r = crypto_scene();
+  const int spp = 9;
+  const RenderSettings s = crypto_settings(spp);
+  const Framebuffer fb = test::render_or_die(r.scene, r.camera, s, 2);
+  ExrOptions options;
+  options.cryptomatte = layer_of(r);
+  const std::string path = dir.file("render.exr");
+  const Expected<void> written = write_exr(path, fb, options);
+  ASSERT_TRUE(written.has_value()) << written.error().message;
+
+  const ExrContents exr = read_exr(path);
+  ASSERT_EQ(exr.spec.nchannels, 4 + kCryptomatteChannels);
+  const nlohmann::json manifest =
+      nlohmann::json::parse(exr.spec.get_string_attribute("cryptomatte/3ae39a5/manifest"));
+  EXPECT_EQ(manifest.size(), 3u);  // the unnamed instance is in no matte
+  std::vector<std::vector<float>> mattes;
+  for (std::size_t i = 0; i < 3; ++i) {
+    ASSERT_TRUE(manifest.contains(r.names[i])) << manifest.dump();
+    mattes.push_back(
+        extract_matte(exr, "CryptoObject", hex_to_float(manifest[r.names[i]].get<std::string>())));
+  }
+  const float tolerance = 1.0f / static_cast<float>(spp);
+  long exact = 0, pixels = 0;
+  double covered[3] = {0.0, 0.0, 0.0};
+  for (int y = 0; y < s.height; ++y) {
+    for (int x = 0; x < s.width; ++x) {
+      const Expected<std::vector<SampleTrace>> samples = trace_pixel(r.scene, r.camera, s, 2, x, y);
+      ASSERT_TRUE(samples.has_value());
+      ASSERT_EQ(samples->size(), static_cast<std::size_t>(spp));
+      const std::size_t o = static_cast<std::size_t>(y) * s.width + x;
+      float sum = 0.0f;
+      for (std::size_t i = 0; i < 3; ++i) {
+        const uint32_t bits = cryptomatte_name_id_bits(r.names[i]);
+        int hits = 0;
+        for (const SampleTrace& t : *samples) hits += t.cryptomatte_id_bits == bits ? 1 : 0;
+        const float expected = static_cast<float>(hits) / static_cast<float>(spp);
+        ASSERT_LE(std::abs(mattes[i][o] - expected), tolerance + 1e-6f)
+            << r.names[i] << " at (" << x << ", " << y << ")";
+        exact += std::abs(mattes[i][o] - expected) <= 1e-6f ? 1 : 0;
+        covered[i] += expected;
+        sum += mattes[i][o];
+      }
+      ++pixels;
+      // The unnamed sphere and the ground's shadow have alpha but no matte.
+      ASSERT_LE(sum, exr.at(x, y, exr.channel("A")) + 2e-3f) << x << ", " << y;
+    }
+  }
+  RecordProperty("exact_matte_values", std::to_string(exact) + " of " + std::to_string(3 * pixels));
+  EXPECT_GE(exact, 3 * pixels - 6);  // packets and single rays disagree on a few samples at most
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_GT(covered[i], 20.0) << r.names[i];  // all visible
+}
+
+// Cryptomatte ranks are as deterministic as the colour: any thread count and tile size gives
+// the same bits (the per-thread accumulators are reused across tiles in whatever order).
+TEST(CryptomatteRender, RanksAreBitIdenticalForAnyThreadCountAndTileSize) {
+  const RenderedScene r = crypto_scene();
+  RenderSettings s = crypto_settings(5);
+  s.threads = 1;
+  s.tile_size = 16;
+  const Framebuffer reference = test::render_or_die(r.scene, r.camera, s, 9);
+  for (const int threads : {2, 3}) {
+    for (const int tile : {4, 8, 32}) {
+      s.threads = threads;
+      s.tile_size = tile;
+      const Framebuffer fb = test::render_or_die(r.scene, r.camera, s, 9);
+      ASSERT_EQ(fb.cryptomatte.pixels.size(), reference.cryptomatte.pixels.size());
+      EXPECT_EQ(std::memcmp(fb.cryptomatte.pixels.data(), reference.cryptomatte.pixels.data(),
+                            fb.cryptomatte.pixels.size() * sizeof(CryptomattePixel)),
+                0)
+          << threads << " threads, tile " << tile;
+    }
+  }
+}
+
+// No allocation per sample or per tile: a render's allocations do not grow with the samples
+// (the accumulators are made once per worker thread and the tile scratch lives on the stack).
+TEST(CryptomatteRender, AllocationsDoNotGrowWithSamples) {
+  const RenderedScene r = crypto_scene();
+  auto allocations = [&](int spp) {
+    RenderSettings s = crypto_settings(spp);
+    s.threads = 1;
+    Framebuffer fb;
+    (void)render(r.scene, r.camera, s, 0, fb);  // the framebuffer's own vectors
+    const long before = g_allocations.load();
+    EXPECT_TRUE(render(r.scene, r.camera, s, 0, fb).has_value());
+    return g_allocations.load() - before;
+  };
+  const long few = allocations(2), many = allocations(36);
+  EXPECT_EQ(few, many);
+  RecordProperty("allocations_per_render", std::to_string(many));
+}
+
+// What users see, on a rendered frame with every AOV: iinfo lists the layer's channels as
+// float and the four cryptomatte attributes and what Z means; oiiotool --ch keeps the
+// channels it is asked for and the header with them, as a compositor's shuffle does.
+TEST(CryptomatteRender, OiioToolsReadTheLayerAndItsMetadata) {
+  ScratchDir dir;
+  const RenderedScene r = crypto_scene();
+  RenderSettings s = crypto_settings(4);
+  s.aov_depth = s.aov_normal = true;
+  const Framebuffer fb = test::render_or_die(r.scene, r.camera, s, 0);
+  ExrOptions options;
+  options.cryptomatte = layer_of(r);
+  const std::string path = dir.file("frame.exr");
+  ASSERT_TRUE(write_exr(path, fb, options).has_value());
+  const std::string info = run(std::string(XANIM_IINFO) + " -v \"" + path + "\"", dir);
+  EXPECT_NE(info.find("48 x   32, 20 channel"), std::string::npos) << info;
+  for (const std::string& name : options.cryptomatte->channel_names()) {
+    EXPECT_NE(info.find(name + " (float)"), std::string::npos) << name << "\n" << info;
+  }
+  EXPECT_NE(info.find("Z (float)"), std::string::npos) << info;
+  EXPECT_NE(info.find("cryptomatte/3ae39a5/name: \"CryptoObject\""), std::string::npos) << info;
+  EXPECT_NE(info.find("cryptomatte/3ae39a5/hash: \"MurmurHash3_32\""), std::string::npos);
+  EXPECT_NE(info.find("cryptomatte/3ae39a5/conversion: \"uint32_to_float32\""), std::string::npos);
+  EXPECT_NE(info.find("cryptomatte/3ae39a5/manifest: \"{"), std::string::npos) << info;
+  EXPECT_NE(info.find("Root/Ball"), std::string::npos) << info;
+  EXPECT_NE(info.find("xanim:Z: \"view-axis depth"), std::string::npos) << info;
+
+  const std::string shuffled = dir.file("crypto00.exr");
+  run(std::string(XANIM_OIIOTOOL) + " \"" + path +
+          "\" --ch CryptoObject00.R,CryptoObject00.G,CryptoObject00.B,CryptoObject00.A -o \"" +
+          shuffled + "\"",
+      dir);
+  const std::string sub = run(std::string(XANIM_IINFO) + " -v \"" + shuffled + "\"", dir);
+  // Every channel float: iinfo says so once and lists the names alone.
+  EXPECT_NE(sub.find("48 x   32, 4 channel, float openexr"), std::string::npos) << sub;
+  EXPECT_NE(sub.find("channel list: CryptoObject00.R, CryptoObject00.G, CryptoObject00.B, "
+                     "CryptoObject00.A"),
+            std::string::npos)
+      << sub;
+  EXPECT_NE(sub.find("cryptomatte/3ae39a5/manifest"), std::string::npos) << sub;
+  // The ids survive the round trip through oiiotool bit for bit.
+  const ExrContents original = read_exr(path), copy = read_exr(shuffled);
+  const int id = original.channel("CryptoObject00.R");
+  long named = 0;
+  for (int y = 0; y < 32; ++y) {
+    for (int x = 0; x < 48; ++x) {
+      const float a = original.at(x, y, id), b = copy.at(x, y, copy.channel("CryptoObject00.R"));
+      ASSERT_EQ(cryptomatte_bits_from_id(a), cryptomatte_bits_from_id(b)) << x << ", " << y;
+      named += a != 0.0f ? 1 : 0;
+    }
+  }
+  EXPECT_GT(named, 100);
+}
 }  // namespace
 }  // namespace xanim::render

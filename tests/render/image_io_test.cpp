@@ -6,6 +6,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #include <Imath/ImathMatrix.h>
@@ -15,6 +17,7 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfIntAttribute.h>
+#include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenImageIO/imageio.h>
@@ -311,6 +314,154 @@ TEST(ImageIoConventions, FramesPerSecondChromaticitiesAndCompression) {
   ExrOptions clash;
   clash.metadata = {{"framesPerSecond", 24.0}};
   EXPECT_FALSE(write_exr(dir.file("d.exr"), small_frame(false), clash).has_value());
+}
+
+// What each of OpenEXR's compressions does to 32-bit FLOAT channels, found by writing and
+// reading back with OpenEXR itself (not by reading its documentation): random Cryptomatte ids
+// and coverages in channels named as the layer names them, and a Z. keeps_float_bits must be
+// true exactly for the compressions that return every bit, since write_exr and the render job
+// refuse the others for Cryptomatte.
+TEST(ImageIoConventions, KeepsFloatBitsIsWhatOpenExrDoesToFloatChannels) {
+  test::TempDir dir;
+  const int w = 64, h = 64;  // whole 8 x 8 DCT blocks for DWA
+  const char* names[] = {"CryptoObject00.R", "CryptoObject00.G", "CryptoObject00.A", "Z"};
+  std::vector<float> values[4];
+  uint32_t state = 12345u;
+  auto next = [&state] {
+    state = state * 1664525u + 1013904223u;
+    return state;
+  };
+  for (int i = 0; i < w * h; ++i) {
+    values[0].push_back(cryptomatte_id_from_bits(cryptomatte_id_bits(next())));
+    values[1].push_back(static_cast<float>(next() >> 8) / 16777216.0f);
+    values[2].push_back(static_cast<float>(next() >> 8) / 16777216.0f);
+    values[3].push_back(1.0f + static_cast<float>(next() >> 8) / 1677721.6f);
+  }
+  std::vector<half> colour(static_cast<size_t>(w) * h, half(0.5f));
+  for (const auto& [name, compression] : {std::pair{"none", ExrCompression::none},
+                                          {"rle", ExrCompression::rle},
+                                          {"zips", ExrCompression::zips},
+                                          {"zip", ExrCompression::zip},
+                                          {"piz", ExrCompression::piz},
+                                          {"pxr24", ExrCompression::pxr24},
+                                          {"b44", ExrCompression::b44},
+                                          {"b44a", ExrCompression::b44a},
+                                          {"dwaa", ExrCompression::dwaa},
+                                          {"dwab", ExrCompression::dwab}}) {
+    const std::string path = dir.file(std::string(name) + ".exr");
+    Imf::Compression imf = Imf::NO_COMPRESSION;
+    {
+      // The writer's own mapping, read back from a one-pixel file.
+      ExrOptions options;
+      options.compression = compression;
+      ASSERT_TRUE(write_exr(path, small_frame(false), options).has_value());
+      imf = Imf::InputFile(path.c_str()).header().compression();
+    }
+    {
+      Imf::Header header(w, h);
+      header.compression() = imf;
+      Imf::FrameBuffer fb;
+      header.channels().insert("R", Imf::Channel(Imf::HALF));
+      fb.insert("R", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(colour.data()), sizeof(half),
+                                sizeof(half) * w));
+      for (int c = 0; c < 4; ++c) {
+        header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
+        fb.insert(names[c], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(values[c].data()),
+                                       sizeof(float), sizeof(float) * w));
+      }
+      Imf::OutputFile out(path.c_str(), header);
+      out.setFrameBuffer(fb);
+      out.writePixels(h);
+    }
+    bool changed[4] = {false, false, false, false};
+    {
+      Imf::InputFile in(path.c_str());
+      std::vector<float> back[4];
+      Imf::FrameBuffer fb;
+      for (int c = 0; c < 4; ++c) {
+        back[c].assign(static_cast<size_t>(w) * h, 0.0f);
+        fb.insert(names[c], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(back[c].data()),
+                                       sizeof(float), sizeof(float) * w));
+      }
+      in.setFrameBuffer(fb);
+      in.readPixels(0, h - 1);
+      for (int c = 0; c < 4; ++c) {
+        changed[c] = std::memcmp(back[c].data(), values[c].data(), back[c].size() * 4) != 0;
+      }
+    }
+    const bool any = changed[0] || changed[1] || changed[2] || changed[3];
+    EXPECT_EQ(keeps_float_bits(compression), !any) << name;
+    // The header's account of each (image_io.h): pxr24 rounds every float channel; DWA only
+    // those ending in R, G, B (or Y); B44 touches no float channel.
+    if (compression == ExrCompression::pxr24) {
+      EXPECT_TRUE(changed[0] && changed[1] && changed[2] && changed[3]) << name;
+    }
+    if (compression == ExrCompression::dwaa || compression == ExrCompression::dwab) {
+      EXPECT_TRUE(changed[0] && changed[1]) << name;
+      EXPECT_FALSE(changed[2] || changed[3]) << name;
+    }
+    RecordProperty(std::string("float_channels_changed_") + name,
+                   std::to_string(changed[0]) + std::to_string(changed[1]) +
+                       std::to_string(changed[2]) + std::to_string(changed[3]));
+  }
+}
+
+Framebuffer crypto_frame() {
+  Framebuffer fb = small_frame(true);
+  fb.cryptomatte.resize(fb.width, fb.height);
+  fb.cryptomatte.pixels[2].ranks[0] = {cryptomatte_id_from_bits(cryptomatte_name_id_bits("a")),
+                                       1.0f};
+  return fb;
+}
+
+// Cryptomatte ranks need their layer (for the names) and a compression that keeps float bits;
+// the writer checks both before it creates any file. The layer's names may not be faked by
+// caller metadata, nor the Z description.
+TEST(ImageIoValidity, CryptomatteNeedsALayerAndALosslessFloatCompression) {
+  test::TempDir dir;
+  CryptomatteLayer layer = CryptomatteLayer::create().value();
+  layer.add("a");
+  ExrOptions options;
+  Expected<void> s = write_exr(dir.file("x.exr"), crypto_frame(), options);
+  ASSERT_FALSE(s.has_value());
+  EXPECT_NE(s.error().message.find("no layer"), std::string::npos) << s.error().message;
+  options.cryptomatte = std::make_shared<const CryptomatteLayer>(layer);
+  for (const ExrCompression lossy :
+       {ExrCompression::pxr24, ExrCompression::dwaa, ExrCompression::dwab}) {
+    options.compression = lossy;
+    s = write_exr(dir.file("x.exr"), crypto_frame(), options);
+    ASSERT_FALSE(s.has_value());
+    EXPECT_NE(s.error().message.find(std::string(exr_compression_name(lossy)) + " compression"),
+              std::string::npos)
+        << s.error().message;
+    EXPECT_NE(s.error().message.find("Cryptomatte ids"), std::string::npos) << s.error().message;
+  }
+  Framebuffer wrong = crypto_frame();
+  wrong.cryptomatte.resize(3, 2);
+  options.compression = ExrCompression::b44;  // lossy on half colour only: allowed
+  EXPECT_FALSE(write_exr(dir.file("x.exr"), wrong, options).has_value());
+  for (const char* key : {"cryptomatte/3ae39a5/manifest", "cryptomatte/", "xanim:Z"}) {
+    ExrOptions clash = options;
+    clash.metadata = {{key, std::string("{}")}};
+    EXPECT_FALSE(write_exr(dir.file("x.exr"), crypto_frame(), clash).has_value()) << key;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+  ASSERT_TRUE(write_exr(dir.file("x.exr"), crypto_frame(), options).has_value());
+  Imf::InputFile in(dir.file("x.exr").c_str());
+  const auto* manifest =
+      in.header().findTypedAttribute<Imf::StringAttribute>("cryptomatte/3ae39a5/manifest");
+  ASSERT_NE(manifest, nullptr);
+  EXPECT_EQ(manifest->value(), layer.manifest_json());
+  const auto* z = in.header().findTypedAttribute<Imf::StringAttribute>(kZMeaningAttribute);
+  ASSERT_NE(z, nullptr);
+  EXPECT_EQ(z->value(), kZMeaning);
+  EXPECT_NE(in.header().channels().findChannel("CryptoObject02.A"), nullptr);
+  // No Z, no description of it.
+  ASSERT_TRUE(write_exr(dir.file("y.exr"), small_frame(false)).has_value());
+  EXPECT_EQ(Imf::InputFile(dir.file("y.exr").c_str())
+                .header()
+                .findTypedAttribute<Imf::StringAttribute>(kZMeaningAttribute),
+            nullptr);
 }
 
 // write_exr stores half; round_to_exr_precision gives exactly what read_exr returns.

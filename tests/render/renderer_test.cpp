@@ -344,6 +344,39 @@ TEST(RendererAovs, DepthNormalAndIdOfASphere) {
   // AOVs off: the vectors are left empty.
   const Framebuffer plain = test::render_or_die(scene, front_camera(4.0f), plain_settings(8, 8, 1));
   EXPECT_TRUE(plain.depth.empty() && plain.normal.empty() && plain.id.empty());
+  EXPECT_TRUE(plain.cryptomatte.pixels.empty());
+  EXPECT_EQ(plain.cryptomatte.width, 0);
+}
+
+// Z is view-axis depth (Framebuffer::depth), not the distance along the ray: a plane facing
+// the camera at distance d has Z = d in every pixel. With a 90 degree vertical field of view
+// at 2:1 the corner rays leave at atan(sqrt(2^2 + 1)) = 66 degrees from the axis, where the
+// ray distance is d / cos(66 deg) = 2.45 d: the corners tell the two apart.
+TEST(RendererAovs, DepthIsTheViewAxisDistanceEvenInTheCorners) {
+  const float d = 2.5f;
+  const glm::vec3 eye(0.3f, -0.2f, -d);  // off-centre: the plane is z = 0, facing -Z
+  Scene scene = scene_with_mesh(test::quad(20.0f));
+  Camera cam;
+  cam.from = eye;
+  cam.to = eye + glm::vec3(0.0f, 0.0f, 1.0f);
+  cam.vertical_fov_deg = 90.0f;
+  RenderSettings s = plain_settings(40, 20, 4);
+  s.aov_depth = true;
+  const Framebuffer fb = test::render_or_die(scene, cam, s);
+  for (int y = 0; y < fb.height; ++y) {
+    for (int x = 0; x < fb.width; ++x) {
+      ASSERT_NEAR(fb.depth[static_cast<size_t>(y) * fb.width + x], d, 2e-6f * d)
+          << "pixel " << x << ", " << y;
+    }
+  }
+  // The debugging trace reports the same depth for each sample of a corner pixel, while the
+  // ray there is far longer.
+  Expected<std::vector<SampleTrace>> corner = trace_pixel(scene, cam, s, 0, 0, 0);
+  ASSERT_TRUE(corner.has_value());
+  for (const SampleTrace& t : *corner) {
+    EXPECT_NEAR(t.depth, d, 2e-6f * d);
+    EXPECT_GT(d / glm::dot(t.direction, glm::vec3(0, 0, 1)), 2.3f * d);  // the ray distance
+  }
 }
 
 // --- Ground plane ---------------------------------------------------------------------------
@@ -765,6 +798,8 @@ Scene busy_scene() {
                                      0.7f, glm::vec3(1, 1, 0)),
                          2)
           .has_value());
+  EXPECT_TRUE(scene->set_cryptomatte_id(0, cryptomatte_name_id_bits("Root/Sphere")).has_value());
+  EXPECT_TRUE(scene->set_cryptomatte_id(1, cryptomatte_name_id_bits("Root/Cube")).has_value());
   EXPECT_TRUE(scene->commit().has_value());
   return std::move(scene).value();
 }
@@ -777,12 +812,15 @@ RenderSettings busy_settings() {
   s.lighting.ao_samples = 2;
   s.ground.mode = GroundMode::shadow_catcher;
   s.ground.height = -0.6f;
-  s.aov_depth = s.aov_normal = s.aov_id = true;
+  s.aov_depth = s.aov_normal = s.aov_id = s.aov_cryptomatte = true;
   return s;
 }
 
 bool bit_identical(const Framebuffer& a, const Framebuffer& b) {
-  return a.rgba.size() == b.rgba.size() &&
+  return a.rgba.size() == b.rgba.size() && a.cryptomatte.pixels.size() == a.rgba.size() &&
+         b.cryptomatte.pixels.size() == b.rgba.size() &&
+         std::memcmp(a.cryptomatte.pixels.data(), b.cryptomatte.pixels.data(),
+                     a.cryptomatte.pixels.size() * sizeof(CryptomattePixel)) == 0 &&
          std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(glm::vec4)) == 0 &&
          std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0 &&
          std::memcmp(a.normal.data(), b.normal.data(), a.normal.size() * sizeof(glm::vec3)) == 0 &&
