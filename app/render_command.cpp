@@ -312,7 +312,9 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
   add_optional(sub, "--out", f.out,
                "output pattern; a run of # (or %04d) is the zero-padded frame number "
                "(default out/<model>.####.exr)");
-  add_bool_flag(sub, "--aovs", f.aovs, "add Z, N and id (frame index) channels");
+  add_bool_flag(
+      sub, "--aovs", f.aovs,
+      "add Z (view-axis depth), N (world normal) and CryptoObject (Cryptomatte) channels");
   sub->add_option_function<std::string>(
          "--compression",
          [&f](const std::string& v) { f.compression = *render::exr_compression_named(v); },

@@ -46,7 +46,10 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.spp, s.spp);
   set_if(o.threads, s.threads);
   set_if(o.seed, s.seed);
-  if (o.aovs) s.aov_depth = s.aov_normal = s.aov_id = *o.aovs;
+  if (o.aovs) {
+    s.aov_depth = s.aov_normal = s.aov_cryptomatte = *o.aovs;
+    if (!*o.aovs) s.aov_id = false;
+  }
   set_if(o.ground, s.ground.mode);
   set_if(o.key_direction, s.lighting.key.direction_to_light);
   set_if(o.key_radiance, s.lighting.key.radiance);

@@ -36,7 +36,10 @@ struct JobOverrides {
   // Render settings (render::RenderSettings).
   std::optional<int> width, height, spp, threads;
   std::optional<uint32_t> seed;
-  std::optional<bool> aovs;  // all three AOVs
+  // --aovs / "aovs": Z (view-axis depth), N and the CryptoObject Cryptomatte layer. Not the
+  // integer id, which only the API asks for (RenderSettings::aov_id; README); false turns off
+  // every AOV, the id included.
+  std::optional<bool> aovs;
   std::optional<render::GroundMode> ground;
   std::optional<glm::vec3> key_direction, key_radiance, fill_radiance, rim_radiance, sky;
   std::optional<int> ao_samples;

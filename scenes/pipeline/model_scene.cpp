@@ -277,6 +277,20 @@ Expected<ConvertedModel> convert_model(const Model& model, const ConvertOptions&
                                        std::vector<std::string>* warnings) {
   ConvertedModel out;
   out.frame_count = model.hierarchy.size();
+  {
+    const std::size_t n = model.hierarchy.size();
+    std::vector<std::size_t> parents(n);
+    std::vector<std::string_view> names(n);
+    for (std::size_t f = 0; f < n; ++f) {
+      // anim::kNoFrame and render::kNoParent are both SIZE_MAX (render/ cannot see anim/).
+      static_assert(anim::kNoFrame == render::kNoParent);
+      parents[f] = model.hierarchy.parent(f);
+      names[f] = model.hierarchy.name(f);
+    }
+    auto paths = render::frame_paths(parents, names);
+    if (!paths.has_value()) return unexpected(model.source_name + ": " + paths.error().message);
+    out.frame_paths = std::move(paths).value();
+  }
   std::vector<render::Material> materials;
   materials.reserve(model.materials.size());
   for (std::size_t m = 0; m < model.materials.size(); ++m) {
@@ -359,6 +373,8 @@ Expected<ModelScene> ModelScene::create(std::shared_ptr<render::Device> device,
   Expected<render::Scene> scene = render::Scene::create(std::move(device));
   if (!scene.has_value()) return unexpected(scene.error());
   ModelScene out(std::move(scene).value());
+  auto layer = render::CryptomatteLayer::create(render::kCryptoObjectLayer);
+  if (!layer.has_value()) return unexpected(layer.error());
   for (const ConvertedMesh& mesh : model.meshes) {
     std::vector<std::string> mesh_warnings;
     Expected<render::MeshId> id = out.scene_.add_mesh(mesh.data, &mesh_warnings);
@@ -374,11 +390,27 @@ Expected<ModelScene> ModelScene::create(std::shared_ptr<render::Device> device,
         placed.skinned ? out.scene_.add_skinned_instance(*id, frame_id)
                        : out.scene_.add_instance(*id, glm::mat4(1.0f), frame_id);
     if (!instance.has_value()) return unexpected(instance.error().with_context(mesh.label));
+    if (mesh.frame < model.frame_paths.size()) {
+      const uint32_t bits = layer->add(model.frame_paths[mesh.frame]);
+      if (Expected<void> s = out.scene_.set_cryptomatte_id(*instance, bits); !s.has_value()) {
+        return unexpected(s.error().with_context(mesh.label));
+      }
+    }
     placed.instance = *instance;
     placed.bone_frames = mesh.bone_frames;
     placed.mesh_from_bone = mesh.mesh_from_bone;
     out.placed_.push_back(std::move(placed));
   }
+  if (warnings) {
+    // A MurmurHash3 collision merges two objects' mattes; rare (about one pair in 2^32) but
+    // silent in a compositor, so it is said here.
+    for (const render::CryptomatteCollision& c : layer->collisions()) {
+      warnings->push_back("Cryptomatte: frames \"" + c.first + "\" and \"" + c.second +
+                          "\" hash to the same id " + render::cryptomatte_hex(c.id_bits) +
+                          "; their mattes are one");
+    }
+  }
+  out.cryptomatte_ = std::make_shared<const render::CryptomatteLayer>(std::move(layer).value());
   // Builds every prototype BVH now (in parallel, inside Embree), so the per-frame Pose only
   // moves instances, refits skins and rebuilds the top level.
   if (Expected<void> s = out.scene_.commit(); !s.has_value()) return unexpected(s.error());

@@ -33,6 +33,10 @@
 //   skinned mesh with a singular offset matrix is rendered rigidly (reported).
 // - Meshes with no triangle are skipped (reported); the instance id (the id AOV) is the index of
 //   the frame the mesh hangs from.
+// - Cryptomatte names (the CryptoObject layer): the full path of the frame the mesh hangs from,
+//   names from the root down joined by '/' ("Body/Arm/Hand"; render::frame_paths). Meshes of the
+//   same frame share a matte; meshes written outside any frame hang from the unnamed top-level
+//   frame, whose path is "".
 #pragma once
 
 #include <cstddef>
@@ -46,6 +50,7 @@
 #include "anim/math.h"
 #include "anim/xfile/model.h"
 #include "base/expected.h"
+#include "render/cryptomatte.h"
 #include "render/device.h"
 #include "render/mesh.h"
 #include "render/scene.h"
@@ -69,6 +74,8 @@ struct ConvertedMesh {
 struct ConvertedModel {
   std::vector<ConvertedMesh> meshes;
   std::size_t frame_count = 0;  // the hierarchy's size (for Pose's input)
+  // Per hierarchy frame, its full path (the Cryptomatte name of the meshes it owns).
+  std::vector<std::string> frame_paths;
 };
 
 struct ConvertOptions {
@@ -120,6 +127,13 @@ class ModelScene {
                                      const ConvertedModel& model,
                                      std::vector<std::string>* warnings = nullptr);
 
+  // The CryptoObject layer: every instance's name (its frame's path) with its id, which the
+  // scene's instances carry (render::Scene::set_cryptomatte_id). What the EXR writer needs for
+  // the Cryptomatte channels and manifest (render::ExrOptions::cryptomatte).
+  const std::shared_ptr<const render::CryptomatteLayer>& cryptomatte_layer() const {
+    return cryptomatte_;
+  }
+
   // Places every instance for one pose and commits. `world_from_local` holds one matrix per
   // hierarchy frame (FrameHierarchy::compute_world_from_local). A rigid mesh whose matrix is
   // singular (an animated zero scale) is hidden for this pose; a non-finite matrix is an error
@@ -142,6 +156,7 @@ class ModelScene {
   explicit ModelScene(render::Scene scene) : scene_(std::move(scene)) {}
 
   render::Scene scene_;
+  std::shared_ptr<const render::CryptomatteLayer> cryptomatte_;
   std::vector<Placed> placed_;
   std::vector<glm::mat4> bones_;  // scratch
 };

@@ -246,6 +246,13 @@ Expected<void> validate(const RenderJob& job) {
   // The settings' own ranges: the renderer's one validator (the ground height comes later).
   if (auto valid = render::validate_settings(job.settings); !valid) return valid;
   const OutputOptions& r = job.output;
+  // Checked here, before anything renders, rather than by the writer at the first frame.
+  if (job.settings.aov_cryptomatte && !render::keeps_float_bits(r.compression)) {
+    return unexpected("--compression " + std::string(render::exr_compression_name(r.compression)) +
+                      " is lossy on 32-bit float channels and would corrupt the Cryptomatte ids "
+                      "and coverages that --aovs writes; use none, rle, zips, zip, piz (the "
+                      "default), b44 or b44a (lossy on half colour only), or drop --aovs");
+  }
   if (!r.previews.empty()) {
     std::set<std::string> seen;
     for (const std::string& movie : r.previews) {
@@ -443,6 +450,7 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     exr.software = std::string("xanim ") + XANIM_VERSION;
     exr.compression = job.output.compression;
     if (exr_rate) exr.frames_per_second = exr_rate;
+    if (p.settings.aov_cryptomatte) exr.cryptomatte = scene->cryptomatte_layer();
     render::set_camera_matrices(exr, camera, fb.width, fb.height);
     exr.metadata = frame_metadata(job, p, k, report.time_s, report.global_time_s);
     exr.metadata.insert(exr.metadata.end(), hook_metadata.begin(), hook_metadata.end());

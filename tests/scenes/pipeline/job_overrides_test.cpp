@@ -44,6 +44,7 @@ void expect_same(const RenderJob& a, const RenderJob& b) {
   EXPECT_EQ(s.aov_depth, t.aov_depth);
   EXPECT_EQ(s.aov_normal, t.aov_normal);
   EXPECT_EQ(s.aov_id, t.aov_id);
+  EXPECT_EQ(s.aov_cryptomatte, t.aov_cryptomatte);
   EXPECT_EQ(s.ground.mode, t.ground.mode);
   EXPECT_EQ(s.lighting.key.direction_to_light, t.lighting.key.direction_to_light);
   EXPECT_EQ(s.lighting.key.radiance, t.lighting.key.radiance);
@@ -89,7 +90,9 @@ TEST(JobOverrides, SceneValuesReachTheJob) {
   EXPECT_EQ(job.settings.height, 180);
   EXPECT_EQ(job.settings.spp, 4);
   EXPECT_EQ(job.settings.threads, 2);
-  EXPECT_TRUE(job.settings.aov_depth && job.settings.aov_normal && job.settings.aov_id);
+  // "aovs": Z, N and Cryptomatte; the integer id is the API's alone (README).
+  EXPECT_TRUE(job.settings.aov_depth && job.settings.aov_normal && job.settings.aov_cryptomatte);
+  EXPECT_FALSE(job.settings.aov_id);
   EXPECT_EQ(job.settings.ground.mode, render::GroundMode::shadow_catcher);
   // Paths resolve against the scene file's folder.
   EXPECT_EQ(job.output.pattern, "/scenes/s/o/f.####.exr");
@@ -136,7 +139,8 @@ TEST(JobOverrides, FlagBeatsScene) {
   EXPECT_EQ(job.settings.spp, 64);
   EXPECT_FALSE(job.frames.has_value());
   EXPECT_EQ(job.duration_s, 1.0);
-  EXPECT_FALSE(job.settings.aov_depth || job.settings.aov_normal || job.settings.aov_id);
+  EXPECT_FALSE(job.settings.aov_depth || job.settings.aov_normal || job.settings.aov_id ||
+               job.settings.aov_cryptomatte);
   // What the flags did not name stays the scene's.
   EXPECT_EQ(job.output.pattern, "/scenes/s/o/f.####.exr");
 

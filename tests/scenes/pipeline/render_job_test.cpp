@@ -1,15 +1,20 @@
 // SPDX-License-Identifier: MIT
 // End-to-end tests of the render pipeline: .X text written by the test → load → frame loop →
 // conversion → Embree → EXR files read back.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <string>
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "pipeline_test_util.h"
+#include "render/cryptomatte.h"
+#include "scenes/pipeline/job_overrides.h"
 #include "scenes/pipeline/render_job.h"
 
 namespace xanim::scenes {
@@ -210,6 +215,126 @@ TEST(RenderJobHandedness, DefaultFrontCameraPlusXRightPlusYUpMinusZNear) {
   // Each pixel is metadata-complete.
   EXPECT_TRUE(img.has_world_to_camera);
   EXPECT_TRUE(img.has_world_to_ndc);
+}
+
+// --- Cryptomatte ----------------------------------------------------------------------------
+
+// Root ─┬─ Body (a box)          frames 0, 1, 2, 3 (parents first)
+//       └─ Arm ── Hand (a box)
+// A mesh's Cryptomatte name is the full path of the frame that owns it. --aovs (the overrides
+// the CLI and scene files use) writes Z, N and the CryptoObject layer, not the integer id.
+TEST(RenderJobCryptomatte, AovsWriteTheCryptoObjectLayerNamedByFramePaths) {
+  TempDir dir;
+  XFile f;
+  XFrame root{"Root", glm::dmat4(1.0), {}, {}};
+  root.children.push_back({"Body",
+                           test::translate({-0.8, 0, 0}),
+                           {test::box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5})},
+                           {}});
+  XFrame arm{"Arm", test::translate({0.8, 0, 0}), {}, {}};
+  arm.children.push_back(
+      {"Hand", test::translate({0, 0.3, 0}), {test::box({-0.3, -0.3, -0.3}, {0.3, 0.3, 0.3})}, {}});
+  root.children.push_back(arm);
+  f.frames.push_back(root);
+  test::write(dir / "arm.x", f);
+  RenderJob job = job_for(dir / "arm.x", dir);
+  job.settings.spp = 4;
+  JobOverrides flags;
+  flags.aovs = true;
+  apply(flags, job);
+  EXPECT_FALSE(job.settings.aov_id);
+  run_or_fail(job);
+
+  auto in = OIIO::ImageInput::open(dir / "f.0000.exr");
+  ASSERT_TRUE(in) << OIIO::geterror();
+  const OIIO::ImageSpec spec = in->spec();
+  std::vector<std::string> expected_channels = {"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z"};
+  for (const char* layer : {"CryptoObject00", "CryptoObject01", "CryptoObject02"}) {
+    for (const char* c : {".R", ".G", ".B", ".A"})
+      expected_channels.push_back(layer + std::string(c));
+  }
+  std::vector<std::string> channels = spec.channelnames;
+  std::sort(channels.begin(), channels.end());
+  std::sort(expected_channels.begin(), expected_channels.end());
+  EXPECT_EQ(channels, expected_channels);  // no "id"
+  const nlohmann::json manifest =
+      nlohmann::json::parse(spec.get_string_attribute("cryptomatte/3ae39a5/manifest"));
+  EXPECT_EQ(manifest,
+            nlohmann::json::parse(
+                R"({"Root/Arm/Hand":")" +
+                render::cryptomatte_hex(render::cryptomatte_name_id_bits("Root/Arm/Hand")) +
+                R"(","Root/Body":")" +
+                render::cryptomatte_hex(render::cryptomatte_name_id_bits("Root/Body")) + R"("})"));
+  EXPECT_EQ(spec.get_string_attribute("cryptomatte/3ae39a5/name"), "CryptoObject");
+  EXPECT_NE(spec.get_string_attribute("xanim:Z").find("view-axis depth"), std::string::npos);
+
+  std::vector<float> px(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
+  ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()));
+  auto at = [&](int x, int y, const std::string& c) {
+    return px[(static_cast<std::size_t>(y) * spec.width + x) * spec.nchannels +
+              spec.channelindex(c)];
+  };
+  // The decoder's matte (sum of the coverages of the ranks holding the id), per name: Body in
+  // the left half, Hand in the right, together the whole alpha (every hit is one of them).
+  double left[2] = {0, 0}, right[2] = {0, 0};
+  const char* names[2] = {"Root/Body", "Root/Arm/Hand"};
+  for (int y = 0; y < spec.height; ++y) {
+    for (int x = 0; x < spec.width; ++x) {
+      float sum = 0.0f;
+      for (int n = 0; n < 2; ++n) {
+        const float id =
+            render::cryptomatte_id_from_bits(render::cryptomatte_name_id_bits(names[n]));
+        float matte = 0.0f;
+        for (const char* layer : {"CryptoObject00", "CryptoObject01", "CryptoObject02"}) {
+          if (at(x, y, layer + std::string(".R")) == id)
+            matte += at(x, y, layer + std::string(".G"));
+          if (at(x, y, layer + std::string(".B")) == id)
+            matte += at(x, y, layer + std::string(".A"));
+        }
+        (x < spec.width / 2 ? left : right)[n] += matte;
+        sum += matte;
+      }
+      ASSERT_NEAR(sum, at(x, y, "A"), 1e-3f) << x << ", " << y;
+    }
+  }
+  EXPECT_GT(left[0], 100.0);
+  EXPECT_EQ(right[0], 0.0);
+  EXPECT_GT(right[1], 30.0);
+  EXPECT_EQ(left[1], 0.0);
+}
+
+// Compressions that change 32-bit float bits (pxr24, dwaa, dwab) would corrupt the ids: with
+// --aovs they are a usage error before anything renders or is written. Without --aovs they
+// stay allowed, and b44/b44a (lossy on half colour only) are allowed with it.
+TEST(RenderJobCryptomatte, LossyFloatCompressionsAreRefusedBeforeRendering) {
+  TempDir dir;
+  XFile f;
+  f.frames.push_back(
+      {"Root", glm::dmat4(1.0), {test::box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5})}, {}});
+  test::write(dir / "box.x", f);
+  for (const render::ExrCompression c :
+       {render::ExrCompression::pxr24, render::ExrCompression::dwaa,
+        render::ExrCompression::dwab}) {
+    RenderJob job = job_for(dir / "box.x", dir, "lossy");
+    job.settings.aov_cryptomatte = true;
+    job.output.compression = c;
+    const auto result = run_render_job(job);
+    ASSERT_FALSE(result.has_value());
+    EXPECT_EQ(result.error().kind, ErrorKind::usage);
+    const std::string& m = result.error().message;
+    EXPECT_NE(m.find("--compression " + std::string(render::exr_compression_name(c))),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find("Cryptomatte"), std::string::npos) << m;
+    job.settings.aov_cryptomatte = false;
+    EXPECT_TRUE(validate(job).has_value());
+  }
+  EXPECT_FALSE(fs::exists(dir / "lossy.0000.exr"));
+  RenderJob job = job_for(dir / "box.x", dir, "b44");
+  job.settings.aov_cryptomatte = true;
+  job.output.compression = render::ExrCompression::b44;
+  run_or_fail(job);
+  EXPECT_TRUE(fs::exists(dir / "b44.0000.exr"));
 }
 
 // A frame with a mirroring matrix renders exactly like the same geometry mirrored in the file.
