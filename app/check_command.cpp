@@ -17,6 +17,7 @@
 #include "scenes/check/junit.h"
 #include "scenes/check/report.h"
 #include "scenes/file/timeline.h"
+#include "scenes/pipeline/job_outputs.h"
 #include "scenes/pipeline/output_pattern.h"
 #include "scenes/pipeline/render_job.h"
 
@@ -202,6 +203,9 @@ int run_check(CheckOptions& o) {
   CommandJob command;
   if (int code = make_job(ro, command); code != kExitOk) return code;
   scenes::RenderJob& job = command.job;
+  // A check writes its frames and its report; a scene file's preview movies are a render's
+  // business (a --preview given to check is honoured).
+  if (!ro.flags.previews) job.output.previews.clear();
   const fs::path file_pattern = fs::path(job.output.pattern).filename();
   const bool range_given = ro.flags.frames.has_value() || ro.flags.duration_s.has_value();
   if (!o.images.empty()) {
@@ -228,6 +232,14 @@ int run_check(CheckOptions& o) {
   const scenes::FrameRange range = plan.frames;
   const std::string fresh_timeline = scenes::timeline_json(command.hook->timeline(), false);
   const fs::path ref_timeline = refs / "timeline.json";
+  if (!ro.contact_sheet.empty()) {
+    if (auto written = scenes::write_job_contact_sheet(ro.contact_sheet, *fresh_pattern,
+                                                       command.hook->timeline(), ro.sheet);
+        !written) {
+      std::fprintf(stderr, "xanim check: contact sheet: %s\n", written.error().message.c_str());
+      return kExitOutput;
+    }
+  }
   const std::string case_name =
       file_pattern.string().substr(0, file_pattern.string().find_first_of(".#%"));
 
