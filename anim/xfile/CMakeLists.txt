@@ -15,6 +15,7 @@ add_library(xanim_xfile
   writer.cpp writer.h
   info.cpp info.h
   split.cpp split.h
+  animation_files.cpp animation_files.h
 )
 add_library(xanim::xfile ALIAS xanim_xfile)
 target_include_directories(xanim_xfile PUBLIC ${PROJECT_SOURCE_DIR})

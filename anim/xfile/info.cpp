@@ -73,6 +73,7 @@ InfoReport make_info(const Model& model) {
       }
       si.options = src.options;
       si.missing_targets = src.missing_targets;
+      si.file = src.file;
     }
     r.sets.push_back(std::move(si));
   }
@@ -178,6 +179,7 @@ Expected<std::string> info_to_json(const InfoReport& r, int indent) {
       }
       o["animation_options"] = opts;
       o["missing_targets"] = s.missing_targets;
+      o["file"] = s.file.empty() ? ordered_json(nullptr) : ordered_json(s.file);
       sets.push_back(std::move(o));
     }
     j["animation_sets"] = std::move(sets);

@@ -34,7 +34,8 @@ struct SetInfo {
   std::vector<int> key_types;   // AnimationKey types present in the file, ascending
   std::string playback;         // "loop", "once", "pingpong"
   std::vector<AnimationOptionsSeen> options;
-  std::vector<std::string> missing_targets;
+  std::vector<std::string> missing_targets;  // animations that name no frame (drive nothing)
+  std::string file;  // the animation file it came from (AnimationSetSource::file); "" = the model
 };
 
 // One frame of the hierarchy, in the hierarchy's storage order (parents first, depth-first

@@ -27,7 +27,8 @@
 //   recorded in Model::animation_set_sources, never applied. An empty AnimationSet is kept
 //   (period 0).
 // - Ticks per second: a set uses the nearest AnimTicksPerSecond before it in the file, else the
-//   first after it, else 4800 (D3DX's default, flagged as defaulted); LoadOptions overrides all.
+//   first after it, else LoadOptions::default_ticks_per_second or 4800 (D3DX's default; flagged
+//   as defaulted either way); LoadOptions::ticks_per_second overrides all.
 // - Warnings (Model::warnings) never fail a load: unknown templates, restriction violations,
 //   missing targets and bones, channels an animation lacks although its frame's own matrix has a
 //   non-identity component there (the channel plays as identity, SEMANTICS 1.4).
@@ -50,6 +51,14 @@ struct LoadOptions {
   // Replaces every set's ticks per second (finite, > 0), e.g. for files whose key times are frame
   // numbers at 30 fps. An invalid value is an error.
   std::optional<double> ticks_per_second;
+  // Used instead of D3DX's 4800 for sets the file gives no AnimTicksPerSecond (finite, > 0; a
+  // scene file's "ticks_per_second"); such sets are still flagged as defaulted.
+  std::optional<double> default_ticks_per_second;
+  // Load the file as a clip for this model (animation_files.h): its animations are judged
+  // against the target's frames instead of the file's own (a missing target is one the target
+  // lacks; a missing channel is one the target frame's matrix has). Not owned; must outlive the
+  // load. The file's own frames and meshes are still loaded.
+  const Model* animation_target = nullptr;
   std::size_t max_depth = 256;  // object nesting limit (see ParseOptions)
   std::uint64_t max_file_bytes = std::uint64_t{1} << 30;
   std::uint64_t max_decompressed_bytes = std::uint64_t{1} << 30;

@@ -47,9 +47,14 @@ bool Builder::build_sets() {
     error_ = src_.error("the ticks-per-second override must be finite and > 0");
     return false;
   }
+  if (options_.default_ticks_per_second && !(std::isfinite(*options_.default_ticks_per_second) &&
+                                             *options_.default_ticks_per_second > 0)) {
+    error_ = src_.error("the default ticks per second must be finite and > 0");
+    return false;
+  }
   for (const SetSeen& s : sets_) {
     AnimationSetSource info;
-    double tps = kDefaultTicksPerSecond;
+    double tps = options_.default_ticks_per_second.value_or(kDefaultTicksPerSecond);
     const TicksSeen* chosen = nullptr;
     // Exporters write AnimTicksPerSecond once, at the top (before every set) or, some, after the
     // sets: the nearest one before a set is what D3DX applies to it, and the first one after covers
@@ -210,19 +215,25 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
     return fail_at(a.offset, std::string("the keys of ") + anim_label + " were rejected (" +
                                  std::string(to_string(st)) + ")");
   }
-  std::size_t frame = model_.hierarchy.find(target);
+  // A clip file's animations bind to the model's frames, as D3DX binds a registered set's
+  // animations to the controller's outputs by name (loader.h, LoadOptions::animation_target).
+  const Model& bound_to = options_.animation_target ? *options_.animation_target : model_;
+  const std::string of_model =
+      options_.animation_target ? " of the model " + bound_to.source_name : std::string();
+  std::size_t frame = bound_to.hierarchy.find(target);
   if (frame == kNoFrame) {
     info.missing_targets.push_back(target);
     warn_at(WarningKind::missing_animation_target, a.offset,
-            has_target ? anim_label + " names no frame; it is kept and drives no output"
-                       : std::string("an Animation without a frame reference in ") + set_label +
-                             " is kept and drives no output");
+            has_target
+                ? anim_label + " names no frame" + of_model + "; it is kept and drives no output"
+                : std::string("an Animation without a frame reference in ") + set_label +
+                      " is kept and drives no output");
     return true;
   }
   // An animation without, say, translation keys plays translation as identity (SEMANTICS 1.4), not
   // as the frame's own translation: the frame jumps to the origin when it plays. Legal, but rarely
   // meant, so say so when the frame's matrix has something there.
-  Srt bind = srt_from_matrix(model_.file_parent_from_local[frame]);
+  Srt bind = srt_from_matrix(bound_to.file_parent_from_local[frame]);
   auto missing = [&](const char* channel, const std::string& value) {
     warn_at(WarningKind::missing_channel, a.offset,
             anim_label + std::string(" has no ") + channel +

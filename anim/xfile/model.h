@@ -151,6 +151,9 @@ struct AnimationSetSource {
   std::size_t matrix_keys = 0;               // keys of type 3/4 (each became one S, R, T key)
   std::vector<AnimationOptionsSeen> options;
   std::vector<std::string> missing_targets;  // animation names that are no frame
+  // The clip file the set came from (add_animation_files, as that file's Model::source_name);
+  // empty for the model's own sets.
+  std::string file;
 };
 
 // Move-only: the controller writes into `hierarchy`'s matrices (their addresses survive moves).

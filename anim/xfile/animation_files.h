@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: MIT
+//
+// A model plus separate animation files ("clips"), as D3DX applications load them: the rigged
+// model once, every clip on its own (`walk.x`, `attack.x` holding only an AnimationSet whose
+// animations name the model's frames), each clip's sets registered on the model's controller.
+// And the inverse of `xanim split`: the model and every clip's sets saved as one text .X.
+//
+// What add_animation_files decides:
+// - Order: the clips' sets follow the model's own, file by file in the order given and in file
+//   order within a file, so SEMANTICS 5.2's "last set on track 0" is the last clip's last set
+//   and scene files name sets as usual. The controller is rebuilt (rebuild_controller), so its
+//   set capacity is the total.
+// - Binding (D3DX): an animation drives the model frame of its name. Animations that name no
+//   frame of the model are kept, listed in AnimationSetSource::missing_targets and reported
+//   (WarningKind::missing_animation_target, naming the clip file, its line and the model), never
+//   an error; likewise an animation lacking a channel the model frame's matrix has.
+// - A clip that also carries frames or meshes contributes only its sets (WarningKind::
+//   ignored_object says so, naming the file); one without sets contributes nothing (reported).
+// - Ticks per second, per set: the entry's `ticks_per_second`, else LoadOptions::ticks_per_second
+//   (the command line's override of every set), else the clip's AnimTicksPerSecond, else
+//   LoadOptions::default_ticks_per_second (a scene file's "ticks_per_second"), else D3DX's 4800,
+//   which clip files often rely on by accident (a 90-tick clip then lasts 19 ms):
+//   WarningKind::ticks_per_second names the file, the set and what it lasts.
+// - Errors (the model is unchanged): a clip that cannot be loaded (missing, unreadable, not an
+//   .X file: the loader's message, which names the file), a set whose name is already taken by
+//   the model's or an earlier clip's set (naming both files), an invalid override.
+// Every warning is appended to Model::warnings, after the model's own.
+#pragma once
+
+#include "anim/xfile/loader.h"
+#include "anim/xfile/model.h"
+#include "base/expected.h"
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace xanim::anim::xfile {
+
+struct AnimationFile {
+  std::filesystem::path path;
+  // Replaces the ticks per second of every set of this file (finite, > 0).
+  std::optional<double> ticks_per_second;
+  // Where the file was named, put before its error messages (a scene file's
+  // "scene.json:4:7: animation_files[0]"); empty: nothing is put before them.
+  std::string named_at;
+};
+
+// Loads every file of `files` as a clip of `model` and registers its sets after the model's own
+// (see above). `options` are the load options of every clip (ticks_per_second and
+// default_ticks_per_second as above; animation_target is set here). Returns the number of sets
+// added.
+Expected<std::size_t> add_animation_files(Model& model, std::span<const AnimationFile> files,
+                                          const LoadOptions& options = {});
+
+// `paths` as AnimationFile entries without overrides (the command line's `--anim FILE`).
+std::vector<AnimationFile> animation_files(std::span<const std::string> paths);
+
+// `xanim merge`: loads the model (its `ticks_per_second` replacing every one of its own sets'),
+// adds `files` (add_animation_files) and saves the result as one text .X (save_text_file): the
+// model's frames, meshes and materials, then every set with its AnimTicksPerSecond, so loading
+// the written file gives the same hierarchy, meshes and sets (names, ticks per second, keys) as
+// loading the model with the clips. `merged` receives the merged model (its warnings included).
+// Returns the bytes written. Errors: as load_file and add_animation_files (ErrorKind::input), or
+// the writer's (ErrorKind::output, also for a ticks per second that is not a whole number).
+Expected<std::size_t> merge_and_save(const AnimationFile& model,
+                                     std::span<const AnimationFile> files,
+                                     const std::filesystem::path& out, Model& merged);
+
+}  // namespace xanim::anim::xfile
