@@ -217,6 +217,35 @@ bool read_sets(Reader& r, const JsonValue& v, SceneSpec& spec) {
   return true;
 }
 
+bool read_animation_files(Reader& r, const JsonValue& v, SceneSpec& spec) {
+  if (!r.expect(v, "animation_files", Kind::array)) return false;
+  for (std::size_t i = 0; i < v.array().size(); ++i) {
+    const JsonValue& e = v.array()[i];
+    AnimationFileSpec a;
+    a.field = Reader::join_index("animation_files", i);
+    a.pos = e.pos();
+    if (!r.expect(e, a.field, Kind::object)) return false;
+    if (!r.only_fields(e, a.field, {"file", "ticks_per_second"})) return false;
+    const auto* f = e.find("file");
+    if (f == nullptr) {
+      return r.fail(e.pos(), a.field + ".file",
+                    "missing: the .X file to add (relative to the scene file)");
+    }
+    std::string path;
+    if (!r.string(f->value, a.field + ".file", path)) return false;
+    if (path.empty()) return r.fail(f->value.pos(), a.field + ".file", "empty path");
+    const std::filesystem::path p(path);
+    a.file = (p.is_absolute() ? p : spec.base_dir / p).lexically_normal();
+    if (const auto* t = e.find("ticks_per_second")) {
+      double tps = 0.0;
+      if (!r.number(t->value, a.field + ".ticks_per_second", tps, 0.0, false)) return false;
+      a.ticks_per_second = tps;
+    }
+    spec.animation_files.push_back(std::move(a));
+  }
+  return true;
+}
+
 bool read_callbacks(Reader& r, const JsonValue& v, SceneSpec& spec) {
   if (!r.expect(v, "callbacks", Kind::object)) return false;
   for (const auto& m : v.members()) {
@@ -577,9 +606,10 @@ xanim::Expected<SceneSpec> parse_scene(std::string_view text, std::string_view n
   spec.base_dir = base_dir;
   Reader r(spec);
   if (!r.expect(root, "", Kind::object)) return xanim::unexpected(xanim::Error{r.error()});
-  if (!r.only_fields(root, "",
-                     {"model", "ticks_per_second", "controller", "sets", "callbacks", "tracks",
-                      "events", "reset_time_at", "up_axis", "timeline", "camera", "render"})) {
+  if (!r.only_fields(
+          root, "",
+          {"model", "ticks_per_second", "animation_files", "controller", "sets", "callbacks",
+           "tracks", "events", "reset_time_at", "up_axis", "timeline", "camera", "render"})) {
     return xanim::unexpected(xanim::Error{r.error()});
   }
   const auto* model = root.find("model");
@@ -603,6 +633,9 @@ xanim::Expected<SceneSpec> parse_scene(std::string_view text, std::string_view n
     double tps = 0.0;
     good = r.number(m->value, "ticks_per_second", tps, 0.0, false);
     spec.ticks_per_second = tps;
+  }
+  if (const auto* m = root.find("animation_files"); good && m) {
+    good = read_animation_files(r, m->value, spec);
   }
   if (const auto* m = root.find("controller"); good && m) good = read_controller(r, m->value, spec);
   if (const auto* m = root.find("sets"); good && m) good = read_sets(r, m->value, spec);

@@ -113,12 +113,22 @@ struct RenderSpec {
   std::optional<bool> ground;
 };
 
+// "animation_files": [ { "file": "walk.x", "ticks_per_second": 30 } ]: clip files whose sets
+// are registered after the model's own, in this order (anim/xfile/animation_files.h).
+struct AnimationFileSpec {
+  std::filesystem::path file;              // resolved against the scene file's folder
+  std::optional<double> ticks_per_second;  // > 0: replaces every set's of this file
+  SourcePos pos;
+  std::string field;  // "animation_files[i]"
+};
+
 struct SceneSpec {
   std::filesystem::path file;      // the scene file, as given
   std::filesystem::path base_dir;  // relative paths in the file resolve against this
   std::filesystem::path model;     // resolved against the scene file's folder
   SourcePos model_pos;
   std::optional<double> ticks_per_second;
+  std::vector<AnimationFileSpec> animation_files;
   ControllerSpec controller;
   bool has_controller = false;
   std::vector<SetSpec> sets;

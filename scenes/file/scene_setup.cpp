@@ -103,7 +103,9 @@ xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& o
   // "ticks_per_second": only where the file gave none (SCENE-AND-TIMELINE.md).
   if (spec.ticks_per_second && !overrides.ticks_per_second) {
     for (std::size_t i = 0; i < file_sets; ++i) {
-      if (model.animation_set_sources[i].ticks_per_second_defaulted) {
+      // A set given its own rate (an animation file's "ticks_per_second") keeps it.
+      if (model.animation_set_sources[i].ticks_per_second_defaulted &&
+          !model.animation_set_sources[i].ticks_per_second_overridden) {
         sets[i] = copy_set(*sets[i], *spec.ticks_per_second, {});
       }
     }
@@ -282,17 +284,42 @@ xanim::Expected<void> select_set(anim::xfile::Model& model, const std::string& n
   return xanim::ok();
 }
 
-xanim::Expected<PreparedScene> prepare_scene(SceneSpec spec, const SceneOverrides& overrides) {
+std::vector<anim::xfile::AnimationFile> scene_animation_files(const SceneSpec& spec,
+                                                              const SceneOverrides& overrides) {
+  std::vector<anim::xfile::AnimationFile> files;
+  for (const AnimationFileSpec& a : spec.animation_files) {
+    std::string at = scene_error(spec, a.pos, a.field, "");
+    at.resize(at.size() - 2);  // scene_error's ": " before the (empty) message
+    files.push_back({a.file, a.ticks_per_second, std::move(at)});
+  }
+  files.insert(files.end(), overrides.animation_files.begin(), overrides.animation_files.end());
+  return files;
+}
+
+anim::xfile::LoadOptions scene_load_options(const SceneSpec& spec,
+                                            const SceneOverrides& overrides) {
   anim::xfile::LoadOptions load;
   load.ticks_per_second = overrides.ticks_per_second;
+  load.default_ticks_per_second = spec.ticks_per_second;
+  return load;
+}
+
+xanim::Expected<PreparedScene> prepare_scene(SceneSpec spec, const SceneOverrides& overrides) {
+  const anim::xfile::LoadOptions load = scene_load_options(spec, overrides);
   auto loaded = anim::xfile::load_file(spec.model, load);
   if (!loaded) {
     if (spec.file == spec.model) return xanim::unexpected(loaded.error());  // no scene file
     return xanim::unexpected(
         xanim::Error{scene_error(spec, spec.model_pos, "model", loaded.error().message)});
   }
+  const std::size_t warnings_before = loaded->warnings.size();
+  const auto files = scene_animation_files(spec, overrides);
+  if (auto added = anim::xfile::add_animation_files(*loaded, files, load); !added) {
+    return xanim::unexpected(added.error());
+  }
   PreparedScene out;
   out.model = std::move(*loaded);
+  out.animation_file_warnings_begin = warnings_before;
   if (auto applied = apply_scene(spec, overrides, out.model, out); !applied) {
     return xanim::unexpected(applied.error());
   }

@@ -7,6 +7,7 @@
 
 #include "anim/controller.h"
 #include "anim/keyframed_set.h"
+#include "anim/xfile/animation_files.h"
 #include "anim/xfile/model.h"
 #include "base/expected.h"
 #include "scenes/file/frame_loop.h"
@@ -50,6 +51,8 @@ struct SceneBindings {
 struct PreparedScene : SceneBindings {
   SceneSpec spec;
   anim::xfile::Model model;  // model.controller is the scene's controller (writes the hierarchy)
+  // model.warnings from this index on came from the animation files (scene_animation_files).
+  std::size_t animation_file_warnings_begin = 0;
 
   anim::AnimationController& controller() { return *model.controller; }
 };
@@ -59,14 +62,26 @@ struct SceneOverrides {
   std::optional<double> fps;
   std::optional<long> first_frame, last_frame;
   std::optional<double> ticks_per_second;  // replaces every set's (LoadOptions)
+  // The command line's --anim files, added after the scene file's "animation_files".
+  std::vector<anim::xfile::AnimationFile> animation_files;
 };
+
+// The animation files of a scene: its "animation_files" (resolved against the scene file's
+// folder; errors put the scene file, line, column and field first), then the overrides'.
+std::vector<anim::xfile::AnimationFile> scene_animation_files(const SceneSpec& spec,
+                                                              const SceneOverrides& overrides);
+
+// The load options of a scene's model and animation files: the overrides' ticks per second, and
+// the scene's "ticks_per_second" for sets whose file has none.
+anim::xfile::LoadOptions scene_load_options(const SceneSpec& spec, const SceneOverrides& overrides);
 
 // Applies a scene to a model already loaded from spec.model: replaces model.controller by the
 // scene's and fills `bindings`. Nothing, or an error as prepare_scene's.
 xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& overrides,
                                   anim::xfile::Model& model, SceneBindings& bindings);
 
-// Loads spec.model and sets everything up (apply_scene). Errors name the scene file, line, column
+// Loads spec.model, adds the animation files (scene_animation_files) and sets everything up
+// (apply_scene). Errors name the scene file, line, column
 // and field
 // ("scene.json:14:9: tracks[0].set: no animation set named "Run" (the model has: Walk, Jog)").
 xanim::Expected<PreparedScene> prepare_scene(SceneSpec spec, const SceneOverrides& overrides = {});

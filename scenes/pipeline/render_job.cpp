@@ -85,8 +85,12 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   }
   anim::xfile::LoadOptions load;
   load.ticks_per_second = job.ticks_per_second;
+  load.default_ticks_per_second = job.default_ticks_per_second;
   auto loaded = anim::xfile::load_file(job.model, load);
   if (!loaded) return unexpected(std::move(loaded).error());
+  if (auto added = anim::xfile::add_animation_files(*loaded, job.animation_files, load); !added) {
+    return unexpected(std::move(added).error());
+  }
   auto p = std::make_unique<Prepared>();
   p->model = std::move(loaded).value();
   anim::xfile::Model& model = p->model;

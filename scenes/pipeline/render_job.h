@@ -37,6 +37,7 @@
 
 #include <glm/glm.hpp>
 
+#include "anim/xfile/animation_files.h"
 #include "anim/xfile/model.h"
 #include "base/expected.h"
 #include "render/camera.h"
@@ -122,6 +123,12 @@ struct RenderJob {
   std::filesystem::path model;             // the .X file
   std::string scene;                       // the scene file it came from, for metadata; "" for none
   std::optional<double> ticks_per_second;  // overrides every set's (LoadOptions)
+  // For sets whose file has no AnimTicksPerSecond (a scene file's "ticks_per_second").
+  std::optional<double> default_ticks_per_second;
+  // Clip files whose sets are registered after the model's own, in order, right after loading
+  // (before `set` and `configure`; anim/xfile/animation_files.h). A clip that cannot be used is
+  // an input error naming it; its warnings reach the observer with the model's.
+  std::vector<anim::xfile::AnimationFile> animation_files;
   // Puts this set (by name, "" for an unnamed one) alone on track 0, enabled, weight 1, speed
   // 1, position 0; the other tracks are emptied and disabled. Unset: the file's controller as
   // loaded (SEMANTICS 5.2: the last set on track 0).

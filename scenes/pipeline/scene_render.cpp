@@ -54,6 +54,8 @@ xanim::Expected<std::unique_ptr<SceneRender>> SceneRender::create(SceneSpec spec
   // The command line's fps, ticks and range reach the controller set-up too (apply_scene), so
   // they are applied here as well as by the caller's flags.
   job.ticks_per_second = overrides.ticks_per_second;
+  job.default_ticks_per_second = s.ticks_per_second;
+  job.animation_files = scene_animation_files(s, overrides);
   if (overrides.fps) job.timeline.fps = *overrides.fps;
   const auto first = overrides.first_frame ? overrides.first_frame : s.timeline.first_frame;
   const auto last = overrides.last_frame ? overrides.last_frame : s.timeline.last_frame;
