@@ -165,6 +165,17 @@ CLI::Validator finite_validator() {
       "NUMBER");
 }
 
+CLI::Option* add_anim_option(CLI::App* sub, std::vector<std::string>& files) {
+  return sub
+      ->add_option("--anim", files,
+                   "an animation file (.X) whose sets are added after the model's own, bound to "
+                   "its frames by name (repeatable, in order)")
+      ->type_name("FILE")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->expected(1)
+      ->allow_extra_args(false);
+}
+
 std::string nearest_name(std::string_view word, const std::vector<std::string>& candidates) {
   // Optimal string alignment distance: a typo is usually one slip of one key or two swapped keys.
   auto distance = [](std::string_view a, std::string_view b) {

@@ -37,6 +37,13 @@ CLI::Validator positive_finite_validator();
 CLI::Validator finite_validator();
 CLI::Validator fps_validator();
 
+// `--anim FILE` (repeatable) on `sub`: animation files whose sets are registered on the model
+// after its own, in the order given (anim/xfile/animation_files.h; the verb turns `files` into
+// AnimationFile entries with anim::xfile::animation_files). Not checked here: a missing or
+// unreadable file is an input error of the load, naming the file. Every verb that loads a model
+// (render, page, timeline, info, check, chunks, farm slurm) adds it with this one call.
+CLI::Option* add_anim_option(CLI::App* sub, std::vector<std::string>& files);
+
 // The candidate nearest to `word` by edit distance (insertions, deletions, substitutions and
 // swaps of neighbours each cost 1), if it is within max(2, |word| / 3) edits; "" otherwise.
 // For "did you mean" hints on unknown commands and flags.

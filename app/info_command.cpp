@@ -3,6 +3,7 @@
 
 #include <cstdio>
 
+#include "anim/xfile/animation_files.h"
 #include "anim/xfile/info.h"
 #include "anim/xfile/loader.h"
 #include "app/cli_parse.h"
@@ -44,8 +45,16 @@ void print_text(const InfoReport& r) {
         : s.ticks_per_second_defaulted ? ", defaulted"
                                        : "",
         s.animations, s.keys.scale, s.keys.rotation, s.keys.translation, s.playback.c_str());
+    if (!s.file.empty()) std::printf("    from %s\n", s.file.c_str());
     if (!s.missing_targets.empty()) {
-      std::printf("    %zu animations name no frame\n", s.missing_targets.size());
+      // Listed in full: an animation file's unbound names are what a user checks against the
+      // model's frames (a renamed bone, another rig's clip).
+      std::string names;
+      for (const std::string& n : s.missing_targets) {
+        names += (names.empty() ? "" : ", ") + (n.empty() ? std::string("(unnamed)") : n);
+      }
+      std::printf("    %zu animations name no frame (they drive nothing): %s\n",
+                  s.missing_targets.size(), names.c_str());
     }
   }
   std::printf("warnings: %zu\n", r.warnings.size());
@@ -65,6 +74,7 @@ void setup_info(CLI::App& app, InfoOptions& o) {
          "--ticks-per-second", [&o](double v) { o.ticks_per_second = v; },
          "override every set's ticks per second")
       ->check(positive_finite_validator());
+  add_anim_option(sub, o.anim_files);
 }
 
 int run_info(const InfoOptions& o) {
@@ -73,6 +83,10 @@ int run_info(const InfoOptions& o) {
   auto model = load_file(o.file, load);
   if (!model) {
     std::fprintf(stderr, "xanim info: %s\n", model.error().message.c_str());
+    return kExitInput;
+  }
+  if (auto added = add_animation_files(*model, animation_files(o.anim_files), load); !added) {
+    std::fprintf(stderr, "xanim info: %s\n", added.error().message.c_str());
     return kExitInput;
   }
   const InfoReport report = make_info(*model);

@@ -3,17 +3,20 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 namespace xanim::app {
 
-// `xanim info FILE [--json]`: what an .X file holds (anim/xfile/info.h). Text by default; with
-// --json the stable schema of anim/xfile/INFO-JSON.md.
+// `xanim info FILE [--anim CLIP.x]… [--json]`: what an .X file holds (anim/xfile/info.h), with
+// the sets of the animation files added after its own. Text by default; with --json the stable
+// schema of anim/xfile/INFO-JSON.md.
 struct InfoOptions {
   std::string file;
   bool json = false;
   std::optional<double> ticks_per_second;
+  std::vector<std::string> anim_files;  // --anim, in order
 };
 
 void setup_info(CLI::App& app, InfoOptions& options);

@@ -7,6 +7,7 @@
 
 #if XANIM_HAVE_XFILE
 #include "app/info_command.h"
+#include "app/merge_command.h"
 #include "app/split_command.h"
 #include "app/timeline_command.h"
 #endif
@@ -34,6 +35,8 @@ int main(int argc, char** argv) {
   xanim::app::setup_info(app, info);
   xanim::app::SplitOptions split;
   xanim::app::setup_split(app, split);
+  xanim::app::MergeOptions merge;
+  xanim::app::setup_merge(app, merge);
   xanim::app::TimelineOptions timeline;
   xanim::app::setup_timeline(app, timeline);
 #endif
@@ -85,6 +88,7 @@ int main(int argc, char** argv) {
 #if XANIM_HAVE_XFILE
   if (app.got_subcommand("info")) return xanim::app::run_info(info);
   if (app.got_subcommand("split")) return xanim::app::run_split(split);
+  if (app.got_subcommand("merge")) return xanim::app::run_merge(merge);
   if (app.got_subcommand("timeline")) return xanim::app::run_timeline(timeline);
 #endif
 #if XANIM_HAVE_RENDER

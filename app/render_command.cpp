@@ -259,6 +259,7 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
   add_optional(sub, "--ticks-per-second", f.ticks_per_second,
                "override every set's ticks per second")
       ->check(positive_finite_validator());
+  add_anim_option(sub, o.anim_files);
   sub->add_option_function<std::string>(
          "--fps", [&f](const std::string& v) { f.fps = *parse_fps(v); },
          "frames per second of the timeline, a number or a fraction such as 30000/1001")
@@ -509,6 +510,7 @@ int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
                          const scenes::JobSummary& summary, const scenes::OutputPattern& pattern) {
   scenes::SceneOverrides overrides;
   overrides.ticks_per_second = o.flags.ticks_per_second;
+  overrides.animation_files = anim::xfile::animation_files(o.anim_files);
   overrides.fps = job.timeline.fps;
   overrides.first_frame = summary.plan.frames.first;
   overrides.last_frame = summary.plan.frames.last;
@@ -542,7 +544,16 @@ int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
       return kExitUsage;
     }
   }
+  // The model's tables: the file as loaded, with the same animation files (as `xanim info`).
   auto file_model = anim::xfile::load_file(prepared->spec.model);
+  if (file_model) {
+    if (auto added = anim::xfile::add_animation_files(
+            *file_model, scenes::scene_animation_files(prepared->spec, overrides),
+            scenes::scene_load_options(prepared->spec, {}));
+        !added) {
+      file_model = xanim::unexpected(std::move(added).error());
+    }
+  }
   if (!file_model) {
     std::fprintf(stderr, "xanim: page: %s\n", file_model.error().message.c_str());
     return kExitInput;
@@ -587,6 +598,7 @@ int make_job(RenderOptions& o, CommandJob& out) {
     scenes::SceneOverrides overrides;
     overrides.fps = o.flags.fps;
     overrides.ticks_per_second = o.flags.ticks_per_second;
+    overrides.animation_files = anim::xfile::animation_files(o.anim_files);
     auto created = scenes::SceneRender::create(std::move(*spec), overrides);
     if (!created) {
       std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), created.error().message.c_str());
@@ -600,6 +612,7 @@ int make_job(RenderOptions& o, CommandJob& out) {
     if (default_name.empty()) default_name = "scene";
   } else {
     job.model = o.model;
+    job.animation_files = anim::xfile::animation_files(o.anim_files);
     default_name = std::filesystem::path(o.model).stem().string();
   }
   scenes::apply(o.flags, job);

@@ -25,6 +25,8 @@ struct RenderOptions {
   std::string pixel;           // "X,Y": trace one pixel
   bool quiet = false;
   std::vector<std::string> texture_paths;  // --texture-path, in order (existing folders)
+  // --anim: animation files added after the model's (a scene file's after its own).
+  std::vector<std::string> anim_files;
   // A labelled grid PNG of frames spread evenly over the range (frame, time, callbacks).
   std::string contact_sheet;
   scenes::JobSheetOptions sheet;  // --tiles, --tile-size

@@ -67,12 +67,14 @@ void setup_timeline(CLI::App& app, TimelineOptions& o) {
   json->excludes(csv);
   sub->add_flag("--outputs", o.outputs, "include each output's mixed scale, rotation, translation");
   sub->add_option("--plot", o.plot, "also write an SVG plot of weight, speed and position");
+  add_anim_option(sub, o.anim_files);
 }
 
 int run_timeline(const TimelineOptions& o) {
   scenes::SceneOverrides overrides;
   overrides.fps = o.fps;
   overrides.ticks_per_second = o.ticks_per_second;
+  overrides.animation_files = anim::xfile::animation_files(o.anim_files);
   if (o.frames) {
     const scenes::FrameRange range = *scenes::parse_frame_range(*o.frames);  // validated
     overrides.first_frame = range.first;
@@ -92,6 +94,12 @@ int run_timeline(const TimelineOptions& o) {
   if (!prepared) {
     std::cerr << "xanim timeline: " << prepared.error().message << "\n";
     return kExitInput;
+  }
+  // What the animation files' binding found (unbound animations, a defaulted rate, ignored
+  // frames): on stderr, so the table, JSON and CSV on stdout stay as they are.
+  const auto& warnings = prepared->model.warnings;
+  for (std::size_t i = prepared->animation_file_warnings_begin; i < warnings.size(); ++i) {
+    std::cerr << "xanim timeline: warning: " << warnings[i].message << "\n";
   }
   auto timeline = scenes::record_timeline(*prepared, o.outputs);
   if (!timeline) {

@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -20,7 +21,8 @@ struct TimelineOptions {
   bool json = false;
   bool csv = false;
   bool outputs = false;
-  std::optional<std::string> plot;  // an SVG file to write
+  std::optional<std::string> plot;      // an SVG file to write
+  std::vector<std::string> anim_files;  // --anim, after the scene file's animation_files
 };
 
 void setup_timeline(CLI::App& app, TimelineOptions& options);
