@@ -2,14 +2,16 @@
 //
 // Writes the bundled scenes' models with the project's X writer:
 //   xanim_make_scenes SCENES_DIR [NAME...]
-// writes SCENES_DIR/<name>/<name>.x for every bundled model (or the named ones), creating the
-// folders. Run from the repository root as `xanim_make_scenes scenes/bundled` after changing
-// scene_models.cpp; the committed files must match (tests/scenes/bundled/bundled_scenes_test.cpp).
+// writes SCENES_DIR/<name>/<name>.x for every bundled model (or the named ones), and the
+// animation files beside it (clips/wave.x, clips/reach.x), creating the folders. Run from the
+// repository root as `xanim_make_scenes scenes/bundled` after changing scene_models.cpp; the
+// committed files must match (tests/scenes/bundled/bundled_scenes_test.cpp).
 #include "anim/xfile/writer.h"
 #include "scenes/bundled/generator/scene_models.h"
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -44,6 +46,22 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::printf("wrote %s (%zu bytes)\n", file.string().c_str(), *written);
+    auto clips = gen::make_animation_files(name);
+    if (!clips) {
+      std::fprintf(stderr, "%s: %s\n", name.c_str(), clips.error().message.c_str());
+      return 1;
+    }
+    for (const gen::AnimationFileText& clip : *clips) {
+      const std::filesystem::path path = folder / clip.file;
+      std::ofstream out(path, std::ios::binary);
+      out << clip.text;
+      out.close();
+      if (!out) {
+        std::fprintf(stderr, "%s: cannot write\n", path.string().c_str());
+        return 1;
+      }
+      std::printf("wrote %s (%zu bytes)\n", path.string().c_str(), clip.text.size());
+    }
   }
   return 0;
 }

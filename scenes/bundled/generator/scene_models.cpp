@@ -16,7 +16,13 @@
 
 #include "scenes/bundled/generator/mesh_builder.h"
 
+#include <cstdlib>
+#include <memory>
 #include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "anim/xfile/writer.h"
 
 namespace xanim::scenes::generator {
 
@@ -388,11 +394,111 @@ xanim::Expected<anim::xfile::Model> callbacks() {
   return std::move(mb).build();
 }
 
+// The clips scene: a rigged arm (a skinned mesh on two bones) whose animations live in separate
+// files, as many exporters write them. The model's own set "Rest" holds the bind pose; wave.x
+// and reach.x hold one set each and no frames (their animations name the model's bones).
+const Vec3 kShoulderAt{0.0, 40.0, 0.0};  // in Rig
+const Vec3 kElbowAt{30.0, 0.0, 0.0};     // in Shoulder
+constexpr double kReachTps = 30.0;       // reach.x's key times are frame numbers at 30 fps
+
+xanim::Expected<anim::xfile::Model> clips() {
+  ModelBuilder mb;
+  const std::size_t upper = mb.material("UpperArm", {0.8, 0.35, 0.15}, 30.0, {0.4, 0.4, 0.4});
+  const std::size_t fore = mb.material("Forearm", {0.2, 0.45, 0.8}, 30.0, {0.4, 0.4, 0.4});
+  const std::size_t base = mb.material("Base", {0.4, 0.4, 0.42});
+  const std::size_t rig = mb.frame(kNoFrame, "Rig", {0, 0, 0});
+  mb.frame(mb.frame(rig, "Shoulder", kShoulderAt), "Elbow", kElbowAt);
+  {
+    // The arm along +X from the shoulder, 60 long and 8 thick: the upper half follows Shoulder,
+    // the lower half Elbow (rigid skinning, one bone per vertex), so a pose's vertices are the
+    // bones' world matrices applied to the bind positions. A base post below stays on Rig.
+    MeshBuilder m("ArmMesh");
+    m.add_box({0, 36, -4}, {30, 44, 4}, upper);
+    const std::size_t upper_vertices = std::move(m).finish().positions.size();
+    MeshBuilder arm("ArmMesh");
+    arm.add_box({0, 36, -4}, {30, 44, 4}, upper);
+    arm.add_box({30, 36, -4}, {60, 44, 4}, fore);
+    arm.add_box({-6, 0, -6}, {6, 36, 6}, base);
+    anim::xfile::Mesh mesh = std::move(arm).finish();
+    const std::size_t lower_end = 2 * upper_vertices;
+    anim::xfile::SkinWeights shoulder, elbow, post;
+    shoulder.bone_name = "Shoulder";
+    shoulder.bone_from_mesh = glm::translate(anim::Mat4(1.0), -kShoulderAt);
+    elbow.bone_name = "Elbow";
+    elbow.bone_from_mesh = glm::translate(anim::Mat4(1.0), -(kShoulderAt + kElbowAt));
+    post.bone_name = "Rig";
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+      anim::xfile::SkinWeights& w = v < upper_vertices ? shoulder : v < lower_end ? elbow : post;
+      w.vertices.push_back(static_cast<std::uint32_t>(v));
+      w.weights.push_back(1.0);
+    }
+    mesh.skin_header = anim::xfile::SkinHeader{1, 1, 3};
+    mesh.skin = {std::move(shoulder), std::move(elbow), std::move(post)};
+    mb.attach(rig, std::move(mesh));
+  }
+  // Rest: the bind pose held for 1 s.
+  const double end = ticks(1.0);
+  auto& rest = mb.add_set("Rest", kTps, 2);
+  mb.animate(rest, "Shoulder", {}, {turn_key(0.0, 0, kAxisZ), turn_key(end, 0, kAxisZ)},
+             held_at(kShoulderAt, end));
+  mb.animate(rest, "Elbow", {}, {turn_key(0.0, 0, kAxisZ), turn_key(end, 0, kAxisZ)},
+             held_at(kElbowAt, end));
+  return std::move(mb).build();
+}
+
+// A model holding nothing but `set` (what a clip file holds).
+anim::xfile::Model clip_model(std::shared_ptr<anim::KeyframedAnimationSet> set) {
+  anim::xfile::Model model;
+  model.animation_sets.push_back(std::move(set));
+  model.animation_set_sources.emplace_back();
+  return model;
+}
+
+std::shared_ptr<anim::KeyframedAnimationSet> clip_set(std::string name, double tps) {
+  auto created = anim::KeyframedAnimationSet::create(std::move(name), tps, anim::Playback::loop, 2);
+  if (!created) std::abort();  // a bad constant above: a programming error
+  return std::move(*created);
+}
+
+void clip_animation(anim::KeyframedAnimationSet& set, std::string_view frame,
+                    std::vector<QuaternionKey> rotation, std::vector<VectorKey> translation) {
+  if (set.register_animation_srt_keys(frame, {}, rotation, translation) != anim::D3dxStatus::ok) {
+    std::abort();  // a bad constant above: a programming error
+  }
+}
+
+// wave.x, 2 s at 4800 ticks/s: the shoulder lifts 45° about +Z and back, the elbow bends 90°
+// and back (keys at 0, 1 and 2 s).
+anim::xfile::Model wave() {
+  auto set = clip_set("Wave", kTps);
+  const double mid = ticks(1.0), end = ticks(2.0);
+  clip_animation(*set, "Shoulder",
+                 {turn_key(0.0, 0, kAxisZ), turn_key(mid, 1, kAxisZ), turn_key(end, 0, kAxisZ)},
+                 held_at(kShoulderAt, end));
+  clip_animation(*set, "Elbow",
+                 {turn_key(0.0, 0, kAxisZ), turn_key(mid, 2, kAxisZ), turn_key(end, 0, kAxisZ)},
+                 held_at(kElbowAt, end));
+  return clip_model(std::move(set));
+}
+
+// reach.x, 90 ticks (frames at 30 fps: 3 s): the shoulder lowers 45° and the elbow straightens
+// the other way, −90°, from frame 0 to frame 90. Written without AnimTicksPerSecond (many
+// exporters' clip files lack it): loaded alone it plays at D3DX's 4800 ticks/s, 18.75 ms.
+anim::xfile::Model reach() {
+  auto set = clip_set("Reach", kReachTps);
+  const double end = 90.0;
+  clip_animation(*set, "Shoulder", {turn_key(0.0, 0, kAxisZ), turn_key(end, -1, kAxisZ)},
+                 held_at(kShoulderAt, end));
+  clip_animation(*set, "Elbow", {turn_key(0.0, 0, kAxisZ), turn_key(end, -2, kAxisZ)},
+                 held_at(kElbowAt, end));
+  return clip_model(std::move(set));
+}
+
 }  // namespace
 
 const std::vector<std::string>& bundled_model_names() {
-  static const std::vector<std::string> kNames = {"spaceport", "blending",  "priority",
-                                                  "pingpong",  "sequencer", "callbacks"};
+  static const std::vector<std::string> kNames = {"spaceport", "blending",  "priority", "pingpong",
+                                                  "sequencer", "callbacks", "clips"};
   return kNames;
 }
 
@@ -403,9 +509,27 @@ xanim::Expected<anim::xfile::Model> make_model(std::string_view name) {
   if (name == "pingpong") return pingpong();
   if (name == "sequencer") return sequencer();
   if (name == "callbacks") return callbacks();
+  if (name == "clips") return clips();
   std::string message("no bundled scene named \"");
   message.append(name).append("\"");
   return xanim::unexpected(message);
+}
+
+xanim::Expected<std::vector<AnimationFileText>> make_animation_files(std::string_view name) {
+  std::vector<AnimationFileText> files;
+  if (name != "clips") return files;
+  auto wave_text = anim::xfile::write_text(wave());
+  if (!wave_text) return xanim::unexpected(wave_text.error());
+  files.push_back({"wave.x", std::move(*wave_text)});
+  auto reach_text = anim::xfile::write_text(reach());
+  if (!reach_text) return xanim::unexpected(reach_text.error());
+  // The writer always states the rate; this clip is meant to lack it.
+  const std::string block = "AnimTicksPerSecond {\n 30;\n}\n\n";
+  const std::size_t at = reach_text->find(block);
+  if (at == std::string::npos) return xanim::unexpected(std::string("reach.x: no rate block"));
+  reach_text->erase(at, block.size());
+  files.push_back({"reach.x", std::move(*reach_text)});
+  return files;
 }
 
 }  // namespace xanim::scenes::generator
