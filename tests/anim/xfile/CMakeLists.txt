@@ -9,12 +9,14 @@ add_executable(xanim_xfile_tests
   writer_test.cpp
   info_test.cpp
   split_test.cpp
+  animation_files_test.cpp
 )
 # The shared corpus (tests skip without it), temp folders and .X encoders: tests/support.
 target_link_libraries(xanim_xfile_tests PRIVATE xanim_xfile xanim::test_support
                       xanim::test_support_xfile GTest::gtest_main xanim_warnings)
 target_compile_definitions(xanim_xfile_tests PRIVATE
-  XANIM_XFILE_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+  XANIM_XFILE_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  XANIM_BUNDLED_DIR="${PROJECT_SOURCE_DIR}/scenes/bundled")
 gtest_discover_tests(xanim_xfile_tests PROPERTIES LABELS "anim" DISCOVERY_TIMEOUT 60)
 
 # Assimp reads every .X file we write (assimp_readback_test.cpp): linked into this test only.
