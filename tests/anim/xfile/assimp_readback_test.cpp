@@ -23,6 +23,7 @@
 //   per channel (one per Animation, in order): the frame it names and the key times of each of
 //   position, rotation and scaling (ticks, as written: Assimp converts nothing; a channel the
 //   file leaves empty gets one key at time 0 from Assimp when it names a frame).
+#include "anim/xfile/animation_files.h"
 #include "anim/xfile/loader.h"
 #include "anim/xfile/split.h"
 #include "anim/xfile/writer.h"
@@ -149,17 +150,67 @@ void expect_assimp_reads_as_xanim(const std::string& label, const std::string& t
   }
 }
 
+// Assimp 5.2 refuses an .X file without a Frame or Mesh ("No root node"), so it cannot read an
+// animation file (clips/wave.x, clips/reach.x) on its own, as it cannot read any exporter's clip
+// file; what it reads is their merge (MergedModelAndAnimationFiles).
+void expect_assimp_refuses_animation_file(const fs::path& path) {
+  SCOPED_TRACE(path.string());
+  const std::string text = read_bytes(path);
+  Assimp::Importer importer;
+  EXPECT_EQ(importer.ReadFileFromMemory(text.data(), text.size(), 0, "x"), nullptr);
+  EXPECT_NE(std::string(importer.GetErrorString()).find("No root node"), std::string::npos)
+      << importer.GetErrorString();
+}
+
 TEST(AssimpReadback, BundledSceneModels) {
-  std::size_t files = 0;
+  std::size_t files = 0, animation_files = 0;
   for (const auto& dir : fs::directory_iterator(kBundledDir)) {
     if (!dir.is_directory()) continue;
     for (const auto& entry : fs::directory_iterator(dir.path())) {
       if (entry.path().extension() != ".x") continue;
+      auto model = load_file(entry.path());
+      ASSERT_TRUE(model) << model.error().message;
+      if (model->hierarchy.size() == 0) {
+        expect_assimp_refuses_animation_file(entry.path());
+        ++animation_files;
+        continue;
+      }
       expect_assimp_reads_as_xanim(entry.path().string(), read_bytes(entry.path()));
       ++files;
     }
   }
-  EXPECT_GE(files, 7u);  // six generated scenes and default/boxes.x
+  EXPECT_GE(files, 8u);            // seven generated scenes and default/boxes.x
+  EXPECT_EQ(animation_files, 2u);  // clips/wave.x and clips/reach.x
+}
+
+// What `xanim merge` saves: the clips scene's rigged arm with wave.x and reach.x (issue 13).
+// Assimp keeps one ticks per second per file (the last AnimTicksPerSecond: 30, Reach's), which
+// expect_assimp_reads_as_xanim does not compare for files of several rates.
+TEST(AssimpReadback, MergedModelAndAnimationFiles) {
+  const fs::path dir = kBundledDir / "clips";
+  const AnimationFile clips[] = {{dir / "wave.x", {}, {}}, {dir / "reach.x", 30.0, {}}};
+  test_support::TempDir out;
+  Model merged;
+  auto bytes = merge_and_save({dir / "clips.x", {}, {}}, clips, out / "merged.x", merged);
+  ASSERT_TRUE(bytes) << bytes.error().message;
+  const std::string text = read_bytes(out / "merged.x");
+  expect_assimp_reads_as_xanim("clips merged", text);
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFileFromMemory(text.data(), text.size(), 0, "x");
+  ASSERT_NE(scene, nullptr) << importer.GetErrorString();
+  ASSERT_EQ(scene->mNumAnimations, 3u);
+  EXPECT_EQ(std::string(scene->mAnimations[1]->mName.C_Str()), "Wave");
+  EXPECT_EQ(std::string(scene->mAnimations[2]->mName.C_Str()), "Reach");
+  EXPECT_EQ(scene->mAnimations[2]->mTicksPerSecond, 30.0);
+  // The skin survives: Assimp's bones are the arm's SkinWeights.
+  ASSERT_EQ(scene->mNumMeshes, 3u);  // one aiMesh per material slot
+  std::set<std::string> bones;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    for (unsigned b = 0; b < scene->mMeshes[m]->mNumBones; ++b) {
+      bones.insert(scene->mMeshes[m]->mBones[b]->mName.C_Str());
+    }
+  }
+  EXPECT_EQ(bones, (std::set<std::string>{"Elbow", "Rig", "Shoulder"}));
 }
 
 // What `xanim split` saves: the set cut into named ranges, written out (chapter Lab 10.2).
