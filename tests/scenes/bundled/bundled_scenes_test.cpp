@@ -8,6 +8,7 @@
 // Expected timelines: tests/scenes/bundled/expected/<name>.timeline.json. To regenerate them after
 // a deliberate change, run these tests with XANIM_UPDATE_GOLDEN=1 (they then write the files and
 // fail, so an update never passes silently) and commit the files on their own.
+#include "anim/xfile/animation_files.h"
 #include "anim/xfile/loader.h"
 #include "bundled_json_diff.h"
 #include "scenes/file/frame_loop.h"
@@ -43,8 +44,10 @@ const fs::path kScenesDir = kSourceDir / "scenes" / "bundled";
 const fs::path kExpectedDir = kSourceDir / "tests" / "scenes" / "bundled" / "expected";
 
 // The scenes whose models the generator writes (tiny plays the shared corpus's tiny.x).
-const std::vector<std::string> kGenerated = {"spaceport", "blending",  "priority",
-                                             "pingpong",  "sequencer", "callbacks"};
+const std::vector<std::string> kGenerated = {"spaceport", "blending",  "priority", "pingpong",
+                                             "sequencer", "callbacks", "clips"};
+// The animation files the generator writes beside a model (scenes/bundled/<scene>/<file>).
+const std::vector<std::string> kGeneratedAnimationFiles = {"clips/wave.x", "clips/reach.x"};
 
 fs::path scene_file(const std::string& name) {
   return kScenesDir / name / "scene.json";
@@ -191,9 +194,12 @@ TEST(BundledModels, GeneratorReproducesTheCommittedFiles) {
   std::vector<std::string> expected = kGenerated;
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(written, expected);
-  for (const std::string& name : kGenerated) {
-    const fs::path committed = kScenesDir / name / (name + ".x");
-    const std::string now = read_bytes(dir.path() / "out" / name / (name + ".x"));
+  std::vector<std::string> files;
+  for (const std::string& name : kGenerated) files.push_back(name + "/" + name + ".x");
+  files.insert(files.end(), kGeneratedAnimationFiles.begin(), kGeneratedAnimationFiles.end());
+  for (const std::string& file : files) {
+    const fs::path committed = kScenesDir / file;
+    const std::string now = read_bytes(dir.path() / "out" / file);
     const std::string then = read_bytes(committed);
     if (now == then) continue;
     // Say where: the first differing line.
@@ -303,7 +309,7 @@ TEST_P(BundledTimeline, MatchesTheExpectedFile) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, BundledTimeline,
                          ::testing::Values("spaceport", "blending", "priority", "pingpong",
-                                           "sequencer", "callbacks", "tiny"),
+                                           "sequencer", "callbacks", "clips", "tiny"),
                          [](const ::testing::TestParamInfo<std::string>& param_info) {
                            return param_info.param;
                          });
@@ -559,6 +565,96 @@ TEST(BundledScenes, CallbacksFireOncePerLoopAtTheirExactTimes) {
                 1e-7)
         << at_time(f);
   }
+}
+
+// clips (issue 13): the rigged arm with its animation files plays exactly as the single file
+// `xanim merge` writes from them: the same timeline and the same mixed S, R, T of every output,
+// frame by frame, bit for bit — through the scene file, and through a bare model with --anim.
+void expect_same_timelines(const Timeline& a, const Timeline& b) {
+  EXPECT_EQ(timeline_json(a, true), timeline_json(b, true));
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (std::size_t k = 0; k < a.frames.size(); ++k) {
+    const FrameRecord& x = a.frames[k];
+    const FrameRecord& y = b.frames[k];
+    ASSERT_EQ(x.outputs.size(), y.outputs.size()) << at_time(x);
+    for (std::size_t o = 0; o < x.outputs.size(); ++o) {
+      EXPECT_EQ(x.outputs[o].name, y.outputs[o].name);
+      EXPECT_EQ(x.outputs[o].srt.scale, y.outputs[o].srt.scale) << at_time(x);
+      EXPECT_EQ(x.outputs[o].srt.rotation, y.outputs[o].srt.rotation) << at_time(x);
+      EXPECT_EQ(x.outputs[o].srt.translation, y.outputs[o].srt.translation) << at_time(x);
+    }
+  }
+}
+
+TEST(BundledScenes, ClipsPlayExactlyAsTheirMergedFile) {
+  auto spec = load_scene_file(scene_file("clips"));
+  ASSERT_TRUE(spec) << spec.error().message;
+  ASSERT_EQ(spec->animation_files.size(), 2u);
+  TempDir dir;
+  const fs::path merged_file = dir.path() / "merged.x";
+  anim::xfile::Model merged;
+  ASSERT_TRUE(anim::xfile::merge_and_save({spec->model, {}, {}}, scene_animation_files(*spec, {}),
+                                          merged_file, merged));
+
+  // The scene file, once with animation_files and once on the merged model.
+  SceneSpec on_merged = *spec;
+  on_merged.model = merged_file;
+  on_merged.animation_files.clear();
+  auto separate = prepare_scene(*spec);
+  ASSERT_TRUE(separate) << separate.error().message;
+  auto single = prepare_scene(on_merged);
+  ASSERT_TRUE(single) << single.error().message;
+  auto a = record_timeline(*separate, true);
+  auto b = record_timeline(*single, true);
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->frames.size(), 41u);
+  expect_same_timelines(*a, *b);
+
+  // A bare model with --anim wave.x --anim reach.x (its rate given): SEMANTICS 5.2, Reach on
+  // track 0, for one period (3 s at 30 fps: 91 frames).
+  SceneOverrides anim_flags;
+  anim_flags.fps = 30.0;
+  anim_flags.animation_files = {{kScenesDir / "clips" / "wave.x", {}, {}},
+                                {kScenesDir / "clips" / "reach.x", 30.0, {}}};
+  auto bare = prepare_model(kScenesDir / "clips" / "clips.x", anim_flags);
+  ASSERT_TRUE(bare) << bare.error().message;
+  SceneOverrides fps_only;
+  fps_only.fps = 30.0;
+  auto bare_merged = prepare_model(merged_file, fps_only);
+  ASSERT_TRUE(bare_merged) << bare_merged.error().message;
+  auto c = record_timeline(*bare, true);
+  auto d = record_timeline(*bare_merged, true);
+  ASSERT_TRUE(c && d);
+  ASSERT_EQ(c->frames.size(), 91u);
+  ASSERT_TRUE(c->frames[0].tracks[0].set);
+  EXPECT_EQ(*c->frames[0].tracks[0].set, "Reach");
+  expect_same_timelines(*c, *d);
+}
+
+// clips, by hand (the README): Wave turns the shoulder 45° and the elbow 90° about +Z at 1 s
+// (frame 8) and back at 2 s; after the 2-3 s cross-fade Reach alone has them at −45°·f and
+// −90°·f, f = (t − 2) / 3, holding f = 1 from 5 s (ONCE). The rates: reach.x has no
+// AnimTicksPerSecond, so only the scene's 30 makes its 90 ticks last 3 s.
+TEST(BundledScenes, ClipsWaveThenReach) {
+  auto r = record("clips");
+  ASSERT_TRUE(r);
+  const auto& sets = r->scene.model.animation_sets;
+  ASSERT_EQ(sets.size(), 3u);
+  EXPECT_EQ(sets[0]->name(), "Rest");
+  EXPECT_EQ(sets[1]->name(), "Wave");
+  EXPECT_EQ(sets[2]->name(), "Reach");
+  EXPECT_EQ(sets[2]->period_s(), 3.0);
+  for (const auto& w : r->scene.model.warnings) ADD_FAILURE() << w.message;
+  auto expect_angles = [&](long k, double shoulder, double elbow) {
+    const FrameRecord& f = r->frame(k);
+    EXPECT_NEAR(angle_about(output(f, "Shoulder").srt.rotation, 2), shoulder, 1e-9) << at_time(f);
+    EXPECT_NEAR(angle_about(output(f, "Elbow").srt.rotation, 2), elbow, 1e-9) << at_time(f);
+  };
+  expect_angles(0, 0.0, 0.0);
+  expect_angles(8, 45.0, 90.0);  // 1 s: Wave's middle key
+  expect_angles(16, 0.0, 0.0);   // 2 s: Wave loops back; Reach starts at weight 0
+  expect_angles(32, -45.0 * 2.0 / 3.0, -90.0 * 2.0 / 3.0);  // 4 s: Reach alone, f = 2/3
+  expect_angles(40, -45.0, -90.0);                          // 5 s: Reach's end, held
 }
 
 }  // namespace
