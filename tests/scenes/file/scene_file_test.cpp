@@ -22,8 +22,8 @@ TEST(ParseScene, RejectsBadFilesWithFileLineColumnAndField) {
   EXPECT_EQ(error_of("{\"model\": 3}"), "s.json:1:11: model: expected a string, found a number");
   EXPECT_EQ(error_of("{\"model\": \"a.x\",\n \"modle\": 1}"),
             "s.json:2:2: modle: unknown field (expected one of: model, ticks_per_second, "
-            "controller, sets, callbacks, tracks, events, reset_time_at, up_axis, timeline, "
-            "camera, render)");
+            "animation_files, controller, sets, callbacks, tracks, events, reset_time_at, "
+            "up_axis, timeline, camera, render)");
   EXPECT_EQ(error_of(R"({"model": "a.x", "ticks_per_second": 0})"),
             "s.json:1:38: ticks_per_second: expected a number > 0, found 0");
   EXPECT_EQ(error_of(R"({"model": "a.x", "controller": {"max_tracks": 2.5}})"),
@@ -95,6 +95,39 @@ TEST(ParseScene, RejectsBadFilesWithFileLineColumnAndField) {
 
 // "up_axis" (SCENE-AND-TIMELINE.md): one of six axis names; anything else names the field, its
 // place and the accepted values.
+// "animation_files" (issue 13): an array of { "file", "ticks_per_second"? }.
+TEST(ParseScene, AnimationFilesErrorsNameTheField) {
+  EXPECT_EQ(error_of(R"({"model": "a.x", "animation_files": "walk.x"})"),
+            "s.json:1:37: animation_files: expected an array, found a string");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "animation_files": ["walk.x"]})"),
+            "s.json:1:38: animation_files[0]: expected an object, found a string");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "animation_files": [{"ticks_per_second": 30}]})"),
+            "s.json:1:38: animation_files[0].file: missing: the .X file to add (relative to the "
+            "scene file)");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "animation_files": [{"file": ""}]})"),
+            "s.json:1:47: animation_files[0].file: empty path");
+  EXPECT_EQ(
+      error_of(R"({"model": "a.x", "animation_files": [{"file": "w.x", "ticks_per_second": 0}]})"),
+      "s.json:1:74: animation_files[0].ticks_per_second: expected a number > 0, found 0");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "animation_files": [{"file": "w.x", "tps": 30}]})"),
+            "s.json:1:54: animation_files[0].tps: unknown field (expected one of: file, "
+            "ticks_per_second)");
+}
+
+TEST(ParseScene, AnimationFilesResolveAgainstTheSceneFolderInOrder) {
+  auto r = parse_scene(R"({"model": "a.x", "animation_files": [
+    { "file": "clips/walk.x" }, { "file": "/abs/run.x", "ticks_per_second": 30 }]})",
+                       "s.json", "/scenes");
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_EQ(r->animation_files.size(), 2u);
+  EXPECT_EQ(r->animation_files[0].file, "/scenes/clips/walk.x");
+  EXPECT_FALSE(r->animation_files[0].ticks_per_second);
+  EXPECT_EQ(r->animation_files[0].field, "animation_files[0]");
+  EXPECT_EQ(r->animation_files[1].file, "/abs/run.x");
+  EXPECT_EQ(r->animation_files[1].ticks_per_second, 30.0);
+  EXPECT_EQ(r->animation_files[1].pos.line, 2);
+}
+
 TEST(ParseScene, UpAxis) {
   EXPECT_EQ(error_of(R"({"model": "a.x", "up_axis": "Z"})"),
             "s.json:1:29: up_axis: \"Z\" is not an axis: expected one of +Y, -Y, +Z, -Z, +X, -X");

@@ -181,5 +181,67 @@ TEST(PrepareScene, TicksPerSecondOnlyWhereTheFileHasNone) {
   EXPECT_DOUBLE_EQ(r->controller().track_animation_set(0)->period_s(), 10.0);  // file says 10/s
 }
 
+// "animation_files" (issue 13): the clip's sets follow the file's, bound by frame name; every
+// error names the scene file, line, column and field, then the clip.
+constexpr const char* kLidClip = R"(xof 0303txt 0032
+AnimationSet Open { Animation { { Lid } AnimationKey { 1; 2; 0; 3; 1,1,1;;, 20; 3; 2,2,2;;; } } }
+)";
+
+TEST(PrepareScene, AnimationFileErrorsNameTheSceneFieldAndTheClip) {
+  TempDir dir;
+  EXPECT_EQ(error_of(dir, R"({"model": "model.x",
+  "animation_files": [{ "file": "gone.x" }]})"),
+            "scene.json:2:23: animation_files[0]: " + (dir.path() / "gone.x").string() +
+                ": cannot open: No such file or directory");
+  dir.write("notes.x", "these are not the clips you are looking for");
+  const std::string not_x = error_of(dir, R"({"model": "model.x",
+  "animation_files": [{ "file": "notes.x" }]})");
+  EXPECT_TRUE(not_x.starts_with(
+      "scene.json:2:23: animation_files[0]: " + (dir.path() / "notes.x").string() + ": "))
+      << not_x;
+  dir.write("slide.x", "xof 0303txt 0032\nAnimationSet Slide { }\n");
+  EXPECT_EQ(error_of(dir, R"({"model": "model.x",
+  "animation_files": [{ "file": "slide.x" }]})"),
+            "scene.json:2:23: animation_files[0]: " + (dir.path() / "slide.x").string() +
+                ": animation set 'Slide' is also in " + (dir.path() / "model.x").string() +
+                "; set names must be unique");
+}
+
+TEST(PrepareScene, AnimationFilesAddSetsWithTheirRates) {
+  TempDir dir;
+  dir.write("lid.x", kLidClip);
+  // No AnimTicksPerSecond in lid.x: the entry's 10/s makes its 20 ticks 2 s; the scene's own
+  // "ticks_per_second" (4) would make them 5 s, D3DX's 4800 4.2 ms.
+  auto r = prepare(dir, R"({"model": "model.x", "ticks_per_second": 4,
+    "animation_files": [{ "file": "lid.x", "ticks_per_second": 10 }]})");
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_EQ(r->model.animation_sets.size(), 3u);
+  EXPECT_EQ(r->model.animation_sets[2]->name(), "Open");
+  EXPECT_EQ(r->model.animation_sets[2]->period_s(), 2.0);
+  // SEMANTICS 5.2 unchanged: without "tracks" the last set (the clip's) plays on track 0.
+  EXPECT_EQ(r->controller().track_animation_set(0)->name(), "Open");
+  auto fallback = prepare(dir, R"({"model": "model.x", "ticks_per_second": 4,
+    "animation_files": [{ "file": "lid.x" }]})");
+  ASSERT_TRUE(fallback) << fallback.error().message;
+  EXPECT_EQ(fallback->model.animation_sets[2]->period_s(), 5.0);
+  for (const auto& w : fallback->model.warnings)
+    EXPECT_EQ(w.message.find("4800"), std::string::npos);
+}
+
+TEST(PrepareScene, AnimationFileNamingFramesTheModelLacksIsAWarning) {
+  TempDir dir;
+  const auto clip =
+      dir.write("arm.x",
+                "xof 0303txt 0032\nAnimTicksPerSecond { 10; }\nAnimationSet Wave { Animation { "
+                "{ Arm } AnimationKey { 2; 1; 0; 3; 0,0,0;;; } } }\n");
+  auto r = prepare(dir, R"({"model": "model.x", "animation_files": [{ "file": "arm.x" }]})");
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_EQ(r->model.warnings.size(), r->animation_file_warnings_begin + 1);
+  const std::string& w = r->model.warnings.back().message;
+  EXPECT_TRUE(w.starts_with(clip.string() + ":")) << w;
+  EXPECT_NE(w.find("'Arm'"), std::string::npos) << w;
+  EXPECT_EQ(r->model.animation_set_sources[2].missing_targets, std::vector<std::string>{"Arm"});
+}
+
 }  // namespace
 }  // namespace xanim::scenes
