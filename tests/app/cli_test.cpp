@@ -207,6 +207,111 @@ TEST(CliSplit, BadInputFailsWithClearMessages) {
   EXPECT_FALSE(fs::exists(dir / "o.x"));
 }
 
+// --- animation files (--anim) and merge (issue 13) ------------------------------------------
+
+const fs::path kClipsDir = fs::path(XANIM_SOURCE_DIR) / "scenes" / "bundled" / "clips";
+
+std::string clip(const char* name) {
+  return (kClipsDir / name).string();
+}
+
+TEST(CliMerge, WritesOneFileThatPlaysAsTheModelWithItsClips) {
+  TempDir dir;
+  CliRun r = xanim({"merge", clip("clips.x"), clip("wave.x"), clip("reach.x"), "--ticks-per-second",
+                    clip("reach.x") + "=30", "-o", dir / "arm.x"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "3 animation sets")) << r.out;
+  EXPECT_TRUE(contains(r.out, "Reach: 3 s at 30 ticks/s")) << r.out;
+  r = xanim({"info", dir / "arm.x", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["animation_sets"].size(), 3u);
+  EXPECT_EQ(j["animation_sets"][2]["name"], "Reach");
+  EXPECT_DOUBLE_EQ(j["animation_sets"][2]["period_s"].get<double>(), 3.0);
+  EXPECT_TRUE(j["animation_sets"][2]["file"].is_null());  // one file now
+  // The timeline of the merged file is the model's with --anim, byte for byte.
+  const CliRun merged = xanim({"timeline", dir / "arm.x", "--json", "--outputs"});
+  ASSERT_EQ(merged.code, 0) << merged.err;
+  const CliRun separate = xanim({"timeline", clip("clips.x"), "--anim", clip("wave.x"), "--anim",
+                                 clip("reach.x"), "--json", "--outputs"});
+  ASSERT_EQ(separate.code, 0) << separate.err;
+  // reach.x alone has no rate: its Reach lasts 90 / 4800 s, and the warning says so.
+  EXPECT_TRUE(contains(separate.err, "warning: " + clip("reach.x") + ": no AnimTicksPerSecond"))
+      << separate.err;
+  EXPECT_NE(separate.out, merged.out);
+  // The scene file gives reach.x its 30: the same controller as the merged file's.
+  const fs::path scene = dir.write(
+      "scene.json", R"({"model": ")" + clip("clips.x") + R"(", "animation_files": [{"file": ")" +
+                        clip("wave.x") + R"("}, {"file": ")" + clip("reach.x") +
+                        R"(", "ticks_per_second": 30}]})");
+  const CliRun via_scene =
+      xanim({"timeline", scene.string(), "--json", "--outputs", "--frames", "0-90"});
+  ASSERT_EQ(via_scene.code, 0) << via_scene.err;
+  EXPECT_EQ(via_scene.err, "");
+  const CliRun merged_frames =
+      xanim({"timeline", dir / "arm.x", "--json", "--outputs", "--frames", "0-90"});
+  EXPECT_EQ(via_scene.out, merged_frames.out);
+}
+
+TEST(CliMerge, BadInputFailsNamingTheFile) {
+  TempDir dir;
+  CliRun r = xanim({"merge", clip("clips.x"), dir / "gone.x", "-o", dir / "o.x"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, dir / "gone.x")) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o.x"));
+  xanim::test::write_text(dir / "walk.fbx", "Kaydara FBX Binary  \x00\x1a\x00");
+  r = xanim({"merge", clip("clips.x"), dir / "walk.fbx", "-o", dir / "o.x"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, dir / "walk.fbx")) << r.err;
+  // A set name the model has already.
+  r = xanim({"merge", clip("clips.x"), clip("wave.x"), clip("wave.x"), "-o", dir / "o.x"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(
+      contains(r.err, clip("wave.x") + ": animation set 'Wave' is also in " + clip("wave.x")))
+      << r.err;
+  r = xanim({"merge", clip("clips.x"), clip("wave.x"), "--ticks-per-second", "other.x=30", "-o",
+             dir / "o.x"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "other.x is neither the model nor one of the animation files"))
+      << r.err;
+  r = xanim({"merge", clip("clips.x"), clip("wave.x"), "--ticks-per-second", clip("wave.x") + "=-1",
+             "-o", dir / "o.x"});
+  EXPECT_EQ(r.code, 2);
+  r = xanim({"merge", clip("clips.x"), "-o", dir / "o.x"});
+  EXPECT_EQ(r.code, 2);  // at least one animation file
+  xanim::test::write_text(dir / "file", "x");
+  r = xanim({"merge", clip("clips.x"), clip("wave.x"), "-o", dir / "file/o.x"});
+  EXPECT_EQ(r.code, 4);
+  EXPECT_TRUE(contains(r.err, "o.x")) << r.err;
+}
+
+TEST(CliInfo, AnimListsEachSetsFileAndItsUnboundAnimations) {
+  TempDir dir;
+  xanim::test::write_text(dir / "kick.x", R"(xof 0303txt 0032
+AnimTicksPerSecond { 30; }
+AnimationSet Kick {
+  Animation { { Elbow } AnimationKey { 2; 1; 0;3; 30,0,0;;; } }
+  Animation { { LeftLeg } AnimationKey { 2; 1; 0;3; 0,0,0;;; } }
+}
+)");
+  CliRun r = xanim({"info", clip("clips.x"), "--anim", dir / "kick.x"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "animation sets: 2")) << r.out;
+  EXPECT_TRUE(contains(r.out, "    from " + (dir / "kick.x"))) << r.out;
+  EXPECT_TRUE(contains(r.out, "1 animations name no frame (they drive nothing): LeftLeg")) << r.out;
+  EXPECT_TRUE(contains(r.out, "missing_animation_target: " + (dir / "kick.x") + ":")) << r.out;
+  r = xanim({"info", clip("clips.x"), "--anim", dir / "kick.x", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["animation_sets"][0]["file"].is_null());
+  EXPECT_EQ(j["animation_sets"][1]["file"], dir / "kick.x");
+  EXPECT_EQ(j["animation_sets"][1]["missing_targets"], nlohmann::json::array({"LeftLeg"}));
+  // Errors: the clip file is named, the exit code is the input's.
+  r = xanim({"info", clip("clips.x"), "--anim", dir / "none.x"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, dir / "none.x")) << r.err;
+}
+
 #if XANIM_HAVE_RENDER
 // --- render --------------------------------------------------------------------------------------
 
@@ -428,6 +533,24 @@ TEST(CliRender, InputAndOutputErrorsHaveTheirExitCodes) {
 // model. Shading is linear in the albedo (no specular or emissive here), so with the same seed
 // the textured centre pixel is the untextured one times the texel decoded from sRGB, channel
 // by channel; EXR half precision bounds the error at ~1e-3 relative.
+// --anim on render (issue 13): the clip's sets are there for --set, and a clip that cannot be
+// used stops the job before any frame, naming it.
+TEST(CliRender, AnimAddsTheClipsSetsBeforeSetChoosesOne) {
+  TempDir dir;
+  CliRun r =
+      xanim({"render", clip("clips.x"), "--anim", clip("wave.x"), "--set", "Wave", "--frames",
+             "0-1", "--size", "32x18", "--spp", "1", "--quiet", "--out", dir / "f.####.exr"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "f.0001.exr"));
+  const nlohmann::json tl = nlohmann::json::parse(xanim::test::read_bytes(dir / "timeline.json"));
+  EXPECT_EQ(tl["frames"][0]["tracks"][0]["set"], "Wave") << tl.dump();
+  r = xanim({"render", clip("clips.x"), "--anim", dir / "gone.x", "--frames", "0", "--size",
+             "32x18", "--spp", "1", "--quiet", "--out", dir / "g.####.exr"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, dir / "gone.x")) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "g.0000.exr"));
+}
+
 TEST(CliRender, TexturePathFindsTexturesElsewhere) {
   TempDir dir;
   fs::create_directories(dir.path() / "model");
