@@ -1,10 +1,10 @@
 # `cmake --build build --target docs`: the behaviour page of every bundled scene (issue 9), written
-# into docs/scenes/<name>/ of the source tree (ignored by git: at 320x180 the seven pages hold
+# into docs/scenes/<name>/ of the source tree (ignored by git: at 320x180 the eight pages hold
 # about 65 MB of frames, EXR and PNG, too much to commit; three minutes on two cores). Open
 # docs/scenes/<name>/index.html.
 # `tiny` needs ../shared/xfiles and is left out when it is absent.
 if(TARGET xanim_pipeline)
-  set(xanim_doc_scenes blending callbacks pingpong priority sequencer spaceport)
+  set(xanim_doc_scenes blending callbacks clips pingpong priority sequencer spaceport)
   if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/xfiles/dxsdk/tiny.x")
     list(APPEND xanim_doc_scenes tiny)
   endif()
