@@ -527,6 +527,29 @@ TEST(CliCheck, ReadmeRecipeWritesReferencesThenCatchesARegression) {
   }
 }
 
+// check --anim (issue 13): a model with its clip checks clean against references rendered from
+// the merged file, pictures and controller state alike.
+TEST(CliCheck, AModelWithItsClipChecksAgainstTheMergedFile) {
+  TempDir dir;
+  ASSERT_EQ(xanim({"merge", clip("clips.x"), clip("wave.x"), "-o", dir / "arm.x"}).code, 0);
+  const std::vector<std::string> shot = {"--set",  "Wave",       "--frames", "0-40x8",
+                                         "--size", "48x32",      "--spp",    "1",
+                                         "--refs", dir / "refs", "--quiet"};
+  std::vector<std::string> update = {"check", dir / "arm.x", "--out", dir / "m/x.####.exr",
+                                     "--update"};
+  update.insert(update.end(), shot.begin(), shot.end());
+  CliRun r = xanim(update);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<std::string> args = {"check",   clip("clips.x"),      "--anim",   clip("wave.x"),
+                                   "--out",   dir / "s/x.####.exr", "--report", dir / "report",
+                                   "--junit", dir / "j.xml"};
+  args.insert(args.end(), shot.begin(), shot.end());
+  r = xanim(args);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "check: 6 frames, 0 failing")) << r.out;
+  EXPECT_TRUE(contains(xanim::test::read_bytes(dir / "j.xml"), "tests=\"6\" failures=\"0\""));
+}
+
 // Every way the references can be unusable is reported per frame (exit 3), a state difference
 // is a regression (exit 1), and nothing under --refs changes without --update.
 TEST(CliCheck, BadReferencesAreReportedAndNeverOverwritten) {
