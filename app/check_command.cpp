@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/exit_codes.h"
+#include "render/output_file.h"
 #include "scenes/check/frame_check.h"
 #include "scenes/check/junit.h"
 #include "scenes/check/report.h"
@@ -44,15 +45,6 @@ class CheckObserver : public scenes::JobObserver {
   bool quiet_;
 };
 
-// ".name.partial": built by appending, since g++ 12's -Wrestrict misfires on
-// `"." + s + ".partial"`.
-std::string hidden_partial_name(const std::filesystem::path& path) {
-  std::string name = ".";
-  name += path.filename().string();
-  name += ".partial";
-  return name;
-}
-
 Expected<std::string> read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return unexpected(path.string() + ": cannot read");
@@ -61,33 +53,39 @@ Expected<std::string> read_text(const fs::path& path) {
   return s.str();
 }
 
+// Writes `text` to `path` by the writers' atomic rule (render/output_file.h): a hidden
+// temporary beside it, renamed into place when complete, so a reference is never half written.
 Expected<void> write_text(const fs::path& path, const std::string& text) {
-  const fs::path temporary = path.parent_path() / hidden_partial_name(path);
-  std::error_code ec;
+  auto temporary = render::temporary_path_for(path.string());
+  if (!temporary) return unexpected(temporary.error().message, ErrorKind::output);
   {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    std::ofstream out(*temporary, std::ios::binary | std::ios::trunc);
     out << text;
     out.close();
     if (!out) {
-      fs::remove(temporary, ec);
+      render::remove_quietly(*temporary);
       return unexpected(path.string() + ": cannot write", ErrorKind::output);
     }
   }
-  fs::rename(temporary, path, ec);
-  if (ec) return unexpected(path.string() + ": cannot write: " + ec.message(), ErrorKind::output);
+  if (auto renamed = render::rename_into_place(*temporary, path.string()); !renamed) {
+    return unexpected(renamed.error().message, ErrorKind::output);
+  }
   return ok();
 }
 
-// Copies `from` over `to` through a temporary, so a reference is never half written.
+// Copies `from` over `to` by the same rule.
 Expected<void> copy_into_place(const fs::path& from, const fs::path& to) {
-  const fs::path temporary = to.parent_path() / hidden_partial_name(to);
+  auto temporary = render::temporary_path_for(to.string());
+  if (!temporary) return unexpected(temporary.error().message, ErrorKind::output);
   std::error_code ec;
-  fs::copy_file(from, temporary, fs::copy_options::overwrite_existing, ec);
-  if (!ec) fs::rename(temporary, to, ec);
+  fs::copy_file(from, *temporary, fs::copy_options::overwrite_existing, ec);
   if (ec) {
-    fs::remove(temporary, ec);
+    render::remove_quietly(*temporary);
     return unexpected(to.string() + ": cannot write the reference: " + ec.message(),
                       ErrorKind::output);
+  }
+  if (auto renamed = render::rename_into_place(*temporary, to.string()); !renamed) {
+    return unexpected(renamed.error().message, ErrorKind::output);
   }
   return ok();
 }

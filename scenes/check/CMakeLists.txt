@@ -1,6 +1,7 @@
 # xanim::check: image checks against references, as `xanim check` and the golden-image tests
 # run them: OIIO-style comparison per frame (render/image_compare.h), the controller state
-# against a reference timeline, the HTML report and JUnit XML.
+# against a reference timeline, the HTML report and JUnit XML (written by the atomic rule of
+# render/output_file.h, in xanim::movie).
 find_package(nlohmann_json REQUIRED)
 add_library(xanim_check STATIC
   frame_check.cpp frame_check.h
@@ -11,4 +12,4 @@ add_library(xanim_check STATIC
 add_library(xanim::check ALIAS xanim_check)
 target_link_libraries(xanim_check
   PUBLIC xanim::base xanim::render
-  PRIVATE xanim::scene_file nlohmann_json::nlohmann_json xanim_warnings)
+  PRIVATE xanim::movie xanim::scene_file nlohmann_json::nlohmann_json xanim_warnings)

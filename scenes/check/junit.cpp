@@ -7,49 +7,22 @@
 #include <sstream>
 
 #include "base/json_text.h"
+#include "render/output_file.h"
+#include "scenes/file/json.h"
 
 namespace xanim::check {
 namespace {
 
-// Character data or an attribute value (quotes escaped too).
+// Character data or an attribute value in double quotes: valid UTF-8 (invalid bytes become
+// U+FFFD), without the C0 controls XML 1.0 §2.2 forbids (all but tab, line feed, return), and
+// with markup escaped.
 std::string xml_text(std::string_view raw) {
-  const std::string text = valid_utf8(raw);
-  std::string out;
-  out.reserve(text.size());
-  for (char ch : text) {
+  std::string text = valid_utf8(raw);
+  std::erase_if(text, [](char ch) {
     const auto c = static_cast<unsigned char>(ch);
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        // XML 1.0 §2.2 allows no C0 control but tab, line feed and carriage return.
-        if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') break;
-        out += ch;
-    }
-  }
-  return out;
-}
-
-// ".name.partial": built by appending, since g++ 12's -Wrestrict misfires on
-// `"." + s + ".partial"`.
-std::string hidden_partial_name(const std::filesystem::path& path) {
-  std::string name = ".";
-  name += path.filename().string();
-  name += ".partial";
-  return name;
+    return c < 0x20 && c != '\t' && c != '\n' && c != '\r';
+  });
+  return scenes::markup_escape(text);
 }
 
 std::string seconds(double s) {
@@ -104,23 +77,26 @@ std::string junit_xml(const JunitSuite& suite) {
 
 Expected<void> write_junit(const std::string& path, const JunitSuite& suite) {
   namespace fs = std::filesystem;
-  const fs::path target(path);
   std::error_code ec;
-  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-  const fs::path temporary = target.parent_path() / hidden_partial_name(target);
+  if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path(), ec);
+  // The writers' atomic rule (render/output_file.h): a hidden temporary, renamed when complete.
+  auto temporary = render::temporary_path_for(path);
+  if (!temporary) {
+    return unexpected("cannot write the JUnit report: " + temporary.error().message,
+                      ErrorKind::output);
+  }
   {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    std::ofstream out(*temporary, std::ios::binary | std::ios::trunc);
     out << junit_xml(suite);
     out.close();
     if (!out) {
-      fs::remove(temporary, ec);
-      return unexpected("cannot write the JUnit report " + path);
+      render::remove_quietly(*temporary);
+      return unexpected("cannot write the JUnit report " + path, ErrorKind::output);
     }
   }
-  fs::rename(temporary, target, ec);
-  if (ec) {
-    fs::remove(temporary, ec);
-    return unexpected("cannot write the JUnit report " + path + ": " + ec.message());
+  if (auto renamed = render::rename_into_place(*temporary, path); !renamed) {
+    return unexpected("cannot write the JUnit report: " + renamed.error().message,
+                      ErrorKind::output);
   }
   return ok();
 }
