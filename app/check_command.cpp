@@ -220,6 +220,21 @@ int run_check(CheckOptions& o) {
     return kExitUsage;
   }
 
+  // References change only with --update: a check never renders (or writes PNGs) into them.
+  {
+    const fs::path fresh_dir = fs::path(fresh_pattern->exr_path(0)).parent_path();
+    const bool into_refs = fs::weakly_canonical(fresh_dir.empty() ? "." : fresh_dir, ec) ==
+                           fs::weakly_canonical(refs, ec);
+    if (into_refs && o.images.empty()) {
+      std::fprintf(stderr,
+                   "xanim check: --out %s would render into the references' folder %s; render "
+                   "elsewhere (the default is %s/frames/) and use --update to replace "
+                   "references\n",
+                   job.output.pattern.c_str(), o.refs.c_str(), o.report_dir.c_str());
+      return kExitUsage;
+    }
+    if (into_refs) job.output.png = false;
+  }
   CheckObserver observer(ro.quiet);
   auto summary = scenes::run_render_job(job, &observer);
   if (!summary) {

@@ -604,6 +604,12 @@ TEST(CliCheck, BadReferencesAreReportedAndNeverOverwritten) {
   EXPECT_EQ(xanim::test::read_bytes(dir / "refs/a.0001.exr"), unreadable_before);
   EXPECT_FALSE(fs::exists(dir / "refs/a.0002.exr"));
 
+  // Rendering into the references is refused: only --update writes there.
+  r = check({"--frames", "0", "--out", dir / "refs/a.####.exr"});
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.err, "would render into the references' folder")) << r.err;
+  EXPECT_EQ(xanim::test::read_bytes(dir / "refs/a.0001.exr"), unreadable_before);
+
   // A channel the files lack.
   r = check({"--frames", "0", "--channels", "R,G,B,A,Z"});
   EXPECT_EQ(r.code, 3) << r.out;
