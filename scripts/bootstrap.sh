@@ -70,14 +70,12 @@ run-clang-tidy-14 -p build-test -j "$jobs" -quiet -clang-tidy-binary clang-tidy-
 }
 echo "bootstrap: naming check clean in $((SECONDS - tidy_start)) s"
 
-# With the Makefile generator, so every CI run builds with both generators. Only what the
-# `anim` tests run is built (the animation system, the .X loader and its fuzzer): the rest was
-# built and tested above, and building it again under ASan cost minutes of CI (the fuzzer needs
-# clang-14, installed above). A new test executable labelled `anim` must be added to this list;
-# --no-tests=error catches an empty run.
+# With the Makefile generator, so every CI run builds with both generators. Only tests/anim/ is
+# built (its Makefile's `all`: the animation system, the .X loader, their tests and the fuzzer,
+# with what they depend on), since only the `anim` tests run here: the rest was built and tested
+# above, and building it again under ASan cost minutes of CI. --no-tests=error catches an empty run.
 cmake -S . -B build-asan -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=Debug -DXANIM_WERROR=ON -DXANIM_SANITIZE=ON \
   -DXANIM_BUILD_RENDER=OFF -DXANIM_BUILD_BENCH=OFF
-cmake --build build-asan -j "$jobs" --target xanim_anim_tests xanim_xfile_tests xanim_xfile_scan_tests \
-  xanim_xfile_fuzz_replay xanim_xfile_fuzz_seed_corpus xanim_xfile_fuzzer
+make -C build-asan/tests/anim -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-asan --output-on-failure --no-tests=error -j "$jobs" -L anim
