@@ -70,12 +70,21 @@ run-clang-tidy-14 -p build-test -j "$jobs" -quiet -clang-tidy-binary clang-tidy-
 }
 echo "bootstrap: naming check clean in $((SECONDS - tidy_start)) s"
 
-# With the Makefile generator, so every CI run builds with both generators. Only tests/anim/ is
-# built (its Makefile's `all`: the animation system, the .X loader, their tests and the fuzzer,
-# with what they depend on), since only the `anim` tests run here: the rest was built and tested
-# above, and building it again under ASan cost minutes of CI. --no-tests=error catches an empty run.
+# With the Makefile generator, so every CI run builds with both generators. Only the folders of
+# the `anim` tests are built (each folder's Makefile `all`: the animation system, the .X loader,
+# their tests and the fuzzer, with what they depend on): the rest was built and tested above,
+# and building it again under ASan cost minutes of CI. Every `anim` test of the full build must
+# be here too, so a test folder missing from the list fails the run instead of vanishing.
 cmake -S . -B build-asan -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=Debug -DXANIM_WERROR=ON -DXANIM_SANITIZE=ON \
   -DXANIM_BUILD_RENDER=OFF -DXANIM_BUILD_BENCH=OFF
-make -C build-asan/tests/anim -j "$jobs"
+for dir in tests/anim tests/anim/xfile tests/anim/xfile/fuzz; do
+  make -C "build-asan/$dir" -j "$jobs"
+done
+anim_tests() { ctest --test-dir "$1" -N -L anim | sed -n 's/^Total Tests: //p'; }
+if [[ "$(anim_tests build-asan)" != "$(anim_tests build-test)" ]]; then
+  echo "bootstrap: the ASan build has $(anim_tests build-asan) anim tests, the full build" \
+    "$(anim_tests build-test): add the missing test folder to the ASan stage" >&2
+  exit 1
+fi
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-asan --output-on-failure --no-tests=error -j "$jobs" -L anim
