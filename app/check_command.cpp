@@ -56,19 +56,8 @@ Expected<std::string> read_text(const fs::path& path) {
 // Writes `text` to `path` by the writers' atomic rule (render/output_file.h): a hidden
 // temporary beside it, renamed into place when complete, so a reference is never half written.
 Expected<void> write_text(const fs::path& path, const std::string& text) {
-  auto temporary = render::temporary_path_for(path.string());
-  if (!temporary) return unexpected(temporary.error().message, ErrorKind::output);
-  {
-    std::ofstream out(*temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) {
-      render::remove_quietly(*temporary);
-      return unexpected(path.string() + ": cannot write", ErrorKind::output);
-    }
-  }
-  if (auto renamed = render::rename_into_place(*temporary, path.string()); !renamed) {
-    return unexpected(renamed.error().message, ErrorKind::output);
+  if (auto written = render::write_text_file(path.string(), text); !written) {
+    return unexpected(written.error().message, ErrorKind::output);
   }
   return ok();
 }

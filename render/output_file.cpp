@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <system_error>
 
 namespace xanim::render {
@@ -40,6 +41,21 @@ Expected<std::string> temporary_path_for(const std::string& path) {
   name += std::to_string(g_temporary_counter.fetch_add(1));
   name += final_path.extension().string();
   return (dir / name).string();
+}
+
+Expected<void> write_text_file(const std::string& path, std::string_view text) {
+  auto temporary = temporary_path_for(path);
+  if (!temporary) return unexpected(temporary.error());
+  {
+    std::ofstream out(*temporary, std::ios::binary | std::ios::trunc);
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.close();
+    if (!out) {
+      remove_quietly(*temporary);
+      return unexpected("cannot write \"" + path + "\": the write failed");
+    }
+  }
+  return rename_into_place(*temporary, path);
 }
 
 void remove_quietly(const std::string& path) {

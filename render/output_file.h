@@ -7,6 +7,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "base/expected.h"
 
@@ -18,6 +19,10 @@ Expected<std::string> temporary_path_for(const std::string& path);
 
 // Renames `temporary` to `path`, replacing it; on failure removes `temporary`.
 Expected<void> rename_into_place(const std::string& temporary, const std::string& path);
+
+// Writes `text` to `path` by the rule above (a temporary beside it, renamed when complete).
+// Errors name the path; on failure nothing is left under either name.
+Expected<void> write_text_file(const std::string& path, std::string_view text);
 
 // Removes `path` if it exists; ignores every error (cleanup after a failure).
 void remove_quietly(const std::string& path);

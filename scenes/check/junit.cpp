@@ -3,7 +3,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "base/json_text.h"
@@ -80,22 +79,8 @@ Expected<void> write_junit(const std::string& path, const JunitSuite& suite) {
   std::error_code ec;
   if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path(), ec);
   // The writers' atomic rule (render/output_file.h): a hidden temporary, renamed when complete.
-  auto temporary = render::temporary_path_for(path);
-  if (!temporary) {
-    return unexpected("cannot write the JUnit report: " + temporary.error().message,
-                      ErrorKind::output);
-  }
-  {
-    std::ofstream out(*temporary, std::ios::binary | std::ios::trunc);
-    out << junit_xml(suite);
-    out.close();
-    if (!out) {
-      render::remove_quietly(*temporary);
-      return unexpected("cannot write the JUnit report " + path, ErrorKind::output);
-    }
-  }
-  if (auto renamed = render::rename_into_place(*temporary, path); !renamed) {
-    return unexpected("cannot write the JUnit report: " + renamed.error().message,
+  if (auto written = render::write_text_file(path, junit_xml(suite)); !written) {
+    return unexpected("cannot write the JUnit report: " + written.error().message,
                       ErrorKind::output);
   }
   return ok();

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <system_error>
 #include <vector>
 
@@ -25,21 +24,9 @@ xanim::Expected<fs::path> write_timeline_file(const OutputPattern& pattern,
     return unexpected(Error("cannot write timeline.json beside " + pattern.pattern() + ": " + why,
                             ErrorKind::output));
   };
-  auto temporary = render::temporary_path_for(path.string());
-  if (!temporary) return failed(temporary.error().message);
-  bool written = false;
-  {
-    std::ofstream out(*temporary, std::ios::binary);
-    out << timeline_json(timeline, false);
-    out.close();
-    written = static_cast<bool>(out);
-  }
-  if (!written) {
-    render::remove_quietly(*temporary);
-    return failed("the write failed");
-  }
-  if (auto renamed = render::rename_into_place(*temporary, path.string()); !renamed) {
-    return failed(renamed.error().message);
+  if (auto written = render::write_text_file(path.string(), timeline_json(timeline, false));
+      !written) {
+    return failed(written.error().message);
   }
   return path;
 }
