@@ -38,6 +38,12 @@ bool finite(const glm::vec3& v) {
 bool non_negative(const glm::vec3& v) {
   return v.x >= 0.0f && v.y >= 0.0f && v.z >= 0.0f;
 }
+// std::fmax(0.0f, v) without the library call GCC emits for fmaxf on baseline x86-64: the same
+// value for every v, NaN included (0), up to the sign of a zero result, which no use here can
+// tell (1 - x is never -0 when rounding to nearest, and a -0 specular term adds nothing).
+inline float max0(float v) {
+  return v > 0.0f ? v : 0.0f;
+}
 bool is_black(const glm::vec3& v) {
   return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
 }
@@ -140,26 +146,41 @@ glm::vec4 surface_tint(const MeshRecord& mesh, const ShadeMaterial& sm, uint32_t
   return tint;
 }
 
-// The pass-or-block key of the occlusion ray this thread is tracing, read by
-// transparent_occlusion_filter; null outside occluded1. Embree runs a single-ray query and its
-// filter calls on the calling thread, so a thread-local reaches the filter without extending
-// Embree's context (whose `filter` field Embree reserves for context filters: setting it on a
-// scene without RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION trips an assert in Debian's build). Anyone
-// tracing Scene::embree_scene() directly leaves it null and sees every surface as opaque.
-thread_local const uint32_t* occlusion_ray_key = nullptr;
+// The pass-or-block keys of the occlusion rays this thread is tracing, indexed by ray id (0 for
+// a single ray, the lane for a packet), read by transparent_occlusion_filter; null outside
+// occlusion queries. Embree runs a query and its filter calls on the calling thread, so a
+// thread-local reaches the filter without extending Embree's context (whose `filter` field
+// Embree reserves for context filters: setting it on a scene without
+// RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION trips an assert in Debian's build). Anyone tracing
+// Scene::embree_scene() directly leaves it null and sees every surface as opaque.
+thread_local const uint32_t* occlusion_ray_keys = nullptr;
 
-class ScopedOcclusionKey {
+class ScopedOcclusionKeys {
  public:
-  explicit ScopedOcclusionKey(const uint32_t* key) : saved_(occlusion_ray_key) {
-    occlusion_ray_key = key;
+  explicit ScopedOcclusionKeys(const uint32_t* keys) : saved_(occlusion_ray_keys) {
+    occlusion_ray_keys = keys;
   }
-  ~ScopedOcclusionKey() { occlusion_ray_key = saved_; }
-  ScopedOcclusionKey(const ScopedOcclusionKey&) = delete;
-  ScopedOcclusionKey& operator=(const ScopedOcclusionKey&) = delete;
+  ~ScopedOcclusionKeys() { occlusion_ray_keys = saved_; }
+  ScopedOcclusionKeys(const ScopedOcclusionKeys&) = delete;
+  ScopedOcclusionKeys& operator=(const ScopedOcclusionKeys&) = delete;
 
  private:
   const uint32_t* saved_;
 };
+
+// An Embree hit in the renderer's terms: which InstanceRecord, which triangle.
+inline Hit make_hit(float t, float u, float v, const glm::vec3& ng_object, uint32_t prim,
+                    uint32_t geom, uint32_t top) {
+  Hit h;
+  if (geom == RTC_INVALID_GEOMETRY_ID || top == RTC_INVALID_GEOMETRY_ID) return h;
+  h.t = t;
+  h.u = u;
+  h.v = v;
+  h.ng_object = ng_object;
+  h.prim = prim;
+  h.instance = instance_index(top, geom);
+  return h;
+}
 
 Hit intersect1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float tnear) {
   RTCIntersectContext ctx;
@@ -180,16 +201,9 @@ Hit intersect1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(f.top, &ctx, &rh);
-  Hit h;
-  if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {
-    h.t = rh.ray.tfar;
-    h.u = rh.hit.u;
-    h.v = rh.hit.v;
-    h.ng_object = glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
-    h.prim = rh.hit.primID;
-    h.instance = rh.hit.instID[0];
-  }
-  return h;
+  return make_hit(rh.ray.tfar, rh.hit.u, rh.hit.v,
+                  glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), rh.hit.primID, rh.hit.geomID,
+                  rh.hit.instID[0]);
 }
 
 // `key` drives the pass-or-block choices at partly transparent surfaces (one random number per
@@ -199,7 +213,7 @@ bool occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   // Opaque scenes skip the hand-over entirely (no filter would read it).
-  const ScopedOcclusionKey scoped_key(f.see_through ? &key : nullptr);
+  const ScopedOcclusionKeys scoped_keys(f.see_through ? &key : nullptr);
   RTCRay ray;
   ray.org_x = org.x;
   ray.org_y = org.y;
@@ -225,51 +239,80 @@ float ground_distance(const FrameContext& f, const glm::vec3& org, const glm::ve
   return (f.ground.height - org.y) / dir.y;
 }
 
-// 1 when the key light reaches `p` (already offset off the surface), else 0. `ng` is the
-// viewer-facing geometric normal: a light below the surface is blocked by the surface itself.
-float key_visibility(const FrameContext& f, const glm::vec3& p, const glm::vec3& ng,
-                     uint32_t pixel_key, uint32_t sample, Counters& c) {
-  glm::vec3 dir = f.key_dir;
-  if (f.key_cos_max < 1.0f) {
-    const sampling::Sample2D s = sampling::stratified_2d(sample, static_cast<uint32_t>(f.spp),
-                                                         sampling::hash(pixel_key, kDimKeyLight));
-    const float cos_theta = 1.0f - s.x * (1.0f - f.key_cos_max);
-    const float sin_theta = std::sqrt(std::fmax(0.0f, 1.0f - cos_theta * cos_theta));
-    const float phi = 2.0f * std::numbers::pi_v<float> * s.y;
-    dir = cos_theta * f.key_dir + sin_theta * (std::cos(phi) * f.key_t + std::sin(phi) * f.key_b);
-  }
-  if (glm::dot(ng, dir) <= 0.0f) return 0.0f;
-  ++c.shadow;
-  const uint32_t ray_key =
-      f.see_through ? sampling::hash(pixel_key, sample, kDimShadowOpacity) : 0u;
-  return occluded1(f, p, dir, kInf, ray_key) ? 0.0f : 1.0f;
+// A camera sample resolved to what it ends on, with everything its shading needs except the
+// visibility of the key light and of the sky: the shadow and occlusion rays that decide those
+// are traced afterwards, one by one (trace_sample_single) or as packets over many samples
+// (trace_tile_packets), and finish_sample turns the answers into the sample's value.
+struct PendingSample {
+  enum class Kind : uint8_t { background, surface, ground };
+  Kind kind = Kind::background;
+  bool key_lit = false;   // the key light's term applies, weighted by its visibility...
+  bool key_ray = false;   // ...which a shadow ray along key_dir decides (else it is 0)
+  bool sky_rays = false;  // the sky term's visibility is ao_samples occlusion rays' verdict
+  glm::vec3 p_off{0.0f};  // the shading point moved off the surface: every ray's origin
+  glm::vec3 ng{0.0f};     // viewer-facing geometric normal
+  glm::vec3 ns{0.0f};     // shading normal (the ground's: up)
+  glm::vec3 view{0.0f};   // towards the camera
+  glm::vec3 albedo{0.0f};
+  glm::vec3 key_dir{0.0f};          // the shadow ray's direction (a point of the light's disc)
+  glm::vec3 sky_t{0.0f}, sky_b{0.0f};  // tangents around ns for the occlusion rays
+  uint32_t sky_key = 0;
+  const Material* material = nullptr;  // surface only
+  SampleValue value;  // everything but rgba for a surface; the whole value for a background
+};
+
+// The key light's shadow-ray direction for this sample: the light's centre for hard shadows,
+// else a stratified point of its disc.
+glm::vec3 key_ray_direction(const FrameContext& f, uint32_t pixel_key, uint32_t sample) {
+  if (!(f.key_cos_max < 1.0f)) return f.key_dir;
+  const sampling::Sample2D s = sampling::stratified_2d(sample, static_cast<uint32_t>(f.spp),
+                                                       sampling::hash(pixel_key, kDimKeyLight));
+  const float cos_theta = 1.0f - s.x * (1.0f - f.key_cos_max);
+  const float sin_theta = std::sqrt(max0(1.0f - cos_theta * cos_theta));
+  const float phi = 2.0f * std::numbers::pi_v<float> * s.y;
+  return cos_theta * f.key_dir + sin_theta * (std::cos(phi) * f.key_t + std::sin(phi) * f.key_b);
 }
 
-// Fraction of cosine-distributed sky directions around `ns` that escape within ao_distance.
-float sky_visibility(const FrameContext& f, const glm::vec3& p, const glm::vec3& ns,
-                     const glm::vec3& ng, uint32_t pixel_key, uint32_t sample, Counters& c) {
-  if (f.ao_samples == 0) return 1.0f;
-  glm::vec3 t, b;
-  orthonormal_basis(ns, t, b);
+// The pass-or-block keys of a sample's shadow ray and of its occlusion ray `ray` (0 in opaque
+// scenes, whose filter never reads them).
+inline uint32_t shadow_ray_key(const FrameContext& f, uint32_t pixel_key, uint32_t sample) {
+  return f.see_through ? sampling::hash(pixel_key, sample, kDimShadowOpacity) : 0u;
+}
+inline uint32_t sky_ray_key(const FrameContext& f, uint32_t pixel_key, uint32_t ray) {
+  return f.see_through ? sampling::hash(pixel_key, ray, kDimOcclusionOpacity) : 0u;
+}
+
+// The key-light and sky parts of a resolved sample; `ng` and `ns` are set.
+void plan_light_rays(const FrameContext& f, uint32_t pixel_key, uint32_t sample, bool key_lit,
+                     bool sky, PendingSample& ps) {
+  ps.key_lit = key_lit;
+  if (key_lit) {
+    ps.key_dir = key_ray_direction(f, pixel_key, sample);
+    // A light below the geometric surface is blocked by the surface itself: no ray.
+    ps.key_ray = glm::dot(ps.ng, ps.key_dir) > 0.0f;
+  }
+  ps.sky_rays = sky && f.ao_samples > 0;
+  if (ps.sky_rays) {
+    orthonormal_basis(ps.ns, ps.sky_t, ps.sky_b);
+    ps.sky_key = sampling::hash(pixel_key, kDimOcclusion);
+  }
+}
+
+// Occlusion ray j of a sample's sky term (cosine-distributed around ns): false when the
+// direction is closed without tracing (into the surface, or the ground nearer than
+// ao_distance).
+bool sky_ray_direction(const FrameContext& f, const PendingSample& ps, uint32_t sample,
+                       uint32_t j, glm::vec3& dir) {
   const uint32_t n = static_cast<uint32_t>(f.ao_samples);
   const uint32_t total = n * static_cast<uint32_t>(f.spp);
-  const uint32_t key = sampling::hash(pixel_key, kDimOcclusion);
-  int open = 0;
-  for (uint32_t j = 0; j < n; ++j) {
-    const sampling::Sample2D s = sampling::stratified_2d(sample * n + j, total, key);
-    const float r = std::sqrt(s.x);
-    const float phi = 2.0f * std::numbers::pi_v<float> * s.y;
-    const glm::vec3 dir =
-        r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(std::fmax(0.0f, 1.0f - s.x)) * ns;
-    // A shading normal tilted away from the geometric one can send rays into the surface.
-    if (glm::dot(dir, ng) <= 0.0f) continue;
-    if (ground_distance(f, p, dir) < f.ao_distance) continue;
-    ++c.occlusion;
-    const uint32_t ray_key =
-        f.see_through ? sampling::hash(pixel_key, sample * n + j, kDimOcclusionOpacity) : 0u;
-    if (!occluded1(f, p, dir, f.ao_distance, ray_key)) ++open;
-  }
-  return static_cast<float>(open) / static_cast<float>(n);
+  const sampling::Sample2D s = sampling::stratified_2d(sample * n + j, total, ps.sky_key);
+  const float r = std::sqrt(s.x);
+  const float phi = 2.0f * std::numbers::pi_v<float> * s.y;
+  dir = r * std::cos(phi) * ps.sky_t + r * std::sin(phi) * ps.sky_b +
+        std::sqrt(max0(1.0f - s.x)) * ps.ns;
+  // A shading normal tilted away from the geometric one can send rays into the surface.
+  if (glm::dot(dir, ps.ng) <= 0.0f) return false;
+  return !(ground_distance(f, ps.p_off, dir) < f.ao_distance);
 }
 
 glm::vec3 direct_light(const glm::vec3& ns, const glm::vec3& view, const glm::vec3& l,
@@ -279,23 +322,23 @@ glm::vec3 direct_light(const glm::vec3& ns, const glm::vec3& view, const glm::ve
   glm::vec3 result = albedo * ndl;
   if (m.power > 0.0f && !is_black(m.specular)) {
     const glm::vec3 h = glm::normalize(l + view);
-    result += m.specular * std::pow(std::fmax(0.0f, glm::dot(ns, h)), m.power);
+    result += m.specular * std::pow(max0(glm::dot(ns, h)), m.power);
   }
   return result * radiance;
 }
 
 // `tint` is texture x vertex colour at the hit (render/mesh.h); it multiplies the diffuse.
-SampleValue shade_surface(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir,
-                          const Hit& hit, const ShadeMaterial& sm, const glm::vec4& tint,
-                          uint32_t pixel_key, uint32_t sample, Counters& c) {
+void resolve_surface(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir,
+                     const Hit& hit, const ShadeMaterial& sm, const glm::vec4& tint,
+                     uint32_t pixel_key, uint32_t sample, PendingSample& ps) {
   const InstanceRecord& inst = f.scene->instances[hit.instance];
   const MeshRecord& mesh = *inst.mesh;
   const glm::uvec3 tri = mesh.triangles[hit.prim];
   const float w0 = 1.0f - hit.u - hit.v;
 
   // Normals transform with the inverse transpose, which keeps their outward sense under
-  // mirroring; skinned data is already in world space.
-  glm::vec3 ng = glm::normalize(inst.world_from_object_normals * hit.ng_object);
+  // mirroring; skinned and merged static data is already in world space.
+  glm::vec3 ng = glm::normalize(inst.world_from_hit_normals * hit.ng_object);
   if (glm::dot(ng, dir) > 0.0f) ng = -ng;
   glm::vec3 ns = ng;
   const std::vector<glm::vec3>& normals = inst.skinned ? inst.posed_normals : mesh.normals;
@@ -308,64 +351,42 @@ SampleValue shade_surface(const FrameContext& f, const glm::vec3& org, const glm
       if (glm::dot(ns, ng) < 0.0f) ns = -ns;
     }
   }
-  const Material& m = sm.material;
-  const glm::vec3 albedo = glm::vec3(m.diffuse) * glm::vec3(tint);
+  ps.kind = PendingSample::Kind::surface;
+  ps.material = &sm.material;
+  ps.albedo = glm::vec3(sm.material.diffuse) * glm::vec3(tint);
   const glm::vec3 p = org + hit.t * dir;
-  const glm::vec3 p_off = p + ng * f.eps;
-  const glm::vec3 view = -dir;
-
-  glm::vec3 color = m.emissive;
-  if (!is_black(f.key_radiance) && glm::dot(ns, f.key_dir) > 0.0f) {
-    const float vis = key_visibility(f, p_off, ng, pixel_key, sample, c);
-    if (vis > 0.0f) color += vis * direct_light(ns, view, f.key_dir, f.key_radiance, albedo, m);
-  }
-  if (!is_black(f.fill_radiance) && glm::dot(ng, f.fill_dir) > 0.0f) {
-    color += direct_light(ns, view, f.fill_dir, f.fill_radiance, albedo, m);
-  }
-  if (!is_black(f.rim_radiance) && glm::dot(ng, f.rim_dir) > 0.0f) {
-    color += direct_light(ns, view, f.rim_dir, f.rim_radiance, albedo, m);
-  }
-  if (!is_black(f.sky)) {
-    color += f.sky * albedo * sky_visibility(f, p_off, ns, ng, pixel_key, sample, c);
-  }
-  SampleValue out;
-  out.rgba = glm::vec4(color, 1.0f);
+  ps.p_off = p + ng * f.eps;
+  ps.view = -dir;
+  ps.ng = ng;
+  ps.ns = ns;
+  plan_light_rays(f, pixel_key, sample,
+                  !is_black(f.key_radiance) && glm::dot(ns, f.key_dir) > 0.0f, !is_black(f.sky),
+                  ps);
   // View-axis depth, what compositors expect of Z: dir is unit length, so t * cos(angle to the
   // forward axis) is the hit's camera-space z (the same for every pixel of a facing plane).
-  out.depth = hit.t * glm::dot(dir, f.forward);
-  out.normal = ns;
-  out.id = inst.user_id;
-  out.cryptomatte_id_bits = inst.cryptomatte_id_bits;
-  return out;
+  ps.value.depth = hit.t * glm::dot(dir, f.forward);
+  ps.value.normal = ns;
+  ps.value.id = inst.user_id;
+  ps.value.cryptomatte_id_bits = inst.cryptomatte_id_bits;
 }
 
-SampleValue shade_ground(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float t,
-                         uint32_t pixel_key, uint32_t sample, Counters& c) {
+void resolve_ground(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float t,
+                    uint32_t pixel_key, uint32_t sample, PendingSample& ps) {
   const glm::vec3 up(0.0f, 1.0f, 0.0f);
-  const glm::vec3 p = org + t * dir;
-  const glm::vec3 p_off = p + up * f.eps;
-  const bool key_above = f.key_dir.y > 0.0f && !is_black(f.key_radiance);
-  const float key_vis = key_above ? key_visibility(f, p_off, up, pixel_key, sample, c) : 0.0f;
-  SampleValue out;
-  if (f.ground.mode == GroundMode::shadow_catcher) {
-    const float shadow = key_above ? (1.0f - key_vis) * f.ground.shadow_opacity : 0.0f;
-    out.rgba = glm::vec4(0.0f, 0.0f, 0.0f, shadow) + (1.0f - shadow) * f.background;
-    return out;
-  }
-  glm::vec3 color(0.0f);
-  if (key_above) color += key_vis * f.key_radiance * f.key_dir.y;
-  if (f.fill_dir.y > 0.0f) color += f.fill_radiance * f.fill_dir.y;
-  if (f.rim_dir.y > 0.0f) color += f.rim_radiance * f.rim_dir.y;
-  if (!is_black(f.sky)) color += f.sky * sky_visibility(f, p_off, up, up, pixel_key, sample, c);
-  out.rgba = glm::vec4(color * f.ground.albedo, 1.0f);
-  return out;
+  ps.kind = PendingSample::Kind::ground;
+  ps.p_off = (org + t * dir) + up * f.eps;
+  ps.ng = up;
+  ps.ns = up;
+  plan_light_rays(f, pixel_key, sample, f.key_dir.y > 0.0f && !is_black(f.key_radiance),
+                  f.ground.mode == GroundMode::visible && !is_black(f.sky), ps);
 }
 
 // Follows one camera ray from its first object hit (or miss) through stochastically skipped
-// transparent surfaces to the sample's value.
-SampleValue shade_camera_ray(const FrameContext& f, const glm::vec3& dir, Hit hit,
-                             uint32_t pixel_key, uint32_t sample, Counters& c) {
+// transparent surfaces to what the sample ends on.
+PendingSample resolve_camera_ray(const FrameContext& f, const glm::vec3& dir, Hit hit,
+                                 uint32_t pixel_key, uint32_t sample, Counters& c) {
   const glm::vec3& org = f.eye;
+  PendingSample ps;
   for (int layer = 0;; ++layer) {
     const float t_ground = ground_distance(f, org, dir);
     if (hit.valid() && hit.t < t_ground) {
@@ -385,15 +406,83 @@ SampleValue shade_camera_ray(const FrameContext& f, const glm::vec3& dir, Hit hi
           continue;
         }
       }
-      return shade_surface(f, org, dir, hit, sm, tint, pixel_key, sample, c);
+      resolve_surface(f, org, dir, hit, sm, tint, pixel_key, sample, ps);
+      return ps;
     }
-    if (t_ground < kInf) return shade_ground(f, org, dir, t_ground, pixel_key, sample, c);
-    SampleValue miss;
-    miss.rgba = f.background;
-    return miss;
+    if (t_ground < kInf) {
+      resolve_ground(f, org, dir, t_ground, pixel_key, sample, ps);
+      return ps;
+    }
+    ps.value.rgba = f.background;
+    return ps;
   }
 }
 
+// The sample's value from its resolved surface, the key light's visibility (0 or 1) and the
+// number of its occlusion rays that reached the sky (of ao_samples).
+SampleValue finish_sample(const FrameContext& f, const PendingSample& ps, float key_visibility,
+                          int sky_open) {
+  const float sky_visibility =
+      ps.sky_rays ? static_cast<float>(sky_open) / static_cast<float>(f.ao_samples) : 1.0f;
+  SampleValue out = ps.value;
+  if (ps.kind == PendingSample::Kind::surface) {
+    const Material& m = *ps.material;
+    glm::vec3 color = m.emissive;
+    if (ps.key_lit && key_visibility > 0.0f) {
+      color += key_visibility * direct_light(ps.ns, ps.view, f.key_dir, f.key_radiance, ps.albedo, m);
+    }
+    if (!is_black(f.fill_radiance) && glm::dot(ps.ng, f.fill_dir) > 0.0f) {
+      color += direct_light(ps.ns, ps.view, f.fill_dir, f.fill_radiance, ps.albedo, m);
+    }
+    if (!is_black(f.rim_radiance) && glm::dot(ps.ng, f.rim_dir) > 0.0f) {
+      color += direct_light(ps.ns, ps.view, f.rim_dir, f.rim_radiance, ps.albedo, m);
+    }
+    if (!is_black(f.sky)) color += f.sky * ps.albedo * sky_visibility;
+    out.rgba = glm::vec4(color, 1.0f);
+  } else if (ps.kind == PendingSample::Kind::ground) {
+    if (f.ground.mode == GroundMode::shadow_catcher) {
+      const float shadow = ps.key_lit ? (1.0f - key_visibility) * f.ground.shadow_opacity : 0.0f;
+      out.rgba = glm::vec4(0.0f, 0.0f, 0.0f, shadow) + (1.0f - shadow) * f.background;
+      return out;
+    }
+    glm::vec3 color(0.0f);
+    if (ps.key_lit) color += key_visibility * f.key_radiance * f.key_dir.y;
+    if (f.fill_dir.y > 0.0f) color += f.fill_radiance * f.fill_dir.y;
+    if (f.rim_dir.y > 0.0f) color += f.rim_radiance * f.rim_dir.y;
+    if (!is_black(f.sky)) color += f.sky * sky_visibility;
+    out.rgba = glm::vec4(color * f.ground.albedo, 1.0f);
+  }
+  return out;
+}
+
+// One camera sample with single rays throughout: what trace_pixel re-traces.
+SampleValue trace_sample_single(const FrameContext& f, const glm::vec3& dir, const Hit& hit,
+                                uint32_t pixel_key, uint32_t sample, Counters& c) {
+  const PendingSample ps = resolve_camera_ray(f, dir, hit, pixel_key, sample, c);
+  if (ps.kind == PendingSample::Kind::background) return ps.value;
+  float key_visibility = 0.0f;
+  if (ps.key_ray) {
+    ++c.shadow;
+    key_visibility =
+        occluded1(f, ps.p_off, ps.key_dir, kInf, shadow_ray_key(f, pixel_key, sample)) ? 0.0f
+                                                                                       : 1.0f;
+  }
+  int open = 0;
+  if (ps.sky_rays) {
+    const uint32_t n = static_cast<uint32_t>(f.ao_samples);
+    for (uint32_t j = 0; j < n; ++j) {
+      glm::vec3 dir_j;
+      if (!sky_ray_direction(f, ps, sample, j, dir_j)) continue;
+      ++c.occlusion;
+      if (!occluded1(f, ps.p_off, dir_j, f.ao_distance, sky_ray_key(f, pixel_key, sample * n + j))) {
+        ++open;
+      }
+    }
+  }
+  return finish_sample(f, ps, key_visibility, open);
+}
+
+// The camera ray through continuous pixel position (px, py).
 glm::vec3 primary_direction(const FrameContext& f, float px, float py) {
   const float sx = (2.0f * px / static_cast<float>(f.width) - 1.0f) * f.tan_x;
   const float sy = (1.0f - 2.0f * py / static_cast<float>(f.height)) * f.tan_y;
@@ -405,28 +494,38 @@ struct Packet;
 template <>
 struct Packet<8> {
   using RayHit = RTCRayHit8;
+  using Ray = RTCRay8;
   static constexpr int kW = 4, kH = 2;
   static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) {
     rtcIntersect8(valid, s, c, r);
+  }
+  static void occluded(const int* valid, RTCScene s, RTCIntersectContext* c, Ray* r) {
+    rtcOccluded8(valid, s, c, r);
   }
 };
 template <>
 struct Packet<16> {
   using RayHit = RTCRayHit16;
+  using Ray = RTCRay16;
   static constexpr int kW = 4, kH = 4;
   static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) {
     rtcIntersect16(valid, s, c, r);
   }
+  static void occluded(const int* valid, RTCScene s, RTCIntersectContext* c, Ray* r) {
+    rtcOccluded16(valid, s, c, r);
+  }
 };
 
-// Per-tile accumulation, on the stack: no heap traffic per pixel. `cryptomatte` is the
-// worker thread's accumulator (indexed like the arrays, y * kMaxTile + x), null when the
-// Cryptomatte AOV is off.
+// Per-tile state, on the stack: no heap traffic per pixel. Indexed y * kMaxTile + x.
+// `cryptomatte` is the worker thread's accumulator, null when the Cryptomatte AOV is off.
 struct TileAccum {
   glm::vec4 rgba[kMaxTile * kMaxTile];
   float depth[kMaxTile * kMaxTile];
   glm::vec3 normal[kMaxTile * kMaxTile];
   uint32_t id[kMaxTile * kMaxTile];
+  // Per pixel, for every sample pass: its random-number key and its jitter pattern's keys.
+  uint32_t pixel_key[kMaxTile * kMaxTile];
+  sampling::StratifiedKey jitter_key[kMaxTile * kMaxTile];
   CryptomatteAccumulator* cryptomatte = nullptr;
 };
 
@@ -452,9 +551,12 @@ inline uint32_t pixel_key(const FrameContext& f, int x, int y) {
   return sampling::hash(f.frame_key, static_cast<uint32_t>(x), static_cast<uint32_t>(y));
 }
 
-inline glm::vec2 pixel_jitter(uint32_t pixel_key, uint32_t sample, int spp) {
-  const sampling::Sample2D s = sampling::stratified_2d(sample, static_cast<uint32_t>(spp),
-                                                       sampling::hash(pixel_key, kDimPixel));
+inline sampling::StratifiedKey jitter_key(uint32_t pixel_key) {
+  return sampling::StratifiedKey(sampling::hash(pixel_key, kDimPixel));
+}
+
+inline glm::vec2 pixel_jitter(const sampling::StratifiedKey& key, uint32_t sample, int spp) {
+  const sampling::Sample2D s = sampling::stratified_2d(sample, static_cast<uint32_t>(spp), key);
   return glm::vec2(s.x, s.y);
 }
 
@@ -462,17 +564,104 @@ void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample
                        Counters& c) {
   for (int y = 0; y < r.h; ++y) {
     for (int x = 0; x < r.w; ++x) {
+      const int i = y * kMaxTile + x;
       const int px = r.x0 + x, py = r.y0 + y;
-      const uint32_t key = pixel_key(f, px, py);
-      const glm::vec2 j = pixel_jitter(key, sample, f.spp);
+      const glm::vec2 j = pixel_jitter(acc.jitter_key[i], sample, f.spp);
       const glm::vec3 dir =
           primary_direction(f, static_cast<float>(px) + j.x, static_cast<float>(py) + j.y);
       ++c.primary;
       const Hit hit = intersect1(f, f.eye, dir, 0.0f);
-      accumulate(acc, y * kMaxTile + x, shade_camera_ray(f, dir, hit, key, sample, c), f.aovs);
+      accumulate(acc, i, trace_sample_single(f, dir, hit, acc.pixel_key[i], sample, c), f.aovs);
     }
   }
 }
+
+// Packet lanes that carry no ray: an empty interval with finite data, which emulated packet
+// widths need besides valid = 0 (they treat tnear <= tfar as live, render-anchors §4).
+template <typename RayN>
+inline void set_ray_lane(RayN& ray, int lane, const glm::vec3& org, const glm::vec3& dir,
+                         float tfar) {
+  ray.org_x[lane] = org.x;
+  ray.org_y[lane] = org.y;
+  ray.org_z[lane] = org.z;
+  ray.dir_x[lane] = dir.x;
+  ray.dir_y[lane] = dir.y;
+  ray.dir_z[lane] = dir.z;
+  ray.tnear[lane] = 0.0f;
+  ray.tfar[lane] = tfar;
+  ray.time[lane] = 0.0f;
+  ray.mask[lane] = 0xffffffffu;
+  ray.id[lane] = static_cast<unsigned>(lane);
+  ray.flags[lane] = 0;
+}
+
+// Occlusion queries gathered over a packet's samples: each lane that asks gets its ray; lanes
+// that do not ask stay empty. Fewer than kPacketOcclusionMin rays go one by one, which is
+// cheaper than a packet traversal for a few live lanes (the verdicts agree up to the same rare
+// grazing rounding as packet and single camera rays). `blocked` is set for every asking lane.
+constexpr int kPacketOcclusionMin = 3;
+
+template <int N>
+class OcclusionPacket {
+ public:
+  void clear() {
+    for (int k = 0; k < count_; ++k) added_[lanes_[k]] = false;
+    count_ = 0;
+  }
+  void add(int lane, const glm::vec3& org, const glm::vec3& dir, float tfar, uint32_t key) {
+    lanes_[count_++] = lane;
+    added_[lane] = true;
+    org_[lane] = org;
+    dir_[lane] = dir;
+    tfar_[lane] = tfar;
+    keys_[lane] = key;
+  }
+  int count() const { return count_; }
+  // Traces the rays added since clear(); afterwards blocked(lane) answers for each of them.
+  void trace(const FrameContext& f) {
+    if (count_ == 0) return;
+    if (count_ < kPacketOcclusionMin) {
+      for (int k = 0; k < count_; ++k) {
+        const int lane = lanes_[k];
+        blocked_[lane] = occluded1(f, org_[lane], dir_[lane], tfar_[lane], keys_[lane]);
+      }
+      return;
+    }
+    alignas(64) int valid[N];
+    alignas(64) typename Packet<N>::Ray ray;
+    for (int lane = 0; lane < N; ++lane) {
+      valid[lane] = 0;
+      set_ray_lane(ray, lane, f.eye, f.forward, -kInf);
+    }
+    for (int k = 0; k < count_; ++k) {
+      const int lane = lanes_[k];
+      valid[lane] = -1;
+      set_ray_lane(ray, lane, org_[lane], dir_[lane], tfar_[lane]);
+    }
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);  // incoherent: secondary rays
+    {
+      const ScopedOcclusionKeys scoped_keys(f.see_through ? keys_ : nullptr);
+      Packet<N>::occluded(valid, f.top, &ctx, &ray);
+    }
+    for (int k = 0; k < count_; ++k) {
+      const int lane = lanes_[k];
+      blocked_[lane] = ray.tfar[lane] < 0.0f;
+    }
+  }
+  // For a lane added since clear(), after trace().
+  bool blocked(int lane) const { return blocked_[lane]; }
+  bool was_added(int lane) const { return added_[lane]; }
+
+ private:
+  int count_ = 0;
+  int lanes_[N];
+  glm::vec3 org_[N], dir_[N];
+  float tfar_[N];
+  uint32_t keys_[N];  // indexed by lane, which is the ray id the filter reads
+  bool blocked_[N];
+  bool added_[N] = {};
+};
 
 template <int N>
 void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sample, TileAccum& acc,
@@ -483,32 +672,45 @@ void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sampl
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   alignas(64) int valid[N];
   alignas(64) typename P::RayHit rh;
-  glm::vec3 dirs[N];
-  uint32_t keys[N];
+  alignas(64) float pos_x[N], pos_y[N];
+  int local[N];
+  PendingSample pending[N];
+  OcclusionPacket<N> occlusion;
+  const float width = static_cast<float>(f.width), height = static_cast<float>(f.height);
   for (int by = 0; by < r.h; by += P::kH) {
     for (int bx = 0; bx < r.w; bx += P::kW) {
       for (int lane = 0; lane < N; ++lane) {
         const int x = bx + lane % P::kW, y = by + lane / P::kW;
         const bool active = x < r.w && y < r.h;
-        glm::vec3 dir = f.forward;
-        if (active) {
-          const int px = r.x0 + x, py = r.y0 + y;
-          keys[lane] = pixel_key(f, px, py);
-          const glm::vec2 j = pixel_jitter(keys[lane], sample, f.spp);
-          dir = primary_direction(f, static_cast<float>(px) + j.x, static_cast<float>(py) + j.y);
-        }
-        dirs[lane] = dir;
         valid[lane] = active ? -1 : 0;
+        local[lane] = active ? y * kMaxTile + x : -1;
+        glm::vec2 j(0.5f);
+        if (active) j = pixel_jitter(acc.jitter_key[local[lane]], sample, f.spp);
+        pos_x[lane] = static_cast<float>(r.x0 + x) + j.x;
+        pos_y[lane] = static_cast<float>(r.y0 + y) + j.y;
+      }
+      // The camera rays of the whole packet at once, in the operation order of
+      // primary_direction (so a lane's ray is bit for bit the single-ray path's): a loop over
+      // lanes the compiler vectorises, with no per-ray divide or square root latency chain.
+      for (int lane = 0; lane < N; ++lane) {
+        const float sx = (2.0f * pos_x[lane] / width - 1.0f) * f.tan_x;
+        const float sy = (1.0f - 2.0f * pos_y[lane] / height) * f.tan_y;
+        const float dx = f.forward.x + sx * f.right.x + sy * f.up.x;
+        const float dy = f.forward.y + sx * f.right.y + sy * f.up.y;
+        const float dz = f.forward.z + sx * f.right.z + sy * f.up.z;
+        const float inv_len = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
+        rh.ray.dir_x[lane] = dx * inv_len;
+        rh.ray.dir_y[lane] = dy * inv_len;
+        rh.ray.dir_z[lane] = dz * inv_len;
+      }
+      for (int lane = 0; lane < N; ++lane) {
         rh.ray.org_x[lane] = f.eye.x;
         rh.ray.org_y[lane] = f.eye.y;
         rh.ray.org_z[lane] = f.eye.z;
-        rh.ray.dir_x[lane] = dir.x;
-        rh.ray.dir_y[lane] = dir.y;
-        rh.ray.dir_z[lane] = dir.z;
         rh.ray.tnear[lane] = 0.0f;
         // Emulated packet widths ignore `valid` and treat tnear <= tfar as live, so inactive
         // lanes must be empty intervals with finite data (render-anchors §4).
-        rh.ray.tfar[lane] = active ? kInf : -kInf;
+        rh.ray.tfar[lane] = valid[lane] ? kInf : -kInf;
         rh.ray.time[lane] = 0.0f;
         rh.ray.mask[lane] = 0xffffffffu;
         rh.ray.id[lane] = static_cast<unsigned>(lane);
@@ -517,22 +719,58 @@ void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sampl
         rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
       }
       P::intersect(valid, f.top, &ctx, &rh);
+
+      bool any_sky = false;
+      occlusion.clear();
       for (int lane = 0; lane < N; ++lane) {
         if (!valid[lane]) continue;
         ++c.primary;
-        Hit hit;
-        if (rh.hit.geomID[lane] != RTC_INVALID_GEOMETRY_ID &&
-            rh.hit.instID[0][lane] != RTC_INVALID_GEOMETRY_ID) {
-          hit.t = rh.ray.tfar[lane];
-          hit.u = rh.hit.u[lane];
-          hit.v = rh.hit.v[lane];
-          hit.ng_object = glm::vec3(rh.hit.Ng_x[lane], rh.hit.Ng_y[lane], rh.hit.Ng_z[lane]);
-          hit.prim = rh.hit.primID[lane];
-          hit.instance = rh.hit.instID[0][lane];
+        const Hit hit =
+            make_hit(rh.ray.tfar[lane], rh.hit.u[lane], rh.hit.v[lane],
+                     glm::vec3(rh.hit.Ng_x[lane], rh.hit.Ng_y[lane], rh.hit.Ng_z[lane]),
+                     rh.hit.primID[lane], rh.hit.geomID[lane], rh.hit.instID[0][lane]);
+        const glm::vec3 dir(rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]);
+        const uint32_t key = acc.pixel_key[local[lane]];
+        PendingSample& ps = pending[lane];
+        ps = resolve_camera_ray(f, dir, hit, key, sample, c);
+        if (ps.key_ray) occlusion.add(lane, ps.p_off, ps.key_dir, kInf, shadow_ray_key(f, key, sample));
+        any_sky |= ps.sky_rays;
+      }
+      c.shadow += static_cast<uint64_t>(occlusion.count());
+      occlusion.trace(f);
+      float key_visibility[N];
+      for (int lane = 0; lane < N; ++lane) {
+        key_visibility[lane] =
+            valid[lane] && pending[lane].key_ray && !occlusion.blocked(lane) ? 1.0f : 0.0f;
+      }
+
+      int open[N] = {};
+      if (any_sky) {
+        const uint32_t n = static_cast<uint32_t>(f.ao_samples);
+        for (uint32_t j = 0; j < n; ++j) {
+          occlusion.clear();
+          for (int lane = 0; lane < N; ++lane) {
+            if (!valid[lane] || !pending[lane].sky_rays) continue;
+            glm::vec3 dir_j;
+            if (!sky_ray_direction(f, pending[lane], sample, j, dir_j)) continue;
+            occlusion.add(lane, pending[lane].p_off, dir_j, f.ao_distance,
+                          sky_ray_key(f, acc.pixel_key[local[lane]], sample * n + j));
+          }
+          c.occlusion += static_cast<uint64_t>(occlusion.count());
+          occlusion.trace(f);
+          for (int lane = 0; lane < N; ++lane) {
+            // Only lanes added this round were traced; the others keep their count.
+            if (valid[lane] && pending[lane].sky_rays && occlusion.was_added(lane) &&
+                !occlusion.blocked(lane)) {
+              ++open[lane];
+            }
+          }
         }
-        const int x = bx + lane % P::kW, y = by + lane / P::kW;
-        accumulate(acc, y * kMaxTile + x,
-                   shade_camera_ray(f, dirs[lane], hit, keys[lane], sample, c), f.aovs);
+      }
+      for (int lane = 0; lane < N; ++lane) {
+        if (!valid[lane]) continue;
+        accumulate(acc, local[lane], finish_sample(f, pending[lane], key_visibility[lane], open[lane]),
+                   f.aovs);
       }
     }
   }
@@ -567,6 +805,8 @@ void render_tile(const FrameContext& f, const TileRect& r, int packet_width,
       acc.depth[i] = kInf;
       acc.normal[i] = glm::vec3(0.0f);
       acc.id[i] = kNoInstanceId;
+      acc.pixel_key[i] = pixel_key(f, r.x0 + x, r.y0 + y);
+      acc.jitter_key[i] = jitter_key(acc.pixel_key[i]);
     }
   }
   // Samples outermost keeps each packet on one coherent sub-pixel pattern, and adds every
@@ -609,8 +849,7 @@ float surface_opacity(const MeshRecord& mesh, uint32_t prim, float u, float v) {
 // order, and every call must reach the same verdict; the product of pass chances along the ray
 // is then the expected transmission, whatever the traversal order or thread count.
 void transparent_occlusion_filter(const RTCFilterFunctionNArguments* args) {
-  if (occlusion_ray_key == nullptr) return;
-  const uint32_t key = *occlusion_ray_key;
+  if (occlusion_ray_keys == nullptr) return;
   const auto* mesh = static_cast<const MeshRecord*>(args->geometryUserPtr);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
@@ -618,7 +857,10 @@ void transparent_occlusion_filter(const RTCFilterFunctionNArguments* args) {
     const float opacity = surface_opacity(*mesh, prim, RTCHitN_u(args->hit, args->N, i),
                                           RTCHitN_v(args->hit, args->N, i));
     if (opacity >= 1.0f) continue;
-    const uint32_t instance = RTCHitN_instID(args->hit, args->N, i, 0);
+    // The ray's id is its lane in the traced packet (0 for a single ray): the index of its key.
+    const uint32_t key = occlusion_ray_keys[RTCRayN_id(args->ray, args->N, i)];
+    const uint32_t instance = instance_index(RTCHitN_instID(args->hit, args->N, i, 0),
+                                             RTCHitN_geomID(args->hit, args->N, i));
     if (sampling::to_unit_float(sampling::hash(key, instance, prim)) >= opacity) args->valid[i] = 0;
   }
 }
@@ -878,12 +1120,14 @@ Expected<std::vector<SampleTrace>> trace_pixel(const Scene& scene, const Camera&
   ScopedFtzDaz fp_mode;  // the same floating-point mode as a render tile
   Counters c;
   const uint32_t key = pixel_key(f, x, y);
+  const sampling::StratifiedKey jitter = jitter_key(key);
   for (int i = 0; i < settings.spp; ++i) {
     const uint32_t sample = static_cast<uint32_t>(i);
-    const glm::vec2 j = pixel_jitter(key, sample, f.spp);
+    const glm::vec2 j = pixel_jitter(jitter, sample, f.spp);
     const glm::vec2 position(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
     const glm::vec3 dir = primary_direction(f, position.x, position.y);
-    const SampleValue v = shade_camera_ray(f, dir, intersect1(f, f.eye, dir, 0.0f), key, sample, c);
+    const SampleValue v =
+        trace_sample_single(f, dir, intersect1(f, f.eye, dir, 0.0f), key, sample, c);
     samples.push_back(SampleTrace{position, dir, v.rgba, v.depth, v.id, v.cryptomatte_id_bits});
   }
   s = scene.data().device->take_error("trace: tracing");

@@ -25,9 +25,10 @@
 // Sampling: `spp` stratified samples per pixel with a box filter. Every random number is
 // derived from (seed, frame, pixel, sample, dimension), so a pixel's value is a pure function
 // of (scene, camera, settings, frame, pixel) and images are bit-identical for any thread
-// count, tile size or tile order. Primary rays are traced in coherent 4x4 (16-wide) or 4x2
-// (8-wide) packets where the CPU supports them natively, shadow and occlusion rays one by
-// one. Packet and single-ray tracing give the same image up to rare grazing-angle pixels.
+// count, tile size or tile order. Camera rays are traced in coherent 4x4 (16-wide) or 4x2
+// (8-wide) packets where the CPU supports them natively, and the shadow and occlusion rays of
+// a packet's samples as packets of the same width (fewer than three go one by one). Packet and
+// single-ray tracing give the same image up to rare grazing-angle pixels.
 #pragma once
 
 #include <atomic>

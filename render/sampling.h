@@ -44,7 +44,9 @@ constexpr float to_unit_float(uint32_t bits) {
 constexpr uint32_t permute(uint32_t index, uint32_t n, uint32_t key) {
   if (n <= 1) return 0;
   const uint32_t mask = std::bit_ceil(n) - 1u;
-  const int bits = std::popcount(mask);
+  // The number of set bits of the all-ones mask, as bit_width: popcount compiles to a library
+  // call on baseline x86-64 (no POPCNT), bit_width to one BSR.
+  const int bits = std::bit_width(mask);
   const int shift = bits > 1 ? bits / 2 : 1;
   uint32_t i = index;
   do {
@@ -67,9 +69,19 @@ constexpr uint32_t permute(uint32_t index, uint32_t n, uint32_t key) {
 struct Sample2D {
   float x, y;
 };
-constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, uint32_t key) {
-  const uint32_t sx = permute(index, count, hash(key, 0x68bc21ebu));
-  const uint32_t sy = permute(index, count, hash(key, 0x02e5be93u));
+// A pattern's key with the two permutation keys derived from it, for callers that draw many
+// samples of one pattern (a pixel's camera samples): stratified_2d(i, n, StratifiedKey(k)) is
+// stratified_2d(i, n, k), bit for bit.
+struct StratifiedKey {
+  StratifiedKey() = default;
+  constexpr explicit StratifiedKey(uint32_t k)
+      : key(k), x_key(hash(k, 0x68bc21ebu)), y_key(hash(k, 0x02e5be93u)) {}
+  uint32_t key = 0, x_key = 0, y_key = 0;
+};
+constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, const StratifiedKey& k) {
+  const uint32_t key = k.key;
+  const uint32_t sx = permute(index, count, k.x_key);
+  const uint32_t sy = permute(index, count, k.y_key);
   const float jx = to_unit_float(hash(key, index, 0x1u));
   const float jy = to_unit_float(hash(key, index, 0x2u));
   const float inv = 1.0f / static_cast<float>(count);
@@ -79,6 +91,9 @@ constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, uint32_t key) {
   if (x >= 1.0f) x = 0x1.fffffep-1f;
   if (y >= 1.0f) y = 0x1.fffffep-1f;
   return Sample2D{x, y};
+}
+constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, uint32_t key) {
+  return stratified_2d(index, count, StratifiedKey(key));
 }
 
 }  // namespace xanim::render::sampling

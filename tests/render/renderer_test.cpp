@@ -781,6 +781,36 @@ TEST(RendererTransparentShadows, DeterministicForAnyThreadCount) {
       0);
 }
 
+// renderer.h: the shadow and occlusion rays of a packet's samples are traced as packets, each
+// lane with its own ray's pass-or-block key (the ray id the filter reads): a see-through scene
+// renders as with single rays, up to the rare grazing pixels opaque scenes have too. A key taken
+// from another lane would change most pixels under the sheet.
+TEST(RendererTransparentShadows, PacketsKeepEachRaysOwnChoices) {
+  MeshData sheet = occluder(HalfBy::diffuse_alpha, 1.0f, "");
+  const glm::mat4 flat =
+      glm::rotate(glm::mat4(1.0f), std::numbers::pi_v<float> / 2, glm::vec3(1, 0, 0));
+  Scene scene = scene_with_mesh(sheet, flat);
+  RenderSettings s = plain_settings(48, 48, 4);
+  s.lighting.key.direction_to_light = glm::vec3(0.3f, 1.0f, 0.2f);
+  s.lighting.sky = glm::vec3(0.5f);
+  s.lighting.ao_samples = 3;
+  s.ground.mode = GroundMode::visible;
+  s.ground.height = -1.0f;
+  s.packets = PacketMode::single;
+  const Camera cam = front_camera(4.0f, 50.0f);
+  const Framebuffer single = test::render_or_die(scene, cam, s, 2);
+  for (PacketMode mode : {PacketMode::packet8, PacketMode::packet16}) {
+    s.packets = mode;
+    Framebuffer packets;
+    const Expected<RenderStats> stats = render(scene, cam, s, 2, packets);
+    ASSERT_TRUE(stats.has_value());
+    EXPECT_GT(stats->shadow_rays, 2000u);
+    EXPECT_GT(stats->occlusion_rays, 6000u);
+    const test::Difference d = test::compare(single, packets, 1e-3f);
+    EXPECT_LE(d.pixels_over, 2) << "width " << stats->packet_width << " max " << d.max_error;
+  }
+}
+
 // --- Determinism ----------------------------------------------------------------------------
 
 Scene busy_scene() {
