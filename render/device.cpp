@@ -76,14 +76,17 @@ void Device::on_error(void* user, RTCError code, const char* message) {
   }
 }
 
-Expected<void> Device::take_error(const std::string& context) {
+Expected<void> Device::take_error(std::string_view context) {
   std::string error;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     error.swap(first_error_);
   }
   if (error.empty()) return ok();
-  return unexpected(context + ": embree " + error);
+  std::string message(context);
+  message += ": embree ";
+  message += error;
+  return unexpected(std::move(message));
 }
 
 }  // namespace xanim::render

@@ -13,6 +13,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 
 #include <embree3/rtcore.h>
 
@@ -42,8 +43,9 @@ class Device {
   RTCDevice handle() const { return device_; }
 
   // Returns the first Embree error recorded since the previous call, prefixed by `context`,
-  // and clears it; ok when there was none. Thread-safe.
-  Expected<void> take_error(const std::string& context);
+  // and clears it; ok when there was none. Thread-safe. Allocates only to report an error, so
+  // per-frame code can call it freely.
+  Expected<void> take_error(std::string_view context);
 
   // Widest ray packet (16, 8, 4 or 1) the selected kernels trace natively.
   int native_packet_width() const { return native_packet_width_; }

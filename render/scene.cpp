@@ -61,6 +61,17 @@ RTCGeometry new_triangle_geometry(RTCDevice device, const MeshRecord& mesh, floa
   return geom;
 }
 
+// A fixed instance's vertices: the mesh's, placed in world space, into Embree's packed xyz
+// vertex buffer.
+void place_vertices(const MeshRecord& mesh, const glm::mat4& world_from_object, float* vertices) {
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    const glm::vec3 p = glm::vec3(world_from_object * glm::vec4(mesh.positions[i], 1.0f));
+    vertices[3 * i] = p.x;
+    vertices[3 * i + 1] = p.y;
+    vertices[3 * i + 2] = p.z;
+  }
+}
+
 // Linear blend skinning of one instance (render/skinning.h) into Embree's vertex buffer, which
 // holds packed xyz floats: the layout of glm::vec3.
 void pose_skinned_instance(InstanceRecord& inst, float* vertices) {
@@ -91,7 +102,10 @@ SceneData::~SceneData() {
     if (inst.rtc_instance) rtcReleaseGeometry(inst.rtc_instance);
     if (inst.skin_geometry) rtcReleaseGeometry(inst.skin_geometry);
     if (inst.skin_scene) rtcReleaseScene(inst.skin_scene);
+    if (inst.fixed_geometry) rtcReleaseGeometry(inst.fixed_geometry);
   }
+  if (fixed_instance) rtcReleaseGeometry(fixed_instance);
+  if (fixed) rtcReleaseScene(fixed);
   for (auto& mesh : meshes) {
     if (mesh->rtc_scene) rtcReleaseScene(mesh->rtc_scene);
   }
@@ -169,8 +183,33 @@ Expected<MeshId> Scene::add_mesh(const MeshData& mesh, std::vector<std::string>*
   return static_cast<MeshId>(data_->meshes.size() - 1);
 }
 
+// The fixed group's BVH and its one top-level instance, made with the first fixed instance.
+Expected<void> make_fixed_group(SceneData& d) {
+  if (d.fixed != nullptr) return ok();
+  RTCDevice device = d.device->handle();
+  RTCScene fixed = rtcNewScene(device);
+  RTCGeometry inst = fixed ? rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE) : nullptr;
+  if (inst != nullptr) {
+    // Built once per shot and traced by every ray: spend the build on spatial splits.
+    rtcSetSceneBuildQuality(fixed, RTC_BUILD_QUALITY_HIGH);
+    rtcSetGeometryInstancedScene(inst, fixed);
+    const glm::mat4 identity(1.0f);
+    rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, glm::value_ptr(identity));
+    rtcAttachGeometryByID(d.top, inst, kFixedGroupId);
+  }
+  Expected<void> err = d.device->take_error("instance: creating the fixed meshes' BVH");
+  if (!err.has_value() || inst == nullptr) {
+    if (inst) rtcReleaseGeometry(inst);
+    if (fixed) rtcReleaseScene(fixed);
+    return err.has_value() ? unexpected("instance: cannot create the fixed meshes' BVH") : err;
+  }
+  d.fixed = fixed;
+  d.fixed_instance = inst;
+  return ok();
+}
+
 Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_from_object,
-                                         uint32_t id) {
+                                         uint32_t id, Placement placement) {
   if (mesh_id >= data_->meshes.size()) {
     return unexpected("instance: unknown mesh " + std::to_string(mesh_id) + " (" +
                       std::to_string(data_->meshes.size()) + " meshes)");
@@ -180,6 +219,36 @@ Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_
   if (!s.has_value()) return unexpected(s.error());
   MeshRecord& mesh = *data_->meshes[mesh_id];
   RTCDevice device = data_->device->handle();
+  const auto index = static_cast<uint32_t>(data_->instances.size());
+  InstanceRecord rec;
+  rec.mesh = &mesh;
+  rec.user_id = id;
+  rec.world_from_object = world_from_object;
+  rec.world_from_object_normals = normal_matrix(world_from_object);
+  if (placement == Placement::fixed) {
+    if (Expected<void> group = make_fixed_group(*data_); !group.has_value()) return unexpected(group.error());
+    float* vertices = nullptr;
+    RTCGeometry geom = new_triangle_geometry(device, mesh, &vertices);
+    if (geom != nullptr) {
+      place_vertices(mesh, world_from_object, vertices);
+      rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
+      rtcCommitGeometry(geom);
+      rtcAttachGeometryByID(data_->fixed, geom, index);
+    }
+    Expected<void> err = data_->device->take_error("instance: placing a fixed mesh");
+    if (!err.has_value() || geom == nullptr) {
+      if (geom) rtcReleaseGeometry(geom);
+      return err.has_value() ? unexpected("instance: cannot place a fixed mesh")
+                             : unexpected(err.error());
+    }
+    rec.fixed = true;
+    rec.fixed_geometry = geom;  // kept to re-place its vertices
+    rec.transform_dirty = false;
+    data_->fixed_dirty = true;
+    data_->instances.push_back(std::move(rec));
+    data_->committed = false;
+    return index;
+  }
   if (mesh.rtc_scene == nullptr) {
     RTCScene proto = rtcNewScene(device);
     float* vertices = nullptr;
@@ -204,7 +273,7 @@ Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_
   RTCGeometry inst = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
   if (inst != nullptr) {
     rtcSetGeometryInstancedScene(inst, mesh.rtc_scene);
-    rtcAttachGeometryByID(data_->top, inst, static_cast<unsigned>(data_->instances.size()));
+    rtcAttachGeometryByID(data_->top, inst, top_level_id(index));
   }
   Expected<void> err = data_->device->take_error("instance: creating the instance");
   if (!err.has_value() || inst == nullptr) {
@@ -212,15 +281,11 @@ Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_
     return err.has_value() ? unexpected("instance: cannot create the instance")
                            : unexpected(err.error());
   }
-  InstanceRecord rec;
-  rec.mesh = &mesh;
-  rec.user_id = id;
-  rec.world_from_object = world_from_object;
-  rec.world_from_object_normals = normal_matrix(world_from_object);
+  rec.world_from_hit_normals = rec.world_from_object_normals;
   rec.rtc_instance = inst;
   data_->instances.push_back(std::move(rec));
   data_->committed = false;
-  return static_cast<InstanceId>(data_->instances.size() - 1);
+  return index;
 }
 
 Expected<InstanceId> Scene::add_skinned_instance(MeshId mesh_id, uint32_t id) {
@@ -248,7 +313,8 @@ Expected<InstanceId> Scene::add_skinned_instance(MeshId mesh_id, uint32_t id) {
     inst = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
     if (inst) {
       rtcSetGeometryInstancedScene(inst, scene);
-      rtcAttachGeometryByID(data_->top, inst, static_cast<unsigned>(data_->instances.size()));
+      rtcAttachGeometryByID(data_->top, inst,
+                            top_level_id(static_cast<uint32_t>(data_->instances.size())));
     }
   }
   Expected<void> err = data_->device->take_error("skinned instance: creating the dynamic mesh");
@@ -283,15 +349,31 @@ Expected<void> Scene::set_transform(InstanceId instance, const glm::mat4& world_
                                      "instance " + std::to_string(instance) + " world_from_object");
   if (!s.has_value()) return unexpected(s.error());
   InstanceRecord& inst = data_->instances[instance];
-  inst.world_from_object = world_from_object;
   if (inst.skinned) {
+    inst.world_from_object = world_from_object;
     inst.pose_dirty = true;
+    data_->committed = false;
+    return ok();
+  }
+  // Callers pose every instance every frame; one that stays put must cost nothing (above all a
+  // fixed one, whose move rebuilds the merged BVH).
+  if (world_from_object == inst.world_from_object) return ok();
+  inst.world_from_object = world_from_object;
+  inst.world_from_object_normals = normal_matrix(world_from_object);
+  if (inst.fixed) {
+    auto* vertices = static_cast<float*>(
+        rtcGetGeometryBufferData(inst.fixed_geometry, RTC_BUFFER_TYPE_VERTEX, 0));
+    if (vertices == nullptr) return unexpected("set transform: fixed vertex buffer missing");
+    place_vertices(*inst.mesh, world_from_object, vertices);
+    rtcUpdateGeometryBuffer(inst.fixed_geometry, RTC_BUFFER_TYPE_VERTEX, 0);
+    rtcCommitGeometry(inst.fixed_geometry);
+    data_->fixed_dirty = true;
   } else {
-    inst.world_from_object_normals = normal_matrix(world_from_object);
+    inst.world_from_hit_normals = inst.world_from_object_normals;
     inst.transform_dirty = true;
   }
   data_->committed = false;
-  return ok();
+  return data_->device->take_error("set transform");
 }
 
 Expected<void> Scene::set_bone_matrices(InstanceId instance,
@@ -352,11 +434,13 @@ Expected<void> Scene::set_visible(InstanceId instance, bool visible) {
   InstanceRecord& inst = data_->instances[instance];
   if (inst.visible != visible) {
     inst.visible = visible;
+    RTCGeometry geom = inst.fixed ? inst.fixed_geometry : inst.rtc_instance;
     if (visible) {
-      rtcEnableGeometry(inst.rtc_instance);
+      rtcEnableGeometry(geom);
     } else {
-      rtcDisableGeometry(inst.rtc_instance);
+      rtcDisableGeometry(geom);
     }
+    if (inst.fixed) data_->fixed_dirty = true;
     data_->committed = false;
   }
   return data_->device->take_error("set visible");
@@ -376,8 +460,16 @@ Expected<void> Scene::commit() {
   if (!err.has_value()) return unexpected(err.error());
   for (MeshRecord* mesh : to_build) mesh->built = true;
 
-  for (size_t i = 0; i < d.instances.size(); ++i) {
-    InstanceRecord& inst = d.instances[i];
+  if (d.fixed_dirty) {
+    rtcCommitScene(d.fixed);
+    // An instance is re-committed after the scene it instances changed.
+    rtcCommitGeometry(d.fixed_instance);
+    err = d.device->take_error("commit: building the fixed meshes' BVH");
+    if (!err.has_value()) return unexpected(err.error());
+    d.fixed_dirty = false;
+  }
+
+  for (InstanceRecord& inst : d.instances) {
     if (inst.skinned && inst.pose_dirty) {
       auto* vertices = static_cast<float*>(
           rtcGetGeometryBufferData(inst.skin_geometry, RTC_BUFFER_TYPE_VERTEX, 0));
@@ -397,11 +489,13 @@ Expected<void> Scene::commit() {
                               glm::value_ptr(xfm));
       rtcCommitGeometry(inst.rtc_instance);
     }
-    err = d.device->take_error("commit: instance " + std::to_string(i));
-    if (!err.has_value()) return unexpected(err.error());
     inst.pose_dirty = false;
     inst.transform_dirty = false;
   }
+  // One check for the whole loop: a context string per instance per frame would allocate on
+  // the per-frame path, and Embree's message names what failed.
+  err = d.device->take_error("commit: updating instances");
+  if (!err.has_value()) return unexpected(err.error());
   rtcCommitScene(d.top);
   err = d.device->take_error("commit: top-level scene");
   if (!err.has_value()) return unexpected(err.error());

@@ -60,6 +60,21 @@ struct Box {
 
 struct SceneData;  // internal, see render/internal/scene_internal.h
 
+// How a rigid instance is traced: a hint about how often its transform changes, which decides
+// the cost of tracing and of moving it, never the image (up to float rounding: a fixed mesh's
+// vertices are placed in world space before tracing, a moving one's rays are taken to object
+// space).
+enum class Placement {
+  // An Embree instance of the mesh's prototype BVH: moving it costs a top-level rebuild.
+  moving,
+  // Its triangles are placed in world space into one flat BVH shared by every fixed instance
+  // of the scene (built with Embree's HIGH quality), which is traced without the instancing
+  // cost (25-35 % of tracing time through per-mesh instances). A set_transform to a different
+  // matrix, or a set_visible change, re-places it and rebuilds that whole BVH at the next
+  // commit: correct, but slow if done every frame. For meshes that stay put over the shot.
+  fixed,
+};
+
 class Scene {
  public:
   // `device` must be non-null; the scene keeps it alive.
@@ -76,9 +91,11 @@ class Scene {
   Expected<MeshId> add_mesh(const MeshData& mesh, std::vector<std::string>* warnings = nullptr);
 
   // Places mesh `mesh` rigidly. `id` is reported in the id AOV for this instance's pixels (any
-  // value but kNoInstanceId, e.g. the index of the .X frame the mesh hangs from). Errors for an
+  // value but kNoInstanceId, e.g. the index of the .X frame the mesh hangs from). `placement`
+  // says how the instance is traced (Placement); it never changes what is seen. Errors for an
   // unknown mesh, a reserved id, or a matrix that ValidateAffine rejects.
-  Expected<InstanceId> add_instance(MeshId mesh, const glm::mat4& world_from_object, uint32_t id);
+  Expected<InstanceId> add_instance(MeshId mesh, const glm::mat4& world_from_object, uint32_t id,
+                                    Placement placement = Placement::moving);
 
   // The Cryptomatte id of `instance`'s pixels (Framebuffer::cryptomatte): the bits a
   // CryptomatteLayer::add returned for its name (so the EXR's manifest can name it), or 0 to
@@ -92,8 +109,9 @@ class Scene {
   // identity world_from_object.
   Expected<InstanceId> add_skinned_instance(MeshId mesh, uint32_t id);
 
-  // Rigid instances: the new world_from_object. Skinned instances: the matrix applied to
-  // vertices with no bone weight. Validated like AddInstance.
+  // Rigid instances: the new world_from_object (the same matrix again is no change at all).
+  // Skinned instances: the matrix applied to vertices with no bone weight. Validated like
+  // AddInstance.
   Expected<void> set_transform(InstanceId instance, const glm::mat4& world_from_object);
 
   // Skinned instances only: one finite affine matrix per bone of the mesh (exactly

@@ -49,20 +49,40 @@ struct MeshRecord {
   bool built = false;
 };
 
+// Top-level geometry ids: the merged BVH of fixed instances is 0, and every other instance i is
+// i + 1. Inside the merged BVH, fixed instance i is geometry i. So an Embree hit names its
+// instance without a table: instance_index(hit.instID[0], hit.geomID).
+constexpr uint32_t kFixedGroupId = 0;
+inline uint32_t top_level_id(uint32_t instance) {
+  return instance + 1;
+}
+inline uint32_t instance_index(uint32_t top_id, uint32_t geom_id) {
+  return top_id == kFixedGroupId ? geom_id : top_id - 1;
+}
+
 struct InstanceRecord {
   const MeshRecord* mesh = nullptr;
   uint32_t user_id = 0;
   uint32_t cryptomatte_id_bits = 0;  // 0: not in the mattes
   bool skinned = false;
+  // Placement::fixed: the triangles live in world space in SceneData::fixed.
+  bool fixed = false;
   bool visible = true;
   bool transform_dirty = true;
   bool pose_dirty = true;
   // Rigid: the instance transform. Skinned: applied to vertices without weights.
   glm::mat4 world_from_object{1.0f};
-  // Inverse transpose of the linear part, for normals (identity for skinned instances, whose
-  // posed data is already in world space).
+  // Inverse transpose of the linear part, for the mesh's normals (identity for skinned
+  // instances, whose posed data is already in world space).
   glm::mat3 world_from_object_normals{1.0f};
-  RTCGeometry rtc_instance = nullptr;  // in the top-level scene, geomID == instance index
+  // What takes Embree's geometric normal of a hit to world space: world_from_object_normals for
+  // an instanced rigid mesh, identity where Embree traced world-space triangles (skinned and
+  // fixed instances).
+  glm::mat3 world_from_hit_normals{1.0f};
+  // In the top-level scene at top_level_id(index); null for a fixed instance.
+  RTCGeometry rtc_instance = nullptr;
+  // Fixed only: its world-space triangles, geometry `index` of SceneData::fixed.
+  RTCGeometry fixed_geometry = nullptr;
   // Skinned only.
   RTCScene skin_scene = nullptr;
   RTCGeometry skin_geometry = nullptr;
@@ -83,6 +103,12 @@ void transparent_occlusion_filter(const RTCFilterFunctionNArguments* args);
 struct SceneData {
   std::shared_ptr<Device> device;
   RTCScene top = nullptr;
+  // Every fixed instance's triangles in one flat BVH, instanced once in `top` (identity, at
+  // kFixedGroupId); null until the first fixed instance. Rebuilt by the commit after any of its
+  // members moved, appeared or disappeared.
+  RTCScene fixed = nullptr;
+  RTCGeometry fixed_instance = nullptr;
+  bool fixed_dirty = false;
   std::vector<std::unique_ptr<MeshRecord>> meshes;
   std::vector<InstanceRecord> instances;
   std::unordered_map<std::string, std::shared_ptr<const Texture>> textures;

@@ -256,5 +256,110 @@ TEST(SceneTextures, MissingTextureIsAWarningAndTheColourIsUsed) {
   EXPECT_GT(with_missing.rgba[0].b, 0.1f);
 }
 
+// --- Fixed placement ---------------------------------------------------------------------------
+
+// Two spheres and a half-transparent cube, each placed fixed or moving; `fixed` picks which.
+Scene placement_scene(const std::vector<bool>& fixed) {
+  Scene scene = empty_scene();
+  const MeshId sphere = *scene.add_mesh(test::uv_sphere(0.4f, 16, 32));
+  MeshData glass = test::cube();
+  glass.materials[0].diffuse.a = 0.5f;
+  const MeshId cube = *scene.add_mesh(glass);
+  const glm::mat4 at[3] = {
+      glm::translate(glm::mat4(1.0f), glm::vec3(-0.6f, 0.0f, 0.0f)),
+      glm::scale(glm::translate(glm::mat4(1.0f), glm::vec3(0.6f, 0.1f, 0.2f)), glm::vec3(-1, 1, 1)),
+      glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.5f, -0.4f)), 0.7f,
+                  glm::vec3(1, 1, 0))};
+  const MeshId mesh[3] = {sphere, sphere, cube};
+  for (int i = 0; i < 3; ++i) {
+    const Placement p = fixed[static_cast<size_t>(i)] ? Placement::fixed : Placement::moving;
+    const Expected<InstanceId> id =
+        scene.add_instance(mesh[i], at[i], static_cast<uint32_t>(20 + i), p);
+    EXPECT_TRUE(id.has_value() && *id == static_cast<InstanceId>(i));
+    EXPECT_TRUE(scene.set_cryptomatte_id(*id, 0x3f800000u + static_cast<uint32_t>(i)).has_value());
+  }
+  EXPECT_TRUE(scene.commit().has_value());
+  return scene;
+}
+
+RenderSettings placement_settings() {
+  RenderSettings s = test::plain_settings(64, 40, 4);
+  s.lighting.key.direction_to_light = glm::vec3(0.3f, 1.0f, -0.2f);
+  s.lighting.sky = glm::vec3(0.3f);
+  s.lighting.ao_samples = 2;
+  s.ground.mode = GroundMode::visible;
+  s.ground.height = -0.6f;
+  s.aov_id = s.aov_cryptomatte = true;
+  return s;
+}
+
+// scene.h: Placement changes how an instance is traced, never what is seen. Fixed instances
+// are world-space triangles in one merged BVH, moving ones Embree instances: the image agrees up
+// to float rounding at a few edge pixels, ids and mattes name the same instances (the hit's
+// instance is found from either kind of Embree id), and see-through shadows (the occlusion
+// filter's per-instance choices) agree too. Mixed placements in one scene included.
+TEST(ScenePlacement, FixedAndMovingInstancesRenderTheSameImage) {
+  const Camera cam = Camera{glm::vec3(0.3f, 1.2f, -3.5f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 40.0f};
+  const RenderSettings s = placement_settings();
+  const Framebuffer moving = test::render_or_die(placement_scene({false, false, false}), cam, s);
+  for (const std::vector<bool>& fixed : std::vector<std::vector<bool>>{
+           {true, true, true}, {true, false, true}, {false, true, false}}) {
+    const Framebuffer fb = test::render_or_die(placement_scene(fixed), cam, s);
+    const test::Difference d = test::compare(moving, fb, 1e-3f);
+    EXPECT_LE(d.pixels_over, 8) << fixed[0] << fixed[1] << fixed[2] << " max " << d.max_error;
+    int ids_differ = 0, ids_seen[3] = {0, 0, 0};
+    for (size_t i = 0; i < fb.id.size(); ++i) {
+      ids_differ += fb.id[i] != moving.id[i];
+      if (fb.id[i] >= 20 && fb.id[i] < 23) ++ids_seen[fb.id[i] - 20];
+    }
+    EXPECT_LE(ids_differ, 8);
+    for (int k = 0; k < 3; ++k) EXPECT_GT(ids_seen[k], 20) << k;
+  }
+}
+
+// scene.h: a fixed instance still moves, hides and reappears when asked (each rebuilds the merged
+// BVH at the next commit), and the same matrix again changes nothing.
+TEST(ScenePlacement, FixedInstancesMoveAndHideWhenAsked) {
+  Scene scene = empty_scene();
+  const MeshId cube = *scene.add_mesh(test::cube());
+  const glm::mat4 left = glm::translate(glm::mat4(1.0f), glm::vec3(-1, 0, 0));
+  const glm::mat4 right = glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0));
+  const InstanceId a = *scene.add_instance(cube, left, 10, Placement::fixed);
+  ASSERT_TRUE(scene.commit().has_value());
+  RenderSettings s = test::plain_settings(48, 24, 2);
+  s.aov_id = true;
+  const Camera cam;
+  auto centre_x = [&] {
+    const Framebuffer fb = test::render_or_die(scene, cam, s);
+    double sum = 0.0, n = 0.0;
+    for (int y = 0; y < fb.height; ++y) {
+      for (int x = 0; x < fb.width; ++x) {
+        if (fb.id[static_cast<size_t>(y) * fb.width + x] == 10) sum += x, n += 1.0;
+      }
+    }
+    return n > 0.0 ? sum / n : -1.0;
+  };
+  const double at_left = centre_x();
+  EXPECT_GT(at_left, 0.0);
+  EXPECT_LT(at_left, 24.0);
+  EXPECT_NEAR(scene.world_bounds().hi.x, -0.5f, 1e-6f);
+
+  ASSERT_TRUE(scene.set_transform(a, left).has_value());
+  EXPECT_TRUE(scene.committed());  // the same matrix: no change
+  ASSERT_TRUE(scene.set_transform(a, right).has_value());
+  EXPECT_FALSE(scene.committed());
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_NEAR(centre_x(), 47.0 - at_left, 0.5);  // mirror image of the left placement
+  EXPECT_NEAR(scene.world_bounds().lo.x, 0.5f, 1e-6f);
+
+  ASSERT_TRUE(scene.set_visible(a, false).has_value());
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_EQ(centre_x(), -1.0);
+  EXPECT_TRUE(scene.world_bounds().empty());
+  ASSERT_TRUE(scene.set_visible(a, true).has_value());
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_NEAR(centre_x(), 47.0 - at_left, 0.5);
+}
+
 }  // namespace
 }  // namespace xanim::render
