@@ -273,6 +273,37 @@ bool is_renderable_affine(const glm::mat4& m) {
   return render::validate_affine(m, "m").has_value();
 }
 
+namespace {
+
+// A frame moves when an animation of some set on the controller is bound to it (FramePose binds
+// an animation to the first frame of its name, as find() does) or to an ancestor. The timeline
+// only chooses among the controller's sets, so this holds for any timeline.
+std::vector<bool> fixed_frames(const Model& model) {
+  const std::size_t n = model.hierarchy.size();
+  std::vector<bool> animated(n, false);
+  if (model.controller) {
+    const anim::AnimationController& controller = *model.controller;
+    for (std::size_t s = 0; s < controller.animation_set_count(); ++s) {
+      const std::shared_ptr<anim::AnimationSet> set = controller.animation_set(s);
+      if (!set) continue;
+      for (std::size_t a = 0; a < set->animation_count(); ++a) {
+        std::string_view name;
+        if (set->animation_name(a, &name) != anim::D3dxStatus::ok) continue;
+        const std::size_t frame = model.hierarchy.find(name);
+        if (frame < n) animated[frame] = true;
+      }
+    }
+  }
+  std::vector<bool> fixed(n, false);
+  for (std::size_t f = 0; f < n; ++f) {  // parents first
+    const std::size_t parent = model.hierarchy.parent(f);
+    fixed[f] = !animated[f] && (parent == anim::kNoFrame || fixed[parent]);
+  }
+  return fixed;
+}
+
+}  // namespace
+
 Expected<ConvertedModel> convert_model(const Model& model, const ConvertOptions& options,
                                        std::vector<std::string>* warnings) {
   ConvertedModel out;
@@ -291,6 +322,7 @@ Expected<ConvertedModel> convert_model(const Model& model, const ConvertOptions&
     if (!paths.has_value()) return unexpected(model.source_name + ": " + paths.error().message);
     out.frame_paths = std::move(paths).value();
   }
+  out.fixed_frames = fixed_frames(model);
   std::vector<render::Material> materials;
   materials.reserve(model.materials.size());
   for (std::size_t m = 0; m < model.materials.size(); ++m) {
@@ -369,7 +401,8 @@ render::Box posed_bounds(const ConvertedModel& model,
 
 Expected<ModelScene> ModelScene::create(std::shared_ptr<render::Device> device,
                                         const ConvertedModel& model,
-                                        std::vector<std::string>* warnings) {
+                                        std::vector<std::string>* warnings,
+                                        std::span<const anim::Mat4> world_from_local) {
   Expected<render::Scene> scene = render::Scene::create(std::move(device));
   if (!scene.has_value()) return unexpected(scene.error());
   ModelScene out(std::move(scene).value());
@@ -385,11 +418,33 @@ Expected<ModelScene> ModelScene::create(std::shared_ptr<render::Device> device,
     Placed placed;
     placed.frame = mesh.frame;
     placed.skinned = mesh.data.skin.has_value();
+    const bool fixed = !placed.skinned && mesh.frame < model.fixed_frames.size() &&
+                       model.fixed_frames[mesh.frame];
     const std::uint32_t frame_id = static_cast<std::uint32_t>(mesh.frame);
+    // A fixed mesh goes straight to its place when the caller knows it, so the merged BVH is
+    // built once; one whose matrix cannot be rendered (a zero scale) waits, hidden, at identity.
+    glm::mat4 world_from_object(1.0f);
+    bool hidden = false;
+    if (fixed && world_from_local.size() == model.frame_count) {
+      const glm::mat4 placed_at = to_render(world_from_local[mesh.frame]);
+      if (is_renderable_affine(placed_at)) {
+        world_from_object = placed_at;
+      } else {
+        hidden = true;
+      }
+    }
     Expected<render::InstanceId> instance =
         placed.skinned ? out.scene_.add_skinned_instance(*id, frame_id)
-                       : out.scene_.add_instance(*id, glm::mat4(1.0f), frame_id);
+                       : out.scene_.add_instance(*id, world_from_object, frame_id,
+                                                 fixed ? render::Placement::fixed
+                                                       : render::Placement::moving);
     if (!instance.has_value()) return unexpected(instance.error().with_context(mesh.label));
+    if (hidden) {
+      if (Expected<void> s = out.scene_.set_visible(*instance, false); !s.has_value()) {
+        return unexpected(s.error().with_context(mesh.label));
+      }
+      placed.visible = false;
+    }
     if (mesh.frame < model.frame_paths.size()) {
       const uint32_t bits = layer->add(model.frame_paths[mesh.frame]);
       if (Expected<void> s = out.scene_.set_cryptomatte_id(*instance, bits); !s.has_value()) {

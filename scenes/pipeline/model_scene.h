@@ -76,6 +76,11 @@ struct ConvertedModel {
   std::size_t frame_count = 0;  // the hierarchy's size (for Pose's input)
   // Per hierarchy frame, its full path (the Cryptomatte name of the meshes it owns).
   std::vector<std::string> frame_paths;
+  // Per hierarchy frame: true when no animation of any set on the model's controller names it
+  // or one of its ancestors, so its world matrix is the same at every time. ModelScene places
+  // the rigid meshes of such frames with render::Placement::fixed (one merged BVH, no
+  // instancing cost); the others are instanced. Empty: every frame may move.
+  std::vector<bool> fixed_frames;
 };
 
 struct ConvertOptions {
@@ -115,17 +120,22 @@ std::span<const glm::vec3> skinned_world_positions(const ConvertedMesh& mesh,
 render::Box posed_bounds(const ConvertedModel& model, std::span<const anim::Mat4> world_from_local);
 
 // The Embree scene of a converted model: every mesh built once as its own prototype, placed as
-// one instance; Pose moves instances and re-skins skinned meshes, then commits (which rebuilds
-// only the top level, and refits skinned meshes).
+// one instance, except the rigid meshes of fixed frames (ConvertedModel::fixed_frames), which
+// go into one merged world-space BVH at the first Pose; Pose moves instances and re-skins
+// skinned meshes, then commits (which rebuilds only the top level, and refits skinned meshes).
 class ModelScene {
  public:
   // Adds every mesh of `model` to a new scene (what the scene needs is copied: `model` may be
   // freed afterwards). Texture load failures are warnings (appended to `*warnings`). Errors
-  // name the mesh. Every mesh's BVH is built here (the scene is committed once, in the bind
-  // pose at identity placements); Pose then only updates.
+  // name the mesh. Every BVH is built here (the scene is committed once: skinned meshes in the
+  // bind pose, rigid ones at identity placements, except that fixed meshes are placed by
+  // `world_from_local` when it holds a matrix per hierarchy frame, e.g. any pose of the model:
+  // theirs is the same in every pose). Pose then only updates; a fixed mesh created at identity
+  // moves at the first Pose, which rebuilds the merged BVH once.
   static Expected<ModelScene> create(std::shared_ptr<render::Device> device,
                                      const ConvertedModel& model,
-                                     std::vector<std::string>* warnings = nullptr);
+                                     std::vector<std::string>* warnings = nullptr,
+                                     std::span<const anim::Mat4> world_from_local = {});
 
   // The CryptoObject layer: every instance's name (its frame's path) with its id, which the
   // scene's instances carry (render::Scene::set_cryptomatte_id). What the EXR writer needs for

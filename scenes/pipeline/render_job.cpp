@@ -336,7 +336,8 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     auto device = render::Device::create(device_options);
     if (!device.has_value()) return unexpected(fail(ErrorKind::input, device.error().message));
     std::vector<std::string> warnings;
-    auto created = ModelScene::create(*device, p.converted, &warnings);
+    // The framing pass left a pose of the model there: it places the fixed meshes.
+    auto created = ModelScene::create(*device, p.converted, &warnings, p.world_from_local);
     for (const std::string& w : warnings) warn(observer, model.source_name + ": " + w);
     if (!created.has_value()) {
       return unexpected(fail(ErrorKind::input, model.source_name + ": " + created.error().message));
@@ -558,7 +559,7 @@ xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,
   }
   auto device = render::Device::create({job.isa, ""});
   if (!device.has_value()) return unexpected(fail(ErrorKind::input, device.error().message));
-  auto scene = ModelScene::create(*device, p.converted);
+  auto scene = ModelScene::create(*device, p.converted, nullptr, p.world_from_local);
   if (!scene.has_value()) return unexpected(fail(ErrorKind::input, scene.error().message));
   if (auto world = p.world_matrices(); !world) {
     return unexpected(fail(ErrorKind::runtime, world.error().message));

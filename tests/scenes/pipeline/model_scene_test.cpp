@@ -5,6 +5,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "anim/xfile/loader.h"
 #include "pipeline_test_util.h"
@@ -162,6 +163,73 @@ TEST(ModelSceneConvert, ZeroScaleHidesARigidMeshInBoundsAndScene) {
   const Expected<void> s = scene->pose(world);
   EXPECT_FALSE(s.has_value());
   EXPECT_NE(s.error().message.find("frame 0"), std::string::npos) << s.error().message;
+}
+
+// model_scene.h: a frame is fixed when no animation of the controller's sets names it or one
+// of its ancestors. Here "Arm" is animated, so "Arm" and its child "Hand" move; "Root", "Base"
+// and the top-level "Still" do not. Without a set every frame is fixed. The rigid meshes of
+// fixed frames are merged into one BVH (render::Placement::fixed) and the picture is the same
+// as with every mesh instanced, in every pose.
+//   ticks      0        30       60
+//   Arm  T     (0,0,0)  (0,1,0)  (0,0,0)
+TEST(ModelSceneFixedFrames, FramesNoAnimationReachesAreMerged) {
+  test::XFile f;
+  test::XFrame hand{"Hand", test::translate({1, 0, 0}), {test::box({0, 0, 0}, {0.3, 0.3, 0.3})}, {}};
+  test::XFrame arm{"Arm", glm::dmat4(1.0), {test::box({0, 0, 0}, {1, 0.2, 0.2})}, {hand}};
+  test::XFrame base{"Base", test::translate({-1, 0, 0}), {test::box({-0.5, -0.5, -0.5}, {0, 0, 0})}, {}};
+  f.frames.push_back({"Root", glm::dmat4(1.0), {}, {base, arm}});
+  f.frames.push_back({"Still", test::translate({0, -1, 0}), {test::box({0, 0, 0}, {0.5, 0.2, 0.5})}, {}});
+  test::XAnimationSet set{"Lift", 30.0, {}};
+  set.animations.push_back({"Arm", {}, {{0, {0, 0, 0}}, {30, {0, 1, 0}}, {60, {0, 0, 0}}}, {}});
+  f.sets.push_back(set);
+
+  const anim::xfile::Model still = load(test::XFile{f.frames, {}});
+  auto converted_still = convert_model(still, {});
+  ASSERT_TRUE(converted_still.has_value());
+  EXPECT_EQ(converted_still->fixed_frames, std::vector<bool>(still.hierarchy.size(), true));
+
+  anim::xfile::Model model = load(f);
+  auto converted = convert_model(model, {});
+  ASSERT_TRUE(converted.has_value());
+  const std::vector<bool>& fixed = converted->fixed_frames;
+  ASSERT_EQ(fixed.size(), model.hierarchy.size());
+  for (const char* name : {"Root", "Base", "Still"}) EXPECT_TRUE(fixed[model.hierarchy.find(name)]) << name;
+  for (const char* name : {"Arm", "Hand"}) EXPECT_FALSE(fixed[model.hierarchy.find(name)]) << name;
+
+  ConvertedModel all_moving = *converted;
+  all_moving.fixed_frames.clear();
+  auto device = render::Device::create();
+  ASSERT_TRUE(device.has_value());
+  std::vector<anim::Mat4> world(model.hierarchy.size());
+  ASSERT_TRUE(model.hierarchy.compute_world_from_local(world));
+  auto merged = ModelScene::create(*device, *converted, nullptr, world);
+  auto instanced = ModelScene::create(*device, all_moving);
+  ASSERT_TRUE(merged.has_value() && instanced.has_value());
+  render::Camera cam;
+  cam.from = glm::vec3(1.0f, 2.0f, -6.0f);
+  render::RenderSettings s;
+  s.width = 96;
+  s.height = 64;
+  s.spp = 2;
+  s.aov_id = true;
+  for (const glm::dvec3 arm_at : {glm::dvec3(0, 0, 0), glm::dvec3(0, 1, 0)}) {
+    // Poses by hand: the arm where the set would put it, everything else as loaded.
+    world[model.hierarchy.find("Arm")] = glm::translate(glm::dmat4(1.0), arm_at);
+    world[model.hierarchy.find("Hand")] =
+        world[model.hierarchy.find("Arm")] * test::translate({1, 0, 0});
+    ASSERT_TRUE(merged->pose(world).has_value());
+    ASSERT_TRUE(instanced->pose(world).has_value());
+    render::Framebuffer a, b;
+    ASSERT_TRUE(render::render(merged->scene(), cam, s, 0, a).has_value());
+    ASSERT_TRUE(render::render(instanced->scene(), cam, s, 0, b).has_value());
+    int differ = 0, still_pixels = 0;
+    for (size_t i = 0; i < a.rgba.size(); ++i) {
+      differ += glm::length(a.rgba[i] - b.rgba[i]) > 1e-3f || a.id[i] != b.id[i];
+      still_pixels += a.id[i] == model.hierarchy.find("Still");
+    }
+    EXPECT_LE(differ, 6) << arm_at.y;
+    EXPECT_GT(still_pixels, 20);
+  }
 }
 
 // --- Vertex colours ---------------------------------------------------------------------------
