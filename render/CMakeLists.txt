@@ -24,6 +24,8 @@ add_library(xanim_render STATIC
   image_compare.h
   image_io.cpp
   image_io.h
+  image_module.cpp
+  internal/image_module.h
   limits.h
   mesh.cpp
   mesh.h
@@ -46,7 +48,19 @@ target_include_directories(xanim_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(xanim_render PUBLIC cxx_std_20)
 target_link_libraries(xanim_render
   PUBLIC xanim::base embree glm::glm Threads::Threads
-  PRIVATE xanim::movie TBB::tbb OpenEXR::OpenEXR PkgConfig::OIIO xanim_warnings)
+  PRIVATE xanim::movie TBB::tbb OpenEXR::OpenEXR ${CMAKE_DL_LIBS} xanim_warnings)
+
+# Everything render/ does with OpenImageIO, as a module the first such call loads with dlopen
+# (render/internal/image_module.h says why): no xanim program links OpenImageIO's ~260 libraries.
+add_library(xanim_oiio MODULE oiio_module.cpp internal/image_module.h)
+target_include_directories(xanim_oiio PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_features(xanim_oiio PRIVATE cxx_std_20)
+target_link_libraries(xanim_oiio PRIVATE PkgConfig::OIIO glm::glm xanim_warnings)
+# Only the one entry point is exported.
+set_target_properties(xanim_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+# Where the build puts it: the loader's first place (then beside the running program).
+target_compile_definitions(xanim_render PRIVATE XANIM_IMAGE_MODULE_PATH="$<TARGET_FILE:xanim_oiio>")
+add_dependencies(xanim_render xanim_oiio)
 
 # Preview movies (display transform, GIF through giflib, MP4 through the ffmpeg program). A
 # target of its own, independent of Embree and OpenImageIO, so only the processes that write

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <system_error>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
+#define XANIM_RENDER_INTERNAL  // render/internal/ is private to render/
+#include "render/internal/image_module.h"
 
 namespace xanim::render {
 namespace {
@@ -120,104 +120,58 @@ xanim::Expected<ContactSheetLayout> write_contact_sheet(const std::string& png_p
     return xanim::unexpected(std::move(m));
   }
 
-  // The sheet is composed in linear light and converted to sRGB once; the text is drawn
-  // afterwards so its anti-aliasing is in display space, as FreeType intends.
-  const OIIO::ImageSpec sheet_spec(l.width, l.height, 4, OIIO::TypeDesc::FLOAT);
-  OIIO::ImageBuf sheet(sheet_spec);
-  const float bg[4] = {options.background, options.background, options.background, 1.0f};
-  OIIO::ImageBufAlgo::fill(sheet, bg);
-  // The label bands are darker than the background so light text reads on them.
-  const float band[4] = {0.02f, 0.02f, 0.02f, 1.0f};
-
-  const OIIO::ImageSpec frame_spec(w, h, 4, OIIO::TypeDesc::FLOAT);
-  const OIIO::ROI tile_roi(0, l.tile_width, 0, l.tile_height, 0, 1, 0, 4);
-  OIIO::ImageBuf tile_bg(OIIO::ImageSpec(l.tile_width, l.tile_height, 4, OIIO::TypeDesc::FLOAT));
-  OIIO::ImageBufAlgo::fill(tile_bg, bg);
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const int ii = static_cast<int>(i);
-    OIIO::ImageBuf src(frame_spec, const_cast<float*>(frames[i].rgba.data()));
-    OIIO::ImageBuf scaled = OIIO::ImageBufAlgo::resize(src, "", 0.0f, tile_roi);
-    OIIO::ImageBuf over = OIIO::ImageBufAlgo::over(scaled, tile_bg);
-    if (over.has_error() ||
-        !OIIO::ImageBufAlgo::paste(sheet, l.tile_x(ii), l.tile_y(ii), 0, 0, over)) {
-      std::string m = "contact sheet: compositing frame ";
-      m.append(std::to_string(i)).append(" failed: ").append(over.geterror());
-      m.append(sheet.geterror());
-      return xanim::unexpected(std::move(m));
-    }
-    if (l.label_height > 0) {
-      const OIIO::ROI band_roi(l.tile_x(ii), l.tile_x(ii) + l.tile_width, l.label_y(ii),
-                               l.label_y(ii) + l.label_height, 0, 1, 0, 4);
-      OIIO::ImageBufAlgo::fill(sheet, band, band_roi);
-    }
+  Expected<const image_module::Functions*> module = image_module::functions();
+  if (!module.has_value()) {
+    return xanim::unexpected("contact sheet: " + module.error().message);
   }
-  OIIO::ImageBuf display = OIIO::ImageBufAlgo::colorconvert(sheet, "linear", "sRGB");
-  if (display.has_error()) {
-    std::string m = "contact sheet: colour conversion failed: ";
-    m.append(display.geterror());
-    return xanim::unexpected(std::move(m));
-  }
-  const int font_size = derived_font_size(options);
-  const int line_height = font_size * 5 / 4;
-  const float text[4] = {0.92f, 0.92f, 0.92f, 1.0f};
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const int ii = static_cast<int>(i);
-    // Clip every line to its own band so a long label never spills into the next tile.
-    const OIIO::ROI band_roi(l.tile_x(ii), l.tile_x(ii) + l.tile_width, l.label_y(ii),
-                             l.label_y(ii) + l.label_height, 0, 1, 0, 4);
-    for (std::size_t line = 0; line < frames[i].label.size(); ++line) {
-      if (frames[i].label[line].empty()) continue;
-      const int x = l.tile_x(ii) + std::max(2, font_size / 3);
-      const int y = l.label_y(ii) + line_height / 4 + (static_cast<int>(line) + 1) * line_height -
-                    line_height / 5;
-      if (!OIIO::ImageBufAlgo::render_text(display, x, y, frames[i].label[line], font_size,
-                                           options.font, text, OIIO::ImageBufAlgo::TextAlignX::Left,
-                                           OIIO::ImageBufAlgo::TextAlignY::Baseline, 0, band_roi)) {
-        std::string m = "contact sheet: drawing the label of frame ";
-        m.append(std::to_string(i)).append(" failed: ").append(display.geterror());
-        return xanim::unexpected(std::move(m));
-      }
-    }
-  }
-  if (!display.write(png_path, OIIO::TypeDesc::UINT8, "png")) {
-    std::string m = "contact sheet: cannot write ";
-    m.append(png_path).append(": ").append(display.geterror());
-    return xanim::unexpected(std::move(m));
+  std::string error;
+  if (!(*module)->draw_contact_sheet(png_path, l, frames, options, derived_font_size(options),
+                                     error)) {
+    return xanim::unexpected(std::move(error));
   }
   return layout;
 }
 
 xanim::Expected<SheetFrame> read_sheet_frame(const std::string& path,
                                              std::vector<std::string> label) {
-  OIIO::ImageBuf in(path);
-  if (!in.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
+  Expected<const image_module::Functions*> module = image_module::functions();
+  if (!module.has_value()) {
+    return xanim::unexpected("contact sheet: cannot read " + path + ": " + module.error().message);
+  }
+  image_module::ImageFile file;
+  std::string error;
+  const image_module::ReadStage stage = (*module)->read(path, {}, file, error);
+  if (stage != image_module::ReadStage::ok || file.depth != 1) {
+    if (error.empty()) error = stage == image_module::ReadStage::open
+                                   ? "not an image file OpenImageIO can read"
+                                   : "not a 2-D image with pixels";
     std::string m = "contact sheet: cannot read ";
-    m.append(path).append(": ").append(in.geterror());
+    m.append(path).append(": ").append(error);
     return xanim::unexpected(std::move(m));
   }
-  const OIIO::ImageSpec& spec = in.spec();
-  const int r = spec.channelindex("R"), g = spec.channelindex("G"), b = spec.channelindex("B");
-  const int a = spec.channelindex("A");
-  if (r < 0 || g < 0 || b < 0) {
+  auto channel = [&](const char* name) -> int {
+    const auto found = std::find(file.channel_names.begin(), file.channel_names.end(), name);
+    return found == file.channel_names.end() ? -1
+                                             : static_cast<int>(found - file.channel_names.begin());
+  };
+  const int order[4] = {channel("R"), channel("G"), channel("B"), channel("A")};
+  if (order[0] < 0 || order[1] < 0 || order[2] < 0) {
     std::string m = "contact sheet: ";
     m.append(path).append(" has no R, G, B channels");
     return xanim::unexpected(std::move(m));
   }
-  // A missing alpha channel is opaque: -1 in the order with a fill value of 1.
-  const int order[4] = {r, g, b, a};
-  const float fill[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-  OIIO::ImageBuf rgba = OIIO::ImageBufAlgo::channels(in, 4, order, fill);
-  if (rgba.has_error()) {
-    std::string m = "contact sheet: ";
-    m.append(path).append(": ").append(rgba.geterror());
-    return xanim::unexpected(std::move(m));
-  }
   SheetFrame f;
-  f.width = spec.width;
-  f.height = spec.height;
-  f.rgba.resize(static_cast<std::size_t>(f.width) * f.height * 4);
-  rgba.get_pixels(OIIO::ROI(spec.x, spec.x + spec.width, spec.y, spec.y + spec.height, 0, 1, 0, 4),
-                  OIIO::TypeDesc::FLOAT, f.rgba.data());
+  f.width = file.width;
+  f.height = file.height;
+  const std::size_t pixels = static_cast<std::size_t>(f.width) * f.height;
+  const std::size_t nc = file.channel_names.size();
+  f.rgba.resize(pixels * 4);
+  for (std::size_t p = 0; p < pixels; ++p) {
+    for (int c = 0; c < 4; ++c) {
+      // A missing alpha channel is opaque.
+      f.rgba[p * 4 + c] = order[c] >= 0 ? file.pixels[p * nc + static_cast<std::size_t>(order[c])] : 1.0f;
+    }
+  }
   f.label = std::move(label);
   return f;
 }

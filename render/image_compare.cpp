@@ -5,8 +5,8 @@
 #include <cassert>
 #include <cmath>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imageio.h>
+#define XANIM_RENDER_INTERNAL  // render/internal/ is private to render/
+#include "render/internal/image_module.h"
 
 namespace xanim::render {
 
@@ -24,41 +24,43 @@ const char* to_string(CompareVerdict verdict) {
 
 Expected<ChannelImage> read_channels(const std::string& path,
                                      const std::vector<std::string>& channels) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) {
-    std::string error = OIIO::geterror();
+  Expected<const image_module::Functions*> module = image_module::functions();
+  if (!module.has_value()) return unexpected(path + ": cannot read: " + module.error().message);
+  image_module::ReadRequest request;
+  request.required_channels = channels;
+  image_module::ImageFile file;
+  std::string error;
+  const image_module::ReadStage stage = (*module)->read(path, request, file, error);
+  if (stage == image_module::ReadStage::open) {
     if (error.empty()) error = "not an image file OpenImageIO can read";
     return unexpected(path + ": cannot read: " + error);
   }
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.depth != 1 || spec.width <= 0 || spec.height <= 0) {
+  if (stage == image_module::ReadStage::shape || file.depth != 1) {
     return unexpected(path + ": not a 2-D image");
   }
   ChannelImage image;
-  image.width = spec.width;
-  image.height = spec.height;
-  image.channels = channels.empty() ? spec.channelnames : channels;
-  std::vector<int> index;
+  image.width = file.width;
+  image.height = file.height;
+  image.channels = channels.empty() ? file.channel_names : channels;
+  std::vector<std::size_t> index;
   for (const std::string& name : image.channels) {
-    const int i = spec.channelindex(name);
-    if (i < 0) {
+    const auto found = std::find(file.channel_names.begin(), file.channel_names.end(), name);
+    if (found == file.channel_names.end()) {
       std::string have;
-      for (const std::string& n : spec.channelnames) have += (have.empty() ? "" : ", ") + n;
+      for (const std::string& n : file.channel_names) have += (have.empty() ? "" : ", ") + n;
       return unexpected(path + ": no channel '" + name + "' (the file has " + have + ")");
     }
-    index.push_back(i);
+    index.push_back(static_cast<std::size_t>(found - file.channel_names.begin()));
   }
-  const std::size_t pixels = static_cast<std::size_t>(spec.width) * spec.height;
-  std::vector<float> all(pixels * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data())) {
-    return unexpected(path + ": cannot read the pixels: " + in->geterror());
+  if (stage != image_module::ReadStage::ok) {
+    return unexpected(path + ": cannot read the pixels: " + error);
   }
+  const std::size_t pixels = static_cast<std::size_t>(file.width) * file.height;
+  const std::size_t nchannels = file.channel_names.size();
   const std::size_t n = index.size();
   image.values.resize(pixels * n);
   for (std::size_t p = 0; p < pixels; ++p) {
-    for (std::size_t c = 0; c < n; ++c) {
-      image.values[p * n + c] = all[p * spec.nchannels + static_cast<std::size_t>(index[c])];
-    }
+    for (std::size_t c = 0; c < n; ++c) image.values[p * n + c] = file.pixels[p * nchannels + index[c]];
   }
   return image;
 }
@@ -160,10 +162,11 @@ CompareResult compare_images(const ChannelImage& fresh, const ChannelImage& ref,
 namespace {
 
 Expected<void> write_rgb8(const std::string& path, int w, int h, const std::vector<float>& rgb) {
-  OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
-  OIIO::ImageBuf buf(spec, const_cast<float*>(rgb.data()));
-  if (!buf.write(path, OIIO::TypeDesc::UINT8, "png")) {
-    return unexpected("cannot write " + path + ": " + buf.geterror());
+  Expected<const image_module::Functions*> module = image_module::functions();
+  if (!module.has_value()) return unexpected("cannot write " + path + ": " + module.error().message);
+  std::string error;
+  if (!(*module)->write_rgb_png(path, w, h, rgb.data(), error)) {
+    return unexpected("cannot write " + path + ": " + error);
   }
   return ok();
 }

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "render/image_io.h"
 
+#define XANIM_RENDER_INTERNAL  // render/internal/ is private to render/
+#include "render/internal/image_module.h"
+
 #include "render/output_file.h"
 
 #include <unistd.h>
@@ -26,7 +29,6 @@
 #include <OpenEXR/ImfRgbaFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
-#include <OpenImageIO/imageio.h>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "render/limits.h"
@@ -310,18 +312,6 @@ std::vector<unsigned char> to_srgb8(const Framebuffer& frame) {
   return out;
 }
 
-namespace {
-
-OIIO::ImageSpec srgb8_spec(int width, int height) {
-  OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
-  spec.attribute("oiio:ColorSpace", "sRGB");
-  // Our bytes are already straight alpha; without this OIIO would divide by alpha again.
-  spec.attribute("oiio:UnassociatedAlpha", 1);
-  return spec;
-}
-
-}  // namespace
-
 Expected<Framebuffer> read_exr(const std::string& path) {
   // OpenEXR reports every problem (no file, not an EXR, truncated data) by throwing; nothing
   // escapes this function.
@@ -353,13 +343,15 @@ Expected<Framebuffer> read_exr(const std::string& path) {
 Expected<void> write_png(const std::string& path, const Framebuffer& frame) {
   Expected<void> s = check_frame(frame);
   if (!s.has_value()) return unexpected(s.error().with_context("cannot write \"" + path + "\""));
+  Expected<const image_module::Functions*> module = image_module::functions();
+  if (!module.has_value()) {
+    return unexpected("cannot write \"" + path + "\": " + module.error().message);
+  }
   const std::vector<unsigned char> pixels = to_srgb8(frame);
   return write_atomically(path, [&](const std::string& temporary) -> Expected<void> {
-    auto out = OIIO::ImageOutput::create(temporary);
-    if (!out) return unexpected("cannot write \"" + path + "\": " + OIIO::geterror());
-    if (!out->open(temporary, srgb8_spec(frame.width, frame.height)) ||
-        !out->write_image(OIIO::TypeDesc::UINT8, pixels.data()) || !out->close()) {
-      return unexpected("cannot write \"" + path + "\": " + out->geterror());
+    std::string error;
+    if (!(*module)->write_srgb_png(temporary, frame.width, frame.height, pixels.data(), error)) {
+      return unexpected("cannot write \"" + path + "\": " + error);
     }
     return ok();
   });

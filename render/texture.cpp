@@ -5,8 +5,10 @@
 #include <filesystem>
 #include <memory>
 
-#include <OpenImageIO/imageio.h>
-#include <OpenImageIO/strutil.h>
+#include <strings.h>
+
+#define XANIM_RENDER_INTERNAL  // render/internal/ is private to render/
+#include "render/internal/image_module.h"
 
 namespace xanim::render {
 
@@ -48,33 +50,38 @@ Expected<Texture> Texture::load(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec)) {
     return unexpected(where + ": file not found");
   }
+  Expected<const image_module::Functions*> module = image_module::functions();
+  if (!module.has_value()) return unexpected(where + ": " + module.error().message);
   // Ask for straight alpha: readers of unassociated formats (PNG, TGA) would otherwise
   // premultiply, and in sRGB space at that.
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::open(path, &config);
-  if (!in) {
-    return unexpected(where + ": cannot read: " + OIIO::geterror());
+  image_module::ReadRequest request;
+  request.straight_alpha = true;
+  request.max_pixels = int64_t{1} << 28;
+  image_module::ImageFile image;
+  std::string error;
+  switch ((*module)->read(path, request, image, error)) {
+    case image_module::ReadStage::ok:
+      break;
+    case image_module::ReadStage::open:
+      return unexpected(where + ": cannot read: " + error);
+    case image_module::ReadStage::shape:
+    case image_module::ReadStage::channels:
+      if (image.width <= 0 || image.height <= 0 || image.channel_names.empty()) {
+        return unexpected(where + ": image has no pixels");
+      }
+      return unexpected(where + ": image is too large");
+    case image_module::ReadStage::decode:
+      return unexpected(where + ": cannot decode: " + error);
   }
-  const OIIO::ImageSpec& spec = in->spec();
-  const int64_t w = spec.width, h = spec.height;
-  const int nc = spec.nchannels;
-  if (w <= 0 || h <= 0 || nc <= 0) return unexpected(where + ": image has no pixels");
-  if (w * h > (int64_t{1} << 28)) return unexpected(where + ": image is too large");
-  std::vector<float> raw(static_cast<size_t>(w * h * nc));
-  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, raw.data())) {
-    return unexpected(where + ": cannot decode: " + in->geterror());
-  }
-  in->close();
-  const std::string colorspace = spec.get_string_attribute("oiio:ColorSpace");
-  const bool integer = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
-                       spec.format.basetype == OIIO::TypeDesc::UINT16;
-  const bool srgb = OIIO::Strutil::iequals(colorspace, "sRGB") ||
-                    (integer && !OIIO::Strutil::iequals(colorspace, "linear"));
+  if (image.depth != 1) return unexpected(where + ": not a 2-D image (a volume)");
+  const int64_t w = image.width, h = image.height;
+  const int nc = static_cast<int>(image.channel_names.size());
+  const std::vector<float>& raw = image.pixels;
+  const bool srgb = strcasecmp(image.colorspace.c_str(), "sRGB") == 0 ||
+                    (image.integer_format && strcasecmp(image.colorspace.c_str(), "linear") != 0);
   // Formats that store premultiplied colour (EXR) do not set this flag; we shade with straight
   // colour and use alpha as opacity, so divide it out.
-  const bool premultiplied =
-      nc == 2 || nc >= 4 ? !spec.get_int_attribute("oiio:UnassociatedAlpha", 0) : false;
+  const bool premultiplied = nc == 2 || nc >= 4 ? !image.unassociated_alpha : false;
   std::vector<glm::vec4> pixels(static_cast<size_t>(w * h));
   for (size_t i = 0; i < pixels.size(); ++i) {
     const float* p = &raw[i * nc];

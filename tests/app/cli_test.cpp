@@ -333,6 +333,29 @@ TEST(CliRender, RendersFramesWithPlainProgressLines) {
   EXPECT_TRUE(fs::exists(dir / "q.exr"));
 }
 
+// render/internal/image_module.h: OpenImageIO (about 260 shared libraries, ~0.4 s per start)
+// is loaded only by a process that reads an image or writes a PNG. An EXR render never loads
+// it; --png does, through the module beside the build. The dynamic loader's own log says
+// which files each run opened.
+TEST(CliRender, OpenImageIOIsLoadedOnlyWhenAnImageNeedsIt) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  ASSERT_EQ(setenv("LD_DEBUG", "files", 1), 0);
+  const CliRun exr = xanim({"render", dir / "a.x", "--frames", "0-1", "--size", "32x24", "--spp",
+                            "1", "--out", dir / "e/a.####.exr", "--quiet"});
+  const CliRun png = xanim({"render", dir / "a.x", "--frames", "0-1", "--size", "32x24", "--spp",
+                            "1", "--out", dir / "p/a.####.exr", "--png", "--quiet"});
+  unsetenv("LD_DEBUG");
+  ASSERT_EQ(exr.code, 0) << exr.err;
+  ASSERT_EQ(png.code, 0) << png.err;
+  EXPECT_TRUE(contains(exr.err, "libembree3")) << "no loader log";
+  EXPECT_FALSE(contains(exr.err, "libOpenImageIO")) << "an EXR render loaded OpenImageIO";
+  EXPECT_FALSE(contains(exr.err, "libxanim_oiio"));
+  EXPECT_TRUE(contains(png.err, "libxanim_oiio.so"));
+  EXPECT_TRUE(contains(png.err, "libOpenImageIO"));
+  EXPECT_TRUE(fs::exists(dir / "p/a.0001.png"));
+}
+
 // On a terminal the bar moves within a long frame (by finished tiles), before the frame ends.
 // `script` (util-linux) gives the command a pseudo-terminal and records what it drew.
 TEST(CliRender, ProgressBarMovesWithinAFrameOnATerminal) {
