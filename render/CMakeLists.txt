@@ -43,6 +43,9 @@ add_library(xanim_render STATIC
   writer_queue.h
 )
 add_library(xanim::render ALIAS xanim_render)
+# sqrt without errno: the same values, but GCC can then vectorise the renderer's per-packet loops
+# (with errno it guards every sqrtss with a branch to the library call).
+set_source_files_properties(renderer.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 # Headers are included as "render/<file>.h".
 target_include_directories(xanim_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(xanim_render PUBLIC cxx_std_20)

@@ -243,21 +243,26 @@ float ground_distance(const FrameContext& f, const glm::vec3& org, const glm::ve
 // visibility of the key light and of the sky: the shadow and occlusion rays that decide those
 // are traced afterwards, one by one (trace_sample_single) or as packets over many samples
 // (trace_tile_packets), and finish_sample turns the answers into the sample's value.
+//
+// Only kind, the flags and value are initialised here; the other members are set by whatever
+// needs them (resolve_surface, resolve_ground, plan_light_rays) and read only under their flag:
+// zeroing the whole struct per sample (a `rep stos` of 150 bytes) was a measurable share of
+// shading.
 struct PendingSample {
   enum class Kind : uint8_t { background, surface, ground };
   Kind kind = Kind::background;
   bool key_lit = false;   // the key light's term applies, weighted by its visibility...
   bool key_ray = false;   // ...which a shadow ray along key_dir decides (else it is 0)
   bool sky_rays = false;  // the sky term's visibility is ao_samples occlusion rays' verdict
-  glm::vec3 p_off{0.0f};  // the shading point moved off the surface: every ray's origin
-  glm::vec3 ng{0.0f};     // viewer-facing geometric normal
-  glm::vec3 ns{0.0f};     // shading normal (the ground's: up)
-  glm::vec3 view{0.0f};   // towards the camera
-  glm::vec3 albedo{0.0f};
-  glm::vec3 key_dir{0.0f};          // the shadow ray's direction (a point of the light's disc)
-  glm::vec3 sky_t{0.0f}, sky_b{0.0f};  // tangents around ns for the occlusion rays
-  uint32_t sky_key = 0;
-  const Material* material = nullptr;  // surface only
+  glm::vec3 p_off;        // the shading point moved off the surface: every ray's origin
+  glm::vec3 ng;           // viewer-facing geometric normal
+  glm::vec3 ns;           // shading normal (the ground's: up)
+  glm::vec3 view;         // towards the camera (surface only)
+  glm::vec3 albedo;       // surface only
+  glm::vec3 key_dir;      // key_lit: the shadow ray's direction (a point of the light's disc)
+  glm::vec3 sky_t, sky_b;  // sky_rays: tangents around ns for the occlusion rays
+  uint32_t sky_key;        // sky_rays
+  const Material* material;  // surface only
   SampleValue value;  // everything but rgba for a surface; the whole value for a background
 };
 
@@ -383,10 +388,26 @@ void resolve_ground(const FrameContext& f, const glm::vec3& org, const glm::vec3
 
 // Follows one camera ray from its first object hit (or miss) through stochastically skipped
 // transparent surfaces to what the sample ends on.
-PendingSample resolve_camera_ray(const FrameContext& f, const glm::vec3& dir, Hit hit,
-                                 uint32_t pixel_key, uint32_t sample, Counters& c) {
+// Whether a camera ray passes a surface of `opacity` < 1 at transparent layer `layer`. Out of
+// line: inlined, GCC hoists the hash of (pixel, sample) out of the layer loop and computes it for
+// every sample, opaque ones included (measured: ~40 cycles a sample).
+[[gnu::noinline]] bool passes_through(uint32_t pixel_key, uint32_t sample, int layer,
+                                      float opacity) {
+  const float xi = sampling::to_unit_float(
+      sampling::hash(pixel_key, sample, kDimOpacity, static_cast<uint32_t>(layer)));
+  return xi >= opacity;
+}
+
+// `first` by reference: a by-value Hit is rebuilt on the stack from narrow stores and read back
+// wide, a store-forwarding stall per sample that showed as 10 % of a render's samples.
+// `ps` is overwritten (in place: it lives in the packet's array).
+void resolve_camera_ray(const FrameContext& f, const glm::vec3& dir, const Hit& first,
+                        uint32_t pixel_key, uint32_t sample, Counters& c, PendingSample& ps) {
   const glm::vec3& org = f.eye;
-  PendingSample ps;
+  ps.kind = PendingSample::Kind::background;
+  ps.key_lit = ps.key_ray = ps.sky_rays = false;
+  ps.value = SampleValue();
+  Hit hit = first;
   for (int layer = 0;; ++layer) {
     const float t_ground = ground_distance(f, org, dir);
     if (hit.valid() && hit.t < t_ground) {
@@ -396,9 +417,7 @@ PendingSample resolve_camera_ray(const FrameContext& f, const glm::vec3& dir, Hi
       const glm::vec4 tint = surface_tint(mesh, sm, hit.prim, hit.u, hit.v);
       const float opacity = sm.material.diffuse.a * tint.a;
       if (opacity < 1.0f && layer < f.max_layers) {
-        const float xi = sampling::to_unit_float(
-            sampling::hash(pixel_key, sample, kDimOpacity, static_cast<uint32_t>(layer)));
-        if (xi >= opacity) {
+        if (passes_through(pixel_key, sample, layer, opacity)) {
           // Continue the same ray past this surface; the same eye origin keeps the
           // distances comparable to the first segment.
           ++c.primary;
@@ -407,21 +426,24 @@ PendingSample resolve_camera_ray(const FrameContext& f, const glm::vec3& dir, Hi
         }
       }
       resolve_surface(f, org, dir, hit, sm, tint, pixel_key, sample, ps);
-      return ps;
+      return;
     }
     if (t_ground < kInf) {
       resolve_ground(f, org, dir, t_ground, pixel_key, sample, ps);
-      return ps;
+      return;
     }
     ps.value.rgba = f.background;
-    return ps;
+    return;
   }
 }
 
 // The sample's value from its resolved surface, the key light's visibility (0 or 1) and the
 // number of its occlusion rays that reached the sky (of ao_samples).
-SampleValue finish_sample(const FrameContext& f, const PendingSample& ps, float key_visibility,
-                          int sky_open) {
+// Inlined into the packet loop: returned through memory, its value was read back wide right
+// after narrow stores (a store-forwarding stall per sample).
+[[gnu::always_inline]] inline SampleValue finish_sample(const FrameContext& f,
+                                                        const PendingSample& ps,
+                                                        float key_visibility, int sky_open) {
   const float sky_visibility =
       ps.sky_rays ? static_cast<float>(sky_open) / static_cast<float>(f.ao_samples) : 1.0f;
   SampleValue out = ps.value;
@@ -458,7 +480,8 @@ SampleValue finish_sample(const FrameContext& f, const PendingSample& ps, float 
 // One camera sample with single rays throughout: what trace_pixel re-traces.
 SampleValue trace_sample_single(const FrameContext& f, const glm::vec3& dir, const Hit& hit,
                                 uint32_t pixel_key, uint32_t sample, Counters& c) {
-  const PendingSample ps = resolve_camera_ray(f, dir, hit, pixel_key, sample, c);
+  PendingSample ps;
+  resolve_camera_ray(f, dir, hit, pixel_key, sample, c, ps);
   if (ps.kind == PendingSample::Kind::background) return ps.value;
   float key_visibility = 0.0f;
   if (ps.key_ray) {
@@ -553,6 +576,14 @@ inline uint32_t pixel_key(const FrameContext& f, int x, int y) {
 
 inline sampling::StratifiedKey jitter_key(uint32_t pixel_key) {
   return sampling::StratifiedKey(sampling::hash(pixel_key, kDimPixel));
+}
+
+// The jitter of a whole packet (sampling::stratified_2d_lanes), compiled for AVX2 too and
+// picked at load time (GCC's target_clones): the hashes and permutations vectorise 8 lanes
+// wide there; the results are integer arithmetic and exact conversions, the same on any CPU.
+__attribute__((target_clones("avx2", "default"))) void packet_jitter(
+    uint32_t sample, uint32_t spp, const sampling::StratifiedLanes& keys, float* jx, float* jy) {
+  sampling::stratified_2d_lanes(sample, spp, keys, jx, jy);
 }
 
 inline glm::vec2 pixel_jitter(const sampling::StratifiedKey& key, uint32_t sample, int spp) {
@@ -677,6 +708,9 @@ void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sampl
   PendingSample pending[N];
   OcclusionPacket<N> occlusion;
   const float width = static_cast<float>(f.width), height = static_cast<float>(f.height);
+  static_assert(N <= sampling::kLanes);
+  sampling::StratifiedLanes jitter_keys{};
+  alignas(64) float jitter_x[sampling::kLanes], jitter_y[sampling::kLanes];
   for (int by = 0; by < r.h; by += P::kH) {
     for (int bx = 0; bx < r.w; bx += P::kW) {
       for (int lane = 0; lane < N; ++lane) {
@@ -684,10 +718,17 @@ void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sampl
         const bool active = x < r.w && y < r.h;
         valid[lane] = active ? -1 : 0;
         local[lane] = active ? y * kMaxTile + x : -1;
-        glm::vec2 j(0.5f);
-        if (active) j = pixel_jitter(acc.jitter_key[local[lane]], sample, f.spp);
-        pos_x[lane] = static_cast<float>(r.x0 + x) + j.x;
-        pos_y[lane] = static_cast<float>(r.y0 + y) + j.y;
+        // An inactive lane computes some pixel's jitter, unused.
+        const sampling::StratifiedKey& k = acc.jitter_key[active ? local[lane] : 0];
+        jitter_keys.key[lane] = k.key;
+        jitter_keys.x_key[lane] = k.x_key;
+        jitter_keys.y_key[lane] = k.y_key;
+      }
+      packet_jitter(sample, static_cast<uint32_t>(f.spp), jitter_keys, jitter_x, jitter_y);
+      for (int lane = 0; lane < N; ++lane) {
+        const int x = bx + lane % P::kW, y = by + lane / P::kW;
+        pos_x[lane] = static_cast<float>(r.x0 + x) + jitter_x[lane];
+        pos_y[lane] = static_cast<float>(r.y0 + y) + jitter_y[lane];
       }
       // The camera rays of the whole packet at once, in the operation order of
       // primary_direction (so a lane's ray is bit for bit the single-ray path's): a loop over
@@ -732,7 +773,7 @@ void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sampl
         const glm::vec3 dir(rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]);
         const uint32_t key = acc.pixel_key[local[lane]];
         PendingSample& ps = pending[lane];
-        ps = resolve_camera_ray(f, dir, hit, key, sample, c);
+        resolve_camera_ray(f, dir, hit, key, sample, c, ps);
         if (ps.key_ray) occlusion.add(lane, ps.p_off, ps.key_dir, kInf, shadow_ray_key(f, key, sample));
         any_sky |= ps.sky_rays;
       }

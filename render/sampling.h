@@ -96,4 +96,65 @@ constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, uint32_t key) {
   return stratified_2d(index, count, StratifiedKey(key));
 }
 
+// stratified_2d(index, count, keys[l]) for kLanes patterns at once (l < kLanes), bit for bit,
+// written as branch-free loops over the lanes that a compiler vectorises (the permutation's
+// cycle walk runs until every lane is back in range; lanes already there keep their value).
+// For a packet of camera rays: one pattern per pixel, the same sample index.
+inline constexpr int kLanes = 16;
+struct StratifiedLanes {
+  uint32_t key[kLanes], x_key[kLanes], y_key[kLanes];
+};
+inline void permute_lanes(uint32_t index, uint32_t n, const uint32_t* key, uint32_t* out) {
+  if (n <= 1) {
+    for (int l = 0; l < kLanes; ++l) out[l] = 0;
+    return;
+  }
+  const uint32_t mask = std::bit_ceil(n) - 1u;
+  const int bits = std::bit_width(mask);
+  const int shift = bits > 1 ? bits / 2 : 1;
+  uint32_t done[kLanes];
+  for (int l = 0; l < kLanes; ++l) {
+    out[l] = index;
+    done[l] = 0;
+  }
+  for (;;) {
+    uint32_t pending = 0;
+    for (int l = 0; l < kLanes; ++l) {
+      const uint32_t k = key[l];
+      uint32_t i = out[l];
+      i ^= k & mask;
+      i = (i * 0x2c1b3c6du) & mask;
+      i ^= i >> shift;
+      i = (i + (k >> 8)) & mask;
+      i = (i * (0x297a2d39u | 1u)) & mask;
+      i ^= i >> shift;
+      i = (i * ((k >> 16) | 1u)) & mask;
+      i ^= i >> shift;
+      out[l] = done[l] ? out[l] : i;
+      done[l] |= out[l] < n ? ~0u : 0u;
+      pending |= ~done[l];
+    }
+    if (pending == 0) return;
+  }
+}
+inline void stratified_2d_lanes(uint32_t index, uint32_t count, const StratifiedLanes& keys,
+                                float* xs, float* ys) {
+  uint32_t sx[kLanes], sy[kLanes];
+  permute_lanes(index, count, keys.x_key, sx);
+  permute_lanes(index, count, keys.y_key, sy);
+  const float inv = 1.0f / static_cast<float>(count);
+  for (int l = 0; l < kLanes; ++l) {
+    const uint32_t base = hash(keys.key[l], index);
+    // Through int32: the same values (all below 2^24), in a conversion SSE2 has.
+    const float jx = static_cast<float>(static_cast<int32_t>(hash(base, 0x1u) >> 8)) *
+                     (1.0f / 16777216.0f);
+    const float jy = static_cast<float>(static_cast<int32_t>(hash(base, 0x2u) >> 8)) *
+                     (1.0f / 16777216.0f);
+    float x = (static_cast<float>(static_cast<int32_t>(sx[l])) + jx) * inv;
+    float y = (static_cast<float>(static_cast<int32_t>(sy[l])) + jy) * inv;
+    xs[l] = x >= 1.0f ? 0x1.fffffep-1f : x;
+    ys[l] = y >= 1.0f ? 0x1.fffffep-1f : y;
+  }
+}
+
 }  // namespace xanim::render::sampling

@@ -2,6 +2,7 @@
 #include "render/sampling.h"
 
 #include <algorithm>
+#include <bit>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -52,6 +53,32 @@ TEST(Sampling, PureFunctionsOfTheirArguments) {
   EXPECT_EQ(a.y, b.y);
   EXPECT_LT(to_unit_float(0xffffffffu), 1.0f);
   EXPECT_EQ(to_unit_float(0u), 0.0f);
+}
+
+// sampling.h: the lane-parallel form is stratified_2d per lane, bit for bit: for every count a
+// renderer uses (1 to 256 samples, powers of two and not, where the cycle walk repeats) and
+// every sample index, with 16 unrelated keys at once.
+TEST(Sampling, LanesAgreeWithOnePatternAtATimeBitForBit) {
+  for (uint32_t count : {1u, 2u, 3u, 4u, 5u, 7u, 16u, 17u, 33u, 100u, 256u}) {
+    for (uint32_t index = 0; index < count; index += count > 40 ? 7 : 1) {
+      StratifiedLanes keys{};
+      for (int l = 0; l < kLanes; ++l) {
+        const StratifiedKey k(hash(count * 977u + index, static_cast<uint32_t>(l)));
+        keys.key[l] = k.key;
+        keys.x_key[l] = k.x_key;
+        keys.y_key[l] = k.y_key;
+      }
+      float xs[kLanes], ys[kLanes];
+      stratified_2d_lanes(index, count, keys, xs, ys);
+      for (int l = 0; l < kLanes; ++l) {
+        const Sample2D one = stratified_2d(index, count, keys.key[l]);
+        EXPECT_EQ(std::bit_cast<uint32_t>(xs[l]), std::bit_cast<uint32_t>(one.x))
+            << count << " " << index << " lane " << l;
+        EXPECT_EQ(std::bit_cast<uint32_t>(ys[l]), std::bit_cast<uint32_t>(one.y))
+            << count << " " << index << " lane " << l;
+      }
+    }
+  }
 }
 
 }  // namespace
