@@ -337,18 +337,24 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
       "add Z (view-axis depth), N (world normal) and CryptoObject (Cryptomatte) channels");
   sub->add_option_function<std::string>(
          "--compression",
-         [&f](const std::string& v) { f.compression = *render::exr_compression_named(v); },
-         "EXR compression: " + render::exr_compression_names() +
-             " (pxr24, b44, b44a, dwaa and dwab are lossy)")
+         [&f](const std::string& v) {
+           if (v == "auto") {
+             f.compression.reset();
+           } else {
+             f.compression = *render::exr_compression_named(v);
+           }
+         },
+         "EXR compression: auto (zip up to 640x360 pixels, piz above), " +
+             render::exr_compression_names() + " (pxr24, b44, b44a, dwaa and dwab are lossy)")
       ->check(CLI::Validator(
           [](std::string& v) -> std::string {
-            return render::exr_compression_named(v)
+            return v == "auto" || render::exr_compression_named(v)
                        ? std::string()
-                       : "'" + v + "' is not an EXR compression: expected one of " +
+                       : "'" + v + "' is not an EXR compression: expected auto or one of " +
                              render::exr_compression_names();
           },
           "NAME"))
-      ->default_str("piz");
+      ->default_str("auto");
   CLI::Option* png = add_bool_flag(sub, "--png", f.png, "also write 8-bit sRGB PNGs");
   CLI::Option* preview =
       sub->add_option_function<std::vector<std::string>>(

@@ -179,6 +179,11 @@ std::string_view exr_compression_name(ExrCompression c) {
   return "?";
 }
 
+ExrCompression default_exr_compression(int width, int height) {
+  return static_cast<int64_t>(width) * height <= int64_t{640} * 360 ? ExrCompression::zip
+                                                                    : ExrCompression::piz;
+}
+
 std::string exr_compression_names() {
   std::string names;
   for (const auto& [text, value] : kCompressionNames) {

@@ -54,8 +54,15 @@ std::string_view exr_compression_name(ExrCompression c);
 // The enumerators' names, comma-separated ("none, rle, ..."), for messages.
 std::string exr_compression_names();
 
+// The compression front ends use when none is asked for (`--compression auto`): zip for frames
+// of up to 640x360 pixels, piz above. Measured on rendered frames (xanim render of tiny.x,
+// bench/README.md): PIZ sets up a Huffman table per chunk, which at 160x90 costs about half of
+// the frame's own render time; ZIP is cheaper to write up to 640x360 and its files are about
+// half PIZ's size there; above, PIZ's write time per pixel is the lower one.
+ExrCompression default_exr_compression(int width, int height);
+
 struct ExrOptions {
-  // PIZ is lossless and about as small as ZIP for rendered frames, at half ZIP's write time.
+  // Lossless; front ends pass default_exr_compression(width, height) unless told otherwise.
   ExrCompression compression = ExrCompression::piz;
   // Written as the OpenEXR standard worldToCamera / worldToNDC attributes when set (see
   // camera.h for the spaces; the column-vector matrices are stored in OpenEXR's row-vector

@@ -266,11 +266,12 @@ Expected<void> validate(const RenderJob& job) {
   // The settings' own ranges: the renderer's one validator (the ground height comes later).
   if (auto valid = render::validate_settings(job.settings); !valid) return valid;
   const OutputOptions& r = job.output;
-  // Checked here, before anything renders, rather than by the writer at the first frame.
-  if (job.settings.aov_cryptomatte && !render::keeps_float_bits(r.compression)) {
-    return unexpected("--compression " + std::string(render::exr_compression_name(r.compression)) +
+  // Checked here, before anything renders, rather than by the writer at the first frame. The
+  // default (zip or piz) is lossless.
+  if (job.settings.aov_cryptomatte && r.compression && !render::keeps_float_bits(*r.compression)) {
+    return unexpected("--compression " + std::string(render::exr_compression_name(*r.compression)) +
                       " is lossy on 32-bit float channels and would corrupt the Cryptomatte ids "
-                      "and coverages that --aovs writes; use none, rle, zips, zip, piz (the "
+                      "and coverages that --aovs writes; use none, rle, zips, zip, piz, auto (the "
                       "default), b44 or b44a (lossy on half colour only), or drop --aovs");
   }
   if (!r.previews.empty()) {
@@ -472,7 +473,8 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     }
     render::ExrOptions exr;
     exr.software = std::string("xanim ") + XANIM_VERSION;
-    exr.compression = job.output.compression;
+    exr.compression = job.output.compression.value_or(
+        render::default_exr_compression(job.settings.width, job.settings.height));
     if (exr_rate) exr.frames_per_second = exr_rate;
     if (p.settings.aov_cryptomatte) exr.cryptomatte = scene->cryptomatte_layer();
     render::set_camera_matrices(exr, camera, fb.width, fb.height);

@@ -94,8 +94,9 @@ struct OutputOptions {
   // skips are read back from their EXRs, so a resumed render ends with the same movies.
   std::vector<std::string> previews;
   bool skip_existing = false;  // keep frames whose outputs exist (resume)
-  // The EXRs' compression (render/image_io.h); PIZ is lossless, small and fast to write.
-  render::ExrCompression compression = render::ExrCompression::piz;
+  // The EXRs' compression (render/image_io.h); unset: render::default_exr_compression of the
+  // frame size (zip up to 640x360, piz above; both lossless).
+  std::optional<render::ExrCompression> compression;
   // Assembly (`xanim assemble`): render nothing; every frame of the range must exist (its EXR
   // and, with `png`, its PNG) and is read back for the movies. A missing frame is an input
   // error naming it. Implies skip_existing.

@@ -8,12 +8,15 @@
 #include <numbers>
 #include <string>
 
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "pipeline_test_util.h"
 #include "render/cryptomatte.h"
+#include "render/image_io.h"
 #include "scenes/pipeline/job_overrides.h"
 #include "scenes/pipeline/render_job.h"
 
@@ -335,6 +338,38 @@ TEST(RenderJobCryptomatte, LossyFloatCompressionsAreRefusedBeforeRendering) {
   job.output.compression = render::ExrCompression::b44;
   run_or_fail(job);
   EXPECT_TRUE(fs::exists(dir / "b44.0000.exr"));
+}
+
+// render_job.h: with no compression asked for, a frame of up to 640x360 pixels is written with
+// ZIP and a larger one with PIZ (render::default_exr_compression); an explicit one is kept.
+TEST(RenderJobOutputs, DefaultCompressionFollowsTheFrameSize) {
+  EXPECT_EQ(render::default_exr_compression(640, 360), render::ExrCompression::zip);
+  EXPECT_EQ(render::default_exr_compression(641, 360), render::ExrCompression::piz);
+  EXPECT_EQ(render::default_exr_compression(160, 90), render::ExrCompression::zip);
+  EXPECT_EQ(render::default_exr_compression(1920, 1080), render::ExrCompression::piz);
+  TempDir dir;
+  XFile f;
+  f.frames.push_back(
+      {"Root", glm::dmat4(1.0), {test::box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5})}, {}});
+  test::write(dir / "box.x", f);
+  struct Case {
+    int width, height;
+    std::optional<render::ExrCompression> asked;
+    Imf::Compression written;
+  };
+  for (const Case& c : {Case{32, 24, std::nullopt, Imf::ZIP_COMPRESSION},
+                        Case{700, 400, std::nullopt, Imf::PIZ_COMPRESSION},
+                        Case{32, 24, render::ExrCompression::rle, Imf::RLE_COMPRESSION}}) {
+    RenderJob job = job_for(dir / "box.x", dir, "c");
+    job.frames = FrameRange{0, 0};
+    job.settings.width = c.width;
+    job.settings.height = c.height;
+    job.settings.spp = 1;
+    job.output.compression = c.asked;
+    run_or_fail(job);
+    EXPECT_EQ(Imf::InputFile((dir / "c.0000.exr").c_str()).header().compression(), c.written)
+        << c.width << "x" << c.height;
+  }
 }
 
 // A frame with a mirroring matrix renders exactly like the same geometry mirrored in the file.
