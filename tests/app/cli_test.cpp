@@ -357,13 +357,15 @@ TEST(CliRender, OpenImageIOIsLoadedOnlyWhenAnImageNeedsIt) {
 }
 
 // On a terminal the bar moves within a long frame (by finished tiles), before the frame ends.
-// `script` (util-linux) gives the command a pseudo-terminal and records what it drew.
+// `script` (util-linux) gives the command a pseudo-terminal and records what it drew. The frame
+// takes about 2 s on one thread here, eight of the bar's 250 ms ticks: enough for two redraws
+// however fast the renderer gets.
 TEST(CliRender, ProgressBarMovesWithinAFrameOnATerminal) {
   if (std::system("command -v script > /dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1)";
   TempDir dir;
   xanim::test::write(dir / "a.x", animated());
   const std::string command = std::string(XANIM_BINARY) + " render " + (dir / "a.x") +
-                              " --frames 0 --size 320x240 --spp 48 --threads 1 --out " +
+                              " --frames 0 --size 320x240 --spp 160 --threads 1 --out " +
                               (dir / "t.exr");
   const fs::path transcript = dir / "typescript";
   const std::string run = "script -qec '" + command + "' " + transcript.string() + " > /dev/null";
@@ -718,7 +720,7 @@ TEST(CliRender, FlagsAreValidatedBeforeAnyWork) {
       {{"--contact-sheet", dir / "s.png", "--tile-size", "8"}, "--tile-size"},
       {{"--up-axis", "Z"}, "--up-axis: 'Z' is not an axis: expected one of +Y, -Y, +Z, -Z, +X, -X"},
       {{"--up-axis", "+W"}, "--up-axis"},
-      {{"--compression", "zip2"}, "not an EXR compression: expected one of none, rle"},
+      {{"--compression", "zip2"}, "not an EXR compression: expected auto or one of none, rle"},
       {{"--out", dir / "a.png"}, ".exr"},
   };
   for (const Case& c : cases) {
