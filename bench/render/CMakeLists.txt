@@ -10,4 +10,13 @@ if(TARGET xanim_pipeline)
   add_executable(xanim_pipeline_bench pipeline_bench.cpp)
   target_link_libraries(xanim_pipeline_bench PRIVATE
     xanim::pipeline embree TBB::tbb xanim_warnings)
+  # Case 6 times the real CLI process, and finds tiny.x beside the source tree.
+  if(TARGET xanim)
+    target_compile_definitions(xanim_pipeline_bench PRIVATE
+      XANIM_CLI_PATH="$<TARGET_FILE:xanim>" XANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(xanim_pipeline_bench xanim)
+  else()
+    target_compile_definitions(xanim_pipeline_bench PRIVATE
+      XANIM_CLI_PATH="" XANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
 endif()

@@ -1,19 +1,30 @@
 // SPDX-License-Identifier: MIT
 // Pipeline benchmark: the costs of `xanim render`'s production path, printed with the ratios the
-// render issue sets targets for, from one run. Usage: xanim_pipeline_bench [--quick]
+// render issues set targets for, from one run.
+// Usage: xanim_pipeline_bench [--quick] [--tiny PATH_TO_tiny.x] [--profile setup|production|bare]
+// (--tiny defaults to ../shared/xfiles/dxsdk/tiny.x beside the source tree; case 6 is skipped
+// when the file is absent. --profile runs one path of case 1 only, 30 frames, for perf: see
+// bench/README.md).
 //
 // The scene is a 64-mesh rigid hierarchy built as an .X model (8 arms of 8 chained frames, each
 // frame carrying a bumpy sphere, every frame animated) and converted by scenes/model_scene.h.
 //  1. Throughput: the production renderer limited to primary + one shadow ray per sample with
 //     Lambert shading, against a bare Embree loop tracing the same kind of rays
 //     (rtcIntersect16 / rtcOccluded16 over 4x4 packets in 16x16 tiles, no shading) on the same
-//     Embree scene. Target: >= 0.9.
+//     Embree scene; then both with 2 ambient-occlusion rays per sample added (the bare loop
+//     traces them as rtcOccluded16 packets of the same length). Targets: >= 0.9 each.
 //  2. Scene update per frame (world matrices + instance transforms + top-level rebuild) over the
 //     frame's render time at 640x360, 4 spp (target <= 1 %), and against re-posing every mesh on
 //     the CPU and rebuilding one flat BVH (target >= 1000x cheaper).
-//  3. Thread scaling: render time with 1 thread over 2 threads (target >= 1.85).
+//  3. Thread scaling: render time with 1 thread over 2 threads (target >= 1.9).
 //  4. End to end: a 120-frame `run_render_job` (EXR writes included) wall time over the sum of
 //     its frames' render times (target <= 1.05).
+//  5. Static merge: one fixed 1M-triangle mesh (render::Placement::fixed) and 8 moving meshes,
+//     traced by the bare loop through the production scene, against one flat BVH of the same
+//     posed triangles (target: within 10 %) and against the same scene with every mesh
+//     instanced (the instancing tax the merge removes).
+//  6. tiny.x, 31 frames at 320x240, 4 spp: the real `xanim render` process from start to exit
+//     (target <= 1.0 s), printed beside its render time (the host's speed).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,11 +36,14 @@
 #include <vector>
 
 #include <embree3/rtcore.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <unistd.h>
 #include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
 
 #include "anim/file_controller.h"
 #include "anim/frame_hierarchy.h"
@@ -37,7 +51,9 @@
 #include "anim/xfile/model.h"
 #include "anim/xfile/writer.h"
 #include "render/device.h"
+#include "render/image_io.h"
 #include "render/renderer.h"
+#include "render/sampling.h"
 #include "scenes/file/frame_loop.h"
 #include "scenes/pipeline/model_scene.h"
 #include "scenes/pipeline/render_job.h"
@@ -200,8 +216,13 @@ render::RenderSettings primary_and_shadow(int width, int height, int spp) {
 // hit. Returns the number of rays traced.
 // With `single_shadows`, the shadow rays go one by one through rtcOccluded1 (what render/
 // does), to attribute the gap between production and the packet loop.
+// With `ao_rays` > 0, each hit also traces that many occlusion rays of length `ao_distance` as
+// rtcOccluded16 packets, cosine-distributed around the direction back to the camera (the same
+// kind and length of rays as the renderer's ambient occlusion; their exact directions do not
+// matter for a cost comparison).
 uint64_t bare_loop(RTCScene top, const render::Camera& cam, const render::RenderSettings& s,
-                   double* ms, int threads, bool single_shadows = false) {
+                   double* ms, int threads, bool single_shadows = false, int ao_rays = 0,
+                   float ao_distance = 1.0f) {
   const glm::vec3 forward = glm::normalize(cam.to - cam.from);
   const glm::vec3 right = glm::normalize(glm::cross(cam.up, forward));
   const glm::vec3 up = glm::cross(forward, right);
@@ -274,6 +295,35 @@ uint64_t bare_loop(RTCScene top, const render::Camera& cam, const render::Render
                   sh.flags[i] = 0;
                   local += hit;
                 }
+                for (int j = 0; j < ao_rays; ++j) {
+                  alignas(64) RTCRay16 ao;
+                  for (int i = 0; i < 16; ++i) {
+                    const glm::vec3 n(-rh.ray.dir_x[i], -rh.ray.dir_y[i], -rh.ray.dir_z[i]);
+                    const glm::vec3 a = std::fabs(n.x) > 0.5f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+                    const glm::vec3 t = glm::normalize(glm::cross(a, n)), b = glm::cross(n, t);
+                    const uint32_t h = render::sampling::hash(static_cast<uint32_t>(px * 7 + i),
+                                                              static_cast<uint32_t>(py), sample * 8 + j);
+                    const float u1 = render::sampling::to_unit_float(h);
+                    const float u2 = render::sampling::to_unit_float(render::sampling::hash(h));
+                    const float rad = std::sqrt(u1), phi = 2.0f * std::numbers::pi_v<float> * u2;
+                    const glm::vec3 d = rad * std::cos(phi) * t + rad * std::sin(phi) * b +
+                                        std::sqrt(std::fmax(0.0f, 1.0f - u1)) * n;
+                    ao.org_x[i] = sh.org_x[i];
+                    ao.org_y[i] = sh.org_y[i];
+                    ao.org_z[i] = sh.org_z[i];
+                    ao.dir_x[i] = d.x;
+                    ao.dir_y[i] = d.y;
+                    ao.dir_z[i] = d.z;
+                    ao.tnear[i] = 1e-3f;
+                    ao.tfar[i] = shadow_valid[i] ? ao_distance : -std::numeric_limits<float>::infinity();
+                    ao.time[i] = 0.0f;
+                    ao.mask[i] = 0xffffffffu;
+                    ao.id[i] = i;
+                    ao.flags[i] = 0;
+                    local += shadow_valid[i] != 0;
+                  }
+                  rtcOccluded16(shadow_valid, top, &incoherent, &ao);
+                }
                 if (!single_shadows) {
                   rtcOccluded16(shadow_valid, top, &incoherent, &sh);
                   continue;
@@ -304,10 +354,179 @@ uint64_t bare_loop(RTCScene top, const render::Camera& cam, const render::Render
   return rays.load();
 }
 
+// A displaced UV sphere of about 2 * rings * segments triangles, centred at `centre`.
+render::MeshData render_sphere(int rings, int segments, float radius) {
+  render::MeshData m;
+  for (int r = 0; r <= rings; ++r) {
+    const float theta = std::numbers::pi_v<float> * static_cast<float>(r) / static_cast<float>(rings);
+    for (int k = 0; k <= segments; ++k) {
+      const float phi = 2.0f * std::numbers::pi_v<float> * static_cast<float>(k) / static_cast<float>(segments);
+      const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+      m.positions.push_back(radius * (1.0f + 0.05f * std::sin(9.0f * theta) * std::sin(7.0f * phi)) * n);
+      m.normals.push_back(n);
+    }
+  }
+  const uint32_t row = static_cast<uint32_t>(segments) + 1;
+  for (uint32_t r = 0; r < static_cast<uint32_t>(rings); ++r) {
+    for (uint32_t k = 0; k < static_cast<uint32_t>(segments); ++k) {
+      const uint32_t a = r * row + k, b = a + 1, c = a + row, d = c + 1;
+      m.triangles.push_back({a, c, b});
+      m.triangles.push_back({b, c, d});
+    }
+  }
+  render::Material grey;
+  grey.diffuse = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
+  m.materials = {grey};
+  return m;
+}
+
+// 5. One fixed 1M-triangle mesh and 8 moving ones: the merged scene against one flat BVH of the
+// same posed triangles, and against every mesh instanced.
+void static_merge(const std::shared_ptr<render::Device>& device, int reps) {
+  const render::MeshData big = render_sphere(512, 1024, 1.0f);      // 1,048,576 triangles
+  const render::MeshData small = render_sphere(50, 50, 0.25f);      // 5,000 triangles
+  std::vector<glm::mat4> small_at;
+  for (int k = 0; k < 8; ++k) {
+    const float a = 2.0f * std::numbers::pi_v<float> * static_cast<float>(k) / 8.0f;
+    small_at.push_back(glm::translate(glm::mat4(1.0f), glm::vec3(1.5f * std::cos(a), 0.3f, 1.5f * std::sin(a))));
+  }
+  auto build = [&](render::Placement big_placement) {
+    render::Scene scene = check(render::Scene::create(device), "scene");
+    const render::MeshId b = check(scene.add_mesh(big), "big mesh");
+    const render::MeshId m = check(scene.add_mesh(small), "small mesh");
+    check(scene.add_instance(b, glm::mat4(1.0f), 0, big_placement), "big instance");
+    for (int k = 0; k < 8; ++k) check(scene.add_instance(m, small_at[static_cast<size_t>(k)], static_cast<uint32_t>(k + 1)), "small");
+    check(scene.commit(), "commit");
+    return scene;
+  };
+  const auto t0 = Clock::now();
+  render::Scene merged = build(render::Placement::fixed);
+  const double merged_build_ms = elapsed_ms(t0, Clock::now());
+  const auto t1 = Clock::now();
+  render::Scene instanced = build(render::Placement::moving);
+  const double instanced_build_ms = elapsed_ms(t1, Clock::now());
+  // The flat reference: every posed triangle in one Embree scene, no instance at all.
+  RTCScene flat = rtcNewScene(device->handle());
+  rtcSetSceneBuildQuality(flat, RTC_BUILD_QUALITY_HIGH);
+  auto add_flat = [&](const render::MeshData& mesh, const glm::mat4& world_from_object) {
+    RTCGeometry g = rtcNewGeometry(device->handle(), RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, mesh.positions.size()));
+    void* idx = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, mesh.triangles.size());
+    std::memcpy(idx, mesh.triangles.data(), mesh.triangles.size() * 12);
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+      const glm::vec3 p = glm::vec3(world_from_object * glm::vec4(mesh.positions[i], 1.0f));
+      v[3 * i] = p.x;
+      v[3 * i + 1] = p.y;
+      v[3 * i + 2] = p.z;
+    }
+    rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_HIGH);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(flat, g);
+    rtcReleaseGeometry(g);
+  };
+  add_flat(big, glm::mat4(1.0f));
+  for (const glm::mat4& m : small_at) add_flat(small, m);
+  rtcCommitScene(flat);
+  check(device->take_error("flat scene"), "flat scene");
+
+  const render::Camera camera =
+      render::turntable(merged.world_bounds().bounding_sphere(), 30.0f, 25.0f, 40.0f, 16.0f / 9.0f, 0.05f);
+  const render::RenderSettings s = primary_and_shadow(640, 360, 4);
+  std::vector<double> on_merged, on_flat, on_instanced, prod_merged, prod_instanced;
+  render::Framebuffer fb;
+  for (int r = 0; r < reps; ++r) {
+    double ms = 0;
+    uint64_t n = bare_loop(merged.embree_scene(), camera, s, &ms, tbb::task_arena::automatic);
+    on_merged.push_back(static_cast<double>(n) / ms * 1e-3);
+    n = bare_loop(flat, camera, s, &ms, tbb::task_arena::automatic);
+    on_flat.push_back(static_cast<double>(n) / ms * 1e-3);
+    n = bare_loop(instanced.embree_scene(), camera, s, &ms, tbb::task_arena::automatic);
+    on_instanced.push_back(static_cast<double>(n) / ms * 1e-3);
+    render::RenderStats st = check(render::render(merged, camera, s, 0, fb), "render merged");
+    prod_merged.push_back(static_cast<double>(st.primary_rays + st.shadow_rays) / st.seconds * 1e-6);
+    st = check(render::render(instanced, camera, s, 0, fb), "render instanced");
+    prod_instanced.push_back(static_cast<double>(st.primary_rays + st.shadow_rays) / st.seconds * 1e-6);
+  }
+  rtcReleaseScene(flat);
+  std::printf("\n[5] static merge: 1 fixed mesh of %zu triangles + 8 moving of %zu, 640x360, 4 spp, primary + shadow\n",
+              big.triangles.size(), small.triangles.size());
+  std::printf("  bare packet loop: merged scene %.1f Mrays/s, flat BVH %.1f, all instanced %.1f\n",
+              median(on_merged), median(on_flat), median(on_instanced));
+  std::printf("  production Render: merged %.1f Mrays/s, all instanced %.1f (x%.2f)\n", median(prod_merged),
+              median(prod_instanced), median(prod_merged) / median(prod_instanced));
+  std::printf("  scene build: merged %.0f ms, all instanced %.0f ms\n", merged_build_ms, instanced_build_ms);
+  std::printf("  merged / flat: %.3f (target >= 0.9); instanced / flat: %.3f\n",
+              median(on_merged) / median(on_flat), median(on_instanced) / median(on_flat));
+}
+
+// 6. The real CLI on tiny.x, process start to exit.
+void tiny_end_to_end(const std::filesystem::path& tiny, int reps) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("xanim_pipeline_bench_tiny_" + std::to_string(::getpid()));
+  std::vector<double> wall_s;
+  for (int r = 0; r < reps; ++r) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::string out = (dir / "f.####.exr").string();
+    const std::string model = tiny.string();
+    std::vector<std::string> args = {XANIM_CLI_PATH, "render", model, "--frames", "0-30",
+                                     "--size", "320x240", "--spp", "4", "--out", out, "--quiet"};
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const auto t0 = Clock::now();
+    pid_t pid = 0;
+    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) die("cannot start xanim");
+    int status = 0;
+    if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      die("xanim render tiny.x failed");
+    }
+    wall_s.push_back(elapsed_ms(t0, Clock::now()) * 1e-3);
+  }
+  // The same job in-process, for the split of its time.
+  scenes::RenderJob job;
+  job.model = tiny;
+  job.frames = scenes::FrameRange{0, 30};
+  job.settings.width = 320;
+  job.settings.height = 240;
+  job.settings.spp = 4;
+  job.output.pattern = (dir / "g.####.exr").string();
+  auto summary = scenes::run_render_job(job);
+  if (!summary) die(summary.error().message);
+  std::filesystem::remove_all(dir);
+  std::printf("\n[6] tiny.x, 31 frames 320x240 4 spp, `xanim render` process start to exit\n");
+  std::printf("  end to end %.2f s (target <= 1.0 s); in-process: setup %.2f s, frame loop %.2f s, of "
+              "which rendering %.2f s\n",
+              median(wall_s), summary->setup_s, summary->wall_s, summary->render_s);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
+  bool quick = false;
+  std::string profile;
+  std::filesystem::path tiny = std::filesystem::path(XANIM_SOURCE_DIR) / "../shared/xfiles/dxsdk/tiny.x";
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--quick") {
+      quick = true;
+    } else if (arg == "--tiny" && i + 1 < argc) {
+      tiny = argv[++i];
+    } else if (arg == "--profile" && i + 1 < argc &&
+               (std::string(argv[i + 1]) == "setup" || std::string(argv[i + 1]) == "production" ||
+                std::string(argv[i + 1]) == "bare")) {
+      profile = argv[++i];
+    } else {
+      die("usage: xanim_pipeline_bench [--quick] [--tiny PATH_TO_tiny.x] [--profile setup|production|bare]");
+    }
+  }
+  if (std::string_view(XANIM_CLI_PATH).empty()) {
+    std::printf("(case 6 skipped: built without the xanim CLI)\n");
+    tiny.clear();
+  } else if (!std::filesystem::exists(tiny)) {
+    std::printf("(case 6 skipped: %s not found)\n", tiny.string().c_str());
+    tiny.clear();
+  }
   const int reps = quick ? 2 : 5;
   anim::xfile::Model model = hierarchy_model(50, 50);  // 64 × 5,000 triangles
   auto converted = check(scenes::convert_model(model, {}), "convert");
@@ -326,6 +545,21 @@ int main(int argc, char** argv) {
       converted.meshes.size(), converted.meshes[0].data.triangles.size(),
       device->native_packet_width(), quick ? " (quick)" : "", load_average().c_str());
 
+  if (!profile.empty()) {
+    // One path of case 1 only, 30 frames, for `perf stat` / `perf record` (bench/README.md):
+    // the setup alone, production Render, or the bare loop.
+    const render::RenderSettings s = primary_and_shadow(640, 360, 4);
+    render::Framebuffer fb;
+    double ms = 0;
+    for (int r = 0; r < 30 && profile != "setup"; ++r) {
+      if (profile == "production") {
+        check(render::render(scene.scene(), camera, s, 0, fb), "render");
+      } else {
+        bare_loop(scene.scene().embree_scene(), camera, s, &ms, tbb::task_arena::automatic);
+      }
+    }
+    return 0;
+  }
   // 1. Throughput.
   {
     const render::RenderSettings s = primary_and_shadow(640, 360, 4);
@@ -356,6 +590,27 @@ int main(int argc, char** argv) {
         "  ratio production / bare: %.3f (target >= 0.9); against the single-shadow loop "
         "%.3f\n",
         median(prod) / median(bare), median(prod) / median(bare_single));
+
+    // The same with ambient occlusion: 2 rays per sample, as long as the renderer's default.
+    render::RenderSettings ao = s;
+    ao.lighting.sky = glm::vec3(0.25f);
+    ao.lighting.ao_samples = 2;
+    const float ao_distance = scene.scene().world_bounds().bounding_sphere().radius;
+    std::vector<double> prod_ao, bare_ao;
+    for (int r = 0; r < reps; ++r) {
+      const render::RenderStats st =
+          check(render::render(scene.scene(), camera, ao, 0, fb), "render");
+      prod_ao.push_back(static_cast<double>(st.primary_rays + st.shadow_rays + st.occlusion_rays) /
+                        st.seconds * 1e-6);
+      double ms = 0;
+      const uint64_t n = bare_loop(scene.scene().embree_scene(), camera, ao, &ms,
+                                   tbb::task_arena::automatic, false, 2, ao_distance);
+      bare_ao.push_back(static_cast<double>(n) / ms * 1e-3);
+    }
+    std::printf("  with 2 AO rays per sample: production %.1f Mrays/s, bare packet loop %.1f\n",
+                median(prod_ao), median(bare_ao));
+    std::printf("  ratio production / bare with AO: %.3f (target >= 0.9)\n",
+                median(prod_ao) / median(bare_ao));
   }
 
   // 2. Scene update vs render, and vs a flat rebuild.
@@ -445,7 +700,8 @@ int main(int argc, char** argv) {
     }
     std::printf("\n[3] thread scaling, 640x360, 4 spp\n");
     std::printf("  1 thread: %.1f ms, 2 threads: %.1f ms\n", seconds[0] * 1e3, seconds[1] * 1e3);
-    std::printf("  speed-up 2 over 1: %.2fx (target >= 1.85x)\n", seconds[0] / seconds[1]);
+    std::printf("  speed-up 2 over 1: %.2fx (target >= 1.9x), load average %s\n",
+                seconds[0] / seconds[1], load_average().c_str());
   }
 
   // 4. End to end: a 120-frame render through run_render_job.
@@ -468,13 +724,16 @@ int main(int argc, char** argv) {
     auto summary = scenes::run_render_job(job);
     if (!summary) die(summary.error().message);
     std::filesystem::remove_all(dir);
-    std::printf("\n[4] end to end, %ld frames 320x180 4 spp (64 meshes x %zu triangles), EXR PIZ\n",
-                summary->rendered, static_cast<std::size_t>(2 * 16 * 16));
+    std::printf("\n[4] end to end, %ld frames 320x180 4 spp (64 meshes x %zu triangles), EXR %s\n",
+                summary->rendered, static_cast<std::size_t>(2 * 16 * 16),
+                std::string(render::exr_compression_name(render::default_exr_compression(320, 180))).c_str());
     std::printf("  setup (load, convert, framing pass, BVH builds) %.2f s\n", summary->setup_s);
     std::printf("  frame loop wall %.2f s, sum of render times %.2f s (%.1f ms/frame)\n",
                 summary->wall_s, summary->render_s, summary->render_s * 1e3 / summary->rendered);
     std::printf("  wall / render: %.3f (target <= 1.05)\n", summary->wall_s / summary->render_s);
   }
+  static_merge(device, reps);
+  if (!tiny.empty()) tiny_end_to_end(tiny, quick ? 1 : 3);
   std::printf("\nload average at the end: %s (2 cores)\n", load_average().c_str());
   return 0;
 }
