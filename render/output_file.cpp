@@ -43,7 +43,8 @@ Expected<std::string> temporary_path_for(const std::string& path) {
   return (dir / name).string();
 }
 
-Expected<void> write_text_file(const std::string& path, std::string_view text) {
+Expected<void> write_text_file(const std::string& path, std::string_view text,
+                               std::optional<std::filesystem::perms> permissions) {
   auto temporary = temporary_path_for(path);
   if (!temporary) return unexpected(temporary.error());
   {
@@ -53,6 +54,15 @@ Expected<void> write_text_file(const std::string& path, std::string_view text) {
     if (!out) {
       remove_quietly(*temporary);
       return unexpected("cannot write \"" + path + "\": the write failed");
+    }
+  }
+  if (permissions) {
+    std::error_code ec;
+    fs::permissions(*temporary, *permissions, ec);
+    if (ec) {
+      remove_quietly(*temporary);
+      return unexpected("cannot write \"" + path +
+                        "\": setting its permissions failed: " + ec.message());
     }
   }
   return rename_into_place(*temporary, path);

@@ -6,6 +6,8 @@
 // failure the temporary is removed and a file already under the final name is left as it was.
 #pragma once
 
+#include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -20,9 +22,12 @@ Expected<std::string> temporary_path_for(const std::string& path);
 // Renames `temporary` to `path`, replacing it; on failure removes `temporary`.
 Expected<void> rename_into_place(const std::string& temporary, const std::string& path);
 
-// Writes `text` to `path` by the rule above (a temporary beside it, renamed when complete).
-// Errors name the path; on failure nothing is left under either name.
-Expected<void> write_text_file(const std::string& path, std::string_view text);
+// Writes `text` to `path` by the rule above (a temporary beside it, renamed when complete),
+// with `permissions` when given (set on the temporary, so the final name never has others; a
+// farm's job scripts are made executable this way). Errors name the path; on failure nothing
+// is left under either name.
+Expected<void> write_text_file(const std::string& path, std::string_view text,
+                               std::optional<std::filesystem::perms> permissions = std::nullopt);
 
 // Removes `path` if it exists; ignores every error (cleanup after a failure).
 void remove_quietly(const std::string& path);

@@ -10,6 +10,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include "render/output_file.h"
 #include "scenes/farm/shell.h"
 #include "scenes/pipeline/render_job.h"
 
@@ -172,31 +173,6 @@ Expected<FarmRequest> request_from_json(const Json& j, const std::string& file) 
   r.assemble_args = *assemble;
   r.working_dir = *dir;
   return r;
-}
-
-Expected<void> write_file_atomically(const fs::path& path, const std::string& text,
-                                     fs::perms permissions) {
-  const fs::path temporary = path.parent_path() / ("." + path.filename().string() + ".tmp-" +
-                                                   std::to_string(static_cast<long>(::getpid())));
-  {
-    std::ofstream f(temporary, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.close();
-    if (!f) {
-      std::error_code ignored;
-      fs::remove(temporary, ignored);
-      return unexpected("cannot write " + path.string());
-    }
-  }
-  std::error_code ec;
-  fs::permissions(temporary, permissions, ec);
-  if (!ec) fs::rename(temporary, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    return unexpected("cannot write " + path.string() + ": " + ec.message());
-  }
-  return ok();
 }
 
 }  // namespace
@@ -362,9 +338,10 @@ std::string utc_now() {
 }
 
 Expected<void> save_manifest(const FarmState& state) {
-  return write_file_atomically(state.plan.manifest_path(), state_json(state).dump(2) + "\n",
-                               fs::perms::owner_read | fs::perms::owner_write |
-                                   fs::perms::group_read | fs::perms::others_read);
+  return render::write_text_file(state.plan.manifest_path().string(),
+                                 state_json(state).dump(2) + "\n",
+                                 fs::perms::owner_read | fs::perms::owner_write |
+                                     fs::perms::group_read | fs::perms::others_read);
 }
 
 Expected<FarmState> load_farm(const fs::path& out_dir_or_manifest) {
@@ -457,10 +434,13 @@ Expected<FarmState> write_farm_files(const FarmPlan& plan) {
   }
   const fs::perms script = fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                            fs::perms::others_read | fs::perms::others_exec;
-  if (auto w = write_file_atomically(plan.render_script_path(), render_script(plan), script); !w) {
+  if (auto w =
+          render::write_text_file(plan.render_script_path().string(), render_script(plan), script);
+      !w) {
     return unexpected(w.error());
   }
-  if (auto w = write_file_atomically(plan.assemble_script_path(), assemble_script(plan), script);
+  if (auto w = render::write_text_file(plan.assemble_script_path().string(), assemble_script(plan),
+                                       script);
       !w) {
     return unexpected(w.error());
   }
