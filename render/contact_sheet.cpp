@@ -142,9 +142,9 @@ xanim::Expected<SheetFrame> read_sheet_frame(const std::string& path,
   std::string error;
   const image_module::ReadStage stage = (*module)->read(path, {}, file, error);
   if (stage != image_module::ReadStage::ok || file.depth != 1) {
-    if (error.empty()) error = stage == image_module::ReadStage::open
-                                   ? "not an image file OpenImageIO can read"
-                                   : "not a 2-D image with pixels";
+    if (error.empty())
+      error = stage == image_module::ReadStage::open ? "not an image file OpenImageIO can read"
+                                                     : "not a 2-D image with pixels";
     std::string m = "contact sheet: cannot read ";
     m.append(path).append(": ").append(error);
     return xanim::unexpected(std::move(m));
@@ -169,7 +169,8 @@ xanim::Expected<SheetFrame> read_sheet_frame(const std::string& path,
   for (std::size_t p = 0; p < pixels; ++p) {
     for (int c = 0; c < 4; ++c) {
       // A missing alpha channel is opaque.
-      f.rgba[p * 4 + c] = order[c] >= 0 ? file.pixels[p * nc + static_cast<std::size_t>(order[c])] : 1.0f;
+      f.rgba[p * 4 + c] =
+          order[c] >= 0 ? file.pixels[p * nc + static_cast<std::size_t>(order[c])] : 1.0f;
     }
   }
   f.label = std::move(label);

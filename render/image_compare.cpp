@@ -60,7 +60,8 @@ Expected<ChannelImage> read_channels(const std::string& path,
   const std::size_t n = index.size();
   image.values.resize(pixels * n);
   for (std::size_t p = 0; p < pixels; ++p) {
-    for (std::size_t c = 0; c < n; ++c) image.values[p * n + c] = file.pixels[p * nchannels + index[c]];
+    for (std::size_t c = 0; c < n; ++c)
+      image.values[p * n + c] = file.pixels[p * nchannels + index[c]];
   }
   return image;
 }
@@ -163,7 +164,8 @@ namespace {
 
 Expected<void> write_rgb8(const std::string& path, int w, int h, const std::vector<float>& rgb) {
   Expected<const image_module::Functions*> module = image_module::functions();
-  if (!module.has_value()) return unexpected("cannot write " + path + ": " + module.error().message);
+  if (!module.has_value())
+    return unexpected("cannot write " + path + ": " + module.error().message);
   std::string error;
   if (!(*module)->write_rgb_png(path, w, h, rgb.data(), error)) {
     return unexpected("cannot write " + path + ": " + error);

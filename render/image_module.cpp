@@ -43,8 +43,8 @@ Loaded load() {
       tried += std::string(" (") + (why ? why : "dlopen failed") + ")";
       continue;
     }
-    auto* entry = reinterpret_cast<const Functions* (*)()>(
-        dlsym(handle, "xanim_image_module_functions"));
+    auto* entry =
+        reinterpret_cast<const Functions* (*)()>(dlsym(handle, "xanim_image_module_functions"));
     const Functions* table = entry ? entry() : nullptr;
     if (table == nullptr || table->abi_version != kAbiVersion) {
       tried += " (not this build's module: rebuild xanim)";

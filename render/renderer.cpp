@@ -201,9 +201,8 @@ Hit intersect1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(f.top, &ctx, &rh);
-  return make_hit(rh.ray.tfar, rh.hit.u, rh.hit.v,
-                  glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), rh.hit.primID, rh.hit.geomID,
-                  rh.hit.instID[0]);
+  return make_hit(rh.ray.tfar, rh.hit.u, rh.hit.v, glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z),
+                  rh.hit.primID, rh.hit.geomID, rh.hit.instID[0]);
 }
 
 // `key` drives the pass-or-block choices at partly transparent surfaces (one random number per
@@ -251,19 +250,19 @@ float ground_distance(const FrameContext& f, const glm::vec3& org, const glm::ve
 struct PendingSample {
   enum class Kind : uint8_t { background, surface, ground };
   Kind kind = Kind::background;
-  bool key_lit = false;   // the key light's term applies, weighted by its visibility...
-  bool key_ray = false;   // ...which a shadow ray along key_dir decides (else it is 0)
-  bool sky_rays = false;  // the sky term's visibility is ao_samples occlusion rays' verdict
-  glm::vec3 p_off;        // the shading point moved off the surface: every ray's origin
-  glm::vec3 ng;           // viewer-facing geometric normal
-  glm::vec3 ns;           // shading normal (the ground's: up)
-  glm::vec3 view;         // towards the camera (surface only)
-  glm::vec3 albedo;       // surface only
-  glm::vec3 key_dir;      // key_lit: the shadow ray's direction (a point of the light's disc)
-  glm::vec3 sky_t, sky_b;  // sky_rays: tangents around ns for the occlusion rays
-  uint32_t sky_key;        // sky_rays
+  bool key_lit = false;      // the key light's term applies, weighted by its visibility...
+  bool key_ray = false;      // ...which a shadow ray along key_dir decides (else it is 0)
+  bool sky_rays = false;     // the sky term's visibility is ao_samples occlusion rays' verdict
+  glm::vec3 p_off;           // the shading point moved off the surface: every ray's origin
+  glm::vec3 ng;              // viewer-facing geometric normal
+  glm::vec3 ns;              // shading normal (the ground's: up)
+  glm::vec3 view;            // towards the camera (surface only)
+  glm::vec3 albedo;          // surface only
+  glm::vec3 key_dir;         // key_lit: the shadow ray's direction (a point of the light's disc)
+  glm::vec3 sky_t, sky_b;    // sky_rays: tangents around ns for the occlusion rays
+  uint32_t sky_key;          // sky_rays
   const Material* material;  // surface only
-  SampleValue value;  // everything but rgba for a surface; the whole value for a background
+  SampleValue value;         // everything but rgba for a surface; the whole value for a background
 };
 
 // The key light's shadow-ray direction for this sample: the light's centre for hard shadows,
@@ -306,8 +305,8 @@ void plan_light_rays(const FrameContext& f, uint32_t pixel_key, uint32_t sample,
 // Occlusion ray j of a sample's sky term (cosine-distributed around ns): false when the
 // direction is closed without tracing (into the surface, or the ground nearer than
 // ao_distance).
-bool sky_ray_direction(const FrameContext& f, const PendingSample& ps, uint32_t sample,
-                       uint32_t j, glm::vec3& dir) {
+bool sky_ray_direction(const FrameContext& f, const PendingSample& ps, uint32_t sample, uint32_t j,
+                       glm::vec3& dir) {
   const uint32_t n = static_cast<uint32_t>(f.ao_samples);
   const uint32_t total = n * static_cast<uint32_t>(f.spp);
   const sampling::Sample2D s = sampling::stratified_2d(sample * n + j, total, ps.sky_key);
@@ -364,9 +363,8 @@ void resolve_surface(const FrameContext& f, const glm::vec3& org, const glm::vec
   ps.view = -dir;
   ps.ng = ng;
   ps.ns = ns;
-  plan_light_rays(f, pixel_key, sample,
-                  !is_black(f.key_radiance) && glm::dot(ns, f.key_dir) > 0.0f, !is_black(f.sky),
-                  ps);
+  plan_light_rays(f, pixel_key, sample, !is_black(f.key_radiance) && glm::dot(ns, f.key_dir) > 0.0f,
+                  !is_black(f.sky), ps);
   // View-axis depth, what compositors expect of Z: dir is unit length, so t * cos(angle to the
   // forward axis) is the hit's camera-space z (the same for every pixel of a facing plane).
   ps.value.depth = hit.t * glm::dot(dir, f.forward);
@@ -451,7 +449,8 @@ void resolve_camera_ray(const FrameContext& f, const glm::vec3& dir, const Hit& 
     const Material& m = *ps.material;
     glm::vec3 color = m.emissive;
     if (ps.key_lit && key_visibility > 0.0f) {
-      color += key_visibility * direct_light(ps.ns, ps.view, f.key_dir, f.key_radiance, ps.albedo, m);
+      color +=
+          key_visibility * direct_light(ps.ns, ps.view, f.key_dir, f.key_radiance, ps.albedo, m);
     }
     if (!is_black(f.fill_radiance) && glm::dot(ps.ng, f.fill_dir) > 0.0f) {
       color += direct_light(ps.ns, ps.view, f.fill_dir, f.fill_radiance, ps.albedo, m);
@@ -486,9 +485,9 @@ SampleValue trace_sample_single(const FrameContext& f, const glm::vec3& dir, con
   float key_visibility = 0.0f;
   if (ps.key_ray) {
     ++c.shadow;
-    key_visibility =
-        occluded1(f, ps.p_off, ps.key_dir, kInf, shadow_ray_key(f, pixel_key, sample)) ? 0.0f
-                                                                                       : 1.0f;
+    key_visibility = occluded1(f, ps.p_off, ps.key_dir, kInf, shadow_ray_key(f, pixel_key, sample))
+                         ? 0.0f
+                         : 1.0f;
   }
   int open = 0;
   if (ps.sky_rays) {
@@ -497,7 +496,8 @@ SampleValue trace_sample_single(const FrameContext& f, const glm::vec3& dir, con
       glm::vec3 dir_j;
       if (!sky_ray_direction(f, ps, sample, j, dir_j)) continue;
       ++c.occlusion;
-      if (!occluded1(f, ps.p_off, dir_j, f.ao_distance, sky_ray_key(f, pixel_key, sample * n + j))) {
+      if (!occluded1(f, ps.p_off, dir_j, f.ao_distance,
+                     sky_ray_key(f, pixel_key, sample * n + j))) {
         ++open;
       }
     }
@@ -766,15 +766,15 @@ void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sampl
       for (int lane = 0; lane < N; ++lane) {
         if (!valid[lane]) continue;
         ++c.primary;
-        const Hit hit =
-            make_hit(rh.ray.tfar[lane], rh.hit.u[lane], rh.hit.v[lane],
-                     glm::vec3(rh.hit.Ng_x[lane], rh.hit.Ng_y[lane], rh.hit.Ng_z[lane]),
-                     rh.hit.primID[lane], rh.hit.geomID[lane], rh.hit.instID[0][lane]);
+        const Hit hit = make_hit(rh.ray.tfar[lane], rh.hit.u[lane], rh.hit.v[lane],
+                                 glm::vec3(rh.hit.Ng_x[lane], rh.hit.Ng_y[lane], rh.hit.Ng_z[lane]),
+                                 rh.hit.primID[lane], rh.hit.geomID[lane], rh.hit.instID[0][lane]);
         const glm::vec3 dir(rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]);
         const uint32_t key = acc.pixel_key[local[lane]];
         PendingSample& ps = pending[lane];
         resolve_camera_ray(f, dir, hit, key, sample, c, ps);
-        if (ps.key_ray) occlusion.add(lane, ps.p_off, ps.key_dir, kInf, shadow_ray_key(f, key, sample));
+        if (ps.key_ray)
+          occlusion.add(lane, ps.p_off, ps.key_dir, kInf, shadow_ray_key(f, key, sample));
         any_sky |= ps.sky_rays;
       }
       c.shadow += static_cast<uint64_t>(occlusion.count());
@@ -810,8 +810,8 @@ void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sampl
       }
       for (int lane = 0; lane < N; ++lane) {
         if (!valid[lane]) continue;
-        accumulate(acc, local[lane], finish_sample(f, pending[lane], key_visibility[lane], open[lane]),
-                   f.aovs);
+        accumulate(acc, local[lane],
+                   finish_sample(f, pending[lane], key_visibility[lane], open[lane]), f.aovs);
       }
     }
   }

@@ -146,10 +146,10 @@ inline void stratified_2d_lanes(uint32_t index, uint32_t count, const Stratified
   for (int l = 0; l < kLanes; ++l) {
     const uint32_t base = hash(keys.key[l], index);
     // Through int32: the same values (all below 2^24), in a conversion SSE2 has.
-    const float jx = static_cast<float>(static_cast<int32_t>(hash(base, 0x1u) >> 8)) *
-                     (1.0f / 16777216.0f);
-    const float jy = static_cast<float>(static_cast<int32_t>(hash(base, 0x2u) >> 8)) *
-                     (1.0f / 16777216.0f);
+    const float jx =
+        static_cast<float>(static_cast<int32_t>(hash(base, 0x1u) >> 8)) * (1.0f / 16777216.0f);
+    const float jy =
+        static_cast<float>(static_cast<int32_t>(hash(base, 0x2u) >> 8)) * (1.0f / 16777216.0f);
     float x = (static_cast<float>(static_cast<int32_t>(sx[l])) + jx) * inv;
     float y = (static_cast<float>(static_cast<int32_t>(sy[l])) + jy) * inv;
     xs[l] = x >= 1.0f ? 0x1.fffffep-1f : x;

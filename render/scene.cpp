@@ -226,7 +226,8 @@ Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_
   rec.world_from_object = world_from_object;
   rec.world_from_object_normals = normal_matrix(world_from_object);
   if (placement == Placement::fixed) {
-    if (Expected<void> group = make_fixed_group(*data_); !group.has_value()) return unexpected(group.error());
+    if (Expected<void> group = make_fixed_group(*data_); !group.has_value())
+      return unexpected(group.error());
     float* vertices = nullptr;
     RTCGeometry geom = new_triangle_geometry(device, mesh, &vertices);
     if (geom != nullptr) {

@@ -299,10 +299,12 @@ uint64_t bare_loop(RTCScene top, const render::Camera& cam, const render::Render
                   alignas(64) RTCRay16 ao;
                   for (int i = 0; i < 16; ++i) {
                     const glm::vec3 n(-rh.ray.dir_x[i], -rh.ray.dir_y[i], -rh.ray.dir_z[i]);
-                    const glm::vec3 a = std::fabs(n.x) > 0.5f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+                    const glm::vec3 a =
+                        std::fabs(n.x) > 0.5f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
                     const glm::vec3 t = glm::normalize(glm::cross(a, n)), b = glm::cross(n, t);
-                    const uint32_t h = render::sampling::hash(static_cast<uint32_t>(px * 7 + i),
-                                                              static_cast<uint32_t>(py), sample * 8 + j);
+                    const uint32_t h =
+                        render::sampling::hash(static_cast<uint32_t>(px * 7 + i),
+                                               static_cast<uint32_t>(py), sample * 8 + j);
                     const float u1 = render::sampling::to_unit_float(h);
                     const float u2 = render::sampling::to_unit_float(render::sampling::hash(h));
                     const float rad = std::sqrt(u1), phi = 2.0f * std::numbers::pi_v<float> * u2;
@@ -315,7 +317,8 @@ uint64_t bare_loop(RTCScene top, const render::Camera& cam, const render::Render
                     ao.dir_y[i] = d.y;
                     ao.dir_z[i] = d.z;
                     ao.tnear[i] = 1e-3f;
-                    ao.tfar[i] = shadow_valid[i] ? ao_distance : -std::numeric_limits<float>::infinity();
+                    ao.tfar[i] =
+                        shadow_valid[i] ? ao_distance : -std::numeric_limits<float>::infinity();
                     ao.time[i] = 0.0f;
                     ao.mask[i] = 0xffffffffu;
                     ao.id[i] = i;
@@ -358,11 +361,15 @@ uint64_t bare_loop(RTCScene top, const render::Camera& cam, const render::Render
 render::MeshData render_sphere(int rings, int segments, float radius) {
   render::MeshData m;
   for (int r = 0; r <= rings; ++r) {
-    const float theta = std::numbers::pi_v<float> * static_cast<float>(r) / static_cast<float>(rings);
+    const float theta =
+        std::numbers::pi_v<float> * static_cast<float>(r) / static_cast<float>(rings);
     for (int k = 0; k <= segments; ++k) {
-      const float phi = 2.0f * std::numbers::pi_v<float> * static_cast<float>(k) / static_cast<float>(segments);
-      const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
-      m.positions.push_back(radius * (1.0f + 0.05f * std::sin(9.0f * theta) * std::sin(7.0f * phi)) * n);
+      const float phi =
+          2.0f * std::numbers::pi_v<float> * static_cast<float>(k) / static_cast<float>(segments);
+      const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
+                        std::sin(theta) * std::sin(phi));
+      m.positions.push_back(radius *
+                            (1.0f + 0.05f * std::sin(9.0f * theta) * std::sin(7.0f * phi)) * n);
       m.normals.push_back(n);
     }
   }
@@ -383,19 +390,22 @@ render::MeshData render_sphere(int rings, int segments, float radius) {
 // 5. One fixed 1M-triangle mesh and 8 moving ones: the merged scene against one flat BVH of the
 // same posed triangles, and against every mesh instanced.
 void static_merge(const std::shared_ptr<render::Device>& device, int reps) {
-  const render::MeshData big = render_sphere(512, 1024, 1.0f);      // 1,048,576 triangles
-  const render::MeshData small = render_sphere(50, 50, 0.25f);      // 5,000 triangles
+  const render::MeshData big = render_sphere(512, 1024, 1.0f);  // 1,048,576 triangles
+  const render::MeshData small = render_sphere(50, 50, 0.25f);  // 5,000 triangles
   std::vector<glm::mat4> small_at;
   for (int k = 0; k < 8; ++k) {
     const float a = 2.0f * std::numbers::pi_v<float> * static_cast<float>(k) / 8.0f;
-    small_at.push_back(glm::translate(glm::mat4(1.0f), glm::vec3(1.5f * std::cos(a), 0.3f, 1.5f * std::sin(a))));
+    small_at.push_back(
+        glm::translate(glm::mat4(1.0f), glm::vec3(1.5f * std::cos(a), 0.3f, 1.5f * std::sin(a))));
   }
   auto build = [&](render::Placement big_placement) {
     render::Scene scene = check(render::Scene::create(device), "scene");
     const render::MeshId b = check(scene.add_mesh(big), "big mesh");
     const render::MeshId m = check(scene.add_mesh(small), "small mesh");
     check(scene.add_instance(b, glm::mat4(1.0f), 0, big_placement), "big instance");
-    for (int k = 0; k < 8; ++k) check(scene.add_instance(m, small_at[static_cast<size_t>(k)], static_cast<uint32_t>(k + 1)), "small");
+    for (int k = 0; k < 8; ++k)
+      check(scene.add_instance(m, small_at[static_cast<size_t>(k)], static_cast<uint32_t>(k + 1)),
+            "small");
     check(scene.commit(), "commit");
     return scene;
   };
@@ -410,8 +420,10 @@ void static_merge(const std::shared_ptr<render::Device>& device, int reps) {
   rtcSetSceneBuildQuality(flat, RTC_BUILD_QUALITY_HIGH);
   auto add_flat = [&](const render::MeshData& mesh, const glm::mat4& world_from_object) {
     RTCGeometry g = rtcNewGeometry(device->handle(), RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, mesh.positions.size()));
-    void* idx = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, mesh.triangles.size());
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, mesh.positions.size()));
+    void* idx = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12,
+                                        mesh.triangles.size());
     std::memcpy(idx, mesh.triangles.data(), mesh.triangles.size() * 12);
     for (size_t i = 0; i < mesh.positions.size(); ++i) {
       const glm::vec3 p = glm::vec3(world_from_object * glm::vec4(mesh.positions[i], 1.0f));
@@ -429,8 +441,8 @@ void static_merge(const std::shared_ptr<render::Device>& device, int reps) {
   rtcCommitScene(flat);
   check(device->take_error("flat scene"), "flat scene");
 
-  const render::Camera camera =
-      render::turntable(merged.world_bounds().bounding_sphere(), 30.0f, 25.0f, 40.0f, 16.0f / 9.0f, 0.05f);
+  const render::Camera camera = render::turntable(merged.world_bounds().bounding_sphere(), 30.0f,
+                                                  25.0f, 40.0f, 16.0f / 9.0f, 0.05f);
   const render::RenderSettings s = primary_and_shadow(640, 360, 4);
   std::vector<double> on_merged, on_flat, on_instanced, prod_merged, prod_instanced;
   render::Framebuffer fb;
@@ -443,18 +455,24 @@ void static_merge(const std::shared_ptr<render::Device>& device, int reps) {
     n = bare_loop(instanced.embree_scene(), camera, s, &ms, tbb::task_arena::automatic);
     on_instanced.push_back(static_cast<double>(n) / ms * 1e-3);
     render::RenderStats st = check(render::render(merged, camera, s, 0, fb), "render merged");
-    prod_merged.push_back(static_cast<double>(st.primary_rays + st.shadow_rays) / st.seconds * 1e-6);
+    prod_merged.push_back(static_cast<double>(st.primary_rays + st.shadow_rays) / st.seconds *
+                          1e-6);
     st = check(render::render(instanced, camera, s, 0, fb), "render instanced");
-    prod_instanced.push_back(static_cast<double>(st.primary_rays + st.shadow_rays) / st.seconds * 1e-6);
+    prod_instanced.push_back(static_cast<double>(st.primary_rays + st.shadow_rays) / st.seconds *
+                             1e-6);
   }
   rtcReleaseScene(flat);
-  std::printf("\n[5] static merge: 1 fixed mesh of %zu triangles + 8 moving of %zu, 640x360, 4 spp, primary + shadow\n",
-              big.triangles.size(), small.triangles.size());
+  std::printf(
+      "\n[5] static merge: 1 fixed mesh of %zu triangles + 8 moving of %zu, 640x360, 4 spp, "
+      "primary + shadow\n",
+      big.triangles.size(), small.triangles.size());
   std::printf("  bare packet loop: merged scene %.1f Mrays/s, flat BVH %.1f, all instanced %.1f\n",
               median(on_merged), median(on_flat), median(on_instanced));
-  std::printf("  production Render: merged %.1f Mrays/s, all instanced %.1f (x%.2f)\n", median(prod_merged),
-              median(prod_instanced), median(prod_merged) / median(prod_instanced));
-  std::printf("  scene build: merged %.0f ms, all instanced %.0f ms\n", merged_build_ms, instanced_build_ms);
+  std::printf("  production Render: merged %.1f Mrays/s, all instanced %.1f (x%.2f)\n",
+              median(prod_merged), median(prod_instanced),
+              median(prod_merged) / median(prod_instanced));
+  std::printf("  scene build: merged %.0f ms, all instanced %.0f ms\n", merged_build_ms,
+              instanced_build_ms);
   std::printf("  merged / flat: %.3f (target >= 0.9); instanced / flat: %.3f\n",
               median(on_merged) / median(on_flat), median(on_instanced) / median(on_flat));
 }
@@ -469,14 +487,16 @@ void tiny_end_to_end(const std::filesystem::path& tiny, int reps) {
     std::filesystem::create_directories(dir);
     const std::string out = (dir / "f.####.exr").string();
     const std::string model = tiny.string();
-    std::vector<std::string> args = {XANIM_CLI_PATH, "render", model, "--frames", "0-30",
-                                     "--size", "320x240", "--spp", "4", "--out", out, "--quiet"};
+    std::vector<std::string> args = {
+        XANIM_CLI_PATH, "render", model, "--frames", "0-30", "--size",
+        "320x240",      "--spp",  "4",   "--out",    out,    "--quiet"};
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     const auto t0 = Clock::now();
     pid_t pid = 0;
-    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) die("cannot start xanim");
+    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
+      die("cannot start xanim");
     int status = 0;
     if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
       die("xanim render tiny.x failed");
@@ -495,9 +515,10 @@ void tiny_end_to_end(const std::filesystem::path& tiny, int reps) {
   if (!summary) die(summary.error().message);
   std::filesystem::remove_all(dir);
   std::printf("\n[6] tiny.x, 31 frames 320x240 4 spp, `xanim render` process start to exit\n");
-  std::printf("  end to end %.2f s (target <= 1.0 s); in-process: setup %.2f s, frame loop %.2f s, of "
-              "which rendering %.2f s\n",
-              median(wall_s), summary->setup_s, summary->wall_s, summary->render_s);
+  std::printf(
+      "  end to end %.2f s (target <= 1.0 s); in-process: setup %.2f s, frame loop %.2f s, of "
+      "which rendering %.2f s\n",
+      median(wall_s), summary->setup_s, summary->wall_s, summary->render_s);
 }
 
 }  // namespace
@@ -505,7 +526,8 @@ void tiny_end_to_end(const std::filesystem::path& tiny, int reps) {
 int main(int argc, char** argv) {
   bool quick = false;
   std::string profile;
-  std::filesystem::path tiny = std::filesystem::path(XANIM_SOURCE_DIR) / "../shared/xfiles/dxsdk/tiny.x";
+  std::filesystem::path tiny =
+      std::filesystem::path(XANIM_SOURCE_DIR) / "../shared/xfiles/dxsdk/tiny.x";
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--quick") {
@@ -517,7 +539,8 @@ int main(int argc, char** argv) {
                 std::string(argv[i + 1]) == "bare")) {
       profile = argv[++i];
     } else {
-      die("usage: xanim_pipeline_bench [--quick] [--tiny PATH_TO_tiny.x] [--profile setup|production|bare]");
+      die("usage: xanim_pipeline_bench [--quick] [--tiny PATH_TO_tiny.x] [--profile "
+          "setup|production|bare]");
     }
   }
   if (std::string_view(XANIM_CLI_PATH).empty()) {
@@ -726,7 +749,8 @@ int main(int argc, char** argv) {
     std::filesystem::remove_all(dir);
     std::printf("\n[4] end to end, %ld frames 320x180 4 spp (64 meshes x %zu triangles), EXR %s\n",
                 summary->rendered, static_cast<std::size_t>(2 * 16 * 16),
-                std::string(render::exr_compression_name(render::default_exr_compression(320, 180))).c_str());
+                std::string(render::exr_compression_name(render::default_exr_compression(320, 180)))
+                    .c_str());
     std::printf("  setup (load, convert, framing pass, BVH builds) %.2f s\n", summary->setup_s);
     std::printf("  frame loop wall %.2f s, sum of render times %.2f s (%.1f ms/frame)\n",
                 summary->wall_s, summary->render_s, summary->render_s * 1e3 / summary->rendered);

@@ -61,8 +61,8 @@ struct Functions {
   ReadStage (*read)(const std::string& path, const ReadRequest& request, ImageFile& out,
                     std::string& error);
   // An 8-bit PNG from interleaved sRGB-encoded RGBA bytes with straight alpha (tagged so).
-  bool (*write_srgb_png)(const std::string& path, int width, int height,
-                         const unsigned char* rgba, std::string& error);
+  bool (*write_srgb_png)(const std::string& path, int width, int height, const unsigned char* rgba,
+                         std::string& error);
   // An 8-bit PNG from interleaved float RGB in [0, 1] (display values, quantized by OIIO).
   bool (*write_rgb_png)(const std::string& path, int width, int height, const float* rgb,
                         std::string& error);
@@ -70,8 +70,7 @@ struct Functions {
   // `png_path`; the message is whole ("contact sheet: ...").
   bool (*draw_contact_sheet)(const std::string& png_path, const ContactSheetLayout& layout,
                              const std::vector<SheetFrame>& frames,
-                             const ContactSheetOptions& options, int font_size,
-                             std::string& error);
+                             const ContactSheetOptions& options, int font_size, std::string& error);
 };
 
 // The module's table, loaded by the first call (thread-safe) and kept for the process. The

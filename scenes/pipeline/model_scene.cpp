@@ -418,8 +418,8 @@ Expected<ModelScene> ModelScene::create(std::shared_ptr<render::Device> device,
     Placed placed;
     placed.frame = mesh.frame;
     placed.skinned = mesh.data.skin.has_value();
-    const bool fixed = !placed.skinned && mesh.frame < model.fixed_frames.size() &&
-                       model.fixed_frames[mesh.frame];
+    const bool fixed =
+        !placed.skinned && mesh.frame < model.fixed_frames.size() && model.fixed_frames[mesh.frame];
     const std::uint32_t frame_id = static_cast<std::uint32_t>(mesh.frame);
     // A fixed mesh goes straight to its place when the caller knows it, so the merged BVH is
     // built once; one whose matrix cannot be rendered (a zero scale) waits, hidden, at identity.
@@ -434,10 +434,10 @@ Expected<ModelScene> ModelScene::create(std::shared_ptr<render::Device> device,
       }
     }
     Expected<render::InstanceId> instance =
-        placed.skinned ? out.scene_.add_skinned_instance(*id, frame_id)
-                       : out.scene_.add_instance(*id, world_from_object, frame_id,
-                                                 fixed ? render::Placement::fixed
-                                                       : render::Placement::moving);
+        placed.skinned
+            ? out.scene_.add_skinned_instance(*id, frame_id)
+            : out.scene_.add_instance(*id, world_from_object, frame_id,
+                                      fixed ? render::Placement::fixed : render::Placement::moving);
     if (!instance.has_value()) return unexpected(instance.error().with_context(mesh.label));
     if (hidden) {
       if (Expected<void> s = out.scene_.set_visible(*instance, false); !s.has_value()) {

@@ -60,7 +60,7 @@ TEST(Sampling, PureFunctionsOfTheirArguments) {
 // every sample index, with 16 unrelated keys at once.
 TEST(Sampling, LanesAgreeWithOnePatternAtATimeBitForBit) {
   for (uint32_t count : {1u, 2u, 3u, 4u, 5u, 7u, 16u, 17u, 33u, 100u, 256u}) {
-    for (uint32_t index = 0; index < count; index += count > 40 ? 7 : 1) {
+    for (uint32_t index = 0; index<count; index += count> 40 ? 7 : 1) {
       StratifiedLanes keys{};
       for (int l = 0; l < kLanes; ++l) {
         const StratifiedKey k(hash(count * 977u + index, static_cast<uint32_t>(l)));

@@ -299,7 +299,8 @@ RenderSettings placement_settings() {
 // instance is found from either kind of Embree id), and see-through shadows (the occlusion
 // filter's per-instance choices) agree too. Mixed placements in one scene included.
 TEST(ScenePlacement, FixedAndMovingInstancesRenderTheSameImage) {
-  const Camera cam = Camera{glm::vec3(0.3f, 1.2f, -3.5f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 40.0f};
+  const Camera cam =
+      Camera{glm::vec3(0.3f, 1.2f, -3.5f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 40.0f};
   const RenderSettings s = placement_settings();
   const Framebuffer moving = test::render_or_die(placement_scene({false, false, false}), cam, s);
   for (const std::vector<bool>& fixed : std::vector<std::vector<bool>>{

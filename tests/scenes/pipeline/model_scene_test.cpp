@@ -174,11 +174,14 @@ TEST(ModelSceneConvert, ZeroScaleHidesARigidMeshInBoundsAndScene) {
 //   Arm  T     (0,0,0)  (0,1,0)  (0,0,0)
 TEST(ModelSceneFixedFrames, FramesNoAnimationReachesAreMerged) {
   test::XFile f;
-  test::XFrame hand{"Hand", test::translate({1, 0, 0}), {test::box({0, 0, 0}, {0.3, 0.3, 0.3})}, {}};
+  test::XFrame hand{
+      "Hand", test::translate({1, 0, 0}), {test::box({0, 0, 0}, {0.3, 0.3, 0.3})}, {}};
   test::XFrame arm{"Arm", glm::dmat4(1.0), {test::box({0, 0, 0}, {1, 0.2, 0.2})}, {hand}};
-  test::XFrame base{"Base", test::translate({-1, 0, 0}), {test::box({-0.5, -0.5, -0.5}, {0, 0, 0})}, {}};
+  test::XFrame base{
+      "Base", test::translate({-1, 0, 0}), {test::box({-0.5, -0.5, -0.5}, {0, 0, 0})}, {}};
   f.frames.push_back({"Root", glm::dmat4(1.0), {}, {base, arm}});
-  f.frames.push_back({"Still", test::translate({0, -1, 0}), {test::box({0, 0, 0}, {0.5, 0.2, 0.5})}, {}});
+  f.frames.push_back(
+      {"Still", test::translate({0, -1, 0}), {test::box({0, 0, 0}, {0.5, 0.2, 0.5})}, {}});
   test::XAnimationSet set{"Lift", 30.0, {}};
   set.animations.push_back({"Arm", {}, {{0, {0, 0, 0}}, {30, {0, 1, 0}}, {60, {0, 0, 0}}}, {}});
   f.sets.push_back(set);
@@ -193,7 +196,8 @@ TEST(ModelSceneFixedFrames, FramesNoAnimationReachesAreMerged) {
   ASSERT_TRUE(converted.has_value());
   const std::vector<bool>& fixed = converted->fixed_frames;
   ASSERT_EQ(fixed.size(), model.hierarchy.size());
-  for (const char* name : {"Root", "Base", "Still"}) EXPECT_TRUE(fixed[model.hierarchy.find(name)]) << name;
+  for (const char* name : {"Root", "Base", "Still"})
+    EXPECT_TRUE(fixed[model.hierarchy.find(name)]) << name;
   for (const char* name : {"Arm", "Hand"}) EXPECT_FALSE(fixed[model.hierarchy.find(name)]) << name;
 
   ConvertedModel all_moving = *converted;
