@@ -7,12 +7,12 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include <embree3/rtcore.h>
 #include <pmmintrin.h>
 #include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
@@ -963,6 +963,19 @@ Expected<void> validate_settings(const RenderSettings& s) {
 
 namespace {
 
+// The calling thread's Cryptomatte accumulator, sized for the largest tile: made on its first
+// Cryptomatte tile and kept for the thread's life (TBB's workers outlive a render call), remade
+// only when another spp asks for another number of ids per pixel.
+CryptomatteAccumulator& thread_cryptomatte_accumulator(int ids_per_pixel) {
+  thread_local std::optional<CryptomatteAccumulator> accumulator;
+  thread_local int made_for = 0;
+  if (!accumulator || made_for != ids_per_pixel) {
+    accumulator.emplace(kMaxTile * kMaxTile, ids_per_pixel);
+    made_for = ids_per_pixel;
+  }
+  return *accumulator;
+}
+
 // Validates the inputs and derives the per-render constants.
 Expected<void> prepare_frame(const Scene& scene, const Camera& camera,
                              const RenderSettings& settings, uint32_t frame, FrameContext& f,
@@ -1070,11 +1083,9 @@ Expected<RenderStats> render(const Scene& scene, const Camera& camera,
   } else {
     out.cryptomatte.resize(0, 0);
   }
-  // One accumulator per worker thread, made on the thread's first tile and reused for all its
-  // tiles: the hot path never allocates. Sized for the largest tile (kMaxTile squared).
+  // One accumulator per worker thread (thread_cryptomatte_accumulator), reused for all its tiles
+  // and frames: the hot path never allocates.
   const int ids_per_pixel = cryptomatte_ids_per_pixel(settings.spp);
-  tbb::enumerable_thread_specific<CryptomatteAccumulator> accumulators(
-      [ids_per_pixel] { return CryptomatteAccumulator(kMaxTile * kMaxTile, ids_per_pixel); });
 
   const int ts = settings.tile_size;
   const int tiles_x = (settings.width + ts - 1) / ts;
@@ -1094,7 +1105,7 @@ Expected<RenderStats> render(const Scene& scene, const Camera& camera,
           [&](const tbb::blocked_range<int>& range) {
             Counters c;
             CryptomatteAccumulator* cryptomatte =
-                settings.aov_cryptomatte ? &accumulators.local() : nullptr;
+                settings.aov_cryptomatte ? &thread_cryptomatte_accumulator(ids_per_pixel) : nullptr;
             for (int t = range.begin(); t != range.end(); ++t) {
               TileRect r;
               r.x0 = (t % tiles_x) * ts;
