@@ -435,16 +435,14 @@ void resolve_camera_ray(const FrameContext& f, const glm::vec3& dir, const Hit& 
   }
 }
 
-// The sample's value from its resolved surface, the key light's visibility (0 or 1) and the
-// number of its occlusion rays that reached the sky (of ao_samples).
-// Inlined into the packet loop: returned through memory, its value was read back wide right
+// The sample's colour from its resolved surface, the key light's visibility (0 or 1) and the
+// number of its occlusion rays that reached the sky (of ao_samples). Only the colour, in
+// registers, and inlined: a whole SampleValue returned through memory was read back wide right
 // after narrow stores (a store-forwarding stall per sample).
-[[gnu::always_inline]] inline SampleValue finish_sample(const FrameContext& f,
-                                                        const PendingSample& ps,
-                                                        float key_visibility, int sky_open) {
+[[gnu::always_inline]] inline glm::vec4 sample_rgba(const FrameContext& f, const PendingSample& ps,
+                                                    float key_visibility, int sky_open) {
   const float sky_visibility =
       ps.sky_rays ? static_cast<float>(sky_open) / static_cast<float>(f.ao_samples) : 1.0f;
-  SampleValue out = ps.value;
   if (ps.kind == PendingSample::Kind::surface) {
     const Material& m = *ps.material;
     glm::vec3 color = m.emissive;
@@ -459,20 +457,28 @@ void resolve_camera_ray(const FrameContext& f, const glm::vec3& dir, const Hit& 
       color += direct_light(ps.ns, ps.view, f.rim_dir, f.rim_radiance, ps.albedo, m);
     }
     if (!is_black(f.sky)) color += f.sky * ps.albedo * sky_visibility;
-    out.rgba = glm::vec4(color, 1.0f);
-  } else if (ps.kind == PendingSample::Kind::ground) {
+    return glm::vec4(color, 1.0f);
+  }
+  if (ps.kind == PendingSample::Kind::ground) {
     if (f.ground.mode == GroundMode::shadow_catcher) {
       const float shadow = ps.key_lit ? (1.0f - key_visibility) * f.ground.shadow_opacity : 0.0f;
-      out.rgba = glm::vec4(0.0f, 0.0f, 0.0f, shadow) + (1.0f - shadow) * f.background;
-      return out;
+      return glm::vec4(0.0f, 0.0f, 0.0f, shadow) + (1.0f - shadow) * f.background;
     }
     glm::vec3 color(0.0f);
     if (ps.key_lit) color += key_visibility * f.key_radiance * f.key_dir.y;
     if (f.fill_dir.y > 0.0f) color += f.fill_radiance * f.fill_dir.y;
     if (f.rim_dir.y > 0.0f) color += f.rim_radiance * f.rim_dir.y;
     if (!is_black(f.sky)) color += f.sky * sky_visibility;
-    out.rgba = glm::vec4(color * f.ground.albedo, 1.0f);
+    return glm::vec4(color * f.ground.albedo, 1.0f);
   }
+  return ps.value.rgba;  // the background
+}
+
+// The whole value: the colour and the AOVs of what the sample ends on.
+SampleValue finish_sample(const FrameContext& f, const PendingSample& ps, float key_visibility,
+                          int sky_open) {
+  SampleValue out = ps.value;
+  out.rgba = sample_rgba(f, ps, key_visibility, sky_open);
   return out;
 }
 
@@ -556,8 +562,10 @@ struct TileRect {
   int x0, y0, w, h;
 };
 
-inline void accumulate(TileAccum& acc, int local, const SampleValue& v, bool aovs) {
-  acc.rgba[local] += v.rgba;
+// `rgba` is the sample's colour; `v` gives the rest (its own rgba is not read).
+inline void accumulate(TileAccum& acc, int local, const glm::vec4& rgba, const SampleValue& v,
+                       bool aovs) {
+  acc.rgba[local] += rgba;
   // Box filter: every sample weighs 1, resolved with 1 / spp like the colour. Samples arrive
   // in sample order for each pixel (render_tile), which the accumulator's sums need.
   if (acc.cryptomatte != nullptr && v.cryptomatte_id_bits != 0) {
@@ -602,7 +610,8 @@ void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample
           primary_direction(f, static_cast<float>(px) + j.x, static_cast<float>(py) + j.y);
       ++c.primary;
       const Hit hit = intersect1(f, f.eye, dir, 0.0f);
-      accumulate(acc, i, trace_sample_single(f, dir, hit, acc.pixel_key[i], sample, c), f.aovs);
+      const SampleValue v = trace_sample_single(f, dir, hit, acc.pixel_key[i], sample, c);
+      accumulate(acc, i, v.rgba, v, f.aovs);
     }
   }
 }
@@ -635,16 +644,25 @@ constexpr int kPacketOcclusionMin = 3;
 template <int N>
 class OcclusionPacket {
  public:
+  // The Embree packet is filled in place: add() writes a lane, clear() empties the lanes it
+  // wrote, and every other lane stays an empty interval with finite data.
+  OcclusionPacket() {
+    for (int lane = 0; lane < N; ++lane) {
+      valid_[lane] = 0;
+      set_ray_lane(ray_, lane, glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f), -kInf);
+    }
+  }
   void clear() {
-    for (int k = 0; k < count_; ++k) added_[lanes_[k]] = false;
+    for (int k = 0; k < count_; ++k) {
+      valid_[lanes_[k]] = 0;
+      ray_.tfar[lanes_[k]] = -kInf;
+    }
     count_ = 0;
   }
   void add(int lane, const glm::vec3& org, const glm::vec3& dir, float tfar, uint32_t key) {
     lanes_[count_++] = lane;
-    added_[lane] = true;
-    org_[lane] = org;
-    dir_[lane] = dir;
-    tfar_[lane] = tfar;
+    valid_[lane] = -1;
+    set_ray_lane(ray_, lane, org, dir, tfar);
     keys_[lane] = key;
   }
   int count() const { return count_; }
@@ -654,44 +672,35 @@ class OcclusionPacket {
     if (count_ < kPacketOcclusionMin) {
       for (int k = 0; k < count_; ++k) {
         const int lane = lanes_[k];
-        blocked_[lane] = occluded1(f, org_[lane], dir_[lane], tfar_[lane], keys_[lane]);
+        blocked_[lane] =
+            occluded1(f, glm::vec3(ray_.org_x[lane], ray_.org_y[lane], ray_.org_z[lane]),
+                      glm::vec3(ray_.dir_x[lane], ray_.dir_y[lane], ray_.dir_z[lane]),
+                      ray_.tfar[lane], keys_[lane]);
       }
       return;
-    }
-    alignas(64) int valid[N];
-    alignas(64) typename Packet<N>::Ray ray;
-    for (int lane = 0; lane < N; ++lane) {
-      valid[lane] = 0;
-      set_ray_lane(ray, lane, f.eye, f.forward, -kInf);
-    }
-    for (int k = 0; k < count_; ++k) {
-      const int lane = lanes_[k];
-      valid[lane] = -1;
-      set_ray_lane(ray, lane, org_[lane], dir_[lane], tfar_[lane]);
     }
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);  // incoherent: secondary rays
     {
       const ScopedOcclusionKeys scoped_keys(f.see_through ? keys_ : nullptr);
-      Packet<N>::occluded(valid, f.top, &ctx, &ray);
+      Packet<N>::occluded(valid_, f.top, &ctx, &ray_);
     }
     for (int k = 0; k < count_; ++k) {
       const int lane = lanes_[k];
-      blocked_[lane] = ray.tfar[lane] < 0.0f;
+      blocked_[lane] = ray_.tfar[lane] < 0.0f;
     }
   }
   // For a lane added since clear(), after trace().
   bool blocked(int lane) const { return blocked_[lane]; }
-  bool was_added(int lane) const { return added_[lane]; }
+  bool was_added(int lane) const { return valid_[lane] != 0; }
 
  private:
+  alignas(64) typename Packet<N>::Ray ray_;
+  alignas(64) int valid_[N];
   int count_ = 0;
   int lanes_[N];
-  glm::vec3 org_[N], dir_[N];
-  float tfar_[N];
   uint32_t keys_[N];  // indexed by lane, which is the ray id the filter reads
   bool blocked_[N];
-  bool added_[N] = {};
 };
 
 template <int N>
@@ -763,9 +772,10 @@ void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sampl
 
       bool any_sky = false;
       occlusion.clear();
+      uint64_t camera_rays = 0;  // a local: ++c.primary went through memory for every lane
       for (int lane = 0; lane < N; ++lane) {
         if (!valid[lane]) continue;
-        ++c.primary;
+        ++camera_rays;
         const Hit hit = make_hit(rh.ray.tfar[lane], rh.hit.u[lane], rh.hit.v[lane],
                                  glm::vec3(rh.hit.Ng_x[lane], rh.hit.Ng_y[lane], rh.hit.Ng_z[lane]),
                                  rh.hit.primID[lane], rh.hit.geomID[lane], rh.hit.instID[0][lane]);
@@ -777,6 +787,7 @@ void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sampl
           occlusion.add(lane, ps.p_off, ps.key_dir, kInf, shadow_ray_key(f, key, sample));
         any_sky |= ps.sky_rays;
       }
+      c.primary += camera_rays;
       c.shadow += static_cast<uint64_t>(occlusion.count());
       occlusion.trace(f);
       float key_visibility[N];
@@ -811,7 +822,8 @@ void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sampl
       for (int lane = 0; lane < N; ++lane) {
         if (!valid[lane]) continue;
         accumulate(acc, local[lane],
-                   finish_sample(f, pending[lane], key_visibility[lane], open[lane]), f.aovs);
+                   sample_rgba(f, pending[lane], key_visibility[lane], open[lane]),
+                   pending[lane].value, f.aovs);
       }
     }
   }
