@@ -41,23 +41,35 @@ constexpr float to_unit_float(uint32_t bits) {
 // invertible mix on the next power-of-two domain and cycle-walking back into [0, n); every
 // step (xor, odd multiply, xor-shift-right, add, all modulo 2^k) is invertible, so the walk
 // always returns into the range.
+// One round of permute's keyed mix on the domain [0, mask]; `shift` is half its bit count.
+constexpr uint32_t permute_round(uint32_t i, uint32_t mask, int shift, uint32_t key) {
+  i ^= key & mask;
+  i = (i * 0x2c1b3c6du) & mask;
+  i ^= i >> shift;
+  i = (i + (key >> 8)) & mask;
+  i = (i * (0x297a2d39u | 1u)) & mask;
+  i ^= i >> shift;
+  i = (i * ((key >> 16) | 1u)) & mask;
+  i ^= i >> shift;
+  return i;
+}
+// The mix's domain for a size n >= 2: the next power of two, as a mask, and the shift.
+// The number of set bits of the all-ones mask is taken as bit_width: popcount compiles to a
+// library call on baseline x86-64 (no POPCNT), bit_width to one BSR.
+constexpr uint32_t permute_mask(uint32_t n) {
+  return std::bit_ceil(n) - 1u;
+}
+constexpr int permute_shift(uint32_t mask) {
+  const int bits = std::bit_width(mask);
+  return bits > 1 ? bits / 2 : 1;
+}
 constexpr uint32_t permute(uint32_t index, uint32_t n, uint32_t key) {
   if (n <= 1) return 0;
-  const uint32_t mask = std::bit_ceil(n) - 1u;
-  // The number of set bits of the all-ones mask, as bit_width: popcount compiles to a library
-  // call on baseline x86-64 (no POPCNT), bit_width to one BSR.
-  const int bits = std::bit_width(mask);
-  const int shift = bits > 1 ? bits / 2 : 1;
+  const uint32_t mask = permute_mask(n);
+  const int shift = permute_shift(mask);
   uint32_t i = index;
   do {
-    i ^= key & mask;
-    i = (i * 0x2c1b3c6du) & mask;
-    i ^= i >> shift;
-    i = (i + (key >> 8)) & mask;
-    i = (i * (0x297a2d39u | 1u)) & mask;
-    i ^= i >> shift;
-    i = (i * ((key >> 16) | 1u)) & mask;
-    i ^= i >> shift;
+    i = permute_round(i, mask, shift, key);
   } while (i >= n);
   return i;
 }
@@ -109,9 +121,8 @@ inline void permute_lanes(uint32_t index, uint32_t n, const uint32_t* key, uint3
     for (int l = 0; l < kLanes; ++l) out[l] = 0;
     return;
   }
-  const uint32_t mask = std::bit_ceil(n) - 1u;
-  const int bits = std::bit_width(mask);
-  const int shift = bits > 1 ? bits / 2 : 1;
+  const uint32_t mask = permute_mask(n);
+  const int shift = permute_shift(mask);
   uint32_t done[kLanes];
   for (int l = 0; l < kLanes; ++l) {
     out[l] = index;
@@ -120,16 +131,7 @@ inline void permute_lanes(uint32_t index, uint32_t n, const uint32_t* key, uint3
   for (;;) {
     uint32_t pending = 0;
     for (int l = 0; l < kLanes; ++l) {
-      const uint32_t k = key[l];
-      uint32_t i = out[l];
-      i ^= k & mask;
-      i = (i * 0x2c1b3c6du) & mask;
-      i ^= i >> shift;
-      i = (i + (k >> 8)) & mask;
-      i = (i * (0x297a2d39u | 1u)) & mask;
-      i ^= i >> shift;
-      i = (i * ((k >> 16) | 1u)) & mask;
-      i ^= i >> shift;
+      const uint32_t i = permute_round(out[l], mask, shift, key[l]);
       out[l] = done[l] ? out[l] : i;
       done[l] |= out[l] < n ? ~0u : 0u;
       pending |= ~done[l];
