@@ -749,19 +749,28 @@ TEST(RendererTransparentShadows, OcclusionRaysPassHalfTransparentSurfaces) {
   }
 }
 
+// A half-transparent horizontal sheet over a visible ground, lit from above at a slant, with
+// `ao_samples` occlusion rays: every shadow and occlusion ray under the sheet is a coin flip.
+Scene half_sheet_scene() {
+  const glm::mat4 flat =
+      glm::rotate(glm::mat4(1.0f), std::numbers::pi_v<float> / 2, glm::vec3(1, 0, 0));
+  return scene_with_mesh(occluder(HalfBy::diffuse_alpha, 1.0f, ""), flat);
+}
+RenderSettings half_sheet_settings(int side, int ao_samples) {
+  RenderSettings s = plain_settings(side, side, 4);
+  s.lighting.key.direction_to_light = glm::vec3(0.3f, 1.0f, 0.2f);
+  s.lighting.sky = glm::vec3(0.5f);
+  s.lighting.ao_samples = ao_samples;
+  s.ground.mode = GroundMode::visible;
+  s.ground.height = -1.0f;
+  return s;
+}
+
 // The pass-or-block choices are a function of (pixel, sample, ray, triangle): the image is
 // bit-identical for any thread count and tile size, and differs from frame to frame.
 TEST(RendererTransparentShadows, DeterministicForAnyThreadCount) {
-  MeshData sheet = occluder(HalfBy::diffuse_alpha, 1.0f, "");
-  const glm::mat4 flat =
-      glm::rotate(glm::mat4(1.0f), std::numbers::pi_v<float> / 2, glm::vec3(1, 0, 0));
-  Scene scene = scene_with_mesh(sheet, flat);
-  RenderSettings s = plain_settings(40, 40, 4);
-  s.lighting.key.direction_to_light = glm::vec3(0.3f, 1.0f, 0.2f);
-  s.lighting.sky = glm::vec3(0.5f);
-  s.lighting.ao_samples = 2;
-  s.ground.mode = GroundMode::visible;
-  s.ground.height = -1.0f;
+  Scene scene = half_sheet_scene();
+  RenderSettings s = half_sheet_settings(40, 2);
   s.threads = 1;
   const Camera cam = front_camera(4.0f, 50.0f);
   const Framebuffer reference = test::render_or_die(scene, cam, s, 3);
@@ -786,16 +795,8 @@ TEST(RendererTransparentShadows, DeterministicForAnyThreadCount) {
 // renders as with single rays, up to the rare grazing pixels opaque scenes have too. A key taken
 // from another lane would change most pixels under the sheet.
 TEST(RendererTransparentShadows, PacketsKeepEachRaysOwnChoices) {
-  MeshData sheet = occluder(HalfBy::diffuse_alpha, 1.0f, "");
-  const glm::mat4 flat =
-      glm::rotate(glm::mat4(1.0f), std::numbers::pi_v<float> / 2, glm::vec3(1, 0, 0));
-  Scene scene = scene_with_mesh(sheet, flat);
-  RenderSettings s = plain_settings(48, 48, 4);
-  s.lighting.key.direction_to_light = glm::vec3(0.3f, 1.0f, 0.2f);
-  s.lighting.sky = glm::vec3(0.5f);
-  s.lighting.ao_samples = 3;
-  s.ground.mode = GroundMode::visible;
-  s.ground.height = -1.0f;
+  Scene scene = half_sheet_scene();
+  RenderSettings s = half_sheet_settings(48, 3);
   s.packets = PacketMode::single;
   const Camera cam = front_camera(4.0f, 50.0f);
   const Framebuffer single = test::render_or_die(scene, cam, s, 2);
