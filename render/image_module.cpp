@@ -63,9 +63,9 @@ Loaded load() {
 }  // namespace
 
 Expected<const Functions*> functions() {
-  static const Loaded loaded = load();  // once per process; thread-safe initialisation
-  if (loaded.functions == nullptr) return unexpected(loaded.error);
-  return loaded.functions;
+  static const Loaded kLoaded = load();  // once per process; thread-safe initialisation
+  if (kLoaded.functions == nullptr) return unexpected(kLoaded.error);
+  return kLoaded.functions;
 }
 
 }  // namespace xanim::render::image_module
