@@ -92,13 +92,13 @@ Expected<void> validate_skin(const Skin& skin, size_t vertex_count) {
 
 }  // namespace
 
-Expected<void> validate_affine(const glm::mat4& m, const std::string& what) {
+Expected<void> validate_affine(const glm::mat4& m, std::string_view what) {
   for (int c = 0; c < 4; ++c) {
-    if (!finite(m[c])) return unexpected(what + ": matrix has a non-finite element");
+    if (!finite(m[c])) return unexpected(std::string(what) + ": matrix has a non-finite element");
   }
   // glm is column-major: m[c][3] is the bottom row.
   if (m[0][3] != 0.0f || m[1][3] != 0.0f || m[2][3] != 0.0f || m[3][3] != 1.0f) {
-    return unexpected(what + ": matrix is not affine (bottom row must be 0 0 0 1)");
+    return unexpected(std::string(what) + ": matrix is not affine (bottom row must be 0 0 0 1)");
   }
   const glm::mat3 linear(m);
   // Compare the determinant with the cube of the largest column length so the test is
@@ -107,7 +107,8 @@ Expected<void> validate_affine(const glm::mat4& m, const std::string& what) {
   for (int c = 0; c < 3; ++c) scale = std::fmax(scale, glm::length(linear[c]));
   const float det = glm::determinant(linear);
   if (!(scale > 0.0f) || !(std::fabs(det) > 1e-12f * scale * scale * scale)) {
-    return unexpected(what + ": matrix is singular (determinant " + std::to_string(det) + ")");
+    return unexpected(std::string(what) + ": matrix is singular (determinant " +
+                      std::to_string(det) + ")");
   }
   return ok();
 }

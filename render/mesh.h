@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -96,7 +97,8 @@ struct MeshData {
 Expected<void> validate_mesh(const MeshData& mesh);
 
 // Checks that `m` is finite, affine (last row 0 0 0 1) and invertible (|det| > 1e-12 relative
-// to its scale). `what` names the matrix in the message.
-Expected<void> validate_affine(const glm::mat4& m, const std::string& what);
+// to its scale). `what` names the matrix in the message; a view, so that a valid matrix costs no
+// allocation (scenes validate every instance's matrix every frame).
+Expected<void> validate_affine(const glm::mat4& m, std::string_view what);
 
 }  // namespace xanim::render

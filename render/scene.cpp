@@ -183,6 +183,8 @@ Expected<MeshId> Scene::add_mesh(const MeshData& mesh, std::vector<std::string>*
   return static_cast<MeshId>(data_->meshes.size() - 1);
 }
 
+namespace {
+
 // The fixed group's BVH and its one top-level instance, made with the first fixed instance.
 Expected<void> make_fixed_group(SceneData& d) {
   if (d.fixed != nullptr) return ok();
@@ -207,6 +209,8 @@ Expected<void> make_fixed_group(SceneData& d) {
   d.fixed_instance = inst;
   return ok();
 }
+
+}  // namespace
 
 Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_from_object,
                                          uint32_t id, Placement placement) {
@@ -346,9 +350,12 @@ Expected<void> Scene::set_transform(InstanceId instance, const glm::mat4& world_
   if (instance >= data_->instances.size()) {
     return unexpected("set transform: unknown instance " + std::to_string(instance));
   }
-  Expected<void> s = validate_affine(world_from_object,
-                                     "instance " + std::to_string(instance) + " world_from_object");
-  if (!s.has_value()) return unexpected(s.error());
+  // The instance's number is spelled out only for an error: this runs for every instance every
+  // frame, and must not allocate.
+  Expected<void> s = validate_affine(world_from_object, "world_from_object");
+  if (!s.has_value()) {
+    return unexpected("instance " + std::to_string(instance) + " " + s.error().message);
+  }
   InstanceRecord& inst = data_->instances[instance];
   if (inst.skinned) {
     inst.world_from_object = world_from_object;
