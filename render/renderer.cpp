@@ -241,7 +241,8 @@ float ground_distance(const FrameContext& f, const glm::vec3& org, const glm::ve
 // A camera sample resolved to what it ends on, with everything its shading needs except the
 // visibility of the key light and of the sky: the shadow and occlusion rays that decide those
 // are traced afterwards, one by one (trace_sample_single) or as packets over many samples
-// (trace_tile_packets), and finish_sample turns the answers into the sample's value.
+// (trace_tile_packets), and sample_rgba turns the answers into the sample's colour
+// (finish_sample into its whole value).
 //
 // Only kind, the flags and value are initialised here; the other members are set by whatever
 // needs them (resolve_surface, resolve_ground, plan_light_rays) and read only under their flag:
