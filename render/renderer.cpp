@@ -342,8 +342,11 @@ void resolve_surface(const FrameContext& f, const glm::vec3& org, const glm::vec
   const float w0 = 1.0f - hit.u - hit.v;
 
   // Normals transform with the inverse transpose, which keeps their outward sense under
-  // mirroring; skinned and merged static data is already in world space.
-  glm::vec3 ng = glm::normalize(inst.world_from_hit_normals * hit.ng_object);
+  // mirroring. Embree reports the geometric normal in the space it traced: object space for an
+  // instanced mesh, world space for a fixed one; skinned data is in world space too, and its
+  // world_from_object_normals stays the identity.
+  glm::vec3 ng =
+      glm::normalize(inst.fixed ? hit.ng_object : inst.world_from_object_normals * hit.ng_object);
   if (glm::dot(ng, dir) > 0.0f) ng = -ng;
   glm::vec3 ns = ng;
   const std::vector<glm::vec3>& normals = inst.skinned ? inst.posed_normals : mesh.normals;

@@ -286,7 +286,6 @@ Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_
     return err.has_value() ? unexpected("instance: cannot create the instance")
                            : unexpected(err.error());
   }
-  rec.world_from_hit_normals = rec.world_from_object_normals;
   rec.rtc_instance = inst;
   data_->instances.push_back(std::move(rec));
   data_->committed = false;
@@ -377,7 +376,6 @@ Expected<void> Scene::set_transform(InstanceId instance, const glm::mat4& world_
     rtcCommitGeometry(inst.fixed_geometry);
     data_->fixed_dirty = true;
   } else {
-    inst.world_from_hit_normals = inst.world_from_object_normals;
     inst.transform_dirty = true;
   }
   data_->committed = false;

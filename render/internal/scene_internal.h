@@ -75,10 +75,6 @@ struct InstanceRecord {
   // Inverse transpose of the linear part, for the mesh's normals (identity for skinned
   // instances, whose posed data is already in world space).
   glm::mat3 world_from_object_normals{1.0f};
-  // What takes Embree's geometric normal of a hit to world space: world_from_object_normals for
-  // an instanced rigid mesh, identity where Embree traced world-space triangles (skinned and
-  // fixed instances).
-  glm::mat3 world_from_hit_normals{1.0f};
   // In the top-level scene at top_level_id(index); null for a fixed instance.
   RTCGeometry rtc_instance = nullptr;
   // Fixed only: its world-space triangles, geometry `index` of SceneData::fixed.
