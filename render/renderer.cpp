@@ -246,7 +246,7 @@ float ground_distance(const FrameContext& f, const glm::vec3& org, const glm::ve
 //
 // Only kind, the flags and value are initialised here; the other members are set by whatever
 // needs them (resolve_surface, resolve_ground, plan_light_rays) and read only under their flag:
-// zeroing the whole struct per sample (a `rep stos` of 150 bytes) was a measurable share of
+// zeroing the whole struct per sample (a `rep stos` of 152 bytes) was a measurable share of
 // shading.
 struct PendingSample {
   enum class Kind : uint8_t { background, surface, ground };
@@ -388,8 +388,6 @@ void resolve_ground(const FrameContext& f, const glm::vec3& org, const glm::vec3
                   f.ground.mode == GroundMode::visible && !is_black(f.sky), ps);
 }
 
-// Follows one camera ray from its first object hit (or miss) through stochastically skipped
-// transparent surfaces to what the sample ends on.
 // Whether a camera ray passes a surface of `opacity` < 1 at transparent layer `layer`. Out of
 // line: inlined, GCC hoists the hash of (pixel, sample) out of the layer loop and computes it for
 // every sample, opaque ones included (measured: ~40 cycles a sample).
@@ -400,6 +398,8 @@ void resolve_ground(const FrameContext& f, const glm::vec3& org, const glm::vec3
   return xi >= opacity;
 }
 
+// Follows one camera ray from its first object hit (or miss) through stochastically skipped
+// transparent surfaces to what the sample ends on.
 // `first` by reference: a by-value Hit is rebuilt on the stack from narrow stores and read back
 // wide, a store-forwarding stall per sample that showed as 10 % of a render's samples.
 // `ps` is overwritten (in place: it lives in the packet's array).
@@ -620,8 +620,9 @@ void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample
   }
 }
 
-// Packet lanes that carry no ray: an empty interval with finite data, which emulated packet
-// widths need besides valid = 0 (they treat tnear <= tfar as live, render-anchors §4).
+// One lane of an Embree packet: a ray from `org` along `dir` over [0, tfar], its id the lane.
+// A lane that carries no ray gets tfar = -inf (an empty interval) and finite data: emulated
+// packet widths ignore `valid = 0` and treat tnear <= tfar as live (render-anchors §4).
 template <typename RayN>
 inline void set_ray_lane(RayN& ray, int lane, const glm::vec3& org, const glm::vec3& dir,
                          float tfar) {
@@ -758,17 +759,9 @@ void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sampl
         rh.ray.dir_z[lane] = dz * inv_len;
       }
       for (int lane = 0; lane < N; ++lane) {
-        rh.ray.org_x[lane] = f.eye.x;
-        rh.ray.org_y[lane] = f.eye.y;
-        rh.ray.org_z[lane] = f.eye.z;
-        rh.ray.tnear[lane] = 0.0f;
-        // Emulated packet widths ignore `valid` and treat tnear <= tfar as live, so inactive
-        // lanes must be empty intervals with finite data (render-anchors §4).
-        rh.ray.tfar[lane] = valid[lane] ? kInf : -kInf;
-        rh.ray.time[lane] = 0.0f;
-        rh.ray.mask[lane] = 0xffffffffu;
-        rh.ray.id[lane] = static_cast<unsigned>(lane);
-        rh.ray.flags[lane] = 0;
+        set_ray_lane(rh.ray, lane, f.eye,
+                     glm::vec3(rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]),
+                     valid[lane] ? kInf : -kInf);
         rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
       }
