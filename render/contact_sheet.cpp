@@ -149,12 +149,8 @@ xanim::Expected<SheetFrame> read_sheet_frame(const std::string& path,
     m.append(path).append(": ").append(error);
     return xanim::unexpected(std::move(m));
   }
-  auto channel = [&](const char* name) -> int {
-    const auto found = std::find(file.channel_names.begin(), file.channel_names.end(), name);
-    return found == file.channel_names.end() ? -1
-                                             : static_cast<int>(found - file.channel_names.begin());
-  };
-  const int order[4] = {channel("R"), channel("G"), channel("B"), channel("A")};
+  const int order[4] = {file.channel_index("R"), file.channel_index("G"), file.channel_index("B"),
+                        file.channel_index("A")};
   if (order[0] < 0 || order[1] < 0 || order[2] < 0) {
     std::string m = "contact sheet: ";
     m.append(path).append(" has no R, G, B channels");

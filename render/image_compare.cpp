@@ -44,13 +44,13 @@ Expected<ChannelImage> read_channels(const std::string& path,
   image.channels = channels.empty() ? file.channel_names : channels;
   std::vector<std::size_t> index;
   for (const std::string& name : image.channels) {
-    const auto found = std::find(file.channel_names.begin(), file.channel_names.end(), name);
-    if (found == file.channel_names.end()) {
+    const int found = file.channel_index(name);
+    if (found < 0) {
       std::string have;
       for (const std::string& n : file.channel_names) have += (have.empty() ? "" : ", ") + n;
       return unexpected(path + ": no channel '" + name + "' (the file has " + have + ")");
     }
-    index.push_back(static_cast<std::size_t>(found - file.channel_names.begin()));
+    index.push_back(static_cast<std::size_t>(found));
   }
   if (stage != image_module::ReadStage::ok) {
     return unexpected(path + ": cannot read the pixels: " + error);

@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "base/expected.h"
@@ -36,6 +37,14 @@ struct ImageFile {
   std::string colorspace;                  // OIIO's "oiio:ColorSpace" ("" when unknown)
   bool integer_format = false;             // stored as 8- or 16-bit unsigned integers
   bool unassociated_alpha = false;         // OIIO's "oiio:UnassociatedAlpha": colour is straight
+
+  // The index of the first channel named `name`, -1 when there is none (OIIO's channelindex).
+  int channel_index(std::string_view name) const {
+    for (std::size_t c = 0; c < channel_names.size(); ++c) {
+      if (channel_names[c] == name) return static_cast<int>(c);
+    }
+    return -1;
+  }
 };
 
 struct ReadRequest {
