@@ -43,9 +43,12 @@ add_library(xanim_render STATIC
   writer_queue.h
 )
 add_library(xanim::render ALIAS xanim_render)
-# sqrt without errno: the same values, but GCC can then vectorise the renderer's per-packet loops
-# (with errno it guards every sqrtss with a branch to the library call).
-set_source_files_properties(renderer.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# The same values, but loops GCC can vectorise across a packet's lanes: sqrt without errno (with
+# errno it guards every sqrtss with a branch to the library call), and no floating-point traps
+# (which nothing here enables; assuming them, GCC keeps a branch for every comparison or divide
+# that only some lanes need, and gives up vectorising the loop).
+set_source_files_properties(renderer.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-fno-trapping-math;-fopenmp-simd")
 # Headers are included as "render/<file>.h".
 target_include_directories(xanim_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(xanim_render PUBLIC cxx_std_20)

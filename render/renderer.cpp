@@ -238,32 +238,64 @@ float ground_distance(const FrameContext& f, const glm::vec3& org, const glm::ve
   return (f.ground.height - org.y) / dir.y;
 }
 
-// A camera sample resolved to what it ends on, with everything its shading needs except the
-// visibility of the key light and of the sky: the shadow and occlusion rays that decide those
-// are traced afterwards, one by one (trace_sample_single) or as packets over many samples
-// (trace_tile_packets), and sample_rgba turns the answers into the sample's colour
-// (finish_sample into its whole value).
+// What a camera sample ends on. 32 bits wide, like every per-lane flag below, so that the lane
+// loops mixing it with floats vectorise.
+enum class SampleKind : int32_t { background, surface, ground };
+
+// Three floats per lane, as three arrays.
+template <int N>
+struct Vec3Lanes {
+  alignas(64) float x[N];
+  alignas(64) float y[N];
+  alignas(64) float z[N];
+  glm::vec3 at(int i) const { return glm::vec3(x[i], y[i], z[i]); }
+  void set(int i, const glm::vec3& v) {
+    x[i] = v.x;
+    y[i] = v.y;
+    z[i] = v.z;
+  }
+};
+
+// The camera samples of a packet (N = 1 on the single-ray path), from their first hit to their
+// colour, as structure of arrays: lane i of every member belongs to sample i.
 //
-// Only kind, the flags and value are initialised here; the other members are set by whatever
-// needs them (resolve_surface, resolve_ground, plan_light_rays) and read only under their flag:
-// zeroing the whole struct per sample (a `rep stos` of 152 bytes) was a measurable share of
-// shading.
-struct PendingSample {
-  enum class Kind : uint8_t { background, surface, ground };
-  Kind kind = Kind::background;
-  bool key_lit = false;      // the key light's term applies, weighted by its visibility...
-  bool key_ray = false;      // ...which a shadow ray along key_dir decides (else it is 0)
-  bool sky_rays = false;     // the sky term's visibility is ao_samples occlusion rays' verdict
-  glm::vec3 p_off;           // the shading point moved off the surface: every ray's origin
-  glm::vec3 ng;              // viewer-facing geometric normal
-  glm::vec3 ns;              // shading normal (the ground's: up)
-  glm::vec3 view;            // towards the camera (surface only)
-  glm::vec3 albedo;          // surface only
-  glm::vec3 key_dir;         // key_lit: the shadow ray's direction (a point of the light's disc)
-  glm::vec3 sky_t, sky_b;    // sky_rays: tangents around ns for the occlusion rays
-  uint32_t sky_key;          // sky_rays
-  const Material* material;  // surface only
-  SampleValue value;         // everything but rgba for a surface; the whole value for a background
+// What needs memory look-ups (instance, mesh, material, vertex normals) is gathered one lane at
+// a time (resolve_camera_ray); what is arithmetic (normalising and orienting the normals, the
+// light rays' set-up, the lighting itself) runs over all lanes in loops the compiler vectorises
+// (16 lanes wide in the AVX-512 clone of render_tile). Those loops compute every lane and keep
+// what the lane's kind needs: cheaper than a branch per lane, and the values of the other lanes
+// come from stale but finite inputs (the struct is value-initialised once per tile). Each loop
+// follows the operation order of the glm expression it replaces, so a sample's value does not
+// depend on the packet width.
+//
+// Flags are 0 or 1 in 32-bit integers.
+template <int N>
+struct SampleLanes {
+  // Set per lane by resolve_camera_ray.
+  SampleKind kind[N];
+  Vec3Lanes<N> dir;        // the camera ray, unit length
+  alignas(64) float t[N];  // surface or ground: distance along the camera ray
+  // Surface: the world-space geometric normal and interpolated shading normal, not normalised
+  // (the shading normal is 0 when the mesh has none).
+  Vec3Lanes<N> ng_world, ns_world;
+  Vec3Lanes<N> albedo, emissive;
+  Vec3Lanes<N> specular;  // 0 where specular_on is 0
+  alignas(64) float power[N];
+  int32_t specular_on[N];  // a Blinn-Phong highlight: power > 0 and a specular colour
+  uint32_t id[N], cryptomatte_id_bits[N];
+  // Set by prepare_lanes.
+  Vec3Lanes<N> p_off;          // the shading point moved off the surface: every light ray's origin
+  Vec3Lanes<N> ng, ns;         // viewer-facing geometric normal; shading normal (ground: up)
+  alignas(64) float depth[N];  // surface: view-axis depth
+  int32_t key_lit[N];          // the key light's term applies, weighted by its visibility...
+  int32_t key_ray[N];          // ...which a shadow ray along key_dir decides (else it is 0)
+  int32_t sky_rays[N];         // the sky term's visibility is ao_samples occlusion rays' verdict
+  Vec3Lanes<N> key_dir;        // the shadow ray's direction (soft shadows: a point of the disc)
+  Vec3Lanes<N> sky_t, sky_b;   // sky_rays: tangents around ns for the occlusion rays
+  uint32_t sky_key[N];         // sky_rays
+  // Set by shade_lanes.
+  Vec3Lanes<N> rgb;
+  alignas(64) float alpha[N];
 };
 
 // The key light's shadow-ray direction for this sample: the light's centre for hard shadows,
@@ -287,105 +319,56 @@ inline uint32_t sky_ray_key(const FrameContext& f, uint32_t pixel_key, uint32_t 
   return f.see_through ? sampling::hash(pixel_key, ray, kDimOcclusionOpacity) : 0u;
 }
 
-// The key-light and sky parts of a resolved sample; `ng` and `ns` are set.
-void plan_light_rays(const FrameContext& f, uint32_t pixel_key, uint32_t sample, bool key_lit,
-                     bool sky, PendingSample& ps) {
-  ps.key_lit = key_lit;
-  if (key_lit) {
-    ps.key_dir = key_ray_direction(f, pixel_key, sample);
-    // A light below the geometric surface is blocked by the surface itself: no ray.
-    ps.key_ray = glm::dot(ps.ng, ps.key_dir) > 0.0f;
-  }
-  ps.sky_rays = sky && f.ao_samples > 0;
-  if (ps.sky_rays) {
-    orthonormal_basis(ps.ns, ps.sky_t, ps.sky_b);
-    ps.sky_key = sampling::hash(pixel_key, kDimOcclusion);
-  }
-}
-
-// Occlusion ray j of a sample's sky term (cosine-distributed around ns): false when the
-// direction is closed without tracing (into the surface, or the ground nearer than
-// ao_distance).
-bool sky_ray_direction(const FrameContext& f, const PendingSample& ps, uint32_t sample, uint32_t j,
-                       glm::vec3& dir) {
+// Occlusion ray j of lane i's sky term (cosine-distributed around ns): false when the direction
+// is closed without tracing (into the surface, or the ground nearer than ao_distance).
+template <int N>
+bool sky_ray_direction(const FrameContext& f, const SampleLanes<N>& s, int i, uint32_t sample,
+                       uint32_t j, glm::vec3& dir) {
   const uint32_t n = static_cast<uint32_t>(f.ao_samples);
   const uint32_t total = n * static_cast<uint32_t>(f.spp);
-  const sampling::Sample2D s = sampling::stratified_2d(sample * n + j, total, ps.sky_key);
-  const float r = std::sqrt(s.x);
-  const float phi = 2.0f * std::numbers::pi_v<float> * s.y;
-  dir = r * std::cos(phi) * ps.sky_t + r * std::sin(phi) * ps.sky_b +
-        std::sqrt(max0(1.0f - s.x)) * ps.ns;
+  const sampling::Sample2D u = sampling::stratified_2d(sample * n + j, total, s.sky_key[i]);
+  const float r = std::sqrt(u.x);
+  const float phi = 2.0f * std::numbers::pi_v<float> * u.y;
+  dir = r * std::cos(phi) * s.sky_t.at(i) + r * std::sin(phi) * s.sky_b.at(i) +
+        std::sqrt(max0(1.0f - u.x)) * s.ns.at(i);
   // A shading normal tilted away from the geometric one can send rays into the surface.
-  if (glm::dot(dir, ps.ng) <= 0.0f) return false;
-  return !(ground_distance(f, ps.p_off, dir) < f.ao_distance);
+  if (glm::dot(dir, s.ng.at(i)) <= 0.0f) return false;
+  return !(ground_distance(f, s.p_off.at(i), dir) < f.ao_distance);
 }
 
-glm::vec3 direct_light(const glm::vec3& ns, const glm::vec3& view, const glm::vec3& l,
-                       const glm::vec3& radiance, const glm::vec3& albedo, const Material& m) {
-  const float ndl = glm::dot(ns, l);
-  if (ndl <= 0.0f) return glm::vec3(0.0f);
-  glm::vec3 result = albedo * ndl;
-  if (m.power > 0.0f && !is_black(m.specular)) {
-    const glm::vec3 h = glm::normalize(l + view);
-    result += m.specular * std::pow(max0(glm::dot(ns, h)), m.power);
-  }
-  return result * radiance;
-}
-
-// `tint` is texture x vertex colour at the hit (render/mesh.h); it multiplies the diffuse.
-void resolve_surface(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir,
-                     const Hit& hit, const ShadeMaterial& sm, const glm::vec4& tint,
-                     uint32_t pixel_key, uint32_t sample, PendingSample& ps) {
+// Lane i ends on `hit`, a surface of material `sm` whose texture x vertex colour there is
+// `tint`: gathers what prepare_lanes and shade_lanes need of it.
+template <int N>
+[[gnu::always_inline]] inline void gather_surface(const FrameContext& f, const Hit& hit,
+                                                  const ShadeMaterial& sm, const glm::vec4& tint,
+                                                  int i, SampleLanes<N>& s) {
   const InstanceRecord& inst = f.scene->instances[hit.instance];
   const MeshRecord& mesh = *inst.mesh;
-  const glm::uvec3 tri = mesh.triangles[hit.prim];
-  const float w0 = 1.0f - hit.u - hit.v;
-
   // Normals transform with the inverse transpose, which keeps their outward sense under
   // mirroring. Embree reports the geometric normal in the space it traced: object space for an
   // instanced mesh, world space for a fixed one; skinned data is in world space too, and its
   // world_from_object_normals stays the identity.
-  glm::vec3 ng =
-      glm::normalize(inst.fixed ? hit.ng_object : inst.world_from_object_normals * hit.ng_object);
-  if (glm::dot(ng, dir) > 0.0f) ng = -ng;
-  glm::vec3 ns = ng;
+  s.ng_world.set(i, inst.fixed ? hit.ng_object : inst.world_from_object_normals * hit.ng_object);
   const std::vector<glm::vec3>& normals = inst.skinned ? inst.posed_normals : mesh.normals;
+  glm::vec3 ns_world(0.0f);
   if (!normals.empty()) {
+    const glm::uvec3 tri = mesh.triangles[hit.prim];
+    const float w0 = 1.0f - hit.u - hit.v;
     const glm::vec3 n = w0 * normals[tri.x] + hit.u * normals[tri.y] + hit.v * normals[tri.z];
-    const glm::vec3 nw = inst.skinned ? n : inst.world_from_object_normals * n;
-    const float len = glm::length(nw);
-    if (len > 0.0f && std::isfinite(len)) {
-      ns = nw / len;
-      if (glm::dot(ns, ng) < 0.0f) ns = -ns;
-    }
+    ns_world = inst.skinned ? n : inst.world_from_object_normals * n;
   }
-  ps.kind = PendingSample::Kind::surface;
-  ps.material = &sm.material;
-  ps.albedo = glm::vec3(sm.material.diffuse) * glm::vec3(tint);
-  const glm::vec3 p = org + hit.t * dir;
-  ps.p_off = p + ng * f.eps;
-  ps.view = -dir;
-  ps.ng = ng;
-  ps.ns = ns;
-  plan_light_rays(f, pixel_key, sample, !is_black(f.key_radiance) && glm::dot(ns, f.key_dir) > 0.0f,
-                  !is_black(f.sky), ps);
-  // View-axis depth, what compositors expect of Z: dir is unit length, so t * cos(angle to the
-  // forward axis) is the hit's camera-space z (the same for every pixel of a facing plane).
-  ps.value.depth = hit.t * glm::dot(dir, f.forward);
-  ps.value.normal = ns;
-  ps.value.id = inst.user_id;
-  ps.value.cryptomatte_id_bits = inst.cryptomatte_id_bits;
-}
-
-void resolve_ground(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float t,
-                    uint32_t pixel_key, uint32_t sample, PendingSample& ps) {
-  const glm::vec3 up(0.0f, 1.0f, 0.0f);
-  ps.kind = PendingSample::Kind::ground;
-  ps.p_off = (org + t * dir) + up * f.eps;
-  ps.ng = up;
-  ps.ns = up;
-  plan_light_rays(f, pixel_key, sample, f.key_dir.y > 0.0f && !is_black(f.key_radiance),
-                  f.ground.mode == GroundMode::visible && !is_black(f.sky), ps);
+  s.ns_world.set(i, ns_world);
+  const Material& m = sm.material;
+  s.kind[i] = SampleKind::surface;
+  s.t[i] = hit.t;
+  s.albedo.set(i, glm::vec3(m.diffuse) * glm::vec3(tint));
+  s.emissive.set(i, m.emissive);
+  const bool highlight = m.power > 0.0f && !is_black(m.specular);
+  s.specular_on[i] = highlight ? 1 : 0;
+  s.specular.set(i, highlight ? m.specular : glm::vec3(0.0f));
+  s.power[i] = m.power;
+  s.id[i] = inst.user_id;
+  s.cryptomatte_id_bits[i] = inst.cryptomatte_id_bits;
 }
 
 // Whether a camera ray passes a surface of `opacity` < 1 at transparent layer `layer`. Out of
@@ -398,23 +381,21 @@ void resolve_ground(const FrameContext& f, const glm::vec3& org, const glm::vec3
   return xi >= opacity;
 }
 
-// Follows one camera ray from its first object hit (or miss) through stochastically skipped
-// transparent surfaces to what the sample ends on.
+// Follows lane i's camera ray (s.dir) from its first object hit (or miss) through
+// stochastically skipped transparent surfaces to what the sample ends on, and gathers that.
 // `first` by reference: a by-value Hit is rebuilt on the stack from narrow stores and read back
 // wide, a store-forwarding stall per sample that showed as 10 % of a render's samples.
-// `ps` is overwritten (in place: it lives in the packet's array).
-void resolve_camera_ray(const FrameContext& f, const glm::vec3& dir, const Hit& first,
-                        uint32_t pixel_key, uint32_t sample, Counters& c, PendingSample& ps) {
+template <int N>
+[[gnu::always_inline]] inline void resolve_camera_ray(const FrameContext& f, const Hit& first,
+                                                      uint32_t pixel_key, uint32_t sample, int i,
+                                                      Counters& c, SampleLanes<N>& s) {
   const glm::vec3& org = f.eye;
-  ps.kind = PendingSample::Kind::background;
-  ps.key_lit = ps.key_ray = ps.sky_rays = false;
-  ps.value = SampleValue();
+  const glm::vec3 dir = s.dir.at(i);
+  const float t_ground = ground_distance(f, org, dir);
   Hit hit = first;
   for (int layer = 0;; ++layer) {
-    const float t_ground = ground_distance(f, org, dir);
     if (hit.valid() && hit.t < t_ground) {
-      const InstanceRecord& inst = f.scene->instances[hit.instance];
-      const MeshRecord& mesh = *inst.mesh;
+      const MeshRecord& mesh = *f.scene->instances[hit.instance].mesh;
       const ShadeMaterial& sm = mesh.materials[mesh.triangle_materials[hit.prim]];
       const glm::vec4 tint = surface_tint(mesh, sm, hit.prim, hit.u, hit.v);
       const float opacity = sm.material.diffuse.a * tint.a;
@@ -427,92 +408,252 @@ void resolve_camera_ray(const FrameContext& f, const glm::vec3& dir, const Hit& 
           continue;
         }
       }
-      resolve_surface(f, org, dir, hit, sm, tint, pixel_key, sample, ps);
+      gather_surface(f, hit, sm, tint, i, s);
       return;
     }
     if (t_ground < kInf) {
-      resolve_ground(f, org, dir, t_ground, pixel_key, sample, ps);
+      s.kind[i] = SampleKind::ground;
+      s.t[i] = t_ground;
       return;
     }
-    ps.value.rgba = f.background;
+    s.kind[i] = SampleKind::background;
     return;
   }
 }
 
-// The sample's colour from its resolved surface, the key light's visibility (0 or 1) and the
-// number of its occlusion rays that reached the sky (of ao_samples). Only the colour, in
-// registers, and inlined: a whole SampleValue returned through memory was read back wide right
-// after narrow stores (a store-forwarding stall per sample).
-[[gnu::always_inline]] inline glm::vec4 sample_rgba(const FrameContext& f, const PendingSample& ps,
-                                                    float key_visibility, int sky_open) {
-  const float sky_visibility =
-      ps.sky_rays ? static_cast<float>(sky_open) / static_cast<float>(f.ao_samples) : 1.0f;
-  if (ps.kind == PendingSample::Kind::surface) {
-    const Material& m = *ps.material;
-    glm::vec3 color = m.emissive;
-    if (ps.key_lit && key_visibility > 0.0f) {
-      color +=
-          key_visibility * direct_light(ps.ns, ps.view, f.key_dir, f.key_radiance, ps.albedo, m);
-    }
-    if (!is_black(f.fill_radiance) && glm::dot(ps.ng, f.fill_dir) > 0.0f) {
-      color += direct_light(ps.ns, ps.view, f.fill_dir, f.fill_radiance, ps.albedo, m);
-    }
-    if (!is_black(f.rim_radiance) && glm::dot(ps.ng, f.rim_dir) > 0.0f) {
-      color += direct_light(ps.ns, ps.view, f.rim_dir, f.rim_radiance, ps.albedo, m);
-    }
-    if (!is_black(f.sky)) color += f.sky * ps.albedo * sky_visibility;
-    return glm::vec4(color, 1.0f);
+// Everything but the lighting, for every lane resolved by resolve_camera_ray: normals, the
+// shading point, depth, and which light rays each sample needs. `pixel_keys` by lane.
+template <int N>
+[[gnu::always_inline]] inline void prepare_lanes(const FrameContext& f, const uint32_t* pixel_keys,
+                                                 uint32_t sample, SampleLanes<N>& s) {
+  const bool key_on = !is_black(f.key_radiance);
+  const bool sky_on = !is_black(f.sky) && f.ao_samples > 0;
+  // Frame constants in locals: read through `f` they could alias the lanes' stores.
+  const glm::vec3 kd = f.key_dir, eye = f.eye, forward = f.forward;
+  const float eps = f.eps;
+  for (int i = 0; i < N; ++i) {
+    // ng = glm::normalize(ng_world), turned towards the camera.
+    float gx = s.ng_world.x[i], gy = s.ng_world.y[i], gz = s.ng_world.z[i];
+    const float inv_len = 1.0f / std::sqrt(gx * gx + gy * gy + gz * gz);
+    gx *= inv_len;
+    gy *= inv_len;
+    gz *= inv_len;
+    const float dx = s.dir.x[i], dy = s.dir.y[i], dz = s.dir.z[i];
+    const bool facing_away = gx * dx + gy * dy + gz * dz > 0.0f;
+    gx = facing_away ? -gx : gx;
+    gy = facing_away ? -gy : gy;
+    gz = facing_away ? -gz : gz;
+    // ns = ns_world / its length, on ng's side; ng where that length is 0 or not finite.
+    const float wx = s.ns_world.x[i], wy = s.ns_world.y[i], wz = s.ns_world.z[i];
+    const float len = std::sqrt(wx * wx + wy * wy + wz * wz);
+    const bool usable = len > 0.0f && len < kInf;
+    float nx = wx / len, ny = wy / len, nz = wz / len;
+    const bool behind = nx * gx + ny * gy + nz * gz < 0.0f;
+    nx = usable ? (behind ? -nx : nx) : gx;
+    ny = usable ? (behind ? -ny : ny) : gy;
+    nz = usable ? (behind ? -nz : nz) : gz;
+    s.ng.x[i] = gx;
+    s.ng.y[i] = gy;
+    s.ng.z[i] = gz;
+    s.ns.x[i] = nx;
+    s.ns.y[i] = ny;
+    s.ns.z[i] = nz;
+    const float t = s.t[i];
+    s.p_off.x[i] = (eye.x + t * dx) + gx * eps;
+    s.p_off.y[i] = (eye.y + t * dy) + gy * eps;
+    s.p_off.z[i] = (eye.z + t * dz) + gz * eps;
+    // View-axis depth, what compositors expect of Z: dir is unit length, so t * cos(angle to
+    // the forward axis) is the hit's camera-space z (the same for every pixel of a facing plane).
+    s.depth[i] = t * (dx * forward.x + dy * forward.y + dz * forward.z);
+    const bool surface = s.kind[i] == SampleKind::surface;
+    s.key_lit[i] = surface & key_on & (nx * kd.x + ny * kd.y + nz * kd.z > 0.0f);
+    s.sky_rays[i] = surface & sky_on;
   }
-  if (ps.kind == PendingSample::Kind::ground) {
-    if (f.ground.mode == GroundMode::shadow_catcher) {
-      const float shadow = ps.key_lit ? (1.0f - key_visibility) * f.ground.shadow_opacity : 0.0f;
-      return glm::vec4(0.0f, 0.0f, 0.0f, shadow) + (1.0f - shadow) * f.background;
-    }
-    glm::vec3 color(0.0f);
-    if (ps.key_lit) color += key_visibility * f.key_radiance * f.key_dir.y;
-    if (f.fill_dir.y > 0.0f) color += f.fill_radiance * f.fill_dir.y;
-    if (f.rim_dir.y > 0.0f) color += f.rim_radiance * f.rim_dir.y;
-    if (!is_black(f.sky)) color += f.sky * sky_visibility;
-    return glm::vec4(color * f.ground.albedo, 1.0f);
+  // The ground: lit from above, sky-occluded only where it is visible.
+  const glm::vec3 up(0.0f, 1.0f, 0.0f);
+  for (int i = 0; i < N; ++i) {
+    if (s.kind[i] != SampleKind::ground) continue;
+    s.p_off.set(i, (f.eye + s.t[i] * s.dir.at(i)) + up * f.eps);
+    s.ng.set(i, up);
+    s.ns.set(i, up);
+    s.key_lit[i] = kd.y > 0.0f && key_on;
+    s.sky_rays[i] = f.ground.mode == GroundMode::visible && sky_on;
   }
-  return ps.value.rgba;  // the background
+  if (f.key_cos_max < 1.0f) {
+    for (int i = 0; i < N; ++i) {
+      if (s.key_lit[i]) s.key_dir.set(i, key_ray_direction(f, pixel_keys[i], sample));
+    }
+  }
+  // A light below the geometric surface is blocked by the surface itself: no ray.
+  for (int i = 0; i < N; ++i) {
+    const float ng_dot_l =
+        s.ng.x[i] * s.key_dir.x[i] + s.ng.y[i] * s.key_dir.y[i] + s.ng.z[i] * s.key_dir.z[i];
+    s.key_ray[i] = (s.key_lit[i] != 0) & (ng_dot_l > 0.0f);
+  }
+  if (sky_on) {
+    for (int i = 0; i < N; ++i) {
+      if (!s.sky_rays[i]) continue;
+      glm::vec3 t, b;
+      orthonormal_basis(s.ns.at(i), t, b);
+      s.sky_t.set(i, t);
+      s.sky_b.set(i, b);
+      s.sky_key[i] = sampling::hash(pixel_keys[i], kDimOcclusion);
+    }
+  }
 }
 
-// The whole value: the colour and the AOVs of what the sample ends on.
-SampleValue finish_sample(const FrameContext& f, const PendingSample& ps, float key_visibility,
-                          int sky_open) {
-  SampleValue out = ps.value;
-  out.rgba = sample_rgba(f, ps, key_visibility, sky_open);
-  return out;
+// The Blinn-Phong factor pow(max(0, ns . h), power) of light `l` seen from `view`.
+inline float highlight(const glm::vec3& ns, const glm::vec3& view, const glm::vec3& l,
+                       float power) {
+  const glm::vec3 h = glm::normalize(l + view);
+  return std::pow(max0(glm::dot(ns, h)), power);
 }
 
-// One camera sample with single rays throughout: what trace_pixel re-traces.
+// Each lane's colour (rgb, alpha) from what prepare_lanes set, the key light's visibility
+// (0 or 1) and the number of its occlusion rays that reached the sky (of ao_samples), both by
+// lane. A surface gets emission, each directional light's Lambert (and Blinn-Phong) term where
+// the light is above both normals, and the sky's ambient term.
+template <int N>
+[[gnu::always_inline]] inline void shade_lanes(const FrameContext& f, const float* key_visibility,
+                                               const int* sky_open, SampleLanes<N>& s) {
+  const bool fill_on = !is_black(f.fill_radiance), rim_on = !is_black(f.rim_radiance);
+  const bool sky_on = !is_black(f.sky);
+  const glm::vec3 kd = f.key_dir, fd = f.fill_dir, rd = f.rim_dir;
+  const float ao_samples = static_cast<float>(f.ao_samples);  // 0 only where sky_rays is 0
+  // std::pow does not vectorise: the highlights, where a lane has one and its light counts,
+  // are computed first, one lane at a time.
+  alignas(64) float key_spec[N], fill_spec[N], rim_spec[N];
+  for (int i = 0; i < N; ++i) key_spec[i] = fill_spec[i] = rim_spec[i] = 0.0f;
+  for (int i = 0; i < N; ++i) {
+    if (s.kind[i] != SampleKind::surface || !s.specular_on[i]) continue;
+    const glm::vec3 ns = s.ns.at(i), ng = s.ng.at(i), view = -s.dir.at(i);
+    const float power = s.power[i];
+    if (s.key_lit[i] && key_visibility[i] > 0.0f && glm::dot(ns, kd) > 0.0f) {
+      key_spec[i] = highlight(ns, view, kd, power);
+    }
+    if (fill_on && glm::dot(ng, fd) > 0.0f && glm::dot(ns, fd) > 0.0f) {
+      fill_spec[i] = highlight(ns, view, fd, power);
+    }
+    if (rim_on && glm::dot(ng, rd) > 0.0f && glm::dot(ns, rd) > 0.0f) {
+      rim_spec[i] = highlight(ns, view, rd, power);
+    }
+  }
+  // Frame constants in locals: read through `f` they could alias the lanes' stores.
+  const glm::vec3 key_radiance = f.key_radiance, fill_radiance = f.fill_radiance,
+                  rim_radiance = f.rim_radiance, sky = f.sky;
+  // A light's term is ((albedo * ns.l) + specular * highlight) * radiance where ns.l > 0 (and,
+  // but for the key light, ng.l > 0). One loop per term, added in the order of the scalar
+  // formula: small loops vectorise where one large loop did not. The conditions combine with &
+  // rather than &&, so that the loops have no branch.
+  for (int i = 0; i < N; ++i) {
+    const float ndl = s.ns.x[i] * kd.x + s.ns.y[i] * kd.y + s.ns.z[i] * kd.z;
+    const float kv = key_visibility[i];
+    const bool on = (s.key_lit[i] != 0) & (kv > 0.0f) & (ndl > 0.0f);
+    const float r = kv * ((s.albedo.x[i] * ndl + s.specular.x[i] * key_spec[i]) * key_radiance.x);
+    const float g = kv * ((s.albedo.y[i] * ndl + s.specular.y[i] * key_spec[i]) * key_radiance.y);
+    const float b = kv * ((s.albedo.z[i] * ndl + s.specular.z[i] * key_spec[i]) * key_radiance.z);
+    s.rgb.x[i] = s.emissive.x[i] + (on ? r : 0.0f);
+    s.rgb.y[i] = s.emissive.y[i] + (on ? g : 0.0f);
+    s.rgb.z[i] = s.emissive.z[i] + (on ? b : 0.0f);
+    s.alpha[i] = 1.0f;
+  }
+  const auto add_light = [&s](const glm::vec3& l, const glm::vec3& radiance, const float* spec) {
+    for (int i = 0; i < N; ++i) {
+      const float ndl = s.ns.x[i] * l.x + s.ns.y[i] * l.y + s.ns.z[i] * l.z;
+      const float ngl = s.ng.x[i] * l.x + s.ng.y[i] * l.y + s.ng.z[i] * l.z;
+      const bool on = (ngl > 0.0f) & (ndl > 0.0f);
+      const float r = (s.albedo.x[i] * ndl + s.specular.x[i] * spec[i]) * radiance.x;
+      const float g = (s.albedo.y[i] * ndl + s.specular.y[i] * spec[i]) * radiance.y;
+      const float b = (s.albedo.z[i] * ndl + s.specular.z[i] * spec[i]) * radiance.z;
+      s.rgb.x[i] += on ? r : 0.0f;
+      s.rgb.y[i] += on ? g : 0.0f;
+      s.rgb.z[i] += on ? b : 0.0f;
+    }
+  };
+  if (fill_on) add_light(fd, fill_radiance, fill_spec);
+  if (rim_on) add_light(rd, rim_radiance, rim_spec);
+  if (sky_on) {
+    for (int i = 0; i < N; ++i) {
+      const float visibility =
+          s.sky_rays[i] != 0 ? static_cast<float>(sky_open[i]) / ao_samples : 1.0f;
+      s.rgb.x[i] += (sky.x * s.albedo.x[i]) * visibility;
+      s.rgb.y[i] += (sky.y * s.albedo.y[i]) * visibility;
+      s.rgb.z[i] += (sky.z * s.albedo.z[i]) * visibility;
+    }
+  }
+  for (int i = 0; i < N; ++i) {
+    if (s.kind[i] == SampleKind::surface) continue;
+    glm::vec4 rgba = f.background;
+    if (s.kind[i] == SampleKind::ground) {
+      const float kv = key_visibility[i];
+      if (f.ground.mode == GroundMode::shadow_catcher) {
+        const float shadow = s.key_lit[i] ? (1.0f - kv) * f.ground.shadow_opacity : 0.0f;
+        rgba = glm::vec4(0.0f, 0.0f, 0.0f, shadow) + (1.0f - shadow) * f.background;
+      } else {
+        const float sky_visibility =
+            s.sky_rays[i] ? static_cast<float>(sky_open[i]) / ao_samples : 1.0f;
+        glm::vec3 color(0.0f);
+        if (s.key_lit[i]) color += kv * f.key_radiance * kd.y;
+        if (fd.y > 0.0f) color += f.fill_radiance * fd.y;
+        if (rd.y > 0.0f) color += f.rim_radiance * rd.y;
+        if (sky_on) color += f.sky * sky_visibility;
+        rgba = glm::vec4(color * f.ground.albedo, 1.0f);
+      }
+    }
+    s.rgb.set(i, glm::vec3(rgba));
+    s.alpha[i] = rgba.a;
+  }
+}
+
+// Lane i's whole value: its colour and the AOVs of what it ends on.
+template <int N>
+SampleValue lane_value(const SampleLanes<N>& s, int i) {
+  SampleValue v;
+  v.rgba = glm::vec4(s.rgb.at(i), s.alpha[i]);
+  if (s.kind[i] == SampleKind::surface) {
+    v.depth = s.depth[i];
+    v.normal = s.ns.at(i);
+    v.id = s.id[i];
+    v.cryptomatte_id_bits = s.cryptomatte_id_bits[i];
+  }
+  return v;
+}
+
+// Lanes of one sample: the single-ray path's scratch, set up once per tile or traced pixel.
+struct SingleLane : SampleLanes<1> {
+  explicit SingleLane(const FrameContext& f) : SampleLanes<1>() { key_dir.set(0, f.key_dir); }
+};
+
+// One camera sample with single rays throughout: the single-ray path, and what trace_pixel
+// re-traces.
 SampleValue trace_sample_single(const FrameContext& f, const glm::vec3& dir, const Hit& hit,
-                                uint32_t pixel_key, uint32_t sample, Counters& c) {
-  PendingSample ps;
-  resolve_camera_ray(f, dir, hit, pixel_key, sample, c, ps);
-  if (ps.kind == PendingSample::Kind::background) return ps.value;
+                                uint32_t pixel_key, uint32_t sample, Counters& c, SingleLane& s) {
+  s.dir.set(0, dir);
+  resolve_camera_ray(f, hit, pixel_key, sample, 0, c, s);
+  prepare_lanes(f, &pixel_key, sample, s);
   float key_visibility = 0.0f;
-  if (ps.key_ray) {
+  if (s.key_ray[0]) {
     ++c.shadow;
-    key_visibility = occluded1(f, ps.p_off, ps.key_dir, kInf, shadow_ray_key(f, pixel_key, sample))
-                         ? 0.0f
-                         : 1.0f;
+    key_visibility =
+        occluded1(f, s.p_off.at(0), s.key_dir.at(0), kInf, shadow_ray_key(f, pixel_key, sample))
+            ? 0.0f
+            : 1.0f;
   }
   int open = 0;
-  if (ps.sky_rays) {
+  if (s.sky_rays[0]) {
     const uint32_t n = static_cast<uint32_t>(f.ao_samples);
     for (uint32_t j = 0; j < n; ++j) {
       glm::vec3 dir_j;
-      if (!sky_ray_direction(f, ps, sample, j, dir_j)) continue;
+      if (!sky_ray_direction(f, s, 0, sample, j, dir_j)) continue;
       ++c.occlusion;
-      if (!occluded1(f, ps.p_off, dir_j, f.ao_distance,
+      if (!occluded1(f, s.p_off.at(0), dir_j, f.ao_distance,
                      sky_ray_key(f, pixel_key, sample * n + j))) {
         ++open;
       }
     }
   }
-  return finish_sample(f, ps, key_visibility, open);
+  shade_lanes(f, &key_visibility, &open, s);
+  return lane_value(s, 0);
 }
 
 // The camera ray through continuous pixel position (px, py).
@@ -565,20 +706,20 @@ struct TileAccum {
 struct TileRect {
   int x0, y0, w, h;
 };
-
-// `rgba` is the sample's colour; `v` gives the rest (its own rgba is not read).
-inline void accumulate(TileAccum& acc, int local, const glm::vec4& rgba, const SampleValue& v,
-                       bool aovs) {
-  acc.rgba[local] += rgba;
+// Adds lane i of `s` to pixel `local` of the tile.
+template <int N>
+inline void accumulate(TileAccum& acc, int local, const SampleLanes<N>& s, int i, bool aovs) {
+  acc.rgba[local] += glm::vec4(s.rgb.x[i], s.rgb.y[i], s.rgb.z[i], s.alpha[i]);
+  if (s.kind[i] != SampleKind::surface) return;  // no object: no id, no depth
   // Box filter: every sample weighs 1, resolved with 1 / spp like the colour. Samples arrive
   // in sample order for each pixel (render_tile), which the accumulator's sums need.
-  if (acc.cryptomatte != nullptr && v.cryptomatte_id_bits != 0) {
-    acc.cryptomatte->add(local, v.cryptomatte_id_bits, 1.0f);
+  if (acc.cryptomatte != nullptr && s.cryptomatte_id_bits[i] != 0) {
+    acc.cryptomatte->add(local, s.cryptomatte_id_bits[i], 1.0f);
   }
-  if (aovs && v.depth < acc.depth[local]) {
-    acc.depth[local] = v.depth;
-    acc.normal[local] = v.normal;
-    acc.id[local] = v.id;
+  if (aovs && s.depth[i] < acc.depth[local]) {
+    acc.depth[local] = s.depth[i];
+    acc.normal[local] = s.ns.at(i);
+    acc.id[local] = s.id[i];
   }
 }
 
@@ -590,21 +731,13 @@ inline sampling::StratifiedKey jitter_key(uint32_t pixel_key) {
   return sampling::StratifiedKey(sampling::hash(pixel_key, kDimPixel));
 }
 
-// The jitter of a whole packet (sampling::stratified_2d_lanes), compiled for AVX2 too and
-// picked at load time (GCC's target_clones): the hashes and permutations vectorise 8 lanes
-// wide there; the results are integer arithmetic and exact conversions, the same on any CPU.
-__attribute__((target_clones("avx2", "default"))) void packet_jitter(
-    uint32_t sample, uint32_t spp, const sampling::StratifiedLanes& keys, float* jx, float* jy) {
-  sampling::stratified_2d_lanes(sample, spp, keys, jx, jy);
-}
-
 inline glm::vec2 pixel_jitter(const sampling::StratifiedKey& key, uint32_t sample, int spp) {
   const sampling::Sample2D s = sampling::stratified_2d(sample, static_cast<uint32_t>(spp), key);
   return glm::vec2(s.x, s.y);
 }
 
 void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample, TileAccum& acc,
-                       Counters& c) {
+                       Counters& c, SingleLane& s) {
   for (int y = 0; y < r.h; ++y) {
     for (int x = 0; x < r.w; ++x) {
       const int i = y * kMaxTile + x;
@@ -614,8 +747,8 @@ void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample
           primary_direction(f, static_cast<float>(px) + j.x, static_cast<float>(py) + j.y);
       ++c.primary;
       const Hit hit = intersect1(f, f.eye, dir, 0.0f);
-      const SampleValue v = trace_sample_single(f, dir, hit, acc.pixel_key[i], sample, c);
-      accumulate(acc, i, v.rgba, v, f.aovs);
+      trace_sample_single(f, dir, hit, acc.pixel_key[i], sample, c, s);
+      accumulate(acc, i, s, 0, f.aovs);
     }
   }
 }
@@ -643,84 +776,133 @@ inline void set_ray_lane(RayN& ray, int lane, const glm::vec3& org, const glm::v
 // Occlusion queries gathered over a packet's samples: each lane that asks gets its ray; lanes
 // that do not ask stay empty. Fewer than kPacketOcclusionMin rays go one by one, which is
 // cheaper than a packet traversal for a few live lanes (the verdicts agree up to the same rare
-// grazing rounding as packet and single camera rays). `blocked` is set for every asking lane.
+// grazing rounding as packet and single camera rays).
 constexpr int kPacketOcclusionMin = 3;
 
 template <int N>
 class OcclusionPacket {
  public:
-  // The Embree packet is filled in place: add() writes a lane, clear() empties the lanes it
-  // wrote, and every other lane stays an empty interval with finite data.
+  // The Embree packet is filled in place. Only the origin, direction and tfar of a lane change
+  // between queries (Embree writes nothing else of an occlusion ray); the other fields are set
+  // here once, and every lane without a ray is an empty interval with finite data.
   OcclusionPacket() {
     for (int lane = 0; lane < N; ++lane) {
       valid_[lane] = 0;
+      keys_[lane] = 0;
       set_ray_lane(ray_, lane, glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f), -kInf);
     }
   }
+  // Empties every lane.
   void clear() {
-    for (int k = 0; k < count_; ++k) {
-      valid_[lanes_[k]] = 0;
-      ray_.tfar[lanes_[k]] = -kInf;
+    for (int lane = 0; lane < N; ++lane) {
+      valid_[lane] = 0;
+      ray_.tfar[lane] = -kInf;
     }
     count_ = 0;
   }
+  // Gives `lane` a ray from `org` along `dir` over [0, tfar], with pass-or-block key `key`.
   void add(int lane, const glm::vec3& org, const glm::vec3& dir, float tfar, uint32_t key) {
-    lanes_[count_++] = lane;
     valid_[lane] = -1;
-    set_ray_lane(ray_, lane, org, dir, tfar);
+    ray_.org_x[lane] = org.x;
+    ray_.org_y[lane] = org.y;
+    ray_.org_z[lane] = org.z;
+    ray_.dir_x[lane] = dir.x;
+    ray_.dir_y[lane] = dir.y;
+    ray_.dir_z[lane] = dir.z;
+    ray_.tfar[lane] = tfar;
     keys_[lane] = key;
+    ++count_;
   }
+  // Gives every lane whose `ask` is 1 a ray from org along dir over [0, tfar], and empties the
+  // others, in one vectorised pass; the asking lanes' keys are then set with set_key (read only
+  // in see-through scenes).
+  void fill(const int32_t* ask, const Vec3Lanes<N>& org, const Vec3Lanes<N>& dir, float tfar) {
+    int count = 0;
+    for (int lane = 0; lane < N; ++lane) {
+      valid_[lane] = ask[lane] ? -1 : 0;
+      ray_.org_x[lane] = org.x[lane];
+      ray_.org_y[lane] = org.y[lane];
+      ray_.org_z[lane] = org.z[lane];
+      ray_.dir_x[lane] = dir.x[lane];
+      ray_.dir_y[lane] = dir.y[lane];
+      ray_.dir_z[lane] = dir.z[lane];
+      ray_.tfar[lane] = ask[lane] ? tfar : -kInf;
+      count += ask[lane];
+    }
+    count_ = count;
+  }
+  void set_key(int lane, uint32_t key) { keys_[lane] = key; }
   int count() const { return count_; }
-  // Traces the rays added since clear(); afterwards blocked(lane) answers for each of them.
+  // Traces the lanes given a ray since the last clear() or fill().
   void trace(const FrameContext& f) {
     if (count_ == 0) return;
     if (count_ < kPacketOcclusionMin) {
-      for (int k = 0; k < count_; ++k) {
-        const int lane = lanes_[k];
-        blocked_[lane] =
-            occluded1(f, glm::vec3(ray_.org_x[lane], ray_.org_y[lane], ray_.org_z[lane]),
+      for (int lane = 0; lane < N; ++lane) {
+        if (!valid_[lane]) continue;
+        if (occluded1(f, glm::vec3(ray_.org_x[lane], ray_.org_y[lane], ray_.org_z[lane]),
                       glm::vec3(ray_.dir_x[lane], ray_.dir_y[lane], ray_.dir_z[lane]),
-                      ray_.tfar[lane], keys_[lane]);
+                      ray_.tfar[lane], keys_[lane])) {
+          ray_.tfar[lane] = -kInf;  // as Embree marks an occluded ray
+        }
       }
       return;
     }
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);  // incoherent: secondary rays
-    {
-      const ScopedOcclusionKeys scoped_keys(f.see_through ? keys_ : nullptr);
-      Packet<N>::occluded(valid_, f.top, &ctx, &ray_);
-    }
-    for (int k = 0; k < count_; ++k) {
-      const int lane = lanes_[k];
-      blocked_[lane] = ray_.tfar[lane] < 0.0f;
-    }
+    const ScopedOcclusionKeys scoped_keys(f.see_through ? keys_ : nullptr);
+    Packet<N>::occluded(valid_, f.top, &ctx, &ray_);
   }
-  // For a lane added since clear(), after trace().
-  bool blocked(int lane) const { return blocked_[lane]; }
-  bool was_added(int lane) const { return valid_[lane] != 0; }
+  // After trace(), for a lane given a ray: whether something blocks it.
+  bool blocked(int lane) const { return ray_.tfar[lane] < 0.0f; }
+  // Whether `lane` was given a ray since the last clear() or fill().
+  bool asked(int lane) const { return valid_[lane] != 0; }
 
  private:
   alignas(64) typename Packet<N>::Ray ray_;
   alignas(64) int valid_[N];
   int count_ = 0;
-  int lanes_[N];
   uint32_t keys_[N];  // indexed by lane, which is the ray id the filter reads
-  bool blocked_[N];
+};
+
+// Traces a tile's samples in packets of N camera rays (Packet<N>::kW x kH pixels), with their
+// shadow and occlusion rays as packets too. Made once per tile: the constant fields of the
+// camera-ray packet are set once, and the lanes' scratch is initialised once.
+template <int N>
+class PacketTracer {
+ public:
+  explicit PacketTracer(const FrameContext& f) : f_(f), lanes_() {
+    rtcInitIntersectContext(&ctx_);
+    ctx_.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    for (int lane = 0; lane < N; ++lane) {
+      set_ray_lane(rh_.ray, lane, f.eye, glm::vec3(0.0f, 0.0f, 1.0f), -kInf);
+      lanes_.key_dir.set(lane, f.key_dir);  // soft shadows overwrite it per sample
+    }
+  }
+  PacketTracer(const PacketTracer&) = delete;
+  PacketTracer& operator=(const PacketTracer&) = delete;
+
+  // Sample `sample` of every pixel of `r`, added to `acc`.
+  [[gnu::always_inline]] void trace(const TileRect& r, uint32_t sample, TileAccum& acc,
+                                    Counters& c);
+
+ private:
+  using P = Packet<N>;
+  const FrameContext& f_;
+  RTCIntersectContext ctx_;
+  alignas(64) typename P::RayHit rh_;
+  SampleLanes<N> lanes_;
+  OcclusionPacket<N> occlusion_;
 };
 
 template <int N>
-void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sample, TileAccum& acc,
-                        Counters& c) {
-  using P = Packet<N>;
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+[[gnu::always_inline]] inline void PacketTracer<N>::trace(const TileRect& r, uint32_t sample,
+                                                          TileAccum& acc, Counters& c) {
+  const FrameContext& f = f_;
+  SampleLanes<N>& s = lanes_;
   alignas(64) int valid[N];
-  alignas(64) typename P::RayHit rh;
   alignas(64) float pos_x[N], pos_y[N];
   int local[N];
-  PendingSample pending[N];
-  OcclusionPacket<N> occlusion;
+  uint32_t keys[N];  // the lanes' pixel keys
   const float width = static_cast<float>(f.width), height = static_cast<float>(f.height);
   static_assert(N <= sampling::kLanes);
   sampling::StratifiedLanes jitter_keys{};
@@ -732,13 +914,15 @@ void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sampl
         const bool active = x < r.w && y < r.h;
         valid[lane] = active ? -1 : 0;
         local[lane] = active ? y * kMaxTile + x : -1;
+        keys[lane] = active ? acc.pixel_key[local[lane]] : 0u;
         // An inactive lane computes some pixel's jitter, unused.
         const sampling::StratifiedKey& k = acc.jitter_key[active ? local[lane] : 0];
         jitter_keys.key[lane] = k.key;
         jitter_keys.x_key[lane] = k.x_key;
         jitter_keys.y_key[lane] = k.y_key;
       }
-      packet_jitter(sample, static_cast<uint32_t>(f.spp), jitter_keys, jitter_x, jitter_y);
+      sampling::stratified_2d_lanes(sample, static_cast<uint32_t>(f.spp), jitter_keys, jitter_x,
+                                    jitter_y);
       for (int lane = 0; lane < N; ++lane) {
         const int x = bx + lane % P::kW, y = by + lane / P::kW;
         pos_x[lane] = static_cast<float>(r.x0 + x) + jitter_x[lane];
@@ -754,73 +938,69 @@ void trace_tile_packets(const FrameContext& f, const TileRect& r, uint32_t sampl
         const float dy = f.forward.y + sx * f.right.y + sy * f.up.y;
         const float dz = f.forward.z + sx * f.right.z + sy * f.up.z;
         const float inv_len = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
-        rh.ray.dir_x[lane] = dx * inv_len;
-        rh.ray.dir_y[lane] = dy * inv_len;
-        rh.ray.dir_z[lane] = dz * inv_len;
+        s.dir.x[lane] = rh_.ray.dir_x[lane] = dx * inv_len;
+        s.dir.y[lane] = rh_.ray.dir_y[lane] = dy * inv_len;
+        s.dir.z[lane] = rh_.ray.dir_z[lane] = dz * inv_len;
+        rh_.ray.tfar[lane] = valid[lane] ? kInf : -kInf;
+        rh_.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+        rh_.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
       }
-      for (int lane = 0; lane < N; ++lane) {
-        set_ray_lane(rh.ray, lane, f.eye,
-                     glm::vec3(rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]),
-                     valid[lane] ? kInf : -kInf);
-        rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
-      }
-      P::intersect(valid, f.top, &ctx, &rh);
+      P::intersect(valid, f.top, &ctx_, &rh_);
 
-      bool any_sky = false;
-      occlusion.clear();
       uint64_t camera_rays = 0;  // a local: ++c.primary went through memory for every lane
       for (int lane = 0; lane < N; ++lane) {
-        if (!valid[lane]) continue;
+        if (!valid[lane]) {
+          s.kind[lane] = SampleKind::background;
+          continue;
+        }
         ++camera_rays;
-        const Hit hit = make_hit(rh.ray.tfar[lane], rh.hit.u[lane], rh.hit.v[lane],
-                                 glm::vec3(rh.hit.Ng_x[lane], rh.hit.Ng_y[lane], rh.hit.Ng_z[lane]),
-                                 rh.hit.primID[lane], rh.hit.geomID[lane], rh.hit.instID[0][lane]);
-        const glm::vec3 dir(rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]);
-        const uint32_t key = acc.pixel_key[local[lane]];
-        PendingSample& ps = pending[lane];
-        resolve_camera_ray(f, dir, hit, key, sample, c, ps);
-        if (ps.key_ray)
-          occlusion.add(lane, ps.p_off, ps.key_dir, kInf, shadow_ray_key(f, key, sample));
-        any_sky |= ps.sky_rays;
+        const Hit hit =
+            make_hit(rh_.ray.tfar[lane], rh_.hit.u[lane], rh_.hit.v[lane],
+                     glm::vec3(rh_.hit.Ng_x[lane], rh_.hit.Ng_y[lane], rh_.hit.Ng_z[lane]),
+                     rh_.hit.primID[lane], rh_.hit.geomID[lane], rh_.hit.instID[0][lane]);
+        resolve_camera_ray(f, hit, keys[lane], sample, lane, c, s);
       }
       c.primary += camera_rays;
-      c.shadow += static_cast<uint64_t>(occlusion.count());
-      occlusion.trace(f);
-      float key_visibility[N];
+      prepare_lanes(f, keys, sample, s);
+
+      occlusion_.fill(s.key_ray, s.p_off, s.key_dir, kInf);
+      if (f.see_through) {
+        for (int lane = 0; lane < N; ++lane) {
+          if (s.key_ray[lane]) occlusion_.set_key(lane, shadow_ray_key(f, keys[lane], sample));
+        }
+      }
+      c.shadow += static_cast<uint64_t>(occlusion_.count());
+      occlusion_.trace(f);
+      alignas(64) float key_visibility[N];
+      int32_t any_sky = 0;
       for (int lane = 0; lane < N; ++lane) {
-        key_visibility[lane] =
-            valid[lane] && pending[lane].key_ray && !occlusion.blocked(lane) ? 1.0f : 0.0f;
+        key_visibility[lane] = s.key_ray[lane] && !occlusion_.blocked(lane) ? 1.0f : 0.0f;
+        any_sky |= s.sky_rays[lane];
       }
 
-      int open[N] = {};
+      alignas(64) int open[N] = {};
       if (any_sky) {
         const uint32_t n = static_cast<uint32_t>(f.ao_samples);
         for (uint32_t j = 0; j < n; ++j) {
-          occlusion.clear();
+          occlusion_.clear();
           for (int lane = 0; lane < N; ++lane) {
-            if (!valid[lane] || !pending[lane].sky_rays) continue;
+            if (!s.sky_rays[lane]) continue;
             glm::vec3 dir_j;
-            if (!sky_ray_direction(f, pending[lane], sample, j, dir_j)) continue;
-            occlusion.add(lane, pending[lane].p_off, dir_j, f.ao_distance,
-                          sky_ray_key(f, acc.pixel_key[local[lane]], sample * n + j));
+            if (!sky_ray_direction(f, s, lane, sample, j, dir_j)) continue;
+            occlusion_.add(lane, s.p_off.at(lane), dir_j, f.ao_distance,
+                           sky_ray_key(f, keys[lane], sample * n + j));
           }
-          c.occlusion += static_cast<uint64_t>(occlusion.count());
-          occlusion.trace(f);
+          c.occlusion += static_cast<uint64_t>(occlusion_.count());
+          occlusion_.trace(f);
           for (int lane = 0; lane < N; ++lane) {
-            // Only lanes added this round were traced; the others keep their count.
-            if (valid[lane] && pending[lane].sky_rays && occlusion.was_added(lane) &&
-                !occlusion.blocked(lane)) {
-              ++open[lane];
-            }
+            // Only lanes given a ray this round were traced; the others keep their count.
+            if (occlusion_.asked(lane) && !occlusion_.blocked(lane)) ++open[lane];
           }
         }
       }
+      shade_lanes(f, key_visibility, open, s);
       for (int lane = 0; lane < N; ++lane) {
-        if (!valid[lane]) continue;
-        accumulate(acc, local[lane],
-                   sample_rgba(f, pending[lane], key_visibility[lane], open[lane]),
-                   pending[lane].value, f.aovs);
+        if (valid[lane]) accumulate(acc, local[lane], s, lane, f.aovs);
       }
     }
   }
@@ -842,8 +1022,13 @@ class ScopedFtzDaz {
   unsigned int saved_;
 };
 
-void render_tile(const FrameContext& f, const TileRect& r, int packet_width,
-                 CryptomatteAccumulator* cryptomatte, Framebuffer& out, Counters& c) {
+// Compiled three times, picked at load time by the CPU (GCC's target_clones): for x86-64-v4
+// (AVX-512) and v3 (AVX2) the lane loops of the packet tracer, inlined here, vectorise 16 and 8
+// lanes wide. The values are the same on every CPU: floating-point contraction is off
+// (CMakeLists.txt), and vector divides and square roots round like scalar ones.
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void render_tile(
+    const FrameContext& f, const TileRect& r, int packet_width, CryptomatteAccumulator* cryptomatte,
+    Framebuffer& out, Counters& c) {
   ScopedFtzDaz fp_mode;
   TileAccum acc;
   acc.cryptomatte = cryptomatte;
@@ -861,15 +1046,16 @@ void render_tile(const FrameContext& f, const TileRect& r, int packet_width,
   }
   // Samples outermost keeps each packet on one coherent sub-pixel pattern, and adds every
   // pixel's samples in index order: the sum does not depend on the packet layout.
-  for (int s = 0; s < f.spp; ++s) {
-    const uint32_t sample = static_cast<uint32_t>(s);
-    if (packet_width == 16) {
-      trace_tile_packets<16>(f, r, sample, acc, c);
-    } else if (packet_width == 8) {
-      trace_tile_packets<8>(f, r, sample, acc, c);
-    } else {
-      trace_tile_single(f, r, sample, acc, c);
-    }
+  const uint32_t spp = static_cast<uint32_t>(f.spp);
+  if (packet_width == 16) {
+    PacketTracer<16> tracer(f);
+    for (uint32_t sample = 0; sample < spp; ++sample) tracer.trace(r, sample, acc, c);
+  } else if (packet_width == 8) {
+    PacketTracer<8> tracer(f);
+    for (uint32_t sample = 0; sample < spp; ++sample) tracer.trace(r, sample, acc, c);
+  } else {
+    SingleLane lane(f);
+    for (uint32_t sample = 0; sample < spp; ++sample) trace_tile_single(f, r, sample, acc, c, lane);
   }
   const float inv_spp = 1.0f / static_cast<float>(f.spp);
   for (int y = 0; y < r.h; ++y) {
@@ -1180,6 +1366,7 @@ Expected<std::vector<SampleTrace>> trace_pixel(const Scene& scene, const Camera&
   samples.reserve(static_cast<size_t>(settings.spp));
   ScopedFtzDaz fp_mode;  // the same floating-point mode as a render tile
   Counters c;
+  SingleLane lane(f);
   const uint32_t key = pixel_key(f, x, y);
   const sampling::StratifiedKey jitter = jitter_key(key);
   for (int i = 0; i < settings.spp; ++i) {
@@ -1188,7 +1375,7 @@ Expected<std::vector<SampleTrace>> trace_pixel(const Scene& scene, const Camera&
     const glm::vec2 position(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
     const glm::vec3 dir = primary_direction(f, position.x, position.y);
     const SampleValue v =
-        trace_sample_single(f, dir, intersect1(f, f.eye, dir, 0.0f), key, sample, c);
+        trace_sample_single(f, dir, intersect1(f, f.eye, dir, 0.0f), key, sample, c, lane);
     samples.push_back(SampleTrace{position, dir, v.rgba, v.depth, v.id, v.cryptomatte_id_bits});
   }
   s = scene.data().device->take_error("trace: tracing");

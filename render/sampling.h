@@ -111,12 +111,14 @@ constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, uint32_t key) {
 // stratified_2d(index, count, keys[l]) for kLanes patterns at once (l < kLanes), bit for bit,
 // written as branch-free loops over the lanes that a compiler vectorises (the permutation's
 // cycle walk runs until every lane is back in range; lanes already there keep their value).
-// For a packet of camera rays: one pattern per pixel, the same sample index.
+// For a packet of camera rays: one pattern per pixel, the same sample index. Always inlined, so
+// that they vectorise as wide as the caller is compiled for (renderer.cpp's render_tile clones).
 inline constexpr int kLanes = 16;
 struct StratifiedLanes {
   uint32_t key[kLanes], x_key[kLanes], y_key[kLanes];
 };
-inline void permute_lanes(uint32_t index, uint32_t n, const uint32_t* key, uint32_t* out) {
+[[gnu::always_inline]] inline void permute_lanes(uint32_t index, uint32_t n, const uint32_t* key,
+                                                 uint32_t* out) {
   if (n <= 1) {
     for (int l = 0; l < kLanes; ++l) out[l] = 0;
     return;
@@ -139,8 +141,9 @@ inline void permute_lanes(uint32_t index, uint32_t n, const uint32_t* key, uint3
     if (pending == 0) return;
   }
 }
-inline void stratified_2d_lanes(uint32_t index, uint32_t count, const StratifiedLanes& keys,
-                                float* xs, float* ys) {
+[[gnu::always_inline]] inline void stratified_2d_lanes(uint32_t index, uint32_t count,
+                                                       const StratifiedLanes& keys, float* xs,
+                                                       float* ys) {
   uint32_t sx[kLanes], sy[kLanes];
   permute_lanes(index, count, keys.x_key, sx);
   permute_lanes(index, count, keys.y_key, sy);
