@@ -392,8 +392,12 @@ template <int N>
   const glm::vec3& org = f.eye;
   const glm::vec3 dir = s.dir.at(i);
   const float t_ground = ground_distance(f, org, dir);
-  Hit hit = first;
+  // Through a pointer, not a copy: copying `first` read it back wide right after make_hit's
+  // narrow stores (a store-forwarding stall that was a fifth of render_tile's samples).
+  const Hit* current = &first;
+  Hit behind;  // the hit past a transparent layer
   for (int layer = 0;; ++layer) {
+    const Hit& hit = *current;
     if (hit.valid() && hit.t < t_ground) {
       const MeshRecord& mesh = *f.scene->instances[hit.instance].mesh;
       const ShadeMaterial& sm = mesh.materials[mesh.triangle_materials[hit.prim]];
@@ -404,7 +408,8 @@ template <int N>
           // Continue the same ray past this surface; the same eye origin keeps the
           // distances comparable to the first segment.
           ++c.primary;
-          hit = intersect1(f, org, dir, hit.t + f.eps);
+          behind = intersect1(f, org, dir, hit.t + f.eps);
+          current = &behind;
           continue;
         }
       }
@@ -471,7 +476,9 @@ template <int N>
   }
   // The ground: lit from above, sky-occluded only where it is visible.
   const glm::vec3 up(0.0f, 1.0f, 0.0f);
-  for (int i = 0; i < N; ++i) {
+  int32_t any_ground = 0;
+  for (int i = 0; i < N; ++i) any_ground |= s.kind[i] == SampleKind::ground;
+  for (int i = 0; any_ground && i < N; ++i) {
     if (s.kind[i] != SampleKind::ground) continue;
     s.p_off.set(i, (f.eye + s.t[i] * s.dir.at(i)) + up * f.eps);
     s.ng.set(i, up);
@@ -523,8 +530,12 @@ template <int N>
   // std::pow does not vectorise: the highlights, where a lane has one and its light counts,
   // are computed first, one lane at a time.
   alignas(64) float key_spec[N], fill_spec[N], rim_spec[N];
-  for (int i = 0; i < N; ++i) key_spec[i] = fill_spec[i] = rim_spec[i] = 0.0f;
+  int32_t any_highlight = 0;
   for (int i = 0; i < N; ++i) {
+    key_spec[i] = fill_spec[i] = rim_spec[i] = 0.0f;
+    any_highlight |= (s.kind[i] == SampleKind::surface) & (s.specular_on[i] != 0);
+  }
+  for (int i = 0; any_highlight && i < N; ++i) {
     if (s.kind[i] != SampleKind::surface || !s.specular_on[i]) continue;
     const glm::vec3 ns = s.ns.at(i), ng = s.ng.at(i), view = -s.dir.at(i);
     const float power = s.power[i];
@@ -865,143 +876,161 @@ class OcclusionPacket {
 };
 
 // Traces a tile's samples in packets of N camera rays (Packet<N>::kW x kH pixels), with their
-// shadow and occlusion rays as packets too. Made once per tile: the constant fields of the
-// camera-ray packet are set once, and the lanes' scratch is initialised once.
+// shadow and occlusion rays as packets too. Made once per tile: what every sample pass of a
+// packet shares (its pixels, their keys, the camera-ray packet's constant fields) is set up once,
+// and the lanes' scratch is initialised once.
 template <int N>
 class PacketTracer {
  public:
-  explicit PacketTracer(const FrameContext& f) : f_(f), lanes_() {
+  // `acc` holds the tile's pixel and jitter keys.
+  PacketTracer(const FrameContext& f, const TileRect& r, const TileAccum& acc) : f_(f), lanes_() {
     rtcInitIntersectContext(&ctx_);
     ctx_.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     for (int lane = 0; lane < N; ++lane) {
       set_ray_lane(rh_.ray, lane, f.eye, glm::vec3(0.0f, 0.0f, 1.0f), -kInf);
       lanes_.key_dir.set(lane, f.key_dir);  // soft shadows overwrite it per sample
     }
+    for (int by = 0; by < r.h; by += P::kH) {
+      for (int bx = 0; bx < r.w; bx += P::kW) {
+        PacketPixels& p = packets_[packet_count_++];
+        for (int lane = 0; lane < N; ++lane) {
+          const int x = bx + lane % P::kW, y = by + lane / P::kW;
+          const bool active = x < r.w && y < r.h;
+          p.valid[lane] = active ? -1 : 0;
+          p.local[lane] = active ? y * kMaxTile + x : -1;
+          p.keys[lane] = active ? acc.pixel_key[p.local[lane]] : 0u;
+          p.x[lane] = static_cast<float>(r.x0 + x);
+          p.y[lane] = static_cast<float>(r.y0 + y);
+          // An inactive lane computes some pixel's jitter, unused.
+          const sampling::StratifiedKey& k = acc.jitter_key[active ? p.local[lane] : 0];
+          p.jitter_keys.key[lane] = k.key;
+          p.jitter_keys.x_key[lane] = k.x_key;
+          p.jitter_keys.y_key[lane] = k.y_key;
+        }
+        for (int lane = N; lane < sampling::kLanes; ++lane) {
+          p.jitter_keys.key[lane] = p.jitter_keys.x_key[lane] = p.jitter_keys.y_key[lane] = 0;
+        }
+      }
+    }
   }
   PacketTracer(const PacketTracer&) = delete;
   PacketTracer& operator=(const PacketTracer&) = delete;
 
-  // Sample `sample` of every pixel of `r`, added to `acc`.
-  [[gnu::always_inline]] void trace(const TileRect& r, uint32_t sample, TileAccum& acc,
-                                    Counters& c);
+  // Sample `sample` of every pixel of the tile, added to `acc`.
+  [[gnu::always_inline]] void trace(uint32_t sample, TileAccum& acc, Counters& c);
 
  private:
   using P = Packet<N>;
+  // The pixels of one packet: lane i is pixel (x[i], y[i]), tile index local[i], pixel key
+  // keys[i]; lanes past the tile's edge are not valid.
+  struct PacketPixels {
+    alignas(64) int valid[N];
+    int local[N];
+    uint32_t keys[N];
+    alignas(64) float x[N];
+    alignas(64) float y[N];
+    sampling::StratifiedLanes jitter_keys;
+  };
+  static constexpr int kMaxPackets = (kMaxTile / P::kW) * (kMaxTile / P::kH);
+
   const FrameContext& f_;
   RTCIntersectContext ctx_;
   alignas(64) typename P::RayHit rh_;
   SampleLanes<N> lanes_;
   OcclusionPacket<N> occlusion_;
+  PacketPixels packets_[kMaxPackets];
+  int packet_count_ = 0;
 };
 
 template <int N>
-[[gnu::always_inline]] inline void PacketTracer<N>::trace(const TileRect& r, uint32_t sample,
-                                                          TileAccum& acc, Counters& c) {
+[[gnu::always_inline]] inline void PacketTracer<N>::trace(uint32_t sample, TileAccum& acc,
+                                                          Counters& c) {
   const FrameContext& f = f_;
   SampleLanes<N>& s = lanes_;
-  alignas(64) int valid[N];
-  alignas(64) float pos_x[N], pos_y[N];
-  int local[N];
-  uint32_t keys[N];  // the lanes' pixel keys
   const float width = static_cast<float>(f.width), height = static_cast<float>(f.height);
   static_assert(N <= sampling::kLanes);
-  sampling::StratifiedLanes jitter_keys{};
   alignas(64) float jitter_x[sampling::kLanes], jitter_y[sampling::kLanes];
-  for (int by = 0; by < r.h; by += P::kH) {
-    for (int bx = 0; bx < r.w; bx += P::kW) {
-      for (int lane = 0; lane < N; ++lane) {
-        const int x = bx + lane % P::kW, y = by + lane / P::kW;
-        const bool active = x < r.w && y < r.h;
-        valid[lane] = active ? -1 : 0;
-        local[lane] = active ? y * kMaxTile + x : -1;
-        keys[lane] = active ? acc.pixel_key[local[lane]] : 0u;
-        // An inactive lane computes some pixel's jitter, unused.
-        const sampling::StratifiedKey& k = acc.jitter_key[active ? local[lane] : 0];
-        jitter_keys.key[lane] = k.key;
-        jitter_keys.x_key[lane] = k.x_key;
-        jitter_keys.y_key[lane] = k.y_key;
-      }
-      sampling::stratified_2d_lanes(sample, static_cast<uint32_t>(f.spp), jitter_keys, jitter_x,
-                                    jitter_y);
-      for (int lane = 0; lane < N; ++lane) {
-        const int x = bx + lane % P::kW, y = by + lane / P::kW;
-        pos_x[lane] = static_cast<float>(r.x0 + x) + jitter_x[lane];
-        pos_y[lane] = static_cast<float>(r.y0 + y) + jitter_y[lane];
-      }
-      // The camera rays of the whole packet at once, in the operation order of
-      // primary_direction (so a lane's ray is bit for bit the single-ray path's): a loop over
-      // lanes the compiler vectorises, with no per-ray divide or square root latency chain.
-      for (int lane = 0; lane < N; ++lane) {
-        const float sx = (2.0f * pos_x[lane] / width - 1.0f) * f.tan_x;
-        const float sy = (1.0f - 2.0f * pos_y[lane] / height) * f.tan_y;
-        const float dx = f.forward.x + sx * f.right.x + sy * f.up.x;
-        const float dy = f.forward.y + sx * f.right.y + sy * f.up.y;
-        const float dz = f.forward.z + sx * f.right.z + sy * f.up.z;
-        const float inv_len = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
-        s.dir.x[lane] = rh_.ray.dir_x[lane] = dx * inv_len;
-        s.dir.y[lane] = rh_.ray.dir_y[lane] = dy * inv_len;
-        s.dir.z[lane] = rh_.ray.dir_z[lane] = dz * inv_len;
-        rh_.ray.tfar[lane] = valid[lane] ? kInf : -kInf;
-        rh_.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-        rh_.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
-      }
-      P::intersect(valid, f.top, &ctx_, &rh_);
+  for (int packet = 0; packet < packet_count_; ++packet) {
+    const PacketPixels& p = packets_[packet];
+    const int* valid = p.valid;
+    const int* local = p.local;
+    const uint32_t* keys = p.keys;
+    sampling::stratified_2d_lanes(sample, static_cast<uint32_t>(f.spp), p.jitter_keys, jitter_x,
+                                  jitter_y);
+    // The camera rays of the whole packet at once, in the operation order of
+    // primary_direction (so a lane's ray is bit for bit the single-ray path's): a loop over
+    // lanes the compiler vectorises, with no per-ray divide or square root latency chain.
+    for (int lane = 0; lane < N; ++lane) {
+      const float px = p.x[lane] + jitter_x[lane], py = p.y[lane] + jitter_y[lane];
+      const float sx = (2.0f * px / width - 1.0f) * f.tan_x;
+      const float sy = (1.0f - 2.0f * py / height) * f.tan_y;
+      const float dx = f.forward.x + sx * f.right.x + sy * f.up.x;
+      const float dy = f.forward.y + sx * f.right.y + sy * f.up.y;
+      const float dz = f.forward.z + sx * f.right.z + sy * f.up.z;
+      const float inv_len = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
+      s.dir.x[lane] = rh_.ray.dir_x[lane] = dx * inv_len;
+      s.dir.y[lane] = rh_.ray.dir_y[lane] = dy * inv_len;
+      s.dir.z[lane] = rh_.ray.dir_z[lane] = dz * inv_len;
+      rh_.ray.tfar[lane] = valid[lane] ? kInf : -kInf;
+      rh_.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+      rh_.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+    }
+    P::intersect(p.valid, f.top, &ctx_, &rh_);
 
-      uint64_t camera_rays = 0;  // a local: ++c.primary went through memory for every lane
-      for (int lane = 0; lane < N; ++lane) {
-        if (!valid[lane]) {
-          s.kind[lane] = SampleKind::background;
-          continue;
-        }
-        ++camera_rays;
-        const Hit hit =
-            make_hit(rh_.ray.tfar[lane], rh_.hit.u[lane], rh_.hit.v[lane],
-                     glm::vec3(rh_.hit.Ng_x[lane], rh_.hit.Ng_y[lane], rh_.hit.Ng_z[lane]),
-                     rh_.hit.primID[lane], rh_.hit.geomID[lane], rh_.hit.instID[0][lane]);
-        resolve_camera_ray(f, hit, keys[lane], sample, lane, c, s);
+    uint64_t camera_rays = 0;  // a local: ++c.primary went through memory for every lane
+    for (int lane = 0; lane < N; ++lane) {
+      if (!valid[lane]) {
+        s.kind[lane] = SampleKind::background;
+        continue;
       }
-      c.primary += camera_rays;
-      prepare_lanes(f, keys, sample, s);
+      ++camera_rays;
+      const Hit hit =
+          make_hit(rh_.ray.tfar[lane], rh_.hit.u[lane], rh_.hit.v[lane],
+                   glm::vec3(rh_.hit.Ng_x[lane], rh_.hit.Ng_y[lane], rh_.hit.Ng_z[lane]),
+                   rh_.hit.primID[lane], rh_.hit.geomID[lane], rh_.hit.instID[0][lane]);
+      resolve_camera_ray(f, hit, keys[lane], sample, lane, c, s);
+    }
+    c.primary += camera_rays;
+    prepare_lanes(f, keys, sample, s);
 
-      occlusion_.fill(s.key_ray, s.p_off, s.key_dir, kInf);
-      if (f.see_through) {
+    occlusion_.fill(s.key_ray, s.p_off, s.key_dir, kInf);
+    if (f.see_through) {
+      for (int lane = 0; lane < N; ++lane) {
+        if (s.key_ray[lane]) occlusion_.set_key(lane, shadow_ray_key(f, keys[lane], sample));
+      }
+    }
+    c.shadow += static_cast<uint64_t>(occlusion_.count());
+    occlusion_.trace(f);
+    alignas(64) float key_visibility[N];
+    int32_t any_sky = 0;
+    for (int lane = 0; lane < N; ++lane) {
+      key_visibility[lane] = s.key_ray[lane] && !occlusion_.blocked(lane) ? 1.0f : 0.0f;
+      any_sky |= s.sky_rays[lane];
+    }
+
+    alignas(64) int open[N] = {};
+    if (any_sky) {
+      const uint32_t n = static_cast<uint32_t>(f.ao_samples);
+      for (uint32_t j = 0; j < n; ++j) {
+        occlusion_.clear();
         for (int lane = 0; lane < N; ++lane) {
-          if (s.key_ray[lane]) occlusion_.set_key(lane, shadow_ray_key(f, keys[lane], sample));
+          if (!s.sky_rays[lane]) continue;
+          glm::vec3 dir_j;
+          if (!sky_ray_direction(f, s, lane, sample, j, dir_j)) continue;
+          occlusion_.add(lane, s.p_off.at(lane), dir_j, f.ao_distance,
+                         sky_ray_key(f, keys[lane], sample * n + j));
+        }
+        c.occlusion += static_cast<uint64_t>(occlusion_.count());
+        occlusion_.trace(f);
+        for (int lane = 0; lane < N; ++lane) {
+          // Only lanes given a ray this round were traced; the others keep their count.
+          if (occlusion_.asked(lane) && !occlusion_.blocked(lane)) ++open[lane];
         }
       }
-      c.shadow += static_cast<uint64_t>(occlusion_.count());
-      occlusion_.trace(f);
-      alignas(64) float key_visibility[N];
-      int32_t any_sky = 0;
-      for (int lane = 0; lane < N; ++lane) {
-        key_visibility[lane] = s.key_ray[lane] && !occlusion_.blocked(lane) ? 1.0f : 0.0f;
-        any_sky |= s.sky_rays[lane];
-      }
-
-      alignas(64) int open[N] = {};
-      if (any_sky) {
-        const uint32_t n = static_cast<uint32_t>(f.ao_samples);
-        for (uint32_t j = 0; j < n; ++j) {
-          occlusion_.clear();
-          for (int lane = 0; lane < N; ++lane) {
-            if (!s.sky_rays[lane]) continue;
-            glm::vec3 dir_j;
-            if (!sky_ray_direction(f, s, lane, sample, j, dir_j)) continue;
-            occlusion_.add(lane, s.p_off.at(lane), dir_j, f.ao_distance,
-                           sky_ray_key(f, keys[lane], sample * n + j));
-          }
-          c.occlusion += static_cast<uint64_t>(occlusion_.count());
-          occlusion_.trace(f);
-          for (int lane = 0; lane < N; ++lane) {
-            // Only lanes given a ray this round were traced; the others keep their count.
-            if (occlusion_.asked(lane) && !occlusion_.blocked(lane)) ++open[lane];
-          }
-        }
-      }
-      shade_lanes(f, key_visibility, open, s);
-      for (int lane = 0; lane < N; ++lane) {
-        if (valid[lane]) accumulate(acc, local[lane], s, lane, f.aovs);
-      }
+    }
+    shade_lanes(f, key_visibility, open, s);
+    for (int lane = 0; lane < N; ++lane) {
+      if (valid[lane]) accumulate(acc, local[lane], s, lane, f.aovs);
     }
   }
 }
@@ -1048,11 +1077,11 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
   // pixel's samples in index order: the sum does not depend on the packet layout.
   const uint32_t spp = static_cast<uint32_t>(f.spp);
   if (packet_width == 16) {
-    PacketTracer<16> tracer(f);
-    for (uint32_t sample = 0; sample < spp; ++sample) tracer.trace(r, sample, acc, c);
+    PacketTracer<16> tracer(f, r, acc);
+    for (uint32_t sample = 0; sample < spp; ++sample) tracer.trace(sample, acc, c);
   } else if (packet_width == 8) {
-    PacketTracer<8> tracer(f);
-    for (uint32_t sample = 0; sample < spp; ++sample) tracer.trace(r, sample, acc, c);
+    PacketTracer<8> tracer(f, r, acc);
+    for (uint32_t sample = 0; sample < spp; ++sample) tracer.trace(sample, acc, c);
   } else {
     SingleLane lane(f);
     for (uint32_t sample = 0; sample < spp; ++sample) trace_tile_single(f, r, sample, acc, c, lane);
