@@ -242,9 +242,9 @@ float ground_distance(const FrameContext& f, const glm::vec3& org, const glm::ve
 // loops mixing it with floats vectorise.
 enum class SampleKind : int32_t { background, surface, ground };
 
-// Three floats per lane, as three arrays.
+// Three floats per index (a packet's lane, a tile's pixel), as three arrays.
 template <int N>
-struct Vec3Lanes {
+struct Vec3Array {
   alignas(64) float x[N];
   alignas(64) float y[N];
   alignas(64) float z[N];
@@ -273,28 +273,28 @@ template <int N>
 struct SampleLanes {
   // Set per lane by resolve_camera_ray.
   SampleKind kind[N];
-  Vec3Lanes<N> dir;        // the camera ray, unit length
+  Vec3Array<N> dir;        // the camera ray, unit length
   alignas(64) float t[N];  // surface or ground: distance along the camera ray
   // Surface: the world-space geometric normal and interpolated shading normal, not normalised
   // (the shading normal is 0 when the mesh has none).
-  Vec3Lanes<N> ng_world, ns_world;
-  Vec3Lanes<N> albedo, emissive;
-  Vec3Lanes<N> specular;  // 0 where specular_on is 0
+  Vec3Array<N> ng_world, ns_world;
+  Vec3Array<N> albedo, emissive;
+  Vec3Array<N> specular;  // 0 where specular_on is 0
   alignas(64) float power[N];
   int32_t specular_on[N];  // a Blinn-Phong highlight: power > 0 and a specular colour
   uint32_t id[N], cryptomatte_id_bits[N];
   // Set by prepare_lanes.
-  Vec3Lanes<N> p_off;          // the shading point moved off the surface: every light ray's origin
-  Vec3Lanes<N> ng, ns;         // viewer-facing geometric normal; shading normal (ground: up)
+  Vec3Array<N> p_off;          // the shading point moved off the surface: every light ray's origin
+  Vec3Array<N> ng, ns;         // viewer-facing geometric normal; shading normal (ground: up)
   alignas(64) float depth[N];  // surface: view-axis depth
   int32_t key_lit[N];          // the key light's term applies, weighted by its visibility...
   int32_t key_ray[N];          // ...which a shadow ray along key_dir decides (else it is 0)
   int32_t sky_rays[N];         // the sky term's visibility is ao_samples occlusion rays' verdict
-  Vec3Lanes<N> key_dir;        // the shadow ray's direction (soft shadows: a point of the disc)
-  Vec3Lanes<N> sky_t, sky_b;   // sky_rays: tangents around ns for the occlusion rays
+  Vec3Array<N> key_dir;        // the shadow ray's direction (soft shadows: a point of the disc)
+  Vec3Array<N> sky_t, sky_b;   // sky_rays: tangents around ns for the occlusion rays
   uint32_t sky_key[N];         // sky_rays
   // Set by shade_lanes.
-  Vec3Lanes<N> rgb;
+  Vec3Array<N> rgb;
   alignas(64) float alpha[N];
 };
 
@@ -471,7 +471,11 @@ template <int N>
     // the forward axis) is the hit's camera-space z (the same for every pixel of a facing plane).
     s.depth[i] = t * (dx * forward.x + dy * forward.y + dz * forward.z);
     const bool surface = s.kind[i] == SampleKind::surface;
-    s.key_lit[i] = surface & key_on & (nx * kd.x + ny * kd.y + nz * kd.z > 0.0f);
+    const bool key_lit = surface & key_on & (nx * kd.x + ny * kd.y + nz * kd.z > 0.0f);
+    s.key_lit[i] = key_lit;
+    // A light below the geometric surface is blocked by the surface itself: no ray. (With hard
+    // shadows the ray goes to the light's centre; soft ones are decided again below.)
+    s.key_ray[i] = key_lit & (gx * kd.x + gy * kd.y + gz * kd.z > 0.0f);
     s.sky_rays[i] = surface & sky_on;
   }
   // The ground: lit from above, sky-occluded only where it is visible.
@@ -484,18 +488,17 @@ template <int N>
     s.ng.set(i, up);
     s.ns.set(i, up);
     s.key_lit[i] = kd.y > 0.0f && key_on;
+    s.key_ray[i] = s.key_lit[i] && glm::dot(up, kd) > 0.0f;
     s.sky_rays[i] = f.ground.mode == GroundMode::visible && sky_on;
   }
+  // Soft shadows: a point of the light's disc per sample.
   if (f.key_cos_max < 1.0f) {
     for (int i = 0; i < N; ++i) {
-      if (s.key_lit[i]) s.key_dir.set(i, key_ray_direction(f, pixel_keys[i], sample));
+      if (!s.key_lit[i]) continue;
+      const glm::vec3 l = key_ray_direction(f, pixel_keys[i], sample);
+      s.key_dir.set(i, l);
+      s.key_ray[i] = glm::dot(s.ng.at(i), l) > 0.0f;
     }
-  }
-  // A light below the geometric surface is blocked by the surface itself: no ray.
-  for (int i = 0; i < N; ++i) {
-    const float ng_dot_l =
-        s.ng.x[i] * s.key_dir.x[i] + s.ng.y[i] * s.key_dir.y[i] + s.ng.z[i] * s.key_dir.z[i];
-    s.key_ray[i] = (s.key_lit[i] != 0) & (ng_dot_l > 0.0f);
   }
   if (sky_on) {
     for (int i = 0; i < N; ++i) {
@@ -704,7 +707,9 @@ struct Packet<16> {
 // Per-tile state, on the stack: no heap traffic per pixel. Indexed y * kMaxTile + x.
 // `cryptomatte` is the worker thread's accumulator, null when the Cryptomatte AOV is off.
 struct TileAccum {
-  glm::vec4 rgba[kMaxTile * kMaxTile];
+  // The colour, as planes: a packet row adds to consecutive pixels with vector adds.
+  Vec3Array<kMaxTile * kMaxTile> rgb;
+  alignas(64) float alpha[kMaxTile * kMaxTile];
   float depth[kMaxTile * kMaxTile];
   glm::vec3 normal[kMaxTile * kMaxTile];
   uint32_t id[kMaxTile * kMaxTile];
@@ -717,10 +722,9 @@ struct TileAccum {
 struct TileRect {
   int x0, y0, w, h;
 };
-// Adds lane i of `s` to pixel `local` of the tile.
+// Adds the AOVs of lane i of `s` to pixel `local` of the tile (its colour is added apart).
 template <int N>
-inline void accumulate(TileAccum& acc, int local, const SampleLanes<N>& s, int i, bool aovs) {
-  acc.rgba[local] += glm::vec4(s.rgb.x[i], s.rgb.y[i], s.rgb.z[i], s.alpha[i]);
+inline void accumulate_aovs(TileAccum& acc, int local, const SampleLanes<N>& s, int i, bool aovs) {
   if (s.kind[i] != SampleKind::surface) return;  // no object: no id, no depth
   // Box filter: every sample weighs 1, resolved with 1 / spp like the colour. Samples arrive
   // in sample order for each pixel (render_tile), which the accumulator's sums need.
@@ -759,7 +763,11 @@ void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample
       ++c.primary;
       const Hit hit = intersect1(f, f.eye, dir, 0.0f);
       trace_sample_single(f, dir, hit, acc.pixel_key[i], sample, c, s);
-      accumulate(acc, i, s, 0, f.aovs);
+      acc.rgb.x[i] += s.rgb.x[0];
+      acc.rgb.y[i] += s.rgb.y[0];
+      acc.rgb.z[i] += s.rgb.z[0];
+      acc.alpha[i] += s.alpha[0];
+      accumulate_aovs(acc, i, s, 0, f.aovs);
     }
   }
 }
@@ -827,7 +835,7 @@ class OcclusionPacket {
   // Gives every lane whose `ask` is 1 a ray from org along dir over [0, tfar], and empties the
   // others, in one vectorised pass; the asking lanes' keys are then set with set_key (read only
   // in see-through scenes).
-  void fill(const int32_t* ask, const Vec3Lanes<N>& org, const Vec3Lanes<N>& dir, float tfar) {
+  void fill(const int32_t* ask, const Vec3Array<N>& org, const Vec3Array<N>& dir, float tfar) {
     int count = 0;
     for (int lane = 0; lane < N; ++lane) {
       valid_[lane] = ask[lane] ? -1 : 0;
@@ -893,6 +901,7 @@ class PacketTracer {
     for (int by = 0; by < r.h; by += P::kH) {
       for (int bx = 0; bx < r.w; bx += P::kW) {
         PacketPixels& p = packets_[packet_count_++];
+        for (int row = 0; row < P::kH; ++row) p.row_start[row] = (by + row) * kMaxTile + bx;
         for (int lane = 0; lane < N; ++lane) {
           const int x = bx + lane % P::kW, y = by + lane / P::kW;
           const bool active = x < r.w && y < r.h;
@@ -930,6 +939,7 @@ class PacketTracer {
     alignas(64) float x[N];
     alignas(64) float y[N];
     sampling::StratifiedLanes jitter_keys;
+    int row_start[P::kH];  // the tile index of each packet row's first pixel
   };
   static constexpr int kMaxPackets = (kMaxTile / P::kW) * (kMaxTile / P::kH);
 
@@ -1029,8 +1039,22 @@ template <int N>
       }
     }
     shade_lanes(f, key_visibility, open, s);
-    for (int lane = 0; lane < N; ++lane) {
-      if (valid[lane]) accumulate(acc, local[lane], s, lane, f.aovs);
+    // The colours a packet row (kW consecutive pixels) at a time, in vector adds. Lanes past the
+    // tile's edge add to pixels outside it (but inside TileAccum, cleared by render_tile), which
+    // are never read.
+    for (int row = 0; row < P::kH; ++row) {
+      const int first = p.row_start[row];
+      for (int k = 0; k < P::kW; ++k) {
+        acc.rgb.x[first + k] += s.rgb.x[row * P::kW + k];
+        acc.rgb.y[first + k] += s.rgb.y[row * P::kW + k];
+        acc.rgb.z[first + k] += s.rgb.z[row * P::kW + k];
+        acc.alpha[first + k] += s.alpha[row * P::kW + k];
+      }
+    }
+    if (acc.cryptomatte != nullptr || f.aovs) {
+      for (int lane = 0; lane < N; ++lane) {
+        if (valid[lane]) accumulate_aovs(acc, local[lane], s, lane, f.aovs);
+      }
     }
   }
 }
@@ -1062,10 +1086,14 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
   TileAccum acc;
   acc.cryptomatte = cryptomatte;
   if (cryptomatte != nullptr) cryptomatte->clear((r.h - 1) * kMaxTile + r.w);
+  // The colour of whole rows, up to a multiple of every packet height: packets reaching past the
+  // tile's edge add there.
+  for (int i = 0; i < std::min(kMaxTile, (r.h + 3) / 4 * 4) * kMaxTile; ++i) {
+    acc.rgb.x[i] = acc.rgb.y[i] = acc.rgb.z[i] = acc.alpha[i] = 0.0f;
+  }
   for (int y = 0; y < r.h; ++y) {
     for (int x = 0; x < r.w; ++x) {
       const int i = y * kMaxTile + x;
-      acc.rgba[i] = glm::vec4(0.0f);
       acc.depth[i] = kInf;
       acc.normal[i] = glm::vec3(0.0f);
       acc.id[i] = kNoInstanceId;
@@ -1091,7 +1119,7 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
     for (int x = 0; x < r.w; ++x) {
       const int i = y * kMaxTile + x;
       const size_t o = static_cast<size_t>(r.y0 + y) * f.width + (r.x0 + x);
-      out.rgba[o] = acc.rgba[i] * inv_spp;
+      out.rgba[o] = glm::vec4(acc.rgb.x[i], acc.rgb.y[i], acc.rgb.z[i], acc.alpha[i]) * inv_spp;
       if (!out.depth.empty()) out.depth[o] = acc.depth[i];
       if (!out.normal.empty()) out.normal[o] = acc.normal[i];
       if (!out.id.empty()) out.id[o] = acc.id[i];
