@@ -48,7 +48,7 @@ add_library(xanim::render ALIAS xanim_render)
 # (which nothing here enables; assuming them, GCC keeps a branch for every comparison or divide
 # that only some lanes need, and gives up vectorising the loop).
 set_source_files_properties(renderer.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-math-errno;-fno-trapping-math;-fopenmp-simd")
+                            "-fno-math-errno;-fno-trapping-math")
 # Headers are included as "render/<file>.h".
 target_include_directories(xanim_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(xanim_render PUBLIC cxx_std_20)
