@@ -898,6 +898,60 @@ TEST(RendererDeterminism, PacketsMatchSingleRays) {
   }
 }
 
+// renderer.cpp resolves and shades a packet's samples as structure of arrays, one lane per
+// sample; the single-ray path is the one-lane case of the same code. Here every term of the
+// shading model is on at once (emission, a Blinn-Phong highlight, soft key shadows, the fill and
+// rim lights, the occluded sky, a visible ground) with every AOV: a lane that took another
+// lane's material, normal, visibility or sky count would change many pixels, in colour or AOV.
+TEST(RendererDeterminism, PacketLanesMatchSingleRaysInEveryShadingTerm) {
+  Expected<Scene> created = Scene::create(test::shared_device());
+  ASSERT_TRUE(created.has_value());
+  Scene& scene = *created;
+  MeshData shiny = test::uv_sphere(0.5f, 16, 32);
+  shiny.materials[0].specular = glm::vec3(0.6f, 0.5f, 0.4f);
+  shiny.materials[0].power = 24.0f;
+  MeshData glowing = test::cube();
+  glowing.materials[0].diffuse = glm::vec4(0.2f, 0.6f, 0.3f, 1.0f);
+  glowing.materials[0].emissive = glm::vec3(0.1f, 0.0f, 0.05f);
+  const MeshId sphere = *scene.add_mesh(shiny);
+  const MeshId cube = *scene.add_mesh(glowing);
+  ASSERT_TRUE(
+      scene.add_instance(sphere, glm::translate(glm::mat4(1.0f), glm::vec3(-0.6f, 0, 0)), 1)
+          .has_value());
+  ASSERT_TRUE(
+      scene
+          .add_instance(cube,
+                        glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0.6f, 0, 0.3f)),
+                                    0.7f, glm::vec3(1, 1, 0)),
+                        2)
+          .has_value());
+  ASSERT_TRUE(scene.commit().has_value());
+  const Camera cam = front_camera(3.5f);
+  RenderSettings s = busy_settings();
+  s.lighting.key.angular_diameter_deg = 8.0f;
+  s.lighting.rim.radiance = glm::vec3(0.5f);
+  s.lighting.fill.radiance = glm::vec3(0.3f);
+  s.ground.mode = GroundMode::visible;
+  s.packets = PacketMode::single;
+  const Framebuffer single = test::render_or_die(scene, cam, s);
+  for (PacketMode mode : {PacketMode::packet8, PacketMode::packet16}) {
+    s.packets = mode;
+    const Framebuffer packets = test::render_or_die(scene, cam, s);
+    const test::Difference d = test::compare(single, packets, 1e-3f);
+    // Packet and single-ray kernels may round a grazing hit differently.
+    EXPECT_LE(d.pixels_over, 2) << "packet mode " << static_cast<int>(mode) << " max "
+                                << d.max_error;
+    int aovs_differ = 0;
+    for (size_t i = 0; i < single.rgba.size(); ++i) {
+      aovs_differ += single.id[i] != packets.id[i] ||
+                     std::fabs(single.depth[i] - packets.depth[i]) > 1e-4f ||
+                     glm::any(glm::greaterThan(glm::abs(single.normal[i] - packets.normal[i]),
+                                               glm::vec3(1e-4f)));
+    }
+    EXPECT_LE(aovs_differ, 2) << "packet mode " << static_cast<int>(mode);
+  }
+}
+
 TEST(RendererDebugging, TracePixelReproducesTheRenderedPixel) {
   Scene scene = busy_scene();
   const Camera cam = front_camera(3.5f);
