@@ -569,7 +569,6 @@ template <int N>
     s.rgb.x[i] = s.emissive.x[i] + (on ? r : 0.0f);
     s.rgb.y[i] = s.emissive.y[i] + (on ? g : 0.0f);
     s.rgb.z[i] = s.emissive.z[i] + (on ? b : 0.0f);
-    s.alpha[i] = 1.0f;
   }
   const auto add_light = [&s](const glm::vec3& l, const glm::vec3& radiance, const float* spec) {
     for (int i = 0; i < N; ++i) {
@@ -595,27 +594,74 @@ template <int N>
       s.rgb.z[i] += (sky.z * s.albedo.z[i]) * visibility;
     }
   }
-  for (int i = 0; i < N; ++i) {
-    if (s.kind[i] == SampleKind::surface) continue;
-    glm::vec4 rgba = f.background;
-    if (s.kind[i] == SampleKind::ground) {
-      const float kv = key_visibility[i];
-      if (f.ground.mode == GroundMode::shadow_catcher) {
-        const float shadow = s.key_lit[i] ? (1.0f - kv) * f.ground.shadow_opacity : 0.0f;
-        rgba = glm::vec4(0.0f, 0.0f, 0.0f, shadow) + (1.0f - shadow) * f.background;
-      } else {
-        const float sky_visibility =
-            s.sky_rays[i] ? static_cast<float>(sky_open[i]) / ao_samples : 1.0f;
-        glm::vec3 color(0.0f);
-        if (s.key_lit[i]) color += kv * f.key_radiance * kd.y;
-        if (fd.y > 0.0f) color += f.fill_radiance * fd.y;
-        if (rd.y > 0.0f) color += f.rim_radiance * rd.y;
-        if (sky_on) color += f.sky * sky_visibility;
-        rgba = glm::vec4(color * f.ground.albedo, 1.0f);
-      }
+  // The background's colour, the ground's, and each lane's pick among them and the surface's,
+  // as selects in vector passes: lanes written one by one after the vector stores would stall
+  // the wide loads that accumulate them (store forwarding).
+  const glm::vec4 background = f.background;
+  int32_t any_ground = 0;
+  for (int i = 0; i < N; ++i) any_ground |= s.kind[i] == SampleKind::ground;
+  if (!any_ground) {
+    for (int i = 0; i < N; ++i) {
+      const bool surface = s.kind[i] == SampleKind::surface;
+      s.rgb.x[i] = surface ? s.rgb.x[i] : background.r;
+      s.rgb.y[i] = surface ? s.rgb.y[i] : background.g;
+      s.rgb.z[i] = surface ? s.rgb.z[i] : background.b;
+      s.alpha[i] = surface ? 1.0f : background.a;
     }
-    s.rgb.set(i, glm::vec3(rgba));
-    s.alpha[i] = rgba.a;
+    return;
+  }
+  // The ground is a shadow catcher (black of alpha shadow over the background) or lit like a
+  // surface of normal +Y. The key light's terms are multiplied by key_lit (0 or 1) rather than
+  // selected with it: selected, GCC loads key_visibility under a mask and gives up vectorising.
+  // 1 * x is x, and 0 * x the 0 of the scalar formula, for the finite x here.
+  alignas(64) float ground_r[N], ground_g[N], ground_b[N], ground_a[N];
+  if (f.ground.mode == GroundMode::shadow_catcher) {
+    const float shadow_opacity = f.ground.shadow_opacity;
+    for (int i = 0; i < N; ++i) {
+      const float shadow =
+          static_cast<float>(s.key_lit[i]) * ((1.0f - key_visibility[i]) * shadow_opacity);
+      ground_r[i] = 0.0f + (1.0f - shadow) * background.r;
+      ground_g[i] = 0.0f + (1.0f - shadow) * background.g;
+      ground_b[i] = 0.0f + (1.0f - shadow) * background.b;
+      ground_a[i] = shadow + (1.0f - shadow) * background.a;
+    }
+  } else {
+    const glm::vec3 albedo = f.ground.albedo;
+    // The unshadowed terms, 0 where the light is below the horizon or off: adding 0 is what the
+    // scalar formula's skipped addition leaves.
+    const glm::vec3 fill = fd.y > 0.0f ? fill_radiance * fd.y : glm::vec3(0.0f);
+    const glm::vec3 rim = rd.y > 0.0f ? rim_radiance * rd.y : glm::vec3(0.0f);
+    const glm::vec3 open_sky = sky_on ? sky : glm::vec3(0.0f);
+    for (int i = 0; i < N; ++i) {
+      const float key_lit = static_cast<float>(s.key_lit[i]);
+      const float kv = key_visibility[i];
+      const float open_fraction = static_cast<float>(sky_open[i]) / ao_samples;
+      const float sky_visibility = s.sky_rays[i] != 0 ? open_fraction : 1.0f;
+      float r = key_lit * ((kv * key_radiance.x) * kd.y);
+      float g = key_lit * ((kv * key_radiance.y) * kd.y);
+      float b = key_lit * ((kv * key_radiance.z) * kd.y);
+      r += fill.x;
+      g += fill.y;
+      b += fill.z;
+      r += rim.x;
+      g += rim.y;
+      b += rim.z;
+      r += open_sky.x * sky_visibility;
+      g += open_sky.y * sky_visibility;
+      b += open_sky.z * sky_visibility;
+      ground_r[i] = r * albedo.x;
+      ground_g[i] = g * albedo.y;
+      ground_b[i] = b * albedo.z;
+      ground_a[i] = 1.0f;
+    }
+  }
+  for (int i = 0; i < N; ++i) {
+    const bool surface = s.kind[i] == SampleKind::surface;
+    const bool ground = s.kind[i] == SampleKind::ground;
+    s.rgb.x[i] = surface ? s.rgb.x[i] : ground ? ground_r[i] : background.r;
+    s.rgb.y[i] = surface ? s.rgb.y[i] : ground ? ground_g[i] : background.g;
+    s.rgb.z[i] = surface ? s.rgb.z[i] : ground ? ground_b[i] : background.b;
+    s.alpha[i] = surface ? 1.0f : ground ? ground_a[i] : background.a;
   }
 }
 
