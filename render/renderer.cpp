@@ -401,7 +401,10 @@ template <int N>
     if (hit.valid() && hit.t < t_ground) {
       const MeshRecord& mesh = *f.scene->instances[hit.instance].mesh;
       const ShadeMaterial& sm = mesh.materials[mesh.triangle_materials[hit.prim]];
-      const glm::vec4 tint = surface_tint(mesh, sm, hit.prim, hit.u, hit.v);
+      // Without texture and vertex colours the tint is white: no call.
+      const glm::vec4 tint = sm.texture || !mesh.colors.empty()
+                                 ? surface_tint(mesh, sm, hit.prim, hit.u, hit.v)
+                                 : glm::vec4(1.0f);
       const float opacity = sm.material.diffuse.a * tint.a;
       if (opacity < 1.0f && layer < f.max_layers) {
         if (passes_through(pixel_key, sample, layer, opacity)) {
@@ -1125,7 +1128,9 @@ class ScopedFtzDaz {
 // (AVX-512) and v3 (AVX2) the lane loops of the packet tracer, inlined here, vectorise 16 and 8
 // lanes wide. The values are the same on every CPU: floating-point contraction is off
 // (CMakeLists.txt), and vector divides and square roots round like scalar ones.
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void render_tile(
+//
+// Returns whether every pixel of the tile came out finite.
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bool render_tile(
     const FrameContext& f, const TileRect& r, int packet_width, CryptomatteAccumulator* cryptomatte,
     Framebuffer& out, Counters& c) {
   ScopedFtzDaz fp_mode;
@@ -1161,17 +1166,23 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
     for (uint32_t sample = 0; sample < spp; ++sample) trace_tile_single(f, r, sample, acc, c, lane);
   }
   const float inv_spp = 1.0f / static_cast<float>(f.spp);
+  bool finite = true;
   for (int y = 0; y < r.h; ++y) {
     for (int x = 0; x < r.w; ++x) {
       const int i = y * kMaxTile + x;
       const size_t o = static_cast<size_t>(r.y0 + y) * f.width + (r.x0 + x);
-      out.rgba[o] = glm::vec4(acc.rgb.x[i], acc.rgb.y[i], acc.rgb.z[i], acc.alpha[i]) * inv_spp;
+      const glm::vec4 rgba =
+          glm::vec4(acc.rgb.x[i], acc.rgb.y[i], acc.rgb.z[i], acc.alpha[i]) * inv_spp;
+      out.rgba[o] = rgba;
+      finite &= std::isfinite(rgba.r) & std::isfinite(rgba.g) & std::isfinite(rgba.b) &
+                std::isfinite(rgba.a);
       if (!out.depth.empty()) out.depth[o] = acc.depth[i];
       if (!out.normal.empty()) out.normal[o] = acc.normal[i];
       if (!out.id.empty()) out.id[o] = acc.id[i];
       if (cryptomatte != nullptr) out.cryptomatte.pixels[o] = cryptomatte->resolve(i, inv_spp);
     }
   }
+  return finite;
 }
 
 }  // namespace
@@ -1410,8 +1421,8 @@ Expected<RenderStats> render(const Scene& scene, const Camera& camera,
               r.y0 = (t / tiles_x) * ts;
               r.w = std::min(ts, settings.width - r.x0);
               r.h = std::min(ts, settings.height - r.y0);
-              render_tile(f, r, packet_width, cryptomatte, out, c);
-              for (int y = 0; y < r.h; ++y) {
+              const bool finite = render_tile(f, r, packet_width, cryptomatte, out, c);
+              for (int y = 0; !finite && y < r.h; ++y) {
                 for (int x = 0; x < r.w; ++x) {
                   const size_t o = static_cast<size_t>(r.y0 + y) * f.width + (r.x0 + x);
                   const glm::vec4& p = out.rgba[o];
