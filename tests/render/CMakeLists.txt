@@ -27,6 +27,21 @@ gtest_discover_tests(xanim_render_tests
   PROPERTIES LABELS render
   DISCOVERY_TIMEOUT 60)
 
+# renderer.cpp's render_tile is compiled three times (x86-64-v4, v3 and the baseline) and the CPU
+# picks one at load time, so a host runs only one of them. The renderer's shading, lighting and
+# determinism tests run again under QEMU's user-mode emulator with CPUs that lack AVX-512
+# (Haswell: the v3 clone, 8-wide packets) and AVX (Nehalem: the baseline clone, single rays).
+find_program(XANIM_QEMU_X86_64 qemu-x86_64 REQUIRED)
+set(xanim_clone_tests "RendererShading.*:RendererGround.*:RendererLighting.*:RendererAovs.*")
+string(APPEND xanim_clone_tests ":RendererMaterials.*:RendererVertexColours.*:RendererRimLight.*")
+string(APPEND xanim_clone_tests ":RendererTransparentShadows.*:RendererDeterminism.*")
+foreach(cpu Haswell Nehalem)
+  add_test(NAME RendererClones.${cpu}
+    COMMAND ${XANIM_QEMU_X86_64} -cpu ${cpu} $<TARGET_FILE:xanim_render_tests>
+            --gtest_filter=${xanim_clone_tests})
+  set_tests_properties(RendererClones.${cpu} PROPERTIES LABELS render TIMEOUT 300)
+endforeach()
+
 # The preview movies (render/display, frame_rate, gif_encoder, mp4_writer, preview_writer): an
 # executable of their own, since xanim::movie needs neither Embree nor OpenImageIO. The tests
 # read the files with giflib and with the ffprobe/ffmpeg programs (the ffmpeg package).
