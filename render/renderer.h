@@ -27,8 +27,10 @@
 // of (scene, camera, settings, frame, pixel) and images are bit-identical for any thread
 // count, tile size or tile order. Camera rays are traced in coherent 4x4 (16-wide) or 4x2
 // (8-wide) packets where the CPU supports them natively, and the shadow and occlusion rays of
-// a packet's samples as packets of the same width (fewer than three go one by one). Packet and
-// single-ray tracing give the same image up to rare grazing-angle pixels.
+// a packet's samples as packets of the same width (fewer than three go one by one). Hit
+// processing and shading run over a packet's samples as arrays, in loops compiled for AVX-512,
+// AVX2 and baseline x86-64 alike and picked by the CPU at load time; all three compute the same
+// values. Packet and single-ray tracing give the same image up to rare grazing-angle pixels.
 #pragma once
 
 #include <atomic>
