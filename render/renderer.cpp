@@ -1174,8 +1174,12 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
       const glm::vec4 rgba =
           glm::vec4(acc.rgb.x[i], acc.rgb.y[i], acc.rgb.z[i], acc.alpha[i]) * inv_spp;
       out.rgba[o] = rgba;
-      finite = finite && std::isfinite(rgba.r) && std::isfinite(rgba.g) && std::isfinite(rgba.b) &&
-               std::isfinite(rgba.a);
+      // Finite: |v| <= the largest float, false for inf and NaN; comparisons, not isfinite calls,
+      // so that the loop stays branch-free.
+      const glm::vec4 magnitude = glm::abs(rgba);
+      constexpr float kMax = std::numeric_limits<float>::max();
+      finite &= (magnitude.r <= kMax) & (magnitude.g <= kMax) & (magnitude.b <= kMax) &
+                (magnitude.a <= kMax);
       if (!out.depth.empty()) out.depth[o] = acc.depth[i];
       if (!out.normal.empty()) out.normal[o] = acc.normal[i];
       if (!out.id.empty()) out.id[o] = acc.id[i];
