@@ -824,17 +824,23 @@ void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample
 // One lane of an Embree packet: a ray from `org` along `dir` over [0, tfar], its id the lane.
 // A lane that carries no ray gets tfar = -inf (an empty interval) and finite data: emulated
 // packet widths ignore `valid = 0` and treat tnear <= tfar as live (render-anchors §4).
+// set_ray_segment: only the origin, direction and tfar, the fields that change between queries.
 template <typename RayN>
-inline void set_ray_lane(RayN& ray, int lane, const glm::vec3& org, const glm::vec3& dir,
-                         float tfar) {
+inline void set_ray_segment(RayN& ray, int lane, const glm::vec3& org, const glm::vec3& dir,
+                            float tfar) {
   ray.org_x[lane] = org.x;
   ray.org_y[lane] = org.y;
   ray.org_z[lane] = org.z;
   ray.dir_x[lane] = dir.x;
   ray.dir_y[lane] = dir.y;
   ray.dir_z[lane] = dir.z;
-  ray.tnear[lane] = 0.0f;
   ray.tfar[lane] = tfar;
+}
+template <typename RayN>
+inline void set_ray_lane(RayN& ray, int lane, const glm::vec3& org, const glm::vec3& dir,
+                         float tfar) {
+  set_ray_segment(ray, lane, org, dir, tfar);
+  ray.tnear[lane] = 0.0f;
   ray.time[lane] = 0.0f;
   ray.mask[lane] = 0xffffffffu;
   ray.id[lane] = static_cast<unsigned>(lane);
@@ -871,13 +877,7 @@ class OcclusionPacket {
   // Gives `lane` a ray from `org` along `dir` over [0, tfar], with pass-or-block key `key`.
   void add(int lane, const glm::vec3& org, const glm::vec3& dir, float tfar, uint32_t key) {
     valid_[lane] = -1;
-    ray_.org_x[lane] = org.x;
-    ray_.org_y[lane] = org.y;
-    ray_.org_z[lane] = org.z;
-    ray_.dir_x[lane] = dir.x;
-    ray_.dir_y[lane] = dir.y;
-    ray_.dir_z[lane] = dir.z;
-    ray_.tfar[lane] = tfar;
+    set_ray_segment(ray_, lane, org, dir, tfar);
     keys_[lane] = key;
     ++count_;
   }
