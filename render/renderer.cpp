@@ -263,10 +263,10 @@ struct Vec3Array {
 // a time (resolve_camera_ray); what is arithmetic (normalising and orienting the normals, the
 // light rays' set-up, the lighting itself) runs over all lanes in loops the compiler vectorises
 // (16 lanes wide in the AVX-512 clone of render_tile). Those loops compute every lane and keep
-// what the lane's kind needs: cheaper than a branch per lane, and the values of the other lanes
-// come from stale but finite inputs (the struct is value-initialised once per tile). Each loop
-// follows the operation order of the glm expression it replaces, so a sample's value does not
-// depend on the packet width.
+// what the lane's kind needs: cheaper than a branch per lane. The other lanes compute from stale
+// inputs, always defined (the struct is value-initialised once per tile), and whatever they
+// give, NaN included, is discarded. Each loop follows the operation order of the glm
+// expression it replaces, so a sample's value does not depend on the packet width.
 //
 // Flags are 0 or 1 in 32-bit integers.
 template <int N>
