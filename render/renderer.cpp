@@ -1034,7 +1034,7 @@ template <int N>
       rh_.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
       rh_.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
     }
-    P::intersect(p.valid, f.top, &ctx_, &rh_);
+    P::intersect(valid, f.top, &ctx_, &rh_);
 
     uint64_t camera_rays = 0;  // a local: ++c.primary went through memory for every lane
     for (int lane = 0; lane < N; ++lane) {
