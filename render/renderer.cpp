@@ -126,9 +126,9 @@ struct SampleValue {
   uint32_t cryptomatte_id_bits = 0;  // 0: no named object
 };
 
-// Texture x vertex colour at barycentrics (u, v) of triangle `prim` (white when neither).
-glm::vec4 surface_tint(const MeshRecord& mesh, const ShadeMaterial& sm, uint32_t prim, float u,
-                       float v) {
+// surface_tint's texture look-up and vertex-colour interpolation, out of line.
+glm::vec4 interpolated_tint(const MeshRecord& mesh, const ShadeMaterial& sm, uint32_t prim, float u,
+                            float v) {
   const glm::uvec3 tri = mesh.triangles[prim];
   const float w = 1.0f - u - v;
   glm::vec4 tint(1.0f);
@@ -144,6 +144,14 @@ glm::vec4 surface_tint(const MeshRecord& mesh, const ShadeMaterial& sm, uint32_t
     tint *= c0 + u * (mesh.colors[tri.y] - c0) + v * (mesh.colors[tri.z] - c0);
   }
   return tint;
+}
+
+// Texture x vertex colour at barycentrics (u, v) of triangle `prim`. White, without a call, when
+// the mesh has neither: the common case on the camera-ray path.
+inline glm::vec4 surface_tint(const MeshRecord& mesh, const ShadeMaterial& sm, uint32_t prim,
+                              float u, float v) {
+  if (!sm.texture && mesh.colors.empty()) return glm::vec4(1.0f);
+  return interpolated_tint(mesh, sm, prim, u, v);
 }
 
 // The pass-or-block keys of the occlusion rays this thread is tracing, indexed by ray id (0 for
@@ -336,13 +344,12 @@ bool sky_ray_direction(const FrameContext& f, const SampleLanes<N>& s, int i, ui
   return !(ground_distance(f, s.p_off.at(i), dir) < f.ao_distance);
 }
 
-// Lane i ends on `hit`, a surface of material `sm` whose texture x vertex colour there is
-// `tint`: gathers what prepare_lanes and shade_lanes need of it.
+// Lane i ends on `hit`, on instance `inst`, a surface of material `sm` whose texture x vertex
+// colour there is `tint`: gathers what prepare_lanes and shade_lanes need of it.
 template <int N>
-[[gnu::always_inline]] inline void gather_surface(const FrameContext& f, const Hit& hit,
+[[gnu::always_inline]] inline void gather_surface(const InstanceRecord& inst, const Hit& hit,
                                                   const ShadeMaterial& sm, const glm::vec4& tint,
                                                   int i, SampleLanes<N>& s) {
-  const InstanceRecord& inst = f.scene->instances[hit.instance];
   const MeshRecord& mesh = *inst.mesh;
   // Normals transform with the inverse transpose, which keeps their outward sense under
   // mirroring. Embree reports the geometric normal in the space it traced: object space for an
@@ -383,8 +390,6 @@ template <int N>
 
 // Follows lane i's camera ray (s.dir) from its first object hit (or miss) through
 // stochastically skipped transparent surfaces to what the sample ends on, and gathers that.
-// `first` by reference: a by-value Hit is rebuilt on the stack from narrow stores and read back
-// wide, a store-forwarding stall per sample that showed as 10 % of a render's samples.
 template <int N>
 [[gnu::always_inline]] inline void resolve_camera_ray(const FrameContext& f, const Hit& first,
                                                       uint32_t pixel_key, uint32_t sample, int i,
@@ -392,19 +397,18 @@ template <int N>
   const glm::vec3& org = f.eye;
   const glm::vec3 dir = s.dir.at(i);
   const float t_ground = ground_distance(f, org, dir);
-  // Through a pointer, not a copy: copying `first` read it back wide right after make_hit's
-  // narrow stores (a store-forwarding stall that was a fifth of render_tile's samples).
+  // `first` by reference and then through a pointer, never copied: a copy reads it back wide
+  // right after make_hit's narrow stores, a store-forwarding stall per sample (measured: a
+  // tenth of a render's samples by value, a fifth of render_tile's as a local copy).
   const Hit* current = &first;
   Hit behind;  // the hit past a transparent layer
   for (int layer = 0;; ++layer) {
     const Hit& hit = *current;
     if (hit.valid() && hit.t < t_ground) {
-      const MeshRecord& mesh = *f.scene->instances[hit.instance].mesh;
+      const InstanceRecord& inst = f.scene->instances[hit.instance];
+      const MeshRecord& mesh = *inst.mesh;
       const ShadeMaterial& sm = mesh.materials[mesh.triangle_materials[hit.prim]];
-      // Without texture and vertex colours the tint is white: no call.
-      const glm::vec4 tint = sm.texture || !mesh.colors.empty()
-                                 ? surface_tint(mesh, sm, hit.prim, hit.u, hit.v)
-                                 : glm::vec4(1.0f);
+      const glm::vec4 tint = surface_tint(mesh, sm, hit.prim, hit.u, hit.v);
       const float opacity = sm.material.diffuse.a * tint.a;
       if (opacity < 1.0f && layer < f.max_layers) {
         if (passes_through(pixel_key, sample, layer, opacity)) {
@@ -416,7 +420,7 @@ template <int N>
           continue;
         }
       }
-      gather_surface(f, hit, sm, tint, i, s);
+      gather_surface(inst, hit, sm, tint, i, s);
       return;
     }
     if (t_ground < kInf) {
