@@ -691,10 +691,10 @@ struct SingleLane : SampleLanes<1> {
   explicit SingleLane(const FrameContext& f) : SampleLanes<1>() { key_dir.set(0, f.key_dir); }
 };
 
-// One camera sample with single rays throughout: the single-ray path, and what trace_pixel
-// re-traces.
-SampleValue trace_sample_single(const FrameContext& f, const glm::vec3& dir, const Hit& hit,
-                                uint32_t pixel_key, uint32_t sample, Counters& c, SingleLane& s) {
+// One camera sample with single rays throughout, left in lane 0 of `s`: the single-ray path,
+// and what trace_pixel re-traces.
+void trace_sample_single(const FrameContext& f, const glm::vec3& dir, const Hit& hit,
+                         uint32_t pixel_key, uint32_t sample, Counters& c, SingleLane& s) {
   s.dir.set(0, dir);
   resolve_camera_ray(f, hit, pixel_key, sample, 0, c, s);
   prepare_lanes(f, &pixel_key, sample, s);
@@ -720,7 +720,6 @@ SampleValue trace_sample_single(const FrameContext& f, const glm::vec3& dir, con
     }
   }
   shade_lanes(f, &key_visibility, &open, s);
-  return lane_value(s, 0);
 }
 
 // The camera ray through continuous pixel position (px, py).
@@ -892,13 +891,7 @@ class OcclusionPacket {
     int count = 0;
     for (int lane = 0; lane < N; ++lane) {
       valid_[lane] = ask[lane] ? -1 : 0;
-      ray_.org_x[lane] = org.x[lane];
-      ray_.org_y[lane] = org.y[lane];
-      ray_.org_z[lane] = org.z[lane];
-      ray_.dir_x[lane] = dir.x[lane];
-      ray_.dir_y[lane] = dir.y[lane];
-      ray_.dir_z[lane] = dir.z[lane];
-      ray_.tfar[lane] = ask[lane] ? tfar : -kInf;
+      set_ray_segment(ray_, lane, org.at(lane), dir.at(lane), ask[lane] ? tfar : -kInf);
       count += ask[lane];
     }
     count_ = count;
@@ -1496,8 +1489,8 @@ Expected<std::vector<SampleTrace>> trace_pixel(const Scene& scene, const Camera&
     const glm::vec2 j = pixel_jitter(jitter, sample, f.spp);
     const glm::vec2 position(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
     const glm::vec3 dir = primary_direction(f, position.x, position.y);
-    const SampleValue v =
-        trace_sample_single(f, dir, intersect1(f, f.eye, dir, 0.0f), key, sample, c, lane);
+    trace_sample_single(f, dir, intersect1(f, f.eye, dir, 0.0f), key, sample, c, lane);
+    const SampleValue v = lane_value(lane, 0);
     samples.push_back(SampleTrace{position, dir, v.rgba, v.depth, v.id, v.cryptomatte_id_bits});
   }
   s = scene.data().device->take_error("trace: tracing");
