@@ -774,6 +774,7 @@ struct TileAccum {
 struct TileRect {
   int x0, y0, w, h;
 };
+
 // Adds the AOVs of lane i of `s` to pixel `local` of the tile (its colour is added apart).
 template <int N>
 inline void accumulate_aovs(TileAccum& acc, int local, const SampleLanes<N>& s, int i, bool aovs) {
@@ -1136,7 +1137,10 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
   if (cryptomatte != nullptr) cryptomatte->clear((r.h - 1) * kMaxTile + r.w);
   // The colour of whole rows, up to a multiple of every packet height: packets reaching past the
   // tile's edge add there.
-  for (int i = 0; i < std::min(kMaxTile, (r.h + 3) / 4 * 4) * kMaxTile; ++i) {
+  constexpr int kTallestPacket = Packet<16>::kH;
+  static_assert(kTallestPacket % Packet<8>::kH == 0 && kMaxTile % kTallestPacket == 0);
+  const int rows = (r.h + kTallestPacket - 1) / kTallestPacket * kTallestPacket;
+  for (int i = 0; i < rows * kMaxTile; ++i) {
     acc.rgb.x[i] = acc.rgb.y[i] = acc.rgb.z[i] = acc.alpha[i] = 0.0f;
   }
   for (int y = 0; y < r.h; ++y) {
