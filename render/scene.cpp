@@ -32,9 +32,22 @@ Box transform_box(const Box& b, const glm::mat4& m) {
   return out;
 }
 
-// Fills a new triangle geometry's index buffer from the mesh; returns null on Embree failure
-// (the device callback has the reason).
-RTCGeometry new_triangle_geometry(RTCDevice device, const MeshRecord& mesh, float** vertex_out) {
+// A fixed instance's vertices: the mesh's, placed in world space, into Embree's packed xyz
+// vertex buffer.
+void place_vertices(const MeshRecord& mesh, const glm::mat4& world_from_object, float* vertices) {
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    const glm::vec3 p = glm::vec3(world_from_object * glm::vec4(mesh.positions[i], 1.0f));
+    vertices[3 * i] = p.x;
+    vertices[3 * i + 1] = p.y;
+    vertices[3 * i + 2] = p.z;
+  }
+}
+
+// A new triangle geometry with the mesh's triangles and vertices: in object space, or placed by
+// `world_from_object` when given (a fixed instance). Returns null on Embree failure (the device
+// callback has the reason).
+RTCGeometry new_triangle_geometry(RTCDevice device, const MeshRecord& mesh,
+                                  const glm::mat4* world_from_object = nullptr) {
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   if (geom == nullptr) return nullptr;
   // Embree-owned buffers come padded for its 16-byte vertex loads.
@@ -49,7 +62,11 @@ RTCGeometry new_triangle_geometry(RTCDevice device, const MeshRecord& mesh, floa
     return nullptr;
   }
   std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
-  std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
+  if (world_from_object != nullptr) {
+    place_vertices(mesh, *world_from_object, vertices);
+  } else {
+    std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
+  }
   if (mesh.may_be_transparent) {
     // Only see-through meshes pay for a filter call per candidate shadow/AO hit; camera rays
     // handle transparency themselves (no intersect filter). The record outlives the geometry:
@@ -57,19 +74,7 @@ RTCGeometry new_triangle_geometry(RTCDevice device, const MeshRecord& mesh, floa
     rtcSetGeometryUserData(geom, const_cast<MeshRecord*>(&mesh));
     rtcSetGeometryOccludedFilterFunction(geom, transparent_occlusion_filter);
   }
-  *vertex_out = vertices;
   return geom;
-}
-
-// A fixed instance's vertices: the mesh's, placed in world space, into Embree's packed xyz
-// vertex buffer.
-void place_vertices(const MeshRecord& mesh, const glm::mat4& world_from_object, float* vertices) {
-  for (size_t i = 0; i < mesh.positions.size(); ++i) {
-    const glm::vec3 p = glm::vec3(world_from_object * glm::vec4(mesh.positions[i], 1.0f));
-    vertices[3 * i] = p.x;
-    vertices[3 * i + 1] = p.y;
-    vertices[3 * i + 2] = p.z;
-  }
 }
 
 // Linear blend skinning of one instance (render/skinning.h) into Embree's vertex buffer, which
@@ -232,10 +237,8 @@ Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_
   if (placement == Placement::fixed) {
     if (Expected<void> group = make_fixed_group(*data_); !group.has_value())
       return unexpected(group.error());
-    float* vertices = nullptr;
-    RTCGeometry geom = new_triangle_geometry(device, mesh, &vertices);
+    RTCGeometry geom = new_triangle_geometry(device, mesh, &world_from_object);
     if (geom != nullptr) {
-      place_vertices(mesh, world_from_object, vertices);
       rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
       rtcCommitGeometry(geom);
       rtcAttachGeometryByID(data_->fixed, geom, index);
@@ -256,8 +259,7 @@ Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_
   }
   if (mesh.rtc_scene == nullptr) {
     RTCScene proto = rtcNewScene(device);
-    float* vertices = nullptr;
-    RTCGeometry geom = proto ? new_triangle_geometry(device, mesh, &vertices) : nullptr;
+    RTCGeometry geom = proto ? new_triangle_geometry(device, mesh) : nullptr;
     if (geom != nullptr) {
       // Rigid prototypes are built once and traced for the whole sequence: spend the build
       // time on spatial splits.
@@ -304,8 +306,7 @@ Expected<InstanceId> Scene::add_skinned_instance(MeshId mesh_id, uint32_t id) {
   }
   RTCDevice device = data_->device->handle();
   RTCScene scene = rtcNewScene(device);
-  float* vertices = nullptr;
-  RTCGeometry geom = scene ? new_triangle_geometry(device, mesh, &vertices) : nullptr;
+  RTCGeometry geom = scene ? new_triangle_geometry(device, mesh) : nullptr;
   RTCGeometry inst = nullptr;
   if (geom != nullptr) {
     // A refit only happens for scene LOW + DYNAMIC with REFIT geometry; any other
