@@ -32,6 +32,16 @@ Box transform_box(const Box& b, const glm::mat4& m) {
   return out;
 }
 
+// After an Embree creation step: the device's error, named by `context`, or `failure` when the
+// device reported nothing but a handle came back null (`created` false).
+Expected<void> check_created(Device& device, std::string_view context, bool created,
+                             const char* failure) {
+  Expected<void> err = device.take_error(context);
+  if (!err.has_value()) return err;
+  if (!created) return unexpected(failure);
+  return ok();
+}
+
 // A fixed instance's vertices: the mesh's, placed in world space, into Embree's packed xyz
 // vertex buffer.
 void place_vertices(const MeshRecord& mesh, const glm::mat4& world_from_object, float* vertices) {
@@ -204,11 +214,13 @@ Expected<void> make_fixed_group(SceneData& d) {
     rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, glm::value_ptr(identity));
     rtcAttachGeometryByID(d.top, inst, kFixedGroupId);
   }
-  Expected<void> err = d.device->take_error("instance: creating the fixed meshes' BVH");
-  if (!err.has_value() || inst == nullptr) {
+  Expected<void> err =
+      check_created(*d.device, "instance: creating the fixed meshes' BVH", inst != nullptr,
+                    "instance: cannot create the fixed meshes' BVH");
+  if (!err.has_value()) {
     if (inst) rtcReleaseGeometry(inst);
     if (fixed) rtcReleaseScene(fixed);
-    return err.has_value() ? unexpected("instance: cannot create the fixed meshes' BVH") : err;
+    return err;
   }
   d.fixed = fixed;
   d.fixed_instance = inst;
@@ -243,11 +255,11 @@ Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_
       rtcCommitGeometry(geom);
       rtcAttachGeometryByID(data_->fixed, geom, index);
     }
-    Expected<void> err = data_->device->take_error("instance: placing a fixed mesh");
-    if (!err.has_value() || geom == nullptr) {
+    Expected<void> err = check_created(*data_->device, "instance: placing a fixed mesh",
+                                       geom != nullptr, "instance: cannot place a fixed mesh");
+    if (!err.has_value()) {
       if (geom) rtcReleaseGeometry(geom);
-      return err.has_value() ? unexpected("instance: cannot place a fixed mesh")
-                             : unexpected(err.error());
+      return unexpected(err.error());
     }
     rec.fixed = true;
     rec.fixed_geometry = geom;  // kept to re-place its vertices
@@ -269,11 +281,12 @@ Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_
       rtcAttachGeometry(proto, geom);
       rtcReleaseGeometry(geom);
     }
-    Expected<void> err = data_->device->take_error("instance: creating the mesh prototype");
-    if (!err.has_value() || geom == nullptr) {
+    Expected<void> err =
+        check_created(*data_->device, "instance: creating the mesh prototype", geom != nullptr,
+                      "instance: cannot create the mesh prototype");
+    if (!err.has_value()) {
       if (proto) rtcReleaseScene(proto);
-      return err.has_value() ? unexpected("instance: cannot create the mesh prototype")
-                             : unexpected(err.error());
+      return unexpected(err.error());
     }
     mesh.rtc_scene = proto;
   }
@@ -282,11 +295,11 @@ Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_
     rtcSetGeometryInstancedScene(inst, mesh.rtc_scene);
     rtcAttachGeometryByID(data_->top, inst, top_level_id(index));
   }
-  Expected<void> err = data_->device->take_error("instance: creating the instance");
-  if (!err.has_value() || inst == nullptr) {
+  Expected<void> err = check_created(*data_->device, "instance: creating the instance",
+                                     inst != nullptr, "instance: cannot create the instance");
+  if (!err.has_value()) {
     if (inst) rtcReleaseGeometry(inst);
-    return err.has_value() ? unexpected("instance: cannot create the instance")
-                           : unexpected(err.error());
+    return unexpected(err.error());
   }
   rec.rtc_instance = inst;
   data_->instances.push_back(std::move(rec));
@@ -322,13 +335,14 @@ Expected<InstanceId> Scene::add_skinned_instance(MeshId mesh_id, uint32_t id) {
                             top_level_id(static_cast<uint32_t>(data_->instances.size())));
     }
   }
-  Expected<void> err = data_->device->take_error("skinned instance: creating the dynamic mesh");
-  if (!err.has_value() || geom == nullptr || inst == nullptr) {
+  Expected<void> err = check_created(*data_->device, "skinned instance: creating the dynamic mesh",
+                                     geom != nullptr && inst != nullptr,
+                                     "skinned instance: cannot create the dynamic mesh");
+  if (!err.has_value()) {
     if (inst) rtcReleaseGeometry(inst);
     if (geom) rtcReleaseGeometry(geom);
     if (scene) rtcReleaseScene(scene);
-    return err.has_value() ? unexpected("skinned instance: cannot create the dynamic mesh")
-                           : unexpected(err.error());
+    return unexpected(err.error());
   }
   InstanceRecord rec;
   rec.mesh = &mesh;
