@@ -357,7 +357,7 @@ uint64_t bare_loop(RTCScene top, const render::Camera& cam, const render::Render
   return rays.load();
 }
 
-// A displaced UV sphere of about 2 * rings * segments triangles, centred at the origin (it has no centre parameter; callers place it).
+// A displaced UV sphere of about 2 * rings * segments triangles, centred at the origin.
 render::MeshData render_sphere(int rings, int segments, float radius) {
   render::MeshData m;
   for (int r = 0; r <= rings; ++r) {
