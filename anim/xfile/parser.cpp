@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cstdio>
 #include <map>
 #include <vector>
 
@@ -664,8 +665,22 @@ class Parser {
       }
       std::uint64_t count = 1;
       for (const Dimension& d : m.dims) {
-        std::uint64_t dim =
-            d.member == kNoMember ? d.value : static_cast<std::uint64_t>(scalar_values[d.member]);
+        std::uint64_t dim = d.value;
+        if (d.member != kNoMember) {
+          // Declarations only let integer members size arrays, but a signed one (SWORD,
+          // SDWORD) can hold a negative value, which must not reach the conversion to a count
+          // (undefined behaviour, found by the fuzzer).
+          const double v = scalar_values[d.member];
+          if (v < 0.0) {
+            char text[32];
+            std::snprintf(text, sizeof text, "%.0f", v);
+            return fail(tok_.position(), std::string("array '") + m.name + "' of " +
+                                             object_label(out) + " is sized by '" +
+                                             t.members[d.member].name + "' = " + text +
+                                             ", a negative count");
+          }
+          dim = static_cast<std::uint64_t>(v);
+        }
         // Counts are at most 2^32 each; saturate the product far above anything input can hold.
         count = (dim != 0 && count > (std::uint64_t{1} << 52) / dim) ? (std::uint64_t{1} << 52)
                                                                      : count * dim;

@@ -72,6 +72,21 @@ TEST(ParserTest, CountOfFourBillionIsAnErrorBeforeAllocation) {
   EXPECT_NE(p.error().message.find("4000000000 elements"), std::string::npos);
 }
 
+// An array sized by a signed member (declarations allow only integer ones): a negative value is
+// an error before it sizes anything. The fuzzer found -2 reaching the conversion to a count.
+TEST(ParserTest, ANegativeDimensionIsAnError) {
+  const std::string signed_count =
+      "template Signed {\n <aaaaaaaa-bbbb-cccc-dddd-eeeeeeeeeeee>\n SWORD n;\n"
+      " array FLOAT v[n];\n}\n";
+  std::string e = parse_error(signed_count + "Signed { -2; ; }");
+  EXPECT_NE(e.find("p.x:"), std::string::npos) << e;
+  EXPECT_NE(e.find("array 'v' of"), std::string::npos) << e;
+  EXPECT_NE(e.find("is sized by 'n' = -2, a negative count"), std::string::npos) << e;
+  // Zero and positive values of a signed member still size their arrays.
+  EXPECT_TRUE(parse_text(signed_count + "Signed { 2; 1.0, 2.0; }").has_value());
+  EXPECT_TRUE(parse_text(signed_count + "Signed { 0; ; }").has_value());
+}
+
 TEST(ParserTest, DeepNestingIsAClearError) {
   std::string deep;
   for (int i = 0; i < 10000; ++i) deep += "Frame {\n";
