@@ -25,11 +25,17 @@ namespace xanim::render {
 // A D3D9-style material. Colours are linear RGB; they are used as given (no gamma decoding).
 struct Material {
   // Diffuse reflectance in [0,1] per channel; values above 1 are accepted (they make the
-  // surface reflect more than it receives). `diffuse.a` is opacity in [0,1]: 1 is opaque,
-  // lower values let light through. The opacity of a surface point is diffuse.a x texture
-  // alpha x vertex-colour alpha; camera rays pass it stochastically, and key-light shadow and
-  // ambient-occlusion rays are blocked with that probability (see renderer.h).
+  // surface reflect more than it receives). `diffuse.a` in [0,1] is opacity when alpha_blend
+  // is on: 1 is opaque, lower values let light through. The opacity of a surface point is then
+  // diffuse.a x texture alpha x vertex-colour alpha; camera rays pass it stochastically, and
+  // key-light shadow and ambient-occlusion rays are blocked with that probability (see
+  // renderer.h).
   glm::vec4 diffuse{0.8f, 0.8f, 0.8f, 1.0f};
+  // Direct3D 9's D3DRS_ALPHABLENDENABLE for this material's triangles. false, D3D9's default
+  // render state: the surface is opaque whatever diffuse.a, the texture's alpha and the vertex
+  // colours' alpha are (camera rays stop at it, it casts a full shadow and occludes fully), as
+  // a D3D9 application draws it unless it turns blending on. true: alpha is opacity (above).
+  bool alpha_blend = false;
   // Blinn-Phong specular colour (>= 0) and exponent (>= 0). Power 0 or a black specular colour
   // disables the highlight, as in D3D9 fixed-function lighting.
   glm::vec3 specular{0.0f};
@@ -78,8 +84,9 @@ struct MeshData {
   // RGB finite and >= 0 (above 1 brightens), alpha in [0, 1]. Interpolated barycentrically,
   // the colour multiplies the material's diffuse colour and opacity, as D3D9 fixed-function
   // lighting does with D3DMCS_COLOR1 as the diffuse material source: albedo = diffuse.rgb x
-  // texture.rgb x colour.rgb, opacity = diffuse.a x texture.a x colour.a. Specular and emissive
-  // are not affected. Empty means white everywhere.
+  // texture.rgb x colour.rgb, opacity = diffuse.a x texture.a x colour.a (1 unless the
+  // material's alpha_blend is on). Specular and emissive are not affected. Empty means white
+  // everywhere.
   std::vector<glm::vec4> colors;
   // Required, non-empty. Each entry holds three indices into positions. Degenerate triangles
   // (repeated or collinear vertices) are allowed and never hit.

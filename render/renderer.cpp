@@ -409,7 +409,8 @@ template <int N>
       const MeshRecord& mesh = *inst.mesh;
       const ShadeMaterial& sm = mesh.materials[mesh.triangle_materials[hit.prim]];
       const glm::vec4 tint = surface_tint(mesh, sm, hit.prim, hit.u, hit.v);
-      const float opacity = sm.material.diffuse.a * tint.a;
+      // Alpha is opacity only where the material blends (render/mesh.h: D3D9's default is not).
+      const float opacity = sm.material.alpha_blend ? sm.material.diffuse.a * tint.a : 1.0f;
       if (opacity < 1.0f && layer < f.max_layers) {
         if (passes_through(pixel_key, sample, layer, opacity)) {
           // Continue the same ray past this surface; the same eye origin keeps the
@@ -1194,6 +1195,7 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
 
 float surface_opacity(const MeshRecord& mesh, uint32_t prim, float u, float v) {
   const ShadeMaterial& sm = mesh.materials[mesh.triangle_materials[prim]];
+  if (!sm.material.alpha_blend) return 1.0f;
   return sm.material.diffuse.a * surface_tint(mesh, sm, prim, u, v).a;
 }
 

@@ -12,12 +12,14 @@
 // rim light sits behind the subject (its direction points away from the camera) and so lights
 // only the edges facing away from the viewer; its default radiance is 0 (off). A visible ground
 // receives radiance * L.y from each light above it (shadowed for the key) plus sky * AO.
-// Transparency: a surface's opacity is diffuse.a * texture alpha * vertex-colour alpha. Camera
-// rays pass it with probability 1 - opacity; key-light shadow rays and AO rays are blocked by
-// it with probability opacity, decided by one random number per (ray, surface triangle), so a
-// shadow through a half-transparent surface has, on average, half the strength. Meshes that are
-// fully opaque are traced without any filter (Embree's occlusion filter is installed only on
-// meshes that can be see-through). Surfaces are two-sided: the normal is turned towards
+// Transparency: a surface whose material has alpha_blend on (Direct3D 9's alpha blending, off by
+// default: render/mesh.h) has the opacity diffuse.a * texture alpha * vertex-colour alpha; every
+// other surface is opaque, whatever its alpha. Camera rays pass it with probability
+// 1 - opacity; key-light shadow rays and AO rays are blocked by it with probability opacity,
+// decided by one random number per (ray, surface triangle), so a shadow through a
+// half-transparent surface has, on average, half the strength. Meshes that are fully opaque
+// are traced without any filter (Embree's occlusion filter is installed only on meshes that
+// can be see-through). Surfaces are two-sided: the normal is turned towards
 // the viewer, so winding and mirrored (negative-determinant) transforms never show back faces
 // darkened. Lights are given in camera space and so ride with the camera (a turntable keeps
 // its lighting).

@@ -155,7 +155,6 @@ Expected<MeshId> Scene::add_mesh(const MeshData& mesh, std::vector<std::string>*
   record->normals = mesh.normals;
   record->uvs = mesh.uvs;
   record->colors = mesh.colors;
-  for (const glm::vec4& c : mesh.colors) record->may_be_transparent |= c.a < 1.0f;
   record->triangles = mesh.triangles;
   record->triangle_materials = mesh.triangle_materials;
   if (record->triangle_materials.empty())
@@ -190,8 +189,14 @@ Expected<MeshId> Scene::add_mesh(const MeshData& mesh, std::vector<std::string>*
                             "\" but the mesh has no uvs; texel (0,0) colours it");
       }
     }
-    record->may_be_transparent |=
-        sm.material.diffuse.a < 1.0f || (sm.texture && sm.texture->has_transparency());
+    // Alpha is opacity only where the material blends (render/mesh.h), and then vertex-colour
+    // alpha multiplies in too.
+    if (sm.material.alpha_blend) {
+      record->may_be_transparent |= sm.material.diffuse.a < 1.0f ||
+                                    (sm.texture && sm.texture->has_transparency()) ||
+                                    std::any_of(mesh.colors.begin(), mesh.colors.end(),
+                                                [](const glm::vec4& c) { return c.a < 1.0f; });
+    }
     record->materials.push_back(std::move(sm));
   }
   data_->meshes.push_back(std::move(record));

@@ -40,9 +40,10 @@ struct MeshRecord {
   std::vector<ShadeMaterial> materials;
   std::optional<Skin> skin;
   Box object_bounds;
-  // Some material, texture or vertex colour has opacity below 1: the mesh's Embree geometry
-  // gets the occlusion filter that lets shadow and AO rays through (renderer.cpp). Opaque
-  // meshes have no filter, so their shadow rays cost what they always did.
+  // Some material that blends (Material::alpha_blend) has a diffuse alpha, texture alpha or
+  // vertex-colour alpha below 1: the mesh's Embree geometry gets the occlusion filter that lets
+  // shadow and AO rays through (renderer.cpp). Opaque meshes have no filter, so their shadow
+  // rays cost what they always did.
   bool may_be_transparent = false;
   // The rigid prototype, created on first rigid use; `built` once committed.
   RTCScene rtc_scene = nullptr;
@@ -88,8 +89,8 @@ struct InstanceRecord {
 };
 
 // Opacity of a mesh's surface at barycentrics (u, v) of triangle `prim`: diffuse.a x texture
-// alpha x vertex-colour alpha (render/mesh.h). Defined in renderer.cpp; scene.cpp installs the
-// occlusion filter that calls it.
+// alpha x vertex-colour alpha where its material blends, else 1 (render/mesh.h). Defined in
+// renderer.cpp; scene.cpp installs the occlusion filter that calls it.
 float surface_opacity(const MeshRecord& mesh, uint32_t prim, float u, float v);
 
 // The Embree occluded-filter function installed on geometry of meshes that may be transparent

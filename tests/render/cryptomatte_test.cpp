@@ -1047,6 +1047,7 @@ RenderedScene crypto_scene() {
   MeshData veil = test::quad(0.45f);
   veil.materials = {Material{}};
   veil.materials[0].diffuse = glm::vec4(0.9f, 0.3f, 0.3f, 0.4f);
+  veil.materials[0].alpha_blend = true;
   const MeshId ball = *scene.add_mesh(test::uv_sphere(0.5f, 24, 48));
   const MeshId box = *scene.add_mesh(test::cube());
   const MeshId quad = *scene.add_mesh(veil);

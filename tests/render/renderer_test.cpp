@@ -423,6 +423,7 @@ TEST(RendererGround, VisibleGroundIsLitAndShadowed) {
 TEST(RendererMaterials, HalfTransparentQuadCoversHalf) {
   MeshData quad = test::quad(4.0f);
   quad.materials[0].diffuse.a = 0.5f;
+  quad.materials[0].alpha_blend = true;
   Scene scene = scene_with_mesh(quad);
   const Framebuffer fb = test::render_or_die(scene, front_camera(3.0f), plain_settings(24, 24, 64));
   EXPECT_NEAR(test::coverage(fb) / fb.rgba.size(), 0.5, 0.02);
@@ -559,6 +560,7 @@ TEST(RendererVertexColours, CornersAreDominatedByTheirColour) {
 // a quarter (camera rays pass stochastically, as for diffuse.a).
 TEST(RendererVertexColours, AlphaMultipliesTheMaterialOpacity) {
   MeshData quad = test::quad(4.0f);
+  quad.materials[0].alpha_blend = true;
   quad.colors.assign(quad.positions.size(), glm::vec4(1.0f, 1.0f, 1.0f, 0.5f));
   const Camera cam = front_camera(3.0f);
   const RenderSettings s = plain_settings(24, 24, 64);
@@ -625,11 +627,13 @@ TEST(RendererRimLight, LightsSurfacesFacingAwayFromTheCamera) {
 // --- Transparent shadows and occlusion ------------------------------------------------------
 
 // How a test makes the occluder half transparent: each source multiplies into the opacity
-// (render/mesh.h: diffuse.a x texture alpha x vertex-colour alpha).
+// (render/mesh.h: diffuse.a x texture alpha x vertex-colour alpha), where the material blends
+// (`blend`, Material::alpha_blend; on for the opaque one too, which must change nothing).
 enum class HalfBy { opaque, diffuse_alpha, vertex_alpha, texture_alpha };
 
-MeshData occluder(HalfBy how, float half_size, const std::string& texture_path) {
+MeshData occluder(HalfBy how, float half_size, const std::string& texture_path, bool blend = true) {
   MeshData q = test::quad(half_size);
+  q.materials[0].alpha_blend = blend;
   switch (how) {
     case HalfBy::opaque:
       break;
@@ -764,6 +768,42 @@ RenderSettings half_sheet_settings(int side, int ao_samples) {
   s.ground.mode = GroundMode::visible;
   s.ground.height = -1.0f;
   return s;
+}
+
+// mesh.h: without alpha_blend (Direct3D 9's default render state, D3DRS_ALPHABLENDENABLE
+// FALSE) alpha changes nothing. A quad whose opacity would be 0.5 by each source, or 0 by a
+// diffuse alpha of 0, renders the very pixels of the opaque quad: seen head-on (its coverage and
+// colour), and lying flat over a lit ground (the full key-light shadow and occlusion under it).
+// The same quads with blending on do change the picture.
+TEST(RendererMaterials, AlphaChangesNothingWithoutAlphaBlend) {
+  test::TempDir dir;
+  const std::string texture = half_alpha_texture(dir);
+  const glm::mat4 upright(1.0f);
+  const glm::mat4 flat =
+      glm::rotate(glm::mat4(1.0f), std::numbers::pi_v<float> / 2, glm::vec3(1, 0, 0));
+  const Camera front = front_camera(3.0f);
+  const RenderSettings head_on = plain_settings(24, 24, 4);
+  const RenderSettings over_ground = half_sheet_settings(32, 2);
+  const Camera above = front_camera(4.0f, 50.0f);
+  auto pictures = [&](const MeshData& quad) {
+    return std::pair{test::render_or_die(scene_with_mesh(quad, upright), front, head_on),
+                     test::render_or_die(scene_with_mesh(quad, flat), above, over_ground)};
+  };
+  const auto opaque = pictures(occluder(HalfBy::opaque, 1.0f, "", false));
+  // The 2 x 2 quad at distance 3 spans 1 / (3 tan 20°) of each side of the 40° view.
+  const double share = 1.0 / (3.0 * std::tan(20.0 * std::numbers::pi / 180.0));
+  EXPECT_NEAR(test::coverage(opaque.first), 24.0 * 24.0 * share * share, 12.0);
+  for (int source = 0; source < 4; ++source) {
+    const HalfBy how = source == 3 ? HalfBy::opaque : static_cast<HalfBy>(source + 1);
+    for (const bool blend : {false, true}) {
+      MeshData quad = occluder(how, 1.0f, texture, blend);
+      if (source == 3) quad.materials[0].diffuse.a = 0.0f;
+      const auto seen = pictures(quad);
+      const bool same = test::compare(seen.first, opaque.first, 0.0f).pixels_over == 0 &&
+                        test::compare(seen.second, opaque.second, 0.0f).pixels_over == 0;
+      EXPECT_EQ(same, !blend) << "source " << source << (blend ? ", blending" : "");
+    }
+  }
 }
 
 // The pass-or-block choices are a function of (pixel, sample, ray, triangle): the image is

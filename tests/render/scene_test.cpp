@@ -264,6 +264,7 @@ Scene placement_scene(const std::vector<bool>& fixed) {
   const MeshId sphere = *scene.add_mesh(test::uv_sphere(0.4f, 16, 32));
   MeshData glass = test::cube();
   glass.materials[0].diffuse.a = 0.5f;
+  glass.materials[0].alpha_blend = true;
   const MeshId cube = *scene.add_mesh(glass);
   const glm::mat4 at[3] = {
       glm::translate(glm::mat4(1.0f), glm::vec3(-0.6f, 0.0f, 0.0f)),
