@@ -402,7 +402,8 @@ template <int N>
   // tenth of a render's samples by value, a fifth of render_tile's as a local copy).
   const Hit* current = &first;
   Hit behind;  // the hit past a transparent layer
-  for (int layer = 0;; ++layer) {
+  // Partly transparent surfaces passed so far (fully transparent ones are not counted).
+  for (int layer = 0;;) {
     const Hit& hit = *current;
     if (hit.valid() && hit.t < t_ground) {
       const InstanceRecord& inst = f.scene->instances[hit.instance];
@@ -411,8 +412,12 @@ template <int N>
       const glm::vec4 tint = surface_tint(mesh, sm, hit.prim, hit.u, hit.v);
       // Alpha is opacity only where the material blends (render/mesh.h: D3D9's default is not).
       const float opacity = sm.material.alpha_blend ? sm.material.diffuse.a * tint.a : 1.0f;
-      if (opacity < 1.0f && layer < f.max_layers) {
-        if (passes_through(pixel_key, sample, layer, opacity)) {
+      if (opacity < 1.0f) {
+        // A fully transparent surface adds nothing to the sample: it is always passed and not
+        // counted against the limit, which bounds what partly transparent ones cost.
+        const bool clear = opacity <= 0.0f;
+        if (clear || (layer < f.max_layers && passes_through(pixel_key, sample, layer, opacity))) {
+          layer += clear ? 0 : 1;
           // Continue the same ray past this surface; the same eye origin keeps the
           // distances comparable to the first segment.
           ++c.primary;

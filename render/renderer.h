@@ -115,8 +115,8 @@ struct RenderSettings {
   Lighting lighting;
   Ground ground;
   // Camera rays pass at most this many partly transparent surfaces
-  // ([0, kMaxTransparentLayers]); after that the
-  // next surface is taken as opaque.
+  // ([0, kMaxTransparentLayers]); after that the next one is taken as opaque. Fully transparent
+  // surfaces (opacity 0) add nothing and are always passed, uncounted.
   int max_transparent_layers = 8;
   // Which optional AOVs to fill (see Framebuffer).
   bool aov_depth = false;

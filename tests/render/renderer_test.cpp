@@ -433,6 +433,37 @@ TEST(RendererMaterials, HalfTransparentQuadCoversHalf) {
               1e-3);
 }
 
+// renderer.h: a fully transparent surface (blending on, opacity 0) adds nothing and does not
+// count against max_transparent_layers, so twelve stacked quads of diffuse alpha 0 leave the
+// image empty, whatever the limit (before, the ninth was taken as opaque and covered it all).
+// Partly transparent ones still count: twelve of opacity 0.5 end opaque after the eighth.
+TEST(RendererMaterials, FullyTransparentSurfacesNeverStopARay) {
+  for (const float alpha : {0.0f, 0.5f}) {
+    Expected<Scene> scene = Scene::create(test::shared_device());
+    ASSERT_TRUE(scene.has_value());
+    MeshData quad = test::quad(4.0f);
+    quad.materials[0].diffuse.a = alpha;
+    quad.materials[0].alpha_blend = true;
+    const MeshId mesh = *scene->add_mesh(quad);
+    for (int k = 0; k < 12; ++k) {
+      const glm::mat4 at = glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, 0.1f * k));
+      ASSERT_TRUE(scene->add_instance(mesh, at, static_cast<uint32_t>(k)).has_value());
+    }
+    ASSERT_TRUE(scene->commit().has_value());
+    for (const int limit : {0, 8}) {
+      RenderSettings s = plain_settings(12, 12, 4);
+      s.max_transparent_layers = limit;
+      const double covered = test::coverage(test::render_or_die(*scene, front_camera(3.0f), s));
+      if (alpha == 0.0f) {
+        EXPECT_EQ(covered, 0.0) << "limit " << limit;
+      } else {
+        // Every sample passes at most `limit` of the 12 and ends on one.
+        EXPECT_EQ(covered, 12.0 * 12.0) << "limit " << limit;
+      }
+    }
+  }
+}
+
 TEST(RendererMaterials, DiffuseTextureModulatesTheColour) {
   test::TempDir dir;
   // 2x2 texels: red, green / blue, grey; written as linear float EXR so no sRGB decoding.
