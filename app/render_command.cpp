@@ -468,6 +468,9 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
       ->check(CLI::ExistingDirectory)
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  add_bool_flag(sub, "--alpha-blend", f.alpha_blend,
+                "draw material, texture and vertex-colour alpha as transparency, as Direct3D 9 "
+                "does with D3DRS_ALPHABLENDENABLE on (default off, D3D9's default: opaque)");
 
   CLI::Option* sheet = sub->add_option(
       "--contact-sheet", o.contact_sheet,

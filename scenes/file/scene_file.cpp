@@ -507,8 +507,9 @@ bool read_camera(Reader& r, const JsonValue& v, SceneSpec& spec) {
 
 bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
   if (!r.expect(v, "render", Kind::object)) return false;
-  if (!r.only_fields(v, "render",
-                     {"size", "spp", "threads", "out", "aovs", "png", "preview", "ground"})) {
+  if (!r.only_fields(
+          v, "render",
+          {"size", "spp", "threads", "out", "aovs", "png", "preview", "ground", "alpha_blend"})) {
     return false;
   }
   RenderSpec& rs = spec.render;
@@ -591,7 +592,8 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
     }
     return true;
   };
-  return flag("aovs", rs.aovs) && flag("png", rs.png) && flag("ground", rs.ground);
+  return flag("aovs", rs.aovs) && flag("png", rs.png) && flag("ground", rs.ground) &&
+         flag("alpha_blend", rs.alpha_blend);
 }
 
 }  // namespace

@@ -111,6 +111,8 @@ struct RenderSpec {
   // folder.
   std::optional<std::vector<std::string>> previews;
   std::optional<bool> ground;
+  // "alpha_blend": material alpha as transparency (Direct3D 9's alpha blending; off by default).
+  std::optional<bool> alpha_blend;
 };
 
 // "animation_files": [ { "file": "walk.x", "ticks_per_second": 30 } ]: clip files whose sets

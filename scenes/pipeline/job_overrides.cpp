@@ -61,6 +61,7 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.sky, s.lighting.sky);
   set_if(o.ao_samples, s.lighting.ao_samples);
   set_if(o.background, s.background);
+  set_if(o.alpha_blend, job.alpha_blend);
 
   OutputOptions& out = job.output;
   set_if(o.out, out.pattern);
@@ -96,6 +97,7 @@ JobOverrides scene_overrides(const SceneSpec& spec) {
   o.aovs = r.aovs;
   o.png = r.png;
   o.previews = r.previews;
+  o.alpha_blend = r.alpha_blend;
   if (r.ground) {
     o.ground = *r.ground ? render::GroundMode::shadow_catcher : render::GroundMode::none;
   }

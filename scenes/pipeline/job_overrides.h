@@ -48,6 +48,8 @@ struct JobOverrides {
   std::optional<int> ao_samples;
   std::optional<float> key_angular_diameter_deg;
   std::optional<glm::vec4> background;  // premultiplied
+  // --alpha-blend / "alpha_blend": material alpha as transparency (RenderJob::alpha_blend).
+  std::optional<bool> alpha_blend;
   // Outputs (OutputOptions).
   std::optional<std::string> out;
   std::optional<render::ExrCompression> compression;

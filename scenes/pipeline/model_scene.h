@@ -14,7 +14,7 @@
 //   render/ normals per vertex. Texture coordinates come from the first set with at least two
 //   components (per position, as in the file). Zero or non-finite normals are replaced by the
 //   flat normal of the first triangle using the vertex (reported once per mesh).
-// - Materials: Material::face_color → diffuse RGB and opacity (clamped to [0, 1]), specular,
+// - Materials: Material::face_color → diffuse RGB and alpha (clamped to [0, 1]), specular,
 //   power, emissive (negative values clamped to 0). The diffuse texture is the first
 //   TextureFilename, else the first effect texture parameter (is_texture_param); relative
 //   paths resolve against `texture_dir` (the .X file's folder), then against each of
@@ -22,6 +22,12 @@
 //   alone. A texture that is not found is a warning naming every place looked at, and the
 //   colour is used alone. A mesh without a material list uses render/'s default material
 //   (grey 0.8).
+// - Alpha is opacity only with ConvertOptions::alpha_blend (render::Material::alpha_blend):
+//   Direct3D 9 draws with alpha blending off unless the application turns it on, so by default
+//   material, texture and vertex-colour alpha change nothing, as in a D3D9 application with
+//   default render states. When every material the model's triangles use has alpha 0, one
+//   warning names the model and says what happens: drawn opaque (blending off), or not seen at
+//   all (blending on).
 // - Vertex colours (MeshVertexColors, per position; unlisted ones white) become render/'s
 //   per-vertex colours, which multiply the material's diffuse colour and opacity (render/mesh.h);
 //   every render vertex split from a position gets that position's colour. Non-finite values
@@ -89,6 +95,10 @@ struct ConvertOptions {
   // Extra folders searched after texture_dir, in order (the CLI's --texture-path). Empty by
   // default.
   std::vector<std::filesystem::path> texture_paths;
+  // Direct3D 9's D3DRS_ALPHABLENDENABLE for every material of the model (the CLI's
+  // --alpha-blend): false, D3D9's default, draws them opaque whatever their alpha; true makes
+  // diffuse, texture and vertex-colour alpha opacity (render::Material::alpha_blend).
+  bool alpha_blend = false;
 };
 
 // Converts every mesh of `model`. Warnings (skipped meshes, missing textures, odd weights) are

@@ -131,6 +131,7 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   ConvertOptions convert;
   convert.texture_dir = parent_or_dot(job.model);
   convert.texture_paths = job.texture_paths;
+  convert.alpha_blend = job.alpha_blend;
   auto converted = convert_model(model, convert, &warnings);
   for (const std::string& w : warnings) warn(observer, w);
   if (!converted.has_value()) return unexpected(fail(ErrorKind::input, converted.error().message));

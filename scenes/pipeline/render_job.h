@@ -165,6 +165,10 @@ struct RenderJob {
   FrameHook* hook = nullptr;  // optional; not owned, must outlive run_render_job
   // Extra texture folders, searched in order after the model's own (ConvertOptions::texture_paths).
   std::vector<std::filesystem::path> texture_paths;
+  // Direct3D 9's alpha blending for the model's materials (ConvertOptions::alpha_blend): off,
+  // D3D9's default, draws them opaque whatever their alpha; on makes alpha transparency (and
+  // lets shadows and occlusion through).
+  bool alpha_blend = false;
 };
 
 // Nothing, or the first problem with the job's values (ranges, combinations). Touches no file.

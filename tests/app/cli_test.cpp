@@ -829,6 +829,42 @@ TEST(CliRender, TexturePathFindsTexturesElsewhere) {
   }
 }
 
+// README (materials): alpha is drawn as Direct3D 9 draws it by default, with alpha blending
+// off: a wall whose material has alpha 0 is solid, and the warning names --alpha-blend; with
+// the flag, or a scene file's "render": {"alpha_blend": true}, it is not there at all.
+TEST(CliRender, AlphaBlendComesFromTheFlagOrTheSceneFile) {
+  TempDir dir;
+  XFile f;
+  xanim::test::XMesh quad = xanim::test::quad(1.0);
+  xanim::test::XMaterial m;
+  m.rgba = {0.5, 0.5, 0.5, 0.0};
+  quad.materials = {m};
+  f.frames.push_back({"Wall", glm::dmat4(1.0), {quad}, {}});
+  xanim::test::write(dir / "wall.x", f);
+  const std::vector<std::string> small = {"--frames", "0",        "--size", "16x16",  "--spp",
+                                          "1",        "--ground", "none",   "--quiet"};
+  auto coverage_of = [&](std::vector<std::string> args, const std::string& out,
+                         const std::string& said) {
+    args.insert(args.end(), small.begin(), small.end());
+    args.insert(args.end(), {"--out", dir / out});
+    const CliRun r = xanim(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(contains(r.err, "every material has diffuse alpha 0")) << r.err;
+    EXPECT_TRUE(contains(r.err, said)) << r.err;
+    const auto img = xanim::test::read_exr(dir / out);
+    return img ? xanim::test::coverage(*img) : -1.0;
+  };
+  EXPECT_GT(coverage_of({"render", dir / "wall.x"}, "solid.exr", "drawn opaque"), 50.0);
+  EXPECT_EQ(coverage_of({"render", dir / "wall.x", "--alpha-blend"}, "flag.exr",
+                        "nothing of the model is seen"),
+            0.0);
+  write_text(dir / "s.json", R"({"model": "wall.x", "render": {"alpha_blend": true}})");
+  EXPECT_EQ(coverage_of({"render", dir / "s.json"}, "scene.exr", "nothing of the model is seen"),
+            0.0);
+  const CliRun help = xanim({"render", "--help"});
+  EXPECT_TRUE(contains(help.out, "--alpha-blend")) << help.out;
+}
+
 TEST(CliRender, PixelPrintsTheSamples) {
   TempDir dir;
   xanim::test::write(dir / "a.x", animated());

@@ -203,6 +203,24 @@ TEST(ParseScene, ReadsEveryField) {
   EXPECT_EQ(*s.render.previews, std::vector<std::string>{"dir/p.gif"});
 }
 
+// "render.alpha_blend": a boolean (Direct3D 9's alpha blending for the model's materials), read
+// and refused like the other render flags.
+TEST(ParseScene, AlphaBlendIsARenderFlag) {
+  auto r = parse_scene(R"({"model": "a.x", "render": {"alpha_blend": true}})", "s.json", "");
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->render.alpha_blend, true);
+  r = parse_scene(R"({"model": "a.x", "render": {"spp": 2}})", "s.json", "");
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_FALSE(r->render.alpha_blend.has_value());
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"alpha_blend": 1}})"),
+            "s.json:1:44: render.alpha_blend: expected a boolean, found a number");
+  // A misspelling lists the field among the accepted ones.
+  const std::string typo = error_of(R"({"model": "a.x", "render": {"alpha_blending": true}})");
+  EXPECT_NE(typo.find("s.json:1:29: render.alpha_blending: unknown field"), std::string::npos)
+      << typo;
+  EXPECT_NE(typo.find(", alpha_blend)"), std::string::npos) << typo;
+}
+
 // "preview" also takes a list: one movie per format.
 TEST(ParseScene, PreviewTakesAListOfMovies) {
   auto r = parse_scene(R"({"model": "a.x", "render": {"preview": ["m/p.mp4", "/abs/p.gif"]}})",

@@ -14,6 +14,11 @@ add_executable(xanim_pipeline_tests
 target_link_libraries(xanim_pipeline_tests PRIVATE
   xanim::pipeline xanim::test_support OpenEXR::OpenEXR PkgConfig::OIIO nlohmann_json::nlohmann_json
   GTest::gtest_main xanim_warnings)
+# Outputs are checked with the OIIO tools users run (openimageio-tools).
+find_program(XANIM_IINFO iinfo REQUIRED)
+find_program(XANIM_OIIOTOOL oiiotool REQUIRED)
+target_compile_definitions(xanim_pipeline_tests PRIVATE
+  XANIM_IINFO="${XANIM_IINFO}" XANIM_OIIOTOOL="${XANIM_OIIOTOOL}")
 gtest_discover_tests(xanim_pipeline_tests PROPERTIES LABELS "scenes;render" DISCOVERY_TIMEOUT 60)
 
 # scenes/pipeline/internal/ is private to scenes/pipeline/: a file outside it that includes

@@ -53,6 +53,7 @@ void expect_same(const RenderJob& a, const RenderJob& b) {
   EXPECT_EQ(s.lighting.sky, t.lighting.sky);
   EXPECT_EQ(s.lighting.ao_samples, t.lighting.ao_samples);
   EXPECT_EQ(s.background, t.background);
+  EXPECT_EQ(a.alpha_blend, b.alpha_blend);
   EXPECT_EQ(a.output.pattern, b.output.pattern);
   EXPECT_EQ(a.output.png, b.output.png);
   EXPECT_EQ(a.output.previews, b.output.previews);
@@ -151,6 +152,23 @@ TEST(JobOverrides, FlagBeatsScene) {
   EXPECT_FALSE(job.duration_s.has_value());
   ASSERT_TRUE(job.frames.has_value());
   EXPECT_EQ(job.frames->first, 5);
+}
+
+// --alpha-blend / "render": {"alpha_blend": ...}: off by default (Direct3D 9's default), set by
+// either, the flag over the scene file.
+TEST(JobOverrides, AlphaBlendFromTheSceneFileAndTheFlag) {
+  EXPECT_FALSE(RenderJob{}.alpha_blend);
+  RenderJob job;
+  apply(scene_overrides(scene(R"({"model": "a.x", "render": {"alpha_blend": true}})")), job);
+  EXPECT_TRUE(job.alpha_blend);
+  JobOverrides flags;
+  flags.alpha_blend = false;
+  apply(flags, job);
+  EXPECT_FALSE(job.alpha_blend);
+  flags.alpha_blend = true;
+  RenderJob plain;
+  apply(flags, plain);
+  EXPECT_TRUE(plain.alpha_blend);
 }
 
 }  // namespace

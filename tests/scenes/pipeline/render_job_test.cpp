@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <sstream>
 #include <string>
 
 #include <OpenEXR/ImfHeader.h>
@@ -71,6 +72,17 @@ JobSummary run_or_fail(const RenderJob& job, JobObserver* observer = nullptr) {
   auto result = run_render_job(job, observer);
   EXPECT_TRUE(result.has_value()) << (result ? "" : result.error().message);
   return result ? *result : JobSummary{};
+}
+
+// What a command prints on stdout and stderr ("" when it cannot be started).
+std::string command_output(const std::string& command) {
+  std::string out;
+  if (FILE* pipe = ::popen((command + " 2>&1").c_str(), "r")) {
+    char buf[256];
+    while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+    ::pclose(pipe);
+  }
+  return out;
 }
 
 // A file with one animated frame "Mover" translated along +X over 1 s at 30 ticks/s.
@@ -169,6 +181,74 @@ TEST(RenderJobAnalytic, PlaneUnderDirectionalLightIsLambertian) {
       }
     }
   }
+}
+
+// --- Material alpha (Direct3D 9's alpha blending) --------------------------------------------
+
+// Direct3D 9 draws with alpha blending off unless the application turns it on
+// (D3DRS_ALPHABLENDENABLE is FALSE by default), so material and vertex-colour alpha change
+// nothing there: the SDK's airplane_2.x and Dwarf.x, whose every material has alpha 0, show
+// solid. A box whose only material has diffuse alpha 0 and whose vertex colours are white with
+// alpha 0.5 renders, by default, the very pixels of the same box with alpha 1 and no colours:
+// the full coverage, the material's colour, its shadow on the catcher, its ambient occlusion;
+// one warning names the model and the flag. With alpha blending on (RenderJob::alpha_blend,
+// from --alpha-blend or a scene file's "alpha_blend") alpha is opacity: the alpha-0 box is not
+// there at all, not even its shadow, and the warning says so; the alpha-1 box is unchanged.
+TEST(RenderJobMaterials, AlphaIsIgnoredUnlessAlphaBlendingIsOn) {
+  TempDir dir;
+  auto write_box = [&](const std::string& file, double alpha, double vertex_alpha) {
+    test::XMesh box = test::box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5});
+    test::XMaterial m;
+    m.rgba = {0.8, 0.5, 0.25, alpha};
+    box.materials = {m};
+    if (vertex_alpha < 1.0) {
+      box.colors.assign(box.positions.size(), glm::dvec4(1.0, 1.0, 1.0, vertex_alpha));
+    }
+    XFile f;
+    f.frames.push_back({"Box", glm::dmat4(1.0), {box}, {}});
+    test::write(dir / file, f);
+  };
+  write_box("solid.x", 1.0, 1.0);
+  write_box("clear.x", 0.0, 0.5);
+  auto render = [&](const std::string& model, bool blend, Collect& log) {
+    const std::string name = model + (blend ? "-blend" : "");
+    RenderJob job = job_for(dir / model, dir, name);
+    job.settings.width = 48;
+    job.settings.height = 36;
+    job.settings.spp = 2;
+    job.frames = FrameRange{0, 0};
+    job.camera.elevation_deg = 30.0f;
+    job.settings.ground.mode = render::GroundMode::shadow_catcher;
+    if (blend) {
+      JobOverrides flags;  // as --alpha-blend gives it
+      flags.alpha_blend = true;
+      apply(flags, job);
+    }
+    run_or_fail(job, &log);
+    return read_or_fail(dir / (name + ".0000.exr"));
+  };
+  Collect solid_log, clear_log;
+  const ExrImage solid = render("solid.x", false, solid_log);
+  const ExrImage clear = render("clear.x", false, clear_log);
+  EXPECT_GT(test::coverage(solid), 0.2 * 48 * 36);
+  ASSERT_EQ(solid.rgba.size(), clear.rgba.size());
+  EXPECT_TRUE(solid.rgba == clear.rgba);
+  EXPECT_TRUE(solid_log.warnings.empty()) << solid_log.warnings.front();
+  ASSERT_EQ(clear_log.warnings.size(), 1u);
+  const std::string& w = clear_log.warnings[0];
+  EXPECT_NE(w.find("clear.x"), std::string::npos) << w;
+  EXPECT_NE(w.find("alpha 0"), std::string::npos) << w;
+  EXPECT_NE(w.find("drawn opaque"), std::string::npos) << w;
+  EXPECT_NE(w.find("--alpha-blend"), std::string::npos) << w;
+
+  Collect solid_blend_log, clear_blend_log;
+  EXPECT_TRUE(render("solid.x", true, solid_blend_log).rgba == solid.rgba);
+  EXPECT_TRUE(solid_blend_log.warnings.empty()) << solid_blend_log.warnings.front();
+  EXPECT_EQ(test::coverage(render("clear.x", true, clear_blend_log)), 0.0);
+  ASSERT_EQ(clear_blend_log.warnings.size(), 1u);
+  const std::string& wb = clear_blend_log.warnings[0];
+  EXPECT_NE(wb.find("nothing of the model is seen"), std::string::npos) << wb;
+  EXPECT_NE(wb.find("--alpha-blend"), std::string::npos) << wb;
 }
 
 // --- Coordinate system ---------------------------------------------------------------------------
@@ -678,16 +758,10 @@ TEST(RenderJobFrameLoop, SetChoiceChangesThePose) {
 
 // ffprobe's answer for one stream field ("nb_read_frames", "r_frame_rate") of a movie.
 std::string probe_field(const fs::path& movie, const std::string& key) {
-  const std::string command =
+  std::string out = command_output(
       "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
       "stream=" +
-      key + " -of default=nw=1:nk=1 '" + movie.string() + "' 2>&1";
-  std::string out;
-  if (FILE* pipe = ::popen(command.c_str(), "r")) {
-    char buf[256];
-    while (std::fgets(buf, sizeof buf, pipe)) out += buf;
-    ::pclose(pipe);
-  }
+      key + " -of default=nw=1:nk=1 '" + movie.string() + "'");
   while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
   return out;
 }
@@ -989,6 +1063,44 @@ TEST(RenderJobCorpus, TestwusonRendersEachOfItsThreeSets) {
     EXPECT_EQ(s.rendered, 2) << set;
     const ExrImage img = read_or_fail(dir / (std::string(set) + ".0001.exr"));
     EXPECT_GT(test::coverage(img), 50.0) << set;
+  }
+}
+
+// Every material of the DirectX SDK's airplane_2.x and Dwarf.x has diffuse alpha 0; Direct3D 9
+// (alpha blending off by default) and Assimp -> Blender show both solid, and so must we: at a
+// small size the automatic camera frames each to 91 % of the limiting side, and the alpha
+// covers a good part of the image, by our EXR reader and by oiiotool's statistics, which users
+// run. Before, both gave an empty image and a few specks (alpha well under 1 %).
+TEST(RenderJobCorpus, SdkModelsWithAlphaZeroMaterialsRenderSolid) {
+  XANIM_REQUIRE_CORPUS();
+  TempDir dir;
+  for (const char* name : {"airplane_2.x", "Dwarf.x"}) {
+    const auto model = test::corpus_file(std::string("dxsdk/") + name);
+    if (!model) GTEST_SKIP() << "shared corpus (dxsdk/" << name << ") not present";
+    RenderJob job = job_for(*model, dir, name);
+    job.camera.elevation_deg.reset();  // the default view, a little from above
+    job.settings.width = 64;
+    job.settings.height = 48;
+    job.settings.spp = 1;
+    job.frames = FrameRange{0, 0};
+    Collect log;
+    run_or_fail(job, &log);
+    const std::string path = dir / (std::string(name) + ".0000.exr");
+    const double covered = test::coverage(read_or_fail(path)) / (64.0 * 48.0);
+    EXPECT_GT(covered, 0.05) << name;  // 13 % and 19 % at the time of writing
+    // "Stats Avg: R G B A (float)": the mean of each channel.
+    const std::string stats =
+        command_output(std::string(XANIM_OIIOTOOL) + " --stats '" + path + "'");
+    const std::size_t avg = stats.find("Stats Avg:");
+    ASSERT_NE(avg, std::string::npos) << stats;
+    std::istringstream values(stats.substr(avg + 10));
+    double r = 0, g = 0, b = 0, a = -1;
+    values >> r >> g >> b >> a;
+    EXPECT_NEAR(a, covered, 1e-3) << name << "\n" << stats;
+    // Said once, with the flag that would make it transparent.
+    int said = 0;
+    for (const std::string& w : log.warnings) said += w.find("--alpha-blend") != std::string::npos;
+    EXPECT_EQ(said, 1) << name;
   }
 }
 
