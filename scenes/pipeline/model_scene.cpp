@@ -6,6 +6,7 @@
 #include <cmath>
 #include <system_error>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "render/skinning.h"
 
@@ -303,6 +304,28 @@ std::vector<bool> fixed_frames(const Model& model) {
   return fixed;
 }
 
+// model_scene.h: a mesh's matte is its frame's path when that names something, else the mesh's
+// own name or "mesh<N>", made unique. Frame paths are taken first, so a mesh outside named
+// frames never joins the matte of a frame that happens to share its name.
+void name_mattes(const Model& model, ConvertedModel& out) {
+  auto names_something = [](const std::string& path) {
+    return path.find_first_not_of('/') != std::string::npos;
+  };
+  std::unordered_set<std::string> taken;
+  for (ConvertedMesh& mesh : out.meshes) {
+    const std::string& path = out.frame_paths[mesh.frame];
+    if (names_something(path)) taken.insert(mesh.cryptomatte_name = path);
+  }
+  for (ConvertedMesh& mesh : out.meshes) {
+    if (names_something(out.frame_paths[mesh.frame])) continue;
+    const std::string& own = model.meshes[mesh.model_mesh].name;
+    const std::string base = own.empty() ? "mesh" + std::to_string(mesh.model_mesh) : own;
+    std::string name = base;
+    for (int k = 2; taken.contains(name); ++k) name = base + "_" + std::to_string(k);
+    taken.insert(mesh.cryptomatte_name = name);
+  }
+}
+
 // One warning when every material the model's triangles use has alpha 0: with blending off
 // (D3D9's default) the model is drawn opaque, which is right for the SDK's exports but worth
 // saying, since --alpha-blend would make it vanish; with blending on it does vanish.
@@ -370,6 +393,7 @@ Expected<ConvertedModel> convert_model(const Model& model, const ConvertOptions&
     if (!converted.has_value()) return unexpected(converted.error());
     out.meshes.push_back(std::move(converted).value());
   }
+  name_mattes(model, out);
   warn_if_all_transparent(model, out, options, warnings);
   return out;
 }
@@ -471,8 +495,8 @@ Expected<ModelScene> ModelScene::create(std::shared_ptr<render::Device> device,
       }
       placed.visible = false;
     }
-    if (mesh.frame < model.frame_paths.size()) {
-      const uint32_t bits = layer->add(model.frame_paths[mesh.frame]);
+    if (!mesh.cryptomatte_name.empty()) {
+      const uint32_t bits = layer->add(mesh.cryptomatte_name);
       if (Expected<void> s = out.scene_.set_cryptomatte_id(*instance, bits); !s.has_value()) {
         return unexpected(s.error().with_context(mesh.label));
       }
@@ -486,7 +510,7 @@ Expected<ModelScene> ModelScene::create(std::shared_ptr<render::Device> device,
     // A MurmurHash3 collision merges two objects' mattes; rare (about one pair in 2^32) but
     // silent in a compositor, so it is said here.
     for (const render::CryptomatteCollision& c : layer->collisions()) {
-      warnings->push_back("Cryptomatte: frames \"" + c.first + "\" and \"" + c.second +
+      warnings->push_back("Cryptomatte: names \"" + c.first + "\" and \"" + c.second +
                           "\" hash to the same id " + render::cryptomatte_hex(c.id_bits) +
                           "; their mattes are one");
     }

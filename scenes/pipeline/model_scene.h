@@ -39,10 +39,16 @@
 //   skinned mesh with a singular offset matrix is rendered rigidly (reported).
 // - Meshes with no triangle are skipped (reported); the instance id (the id AOV) is the index of
 //   the frame the mesh hangs from.
-// - Cryptomatte names (the CryptoObject layer): the full path of the frame the mesh hangs from,
-//   names from the root down joined by '/' ("Body/Arm/Hand"; render::frame_paths). Meshes of the
-//   same frame share a matte; meshes written outside any frame hang from the unnamed top-level
-//   frame, whose path is "".
+// - Cryptomatte names (the CryptoObject layer, ConvertedMesh::cryptomatte_name): the full path
+//   of the frame the mesh hangs from, names from the root down joined by '/' ("Body/Arm/Hand";
+//   render::frame_paths); meshes of the same frame share a matte. A mesh whose frame path names
+//   nothing ("" or only '/': a mesh written outside any frame, which hangs from the unnamed
+//   top-level frame, or one inside unnamed frames only) is named after itself: its own name,
+//   else "mesh<N>" with N its index in Model::meshes (from 0: meshes inside frames first, then
+//   those outside; the "#N" of the messages); a name some other mesh already has (a frame path,
+//   or an earlier such mesh's name) gets "_2", "_3", ... until it is unique. So such a mesh
+//   always has a matte of its own, and the names depend only on the file: the same in every
+//   frame and every render.
 #pragma once
 
 #include <cstddef>
@@ -68,7 +74,10 @@ struct ConvertedMesh {
   std::size_t model_mesh = 0;  // index into Model::meshes
   std::string label;           // "mesh 'Name' (#3)" for messages
   std::size_t frame = 0;       // hierarchy frame the mesh hangs from
-  render::MeshData data;       // data.skin is set for skinned meshes
+  // The name of its matte in the CryptoObject layer (see above); "" leaves it out of the mattes
+  // (convert_model never does).
+  std::string cryptomatte_name;
+  render::MeshData data;  // data.skin is set for skinned meshes
   // Skinned meshes: per render bone, the hierarchy frame whose world matrix is world_from_bone,
   // or anim::kNoFrame for a bone that names no frame (see above), and the bone's bind pose
   // (inverse of bone_from_mesh) used for such bones.
@@ -80,7 +89,8 @@ struct ConvertedMesh {
 struct ConvertedModel {
   std::vector<ConvertedMesh> meshes;
   std::size_t frame_count = 0;  // the hierarchy's size (for Pose's input)
-  // Per hierarchy frame, its full path (the Cryptomatte name of the meshes it owns).
+  // Per hierarchy frame, its full path (the Cryptomatte name of the meshes it owns, when it
+  // names something).
   std::vector<std::string> frame_paths;
   // Per hierarchy frame: true when no animation of any set on the model's controller names it
   // or one of its ancestors, so its world matrix is the same at every time. ModelScene places
@@ -147,9 +157,9 @@ class ModelScene {
                                      std::vector<std::string>* warnings = nullptr,
                                      std::span<const anim::Mat4> world_from_local = {});
 
-  // The CryptoObject layer: every instance's name (its frame's path) with its id, which the
-  // scene's instances carry (render::Scene::set_cryptomatte_id). What the EXR writer needs for
-  // the Cryptomatte channels and manifest (render::ExrOptions::cryptomatte).
+  // The CryptoObject layer: every instance's name (ConvertedMesh::cryptomatte_name) with its
+  // id, which the scene's instances carry (render::Scene::set_cryptomatte_id). What the EXR
+  // writer needs for the Cryptomatte channels and manifest (render::ExrOptions::cryptomatte).
   const std::shared_ptr<const render::CryptomatteLayer>& cryptomatte_layer() const {
     return cryptomatte_;
   }

@@ -2,10 +2,12 @@
 // Model → render conversion: vertex splitting, materials, skin data, posed bounds.
 #include <cstring>
 #include <fstream>
+#include <map>
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
 
 #include "anim/xfile/loader.h"
 #include "pipeline_test_util.h"
@@ -186,7 +188,7 @@ TEST(ModelSceneFixedFrames, FramesNoAnimationReachesAreMerged) {
   set.animations.push_back({"Arm", {}, {{0, {0, 0, 0}}, {30, {0, 1, 0}}, {60, {0, 0, 0}}}, {}});
   f.sets.push_back(set);
 
-  const anim::xfile::Model still = load(test::XFile{f.frames, {}});
+  const anim::xfile::Model still = load(test::XFile{f.frames, {}, {}});
   auto converted_still = convert_model(still, {});
   ASSERT_TRUE(converted_still.has_value());
   EXPECT_EQ(converted_still->fixed_frames, std::vector<bool>(still.hierarchy.size(), true));
@@ -234,6 +236,61 @@ TEST(ModelSceneFixedFrames, FramesNoAnimationReachesAreMerged) {
     EXPECT_LE(differ, 6) << arm_at.y;
     EXPECT_GT(still_pixels, 20);
   }
+}
+
+// --- Cryptomatte names ---------------------------------------------------------------------
+
+// model_scene.h: a mesh's matte is named by its frame's path when that names something, else
+// after the mesh itself (its name, else "mesh<N>", N its index in Model::meshes), made unique
+// with "_2", "_3", ... against every other name. The loader numbers the meshes inside frames
+// first, then those at the top level:
+//   #0 Mesh Arm        Frame Arm                 -> "Arm" (the frame's path)
+//   #1 Mesh (unnamed)  Frame Arm                 -> "Arm" (meshes of a frame share a matte)
+//   #2 Mesh Loose      Frame "" { Frame "" }     -> "Loose" (the path "/" names nothing)
+//   #3 Mesh (unnamed)  Frame Root { Frame "" }   -> "Root/" (a path with a name is kept)
+//   #4 Mesh mesh5      top level                 -> "mesh5"
+//   #5 Mesh (unnamed)  top level                 -> "mesh5_2" (#4 has "mesh5")
+//   #6 Mesh Arm        top level                 -> "Arm_2" (the frame Arm has "Arm")
+//   #7 Mesh Loose      top level                 -> "Loose_2" (#2 has "Loose")
+TEST(ModelSceneCryptomatte, MeshesOutsideNamedFramesAreNamedAfterThemselves) {
+  auto mesh = [](const std::string& name) {
+    test::XMesh m = test::box({0, 0, 0}, {1, 1, 1});
+    m.name = name;
+    return m;
+  };
+  test::XFile f;
+  f.meshes = {mesh("mesh5"), mesh(""), mesh("Arm"), mesh("Loose")};
+  f.frames.push_back({"Arm", glm::dmat4(1.0), {mesh("Arm"), mesh("")}, {}});
+  f.frames.push_back({"", glm::dmat4(1.0), {}, {{"", glm::dmat4(1.0), {mesh("Loose")}, {}}}});
+  f.frames.push_back({"Root", glm::dmat4(1.0), {}, {{"", glm::dmat4(1.0), {mesh("")}, {}}}});
+  const anim::xfile::Model model = load(f);
+  ASSERT_EQ(model.meshes.size(), 8u);
+  EXPECT_TRUE(model.meshes[4].outside_frames);
+  auto converted = convert_model(model, {});
+  ASSERT_TRUE(converted.has_value()) << converted.error().message;
+  std::map<std::string, std::vector<std::size_t>> by_name;
+  for (const ConvertedMesh& m : converted->meshes)
+    by_name[m.cryptomatte_name].push_back(m.model_mesh);
+  const std::map<std::string, std::vector<std::size_t>> expected = {
+      {"Arm", {0, 1}},  {"Loose", {2}}, {"Root/", {3}},  {"mesh5", {4}},
+      {"mesh5_2", {5}}, {"Arm_2", {6}}, {"Loose_2", {7}}};
+  EXPECT_EQ(by_name, expected);
+
+  // The scene's layer holds exactly these names, and a second conversion gives the same ones.
+  auto device = render::Device::create();
+  ASSERT_TRUE(device.has_value());
+  auto scene = ModelScene::create(*device, *converted);
+  ASSERT_TRUE(scene.has_value()) << scene.error().message;
+  std::vector<std::string> layer_names, expected_names;
+  const nlohmann::json manifest =
+      nlohmann::json::parse(scene->cryptomatte_layer()->manifest_json());
+  for (const auto& [name, id] : manifest.items()) layer_names.push_back(name);
+  for (const auto& [name, meshes] : expected) expected_names.push_back(name);
+  EXPECT_EQ(layer_names, expected_names);  // both sorted by name
+  auto again = convert_model(load(f), {});
+  ASSERT_TRUE(again.has_value());
+  for (std::size_t i = 0; i < again->meshes.size(); ++i)
+    EXPECT_EQ(again->meshes[i].cryptomatte_name, converted->meshes[i].cryptomatte_name);
 }
 
 // --- Material alpha ---------------------------------------------------------------------------

@@ -145,6 +145,7 @@ void write_vector_keys(std::ostringstream& out, int type, const std::vector<XVec
 std::string to_text(const XFile& file) {
   std::ostringstream out;
   out << "xof 0303txt 0032\n";
+  for (const XMesh& m : file.meshes) write_mesh(out, m);
   for (const XFrame& f : file.frames) write_frame(out, f);
   for (const XAnimationSet& set : file.sets) {
     out << "AnimTicksPerSecond { " << num(set.ticks_per_second) << "; }\n";

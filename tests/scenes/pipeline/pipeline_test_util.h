@@ -78,6 +78,7 @@ struct XAnimationSet {
 struct XFile {
   std::vector<XFrame> frames;
   std::vector<XAnimationSet> sets;
+  std::vector<XMesh> meshes;  // at the top level, outside any Frame (written before the frames)
 };
 
 std::string to_text(const XFile& file);

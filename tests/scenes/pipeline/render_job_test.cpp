@@ -302,6 +302,33 @@ TEST(RenderJobHandedness, DefaultFrontCameraPlusXRightPlusYUpMinusZNear) {
 
 // --- Cryptomatte ----------------------------------------------------------------------------
 
+// A frame's pixels read back through OIIO, and what a Cryptomatte decoder makes of them.
+struct CryptoFrame {
+  OIIO::ImageSpec spec;
+  std::vector<float> px;
+
+  explicit CryptoFrame(OIIO::ImageInput& in) : spec(in.spec()) {
+    px.resize(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
+    EXPECT_TRUE(in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()))
+        << in.geterror();
+  }
+  float at(int x, int y, const std::string& channel) const {
+    return px[(static_cast<std::size_t>(y) * spec.width + x) * spec.nchannels +
+              spec.channelindex(channel)];
+  }
+  // The decoder's matte of `name` at (x, y): the sum of the coverages of the ranks holding its
+  // id (Cryptomatte 1.2.0).
+  float matte(int x, int y, const std::string& name) const {
+    const float id = render::cryptomatte_id_from_bits(render::cryptomatte_name_id_bits(name));
+    float sum = 0.0f;
+    for (const char* layer : {"CryptoObject00", "CryptoObject01", "CryptoObject02"}) {
+      if (at(x, y, layer + std::string(".R")) == id) sum += at(x, y, layer + std::string(".G"));
+      if (at(x, y, layer + std::string(".B")) == id) sum += at(x, y, layer + std::string(".A"));
+    }
+    return sum;
+  }
+};
+
 // Root ─┬─ Body (a box)          frames 0, 1, 2, 3 (parents first)
 //       └─ Arm ── Hand (a box)
 // A mesh's Cryptomatte name is the full path of the frame that owns it. --aovs (the overrides
@@ -351,39 +378,102 @@ TEST(RenderJobCryptomatte, AovsWriteTheCryptoObjectLayerNamedByFramePaths) {
   EXPECT_EQ(spec.get_string_attribute("cryptomatte/3ae39a5/name"), "CryptoObject");
   EXPECT_NE(spec.get_string_attribute("xanim:Z").find("view-axis depth"), std::string::npos);
 
-  std::vector<float> px(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
-  ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()));
-  auto at = [&](int x, int y, const std::string& c) {
-    return px[(static_cast<std::size_t>(y) * spec.width + x) * spec.nchannels +
-              spec.channelindex(c)];
-  };
-  // The decoder's matte (sum of the coverages of the ranks holding the id), per name: Body in
-  // the left half, Hand in the right, together the whole alpha (every hit is one of them).
+  const CryptoFrame frame(*in);
+  // The decoder's matte per name: Body in the left half, Hand in the right, together the whole
+  // alpha (every hit is one of them).
   double left[2] = {0, 0}, right[2] = {0, 0};
   const char* names[2] = {"Root/Body", "Root/Arm/Hand"};
   for (int y = 0; y < spec.height; ++y) {
     for (int x = 0; x < spec.width; ++x) {
       float sum = 0.0f;
       for (int n = 0; n < 2; ++n) {
-        const float id =
-            render::cryptomatte_id_from_bits(render::cryptomatte_name_id_bits(names[n]));
-        float matte = 0.0f;
-        for (const char* layer : {"CryptoObject00", "CryptoObject01", "CryptoObject02"}) {
-          if (at(x, y, layer + std::string(".R")) == id)
-            matte += at(x, y, layer + std::string(".G"));
-          if (at(x, y, layer + std::string(".B")) == id)
-            matte += at(x, y, layer + std::string(".A"));
-        }
+        const float matte = frame.matte(x, y, names[n]);
         (x < spec.width / 2 ? left : right)[n] += matte;
         sum += matte;
       }
-      ASSERT_NEAR(sum, at(x, y, "A"), 1e-3f) << x << ", " << y;
+      ASSERT_NEAR(sum, frame.at(x, y, "A"), 1e-3f) << x << ", " << y;
     }
   }
   EXPECT_GT(left[0], 100.0);
   EXPECT_EQ(right[0], 0.0);
   EXPECT_GT(right[1], 30.0);
   EXPECT_EQ(left[1], 0.0);
+}
+
+// model_scene.h: a mesh that hangs from no named frame (written at the top level, or inside
+// unnamed frames only) is named after itself: its own name, else "mesh<N>" with N its index in
+// the model's mesh list (the "#N" of the loader's messages; meshes inside frames come first).
+// Three meshes side by side, seen from the front:
+//   x:   -1.2              0                  +1.2
+//        Mesh Ball         Mesh (unnamed)     Frame (unnamed) { Frame (unnamed) { Mesh } }
+//        top level, #1     top level, #2      #0
+// Each name has its own matte, non-zero exactly over its mesh, and iinfo (what users run) shows
+// the names in the manifest. Before, all three were "" and shared one matte.
+TEST(RenderJobCryptomatte, MeshesOutsideNamedFramesAreNamedAfterThemselves) {
+  TempDir dir;
+  auto at = [](test::XMesh m, double x) {
+    for (glm::dvec3& p : m.positions) p.x += x;
+    return m;
+  };
+  XFile f;
+  test::XMesh ball = at(test::uv_sphere(0.45, 12, 24), -1.2);
+  ball.name = "Ball";
+  test::XMesh box = test::box({-0.4, -0.4, -0.4}, {0.4, 0.4, 0.4});
+  box.name = "";
+  f.meshes = {ball, box};
+  XFrame inner{"", glm::dmat4(1.0), {at(box, 1.2)}, {}};
+  f.frames.push_back({"", glm::dmat4(1.0), {}, {inner}});
+  test::write(dir / "loose.x", f);
+  RenderJob job = job_for(dir / "loose.x", dir);
+  job.settings.width = 72;
+  job.settings.height = 24;
+  job.settings.spp = 4;
+  job.camera.from = glm::vec3(0.0f, 0.0f, -6.0f);
+  job.camera.to = glm::vec3(0.0f);
+  // 1.2 units across 6 units away: the three thirds of the 3.6-unit-wide image, one each.
+  job.camera.fov_deg = 2.0f * std::atan(0.6f / 6.0f) * 180.0f / std::numbers::pi_v<float>;
+  job.frames = FrameRange{0, 0};
+  job.settings.aov_cryptomatte = true;
+  run_or_fail(job);
+
+  const std::string path = dir / "f.0000.exr";
+  auto in = OIIO::ImageInput::open(path);
+  ASSERT_TRUE(in) << OIIO::geterror();
+  const nlohmann::json manifest =
+      nlohmann::json::parse(in->spec().get_string_attribute("cryptomatte/3ae39a5/manifest"));
+  const char* names[3] = {"Ball", "mesh2", "mesh0"};  // left to right
+  nlohmann::json expected = nlohmann::json::object();
+  for (const char* name : names)
+    expected[name] = render::cryptomatte_hex(render::cryptomatte_name_id_bits(name));
+  EXPECT_EQ(manifest, expected);
+  const std::string info = command_output(std::string(XANIM_IINFO) + " -v '" + path + "'");
+  const std::size_t line = info.find("cryptomatte/3ae39a5/manifest:");
+  ASSERT_NE(line, std::string::npos) << info;
+  const std::string manifest_line = info.substr(line, info.find('\n', line) - line);
+  for (const char* name : names) {
+    EXPECT_NE(manifest_line.find(std::string("\\\"") + name + "\\\""), std::string::npos)
+        << name << "\n"
+        << manifest_line;
+  }
+
+  // Each matte lies over its own third of the image, and the three add up to the alpha.
+  const CryptoFrame frame(*in);
+  double inside[3] = {0, 0, 0}, outside[3] = {0, 0, 0};
+  for (int y = 0; y < frame.spec.height; ++y) {
+    for (int x = 0; x < frame.spec.width; ++x) {
+      float sum = 0.0f;
+      for (int n = 0; n < 3; ++n) {
+        const float matte = frame.matte(x, y, names[n]);
+        (x * 3 / frame.spec.width == n ? inside : outside)[n] += matte;
+        sum += matte;
+      }
+      ASSERT_NEAR(sum, frame.at(x, y, "A"), 1e-3f) << x << ", " << y;
+    }
+  }
+  for (int n = 0; n < 3; ++n) {
+    EXPECT_GT(inside[n], 20.0) << names[n];
+    EXPECT_EQ(outside[n], 0.0) << names[n];
+  }
 }
 
 // Compressions that change 32-bit float bits (pxr24, dwaa, dwab) would corrupt the ids: with
