@@ -402,16 +402,22 @@ template <int N>
   // tenth of a render's samples by value, a fifth of render_tile's as a local copy).
   const Hit* current = &first;
   Hit behind;  // the hit past a transparent layer
-  for (int layer = 0;; ++layer) {
+  // Partly transparent surfaces passed so far (fully transparent ones are not counted).
+  for (int layer = 0;;) {
     const Hit& hit = *current;
     if (hit.valid() && hit.t < t_ground) {
       const InstanceRecord& inst = f.scene->instances[hit.instance];
       const MeshRecord& mesh = *inst.mesh;
       const ShadeMaterial& sm = mesh.materials[mesh.triangle_materials[hit.prim]];
       const glm::vec4 tint = surface_tint(mesh, sm, hit.prim, hit.u, hit.v);
-      const float opacity = sm.material.diffuse.a * tint.a;
-      if (opacity < 1.0f && layer < f.max_layers) {
-        if (passes_through(pixel_key, sample, layer, opacity)) {
+      // Alpha is opacity only where the material blends (render/mesh.h: D3D9's default is not).
+      const float opacity = sm.material.alpha_blend ? sm.material.diffuse.a * tint.a : 1.0f;
+      if (opacity < 1.0f) {
+        // A fully transparent surface adds nothing to the sample: it is always passed and not
+        // counted against the limit, which bounds what partly transparent ones cost.
+        const bool clear = opacity <= 0.0f;
+        if (clear || (layer < f.max_layers && passes_through(pixel_key, sample, layer, opacity))) {
+          layer += clear ? 0 : 1;
           // Continue the same ray past this surface; the same eye origin keeps the
           // distances comparable to the first segment.
           ++c.primary;
@@ -1194,6 +1200,7 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
 
 float surface_opacity(const MeshRecord& mesh, uint32_t prim, float u, float v) {
   const ShadeMaterial& sm = mesh.materials[mesh.triangle_materials[prim]];
+  if (!sm.material.alpha_blend) return 1.0f;
   return sm.material.diffuse.a * surface_tint(mesh, sm, prim, u, v).a;
 }
 

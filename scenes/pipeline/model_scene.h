@@ -14,7 +14,7 @@
 //   render/ normals per vertex. Texture coordinates come from the first set with at least two
 //   components (per position, as in the file). Zero or non-finite normals are replaced by the
 //   flat normal of the first triangle using the vertex (reported once per mesh).
-// - Materials: Material::face_color → diffuse RGB and opacity (clamped to [0, 1]), specular,
+// - Materials: Material::face_color → diffuse RGB and alpha (clamped to [0, 1]), specular,
 //   power, emissive (negative values clamped to 0). The diffuse texture is the first
 //   TextureFilename, else the first effect texture parameter (is_texture_param); relative
 //   paths resolve against `texture_dir` (the .X file's folder), then against each of
@@ -22,6 +22,12 @@
 //   alone. A texture that is not found is a warning naming every place looked at, and the
 //   colour is used alone. A mesh without a material list uses render/'s default material
 //   (grey 0.8).
+// - Alpha is opacity only with ConvertOptions::alpha_blend (render::Material::alpha_blend):
+//   Direct3D 9 draws with alpha blending off unless the application turns it on, so by default
+//   material, texture and vertex-colour alpha change nothing, as in a D3D9 application with
+//   default render states. When every material the model's triangles use has alpha 0, one
+//   warning names the model and says what happens: drawn opaque (blending off), or not seen at
+//   all (blending on).
 // - Vertex colours (MeshVertexColors, per position; unlisted ones white) become render/'s
 //   per-vertex colours, which multiply the material's diffuse colour and opacity (render/mesh.h);
 //   every render vertex split from a position gets that position's colour. Non-finite values
@@ -33,10 +39,16 @@
 //   skinned mesh with a singular offset matrix is rendered rigidly (reported).
 // - Meshes with no triangle are skipped (reported); the instance id (the id AOV) is the index of
 //   the frame the mesh hangs from.
-// - Cryptomatte names (the CryptoObject layer): the full path of the frame the mesh hangs from,
-//   names from the root down joined by '/' ("Body/Arm/Hand"; render::frame_paths). Meshes of the
-//   same frame share a matte; meshes written outside any frame hang from the unnamed top-level
-//   frame, whose path is "".
+// - Cryptomatte names (the CryptoObject layer, ConvertedMesh::cryptomatte_name): the full path
+//   of the frame the mesh hangs from, names from the root down joined by '/' ("Body/Arm/Hand";
+//   render::frame_paths); meshes of the same frame share a matte. A mesh whose frame path names
+//   nothing ("" or only '/': a mesh written outside any frame, which hangs from the unnamed
+//   top-level frame, or one inside unnamed frames only) is named after itself: its own name,
+//   else "mesh<N>" with N its index in Model::meshes (from 0: meshes inside frames first, then
+//   those outside; the "#N" of the messages); a name some other mesh already has (a frame path,
+//   or an earlier such mesh's name) gets "_2", "_3", ... until it is unique. So such a mesh
+//   always has a matte of its own, and the names depend only on the file: the same in every
+//   frame and every render.
 #pragma once
 
 #include <cstddef>
@@ -62,7 +74,10 @@ struct ConvertedMesh {
   std::size_t model_mesh = 0;  // index into Model::meshes
   std::string label;           // "mesh 'Name' (#3)" for messages
   std::size_t frame = 0;       // hierarchy frame the mesh hangs from
-  render::MeshData data;       // data.skin is set for skinned meshes
+  // The name of its matte in the CryptoObject layer (see above); "" leaves it out of the mattes
+  // (convert_model never does).
+  std::string cryptomatte_name;
+  render::MeshData data;  // data.skin is set for skinned meshes
   // Skinned meshes: per render bone, the hierarchy frame whose world matrix is world_from_bone,
   // or anim::kNoFrame for a bone that names no frame (see above), and the bone's bind pose
   // (inverse of bone_from_mesh) used for such bones.
@@ -74,7 +89,8 @@ struct ConvertedMesh {
 struct ConvertedModel {
   std::vector<ConvertedMesh> meshes;
   std::size_t frame_count = 0;  // the hierarchy's size (for Pose's input)
-  // Per hierarchy frame, its full path (the Cryptomatte name of the meshes it owns).
+  // Per hierarchy frame, its full path (the Cryptomatte name of the meshes it owns, when it
+  // names something).
   std::vector<std::string> frame_paths;
   // Per hierarchy frame: true when no animation of any set on the model's controller names it
   // or one of its ancestors, so its world matrix is the same at every time. ModelScene places
@@ -89,6 +105,10 @@ struct ConvertOptions {
   // Extra folders searched after texture_dir, in order (the CLI's --texture-path). Empty by
   // default.
   std::vector<std::filesystem::path> texture_paths;
+  // Direct3D 9's D3DRS_ALPHABLENDENABLE for every material of the model (the CLI's
+  // --alpha-blend): false, D3D9's default, draws them opaque whatever their alpha; true makes
+  // diffuse, texture and vertex-colour alpha opacity (render::Material::alpha_blend).
+  bool alpha_blend = false;
 };
 
 // Converts every mesh of `model`. Warnings (skipped meshes, missing textures, odd weights) are
@@ -137,9 +157,9 @@ class ModelScene {
                                      std::vector<std::string>* warnings = nullptr,
                                      std::span<const anim::Mat4> world_from_local = {});
 
-  // The CryptoObject layer: every instance's name (its frame's path) with its id, which the
-  // scene's instances carry (render::Scene::set_cryptomatte_id). What the EXR writer needs for
-  // the Cryptomatte channels and manifest (render::ExrOptions::cryptomatte).
+  // The CryptoObject layer: every instance's name (ConvertedMesh::cryptomatte_name) with its
+  // id, which the scene's instances carry (render::Scene::set_cryptomatte_id). What the EXR
+  // writer needs for the Cryptomatte channels and manifest (render::ExrOptions::cryptomatte).
   const std::shared_ptr<const render::CryptomatteLayer>& cryptomatte_layer() const {
     return cryptomatte_;
   }

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <sstream>
 #include <string>
 
 #include <OpenEXR/ImfHeader.h>
@@ -71,6 +72,17 @@ JobSummary run_or_fail(const RenderJob& job, JobObserver* observer = nullptr) {
   auto result = run_render_job(job, observer);
   EXPECT_TRUE(result.has_value()) << (result ? "" : result.error().message);
   return result ? *result : JobSummary{};
+}
+
+// What a command prints on stdout and stderr ("" when it cannot be started).
+std::string command_output(const std::string& command) {
+  std::string out;
+  if (FILE* pipe = ::popen((command + " 2>&1").c_str(), "r")) {
+    char buf[256];
+    while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+    ::pclose(pipe);
+  }
+  return out;
 }
 
 // A file with one animated frame "Mover" translated along +X over 1 s at 30 ticks/s.
@@ -171,6 +183,74 @@ TEST(RenderJobAnalytic, PlaneUnderDirectionalLightIsLambertian) {
   }
 }
 
+// --- Material alpha (Direct3D 9's alpha blending) --------------------------------------------
+
+// Direct3D 9 draws with alpha blending off unless the application turns it on
+// (D3DRS_ALPHABLENDENABLE is FALSE by default), so material and vertex-colour alpha change
+// nothing there: the SDK's airplane_2.x and Dwarf.x, whose every material has alpha 0, show
+// solid. A box whose only material has diffuse alpha 0 and whose vertex colours are white with
+// alpha 0.5 renders, by default, the very pixels of the same box with alpha 1 and no colours:
+// the full coverage, the material's colour, its shadow on the catcher, its ambient occlusion;
+// one warning names the model and the flag. With alpha blending on (RenderJob::alpha_blend,
+// from --alpha-blend or a scene file's "alpha_blend") alpha is opacity: the alpha-0 box is not
+// there at all, not even its shadow, and the warning says so; the alpha-1 box is unchanged.
+TEST(RenderJobMaterials, AlphaIsIgnoredUnlessAlphaBlendingIsOn) {
+  TempDir dir;
+  auto write_box = [&](const std::string& file, double alpha, double vertex_alpha) {
+    test::XMesh box = test::box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5});
+    test::XMaterial m;
+    m.rgba = {0.8, 0.5, 0.25, alpha};
+    box.materials = {m};
+    if (vertex_alpha < 1.0) {
+      box.colors.assign(box.positions.size(), glm::dvec4(1.0, 1.0, 1.0, vertex_alpha));
+    }
+    XFile f;
+    f.frames.push_back({"Box", glm::dmat4(1.0), {box}, {}});
+    test::write(dir / file, f);
+  };
+  write_box("solid.x", 1.0, 1.0);
+  write_box("clear.x", 0.0, 0.5);
+  auto render = [&](const std::string& model, bool blend, Collect& log) {
+    const std::string name = model + (blend ? "-blend" : "");
+    RenderJob job = job_for(dir / model, dir, name);
+    job.settings.width = 48;
+    job.settings.height = 36;
+    job.settings.spp = 2;
+    job.frames = FrameRange{0, 0};
+    job.camera.elevation_deg = 30.0f;
+    job.settings.ground.mode = render::GroundMode::shadow_catcher;
+    if (blend) {
+      JobOverrides flags;  // as --alpha-blend gives it
+      flags.alpha_blend = true;
+      apply(flags, job);
+    }
+    run_or_fail(job, &log);
+    return read_or_fail(dir / (name + ".0000.exr"));
+  };
+  Collect solid_log, clear_log;
+  const ExrImage solid = render("solid.x", false, solid_log);
+  const ExrImage clear = render("clear.x", false, clear_log);
+  EXPECT_GT(test::coverage(solid), 0.2 * 48 * 36);
+  ASSERT_EQ(solid.rgba.size(), clear.rgba.size());
+  EXPECT_TRUE(solid.rgba == clear.rgba);
+  EXPECT_TRUE(solid_log.warnings.empty()) << solid_log.warnings.front();
+  ASSERT_EQ(clear_log.warnings.size(), 1u);
+  const std::string& w = clear_log.warnings[0];
+  EXPECT_NE(w.find("clear.x"), std::string::npos) << w;
+  EXPECT_NE(w.find("alpha 0"), std::string::npos) << w;
+  EXPECT_NE(w.find("drawn opaque"), std::string::npos) << w;
+  EXPECT_NE(w.find("--alpha-blend"), std::string::npos) << w;
+
+  Collect solid_blend_log, clear_blend_log;
+  EXPECT_TRUE(render("solid.x", true, solid_blend_log).rgba == solid.rgba);
+  EXPECT_TRUE(solid_blend_log.warnings.empty()) << solid_blend_log.warnings.front();
+  EXPECT_EQ(test::coverage(render("clear.x", true, clear_blend_log)), 0.0);
+  ASSERT_EQ(clear_blend_log.warnings.size(), 1u);
+  const std::string& wb = clear_blend_log.warnings[0];
+  EXPECT_NE(wb.find("nothing of the model is seen"), std::string::npos) << wb;
+  EXPECT_NE(wb.find("--alpha-blend"), std::string::npos) << wb;
+}
+
 // --- Coordinate system ---------------------------------------------------------------------------
 
 // D3D is left-handed, +Y up, and the default camera looks from -Z towards +Z: +X is image-right,
@@ -222,6 +302,33 @@ TEST(RenderJobHandedness, DefaultFrontCameraPlusXRightPlusYUpMinusZNear) {
 
 // --- Cryptomatte ----------------------------------------------------------------------------
 
+// A frame's pixels read back through OIIO, and what a Cryptomatte decoder makes of them.
+struct CryptoFrame {
+  OIIO::ImageSpec spec;
+  std::vector<float> px;
+
+  explicit CryptoFrame(OIIO::ImageInput& in) : spec(in.spec()) {
+    px.resize(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
+    EXPECT_TRUE(in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()))
+        << in.geterror();
+  }
+  float at(int x, int y, const std::string& channel) const {
+    return px[(static_cast<std::size_t>(y) * spec.width + x) * spec.nchannels +
+              spec.channelindex(channel)];
+  }
+  // The decoder's matte of `name` at (x, y): the sum of the coverages of the ranks holding its
+  // id (Cryptomatte 1.2.0).
+  float matte(int x, int y, const std::string& name) const {
+    const float id = render::cryptomatte_id_from_bits(render::cryptomatte_name_id_bits(name));
+    float sum = 0.0f;
+    for (const char* layer : {"CryptoObject00", "CryptoObject01", "CryptoObject02"}) {
+      if (at(x, y, layer + std::string(".R")) == id) sum += at(x, y, layer + std::string(".G"));
+      if (at(x, y, layer + std::string(".B")) == id) sum += at(x, y, layer + std::string(".A"));
+    }
+    return sum;
+  }
+};
+
 // Root ─┬─ Body (a box)          frames 0, 1, 2, 3 (parents first)
 //       └─ Arm ── Hand (a box)
 // A mesh's Cryptomatte name is the full path of the frame that owns it. --aovs (the overrides
@@ -271,39 +378,102 @@ TEST(RenderJobCryptomatte, AovsWriteTheCryptoObjectLayerNamedByFramePaths) {
   EXPECT_EQ(spec.get_string_attribute("cryptomatte/3ae39a5/name"), "CryptoObject");
   EXPECT_NE(spec.get_string_attribute("xanim:Z").find("view-axis depth"), std::string::npos);
 
-  std::vector<float> px(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
-  ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()));
-  auto at = [&](int x, int y, const std::string& c) {
-    return px[(static_cast<std::size_t>(y) * spec.width + x) * spec.nchannels +
-              spec.channelindex(c)];
-  };
-  // The decoder's matte (sum of the coverages of the ranks holding the id), per name: Body in
-  // the left half, Hand in the right, together the whole alpha (every hit is one of them).
+  const CryptoFrame frame(*in);
+  // The decoder's matte per name: Body in the left half, Hand in the right, together the whole
+  // alpha (every hit is one of them).
   double left[2] = {0, 0}, right[2] = {0, 0};
   const char* names[2] = {"Root/Body", "Root/Arm/Hand"};
   for (int y = 0; y < spec.height; ++y) {
     for (int x = 0; x < spec.width; ++x) {
       float sum = 0.0f;
       for (int n = 0; n < 2; ++n) {
-        const float id =
-            render::cryptomatte_id_from_bits(render::cryptomatte_name_id_bits(names[n]));
-        float matte = 0.0f;
-        for (const char* layer : {"CryptoObject00", "CryptoObject01", "CryptoObject02"}) {
-          if (at(x, y, layer + std::string(".R")) == id)
-            matte += at(x, y, layer + std::string(".G"));
-          if (at(x, y, layer + std::string(".B")) == id)
-            matte += at(x, y, layer + std::string(".A"));
-        }
+        const float matte = frame.matte(x, y, names[n]);
         (x < spec.width / 2 ? left : right)[n] += matte;
         sum += matte;
       }
-      ASSERT_NEAR(sum, at(x, y, "A"), 1e-3f) << x << ", " << y;
+      ASSERT_NEAR(sum, frame.at(x, y, "A"), 1e-3f) << x << ", " << y;
     }
   }
   EXPECT_GT(left[0], 100.0);
   EXPECT_EQ(right[0], 0.0);
   EXPECT_GT(right[1], 30.0);
   EXPECT_EQ(left[1], 0.0);
+}
+
+// model_scene.h: a mesh that hangs from no named frame (written at the top level, or inside
+// unnamed frames only) is named after itself: its own name, else "mesh<N>" with N its index in
+// the model's mesh list (the "#N" of the loader's messages; meshes inside frames come first).
+// Three meshes side by side, seen from the front:
+//   x:   -1.2              0                  +1.2
+//        Mesh Ball         Mesh (unnamed)     Frame (unnamed) { Frame (unnamed) { Mesh } }
+//        top level, #1     top level, #2      #0
+// Each name has its own matte, non-zero exactly over its mesh, and iinfo (what users run) shows
+// the names in the manifest. Before, all three were "" and shared one matte.
+TEST(RenderJobCryptomatte, MeshesOutsideNamedFramesAreNamedAfterThemselves) {
+  TempDir dir;
+  auto at = [](test::XMesh m, double x) {
+    for (glm::dvec3& p : m.positions) p.x += x;
+    return m;
+  };
+  XFile f;
+  test::XMesh ball = at(test::uv_sphere(0.45, 12, 24), -1.2);
+  ball.name = "Ball";
+  test::XMesh box = test::box({-0.4, -0.4, -0.4}, {0.4, 0.4, 0.4});
+  box.name = "";
+  f.meshes = {ball, box};
+  XFrame inner{"", glm::dmat4(1.0), {at(box, 1.2)}, {}};
+  f.frames.push_back({"", glm::dmat4(1.0), {}, {inner}});
+  test::write(dir / "loose.x", f);
+  RenderJob job = job_for(dir / "loose.x", dir);
+  job.settings.width = 72;
+  job.settings.height = 24;
+  job.settings.spp = 4;
+  job.camera.from = glm::vec3(0.0f, 0.0f, -6.0f);
+  job.camera.to = glm::vec3(0.0f);
+  // 1.2 units across 6 units away: the three thirds of the 3.6-unit-wide image, one each.
+  job.camera.fov_deg = 2.0f * std::atan(0.6f / 6.0f) * 180.0f / std::numbers::pi_v<float>;
+  job.frames = FrameRange{0, 0};
+  job.settings.aov_cryptomatte = true;
+  run_or_fail(job);
+
+  const std::string path = dir / "f.0000.exr";
+  auto in = OIIO::ImageInput::open(path);
+  ASSERT_TRUE(in) << OIIO::geterror();
+  const nlohmann::json manifest =
+      nlohmann::json::parse(in->spec().get_string_attribute("cryptomatte/3ae39a5/manifest"));
+  const char* names[3] = {"Ball", "mesh2", "mesh0"};  // left to right
+  nlohmann::json expected = nlohmann::json::object();
+  for (const char* name : names)
+    expected[name] = render::cryptomatte_hex(render::cryptomatte_name_id_bits(name));
+  EXPECT_EQ(manifest, expected);
+  const std::string info = command_output(std::string(XANIM_IINFO) + " -v '" + path + "'");
+  const std::size_t line = info.find("cryptomatte/3ae39a5/manifest:");
+  ASSERT_NE(line, std::string::npos) << info;
+  const std::string manifest_line = info.substr(line, info.find('\n', line) - line);
+  for (const char* name : names) {
+    EXPECT_NE(manifest_line.find(std::string("\\\"") + name + "\\\""), std::string::npos)
+        << name << "\n"
+        << manifest_line;
+  }
+
+  // Each matte lies over its own third of the image, and the three add up to the alpha.
+  const CryptoFrame frame(*in);
+  double inside[3] = {0, 0, 0}, outside[3] = {0, 0, 0};
+  for (int y = 0; y < frame.spec.height; ++y) {
+    for (int x = 0; x < frame.spec.width; ++x) {
+      float sum = 0.0f;
+      for (int n = 0; n < 3; ++n) {
+        const float matte = frame.matte(x, y, names[n]);
+        (x * 3 / frame.spec.width == n ? inside : outside)[n] += matte;
+        sum += matte;
+      }
+      ASSERT_NEAR(sum, frame.at(x, y, "A"), 1e-3f) << x << ", " << y;
+    }
+  }
+  for (int n = 0; n < 3; ++n) {
+    EXPECT_GT(inside[n], 20.0) << names[n];
+    EXPECT_EQ(outside[n], 0.0) << names[n];
+  }
 }
 
 // Compressions that change 32-bit float bits (pxr24, dwaa, dwab) would corrupt the ids: with
@@ -678,16 +848,10 @@ TEST(RenderJobFrameLoop, SetChoiceChangesThePose) {
 
 // ffprobe's answer for one stream field ("nb_read_frames", "r_frame_rate") of a movie.
 std::string probe_field(const fs::path& movie, const std::string& key) {
-  const std::string command =
+  std::string out = command_output(
       "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
       "stream=" +
-      key + " -of default=nw=1:nk=1 '" + movie.string() + "' 2>&1";
-  std::string out;
-  if (FILE* pipe = ::popen(command.c_str(), "r")) {
-    char buf[256];
-    while (std::fgets(buf, sizeof buf, pipe)) out += buf;
-    ::pclose(pipe);
-  }
+      key + " -of default=nw=1:nk=1 '" + movie.string() + "'");
   while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
   return out;
 }
@@ -989,6 +1153,44 @@ TEST(RenderJobCorpus, TestwusonRendersEachOfItsThreeSets) {
     EXPECT_EQ(s.rendered, 2) << set;
     const ExrImage img = read_or_fail(dir / (std::string(set) + ".0001.exr"));
     EXPECT_GT(test::coverage(img), 50.0) << set;
+  }
+}
+
+// Every material of the DirectX SDK's airplane_2.x and Dwarf.x has diffuse alpha 0; Direct3D 9
+// (alpha blending off by default) and Assimp -> Blender show both solid, and so must we: at a
+// small size the automatic camera frames each to 91 % of the limiting side, and the alpha
+// covers a good part of the image, by our EXR reader and by oiiotool's statistics, which users
+// run. Before, both gave an empty image and a few specks (alpha well under 1 %).
+TEST(RenderJobCorpus, SdkModelsWithAlphaZeroMaterialsRenderSolid) {
+  XANIM_REQUIRE_CORPUS();
+  TempDir dir;
+  for (const char* name : {"airplane_2.x", "Dwarf.x"}) {
+    const auto model = test::corpus_file(std::string("dxsdk/") + name);
+    if (!model) GTEST_SKIP() << "shared corpus (dxsdk/" << name << ") not present";
+    RenderJob job = job_for(*model, dir, name);
+    job.camera.elevation_deg.reset();  // the default view, a little from above
+    job.settings.width = 64;
+    job.settings.height = 48;
+    job.settings.spp = 1;
+    job.frames = FrameRange{0, 0};
+    Collect log;
+    run_or_fail(job, &log);
+    const std::string path = dir / (std::string(name) + ".0000.exr");
+    const double covered = test::coverage(read_or_fail(path)) / (64.0 * 48.0);
+    EXPECT_GT(covered, 0.05) << name;  // 13 % and 19 % at the time of writing
+    // "Stats Avg: R G B A (float)": the mean of each channel.
+    const std::string stats =
+        command_output(std::string(XANIM_OIIOTOOL) + " --stats '" + path + "'");
+    const std::size_t avg = stats.find("Stats Avg:");
+    ASSERT_NE(avg, std::string::npos) << stats;
+    std::istringstream values(stats.substr(avg + 10));
+    double r = 0, g = 0, b = 0, a = -1;
+    values >> r >> g >> b >> a;
+    EXPECT_NEAR(a, covered, 1e-3) << name << "\n" << stats;
+    // Said once, with the flag that would make it transparent.
+    int said = 0;
+    for (const std::string& w : log.warnings) said += w.find("--alpha-blend") != std::string::npos;
+    EXPECT_EQ(said, 1) << name;
   }
 }
 
