@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "scenes/check/frame_check.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -33,6 +34,57 @@ std::string file_stem(const std::string& name) {
     s += safe ? c : '_';
   }
   return s.empty() ? "check" : s;
+}
+
+// `image` shrunk by the smallest whole factor that makes it at most `max_width` wide: each
+// pixel the mean of its block's finite values (premultiplied colour averages correctly), or the
+// block's first value when none is finite (a Z background stays infinite).
+render::ChannelImage shrink(const render::ChannelImage& image, int max_width) {
+  if (image.width <= max_width) return image;
+  const int factor = (image.width + max_width - 1) / max_width;
+  render::ChannelImage out;
+  out.width = (image.width + factor - 1) / factor;
+  out.height = (image.height + factor - 1) / factor;
+  out.channels = image.channels;
+  const std::size_t n = image.channels.size();
+  out.values.resize(static_cast<std::size_t>(out.width) * out.height * n);
+  for (int y = 0; y < out.height; ++y) {
+    for (int x = 0; x < out.width; ++x) {
+      for (std::size_t c = 0; c < n; ++c) {
+        double sum = 0.0;
+        int count = 0;
+        for (int by = y * factor; by < std::min(image.height, (y + 1) * factor); ++by) {
+          for (int bx = x * factor; bx < std::min(image.width, (x + 1) * factor); ++bx) {
+            const float v = image.at(bx, by, c);
+            if (std::isfinite(v)) sum += v, ++count;
+          }
+        }
+        out.values[(static_cast<std::size_t>(y) * out.width + x) * n + c] =
+            count ? static_cast<float>(sum / count) : image.at(x * factor, y * factor, c);
+      }
+    }
+  }
+  return out;
+}
+
+std::string picture_stem(const FrameCheckSettings& settings, long frame) {
+  return "png/" + file_stem(settings.case_name) + "." + frame_digits(frame);
+}
+
+// Writes the thumbnail of `image` to the report's png/ folder; its path relative to the
+// report, or "" (with a note) when it cannot be written.
+std::string write_thumbnail(const render::ChannelImage& image, const FrameCheckSettings& settings,
+                            long frame, std::vector<std::string>& notes) {
+  const std::string name = picture_stem(settings, frame) + ".thumb.png";
+  const fs::path path = settings.report_dir / name;
+  std::error_code ec;
+  fs::create_directories(path.parent_path(), ec);
+  if (auto written = render::write_display_png(path.string(), shrink(image, kThumbnailWidth));
+      !written) {
+    notes.push_back(written.error().message);
+    return "";
+  }
+  return name;
 }
 
 }  // namespace
@@ -83,7 +135,7 @@ FrameCheck check_frame(const FrameFiles& files, const FrameCheckSettings& settin
   load(files.fresh, Outcome::no_output, fresh);
   load(files.ref, Outcome::no_reference, ref);
 
-  const std::string stem = "png/" + file_stem(settings.case_name) + "." + frame_digits(files.frame);
+  const std::string stem = picture_stem(settings, files.frame);
   auto picture = [&](const std::string& name, auto&& write) {
     const fs::path path = settings.report_dir / (stem + "." + name + ".png");
     fs::create_directories(path.parent_path(), ec);
@@ -126,7 +178,9 @@ FrameCheck check_frame(const FrameFiles& files, const FrameCheckSettings& settin
     for (const std::string& d : state_differences) row.notes.push_back("state: " + d);
   }
 
-  if (row.outcome != Outcome::ok) {
+  if (row.outcome == Outcome::ok && ref) {
+    row.thumb_png = write_thumbnail(*ref, settings, files.frame, row.notes);
+  } else if (row.outcome != Outcome::ok) {
     if (fresh) {
       row.new_png = picture(
           "new", [&](const std::string& p) { return render::write_display_png(p, *fresh); });
@@ -175,6 +229,22 @@ FrameCheck check_frame(const FrameFiles& files, const FrameCheckSettings& settin
                   (row.notes.empty() ? std::string() : ": " + row.notes.front());
   junit.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+ReportRow updated_frame(const FrameFiles& files, const FrameCheckSettings& settings) {
+  ReportRow row;
+  row.case_name = settings.case_name;
+  row.frame = files.frame;
+  row.time_s = files.time_s;
+  row.outcome = Outcome::updated;
+  row.notes.push_back("reference written: " + files.ref);
+  auto image = render::read_channels(files.ref, settings.channels);
+  if (!image) {
+    row.notes.push_back(image.error().message);
+    return row;
+  }
+  row.thumb_png = write_thumbnail(*image, settings, files.frame, row.notes);
+  return row;
 }
 
 }  // namespace xanim::check

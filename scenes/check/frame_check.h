@@ -41,8 +41,16 @@ struct FrameCheck {
 std::string describe(const render::CompareThresholds& thresholds);
 
 // `state_differences`: the frame's entries of StateComparison::frames (none: the state agrees
-// or was not compared).
+// or was not compared). A pass gets a thumbnail of its reference (ReportRow::thumb_png).
 FrameCheck check_frame(const FrameFiles& files, const FrameCheckSettings& settings,
                        const std::vector<std::string>& state_differences);
+
+// The report row of a frame an update has just written: UPDATED with a thumbnail of the new
+// reference `files.ref`, or a note when it cannot be read with the settings' channels (the next
+// check would find the same).
+ReportRow updated_frame(const FrameFiles& files, const FrameCheckSettings& settings);
+
+// Thumbnails are at most this wide (a box filter shrinks wider images by a whole factor).
+inline constexpr int kThumbnailWidth = 160;
 
 }  // namespace xanim::check

@@ -438,6 +438,7 @@ class ReportEnvironment : public testing::Environment {
     check::ReportText text;
     text.title = "xanim golden images";
     text.update_command = "XANIM_UPDATE_GOLDEN=1 ctest --test-dir <build> -L golden";
+    if (update_mode()) text.updated_refs = (kGolden / "ref").string();
     text.compared =
         "RGBA compared (render/image_compare.h, idiff's semantics); the id AOV checked against "
         "hand-computed positions.";
