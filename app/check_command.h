@@ -19,7 +19,9 @@ namespace xanim::app {
 // every frame passes (warnings allowed), 1 when one differs (image or state), 3 when some frame
 // could not be compared (a missing, extra or unreadable file, a size or channel mismatch) and
 // none differed, 2 for a bad command line, 4 when the report cannot be written. References are
-// written only with --update.
+// written only with --update, with the settings they were made with (DIR/check.json,
+// scenes/check/CHECK-JSON.md): a check takes the flags it does not give from there, and a flag
+// that contradicts one is a usage error.
 struct CheckOptions {
   RenderOptions render;              // the model and the render flags
   std::string refs;                  // the references' folder
@@ -30,6 +32,10 @@ struct CheckOptions {
   std::vector<std::string> channels{"R", "G", "B", "A"};
   render::CompareThresholds thresholds;
   double state_tolerance = check::kDefaultStateTolerance;
+  // The parsed subcommand: which flags were given and as what text (check.json keeps them so,
+  // and the printed update command repeats them); check.json's flags are applied through it.
+  CLI::App* command = nullptr;
+  std::vector<const CLI::Option*> comparison;  // the comparison flags, recorded even when unset
 };
 
 void setup_check(CLI::App& app, CheckOptions& options);

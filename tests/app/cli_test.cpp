@@ -5,6 +5,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -560,8 +561,8 @@ TEST(CliCheck, AModelWithItsClipChecksAgainstTheMergedFile) {
   const std::vector<std::string> shot = {"--set",  "Wave",       "--frames", "0-40x8",
                                          "--size", "48x32",      "--spp",    "1",
                                          "--refs", dir / "refs", "--quiet"};
-  std::vector<std::string> update = {"check", dir / "arm.x", "--out", dir / "m/x.####.exr",
-                                     "--update"};
+  std::vector<std::string> update = {"check",    dir / "arm.x",    "--out",   dir / "m/x.####.exr",
+                                     "--report", dir / "m/report", "--update"};
   update.insert(update.end(), shot.begin(), shot.end());
   CliRun r = xanim(update);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -635,10 +636,23 @@ TEST(CliCheck, BadReferencesAreReportedAndNeverOverwritten) {
   EXPECT_TRUE(contains(r.err, "would render into the references' folder")) << r.err;
   EXPECT_EQ(xanim::test::read_bytes(dir / "refs/a.0001.exr"), unreadable_before);
 
-  // A channel the files lack.
+  // Other channels than the references were made to be compared in: a contradiction of
+  // check.json, named with both values.
+  r = check({"--frames", "0", "--channels", "R,G,B,A,Z"});
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.err, (dir / "refs/check.json") + ":")) << r.err;
+  EXPECT_TRUE(contains(r.err,
+                       "channels is R,G,B,A, --channels gives R,G,B,A,Z; run with "
+                       "--update to make new references"))
+      << r.err;
+  // A channel the files lack, in references made before check.json (they still work, with a
+  // note).
+  fs::rename(dir / "refs/check.json", dir / "check.json.kept");
   r = check({"--frames", "0", "--channels", "R,G,B,A,Z"});
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_TRUE(contains(r.out, "no channel 'Z' (the file has R, G, B, A)")) << r.out;
+  EXPECT_TRUE(contains(r.err, "note: " + (dir / "refs") + " has no check.json")) << r.err;
+  fs::rename(dir / "check.json.kept", dir / "refs/check.json");
 
   // The controller state: a weight edited in the reference timeline.
   nlohmann::json t = nlohmann::json::parse(xanim::test::read_bytes(dir / "refs/timeline.json"));
@@ -655,6 +669,292 @@ TEST(CliCheck, BadReferencesAreReportedAndNeverOverwritten) {
   r = check({"--images", dir / "refs", "--frames", "0"});
   EXPECT_EQ(r.code, 1) << r.out;  // the edited state still differs; the image itself agrees
   EXPECT_TRUE(contains(r.out, "frame 0: STATE (max error 0, 0.0000 % over)")) << r.out;
+}
+
+// Runs `script` with bash in `dir` (stdout and stderr to `log`); its exit code.
+int run_shell(const fs::path& dir, const std::string& script, std::string* log = nullptr) {
+  write_text(dir / "script.sh", "cd '" + dir.string() + "'\n" + script + "\n");
+  const int status = std::system(
+      ("bash '" + (dir / "script.sh").string() + "' > '" + (dir / "script.log").string() + "' 2>&1")
+          .c_str());
+  if (log) *log = xanim::test::read_bytes(dir / "script.log");
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The text of an HTML fragment (the entities the report writes, decoded).
+std::string html_text(std::string s) {
+  const std::pair<const char*, const char*> entities[] = {
+      {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&#39;", "'"}, {"&amp;", "&"}};
+  for (const auto& [entity, c] : entities) {
+    for (std::size_t p = s.find(entity); p != std::string::npos; p = s.find(entity, p + 1)) {
+      s.replace(p, std::strlen(entity), c);
+    }
+  }
+  return s;
+}
+
+// The update command the report's banner shows, as text (a user copies it from there).
+std::string report_update_command(const fs::path& report) {
+  const std::string html = xanim::test::read_bytes(report);
+  const std::size_t at = html.find("<code");
+  if (at == std::string::npos) return "";
+  const std::size_t begin = html.find('>', at) + 1;
+  return html_text(html.substr(begin, html.find("</code>", begin) - begin));
+}
+
+// The printed command run as printed, by a shell, with `xanim` being the binary under test.
+std::string with_binary(const std::string& command) {
+  EXPECT_TRUE(command.starts_with("xanim ")) << command;
+  return "'" + std::string(XANIM_BINARY) + "'" + command.substr(5);
+}
+
+// Issue 29, wrong result 2: after a failure the report suggested `xanim check MODEL --refs DIR
+// --update`, dropping every other flag, so running it as printed rewrote the references at the
+// default size and samples and the next CI run failed with "other size". References now carry
+// their settings (check.json) and the printed command is complete: run as printed, it makes
+// references that the original CI command then passes.
+TEST(CliCheck, ThePrintedUpdateCommandReproducesTheReferences) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const std::vector<std::string> ci = {"check",    dir / "a.x", "--refs",   dir / "refs",
+                                       "--size",   "32x18",     "--spp",    "1",
+                                       "--frames", "0-3",       "--report", dir / "report"};
+  std::vector<std::string> update = ci;
+  update.push_back("--update");
+  CliRun r = xanim(update);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  ASSERT_EQ(xanim(ci).code, 0);
+
+  // The box now slides along +Y: the frames after the first fail.
+  XFile moved = animated();
+  moved.sets[0].animations[0].translation = {{0, {-1, 0, 0}}, {30, {-1, 1, 0}}, {60, {-1, 0, 0}}};
+  xanim::test::write(dir / "a.x", moved);
+  r = xanim(ci);
+  ASSERT_EQ(r.code, 1) << r.out << r.err;
+  const std::string printed = report_update_command(dir / "report/report.html");
+  ASSERT_FALSE(printed.empty()) << "the report shows no update command";
+  // The console prints the same command.
+  EXPECT_TRUE(contains(r.out, "to make these frames the references: " + printed + "\n")) << r.out;
+
+  std::string log;
+  ASSERT_EQ(run_shell(dir.path(), with_binary(printed), &log), 0) << printed << "\n" << log;
+  r = xanim(ci);
+  EXPECT_EQ(r.code, 0) << "after running " << printed << ":\n" << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "check: 4 frames, 0 failing")) << r.out;
+  // They are the very references the first update command makes of the changed model.
+  std::vector<std::string> again = update;
+  again[3] = dir / "again";
+  ASSERT_EQ(xanim(again).code, 0);
+  for (const char* file : {"a.0000.exr", "a.0001.exr", "a.0002.exr", "a.0003.exr"}) {
+    EXPECT_EQ(xanim::test::read_bytes(dir / ("refs/" + std::string(file))),
+              xanim::test::read_bytes(dir / ("again/" + std::string(file))))
+        << file;
+  }
+  EXPECT_EQ(nlohmann::json::parse(xanim::test::read_bytes(dir / "refs/timeline.json")),
+            nlohmann::json::parse(xanim::test::read_bytes(dir / "again/timeline.json")));
+}
+
+// Friction (issue 29): with no references — no --refs folder, or an empty one — the check still
+// writes the JUnit file (an error per frame and one for the controller state) and the report,
+// exits 3, and creates nothing under --refs.
+TEST(CliCheck, MissingReferencesAreErrorsInTheJunitFileAndTheReport) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  fs::create_directories(dir / "empty");
+  for (const std::string refs : {"none", "empty"}) {
+    SCOPED_TRACE(refs);
+    fs::remove_all(dir / "report");
+    fs::remove(dir / "j.xml");
+    CliRun r = xanim({"check", dir / "a.x", "--refs", dir / refs, "--size", "16x12", "--spp", "1",
+                      "--frames", "0-2", "--report", dir / "report", "--junit", dir / "j.xml"});
+    EXPECT_EQ(r.code, 3) << r.out << r.err;
+    EXPECT_TRUE(contains(r.err, refs == "none" ? "does not exist (write it with --update)"
+                                               : "holds no a.####.exr references"))
+        << r.err;
+    ASSERT_EQ(std::system(("xmllint --noout '" + dir / "j.xml" + "'").c_str()), 0);
+    const std::string junit = xanim::test::read_bytes(dir / "j.xml");
+    EXPECT_TRUE(contains(junit, "tests=\"4\" failures=\"0\" errors=\"4\"")) << junit;
+    EXPECT_TRUE(contains(junit, "<error message=\"NO REFERENCE: " + (dir / refs) + "/a.0002.exr"))
+        << junit;
+    EXPECT_TRUE(contains(junit, "timeline.json is missing")) << junit;
+    const std::string report = xanim::test::read_bytes(dir / "report/report.html");
+    EXPECT_TRUE(contains(report, "id=summary>3 frames, 4 failing")) << report;
+    EXPECT_TRUE(contains(report, "does not exist") || contains(report, "holds no")) << report;
+    // The frames a --update would make are shown for review.
+    EXPECT_TRUE(fs::exists(dir / "report/png/a.0001.new.png"));
+    EXPECT_EQ(fs::exists(dir / "none"), false);
+    EXPECT_TRUE(fs::is_empty(dir / "empty"));
+  }
+}
+
+// check.json (issue 29): references keep the flags they were made with. A check takes the flags
+// it does not give from there; one that contradicts a stored value is a usage error naming both
+// values and the file; with --update the flags win and the file is written again; a damaged file
+// or one of another schema is an input error naming its line and column. The update command a
+// failing check prints survives paths with spaces and quotes and values that start with '-'.
+TEST(CliCheck, ReferencesKeepTheirSettingsInCheckJson) {
+  TempDir dir;
+  const fs::path work = dir.path() / "it's here";
+  fs::create_directories(work);
+  const std::string model = (work / "a.x").string();
+  xanim::test::write(model, animated());
+  const std::string refs = (work / "ci refs").string();
+  const std::string check_json = refs + "/check.json";
+  const std::string report = (work / "report").string();
+  auto check = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"check", model, "--refs", refs, "--report", report};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return xanim(args);
+  };
+  CliRun r = check({"--size", "32x18", "--spp", "1", "--frames", "0-6x3", "--key-dir", "-1,1,-1",
+                    "--fail", "0.01", "--turntable", "90", "--update"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "wrote 3 references, timeline.json and check.json")) << r.out;
+  nlohmann::json j = nlohmann::json::parse(xanim::test::read_bytes(check_json));
+  EXPECT_EQ(j["schema"], "xanim-check/1");
+  EXPECT_EQ(j["input"], model);
+  EXPECT_EQ(j["references"],
+            nlohmann::json::parse(
+                R"({"files": "a.####.exr", "frames": "0-6x3", "size": "32x18", "spp": 1})"));
+  const nlohmann::json& flags = j["flags"];
+  EXPECT_EQ(flags["size"], "32x18");
+  EXPECT_EQ(flags["spp"], 1);
+  EXPECT_EQ(flags["frames"], "0-6x3");
+  EXPECT_EQ(flags["key-dir"], "-1,1,-1");
+  EXPECT_EQ(flags["turntable"], 90);
+  EXPECT_EQ(flags["fail"], 0.01);
+  EXPECT_EQ(flags["channels"], "R,G,B,A");  // comparison settings are kept even when defaulted
+  EXPECT_EQ(flags["failpercent"], 0.02);
+  EXPECT_FALSE(flags.contains("report"));  // where things go is not a setting
+  // The update writes the report too: the new references as thumbnails, for review.
+  std::string html = xanim::test::read_bytes(work / "report/report.html");
+  EXPECT_TRUE(contains(html, "3 references written")) << html;
+  for (const char* k : {"0000", "0003", "0006"}) {
+    EXPECT_TRUE(contains(html, "png/a." + std::string(k) + ".thumb.png")) << k;
+    EXPECT_TRUE(fs::exists(work / ("report/png/a." + std::string(k) + ".thumb.png"))) << k;
+  }
+
+  // No flag given: every setting comes from check.json.
+  r = check({});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "check: 3 frames, 0 failing")) << r.out;
+  // The same values spelled otherwise agree; other values are refused, naming both.
+  EXPECT_EQ(check({"--fail", "1e-2", "--spp", "1"}).code, 0);
+  r = check({"--size", "64x36"});
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.err, check_json + ":")) << r.err;
+  EXPECT_TRUE(contains(r.err,
+                       "size is 32x18, --size gives 64x36; run with --update to make new "
+                       "references"))
+      << r.err;
+  r = check({"--camera-from", "0,0,10"});  // an explicit camera cannot turn
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.err, "turntable is 90, which --camera-from cannot be combined with"))
+      << r.err;
+  // --frames chooses frames to check: never a contradiction.
+  r = check({"--frames", "3"});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "check: 1 frames, 0 failing")) << r.out;
+
+  // A regression: the printed command, pasted into a shell, makes references the plain check
+  // then passes; check.json keeps that very command.
+  XFile moved = animated();
+  moved.sets[0].animations[0].translation = {{0, {-1, 0, 0}}, {30, {-1, 1, 0}}, {60, {-1, 0, 0}}};
+  xanim::test::write(model, moved);
+  r = check({});
+  ASSERT_EQ(r.code, 1) << r.out << r.err;
+  const std::string marker = "to make these frames the references: ";
+  ASSERT_TRUE(contains(r.out, marker)) << r.out;
+  const std::size_t at = r.out.find(marker) + marker.size();
+  const std::string printed = r.out.substr(at, r.out.find('\n', at) - at);
+  std::string quoted = refs;  // as a shell reads it in single quotes
+  for (std::size_t p = quoted.find('\''); p != std::string::npos; p = quoted.find('\'', p + 4)) {
+    quoted.replace(p, 1, "'\\''");
+  }
+  EXPECT_TRUE(contains(printed, "--refs '" + quoted + "' ")) << printed;
+  EXPECT_TRUE(contains(printed, "--key-dir=-1,1,-1")) << printed;
+  EXPECT_TRUE(contains(printed, "--frames 0-6x3")) << printed;
+  EXPECT_EQ(report_update_command(work / "report/report.html"), printed);
+  std::string log;
+  ASSERT_EQ(run_shell(dir.path(), with_binary(printed), &log), 0) << printed << "\n" << log;
+  r = check({});
+  EXPECT_EQ(r.code, 0) << printed << "\n" << r.out << r.err;
+  j = nlohmann::json::parse(xanim::test::read_bytes(check_json));
+  EXPECT_EQ(j["command"], printed);
+
+  // --update: a flag given wins, the rest is kept.
+  r = check({"--size", "48x27", "--update"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  j = nlohmann::json::parse(xanim::test::read_bytes(check_json));
+  EXPECT_EQ(j["flags"]["size"], "48x27");
+  EXPECT_EQ(j["flags"]["spp"], 1);
+  EXPECT_EQ(j["flags"]["frames"], "0-6x3");
+  EXPECT_EQ(check({}).code, 0);
+
+  // A damaged file, another schema, a flag it cannot hold, a value its flag refuses: input
+  // errors naming the file, line and column, before anything is rendered.
+  const std::string kept = xanim::test::read_bytes(check_json);
+  const std::pair<std::string, std::string> bad[] = {
+      {"{\n  \"schema\": \"xanim-check/1\",\n  \"flags\": {\"size\": \n}\n}\n", ":4:1: "},
+      {R"({"schema": "xanim-check/2"})",
+       ":1:12: schema: is \"xanim-check/2\"; this xanim reads "
+       "xanim-check/1"},
+      {"{\"schema\": \"xanim-check/1\",\n \"flags\": {\"sizee\": \"1x1\"}}",
+       ":2:21: flags.sizee: not a flag that check.json keeps (xanim check has no --sizee)"},
+      {"{\"schema\": \"xanim-check/1\",\n \"flags\": {\"size\": \"32y18\"}}",
+       ":2:20: flags.size: "},
+  };
+  for (const auto& [text, message] : bad) {
+    write_text(check_json, text);
+    r = check({});
+    EXPECT_EQ(r.code, 3) << text << "\n" << r.out;
+    EXPECT_TRUE(contains(r.err, "xanim check: " + check_json + message)) << text << "\n" << r.err;
+    EXPECT_FALSE(contains(r.out, "check: frames")) << "rendered before the error";
+  }
+  write_text(check_json, kept);
+}
+
+// Friction (issue 29): every string of the report that comes from a file is text. A model whose
+// file name is markup, with a texture named as a script (its "not found" warning reaches the
+// report), gives a report in which Chromium finds only what the report wrote: its one script,
+// no element or handler of the names', the names shown as written.
+TEST(CliCheck, HostileNamesInTheReportStayText) {
+  TempDir dir;
+  const std::string name = "<img src=q onerror=document.body.dataset.pwned=1>";
+  XFile f = animated();
+  xanim::test::XMaterial hostile;
+  hostile.texture = "</script><script>document.body.dataset.pwned=2</script>.png";
+  f.frames[0].children[0].meshes[0].materials = {hostile};
+  f.frames[0].children[0].meshes[0].uvs.assign(f.frames[0].children[0].meshes[0].positions.size(),
+                                               glm::dvec2(0.5));
+  xanim::test::write(dir / (name + ".x"), f);
+  CliRun r = xanim({"check", dir / (name + ".x"), "--refs", dir / "refs", "--size", "16x12",
+                    "--spp", "1", "--frames", "0-1", "--report", dir / "report"});
+  EXPECT_EQ(r.code, 3) << r.out << r.err;                      // no references yet
+  EXPECT_TRUE(contains(r.err, "</script><script>")) << r.err;  // the warning, as the loader says it
+  const std::string dom_file = dir / "dom.html";
+  ASSERT_EQ(std::system(("timeout 120 chromium --headless --no-sandbox --disable-gpu --dump-dom "
+                         "'file://" +
+                         (dir / "report/report.html") + "' > '" + dom_file + "' 2>/dev/null")
+                            .c_str()),
+            0);
+  const std::string dom = xanim::test::read_bytes(dom_file);
+  ASSERT_TRUE(contains(dom, "id=\"summary\">2 frames")) << dom.substr(0, 2000);
+  EXPECT_FALSE(contains(dom, "pwned=\"")) << dom;  // no script ran
+  std::size_t scripts = 0;
+  for (std::size_t p = dom.find("<script"); p != std::string::npos;
+       p = dom.find("<script", p + 1)) {
+    ++scripts;
+  }
+  EXPECT_EQ(scripts, 1u) << dom;
+  EXPECT_FALSE(contains(dom, "<img src=\"q\"")) << dom;
+  EXPECT_FALSE(contains(dom, "onerror=\"")) << dom;
+  // The names as text: the title, the frames' notes and the warning.
+  EXPECT_TRUE(contains(dom,
+                       "<title>xanim check: &lt;img src=q onerror=document.body.dataset."
+                       "pwned=1&gt;</title>"))
+      << dom.substr(0, 2000);
+  EXPECT_TRUE(contains(dom, "&lt;/script&gt;&lt;script&gt;document.body.dataset.pwned=2")) << dom;
 }
 
 // --frames takes lists and steps as Blender, Nuke and oiiotool do; a farm needs a range.
