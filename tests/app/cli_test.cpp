@@ -518,6 +518,7 @@ TEST(CliCheck, ReadmeRecipeWritesReferencesThenCatchesARegression) {
   }
   EXPECT_FALSE(fs::exists(dir / "ci/refs/a.0060.exr"));
   EXPECT_TRUE(fs::exists(dir / "ci/refs/timeline.json"));
+  EXPECT_TRUE(fs::exists(dir / "ci/refs/check.json"));
   ASSERT_EQ(std::system(("xmllint --noout '" + dir / "check.xml" + "'").c_str()), 0);
   std::string junit = xanim::test::read_bytes(dir / "check.xml");
   EXPECT_TRUE(contains(junit, "tests=\"60\" failures=\"0\" errors=\"0\"")) << junit.substr(0, 300);
