@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -254,8 +255,8 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
   };
   sub->add_option("model", o.model, "the .X file, or a scene file (.json)")->required();
   add_optional(sub, "--set", f.set,
-               "play this animation set alone on track 0 (default: the file's controller as "
-               "loaded)");
+               "play this animation set alone on track 0; \"(unnamed)\" selects a set without "
+               "a name, as `info` prints it (default: the file's controller as loaded)");
   add_optional(sub, "--ticks-per-second", f.ticks_per_second,
                "override every set's ticks per second")
       ->check(positive_finite_validator());
@@ -530,53 +531,68 @@ bool is_scene_file(const std::string& path) {
   return path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
 }
 
-// The behaviour page of a finished render. The frame states are recorded again on a fresh set-up
-// of the same scene (the path `xanim timeline --json` takes) with the job's frame loop and range,
-// so the page shows exactly what `timeline --json` prints for those frames, outputs included.
-int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
-                         const scenes::JobSummary& summary, const scenes::OutputPattern& pattern) {
+// The page's set-up of what `job` plays, the path `xanim timeline --json` takes: the scene file
+// (as SceneRender has it), or the bare model with its own controller, with --set that set alone
+// on track 0 (scenes::select_set, as the render job does). Made before the render; --outputs
+// must name outputs of it. The frame loop and range are the job's, set once the render knows
+// them (write_behaviour_page).
+int prepare_page_scene(const RenderOptions& o, CommandJob& out) {
+  const scenes::RenderJob& job = out.job;
   scenes::SceneOverrides overrides;
   overrides.ticks_per_second = o.flags.ticks_per_second;
   overrides.animation_files = anim::xfile::animation_files(o.anim_files);
   overrides.fps = job.timeline.fps;
-  overrides.first_frame = summary.plan.frames.first;
-  overrides.last_frame = summary.plan.frames.last;
-  auto prepared = [&]() -> xanim::Expected<scenes::PreparedScene> {
-    if (!is_scene_file(o.model)) return scenes::prepare_model(job.model, overrides);
-    auto spec = scenes::load_scene_file(o.model);
-    if (!spec) return xanim::unexpected(std::move(spec).error());
-    return scenes::prepare_scene(std::move(*spec), overrides);
-  }();
+  auto prepared = out.scene ? scenes::prepare_scene(out.scene->spec(), overrides)
+                            : scenes::prepare_model(job.model, overrides);
+  if (prepared && !out.scene && job.set) {
+    if (auto selected = scenes::select_set(prepared->model, *job.set); !selected) {
+      prepared = xanim::unexpected(std::move(selected).error());
+    }
+  }
   if (!prepared) {
-    std::fprintf(stderr, "xanim: page: %s\n", prepared.error().message.c_str());
+    std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), prepared.error().message.c_str());
     return kExitInput;
   }
-  prepared->loop = job.timeline;
-  prepared->first_frame = summary.plan.frames.first;
-  prepared->last_frame = summary.plan.frames.last;
-  auto timeline = scenes::record_timeline(*prepared, !o.page_outputs.empty());
+  for (const std::string& name : o.page_outputs) {
+    const std::deque<scenes::OutputSrt>& held = prepared->outputs;
+    if (std::none_of(held.begin(), held.end(),
+                     [&](const scenes::OutputSrt& output) { return output.name == name; })) {
+      std::string names;
+      for (const scenes::OutputSrt& output : held) {
+        names += (names.empty() ? "" : ", ") + output.name;
+      }
+      std::fprintf(stderr, "xanim %s: --outputs %s: %s has no output of that name (%s)\n",
+                   o.verb.c_str(), name.c_str(), prepared->model.source_name.c_str(),
+                   names.empty() ? "it has none: no named frame" : ("it has: " + names).c_str());
+      return kExitUsage;
+    }
+  }
+  out.page_scene = std::make_unique<scenes::PreparedScene>(std::move(*prepared));
+  return kExitOk;
+}
+
+// The behaviour page of a finished render. The frame states are recorded on the page's own
+// set-up (prepare_page_scene, still fresh) with the job's frame loop and range, so the page shows
+// exactly what `xanim timeline --json` prints for those frames, outputs included.
+int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
+                         const scenes::JobSummary& summary, const scenes::OutputPattern& pattern,
+                         scenes::PreparedScene& prepared) {
+  prepared.loop = job.timeline;
+  prepared.first_frame = summary.plan.frames.first;
+  prepared.last_frame = summary.plan.frames.last;
+  auto timeline = scenes::record_timeline(prepared, !o.page_outputs.empty());
   if (!timeline) {
     std::fprintf(stderr, "xanim: page: %s\n", timeline.error().message.c_str());
     return kExitInput;
   }
-  for (const std::string& name : o.page_outputs) {
-    if (timeline->frames.empty()) break;  // write_page refuses an empty timeline
-    const std::vector<scenes::OutputSrt>& held = timeline->frames.front().outputs;
-    if (std::none_of(held.begin(), held.end(),
-                     [&](const scenes::OutputSrt& out) { return out.name == name; })) {
-      std::string names;
-      for (const scenes::OutputSrt& out : held) names += (names.empty() ? "" : ", ") + out.name;
-      std::fprintf(stderr, "xanim: page: --outputs %s: the model has no output of that name (%s)\n",
-                   name.c_str(), names.empty() ? "it has none" : ("it has: " + names).c_str());
-      return kExitUsage;
-    }
-  }
   // The model's tables: the file as loaded, with the same animation files (as `xanim info`).
-  auto file_model = anim::xfile::load_file(prepared->spec.model);
+  scenes::SceneOverrides clips;
+  clips.animation_files = anim::xfile::animation_files(o.anim_files);
+  auto file_model = anim::xfile::load_file(prepared.spec.model);
   if (file_model) {
     if (auto added = anim::xfile::add_animation_files(
-            *file_model, scenes::scene_animation_files(prepared->spec, overrides),
-            scenes::scene_load_options(prepared->spec, {}));
+            *file_model, scenes::scene_animation_files(prepared.spec, clips),
+            scenes::scene_load_options(prepared.spec, {}));
         !added) {
       file_model = xanim::unexpected(std::move(added).error());
     }
@@ -586,7 +602,7 @@ int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
     return kExitInput;
   }
   const anim::xfile::InfoReport info = anim::xfile::make_info(*file_model);
-  scenes::PageInput input = scenes::page_input_for(*prepared, *timeline, &info);
+  scenes::PageInput input = scenes::page_input_for(prepared, *timeline, &info);
   for (long k = summary.plan.frames.first; k <= summary.plan.frames.last; ++k) {
     const std::filesystem::path png = pattern.png_path(k);
     if (std::filesystem::is_regular_file(png)) input.images.push_back({k, png});
@@ -655,15 +671,6 @@ int make_job(RenderOptions& o, CommandJob& out) {
       std::fprintf(stderr, "xanim: --pixel writes nothing, so it cannot make a page\n");
       return kExitUsage;
     }
-    // The page records the frames' states on the file's own controller or the scene's; --set
-    // replaces that controller, which only a scene file can say the same way.
-    if (!out.scene && job.set) {
-      std::fprintf(stderr,
-                   "xanim: the page documents the model's own controller or a scene file's; "
-                   "--set cannot be combined with it (write a scene file with the set on a "
-                   "track)\n");
-      return kExitUsage;
-    }
     job.output.png = true;
   }
   if (!out.scene) {
@@ -676,6 +683,9 @@ int make_job(RenderOptions& o, CommandJob& out) {
   if (auto valid = scenes::validate(job); !valid) {
     std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), valid.error().message.c_str());
     return kExitUsage;
+  }
+  if (!o.page.empty()) {
+    if (int code = prepare_page_scene(o, out); code != kExitOk) return code;
   }
   return kExitOk;
 }
@@ -715,7 +725,10 @@ int run_render(RenderOptions& o) {
     }
   }
   if (!o.page.empty()) {
-    if (int code = write_behaviour_page(o, job, *summary, pattern); code != kExitOk) return code;
+    if (int code = write_behaviour_page(o, job, *summary, pattern, *command.page_scene);
+        code != kExitOk) {
+      return code;
+    }
   }
   if (!o.quiet) {
     const scenes::JobSummary& s = *summary;

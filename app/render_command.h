@@ -47,12 +47,17 @@ struct CommandJob {
   std::unique_ptr<scenes::SceneRender> scene;        // a scene file's set-up, or null
   std::unique_ptr<scenes::TimelineHook> model_hook;  // a bare model's timeline, or null
   const scenes::TimelineHook* hook = nullptr;        // whichever of the two records
+  // With a page: the page's own set-up of what the job plays (the scene file's, or the bare
+  // model's controller, with --set that set alone on track 0), made before anything renders so
+  // that --outputs and --set are checked first; the page's states are recorded on it afterwards.
+  std::unique_ptr<scenes::PreparedScene> page_scene;
 };
 
 // Every render flag (model, frames, camera, lighting, outputs, ...) on `sub`.
 void add_render_flags(CLI::App* sub, RenderOptions& options);
-// Builds and validates the job of `options` (loading a scene file, not the model). Returns
-// kExitOk, or an exit code after printing the error.
+// Builds and validates the job of `options` (loading a scene file; the model only for a page,
+// whose --set and --outputs are checked here, before any frame renders). Returns kExitOk, or an
+// exit code after printing the error.
 int make_job(RenderOptions& options, CommandJob& out);
 
 // `xanim render …`.

@@ -8,6 +8,7 @@
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -30,7 +31,8 @@ void print_table(const scenes::Timeline& tl) {
         std::printf(" [%zu: -]", t.track);
         continue;
       }
-      std::printf(" [%zu: %s %s w%.3g s%.3g x%.4f p%.4f]", t.track, t.set->c_str(),
+      std::printf(" [%zu: %s %s w%.3g s%.3g x%.4f p%.4f]", t.track,
+                  t.set->empty() ? scenes::kUnnamedSetName : t.set->c_str(),
                   t.enable ? "on" : "off", t.weight, t.speed, t.position_s,
                   t.periodic_position_s.value_or(0.0));
     }
@@ -59,6 +61,11 @@ void setup_timeline(CLI::App& app, TimelineOptions& o) {
          "frames per second, a number or a fraction such as 30000/1001 (default: the scene's, "
          "else 30)")
       ->check(fps_validator());
+  sub->add_option_function<std::string>(
+      "--set", [&o](const std::string& v) { o.set = v; },
+      "play this animation set of the model alone on track 0, as `render --set` does (a bare "
+      "model only: a scene file sets its tracks); \"(unnamed)\" selects a set without a name, "
+      "as `info` prints it (default: the file's controller as loaded)");
   sub->add_option("--ticks-per-second", o.ticks_per_second,
                   "replace every animation set's ticks per second")
       ->check(positive_finite_validator());
@@ -81,6 +88,11 @@ int run_timeline(const TimelineOptions& o) {
     overrides.last_frame = range.last;
   }
   xanim::Expected<scenes::PreparedScene> prepared = xanim::unexpected(xanim::Error{"no input"});
+  if (is_scene_file(o.input) && o.set) {
+    std::cerr << "xanim timeline: --set plays one set of a bare model; a scene file chooses "
+                 "its sets in \"tracks\" (tracks[N].set)\n";
+    return kExitUsage;
+  }
   if (is_scene_file(o.input)) {
     auto spec = scenes::load_scene_file(o.input);
     if (!spec) {
@@ -94,6 +106,18 @@ int run_timeline(const TimelineOptions& o) {
   if (!prepared) {
     std::cerr << "xanim timeline: " << prepared.error().message << "\n";
     return kExitInput;
+  }
+  if (o.set) {
+    if (auto selected = scenes::select_set(prepared->model, *o.set); !selected) {
+      std::cerr << "xanim timeline: " << selected.error().message << "\n";
+      return kExitInput;
+    }
+    // Without --frames the range is one period of what plays (scene_setup.h's default, frames
+    // 0 .. ceil(period · fps)), now the chosen set's.
+    if (!o.frames) {
+      prepared->last_frame = static_cast<long>(
+          std::ceil(scenes::longest_enabled_period(prepared->controller()) * prepared->loop.fps));
+    }
   }
   // What the animation files' binding found (unbound animations, a defaulted rate, ignored
   // frames): on stderr, so the table, JSON and CSV on stdout stay as they are.

@@ -9,15 +9,19 @@
 
 namespace xanim::app {
 
-// `xanim timeline SCENE|MODEL [--frames A-B] [--fps N] [--json | --csv] [--outputs]
+// `xanim timeline SCENE|MODEL [--set NAME] [--frames A-B] [--fps N] [--json | --csv] [--outputs]
 // [--plot F.svg]`: the frame-by-frame state of the controller (SCENE-AND-TIMELINE.md). A file
-// ending in .json is a scene file; anything else is a model played with its own controller.
-// Without --json or --csv it prints a table for people.
+// ending in .json is a scene file; anything else is a model played with its own controller, or
+// with --set that set alone on track 0 (what `render --set` plays; the default range is then
+// one period of that set). Without --json or --csv it prints a table for people.
 struct TimelineOptions {
   std::string input;
   std::optional<std::string> frames;  // "A-B" or "A"
   std::optional<double> fps;
   std::optional<double> ticks_per_second;
+  // --set: a bare model's set played alone on track 0 (scenes::select_set; "(unnamed)" as info
+  // prints an unnamed set). A scene file chooses its sets in "tracks": refused there.
+  std::optional<std::string> set;
   bool json = false;
   bool csv = false;
   bool outputs = false;

@@ -264,6 +264,11 @@ xanim::Expected<void> select_set(anim::xfile::Model& model, const std::string& n
   // The loader makes a controller exactly when the file has sets, so a missing one is the same
   // unknown set (anim::no_set_named then says the model has none).
   SetPtr* chosen = model.controller ? find_set(model.animation_sets, name) : nullptr;
+  // "(unnamed)" is how `info` and every message print an unnamed set, so it selects one (unless a
+  // set is really called that: the exact name wins).
+  if (chosen == nullptr && model.controller && name == kUnnamedSetName) {
+    chosen = find_set(model.animation_sets, "");
+  }
   if (chosen == nullptr) {
     return xanim::unexpected(file + ": " + anim::no_set_named(name, model.animation_sets));
   }

@@ -95,10 +95,15 @@ xanim::Expected<PreparedScene> prepare_model(const std::filesystem::path& model,
 // period's end included) and of a render job (round(period · fps) frames, that frame left out).
 double longest_enabled_period(const anim::AnimationController& controller);
 
-// Puts the set named `name` ("" for an unnamed one) alone on track 0 of model.controller:
-// enabled, weight 1, speed 1, position 0; the other tracks are emptied and disabled (a render
-// job's --set). Errors name model.source_name: an unknown set (anim::no_set_named, listing the
-// model's sets; a model without sets has none), or a track that cannot be changed.
+// How `xanim info` and every message print a set without a name; `--set` takes it too.
+inline constexpr const char* kUnnamedSetName = "(unnamed)";
+
+// Puts the set named `name` alone on track 0 of model.controller: enabled, weight 1, speed 1,
+// position 0; the other tracks are emptied and disabled (the --set of render, page, timeline and
+// check). "" or kUnnamedSetName selects the (first) unnamed set, unless a set is really named
+// "(unnamed)"; with several sets of one name, the first. Errors name model.source_name: an
+// unknown set (anim::no_set_named, listing the model's sets as info prints them; a model
+// without sets has none), or a track that cannot be changed.
 xanim::Expected<void> select_set(anim::xfile::Model& model, const std::string& name);
 
 // A copy of `source` with another ticks per second and extra callback keys (the set's own keys

@@ -1057,17 +1057,161 @@ TEST(CliPage, WritesThePageWithTheTimelineOfTheRenderedFrames) {
   EXPECT_TRUE(fs::is_regular_file(dir / "o/f.0000.png"));  // --page implies --png
   EXPECT_TRUE(fs::is_regular_file(dir / "pg2/index.html"));
 
-  // Usage errors: no folder, an unknown output, --set on a bare model, --pixel.
+  // Usage errors: no folder, --pixel.
   EXPECT_EQ(xanim({"page", dir / "s.json"}).code, 2);
-  const CliRun unknown =
-      xanim({"page", dir / "s.json", "-o", dir / "pg3", "--outputs", "Nope", "--quiet"});
-  EXPECT_EQ(unknown.code, 2);
-  EXPECT_TRUE(contains(unknown.err, "--outputs Nope")) << unknown.err;
-  EXPECT_FALSE(fs::exists(dir / "pg3/index.html"));
-  const CliRun set = xanim({"page", dir / "a.x", "-o", dir / "pg4", "--set", "Slide"});
-  EXPECT_EQ(set.code, 2);
-  EXPECT_TRUE(contains(set.err, "--set")) << set.err;
   EXPECT_EQ(xanim({"page", dir / "s.json", "-o", dir / "pg5", "--pixel", "1,1"}).code, 2);
+}
+
+// Issue 29: an unknown --outputs name is a usage error before the first frame renders (it used
+// to be found after every frame was rendered, leaving them behind): the message names it and
+// lists the model's outputs, and no frame, page or timeline.json is written.
+TEST(CliPage, UnknownOutputsFailBeforeAnyFrameRenders) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  write_text(dir / "s.json", R"({"model": "a.x", "timeline": {"fps": 4, "frames": "0-3"},
+    "render": {"size": "32x18", "spp": 1}})");
+  const CliRun page =
+      xanim({"page", dir / "s.json", "-o", dir / "pg", "--outputs", "Box,Nope", "--quiet"});
+  EXPECT_EQ(page.code, 2);
+  EXPECT_TRUE(contains(page.err, "--outputs Nope")) << page.err;
+  EXPECT_TRUE(contains(page.err, "it has: Root, Box")) << page.err;
+  EXPECT_FALSE(fs::exists(dir / "pg")) << "frames were rendered before the check";
+  const CliRun render =
+      xanim({"render", dir / "a.x", "--page", dir / "pg2", "--outputs", "Lid", "--size", "32x18",
+             "--spp", "1", "--frames", "0-2", "--out", dir / "o/f.####.exr", "--quiet"});
+  EXPECT_EQ(render.code, 2);
+  EXPECT_TRUE(contains(render.err, "--outputs Lid")) << render.err;
+  EXPECT_FALSE(fs::exists(dir / "o")) << "frames were rendered before the check";
+  EXPECT_FALSE(fs::exists(dir / "pg2"));
+}
+
+// Two sets and an unnamed one: Slide (Box −1 → 1 → −1 over 2 s), Back (Box 0 → 2 over 1 s),
+// (unnamed) (Box 0 → 0.5 over 0.5 s); the file's controller plays the last, the unnamed set.
+XFile three_sets() {
+  XFile f = animated();
+  f.sets.push_back({"Back", 30.0, {{"Box", {}, {{0, {0, 0, 0}}, {30, {2, 0, 0}}}, {}}}});
+  f.sets.push_back({"", 30.0, {{"Box", {}, {{0, {0, 0, 0}}, {15, {0.5, 0, 0}}}, {}}}});
+  return f;
+}
+
+// The timeline object data.js holds (the page's states).
+nlohmann::json page_timeline(const fs::path& page_dir) {
+  const std::string data = xanim::test::read_bytes(page_dir / "data.js");
+  const std::size_t at = data.find("\"timeline\": ");
+  if (at == std::string::npos) return nullptr;
+  std::istringstream in(data.substr(at + 12));
+  nlohmann::json shown;
+  in >> shown;
+  return shown;
+}
+
+// Every frame the page documents against its EXR's `xanim:timeline` (what the render played).
+void expect_page_states_are_the_frames(const fs::path& page_dir, const std::string& stem,
+                                       std::size_t frames) {
+  const nlohmann::json shown = page_timeline(page_dir);
+  ASSERT_TRUE(shown.is_object());
+  ASSERT_EQ(shown["frames"].size(), frames);
+  for (const nlohmann::json& f : shown["frames"]) {
+    const long k = f["frame"].get<long>();
+    char name[64];
+    std::snprintf(name, sizeof name, "%s.%04ld.exr", stem.c_str(), k);
+    std::string error;
+    const auto img = xanim::test::read_exr(page_dir / "frames" / name, &error);
+    ASSERT_TRUE(img.has_value()) << error;
+    EXPECT_EQ(nlohmann::json::parse(img->attributes.at("xanim:timeline")), f) << "frame " << k;
+  }
+}
+
+// Issue 29: `page MODEL.x --set X` documents X played alone on track 0, as `render --set` plays
+// it: the page's states are the rendered frames' metadata and `timeline --set X --json`; an
+// unnamed set is selected as `info` prints it, "(unnamed)"; an unknown set lists the sets (as
+// info names them) before anything renders.
+TEST(CliPage, SetOnABareModelDocumentsThatSetAlone) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", three_sets());
+  const std::vector<std::string> small = {"--size", "32x18", "--spp", "1", "--quiet"};
+  auto page = [&](const std::string& folder, const std::string& set,
+                  std::vector<std::string> more) {
+    std::vector<std::string> args = {"page", dir / "a.x", "-o", dir / folder, "--set", set};
+    args.insert(args.end(), more.begin(), more.end());
+    args.insert(args.end(), small.begin(), small.end());
+    return xanim(args);
+  };
+  const CliRun back = page("back", "Back", {"--frames", "0-3"});
+  ASSERT_EQ(back.code, 0) << back.err;
+  expect_page_states_are_the_frames(dir / "back", "a", 4);
+  const nlohmann::json shown = page_timeline(dir / "back");
+  for (const nlohmann::json& f : shown["frames"]) {
+    EXPECT_EQ(f["tracks"][0]["set"], "Back");
+    EXPECT_EQ(f["tracks"][0]["enable"], true);
+    for (std::size_t t = 1; t < f["tracks"].size(); ++t)
+      EXPECT_TRUE(f["tracks"][t]["set"].is_null());
+  }
+  // Frame 3 at 0.1 s: Back's position, not the file controller's unnamed set.
+  EXPECT_EQ(shown["frames"][3]["tracks"][0]["position"], 0.1);
+  const CliRun tl = xanim({"timeline", dir / "a.x", "--set", "Back", "--json", "--frames", "0-3"});
+  ASSERT_EQ(tl.code, 0) << tl.err;
+  EXPECT_EQ(nlohmann::json::parse(tl.out)["frames"], shown["frames"]);
+
+  // The unnamed set, as info prints it; its 0.5 s period at 30 fps: frames 0-14 render.
+  const CliRun info = xanim({"info", dir / "a.x"});
+  ASSERT_TRUE(contains(info.out, "  (unnamed): 0.5 s")) << info.out;
+  const CliRun unnamed = page("unnamed", "(unnamed)", {});
+  ASSERT_EQ(unnamed.code, 0) << unnamed.err;
+  expect_page_states_are_the_frames(dir / "unnamed", "a", 15);
+  EXPECT_EQ(page_timeline(dir / "unnamed")["frames"][0]["tracks"][0]["set"], "");
+  // timeline's default range is one period of the chosen set, its end frame included.
+  const CliRun tl_unnamed = xanim({"timeline", dir / "a.x", "--set", "(unnamed)", "--json"});
+  ASSERT_EQ(tl_unnamed.code, 0) << tl_unnamed.err;
+  const auto j = nlohmann::json::parse(tl_unnamed.out);
+  ASSERT_EQ(j["frames"].size(), 16u);
+  EXPECT_EQ(j["frames"][15]["tracks"][0]["set"], "");
+  const CliRun tl_slide = xanim({"timeline", dir / "a.x", "--set", "Slide", "--json"});
+  ASSERT_EQ(tl_slide.code, 0) << tl_slide.err;
+  EXPECT_EQ(nlohmann::json::parse(tl_slide.out)["frames"].size(), 61u);  // 2 s at 30 fps
+  EXPECT_TRUE(contains(xanim({"timeline", dir / "a.x", "--set", "(unnamed)"}).out, "(unnamed) on"));
+
+  // An unknown set: an input error listing the sets, before any frame.
+  const CliRun unknown = page("none", "Run", {});
+  EXPECT_EQ(unknown.code, 3);
+  EXPECT_TRUE(contains(unknown.err,
+                       "no animation set named \"Run\" (the model has: \"Slide\", "
+                       "\"Back\", (unnamed))"))
+      << unknown.err;
+  EXPECT_FALSE(fs::exists(dir / "none"));
+  const CliRun tl_unknown = xanim({"timeline", dir / "a.x", "--set", "Run"});
+  EXPECT_EQ(tl_unknown.code, 3);
+  EXPECT_TRUE(contains(tl_unknown.err, "(the model has: \"Slide\", \"Back\", (unnamed))"))
+      << tl_unknown.err;
+  // A scene file chooses its sets in "tracks": timeline --set is refused there.
+  write_text(dir / "s.json", R"({"model": "a.x"})");
+  const CliRun scene = xanim({"timeline", dir / "s.json", "--set", "Back"});
+  EXPECT_EQ(scene.code, 2);
+  EXPECT_TRUE(contains(scene.err, "tracks")) << scene.err;
+}
+
+// The same on a real export with three sets (the corpus' Testwuson.X) and an unnamed set
+// (tiny.x): the page plays the chosen set, its states are the frames' metadata.
+TEST(CliPage, SetOnCorpusModels) {
+  const auto wuson = xanim::test::corpus_file("assimp/Testwuson.X");
+  const auto tiny = xanim::test::corpus_file("dxsdk/tiny.x");
+  if (!wuson || !tiny) GTEST_SKIP() << "shared corpus (Testwuson.X, tiny.x) not present";
+  TempDir dir;
+  const CliRun walk = xanim({"page", *wuson, "-o", dir / "walk", "--set", "Wuson_Walk", "--frames",
+                             "0-2", "--size", "32x18", "--spp", "1", "--quiet"});
+  ASSERT_EQ(walk.code, 0) << walk.err;
+  expect_page_states_are_the_frames(dir / "walk", "Testwuson", 3);
+  for (const auto& f : page_timeline(dir / "walk")["frames"]) {
+    EXPECT_EQ(f["tracks"][0]["set"], "Wuson_Walk");
+  }
+  const CliRun tl = xanim({"timeline", *wuson, "--set", "Wuson_Run", "--json", "--frames", "0-2"});
+  ASSERT_EQ(tl.code, 0) << tl.err;
+  EXPECT_EQ(nlohmann::json::parse(tl.out)["frames"][2]["tracks"][0]["set"], "Wuson_Run");
+  const CliRun unnamed = xanim({"page", *tiny, "-o", dir / "tiny", "--set", "(unnamed)", "--frames",
+                                "0-1", "--size", "32x18", "--spp", "1", "--quiet"});
+  ASSERT_EQ(unnamed.code, 0) << unnamed.err;
+  expect_page_states_are_the_frames(dir / "tiny", "tiny", 2);
+  EXPECT_EQ(page_timeline(dir / "tiny")["frames"][1]["tracks"][0]["set"], "");
 }
 #endif
 

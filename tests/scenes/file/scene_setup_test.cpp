@@ -228,6 +228,45 @@ TEST(PrepareScene, AnimationFilesAddSetsWithTheirRates) {
     EXPECT_EQ(w.message.find("4800"), std::string::npos);
 }
 
+// --set (select_set): the set alone on track 0; an unnamed set is selected as `info` prints it,
+// "(unnamed)", or as ""; an unknown name lists the sets the way info does.
+//   model.x + an unnamed set:  Slide (10 s), Back (10 s), (unnamed) (2 s: Lid 1 → 2 over 20 ticks)
+TEST(SelectSet, PutsTheSetAloneOnTrackZeroAndTakesTheUnnamedSetAsInfoPrintsIt) {
+  TempDir dir;
+  std::string text = kTwoSetModel;
+  text +=
+      "AnimationSet {\n  Animation {\n    { Lid }\n"
+      "    AnimationKey { 1; 2; 0; 3; 1.0, 1.0, 1.0;;, 20; 3; 2.0, 2.0, 2.0;;; }\n  }\n}\n";
+  dir.write("model.x", text);
+  auto r = prepare_model(dir.path() / "model.x");
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_EQ(r->model.animation_sets.size(), 3u);
+  ASSERT_TRUE(select_set(r->model, "Slide"));
+  anim::AnimationController& c = r->controller();
+  EXPECT_EQ(c.track_animation_set(0)->name(), "Slide");
+  for (std::size_t t = 1; t < c.maxima().tracks; ++t) EXPECT_EQ(c.track_animation_set(t), nullptr);
+  for (const std::string name : {"(unnamed)", ""}) {
+    SCOPED_TRACE("--set '" + name + "'");
+    ASSERT_TRUE(select_set(r->model, name));
+    ASSERT_NE(c.track_animation_set(0), nullptr);
+    EXPECT_EQ(c.track_animation_set(0)->name(), "");
+    EXPECT_EQ(c.track_animation_set(0)->period_s(), 2.0);
+    EXPECT_EQ(longest_enabled_period(c), 2.0);
+  }
+  auto unknown = select_set(r->model, "Run");
+  ASSERT_FALSE(unknown);
+  EXPECT_EQ(unknown.error().message,
+            (dir.path() / "model.x").string() +
+                ": no animation set named \"Run\" (the model has: \"Slide\", \"Back\", (unnamed))");
+  // Without an unnamed set, "(unnamed)" is just an unknown name.
+  auto two = prepare(dir, R"({"model": "model.x"})");
+  ASSERT_TRUE(two) << two.error().message;
+  auto none = select_set(two->model, "(unnamed)");
+  ASSERT_FALSE(none);
+  EXPECT_NE(none.error().message.find("no animation set named \"(unnamed)\""), std::string::npos)
+      << none.error().message;
+}
+
 TEST(PrepareScene, AnimationFileNamingFramesTheModelLacksIsAWarning) {
   TempDir dir;
   const auto clip =
