@@ -26,6 +26,32 @@ std::string str(std::string_view s) {
   return json_string(valid_utf8(s));
 }
 
+// The JSON text `json` (valid UTF-8) with '<', '>' and '&' written as \u003c, \u003e, \u0026 and
+// U+2028, U+2029 as \u2028, \u2029: the same value, but no string in it can end a <script>
+// ("</script>"), open an HTML comment ("<!--") or, in JavaScript before ES2019, end a line. JSON
+// holds these characters only inside strings, where a \u escape means the character itself.
+std::string script_safe(std::string_view json) {
+  std::string out;
+  out.reserve(json.size());
+  for (std::size_t i = 0; i < json.size(); ++i) {
+    const char c = json[i];
+    if (c == '<') {
+      out += "\\u003c";
+    } else if (c == '>') {
+      out += "\\u003e";
+    } else if (c == '&') {
+      out += "\\u0026";
+    } else if (c == '\xE2' && i + 2 < json.size() && json[i + 1] == '\x80' &&
+               (json[i + 2] == '\xA8' || json[i + 2] == '\xA9')) {
+      out += json[i + 2] == '\xA8' ? "\\u2028" : "\\u2029";  // UTF-8 E2 80 A8 / A9
+      i += 2;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 // A relative URL for a relative path: '/' separators, every byte outside the unreserved set
 // percent-encoded (a '#' or '?' or space in a file name must not end the path).
 std::string url_for(const fs::path& relative) {
@@ -202,9 +228,7 @@ Expected<std::string> page_data_js(const PageInput& input,
   const Timeline& timeline = *input.timeline;
 
   std::ostringstream o;
-  o << "// The data of an xanim behaviour page (schema xanim-page/1); written by xanim, read by\n"
-       "// page.js. \"timeline\" is exactly what `xanim timeline --json` prints for the scene.\n"
-       "window.xanimPage = {\n";
+  o << "{\n";
   o << "\"schema\": \"xanim-page/1\",\n";
   o << "\"title\": " << str(default_title(input)) << ",\n";
   o << "\"source\": " << str(input.source) << ",\n";
@@ -289,10 +313,14 @@ Expected<std::string> page_data_js(const PageInput& input,
     o << "null";
   }
   o << ",\n";
-  // Verbatim, so the page shows exactly what `xanim timeline --json` prints.
+  // As `xanim timeline --json` prints it (script_safe changes no value), so the page shows that.
   o << "\"timeline\": " << timeline_json(timeline, false);
-  o << "};\n";
-  return valid_utf8(o.str());
+  o << "}";
+  return "// The data of an xanim behaviour page (schema xanim-page/1); written by xanim, read by\n"
+         "// page.js. \"timeline\" is what `xanim timeline --json` prints for the scene, but for\n"
+         "// the characters HTML treats specially, written as \\u escapes here as everywhere.\n"
+         "window.xanimPage = " +
+         script_safe(valid_utf8(o.str())) + ";\n";
 }
 
 PageInput page_input_for(const PreparedScene& scene, const Timeline& timeline,

@@ -88,6 +88,8 @@ Expected<PageSummary> write_page(const PageInput& input, const std::filesystem::
 
 // The page's data (the text of data.js) for `input`, with images referred to by `image_src`
 // (parallel to input.images, paths relative to the page). Exposed for tests; write_page uses it.
+// Strings are valid UTF-8 (invalid bytes become U+FFFD) and safe inside a <script>: every '<',
+// '>', '&', U+2028 and U+2029 is a \u escape, so no name can end the script or open a comment.
 Expected<std::string> page_data_js(const PageInput& input,
                                    const std::vector<std::string>& image_src,
                                    const std::vector<std::pair<int, int>>& image_size,

@@ -355,6 +355,64 @@ TEST_F(PageWriterTest, NamesThatAreNotUtf8BecomeReplacementCharacters) {
   EXPECT_EQ(data["title"], "bad \xEF\xBF\xBD");
 }
 
+// Issue 29: every string from a file is data, never markup. In data.js no '<', '>', '&' or
+// U+2028/2029 appears raw (a name cannot end a <script> or open a comment, even were the data
+// inlined); every string reads back exactly. index.html's title is HTML-escaped.
+TEST_F(PageWriterTest, HostileNamesAreEscapedForScriptsAndMarkup) {
+  const std::string script = "</script><script>window.pwned=1</script>";
+  const std::string img = "<img src=x onerror=\"window.pwned=2\">";
+  const std::string comment = "<!-- a & b 'q' \"dq\" \xE2\x80\xA8 \xE2\x80\xA9 -->";
+  Timeline tl = small_timeline(true);
+  for (FrameRecord& f : tl.frames) {
+    f.tracks[0].set = script;
+    for (CallbackRecord& c : f.callbacks) {
+      c.set = script;
+      c.label = img;
+    }
+    f.outputs[0].name = comment;
+  }
+  anim::xfile::InfoReport info;
+  info.file = "models/" + img + ".x";
+  anim::xfile::FrameInfo frame;
+  frame.name = script;
+  info.frame_tree.push_back(frame);
+  info.warnings.push_back({anim::xfile::WarningKind::ignored_object, comment + " " + script});
+  PageInput input;
+  input.title = script;
+  input.source = "scenes/" + img + "/scene.json";
+  input.model = "scenes/" + img + "/" + comment + ".x";
+  input.timeline = &tl;
+  input.info = &info;
+  input.outputs = {comment};
+  ASSERT_TRUE(write_page(input, dir_ / "page"));
+  const std::string text = read_bytes(dir_ / "page" / "data.js");
+  const std::string body = text.substr(text.find("window.xanimPage = "));
+  for (const std::string raw : {"<", ">", "&", "\xE2\x80\xA8", "\xE2\x80\xA9"}) {
+    EXPECT_EQ(body.find(raw), std::string::npos) << "raw '" << raw << "' in data.js";
+  }
+  EXPECT_NE(body.find("\\u003c/script\\u003e"), std::string::npos);
+  EXPECT_NE(body.find("\\u2028"), std::string::npos);
+  const json data = parse_data_js(text);
+  ASSERT_TRUE(data.is_object());
+  EXPECT_EQ(data["title"], script);
+  EXPECT_EQ(data["source"], input.source);
+  EXPECT_EQ(data["model"], input.model);
+  const json& frame1 = data["timeline"]["frames"][1];
+  EXPECT_EQ(frame1["tracks"][0]["set"], script);
+  EXPECT_EQ(frame1["callbacks"][0]["label"], img);
+  EXPECT_EQ(data["outputs"][0]["name"], comment);
+  EXPECT_EQ(data["info"]["file"], info.file);
+  EXPECT_EQ(data["info"]["frame_tree"][0]["name"], script);
+  EXPECT_EQ(data["info"]["warnings"][0]["message"], info.warnings[0].message);
+  // The same value as `timeline --json` prints (which escapes only what JSON needs).
+  EXPECT_EQ(data["timeline"], json::parse(timeline_json(tl, false)));
+  const std::string html = read_bytes(dir_ / "page" / "index.html");
+  EXPECT_EQ(html.find(script), std::string::npos);
+  EXPECT_NE(html.find("<h1 id=\"title\">&lt;/script&gt;&lt;script&gt;window.pwned=1&lt;/script&gt;"
+                      "</h1>"),
+            std::string::npos);
+}
+
 TEST_F(PageWriterTest, TitleDefaultsToTheScenesFolder) {
   const Timeline tl = small_timeline(false);
   PageInput input;
