@@ -519,6 +519,7 @@ void setup_page(CLI::App& app, RenderOptions& o) {
       "Render a model's animation and write its behaviour page (DIR/index.html): the frames "
       "with a scrubber, the controller's state at each frame, the timeline plot, the tables");
   o.frames_in_page = true;
+  o.verb = "page";
   add_render_flags(sub, o);
   sub->add_option("-o,--output-dir", o.page, "the page's folder (frames go to DIR/frames/)")
       ->required();
@@ -582,7 +583,7 @@ int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
   prepared.last_frame = summary.plan.frames.last;
   auto timeline = scenes::record_timeline(prepared, !o.page_outputs.empty());
   if (!timeline) {
-    std::fprintf(stderr, "xanim: page: %s\n", timeline.error().message.c_str());
+    std::fprintf(stderr, "xanim %s: page: %s\n", o.verb.c_str(), timeline.error().message.c_str());
     return kExitInput;
   }
   // The model's tables: the file as loaded, with the same animation files (as `xanim info`).
@@ -598,7 +599,8 @@ int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
     }
   }
   if (!file_model) {
-    std::fprintf(stderr, "xanim: page: %s\n", file_model.error().message.c_str());
+    std::fprintf(stderr, "xanim %s: page: %s\n", o.verb.c_str(),
+                 file_model.error().message.c_str());
     return kExitInput;
   }
   const anim::xfile::InfoReport info = anim::xfile::make_info(*file_model);
@@ -615,7 +617,8 @@ int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
   input.outputs = o.page_outputs;
   auto written = scenes::write_page(input, o.page);
   if (!written) {
-    std::fprintf(stderr, "xanim: page: %s: %s\n", o.page.c_str(), written.error().message.c_str());
+    std::fprintf(stderr, "xanim %s: page: %s: %s\n", o.verb.c_str(), o.page.c_str(),
+                 written.error().message.c_str());
     return kExitOutput;
   }
   if (!o.quiet) {

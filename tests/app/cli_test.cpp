@@ -1073,7 +1073,7 @@ TEST(CliPage, UnknownOutputsFailBeforeAnyFrameRenders) {
   const CliRun page =
       xanim({"page", dir / "s.json", "-o", dir / "pg", "--outputs", "Box,Nope", "--quiet"});
   EXPECT_EQ(page.code, 2);
-  EXPECT_TRUE(contains(page.err, "--outputs Nope")) << page.err;
+  EXPECT_TRUE(contains(page.err, "xanim page: --outputs Nope")) << page.err;
   EXPECT_TRUE(contains(page.err, "it has: Root, Box")) << page.err;
   EXPECT_FALSE(fs::exists(dir / "pg")) << "frames were rendered before the check";
   const CliRun render =
@@ -1083,6 +1083,50 @@ TEST(CliPage, UnknownOutputsFailBeforeAnyFrameRenders) {
   EXPECT_TRUE(contains(render.err, "--outputs Lid")) << render.err;
   EXPECT_FALSE(fs::exists(dir / "o")) << "frames were rendered before the check";
   EXPECT_FALSE(fs::exists(dir / "pg2"));
+}
+
+// Issue 29: the page shows the paths the user gave, never made absolute or canonical: the model
+// and an --anim clip as typed (a relative path with ./ and .. kept), a scene file's model and
+// clips resolved against the scene's folder, lexically.
+TEST(CliPage, PathsAreShownAsGiven) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  XFile clip;
+  clip.sets.push_back({"Back", 30.0, {{"Box", {}, {{0, {0, 0, 0}}, {30, {2, 0, 0}}}, {}}}});
+  fs::create_directories(dir / "sub");
+  xanim::test::write(dir / "clip.x", clip);
+  // Relative to the test's working folder, through sub/.. and ./.
+  const std::string rel = fs::relative(dir.path(), fs::current_path()).string();
+  const std::string model = rel + "/sub/../a.x", anim = rel + "/./clip.x";
+  const CliRun r = xanim({"page", model, "--anim", anim, "-o", dir / "pg", "--frames", "0",
+                          "--size", "32x18", "--spp", "1", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto data_of = [](const fs::path& page_dir) {
+    const std::string text = xanim::test::read_bytes(page_dir / "data.js");
+    const std::size_t at = text.find("window.xanimPage = ");
+    const std::size_t end = text.rfind("};");
+    return nlohmann::json::parse(text.substr(at + 19, end + 1 - (at + 19)));
+  };
+  const nlohmann::json data = data_of(dir / "pg");
+  EXPECT_EQ(data["source"], model);
+  EXPECT_EQ(data["model"], "");  // the source is the model
+  EXPECT_EQ(data["info"]["file"], model);
+  ASSERT_EQ(data["info"]["animation_sets"].size(), 2u);
+  EXPECT_TRUE(data["info"]["animation_sets"][0]["file"].is_null());
+  EXPECT_EQ(data["info"]["animation_sets"][1]["file"], anim);
+  // A scene file: its own path as typed; its model and clip against its folder, lexically.
+  write_text(dir / "sub/s.json",
+             R"({"model": "./../a.x", "animation_files": [{"file": "../clip.x"}],
+    "timeline": {"frames": "0-0"}, "render": {"size": "32x18", "spp": 1}})");
+  const std::string scene = rel + "/./sub/s.json";
+  const CliRun s = xanim({"page", scene, "-o", dir / "pg2", "--quiet"});
+  ASSERT_EQ(s.code, 0) << s.err;
+  const nlohmann::json sd = data_of(dir / "pg2");
+  EXPECT_EQ(sd["source"], scene);
+  EXPECT_EQ(sd["model"], (fs::path(rel) / "a.x").lexically_normal().string());
+  EXPECT_EQ(sd["info"]["animation_sets"][1]["file"],
+            (fs::path(rel) / "clip.x").lexically_normal().string());
+  EXPECT_FALSE(fs::path(sd["model"].get<std::string>()).is_absolute());
 }
 
 // Two sets and an unnamed one: Slide (Box −1 → 1 → −1 over 2 s), Back (Box 0 → 2 over 1 s),

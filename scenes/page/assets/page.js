@@ -29,11 +29,37 @@
 
   // ---- small helpers ---------------------------------------------------------------------
 
-  // Every number is shown as JavaScript prints it: the shortest text that reads back as the
-  // same double, i.e. every digit the JSON holds.
+  // Numbers are shown to 6 significant digits (integers in full): enough to read, and the same
+  // text whatever the last bits of a double. Every digit the JSON holds (JavaScript's String(),
+  // the shortest text that reads back as the same double) is the element's title, shown on
+  // hover, wherever the two differ; state cells also carry the value in data-value.
   function show(v) {
     if (v === null || v === undefined) return '\u2014';
-    return String(v);
+    if (typeof v !== 'number' || Number.isInteger(v) || !Number.isFinite(v)) return String(v);
+    return String(Number(v.toPrecision(6)));
+  }
+
+  function exact(v) {
+    return v === null || v === undefined ? '\u2014' : String(v);
+  }
+
+  // {text, title} for h() of a label written by make(format): the text with show, the title
+  // with exact (none where they agree).
+  function label(make) {
+    const text = make(show);
+    const full = make(exact);
+    return { text: text, title: full === text ? null : full };
+  }
+
+  // A cell's attributes for the number v (class "num" unless given, an optional unit).
+  function numAttrs(v, unit, cls) {
+    return Object.assign({ class: cls === undefined ? 'num' : cls },
+                         label((f) => f(v) + (unit || '')));
+  }
+
+  // Sets are named as `xanim info` names them: a set without a name is "(unnamed)".
+  function setName(name) {
+    return name === '' ? '(unnamed)' : name;
   }
 
   function h(tag, attrs, ...children) {
@@ -63,10 +89,14 @@
     return e;
   }
 
-  // A value cell of the state panel: visible text plus the exact JSON value for tests.
+  // A value cell of the state panel: visible text plus the exact JSON value for tests; a number
+  // (or a list of numbers) shown with fewer digits than it holds has them all as its title.
   function valueCell(tag, field, value, extra) {
-    const attrs = Object.assign({ 'data-field': field, 'data-value': JSON.stringify(value) },
-                                extra || {});
+    const numbers = typeof value === 'number' ? [value] :
+      (Array.isArray(value) && value.every((v) => typeof v === 'number') ? value : []);
+    const full = numbers.map(exact).join(', ');
+    const attrs = Object.assign({ 'data-field': field, 'data-value': JSON.stringify(value),
+      title: full !== numbers.map(show).join(', ') ? full : null }, extra || {});
     return h(tag, attrs);
   }
 
@@ -95,9 +125,9 @@
     return out;
   }
 
+  // Tick values are sums of a nice step: shown to 6 digits, the sums' rounding noise goes.
   function tickText(v) {
-    const r = Math.round(v * 1000) / 1000;
-    return String(r);
+    return show(v);
   }
 
   // ---- derived facts -------------------------------------------------------------------
@@ -172,16 +202,22 @@
 
   function drawHeader() {
     const facts = document.getElementById('facts');
-    const add = (k, v) => { if (v !== '' && v !== null && v !== undefined) facts.append(
-      h('div', null, h('dt', { text: k }), h('dd', { text: v }))); };
+    // `v`: a text, or {text, title} (label()).
+    const add = (k, v) => {
+      const attrs = typeof v === 'string' || v === null || v === undefined ? { text: v } : v;
+      if (attrs.text === '' || attrs.text === null || attrs.text === undefined) return;
+      facts.append(h('div', null, h('dt', { text: k }), h('dd', attrs)));
+    };
     add('source', data.source);
     add('model', data.model);
-    add('fps', show(fps));
+    add('fps', label((f) => f(fps)));
     add('frames', frames[0].frame + '\u2013' + frames[frames.length - 1].frame + ' (' +
       frames.length + ')');
-    add('time', show(t0) + ' \u2013 ' + show(times[times.length - 1]) + ' s');
+    add('time', label((f) => f(t0) + ' \u2013 ' + f(times[times.length - 1]) + ' s'));
     add('tracks', String(trackCount));
-    if (data.reset_time_at !== null) add('reset_time_at', show(data.reset_time_at) + ' s');
+    if (data.reset_time_at !== null) {
+      add('reset_time_at', label((f) => f(data.reset_time_at) + ' s'));
+    }
     add('images', imagedIndices.length === frames.length ? 'every frame' :
       imagedIndices.length + ' of ' + frames.length + ' frames');
   }
@@ -204,7 +240,9 @@
   function showImage(i) {
     const f = frames[i];
     const im = images.get(f.frame);
-    badge.textContent = 'frame ' + f.frame + '  \u00b7  t = ' + show(f.time) + ' s';
+    const badgeText = label((n) => 'frame ' + f.frame + '  \u00b7  t = ' + n(f.time) + ' s');
+    badge.textContent = badgeText.text;
+    badge.title = badgeText.title || '';
     if (im) {
       img.hidden = false;
       movie.hidden = true;
@@ -247,9 +285,11 @@
 
   function drawReadout(i) {
     const f = frames[i];
+    const clock = label((n) => 't = ' + n(f.time) + ' s   global time = ' + n(f.global_time) +
+      ' s');
     readout.replaceChildren(
       h('b', { text: 'frame ' + f.frame }), '  (' + (i + 1) + ' of ' + frames.length + ')   ',
-      't = ' + show(f.time) + ' s   global time = ' + show(f.global_time) + ' s');
+      h('span', clock));
   }
 
   // ---- state panel -------------------------------------------------------------------------
@@ -292,7 +332,8 @@
       };
       cell('track', null, h('span', null, h('span', { class: 'swatch',
         style: 'background:' + trackColor(t.track) }), String(t.track)));
-      cell('set', null, t.set === null ? h('span', { class: 'empty', text: 'empty' }) : t.set);
+      cell('set', null, t.set === null ? h('span', { class: 'empty', text: 'empty' }) :
+        setName(t.set));
       cell('enable', null, chip(t.enable ? 'on' : 'off', t.enable ? 'on' : 'off'));
       cell('weight', 'num', show(t.weight));
       cell('speed', 'num', show(t.speed));
@@ -321,7 +362,7 @@
         };
         li.append(h('div', { class: 'label' }, field('label', cbLabel(cb))));
         li.append(h('div', { class: 'sub' }, 'track ', field('track', String(cb.track)),
-          ' \u00b7 set ', field('set', cb.set), ' \u00b7 global time ',
+          ' \u00b7 set ', field('set', setName(cb.set)), ' \u00b7 global time ',
           field('global_time', show(cb.global_time)), ' s \u00b7 position ',
           field('position', show(cb.position)), ' s'));
         list.append(li);
@@ -524,7 +565,7 @@
         s('line', { x1: x, x2: x, y1: y, y2: y + lane, stroke: color, 'stroke-width': 1.5 }, g);
         const m = s('path', { d: 'M' + (x - 4.5) + ' ' + y + 'L' + (x + 4.5) + ' ' + y + 'L' + x +
           ' ' + (y + 7) + 'Z', fill: color, 'data-callback-time': c.time }, g);
-        s('title', { text: cbLabel(c.cb) + ' at global time ' + show(c.cb.global_time) +
+        s('title', { text: cbLabel(c.cb) + ' at global time ' + exact(c.cb.global_time) +
           ' s (frame ' + c.frame + ')' }, m);
         // The first of three rows where the label fits after the previous one; none fits: the
         // marker's tooltip still names it.
@@ -554,9 +595,11 @@
     for (const r of resets) {
       const x = xOf(r.time, width);
       s('line', { class: 'reset', x1: x, x2: x, y1: 2, y2: axisY }, g);
-      s('text', { class: 'reset-label', x: x + 4, y: 26,
-        text: 'ResetTime: global time ' + show(r.global) + ' s \u2265 reset_time_at ' +
-          show(data.reset_time_at) + ' s' }, g);
+      const resetText = label((n) => 'ResetTime: global time ' + n(r.global) +
+        ' s \u2265 reset_time_at ' + n(data.reset_time_at) + ' s');
+      const resetLabel = s('text', { class: 'reset-label', x: x + 4, y: 26,
+        text: resetText.text }, g);
+      if (resetText.title) s('title', { text: resetText.title }, resetLabel);
     }
     if (data.reset_time_at !== null && resets.length === 0) {
       // Never reached in these frames: where it would be, in the first cycle, if in range.
@@ -564,8 +607,9 @@
       if (t >= t0 && t <= t1) {
         const x = xOf(t, width);
         s('line', { class: 'reset', x1: x, x2: x, y1: 2, y2: axisY }, g);
-        s('text', { class: 'reset-label', x: x + 4, y: 26, text: 'reset_time_at ' +
-          show(data.reset_time_at) + ' s' }, g);
+        const atText = label((n) => 'reset_time_at ' + n(data.reset_time_at) + ' s');
+        const atLabel = s('text', { class: 'reset-label', x: x + 4, y: 26, text: atText.text }, g);
+        if (atText.title) s('title', { text: atText.title }, atLabel);
       }
     }
 
@@ -602,10 +646,12 @@
     placeCursor(view.index);
 
     const note = document.getElementById('plot-note');
-    note.textContent = 'Lines are sampled at the frames (' + show(fps) + ' fps). Event spans ' +
-      'and callback markers are at their exact times' + (resets.length ?
+    const noteText = label((n) => 'Lines are sampled at the frames (' + n(fps) + ' fps). ' +
+      'Event spans and callback markers are at their exact times' + (resets.length ?
       '; each ResetTime re-arms the events, so they recur.' : '.') +
-      ' Click anywhere to seek to the nearest frame.';
+      ' Click anywhere to seek to the nearest frame.');
+    note.textContent = noteText.text;
+    note.title = noteText.title || '';
   }
 
   function svgX(svg, ev) {
@@ -627,10 +673,11 @@
   }
 
   function describeEvent(e) {
-    let v = e.type === 'enable' ? (e.value ? 'enable' : 'disable') : e.type + ' \u2192 ' + show(e.value);
+    let v = e.type === 'enable' ? (e.value ? 'enable' : 'disable') :
+      e.type + ' \u2192 ' + exact(e.value);
     if (e.track !== null) v = 'track ' + e.track + ': ' + v;
-    v += ' at ' + show(e.start) + ' s';
-    if (e.duration > 0) v += ' over ' + show(e.duration) + ' s (' + (transitions.get(e.handle) ||
+    v += ' at ' + exact(e.start) + ' s';
+    if (e.duration > 0) v += ' over ' + exact(e.duration) + ' s (' + (transitions.get(e.handle) ||
       '') + ')';
     return v;
   }
@@ -662,6 +709,35 @@
     return [Math.atan2(r02, r22) * deg, Math.asin(sp) * deg, Math.atan2(r10, r11) * deg];
   }
 
+  // Yaw / pitch / roll over time without the jumps of their principal values: atan2 wraps yaw
+  // and roll at ±180°, and as a rotation carries pitch past ±90° asin folds it back while yaw
+  // and roll jump by 180°. Each frame takes, of the triples that describe its rotation —
+  // (yaw, pitch, roll) and (yaw + 180°, 180° − pitch, roll + 180°), each angle plus any whole
+  // turn — the one nearest the previous frame's (the first frame keeps its principal values).
+  // Only the plotted angles change: the quaternions on the page and in data.js are as mixed.
+  function unwrapEuler(list) {
+    const out = [];
+    for (const e of list) {
+      const prev = out.length ? out[out.length - 1] : null;
+      if (prev === null) {
+        out.push(e.slice());
+        continue;
+      }
+      let best = null;
+      let bestDistance = Infinity;
+      for (const c of [e, [e[0] + 180, 180 - e[1], e[2] + 180]]) {
+        const near = c.map((a, k) => a - 360 * Math.round((a - prev[k]) / 360));
+        const distance = near.reduce((sum, a, k) => sum + Math.abs(a - prev[k]), 0);
+        if (distance < bestDistance) {
+          best = near;
+          bestDistance = distance;
+        }
+      }
+      out.push(best);
+    }
+    return out;
+  }
+
   const outputCharts = [];  // {svg, width, cursor}
   const OUTPUT_LEFT = 56;
 
@@ -684,7 +760,7 @@
       block.append(current);
       const grid = h('div', { class: 'output-grid' });
       block.append(grid);
-      const euler = out.rotation.map(eulerDeg);
+      const euler = unwrapEuler(out.rotation.map(eulerDeg));
       const comp = (arr, k) => arr.map((v) => v[k]);
       const xyz = ['#d92d20', '#0ca678', '#2f6fde', '#475467'];
       const charts = [
@@ -747,8 +823,8 @@
       if (!table) continue;
       table.replaceChildren();
       const row = (name, field, values, unit) => {
-        const td = h('td', { class: 'num', 'data-field': field, 'data-value': JSON.stringify(values),
-          text: values.map(show).join(',  ') + (unit || '') });
+        const td = valueCell('td', field, values, { class: 'num' });
+        td.textContent = values.map(show).join(',  ') + (unit || '');
         table.append(h('tr', null, h('th', { text: name }), td));
       };
       row('S', 'scale', out.scale[i]);
@@ -780,11 +856,11 @@
         h('td', null, h('span', { class: 'swatch', style: 'background:' +
           (EVENT_COLORS[e.type] || '#475467') }), e.type),
         h('td', { text: e.track === null ? '\u2014' : String(e.track) }),
-        h('td', { class: 'num', text: show(e.value) }),
-        h('td', { class: 'num', text: show(e.start) }),
-        h('td', { class: 'num', text: show(e.duration) }),
+        h('td', numAttrs(e.value)),
+        h('td', numAttrs(e.start)),
+        h('td', numAttrs(e.duration)),
         h('td', { text: e.duration > 0 ? (transitions.get(e.handle) || '') : '\u2014' }),
-        h('td', { class: 'num', text: show(occ.startTime) }),
+        h('td', numAttrs(occ.startTime)),
         h('td', null, frameLink(frames[occ.index].frame))));
     }
     // Events that never left "pending" in these frames.
@@ -793,8 +869,8 @@
       body.append(h('tr', { class: 'dim', 'data-event': handle },
         h('td', { text: String(handle) }), h('td', { text: e.type }),
         h('td', { text: e.track === null ? '\u2014' : String(e.track) }),
-        h('td', { class: 'num', text: show(e.value) }), h('td', { class: 'num', text: show(e.start) }),
-        h('td', { class: 'num', text: show(e.duration) }),
+        h('td', numAttrs(e.value)), h('td', numAttrs(e.start)),
+        h('td', numAttrs(e.duration)),
         h('td', { text: e.duration > 0 ? (transitions.get(handle) || '') : '\u2014' }),
         h('td', { colspan: 2, class: 'empty', text: 'not reached in these frames' })));
     }
@@ -818,10 +894,10 @@
         h('td', { class: 'nowrap' }, h('span', { class: 'swatch', style: 'background:' +
           labelColor(cbLabel(c.cb)) }), cbLabel(c.cb)),
         h('td', { text: String(c.cb.track) }),
-        h('td', { text: c.cb.set }),
-        h('td', { class: 'num', text: show(c.cb.global_time) }),
-        h('td', { class: 'num', text: show(c.cb.position) }),
-        h('td', { class: 'num', text: show(c.time) })));
+        h('td', { text: setName(c.cb.set) }),
+        h('td', numAttrs(c.cb.global_time)),
+        h('td', numAttrs(c.cb.position)),
+        h('td', numAttrs(c.time))));
     }
     table.append(body);
   }
@@ -893,25 +969,27 @@
     right.append(h('h3', { text: 'Animation sets' }));
     const sets = h('table', { class: 'data', id: 'sets-table' });
     sets.append(h('thead', null, h('tr', null, ...['set', 'period (s)', 'period (ticks)',
-      'ticks / s', 'playback', 'animations', 'keys S / R / T', 'key types'].map((t, k) =>
-      h('th', { class: k === 0 || k === 4 || k === 7 ? null : 'num', text: t })))));
+      'ticks / s', 'playback', 'animations', 'keys S / R / T', 'key types', 'from'].map((t, k) =>
+      h('th', { class: k === 0 || k === 4 || k >= 7 ? null : 'num', text: t })))));
     const sb = h('tbody');
     for (const st of info.animation_sets) {
       sb.append(h('tr', { 'data-set': st.name },
-        h('td', { class: st.name === '' ? 'empty' : null, text: st.name === '' ? '(unnamed)' : st.name }),
-        h('td', { class: 'num', text: show(st.period_s) }),
-        h('td', { class: 'num', text: show(st.period_ticks) }),
-        h('td', { class: 'num', text: show(st.ticks_per_second) +
-          (st.ticks_per_second_defaulted ? ' (default)' : '') +
-          (st.ticks_per_second_overridden ? ' (override)' : '') }),
+        h('td', { class: st.name === '' ? 'empty' : null, text: setName(st.name) }),
+        h('td', numAttrs(st.period_s)),
+        h('td', numAttrs(st.period_ticks)),
+        h('td', numAttrs(st.ticks_per_second, (st.ticks_per_second_defaulted ? ' (default)' : '') +
+          (st.ticks_per_second_overridden ? ' (override)' : ''))),
         h('td', { text: st.playback }),
         h('td', { class: 'num', text: String(st.animations) }),
         h('td', { class: 'num', text: st.keys.scale + ' / ' + st.keys.rotation + ' / ' +
           st.keys.translation }),
-        h('td', { text: st.key_types.join(', ') })));
+        h('td', { text: st.key_types.join(', ') }),
+        // The animation file it came from, as given (a scene's resolved against its folder).
+        h('td', st.file === null || st.file === undefined ?
+          { class: 'empty', text: 'the model' } : { 'data-field': 'file', text: st.file })));
     }
     if (info.animation_sets.length === 0) {
-      sb.append(h('tr', null, h('td', { colspan: 8, class: 'empty', text: 'no animation sets' })));
+      sb.append(h('tr', null, h('td', { colspan: 9, class: 'empty', text: 'no animation sets' })));
     }
     sets.append(sb);
     right.append(h('div', { class: 'table-wrap' }, sets));
@@ -932,7 +1010,7 @@
     for (let t = 0; t < trackCount; ++t) {
       const set = frames[0].tracks[t].set;
       legend.append(h('span', null, h('span', { class: 'swatch', style: 'background:' +
-        trackColor(t) }), 'T' + t + ' ' + (set === null ? '(empty)' : set)));
+        trackColor(t) }), 'T' + t + ' ' + (set === null ? '(empty)' : setName(set))));
     }
   }
 

@@ -17,8 +17,8 @@ if(TARGET xanim_pipeline)
     static_server.cpp static_server.h
   )
   target_link_libraries(xanim_page_browser_tests PRIVATE xanim::page xanim::pipeline
-                        PkgConfig::OIIO nlohmann_json::nlohmann_json GTest::gtest_main
-                        Threads::Threads xanim_warnings)
+                        xanim::test_support_xfile PkgConfig::OIIO nlohmann_json::nlohmann_json
+                        GTest::gtest_main Threads::Threads xanim_warnings)
   target_compile_definitions(xanim_page_browser_tests PRIVATE
                              XANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # One browser for the whole suite (started once in SetUpTestSuite): run the suite as one

@@ -25,16 +25,20 @@
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
 #include "scenes/page/page_writer.h"
+#include "scenes/pipeline/model_scene.h"
 #include "scenes/pipeline/render_job.h"
 #include "scenes/pipeline/scene_render.h"
 #include "tests/scenes/page/devtools.h"
 #include "tests/scenes/page/static_server.h"
+#include "tests/support/xfile_bytes.h"
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -152,7 +156,8 @@ Built build_page(const std::string& name, const std::vector<long>& frames,
 // The state panel as the page shows it: every [data-field] value with its text.
 const char* const kReadState = R"JS((() => {
   const q = (root, sel) => [...root.querySelectorAll(sel)];
-  const val = (e) => ({ value: JSON.parse(e.dataset.value), text: e.textContent });
+  const val = (e) => ({ value: JSON.parse(e.dataset.value), text: e.textContent,
+                        title: e.getAttribute('title') });
   const fields = (root) => Object.fromEntries(q(root, '[data-field]').map((e) => [e.dataset.field, val(e)]));
   const img = document.getElementById('frame-image');
   return {
@@ -176,11 +181,45 @@ const char* const kReadState = R"JS((() => {
 })())JS";
 
 // The leading number of a shown text ("57.375 s" -> 57.375), NaN when there is none.
-double shown_number(const json& cell) {
-  const std::string text = cell["text"].get<std::string>();
+double leading_number(const std::string& text) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   return end == text.c_str() ? std::nan("") : v;
+}
+
+// Significant digits of the leading number of `text` ("0.00125 s" -> 3, "57.3205" -> 6).
+int significant_digits(const std::string& text) {
+  int digits = 0;
+  bool leading = true;
+  for (const char c : text) {
+    if (c == '-' || c == '.') continue;
+    if (c < '0' || c > '9') break;
+    if (c == '0' && leading) continue;
+    leading = false;
+    ++digits;
+  }
+  return digits;
+}
+
+// A number as the page shows it (issue 29): 6 significant digits at most, within half a unit of
+// the 6th digit of the value; every digit (JavaScript's String(), which reads back exactly) in
+// the title where the text dropped some, else in the text itself.
+void expect_number_shown(const json& cell, double want, const std::string& what) {
+  SCOPED_TRACE(what);
+  const std::string text = cell["text"].get<std::string>();
+  const double shown = leading_number(text);
+  if (std::fabs(want) >= 1e6 && want == std::floor(want)) {
+    EXPECT_EQ(shown, want) << text;  // integers in full
+    return;
+  }
+  EXPECT_LE(significant_digits(text), 6) << text;
+  EXPECT_LE(std::fabs(shown - want), 5e-6 * std::fabs(want) + 1e-300) << text;
+  if (shown == want) {
+    EXPECT_TRUE(cell["title"].is_null()) << "a title " << cell["title"] << " on " << text;
+  } else {
+    ASSERT_TRUE(cell["title"].is_string()) << "no title on " << text << " for " << want;
+    EXPECT_EQ(leading_number(cell["title"].get<std::string>()), want) << cell["title"];
+  }
 }
 
 // The page's state for `frame` against the timeline JSON's object for it, field by field, in
@@ -194,7 +233,7 @@ void expect_state_matches(const json& shown, const json& want) {
     ASSERT_TRUE(shown["globals"].contains(key)) << key;
     EXPECT_EQ(shown["globals"][key]["value"], want[key]) << key;
     if (want[key].is_number()) {
-      EXPECT_EQ(shown_number(shown["globals"][key]), want[key].get<double>()) << key;
+      expect_number_shown(shown["globals"][key], want[key].get<double>(), key);
     }
   }
   ASSERT_EQ(shown["tracks"].size(), want["tracks"].size());
@@ -205,7 +244,7 @@ void expect_state_matches(const json& shown, const json& want) {
       ASSERT_TRUE(s.contains(key)) << "track " << t << " " << key;
       EXPECT_EQ(s[key]["value"], value) << "track " << t << " " << key;
       if (value.is_number_float() || (value.is_number() && key != "track")) {
-        EXPECT_EQ(shown_number(s[key]), value.get<double>()) << "track " << t << " " << key;
+        expect_number_shown(s[key], value.get<double>(), "track " + std::to_string(t) + " " + key);
       }
     }
   }
@@ -215,7 +254,7 @@ void expect_state_matches(const json& shown, const json& want) {
     for (const auto& [key, value] : want["callbacks"][c].items()) {
       EXPECT_EQ(shown["callbacks"][c][key]["value"], value) << "callback " << c << " " << key;
       if (value.is_number() && key != "track") {
-        EXPECT_EQ(shown_number(shown["callbacks"][c][key]), value.get<double>()) << key;
+        expect_number_shown(shown["callbacks"][c][key], value.get<double>(), key);
       }
     }
   }
@@ -413,11 +452,14 @@ TEST_F(PageBrowserTest, CallbacksEveryCueFrameShowsItsCallbackExactly) {
   auto nav = page.navigate(file_url(*suite_callbacks, "?frame=229"), "document.body.dataset.ready");
   ASSERT_TRUE(nav) << to_string(nav.error());
   auto label = page.eval(
-      "[...document.querySelectorAll('#callbacks-now li [data-field]')].map(e => e.textContent)");
+      "[...document.querySelectorAll('#callbacks-now li [data-field]')].map(e =>"
+      " [e.textContent, e.getAttribute('title')])");
   ASSERT_TRUE(label) << to_string(label.error());
-  // label, track, set, global time (every digit), position.
-  EXPECT_EQ(*label, json({"Splash.wav", "0", "Cues", "57.320508075688764", "60"}));
-  EXPECT_NEAR(std::stod(label->at(3).get<std::string>()), 40.0 + 10.0 * std::sqrt(3.0), 1e-12);
+  // label, track, set, global time (6 digits, every digit on hover), position.
+  EXPECT_EQ(*label, json::parse(R"([["Splash.wav", null], ["0", null], ["Cues", null],
+      ["57.3205", "57.320508075688764"], ["60", null]])"));
+  EXPECT_NEAR(std::stod(label->at(3).at(1).get<std::string>()), 40.0 + 10.0 * std::sqrt(3.0),
+              1e-12);
 }
 
 // A click on the plot at time t seeks to the frame nearest t; the cursor follows. Both scenes,
@@ -540,8 +582,20 @@ TEST_F(PageBrowserTest, TablesLinkToTheirFramesAndShowTheModel) {
     ASSERT_EQ(want["callbacks"].size(), 1u);
     const json& cb = want["callbacks"][0];
     EXPECT_EQ((*rows)[i][2], cb["label"]);
-    EXPECT_EQ(std::stod((*rows)[i][5].get<std::string>()), cb["global_time"].get<double>());
+    EXPECT_NEAR(std::stod((*rows)[i][5].get<std::string>()), cb["global_time"].get<double>(),
+                5e-6 * cb["global_time"].get<double>());
   }
+  // The global-time column: 6 digits, every digit on hover (the Splash at 40 + 10√3 s).
+  auto times = page.eval(
+      "[...document.querySelectorAll('#callbacks-table tbody tr')].map(tr =>"
+      " ({ text: tr.cells[4].textContent, title: tr.cells[4].getAttribute('title') }))");
+  ASSERT_TRUE(times) << to_string(times.error());
+  for (std::size_t i = 0; i < kCallbackFrames.size(); ++i) {
+    const json want = expected_frame(*suite_callbacks, kCallbackFrames[i]);
+    expect_number_shown((*times)[i], want["callbacks"][0]["global_time"].get<double>(),
+                        "callbacks table row " + std::to_string(i));
+  }
+  EXPECT_EQ((*times)[4], json::parse(R"({"text": "57.3205", "title": "57.320508075688764"})"));
   // Clicking the Splash row at 57.32 s opens frame 229.
   auto clicked = page.eval(
       "document.querySelector('#callbacks-table tr[data-frame=\"229\"] a').click();"
@@ -656,6 +710,378 @@ TEST_F(PageBrowserTest, PageWithoutImagesOrModelStillShowsTheState) {
   EXPECT_EQ((*facts)["blend_lane"], 1);
   EXPECT_EQ((*facts)["model"], "No model report on this page.");
   EXPECT_NE((*facts)["outputs"].get<std::string>().find("--outputs"), std::string::npos);
+  const auto problems = page.take_problems();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+}
+
+// --- issue 29: numbers, Euler angles, hostile names -----------------------------------------
+
+// 37 frames at 30000/1001 fps (t_k = k · 1001/30000 s: more digits than a label needs), one track
+// whose weight is 0.1 + 0.2 = 0.30000000000000004, and three outputs turning steadily:
+//   Spin    about +Y by  20°·k   yaw    0 → 720°   (atan2 wraps at ±180°, twice)
+//   Tumble  about +X by  10°·k   pitch  0 → 360°   (asin folds at +90° and −90°)
+//   Twist   about +Z by −15°·k   roll   0 → −540°
+scenes::Timeline turning_timeline() {
+  scenes::Timeline tl;
+  tl.fps = 30000.0 / 1001.0;
+  const double pi = std::acos(-1.0);
+  auto about = [&](double x, double y, double z, double deg) {
+    const double half = deg * pi / 360.0;
+    anim::Srt srt;
+    srt.rotation.x = static_cast<float>(x * std::sin(half));
+    srt.rotation.y = static_cast<float>(y * std::sin(half));
+    srt.rotation.z = static_cast<float>(z * std::sin(half));
+    srt.rotation.w = static_cast<float>(std::cos(half));
+    return srt;
+  };
+  for (int k = 0; k <= 36; ++k) {
+    scenes::FrameRecord f;
+    f.frame = k;
+    f.time_s = k * 1001.0 / 30000.0;
+    f.global_time_s = f.time_s;
+    scenes::TrackState t;
+    t.set = "Turn";
+    t.enable = true;
+    t.weight = 0.1 + 0.2;
+    t.position_s = f.time_s;
+    t.periodic_position_s = f.time_s;
+    f.tracks = {t};
+    f.outputs = {{"Spin", 0, about(0, 1, 0, 20.0 * k)},
+                 {"Tumble", 1, about(1, 0, 0, 10.0 * k)},
+                 {"Twist", 2, about(0, 0, 1, -15.0 * k)}};
+    tl.frames.push_back(std::move(f));
+  }
+  return tl;
+}
+
+fs::path write_turning_page(const fs::path& dir) {
+  const scenes::Timeline tl = turning_timeline();
+  scenes::PageInput input;
+  input.source = "turning.x";
+  input.timeline = &tl;
+  input.outputs = {"Spin", "Tumble", "Twist"};
+  auto written = scenes::write_page(input, dir);
+  EXPECT_TRUE(written) << (written ? "" : to_string(written.error()));
+  return dir / "index.html";
+}
+
+// Numbers read at 6 significant digits (integers in full) everywhere, with every digit the JSON
+// holds on hover (the title); data-value keeps the exact value.
+TEST_F(PageBrowserTest, NumbersShowSixDigitsAndEveryDigitOnHover) {
+  const fs::path index = write_turning_page(*suite_work / "numbers");
+  auto page = open_page();
+  auto nav =
+      page.navigate("file://" + index.string() + "?frame=1", "document.body.dataset.ready === '1'");
+  ASSERT_TRUE(nav) << to_string(nav.error());
+  auto shown = page.eval(kReadState);
+  ASSERT_TRUE(shown) << to_string(shown.error());
+  const json& time = (*shown)["globals"]["time"];
+  EXPECT_EQ(time["text"], "0.0333667 s");
+  EXPECT_EQ(time["title"], "0.03336666666666667");
+  EXPECT_EQ(time["value"], 1001.0 / 30000.0);
+  const json& weight = (*shown)["tracks"][0]["weight"];
+  EXPECT_EQ(weight["text"], "0.3");
+  EXPECT_EQ(weight["title"], "0.30000000000000004");
+  EXPECT_EQ(weight["value"], 0.1 + 0.2);
+  const json& frame = (*shown)["globals"]["frame"];
+  EXPECT_EQ(frame["text"], "1");
+  EXPECT_TRUE(frame["title"].is_null());
+  auto labels = page.eval(
+      "(() => { const dd = [...document.querySelectorAll('#facts div')].map(d =>"
+      "   [d.querySelector('dt').textContent, d.querySelector('dd').textContent,"
+      "    d.querySelector('dd').getAttribute('title')]);"
+      " const badge = document.getElementById('frame-badge');"
+      " const out = document.querySelector('table[data-output-values=\"Spin\"] "
+      "[data-field=rotation]');"
+      " return { facts: Object.fromEntries(dd.map(([k, t, h]) => [k, [t, h]])),"
+      "   badge: [badge.textContent, badge.title],"
+      "   rotation: [out.textContent, out.getAttribute('title'), JSON.parse(out.dataset.value)] };"
+      "})()");
+  ASSERT_TRUE(labels) << to_string(labels.error());
+  EXPECT_EQ((*labels)["facts"]["fps"], json({"29.97", "29.97002997002997"}));
+  EXPECT_EQ((*labels)["facts"]["time"], json({"0 \u2013 1.2012 s", nullptr}));
+  EXPECT_EQ((*labels)["badge"], json({"frame 1  \u00b7  t = 0.0333667 s",
+                                      "frame 1  \u00b7  t = 0.03336666666666667 s"}));
+  // Spin at 20°: y = sin 10° as a float, every digit of its double on hover.
+  const double y = static_cast<float>(std::sin(10.0 * std::acos(-1.0) / 180.0));
+  const json& rotation = (*labels)["rotation"];
+  EXPECT_EQ(rotation[2],
+            json({0, y, 0, static_cast<float>(std::cos(10.0 * std::acos(-1.0) / 180.0))}));
+  char six[32];
+  std::snprintf(six, sizeof six, "%.6g", y);
+  EXPECT_NE(rotation[0].get<std::string>().find(std::string("0,  ") + six + ",  0"),
+            std::string::npos)
+      << rotation[0];
+  EXPECT_NE(rotation[1].get<std::string>().find(json(y).dump()), std::string::npos) << rotation[1];
+  const auto problems = page.take_problems();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+}
+
+// The yaw / pitch / roll curves are unwrapped over time: a steady turn is a straight line past
+// ±180° of yaw or roll and past ±90° of pitch, not a saw tooth; the quaternions stay as mixed.
+TEST_F(PageBrowserTest, EulerAnglesAreUnwrappedOverTime) {
+  const fs::path index = write_turning_page(*suite_work / "euler");
+  auto page = open_page();
+  auto nav = page.navigate("file://" + index.string() + "#frame=30",
+                           "document.body.dataset.ready === '1'");
+  ASSERT_TRUE(nav) << to_string(nav.error());
+  // Every frame's angles as plotted (the page keeps them beside the data: out.euler).
+  auto euler = page.eval("Object.fromEntries(xanimPage.outputs.map(o => [o.name, o.euler]))");
+  ASSERT_TRUE(euler) << to_string(euler.error());
+  struct Want {
+    const char* name;
+    int axis;         // 0 yaw, 1 pitch, 2 roll
+    double step_deg;  // per frame
+  };
+  for (const Want& w : {Want{"Spin", 0, 20.0}, Want{"Tumble", 1, 10.0}, Want{"Twist", 2, -15.0}}) {
+    SCOPED_TRACE(w.name);
+    const json& angles = (*euler)[w.name];
+    ASSERT_EQ(angles.size(), 37u);
+    for (int k = 0; k <= 36; ++k) {
+      for (int a = 0; a < 3; ++a) {
+        // Floats in the quaternion: within 0.05° (asin is steep at ±90° of pitch).
+        EXPECT_NEAR(angles[k][a].get<double>(), a == w.axis ? w.step_deg * k : 0.0, 0.05)
+            << "frame " << k << " angle " << a;
+      }
+    }
+  }
+  // The cursor's table shows the unwrapped angles too: frame 30 is Spin's 600°, not −120°.
+  auto at30 = page.eval(
+      "JSON.parse(document.querySelector('table[data-output-values=\"Spin\"] [data-field=euler]')"
+      ".dataset.value)");
+  ASSERT_TRUE(at30) << to_string(at30.error());
+  EXPECT_NEAR((*at30)[0].get<double>(), 600.0, 0.05);
+  // The plotted yaw path climbs: each point above the previous (SVG y grows downwards).
+  auto ys = page.eval(
+      "[...document.querySelectorAll('[data-output=\"Spin\"] path[data-series=\"yaw (Y)\"]')]"
+      ".map(p => p.getAttribute('d').split(/[ML]/).filter(Boolean).map(xy => Number(xy.split(' "
+      "')[1])))");
+  ASSERT_TRUE(ys) << to_string(ys.error());
+  ASSERT_EQ(ys->size(), 1u);
+  ASSERT_EQ((*ys)[0].size(), 37u);
+  for (std::size_t k = 1; k < 37; ++k) EXPECT_LT((*ys)[0][k], (*ys)[0][k - 1]) << "point " << k;
+  const auto problems = page.take_problems();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+}
+
+// The names a model, its clip and its scene give, hostile or benign (the same page otherwise).
+struct Names {
+  std::string root, arm, mesh, material, texture, set, clip_set, missing, label1, label2, folder,
+      clip;
+};
+
+const Names kHostile = {
+    "<img src=x onerror=\"window.pwned=1\">",
+    "</script><script>window.pwned=2</script>",
+    "<b onmouseover=window.pwned=3>mesh</b>",
+    "&amp; 'q' \"dq\"",
+    "<svg onload=window.pwned=4>.png",
+    "<!-- set & \"quotes\" 'x' -->",
+    "clip</title><script>window.pwned=5</script>",
+    "<iframe src=javascript:window.pwned=6>",
+    "</script><script>window.pwned=7</script>",
+    "<img src=x onerror=window.pwned=8> & \xE2\x80\xA8 line",
+    "<img src=x onerror=window.pwned=9>",
+    "<svg onload=window.pwned=10>.x",
+};
+const Names kBenign = {"Root",  "Arm",       "Body", "Paint", "paint.png", "Wave",
+                       "Reach", "Elsewhere", "step", "stomp", "plain",     "clip.x"};
+
+// A binary .X (names may hold any byte there): Frame root > Frame arm, a one-triangle mesh on
+// root with a textured material, the set `set` moving arm over 1 s at 30 ticks/s; the clip's set
+// moves arm and a frame the model lacks. The scene plays `set` on track 0 with two callbacks.
+// Returns the scene file.
+fs::path write_named_scene(const fs::path& dir, const Names& n) {
+  using test_support::BinaryWriter;
+  const fs::path folder = dir / n.folder;
+  fs::create_directories(folder);
+  const std::initializer_list<double> identity = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  BinaryWriter m;
+  m.name("Frame").name(n.root).open();
+  m.name("FrameTransformMatrix").open().floats(identity).close();
+  m.name("Mesh").name(n.mesh).open().ints({3}).floats({0, 0, 0, 1, 0, 0, 0, 1, 0});
+  m.ints({1, 3, 0, 1, 2});
+  m.name("MeshMaterialList").open().ints({1, 1, 0});
+  m.name("Material").name(n.material).open().floats({1, 0.5, 0.25, 1, 10, 0, 0, 0, 0, 0, 0});
+  m.name("TextureFilename").open().string(n.texture).close();
+  m.close().close();  // Material, MeshMaterialList
+  m.close();          // Mesh
+  m.name("Frame").name(n.arm).open();
+  m.name("FrameTransformMatrix").open().floats(identity).close();
+  m.close().close();  // arm, root
+  m.name("AnimTicksPerSecond").open().ints({30}).close();
+  m.name("AnimationSet").name(n.set).open();
+  m.name("Animation").open().open().name(n.arm).close();
+  m.name("AnimationKey").open().ints({2, 2, 0, 3}).floats({0, 0, 0});
+  m.ints({30, 3}).floats({1, 0, 0}).close();
+  m.close().close();  // Animation, AnimationSet
+  std::ofstream(folder / "model.x", std::ios::binary) << m.file();
+
+  BinaryWriter c;
+  c.name("AnimTicksPerSecond").open().ints({30}).close();
+  c.name("AnimationSet").name(n.clip_set).open();
+  c.name("Animation").open().open().name(n.arm).close();
+  c.name("AnimationKey").open().ints({2, 1, 0, 3}).floats({0, 1, 0}).close();
+  c.close();
+  c.name("Animation").open().open().name(n.missing).close();
+  c.name("AnimationKey").open().ints({2, 1, 0, 3}).floats({0, 2, 0}).close();
+  c.close().close();
+  std::ofstream(folder / n.clip, std::ios::binary) << c.file();
+
+  const json scene = {{"model", "model.x"},
+                      {"animation_files", json::array({{{"file", n.clip}}})},
+                      {"callbacks",
+                       {{n.set, json::array({{{"time_s", 0.25}, {"label", n.label1}},
+                                             {{"time_s", 0.5}, {"label", n.label2}}})}}},
+                      {"tracks", json::array({{{"track", 0}, {"set", n.set}, {"enable", true}}})},
+                      {"timeline", {{"fps", 4}, {"frames", "0-3"}}}};
+  std::ofstream(folder / "scene.json", std::ios::binary) << scene.dump(2);
+  return folder / "scene.json";
+}
+
+// The page `xanim page` writes for that scene (no frames rendered: the names are the point): the
+// scene's timeline with outputs, the model's info report with the loader's warnings and the
+// render's (a missing texture), the outputs' curves of both frames. Returns index.html and the
+// frames where a callback fired.
+struct NamedPage {
+  fs::path index;
+  std::vector<long> callback_frames;
+};
+
+NamedPage write_named_page(const fs::path& dir, const Names& n) {
+  const fs::path scene_file = write_named_scene(dir, n);
+  auto spec = scenes::load_scene_file(scene_file);
+  EXPECT_TRUE(spec) << spec.error().message;
+  if (!spec) return {};
+  auto prepared = scenes::prepare_scene(*spec);
+  EXPECT_TRUE(prepared) << prepared.error().message;
+  if (!prepared) return {};
+  auto timeline = scenes::record_timeline(*prepared, true);
+  EXPECT_TRUE(timeline) << timeline.error().message;
+  if (!timeline) return {};
+  NamedPage out;
+  for (const scenes::FrameRecord& f : timeline->frames) {
+    if (!f.callbacks.empty()) out.callback_frames.push_back(f.frame);
+  }
+  auto model = anim::xfile::load_file(spec->model);
+  EXPECT_TRUE(model) << model.error().message;
+  if (!model) return {};
+  auto added = anim::xfile::add_animation_files(*model, scenes::scene_animation_files(*spec, {}),
+                                                scenes::scene_load_options(*spec, {}));
+  EXPECT_TRUE(added) << added.error().message;
+  anim::xfile::InfoReport info = anim::xfile::make_info(*model);
+  // One list of warnings: the render's (here the missing texture) where the report lacks them.
+  std::vector<std::string> render_warnings;
+  scenes::ConvertOptions convert;
+  convert.texture_dir = spec->model.parent_path();
+  EXPECT_TRUE(scenes::convert_model(*model, convert, &render_warnings));
+  for (const std::string& w : render_warnings) {
+    if (std::none_of(info.warnings.begin(), info.warnings.end(),
+                     [&](const anim::xfile::Warning& have) { return have.message == w; })) {
+      info.warnings.push_back({anim::xfile::WarningKind::material, w});
+    }
+  }
+  scenes::PageInput input = scenes::page_input_for(*prepared, *timeline, &info);
+  input.outputs = {n.root, n.arm};
+  auto written = scenes::write_page(input, dir / "page");
+  EXPECT_TRUE(written) << (written ? "" : to_string(written.error()));
+  out.index = dir / "page" / "index.html";
+  return out;
+}
+
+// Every element of the page as tag(attribute names), in document order: what the page wrote.
+const char* const kStructure = R"JS([...document.querySelectorAll('*')].map(e =>
+  e.tagName + '(' + [...e.attributes].map(a => a.name).sort().join(',') + ')'))JS";
+
+// Issue 29: names, paths, labels and warnings from files are text, never markup. A page whose
+// frame, mesh, material, set and callback names, texture, clip and folder paths are HTML and
+// script (each would set window.pwned) has exactly the elements of the same page with plain
+// names, runs no script but its own, logs nothing, and shows every name literally.
+TEST_F(PageBrowserTest, HostileNamesAreShownAsTextNeverAsMarkup) {
+  const NamedPage hostile = write_named_page(*suite_work / "hostile", kHostile);
+  const NamedPage benign = write_named_page(*suite_work / "benign", kBenign);
+  ASSERT_FALSE(hostile.index.empty());
+  ASSERT_FALSE(benign.index.empty());
+  // The cues at 0.25 and 0.5 s fire in two frames (the same in both pages).
+  ASSERT_EQ(hostile.callback_frames.size(), 2u);
+  ASSERT_EQ(hostile.callback_frames, benign.callback_frames);
+  const std::string query = "?frame=" + std::to_string(hostile.callback_frames[0]);
+  auto page = open_page();
+  // file:// with the folder's name percent-encoded, as a browser's address bar has it.
+  const auto url = [](const fs::path& p) {
+    std::string out = "file://";
+    for (const unsigned char c : p.string()) {
+      if (std::isalnum(c) || c == '/' || c == '.' || c == '-' || c == '_') {
+        out += static_cast<char>(c);
+      } else {
+        char hex[4];
+        std::snprintf(hex, sizeof hex, "%%%02X", c);
+        out += hex;
+      }
+    }
+    return out;
+  };
+  auto nav = page.navigate(url(benign.index) + query, "document.body.dataset.ready === '1'");
+  ASSERT_TRUE(nav) << to_string(nav.error());
+  auto plain = page.eval(kStructure);
+  ASSERT_TRUE(plain) << to_string(plain.error());
+  nav = page.navigate(url(hostile.index) + query, "document.body.dataset.ready === '1'");
+  ASSERT_TRUE(nav) << to_string(nav.error());
+  auto structure = page.eval(kStructure);
+  ASSERT_TRUE(structure) << to_string(structure.error());
+  EXPECT_EQ(*structure, *plain);
+  auto facts = page.eval(R"JS(({
+    pwned: window.pwned === undefined ? null : window.pwned,
+    scripts: [...document.scripts].map(s => s.getAttribute('src')),
+    title: document.title,
+    h1: document.getElementById('title').textContent,
+    header: Object.fromEntries([...document.querySelectorAll('#facts div')].map(d =>
+      [d.querySelector('dt').textContent, d.querySelector('dd').textContent])),
+    tree: [...document.querySelectorAll('#model .tree .fname')].map(e => e.textContent),
+    meshes: [...document.querySelectorAll('#model .tree .mesh')].map(e => e.textContent),
+    sets: [...document.querySelectorAll('#sets-table tbody tr')].map(tr =>
+      [tr.cells[0].textContent, tr.cells[8].textContent]),
+    warnings: [...document.querySelectorAll('#model .warnings li')].map(e => e.textContent),
+    track_set: document.querySelector('#tracks-table td[data-field=set]').textContent,
+    legend: document.getElementById('track-legend').textContent,
+    fired: [...document.querySelectorAll('#callbacks-now [data-field=label]')].map(e => e.textContent),
+    callbacks: [...document.querySelectorAll('#callbacks-table tbody tr')].map(tr =>
+      [tr.cells[1].textContent, tr.cells[3].textContent]),
+    outputs: [...document.querySelectorAll('#outputs h3')].map(e => e.textContent),
+    plot_labels: [...document.querySelectorAll('#plot text')].map(e => e.textContent),
+  }))JS");
+  ASSERT_TRUE(facts) << to_string(facts.error());
+  const json& f = *facts;
+  EXPECT_TRUE(f["pwned"].is_null()) << "a script from a name ran: " << f["pwned"];
+  EXPECT_EQ(f["scripts"], json({"data.js", "page.js"}));
+  const Names& n = kHostile;
+  EXPECT_EQ(f["h1"], n.folder);
+  EXPECT_EQ(f["title"], n.folder + " \u00b7 xanim behaviour page");
+  const fs::path folder = *suite_work / "hostile" / n.folder;
+  EXPECT_EQ(f["header"]["source"], (folder / "scene.json").string());
+  EXPECT_EQ(f["header"]["model"], (folder / "model.x").string());
+  EXPECT_EQ(f["tree"], json({n.root, n.arm}));
+  ASSERT_EQ(f["meshes"].size(), 1u);
+  EXPECT_EQ(f["meshes"][0], "\u25a3 " + n.mesh + " (1 tris)");
+  EXPECT_EQ(f["sets"], json::array({json::array({n.set, "the model"}),
+                                    json::array({n.clip_set, (folder / n.clip).string()})}));
+  const auto warned = [&](const std::string& name) {
+    for (const json& w : f["warnings"]) {
+      if (w.get<std::string>().find(name) != std::string::npos) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(warned(n.missing)) << f["warnings"];
+  EXPECT_TRUE(warned(n.texture)) << f["warnings"];
+  EXPECT_TRUE(warned((folder / n.clip).string())) << f["warnings"];
+  EXPECT_EQ(f["track_set"], n.set);
+  EXPECT_NE(f["legend"].get<std::string>().find(n.set), std::string::npos) << f["legend"];
+  EXPECT_EQ(f["fired"], json({n.label1}));
+  EXPECT_EQ(f["callbacks"],
+            json::array({json::array({n.label1, n.set}), json::array({n.label2, n.set})}));
+  EXPECT_EQ(f["outputs"], json({n.root, n.arm}));
+  const std::string plot = f["plot_labels"].dump();
+  EXPECT_NE(plot.find(json(n.label1).dump()), std::string::npos) << plot;
   const auto problems = page.take_problems();
   EXPECT_TRUE(problems.empty()) << problems.front();
 }
