@@ -13,17 +13,13 @@
 #include <thread>
 #include <vector>
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "pipeline_test_util.h"
-
-extern char** environ;
+#include "tests/support/cli_run.h"
 
 namespace {
 
@@ -32,37 +28,15 @@ using xanim::test::TempDir;
 using xanim::test::XFile;
 using xanim::test::XFrame;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using xanim::test_support::CliRun;
 
-// Starts the binary with stdout/stderr to files in `dir`; returns the pid.
+// The binary under test, run through tests/support/cli_run.h.
 pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
-  std::vector<std::string> all = {XANIM_BINARY};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  EXPECT_EQ(rc, 0) << "cannot start " << argv[0];
-  return rc == 0 ? pid : -1;
+  return xanim::test_support::spawn_program(XANIM_BINARY, args, out, err);
 }
 
 int wait(pid_t pid) {
-  int status = 0;
-  if (waitpid(pid, &status, 0) != pid) return -1;
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + WTERMSIG(status);
+  return xanim::test_support::wait_for(pid);
 }
 
 void write_text(const fs::path& path, const std::string& text) {
@@ -70,18 +44,7 @@ void write_text(const fs::path& path, const std::string& text) {
 }
 
 CliRun xanim(const std::vector<std::string>& args) {
-  static int counter = 0;
-  const fs::path base = fs::temp_directory_path() / ("xanim-cli-" + std::to_string(::getpid()) +
-                                                     "-" + std::to_string(counter++));
-  CliRun r;
-  const pid_t pid = spawn(args, base.string() + ".out", base.string() + ".err");
-  if (pid < 0) return r;
-  r.code = wait(pid);
-  r.out = xanim::test::read_bytes(base.string() + ".out");
-  r.err = xanim::test::read_bytes(base.string() + ".err");
-  fs::remove(base.string() + ".out");
-  fs::remove(base.string() + ".err");
-  return r;
+  return xanim::test_support::run_program(XANIM_BINARY, args);
 }
 
 bool contains(const std::string& text, const std::string& part) {

@@ -3,11 +3,13 @@
 # than it uses:
 #   xanim::test_support       std, GoogleTest, glm: temporary folders and whole-file reads
 #                             (files.h), the shared .X corpus (corpus.h), the bundled sequencer
-#                             scene computed by hand (sequencer_scene.h)
+#                             scene computed by hand (sequencer_scene.h), programs run as a
+#                             user runs them (cli_run.h)
 #   xanim::test_support_xfile + zlib: binary .X tokens and MSZIP compression (xfile_bytes.h),
 #                             for the .X tests and the fuzzer's seed writer
 # Headers are included as "tests/support/<name>.h".
 add_library(xanim_test_support STATIC
+  cli_run.cpp cli_run.h
   corpus.cpp corpus.h
   files.cpp files.h
   sequencer_scene.cpp sequencer_scene.h
