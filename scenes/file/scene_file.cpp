@@ -22,6 +22,12 @@ std::string scene_error(const SceneSpec& spec, SourcePos pos, std::string_view f
   return out;
 }
 
+std::optional<SourcePos> SceneSpec::pos_of(std::string_view field) const {
+  const auto it = field_pos.find(field);
+  if (it == field_pos.end()) return std::nullopt;
+  return it->second;
+}
+
 namespace {
 
 using Kind = JsonValue::Kind;
@@ -40,6 +46,8 @@ class Reader {
   }
 
   // Every member must be one of `known`; the error points at the offending key.
+  // Every member must be one of `known`; the error points at the offending key. Records where
+  // each member's key is (SceneSpec::field_pos), for messages about a field given correctly.
   bool only_fields(const JsonValue& obj, std::string_view field,
                    std::initializer_list<std::string_view> known) {
     for (const auto& m : obj.members()) {
@@ -50,6 +58,7 @@ class Reader {
         for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
         return fail(m.key_pos, join(field, m.key), "unknown field (expected one of: " + list + ")");
       }
+      spec_.field_pos[join(field, m.key)] = m.key_pos;
     }
     return true;
   }
@@ -474,7 +483,8 @@ bool read_timeline(Reader& r, const JsonValue& v, SceneSpec& spec) {
 
 bool read_camera(Reader& r, const JsonValue& v, SceneSpec& spec) {
   if (!r.expect(v, "camera", Kind::object)) return false;
-  if (!r.only_fields(v, "camera", {"turntable", "elevation", "fov", "from", "to", "up"})) {
+  if (!r.only_fields(v, "camera",
+                     {"turntable", "azimuth", "elevation", "fov", "from", "to", "up"})) {
     return false;
   }
   CameraSpec& c = spec.camera;
@@ -487,6 +497,7 @@ bool read_camera(Reader& r, const JsonValue& v, SceneSpec& spec) {
     return true;
   };
   if (!num("turntable", c.turntable_deg, -36000.0, 36000.0) ||
+      !num("azimuth", c.azimuth_deg, -360.0, 360.0) ||
       !num("elevation", c.elevation_deg, -89.0, 89.0) || !num("fov", c.fov_deg, 1.0, 170.0)) {
     return false;
   }
@@ -501,6 +512,18 @@ bool read_camera(Reader& r, const JsonValue& v, SceneSpec& spec) {
   if (!vec("from", c.from) || !vec("to", c.to) || !vec("up", c.up)) return false;
   if (c.from.has_value() != c.to.has_value()) {
     return r.fail(v.pos(), "camera", "\"from\" and \"to\" go together");
+  }
+  // The automatic camera's fields would be ignored by an explicit one (a value that changes
+  // nothing, 0, is no conflict, as for the flags).
+  if (c.from) {
+    for (const char* key : {"turntable", "azimuth", "elevation"}) {
+      const auto* m = v.find(key);
+      if (m != nullptr && m->value.number() != 0.0) {
+        return r.fail(m->key_pos, std::string("camera.") + key,
+                      "applies to the automatic camera, not to an explicit one (\"from\"/\"to\"): "
+                      "drop one of them");
+      }
+    }
   }
   return true;
 }

@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -89,6 +90,9 @@ struct TimelineSpec {
 // "camera": the render command's camera flags.
 struct CameraSpec {
   std::optional<double> turntable_deg;
+  // "azimuth": the automatic camera's start azimuth, [-360, 360] (0 = front, from -Z; a 3ds Max
+  // export turned by "up_axis": "+Z" shows its front at 180).
+  std::optional<double> azimuth_deg;
   std::optional<double> elevation_deg;
   std::optional<double> fov_deg;
   std::optional<anim::Vec3> from, to, up;
@@ -140,6 +144,12 @@ struct SceneSpec {
   TimelineSpec timeline;
   CameraSpec camera;
   RenderSpec render;
+  // Where each field given in the file starts (its key), by its name in messages: "tracks",
+  // "camera.from", "render.size", "tracks[0].set", … Fields not given are absent.
+  std::map<std::string, SourcePos, std::less<>> field_pos;
+
+  // The position of `field` when the file gives it, else nullopt.
+  std::optional<SourcePos> pos_of(std::string_view field) const;
 };
 
 // Parses scene text. `name` stands for the file in messages; relative paths resolve against

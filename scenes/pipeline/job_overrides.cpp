@@ -82,6 +82,7 @@ JobOverrides scene_overrides(const SceneSpec& spec) {
   o.up_axis = spec.up_axis;
   const CameraSpec& c = spec.camera;
   if (c.turntable_deg) o.turntable_deg = static_cast<float>(*c.turntable_deg);
+  if (c.azimuth_deg) o.azimuth_deg = static_cast<float>(*c.azimuth_deg);
   if (c.elevation_deg) o.elevation_deg = static_cast<float>(*c.elevation_deg);
   if (c.fov_deg) o.fov_deg = static_cast<float>(*c.fov_deg);
   if (c.from) o.camera_from = glm::vec3(*c.from);

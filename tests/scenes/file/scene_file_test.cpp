@@ -79,6 +79,26 @@ TEST(ParseScene, RejectsBadFilesWithFileLineColumnAndField) {
             "s.json:1:37: camera.from: expected an array of 3 numbers");
   EXPECT_EQ(error_of(R"({"model": "a.x", "camera": {"from": [0, 1, 2]}})"),
             "s.json:1:28: camera: \"from\" and \"to\" go together");
+  // "azimuth" (issue 29): the automatic camera's start, one turn either way.
+  EXPECT_EQ(error_of(R"({"model": "a.x", "camera": {"azimuth": 400}})"),
+            "s.json:1:40: camera.azimuth: expected a number ≥ -360 and ≤ 360, found 400");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "camera": {"azimuth": "back"}})"),
+            "s.json:1:40: camera.azimuth: expected a number, found a string");
+  // The automatic camera's fields would be ignored by an explicit camera (0 changes nothing).
+  EXPECT_EQ(
+      error_of(
+          R"({"model": "a.x", "camera": {"from": [0, 1, 2], "to": [0, 0, 0], "azimuth": 180}})"),
+      "s.json:1:65: camera.azimuth: applies to the automatic camera, not to an explicit one "
+      "(\"from\"/\"to\"): drop one of them");
+  EXPECT_EQ(
+      error_of(
+          R"({"model": "a.x", "camera": {"turntable": 90, "from": [0, 1, 2], "to": [0, 0, 0]}})"),
+      "s.json:1:29: camera.turntable: applies to the automatic camera, not to an explicit one "
+      "(\"from\"/\"to\"): drop one of them");
+  EXPECT_EQ(
+      error_of(
+          R"({"model": "a.x", "camera": {"elevation": 0, "from": [0, 1, 2], "to": [0, 0, 0]}})"),
+      "(parsed)");
   EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"size": "640by360"}})"),
             "s.json:1:37: render.size: expected \"WxH\", e.g. \"640x360\"");
   EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"spp": 0}})"),
@@ -161,7 +181,7 @@ TEST(ParseScene, ReadsEveryField) {
     ],
     "reset_time_at": 200.0,
     "timeline": {"fps": 24, "start": 0.5, "frames": "0-239"},
-    "camera": {"turntable": 360, "elevation": 20, "fov": 35, "from": [0, 1, -5], "to": [0, 0, 0], "up": [0, 1, 0]},
+    "camera": {"turntable": 360, "azimuth": 180, "elevation": 20, "fov": 35, "up": [0, 1, 0]},
     "render": {"size": "320x180", "spp": 4, "out": "out/f.####.exr", "aovs": true, "png": false, "preview": "p.gif"}
   })",
                        "dir/s.json", "dir");
@@ -196,7 +216,8 @@ TEST(ParseScene, ReadsEveryField) {
   EXPECT_EQ(s.timeline.fps, 24.0);
   EXPECT_EQ(*s.timeline.last_frame, 239);
   EXPECT_EQ(*s.camera.turntable_deg, 360.0);
-  EXPECT_EQ(s.camera.from->z, -5.0);
+  EXPECT_EQ(*s.camera.azimuth_deg, 180.0);
+  EXPECT_EQ(*s.camera.elevation_deg, 20.0);
   EXPECT_EQ(*s.render.width, 320);
   EXPECT_EQ(*s.render.height, 180);
   EXPECT_EQ(*s.render.out, "dir/out/f.####.exr");
@@ -209,6 +230,28 @@ TEST(ParseScene, PreviewTakesAListOfMovies) {
                        "dir/s.json", "dir");
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_EQ(*r->render.previews, (std::vector<std::string>{"dir/m/p.mp4", "/abs/p.gif"}));
+}
+
+// An explicit camera, and where each given field starts (for messages about a field that is
+// right in itself but conflicts with a flag: scenes/pipeline/scene_render.h).
+TEST(ParseScene, ExplicitCameraAndFieldPositions) {
+  auto r = parse_scene(R"({"model": "a.x",
+  "tracks": [{"track": 0, "set": "W"}],
+  "camera": {"from": [0, 1, -5], "to": [0, 0, 0]}})",
+                       "dir/s.json", "dir");
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->camera.from->z, -5.0);
+  EXPECT_EQ(r->camera.to->y, 0.0);
+  ASSERT_TRUE(r->pos_of("tracks"));
+  EXPECT_EQ(r->pos_of("tracks")->line, 2u);
+  EXPECT_EQ(r->pos_of("tracks")->column, 3u);
+  ASSERT_TRUE(r->pos_of("camera.from"));
+  EXPECT_EQ(r->pos_of("camera.from")->line, 3u);
+  EXPECT_EQ(r->pos_of("camera.from")->column, 14u);
+  ASSERT_TRUE(r->pos_of("tracks[0].set"));
+  EXPECT_EQ(r->pos_of("tracks[0].set")->column, 27u);
+  EXPECT_FALSE(r->pos_of("render"));
+  EXPECT_FALSE(r->pos_of("camera.up"));
 }
 
 }  // namespace
