@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: MIT
 #include "app/info_command.h"
 
+#include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "anim/xfile/animation_files.h"
 #include "anim/xfile/info.h"
 #include "anim/xfile/loader.h"
 #include "app/cli_parse.h"
 #include "app/exit_codes.h"
+#include "scenes/file/up_axis.h"
 
 namespace xanim::app {
 namespace {
@@ -27,11 +30,23 @@ void print_text(const InfoReport& r) {
   std::printf("materials: %zu, texture references: %zu\n", r.materials, r.texture_references);
   if (r.bound_min && r.bound_max) {
     const anim::Vec3 lo = *r.bound_min, hi = *r.bound_max, e = hi - lo;
-    // The tallest axis is usually up: +Y for D3DX files, +Z for 3ds Max exports (--up-axis).
-    const char* tallest = e.z > e.y && e.z >= e.x ? "Z" : e.x > e.y ? "X" : "Y";
     std::printf("bind-pose bound: x %.6g .. %.6g, y %.6g .. %.6g, z %.6g .. %.6g\n", lo.x, hi.x,
                 lo.y, hi.y, lo.z, hi.z);
-    std::printf("extent: x %.6g, y %.6g, z %.6g (largest along %s)\n", e.x, e.y, e.z, tallest);
+    // A measurement, not an up-axis verdict: the hint only on the render's own criterion
+    // against its default up axis (scenes/file/up_axis.h's lying_axis).
+    std::string hint;
+    if (const auto lying = scenes::lying_axis(e, scenes::UpAxis::pos_y)) {
+      const std::string axis(scenes::up_axis_name(lying->suggested));
+      char ratio[64] = "longer";  // than a flat model's 0
+      if (std::isfinite(lying->ratio)) {
+        std::snprintf(ratio, sizeof ratio, "%.3gx longer", lying->ratio);
+      }
+      hint = " (" + std::string(ratio) + " along " + axis.substr(1) +
+             " than along Y, the render's default up axis: if the model lies on its side, render "
+             "it with --up-axis " +
+             axis + ")";
+    }
+    std::printf("extent: x %.6g, y %.6g, z %.6g%s\n", e.x, e.y, e.z, hint.c_str());
   } else {
     std::printf("bind-pose bound: none (no vertices)\n");
   }

@@ -3,6 +3,9 @@
 
 #include <array>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <limits>
 
 namespace xanim::scenes {
 namespace {
@@ -44,6 +47,45 @@ std::optional<UpAxis> parse_up_axis(std::string_view text) {
 
 std::string_view up_axis_name(UpAxis axis) {
   return entry(axis).name;
+}
+
+std::optional<LyingAxis> lying_axis(const anim::Vec3& extent, UpAxis in_use) {
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(extent[i]) || extent[i] < 0.0) return std::nullopt;
+  }
+  // The up axis's index (x 0, y 1, z 2) from its name's letter.
+  const int up = up_axis_name(in_use)[1] - 'X';
+  int longest = -1;
+  for (int i = 0; i < 3; ++i) {
+    if (i == up || extent[i] <= kLyingRatio * extent[up]) continue;
+    if (longest < 0 || extent[i] > extent[longest]) longest = i;
+  }
+  if (longest < 0) return std::nullopt;  // an empty extent (all 0) never gets here either
+  static constexpr std::array<UpAxis, 3> kPositive{UpAxis::pos_x, UpAxis::pos_y, UpAxis::pos_z};
+  LyingAxis out;
+  out.suggested = kPositive[static_cast<std::size_t>(longest)];
+  out.ratio =
+      extent[up] > 0.0 ? extent[longest] / extent[up] : std::numeric_limits<double>::infinity();
+  return out;
+}
+
+std::string lying_axis_hint(const LyingAxis& lying, UpAxis in_use) {
+  const std::string axis(up_axis_name(lying.suggested));
+  const std::string letter = axis.substr(1);
+  const std::string used(up_axis_name(in_use));
+  std::string shape;
+  if (std::isfinite(lying.ratio)) {
+    char ratio[32];
+    std::snprintf(ratio, sizeof ratio, "%.3g", lying.ratio);
+    shape =
+        std::string(ratio) + "x longer along " + letter + " than along the up axis in use, " + used;
+  } else {
+    shape = "flat along the up axis in use, " + used + ", and extends along " + letter;
+  }
+  return "the bind pose is " + shape +
+         ": if the model lies on its side, turn it upright with --up-axis " + axis +
+         " (a scene file: \"up_axis\": \"" + axis + "\"; -" + letter +
+         " if it then stands on its head)";
 }
 
 anim::Mat4 world_from_model(UpAxis axis) {

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "anim/math.h"
@@ -39,5 +40,28 @@ inline constexpr std::string_view kUpAxisValues = "+Y, -Y, +Z, -Z, +X, -X";
 
 // The rotation of the table above, as a column-vector matrix (world = M · model).
 anim::Mat4 world_from_model(UpAxis axis);
+
+// Does the model lie on its side? `.X` has no up axis, so the renderer is told (+Y by default)
+// and can only guess from the shape. The criterion, one for `render` and `info`: the bind pose
+// (the file's own frame matrices, no animation) is more than kLyingRatio times longer along
+// another model axis than along the up axis in use. A figure lying down meets it (a Z-up export
+// read as Y-up is typically 3–10×), but so do long, flat subjects standing as they should (an
+// airplane, a snake, a floor), so it is only ever a hint, never a verdict.
+inline constexpr double kLyingRatio = 2.0;
+
+struct LyingAxis {
+  UpAxis suggested = UpAxis::pos_y;  // the longest such axis, positive
+  double ratio = 0.0;                // its length over the up axis's (> kLyingRatio; inf when 0)
+};
+
+// `extent`: the bind pose's lengths along the model's x, y, z (>= 0). nullopt when no other
+// axis is more than kLyingRatio times the up axis's length, or the extent is empty (all 0) or
+// not finite.
+std::optional<LyingAxis> lying_axis(const anim::Vec3& extent, UpAxis in_use);
+
+// "the bind pose is 4.21x longer along Z than along the up axis in use, +Y: if the model lies on
+// its side, turn it upright with --up-axis +Z (a scene file: \"up_axis\": \"+Z\"; the opposite
+// sign, -Z, if it then stands on its head)".
+std::string lying_axis_hint(const LyingAxis& lying, UpAxis in_use);
 
 }  // namespace xanim::scenes

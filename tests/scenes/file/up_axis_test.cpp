@@ -7,6 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 namespace xanim::scenes {
 namespace {
 
@@ -58,6 +61,50 @@ TEST(UpAxis, PlusZIsTheSdkTurn) {
   const anim::Mat4 m = world_from_model(UpAxis::pos_z);
   EXPECT_EQ(apply(m, {1, 2, 3}), anim::Vec3(1, 3, -2));
   EXPECT_EQ(apply(m, {0, -1, 0}), anim::Vec3(0, 0, 1));
+}
+
+// The lying-model criterion (up_axis.h): another axis more than twice the up axis's length.
+//   extent (x, y, z)    up    →
+//   (1, 1, 4)           +Y    +Z, 4x          a Z-up export read as Y-up
+//   (1, 1, 2)           +Y    none            exactly twice: not more
+//   (3, 1, 2)           +Y    +X, 3x          the longest of two that qualify
+//   (1, 4, 1)           +Z    +Y, 4x          a Y-up model read as Z-up
+//   (1, 4, 1)           -Y    none            the sign does not matter, the length does
+//   (2, 0, 2)           +Y    +X, inf         flat (a floor): reported, ratio infinite
+//   (0, 0, 0)           +Y    none            a point
+TEST(UpAxis, LyingAxisIsTheLongestAxisOverTwiceTheUpAxis) {
+  auto lying = lying_axis({1, 1, 4}, UpAxis::pos_y);
+  ASSERT_TRUE(lying);
+  EXPECT_EQ(lying->suggested, UpAxis::pos_z);
+  EXPECT_EQ(lying->ratio, 4.0);
+  EXPECT_FALSE(lying_axis({1, 1, 2}, UpAxis::pos_y));
+  lying = lying_axis({3, 1, 2}, UpAxis::pos_y);
+  ASSERT_TRUE(lying);
+  EXPECT_EQ(lying->suggested, UpAxis::pos_x);
+  EXPECT_EQ(lying->ratio, 3.0);
+  lying = lying_axis({1, 4, 1}, UpAxis::pos_z);
+  ASSERT_TRUE(lying);
+  EXPECT_EQ(lying->suggested, UpAxis::pos_y);
+  EXPECT_FALSE(lying_axis({1, 4, 1}, UpAxis::neg_y));
+  lying = lying_axis({2, 0, 2}, UpAxis::pos_y);
+  ASSERT_TRUE(lying);
+  EXPECT_EQ(lying->suggested, UpAxis::pos_x);
+  EXPECT_TRUE(std::isinf(lying->ratio));
+  EXPECT_FALSE(lying_axis({0, 0, 0}, UpAxis::pos_y));
+  EXPECT_FALSE(lying_axis({1, std::nan(""), 4}, UpAxis::pos_y));
+  EXPECT_FALSE(lying_axis({-1, 1, 4}, UpAxis::pos_y));
+}
+
+TEST(UpAxis, LyingAxisHintNamesTheAxisInUseAndTheFlag) {
+  EXPECT_EQ(lying_axis_hint({UpAxis::pos_z, 4.0}, UpAxis::pos_y),
+            "the bind pose is 4x longer along Z than along the up axis in use, +Y: if the model "
+            "lies on its side, turn it upright with --up-axis +Z (a scene file: \"up_axis\": "
+            "\"+Z\"; -Z if it then stands on its head)");
+  EXPECT_EQ(
+      lying_axis_hint({UpAxis::pos_x, std::numeric_limits<double>::infinity()}, UpAxis::neg_z),
+      "the bind pose is flat along the up axis in use, -Z, and extends along X: if the "
+      "model lies on its side, turn it upright with --up-axis +X (a scene file: "
+      "\"up_axis\": \"+X\"; -X if it then stands on its head)");
 }
 
 }  // namespace
