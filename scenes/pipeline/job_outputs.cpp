@@ -81,8 +81,10 @@ xanim::Expected<render::ContactSheetLayout> write_job_contact_sheet(
     for (std::size_t i = 0; i < tiles.size(); ++i) tiles[i].label.push_back(fired_per_tile[i]);
   }
   render::ContactSheetOptions sheet;
-  sheet.tile_width =
-      options.tile_width > 0 ? options.tile_width : std::min(320, tiles.front().width);
+  // The default never goes below the smallest tile the sheet takes, so a thumbnail-sized render
+  // still gets its sheet (its frames are scaled up).
+  sheet.tile_width = options.tile_width > 0 ? options.tile_width
+                                            : std::max(16, std::min(320, tiles.front().width));
   // A small label: the frame is the subject, the label only names it.
   sheet.font_size = std::max(9, sheet.tile_width / 28);
   auto written = render::write_contact_sheet(png_path, tiles, sheet);

@@ -22,8 +22,9 @@ xanim::Expected<std::filesystem::path> write_timeline_file(const OutputPattern& 
                                                            const Timeline& timeline);
 
 struct JobSheetOptions {
-  int tiles = 12;      // at most this many frames, [1, kMaxSheetTiles]
-  int tile_width = 0;  // pixels, [16, render::kMaxSheetTileWidth]; 0: min(320, frame width)
+  int tiles = 12;  // at most this many frames, [1, kMaxSheetTiles]
+  // Pixels, [16, render::kMaxSheetTileWidth]; 0: min(320, frame width), at least 16.
+  int tile_width = 0;
 };
 inline constexpr int kMaxSheetTiles = 1000;
 
