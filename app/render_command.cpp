@@ -76,11 +76,15 @@ class Progress : public scenes::JobObserver {
     std::lock_guard<std::mutex> lock(mutex_);
     start_ = Clock::now();
     count_ = plan.frame_count();
+    // Advice about a possibly wrong picture, so on stderr even with --quiet, as warnings are.
+    if (!plan.up_axis_note.empty()) std::fprintf(stderr, "note: %s\n", plan.up_axis_note.c_str());
     if (quiet_) return;
-    std::printf("rendering frames %s (%ld frames), %zu meshes (%zu skinned)%s%s\n",
+    const std::string turntable = plan.turntable_text();
+    std::printf("rendering frames %s (%ld frames), %zu meshes (%zu skinned)%s%s%s%s\n",
                 plan.frames_text().c_str(), plan.frame_count(), plan.meshes, plan.skinned_meshes,
                 plan.animated ? ", set " : ", no animation",
-                plan.animated ? (plan.set_name.empty() ? "(unnamed)" : plan.set_name.c_str()) : "");
+                plan.animated ? (plan.set_name.empty() ? "(unnamed)" : plan.set_name.c_str()) : "",
+                turntable.empty() ? "" : "; ", turntable.c_str());
     std::fflush(stdout);
   }
 
@@ -255,7 +259,7 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
   sub->add_option("model", o.model, "the .X file, or a scene file (.json)")->required();
   add_optional(sub, "--set", f.set,
                "play this animation set alone on track 0 (default: the file's controller as "
-               "loaded)");
+               "loaded; refused with a scene file that has \"tracks\")");
   add_optional(sub, "--ticks-per-second", f.ticks_per_second,
                "override every set's ticks per second")
       ->check(positive_finite_validator());
@@ -311,7 +315,8 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
   frames->excludes(duration);
   add_range("--framing", f.framing,
             "frames whose bound frames the automatic camera and over which the turntable turns "
-            "(default: the rendered frames; give the whole shot when rendering chunks)");
+            "(default: the shot, a scene file's timeline frames, else the default range, "
+            "whatever --frames selects, so chunks equal the full render)");
   sub->add_option_function<std::string>(
          "--size",
          [&f](const std::string& v) {
@@ -380,11 +385,16 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
   // Camera.
   CLI::Option* from = add_vec3(sub, "--camera-from", f.camera_from,
                                "explicit camera position X,Y,Z (world)", "X,Y,Z");
+  // Without ->needs(from): a scene file's camera.from is an explicit camera too (apply_flags
+  // refuses them without one).
   add_vec3(sub, "--camera-to", f.camera_to,
-           "explicit camera target X,Y,Z (default: the centre of the bound)", "X,Y,Z")
-      ->needs(from);
-  add_vec3(sub, "--up", f.up, "explicit camera up vector X,Y,Z (default 0,1,0)", "X,Y,Z")
-      ->needs(from);
+           "explicit camera target X,Y,Z (default: the centre of the bound; needs --camera-from "
+           "or a scene file's camera.from)",
+           "X,Y,Z");
+  add_vec3(sub, "--up", f.up,
+           "explicit camera up vector X,Y,Z (default 0,1,0; needs --camera-from or a scene "
+           "file's camera.from)",
+           "X,Y,Z");
   add_optional(sub, "--fov", f.fov_deg, "vertical field of view in degrees")
       ->check(CLI::Range(0.001f, 179.0f))
       ->default_str(text(defaults.camera.fov_deg));
@@ -472,14 +482,15 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
   CLI::Option* sheet = sub->add_option(
       "--contact-sheet", o.contact_sheet,
       "also write a PNG grid of frames spread over the range (--tiles), each labelled with its "
-      "frame number and time, and the callbacks that fired where some did");
+      "frame number and time, and the callbacks that fired where some did (F.png; its folder "
+      "is checked before the first frame)");
   sub->add_option("--tiles", o.sheet.tiles, "frames on the contact sheet, at most")
       ->check(CLI::Range(1, scenes::kMaxSheetTiles))
       ->default_str(std::to_string(scenes::JobSheetOptions{}.tiles))
       ->needs(sheet);
   sub->add_option("--tile-size", o.sheet.tile_width,
                   "contact sheet tile width in pixels (the height keeps the image's aspect; "
-                  "default min(320, image width))")
+                  "default min(320, image width), at least 16)")
       ->check(CLI::Range(16, render::kMaxSheetTileWidth))
       ->needs(sheet);
   CLI::Option* pixel =
@@ -487,6 +498,8 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
                       "trace pixel X,Y of the first frame, print its samples, write nothing")
           ->check(pixel_validator());
   for (CLI::Option* output_only : {png, preview, skip, sheet}) pixel->excludes(output_only);
+  add_bool_flag(sub, "--allow-empty", f.allow_empty,
+                "render a model with no mesh to render (empty frames) instead of failing");
   sub->add_flag("--quiet,-q", o.quiet, "no progress output");
 }
 
@@ -539,6 +552,8 @@ int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
   overrides.ticks_per_second = o.flags.ticks_per_second;
   overrides.animation_files = anim::xfile::animation_files(o.anim_files);
   overrides.fps = job.timeline.fps;
+  overrides.start_s = job.timeline.start_s;
+  overrides.set = job.set;  // as the job played it (scenes/pipeline/scene_render.h)
   overrides.first_frame = summary.plan.frames.first;
   overrides.last_frame = summary.plan.frames.last;
   auto prepared = [&]() -> xanim::Expected<scenes::PreparedScene> {
@@ -621,28 +636,27 @@ int make_job(RenderOptions& o, CommandJob& out) {
       std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), spec.error().message.c_str());
       return kExitInput;
     }
-    // The controller set-up needs the flags' fps and ticks too (scene_setup.h).
-    scenes::SceneOverrides overrides;
-    overrides.fps = o.flags.fps;
-    overrides.ticks_per_second = o.flags.ticks_per_second;
-    overrides.animation_files = anim::xfile::animation_files(o.anim_files);
-    auto created = scenes::SceneRender::create(std::move(*spec), overrides);
+    // The flags meet the scene there (scenes/pipeline/scene_render.h: a flag wins, or is
+    // refused naming the scene's field).
+    auto created = scenes::SceneRender::create(std::move(*spec), o.flags,
+                                               anim::xfile::animation_files(o.anim_files));
     if (!created) {
       std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), created.error().message.c_str());
-      return kExitInput;
+      return exit_for(created.error().kind);
     }
     out.scene = std::move(*created);
     job = out.scene->job();
     out_given = out_given || out.scene->from_scene().out.has_value();
-    // Neither the scene nor a flag names the output: out/<the scene's folder>.####.exr.
-    default_name = std::filesystem::path(o.model).parent_path().filename().string();
-    if (default_name.empty()) default_name = "scene";
   } else {
     job.model = o.model;
     job.animation_files = anim::xfile::animation_files(o.anim_files);
-    default_name = std::filesystem::path(o.model).stem().string();
+    if (auto applied = scenes::apply_flags(o.flags, job); !applied) {
+      std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), applied.error().message.c_str());
+      return exit_for(applied.error().kind);
+    }
   }
-  scenes::apply(o.flags, job);
+  // Neither the scene nor a flag names the output: out/<name>.####.exr.
+  default_name = scenes::default_output_name(o.model);
   job.texture_paths.insert(job.texture_paths.end(), o.texture_paths.begin(), o.texture_paths.end());
   if (!out_given) {
     job.output.pattern =
@@ -673,6 +687,9 @@ int make_job(RenderOptions& o, CommandJob& out) {
   }
   out.hook = out.scene ? &out.scene->timeline_hook() : out.model_hook.get();
   if (o.assemble_only) job.output.existing_only = true;
+  // Written after the frames by run_render, checked by the job before the first frame.
+  job.output.contact_sheet = o.contact_sheet;
+  job.output.page_dir = o.page;
   if (auto valid = scenes::validate(job); !valid) {
     std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), valid.error().message.c_str());
     return kExitUsage;

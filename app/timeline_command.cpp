@@ -92,8 +92,9 @@ int run_timeline(const TimelineOptions& o) {
     prepared = scenes::prepare_model(o.input, overrides);
   }
   if (!prepared) {
+    // A flag the scene refuses (scene_setup.h's check_scene_overrides) is a usage error.
     std::cerr << "xanim timeline: " << prepared.error().message << "\n";
-    return kExitInput;
+    return exit_for(prepared.error().kind);
   }
   // What the animation files' binding found (unbound animations, a defaulted rate, ignored
   // frames): on stderr, so the table, JSON and CSV on stdout stay as they are.

@@ -90,11 +90,33 @@ SetPtr copy_set(const KeyframedAnimationSet& source, double ticks_per_second,
   return copy;
 }
 
+xanim::Expected<void> check_scene_overrides(const SceneSpec& spec,
+                                            const SceneOverrides& overrides) {
+  if (overrides.set && spec.tracks) {
+    // What the tracks put where, so the message shows what --set would have replaced.
+    std::string plays;
+    for (const TrackSpec& t : *spec.tracks) {
+      if (!t.set) continue;
+      plays += (plays.empty() ? "" : ", ") + std::string("track ") + std::to_string(t.track) +
+               " plays \"" + *t.set + "\"";
+    }
+    if (plays.empty()) plays = "they put no set on any track";
+    const SourcePos pos = spec.pos_of("tracks").value_or(SourcePos{});
+    return xanim::unexpected(xanim::Error(
+        scene_error(spec, pos, "tracks",
+                    "--set " + *overrides.set + " conflicts with the scene's tracks (" + plays +
+                        "); drop --set or edit the tracks"),
+        ErrorKind::usage));
+  }
+  return xanim::ok();
+}
+
 xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& overrides,
                                   anim::xfile::Model& model, SceneBindings& out) {
   auto fail = [&](SourcePos pos, std::string_view field, std::string_view what) {
     return xanim::unexpected(xanim::Error{scene_error(spec, pos, field, what)});
   };
+  if (auto checked = check_scene_overrides(spec, overrides); !checked) return checked;
   model.controller.reset();  // replaced by the scene's below
 
   std::vector<SetPtr> sets = model.animation_sets;
@@ -230,8 +252,13 @@ xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& o
     }
   }
 
+  // --set last: the scene's splits, playback types and callback keys are on its sets by now.
+  if (overrides.set) {
+    if (auto selected = select_set(model, *overrides.set); !selected) return selected;
+  }
+
   out.loop.fps = overrides.fps.value_or(spec.timeline.fps);
-  out.loop.start_s = spec.timeline.start_s;
+  out.loop.start_s = overrides.start_s.value_or(spec.timeline.start_s);
   out.loop.reset_time_at_s = spec.reset_time_at_s;
   if (auto valid = validate(out.loop); !valid) return fail({}, "timeline", valid.error().message);
   out.first_frame = overrides.first_frame.value_or(spec.timeline.first_frame.value_or(0));
@@ -290,7 +317,10 @@ std::vector<anim::xfile::AnimationFile> scene_animation_files(const SceneSpec& s
   for (const AnimationFileSpec& a : spec.animation_files) {
     std::string at = scene_error(spec, a.pos, a.field, "");
     at.resize(at.size() - 2);  // scene_error's ": " before the (empty) message
-    files.push_back({a.file, a.ticks_per_second, std::move(at)});
+    // The command line's ticks per second replaces every set's, this file's included.
+    files.push_back({a.file,
+                     overrides.ticks_per_second ? std::optional<double>() : a.ticks_per_second,
+                     std::move(at)});
   }
   files.insert(files.end(), overrides.animation_files.begin(), overrides.animation_files.end());
   return files;

@@ -57,17 +57,35 @@ struct PreparedScene : SceneBindings {
   anim::AnimationController& controller() { return *model.controller; }
 };
 
-// Overrides from the command line (they win over the scene file).
+// Overrides from the command line: each wins over the scene field that sets the same value
+// (README "xanim render"; a render job's flags reach these through scenes/pipeline/scene_render.h).
 struct SceneOverrides {
   std::optional<double> fps;
+  std::optional<double> start_s;  // the time of frame 0 (the scene's "timeline.start")
   std::optional<long> first_frame, last_frame;
-  std::optional<double> ticks_per_second;  // replaces every set's (LoadOptions)
+  // Replaces every set's (LoadOptions), the scene's "ticks_per_second" and its animation files'
+  // own "ticks_per_second" included.
+  std::optional<double> ticks_per_second;
   // The command line's --anim files, added after the scene file's "animation_files".
   std::vector<anim::xfile::AnimationFile> animation_files;
+  // --set: this set (by name, "" for an unnamed one) alone on track 0 once the scene is set up
+  // (select_set), so it may name a set the scene splits off or gives callback keys. Refused with
+  // a scene that has "tracks" (check_scene_overrides).
+  std::optional<std::string> set;
 };
 
+// Nothing, or the first override that contradicts what the scene scripts, as a usage error
+// naming the scene's field with file:line:column: `set` with the scene's "tracks" (they, and the
+// events that address them, script every track; --set would replace track 0 behind their back):
+//   scene.json:12:3: tracks: --set Walk conflicts with the scene's tracks (track 0 plays "Run");
+//   drop --set or edit the tracks
+// Every other override simply wins. apply_scene checks this first; a render job checks it when
+// it is made, before anything is loaded.
+xanim::Expected<void> check_scene_overrides(const SceneSpec& spec, const SceneOverrides& overrides);
+
 // The animation files of a scene: its "animation_files" (resolved against the scene file's
-// folder; errors put the scene file, line, column and field first), then the overrides'.
+// folder; errors put the scene file, line, column and field first; their "ticks_per_second"
+// dropped when the overrides' ticks_per_second replaces every set's), then the overrides'.
 std::vector<anim::xfile::AnimationFile> scene_animation_files(const SceneSpec& spec,
                                                               const SceneOverrides& overrides);
 
@@ -76,7 +94,8 @@ std::vector<anim::xfile::AnimationFile> scene_animation_files(const SceneSpec& s
 anim::xfile::LoadOptions scene_load_options(const SceneSpec& spec, const SceneOverrides& overrides);
 
 // Applies a scene to a model already loaded from spec.model: replaces model.controller by the
-// scene's and fills `bindings`. Nothing, or an error as prepare_scene's.
+// scene's (then puts overrides.set alone on track 0) and fills `bindings`. Nothing, or an error
+// as prepare_scene's (a usage error for check_scene_overrides').
 xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& overrides,
                                   anim::xfile::Model& model, SceneBindings& bindings);
 

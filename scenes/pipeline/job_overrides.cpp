@@ -68,6 +68,7 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.png, out.png);
   set_if(o.compression, out.compression);
   set_if(o.skip_existing, out.skip_existing);
+  set_if(o.allow_empty, job.allow_empty);
 }
 
 JobOverrides scene_overrides(const SceneSpec& spec) {

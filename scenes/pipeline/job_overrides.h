@@ -54,13 +54,15 @@ struct JobOverrides {
   std::optional<FrameRange> shot;  // a scene file's timeline frames
   std::optional<std::vector<std::string>> previews;
   std::optional<bool> png, skip_existing;
+  std::optional<bool> allow_empty;  // RenderJob::allow_empty (--allow-empty)
 };
 
-// Writes every set field of `overrides` into `job`.
+// Writes every set field of `overrides` into `job`. The command line's flags go through
+// apply_flags (scene_render.h), which checks them against a scene file first.
 void apply(const JobOverrides& overrides, RenderJob& job);
 
-// A scene file's "timeline", "reset_time_at", "camera" and "render" blocks as overrides (its
-// sets, tracks and events are the job's configure step, not overrides).
+// A scene file's "up_axis", "timeline", "reset_time_at", "camera" and "render" blocks as
+// overrides (its sets, tracks and events are the job's configure step, not overrides).
 JobOverrides scene_overrides(const SceneSpec& spec);
 
 }  // namespace xanim::scenes

@@ -8,9 +8,11 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <optional>
 #include <set>
@@ -62,6 +64,16 @@ void warn(JobObserver* observer, const std::string& message) {
   if (observer) observer->on_warning(message);
 }
 
+// A mesh that draws something: one triangle of non-zero area at least.
+bool has_area(const ConvertedMesh& mesh) {
+  const std::vector<glm::vec3>& p = mesh.data.positions;
+  for (const glm::uvec3& t : mesh.data.triangles) {
+    const glm::vec3 n = glm::cross(p[t[1]] - p[t[0]], p[t[2]] - p[t[0]]);
+    if (glm::length(n) > 0.0f && std::isfinite(glm::length(n))) return true;
+  }
+  return false;
+}
+
 double period_of(const anim::xfile::Model& model) {
   return model.controller ? longest_enabled_period(*model.controller) : 0.0;
 }
@@ -96,11 +108,12 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   anim::xfile::Model& model = p->model;
   for (const anim::xfile::Warning& w : model.warnings) warn(observer, w.message);
 
-  if (job.set) {
-    if (auto selected = select_set(model, *job.set); !selected) return unexpected(selected.error());
-  }
+  // The scene's set-up first, then --set over it (scene_render.h: a flag wins).
   if (job.configure) {
     if (auto configured = job.configure(model); !configured) return unexpected(configured.error());
+  }
+  if (job.set) {
+    if (auto selected = select_set(model, *job.set); !selected) return unexpected(selected.error());
   }
   p->plan.animated = model.controller != nullptr;
   if (model.controller) {
@@ -109,9 +122,12 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   p->plan.frames = job.frames ? *job.frames : default_range(job, model);
   if (job.frames) p->plan.frame_list = job.frame_list;
   // The shot frames the camera, so a chunk's pictures do not depend on where the chunk lies.
-  p->plan.framing = job.framing ? *job.framing : job.shot ? *job.shot : default_range(job, model);
-  p->plan.turntable_deg =
-      job.camera.turntable_deg.value_or(period_of(model) > 0 ? 0.0f : kStillModelTurntableDeg);
+  p->plan.shot = job.shot ? *job.shot : default_range(job, model);
+  p->plan.framing = job.framing ? *job.framing : p->plan.shot;
+  p->plan.turntable_deg = job.camera.from
+                              ? 0.0f
+                              : job.camera.turntable_deg.value_or(
+                                    period_of(model) > 0 ? 0.0f : kStillModelTurntableDeg);
 
   // Output pattern before any heavy work, so a bad path fails fast.
   if (auto pattern = OutputPattern::parse(job.output.pattern); !pattern) {
@@ -137,8 +153,32 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   p->converted = std::move(converted).value();
   p->plan.meshes = p->converted.meshes.size();
   for (const ConvertedMesh& m : p->converted.meshes) p->plan.skinned_meshes += m.data.skin ? 1 : 0;
-  if (p->converted.meshes.empty()) warn(observer, model.source_name + ": no mesh to render");
+  if (std::none_of(p->converted.meshes.begin(), p->converted.meshes.end(), has_area) &&
+      !job.output.existing_only) {
+    // 40 empty frames and exit 0 would pass for a render: ask for them explicitly.
+    const std::string what =
+        model.source_name + " has no mesh to render (" +
+        (p->converted.meshes.empty() ? std::string("no mesh with triangles")
+                                     : "no triangle of non-zero area in its " +
+                                           std::to_string(p->converted.meshes.size()) + " meshes") +
+        ")";
+    if (!job.allow_empty) {
+      return unexpected(fail(ErrorKind::input, what + "; give --allow-empty to render the empty "
+                                                      "frames anyway"));
+    }
+    warn(observer, what + "; the frames are empty (--allow-empty)");
+  }
   p->world_from_local.resize(model.hierarchy.size());
+
+  // The bind pose's extent, in model space, against the up axis in use (up_axis.h).
+  if (auto world = model.hierarchy.compute_world_from_local(p->world_from_local); world) {
+    const render::Box bind = posed_bounds(p->converted, p->world_from_local);
+    if (!bind.empty()) {
+      if (auto lying = lying_axis(anim::Vec3(bind.hi - bind.lo), job.up_axis)) {
+        p->plan.up_axis_note = model.source_name + ": " + lying_axis_hint(*lying, job.up_axis);
+      }
+    }
+  }
 
   p->world_from_model = world_from_model(job.up_axis);
   const bool needs_bound =
@@ -288,7 +328,36 @@ Expected<void> validate(const RenderJob& job) {
       return unexpected(rate.error().with_context("preview"));
     }
   }
+  if (!r.contact_sheet.empty()) {
+    std::string ext = fs::path(r.contact_sheet).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    if (ext != ".png") {
+      return unexpected("contact sheet " + r.contact_sheet + ": the file must end in .png");
+    }
+  }
   if (auto pattern = OutputPattern::parse(r.pattern); !pattern) return unexpected(pattern.error());
+  return ok();
+}
+
+// The outputs written after the frames (OutputOptions::contact_sheet, page_dir), checked before
+// the first frame so that a typo costs nothing.
+Expected<void> check_later_outputs(const OutputOptions& out) {
+  if (!out.contact_sheet.empty()) {
+    std::error_code ec;
+    if (fs::is_directory(out.contact_sheet, ec)) {
+      return unexpected(fail(ErrorKind::output,
+                             "contact sheet " + out.contact_sheet + " is a folder, not a file"));
+    }
+    if (auto dir = prepare_output_dir(parent_or_dot(out.contact_sheet)); !dir) {
+      return unexpected(dir.error().with_context("contact sheet " + out.contact_sheet));
+    }
+  }
+  if (!out.page_dir.empty()) {
+    if (auto dir = prepare_output_dir(out.page_dir); !dir) {
+      return unexpected(dir.error().with_context("page " + out.page_dir));
+    }
+  }
   return ok();
 }
 
@@ -303,6 +372,7 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
   const OutputPattern& pattern = *p.pattern;
 
   // Output folders are made and probed before the device exists, so a bad path costs nothing.
+  if (auto later = check_later_outputs(job.output); !later) return unexpected(later.error());
   const fs::path out_dir = parent_or_dot(pattern.exr_path(range.first));
   if (auto prepared_dir = prepare_output_dir(out_dir); !prepared_dir)
     return unexpected(prepared_dir.error());
@@ -516,6 +586,54 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
   return summary;
 }
 
+double JobPlan::turn_deg(long frame) const {
+  return static_cast<double>(turntable_deg) * static_cast<double>(frame - framing.first) /
+         static_cast<double>(framing.count());
+}
+
+namespace {
+
+// "360°", "22.5°": a value as given.
+std::string degrees(double deg) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%g°", deg);
+  return text;
+}
+
+// "233°": a turn worked out, to the whole degree.
+std::string whole_degrees(double deg) {
+  char text[48];
+  // + 0.0 turns a rounded -0 into 0.
+  std::snprintf(text, sizeof text, "%.0f°", std::round(deg) + 0.0);
+  return text;
+}
+
+std::string range_text(const FrameRange& r) {
+  return r.first == r.last ? std::to_string(r.first)
+                           : std::to_string(r.first) + "-" + std::to_string(r.last);
+}
+
+}  // namespace
+
+std::string JobPlan::turntable_text() const {
+  if (turntable_deg == 0.0f) return "";
+  const bool on_shot = framing.first == shot.first && framing.last == shot.last;
+  std::string text = "turntable " + degrees(turntable_deg) + " over " +
+                     (on_shot ? "shot " : "framing ") + range_text(framing);
+  if (!on_shot) text += " (shot " + range_text(shot) + ")";
+  if (frames.first == frames.last) {
+    text += "; frame " + std::to_string(frames.first) + " at " +
+            whole_degrees(turn_deg(frames.first));
+  } else if (frames.first != framing.first || frames.last != framing.last) {
+    const std::string to = whole_degrees(turn_deg(frames.last));
+    text += "; these frames " + range_text(frames) + " turn " +
+            whole_degrees(turn_deg(frames.first)) + (to[0] == '-' ? " to " : "-") + to +
+            " (for a full turn over them: --framing " + std::to_string(frames.first) + "-" +
+            std::to_string(frames.last) + ")";
+  }
+  return text;
+}
+
 std::string JobPlan::frames_text() const {
   if (frame_list.empty()) {
     return frames.first == frames.last
@@ -528,7 +646,8 @@ std::string JobPlan::frames_text() const {
     while (j + 1 < frame_list.size() && frame_list[j + 1] == frame_list[j] + 1) ++j;
     if (!text.empty()) text += ",";
     text += std::to_string(frame_list[i]);
-    if (j > i) text += "-" + std::to_string(frame_list[j]);
+    // Appends only: g++ 12 warns falsely (-Wrestrict) on `"-" + std::to_string(…)` here.
+    if (j > i) text.append("-").append(std::to_string(frame_list[j]));
     i = j + 1;
   }
   return text;

@@ -101,6 +101,12 @@ struct OutputOptions {
   // and, with `png`, its PNG) and is read back for the movies. A missing frame is an input
   // error naming it. Implies skip_existing.
   bool existing_only = false;
+  // Files the caller writes after the frames, checked before the first frame so a typo costs
+  // nothing: the contact sheet ("" none) must end in .png (validate: a usage error) and its
+  // folder must exist or be creatable and writable; the page's folder ("" none) must be
+  // creatable and writable (run_render_job: output errors). Neither is written by the job.
+  std::string contact_sheet;
+  std::string page_dir;
 };
 
 // The job's render settings: RenderSettings' defaults with the studio look of a preview — 16
@@ -132,10 +138,11 @@ struct RenderJob {
   std::vector<anim::xfile::AnimationFile> animation_files;
   // Puts this set (by name, "" for an unnamed one) alone on track 0, enabled, weight 1, speed
   // 1, position 0; the other tracks are emptied and disabled. Unset: the file's controller as
-  // loaded (SEMANTICS 5.2: the last set on track 0).
+  // loaded (SEMANTICS 5.2: the last set on track 0), or as `configure` leaves it.
   std::optional<std::string> set;
-  // Runs after loading and the set choice, before anything is played (a scene file's tracks
-  // and events). Returns nothing or an error (an input error: the job fails with it).
+  // Runs after loading, before the set choice (so `set` wins over it) and before anything is
+  // played (a scene file's tracks and events). Returns nothing or an error (an input error: the
+  // job fails with it).
   std::function<xanim::Expected<void>(anim::xfile::Model&)> configure;
   FrameLoopSpec timeline;
   // The rendered frames: `frames`, else frames 0 .. round(duration_s · fps) − 1, else one
@@ -165,6 +172,11 @@ struct RenderJob {
   FrameHook* hook = nullptr;  // optional; not owned, must outlive run_render_job
   // Extra texture folders, searched in order after the model's own (ConvertOptions::texture_paths).
   std::vector<std::filesystem::path> texture_paths;
+  // A model with no mesh to render (none, or only meshes without a triangle of non-zero area)
+  // is an input error naming the file, unless this is set (--allow-empty): then its frames are
+  // rendered empty, with a warning. An assembly (output.existing_only) renders nothing and
+  // never asks.
+  bool allow_empty = false;
 };
 
 // Nothing, or the first problem with the job's values (ranges, combinations). Touches no file.
@@ -191,9 +203,25 @@ struct JobPlan {
   }
   // "12-40", or "1,5,9-12" for a list (runs of consecutive frames joined).
   std::string frames_text() const;
+  // The shot (RenderJob::shot resolved: a scene file's timeline frames, else the default range)
+  // and the framing range (RenderJob::framing, else the shot).
+  FrameRange shot;
   FrameRange framing;
-  float turntable_deg = 0.0f;  // CameraOptions::turntable_deg resolved
-  render::Sphere bound;        // of the posed meshes over the framing range
+  // CameraOptions::turntable_deg resolved; 0 with an explicit camera (it does not turn).
+  float turntable_deg = 0.0f;
+  // The turntable's turn at `frame`, degrees from the azimuth of the first framing frame:
+  // turntable_deg · (frame − framing.first) / framing.count() (render_job.h's formula).
+  double turn_deg(long frame) const;
+  // For the plan line, "" without a turntable: what the turntable spans and, when the rendered
+  // frames are not the framing range, how far they turn and how to make them a full turn:
+  //   "turntable 360° over shot 0-90; these frames 0-59 turn 0°-233° (for a full turn over
+  //   them: --framing 0-59)"; one frame: "turntable 360° over shot 0-90; frame 40 at 158°"
+  std::string turntable_text() const;
+  // Said once before rendering when the bind pose is more than kLyingRatio times longer along
+  // another axis than along the up axis in use (scenes/file/up_axis.h's lying_axis): the up axis
+  // in use and how to change it. "" otherwise.
+  std::string up_axis_note;
+  render::Sphere bound;  // of the posed meshes over the framing range
   // The automatic camera's orbit (render/framing.h), fitted to the posed vertices over the
   // framing range; unused with an explicit camera.
   render::OrbitFit orbit;

@@ -36,30 +36,99 @@ void TimelineHook::after_advance(long frame, double time_s, const anim::xfile::M
   timeline_.frames.push_back(std::move(r));
 }
 
-xanim::Expected<std::unique_ptr<SceneRender>> SceneRender::create(SceneSpec spec,
-                                                                  const SceneOverrides& overrides) {
+namespace {
+
+Error usage_error(std::string message) {
+  return Error(std::move(message), ErrorKind::usage);
+}
+
+}  // namespace
+
+xanim::Expected<void> apply_flags(const JobOverrides& flags, RenderJob& job,
+                                  const SceneSpec* scene) {
+  if (scene != nullptr) {
+    SceneOverrides controller;
+    controller.set = flags.set;
+    if (auto checked = check_scene_overrides(*scene, controller); !checked) return checked;
+    // The scene's explicit camera: the automatic camera's flags would be ignored by it.
+    if (scene->camera.from && !flags.camera_from) {
+      const std::pair<const std::optional<float>*, const char*> automatic[] = {
+          {&flags.turntable_deg, "--turntable"},
+          {&flags.azimuth_deg, "--azimuth"},
+          {&flags.elevation_deg, "--elevation"},
+          {&flags.margin, "--margin"}};
+      for (const auto& [value, name] : automatic) {
+        if (!value->has_value()) continue;
+        const SourcePos pos = scene->pos_of("camera.from").value_or(SourcePos{});
+        return unexpected(usage_error(scene_error(
+            *scene, pos, "camera.from",
+            std::string(name) +
+                " applies to the automatic camera, but the scene sets an explicit one; drop " +
+                name + " or remove the scene's camera.from and camera.to")));
+      }
+    }
+  }
+  // A camera position from the command line replaces whatever camera the scene chose: the
+  // automatic camera's settings would only contradict it.
+  if (flags.camera_from) {
+    job.camera.turntable_deg.reset();
+    job.camera.elevation_deg.reset();
+    job.camera.azimuth_deg = CameraOptions{}.azimuth_deg;
+  }
+  apply(flags, job);
+  if (!job.camera.from) {
+    for (const auto& [given, name] : {std::pair{flags.camera_to.has_value(), "--camera-to"},
+                                      std::pair{flags.up.has_value(), "--up"}}) {
+      if (given) {
+        return unexpected(usage_error(std::string(name) +
+                                      " applies to an explicit camera: give --camera-from (or a "
+                                      "scene file's camera.from)"));
+      }
+    }
+  }
+  return ok();
+}
+
+std::string default_output_name(const std::filesystem::path& input) {
+  if (input.filename() == "scene.json") {
+    // The folder as the file system names it, so ./scene.json is named after the current one.
+    std::error_code ec;
+    std::filesystem::path absolute = std::filesystem::absolute(input, ec);
+    if (ec) absolute = input;
+    const std::string folder = absolute.lexically_normal().parent_path().filename().string();
+    return folder.empty() || folder == "." || folder == ".." ? "scene" : folder;
+  }
+  return input.stem().string();
+}
+
+xanim::Expected<std::unique_ptr<SceneRender>> SceneRender::create(
+    SceneSpec spec, const JobOverrides& flags,
+    std::vector<anim::xfile::AnimationFile> animation_files) {
   std::unique_ptr<SceneRender> r(new SceneRender());
   r->spec_ = std::move(spec);
-  r->overrides_ = overrides;
   r->bindings_ = std::make_shared<SceneBindings>();
   const SceneSpec& s = r->spec_;
   RenderJob& job = r->job_;
-  r->hook_ = std::make_unique<TimelineHook>(
-      r->bindings_.get(), overrides.fps.value_or(s.timeline.fps), s.timeline.start_s);
-  job.hook = r->hook_.get();
   job.model = s.model;
   job.scene = s.file.string();
+  job.default_ticks_per_second = s.ticks_per_second;
   r->from_scene_ = scene_overrides(s);
   apply(r->from_scene_, job);
-  // The command line's fps, ticks and range reach the controller set-up too (apply_scene), so
-  // they are applied here as well as by the caller's flags.
-  job.ticks_per_second = overrides.ticks_per_second;
-  job.default_ticks_per_second = s.ticks_per_second;
-  job.animation_files = scene_animation_files(s, overrides);
-  if (overrides.fps) job.timeline.fps = *overrides.fps;
-  const auto first = overrides.first_frame ? overrides.first_frame : s.timeline.first_frame;
-  const auto last = overrides.last_frame ? overrides.last_frame : s.timeline.last_frame;
-  if (first && last) job.frames = FrameRange{*first, *last};
+  if (auto merged = apply_flags(flags, job, &s); !merged) return unexpected(merged.error());
+
+  // The controller set-up (apply_scene) sees the merged timeline and the flags' ticks; the set
+  // is the job's own step, after it (RenderJob::set).
+  SceneOverrides& o = r->overrides_;
+  o.fps = job.timeline.fps;
+  o.start_s = job.timeline.start_s;
+  o.ticks_per_second = flags.ticks_per_second;
+  o.animation_files = std::move(animation_files);
+  job.animation_files = scene_animation_files(s, o);
+  // Recorded as played: timeline.json and the EXRs' xanim:timeline carry the merged fps and
+  // start, not the scene file's.
+  r->hook_ =
+      std::make_unique<TimelineHook>(r->bindings_.get(), job.timeline.fps, job.timeline.start_s);
+  job.hook = r->hook_.get();
 
   // The scene's controller set-up runs on the job's own model; its callback labels live in the
   // shared bindings, which the job (and so the controller) never outlives.

@@ -999,8 +999,7 @@ TEST(CliPage, WritesThePageWithTheTimelineOfTheRenderedFrames) {
   const CliRun r = xanim({"page", dir / "s.json", "-o", dir / "pg", "--frames", "1-2", "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::is_regular_file(dir / "pg/index.html"));
-  EXPECT_TRUE(fs::is_regular_file(dir / "pg/frames/" + fs::path(dir.path()).filename().string() +
-                                  ".0001.png"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "pg/frames/s.0001.png"));  // named after s.json
   const std::string data = xanim::test::read_bytes(dir / "pg/data.js");
   const CliRun tl = xanim({"timeline", dir / "s.json", "--json", "--frames", "1-2"});
   ASSERT_EQ(tl.code, 0) << tl.err;

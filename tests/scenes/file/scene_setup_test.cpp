@@ -13,11 +13,12 @@ namespace {
 using testing::kTwoSetModel;
 using testing::TempDir;
 
-xanim::Expected<PreparedScene> prepare(const TempDir& dir, const std::string& scene) {
+xanim::Expected<PreparedScene> prepare(const TempDir& dir, const std::string& scene,
+                                       const SceneOverrides& overrides = {}) {
   dir.write("model.x", kTwoSetModel);
   auto spec = load_scene_file(dir.write("scene.json", scene));
   if (!spec) return xanim::unexpected(spec.error());
-  return prepare_scene(std::move(*spec));
+  return prepare_scene(std::move(*spec), overrides);
 }
 
 std::string error_of(const TempDir& dir, const std::string& scene) {
@@ -241,6 +242,96 @@ TEST(PrepareScene, AnimationFileNamingFramesTheModelLacksIsAWarning) {
   EXPECT_TRUE(w.starts_with(clip.string() + ":")) << w;
   EXPECT_NE(w.find("'Arm'"), std::string::npos) << w;
   EXPECT_EQ(r->model.animation_set_sources[2].missing_targets, std::vector<std::string>{"Arm"});
+}
+
+// --- The command line's overrides (issue 29: a flag wins, or is refused naming the field) -----
+
+// --set against a scene whose "tracks" script every track: a usage error at "tracks" (2:3),
+// listing what the tracks play. A scene without tracks takes it (below).
+TEST(SceneOverrides, SetIsRefusedAgainstTheScenesTracks) {
+  TempDir dir;
+  SceneOverrides set;
+  set.set = "Slide";
+  auto r = prepare(dir, R"({"model": "model.x",
+  "tracks": [{"track": 0, "set": "Back"}, {"track": 1, "weight": 0.5}]})",
+                   set);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().kind, ErrorKind::usage);
+  EXPECT_EQ(r.error().message, (dir.path() / "scene.json").string() +
+                                   ":2:3: tracks: --set Slide conflicts with the scene's tracks "
+                                   "(track 0 plays \"Back\"); drop --set or edit the tracks");
+  // Tracks that put no set anywhere still script the mixer.
+  r = prepare(dir, R"({"model": "model.x", "tracks": [{"track": 1, "enable": false}]})", set);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("(they put no set on any track)"), std::string::npos)
+      << r.error().message;
+}
+
+// Without tracks, --set goes alone on track 0 after the scene's set-up: a set the scene splits
+// off can be chosen, and the scene's callback keys come with it.
+TEST(SceneOverrides, SetReplacesTheFileControllerAfterTheScenesSetUp) {
+  TempDir dir;
+  SceneOverrides set;
+  set.set = "Part";
+  auto r = prepare(dir, R"({"model": "model.x",
+    "sets": {"Part": {"from": "Slide", "start_s": 2, "end_s": 4}},
+    "callbacks": {"Part": [{"time_s": 1, "label": "mid"}]}})",
+                   set);
+  ASSERT_TRUE(r) << r.error().message;
+  anim::AnimationController& c = r->controller();
+  EXPECT_EQ(c.track_animation_set(0)->name(), "Part");
+  EXPECT_EQ(c.track_animation_set(1), nullptr);
+  EXPECT_EQ(r->last_frame, 60);  // the default range follows the set that plays: 2 s at 30 fps
+  auto timeline = record_timeline(*r, false);
+  ASSERT_TRUE(timeline) << timeline.error().message;
+  ASSERT_EQ(timeline->frames[30].callbacks.size(), 1u);
+  EXPECT_EQ(timeline->frames[30].callbacks[0].label, "mid");
+  // An unknown set is the model's error, naming the file.
+  set.set = "Jog";
+  r = prepare(dir, R"({"model": "model.x"})", set);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("no animation set named \"Jog\""), std::string::npos);
+}
+
+// fps, start and frames replace the scene's timeline in the frame loop the scene sets up.
+TEST(SceneOverrides, TimelineOverridesWin) {
+  TempDir dir;
+  SceneOverrides o;
+  o.fps = 10;
+  o.start_s = 0.5;
+  o.first_frame = 2;
+  o.last_frame = 4;
+  auto r = prepare(dir, R"({"model": "model.x",
+    "timeline": {"fps": 24, "start": 3, "frames": "0-9"}})",
+                   o);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->loop.fps, 10.0);
+  EXPECT_EQ(r->loop.start_s, 0.5);
+  EXPECT_EQ(r->first_frame, 2);
+  EXPECT_EQ(r->last_frame, 4);
+}
+
+// The command line's ticks per second replaces every set's rate, an animation file's own
+// "ticks_per_second" included (it used to win); the command line's own files keep theirs.
+TEST(SceneOverrides, TicksPerSecondReplacesTheAnimationFilesRates) {
+  TempDir dir;
+  dir.write("lid.x", kLidClip);
+  const std::string scene = R"({"model": "model.x",
+    "animation_files": [{ "file": "lid.x", "ticks_per_second": 10 }]})";
+  SceneOverrides o;
+  o.ticks_per_second = 40;
+  auto r = prepare(dir, scene, o);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->model.animation_sets[2]->period_s(), 0.5);  // 20 ticks at 40/s
+  EXPECT_EQ(r->model.animation_sets[0]->period_s(), 2.5);  // the model's 100 ticks too
+  auto spec = load_scene_file(dir.path() / "scene.json");
+  ASSERT_TRUE(spec);
+  o.animation_files.push_back({dir.path() / "lid2.x", 5.0, ""});
+  const auto files = scene_animation_files(*spec, o);
+  ASSERT_EQ(files.size(), 2u);
+  EXPECT_FALSE(files[0].ticks_per_second.has_value());
+  EXPECT_EQ(files[1].ticks_per_second, 5.0);
+  EXPECT_EQ(scene_animation_files(*spec, {})[0].ticks_per_second, 10.0);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@ add_executable(xanim_pipeline_tests
   job_overrides_test.cpp
   model_scene_test.cpp
   render_job_test.cpp
+  scene_render_test.cpp
   pipeline_test_util.cpp pipeline_test_util.h
 )
 target_link_libraries(xanim_pipeline_tests PRIVATE

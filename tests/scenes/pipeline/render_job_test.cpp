@@ -992,5 +992,116 @@ TEST(RenderJobCorpus, TestwusonRendersEachOfItsThreeSets) {
   }
 }
 
+// --- The plan (issue 29, wrong result 6) -----------------------------------------------------
+
+// The turntable spans the framing range, the shot by default, whatever frames are rendered. A
+// 60-frame render of a 91-frame shot:
+//   frame       0 ........ 59 ............ 90 | 91
+//   turn        0° ...... 233° ......... 356° | 360° (= frame 0 again)
+TEST(RenderJobPlan, TurntableTextSaysWhatTheRenderedFramesTurn) {
+  JobPlan plan;
+  plan.frames = {0, 59};
+  plan.shot = plan.framing = {0, 90};
+  plan.turntable_deg = 360.0f;
+  EXPECT_DOUBLE_EQ(plan.turn_deg(0), 0.0);
+  EXPECT_DOUBLE_EQ(plan.turn_deg(59), 360.0 * 59 / 91);
+  EXPECT_DOUBLE_EQ(plan.turn_deg(91), 360.0);
+  EXPECT_EQ(plan.turntable_text(),
+            "turntable 360° over shot 0-90; these frames 0-59 turn 0°-233° (for a full turn over "
+            "them: --framing 0-59)");
+  plan.framing = {0, 59};  // --framing 0-59
+  EXPECT_EQ(plan.turntable_text(), "turntable 360° over framing 0-59 (shot 0-90)");
+  plan.frames = plan.framing = plan.shot;  // the whole shot
+  EXPECT_EQ(plan.turntable_text(), "turntable 360° over shot 0-90");
+  plan.frames = {40, 47};  // a chunk
+  plan.turntable_deg = -22.5f;
+  // -22.5 · 40/91 and -22.5 · 47/91; a negative end reads "to", not "--".
+  EXPECT_EQ(plan.turntable_text(),
+            "turntable -22.5° over shot 0-90; these frames 40-47 turn -10° to -12° (for a full "
+            "turn over them: --framing 40-47)");
+  plan.frames = {40, 40};  // one frame: where it is
+  plan.turntable_deg = 360.0f;
+  EXPECT_EQ(plan.turntable_text(), "turntable 360° over shot 0-90; frame 40 at 158°");
+  plan.turntable_deg = 0.0f;
+  EXPECT_EQ(plan.turntable_text(), "");
+}
+
+// An explicit camera does not turn, whatever the default for a still model says.
+TEST(RenderJobPlan, AnExplicitCameraHasNoTurntable) {
+  TempDir dir;
+  XFile still;
+  still.frames.push_back({"Box", glm::dmat4(1.0), {test::box({0, 0, 0}, {1, 1, 1})}, {}});
+  test::write(dir / "still.x", still);
+  RenderJob job = job_for(dir / "still.x", dir);
+  job.camera.turntable_deg.reset();
+  job.camera.elevation_deg.reset();
+  auto plan = plan_job(job);
+  ASSERT_TRUE(plan) << plan.error().message;
+  EXPECT_EQ(plan->turntable_deg, 360.0f);  // a still model's preview turns
+  EXPECT_EQ(plan->shot, (FrameRange{0, 119}));
+  job.camera.from = glm::vec3(0, 0, -5);
+  plan = plan_job(job);
+  ASSERT_TRUE(plan) << plan.error().message;
+  EXPECT_EQ(plan->turntable_deg, 0.0f);
+  EXPECT_EQ(plan->turntable_text(), "");
+}
+
+// --- Nothing to render, and outputs checked first (issue 29, friction) -----------------------
+
+TEST(RenderJobErrors, AModelWithNothingToRenderIsAnInputErrorUnlessAllowed) {
+  TempDir dir;
+  XFile empty;
+  empty.frames.push_back({"Root", glm::dmat4(1.0), {}, {}});
+  test::write(dir / "empty.x", empty);
+  RenderJob job = job_for(dir / "empty.x", dir);
+  job.frames = FrameRange{0, 1};
+  auto result = run_render_job(job);
+  ASSERT_FALSE(result);
+  EXPECT_EQ(result.error().kind, ErrorKind::input);
+  EXPECT_EQ(result.error().message,
+            (dir / "empty.x") +
+                " has no mesh to render (no mesh with triangles); give --allow-empty to render "
+                "the empty frames anyway");
+  EXPECT_TRUE(dir.entries().size() == 1) << "nothing written";
+  job.allow_empty = true;
+  Collect seen;
+  EXPECT_EQ(run_or_fail(job, &seen).rendered, 2);
+  EXPECT_TRUE(std::any_of(seen.warnings.begin(), seen.warnings.end(), [](const std::string& w) {
+    return w.find(
+               "has no mesh to render (no mesh with triangles); the frames are empty "
+               "(--allow-empty)") != std::string::npos;
+  })) << testing::PrintToString(seen.warnings);
+}
+
+TEST(RenderJobErrors, LaterOutputsAreCheckedBeforeTheFirstFrame) {
+  TempDir dir;
+  test::write(dir / "m.x", moving_box());
+  test::write_text(dir / "file", "x");
+  RenderJob job = job_for(dir / "m.x", dir);
+  job.frames = FrameRange{0, 1};
+  job.output.contact_sheet = dir / "sheet.tif";
+  auto valid = validate(job);
+  ASSERT_FALSE(valid);
+  EXPECT_EQ(valid.error().message,
+            "contact sheet " + (dir / "sheet.tif") + ": the file must end in .png");
+  job.output.contact_sheet = dir / "SHEET.PNG";
+  EXPECT_TRUE(validate(job));
+  job.output.contact_sheet = dir / "file/sheet.png";
+  auto run = run_render_job(job);
+  ASSERT_FALSE(run);
+  EXPECT_EQ(run.error().kind, ErrorKind::output);
+  EXPECT_EQ(run.error().message.rfind("contact sheet " + (dir / "file/sheet.png") + ": ", 0), 0u)
+      << run.error().message;
+  job.output.contact_sheet.clear();
+  job.output.page_dir = dir / "file/page";
+  run = run_render_job(job);
+  ASSERT_FALSE(run);
+  EXPECT_EQ(run.error().kind, ErrorKind::output);
+  EXPECT_FALSE(fs::exists(dir / "f.0000.exr"));
+  job.output.page_dir = dir / "new/page";
+  run_or_fail(job);
+  EXPECT_TRUE(fs::is_directory(dir / "new/page"));
+}
+
 }  // namespace
 }  // namespace xanim::scenes
