@@ -405,7 +405,8 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
                                ->check(finite_validator());
   CLI::Option* azimuth = add_optional(sub, "--azimuth", f.azimuth_deg,
                                       "automatic camera's start azimuth (0 = front, from -Z)")
-                             ->check(finite_validator());
+                             ->check(finite_validator())
+                             ->default_str(text(defaults.camera.azimuth_deg));
   CLI::Option* elevation = add_optional(sub, "--elevation", f.elevation_deg,
                                         "automatic camera's elevation in degrees, in (-89, 89)")
                                ->check(CLI::Range(-88.999f, 88.999f))

@@ -4,6 +4,7 @@ if(TARGET xanim AND TARGET xanim_xfile)
   find_package(nlohmann_json 3 REQUIRED)
   add_executable(xanim_cli_tests
     cli_test.cpp
+    readme_help_test.cpp
     render_command_test.cpp
     ${PROJECT_SOURCE_DIR}/tests/scenes/pipeline/pipeline_test_util.cpp
     ${PROJECT_SOURCE_DIR}/tests/scenes/pipeline/pipeline_test_util.h
