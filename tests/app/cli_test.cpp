@@ -30,12 +30,14 @@ using xanim::test::XFrame;
 
 using xanim::test_support::CliRun;
 
-// The binary under test, run through tests/support/cli_run.h.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
+// The binary under test, run through tests/support/cli_run.h (spawn and wait only by the render
+// tests, which a build without the renderer leaves out).
+[[maybe_unused]] pid_t spawn(const std::vector<std::string>& args, const fs::path& out,
+                             const fs::path& err) {
   return xanim::test_support::spawn_program(XANIM_BINARY, args, out, err);
 }
 
-int wait(pid_t pid) {
+[[maybe_unused]] int wait(pid_t pid) {
   return xanim::test_support::wait_for(pid);
 }
 
