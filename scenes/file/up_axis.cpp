@@ -55,12 +55,14 @@ std::optional<LyingAxis> lying_axis(const anim::Vec3& extent, UpAxis in_use) {
   }
   // The up axis's index (x 0, y 1, z 2) from its name's letter.
   const int up = up_axis_name(in_use)[1] - 'X';
-  int longest = -1;
+  int longest = -1, count = 0;
   for (int i = 0; i < 3; ++i) {
     if (i == up || extent[i] <= kLyingRatio * extent[up]) continue;
+    ++count;
     if (longest < 0 || extent[i] > extent[longest]) longest = i;
   }
-  if (longest < 0) return std::nullopt;  // an empty extent (all 0) never gets here either
+  // None long (an empty extent, all 0, among them), or both: flat, lying as it should.
+  if (count != 1) return std::nullopt;
   static constexpr std::array<UpAxis, 3> kPositive{UpAxis::pos_x, UpAxis::pos_y, UpAxis::pos_z};
   LyingAxis out;
   out.suggested = kPositive[static_cast<std::size_t>(longest)];

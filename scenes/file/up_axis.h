@@ -43,20 +43,22 @@ anim::Mat4 world_from_model(UpAxis axis);
 
 // Does the model lie on its side? `.X` has no up axis, so the renderer is told (+Y by default)
 // and can only guess from the shape. The criterion, one for `render` and `info`: the bind pose
-// (the file's own frame matrices, no animation) is more than kLyingRatio times longer along
-// another model axis than along the up axis in use. A figure lying down meets it (a Z-up export
-// read as Y-up is typically 3–10×), but so do long, flat subjects standing as they should (an
-// airplane, a snake, a floor), so it is only ever a hint, never a verdict.
-inline constexpr double kLyingRatio = 2.0;
+// (the file's own frame matrices, no animation) is more than kLyingRatio times longer along one
+// other model axis than along the up axis in use, and not along the third. A figure standing in
+// a Z-up export read as Y-up meets it (the SDK's tiny_4anim.x: 506 along Z, 266 along Y, 163
+// along X, 1.9x); a flat subject, long along both other axes (a floor, terrain, an aircraft, a
+// room), lies as it should and does not. Long, narrow subjects standing as they should (a car, a
+// quadruped, an arrow) meet it too, so it is only ever a hint, never a verdict.
+inline constexpr double kLyingRatio = 1.5;
 
 struct LyingAxis {
-  UpAxis suggested = UpAxis::pos_y;  // the longest such axis, positive
+  UpAxis suggested = UpAxis::pos_y;  // the long axis, positive
   double ratio = 0.0;                // its length over the up axis's (> kLyingRatio; inf when 0)
 };
 
 // `extent`: the bind pose's lengths along the model's x, y, z (>= 0). nullopt when no other
-// axis is more than kLyingRatio times the up axis's length, or the extent is empty (all 0) or
-// not finite.
+// axis is more than kLyingRatio times the up axis's length, when both are (flat), or when the
+// extent is empty (all 0) or not finite.
 std::optional<LyingAxis> lying_axis(const anim::Vec3& extent, UpAxis in_use);
 
 // "the bind pose is 4.21x longer along Z than along the up axis in use, +Y: if the model lies on

@@ -280,8 +280,9 @@ TEST(CliRenderPlan, HelpOfFramingSaysTheShot) {
 
 // --- the up axis (issue 29, friction) ------------------------------------------------------------
 
-// A box 4 long along Z and 1 along Y: more than twice as long as it is tall for +Y, so the
-// render says once, before the first frame, which up axis it uses and how to change it.
+// A box 4 long along Z, 1 along Y and X: more than 1.5 times as long as it is tall for +Y, and
+// not wide, so the render says once, before the first frame, which up axis it uses and how to
+// change it.
 TEST(CliRenderUpAxis, ALyingModelGetsOneNoteNamingTheFlag) {
   TempDir dir;
   xanim::test::write(dir / "long.x", model({}, {0.5, 0.5, 2.0}));

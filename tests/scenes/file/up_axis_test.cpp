@@ -63,30 +63,37 @@ TEST(UpAxis, PlusZIsTheSdkTurn) {
   EXPECT_EQ(apply(m, {0, -1, 0}), anim::Vec3(0, 0, 1));
 }
 
-// The lying-model criterion (up_axis.h): another axis more than twice the up axis's length.
+// The lying-model criterion (up_axis.h): one other axis more than 1.5 times the up axis's length,
+// not both.
 //   extent (x, y, z)    up    →
 //   (1, 1, 4)           +Y    +Z, 4x          a Z-up export read as Y-up
-//   (1, 1, 2)           +Y    none            exactly twice: not more
-//   (3, 1, 2)           +Y    +X, 3x          the longest of two that qualify
+//   (163, 266, 506)     +Y    +Z, 1.9x        tiny_4anim.x (Z-up) read as Y-up
+//   (163, 506, 266)     +Y    none            tiny.x (Y-up)
+//   (1, 1, 1.5)         +Y    none            exactly 1.5 times: not more
 //   (1, 4, 1)           +Z    +Y, 4x          a Y-up model read as Z-up
 //   (1, 4, 1)           -Y    none            the sign does not matter, the length does
-//   (2, 0, 2)           +Y    +X, inf         flat (a floor): reported, ratio infinite
+//   (4, 1, 3)           +Y    none            flat: an aircraft, a floor (both others long)
+//   (2, 0, 2)           +Y    none            flat, and thin
+//   (2, 0, 0)           +Y    +X, inf         a line along X
 //   (0, 0, 0)           +Y    none            a point
-TEST(UpAxis, LyingAxisIsTheLongestAxisOverTwiceTheUpAxis) {
+TEST(UpAxis, LyingAxisIsTheOneAxisOverOneAndAHalfTimesTheUpAxis) {
   auto lying = lying_axis({1, 1, 4}, UpAxis::pos_y);
   ASSERT_TRUE(lying);
   EXPECT_EQ(lying->suggested, UpAxis::pos_z);
   EXPECT_EQ(lying->ratio, 4.0);
-  EXPECT_FALSE(lying_axis({1, 1, 2}, UpAxis::pos_y));
-  lying = lying_axis({3, 1, 2}, UpAxis::pos_y);
+  lying = lying_axis({163, 266, 506}, UpAxis::pos_y);
   ASSERT_TRUE(lying);
-  EXPECT_EQ(lying->suggested, UpAxis::pos_x);
-  EXPECT_EQ(lying->ratio, 3.0);
+  EXPECT_EQ(lying->suggested, UpAxis::pos_z);
+  EXPECT_NEAR(lying->ratio, 1.9, 0.01);
+  EXPECT_FALSE(lying_axis({163, 506, 266}, UpAxis::pos_y));
+  EXPECT_FALSE(lying_axis({1, 1, 1.5}, UpAxis::pos_y));
   lying = lying_axis({1, 4, 1}, UpAxis::pos_z);
   ASSERT_TRUE(lying);
   EXPECT_EQ(lying->suggested, UpAxis::pos_y);
   EXPECT_FALSE(lying_axis({1, 4, 1}, UpAxis::neg_y));
-  lying = lying_axis({2, 0, 2}, UpAxis::pos_y);
+  EXPECT_FALSE(lying_axis({4, 1, 3}, UpAxis::pos_y));
+  EXPECT_FALSE(lying_axis({2, 0, 2}, UpAxis::pos_y));
+  lying = lying_axis({2, 0, 0}, UpAxis::pos_y);
   ASSERT_TRUE(lying);
   EXPECT_EQ(lying->suggested, UpAxis::pos_x);
   EXPECT_TRUE(std::isinf(lying->ratio));
