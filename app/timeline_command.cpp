@@ -8,7 +8,6 @@
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
 
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -63,9 +62,9 @@ void setup_timeline(CLI::App& app, TimelineOptions& o) {
       ->check(fps_validator());
   sub->add_option_function<std::string>(
       "--set", [&o](const std::string& v) { o.set = v; },
-      "play this animation set of the model alone on track 0, as `render --set` does (a bare "
-      "model only: a scene file sets its tracks); \"(unnamed)\" selects a set without a name, "
-      "as `info` prints it (default: the file's controller as loaded)");
+      "play this animation set alone on track 0, as `render --set` does (refused with a scene "
+      "file that has \"tracks\"); \"(unnamed)\" selects a set without a name, as `info` prints "
+      "it (default: the file's controller as loaded)");
   sub->add_option("--ticks-per-second", o.ticks_per_second,
                   "replace every animation set's ticks per second")
       ->check(positive_finite_validator());
@@ -87,12 +86,10 @@ int run_timeline(const TimelineOptions& o) {
     overrides.first_frame = range.first;
     overrides.last_frame = range.last;
   }
+  // After the scene's (or the model's own) set-up, and refused with a scene that has "tracks"
+  // (scene_setup.h's check_scene_overrides): the rule render follows.
+  overrides.set = o.set;
   xanim::Expected<scenes::PreparedScene> prepared = xanim::unexpected(xanim::Error{"no input"});
-  if (is_scene_file(o.input) && o.set) {
-    std::cerr << "xanim timeline: --set plays one set of a bare model; a scene file chooses "
-                 "its sets in \"tracks\" (tracks[N].set)\n";
-    return kExitUsage;
-  }
   if (is_scene_file(o.input)) {
     auto spec = scenes::load_scene_file(o.input);
     if (!spec) {
@@ -104,20 +101,9 @@ int run_timeline(const TimelineOptions& o) {
     prepared = scenes::prepare_model(o.input, overrides);
   }
   if (!prepared) {
+    // A flag the scene refuses (scene_setup.h's check_scene_overrides) is a usage error.
     std::cerr << "xanim timeline: " << prepared.error().message << "\n";
-    return kExitInput;
-  }
-  if (o.set) {
-    if (auto selected = scenes::select_set(prepared->model, *o.set); !selected) {
-      std::cerr << "xanim timeline: " << selected.error().message << "\n";
-      return kExitInput;
-    }
-    // Without --frames the range is one period of what plays (scene_setup.h's default, frames
-    // 0 .. ceil(period · fps)), now the chosen set's.
-    if (!o.frames) {
-      prepared->last_frame = static_cast<long>(
-          std::ceil(scenes::longest_enabled_period(prepared->controller()) * prepared->loop.fps));
-    }
+    return exit_for(prepared.error().kind);
   }
   // What the animation files' binding found (unbound animations, a defaulted rate, ignored
   // frames): on stderr, so the table, JSON and CSV on stdout stay as they are.

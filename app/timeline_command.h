@@ -19,8 +19,9 @@ struct TimelineOptions {
   std::optional<std::string> frames;  // "A-B" or "A"
   std::optional<double> fps;
   std::optional<double> ticks_per_second;
-  // --set: a bare model's set played alone on track 0 (scenes::select_set; "(unnamed)" as info
-  // prints an unnamed set). A scene file chooses its sets in "tracks": refused there.
+  // --set: this set played alone on track 0 after the set-up (scenes::select_set; "(unnamed)" as
+  // info prints an unnamed set). Refused with a scene file that has "tracks" (the rule of render:
+  // scenes/file/scene_setup.h's check_scene_overrides).
   std::optional<std::string> set;
   bool json = false;
   bool csv = false;

@@ -14,17 +14,13 @@
 #include <thread>
 #include <vector>
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "pipeline_test_util.h"
-
-extern char** environ;
+#include "tests/support/cli_run.h"
 
 namespace {
 
@@ -33,37 +29,17 @@ using xanim::test::TempDir;
 using xanim::test::XFile;
 using xanim::test::XFrame;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using xanim::test_support::CliRun;
 
-// Starts the binary with stdout/stderr to files in `dir`; returns the pid.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
-  std::vector<std::string> all = {XANIM_BINARY};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  EXPECT_EQ(rc, 0) << "cannot start " << argv[0];
-  return rc == 0 ? pid : -1;
+// The binary under test, run through tests/support/cli_run.h (spawn and wait only by the render
+// tests, which a build without the renderer leaves out).
+[[maybe_unused]] pid_t spawn(const std::vector<std::string>& args, const fs::path& out,
+                             const fs::path& err) {
+  return xanim::test_support::spawn_program(XANIM_BINARY, args, out, err);
 }
 
-int wait(pid_t pid) {
-  int status = 0;
-  if (waitpid(pid, &status, 0) != pid) return -1;
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + WTERMSIG(status);
+[[maybe_unused]] int wait(pid_t pid) {
+  return xanim::test_support::wait_for(pid);
 }
 
 void write_text(const fs::path& path, const std::string& text) {
@@ -71,18 +47,7 @@ void write_text(const fs::path& path, const std::string& text) {
 }
 
 CliRun xanim(const std::vector<std::string>& args) {
-  static int counter = 0;
-  const fs::path base = fs::temp_directory_path() / ("xanim-cli-" + std::to_string(::getpid()) +
-                                                     "-" + std::to_string(counter++));
-  CliRun r;
-  const pid_t pid = spawn(args, base.string() + ".out", base.string() + ".err");
-  if (pid < 0) return r;
-  r.code = wait(pid);
-  r.out = xanim::test::read_bytes(base.string() + ".out");
-  r.err = xanim::test::read_bytes(base.string() + ".err");
-  fs::remove(base.string() + ".out");
-  fs::remove(base.string() + ".err");
-  return r;
+  return xanim::test_support::run_program(XANIM_BINARY, args);
 }
 
 bool contains(const std::string& text, const std::string& part) {
@@ -1373,8 +1338,7 @@ TEST(CliPage, WritesThePageWithTheTimelineOfTheRenderedFrames) {
   const CliRun r = xanim({"page", dir / "s.json", "-o", dir / "pg", "--frames", "1-2", "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::is_regular_file(dir / "pg/index.html"));
-  EXPECT_TRUE(fs::is_regular_file(dir / "pg/frames/" + fs::path(dir.path()).filename().string() +
-                                  ".0001.png"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "pg/frames/s.0001.png"));  // named after s.json
   const std::string data = xanim::test::read_bytes(dir / "pg/data.js");
   const CliRun tl = xanim({"timeline", dir / "s.json", "--json", "--frames", "1-2"});
   ASSERT_EQ(tl.code, 0) << tl.err;
@@ -1564,11 +1528,17 @@ TEST(CliPage, SetOnABareModelDocumentsThatSetAlone) {
   EXPECT_EQ(tl_unknown.code, 3);
   EXPECT_TRUE(contains(tl_unknown.err, "(the model has: \"Slide\", \"Back\", (unnamed))"))
       << tl_unknown.err;
-  // A scene file chooses its sets in "tracks": timeline --set is refused there.
+  // On a scene file, the rule of render (README "Flags and scene files"): --set plays after the
+  // scene's set-up, and is refused, naming the field, when the scene has "tracks".
   write_text(dir / "s.json", R"({"model": "a.x"})");
-  const CliRun scene = xanim({"timeline", dir / "s.json", "--set", "Back"});
-  EXPECT_EQ(scene.code, 2);
-  EXPECT_TRUE(contains(scene.err, "tracks")) << scene.err;
+  const CliRun scene = xanim({"timeline", dir / "s.json", "--set", "Back", "--json"});
+  ASSERT_EQ(scene.code, 0) << scene.err;
+  EXPECT_EQ(nlohmann::json::parse(scene.out)["frames"][0]["tracks"][0]["set"], "Back");
+  write_text(dir / "t.json", R"({"model": "a.x",
+    "tracks": [{"track": 0, "set": "Slide"}]})");
+  const CliRun tracks = xanim({"timeline", dir / "t.json", "--set", "Back"});
+  EXPECT_EQ(tracks.code, 2);
+  EXPECT_TRUE(contains(tracks.err, "t.json:2:5: tracks: --set Back conflicts")) << tracks.err;
 }
 
 // The same on a real export with three sets (the corpus' Testwuson.X) and an unnamed set
