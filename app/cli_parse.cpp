@@ -10,6 +10,10 @@
 
 #include "render/limits.h"
 
+#if XANIM_HAVE_XFILE
+#include "anim/xfile/animation_files.h"
+#endif
+
 namespace xanim::app {
 namespace {
 
@@ -165,16 +169,27 @@ CLI::Validator finite_validator() {
       "NUMBER");
 }
 
-CLI::Option* add_anim_option(CLI::App* sub, std::vector<std::string>& files) {
+#if XANIM_HAVE_XFILE  // the verbs that load models are built with the .X loader only
+CLI::Option* add_anim_option(CLI::App* sub, std::vector<std::string>& files, bool& allow_unbound) {
+  sub->add_flag("--allow-unbound", allow_unbound, kAllowUnboundHelp);
   return sub
       ->add_option("--anim", files,
                    "an animation file (.X) whose sets are added after the model's own, bound to "
-                   "its frames by name (repeatable, in order)")
-      ->type_name("FILE")
+                   "its frames by name (repeatable, in order); FILE@TPS plays that file's sets "
+                   "at TPS ticks per second (only a trailing @ and number is a rate: FILE@ names "
+                   "a file whose own name ends in @ and a number)")
+      ->type_name("FILE[@TPS]")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->expected(1)
-      ->allow_extra_args(false);
+      ->allow_extra_args(false)
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            auto parsed = anim::xfile::parse_animation_file_argument(v);
+            return parsed ? std::string() : parsed.error().message;
+          },
+          "FILE[@TPS]"));
 }
+#endif
 
 std::string nearest_name(std::string_view word, const std::vector<std::string>& candidates) {
   // Optimal string alignment distance: a typo is usually one slip of one key or two swapped keys.

@@ -37,12 +37,21 @@ CLI::Validator positive_finite_validator();
 CLI::Validator finite_validator();
 CLI::Validator fps_validator();
 
-// `--anim FILE` (repeatable) on `sub`: animation files whose sets are registered on the model
-// after its own, in the order given (anim/xfile/animation_files.h; the verb turns `files` into
-// AnimationFile entries with anim::xfile::animation_files). Not checked here: a missing or
-// unreadable file is an input error of the load, naming the file. Every verb that loads a model
-// (render, page, timeline, info, check, chunks, farm slurm) adds it with this one call.
-CLI::Option* add_anim_option(CLI::App* sub, std::vector<std::string>& files);
+// `--anim FILE[@TPS]` (repeatable) on `sub`: animation files whose sets are registered on the
+// model after its own, in the order given (anim/xfile/animation_files.h; the verb turns `files`
+// into AnimationFile entries with anim::xfile::animation_files(files, allow_unbound)); a trailing
+// "@TPS" gives that file TPS ticks per second (parse_animation_file_argument: a bad rate is a
+// usage error here). And `--allow-unbound` into `allow_unbound`: an animation file none of whose
+// animations names a model frame is then added with a warning instead of being an input error.
+// Not checked here: a missing or unreadable file is an input error of the load, naming the file.
+// Every verb that loads a model (render, page, timeline, info, check, chunks, farm slurm) adds
+// them with this one call.
+CLI::Option* add_anim_option(CLI::App* sub, std::vector<std::string>& files, bool& allow_unbound);
+
+// The help text of --allow-unbound (add_anim_option's; `xanim merge` has its own flag).
+inline constexpr const char* kAllowUnboundHelp =
+    "accept an animation file none of whose animations names a frame of the model (its sets then "
+    "drive nothing); without it that is an input error";
 
 // The candidate nearest to `word` by edit distance (insertions, deletions, substitutions and
 // swaps of neighbours each cost 1), if it is within max(2, |word| / 3) edits; "" otherwise.

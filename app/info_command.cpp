@@ -57,6 +57,10 @@ void print_text(const InfoReport& r) {
                   s.missing_targets.size(), names.c_str());
     }
   }
+  if (!r.animation_file_summaries.empty()) {
+    std::printf("animation files: %zu\n", r.animation_file_summaries.size());
+    for (const std::string& line : r.animation_file_summaries) std::printf("  %s\n", line.c_str());
+  }
   std::printf("warnings: %zu\n", r.warnings.size());
   for (const Warning& w : r.warnings) {
     std::printf("  %.*s: %s\n", static_cast<int>(to_string(w.kind).size()),
@@ -74,18 +78,28 @@ void setup_info(CLI::App& app, InfoOptions& o) {
          "--ticks-per-second", [&o](double v) { o.ticks_per_second = v; },
          "override every set's ticks per second")
       ->check(positive_finite_validator());
-  add_anim_option(sub, o.anim_files);
+  add_anim_option(sub, o.anim_files, o.allow_unbound);
+  // As on render: the textures info reports missing are the ones render would not find.
+  sub->add_option("--texture-path", o.texture_paths,
+                  "a folder to search for textures after the model's own; repeatable, searched "
+                  "in the order given")
+      ->check(CLI::ExistingDirectory)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
 int run_info(const InfoOptions& o) {
   LoadOptions load;
   load.ticks_per_second = o.ticks_per_second;
+  load.texture_paths.assign(o.texture_paths.begin(), o.texture_paths.end());
   auto model = load_file(o.file, load);
   if (!model) {
     std::fprintf(stderr, "xanim info: %s\n", model.error().message.c_str());
     return kExitInput;
   }
-  if (auto added = add_animation_files(*model, animation_files(o.anim_files), load); !added) {
+  if (auto added =
+          add_animation_files(*model, animation_files(o.anim_files, o.allow_unbound), load);
+      !added) {
     std::fprintf(stderr, "xanim info: %s\n", added.error().message.c_str());
     return kExitInput;
   }

@@ -16,7 +16,9 @@ struct InfoOptions {
   std::string file;
   bool json = false;
   std::optional<double> ticks_per_second;
-  std::vector<std::string> anim_files;  // --anim, in order
+  std::vector<std::string> anim_files;     // --anim, in order
+  bool allow_unbound = false;              // --allow-unbound
+  std::vector<std::string> texture_paths;  // --texture-path, in order
 };
 
 void setup_info(CLI::App& app, InfoOptions& options);

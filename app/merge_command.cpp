@@ -8,6 +8,7 @@
 
 #include "anim/xfile/animation_files.h"
 #include "anim/xfile/loader.h"
+#include "app/cli_parse.h"
 #include "app/exit_codes.h"
 
 namespace xanim::app {
@@ -49,8 +50,15 @@ void setup_merge(CLI::App& app, MergeOptions& o) {
   sub->add_option("model", o.model, "the .X model (frames, meshes, its own sets if any)")
       ->required();
   sub->add_option("clips", o.clips,
-                  "animation files whose sets follow the model's, in order (bound by frame name)")
-      ->required();
+                  "animation files whose sets follow the model's, in order (bound by frame name); "
+                  "CLIP.x@TPS plays that file's sets at TPS ticks per second")
+      ->required()
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            auto parsed = parse_animation_file_argument(v);
+            return parsed ? std::string() : parsed.error().message;
+          },
+          "CLIP[@TPS]"));
   sub->add_option("--ticks-per-second", o.ticks,
                   "FILE=T: every set of FILE (the model or a clip, as given) plays at T ticks per "
                   "second (repeatable; for clips without AnimTicksPerSecond)")
@@ -62,17 +70,26 @@ void setup_merge(CLI::App& app, MergeOptions& o) {
           },
           "FILE=T"));
   sub->add_option("-o,--out", o.out, "the .X file to write")->required();
+  sub->add_flag("--allow-unbound", o.allow_unbound, kAllowUnboundHelp);
+  sub->add_option("--texture-path", o.texture_paths,
+                  "a folder to search for textures after the model's own (repeatable, in order); "
+                  "the written file names the textures found relative to its own folder")
+      ->check(CLI::ExistingDirectory)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
 int run_merge(const MergeOptions& o) {
   AnimationFile model{o.model, std::nullopt, {}};
-  std::vector<AnimationFile> clips = animation_files(o.clips);
+  std::vector<AnimationFile> clips = animation_files(o.clips, o.allow_unbound);
   for (const std::string& text : o.ticks) {
     std::string why;
     const std::optional<FileTicks> ft = parse_file_ticks(text, &why);  // validated
     std::optional<double>* target = ft->file == o.model ? &model.ticks_per_second : nullptr;
     for (AnimationFile& clip : clips) {
-      if (clip.path.string() == ft->file) target = &clip.ticks_per_second;
+      if (clip.path.string() == ft->file || clip.argument == ft->file) {
+        target = &clip.ticks_per_second;
+      }
     }
     if (target == nullptr) {
       std::fprintf(stderr,
@@ -84,7 +101,12 @@ int run_merge(const MergeOptions& o) {
     *target = ft->ticks_per_second;
   }
   Model merged;
-  auto bytes = merge_and_save(model, clips, o.out, merged);
+  LoadOptions load;
+  load.texture_paths.assign(o.texture_paths.begin(), o.texture_paths.end());
+  auto bytes = merge_and_save(model, clips, o.out, merged, load);
+  for (const AnimationFileSummary& summary : merged.animation_files) {
+    std::fprintf(stderr, "xanim merge: %s\n", summary_line(summary, merged.source_name).c_str());
+  }
   for (const Warning& w : merged.warnings) {
     std::fprintf(stderr, "xanim merge: warning: %s\n", w.message.c_str());
   }

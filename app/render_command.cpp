@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -18,6 +19,7 @@
 
 #include <unistd.h>
 
+#include "anim/xfile/animation_files.h"
 #include "anim/xfile/info.h"
 #include "anim/xfile/loader.h"
 #include "app/cli_parse.h"
@@ -65,10 +67,29 @@ class Progress : public scenes::JobObserver {
 
   void on_warning(const std::string& message) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    ++warnings_;
-    if (warnings_ <= kMaxWarnings) {
-      end_bar_locked();
-      std::fprintf(stderr, "warning: %s\n", message.c_str());
+    detail_locked(message, {});
+  }
+
+  // The loader's findings, most useful first: one line per animation file (how it binds), then
+  // the warnings a render must not hide (anim::xfile::is_important: a texture not found, a
+  // defaulted rate, a period one animation stretches, a file that binds nothing), then the rest,
+  // of which at most kMaxWarnings are shown (with the renderer's own) and the others counted.
+  void on_loaded(const anim::xfile::Model& model) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    end_bar_locked();
+    for (const anim::xfile::AnimationFileSummary& summary : model.animation_files) {
+      std::fprintf(stderr, "animation file: %s\n",
+                   anim::xfile::summary_line(summary, model.source_name).c_str());
+    }
+    for (const anim::xfile::Warning& w : model.warnings) {
+      if (anim::xfile::is_important(w.kind)) {
+        std::fprintf(stderr, "warning: %s\n", w.message.c_str());
+      }
+    }
+    for (const anim::xfile::Warning& w : model.warnings) {
+      if (!anim::xfile::is_important(w.kind)) {
+        detail_locked(w.message, std::string(anim::xfile::to_string(w.kind)));
+      }
     }
   }
 
@@ -114,18 +135,37 @@ class Progress : public scenes::JobObserver {
     if (!terminal_) std::fflush(stdout);
   }
 
-  // Ends the bar and reports the warnings that were not shown.
+  // Ends the bar and reports the warnings that were not shown: how many, of which kinds.
   void finish() {
     stop_ticker();
     std::lock_guard<std::mutex> lock(mutex_);
     end_bar_locked();
-    if (warnings_ > kMaxWarnings) {
-      std::fprintf(stderr, "warning: ... and %zu more warnings\n", warnings_ - kMaxWarnings);
+    if (hidden_ == 0) return;
+    std::string kinds;
+    for (const auto& [kind, count] : hidden_kinds_) {
+      kinds += (kinds.empty() ? "" : ", ") + std::to_string(count) + " " + kind;
     }
+    std::fprintf(stderr,
+                 "warning: ... and %zu more warnings (%s); `xanim info` lists every "
+                 "loader warning\n",
+                 hidden_, kinds.c_str());
   }
 
  private:
   static constexpr std::size_t kMaxWarnings = 20;
+
+  // A warning that may be cut from a long list; `kind` groups the hidden ones ("" = the
+  // renderer's own).
+  void detail_locked(const std::string& message, const std::string& kind) {
+    if (shown_details_ < kMaxWarnings) {
+      ++shown_details_;
+      end_bar_locked();
+      std::fprintf(stderr, "warning: %s\n", message.c_str());
+      return;
+    }
+    ++hidden_;
+    ++hidden_kinds_[kind.empty() ? std::string("from the renderer") : kind];
+  }
   static constexpr auto kTick = std::chrono::milliseconds(250);
 
   void tick() {
@@ -181,7 +221,8 @@ class Progress : public scenes::JobObserver {
   bool stopping_ = false;
   const render::RenderProgress* current_ = nullptr;  // the frame rendering now, if any
   bool bar_open_ = false;
-  std::size_t warnings_ = 0;
+  std::size_t shown_details_ = 0, hidden_ = 0;
+  std::map<std::string, std::size_t> hidden_kinds_;
   Clock::time_point start_ = Clock::now();
   uint64_t rays_ = 0;
   double render_s_ = 0;
@@ -259,7 +300,7 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
   add_optional(sub, "--ticks-per-second", f.ticks_per_second,
                "override every set's ticks per second")
       ->check(positive_finite_validator());
-  add_anim_option(sub, o.anim_files);
+  add_anim_option(sub, o.anim_files, o.allow_unbound);
   sub->add_option_function<std::string>(
          "--fps", [&f](const std::string& v) { f.fps = *parse_fps(v); },
          "frames per second of the timeline, a number or a fraction such as 30000/1001")
@@ -537,7 +578,8 @@ int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
                          const scenes::JobSummary& summary, const scenes::OutputPattern& pattern) {
   scenes::SceneOverrides overrides;
   overrides.ticks_per_second = o.flags.ticks_per_second;
-  overrides.animation_files = anim::xfile::animation_files(o.anim_files);
+  overrides.animation_files = anim::xfile::animation_files(o.anim_files, o.allow_unbound);
+  overrides.allow_unbound = o.allow_unbound;
   overrides.fps = job.timeline.fps;
   overrides.first_frame = summary.plan.frames.first;
   overrides.last_frame = summary.plan.frames.last;
@@ -571,12 +613,14 @@ int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
       return kExitUsage;
     }
   }
-  // The model's tables: the file as loaded, with the same animation files (as `xanim info`).
-  auto file_model = anim::xfile::load_file(prepared->spec.model);
+  // The model's tables: the file as loaded, with the same animation files, rates and texture
+  // folders as the render's (so its loader warnings are the render's, and `xanim info`'s).
+  anim::xfile::LoadOptions load = scenes::scene_load_options(prepared->spec, overrides);
+  load.texture_paths.assign(job.texture_paths.begin(), job.texture_paths.end());
+  auto file_model = anim::xfile::load_file(prepared->spec.model, load);
   if (file_model) {
     if (auto added = anim::xfile::add_animation_files(
-            *file_model, scenes::scene_animation_files(prepared->spec, overrides),
-            scenes::scene_load_options(prepared->spec, {}));
+            *file_model, scenes::scene_animation_files(prepared->spec, overrides), load);
         !added) {
       file_model = xanim::unexpected(std::move(added).error());
     }
@@ -625,7 +669,8 @@ int make_job(RenderOptions& o, CommandJob& out) {
     scenes::SceneOverrides overrides;
     overrides.fps = o.flags.fps;
     overrides.ticks_per_second = o.flags.ticks_per_second;
-    overrides.animation_files = anim::xfile::animation_files(o.anim_files);
+    overrides.animation_files = anim::xfile::animation_files(o.anim_files, o.allow_unbound);
+    overrides.allow_unbound = o.allow_unbound;
     auto created = scenes::SceneRender::create(std::move(*spec), overrides);
     if (!created) {
       std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), created.error().message.c_str());
@@ -639,7 +684,7 @@ int make_job(RenderOptions& o, CommandJob& out) {
     if (default_name.empty()) default_name = "scene";
   } else {
     job.model = o.model;
-    job.animation_files = anim::xfile::animation_files(o.anim_files);
+    job.animation_files = anim::xfile::animation_files(o.anim_files, o.allow_unbound);
     default_name = std::filesystem::path(o.model).stem().string();
   }
   scenes::apply(o.flags, job);

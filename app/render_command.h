@@ -27,6 +27,7 @@ struct RenderOptions {
   std::vector<std::string> texture_paths;  // --texture-path, in order (existing folders)
   // --anim: animation files added after the model's (a scene file's after its own).
   std::vector<std::string> anim_files;
+  bool allow_unbound = false;  // --allow-unbound (the scene file's animation files too)
   // A labelled grid PNG of frames spread evenly over the range (frame, time, callbacks).
   std::string contact_sheet;
   scenes::JobSheetOptions sheet;  // --tiles, --tile-size

@@ -80,6 +80,12 @@ void setup_split(CLI::App& app, SplitOptions& o) {
          "--ticks-per-second", [&o](double v) { o.ticks_per_second = v; },
          "override every set's ticks per second")
       ->check(positive_finite_validator());
+  sub->add_option("--texture-path", o.texture_paths,
+                  "a folder to search for textures after the model's own (repeatable, in order); "
+                  "the written file names the textures found relative to its own folder")
+      ->check(CLI::ExistingDirectory)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
 int run_split(const SplitOptions& o) {
@@ -95,6 +101,7 @@ int run_split(const SplitOptions& o) {
   }
   LoadOptions load;
   load.ticks_per_second = o.ticks_per_second;
+  load.texture_paths.assign(o.texture_paths.begin(), o.texture_paths.end());
   auto model = load_file(o.file, load);
   if (!model) {
     std::fprintf(stderr, "xanim split: %s\n", model.error().message.c_str());
@@ -130,10 +137,14 @@ int run_split(const SplitOptions& o) {
     std::fprintf(stderr, "xanim split: %s: %s\n", o.file.c_str(), added.error().message.c_str());
     return kExitInput;
   }
-  auto bytes = save_text_file(m, o.out);
+  std::vector<Warning> lacks;
+  auto bytes = save_text_file(m, o.out, &lacks);
   if (!bytes) {
     std::fprintf(stderr, "xanim split: %s\n", bytes.error().message.c_str());
     return kExitOutput;
+  }
+  for (const Warning& w : lacks) {
+    std::fprintf(stderr, "xanim split: warning: %s\n", w.message.c_str());
   }
   std::printf("%s: split a %.6g s set into %zu sets -> %s (%zu bytes)\n", o.file.c_str(), period_s,
               *added, o.out.c_str(), *bytes);

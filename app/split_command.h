@@ -11,7 +11,8 @@ namespace xanim::app {
 
 // `xanim split FILE --range NAME=START:END [--range ...] [--set SOURCE] -o OUT.x`: splits one
 // animation set into named sets by time range (seconds of the source set's local time) and saves
-// the model as a text .X (anim/xfile/split.h).
+// the model as a text .X (anim/xfile/split.h), texture paths rewritten for OUT's folder; what
+// OUT cannot carry is a warning.
 struct SplitOptions {
   std::string file;
   std::vector<std::string> ranges;
@@ -19,6 +20,7 @@ struct SplitOptions {
   std::string out;
   bool keep_source = false;
   std::optional<double> ticks_per_second;
+  std::vector<std::string> texture_paths;  // --texture-path, in order
 };
 
 void setup_split(CLI::App& app, SplitOptions& options);

@@ -67,14 +67,15 @@ void setup_timeline(CLI::App& app, TimelineOptions& o) {
   json->excludes(csv);
   sub->add_flag("--outputs", o.outputs, "include each output's mixed scale, rotation, translation");
   sub->add_option("--plot", o.plot, "also write an SVG plot of weight, speed and position");
-  add_anim_option(sub, o.anim_files);
+  add_anim_option(sub, o.anim_files, o.allow_unbound);
 }
 
 int run_timeline(const TimelineOptions& o) {
   scenes::SceneOverrides overrides;
   overrides.fps = o.fps;
   overrides.ticks_per_second = o.ticks_per_second;
-  overrides.animation_files = anim::xfile::animation_files(o.anim_files);
+  overrides.animation_files = anim::xfile::animation_files(o.anim_files, o.allow_unbound);
+  overrides.allow_unbound = o.allow_unbound;
   if (o.frames) {
     const scenes::FrameRange range = *scenes::parse_frame_range(*o.frames);  // validated
     overrides.first_frame = range.first;

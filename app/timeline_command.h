@@ -23,6 +23,7 @@ struct TimelineOptions {
   bool outputs = false;
   std::optional<std::string> plot;      // an SVG file to write
   std::vector<std::string> anim_files;  // --anim, after the scene file's animation_files
+  bool allow_unbound = false;           // --allow-unbound
 };
 
 void setup_timeline(CLI::App& app, TimelineOptions& options);

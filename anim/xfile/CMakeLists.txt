@@ -11,7 +11,9 @@ add_library(xanim_xfile
   model.h
   loader.cpp loader.h
   loader_materials.cpp loader_frames.cpp loader_mesh.cpp loader_skin.cpp loader_animation.cpp
-  internal/loader_builder.h
+  loader_carried.cpp
+  internal/loader_builder.h internal/text_form.h
+  file_checks.cpp file_checks.h
   writer.cpp writer.h
   info.cpp info.h
   split.cpp split.h

@@ -36,6 +36,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace xanim::anim::xfile {
@@ -47,7 +48,20 @@ struct AnimationFile {
   // Where the file was named, put before its error messages (a scene file's
   // "scene.json:4:7: animation_files[0]"); empty: nothing is put before them.
   std::string named_at;
+  // A file none of whose animations names a frame of the model is an input error unless this is
+  // set (the CLI's --allow-unbound); then it is added with a WarningKind::unbound_animation_file
+  // warning and its sets drive nothing.
+  bool allow_unbound = false;
+  // The command-line text it was parsed from ("walk.x@30"), for messages; empty otherwise.
+  std::string argument{};
 };
+
+// `--anim FILE[@TPS]`: "walk.x@30" is walk.x at 30 ticks per second (as `ticks_per_second`).
+// Only a trailing '@' followed by a rate — digits with an optional fraction ("30", "29.97") — is
+// read so; any other '@' is part of the name ("a@b.x", "clip@2x.x"), and a trailing '@' ends the
+// name and gives no rate, which names a file whose own name ends in "@30": "walk@30@" is the
+// file "walk@30" at its own rate. Errors (ErrorKind::usage): a rate of 0, nothing before the '@'.
+Expected<AnimationFile> parse_animation_file_argument(std::string_view text);
 
 // Loads every file of `files` as a clip of `model` and registers its sets after the model's own
 // (see above). `options` are the load options of every clip (ticks_per_second and
@@ -56,8 +70,16 @@ struct AnimationFile {
 Expected<std::size_t> add_animation_files(Model& model, std::span<const AnimationFile> files,
                                           const LoadOptions& options = {});
 
-// `paths` as AnimationFile entries without overrides (the command line's `--anim FILE`).
-std::vector<AnimationFile> animation_files(std::span<const std::string> paths);
+// The command line's `--anim FILE[@TPS]` arguments as AnimationFile entries
+// (parse_animation_file_argument; an argument it refuses is taken as a plain path, whose load
+// then fails naming it), each with `allow_unbound`.
+std::vector<AnimationFile> animation_files(std::span<const std::string> arguments,
+                                           bool allow_unbound = false);
+
+// One line on how an animation file fits the model (Model::animation_files): "walk.x: 54 of 56
+// animations bind to tiny.x's frames; 12 of 3400 keys drive nothing (Foo, Bar name no frame)".
+// `model` names the model (its Model::source_name).
+std::string summary_line(const AnimationFileSummary& summary, const std::string& model);
 
 // `xanim merge`: loads the model (its `ticks_per_second` replacing every one of its own sets'),
 // adds `files` (add_animation_files) and saves the result as one text .X (save_text_file): the
@@ -68,6 +90,7 @@ std::vector<AnimationFile> animation_files(std::span<const std::string> paths);
 // the writer's (ErrorKind::output, also for a ticks per second that is not a whole number).
 Expected<std::size_t> merge_and_save(const AnimationFile& model,
                                      std::span<const AnimationFile> files,
-                                     const std::filesystem::path& out, Model& merged);
+                                     const std::filesystem::path& out, Model& merged,
+                                     const LoadOptions& options = {});
 
 }  // namespace xanim::anim::xfile

@@ -2,6 +2,7 @@
 #include "anim/xfile/info.h"
 
 #include "anim/names.h"
+#include "anim/xfile/animation_files.h"
 
 #include <nlohmann/json.hpp>
 
@@ -74,10 +75,20 @@ InfoReport make_info(const Model& model) {
       si.options = src.options;
       si.missing_targets = src.missing_targets;
       si.file = src.file;
+      si.period_set_by = src.period_set_by;
+      si.sorted_keys = src.sorted_keys;
     }
     r.sets.push_back(std::move(si));
   }
   r.warnings = model.warnings;
+  r.animation_files = model.animation_files;
+  for (const AnimationFileSummary& a : model.animation_files) {
+    r.animation_file_summaries.push_back(summary_line(a, model.source_name));
+  }
+  r.textures_looked_up = model.textures.done;
+  for (const auto& [name, file] : model.textures.found) {
+    r.textures.push_back({name, file.string()});
+  }
   for (std::size_t f = 0; f < model.hierarchy.size(); ++f) {
     FrameInfo fi;
     fi.name = std::string(model.hierarchy.name(f));
@@ -180,6 +191,29 @@ Expected<std::string> info_to_json(const InfoReport& r, int indent) {
       o["animation_options"] = opts;
       o["missing_targets"] = s.missing_targets;
       o["file"] = s.file.empty() ? ordered_json(nullptr) : ordered_json(s.file);
+      // Appended after the first release's keys (INFO-JSON.md).
+      if (s.period_set_by) {
+        const PeriodSetBy& by = *s.period_set_by;
+        std::vector<int> types;
+        for (int k = 0; k < 32; ++k) {
+          if (by.key_types & (1u << k)) types.push_back(k);
+        }
+        o["period_set_by"] = {{"animation", by.animation},
+                              {"key_types", types},
+                              {"last_key_ticks", by.last_key_ticks},
+                              {"next_longest_ticks", by.next_longest_ticks},
+                              {"constant", by.constant}};
+      } else {
+        o["period_set_by"] = nullptr;
+      }
+      ordered_json sorted = ordered_json::array();
+      for (const SortedKeys& k : s.sorted_keys) {
+        sorted.push_back({{"animation", k.animation},
+                          {"key_type", k.key_type},
+                          {"keys", k.keys},
+                          {"out_of_order", k.out_of_order}});
+      }
+      o["sorted_keys"] = std::move(sorted);
       sets.push_back(std::move(o));
     }
     j["animation_sets"] = std::move(sets);
@@ -220,6 +254,28 @@ Expected<std::string> info_to_json(const InfoReport& r, int indent) {
     } else {
       j["bound"] = nullptr;
     }
+    ordered_json files = ordered_json::array();
+    for (std::size_t i = 0; i < r.animation_files.size(); ++i) {
+      const AnimationFileSummary& a = r.animation_files[i];
+      files.push_back(
+          {{"file", a.file},
+           {"sets", a.sets},
+           {"animations", a.animations},
+           {"bound", a.bound},
+           {"keys", a.keys},
+           {"unbound_keys", a.unbound_keys},
+           {"unbound", a.unbound},
+           {"summary", i < r.animation_file_summaries.size() ? r.animation_file_summaries[i]
+                                                             : std::string()}});
+    }
+    j["animation_files"] = std::move(files);
+    ordered_json textures = ordered_json::array();
+    for (const TextureInfo& t : r.textures) {
+      textures.push_back({{"name", t.name},
+                          {"file", t.file.empty() ? ordered_json(nullptr) : ordered_json(t.file)}});
+    }
+    j["textures_looked_up"] = r.textures_looked_up;
+    j["textures"] = std::move(textures);
     // Names come from files and may hold any bytes: replace invalid UTF-8 instead of throwing.
     return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
   } catch (const std::exception& e) {

@@ -36,6 +36,14 @@ struct SetInfo {
   std::vector<AnimationOptionsSeen> options;
   std::vector<std::string> missing_targets;  // animations that name no frame (drive nothing)
   std::string file;  // the animation file it came from (AnimationSetSource::file); "" = the model
+  std::optional<PeriodSetBy> period_set_by;  // AnimationSetSource::period_set_by
+  std::vector<SortedKeys> sorted_keys;       // AnimationSetSource::sorted_keys
+};
+
+// A texture name of the materials and the file found for it (Model::textures).
+struct TextureInfo {
+  std::string name;  // as written
+  std::string file;  // the file found; "" when none
 };
 
 // One frame of the hierarchy, in the hierarchy's storage order (parents first, depth-first
@@ -79,6 +87,8 @@ struct InfoReport {
   std::size_t materials = 0;           // Material objects
   std::size_t texture_references = 0;  // TextureFilename objects + effect texture parameters
   std::vector<SetInfo> sets;
+  // The loader's warnings (Model::warnings: the model's, then its animation files'): the one list
+  // `xanim info`, `info --json`, `render` and the behaviour page all show.
   std::vector<Warning> warnings;
   // The hierarchy itself (JSON "frame_tree"): every frame including the synthetic one, so the
   // per-frame mesh counts add up to `meshes`.
@@ -91,6 +101,11 @@ struct InfoReport {
   // it (+Y in D3DX files, +Z in 3ds Max exports: `xanim render --up-axis`). Unset when the model
   // has no vertex or a world matrix fails (a hierarchy the loader would not build).
   std::optional<Vec3> bound_min, bound_max;
+  // The animation files added (Model::animation_files) and their summary lines (summary_line).
+  std::vector<AnimationFileSummary> animation_files;
+  std::vector<std::string> animation_file_summaries;
+  bool textures_looked_up = false;    // Model::textures.done
+  std::vector<TextureInfo> textures;  // by name
 };
 
 InfoReport make_info(const Model& model);

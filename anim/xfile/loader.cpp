@@ -2,6 +2,8 @@
 #define XANIM_XFILE_INTERNAL  // anim/xfile/internal/ is private to anim/xfile/
 #include "anim/xfile/internal/loader_builder.h"
 
+#include "anim/xfile/file_checks.h"
+
 #include <algorithm>
 #include <bit>
 #include <cctype>
@@ -36,9 +38,28 @@ Expected<Model> Builder::run() {
                                   " is neither 3.2 nor 3.3; read as 3.3");
   }
   for (const Warning& w : parsed_.warnings) model_.warnings.push_back(w);
+  for (const SkippedObject& o : parsed_.skipped) {
+    not_kept(o.offset,
+             "an object of undeclared template '" + o.type + "'" +
+                 (o.name.empty() ? std::string() : " named '" + o.name + "'") +
+                 (o.parent.empty() ? std::string(" at the top level") : " in " + o.parent) +
+                 " (its layout is unknown)",
+             o.in_animation_set);
+  }
 
   index_objects(parsed_.objects);
   for (const DataObject& o : parsed_.objects) collect_materials(o);
+  // Top-level objects the loader does not interpret are carried over (a kW X-port KeyValuePair);
+  // Header only describes the file's own encoding, which a written file replaces.
+  for (const DataObject& o : parsed_.objects) {
+    if (o.is_reference || !o.type_template) continue;
+    const Template* t = o.type_template;
+    if (t == std_.frame || t == std_.mesh || t == std_.material || t == std_.animation_set ||
+        t == std_.ticks || t == std_.animation || iequals(t->name, "Header")) {
+      continue;
+    }
+    carry(o, model_.top_level_carried, "the file's top level");
+  }
 
   // Frames and the meshes inside them.
   for (const DataObject& o : parsed_.objects) {
@@ -73,6 +94,10 @@ Expected<Model> Builder::run() {
   if (top_builder_id != kNoFrame) model_.top_level_frame = builder_to_frame[top_builder_id];
   for (std::size_t m = 0; m < model_.meshes.size(); ++m) {
     model_.meshes[m].frame = builder_to_frame[mesh_builder_frame_[m]];
+  }
+  model_.frame_carried.assign(model_.hierarchy.size(), {});
+  for (auto& [builder_id, carried] : frame_carried_) {
+    model_.frame_carried[builder_to_frame[builder_id]].push_back(std::move(carried));
   }
   resolve_skin_bones();
 
@@ -118,13 +143,34 @@ void Builder::index_objects(const std::vector<DataObject>& objects) {
 
 namespace {
 
-Expected<Model> load_source(const Source& src, const LoadOptions& options) {
+Expected<Model> load_source(const Source& src, const LoadOptions& options,
+                            const std::optional<std::filesystem::path>& model_dir) {
   ParseOptions po;
   po.max_depth = options.max_depth;
   auto parsed = parse(src, po);
   if (!parsed) return unexpected(parsed.error());
   internal::Builder b(src, *parsed, options);
-  return b.run();
+  auto model = b.run();
+  // A clip's materials are not used (animation_files.h): its textures are not looked up.
+  if (model && model_dir && !options.animation_target) {
+    look_up_textures(*model, *model_dir, options.texture_paths);
+  }
+  return model;
+}
+
+Expected<Model> load_bytes(std::string bytes, std::string display_name, const LoadOptions& options,
+                           const std::optional<std::filesystem::path>& model_dir) {
+  try {
+    SourceLimits limits;
+    limits.max_decompressed_bytes = options.max_decompressed_bytes;
+    auto src = open_source(std::move(bytes), std::move(display_name), limits);
+    if (!src) return unexpected(src.error());
+    return load_source(*src, options, model_dir);
+  } catch (const std::bad_alloc&) {
+    return unexpected(Error{"out of memory while loading"});
+  } catch (const std::exception& e) {
+    return unexpected(Error{std::string("internal error while loading: ") + e.what()});
+  }
 }
 
 }  // namespace
@@ -146,17 +192,7 @@ Expected<void> rebuild_controller(Model& model) {
 
 Expected<Model> load_memory(std::string bytes, std::string display_name,
                             const LoadOptions& options) {
-  try {
-    SourceLimits limits;
-    limits.max_decompressed_bytes = options.max_decompressed_bytes;
-    auto src = open_source(std::move(bytes), std::move(display_name), limits);
-    if (!src) return unexpected(src.error());
-    return load_source(*src, options);
-  } catch (const std::bad_alloc&) {
-    return unexpected(Error{"out of memory while loading"});
-  } catch (const std::exception& e) {
-    return unexpected(Error{std::string("internal error while loading: ") + e.what()});
-  }
+  return load_bytes(std::move(bytes), std::move(display_name), options, options.texture_dir);
 }
 
 Expected<Model> load_file(const std::filesystem::path& path, const LoadOptions& options) {
@@ -177,7 +213,10 @@ Expected<Model> load_file(const std::filesystem::path& path, const LoadOptions& 
     if (static_cast<std::uint64_t>(in.gcount()) != size) {
       return unexpected(Error{name + ": read failed"});
     }
-    return load_memory(std::move(bytes), std::move(name), options);
+    const std::filesystem::path folder =
+        path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+    return load_bytes(std::move(bytes), std::move(name), options,
+                      options.texture_dir ? options.texture_dir : folder);
   } catch (const std::exception& e) {
     return unexpected(Error{name + std::string(": ") + e.what()});
   }

@@ -42,6 +42,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace xanim::anim::xfile {
 
@@ -59,6 +60,12 @@ struct LoadOptions {
   // lacks; a missing channel is one the target frame's matrix has). Not owned; must outlive the
   // load. The file's own frames and meshes are still loaded.
   const Model* animation_target = nullptr;
+  // Texture lookup (file_checks.h, look_up_textures; Model::textures): extra folders searched
+  // after the model's own, in order (the CLI's --texture-path).
+  std::vector<std::filesystem::path> texture_paths;
+  // The model's folder for the lookup. Unset: load_file uses the file's folder ("." for a bare
+  // name); load_memory looks up no texture (Model::textures.done stays false).
+  std::optional<std::filesystem::path> texture_dir;
   std::size_t max_depth = 256;  // object nesting limit (see ParseOptions)
   std::uint64_t max_file_bytes = std::uint64_t{1} << 30;
   std::uint64_t max_decompressed_bytes = std::uint64_t{1} << 30;

@@ -78,6 +78,7 @@ bool Builder::build_sets() {
 }
 
 bool Builder::build_set(const DataObject& so, double tps, AnimationSetSource& info) {
+  animation_key_types_.clear();
   std::size_t animations = 0;
   for (const DataObject& c : so.children) {
     if (!c.is_reference && c.type_template == std_.animation) ++animations;
@@ -91,15 +92,22 @@ bool Builder::build_set(const DataObject& so, double tps, AnimationSetSource& in
   std::shared_ptr<KeyframedAnimationSet> set = std::move(*created);
   const std::string set_label =
       so.name.empty() ? "the unnamed AnimationSet" : std::string("AnimationSet '") + so.name + "'";
+  std::vector<std::size_t> offsets;  // per registered animation, its Animation object's
   for (const DataObject& a : so.children) {
     if (a.is_reference || a.type_template != std_.animation) {
       warn_at(WarningKind::ignored_object, a.offset,
               (a.is_reference ? std::string("a data reference") : label(a)) + " in " + set_label +
                   " is ignored");
+      not_kept(a.offset,
+               (a.is_reference ? std::string("a data reference") : label(a)) + " in " + set_label,
+               true);
       continue;
     }
+    const std::size_t before = set->animation_count();
     if (!build_animation(a, *set, set_label, info)) return false;
+    if (set->animation_count() > before) offsets.push_back(a.offset);
   }
+  check_period(so, *set, set_label, info, offsets);
   model_.animation_sets.push_back(std::move(set));
   model_.animation_set_sources.push_back(std::move(info));
   return true;
@@ -109,6 +117,12 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
                               const std::string& set_label, AnimationSetSource& info) {
   std::string target;
   bool has_target = false;
+  std::uint32_t types = 0;  // AnimationKey types read, bit k for type k
+  struct KeyOrder {
+    std::size_t keys = 0, out_of_order = 0, offset = 0;
+    double latest = 0;
+  };
+  KeyOrder key_order[5];
   std::vector<VectorKey> scale, translation;
   std::vector<QuaternionKey> rotation;
   std::vector<AnimationOptionsSeen> options;
@@ -118,6 +132,7 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
         warn_at(WarningKind::ignored_object, c.offset,
                 std::string("a second frame reference in an Animation of ") + set_label +
                     " is ignored");
+        not_kept(c.offset, "a second frame reference in an Animation of " + set_label, true);
         continue;
       }
       has_target = true;
@@ -142,7 +157,10 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
       options.push_back(seen);
       continue;
     }
-    if (c.type_template != std_.animation_key) continue;
+    if (c.type_template != std_.animation_key) {
+      not_kept(c.offset, label(c) + " in an Animation of " + set_label, true);
+      continue;
+    }
     Values v(c);
     std::uint32_t type = v.next_u32();
     std::uint32_t n = v.next_u32();
@@ -153,8 +171,11 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
       continue;
     }
     info.key_types |= 1u << type;
+    types |= 1u << type;
     static constexpr std::uint32_t kValues[] = {4, 3, 3, 16, 16};
     std::size_t dropped = 0;
+    KeyOrder& order = key_order[type];
+    if (order.keys == 0) order.offset = c.offset;
     for (std::uint32_t k = 0; k < n; ++k) {
       double time = v.next();
       std::uint32_t count = v.next_u32();
@@ -163,6 +184,10 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
         ++dropped;
         continue;
       }
+      // Keys of one type are one curve, however many AnimationKey objects hold them.
+      if (order.keys > 0 && time < order.latest) ++order.out_of_order;
+      order.latest = order.keys > 0 ? std::max(order.latest, time) : time;
+      ++order.keys;
       switch (type) {
         case 0: {
           double w = v.next(), x = v.next(), y = v.next(), z = v.next();
@@ -206,6 +231,21 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
             std::string("a second ") + anim_label + " is dropped (the first one is kept)");
     return true;
   }
+  // xfile-format.md §8.1: exporters write keys out of order (wark.x); sorting is what playback
+  // needs, but the file said otherwise, so say where and how much.
+  static constexpr const char* kKeyNames[] = {"rotation", "scale", "translation", "matrix",
+                                              "matrix"};
+  for (std::uint32_t type = 0; type < 5; ++type) {
+    const KeyOrder& order = key_order[type];
+    if (order.out_of_order == 0) continue;
+    info.sorted_keys.push_back({target, type, order.keys, order.out_of_order});
+    warn_at(WarningKind::key_order, order.offset,
+            anim_label + ": " + std::to_string(order.out_of_order) + " of " +
+                std::to_string(order.keys) + " " + kKeyNames[type] + " keys (AnimationKey type " +
+                std::to_string(type) +
+                ") are earlier than a key written before them; they are sorted by time");
+  }
+  animation_key_types_.push_back(types);
   auto by_time = [](const auto& x, const auto& y) { return x.time_ticks < y.time_ticks; };
   std::stable_sort(scale.begin(), scale.end(), by_time);
   std::stable_sort(rotation.begin(), rotation.end(), by_time);
@@ -255,6 +295,104 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
                                fmt(bind.translation.z) + ")");
   }
   return true;
+}
+
+// A set plays for its period, the latest key of any animation (SEMANTICS 1.2), and loops. When
+// one animation's last key lies far past every other's — an exporter's constant curve keyed at a
+// stray time, typically — the set plays, then holds still (or moves that one frame) for the rest
+// of every loop, and nothing on screen says why. The criterion (loader.h): the period exceeds the
+// next-longest animation's last key by more than 10 % of that key and by more than a frame at
+// 30 fps (1/30 s), so a slightly longer curve or a few ticks of slack say nothing; animations
+// whose keys all lie at one time are poses and take no part (a set of one moving animation and
+// many held poses is an ordinary set).
+void Builder::check_period(const DataObject& so, const KeyframedAnimationSet& set,
+                           const std::string& set_label, AnimationSetSource& info,
+                           const std::vector<std::size_t>& animation_offsets) {
+  constexpr double kMinOverhangS = 1.0 / 30.0;
+  constexpr double kMinOverhangFraction = 0.1;
+  std::size_t longest = kNoFrame;
+  double last = 0, next = -1;
+  std::size_t with_keys = 0;
+  // An animation's span: its first and last key over its channels. One whose keys all lie at
+  // one time is a pose, not a curve that ends: it sets no end for the comparison.
+  auto span = [&](std::size_t a, double& first) {
+    double t = -1;
+    first = -1;
+    auto widen = [&](auto keys) {
+      if (keys.empty()) return;
+      t = std::max(t, keys.back().time_ticks);
+      first = first < 0 ? keys.front().time_ticks : std::min(first, keys.front().time_ticks);
+    };
+    widen(set.scale_keys(a));
+    widen(set.rotation_keys(a));
+    widen(set.translation_keys(a));
+    return t;
+  };
+  for (std::size_t a = 0; a < set.animation_count(); ++a) {
+    double first = 0;
+    const double t = span(a, first);
+    if (t < 0 || !(t > first)) continue;  // no keys, or a pose
+    ++with_keys;
+    if (longest == kNoFrame || t > last) {
+      if (longest != kNoFrame) next = std::max(next, last);
+      longest = a;
+      last = t;
+    } else {
+      next = std::max(next, t);
+    }
+  }
+  if (with_keys < 2 || next < 0 || !(last > next)) return;  // one curve, or a tie at the end
+  const double overhang = last - next;
+  if (!(overhang > kMinOverhangFraction * next) ||
+      !(overhang / set.ticks_per_second() > kMinOverhangS)) {
+    return;
+  }
+  PeriodSetBy by;
+  std::string_view name;
+  set.animation_name(longest, &name);
+  by.animation = std::string(name);
+  by.last_key_ticks = last;
+  by.next_longest_ticks = next;
+  const std::uint32_t file_types =
+      longest < animation_key_types_.size() ? animation_key_types_[longest] : 0;
+  bool constant = true;
+  std::string channels;
+  auto reaches = [&](auto keys, std::uint32_t type, const char* channel) {
+    if (keys.empty() || keys.back().time_ticks != last) return;
+    for (const auto& k : keys) constant = constant && k.value == keys.front().value;
+    if ((file_types & 0x18u) == 0) {  // no matrix keys: name the channel's own type
+      by.key_types |= 1u << type;
+      channels += (channels.empty() ? "" : " and ") + std::string(channel);
+    }
+  };
+  reaches(set.scale_keys(longest), 1, "scale");
+  reaches(set.rotation_keys(longest), 0, "rotation");
+  reaches(set.translation_keys(longest), 2, "translation");
+  if (file_types & 0x18u) {
+    by.key_types = file_types & 0x18u;
+    channels = "matrix";
+  }
+  by.constant = constant;
+  const double tps = set.ticks_per_second();
+  const long percent = std::lround(100.0 * overhang / last);
+  const std::string who = "'" + by.animation + "'";
+  const bool bound = (options_.animation_target ? *options_.animation_target : model_)
+                         .hierarchy.find(by.animation) != kNoFrame;
+  std::string message =
+      set_label + ": animation " + who + " sets its period of " + fmt(last / tps) + " s (" +
+      fmt(last) + " ticks): its " + channels + " keys end at tick " + fmt(last) +
+      (constant ? " and are all equal (it holds one value)" : "") +
+      (bound ? "" : " and it names no frame, so it drives nothing") +
+      "; every other animation ends by tick " + fmt(next) + " (" + fmt(next / tps) +
+      " s), so for the last " + std::to_string(percent) + " % of every loop " +
+      (constant || !bound ? std::string("nothing moves") : "only " + who + " moves") +
+      ". To play without the tail: xanim split " + src_.display_name() +
+      (so.name.empty() ? std::string() : " --set " + so.name) + " --range " +
+      (so.name.empty() ? std::string("Trimmed") : so.name) + "=0:" + fmt(next / tps) + " -o OUT.x";
+  const std::size_t at =
+      longest < animation_offsets.size() ? animation_offsets[longest] : so.offset;
+  warn_at(WarningKind::period, at, message);
+  info.period_set_by = std::move(by);
 }
 
 }  // namespace xanim::anim::xfile::internal

@@ -11,6 +11,7 @@ bool Builder::build_frame(const DataObject& o, std::size_t parent) {
     if (matrix) {
       warn_at(WarningKind::ignored_object, c.offset,
               std::string("a second FrameTransformMatrix in frame '") + o.name + "' is ignored");
+      not_kept(c.offset, "a second FrameTransformMatrix in frame '" + o.name + "'");
       continue;
     }
     matrix = &c;
@@ -25,6 +26,7 @@ bool Builder::build_frame(const DataObject& o, std::size_t parent) {
     if (c.is_reference) {
       warn_at(WarningKind::ignored_object, c.offset,
               std::string("a data reference inside frame '") + o.name + "' is ignored");
+      not_kept(c.offset, "a data reference inside frame '" + o.name + "'");
       continue;
     }
     if (c.type_template == std_.frame) {
@@ -32,6 +34,10 @@ bool Builder::build_frame(const DataObject& o, std::size_t parent) {
     } else if (c.type_template == std_.mesh) {
       if (!build_mesh(c, id, false)) return false;
       frames_.attach_mesh(id, static_cast<MeshHandle>(model_.meshes.size() - 1));
+    } else if (c.type_template != std_.frame_transform) {
+      std::vector<CarriedObject> carried;
+      carry(c, carried, "frame " + label(o));
+      for (CarriedObject& k : carried) frame_carried_.emplace_back(id, std::move(k));
     }
   }
   return true;

@@ -26,15 +26,22 @@ Material Builder::build_material(const DataObject& o) {
   m.power = v.next();
   m.specular = v.vec3();
   m.emissive = v.vec3();
+  const std::string where = "material " + label(o);
   for (const DataObject& c : o.children) {
-    if (c.is_reference) continue;
+    if (c.is_reference) {
+      not_kept(c.offset, "a data reference inside " + where);
+      continue;
+    }
     if (c.type_template == std_.texture_filename) {
       m.texture_filenames.push_back(c.strings.empty() ? std::string() : c.strings[0]);
     } else if (c.type_template == std_.effect_instance) {
       EffectInstance e;
       e.filename = c.strings.empty() ? std::string() : c.strings[0];
       for (const DataObject& p : c.children) {
-        if (p.is_reference) continue;
+        if (p.is_reference) {
+          not_kept(p.offset, "a data reference in the EffectInstance of " + where);
+          continue;
+        }
         EffectParam param;
         if (p.type_template == std_.effect_floats) {
           param.kind = EffectParam::Kind::floats;
@@ -49,11 +56,15 @@ Material Builder::build_material(const DataObject& o) {
           param.name = p.strings[0];
           param.dword = static_cast<std::uint32_t>(p.numbers[0]);
         } else {
+          not_kept(p.offset, label(p) + " in the EffectInstance of " + where);
           continue;
         }
         e.params.push_back(std::move(param));
       }
+      if (m.effect) not_kept(c.offset, "an EffectInstance of " + where + " before its last one");
       m.effect = std::move(e);
+    } else {
+      carry(c, m.carried, where);
     }
   }
   return m;

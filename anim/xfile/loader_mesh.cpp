@@ -2,6 +2,8 @@
 #define XANIM_XFILE_INTERNAL  // anim/xfile/internal/ is private to anim/xfile/
 #include "anim/xfile/internal/loader_builder.h"
 
+#include "anim/xfile/file_checks.h"
+
 namespace xanim::anim::xfile::internal {
 
 bool Builder::read_polygons(Values& v, std::size_t count, std::uint32_t index_limit,
@@ -53,6 +55,7 @@ bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool
     if (c.is_reference) {
       warn_at(WarningKind::ignored_object, c.offset,
               std::string("a data reference inside ") + what + " is ignored");
+      not_kept(c.offset, "a data reference inside " + what);
       continue;
     }
     const Template* t = c.type_template;
@@ -60,6 +63,7 @@ bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool
       if (normals) {
         warn_at(WarningKind::mesh, c.offset,
                 std::string("a second MeshNormals in ") + what + " is ignored");
+        not_kept(c.offset, "a second MeshNormals in " + what);
       } else {
         normals = &c;
       }
@@ -104,6 +108,7 @@ bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool
       if (materials) {
         warn_at(WarningKind::mesh, c.offset,
                 std::string("a second MeshMaterialList in ") + what + " is ignored");
+        not_kept(c.offset, "a second MeshMaterialList in " + what);
       } else {
         materials = &c;
       }
@@ -131,6 +136,8 @@ bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool
       decls.push_back(&c);
     } else if (t == std_.fvf_data) {
       fvfs.push_back(&c);
+    } else {
+      carry(c, mesh.carried, what);
     }
   }
 
@@ -164,10 +171,55 @@ bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool
   for (const DataObject* d : decls) read_decl_data(*d, mesh, nv, what);
   for (const DataObject* d : fvfs) read_fvf_data(*d, mesh, nv, what);
   if (materials && !build_material_list(*materials, mesh, nf, what)) return false;
+  check_mesh(o, mesh, what);
 
   model_.meshes.push_back(std::move(mesh));
   mesh_builder_frame_.push_back(frame_builder_id);
   return true;
+}
+
+// What a renderer cannot use as written, said once here (file_checks.h) so that `xanim info`, the
+// renderer and the page report the same: a mesh with nothing to draw, normals without a
+// direction, vertex colours outside what D3D's fixed function takes.
+void Builder::check_mesh(const DataObject& o, const Mesh& mesh, const std::string& what) {
+  if (mesh.triangles.empty() || mesh.positions.empty()) {
+    warn_at(WarningKind::mesh, o.offset,
+            what + " has no triangles (" + std::to_string(mesh.faces.size()) + " faces, " +
+                std::to_string(mesh.positions.size()) + " vertices): it renders nothing");
+    return;
+  }
+  if (!mesh.normals.empty()) {
+    // The normals the triangles' corners use, each counted once.
+    std::vector<bool> used(mesh.normals.size(), false);
+    std::size_t in_use = 0, unusable = 0;
+    for (const Triangle& t : mesh.triangles) {
+      for (std::uint32_t corner : t.corners) {
+        const std::uint32_t n = mesh.normal_faces.indices[corner];
+        if (used[n]) continue;
+        used[n] = true;
+        ++in_use;
+        if (is_unusable_normal(glm::vec3(mesh.normals[n]))) ++unusable;
+      }
+    }
+    if (unusable > 0) {
+      warn_at(WarningKind::normals, o.offset,
+              what + ": " + std::to_string(unusable) + " of the " + std::to_string(in_use) +
+                  " normals its faces use are zero or not finite (no direction to shade with); "
+                  "they are replaced by the face's own normal when rendered");
+    }
+  }
+  std::size_t bad_colours = 0;
+  for (const Vec4& c : mesh.vertex_colors) {
+    bool bad = c.a > 1.0;
+    for (int k = 0; k < 4; ++k) bad = bad || !std::isfinite(c[k]) || c[k] < 0.0;
+    if (bad) ++bad_colours;
+  }
+  if (bad_colours > 0) {
+    warn_at(WarningKind::mesh, o.offset,
+            what + ": " + std::to_string(bad_colours) +
+                " vertex colours are negative, not finite or have an alpha above 1; they are "
+                "clamped when rendered (negative to 0, not finite to 1, alpha to at most 1)");
+  }
 }
 
 // DeclData is a D3DVERTEXELEMENT9 list plus the raw vertex stream as DWORDs: elements are packed
@@ -208,6 +260,7 @@ void Builder::read_decl_data(const DataObject& d, Mesh& mesh, std::uint32_t nv,
             std::string("DeclData of ") + what + std::string(" holds ") + std::to_string(ndw) +
                 " DWORDs, its " + std::to_string(ne) + std::string(" elements need ") +
                 std::to_string(expect) + "; ignored");
+    not_kept(d.offset, "the DeclData of " + what + " (it does not divide into its vertices)");
     return;
   }
   std::size_t base = o_numbers_base(d, ne);
@@ -216,6 +269,36 @@ void Builder::read_decl_data(const DataObject& d, Mesh& mesh, std::uint32_t nv,
     return std::bit_cast<float>(
         static_cast<std::uint32_t>(d.numbers[base + vertex * (stride_bytes / 4) + at]));
   };
+  // D3DDECLUSAGE names, for what is not kept.
+  static constexpr const char* kUsageNames[] = {"position",
+                                                "blend weight",
+                                                "blend indices",
+                                                "normal",
+                                                "point size",
+                                                "texture coordinate",
+                                                "tangent",
+                                                "binormal",
+                                                "tessellation factor",
+                                                "transformed position",
+                                                "colour",
+                                                "fog",
+                                                "depth",
+                                                "sample"};
+  std::string dropped;
+  for (const Element& e : elements) {
+    const bool normal = e.usage == kUsageNormal && e.type == 2;
+    const bool texcoord = e.usage == kUsageTexcoord && e.type <= 3;
+    // A FLOAT3 normal beside MeshNormals repeats what MeshNormals says (MeshNormals wins).
+    if (!normal && !texcoord) {
+      dropped += (dropped.empty() ? "" : ", ") +
+                 std::string(e.usage < std::size(kUsageNames) ? kUsageNames[e.usage] : "unknown") +
+                 " " + std::to_string(e.usage_index);
+    }
+  }
+  if (!dropped.empty()) {
+    not_kept(d.offset, "the DeclData elements " + dropped + " of " + what +
+                           " (only normals and texture coordinates are read)");
+  }
   for (const Element& e : elements) {
     if (e.usage == kUsageNormal && e.type == 2 && mesh.normals.empty()) {
       mesh.normals.reserve(nv);
@@ -267,6 +350,7 @@ void Builder::read_fvf_data(const DataObject& d, Mesh& mesh, std::uint32_t nv,
                 std::string(", ") + std::to_string(ndw) +
                 std::string(" DWORDs) does not hold texture coordinates for ") +
                 std::to_string(nv) + " vertices; ignored");
+    not_kept(d.offset, "the FVFData of " + what + " (it holds no texture coordinates it can read)");
     return;
   }
   std::uint32_t at = 0;

@@ -31,7 +31,16 @@ bool Builder::read_skin_weights(const DataObject& c, Mesh& mesh, std::uint32_t n
     w.vertices.push_back(idx);
   }
   w.weights.reserve(n);
-  for (std::uint32_t i = 0; i < n; ++i) w.weights.push_back(sv.next());
+  std::size_t bad = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    w.weights.push_back(sv.next());
+    if (!std::isfinite(w.weights.back()) || w.weights.back() < 0.0) ++bad;
+  }
+  if (bad > 0) {
+    warn_at(WarningKind::mesh, c.offset,
+            std::string("SkinWeights '") + w.bone_name + "' of " + what + ": " +
+                std::to_string(bad) + " weights are negative or not finite; they count as 0");
+  }
   w.bone_from_mesh = sv.mat4();
   mesh.skin.push_back(std::move(w));
   return true;
@@ -44,9 +53,10 @@ void Builder::resolve_skin_bones() {
       w.bone_frame = model_.hierarchy.find(w.bone_name);
       if (w.bone_frame == kNoFrame && !reported[w.bone_name]) {
         reported[w.bone_name] = true;
-        warn(WarningKind::missing_skin_bone, src_.display_name() +
-                                                 std::string(": SkinWeights bone '") + w.bone_name +
-                                                 "' names no frame; its weights follow no bone");
+        warn(WarningKind::missing_skin_bone,
+             src_.display_name() + std::string(": SkinWeights bone '") + w.bone_name +
+                 "' names no frame; its vertices keep the bind pose (they follow "
+                 "the mesh's frame)");
       }
     }
   }

@@ -14,6 +14,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <span>
@@ -54,6 +56,31 @@ struct TexcoordSet {
   std::uint32_t dimension = 2;
   std::vector<double> values;  // vertex v's coordinates: values[v*dimension .. +dimension)
   friend bool operator==(const TexcoordSet&, const TexcoordSet&) = default;
+};
+
+// An object of a template the loader does not interpret — a file's own (BumpMapFilename,
+// ObjectMatrixComment, KeyValuePair) or a standard one that means nothing here (MeshFaceWraps) —
+// kept as .X text so that a file written from the model carries it over verbatim (writer.h): its
+// members as the template lays them out, its child objects and references, its name. Numbers are
+// written back exactly (a FLOAT as the float it is).
+struct CarriedObject {
+  std::string type;  // its template's name
+  std::string text;  // "Type [name] {" … "}", lines joined by '\n', without indentation
+  // A path the object names, for an object of one STRING member whose template's name ends in
+  // "Filename" (BumpMapFilename, NormalmapFilename: exporters' own TextureFilename twins) and
+  // that has no children: the writer rewrites it relative to the written file, as it does
+  // TextureFilename's. Empty otherwise.
+  std::string texture;
+  std::string name;  // the object's name (for rewriting `texture`), may be empty
+  friend bool operator==(const CarriedObject&, const CarriedObject&) = default;
+};
+
+// The declaration of a template that carried objects use (their own, their members' and their
+// children's), as .X text ("template Name {" … "}").
+struct CarriedTemplate {
+  std::string name;
+  std::string declaration;
+  friend bool operator==(const CarriedTemplate&, const CarriedTemplate&) = default;
 };
 
 // SkinWeights: `vertices[i]` of the mesh is influenced by the bone with weight `weights[i]`.
@@ -103,6 +130,8 @@ struct Mesh {
   // VertexDuplicationIndices: for vertex i, the original vertex it duplicates.
   std::vector<std::uint32_t> duplication_indices;
   std::uint32_t original_vertex_count = 0;
+
+  std::vector<CarriedObject> carried;  // child objects the loader does not interpret, in order
 };
 
 struct EffectParam {
@@ -129,6 +158,7 @@ struct Material {
   Vec3 emissive{0.0, 0.0, 0.0};
   std::vector<std::string> texture_filenames;  // TextureFilename children, `\\` collapsed
   std::optional<EffectInstance> effect;
+  std::vector<CarriedObject> carried;  // child objects the loader does not interpret, in order
   friend bool operator==(const Material&, const Material&) = default;
 };
 
@@ -136,11 +166,42 @@ struct Material {
 // (D3DX's convention, "Texture0@Name") or contains "texture" (case-insensitive).
 bool is_texture_param(const EffectParam& param);
 
+// The texture paths the materials name, looked up on disk (file_checks.h, look_up_textures) in
+// the model's folder and the extra folders, so that the renderer, `xanim info` and the writer
+// (which rewrites them relative to the written file) agree on what was found.
+struct TextureLookup {
+  bool done = false;                // false: never looked up (a model not loaded from a folder)
+  std::filesystem::path model_dir;  // relative names resolve against this first
+  std::vector<std::filesystem::path> extra_dirs;  // then against these, in order
+  // Every texture name of every material (TextureFilename values and effect texture parameters,
+  // as written) → the file found for it, or an empty path when none exists.
+  std::map<std::string, std::filesystem::path> found;
+};
+
 // AnimationOptions as read (never applied, SEMANTICS 1.7).
 struct AnimationOptionsSeen {
   std::string animation;               // the Animation's target frame name
   std::uint32_t open_closed = 0;       // 0 closed, 1 open
   std::uint32_t position_quality = 0;  // 0 spline, 1 linear
+};
+
+// The animation whose last key sets a set's period when it ends well after every other one
+// (loader.h says when): the set then holds still, or moves only that frame, for the rest of each
+// loop — a curve left behind by an exporter, typically.
+struct PeriodSetBy {
+  std::string animation;          // its name (the frame it targets)
+  std::uint32_t key_types = 0;    // bit k: an AnimationKey of type k ends at last_key_ticks
+  double last_key_ticks = 0;      // the period
+  double next_longest_ticks = 0;  // the latest last key of every other animation with keys
+  bool constant = false;          // every key of its channels that reach the end has one value
+};
+
+// Keys an AnimationKey object held out of time order (the loader sorts them).
+struct SortedKeys {
+  std::string animation;
+  std::uint32_t key_type = 0;    // the file's AnimationKey type: 0 R, 1 S, 2 T, 3/4 matrix
+  std::size_t keys = 0;          // keys of that type in the animation
+  std::size_t out_of_order = 0;  // of which earlier than a key before them in the file
 };
 
 // What the file said about one animation set, beyond the set itself.
@@ -151,9 +212,22 @@ struct AnimationSetSource {
   std::size_t matrix_keys = 0;               // keys of type 3/4 (each became one S, R, T key)
   std::vector<AnimationOptionsSeen> options;
   std::vector<std::string> missing_targets;  // animation names that are no frame
+  std::optional<PeriodSetBy> period_set_by;  // see PeriodSetBy; unset for most sets
+  std::vector<SortedKeys> sorted_keys;       // in file order
   // The clip file the set came from (add_animation_files, as that file's Model::source_name);
   // empty for the model's own sets.
   std::string file;
+};
+
+// One animation file added to the model (animation_files.h): how well it fits the model.
+struct AnimationFileSummary {
+  std::string file;  // the clip's Model::source_name (the path as given)
+  std::size_t sets = 0;
+  std::size_t animations = 0;        // over its sets
+  std::size_t bound = 0;             // of which name a frame of the model
+  std::size_t keys = 0;              // S, R and T keys over its sets, after loading
+  std::size_t unbound_keys = 0;      // of which in animations that name no frame (drive nothing)
+  std::vector<std::string> unbound;  // those animations' names, in order, each once
 };
 
 // Move-only: the controller writes into `hierarchy`'s matrices (their addresses survive moves).
@@ -179,6 +253,28 @@ struct Model {
   std::unique_ptr<AnimationController> controller;
 
   std::vector<Warning> warnings;
+
+  // The animation files added (add_animation_files), in order.
+  std::vector<AnimationFileSummary> animation_files;
+
+  // Textures looked up (LoadOptions, look_up_textures).
+  TextureLookup textures;
+
+  // Objects the loader does not interpret, kept for the writer (CarriedObject): per hierarchy
+  // frame (frame_carried[f], sized like the hierarchy), at the top level, and the declarations
+  // they need (dependencies first; standard templates included).
+  std::vector<std::vector<CarriedObject>> frame_carried;
+  std::vector<CarriedObject> top_level_carried;
+  std::vector<CarriedTemplate> carried_templates;
+
+  // What the file holds that the model keeps nowhere (objects of undeclared templates, DeclData
+  // elements other than normals and texture coordinates, references the loader ignores, …), so
+  // a file written from the model lacks it: each names the file, the place and the object.
+  struct NotKept {
+    std::string message;
+    bool in_animation_set = false;  // inside an AnimationSet (an animation file's concern too)
+  };
+  std::vector<NotKept> not_kept;
 
   Model() = default;
   Model(Model&&) = default;

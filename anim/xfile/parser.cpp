@@ -40,8 +40,33 @@ std::string_view to_string(WarningKind kind) {
       return "material";
     case WarningKind::ignored_object:
       return "ignored_object";
+    case WarningKind::texture:
+      return "texture";
+    case WarningKind::normals:
+      return "normals";
+    case WarningKind::period:
+      return "period";
+    case WarningKind::key_order:
+      return "key_order";
+    case WarningKind::unbound_animation_file:
+      return "unbound_animation_file";
+    case WarningKind::not_written:
+      return "not_written";
   }
   return "unknown";
+}
+
+bool is_important(WarningKind kind) {
+  switch (kind) {
+    case WarningKind::texture:
+    case WarningKind::ticks_per_second:
+    case WarningKind::period:
+    case WarningKind::unbound_animation_file:
+    case WarningKind::not_written:
+      return true;
+    default:
+      return false;
+  }
 }
 
 namespace {
@@ -146,7 +171,10 @@ class Parser {
           src_.display_name() + std::string(":") + src_.describe(u.first_offset) + ": " +
           std::to_string(u.count) + (u.count == 1 ? " object" : " objects") + std::string(" of ") +
           (u.declared ? "non-standard" : "undeclared") + " template '" + name + "' " +
-          (u.declared ? "parsed by its declaration and not used" : "skipped by brace matching");
+          (u.declared ? "parsed by its declaration and not interpreted (files written from the "
+                        "model carry it over where it sits in a Material, Mesh or "
+                        "Frame or at the top level)"
+                      : "skipped by brace matching (its layout is unknown)");
       out_.warnings.push_back({WarningKind::unknown_template, std::move(msg)});
     }
     if (tok_.sanitized_values() > 0) {
@@ -505,6 +533,12 @@ class Parser {
     if (!tmpl) {
       UnknownType& u = unknown_[out.type];
       if (u.count++ == 0) u.first_offset = out.offset;
+      SkippedObject skipped{out.type, out.name, out.offset, {}, false};
+      if (!open_.empty()) skipped.parent = object_label(*open_.back());
+      for (const DataObject* o : open_) {
+        skipped.in_animation_set = skipped.in_animation_set || iequals(o->type, "AnimationSet");
+      }
+      out_.skipped.push_back(std::move(skipped));
       return skip_braces(depth, out.offset, object_label(out));
     }
     if (!tmpl->builtin) {
@@ -514,6 +548,12 @@ class Parser {
     }
     out.type_template = tmpl;
     if (!read_instance(*tmpl, out, 0)) return false;
+    // The objects being read, outermost first, for SkippedObject::parent.
+    struct Open {
+      std::vector<const DataObject*>& stack;
+      ~Open() { stack.pop_back(); }
+    } opened{open_};
+    open_.push_back(&out);
 
     bool warned_extra = false;
     for (;;) {
@@ -726,6 +766,7 @@ class Parser {
   ParsedFile out_;
   std::map<std::string, UnknownType> unknown_;
   std::vector<std::string> unusable_;
+  std::vector<const DataObject*> open_;
 
  public:
   bool building_standard = false;

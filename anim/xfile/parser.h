@@ -14,6 +14,7 @@
 #include "base/expected.h"
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace xanim::anim::xfile {
@@ -24,11 +25,22 @@ struct ParseOptions {
   std::size_t max_depth = 256;
 };
 
+// An object of a template nobody declared, skipped by brace matching: its layout is unknown, so
+// nothing of it is kept (the loader lists it in Model::not_kept).
+struct SkippedObject {
+  std::string type;
+  std::string name;
+  std::size_t offset = 0;  // into Source::data()
+  std::string parent;      // the object it was inside ("Material 'Wood'"); "" at the top level
+  bool in_animation_set = false;  // inside an AnimationSet (at any depth)
+};
+
 struct ParsedFile {
   std::vector<DataObject> objects;  // top-level objects (and references) in file order
   TemplateRegistry templates;       // standard templates plus the file's declarations
   std::size_t template_declarations = 0;
   std::vector<Warning> warnings;
+  std::vector<SkippedObject> skipped;  // in file order
 };
 
 // The built-in registry of standard templates.

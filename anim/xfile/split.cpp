@@ -168,7 +168,10 @@ Expected<std::size_t> split_and_save(Model& model, std::size_t set_index,
                                      const std::filesystem::path& path, bool keep_source) {
   auto added = split_model_set(model, set_index, ranges, keep_source);
   if (!added) return unexpected(added.error());
-  return save_text_file(model, path);
+  std::vector<Warning> lacks;
+  auto written = save_text_file(model, path, &lacks);
+  for (Warning& w : lacks) model.warnings.push_back(std::move(w));
+  return written;
 }
 
 }  // namespace xanim::anim::xfile

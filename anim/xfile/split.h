@@ -52,7 +52,8 @@ Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>> split_animation_se
 Expected<std::size_t> split_model_set(Model& model, std::size_t set_index,
                                       std::span<const SplitRange> ranges, bool keep_source = false);
 
-// split_model_set, then save_text_file(model, path). Returns the bytes written.
+// split_model_set, then save_text_file(model, path); what the file lacks (the writer's
+// WarningKind::not_written warnings) is appended to model.warnings. Returns the bytes written.
 Expected<std::size_t> split_and_save(Model& model, std::size_t set_index,
                                      std::span<const SplitRange> ranges,
                                      const std::filesystem::path& path, bool keep_source = false);

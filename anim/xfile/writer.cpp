@@ -1,14 +1,19 @@
 // SPDX-License-Identifier: MIT
+#define XANIM_XFILE_INTERNAL  // anim/xfile/internal/ is private to anim/xfile/
 #include "anim/xfile/writer.h"
 
+#include "anim/xfile/file_checks.h"
+#include "anim/xfile/internal/text_form.h"
 #include "anim/xfile/templates.h"
 
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <new>
+#include <system_error>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -49,23 +54,25 @@ constexpr std::string_view kDeclared[] = {"Vector",
                                           "EffectParamDWord",
                                           "EffectInstance"};
 
+using internal::append_quoted;
+using internal::float_exact;
+using internal::format_float;
+using internal::writable_name;
+
 std::string_view declaration_of(std::string_view name) {
-  std::string_view all = standard_template_text();
-  std::string head = std::string("template ") + std::string(name) + " {";
-  std::size_t at = all.find(head);
-  if (at == std::string_view::npos) return {};
-  std::size_t end = all.find("\n}\n", at);
-  if (end == std::string_view::npos) return {};
-  return all.substr(at, end + 3 - at);
+  return internal::standard_declaration(name);
 }
 
-bool float_exact(double v) {
-  return static_cast<double>(static_cast<float>(v)) == v;
+bool is_declared_by_writer(std::string_view name) {
+  for (std::string_view n : kDeclared) {
+    if (iequals(n, name)) return true;
+  }
+  return false;
 }
 
 class Writer {
  public:
-  explicit Writer(const Model& model) : m_(model) {}
+  Writer(const Model& model, const WriteOptions& options) : m_(model), options_(options) {}
 
   Expected<std::string> run() {
     // One float size for the whole file (the header's 0032/0064 is all a reader has): 32 when every
@@ -79,6 +86,17 @@ class Writer {
     // in; a reader with the standard ones built in skips the declarations.
     for (std::string_view n : kDeclared) {
       out_ += declaration_of(n);
+      out_ += '\n';
+    }
+    // The declarations of the objects carried over (a file's own templates such as
+    // BumpMapFilename, and standard ones the list above lacks), dependencies first.
+    for (const CarriedTemplate& t : m_.carried_templates) {
+      if (is_declared_by_writer(t.name)) continue;
+      out_ += t.declaration;
+      out_ += '\n';
+    }
+    for (const CarriedObject& c : m_.top_level_carried) {
+      write_carried(c, "");
       out_ += '\n';
     }
     choose_top_level_materials();
@@ -108,8 +126,9 @@ class Writer {
         out_ += std::string("AnimTicksPerSecond {\n ") + uint(set->ticks_per_second()) + ";\n}\n\n";
         last_tps = set->ticks_per_second();
       }
-      if (!write_set(*set)) return fail();
+      if (!write_set(*set, set_index(set.get()))) return fail();
     }
+    lacks();
     return std::move(out_);
   }
 
@@ -125,29 +144,11 @@ class Writer {
   // reads "1,0" as the decimal-comma number 1.0, so an integral value in a list ("1,0,0,")
   // shifts every field after it: it must be "1.0,0.0,0.0,". (Assimp reads 15 decimals, so a
   // magnitude below 1e-15 comes out as 0 there; ours reads every digit.)
-  std::string num(double v) const {
-    if (v == 0) v = 0;  // no "-0": both read back as 0, and "-0" confuses some readers
-    char buf[512];      // the longest fixed double, 5e-324, is 327 characters
-    std::to_chars_result r =
-        float32_
-            ? std::to_chars(buf, buf + sizeof buf, static_cast<float>(v), std::chars_format::fixed)
-            : std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
-    std::string text(buf, r.ptr);
-    // Non-finite values stay "nan"/"inf" (the Visual C++ spellings every reader takes); "nan.0" is
-    // no number at all.
-    if (std::isfinite(v) && text.find('.') == std::string::npos) text += ".0";
-    return text;
-  }
+  // internal/text_form.h says why this form: the one the other readers take.
+  std::string num(double v) const { return format_float(v, float32_); }
 
   bool name_ok(std::string_view name, const std::string& what) {
-    bool ok = !name.empty() && name[0] != '#' && name.find("//") == std::string_view::npos;
-    for (char c : name) {
-      auto u = static_cast<unsigned char>(c);
-      if (u <= 0x20 || u == 0x7f ||
-          std::string_view("{}[]();,<>\"").find(c) != std::string_view::npos) {
-        ok = false;
-      }
-    }
+    const bool ok = writable_name(name);
     if (!ok)
       error_ = what + std::string(" name '") + std::string(name) +
                "' cannot be written in a text .X file";
@@ -155,18 +156,82 @@ class Writer {
   }
 
   bool quoted(std::string_view s, const std::string& what, std::string& out) {
-    if (s.find('"') != std::string_view::npos) {
+    if (!append_quoted(out, s)) {
       error_ = what + std::string(" '") + std::string(s) +
                "' contains '\"', which .X strings cannot hold";
       return false;
     }
-    out += '"';
-    for (char c : s) {
-      out += c;
-      if (c == '\\') out += '\\';  // the loader collapses "\\" to "\"
-    }
-    out += '"';
     return true;
+  }
+
+  // A texture path as the written file must name it (writer.h, WriteOptions::out_dir): relative
+  // to the file's folder, '/' separated, so that it finds the file the model found.
+  std::string texture_path(const std::string& name) const {
+    if (!options_.out_dir || !m_.textures.done || name.empty()) return name;
+    std::filesystem::path target = found_texture(m_, name);
+    if (target.empty()) {
+      if (is_absolute_texture_name(name)) return name;  // not ours to move
+      std::string portable = name;
+      std::replace(portable.begin(), portable.end(), '\\', '/');
+      target = m_.textures.model_dir / portable;
+    }
+    std::error_code ec;
+    const std::filesystem::path from = std::filesystem::absolute(*options_.out_dir, ec);
+    const std::filesystem::path to = std::filesystem::absolute(target, ec);
+    if (ec) return name;
+    const std::filesystem::path rel =
+        to.lexically_normal().lexically_relative(from.lexically_normal());
+    return rel.empty() ? to.lexically_normal().generic_string() : rel.generic_string();
+  }
+
+  void write_carried(const CarriedObject& c, const std::string& p) {
+    if (!c.texture.empty()) {
+      std::string line = p + c.type + (c.name.empty() ? "" : " " + c.name) + " { ";
+      if (append_quoted(line, texture_path(c.texture))) {
+        out_ += line + "; }\n";
+        return;
+      }
+    }
+    std::size_t begin = 0;
+    while (begin <= c.text.size()) {
+      std::size_t end = c.text.find('\n', begin);
+      if (end == std::string::npos) end = c.text.size();
+      out_ += p;
+      out_.append(c.text, begin, end - begin);
+      out_ += '\n';
+      begin = end + 1;
+    }
+  }
+
+  std::size_t set_index(const KeyframedAnimationSet* set) const {
+    for (std::size_t i = 0; i < m_.animation_sets.size(); ++i) {
+      if (m_.animation_sets[i].get() == set) return i;
+    }
+    return m_.animation_sets.size();
+  }
+
+  void lack(std::string what) {
+    if (options_.warnings) {
+      options_.warnings->push_back(
+          {WarningKind::not_written, options_.out_name + ": not written: " + std::move(what)});
+    }
+  }
+
+  // What the file cannot hold (WriteOptions::warnings).
+  void lacks() {
+    for (const Model::NotKept& n : m_.not_kept) lack(n.message + " (the model does not keep it)");
+    for (const auto& set : m_.animation_sets) {
+      if (!set) continue;
+      const std::string label = set->name().empty() ? std::string("the unnamed set")
+                                                    : "set '" + std::string(set->name()) + "'";
+      if (set->playback() != Playback::loop) {
+        lack(label + "'s playback type (.X sets always load as loop)");
+      }
+      if (set->callback_key_count() > 0) {
+        lack(label + "'s " + std::to_string(set->callback_key_count()) +
+             " callback keys (.X has no place for them)");
+      }
+    }
   }
 
   bool all_float_exact() const {
@@ -277,7 +342,7 @@ class Writer {
             ";" + num(mat.emissive.z) + ";;\n";
     for (const std::string& t : mat.texture_filenames) {
       out_ += p + " TextureFilename { ";
-      if (!quoted(t, "texture filename", out_)) return false;
+      if (!quoted(texture_path(t), "texture filename", out_)) return false;
       out_ += "; }\n";
     }
     if (mat.effect) {
@@ -305,13 +370,16 @@ class Writer {
             out_ += p + "  EffectParamString { ";
             if (!quoted(ep.name, "effect parameter", out_)) return false;
             out_ += "; ";
-            if (!quoted(ep.string, "effect parameter value", out_)) return false;
+            if (!quoted(is_texture_param(ep) ? texture_path(ep.string) : ep.string,
+                        "effect parameter value", out_))
+              return false;
             out_ += "; }\n";
             break;
         }
       }
       out_ += p + " }\n";
     }
+    for (const CarriedObject& c : mat.carried) write_carried(c, p + " ");
     out_ += p + "}\n";
     return true;
   }
@@ -343,6 +411,9 @@ class Writer {
     out_ += std::string(" {\n") + p + " FrameTransformMatrix {\n";
     write_matrix(h.parent_from_local(f), p + "  ");
     out_ += p + " }\n";
+    if (f < m_.frame_carried.size()) {
+      for (const CarriedObject& c : m_.frame_carried[f]) write_carried(c, p + " ");
+    }
     for (MeshHandle mh : h.meshes(f)) {
       if (!write_mesh(mh, depth + 1)) return false;
     }
@@ -531,6 +602,7 @@ class Writer {
       }
       out_ += std::string(";\n") + q + "}\n";
     }
+    for (const CarriedObject& c : mesh.carried) write_carried(c, q);
     out_ += p + "}\n";
     return true;
   }
@@ -553,7 +625,9 @@ class Writer {
     return true;
   }
 
-  bool write_set(const KeyframedAnimationSet& set) {
+  bool write_set(const KeyframedAnimationSet& set, std::size_t index) {
+    const AnimationSetSource* source =
+        index < m_.animation_set_sources.size() ? &m_.animation_set_sources[index] : nullptr;
     out_ += "AnimationSet";
     if (!set.name().empty()) {
       if (!name_ok(set.name(), "animation set")) return false;
@@ -569,6 +643,12 @@ class Writer {
       if (!name.empty()) {
         if (!name_ok(name, "animation target")) return false;
         out_ += std::string("  { ") + std::string(name) + " }\n";
+      }
+      // AnimationOptions as read (the loader records them, SEMANTICS 1.7: never applied).
+      for (const AnimationOptionsSeen& o : source ? source->options : kNoOptions) {
+        if (o.animation != name) continue;
+        out_ += "  AnimationOptions {\n   " + std::to_string(o.open_closed) + ";\n   " +
+                std::to_string(o.position_quality) + ";\n  }\n";
       }
       auto vec = [this](const VectorKey& k) {
         return std::string("3;") + num(k.value.x) + std::string(",") + num(k.value.y) +
@@ -587,7 +667,9 @@ class Writer {
     return true;
   }
 
+  static inline const std::vector<AnimationOptionsSeen> kNoOptions{};
   const Model& m_;
+  const WriteOptions& options_;
   std::string out_;
   std::string error_;
   bool float32_ = true;
@@ -597,17 +679,26 @@ class Writer {
 
 }  // namespace
 
-Expected<std::string> write_text(const Model& model) {
+Expected<std::string> write_text(const Model& model, const WriteOptions& options) {
   try {
-    Writer w(model);
+    Writer w(model, options);
     return w.run();
   } catch (const std::bad_alloc&) {
     return unexpected(Error{"cannot write .X: out of memory"});
   }
 }
 
-Expected<std::size_t> save_text_file(const Model& model, const std::filesystem::path& path) {
-  auto text = write_text(model);
+Expected<std::string> write_text(const Model& model) {
+  return write_text(model, WriteOptions{});
+}
+
+Expected<std::size_t> save_text_file(const Model& model, const std::filesystem::path& path,
+                                     std::vector<Warning>* warnings) {
+  WriteOptions options;
+  options.out_dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  options.warnings = warnings;
+  options.out_name = path.string();
+  auto text = write_text(model, options);
   if (!text) return unexpected(text.error());
   try {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -14,8 +14,22 @@
 // type 1 (scale), 0 (rotation, the stored quaternion as w, x, y, z) and 2 (translation) for each
 // non-empty channel.
 //
-// Not written (the format has no place for them): playback types (sets load as LOOP), callback
-// keys, the controller's state.
+// Also written: AnimationOptions as the file had them (AnimationSetSource::options), and every
+// object the loader carried without interpreting it (model.h, CarriedObject: a file's own
+// templates such as BumpMapFilename, at the top level and inside Materials, Meshes and Frames),
+// verbatim where it was, after the declarations of the templates it uses.
+//
+// Texture paths (TextureFilename, effect texture parameters, carried "…Filename" objects) are
+// rewritten for the file's own folder (WriteOptions::out_dir; save_text_file's folder): relative
+// to it and '/'-separated, naming the file Model::textures found, or, when none was found, the
+// name as written resolved against the model's folder (an absolute name is kept as it is), so the
+// written file finds the same textures the model did. A model whose textures were never looked
+// up (Model::textures.done false) keeps its names as they are.
+//
+// Not written (the format has no place for them, WriteOptions::warnings says so when it applies):
+// playback types (sets load as LOOP), callback keys, and whatever the loader kept nowhere
+// (Model::not_kept: objects of undeclared templates, DeclData elements other than normals and
+// texture coordinates, references it ignores); nor the controller's state.
 //
 // Floats are written in fixed notation with the fewest digits that read back exactly and always
 // a decimal point ("1.0", "0.25", "-3.5"; never "1", "1e-05" or "-0"), the form D3DX and
@@ -32,14 +46,30 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace xanim::anim::xfile {
 
-// The file's text.
-Expected<std::string> write_text(const Model& model);
+struct WriteOptions {
+  // The folder the file will be read from: texture paths are rewritten for it (see above).
+  // Unset: written as the model names them.
+  std::optional<std::filesystem::path> out_dir;
+  // Receives one WarningKind::not_written warning per thing the file lacks (see above); not
+  // owned, may be null.
+  std::vector<Warning>* warnings = nullptr;
+  std::string out_name = "the written file";  // names the file in those warnings
+};
 
-// Writes write_text(model) to `path` (replacing it). Returns the number of bytes written.
-Expected<std::size_t> save_text_file(const Model& model, const std::filesystem::path& path);
+// The file's text.
+Expected<std::string> write_text(const Model& model, const WriteOptions& options);
+Expected<std::string> write_text(const Model& model);  // default WriteOptions
+
+// Writes write_text(model) to `path` (replacing it), texture paths rewritten for path's folder;
+// what the file lacks is appended to `*warnings` (when non-null), naming `path`. Returns the
+// number of bytes written.
+Expected<std::size_t> save_text_file(const Model& model, const std::filesystem::path& path,
+                                     std::vector<Warning>* warnings = nullptr);
 
 }  // namespace xanim::anim::xfile

@@ -291,6 +291,7 @@ std::vector<anim::xfile::AnimationFile> scene_animation_files(const SceneSpec& s
     std::string at = scene_error(spec, a.pos, a.field, "");
     at.resize(at.size() - 2);  // scene_error's ": " before the (empty) message
     files.push_back({a.file, a.ticks_per_second, std::move(at)});
+    files.back().allow_unbound = overrides.allow_unbound;
   }
   files.insert(files.end(), overrides.animation_files.begin(), overrides.animation_files.end());
   return files;

@@ -64,6 +64,9 @@ struct SceneOverrides {
   std::optional<double> ticks_per_second;  // replaces every set's (LoadOptions)
   // The command line's --anim files, added after the scene file's "animation_files".
   std::vector<anim::xfile::AnimationFile> animation_files;
+  // --allow-unbound: the scene file's animation files may bind nothing too
+  // (AnimationFile::allow_unbound; the command line's entries carry their own).
+  bool allow_unbound = false;
 };
 
 // The animation files of a scene: its "animation_files" (resolved against the scene file's

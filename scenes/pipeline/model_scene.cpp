@@ -7,12 +7,12 @@
 #include <system_error>
 #include <unordered_map>
 
+#include "anim/xfile/file_checks.h"
 #include "render/skinning.h"
 
 namespace xanim::scenes {
 namespace {
 
-namespace fs = std::filesystem;
 using anim::xfile::Model;
 
 bool finite(const glm::vec3& v) {
@@ -33,58 +33,14 @@ std::string mesh_label(const Model& model, std::size_t index) {
          std::to_string(index) + ")";
 }
 
-std::string material_label(const anim::xfile::Material& m, std::size_t index) {
-  return "material " + (m.name.empty() ? std::string("(unnamed)") : "'" + m.name + "'") + " (#" +
-         std::to_string(index) + ")";
+// The texture a material shows (anim::xfile::material_texture) as the loader found it on disk
+// (Model::textures, file_checks.h), or "": none named, or not found, which the loader reported.
+std::string resolve_texture(const Model& model, const anim::xfile::Material& material) {
+  const std::string name = anim::xfile::material_texture(material);
+  return name.empty() ? std::string() : anim::xfile::found_texture(model, name).string();
 }
 
-// The texture a material names, resolved to an existing file, or "" with a warning.
-std::string resolve_texture(const anim::xfile::Material& material, std::size_t index,
-                            const ConvertOptions& options, const std::string& where,
-                            std::vector<std::string>* warnings) {
-  std::string name;
-  if (!material.texture_filenames.empty()) {
-    name = material.texture_filenames.front();
-  } else if (material.effect) {
-    for (const anim::xfile::EffectParam& p : material.effect->params) {
-      if (anim::xfile::is_texture_param(p) && !p.string.empty()) {
-        name = p.string;
-        break;
-      }
-    }
-  }
-  if (name.empty()) return "";
-  // .X files written on Windows use backslashes (the loader collapsed `\\` to `\`).
-  std::string portable = name;
-  std::replace(portable.begin(), portable.end(), '\\', '/');
-  const fs::path given(portable);
-  std::vector<fs::path> candidates;
-  if (given.is_absolute()) candidates.push_back(given);
-  // The model's folder first, then the extra folders in the order given. In each, the path as
-  // written and then, since exporters often keep the artist's folder structure while the
-  // texture ships beside the model (or in one textures folder), the bare file name.
-  std::vector<fs::path> folders{options.texture_dir};
-  folders.insert(folders.end(), options.texture_paths.begin(), options.texture_paths.end());
-  for (const fs::path& folder : folders) {
-    if (!given.is_absolute()) candidates.push_back(folder / given);
-    if (given.has_parent_path()) candidates.push_back(folder / given.filename());
-  }
-  std::error_code ec;
-  for (const fs::path& c : candidates) {
-    if (fs::is_regular_file(c, ec)) return c.string();
-  }
-  if (warnings) {
-    std::string looked;
-    for (const fs::path& c : candidates) looked += (looked.empty() ? "" : ", ") + c.string();
-    warnings->push_back(where + ": " + material_label(material, index) + ": texture '" + name +
-                        "' not found (looked for " + looked + "); using the diffuse colour");
-  }
-  return "";
-}
-
-render::Material convert_material(const anim::xfile::Material& m, std::size_t index,
-                                  const ConvertOptions& options, const std::string& where,
-                                  std::vector<std::string>* warnings) {
+render::Material convert_material(const Model& model, const anim::xfile::Material& m) {
   render::Material out;
   const glm::vec3 rgb = clamp_colour(anim::Vec3(m.face_color));
   const double a = std::isfinite(m.face_color.a) ? std::clamp(m.face_color.a, 0.0, 1.0) : 1.0;
@@ -92,7 +48,7 @@ render::Material convert_material(const anim::xfile::Material& m, std::size_t in
   out.specular = clamp_colour(m.specular);
   out.power = std::isfinite(m.power) ? static_cast<float>(std::max(m.power, 0.0)) : 0.0f;
   out.emissive = clamp_colour(m.emissive);
-  out.diffuse_texture = resolve_texture(m, index, options, where, warnings);
+  out.diffuse_texture = resolve_texture(model, m);
   return out;
 }
 
@@ -126,7 +82,6 @@ Expected<ConvertedMesh> convert_mesh(const Model& model, std::size_t index,
   // render vertex split from a position carries that position's colour. A mesh whose colours are
   // all opaque white passes none: it renders exactly as without the list.
   std::vector<glm::vec4> colours;
-  bool bad_colour = false;
   if (mesh.vertex_colors.size() == mesh.positions.size()) {
     bool all_white = true;
     colours.reserve(mesh.vertex_colors.size());
@@ -135,16 +90,12 @@ Expected<ConvertedMesh> convert_mesh(const Model& model, std::size_t index,
       for (int k = 0; k < 4; ++k) {
         float clamped = std::isfinite(colour[k]) ? std::max(colour[k], 0.0f) : 1.0f;
         if (k == 3) clamped = std::min(clamped, 1.0f);
-        bad_colour |= clamped != colour[k];
         colour[k] = clamped;
       }
       all_white &= colour == glm::vec4(1.0f);
       colours.push_back(colour);
     }
     if (all_white) colours.clear();
-  }
-  if (bad_colour && warnings) {
-    warnings->push_back(where + ": negative, non-finite or above-1 alpha vertex colours clamped");
   }
 
   // A render vertex per distinct (position, normal) pair, numbered in first-use order so the
@@ -193,22 +144,19 @@ Expected<ConvertedMesh> convert_mesh(const Model& model, std::size_t index,
     data.materials.push_back(render::Material{});
   }
 
-  // render/ rejects zero and non-finite normals, which real exports contain on degenerate faces.
+  // render/ rejects zero and non-finite normals, which real exports contain on degenerate faces:
+  // each becomes the flat normal of the first triangle using it. The loader reported them, by the
+  // same test (anim::xfile::is_unusable_normal).
   if (has_normals) {
     std::vector<bool> fixed(data.normals.size(), false);
-    bool any = false;
     for (const glm::uvec3& t : data.triangles) {
       for (int c = 0; c < 3; ++c) {
         glm::vec3& n = data.normals[t[c]];
-        if (fixed[t[c]] || !finite(n) || glm::length(n) == 0.0f) {
-          if (!fixed[t[c]]) n = flat_normal(data.positions, t);
+        if (!fixed[t[c]] && anim::xfile::is_unusable_normal(n)) {
+          n = flat_normal(data.positions, t);
           fixed[t[c]] = true;
-          any = true;
         }
       }
-    }
-    if (any && warnings) {
-      warnings->push_back(where + ": zero or non-finite normals replaced by face normals");
     }
   }
 
@@ -216,7 +164,7 @@ Expected<ConvertedMesh> convert_mesh(const Model& model, std::size_t index,
 
   if (!mesh.skin.empty()) {
     render::Skin skin;
-    bool bad_weight = false, singular = false;
+    bool singular = false;
     std::vector<std::vector<render::SkinInfluence>> by_position(mesh.positions.size());
     for (std::size_t b = 0; b < mesh.skin.size(); ++b) {
       const anim::xfile::SkinWeights& w = mesh.skin[b];
@@ -225,21 +173,11 @@ Expected<ConvertedMesh> convert_mesh(const Model& model, std::size_t index,
       skin.bone_from_mesh.push_back(bone_from_mesh);
       out.bone_frames.push_back(w.bone_frame);
       out.mesh_from_bone.push_back(singular ? glm::mat4(1.0f) : glm::inverse(bone_from_mesh));
-      if (w.bone_frame == anim::kNoFrame && warnings) {
-        warnings->push_back(where + ": bone '" + w.bone_name +
-                            "' names no frame; its vertices keep the bind pose");
-      }
       for (std::size_t i = 0; i < w.vertices.size() && i < w.weights.size(); ++i) {
         float weight = static_cast<float>(w.weights[i]);
-        if (!std::isfinite(weight) || weight < 0.0f) {
-          bad_weight = true;
-          weight = 0.0f;
-        }
+        if (!std::isfinite(weight) || weight < 0.0f) weight = 0.0f;  // the loader reported it
         by_position[w.vertices[i]].push_back({static_cast<std::uint32_t>(b), weight});
       }
-    }
-    if (bad_weight && warnings) {
-      warnings->push_back(where + ": negative or non-finite skin weights set to 0");
     }
     if (singular) {
       if (warnings) {
@@ -304,7 +242,7 @@ std::vector<bool> fixed_frames(const Model& model) {
 
 }  // namespace
 
-Expected<ConvertedModel> convert_model(const Model& model, const ConvertOptions& options,
+Expected<ConvertedModel> convert_model(const Model& model, const ConvertOptions& /*options*/,
                                        std::vector<std::string>* warnings) {
   ConvertedModel out;
   out.frame_count = model.hierarchy.size();
@@ -326,18 +264,11 @@ Expected<ConvertedModel> convert_model(const Model& model, const ConvertOptions&
   std::vector<render::Material> materials;
   materials.reserve(model.materials.size());
   for (std::size_t m = 0; m < model.materials.size(); ++m) {
-    materials.push_back(
-        convert_material(model.materials[m], m, options, model.source_name, warnings));
+    materials.push_back(convert_material(model, model.materials[m]));
   }
   for (std::size_t i = 0; i < model.meshes.size(); ++i) {
     const anim::xfile::Mesh& mesh = model.meshes[i];
-    if (mesh.triangles.empty() || mesh.positions.empty()) {
-      if (warnings) {
-        warnings->push_back(model.source_name + ": " + mesh_label(model, i) +
-                            " has no triangles; not rendered");
-      }
-      continue;
-    }
+    if (mesh.triangles.empty() || mesh.positions.empty()) continue;  // the loader reported it
     if (mesh.frame >= model.hierarchy.size()) {
       return unexpected(model.source_name + ": " + mesh_label(model, i) + " hangs from no frame");
     }

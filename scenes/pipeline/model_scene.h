@@ -13,26 +13,30 @@
 //   (position, normal) pair of the triangles' corners, since .X normals are per corner and
 //   render/ normals per vertex. Texture coordinates come from the first set with at least two
 //   components (per position, as in the file). Zero or non-finite normals are replaced by the
-//   flat normal of the first triangle using the vertex (reported once per mesh).
+//   flat normal of the first triangle using the vertex (anim::xfile::is_unusable_normal, the
+//   loader's own test: the loader reports them, so that `xanim info` says what `render` does).
 // - Materials: Material::face_color → diffuse RGB and opacity (clamped to [0, 1]), specular,
 //   power, emissive (negative values clamped to 0). The diffuse texture is the first
-//   TextureFilename, else the first effect texture parameter (is_texture_param); relative
-//   paths resolve against `texture_dir` (the .X file's folder), then against each of
-//   `texture_paths` in order; in each folder the path as written is tried, then the file name
-//   alone. A texture that is not found is a warning naming every place looked at, and the
-//   colour is used alone. A mesh without a material list uses render/'s default material
-//   (grey 0.8).
+//   TextureFilename, else the first effect texture parameter (anim::xfile::material_texture),
+//   as the loader found it on disk (Model::textures: the model's folder, then the
+//   LoadOptions::texture_paths folders; anim/xfile/file_checks.h). A texture not found — the
+//   loader's WarningKind::texture warning — leaves the colour alone; so does a model whose
+//   textures were never looked up. A mesh without a material list uses render/'s default
+//   material (grey 0.8).
 // - Vertex colours (MeshVertexColors, per position; unlisted ones white) become render/'s
 //   per-vertex colours, which multiply the material's diffuse colour and opacity (render/mesh.h);
 //   every render vertex split from a position gets that position's colour. Non-finite values
-//   become 1, negative ones 0, alpha above 1 is 1 (reported). A list that is all opaque white is
-//   dropped.
+//   become 1, negative ones 0, alpha above 1 is 1 (the loader reports them). A list that is all
+//   opaque white is dropped.
 // - Skin: one render bone per SkinWeights, weights used as given (non-finite or negative
-//   weights become 0, reported). A bone whose frame does not exist keeps its bind pose relative
-//   to the mesh's frame (world_from_bone = world_from_mesh_frame · inverse(bone_from_mesh)). A
-//   skinned mesh with a singular offset matrix is rendered rigidly (reported).
-// - Meshes with no triangle are skipped (reported); the instance id (the id AOV) is the index of
-//   the frame the mesh hangs from.
+//   weights become 0; the loader reports them). A bone whose frame does not exist keeps its bind
+//   pose relative to the mesh's frame (world_from_bone = world_from_mesh_frame ·
+//   inverse(bone_from_mesh); the loader reports the bone). A skinned mesh with a singular offset
+//   matrix is rendered rigidly (reported here: the test is render/'s).
+// - Meshes with no triangle are skipped (the loader reports them); the instance id (the id AOV)
+//   is the index of the frame the mesh hangs from.
+// - What concerns the file itself is the loader's to report (Model::warnings, the one list
+//   `xanim info`, `render` and the page show); the warnings here are the renderer's own.
 // - Cryptomatte names (the CryptoObject layer): the full path of the frame the mesh hangs from,
 //   names from the root down joined by '/' ("Body/Arm/Hand"; render::frame_paths). Meshes of the
 //   same frame share a matte; meshes written outside any frame hang from the unnamed top-level
@@ -83,17 +87,14 @@ struct ConvertedModel {
   std::vector<bool> fixed_frames;
 };
 
-struct ConvertOptions {
-  // Folder relative texture paths resolve against; usually the .X file's folder.
-  std::filesystem::path texture_dir;
-  // Extra folders searched after texture_dir, in order (the CLI's --texture-path). Empty by
-  // default.
-  std::vector<std::filesystem::path> texture_paths;
-};
+// The conversion's choices beyond the model itself. None so far: textures arrive resolved
+// (Model::textures, looked up by the loader with the CLI's --texture-path folders).
+struct ConvertOptions {};
 
-// Converts every mesh of `model`. Warnings (skipped meshes, missing textures, odd weights) are
-// appended to `*warnings` (when non-null), each naming the model and the mesh. Errors: a mesh
-// render/ rejects after conversion (the message names the mesh and the element).
+// Converts every mesh of `model`. The renderer's own warnings (a singular skin offset matrix, a
+// face material index out of range in a model built by hand) are appended to `*warnings` (when
+// non-null), each naming the model and the mesh. Errors: a mesh render/ rejects after conversion
+// (the message names the mesh and the element).
 Expected<ConvertedModel> convert_model(const anim::xfile::Model& model,
                                        const ConvertOptions& options,
                                        std::vector<std::string>* warnings = nullptr);

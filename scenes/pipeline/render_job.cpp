@@ -86,6 +86,7 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   anim::xfile::LoadOptions load;
   load.ticks_per_second = job.ticks_per_second;
   load.default_ticks_per_second = job.default_ticks_per_second;
+  load.texture_paths = job.texture_paths;
   auto loaded = anim::xfile::load_file(job.model, load);
   if (!loaded) return unexpected(std::move(loaded).error());
   if (auto added = anim::xfile::add_animation_files(*loaded, job.animation_files, load); !added) {
@@ -94,7 +95,7 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   auto p = std::make_unique<Prepared>();
   p->model = std::move(loaded).value();
   anim::xfile::Model& model = p->model;
-  for (const anim::xfile::Warning& w : model.warnings) warn(observer, w.message);
+  if (observer) observer->on_loaded(model);
 
   if (job.set) {
     if (auto selected = select_set(model, *job.set); !selected) return unexpected(selected.error());
@@ -128,10 +129,7 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   }
 
   std::vector<std::string> warnings;
-  ConvertOptions convert;
-  convert.texture_dir = parent_or_dot(job.model);
-  convert.texture_paths = job.texture_paths;
-  auto converted = convert_model(model, convert, &warnings);
+  auto converted = convert_model(model, ConvertOptions{}, &warnings);
   for (const std::string& w : warnings) warn(observer, w);
   if (!converted.has_value()) return unexpected(fail(ErrorKind::input, converted.error().message));
   p->converted = std::move(converted).value();
@@ -189,6 +187,10 @@ render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long fr
 }
 
 }  // namespace
+
+void JobObserver::on_loaded(const anim::xfile::Model& model) {
+  for (const anim::xfile::Warning& w : model.warnings) on_warning(w.message);
+}
 
 float CameraOptions::elevation() const {
   return elevation_deg.value_or(kDefaultElevationDeg);

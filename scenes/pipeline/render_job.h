@@ -163,7 +163,8 @@ struct RenderJob {
   OutputOptions output;
   std::string isa;            // pins Embree's kernels (render/device.h); "" = the best available
   FrameHook* hook = nullptr;  // optional; not owned, must outlive run_render_job
-  // Extra texture folders, searched in order after the model's own (ConvertOptions::texture_paths).
+  // Extra texture folders, searched in order after the model's own (LoadOptions::texture_paths:
+  // the loader looks the textures up and reports those it cannot find).
   std::vector<std::filesystem::path> texture_paths;
 };
 
@@ -232,6 +233,10 @@ class JobObserver {
  public:
   virtual ~JobObserver() = default;
   virtual void on_warning(const std::string& /*message*/) {}
+  // Once, after the model and its animation files are loaded, before on_plan: the loader's
+  // warnings (model.warnings, the list `xanim info` prints) and the animation files' summaries
+  // (model.animation_files). Default: on_warning for each warning's message.
+  virtual void on_loaded(const anim::xfile::Model& model);
   virtual void on_plan(const JobPlan& /*plan*/) {}
   // Just before `frame` renders (not for skipped frames): `progress` counts its tiles and may
   // be read from any thread until on_frame reports that frame (progress bars that move within

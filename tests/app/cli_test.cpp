@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The `xanim` binary run as a user would: exit codes, messages, files. Fixtures are .X text the
 // tests write (tests/scenes/pipeline/pipeline_test_util.h).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -314,6 +315,86 @@ AnimationSet Kick {
 
 #if XANIM_HAVE_RENDER
 // --- render --------------------------------------------------------------------------------------
+
+// Issue 29 wrong result 8: one list of loader warnings. A quad whose material names a texture
+// that is nowhere and whose normals include a zero one: `info`, `info --json`, `render` and the
+// behaviour page's data (data.js, the page's `info`) give the same warnings, and those two are
+// among them.
+XFile quad_with_file_problems() {
+  XFile f;
+  xanim::test::XMesh quad = xanim::test::quad(1.0);
+  quad.name = "Wall";
+  quad.normals = {{0, 0, -1}, {0, 0, 0}, {0, 0, -1}, {0, 0, -1}};
+  xanim::test::XMaterial m;
+  m.texture = "maps\\nowhere.png";
+  quad.materials = {m};
+  f.frames.push_back({"Root", glm::dmat4(1.0), {quad}, {}});
+  return f;
+}
+
+// The messages after "warnings: N" in `xanim info`'s text ("  kind: message" lines).
+std::multiset<std::string> info_text_warnings(const std::string& out) {
+  std::multiset<std::string> found;
+  std::istringstream in(out.substr(out.find("\nwarnings: ") + 1));
+  std::string line;
+  std::getline(in, line);  // "warnings: N"
+  while (std::getline(in, line)) {
+    if (!line.starts_with("  ")) break;
+    const std::size_t colon = line.find(": ");
+    found.insert(line.substr(colon + 2));
+  }
+  return found;
+}
+
+std::multiset<std::string> stderr_warnings(const std::string& err) {
+  std::multiset<std::string> found;
+  std::istringstream in(err);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.starts_with("warning: ")) found.insert(line.substr(9));
+  }
+  return found;
+}
+
+TEST(CliWarnings, InfoJsonRenderAndPageShowTheSameLoaderWarnings) {
+  TempDir dir;
+  xanim::test::write(dir / "wall.x", quad_with_file_problems());
+  CliRun text = xanim({"info", dir / "wall.x"});
+  ASSERT_EQ(text.code, 0) << text.err;
+  const std::multiset<std::string> from_info = info_text_warnings(text.out);
+  CliRun json = xanim({"info", dir / "wall.x", "--json"});
+  ASSERT_EQ(json.code, 0) << json.err;
+  std::multiset<std::string> from_json;
+  const nlohmann::json parsed = nlohmann::json::parse(json.out);
+  for (const auto& w : parsed["warnings"]) from_json.insert(w["message"]);
+  CliRun render = xanim({"render", dir / "wall.x", "--frames", "0", "--size", "16x9", "--spp", "1",
+                         "--out", dir / "f.exr", "--quiet"});
+  ASSERT_EQ(render.code, 0) << render.err;
+  const std::multiset<std::string> from_render = stderr_warnings(render.err);
+
+  auto has = [](const std::multiset<std::string>& set, const std::string& a, const std::string& b) {
+    return std::any_of(set.begin(), set.end(),
+                       [&](const std::string& m) { return contains(m, a) && contains(m, b); });
+  };
+  EXPECT_TRUE(has(from_info, "nowhere.png", "not found")) << text.out;
+  EXPECT_TRUE(has(from_info, "Wall'", "normals")) << text.out;
+  EXPECT_EQ(from_json, from_info) << json.out;
+  EXPECT_EQ(from_render, from_info) << render.err;
+
+  CliRun page = xanim({"page", dir / "wall.x", "-o", dir / "page", "--frames", "0", "--size",
+                       "16x9", "--spp", "1", "--quiet"});
+  ASSERT_EQ(page.code, 0) << page.err;
+  EXPECT_EQ(stderr_warnings(page.err), from_info) << page.err;
+  const std::string data = xanim::test::read_bytes(dir.path() / "page" / "data.js");
+  const std::size_t info = data.find("\"info\":");
+  ASSERT_NE(info, std::string::npos);
+  const std::size_t end = data.find("\"timeline\":", info);
+  const nlohmann::json page_info =
+      nlohmann::json::parse(data.substr(info + 7, data.rfind(',', end) - info - 7));
+  std::multiset<std::string> from_page;
+  for (const auto& w : page_info["warnings"]) from_page.insert(w["message"]);
+  EXPECT_EQ(from_page, from_info);
+}
 
 TEST(CliRender, RendersFramesWithPlainProgressLines) {
   TempDir dir;
@@ -776,6 +857,124 @@ TEST(CliRender, AnimAddsTheClipsSetsBeforeSetChoosesOne) {
   EXPECT_EQ(r.code, 3);
   EXPECT_TRUE(contains(r.err, dir / "gone.x")) << r.err;
   EXPECT_FALSE(fs::exists(dir / "g.0000.exr"));
+}
+
+// Issue 29, warnings: one line per animation file first; the warnings that matter (a texture
+// not found, a defaulted rate) are never cut from a long list, which ends by counting what it
+// hid, by kind. The model: a textured wall whose texture is nowhere; the clip: no
+// AnimTicksPerSecond, one animation of the wall and 30 of frames the model lacks.
+TEST(CliWarnings, EachAnimationFileIsSummarisedFirstAndImportantWarningsAreNeverHidden) {
+  TempDir dir;
+  xanim::test::write(dir / "wall.x", quad_with_file_problems());
+  std::string clip_text = "xof 0303txt 0032\nAnimationSet Sway {\n";
+  clip_text += " Animation { { Root } AnimationKey { 2; 2; 0;3; 0,0,0;;, 4800;3; 1,0,0;;; } }\n";
+  for (int i = 0; i < 30; ++i) {
+    clip_text += " Animation { { Ghost" + std::to_string(i) +
+                 " } AnimationKey { 2; 1; 0;3; 0,0,0;;; } }\n";
+  }
+  clip_text += "}\n";
+  write_text(dir / "sway.x", clip_text);
+  CliRun r = xanim({"render", dir / "wall.x", "--anim", dir / "sway.x", "--frames", "0", "--size",
+                    "16x9", "--spp", "1", "--quiet", "--out", dir / "f.exr"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.starts_with("animation file: " + (dir / "sway.x") + ": 1 of 31 animations "
+                                "bind to " + (dir / "wall.x") + "'s frames; 30 of 32 keys drive "
+                                "nothing (Ghost0, Ghost1, Ghost2, Ghost3, Ghost4 and 25 more "
+                                "name no frame)\n"))
+      << r.err;
+  // The important ones come before the details, however many details there are.
+  const std::size_t texture = r.err.find("texture 'maps\\nowhere.png' not found");
+  const std::size_t ticks = r.err.find(dir / "sway.x" + ": no AnimTicksPerSecond");
+  const std::size_t first_detail = r.err.find("'Ghost0'");
+  ASSERT_NE(texture, std::string::npos) << r.err;
+  ASSERT_NE(ticks, std::string::npos) << r.err;
+  ASSERT_NE(first_detail, std::string::npos) << r.err;
+  EXPECT_LT(texture, first_detail);
+  EXPECT_LT(ticks, first_detail);
+  EXPECT_TRUE(contains(r.err, "--ticks-per-second")) << r.err;
+  // 31 details (the zero normal, then the 30 unbound animations): 20 shown, 11 counted.
+  const std::multiset<std::string> shown = stderr_warnings(r.err);
+  EXPECT_EQ(shown.size(), 2u + 20u + 1u) << r.err;
+  EXPECT_TRUE(contains(r.err, "warning: ... and 11 more warnings (11 missing_animation_target); "
+                              "`xanim info` lists every loader warning"))
+      << r.err;
+  // info lists every one, and the same summary.
+  CliRun info = xanim({"info", dir / "wall.x", "--anim", dir / "sway.x"});
+  ASSERT_EQ(info.code, 0) << info.err;
+  EXPECT_TRUE(contains(info.out, "animation files: 1\n  " + (dir / "sway.x") + ": 1 of 31"))
+      << info.out;
+  EXPECT_EQ(info_text_warnings(info.out).size(), 2u + 31u) << info.out;
+}
+
+// Issue 29: an animation file in which nothing binds is an input error on every verb that takes
+// --anim, and on merge, unless --allow-unbound (documented in each one's --help).
+TEST(CliWarnings, AnAnimationFileThatBindsNothingNeedsAllowUnbound) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  write_text(dir / "legs.x", R"(xof 0303txt 0032
+AnimTicksPerSecond { 30; }
+AnimationSet Kick { Animation { { LeftLeg } AnimationKey { 2; 2; 0;3; 0,0,0;;, 30;3; 1,0,0;;; } } }
+)");
+  const std::vector<std::vector<std::string>> runs = {
+      {"info", dir / "a.x", "--anim", dir / "legs.x"},
+      {"timeline", dir / "a.x", "--anim", dir / "legs.x", "--frames", "0-1"},
+      {"render", dir / "a.x", "--anim", dir / "legs.x", "--frames", "0", "--size", "16x9", "--spp",
+       "1", "--quiet", "--out", dir / "f.exr"},
+      {"merge", dir / "a.x", dir / "legs.x", "-o", dir / "m.x"}};
+  for (std::vector<std::string> args : runs) {
+    SCOPED_TRACE(args[0]);
+    CliRun r = xanim(args);
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_TRUE(contains(r.err, dir / "legs.x" + ": none of its 1 animations names a frame"))
+        << r.err;
+    EXPECT_TRUE(contains(r.err, "--allow-unbound")) << r.err;
+    EXPECT_FALSE(fs::exists(args[0] == "merge" ? dir / "m.x" : dir / "f.exr"))
+        << "written before the error";
+    args.push_back("--allow-unbound");
+    r = xanim(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+  }
+  // farm slurm takes the render flags (its --help points to render's).
+  for (const char* verb : {"render", "page", "timeline", "info", "check", "chunks", "merge"}) {
+    SCOPED_TRACE(verb);
+    CliRun help = xanim({verb, "--help"});
+    EXPECT_TRUE(contains(help.out, "--allow-unbound")) << help.out;
+    if (std::string(verb) != "merge") {
+      EXPECT_TRUE(contains(help.out, "FILE[@TPS]")) << help.out;
+    }
+  }
+}
+
+// Issue 29: --anim FILE@TPS gives one file its rate; a name with an '@' stays usable.
+TEST(CliWarnings, AnimFileAtTicksPerSecond) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const std::string clip_text = R"(xof 0303txt 0032
+AnimationSet Reach { Animation { { Box } AnimationKey { 2; 2; 0;3; 0,0,0;;, 90;3; 1,0,0;;; } } }
+)";
+  write_text(dir / "reach.x", clip_text);
+  write_text(dir / "odd@30", clip_text);
+  CliRun r = xanim({"info", dir / "a.x", "--anim", dir / "reach.x" + "@30", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["animation_sets"][1]["period_s"].get<double>(), 3.0);
+  EXPECT_EQ(j["animation_sets"][1]["ticks_per_second_overridden"], true);
+  // Without the rate: D3DX's 4800, and the warning says how to give one.
+  r = xanim({"info", dir / "a.x", "--anim", dir / "reach.x"});
+  EXPECT_TRUE(contains(r.out, "--anim " + (dir / "reach.x") + "@T")) << r.out;
+  // The file "odd@30": named with a trailing '@'; without it the '@30' is read as a rate.
+  r = xanim({"info", dir / "a.x", "--anim", dir / "odd@30" + "@", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["animation_sets"][1]["file"], dir / "odd@30");
+  r = xanim({"info", dir / "a.x", "--anim", dir / "odd@30"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "write '" + (dir / "odd@30") + "@'")) << r.err;
+  EXPECT_EQ(xanim({"info", dir / "a.x", "--anim", dir / "reach.x" + "@0"}).code, 2);
+  // merge takes the same syntax.
+  r = xanim({"merge", dir / "a.x", dir / "reach.x" + "@30", "-o", dir / "m.x"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "Reach: 3 s at 30 ticks/s")) << r.out;
 }
 
 TEST(CliRender, TexturePathFindsTexturesElsewhere) {

@@ -22,8 +22,10 @@
 #include <cstdio>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -199,6 +201,34 @@ class Builder {
   bool build_animation(const DataObject& a, KeyframedAnimationSet& set,
                        const std::string& set_label, AnimationSetSource& info);
 
+  // The set's PeriodSetBy and its warning, when one animation ends well after every other.
+  void check_period(const DataObject& so, const KeyframedAnimationSet& set,
+                    const std::string& set_label, AnimationSetSource& info,
+                    const std::vector<std::size_t>& animation_offsets);
+
+  // --- Objects kept for the writer, and what is not kept (loader_carried.cpp) ------------------
+
+  struct ValueCursor {
+    std::size_t number = 0;
+    std::size_t string = 0;
+  };
+
+  // Appends `o`, an object the loader does not interpret, to `into` as .X text (CarriedObject)
+  // with the declarations it needs (Model::carried_templates); one that cannot be written as
+  // text goes to Model::not_kept, naming it and `where` it was. Nothing for a clip.
+  void carry(const DataObject& o, std::vector<CarriedObject>& into, const std::string& where);
+  // Records what the model keeps nowhere (Model::not_kept), naming the file and the place.
+  void not_kept(std::size_t offset, const std::string& what, bool in_animation_set = false);
+  void need_template(const Template& t);
+  bool object_text(const DataObject& o, const std::string& pad, std::string& out, std::string& why);
+  bool instance_text(const Template& t, const DataObject& o, ValueCursor& at, std::string& out,
+                     std::string& why);
+  std::set<std::string> declared_;  // lower-case names in Model::carried_templates
+
+  // --- File checks beyond the format (loader_mesh.cpp, file_checks.h) ---------------------------
+
+  void check_mesh(const DataObject& o, const Mesh& mesh, const std::string& what);
+
   const Source& src_;
   const ParsedFile& parsed_;
   const LoadOptions& options_;
@@ -213,6 +243,9 @@ class Builder {
   std::vector<TicksSeen> ticks_;
   std::vector<SetSeen> sets_;
   std::size_t sequence_ = 0;
+  std::vector<std::pair<std::size_t, CarriedObject>> frame_carried_;  // by frame builder id
+  // Per animation registered in the set being built: the AnimationKey types it was read from.
+  std::vector<std::uint32_t> animation_key_types_;
 };
 
 }  // namespace xanim::anim::xfile::internal

@@ -13,6 +13,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -175,6 +177,13 @@ TEST(AnimationFiles, ClipWithoutAnimTicksPerSecondIsWarnedNamingTheFile) {
     EXPECT_TRUE(has_warning(
         m, WarningKind::ticks_per_second,
         {bare.string() + ": no AnimTicksPerSecond", "'Reach'", "4800", "90 ticks last 0.01875 s"}));
+    // Every way to give the rate is named: this file's (--anim FILE@T), every set's
+    // (--ticks-per-second), a scene file's and merge's (issue 29).
+    EXPECT_TRUE(has_warning(m, WarningKind::ticks_per_second,
+                            {"--anim " + bare.string() + "@T", "--ticks-per-second T",
+                             "animation_files[i].ticks_per_second",
+                             "xanim merge --ticks-per-second " + bare.string() + "=T"}));
+    EXPECT_TRUE(is_important(WarningKind::ticks_per_second));
   }
   {  // The entry's own rate: 3 s, no warning.
     Model m = load_model(f);
@@ -212,6 +221,253 @@ AnimationSet Wave { Animation { { Arm } AnimationKey { 2; 1; 0;3; 0,2,0;;; } } }
   EXPECT_TRUE(has_warning(
       m, WarningKind::ignored_object,
       {full.string() + ": ", "2 frames and 1 meshes are ignored", "only its animation sets"}));
+}
+
+// --- Issue 29: a file that binds nothing, the summary per file, FILE@TPS ---------------------
+
+// A clip none of whose animations names a model frame is another rig's: an input error that
+// names the file, what it names, the model's frames and --allow-unbound; with allow_unbound it is
+// added, its sets drive nothing, and a warning says so.
+TEST(AnimationFiles, AFileInWhichNothingBindsIsAnErrorUnlessAllowed) {
+  Files f;
+  const fs::path legs = f.dir.write("legs.x", R"(xof 0303txt 0032
+AnimTicksPerSecond { 30; }
+AnimationSet Kick {
+  Animation { { LeftLeg } AnimationKey { 2; 1; 0;3; 0,0,0;;; } }
+  Animation { { RightLeg } AnimationKey { 2; 1; 0;3; 0,0,0;;; } }
+}
+)");
+  {
+    Model m = load_model(f);
+    const AnimationFile files[] = {{legs, {}, {}}};
+    auto added = add_animation_files(m, files);
+    ASSERT_FALSE(added);
+    EXPECT_EQ(added.error().kind, ErrorKind::input);
+    for (const std::string& word :
+         {legs.string() + ": none of its 2 animations names a frame of " + f.model.string(),
+          std::string("'LeftLeg'"), std::string("'Arm'"), std::string("--allow-unbound")}) {
+      EXPECT_NE(added.error().message.find(word), std::string::npos) << added.error().message;
+    }
+    expect_unchanged(m);
+  }
+  {
+    Model m = load_model(f);
+    AnimationFile allowed{legs, {}, {}};
+    allowed.allow_unbound = true;
+    auto added = add_animation_files(m, std::span(&allowed, 1));
+    ASSERT_TRUE(added) << added.error().message;
+    EXPECT_EQ(*added, 1u);
+    EXPECT_TRUE(has_warning(m, WarningKind::unbound_animation_file,
+                            {legs.string() + ": none of its 2 animations", "--allow-unbound"}));
+    EXPECT_TRUE(is_important(WarningKind::unbound_animation_file));
+  }
+  {  // A file with no animation at all binds nothing either.
+    Model m = load_model(f);
+    const fs::path empty = f.dir.write("empty.x", "xof 0303txt 0032\nFrame Lonely {}\n");
+    const AnimationFile files[] = {{empty, {}, {}}};
+    auto added = add_animation_files(m, files);
+    ASSERT_FALSE(added);
+    EXPECT_NE(added.error().message.find(empty.string() + ": it holds no animation"),
+              std::string::npos)
+        << added.error().message;
+  }
+}
+
+// Model::animation_files: one summary per file, in order, and its line (what `render` prints
+// first and `info` lists).
+TEST(AnimationFiles, EachFileIsSummarised) {
+  Files f;
+  Model m = load_model(f);
+  const fs::path other = f.dir.write("other_rig.x", R"(xof 0303txt 0032
+AnimTicksPerSecond { 30; }
+AnimationSet Kick {
+  Animation { { Arm } AnimationKey { 2; 2; 0;3; 0,2,0;;, 30;3; 1,2,0;;; } }
+  Animation { { LeftLeg } AnimationKey { 2; 1; 0;3; 0,0,0;;; } AnimationKey { 1; 1; 0;3; 1,1,1;;; } }
+}
+)");
+  const AnimationFile files[] = {{f.walk, {}, {}}, {other, {}, {}}};
+  ASSERT_TRUE(add_animation_files(m, files));
+  ASSERT_EQ(m.animation_files.size(), 2u);
+  const AnimationFileSummary& walk = m.animation_files[0];
+  EXPECT_EQ(walk.file, f.walk.string());
+  EXPECT_EQ(walk.sets, 1u);
+  EXPECT_EQ(walk.animations, 1u);
+  EXPECT_EQ(walk.bound, 1u);
+  EXPECT_EQ(walk.keys, 2u);
+  EXPECT_EQ(walk.unbound_keys, 0u);
+  EXPECT_EQ(summary_line(walk, m.source_name),
+            f.walk.string() + ": 1 of 1 animations bind to " + f.model.string() +
+                "'s frames; 0 of 2 keys drive nothing");
+  const AnimationFileSummary& kick = m.animation_files[1];
+  EXPECT_EQ(kick.animations, 2u);
+  EXPECT_EQ(kick.bound, 1u);
+  EXPECT_EQ(kick.keys, 4u);
+  EXPECT_EQ(kick.unbound_keys, 2u);
+  EXPECT_EQ(kick.unbound, std::vector<std::string>{"LeftLeg"});
+  EXPECT_EQ(summary_line(kick, m.source_name),
+            other.string() + ": 1 of 2 animations bind to " + f.model.string() +
+                "'s frames; 2 of 4 keys drive nothing (LeftLeg names no frame)");
+}
+
+// parse_animation_file_argument: only a trailing '@' and a number is a rate; a trailing '@' ends
+// a name that itself ends in '@' and digits.
+TEST(AnimationFiles, ATrailingAtAndANumberIsTheFilesRate) {
+  struct Case {
+    const char* text;
+    const char* path;
+    std::optional<double> tps;
+  };
+  for (const Case& c : {Case{"walk.x@30", "walk.x", 30.0}, Case{"walk.x@29.97", "walk.x", 29.97},
+                        Case{"clips/walk.x", "clips/walk.x", std::nullopt},
+                        Case{"a@b.x", "a@b.x", std::nullopt},
+                        Case{"clip@2x.x", "clip@2x.x", std::nullopt},
+                        Case{"walk.x@1.2.3", "walk.x@1.2.3", std::nullopt},
+                        Case{"walk.x@", "walk.x", std::nullopt},
+                        Case{"walk@30@", "walk@30", std::nullopt},
+                        Case{"walk@30@@", "walk@30@", std::nullopt},
+                        Case{"a@b@24", "a@b", 24.0}}) {
+    SCOPED_TRACE(c.text);
+    auto parsed = parse_animation_file_argument(c.text);
+    ASSERT_TRUE(parsed) << parsed.error().message;
+    EXPECT_EQ(parsed->path, fs::path(c.path));
+    EXPECT_EQ(parsed->ticks_per_second, c.tps);
+    EXPECT_EQ(parsed->argument, c.text);
+  }
+  for (const char* bad : {"walk.x@0", "walk.x@0.0", "@30"}) {
+    SCOPED_TRACE(bad);
+    auto parsed = parse_animation_file_argument(bad);
+    ASSERT_FALSE(parsed);
+    EXPECT_EQ(parsed.error().kind, ErrorKind::usage);
+    EXPECT_NE(parsed.error().message.find(bad), std::string::npos) << parsed.error().message;
+  }
+}
+
+// Files whose names hold '@' stay usable, and a name read as FILE@TPS by mistake says how to
+// name the file as it is.
+TEST(AnimationFiles, FilesNamedWithAnAtAreUsable) {
+  Files f;
+  const fs::path at_digits = f.dir.write("walk@30", kWalk);
+  const fs::path at_name = f.dir.write("a@b.x", kWalk);
+  {
+    Model m = load_model(f);
+    const std::vector<std::string> args = {at_name.string(), at_digits.string() + "@"};
+    std::vector<AnimationFile> files = animation_files(args);
+    // Both are the same clip (one set name): add them one at a time.
+    ASSERT_TRUE(add_animation_files(m, std::span(files.data(), 1)));
+    EXPECT_EQ(m.animation_set_sources[1].file, at_name.string());
+  }
+  {
+    Model m = load_model(f);
+    const std::vector<std::string> args = {at_digits.string() + "@"};
+    auto added = add_animation_files(m, animation_files(args));
+    ASSERT_TRUE(added) << added.error().message;
+    EXPECT_EQ(m.animation_set_sources[1].file, at_digits.string());
+    EXPECT_EQ(m.animation_sets[1]->ticks_per_second(), 30.0);  // its own AnimTicksPerSecond
+  }
+  {
+    Model m = load_model(f);
+    const std::vector<std::string> args = {at_digits.string()};  // read as "walk" at 30
+    auto added = add_animation_files(m, animation_files(args));
+    ASSERT_FALSE(added);
+    EXPECT_NE(added.error().message.find(f.dir / "walk"), std::string::npos);
+    EXPECT_NE(added.error().message.find("write '" + at_digits.string() + "@'"),
+              std::string::npos)
+        << added.error().message;
+  }
+  {  // The rate replaces the file's own, and animation_files carries allow_unbound.
+    Model m = load_model(f);
+    const std::vector<std::string> args = {f.walk.string() + "@60"};
+    std::vector<AnimationFile> files = animation_files(args, true);
+    EXPECT_TRUE(files[0].allow_unbound);
+    ASSERT_TRUE(add_animation_files(m, files));
+    EXPECT_EQ(m.animation_sets[1]->ticks_per_second(), 60.0);
+    EXPECT_EQ(m.animation_sets[1]->period_s(), 0.5);
+  }
+}
+
+// The shared corpus (skipped without it): each animated export as an animation file of its own
+// model with the sets taken out. The summary counts what the file holds; an animation binds
+// exactly when the model has a frame of its name; the rate warning comes exactly for a file
+// without AnimTicksPerSecond, naming both ways to give one. No file's numbers are assumed.
+TEST(AnimationFiles, CorpusExportsAsTheirOwnModelsClips) {
+  XANIM_REQUIRE_CORPUS();
+  TempDir dir;
+  for (const char* name :
+       {"dxsdk/tiny.x", "assimp/anim_test.x", "assimp/Testwuson.X", "assimp/BCN_Epileptic.X"}) {
+    SCOPED_TRACE(name);
+    const fs::path source = test::corpus_dir() / name;
+    auto full = load_file(source);
+    ASSERT_TRUE(full) << full.error().message;
+    // The model alone: its sets taken out, written beside nothing else.
+    full->animation_sets.clear();
+    full->animation_set_sources.clear();
+    ASSERT_TRUE(rebuild_controller(*full));
+    const fs::path model_only = dir.path() / (fs::path(name).stem().string() + "_model.x");
+    ASSERT_TRUE(save_text_file(*full, model_only));
+    auto m = load_file(model_only);
+    ASSERT_TRUE(m) << m.error().message;
+    auto clip = load_file(source);
+    ASSERT_TRUE(clip);
+    std::size_t animations = 0, bound = 0, keys = 0, unbound_keys = 0;
+    bool defaulted = false;
+    for (std::size_t s = 0; s < clip->animation_sets.size(); ++s) {
+      const KeyframedAnimationSet& set = *clip->animation_sets[s];
+      defaulted = defaulted || clip->animation_set_sources[s].ticks_per_second_defaulted;
+      for (std::size_t a = 0; a < set.animation_count(); ++a) {
+        std::string_view target;
+        set.animation_name(a, &target);
+        const std::size_t k =
+            set.scale_key_count(a) + set.rotation_key_count(a) + set.translation_key_count(a);
+        ++animations;
+        keys += k;
+        if (m->hierarchy.find(target) != kNoFrame) {
+          ++bound;
+        } else {
+          unbound_keys += k;
+        }
+      }
+    }
+    const AnimationFile files[] = {{source, {}, {}}};
+    auto added = add_animation_files(*m, files);
+    ASSERT_EQ(added.has_value(), bound > 0) << (added ? "" : added.error().message);
+    if (!added) continue;
+    ASSERT_EQ(m->animation_files.size(), 1u);
+    const AnimationFileSummary& sum = m->animation_files[0];
+    EXPECT_EQ(sum.animations, animations);
+    EXPECT_EQ(sum.bound, bound);
+    EXPECT_EQ(sum.keys, keys);
+    EXPECT_EQ(sum.unbound_keys, unbound_keys);
+    EXPECT_EQ(has_warning(*m, WarningKind::ticks_per_second,
+                          {"no AnimTicksPerSecond", "@T", "--ticks-per-second"}),
+              defaulted);
+  }
+}
+
+// Another model's clip (the corpus again): anim_test.x's animations on BCN_Epileptic's frames bind
+// only where the names agree; when none does, it takes --allow-unbound.
+TEST(AnimationFiles, CorpusClipOfAnotherModelNeedsAllowUnboundWhenNothingBinds) {
+  XANIM_REQUIRE_CORPUS();
+  auto model = load_file(test::corpus_dir() / "assimp" / "BCN_Epileptic.X");
+  ASSERT_TRUE(model);
+  const fs::path clip_path = test::corpus_dir() / "assimp" / "anim_test.x";
+  auto clip = load_file(clip_path);
+  ASSERT_TRUE(clip);
+  bool any = false;
+  for (const auto& set : clip->animation_sets) {
+    for (std::size_t a = 0; a < set->animation_count(); ++a) {
+      std::string_view target;
+      set->animation_name(a, &target);
+      any = any || model->hierarchy.find(target) != kNoFrame;
+    }
+  }
+  AnimationFile file{clip_path, {}, {}};
+  auto added = add_animation_files(*model, std::span(&file, 1));
+  ASSERT_EQ(added.has_value(), any);
+  if (any) return;
+  EXPECT_NE(added.error().message.find("--allow-unbound"), std::string::npos);
+  file.allow_unbound = true;
+  ASSERT_TRUE(add_animation_files(*model, std::span(&file, 1)));
+  EXPECT_TRUE(has_warning(*model, WarningKind::unbound_animation_file, {clip_path.string()}));
 }
 
 // --- Order and binding ----------------------------------------------------------------------

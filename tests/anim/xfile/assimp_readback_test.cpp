@@ -266,5 +266,136 @@ TEST(AssimpReadback, RoundTripsOfEveryGoodCorpusFile) {
   EXPECT_EQ(files, 33u);  // 36 in MANIFEST.md, less the 3 bad ones
 }
 
+// Issue 29 wrong result 3: `xanim merge` (merge_and_save) and `xanim split` (split_model_set +
+// save_text_file) write a file elsewhere than the model's folder. The model's material names
+// "maps\\wood.png" (beside the model, in maps/) and carries a BumpMapFilename, a template the
+// writer does not interpret, declared in the file; its Mesh and Frame carry objects of another
+// declared template, and its Frame one of an undeclared template (whose layout nobody knows).
+// The written file must find the same texture from its own folder (Assimp's path, relative to
+// the output), carry the declared objects verbatim with their declarations (our loader reads them
+// back), and name the undeclared one in a warning.
+constexpr const char* kModelWithExtras = R"(xof 0303txt 0032
+template BumpMapFilename {
+ <95a48e28-7ef4-4419-a16a-ba9dbdf0d2bd>
+ STRING filename;
+}
+template Note {
+ <95a48e28-7ef4-4419-a16a-ba9dbdf0d2be>
+ DWORD n;
+ array FLOAT values[n];
+ Vector where;
+ [...]
+}
+Material Wood {
+ 1.0;1.0;1.0;1.0;; 8.0; 0.5;0.5;0.5;; 0.0;0.0;0.0;;
+ TextureFilename { "maps\\wood.png"; }
+ BumpMapFilename { "maps\\wood_bump.png"; }
+}
+Frame Root {
+ Note frame_note { 2; 0.25, 1.5; 1.0;2.0;3.0;; { Wood } }
+ Mystery { 1; 2; 3; }
+ Frame Arm {
+  FrameTransformMatrix { 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,2,0,1;; }
+  Mesh Box {
+   3; 0;0;0;, 1;0;0;, 0;1;0;;
+   1; 3;0,1,2;;
+   MeshTextureCoords { 3; 0;0;, 1;0;, 0;1;; }
+   MeshMaterialList { 1; 1; 0;; { Wood } }
+   Note { 0; ; 0.0;0.0;1.0;; }
+  }
+ }
+}
+)";
+
+constexpr const char* kExtrasClip = R"(xof 0303txt 0032
+AnimTicksPerSecond { 30; }
+AnimationSet Walk { Animation { { Arm } AnimationKey { 2; 2; 0;3; 0,2,0;;, 30;3; 3,2,0;;; } } }
+)";
+
+// What the written file `out` must hold (see above); `src` is the model's folder.
+void expect_extras_carried_and_textures_rebased(const fs::path& out, const fs::path& src,
+                                                const std::vector<Warning>& warnings) {
+  SCOPED_TRACE(out.string());
+  const std::string text = read_bytes(out);
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFileFromMemory(text.data(), text.size(), 0, "x");
+  ASSERT_NE(scene, nullptr) << importer.GetErrorString();
+  bool textured = false;
+  for (unsigned m = 0; m < scene->mNumMaterials; ++m) {
+    aiString path;
+    if (scene->mMaterials[m]->GetTexture(aiTextureType_DIFFUSE, 0, &path) != AI_SUCCESS) continue;
+    textured = true;
+    const fs::path found = out.parent_path() / path.C_Str();
+    EXPECT_TRUE(fs::is_regular_file(found)) << path.C_Str() << " from " << out.parent_path();
+    EXPECT_TRUE(fs::equivalent(found, src / "maps" / "wood.png")) << found;
+  }
+  EXPECT_TRUE(textured) << "Assimp sees no diffuse texture";
+
+  auto back = load_memory(text, out.string());
+  ASSERT_TRUE(back) << back.error().message;
+  for (const Warning& w : back->warnings) {
+    EXPECT_NE(w.kind, WarningKind::syntax) << w.message;
+    EXPECT_EQ(w.message.find("undeclared"), std::string::npos) << w.message;
+  }
+  EXPECT_NE(text.find("template BumpMapFilename"), std::string::npos);
+  EXPECT_NE(text.find("template Note"), std::string::npos);
+  const std::size_t material = text.find("Material Wood");
+  const std::size_t bump = text.find("BumpMapFilename {", material);
+  ASSERT_NE(bump, std::string::npos) << text;
+  // The bump map is a texture path too: rebased like the diffuse one.
+  EXPECT_NE(
+      text.find(fs::relative(src / "maps" / "wood_bump.png", out.parent_path()).generic_string(),
+                bump),
+      std::string::npos)
+      << text.substr(bump, 200);
+  EXPECT_NE(text.find("Note frame_note"), std::string::npos);
+  EXPECT_NE(text.find("0.25,1.5;"), std::string::npos);
+  EXPECT_NE(text.find("{ Wood }", text.find("Note frame_note")), std::string::npos);
+  // The Mesh's Note, inside the mesh.
+  const std::size_t mesh = text.find("Mesh Box");
+  ASSERT_NE(mesh, std::string::npos);
+  EXPECT_NE(text.find("Note {", mesh), std::string::npos);
+  EXPECT_TRUE(std::any_of(warnings.begin(), warnings.end(), [](const Warning& w) {
+    return w.message.find("Mystery") != std::string::npos &&
+           w.message.find("not written") != std::string::npos;
+  })) << "the undeclared Mystery object is named in a warning of what the file lacks";
+}
+
+TEST(AssimpReadback, MergeCarriesUnknownObjectsAndRebasesTextures) {
+  test_support::TempDir dir;
+  fs::create_directories(dir.path() / "src" / "maps");
+  fs::create_directories(dir.path() / "out" / "deeper");
+  dir.write("src/maps/wood.png", "not really a png");
+  dir.write("src/maps/wood_bump.png", "not really a png");
+  const fs::path model = dir.write("src/model.x", kModelWithExtras);
+  const fs::path clip = dir.write("src/walk.x", kExtrasClip);
+  const AnimationFile clips[] = {{clip, {}, {}}};
+  const fs::path out = dir.path() / "out" / "deeper" / "merged.x";
+  Model merged;
+  auto bytes = merge_and_save({model, {}, {}}, clips, out, merged);
+  ASSERT_TRUE(bytes) << bytes.error().message;
+  expect_extras_carried_and_textures_rebased(out, dir.path() / "src", merged.warnings);
+}
+
+TEST(AssimpReadback, SplitCarriesUnknownObjectsAndRebasesTextures) {
+  test_support::TempDir dir;
+  fs::create_directories(dir.path() / "src" / "maps");
+  fs::create_directories(dir.path() / "out");
+  dir.write("src/maps/wood.png", "not really a png");
+  dir.write("src/maps/wood_bump.png", "not really a png");
+  const fs::path model = dir.write(
+      "src/model.x", std::string(kModelWithExtras) +
+                         "AnimTicksPerSecond { 30; }\nAnimationSet Walk { Animation { { Arm } "
+                         "AnimationKey { 2; 2; 0;3; 0,2,0;;, 30;3; 3,2,0;;; } } }\n");
+  auto loaded = load_file(model);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  const SplitRange halves[] = {{"A", 0.0, 0.5}, {"B", 0.5, 1.0}};
+  const fs::path out = dir.path() / "out" / "split.x";
+  auto bytes = split_and_save(*loaded, 0, halves, out);
+  ASSERT_TRUE(bytes) << bytes.error().message;
+  // split_and_save appends the writer's warnings to the model's.
+  expect_extras_carried_and_textures_rebased(out, dir.path() / "src", loaded->warnings);
+}
+
 }  // namespace
 }  // namespace xanim::anim::xfile

@@ -210,8 +210,13 @@ Frame Skinned {
   const auto parsed = nlohmann::ordered_json::parse(*j);
   EXPECT_EQ(parsed["bound"]["extent"], nlohmann::ordered_json::parse("[4.0, 13.0, 100.0]"));
   EXPECT_EQ(parsed["bound"]["min"][1], -1.0);
-  // The key comes last (INFO-JSON.md: the schema only grows at the end).
-  EXPECT_EQ(std::prev(parsed.end()).key(), "bound");
+  // INFO-JSON.md: the schema only grows at the end, so later keys follow it in order.
+  std::vector<std::string> keys;
+  for (auto it = parsed.begin(); it != parsed.end(); ++it) keys.push_back(it.key());
+  const std::vector<std::string> tail = {"mesh_list", "bound", "animation_files",
+                                         "textures_looked_up", "textures"};
+  ASSERT_GE(keys.size(), tail.size());
+  EXPECT_EQ(std::vector<std::string>(keys.end() - 5, keys.end()), tail);
   // No vertex: null.
   EXPECT_TRUE(nlohmann::json::parse(*info_to_json(InfoReport{}))["bound"].is_null());
 }

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The loader against real exports in shared/xfiles (skipped when that folder is absent).
+#include "anim/xfile/file_checks.h"
 #include "anim/xfile/info.h"
 #include "anim/xfile/loader.h"
 #include "anim/xfile/parser.h"
@@ -9,8 +10,11 @@
 #include <gtest/gtest.h>
 #include <glm/gtc/type_ptr.hpp>
 
+#include <algorithm>
+#include <filesystem>
 #include <functional>
 #include <map>
+#include <set>
 
 namespace xanim::anim::xfile {
 namespace {
@@ -270,6 +274,74 @@ TEST(LoaderCorpusTest, TinyMatrixKeysRebuildFromTheirDecomposition) {
   walk(parsed->objects);
   EXPECT_GT(keys, 1000u);
   EXPECT_EQ(mirrored, 186u);  // MANIFEST / research note: 186 negative-determinant keys
+}
+
+// Issue 29, the loader's file checks against every good export (numbers of no one file assumed):
+// - a set's period_set_by (and its warning) is there exactly when the documented criterion holds
+//   (loader.h: the longest animation ends > 10 % and > 1/30 s past every other that spans time);
+// - every texture name a material shows is looked up beside the file, and the warnings name
+//   exactly the ones not found there;
+// - the normals warning counts exactly the normals in use that a float renderer cannot use.
+TEST(LoaderCorpusTest, FileChecksFollowTheirDocumentedCriteria) {
+  XANIM_REQUIRE_CORPUS();
+  for (const Expect& e : kGood) {
+    SCOPED_TRACE(e.file);
+    auto m = load_file(corpus_dir() / e.file);
+    ASSERT_TRUE(m) << m.error().message;
+    for (std::size_t s = 0; s < m->animation_sets.size(); ++s) {
+      const KeyframedAnimationSet& set = *m->animation_sets[s];
+      std::vector<double> ends;
+      for (std::size_t a = 0; a < set.animation_count(); ++a) {
+        double first = 1e300, last = -1;
+        auto widen = [&](auto keys) {
+          for (const auto& k : keys) {
+            first = std::min(first, k.time_ticks);
+            last = std::max(last, k.time_ticks);
+          }
+        };
+        widen(set.scale_keys(a));
+        widen(set.rotation_keys(a));
+        widen(set.translation_keys(a));
+        if (last > first) ends.push_back(last);
+      }
+      std::sort(ends.rbegin(), ends.rend());
+      const bool expected = ends.size() >= 2 && ends[0] > ends[1] &&
+                            ends[0] - ends[1] > 0.1 * ends[1] &&
+                            (ends[0] - ends[1]) / set.ticks_per_second() > 1.0 / 30.0;
+      EXPECT_EQ(m->animation_set_sources[s].period_set_by.has_value(), expected) << set.name();
+    }
+    const std::filesystem::path dir = (corpus_dir() / e.file).parent_path();
+    std::set<std::string> missing;
+    for (const Material& mat : m->materials) {
+      const std::string shown = material_texture(mat);
+      if (shown.empty()) continue;
+      ASSERT_TRUE(m->textures.found.contains(shown)) << shown;
+      bool exists = false;
+      for (const auto& c : texture_candidates(shown, dir, {})) {
+        exists = exists || std::filesystem::is_regular_file(c);
+      }
+      EXPECT_EQ(!m->textures.found.at(shown).empty(), exists) << shown;
+      if (!exists) missing.insert(shown);
+    }
+    std::size_t texture_warnings = 0;
+    for (const Warning& w : m->warnings) texture_warnings += w.kind == WarningKind::texture;
+    EXPECT_EQ(texture_warnings, missing.size());
+    std::size_t meshes_with_unusable = 0, normal_warnings = 0;
+    for (const Mesh& mesh : m->meshes) {
+      bool any = false;
+      for (const Triangle& t : mesh.triangles) {
+        for (std::uint32_t c : t.corners) {
+          if (!mesh.normals.empty() &&
+              is_unusable_normal(glm::vec3(mesh.normals[mesh.normal_faces.indices[c]]))) {
+            any = true;
+          }
+        }
+      }
+      meshes_with_unusable += any;
+    }
+    for (const Warning& w : m->warnings) normal_warnings += w.kind == WarningKind::normals;
+    EXPECT_EQ(normal_warnings, meshes_with_unusable);
+  }
 }
 
 }  // namespace

@@ -9,6 +9,9 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <cmath>
+#include <string>
+#include <tuple>
+#include <vector>
 
 namespace xanim::anim::xfile {
 namespace {
@@ -456,6 +459,121 @@ TEST(LoaderTest, TzipFileLoadsLikeItsTextTwin) {
   auto bad = load_memory(broken, "bad.x");
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().message.find("bad.x"), std::string::npos);
+}
+
+// --- Issue 29 wrong result 7: the curve that sets the period, keys sorted ------------------------
+
+// A warning whose message holds every one of `words` (any kind).
+const Warning* warning_with(const Model& m, const std::vector<std::string>& words) {
+  for (const Warning& w : m.warnings) {
+    bool all = true;
+    for (const std::string& word : words) all = all && w.message.find(word) != std::string::npos;
+    if (all) return &w;
+  }
+  return nullptr;
+}
+
+// A set of two animations at 4800 ticks/s: A moves over [0, a_end], B holds one value with keys
+// at 0 and b_end. Timeline (ticks):
+//   A  |0-----------2400----------4800|
+//   B  |0------------------------------------------------7200|   (constant: 0,1,0 throughout)
+// The period is B's 7200: for the last third of every loop nothing moves.
+std::string two_curves(int a_end, int b_end, int tps = 4800) {
+  return "AnimTicksPerSecond { " + std::to_string(tps) + R"(; }
+Frame Root { Frame A {} Frame B {} }
+AnimationSet Walk {
+ Animation { { A } AnimationKey { 2; 3; 0;3; 0,0,0;;, )" +
+         std::to_string(a_end / 2) + ";3; 1,0,0;;, " + std::to_string(a_end) +
+         R"(;3; 0,0,0;;; } }
+ Animation { { B } AnimationKey { 2; 2; 0;3; 0,1,0;;, )" +
+         std::to_string(b_end) + R"(;3; 0,1,0;;; } }
+})";
+}
+
+TEST(LoaderPeriod, TheAnimationThatSetsAFarLongerPeriodIsNamed) {
+  auto m = load_text(two_curves(4800, 7200));
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_EQ(m->animation_sets[0]->period_ticks(), 7200.0);
+  const Warning* w = warning_with(*m, {"'Walk'", "'B'", "translation", "7200", "4800"});
+  ASSERT_NE(w, nullptr) << "no warning names B as the animation that sets the period";
+  EXPECT_EQ(w->kind, WarningKind::period);
+  EXPECT_NE(w->message.find("all equal"), std::string::npos) << w->message;  // B is constant
+  EXPECT_NE(w->message.find("33 %"), std::string::npos) << w->message;       // (7200-4800)/7200
+  // The fix the message suggests: cut the set to A's end.
+  EXPECT_NE(w->message.find("xanim split"), std::string::npos) << w->message;
+  // The same in the structured report.
+  ASSERT_EQ(m->animation_set_sources.size(), 1u);
+  const auto& by = m->animation_set_sources[0].period_set_by;
+  ASSERT_TRUE(by.has_value());
+  EXPECT_EQ(by->animation, "B");
+  EXPECT_EQ(by->last_key_ticks, 7200.0);
+  EXPECT_EQ(by->next_longest_ticks, 4800.0);
+  EXPECT_TRUE(by->constant);
+}
+
+// The documented criterion: more than 10 % and more than a frame (1/30 s) past the next-longest
+// animation's last key. Not when within 10 %, not when the overhang is under a frame, not when two
+// animations share the longest end.
+TEST(LoaderPeriod, OnlyAPeriodWellPastTheRestIsReported) {
+  for (const auto& [a_end, b_end, tps, reported] :
+       std::vector<std::tuple<int, int, int, bool>>{{4800, 5280, 4800, false},     // exactly 10 %
+                                                    {4800, 5300, 4800, true},      // 10.4 %, 0.1 s
+                                                    {48, 96, 4800, false},         // 100 %, 10 ms
+                                                    {48, 96, 30, true},            // 100 %, 1.6 s
+                                                    {7200, 7200, 4800, false}}) {  // a tie
+    SCOPED_TRACE(std::to_string(a_end) + " " + std::to_string(b_end) + " " + std::to_string(tps));
+    auto m = load_text(two_curves(a_end, b_end, tps));
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_EQ(warning_with(*m, {"'B'", "sets"}) != nullptr, reported);
+    EXPECT_EQ(m->animation_set_sources[0].period_set_by.has_value(), reported);
+  }
+  // Poses (every key at one time) are no curve that ends: one animation moving over 3 s among
+  // held poses is an ordinary set.
+  auto poses = load_text(R"(AnimTicksPerSecond { 30; }
+Frame A {} Frame B {} Frame C {}
+AnimationSet S {
+ Animation { { A } AnimationKey { 2; 2; 0;3; 0,0,0;;, 90;3; 1,0,0;;; } }
+ Animation { { B } AnimationKey { 2; 1; 0;3; 0,0,0;;; } }
+ Animation { { C } AnimationKey { 0; 2; 0;4; 1,0,0,0;;, 0;4; 1,0,0,0;;; } }
+})");
+  ASSERT_TRUE(poses) << poses.error().message;
+  EXPECT_FALSE(poses->animation_set_sources[0].period_set_by.has_value());
+  EXPECT_EQ(warning_with(*poses, {"sets its period"}), nullptr);
+}
+
+// xfile-format.md §8.1 (adrs2002/wark.x: scale keys 0, 52, 4, 6, 10): keys out of time order are
+// sorted, and the warning names the animation, the key type and how many were out of place.
+TEST(LoaderPeriod, KeysOutOfOrderAreSortedAndNamed) {
+  auto m = load_text(R"(Frame F {} Frame G {}
+AnimationSet S {
+ Animation { { F }
+  AnimationKey { 1; 5; 0;3; 1,1,1;;, 52;3; 2,2,2;;, 4;3; 1,1,1;;, 6;3; 1,1,1;;, 10;3; 1,1,1;;; }
+  AnimationKey { 2; 2; 0;3; 0,0,0;;, 52;3; 0,0,0;;; } }
+ Animation { { G } AnimationKey { 4; 2;
+   9;16; 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1;;,
+   3;16; 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1;;; } }
+})");
+  ASSERT_TRUE(m) << m.error().message;
+  const KeyframedAnimationSet& s = *m->animation_sets[0];
+  std::vector<double> times;
+  for (const VectorKey& k : s.scale_keys(0)) times.push_back(k.time_ticks);
+  EXPECT_EQ(times, (std::vector<double>{0, 4, 6, 10, 52}));
+  const Warning* f = warning_with(*m, {"'F'", "3 of 5 scale keys", "sorted"});
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->kind, WarningKind::key_order);
+  EXPECT_EQ(f->message.find("translation"), std::string::npos) << f->message;  // in order
+  // Matrix keys are one file key each (the S, R and T keys made from them are not counted thrice).
+  const Warning* g = warning_with(*m, {"'G'", "1 of 2 matrix keys", "sorted"});
+  ASSERT_NE(g, nullptr);
+  const auto& sorted = m->animation_set_sources[0].sorted_keys;
+  ASSERT_EQ(sorted.size(), 2u);
+  EXPECT_EQ(sorted[0].animation, "F");
+  EXPECT_EQ(sorted[0].key_type, 1u);
+  EXPECT_EQ(sorted[0].out_of_order, 3u);
+  EXPECT_EQ(sorted[0].keys, 5u);
+  EXPECT_EQ(sorted[1].animation, "G");
+  EXPECT_EQ(sorted[1].key_type, 4u);
+  EXPECT_EQ(sorted[1].out_of_order, 1u);
 }
 
 }  // namespace

@@ -16,10 +16,21 @@
 namespace xanim::scenes {
 namespace {
 
-anim::xfile::Model load(const test::XFile& f) {
-  auto m = anim::xfile::load_memory(test::to_text(f), "test.x");
+anim::xfile::Model load(const test::XFile& f, const anim::xfile::LoadOptions& options = {}) {
+  auto m = anim::xfile::load_memory(test::to_text(f), "test.x", options);
   EXPECT_TRUE(m.has_value()) << (m ? "" : m.error().message);
   return std::move(m).value();
+}
+
+// The loader's warnings that hold `text` (what concerns the file is the loader's to report:
+// model_scene.h).
+std::size_t loader_warnings(const anim::xfile::Model& m, anim::xfile::WarningKind kind,
+                            const std::string& text) {
+  std::size_t n = 0;
+  for (const anim::xfile::Warning& w : m.warnings) {
+    if (w.kind == kind && w.message.find(text) != std::string::npos) ++n;
+  }
+  return n;
 }
 
 // A cube of 8 shared positions with one normal per face: 24 render vertices.
@@ -96,9 +107,10 @@ TEST(ModelSceneConvert, MeshWithoutMaterialsOrTrianglesAndZeroNormals) {
   ASSERT_EQ(d.materials.size(), 1u);
   EXPECT_EQ(d.materials[0].diffuse, render::Material{}.diffuse);
   EXPECT_NEAR(std::fabs(d.normals[0].z), 1.0f, 1e-6f);  // replaced by the face normal
-  ASSERT_EQ(warnings.size(), 2u);
-  EXPECT_NE(warnings[0].find("normals"), std::string::npos) << warnings[0];
-  EXPECT_NE(warnings[1].find("'Line'"), std::string::npos) << warnings[1];
+  // Both are the file's, reported by the loader (so `xanim info` says so too), not again here.
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_EQ(loader_warnings(model, anim::xfile::WarningKind::normals, "Tri'"), 1u);
+  EXPECT_EQ(loader_warnings(model, anim::xfile::WarningKind::mesh, "Line' has no triangles"), 1u);
 }
 
 // Two bones: vertex weights go to the render vertices of their positions; PosedBounds skins
@@ -126,8 +138,8 @@ TEST(ModelSceneConvert, SkinWeightsBecomeInfluencesAndPoseBounds) {
   EXPECT_EQ(mesh.data.skin->bone_from_mesh.size(), 3u);
   EXPECT_EQ(mesh.data.skin->influence_begin.size(), mesh.data.positions.size() + 1);
   EXPECT_EQ(mesh.bone_frames[2], anim::kNoFrame);
-  ASSERT_FALSE(warnings.empty());
-  EXPECT_NE(warnings[0].find("'Ghost'"), std::string::npos);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();  // the loader's, once
+  EXPECT_EQ(loader_warnings(model, anim::xfile::WarningKind::missing_skin_bone, "'Ghost'"), 1u);
 
   std::vector<anim::Mat4> world(model.hierarchy.size());
   ASSERT_TRUE(model.hierarchy.compute_world_from_local(world));
@@ -269,7 +281,7 @@ TEST(ModelSceneVertexColours, FollowTheirPositionAcrossSplitVertices) {
   }
 }
 
-// Out-of-range values are clamped (reported once), and a list that is all opaque white is
+// Out-of-range values are clamped (the loader reports them), and a list that is all opaque white is
 // dropped: the mesh renders exactly as one without colours.
 TEST(ModelSceneVertexColours, ClampedAndDroppedWhenAllWhite) {
   test::XFile f;
@@ -280,7 +292,8 @@ TEST(ModelSceneVertexColours, ClampedAndDroppedWhenAllWhite) {
   tri.colors = {{-1.0, 0.5, 2.0, 1.5}, {1, 1, 1, 1}, {1, 1, 1, -0.5}};
   f.frames.push_back({"F", glm::dmat4(1.0), {tri}, {}});
   std::vector<std::string> warnings;
-  auto converted = convert_model(load(f), {}, &warnings);
+  const anim::xfile::Model model = load(f);
+  auto converted = convert_model(model, {}, &warnings);
   ASSERT_TRUE(converted.has_value()) << converted.error().message;
   const render::MeshData& d = converted->meshes[0].data;
   ASSERT_EQ(d.colors.size(), 3u);
@@ -294,9 +307,8 @@ TEST(ModelSceneVertexColours, ClampedAndDroppedWhenAllWhite) {
   EXPECT_EQ(colour_at({0, 0, 0}), glm::vec4(0.0f, 0.5f, 2.0f, 1.0f));  // RGB above 1 is kept
   EXPECT_EQ(colour_at({1, 0, 0}), glm::vec4(1.0f));
   EXPECT_EQ(colour_at({0, 1, 0}), glm::vec4(1.0f, 1.0f, 1.0f, 0.0f));
-  ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_NE(warnings[0].find("vertex colours clamped"), std::string::npos) << warnings[0];
-  EXPECT_NE(warnings[0].find("'Tri'"), std::string::npos) << warnings[0];
+  EXPECT_TRUE(warnings.empty()) << warnings.front();  // the loader's, once
+  EXPECT_EQ(loader_warnings(model, anim::xfile::WarningKind::mesh, "Tri': 2 vertex colours"), 1u);
 
   f.frames[0].meshes[0].colors = {{1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}};
   converted = convert_model(load(f), {}, &warnings);
@@ -384,11 +396,12 @@ glm::vec4 centre_pixel(const ConvertedModel& converted, std::vector<std::string>
   return fb.rgba[4 * 9 + 4];
 }
 
-// model_scene.h: relative texture paths are looked for in the model's folder, then in each
-// extra folder in order; in each, the path as written, then the bare file name. Without the
-// extra folder the texture is not found (a warning naming it, the diffuse colour alone); with
-// it, the centre pixel is diffuse x the texel decoded from sRGB, for each format D3D exports
-// use (BMP, TGA, PNG, JPEG, DDS; JPEG within its quantisation error).
+// model_scene.h: the diffuse texture is the one the loader found (anim/xfile/file_checks.h: the
+// model's folder, then each extra folder in order). Without the extra folder it is not found (the
+// loader's warning names it and every place looked in; the diffuse colour alone); with it, the
+// centre pixel is diffuse x the texel decoded from sRGB, for each format D3D exports use (BMP,
+// TGA, PNG, JPEG, DDS; JPEG within its quantisation error). The search order itself is
+// file_checks_test.cpp's.
 TEST(ModelSceneTextures, ExtraFoldersAreSearchedForEveryFormat) {
   test::TempDir model_dir, texture_dir, empty_dir;
   const glm::vec3 diffuse(0.5f, 0.25f, 1.0f);
@@ -403,25 +416,29 @@ TEST(ModelSceneTextures, ExtraFoldersAreSearchedForEveryFormat) {
     } else {
       write_uniform_texture(texture_dir.path() / name);
     }
-    const anim::xfile::Model model = load(textured_wall("maps/" + name));
-    ConvertOptions options;
+    anim::xfile::LoadOptions options;
     options.texture_dir = model_dir.path();
+    const anim::xfile::Model model = load(textured_wall("maps/" + name), options);
 
     std::vector<std::string> warnings;
-    auto without = convert_model(model, options, &warnings);
+    auto without = convert_model(model, {}, &warnings);
     ASSERT_TRUE(without.has_value()) << without.error().message;
     EXPECT_EQ(without->meshes[0].data.materials[0].diffuse_texture, "");
-    ASSERT_EQ(warnings.size(), 1u) << ext;
-    EXPECT_NE(warnings[0].find("texture 'maps/" + name + "' not found"), std::string::npos)
-        << warnings[0];
-    EXPECT_NE(warnings[0].find((model_dir.path() / "maps" / name).string()), std::string::npos)
-        << warnings[0];
+    EXPECT_TRUE(warnings.empty()) << warnings.front();
+    EXPECT_EQ(loader_warnings(model, anim::xfile::WarningKind::texture,
+                              "texture 'maps/" + name + "' not found"),
+              1u)
+        << ext;
+    EXPECT_EQ(loader_warnings(model, anim::xfile::WarningKind::texture,
+                              (model_dir.path() / "maps" / name).string()),
+              1u);
     const glm::vec4 plain = centre_pixel(*without, nullptr);
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(plain[k], diffuse[k], 1e-5f) << ext;
 
     options.texture_paths = {empty_dir.path(), texture_dir.path()};
-    warnings.clear();
-    auto with = convert_model(model, options, &warnings);
+    const anim::xfile::Model found = load(textured_wall("maps/" + name), options);
+    EXPECT_EQ(loader_warnings(found, anim::xfile::WarningKind::texture, ""), 0u);
+    auto with = convert_model(found, {}, &warnings);
     ASSERT_TRUE(with.has_value()) << with.error().message;
     EXPECT_TRUE(warnings.empty()) << warnings.front();
     EXPECT_EQ(with->meshes[0].data.materials[0].diffuse_texture,
@@ -436,28 +453,16 @@ TEST(ModelSceneTextures, ExtraFoldersAreSearchedForEveryFormat) {
   }
 }
 
-// The search order: the model's folder beats the extra folders, and the first extra folder
-// beats the second; in each folder the path as written beats the bare file name.
-TEST(ModelSceneTextures, SearchOrderIsModelFolderThenExtraFoldersInOrder) {
-  test::TempDir model_dir, first, second;
-  const anim::xfile::Model model = load(textured_wall("maps/t.png"));
-  ConvertOptions options;
-  options.texture_dir = model_dir.path();
-  options.texture_paths = {first.path(), second.path()};
-  auto resolved = [&] {
-    auto c = convert_model(model, options);
-    EXPECT_TRUE(c.has_value());
-    return c->meshes[0].data.materials[0].diffuse_texture;
-  };
-  write_uniform_texture(second.path() / "t.png");
-  EXPECT_EQ(resolved(), (second.path() / "t.png").string());
-  std::filesystem::create_directories(second.path() / "maps");
-  write_uniform_texture(second.path() / "maps" / "t.png");
-  EXPECT_EQ(resolved(), (second.path() / "maps" / "t.png").string());
-  write_uniform_texture(first.path() / "t.png");
-  EXPECT_EQ(resolved(), (first.path() / "t.png").string());
-  write_uniform_texture(model_dir.path() / "t.png");
-  EXPECT_EQ(resolved(), (model_dir.path() / "t.png").string());
+// A model whose textures were never looked up (built in memory without a folder) renders its
+// colours: nothing is guessed from the current folder.
+TEST(ModelSceneTextures, NoLookupNoTexture) {
+  test::TempDir dir;
+  write_uniform_texture(dir.path() / "t.png");
+  const anim::xfile::Model model = load(textured_wall("t.png"));
+  ASSERT_FALSE(model.textures.done);
+  auto c = convert_model(model, {});
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->meshes[0].data.materials[0].diffuse_texture, "");
 }
 
 }  // namespace
