@@ -194,23 +194,6 @@ Expected<std::size_t> add_animation_files(Model& model, std::span<const Animatio
         }
       }
     }
-    if (summary.bound == 0) {
-      const std::string what =
-          summary.animations == 0
-              ? name + ": it holds no animation (no AnimationSet with an Animation)"
-              : name + ": none of its " + std::to_string(summary.animations) +
-                    " animations names a frame of " + model.source_name + " (they name " +
-                    names_sample(summary.unbound) + "; " + model.source_name + "'s frames are " +
-                    frames_sample(model) + ")";
-      if (!file.allow_unbound) {
-        return fail(what +
-                    ": is it another model's animation file? --allow-unbound adds it "
-                    "anyway (its sets then drive nothing)");
-      }
-      warnings.push_back({WarningKind::unbound_animation_file,
-                          what + "; added as --allow-unbound asks, its sets drive nothing"});
-    }
-    summaries.push_back(std::move(summary));
 
     const std::size_t frames =
         clip.hierarchy.size() - (clip.top_level_frame != kNoFrame ? std::size_t{1} : 0);
@@ -254,6 +237,24 @@ Expected<std::size_t> add_animation_files(Model& model, std::span<const Animatio
       sets.push_back(std::move(set));
       sources.push_back(std::move(source));
     }
+    // After the set names: a clash is the more precise error.
+    if (summary.bound == 0) {
+      const std::string what =
+          summary.animations == 0
+              ? name + ": it holds no animation (no AnimationSet with an Animation)"
+              : name + ": none of its " + std::to_string(summary.animations) +
+                    " animations names a frame of " + model.source_name + " (they name " +
+                    names_sample(summary.unbound) + "; " + model.source_name + "'s frames are " +
+                    frames_sample(model) + ")";
+      if (!file.allow_unbound) {
+        return fail(what +
+                    ": is it another model's animation file? --allow-unbound adds it "
+                    "anyway (its sets then drive nothing)");
+      }
+      warnings.push_back({WarningKind::unbound_animation_file,
+                          what + "; added as --allow-unbound asks, its sets drive nothing"});
+    }
+    summaries.push_back(std::move(summary));
   }
   const std::size_t added = sets.size();
   std::vector<std::shared_ptr<KeyframedAnimationSet>> old_sets = model.animation_sets;

@@ -13,11 +13,12 @@ namespace {
 using testing::kTwoSetModel;
 using testing::TempDir;
 
-xanim::Expected<PreparedScene> prepare(const TempDir& dir, const std::string& scene) {
+xanim::Expected<PreparedScene> prepare(const TempDir& dir, const std::string& scene,
+                                       const SceneOverrides& overrides = {}) {
   dir.write("model.x", kTwoSetModel);
   auto spec = load_scene_file(dir.write("scene.json", scene));
   if (!spec) return xanim::unexpected(spec.error());
-  return prepare_scene(std::move(*spec));
+  return prepare_scene(std::move(*spec), overrides);
 }
 
 std::string error_of(const TempDir& dir, const std::string& scene) {
@@ -228,18 +229,30 @@ TEST(PrepareScene, AnimationFilesAddSetsWithTheirRates) {
     EXPECT_EQ(w.message.find("4800"), std::string::npos);
 }
 
-TEST(PrepareScene, AnimationFileNamingFramesTheModelLacksIsAWarning) {
+// A scene's animation file none of whose animations names a model frame is an input error
+// naming the field (issue 29), unless the command line's --allow-unbound (SceneOverrides) allows
+// it: then it is added, and the warnings name the clip and its unbound animation.
+TEST(PrepareScene, AnimationFileNamingNoFrameOfTheModelNeedsAllowUnbound) {
   TempDir dir;
   const auto clip =
       dir.write("arm.x",
                 "xof 0303txt 0032\nAnimTicksPerSecond { 10; }\nAnimationSet Wave { Animation { "
                 "{ Arm } AnimationKey { 2; 1; 0; 3; 0,0,0;;; } } }\n");
-  auto r = prepare(dir, R"({"model": "model.x", "animation_files": [{ "file": "arm.x" }]})");
+  const std::string scene = R"({"model": "model.x", "animation_files": [{ "file": "arm.x" }]})";
+  const std::string refused = error_of(dir, scene);
+  EXPECT_TRUE(refused.starts_with("scene.json:1:42: animation_files[0]: " + clip.string() +
+                                  ": none of its 1 animations names a frame"))
+      << refused;
+  EXPECT_NE(refused.find("--allow-unbound"), std::string::npos) << refused;
+  SceneOverrides allow;
+  allow.allow_unbound = true;
+  auto r = prepare(dir, scene, allow);
   ASSERT_TRUE(r) << r.error().message;
-  ASSERT_EQ(r->model.warnings.size(), r->animation_file_warnings_begin + 1);
-  const std::string& w = r->model.warnings.back().message;
+  ASSERT_EQ(r->model.warnings.size(), r->animation_file_warnings_begin + 2);
+  const std::string& w = r->model.warnings[r->animation_file_warnings_begin].message;
   EXPECT_TRUE(w.starts_with(clip.string() + ":")) << w;
   EXPECT_NE(w.find("'Arm'"), std::string::npos) << w;
+  EXPECT_EQ(r->model.warnings.back().kind, anim::xfile::WarningKind::unbound_animation_file);
   EXPECT_EQ(r->model.animation_set_sources[2].missing_targets, std::vector<std::string>{"Arm"});
 }
 
