@@ -15,15 +15,26 @@
 //   (WarningKind::missing_animation_target, naming the clip file, its line and the model), never
 //   an error; likewise an animation lacking a channel the model frame's matrix has.
 // - A clip that also carries frames or meshes contributes only its sets (WarningKind::
-//   ignored_object says so, naming the file); one without sets contributes nothing (reported).
+//   ignored_object says so, naming the file; its loader's warnings about its meshes and
+//   materials are dropped, as they concern nothing that plays).
+// - A clip none of whose animations names a frame of the model (one without animations
+//   included) is another rig's: an input error naming the file, what its animations name and
+//   the model's frames, unless AnimationFile::allow_unbound (the CLI's --allow-unbound), which
+//   adds it with a WarningKind::unbound_animation_file warning.
+// - Model::animation_files receives one AnimationFileSummary per file (summary_line: "walk.x:
+//   54 of 56 animations bind to tiny.x's frames; 12 of 3400 keys drive nothing (…)"), which
+//   `render` prints before any warning and `info` lists.
 // - Ticks per second, per set: the entry's `ticks_per_second`, else LoadOptions::ticks_per_second
 //   (the command line's override of every set), else the clip's AnimTicksPerSecond, else
 //   LoadOptions::default_ticks_per_second (a scene file's "ticks_per_second"), else D3DX's 4800,
 //   which clip files often rely on by accident (a 90-tick clip then lasts 19 ms):
-//   WarningKind::ticks_per_second names the file, the set and what it lasts.
+//   WarningKind::ticks_per_second names the file, the set, what it lasts and every way to give
+//   the rate (--anim FILE@T, --ticks-per-second T, a scene file's field, merge's FILE=T).
 // - Errors (the model is unchanged): a clip that cannot be loaded (missing, unreadable, not an
-//   .X file: the loader's message, which names the file), a set whose name is already taken by
-//   the model's or an earlier clip's set (naming both files), an invalid override.
+//   .X file: the loader's message, which names the file; for "walk.x@30" when a file of that
+//   very name exists, how to name it), a set whose name is already taken by the model's or an
+//   earlier clip's set (naming both files), a clip that binds nothing (above), an invalid
+//   override.
 // Every warning is appended to Model::warnings, after the model's own.
 #pragma once
 
@@ -81,13 +92,16 @@ std::vector<AnimationFile> animation_files(std::span<const std::string> argument
 // `model` names the model (its Model::source_name).
 std::string summary_line(const AnimationFileSummary& summary, const std::string& model);
 
-// `xanim merge`: loads the model (its `ticks_per_second` replacing every one of its own sets'),
-// adds `files` (add_animation_files) and saves the result as one text .X (save_text_file): the
-// model's frames, meshes and materials, then every set with its AnimTicksPerSecond, so loading
-// the written file gives the same hierarchy, meshes and sets (names, ticks per second, keys) as
-// loading the model with the clips. `merged` receives the merged model (its warnings included).
-// Returns the bytes written. Errors: as load_file and add_animation_files (ErrorKind::input), or
-// the writer's (ErrorKind::output, also for a ticks per second that is not a whole number).
+// `xanim merge`: loads the model with `options` (its texture_paths; the model entry's
+// `ticks_per_second` replacing every one of its own sets'), adds `files` (add_animation_files)
+// and saves the result as one text .X (save_text_file): the model's frames, meshes and materials
+// with every object the loader carried (writer.h), texture paths rewritten for `out`'s folder,
+// then every set with its AnimTicksPerSecond, so loading the written file gives the same
+// hierarchy, meshes and sets (names, ticks per second, keys) as loading the model with the
+// clips. `merged` receives the merged model: its warnings, then the writer's
+// WarningKind::not_written ones (what `out` lacks). Returns the bytes written. Errors: as
+// load_file and add_animation_files (ErrorKind::input), or the writer's (ErrorKind::output, also
+// for a ticks per second that is not a whole number).
 Expected<std::size_t> merge_and_save(const AnimationFile& model,
                                      std::span<const AnimationFile> files,
                                      const std::filesystem::path& out, Model& merged,

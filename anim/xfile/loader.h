@@ -22,16 +22,33 @@
 //   for the same name in a set is dropped (reported). Keys of types 0 (rotation, stored as the
 //   file's w,x,y,z), 1 (scale), 2 (translation) and 3/4 (matrix: decomposed with srt_from_matrix
 //   into one S, R, T key per matrix, the R key stored as the conjugate of the decomposed
-//   rotation) are sorted stably by time. AnimationKeys of another type, and keys whose value
-//   count is wrong for their type, are dropped (reported). Sets play LOOP; AnimationOptions is
-//   recorded in Model::animation_set_sources, never applied. An empty AnimationSet is kept
-//   (period 0).
+//   rotation) are sorted stably by time; keys that were out of order are reported per animation
+//   and AnimationKey type, with how many (WarningKind::key_order, AnimationSetSource::
+//   sorted_keys). AnimationKeys of another type, and keys whose value count is wrong for their
+//   type, are dropped (reported). Sets play LOOP; AnimationOptions is recorded in
+//   Model::animation_set_sources, never applied. An empty AnimationSet is kept (period 0).
+// - The period: when one animation's last key lies more than 10 % of the next-longest
+//   animation's last key and more than 1/30 s (a frame at 30 fps) past it, that animation is
+//   named (WarningKind::period, AnimationSetSource::period_set_by): the set would otherwise play,
+//   then hold still (or move that one frame) for the rest of every loop without a word.
+//   Animations whose keys all lie at one time (held poses) take no part in the comparison.
 // - Ticks per second: a set uses the nearest AnimTicksPerSecond before it in the file, else the
 //   first after it, else LoadOptions::default_ticks_per_second or 4800 (D3DX's default; flagged
 //   as defaulted either way); LoadOptions::ticks_per_second overrides all.
 // - Warnings (Model::warnings) never fail a load: unknown templates, restriction violations,
 //   missing targets and bones, channels an animation lacks although its frame's own matrix has a
-//   non-identity component there (the channel plays as identity, SEMANTICS 1.4).
+//   non-identity component there (the channel plays as identity, SEMANTICS 1.4), and what a
+//   renderer cannot use as written (file_checks.h): textures found in none of the folders looked
+//   in, normals in use that are zero or not finite, a mesh without triangles, vertex colours or
+//   skin weights outside their range. They are the one list every consumer reports (`xanim
+//   info`, its JSON, `render`, the behaviour page); the renderer adds only its own.
+// - Objects the builder does not interpret — a file's own templates (BumpMapFilename,
+//   ObjectMatrixComment, KeyValuePair) and standard ones without a meaning here — are kept as
+//   .X text where they sit in a Material, Mesh or Frame or at the top level (model.h,
+//   CarriedObject), so the writer carries them over. What it keeps nowhere (objects of
+//   undeclared templates, DeclData elements other than normals and texture coordinates, data
+//   references it ignores, objects inside Animations) is listed in Model::not_kept. A clip
+//   (LoadOptions::animation_target) keeps none of this, and its textures are not looked up.
 #pragma once
 
 #include "anim/d3dx_status.h"

@@ -173,8 +173,9 @@ struct TextureLookup {
   bool done = false;                // false: never looked up (a model not loaded from a folder)
   std::filesystem::path model_dir;  // relative names resolve against this first
   std::vector<std::filesystem::path> extra_dirs;  // then against these, in order
-  // Every texture name of every material (TextureFilename values and effect texture parameters,
-  // as written) → the file found for it, or an empty path when none exists.
+  // Every texture name of every material (TextureFilename values, effect texture parameters and
+  // carried "…Filename" objects' paths, as written) → the file found for it, or an empty path
+  // when none exists.
   std::map<std::string, std::filesystem::path> found;
 };
 
@@ -252,6 +253,8 @@ struct Model {
   // make_file_controller(hierarchy, animation_sets) (SEMANTICS 5.2); null without sets.
   std::unique_ptr<AnimationController> controller;
 
+  // The loader's warnings: the file's, then the animation files' (add_animation_files). The one
+  // list `xanim info` (text and JSON), `render` and the behaviour page report (loader.h).
   std::vector<Warning> warnings;
 
   // The animation files added (add_animation_files), in order.

@@ -219,7 +219,7 @@ class Writer {
 
   // What the file cannot hold (WriteOptions::warnings).
   void lacks() {
-    for (const Model::NotKept& n : m_.not_kept) lack(n.message + " (the model does not keep it)");
+    for (const Model::NotKept& n : m_.not_kept) lack(n.message);
     for (const auto& set : m_.animation_sets) {
       if (!set) continue;
       const std::string label = set->name().empty() ? std::string("the unnamed set")
