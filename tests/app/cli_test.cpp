@@ -869,16 +869,19 @@ TEST(CliWarnings, EachAnimationFileIsSummarisedFirstAndImportantWarningsAreNever
   std::string clip_text = "xof 0303txt 0032\nAnimationSet Sway {\n";
   clip_text += " Animation { { Root } AnimationKey { 2; 2; 0;3; 0,0,0;;, 4800;3; 1,0,0;;; } }\n";
   for (int i = 0; i < 30; ++i) {
-    clip_text += " Animation { { Ghost" + std::to_string(i) +
-                 " } AnimationKey { 2; 1; 0;3; 0,0,0;;; } }\n";
+    clip_text +=
+        " Animation { { Ghost" + std::to_string(i) + " } AnimationKey { 2; 1; 0;3; 0,0,0;;; } }\n";
   }
   clip_text += "}\n";
   write_text(dir / "sway.x", clip_text);
   CliRun r = xanim({"render", dir / "wall.x", "--anim", dir / "sway.x", "--frames", "0", "--size",
                     "16x9", "--spp", "1", "--quiet", "--out", dir / "f.exr"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(r.err.starts_with("animation file: " + (dir / "sway.x") + ": 1 of 31 animations "
-                                "bind to " + (dir / "wall.x") + "'s frames; 30 of 32 keys drive "
+  EXPECT_TRUE(r.err.starts_with("animation file: " + (dir / "sway.x") +
+                                ": 1 of 31 animations "
+                                "bind to " +
+                                (dir / "wall.x") +
+                                "'s frames; 30 of 32 keys drive "
                                 "nothing (Ghost0, Ghost1, Ghost2, Ghost3, Ghost4 and 25 more "
                                 "name no frame)\n"))
       << r.err;
@@ -895,8 +898,9 @@ TEST(CliWarnings, EachAnimationFileIsSummarisedFirstAndImportantWarningsAreNever
   // 31 details (the zero normal, then the 30 unbound animations): 20 shown, 11 counted.
   const std::multiset<std::string> shown = stderr_warnings(r.err);
   EXPECT_EQ(shown.size(), 2u + 20u + 1u) << r.err;
-  EXPECT_TRUE(contains(r.err, "warning: ... and 11 more warnings (11 missing_animation_target); "
-                              "`xanim info` lists every loader warning"))
+  EXPECT_TRUE(contains(r.err,
+                       "warning: ... and 11 more warnings (11 missing_animation_target); "
+                       "`xanim info` lists every loader warning"))
       << r.err;
   // info lists every one, and the same summary.
   CliRun info = xanim({"info", dir / "wall.x", "--anim", dir / "sway.x"});
@@ -975,6 +979,26 @@ AnimationSet Reach { Animation { { Box } AnimationKey { 2; 2; 0;3; 0,0,0;;, 90;3
   r = xanim({"merge", dir / "a.x", dir / "reach.x" + "@30", "-o", dir / "m.x"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(contains(r.out, "Reach: 3 s at 30 ticks/s")) << r.out;
+}
+
+// Issue 29 wrong result 7: a set whose one constant curve has a key far past every other
+// curve's last key plays, then holds still; info and render both say which curve and why.
+TEST(CliWarnings, InfoAndRenderNameTheCurveThatSetsTheFreezingPeriod) {
+  TempDir dir;
+  XFile f = animated();  // Slide: Box moves over ticks 0-60 at 30/s
+  f.sets[0].animations.push_back({"Root", {}, {{0, {0, 0, 0}}, {90, {0, 0, 0}}}, {}});
+  xanim::test::write(dir / "freeze.x", f);
+  const std::string expected = "AnimationSet 'Slide': animation 'Root' sets its period of 3 s";
+  CliRun info = xanim({"info", dir / "freeze.x"});
+  ASSERT_EQ(info.code, 0) << info.err;
+  EXPECT_TRUE(contains(info.out, "period: " + (dir / "freeze.x"))) << info.out;
+  EXPECT_TRUE(contains(info.out, expected)) << info.out;
+  EXPECT_TRUE(contains(info.out, "so for the last 33 % of every loop nothing moves")) << info.out;
+  CliRun render = xanim({"render", dir / "freeze.x", "--frames", "0", "--size", "16x9", "--spp",
+                         "1", "--quiet", "--out", dir / "f.exr"});
+  ASSERT_EQ(render.code, 0) << render.err;
+  EXPECT_TRUE(contains(render.err, "warning: " + (dir / "freeze.x"))) << render.err;
+  EXPECT_TRUE(contains(render.err, expected)) << render.err;
 }
 
 TEST(CliRender, TexturePathFindsTexturesElsewhere) {

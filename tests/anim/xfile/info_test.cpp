@@ -2,6 +2,7 @@
 // `xanim info`: what an .X file holds, as text and as the JSON of anim/xfile/INFO-JSON.md.
 #include "anim/xfile/info.h"
 
+#include "anim/xfile/animation_files.h"
 #include "anim/xfile/loader.h"
 #include "test_util.h"
 
@@ -219,6 +220,61 @@ Frame Skinned {
   EXPECT_EQ(std::vector<std::string>(keys.end() - 5, keys.end()), tail);
   // No vertex: null.
   EXPECT_TRUE(nlohmann::json::parse(*info_to_json(InfoReport{}))["bound"].is_null());
+}
+
+// Issue 29: the report carries the loader's findings (INFO-JSON.md): the period-setting
+// animation and the sorted keys per set, every animation file's summary, the textures looked up
+// with what was found; and the warnings are the model's list, unchanged.
+TEST(InfoTest, JsonCarriesTheLoadersFindings) {
+  test_support::TempDir dir;
+  const auto model = dir.write("m.x", R"(xof 0303txt 0032
+Frame Root { Frame A {} Frame B {}
+ Mesh { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;;
+  MeshMaterialList { 1; 1; 0;; Material { 1;1;1;1;; 0; 0;0;0;; 0;0;0;; TextureFilename { "t.png"; } } } } }
+AnimTicksPerSecond { 30; }
+AnimationSet Walk {
+ Animation { { A } AnimationKey { 2; 3; 0;3; 0,0,0;;, 30;3; 1,0,0;;, 15;3; 2,0,0;;; } }
+ Animation { { B } AnimationKey { 2; 2; 0;3; 0,1,0;;, 90;3; 0,1,0;;; } }
+}
+)");
+  const auto clip = dir.write("c.x", R"(xof 0303txt 0032
+AnimTicksPerSecond { 30; }
+AnimationSet Nod { Animation { { A } AnimationKey { 2; 1; 0;3; 0,0,0;;; } }
+                   Animation { { Ghost } AnimationKey { 2; 1; 0;3; 0,0,0;;; } } }
+)");
+  auto m = load_file(model);
+  ASSERT_TRUE(m) << m.error().message;
+  const AnimationFile clips[] = {{clip, {}, {}}};
+  ASSERT_TRUE(add_animation_files(*m, clips));
+  const InfoReport r = make_info(*m);
+  EXPECT_EQ(r.warnings.size(), m->warnings.size());
+  auto j = info_to_json(r);
+  ASSERT_TRUE(j) << j.error().message;
+  const nlohmann::json parsed = nlohmann::json::parse(*j);
+  const nlohmann::json& walk = parsed["animation_sets"][0];
+  EXPECT_EQ(walk["period_set_by"]["animation"], "B");
+  EXPECT_EQ(walk["period_set_by"]["key_types"], nlohmann::json::parse("[2]"));
+  EXPECT_EQ(walk["period_set_by"]["last_key_ticks"], 90.0);
+  EXPECT_EQ(walk["period_set_by"]["next_longest_ticks"], 30.0);
+  EXPECT_EQ(walk["period_set_by"]["constant"], true);
+  EXPECT_EQ(walk["sorted_keys"], nlohmann::json::parse(
+                                     R"([{"animation": "A", "key_type": 2, "keys": 3,
+                                          "out_of_order": 1}])"));
+  EXPECT_TRUE(parsed["animation_sets"][1]["period_set_by"].is_null());
+  ASSERT_EQ(parsed["animation_files"].size(), 1u);
+  const nlohmann::json& file = parsed["animation_files"][0];
+  EXPECT_EQ(file["file"], clip.string());
+  EXPECT_EQ(file["animations"], 2);
+  EXPECT_EQ(file["bound"], 1);
+  EXPECT_EQ(file["unbound"], nlohmann::json::parse(R"(["Ghost"])"));
+  EXPECT_EQ(file["summary"], summary_line(m->animation_files[0], m->source_name));
+  EXPECT_EQ(parsed["textures_looked_up"], true);
+  EXPECT_EQ(parsed["textures"], nlohmann::json::parse(R"([{"name": "t.png", "file": null}])"));
+  std::size_t kinds = 0;
+  for (const auto& w : parsed["warnings"]) {
+    kinds += w["kind"] == "period" || w["kind"] == "key_order" || w["kind"] == "texture";
+  }
+  EXPECT_EQ(kinds, 3u);
 }
 
 }  // namespace

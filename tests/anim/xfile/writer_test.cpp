@@ -3,13 +3,18 @@
 // back as written.
 #include "anim/xfile/writer.h"
 
+#include "anim/xfile/file_checks.h"
 #include "anim/xfile/loader.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
 
 #include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <set>
 #include <string>
+#include <vector>
 
 namespace xanim::anim::xfile {
 namespace {
@@ -53,8 +58,28 @@ void expect_round_trip(const Model& a) {
       EXPECT_EQ(a.materials[x.materials[k]], b->materials[y.materials[k]]);
     }
   }
+  // What the loader carried (writer.h): the same objects where they were, the same templates.
+  EXPECT_EQ(a.top_level_carried, b->top_level_carried);
+  EXPECT_EQ(a.frame_carried, b->frame_carried);
+  for (std::size_t i = 0; i < a.meshes.size(); ++i) {
+    EXPECT_EQ(a.meshes[i].carried, b->meshes[i].carried);
+  }
+  std::set<std::string> ta, tb;
+  for (const CarriedTemplate& t : a.carried_templates) ta.insert(t.name);
+  for (const CarriedTemplate& t : b->carried_templates) tb.insert(t.name);
+  EXPECT_EQ(ta, tb);
   ASSERT_EQ(a.animation_sets.size(), b->animation_sets.size());
   for (std::size_t s = 0; s < a.animation_sets.size(); ++s) {
+    if (s < a.animation_set_sources.size() && s < b->animation_set_sources.size()) {
+      const auto& oa = a.animation_set_sources[s].options;
+      const auto& ob = b->animation_set_sources[s].options;
+      ASSERT_EQ(oa.size(), ob.size());
+      for (std::size_t k = 0; k < oa.size(); ++k) {
+        EXPECT_EQ(oa[k].animation, ob[k].animation);
+        EXPECT_EQ(oa[k].open_closed, ob[k].open_closed);
+        EXPECT_EQ(oa[k].position_quality, ob[k].position_quality);
+      }
+    }
     const KeyframedAnimationSet& p = *a.animation_sets[s];
     const KeyframedAnimationSet& q = *b->animation_sets[s];
     EXPECT_EQ(p.name(), q.name());
@@ -213,6 +238,165 @@ TEST(WriterTest, CorpusFilesRoundTrip) {
     ASSERT_TRUE(m) << m.error().message;
     expect_round_trip(*m);
   }
+}
+
+// --- Issue 29: what the writer carries over, rewrites and says it lacks ---------------------
+
+// A binary file declaring its own template and using it inside a Frame: the object is carried
+// as text (spelled from its template and values: binary files are carried too), with its
+// declaration, and reads back the same.
+TEST(WriterCarried, ObjectsOfAFilesOwnTemplateAreCarriedFromABinaryFile) {
+  test::BinaryWriter w;
+  // template Note { <95A48E28-7EF4-4419-A16A-BA9DBDF0D2BE> DWORD n; array FLOAT values[n]; }
+  w.token(31).name("Note").open().guid(0x95A48E28, 0x7EF4, 0x4419, 0xA16ABA9DBDF0D2BEull);
+  w.token(41).name("n").token(20);
+  w.token(52).token(42).name("values").token(14).name("n").token(15).token(20);
+  w.close();
+  // Frame F { Note nt { 2; 0.25, 1.5; } }
+  w.name("Frame").name("F").open();
+  w.name("Note").name("nt").open().ints({2}).floats({0.25, 1.5}).close();
+  w.close();
+  auto m = load_memory(w.file(), "note.x");
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_EQ(m->frame_carried.size(), 1u);
+  ASSERT_EQ(m->frame_carried[0].size(), 1u);
+  EXPECT_EQ(m->frame_carried[0][0].type, "Note");
+  EXPECT_EQ(m->frame_carried[0][0].text, "Note nt {\n 2;0.25,1.5;\n}");
+  ASSERT_EQ(m->carried_templates.size(), 1u);
+  EXPECT_EQ(m->carried_templates[0].declaration,
+            "template Note {\n <95A48E28-7EF4-4419-A16A-BA9DBDF0D2BE>\n DWORD n;\n"
+            " array FLOAT values[n];\n}\n");
+  auto text = write_text(*m);
+  ASSERT_TRUE(text) << text.error().message;
+  EXPECT_NE(text->find(m->carried_templates[0].declaration), std::string::npos) << *text;
+  EXPECT_NE(text->find("Frame F {\n FrameTransformMatrix {"), std::string::npos);
+  EXPECT_NE(text->find(" Note nt {\n  2;0.25,1.5;\n }\n"), std::string::npos) << *text;
+  expect_round_trip(*m);
+}
+
+// Everywhere the loader leaves objects uninterpreted: the top level, Materials, Meshes, Frames;
+// with standard templates the writer does not otherwise declare (MeshFaceWraps needs Boolean2d,
+// which needs Boolean), and nested objects and references of an open template.
+TEST(WriterCarried, CarriedEverywhereWithTheDeclarationsTheyNeed) {
+  auto m = test::load_text(R"(template Tag {
+ <26e6b1c3-3d4d-4a1d-a437-b33668ffa1c9>
+ STRING key;
+ [...]
+}
+Tag top { "a\\b"; Tag inner { "nested"; } }
+Material Mat { 1;1;1;1;; 0; 0;0;0;; 0;0;0;; Tag { "in a material"; } }
+Frame F {
+ Tag { "in a frame"; { Mat } }
+ Mesh M { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;;
+  MeshFaceWraps { 1; 1;0;;; }
+  MeshMaterialList { 1; 1; 0;; { Mat } }
+ }
+}
+)");
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_EQ(m->top_level_carried.size(), 1u);
+  EXPECT_EQ(m->top_level_carried[0].text,
+            "Tag top {\n \"a\\\\b\";\n Tag inner {\n  \"nested\";\n }\n}");
+  ASSERT_EQ(m->materials[0].carried.size(), 1u);
+  ASSERT_EQ(m->meshes[0].carried.size(), 1u);
+  EXPECT_EQ(m->meshes[0].carried[0].type, "MeshFaceWraps");
+  std::vector<std::string> names;
+  for (const CarriedTemplate& t : m->carried_templates) names.push_back(t.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"Tag", "Boolean", "Boolean2d", "MeshFaceWraps"}));
+  auto text = write_text(*m);
+  ASSERT_TRUE(text) << text.error().message;
+  // Declared once each, dependencies first.
+  EXPECT_LT(text->find("template Boolean {"), text->find("template Boolean2d {"));
+  EXPECT_LT(text->find("template Boolean2d {"), text->find("template MeshFaceWraps {"));
+  EXPECT_EQ(text->find("template Tag {"), text->rfind("template Tag {"));
+  expect_round_trip(*m);
+}
+
+// WriteOptions::warnings: what the file lacks, each naming the place in the source.
+TEST(WriterCarried, WhatTheFileLacksIsAWarning) {
+  auto m = test::load_text(R"(Frame F {
+ Mystery { 1; }
+ { F }
+ Mesh M { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;;
+  DeclData { 2; 2;0;6;0;, 2;0;3;0;; 18; 0,0,0, 0,0,0, 0,0,0, 0,0,0, 0,0,0, 0,0,0; }
+ }
+}
+AnimationSet S { Animation { { F } Stray { 2; } AnimationKey { 2; 1; 0;3; 0,0,0;;; } } }
+)");
+  ASSERT_TRUE(m) << m.error().message;
+  m->animation_sets[0]->set_playback(Playback::once);
+  std::vector<Warning> lacks;
+  WriteOptions options;
+  options.warnings = &lacks;
+  options.out_name = "out.x";
+  ASSERT_TRUE(write_text(*m, options));
+  auto has = [&](const std::string& a, const std::string& b) {
+    for (const Warning& w : lacks) {
+      if (w.kind == WarningKind::not_written && w.message.starts_with("out.x: not written: ") &&
+          w.message.find(a) != std::string::npos && w.message.find(b) != std::string::npos) {
+        return true;
+      }
+    }
+    return false;
+  };
+  EXPECT_TRUE(has("test.x:3:2", "undeclared template 'Mystery' in 'Frame F'"));
+  EXPECT_TRUE(has("test.x:4:2", "a data reference inside frame 'F'"));
+  EXPECT_TRUE(has("DeclData elements tangent 0", "mesh 'Mesh M'"));
+  EXPECT_TRUE(has("undeclared template 'Stray'", "Animation"));
+  EXPECT_TRUE(has("set 'S'", "playback type"));
+  EXPECT_EQ(lacks.size(), 5u);
+  for (const Warning& w : lacks) EXPECT_TRUE(is_important(w.kind));
+}
+
+// Texture paths (TextureFilename, effect texture parameters, carried "…Filename" objects) are
+// rewritten relative to the written file's folder, naming what the loader found; a name not found
+// is rebased from the model's folder, an absolute one kept; a model never looked up keeps all.
+TEST(WriterCarried, TexturePathsAreRewrittenForTheWrittenFilesFolder) {
+  test_support::TempDir dir;
+  std::filesystem::create_directories(dir.path() / "models" / "maps");
+  std::filesystem::create_directories(dir.path() / "textures");
+  std::filesystem::create_directories(dir.path() / "out");
+  std::ofstream(dir.path() / "models" / "maps" / "wood.png") << "x";
+  std::ofstream(dir.path() / "textures" / "fx.png") << "x";
+  const std::filesystem::path model = dir.write("models/m.x", R"(xof 0303txt 0032
+template BumpMapFilename { <95a48e28-7ef4-4419-a16a-ba9dbdf0d2bd> STRING filename; }
+Material Wood { 1;1;1;1;; 0; 0;0;0;; 0;0;0;;
+ TextureFilename { "maps\\wood.png"; }
+ TextureFilename { "gone\\moss.png"; }
+ TextureFilename { "C:\\art\\lost.png"; }
+ BumpMapFilename bump { "maps\\wood.png"; }
+ EffectInstance { "x.fx"; EffectParamString { "Texture0@Name"; "fx.png"; } }
+}
+Frame F { Mesh { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;; MeshMaterialList { 1; 1; 0;; { Wood } } } }
+)");
+  LoadOptions load;
+  load.texture_paths = {dir.path() / "textures"};
+  auto m = load_file(model, load);
+  ASSERT_TRUE(m) << m.error().message;
+  WriteOptions options;
+  options.out_dir = dir.path() / "out";
+  auto text = write_text(*m, options);
+  ASSERT_TRUE(text) << text.error().message;
+  EXPECT_NE(text->find("TextureFilename { \"../models/maps/wood.png\"; }"), std::string::npos)
+      << *text;
+  EXPECT_NE(text->find("TextureFilename { \"../models/gone/moss.png\"; }"), std::string::npos);
+  EXPECT_NE(text->find("TextureFilename { \"C:\\\\art\\\\lost.png\"; }"), std::string::npos);
+  EXPECT_NE(text->find("BumpMapFilename bump { \"../models/maps/wood.png\"; }"), std::string::npos);
+  EXPECT_NE(text->find("EffectParamString { \"Texture0@Name\"; \"../textures/fx.png\"; }"),
+            std::string::npos);
+  // Read back from out/, the textures are found again.
+  const std::filesystem::path written = dir.path() / "out" / "w.x";
+  std::ofstream(written) << *text;
+  auto back = load_file(written);
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_TRUE(std::filesystem::equivalent(found_texture(*back, "../models/maps/wood.png"),
+                                          dir.path() / "models" / "maps" / "wood.png"));
+  EXPECT_TRUE(std::filesystem::equivalent(found_texture(*back, "../textures/fx.png"),
+                                          dir.path() / "textures" / "fx.png"));
+  // Without an output folder, or for a model never looked up, names stay as written.
+  auto plain = write_text(*m);
+  ASSERT_TRUE(plain);
+  EXPECT_NE(plain->find("TextureFilename { \"maps\\\\wood.png\"; }"), std::string::npos);
 }
 
 }  // namespace
