@@ -176,8 +176,8 @@ CLI::Option* add_anim_option(CLI::App* sub, std::vector<std::string>& files, boo
       ->add_option("--anim", files,
                    "an animation file (.X) whose sets are added after the model's own, bound to "
                    "its frames by name (repeatable, in order); FILE@TPS plays that file's sets "
-                   "at TPS ticks per second (only a trailing @ and number is a rate: FILE@ names "
-                   "a file whose own name ends in @ and a number)")
+                   "at TPS ticks per second (only a trailing @NUMBER is a rate: for a file whose "
+                   "own name ends in @NUMBER, add one more @)")
       ->type_name("FILE[@TPS]")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->expected(1)
