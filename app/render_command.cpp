@@ -11,6 +11,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -19,6 +20,7 @@
 
 #include <unistd.h>
 
+#include "anim/xfile/animation_files.h"
 #include "anim/xfile/info.h"
 #include "anim/xfile/loader.h"
 #include "app/cli_parse.h"
@@ -66,10 +68,29 @@ class Progress : public scenes::JobObserver {
 
   void on_warning(const std::string& message) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    ++warnings_;
-    if (warnings_ <= kMaxWarnings) {
-      end_bar_locked();
-      std::fprintf(stderr, "warning: %s\n", message.c_str());
+    detail_locked(message, {});
+  }
+
+  // The loader's findings, most useful first: one line per animation file (how it binds), then
+  // the warnings a render must not hide (anim::xfile::is_important: a texture not found, a
+  // defaulted rate, a period one animation stretches, a file that binds nothing), then the rest,
+  // of which at most kMaxWarnings are shown (with the renderer's own) and the others counted.
+  void on_loaded(const anim::xfile::Model& model) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    end_bar_locked();
+    for (const anim::xfile::AnimationFileSummary& summary : model.animation_files) {
+      std::fprintf(stderr, "animation file: %s\n",
+                   anim::xfile::summary_line(summary, model.source_name).c_str());
+    }
+    for (const anim::xfile::Warning& w : model.warnings) {
+      if (anim::xfile::is_important(w.kind)) {
+        std::fprintf(stderr, "warning: %s\n", w.message.c_str());
+      }
+    }
+    for (const anim::xfile::Warning& w : model.warnings) {
+      if (!anim::xfile::is_important(w.kind)) {
+        detail_locked(w.message, std::string(anim::xfile::to_string(w.kind)));
+      }
     }
   }
 
@@ -119,18 +140,37 @@ class Progress : public scenes::JobObserver {
     if (!terminal_) std::fflush(stdout);
   }
 
-  // Ends the bar and reports the warnings that were not shown.
+  // Ends the bar and reports the warnings that were not shown: how many, of which kinds.
   void finish() {
     stop_ticker();
     std::lock_guard<std::mutex> lock(mutex_);
     end_bar_locked();
-    if (warnings_ > kMaxWarnings) {
-      std::fprintf(stderr, "warning: ... and %zu more warnings\n", warnings_ - kMaxWarnings);
+    if (hidden_ == 0) return;
+    std::string kinds;
+    for (const auto& [kind, count] : hidden_kinds_) {
+      kinds += (kinds.empty() ? "" : ", ") + std::to_string(count) + " " + kind;
     }
+    std::fprintf(stderr,
+                 "warning: ... and %zu more warnings (%s); `xanim info` lists every "
+                 "loader warning\n",
+                 hidden_, kinds.c_str());
   }
 
  private:
   static constexpr std::size_t kMaxWarnings = 20;
+
+  // A warning that may be cut from a long list; `kind` groups the hidden ones ("" = the
+  // renderer's own).
+  void detail_locked(const std::string& message, const std::string& kind) {
+    if (shown_details_ < kMaxWarnings) {
+      ++shown_details_;
+      end_bar_locked();
+      std::fprintf(stderr, "warning: %s\n", message.c_str());
+      return;
+    }
+    ++hidden_;
+    ++hidden_kinds_[kind.empty() ? std::string("from the renderer") : kind];
+  }
   static constexpr auto kTick = std::chrono::milliseconds(250);
 
   void tick() {
@@ -186,7 +226,8 @@ class Progress : public scenes::JobObserver {
   bool stopping_ = false;
   const render::RenderProgress* current_ = nullptr;  // the frame rendering now, if any
   bool bar_open_ = false;
-  std::size_t warnings_ = 0;
+  std::size_t shown_details_ = 0, hidden_ = 0;
+  std::map<std::string, std::size_t> hidden_kinds_;
   Clock::time_point start_ = Clock::now();
   uint64_t rays_ = 0;
   double render_s_ = 0;
@@ -265,7 +306,7 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
   add_optional(sub, "--ticks-per-second", f.ticks_per_second,
                "override every set's ticks per second")
       ->check(positive_finite_validator());
-  add_anim_option(sub, o.anim_files);
+  add_anim_option(sub, o.anim_files, o.allow_unbound);
   sub->add_option_function<std::string>(
          "--fps", [&f](const std::string& v) { f.fps = *parse_fps(v); },
          "frames per second of the timeline, a number or a fraction such as 30000/1001")
@@ -552,14 +593,15 @@ bool is_scene_file(const std::string& path) {
 
 // The page's set-up of what `job` plays, the path `xanim timeline --json` takes: the scene file
 // (as SceneRender has it), or the bare model with its own controller, and --set that set alone
-// on track 0 after the set-up (scenes::apply_scene, as the render job plays it). Made before the render; --outputs
-// must name outputs of it. The frame loop and range are the job's, set once the render knows
-// them (write_behaviour_page).
+// on track 0 after the set-up (scenes::apply_scene, as the render job plays it). Made before the
+// render; --outputs must name outputs of it. The frame loop and range are the job's, set once
+// the render knows them (write_behaviour_page).
 int prepare_page_scene(const RenderOptions& o, CommandJob& out) {
   const scenes::RenderJob& job = out.job;
   scenes::SceneOverrides overrides;
   overrides.ticks_per_second = o.flags.ticks_per_second;
-  overrides.animation_files = anim::xfile::animation_files(o.anim_files);
+  overrides.animation_files = anim::xfile::animation_files(o.anim_files, o.allow_unbound);
+  overrides.allow_unbound = o.allow_unbound;
   overrides.fps = job.timeline.fps;
   overrides.start_s = job.timeline.start_s;
   overrides.set = job.set;  // as the job plays it (scenes/pipeline/scene_render.h)
@@ -601,14 +643,18 @@ int write_behaviour_page(const RenderOptions& o, const scenes::RenderJob& job,
     std::fprintf(stderr, "xanim %s: page: %s\n", o.verb.c_str(), timeline.error().message.c_str());
     return kExitInput;
   }
-  // The model's tables: the file as loaded, with the same animation files (as `xanim info`).
+  // The model's tables: the file as loaded, with the same animation files, rates and texture
+  // folders as the render's (so its loader warnings are the render's, and `xanim info`'s).
   scenes::SceneOverrides clips;
-  clips.animation_files = anim::xfile::animation_files(o.anim_files);
-  auto file_model = anim::xfile::load_file(prepared.spec.model);
+  clips.ticks_per_second = o.flags.ticks_per_second;
+  clips.animation_files = anim::xfile::animation_files(o.anim_files, o.allow_unbound);
+  clips.allow_unbound = o.allow_unbound;
+  anim::xfile::LoadOptions load = scenes::scene_load_options(prepared.spec, clips);
+  load.texture_paths.assign(job.texture_paths.begin(), job.texture_paths.end());
+  auto file_model = anim::xfile::load_file(prepared.spec.model, load);
   if (file_model) {
     if (auto added = anim::xfile::add_animation_files(
-            *file_model, scenes::scene_animation_files(prepared.spec, clips),
-            scenes::scene_load_options(prepared.spec, {}));
+            *file_model, scenes::scene_animation_files(prepared.spec, clips), load);
         !added) {
       file_model = xanim::unexpected(std::move(added).error());
     }
@@ -657,8 +703,9 @@ int make_job(RenderOptions& o, CommandJob& out) {
     }
     // The flags meet the scene there (scenes/pipeline/scene_render.h: a flag wins, or is
     // refused naming the scene's field).
-    auto created = scenes::SceneRender::create(std::move(*spec), o.flags,
-                                               anim::xfile::animation_files(o.anim_files));
+    auto created = scenes::SceneRender::create(
+        std::move(*spec), o.flags, anim::xfile::animation_files(o.anim_files, o.allow_unbound),
+        o.allow_unbound);
     if (!created) {
       std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), created.error().message.c_str());
       return exit_for(created.error().kind);
@@ -668,7 +715,7 @@ int make_job(RenderOptions& o, CommandJob& out) {
     out_given = out_given || out.scene->from_scene().out.has_value();
   } else {
     job.model = o.model;
-    job.animation_files = anim::xfile::animation_files(o.anim_files);
+    job.animation_files = anim::xfile::animation_files(o.anim_files, o.allow_unbound);
     if (auto applied = scenes::apply_flags(o.flags, job); !applied) {
       std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), applied.error().message.c_str());
       return exit_for(applied.error().kind);

@@ -326,6 +326,7 @@ std::vector<anim::xfile::AnimationFile> scene_animation_files(const SceneSpec& s
     files.push_back({a.file,
                      overrides.ticks_per_second ? std::optional<double>() : a.ticks_per_second,
                      std::move(at)});
+    files.back().allow_unbound = overrides.allow_unbound;
   }
   files.insert(files.end(), overrides.animation_files.begin(), overrides.animation_files.end());
   return files;

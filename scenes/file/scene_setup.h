@@ -72,6 +72,9 @@ struct SceneOverrides {
   // (select_set), so it may name a set the scene splits off or gives callback keys. Refused with
   // a scene that has "tracks" (check_scene_overrides).
   std::optional<std::string> set;
+  // --allow-unbound: the scene file's animation files may bind nothing too
+  // (AnimationFile::allow_unbound; the command line's entries carry their own).
+  bool allow_unbound = false;
 };
 
 // Nothing, or the first override that contradicts what the scene scripts, as a usage error

@@ -103,7 +103,7 @@ std::string default_output_name(const std::filesystem::path& input) {
 
 xanim::Expected<std::unique_ptr<SceneRender>> SceneRender::create(
     SceneSpec spec, const JobOverrides& flags,
-    std::vector<anim::xfile::AnimationFile> animation_files) {
+    std::vector<anim::xfile::AnimationFile> animation_files, bool allow_unbound) {
   std::unique_ptr<SceneRender> r(new SceneRender());
   r->spec_ = std::move(spec);
   r->bindings_ = std::make_shared<SceneBindings>();
@@ -123,6 +123,7 @@ xanim::Expected<std::unique_ptr<SceneRender>> SceneRender::create(
   o.start_s = job.timeline.start_s;
   o.ticks_per_second = flags.ticks_per_second;
   o.animation_files = std::move(animation_files);
+  o.allow_unbound = allow_unbound;
   job.animation_files = scene_animation_files(s, o);
   // Recorded as played: timeline.json and the EXRs' xanim:timeline carry the merged fps and
   // start, not the scene file's.

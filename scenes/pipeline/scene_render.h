@@ -74,9 +74,11 @@ class SceneRender {
   // The job for `spec` with the command line's `flags` merged in (apply_flags) and the
   // command line's animation files added after the scene's. Fails on a flag the rule refuses
   // (a usage error), else only on values a job cannot take (validate(job) runs at render).
+  // `allow_unbound` (--allow-unbound) lets the scene file's own animation files bind nothing too
+  // (SceneOverrides::allow_unbound); the command line's entries carry their own.
   static xanim::Expected<std::unique_ptr<SceneRender>> create(
       SceneSpec spec, const JobOverrides& flags = {},
-      std::vector<anim::xfile::AnimationFile> animation_files = {});
+      std::vector<anim::xfile::AnimationFile> animation_files = {}, bool allow_unbound = false);
 
   RenderJob& job() { return job_; }
   // What the scene file itself set in the job (its timeline, camera and render blocks).

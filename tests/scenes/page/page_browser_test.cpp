@@ -970,17 +970,11 @@ NamedPage write_named_page(const fs::path& dir, const Names& n) {
                                                 scenes::scene_load_options(*spec, {}));
   EXPECT_TRUE(added) << added.error().message;
   anim::xfile::InfoReport info = anim::xfile::make_info(*model);
-  // One list of warnings: the render's (here the missing texture) where the report lacks them.
-  std::vector<std::string> render_warnings;
-  scenes::ConvertOptions convert;
-  convert.texture_dir = spec->model.parent_path();
-  EXPECT_TRUE(scenes::convert_model(*model, convert, &render_warnings));
-  for (const std::string& w : render_warnings) {
-    if (std::none_of(info.warnings.begin(), info.warnings.end(),
-                     [&](const anim::xfile::Warning& have) { return have.message == w; })) {
-      info.warnings.push_back({anim::xfile::WarningKind::material, w});
-    }
-  }
+  // The loader's one list of warnings holds the missing texture, hostile path and all.
+  EXPECT_TRUE(std::any_of(info.warnings.begin(), info.warnings.end(),
+                          [](const anim::xfile::Warning& w) {
+                            return w.kind == anim::xfile::WarningKind::texture;
+                          }));
   scenes::PageInput input = scenes::page_input_for(*prepared, *timeline, &info);
   input.outputs = {n.root, n.arm};
   auto written = scenes::write_page(input, dir / "page");
