@@ -53,8 +53,17 @@ set_source_files_properties(renderer.cpp PROPERTIES COMPILE_OPTIONS
 target_include_directories(xanim_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(xanim_render PUBLIC cxx_std_20)
 target_link_libraries(xanim_render
-  PUBLIC xanim::base embree glm::glm Threads::Threads
+  PUBLIC xanim::base xanim::exr_check embree glm::glm Threads::Threads
   PRIVATE xanim::movie TBB::tbb OpenEXR::OpenEXR ${CMAKE_DL_LIBS} xanim_warnings)
+
+# Whether a frame's EXR on disk is whole and a given job's (exr_check.h): a target of its own,
+# on base and OpenEXR alone, so that the farm (scenes/farm) trusts frames by the same rule as a
+# resumed render without linking Embree.
+add_library(xanim_exr_check STATIC exr_check.cpp exr_check.h)
+add_library(xanim::exr_check ALIAS xanim_exr_check)
+target_include_directories(xanim_exr_check PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(xanim_exr_check PUBLIC cxx_std_20)
+target_link_libraries(xanim_exr_check PUBLIC xanim::base PRIVATE OpenEXR::OpenEXR xanim_warnings)
 
 # Everything render/ does with OpenImageIO, as a module the first such call loads with dlopen
 # (render/internal/image_module.h says why): no xanim program links OpenImageIO's ~260 libraries.

@@ -25,14 +25,14 @@
 #include "base/expected.h"
 #include "render/camera.h"
 #include "render/cryptomatte.h"
+#include "render/exr_check.h"
 #include "render/framebuffer.h"
 
 namespace xanim::render {
 
-// A caller metadata value: string, 64-bit float or 32-bit int (EXR attribute types string,
-// double, int).
-using MetadataValue = std::variant<std::string, double, int>;
-using Metadata = std::vector<std::pair<std::string, MetadataValue>>;
+// A caller metadata value (MetadataValue, Metadata) is a string, 64-bit float or 32-bit int:
+// EXR attribute types string, double, int; defined in exr_check.h, which reads them back to
+// decide whether a frame on disk is whole and a given job's (check_exr_file).
 
 // OpenEXR's compressions (OpenEXR 3.1, checked bit for bit by tests/render/image_io_test.cpp):
 // none, rle, zips, zip and piz are lossless for every channel; pxr24 rounds FLOAT channels

@@ -9,6 +9,7 @@ add_executable(xanim_render_tests
   contact_sheet_test.cpp
   image_compare_test.cpp
   device_test.cpp
+  exr_check_test.cpp
   image_io_test.cpp
   mesh_test.cpp
   renderer_test.cpp
