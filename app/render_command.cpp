@@ -99,7 +99,14 @@ class Progress : public scenes::JobObserver {
     done_ = r.index + 1;
     count_ = r.count;
     if (quiet_) return;
+    // A file under the frame's name that --skip-existing did not trust.
+    const std::string again =
+        r.rendered_again.empty() ? "" : " (rendered again: " + r.rendered_again + ")";
     if (terminal_) {
+      if (!again.empty()) {
+        end_bar_locked();
+        std::printf("frame %ld: %s%s\n", r.frame, r.path.c_str(), again.c_str());
+      }
       draw_locked(static_cast<double>(done_));
       if (done_ == r.count) end_bar_locked();
     } else if (r.skipped) {
@@ -108,8 +115,8 @@ class Progress : public scenes::JobObserver {
     } else {
       const double frame_mrays =
           r.render_s > 0 ? static_cast<double>(r.rays) / r.render_s * 1e-6 : 0;
-      std::printf("frame %ld (%ld/%ld) t=%.4fs: render %.3fs, %.1f Mrays/s -> %s\n", r.frame, done_,
-                  r.count, r.time_s, r.render_s, frame_mrays, r.path.c_str());
+      std::printf("frame %ld (%ld/%ld) t=%.4fs: render %.3fs, %.1f Mrays/s -> %s%s\n", r.frame,
+                  done_, r.count, r.time_s, r.render_s, frame_mrays, r.path.c_str(), again.c_str());
     }
     if (!terminal_) std::fflush(stdout);
   }
@@ -672,7 +679,11 @@ int make_job(RenderOptions& o, CommandJob& out) {
     job.hook = out.model_hook.get();
   }
   out.hook = out.scene ? &out.scene->timeline_hook() : out.model_hook.get();
-  if (o.assemble_only) job.output.existing_only = true;
+  if (o.assemble_only) {
+    // Only whole frames of this job are assembled (the rule of --skip-existing).
+    job.output.existing_only = true;
+    job.output.existing_must_match = true;
+  }
   if (auto valid = scenes::validate(job); !valid) {
     std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), valid.error().message.c_str());
     return kExitUsage;

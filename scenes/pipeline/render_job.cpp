@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "anim/xfile/loader.h"
+#include "render/exr_check.h"
 #include "render/image_io.h"
 #include "render/preview_writer.h"
 #include "render/writer_queue.h"
@@ -174,6 +175,8 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   return p;
 }
 
+// Every attribute of frame_identity is written here with the same value: a resume keeps only
+// frames that match it.
 render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long frame, double time_s,
                                 double global_time_s) {
   render::Metadata m;
@@ -189,6 +192,23 @@ render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long fr
 }
 
 }  // namespace
+
+render::ExrIdentity frame_identity(const RenderJob& job, const JobPlan& plan) {
+  render::ExrIdentity id;
+  id.width = job.settings.width;
+  id.height = job.settings.height;
+  id.attributes = {
+      {"xanim:fps", job.timeline.fps},
+      {"xanim:model", job.model.string(), /*is_path=*/true},
+      {"xanim:scene",
+       job.scene.empty() ? std::nullopt : std::optional<render::MetadataValue>(job.scene),
+       /*is_path=*/true},
+      {"xanim:set",
+       plan.animated ? std::optional<render::MetadataValue>(plan.set_name) : std::nullopt},
+      {"xanim:spp", job.settings.spp},
+  };
+  return id;
+}
 
 float CameraOptions::elevation() const {
   return elevation_deg.value_or(kDefaultElevationDeg);
@@ -362,6 +382,8 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     exr_rate =
         std::pair<int, int>(static_cast<int>(rate->numerator), static_cast<int>(rate->denominator));
   }
+  // What every frame of this job carries; a resume and an assembly trust frames that match it.
+  const render::ExrIdentity job_identity = frame_identity(job, p.plan);
   auto frame_error = [&](long k, const std::string& message) {
     (void)queue.drain();  // let writes of earlier frames finish; their errors are secondary
     return unexpected(fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + message));
@@ -399,14 +421,58 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     const std::string png_path = job.output.png ? pattern.png_path(k) : std::string();
 
     std::error_code ec;
-    const bool exr_exists = fs::exists(report.path, ec);
     const bool png_missing = !png_path.empty() && !fs::exists(png_path, ec);
-    if (job.output.existing_only && !exr_exists) {
+    auto missing_error = [&] {
       (void)queue.drain();
       return unexpected(
           fail(ErrorKind::input, "frame " + std::to_string(k) + ": " + report.path +
                                      " is missing (assembly reads rendered frames only: render it "
                                      "first; `xanim farm status` lists what is missing)"));
+    };
+    // A file under the frame's name is kept (a resume skips it, an assembly reads it) only when
+    // it is whole and this job's; otherwise a resume renders the frame again and says why.
+    bool keep = false;
+    std::optional<render::Framebuffer> kept_pixels;  // for the movies
+    if (job.output.existing_only && !job.output.existing_must_match) {
+      // `xanim check --images` judges the frames itself.
+      if (!fs::exists(report.path, ec)) return missing_error();
+      keep = true;
+    } else if (job.output.skip_existing || job.output.existing_only) {
+      render::ExrIdentity identity = job_identity;
+      identity.attributes.insert(identity.attributes.begin(), {{"xanim:frame", static_cast<int>(k)},
+                                                               {"xanim:time_s", report.time_s}});
+      const render::ExrFileCheck found =
+          render::check_exr_file(report.path, render::ExrCheckDepth::structure, &identity);
+      if (found.state == render::ExrFileState::missing) {
+        if (job.output.existing_only) return missing_error();
+      } else if (found.state == render::ExrFileState::damaged) {
+        report.rendered_again = "the EXR there was damaged (" + found.problem + ")";
+      } else if (found.state == render::ExrFileState::other_job) {
+        report.rendered_again = "the EXR there was another job's frame (" + found.problem + ")";
+      } else if (png_missing && !job.output.existing_only) {
+        report.rendered_again = "its PNG was missing";
+      } else {
+        keep = true;
+      }
+    }
+    if (keep && preview) {
+      // The movies need every pixel: the frame is read in full now, so a file damaged in the
+      // middle is rendered again instead of failing the movie later.
+      auto fb = render::read_exr(report.path);
+      if (fb) {
+        kept_pixels = std::move(fb).value();
+      } else {
+        keep = false;
+        report.rendered_again = "the EXR there could not be read (" + fb.error().message + ")";
+      }
+    }
+    if (job.output.existing_only && !keep) {
+      (void)queue.drain();
+      return unexpected(
+          fail(ErrorKind::input, "frame " + std::to_string(k) + " (" + report.path +
+                                     ") cannot be used: " + report.rendered_again +
+                                     "; assembly reads this job's rendered frames only: render it "
+                                     "again (`xanim farm status` lists what is not done)"));
     }
     if (job.output.existing_only && png_missing) {
       // An assembly that needs PNGs (a page) makes them from the EXRs: the same pixels a
@@ -420,21 +486,19 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
         return ok();
       });
     }
-    if ((job.output.skip_existing && exr_exists && !png_missing) || job.output.existing_only) {
+    if (keep) {
       report.skipped = true;
       ++summary.skipped;
       if (preview) {
         const int width = p.settings.width, height = p.settings.height;
-        queue.submit([path = report.path, g = preview.get(), k, width, height]() -> Expected<void> {
-          auto fb = render::read_exr(path);
-          if (!fb.has_value())
-            return unexpected(fb.error().with_context("frame " + std::to_string(k)));
-          if (fb->width != width || fb->height != height) {
+        queue.submit([fb = std::move(*kept_pixels), path = report.path, g = preview.get(), k, width,
+                      height]() -> Expected<void> {
+          if (fb.width != width || fb.height != height) {
             return unexpected("frame " + std::to_string(k) + ": existing " + path + " is " +
-                              std::to_string(fb->width) + "x" + std::to_string(fb->height) +
+                              std::to_string(fb.width) + "x" + std::to_string(fb.height) +
                               ", not " + std::to_string(width) + "x" + std::to_string(height));
           }
-          if (auto appended = g->append(*fb); !appended) {
+          if (auto appended = g->append(fb); !appended) {
             return unexpected(
                 appended.error().with_context("frame " + std::to_string(k) + ": preview"));
           }

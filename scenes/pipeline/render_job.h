@@ -93,7 +93,12 @@ struct OutputOptions {
   // render, from the frames as their EXRs store them (half precision), and frames a resume
   // skips are read back from their EXRs, so a resumed render ends with the same movies.
   std::vector<std::string> previews;
-  bool skip_existing = false;  // keep frames whose outputs exist (resume)
+  // Resume: keep a frame whose EXR is already there, whole (render::check_exr_file's structure
+  // check: a file cut short is found) and this job's (frame_identity plus its xanim:frame and
+  // xanim:time_s), and whose PNG exists when `png` is set. Any other file under the frame's
+  // name is rendered again, and FrameReport::rendered_again says why. With previews, a kept
+  // frame is read in full for the movies, and one that cannot be read is rendered again too.
+  bool skip_existing = false;
   // The EXRs' compression (render/image_io.h); unset: render::default_exr_compression of the
   // frame size (zip up to 640x360, piz above; both lossless).
   std::optional<render::ExrCompression> compression;
@@ -101,6 +106,10 @@ struct OutputOptions {
   // and, with `png`, its PNG) and is read back for the movies. A missing frame is an input
   // error naming it. Implies skip_existing.
   bool existing_only = false;
+  // With existing_only: each frame must also be whole and this job's, by skip_existing's rule;
+  // a frame that is not is an input error naming it and why (`xanim assemble`). Off for
+  // `xanim check --images`, which judges the frames it is given itself.
+  bool existing_must_match = false;
 };
 
 // The job's render settings: RenderSettings' defaults with the studio look of a preview — 16
@@ -211,10 +220,14 @@ struct FrameReport {
   double time_s = 0.0;         // t_k
   double global_time_s = 0.0;  // the controller's time after the advance
   bool skipped = false;        // --skip-existing found its outputs
-  double render_s = 0.0;       // render() wall time
-  double update_s = 0.0;       // pose + Embree commit
-  uint64_t rays = 0;           // primary + shadow + occlusion
-  std::string path;            // the EXR (written by the time the job returns)
+  // Rendered although a file was under its name (skip_existing): why that file was not kept,
+  // "the file there was damaged (...)", "the file there was another job's frame (xanim:spp
+  // is 4 there, 16 in this job)", "its PNG ... was missing". Empty otherwise.
+  std::string rendered_again;
+  double render_s = 0.0;  // render() wall time
+  double update_s = 0.0;  // pose + Embree commit
+  uint64_t rays = 0;      // primary + shadow + occlusion
+  std::string path;       // the EXR (written by the time the job returns)
 };
 
 struct JobSummary {
@@ -239,6 +252,15 @@ class JobObserver {
   virtual void on_frame_start(long /*frame*/, const render::RenderProgress& /*progress*/) {}
   virtual void on_frame(const FrameReport& /*report*/) {}
 };
+
+// What identifies the frames of `job` on disk, besides each frame's own xanim:frame and
+// xanim:time_s: their size and the attributes every frame of the job carries with the same
+// value (xanim:fps, xanim:model, xanim:scene — absent without a scene file —, xanim:set —
+// absent for a model without animation — and xanim:spp). `plan` is the job's (plan_job). A
+// frame whose EXR differs in any of them is another job's: a resume renders it again, an
+// assembly refuses it, and a farm records this to judge its frames without the renderer.
+// Camera, lighting and the scene file's contents are not part of it.
+render::ExrIdentity frame_identity(const RenderJob& job, const JobPlan& plan);
 
 // Renders the job. `cancel` (optional) is polled before every frame (e.g. set by a signal
 // handler). Output files appear only complete, under their final names (render/image_io.h);

@@ -908,6 +908,66 @@ TEST(CliRender, KilledRenderResumesWithSkipExisting) {
               xanim::test::read_bytes(dir / "p/a.0029.exr"));
 }
 
+// --skip-existing keeps a frame only when its EXR is whole and this job's: a frame cut short (a
+// copy interrupted) and another job's frame under the same name (2 spp, not 1) are rendered
+// again, the progress line says why, and the preview movie gets every frame.
+TEST(CliRender, SkipExistingRendersTruncatedAndOtherJobsFramesAgain) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  auto job = [&](const std::string& spp, const std::string& frames, const std::string& out) {
+    return std::vector<std::string>{"render", dir / "a.x", "--frames", frames,  "--size",
+                                    "32x24",  "--spp",     spp,        "--out", out};
+  };
+  std::vector<std::string> args = job("1", "0-5", dir / "fresh/a.####.exr");
+  args.push_back("--quiet");
+  ASSERT_EQ(xanim(args).code, 0);
+  args = job("1", "0-5", dir / "o/a.####.exr");
+  args.push_back("--quiet");
+  ASSERT_EQ(xanim(args).code, 0);
+  const std::string frame2 = xanim::test::read_bytes(dir / "o/a.0002.exr");
+  write_text(dir / "o/a.0002.exr", frame2.substr(0, frame2.size() / 2));
+  args = job("2", "4", dir / "other/a.####.exr");
+  args.push_back("--quiet");
+  ASSERT_EQ(xanim(args).code, 0);
+  fs::copy_file(dir / "other/a.0004.exr", dir / "o/a.0004.exr",
+                fs::copy_options::overwrite_existing);
+
+  args = job("1", "0-5", dir / "o/a.####.exr");
+  args.insert(args.end(), {"--skip-existing", "--preview", dir / "o/p.mp4"});
+  const CliRun r = xanim(args);
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_TRUE(contains(r.out, "rendered 2 frames, skipped 4")) << r.out;
+  std::istringstream lines(r.out);
+  std::string line2, line4;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.starts_with("frame 2 ")) line2 = line;
+    if (line.starts_with("frame 4 ")) line4 = line;
+  }
+  EXPECT_TRUE(contains(line2, "rendered again")) << r.out;
+  EXPECT_TRUE(contains(line2, "damaged")) << r.out;
+  EXPECT_TRUE(contains(line4, "rendered again")) << r.out;
+  EXPECT_TRUE(contains(line4, "another job")) << r.out;
+  EXPECT_TRUE(contains(line4, "xanim:spp is 2 there, 1 in this job")) << r.out;
+  for (const char* frame : {"0002", "0004"}) {
+    const std::string name = std::string("a.") + frame + ".exr";
+    EXPECT_TRUE(xanim::test::read_bytes(fs::path(dir / "o") / name) ==
+                xanim::test::read_bytes(fs::path(dir / "fresh") / name))
+        << name << " was not rendered again";
+  }
+  // The movie, as ffprobe reads it: all six frames.
+  const std::string probe =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames -of default=nw=1:nk=1 '" +
+      dir / "o/p.mp4" + "' 2>&1";
+  std::string frames;
+  if (FILE* pipe = ::popen(probe.c_str(), "r")) {
+    char buf[128];
+    while (std::fgets(buf, sizeof buf, pipe)) frames += buf;
+    ::pclose(pipe);
+  }
+  EXPECT_EQ(frames, "6\n");
+}
+
 TEST(CliRender, InterruptStopsBetweenFramesWithItsExitCode) {
   TempDir dir;
   xanim::test::write(dir / "a.x", animated());

@@ -763,6 +763,125 @@ TEST(RenderJobOutput, SkipExistingKeepsFilesAndRendersTheRest) {
   for (const std::string& e : dir.entries()) EXPECT_EQ(e.find(".tmp-"), std::string::npos) << e;
 }
 
+// A resume keeps a file only when it is whole and this job's frame: one cut short, one of
+// another job (other spp; other size; another frame's file under this name) and one whose PNG
+// is gone are rendered again, each with its reason; the frames then equal a fresh render's.
+//
+//   frame   0     1          2             3            4            5
+//   file    kept  cut short  spp 4, not 2  96x48        frame 0's    PNG removed
+TEST(RenderJobOutput, SkipExistingRendersDamagedAndOtherJobsFramesAgain) {
+  TempDir dir;
+  test::write(dir / "m.x", moving_box());
+  RenderJob job = job_for(dir / "m.x", dir);
+  job.frames = FrameRange{0, 5};
+  job.output.png = true;
+  run_or_fail(job);
+  std::vector<std::string> fresh;
+  for (long k = 0; k <= 5; ++k)
+    fresh.push_back(test::read_bytes(dir / OutputPattern::parse("f.####.exr")->exr_path(k)));
+
+  const std::string f1 = dir / "f.0001.exr";
+  test::write_text(f1, fresh[1].substr(0, fresh[1].size() - 7));
+  RenderJob other = job_for(dir / "m.x", dir, "g");
+  other.frames = FrameRange{2, 3};
+  other.settings.spp = 4;
+  run_or_fail(other);
+  fs::copy_file(dir / "g.0002.exr", dir / "f.0002.exr", fs::copy_options::overwrite_existing);
+  other.settings.spp = 2;
+  other.settings.width = 96;
+  run_or_fail(other);
+  fs::copy_file(dir / "g.0003.exr", dir / "f.0003.exr", fs::copy_options::overwrite_existing);
+  fs::copy_file(dir / "f.0000.exr", dir / "f.0004.exr", fs::copy_options::overwrite_existing);
+  fs::remove(dir / "f.0005.png");
+
+  job.output.skip_existing = true;
+  Collect c;
+  const JobSummary s = run_or_fail(job, &c);
+  EXPECT_EQ(s.skipped, 1);
+  EXPECT_EQ(s.rendered, 5);
+  ASSERT_EQ(c.frames.size(), 6u);
+  EXPECT_EQ(c.frames[0].rendered_again, "");
+  EXPECT_TRUE(c.frames[1].rendered_again.starts_with("the EXR there was damaged ("))
+      << c.frames[1].rendered_again;
+  EXPECT_EQ(c.frames[2].rendered_again,
+            "the EXR there was another job's frame (xanim:spp is 4 there, 2 in this job)");
+  EXPECT_EQ(c.frames[3].rendered_again,
+            "the EXR there was another job's frame (it is 96x48, this job's frames are 64x48)");
+  EXPECT_EQ(c.frames[4].rendered_again,
+            "the EXR there was another job's frame (xanim:frame is 0 there, 4 in this job)");
+  EXPECT_EQ(c.frames[5].rendered_again, "its PNG was missing");
+  for (long k = 0; k <= 5; ++k) {
+    EXPECT_TRUE(test::read_bytes(dir / OutputPattern::parse("f.####.exr")->exr_path(k)) == fresh[k])
+        << k;
+  }
+  EXPECT_TRUE(fs::exists(dir / "f.0005.png"));
+}
+
+// An assembly (existing_only, existing_must_match) reads only whole frames of this job: the
+// first that is not is an input error naming it and why, before any movie is written.
+TEST(RenderJobOutput, AssemblyRefusesDamagedAndOtherJobsFrames) {
+  TempDir dir;
+  test::write(dir / "m.x", moving_box());
+  RenderJob job = job_for(dir / "m.x", dir);
+  job.frames = FrameRange{0, 3};
+  run_or_fail(job);
+  const std::string frame2 = test::read_bytes(dir / "f.0002.exr");
+  job.output.existing_only = true;
+  job.output.existing_must_match = true;
+  job.output.previews = {dir / "p.gif"};
+  run_or_fail(job);
+  EXPECT_TRUE(fs::exists(dir / "p.gif"));
+  fs::remove(dir / "p.gif");
+
+  test::write_text(dir / "f.0002.exr", frame2.substr(0, frame2.size() / 2));
+  auto r = run_render_job(job);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().kind, ErrorKind::input);
+  EXPECT_TRUE(r.error().message.starts_with("frame 2 (" + dir / "f.0002.exr" +
+                                            ") cannot be used: the EXR there was damaged"))
+      << r.error().message;
+
+  fs::copy_file(dir / "f.0001.exr", dir / "f.0002.exr", fs::copy_options::overwrite_existing);
+  r = run_render_job(job);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("another job's frame (xanim:frame is 1 there, 2 in this job)"),
+            std::string::npos)
+      << r.error().message;
+  EXPECT_FALSE(fs::exists(dir / "p.gif"));
+
+  // Without existing_must_match (`xanim check --images`) the frames are taken as they are.
+  job.output.existing_must_match = false;
+  job.output.previews.clear();
+  run_or_fail(job);
+}
+
+// frame_identity is what every frame carries: a scene job's set and scene path, a still
+// model's absent set; a frame written by one matches the other's identity.
+TEST(RenderJobOutput, FrameIdentityNamesWhatTheFramesCarry) {
+  TempDir dir;
+  test::write(dir / "m.x", moving_box());
+  RenderJob job = job_for(dir / "m.x", dir);
+  job.frames = FrameRange{0, 0};
+  auto plan = plan_job(job);
+  ASSERT_TRUE(plan) << plan.error().message;
+  const render::ExrIdentity id = frame_identity(job, *plan);
+  EXPECT_EQ(id.width, 64);
+  EXPECT_EQ(id.height, 48);
+  ASSERT_EQ(id.attributes.size(), 5u);
+  EXPECT_EQ(id.attributes[0], (render::ExpectedAttribute{"xanim:fps", job.timeline.fps}));
+  EXPECT_EQ(id.attributes[1], (render::ExpectedAttribute{"xanim:model", job.model.string(), true}));
+  EXPECT_EQ(id.attributes[2], (render::ExpectedAttribute{"xanim:scene", std::nullopt, true}));
+  EXPECT_EQ(id.attributes[3].name, "xanim:set");
+  EXPECT_TRUE(id.attributes[3].value.has_value());  // the box is animated
+  EXPECT_EQ(id.attributes[4], (render::ExpectedAttribute{"xanim:spp", 2}));
+  run_or_fail(job);
+  render::ExrIdentity with_frame = id;
+  with_frame.attributes.push_back({"xanim:frame", 0});
+  const render::ExrFileCheck c =
+      render::check_exr_file(dir / "f.0000.exr", render::ExrCheckDepth::full, &with_frame);
+  EXPECT_EQ(c.state, render::ExrFileState::complete) << c.problem;
+}
+
 // --- Bad input
 // -------------------------------------------------------------------------------------
 
