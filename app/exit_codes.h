@@ -14,6 +14,9 @@ inline constexpr int kExitInput =
     3;  // the input cannot be used: unreadable or invalid file, unknown set
 inline constexpr int kExitOutput = 4;       // an output file or folder cannot be created or written
 inline constexpr int kExitInterrupted = 5;  // SIGINT/SIGTERM: stopped between frames, frames kept
+// The batch system refused the submission or could not be asked (sbatch or scontrol failed or is
+// missing): nothing was submitted, or — the message says so — only the render array.
+inline constexpr int kExitSubmission = 6;
 
 // The exit status for a failure of this cause (the only place that maps ErrorKind to codes).
 constexpr int exit_for(ErrorKind kind) {
@@ -28,6 +31,8 @@ constexpr int exit_for(ErrorKind kind) {
       return kExitFailed;
     case ErrorKind::cancelled:
       return kExitInterrupted;
+    case ErrorKind::external:
+      return kExitSubmission;
   }
   return kExitFailed;
 }

@@ -55,28 +55,35 @@ int parse_render_args(const std::string& verb, const std::vector<std::string>& a
   return kExitOk;
 }
 
-// The frames a job renders (its --frames, else the shot), resolved by loading the model.
-int shot_of(const RenderOptions& o, const CommandJob& command, scenes::FrameRange& frames) {
+// What a job renders (its --frames, else the shot), resolved by loading the model.
+int shot_of(const RenderOptions& o, const CommandJob& command, scenes::JobPlan& plan) {
   if (!command.job.frame_list.empty()) {
     std::fprintf(stderr,
                  "xanim %s: chunks cover a range of frames: give --frames A-B, not a frame list\n",
                  o.verb.c_str());
     return kExitUsage;
   }
-  auto plan = scenes::plan_job(command.job);
-  if (!plan) {
-    std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), plan.error().message.c_str());
-    return exit_for(plan.error().kind);
+  auto planned = scenes::plan_job(command.job);
+  if (!planned) {
+    std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), planned.error().message.c_str());
+    return exit_for(planned.error().kind);
   }
-  frames = plan->frames;
+  plan = std::move(*planned);
   return kExitOk;
 }
 
-// The record a farm folder keeps (or the file given), for messages that must name it.
-std::string manifest_named(const std::string& out_dir_or_manifest) {
-  const fs::path given(out_dir_or_manifest);
-  std::error_code ec;
-  return fs::is_regular_file(given, ec) ? given.string() : (given / "farm" / "farm.json").string();
+// Prints "xanim VERB: [file: ]message" and returns the exit code of its kind.
+int fail(const std::string& verb, const Error& e) {
+  std::fprintf(stderr, "xanim %s: %s\n", verb.c_str(), to_string(e).c_str());
+  return exit_for(e.kind);
+}
+
+void print_submission(const farm::FarmPlan& plan, const farm::Submission& s) {
+  const scenes::FrameRange& f = plan.request.frames;
+  std::printf("render array job %s (%zu chunks of %ld frames, frames %ld-%ld)\n",
+              s.render_job.c_str(), plan.chunks.size(), plan.request.chunk_size, f.first, f.last);
+  std::printf("assembly job %s (after the array succeeds)\n", s.assemble_job.c_str());
+  std::printf("status: xanim farm status %s\n", plan.job_folder().c_str());
 }
 
 void add_chunk_flag(CLI::App* sub, long& chunk) {
@@ -99,8 +106,9 @@ int run_chunks(ChunksOptions& o) {
   o.render.verb = "chunks";
   CommandJob command;
   if (int code = make_job(o.render, command); code != kExitOk) return code;
-  scenes::FrameRange frames;
-  if (int code = shot_of(o.render, command, frames); code != kExitOk) return code;
+  scenes::JobPlan plan;
+  if (int code = shot_of(o.render, command, plan); code != kExitOk) return code;
+  const scenes::FrameRange frames = plan.frames;
   auto chunks = farm::make_chunks(frames, o.chunk);
   if (!chunks) {
     std::fprintf(stderr, "xanim chunks: %s\n", chunks.error().message.c_str());
@@ -112,13 +120,13 @@ int run_chunks(ChunksOptions& o) {
   return kExitOk;
 }
 
-void setup_farm(CLI::App& app, FarmSlurmOptions& s, FarmStatusOptions& st) {
+void setup_farm(CLI::App& app, FarmSlurmOptions& s, FarmSubmitOptions& sub, FarmStatusOptions& st) {
   CLI::App* farm = app.add_subcommand("farm", "Render a shot on a batch system in chunks");
   farm->require_subcommand(1);
 
   CLI::App* slurm = farm->add_subcommand(
       "slurm",
-      "Submit the shot to Slurm: one job array of chunks (task id = first frame) and an "
+      "Submit the shot to Slurm: one job array of chunks (task id = chunk index) and an "
       "assembly job that runs after all of them succeeded");
   slurm->add_option("model", s.render.model, "the .X file, or a scene file (.json)")->required();
   add_chunk_flag(slurm, s.chunk);
@@ -127,16 +135,43 @@ void setup_farm(CLI::App& app, FarmSlurmOptions& s, FarmStatusOptions& st) {
       ->check(CLI::Range(1, 1024));
   slurm->add_option("--max-running", s.max_running, "at most this many tasks at once (0: no cap)")
       ->check(CLI::Range(0L, 1000000L));
-  slurm->add_flag("--dry-run", s.dry_run, "print the batch scripts; write and submit nothing");
+  slurm->add_option("--time", s.time_limit,
+                    "time limit of every job (sbatch --time: minutes, H:M:S, D-H:M, ...)");
+  slurm->add_option("--mem", s.memory, "memory of every job (sbatch --mem: 4G, 500M, ...)");
+  slurm->add_option("--account", s.account, "account to charge (sbatch --account)");
+  slurm->add_option("--qos", s.qos, "quality of service (sbatch --qos)");
+  slurm
+      ->add_option("--sbatch-arg", s.sbatch_args,
+                   "a further sbatch option for every job, as --sbatch-arg=--name=value "
+                   "(repeatable; long form, no line breaks)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  CLI::Option* dry =
+      slurm->add_flag("--dry-run", s.dry_run, "print the batch scripts; write and submit nothing");
+  slurm
+      ->add_option("--write-only", s.write_only,
+                   "write the scripts and farm.json into this folder to edit and submit later "
+                   "(xanim farm submit DIR); submit nothing")
+      ->excludes(dry);
   // Everything else is a render flag, checked below by the render command's own parser.
   slurm->allow_extras();
   slurm->footer(
       "Render flags (see `xanim render --help`) go to every task; --preview, --contact-sheet, "
-      "--tiles, --tile-size, --page and --outputs go to the assembly job.");
+      "--tiles, --tile-size, --page and --outputs go to the assembly job. Exit 6 when sbatch "
+      "refuses the submission.");
+
+  CLI::App* submit = farm->add_subcommand(
+      "submit",
+      "Submit a folder written by `farm slurm --write-only DIR` as its scripts are, and record "
+      "the jobs in its farm.json");
+  submit->add_option("folder", sub.folder, "the folder given to --write-only (or OUTDIR)")
+      ->required();
 
   CLI::App* status = farm->add_subcommand(
       "status", "Report a farm job's chunks from the frames on disk and from Slurm");
-  status->add_option("outdir", st.out_dir, "the folder of the frames (it holds farm/farm.json)")
+  status
+      ->add_option("outdir", st.out_dir,
+                   "the folder of the frames (it holds farm/farm.json), or a --write-only folder")
       ->required();
   status->add_flag("--json", st.json, "print the status as JSON");
   status->add_flag("--all", st.every_chunk, "list every chunk, not only those not done");
@@ -155,31 +190,53 @@ int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
     to->push_back(o.raw[i]);
     if (to != &task_args && !inline_value && i + 1 < o.raw.size()) to->push_back(o.raw[++i]);
   }
-  // The whole command line must be one `xanim render` would take.
-  std::vector<std::string> all = {o.render.model};
+  // The whole command line must be one `xanim render` would take. The input is made absolute
+  // as the tasks get it, so that the job's frame identity is theirs.
+  std::error_code ec;
+  const std::string input = fs::absolute(o.render.model, ec).lexically_normal().string();
+  std::vector<std::string> all = {input};
   all.insert(all.end(), o.raw.begin(), o.raw.end());
   RenderOptions checked;
   if (int code = parse_render_args("farm slurm", all, checked); code != kExitOk) return code;
   CommandJob command;
   if (int code = make_job(checked, command); code != kExitOk) return code;
-  scenes::FrameRange frames;
-  if (int code = shot_of(checked, command, frames); code != kExitOk) return code;
+  scenes::JobPlan shot;
+  if (int code = shot_of(checked, command, shot); code != kExitOk) return code;
 
   farm::FarmRequest request;
   request.xanim = xanim_binary;
-  request.input = o.render.model;
+  request.input = input;
   request.render_args = task_args;
   request.out = command.job.output.pattern;
-  request.frames = frames;
+  request.frames = shot.frames;
   request.chunk_size = o.chunk;
   request.partition = o.partition;
   request.cpus_per_task = o.cpus_per_task;
   request.max_running = o.max_running;
+  request.time_limit = o.time_limit;
+  request.memory = o.memory;
+  request.account = o.account;
+  request.qos = o.qos;
+  request.sbatch_args = o.sbatch_args;
   request.assemble_args = assemble_args;
+  request.frame_identity = scenes::frame_identity(command.job, shot);
+  request.farm_dir = o.write_only;
   auto plan = farm::plan_farm(std::move(request));
   if (!plan) {
     std::fprintf(stderr, "xanim farm slurm: %s\n", plan.error().message.c_str());
     return kExitUsage;
+  }
+  // More chunks than the cluster takes are refused before anything is written or submitted.
+  const farm::SlurmTools tools;
+  if (auto limit = farm::query_max_array_size(tools); limit) {
+    if (auto fits = farm::check_array_size(*plan, *limit); !fits) {
+      return fail("farm slurm", fits.error());
+    }
+  } else if (o.dry_run || !o.write_only.empty()) {
+    std::fprintf(stderr,
+                 "xanim farm slurm: note: the %zu array tasks were not checked against the "
+                 "cluster's MaxArraySize (%s)\n",
+                 plan->chunks.size(), limit.error().message.c_str());
   }
   if (o.dry_run) {
     std::printf("# %s\n%s\n# %s\n%s", plan->render_script_path().c_str(),
@@ -188,31 +245,43 @@ int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
     return kExitOk;
   }
   auto state = farm::write_farm_files(*plan);
-  if (!state) {
-    std::fprintf(stderr, "xanim farm slurm: %s\n", state.error().message.c_str());
-    return kExitOutput;
+  if (!state) return fail("farm slurm", state.error());
+  if (!o.write_only.empty()) {
+    const std::vector<std::string> commands = farm::sbatch_commands(*plan);
+    std::printf(
+        "wrote %s, assemble.sbatch, submit.sh and farm.json (%zu chunks of %ld frames, frames "
+        "%ld-%ld); nothing was submitted\n"
+        "submit them as they are then (edit the .sbatch files first if you like) with\n"
+        "  %s farm submit %s\n"
+        "(or run %s), which runs\n"
+        "  %s    -> JOB\n"
+        "  %s\n"
+        "and records the jobs in farm.json for `xanim farm status %s`\n",
+        plan->render_script_path().c_str(), plan->chunks.size(), o.chunk, shot.frames.first,
+        shot.frames.last, xanim_binary.c_str(), plan->job_folder().c_str(),
+        plan->submit_script_path().c_str(), commands[0].c_str(), commands[1].c_str(),
+        plan->job_folder().c_str());
+    return kExitOk;
   }
+  auto submitted = farm::submit_farm(*state, tools);
+  if (!submitted) return fail("farm slurm", submitted.error());
+  print_submission(*plan, *submitted);
+  return kExitOk;
+}
+
+int run_farm_submit(const FarmSubmitOptions& o) {
+  auto state = farm::load_farm(o.folder);
+  if (!state) return fail("farm submit", state.error());
   const farm::SlurmTools tools;
   auto submitted = farm::submit_farm(*state, tools);
-  if (!submitted) {
-    std::fprintf(stderr, "xanim farm slurm: %s\n", submitted.error().message.c_str());
-    return kExitFailed;
-  }
-  std::printf("render array job %s (%zu chunks of %ld frames, frames %ld-%ld)\n",
-              submitted->render_job.c_str(), plan->chunks.size(), o.chunk, frames.first,
-              frames.last);
-  std::printf("assembly job %s (after the array succeeds)\n", submitted->assemble_job.c_str());
-  std::printf("status: xanim farm status %s\n", plan->out_dir.c_str());
+  if (!submitted) return fail("farm submit", submitted.error());
+  print_submission(state->plan, *submitted);
   return kExitOk;
 }
 
 int run_farm_status(const FarmStatusOptions& o) {
   auto state = farm::load_farm(o.out_dir);
-  if (!state) {
-    std::fprintf(stderr, "xanim farm status: %s: %s\n", manifest_named(o.out_dir).c_str(),
-                 state.error().message.c_str());
-    return kExitInput;
-  }
+  if (!state) return fail("farm status", state.error());
   const farm::SlurmTools tools;
   const farm::FarmStatus status = farm::farm_status(*state, &tools);
   const std::string report =
@@ -220,11 +289,8 @@ int run_farm_status(const FarmStatusOptions& o) {
   std::fputs(report.c_str(), stdout);
   if (o.resubmit) {
     auto again = farm::resubmit_failed(*state, status, tools);
-    if (!again) {
-      std::fprintf(stderr, "xanim farm status: %s\n", again.error().message.c_str());
-      return kExitFailed;
-    }
-    std::printf("resubmitted %zu chunks as job %s; assembly job %s\n", again->chunk_firsts.size(),
+    if (!again) return fail("farm status", again.error());
+    std::printf("resubmitted %zu chunks as job %s; assembly job %s\n", again->chunks.size(),
                 again->render_job.c_str(), again->assemble_job.c_str());
   }
   return kExitOk;
@@ -266,13 +332,14 @@ int run_assemble(AssembleOptions& o) {
   auto state = farm::load_farm(o.out_dir);
   if (!state) {
     std::fprintf(stderr,
-                 "xanim assemble: %s: %s (assemble works on a farm job's folder; for a render "
+                 "xanim assemble: %s (assemble works on a farm job's folder; for a render "
                  "on one machine, run the same `xanim render` again with --skip-existing)\n",
-                 manifest_named(o.out_dir).c_str(), state.error().message.c_str());
+                 to_string(state.error()).c_str());
     return kExitInput;
   }
   const farm::FarmRequest& request = state->plan.request;
-  // Every frame first, so a damaged file is named before anything is written.
+  // Every frame first, so a damaged file or another job's frame is named before anything is
+  // written.
   std::vector<std::string> problems;
   for (const farm::FrameCheck& f : farm::check_frames(state->plan)) {
     if (f.state != farm::FrameState::complete) {
@@ -281,7 +348,7 @@ int run_assemble(AssembleOptions& o) {
     }
   }
   if (!problems.empty()) {
-    std::fprintf(stderr, "xanim assemble: %zu of %ld frames are not complete EXRs:\n",
+    std::fprintf(stderr, "xanim assemble: %zu of %ld frames are not complete EXRs of this job:\n",
                  problems.size(), request.frames.count());
     for (std::size_t i = 0; i < problems.size() && i < 20; ++i) {
       std::fprintf(stderr, "  %s\n", problems[i].c_str());

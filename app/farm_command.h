@@ -4,10 +4,15 @@
 //   xanim chunks SCENE|MODEL --chunk N [render flags] [--json]
 //       the shot's frame ranges, one "A-B" per line, for any batch engine
 //   xanim farm slurm SCENE|MODEL --chunk N [--partition P] [--cpus-per-task C]
-//       [--max-running K] [--dry-run] [render flags]
-//       writes OUTDIR/farm/{render,assemble}.sbatch and farm.json, submits one job array and an
-//       afterok assembly job, prints the job ids (--dry-run prints the scripts instead)
-//   xanim farm status OUTDIR [--json] [--all] [--resubmit]
+//       [--max-running K] [--time T] [--mem M] [--account A] [--qos Q] [--sbatch-arg=OPT]...
+//       [--dry-run | --write-only DIR] [render flags]
+//       writes OUTDIR/farm/{render,assemble}.sbatch, submit.sh and farm.json, submits one job
+//       array (task id = chunk index) and an afterok assembly job, prints the job ids
+//       (--dry-run prints the scripts instead; --write-only DIR writes them to DIR and submits
+//       nothing). More chunks than the cluster's MaxArraySize are refused before anything else.
+//   xanim farm submit DIR
+//       submits a folder written by --write-only, as its scripts are, and records the jobs
+//   xanim farm status OUTDIR|DIR [--json] [--all] [--resubmit]
 //       chunks done / running / pending / failed / missing, from the frames on disk and Slurm
 //   xanim assemble OUTDIR [--preview F]... [--contact-sheet F [--tiles N] [--tile-size W]]
 //       [--page DIR [--outputs A,B]]
@@ -39,8 +44,15 @@ struct FarmSlurmOptions {
   std::string partition;
   int cpus_per_task = 1;
   long max_running = 0;
+  std::string time_limit, memory, account, qos;  // sbatch's --time, --mem, --account, --qos
+  std::vector<std::string> sbatch_args;          // further sbatch options, "--name[=value]"
   bool dry_run = false;
+  std::string write_only;        // a folder: write the scripts there, submit nothing
   std::vector<std::string> raw;  // every render flag as given, in order
+};
+
+struct FarmSubmitOptions {
+  std::string folder;  // written by `farm slurm --write-only DIR` (or OUTDIR)
 };
 
 struct FarmStatusOptions {
@@ -56,12 +68,14 @@ struct AssembleOptions {
 };
 
 void setup_chunks(CLI::App& app, ChunksOptions& options);
-void setup_farm(CLI::App& app, FarmSlurmOptions& slurm, FarmStatusOptions& status);
+void setup_farm(CLI::App& app, FarmSlurmOptions& slurm, FarmSubmitOptions& submit,
+                FarmStatusOptions& status);
 void setup_assemble(CLI::App& app, AssembleOptions& options);
 
 // Each returns an exit code (app/exit_codes.h).
 int run_chunks(ChunksOptions& options);
 int run_farm_slurm(FarmSlurmOptions& options, const std::string& xanim_binary);
+int run_farm_submit(const FarmSubmitOptions& options);
 int run_farm_status(const FarmStatusOptions& options);
 int run_assemble(AssembleOptions& options);
 

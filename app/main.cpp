@@ -49,8 +49,9 @@ int main(int argc, char** argv) {
   xanim::app::ChunksOptions chunks;
   xanim::app::setup_chunks(app, chunks);
   xanim::app::FarmSlurmOptions farm_slurm;
+  xanim::app::FarmSubmitOptions farm_submit;
   xanim::app::FarmStatusOptions farm_status;
-  xanim::app::setup_farm(app, farm_slurm, farm_status);
+  xanim::app::setup_farm(app, farm_slurm, farm_submit, farm_status);
   xanim::app::AssembleOptions assemble;
   xanim::app::setup_assemble(app, assemble);
   xanim::app::CheckOptions check;
@@ -108,6 +109,7 @@ int main(int argc, char** argv) {
       const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
       return xanim::app::run_farm_slurm(farm_slurm, ec ? std::string(argv[0]) : self.string());
     }
+    if (farm->get_subcommand("submit")->parsed()) return xanim::app::run_farm_submit(farm_submit);
     return xanim::app::run_farm_status(farm_status);
   }
 #endif

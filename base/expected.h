@@ -37,9 +37,10 @@ enum class ErrorKind {
   output,     // a result could not be written (a folder, a file, a full disk)
   runtime,    // the work itself failed on good input (a frame that could not be rendered)
   cancelled,  // stopped on request (an interrupt) before it finished
+  external,   // another system refused the request or could not be asked (a batch system's sbatch)
 };
 
-// "input", "usage", "output", "runtime", "cancelled".
+// "input", "usage", "output", "runtime", "cancelled", "external".
 constexpr const char* to_string(ErrorKind kind) {
   switch (kind) {
     case ErrorKind::input:
@@ -52,6 +53,8 @@ constexpr const char* to_string(ErrorKind kind) {
       return "runtime";
     case ErrorKind::cancelled:
       return "cancelled";
+    case ErrorKind::external:
+      return "external";
   }
   return "?";
 }

@@ -1,7 +1,6 @@
 # xanim::farm: frame chunks for render farms, the Slurm batch scripts of a shot, submitting
 # them, and the status of a farm job from the frames on disk and Slurm's records. Pure
 # functions plus thin helpers that run Slurm's client programs; no daemon of its own.
-find_package(OpenEXR REQUIRED)
 find_package(nlohmann_json REQUIRED)
 add_library(xanim_farm
   chunks.cpp chunks.h
@@ -13,7 +12,8 @@ add_library(xanim_farm
   slurm.cpp slurm.h
 )
 add_library(xanim::farm ALIAS xanim_farm)
-# scene_file for FrameRange, pipeline for OutputPattern (the frame file names the renderer uses).
+# scene_file for FrameRange, exr_check for judging frames on disk (render/exr_check.h: OpenEXR
+# only, not the renderer), pipeline for OutputPattern (the frame file names the renderer uses).
 target_link_libraries(xanim_farm
-  PUBLIC xanim::base xanim::scene_file
-  PRIVATE xanim::pipeline OpenEXR::OpenEXR nlohmann_json::nlohmann_json xanim_warnings)
+  PUBLIC xanim::base xanim::scene_file xanim::exr_check
+  PRIVATE xanim::pipeline nlohmann_json::nlohmann_json xanim_warnings)

@@ -64,17 +64,17 @@ std::string chunks_json(FrameRange frames, long chunk_size, const std::vector<Ch
   return j.dump(2) + "\n";
 }
 
-std::string slurm_array_spec(const std::vector<Chunk>& chunks, long chunk_size, long max_running) {
-  assert(!chunks.empty() && chunk_size >= 1);
+std::string slurm_array_spec(const std::vector<long>& task_ids, long step, long max_running) {
+  assert(!task_ids.empty() && step >= 1);
   std::string spec;
-  for (std::size_t i = 0; i < chunks.size();) {
+  for (std::size_t i = 0; i < task_ids.size();) {
     std::size_t j = i;
-    while (j + 1 < chunks.size() && chunks[j + 1].index == chunks[j].index + 1) ++j;
+    while (j + 1 < task_ids.size() && task_ids[j + 1] == task_ids[j] + step) ++j;
     if (!spec.empty()) spec += ',';
-    spec += std::to_string(chunks[i].first);
+    spec += std::to_string(task_ids[i]);
     if (j > i) {
-      spec += '-' + std::to_string(chunks[j].first);
-      if (chunk_size > 1) spec += ':' + std::to_string(chunk_size);
+      spec += '-' + std::to_string(task_ids[j]);
+      if (step > 1) spec += ':' + std::to_string(step);
     }
     i = j + 1;
   }

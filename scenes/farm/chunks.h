@@ -3,7 +3,7 @@
 // Frame chunks: the unit of work a render farm hands to one task. A shot's frames A..B are cut
 // into chunks of N consecutive frames, in order; the last chunk ends at B (it is shorter when N
 // does not divide the count). Every engine gets the same chunks (`xanim chunks` prints them for
-// engines we do not drive ourselves); on Slurm, an array task's id is its chunk's first frame.
+// engines we do not drive ourselves); on Slurm, an array task's id is its chunk's index.
 //
 //   frames 0-47, chunk 8:   [0-7] [8-15] [16-23] [24-31] [32-39] [40-47]
 //   frames 3-20, chunk 8:   [3-10] [11-18] [19-20]        (last clamped)
@@ -49,11 +49,11 @@ std::string chunks_text(const std::vector<Chunk>& chunks);
 // ("frames" of a chunk is frames_argument; keys in this order; two-space indentation.)
 std::string chunks_json(FrameRange frames, long chunk_size, const std::vector<Chunk>& chunks);
 
-// A Slurm `--array` value whose task ids are the chunks' first frames: runs of consecutive
-// chunks become "first-last:chunk_size" ("0-40:8"; "0-47" when chunk_size is 1), single chunks
-// their first frame, runs are joined by ',' ("0,16-32:8"), and "%K" caps the running tasks when
-// max_running > 0. Contract: `chunks` is non-empty, sorted by index, from one make_chunks call
-// with this chunk_size.
-std::string slurm_array_spec(const std::vector<Chunk>& chunks, long chunk_size, long max_running);
+// A Slurm `--array` value for these task ids: runs of ids `step` apart become "a-b" (step 1:
+// "0-5") or "a-b:step" ("0-40:8"), single ids stay alone, runs are joined by ',' ("0,2-4"), and
+// "%K" caps the running tasks when max_running > 0. Chunk indices use step 1; step is the chunk
+// size for the first frames that version 1 farm records used as ids. Contract: `task_ids` is
+// non-empty, ascending and unique; step >= 1.
+std::string slurm_array_spec(const std::vector<long>& task_ids, long step, long max_running);
 
 }  // namespace xanim::farm

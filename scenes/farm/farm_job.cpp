@@ -21,7 +21,9 @@ namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
 constexpr const char* kFormat = "xanim-farm";
-constexpr int kVersion = 1;
+// 2: array task ids are chunk indices (1: first frames); the request carries Slurm's limits
+// and accounting, free sbatch options and what the frames carry.
+constexpr int kVersion = 2;
 
 // Flags a chunk's render command must not carry: the farm sets them itself, or they make
 // outputs of the whole shot, which only the assembly step can write.
@@ -39,6 +41,138 @@ constexpr OwnedFlag kOwnedFlags[] = {
     {"--contact-sheet", "a contact sheet of the whole shot is made by the assembly step"},
     {"--pixel", "--pixel renders no frames"},
 };
+
+// sbatch options the farm writes itself, or takes from a request field: a free sbatch option
+// may not set them (nor abbreviate them: sbatch takes any unambiguous prefix of a long option).
+struct OwnedSbatchOption {
+  const char* name;
+  const char* instead;
+};
+constexpr OwnedSbatchOption kOwnedSbatchOptions[] = {
+    {"array", "the farm makes one array task per chunk"},
+    {"job-name", "the farm names the jobs after the output pattern"},
+    {"output", "the logs go to the farm folder's logs/"},
+    {"error", "the logs go to the farm folder's logs/"},
+    {"chdir", "the tasks run in the folder xanim farm slurm ran in"},
+    {"partition", "give --partition"},
+    {"cpus-per-task", "give --cpus-per-task"},
+    {"time", "give --time"},
+    {"mem", "give --mem"},
+    {"account", "give --account"},
+    {"qos", "give --qos"},
+    {"dependency", "the assembly job waits for the chunks itself"},
+    {"wrap", "the farm writes the scripts"},
+    {"parsable", "the farm reads sbatch's output itself"},
+    {"wait", "a submission must not wait for the jobs to end"},
+    {"test-only", "use --dry-run"},
+    {"help", "see man sbatch"},
+    {"usage", "see man sbatch"},
+    {"version", "see man sbatch"},
+};
+
+bool all_of_chars(std::string_view text, bool (*ok)(char)) {
+  if (text.empty()) return false;
+  for (char c : text) {
+    if (!ok(c)) return false;
+  }
+  return true;
+}
+
+bool is_digit(char c) {
+  return c >= '0' && c <= '9';
+}
+
+bool is_word_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || is_digit(c) || c == '_' || c == '.' ||
+         c == '-' || c == '+' || c == '@' || c == ':';
+}
+
+bool is_option_char(char c) {
+  return (c >= 'a' && c <= 'z') || is_digit(c) || c == '-';
+}
+
+std::vector<std::string_view> split_on(std::string_view text, char separator) {
+  std::vector<std::string_view> parts;
+  for (;;) {
+    const std::size_t at = text.find(separator);
+    parts.push_back(text.substr(0, at));
+    if (at == std::string_view::npos) return parts;
+    text.remove_prefix(at + 1);
+  }
+}
+
+// Slurm's time formats: minutes, M:S, H:M:S, D-H, D-H:M, D-H:M:S, or no limit.
+bool is_slurm_time(std::string_view text) {
+  for (const char* unlimited : {"UNLIMITED", "INFINITE", "unlimited", "infinite"}) {
+    if (text == unlimited) return true;
+  }
+  std::string_view clock = text;
+  const std::size_t dash = text.find('-');
+  if (dash != std::string_view::npos) {
+    if (!all_of_chars(text.substr(0, dash), is_digit)) return false;
+    clock = text.substr(dash + 1);
+  }
+  const std::vector<std::string_view> parts = split_on(clock, ':');
+  if (parts.size() > 3) return false;
+  for (std::string_view part : parts) {
+    if (!all_of_chars(part, is_digit)) return false;
+  }
+  return true;
+}
+
+// A size for --mem: a whole number, optionally K, M, G or T (MB without).
+bool is_slurm_size(std::string_view text) {
+  if (!text.empty() && std::string_view("KMGTkmgt").find(text.back()) != std::string_view::npos) {
+    text.remove_suffix(1);
+  }
+  return all_of_chars(text, is_digit);
+}
+
+Expected<void> check_slurm_values(const FarmRequest& r) {
+  if (!r.time_limit.empty() && !is_slurm_time(r.time_limit)) {
+    return unexpected("time limit \"" + r.time_limit +
+                      "\" is not one of Slurm's forms: minutes, M:S, H:M:S, D-H, D-H:M, D-H:M:S "
+                      "or UNLIMITED (e.g. 90, 1:30:00, 2-0)");
+  }
+  if (!r.memory.empty() && !is_slurm_size(r.memory)) {
+    return unexpected("memory \"" + r.memory +
+                      "\" is not a size: a whole number with an optional K, M, G or T (e.g. "
+                      "4G; MB without)");
+  }
+  for (const auto& [what, value] :
+       {std::pair<std::string, std::string>{"account", r.account}, {"qos", r.qos}}) {
+    if (!value.empty() && !all_of_chars(value, is_word_char)) {
+      return unexpected(what + " \"" + value +
+                        "\" must be one word of letters, digits and _ . - + @ :");
+    }
+  }
+  for (const std::string& arg : r.sbatch_args) {
+    const std::string_view text = arg;
+    const std::size_t eq = text.find('=');
+    const std::string_view name = text.substr(0, eq);
+    if (!name.starts_with("--") || !all_of_chars(name.substr(2), is_option_char)) {
+      return unexpected("sbatch option \"" + arg +
+                        "\": give one long option, --name or --name=value (e.g. "
+                        "--constraint=avx2 for -C avx2; see man sbatch)");
+    }
+    const std::string_view bare = name.substr(2);
+    for (const OwnedSbatchOption& owned : kOwnedSbatchOptions) {
+      if (std::string_view(owned.name).starts_with(bare)) {
+        return unexpected(
+            "sbatch option " + std::string(name) +
+            (bare == owned.name ? "" : " (short for --" + std::string(owned.name) + ")") +
+            " cannot be given to a farm job: " + owned.instead);
+      }
+    }
+    if (eq != std::string_view::npos) {
+      if (auto quoted = sbatch_directive_quote(text.substr(eq + 1)); !quoted) {
+        return unexpected("sbatch option " + std::string(name) + ": value " +
+                          quoted.error().message);
+      }
+    }
+  }
+  return ok();
+}
 
 fs::path resolve(const fs::path& base, const fs::path& p) {
   return (p.is_absolute() ? p : base / p).lexically_normal();
@@ -78,11 +212,38 @@ std::string common_directives(const FarmPlan& plan) {
   if (!r.partition.empty()) out += directive("--partition", r.partition);
   out += "#SBATCH --cpus-per-task=" + std::to_string(r.cpus_per_task) + "\n";
   out += directive("--chdir", r.working_dir.string());
+  if (!r.time_limit.empty()) out += directive("--time", r.time_limit);
+  if (!r.memory.empty()) out += directive("--mem", r.memory);
+  if (!r.account.empty()) out += directive("--account", r.account);
+  if (!r.qos.empty()) out += directive("--qos", r.qos);
+  for (const std::string& arg : r.sbatch_args) {
+    const std::size_t eq = arg.find('=');
+    if (eq == std::string::npos) {
+      out += "#SBATCH " + arg + "\n";
+    } else {
+      out += directive(arg.substr(0, eq), arg.substr(eq + 1));
+    }
+  }
   return out;
 }
 
 Json chunk_range_json(const FrameRange& frames) {
   return {{"first", frames.first}, {"last", frames.last}};
+}
+
+// {"width": 32, "height": 24, "attributes": [{"name": "xanim:spp", "value": 16, "path": false},
+// ...]}: an int value is a JSON integer, a double a JSON number with a fraction or exponent
+// (nlohmann writes 30.0, never 30), a string a string, an absent attribute null.
+Json identity_json(const render::ExrIdentity& id) {
+  Json attributes = Json::array();
+  for (const render::ExpectedAttribute& a : id.attributes) {
+    Json value = nullptr;
+    if (a.value) {
+      std::visit([&](const auto& v) { value = v; }, *a.value);
+    }
+    attributes.push_back({{"name", a.name}, {"value", value}, {"path", a.is_path}});
+  }
+  return {{"width", id.width}, {"height", id.height}, {"attributes", attributes}};
 }
 
 Json request_json(const FarmRequest& r) {
@@ -97,8 +258,14 @@ Json request_json(const FarmRequest& r) {
   j["cpus_per_task"] = r.cpus_per_task;
   j["max_running"] = r.max_running;
   j["job_name"] = r.job_name;
+  j["time"] = r.time_limit;
+  j["mem"] = r.memory;
+  j["account"] = r.account;
+  j["qos"] = r.qos;
+  j["sbatch_args"] = r.sbatch_args;
   j["assemble_args"] = r.assemble_args;
   j["working_dir"] = r.working_dir.string();
+  j["frame_identity"] = r.frame_identity ? identity_json(*r.frame_identity) : Json(nullptr);
   return j;
 }
 
@@ -110,7 +277,7 @@ Json state_json(const FarmState& state) {
   Json list = Json::array();
   for (const Submission& s : state.submissions) {
     list.push_back({{"render_job", s.render_job},
-                    {"chunks", s.chunk_firsts},
+                    {"chunks", s.chunks},
                     {"assemble_job", s.assemble_job},
                     {"submitted_utc", s.submitted_utc}});
   }
@@ -133,8 +300,71 @@ Expected<T> field(const Json& object, const std::string& key, const std::string&
   }
 }
 
-Expected<FarmRequest> request_from_json(const Json& j, const std::string& file) {
+Expected<render::ExrIdentity> identity_from_json(const Json& j, const std::string& file) {
+  const std::string where = "request.frame_identity";
+  auto width = field<int>(j, "width", where, file);
+  if (!width) return unexpected(width.error());
+  auto height = field<int>(j, "height", where, file);
+  if (!height) return unexpected(height.error());
+  auto attributes = field<Json>(j, "attributes", where, file);
+  if (!attributes) return unexpected(attributes.error());
+  if (!attributes->is_array()) {
+    return unexpected(Error(where + ".attributes must be a list", FileLocation{file}));
+  }
+  render::ExrIdentity id{*width, *height, {}};
+  for (std::size_t i = 0; i < attributes->size(); ++i) {
+    const std::string at = where + ".attributes[" + std::to_string(i) + "]";
+    const Json& a = (*attributes)[i];
+    auto name = field<std::string>(a, "name", at, file);
+    if (!name) return unexpected(name.error());
+    auto path = field<bool>(a, "path", at, file);
+    if (!path) return unexpected(path.error());
+    auto value = field<Json>(a, "value", at, file);
+    if (!value) return unexpected(value.error());
+    std::optional<render::MetadataValue> v;
+    if (value->is_string()) {
+      v = value->get<std::string>();
+    } else if (value->is_number_integer() && *value >= INT32_MIN && *value <= INT32_MAX) {
+      v = value->get<int>();
+    } else if (value->is_number_float()) {
+      v = value->get<double>();
+    } else if (!value->is_null()) {
+      return unexpected(
+          Error(at + ".value must be a string, an int, a number or null", FileLocation{file}));
+    }
+    id.attributes.push_back({*name, v, *path});
+  }
+  return id;
+}
+
+// `version` 1 records have none of version 2's fields (Slurm's limits, sbatch options, the
+// frames' identity): they read as unset.
+Expected<FarmRequest> request_from_json(const Json& j, int version, const std::string& file) {
   FarmRequest r;
+  if (version >= 2) {
+    auto time_limit = field<std::string>(j, "time", "request", file);
+    auto memory = field<std::string>(j, "mem", "request", file);
+    auto account = field<std::string>(j, "account", "request", file);
+    auto qos = field<std::string>(j, "qos", "request", file);
+    auto sbatch_args = field<std::vector<std::string>>(j, "sbatch_args", "request", file);
+    auto identity = field<Json>(j, "frame_identity", "request", file);
+    for (const Error* e :
+         {time_limit ? nullptr : &time_limit.error(), memory ? nullptr : &memory.error(),
+          account ? nullptr : &account.error(), qos ? nullptr : &qos.error(),
+          sbatch_args ? nullptr : &sbatch_args.error(), identity ? nullptr : &identity.error()}) {
+      if (e) return unexpected(*e);
+    }
+    r.time_limit = *time_limit;
+    r.memory = *memory;
+    r.account = *account;
+    r.qos = *qos;
+    r.sbatch_args = *sbatch_args;
+    if (!identity->is_null()) {
+      auto id = identity_from_json(*identity, file);
+      if (!id) return unexpected(id.error());
+      r.frame_identity = std::move(*id);
+    }
+  }
   auto xanim = field<std::string>(j, "xanim", "request", file);
   auto input = field<std::string>(j, "input", "request", file);
   auto args = field<std::vector<std::string>>(j, "render_args", "request", file);
@@ -236,9 +466,13 @@ Expected<FarmPlan> make_plan(FarmRequest r, bool check_files) {
                       ": must be >= 0 (0 = no cap)");
   }
   if (r.job_name.empty()) r.job_name = default_job_name(r.out);
+  if (auto values = check_slurm_values(r); !values) return unexpected(values.error());
 
   FarmPlan plan;
   plan.out_dir = fs::path(r.out).parent_path();
+  if (!r.farm_dir.empty()) r.farm_dir = resolve(r.working_dir, r.farm_dir);
+  plan.farm_dir = r.farm_dir.empty() ? plan.out_dir / "farm" : r.farm_dir;
+  r.farm_dir = plan.farm_dir;
   plan.chunks = std::move(*chunks);
   plan.request = std::move(r);
   // Everything that goes on an #SBATCH line must survive sbatch's own quoting rules.
@@ -277,31 +511,38 @@ std::string render_script(const FarmPlan& plan) {
   const std::string first = std::to_string(r.frames.first);
   const std::string last = std::to_string(r.frames.last);
   const std::string size = std::to_string(r.chunk_size);
+  const std::string last_index = std::to_string(plan.chunks.size() - 1);
   std::vector<std::string> head = {r.xanim.string(), "render", r.input.string()};
   head.insert(head.end(), r.render_args.begin(), r.render_args.end());
   head.insert(head.end(), {"--out", r.out});
+  std::vector<long> indices;
+  for (const Chunk& c : plan.chunks) indices.push_back(c.index);
 
   std::string s = "#!/bin/bash\n";
   s += "# xanim farm: frames " + first + "-" + last + " of " + r.input.string() + " in " +
        std::to_string(plan.chunks.size()) + " chunks of " + size +
        " frames, one Slurm array task\n";
-  s += "# per chunk; a task's id (SLURM_ARRAY_TASK_ID) is the first frame of its chunk.\n";
-  s += "# Render some chunks again: sbatch --array=<first frames> " +
+  s += "# per chunk; a task's id (SLURM_ARRAY_TASK_ID) is its chunk's index, 0-" + last_index +
+       ": chunk i renders\n";
+  s += "# frames " + first + " + " + size + "i to " + first + " + " + size + "i + " +
+       std::to_string(r.chunk_size - 1) + " (the last ends at " + last + ").\n";
+  s += "# Render some chunks again: sbatch --array=<chunk indices> " +
        shell_quote(plan.render_script_path().string()) + "\n";
   s += directive("--job-name", r.job_name);
-  s += "#SBATCH --array=" + slurm_array_spec(plan.chunks, r.chunk_size, r.max_running) + "\n";
+  s += "#SBATCH --array=" + slurm_array_spec(indices, 1, r.max_running) + "\n";
   s += common_directives(plan);
   s += directive("--output", slurm_filename_escape(plan.logs_dir().string()) + "/render-%A_%a.log");
   s += "set -eu\n";
   s +=
-      "first=${SLURM_ARRAY_TASK_ID:?'not an array task: submit this script with sbatch --array'}\n";
-  // A hand-made resubmission with a wrong id would render frames that overlap two chunks.
-  s += "if ((first < " + first + " || first > " + last + " || (first - " + first + ") % " + size +
-       " != 0)); then\n";
-  s += "  echo \"xanim farm: task id $first is not the first frame of a chunk of frames " + first +
-       "-" + last + " in chunks of " + size + "\" >&2\n";
+      "chunk=${SLURM_ARRAY_TASK_ID:?'not an array task: submit this script with sbatch --array'}\n";
+  // A hand-made resubmission with a wrong id would render frames of no chunk (10#: a decimal
+  // number even with a leading zero).
+  s += "if ! [[ $chunk =~ ^[0-9]+$ ]] || ((10#$chunk > " + last_index + ")); then\n";
+  s += "  echo \"xanim farm: task id $chunk is not a chunk index (0-" + last_index +
+       ") of frames " + first + "-" + last + " in chunks of " + size + "\" >&2\n";
   s += "  exit 2\n";
   s += "fi\n";
+  s += "first=$((" + first + " + 10#$chunk * " + size + "))\n";
   s += "last=$((first + " + size + " - 1))\n";
   s += "if ((last > " + last + ")); then last=" + last + "; fi\n";
   // exec: the task's process is xanim itself, so Slurm's signals (scancel, time limit) reach
@@ -313,18 +554,42 @@ std::string render_script(const FarmPlan& plan) {
 
 std::string assemble_script(const FarmPlan& plan) {
   const FarmRequest& r = plan.request;
-  std::vector<std::string> command = {r.xanim.string(), "assemble", plan.out_dir.string()};
+  std::vector<std::string> command = {r.xanim.string(), "assemble", plan.job_folder().string()};
   command.insert(command.end(), r.assemble_args.begin(), r.assemble_args.end());
   std::string s = "#!/bin/bash\n";
   s += "# xanim farm: after every chunk of frames " + std::to_string(r.frames.first) + "-" +
        std::to_string(r.frames.last) +
        " has rendered (submitted with --dependency=afterok on the\n";
-  s += "# render tasks), checks that each frame is a complete EXR and builds the shot's outputs.\n";
+  s += "# render tasks), checks that each frame is a complete EXR of this job and builds the "
+       "shot's outputs.\n";
   s += directive("--job-name", r.job_name + "-assemble");
   s += common_directives(plan);
   s += directive("--output", slurm_filename_escape(plan.logs_dir().string()) + "/assemble-%j.log");
   s += "set -eu\n";
   s += "exec " + shell_join(command) + "\n";
+  return s;
+}
+
+std::vector<std::string> sbatch_commands(const FarmPlan& plan) {
+  return {"sbatch --parsable " + shell_quote(plan.render_script_path().string()),
+          "sbatch --parsable --dependency=afterok:JOB " +
+              shell_quote(plan.assemble_script_path().string())};
+}
+
+std::string submit_script(const FarmPlan& plan) {
+  const std::vector<std::string> commands = sbatch_commands(plan);
+  std::string s = "#!/bin/bash\n";
+  s += "# xanim farm: submits the shot's two jobs as render.sbatch and assemble.sbatch are now\n";
+  s += "# (edit them first if you like) and records their job ids in farm.json, so that\n";
+  s += "# `xanim farm status` follows them and --resubmit renders what failed. It runs\n";
+  s += "#   " + commands[0] + "    -> JOB\n";
+  s += "#   " + commands[1] + "\n";
+  s += "# Jobs submitted with these commands by hand are not recorded: `xanim farm status` then\n";
+  s += "# judges the frames alone, and --resubmit refuses to guess what is running.\n";
+  s += "set -eu\n";
+  s += "exec " +
+       shell_join({plan.request.xanim.string(), "farm", "submit", plan.job_folder().string()}) +
+       "\n";
   return s;
 }
 
@@ -344,17 +609,26 @@ Expected<void> save_manifest(const FarmState& state) {
                                      fs::perms::group_read | fs::perms::others_read);
 }
 
-Expected<FarmState> load_farm(const fs::path& out_dir_or_manifest) {
+fs::path manifest_for(const fs::path& folder_or_manifest) {
   std::error_code ec;
-  const fs::path file = fs::is_directory(out_dir_or_manifest, ec)
-                            ? out_dir_or_manifest / "farm" / "farm.json"
-                            : out_dir_or_manifest;
+  const fs::path& given = folder_or_manifest;
+  if (fs::is_directory(given, ec)) {
+    return fs::exists(given / "farm.json", ec) ? given / "farm.json" : given / "farm" / "farm.json";
+  }
+  // A file, or a folder that does not exist (named as OUTDIR in the message).
+  return fs::exists(given, ec) || given.extension() == ".json" ? given
+                                                               : given / "farm" / "farm.json";
+}
+
+Expected<FarmState> load_farm(const fs::path& folder_or_manifest) {
+  std::error_code ec;
+  const fs::path file = manifest_for(folder_or_manifest);
   const std::string name = file.string();
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     return unexpected(
         Error("cannot read the farm job record (was the shot submitted with "
-              "xanim farm?)",
+              "xanim farm? a folder written with --write-only DIR is found by giving DIR)",
               FileLocation{name}));
   }
   std::stringstream buffer;
@@ -368,25 +642,30 @@ Expected<FarmState> load_farm(const fs::path& out_dir_or_manifest) {
   }
   auto version = field<int>(j, "version", "", name);
   if (!version) return unexpected(version.error());
-  if (*version != kVersion) {
+  if (*version != 1 && *version != kVersion) {
     return unexpected(Error("version " + std::to_string(*version) +
-                                " is not supported (this "
-                                "xanim reads version " +
+                                " is not supported (this xanim reads versions 1 and " +
                                 std::to_string(kVersion) + ")",
                             FileLocation{name}));
   }
   auto request_j = field<Json>(j, "request", "", name);
   if (!request_j) return unexpected(request_j.error());
-  auto request = request_from_json(*request_j, name);
+  auto request = request_from_json(*request_j, *version, name);
   if (!request) return unexpected(request.error());
+  // The record's folder is where it is read from, wherever it was written.
+  request->farm_dir = fs::absolute(file, ec).parent_path().lexically_normal();
   auto plan = make_plan(std::move(*request), false);
   if (!plan) return unexpected(Error("request: " + plan.error().message, FileLocation{name}));
 
   FarmState state;
   state.plan = std::move(*plan);
+  state.task_ids = *version == 1 ? TaskIds::first_frame : TaskIds::chunk_index;
   auto list = field<Json>(j, "submissions", "", name);
   if (!list) return unexpected(list.error());
   if (!list->is_array()) return unexpected(Error("submissions must be a list", FileLocation{name}));
+  const FrameRange& f = state.plan.request.frames;
+  const long chunk_size = state.plan.request.chunk_size;
+  const long count = static_cast<long>(state.plan.chunks.size());
   for (std::size_t i = 0; i < list->size(); ++i) {
     const std::string where = "submissions[" + std::to_string(i) + "]";
     const Json& s = (*list)[i];
@@ -398,53 +677,75 @@ Expected<FarmState> load_farm(const fs::path& out_dir_or_manifest) {
     if (!chunks) return unexpected(chunks.error());
     if (!assemble) return unexpected(assemble.error());
     if (!when) return unexpected(when.error());
-    for (long first : *chunks) {
-      const FrameRange& f = state.plan.request.frames;
-      if (first < f.first || first > f.last ||
-          (first - f.first) % state.plan.request.chunk_size != 0) {
-        return unexpected(Error(
-            where + ".chunks: " + std::to_string(first) + " is not the first frame of a chunk",
-            FileLocation{name}));
+    std::vector<long> indices;
+    for (long id : *chunks) {
+      if (state.task_ids == TaskIds::first_frame) {
+        // Version 1 recorded the chunks by their first frames.
+        if (id < f.first || id > f.last || (id - f.first) % chunk_size != 0) {
+          return unexpected(
+              Error(where + ".chunks: " + std::to_string(id) + " is not the first frame of a chunk",
+                    FileLocation{name}));
+        }
+        indices.push_back((id - f.first) / chunk_size);
+      } else {
+        if (id < 0 || id >= count) {
+          return unexpected(Error(where + ".chunks: " + std::to_string(id) +
+                                      " is not a chunk index (0-" + std::to_string(count - 1) + ")",
+                                  FileLocation{name}));
+        }
+        indices.push_back(id);
       }
     }
-    state.submissions.push_back({*job, *chunks, *assemble, *when});
+    state.submissions.push_back({*job, indices, *assemble, *when});
   }
   return state;
 }
 
 Expected<FarmState> write_farm_files(const FarmPlan& plan) {
   std::error_code ec;
-  fs::create_directories(plan.logs_dir(), ec);
-  if (ec) {
-    return unexpected("cannot create " + plan.logs_dir().string() + ": " + ec.message());
-  }
   FarmState state;
   state.plan = plan;
   if (fs::exists(plan.manifest_path(), ec)) {
     auto existing = load_farm(plan.manifest_path());
     if (!existing) return unexpected(existing.error());
-    if (request_json(existing->plan.request) != request_json(plan.request)) {
+    const FileLocation where{plan.manifest_path().string()};
+    if (!existing->submissions.empty()) {
+      return unexpected(Error("the shot was submitted already (render job " +
+                                  existing->submissions.front().render_job +
+                                  "); `xanim farm status " + plan.job_folder().string() +
+                                  "` says where it stands and --resubmit renders what failed "
+                                  "(to start over, remove " +
+                                  plan.farm_dir.string() + ")",
+                              where, ErrorKind::usage));
+    }
+    // A version 1 record that was never submitted is simply replaced.
+    if (existing->task_ids == TaskIds::chunk_index &&
+        request_json(existing->plan.request) != request_json(plan.request)) {
       return unexpected(
           Error("holds another farm job (a different request); render this one "
                 "into another folder, or remove " +
-                    plan.farm_dir().string() + " first",
-                FileLocation{plan.manifest_path().string()}));
+                    plan.farm_dir.string() + " first",
+                where, ErrorKind::usage));
     }
-    state.submissions = std::move(existing->submissions);
+  }
+  fs::create_directories(plan.logs_dir(), ec);
+  if (ec) {
+    return unexpected(Error("cannot create " + plan.logs_dir().string() + ": " + ec.message(),
+                            ErrorKind::output));
   }
   const fs::perms script = fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                            fs::perms::others_read | fs::perms::others_exec;
-  if (auto w =
-          render::write_text_file(plan.render_script_path().string(), render_script(plan), script);
-      !w) {
-    return unexpected(w.error());
+  for (const auto& [path, text] :
+       {std::pair<fs::path, std::string>{plan.render_script_path(), render_script(plan)},
+        {plan.assemble_script_path(), assemble_script(plan)},
+        {plan.submit_script_path(), submit_script(plan)}}) {
+    if (auto w = render::write_text_file(path.string(), text, script); !w) {
+      return unexpected(Error(w.error().message, w.error().where, ErrorKind::output));
+    }
   }
-  if (auto w = render::write_text_file(plan.assemble_script_path().string(), assemble_script(plan),
-                                       script);
-      !w) {
-    return unexpected(w.error());
+  if (auto w = save_manifest(state); !w) {
+    return unexpected(Error(w.error().message, w.error().where, ErrorKind::output));
   }
-  if (auto w = save_manifest(state); !w) return unexpected(w.error());
   return state;
 }
 

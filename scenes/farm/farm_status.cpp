@@ -58,14 +58,12 @@ long FarmStatus::count(ChunkState state) const {
                                          [&](const ChunkStatus& c) { return c.state == state; }));
 }
 
-std::vector<long> FarmStatus::to_resubmit() const {
-  std::vector<long> firsts;
+std::vector<Chunk> FarmStatus::to_resubmit() const {
+  std::vector<Chunk> again;
   for (const ChunkStatus& c : chunks) {
-    if (c.state == ChunkState::failed || c.state == ChunkState::missing) {
-      firsts.push_back(c.chunk.first);
-    }
+    if (c.state == ChunkState::failed || c.state == ChunkState::missing) again.push_back(c.chunk);
   }
-  return firsts;
+  return again;
 }
 
 std::vector<TaskRecord> FarmStatus::live_tasks() const {
@@ -78,20 +76,20 @@ std::vector<TaskRecord> FarmStatus::live_tasks() const {
   return live;
 }
 
-std::vector<std::string> FarmStatus::damaged_paths() const {
-  std::vector<std::string> paths;
-  for (const ChunkStatus& c : chunks) {
-    for (const FrameCheck& f : c.damaged) paths.push_back(f.path);
-  }
-  return paths;
+std::vector<FrameCheck> FarmStatus::damaged_files() const {
+  std::vector<FrameCheck> files;
+  for (const ChunkStatus& c : chunks) files.insert(files.end(), c.damaged.begin(), c.damaged.end());
+  return files;
 }
 
 std::vector<FrameCheck> check_frames(const FarmPlan& plan, ExrCheck mode) {
   std::vector<FrameCheck> checks;
   const FrameRange& frames = plan.request.frames;
   checks.reserve(static_cast<std::size_t>(frames.count()));
+  const render::ExrIdentity* identity =
+      plan.request.frame_identity ? &*plan.request.frame_identity : nullptr;
   for (long f = frames.first; f <= frames.last; ++f) {
-    checks.push_back(check_frame(f, plan.frame_path(f), mode));
+    checks.push_back(check_frame(f, plan.frame_path(f), mode, identity));
   }
   return checks;
 }
@@ -116,7 +114,8 @@ FarmStatus summarize_farm(const FarmState& state, const std::vector<FrameCheck>&
       const auto it = by_frame.find(f);
       if (it == by_frame.end() || it->second->state == FrameState::missing) {
         c.missing_frames.push_back(f);
-      } else if (it->second->state == FrameState::incomplete) {
+      } else if (it->second->state == FrameState::incomplete ||
+                 it->second->state == FrameState::other_job) {
         c.damaged.push_back(*it->second);
       } else {
         ++c.frames_complete;
@@ -124,11 +123,11 @@ FarmStatus summarize_farm(const FarmState& state, const std::vector<FrameCheck>&
     }
     // Only the chunk's latest submission counts: an older failure was rendered again since.
     for (auto s = state.submissions.rbegin(); s != state.submissions.rend(); ++s) {
-      if (std::find(s->chunk_firsts.begin(), s->chunk_firsts.end(), chunk.first) ==
-          s->chunk_firsts.end()) {
+      if (std::find(s->chunks.begin(), s->chunks.end(), chunk.index) == s->chunks.end()) {
         continue;
       }
-      if (const auto it = by_task.find({s->render_job, chunk.first}); it != by_task.end()) {
+      if (const auto it = by_task.find({s->render_job, state.task_id(chunk)});
+          it != by_task.end()) {
         c.task = *it->second;
       }
       break;
@@ -227,7 +226,8 @@ std::string status_text(const FarmStatus& s, bool every_chunk) {
       notes.push_back("missing " + ranges_of(c.missing_frames));
     }
     for (const FrameCheck& f : c.damaged) {
-      notes.push_back("damaged " + f.path + ": " + f.problem);
+      notes.push_back((f.state == FrameState::other_job ? "another job's frame " : "damaged ") +
+                      f.path + ": " + f.problem);
     }
     for (std::size_t i = 0; i < notes.size(); ++i) {
       if (i > 0) line += "; ";
@@ -250,13 +250,13 @@ std::string status_text(const FarmStatus& s, bool every_chunk) {
   if (!s.slurm_problem.empty()) {
     out += "Slurm was not asked (" + s.slurm_problem + "): the states come from the frames only\n";
   }
-  const std::vector<long> again = s.to_resubmit();
+  const std::vector<Chunk> again = s.to_resubmit();
   if (!again.empty()) {
     out += "to render again: " + std::to_string(again.size()) + " chunk" +
            (again.size() == 1 ? "" : "s") + " starting at ";
     for (std::size_t i = 0; i < again.size(); ++i) {
       if (i > 0) out += ',';
-      out += std::to_string(again[i]);
+      out += std::to_string(again[i].first);
     }
     out += "\n";
   }
@@ -279,9 +279,13 @@ std::string status_json(const FarmStatus& s) {
   for (const ChunkStatus& c : s.chunks) {
     Json damaged = Json::array();
     for (const FrameCheck& f : c.damaged) {
-      damaged.push_back({{"frame", f.frame}, {"path", f.path}, {"problem", f.problem}});
+      damaged.push_back({{"frame", f.frame},
+                         {"path", f.path},
+                         {"state", to_string(f.state)},
+                         {"problem", f.problem}});
     }
-    chunks.push_back({{"first", c.chunk.first},
+    chunks.push_back({{"index", c.chunk.index},
+                      {"first", c.chunk.first},
                       {"last", c.chunk.last},
                       {"state", to_string(c.state)},
                       {"frames_complete", c.frames_complete},
@@ -298,7 +302,9 @@ std::string status_json(const FarmStatus& s) {
     j["assembly"] = nullptr;
   }
   j["slurm_problem"] = s.slurm_problem;
-  j["resubmit"] = s.to_resubmit();
+  std::vector<long> resubmit;
+  for (const Chunk& c : s.to_resubmit()) resubmit.push_back(c.first);
+  j["resubmit"] = resubmit;
   return j.dump(2) + "\n";
 }
 
@@ -307,14 +313,26 @@ Expected<Submission> resubmit_failed(FarmState& state, const FarmStatus& status,
   if (!status.slurm_problem.empty()) {
     // A "missing" chunk may be running where we cannot see it; rendering it twice is waste
     // and two assembly jobs would race.
-    return unexpected("Slurm's view of the job is unknown (" + status.slurm_problem +
-                      "), so nothing is resubmitted");
+    return unexpected(Error("Slurm's view of the job is unknown (" + status.slurm_problem +
+                                "), so nothing is resubmitted",
+                            ErrorKind::external));
   }
-  const std::vector<long> again = status.to_resubmit();
+  if (state.submissions.empty()) {
+    return unexpected(
+        Error("farm.json records no submission, so nothing is resubmitted: jobs submitted by hand "
+              "are not known, and a chunk that looks missing may be running; submit the shot with "
+              "`xanim farm submit " +
+                  state.plan.job_folder().string() + "`",
+              ErrorKind::usage));
+  }
+  const std::vector<Chunk> again = status.to_resubmit();
   if (again.empty()) {
-    return unexpected("nothing to resubmit: every chunk is done, pending or running");
+    return unexpected(
+        Error("nothing to resubmit: every chunk is done, pending or running", ErrorKind::usage));
   }
-  return resubmit_farm(state, again, status.live_tasks(), status.damaged_paths(), tools);
+  std::vector<long> indices;
+  for (const Chunk& c : again) indices.push_back(c.index);
+  return resubmit_farm(state, indices, status.live_tasks(), status.damaged_files(), tools);
 }
 
 }  // namespace xanim::farm

@@ -2,7 +2,8 @@
 //
 // `xanim farm status`: where a farm job stands, from the frames on disk first and from Slurm's
 // records second. The frames decide what is done (a chunk is done when each of its frames is a
-// complete EXR, whatever Slurm says); Slurm's record of a chunk's latest submission tells the
+// complete EXR of this job — FarmRequest::frame_identity —, whatever Slurm says); Slurm's record
+// of a chunk's latest submission (array task id = FarmState::task_id of the chunk) tells the
 // rest apart:
 //
 //   every frame complete                           -> done
@@ -34,8 +35,9 @@ struct ChunkStatus {
   ChunkState state = ChunkState::missing;
   long frames_complete = 0;
   std::vector<long> missing_frames;  // no file under the final name
-  std::vector<FrameCheck> damaged;   // a file that is not a complete EXR
-  std::optional<TaskRecord> task;    // Slurm's record of the chunk's latest submission
+  // A file that is not a complete EXR of this job: state incomplete (damaged) or other_job.
+  std::vector<FrameCheck> damaged;
+  std::optional<TaskRecord> task;  // Slurm's record of the chunk's latest submission
 };
 
 struct FarmStatus {
@@ -49,12 +51,12 @@ struct FarmStatus {
 
   long count(ChunkState state) const;
   bool all_done() const { return count(ChunkState::done) == static_cast<long>(chunks.size()); }
-  std::vector<long> to_resubmit() const;           // first frames of failed and missing chunks
-  std::vector<TaskRecord> live_tasks() const;      // records of pending and running chunks
-  std::vector<std::string> damaged_paths() const;  // every damaged frame file
+  std::vector<Chunk> to_resubmit() const;         // the failed and missing chunks
+  std::vector<TaskRecord> live_tasks() const;     // records of pending and running chunks
+  std::vector<FrameCheck> damaged_files() const;  // every damaged or other job's frame file
 };
 
-// Checks every frame of the plan's range on disk.
+// Checks every frame of the plan's range on disk (against request.frame_identity when set).
 std::vector<FrameCheck> check_frames(const FarmPlan& plan, ExrCheck mode = ExrCheck::full);
 
 // The status from frame checks (one per frame of the range, any order) and Slurm's records
@@ -75,14 +77,18 @@ std::string status_text(const FarmStatus& status, bool every_chunk = false);
 // The same as JSON (`xanim farm status --json`):
 //   {"frames": {"first", "last"}, "chunk_size", "frames_complete", "frames_total",
 //    "counts": {"done", "running", "pending", "failed", "missing"},
-//    "chunks": [{"first", "last", "state", "frames_complete", "missing_frames": [..],
-//                "damaged": [{"frame", "path", "problem"}],
+//    "chunks": [{"index", "first", "last", "state", "frames_complete", "missing_frames": [..],
+//                "damaged": [{"frame", "path", "state", "problem"}],
 //                "task": {"job_id", "task_id", "state", "exit_code", "reason", "source"} | null}],
-//    "assembly": {"job_id", "state", "reason"} | null, "slurm_problem": "", "resubmit": [..]}
+//    "assembly": {"job_id", "state", "reason"} | null, "slurm_problem": "",
+//    "resubmit": [first frames of the chunks to render again]}
+// ("state" of a damaged file: "incomplete" or "another job's").
 std::string status_json(const FarmStatus& status);
 
 // Renders the failed and missing chunks of `status` again (resubmit_farm with its live tasks
-// and damaged frames). An Error when there is nothing to resubmit.
+// and damaged frames). An Error when there is nothing to resubmit, when Slurm could not be
+// asked, and when farm.json records no submission (jobs submitted by hand are not known: a
+// chunk that looks missing may be running).
 Expected<Submission> resubmit_failed(FarmState& state, const FarmStatus& status,
                                      const SlurmTools& tools);
 

@@ -114,9 +114,10 @@ Expected<ProcessResult> run_tool(const std::string& program, std::vector<std::st
   args.insert(args.begin(), program);
   auto result = run_process(args, tools.process);
   if (!result) {
-    return unexpected(result.error().message +
-                      " (Slurm's client programs must be installed and in PATH; on Debian: "
-                      "apt-get install slurm-client)");
+    return unexpected(Error(result.error().message +
+                                " (Slurm's client programs must be installed and in PATH; on "
+                                "Debian: apt-get install slurm-client)",
+                            ErrorKind::external));
   }
   return result;
 }
@@ -134,24 +135,19 @@ std::string joined(const std::vector<std::string>& ids, char separator) {
   return out;
 }
 
-// Refuses task ids (= first frames) that the cluster's MaxArraySize does not allow, before
-// sbatch says only "Invalid job array specification". When the configuration cannot be read,
-// sbatch is left to judge.
-Expected<void> check_array_limit(const std::vector<long>& firsts, const SlurmTools& tools) {
-  auto config = run_tool(tools.scontrol, {"show", "config"}, tools);
-  if (!config || !config->succeeded()) return ok();
-  auto limit = parse_max_array_size(config->out);
+// Refuses task ids that the cluster's MaxArraySize does not allow, before sbatch says only
+// "Invalid job array specification". When the configuration cannot be read, sbatch judges.
+Expected<void> check_task_ids(const std::vector<long>& ids, const SlurmTools& tools) {
+  auto limit = query_max_array_size(tools);
   if (!limit) return ok();
-  const long largest = *std::max_element(firsts.begin(), firsts.end());
+  const long largest = *std::max_element(ids.begin(), ids.end());
   if (largest >= *limit) {
-    return unexpected("frame " + std::to_string(largest) +
-                      " would be the array task id of its chunk, but this cluster's "
-                      "MaxArraySize is " +
-                      std::to_string(*limit) +
-                      " (task ids must be below it): render frames below " +
-                      std::to_string(*limit) +
-                      ", or ask the administrator to raise "
-                      "MaxArraySize in slurm.conf");
+    return unexpected(Error("array task id " + std::to_string(largest) +
+                                " is not below this cluster's MaxArraySize (" +
+                                std::to_string(*limit) +
+                                "): ask the administrator to raise MaxArraySize in slurm.conf, "
+                                "or render the shot again in larger chunks",
+                            ErrorKind::usage));
   }
   return ok();
 }
@@ -163,17 +159,25 @@ Expected<std::string> sbatch(const std::vector<std::string>& args, const std::st
   auto result = run_tool(tools.sbatch, full, tools);
   if (!result) return unexpected(result.error());
   if (!result->succeeded()) {
-    return unexpected("sbatch (" + what + ") failed: " + describe_failure(*result, tools.process));
+    return unexpected(
+        Error("sbatch (" + what + ") failed: " + describe_failure(*result, tools.process),
+              ErrorKind::external));
   }
   auto id = parse_sbatch_job_id(result->out);
-  if (!id) return unexpected("sbatch (" + what + "): " + id.error().message);
+  if (!id) {
+    return unexpected(Error("sbatch (" + what + "): " + id.error().message, ErrorKind::external));
+  }
   return id;
 }
 
-std::vector<long> chunk_firsts_of(const FarmPlan& plan) {
-  std::vector<long> firsts;
-  for (const Chunk& c : plan.chunks) firsts.push_back(c.first);
-  return firsts;
+Error not_recorded(const std::string& job, const Error& why) {
+  return Error("render job " + job + " was submitted but not recorded: " + why.message, why.where,
+               ErrorKind::output);
+}
+
+Error assembly_not_submitted(const std::string& job, const Error& why) {
+  return Error("render job " + job + " was submitted, the assembly job was not: " + why.message,
+               why.kind);
 }
 
 }  // namespace
@@ -282,6 +286,38 @@ Expected<long> parse_max_array_size(std::string_view config) {
   return unexpected("no MaxArraySize in the Slurm configuration");
 }
 
+Expected<void> check_array_size(const FarmPlan& plan, long max_array_size) {
+  const long tasks = static_cast<long>(plan.chunks.size());
+  if (tasks <= max_array_size) return ok();
+  const FrameRange& f = plan.request.frames;
+  // The smallest chunk that cuts the frames into at most max_array_size chunks.
+  const long frames = f.count();
+  const long chunk = (frames + max_array_size - 1) / max_array_size;
+  const long fitting = (frames + chunk - 1) / chunk;
+  return unexpected(
+      Error("frames " + std::to_string(f.first) + "-" + std::to_string(f.last) + " in chunks of " +
+                std::to_string(plan.request.chunk_size) + " make " + std::to_string(tasks) +
+                " array tasks (ids 0-" + std::to_string(tasks - 1) +
+                "), but this cluster's MaxArraySize is " + std::to_string(max_array_size) +
+                " (ids 0-" + std::to_string(max_array_size - 1) + "): give --chunk " +
+                std::to_string(chunk) + " or more (" + std::to_string(fitting) +
+                " tasks), or ask the administrator to raise MaxArraySize in slurm.conf",
+            ErrorKind::usage));
+}
+
+Expected<long> query_max_array_size(const SlurmTools& tools) {
+  auto config = run_tool(tools.scontrol, {"show", "config"}, tools);
+  if (!config) return unexpected(config.error());
+  if (!config->succeeded()) {
+    return unexpected(
+        Error("scontrol show config failed: " + describe_failure(*config, tools.process),
+              ErrorKind::external));
+  }
+  auto limit = parse_max_array_size(config->out);
+  if (!limit) return unexpected(Error(limit.error().message, ErrorKind::external));
+  return limit;
+}
+
 Expected<std::vector<TaskRecord>> query_jobs(const std::vector<std::string>& job_ids,
                                              const SlurmTools& tools) {
   if (job_ids.empty()) return std::vector<TaskRecord>{};
@@ -340,76 +376,86 @@ Expected<std::vector<TaskRecord>> query_jobs(const std::vector<std::string>& job
 
 Expected<Submission> submit_farm(FarmState& state, const SlurmTools& tools) {
   const FarmPlan& plan = state.plan;
+  const FileLocation record{plan.manifest_path().string()};
   if (!state.submissions.empty()) {
     return unexpected(Error("the shot was submitted already (render job " +
                                 state.submissions.front().render_job +
                                 "); ask for its status, and resubmit what failed",
-                            FileLocation{plan.manifest_path().string()}));
+                            record, ErrorKind::usage));
   }
-  const std::vector<long> firsts = chunk_firsts_of(plan);
-  if (auto limit = check_array_limit(firsts, tools); !limit) return unexpected(limit.error());
+  if (state.task_ids != TaskIds::chunk_index) {
+    return unexpected(
+        Error("written by an older xanim (version 1: its scripts count array tasks "
+              "by first frame); write the scripts again with `xanim farm slurm "
+              "--write-only " +
+                  plan.farm_dir.string() + "`",
+              record, ErrorKind::usage));
+  }
+  if (auto limit = query_max_array_size(tools); limit) {
+    if (auto fits = check_array_size(plan, *limit); !fits) return unexpected(fits.error());
+  }
   auto render_job = sbatch({plan.render_script_path().string()}, "render chunks", tools);
   if (!render_job) return unexpected(render_job.error());
 
-  Submission submission{*render_job, firsts, "", utc_now()};
-  state.submissions.push_back(submission);
+  std::vector<long> indices;
+  for (const Chunk& c : plan.chunks) indices.push_back(c.index);
+  state.submissions.push_back({*render_job, indices, "", utc_now()});
   if (auto saved = save_manifest(state); !saved) {
-    return unexpected("render job " + *render_job +
-                      " was submitted but not recorded: " + saved.error().message);
+    return unexpected(not_recorded(*render_job, saved.error()));
   }
   auto assemble_job =
       sbatch({"--dependency=afterok:" + *render_job, plan.assemble_script_path().string()},
              "assembly", tools);
-  if (!assemble_job) {
-    return unexpected("render job " + *render_job +
-                      " was submitted, the assembly job was not: " + assemble_job.error().message);
-  }
+  if (!assemble_job) return unexpected(assembly_not_submitted(*render_job, assemble_job.error()));
   state.submissions.back().assemble_job = *assemble_job;
-  if (auto saved = save_manifest(state); !saved) return unexpected(saved.error());
+  if (auto saved = save_manifest(state); !saved) {
+    return unexpected(Error(saved.error().message, saved.error().where, ErrorKind::output));
+  }
   return state.submissions.back();
 }
 
-Expected<Submission> resubmit_farm(FarmState& state, const std::vector<long>& chunk_firsts,
+Expected<Submission> resubmit_farm(FarmState& state, const std::vector<long>& chunk_indices,
                                    const std::vector<TaskRecord>& live,
-                                   const std::vector<std::string>& damaged,
+                                   const std::vector<FrameCheck>& set_aside,
                                    const SlurmTools& tools) {
   const FarmPlan& plan = state.plan;
-  if (chunk_firsts.empty()) return unexpected("no chunk to resubmit");
-  std::vector<Chunk> chunks;
-  for (long first : chunk_firsts) {
-    const auto it = std::find_if(plan.chunks.begin(), plan.chunks.end(),
-                                 [&](const Chunk& c) { return c.first == first; });
-    if (it == plan.chunks.end()) {
-      return unexpected("frame " + std::to_string(first) + " is not the first frame of a chunk");
-    }
-    chunks.push_back(*it);
+  if (chunk_indices.empty()) return unexpected(Error("no chunk to resubmit", ErrorKind::usage));
+  std::vector<long> indices = chunk_indices;
+  std::sort(indices.begin(), indices.end());
+  indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
+  const long count = static_cast<long>(plan.chunks.size());
+  if (indices.front() < 0 || indices.back() >= count) {
+    const long bad = indices.front() < 0 ? indices.front() : indices.back();
+    return unexpected(Error("chunk " + std::to_string(bad) + " does not exist (chunks 0-" +
+                                std::to_string(count - 1) + ")",
+                            ErrorKind::usage));
   }
-  std::sort(chunks.begin(), chunks.end(),
-            [](const Chunk& a, const Chunk& b) { return a.index < b.index; });
-  chunks.erase(std::unique(chunks.begin(), chunks.end()), chunks.end());
-  std::vector<long> firsts;
-  for (const Chunk& c : chunks) firsts.push_back(c.first);
-  if (auto limit = check_array_limit(firsts, tools); !limit) return unexpected(limit.error());
+  std::vector<long> ids;
+  for (long i : indices) ids.push_back(state.task_id(plan.chunks[static_cast<std::size_t>(i)]));
+  if (auto limit = check_task_ids(ids, tools); !limit) return unexpected(limit.error());
 
-  for (const std::string& path : damaged) {
+  for (const FrameCheck& frame : set_aside) {
+    const std::string suffix = frame.state == FrameState::other_job ? ".other-job" : ".damaged";
     std::error_code ec;
-    fs::path aside = path + ".damaged";
-    for (int n = 1; fs::exists(aside, ec); ++n) {
-      aside = path + ".damaged-" + std::to_string(n);
+    fs::path aside = frame.path + suffix;
+    for (int n = 2; fs::exists(aside, ec); ++n) {
+      aside = frame.path + suffix + "-" + std::to_string(n);
     }
-    fs::rename(path, aside, ec);
-    if (ec) return unexpected("cannot move the damaged frame " + path + " aside: " + ec.message());
+    fs::rename(frame.path, aside, ec);
+    if (ec) {
+      return unexpected(
+          Error("cannot move " + frame.path + " aside: " + ec.message(), ErrorKind::output));
+    }
   }
 
-  const std::string array =
-      "--array=" + slurm_array_spec(chunks, plan.request.chunk_size, plan.request.max_running);
+  // Version 1 scripts take first frames as ids, a chunk size apart.
+  const long step = state.task_ids == TaskIds::chunk_index ? 1 : plan.request.chunk_size;
+  const std::string array = "--array=" + slurm_array_spec(ids, step, plan.request.max_running);
   auto render_job = sbatch({array, plan.render_script_path().string()}, "render chunks", tools);
   if (!render_job) return unexpected(render_job.error());
-  Submission submission{*render_job, firsts, "", utc_now()};
-  state.submissions.push_back(submission);
+  state.submissions.push_back({*render_job, indices, "", utc_now()});
   if (auto saved = save_manifest(state); !saved) {
-    return unexpected("render job " + *render_job +
-                      " was submitted but not recorded: " + saved.error().message);
+    return unexpected(not_recorded(*render_job, saved.error()));
   }
 
   // The assembly must wait for the new tasks and for the tasks still under way; chunks whose
@@ -437,24 +483,23 @@ Expected<Submission> resubmit_farm(FarmState& state, const std::vector<long>& ch
     if (!updated || !updated->succeeded()) {
       // Never a second assembly job beside a waiting one: the shot would be assembled twice.
       return unexpected(
-          "render job " + *render_job +
-          " was submitted, but the waiting assembly "
-          "job " +
-          pending_assembly + " could not be pointed at it: " +
-          (updated ? describe_failure(*updated, tools.process) : updated.error().message));
+          Error("render job " + *render_job + " was submitted, but the waiting assembly job " +
+                    pending_assembly + " could not be pointed at it: " +
+                    (updated ? describe_failure(*updated, tools.process) : updated.error().message),
+                ErrorKind::external));
     }
     state.submissions.back().assemble_job = pending_assembly;
-    if (auto saved = save_manifest(state); !saved) return unexpected(saved.error());
-    return state.submissions.back();
+  } else {
+    auto assemble_job = sbatch({"--dependency=" + dependency, plan.assemble_script_path().string()},
+                               "assembly", tools);
+    if (!assemble_job) {
+      return unexpected(assembly_not_submitted(*render_job, assemble_job.error()));
+    }
+    state.submissions.back().assemble_job = *assemble_job;
   }
-  auto assemble_job = sbatch({"--dependency=" + dependency, plan.assemble_script_path().string()},
-                             "assembly", tools);
-  if (!assemble_job) {
-    return unexpected("render job " + *render_job +
-                      " was submitted, the assembly job was not: " + assemble_job.error().message);
+  if (auto saved = save_manifest(state); !saved) {
+    return unexpected(Error(saved.error().message, saved.error().where, ErrorKind::output));
   }
-  state.submissions.back().assemble_job = *assemble_job;
-  if (auto saved = save_manifest(state); !saved) return unexpected(saved.error());
   return state.submissions.back();
 }
 

@@ -38,7 +38,8 @@ struct CliRun {
 };
 
 // Starts the binary with stdout/stderr to files in `dir`; returns the pid.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
+pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err,
+            char* const* envp = environ) {
   std::vector<std::string> all = {XANIM_BINARY};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -52,7 +53,7 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs:
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp);
   posix_spawn_file_actions_destroy(&actions);
   EXPECT_EQ(rc, 0) << "cannot start " << argv[0];
   return rc == 0 ? pid : -1;
@@ -69,12 +70,25 @@ void write_text(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-CliRun xanim(const std::vector<std::string>& args) {
+// `env`: variables set (or replaced) on top of this process's environment.
+CliRun xanim(const std::vector<std::string>& args,
+             const std::vector<std::pair<std::string, std::string>>& env = {}) {
   static int counter = 0;
   const fs::path base = fs::temp_directory_path() / ("xanim-cli-" + std::to_string(::getpid()) +
                                                      "-" + std::to_string(counter++));
+  std::vector<std::string> entries;
+  for (char** e = environ; *e; ++e) {
+    const std::string entry(*e);
+    bool replaced = false;
+    for (const auto& [name, value] : env) replaced = replaced || entry.starts_with(name + "=");
+    if (!replaced) entries.push_back(entry);
+  }
+  for (const auto& [name, value] : env) entries.push_back(name + "=" + value);
+  std::vector<char*> envp;
+  for (std::string& e : entries) envp.push_back(e.data());
+  envp.push_back(nullptr);
   CliRun r;
-  const pid_t pid = spawn(args, base.string() + ".out", base.string() + ".err");
+  const pid_t pid = spawn(args, base.string() + ".out", base.string() + ".err", envp.data());
   if (pid < 0) return r;
   r.code = wait(pid);
   r.out = xanim::test::read_bytes(base.string() + ".out");
@@ -407,7 +421,7 @@ TEST(CliFarm, DryRunPrintsTheScriptsAndWritesNothing) {
   CliRun r = xanim({"farm", "slurm", dir / "a.x", "--chunk", "20", "--size", "32x24", "--out",
                     dir / "o/f.####.exr", "--preview", dir / "o/p.mp4", "--dry-run"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(contains(r.out, "#SBATCH --array=0-40:20")) << r.out;
+  EXPECT_TRUE(contains(r.out, "#SBATCH --array=0-2\n")) << r.out;  // task ids: chunk indices
   EXPECT_TRUE(contains(r.out, "--size 32x24")) << r.out;
   EXPECT_TRUE(contains(r.out, "assemble " + dir / "o" + " --preview " + dir / "o/p.mp4")) << r.out;
   EXPECT_FALSE(fs::exists(dir / "o"));
@@ -421,6 +435,100 @@ TEST(CliFarm, DryRunPrintsTheScriptsAndWritesNothing) {
   r = xanim({"farm", "status", dir / "nowhere"});
   EXPECT_EQ(r.code, 3);
   EXPECT_TRUE(contains(r.err, "farm.json")) << r.err;
+  r = xanim(
+      {"farm", "slurm", dir / "a.x", "--chunk", "20", "--dry-run", "--write-only", dir / "w"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(dir / "w"));
+}
+
+// Fake Slurm client programs in DIR/bin, for farm commands run without a cluster (the Slurm
+// suites of tests/scenes/farm run them against a real one): sbatch prints `sbatch_body`'s
+// output (a job id by default), scontrol the default MaxArraySize, squeue and sacct nothing.
+std::vector<std::pair<std::string, std::string>> fake_slurm(
+    const TempDir& dir, const std::string& sbatch_body = "echo 42") {
+  fs::create_directories(dir / "bin");
+  const std::vector<std::pair<std::string, std::string>> programs = {
+      {"sbatch", sbatch_body},
+      {"scontrol", "echo 'MaxArraySize            = 1001'"},
+      {"squeue", "exit 0"},
+      {"sacct", "exit 0"}};
+  for (const auto& [name, body] : programs) {
+    const fs::path program = fs::path(dir / "bin") / name;
+    write_text(program, "#!/bin/bash\n" + body + "\n");
+    fs::permissions(program, fs::perms::owner_all);
+  }
+  const char* path = std::getenv("PATH");
+  return {{"PATH", dir / "bin" + ":" + (path ? path : "/usr/bin:/bin")}};
+}
+
+// A submission sbatch refuses exits with the submission code (6), not a frame's failure (1).
+TEST(CliFarm, FailedSbatchExitsWithTheSubmissionCode) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const auto env = fake_slurm(
+      dir, "echo 'sbatch: error: Batch job submission failed: Invalid account' >&2; exit 1");
+  const CliRun r = xanim({"farm", "slurm", dir / "a.x", "--chunk", "20", "--size", "32x24", "--out",
+                          dir / "o/f.####.exr"},
+                         env);
+  EXPECT_EQ(r.code, 6) << r.err;
+  EXPECT_TRUE(contains(r.err, "Invalid account")) << r.err;
+}
+
+// `assemble` and `farm status` trust a frame only when it is whole and this job's: another job's
+// frame under a frame's name (here rendered at 2 spp) is named, and nothing is assembled.
+TEST(CliFarm, AssembleAndStatusRefuseAnotherJobsFrame) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const auto env = fake_slurm(dir);
+  CliRun r = xanim({"farm", "slurm", dir / "a.x", "--chunk", "3", "--frames", "0-5", "--size",
+                    "32x24", "--spp", "1", "--out", dir / "o/a.####.exr"},
+                   env);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // What the two tasks render, done here by hand.
+  r = xanim({"render", dir / "a.x", "--size", "32x24", "--spp", "1", "--out", dir / "o/a.####.exr",
+             "--frames", "0-5", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = xanim({"render", dir / "a.x", "--size", "32x24", "--spp", "2", "--out",
+             dir / "other/a.####.exr", "--frames", "4", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  fs::copy_file(dir / "other/a.0004.exr", dir / "o/a.0004.exr",
+                fs::copy_options::overwrite_existing);
+
+  r = xanim({"assemble", dir / "o", "--preview", dir / "o/p.mp4"});
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_TRUE(contains(r.err, "frame 4")) << r.err;
+  EXPECT_TRUE(contains(r.err, "xanim:spp")) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o/p.mp4"));
+  r = xanim({"farm", "status", dir / "o"}, env);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "1 done")) << r.out;
+  EXPECT_TRUE(contains(r.out, "another job")) << r.out;
+  EXPECT_TRUE(contains(r.out, "xanim:spp")) << r.out;
+}
+
+// More chunks than the cluster's MaxArraySize (here a fake scontrol's 2) are refused before
+// anything is written or submitted, --dry-run included, naming the --chunk that fits.
+TEST(CliFarm, MoreChunksThanMaxArraySizeAreAUsageError) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  auto env = fake_slurm(dir);
+  write_text(fs::path(dir / "bin") / "scontrol", "#!/bin/bash\necho 'MaxArraySize = 2'\n");
+  for (const bool dry_run : {true, false}) {
+    std::vector<std::string> args = {"farm", "slurm", dir / "a.x",         "--chunk",
+                                     "20",   "--out", dir / "o/f.####.exr"};  // 3 chunks
+    if (dry_run) args.push_back("--dry-run");
+    const CliRun r = xanim(args, env);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_TRUE(contains(r.err,
+                         "make 3 array tasks (ids 0-2), but this cluster's MaxArraySize "
+                         "is 2 (ids 0-1): give --chunk 30 or more (2 tasks)"))
+        << r.err;
+    EXPECT_FALSE(fs::exists(dir / "o"));
+  }
+  const CliRun r = xanim(
+      {"farm", "slurm", dir / "a.x", "--chunk", "30", "--out", dir / "o/f.####.exr", "--dry-run"},
+      env);
+  EXPECT_EQ(r.code, 0) << r.err;
 }
 
 // The README's GNU parallel recipe, run as written but on this machine only (":"), for a small

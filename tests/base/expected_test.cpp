@@ -89,6 +89,7 @@ TEST(ErrorKind, ToStringNamesEveryKind) {
   EXPECT_STREQ(to_string(ErrorKind::output), "output");
   EXPECT_STREQ(to_string(ErrorKind::runtime), "runtime");
   EXPECT_STREQ(to_string(ErrorKind::cancelled), "cancelled");
+  EXPECT_STREQ(to_string(ErrorKind::external), "external");
   EXPECT_STREQ(to_string(static_cast<ErrorKind>(99)), "?");
   static_assert(to_string(ErrorKind::usage)[0] == 'u');  // usable in constant expressions
 }

@@ -7,7 +7,8 @@ find_package(OpenEXR REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 add_library(xanim_farm_test_util STATIC farm_test_util.cpp farm_test_util.h)
-target_link_libraries(xanim_farm_test_util PUBLIC OpenEXR::OpenEXR xanim::test_support PRIVATE xanim_warnings)
+target_link_libraries(xanim_farm_test_util
+  PUBLIC OpenEXR::OpenEXR xanim::test_support xanim::exr_check PRIVATE xanim_warnings)
 
 add_executable(xanim_farm_tests
   chunks_test.cpp

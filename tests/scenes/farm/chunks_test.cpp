@@ -119,19 +119,32 @@ TEST(Chunks, JsonShape) {
   EXPECT_EQ(nlohmann::json::parse(text)["chunks"][2]["frames"], "19-20");
 }
 
+std::vector<long> indices(const std::vector<Chunk>& chunks) {
+  std::vector<long> ids;
+  for (const Chunk& c : chunks) ids.push_back(c.index);
+  return ids;
+}
+
+// Task ids are chunk indices: a shot of any length needs ids 0 .. chunks - 1 only.
 TEST(Chunks, SlurmArrayOfTheWholeShot) {
-  EXPECT_EQ(slurm_array_spec(cut(0, 47, 8), 8, 0), "0-40:8");
-  EXPECT_EQ(slurm_array_spec(cut(0, 47, 8), 8, 2), "0-40:8%2");
-  EXPECT_EQ(slurm_array_spec(cut(3, 20, 8), 8, 0), "3-19:8");  // 3, 11, 19
-  EXPECT_EQ(slurm_array_spec(cut(5, 9, 100), 100, 0), "5");
-  EXPECT_EQ(slurm_array_spec(cut(0, 47, 1), 1, 4), "0-47%4");
+  EXPECT_EQ(slurm_array_spec(indices(cut(0, 47, 8)), 1, 0), "0-5");
+  EXPECT_EQ(slurm_array_spec(indices(cut(0, 47, 8)), 1, 2), "0-5%2");
+  EXPECT_EQ(slurm_array_spec(indices(cut(3, 20, 8)), 1, 0), "0-2");  // frames 3, 11, 19
+  EXPECT_EQ(slurm_array_spec(indices(cut(5, 9, 100)), 1, 0), "0");
+  EXPECT_EQ(slurm_array_spec(indices(cut(0, 2999, 100)), 1, 4), "0-29%4");
 }
 
 TEST(Chunks, SlurmArrayOfSomeChunks) {
-  const std::vector<Chunk> all = cut(0, 47, 8);
-  EXPECT_EQ(slurm_array_spec({all[1]}, 8, 0), "8");
-  EXPECT_EQ(slurm_array_spec({all[0], all[2], all[3], all[4]}, 8, 0), "0,16-32:8");
-  EXPECT_EQ(slurm_array_spec({all[0], all[2], all[4]}, 8, 3), "0,16,32%3");
+  EXPECT_EQ(slurm_array_spec({1}, 1, 0), "1");
+  EXPECT_EQ(slurm_array_spec({0, 2, 3, 4}, 1, 0), "0,2-4");
+  EXPECT_EQ(slurm_array_spec({0, 2, 4}, 1, 3), "0,2,4%3");
+}
+
+// The first frames that version 1 farm records used as ids: runs a chunk size apart.
+TEST(Chunks, SlurmArrayOfFirstFrames) {
+  EXPECT_EQ(slurm_array_spec({0, 8, 16, 24, 32, 40}, 8, 0), "0-40:8");
+  EXPECT_EQ(slurm_array_spec({0, 16, 24, 32}, 8, 2), "0,16-32:8%2");
+  EXPECT_EQ(slurm_array_spec({8}, 8, 0), "8");
 }
 
 }  // namespace

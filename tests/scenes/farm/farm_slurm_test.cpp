@@ -5,7 +5,7 @@
 //   local:  xanim render sequencer/scene.json --frames 0-47 --preview … --contact-sheet …
 //   farm:   6 chunks of 8 frames, one array task each, on n1/n2
 //             chunk  8-15  SIGKILL to its xanim once frame 8 is written  -> FAILED 0:9
-//             chunk 24-31  scancel once frame 24 is written              -> CANCELLED
+//             chunk 24-31  scancel (task 3) once frame 24 is written     -> CANCELLED
 //           the assembly job (afterok) waits: DependencyNeverSatisfied
 //           resubmit the failed chunks; the waiting assembly is pointed at them and runs once
 //
@@ -200,6 +200,19 @@ std::vector<std::string> hidden_files(const fs::path& dir) {
   return names;
 }
 
+std::string boxes_path() {
+  return std::string(XANIM_SOURCE_DIR) + "/scenes/bundled/default/boxes.x";
+}
+
+// ffprobe's count of the frames in a movie.
+std::string probe_frames(const fs::path& movie) {
+  auto r = run_process(
+      {"ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+       "stream=nb_read_frames", "-of", "default=nw=1:nk=1", movie.string()},
+      {60, {}});
+  return r ? r->out + r->err : r.error().message;
+}
+
 // One cluster for the suite: starting one with accounting takes ~5 s, stopping it ~5 s.
 class FarmOnSlurm : public ::testing::Test {
  protected:
@@ -259,7 +272,7 @@ TEST_F(FarmOnSlurm, KilledChunksResubmittedGiveTheLocalRenderByteForByte) {
   auto written = write_farm_files(plan);
   ASSERT_TRUE(written) << written.error().message;
   FarmState state = *written;
-  const fs::path runs = plan.farm_dir() / "assembly-runs.txt";
+  const fs::path runs = plan.farm_dir / "assembly-runs.txt";
   test::write_script(plan.assemble_script_path(), counting_assembly(plan, runs));
 
   const auto is_final = [](const std::string& name) {
@@ -290,10 +303,10 @@ TEST_F(FarmOnSlurm, KilledChunksResubmittedGiveTheLocalRenderByteForByte) {
           }
         }
         if (!cancelled && fs::exists(plan.frame_path(24))) {
-          auto r = suite_cluster->run({"scancel", job + "_24"});
+          auto r = suite_cluster->run({"scancel", job + "_3"});  // chunk 3: frames 24-31
           cancelled = r && r->succeeded();
           kill_note +=
-              "scancel " + job + "_24 after " + std::to_string(seconds_since(farm_t0)) + " s; ";
+              "scancel " + job + "_3 after " + std::to_string(seconds_since(farm_t0)) + " s; ";
         }
         return killed && cancelled;
       },
@@ -317,7 +330,7 @@ TEST_F(FarmOnSlurm, KilledChunksResubmittedGiveTheLocalRenderByteForByte) {
       << status_text(status, true);
   std::printf("after the kills (%s):\n%s", kill_note.c_str(), status_text(status, true).c_str());
   const std::vector<std::string> temporaries_left = hidden_files(out);
-  ASSERT_EQ(status.to_resubmit(), (std::vector<long>{8, 24}))
+  ASSERT_EQ(status.to_resubmit(), (std::vector<Chunk>{{1, 8, 15}, {3, 24, 31}}))
       << "a kill came after its chunk had finished: " << kill_note << "\n"
       << status_text(status, true);
   ASSERT_TRUE(status.chunks[1].task && status.chunks[3].task);
@@ -337,7 +350,7 @@ TEST_F(FarmOnSlurm, KilledChunksResubmittedGiveTheLocalRenderByteForByte) {
 
   auto again = resubmit_failed(state, status, tools);
   ASSERT_TRUE(again) << again.error().message;
-  EXPECT_EQ(again->chunk_firsts, (std::vector<long>{8, 24}));
+  EXPECT_EQ(again->chunks, (std::vector<long>{1, 3}));
   EXPECT_EQ(again->assemble_job, assembly) << "the waiting assembly job was not reused";
   ASSERT_TRUE(wait_gone(*suite_cluster, assembly, 90)) << "the assembly job did not run";
   const double farm_s = seconds_since(farm_t0);
@@ -398,6 +411,175 @@ TEST_F(FarmOnSlurm, KilledChunksResubmittedGiveTheLocalRenderByteForByte) {
   RecordProperty("farm_with_resubmission_s", std::to_string(farm_s));
 }
 
+// A shot longer than Slurm's default MaxArraySize (1001) in frames: 3000 frames in 30 chunks of
+// 100, submitted with `xanim farm slurm` as a user would, rendered by 30 array tasks and
+// assembled into a 3000-frame movie. (Task ids that were first frames, 0..2900, were refused.)
+TEST_F(FarmOnSlurm, AShotOfThreeThousandFramesRendersAndAssembles) {
+  const SlurmTools tools = suite_cluster->tools();
+  const fs::path out = work_.path() / "long";
+  const auto t0 = Clock::now();
+  // The xanim binary with SLURM_CONF pointing at the cluster, as a user on its login node runs it.
+  auto submitted = suite_cluster->run(
+      {XANIM_BINARY, "farm", "slurm", boxes_path(), "--frames", "0-2999", "--chunk", "100",
+       "--size", "8x8", "--spp", "1", "--quiet", "--partition", "farm", "--out",
+       (out / "f.####.exr").string(), "--preview", (out / "shot.mp4").string()},
+      120);
+  ASSERT_TRUE(submitted && submitted->succeeded())
+      << (submitted ? describe_failure(*submitted) : submitted.error().message);
+  EXPECT_NE(submitted->out.find("30 chunks of 100 frames, frames 0-2999"), std::string::npos)
+      << submitted->out;
+  auto state = load_farm(out);
+  ASSERT_TRUE(state) << state.error().message;
+  ASSERT_EQ(state->submissions.size(), 1u);
+  const Submission& s = state->submissions[0];
+  ASSERT_TRUE(wait_gone(*suite_cluster, s.assemble_job, 150)) << "the shot was not assembled";
+  const double wall_s = seconds_since(t0);
+
+  const FarmStatus status = farm_status(*state, &tools);
+  EXPECT_TRUE(status.all_done()) << status_text(status);
+  EXPECT_EQ(status.frames_complete, 3000);
+  // Every chunk's task was found under its index: 0..29.
+  for (const ChunkStatus& c : status.chunks) {
+    ASSERT_TRUE(c.task) << frames_argument(c.chunk);
+    EXPECT_EQ(c.task->task_id, c.chunk.index);
+  }
+  EXPECT_EQ(probe_frames(out / "shot.mp4"), "3000\n");
+  EXPECT_TRUE(fs::exists(out / "timeline.json"));
+  std::printf("3000 frames in 30 tasks, submitted to assembled: %.2f s\n", wall_s);
+  RecordProperty("farm_3000_frames_s", std::to_string(wall_s));
+}
+
+// What a user's `farm slurm` passes to Slurm, writes for later, and how a refused submission
+// ends, on the real Slurm, with the real binary:
+//
+//   --write-only jobs/   the scripts, submit.sh and farm.json in jobs/; nothing is queued
+//   jobs/submit.sh       `xanim farm submit jobs/`: both jobs queued and recorded; scontrol shows
+//                        --time, --mem, --account, --qos and --sbatch-arg on both
+//   frame 5 replaced by another job's (2 spp): `assemble` refuses it by name; `farm status
+//                        --resubmit` renders its chunk again (the other frame kept aside)
+//   --partition nosuch   sbatch refuses: exit 6, nothing recorded as submitted
+//   a --time that would add a line to the scripts: exit 2, nothing written
+TEST_F(FarmOnSlurm, LimitsWriteOnlyAndRefusedSubmissions) {
+  const SlurmTools tools = suite_cluster->tools();
+  // An account root may charge (without one, Slurm quietly charges the default account).
+  for (std::vector<std::string> add : {std::vector<std::string>{"account", "acct1"},
+                                       std::vector<std::string>{"user", "root", "account=acct1"}}) {
+    add.insert(add.begin(), {"sacctmgr", "-i", "add"});
+    auto added = suite_cluster->run(add);
+    ASSERT_TRUE(added && added->succeeded())
+        << (added ? describe_failure(*added) : added.error().message);
+  }
+  const fs::path out = work_.path() / "limits";
+  const fs::path jobs = work_.path() / "jobs";
+  auto farm_args = [&](const fs::path& to) {
+    return std::vector<std::string>{XANIM_BINARY, "farm",
+                                    "slurm",      boxes_path(),
+                                    "--frames",   "0-7",
+                                    "--chunk",    "4",
+                                    "--size",     "8x8",
+                                    "--spp",      "1",
+                                    "--quiet",    "--partition",
+                                    "farm",       "--time",
+                                    "0:10:00",    "--mem",
+                                    "1M",         "--account",
+                                    "acct1",      "--qos",
+                                    "normal",     "--sbatch-arg=--comment=xanim farm test",
+                                    "--out",      (to / "f.####.exr").string()};
+  };
+  std::vector<std::string> args = farm_args(out);
+  args.insert(args.end(), {"--write-only", jobs.string()});
+  auto written = suite_cluster->run(args, 120);
+  ASSERT_TRUE(written && written->succeeded())
+      << (written ? describe_failure(*written) : written.error().message);
+  EXPECT_NE(written->out.find("farm submit " + jobs.string()), std::string::npos) << written->out;
+  EXPECT_NE(written->out.find("sbatch --parsable --dependency=afterok:JOB " +
+                              (jobs / "assemble.sbatch").string()),
+            std::string::npos)
+      << written->out;
+  for (const char* name : {"render.sbatch", "assemble.sbatch", "submit.sh", "farm.json"}) {
+    EXPECT_TRUE(fs::exists(jobs / name)) << name;
+  }
+  EXPECT_FALSE(fs::exists(out / "farm"));
+  auto queue = suite_cluster->run({"squeue", "-h", "-o", "%i"});
+  ASSERT_TRUE(queue && queue->succeeded());
+  EXPECT_EQ(queue->out, "") << "--write-only submitted something";
+
+  auto submitted = suite_cluster->run({"/bin/bash", (jobs / "submit.sh").string()}, 120);
+  ASSERT_TRUE(submitted && submitted->succeeded())
+      << (submitted ? describe_failure(*submitted) : submitted.error().message);
+  auto state = load_farm(jobs);
+  ASSERT_TRUE(state) << state.error().message;
+  ASSERT_EQ(state->submissions.size(), 1u);
+  const Submission first = state->submissions[0];
+  for (const std::string& job : {first.render_job, first.assemble_job}) {
+    auto shown = suite_cluster->run({"scontrol", "-o", "show", "job", job});
+    ASSERT_TRUE(shown && shown->succeeded());
+    for (const char* field : {"TimeLimit=00:10:00", "Account=acct1", "QOS=normal",
+                              "MinMemoryNode=1M", "Comment=xanim farm test"}) {
+      EXPECT_NE(shown->out.find(field), std::string::npos) << job << ": " << shown->out;
+    }
+  }
+  ASSERT_TRUE(wait_gone(*suite_cluster, first.assemble_job, 90)) << "not assembled";
+  FarmStatus status = farm_status(*state, &tools);
+  EXPECT_TRUE(status.all_done()) << status_text(status);
+
+  // Another job's frame under frame 5's name.
+  auto other = suite_cluster->run({XANIM_BINARY, "render", boxes_path(), "--frames", "5", "--size",
+                                   "8x8", "--spp", "2", "--quiet", "--out",
+                                   (work_.path() / "other" / "f.####.exr").string()});
+  ASSERT_TRUE(other && other->succeeded());
+  fs::copy_file(work_.path() / "other" / "f.0005.exr", out / "f.0005.exr",
+                fs::copy_options::overwrite_existing);
+  auto assembled = suite_cluster->run({XANIM_BINARY, "assemble", jobs.string()});
+  ASSERT_TRUE(assembled);
+  EXPECT_EQ(assembled->exit_code, 3) << assembled->err;
+  EXPECT_NE(assembled->err.find("frame 5 (" + (out / "f.0005.exr").string() +
+                                "): another job's, xanim:spp is 2 there, 1 in this job"),
+            std::string::npos)
+      << assembled->err;
+  auto resubmitted =
+      suite_cluster->run({XANIM_BINARY, "farm", "status", jobs.string(), "--resubmit"});
+  ASSERT_TRUE(resubmitted && resubmitted->succeeded())
+      << (resubmitted ? describe_failure(*resubmitted) : resubmitted.error().message);
+  EXPECT_NE(resubmitted->out.find("another job's frame " + (out / "f.0005.exr").string()),
+            std::string::npos)
+      << resubmitted->out;
+  EXPECT_NE(resubmitted->out.find("resubmitted 1 chunks"), std::string::npos) << resubmitted->out;
+  state = load_farm(jobs);
+  ASSERT_TRUE(state && state->submissions.size() == 2u);
+  ASSERT_TRUE(wait_gone(*suite_cluster, state->submissions[1].assemble_job, 90));
+  status = farm_status(*state, &tools);
+  EXPECT_TRUE(status.all_done()) << status_text(status);
+  EXPECT_TRUE(fs::exists(out / "f.0005.exr.other-job"));
+
+  // A partition the cluster does not have: sbatch refuses, and that is the submission's code.
+  // The value after `flag` in `a`, replaced.
+  auto with = [](std::vector<std::string> a, const std::string& flag, const std::string& value) {
+    *(std::find(a.begin(), a.end(), flag) + 1) = value;
+    return a;
+  };
+  auto refused =
+      suite_cluster->run(with(farm_args(work_.path() / "refused"), "--partition", "nosuch"), 60);
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->exit_code, 6) << refused->err;
+  EXPECT_NE(refused->err.find("sbatch (render chunks) failed: exit code 1: sbatch: error: Batch "
+                              "job submission failed: Invalid partition name specified"),
+            std::string::npos)
+      << refused->err;
+  auto refused_state = load_farm(work_.path() / "refused");
+  ASSERT_TRUE(refused_state) << refused_state.error().message;
+  EXPECT_TRUE(refused_state->submissions.empty());
+
+  // A value that would add a line to the scripts is refused before anything is written.
+  auto injected = suite_cluster->run(with(farm_args(work_.path() / "injected"), "--time",
+                                          "1:00\n#SBATCH --wrap=touch /tmp/xanim-injected"),
+                                     60);
+  ASSERT_TRUE(injected);
+  EXPECT_EQ(injected->exit_code, 2) << injected->err;
+  EXPECT_NE(injected->err.find("is not one of Slurm's forms"), std::string::npos) << injected->err;
+  EXPECT_FALSE(fs::exists(work_.path() / "injected"));
+}
+
 // The same shot without interruptions: the farm's time against the local render's.
 TEST_F(FarmOnSlurm, CleanRunTime) {
   const SlurmTools tools = suite_cluster->tools();
@@ -406,7 +588,7 @@ TEST_F(FarmOnSlurm, CleanRunTime) {
   auto written = write_farm_files(plan);
   ASSERT_TRUE(written) << written.error().message;
   FarmState state = *written;
-  const fs::path runs = plan.farm_dir() / "assembly-runs.txt";
+  const fs::path runs = plan.farm_dir / "assembly-runs.txt";
   test::write_script(plan.assemble_script_path(), counting_assembly(plan, runs));
   const auto t0 = Clock::now();
   auto submitted = submit_farm(state, tools);

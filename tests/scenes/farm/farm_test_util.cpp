@@ -8,7 +8,10 @@
 #include <vector>
 
 #include <ImfArray.h>
+#include <ImfDoubleAttribute.h>
+#include <ImfIntAttribute.h>
 #include <ImfRgbaFile.h>
+#include <ImfStringAttribute.h>
 
 namespace xanim::farm::test {
 
@@ -32,9 +35,19 @@ void write_script(const fs::path& path, const std::string& text) {
   fs::permissions(path, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
 }
 
-void write_test_exr(const std::string& path, int width, int height, int seed) {
+void write_test_exr(const std::string& path, int width, int height, int seed,
+                    const render::Metadata& attributes) {
   Imf::Header header(width, height);
   header.compression() = Imf::PIZ_COMPRESSION;
+  for (const auto& [name, value] : attributes) {
+    if (const auto* s = std::get_if<std::string>(&value)) {
+      header.insert(name, Imf::StringAttribute(*s));
+    } else if (const auto* d = std::get_if<double>(&value)) {
+      header.insert(name, Imf::DoubleAttribute(*d));
+    } else {
+      header.insert(name, Imf::IntAttribute(std::get<int>(value)));
+    }
+  }
   Imf::RgbaOutputFile file(path.c_str(), header, Imf::WRITE_RGBA);
   std::vector<Imf::Rgba> pixels(static_cast<std::size_t>(width) * height);
   for (int y = 0; y < height; ++y) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "render/exr_check.h"
 #include "tests/support/files.h"
 
 namespace xanim::farm::test {
@@ -17,7 +18,9 @@ std::string read_file(const std::filesystem::path& path);
 // Writes `text` and makes it executable (a fake program for a test).
 void write_script(const std::filesystem::path& path, const std::string& text);
 
-// A width x height RGBA half EXR (PIZ, like the renderer's) whose pixels depend on `seed`.
-void write_test_exr(const std::string& path, int width, int height, int seed);
+// A width x height RGBA half EXR (PIZ, like the renderer's) whose pixels depend on `seed`,
+// with these attributes (string, double or int, as the renderer writes xanim:frame and co.).
+void write_test_exr(const std::string& path, int width, int height, int seed,
+                    const render::Metadata& attributes = {});
 
 }  // namespace xanim::farm::test

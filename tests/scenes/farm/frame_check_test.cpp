@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Complete frames (scenes/farm/frame_check.h): what is missing, what is not an EXR, and EXRs
-// cut short at every kind of place, in both check modes.
+// Complete frames (scenes/farm/frame_check.h): what is missing, what is not an EXR, EXRs cut
+// short at every kind of place, in both check modes, and frames of another job.
 #include "scenes/farm/frame_check.h"
 
 #include <filesystem>
@@ -72,10 +72,29 @@ TEST(CheckFrame, TruncatedExrIsIncompleteWhereverItIsCut) {
   }
 }
 
+// With the job's identity, the file must also be this frame's: xanim:frame is added to it.
+TEST(CheckFrame, FrameOfAnotherJobOrAnotherFrame) {
+  TempDir dir;
+  const std::string path = (dir.path() / "f.exr").string();
+  test::write_test_exr(path, 16, 8, 1, {{"xanim:frame", 7}, {"xanim:spp", 4}});
+  const render::ExrIdentity job{16, 8, {{"xanim:spp", 4}}};
+  EXPECT_EQ(check_frame(7, path, ExrCheck::full, &job).state, FrameState::complete);
+  const FrameCheck other_frame = check_frame(8, path, ExrCheck::full, &job);
+  EXPECT_EQ(other_frame.state, FrameState::other_job);
+  EXPECT_EQ(other_frame.problem, "xanim:frame is 7 there, 8 in this job");
+  const render::ExrIdentity other_spp{16, 8, {{"xanim:spp", 16}}};
+  const FrameCheck other = check_frame(7, path, ExrCheck::structure, &other_spp);
+  EXPECT_EQ(other.state, FrameState::other_job);
+  EXPECT_EQ(other.problem, "xanim:spp is 4 there, 16 in this job");
+  EXPECT_EQ(other.frame, 7);
+  EXPECT_EQ(other.path, path);
+}
+
 TEST(CheckFrame, StateNames) {
   EXPECT_STREQ(to_string(FrameState::complete), "complete");
   EXPECT_STREQ(to_string(FrameState::missing), "missing");
   EXPECT_STREQ(to_string(FrameState::incomplete), "incomplete");
+  EXPECT_STREQ(to_string(FrameState::other_job), "another job's");
 }
 
 }  // namespace

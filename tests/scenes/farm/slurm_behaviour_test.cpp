@@ -16,6 +16,7 @@
 #include <signal.h>
 
 #include "farm_test_util.h"
+#include "scenes/farm/farm_job.h"
 #include "scenes/farm/shell.h"
 #include "scenes/farm/slurm.h"
 #include "slurm_cluster.h"
@@ -370,29 +371,63 @@ TEST_F(SlurmBehaviour, MissingOutputFolderFailsTheTask) {
 }
 
 // Without slurmdbd, sacct refuses and query_jobs falls back to scontrol, which keeps finished
-// jobs for MinJobAge.
-TEST(SlurmWithoutAccounting, StatesComeFromScontrol) {
-  SlurmClusterOptions options;
-  options.accounting = false;
-  if (auto reason = SlurmCluster::unavailable(options)) GTEST_SKIP() << *reason;
-  auto started = SlurmCluster::start(options);
-  ASSERT_TRUE(started) << started.error().message;
-  SlurmCluster& cluster = **started;
-  RecordProperty("slurm_startup_s", std::to_string(cluster.startup_s()));
-  std::printf("private Slurm cluster (2 nodes, no accounting) up in %.2f s\n", cluster.startup_s());
+// jobs for MinJobAge. This cluster also has a small MaxArraySize (20: task ids 0..19).
+class SlurmWithoutAccounting : public ::testing::Test {
+ protected:
+  static SlurmClusterOptions options() {
+    SlurmClusterOptions o;
+    o.accounting = false;
+    o.max_array_size = 20;
+    return o;
+  }
+  static void SetUpTestSuite() {
+    if (SlurmCluster::unavailable(options())) return;
+    auto started = SlurmCluster::start(options());
+    if (!started) {
+      suite_start_error = new std::string(started.error().message);
+      return;
+    }
+    suite_cluster = started->release();
+    std::printf("private Slurm cluster (2 nodes, no accounting) up in %.2f s\n",
+                suite_cluster->startup_s());
+  }
+  static void TearDownTestSuite() {
+    if (!suite_cluster) return;
+    const fs::path dir = suite_cluster->dir();
+    auto stopped = suite_cluster->stop();
+    EXPECT_TRUE(stopped) << stopped.error().message;
+    std::printf("stopped in %.2f s\n", suite_cluster->stop_s());
+    EXPECT_FALSE(fs::exists(dir));
+    delete suite_cluster;
+    suite_cluster = nullptr;
+  }
+  void SetUp() override {
+    if (auto reason = SlurmCluster::unavailable(options())) GTEST_SKIP() << *reason;
+    ASSERT_TRUE(suite_cluster) << "the cluster did not start: " << *suite_start_error;
+    RecordProperty("slurm_startup_s", std::to_string(suite_cluster->startup_s()));
+  }
+  const SlurmCluster& cluster() const { return *suite_cluster; }
 
-  auto sacct = cluster.run({"sacct", "-X", "-n"});
+  static SlurmCluster* suite_cluster;
+  static std::string* suite_start_error;
+  test::TempDir work_;
+};
+SlurmCluster* SlurmWithoutAccounting::suite_cluster = nullptr;
+std::string* SlurmWithoutAccounting::suite_start_error = nullptr;
+
+TEST_F(SlurmWithoutAccounting, StatesComeFromScontrol) {
+  auto sacct = cluster().run({"sacct", "-X", "-n"});
   ASSERT_TRUE(sacct);
   EXPECT_FALSE(sacct->succeeded());
   EXPECT_NE(sacct->err.find("Slurm accounting storage is disabled"), std::string::npos)
       << sacct->err;
 
-  auto r = cluster.run({"sbatch", "--parsable", "--array=0-2", "--output=/dev/null", "--wrap",
-                        "[ $SLURM_ARRAY_TASK_ID != 2 ] || exit 7"});
+  auto r = cluster().run({"sbatch", "--parsable", "--array=0-2", "--output=/dev/null", "--wrap",
+                          "[ $SLURM_ARRAY_TASK_ID != 2 ] || exit 7"});
   ASSERT_TRUE(r && r->succeeded());
   const std::string job = *parse_sbatch_job_id(r->out);
-  ASSERT_TRUE(wait_gone(cluster, job));
-  auto records = query_jobs({job}, cluster.tools());
+  ASSERT_TRUE(wait_gone(cluster(), job));
+  auto records = query_jobs({job}, cluster().tools());
   ASSERT_TRUE(records) << records.error().message;
   ASSERT_EQ(records->size(), 3u);
   for (const TaskRecord& t : *records) {
@@ -400,10 +435,62 @@ TEST(SlurmWithoutAccounting, StatesComeFromScontrol) {
     EXPECT_EQ(t.state, t.task_id == 2 ? "FAILED" : "COMPLETED") << t.task_id;
     EXPECT_EQ(t.exit_code, t.task_id == 2 ? "7:0" : "0:0") << t.task_id;
   }
-  auto stopped = cluster.stop();
-  EXPECT_TRUE(stopped) << stopped.error().message;
-  std::printf("stopped in %.2f s\n", cluster.stop_s());
-  EXPECT_FALSE(fs::exists(cluster.dir()));
+}
+
+// MaxArraySize 20 allows task ids 0..19 (Slurm's own answer first). 40 frames in chunks of 1
+// are 40 tasks: `xanim farm slurm` refuses them before anything is written or submitted, with
+// the numbers and the --chunk that fits, and --dry-run says the same; in chunks of 2 (20 tasks,
+// ids 0..19) the array goes in.
+TEST_F(SlurmWithoutAccounting, FarmRefusesMoreChunksThanMaxArraySize) {
+  auto beyond = cluster().run(
+      {"sbatch", "--parsable", "--hold", "--array=0-20", "--output=/dev/null", "--wrap", "true"});
+  ASSERT_TRUE(beyond);
+  EXPECT_NE(beyond->err.find("Invalid job array specification"), std::string::npos) << beyond->err;
+  auto config = cluster().run({"scontrol", "show", "config"});
+  ASSERT_TRUE(config && config->succeeded());
+  EXPECT_EQ(*parse_max_array_size(config->out), 20);
+
+  const fs::path out = work_.path() / "shot";
+  const std::string boxes = std::string(XANIM_SOURCE_DIR) + "/scenes/bundled/default/boxes.x";
+  const std::string pattern = (out / "f.####.exr").string();
+  const std::vector<std::string> args = {XANIM_BINARY, "farm",   "slurm", boxes,   "--frames",
+                                         "0-39",       "--size", "8x8",   "--spp", "1",
+                                         "--quiet",    "--out",  pattern};
+  for (const bool dry_run : {true, false}) {
+    std::vector<std::string> argv = args;
+    argv.insert(argv.end(), {"--chunk", "1"});
+    if (dry_run) argv.push_back("--dry-run");
+    auto refused = cluster().run(argv, 60);
+    ASSERT_TRUE(refused) << refused.error().message;
+    EXPECT_EQ(refused->exit_code, 2) << dry_run << ": " << refused->err;
+    for (const char* part : {"40 array tasks", "MaxArraySize is 20", "--chunk 2"}) {
+      EXPECT_NE(refused->err.find(part), std::string::npos) << dry_run << ": " << refused->err;
+    }
+    EXPECT_FALSE(fs::exists(out)) << "written although refused";
+  }
+  auto queue = cluster().run({"squeue", "-h", "-o", "%i"});
+  ASSERT_TRUE(queue && queue->succeeded());
+  EXPECT_EQ(queue->out, "") << "submitted although refused";
+
+  std::vector<std::string> argv = args;
+  argv.insert(argv.end(), {"--chunk", "2", "--sbatch-arg=--hold"});
+  auto taken = cluster().run(argv, 60);
+  ASSERT_TRUE(taken && taken->succeeded())
+      << (taken ? describe_failure(*taken) : taken.error().message);
+  auto state = load_farm(out);
+  ASSERT_TRUE(state) << state.error().message;
+  ASSERT_EQ(state->submissions.size(), 1u);
+  auto shown = cluster().run({"scontrol", "-o", "show", "job", state->submissions[0].render_job});
+  ASSERT_TRUE(shown && shown->succeeded());
+  auto tasks = parse_scontrol(shown->out);
+  ASSERT_TRUE(tasks) << tasks.error().message;
+  ASSERT_EQ(tasks->size(), 20u) << shown->out;
+  EXPECT_EQ(tasks->back().task_id, 19);
+  for (const std::string& job :
+       {state->submissions[0].render_job, state->submissions[0].assemble_job}) {
+    auto cancelled = cluster().run({"scancel", job});
+    EXPECT_TRUE(cancelled && cancelled->succeeded());
+  }
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ using Clock = std::chrono::steady_clock;
 const std::vector<std::string> kSlurmPrograms = {"munged",     "mungekey", "slurmctld", "slurmd",
                                                  "slurmstepd", "sbatch",   "squeue",    "sinfo",
                                                  "scontrol",   "scancel",  "sacct"};
-const std::vector<std::string> kAccountingPrograms = {"slurmdbd", "mariadbd"};
+const std::vector<std::string> kAccountingPrograms = {"slurmdbd", "mariadbd", "sacctmgr"};
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -339,6 +339,7 @@ Expected<void> SlurmCluster::launch(const SlurmClusterOptions& o) {
   // Tasks start on the 1 s background tick instead of the default 3 s beat.
   conf += "SchedulerType=sched/backfill\nSchedulerParameters=batch_sched_delay=0\n";
   conf += "ReturnToService=2\nSlurmctldTimeout=30\nSlurmdTimeout=30\n";
+  if (o.max_array_size > 0) conf += "MaxArraySize=" + std::to_string(o.max_array_size) + "\n";
   std::string nodes;
   for (int n = 1; n <= o.nodes; ++n) {
     conf += "NodeName=n" + std::to_string(n) + " NodeHostname=" + hostname +

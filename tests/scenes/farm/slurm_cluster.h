@@ -32,9 +32,10 @@
 namespace xanim::farm::test {
 
 struct SlurmClusterOptions {
-  int nodes = 2;           // virtual nodes n1..nN
-  int cpus_per_node = 1;   // CPUs each node offers (this machine has 2 cores)
-  bool accounting = true;  // slurmdbd + mariadbd, so that sacct reports jobs
+  int nodes = 2;            // virtual nodes n1..nN
+  int cpus_per_node = 1;    // CPUs each node offers (this machine has 2 cores)
+  bool accounting = true;   // slurmdbd + mariadbd, so that sacct reports jobs
+  long max_array_size = 0;  // slurm.conf's MaxArraySize; 0 = Slurm's default (1001)
 };
 
 class SlurmCluster {

@@ -185,6 +185,7 @@ TEST(SubmitFarm, MissingSbatchSaysWhatToInstall) {
   EXPECT_EQ(submitted.error().message,
             "xanim-test-no-sbatch: command not found (Slurm's client programs must be installed "
             "and in PATH; on Debian: apt-get install slurm-client)");
+  EXPECT_EQ(submitted.error().kind, ErrorKind::external);
   EXPECT_TRUE(state.submissions.empty());
 }
 
@@ -199,21 +200,71 @@ TEST(SubmitFarm, FailingSbatchGivesItsMessage) {
   EXPECT_EQ(submitted.error().message,
             "sbatch (render chunks) failed: exit code 1: sbatch: error: Batch job submission "
             "failed: Invalid partition name specified");
+  EXPECT_EQ(submitted.error().kind, ErrorKind::external);
   EXPECT_TRUE(load_farm(state.plan.out_dir)->submissions.empty());
 }
 
-TEST(SubmitFarm, RefusesFramesBeyondMaxArraySizeBeforeSubmitting) {
+// The decision on the numbers: task ids 0 .. MaxArraySize - 1, so at most MaxArraySize
+// chunks; the message names the smallest chunk size that fits.
+TEST(CheckArraySize, AtMostMaxArraySizeChunks) {
   FakeSlurm fake;
-  fake.program("scontrol", "echo 'MaxArraySize            = 40'");
+  FarmState state = fake.state();  // frames 0-47 in 6 chunks of 8
+  EXPECT_TRUE(check_array_size(state.plan, 6));
+  EXPECT_TRUE(check_array_size(state.plan, 1001));
+  auto refused = check_array_size(state.plan, 5);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().kind, ErrorKind::usage);
+  EXPECT_EQ(refused.error().message,
+            "frames 0-47 in chunks of 8 make 6 array tasks (ids 0-5), but this cluster's "
+            "MaxArraySize is 5 (ids 0-4): give --chunk 10 or more (5 tasks), or ask the "
+            "administrator to raise MaxArraySize in slurm.conf");
+  // 3000 frames one a task at the default 1001: chunks of 3 make 1000 tasks.
+  FarmRequest r = state.plan.request;
+  r.frames = {0, 2999};
+  r.chunk_size = 1;
+  auto long_shot = plan_farm(r);
+  ASSERT_TRUE(long_shot) << long_shot.error().message;
+  EXPECT_NE(check_array_size(*long_shot, 1001)
+                .error()
+                .message.find("3000 array tasks (ids 0-2999), but this cluster's MaxArraySize is "
+                              "1001 (ids 0-1000): give --chunk 3 or more (1000 tasks)"),
+            std::string::npos);
+  r.chunk_size = 3;
+  EXPECT_TRUE(check_array_size(*plan_farm(r), 1001));
+}
+
+TEST(SubmitFarm, RefusesMoreChunksThanMaxArraySizeBeforeSubmitting) {
+  FakeSlurm fake;
+  fake.program("scontrol", "echo 'MaxArraySize            = 5'");
   fake.program("sbatch", "echo 99");
-  FarmState state = fake.state();  // chunks start at 0, 8, ..., 40
+  FarmState state = fake.state();  // 6 chunks
   auto submitted = submit_farm(state, fake.tools());
   ASSERT_FALSE(submitted);
-  EXPECT_EQ(submitted.error().message,
-            "frame 40 would be the array task id of its chunk, but this cluster's MaxArraySize "
-            "is 40 (task ids must be below it): render frames below 40, or ask the "
-            "administrator to raise MaxArraySize in slurm.conf");
+  EXPECT_EQ(submitted.error().kind, ErrorKind::usage);
+  EXPECT_NE(submitted.error().message.find("6 array tasks (ids 0-5), but this cluster's "
+                                           "MaxArraySize is 5"),
+            std::string::npos)
+      << submitted.error().message;
   for (const std::string& line : fake.call_lines()) EXPECT_NE(line.rfind("sbatch", 0), 0u);
+}
+
+// scontrol show config, as the real one prints it (slurm_behaviour_test reads the real one).
+TEST(QueryMaxArraySize, FromScontrolOrWhyNot) {
+  FakeSlurm fake;
+  fake.program("scontrol",
+               "printf 'Configuration data as of 2026-12-23T10:00:00\\nMaxArrayTaskLimit = 3\\n"
+               "MaxArraySize            = 1001\\nMaxJobCount = 10000\\n'");
+  EXPECT_EQ(*query_max_array_size(fake.tools()), 1001);
+  fake.program("scontrol",
+               "echo 'slurm_load_ctl_conf error: Unable to contact slurm controller' >&2; exit 1");
+  auto unknown = query_max_array_size(fake.tools());
+  ASSERT_FALSE(unknown);
+  EXPECT_EQ(unknown.error().kind, ErrorKind::external);
+  EXPECT_NE(unknown.error().message.find("Unable to contact slurm controller"), std::string::npos);
+  // Unknown: sbatch judges.
+  fake.program("sbatch", "echo 5");
+  FarmState state = fake.state();
+  EXPECT_TRUE(submit_farm(state, fake.tools()));
 }
 
 TEST(SubmitFarm, SubmitsTheArrayThenTheAssemblyAfterOk) {
@@ -226,7 +277,7 @@ TEST(SubmitFarm, SubmitsTheArrayThenTheAssemblyAfterOk) {
   ASSERT_TRUE(submitted) << submitted.error().message;
   EXPECT_EQ(submitted->render_job, "101");
   EXPECT_EQ(submitted->assemble_job, "102");
-  EXPECT_EQ(submitted->chunk_firsts, (std::vector<long>{0, 8, 16, 24, 32, 40}));
+  EXPECT_EQ(submitted->chunks, (std::vector<long>{0, 1, 2, 3, 4, 5}));
   EXPECT_EQ(fake.call_lines(), (std::vector<std::string>{
                                    "scontrol|show|config",
                                    "sbatch|--parsable|" + state.plan.render_script_path().string(),
@@ -251,6 +302,7 @@ TEST(SubmitFarm, ArrayRecordedWhenTheAssemblyFails) {
   EXPECT_EQ(submitted.error().message,
             "render job 7 was submitted, the assembly job was not: sbatch (assembly) failed: "
             "exit code 1: sbatch: error: boom");
+  EXPECT_EQ(submitted.error().kind, ErrorKind::external);
   const auto recorded = load_farm(state.plan.out_dir)->submissions;
   ASSERT_EQ(recorded.size(), 1u);
   EXPECT_EQ(recorded[0].render_job, "7");
@@ -262,23 +314,32 @@ TEST(ResubmitFarm, PointsAWaitingAssemblyAtTheNewTasksAndTheLiveOnes) {
   fake.program("sbatch", "echo 15");
   fake.program("squeue", "echo PENDING");
   FarmState state = fake.state();
-  state.submissions.push_back({"12", {0, 8, 16, 24, 32, 40}, "13", "2026-12-17T16:00:00Z"});
-  // Chunks 0 and 8 failed, 16 still runs, the rest are done.
-  const std::vector<TaskRecord> live = {{"12", 16, "RUNNING", "", "", "squeue"}};
-  // A damaged frame is moved aside so that --skip-existing renders it again.
+  state.submissions.push_back({"12", {0, 1, 2, 3, 4, 5}, "13", "2026-12-17T16:00:00Z"});
+  // Chunks 0 and 1 failed, 2 still runs, the rest are done.
+  const std::vector<TaskRecord> live = {{"12", 2, "RUNNING", "", "", "squeue"}};
+  // A damaged frame and another job's are moved aside, so nothing of them is lost.
   fs::create_directories(state.plan.out_dir);
   const std::string damaged = state.plan.frame_path(9);
+  const std::string other = state.plan.frame_path(3);
   test::write_file(damaged, "not an exr");
-  auto resubmitted = resubmit_farm(state, {8, 0}, live, {damaged}, fake.tools());
+  test::write_file(damaged + ".damaged", "an earlier one");
+  test::write_file(other, "another job's");
+  auto resubmitted =
+      resubmit_farm(state, {1, 0}, live,
+                    {{9, damaged, FrameState::incomplete, "cut"},
+                     {3, other, FrameState::other_job, "xanim:spp is 4 there, 1 here"}},
+                    fake.tools());
   ASSERT_TRUE(resubmitted) << resubmitted.error().message;
-  EXPECT_EQ(*resubmitted, (Submission{"15", {0, 8}, "13", resubmitted->submitted_utc}));
+  EXPECT_EQ(*resubmitted, (Submission{"15", {0, 1}, "13", resubmitted->submitted_utc}));
   EXPECT_EQ(fake.call_lines(),
             (std::vector<std::string>{
                 "scontrol|show|config",
-                "sbatch|--parsable|--array=0-8:8%2|" + state.plan.render_script_path().string(),
-                "squeue|-h|-j|13|-o|%T", "scontrol|update|JobId=13|Dependency=afterok:12_16:15"}));
+                "sbatch|--parsable|--array=0-1%2|" + state.plan.render_script_path().string(),
+                "squeue|-h|-j|13|-o|%T", "scontrol|update|JobId=13|Dependency=afterok:12_2:15"}));
   EXPECT_FALSE(fs::exists(damaged));
-  EXPECT_EQ(test::read_file(damaged + ".damaged"), "not an exr");
+  EXPECT_EQ(test::read_file(damaged + ".damaged"), "an earlier one");
+  EXPECT_EQ(test::read_file(damaged + ".damaged-2"), "not an exr");
+  EXPECT_EQ(test::read_file(other + ".other-job"), "another job's");
   EXPECT_EQ(load_farm(state.plan.out_dir)->submissions.size(), 2u);
 }
 
@@ -287,24 +348,48 @@ TEST(ResubmitFarm, SubmitsANewAssemblyWhenNoneWaits) {
   fake.program("sbatch", "n=$(grep -c '^sbatch' '" + fake.calls.string() + "'); echo $((20 + n))");
   fake.program("squeue", "echo 'slurm_load_jobs error: Invalid job id specified' >&2; exit 1");
   FarmState state = fake.state();
-  state.submissions.push_back({"12", {0, 8, 16, 24, 32, 40}, "13", "2026-12-17T16:00:00Z"});
-  auto resubmitted = resubmit_farm(state, {40}, {}, {}, fake.tools());
+  state.submissions.push_back({"12", {0, 1, 2, 3, 4, 5}, "13", "2026-12-17T16:00:00Z"});
+  auto resubmitted = resubmit_farm(state, {5}, {}, {}, fake.tools());
   ASSERT_TRUE(resubmitted) << resubmitted.error().message;
   EXPECT_EQ(resubmitted->render_job, "21");
   EXPECT_EQ(resubmitted->assemble_job, "22");
   const std::vector<std::string> calls = fake.call_lines();
   ASSERT_EQ(calls.size(), 4u);
-  EXPECT_EQ(calls[1], "sbatch|--parsable|--array=40%2|" + state.plan.render_script_path().string());
+  EXPECT_EQ(calls[1], "sbatch|--parsable|--array=5%2|" + state.plan.render_script_path().string());
   EXPECT_EQ(calls[3], "sbatch|--parsable|--dependency=afterok:21|" +
                           state.plan.assemble_script_path().string());
+}
+
+// A version 1 record's render.sbatch takes first frames: its chunks go again by first frame.
+TEST(ResubmitFarm, VersionOneRecordsResubmitByFirstFrame) {
+  FakeSlurm fake;
+  fake.program("sbatch", "echo 30");
+  fake.program("squeue", "echo PENDING");
+  FarmState state = fake.state();
+  state.task_ids = TaskIds::first_frame;
+  state.submissions.push_back({"12", {0, 1, 2, 3, 4, 5}, "13", "2026-12-17T16:00:00Z"});
+  auto resubmitted = resubmit_farm(state, {1, 2, 3, 5}, {}, {}, fake.tools());
+  ASSERT_TRUE(resubmitted) << resubmitted.error().message;
+  EXPECT_EQ(fake.call_lines()[1],
+            "sbatch|--parsable|--array=8-24:8,40%2|" + state.plan.render_script_path().string());
+  // And it is not submitted whole: its scripts are written again first.
+  FakeSlurm unsubmitted;
+  FarmState fresh = unsubmitted.state();
+  fresh.task_ids = TaskIds::first_frame;
+  auto submitted = submit_farm(fresh, unsubmitted.tools());
+  ASSERT_FALSE(submitted);
+  EXPECT_NE(submitted.error().message.find("written by an older xanim (version 1"),
+            std::string::npos);
 }
 
 TEST(ResubmitFarm, RejectsChunksThatDoNotExist) {
   FakeSlurm fake;
   FarmState state = fake.state();
   EXPECT_EQ(resubmit_farm(state, {}, {}, {}, fake.tools()).error().message, "no chunk to resubmit");
-  EXPECT_EQ(resubmit_farm(state, {3}, {}, {}, fake.tools()).error().message,
-            "frame 3 is not the first frame of a chunk");
+  EXPECT_EQ(resubmit_farm(state, {6}, {}, {}, fake.tools()).error().message,
+            "chunk 6 does not exist (chunks 0-5)");
+  EXPECT_EQ(resubmit_farm(state, {-1, 2}, {}, {}, fake.tools()).error().message,
+            "chunk -1 does not exist (chunks 0-5)");
   EXPECT_FALSE(fs::exists(fake.calls));
 }
 
