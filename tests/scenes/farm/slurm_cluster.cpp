@@ -367,9 +367,14 @@ Expected<void> SlurmCluster::launch(const SlurmClusterOptions& o) {
         db / "mariadbd.log", {});
     if (!server) return unexpected(server.error());
     mariadbd_pid_ = *server;
-    if (!wait_until([&] { return fs::exists(db / "mysql.sock") || finished(mariadbd_pid_); }, 30) ||
+    // The socket appears before the server answers queries; a slurmdbd started in between
+    // fails ("We should have gotten a result", seen under load): wait for the server's word.
+    const auto ready = [&] {
+      return read_text(db / "mariadbd.log").find("ready for connections") != std::string::npos;
+    };
+    if (!wait_until([&] { return ready() || finished(mariadbd_pid_); }, 30) || !ready() ||
         !fs::exists(db / "mysql.sock")) {
-      return unexpected("mariadbd did not open its socket");
+      return unexpected("mariadbd did not become ready for connections");
     }
     std::string dbd;
     dbd += "AuthType=auth/munge\nAuthInfo=socket=" + socket + "\n";
