@@ -47,8 +47,10 @@ void write_text(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-CliRun xanim(const std::vector<std::string>& args) {
-  return xanim::test_support::run_program(XANIM_BINARY, args);
+// `env`: variables set (or replaced) on top of this process's environment.
+CliRun xanim(const std::vector<std::string>& args,
+             const xanim::test_support::Environment& env = {}) {
+  return xanim::test_support::run_program(XANIM_BINARY, args, env);
 }
 
 bool contains(const std::string& text, const std::string& part) {
@@ -454,7 +456,7 @@ TEST(CliFarm, DryRunPrintsTheScriptsAndWritesNothing) {
   CliRun r = xanim({"farm", "slurm", dir / "a.x", "--chunk", "20", "--size", "32x24", "--out",
                     dir / "o/f.####.exr", "--preview", dir / "o/p.mp4", "--dry-run"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(contains(r.out, "#SBATCH --array=0-40:20")) << r.out;
+  EXPECT_TRUE(contains(r.out, "#SBATCH --array=0-2\n")) << r.out;  // task ids: chunk indices
   EXPECT_TRUE(contains(r.out, "--size 32x24")) << r.out;
   EXPECT_TRUE(contains(r.out, "assemble " + dir / "o" + " --preview " + dir / "o/p.mp4")) << r.out;
   EXPECT_FALSE(fs::exists(dir / "o"));
@@ -468,6 +470,100 @@ TEST(CliFarm, DryRunPrintsTheScriptsAndWritesNothing) {
   r = xanim({"farm", "status", dir / "nowhere"});
   EXPECT_EQ(r.code, 3);
   EXPECT_TRUE(contains(r.err, "farm.json")) << r.err;
+  r = xanim(
+      {"farm", "slurm", dir / "a.x", "--chunk", "20", "--dry-run", "--write-only", dir / "w"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(dir / "w"));
+}
+
+// Fake Slurm client programs in DIR/bin, for farm commands run without a cluster (the Slurm
+// suites of tests/scenes/farm run them against a real one): sbatch prints `sbatch_body`'s
+// output (a job id by default), scontrol the default MaxArraySize, squeue and sacct nothing.
+std::vector<std::pair<std::string, std::string>> fake_slurm(
+    const TempDir& dir, const std::string& sbatch_body = "echo 42") {
+  fs::create_directories(dir / "bin");
+  const std::vector<std::pair<std::string, std::string>> programs = {
+      {"sbatch", sbatch_body},
+      {"scontrol", "echo 'MaxArraySize            = 1001'"},
+      {"squeue", "exit 0"},
+      {"sacct", "exit 0"}};
+  for (const auto& [name, body] : programs) {
+    const fs::path program = fs::path(dir / "bin") / name;
+    write_text(program, "#!/bin/bash\n" + body + "\n");
+    fs::permissions(program, fs::perms::owner_all);
+  }
+  const char* path = std::getenv("PATH");
+  return {{"PATH", dir / "bin" + ":" + (path ? path : "/usr/bin:/bin")}};
+}
+
+// A submission sbatch refuses exits with the submission code (6), not a frame's failure (1).
+TEST(CliFarm, FailedSbatchExitsWithTheSubmissionCode) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const auto env = fake_slurm(
+      dir, "echo 'sbatch: error: Batch job submission failed: Invalid account' >&2; exit 1");
+  const CliRun r = xanim({"farm", "slurm", dir / "a.x", "--chunk", "20", "--size", "32x24", "--out",
+                          dir / "o/f.####.exr"},
+                         env);
+  EXPECT_EQ(r.code, 6) << r.err;
+  EXPECT_TRUE(contains(r.err, "Invalid account")) << r.err;
+}
+
+// `assemble` and `farm status` trust a frame only when it is whole and this job's: another job's
+// frame under a frame's name (here rendered at 2 spp) is named, and nothing is assembled.
+TEST(CliFarm, AssembleAndStatusRefuseAnotherJobsFrame) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const auto env = fake_slurm(dir);
+  CliRun r = xanim({"farm", "slurm", dir / "a.x", "--chunk", "3", "--frames", "0-5", "--size",
+                    "32x24", "--spp", "1", "--out", dir / "o/a.####.exr"},
+                   env);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // What the two tasks render, done here by hand.
+  r = xanim({"render", dir / "a.x", "--size", "32x24", "--spp", "1", "--out", dir / "o/a.####.exr",
+             "--frames", "0-5", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = xanim({"render", dir / "a.x", "--size", "32x24", "--spp", "2", "--out",
+             dir / "other/a.####.exr", "--frames", "4", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  fs::copy_file(dir / "other/a.0004.exr", dir / "o/a.0004.exr",
+                fs::copy_options::overwrite_existing);
+
+  r = xanim({"assemble", dir / "o", "--preview", dir / "o/p.mp4"});
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_TRUE(contains(r.err, "frame 4")) << r.err;
+  EXPECT_TRUE(contains(r.err, "xanim:spp")) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o/p.mp4"));
+  r = xanim({"farm", "status", dir / "o"}, env);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "1 done")) << r.out;
+  EXPECT_TRUE(contains(r.out, "another job")) << r.out;
+  EXPECT_TRUE(contains(r.out, "xanim:spp")) << r.out;
+}
+
+// More chunks than the cluster's MaxArraySize (here a fake scontrol's 2) are refused before
+// anything is written or submitted, --dry-run included, naming the --chunk that fits.
+TEST(CliFarm, MoreChunksThanMaxArraySizeAreAUsageError) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  auto env = fake_slurm(dir);
+  write_text(fs::path(dir / "bin") / "scontrol", "#!/bin/bash\necho 'MaxArraySize = 2'\n");
+  for (const bool dry_run : {true, false}) {
+    std::vector<std::string> args = {"farm", "slurm", dir / "a.x",         "--chunk",
+                                     "20",   "--out", dir / "o/f.####.exr"};  // 3 chunks
+    if (dry_run) args.push_back("--dry-run");
+    const CliRun r = xanim(args, env);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_TRUE(contains(r.err,
+                         "make 3 array tasks (ids 0-2), but this cluster's MaxArraySize "
+                         "is 2 (ids 0-1): give --chunk 30 or more (2 tasks)"))
+        << r.err;
+    EXPECT_FALSE(fs::exists(dir / "o"));
+  }
+  const CliRun r = xanim(
+      {"farm", "slurm", dir / "a.x", "--chunk", "30", "--out", dir / "o/f.####.exr", "--dry-run"},
+      env);
+  EXPECT_EQ(r.code, 0) << r.err;
 }
 
 // The README's GNU parallel recipe, run as written but on this machine only (":"), for a small
@@ -1431,6 +1527,66 @@ TEST(CliRender, KilledRenderResumesWithSkipExisting) {
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_TRUE(xanim::test::read_bytes(dir / "o/a.0029.exr") ==
               xanim::test::read_bytes(dir / "p/a.0029.exr"));
+}
+
+// --skip-existing keeps a frame only when its EXR is whole and this job's: a frame cut short (a
+// copy interrupted) and another job's frame under the same name (2 spp, not 1) are rendered
+// again, the progress line says why, and the preview movie gets every frame.
+TEST(CliRender, SkipExistingRendersTruncatedAndOtherJobsFramesAgain) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  auto job = [&](const std::string& spp, const std::string& frames, const std::string& out) {
+    return std::vector<std::string>{"render", dir / "a.x", "--frames", frames,  "--size",
+                                    "32x24",  "--spp",     spp,        "--out", out};
+  };
+  std::vector<std::string> args = job("1", "0-5", dir / "fresh/a.####.exr");
+  args.push_back("--quiet");
+  ASSERT_EQ(xanim(args).code, 0);
+  args = job("1", "0-5", dir / "o/a.####.exr");
+  args.push_back("--quiet");
+  ASSERT_EQ(xanim(args).code, 0);
+  const std::string frame2 = xanim::test::read_bytes(dir / "o/a.0002.exr");
+  write_text(dir / "o/a.0002.exr", frame2.substr(0, frame2.size() / 2));
+  args = job("2", "4", dir / "other/a.####.exr");
+  args.push_back("--quiet");
+  ASSERT_EQ(xanim(args).code, 0);
+  fs::copy_file(dir / "other/a.0004.exr", dir / "o/a.0004.exr",
+                fs::copy_options::overwrite_existing);
+
+  args = job("1", "0-5", dir / "o/a.####.exr");
+  args.insert(args.end(), {"--skip-existing", "--preview", dir / "o/p.mp4"});
+  const CliRun r = xanim(args);
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_TRUE(contains(r.out, "rendered 2 frames, skipped 4")) << r.out;
+  std::istringstream lines(r.out);
+  std::string line2, line4;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.starts_with("frame 2 ")) line2 = line;
+    if (line.starts_with("frame 4 ")) line4 = line;
+  }
+  EXPECT_TRUE(contains(line2, "rendered again")) << r.out;
+  EXPECT_TRUE(contains(line2, "damaged")) << r.out;
+  EXPECT_TRUE(contains(line4, "rendered again")) << r.out;
+  EXPECT_TRUE(contains(line4, "another job")) << r.out;
+  EXPECT_TRUE(contains(line4, "xanim:spp is 2 there, 1 in this job")) << r.out;
+  for (const char* frame : {"0002", "0004"}) {
+    const std::string name = std::string("a.") + frame + ".exr";
+    EXPECT_TRUE(xanim::test::read_bytes(fs::path(dir / "o") / name) ==
+                xanim::test::read_bytes(fs::path(dir / "fresh") / name))
+        << name << " was not rendered again";
+  }
+  // The movie, as ffprobe reads it: all six frames.
+  const std::string probe =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames -of default=nw=1:nk=1 '" +
+      dir / "o/p.mp4" + "' 2>&1";
+  std::string frames;
+  if (FILE* pipe = ::popen(probe.c_str(), "r")) {
+    char buf[128];
+    while (std::fgets(buf, sizeof buf, pipe)) frames += buf;
+    ::pclose(pipe);
+  }
+  EXPECT_EQ(frames, "6\n");
 }
 
 TEST(CliRender, InterruptStopsBetweenFramesWithItsExitCode) {

@@ -19,7 +19,7 @@ namespace xanim::test_support {
 namespace fs = std::filesystem;
 
 pid_t spawn_program(const std::string& program, const std::vector<std::string>& args,
-                    const fs::path& out, const fs::path& err) {
+                    const fs::path& out, const fs::path& err, const Environment& env) {
   std::vector<std::string> all = {program};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -32,8 +32,19 @@ pid_t spawn_program(const std::string& program, const std::vector<std::string>& 
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> entries;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    bool replaced = false;
+    for (const auto& [name, value] : env) replaced = replaced || entry.starts_with(name + "=");
+    if (!replaced) entries.push_back(entry);
+  }
+  for (const auto& [name, value] : env) entries.push_back(name + "=" + value);
+  std::vector<char*> envp;
+  for (std::string& e : entries) envp.push_back(e.data());
+  envp.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) ADD_FAILURE() << "cannot start " << argv[0];
   return rc == 0 ? pid : -1;
@@ -46,12 +57,14 @@ int wait_for(pid_t pid) {
   return 128 + WTERMSIG(status);
 }
 
-CliRun run_program(const std::string& program, const std::vector<std::string>& args) {
+CliRun run_program(const std::string& program, const std::vector<std::string>& args,
+                   const Environment& env) {
   static int counter = 0;
   const fs::path base = fs::temp_directory_path() / ("xanim-cli-" + std::to_string(::getpid()) +
                                                      "-" + std::to_string(counter++));
   CliRun r;
-  const pid_t pid = spawn_program(program, args, base.string() + ".out", base.string() + ".err");
+  const pid_t pid =
+      spawn_program(program, args, base.string() + ".out", base.string() + ".err", env);
   if (pid < 0) return r;
   r.code = wait_for(pid);
   r.out = read_bytes(base.string() + ".out");

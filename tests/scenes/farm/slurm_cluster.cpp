@@ -30,7 +30,7 @@ using Clock = std::chrono::steady_clock;
 const std::vector<std::string> kSlurmPrograms = {"munged",     "mungekey", "slurmctld", "slurmd",
                                                  "slurmstepd", "sbatch",   "squeue",    "sinfo",
                                                  "scontrol",   "scancel",  "sacct"};
-const std::vector<std::string> kAccountingPrograms = {"slurmdbd", "mariadbd"};
+const std::vector<std::string> kAccountingPrograms = {"slurmdbd", "mariadbd", "sacctmgr"};
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -339,6 +339,7 @@ Expected<void> SlurmCluster::launch(const SlurmClusterOptions& o) {
   // Tasks start on the 1 s background tick instead of the default 3 s beat.
   conf += "SchedulerType=sched/backfill\nSchedulerParameters=batch_sched_delay=0\n";
   conf += "ReturnToService=2\nSlurmctldTimeout=30\nSlurmdTimeout=30\n";
+  if (o.max_array_size > 0) conf += "MaxArraySize=" + std::to_string(o.max_array_size) + "\n";
   std::string nodes;
   for (int n = 1; n <= o.nodes; ++n) {
     conf += "NodeName=n" + std::to_string(n) + " NodeHostname=" + hostname +
@@ -366,9 +367,14 @@ Expected<void> SlurmCluster::launch(const SlurmClusterOptions& o) {
         db / "mariadbd.log", {});
     if (!server) return unexpected(server.error());
     mariadbd_pid_ = *server;
-    if (!wait_until([&] { return fs::exists(db / "mysql.sock") || finished(mariadbd_pid_); }, 30) ||
+    // The socket appears before the server answers queries; a slurmdbd started in between
+    // fails ("We should have gotten a result", seen under load): wait for the server's word.
+    const auto ready = [&] {
+      return read_text(db / "mariadbd.log").find("ready for connections") != std::string::npos;
+    };
+    if (!wait_until([&] { return ready() || finished(mariadbd_pid_); }, 30) || !ready() ||
         !fs::exists(db / "mysql.sock")) {
-      return unexpected("mariadbd did not open its socket");
+      return unexpected("mariadbd did not become ready for connections");
     }
     std::string dbd;
     dbd += "AuthType=auth/munge\nAuthInfo=socket=" + socket + "\n";
