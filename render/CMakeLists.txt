@@ -26,6 +26,7 @@ add_library(xanim_render STATIC
   image_io.h
   image_module.cpp
   internal/image_module.h
+  internal/tile_loop.h
   limits.h
   mesh.cpp
   mesh.h
@@ -39,6 +40,7 @@ add_library(xanim_render STATIC
   skinning.h
   texture.cpp
   texture.h
+  tile_loop.cpp
   writer_queue.cpp
   writer_queue.h
 )
@@ -46,8 +48,9 @@ add_library(xanim::render ALIAS xanim_render)
 # The same values, but loops GCC can vectorise across a packet's lanes: sqrt without errno (with
 # errno it guards every sqrtss with a branch to the library call), and no floating-point traps
 # (which nothing here enables; assuming them, GCC keeps a branch for every comparison or divide
-# that only some lanes need, and gives up vectorising the loop).
-set_source_files_properties(renderer.cpp PROPERTIES COMPILE_OPTIONS
+# that only some lanes need, and gives up vectorising the loop). On both of the renderer's files,
+# so that the frame set-up computes with the options of the tile loop it feeds.
+set_source_files_properties(renderer.cpp tile_loop.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-fno-trapping-math")
 # Headers are included as "render/<file>.h".
 target_include_directories(xanim_render PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // PRIVATE to render/: the data a Scene shares with the renderer. Not part of the library's API;
-// only render/scene.cpp and render/renderer.cpp include it (each defines XANIM_RENDER_INTERNAL
-// first, as anim/internal/ does), and it refuses to compile anywhere else. Code outside render/
-// reaches Embree through Scene::embree_scene().
+// only render/scene.cpp and the renderer (render/renderer.cpp, render/tile_loop.cpp and the
+// tile loop's private headers) include it (each .cpp defines XANIM_RENDER_INTERNAL first, as
+// anim/internal/ does), and it refuses to compile anywhere else. Code outside render/ reaches
+// Embree through Scene::embree_scene().
 #pragma once
 
 #ifndef XANIM_RENDER_INTERNAL
@@ -42,7 +43,7 @@ struct MeshRecord {
   Box object_bounds;
   // Some material that blends (Material::alpha_blend) has a diffuse alpha, texture alpha or
   // vertex-colour alpha below 1: the mesh's Embree geometry gets the occlusion filter that lets
-  // shadow and AO rays through (renderer.cpp). Opaque meshes have no filter, so their shadow
+  // shadow and AO rays through (tile_loop.cpp). Opaque meshes have no filter, so their shadow
   // rays cost what they always did.
   bool may_be_transparent = false;
   // The rigid prototype, created on first rigid use; `built` once committed.
@@ -90,11 +91,11 @@ struct InstanceRecord {
 
 // Opacity of a mesh's surface at barycentrics (u, v) of triangle `prim`: diffuse.a x texture
 // alpha x vertex-colour alpha where its material blends, else 1 (render/mesh.h). Defined in
-// renderer.cpp; scene.cpp installs the occlusion filter that calls it.
+// tile_loop.cpp; scene.cpp installs the occlusion filter that calls it.
 float surface_opacity(const MeshRecord& mesh, uint32_t prim, float u, float v);
 
 // The Embree occluded-filter function installed on geometry of meshes that may be transparent
-// (geometry user data: the MeshRecord). Defined in renderer.cpp.
+// (geometry user data: the MeshRecord). Defined in tile_loop.cpp.
 void transparent_occlusion_filter(const RTCFilterFunctionNArguments* args);
 
 struct SceneData {
