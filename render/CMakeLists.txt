@@ -25,7 +25,11 @@ add_library(xanim_render STATIC
   image_io.cpp
   image_io.h
   image_module.cpp
+  internal/camera_rays.h
   internal/image_module.h
+  internal/lane_shading.h
+  internal/light_rays.h
+  internal/sample_lanes.h
   internal/tile_loop.h
   limits.h
   mesh.cpp

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // PRIVATE to render/: what render/renderer.cpp (settings, frame set-up, the parallel loop over
 // tiles) hands to render/tile_loop.cpp (the tracing and shading of a tile): the per-render
-// constants, a tile, the ray counters, and the tile loop's two entry points.
+// constants, a tile, the ray counters, and the tile loop's two entry points. The hot code itself
+// is in the other render/internal/ headers, which only tile_loop.cpp includes.
 //
 // Only those two files include this header (each defines XANIM_RENDER_INTERNAL first); it
 // refuses to compile anywhere else.
@@ -77,7 +78,7 @@ bool render_tile(const FrameContext& f, const TileRect& r, int packet_width,
 // render_tile computes them, in sample order (trace_pixel in render/renderer.h).
 std::vector<SampleTrace> trace_pixel_samples(const FrameContext& f, int x, int y);
 
-// Used by both files; internal linkage, like the hot code in tile_loop.cpp.
+// Used by both files; internal linkage, like the rest of the hot code.
 namespace {
 
 // std::fmax(0.0f, v) without the library call GCC emits for fmaxf on baseline x86-64: the same

@@ -1,0 +1,198 @@
+// SPDX-License-Identifier: MIT
+// PRIVATE to render/: the light rays, the key light's shadow rays and the sky's ambient-occlusion
+// rays. Their directions and pass-or-block keys, the hand-over of those keys to Embree's
+// occlusion filter (transparent_occlusion_filter, render/tile_loop.cpp), and occlusion queries
+// one by one (occluded1) or as packets over a packet's lanes (OcclusionPacket).
+//
+// Only render/tile_loop.cpp includes this header (defining XANIM_RENDER_INTERNAL first); it
+// refuses to compile anywhere else. Everything here has internal linkage (an unnamed namespace)
+// on purpose: the compiler then inlines, clones and register-allocates it inside the three
+// render_tile clones as if it were written in tile_loop.cpp, with tile_loop.cpp's compile options.
+#pragma once
+
+#ifndef XANIM_RENDER_INTERNAL
+#error "render/internal/ headers are private to render/: include render/renderer.h instead"
+#endif
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include <embree3/rtcore.h>
+#include <glm/glm.hpp>
+
+#include "render/internal/camera_rays.h"
+#include "render/internal/sample_lanes.h"
+#include "render/internal/tile_loop.h"
+#include "render/sampling.h"
+
+namespace xanim::render {
+namespace {
+
+// The pass-or-block keys of the occlusion rays this thread is tracing, indexed by ray id (0 for
+// a single ray, the lane for a packet), read by transparent_occlusion_filter; null outside
+// occlusion queries. Embree runs a query and its filter calls on the calling thread, so a
+// thread-local reaches the filter without extending Embree's context (whose `filter` field
+// Embree reserves for context filters: setting it on a scene without
+// RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION trips an assert in Debian's build). Anyone tracing
+// Scene::embree_scene() directly leaves it null and sees every surface as opaque.
+thread_local const uint32_t* occlusion_ray_keys = nullptr;
+
+class ScopedOcclusionKeys {
+ public:
+  explicit ScopedOcclusionKeys(const uint32_t* keys) : saved_(occlusion_ray_keys) {
+    occlusion_ray_keys = keys;
+  }
+  ~ScopedOcclusionKeys() { occlusion_ray_keys = saved_; }
+  ScopedOcclusionKeys(const ScopedOcclusionKeys&) = delete;
+  ScopedOcclusionKeys& operator=(const ScopedOcclusionKeys&) = delete;
+
+ private:
+  const uint32_t* saved_;
+};
+
+// `key` drives the pass-or-block choices at partly transparent surfaces (one random number per
+// ray and surface, see transparent_occlusion_filter).
+bool occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float tfar,
+               uint32_t key) {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  // Opaque scenes skip the hand-over entirely (no filter would read it).
+  const ScopedOcclusionKeys scoped_keys(f.see_through ? &key : nullptr);
+  RTCRay ray;
+  ray.org_x = org.x;
+  ray.org_y = org.y;
+  ray.org_z = org.z;
+  ray.tnear = 0.0f;
+  ray.dir_x = dir.x;
+  ray.dir_y = dir.y;
+  ray.dir_z = dir.z;
+  ray.time = 0.0f;
+  ray.tfar = tfar;
+  ray.mask = 0xffffffffu;
+  ray.id = 0;
+  ray.flags = 0;
+  rtcOccluded1(f.top, &ctx, &ray);
+  // Embree marks an occluded ray by setting tfar to -inf.
+  return ray.tfar < 0.0f;
+}
+
+// The key light's shadow-ray direction for this sample: the light's centre for hard shadows,
+// else a stratified point of its disc.
+glm::vec3 key_ray_direction(const FrameContext& f, uint32_t pixel_key, uint32_t sample) {
+  if (!(f.key_cos_max < 1.0f)) return f.key_dir;
+  const sampling::Sample2D s = sampling::stratified_2d(sample, static_cast<uint32_t>(f.spp),
+                                                       sampling::hash(pixel_key, kDimKeyLight));
+  const float cos_theta = 1.0f - s.x * (1.0f - f.key_cos_max);
+  const float sin_theta = std::sqrt(max0(1.0f - cos_theta * cos_theta));
+  const float phi = 2.0f * std::numbers::pi_v<float> * s.y;
+  return cos_theta * f.key_dir + sin_theta * (std::cos(phi) * f.key_t + std::sin(phi) * f.key_b);
+}
+
+// The pass-or-block keys of a sample's shadow ray and of its occlusion ray `ray` (0 in opaque
+// scenes, whose filter never reads them).
+inline uint32_t shadow_ray_key(const FrameContext& f, uint32_t pixel_key, uint32_t sample) {
+  return f.see_through ? sampling::hash(pixel_key, sample, kDimShadowOpacity) : 0u;
+}
+inline uint32_t sky_ray_key(const FrameContext& f, uint32_t pixel_key, uint32_t ray) {
+  return f.see_through ? sampling::hash(pixel_key, ray, kDimOcclusionOpacity) : 0u;
+}
+
+// Occlusion ray j of lane i's sky term (cosine-distributed around ns): false when the direction
+// is closed without tracing (into the surface, or the ground nearer than ao_distance).
+template <int N>
+bool sky_ray_direction(const FrameContext& f, const SampleLanes<N>& s, int i, uint32_t sample,
+                       uint32_t j, glm::vec3& dir) {
+  const uint32_t n = static_cast<uint32_t>(f.ao_samples);
+  const uint32_t total = n * static_cast<uint32_t>(f.spp);
+  const sampling::Sample2D u = sampling::stratified_2d(sample * n + j, total, s.sky_key[i]);
+  const float r = std::sqrt(u.x);
+  const float phi = 2.0f * std::numbers::pi_v<float> * u.y;
+  dir = r * std::cos(phi) * s.sky_t.at(i) + r * std::sin(phi) * s.sky_b.at(i) +
+        std::sqrt(max0(1.0f - u.x)) * s.ns.at(i);
+  // A shading normal tilted away from the geometric one can send rays into the surface.
+  if (glm::dot(dir, s.ng.at(i)) <= 0.0f) return false;
+  return !(ground_distance(f, s.p_off.at(i), dir) < f.ao_distance);
+}
+
+// Occlusion queries gathered over a packet's samples: each lane that asks gets its ray; lanes
+// that do not ask stay empty. Fewer than kPacketOcclusionMin rays go one by one, which is
+// cheaper than a packet traversal for a few live lanes (the verdicts agree up to the same rare
+// grazing rounding as packet and single camera rays).
+constexpr int kPacketOcclusionMin = 3;
+
+template <int N>
+class OcclusionPacket {
+ public:
+  // The Embree packet is filled in place. Only the origin, direction and tfar of a lane change
+  // between queries (Embree writes nothing else of an occlusion ray); the other fields are set
+  // here once, and every lane without a ray is an empty interval with finite data.
+  OcclusionPacket() {
+    for (int lane = 0; lane < N; ++lane) {
+      valid_[lane] = 0;
+      keys_[lane] = 0;
+      set_ray_lane(ray_, lane, glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f), -kInf);
+    }
+  }
+  // Empties every lane.
+  void clear() {
+    for (int lane = 0; lane < N; ++lane) {
+      valid_[lane] = 0;
+      ray_.tfar[lane] = -kInf;
+    }
+    count_ = 0;
+  }
+  // Gives `lane` a ray from `org` along `dir` over [0, tfar], with pass-or-block key `key`.
+  void add(int lane, const glm::vec3& org, const glm::vec3& dir, float tfar, uint32_t key) {
+    valid_[lane] = -1;
+    set_ray_segment(ray_, lane, org, dir, tfar);
+    keys_[lane] = key;
+    ++count_;
+  }
+  // Gives every lane whose `ask` is 1 a ray from org along dir over [0, tfar], and empties the
+  // others, in one vectorised pass; the asking lanes' keys are then set with set_key (read only
+  // in see-through scenes).
+  void fill(const int32_t* ask, const Vec3Array<N>& org, const Vec3Array<N>& dir, float tfar) {
+    int count = 0;
+    for (int lane = 0; lane < N; ++lane) {
+      valid_[lane] = ask[lane] ? -1 : 0;
+      set_ray_segment(ray_, lane, org.at(lane), dir.at(lane), ask[lane] ? tfar : -kInf);
+      count += ask[lane];
+    }
+    count_ = count;
+  }
+  void set_key(int lane, uint32_t key) { keys_[lane] = key; }
+  int count() const { return count_; }
+  // Traces the lanes given a ray since the last clear() or fill().
+  void trace(const FrameContext& f) {
+    if (count_ == 0) return;
+    if (count_ < kPacketOcclusionMin) {
+      for (int lane = 0; lane < N; ++lane) {
+        if (!valid_[lane]) continue;
+        if (occluded1(f, glm::vec3(ray_.org_x[lane], ray_.org_y[lane], ray_.org_z[lane]),
+                      glm::vec3(ray_.dir_x[lane], ray_.dir_y[lane], ray_.dir_z[lane]),
+                      ray_.tfar[lane], keys_[lane])) {
+          ray_.tfar[lane] = -kInf;  // as Embree marks an occluded ray
+        }
+      }
+      return;
+    }
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);  // incoherent: secondary rays
+    const ScopedOcclusionKeys scoped_keys(f.see_through ? keys_ : nullptr);
+    Packet<N>::occluded(valid_, f.top, &ctx, &ray_);
+  }
+  // After trace(), for a lane given a ray: whether something blocks it.
+  bool blocked(int lane) const { return ray_.tfar[lane] < 0.0f; }
+  // Whether `lane` was given a ray since the last clear() or fill().
+  bool asked(int lane) const { return valid_[lane] != 0; }
+
+ private:
+  alignas(64) typename Packet<N>::Ray ray_;
+  alignas(64) int valid_[N];
+  int count_ = 0;
+  uint32_t keys_[N];  // indexed by lane, which is the ray id the filter reads
+};
+
+}  // namespace
+}  // namespace xanim::render
