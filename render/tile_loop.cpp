@@ -91,6 +91,8 @@ inline void accumulate_aovs(TileAccum& acc, int local, const SampleLanes<N>& s, 
   }
 }
 
+// Sample `sample` of every pixel of the tile with single rays (PacketMode::single, and CPUs whose
+// Embree traces neither 8- nor 16-wide packets natively), added to `acc`.
 void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample, TileAccum& acc,
                        Counters& c, SingleLane& s) {
   for (int y = 0; y < r.h; ++y) {
@@ -247,6 +249,8 @@ template <int N>
       any_sky |= s.sky_rays[lane];
     }
 
+    // A packet has one ray per lane, so a sample's ao_samples occlusion rays take as many
+    // rounds: round j traces ray j of every lane.
     alignas(64) int open[N] = {};
     if (any_sky) {
       const uint32_t n = static_cast<uint32_t>(f.ao_samples);
@@ -309,7 +313,7 @@ class ScopedFtzDaz {
 // Compiled three times, picked at load time by the CPU (GCC's target_clones): for x86-64-v4
 // (AVX-512) and v3 (AVX2) the lane loops of the packet tracer, inlined here, vectorise 16 and 8
 // lanes wide. The values are the same on every CPU: floating-point contraction is off
-// (CMakeLists.txt), and vector divides and square roots round like scalar ones.
+// (the top-level CMakeLists.txt), and vector divides and square roots round like scalar ones.
 //
 // Returns whether every pixel of the tile came out finite.
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bool render_tile(

@@ -86,6 +86,9 @@ glm::vec3 primary_direction(const FrameContext& f, float px, float py) {
   return glm::normalize(f.forward + sx * f.right + sy * f.up);
 }
 
+// The root of every random number of pixel (x, y) in this frame, each dimension hashed from it
+// with its own kDim constant: a pixel's samples depend on (seed, frame, x, y) only, never on the
+// tile, the thread or the packet that traces them.
 inline uint32_t pixel_key(const FrameContext& f, int x, int y) {
   return sampling::hash(f.frame_key, static_cast<uint32_t>(x), static_cast<uint32_t>(y));
 }
@@ -99,6 +102,9 @@ inline glm::vec2 pixel_jitter(const sampling::StratifiedKey& key, uint32_t sampl
   return glm::vec2(s.x, s.y);
 }
 
+// The Embree packet types by width, and the pixel block a packet of camera rays covers: 4x2 or
+// 4x4, as square as the width allows, since rays of neighbouring pixels cross mostly the same
+// BVH nodes and a square block keeps them closest (the packet is traced as coherent).
 template <int N>
 struct Packet;
 template <>

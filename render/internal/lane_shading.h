@@ -35,7 +35,8 @@ bool is_black(const glm::vec3& v) {
   return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
 }
 
-// surface_tint's texture look-up and vertex-colour interpolation, out of line.
+// surface_tint's texture look-up and vertex-colour interpolation, out of line: surface_tint is
+// inlined into the camera-ray loop and calls it only for meshes with a texture or vertex colours.
 glm::vec4 interpolated_tint(const MeshRecord& mesh, const ShadeMaterial& sm, uint32_t prim, float u,
                             float v) {
   const glm::uvec3 tri = mesh.triangles[prim];
@@ -210,7 +211,8 @@ template <int N>
     s.key_ray[i] = key_lit & (gx * kd.x + gy * kd.y + gz * kd.z > 0.0f);
     s.sky_rays[i] = surface & sky_on;
   }
-  // The ground: lit from above, sky-occluded only where it is visible.
+  // The ground: lit from above, sky-occluded only where it is visible. Its lanes overwrite what
+  // the vector pass computed for them, in a scalar pass that packets without ground skip.
   const glm::vec3 up(0.0f, 1.0f, 0.0f);
   int32_t any_ground = 0;
   for (int i = 0; i < N; ++i) any_ground |= s.kind[i] == SampleKind::ground;
@@ -223,7 +225,8 @@ template <int N>
     s.key_ray[i] = s.key_lit[i] && glm::dot(up, kd) > 0.0f;
     s.sky_rays[i] = f.ground.mode == GroundMode::visible && sky_on;
   }
-  // Soft shadows: a point of the light's disc per sample.
+  // Soft shadows: a point of the light's disc per sample, one lane at a time (the disc point's
+  // sine and cosine are library calls, which do not vectorise).
   if (f.key_cos_max < 1.0f) {
     for (int i = 0; i < N; ++i) {
       if (!s.key_lit[i]) continue;

@@ -99,7 +99,10 @@ inline uint32_t sky_ray_key(const FrameContext& f, uint32_t pixel_key, uint32_t 
 }
 
 // Occlusion ray j of lane i's sky term (cosine-distributed around ns): false when the direction
-// is closed without tracing (into the surface, or the ground nearer than ao_distance).
+// is closed without tracing (into the surface, or the ground nearer than ao_distance). A stratified
+// point of the unit disc lifted onto the hemisphere (Malley's method) is cosine-distributed, so
+// the plain fraction of open rays estimates the cosine-weighted sky visibility that the sky term
+// multiplies in, with no weight per ray.
 template <int N>
 bool sky_ray_direction(const FrameContext& f, const SampleLanes<N>& s, int i, uint32_t sample,
                        uint32_t j, glm::vec3& dir) {
