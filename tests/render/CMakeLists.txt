@@ -27,7 +27,7 @@ gtest_discover_tests(xanim_render_tests
   PROPERTIES LABELS render
   DISCOVERY_TIMEOUT 60)
 
-# renderer.cpp's render_tile is compiled three times (x86-64-v4, v3 and the baseline) and the CPU
+# tile_loop.cpp's render_tile is compiled three times (x86-64-v4, v3 and the baseline) and the CPU
 # picks one at load time, so a host runs only one of them. The renderer's shading, lighting and
 # determinism tests run again under QEMU's user-mode emulator with CPUs that lack AVX-512
 # (Haswell: the v3 clone, 8-wide packets) and AVX (Nehalem: the baseline clone, single rays).
@@ -75,10 +75,17 @@ target_link_libraries(xanim_render_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(xanim_render_tests PRIVATE
   XANIM_IINFO="${XANIM_IINFO}" XANIM_OIIOTOOL="${XANIM_OIIOTOOL}")
 
-# render/internal/ is private to render/: a file outside it that includes scene_internal.h must
-# stop at the header's #error (the test fails if the guard goes).
-add_test(NAME RenderInternalHeaderIsPrivate
-  COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}
-          -include render/internal/scene_internal.h -x c++ /dev/null)
-set_tests_properties(RenderInternalHeaderIsPrivate PROPERTIES
-  PASS_REGULAR_EXPRESSION "headers are private to render/" LABELS render)
+# render/internal/ is private to render/: a file outside it that includes any of its headers must
+# stop at that header's own #error (a test per header, found by glob, fails if its guard goes, even
+# when a header it includes still has one).
+file(GLOB xanim_render_internal_headers CONFIGURE_DEPENDS
+     "${PROJECT_SOURCE_DIR}/render/internal/*.h")
+foreach(header ${xanim_render_internal_headers})
+  get_filename_component(name ${header} NAME_WE)
+  add_test(NAME RenderInternalHeaderIsPrivate.${name}
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -Wfatal-errors -I${PROJECT_SOURCE_DIR}
+            -include render/internal/${name}.h -x c++ /dev/null)
+  set_tests_properties(RenderInternalHeaderIsPrivate.${name} PROPERTIES
+    PASS_REGULAR_EXPRESSION "${name}\\.h:[0-9]+:[0-9]+: error: #error .*headers are private to render/"
+    LABELS render)
+endforeach()
