@@ -112,7 +112,7 @@ constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, uint32_t key) {
 // written as branch-free loops over the lanes that a compiler vectorises (the permutation's
 // cycle walk runs until every lane is back in range; lanes already there keep their value).
 // For a packet of camera rays: one pattern per pixel, the same sample index. Always inlined, so
-// that they vectorise as wide as the caller is compiled for (renderer.cpp's render_tile clones).
+// that they vectorise as wide as the caller is compiled for (tile_loop.cpp's render_tile clones).
 inline constexpr int kLanes = 16;
 struct StratifiedLanes {
   uint32_t key[kLanes], x_key[kLanes], y_key[kLanes];

@@ -969,7 +969,7 @@ TEST(RendererDeterminism, PacketsMatchSingleRays) {
   }
 }
 
-// renderer.cpp resolves and shades a packet's samples as structure of arrays, one lane per
+// The tile loop resolves and shades a packet's samples as structure of arrays, one lane per
 // sample; the single-ray path is the one-lane case of the same code. Here every term of the
 // shading model is on at once (emission, a Blinn-Phong highlight, soft key shadows, the fill and
 // rim lights, the occluded sky, a visible ground) with every AOV: a lane that took another
