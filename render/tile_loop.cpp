@@ -1,0 +1,430 @@
+// SPDX-License-Identifier: MIT
+// The tile loop: every sample of a tile's pixels, in packets of camera rays with their shadow
+// and occlusion rays as packets too (PacketTracer), or with single rays, shaded over the
+// packet's lanes (render/internal/lane_shading.h) and accumulated per pixel; render_tile is
+// compiled three times, for x86-64-v4, v3 and the baseline. Also the single-ray re-trace of one
+// pixel (trace_pixel) and the occlusion filter Embree calls for see-through meshes, which read
+// the ray keys this file's occlusion queries hand over.
+#define XANIM_RENDER_INTERNAL  // render/internal/ is private to render/
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <embree3/rtcore.h>
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+
+#include "render/cryptomatte.h"
+#include "render/internal/camera_rays.h"
+#include "render/internal/lane_shading.h"
+#include "render/internal/light_rays.h"
+#include "render/internal/sample_lanes.h"
+#include "render/internal/scene_internal.h"
+#include "render/internal/tile_loop.h"
+#include "render/renderer.h"
+#include "render/sampling.h"
+
+namespace xanim::render {
+namespace {
+
+// One camera sample with single rays throughout, left in lane 0 of `s`: the single-ray path,
+// and what trace_pixel re-traces.
+void trace_sample_single(const FrameContext& f, const glm::vec3& dir, const Hit& hit,
+                         uint32_t pixel_key, uint32_t sample, Counters& c, SingleLane& s) {
+  s.dir.set(0, dir);
+  resolve_camera_ray(f, hit, pixel_key, sample, 0, c, s);
+  prepare_lanes(f, &pixel_key, sample, s);
+  float key_visibility = 0.0f;
+  if (s.key_ray[0]) {
+    ++c.shadow;
+    key_visibility =
+        occluded1(f, s.p_off.at(0), s.key_dir.at(0), kInf, shadow_ray_key(f, pixel_key, sample))
+            ? 0.0f
+            : 1.0f;
+  }
+  int open = 0;
+  if (s.sky_rays[0]) {
+    const uint32_t n = static_cast<uint32_t>(f.ao_samples);
+    for (uint32_t j = 0; j < n; ++j) {
+      glm::vec3 dir_j;
+      if (!sky_ray_direction(f, s, 0, sample, j, dir_j)) continue;
+      ++c.occlusion;
+      if (!occluded1(f, s.p_off.at(0), dir_j, f.ao_distance,
+                     sky_ray_key(f, pixel_key, sample * n + j))) {
+        ++open;
+      }
+    }
+  }
+  shade_lanes(f, &key_visibility, &open, s);
+}
+
+// Per-tile state, on the stack: no heap traffic per pixel. Indexed y * kMaxTile + x.
+// `cryptomatte` is the worker thread's accumulator, null when the Cryptomatte AOV is off.
+struct TileAccum {
+  // The colour, as planes: a packet row adds to consecutive pixels with vector adds.
+  Vec3Array<kMaxTile * kMaxTile> rgb;
+  alignas(64) float alpha[kMaxTile * kMaxTile];
+  float depth[kMaxTile * kMaxTile];
+  glm::vec3 normal[kMaxTile * kMaxTile];
+  uint32_t id[kMaxTile * kMaxTile];
+  // Per pixel, for every sample pass: its random-number key and its jitter pattern's keys.
+  uint32_t pixel_key[kMaxTile * kMaxTile];
+  sampling::StratifiedKey jitter_key[kMaxTile * kMaxTile];
+  CryptomatteAccumulator* cryptomatte = nullptr;
+};
+
+// Adds the AOVs of lane i of `s` to pixel `local` of the tile (its colour is added apart).
+template <int N>
+inline void accumulate_aovs(TileAccum& acc, int local, const SampleLanes<N>& s, int i, bool aovs) {
+  if (s.kind[i] != SampleKind::surface) return;  // no object: no id, no depth
+  // Box filter: every sample weighs 1, resolved with 1 / spp like the colour. Samples arrive
+  // in sample order for each pixel (render_tile), which the accumulator's sums need.
+  if (acc.cryptomatte != nullptr && s.cryptomatte_id_bits[i] != 0) {
+    acc.cryptomatte->add(local, s.cryptomatte_id_bits[i], 1.0f);
+  }
+  if (aovs && s.depth[i] < acc.depth[local]) {
+    acc.depth[local] = s.depth[i];
+    acc.normal[local] = s.ns.at(i);
+    acc.id[local] = s.id[i];
+  }
+}
+
+// Sample `sample` of every pixel of the tile with single rays (PacketMode::single, and CPUs whose
+// Embree traces neither 8- nor 16-wide packets natively), added to `acc`.
+void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample, TileAccum& acc,
+                       Counters& c, SingleLane& s) {
+  for (int y = 0; y < r.h; ++y) {
+    for (int x = 0; x < r.w; ++x) {
+      const int i = y * kMaxTile + x;
+      const int px = r.x0 + x, py = r.y0 + y;
+      const glm::vec2 j = pixel_jitter(acc.jitter_key[i], sample, f.spp);
+      const glm::vec3 dir =
+          primary_direction(f, static_cast<float>(px) + j.x, static_cast<float>(py) + j.y);
+      ++c.primary;
+      const Hit hit = intersect1(f, f.eye, dir, 0.0f);
+      trace_sample_single(f, dir, hit, acc.pixel_key[i], sample, c, s);
+      acc.rgb.x[i] += s.rgb.x[0];
+      acc.rgb.y[i] += s.rgb.y[0];
+      acc.rgb.z[i] += s.rgb.z[0];
+      acc.alpha[i] += s.alpha[0];
+      accumulate_aovs(acc, i, s, 0, f.aovs);
+    }
+  }
+}
+
+// Traces a tile's samples in packets of N camera rays (Packet<N>::kW x kH pixels), with their
+// shadow and occlusion rays as packets too. Made once per tile: what every sample pass of a
+// packet shares (its pixels, their keys, the camera-ray packet's constant fields) is set up once,
+// and the lanes' scratch is initialised once.
+template <int N>
+class PacketTracer {
+ public:
+  // `acc` holds the tile's pixel and jitter keys.
+  PacketTracer(const FrameContext& f, const TileRect& r, const TileAccum& acc) : f_(f), lanes_() {
+    rtcInitIntersectContext(&ctx_);
+    ctx_.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    for (int lane = 0; lane < N; ++lane) {
+      set_ray_lane(rh_.ray, lane, f.eye, glm::vec3(0.0f, 0.0f, 1.0f), -kInf);
+      lanes_.key_dir.set(lane, f.key_dir);  // soft shadows overwrite it per sample
+    }
+    for (int by = 0; by < r.h; by += P::kH) {
+      for (int bx = 0; bx < r.w; bx += P::kW) {
+        PacketPixels& p = packets_[packet_count_++];
+        for (int row = 0; row < P::kH; ++row) p.row_start[row] = (by + row) * kMaxTile + bx;
+        for (int lane = 0; lane < N; ++lane) {
+          const int x = bx + lane % P::kW, y = by + lane / P::kW;
+          const bool active = x < r.w && y < r.h;
+          p.valid[lane] = active ? -1 : 0;
+          p.local[lane] = active ? y * kMaxTile + x : -1;
+          p.keys[lane] = active ? acc.pixel_key[p.local[lane]] : 0u;
+          p.x[lane] = static_cast<float>(r.x0 + x);
+          p.y[lane] = static_cast<float>(r.y0 + y);
+          // An inactive lane computes some pixel's jitter, unused.
+          const sampling::StratifiedKey& k = acc.jitter_key[active ? p.local[lane] : 0];
+          p.jitter_keys.key[lane] = k.key;
+          p.jitter_keys.x_key[lane] = k.x_key;
+          p.jitter_keys.y_key[lane] = k.y_key;
+        }
+        for (int lane = N; lane < sampling::kLanes; ++lane) {
+          p.jitter_keys.key[lane] = p.jitter_keys.x_key[lane] = p.jitter_keys.y_key[lane] = 0;
+        }
+      }
+    }
+  }
+  PacketTracer(const PacketTracer&) = delete;
+  PacketTracer& operator=(const PacketTracer&) = delete;
+
+  // Sample `sample` of every pixel of the tile, added to `acc`.
+  [[gnu::always_inline]] void trace(uint32_t sample, TileAccum& acc, Counters& c);
+
+ private:
+  using P = Packet<N>;
+  // The pixels of one packet: lane i is pixel (x[i], y[i]), tile index local[i], pixel key
+  // keys[i]; lanes past the tile's edge are not valid.
+  struct PacketPixels {
+    alignas(64) int valid[N];
+    int local[N];
+    uint32_t keys[N];
+    alignas(64) float x[N];
+    alignas(64) float y[N];
+    sampling::StratifiedLanes jitter_keys;
+    int row_start[P::kH];  // the tile index of each packet row's first pixel
+  };
+  static constexpr int kMaxPackets = (kMaxTile / P::kW) * (kMaxTile / P::kH);
+
+  const FrameContext& f_;
+  RTCIntersectContext ctx_;
+  alignas(64) typename P::RayHit rh_;
+  SampleLanes<N> lanes_;
+  OcclusionPacket<N> occlusion_;
+  PacketPixels packets_[kMaxPackets];
+  int packet_count_ = 0;
+};
+
+template <int N>
+[[gnu::always_inline]] inline void PacketTracer<N>::trace(uint32_t sample, TileAccum& acc,
+                                                          Counters& c) {
+  const FrameContext& f = f_;
+  SampleLanes<N>& s = lanes_;
+  const float width = static_cast<float>(f.width), height = static_cast<float>(f.height);
+  static_assert(N <= sampling::kLanes);
+  alignas(64) float jitter_x[sampling::kLanes], jitter_y[sampling::kLanes];
+  for (int packet = 0; packet < packet_count_; ++packet) {
+    const PacketPixels& p = packets_[packet];
+    const int* valid = p.valid;
+    const int* local = p.local;
+    const uint32_t* keys = p.keys;
+    sampling::stratified_2d_lanes(sample, static_cast<uint32_t>(f.spp), p.jitter_keys, jitter_x,
+                                  jitter_y);
+    // The camera rays of the whole packet at once, in the operation order of
+    // primary_direction (so a lane's ray is bit for bit the single-ray path's): a loop over
+    // lanes the compiler vectorises, with no per-ray divide or square root latency chain.
+    for (int lane = 0; lane < N; ++lane) {
+      const float px = p.x[lane] + jitter_x[lane], py = p.y[lane] + jitter_y[lane];
+      const float sx = (2.0f * px / width - 1.0f) * f.tan_x;
+      const float sy = (1.0f - 2.0f * py / height) * f.tan_y;
+      const float dx = f.forward.x + sx * f.right.x + sy * f.up.x;
+      const float dy = f.forward.y + sx * f.right.y + sy * f.up.y;
+      const float dz = f.forward.z + sx * f.right.z + sy * f.up.z;
+      const float inv_len = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
+      s.dir.x[lane] = rh_.ray.dir_x[lane] = dx * inv_len;
+      s.dir.y[lane] = rh_.ray.dir_y[lane] = dy * inv_len;
+      s.dir.z[lane] = rh_.ray.dir_z[lane] = dz * inv_len;
+      rh_.ray.tfar[lane] = valid[lane] ? kInf : -kInf;
+      rh_.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+      rh_.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+    }
+    P::intersect(valid, f.top, &ctx_, &rh_);
+
+    uint64_t camera_rays = 0;  // a local: ++c.primary went through memory for every lane
+    for (int lane = 0; lane < N; ++lane) {
+      if (!valid[lane]) {
+        s.kind[lane] = SampleKind::background;
+        continue;
+      }
+      ++camera_rays;
+      const Hit hit =
+          make_hit(rh_.ray.tfar[lane], rh_.hit.u[lane], rh_.hit.v[lane],
+                   glm::vec3(rh_.hit.Ng_x[lane], rh_.hit.Ng_y[lane], rh_.hit.Ng_z[lane]),
+                   rh_.hit.primID[lane], rh_.hit.geomID[lane], rh_.hit.instID[0][lane]);
+      resolve_camera_ray(f, hit, keys[lane], sample, lane, c, s);
+    }
+    c.primary += camera_rays;
+    prepare_lanes(f, keys, sample, s);
+
+    occlusion_.fill(s.key_ray, s.p_off, s.key_dir, kInf);
+    if (f.see_through) {
+      for (int lane = 0; lane < N; ++lane) {
+        if (s.key_ray[lane]) occlusion_.set_key(lane, shadow_ray_key(f, keys[lane], sample));
+      }
+    }
+    c.shadow += static_cast<uint64_t>(occlusion_.count());
+    occlusion_.trace(f);
+    alignas(64) float key_visibility[N];
+    int32_t any_sky = 0;
+    for (int lane = 0; lane < N; ++lane) {
+      key_visibility[lane] = s.key_ray[lane] && !occlusion_.blocked(lane) ? 1.0f : 0.0f;
+      any_sky |= s.sky_rays[lane];
+    }
+
+    // A packet has one ray per lane, so a sample's ao_samples occlusion rays take as many
+    // rounds: round j traces ray j of every lane.
+    alignas(64) int open[N] = {};
+    if (any_sky) {
+      const uint32_t n = static_cast<uint32_t>(f.ao_samples);
+      for (uint32_t j = 0; j < n; ++j) {
+        occlusion_.clear();
+        for (int lane = 0; lane < N; ++lane) {
+          if (!s.sky_rays[lane]) continue;
+          glm::vec3 dir_j;
+          if (!sky_ray_direction(f, s, lane, sample, j, dir_j)) continue;
+          occlusion_.add(lane, s.p_off.at(lane), dir_j, f.ao_distance,
+                         sky_ray_key(f, keys[lane], sample * n + j));
+        }
+        c.occlusion += static_cast<uint64_t>(occlusion_.count());
+        occlusion_.trace(f);
+        for (int lane = 0; lane < N; ++lane) {
+          // Only lanes given a ray this round were traced; the others keep their count.
+          if (occlusion_.asked(lane) && !occlusion_.blocked(lane)) ++open[lane];
+        }
+      }
+    }
+    shade_lanes(f, key_visibility, open, s);
+    // The colours a packet row (kW consecutive pixels) at a time, in vector adds. Lanes past the
+    // tile's edge add to pixels outside it (but inside TileAccum, cleared by render_tile), which
+    // are never read.
+    for (int row = 0; row < P::kH; ++row) {
+      const int first = p.row_start[row];
+      for (int k = 0; k < P::kW; ++k) {
+        acc.rgb.x[first + k] += s.rgb.x[row * P::kW + k];
+        acc.rgb.y[first + k] += s.rgb.y[row * P::kW + k];
+        acc.rgb.z[first + k] += s.rgb.z[row * P::kW + k];
+        acc.alpha[first + k] += s.alpha[row * P::kW + k];
+      }
+    }
+    if (acc.cryptomatte != nullptr || f.aovs) {
+      for (int lane = 0; lane < N; ++lane) {
+        if (valid[lane]) accumulate_aovs(acc, local[lane], s, lane, f.aovs);
+      }
+    }
+  }
+}
+
+// Sets flush-to-zero / denormals-are-zero for the tile and restores the caller's mode, so
+// every tile computes in the same floating-point mode whichever thread runs it.
+class ScopedFtzDaz {
+ public:
+  ScopedFtzDaz() : saved_(_mm_getcsr()) {
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+  }
+  ~ScopedFtzDaz() { _mm_setcsr(saved_); }
+  ScopedFtzDaz(const ScopedFtzDaz&) = delete;
+  ScopedFtzDaz& operator=(const ScopedFtzDaz&) = delete;
+
+ private:
+  unsigned int saved_;
+};
+
+}  // namespace
+
+// Compiled three times, picked at load time by the CPU (GCC's target_clones): for x86-64-v4
+// (AVX-512) and v3 (AVX2) the lane loops of the packet tracer, inlined here, vectorise 16 and 8
+// lanes wide. The values are the same on every CPU: floating-point contraction is off
+// (the top-level CMakeLists.txt), and vector divides and square roots round like scalar ones.
+//
+// Returns whether every pixel of the tile came out finite.
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bool render_tile(
+    const FrameContext& f, const TileRect& r, int packet_width, CryptomatteAccumulator* cryptomatte,
+    Framebuffer& out, Counters& c) {
+  ScopedFtzDaz fp_mode;
+  TileAccum acc;
+  acc.cryptomatte = cryptomatte;
+  if (cryptomatte != nullptr) cryptomatte->clear((r.h - 1) * kMaxTile + r.w);
+  // The colour of whole rows, up to a multiple of every packet height: packets reaching past the
+  // tile's edge add there.
+  constexpr int kTallestPacket = Packet<16>::kH;
+  static_assert(kTallestPacket % Packet<8>::kH == 0 && kMaxTile % kTallestPacket == 0);
+  const int rows = (r.h + kTallestPacket - 1) / kTallestPacket * kTallestPacket;
+  for (int i = 0; i < rows * kMaxTile; ++i) {
+    acc.rgb.x[i] = acc.rgb.y[i] = acc.rgb.z[i] = acc.alpha[i] = 0.0f;
+  }
+  for (int y = 0; y < r.h; ++y) {
+    for (int x = 0; x < r.w; ++x) {
+      const int i = y * kMaxTile + x;
+      acc.depth[i] = kInf;
+      acc.normal[i] = glm::vec3(0.0f);
+      acc.id[i] = kNoInstanceId;
+      acc.pixel_key[i] = pixel_key(f, r.x0 + x, r.y0 + y);
+      acc.jitter_key[i] = jitter_key(acc.pixel_key[i]);
+    }
+  }
+  // Samples outermost keeps each packet on one coherent sub-pixel pattern, and adds every
+  // pixel's samples in index order: the sum does not depend on the packet layout.
+  const uint32_t spp = static_cast<uint32_t>(f.spp);
+  if (packet_width == 16) {
+    PacketTracer<16> tracer(f, r, acc);
+    for (uint32_t sample = 0; sample < spp; ++sample) tracer.trace(sample, acc, c);
+  } else if (packet_width == 8) {
+    PacketTracer<8> tracer(f, r, acc);
+    for (uint32_t sample = 0; sample < spp; ++sample) tracer.trace(sample, acc, c);
+  } else {
+    SingleLane lane(f);
+    for (uint32_t sample = 0; sample < spp; ++sample) trace_tile_single(f, r, sample, acc, c, lane);
+  }
+  const float inv_spp = 1.0f / static_cast<float>(f.spp);
+  bool finite = true;
+  for (int y = 0; y < r.h; ++y) {
+    for (int x = 0; x < r.w; ++x) {
+      const int i = y * kMaxTile + x;
+      const size_t o = static_cast<size_t>(r.y0 + y) * f.width + (r.x0 + x);
+      const glm::vec4 rgba =
+          glm::vec4(acc.rgb.x[i], acc.rgb.y[i], acc.rgb.z[i], acc.alpha[i]) * inv_spp;
+      out.rgba[o] = rgba;
+      // Finite: |v| <= the largest float, false for inf and NaN; comparisons, not isfinite calls,
+      // so that the loop stays branch-free.
+      const glm::vec4 magnitude = glm::abs(rgba);
+      constexpr float kMax = std::numeric_limits<float>::max();
+      finite &= (magnitude.r <= kMax) & (magnitude.g <= kMax) & (magnitude.b <= kMax) &
+                (magnitude.a <= kMax);
+      if (!out.depth.empty()) out.depth[o] = acc.depth[i];
+      if (!out.normal.empty()) out.normal[o] = acc.normal[i];
+      if (!out.id.empty()) out.id[o] = acc.id[i];
+      if (cryptomatte != nullptr) out.cryptomatte.pixels[o] = cryptomatte->resolve(i, inv_spp);
+    }
+  }
+  return finite;
+}
+
+std::vector<SampleTrace> trace_pixel_samples(const FrameContext& f, int x, int y) {
+  std::vector<SampleTrace> samples;
+  samples.reserve(static_cast<size_t>(f.spp));
+  ScopedFtzDaz fp_mode;  // the same floating-point mode as a render tile
+  Counters c;
+  SingleLane lane(f);
+  const uint32_t key = pixel_key(f, x, y);
+  const sampling::StratifiedKey jitter = jitter_key(key);
+  for (int i = 0; i < f.spp; ++i) {
+    const uint32_t sample = static_cast<uint32_t>(i);
+    const glm::vec2 j = pixel_jitter(jitter, sample, f.spp);
+    const glm::vec2 position(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
+    const glm::vec3 dir = primary_direction(f, position.x, position.y);
+    trace_sample_single(f, dir, intersect1(f, f.eye, dir, 0.0f), key, sample, c, lane);
+    const SampleValue v = lane_value(lane, 0);
+    samples.push_back(SampleTrace{position, dir, v.rgba, v.depth, v.id, v.cryptomatte_id_bits});
+  }
+  return samples;
+}
+
+float surface_opacity(const MeshRecord& mesh, uint32_t prim, float u, float v) {
+  const ShadeMaterial& sm = mesh.materials[mesh.triangle_materials[prim]];
+  if (!sm.material.alpha_blend) return 1.0f;
+  return sm.material.diffuse.a * surface_tint(mesh, sm, prim, u, v).a;
+}
+
+// Shadow and AO rays treat a surface of opacity a as blocking with probability a: one random
+// number per (ray key, instance, triangle), compared with the opacity at the hit. Keying on the
+// triangle rather than on a call counter matters: Embree may call the filter more than once for
+// the same triangle (spatial-split BVHs reference a triangle from several leaves) and in any
+// order, and every call must reach the same verdict; the product of pass chances along the ray
+// is then the expected transmission, whatever the traversal order or thread count.
+void transparent_occlusion_filter(const RTCFilterFunctionNArguments* args) {
+  if (occlusion_ray_keys == nullptr) return;
+  const auto* mesh = static_cast<const MeshRecord*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const uint32_t prim = RTCHitN_primID(args->hit, args->N, i);
+    const float opacity = surface_opacity(*mesh, prim, RTCHitN_u(args->hit, args->N, i),
+                                          RTCHitN_v(args->hit, args->N, i));
+    if (opacity >= 1.0f) continue;
+    // The ray's id is its lane in the traced packet (0 for a single ray): the index of its key.
+    const uint32_t key = occlusion_ray_keys[RTCRayN_id(args->ray, args->N, i)];
+    const uint32_t instance = instance_index(RTCHitN_instID(args->hit, args->N, i, 0),
+                                             RTCHitN_geomID(args->hit, args->N, i));
+    if (sampling::to_unit_float(sampling::hash(key, instance, prim)) >= opacity) args->valid[i] = 0;
+  }
+}
+
+}  // namespace xanim::render
