@@ -14,8 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/exit_codes.h"
+#include "base/output_file.h"
 #include "render/image_compare.h"
-#include "render/output_file.h"
 #include "scenes/check/check_json.h"
 #include "scenes/check/frame_check.h"
 #include "scenes/check/junit.h"
@@ -59,10 +59,10 @@ Expected<std::string> read_text(const fs::path& path) {
   return s.str();
 }
 
-// Writes `text` to `path` by the writers' atomic rule (render/output_file.h): a hidden
+// Writes `text` to `path` by the writers' atomic rule (base/output_file.h): a hidden
 // temporary beside it, renamed into place when complete, so a reference is never half written.
 Expected<void> write_text(const fs::path& path, const std::string& text) {
-  if (auto written = render::write_text_file(path.string(), text); !written) {
+  if (auto written = write_text_file(path.string(), text); !written) {
     return unexpected(written.error().message, ErrorKind::output);
   }
   return ok();
@@ -70,16 +70,16 @@ Expected<void> write_text(const fs::path& path, const std::string& text) {
 
 // Copies `from` over `to` by the same rule.
 Expected<void> copy_into_place(const fs::path& from, const fs::path& to) {
-  auto temporary = render::temporary_path_for(to.string());
+  auto temporary = temporary_path_for(to.string());
   if (!temporary) return unexpected(temporary.error().message, ErrorKind::output);
   std::error_code ec;
   fs::copy_file(from, *temporary, fs::copy_options::overwrite_existing, ec);
   if (ec) {
-    render::remove_quietly(*temporary);
+    remove_quietly(*temporary);
     return unexpected(to.string() + ": cannot write the reference: " + ec.message(),
                       ErrorKind::output);
   }
-  if (auto renamed = render::rename_into_place(*temporary, to.string()); !renamed) {
+  if (auto renamed = rename_into_place(*temporary, to.string()); !renamed) {
     return unexpected(renamed.error().message, ErrorKind::output);
   }
   return ok();

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "render/limits.h"
+#include "base/limits.h"
 
 #if XANIM_HAVE_XFILE
 #include "anim/xfile/animation_files.h"
@@ -72,8 +72,7 @@ template std::optional<std::array<float, 4>> parse_floats<4>(std::string_view);
 
 std::optional<std::array<int, 2>> parse_size(std::string_view text) {
   auto v = parse_int_pair(text, 'x');
-  if (!v || (*v)[0] < 1 || (*v)[1] < 1 || (*v)[0] > render::kMaxImageSide ||
-      (*v)[1] > render::kMaxImageSide) {
+  if (!v || (*v)[0] < 1 || (*v)[1] < 1 || (*v)[0] > kMaxImageSide || (*v)[1] > kMaxImageSide) {
     return std::nullopt;
   }
   return v;
@@ -100,10 +99,9 @@ CLI::Validator floats_validator(std::size_t count, std::string what) {
 CLI::Validator size_validator() {
   return CLI::Validator(
       [](std::string& value) -> std::string {
-        return parse_size(value)
-                   ? std::string()
-                   : "expected WIDTHxHEIGHT, each in [1, " + std::to_string(render::kMaxImageSide) +
-                         "], got '" + value + "'";
+        return parse_size(value) ? std::string()
+                                 : "expected WIDTHxHEIGHT, each in [1, " +
+                                       std::to_string(kMaxImageSide) + "], got '" + value + "'";
       },
       "WxH");
 }

@@ -17,7 +17,7 @@ namespace xanim::app {
 template <std::size_t N>
 std::optional<std::array<float, N>> parse_floats(std::string_view text);
 
-// "640x360" → {width, height}, each in [1, render::kMaxImageSide].
+// "640x360" → {width, height}, each in [1, kMaxImageSide].
 std::optional<std::array<int, 2>> parse_size(std::string_view text);
 
 // "12,34" → {x, y}, each >= 0.

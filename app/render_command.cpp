@@ -25,6 +25,7 @@
 #include "anim/xfile/loader.h"
 #include "app/cli_parse.h"
 #include "app/exit_codes.h"
+#include "base/limits.h"
 #include "render/preview_writer.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
@@ -378,7 +379,7 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
       ->check(size_validator())
       ->default_str(text(defaults.settings.width) + "x" + text(defaults.settings.height));
   add_optional(sub, "--spp", f.spp, "samples per pixel (stratified)")
-      ->check(CLI::Range(1, render::kMaxSpp))
+      ->check(CLI::Range(1, kMaxSpp))
       ->default_str(text(defaults.settings.spp));
   add_optional(sub, "--threads", f.threads, "render threads, 0 = all (never changes the image)")
       ->check(CLI::Range(0, 1024))
@@ -506,11 +507,11 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
   add_vec3(sub, "--sky", f.sky, "sky ambient R,G,B (>= 0)", "R,G,B");
   add_optional(sub, "--ao-samples", f.ao_samples,
                "ambient occlusion rays per sample (0 = unoccluded sky)")
-      ->check(CLI::Range(0, render::kMaxAoSamples))
+      ->check(CLI::Range(0, kMaxAoSamples))
       ->default_str(text(defaults.settings.lighting.ao_samples));
   add_optional(sub, "--soft-shadow", f.key_angular_diameter_deg,
                "key light's angular diameter in degrees (0 = hard shadows)")
-      ->check(CLI::Range(0.0f, render::kMaxKeyAngularDiameterDeg))
+      ->check(CLI::Range(0.0f, kMaxKeyAngularDiameterDeg))
       ->default_str(text(defaults.settings.lighting.key.angular_diameter_deg));
   sub->add_option_function<std::string>(
          "--background",

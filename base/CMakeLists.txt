@@ -1,6 +1,14 @@
-# xanim::base: the header-only vocabulary every library includes (base/expected.h). Depends on
-# nothing but the standard library.
-add_library(xanim_base INTERFACE)
+# xanim::base: the vocabulary every library includes, on nothing but the standard library: the
+# one failure vocabulary (expected.h), JSON text (json_text.h), the atomic output-file rule every
+# writer follows (output_file.h) and the renderer's limits, which front ends check before
+# anything is rendered (limits.h).
+add_library(xanim_base STATIC
+  expected.h
+  json_text.h
+  limits.h
+  output_file.cpp output_file.h
+)
 add_library(xanim::base ALIAS xanim_base)
-target_include_directories(xanim_base INTERFACE ${PROJECT_SOURCE_DIR})
-target_compile_features(xanim_base INTERFACE cxx_std_20)
+target_include_directories(xanim_base PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(xanim_base PUBLIC cxx_std_20)
+target_link_libraries(xanim_base PRIVATE xanim_warnings)

@@ -31,7 +31,6 @@ add_library(xanim_render STATIC
   internal/light_rays.h
   internal/sample_lanes.h
   internal/tile_loop.h
-  limits.h
   mesh.cpp
   mesh.h
   renderer.cpp
@@ -97,8 +96,6 @@ add_library(xanim_movie STATIC
   gif_encoder.h
   mp4_writer.cpp
   mp4_writer.h
-  output_file.cpp
-  output_file.h
   preview_writer.cpp
   preview_writer.h
 )

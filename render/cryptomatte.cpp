@@ -2,7 +2,7 @@
 #include "render/cryptomatte.h"
 
 #include "base/json_text.h"
-#include "render/output_file.h"
+#include "base/output_file.h"
 
 #include <unistd.h>
 
@@ -412,7 +412,7 @@ Expected<void> write_cryptomatte_exr(const std::string& path, int width, int hei
                       std::to_string(image.height) + ", the RGBA image " + std::to_string(width) +
                       "x" + std::to_string(height));
   }
-  // A hidden temporary beside the target, renamed over it once complete (render/output_file.h).
+  // A hidden temporary beside the target, renamed over it once complete (base/output_file.h).
   Expected<std::string> temporary = temporary_path_for(path);
   if (!temporary) return unexpected(std::move(temporary).error());
   const std::string temp = *temporary;

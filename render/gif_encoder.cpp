@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "render/gif_encoder.h"
 
-#include "render/limits.h"
+#include "base/limits.h"
 
 #include <fcntl.h>
 #include <gif_lib.h>
@@ -15,7 +15,7 @@
 #include <numeric>
 #include <vector>
 
-#include "render/output_file.h"
+#include "base/output_file.h"
 
 namespace xanim::render {
 namespace {

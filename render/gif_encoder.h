@@ -23,7 +23,7 @@
 // GIF has no transparent pixels of its own, since 1-bit transparency shows jagged edges on
 // whatever page colour a viewer has. A NETSCAPE2.0 application extension makes it loop.
 //
-// Files appear atomically (render/output_file.h) when close() succeeds. Memory is bounded by
+// Files appear atomically (base/output_file.h) when close() succeeds. Memory is bounded by
 // three copies of one frame plus a colour cache. Not thread-safe: one thread at a time (e.g.
 // render/writer_queue.h's worker) calls append/close, in frame order.
 #pragma once

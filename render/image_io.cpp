@@ -4,7 +4,7 @@
 #define XANIM_RENDER_INTERNAL  // render/internal/ is private to render/
 #include "render/internal/image_module.h"
 
-#include "render/output_file.h"
+#include "base/output_file.h"
 
 #include <unistd.h>
 
@@ -31,7 +31,7 @@
 #include <OpenEXR/ImfStringAttribute.h>
 #include <glm/gtc/type_ptr.hpp>
 
-#include "render/limits.h"
+#include "base/limits.h"
 #include "render/texture.h"
 
 namespace xanim::render {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "render/mp4_writer.h"
 
-#include "render/limits.h"
+#include "base/limits.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -20,7 +20,7 @@
 #include <string_view>
 #include <vector>
 
-#include "render/output_file.h"
+#include "base/output_file.h"
 
 extern char** environ;
 

@@ -22,7 +22,7 @@
 // becomes a 642x362 movie.
 //
 // Frames are display-encoded images (render/display.h) of the size given to open(). The
-// file appears atomically (render/output_file.h) when close() succeeds. Not thread-safe: one
+// file appears atomically (base/output_file.h) when close() succeeds. Not thread-safe: one
 // thread at a time (e.g. render/writer_queue.h's worker) calls append/close, in frame order;
 // append blocks while the encoder is behind, which is the back-pressure a WriterQueue needs.
 #pragma once

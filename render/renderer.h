@@ -42,9 +42,9 @@
 #include <glm/glm.hpp>
 
 #include "base/expected.h"
+#include "base/limits.h"
 #include "render/camera.h"
 #include "render/framebuffer.h"
-#include "render/limits.h"
 #include "render/scene.h"
 
 namespace xanim::render {
@@ -100,7 +100,7 @@ enum class PacketMode {
 };
 
 struct RenderSettings {
-  int width = 640;    // pixels, [1, kMaxImageSide] (render/limits.h)
+  int width = 640;    // pixels, [1, kMaxImageSide] (base/limits.h)
   int height = 360;   // pixels, [1, kMaxImageSide]
   int spp = 4;        // samples per pixel, [1, kMaxSpp]
   uint32_t seed = 0;  // changes the noise pattern only

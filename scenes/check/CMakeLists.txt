@@ -1,7 +1,7 @@
 # xanim::check: image checks against references, as `xanim check` and the golden-image tests
 # run them: OIIO-style comparison per frame (render/image_compare.h), the controller state
 # against a reference timeline, the HTML report, JUnit XML and the references' settings
-# (check.json, CHECK-JSON.md), written by the atomic rule of render/output_file.h, in xanim::movie.
+# (check.json, CHECK-JSON.md), written by the atomic rule of base/output_file.h.
 find_package(nlohmann_json REQUIRED)
 add_library(xanim_check STATIC
   check_json.cpp check_json.h

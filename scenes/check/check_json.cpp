@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "base/json_text.h"
-#include "render/output_file.h"
+#include "base/output_file.h"
 #include "scenes/file/frame_loop.h"
 #include "scenes/file/json.h"
 
@@ -300,7 +300,7 @@ std::string check_json_text(const CheckJson& c) {
 }
 
 Expected<void> write_check_json(const std::filesystem::path& path, const CheckJson& check) {
-  if (auto written = render::write_text_file(path.string(), check_json_text(check)); !written) {
+  if (auto written = write_text_file(path.string(), check_json_text(check)); !written) {
     return unexpected(Error(written.error().message, ErrorKind::output));
   }
   return {};

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "base/json_text.h"
-#include "render/output_file.h"
+#include "base/output_file.h"
 #include "scenes/file/json.h"
 
 namespace xanim::check {
@@ -78,8 +78,8 @@ Expected<void> write_junit(const std::string& path, const JunitSuite& suite) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path(), ec);
-  // The writers' atomic rule (render/output_file.h): a hidden temporary, renamed when complete.
-  if (auto written = render::write_text_file(path, junit_xml(suite)); !written) {
+  // The writers' atomic rule (base/output_file.h): a hidden temporary, renamed when complete.
+  if (auto written = write_text_file(path, junit_xml(suite)); !written) {
     return unexpected("cannot write the JUnit report: " + written.error().message,
                       ErrorKind::output);
   }

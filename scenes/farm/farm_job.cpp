@@ -10,7 +10,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
-#include "render/output_file.h"
+#include "base/output_file.h"
 #include "scenes/farm/shell.h"
 #include "scenes/pipeline/render_job.h"
 
@@ -603,10 +603,9 @@ std::string utc_now() {
 }
 
 Expected<void> save_manifest(const FarmState& state) {
-  return render::write_text_file(state.plan.manifest_path().string(),
-                                 state_json(state).dump(2) + "\n",
-                                 fs::perms::owner_read | fs::perms::owner_write |
-                                     fs::perms::group_read | fs::perms::others_read);
+  return write_text_file(state.plan.manifest_path().string(), state_json(state).dump(2) + "\n",
+                         fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+                             fs::perms::others_read);
 }
 
 fs::path manifest_for(const fs::path& folder_or_manifest) {
@@ -739,7 +738,7 @@ Expected<FarmState> write_farm_files(const FarmPlan& plan) {
        {std::pair<fs::path, std::string>{plan.render_script_path(), render_script(plan)},
         {plan.assemble_script_path(), assemble_script(plan)},
         {plan.submit_script_path(), submit_script(plan)}}) {
-    if (auto w = render::write_text_file(path.string(), text, script); !w) {
+    if (auto w = write_text_file(path.string(), text, script); !w) {
       return unexpected(Error(w.error().message, w.error().where, ErrorKind::output));
     }
   }

@@ -98,7 +98,7 @@ struct CameraSpec {
   std::optional<anim::Vec3> from, to, up;
 };
 
-// The largest "render.size" side: render::kMaxImageSide (render/limits.h), named here because
+// The largest "render.size" side: render::kMaxImageSide (base/limits.h), named here because
 // scenes/file does not include render/; the pipeline static_asserts that the two agree, so the
 // parser can reject a bad size with its line and column.
 inline constexpr int kMaxSceneImageSide = 16384;

@@ -6,8 +6,8 @@
 #include <system_error>
 #include <vector>
 
+#include "base/output_file.h"
 #include "render/contact_sheet.h"
-#include "render/output_file.h"
 
 namespace xanim::scenes {
 
@@ -17,15 +17,14 @@ xanim::Expected<fs::path> write_timeline_file(const OutputPattern& pattern,
                                               const Timeline& timeline) {
   const fs::path dir = fs::path(pattern.pattern()).parent_path();
   const fs::path path = (dir.empty() ? "." : dir) / "timeline.json";
-  // The frames' rule (render/output_file.h): a reader never sees a half-written file under the
+  // The frames' rule (base/output_file.h): a reader never sees a half-written file under the
   // final name, and the temporary's name is unique to this process and call, so two processes
   // writing the same folder's timeline (farm tasks, an assembly) never share a temporary.
   auto failed = [&](const std::string& why) {
     return unexpected(Error("cannot write timeline.json beside " + pattern.pattern() + ": " + why,
                             ErrorKind::output));
   };
-  if (auto written = render::write_text_file(path.string(), timeline_json(timeline, false));
-      !written) {
+  if (auto written = write_text_file(path.string(), timeline_json(timeline, false)); !written) {
     return failed(written.error().message);
   }
   return path;

@@ -45,7 +45,7 @@ const glm::vec4& at(const Framebuffer& fb, int x, int y) {
 // --- Invalid input --------------------------------------------------------------------------
 
 // The one validator names the field it rejects, as a path from the settings, and states the
-// limit from render/limits.h.
+// limit from base/limits.h.
 TEST(RendererValidity, NamesTheBadField) {
   const RenderSettings good = plain_settings(16, 16, 1);
   ASSERT_TRUE(validate_settings(good).has_value());

@@ -110,9 +110,10 @@ if(NOT fuzz_ok)
 endif()
 message(STATUS "xanim: .X loader fuzzer built with ${fuzz_cxx}; xfile_fuzz runs ${XANIM_FUZZ_SECONDS} s")
 
-# Every .cpp of the libraries the loader lives in, so a source added there is fuzzed too.
+# Every .cpp of the libraries the loader lives in (and base/, below them), so a source added there
+# is fuzzed too.
 set(fuzz_sources ${fuzz_dir}/xfile_fuzz_target.cpp)
-foreach(lib xanim_anim xanim_xfile)
+foreach(lib xanim_base xanim_anim xanim_xfile)
   get_target_property(lib_dir ${lib} SOURCE_DIR)
   get_target_property(lib_sources ${lib} SOURCES)
   foreach(s IN LISTS lib_sources)

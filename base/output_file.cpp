@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "render/output_file.h"
+#include "base/output_file.h"
 
 #include <unistd.h>
 
@@ -9,7 +9,7 @@
 #include <fstream>
 #include <system_error>
 
-namespace xanim::render {
+namespace xanim {
 namespace fs = std::filesystem;
 namespace {
 std::atomic<uint64_t> g_temporary_counter{0};
@@ -83,4 +83,4 @@ Expected<void> rename_into_place(const std::string& temporary, const std::string
   return ok();
 }
 
-}  // namespace xanim::render
+}  // namespace xanim

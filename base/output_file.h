@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The atomic-write rule of every writer in render/ (image_io's EXR/PNG writers, Cryptomatte, the
-// movie writers):
+// The atomic-write rule of every file xanim writes (render/'s EXR/PNG writers, Cryptomatte and
+// the movie writers; the timeline, check.json, JUnit XML and the farm's scripts and manifest):
 // data goes to a hidden temporary file in the destination's folder,
 // ".<stem>.tmp-<pid>-<n><ext>", which is renamed over the final name only once complete. On
 // failure the temporary is removed and a file already under the final name is left as it was.
@@ -13,7 +13,7 @@
 
 #include "base/expected.h"
 
-namespace xanim::render {
+namespace xanim {
 
 // Checks that `path` names a file in an existing folder (not a folder itself) and returns a
 // fresh temporary name beside it. Errors name the path and what is wrong with it. Thread-safe.
@@ -32,4 +32,4 @@ Expected<void> write_text_file(const std::string& path, std::string_view text,
 // Removes `path` if it exists; ignores every error (cleanup after a failure).
 void remove_quietly(const std::string& path);
 
-}  // namespace xanim::render
+}  // namespace xanim

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// The ranges render::RenderSettings accepts (renderer.h, validate_settings). Front ends (the
-// command line, the render job) check against these constants instead of repeating numbers.
-// Dependency-free so that any layer's parser can name them in its own messages.
+// The ranges render::RenderSettings accepts (render/renderer.h, validate_settings). In base/ so
+// that every front end (the command line, the scene file's parser, the render job) checks
+// against these constants instead of repeating numbers, and names them in its own messages.
 #pragma once
 
-namespace xanim::render {
+namespace xanim {
 
 // Width and height of an image, pixels: [1, kMaxImageSide]. Also the GIF writer's limit.
 inline constexpr int kMaxImageSide = 16384;
@@ -17,4 +17,4 @@ inline constexpr int kMaxTransparentLayers = 64;
 // The key light's full angular diameter, degrees: [0, kMaxKeyAngularDiameterDeg].
 inline constexpr float kMaxKeyAngularDiameterDeg = 30.0f;
 
-}  // namespace xanim::render
+}  // namespace xanim
