@@ -1,11 +1,12 @@
 # xanim::base: the vocabulary every library includes, on nothing but the standard library: the
-# one failure vocabulary (expected.h), JSON text (json_text.h), the atomic output-file rule every
-# writer follows (output_file.h) and the renderer's limits, which front ends check before
-# anything is rendered (limits.h).
+# one failure vocabulary (expected.h), JSON and markup text (json_text.h, markup_text.h), the
+# atomic output-file rule every writer follows (output_file.h) and the renderer's limits, which
+# front ends check before anything is rendered (limits.h).
 add_library(xanim_base STATIC
   expected.h
   json_text.h
   limits.h
+  markup_text.h
   output_file.cpp output_file.h
 )
 add_library(xanim::base ALIAS xanim_base)

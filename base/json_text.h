@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
-// JSON text from arbitrary bytes: the one string quoting every JSON writer in the tree uses (the
-// timeline JSON, the behaviour page's data, the Cryptomatte manifest). Header-only, std only.
+// JSON text from arbitrary bytes and doubles: the one string quoting and number form every JSON
+// writer in the tree uses (the timeline JSON, the behaviour page's data, the Cryptomatte manifest,
+// check.json). Header-only, std only.
 #pragma once
 
+#include <charconv>
+#include <cmath>
 #include <string>
 #include <string_view>
 
@@ -91,6 +94,16 @@ inline std::string json_string(std::string_view raw) {
   }
   out += '"';
   return out;
+}
+
+// `v` so that it reads back identically: the shortest round-trip form (std::to_chars), as JSON
+// allows; non-finite values are written as null.
+inline std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  (void)ec;
+  return std::string(buf, ptr);
 }
 
 }  // namespace xanim

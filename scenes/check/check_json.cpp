@@ -128,7 +128,7 @@ bool read_flags(Reader& r, const JsonValue& v, CheckJson& out) {
         return true;
       }
       if (item.is(Kind::number)) {
-        flag.values.push_back(scenes::json_number(item.number()));
+        flag.values.push_back(json_number(item.number()));
         return true;
       }
       return r.fail(
@@ -158,7 +158,7 @@ std::string json_value(const std::string& text) {
   if (!text.empty()) {
     char* end = nullptr;
     const double v = std::strtod(text.c_str(), &end);
-    if (*end == '\0' && std::isfinite(v) && scenes::json_number(v) == text) return text;
+    if (*end == '\0' && std::isfinite(v) && json_number(v) == text) return text;
   }
   return json_string(text);
 }

@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "base/json_text.h"
+#include "base/markup_text.h"
 #include "base/output_file.h"
-#include "scenes/file/json.h"
 
 namespace xanim::check {
 namespace {
@@ -21,7 +21,7 @@ std::string xml_text(std::string_view raw) {
     const auto c = static_cast<unsigned char>(ch);
     return c < 0x20 && c != '\t' && c != '\n' && c != '\r';
   });
-  return scenes::markup_escape(text);
+  return markup_escape(text);
 }
 
 std::string seconds(double s) {

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "base/json_text.h"
-#include "scenes/file/json.h"
+#include "base/markup_text.h"
 
 namespace xanim::check {
 
@@ -51,7 +51,7 @@ namespace {
 
 // Text from anywhere (a file name, a note, a warning) as HTML text or a double-quoted attribute.
 std::string text(std::string_view raw) {
-  return scenes::markup_escape(valid_utf8(raw));
+  return markup_escape(valid_utf8(raw));
 }
 
 // An image cell; hovering over one image shows the other (the page's script swaps `src` and

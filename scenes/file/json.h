@@ -7,7 +7,6 @@
 #pragma once
 
 #include "base/expected.h"
-#include "base/json_text.h"
 
 #include <cstddef>
 #include <map>
@@ -65,15 +64,5 @@ struct JsonValue::Member {
 // `max_depth` is an error.
 xanim::Expected<JsonValue> parse_json(std::string_view text, std::string_view name,
                                       std::size_t max_depth = 64);
-
-// Writes a double so that it reads back identically (shortest round-trip form, as JSON allows;
-// non-finite values are written as null).
-std::string json_number(double v);
-// base/json_text.h: valid_utf8 (invalid bytes → U+FFFD) and json_string (a JSON string literal
-// for any bytes).
-using xanim::json_string;
-using xanim::valid_utf8;
-// Text for XML / HTML content and attribute values: < > & " escaped.
-std::string markup_escape(std::string_view s);
 
 }  // namespace xanim::scenes

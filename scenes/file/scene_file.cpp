@@ -2,6 +2,7 @@
 #include "scenes/file/scene_file.h"
 
 #include "anim/names.h"
+#include "base/json_text.h"
 
 #include <array>
 #include <charconv>

@@ -2,6 +2,8 @@
 #include "scenes/file/timeline.h"
 
 #include "anim/names.h"
+#include "base/json_text.h"
+#include "base/markup_text.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "scenes/page/page_writer.h"
 
-#include "scenes/file/json.h"
+#include "base/json_text.h"
+#include "base/markup_text.h"
 #include "scenes/page/page_assets.h"
 
 #include <unistd.h>

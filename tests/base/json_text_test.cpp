@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
-// base/json_text.h: JSON string literals for any bytes.
+// base/json_text.h: JSON string literals for any bytes, numbers that read back identically.
 #include "base/json_text.h"
 
 #include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <limits>
 
 namespace xanim {
 namespace {
@@ -26,6 +29,22 @@ TEST(JsonString, InvalidUtf8BecomesReplacementCharacters) {
             replacement + replacement + replacement + replacement);     // > U+10FFFF
   EXPECT_EQ(valid_utf8("\xF0\x9F\x98\x80"), "\xF0\x9F\x98\x80");        // U+1F600, valid
   EXPECT_EQ(valid_utf8("a\xE2\x82"), "a" + replacement + replacement);  // cut short
+}
+
+// The shortest form that reads back to the same double (std::to_chars), so timelines and
+// check.json are stable across runs and libraries; JSON has no infinities or NaN.
+TEST(JsonNumber, ShortestFormThatReadsBackIdentically) {
+  EXPECT_EQ(json_number(0.1), "0.1");
+  EXPECT_EQ(json_number(2.0), "2");
+  EXPECT_EQ(json_number(-0.0), "-0");
+  EXPECT_EQ(json_number(1e-300), "1e-300");
+  EXPECT_EQ(json_number(1.0 / 3.0), "0.3333333333333333");
+  for (const double v : {1.0 / 3.0, -42.857142857142854, 123456789.0, 5e-324, 1.7976931348623157e308}) {
+    EXPECT_EQ(std::strtod(json_number(v).c_str(), nullptr), v) << json_number(v);
+  }
+  EXPECT_EQ(json_number(std::numeric_limits<double>::infinity()), "null");
+  EXPECT_EQ(json_number(-std::numeric_limits<double>::infinity()), "null");
+  EXPECT_EQ(json_number(std::numeric_limits<double>::quiet_NaN()), "null");
 }
 
 }  // namespace

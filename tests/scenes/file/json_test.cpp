@@ -3,6 +3,8 @@
 // with line and column.
 #include "scenes/file/json.h"
 
+#include "base/json_text.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
