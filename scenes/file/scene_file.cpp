@@ -3,6 +3,7 @@
 
 #include "anim/names.h"
 #include "base/json_text.h"
+#include "base/limits.h"
 
 #include <array>
 #include <charconv>
@@ -541,8 +542,8 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
     const JsonValue& s = m->value;
     int w = 0, h = 0;
     if (s.is(Kind::array) && s.array().size() == 2) {
-      if (!r.integer(s.array()[0], "render.size[0]", w, 1, kMaxSceneImageSide) ||
-          !r.integer(s.array()[1], "render.size[1]", h, 1, kMaxSceneImageSide)) {
+      if (!r.integer(s.array()[0], "render.size[0]", w, 1, kMaxImageSide) ||
+          !r.integer(s.array()[1], "render.size[1]", h, 1, kMaxImageSide)) {
         return false;
       }
     } else if (s.is(Kind::string)) {
@@ -556,9 +557,9 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
           !whole(std::string_view(text).substr(x + 1), h)) {
         return r.fail(s.pos(), "render.size", "expected \"WxH\", e.g. \"640x360\"");
       }
-      if (w < 1 || h < 1 || w > kMaxSceneImageSide || h > kMaxSceneImageSide) {
+      if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide) {
         return r.fail(s.pos(), "render.size",
-                      "width and height must be 1 to " + std::to_string(kMaxSceneImageSide));
+                      "width and height must be 1 to " + std::to_string(kMaxImageSide));
       }
     } else {
       return r.fail(s.pos(), "render.size", "expected \"WxH\" or [width, height]");
@@ -574,7 +575,7 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
     }
     return true;
   };
-  if (!count("spp", rs.spp, 1, 65536) || !count("threads", rs.threads, 0, 1024)) return false;
+  if (!count("spp", rs.spp, 1, kMaxSpp) || !count("threads", rs.threads, 0, 1024)) return false;
   auto path = [&](const char* key, std::optional<std::string>& out) {
     if (const auto* m = v.find(key)) {
       std::string s;

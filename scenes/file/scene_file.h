@@ -98,16 +98,12 @@ struct CameraSpec {
   std::optional<anim::Vec3> from, to, up;
 };
 
-// The largest "render.size" side: render::kMaxImageSide (base/limits.h), named here because
-// scenes/file does not include render/; the pipeline static_asserts that the two agree, so the
-// parser can reject a bad size with its line and column.
-inline constexpr int kMaxSceneImageSide = 16384;
-
-// "render": the render command's output and quality flags.
+// "render": the render command's output and quality flags. Sizes and spp are checked against
+// the renderer's limits (base/limits.h) here, so that a bad value is refused with its place.
 struct RenderSpec {
-  std::optional<int> width, height;
-  std::optional<int> spp;
-  std::optional<int> threads;
+  std::optional<int> width, height;  // [1, kMaxImageSide]
+  std::optional<int> spp;            // [1, kMaxSpp]
+  std::optional<int> threads;        // [0, 1024], 0: all cores
   std::optional<std::string> out;  // relative to the scene file's folder
   std::optional<bool> aovs;
   std::optional<bool> png;

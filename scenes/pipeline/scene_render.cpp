@@ -5,10 +5,6 @@
 
 namespace xanim::scenes {
 
-// The scene parser checks "render.size" itself (to report the line and column) against its own
-// copy of the renderer's limit; this keeps the two from drifting apart.
-static_assert(kMaxSceneImageSide == kMaxImageSide);
-
 TimelineHook::TimelineHook(const SceneBindings* bindings, double fps, double start_s)
     : bindings_(bindings) {
   timeline_.fps = fps;

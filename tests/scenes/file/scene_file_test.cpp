@@ -101,8 +101,18 @@ TEST(ParseScene, RejectsBadFilesWithFileLineColumnAndField) {
       "(parsed)");
   EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"size": "640by360"}})"),
             "s.json:1:37: render.size: expected \"WxH\", e.g. \"640x360\"");
+  // The renderer's own limits (base/limits.h), refused here with the field's place: a scene file
+  // once took spp up to 65536, and the renderer then refused it without naming the file.
   EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"spp": 0}})"),
-            "s.json:1:36: render.spp: expected a whole number from 1 to 65536, found 0");
+            "s.json:1:36: render.spp: expected a whole number from 1 to 4096, found 0");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"spp": 4097}})"),
+            "s.json:1:36: render.spp: expected a whole number from 1 to 4096, found 4097");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"spp": 4096}})"), "(parsed)");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"size": [16385, 9]}})"),
+            "s.json:1:38: render.size[0]: expected a whole number from 1 to 16384, found 16385");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"size": "16x16385"}})"),
+            "s.json:1:37: render.size: width and height must be 1 to 16384");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"size": [16384, 16384]}})"), "(parsed)");
   EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"preview": []}})"),
             "s.json:1:40: render.preview: empty list");
   EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"preview": ["a.mp4", 3]}})"),
