@@ -120,6 +120,33 @@ void look_up_textures(Model& model, const fs::path& model_dir,
   }
 }
 
+void check_transparent_materials(Model& model) {
+  bool any_face = false;
+  for (const Mesh& mesh : model.meshes) {
+    if (mesh.positions.empty()) continue;
+    for (const Triangle& t : mesh.triangles) {
+      any_face = true;
+      // Each link of the chain face → mesh material → model material may be missing, and then
+      // the face shows the renderer's opaque default.
+      if (t.face >= mesh.face_materials.size()) return;
+      const std::uint32_t local = mesh.face_materials[t.face];
+      if (local >= mesh.materials.size() || mesh.materials[local] >= model.materials.size()) {
+        return;
+      }
+      const double alpha = model.materials[mesh.materials[local]].face_color.a;
+      if (!std::isfinite(alpha) || alpha > 0.0) return;
+    }
+  }
+  if (!any_face) return;
+  model.warnings.push_back(
+      {WarningKind::transparent,
+       model.source_name +
+           ": every material its faces use has diffuse alpha 0 (fully transparent): drawn "
+           "opaque, as Direct3D 9 draws with alpha blending off (its default); with alpha "
+           "blending on (--alpha-blend, or a scene file's \"render\": {\"alpha_blend\": true}) "
+           "nothing of the model is seen"});
+}
+
 fs::path found_texture(const Model& model, const std::string& name) {
   auto it = model.textures.found.find(name);
   return it == model.textures.found.end() ? fs::path() : it->second;

@@ -13,6 +13,10 @@
 // - Normals: a normal a face corner uses that is zero or not finite has no direction to shade
 //   with (is_unusable_normal); the loader reports each mesh that has some (WarningKind::normals),
 //   and renderers replace them (scenes/pipeline/model_scene.h: the flat face normal).
+// - Transparency: when every material the model's faces use has diffuse alpha 0 (the DirectX
+//   SDK's airplane 2.x and Dwarf.x), Direct3D 9 with its default render states draws the model
+//   opaque, and an application that turns alpha blending on shows nothing of it
+//   (check_transparent_materials, WarningKind::transparent).
 #pragma once
 
 #include "anim/xfile/model.h"
@@ -52,6 +56,13 @@ void look_up_textures(Model& model, const std::filesystem::path& model_dir,
 
 // The file found for `name` (Model::textures), or an empty path: not found, or never looked up.
 std::filesystem::path found_texture(const Model& model, const std::string& name);
+
+// Appends one WarningKind::transparent warning, naming the model and saying what a renderer
+// shows (opaque with alpha blending off, D3D9's default; nothing with it on), when the model has
+// faces and every one of them uses a material whose diffuse alpha is 0 or less. A face without a
+// material list, or whose material index is out of range, uses an opaque default: no warning.
+// A non-finite alpha reads as 1 (as the renderer's conversion does).
+void check_transparent_materials(Model& model);
 
 // A normal with no direction, as a 32-bit renderer reads it: a component not finite, or length 0
 // once converted to float. The one test the loader's warning and the renderer's replacement share.

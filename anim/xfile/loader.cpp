@@ -155,6 +155,7 @@ Expected<Model> load_source(const Source& src, const LoadOptions& options,
   if (model && model_dir && !options.animation_target) {
     look_up_textures(*model, *model_dir, options.texture_paths);
   }
+  if (model && !options.animation_target) check_transparent_materials(*model);
   return model;
 }
 

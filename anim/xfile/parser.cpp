@@ -44,6 +44,8 @@ std::string_view to_string(WarningKind kind) {
       return "texture";
     case WarningKind::normals:
       return "normals";
+    case WarningKind::transparent:
+      return "transparent";
     case WarningKind::period:
       return "period";
     case WarningKind::key_order:
@@ -63,6 +65,7 @@ bool is_important(WarningKind kind) {
     case WarningKind::period:
     case WarningKind::unbound_animation_file:
     case WarningKind::not_written:
+    case WarningKind::transparent:
       return true;
     default:
       return false;

@@ -71,6 +71,7 @@ enum class WarningKind {
   ignored_object,            // a standard object in a place where it means nothing
   texture,                   // a material's texture found in none of the folders looked in
   normals,                   // normals in use that are zero or not finite (no direction)
+  transparent,               // every material the model's faces use has diffuse alpha 0
   period,                    // one animation sets a set's period well past every other's end
   key_order,                 // keys out of time order in the file (sorted)
   unbound_animation_file,    // an animation file none of whose animations names a model frame
@@ -81,7 +82,8 @@ std::string_view to_string(WarningKind kind);
 
 // The warnings a user about to render must not miss, shown before all others and never cut from
 // a shortened list: a texture not found, a rate defaulted or in doubt, a set whose period one
-// animation stretches, an animation file that binds nothing, what a written file lacks.
+// animation stretches, an animation file that binds nothing, what a written file lacks, a model
+// whose every material is fully transparent.
 bool is_important(WarningKind kind);
 
 struct Warning {

@@ -265,30 +265,6 @@ void name_mattes(const Model& model, ConvertedModel& out) {
   }
 }
 
-// One warning when every material the model's triangles use has alpha 0: with blending off
-// (D3D9's default) the model is drawn opaque, which is right for the SDK's exports but worth
-// saying, since --alpha-blend would make it vanish; with blending on it does vanish.
-void warn_if_all_transparent(const Model& model, const ConvertedModel& converted,
-                             const ConvertOptions& options, std::vector<std::string>* warnings) {
-  if (!warnings || converted.meshes.empty()) return;
-  for (const ConvertedMesh& mesh : converted.meshes) {
-    const render::MeshData& d = mesh.data;
-    for (std::size_t t = 0; t < d.triangles.size(); ++t) {
-      const std::uint32_t m = d.triangle_materials.empty() ? 0 : d.triangle_materials[t];
-      if (d.materials[m].diffuse.a > 0.0f) return;
-    }
-  }
-  warnings->push_back(
-      model.source_name + ": every material has diffuse alpha 0 (fully transparent); " +
-      (options.alpha_blend
-           ? "with alpha blending on (--alpha-blend, or a scene file's \"render\": "
-             "{\"alpha_blend\": true}) nothing of the model is seen; without it the model is "
-             "drawn opaque, as Direct3D 9 draws by default"
-           : "drawn opaque, as Direct3D 9 draws with alpha blending off (its default); "
-             "--alpha-blend (a scene file's \"render\": {\"alpha_blend\": true}) makes alpha "
-             "transparency, and then nothing of the model is seen"));
-}
-
 }  // namespace
 
 Expected<ConvertedModel> convert_model(const Model& model, const ConvertOptions& options,
@@ -326,7 +302,6 @@ Expected<ConvertedModel> convert_model(const Model& model, const ConvertOptions&
     out.meshes.push_back(std::move(converted).value());
   }
   name_mattes(model, out);
-  warn_if_all_transparent(model, out, options, warnings);
   return out;
 }
 

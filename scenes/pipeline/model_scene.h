@@ -26,9 +26,8 @@
 // - Alpha is opacity only with ConvertOptions::alpha_blend (render::Material::alpha_blend):
 //   Direct3D 9 draws with alpha blending off unless the application turns it on, so by default
 //   material, texture and vertex-colour alpha change nothing, as in a D3D9 application with
-//   default render states. When every material the model's triangles use has alpha 0, one
-//   warning names the model and says what happens: drawn opaque (blending off), or not seen at
-//   all (blending on).
+//   default render states. When every material the model's triangles use has alpha 0, the
+//   loader says so (anim/xfile/file_checks.h: WarningKind::transparent, one list with `info`).
 // - Vertex colours (MeshVertexColors, per position; unlisted ones white) become render/'s
 //   per-vertex colours, which multiply the material's diffuse colour and opacity (render/mesh.h);
 //   every render vertex split from a position gets that position's colour. Non-finite values

@@ -1434,7 +1434,7 @@ TEST(CliRender, AlphaBlendComesFromTheFlagOrTheSceneFile) {
     args.insert(args.end(), {"--out", dir / out});
     const CliRun r = xanim(args);
     EXPECT_EQ(r.code, 0) << r.err;
-    EXPECT_TRUE(contains(r.err, "every material has diffuse alpha 0")) << r.err;
+    EXPECT_TRUE(contains(r.err, "every material its faces use has diffuse alpha 0")) << r.err;
     EXPECT_TRUE(contains(r.err, said)) << r.err;
     const auto img = xanim::test::read_exr(dir / out);
     return img ? xanim::test::coverage(*img) : -1.0;
@@ -1448,6 +1448,12 @@ TEST(CliRender, AlphaBlendComesFromTheFlagOrTheSceneFile) {
             0.0);
   const CliRun help = xanim({"render", "--help"});
   EXPECT_TRUE(contains(help.out, "--alpha-blend")) << help.out;
+  // One list of loader warnings: info says what render says, in text and JSON.
+  const CliRun info = xanim({"info", dir / "wall.x"});
+  EXPECT_EQ(info.code, 0) << info.err;
+  EXPECT_TRUE(contains(info.out, "every material its faces use has diffuse alpha 0")) << info.out;
+  const CliRun json = xanim({"info", dir / "wall.x", "--json"});
+  EXPECT_TRUE(contains(json.out, "\"kind\": \"transparent\"")) << json.out;
 }
 
 TEST(CliRender, PixelPrintsTheSamples) {

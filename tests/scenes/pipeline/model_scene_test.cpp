@@ -309,8 +309,10 @@ TEST(ModelSceneCryptomatte, MeshesOutsideNamedFramesAreNamedAfterThemselves) {
 
 // model_scene.h: every material keeps the file's alpha and takes ConvertOptions::alpha_blend
 // (off by default, Direct3D 9's default). When every material the triangles use has alpha 0,
-// one warning names the model and says what happens; a material with alpha 0 that no triangle
-// uses, or one visible material, or a mesh without materials (the default grey), says nothing.
+// the loader's one warning (anim/xfile/file_checks.h, so `info` says it too) names the model
+// and says what happens either way, and the conversion adds none; a material with alpha 0 that
+// no triangle uses, or one visible material, or a mesh without materials (the default grey),
+// says nothing.
 TEST(ModelSceneMaterials, AlphaBlendAndTheAllTransparentWarning) {
   test::XMaterial clear, solid;
   clear.rgba = {0.8, 0.2, 0.1, 0.0};
@@ -324,27 +326,35 @@ TEST(ModelSceneMaterials, AlphaBlendAndTheAllTransparentWarning) {
     return f;
   };
   auto warnings_of = [](const test::XFile& f, bool blend) {
+    const anim::xfile::Model model = load(f);
     ConvertOptions options;
     options.alpha_blend = blend;
-    std::vector<std::string> warnings;
-    auto converted = convert_model(load(f), options, &warnings);
+    std::vector<std::string> converted_warnings;
+    auto converted = convert_model(model, options, &converted_warnings);
     EXPECT_TRUE(converted.has_value());
     for (const render::Material& m : converted->meshes[0].data.materials) {
       EXPECT_EQ(m.alpha_blend, blend);
     }
+    EXPECT_TRUE(converted_warnings.empty()) << converted_warnings.front();
+    std::vector<std::string> warnings;
+    for (const anim::xfile::Warning& w : model.warnings) {
+      if (w.kind == anim::xfile::WarningKind::transparent) warnings.push_back(w.message);
+    }
     return warnings;
   };
   const test::XFile all_clear = file({clear}, {});
-  std::vector<std::string> w = warnings_of(all_clear, false);
-  ASSERT_EQ(w.size(), 1u);
-  EXPECT_NE(w[0].find("test.x: every material has diffuse alpha 0"), std::string::npos) << w[0];
-  EXPECT_NE(w[0].find("drawn opaque, as Direct3D 9 draws with alpha blending off"),
-            std::string::npos)
-      << w[0];
-  EXPECT_NE(w[0].find("--alpha-blend"), std::string::npos) << w[0];
-  w = warnings_of(all_clear, true);
-  ASSERT_EQ(w.size(), 1u);
-  EXPECT_NE(w[0].find("nothing of the model is seen"), std::string::npos) << w[0];
+  for (const bool blend : {false, true}) {
+    const std::vector<std::string> w = warnings_of(all_clear, blend);
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find("test.x: every material its faces use has diffuse alpha 0"),
+              std::string::npos)
+        << w[0];
+    EXPECT_NE(w[0].find("drawn opaque, as Direct3D 9 draws with alpha blending off"),
+              std::string::npos)
+        << w[0];
+    EXPECT_NE(w[0].find("--alpha-blend"), std::string::npos) << w[0];
+    EXPECT_NE(w[0].find("nothing of the model is seen"), std::string::npos) << w[0];
+  }
   EXPECT_EQ(convert_model(load(all_clear), {})->meshes[0].data.materials[0].diffuse.a, 0.0f);
   // The quad's two triangles are face 0; material 1 is listed but unused.
   EXPECT_EQ(warnings_of(file({clear, solid}, {0}), false).size(), 1u);
