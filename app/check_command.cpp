@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/exit_codes.h"
+#include "base/number_text.h"
 #include "render/image_compare.h"
 #include "render/output_file.h"
 #include "scenes/check/check_json.h"
@@ -317,12 +318,9 @@ void setup_check(CLI::App& app, CheckOptions& o) {
           ->default_str("R,G,B,A"));
   render::CompareThresholds& t = o.thresholds;
   auto threshold = [&](const char* name, double& field, const char* help) {
-    o.comparison.push_back(
-        sub->add_option(name, field, help)->check(CLI::NonNegativeNumber)->default_str([&] {
-          char buf[32];
-          std::snprintf(buf, sizeof buf, "%g", field);
-          return std::string(buf);
-        }()));
+    o.comparison.push_back(sub->add_option(name, field, help)
+                               ->check(CLI::NonNegativeNumber)
+                               ->default_str(format_g(field)));
   };
   threshold("--fail", t.fail, "a value fails when its error exceeds this (idiff -fail)");
   threshold("--failrelative", t.fail_relative,

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "scenes/check/frame_check.h"
 
+#include "base/number_text.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,12 +14,6 @@ namespace xanim::check {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
 
 std::string frame_digits(long frame) {
   char buf[32];
@@ -90,15 +86,15 @@ std::string write_thumbnail(const render::ChannelImage& image, const FrameCheckS
 }  // namespace
 
 std::string describe(const render::CompareThresholds& t) {
-  std::string s = "fail " + number(t.fail);
-  if (t.fail_relative > 0) s += ", fail-relative " + number(t.fail_relative);
-  s += ", fail-percent " + number(t.fail_percent) + " %";
-  if (std::isfinite(t.hard_fail)) s += ", hard-fail " + number(t.hard_fail);
+  std::string s = "fail " + format_g(t.fail);
+  if (t.fail_relative > 0) s += ", fail-relative " + format_g(t.fail_relative);
+  s += ", fail-percent " + format_g(t.fail_percent) + " %";
+  if (std::isfinite(t.hard_fail)) s += ", hard-fail " + format_g(t.hard_fail);
   if (t.allow_failures > 0) s += ", allow-failures " + std::to_string(t.allow_failures);
-  s += ", warn " + number(t.warn);
-  if (t.warn_relative > 0) s += ", warn-relative " + number(t.warn_relative);
-  s += ", warn-percent " + number(t.warn_percent) + " %";
-  if (std::isfinite(t.hard_warn)) s += ", hard-warn " + number(t.hard_warn);
+  s += ", warn " + format_g(t.warn);
+  if (t.warn_relative > 0) s += ", warn-relative " + format_g(t.warn_relative);
+  s += ", warn-percent " + format_g(t.warn_percent) + " %";
+  if (std::isfinite(t.hard_warn)) s += ", hard-warn " + format_g(t.hard_warn);
   return s;
 }
 

@@ -14,6 +14,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "base/number_text.h"
+
 extern char** environ;
 
 namespace xanim::farm {
@@ -170,9 +172,7 @@ Expected<ProcessResult> run_process(const std::vector<std::string>& argv,
 std::string describe_failure(const ProcessResult& result, const ProcessOptions& options) {
   std::string what;
   if (result.timed_out) {
-    char seconds[32];
-    std::snprintf(seconds, sizeof seconds, "%g", options.timeout_s);
-    what = std::string("timed out after ") + seconds + " s";
+    what = "timed out after " + format_g(options.timeout_s) + " s";
   } else if (result.signal != 0) {
     what = "killed by signal " + std::to_string(result.signal);
   } else {

@@ -2,6 +2,7 @@
 #include "scenes/file/timeline.h"
 
 #include "anim/names.h"
+#include "base/number_text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -239,12 +240,6 @@ std::string fmt(double v) {
   return buf;
 }
 
-std::string tick_label(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
 // A "nice" step for about `n` ticks over `span`.
 double nice_step(double span, int n) {
   if (!(span > 0.0)) return 1.0;
@@ -297,7 +292,7 @@ std::string timeline_svg(const Timeline& timeline) {
     << "\" font-family=\"DejaVu Sans, sans-serif\" font-size=\"11\">\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   o << "<text x=\"" << left << "\" y=\"20\" font-size=\"14\">xanim timeline: " << frames.size()
-    << " frames at " << tick_label(timeline.fps) << " fps</text>\n";
+    << " frames at " << format_g(timeline.fps) << " fps</text>\n";
   for (int p = 0; p < 3; ++p) {
     const double y0 = top + p * (panel_h + gap);
     auto y_of = [&](double v) { return y0 + panel_h - (v - lo[p]) / (hi[p] - lo[p]) * panel_h; };
@@ -309,7 +304,7 @@ std::string timeline_svg(const Timeline& timeline) {
     for (double v = std::ceil(lo[p] / ystep) * ystep; v <= hi[p] + 1e-9; v += ystep) {
       o << "<line x1=\"" << left - 4 << "\" x2=\"" << left << "\" y1=\"" << fmt(y_of(v))
         << "\" y2=\"" << fmt(y_of(v)) << "\" stroke=\"#888\"/><text x=\"" << left - 6 << "\" y=\""
-        << fmt(y_of(v) + 4) << "\" text-anchor=\"end\">" << tick_label(v) << "</text>\n";
+        << fmt(y_of(v) + 4) << "\" text-anchor=\"end\">" << format_g(v) << "</text>\n";
     }
     // Event marks: start (dashed) and end (dotted) of every event, once.
     if (!frames.empty()) {
@@ -354,7 +349,7 @@ std::string timeline_svg(const Timeline& timeline) {
       o << "<line x1=\"" << fmt(x) << "\" x2=\"" << fmt(x) << "\" y1=\"" << top - 8 << "\" y2=\""
         << top << "\" stroke=\"" << colors[c.track % std::size(colors)]
         << "\" stroke-width=\"2\"><title>" << markup_escape(c.label ? *c.label : c.set) << " at "
-        << tick_label(c.global_time_s) << " s</title></line>\n";
+        << format_g(c.global_time_s) << " s</title></line>\n";
     }
   }
   // Time axis under the last panel.
@@ -363,7 +358,7 @@ std::string timeline_svg(const Timeline& timeline) {
   for (double t = std::ceil(t0 / tstep) * tstep; t <= t1 + 1e-9; t += tstep) {
     o << "<line x1=\"" << fmt(x_of(t)) << "\" x2=\"" << fmt(x_of(t)) << "\" y1=\"" << axis_y - gap
       << "\" y2=\"" << axis_y - gap + 4 << "\" stroke=\"#888\"/><text x=\"" << fmt(x_of(t))
-      << "\" y=\"" << axis_y - gap + 16 << "\" text-anchor=\"middle\">" << tick_label(t)
+      << "\" y=\"" << axis_y - gap + 16 << "\" text-anchor=\"middle\">" << format_g(t)
       << "</text>\n";
   }
   o << "<text x=\"" << left + plot_w / 2 << "\" y=\"" << axis_y + 10
