@@ -1,7 +1,6 @@
 add_executable(xanim_anim_tests
   animation_set_test.cpp
   controller_test.cpp
-  controller_fixture.h
   controller_sequencer_test.cpp
   controller_callbacks_test.cpp
   controller_pose_test.cpp
@@ -12,7 +11,7 @@ add_executable(xanim_anim_tests
   frame_hierarchy_test.cpp
   keyframed_set_test.cpp
   math_test.cpp
-  test_helpers.h
+  anim_test_util.h
 )
 target_link_libraries(xanim_anim_tests PRIVATE xanim_anim GTest::gtest_main xanim_warnings)
 gtest_discover_tests(xanim_anim_tests PROPERTIES LABELS "anim" DISCOVERY_TIMEOUT 60)

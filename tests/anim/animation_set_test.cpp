@@ -4,7 +4,7 @@
 #include "anim/animation_set.h"
 
 #include "anim/controller.h"
-#include "tests/anim/controller_fixture.h"
+#include "tests/anim/anim_test_util.h"
 
 #include <gtest/gtest.h>
 

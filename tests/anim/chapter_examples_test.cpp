@@ -6,8 +6,7 @@
 #include "anim/controller.h"
 #include "anim/keyframed_set.h"
 
-#include "tests/anim/controller_fixture.h"
-#include "tests/anim/test_helpers.h"
+#include "tests/anim/anim_test_util.h"
 
 #include <gtest/gtest.h>
 

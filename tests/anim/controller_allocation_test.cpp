@@ -4,7 +4,7 @@
 // callbacks, two tracks blending, several loops per step) must not move the count.
 #include "anim/controller.h"
 
-#include "tests/anim/controller_fixture.h"
+#include "tests/anim/anim_test_util.h"
 
 #include <gtest/gtest.h>
 

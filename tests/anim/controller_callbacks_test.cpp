@@ -2,7 +2,7 @@
 // Callback keys fired by AdvanceTime (SEMANTICS 2.3, SEMANTICS 2.4).
 #include "anim/controller.h"
 
-#include "tests/anim/controller_fixture.h"
+#include "tests/anim/anim_test_util.h"
 
 #include <gtest/gtest.h>
 

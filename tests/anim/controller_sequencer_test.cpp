@@ -3,8 +3,7 @@
 // SEMANTICS 4.5, SEMANTICS 4.6).
 #include "anim/controller.h"
 
-#include "tests/anim/controller_fixture.h"
-#include "tests/anim/test_helpers.h"
+#include "tests/anim/anim_test_util.h"
 
 #include <gtest/gtest.h>
 

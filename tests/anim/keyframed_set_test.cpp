@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "anim/keyframed_set.h"
 
-#include "tests/anim/test_helpers.h"
+#include "tests/anim/anim_test_util.h"
 
 #include <gtest/gtest.h>
 

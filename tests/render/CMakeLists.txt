@@ -15,8 +15,8 @@ add_executable(xanim_render_tests
   sampling_test.cpp
   scene_test.cpp
   skinning_test.cpp
-  test_scenes.cpp
-  test_scenes.h
+  render_test_util.cpp
+  render_test_util.h
   texture_test.cpp
   writer_queue_test.cpp
 )
@@ -50,8 +50,8 @@ add_executable(xanim_movie_tests
   display_test.cpp
   frame_rate_test.cpp
   gif_encoder_test.cpp
-  movie_test_support.cpp
-  movie_test_support.h
+  movie_test_util.cpp
+  movie_test_util.h
   mp4_writer_test.cpp
   preview_writer_test.cpp
 )

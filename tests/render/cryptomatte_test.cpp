@@ -36,7 +36,7 @@
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "render/scene.h"
-#include "test_scenes.h"
+#include "render_test_util.h"
 
 // Counts every allocation of the test binary, so a test can show that the ranking filter's hot
 // path allocates nothing. Only counts: memory still comes from malloc. (g++ 12 takes a

@@ -17,7 +17,7 @@
 
 #include <gtest/gtest.h>
 
-#include "movie_test_support.h"
+#include "movie_test_util.h"
 
 namespace xanim::render {
 namespace {

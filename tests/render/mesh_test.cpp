@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "test_scenes.h"
+#include "render_test_util.h"
 
 namespace xanim::render {
 namespace {

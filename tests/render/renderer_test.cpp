@@ -9,7 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "render/image_io.h"
-#include "test_scenes.h"
+#include "render_test_util.h"
 
 namespace xanim::render {
 namespace {

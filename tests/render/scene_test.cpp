@@ -8,7 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "render/renderer.h"
-#include "test_scenes.h"
+#include "render_test_util.h"
 
 namespace xanim::render {
 namespace {

@@ -6,7 +6,7 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
-#include "test_scenes.h"
+#include "render_test_util.h"
 
 namespace xanim::render {
 namespace {

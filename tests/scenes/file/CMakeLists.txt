@@ -5,7 +5,7 @@ add_executable(xanim_scene_file_tests
   json_test.cpp
   scene_file_test.cpp
   scene_setup_test.cpp
-  scene_test_util.h
+  scene_file_test_util.h
   timeline_test.cpp
   up_axis_test.cpp
 )

@@ -3,7 +3,7 @@
 // "xanim timeline").
 #include "scenes/file/timeline.h"
 
-#include "tests/scenes/file/scene_test_util.h"
+#include "tests/scenes/file/scene_file_test_util.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

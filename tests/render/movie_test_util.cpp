@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "movie_test_support.h"
+#include "movie_test_util.h"
 
 #include <gif_lib.h>
 #include <sys/wait.h>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "test_scenes.h"
+#include "render_test_util.h"
 
 #include <algorithm>
 #include <cmath>
