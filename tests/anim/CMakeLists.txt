@@ -13,5 +13,7 @@ add_executable(xanim_anim_tests
   math_test.cpp
   anim_test_util.h
 )
-target_link_libraries(xanim_anim_tests PRIVATE xanim_anim GTest::gtest_main xanim_warnings)
+# controller_allocation_test.cpp counts the binary's allocations (tests/support/allocation_count.h).
+target_link_libraries(xanim_anim_tests PRIVATE
+  xanim_anim xanim::test_allocation_count GTest::gtest_main xanim_warnings)
 gtest_discover_tests(xanim_anim_tests PROPERTIES LABELS "anim" DISCOVERY_TIMEOUT 60)

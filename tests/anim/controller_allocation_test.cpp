@@ -1,42 +1,22 @@
 // SPDX-License-Identifier: MIT
 // "No allocation inside AdvanceTime (nor pose_outputs) once the controller is set up": every
-// operator new of this test binary is counted, and a busy advance (ramps, jumps, enables,
-// callbacks, two tracks blending, several loops per step) must not move the count.
+// allocation of this test binary is counted (tests/support/allocation_count.h, in the
+// AddressSanitizer build too), and a busy advance (ramps, jumps, enables, callbacks, two tracks
+// blending, several loops per step) must not move the count.
 #include "anim/controller.h"
 
 #include "tests/anim/anim_test_util.h"
+#include "tests/support/allocation_count.h"
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <span>
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// AddressSanitizer replaces operator new itself (and reports ours as a mismatch with the
-// allocations made through its own); the count is taken in the ordinary builds.
-#ifndef __SANITIZE_ADDRESS__
-#define XANIM_COUNT_ALLOCATIONS 1
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-#endif
+#include <vector>
 
 namespace xanim::anim {
 namespace {
 
+using test_support::allocations;
 using testing::Rig;
 using testing::translation_set;
 
@@ -48,10 +28,18 @@ struct Counter final : CallbackHandler {
 
 int cue_a = 1, cue_b = 2;
 
+// The count the test below relies on moves: an allocation the optimiser cannot drop (the
+// pointer escapes into a volatile) is counted once.
+std::vector<int>* volatile g_escaped = nullptr;
+TEST(AllocationCount, CountsEachAllocation) {
+  const long before = allocations();
+  auto* v = new std::vector<int>();
+  g_escaped = v;
+  EXPECT_EQ(allocations(), before + 1);
+  delete g_escaped;
+}
+
 TEST(ControllerAllocation, DoesNotAllocateOnceSetUp) {
-#ifndef XANIM_COUNT_ALLOCATIONS
-  GTEST_SKIP() << "allocations are counted in the builds without AddressSanitizer";
-#endif
   Rig rig({4, 4, 3, 32});
   rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 2.0, Playback::loop,
                               {{0.5, &cue_a}, {1.5, &cue_b}}));
@@ -71,7 +59,7 @@ TEST(ControllerAllocation, DoesNotAllocateOnceSetUp) {
   Srt pose[1];
   Mat4 matrices[1];
   ASSERT_EQ(rig->advance_time(0.0, &counter), D3dxStatus::ok);  // first advance: bindings resolved
-  const long before = g_allocations.load();
+  const long before = allocations();
   for (int i = 0; i < 200; ++i) {
     ASSERT_EQ(rig->advance_time(i % 10 == 0 ? 3.7 : 0.05, &counter), D3dxStatus::ok);
     // Posing into caller-owned storage works in the controller's scratch too.
@@ -81,7 +69,7 @@ TEST(ControllerAllocation, DoesNotAllocateOnceSetUp) {
       ASSERT_EQ(rig->reset_time(), D3dxStatus::ok);
     }
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(allocations() - before, 0);
   EXPECT_GT(counter.count, 50);  // the advances did real work
 }
 

@@ -20,9 +20,10 @@ add_executable(xanim_render_tests
   texture_test.cpp
   writer_queue_test.cpp
 )
+# cryptomatte_test.cpp counts the binary's allocations (tests/support/allocation_count.h).
 target_link_libraries(xanim_render_tests PRIVATE
-  xanim::render xanim::test_support OpenEXR::OpenEXR PkgConfig::OIIO GTest::gtest GTest::gtest_main
-  xanim_warnings)
+  xanim::render xanim::test_support xanim::test_allocation_count OpenEXR::OpenEXR PkgConfig::OIIO
+  GTest::gtest GTest::gtest_main xanim_warnings)
 gtest_discover_tests(xanim_render_tests
   PROPERTIES LABELS render
   DISCOVERY_TIMEOUT 60)

@@ -24,7 +24,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <new>
 #include <numbers>
 #include <thread>
 
@@ -37,27 +36,7 @@
 #include "render/renderer.h"
 #include "render/scene.h"
 #include "render_test_util.h"
-
-// Counts every allocation of the test binary, so a test can show that the ranking filter's hot
-// path allocates nothing. Only counts: memory still comes from malloc. (g++ 12 takes a
-// replaced delete that calls free for a mismatch once it inlines it; it is the standard way.)
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-#pragma GCC diagnostic pop
+#include "tests/support/allocation_count.h"
 
 namespace xanim::render {
 namespace {
@@ -530,7 +509,7 @@ TEST(CryptomatteRanking, OverflowEvictsTheLastRankAndCountsIt) {
 
 TEST(CryptomatteRanking, TheHotPathNeverAllocates) {
   CryptomatteAccumulator acc(32 * 32, 16);
-  const long before = g_allocations.load();
+  const long before = test_support::allocations();
   float sum = 0.0f;
   for (int tile = 0; tile < 4; ++tile) {
     acc.clear(32 * 32);
@@ -539,7 +518,7 @@ TEST(CryptomatteRanking, TheHotPathNeverAllocates) {
     }
     for (int i = 0; i < 32 * 32; ++i) sum += acc.resolve(i, 1.0f / 16.0f).ranks[0].coverage;
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(test_support::allocations(), before);
   EXPECT_GT(sum, 0.0f);
 }
 
@@ -1188,9 +1167,9 @@ TEST(CryptomatteRender, AllocationsDoNotGrowWithSamples) {
     s.threads = 1;
     Framebuffer fb;
     (void)render(r.scene, r.camera, s, 0, fb);  // the framebuffer's own vectors
-    const long before = g_allocations.load();
+    const long before = test_support::allocations();
     EXPECT_TRUE(render(r.scene, r.camera, s, 0, fb).has_value());
-    return g_allocations.load() - before;
+    return test_support::allocations() - before;
   };
   const long few = allocations(2), many = allocations(36);
   EXPECT_EQ(few, many);

@@ -5,6 +5,8 @@
 #                             (files.h), the shared .X corpus (corpus.h), the bundled sequencer
 #                             scene computed by hand (sequencer_scene.h), programs run as a
 #                             user runs them (cli_run.h)
+#   xanim::test_allocation_count the binary's allocations counted (allocation_count.h); it
+#                             replaces the binary's operator new, so a binary opts in
 #   xanim::test_support_xfile + zlib: binary .X tokens and MSZIP compression (xfile_bytes.h),
 #                             for the .X tests and the fuzzer's seed writer
 # Headers are included as "tests/support/<name>.h".
@@ -22,6 +24,12 @@ target_compile_features(xanim_test_support PUBLIC cxx_std_20)
 # names it. Tests skip with a message when it is absent (corpus.h).
 target_compile_definitions(xanim_test_support PRIVATE
   XANIM_TEST_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/xfiles")
+
+add_library(xanim_test_allocation_count OBJECT allocation_count.cpp allocation_count.h)
+add_library(xanim::test_allocation_count ALIAS xanim_test_allocation_count)
+target_include_directories(xanim_test_allocation_count PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xanim_test_allocation_count PRIVATE xanim_warnings)
+target_compile_features(xanim_test_allocation_count PUBLIC cxx_std_20)
 
 if(XANIM_BUILD_XFILE)
   find_package(ZLIB REQUIRED)
