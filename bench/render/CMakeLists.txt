@@ -1,4 +1,6 @@
 # xanim_render_bench: one run prints timings and the ratios between design alternatives.
+# Both benches build their spheres with the tests' tests/support/uv_sphere.h: header-only and
+# std + GLM only, so a bench includes it without linking any test code.
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 add_executable(xanim_render_bench render_bench.cpp)

@@ -57,6 +57,7 @@
 #include "scenes/file/frame_loop.h"
 #include "scenes/pipeline/model_scene.h"
 #include "scenes/pipeline/render_job.h"
+#include "tests/support/uv_sphere.h"  // header-only: the tests' sphere
 
 namespace {
 
@@ -102,33 +103,26 @@ void check(const Expected<void>& s, const char* what) {
 // A bumpy UV sphere of radius ~0.4 as an .X mesh (2 * rings * segments triangles as quads).
 anim::xfile::Mesh sphere(int rings, int segments, std::size_t material) {
   anim::xfile::Mesh m;
-  for (int r = 0; r <= rings; ++r) {
-    const double theta = std::numbers::pi * r / rings;
-    for (int s = 0; s <= segments; ++s) {
-      const double phi = 2 * std::numbers::pi * s / segments;
-      const anim::Vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
-                         std::sin(theta) * std::sin(phi));
-      m.positions.push_back(0.4 * (1.0 + 0.05 * std::sin(7 * theta) * std::sin(5 * phi)) * n);
-      m.normals.push_back(n);
-    }
-  }
-  const std::uint32_t row = segments + 1;
-  for (int r = 0; r < rings; ++r) {
-    for (int s = 0; s < segments; ++s) {
-      const std::uint32_t a = r * row + s, b = a + 1, c = a + row, d = c + 1;
-      for (std::uint32_t i : {a, b, d, c}) {
-        m.faces.indices.push_back(i);
-        m.normal_faces.indices.push_back(i);
-      }
-      m.faces.offsets.push_back(static_cast<std::uint32_t>(m.faces.indices.size()));
-      m.normal_faces.offsets.push_back(static_cast<std::uint32_t>(m.faces.indices.size()));
-      const std::uint32_t corner = static_cast<std::uint32_t>(m.faces.indices.size()) - 4;
-      const std::uint32_t face = static_cast<std::uint32_t>(m.faces.size()) - 1;
-      m.triangles.push_back({face, {corner, corner + 1, corner + 2}});
-      m.triangles.push_back({face, {corner, corner + 2, corner + 3}});
-      m.face_materials.push_back(0);
-    }
-  }
+  test_support::uv_sphere_lattice<double>(
+      rings, segments,
+      [&](const test_support::SphereVertex<double>& v) {
+        m.positions.push_back(0.4 * (1.0 + 0.05 * std::sin(7 * v.theta) * std::sin(5 * v.phi)) *
+                              v.normal);
+        m.normals.push_back(v.normal);
+      },
+      [&](std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
+        for (std::uint32_t i : {a, b, d, c}) {
+          m.faces.indices.push_back(i);
+          m.normal_faces.indices.push_back(i);
+        }
+        m.faces.offsets.push_back(static_cast<std::uint32_t>(m.faces.indices.size()));
+        m.normal_faces.offsets.push_back(static_cast<std::uint32_t>(m.faces.indices.size()));
+        const std::uint32_t corner = static_cast<std::uint32_t>(m.faces.indices.size()) - 4;
+        const std::uint32_t face = static_cast<std::uint32_t>(m.faces.size()) - 1;
+        m.triangles.push_back({face, {corner, corner + 1, corner + 2}});
+        m.triangles.push_back({face, {corner, corner + 2, corner + 3}});
+        m.face_materials.push_back(0);
+      });
   m.materials = {material};
   return m;
 }
@@ -360,27 +354,17 @@ uint64_t bare_loop(RTCScene top, const render::Camera& cam, const render::Render
 // A displaced UV sphere of about 2 * rings * segments triangles, centred at the origin.
 render::MeshData render_sphere(int rings, int segments, float radius) {
   render::MeshData m;
-  for (int r = 0; r <= rings; ++r) {
-    const float theta =
-        std::numbers::pi_v<float> * static_cast<float>(r) / static_cast<float>(rings);
-    for (int k = 0; k <= segments; ++k) {
-      const float phi =
-          2.0f * std::numbers::pi_v<float> * static_cast<float>(k) / static_cast<float>(segments);
-      const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
-                        std::sin(theta) * std::sin(phi));
-      m.positions.push_back(radius *
-                            (1.0f + 0.05f * std::sin(9.0f * theta) * std::sin(7.0f * phi)) * n);
-      m.normals.push_back(n);
-    }
-  }
-  const uint32_t row = static_cast<uint32_t>(segments) + 1;
-  for (uint32_t r = 0; r < static_cast<uint32_t>(rings); ++r) {
-    for (uint32_t k = 0; k < static_cast<uint32_t>(segments); ++k) {
-      const uint32_t a = r * row + k, b = a + 1, c = a + row, d = c + 1;
-      m.triangles.push_back({a, c, b});
-      m.triangles.push_back({b, c, d});
-    }
-  }
+  test_support::uv_sphere_lattice<float>(
+      rings, segments,
+      [&](const test_support::SphereVertex<float>& v) {
+        m.positions.push_back(
+            radius * (1.0f + 0.05f * std::sin(9.0f * v.theta) * std::sin(7.0f * v.phi)) * v.normal);
+        m.normals.push_back(v.normal);
+      },
+      [&](uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+        m.triangles.push_back({a, c, b});
+        m.triangles.push_back({b, c, d});
+      });
   render::Material grey;
   grey.diffuse = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
   m.materials = {grey};

@@ -14,7 +14,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -28,6 +27,7 @@
 #include "render/renderer.h"
 #include "render/scene.h"
 #include "render/writer_queue.h"
+#include "tests/support/uv_sphere.h"  // header-only: the tests' sphere
 
 namespace {
 
@@ -63,25 +63,17 @@ void check(const Expected<void>& s, const char* what) {
 // A bumpy sphere of about 2 * rings * segments triangles.
 MeshData bumpy_sphere(int rings, int segments, float bumps) {
   MeshData m;
-  for (int r = 0; r <= rings; ++r) {
-    const float theta = std::numbers::pi_v<float> * r / rings;
-    for (int s = 0; s <= segments; ++s) {
-      const float phi = 2.0f * std::numbers::pi_v<float> * s / segments;
-      const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
-                        std::sin(theta) * std::sin(phi));
-      const float radius = 1.0f + bumps * std::sin(7.0f * theta) * std::sin(5.0f * phi);
-      m.positions.push_back(radius * n);
-      m.normals.push_back(n);
-    }
-  }
-  const int row = segments + 1;
-  for (int r = 0; r < rings; ++r) {
-    for (int s = 0; s < segments; ++s) {
-      const uint32_t a = r * row + s, b = a + 1, c = a + row, d = c + 1;
-      m.triangles.emplace_back(a, b, d);
-      m.triangles.emplace_back(a, d, c);
-    }
-  }
+  xanim::test_support::uv_sphere_lattice<float>(
+      rings, segments,
+      [&](const xanim::test_support::SphereVertex<float>& v) {
+        const float radius = 1.0f + bumps * std::sin(7.0f * v.theta) * std::sin(5.0f * v.phi);
+        m.positions.push_back(radius * v.normal);
+        m.normals.push_back(v.normal);
+      },
+      [&](uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+        m.triangles.emplace_back(a, b, d);
+        m.triangles.emplace_back(a, d, c);
+      });
   m.materials.push_back(Material{});
   return m;
 }

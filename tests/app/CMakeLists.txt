@@ -6,13 +6,11 @@ if(TARGET xanim AND TARGET xanim_xfile)
     cli_test.cpp
     readme_help_test.cpp
     render_command_test.cpp
-    ${PROJECT_SOURCE_DIR}/tests/scenes/pipeline/pipeline_test_util.cpp
-    ${PROJECT_SOURCE_DIR}/tests/scenes/pipeline/pipeline_test_util.h
+    cli_test_util.h
   )
-  target_include_directories(xanim_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/scenes/pipeline)
   target_link_libraries(xanim_cli_tests PRIVATE
-    xanim::test_support OpenEXR::OpenEXR nlohmann_json::nlohmann_json glm::glm GTest::gtest_main
-    xanim_warnings)
+    xanim::test_support xanim::test_support_exr OpenEXR::OpenEXR nlohmann_json::nlohmann_json
+    glm::glm GTest::gtest_main xanim_warnings)
   target_compile_definitions(xanim_cli_tests PRIVATE
     XANIM_BINARY="$<TARGET_FILE:xanim>" XANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     XANIM_HAVE_RENDER=$<BOOL:$<TARGET_EXISTS:xanim_pipeline>>)

@@ -19,7 +19,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "pipeline_test_util.h"
+#include "cli_test_util.h"
 #include "tests/support/cli_run.h"
 
 namespace {

@@ -3,7 +3,7 @@
 // user runs them, for what app/render_command.cpp decides or prints: how the flags meet a scene
 // file (scenes/pipeline/scene_render.h), the plan line, the up-axis note, what is checked before
 // the first frame, a model with nothing to render, the outputs' default names. Fixtures are .X
-// text the tests write (pipeline_test_util.h); images are 8x8 at 1 sample.
+// text the tests write (cli_test_util.h); images are 8x8 at 1 sample.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -15,7 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "pipeline_test_util.h"
+#include "cli_test_util.h"
 #include "tests/support/cli_run.h"
 
 // Every test here runs `xanim render` or a verb built on it (the sanitizer build has none).

@@ -57,7 +57,7 @@ add_executable(xanim_movie_tests
   preview_writer_test.cpp
 )
 target_link_libraries(xanim_movie_tests PRIVATE
-  xanim::movie GIF::GIF GTest::gtest GTest::gtest_main xanim_warnings)
+  xanim::movie xanim::test_support GIF::GIF GTest::gtest GTest::gtest_main xanim_warnings)
 gtest_discover_tests(xanim_movie_tests
   PROPERTIES LABELS render
   DISCOVERY_TIMEOUT 60)

@@ -14,8 +14,6 @@
 //            Python MurmurHash3) and the spec's mm3hash_float, for cases no file contains
 #include "render/cryptomatte.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cfloat>
@@ -23,7 +21,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <thread>
 
@@ -43,37 +40,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-// A fresh directory under the system temp dir, removed with its contents by the destructor.
-class ScratchDir {
- public:
-  ScratchDir() {
-    std::string pattern = (fs::temp_directory_path() / "xanim-crypto-XXXXXX").string();
-    const char* made = ::mkdtemp(pattern.data());
-    EXPECT_NE(made, nullptr);
-    path_ = pattern;
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::vector<std::string> entries() const {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(path_)) out.push_back(e.path().filename());
-    std::sort(out.begin(), out.end());
-    return out;
-  }
-
- private:
-  fs::path path_;
-};
+using test::read_bytes;
+using test::TempDir;
 
 float id_of(std::string_view name) {
   return cryptomatte_id_from_bits(cryptomatte_name_id_bits(name));
@@ -137,7 +105,7 @@ TEST(CryptomatteValidity, FramePathsRefuseInconsistentHierarchies) {
 }
 
 TEST(CryptomatteValidity, ExrWriterRefusesBadInputAndLeavesNothingBehind) {
-  ScratchDir dir;
+  TempDir dir;
   const CryptomatteLayer layer = CryptomatteLayer::create().value();
   CryptomatteImage image;
   image.resize(3, 2);
@@ -828,7 +796,7 @@ float hex_to_float(const std::string& hex) {
 // six ids (pixel (36, 23) sees exactly six), so nothing is truncated and the agreement is exact
 // up to float rounding.
 TEST(CryptomatteExr, ExtractedMattesReproduceTheCoverageOfOneSampleIdRenders) {
-  ScratchDir dir;
+  TempDir dir;
   const Synthetic scene = synthetic_scene();
   CryptomatteLayer layer = CryptomatteLayer::create().value();
   const Rendered image = render(scene, layer, 16, 2);
@@ -910,7 +878,7 @@ TEST(CryptomatteExr, ExtractedMattesReproduceTheCoverageOfOneSampleIdRenders) {
 // in a stratum the circle crosses, so |matte - area| <= (such strata) / spp, and the matte's
 // sum is the disc's area within the same total.
 TEST(CryptomatteExr, IsolatedDiscsMatchTheirExactAreaWithinTheStratificationBound) {
-  ScratchDir dir;
+  TempDir dir;
   const Synthetic scene = synthetic_scene();
   CryptomatteLayer layer = CryptomatteLayer::create().value();
   const Rendered image = render(scene, layer, 8, 1);
@@ -965,17 +933,17 @@ TEST(CryptomatteExr, RanksDoNotDependOnTilesOrThreads) {
   EXPECT_EQ(one.manifest_json(), three.manifest_json());
 }
 
-std::string run(const std::string& command, const ScratchDir& dir) {
+std::string run(const std::string& command, const TempDir& dir) {
   const std::string log = dir.file("tool.log");
   const std::string line = command + " > \"" + log + "\" 2>&1";
-  EXPECT_EQ(std::system(line.c_str()), 0) << line << "\n" << read_file(log);
-  return read_file(log);
+  EXPECT_EQ(std::system(line.c_str()), 0) << line << "\n" << read_bytes(log);
+  return read_bytes(log);
 }
 
 // What users see: OIIO's iinfo and oiiotool list the channels as float (RGBA half) and show
 // the four cryptomatte attributes.
 TEST(CryptomatteExr, OiioToolsShowFloatChannelsAndTheMetadata) {
-  ScratchDir dir;
+  TempDir dir;
   const Synthetic scene = synthetic_scene();
   CryptomatteLayer layer = CryptomatteLayer::create().value();
   const Rendered image = render(scene, layer, 16, 1);
@@ -1083,7 +1051,7 @@ TEST(CryptomatteRender, SceneRefusesBitsThatAreNoIdAndUnknownInstances) {
 // pixel. The render uses the CPU's widest packets: where a packet and a single ray round a
 // grazing hit differently, one sample may change object, hence 1/spp rather than 0.
 TEST(CryptomatteRender, ExtractedMattesReproduceOneSampleIdRendersOfTheRenderer) {
-  ScratchDir dir;
+  TempDir dir;
   const RenderedScene r = crypto_scene();
   const int spp = 9;
   const RenderSettings s = crypto_settings(spp);
@@ -1180,7 +1148,7 @@ TEST(CryptomatteRender, AllocationsDoNotGrowWithSamples) {
 // float and the four cryptomatte attributes and what Z means; oiiotool --ch keeps the
 // channels it is asked for and the header with them, as a compositor's shuffle does.
 TEST(CryptomatteRender, OiioToolsReadTheLayerAndItsMetadata) {
-  ScratchDir dir;
+  TempDir dir;
   const RenderedScene r = crypto_scene();
   RenderSettings s = crypto_settings(4);
   s.aov_depth = s.aov_normal = true;

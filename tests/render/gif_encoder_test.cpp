@@ -23,7 +23,7 @@ namespace xanim::render {
 namespace {
 namespace fs = std::filesystem;
 using testing::decode_gif;
-using testing::scratch_folder;
+using testing::TempDir;
 using testing::synthetic_frame;
 
 constexpr FrameRate k30{30, 1};
@@ -54,7 +54,8 @@ std::vector<int> delays(const testing::DecodedGif& gif) {
 }
 
 TEST(GifEncoder, RejectsBadSizesRatesAndOptions) {
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   const std::string path = dir + "/a.gif";
   auto r = GifEncoder::open(path, 0, 10, k30);
   ASSERT_FALSE(r);
@@ -76,7 +77,8 @@ TEST(GifEncoder, RejectsBadSizesRatesAndOptions) {
 }
 
 TEST(GifEncoder, RejectsUnwritablePaths) {
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   auto r = GifEncoder::open(dir + "/missing/a.gif", 4, 4, k30);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().message, "cannot write \"" + dir + "/missing/a.gif\": folder \"" + dir +
@@ -93,7 +95,8 @@ TEST(GifEncoder, RejectsUnwritablePaths) {
 }
 
 TEST(GifEncoder, RejectsFramesOfAnotherSizeAndUseAfterClose) {
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   const std::string path = dir + "/a.gif";
   auto gif = GifEncoder::open(path, 8, 6, k30);
   ASSERT_TRUE(gif);
@@ -113,7 +116,8 @@ TEST(GifEncoder, RejectsFramesOfAnotherSizeAndUseAfterClose) {
 }
 
 TEST(GifEncoder, NoFramesOrNoCloseLeavesNoFileAndKeepsAnOldOne) {
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   const std::string path = dir + "/a.gif";
   {
     auto gif = GifEncoder::open(path, 4, 4, k30);
@@ -141,7 +145,8 @@ TEST(GifEncoder, AFullDiskIsAnErrorAndLeavesNoFile) {
   // A file size limit of 4 KiB stands in for a full disk (writes fail with EFBIG). It is set
   // in a child process so the test runner's own files are not limited; the child reports by
   // its exit status: 0 = an error naming the file, 1 = success, 2 = another error.
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   const std::string path = dir + "/a.gif";
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
@@ -169,7 +174,8 @@ TEST(GifEncoder, DelaysAt30FpsAddUpToTheDuration) {
   //   k      0  1  2   3   4   5   6   7   8   9  | 10
   //   start  0  3  6  10  13  16  20  23  26  30  | 33
   //   delay  3  3  4   3   3   4   3   3   4   3    -> sum 33 = floor(10 / 30 s) in cs
-  const std::string path = scratch_folder() + "/a.gif";
+  const TempDir scratch;
+  const std::string path = scratch / "a.gif";
   GifStats stats;
   write_sequence(path, 32, 24, 10, k30, {}, false, &stats);
   std::string error;
@@ -194,7 +200,8 @@ TEST(GifEncoder, DelaysAtFractionalRatesAddUpToTheDuration) {
   for (const Case& c :
        {Case{{30000, 1001}, 60, 200}, Case{{24000, 1001}, 48, 200}, Case{{24, 1}, 48, 200},
         Case{{25, 1}, 10, 40}, Case{{25, 2}, 5, 40}, Case{{7, 1}, 7, 100}}) {
-    const std::string path = scratch_folder() + "/a.gif";
+    const TempDir scratch;
+    const std::string path = scratch / "a.gif";
     write_sequence(path, 16, 12, c.frames, c.rate);
     auto gif = decode_gif(path);
     ASSERT_TRUE(gif);
@@ -214,7 +221,8 @@ TEST(GifEncoder, AboveFiftyFpsDropsFramesToKeepDelaysPlayable) {
   // A frame starting less than 2 cs after the last one written is dropped (1, 4, 7); the
   // others show until the next written one: 0 (3 cs), 2 (2), 3 (3), 5 (2), 6 (3), 8 (2), and
   // 9 until 16 cs, 1 cs, raised to the playable 2: the sum is 17 cs, 1 cs over 10/60 s.
-  const std::string path = scratch_folder() + "/a.gif";
+  const TempDir scratch;
+  const std::string path = scratch / "a.gif";
   GifStats stats;
   write_sequence(path, 16, 12, 10, FrameRate{60, 1}, {}, false, &stats);
   auto gif = decode_gif(path);
@@ -227,7 +235,8 @@ TEST(GifEncoder, AboveFiftyFpsDropsFramesToKeepDelaysPlayable) {
 
 TEST(GifEncoder, LoopsForeverByDefault) {
   // GIF89a 26 (application extension) with Netscape's NETSCAPE2.0 loop sub-block.
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   write_sequence(dir + "/forever.gif", 8, 8, 3, k30);
   GifOptions thrice;
   thrice.loop_count = 3;
@@ -241,7 +250,8 @@ TEST(GifEncoder, LoopsForeverByDefault) {
 }
 
 TEST(GifEncoder, FewColoursComeBackExactlyWithZeroTolerance) {
-  const std::string path = scratch_folder() + "/a.gif";
+  const TempDir scratch;
+  const std::string path = scratch / "a.gif";
   GifOptions exact;
   exact.change_tolerance = 0;
   const auto source = write_sequence(path, 48, 32, 8, k30, exact, true);
@@ -260,7 +270,8 @@ TEST(GifEncoder, ToleranceBoundsTheErrorOfKeptPixels) {
   //   frame      0   1   2   3   4   5   6   7   8
   //   source   100 101 102 103 104 105 106 107 108
   //   shown    100 100 100 100 104 104 104 104 108
-  const std::string path = scratch_folder() + "/a.gif";
+  const TempDir scratch;
+  const std::string path = scratch / "a.gif";
   auto gif = GifEncoder::open(path, 8, 8, k30);
   ASSERT_TRUE(gif);
   for (int k = 0; k < 9; ++k) {
@@ -280,7 +291,8 @@ TEST(GifEncoder, ToleranceBoundsTheErrorOfKeptPixels) {
 }
 
 TEST(GifEncoder, ManyColoursStayCloseOnFlatRegions) {
-  const std::string path = scratch_folder() + "/a.gif";
+  const TempDir scratch;
+  const std::string path = scratch / "a.gif";
   GifStats stats;
   const auto source = write_sequence(path, 96, 64, 12, k30, {}, false, &stats);
   auto gif = decode_gif(path);
@@ -304,7 +316,8 @@ TEST(GifEncoder, LaterFramesEncodeOnlyTheChangedRectangle) {
   // GIF89a 20: the square (8 px, at x = 2k, y = 6) moves 2 px right per frame, so frame k > 0
   // covers x in [2(k-1), 2k + 8), y in [6, 14): the old square's left edge and the new right
   // edge; inside, the unchanged pixels are transparent (GIF89a 23).
-  const std::string path = scratch_folder() + "/a.gif";
+  const TempDir scratch;
+  const std::string path = scratch / "a.gif";
   write_sequence(path, 64, 48, 4, k30, {}, true);
   auto gif = decode_gif(path);
   ASSERT_TRUE(gif);
@@ -323,7 +336,8 @@ TEST(GifEncoder, LaterFramesEncodeOnlyTheChangedRectangle) {
 }
 
 TEST(GifEncoder, AStillSequenceCostsAFewBytesPerFrame) {
-  const std::string path = scratch_folder() + "/a.gif";
+  const TempDir scratch;
+  const std::string path = scratch / "a.gif";
   auto gif = GifEncoder::open(path, 64, 48, k30);
   ASSERT_TRUE(gif);
   const Rgb8Image still = synthetic_frame(64, 48, 0, 2, true);  // < 256 colours: exact
@@ -344,7 +358,8 @@ TEST(GifEncoder, AStillSequenceCostsAFewBytesPerFrame) {
 
 TEST(GifEncoder, NewColoursGetALocalTableWhereTheGlobalOneFails) {
   // Frame 0 is grey only; frame 1 adds a saturated gradient the global table cannot show.
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   Rgb8Image grey;
   grey.width = 64, grey.height = 32;
   grey.rgb.assign(3 * 64 * 32, 128);
@@ -380,10 +395,11 @@ TEST(GifEncoder, NewColoursGetALocalTableWhereTheGlobalOneFails) {
 
 TEST(GifEncoder, FfprobeReadsTheFramesAndTheDuration) {
   // ffmpeg's own GIF demuxer, independent of giflib: 45 frames at 30 fps = 1.50 s (150 cs).
-  const std::string path = scratch_folder() + "/a.gif";
+  const TempDir scratch;
+  const std::string path = scratch / "a.gif";
   write_sequence(path, 40, 30, 45, k30);
   int status = 0;
-  const std::string out = testing::run(
+  const std::string out = testing::shell_output(
       "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
       "stream=nb_read_frames,width,height:format=duration -of default=nw=1 '" +
           path + "'",

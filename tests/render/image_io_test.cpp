@@ -43,22 +43,6 @@ Framebuffer small_frame(bool aovs) {
   return fb;
 }
 
-// What a shell command prints (stdout and stderr).
-std::string run_command(const std::string& command) {
-  std::string out;
-  if (FILE* pipe = ::popen((command + " 2>&1").c_str(), "r")) {
-    char buf[512];
-    while (std::fgets(buf, sizeof buf, pipe)) out += buf;
-    ::pclose(pipe);
-  }
-  return out;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 TEST(ImageIoValidity, UnwritableDestinationsFailClearlyAndLeaveNothing) {
   test::TempDir dir;
   const Framebuffer fb = small_frame(false);
@@ -140,11 +124,11 @@ TEST(ImageIoAtomic, FailedWriteRemovesTheTemporaryAndKeepsTheOldFile) {
   EXPECT_EQ(std::filesystem::path(seen_temporary).filename().string().front(), '.');
   EXPECT_EQ(std::filesystem::path(seen_temporary).extension(), ".exr");
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"frame.exr"});
-  EXPECT_EQ(read_file(path), "previous");
+  EXPECT_EQ(test::read_bytes(path), "previous");
   // A successful write replaces the file and leaves no temporary behind.
   ASSERT_TRUE(write_exr(path, small_frame(false)).has_value());
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"frame.exr"});
-  EXPECT_NE(read_file(path), "previous");
+  EXPECT_NE(test::read_bytes(path), "previous");
 }
 
 TEST(ImageIoExr, ReadsBackChannelsPixelsAndMetadata) {
@@ -213,7 +197,7 @@ TEST(ImageIoExrRead, BadFilesNameTheFile) {
       << text.error().message;
   // A truncated EXR: the header survives, the pixels do not.
   ASSERT_TRUE(write_exr(dir.file("whole.exr"), small_frame(false)).has_value());
-  const std::string bytes = read_file(dir.file("whole.exr"));
+  const std::string bytes = test::read_bytes(dir.file("whole.exr"));
   { std::ofstream(dir.file("cut.exr"), std::ios::binary) << bytes.substr(0, bytes.size() / 2); }
   auto cut = read_exr(dir.file("cut.exr"));
   ASSERT_FALSE(cut.has_value());
@@ -255,7 +239,7 @@ TEST(ImageIoExr, IdenticalFramesGiveIdenticalFiles) {
   test::TempDir dir;
   ASSERT_TRUE(write_exr(dir.file("a.exr"), small_frame(true)).has_value());
   ASSERT_TRUE(write_exr(dir.file("b.exr"), small_frame(true)).has_value());
-  EXPECT_EQ(read_file(dir.file("a.exr")), read_file(dir.file("b.exr")));
+  EXPECT_EQ(test::read_bytes(dir.file("a.exr")), test::read_bytes(dir.file("b.exr")));
 }
 
 TEST(ImageIoPng, WritesStraightAlphaSrgb) {
@@ -306,7 +290,7 @@ TEST(ImageIoConventions, FramesPerSecondChromaticitiesAndCompression) {
   EXPECT_NEAR(c.white.x, 0.3127f, 1e-6f);
   EXPECT_EQ(h.compression(), Imf::DWAA_COMPRESSION);
   const std::string info =
-      run_command(std::string(XANIM_IINFO) + " -v '" + dir.file("c.exr") + "'");
+      test::shell_output(std::string(XANIM_IINFO) + " -v '" + dir.file("c.exr") + "' 2>&1");
   EXPECT_NE(info.find("framesPerSecond: 30000/1001"), std::string::npos) << info;
   EXPECT_NE(info.find("chromaticities"), std::string::npos) << info;
   EXPECT_NE(info.find("dwaa"), std::string::npos) << info;

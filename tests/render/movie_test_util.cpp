@@ -2,7 +2,6 @@
 #include "movie_test_util.h"
 
 #include <gif_lib.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,37 +15,6 @@
 
 namespace xanim::render::testing {
 namespace fs = std::filesystem;
-
-std::string scratch_folder() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(::testing::TempDir()) / "xanim_movie" /
-                       (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
-
-std::vector<uint8_t> run_bytes(const std::string& command, int* status) {
-  std::vector<uint8_t> out;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) {
-    if (status) *status = -1;
-    return out;
-  }
-  uint8_t buffer[65536];
-  size_t got;
-  while ((got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) {
-    out.insert(out.end(), buffer, buffer + got);
-  }
-  const int rc = ::pclose(pipe);
-  if (status) *status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  return out;
-}
-
-std::string run(const std::string& command, int* status) {
-  const std::vector<uint8_t> bytes = run_bytes(command, status);
-  return std::string(bytes.begin(), bytes.end());
-}
 
 Rgb8Image synthetic_frame(int width, int height, int k, int step, bool few_colours) {
   Rgb8Image image;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Helpers of the movie tests: scratch folders, synthetic frames, running the programs users
-// read movies with (ffprobe, ffmpeg) and decoding GIFs with giflib.
+// Helpers of the movie tests (xanim_movie_tests): scratch folders, synthetic frames, running the
+// programs users read movies with (ffprobe, ffmpeg) and decoding GIFs with giflib.
 #pragma once
 
 #include <cstdint>
@@ -10,16 +10,16 @@
 
 #include "render/display.h"
 #include "render/framebuffer.h"
+#include "tests/support/cli_run.h"
+#include "tests/support/files.h"
 
 namespace xanim::render::testing {
 
-// A fresh empty folder under the test temporary folder, named after the running test.
-std::string scratch_folder();
+// A fresh empty folder per test, removed with its contents at the end (tests/support/files.h).
+using test_support::TempDir;
 
-// Runs `command` through /bin/sh, returns its standard output; `status` gets the exit status.
-std::string run(const std::string& command, int* status = nullptr);
-// Runs `command` and returns its standard output as bytes.
-std::vector<uint8_t> run_bytes(const std::string& command, int* status = nullptr);
+// A shell command's standard output, byte for byte, and its exit status (tests/support/cli_run.h).
+using test_support::shell_output;
 
 // Frame k of a synthetic preview: a static two-tone background with a horizontal band of a
 // smooth gradient (many colours), and a flat square moving right by `step` pixels per frame.

@@ -15,8 +15,8 @@
 namespace xanim::render {
 namespace {
 namespace fs = std::filesystem;
-using testing::run;
-using testing::scratch_folder;
+using testing::TempDir;
+using testing::shell_output;
 using testing::synthetic_frame;
 
 constexpr FrameRate k30{30, 1};
@@ -43,13 +43,13 @@ Expected<void> write_movie(const std::string& path, int width, int height, int c
 // ffprobe's "key=value" lines for the first video stream and the container.
 std::string probe(const std::string& path) {
   int status = 0;
-  const std::string out =
-      run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-          "stream=codec_name,profile,width,height,pix_fmt,r_frame_rate,avg_frame_rate,nb_frames,"
-          "nb_read_frames,duration,color_space:format=duration,format_name "
-          "-of default=nw=1 '" +
-              path + "'",
-          &status);
+  const std::string out = shell_output(
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=codec_name,profile,width,height,pix_fmt,r_frame_rate,avg_frame_rate,"
+      "nb_frames,nb_read_frames,duration,color_space:format=duration,format_name "
+      "-of default=nw=1 '" +
+          path + "'",
+      &status);
   EXPECT_EQ(status, 0) << out;
   return out;
 }
@@ -91,7 +91,7 @@ std::vector<std::string> top_level_boxes(const std::string& path) {
 // fast path is off by up to 2 codes on flat colours).
 std::vector<Rgb8Image> decode(const std::string& path, int width, int height) {
   int status = 0;
-  const std::vector<uint8_t> bytes = testing::run_bytes(
+  const std::string bytes = shell_output(
       "ffmpeg -v error -i '" + path +
           "' -vf scale=in_color_matrix=bt709:in_range=tv:flags=accurate_rnd+full_chroma_int"
           " -f rawvideo -pix_fmt rgb24 -",
@@ -154,7 +154,8 @@ void write_script(const std::string& path, const std::string& body) {
 }
 
 TEST(Mp4Writer, RejectsBadSizesRatesAndOptions) {
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   const std::string path = dir + "/a.mp4";
   auto r = Mp4Writer::open(path, 0, 10, k30);
   ASSERT_FALSE(r);
@@ -179,7 +180,8 @@ TEST(Mp4Writer, RejectsBadSizesRatesAndOptions) {
 }
 
 TEST(Mp4Writer, RejectsUnwritablePaths) {
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   auto r = Mp4Writer::open(dir + "/missing/a.mp4", 16, 16, k30);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().message, "cannot write \"" + dir + "/missing/a.mp4\": folder \"" + dir +
@@ -189,7 +191,8 @@ TEST(Mp4Writer, RejectsUnwritablePaths) {
 }
 
 TEST(Mp4Writer, AMissingProgramSaysWhatToInstall) {
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   const std::string path = dir + "/a.mp4";
   {
     PathOverride empty_path(dir);  // a PATH on which no ffmpeg exists
@@ -212,7 +215,8 @@ TEST(Mp4Writer, AMissingProgramSaysWhatToInstall) {
 
 TEST(Mp4Writer, AnFfmpegWithoutX264SaysWhatToInstall) {
   // An ffmpeg built without libx264 answers "-h encoder=libx264" like this.
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   write_script(dir + "/ffmpeg", "echo \"Codec 'libx264' is not recognized by FFmpeg.\"\n");
   PathOverride path_override(dir);
   auto r = Mp4Writer::open(dir + "/a.mp4", 16, 16, k30);
@@ -226,7 +230,8 @@ TEST(Mp4Writer, AnFfmpegWithoutX264SaysWhatToInstall) {
 
 TEST(Mp4Writer, AnEncoderThatFailsIsReportedWithItsMessage) {
   // Passes the probe, then fails as an encoder would on a full disk.
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   write_script(dir + "/ffmpeg",
                "for a in \"$@\"; do [ \"$a\" = -h ] && { echo 'Encoder libx264 [fake]'; exit 0; }; "
                "done\necho 'fake: No space left on device' >&2\nexit 1\n");
@@ -253,7 +258,8 @@ TEST(Mp4Writer, AnEncoderThatFailsIsReportedWithItsMessage) {
 }
 
 TEST(Mp4Writer, ZeroFramesWriteNoFile) {
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   auto mp4 = Mp4Writer::open(dir + "/a.mp4", 16, 16, k30);
   ASSERT_TRUE(mp4) << mp4.error().message;
   auto r = mp4->close();
@@ -264,7 +270,8 @@ TEST(Mp4Writer, ZeroFramesWriteNoFile) {
 }
 
 TEST(Mp4Writer, RejectsFramesOfAnotherSizeAndUseAfterClose) {
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   auto mp4 = Mp4Writer::open(dir + "/a.mp4", 16, 16, k30);
   ASSERT_TRUE(mp4);
   auto r = mp4->append(synthetic_frame(16, 18, 0));
@@ -278,7 +285,8 @@ TEST(Mp4Writer, RejectsFramesOfAnotherSizeAndUseAfterClose) {
 }
 
 TEST(Mp4Writer, AbandonedWritersLeaveNothing) {
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   {
     auto mp4 = Mp4Writer::open(dir + "/a.mp4", 16, 16, k30);
     ASSERT_TRUE(mp4);
@@ -288,7 +296,8 @@ TEST(Mp4Writer, AbandonedWritersLeaveNothing) {
 }
 
 TEST(Mp4Writer, ThirtyFpsMovieReadsBackExactly) {
-  const std::string path = scratch_folder() + "/a.mp4";
+  const TempDir scratch;
+  const std::string path = scratch / "a.mp4";
   std::vector<Rgb8Image> source;
   auto written = write_movie(path, 96, 64, 15, k30, &source);
   ASSERT_TRUE(written) << written.error().message;
@@ -325,7 +334,8 @@ TEST(Mp4Writer, FractionalRatesAreExact) {
   };
   for (const Case& c : {Case{{30000, 1001}, "30000/1001"}, Case{{24000, 1001}, "24000/1001"},
                         Case{{25, 2}, "25/2"}}) {
-    const std::string path = scratch_folder() + "/a.mp4";
+    const TempDir scratch;
+    const std::string path = scratch / "a.mp4";
     std::vector<Rgb8Image> source;
     auto written = write_movie(path, 48, 32, 12, c.rate, &source);
     ASSERT_TRUE(written) << written.error().message;
@@ -341,7 +351,8 @@ TEST(Mp4Writer, FractionalRatesAreExact) {
 }
 
 TEST(Mp4Writer, OddSizesArePaddedByRepeatingTheLastColumnAndRow) {
-  const std::string path = scratch_folder() + "/a.mp4";
+  const TempDir scratch;
+  const std::string path = scratch / "a.mp4";
   std::vector<Rgb8Image> source;
   auto mp4 = Mp4Writer::open(path, 33, 17, k30);
   ASSERT_TRUE(mp4);

@@ -11,7 +11,7 @@
 namespace xanim::render {
 namespace {
 namespace fs = std::filesystem;
-using testing::scratch_folder;
+using testing::TempDir;
 
 // A 32x24 frame: transparent left half (the background shows), an opaque white Lambertian at
 // key radiance 1 on the right, moving down one row per frame.
@@ -28,7 +28,8 @@ Framebuffer frame(int k) {
 }
 
 TEST(PreviewWriter, RejectsUnknownExtensionsRepeatsAndNoFiles) {
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   auto r = PreviewWriter::open({dir + "/a.avi"}, 32, 24, {30, 1});
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().message,
@@ -45,7 +46,8 @@ TEST(PreviewWriter, RejectsUnknownExtensionsRepeatsAndNoFiles) {
 }
 
 TEST(PreviewWriter, FeedsTheSameDisplayFramesToEveryFile) {
-  const std::string dir = scratch_folder();
+  const TempDir scratch;
+  const std::string dir = scratch.path().string();
   auto preview = PreviewWriter::open({dir + "/a.gif", dir + "/a.mp4"}, 32, 24, {30, 1});
   ASSERT_TRUE(preview) << preview.error().message;
   Framebuffer wrong = frame(0);
@@ -67,7 +69,7 @@ TEST(PreviewWriter, FeedsTheSameDisplayFramesToEveryFile) {
   }
   EXPECT_EQ(gif->frames[5].canvas.rgb[0], 128);
   EXPECT_EQ(gif->frames[5].canvas.rgb[3 * (5 * 32 + 20)], 225);
-  const std::string probed = testing::run(
+  const std::string probed = testing::shell_output(
       "ffprobe -v error -count_frames -show_entries stream=nb_read_frames -of default=nw=1 '" +
       dir + "/a.mp4'");
   EXPECT_EQ(probed, "nb_read_frames=6\n");

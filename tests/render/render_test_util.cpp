@@ -3,9 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include <gtest/gtest.h>
+
+#include "tests/support/uv_sphere.h"
 
 namespace xanim::render::test {
 
@@ -20,27 +21,18 @@ std::shared_ptr<Device> shared_device() {
 
 MeshData uv_sphere(float radius, int rings, int segments) {
   MeshData m;
-  for (int r = 0; r <= rings; ++r) {
-    const float theta =
-        std::numbers::pi_v<float> * static_cast<float>(r) / static_cast<float>(rings);
-    for (int s = 0; s <= segments; ++s) {
-      const float phi =
-          2.0f * std::numbers::pi_v<float> * static_cast<float>(s) / static_cast<float>(segments);
-      const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
-                        std::sin(theta) * std::sin(phi));
-      m.positions.push_back(radius * n);
-      m.normals.push_back(n);
-      m.uvs.emplace_back(static_cast<float>(s) / segments, static_cast<float>(r) / rings);
-    }
-  }
-  const int row = segments + 1;
-  for (int r = 0; r < rings; ++r) {
-    for (int s = 0; s < segments; ++s) {
-      const uint32_t a = r * row + s, b = a + 1, c = a + row, d = c + 1;
-      m.triangles.emplace_back(a, b, d);
-      m.triangles.emplace_back(a, d, c);
-    }
-  }
+  test_support::uv_sphere_lattice<float>(
+      rings, segments,
+      [&](const test_support::SphereVertex<float>& v) {
+        m.positions.push_back(radius * v.normal);
+        m.normals.push_back(v.normal);
+        m.uvs.emplace_back(static_cast<float>(v.segment) / segments,
+                           static_cast<float>(v.ring) / rings);
+      },
+      [&](uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+        m.triangles.emplace_back(a, b, d);
+        m.triangles.emplace_back(a, d, c);
+      });
   m.materials.push_back(Material{});
   return m;
 }

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Shared test geometry and helpers for the render tests.
+// Helpers of the render tests (xanim_render_tests): geometry, scenes, renders, comparisons.
 #pragma once
 
 #include <filesystem>
@@ -13,6 +13,7 @@
 #include "render/mesh.h"
 #include "render/renderer.h"
 #include "render/scene.h"
+#include "tests/support/cli_run.h"
 #include "tests/support/files.h"
 
 namespace xanim::render::test {
@@ -20,7 +21,8 @@ namespace xanim::render::test {
 // One Embree device for the whole test binary (creating devices is slow-ish).
 std::shared_ptr<Device> shared_device();
 
-// A UV sphere with outward per-vertex normals, `rings` latitude bands, `segments` longitudes.
+// A UV sphere (tests/support/uv_sphere.h) with outward per-vertex normals and uvs (u around,
+// v from the +Y pole), `rings` latitude bands, `segments` longitudes, two triangles a cell.
 MeshData uv_sphere(float radius, int rings = 64, int segments = 128);
 
 // A square in the z = 0 plane from (-h,-h) to (h,h), normals -Z (towards the default camera),
@@ -54,7 +56,9 @@ struct Difference {
 };
 Difference compare(const Framebuffer& a, const Framebuffer& b, float tol);
 
-// A fresh empty folder per test (tests/support/files.h).
+// Temporary folders and whole files (tests/support/files.h), shell commands' output (cli_run.h).
+using test_support::read_bytes;
+using test_support::shell_output;
 using test_support::TempDir;
 
 }  // namespace xanim::render::test

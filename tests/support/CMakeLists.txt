@@ -1,25 +1,34 @@
-# Helpers shared by the test suites, so that no suite carries its own copy. Split by what each
-# piece needs, so that an anim-only test binary (the ASan build has no render/) never links more
-# than it uses:
-#   xanim::test_support       std, GoogleTest, glm: temporary folders and whole-file reads
-#                             (files.h), the shared .X corpus (corpus.h), the bundled sequencer
-#                             scene computed by hand (sequencer_scene.h), programs run as a
-#                             user runs them (cli_run.h)
+# Helpers shared by the test suites, so that no suite carries its own copy (a folder's own helpers
+# are tests/<folder>/<binary>_test_util.{h,cpp}, after the test binary they serve). Split by what
+# each piece needs, so that an anim-only test binary (the ASan build has no render/) never links
+# more than it uses:
+#   xanim::test_support          std, GoogleTest, glm: temporary folders and whole files
+#                                (files.h), the shared .X corpus (corpus.h), the bundled sequencer
+#                                scene computed by hand (sequencer_scene.h), programs run as a
+#                                user runs them (cli_run.h), .X files written as text from a small
+#                                description (xfile_text.h), the UV sphere (uv_sphere.h,
+#                                header-only: the benchmarks include it too)
 #   xanim::test_allocation_count the binary's allocations counted (allocation_count.h); it
-#                             replaces the binary's operator new, so a binary opts in
-#   xanim::test_support_xfile + zlib: binary .X tokens and MSZIP compression (xfile_bytes.h),
-#                             for the .X tests and the fuzzer's seed writer
+#                                replaces the binary's operator new, so a binary opts in
+#   xanim::test_support_xfile    + zlib: binary .X tokens and MSZIP compression (xfile_bytes.h),
+#                                for the .X tests and the fuzzer's seed writer
+#   xanim::test_support_exr      + OpenEXR: EXRs read back (exr_image.h)
+#   xanim::test_support_browser  + nlohmann-json: headless Chromium over the DevTools protocol
+#                                (devtools.h), for the behaviour page's and the check report's tests
 # Headers are included as "tests/support/<name>.h".
 add_library(xanim_test_support STATIC
   cli_run.cpp cli_run.h
   corpus.cpp corpus.h
   files.cpp files.h
   sequencer_scene.cpp sequencer_scene.h
+  uv_sphere.h
+  xfile_text.cpp xfile_text.h
 )
 add_library(xanim::test_support ALIAS xanim_test_support)
 target_include_directories(xanim_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xanim_test_support PUBLIC GTest::gtest glm::glm PRIVATE xanim_warnings)
 target_compile_features(xanim_test_support PUBLIC cxx_std_20)
+
 # The third-party corpus lives beside the repository (never copied into it); the one place that
 # names it. Tests skip with a message when it is absent (corpus.h).
 target_compile_definitions(xanim_test_support PRIVATE
@@ -38,4 +47,19 @@ if(XANIM_BUILD_XFILE)
   target_include_directories(xanim_test_support_xfile PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(xanim_test_support_xfile PRIVATE ZLIB::ZLIB xanim_warnings)
   target_compile_features(xanim_test_support_xfile PUBLIC cxx_std_20)
+
+  # The suites that use these (pipeline, CLI, page, check) exist only with the .X loader.
+  find_package(OpenEXR REQUIRED)
+  add_library(xanim_test_support_exr STATIC exr_image.cpp exr_image.h)
+  add_library(xanim::test_support_exr ALIAS xanim_test_support_exr)
+  target_link_libraries(xanim_test_support_exr
+    PUBLIC xanim::test_support PRIVATE OpenEXR::OpenEXR xanim_warnings)
+
+  find_package(nlohmann_json 3 REQUIRED)
+  add_library(xanim_test_support_browser STATIC devtools.cpp devtools.h)
+  add_library(xanim::test_support_browser ALIAS xanim_test_support_browser)
+  target_include_directories(xanim_test_support_browser PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(xanim_test_support_browser
+    PUBLIC xanim::base nlohmann_json::nlohmann_json PRIVATE Threads::Threads xanim_warnings)
+  target_compile_features(xanim_test_support_browser PUBLIC cxx_std_20)
 endif()

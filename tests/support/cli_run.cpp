@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "tests/support/cli_run.h"
 
+#include <cstdio>
 #include <filesystem>
 
 #include <fcntl.h>
@@ -59,6 +60,21 @@ CliRun run_program(const std::string& program, const std::vector<std::string>& a
   fs::remove(base.string() + ".out");
   fs::remove(base.string() + ".err");
   return r;
+}
+
+std::string shell_output(const std::string& command, int* status) {
+  std::string out;
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) {
+    if (status != nullptr) *status = -1;
+    return out;
+  }
+  char buffer[65536];
+  std::size_t got = 0;
+  while ((got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, got);
+  const int rc = ::pclose(pipe);
+  if (status != nullptr) *status = (rc != -1 && WIFEXITED(rc)) ? WEXITSTATUS(rc) : -1;
+  return out;
 }
 
 }  // namespace xanim::test_support

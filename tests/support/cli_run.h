@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // A program run as a user runs it, for the suites that test the `xanim` binary: its exit code,
-// stdout and stderr.
+// stdout and stderr; and a shell command's output, for the tools users read our files with
+// (ffprobe, iinfo, oiiotool, bash).
 #pragma once
 
 #include <filesystem>
@@ -27,5 +28,10 @@ CliRun run_program(const std::string& program, const std::vector<std::string>& a
 pid_t spawn_program(const std::string& program, const std::vector<std::string>& args,
                     const std::filesystem::path& out, const std::filesystem::path& err);
 int wait_for(pid_t pid);
+
+// Runs `command` through /bin/sh and returns what it writes on stdout, byte for byte (end the
+// command with " 2>&1" for stderr too). `status`, when given, gets its exit status: -1 when the
+// shell cannot be started or is killed by a signal.
+std::string shell_output(const std::string& command, int* status = nullptr);
 
 }  // namespace xanim::test_support

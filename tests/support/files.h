@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Files for tests: a fresh temporary folder per test, and whole-file reads.
+// Files for tests: a fresh temporary folder per test, and whole-file reads and writes.
 #pragma once
 
 #include <filesystem>
@@ -42,5 +42,9 @@ class TempDir {
 
 // The whole content of a file, byte for byte; "" when it cannot be opened.
 std::string read_bytes(const std::filesystem::path& path);
+
+// Writes `bytes` as the whole content of `path` (binary, truncating; the folder must exist);
+// a failed write fails the calling test (ADD_FAILURE).
+void write_text(const std::filesystem::path& path, std::string_view bytes);
 
 }  // namespace xanim::test_support

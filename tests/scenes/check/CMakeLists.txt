@@ -8,15 +8,12 @@ target_link_libraries(xanim_check_tests PRIVATE xanim::check xanim::scene_file x
 gtest_discover_tests(xanim_check_tests PROPERTIES LABELS "scenes" DISCOVERY_TIMEOUT 60)
 
 # The HTML report in headless Chromium (Debian's `chromium`, installed by scripts/bootstrap.sh),
-# driven by the page tests' DevTools client: one browser for the suite, so one ctest test.
+# driven by the DevTools client of tests/support (devtools.h): one browser for the suite, so one
+# ctest test.
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(xanim_check_report_tests
-  report_test.cpp
-  ${PROJECT_SOURCE_DIR}/tests/scenes/page/devtools.cpp
-  ${PROJECT_SOURCE_DIR}/tests/scenes/page/devtools.h
-)
+add_executable(xanim_check_report_tests report_test.cpp)
 target_link_libraries(xanim_check_report_tests PRIVATE xanim::check xanim::test_support
-                      nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads
-                      xanim_warnings)
+                      xanim::test_support_browser nlohmann_json::nlohmann_json GTest::gtest_main
+                      Threads::Threads xanim_warnings)
 add_test(NAME xanim_check_report_tests COMMAND xanim_check_report_tests)
 set_tests_properties(xanim_check_report_tests PROPERTIES LABELS "scenes;browser" TIMEOUT 120)

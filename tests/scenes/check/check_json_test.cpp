@@ -5,13 +5,13 @@
 // frames an update keeps, and the pasteable command — read back by bash, its one reader.
 #include "scenes/check/check_json.h"
 
-#include <cstdio>
 #include <cstdlib>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "scenes/file/frame_loop.h"
+#include "tests/support/cli_run.h"
 #include "tests/support/files.h"
 
 namespace xanim::check {
@@ -278,13 +278,7 @@ TEST(CheckJson, FrameListsReadBackAsTheSameFrames) {
 std::string words_as_bash_reads_them(const std::string& line) {
   TempDir dir;
   dir.write("line.sh", "printf '%s\\n' " + line + "\n");
-  std::FILE* out = ::popen(("bash '" + (dir / "line.sh") + "'").c_str(), "r");
-  if (!out) return "";
-  std::string text;
-  char buf[256];
-  while (std::fgets(buf, sizeof buf, out)) text += buf;
-  ::pclose(out);
-  return text;
+  return test_support::shell_output("bash '" + (dir / "line.sh") + "'");
 }
 
 TEST(CheckJson, CommandLinesReadBackInBashAsTheirWords) {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //
 // scenes/check/report in a real browser (issue 29): Debian's chromium, headless, driven through
-// the DevTools protocol (tests/scenes/page/devtools.h). The reports are made the way `xanim
+// the DevTools protocol (tests/support/devtools.h). The reports are made the way `xanim
 // check` makes them — check_frame and updated_frame on EXRs written here (320x40, so the
 // thumbnails are shrunk), then write_report — and shown in a 1280x800 window:
 //
@@ -31,7 +31,7 @@
 #include "base/json_text.h"
 #include "render/image_io.h"
 #include "scenes/check/frame_check.h"
-#include "tests/scenes/page/devtools.h"
+#include "tests/support/devtools.h"
 #include "tests/support/files.h"
 
 namespace xanim::check {
@@ -117,9 +117,9 @@ class ReportBrowserTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     profile = new TempDir;
-    auto launched = test::Chromium::launch(profile->path() / "profile");
+    auto launched = test_support::Chromium::launch(profile->path() / "profile");
     if (launched) {
-      browser = new test::Chromium(std::move(*launched));
+      browser = new test_support::Chromium(std::move(*launched));
     } else {
       launch_error = new std::string(to_string(launched.error()));
     }
@@ -138,8 +138,8 @@ class ReportBrowserTest : public ::testing::Test {
   }
 
   // The report at `html` in a fresh 1280x800 tab, loaded with every image.
-  static test::BrowserPage show(const fs::path& html) {
-    auto page = test::BrowserPage::open(*browser, 1280, 800);
+  static test_support::BrowserPage show(const fs::path& html) {
+    auto page = test_support::BrowserPage::open(*browser, 1280, 800);
     EXPECT_TRUE(page) << (page ? "" : to_string(page.error()));
     auto shown =
         page->navigate("file://" + html.string(), "[...document.images].every((i) => i.complete)");
@@ -155,7 +155,7 @@ class ReportBrowserTest : public ::testing::Test {
   }
 
   static inline TempDir* profile = nullptr;
-  static inline test::Chromium* browser = nullptr;
+  static inline test_support::Chromium* browser = nullptr;
   static inline std::string* launch_error = nullptr;
 };
 
@@ -190,7 +190,7 @@ TEST_F(ReportBrowserTest, FitsA1280PixelWindowWithThumbnailsOfThePasses) {
   text.notes = {"a note that is long: " + std::string(400, 'n')};
   ASSERT_EQ(write_report((settings.report_dir / "report.html").string(), rows, 1.5, text), "");
 
-  test::BrowserPage page = show(settings.report_dir / "report.html");
+  test_support::BrowserPage page = show(settings.report_dir / "report.html");
   auto layout = page.eval(kLayout);
   ASSERT_TRUE(layout) << to_string(layout.error());
   const json& l = *layout;
@@ -232,7 +232,7 @@ TEST_F(ReportBrowserTest, FitsA1280PixelWindowWithThumbnailsOfThePasses) {
   }
   text.updated_refs = "refs";
   ASSERT_EQ(write_report((settings.report_dir / "report.html").string(), updated, 1.0, text), "");
-  test::BrowserPage review = show(settings.report_dir / "report.html");
+  test_support::BrowserPage review = show(settings.report_dir / "report.html");
   layout = review.eval(kLayout);
   ASSERT_TRUE(layout) << to_string(layout.error());
   EXPECT_LE((*layout)["scroll_width"], (*layout)["client_width"]);
@@ -296,7 +296,7 @@ TEST_F(ReportBrowserTest, StringsFromFilesAreTextNeverMarkup) {
   text.warnings = hostile;
   ASSERT_EQ(write_report((report / "report.html").string(), rows, 0.5, text), "");
 
-  test::BrowserPage page = show(report / "report.html");
+  test_support::BrowserPage page = show(report / "report.html");
   auto content = page.eval(kContent);
   ASSERT_TRUE(content) << to_string(content.error());
   const json& c = *content;

@@ -3,8 +3,8 @@
 # sequencer and callbacks scenes, whose frames the browser test renders (160x90, 1 spp).
 find_package(nlohmann_json REQUIRED)
 add_executable(xanim_page_tests page_writer_test.cpp)
-target_link_libraries(xanim_page_tests PRIVATE xanim::page nlohmann_json::nlohmann_json
-                      GTest::gtest_main xanim_warnings)
+target_link_libraries(xanim_page_tests PRIVATE xanim::page xanim::test_support
+                      nlohmann_json::nlohmann_json GTest::gtest_main xanim_warnings)
 target_compile_definitions(xanim_page_tests PRIVATE XANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(xanim_page_tests PROPERTIES LABELS "scenes;page" DISCOVERY_TIMEOUT 60)
 
@@ -13,12 +13,12 @@ if(TARGET xanim_pipeline)
   pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
   add_executable(xanim_page_browser_tests
     page_browser_test.cpp
-    devtools.cpp devtools.h
     static_server.cpp static_server.h
   )
   target_link_libraries(xanim_page_browser_tests PRIVATE xanim::page xanim::pipeline
-                        xanim::test_support_xfile PkgConfig::OIIO nlohmann_json::nlohmann_json
-                        GTest::gtest_main Threads::Threads xanim_warnings)
+                        xanim::test_support xanim::test_support_browser xanim::test_support_xfile
+                        PkgConfig::OIIO nlohmann_json::nlohmann_json GTest::gtest_main
+                        Threads::Threads xanim_warnings)
   target_compile_definitions(xanim_page_browser_tests PRIVATE
                              XANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # One browser for the whole suite (started once in SetUpTestSuite): run the suite as one

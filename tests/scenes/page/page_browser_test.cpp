@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 //
 // The behaviour page in a real browser (issue 9): Debian's chromium, headless, driven through
-// the DevTools protocol (devtools.h). For the bundled sequencer and callbacks scenes the page is
-// written from the scene's own timeline, info report and a few rendered frames (160x90, 1 spp),
-// then, at the frames the scenes' READMEs name:
+// the DevTools protocol (tests/support/devtools.h). For the bundled sequencer and callbacks
+// scenes the page is written from the scene's own timeline, info report and a few rendered
+// frames (160x90, 1 spp), then, at the frames the scenes' READMEs name:
 //
 //   sequencer (chapter 10.9's schedule, 1 fps, reset_time_at 200 → frame 201 is reset):
 //     track 1 enable   on ──20┐off 30┌on──70┐off 100┌on──160┐off 180┌on── 200|reset 220┐off …
@@ -28,8 +28,9 @@
 #include "scenes/pipeline/model_scene.h"
 #include "scenes/pipeline/render_job.h"
 #include "scenes/pipeline/scene_render.h"
-#include "tests/scenes/page/devtools.h"
 #include "tests/scenes/page/static_server.h"
+#include "tests/support/devtools.h"
+#include "tests/support/files.h"
 #include "tests/support/xfile_bytes.h"
 
 #include <OpenImageIO/imageio.h>
@@ -52,13 +53,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using test_support::read_bytes;
 
 const fs::path kSource = XANIM_SOURCE_DIR;
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 // 8-bit RGBA pixels of a PNG (OIIO), for comparing with what the browser draws.
 struct Pixels {
@@ -311,9 +308,9 @@ class PageBrowserTest : public ::testing::Test {
     // The frames where each of the twelve cues fires.
     suite_callbacks = new Built(
         build_page("callbacks", kCallbackFrames, {"Hand", "HandTip"}, *suite_work / "callbacks"));
-    auto browser = test::Chromium::launch(*suite_work / "profile");
+    auto browser = test_support::Chromium::launch(*suite_work / "profile");
     if (browser) {
-      suite_browser = new test::Chromium(std::move(*browser));
+      suite_browser = new test_support::Chromium(std::move(*browser));
     } else {
       suite_launch_error = new std::string(to_string(browser.error()));
     }
@@ -337,8 +334,8 @@ class PageBrowserTest : public ::testing::Test {
     ASSERT_FALSE(suite_callbacks->page_dir.empty());
   }
 
-  static test::BrowserPage open_page(int width = 1400, int height = 1000) {
-    auto page = test::BrowserPage::open(*suite_browser, width, height);
+  static test_support::BrowserPage open_page(int width = 1400, int height = 1000) {
+    auto page = test_support::BrowserPage::open(*suite_browser, width, height);
     EXPECT_TRUE(page) << (page ? "" : to_string(page.error()));
     return std::move(*page);
   }
@@ -373,7 +370,7 @@ class PageBrowserTest : public ::testing::Test {
   // the page complained of nothing; optionally keeps a screenshot.
   // The first frame opens the page with the query string, later ones seek in place through
   // the fragment (#frame=N, no reload: the way the page's own links work).
-  static void check_frame(test::BrowserPage& page, const Built& b, const std::string& name,
+  static void check_frame(test_support::BrowserPage& page, const Built& b, const std::string& name,
                           long frame, bool reload) {
     SCOPED_TRACE(name + " frame " + std::to_string(frame));
     const std::string shown_js =
@@ -423,7 +420,7 @@ class PageBrowserTest : public ::testing::Test {
   static inline fs::path* suite_work = nullptr;
   static inline Built* suite_sequencer = nullptr;
   static inline Built* suite_callbacks = nullptr;
-  static inline test::Chromium* suite_browser = nullptr;
+  static inline test_support::Chromium* suite_browser = nullptr;
   static inline std::string* suite_launch_error = nullptr;
 };
 

@@ -8,29 +8,21 @@
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
 #include "scenes/page/page_assets.h"
+#include "tests/support/files.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <unistd.h>
 #include <fstream>
-#include <iterator>
 
 namespace xanim::scenes {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-void write_bytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary);
-  out << bytes;
-}
+using test_support::read_bytes;
+using test_support::TempDir;
+using test_support::write_text;
 
 // The first 33 bytes of a PNG (PNG 5.2 signature, 11.2.2 IHDR) of `w` x `h`: all the writer
 // reads of an image (it copies the rest untouched).
@@ -104,23 +96,14 @@ Timeline small_timeline(bool with_outputs) {
 
 class PageWriterTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("xanim_page_writer_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "in");
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
+  void SetUp() override { fs::create_directories(dir_ / "in"); }
   fs::path png(const std::string& name, std::uint32_t w = 16, std::uint32_t h = 9) {
     const fs::path p = dir_ / "in" / name;
-    write_bytes(p, png_head(w, h));
+    write_text(p, png_head(w, h));
     return p;
   }
-  fs::path dir_;
+  TempDir tmp_;
+  const fs::path dir_ = tmp_.path();
 };
 
 TEST_F(PageWriterTest, RejectsAMissingOrEmptyTimeline) {
@@ -167,13 +150,13 @@ TEST_F(PageWriterTest, RejectsMissingTruncatedAndNonPngImages) {
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().where.file, (dir_ / "in" / "missing.png").string());
 
-  write_bytes(dir_ / "in" / "short.png", png_head(4, 4).substr(0, 20));
+  write_text(dir_ / "in" / "short.png", png_head(4, 4).substr(0, 20));
   input.images = {{0, dir_ / "in" / "short.png"}};
   r = write_page(input, dir_ / "page");
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().message, "not a PNG file");
 
-  write_bytes(dir_ / "in" / "frame.exr", std::string("\x76\x2f\x31\x01", 4) + std::string(40, 0));
+  write_text(dir_ / "in" / "frame.exr", std::string("\x76\x2f\x31\x01", 4) + std::string(40, 0));
   input.images = {{0, dir_ / "in" / "frame.exr"}};
   r = write_page(input, dir_ / "page");
   ASSERT_FALSE(r);
@@ -222,7 +205,7 @@ TEST_F(PageWriterTest, RejectsAFolderThatIsAFile) {
   const Timeline tl = small_timeline(false);
   PageInput input;
   input.timeline = &tl;
-  write_bytes(dir_ / "page", "not a folder");
+  write_text(dir_ / "page", "not a folder");
   auto r = write_page(input, dir_ / "page");
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().where.file, (dir_ / "page").string());
@@ -316,7 +299,7 @@ TEST_F(PageWriterTest, OutputCurvesHoldEveryFramesSrt) {
 TEST_F(PageWriterTest, ImagesAlreadyInTheFolderAreReferredToNotCopied) {
   const Timeline tl = small_timeline(false);
   fs::create_directories(dir_ / "page" / "render");
-  write_bytes(dir_ / "page" / "render" / "shot #1.png", png_head(8, 8));
+  write_text(dir_ / "page" / "render" / "shot #1.png", png_head(8, 8));
   PageInput input;
   input.timeline = &tl;
   input.images = {{1, dir_ / "page" / "render" / "shot #1.png"}};
@@ -329,7 +312,7 @@ TEST_F(PageWriterTest, ImagesAlreadyInTheFolderAreReferredToNotCopied) {
 
 TEST_F(PageWriterTest, CopiesTheMovie) {
   const Timeline tl = small_timeline(false);
-  write_bytes(dir_ / "in" / "Preview.MP4", "not really a movie");
+  write_text(dir_ / "in" / "Preview.MP4", "not really a movie");
   PageInput input;
   input.timeline = &tl;
   input.movie = dir_ / "in" / "Preview.MP4";

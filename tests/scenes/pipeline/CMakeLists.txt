@@ -10,11 +10,11 @@ add_executable(xanim_pipeline_tests
   model_scene_test.cpp
   render_job_test.cpp
   scene_render_test.cpp
-  pipeline_test_util.cpp pipeline_test_util.h
+  pipeline_test_util.h
 )
 target_link_libraries(xanim_pipeline_tests PRIVATE
-  xanim::pipeline xanim::test_support OpenEXR::OpenEXR PkgConfig::OIIO nlohmann_json::nlohmann_json
-  GTest::gtest_main xanim_warnings)
+  xanim::pipeline xanim::test_support xanim::test_support_exr OpenEXR::OpenEXR PkgConfig::OIIO
+  nlohmann_json::nlohmann_json GTest::gtest_main xanim_warnings)
 # Outputs are checked with the OIIO tools users run (openimageio-tools).
 find_program(XANIM_IINFO iinfo REQUIRED)
 find_program(XANIM_OIIOTOOL oiiotool REQUIRED)

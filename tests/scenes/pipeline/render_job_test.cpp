@@ -74,17 +74,6 @@ JobSummary run_or_fail(const RenderJob& job, JobObserver* observer = nullptr) {
   return result ? *result : JobSummary{};
 }
 
-// What a command prints on stdout and stderr ("" when it cannot be started).
-std::string command_output(const std::string& command) {
-  std::string out;
-  if (FILE* pipe = ::popen((command + " 2>&1").c_str(), "r")) {
-    char buf[256];
-    while (std::fgets(buf, sizeof buf, pipe)) out += buf;
-    ::pclose(pipe);
-  }
-  return out;
-}
-
 // A file with one animated frame "Mover" translated along +X over 1 s at 30 ticks/s.
 XFile moving_box() {
   XFile f;
@@ -446,7 +435,7 @@ TEST(RenderJobCryptomatte, MeshesOutsideNamedFramesAreNamedAfterThemselves) {
   for (const char* name : names)
     expected[name] = render::cryptomatte_hex(render::cryptomatte_name_id_bits(name));
   EXPECT_EQ(manifest, expected);
-  const std::string info = command_output(std::string(XANIM_IINFO) + " -v '" + path + "'");
+  const std::string info = test::shell_output(std::string(XANIM_IINFO) + " -v '" + path + "' 2>&1");
   const std::size_t line = info.find("cryptomatte/3ae39a5/manifest:");
   ASSERT_NE(line, std::string::npos) << info;
   const std::string manifest_line = info.substr(line, info.find('\n', line) - line);
@@ -848,10 +837,10 @@ TEST(RenderJobFrameLoop, SetChoiceChangesThePose) {
 
 // ffprobe's answer for one stream field ("nb_read_frames", "r_frame_rate") of a movie.
 std::string probe_field(const fs::path& movie, const std::string& key) {
-  std::string out = command_output(
+  std::string out = test::shell_output(
       "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
       "stream=" +
-      key + " -of default=nw=1:nk=1 '" + movie.string() + "'");
+      key + " -of default=nw=1:nk=1 '" + movie.string() + "' 2>&1");
   while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
   return out;
 }
@@ -1180,7 +1169,7 @@ TEST(RenderJobCorpus, SdkModelsWithAlphaZeroMaterialsRenderSolid) {
     EXPECT_GT(covered, 0.05) << name;  // 13 % and 19 % at the time of writing
     // "Stats Avg: R G B A (float)": the mean of each channel.
     const std::string stats =
-        command_output(std::string(XANIM_OIIOTOOL) + " --stats '" + path + "'");
+        test::shell_output(std::string(XANIM_OIIOTOOL) + " --stats '" + path + "' 2>&1");
     const std::size_t avg = stats.find("Stats Avg:");
     ASSERT_NE(avg, std::string::npos) << stats;
     std::istringstream values(stats.substr(avg + 10));

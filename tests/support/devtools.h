@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace xanim::test {
+namespace xanim::test_support {
 
 class Chromium {
  public:
@@ -89,4 +89,4 @@ class BrowserPage {
 // Base64 (RFC 4648 4) to bytes; an empty string on bad input.
 std::string decode_base64(const std::string& text);
 
-}  // namespace xanim::test
+}  // namespace xanim::test_support

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "tests/scenes/page/devtools.h"
+#include "tests/support/devtools.h"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -13,7 +13,7 @@
 
 extern char** environ;
 
-namespace xanim::test {
+namespace xanim::test_support {
 
 namespace {
 
@@ -365,4 +365,4 @@ std::string decode_base64(const std::string& text) {
   return out;
 }
 
-}  // namespace xanim::test
+}  // namespace xanim::test_support

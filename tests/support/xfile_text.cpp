@@ -1,22 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "pipeline_test_util.h"
+#include "tests/support/xfile_text.h"
 
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
-#include <fstream>
-#include <numbers>
 #include <sstream>
 
-#include <ImfChannelList.h>
-#include <ImfDoubleAttribute.h>
-#include <ImfFrameBuffer.h>
-#include <ImfHeader.h>
-#include <ImfInputFile.h>
-#include <ImfIntAttribute.h>
-#include <ImfStringAttribute.h>
+#include "tests/support/files.h"
+#include "tests/support/uv_sphere.h"
 
-namespace xanim::test {
+namespace xanim::test_support {
 namespace {
 
 std::string num(double v) {
@@ -169,30 +159,22 @@ std::string to_text(const XFile& file) {
   return out.str();
 }
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
+void write(const std::filesystem::path& path, const XFile& file) {
+  write_text(path, to_text(file));
 }
 
 XMesh uv_sphere(double radius, int rings, int segments) {
   XMesh m;
   m.name = "Sphere";
-  for (int r = 0; r <= rings; ++r) {
-    const double theta = std::numbers::pi * r / rings;
-    for (int s = 0; s <= segments; ++s) {
-      const double phi = 2 * std::numbers::pi * s / segments;
-      const glm::dvec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
-                         std::sin(theta) * std::sin(phi));
-      m.positions.push_back(radius * n);
-      m.normals.push_back(n);
-    }
-  }
-  const uint32_t row = segments + 1;
-  for (int r = 0; r < rings; ++r) {
-    for (int s = 0; s < segments; ++s) {
-      const uint32_t a = r * row + s, b = a + 1, c = a + row, d = c + 1;
-      m.faces.push_back({a, b, d, c});
-    }
-  }
+  uv_sphere_lattice<double>(
+      rings, segments,
+      [&](const SphereVertex<double>& v) {
+        m.positions.push_back(radius * v.normal);
+        m.normals.push_back(v.normal);
+      },
+      [&](uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+        m.faces.push_back({a, b, d, c});
+      });
   return m;
 }
 
@@ -259,84 +241,4 @@ glm::dmat4 scale(glm::dvec3 s) {
   return m;
 }
 
-std::optional<ExrImage> read_exr(const std::filesystem::path& path, std::string* error) {
-  try {
-    Imf::InputFile file(path.string().c_str());
-    const Imf::Header& h = file.header();
-    const Imath::Box2i dw = h.dataWindow();
-    ExrImage img;
-    img.width = dw.max.x - dw.min.x + 1;
-    img.height = dw.max.y - dw.min.y + 1;
-    const std::size_t n = static_cast<std::size_t>(img.width) * img.height;
-    for (auto it = h.channels().begin(); it != h.channels().end(); ++it) {
-      img.channels.push_back(it.name());
-    }
-    for (auto it = h.begin(); it != h.end(); ++it) {
-      const std::string name = it.name();
-      if (auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) {
-        img.attributes[name] = s->value();
-      } else if (auto* i = dynamic_cast<const Imf::IntAttribute*>(&it.attribute())) {
-        img.attributes[name] = std::to_string(i->value());
-      } else if (auto* d = dynamic_cast<const Imf::DoubleAttribute*>(&it.attribute())) {
-        std::ostringstream text;
-        text.precision(17);
-        text << d->value();
-        img.attributes[name] = text.str();
-      }
-      if (name == "worldToCamera") img.has_world_to_camera = true;
-      if (name == "worldToNDC") img.has_world_to_ndc = true;
-    }
-    std::vector<float> planes[4];
-    Imf::FrameBuffer fb;
-    const char* names[4] = {"R", "G", "B", "A"};
-    const std::size_t xs = sizeof(float), ys = sizeof(float) * img.width;
-    auto base = [&](void* data, std::size_t elem) {
-      return static_cast<char*>(data) - (dw.min.x * elem) - (dw.min.y * img.width * elem);
-    };
-    for (int c = 0; c < 4; ++c) {
-      planes[c].assign(n, 0.0f);
-      fb.insert(names[c], Imf::Slice(Imf::FLOAT, base(planes[c].data(), xs), xs, ys));
-    }
-    const bool has_z = h.channels().findChannel("Z") != nullptr;
-    const bool has_id = h.channels().findChannel("id") != nullptr;
-    if (has_z) {
-      img.z.assign(n, 0.0f);
-      fb.insert("Z", Imf::Slice(Imf::FLOAT, base(img.z.data(), xs), xs, ys));
-    }
-    if (has_id) {
-      img.id.assign(n, 0);
-      fb.insert("id", Imf::Slice(Imf::UINT, base(img.id.data(), 4), 4, 4 * img.width));
-    }
-    file.setFrameBuffer(fb);
-    file.readPixels(dw.min.y, dw.max.y);
-    img.rgba.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int c = 0; c < 4; ++c) img.rgba[i][c] = planes[c][i];
-    }
-    return img;
-  } catch (const std::exception& e) {
-    if (error) *error = e.what();
-    return std::nullopt;
-  }
-}
-
-double coverage(const ExrImage& image) {
-  double sum = 0;
-  for (const auto& p : image.rgba) sum += p[3];
-  return sum;
-}
-
-glm::dvec2 alpha_centroid(const ExrImage& image) {
-  double sx = 0, sy = 0, sa = 0;
-  for (int y = 0; y < image.height; ++y) {
-    for (int x = 0; x < image.width; ++x) {
-      const double a = image.rgba[static_cast<std::size_t>(y) * image.width + x][3];
-      sx += a * (x + 0.5);
-      sy += a * (y + 0.5);
-      sa += a;
-    }
-  }
-  return sa > 0 ? glm::dvec2(sx / sa, sy / sa) : glm::dvec2(-1);
-}
-
-}  // namespace xanim::test
+}  // namespace xanim::test_support
