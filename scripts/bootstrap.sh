@@ -54,7 +54,13 @@ fi
 # test: the full suite with warnings as errors, then the anim tests again under ASan + UBSan.
 cmake -S . -B build-test -G Ninja -DCMAKE_BUILD_TYPE=Release -DXANIM_WERROR=ON
 cmake --build build-test -j "$jobs"
-ctest --test-dir build-test --output-on-failure -j "$jobs"
+# Every skip is listed with its reason after the run, failed or not (scripts/test-skips.sh). The
+# tests of the shared .X corpus skip only when the build was configured without it: while it is
+# present they fail instead (tests/support/corpus.h).
+ctest_status=0
+ctest --test-dir build-test --output-on-failure -j "$jobs" || ctest_status=$?
+scripts/test-skips.sh build-test
+((ctest_status == 0)) || exit "$ctest_status"
 
 # The naming style (.clang-tidy: readability-identifier-naming only, WarningsAsErrors), over the
 # libraries', the CLI's, the benchmarks' and the test-support library's translation units (every
@@ -87,5 +93,9 @@ if [[ "$(anim_tests build-asan)" != "$(anim_tests build-test)" ]]; then
     "$(anim_tests build-test): add the missing test folder to the ASan stage" >&2
   exit 1
 fi
+ctest_status=0
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build-asan --output-on-failure --no-tests=error -j "$jobs" -L anim
+  ctest --test-dir build-asan --output-on-failure --no-tests=error -j "$jobs" -L anim ||
+  ctest_status=$?
+scripts/test-skips.sh build-asan
+((ctest_status == 0)) || exit "$ctest_status"

@@ -33,6 +33,7 @@
 #include "scenes/pipeline/scene_render.h"
 #include "tests/golden/golden_cases.h"
 #include "tests/golden/golden_image.h"
+#include "tests/support/corpus.h"
 
 extern char** environ;
 
@@ -210,14 +211,19 @@ TEST_P(GoldenTest, FramesMatchPredictionsAndReferences) {
   const GoldenCase& c = GetParam();
   auto spec = scenes::load_scene_file(scene_file(c));
   ASSERT_TRUE(spec.has_value()) << spec.error().message;
-  if (c.optional_model && !fs::exists(spec->model)) {
-    for (const FrameCheck& f : c.frames) {
-      ReportRow row = make_row(c, f, Outcome::skipped);
-      row.notes.push_back("model not found: " + spec->model.string());
-      g_rows.push_back(row);
+  if (c.optional_model) {
+    // The model is the shared corpus's (outside the repository): without the corpus the case
+    // is skipped, with it the model must be there (tests/support/corpus.h).
+    const test_support::CorpusCheck corpus = test_support::check_corpus({spec->model});
+    if (!corpus.failure.empty()) FAIL() << c.name << ": " << corpus.failure;
+    if (corpus.skip) {
+      for (const FrameCheck& f : c.frames) {
+        ReportRow row = make_row(c, f, Outcome::skipped);
+        row.notes.push_back("model not found: " + spec->model.string());
+        g_rows.push_back(row);
+      }
+      GTEST_SKIP() << corpus.skip_reason;
     }
-    GTEST_SKIP() << c.name << ": model " << spec->model << " not found (it lives outside the "
-                 << "repository, in /work/shared/xfiles); skipped";
   }
 
   const fs::path dir = out_dir(c.name);

@@ -30,9 +30,25 @@ target_link_libraries(xanim_test_support PUBLIC GTest::gtest glm::glm PRIVATE xa
 target_compile_features(xanim_test_support PUBLIC cxx_std_20)
 
 # The third-party corpus lives beside the repository (never copied into it); the one place that
-# names it. Tests skip with a message when it is absent (corpus.h).
+# names it for the tests. Whether it is there is decided here, at configure time, and compiled
+# in: without it its tests skip with a message; with it they must find every file they need
+# (corpus.h), and TestCorpus.FoundWhereConfigured fails when the folder found here has gone, or
+# has appeared since (configure again: the tests were built to skip).
+cmake_path(SET xanim_test_corpus_dir NORMALIZE "${PROJECT_SOURCE_DIR}/../shared/xfiles")
+if(IS_DIRECTORY "${xanim_test_corpus_dir}")
+  set(xanim_test_corpus_found 1)
+  message(STATUS "xanim: the shared .X corpus is at ${xanim_test_corpus_dir}: its tests run")
+else()
+  set(xanim_test_corpus_found 0)
+  message(STATUS "xanim: no shared .X corpus at ${xanim_test_corpus_dir}: its tests will skip")
+endif()
 target_compile_definitions(xanim_test_support PRIVATE
-  XANIM_TEST_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/xfiles")
+  XANIM_TEST_CORPUS_DIR="${xanim_test_corpus_dir}"
+  XANIM_TEST_CORPUS_FOUND=${xanim_test_corpus_found})
+add_test(NAME TestCorpus.FoundWhereConfigured
+  COMMAND ${CMAKE_COMMAND} -DCORPUS_DIR=${xanim_test_corpus_dir}
+          -DCORPUS_FOUND=${xanim_test_corpus_found} -P ${CMAKE_CURRENT_SOURCE_DIR}/corpus_check.cmake)
+set_tests_properties(TestCorpus.FoundWhereConfigured PROPERTIES LABELS "support")
 
 add_library(xanim_test_allocation_count OBJECT allocation_count.cpp allocation_count.h)
 add_library(xanim::test_allocation_count ALIAS xanim_test_allocation_count)

@@ -15,6 +15,7 @@
 #include "scenes/file/scene_file.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
+#include "tests/support/corpus.h"
 #include "tests/support/files.h"
 #include "tests/support/sequencer_scene.h"
 
@@ -280,10 +281,7 @@ TEST_P(BundledTimeline, MatchesTheExpectedFile) {
   const std::string name = GetParam();
   auto spec = load_scene_file(scene_file(name));
   ASSERT_TRUE(spec) << spec.error().message;
-  if (name == "tiny" && !fs::exists(spec->model)) {
-    GTEST_SKIP() << "the shared corpus is not beside the repository (" << spec->model.string()
-                 << " does not exist): the tiny scene is not checked";
-  }
+  if (name == "tiny") XANIM_REQUIRE_CORPUS(spec->model);  // the model is the shared corpus's
   auto r = record(name);
   ASSERT_TRUE(r);
   const std::string text = timeline_json(r->timeline, true);
