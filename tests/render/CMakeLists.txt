@@ -16,14 +16,15 @@ add_executable(xanim_render_tests
   sampling_test.cpp
   scene_test.cpp
   skinning_test.cpp
-  test_scenes.cpp
-  test_scenes.h
+  render_test_util.cpp
+  render_test_util.h
   texture_test.cpp
   writer_queue_test.cpp
 )
+# cryptomatte_test.cpp counts the binary's allocations (tests/support/allocation_count.h).
 target_link_libraries(xanim_render_tests PRIVATE
-  xanim::render xanim::test_support OpenEXR::OpenEXR PkgConfig::OIIO GTest::gtest GTest::gtest_main
-  xanim_warnings)
+  xanim::render xanim::test_support xanim::test_allocation_count OpenEXR::OpenEXR PkgConfig::OIIO
+  GTest::gtest GTest::gtest_main xanim_warnings)
 gtest_discover_tests(xanim_render_tests
   PROPERTIES LABELS render
   DISCOVERY_TIMEOUT 60)
@@ -51,13 +52,13 @@ add_executable(xanim_movie_tests
   display_test.cpp
   frame_rate_test.cpp
   gif_encoder_test.cpp
-  movie_test_support.cpp
-  movie_test_support.h
+  movie_test_util.cpp
+  movie_test_util.h
   mp4_writer_test.cpp
   preview_writer_test.cpp
 )
 target_link_libraries(xanim_movie_tests PRIVATE
-  xanim::movie GIF::GIF GTest::gtest GTest::gtest_main xanim_warnings)
+  xanim::movie xanim::test_support GIF::GIF GTest::gtest GTest::gtest_main xanim_warnings)
 gtest_discover_tests(xanim_movie_tests
   PROPERTIES LABELS render
   DISCOVERY_TIMEOUT 60)
