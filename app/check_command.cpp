@@ -23,8 +23,8 @@
 #include "scenes/check/report.h"
 #include "scenes/file/timeline.h"
 #include "scenes/pipeline/job_outputs.h"
-#include "scenes/pipeline/output_pattern.h"
 #include "scenes/pipeline/render_job.h"
+#include "scenes/playback/output_pattern.h"
 
 namespace xanim::app {
 namespace {

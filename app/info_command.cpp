@@ -10,7 +10,7 @@
 #include "anim/xfile/loader.h"
 #include "app/cli_parse.h"
 #include "app/exit_codes.h"
-#include "scenes/file/up_axis.h"
+#include "scenes/playback/up_axis.h"
 
 namespace xanim::app {
 namespace {
@@ -33,7 +33,7 @@ void print_text(const InfoReport& r) {
     std::printf("bind-pose bound: x %.6g .. %.6g, y %.6g .. %.6g, z %.6g .. %.6g\n", lo.x, hi.x,
                 lo.y, hi.y, lo.z, hi.z);
     // A measurement, not an up-axis verdict: the hint only on the render's own criterion
-    // against its default up axis (scenes/file/up_axis.h's lying_axis).
+    // against its default up axis (scenes/playback/up_axis.h's lying_axis).
     std::string hint;
     if (const auto lying = scenes::lying_axis(e, scenes::UpAxis::pos_y)) {
       const std::string axis(scenes::up_axis_name(lying->suggested));

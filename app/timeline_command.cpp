@@ -3,10 +3,10 @@
 
 #include "app/cli_parse.h"
 #include "app/exit_codes.h"
-#include "scenes/file/frame_loop.h"
 #include "scenes/file/scene_file.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
+#include "scenes/playback/frame_loop.h"
 
 #include <cstdio>
 #include <fstream>

@@ -1,10 +1,12 @@
 # scenes/: what joins the animation system, the .X loader and the renderer, one room per job:
-#   file/      scene files, their setup on a loaded model, the frame loop and timelines (no render)
+#   playback/  frame ranges and lists, the frame loop, the frames' file names, the up axis
+#   file/      scene files, their setup on a loaded model and timelines (no render)
 #   pipeline/  model -> render scene, the render job and scene files as render jobs
 #   bundled/   the bundled scenes' data and the generator of their models
 #   page/      the behaviour page: a self-contained HTML folder documenting a timeline (no render)
 #   farm/      frame chunks, render-farm batch scripts (Slurm), their submission and status
 #   check/     image checks against references (xanim check, the golden tests): compare, report, JUnit
+add_subdirectory(playback)
 if(XANIM_BUILD_XFILE)
   add_subdirectory(file)
   if(XANIM_BUILD_RENDER)

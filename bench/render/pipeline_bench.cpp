@@ -54,9 +54,9 @@
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "render/sampling.h"
-#include "scenes/file/frame_loop.h"
 #include "scenes/pipeline/model_scene.h"
 #include "scenes/pipeline/render_job.h"
+#include "scenes/playback/frame_loop.h"
 #include "tests/support/uv_sphere.h"  // header-only: the tests' sphere
 
 namespace {

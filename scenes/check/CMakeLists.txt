@@ -13,4 +13,4 @@ add_library(xanim_check STATIC
 add_library(xanim::check ALIAS xanim_check)
 target_link_libraries(xanim_check
   PUBLIC xanim::base xanim::render
-  PRIVATE xanim::movie xanim::scene_file nlohmann_json::nlohmann_json xanim_warnings)
+  PRIVATE xanim::movie xanim::playback xanim::scene_file nlohmann_json::nlohmann_json xanim_warnings)

@@ -9,8 +9,8 @@
 
 #include "base/json_text.h"
 #include "base/output_file.h"
-#include "scenes/file/frame_loop.h"
 #include "scenes/file/json.h"
+#include "scenes/playback/frame_loop.h"
 
 namespace xanim::check {
 namespace {

@@ -12,8 +12,9 @@ add_library(xanim_farm
   slurm.cpp slurm.h
 )
 add_library(xanim::farm ALIAS xanim_farm)
-# scene_file for FrameRange, exr_check for judging frames on disk (render/exr_check.h: OpenEXR
-# only, not the renderer), pipeline for OutputPattern (the frame file names the renderer uses).
+# playback for FrameRange and OutputPattern (the frame file names the render job writes),
+# exr_check for judging frames on disk (render/exr_check.h: OpenEXR only, not the renderer).
+# No renderer, no scene-file reader: a farm tool links what it reads and writes.
 target_link_libraries(xanim_farm
-  PUBLIC xanim::base xanim::scene_file xanim::exr_check
-  PRIVATE xanim::pipeline nlohmann_json::nlohmann_json xanim_warnings)
+  PUBLIC xanim::base xanim::playback xanim::exr_check
+  PRIVATE nlohmann_json::nlohmann_json xanim_warnings)

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "base/expected.h"
-#include "scenes/file/frame_loop.h"
+#include "scenes/playback/frame_loop.h"
 
 namespace xanim::farm {
 

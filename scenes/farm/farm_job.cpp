@@ -12,7 +12,7 @@
 
 #include "base/output_file.h"
 #include "scenes/farm/shell.h"
-#include "scenes/pipeline/render_job.h"
+#include "scenes/playback/output_pattern.h"
 
 namespace xanim::farm {
 namespace {

@@ -13,7 +13,7 @@
 #include "anim/math.h"
 #include "base/expected.h"
 #include "scenes/file/json.h"
-#include "scenes/file/up_axis.h"
+#include "scenes/playback/up_axis.h"
 
 #include <cstddef>
 #include <filesystem>

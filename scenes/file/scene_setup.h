@@ -10,8 +10,8 @@
 #include "anim/xfile/animation_files.h"
 #include "anim/xfile/model.h"
 #include "base/expected.h"
-#include "scenes/file/frame_loop.h"
 #include "scenes/file/scene_file.h"
+#include "scenes/playback/frame_loop.h"
 
 #include <deque>
 #include <filesystem>

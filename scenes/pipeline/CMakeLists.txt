@@ -5,12 +5,12 @@ add_library(xanim_pipeline
   job_outputs.cpp job_outputs.h
   job_overrides.cpp job_overrides.h
   model_scene.cpp model_scene.h
-  output_pattern.cpp output_pattern.h
+  output_dir.cpp
   render_job.cpp render_job.h
   scene_render.cpp scene_render.h
 )
 add_library(xanim::pipeline ALIAS xanim_pipeline)
 target_link_libraries(xanim_pipeline
-  PUBLIC xanim::scene_file xanim::xfile xanim::render
+  PUBLIC xanim::playback xanim::scene_file xanim::xfile xanim::render
   PRIVATE xanim::movie xanim_warnings)
 target_compile_definitions(xanim_pipeline PRIVATE XANIM_VERSION="${PROJECT_VERSION}")

@@ -9,8 +9,8 @@
 
 #include "anim/frame_hierarchy.h"
 #include "render/skinning.h"
-#include "scenes/file/frame_loop.h"
 #include "scenes/pipeline/internal/render_job_parts.h"
+#include "scenes/playback/frame_loop.h"
 
 namespace xanim::scenes::internal {
 namespace {

@@ -13,9 +13,9 @@
 #include <glm/glm.hpp>
 
 #include "render/renderer.h"
-#include "scenes/file/frame_loop.h"
 #include "scenes/file/scene_file.h"
 #include "scenes/pipeline/render_job.h"
+#include "scenes/playback/frame_loop.h"
 
 namespace xanim::scenes {
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 //
 // The render job: its checks, its preparation (load, set choice, range, conversion, framing) and
-// the frame loop. The framing pass is in framing.cpp, output patterns and folders in
-// output_pattern.cpp.
+// the frame loop. The framing pass is in framing.cpp, the output folder in output_dir.cpp
+// (output patterns are scenes/playback/output_pattern.h's).
 #define XANIM_PIPELINE_INTERNAL  // scenes/pipeline/internal/ is private to scenes/pipeline/
 #include "scenes/pipeline/render_job.h"
 

@@ -44,9 +44,9 @@
 #include "render/framing.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
-#include "scenes/file/frame_loop.h"
-#include "scenes/file/up_axis.h"
-#include "scenes/pipeline/output_pattern.h"
+#include "scenes/playback/frame_loop.h"
+#include "scenes/playback/output_pattern.h"
+#include "scenes/playback/up_axis.h"
 
 namespace xanim::scenes {
 
@@ -168,7 +168,7 @@ struct RenderJob {
   // Default: the shot, whatever `frames` selects, so frames A-B of a chunk are the same
   // pictures as frames A-B of the full render.
   std::optional<FrameRange> framing;
-  // The model axis that points up (scenes/file/up_axis.h): the model is turned by
+  // The model axis that points up (scenes/playback/up_axis.h): the model is turned by
   // world_from_model(up_axis) before anything sees its world matrices (framing, ground,
   // turntable, explicit cameras, the rendered frames).
   UpAxis up_axis = UpAxis::pos_y;
@@ -232,8 +232,8 @@ struct JobPlan {
   //   them: --framing 0-59)"; one frame: "turntable 360° over shot 0-90; frame 40 at 158°"
   std::string turntable_text() const;
   // Said once before rendering when the bind pose is more than kLyingRatio times longer along
-  // another axis than along the up axis in use (scenes/file/up_axis.h's lying_axis): the up axis
-  // in use and how to change it. "" otherwise.
+  // another axis than along the up axis in use (scenes/playback/up_axis.h's lying_axis): the up
+  // axis in use and how to change it. "" otherwise.
   std::string up_axis_note;
   render::Sphere bound;  // of the posed meshes over the framing range
   // The automatic camera's orbit (render/framing.h), fitted to the posed vertices over the

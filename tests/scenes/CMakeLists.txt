@@ -1,3 +1,4 @@
+add_subdirectory(playback)
 add_subdirectory(file)
 if(TARGET xanim_pipeline)
   add_subdirectory(pipeline)

@@ -3,8 +3,8 @@
 // PRIVATE to scenes/pipeline/: the render job's parts, shared by the .cpp files that implement
 // render_job.h. render_job.cpp prepares the job and runs the frame loop; framing.cpp runs the
 // framing pass (the bound of the posed model over the framing range) and places the camera;
-// output_pattern.cpp parses output patterns and readies the output folder (and clears the stale
-// temporaries a killed run left there). Each defines XANIM_PIPELINE_INTERNAL first, as
+// output_dir.cpp readies the output folder (and clears the stale temporaries a killed run left
+// there). Each defines XANIM_PIPELINE_INTERNAL first, as
 // anim/internal/ does, and this header refuses to compile anywhere else.
 #pragma once
 
@@ -43,7 +43,7 @@ struct Prepared {
   render::RenderSettings settings;
   std::optional<OutputPattern> pattern;
   std::vector<anim::Mat4> world_from_local;  // scratch, one per frame
-  // The up axis's turn (scenes/file/up_axis.h), the root of every world matrix.
+  // The up axis's turn (scenes/playback/up_axis.h), the root of every world matrix.
   anim::Mat4 world_from_model{1.0};
 
   // The job's camera at `frame`: the explicit one, else the turntable fitted over the framing
@@ -60,7 +60,7 @@ struct Prepared {
   }
 };
 
-// output_pattern.cpp
+// output_dir.cpp
 
 // Removes hidden temporaries (render/image_io.h: ".<stem>.tmp-<pid>-<n><ext>") of the given
 // stems whose writing process no longer exists: what a killed run leaves behind.

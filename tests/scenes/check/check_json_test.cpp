@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "scenes/file/frame_loop.h"
+#include "scenes/playback/frame_loop.h"
 #include "tests/support/cli_run.h"
 #include "tests/support/files.h"
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 //
 // The automatic camera's framing (scenes/pipeline/framing.cpp, render/framing.h) and the up axis
-// (scenes/file/up_axis.h) through the whole pipeline: generated models rendered with the id AOV,
-// every frame's id mask measured.
+// (scenes/playback/up_axis.h) through the whole pipeline: generated models rendered with the id
+// AOV, every frame's id mask measured.
 //
 // The walker: a box figure 1.8 tall (feet, legs, body, head; one frame each) walking 2 units
 // along its x over one second while its feet swing 0.3 forward and back (30 frames at 30 fps):

@@ -1038,7 +1038,7 @@ TEST(RenderJobOutput, FrameIdentityNamesWhatTheFramesCarry) {
 // --- Bad input
 // -------------------------------------------------------------------------------------
 
-TEST(RenderJobErrors, FrameRangesAndPatterns) {
+TEST(RenderJobErrors, FrameRanges) {
   EXPECT_FALSE(parse_frame_range("5-2"));
   EXPECT_NE(parse_frame_range("5-2").error().message.find("inverted"), std::string::npos);
   EXPECT_FALSE(parse_frame_range(""));
@@ -1046,18 +1046,7 @@ TEST(RenderJobErrors, FrameRangesAndPatterns) {
   EXPECT_FALSE(parse_frame_range("1-x"));
   EXPECT_EQ(*parse_frame_range("7"), (FrameRange{7, 7}));
   EXPECT_EQ(*parse_frame_range("2-10"), (FrameRange{2, 10}));
-
-  auto p = OutputPattern::parse("out/a.####.exr");
-  ASSERT_TRUE(p);
-  EXPECT_EQ(p->exr_path(12), "out/a.0012.exr");
-  EXPECT_EQ(p->png_path(12), "out/a.0012.png");
-  EXPECT_EQ(OutputPattern::parse("b_%04d.exr")->exr_path(3), "b_0003.exr");
-  EXPECT_EQ(OutputPattern::parse("c%d.exr")->exr_path(31), "c31.exr");
-  EXPECT_EQ(OutputPattern::parse("still.exr")->exr_path(5), "still.exr");
-  EXPECT_FALSE(OutputPattern::parse("a.####.png"));
-  EXPECT_FALSE(OutputPattern::parse("a.##.#.exr"));
-  EXPECT_FALSE(OutputPattern::parse("a.%s.exr"));
-  EXPECT_FALSE(OutputPattern::parse("shot_####/a.exr"));
+  // Output patterns alone: tests/scenes/playback/output_pattern_test.cpp.
 }
 
 TEST(RenderJobErrors, InvalidJobsAreRejectedBeforeAnyWork) {

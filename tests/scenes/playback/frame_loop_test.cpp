@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The frame loop shared by `render` and `timeline` (SCENE-AND-TIMELINE.md "The frame loop").
-#include "scenes/file/frame_loop.h"
+#include "scenes/playback/frame_loop.h"
 
 #include "anim/keyframed_set.h"
 

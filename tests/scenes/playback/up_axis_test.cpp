@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 //
-// The up axis (scenes/file/up_axis.h): names, and the six rotations — each proper (det +1, no
+// The up axis (scenes/playback/up_axis.h): names, and the six rotations — each proper (det +1, no
 // mirroring in the left-handed world), each taking its axis to world +Y, +Z being the SDK's
 // D3DXMatrixRotationX(−90°).
-#include "scenes/file/up_axis.h"
+#include "scenes/playback/up_axis.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "scenes/file/up_axis.h"
+#include "scenes/playback/up_axis.h"
 
 #include <array>
 #include <cctype>

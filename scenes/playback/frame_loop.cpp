@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "scenes/file/frame_loop.h"
+#include "scenes/playback/frame_loop.h"
 
 #include <algorithm>
 #include <cassert>
