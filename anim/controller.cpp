@@ -49,6 +49,9 @@ Unexpected invalid_call(const std::string& what) {
 }  // namespace
 
 Expected<std::unique_ptr<ControllerCore>> ControllerCore::clone(ControllerMaxima maxima) const {
+  // SEMANTICS 5.3: a clone may shrink the maxima only down to what is in use, so nothing
+  // registered, keyed or playing is silently dropped; a zero maximum is refused as at creation
+  // (5.1).
   if (in_callback_) return invalid_call("a controller cannot be cloned from inside a callback");
   if (maxima.outputs == 0 || maxima.sets == 0 || maxima.tracks == 0 || maxima.events == 0) {
     return invalid_call("a clone needs every maximum > 0 (" + describe(maxima) + ")");
@@ -71,6 +74,8 @@ Expected<std::unique_ptr<ControllerCore>> ControllerCore::clone(ControllerMaxima
   c->outputs_ = outputs_;
   c->outputs_revision_ = outputs_revision_;
   for (const SetEntry& e : sets_) {
+    // The clone shares the set object (5.3: key edits show in both, as in D3DX) but not the
+    // bindings cache, which is sized for the old output capacity.
     SetEntry copy;
     copy.set = e.set;
     copy.animation_of_output.assign(maxima.outputs, -1);
@@ -106,6 +111,9 @@ Expected<std::unique_ptr<ControllerCore>> ControllerCore::clone(ControllerMaxima
 // --- Outputs -----------------------------------------------------------------------------------
 
 D3dxStatus ControllerCore::register_output(std::string_view name, const OutputTargets& targets) {
+  // Refused rather than truncated or replaced (SEMANTICS 5.1, 6): a duplicate name would make the
+  // name-based binding of set animations ambiguous, and an output with no target could never
+  // receive its blend.
   if (name.empty() || outputs_.size() >= maxima_.outputs) return D3dxStatus::invalid_call;
   if (targets.parent_from_local == nullptr && targets.scale == nullptr &&
       targets.rotation == nullptr && targets.translation == nullptr) {
@@ -115,6 +123,7 @@ D3dxStatus ControllerCore::register_output(std::string_view name, const OutputTa
     if (o.name == name) return D3dxStatus::invalid_call;
   }
   outputs_.push_back({std::string(name), targets});
+  // Every set's cached bindings index the output table, so any change to it invalidates them all.
   ++outputs_revision_;
   return D3dxStatus::ok;
 }
@@ -171,6 +180,8 @@ D3dxStatus ControllerCore::unregister_animation_set(const AnimationSet* set) {
   for (auto it = sets_.begin(); it != sets_.end(); ++it) {
     if (it->set.get() == set) {
       for (Track& t : tracks_) {
+        // A track must not keep a set the controller no longer owns: it stops contributing (3.2),
+        // and the set maximum (5.1) keeps bounding what the tracks hold.
         if (t.set.get() == set) t.set.reset();
       }
       sets_.erase(it);
@@ -212,6 +223,8 @@ D3dxStatus ControllerCore::get_animation_set_by_name(std::string_view name,
 D3dxStatus ControllerCore::set_track_animation_set(std::size_t track,
                                                    const std::shared_ptr<AnimationSet>& set) {
   if (track >= tracks_.size()) return D3dxStatus::invalid_call;
+  // Only registered sets can play: the mixer's bindings live in the set's entry, and the set
+  // maximum (5.1) must bound what the tracks hold.
   if (set && entry_of(set.get()) == nullptr) return D3dxStatus::invalid_call;
   tracks_[track].set = set;
   // A new set is "arrived at" like a jump: a callback key exactly at the track's position fires on
@@ -250,6 +263,7 @@ D3dxStatus ControllerCore::set_track_speed(std::size_t track, double speed) {
 D3dxStatus ControllerCore::set_track_position(std::size_t track, double position_s) {
   if (track >= tracks_.size() || !finite(position_s)) return D3dxStatus::invalid_call;
   tracks_[track].position = position_s;
+  // SEMANTICS 2.3: a jump, so a callback key exactly at the new position fires on the next advance.
   tracks_[track].jump_pending = true;
   return D3dxStatus::ok;
 }
@@ -293,6 +307,8 @@ D3dxStatus ControllerCore::get_track_desc(std::size_t track, TrackDesc* out) con
 }
 
 D3dxStatus ControllerCore::set_priority_blend(double blend) {
+  // SEMANTICS 3.4: b is the LOW group's share of a mix, meaningless outside [0, 1]; out of range is
+  // invalid-call, never clamped (6).
   if (!finite(blend) || blend < 0.0 || blend > 1.0) return D3dxStatus::invalid_call;
   blend_.value = blend;
   return D3dxStatus::ok;
@@ -307,6 +323,8 @@ AnimationController::~AnimationController() = default;
 
 Expected<std::unique_ptr<AnimationController>> AnimationController::create(
     ControllerMaxima maxima) {
+  // SEMANTICS 5.1: every table is sized once here and never grows, so a zero maximum would be a
+  // controller that can do nothing; it is not created.
   if (maxima.outputs == 0 || maxima.sets == 0 || maxima.tracks == 0 || maxima.events == 0) {
     return invalid_call("a controller needs every maximum > 0 (" + describe(maxima) + ")");
   }

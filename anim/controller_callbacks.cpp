@@ -82,6 +82,8 @@ void ControllerCore::start_generator(Generator& g, const Piece& p) {
   g = Generator{};
   g.piece = &p;
   g.part_count = 0;
+  // A track that does not move crosses no key; it can only fire the key it jumped onto (2.3), which
+  // the stationary part's include_start carries.
   const bool stationary = p.t1 <= p.t0 || (!p.ramp && p.v == 0.0) ||
                           (p.ramp && p.speed_ramp.from == 0.0 && p.speed_ramp.to == 0.0);
   if (stationary) {
@@ -114,6 +116,8 @@ void ControllerCore::start_generator(Generator& g, const Piece& p) {
       }
       t_turn = 0.5 * (lo + hi);
     }
+    // A ramp that starts at speed 0 moves the way its end speed points, so the direction is read
+    // from v1 when v0 is zero.
     const double dir0 = v0 != 0.0 ? v0 : v1;
     if (t_turn < p.t1) {
       const double x_turn = position_at(p, t_turn);
@@ -159,6 +163,8 @@ void ControllerCore::advance_generator(Generator& g) {
     bool inside = false;
     if (s == D3dxStatus::ok) {
       switch (part.direction) {
+        // A stationary part fires only keys exactly at its position; forward and backward parts
+        // take every key up to their far end, which is included (2.3).
         case Part::stationary:
           inside = occ.position_s == part.xa;
           break;
@@ -196,6 +202,10 @@ void ControllerCore::deliver_callbacks(CallbackHandler& handler) {
     while (j < pieces_.size() && pieces_[j].t0 == pieces_[i].t0 && pieces_[j].t1 == pieces_[i].t1) {
       ++j;
     }
+    // integrate() pushes one piece per moving track for each stretch, in track order, so a
+    // stretch's pieces are contiguous and their keys interleave only with each other: merging
+    // stretch by stretch keeps the delivery in global-time order (2.3) without sorting every piece
+    // of the advance.
     const std::size_t count = j - i;
     for (std::size_t k = 0; k < count; ++k) start_generator(generators_[k], pieces_[i + k]);
     // Merge the stretch's tracks by global time, ties by track order (the strict < keeps the lower

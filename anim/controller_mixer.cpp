@@ -31,6 +31,8 @@ void ControllerCore::resolve_bindings(const SetEntry& entry) const {
 // chain of shortest-arc slerps SEMANTICS 3.3 specifies, which is order-dependent, hence track
 // order.
 void ControllerCore::GroupBlend::add(const Srt& v, double w) {
+  // SEMANTICS 3.3: one contribution alone is used as is, whatever its weight; the first sample also
+  // seeds W, so the next blend factor is w / (W + w).
   if (!any) {
     acc = v;
     weight_sum = w;
@@ -84,6 +86,8 @@ void ControllerCore::mix(Write&& write) const {
   for (std::size_t k = 0; k < tracks_.size(); ++k) {
     if (track_entry_[k] == nullptr) continue;
     const Track& tr = tracks_[k];
+    // SEMANTICS 3.4: the two priority groups are averaged separately and only then mixed, so a HIGH
+    // track's weight never dilutes the LOW group's average.
     GroupBlend* groups = tr.priority == Priority::high ? group_high_.data() : group_low_.data();
     const Srt* samples = &samples_[k * maxima_.outputs];
     const std::uint8_t* valid = &sample_valid_[k * maxima_.outputs];
@@ -98,6 +102,8 @@ void ControllerCore::mix(Write&& write) const {
     const GroupBlend& low = group_low_[o];
     if (!high.any && !low.any) continue;  // 3.4: no contribution leaves the output as it was
     Srt out;
+    // SEMANTICS 3.4: final = mix(HIGH, LOW, b), b the LOW share (the chapter's High + (Low −
+    // High)·BlendWeight); with only one group present, b is ignored and that group is used fully.
     if (high.any && low.any) {
       out.scale = lerp(high.acc.scale, low.acc.scale, b);
       out.rotation = slerp_shortest(high.acc.rotation, low.acc.rotation, b);
@@ -105,6 +111,7 @@ void ControllerCore::mix(Write&& write) const {
     } else {
       out = high.any ? high.acc : low.acc;
     }
+    // SEMANTICS 3.5: the output is written absolutely, never accumulated onto its previous value.
     write(o, out);
   }
 }

@@ -16,11 +16,14 @@ using namespace internal;
 EventHandle ControllerCore::key_event(EventType type, std::size_t track, double start,
                                       double duration, Transition transition, double value,
                                       bool enable) {
+  // Bad arguments get the null handle, as a full table does (4.5): keying has no status to return,
+  // and a refused event must change nothing.
   if (!finite(start) || !finite(duration) || duration < 0.0 || !finite(value)) return kNullEvent;
   if (transition != Transition::linear && transition != Transition::ease_in_ease_out) {
     return kNullEvent;
   }
   if (type != EventType::priority_blend && track >= tracks_.size()) return kNullEvent;
+  // The same range set_priority_blend enforces (3.4), so a ramp never carries the blend outside it.
   if (type == EventType::priority_blend && (value < 0.0 || value > 1.0)) return kNullEvent;
   std::size_t slot = events_.size();
   for (std::size_t i = 0; i < events_.size(); ++i) {
@@ -32,6 +35,8 @@ EventHandle ControllerCore::key_event(EventType type, std::size_t track, double 
   if (slot == events_.size()) return kNullEvent;
   Event& e = events_[slot];
   e.used = true;
+  // SEMANTICS 4.5: handles only grow, so a handle kept after its event was unkeyed can never name
+  // the event that reused its slot.
   e.handle = next_handle_++;
   e.order = next_order_++;
   e.desc = {type,       type == EventType::priority_blend ? 0 : track,
@@ -107,6 +112,8 @@ void ControllerCore::remove_event_slot(std::size_t slot) {
     p->value = ramp_value(p->ramp, time_);
     p->ramp.active = false;
   }
+  // Unkeying is the one way a slot is freed (4.5): completed events hold theirs, since ResetTime
+  // re-arms them.
   event_sorted_.erase(std::find(event_sorted_.begin(), event_sorted_.end(), slot));
   event_order_.erase(std::find(event_order_.begin(), event_order_.end(), slot));
   e = Event{};
@@ -154,6 +161,8 @@ const ControllerCore::Event* ControllerCore::find_event(EventHandle event) const
 D3dxStatus ControllerCore::validate_event(EventHandle event) const {
   const Event* e = find_event(event);
   if (e == nullptr) return D3dxStatus::not_found;
+  // SEMANTICS 4.5: a completed event still exists (it keeps its slot) but is no longer valid; an
+  // unkeyed one is not found at all.
   return e->desc.state == EventState::completed ? D3dxStatus::invalid_call : D3dxStatus::ok;
 }
 
@@ -163,6 +172,8 @@ EventHandle ControllerCore::current_track_event(std::size_t track, EventType typ
   if (type == EventType::track_speed) p = &tracks_[track].speed;
   if (type == EventType::track_weight) p = &tracks_[track].weight;
   if (p == nullptr || !p->ramp.active) return kNullEvent;
+  // SEMANTICS 4.4: "current" means running at the current global time, start ≤ T < start + d; a
+  // ramp keyed to start later, or one that has just reached its end, is not current.
   if (!(p->ramp.start <= time_ && time_ < ramp_end(p->ramp))) return kNullEvent;
   return events_[p->ramp.slot].handle;
 }
@@ -181,6 +192,9 @@ EventHandle ControllerCore::upcoming(bool blend_events, std::size_t track,
   };
   std::size_t i = 0;
   if (after != kNullEvent) {
+    // SEMANTICS 4.5: with a handle, "upcoming" continues after that event in (start, keying order),
+    // whatever the current time, so a caller can walk the whole schedule; a handle of another track
+    // or kind ends the walk.
     while (i < event_sorted_.size() && events_[event_sorted_[i]].handle != after) ++i;
     if (i == event_sorted_.size() || !matches(events_[event_sorted_[i]])) return kNullEvent;
     ++i;
@@ -220,6 +234,9 @@ EventHandle ControllerCore::event_handle(std::size_t i) const {
 D3dxStatus ControllerCore::reset_time() {
   if (in_callback_) return D3dxStatus::invalid_call;
   for (Track& t : tracks_) {
+    // SEMANTICS 4.6: each position wraps to the value with the same periodic position and direction
+    // (LOOP mod P, PINGPONG mod 2P, ONCE min(x, P)), so the pose does not move; no jump is marked,
+    // so a key at the wrapped position does not fire again.
     if (t.set) t.position = t.set->reset_position_s(t.position);
   }
   // Ramps stop where they are; their events are re-armed and will start again (from the value
@@ -246,6 +263,7 @@ D3dxStatus ControllerCore::reset_time() {
 
 void ControllerCore::complete_ramps_at(double t) {
   auto complete = [&](Property& p) {
+    // SEMANTICS 4.3: at t ≥ start + d the value is exactly b, not the last interpolated value.
     if (p.ramp.active && ramp_end(p.ramp) <= t) {
       p.value = p.ramp.to;
       p.ramp.active = false;
@@ -263,6 +281,8 @@ void ControllerCore::process_event(std::size_t slot, double t) {
   Event& e = events_[slot];
   const EventDesc& d = e.desc;
   switch (d.type) {
+    // SEMANTICS 4.3: TrackEnable and TrackPosition are instantaneous, complete as soon as
+    // processed.
     case EventType::track_enable:
       tracks_[d.track].enable = d.enable;
       e.desc.state = EventState::completed;
@@ -319,6 +339,8 @@ double ControllerCore::next_ramp_end_after(double t) const {
 void ControllerCore::integrate(double t0, double t1) {
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     Track& tr = tracks_[i];
+    // A disabled track's position does not advance (4.2: the integral of speed over the time it was
+    // enabled).
     if (!tr.enable || !tr.set) continue;
     Piece piece;
     piece.track = i;
@@ -346,6 +368,7 @@ D3dxStatus ControllerCore::advance_time(double dt_s, CallbackHandler* handler) {
   if (in_callback_ || !finite(dt_s) || dt_s < 0.0) return D3dxStatus::invalid_call;
   const double t_begin = time_;
   const double t_end = t_begin + dt_s;
+  // SEMANTICS 4.1: a step that would overflow global time changes nothing, like a negative one.
   if (!finite(t_end)) return D3dxStatus::invalid_call;
   pieces_.clear();
 
@@ -420,6 +443,8 @@ D3dxStatus ControllerCore::advance_time(double dt_s, CallbackHandler* handler) {
   }
 
   mix_outputs();
+  // SEMANTICS 2.4: callbacks come after the pose of this advance is written, so a handler reads the
+  // outputs at T1.
   if (handler != nullptr) deliver_callbacks(*handler);
   return D3dxStatus::ok;
 }

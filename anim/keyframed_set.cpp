@@ -14,6 +14,8 @@ bool finite(const Vec3& v) {
 bool finite(const Quat& q) {
   return std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
 }
+// Key times must be finite and ≥ 0: the period is the largest key time (SEMANTICS 1.2), and a
+// negative or NaN time would make it, and every periodic position, meaningless.
 bool valid_time(double ticks) {
   return std::isfinite(ticks) && ticks >= 0.0;
 }
@@ -30,6 +32,8 @@ bool valid_keys(std::span<const Key> keys) {
 template <class Key>
 std::vector<Key> sorted_copy(std::span<const Key> keys) {
   std::vector<Key> out(keys.begin(), keys.end());
+  // SEMANTICS 1.1: stable, because real files carry out-of-order keys and keys at one time must
+  // keep their order (1.4: with equal times the later key wins, a step).
   std::stable_sort(out.begin(), out.end(),
                    [](const Key& a, const Key& b) { return a.time_ticks < b.time_ticks; });
   return out;
@@ -94,6 +98,8 @@ D3dxStatus get_key(const std::vector<Key>& keys, std::size_t key, Key* out) {
 template <class Key>
 D3dxStatus set_key(std::vector<Key>& keys, std::size_t key, const Key& value) {
   if (key >= keys.size() || !valid_key(value)) return D3dxStatus::invalid_call;
+  // An edited key must stay between its neighbours: re-sorting would renumber the keys under a
+  // caller who addresses them by index.
   if (key > 0 && value.time_ticks < keys[key - 1].time_ticks) return D3dxStatus::invalid_call;
   if (key + 1 < keys.size() && value.time_ticks > keys[key + 1].time_ticks) {
     return D3dxStatus::invalid_call;
@@ -123,6 +129,9 @@ Expected<std::shared_ptr<KeyframedAnimationSet>> KeyframedAnimationSet::create(
     std::string name, double ticks_per_second, Playback playback, std::size_t max_animations,
     std::span<const CallbackKey> callback_keys) {
   // "invalid_call" first: the D3DX call this mirrors returns D3DERR_INVALIDCALL here.
+  // The tick rate maps every key time to seconds (seconds = ticks / ticks_per_second); zero,
+  // negative or NaN would make every position NaN or infinite, so it is refused here, not sampled
+  // later.
   const std::string where = "invalid_call: animation set \"" + name + "\": ";
   if (!std::isfinite(ticks_per_second) || !(ticks_per_second > 0.0)) {
     return unexpected(where + "ticks per second must be finite and > 0, got " +
@@ -155,6 +164,9 @@ KeyframedAnimationSet::KeyframedAnimationSet(std::string name, double ticks_per_
 }
 
 void KeyframedAnimationSet::on_keys_changed() {
+  // SEMANTICS 1.2: the period covers every S, R, T key of every animation and every callback key,
+  // so a callback after the last pose key still lies inside the loop. Keys are sorted, so each
+  // list's last key is its latest.
   double latest = 0.0;
   for (const Animation& a : animations_) {
     if (!a.scale.empty()) latest = std::max(latest, a.scale.back().time_ticks);
@@ -166,6 +178,9 @@ void KeyframedAnimationSet::on_keys_changed() {
 }
 
 void KeyframedAnimationSet::on_callbacks_changed() {
+  // The callback keys stay in the caller's order (get/set_callback_key address them by index); the
+  // occurrence search reads a sorted copy in seconds, stable so keys at one time keep their order
+  // (2.3: each fires once, in key order).
   std::vector<std::size_t> order(callback_keys_.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -439,6 +454,8 @@ D3dxStatus KeyframedAnimationSet::next_callback(double position_s, CallbackSearc
   const bool excluding = has_flag(flags, CallbackSearch::excluding_initial_position);
   CallbackCursor from;
   if (!backward) {
+    // SEMANTICS 2.2: a key exactly at x is found unless EXCLUDING_INITIAL_POSITION: the cursor
+    // starts before or after all keys at x, mirrored when searching backward.
     from = excluding ? CallbackCursor::after_all_at(position_s)
                      : CallbackCursor::before_all_at(position_s);
   } else {
@@ -459,6 +476,8 @@ D3dxStatus KeyframedAnimationSet::register_animation_srt_keys(
     std::span<const QuaternionKey> rotation, std::span<const VectorKey> translation,
     std::size_t* index) {
   if (animations_.size() >= max_animations_) return D3dxStatus::invalid_call;
+  // Animations are bound to outputs by name (controller_mixer.cpp), so two with one name would make
+  // the binding ambiguous.
   if (animation_index(name, nullptr) == D3dxStatus::ok) return D3dxStatus::invalid_call;
   if (!valid_keys(scale) || !valid_keys(rotation) || !valid_keys(translation)) {
     return D3dxStatus::invalid_call;
@@ -467,6 +486,8 @@ D3dxStatus KeyframedAnimationSet::register_animation_srt_keys(
       {std::string(name), sorted_copy(scale), sorted_copy(rotation), sorted_copy(translation), {}});
   prepare_arcs(animations_.back());
   if (index != nullptr) *index = animations_.size() - 1;
+  // The controller's name bindings index animations by position, and the revision tells it to
+  // resolve them again.
   ++layout_revision_;
   on_keys_changed();
   return D3dxStatus::ok;
