@@ -30,6 +30,9 @@ namespace internal {
 Expected<Model> Builder::run() {
   model_.format = src_.format();
   model_.source_name = src_.display_name();
+  // Wine rejects any version but 0302 and 0303; assimp and Irrlicht never check it (xfile-format.md
+  // §1). The templates we read are the same in both, so another version is read as 3.3 and said,
+  // not refused.
   if (!((model_.format.major_version == 3 && model_.format.minor_version == 2) ||
         (model_.format.major_version == 3 && model_.format.minor_version == 3))) {
     warn(WarningKind::syntax, src_.display_name() + ": byte 4: version " +
@@ -77,6 +80,10 @@ Expected<Model> Builder::run() {
   }
   std::size_t top_builder_id = kNoFrame;
   if (!top_meshes.empty()) {
+    // Meshes outside any frame (tiger.x, teapot.x and eight more in the corpus) get one identity
+    // frame of their own, a sibling of the real roots: assimp instead hangs them under the first
+    // root frame and so moves them with it (xfile-format.md §9). The empty name keeps it out of
+    // animation binding, which looks frames up by name.
     top_builder_id = frames_.add_frame(kNoFrame, "", Mat4(1.0));
     for (std::size_t m : top_meshes) {
       mesh_builder_frame_[m] = top_builder_id;
@@ -99,6 +106,8 @@ Expected<Model> Builder::run() {
   for (auto& [builder_id, carried] : frame_carried_) {
     model_.frame_carried[builder_to_frame[builder_id]].push_back(std::move(carried));
   }
+  // Bones are looked up only once the whole hierarchy exists: a SkinWeights names its bone frame by
+  // name, and that frame may come later in the file or in another root.
   resolve_skin_bones();
 
   // Frames before animation: an Animation is named after a frame (a missing target is reported,
@@ -121,6 +130,8 @@ bool Builder::fail_at(std::size_t offset, const std::string& message) {
 }
 
 void Builder::warn(WarningKind kind, std::string message) {
+  // A hostile or broken file can warn once per key or face; the cap bounds the memory and the
+  // report (SEMANTICS 6: nothing allocates without bound on any input).
   if (model_.warnings.size() >= 2000) return;
   model_.warnings.push_back({kind, std::move(message)});
 }
@@ -168,6 +179,8 @@ Expected<Model> load_bytes(std::string bytes, std::string display_name, const Lo
     if (!src) return unexpected(src.error());
     return load_source(*src, options, model_dir);
   } catch (const std::bad_alloc&) {
+    // Sizes come from the file and are checked against the source limits, but a model can still
+    // be larger than memory: that is bad input (a clear error), never a crash.
     return unexpected(Error{"out of memory while loading"});
   } catch (const std::exception& e) {
     return unexpected(Error{std::string("internal error while loading: ") + e.what()});

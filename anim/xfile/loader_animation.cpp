@@ -7,6 +7,9 @@ namespace xanim::anim::xfile::internal {
 void Builder::collect_animation(const std::vector<DataObject>& objects) {
   for (const DataObject& o : objects) {
     if (o.is_reference) continue;
+    // AnimTicksPerSecond and AnimationSet are collected with one sequence number in file order, so
+    // each set can take the tick rate written nearest before it (kW X-port writes one before every
+    // set: xfile-format.md §8.4).
     if (o.type_template == std_.ticks) {
       ticks_.push_back({sequence_++, o.numbers[0], o.offset});
       continue;
@@ -27,6 +30,8 @@ void Builder::collect_animation(const std::vector<DataObject>& objects) {
 bool Builder::build_sets() {
   std::vector<TicksSeen> valid;
   for (const TicksSeen& t : ticks_) {
+    // A tick rate of 0 would make every key time infinite seconds; ignoring it falls back to the
+    // next one written or the default.
     if (t.value <= 0) {
       warn_at(WarningKind::ticks_per_second, t.offset,
               "AnimTicksPerSecond 0 is invalid and ignored");
@@ -54,6 +59,10 @@ bool Builder::build_sets() {
   }
   for (const SetSeen& s : sets_) {
     AnimationSetSource info;
+    // With no AnimTicksPerSecond, 4800: what D3DX assumes (tiny_4anim's Walk ends at tick 4800,
+    // one second). assimp sets 0 here and its viewers substitute 25, which plays such files 192
+    // times too slowly (xfile-format.md §8.4, assimp#6377). info says it was defaulted, since
+    // frame-numbered files (dwarf.x) need an override.
     double tps = options_.default_ticks_per_second.value_or(kDefaultTicksPerSecond);
     const TicksSeen* chosen = nullptr;
     // Exporters write AnimTicksPerSecond once, at the top (before every set) or, some, after the
@@ -83,6 +92,8 @@ bool Builder::build_set(const DataObject& so, double tps, AnimationSetSource& in
   for (const DataObject& c : so.children) {
     if (!c.is_reference && c.type_template == std_.animation) ++animations;
   }
+  // SEMANTICS 1.7: sets from a file play LOOP; AnimationOptions is reported, never applied. A set
+  // of no animations still gets capacity 1, since a set cannot be created with none.
   auto created = KeyframedAnimationSet::create(so.name, tps, Playback::loop,
                                                std::max<std::size_t>(1, animations));
   if (!created) {
@@ -139,6 +150,8 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
       if (!c.name.empty()) {
         target = c.name;
       } else {
+        // A `{ <GUID> }` reference, which assimp cannot read (xfile-format.md §3): found through
+        // the GUID index, and only if it names a Frame.
         auto it = by_guid_.find(to_string(*c.guid));
         if (it != by_guid_.end() && it->second->type_template == std_.frame) {
           target = it->second->name;
@@ -164,6 +177,8 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
     Values v(c);
     std::uint32_t type = v.next_u32();
     std::uint32_t n = v.next_u32();
+    // Key types 3 and 4 are both matrix keys (SEMANTICS 1.6: the documentation names 3, D3DX writes
+    // 4); anything else is skipped softly, so one strange key object does not cost the whole set.
     if (type > 4) {
       warn_at(WarningKind::animation_key, c.offset,
               std::string("AnimationKey type ") + std::to_string(type) + std::string(" in ") +
@@ -179,6 +194,8 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
     for (std::uint32_t k = 0; k < n; ++k) {
       double time = v.next();
       std::uint32_t count = v.next_u32();
+      // A key with the wrong value count is skipped, its values consumed so the next key is read
+      // from the right place.
       if (count != kValues[type]) {
         for (std::uint32_t i = 0; i < count; ++i) v.next();
         ++dropped;
@@ -191,6 +208,8 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
       switch (type) {
         case 0: {
           double w = v.next(), x = v.next(), y = v.next(), z = v.next();
+          // SEMANTICS 1.5: stored as the file wrote it (w, x, y, z), not conjugated here; GetSRT
+          // conjugates on sampling (xfile-format.md §8.2, measured on BCN_Epileptic.X).
           rotation.push_back({time, Quat(w, x, y, z)});
           break;
         }
@@ -226,6 +245,8 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
   const std::string anim_label =
       std::string("animation '") + target + std::string("' of ") + set_label;
   std::size_t existing = 0;
+  // Animations bind to frames by name, so a second one for the same frame could never drive
+  // anything: the first wins, as the frame's first reference does.
   if (set.animation_index(target, &existing) == D3dxStatus::ok) {
     warn_at(WarningKind::duplicate_animation, a.offset,
             std::string("a second ") + anim_label + " is dropped (the first one is kept)");
@@ -247,6 +268,9 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
   }
   animation_key_types_.push_back(types);
   auto by_time = [](const auto& x, const auto& y) { return x.time_ticks < y.time_ticks; };
+  // SEMANTICS 1.1: stable, so keys at one time keep their file order (the later wins, a step);
+  // sorting here also makes the period the largest key time, not the last written (assimp's slip:
+  // xfile-format.md §8.1).
   std::stable_sort(scale.begin(), scale.end(), by_time);
   std::stable_sort(rotation.begin(), rotation.end(), by_time);
   std::stable_sort(translation.begin(), translation.end(), by_time);
@@ -261,6 +285,9 @@ bool Builder::build_animation(const DataObject& a, KeyframedAnimationSet& set,
   const std::string of_model =
       options_.animation_target ? " of the model " + bound_to.source_name : std::string();
   std::size_t frame = bound_to.hierarchy.find(target);
+  // A target that no frame has is kept and drives nothing, never a node made up for it
+  // (xfile-format.md §8.3: D3DX leaves unknown names inert; Irrlicht's new joints and three.js'
+  // crash are the alternatives). Clip files such as attack.x name frames of another file.
   if (frame == kNoFrame) {
     info.missing_targets.push_back(target);
     warn_at(WarningKind::missing_animation_target, a.offset,

@@ -16,11 +16,14 @@ bool Builder::build_frame(const DataObject& o, std::size_t parent) {
     }
     matrix = &c;
   }
+  // No FrameTransformMatrix means identity (heli.x, Cube.x: xfile-format.md §7).
   Mat4 parent_from_local(1.0);
   if (matrix) {
     Values v(*matrix);
     parent_from_local = v.mat4();
   }
+  // Added before its children are built, so the children can name it as their parent; a frame keeps
+  // the file's name, unnamed included (bat.x has 45), and lookups never match the empty name.
   std::size_t id = frames_.add_frame(parent, o.name, parent_from_local);
   for (const DataObject& c : o.children) {
     if (c.is_reference) {

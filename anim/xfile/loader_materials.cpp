@@ -21,6 +21,8 @@ Material Builder::build_material(const DataObject& o) {
   m.name = o.name;
   Values v(o);
   // The template guarantees 11 numbers.
+  // faceColor's alpha is kept as written: an alpha-0 material is the loader's transparent warning
+  // (check_transparent_materials), not something to fix here.
   double r = v.next(), g = v.next(), b = v.next(), a = v.next();
   m.face_color = Vec4(r, g, b, a);
   m.power = v.next();
@@ -89,6 +91,8 @@ bool Builder::build_material_list(const DataObject& list, Mesh& mesh, std::uint3
                 std::string("material reference '") +
                     (c.name.empty() ? to_string(*c.guid) : c.name) + std::string("' in ") + what +
                     " names no Material; a default material is used");
+        // An unresolved reference still takes a slot, so the face indices after it keep pointing
+        // at the materials they meant (assimp fixed wrong indices here twice: xfile-format.md §10).
         index = model_.materials.size();
         model_.materials.push_back(Material{});
       }
@@ -130,6 +134,8 @@ bool Builder::build_material_list(const DataObject& list, Mesh& mesh, std::uint3
     indices.resize(nf);
   }
   for (std::uint32_t f = 0; f < nf; ++f) {
+    // After padding, an index past the list has no material to fall back to that the file meant, so
+    // it is an error rather than a guess.
     if (indices[f] >= mesh.materials.size()) {
       return fail_at(list.offset, std::string("MeshMaterialList of ") + what +
                                       std::string(": face ") + std::to_string(f) +
@@ -146,6 +152,8 @@ std::size_t Builder::resolve_material(const DataObject& ref) {
   if (!ref.name.empty()) {
     auto it = material_by_name_.find(ref.name);
     if (it != material_by_name_.end()) return it->second;
+    // Case-insensitive only as a fallback, so that when two Materials differ only in case an exact
+    // reference still gets its own.
     for (const auto& [name, index] : material_by_name_) {
       if (iequals(name, ref.name)) return index;
     }

@@ -15,6 +15,8 @@ bool Builder::read_polygons(Values& v, std::size_t count, std::uint32_t index_li
     std::uint32_t n = v.next_u32();
     for (std::uint32_t k = 0; k < n; ++k) {
       std::uint32_t idx = v.next_u32();
+      // Strictly below the limit: assimp accepts an index equal to the vertex count and drops it
+      // later (xfile-format.md §10); here every index a face keeps can be dereferenced.
       if (idx >= index_limit) {
         return fail_at(v.offset_of_last(),
                        what + std::string(" face ") + std::to_string(f) + std::string(" corner ") +
@@ -31,6 +33,8 @@ bool Builder::read_polygons(Values& v, std::size_t count, std::uint32_t index_li
 bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool top_level) {
   Mesh mesh;
   mesh.name = o.name;
+  // Remembered because the loader gives a top-level mesh a synthetic frame (run()), and info must
+  // still say the file put it outside every Frame.
   mesh.outside_frames = top_level;
   const std::string what = std::string("mesh ") + label(o);
   Values v(o);
@@ -61,6 +65,8 @@ bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool
     const Template* t = c.type_template;
     if (t == std_.mesh_normals) {
       if (normals) {
+        // Only the first MeshNormals is used: two sets of normal faces for one mesh have no rule
+        // for which wins.
         warn_at(WarningKind::mesh, c.offset,
                 std::string("a second MeshNormals in ") + what + " is ignored");
         not_kept(c.offset, "a second MeshNormals in " + what);
@@ -92,6 +98,8 @@ bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool
     } else if (t == std_.mesh_vertex_colors) {
       Values cv(c);
       std::uint32_t n = cv.next_u32();
+      // Colours are indexed by vertex, in any order, and need not cover every vertex
+      // (xfile-format.md §7); a vertex not listed keeps white (1, 1, 1, 1).
       mesh.vertex_colors.assign(nv, Vec4(1.0));
       for (std::uint32_t i = 0; i < n; ++i) {
         std::uint32_t idx = cv.next_u32();
@@ -127,6 +135,8 @@ bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool
         bad = bad || idx >= nv;
         mesh.duplication_indices.push_back(idx);
       }
+      // VertexDuplicationIndices is informational (assimp and Irrlicht skip it): a mismatch cannot
+      // break rendering, so it is a warning and the indices are kept as read.
       if (n != nv || bad) {
         warn_at(WarningKind::mesh, c.offset,
                 std::string("VertexDuplicationIndices of ") + what +
@@ -168,6 +178,8 @@ bool Builder::build_mesh(const DataObject& o, std::size_t frame_builder_id, bool
       }
     }
   }
+  // After MeshNormals, so a DeclData normal fills in only when the format's own MeshNormals is
+  // absent; the material list last, since its face indices refer to the polygons read above.
   for (const DataObject* d : decls) read_decl_data(*d, mesh, nv, what);
   for (const DataObject* d : fvfs) read_fvf_data(*d, mesh, nv, what);
   if (materials && !build_material_list(*materials, mesh, nf, what)) return false;
@@ -266,6 +278,8 @@ void Builder::read_decl_data(const DataObject& d, Mesh& mesh, std::uint32_t nv,
   std::size_t base = o_numbers_base(d, ne);
   auto dword = [&](std::size_t vertex, std::uint32_t at) {
     // The stream's DWORDs hold IEEE floats bit for bit (they were parsed as integers).
+    // Bit-cast, not converted: assimp's newer reader converts these DWORDs numerically and reads
+    // garbage texture coordinates (xfile-format.md §7).
     return std::bit_cast<float>(
         static_cast<std::uint32_t>(d.numbers[base + vertex * (stride_bytes / 4) + at]));
   };
