@@ -69,6 +69,8 @@ Expected<void> validate_settings(const RenderSettings& s) {
   if (s.threads < 0) {
     return unexpected("settings.threads: " + std::to_string(s.threads) + " is below 0");
   }
+  // At most kMaxTile: the tile accumulator is a fixed kMaxTile x kMaxTile block on the stack
+  // (tile_loop.cpp), so a larger tile has nowhere to go.
   if (s.tile_size != 4 && s.tile_size != 8 && s.tile_size != 16 && s.tile_size != 32) {
     return unexpected("settings.tile_size: " + std::to_string(s.tile_size) +
                       " is not 4, 8, 16 or 32");
@@ -78,6 +80,8 @@ Expected<void> validate_settings(const RenderSettings& s) {
       return unexpected("settings.background: must be finite and >= 0");
     }
   }
+  // Colour may exceed 1 (an HDR background is legitimate in an EXR), alpha may not: it is a
+  // coverage.
   if (s.background.a > 1.0f) return unexpected("settings.background: alpha above 1");
   if (auto light = validate_light(s.lighting.key, "settings.lighting.key", true); !light) {
     return light;
@@ -142,6 +146,9 @@ Expected<void> prepare_frame(const Scene& scene, const Camera& camera,
   const SceneData& data = scene.data();
   packet_width = 1;
   switch (settings.packets) {
+    // Only a width the CPU traces natively: on any other, Embree 3.13.5 routes rtcIntersect8/16
+    // through its ray-stream path, which ignores `valid` (render-anchors §4, the packet trap); the
+    // native widths are where packets measured 3x single rays (§2b).
     case PacketMode::automatic:
       packet_width = data.device->native_packet_width() >= 16  ? 16
                      : data.device->native_packet_width() >= 8 ? 8
@@ -171,13 +178,20 @@ Expected<void> prepare_frame(const Scene& scene, const Camera& camera,
   f.forward = world_from_camera[2];
   f.tan_y = std::tan(camera.vertical_fov_deg * (std::numbers::pi_v<float> / 180.0f) * 0.5f);
   f.tan_x = f.tan_y * static_cast<float>(settings.width) / static_cast<float>(settings.height);
+  // Every random number of the frame descends from (seed, frame) and then the pixel (pixel_key): a
+  // pixel is a function of scene, settings, pixel and sample, never of the thread or tile that
+  // traced it.
   f.frame_key = sampling::hash(settings.seed, frame);
   const Lighting& l = settings.lighting;
+  // The lights are given in camera space (renderer.h) and turned into world space once per frame,
+  // so the lanes never transform a light direction.
   f.key_dir = glm::normalize(world_from_camera * l.key.direction_to_light);
   orthonormal_basis(f.key_dir, f.key_t, f.key_b);
   f.key_radiance = l.key.radiance;
   f.key_cos_max =
       std::cos(l.key.angular_diameter_deg * 0.5f * (std::numbers::pi_v<float> / 180.0f));
+  // Set exactly rather than trusting cos to return 1: key_ray_direction takes the hard-shadow path
+  // only when key_cos_max is not below 1.
   if (l.key.angular_diameter_deg == 0.0f) f.key_cos_max = 1.0f;
   f.fill_dir = glm::normalize(world_from_camera * l.fill.direction_to_light);
   f.fill_radiance = l.fill.radiance;
@@ -191,6 +205,8 @@ Expected<void> prepare_frame(const Scene& scene, const Camera& camera,
   f.ground = settings.ground;
   f.background = settings.background;
   f.max_layers = settings.max_transparent_layers;
+  // One flag for the whole frame: an opaque scene then skips every pass-or-block key and the
+  // filter's hand-over (light_rays.h), and its image is the same either way.
   for (const auto& mesh : data.meshes) f.see_through |= mesh->may_be_transparent;
   // Ray offsets scale with the scene so any length unit works.
   f.eps = 1e-4f * std::fmax(radius, glm::length(bounds.center) * 0.01f);
@@ -253,6 +269,9 @@ Expected<RenderStats> render(const Scene& scene, const Camera& camera,
     tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
     arena.execute([&] {
       tbb::parallel_for(
+          // Grain 1 with the simple partitioner: one tile per task, so tiles of very different cost
+          // (empty background beside the model) balance across the workers. The order tiles run in
+          // never shows in the image: each pixel's numbers depend only on its keys.
           tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
           [&](const tbb::blocked_range<int>& range) {
             Counters c;
@@ -265,6 +284,8 @@ Expected<RenderStats> render(const Scene& scene, const Camera& camera,
               r.w = std::min(ts, settings.width - r.x0);
               r.h = std::min(ts, settings.height - r.y0);
               const bool finite = render_tile(f, r, packet_width, cryptomatte, out, c);
+              // render_tile answers finite or not for the whole tile, branch-free; the rare tile
+              // that is not is scanned again here, off the hot path, to count its pixels.
               for (int y = 0; !finite && y < r.h; ++y) {
                 for (int x = 0; x < r.w; ++x) {
                   const size_t o = static_cast<size_t>(r.y0 + y) * f.width + (r.x0 + x);
@@ -275,12 +296,16 @@ Expected<RenderStats> render(const Scene& scene, const Camera& camera,
                   }
                   ++nonfinite;
                   size_t seen = first_nonfinite.load();
+                  // The lowest pixel index wins, so the pixel reported first is the same whatever
+                  // order the threads finished in.
                   while (o < seen && !first_nonfinite.compare_exchange_weak(seen, o)) {
                   }
                 }
               }
               if (progress) progress->tiles_done.fetch_add(1, std::memory_order_relaxed);
             }
+            // Counted per task in plain integers and added to the atomics once: an atomic add per
+            // ray would make the workers contend on one cache line.
             primary += c.primary;
             shadow += c.shadow;
             occlusion += c.occlusion;

@@ -103,6 +103,8 @@ void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample
       const glm::vec3 dir =
           primary_direction(f, static_cast<float>(px) + j.x, static_cast<float>(py) + j.y);
       ++c.primary;
+      // The same calls a packet lane makes, one ray at a time: trace_pixel re-traces a pixel this
+      // way and matches what render writes with PacketMode::single bit for bit (renderer.h).
       const Hit hit = intersect1(f, f.eye, dir, 0.0f);
       trace_sample_single(f, dir, hit, acc.pixel_key[i], sample, c, s);
       acc.rgb.x[i] += s.rgb.x[0];
@@ -123,9 +125,14 @@ class PacketTracer {
  public:
   // `acc` holds the tile's pixel and jitter keys.
   PacketTracer(const FrameContext& f, const TileRect& r, const TileAccum& acc) : f_(f), lanes_() {
+    // COHERENT only for the camera rays: neighbouring pixels' rays cross the same BVH nodes, as the
+    // Embree docs expect of primary rays; the shadow and occlusion packets keep the default
+    // incoherent context (light_rays.h).
     rtcInitIntersectContext(&ctx_);
     ctx_.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     for (int lane = 0; lane < N; ++lane) {
+      // Every lane starts finite and empty (tfar = -inf), so a lane past the tile's edge is safe
+      // even where Embree emulates the packet width and ignores `valid` (render-anchors §4).
       set_ray_lane(rh_.ray, lane, f.eye, glm::vec3(0.0f, 0.0f, 1.0f), -kInf);
       lanes_.key_dir.set(lane, f.key_dir);  // soft shadows overwrite it per sample
     }
@@ -212,6 +219,8 @@ template <int N>
       s.dir.x[lane] = rh_.ray.dir_x[lane] = dx * inv_len;
       s.dir.y[lane] = rh_.ray.dir_y[lane] = dy * inv_len;
       s.dir.z[lane] = rh_.ray.dir_z[lane] = dz * inv_len;
+      // tfar is rewritten every sample because Embree shortens it to the hit distance; geomID and
+      // instID are reset because a miss leaves them as the last hit wrote them.
       rh_.ray.tfar[lane] = valid[lane] ? kInf : -kInf;
       rh_.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
       rh_.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
@@ -234,6 +243,8 @@ template <int N>
     c.primary += camera_rays;
     prepare_lanes(f, keys, sample, s);
 
+    // The key light's shadow rays of the whole packet in one occlusion packet: the lanes that ask
+    // for one get a ray, the rest stay empty intervals.
     occlusion_.fill(s.key_ray, s.p_off, s.key_dir, kInf);
     if (f.see_through) {
       for (int lane = 0; lane < N; ++lane) {
@@ -327,6 +338,9 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
   // tile's edge add there.
   constexpr int kTallestPacket = Packet<16>::kH;
   static_assert(kTallestPacket % Packet<8>::kH == 0 && kMaxTile % kTallestPacket == 0);
+  // The colour planes are cleared by whole packet rows while depth, normal and id are cleared per
+  // pixel: the colour adds are unmasked vector adds that also reach the padding, the AOVs are
+  // written only for valid lanes.
   const int rows = (r.h + kTallestPacket - 1) / kTallestPacket * kTallestPacket;
   for (int i = 0; i < rows * kMaxTile; ++i) {
     acc.rgb.x[i] = acc.rgb.y[i] = acc.rgb.z[i] = acc.alpha[i] = 0.0f;
@@ -354,6 +368,8 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
     SingleLane lane(f);
     for (uint32_t sample = 0; sample < spp; ++sample) trace_tile_single(f, r, sample, acc, c, lane);
   }
+  // A box filter: the mean of the samples, each weighing 1 (the Cryptomatte coverage resolves with
+  // the same 1 / spp).
   const float inv_spp = 1.0f / static_cast<float>(f.spp);
   bool finite = true;
   for (int y = 0; y < r.h; ++y) {
@@ -418,6 +434,8 @@ void transparent_occlusion_filter(const RTCFilterFunctionNArguments* args) {
     const uint32_t prim = RTCHitN_primID(args->hit, args->N, i);
     const float opacity = surface_opacity(*mesh, prim, RTCHitN_u(args->hit, args->N, i),
                                           RTCHitN_v(args->hit, args->N, i));
+    // An opaque hit keeps valid = -1: it blocks the ray, which is how an occlusion query ends
+    // early.
     if (opacity >= 1.0f) continue;
     // The ray's id is its lane in the traced packet (0 for a single ray): the index of its key.
     const uint32_t key = occlusion_ray_keys[RTCRayN_id(args->ray, args->N, i)];

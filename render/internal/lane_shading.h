@@ -104,6 +104,8 @@ template <int N>
 [[gnu::noinline]] bool passes_through(uint32_t pixel_key, uint32_t sample, int layer,
                                       float opacity) {
   const float xi = sampling::to_unit_float(
+      // The layer is part of the key: each transparent surface a ray meets draws its own number, so
+      // two layers of opacity 0.5 pass a quarter of the samples, not half.
       sampling::hash(pixel_key, sample, kDimOpacity, static_cast<uint32_t>(layer)));
   return xi >= opacity;
 }
@@ -177,6 +179,9 @@ template <int N>
     gy *= inv_len;
     gz *= inv_len;
     const float dx = s.dir.x[i], dy = s.dir.y[i], dz = s.dir.z[i];
+    // Shaded two-sided: .X exporters disagree on winding and handedness (xfile-format.md §10, the
+    // inverted back-face culling reports), so a face seen from behind is lit as its front rather
+    // than left black.
     const bool facing_away = gx * dx + gy * dy + gz * dz > 0.0f;
     gx = facing_away ? -gx : gx;
     gy = facing_away ? -gy : gy;
@@ -197,6 +202,8 @@ template <int N>
     s.ns.y[i] = ny;
     s.ns.z[i] = nz;
     const float t = s.t[i];
+    // Light rays start off the surface along ng, not ns: ns may be tilted into the surface, and an
+    // origin on the wrong side would find the surface itself and shadow every sample.
     s.p_off.x[i] = (eye.x + t * dx) + gx * eps;
     s.p_off.y[i] = (eye.y + t * dy) + gy * eps;
     s.p_off.z[i] = (eye.z + t * dz) + gz * eps;
@@ -322,6 +329,8 @@ template <int N>
   if (rim_on) add_light(rd, rim_radiance, rim_spec);
   if (sky_on) {
     for (int i = 0; i < N; ++i) {
+      // A lane that traced no sky rays (no AO asked) sees the whole sky: the sky term is then
+      // plain ambient, not zero.
       const float visibility =
           s.sky_rays[i] != 0 ? static_cast<float>(sky_open[i]) / ao_samples : 1.0f;
       s.rgb.x[i] += (sky.x * s.albedo.x[i]) * visibility;
