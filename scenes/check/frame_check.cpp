@@ -17,6 +17,7 @@ namespace fs = std::filesystem;
 
 std::string frame_digits(long frame) {
   char buf[32];
+  // Zero-padded to four digits, so JUnit case names and PNG names sort in frame order.
   std::snprintf(buf, sizeof buf, "%04ld", frame);
   return buf;
 }
@@ -29,6 +30,8 @@ std::string file_stem(const std::string& name) {
                       c == '-' || c == '_' || c == '.';
     s += safe ? c : '_';
   }
+  // The case name comes from the user: a slash in it must not put a picture outside the report's
+  // png/ folder, nor an empty one make a hidden file.
   return s.empty() ? "check" : s;
 }
 
@@ -52,6 +55,8 @@ render::ChannelImage shrink(const render::ChannelImage& image, int max_width) {
         for (int by = y * factor; by < std::min(image.height, (y + 1) * factor); ++by) {
           for (int bx = x * factor; bx < std::min(image.width, (x + 1) * factor); ++bx) {
             const float v = image.at(bx, by, c);
+            // Non-finite values are left out of the mean: one NaN or infinity would otherwise
+            // make the whole block's pixel non-finite.
             if (std::isfinite(v)) sum += v, ++count;
           }
         }
@@ -113,6 +118,9 @@ FrameCheck check_frame(const FrameFiles& files, const FrameCheckSettings& settin
 
   std::error_code ec;
   std::optional<render::ChannelImage> fresh, ref;
+  // Outcome is ordered worst first (report.h), and every finding lowers the row with min(): the row
+  // shows the worst thing wrong with the frame, however many are, and the notes keep all of them.
+  // Both files are always loaded, so a frame missing its output and its reference says both.
   auto load = [&](const std::string& path, Outcome missing,
                   std::optional<render::ChannelImage>& image) {
     if (!fs::is_regular_file(path, ec)) {
@@ -145,6 +153,8 @@ FrameCheck check_frame(const FrameFiles& files, const FrameCheckSettings& settin
   if (fresh && ref) {
     if (auto comparable = render::check_comparable(*fresh, files.fresh, *ref, files.ref);
         !comparable) {
+      // Images of different sizes or channels have no per-pixel error: the comparison is not made
+      // and the frame cannot pass, whatever the thresholds.
       row.outcome = Outcome::mismatch;
       row.notes.push_back(comparable.error().message);
     } else {
@@ -156,6 +166,8 @@ FrameCheck check_frame(const FrameFiles& files, const FrameCheckSettings& settin
       row.max_channel = fresh->channels.empty() ? "" : fresh->channels[r.max_channel];
       row.failed_percent = r.failed_percent;
       row.nonfinite_mismatches = r.nonfinite_mismatches;
+      // Plain assignment is safe here: both images loaded and matched, so nothing has lowered the
+      // row yet.
       if (r.verdict == render::CompareVerdict::fail) row.outcome = Outcome::failed;
       if (r.verdict == render::CompareVerdict::warn) row.outcome = Outcome::warned;
       if (r.max_error > 0) {
@@ -169,11 +181,18 @@ FrameCheck check_frame(const FrameFiles& files, const FrameCheckSettings& settin
       }
     }
   }
+  // The controller state joins by min() too: a frame whose images fail and whose state differs
+  // shows FAILED, the worse, with the state's notes still listed. STATE ranks above NO REFERENCE
+  // because it is a regression (the CLI exits 1 for it), while a missing reference only asks for
+  // --update.
   if (!state_differences.empty()) {
     row.outcome = std::min(row.outcome, Outcome::state);
     for (const std::string& d : state_differences) row.notes.push_back("state: " + d);
   }
 
+  // A passing frame gets only a thumbnail of its reference, so a whole shot can be reviewed in one
+  // window (report.h); anything else gets full-size new, reference and difference pictures, what a
+  // reviewer needs to judge it.
   if (row.outcome == Outcome::ok && ref) {
     row.thumb_png = write_thumbnail(*ref, settings, files.frame, row.notes);
   } else if (row.outcome != Outcome::ok) {
@@ -204,6 +223,8 @@ FrameCheck check_frame(const FrameFiles& files, const FrameCheckSettings& settin
     case Outcome::ok:
       junit.result = JunitCase::Result::passed;
       break;
+    // Warnings and updates pass (they must not fail CI) but carry their details as output, so the
+    // CI log shows what was close or what was rewritten.
     case Outcome::warned:
     case Outcome::updated:
       junit.result = JunitCase::Result::passed;
@@ -212,6 +233,10 @@ FrameCheck check_frame(const FrameFiles& files, const FrameCheckSettings& settin
     case Outcome::skipped:
       junit.result = JunitCase::Result::skipped;
       break;
+    // JUnit's "error" is a test that could not run, its "failure" one that ran and found a
+    // difference: a frame with no image, an unreadable one, no reference or a size mismatch was
+    // never compared, so CI tells a broken setup from a regression (the CLI's exit code makes the
+    // same split).
     case Outcome::no_output:
     case Outcome::unreadable:
     case Outcome::no_reference:
@@ -232,6 +257,8 @@ ReportRow updated_frame(const FrameFiles& files, const FrameCheckSettings& setti
   row.case_name = settings.case_name;
   row.frame = files.frame;
   row.time_s = files.time_s;
+  // Update mode trusts the reference it just wrote, but reads it back for the thumbnail: an
+  // unreadable file is noted on the row rather than found at the next check.
   row.outcome = Outcome::updated;
   row.notes.push_back("reference written: " + files.ref);
   auto image = render::read_channels(files.ref, settings.channels);
