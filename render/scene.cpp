@@ -160,6 +160,8 @@ Expected<MeshId> Scene::add_mesh(const MeshData& mesh, std::vector<std::string>*
   if (record->triangle_materials.empty())
     record->triangle_materials.assign(mesh.triangles.size(), 0);
   record->skin = mesh.skin;
+  // Bounds in object space, once: an instance's world bounds are this box transformed at commit,
+  // cheap enough for every instance every frame.
   for (const glm::vec3& p : mesh.positions) record->object_bounds.extend(p);
   const bool has_uvs = !mesh.uvs.empty();
   for (size_t i = 0; i < mesh.materials.size(); ++i) {
@@ -205,6 +207,9 @@ Expected<MeshId> Scene::add_mesh(const MeshData& mesh, std::vector<std::string>*
 
 namespace {
 
+// Why merge the fixed meshes: rays through instances trace 25-35 % slower than through one flat BVH
+// (render-anchors §2c), a price worth paying only for what moves. Meshes that never move are placed
+// in world space once, in one HIGH-quality BVH, reached through a single identity instance.
 // The fixed group's BVH and its one top-level instance, made with the first fixed instance.
 Expected<void> make_fixed_group(SceneData& d) {
   if (d.fixed != nullptr) return ok();
@@ -258,6 +263,8 @@ Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_
     if (geom != nullptr) {
       rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
       rtcCommitGeometry(geom);
+      // Attached under the instance's own index, so a hit's geomID in the fixed group names the
+      // InstanceRecord directly (instance_index).
       rtcAttachGeometryByID(data_->fixed, geom, index);
     }
     Expected<void> err = check_created(*data_->device, "instance: placing a fixed mesh",
@@ -295,6 +302,8 @@ Expected<InstanceId> Scene::add_instance(MeshId mesh_id, const glm::mat4& world_
     }
     mesh.rtc_scene = proto;
   }
+  // A rigid mesh moves by its instance transform alone, so a frame's update is a transform and a
+  // commit per instance, not a rebuild (render-anchors §2c, row ii: 0.05 ms against 20-230 ms).
   RTCGeometry inst = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
   if (inst != nullptr) {
     rtcSetGeometryInstancedScene(inst, mesh.rtc_scene);
@@ -333,6 +342,10 @@ Expected<InstanceId> Scene::add_skinned_instance(MeshId mesh_id, uint32_t id) {
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
     rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_REFIT);
     rtcAttachGeometry(scene, geom);
+    // Skinned vertices are posed in world space, yet still sit behind an (identity) instance: every
+    // hit then carries its instance in instID[0], the one level Debian's Embree allows
+    // (RTC_MAX_INSTANCE_LEVEL_COUNT = 1, render-anchors §4), and the shading finds its record the
+    // same way for every kind.
     inst = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
     if (inst) {
       rtcSetGeometryInstancedScene(inst, scene);
@@ -358,6 +371,8 @@ Expected<InstanceId> Scene::add_skinned_instance(MeshId mesh_id, uint32_t id) {
   rec.skin_geometry = geom;
   rec.world_from_bone.reserve(mesh.skin->bone_from_mesh.size());
   for (const glm::mat4& bone_from_mesh : mesh.skin->bone_from_mesh) {
+    // Until the first set_bone_matrices, each bone sits at its bind pose (the inverse of its offset
+    // matrix), so an unposed skinned mesh renders at its mesh-space positions.
     rec.world_from_bone.push_back(glm::inverse(bone_from_mesh));
   }
   data_->instances.push_back(std::move(rec));
@@ -444,6 +459,9 @@ Expected<void> Scene::set_cryptomatte_id(InstanceId instance, uint32_t id_bits) 
     return unexpected("cryptomatte id: unknown instance " + std::to_string(instance));
   }
   const uint32_t exponent = (id_bits >> 23) & 0xffu;
+  // Cryptomatte ids travel as float bit patterns (Cryptomatte 1.2.0's uint32_to_float32 never makes
+  // these): under the tiles' flush-to-zero a denormal id would equal 0, the "no object" value
+  // (cryptomatte.h), and compositors reading floats do not keep infinities and NaNs apart.
   if (id_bits != 0 && (exponent == 0 || exponent == 0xff)) {
     return unexpected("cryptomatte id: " + cryptomatte_hex(id_bits) +
                       " is a zero, denormal, infinite or NaN float, never a Cryptomatte id");
@@ -464,6 +482,8 @@ Expected<void> Scene::set_visible(InstanceId instance, bool visible) {
     if (visible) {
       rtcEnableGeometry(geom);
     } else {
+      // Disabled rather than detached: the instance keeps its slot and index, so showing it again
+      // is one flag and instance ids stay stable.
       rtcDisableGeometry(geom);
     }
     if (inst.fixed) data_->fixed_dirty = true;
@@ -528,6 +548,8 @@ Expected<void> Scene::commit() {
 
   d.world_bounds = Box();
   for (const InstanceRecord& inst : d.instances) {
+    // Hidden instances take no part in the bounds, which set the ray offset and the default AO
+    // distance (renderer.cpp): hiding a far-away object must not change how the rest is lit.
     if (!inst.visible) continue;
     d.world_bounds.extend(inst.skinned
                               ? inst.posed_bounds
