@@ -169,6 +169,8 @@ class Parser {
 
   Expected<ParsedFile> run() {
     if (!parse_file()) return unexpected(error());
+    // One warning per template, not per object: a file can hold thousands of objects of a
+    // template the loader does not know, and a line each would bury the warnings that matter.
     for (const auto& [name, u] : unknown_) {
       std::string msg =
           src_.display_name() + std::string(":") + src_.describe(u.first_offset) + ": " +
@@ -180,6 +182,9 @@ class Parser {
                       : "skipped by brace matching (its layout is unknown)");
       out_.warnings.push_back({WarningKind::unknown_template, std::move(msg)});
     }
+    // Blender's exporter writes MSVC's 1.#QNAN0 and 1.#IND00 for broken values; assimp reads them
+    // as 0 too (xfile-format.md §3), so a model with a few bad numbers still loads, and says how
+    // many.
     if (tok_.sanitized_values() > 0) {
       out_.warnings.push_back(
           {WarningKind::syntax, src_.display_name() + ": " +
@@ -218,6 +223,8 @@ class Parser {
         case TokenKind::error:
           return false;
         case TokenKind::comma:
+        // Separators never carry structure (xfile-format.md §3: only braces and names do): a stray
+        // one between objects is skipped, as Wine and Irrlicht forgive it.
         case TokenKind::semicolon:
           continue;
         default:
@@ -416,6 +423,8 @@ class Parser {
         ++dots;
         continue;
       }
+      // The text tokenizer may hand `...` over as one word or as dots, so the dots are counted, not
+      // matched as one token.
       if (r.kind == TokenKind::word && r.text.find_first_not_of('.') == std::string_view::npos) {
         dots += r.text.size();
         continue;
@@ -473,6 +482,8 @@ class Parser {
       if (t.kind == TokenKind::error) return false;
       if (t.kind == TokenKind::rbrace) break;
       if (t.kind == TokenKind::comma || t.kind == TokenKind::semicolon) continue;
+      // All three reference forms: `{ Name }`, `{ <GUID> }` and `{ Name <GUID> }` (xfile-format.md
+      // §3); assimp reads only the first.
       if (is_name(t) && out.name.empty() && !out.guid) {
         out.name = std::string(t.text);
         continue;
@@ -502,6 +513,8 @@ class Parser {
           return fail(open_offset, what + " is not closed: expected '}' before the end of file");
         case TokenKind::lbrace:
           ++level;
+          // Skipped objects obey the depth limit too, so an unknown template cannot be the way
+          // around it.
           if (!check_depth(depth + level - 1, t.offset)) return false;
           break;
         case TokenKind::rbrace:
@@ -538,6 +551,8 @@ class Parser {
       if (u.count++ == 0) u.first_offset = out.offset;
       SkippedObject skipped{out.type, out.name, out.offset, {}, false};
       if (!open_.empty()) skipped.parent = object_label(*open_.back());
+      // Remembered because what is lost inside an AnimationSet matters to an animation file too
+      // (Model::NotKept), not only to the model's own.
       for (const DataObject* o : open_) {
         skipped.in_animation_set = skipped.in_animation_set || iequals(o->type, "AnimationSet");
       }
@@ -558,6 +573,10 @@ class Parser {
     } opened{open_};
     open_.push_back(&out);
 
+    // Extra values after an object's members are read past with one warning: exporters write stray
+    // values and doubled separators (xfile-format.md §3: kW X-port's vertex colours,
+    // ModelConverterX's matrices), and the counts of the data, not the separators, decide what the
+    // members were.
     bool warned_extra = false;
     for (;;) {
       if (tok_.pending_values() > 0) {
@@ -586,6 +605,8 @@ class Parser {
           Token open = tok_.next();
           DataObject ref;
           if (!parse_reference(open, ref)) return false;
+          // Kept despite the closed template: the reference's target is known, and refusing it
+          // would lose a material or a frame a real file relies on.
           if (tmpl->openness == Openness::closed) {
             warn(WarningKind::restriction, open.offset,
                  std::string("a data reference inside ") + object_label(out) +
@@ -634,6 +655,8 @@ class Parser {
     }
   }
 
+  // A restriction broken is a warning, not an error: the child's layout is known from its own
+  // template, so it can be read whatever its parent allows, and exporters do break restrictions.
   void check_restriction(const Template& parent_t, const DataObject& parent, const DataObject& c) {
     if (parent_t.openness == Openness::open) return;
     if (parent_t.openness == Openness::closed) {

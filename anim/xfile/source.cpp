@@ -75,6 +75,9 @@ std::string Source::describe(std::size_t offset) const {
     if (format_.compression == Compression::mszip) s += " of the decompressed data";
     return s;
   }
+  // Text places are line:column, counted on demand: only an error or a warning asks, so the loader
+  // never keeps a line table for a file that loads cleanly. A lone CR ends a line too, as the
+  // tokenizer's comments do.
   std::size_t line = 1;
   std::size_t line_start = 0;
   for (std::size_t i = 0; i < offset; ++i) {
@@ -117,6 +120,8 @@ Expected<Source> open_source(std::string bytes, std::string display_name,
     return fail("byte 0: expected the magic 'xof ', found '" + printable(header.substr(0, 4)) +
                 "': not a DirectX .X file");
   }
+  // Any two-digit pair is accepted here and judged by the loader (a warning for one other than 3.2
+  // or 3.3), since assimp and Irrlicht read such files (xfile-format.md §1).
   std::string_view version = header.substr(4, 4);
   if (!is_digits(version)) {
     return fail("byte 4: expected a 4-digit version such as 0303, found '" + printable(version) +
@@ -140,6 +145,8 @@ Expected<Source> open_source(std::string bytes, std::string display_name,
                 printable(kind) + "'");
   }
   std::string_view bits = header.substr(12, 4);
+  // The float size matters only to binary float lists (4 or 8 bytes a value); text files labelled
+  // 0064 (tiger.x, heli.x) parse like 0032 ones (xfile-format.md §1).
   if (bits == "0032") {
     src.format_.float_bits = 32;
   } else if (bits == "0064") {
@@ -254,6 +261,10 @@ Expected<Source> open_source(std::string bytes, std::string display_name,
       return fail(at + std::string(": ") + why + std::string(" after ") + std::to_string(produced) +
                   " of " + std::to_string(raw_size) + " bytes");
     }
+    // Every chunk's output is checked against its header, and their sum against the declared total
+    // below: assimp checks neither and fuzzers found overflows there (assimp#6624, #4303), one
+    // corrupted byte in OV_GetNextToken inflating chunk 1 to 2797 bytes instead of 2800
+    // (xfile-format.md §5).
     if (produced != raw_size) {
       return fail(at + std::string(": inflates to ") + std::to_string(produced) +
                   " bytes, its header says " + std::to_string(raw_size));

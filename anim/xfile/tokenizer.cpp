@@ -260,6 +260,8 @@ Token Tokenizer::lex_text() {
       return t;
     }
     char c = data_[pos_];
+    // Both comment forms, anywhere a token may start: dwarf.x, heli.x, Cube.x and untitled.x have
+    // them (xfile-format.md §3).
     if (c == '#' || (c == '/' && pos_ + 1 < n && data_[pos_ + 1] == '/')) {
       while (pos_ < n && data_[pos_] != '\n' && data_[pos_] != '\r') ++pos_;
       continue;
@@ -294,6 +296,9 @@ Token Tokenizer::lex_text() {
     case ';':
       return single(TokenKind::semicolon);
     case '"': {
+      // No escapes: a string ends at the next quote. The doubled backslashes of Windows paths
+      // (tiny.x's "tiny\\Tiny_skin.dds") are collapsed when the value is read (read_string), as
+      // assimp does.
       std::size_t close = data_.find('"', pos_ + 1);
       if (close == std::string_view::npos) {
         return fail(pos_, "unterminated string: expected a closing '\"' before the end of file");
@@ -312,6 +317,8 @@ Token Tokenizer::lex_text() {
       while (!inner.empty() && is_space(inner.front())) inner.remove_prefix(1);
       while (!inner.empty() && is_space(inner.back())) inner.remove_suffix(1);
       std::optional<Guid> g =
+          // A GUID is 38 characters with its brackets, a few more with the spaces tolerated above:
+          // a '>' further off closes something else, so the '<' is an error.
           close == std::string_view::npos || close - pos_ > 64 ? std::nullopt : parse_guid(inner);
       if (!g) {
         return fail(pos_, "expected a GUID <XXXXXXXX-XXXX-XXXX-XXXX-XXXXXXXXXXXX>, found '" +
@@ -329,6 +336,9 @@ Token Tokenizer::lex_text() {
   while (pos_ < n) {
     char d = data_[pos_];
     if (is_space(d) || is_punct(d)) break;
+    // A word is any run up to a space, punctuation or comment (assimp's reading, the safer one:
+    // xfile-format.md §3), not only Wine's letters, digits, '_' and '-'; whether it is a name or a
+    // number is the parser's to decide.
     if (d == '/' && pos_ + 1 < n && data_[pos_ + 1] == '/') break;
     ++pos_;
   }
@@ -406,11 +416,18 @@ Token Tokenizer::lex_binary() {
       if (!need(4, what)) return error_token();
       std::uint32_t count = u32_at(data_, p);
       p += 4;
+      // The header's float size decides the width of a float list's values; Wine always reads 4
+      // bytes, a bug (xfile-format.md §4).
       std::uint64_t elem = id == 6 ? 4 : (float64_ ? 8 : 4);
+      // Checked against the bytes left before anything is read: the count is the file's and may be
+      // four billion.
       if (!need(count * elem, what)) return error_token();
       t.kind = id == 6 ? TokenKind::int_list : TokenKind::float_list;
       t.integer = count;
       // The list's values are read by read_number(); structure resumes after them.
+      // Lists are cut wherever the member type changes between integer and float, not per member (a
+      // rotation key is INT_LIST[time, 4] FLOAT_LIST[w, x, y, z]: xfile-format.md §4), so values
+      // are pulled from the current list on demand and structure resumes after it.
       list_pos_ = p;
       pos_ = p + static_cast<std::size_t>(count * elem);
       return t;
