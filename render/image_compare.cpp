@@ -41,6 +41,8 @@ Expected<ChannelImage> read_channels(const std::string& path,
   ChannelImage image;
   image.width = file.width;
   image.height = file.height;
+  // Each channel asked for is looked up by name, and a missing one is an error that lists what
+  // the file has, never a comparison of fewer values.
   image.channels = channels.empty() ? file.channel_names : channels;
   std::vector<std::size_t> index;
   for (const std::string& name : image.channels) {
@@ -73,6 +75,8 @@ Expected<void> check_comparable(const ChannelImage& fresh, const std::string& fr
     for (std::size_t c = 0; c < i.channels.size(); ++c) s += (c ? ", " : "") + i.channels[c];
     return s;
   };
+  // Channel order included: two images with the same channels in another order are not compared
+  // value by value, since each position would pair different channels.
   if (fresh.width != ref.width || fresh.height != ref.height || fresh.channels != ref.channels) {
     return unexpected(fresh_path + " is " + describe(fresh) + " but the reference " + ref_path +
                       " is " + describe(ref));
@@ -124,10 +128,15 @@ CompareResult compare_images(const ChannelImage& fresh, const ChannelImage& ref,
       bool failed = false, warned = false, mismatch = false;
       for (std::size_t c = 0; c < nc; ++c) {
         const float a = fresh.at(x, y, c), b = ref.at(x, y, c);
+        // Non-finite values stay out of the error sums (one infinity would make every mean
+        // infinite) and count as failing only when the two sides disagree: a NaN in both images is
+        // the same image.
         if (!std::isfinite(a) || !std::isfinite(b)) {
           if (!agree_nonfinite(a, b)) mismatch = true;
           continue;
         }
+        // In double: two large floats' difference can overflow a float, and the sums of many small
+        // errors would lose their low digits.
         const double e = std::abs(static_cast<double>(a) - static_cast<double>(b));
         sum += e;
         sum_sq += e * e;
@@ -144,6 +153,8 @@ CompareResult compare_images(const ChannelImage& fresh, const ChannelImage& ref,
         warned = warned || over(e, t.warn, t.warn_relative, a, b);
       }
       if (mismatch) ++r.nonfinite_mismatches;
+      // Counted per pixel, not per value, as idiff does: the fail and warn percentages are of
+      // pixels, whatever the channel count.
       if (failed || mismatch) ++r.failed_pixels;
       if (warned || mismatch) ++r.warned_pixels;
     }
@@ -221,6 +232,8 @@ Expected<void> write_display_png(const std::string& path, const ChannelImage& im
         continue;
       }
       // An 8-pixel checkerboard behind the premultiplied colour, in linear light.
+      // A checkerboard rather than black or white, so that a reviewer can tell a transparent pixel
+      // from a dark or a light one.
       const float checker = ((x / 8 + y / 8) % 2) ? 0.18f : 0.32f;
       const float a = rgba[3] >= 0 ? image.at(x, y, static_cast<std::size_t>(rgba[3])) : 1.0f;
       for (int c = 0; c < 3; ++c) {
@@ -249,6 +262,8 @@ Expected<void> write_diff_png(const std::string& path, const ChannelImage& fresh
         worst = std::max(worst, std::abs(a - b));
       }
       if (mismatch) {
+        // Magenta, a colour no grey difference can reach: a value finite on one side only stands
+        // out, however small the other errors.
         px[0] = 1.0f, px[1] = 0.0f, px[2] = 1.0f;
       } else {
         px[0] = px[1] = px[2] = std::min(1.0f, scale * worst);
