@@ -9,6 +9,8 @@
 namespace xanim::anim {
 
 std::size_t FrameHierarchy::find(std::string_view name) const {
+  // The empty name never matches: unnamed frames are common (bat.x has 45 bone tips) and are not
+  // one frame (xfile-format.md §3).
   if (name.empty()) return kNoFrame;
   for (std::size_t i = 0; i < frames_.size(); ++i) {
     if (frames_[i].name == name) return i;
@@ -27,6 +29,8 @@ Expected<void> FrameHierarchy::register_named_outputs(AnimationController& contr
   std::size_t skip_count = 0;
   for (std::size_t i = 0; i < frames_.size(); ++i) {
     if (frames_[i].name.empty()) continue;
+    // Only the first frame of a name becomes an output: outputs are bound by name (SEMANTICS 5.2),
+    // so a second frame of that name could never be told apart; it keeps its file matrix.
     if (find(frames_[i].name) != i) {
       ++skip_count;
       continue;
@@ -55,6 +59,8 @@ Expected<void> FrameHierarchy::compute_world_from_local(std::span<Mat4> out,
   }
   for (std::size_t i = 0; i < frames_.size(); ++i) {
     const std::size_t p = frames_[i].parent;
+    // One forward pass: build() stores frames in pre-order, so a parent's world matrix is always
+    // computed before its children read it (the order ozz's skeleton keeps for the same reason).
     out[i] = (p == kNoFrame ? world_from_root : out[p]) * matrices_[i];
   }
   return ok();
@@ -95,6 +101,8 @@ Expected<void> FramePose::update(const AnimationController& controller) {
     return unexpected("invalid_call: the pose was made for " + std::to_string(output_pose_.size()) +
                       " outputs, the controller has " + std::to_string(controller.output_count()));
   }
+  // Through the span, not the registered pointers: a controller playing ahead of the one that
+  // drives the hierarchy (a clone in a framing pass) poses without writing into the hierarchy.
   if (controller.pose_outputs(output_pose_) != D3dxStatus::ok) {
     return unexpected("invalid_call: the controller refused to pose its outputs");
   }
@@ -127,6 +135,8 @@ Expected<FrameHierarchy> FrameHierarchyBuilder::build(
   for (const Node& n : frames_) {
     const double* m = &n.parent_from_local[0][0];
     for (int i = 0; i < 16; ++i) {
+      // A non-finite matrix would spread NaN to every frame below it and every vertex they move;
+      // the builder refuses it here, where the frame can still be named.
       if (!std::isfinite(m[i])) {
         return unexpected("invalid_call: frame \"" + n.name + "\" has a non-finite matrix element");
       }
@@ -154,6 +164,8 @@ Expected<FrameHierarchy> FrameHierarchyBuilder::build(
     }
     h.frames_.push_back(std::move(f));
     h.matrices_.push_back(n.parent_from_local);
+    // Pushed in reverse so they are popped in file order: frame indices follow the file, the order
+    // info and the writer show.
     for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) stack.push_back(*it);
   }
   // Sibling links, now that every frame has its final index.
