@@ -20,6 +20,8 @@ double wrap(double x, double period) {
 }  // namespace
 
 double periodic_position(Playback playback, double period_s, double position_s) {
+  // SEMANTICS 1.3: P = 0 (every key at one time, as Testwuson.X's Wuson_Bind) gives p = 0 in every
+  // mode, and is tested first because fmod by 0 is NaN.
   if (!(period_s > 0.0)) return 0.0;
   switch (playback) {
     case Playback::loop:
@@ -28,6 +30,8 @@ double periodic_position(Playback playback, double period_s, double position_s) 
       return std::clamp(position_s, 0.0, period_s);
     case Playback::pingpong: {
       const double q = wrap(position_s, 2.0 * period_s);
+      // SEMANTICS 1.3: q ≤ P is the forward half, so P itself is reached before the way back;
+      // negative positions mirror by the same formula.
       return q <= period_s ? q : 2.0 * period_s - q;
     }
   }
@@ -35,6 +39,9 @@ double periodic_position(Playback playback, double period_s, double position_s) 
 }
 
 double reset_position(Playback playback, double period_s, double position_s) {
+  // SEMANTICS 4.6: ONCE keeps min(x, P), so a track that ran past its end stays at the end pose
+  // after ResetTime; LOOP and PINGPONG wrap by P and 2P, which keeps both the pose and, for
+  // PINGPONG, the direction.
   if (playback == Playback::once) return std::min(position_s, std::max(period_s, 0.0));
   if (!(period_s > 0.0)) return 0.0;
   return wrap(position_s, playback == Playback::loop ? period_s : 2.0 * period_s);
@@ -55,6 +62,9 @@ D3dxStatus AnimationSet::next_callback_occurrence(CallbackCursor from, Direction
   if (out == nullptr) return D3dxStatus::invalid_call;
   CallbackSearch flags = CallbackSearch::none;
   if (direction == Direction::forward) {
+    // The generic path maps the cursor onto GetCallback's flags (SEMANTICS 2.2), which can only
+    // include or exclude every key at the position; a set that has ordinals of its own
+    // (KeyframedAnimationSet) overrides this to step between keys at one position.
     if (from.ordinal != CallbackCursor::before_all_at(0).ordinal) {
       flags = CallbackSearch::excluding_initial_position;
     }

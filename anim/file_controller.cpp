@@ -18,6 +18,8 @@ Expected<std::unique_ptr<AnimationController>> make_file_controller(
   // A hierarchy without named frames still gets a controller (its sets drive nothing).
   maxima.outputs = std::max<std::size_t>(1, hierarchy.named_count());
   maxima.sets = sets.size();
+  // SEMANTICS 5.2 fixes a file's controller: 2 tracks and 30 events, the file's last set on track 0
+  // (enabled) and track 1 empty.
   maxima.tracks = 2;
   maxima.events = 30;
   auto created = AnimationController::create(maxima);
