@@ -35,12 +35,16 @@ Expected<void> validate_material(const Material& m, size_t index) {
   if (!finite(m.diffuse) || !non_negative(glm::vec3(m.diffuse))) {
     return unexpected(where + ": diffuse must be finite and >= 0");
   }
+  // Colours need only be finite and >= 0; alpha is an opacity, a probability in the shadow and
+  // camera-ray tests, so it must lie in [0, 1].
   if (!(m.diffuse.a >= 0.0f && m.diffuse.a <= 1.0f)) {
     return unexpected(where + ": diffuse alpha " + std::to_string(m.diffuse.a) + " outside [0, 1]");
   }
   if (!finite(m.specular) || !non_negative(m.specular)) {
     return unexpected(where + ": specular must be finite and >= 0");
   }
+  // Power 0 is allowed and means no highlight (the .X convention, xfile-format.md §7); a negative
+  // power would make the Blinn-Phong factor grow away from the highlight.
   if (!std::isfinite(m.power) || m.power < 0.0f) {
     return unexpected(where + ": specular power must be finite and >= 0");
   }
@@ -65,6 +69,8 @@ Expected<void> validate_skin(const Skin& skin, size_t vertex_count) {
   if (skin.influence_begin.front() != 0) {
     return unexpected("skin: influence_begin[0] must be 0");
   }
+  // The offsets are checked end to end and for monotony so that skinning can walk each vertex's
+  // influences without a bounds check in its loop.
   if (skin.influence_begin.back() != skin.influences.size()) {
     return unexpected("skin: influence_begin ends at " +
                       std::to_string(skin.influence_begin.back()) + " but there are " +
@@ -82,6 +88,8 @@ Expected<void> validate_skin(const Skin& skin, size_t vertex_count) {
                         std::to_string(inf.bone) + " out of range (" +
                         std::to_string(skin.bone_from_mesh.size()) + " bones)");
     }
+    // A weight of 0 is allowed (SkinWeights with zero weights exist, assimp#275); weights are used
+    // as given, not normalised (skinning.h).
     if (!std::isfinite(inf.weight) || inf.weight < 0.0f) {
       return unexpected("skin: influence " + std::to_string(i) + " weight " +
                         std::to_string(inf.weight) + " must be finite and >= 0");
@@ -106,6 +114,8 @@ Expected<void> validate_affine(const glm::mat4& m, std::string_view what) {
   float scale = 0.0f;
   for (int c = 0; c < 3; ++c) scale = std::fmax(scale, glm::length(linear[c]));
   const float det = glm::determinant(linear);
+  // A singular matrix has no inverse transpose for the normals and flattens the mesh into a plane
+  // or a line.
   if (!(scale > 0.0f) || !(std::fabs(det) > 1e-12f * scale * scale * scale)) {
     return unexpected(std::string(what) + ": matrix is singular (determinant " +
                       std::to_string(det) + ")");
@@ -121,6 +131,9 @@ Expected<void> validate_mesh(const MeshData& mesh) {
   if (n > 0xffffffffull || mesh.triangles.size() > 0xffffffffull) {
     return unexpected("mesh is too large (more than 2^32 - 1 vertices or triangles)");
   }
+  // Embree silently drops primitives with NaN, infinite or huge coordinates (rtcCommitScene,
+  // render-anchors §4): a bad vertex would vanish from the image without a word, so it is an error
+  // here, with its index.
   for (size_t i = 0; i < n; ++i) {
     if (!finite(mesh.positions[i])) {
       return unexpected("vertex " + std::to_string(i) + " position " + str(mesh.positions[i]) +
@@ -134,6 +147,9 @@ Expected<void> validate_mesh(const MeshData& mesh) {
     }
     for (size_t i = 0; i < n; ++i) {
       const glm::vec3& nv = mesh.normals[i];
+      // A normal with no direction cannot be shaded with: the pipeline replaces a model's unusable
+      // normals by face normals before they get here (scenes/pipeline/model_scene.cpp), so one that
+      // arrives is a caller's bug.
       if (!finite(nv) || glm::dot(nv, nv) == 0.0f) {
         return unexpected("vertex " + std::to_string(i) + " normal " + str(nv) +
                           " is not finite and non-zero");
