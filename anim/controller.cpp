@@ -111,9 +111,9 @@ Expected<std::unique_ptr<ControllerCore>> ControllerCore::clone(ControllerMaxima
 // --- Outputs -----------------------------------------------------------------------------------
 
 D3dxStatus ControllerCore::register_output(std::string_view name, const OutputTargets& targets) {
-  // Refused rather than truncated or replaced (SEMANTICS 5.1, 6): a duplicate name would make the
-  // name-based binding of set animations ambiguous, and an output with no target could never
-  // receive its blend.
+  // Refused rather than replaced (SEMANTICS 5.1, 6): set animations bind to outputs by name, so a
+  // second output of one name would be ambiguous, and an empty name would bind the animations
+  // that name no frame, which the loader keeps unbound.
   if (name.empty() || outputs_.size() >= maxima_.outputs) return D3dxStatus::invalid_call;
   if (targets.parent_from_local == nullptr && targets.scale == nullptr &&
       targets.rotation == nullptr && targets.translation == nullptr) {
