@@ -202,7 +202,7 @@ void ControllerCore::deliver_callbacks(CallbackHandler& handler) {
     while (j < pieces_.size() && pieces_[j].t0 == pieces_[i].t0 && pieces_[j].t1 == pieces_[i].t1) {
       ++j;
     }
-    // integrate() pushes one piece per moving track for each stretch, in track order, so a
+    // integrate() pushes one piece per playing track for each stretch, in track order, so a
     // stretch's pieces are contiguous and their keys interleave only with each other: merging
     // stretch by stretch keeps the delivery in global-time order (2.3) without sorting every piece
     // of the advance.

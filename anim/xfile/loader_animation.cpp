@@ -31,7 +31,7 @@ bool Builder::build_sets() {
   std::vector<TicksSeen> valid;
   for (const TicksSeen& t : ticks_) {
     // A tick rate of 0 would make every key time infinite seconds; ignoring it falls back to the
-    // next one written or the default.
+    // nearest valid one written, or the default.
     if (t.value <= 0) {
       warn_at(WarningKind::ticks_per_second, t.offset,
               "AnimTicksPerSecond 0 is invalid and ignored");
