@@ -105,6 +105,9 @@ class Writer {
     }
     const FrameHierarchy& h = m_.hierarchy;
     for (std::size_t r : h.roots()) {
+      // The loader's synthetic frame for meshes outside any Frame is not the file's: it is never
+      // written, its meshes go back to the top level below, and reading the written file makes the
+      // same frame again.
       if (r == m_.top_level_frame) continue;
       if (!write_frame(r, 0)) return fail();
     }
@@ -116,6 +119,9 @@ class Writer {
     double last_tps = -1;
     for (const auto& set : m_.animation_sets) {
       if (!set) continue;
+      // Written only where the rate changes: the loader gives each set the nearest
+      // AnimTicksPerSecond before it (loader_animation.cpp), so the sets read back with the rates
+      // they have.
       if (set->ticks_per_second() != last_tps) {
         if (!whole_u32(set->ticks_per_second()) || set->ticks_per_second() <= 0) {
           error_ = std::string("set '") + std::string(set->name()) + "': ticks per second " +
@@ -311,6 +317,10 @@ class Writer {
     for (const Material& mat : m_.materials) ++count[mat.name];
     for (std::size_t i = 0; i < m_.materials.size(); ++i) {
       const Material& mat = m_.materials[i];
+      // Only a material with a name of its own can be written once at the top level and referenced
+      // by name from every mesh that uses it; an unnamed or shared name is written inline in each
+      // mesh instead, since a `{ Name }` reference to it would resolve to whichever came first
+      // (xfile-format.md §10: the wrong-index bugs of name lookups).
       bool writable = !mat.name.empty() && count[mat.name] == 1;
       if (writable) {
         std::string saved = error_;
