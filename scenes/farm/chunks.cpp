@@ -11,14 +11,17 @@ namespace xanim::farm {
 Expected<std::vector<Chunk>> make_chunks(FrameRange frames, long chunk_size) {
   if (frames.first < 0) {
     return unexpected("frames " + std::to_string(frames.first) + "-" + std::to_string(frames.last) +
-                      ": frame numbers must be >= 0");
+                          ": frame numbers must be >= 0",
+                      ErrorKind::usage);
   }
   if (frames.last < frames.first) {
     return unexpected("frames " + std::to_string(frames.first) + "-" + std::to_string(frames.last) +
-                      ": the range is inverted (empty)");
+                          ": the range is inverted (empty)",
+                      ErrorKind::usage);
   }
   if (chunk_size < 1) {
-    return unexpected("chunk size " + std::to_string(chunk_size) + ": must be at least 1 frame");
+    return unexpected("chunk size " + std::to_string(chunk_size) + ": must be at least 1 frame",
+                      ErrorKind::usage);
   }
   std::vector<Chunk> chunks;
   chunks.reserve(static_cast<std::size_t>((frames.last - frames.first) / chunk_size + 1));

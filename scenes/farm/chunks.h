@@ -29,8 +29,8 @@ struct Chunk {
   friend bool operator==(const Chunk&, const Chunk&) = default;
 };
 
-// `frames` cut into chunks of `chunk_size` frames. Errors (naming the value): a negative first
-// frame, an inverted range, chunk_size < 1.
+// `frames` cut into chunks of `chunk_size` frames. Usage errors (naming the value): a negative
+// first frame, an inverted range, chunk_size < 1.
 Expected<std::vector<Chunk>> make_chunks(FrameRange frames, long chunk_size);
 
 // The chunk that holds `frame`. Contract: make_chunks(frames, chunk_size) succeeds and `frame`

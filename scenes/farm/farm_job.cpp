@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "scenes/farm/farm_job.h"
 
+#include <algorithm>
 #include <cassert>
 #include <ctime>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 #include <system_error>
 
 #include <unistd.h>
@@ -490,8 +492,38 @@ Expected<FarmPlan> make_plan(FarmRequest r, bool check_files) {
 
 }  // namespace
 
+RenderArgs sort_render_args(const std::vector<std::string>& args) {
+  constexpr std::string_view kShotFlags[] = {"--frames", "--duration", "--out"};
+  constexpr std::string_view kAssemblyFlags[] = {"--preview",   "--contact-sheet", "--tiles",
+                                                 "--tile-size", "--page",          "--outputs"};
+  auto in = [](std::string_view flag, const auto& list) {
+    return std::find(std::begin(list), std::end(list), flag) != std::end(list);
+  };
+  RenderArgs sorted;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    // "--flag=value" → "--flag" with its value inline.
+    const std::size_t eq = args[i].starts_with("--") ? args[i].find('=') : std::string::npos;
+    const std::string flag = eq == std::string::npos ? args[i] : args[i].substr(0, eq);
+    std::vector<std::string>* to = &sorted.task;
+    if (in(flag, kShotFlags)) to = &sorted.shot;
+    if (in(flag, kAssemblyFlags)) to = &sorted.assembly;
+    to->push_back(args[i]);
+    if (to != &sorted.task && eq == std::string::npos && i + 1 < args.size()) {
+      to->push_back(args[++i]);
+    }
+  }
+  return sorted;
+}
+
 Expected<FarmPlan> plan_farm(FarmRequest request) {
-  return make_plan(std::move(request), true);
+  auto plan = make_plan(std::move(request), true);
+  // Every problem is a value of the request, as the command line gave it.
+  if (!plan) {
+    Error e = std::move(plan).error();
+    e.kind = ErrorKind::usage;
+    return unexpected(std::move(e));
+  }
+  return plan;
 }
 
 std::vector<std::string> chunk_command(const FarmPlan& plan, const Chunk& chunk,

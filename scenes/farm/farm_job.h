@@ -98,9 +98,20 @@ struct FarmPlan {
   std::string frame_path(long frame) const;
 };
 
-// Checks the request (every problem is an Error naming the value) and resolves it. Looks at
-// the filesystem only to resolve paths and to check that xanim and the input exist.
+// Checks the request (every problem is a usage error naming the value) and resolves it. Looks
+// at the filesystem only to resolve paths and to check that xanim and the input exist.
 Expected<FarmPlan> plan_farm(FarmRequest request);
+
+// A `farm slurm` command line's render flags as typed ("--flag value" or "--flag=value", in
+// order), sorted by who takes them: `shot` the flags that decide the shot and the pattern the
+// tasks write (--frames, --duration, --out: the farm gives each task its own), `assembly` those
+// that make outputs of the whole shot (--preview, --contact-sheet, --tiles, --tile-size, --page,
+// --outputs: the assembly job's), `task` every other (FarmRequest::render_args). A flag of the
+// first two groups takes the next word as its value unless it has one after '='.
+struct RenderArgs {
+  std::vector<std::string> task, shot, assembly;
+};
+RenderArgs sort_render_args(const std::vector<std::string>& args);
 
 // The argv that renders `chunk` with `threads` threads: what one task runs (for engines that
 // run commands directly, and for tests).

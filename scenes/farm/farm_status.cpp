@@ -308,6 +308,29 @@ std::string status_json(const FarmStatus& s) {
   return j.dump(2) + "\n";
 }
 
+Expected<void> check_assembly(const FarmState& state, const std::string& out_dir) {
+  std::vector<std::string> problems;
+  for (const FrameCheck& f : check_frames(state.plan)) {
+    if (f.state != FrameState::complete) {
+      problems.push_back("frame " + std::to_string(f.frame) + " (" + f.path +
+                         "): " + to_string(f.state) + (f.problem.empty() ? "" : ", " + f.problem));
+    }
+  }
+  if (problems.empty()) return ok();
+  constexpr std::size_t kListed = 20;
+  std::string message = std::to_string(problems.size()) + " of " +
+                        std::to_string(state.plan.request.frames.count()) +
+                        " frames are not complete EXRs of this job:";
+  for (std::size_t i = 0; i < problems.size() && i < kListed; ++i) {
+    message += "\n  " + problems[i];
+  }
+  if (problems.size() > kListed) {
+    message += "\n  ... and " + std::to_string(problems.size() - kListed) + " more";
+  }
+  message += "\nrender them first (xanim farm status " + out_dir + " --resubmit)";
+  return unexpected(message, ErrorKind::input);
+}
+
 Expected<Submission> resubmit_failed(FarmState& state, const FarmStatus& status,
                                      const SlurmTools& tools) {
   if (!status.slurm_problem.empty()) {

@@ -85,6 +85,12 @@ std::string status_text(const FarmStatus& status, bool every_chunk = false);
 // ("state" of a damaged file: "incomplete" or "another job's").
 std::string status_json(const FarmStatus& status);
 
+// Nothing, when every frame of the shot is a complete EXR of this job (check_frames), so an
+// assembly may read them; else an input error listing the first 20 that are not (frame, path,
+// state, problem), how many more, and how to render them (`xanim farm status OUT_DIR
+// --resubmit`, `out_dir` as the user named the folder). One line per frame after the first.
+Expected<void> check_assembly(const FarmState& state, const std::string& out_dir);
+
 // Renders the failed and missing chunks of `status` again (resubmit_farm with its live tasks
 // and damaged frames). An Error when there is nothing to resubmit, when Slurm could not be
 // asked, and when farm.json records no submission (jobs submitted by hand are not known: a

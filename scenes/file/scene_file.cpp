@@ -700,4 +700,9 @@ xanim::Expected<SceneSpec> load_scene_file(const std::filesystem::path& path) {
   return parse_scene(text.str(), path.string(), path.parent_path());
 }
 
+bool is_scene_file_name(const std::filesystem::path& input) {
+  const std::string name = input.string();
+  return name.size() >= 5 && name.compare(name.size() - 5, 5, ".json") == 0;
+}
+
 }  // namespace xanim::scenes

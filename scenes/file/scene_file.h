@@ -162,6 +162,10 @@ xanim::Expected<SceneSpec> parse_scene(std::string_view text, std::string_view n
 // Reads and parses a scene file.
 xanim::Expected<SceneSpec> load_scene_file(const std::filesystem::path& path);
 
+// Whether the verbs take `input` for a scene file rather than an .X model: its name ends in
+// ".json" (as typed: "shot.JSON" is a model's name).
+bool is_scene_file_name(const std::filesystem::path& input);
+
 // "<file>:<line>:<column>: <field>: <what>", the form every scene error takes.
 std::string scene_error(const SceneSpec& spec, SourcePos pos, std::string_view field,
                         std::string_view what);

@@ -372,4 +372,12 @@ xanim::Expected<PreparedScene> prepare_model(const std::filesystem::path& model,
   return prepare_scene(std::move(spec), overrides);
 }
 
+xanim::Expected<PreparedScene> prepare_input(const std::filesystem::path& input,
+                                             const SceneOverrides& overrides) {
+  if (!is_scene_file_name(input)) return prepare_model(input, overrides);
+  auto spec = load_scene_file(input);
+  if (!spec) return xanim::unexpected(std::move(spec).error());
+  return prepare_scene(std::move(*spec), overrides);
+}
+
 }  // namespace xanim::scenes

@@ -112,6 +112,11 @@ xanim::Expected<PreparedScene> prepare_scene(SceneSpec spec, const SceneOverride
 xanim::Expected<PreparedScene> prepare_model(const std::filesystem::path& model,
                                              const SceneOverrides& overrides = {});
 
+// What a verb's input names: a scene file (is_scene_file_name) read and prepared, else a bare
+// model (prepare_model). Errors as load_scene_file's and prepare_scene's.
+xanim::Expected<PreparedScene> prepare_input(const std::filesystem::path& input,
+                                             const SceneOverrides& overrides = {});
+
 // The longest period (seconds) of the sets on the controller's enabled tracks; 0 when no track
 // is enabled. The default length of a timeline (frames 0 .. ceil(period · fps), the frame at the
 // period's end included) and of a render job (round(period · fps) frames, that frame left out).

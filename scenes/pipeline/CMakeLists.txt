@@ -1,6 +1,8 @@
 # xanim::pipeline: a loaded model as a render scene, the render job (the frame loop, framing,
-# outputs) and scene files as render jobs.
+# outputs), scene files as render jobs, and a verb's request as a job with what it writes after
+# the frames (command_job.h: timeline.json, the contact sheet, the behaviour page).
 add_library(xanim_pipeline
+  command_job.cpp command_job.h
   framing.cpp internal/render_job_parts.h
   job_outputs.cpp job_outputs.h
   job_overrides.cpp job_overrides.h
@@ -11,6 +13,6 @@ add_library(xanim_pipeline
 )
 add_library(xanim::pipeline ALIAS xanim_pipeline)
 target_link_libraries(xanim_pipeline
-  PUBLIC xanim::scene_file xanim::xfile xanim::render
+  PUBLIC xanim::scene_file xanim::xfile xanim::render xanim::page
   PRIVATE xanim::movie xanim_warnings)
 target_compile_definitions(xanim_pipeline PRIVATE XANIM_VERSION="${PROJECT_VERSION}")
