@@ -5,6 +5,7 @@ find_package(CLI11 REQUIRED)
 add_executable(xanim
   main.cpp
   exit_codes.h
+  error_report.cpp error_report.h
   cli_parse.cpp cli_parse.h
   demo_command.cpp demo_command.h
 )
@@ -18,11 +19,12 @@ if(TARGET xanim_xfile)
   target_compile_definitions(xanim PRIVATE XANIM_HAVE_XFILE=1)
 endif()
 if(TARGET xanim_pipeline)
-  target_sources(xanim PRIVATE render_command.cpp render_command.h
+  target_sources(xanim PRIVATE render_flags.cpp render_flags.h
+                               progress.cpp progress.h
+                               render_command.cpp render_command.h
                                farm_command.cpp farm_command.h
                                check_command.cpp check_command.h)
-  find_package(nlohmann_json 3 REQUIRED)
   target_link_libraries(xanim PRIVATE xanim::pipeline xanim::page xanim::movie xanim::farm
-                                      xanim::check nlohmann_json::nlohmann_json)
+                                      xanim::check)
   target_compile_definitions(xanim PRIVATE XANIM_HAVE_RENDER=1)
 endif()

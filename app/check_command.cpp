@@ -2,28 +2,15 @@
 #include "app/check_command.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
-#include <fstream>
-#include <map>
 #include <set>
-#include <sstream>
 
-#include <nlohmann/json.hpp>
-
+#include "app/error_report.h"
 #include "app/exit_codes.h"
-#include "render/image_compare.h"
-#include "render/output_file.h"
 #include "scenes/check/check_json.h"
-#include "scenes/check/frame_check.h"
-#include "scenes/check/junit.h"
-#include "scenes/check/report.h"
-#include "scenes/file/timeline.h"
-#include "scenes/pipeline/job_outputs.h"
-#include "scenes/pipeline/output_pattern.h"
-#include "scenes/pipeline/render_job.h"
+#include "scenes/check/check_run.h"
+#include "scenes/pipeline/command_job.h"
 
 namespace xanim::app {
 namespace {
@@ -31,86 +18,41 @@ namespace {
 namespace fs = std::filesystem;
 using check::Outcome;
 
-// Warnings on stderr (and kept for the report); one line when the render starts, nothing per
-// frame (the verdicts follow).
-class CheckObserver : public scenes::JobObserver {
+// What a check shows: warnings and notes on stderr, one line when the render starts, then each
+// verdict as it is decided (a pass only without --quiet). Remembers whether the render job
+// failed, for the note on where its settings came from.
+class CheckPrinter final : public check::CheckObserver {
  public:
-  explicit CheckObserver(bool quiet) : quiet_(quiet) {}
-  void on_warning(const std::string& message) override {
-    std::fprintf(stderr, "warning: %s\n", message.c_str());
-    warnings.push_back(message);
-  }
-  std::vector<std::string> warnings;
+  explicit CheckPrinter(bool quiet) : quiet_(quiet) {}
+  void on_warning(const std::string& message) override { print_warning("", message); }
   void on_plan(const scenes::JobPlan& plan) override {
     if (quiet_) return;
     std::printf("check: frames %s (%ld frames)\n", plan.frames_text().c_str(), plan.frame_count());
     std::fflush(stdout);
   }
+  void on_note(const std::string& note) override { print_note(note); }
+  void on_job_failed() override { job_failed = true; }
+  void on_row(const check::ReportRow& row) override {
+    if (row.frame < 0) {  // the controller state of the whole shot
+      std::printf("timeline.json: %s\n", check::label(row.outcome));
+      for (const std::string& n : row.notes) std::printf("  %s\n", n.c_str());
+      return;
+    }
+    if (row.outcome == Outcome::ok && quiet_) return;
+    std::printf("frame %ld: %s", row.frame, check::label(row.outcome));
+    if (row.compared) {
+      std::printf(" (max error %.5g, %.4f %% over)", row.max_error, row.failed_percent);
+    }
+    std::printf("\n");
+    if (row.outcome != Outcome::ok) {
+      for (const std::string& n : row.notes) std::printf("  %s\n", n.c_str());
+    }
+  }
+  bool job_failed = false;
 
  private:
   bool quiet_;
 };
-
-Expected<std::string> read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return unexpected(path.string() + ": cannot read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Writes `text` to `path` by the writers' atomic rule (render/output_file.h): a hidden
-// temporary beside it, renamed into place when complete, so a reference is never half written.
-Expected<void> write_text(const fs::path& path, const std::string& text) {
-  if (auto written = render::write_text_file(path.string(), text); !written) {
-    return unexpected(written.error().message, ErrorKind::output);
-  }
-  return ok();
-}
-
-// Copies `from` over `to` by the same rule.
-Expected<void> copy_into_place(const fs::path& from, const fs::path& to) {
-  auto temporary = render::temporary_path_for(to.string());
-  if (!temporary) return unexpected(temporary.error().message, ErrorKind::output);
-  std::error_code ec;
-  fs::copy_file(from, *temporary, fs::copy_options::overwrite_existing, ec);
-  if (ec) {
-    render::remove_quietly(*temporary);
-    return unexpected(to.string() + ": cannot write the reference: " + ec.message(),
-                      ErrorKind::output);
-  }
-  if (auto renamed = render::rename_into_place(*temporary, to.string()); !renamed) {
-    return unexpected(renamed.error().message, ErrorKind::output);
-  }
-  return ok();
-}
-
-// The reference timeline with the fresh frames put in (replacing those of the same number), so
-// updating part of a shot keeps the states of the other frames.
-std::string merged_timeline(const std::string& fresh_json, const fs::path& ref_path) {
-  using nlohmann::ordered_json;
-  ordered_json fresh = ordered_json::parse(fresh_json);
-  std::error_code ec;
-  if (!fs::is_regular_file(ref_path, ec)) return fresh_json;
-  auto text = read_text(ref_path);
-  if (!text) return fresh_json;
-  ordered_json ref = ordered_json::parse(*text, nullptr, false);
-  if (ref.is_discarded() || !ref.is_object() || !ref.contains("frames") ||
-      !ref["frames"].is_array() || ref.value("fps", ordered_json()) != fresh["fps"] ||
-      ref.value("start", ordered_json()) != fresh["start"]) {
-    return fresh_json;  // another shot: the fresh one replaces it
-  }
-  std::map<long, ordered_json> frames;
-  for (const ordered_json& f : ref["frames"]) {
-    if (f.is_object() && f.contains("frame") && f["frame"].is_number_integer()) {
-      frames[f["frame"].get<long>()] = f;
-    }
-  }
-  for (const ordered_json& f : fresh["frames"]) frames[f["frame"].get<long>()] = f;
-  fresh["frames"] = ordered_json::array();
-  for (auto& [k, f] : frames) fresh["frames"].push_back(std::move(f));
-  return fresh.dump(2, ' ', false, ordered_json::error_handler_t::replace) + "\n";
-}
 
 // --- check.json and the update command, through the parsed command line ---------------------
 
@@ -265,26 +207,6 @@ std::string update_command(const CheckOptions& o, const std::vector<check::Flag>
   return check::command_line(words);
 }
 
-// The frames the references' folder holds under the references' file names.
-std::set<long> reference_frames(const fs::path& refs, const scenes::OutputPattern& pattern) {
-  std::set<long> frames;
-  std::error_code ec;
-  if (!fs::is_directory(refs, ec)) return frames;
-  for (const fs::directory_entry& e : fs::directory_iterator(refs, ec)) {
-    if (const auto k = pattern.frame_of(e.path().filename().string())) frames.insert(*k);
-  }
-  return frames;
-}
-
-std::string timestamp_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &utc);
-  return buf;
-}
-
 }  // namespace
 
 void setup_check(CLI::App& app, CheckOptions& o) {
@@ -350,28 +272,16 @@ void setup_check(CLI::App& app, CheckOptions& o) {
 }
 
 int run_check(CheckOptions& o) {
-  const auto start = std::chrono::steady_clock::now();
+  check::CheckRequest request;  // its clock starts now: the report says how long the check took
   RenderOptions& ro = o.render;
   if (!ro.pixel.empty()) {
-    std::fprintf(stderr, "xanim check: --pixel writes nothing, so there is nothing to check\n");
-    return kExitUsage;
+    return report_error(
+        "check", Error("--pixel writes nothing, so there is nothing to check", ErrorKind::usage));
   }
-  std::error_code ec;
-  const fs::path refs(o.refs);
-  const bool refs_exist = fs::is_directory(refs, ec);
-  std::vector<std::string> notes;  // for the console and the report
-  auto note = [&](const std::string& text) {
-    std::fprintf(stderr, "note: %s\n", text.c_str());
-    notes.push_back(text);
-  };
-
   // The references' settings: flags not given are taken from check.json before the job is made.
-  const fs::path check_json = refs / check::kCheckJsonName;
+  const fs::path check_json = fs::path(o.refs) / check::kCheckJsonName;
   auto stored = check::read_check_json(check_json);
-  if (!stored) {
-    std::fprintf(stderr, "xanim check: %s\n", to_string(stored.error()).c_str());
-    return exit_for(stored.error().kind);
-  }
+  if (!stored) return report_error("check", stored.error());
   const std::vector<check::Flag> given = given_flags(*o.command);
   std::vector<check::Flag> taken;
   if (*stored) {
@@ -382,355 +292,69 @@ int run_check(CheckOptions& o) {
       return check::flags_to_take(**stored, check_json.string(), given, flag_rules(*o.command),
                                   o.update);
     }();
-    if (!take) {
-      std::fprintf(stderr, "xanim check: %s\n", to_string(take.error()).c_str());
-      return exit_for(take.error().kind);
-    }
+    if (!take) return report_error("check", take.error());
     if (auto applied = apply_flags(*o.command, *take); !applied) {
-      std::fprintf(stderr, "xanim check: %s\n", to_string(applied.error()).c_str());
-      return exit_for(applied.error().kind);
+      return report_error("check", applied.error());
     }
     taken = std::move(*take);
   }
-  const bool range_given = std::any_of(given.begin(), given.end(), [](const check::Flag& f) {
-    return f.name == "frames" || f.name == "duration";
-  });
-  // The settings check.json gave that a job error may stem from (its comparison defaults
-  // aside), for the note after such an error.
-  auto from_check_json = [&] {
+  // After an error of the job, the settings check.json gave that it may stem from (its
+  // comparison defaults aside).
+  auto note_taken = [&] {
     std::vector<std::string> words;
     for (const check::Flag& f : effective_flags(o, {}, taken, false)) {
       for (std::string& w : check::flag_words(f)) words.push_back(std::move(w));
     }
-    return check::command_line(words);
-  };
-  const std::string updating = update_command(o, effective_flags(o, given, taken, false));
-
-  CommandJob command;
-  if (int code = make_job(ro, command); code != kExitOk) {
-    if (const std::string taken_text = from_check_json(); !taken_text.empty()) {
-      std::fprintf(stderr, "note: these flags came from %s: %s\n", check_json.string().c_str(),
-                   taken_text.c_str());
+    if (const std::string text = check::command_line(words); !text.empty()) {
+      print_note("these flags came from " + check_json.string() + ": " + text);
     }
+  };
+
+  auto command = scenes::resolve_command_job(command_request(ro));
+  if (!command) {
+    const int code = report_error("check", command.error());
+    note_taken();
     return code;
   }
-  scenes::RenderJob& job = command.job;
-  // A check writes its frames and its report; a scene file's preview movies are a render's
-  // business (a --preview given to check is honoured).
-  if (!ro.flags.previews) job.output.previews.clear();
-  const fs::path file_pattern = fs::path(job.output.pattern).filename();
-  if (!o.images.empty()) {
-    job.output.pattern = (fs::path(o.images) / file_pattern).string();
-    job.output.existing_only = true;
-  } else if (!ro.flags.out) {
-    job.output.pattern = (fs::path(o.report_dir) / "frames" / file_pattern).string();
-  }
-  auto fresh_pattern = scenes::OutputPattern::parse(job.output.pattern);
-  auto ref_pattern = scenes::OutputPattern::parse((refs / file_pattern).string());
-  if (!fresh_pattern || !ref_pattern) {
-    std::fprintf(stderr, "xanim check: %s\n",
-                 (!fresh_pattern ? fresh_pattern : ref_pattern).error().message.c_str());
-    return kExitUsage;
-  }
+  request.refs = o.refs;
+  request.images = o.images;
+  request.update = o.update;
+  request.report_dir = o.report_dir;
+  request.junit = o.junit;
+  request.channels = o.channels;
+  request.thresholds = o.thresholds;
+  request.state_tolerance = o.state_tolerance;
+  request.stored = std::move(*stored);
+  request.recorded_flags = effective_flags(o, given, taken, true);
+  request.range_given = std::any_of(given.begin(), given.end(), [](const check::Flag& f) {
+    return f.name == "frames" || f.name == "duration";
+  });
+  request.update_command = update_command(o, effective_flags(o, given, taken, false));
 
-  // References change only with --update: a check never renders (or writes PNGs) into them.
-  {
-    const fs::path fresh_dir = fs::path(fresh_pattern->exr_path(0)).parent_path();
-    const bool into_refs = fs::weakly_canonical(fresh_dir.empty() ? "." : fresh_dir, ec) ==
-                           fs::weakly_canonical(refs, ec);
-    if (into_refs && o.images.empty()) {
-      std::fprintf(stderr,
-                   "xanim check: --out %s would render into the references' folder %s; render "
-                   "elsewhere (the default is %s/frames/) and use --update to replace "
-                   "references\n",
-                   job.output.pattern.c_str(), o.refs.c_str(), o.report_dir.c_str());
-      return kExitUsage;
-    }
-    if (into_refs) job.output.png = false;
+  CheckPrinter printer(ro.quiet);
+  auto result = check::run_check(request, *command, &printer);
+  if (!result) {
+    const int code = report_error("check", result.error());
+    if (printer.job_failed) note_taken();
+    return code;
   }
-
-  const std::set<long> frames_before = reference_frames(refs, *ref_pattern);
-  if (!o.update) {
-    if (!refs_exist) {
-      note("the references' folder " + o.refs +
-           " does not exist (write it with --update): every frame is reported missing");
-    } else if (frames_before.empty()) {
-      note("the references' folder " + o.refs + " holds no " + file_pattern.string() +
-           " references (write them with --update): every frame is reported missing");
-    }
-  }
-  if (*stored && !(*stored)->files.empty() && (*stored)->files != file_pattern.string()) {
-    note(check_json.string() + " names the references " + (*stored)->files +
-         ", this run names its frames " + file_pattern.string() +
-         " (after the model or scene folder, or --out): " +
-         (o.update ? "the old references stay beside the new ones; remove them"
-                   : "give --out with their name, or make new references with --update"));
-  } else if (!*stored && !frames_before.empty() && !o.update) {
-    note(o.refs + " has no " + std::string(check::kCheckJsonName) +
-         " (references made before xanim check recorded their settings): the flags given are "
-         "all the settings; --update writes one");
-  }
-
-  CheckObserver observer(ro.quiet);
-  auto summary = scenes::run_render_job(job, &observer);
-  if (!summary) {
-    std::fprintf(stderr, "xanim check: %s\n", summary.error().message.c_str());
-    if (const std::string taken_text = from_check_json(); !taken_text.empty()) {
-      std::fprintf(stderr, "note: these flags came from %s: %s\n", check_json.string().c_str(),
-                   taken_text.c_str());
-    }
-    return exit_for(summary.error().kind);
-  }
-  const scenes::JobPlan& plan = summary->plan;
-  const scenes::FrameRange range = plan.frames;
-  std::vector<long> checked;
-  for (long i = 0; i < plan.frame_count(); ++i) checked.push_back(plan.frame_at(i));
-  const std::string fresh_timeline = scenes::timeline_json(command.hook->timeline(), false);
-  const fs::path ref_timeline = refs / "timeline.json";
-  if (!ro.contact_sheet.empty()) {
-    if (auto written = scenes::write_job_contact_sheet(ro.contact_sheet, *fresh_pattern,
-                                                       command.hook->timeline(), ro.sheet);
-        !written) {
-      std::fprintf(stderr, "xanim check: contact sheet: %s\n", written.error().message.c_str());
-      return kExitOutput;
-    }
-  }
-  // The frames' name without its frame number and extension ("walk.v2.####.exr": "walk.v2").
-  const std::string case_name = [&] {
-    std::string name = file_pattern.string();
-    const std::size_t number = name.find_first_of("#%");
-    name = number == std::string::npos ? fs::path(name).stem().string() : name.substr(0, number);
-    while (!name.empty() && (name.back() == '.' || name.back() == '_' || name.back() == '-')) {
-      name.pop_back();
-    }
-    return name.empty() ? std::string("frames") : name;
-  }();
-
-  // Reference frames the check did not produce: the shot got shorter, or the folder holds more.
-  // Only a check of the whole set (the default range, or the frames check.json keeps) can tell.
-  std::set<long> extras;
-  if (!range_given) {
-    const std::set<long> wanted(checked.begin(), checked.end());
-    for (long k : frames_before) {
-      if (!wanted.contains(k)) extras.insert(k);
-    }
-  }
-
-  check::FrameCheckSettings settings;
-  settings.channels = o.channels;
-  settings.thresholds = o.thresholds;
-  settings.report_dir = o.report_dir;
-  settings.case_name = case_name;
-  if (!fs::is_directory(o.report_dir, ec)) fs::create_directories(o.report_dir, ec);
-  const fs::path report = fs::path(o.report_dir) / "report.html";
-  check::ReportText text;
-  text.title = "xanim check: " + case_name;
-  text.notes = notes;
-  text.warnings = observer.warnings;
-  text.compared = "Channels " +
-                  [&] {
-                    std::string list;
-                    for (const std::string& c : o.channels) list += (list.empty() ? "" : ",") + c;
-                    return list;
-                  }() +
-                  " against " + o.refs + " (" + check::describe(o.thresholds) +
-                  "); the controller state against timeline.json.";
-  auto write_report = [&](const std::vector<check::ReportRow>& rows) {
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::string error = check::write_report(report.string(), rows, seconds, text);
-    if (!error.empty()) std::fprintf(stderr, "xanim check: %s\n", error.c_str());
-    return error.empty();
-  };
-
+  const check::CheckResult& r = *result;
   if (o.update) {
-    fs::create_directories(refs, ec);
-    for (long k : checked) {
-      if (auto copied = copy_into_place(fresh_pattern->exr_path(k), ref_pattern->exr_path(k));
-          !copied) {
-        std::fprintf(stderr, "xanim check: %s\n", copied.error().message.c_str());
-        return kExitOutput;
-      }
-    }
-    for (long k : extras) fs::remove(ref_pattern->exr_path(k), ec);
-    if (auto written = write_text(ref_timeline, merged_timeline(fresh_timeline, ref_timeline));
-        !written) {
-      std::fprintf(stderr, "xanim check: %s\n", written.error().message.c_str());
-      return kExitOutput;
-    }
-    // check.json: what was made, and the flags it was made with.
-    const std::set<long> frames_after = reference_frames(refs, *ref_pattern);
-    check::CheckJson made;
-    made.command = updating;
-    made.input = ro.model;
-    made.files = file_pattern.string();
-    made.frames.assign(frames_after.begin(), frames_after.end());
-    if (o.images.empty()) {
-      made.width = job.settings.width;
-      made.height = job.settings.height;
-      made.spp = job.settings.spp;
-    } else if (auto first = render::read_channels(ref_pattern->exr_path(checked.front()), {});
-               first) {
-      made.width = first->width;  // the images' own size; their samples are not known
-      made.height = first->height;
-    }
-    const check::Flag* stored_range = nullptr;
-    if (*stored) {
-      for (const check::Flag& f : (*stored)->flags) {
-        if (f.name == "frames" || f.name == "duration") stored_range = &f;
-      }
-    }
-    std::vector<check::Flag> flags = effective_flags(o, given, taken, true);
-    const auto range_flag = std::find_if(flags.begin(), flags.end(), [](const check::Flag& f) {
-      return f.name == "frames" || f.name == "duration";
-    });
-    const std::optional<check::Flag> kept_range =
-        check::frames_after_update(range_flag == flags.end() ? nullptr : &*range_flag, range_given,
-                                   stored_range, frames_before, checked, frames_after);
-    if (range_flag != flags.end()) {
-      if (kept_range) {
-        *range_flag = *kept_range;
-      } else {
-        flags.erase(range_flag);
-      }
-    }
-    made.flags = std::move(flags);
-    if (auto written = check::write_check_json(check_json, made); !written) {
-      std::fprintf(stderr, "xanim check: %s\n", written.error().message.c_str());
-      return kExitOutput;
-    }
-    std::vector<check::ReportRow> rows;
-    for (long k : checked) {
-      rows.push_back(check::updated_frame({k, scenes::frame_time_s(job.timeline, k),
-                                           fresh_pattern->exr_path(k), ref_pattern->exr_path(k)},
-                                          settings));
-    }
-    text.updated_refs = o.refs;
-    if (!write_report(rows)) return kExitOutput;
-    std::printf("check: wrote %ld references, timeline.json and %s to %s%s; review them in %s\n",
-                plan.frame_count(), std::string(check::kCheckJsonName).c_str(), o.refs.c_str(),
-                extras.empty()
-                    ? ""
-                    : (", removed " + std::to_string(extras.size()) + " extra frames").c_str(),
-                report.string().c_str());
+    std::printf(
+        "check: wrote %ld references, timeline.json and %s to %s%s; review them in %s\n", r.frames,
+        std::string(check::kCheckJsonName).c_str(), o.refs.c_str(),
+        r.removed == 0 ? "" : (", removed " + std::to_string(r.removed) + " extra frames").c_str(),
+        r.report.c_str());
     return kExitOk;
   }
-
-  // The controller state.
-  check::StateComparison state;
-  std::vector<std::string> state_problem;  // why the state could not be compared
-  if (!fs::is_regular_file(ref_timeline, ec)) {
-    state_problem.push_back(ref_timeline.string() + " is missing: the state was not compared");
-  } else if (auto ref_text = read_text(ref_timeline); !ref_text) {
-    state_problem.push_back(ref_text.error().message);
-  } else if (auto compared = check::compare_timelines(fresh_timeline, *ref_text,
-                                                      ref_timeline.string(), o.state_tolerance);
-             !compared) {
-    state_problem.push_back(compared.error().message);
-  } else {
-    state = std::move(*compared);
-  }
-
-  std::vector<check::ReportRow> rows;
-  check::JunitSuite suite;
-  suite.name = "xanim check " + case_name;
-  suite.timestamp = timestamp_now();
-  bool regression = false, unusable = false;
-  auto tally = [&](Outcome outcome) {
-    regression = regression || outcome == Outcome::failed || outcome == Outcome::state;
-    unusable = unusable || (check::is_failure(outcome) && outcome != Outcome::failed &&
-                            outcome != Outcome::state);
-  };
-  auto print_row = [&](const check::ReportRow& row) {
-    if (row.outcome == Outcome::ok && ro.quiet) return;
-    std::printf("frame %ld: %s", row.frame, check::label(row.outcome));
-    if (row.compared)
-      std::printf(" (max error %.5g, %.4f %% over)", row.max_error, row.failed_percent);
-    std::printf("\n");
-    if (row.outcome != Outcome::ok) {
-      for (const std::string& n : row.notes) std::printf("  %s\n", n.c_str());
-    }
-  };
-
-  if (!state_problem.empty() || !state.global.empty()) {
-    check::ReportRow row;
-    row.case_name = case_name + " (timeline.json)";
-    row.frame = -1;  // the whole shot
-    row.outcome = state_problem.empty()                   ? Outcome::state
-                  : fs::is_regular_file(ref_timeline, ec) ? Outcome::unreadable
-                                                          : Outcome::no_reference;
-    row.notes = state_problem.empty() ? state.global : state_problem;
-    check::JunitCase c;
-    c.name = "controller state";
-    c.class_name = "xanim.check." + case_name;
-    c.result = row.outcome == Outcome::state ? check::JunitCase::Result::failure
-                                             : check::JunitCase::Result::error;
-    c.message = std::string(check::label(row.outcome)) + ": " + row.notes.front();
-    for (const std::string& n : row.notes) c.details += n + "\n";
-    tally(row.outcome);
-    std::printf("timeline.json: %s\n", check::label(row.outcome));
-    for (const std::string& n : row.notes) std::printf("  %s\n", n.c_str());
-    suite.cases.push_back(std::move(c));
-    rows.push_back(std::move(row));
-  }
-  const std::vector<std::string> no_differences;
-  for (long k : checked) {
-    check::FrameFiles files;
-    files.frame = k;
-    files.time_s = scenes::frame_time_s(job.timeline, k);
-    files.fresh = fresh_pattern->exr_path(k);
-    files.ref = ref_pattern->exr_path(k);
-    const auto it = state.frames.find(k);
-    check::FrameCheck result =
-        check::check_frame(files, settings, it == state.frames.end() ? no_differences : it->second);
-    tally(result.row.outcome);
-    print_row(result.row);
-    suite.cases.push_back(std::move(result.junit));
-    rows.push_back(std::move(result.row));
-  }
-  for (long k : extras) {
-    check::ReportRow row;
-    row.case_name = case_name;
-    row.frame = k;
-    row.outcome = Outcome::extra_reference;
-    row.notes.push_back(ref_pattern->exr_path(k) + " is a reference for frame " +
-                        std::to_string(k) + ", outside the checked frames " +
-                        (checked.size() == static_cast<std::size_t>(range.count())
-                             ? std::to_string(range.first) + "-" + std::to_string(range.last)
-                             : check::frame_list_text(checked)) +
-                        " (the shot is shorter than the references; --update removes it)");
-    check::JunitCase c;
-    c.name = "frame " + std::to_string(k);
-    c.class_name = "xanim.check." + case_name;
-    c.result = check::JunitCase::Result::error;
-    c.message = "EXTRA REFERENCE: " + row.notes.front();
-    c.details = row.notes.front();
-    tally(row.outcome);
-    print_row(row);
-    suite.cases.push_back(std::move(c));
-    rows.push_back(std::move(row));
-  }
-
-  suite.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const long failing = std::count_if(rows.begin(), rows.end(), [](const check::ReportRow& r) {
-    return check::is_failure(r.outcome);
-  });
-  text.update_command = updating;
-  if (!write_report(rows)) return kExitOutput;
-  if (!o.junit.empty()) {
-    if (auto written = check::write_junit(o.junit, suite); !written) {
-      std::fprintf(stderr, "xanim check: %s\n", written.error().message.c_str());
-      return kExitOutput;
-    }
-  }
-  std::printf("check: %ld frames, %ld failing -> %s\n", plan.frame_count(), failing,
-              report.string().c_str());
-  if (failing > 0) {
+  std::printf("check: %ld frames, %ld failing -> %s\n", r.frames, r.failing, r.report.c_str());
+  if (r.failing > 0) {
     std::printf("check: review the report; to make these frames the references: %s\n",
-                updating.c_str());
+                request.update_command.c_str());
   }
-  if (regression) return kExitFailed;
-  if (unusable) return kExitInput;
+  // A difference outranks a frame that could not be compared.
+  if (r.regression) return kExitFailed;
+  if (r.unusable) return kExitInput;
   return kExitOk;
 }
 

@@ -6,7 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "app/render_command.h"
+#include "app/render_flags.h"
 #include "render/image_compare.h"
 #include "scenes/check/state_compare.h"
 

@@ -4,10 +4,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <string_view>
 #include <system_error>
 
+#include "app/error_report.h"
 #include "app/exit_codes.h"
+#include "app/render_command.h"
 #include "scenes/farm/chunks.h"
 #include "scenes/farm/farm_job.h"
 #include "scenes/farm/farm_status.h"
@@ -19,63 +20,29 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Render flags that belong to the shot as a whole: the farm takes them off the tasks' command
-// line. The first group decides the shot (and the pattern the tasks write), the second makes
-// outputs of the whole shot, which the assembly job writes. Every one takes a value.
-constexpr std::string_view kShotFlags[] = {"--frames", "--duration", "--out"};
-constexpr std::string_view kAssemblyFlags[] = {"--preview",   "--contact-sheet", "--tiles",
-                                               "--tile-size", "--page",          "--outputs"};
-
-bool in(std::string_view flag, const auto& list) {
-  return std::find(std::begin(list), std::end(list), flag) != std::end(list);
-}
-
-// "--flag=value" → ("--flag", "value"); "--flag" → ("--flag", nullopt).
-std::pair<std::string, std::optional<std::string>> split_flag(const std::string& arg) {
-  if (!arg.starts_with("--")) return {arg, std::nullopt};
-  const auto eq = arg.find('=');
-  if (eq == std::string::npos) return {arg, std::nullopt};
-  return {arg.substr(0, eq), arg.substr(eq + 1)};
-}
-
-// Parses `args` (the model first, then render flags) as `xanim render` would, into `o`.
-// Returns kExitOk or prints CLI11's message and returns the usage code.
-int parse_render_args(const std::string& verb, const std::vector<std::string>& args,
-                      RenderOptions& o) {
+// Parses `args` (the model first, then render flags) as `xanim render` would, into `o`: a usage
+// error with CLI11's message when it would not take them.
+Expected<void> parse_render_args(const std::string& verb, const std::vector<std::string>& args,
+                                 RenderOptions& o) {
   CLI::App parser{"xanim " + verb + " (render flags)"};
   add_render_flags(&parser, o);
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
     parser.parse(reversed);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "xanim %s: %s\n", verb.c_str(), e.what());
-    return kExitUsage;
+    return unexpected(e.what(), ErrorKind::usage);
   }
   o.verb = verb;
-  return kExitOk;
+  return ok();
 }
 
-// What a job renders (its --frames, else the shot), resolved by loading the model.
-int shot_of(const RenderOptions& o, const CommandJob& command, scenes::JobPlan& plan) {
-  if (!command.job.frame_list.empty()) {
-    std::fprintf(stderr,
-                 "xanim %s: chunks cover a range of frames: give --frames A-B, not a frame list\n",
-                 o.verb.c_str());
-    return kExitUsage;
-  }
-  auto planned = scenes::plan_job(command.job);
-  if (!planned) {
-    std::fprintf(stderr, "xanim %s: %s\n", o.verb.c_str(), planned.error().message.c_str());
-    return exit_for(planned.error().kind);
-  }
-  plan = std::move(*planned);
-  return kExitOk;
-}
-
-// Prints "xanim VERB: [file: ]message" and returns the exit code of its kind.
-int fail(const std::string& verb, const Error& e) {
-  std::fprintf(stderr, "xanim %s: %s\n", verb.c_str(), to_string(e).c_str());
-  return exit_for(e.kind);
+// The job of `o` and the frames it renders (its --frames, else the shot), the model loaded.
+Expected<std::pair<scenes::CommandJob, scenes::JobPlan>> shot_of(const RenderOptions& o) {
+  auto command = scenes::resolve_command_job(command_request(o));
+  if (!command) return unexpected(command.error());
+  auto plan = scenes::plan_frame_range(command->job);
+  if (!plan) return unexpected(plan.error());
+  return std::pair{std::move(*command), std::move(*plan)};
 }
 
 void print_submission(const farm::FarmPlan& plan, const farm::Submission& s) {
@@ -104,16 +71,11 @@ void setup_chunks(CLI::App& app, ChunksOptions& o) {
 
 int run_chunks(ChunksOptions& o) {
   o.render.verb = "chunks";
-  CommandJob command;
-  if (int code = make_job(o.render, command); code != kExitOk) return code;
-  scenes::JobPlan plan;
-  if (int code = shot_of(o.render, command, plan); code != kExitOk) return code;
-  const scenes::FrameRange frames = plan.frames;
+  auto shot = shot_of(o.render);
+  if (!shot) return report_error("chunks", shot.error());
+  const scenes::FrameRange frames = shot->second.frames;
   auto chunks = farm::make_chunks(frames, o.chunk);
-  if (!chunks) {
-    std::fprintf(stderr, "xanim chunks: %s\n", chunks.error().message.c_str());
-    return kExitUsage;
-  }
+  if (!chunks) return report_error("chunks", chunks.error());
   const std::string text =
       o.json ? farm::chunks_json(frames, o.chunk, *chunks) : farm::chunks_text(*chunks);
   std::fputs(text.c_str(), stdout);
@@ -180,16 +142,9 @@ void setup_farm(CLI::App& app, FarmSlurmOptions& s, FarmSubmitOptions& sub, Farm
 }
 
 int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
+  const std::string verb = "farm slurm";
   // The tasks' flags, the shot's and the assembly's, sorted out of the raw render flags.
-  std::vector<std::string> task_args, shot_args, assemble_args;
-  for (std::size_t i = 0; i < o.raw.size(); ++i) {
-    const auto [flag, inline_value] = split_flag(o.raw[i]);
-    std::vector<std::string>* to = &task_args;
-    if (in(flag, kShotFlags)) to = &shot_args;
-    if (in(flag, kAssemblyFlags)) to = &assemble_args;
-    to->push_back(o.raw[i]);
-    if (to != &task_args && !inline_value && i + 1 < o.raw.size()) to->push_back(o.raw[++i]);
-  }
+  const farm::RenderArgs sorted = farm::sort_render_args(o.raw);
   // The whole command line must be one `xanim render` would take. The input is made absolute
   // as the tasks get it, so that the job's frame identity is theirs.
   std::error_code ec;
@@ -197,16 +152,18 @@ int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
   std::vector<std::string> all = {input};
   all.insert(all.end(), o.raw.begin(), o.raw.end());
   RenderOptions checked;
-  if (int code = parse_render_args("farm slurm", all, checked); code != kExitOk) return code;
-  CommandJob command;
-  if (int code = make_job(checked, command); code != kExitOk) return code;
-  scenes::JobPlan shot;
-  if (int code = shot_of(checked, command, shot); code != kExitOk) return code;
+  if (auto parsed = parse_render_args(verb, all, checked); !parsed) {
+    return report_error(verb, parsed.error());
+  }
+  auto job_and_shot = shot_of(checked);
+  if (!job_and_shot) return report_error(verb, job_and_shot.error());
+  const scenes::CommandJob& command = job_and_shot->first;
+  const scenes::JobPlan& shot = job_and_shot->second;
 
   farm::FarmRequest request;
   request.xanim = xanim_binary;
   request.input = input;
-  request.render_args = task_args;
+  request.render_args = sorted.task;
   request.out = command.job.output.pattern;
   request.frames = shot.frames;
   request.chunk_size = o.chunk;
@@ -218,25 +175,22 @@ int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
   request.account = o.account;
   request.qos = o.qos;
   request.sbatch_args = o.sbatch_args;
-  request.assemble_args = assemble_args;
+  request.assemble_args = sorted.assembly;
   request.frame_identity = scenes::frame_identity(command.job, shot);
   request.farm_dir = o.write_only;
   auto plan = farm::plan_farm(std::move(request));
-  if (!plan) {
-    std::fprintf(stderr, "xanim farm slurm: %s\n", plan.error().message.c_str());
-    return kExitUsage;
-  }
+  if (!plan) return report_error(verb, plan.error());
   // More chunks than the cluster takes are refused before anything is written or submitted.
   const farm::SlurmTools tools;
   if (auto limit = farm::query_max_array_size(tools); limit) {
     if (auto fits = farm::check_array_size(*plan, *limit); !fits) {
-      return fail("farm slurm", fits.error());
+      return report_error(verb, fits.error());
     }
   } else if (o.dry_run || !o.write_only.empty()) {
     std::fprintf(stderr,
                  "xanim farm slurm: note: the %zu array tasks were not checked against the "
                  "cluster's MaxArraySize (%s)\n",
-                 plan->chunks.size(), limit.error().message.c_str());
+                 plan->chunks.size(), to_string(limit.error()).c_str());
   }
   if (o.dry_run) {
     std::printf("# %s\n%s\n# %s\n%s", plan->render_script_path().c_str(),
@@ -245,7 +199,7 @@ int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
     return kExitOk;
   }
   auto state = farm::write_farm_files(*plan);
-  if (!state) return fail("farm slurm", state.error());
+  if (!state) return report_error(verb, state.error());
   if (!o.write_only.empty()) {
     const std::vector<std::string> commands = farm::sbatch_commands(*plan);
     std::printf(
@@ -264,24 +218,24 @@ int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
     return kExitOk;
   }
   auto submitted = farm::submit_farm(*state, tools);
-  if (!submitted) return fail("farm slurm", submitted.error());
+  if (!submitted) return report_error(verb, submitted.error());
   print_submission(*plan, *submitted);
   return kExitOk;
 }
 
 int run_farm_submit(const FarmSubmitOptions& o) {
   auto state = farm::load_farm(o.folder);
-  if (!state) return fail("farm submit", state.error());
+  if (!state) return report_error("farm submit", state.error());
   const farm::SlurmTools tools;
   auto submitted = farm::submit_farm(*state, tools);
-  if (!submitted) return fail("farm submit", submitted.error());
+  if (!submitted) return report_error("farm submit", submitted.error());
   print_submission(state->plan, *submitted);
   return kExitOk;
 }
 
 int run_farm_status(const FarmStatusOptions& o) {
   auto state = farm::load_farm(o.out_dir);
-  if (!state) return fail("farm status", state.error());
+  if (!state) return report_error("farm status", state.error());
   const farm::SlurmTools tools;
   const farm::FarmStatus status = farm::farm_status(*state, &tools);
   const std::string report =
@@ -289,7 +243,7 @@ int run_farm_status(const FarmStatusOptions& o) {
   std::fputs(report.c_str(), stdout);
   if (o.resubmit) {
     auto again = farm::resubmit_failed(*state, status, tools);
-    if (!again) return fail("farm status", again.error());
+    if (!again) return report_error("farm status", again.error());
     std::printf("resubmitted %zu chunks as job %s; assembly job %s\n", again->chunks.size(),
                 again->render_job.c_str(), again->assemble_job.c_str());
   }
@@ -331,32 +285,18 @@ void setup_assemble(CLI::App& app, AssembleOptions& o) {
 int run_assemble(AssembleOptions& o) {
   auto state = farm::load_farm(o.out_dir);
   if (!state) {
-    std::fprintf(stderr,
-                 "xanim assemble: %s (assemble works on a farm job's folder; for a render "
-                 "on one machine, run the same `xanim render` again with --skip-existing)\n",
-                 to_string(state.error()).c_str());
-    return kExitInput;
+    Error e = std::move(state).error();
+    e.message +=
+        " (assemble works on a farm job's folder; for a render on one machine, run the "
+        "same `xanim render` again with --skip-existing)";
+    e.kind = ErrorKind::input;
+    return report_error("assemble", e);
   }
   const farm::FarmRequest& request = state->plan.request;
   // Every frame first, so a damaged file or another job's frame is named before anything is
   // written.
-  std::vector<std::string> problems;
-  for (const farm::FrameCheck& f : farm::check_frames(state->plan)) {
-    if (f.state != farm::FrameState::complete) {
-      problems.push_back("frame " + std::to_string(f.frame) + " (" + f.path + "): " +
-                         farm::to_string(f.state) + (f.problem.empty() ? "" : ", " + f.problem));
-    }
-  }
-  if (!problems.empty()) {
-    std::fprintf(stderr, "xanim assemble: %zu of %ld frames are not complete EXRs of this job:\n",
-                 problems.size(), request.frames.count());
-    for (std::size_t i = 0; i < problems.size() && i < 20; ++i) {
-      std::fprintf(stderr, "  %s\n", problems[i].c_str());
-    }
-    if (problems.size() > 20) std::fprintf(stderr, "  ... and %zu more\n", problems.size() - 20);
-    std::fprintf(stderr, "render them first (xanim farm status %s --resubmit)\n",
-                 o.out_dir.c_str());
-    return kExitInput;
+  if (auto whole = farm::check_assembly(*state, o.out_dir); !whole) {
+    return report_error("assemble", whole.error());
   }
   // The render of the whole shot as the tasks ran it, turned into an assembly: every frame is
   // read back, none rendered.
@@ -366,7 +306,9 @@ int run_assemble(AssembleOptions& o) {
               {"--out", request.out, "--frames",
                std::to_string(request.frames.first) + "-" + std::to_string(request.frames.last)});
   RenderOptions r;
-  if (int code = parse_render_args("assemble", args, r); code != kExitOk) return code;
+  if (auto parsed = parse_render_args("assemble", args, r); !parsed) {
+    return report_error("assemble", parsed.error());
+  }
   r.flags.previews = o.outputs.flags.previews;
   r.contact_sheet = o.outputs.contact_sheet;
   r.sheet = o.outputs.sheet;

@@ -28,7 +28,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "app/render_command.h"
+#include "app/render_flags.h"
 
 namespace xanim::app {
 

@@ -9,6 +9,7 @@
 #include "anim/xfile/info.h"
 #include "anim/xfile/loader.h"
 #include "app/cli_parse.h"
+#include "app/error_report.h"
 #include "app/exit_codes.h"
 #include "scenes/file/up_axis.h"
 
@@ -108,15 +109,11 @@ int run_info(const InfoOptions& o) {
   load.ticks_per_second = o.ticks_per_second;
   load.texture_paths.assign(o.texture_paths.begin(), o.texture_paths.end());
   auto model = load_file(o.file, load);
-  if (!model) {
-    std::fprintf(stderr, "xanim info: %s\n", model.error().message.c_str());
-    return kExitInput;
-  }
+  if (!model) return report_error("info", model.error());
   if (auto added =
           add_animation_files(*model, animation_files(o.anim_files, o.allow_unbound), load);
       !added) {
-    std::fprintf(stderr, "xanim info: %s\n", added.error().message.c_str());
-    return kExitInput;
+    return report_error("info", added.error());
   }
   const InfoReport report = make_info(*model);
   if (!o.json) {
@@ -124,10 +121,7 @@ int run_info(const InfoOptions& o) {
     return kExitOk;
   }
   auto json = info_to_json(report);
-  if (!json) {
-    std::fprintf(stderr, "xanim info: %s\n", json.error().message.c_str());
-    return kExitInput;
-  }
+  if (!json) return report_error("info", json.error());
   std::printf("%s\n", json->c_str());
   return kExitOk;
 }

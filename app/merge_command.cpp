@@ -9,6 +9,7 @@
 #include "anim/xfile/animation_files.h"
 #include "anim/xfile/loader.h"
 #include "app/cli_parse.h"
+#include "app/error_report.h"
 #include "app/exit_codes.h"
 
 namespace xanim::app {
@@ -92,11 +93,10 @@ int run_merge(const MergeOptions& o) {
       }
     }
     if (target == nullptr) {
-      std::fprintf(stderr,
-                   "xanim merge: --ticks-per-second %s: %s is neither the model nor one of the "
-                   "animation files as given\n",
-                   text.c_str(), ft->file.c_str());
-      return kExitUsage;
+      return report_error("merge", Error("--ticks-per-second " + text + ": " + ft->file +
+                                             " is neither the model nor one of the animation "
+                                             "files as given",
+                                         ErrorKind::usage));
     }
     *target = ft->ticks_per_second;
   }
@@ -107,13 +107,8 @@ int run_merge(const MergeOptions& o) {
   for (const AnimationFileSummary& summary : merged.animation_files) {
     std::fprintf(stderr, "xanim merge: %s\n", summary_line(summary, merged.source_name).c_str());
   }
-  for (const Warning& w : merged.warnings) {
-    std::fprintf(stderr, "xanim merge: warning: %s\n", w.message.c_str());
-  }
-  if (!bytes) {
-    std::fprintf(stderr, "xanim merge: %s\n", bytes.error().message.c_str());
-    return exit_for(bytes.error().kind);
-  }
+  for (const Warning& w : merged.warnings) print_warning("merge", w.message);
+  if (!bytes) return report_error("merge", bytes.error());
   std::printf("%s + %zu animation files: %zu animation sets -> %s (%zu bytes)\n", o.model.c_str(),
               clips.size(), merged.animation_sets.size(), o.out.c_str(), *bytes);
   for (std::size_t s = 0; s < merged.animation_sets.size(); ++s) {

@@ -11,6 +11,7 @@
 #include "anim/xfile/split.h"
 #include "anim/xfile/writer.h"
 #include "app/cli_parse.h"
+#include "app/error_report.h"
 #include "app/exit_codes.h"
 
 namespace xanim::app {
@@ -93,24 +94,18 @@ int run_split(const SplitOptions& o) {
   for (const std::string& text : o.ranges) {
     std::string why;
     auto r = parse_range(text, &why);
-    if (!r) {
-      std::fprintf(stderr, "xanim split: %s\n", why.c_str());
-      return kExitUsage;
-    }
+    if (!r) return report_error("split", Error(why, ErrorKind::usage));
     ranges.push_back(*r);
   }
   LoadOptions load;
   load.ticks_per_second = o.ticks_per_second;
   load.texture_paths.assign(o.texture_paths.begin(), o.texture_paths.end());
   auto model = load_file(o.file, load);
-  if (!model) {
-    std::fprintf(stderr, "xanim split: %s\n", model.error().message.c_str());
-    return kExitInput;
-  }
+  if (!model) return report_error("split", model.error());
   Model& m = *model;
+  const FileLocation file{o.file};
   if (m.animation_sets.empty()) {
-    std::fprintf(stderr, "xanim split: %s: the file has no animation sets\n", o.file.c_str());
-    return kExitInput;
+    return report_error("split", Error("the file has no animation sets", file));
   }
   std::size_t index = 0;
   if (o.set) {
@@ -122,30 +117,27 @@ int run_split(const SplitOptions& o) {
       }
     }
     if (index == m.animation_sets.size()) {
-      std::fprintf(stderr, "xanim split: %s: %s\n", o.file.c_str(),
-                   anim::no_set_named(*o.set, m.animation_sets).c_str());
-      return kExitInput;
+      return report_error("split", Error(anim::no_set_named(*o.set, m.animation_sets), file));
     }
   } else if (m.animation_sets.size() > 1) {
-    std::fprintf(stderr, "xanim split: %s has %zu animation sets (%s): choose one with --set\n",
-                 o.file.c_str(), m.animation_sets.size(), set_list(m).c_str());
-    return kExitUsage;
+    return report_error("split",
+                        Error(o.file + " has " + std::to_string(m.animation_sets.size()) +
+                                  " animation sets (" + set_list(m) + "): choose one with --set",
+                              ErrorKind::usage));
   }
   const double period_s = m.animation_sets[index]->period_s();
   auto added = split_model_set(m, index, ranges, o.keep_source);
   if (!added) {
-    std::fprintf(stderr, "xanim split: %s: %s\n", o.file.c_str(), added.error().message.c_str());
-    return kExitInput;
+    return report_error("split", Error(to_string(added.error()), file, ErrorKind::input));
   }
   std::vector<Warning> lacks;
   auto bytes = save_text_file(m, o.out, &lacks);
   if (!bytes) {
-    std::fprintf(stderr, "xanim split: %s\n", bytes.error().message.c_str());
-    return kExitOutput;
+    Error e = std::move(bytes).error();
+    e.kind = ErrorKind::output;
+    return report_error("split", e);
   }
-  for (const Warning& w : lacks) {
-    std::fprintf(stderr, "xanim split: warning: %s\n", w.message.c_str());
-  }
+  for (const Warning& w : lacks) print_warning("split", w.message);
   std::printf("%s: split a %.6g s set into %zu sets -> %s (%zu bytes)\n", o.file.c_str(), period_s,
               *added, o.out.c_str(), *bytes);
   for (const SplitRange& r : ranges) {

@@ -2,6 +2,7 @@
 #include "app/timeline_command.h"
 
 #include "app/cli_parse.h"
+#include "app/error_report.h"
 #include "app/exit_codes.h"
 #include "scenes/file/frame_loop.h"
 #include "scenes/file/scene_file.h"
@@ -15,10 +16,6 @@
 namespace xanim::app {
 
 namespace {
-
-bool is_scene_file(const std::string& path) {
-  return path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
-}
 
 void print_table(const scenes::Timeline& tl) {
   std::printf("%6s %9s %9s %6s  %s\n", "frame", "time_s", "global_s", "blend",
@@ -90,40 +87,28 @@ int run_timeline(const TimelineOptions& o) {
   // After the scene's (or the model's own) set-up, and refused with a scene that has "tracks"
   // (scene_setup.h's check_scene_overrides): the rule render follows.
   overrides.set = o.set;
-  xanim::Expected<scenes::PreparedScene> prepared = xanim::unexpected(xanim::Error{"no input"});
-  if (is_scene_file(o.input)) {
-    auto spec = scenes::load_scene_file(o.input);
-    if (!spec) {
-      std::cerr << "xanim timeline: " << spec.error().message << "\n";
-      return kExitInput;
-    }
-    prepared = scenes::prepare_scene(std::move(*spec), overrides);
-  } else {
-    prepared = scenes::prepare_model(o.input, overrides);
-  }
-  if (!prepared) {
-    // A flag the scene refuses (scene_setup.h's check_scene_overrides) is a usage error.
-    std::cerr << "xanim timeline: " << prepared.error().message << "\n";
-    return exit_for(prepared.error().kind);
-  }
+  // A flag the scene refuses (scene_setup.h's check_scene_overrides) is a usage error.
+  auto prepared = scenes::prepare_input(o.input, overrides);
+  if (!prepared) return report_error("timeline", prepared.error());
   // What the animation files' binding found (unbound animations, a defaulted rate, ignored
   // frames): on stderr, so the table, JSON and CSV on stdout stay as they are.
   const auto& warnings = prepared->model.warnings;
   for (std::size_t i = prepared->animation_file_warnings_begin; i < warnings.size(); ++i) {
-    std::cerr << "xanim timeline: warning: " << warnings[i].message << "\n";
+    print_warning("timeline", warnings[i].message);
   }
   auto timeline = scenes::record_timeline(*prepared, o.outputs);
   if (!timeline) {
-    std::cerr << "xanim timeline: " << timeline.error().message << "\n";
-    return kExitFailed;
+    Error e = std::move(timeline).error();
+    e.kind = ErrorKind::runtime;  // the scene was good: playing it failed
+    return report_error("timeline", e);
   }
   if (o.plot) {
     std::ofstream svg(*o.plot, std::ios::binary);
     svg << scenes::timeline_svg(*timeline);
     svg.close();
     if (!svg) {
-      std::cerr << "xanim timeline: " << *o.plot << ": cannot write the plot\n";
-      return kExitOutput;
+      return report_error("timeline",
+                          Error("cannot write the plot", FileLocation{*o.plot}, ErrorKind::output));
     }
   }
   if (o.json) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `xanim render` and the verbs built on its flags (page, check, chunks, farm, timeline) run as a
-// user runs them, for what app/render_command.cpp decides or prints: how the flags meet a scene
+// user runs them, for what they decide (scenes/pipeline/command_job.h) or print
+// (app/render_command.cpp, app/progress.cpp): how the flags meet a scene
 // file (scenes/pipeline/scene_render.h), the plan line, the up-axis note, what is checked before
 // the first frame, a model with nothing to render, the outputs' default names. Fixtures are .X
 // text the tests write (pipeline_test_util.h); images are 8x8 at 1 sample.
