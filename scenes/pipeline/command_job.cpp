@@ -104,8 +104,11 @@ Expected<PageSummary> write_page_of(CommandJob& command, const JobSummary& summa
   input.outputs = request.page_outputs;
   auto written = write_page(input, request.page);
   if (!written) {
-    return unexpected(as_kind(std::move(written).error().with_context("page: " + request.page),
-                              ErrorKind::output));
+    // The page writer names the file or folder it could not write, as the error's place.
+    Error e = std::move(written).error();
+    e = e.where.empty() ? std::move(e).with_context("page: " + request.page)
+                        : std::move(e).with_context("page");
+    return unexpected(as_kind(std::move(e), ErrorKind::output));
   }
   return written;
 }

@@ -94,8 +94,9 @@ struct CommandFiles {
 // states recorded on command.page_scene with the job's frame loop and range, so the page shows
 // exactly what `xanim timeline --json` prints for those frames; the model's tables from the file
 // loaded as the render loaded it; the frames' PNGs; the MP4 preview if there is one, else the
-// GIF). Output errors for files that cannot be written ("contact sheet: …", "page: DIR: …"),
-// input errors for a page whose model can no longer be read ("page: …").
+// GIF). Output errors for files that cannot be written ("contact sheet: …", "page: …", with
+// the file or folder as their place), input errors for a page whose model can no longer be read
+// ("page: …").
 Expected<CommandFiles> finish_command_job(CommandJob& command, const JobSummary& summary,
                                           bool timeline_file = true);
 

@@ -1,3 +1,8 @@
+# The CLI's one error report (app/error_report.h), as a unit: it needs only base/.
+add_executable(xanim_app_tests error_report_test.cpp ${PROJECT_SOURCE_DIR}/app/error_report.cpp)
+target_link_libraries(xanim_app_tests PRIVATE xanim::base GTest::gtest_main xanim_warnings)
+gtest_discover_tests(xanim_app_tests PROPERTIES LABELS "app" DISCOVERY_TIMEOUT 60)
+
 # Tests of the `xanim` binary itself (exit codes, messages, files), run as a subprocess.
 if(TARGET xanim AND TARGET xanim_xfile)
   find_package(OpenEXR REQUIRED)

@@ -1,10 +1,16 @@
-# Tests of scenes/check/: JUnit XML (checked with xmllint), the controller-state comparison and
-# check.json (its command lines read back by bash).
-# The comparison of images is tests/render/image_compare_test.cpp's; the whole check and the
-# README's CI recipe are tests/app/cli_test.cpp's (CliCheck).
-add_executable(xanim_check_tests check_json_test.cpp junit_test.cpp state_compare_test.cpp)
+# Tests of scenes/check/: JUnit XML (checked with xmllint), the controller-state comparison,
+# check.json (its command lines read back by bash) and the check as a whole (check_run, on
+# models the pipeline tests' helpers write).
+# The comparison of images is tests/render/image_compare_test.cpp's; the check as a user runs it
+# and the README's CI recipe are tests/app/cli_test.cpp's (CliCheck).
+find_package(OpenEXR REQUIRED)
+add_executable(xanim_check_tests check_json_test.cpp check_run_test.cpp junit_test.cpp
+  state_compare_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/scenes/pipeline/pipeline_test_util.cpp
+  ${PROJECT_SOURCE_DIR}/tests/scenes/pipeline/pipeline_test_util.h)
+target_include_directories(xanim_check_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/scenes/pipeline)
 target_link_libraries(xanim_check_tests PRIVATE xanim::check xanim::scene_file xanim::test_support
-                      GTest::gtest_main xanim_warnings)
+                      OpenEXR::OpenEXR GTest::gtest_main xanim_warnings)
 gtest_discover_tests(xanim_check_tests PROPERTIES LABELS "scenes" DISCOVERY_TIMEOUT 60)
 
 # The HTML report in headless Chromium (Debian's `chromium`, installed by scripts/bootstrap.sh),

@@ -653,5 +653,20 @@ TEST(FarmFiles, LoadErrorsNameTheFileAndField) {
             name + ": submissions[0].chunks is missing");
 }
 
+// `farm slurm`'s render flags by who takes them: the shot's and the assembly's each with its
+// value (the next word, or after '='), every other flag the tasks', in order.
+TEST(FarmJob, RenderFlagsAreSortedByWhoTakesThem) {
+  const RenderArgs sorted = sort_render_args(
+      {"--size", "8x8", "--frames", "0-9", "--preview=a.mp4", "--aovs", "--out", "o/f.####.exr",
+       "--contact-sheet", "s.png", "--duration=2", "--tiles", "4", "--spp", "1", "--page"});
+  EXPECT_EQ(sorted.task, (std::vector<std::string>{"--size", "8x8", "--aovs", "--spp", "1"}));
+  EXPECT_EQ(sorted.shot,
+            (std::vector<std::string>{"--frames", "0-9", "--out", "o/f.####.exr", "--duration=2"}));
+  // A last flag without its value stays alone (the render flags' parser refuses it first).
+  EXPECT_EQ(sorted.assembly, (std::vector<std::string>{"--preview=a.mp4", "--contact-sheet",
+                                                       "s.png", "--tiles", "4", "--page"}));
+  EXPECT_TRUE(sort_render_args({}).task.empty());
+}
+
 }  // namespace
 }  // namespace xanim::farm

@@ -315,5 +315,36 @@ TEST(FarmStatus, StateNames) {
   EXPECT_STREQ(to_string(ChunkState::missing), "missing");
 }
 
+std::filesystem::path dir_of(const std::string& path) {
+  return std::filesystem::path(path).parent_path();
+}
+
+// An assembly reads every frame: all 24 must be whole frames of this job. Frames 0-22 are
+// written, frame 23 is missing, then 21 is cut short and 0-20 too ("... and N more").
+TEST(FarmStatus, AnAssemblyNeedsEveryFrameWhole) {
+  Shot shot;
+  fs::create_directories(dir_of(shot.state.plan.frame_path(0)));
+  for (long f = 0; f <= 22; ++f)
+    write_frame(shot.state.plan.frame_path(f), 4, 4, static_cast<int>(f));
+  auto one = check_assembly(shot.state, "OUT");
+  ASSERT_FALSE(one);
+  EXPECT_EQ(one.error().kind, ErrorKind::input);
+  EXPECT_EQ(one.error().message, "1 of 24 frames are not complete EXRs of this job:\n  frame 23 (" +
+                                     shot.state.plan.frame_path(23) +
+                                     "): missing\nrender them first (xanim farm status OUT "
+                                     "--resubmit)");
+  for (long f = 0; f <= 21; ++f) test::write_file(shot.state.plan.frame_path(f), "cut");
+  auto many = check_assembly(shot.state, "OUT");
+  ASSERT_FALSE(many);
+  const std::string& m = many.error().message;
+  EXPECT_EQ(m.rfind("23 of 24 frames are not complete EXRs of this job:\n  frame 0 (", 0), 0u) << m;
+  EXPECT_EQ(std::count(m.begin(), m.end(), '\n'), 22);  // 20 frames, the rest counted, the hint
+  EXPECT_NE(m.find("\n  ... and 3 more\nrender them first"), std::string::npos) << m;
+
+  for (long f = 0; f <= 23; ++f)
+    write_frame(shot.state.plan.frame_path(f), 4, 4, static_cast<int>(f));
+  EXPECT_TRUE(check_assembly(shot.state, "OUT"));
+}
+
 }  // namespace
 }  // namespace xanim::farm

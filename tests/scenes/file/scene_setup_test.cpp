@@ -229,6 +229,34 @@ TEST(PrepareScene, AnimationFilesAddSetsWithTheirRates) {
     EXPECT_EQ(w.message.find("4800"), std::string::npos);
 }
 
+// A verb's input (prepare_input): a name ending in ".json" is a scene file, set up as the file
+// says; anything else is a bare model with its own controller. A scene file's errors are its own.
+TEST(PrepareInput, ASceneFileByItsNameElseAModel) {
+  TempDir dir;
+  dir.write("model.x", kTwoSetModel);
+  dir.write("s.json", R"({"model": "model.x", "tracks": [{"track": 0, "set": "Slide"}]})");
+  auto scene = prepare_input(dir.path() / "s.json");
+  ASSERT_TRUE(scene) << scene.error().message;
+  EXPECT_EQ(scene->spec.file, dir.path() / "s.json");
+  EXPECT_EQ(scene->controller().track_animation_set(0)->name(), "Slide");
+  auto model = prepare_input(dir.path() / "model.x");
+  ASSERT_TRUE(model) << model.error().message;
+  EXPECT_EQ(model->spec.file, dir.path() / "model.x");
+  EXPECT_EQ(model->spec.model, dir.path() / "model.x");
+  // The same overrides reach both (a scene with "tracks" refuses --set: a usage error).
+  SceneOverrides set;
+  set.set = "Back";
+  EXPECT_EQ(prepare_input(dir.path() / "model.x", set)->controller().track_animation_set(0)->name(),
+            "Back");
+  auto refused = prepare_input(dir.path() / "s.json", set);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().kind, ErrorKind::usage);
+  auto missing = prepare_input(dir.path() / "none.json");
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error().kind, ErrorKind::input);
+  EXPECT_NE(to_string(missing.error()).find("none.json"), std::string::npos);
+}
+
 // --set (select_set): the set alone on track 0; an unnamed set is selected as `info` prints it,
 // "(unnamed)", or as ""; an unknown name lists the sets the way info does.
 //   model.x + an unnamed set:  Slide (10 s), Back (10 s), (unnamed) (2 s: Lid 1 → 2 over 20 ticks)

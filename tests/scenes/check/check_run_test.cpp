@@ -1,0 +1,220 @@
+// SPDX-License-Identifier: MIT
+// The check as a whole (scenes/check/check_run.h), without a process: an update writes the
+// references, timeline.json and check.json; a check of them passes; missing references make
+// frames unusable, a changed picture a regression, an extra reference frame of a whole-shot
+// check an error row; a check never renders into the references; the observer hears the notes,
+// the rows and a failed render. Frames are 8x8 at 1 sample, two of them.
+#include "scenes/check/check_run.h"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "pipeline_test_util.h"
+#include "scenes/check/check_json.h"
+
+namespace xanim::check {
+namespace {
+
+namespace fs = std::filesystem;
+using test::TempDir;
+
+// A box under a root; Slide moves it along +X over 30 ticks (1 s at 30/s).
+test::XFile sliding_box() {
+  test::XFile f;
+  test::XFrame root{"Root", glm::dmat4(1.0), {}, {}};
+  test::XFrame box{"Box", glm::dmat4(1.0), {test::box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5})}, {}};
+  root.children.push_back(box);
+  f.frames.push_back(root);
+  test::XAnimationSet set{"Slide", 30.0, {}};
+  set.animations.push_back({"Box", {}, {{0, {-1, 0, 0}}, {30, {1, 0, 0}}}, {}});
+  f.sets.push_back(set);
+  return f;
+}
+
+// Records what a command line would show.
+struct Recorder final : CheckObserver {
+  void on_warning(const std::string& message) override { warnings.push_back(message); }
+  void on_note(const std::string& note) override { notes.push_back(note); }
+  void on_job_failed() override { job_failed = true; }
+  void on_row(const ReportRow& row) override { rows.push_back({row.frame, row.outcome}); }
+  std::vector<std::string> warnings, notes;
+  std::vector<std::pair<long, Outcome>> rows;
+  bool job_failed = false;
+};
+
+class CheckRun : public ::testing::Test {
+ protected:
+  void SetUp() override { test::write(dir.path() / "m.x", sliding_box()); }
+
+  // The job of m.x, frames `first`-`last`, into the check's default place.
+  scenes::CommandJob job(long first = 0, long last = 1,
+                         const std::function<void(scenes::JobOverrides&)>& more = {}) {
+    scenes::CommandRequest r;
+    r.input = dir / "m.x";
+    r.flags.width = 8;
+    r.flags.height = 8;
+    r.flags.spp = 1;
+    r.flags.frames = scenes::FrameRange{first, last};
+    if (more) more(r.flags);
+    auto command = scenes::resolve_command_job(r);
+    EXPECT_TRUE(command) << to_string(command.error());
+    return std::move(*command);
+  }
+
+  CheckRequest request(bool update) const {
+    CheckRequest r;
+    r.refs = dir / "refs";
+    r.report_dir = dir / "report";
+    r.update = update;
+    r.range_given = true;
+    r.recorded_flags = {{"frames", {"0-1"}, {}}, {"size", {"8x8"}, {}}, {"spp", {"1"}, {}}};
+    r.update_command = "xanim check m.x --refs refs --update";
+    return r;
+  }
+
+  // Makes the references of frames first-last.
+  void update(long first = 0, long last = 1) {
+    scenes::CommandJob command = job(first, last);
+    auto made = run_check(request(true), command);
+    ASSERT_TRUE(made) << to_string(made.error());
+  }
+
+  TempDir dir;
+};
+
+TEST_F(CheckRun, AnUpdateWritesTheReferencesTheirTimelineAndCheckJson) {
+  scenes::CommandJob command = job();
+  Recorder seen;
+  auto made = run_check(request(true), command, &seen);
+  ASSERT_TRUE(made) << to_string(made.error());
+  EXPECT_EQ(made->frames, 2);
+  EXPECT_EQ(made->removed, 0);
+  EXPECT_EQ(made->report, (dir.path() / "report" / "report.html").string());
+  EXPECT_TRUE(fs::is_regular_file(made->report));
+  EXPECT_TRUE(seen.rows.empty());  // an update decides no verdicts
+  for (const char* name : {"m.0000.exr", "m.0001.exr", "timeline.json", "check.json"}) {
+    EXPECT_TRUE(fs::is_regular_file(dir.path() / "refs" / name)) << name;
+  }
+  // The fresh frames were rendered into the report's folder, not into the references.
+  EXPECT_TRUE(fs::is_regular_file(dir.path() / "report" / "frames" / "m.0000.exr"));
+  auto stored = read_check_json(dir.path() / "refs" / "check.json");
+  ASSERT_TRUE(stored && *stored) << (stored ? "none" : to_string(stored.error()));
+  EXPECT_EQ((*stored)->files, "m.####.exr");
+  EXPECT_EQ((*stored)->frames, (std::vector<long>{0, 1}));
+  EXPECT_EQ((*stored)->width, 8);
+  EXPECT_EQ((*stored)->spp, 1);
+  EXPECT_EQ((*stored)->command, "xanim check m.x --refs refs --update");
+  ASSERT_EQ((*stored)->flags.size(), 3u);
+  EXPECT_EQ((*stored)->flags[0].name, "frames");
+}
+
+TEST_F(CheckRun, ACheckOfItsOwnReferencesPasses) {
+  update();
+  scenes::CommandJob command = job();
+  Recorder seen;
+  CheckRequest r = request(false);
+  auto stored = read_check_json(dir.path() / "refs" / "check.json");  // as the CLI reads it
+  ASSERT_TRUE(stored && *stored);
+  r.stored = **stored;
+  r.junit = dir / "check.xml";
+  auto checked = run_check(r, command, &seen);
+  ASSERT_TRUE(checked) << to_string(checked.error());
+  EXPECT_EQ(checked->frames, 2);
+  EXPECT_EQ(checked->failing, 0);
+  EXPECT_FALSE(checked->regression);
+  EXPECT_FALSE(checked->unusable);
+  // The state agrees: no row for it; one row per frame, in order.
+  EXPECT_EQ(seen.rows, (std::vector<std::pair<long, Outcome>>{{0, Outcome::ok}, {1, Outcome::ok}}));
+  EXPECT_TRUE(seen.notes.empty());
+  EXPECT_TRUE(fs::is_regular_file(r.junit));
+
+  // Without its check.json, the same check says that the flags given are all the settings.
+  scenes::CommandJob again = job();
+  Recorder unsure;
+  auto without = run_check(request(false), again, &unsure);
+  ASSERT_TRUE(without) << to_string(without.error());
+  EXPECT_EQ(without->failing, 0);
+  ASSERT_EQ(unsure.notes.size(), 1u);
+  EXPECT_NE(unsure.notes[0].find("has no check.json"), std::string::npos) << unsure.notes[0];
+}
+
+TEST_F(CheckRun, MissingReferencesMakeFramesUnusableNotRegressions) {
+  scenes::CommandJob command = job();
+  Recorder seen;
+  auto checked = run_check(request(false), command, &seen);
+  ASSERT_TRUE(checked) << to_string(checked.error());
+  EXPECT_FALSE(checked->regression);
+  EXPECT_TRUE(checked->unusable);
+  EXPECT_EQ(checked->failing, 3);  // the state's row and both frames
+  ASSERT_EQ(seen.notes.size(), 1u);
+  EXPECT_EQ(seen.notes[0], "the references' folder " + (dir / "refs") +
+                               " does not exist (write it with --update): every frame is "
+                               "reported missing");
+  EXPECT_EQ(seen.rows, (std::vector<std::pair<long, Outcome>>{{-1, Outcome::no_reference},
+                                                              {0, Outcome::no_reference},
+                                                              {1, Outcome::no_reference}}));
+}
+
+TEST_F(CheckRun, AChangedPictureIsARegression) {
+  update();
+  // Seen from the side: the same state, other pictures.
+  scenes::CommandJob command = job(0, 1, [](scenes::JobOverrides& f) { f.azimuth_deg = 90; });
+  Recorder seen;
+  auto checked = run_check(request(false), command, &seen);
+  ASSERT_TRUE(checked) << to_string(checked.error());
+  EXPECT_TRUE(checked->regression);
+  EXPECT_FALSE(checked->unusable);
+  EXPECT_GE(checked->failing, 1);
+}
+
+TEST_F(CheckRun, AWholeShotCheckReportsReferenceFramesItDidNotProduce) {
+  update(0, 2);
+  scenes::CommandJob command = job(0, 1);
+  CheckRequest r = request(false);
+  r.range_given = false;  // the frames came from check.json: the whole set
+  Recorder seen;
+  auto checked = run_check(r, command, &seen);
+  ASSERT_TRUE(checked) << to_string(checked.error());
+  EXPECT_TRUE(checked->unusable);
+  ASSERT_FALSE(seen.rows.empty());
+  EXPECT_EQ(seen.rows.back(), (std::pair<long, Outcome>{2, Outcome::extra_reference}));
+
+  // An update of the whole shot removes it.
+  scenes::CommandJob again = job(0, 1);
+  CheckRequest u = request(true);
+  u.range_given = false;
+  auto made = run_check(u, again);
+  ASSERT_TRUE(made) << to_string(made.error());
+  EXPECT_EQ(made->removed, 1);
+  EXPECT_FALSE(fs::exists(dir.path() / "refs" / "m.0002.exr"));
+}
+
+TEST_F(CheckRun, ACheckNeverRendersIntoTheReferences) {
+  fs::create_directories(dir.path() / "refs");
+  scenes::CommandJob command =
+      job(0, 1, [&](scenes::JobOverrides& f) { f.out = dir / "refs/m.####.exr"; });
+  auto refused = run_check(request(false), command);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().kind, ErrorKind::usage);
+  EXPECT_EQ(refused.error().message,
+            "--out " + (dir / "refs/m.####.exr") + " would render into the references' folder " +
+                (dir / "refs") + "; render elsewhere (the default is " + (dir / "report") +
+                "/frames/) and use --update to replace references");
+  EXPECT_FALSE(fs::exists(dir.path() / "refs" / "m.0000.exr"));
+}
+
+TEST_F(CheckRun, AFailedRenderIsTheJobsErrorAndTheObserverHearsOfIt) {
+  scenes::CommandJob command = job(0, 1, [](scenes::JobOverrides& f) { f.set = "Nope"; });
+  Recorder seen;
+  auto failed = run_check(request(false), command, &seen);
+  ASSERT_FALSE(failed);
+  EXPECT_EQ(failed.error().kind, ErrorKind::input);
+  EXPECT_TRUE(seen.job_failed);
+  EXPECT_NE(failed.error().message.find("Slide"), std::string::npos) << failed.error().message;
+}
+
+}  // namespace
+}  // namespace xanim::check
