@@ -12,13 +12,15 @@
 
 #include <gtest/gtest.h>
 
-#include "pipeline_test_util.h"
 #include "scenes/check/check_json.h"
+#include "tests/support/files.h"
+#include "tests/support/xfile_text.h"
 
 namespace xanim::check {
 namespace {
 
 namespace fs = std::filesystem;
+namespace test = test_support;
 using test::TempDir;
 
 // A box under a root; Slide moves it along +X over 30 ticks (1 s at 30/s).
