@@ -31,7 +31,7 @@ class CheckPrinter final : public check::CheckObserver {
     std::printf("check: frames %s (%ld frames)\n", plan.frames_text().c_str(), plan.frame_count());
     std::fflush(stdout);
   }
-  void on_note(const std::string& note) override { print_note(note); }
+  void on_note(const std::string& note) override { print_note("", note); }
   void on_job_failed() override { job_failed = true; }
   void on_row(const check::ReportRow& row) override {
     if (row.frame < 0) {  // the controller state of the whole shot
@@ -304,7 +304,7 @@ int run_check(CheckOptions& o) {
       for (std::string& w : check::flag_words(f)) words.push_back(std::move(w));
     }
     if (const std::string text = check::command_line(words); !text.empty()) {
-      print_note("these flags came from " + check_json.string() + ": " + text);
+      print_note("", "these flags came from " + check_json.string() + ": " + text);
     }
   };
 

@@ -3,6 +3,7 @@
 
 #include "anim/controller.h"
 #include "anim/keyframed_set.h"
+#include "app/error_report.h"
 
 #include <cstdio>
 #include <string>
@@ -43,7 +44,12 @@ int run_demo(const DemoOptions& options) {
   const CallbackKey cues[] = {{6.0 * 30, const_cast<char*>(kBounce)},
                               {10.0 * 30, const_cast<char*>(kLand)}};
   auto created = KeyframedAnimationSet::create("BallRoll", 30.0, Playback::loop, 1, cues);
-  if (!created) return 1;
+  if (!created) {
+    // The set above is the program's own: failing to make it is a bug, not bad input.
+    Error e = std::move(created).error();
+    e.kind = ErrorKind::runtime;
+    return report_error("demo", e);
+  }
   auto set = std::move(*created);
   const VectorKey keys[] = {{0.0, Vec3(0, 0, 0)},
                             {6.0 * 30, Vec3(40, 0, 0)},

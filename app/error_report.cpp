@@ -8,7 +8,8 @@
 namespace xanim::app {
 
 std::string error_line(std::string_view verb, const Error& error) {
-  return "xanim " + std::string(verb) + ": " + to_string(error);
+  return (verb.empty() ? std::string("xanim: ") : "xanim " + std::string(verb) + ": ") +
+         to_string(error);
 }
 
 int report_error(std::string_view verb, const Error& error) {
@@ -23,8 +24,9 @@ void print_warning(std::string_view verb, std::string_view message) {
   std::fputs(line.c_str(), stderr);
 }
 
-void print_note(std::string_view message) {
-  const std::string line = "note: " + std::string(message) + "\n";
+void print_note(std::string_view verb, std::string_view message) {
+  const std::string line = (verb.empty() ? std::string() : "xanim " + std::string(verb) + ": ") +
+                           "note: " + std::string(message) + "\n";
   std::fputs(line.c_str(), stderr);
 }
 

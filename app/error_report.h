@@ -13,7 +13,8 @@
 namespace xanim::app {
 
 // "xanim VERB: " + to_string(error) (base/expected.h: "file:line:column: message", with what of
-// the place is known), without a newline. `verb` may be several words ("farm slurm").
+// the place is known), without a newline. `verb` may be several words ("farm slurm"); empty, for
+// an error before any verb (an unknown command), the line starts "xanim: ".
 std::string error_line(std::string_view verb, const Error& error);
 
 // Prints error_line(verb, error) and a newline on stderr; returns exit_for(error.kind).
@@ -22,7 +23,8 @@ int report_error(std::string_view verb, const Error& error);
 // "warning: MESSAGE" on stderr, with "xanim VERB: " first when `verb` is not empty.
 void print_warning(std::string_view verb, std::string_view message);
 
-// "note: MESSAGE" on stderr: advice beside an error or a result, not a failure.
-void print_note(std::string_view message);
+// "note: MESSAGE" on stderr, with "xanim VERB: " first when `verb` is not empty: advice beside
+// an error or a result, not a failure.
+void print_note(std::string_view verb, std::string_view message);
 
 }  // namespace xanim::app

@@ -187,10 +187,9 @@ int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
       return report_error(verb, fits.error());
     }
   } else if (o.dry_run || !o.write_only.empty()) {
-    std::fprintf(stderr,
-                 "xanim farm slurm: note: the %zu array tasks were not checked against the "
-                 "cluster's MaxArraySize (%s)\n",
-                 plan->chunks.size(), to_string(limit.error()).c_str());
+    print_note(verb, "the " + std::to_string(plan->chunks.size()) +
+                         " array tasks were not checked against the cluster's MaxArraySize (" +
+                         to_string(limit.error()) + ")");
   }
   if (o.dry_run) {
     std::printf("# %s\n%s\n# %s\n%s", plan->render_script_path().c_str(),

@@ -3,6 +3,7 @@
 // and a run function; main only dispatches and is the one place that exits. Exit codes:
 // app/exit_codes.h.
 #include "app/demo_command.h"
+#include "app/error_report.h"
 #include "app/exit_codes.h"
 
 #if XANIM_HAVE_XFILE
@@ -79,8 +80,9 @@ int main(int argc, char** argv) {
     if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-') {
       const std::string hint = xanim::app::did_you_mean(app, argv[1]);
       if (!hint.empty()) {
-        std::fprintf(stderr, "xanim: unknown command '%s'%s\n", argv[1], hint.c_str());
-        return xanim::app::kExitUsage;
+        return xanim::app::report_error(
+            "", xanim::Error("unknown command '" + std::string(argv[1]) + "'" + hint,
+                             xanim::ErrorKind::usage));
       }
     }
     return app.exit(e) == 0 ? xanim::app::kExitOk : xanim::app::kExitUsage;

@@ -55,7 +55,7 @@ void Progress::on_plan(const scenes::JobPlan& plan) {
   start_ = Clock::now();
   count_ = plan.frame_count();
   // Advice about a possibly wrong picture, so on stderr even with --quiet, as warnings are.
-  if (!plan.up_axis_note.empty()) print_note(plan.up_axis_note);
+  if (!plan.up_axis_note.empty()) print_note("", plan.up_axis_note);
   if (quiet_) return;
   const std::string turntable = plan.turntable_text();
   std::printf("rendering frames %s (%ld frames), %zu meshes (%zu skinned)%s%s%s%s\n",

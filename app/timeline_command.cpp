@@ -119,7 +119,11 @@ int run_timeline(const TimelineOptions& o) {
     print_table(*timeline);
   }
   std::cout.flush();
-  return std::cout ? kExitOk : kExitOutput;
+  if (!std::cout) {
+    return report_error("timeline",
+                        Error("cannot write to the standard output", ErrorKind::output));
+  }
+  return kExitOk;
 }
 
 }  // namespace xanim::app

@@ -46,6 +46,9 @@ TEST(ErrorReport, ThePlaceComesFirstWithWhatIsKnownOfIt) {
   EXPECT_EQ(error_line("info", Error("bad", FileLocation{"m.x", 0, 7})), "xanim info: m.x: bad");
   // A line in no file (an in-memory text) still says where.
   EXPECT_EQ(error_line("check", Error("bad", FileLocation{"", 3, 2})), "xanim check: 3:2: bad");
+  // Before any verb (an unknown command): "xanim: ".
+  EXPECT_EQ(error_line("", Error("unknown command 'rendr'", ErrorKind::usage)),
+            "xanim: unknown command 'rendr'");
   // The kind is not part of the text; the message is printed as it is (several lines too).
   EXPECT_EQ(error_line("assemble", Error("2 of 3 frames:\n  frame 1\n  frame 2", FileLocation{"o"},
                                          ErrorKind::input)),
@@ -63,11 +66,13 @@ TEST(ErrorReport, WarningsAndNotesAreNotErrors) {
   testing::internal::CaptureStderr();
   print_warning("", "a texture was not found");
   print_warning("merge", "the clip binds nothing");
-  print_note("the bind pose lies on its side");
+  print_note("", "the bind pose lies on its side");
+  print_note("farm slurm", "the array tasks were not checked");
   EXPECT_EQ(testing::internal::GetCapturedStderr(),
             "warning: a texture was not found\n"
             "xanim merge: warning: the clip binds nothing\n"
-            "note: the bind pose lies on its side\n");
+            "note: the bind pose lies on its side\n"
+            "xanim farm slurm: note: the array tasks were not checked\n");
 }
 
 }  // namespace
