@@ -144,7 +144,8 @@ Expected<std::size_t> add_animation_files(Model& model, std::span<const Animatio
     if (file.ticks_per_second) load.ticks_per_second = file.ticks_per_second;
     auto loaded = load_file(file.path, load);
     if (!loaded) {
-      std::string message = std::move(loaded).error().message;
+      // The file's own error, with its place (a scene's "animation_files[0]" goes before it).
+      std::string message = to_string(loaded.error());
       // "walk.x@30" read as walk.x at 30 ticks/s, but the file is "walk.x@30": say how to name it.
       std::error_code ec;
       if (!file.argument.empty() && file.argument != file.path.string() &&
@@ -296,7 +297,11 @@ Expected<std::size_t> merge_and_save(const AnimationFile& model,
   merged = std::move(*loaded);
   std::vector<Warning> lacks;
   auto written = save_text_file(merged, out, &lacks);
-  if (!written) return unexpected(Error(std::move(written).error().message, ErrorKind::output));
+  if (!written) {
+    Error e = std::move(written).error();
+    e.kind = ErrorKind::output;
+    return unexpected(std::move(e));
+  }
   for (Warning& w : lacks) merged.warnings.push_back(std::move(w));
   return written;
 }

@@ -201,25 +201,25 @@ Expected<Model> load_file(const std::filesystem::path& path, const LoadOptions& 
   try {
     std::error_code ec;
     auto size = std::filesystem::file_size(path, ec);
-    if (ec) return unexpected(Error{name + std::string(": cannot open: ") + ec.message()});
+    if (ec) return unexpected(Error("cannot open: " + ec.message(), FileLocation{name}));
     if (size > options.max_file_bytes) {
-      return unexpected(Error{name + std::string(": ") + std::to_string(size) +
-                              " bytes is more than the limit of " +
-                              std::to_string(options.max_file_bytes)});
+      return unexpected(Error(std::to_string(size) + " bytes is more than the limit of " +
+                                  std::to_string(options.max_file_bytes),
+                              FileLocation{name}));
     }
     std::ifstream in(path, std::ios::binary);
-    if (!in) return unexpected(Error{name + ": cannot open for reading"});
+    if (!in) return unexpected(Error("cannot open for reading", FileLocation{name}));
     std::string bytes(static_cast<std::size_t>(size), '\0');
     in.read(bytes.data(), static_cast<std::streamsize>(size));
     if (static_cast<std::uint64_t>(in.gcount()) != size) {
-      return unexpected(Error{name + ": read failed"});
+      return unexpected(Error("read failed", FileLocation{name}));
     }
     const std::filesystem::path folder =
         path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
     return load_bytes(std::move(bytes), std::move(name), options,
                       options.texture_dir ? options.texture_dir : folder);
   } catch (const std::exception& e) {
-    return unexpected(Error{name + std::string(": ") + e.what()});
+    return unexpected(Error(e.what(), FileLocation{name}));
   }
 }
 

@@ -90,12 +90,21 @@ std::string Source::describe(std::size_t offset) const {
 }
 
 Error Source::error_at(std::size_t offset, std::string_view message) const {
+  if (format_.encoding == Encoding::text && format_.compression == Compression::none) {
+    // describe() counted the line and column; they are the error's place, as in a scene file.
+    const std::string at = describe(offset);
+    const std::size_t colon = at.find(':');
+    return Error(std::string(message), FileLocation{display_name_, std::stol(at.substr(0, colon)),
+                                                    std::stol(at.substr(colon + 1))});
+  }
+  // A byte offset, or a line of the decompressed text, is no line and column of the file: it
+  // stays in the message ("b.x:byte 16: ...").
   return Error{display_name_ + std::string(":") + describe(offset) + std::string(": ") +
                std::string(message)};
 }
 
 Error Source::error(std::string_view message) const {
-  return Error{display_name_ + std::string(": ") + std::string(message)};
+  return Error(std::string(message), FileLocation{display_name_});
 }
 
 Expected<Source> open_source(std::string bytes, std::string display_name,
@@ -104,7 +113,7 @@ Expected<Source> open_source(std::string bytes, std::string display_name,
   src.display_name_ = std::move(display_name);
   src.format_.file_bytes = bytes.size();
   auto fail = [&](std::string msg) {
-    return unexpected(Error{src.display_name_ + std::string(": ") + msg});
+    return unexpected(Error(std::move(msg), FileLocation{src.display_name_}));
   };
 
   if (bytes.empty()) return fail("empty file: expected the 16-byte header 'xof 0303txt 0032'");

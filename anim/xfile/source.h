@@ -49,8 +49,12 @@ class Source {
   // "12:5" style text for a data offset: "line 12, column 5" for text encodings, "byte 1234" (or
   // "byte 1234 of the decompressed data") for binary ones.
   std::string describe(std::size_t offset) const;
-  // "<file>: <where>: <message>"
+  // An error at a data offset. Text files: `message` at the file, line and column (to_string:
+  // "<file>:<line>:<column>: <message>"). Binary or compressed ones have no such place: the
+  // message is "<file>:byte 1234: <message>" (or "<file>:12:5 of the decompressed text: …")
+  // and `where` is empty.
   Error error_at(std::size_t offset, std::string_view message) const;
+  // `message` at the file (to_string: "<file>: <message>").
   Error error(std::string_view message) const;
 
  private:

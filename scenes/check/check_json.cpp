@@ -210,7 +210,7 @@ bool contains(const std::map<std::string, std::set<std::string>>& rule, const st
 
 Expected<CheckJson> parse_check_json(std::string_view text, const std::string& file) {
   auto root = scenes::parse_json(text, file);
-  if (!root) return unexpected(Error(root.error().message, ErrorKind::input));
+  if (!root) return unexpected(Error(root.error().message, root.error().where, ErrorKind::input));
   Reader r(file);
   CheckJson out;
   if (!r.expect(*root, "", Kind::object)) return unexpected(r.error());

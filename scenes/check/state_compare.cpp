@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/text_location.h"
+
 namespace xanim::check {
 namespace {
 
@@ -68,15 +70,25 @@ void compare(const json& a, const json& b, const std::string& where, double tole
   if (a != b) differ();
 }
 
-Expected<json> parse_timeline(const std::string& text, const std::string& name) {
-  json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) return unexpected(name + ": not valid JSON");
+// `file` names the reference's file, the errors' place; empty for the fresh timeline, which the
+// message names instead (it is no file of the user's).
+Expected<json> parse_timeline(const std::string& text, const std::string& file) {
+  auto fail = [&](const std::string& what, FileLocation where) {
+    if (file.empty()) return unexpected(Error("the fresh timeline: " + what));
+    return unexpected(Error(what, std::move(where)));
+  };
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    return fail("not valid JSON", location_of_byte(text, e.byte, file));
+  }
   if (!j.is_object() || !j.contains("frames") || !j["frames"].is_array()) {
-    return unexpected(name + ": not a timeline (no \"frames\" array; SCENE-AND-TIMELINE.md)");
+    return fail("not a timeline (no \"frames\" array; SCENE-AND-TIMELINE.md)", {file});
   }
   for (const json& f : j["frames"]) {
     if (!f.is_object() || !f.contains("frame") || !f["frame"].is_number_integer()) {
-      return unexpected(name + ": a frame without a \"frame\" number");
+      return fail("a frame without a \"frame\" number", {file});
     }
   }
   return j;
@@ -87,7 +99,7 @@ Expected<json> parse_timeline(const std::string& text, const std::string& name) 
 Expected<StateComparison> compare_timelines(const std::string& fresh_json,
                                             const std::string& ref_json,
                                             const std::string& ref_name, double tolerance) {
-  auto fresh = parse_timeline(fresh_json, "the fresh timeline");
+  auto fresh = parse_timeline(fresh_json, "");
   if (!fresh) return unexpected(fresh.error());
   auto ref = parse_timeline(ref_json, ref_name);
   if (!ref) return unexpected(ref.error());

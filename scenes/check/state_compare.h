@@ -25,8 +25,9 @@ struct StateComparison {
   std::vector<std::string> global;  // differences of the header (fps, start, schema)
 };
 
-// Both texts are JSON timelines; fails naming `ref_name` (or "the fresh timeline") when one is
-// not valid JSON or not a timeline (no "frames" array of objects with a "frame" number).
+// Both texts are JSON timelines; fails when one is not valid JSON or not a timeline (no "frames"
+// array of objects with a "frame" number), at `ref_name` (its line and column when not valid
+// JSON) or naming "the fresh timeline".
 Expected<StateComparison> compare_timelines(const std::string& fresh_json,
                                             const std::string& ref_json,
                                             const std::string& ref_name, double tolerance);

@@ -12,6 +12,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include "base/text_location.h"
 #include "render/output_file.h"
 #include "scenes/farm/shell.h"
 #include "scenes/pipeline/render_job.h"
@@ -665,8 +666,13 @@ Expected<FarmState> load_farm(const fs::path& folder_or_manifest) {
   }
   std::stringstream buffer;
   buffer << in.rdbuf();
-  Json j = Json::parse(buffer.str(), nullptr, false);
-  if (j.is_discarded()) return unexpected(Error("not valid JSON", FileLocation{name}));
+  const std::string text = buffer.str();
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    return unexpected(Error("not valid JSON", location_of_byte(text, e.byte, name)));
+  }
   auto format = field<std::string>(j, "format", "", name);
   if (!format || *format != kFormat) {
     return unexpected(

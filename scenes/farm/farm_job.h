@@ -168,7 +168,8 @@ Expected<FarmState> write_farm_files(const FarmPlan& plan);
 Expected<void> save_manifest(const FarmState& state);
 
 // Reads a job's record: the farm.json given, DIR/farm.json, or DIR/farm/farm.json (DIR is the
-// farm folder or OUTDIR). Versions 1 and 2 are read; errors name the file and the field.
+// farm folder or OUTDIR). Versions 1 and 2 are read; errors name the file and the field
+// (not valid JSON: at its line and column).
 Expected<FarmState> load_farm(const std::filesystem::path& folder_or_manifest);
 
 // The farm.json that load_farm reads for `folder_or_manifest` (it may not exist).

@@ -40,14 +40,14 @@ class JsonParser {
 
   xanim::Expected<JsonValue> run() {
     skip_space();
-    if (!error_.empty()) return xanim::unexpected(xanim::Error{error_});
+    if (!error_.empty()) return xanim::unexpected(xanim::Error(error_, where_));
     JsonValue root;
-    if (!value(root, 0)) return xanim::unexpected(xanim::Error{error_});
+    if (!value(root, 0)) return xanim::unexpected(xanim::Error(error_, where_));
     skip_space();
-    if (!error_.empty()) return xanim::unexpected(xanim::Error{error_});
+    if (!error_.empty()) return xanim::unexpected(xanim::Error(error_, where_));
     if (i_ < text_.size()) {
       fail("expected the end of the file after the top-level value");
-      return xanim::unexpected(xanim::Error{error_});
+      return xanim::unexpected(xanim::Error(error_, where_));
     }
     return root;
   }
@@ -55,8 +55,8 @@ class JsonParser {
  private:
   bool fail(const std::string& what) {
     if (error_.empty()) {
-      error_ = std::string(name_) + ":" + std::to_string(line_) + ":" + std::to_string(column_) +
-               ": " + what;
+      error_ = what;
+      where_ = {std::string(name_), static_cast<long>(line_), static_cast<long>(column_)};
     }
     return false;
   }
@@ -345,7 +345,8 @@ class JsonParser {
   std::size_t i_ = 0;
   std::size_t line_ = 1;
   std::size_t column_ = 1;
-  std::string error_;
+  std::string error_;  // what was expected, at where_
+  xanim::FileLocation where_;
 };
 
 xanim::Expected<JsonValue> parse_json(std::string_view text, std::string_view name,

@@ -61,7 +61,8 @@ struct JsonValue::Member {
   JsonValue value;
 };
 
-// Parses `text`; errors read "<name>:<line>:<column>: <what was expected>". Nesting deeper than
+// Parses `text`; an error says what was expected, its place is `name`, the line and the column
+// (to_string: "<name>:<line>:<column>: <what was expected>"). Nesting deeper than
 // `max_depth` is an error.
 xanim::Expected<JsonValue> parse_json(std::string_view text, std::string_view name,
                                       std::size_t max_depth = 64);

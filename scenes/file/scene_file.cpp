@@ -9,17 +9,19 @@
 #include <fstream>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 namespace xanim::scenes {
 
-std::string scene_error(const SceneSpec& spec, SourcePos pos, std::string_view field,
-                        std::string_view what) {
-  std::string out =
-      spec.file.string() + ":" + std::to_string(pos.line) + ":" + std::to_string(pos.column) + ": ";
-  if (!field.empty()) out += std::string(field) + ": ";
-  out += what;
-  return out;
+xanim::Error scene_error(const SceneSpec& spec, SourcePos pos, std::string_view field,
+                         std::string_view what) {
+  std::string message;
+  if (!field.empty()) message = std::string(field) + ": ";
+  message += what;
+  return xanim::Error(std::move(message),
+                      xanim::FileLocation{spec.file.string(), static_cast<long>(pos.line),
+                                          static_cast<long>(pos.column)});
 }
 
 std::optional<SourcePos> SceneSpec::pos_of(std::string_view field) const {
@@ -37,11 +39,11 @@ class Reader {
  public:
   explicit Reader(SceneSpec& spec) : spec_(spec) {}
 
-  bool ok() const { return error_.empty(); }
-  const std::string& error() const { return error_; }
+  bool ok() const { return !error_; }
+  const xanim::Error& error() const { return *error_; }
 
   bool fail(SourcePos pos, std::string_view field, std::string_view what) {
-    if (error_.empty()) error_ = scene_error(spec_, pos, field, what);
+    if (!error_) error_ = scene_error(spec_, pos, field, what);
     return false;
   }
 
@@ -147,7 +149,7 @@ class Reader {
 
  private:
   SceneSpec& spec_;
-  std::string error_;
+  std::optional<xanim::Error> error_;  // the first failure
 };
 
 constexpr double kMaxCount = 1e9;
@@ -630,24 +632,23 @@ xanim::Expected<SceneSpec> parse_scene(std::string_view text, std::string_view n
   spec.file = std::filesystem::path(name);
   spec.base_dir = base_dir;
   Reader r(spec);
-  if (!r.expect(root, "", Kind::object)) return xanim::unexpected(xanim::Error{r.error()});
+  if (!r.expect(root, "", Kind::object)) return xanim::unexpected(r.error());
   if (!r.only_fields(
           root, "",
           {"model", "ticks_per_second", "animation_files", "controller", "sets", "callbacks",
            "tracks", "events", "reset_time_at", "up_axis", "timeline", "camera", "render"})) {
-    return xanim::unexpected(xanim::Error{r.error()});
+    return xanim::unexpected(r.error());
   }
   const auto* model = root.find("model");
   if (model == nullptr) {
     r.fail(root.pos(), "model", "missing: the .X file to play (relative to the scene file)");
-    return xanim::unexpected(xanim::Error{r.error()});
+    return xanim::unexpected(r.error());
   }
   std::string model_path;
-  if (!r.string(model->value, "model", model_path))
-    return xanim::unexpected(xanim::Error{r.error()});
+  if (!r.string(model->value, "model", model_path)) return xanim::unexpected(r.error());
   if (model_path.empty()) {
     r.fail(model->value.pos(), "model", "empty path");
-    return xanim::unexpected(xanim::Error{r.error()});
+    return xanim::unexpected(r.error());
   }
   const std::filesystem::path mp(model_path);
   spec.model = (mp.is_absolute() ? mp : base_dir / mp).lexically_normal();
@@ -687,16 +688,19 @@ xanim::Expected<SceneSpec> parse_scene(std::string_view text, std::string_view n
   if (const auto* m = root.find("timeline"); good && m) good = read_timeline(r, m->value, spec);
   if (const auto* m = root.find("camera"); good && m) good = read_camera(r, m->value, spec);
   if (const auto* m = root.find("render"); good && m) good = read_render(r, m->value, spec);
-  if (!good) return xanim::unexpected(xanim::Error{r.error()});
+  if (!good) return xanim::unexpected(r.error());
   return spec;
 }
 
 xanim::Expected<SceneSpec> load_scene_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return xanim::unexpected(xanim::Error{path.string() + ": cannot open the scene file"});
+  if (!in)
+    return xanim::unexpected(
+        xanim::Error("cannot open the scene file", xanim::FileLocation{path.string()}));
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) return xanim::unexpected(xanim::Error{path.string() + ": read error"});
+  if (in.bad())
+    return xanim::unexpected(xanim::Error("read error", xanim::FileLocation{path.string()}));
   return parse_scene(text.str(), path.string(), path.parent_path());
 }
 

@@ -166,8 +166,10 @@ xanim::Expected<SceneSpec> load_scene_file(const std::filesystem::path& path);
 // ".json" (as typed: "shot.JSON" is a model's name).
 bool is_scene_file_name(const std::filesystem::path& input);
 
-// "<file>:<line>:<column>: <field>: <what>", the form every scene error takes.
-std::string scene_error(const SceneSpec& spec, SourcePos pos, std::string_view field,
-                        std::string_view what);
+// The form every scene error takes: "<field>: <what>" at the scene file, line and column
+// (to_string:
+// "<file>:<line>:<column>: <field>: <what>").
+xanim::Error scene_error(const SceneSpec& spec, SourcePos pos, std::string_view field,
+                         std::string_view what);
 
 }  // namespace xanim::scenes

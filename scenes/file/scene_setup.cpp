@@ -102,11 +102,12 @@ xanim::Expected<void> check_scene_overrides(const SceneSpec& spec,
     }
     if (plays.empty()) plays = "they put no set on any track";
     const SourcePos pos = spec.pos_of("tracks").value_or(SourcePos{});
-    return xanim::unexpected(xanim::Error(
+    xanim::Error e =
         scene_error(spec, pos, "tracks",
                     "--set " + *overrides.set + " conflicts with the scene's tracks (" + plays +
-                        "); drop --set or edit the tracks"),
-        ErrorKind::usage));
+                        "); drop --set or edit the tracks");
+    e.kind = ErrorKind::usage;
+    return xanim::unexpected(std::move(e));
   }
   return xanim::ok();
 }
@@ -114,7 +115,7 @@ xanim::Expected<void> check_scene_overrides(const SceneSpec& spec,
 xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& overrides,
                                   anim::xfile::Model& model, SceneBindings& out) {
   auto fail = [&](SourcePos pos, std::string_view field, std::string_view what) {
-    return xanim::unexpected(xanim::Error{scene_error(spec, pos, field, what)});
+    return xanim::unexpected(scene_error(spec, pos, field, what));
   };
   if (auto checked = check_scene_overrides(spec, overrides); !checked) return checked;
   model.controller.reset();  // replaced by the scene's below
@@ -320,7 +321,8 @@ std::vector<anim::xfile::AnimationFile> scene_animation_files(const SceneSpec& s
                                                               const SceneOverrides& overrides) {
   std::vector<anim::xfile::AnimationFile> files;
   for (const AnimationFileSpec& a : spec.animation_files) {
-    std::string at = scene_error(spec, a.pos, a.field, "");
+    // The file's place in the scene, put before its own errors: "<file>:<line>:<column>: <field>".
+    std::string at = to_string(scene_error(spec, a.pos, a.field, ""));
     at.resize(at.size() - 2);  // scene_error's ": " before the (empty) message
     // The command line's ticks per second replaces every set's, this file's included.
     files.push_back({a.file,
@@ -345,8 +347,7 @@ xanim::Expected<PreparedScene> prepare_scene(SceneSpec spec, const SceneOverride
   auto loaded = anim::xfile::load_file(spec.model, load);
   if (!loaded) {
     if (spec.file == spec.model) return xanim::unexpected(loaded.error());  // no scene file
-    return xanim::unexpected(
-        xanim::Error{scene_error(spec, spec.model_pos, "model", loaded.error().message)});
+    return xanim::unexpected(scene_error(spec, spec.model_pos, "model", to_string(loaded.error())));
   }
   const std::size_t warnings_before = loaded->warnings.size();
   const auto files = scene_animation_files(spec, overrides);

@@ -60,11 +60,13 @@ xanim::Expected<void> apply_flags(const JobOverrides& flags, RenderJob& job,
       for (const auto& [value, name] : automatic) {
         if (!value->has_value()) continue;
         const SourcePos pos = scene->pos_of("camera.from").value_or(SourcePos{});
-        return unexpected(usage_error(scene_error(
+        Error e = scene_error(
             *scene, pos, "camera.from",
             std::string(name) +
                 " applies to the automatic camera, but the scene sets an explicit one; drop " +
-                name + " or remove the scene's camera.from and camera.to")));
+                name + " or remove the scene's camera.from and camera.to");
+        e.kind = ErrorKind::usage;
+        return unexpected(std::move(e));
       }
     }
   }

@@ -541,6 +541,29 @@ TEST(CliFarm, AssembleAndStatusRefuseAnotherJobsFrame) {
   EXPECT_TRUE(contains(r.out, "xanim:spp")) << r.out;
 }
 
+// Errors about the job's record name it as their place (`farm slurm` used to print the message
+// alone): a shot submitted twice, and a record that is not JSON, at its line and column.
+TEST(CliFarm, ErrorsAboutTheRecordNameIt) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const auto env = fake_slurm(dir);
+  const std::vector<std::string> slurm = {"farm", "slurm", dir / "a.x",          "--chunk",
+                                          "20",   "--out", dir / "o/f.####.exr", "--size",
+                                          "32x24"};
+  CliRun r = xanim(slurm, env);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string record = dir / "o/farm/farm.json";
+  ASSERT_TRUE(fs::is_regular_file(record));
+  r = xanim(slurm, env);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("xanim farm slurm: " + record + ": the shot was submitted already", 0), 0u)
+      << r.err;
+  write_text(record, "{\n  \"format\": \"xanim-farm\",\n  \"version\" 2\n}\n");
+  r = xanim({"farm", "status", dir / "o"}, env);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(r.err, "xanim farm status: " + record + ":3:13: not valid JSON\n");
+}
+
 // More chunks than the cluster's MaxArraySize (here a fake scontrol's 2) are refused before
 // anything is written or submitted, --dry-run included, naming the --chunk that fits.
 TEST(CliFarm, MoreChunksThanMaxArraySizeAreAUsageError) {

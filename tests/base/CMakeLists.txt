@@ -1,4 +1,6 @@
-# Unit tests of the header-only vocabulary (base/expected.h, base/json_text.h, base/number_text.h).
-add_executable(xanim_base_tests expected_test.cpp json_text_test.cpp number_text_test.cpp)
+# Unit tests of the header-only vocabulary (base/expected.h, base/json_text.h, base/number_text.h,
+# base/text_location.h).
+add_executable(xanim_base_tests expected_test.cpp json_text_test.cpp number_text_test.cpp
+  text_location_test.cpp)
 target_link_libraries(xanim_base_tests PRIVATE xanim::base GTest::gtest_main xanim_warnings)
 gtest_discover_tests(xanim_base_tests PROPERTIES LABELS "base" DISCOVERY_TIMEOUT 60)

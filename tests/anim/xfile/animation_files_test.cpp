@@ -47,7 +47,7 @@ struct Files {
 
 Model load_model(const Files& f) {
   auto m = load_file(f.model);
-  EXPECT_TRUE(m) << m.error().message;
+  EXPECT_TRUE(m) << to_string(m.error());
   return std::move(*m);
 }
 
@@ -77,8 +77,8 @@ TEST(AnimationFiles, MissingFileIsAnErrorNamingIt) {
   const AnimationFile files[] = {{f.walk, {}, {}}, {f.dir / "gone.x", {}, {}}};
   auto added = add_animation_files(m, files);
   ASSERT_FALSE(added);
-  EXPECT_NE(added.error().message.find(f.dir / "gone.x"), std::string::npos)
-      << added.error().message;
+  EXPECT_NE(to_string(added.error()).find(f.dir / "gone.x"), std::string::npos)
+      << to_string(added.error());
   expect_unchanged(m);  // walk.x, which loaded, was not kept either
 }
 
@@ -89,7 +89,8 @@ TEST(AnimationFiles, FileThatIsNotDotXIsAnErrorNamingIt) {
   const AnimationFile files[] = {{png, {}, {}}};
   auto added = add_animation_files(m, files);
   ASSERT_FALSE(added);
-  EXPECT_NE(added.error().message.find(png.string()), std::string::npos) << added.error().message;
+  EXPECT_NE(to_string(added.error()).find(png.string()), std::string::npos)
+      << to_string(added.error());
   expect_unchanged(m);
 }
 
@@ -102,20 +103,20 @@ TEST(AnimationFiles, SetNameClashIsAnErrorNamingBothFiles) {
   const AnimationFile with_model[] = {{idle, {}, {}}};
   auto clash = add_animation_files(m, with_model);
   ASSERT_FALSE(clash);
-  EXPECT_NE(clash.error().message.find(idle.string() + ": animation set 'Idle' is also in " +
-                                       f.model.string()),
+  EXPECT_NE(to_string(clash.error())
+                .find(idle.string() + ": animation set 'Idle' is also in " + f.model.string()),
             std::string::npos)
-      << clash.error().message;
+      << to_string(clash.error());
   expect_unchanged(m);
   // Between two clips.
   const fs::path again = f.dir.write("again.x", kWalk);
   const AnimationFile two[] = {{f.walk, {}, {}}, {again, {}, {}}};
   auto twice = add_animation_files(m, two);
   ASSERT_FALSE(twice);
-  EXPECT_NE(twice.error().message.find(again.string() + ": animation set 'Walk' is also in " +
-                                       f.walk.string()),
+  EXPECT_NE(to_string(twice.error())
+                .find(again.string() + ": animation set 'Walk' is also in " + f.walk.string()),
             std::string::npos)
-      << twice.error().message;
+      << to_string(twice.error());
   expect_unchanged(m);
 }
 
@@ -125,14 +126,14 @@ TEST(AnimationFiles, BadRateAndWhereTheFileWasNamedComeFirst) {
   const AnimationFile zero[] = {{f.walk, 0.0, "scene.json:3:5: animation_files[0]"}};
   auto added = add_animation_files(m, zero);
   ASSERT_FALSE(added);
-  EXPECT_TRUE(
-      added.error().message.starts_with("scene.json:3:5: animation_files[0]: " + f.walk.string()))
-      << added.error().message;
+  EXPECT_TRUE(to_string(added.error())
+                  .starts_with("scene.json:3:5: animation_files[0]: " + f.walk.string()))
+      << to_string(added.error());
   const AnimationFile gone[] = {{f.dir / "gone.x", {}, "scene.json:4:5: animation_files[1]"}};
   auto missing = add_animation_files(m, gone);
   ASSERT_FALSE(missing);
-  EXPECT_TRUE(missing.error().message.starts_with("scene.json:4:5: animation_files[1]: "))
-      << missing.error().message;
+  EXPECT_TRUE(to_string(missing.error()).starts_with("scene.json:4:5: animation_files[1]: "))
+      << to_string(missing.error());
   expect_unchanged(m);
 }
 
@@ -150,7 +151,7 @@ AnimationSet Kick {
 )");
   const AnimationFile files[] = {{other, {}, {}}};
   auto added = add_animation_files(m, files);
-  ASSERT_TRUE(added) << added.error().message;
+  ASSERT_TRUE(added) << to_string(added.error());
   EXPECT_EQ(*added, 1u);
   ASSERT_EQ(m.animation_sets.size(), 2u);
   EXPECT_EQ(m.animation_set_sources[1].missing_targets, std::vector<std::string>{"LeftLeg"});
@@ -246,7 +247,7 @@ AnimationSet Kick {
     for (const std::string& word :
          {legs.string() + ": none of its 2 animations names a frame of " + f.model.string(),
           std::string("'LeftLeg'"), std::string("'Arm'"), std::string("--allow-unbound")}) {
-      EXPECT_NE(added.error().message.find(word), std::string::npos) << added.error().message;
+      EXPECT_NE(to_string(added.error()).find(word), std::string::npos) << to_string(added.error());
     }
     expect_unchanged(m);
   }
@@ -255,7 +256,7 @@ AnimationSet Kick {
     AnimationFile allowed{legs, {}, {}};
     allowed.allow_unbound = true;
     auto added = add_animation_files(m, std::span(&allowed, 1));
-    ASSERT_TRUE(added) << added.error().message;
+    ASSERT_TRUE(added) << to_string(added.error());
     EXPECT_EQ(*added, 1u);
     EXPECT_TRUE(has_warning(m, WarningKind::unbound_animation_file,
                             {legs.string() + ": none of its 2 animations", "--allow-unbound"}));
@@ -267,9 +268,9 @@ AnimationSet Kick {
     const AnimationFile files[] = {{empty, {}, {}}};
     auto added = add_animation_files(m, files);
     ASSERT_FALSE(added);
-    EXPECT_NE(added.error().message.find(empty.string() + ": it holds no animation"),
+    EXPECT_NE(to_string(added.error()).find(empty.string() + ": it holds no animation"),
               std::string::npos)
-        << added.error().message;
+        << to_string(added.error());
   }
 }
 
@@ -328,7 +329,7 @@ TEST(AnimationFiles, ATrailingAtAndANumberIsTheFilesRate) {
                         Case{"a@b@24", "a@b", 24.0}}) {
     SCOPED_TRACE(c.text);
     auto parsed = parse_animation_file_argument(c.text);
-    ASSERT_TRUE(parsed) << parsed.error().message;
+    ASSERT_TRUE(parsed) << to_string(parsed.error());
     EXPECT_EQ(parsed->path, fs::path(c.path));
     EXPECT_EQ(parsed->ticks_per_second, c.tps);
     EXPECT_EQ(parsed->argument, c.text);
@@ -338,7 +339,7 @@ TEST(AnimationFiles, ATrailingAtAndANumberIsTheFilesRate) {
     auto parsed = parse_animation_file_argument(bad);
     ASSERT_FALSE(parsed);
     EXPECT_EQ(parsed.error().kind, ErrorKind::usage);
-    EXPECT_NE(parsed.error().message.find(bad), std::string::npos) << parsed.error().message;
+    EXPECT_NE(to_string(parsed.error()).find(bad), std::string::npos) << to_string(parsed.error());
   }
 }
 
@@ -360,7 +361,7 @@ TEST(AnimationFiles, FilesNamedWithAnAtAreUsable) {
     Model m = load_model(f);
     const std::vector<std::string> args = {at_digits.string() + "@"};
     auto added = add_animation_files(m, animation_files(args));
-    ASSERT_TRUE(added) << added.error().message;
+    ASSERT_TRUE(added) << to_string(added.error());
     EXPECT_EQ(m.animation_set_sources[1].file, at_digits.string());
     EXPECT_EQ(m.animation_sets[1]->ticks_per_second(), 30.0);  // its own AnimTicksPerSecond
   }
@@ -369,10 +370,10 @@ TEST(AnimationFiles, FilesNamedWithAnAtAreUsable) {
     const std::vector<std::string> args = {at_digits.string()};  // read as "walk" at 30
     auto added = add_animation_files(m, animation_files(args));
     ASSERT_FALSE(added);
-    EXPECT_NE(added.error().message.find(f.dir / "walk"), std::string::npos);
-    EXPECT_NE(added.error().message.find("write '" + at_digits.string() + "@'"),
+    EXPECT_NE(to_string(added.error()).find(f.dir / "walk"), std::string::npos);
+    EXPECT_NE(to_string(added.error()).find("write '" + at_digits.string() + "@'"),
               std::string::npos)
-        << added.error().message;
+        << to_string(added.error());
   }
   {  // The rate replaces the file's own, and animation_files carries allow_unbound.
     Model m = load_model(f);
@@ -397,7 +398,7 @@ TEST(AnimationFiles, CorpusExportsAsTheirOwnModelsClips) {
     SCOPED_TRACE(name);
     const fs::path source = test::corpus_dir() / name;
     auto full = load_file(source);
-    ASSERT_TRUE(full) << full.error().message;
+    ASSERT_TRUE(full) << to_string(full.error());
     // The model alone: its sets taken out, written beside nothing else.
     full->animation_sets.clear();
     full->animation_set_sources.clear();
@@ -405,7 +406,7 @@ TEST(AnimationFiles, CorpusExportsAsTheirOwnModelsClips) {
     const fs::path model_only = dir.path() / (fs::path(name).stem().string() + "_model.x");
     ASSERT_TRUE(save_text_file(*full, model_only));
     auto m = load_file(model_only);
-    ASSERT_TRUE(m) << m.error().message;
+    ASSERT_TRUE(m) << to_string(m.error());
     auto clip = load_file(source);
     ASSERT_TRUE(clip);
     std::size_t animations = 0, bound = 0, keys = 0, unbound_keys = 0;
@@ -429,7 +430,7 @@ TEST(AnimationFiles, CorpusExportsAsTheirOwnModelsClips) {
     }
     const AnimationFile files[] = {{source, {}, {}}};
     auto added = add_animation_files(*m, files);
-    ASSERT_EQ(added.has_value(), bound > 0) << (added ? "" : added.error().message);
+    ASSERT_EQ(added.has_value(), bound > 0) << (added ? "" : to_string(added.error()));
     if (!added) continue;
     ASSERT_EQ(m->animation_files.size(), 1u);
     const AnimationFileSummary& sum = m->animation_files[0];
@@ -464,7 +465,7 @@ TEST(AnimationFiles, CorpusClipOfAnotherModelNeedsAllowUnboundWhenNothingBinds) 
   auto added = add_animation_files(*model, std::span(&file, 1));
   ASSERT_EQ(added.has_value(), any);
   if (any) return;
-  EXPECT_NE(added.error().message.find("--allow-unbound"), std::string::npos);
+  EXPECT_NE(to_string(added.error()).find("--allow-unbound"), std::string::npos);
   file.allow_unbound = true;
   ASSERT_TRUE(add_animation_files(*model, std::span(&file, 1)));
   EXPECT_TRUE(has_warning(*model, WarningKind::unbound_animation_file, {clip_path.string()}));
@@ -481,7 +482,7 @@ TEST(AnimationFiles, SetsFollowTheModelsInOrderAndTheLastPlaysOnTrackZero) {
                   "{ Arm } AnimationKey { 2; 2; 0;3; 0,2,0;;, 10;3; 0,5,0;;; } } }\n");
   const AnimationFile files[] = {{f.walk, {}, {}}, {run, {}, {}}};
   auto added = add_animation_files(m, files);
-  ASSERT_TRUE(added) << added.error().message;
+  ASSERT_TRUE(added) << to_string(added.error());
   EXPECT_EQ(*added, 2u);
   ASSERT_EQ(m.animation_sets.size(), 3u);
   EXPECT_EQ(m.animation_sets[0]->name(), "Idle");
@@ -539,14 +540,14 @@ TEST(AnimationFiles, MergedFileLoadsBackAsTheModelWithItsClips) {
   const AnimationFile clips[] = {{dir / "wave.x", {}, {}}, {dir / "reach.x", 30.0, {}}};
   Model merged;
   auto bytes = merge_and_save({dir / "clips.x", {}, {}}, clips, out / "merged.x", merged);
-  ASSERT_TRUE(bytes) << bytes.error().message;
+  ASSERT_TRUE(bytes) << to_string(bytes.error());
   EXPECT_EQ(*bytes, fs::file_size(out / "merged.x"));
 
   auto separate = load_file(dir / "clips.x");
   ASSERT_TRUE(separate);
   ASSERT_TRUE(add_animation_files(*separate, clips));
   auto back = load_file(out / "merged.x");
-  ASSERT_TRUE(back) << back.error().message;
+  ASSERT_TRUE(back) << to_string(back.error());
   // Frames (names, parents, matrices), meshes and sets exactly.
   ASSERT_EQ(back->hierarchy.size(), separate->hierarchy.size());
   for (std::size_t i = 0; i < back->hierarchy.size(); ++i) {

@@ -71,7 +71,7 @@ TEST(LoaderCorpusTest, EveryGoodFileLoadsWithTheManifestCounts) {
   for (const Expect& e : kGood) {
     SCOPED_TRACE(e.file);
     auto m = load_file(corpus_dir() / e.file);
-    ASSERT_TRUE(m) << m.error().message;
+    ASSERT_TRUE(m) << to_string(m.error());
     InfoReport r = make_info(*m);
     EXPECT_EQ(r.frames, e.frames);
     EXPECT_EQ(r.meshes, e.meshes);
@@ -112,18 +112,19 @@ TEST(LoaderCorpusTest, BadFilesFailWithTheExpectedError) {
   XANIM_REQUIRE_CORPUS();
   auto empty = load_file(corpus_dir() / "assimp/invalid_empty.x");
   ASSERT_FALSE(empty);
-  EXPECT_NE(empty.error().message.find("invalid_empty.x: empty file"), std::string::npos);
+  EXPECT_NE(to_string(empty.error()).find("invalid_empty.x: empty file"), std::string::npos);
   auto ov = load_file(corpus_dir() / "assimp/OV_GetNextToken");
   ASSERT_FALSE(ov);
-  EXPECT_NE(ov.error().message.find("MSZIP chunk 1: inflates to 2797 bytes, its header says 2800"),
-            std::string::npos)
-      << ov.error().message;
+  EXPECT_NE(
+      to_string(ov.error()).find("MSZIP chunk 1: inflates to 2797 bytes, its header says 2800"),
+      std::string::npos)
+      << to_string(ov.error());
   auto oob = load_file(corpus_dir() / "assimp/malformed_skinweights_oob.x");
   ASSERT_FALSE(oob);
-  EXPECT_NE(oob.error().message.find("vertex index 1000000 is out of range (24 vertices)"),
+  EXPECT_NE(to_string(oob.error()).find("vertex index 1000000 is out of range (24 vertices)"),
             std::string::npos)
-      << oob.error().message;
-  EXPECT_NE(oob.error().message.find("malformed_skinweights_oob.x:"), std::string::npos);
+      << to_string(oob.error());
+  EXPECT_NE(to_string(oob.error()).find("malformed_skinweights_oob.x:"), std::string::npos);
 }
 
 void expect_same_model(const Model& a, const Model& b) {
@@ -159,9 +160,9 @@ TEST(LoaderCorpusTest, TextBinaryAndCompressedCubesAreIdentical) {
   auto text = load_file(corpus_dir() / "assimp/test_cube_text.x");
   auto bin = load_file(corpus_dir() / "assimp/test_cube_binary.x");
   auto zip = load_file(corpus_dir() / "assimp/test_cube_compressed.x");
-  ASSERT_TRUE(text) << text.error().message;
-  ASSERT_TRUE(bin) << bin.error().message;
-  ASSERT_TRUE(zip) << zip.error().message;
+  ASSERT_TRUE(text) << to_string(text.error());
+  ASSERT_TRUE(bin) << to_string(bin.error());
+  ASSERT_TRUE(zip) << to_string(zip.error());
   EXPECT_EQ(text->format.encoding, Encoding::text);
   EXPECT_EQ(bin->format.encoding, Encoding::binary);
   EXPECT_EQ(zip->format.compression, Compression::mszip);
@@ -182,7 +183,7 @@ TEST(LoaderCorpusTest, TextBinaryAndCompressedCubesAreIdentical) {
 TEST(LoaderCorpusTest, EpilepticFirstKeysReproduceTheBindPose) {
   XANIM_REQUIRE_CORPUS();
   auto m = load_file(corpus_dir() / "assimp/BCN_Epileptic.X");
-  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(m) << to_string(m.error());
   ASSERT_EQ(m->animation_sets.size(), 1u);
   const KeyframedAnimationSet& set = *m->animation_sets[0];
   std::size_t checked = 0;
@@ -215,9 +216,9 @@ TEST(LoaderCorpusTest, TinyMatrixKeysRebuildFromTheirDecomposition) {
   auto src = open_source(bytes, "tiny.x");
   ASSERT_TRUE(src);
   auto parsed = parse(*src);
-  ASSERT_TRUE(parsed) << parsed.error().message;
+  ASSERT_TRUE(parsed) << to_string(parsed.error());
   auto m = load_memory(bytes, "tiny.x");
-  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(m) << to_string(m.error());
   const KeyframedAnimationSet& set = *m->animation_sets[0];
   EXPECT_EQ(set.name(), "");
   EXPECT_DOUBLE_EQ(set.period_ticks(), 4960.0);
@@ -287,7 +288,7 @@ TEST(LoaderCorpusTest, FileChecksFollowTheirDocumentedCriteria) {
   for (const Expect& e : kGood) {
     SCOPED_TRACE(e.file);
     auto m = load_file(corpus_dir() / e.file);
-    ASSERT_TRUE(m) << m.error().message;
+    ASSERT_TRUE(m) << to_string(m.error());
     for (std::size_t s = 0; s < m->animation_sets.size(); ++s) {
       const KeyframedAnimationSet& set = *m->animation_sets[s];
       std::vector<double> ends;

@@ -22,7 +22,7 @@ using test::load_text;
 
 std::string load_error(std::string text) {
   auto m = load_text(std::move(text));
-  return m ? std::string("(loaded)") : m.error().message;
+  return m ? std::string("(loaded)") : to_string(m.error());
 }
 
 bool has_warning(const Model& m, WarningKind kind, std::string_view text) {
@@ -43,7 +43,7 @@ void expect_near(const Mat4& a, const Mat4& b, double tol) {
 TEST(LoaderTest, MissingFileIsAnError) {
   auto m = load_file("/nonexistent/dir/none.x");
   ASSERT_FALSE(m);
-  EXPECT_NE(m.error().message.find("/nonexistent/dir/none.x: cannot open"), std::string::npos);
+  EXPECT_NE(to_string(m.error()).find("/nonexistent/dir/none.x: cannot open"), std::string::npos);
 }
 
 // xfile-format.md §7 (Mesh): face indices index the vertex list.
@@ -87,7 +87,7 @@ TEST(LoaderTest, InvalidTicksOverrideIsAnError) {
   o.ticks_per_second = -3;
   auto m = load_text("AnimationSet {}", o);
   ASSERT_FALSE(m);
-  EXPECT_NE(m.error().message.find("override"), std::string::npos);
+  EXPECT_NE(to_string(m.error()).find("override"), std::string::npos);
 }
 
 TEST(LoaderTest, TruncatedAndGarbageInputFailCleanly) {
@@ -97,7 +97,7 @@ TEST(LoaderTest, TruncatedAndGarbageInputFailCleanly) {
   for (std::size_t n = 0; n < good.size(); n += 7) {
     auto m = load_memory(good.substr(0, n), "cut.x");
     if (!m) {
-      EXPECT_EQ(m.error().message.rfind("cut.x", 0), 0u) << m.error().message;
+      EXPECT_EQ(to_string(m.error()).rfind("cut.x", 0), 0u) << to_string(m.error());
     }
   }
   // Deterministic garbage after a valid header, text and binary.
@@ -110,7 +110,7 @@ TEST(LoaderTest, TruncatedAndGarbageInputFailCleanly) {
     }
     auto m = load_memory(bytes, "junk.x");
     if (!m) {
-      EXPECT_EQ(m.error().message.rfind("junk.x", 0), 0u) << m.error().message;
+      EXPECT_EQ(to_string(m.error()).rfind("junk.x", 0), 0u) << to_string(m.error());
     }
   }
 }
@@ -123,13 +123,13 @@ TEST(LoaderTest, BinaryFilesWithFlippedBytesFailCleanly) {
   b.name("Mesh").open().ints({3}).floats({0, 0, 0, 1, 0, 0, 0, 1, 0}).ints({1, 3, 0, 1, 2});
   b.close().close();
   std::string good = b.file();
-  ASSERT_TRUE(load_memory(good, "ok.x")) << load_memory(good, "ok.x").error().message;
+  ASSERT_TRUE(load_memory(good, "ok.x")) << to_string(load_memory(good, "ok.x").error());
   for (std::size_t i = 16; i < good.size(); ++i) {
     std::string bad = good;
     bad[i] = static_cast<char>(bad[i] ^ 0xff);
     auto m = load_memory(bad, "flip.x");
     if (!m) {
-      EXPECT_EQ(m.error().message.rfind("flip.x", 0), 0u);
+      EXPECT_EQ(to_string(m.error()).rfind("flip.x", 0), 0u);
     }
   }
 }
@@ -138,7 +138,7 @@ TEST(LoaderTest, BinaryFilesWithFlippedBytesFailCleanly) {
 
 TEST(LoaderTest, MeshesFixture) {
   auto m = load_file(fixture("meshes.x"));
-  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(m) << to_string(m.error());
   const FrameHierarchy& h = m->hierarchy;
   ASSERT_EQ(h.size(), 3u);  // Body, Bone, and the synthetic root for the loose mesh
   std::size_t body = h.find("Body");
@@ -212,7 +212,7 @@ TEST(LoaderTest, MeshesFixture) {
 TEST(LoaderTest, FrameWithoutMatrixIsIdentityAndFileMatricesAreKept) {
   auto m = load_text(
       "Frame A { Frame B { FrameTransformMatrix { 1,0,0,0,0,1,0,0,0,0,1,0,7,8,9,1;; } } }");
-  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(m) << to_string(m.error());
   EXPECT_EQ(m->hierarchy.parent_from_local(m->hierarchy.find("A")), Mat4(1.0));
   // D3DX row 3 (translation) lands in GLM column 3.
   EXPECT_EQ(m->hierarchy.parent_from_local(m->hierarchy.find("B"))[3], glm::dvec4(7, 8, 9, 1));
@@ -227,11 +227,11 @@ TEST(LoaderTest, MaterialListQuirks) {
   auto one = load_text(
       "Mesh { 3; 0;0;0;, 1;0;0;, 0;1;0;; 2; 3;0,1,2;, 3;0,2,1;; MeshMaterialList { 1; 1; 0;; " +
       mat + " } }");
-  ASSERT_TRUE(one) << one.error().message;
+  ASSERT_TRUE(one) << to_string(one.error());
   EXPECT_EQ(one->meshes[0].face_materials, (std::vector<std::uint32_t>{0, 0}));
   auto unresolved = load_text(
       "Mesh { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;; MeshMaterialList { 1; 1; 0;; { Nope } } }");
-  ASSERT_TRUE(unresolved) << unresolved.error().message;
+  ASSERT_TRUE(unresolved) << to_string(unresolved.error());
   EXPECT_TRUE(has_warning(*unresolved, WarningKind::material, "'Nope'"));
   EXPECT_EQ(unresolved->materials.size(), 1u);
 }
@@ -254,7 +254,7 @@ TEST(LoaderTest, DeclDataAndFvfDataGiveNormalsAndTexcoords) {
       " }\n"
       " FVFData { 65792; 9; " +
       fvf + " } }");
-  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(m) << to_string(m.error());
   const Mesh& mesh = m->meshes[0];
   ASSERT_EQ(mesh.normals.size(), 3u);
   EXPECT_EQ(mesh.normals[2], Vec3(0, 0, 1));
@@ -270,7 +270,7 @@ TEST(LoaderTest, DeclDataAndFvfDataGiveNormalsAndTexcoords) {
 
 TEST(LoaderTest, AnimatedFixture) {
   auto m = load_file(fixture("animated.x"));
-  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(m) << to_string(m.error());
   ASSERT_EQ(m->animation_sets.size(), 2u);
   const KeyframedAnimationSet& clip = *m->animation_sets[0];
   EXPECT_EQ(clip.name(), "Clip");
@@ -338,7 +338,7 @@ TEST(LoaderTest, AnimatedFixture) {
 
 TEST(LoaderTest, ControllerPosesTheHierarchy) {
   auto m = load_file(fixture("animated.x"));
-  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(m) << to_string(m.error());
   AnimationController& c = *m->controller;
   ASSERT_EQ(c.set_track_animation_set(0, m->animation_sets[0]), D3dxStatus::ok);
   ASSERT_EQ(c.advance_time(0.5), D3dxStatus::ok);  // tick 10: the mirrored key
@@ -354,7 +354,7 @@ TEST(LoaderTest, TicksPerSecondDefaultAndOverride) {
   std::string set =
       "Frame F {} AnimationSet S { Animation { { F } AnimationKey { 2; 1; 9600;3; 1,2,3;;; } } }";
   auto d = load_text(set);
-  ASSERT_TRUE(d) << d.error().message;
+  ASSERT_TRUE(d) << to_string(d.error());
   EXPECT_EQ(d->animation_sets[0]->ticks_per_second(), 4800.0);
   EXPECT_TRUE(d->animation_set_sources[0].ticks_per_second_defaulted);
   EXPECT_DOUBLE_EQ(d->animation_sets[0]->period_s(), 2.0);
@@ -382,7 +382,7 @@ AnimationSet S {
   Animation { { F } AnimationKey { 1; 1; 0;3; 1,1,1;;; } }
   Animation { AnimationKey { 1; 1; 0;3; 1,1,1;;; } }
 })");
-  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(m) << to_string(m.error());
   const KeyframedAnimationSet& s = *m->animation_sets[0];
   ASSERT_EQ(s.animation_count(), 2u);  // F and the unnamed one; the second F is dropped
   EXPECT_EQ(s.translation_key_count(0), 1u);
@@ -414,7 +414,7 @@ TEST(LoaderTest, BinarySixtyFourBitFileLoads) {
   b.ints({60, 3}).floats({1.1, 2.2, 3.3}).close();
   b.close().close();
   auto m = load_memory(b.file(), "b64.x");
-  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(m) << to_string(m.error());
   EXPECT_EQ(m->format.float_bits, 64);
   EXPECT_EQ(m->format.encoding, Encoding::binary);
   EXPECT_EQ(m->hierarchy.parent_from_local(0)[3], glm::dvec4(0.1, 0.2, 0.3, 1));  // double exact
@@ -435,8 +435,8 @@ TEST(LoaderTest, TzipFileLoadsLikeItsTextTwin) {
   std::string zipped = test::mszip("xof 0303tzip0032", body, 512);
   auto plain = load_memory(text, "a.x");
   auto packed = load_memory(zipped, "a.tzip.x");
-  ASSERT_TRUE(plain) << plain.error().message;
-  ASSERT_TRUE(packed) << packed.error().message;
+  ASSERT_TRUE(plain) << to_string(plain.error());
+  ASSERT_TRUE(packed) << to_string(packed.error());
   EXPECT_EQ(packed->format.compression, Compression::mszip);
   EXPECT_GT(packed->format.mszip_chunks, 2u);
   ASSERT_EQ(packed->animation_sets.size(), plain->animation_sets.size());
@@ -458,7 +458,7 @@ TEST(LoaderTest, TzipFileLoadsLikeItsTextTwin) {
   }
   auto bad = load_memory(broken, "bad.x");
   ASSERT_FALSE(bad);
-  EXPECT_NE(bad.error().message.find("bad.x"), std::string::npos);
+  EXPECT_NE(to_string(bad.error()).find("bad.x"), std::string::npos);
 }
 
 // --- Issue 29 wrong result 7: the curve that sets the period, keys sorted ------------------------
@@ -492,7 +492,7 @@ AnimationSet Walk {
 
 TEST(LoaderPeriod, TheAnimationThatSetsAFarLongerPeriodIsNamed) {
   auto m = load_text(two_curves(4800, 7200));
-  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(m) << to_string(m.error());
   EXPECT_EQ(m->animation_sets[0]->period_ticks(), 7200.0);
   const Warning* w = warning_with(*m, {"'Walk'", "'B'", "translation", "7200", "4800"});
   ASSERT_NE(w, nullptr) << "no warning names B as the animation that sets the period";
@@ -523,7 +523,7 @@ TEST(LoaderPeriod, OnlyAPeriodWellPastTheRestIsReported) {
                                                     {7200, 7200, 4800, false}}) {  // a tie
     SCOPED_TRACE(std::to_string(a_end) + " " + std::to_string(b_end) + " " + std::to_string(tps));
     auto m = load_text(two_curves(a_end, b_end, tps));
-    ASSERT_TRUE(m) << m.error().message;
+    ASSERT_TRUE(m) << to_string(m.error());
     EXPECT_EQ(warning_with(*m, {"'B'", "sets"}) != nullptr, reported);
     EXPECT_EQ(m->animation_set_sources[0].period_set_by.has_value(), reported);
   }
@@ -536,7 +536,7 @@ AnimationSet S {
  Animation { { B } AnimationKey { 2; 1; 0;3; 0,0,0;;; } }
  Animation { { C } AnimationKey { 0; 2; 0;4; 1,0,0,0;;, 0;4; 1,0,0,0;;; } }
 })");
-  ASSERT_TRUE(poses) << poses.error().message;
+  ASSERT_TRUE(poses) << to_string(poses.error());
   EXPECT_FALSE(poses->animation_set_sources[0].period_set_by.has_value());
   EXPECT_EQ(warning_with(*poses, {"sets its period"}), nullptr);
 }
@@ -553,7 +553,7 @@ AnimationSet S {
    9;16; 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1;;,
    3;16; 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1;;; } }
 })");
-  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(m) << to_string(m.error());
   const KeyframedAnimationSet& s = *m->animation_sets[0];
   std::vector<double> times;
   for (const VectorKey& k : s.scale_keys(0)) times.push_back(k.time_ticks);
@@ -590,7 +590,7 @@ Material Blue { 0;0;1;1;; 0; 0;0;0;; 0;0;0;; }
 Mesh { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;;
   MeshMaterialList { 1; 1; 0;; { <12345678-1234-1234-1234-123456789abc> } } }
 )");
-  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(m) << to_string(m.error());
   ASSERT_EQ(m->meshes[0].materials.size(), 1u);
   EXPECT_EQ(m->materials[m->meshes[0].materials[0]].name, "Red");
 }

@@ -22,7 +22,7 @@ Expected<ParsedFile> parse_text(std::string body, ParseOptions options = {}) {
 
 std::string parse_error(std::string body, ParseOptions options = {}) {
   auto p = parse_text(std::move(body), options);
-  return p ? std::string("(parsed)") : p.error().message;
+  return p ? std::string("(parsed)") : to_string(p.error());
 }
 
 bool has_warning(const ParsedFile& p, WarningKind kind, std::string_view text) {
@@ -68,8 +68,8 @@ TEST(ParserTest, CountOfFourBillionIsAnErrorBeforeAllocation) {
   auto s = open_source(b.file(), "b.x");
   auto p = parse(*s);
   ASSERT_FALSE(p);
-  EXPECT_NE(p.error().message.find("b.x:byte"), std::string::npos) << p.error().message;
-  EXPECT_NE(p.error().message.find("4000000000 elements"), std::string::npos);
+  EXPECT_NE(to_string(p.error()).find("b.x:byte"), std::string::npos) << to_string(p.error());
+  EXPECT_NE(to_string(p.error()).find("4000000000 elements"), std::string::npos);
 }
 
 // An array sized by a signed member (declarations allow only integer ones): a negative value is
@@ -149,7 +149,7 @@ Holder h {
 }
 Sealed s { 7; Frame g { } }
 )");
-  ASSERT_TRUE(p) << p.error().message;
+  ASSERT_TRUE(p) << to_string(p.error());
   ASSERT_EQ(p->objects.size(), 2u);
   const DataObject& h = p->objects[0];
   EXPECT_EQ(h.type, "Holder");
@@ -173,7 +173,7 @@ FrameMeshName { 1; "x"; { nested { } } }
 FrameMeshName named { }
 Frame Root { BumpMapFilename { "b.png"; } }
 )");
-  ASSERT_TRUE(p) << p.error().message;
+  ASSERT_TRUE(p) << to_string(p.error());
   ASSERT_EQ(p->objects.size(), 1u);
   EXPECT_TRUE(p->objects[0].children.empty());
   EXPECT_TRUE(has_warning(*p, WarningKind::unknown_template,
@@ -191,7 +191,7 @@ frame Root { <AAAAAAAA-BBBB-CCCC-DDDD-EEEEEEEEEEEE>
   { Named <AAAAAAAA-BBBB-CCCC-DDDD-EEEEEEEEEEEE> }
 }
 )");
-  ASSERT_TRUE(p) << p.error().message;
+  ASSERT_TRUE(p) << to_string(p.error());
   const DataObject& f = p->objects[0];
   ASSERT_TRUE(f.guid);
   EXPECT_EQ(to_string(*f.guid), "AAAAAAAA-BBBB-CCCC-DDDD-EEEEEEEEEEEE");
@@ -215,7 +215,7 @@ Mesh { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;
 }
 AnimTicksPerSecond { 24; 25; }
 )");
-  ASSERT_TRUE(p) << p.error().message;
+  ASSERT_TRUE(p) << to_string(p.error());
   ASSERT_EQ(p->objects.size(), 2u);
   EXPECT_EQ(p->objects[0].numbers.size(), 1u + 9 + 1 + 4);
   EXPECT_TRUE(has_warning(*p, WarningKind::syntax, "extra value '25'"));
@@ -235,7 +235,7 @@ TEST(ParserTest, BinaryObjectsWithTemplatesAndEmptyNames) {
   auto s = open_source(b.file(), "b.x");
   ASSERT_TRUE(s);
   auto p = parse(*s);
-  ASSERT_TRUE(p) << p.error().message;
+  ASSERT_TRUE(p) << to_string(p.error());
   ASSERT_EQ(p->objects.size(), 1u);
   const DataObject& o = p->objects[0];
   EXPECT_EQ(o.name, "");
@@ -269,7 +269,7 @@ template Header { <3D82AB43-62DA-11cf-AB39-0020AF71E433> WORD major; WORD minor;
 Header { 1; 0; 1; }
 Mesh { 1; 1;2;3;; 0;; }
 )");
-  ASSERT_TRUE(p) << p.error().message;
+  ASSERT_TRUE(p) << to_string(p.error());
   EXPECT_TRUE(has_warning(*p, WarningKind::template_mismatch, "template 'Vector'"));
   EXPECT_FALSE(has_warning(*p, WarningKind::unknown_template, "Header"));
   EXPECT_EQ(p->objects[1].numbers, (std::vector<double>{1, 1, 2, 3, 0}));

@@ -14,7 +14,7 @@ using test::mszip;
 
 std::string open_error(std::string bytes) {
   auto s = open_source(std::move(bytes), "f.x");
-  return s ? std::string("(opened)") : s.error().message;
+  return s ? std::string("(opened)") : to_string(s.error());
 }
 
 TEST(SourceTest, EmptyFileIsAnErrorNamingTheFile) {
@@ -71,7 +71,7 @@ TEST(SourceTest, MszipDeclaredSizeAboveTheLimitIsAnError) {
   limits.max_decompressed_bytes = 1000;
   auto s = open_source(f, "f.x", limits);
   ASSERT_FALSE(s);
-  EXPECT_NE(s.error().message.find("exceeds the limit"), std::string::npos);
+  EXPECT_NE(to_string(s.error()).find("exceeds the limit"), std::string::npos);
 }
 
 TEST(SourceTest, MszipMissingSignatureIsAnError) {
@@ -120,7 +120,7 @@ TEST(SourceTest, MszipTotalNotMatchingChunksIsAnError) {
 
 TEST(SourceTest, TextHeaderLineRemainderIsSkipped) {
   auto s = open_source("xof 0303txt 0032 trailing words\nFrame {}", "f.x");
-  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_TRUE(s) << to_string(s.error());
   EXPECT_EQ(s->data().substr(s->body_begin()), "\nFrame {}");
   EXPECT_EQ(s->format().encoding, Encoding::text);
   EXPECT_EQ(s->format().float_bits, 32);
@@ -145,7 +145,7 @@ TEST(SourceTest, MultiChunkMszipChainsTheDictionary) {
   ASSERT_GT(body.size(), 3u * 32768u);
   std::string f = mszip("xof 0303tzip0032", body);
   auto s = open_source(f, "f.x");
-  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_TRUE(s) << to_string(s.error());
   EXPECT_EQ(s->data(), body);
   EXPECT_EQ(s->format().mszip_chunks, (body.size() + 32767) / 32768);
   EXPECT_EQ(s->format().compression, Compression::mszip);
@@ -157,13 +157,16 @@ TEST(SourceTest, TextLocationsAreLineAndColumn) {
   ASSERT_TRUE(s);
   EXPECT_EQ(s->describe(17), "2:1");
   EXPECT_EQ(s->describe(22), "3:2");
-  EXPECT_EQ(s->error_at(22, "oops").message, "f.x:3:2: oops");
+  EXPECT_EQ(s->error_at(22, "oops"), Error("oops", FileLocation{"f.x", 3, 2}));  // the place apart
+  EXPECT_EQ(to_string(s->error_at(22, "oops")), "f.x:3:2: oops");
 }
 
 TEST(SourceTest, BinaryLocationsAreByteOffsets) {
   auto s = open_source("xof 0303bin 0032abcd", "f.x");
   ASSERT_TRUE(s);
   EXPECT_EQ(s->describe(18), "byte 18");
+  // A byte offset is no line and column: it stays in the message, the place empty.
+  EXPECT_EQ(s->error_at(18, "oops"), Error("f.x:byte 18: oops"));
   auto z = open_source(mszip("xof 0303bzip0032", "abcd"), "z.x");
   ASSERT_TRUE(z);
   EXPECT_EQ(z->describe(2), "byte 2 of the decompressed data");

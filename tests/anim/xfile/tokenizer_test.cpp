@@ -33,8 +33,8 @@ TEST(TokenizerTest, UnterminatedStringIsAnError) {
   auto toks = all(t);
   EXPECT_EQ(toks.back().kind, TokenKind::error);
   ASSERT_TRUE(t.error());
-  EXPECT_NE(t.error()->message.find("t.x:2:19: unterminated string"), std::string::npos)
-      << t.error()->message;
+  EXPECT_NE(to_string(*t.error()).find("t.x:2:19: unterminated string"), std::string::npos)
+      << to_string(*t.error());
 }
 
 TEST(TokenizerTest, MalformedGuidIsAnError) {
@@ -42,7 +42,7 @@ TEST(TokenizerTest, MalformedGuidIsAnError) {
   Tokenizer t(s);
   auto toks = all(t);
   EXPECT_EQ(toks.back().kind, TokenKind::error);
-  EXPECT_NE(t.error()->message.find("expected a GUID"), std::string::npos);
+  EXPECT_NE(to_string(*t.error()).find("expected a GUID"), std::string::npos);
 }
 
 TEST(TokenizerTest, NonNumberWhereANumberIsExpectedIsAnError) {
@@ -53,8 +53,9 @@ TEST(TokenizerTest, NonNumberWhereANumberIsExpectedIsAnError) {
   ASSERT_TRUE(t.read_number(NumberKind::unsigned_int, v, off));
   EXPECT_EQ(v, 12);
   EXPECT_FALSE(t.read_number(NumberKind::real, v, off));
-  EXPECT_NE(t.error()->message.find("t.x:2:5: expected a number, found 'abc'"), std::string::npos)
-      << t.error()->message;
+  EXPECT_NE(to_string(*t.error()).find("t.x:2:5: expected a number, found 'abc'"),
+            std::string::npos)
+      << to_string(*t.error());
 }
 
 TEST(TokenizerTest, NegativeValueForAnUnsignedMemberIsAnError) {
@@ -63,7 +64,7 @@ TEST(TokenizerTest, NegativeValueForAnUnsignedMemberIsAnError) {
   double v = 0;
   std::size_t off = 0;
   EXPECT_FALSE(t.read_number(NumberKind::unsigned_int, v, off));
-  EXPECT_NE(t.error()->message.find("out of range"), std::string::npos);
+  EXPECT_NE(to_string(*t.error()).find("out of range"), std::string::npos);
 }
 
 // xfile-format.md §4: token ids outside the table are an error.
@@ -73,8 +74,9 @@ TEST(TokenizerTest, UnknownBinaryTokenIsAnError) {
   Source s = std::move(*open_source(b.file(), "b.x"));
   Tokenizer t(s);
   EXPECT_EQ(t.next().kind, TokenKind::error);
-  EXPECT_NE(t.error()->message.find("b.x:byte 16: unknown binary token id 99"), std::string::npos)
-      << t.error()->message;
+  EXPECT_NE(to_string(*t.error()).find("b.x:byte 16: unknown binary token id 99"),
+            std::string::npos)
+      << to_string(*t.error());
 }
 
 TEST(TokenizerTest, TruncatedBinaryTokensAreErrors) {
@@ -88,7 +90,7 @@ TEST(TokenizerTest, TruncatedBinaryTokensAreErrors) {
     Tokenizer t(s);
     EXPECT_EQ(t.next().kind, TokenKind::error);
     ASSERT_TRUE(t.error());
-    EXPECT_NE(t.error()->message.find("truncated"), std::string::npos) << t.error()->message;
+    EXPECT_NE(to_string(*t.error()).find("truncated"), std::string::npos) << to_string(*t.error());
   }
 }
 
@@ -99,7 +101,7 @@ TEST(TokenizerTest, HugeBinaryListCountIsAnErrorNotAnAllocation) {
   Source s = std::move(*open_source(b.file(), "b.x"));
   Tokenizer t(s);
   EXPECT_EQ(t.next().kind, TokenKind::error);
-  EXPECT_NE(t.error()->message.find("truncated float list"), std::string::npos);
+  EXPECT_NE(to_string(*t.error()).find("truncated float list"), std::string::npos);
 }
 
 // xfile-format.md §3: `//` and `#` comments, `;` and `,` as interchangeable separators.
@@ -201,7 +203,7 @@ TEST(TokenizerTest, BinaryFloatWhereAnIntegerIsNeededIsAnError) {
   double v = 0;
   std::size_t off = 0;
   EXPECT_FALSE(t.read_number(NumberKind::unsigned_int, v, off));
-  EXPECT_NE(t.error()->message.find("expected an integer value"), std::string::npos);
+  EXPECT_NE(to_string(*t.error()).find("expected an integer value"), std::string::npos);
 }
 
 // xfile-format.md §1 and xfile-format.md §4: the header's float size sets the width of binary float

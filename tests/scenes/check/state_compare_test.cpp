@@ -26,10 +26,20 @@ std::string timeline(double weight1, const std::string& set1 = "\"Walk\"", doubl
 TEST(CompareTimelines, RefusesWhatIsNotATimeline) {
   auto bad_json = compare_timelines(timeline(1), "{", "refs/timeline.json", 1e-9);
   ASSERT_FALSE(bad_json.has_value());
-  EXPECT_EQ(bad_json.error().message, "refs/timeline.json: not valid JSON");
+  // The reference's own place: where the text ends, line 1 column 2.
+  EXPECT_EQ(to_string(bad_json.error()), "refs/timeline.json:1:2: not valid JSON");
+  EXPECT_EQ(bad_json.error().where, (FileLocation{"refs/timeline.json", 1, 2}));
+  auto bad_line = compare_timelines(timeline(1), "{\n  \"frames\": [,]\n}", "r.json", 1e-9);
+  ASSERT_FALSE(bad_line.has_value());
+  EXPECT_EQ(to_string(bad_line.error()), "r.json:2:14: not valid JSON");
+  // The fresh timeline is no file: the message names it.
+  auto bad_fresh = compare_timelines("[", timeline(1), "refs/timeline.json", 1e-9);
+  ASSERT_FALSE(bad_fresh.has_value());
+  EXPECT_EQ(to_string(bad_fresh.error()), "the fresh timeline: not valid JSON");
   auto no_frames = compare_timelines(timeline(1), R"({"fps": 30})", "refs/timeline.json", 1e-9);
   ASSERT_FALSE(no_frames.has_value());
   EXPECT_NE(no_frames.error().message.find("no \"frames\" array"), std::string::npos);
+  EXPECT_EQ(no_frames.error().where.file, "refs/timeline.json");
   auto no_number =
       compare_timelines(timeline(1), R"({"frames": [{"time": 0}]})", "refs/timeline.json", 1e-9);
   ASSERT_FALSE(no_number.has_value());

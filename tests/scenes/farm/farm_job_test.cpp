@@ -603,7 +603,10 @@ TEST(FarmFiles, LoadErrorsNameTheFileAndField) {
             (dir.path() / "none.json").string() +
                 ": cannot read the farm job record (was the shot submitted with xanim farm? a "
                 "folder written with --write-only DIR is found by giving DIR)");
-  EXPECT_EQ(message("{"), name + ": not valid JSON");
+  // Not JSON: at its line and column, as nlohmann counts them (the last byte it read: here where
+  // the text ends, and the closing quote of the value that came where a ':' was due).
+  EXPECT_EQ(message("{"), name + ":1:2: not valid JSON");
+  EXPECT_EQ(message("{\n  \"format\" \"xanim-farm\"\n}"), name + ":2:23: not valid JSON");
   EXPECT_EQ(message("{\"format\": \"other\"}"),
             name + ": not an xanim farm record (format must be \"xanim-farm\")");
   EXPECT_EQ(message("{\"format\": \"xanim-farm\", \"version\": 3}"),

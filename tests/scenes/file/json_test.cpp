@@ -12,7 +12,7 @@ namespace {
 
 std::string error_of(std::string_view text) {
   auto r = parse_json(text, "t.json");
-  return r ? std::string("(parsed)") : r.error().message;
+  return r ? std::string("(parsed)") : to_string(r.error());
 }
 
 TEST(ParseJson, ReportsTheLineAndColumnOfEveryError) {
@@ -42,7 +42,7 @@ TEST(ParseJson, AcceptsCommentsAndTrailingCommas) {
     "b": {"c": "x\u00e9\n", "d": true, "e": null,},
   })",
                       "t.json");
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   const JsonValue& v = *r;
   ASSERT_TRUE(v.is(JsonValue::Kind::object));
   const auto* a = v.find("a");

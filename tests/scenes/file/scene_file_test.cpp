@@ -10,7 +10,7 @@ namespace {
 
 std::string error_of(std::string_view text) {
   auto r = parse_scene(text, "s.json", "/scenes");
-  return r ? std::string("(parsed)") : r.error().message;
+  return r ? std::string("(parsed)") : to_string(r.error());
 }
 
 // --- Invalid input first ----------------------------------------------------------------------
@@ -138,7 +138,7 @@ TEST(ParseScene, AnimationFilesResolveAgainstTheSceneFolderInOrder) {
   auto r = parse_scene(R"({"model": "a.x", "animation_files": [
     { "file": "clips/walk.x" }, { "file": "/abs/run.x", "ticks_per_second": 30 }]})",
                        "s.json", "/scenes");
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   ASSERT_EQ(r->animation_files.size(), 2u);
   EXPECT_EQ(r->animation_files[0].file, "/scenes/clips/walk.x");
   EXPECT_FALSE(r->animation_files[0].ticks_per_second);
@@ -154,10 +154,10 @@ TEST(ParseScene, UpAxis) {
   EXPECT_EQ(error_of(R"({"model": "a.x", "up_axis": 3})"),
             "s.json:1:29: up_axis: expected a string, found a number");
   auto s = parse_scene(R"({"model": "a.x", "up_axis": "+Z"})", "s.json", "/d");
-  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_TRUE(s) << to_string(s.error());
   EXPECT_EQ(s->up_axis, UpAxis::pos_z);
   s = parse_scene(R"({"model": "a.x"})", "s.json", "/d");
-  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_TRUE(s) << to_string(s.error());
   EXPECT_FALSE(s->up_axis.has_value());
 }
 
@@ -185,7 +185,7 @@ TEST(ParseScene, ReadsEveryField) {
     "render": {"size": "320x180", "spp": 4, "out": "out/f.####.exr", "aovs": true, "png": false, "preview": "p.gif"}
   })",
                        "dir/s.json", "dir");
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   const SceneSpec& s = *r;
   EXPECT_EQ(s.model, std::filesystem::path("dir/ship.x"));
   EXPECT_EQ(*s.ticks_per_second, 4800.0);
@@ -228,10 +228,10 @@ TEST(ParseScene, ReadsEveryField) {
 // and refused like the other render flags.
 TEST(ParseScene, AlphaBlendIsARenderFlag) {
   auto r = parse_scene(R"({"model": "a.x", "render": {"alpha_blend": true}})", "s.json", "");
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   EXPECT_EQ(r->render.alpha_blend, true);
   r = parse_scene(R"({"model": "a.x", "render": {"spp": 2}})", "s.json", "");
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   EXPECT_FALSE(r->render.alpha_blend.has_value());
   EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"alpha_blend": 1}})"),
             "s.json:1:44: render.alpha_blend: expected a boolean, found a number");
@@ -246,7 +246,7 @@ TEST(ParseScene, AlphaBlendIsARenderFlag) {
 TEST(ParseScene, PreviewTakesAListOfMovies) {
   auto r = parse_scene(R"({"model": "a.x", "render": {"preview": ["m/p.mp4", "/abs/p.gif"]}})",
                        "dir/s.json", "dir");
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   EXPECT_EQ(*r->render.previews, (std::vector<std::string>{"dir/m/p.mp4", "/abs/p.gif"}));
 }
 
@@ -257,7 +257,7 @@ TEST(ParseScene, ExplicitCameraAndFieldPositions) {
   "tracks": [{"track": 0, "set": "W"}],
   "camera": {"from": [0, 1, -5], "to": [0, 0, 0]}})",
                        "dir/s.json", "dir");
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   EXPECT_EQ(r->camera.from->z, -5.0);
   EXPECT_EQ(r->camera.to->y, 0.0);
   ASSERT_TRUE(r->pos_of("tracks"));

@@ -25,7 +25,7 @@ std::string error_of(const TempDir& dir, const std::string& scene) {
   auto r = prepare(dir, scene);
   if (r) return "(prepared)";
   // Keep the message independent of the temporary folder's name.
-  std::string m = r.error().message;
+  std::string m = to_string(r.error());
   const std::string prefix = (dir.path() / "scene.json").string();
   if (m.rfind(prefix, 0) == 0) m = "scene.json" + m.substr(prefix.size());
   return m;
@@ -104,7 +104,7 @@ TEST(PrepareScene, EventOverCapacityIsAnError) {
 TEST(PrepareScene, WithoutTracksKeepsTheFileController) {
   TempDir dir;
   auto r = prepare(dir, R"({"model": "model.x"})");
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   anim::AnimationController& c = r->controller();
   EXPECT_EQ(c.maxima().tracks, 2u);
   EXPECT_EQ(c.maxima().events, 30u);
@@ -121,7 +121,7 @@ TEST(PrepareScene, TracksStartFromDefaultsThenApplyTheScene) {
       prepare(dir, R"({"model": "model.x", "controller": {"max_tracks": 3, "priority_blend": 0.25},
     "sets": {"Slide": {"playback": "pingpong"}},
     "tracks": [{"track": 2, "set": "Slide", "enable": true, "weight": 0.5, "speed": 2, "position": 1, "priority": "high"}]})");
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   anim::AnimationController& c = r->controller();
   EXPECT_EQ(c.track_animation_set(0), nullptr);  // the file's track 0 was reset
   anim::TrackDesc d;
@@ -145,7 +145,7 @@ TEST(PrepareScene, SplitsASetFromARange) {
   auto r = prepare(dir, R"({"model": "model.x",
     "sets": {"Middle": {"from": "Slide", "start_s": 2, "end_s": 6}},
     "tracks": [{"track": 0, "set": "Middle", "enable": true}]})");
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   auto middle = r->controller().track_animation_set(0);
   ASSERT_TRUE(middle);
   EXPECT_DOUBLE_EQ(middle->period_s(), 4.0);
@@ -162,9 +162,9 @@ TEST(PrepareScene, CallbackKeysCarryLabels) {
   auto r = prepare(dir, R"({"model": "model.x",
     "callbacks": {"Back": [{"time_s": 2.5, "label": "clank"}, {"ticks": 30, "label": "thud"}]},
     "timeline": {"fps": 2, "frames": "0-8"}})");
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   auto tl = record_timeline(*r, false);
-  ASSERT_TRUE(tl) << tl.error().message;
+  ASSERT_TRUE(tl) << to_string(tl.error());
   std::vector<std::pair<long, std::string>> fired;
   for (const FrameRecord& f : tl->frames) {
     for (const CallbackRecord& c : f.callbacks) fired.push_back({f.frame, c.label.value_or("?")});
@@ -178,7 +178,7 @@ TEST(PrepareScene, CallbackKeysCarryLabels) {
 TEST(PrepareScene, TicksPerSecondOnlyWhereTheFileHasNone) {
   TempDir dir;
   auto r = prepare(dir, R"({"model": "model.x", "ticks_per_second": 1})");
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   EXPECT_DOUBLE_EQ(r->controller().track_animation_set(0)->period_s(), 10.0);  // file says 10/s
 }
 
@@ -215,7 +215,7 @@ TEST(PrepareScene, AnimationFilesAddSetsWithTheirRates) {
   // "ticks_per_second" (4) would make them 5 s, D3DX's 4800 4.2 ms.
   auto r = prepare(dir, R"({"model": "model.x", "ticks_per_second": 4,
     "animation_files": [{ "file": "lid.x", "ticks_per_second": 10 }]})");
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   ASSERT_EQ(r->model.animation_sets.size(), 3u);
   EXPECT_EQ(r->model.animation_sets[2]->name(), "Open");
   EXPECT_EQ(r->model.animation_sets[2]->period_s(), 2.0);
@@ -223,7 +223,7 @@ TEST(PrepareScene, AnimationFilesAddSetsWithTheirRates) {
   EXPECT_EQ(r->controller().track_animation_set(0)->name(), "Open");
   auto fallback = prepare(dir, R"({"model": "model.x", "ticks_per_second": 4,
     "animation_files": [{ "file": "lid.x" }]})");
-  ASSERT_TRUE(fallback) << fallback.error().message;
+  ASSERT_TRUE(fallback) << to_string(fallback.error());
   EXPECT_EQ(fallback->model.animation_sets[2]->period_s(), 5.0);
   for (const auto& w : fallback->model.warnings)
     EXPECT_EQ(w.message.find("4800"), std::string::npos);
@@ -236,11 +236,11 @@ TEST(PrepareInput, ASceneFileByItsNameElseAModel) {
   dir.write("model.x", kTwoSetModel);
   dir.write("s.json", R"({"model": "model.x", "tracks": [{"track": 0, "set": "Slide"}]})");
   auto scene = prepare_input(dir.path() / "s.json");
-  ASSERT_TRUE(scene) << scene.error().message;
+  ASSERT_TRUE(scene) << to_string(scene.error());
   EXPECT_EQ(scene->spec.file, dir.path() / "s.json");
   EXPECT_EQ(scene->controller().track_animation_set(0)->name(), "Slide");
   auto model = prepare_input(dir.path() / "model.x");
-  ASSERT_TRUE(model) << model.error().message;
+  ASSERT_TRUE(model) << to_string(model.error());
   EXPECT_EQ(model->spec.file, dir.path() / "model.x");
   EXPECT_EQ(model->spec.model, dir.path() / "model.x");
   // The same overrides reach both (a scene with "tracks" refuses --set: a usage error).
@@ -268,7 +268,7 @@ TEST(SelectSet, PutsTheSetAloneOnTrackZeroAndTakesTheUnnamedSetAsInfoPrintsIt) {
       "    AnimationKey { 1; 2; 0; 3; 1.0, 1.0, 1.0;;, 20; 3; 2.0, 2.0, 2.0;;; }\n  }\n}\n";
   dir.write("model.x", text);
   auto r = prepare_model(dir.path() / "model.x");
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   ASSERT_EQ(r->model.animation_sets.size(), 3u);
   ASSERT_TRUE(select_set(r->model, "Slide"));
   anim::AnimationController& c = r->controller();
@@ -284,16 +284,16 @@ TEST(SelectSet, PutsTheSetAloneOnTrackZeroAndTakesTheUnnamedSetAsInfoPrintsIt) {
   }
   auto unknown = select_set(r->model, "Run");
   ASSERT_FALSE(unknown);
-  EXPECT_EQ(unknown.error().message,
+  EXPECT_EQ(to_string(unknown.error()),
             (dir.path() / "model.x").string() +
                 ": no animation set named \"Run\" (the model has: \"Slide\", \"Back\", (unnamed))");
   // Without an unnamed set, "(unnamed)" is just an unknown name.
   auto two = prepare(dir, R"({"model": "model.x"})");
-  ASSERT_TRUE(two) << two.error().message;
+  ASSERT_TRUE(two) << to_string(two.error());
   auto none = select_set(two->model, "(unnamed)");
   ASSERT_FALSE(none);
-  EXPECT_NE(none.error().message.find("no animation set named \"(unnamed)\""), std::string::npos)
-      << none.error().message;
+  EXPECT_NE(to_string(none.error()).find("no animation set named \"(unnamed)\""), std::string::npos)
+      << to_string(none.error());
 }
 
 // A scene's animation file none of whose animations names a model frame is an input error
@@ -314,7 +314,7 @@ TEST(PrepareScene, AnimationFileNamingNoFrameOfTheModelNeedsAllowUnbound) {
   SceneOverrides allow;
   allow.allow_unbound = true;
   auto r = prepare(dir, scene, allow);
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   ASSERT_EQ(r->model.warnings.size(), r->animation_file_warnings_begin + 2);
   const std::string& w = r->model.warnings[r->animation_file_warnings_begin].message;
   EXPECT_TRUE(w.starts_with(clip.string() + ":")) << w;
@@ -336,14 +336,14 @@ TEST(SceneOverrides, SetIsRefusedAgainstTheScenesTracks) {
                    set);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().kind, ErrorKind::usage);
-  EXPECT_EQ(r.error().message, (dir.path() / "scene.json").string() +
-                                   ":2:3: tracks: --set Slide conflicts with the scene's tracks "
-                                   "(track 0 plays \"Back\"); drop --set or edit the tracks");
+  EXPECT_EQ(to_string(r.error()), (dir.path() / "scene.json").string() +
+                                      ":2:3: tracks: --set Slide conflicts with the scene's tracks "
+                                      "(track 0 plays \"Back\"); drop --set or edit the tracks");
   // Tracks that put no set anywhere still script the mixer.
   r = prepare(dir, R"({"model": "model.x", "tracks": [{"track": 1, "enable": false}]})", set);
   ASSERT_FALSE(r);
-  EXPECT_NE(r.error().message.find("(they put no set on any track)"), std::string::npos)
-      << r.error().message;
+  EXPECT_NE(to_string(r.error()).find("(they put no set on any track)"), std::string::npos)
+      << to_string(r.error());
 }
 
 // Without tracks, --set goes alone on track 0 after the scene's set-up: a set the scene splits
@@ -356,20 +356,20 @@ TEST(SceneOverrides, SetReplacesTheFileControllerAfterTheScenesSetUp) {
     "sets": {"Part": {"from": "Slide", "start_s": 2, "end_s": 4}},
     "callbacks": {"Part": [{"time_s": 1, "label": "mid"}]}})",
                    set);
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   anim::AnimationController& c = r->controller();
   EXPECT_EQ(c.track_animation_set(0)->name(), "Part");
   EXPECT_EQ(c.track_animation_set(1), nullptr);
   EXPECT_EQ(r->last_frame, 60);  // the default range follows the set that plays: 2 s at 30 fps
   auto timeline = record_timeline(*r, false);
-  ASSERT_TRUE(timeline) << timeline.error().message;
+  ASSERT_TRUE(timeline) << to_string(timeline.error());
   ASSERT_EQ(timeline->frames[30].callbacks.size(), 1u);
   EXPECT_EQ(timeline->frames[30].callbacks[0].label, "mid");
   // An unknown set is the model's error, naming the file.
   set.set = "Jog";
   r = prepare(dir, R"({"model": "model.x"})", set);
   ASSERT_FALSE(r);
-  EXPECT_NE(r.error().message.find("no animation set named \"Jog\""), std::string::npos);
+  EXPECT_NE(to_string(r.error()).find("no animation set named \"Jog\""), std::string::npos);
 }
 
 // fps, start and frames replace the scene's timeline in the frame loop the scene sets up.
@@ -383,7 +383,7 @@ TEST(SceneOverrides, TimelineOverridesWin) {
   auto r = prepare(dir, R"({"model": "model.x",
     "timeline": {"fps": 24, "start": 3, "frames": "0-9"}})",
                    o);
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   EXPECT_EQ(r->loop.fps, 10.0);
   EXPECT_EQ(r->loop.start_s, 0.5);
   EXPECT_EQ(r->first_frame, 2);
@@ -400,7 +400,7 @@ TEST(SceneOverrides, TicksPerSecondReplacesTheAnimationFilesRates) {
   SceneOverrides o;
   o.ticks_per_second = 40;
   auto r = prepare(dir, scene, o);
-  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r) << to_string(r.error());
   EXPECT_EQ(r->model.animation_sets[2]->period_s(), 0.5);  // 20 ticks at 40/s
   EXPECT_EQ(r->model.animation_sets[0]->period_s(), 2.5);  // the model's 100 ticks too
   auto spec = load_scene_file(dir.path() / "scene.json");

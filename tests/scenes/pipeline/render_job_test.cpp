@@ -1081,7 +1081,7 @@ TEST(RenderJobErrors, InvalidJobsAreRejectedBeforeAnyWork) {
   r = run_render_job(job);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().kind, ErrorKind::input);
-  EXPECT_NE(r.error().message.find("missing.x"), std::string::npos);
+  EXPECT_NE(r.error().where.file.find("missing.x"), std::string::npos) << to_string(r.error());
   EXPECT_TRUE(dir.entries().empty());
 }
 

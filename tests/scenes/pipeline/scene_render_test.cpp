@@ -42,12 +42,12 @@ XFile two_sets() {
 SceneSpec scene(const TempDir& dir, const std::string& fields) {
   const std::string text = "{\"model\": \"m.x\"" + (fields.empty() ? "" : ",\n" + fields) + "}";
   auto spec = parse_scene(text, dir / "s.json", dir.path());
-  EXPECT_TRUE(spec) << spec.error().message;
+  EXPECT_TRUE(spec) << to_string(spec.error());
   return spec ? *spec : SceneSpec{};
 }
 
 std::string message_without(const Error& e, const TempDir& dir) {
-  std::string m = e.message;
+  std::string m = to_string(e);
   const std::string prefix = dir / "s.json";
   if (m.rfind(prefix, 0) == 0) m = "s.json" + m.substr(prefix.size());
   return m;
@@ -237,13 +237,13 @@ TEST(SceneRenderFlags, EveryFlagASceneCanAlsoSetWinsOrIsRefusedNamingTheField) {
   for (const Row& row : rows()) {
     SCOPED_TRACE(row.name);
     auto from_scene = SceneRender::create(scene(dir, row.fields));
-    ASSERT_TRUE(from_scene) << from_scene.error().message;
+    ASSERT_TRUE(from_scene) << to_string(from_scene.error());
     if (row.scene_value) row.scene_value((*from_scene)->job());
     JobOverrides flags;
     row.flag(flags);
     auto merged = SceneRender::create(scene(dir, row.fields), flags);
     if (row.flag_value) {
-      ASSERT_TRUE(merged) << merged.error().message;
+      ASSERT_TRUE(merged) << to_string(merged.error());
       row.flag_value((*merged)->job());
     } else {
       ASSERT_FALSE(merged);
@@ -267,10 +267,10 @@ Played play(const TempDir& dir, const std::string& fields, const JobOverrides& f
   tiny.out = dir / "o/f.####.exr";
   if (!tiny.frames && !tiny.duration_s) tiny.frames = FrameRange{0, 1};
   auto created = SceneRender::create(scene(dir, fields), tiny);
-  EXPECT_TRUE(created) << created.error().message;
+  EXPECT_TRUE(created) << to_string(created.error());
   if (!created) return {};
   auto summary = run_render_job((*created)->job());
-  EXPECT_TRUE(summary) << summary.error().message;
+  EXPECT_TRUE(summary) << to_string(summary.error());
   if (!summary) return {};
   fs::remove_all(dir / "o");
   return {summary->plan, (*created)->timeline_hook().timeline()};
@@ -308,9 +308,9 @@ TEST(SceneRenderFlags, WhatIsPlayedAndRecordedFollowsTheFlags) {
   JobOverrides ticks;
   ticks.ticks_per_second = 120.0;
   auto created = SceneRender::create(scene(dir, R"("ticks_per_second": 5)"), ticks);
-  ASSERT_TRUE(created) << created.error().message;
+  ASSERT_TRUE(created) << to_string(created.error());
   auto plan = plan_job((*created)->job());
-  ASSERT_TRUE(plan) << plan.error().message;
+  ASSERT_TRUE(plan) << to_string(plan.error());
   EXPECT_EQ(plan->frames, (FrameRange{0, 14}));
 }
 
