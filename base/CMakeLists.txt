@@ -1,7 +1,8 @@
 # xanim::base: the vocabulary every library includes, on nothing but the standard library: the
 # one failure vocabulary (expected.h), JSON, markup and number text (json_text.h, markup_text.h,
-# number_text.h), the atomic output-file rule every writer follows (output_file.h) and the
-# renderer's limits, which front ends check before anything is rendered (limits.h).
+# number_text.h), the line and column of an offset in a text (text_location.h), the atomic
+# output-file rule every writer follows (output_file.h) and the renderer's limits, which front
+# ends check before anything is rendered (limits.h).
 add_library(xanim_base STATIC
   expected.h
   json_text.h
@@ -9,6 +10,7 @@ add_library(xanim_base STATIC
   markup_text.h
   number_text.h
   output_file.cpp output_file.h
+  text_location.h
 )
 add_library(xanim::base ALIAS xanim_base)
 target_include_directories(xanim_base PUBLIC ${PROJECT_SOURCE_DIR})

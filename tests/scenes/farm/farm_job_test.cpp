@@ -603,7 +603,10 @@ TEST(FarmFiles, LoadErrorsNameTheFileAndField) {
             (dir.path() / "none.json").string() +
                 ": cannot read the farm job record (was the shot submitted with xanim farm? a "
                 "folder written with --write-only DIR is found by giving DIR)");
-  EXPECT_EQ(message("{"), name + ": not valid JSON");
+  // Not JSON: at its line and column, as nlohmann counts them (the last byte it read: here where
+  // the text ends, and the closing quote of the value that came where a ':' was due).
+  EXPECT_EQ(message("{"), name + ":1:2: not valid JSON");
+  EXPECT_EQ(message("{\n  \"format\" \"xanim-farm\"\n}"), name + ":2:23: not valid JSON");
   EXPECT_EQ(message("{\"format\": \"other\"}"),
             name + ": not an xanim farm record (format must be \"xanim-farm\")");
   EXPECT_EQ(message("{\"format\": \"xanim-farm\", \"version\": 3}"),
@@ -651,6 +654,21 @@ TEST(FarmFiles, LoadErrorsNameTheFileAndField) {
               j["submissions"] = {{{"render_job", "1"}}};
             }),
             name + ": submissions[0].chunks is missing");
+}
+
+// `farm slurm`'s render flags by who takes them: the shot's and the assembly's each with its
+// value (the next word, or after '='), every other flag the tasks', in order.
+TEST(FarmJob, RenderFlagsAreSortedByWhoTakesThem) {
+  const RenderArgs sorted = sort_render_args(
+      {"--size", "8x8", "--frames", "0-9", "--preview=a.mp4", "--aovs", "--out", "o/f.####.exr",
+       "--contact-sheet", "s.png", "--duration=2", "--tiles", "4", "--spp", "1", "--page"});
+  EXPECT_EQ(sorted.task, (std::vector<std::string>{"--size", "8x8", "--aovs", "--spp", "1"}));
+  EXPECT_EQ(sorted.shot,
+            (std::vector<std::string>{"--frames", "0-9", "--out", "o/f.####.exr", "--duration=2"}));
+  // A last flag without its value stays alone (the render flags' parser refuses it first).
+  EXPECT_EQ(sorted.assembly, (std::vector<std::string>{"--preview=a.mp4", "--contact-sheet",
+                                                       "s.png", "--tiles", "4", "--page"}));
+  EXPECT_TRUE(sort_render_args({}).task.empty());
 }
 
 }  // namespace
