@@ -17,30 +17,30 @@ namespace xanim::app {
 namespace {
 
 namespace fs = std::filesystem;
-using check::Outcome;
+using scenes::check::Outcome;
 
 // What a check shows: warnings and notes on stderr, one line when the render starts, then each
 // verdict as it is decided (a pass only without --quiet). Remembers whether the render job
 // failed, for the note on where its settings came from.
-class CheckPrinter final : public check::CheckObserver {
+class CheckPrinter final : public scenes::check::CheckObserver {
  public:
   explicit CheckPrinter(bool quiet) : quiet_(quiet) {}
   void on_warning(const std::string& message) override { print_warning("", message); }
-  void on_plan(const scenes::JobPlan& plan) override {
+  void on_plan(const scenes::pipeline::JobPlan& plan) override {
     if (quiet_) return;
     std::printf("check: frames %s (%ld frames)\n", plan.frames_text().c_str(), plan.frame_count());
     std::fflush(stdout);
   }
   void on_note(const std::string& note) override { print_note("", note); }
   void on_job_failed() override { job_failed = true; }
-  void on_row(const check::ReportRow& row) override {
+  void on_row(const scenes::check::ReportRow& row) override {
     if (row.frame < 0) {  // the controller state of the whole shot
-      std::printf("timeline.json: %s\n", check::label(row.outcome));
+      std::printf("timeline.json: %s\n", scenes::check::label(row.outcome));
       for (const std::string& n : row.notes) std::printf("  %s\n", n.c_str());
       return;
     }
     if (row.outcome == Outcome::ok && quiet_) return;
-    std::printf("frame %ld: %s", row.frame, check::label(row.outcome));
+    std::printf("frame %ld: %s", row.frame, scenes::check::label(row.outcome));
     if (row.compared) {
       std::printf(" (max error %.5g, %.4f %% over)", row.max_error, row.failed_percent);
     }
@@ -77,8 +77,8 @@ bool is_switch(const CLI::Option* opt) {
 }
 
 // The option as given: its results as typed (a delimited list joined again into one word).
-check::Flag given_flag(const CLI::Option* opt) {
-  check::Flag f;
+scenes::check::Flag given_flag(const CLI::Option* opt) {
+  scenes::check::Flag f;
   f.name = flag_name(opt);
   if (is_switch(opt)) return f;
   if (opt->get_delimiter() != '\0') {
@@ -93,16 +93,16 @@ check::Flag given_flag(const CLI::Option* opt) {
   return f;
 }
 
-std::vector<check::Flag> given_flags(const CLI::App& sub) {
-  std::vector<check::Flag> given;
+std::vector<scenes::check::Flag> given_flags(const CLI::App& sub) {
+  std::vector<scenes::check::Flag> given;
   for (const CLI::Option* opt : sub.get_options()) {
     if (recorded(opt) && opt->count() > 0) given.push_back(given_flag(opt));
   }
   return given;
 }
 
-check::FlagRules flag_rules(const CLI::App& sub) {
-  check::FlagRules rules;
+scenes::check::FlagRules flag_rules(const CLI::App& sub) {
+  scenes::check::FlagRules rules;
   rules.selections = {"frames", "duration"};
   for (const CLI::Option* opt : sub.get_options()) {
     if (!recorded(opt)) continue;
@@ -117,8 +117,8 @@ check::FlagRules flag_rules(const CLI::App& sub) {
 }
 
 // Every flag of check.json must be one check.json keeps, in its form (a switch as true).
-Expected<void> validate_stored(const CLI::App& sub, const check::CheckJson& stored) {
-  for (const check::Flag& f : stored.flags) {
+Expected<void> validate_stored(const CLI::App& sub, const scenes::check::CheckJson& stored) {
+  for (const scenes::check::Flag& f : stored.flags) {
     const CLI::Option* opt = sub.get_option_no_throw("--" + f.name);
     if (!opt || !recorded(opt)) {
       return unexpected(Error(
@@ -138,8 +138,8 @@ Expected<void> validate_stored(const CLI::App& sub, const check::CheckJson& stor
 
 // Gives the stored flags to the parser as if they had been typed: each is validated and
 // converted by its own option (its callback fills RenderOptions::flags, the thresholds, ...).
-Expected<void> apply_flags(CLI::App& sub, const std::vector<check::Flag>& flags) {
-  for (const check::Flag& f : flags) {
+Expected<void> apply_flags(CLI::App& sub, const std::vector<scenes::check::Flag>& flags) {
+  for (const scenes::check::Flag& f : flags) {
     CLI::Option* opt = sub.get_option("--" + f.name);
     try {
       if (f.values.empty()) {
@@ -157,20 +157,21 @@ Expected<void> apply_flags(CLI::App& sub, const std::vector<check::Flag>& flags)
 
 // The run's settings in option order: given, else taken from check.json, else (comparison
 // flags, with `defaults`) their default.
-std::vector<check::Flag> effective_flags(const CheckOptions& o,
-                                         const std::vector<check::Flag>& given,
-                                         const std::vector<check::Flag>& taken, bool defaults) {
-  auto find = [](const std::vector<check::Flag>& flags, const std::string& name) {
+std::vector<scenes::check::Flag> effective_flags(const CheckOptions& o,
+                                                 const std::vector<scenes::check::Flag>& given,
+                                                 const std::vector<scenes::check::Flag>& taken,
+                                                 bool defaults) {
+  auto find = [](const std::vector<scenes::check::Flag>& flags, const std::string& name) {
     return std::find_if(flags.begin(), flags.end(),
-                        [&](const check::Flag& f) { return f.name == name; });
+                        [&](const scenes::check::Flag& f) { return f.name == name; });
   };
-  std::vector<check::Flag> out;
+  std::vector<scenes::check::Flag> out;
   for (const CLI::Option* opt : o.command->get_options()) {
     if (!recorded(opt)) continue;
     const std::string name = flag_name(opt);
     const bool comparison =
         std::find(o.comparison.begin(), o.comparison.end(), opt) != o.comparison.end();
-    check::Flag f;
+    scenes::check::Flag f;
     if (auto g = find(given, name); g != given.end()) {
       f = *g;
     } else if (auto t = find(taken, name); t != taken.end()) {
@@ -183,7 +184,7 @@ std::vector<check::Flag> effective_flags(const CheckOptions& o,
     }
     // The printed command leaves out what it would only repeat of the defaults.
     if (!defaults && comparison &&
-        check::same_values(f, check::Flag{name, {opt->get_default_str()}, {}})) {
+        scenes::check::same_values(f, scenes::check::Flag{name, {opt->get_default_str()}, {}})) {
       continue;
     }
     out.push_back(std::move(f));
@@ -193,19 +194,20 @@ std::vector<check::Flag> effective_flags(const CheckOptions& o,
 
 // `xanim check MODEL --refs DIR <every flag that matters> --update`: what makes references
 // from this very run, ready to paste.
-std::string update_command(const CheckOptions& o, const std::vector<check::Flag>& flags) {
+std::string update_command(const CheckOptions& o, const std::vector<scenes::check::Flag>& flags) {
   std::vector<std::string> words = {"xanim", "check", o.render.model, "--refs", o.refs};
-  for (const check::Flag& f : flags) {
-    for (std::string& w : check::flag_words(f)) words.push_back(std::move(w));
+  for (const scenes::check::Flag& f : flags) {
+    for (std::string& w : scenes::check::flag_words(f)) words.push_back(std::move(w));
   }
   for (const char* where : {"--out", "--images", "--report"}) {
     const CLI::Option* opt = o.command->get_option_no_throw(where);
     if (opt && opt->count() > 0) {
-      for (std::string& w : check::flag_words(given_flag(opt))) words.push_back(std::move(w));
+      for (std::string& w : scenes::check::flag_words(given_flag(opt)))
+        words.push_back(std::move(w));
     }
   }
   words.push_back("--update");
-  return check::command_line(words);
+  return scenes::check::command_line(words);
 }
 
 }  // namespace
@@ -270,25 +272,26 @@ void setup_check(CLI::App& app, CheckOptions& o) {
 }
 
 int run_check(CheckOptions& o) {
-  check::CheckRequest request;  // its clock starts now: the report says how long the check took
+  scenes::check::CheckRequest
+      request;  // its clock starts now: the report says how long the check took
   RenderOptions& ro = o.render;
   if (!ro.pixel.empty()) {
     return report_error(
         "check", Error("--pixel writes nothing, so there is nothing to check", ErrorKind::usage));
   }
   // The references' settings: flags not given are taken from check.json before the job is made.
-  const fs::path check_json = fs::path(o.refs) / check::kCheckJsonName;
-  auto stored = check::read_check_json(check_json);
+  const fs::path check_json = fs::path(o.refs) / scenes::check::kCheckJsonName;
+  auto stored = scenes::check::read_check_json(check_json);
   if (!stored) return report_error("check", stored.error());
-  const std::vector<check::Flag> given = given_flags(*o.command);
-  std::vector<check::Flag> taken;
+  const std::vector<scenes::check::Flag> given = given_flags(*o.command);
+  std::vector<scenes::check::Flag> taken;
   if (*stored) {
-    auto take = [&]() -> Expected<std::vector<check::Flag>> {
+    auto take = [&]() -> Expected<std::vector<scenes::check::Flag>> {
       if (auto valid = validate_stored(*o.command, **stored); !valid) {
         return unexpected(valid.error());
       }
-      return check::flags_to_take(**stored, check_json.string(), given, flag_rules(*o.command),
-                                  o.update);
+      return scenes::check::flags_to_take(**stored, check_json.string(), given,
+                                          flag_rules(*o.command), o.update);
     }();
     if (!take) return report_error("check", take.error());
     if (auto applied = apply_flags(*o.command, *take); !applied) {
@@ -300,15 +303,15 @@ int run_check(CheckOptions& o) {
   // comparison defaults aside).
   auto note_taken = [&] {
     std::vector<std::string> words;
-    for (const check::Flag& f : effective_flags(o, {}, taken, false)) {
-      for (std::string& w : check::flag_words(f)) words.push_back(std::move(w));
+    for (const scenes::check::Flag& f : effective_flags(o, {}, taken, false)) {
+      for (std::string& w : scenes::check::flag_words(f)) words.push_back(std::move(w));
     }
-    if (const std::string text = check::command_line(words); !text.empty()) {
+    if (const std::string text = scenes::check::command_line(words); !text.empty()) {
       print_note("", "these flags came from " + check_json.string() + ": " + text);
     }
   };
 
-  auto command = scenes::resolve_command_job(command_request(ro));
+  auto command = scenes::pipeline::resolve_command_job(command_request(ro));
   if (!command) {
     const int code = report_error("check", command.error());
     note_taken();
@@ -324,23 +327,23 @@ int run_check(CheckOptions& o) {
   request.state_tolerance = o.state_tolerance;
   request.stored = std::move(*stored);
   request.recorded_flags = effective_flags(o, given, taken, true);
-  request.range_given = std::any_of(given.begin(), given.end(), [](const check::Flag& f) {
+  request.range_given = std::any_of(given.begin(), given.end(), [](const scenes::check::Flag& f) {
     return f.name == "frames" || f.name == "duration";
   });
   request.update_command = update_command(o, effective_flags(o, given, taken, false));
 
   CheckPrinter printer(ro.quiet);
-  auto result = check::run_check(request, *command, &printer);
+  auto result = scenes::check::run_check(request, *command, &printer);
   if (!result) {
     const int code = report_error("check", result.error());
     if (printer.job_failed) note_taken();
     return code;
   }
-  const check::CheckResult& r = *result;
+  const scenes::check::CheckResult& r = *result;
   if (o.update) {
     std::printf(
         "check: wrote %ld references, timeline.json and %s to %s%s; review them in %s\n", r.frames,
-        std::string(check::kCheckJsonName).c_str(), o.refs.c_str(),
+        std::string(scenes::check::kCheckJsonName).c_str(), o.refs.c_str(),
         r.removed == 0 ? "" : (", removed " + std::to_string(r.removed) + " extra frames").c_str(),
         r.report.c_str());
     return kExitOk;

@@ -31,7 +31,7 @@ struct CheckOptions {
   std::string junit;                 // JUnit XML path, "" = none
   std::vector<std::string> channels{"R", "G", "B", "A"};
   render::CompareThresholds thresholds;
-  double state_tolerance = check::kDefaultStateTolerance;
+  double state_tolerance = scenes::check::kDefaultStateTolerance;
   // The parsed subcommand: which flags were given and as what text (check.json keeps them so,
   // and the printed update command repeats them); check.json's flags are applied through it.
   CLI::App* command = nullptr;

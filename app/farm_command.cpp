@@ -37,16 +37,17 @@ Expected<void> parse_render_args(const std::string& verb, const std::vector<std:
 }
 
 // The job of `o` and the frames it renders (its --frames, else the shot), the model loaded.
-Expected<std::pair<scenes::CommandJob, scenes::JobPlan>> shot_of(const RenderOptions& o) {
-  auto command = scenes::resolve_command_job(command_request(o));
+Expected<std::pair<scenes::pipeline::CommandJob, scenes::pipeline::JobPlan>> shot_of(
+    const RenderOptions& o) {
+  auto command = scenes::pipeline::resolve_command_job(command_request(o));
   if (!command) return unexpected(command.error());
-  auto plan = scenes::plan_frame_range(command->job);
+  auto plan = scenes::pipeline::plan_frame_range(command->job);
   if (!plan) return unexpected(plan.error());
   return std::pair{std::move(*command), std::move(*plan)};
 }
 
-void print_submission(const farm::FarmPlan& plan, const farm::Submission& s) {
-  const scenes::FrameRange& f = plan.request.frames;
+void print_submission(const scenes::farm::FarmPlan& plan, const scenes::farm::Submission& s) {
+  const scenes::playback::FrameRange& f = plan.request.frames;
   std::printf("render array job %s (%zu chunks of %ld frames, frames %ld-%ld)\n",
               s.render_job.c_str(), plan.chunks.size(), plan.request.chunk_size, f.first, f.last);
   std::printf("assembly job %s (after the array succeeds)\n", s.assemble_job.c_str());
@@ -73,11 +74,11 @@ int run_chunks(ChunksOptions& o) {
   o.render.verb = "chunks";
   auto shot = shot_of(o.render);
   if (!shot) return report_error("chunks", shot.error());
-  const scenes::FrameRange frames = shot->second.frames;
-  auto chunks = farm::make_chunks(frames, o.chunk);
+  const scenes::playback::FrameRange frames = shot->second.frames;
+  auto chunks = scenes::farm::make_chunks(frames, o.chunk);
   if (!chunks) return report_error("chunks", chunks.error());
-  const std::string text =
-      o.json ? farm::chunks_json(frames, o.chunk, *chunks) : farm::chunks_text(*chunks);
+  const std::string text = o.json ? scenes::farm::chunks_json(frames, o.chunk, *chunks)
+                                  : scenes::farm::chunks_text(*chunks);
   std::fputs(text.c_str(), stdout);
   return kExitOk;
 }
@@ -144,7 +145,7 @@ void setup_farm(CLI::App& app, FarmSlurmOptions& s, FarmSubmitOptions& sub, Farm
 int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
   const std::string verb = "farm slurm";
   // The tasks' flags, the shot's and the assembly's, sorted out of the raw render flags.
-  const farm::RenderArgs sorted = farm::sort_render_args(o.raw);
+  const scenes::farm::RenderArgs sorted = scenes::farm::sort_render_args(o.raw);
   // The whole command line must be one `xanim render` would take. The input is made absolute
   // as the tasks get it, so that the job's frame identity is theirs.
   std::error_code ec;
@@ -157,10 +158,10 @@ int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
   }
   auto job_and_shot = shot_of(checked);
   if (!job_and_shot) return report_error(verb, job_and_shot.error());
-  const scenes::CommandJob& command = job_and_shot->first;
-  const scenes::JobPlan& shot = job_and_shot->second;
+  const scenes::pipeline::CommandJob& command = job_and_shot->first;
+  const scenes::pipeline::JobPlan& shot = job_and_shot->second;
 
-  farm::FarmRequest request;
+  scenes::farm::FarmRequest request;
   request.xanim = xanim_binary;
   request.input = input;
   request.render_args = sorted.task;
@@ -176,14 +177,14 @@ int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
   request.qos = o.qos;
   request.sbatch_args = o.sbatch_args;
   request.assemble_args = sorted.assembly;
-  request.frame_identity = scenes::frame_identity(command.job, shot);
+  request.frame_identity = scenes::pipeline::frame_identity(command.job, shot);
   request.farm_dir = o.write_only;
-  auto plan = farm::plan_farm(std::move(request));
+  auto plan = scenes::farm::plan_farm(std::move(request));
   if (!plan) return report_error(verb, plan.error());
   // More chunks than the cluster takes are refused before anything is written or submitted.
-  const farm::SlurmTools tools;
-  if (auto limit = farm::query_max_array_size(tools); limit) {
-    if (auto fits = farm::check_array_size(*plan, *limit); !fits) {
+  const scenes::farm::SlurmTools tools;
+  if (auto limit = scenes::farm::query_max_array_size(tools); limit) {
+    if (auto fits = scenes::farm::check_array_size(*plan, *limit); !fits) {
       return report_error(verb, fits.error());
     }
   } else if (o.dry_run || !o.write_only.empty()) {
@@ -193,14 +194,14 @@ int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
   }
   if (o.dry_run) {
     std::printf("# %s\n%s\n# %s\n%s", plan->render_script_path().c_str(),
-                farm::render_script(*plan).c_str(), plan->assemble_script_path().c_str(),
-                farm::assemble_script(*plan).c_str());
+                scenes::farm::render_script(*plan).c_str(), plan->assemble_script_path().c_str(),
+                scenes::farm::assemble_script(*plan).c_str());
     return kExitOk;
   }
-  auto state = farm::write_farm_files(*plan);
+  auto state = scenes::farm::write_farm_files(*plan);
   if (!state) return report_error(verb, state.error());
   if (!o.write_only.empty()) {
-    const std::vector<std::string> commands = farm::sbatch_commands(*plan);
+    const std::vector<std::string> commands = scenes::farm::sbatch_commands(*plan);
     std::printf(
         "wrote %s, assemble.sbatch, submit.sh and farm.json (%zu chunks of %ld frames, frames "
         "%ld-%ld); nothing was submitted\n"
@@ -216,32 +217,32 @@ int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
         plan->job_folder().c_str());
     return kExitOk;
   }
-  auto submitted = farm::submit_farm(*state, tools);
+  auto submitted = scenes::farm::submit_farm(*state, tools);
   if (!submitted) return report_error(verb, submitted.error());
   print_submission(*plan, *submitted);
   return kExitOk;
 }
 
 int run_farm_submit(const FarmSubmitOptions& o) {
-  auto state = farm::load_farm(o.folder);
+  auto state = scenes::farm::load_farm(o.folder);
   if (!state) return report_error("farm submit", state.error());
-  const farm::SlurmTools tools;
-  auto submitted = farm::submit_farm(*state, tools);
+  const scenes::farm::SlurmTools tools;
+  auto submitted = scenes::farm::submit_farm(*state, tools);
   if (!submitted) return report_error("farm submit", submitted.error());
   print_submission(state->plan, *submitted);
   return kExitOk;
 }
 
 int run_farm_status(const FarmStatusOptions& o) {
-  auto state = farm::load_farm(o.out_dir);
+  auto state = scenes::farm::load_farm(o.out_dir);
   if (!state) return report_error("farm status", state.error());
-  const farm::SlurmTools tools;
-  const farm::FarmStatus status = farm::farm_status(*state, &tools);
+  const scenes::farm::SlurmTools tools;
+  const scenes::farm::FarmStatus status = scenes::farm::farm_status(*state, &tools);
   const std::string report =
-      o.json ? farm::status_json(status) : farm::status_text(status, o.every_chunk);
+      o.json ? scenes::farm::status_json(status) : scenes::farm::status_text(status, o.every_chunk);
   std::fputs(report.c_str(), stdout);
   if (o.resubmit) {
-    auto again = farm::resubmit_failed(*state, status, tools);
+    auto again = scenes::farm::resubmit_failed(*state, status, tools);
     if (!again) return report_error("farm status", again.error());
     std::printf("resubmitted %zu chunks as job %s; assembly job %s\n", again->chunks.size(),
                 again->render_job.c_str(), again->assemble_job.c_str());
@@ -269,7 +270,7 @@ void setup_assemble(CLI::App& app, AssembleOptions& o) {
   CLI::Option* sheet =
       sub->add_option("--contact-sheet", r.contact_sheet, "a PNG grid of frames of the shot");
   sub->add_option("--tiles", r.sheet.tiles, "frames on the contact sheet, at most")
-      ->check(CLI::Range(1, scenes::kMaxSheetTiles))
+      ->check(CLI::Range(1, scenes::pipeline::kMaxSheetTiles))
       ->needs(sheet);
   sub->add_option("--tile-size", r.sheet.tile_width, "contact sheet tile width in pixels")
       ->check(CLI::Range(16, render::kMaxSheetTileWidth))
@@ -282,7 +283,7 @@ void setup_assemble(CLI::App& app, AssembleOptions& o) {
 }
 
 int run_assemble(AssembleOptions& o) {
-  auto state = farm::load_farm(o.out_dir);
+  auto state = scenes::farm::load_farm(o.out_dir);
   if (!state) {
     Error e = std::move(state).error();
     e.message +=
@@ -291,10 +292,10 @@ int run_assemble(AssembleOptions& o) {
     e.kind = ErrorKind::input;
     return report_error("assemble", e);
   }
-  const farm::FarmRequest& request = state->plan.request;
+  const scenes::farm::FarmRequest& request = state->plan.request;
   // Every frame first, so a damaged file or another job's frame is named before anything is
   // written.
-  if (auto whole = farm::check_assembly(*state, o.out_dir); !whole) {
+  if (auto whole = scenes::farm::check_assembly(*state, o.out_dir); !whole) {
     return report_error("assemble", whole.error());
   }
   // The render of the whole shot as the tasks ran it, turned into an assembly: every frame is

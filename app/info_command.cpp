@@ -36,8 +36,8 @@ void print_text(const InfoReport& r) {
     // A measurement, not an up-axis verdict: the hint only on the render's own criterion
     // against its default up axis (scenes/playback/up_axis.h's lying_axis).
     std::string hint;
-    if (const auto lying = scenes::lying_axis(e, scenes::UpAxis::pos_y)) {
-      const std::string axis(scenes::up_axis_name(lying->suggested));
+    if (const auto lying = scenes::playback::lying_axis(e, scenes::playback::UpAxis::pos_y)) {
+      const std::string axis(scenes::playback::up_axis_name(lying->suggested));
       char ratio[64] = "longer";  // than a flat model's 0
       if (std::isfinite(lying->ratio)) {
         std::snprintf(ratio, sizeof ratio, "%.3gx longer", lying->ratio);

@@ -50,7 +50,7 @@ void Progress::on_loaded(const anim::xfile::Model& model) {
   }
 }
 
-void Progress::on_plan(const scenes::JobPlan& plan) {
+void Progress::on_plan(const scenes::pipeline::JobPlan& plan) {
   std::lock_guard<std::mutex> lock(mutex_);
   start_ = Clock::now();
   count_ = plan.frame_count();
@@ -73,7 +73,7 @@ void Progress::on_frame_start(long /*frame*/, const render::RenderProgress& prog
   if (!ticker_.joinable()) ticker_ = std::thread([this] { tick(); });
 }
 
-void Progress::on_frame(const scenes::FrameReport& r) {
+void Progress::on_frame(const scenes::pipeline::FrameReport& r) {
   std::lock_guard<std::mutex> lock(mutex_);
   current_ = nullptr;
   rays_ += r.rays;

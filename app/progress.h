@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // What `xanim render` (and page, assemble) shows while a job runs: the loader's findings and the
 // renderer's warnings on stderr, the plan line and per-frame progress on stdout. Presentation
-// only; the job reports to it through scenes::JobObserver (scenes/pipeline/render_job.h).
+// only; the job reports to it through scenes::pipeline::JobObserver (scenes/pipeline/render_job.h).
 #pragma once
 
 #include <chrono>
@@ -21,7 +21,7 @@ namespace xanim::app {
 // also redraws the bar while a frame renders (from its finished tiles), so a long frame shows
 // movement; piped output stays one line per frame. Warnings: the important loader warnings all,
 // the others and the renderer's up to kMaxWarnings, the rest counted by finish().
-class Progress : public scenes::JobObserver {
+class Progress : public scenes::pipeline::JobObserver {
  public:
   explicit Progress(bool quiet);
   ~Progress() override;
@@ -34,9 +34,9 @@ class Progress : public scenes::JobObserver {
   // defaulted rate, a period one animation stretches, a file that binds nothing), then the rest,
   // of which at most kMaxWarnings are shown (with the renderer's own) and the others counted.
   void on_loaded(const anim::xfile::Model& model) override;
-  void on_plan(const scenes::JobPlan& plan) override;
+  void on_plan(const scenes::pipeline::JobPlan& plan) override;
   void on_frame_start(long frame, const render::RenderProgress& progress) override;
-  void on_frame(const scenes::FrameReport& report) override;
+  void on_frame(const scenes::pipeline::FrameReport& report) override;
 
   // Ends the bar and reports the warnings that were not shown: how many, of which kinds.
   void finish();

@@ -23,7 +23,7 @@ extern "C" void on_signal(int signal_number) {
   std::signal(signal_number, SIG_DFL);
 }
 
-void print_pixel(const scenes::PixelReport& r, const scenes::RenderJob& job) {
+void print_pixel(const scenes::pipeline::PixelReport& r, const scenes::pipeline::RenderJob& job) {
   std::printf("pixel %d,%d of frame %ld (%dx%d, %d spp)\n", r.x, r.y, r.frame, job.settings.width,
               job.settings.height, job.settings.spp);
   std::printf("camera from (%g, %g, %g) to (%g, %g, %g) up (%g, %g, %g) fov %g\n", r.camera.from.x,
@@ -77,13 +77,13 @@ void setup_page(CLI::App& app, RenderOptions& o) {
 }
 
 int run_render(RenderOptions& o) {
-  auto command = scenes::resolve_command_job(command_request(o));
+  auto command = scenes::pipeline::resolve_command_job(command_request(o));
   if (!command) return report_error(o.verb, command.error());
-  const scenes::RenderJob& job = command->job;
+  const scenes::pipeline::RenderJob& job = command->job;
   if (!o.pixel.empty()) {
     const auto xy = *parse_pixel(o.pixel);  // validated
     Progress progress(/*quiet=*/true);
-    auto report = scenes::trace_job_pixel(job, xy[0], xy[1], &progress);
+    auto report = scenes::pipeline::trace_job_pixel(job, xy[0], xy[1], &progress);
     if (!report) return report_error(o.verb, report.error());
     print_pixel(*report, job);
     return kExitOk;
@@ -93,19 +93,19 @@ int run_render(RenderOptions& o) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   Progress progress(o.quiet);
-  auto summary = scenes::run_render_job(job, &progress, &g_cancel);
+  auto summary = scenes::pipeline::run_render_job(job, &progress, &g_cancel);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   progress.finish();
   if (!summary) return report_error(o.verb, summary.error());
-  auto files = scenes::finish_command_job(*command, *summary);
+  auto files = scenes::pipeline::finish_command_job(*command, *summary);
   if (!files) return report_error(o.verb, files.error());
   if (files->page && !o.quiet) {
     std::printf("page: %s (%zu frames, %zu images)\n", files->page->index_html.c_str(),
                 files->page->frames, files->page->images);
   }
   if (!o.quiet) {
-    const scenes::JobSummary& s = *summary;
+    const scenes::pipeline::JobSummary& s = *summary;
     const double mrays = s.render_s > 0 ? static_cast<double>(s.rays) / s.render_s * 1e-6 : 0;
     std::printf("rendered %ld frames, skipped %ld, in %.3f s (render %.3f s, %.1f Mrays/s) -> %s\n",
                 s.rendered, s.skipped, s.wall_s, s.render_s, mrays, job.output.pattern.c_str());

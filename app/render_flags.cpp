@@ -44,8 +44,8 @@ CLI::Option* add_bool_flag(CLI::App* sub, const std::string& name, std::optional
 }  // namespace
 
 void add_render_flags(CLI::App* sub, RenderOptions& o) {
-  scenes::JobOverrides& f = o.flags;
-  const scenes::RenderJob defaults;
+  scenes::pipeline::JobOverrides& f = o.flags;
+  const scenes::pipeline::RenderJob defaults;
   auto text = [](auto value) {
     std::ostringstream out;
     out << value;
@@ -71,29 +71,31 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
       ->default_str(text(defaults.timeline.start_s));
   auto range_check = CLI::Validator(
       [](std::string& v) -> std::string {
-        auto r = scenes::parse_frame_range(v);
+        auto r = scenes::playback::parse_frame_range(v);
         return r ? std::string() : r.error().message;
       },
       "A-B");
   auto list_check = CLI::Validator(
       [](std::string& v) -> std::string {
-        auto r = scenes::parse_frame_list(v);
+        auto r = scenes::playback::parse_frame_list(v);
         return r ? std::string() : r.error().message;
       },
       "LIST");
-  auto add_range = [&](const std::string& name, std::optional<scenes::FrameRange>& field,
+  auto add_range = [&](const std::string& name, std::optional<scenes::playback::FrameRange>& field,
                        const std::string& help) {
     return sub
         ->add_option_function<std::string>(
-            name, [&field](const std::string& v) { field = *scenes::parse_frame_range(v); }, help)
+            name,
+            [&field](const std::string& v) { field = *scenes::playback::parse_frame_range(v); },
+            help)
         ->check(range_check);
   };
   CLI::Option* frames =
       sub->add_option_function<std::string>(
              "--frames",
              [&f](const std::string& v) {
-               const std::vector<long> list = *scenes::parse_frame_list(v);
-               f.frames = scenes::FrameRange{list.front(), list.back()};
+               const std::vector<long> list = *scenes::playback::parse_frame_list(v);
+               f.frames = scenes::playback::FrameRange{list.front(), list.back()};
                // A list of consecutive frames is just their range.
                if (list.back() - list.front() + 1 == static_cast<long>(list.size())) {
                  f.frame_list.reset();
@@ -206,7 +208,7 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
   CLI::Option* elevation = add_optional(sub, "--elevation", f.elevation_deg,
                                         "automatic camera's elevation in degrees, in (-89, 89)")
                                ->check(CLI::Range(-88.999f, 88.999f))
-                               ->default_str(text(scenes::kDefaultElevationDeg));
+                               ->default_str(text(scenes::pipeline::kDefaultElevationDeg));
   CLI::Option* margin =
       add_optional(sub, "--margin", f.margin,
                    "room around the subject at the limiting image edge, a fraction of its "
@@ -215,15 +217,17 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
           ->default_str(text(defaults.camera.margin));
   for (CLI::Option* auto_only : {turntable, azimuth, elevation, margin}) from->excludes(auto_only);
   sub->add_option_function<std::string>(
-         "--up-axis", [&f](const std::string& v) { f.up_axis = *scenes::parse_up_axis(v); },
-         "the model's axis that points up (" + std::string(scenes::kUpAxisValues) +
+         "--up-axis",
+         [&f](const std::string& v) { f.up_axis = *scenes::playback::parse_up_axis(v); },
+         "the model's axis that points up (" + std::string(scenes::playback::kUpAxisValues) +
              "): the model is turned so it points up (world +Y) before framing, the ground and "
              "the turntable; +Z for Z-up exports (3ds Max)")
       ->check(CLI::Validator(
           [](std::string& v) -> std::string {
-            return scenes::parse_up_axis(v) ? std::string()
-                                            : "'" + v + "' is not an axis: expected one of " +
-                                                  std::string(scenes::kUpAxisValues);
+            return scenes::playback::parse_up_axis(v)
+                       ? std::string()
+                       : "'" + v + "' is not an axis: expected one of " +
+                             std::string(scenes::playback::kUpAxisValues);
           },
           "AXIS"))
       ->default_str("+Y");
@@ -245,10 +249,10 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
            "X,Y,Z");
   add_vec3(sub, "--key-radiance", f.key_radiance, "key light R,G,B (>= 0)", "R,G,B");
   add_vec3(sub, "--fill-radiance", f.fill_radiance, "fill light R,G,B (>= 0)", "R,G,B");
-  add_vec3(
-      sub, "--rim-radiance", f.rim_radiance,
-      "rim light from behind R,G,B (>= 0; default " + text(scenes::kStudioRimRadiance) + " each)",
-      "R,G,B");
+  add_vec3(sub, "--rim-radiance", f.rim_radiance,
+           "rim light from behind R,G,B (>= 0; default " +
+               text(scenes::pipeline::kStudioRimRadiance) + " each)",
+           "R,G,B");
   add_vec3(sub, "--sky", f.sky, "sky ambient R,G,B (>= 0)", "R,G,B");
   add_optional(sub, "--ao-samples", f.ao_samples,
                "ambient occlusion rays per sample (0 = unoccluded sky)")
@@ -285,8 +289,8 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
       "frame number and time, and the callbacks that fired where some did (F.png; its folder "
       "is checked before the first frame)");
   sub->add_option("--tiles", o.sheet.tiles, "frames on the contact sheet, at most")
-      ->check(CLI::Range(1, scenes::kMaxSheetTiles))
-      ->default_str(std::to_string(scenes::JobSheetOptions{}.tiles))
+      ->check(CLI::Range(1, scenes::pipeline::kMaxSheetTiles))
+      ->default_str(std::to_string(scenes::pipeline::JobSheetOptions{}.tiles))
       ->needs(sheet);
   sub->add_option("--tile-size", o.sheet.tile_width,
                   "contact sheet tile width in pixels (the height keeps the image's aspect; "
@@ -303,8 +307,8 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
   sub->add_flag("--quiet,-q", o.quiet, "no progress output");
 }
 
-scenes::CommandRequest command_request(const RenderOptions& o) {
-  scenes::CommandRequest r;
+scenes::pipeline::CommandRequest command_request(const RenderOptions& o) {
+  scenes::pipeline::CommandRequest r;
   r.input = o.model;
   r.flags = o.flags;
   r.texture_paths.assign(o.texture_paths.begin(), o.texture_paths.end());

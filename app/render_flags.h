@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 // The render flags: what `render`, `page`, `check`, `chunks` and `farm slurm` take to describe a
 // job (the model or scene file, frames, camera, lighting, outputs, ...), and the options struct
-// they fill. Each flag writes straight into its optional field of scenes::JobOverrides
+// they fill. Each flag writes straight into its optional field of scenes::pipeline::JobOverrides
 // (scenes/pipeline/job_overrides.h), so a flag that was not given changes nothing; the verb turns
-// the options into a scenes::CommandRequest (scenes/pipeline/command_job.h) and the library does
-// the rest.
+// the options into a scenes::pipeline::CommandRequest (scenes/pipeline/command_job.h) and the
+// library does the rest.
 #pragma once
 
 #include <string>
@@ -25,7 +25,7 @@ namespace xanim::app {
 // frames is written beside them (scenes/pipeline/job_outputs.h).
 struct RenderOptions {
   std::string model;           // the .X file or the scene file (.json)
-  scenes::JobOverrides flags;  // the flags given
+  scenes::pipeline::JobOverrides flags;  // the flags given
   std::string pixel;           // "X,Y": trace one pixel
   bool quiet = false;
   std::vector<std::string> texture_paths;  // --texture-path, in order (existing folders)
@@ -34,7 +34,7 @@ struct RenderOptions {
   bool allow_unbound = false;  // --allow-unbound (the scene file's animation files too)
   // A labelled grid PNG of frames spread evenly over the range (frame, time, callbacks).
   std::string contact_sheet;
-  scenes::JobSheetOptions sheet;  // --tiles, --tile-size
+  scenes::pipeline::JobSheetOptions sheet;  // --tiles, --tile-size
   // The behaviour page (scenes/page/page_writer.h): a folder with index.html documenting the
   // rendered frames; "" = none. PNGs are written beside the EXRs (--png is implied); the frame
   // states are those of `xanim timeline --json` for the rendered range.
@@ -51,6 +51,6 @@ struct RenderOptions {
 void add_render_flags(CLI::App* sub, RenderOptions& options);
 
 // What `options` ask the library for (the --anim names as animation files, --pixel as a trace).
-scenes::CommandRequest command_request(const RenderOptions& options);
+scenes::pipeline::CommandRequest command_request(const RenderOptions& options);
 
 }  // namespace xanim::app

@@ -17,22 +17,22 @@ namespace xanim::app {
 
 namespace {
 
-void print_table(const scenes::Timeline& tl) {
+void print_table(const scenes::file::Timeline& tl) {
   std::printf("%6s %9s %9s %6s  %s\n", "frame", "time_s", "global_s", "blend",
               "track: set enable weight speed position periodic");
-  for (const scenes::FrameRecord& f : tl.frames) {
+  for (const scenes::file::FrameRecord& f : tl.frames) {
     std::printf("%6ld %9.4f %9.4f %6.3f ", f.frame, f.time_s, f.global_time_s, f.priority_blend);
-    for (const scenes::TrackState& t : f.tracks) {
+    for (const scenes::file::TrackState& t : f.tracks) {
       if (!t.set) {
         std::printf(" [%zu: -]", t.track);
         continue;
       }
       std::printf(" [%zu: %s %s w%.3g s%.3g x%.4f p%.4f]", t.track,
-                  t.set->empty() ? scenes::kUnnamedSetName : t.set->c_str(),
+                  t.set->empty() ? scenes::file::kUnnamedSetName : t.set->c_str(),
                   t.enable ? "on" : "off", t.weight, t.speed, t.position_s,
                   t.periodic_position_s.value_or(0.0));
     }
-    for (const scenes::CallbackRecord& c : f.callbacks) {
+    for (const scenes::file::CallbackRecord& c : f.callbacks) {
       std::printf("  <%s @%.4fs>", c.label ? c.label->c_str() : c.set.c_str(), c.global_time_s);
     }
     std::printf("%s\n", f.reset_before ? "  (ResetTime)" : "");
@@ -48,7 +48,7 @@ void setup_timeline(CLI::App& app, TimelineOptions& o) {
   sub->add_option("--frames", o.frames, "frames to print, \"A-B\" (inclusive) or \"A\"")
       ->check(CLI::Validator(
           [](std::string& s) {
-            auto r = scenes::parse_frame_range(s);
+            auto r = scenes::playback::parse_frame_range(s);
             return r ? std::string() : r.error().message;
           },
           "A-B"));
@@ -74,13 +74,14 @@ void setup_timeline(CLI::App& app, TimelineOptions& o) {
 }
 
 int run_timeline(const TimelineOptions& o) {
-  scenes::SceneOverrides overrides;
+  scenes::file::SceneOverrides overrides;
   overrides.fps = o.fps;
   overrides.ticks_per_second = o.ticks_per_second;
   overrides.animation_files = anim::xfile::animation_files(o.anim_files, o.allow_unbound);
   overrides.allow_unbound = o.allow_unbound;
   if (o.frames) {
-    const scenes::FrameRange range = *scenes::parse_frame_range(*o.frames);  // validated
+    const scenes::playback::FrameRange range =
+        *scenes::playback::parse_frame_range(*o.frames);  // validated
     overrides.first_frame = range.first;
     overrides.last_frame = range.last;
   }
@@ -88,7 +89,7 @@ int run_timeline(const TimelineOptions& o) {
   // (scene_setup.h's check_scene_overrides): the rule render follows.
   overrides.set = o.set;
   // A flag the scene refuses (scene_setup.h's check_scene_overrides) is a usage error.
-  auto prepared = scenes::prepare_input(o.input, overrides);
+  auto prepared = scenes::file::prepare_input(o.input, overrides);
   if (!prepared) return report_error("timeline", prepared.error());
   // What the animation files' binding found (unbound animations, a defaulted rate, ignored
   // frames): on stderr, so the table, JSON and CSV on stdout stay as they are.
@@ -96,7 +97,7 @@ int run_timeline(const TimelineOptions& o) {
   for (std::size_t i = prepared->animation_file_warnings_begin; i < warnings.size(); ++i) {
     print_warning("timeline", warnings[i].message);
   }
-  auto timeline = scenes::record_timeline(*prepared, o.outputs);
+  auto timeline = scenes::file::record_timeline(*prepared, o.outputs);
   if (!timeline) {
     Error e = std::move(timeline).error();
     e.kind = ErrorKind::runtime;  // the scene was good: playing it failed
@@ -104,7 +105,7 @@ int run_timeline(const TimelineOptions& o) {
   }
   if (o.plot) {
     std::ofstream svg(*o.plot, std::ios::binary);
-    svg << scenes::timeline_svg(*timeline);
+    svg << scenes::file::timeline_svg(*timeline);
     svg.close();
     if (!svg) {
       return report_error("timeline",
@@ -112,9 +113,9 @@ int run_timeline(const TimelineOptions& o) {
     }
   }
   if (o.json) {
-    std::cout << scenes::timeline_json(*timeline, o.outputs);
+    std::cout << scenes::file::timeline_json(*timeline, o.outputs);
   } else if (o.csv) {
-    std::cout << scenes::timeline_csv(*timeline);
+    std::cout << scenes::file::timeline_csv(*timeline);
   } else {
     print_table(*timeline);
   }

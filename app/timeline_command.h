@@ -19,9 +19,9 @@ struct TimelineOptions {
   std::optional<std::string> frames;  // "A-B" or "A"
   std::optional<double> fps;
   std::optional<double> ticks_per_second;
-  // --set: this set played alone on track 0 after the set-up (scenes::select_set; "(unnamed)" as
-  // info prints an unnamed set). Refused with a scene file that has "tracks" (the rule of render:
-  // scenes/file/scene_setup.h's check_scene_overrides).
+  // --set: this set played alone on track 0 after the set-up (scenes::file::select_set; "(unnamed)"
+  // as info prints an unnamed set). Refused with a scene file that has "tracks" (the rule of
+  // render: scenes/file/scene_setup.h's check_scene_overrides).
   std::optional<std::string> set;
   bool json = false;
   bool csv = false;

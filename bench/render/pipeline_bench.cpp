@@ -488,14 +488,14 @@ void tiny_end_to_end(const std::filesystem::path& tiny, int reps) {
     wall_s.push_back(elapsed_ms(t0, Clock::now()) * 1e-3);
   }
   // The same job in-process, for the split of its time.
-  scenes::RenderJob job;
+  scenes::pipeline::RenderJob job;
   job.model = tiny;
-  job.frames = scenes::FrameRange{0, 30};
+  job.frames = scenes::playback::FrameRange{0, 30};
   job.settings.width = 320;
   job.settings.height = 240;
   job.settings.spp = 4;
   job.output.pattern = (dir / "g.####.exr").string();
-  auto summary = scenes::run_render_job(job);
+  auto summary = scenes::pipeline::run_render_job(job);
   if (!summary) die(summary.error().message);
   std::filesystem::remove_all(dir);
   std::printf("\n[6] tiny.x, 31 frames 320x240 4 spp, `xanim render` process start to exit\n");
@@ -536,11 +536,12 @@ int main(int argc, char** argv) {
   }
   const int reps = quick ? 2 : 5;
   anim::xfile::Model model = hierarchy_model(50, 50);  // 64 × 5,000 triangles
-  auto converted = check(scenes::convert_model(model, {}), "convert");
+  auto converted = check(scenes::pipeline::convert_model(model, {}), "convert");
   auto device = check(render::Device::create(), "device");
-  scenes::ModelScene scene = check(scenes::ModelScene::create(device, converted), "scene");
+  scenes::pipeline::ModelScene scene =
+      check(scenes::pipeline::ModelScene::create(device, converted), "scene");
   std::vector<anim::Mat4> world(model.hierarchy.size());
-  scenes::FrameLoop loop(*model.controller, {30.0, 0.0, std::nullopt});
+  scenes::playback::FrameLoop loop(*model.controller, {30.0, 0.0, std::nullopt});
   if (!loop.next()) die("advance");
   if (!model.hierarchy.compute_world_from_local(world)) die("world");
   check(scene.pose(world), "first pose");
@@ -642,7 +643,7 @@ int main(int argc, char** argv) {
     // The alternative: re-pose every mesh's vertices on the CPU and rebuild one flat BVH.
     RTCScene flat = rtcNewScene(device->handle());
     std::vector<RTCGeometry> geoms;
-    for (const scenes::ConvertedMesh& m : converted.meshes) {
+    for (const scenes::pipeline::ConvertedMesh& m : converted.meshes) {
       RTCGeometry g = rtcNewGeometry(device->handle(), RTC_GEOMETRY_TYPE_TRIANGLE);
       rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12,
                               m.data.positions.size());
@@ -658,8 +659,8 @@ int main(int argc, char** argv) {
       const auto t0 = Clock::now();
       if (!model.hierarchy.compute_world_from_local(world)) die("world");
       tbb::parallel_for(std::size_t{0}, converted.meshes.size(), [&](std::size_t k) {
-        const scenes::ConvertedMesh& m = converted.meshes[k];
-        const glm::mat4 w = scenes::to_render(world[m.frame]);
+        const scenes::pipeline::ConvertedMesh& m = converted.meshes[k];
+        const glm::mat4 w = scenes::pipeline::to_render(world[m.frame]);
         auto* v =
             static_cast<float*>(rtcGetGeometryBufferData(geoms[k], RTC_BUFFER_TYPE_VERTEX, 0));
         for (std::size_t i = 0; i < m.data.positions.size(); ++i) {
@@ -719,16 +720,16 @@ int main(int argc, char** argv) {
     // The model is the same hierarchy, written as .X (the job loads a file).
     anim::xfile::Model small = hierarchy_model(16, 16);
     if (auto w = anim::xfile::save_text_file(small, dir / "h.x"); !w) die(w.error().message);
-    scenes::RenderJob job;
+    scenes::pipeline::RenderJob job;
     job.model = dir / "h.x";
-    job.frames = scenes::FrameRange{0, quick ? 29 : 119};
+    job.frames = scenes::playback::FrameRange{0, quick ? 29 : 119};
     job.settings.width = 320;
     job.settings.height = 180;
     job.settings.spp = 4;
     job.output.pattern = (dir / "f.####.exr").string();
     job.camera.turntable_deg = 90;
     job.camera.elevation_deg = 20;
-    auto summary = scenes::run_render_job(job);
+    auto summary = scenes::pipeline::run_render_job(job);
     if (!summary) die(summary.error().message);
     std::filesystem::remove_all(dir);
     std::printf("\n[4] end to end, %ld frames 320x180 4 spp (64 meshes x %zu triangles), EXR %s\n",

@@ -12,10 +12,10 @@
 #include "scenes/file/json.h"
 #include "scenes/playback/frame_loop.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 namespace {
 
-using scenes::JsonValue;
+using scenes::file::JsonValue;
 using Kind = JsonValue::Kind;
 
 // Reads the tree, stopping at the first problem (each names the file, line and column).
@@ -26,7 +26,7 @@ class Reader {
   bool ok() const { return !error_; }
   Error error() const { return *error_; }
 
-  bool fail(scenes::SourcePos pos, std::string_view field, std::string_view what) {
+  bool fail(scenes::file::SourcePos pos, std::string_view field, std::string_view what) {
     if (!error_) {
       std::string message = field.empty() ? std::string() : std::string(field) + ": ";
       message += what;
@@ -34,7 +34,7 @@ class Reader {
     }
     return false;
   }
-  FileLocation where(scenes::SourcePos pos) const {
+  FileLocation where(scenes::file::SourcePos pos) const {
     return {file_, static_cast<long>(pos.line), static_cast<long>(pos.column)};
   }
 
@@ -85,7 +85,7 @@ bool read_references(Reader& r, const JsonValue& v, CheckJson& out) {
       std::string text;
       if (!r.string(m.value, field, text)) return false;
       if (text.empty()) continue;
-      auto frames = scenes::parse_frame_list(text);
+      auto frames = scenes::playback::parse_frame_list(text);
       if (!frames) return r.fail(m.value.pos(), field, frames.error().message);
       out.frames = std::move(*frames);
     } else if (m.key == "size") {
@@ -209,7 +209,7 @@ bool contains(const std::map<std::string, std::set<std::string>>& rule, const st
 }  // namespace
 
 Expected<CheckJson> parse_check_json(std::string_view text, const std::string& file) {
-  auto root = scenes::parse_json(text, file);
+  auto root = scenes::file::parse_json(text, file);
   if (!root) return unexpected(Error(root.error().message, root.error().where, ErrorKind::input));
   Reader r(file);
   CheckJson out;
@@ -484,4 +484,4 @@ std::string command_line(const std::vector<std::string>& words) {
   return out;
 }
 
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

@@ -19,7 +19,7 @@
 
 #include "base/expected.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 
 inline constexpr std::string_view kCheckJsonSchema = "xanim-check/1";
 inline constexpr std::string_view kCheckJsonName = "check.json";
@@ -116,4 +116,4 @@ std::vector<std::string> flag_words(const Flag& flag);
 // The words joined by spaces, each through shell_word: a line a user can paste.
 std::string command_line(const std::vector<std::string>& words);
 
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

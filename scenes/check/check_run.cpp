@@ -17,7 +17,7 @@
 #include "scenes/file/timeline.h"
 #include "scenes/playback/output_pattern.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 namespace {
 
 namespace fs = std::filesystem;
@@ -92,7 +92,8 @@ std::string merged_timeline(const std::string& fresh_json, const fs::path& ref_p
 }
 
 // The frames the references' folder holds under the references' file names.
-std::set<long> reference_frames(const fs::path& refs, const scenes::OutputPattern& pattern) {
+std::set<long> reference_frames(const fs::path& refs,
+                                const scenes::playback::OutputPattern& pattern) {
   std::set<long> frames;
   std::error_code ec;
   if (!fs::is_directory(refs, ec)) return frames;
@@ -128,20 +129,20 @@ std::string case_name_of(const fs::path& file_pattern) {
 
 // Collects the render's warnings for the report and passes everything on to the caller's
 // observer (the loader's warnings as on_warning, so both see the same list).
-class Forwarding final : public scenes::JobObserver {
+class Forwarding final : public scenes::pipeline::JobObserver {
  public:
   explicit Forwarding(CheckObserver* to) : to_(to) {}
   void on_warning(const std::string& message) override {
     warnings.push_back(message);
     if (to_) to_->on_warning(message);
   }
-  void on_plan(const scenes::JobPlan& plan) override {
+  void on_plan(const scenes::pipeline::JobPlan& plan) override {
     if (to_) to_->on_plan(plan);
   }
   void on_frame_start(long frame, const render::RenderProgress& progress) override {
     if (to_) to_->on_frame_start(frame, progress);
   }
-  void on_frame(const scenes::FrameReport& report) override {
+  void on_frame(const scenes::pipeline::FrameReport& report) override {
     if (to_) to_->on_frame(report);
   }
   std::vector<std::string> warnings;
@@ -153,11 +154,11 @@ class Forwarding final : public scenes::JobObserver {
 // What a check knows once its frames are there, for the update or the comparison.
 struct Checked {
   const CheckRequest& request;
-  scenes::CommandJob& command;
+  scenes::pipeline::CommandJob& command;
   CheckObserver* observer;
   fs::path refs;
   fs::path file_pattern;  // the frames' file name pattern (the references' too)
-  scenes::OutputPattern fresh, ref;
+  scenes::playback::OutputPattern fresh, ref;
   std::set<long> frames_before;  // the references' frames before the run
   std::vector<long> checked;     // the frames rendered (or read) now, in order
   std::set<long> extras;         // reference frames outside a whole-shot run
@@ -176,9 +177,9 @@ Expected<void> write_report_file(const Checked& c, const std::vector<ReportRow>&
   return ok();
 }
 
-Expected<CheckResult> update_references(Checked& c, const scenes::JobPlan& plan) {
+Expected<CheckResult> update_references(Checked& c, const scenes::pipeline::JobPlan& plan) {
   const CheckRequest& request = c.request;
-  const scenes::RenderJob& job = c.command.job;
+  const scenes::pipeline::RenderJob& job = c.command.job;
   std::error_code ec;
   fs::create_directories(c.refs, ec);
   for (long k : c.checked) {
@@ -232,9 +233,9 @@ Expected<CheckResult> update_references(Checked& c, const scenes::JobPlan& plan)
   }
   std::vector<ReportRow> rows;
   for (long k : c.checked) {
-    rows.push_back(updated_frame(
-        {k, scenes::frame_time_s(job.timeline, k), c.fresh.exr_path(k), c.ref.exr_path(k)},
-        c.settings));
+    rows.push_back(updated_frame({k, scenes::playback::frame_time_s(job.timeline, k),
+                                  c.fresh.exr_path(k), c.ref.exr_path(k)},
+                                 c.settings));
   }
   c.text.updated_refs = request.refs;
   if (auto written = write_report_file(c, rows); !written) return unexpected(written.error());
@@ -245,9 +246,9 @@ Expected<CheckResult> update_references(Checked& c, const scenes::JobPlan& plan)
   return result;
 }
 
-Expected<CheckResult> compare_with_references(Checked& c, const scenes::JobPlan& plan) {
+Expected<CheckResult> compare_with_references(Checked& c, const scenes::pipeline::JobPlan& plan) {
   const CheckRequest& request = c.request;
-  const scenes::RenderJob& job = c.command.job;
+  const scenes::pipeline::RenderJob& job = c.command.job;
   std::error_code ec;
   // The controller state.
   StateComparison state;
@@ -304,7 +305,7 @@ Expected<CheckResult> compare_with_references(Checked& c, const scenes::JobPlan&
   for (long k : c.checked) {
     FrameFiles files;
     files.frame = k;
-    files.time_s = scenes::frame_time_s(job.timeline, k);
+    files.time_s = scenes::playback::frame_time_s(job.timeline, k);
     files.fresh = c.fresh.exr_path(k);
     files.ref = c.ref.exr_path(k);
     const auto it = state.frames.find(k);
@@ -312,7 +313,7 @@ Expected<CheckResult> compare_with_references(Checked& c, const scenes::JobPlan&
         check_frame(files, c.settings, it == state.frames.end() ? no_differences : it->second);
     add(std::move(frame.row), std::move(frame.junit));
   }
-  const scenes::FrameRange range = plan.frames;
+  const scenes::playback::FrameRange range = plan.frames;
   for (long k : c.extras) {
     ReportRow row;
     row.case_name = c.case_name;
@@ -350,7 +351,7 @@ Expected<CheckResult> compare_with_references(Checked& c, const scenes::JobPlan&
 
 }  // namespace
 
-Expected<CheckResult> run_check(const CheckRequest& request, scenes::CommandJob& command,
+Expected<CheckResult> run_check(const CheckRequest& request, scenes::pipeline::CommandJob& command,
                                 CheckObserver* observer) {
   std::error_code ec;
   const fs::path refs(request.refs);
@@ -361,7 +362,7 @@ Expected<CheckResult> run_check(const CheckRequest& request, scenes::CommandJob&
     notes.push_back(text);
   };
 
-  scenes::RenderJob& job = command.job;
+  scenes::pipeline::RenderJob& job = command.job;
   // A check writes its frames and its report; a scene file's preview movies are a render's
   // business (a --preview given to check is honoured).
   if (!command.request.flags.previews) job.output.previews.clear();
@@ -372,8 +373,8 @@ Expected<CheckResult> run_check(const CheckRequest& request, scenes::CommandJob&
   } else if (!command.request.flags.out) {
     job.output.pattern = (fs::path(request.report_dir) / "frames" / file_pattern).string();
   }
-  auto fresh_pattern = scenes::OutputPattern::parse(job.output.pattern);
-  auto ref_pattern = scenes::OutputPattern::parse((refs / file_pattern).string());
+  auto fresh_pattern = scenes::playback::OutputPattern::parse(job.output.pattern);
+  auto ref_pattern = scenes::playback::OutputPattern::parse((refs / file_pattern).string());
   if (!fresh_pattern || !ref_pattern) {
     Error e = (!fresh_pattern ? fresh_pattern : ref_pattern).error();
     e.kind = ErrorKind::usage;
@@ -420,16 +421,17 @@ Expected<CheckResult> run_check(const CheckRequest& request, scenes::CommandJob&
   }
 
   Forwarding forwarding(observer);
-  auto summary = scenes::run_render_job(job, &forwarding);
+  auto summary = scenes::pipeline::run_render_job(job, &forwarding);
   if (!summary) {
     if (observer) observer->on_job_failed();
     return unexpected(summary.error());
   }
-  const scenes::JobPlan& plan = summary->plan;
+  const scenes::pipeline::JobPlan& plan = summary->plan;
   std::vector<long> checked;
   for (long i = 0; i < plan.frame_count(); ++i) checked.push_back(plan.frame_at(i));
   // A check keeps the state in its report, not in a timeline.json beside the fresh frames.
-  if (auto written = scenes::finish_command_job(command, *summary, /*timeline_file=*/false);
+  if (auto written =
+          scenes::pipeline::finish_command_job(command, *summary, /*timeline_file=*/false);
       !written) {
     return unexpected(written.error());
   }
@@ -444,7 +446,7 @@ Expected<CheckResult> run_check(const CheckRequest& request, scenes::CommandJob&
             frames_before,
             checked,
             {},
-            scenes::timeline_json(command.hook->timeline(), false),
+            scenes::file::timeline_json(command.hook->timeline(), false),
             refs / "timeline.json",
             case_name_of(file_pattern),
             {},
@@ -476,4 +478,4 @@ Expected<CheckResult> run_check(const CheckRequest& request, scenes::CommandJob&
   return request.update ? update_references(c, plan) : compare_with_references(c, plan);
 }
 
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

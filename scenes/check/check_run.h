@@ -35,7 +35,7 @@
 #include "scenes/pipeline/command_job.h"
 #include "scenes/pipeline/render_job.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 
 struct CheckRequest {
   std::string refs;                  // the references' folder, as given (messages name it so)
@@ -63,7 +63,7 @@ struct CheckRequest {
 
 // What a command line shows while a check runs (every hook optional). Warnings and the plan come
 // as from the render job; on_loaded's warnings are passed on as on_warning.
-class CheckObserver : public scenes::JobObserver {
+class CheckObserver : public scenes::pipeline::JobObserver {
  public:
   // Something the reader must know first (references missing, check.json naming other files);
   // it is in the report too.
@@ -93,7 +93,7 @@ struct CheckResult {
 // references (or an output pattern that cannot be), the render job's own, output errors for
 // what cannot be written (references, timeline.json, check.json, the report, JUnit). A frame
 // that cannot be compared is not an error but its row's outcome.
-Expected<CheckResult> run_check(const CheckRequest& request, scenes::CommandJob& command,
+Expected<CheckResult> run_check(const CheckRequest& request, scenes::pipeline::CommandJob& command,
                                 CheckObserver* observer = nullptr);
 
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

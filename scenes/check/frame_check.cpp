@@ -10,7 +10,7 @@
 #include <optional>
 #include <system_error>
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 namespace {
 
 namespace fs = std::filesystem;
@@ -270,4 +270,4 @@ ReportRow updated_frame(const FrameFiles& files, const FrameCheckSettings& setti
   return row;
 }
 
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

@@ -15,7 +15,7 @@
 #include "scenes/check/junit.h"
 #include "scenes/check/report.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 
 struct FrameFiles {
   long frame = 0;
@@ -53,4 +53,4 @@ ReportRow updated_frame(const FrameFiles& files, const FrameCheckSettings& setti
 // Thumbnails are at most this wide (a box filter shrinks wider images by a whole factor).
 inline constexpr int kThumbnailWidth = 160;
 
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

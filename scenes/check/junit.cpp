@@ -9,7 +9,7 @@
 #include "base/markup_text.h"
 #include "base/output_file.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 namespace {
 
 // Character data or an attribute value in double quotes: valid UTF-8 (invalid bytes become
@@ -86,4 +86,4 @@ Expected<void> write_junit(const std::string& path, const JunitSuite& suite) {
   return ok();
 }
 
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

@@ -13,7 +13,7 @@
 
 #include "base/expected.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 
 struct JunitCase {
   std::string name;        // "frame 0010"
@@ -37,4 +37,4 @@ std::string junit_xml(const JunitSuite& suite);
 // Writes junit_xml(suite) to `path` under a temporary name, renamed into place.
 Expected<void> write_junit(const std::string& path, const JunitSuite& suite);
 
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

@@ -9,7 +9,7 @@
 #include "base/json_text.h"
 #include "base/markup_text.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 
 const char* label(Outcome o) {
   switch (o) {
@@ -263,4 +263,4 @@ std::string write_report(const std::string& path, std::vector<ReportRow> rows, d
   return "";
 }
 
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

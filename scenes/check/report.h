@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 
 // Worst first: the order rows are listed in. Everything before `updated` is a failure.
 enum class Outcome {
@@ -68,4 +68,4 @@ struct ReportText {
 std::string write_report(const std::string& path, std::vector<ReportRow> rows, double seconds,
                          const ReportText& text);
 
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

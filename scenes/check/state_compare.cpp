@@ -9,7 +9,7 @@
 
 #include "base/text_location.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 namespace {
 
 using nlohmann::json;
@@ -128,4 +128,4 @@ Expected<StateComparison> compare_timelines(const std::string& fresh_json,
   return result;
 }
 
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

@@ -14,7 +14,7 @@
 
 #include "base/expected.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 
 inline constexpr double kDefaultStateTolerance = 1e-9;
 
@@ -32,4 +32,4 @@ Expected<StateComparison> compare_timelines(const std::string& fresh_json,
                                             const std::string& ref_json,
                                             const std::string& ref_name, double tolerance);
 
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

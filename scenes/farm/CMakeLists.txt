@@ -6,7 +6,7 @@ add_library(xanim_farm
   chunks.cpp chunks.h
   farm_job.cpp farm_job.h
   farm_status.cpp farm_status.h
-  frame_check.cpp frame_check.h
+  frame_state.cpp frame_state.h
   process.cpp process.h
   shell.cpp shell.h
   slurm.cpp slurm.h

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 
 Expected<std::vector<Chunk>> make_chunks(FrameRange frames, long chunk_size) {
   if (frames.first < 0) {
@@ -85,4 +85,4 @@ std::string slurm_array_spec(const std::vector<long>& task_ids, long step, long 
   return spec;
 }
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

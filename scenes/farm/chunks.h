@@ -15,9 +15,9 @@
 #include "base/expected.h"
 #include "scenes/playback/frame_loop.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 
-using scenes::FrameRange;
+using scenes::playback::FrameRange;
 
 // One chunk: frames first..last (inclusive) of a shot, the index-th chunk counting from 0.
 struct Chunk {
@@ -56,4 +56,4 @@ std::string chunks_json(FrameRange frames, long chunk_size, const std::vector<Ch
 // non-empty, ascending and unique; step >= 1.
 std::string slurm_array_spec(const std::vector<long>& task_ids, long step, long max_running);
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

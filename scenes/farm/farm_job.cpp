@@ -17,7 +17,7 @@
 #include "scenes/farm/shell.h"
 #include "scenes/playback/output_pattern.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -411,7 +411,7 @@ Expected<FarmRequest> request_from_json(const Json& j, int version, const std::s
 }  // namespace
 
 std::string FarmPlan::frame_path(long frame) const {
-  auto pattern = scenes::OutputPattern::parse(request.out);
+  auto pattern = scenes::playback::OutputPattern::parse(request.out);
   assert(pattern && "plan_farm checked the pattern");
   return pattern->exr_path(frame);
 }
@@ -453,7 +453,7 @@ Expected<FarmPlan> make_plan(FarmRequest r, bool check_files) {
 
   if (r.out.empty()) return unexpected("no output pattern given");
   r.out = resolve(r.working_dir, r.out).string();
-  auto pattern = scenes::OutputPattern::parse(r.out);
+  auto pattern = scenes::playback::OutputPattern::parse(r.out);
   if (!pattern) return unexpected(pattern.error());
   if (!pattern->has_placeholder() && r.frames.count() > 1) {
     return unexpected("output " + r.out + " has no frame number placeholder ('#' or '%04d')");
@@ -786,4 +786,4 @@ Expected<FarmState> write_farm_files(const FarmPlan& plan) {
   return state;
 }
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

@@ -34,7 +34,7 @@
 #include "render/exr_check.h"
 #include "scenes/farm/chunks.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 
 // What `xanim farm slurm` asks for. Relative paths are taken relative to `working_dir`.
 struct FarmRequest {
@@ -70,8 +70,9 @@ struct FarmRequest {
   // Further arguments of the assembly command, after `xanim assemble OUTDIR`.
   std::vector<std::string> assemble_args;
   std::filesystem::path working_dir;  // "" = the current folder; the tasks run there
-  // What every frame of the shot carries (scenes::frame_identity of the tasks' render job): a
-  // frame on disk that differs is another job's, not done. Unset: frames are judged whole or not.
+  // What every frame of the shot carries (scenes::pipeline::frame_identity of the tasks' render
+  // job): a frame on disk that differs is another job's, not done. Unset: frames are judged whole
+  // or not.
   std::optional<render::ExrIdentity> frame_identity;
   // Where the scripts, logs and farm.json go; "" = OUTDIR/farm. Not recorded in farm.json: a
   // record's folder is the one it is read from.
@@ -178,4 +179,4 @@ std::filesystem::path manifest_for(const std::filesystem::path& folder_or_manife
 // The current time as "YYYY-MM-DDTHH:MM:SSZ".
 std::string utc_now();
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

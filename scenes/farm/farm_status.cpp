@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 namespace {
 
 using Json = nlohmann::ordered_json;
@@ -358,4 +358,4 @@ Expected<Submission> resubmit_failed(FarmState& state, const FarmStatus& status,
   return resubmit_farm(state, indices, status.live_tasks(), status.damaged_files(), tools);
 }
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

@@ -22,10 +22,10 @@
 
 #include "scenes/farm/chunks.h"
 #include "scenes/farm/farm_job.h"
-#include "scenes/farm/frame_check.h"
+#include "scenes/farm/frame_state.h"
 #include "scenes/farm/slurm.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 
 enum class ChunkState { done, running, pending, failed, missing };
 const char* to_string(ChunkState state);
@@ -98,4 +98,4 @@ Expected<void> check_assembly(const FarmState& state, const std::string& out_dir
 Expected<Submission> resubmit_failed(FarmState& state, const FarmStatus& status,
                                      const SlurmTools& tools);
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

@@ -18,7 +18,7 @@
 
 extern char** environ;
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -182,4 +182,4 @@ std::string describe_failure(const ProcessResult& result, const ProcessOptions& 
   return line.empty() ? what : what + ": " + line;
 }
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

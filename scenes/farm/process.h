@@ -11,7 +11,7 @@
 
 #include "base/expected.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 
 struct ProcessOptions {
   // Wall-clock limit in seconds; the process (and its process group) is killed with SIGKILL
@@ -42,4 +42,4 @@ Expected<ProcessResult> run_process(const std::vector<std::string>& argv,
 // stderr when there is one: for error messages about a failed tool.
 std::string describe_failure(const ProcessResult& result, const ProcessOptions& options = {});
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

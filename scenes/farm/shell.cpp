@@ -3,7 +3,7 @@
 
 #include <cassert>
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 namespace {
 
 bool is_bare(char c) {
@@ -67,4 +67,4 @@ std::string slurm_filename_escape(std::string_view path) {
   return out;
 }
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

@@ -11,7 +11,7 @@
 
 #include "base/expected.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 
 // A word that bash (or any POSIX sh) reads back as exactly `text`: left bare when it holds only
 // [A-Za-z0-9_@%+=:,./-] and is not empty, else in single quotes with each ' written '\''.
@@ -31,4 +31,4 @@ Expected<std::string> sbatch_directive_quote(std::string_view text);
 // a literal '%' must be written "%%".
 std::string slurm_filename_escape(std::string_view path);
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

@@ -8,7 +8,7 @@
 #include <set>
 #include <system_error>
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -503,4 +503,4 @@ Expected<Submission> resubmit_farm(FarmState& state, const std::vector<long>& ch
   return state.submissions.back();
 }
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

@@ -27,10 +27,10 @@
 
 #include "base/expected.h"
 #include "scenes/farm/farm_job.h"
-#include "scenes/farm/frame_check.h"
+#include "scenes/farm/frame_state.h"
 #include "scenes/farm/process.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 
 // The Slurm client programs (names looked up in PATH, or paths) and how to run them (timeout,
 // environment such as SLURM_CONF).
@@ -126,4 +126,4 @@ Expected<Submission> resubmit_farm(FarmState& state, const std::vector<long>& ch
                                    const std::vector<FrameCheck>& set_aside,
                                    const SlurmTools& tools);
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

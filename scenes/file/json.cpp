@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstring>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 
 const JsonValue::Member* JsonValue::find(std::string_view key) const {
   for (const Member& m : members_) {
@@ -354,4 +354,4 @@ xanim::Expected<JsonValue> parse_json(std::string_view text, std::string_view na
   return JsonParser(text, name, max_depth).run();
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

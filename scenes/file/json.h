@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 
 struct SourcePos {
   std::size_t line = 1;    // 1-based
@@ -66,4 +66,4 @@ struct JsonValue::Member {
 xanim::Expected<JsonValue> parse_json(std::string_view text, std::string_view name,
                                       std::size_t max_depth = 64);
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

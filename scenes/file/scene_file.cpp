@@ -14,7 +14,7 @@
 #include <optional>
 #include <sstream>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 
 xanim::Error scene_error(const SceneSpec& spec, SourcePos pos, std::string_view field,
                          std::string_view what) {
@@ -679,11 +679,11 @@ xanim::Expected<SceneSpec> parse_scene(std::string_view text, std::string_view n
     std::string axis;
     good = r.string(m->value, "up_axis", axis);
     if (good) {
-      spec.up_axis = parse_up_axis(axis);
+      spec.up_axis = playback::parse_up_axis(axis);
       if (!spec.up_axis) {
-        good = r.fail(
-            m->value.pos(), "up_axis",
-            "\"" + axis + "\" is not an axis: expected one of " + std::string(kUpAxisValues));
+        good = r.fail(m->value.pos(), "up_axis",
+                      "\"" + axis + "\" is not an axis: expected one of " +
+                          std::string(playback::kUpAxisValues));
       }
     }
   }
@@ -711,4 +711,4 @@ bool is_scene_file_name(const std::filesystem::path& input) {
   return name.size() >= 5 && name.compare(name.size() - 5, 5, ".json") == 0;
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 
 // "sets": { "<name>": { "playback": …, "from": …, "start_s": …, "end_s": … } }
 struct SetSpec {
@@ -138,7 +138,7 @@ struct SceneSpec {
   std::optional<std::vector<TrackSpec>> tracks;
   std::vector<EventSpec> events;
   std::optional<double> reset_time_at_s;
-  std::optional<UpAxis> up_axis;  // "up_axis": "+Y" | "-Y" | "+Z" | "-Z" | "+X" | "-X"
+  std::optional<playback::UpAxis> up_axis;  // "up_axis": "+Y" | "-Y" | "+Z" | "-Z" | "+X" | "-X"
   TimelineSpec timeline;
   CameraSpec camera;
   RenderSpec render;
@@ -168,4 +168,4 @@ bool is_scene_file_name(const std::filesystem::path& input);
 xanim::Error scene_error(const SceneSpec& spec, SourcePos pos, std::string_view field,
                          std::string_view what);
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

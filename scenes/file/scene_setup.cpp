@@ -9,7 +9,7 @@
 #include <cmath>
 #include <map>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 
 namespace {
 
@@ -381,4 +381,4 @@ xanim::Expected<PreparedScene> prepare_input(const std::filesystem::path& input,
   return prepare_scene(std::move(*spec), overrides);
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 
 // What a scene's callback key carries: its payload points at one of these.
 struct CallbackLabel {
@@ -43,7 +43,7 @@ struct SceneBindings {
   // One per controller output, in output order; the controller writes S, R, T here as well as the
   // hierarchy's matrix. Outputs no track has animated hold the frame's own transform.
   std::deque<OutputSrt> outputs;
-  FrameLoopSpec loop;
+  playback::FrameLoopSpec loop;
   long first_frame = 0;
   long last_frame = 0;
 };
@@ -139,4 +139,4 @@ std::shared_ptr<anim::KeyframedAnimationSet> copy_set(const anim::KeyframedAnima
                                                       double ticks_per_second,
                                                       std::span<const anim::CallbackKey> extra);
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

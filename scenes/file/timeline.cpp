@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <sstream>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 
 std::string_view to_string(anim::EventType type) {
   return anim::name_of(anim::kEventTypeNames, type);
@@ -78,7 +78,7 @@ xanim::Expected<Timeline> record_timeline(PreparedScene& scene, bool with_output
   Timeline tl;
   tl.fps = scene.loop.fps;
   tl.start_s = scene.loop.start_s;
-  FrameLoop loop(scene.controller(), scene.loop);
+  playback::FrameLoop loop(scene.controller(), scene.loop);
   if (scene.first_frame > 0) {
     if (auto advanced = loop.skip_to(scene.first_frame - 1); !advanced) {
       return xanim::unexpected(std::move(advanced).error().with_context(scene.spec.file.string()));
@@ -373,4 +373,4 @@ std::string timeline_svg(const Timeline& timeline) {
   return o.str();
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

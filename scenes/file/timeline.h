@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 
 struct TrackState {
   std::size_t track = 0;
@@ -97,4 +97,4 @@ std::string timeline_svg(const Timeline& timeline);
 std::string_view to_string(anim::EventType type);    // "speed", "weight", … (the scene names)
 std::string_view to_string(anim::EventState state);  // "pending" | "running" | "completed"
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

@@ -7,7 +7,7 @@
 #include <span>
 #include <string_view>
 
-namespace xanim::scenes {
+namespace xanim::scenes::page {
 
 struct PageAsset {
   std::string_view name;   // the file's name in assets/ (and in the page's folder)
@@ -17,4 +17,4 @@ struct PageAsset {
 // Every embedded asset, in the order CMakeLists.txt lists them. The storage is static.
 std::span<const PageAsset> page_assets();
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::page

@@ -17,7 +17,7 @@
 #include <sstream>
 #include <system_error>
 
-namespace xanim::scenes {
+namespace xanim::scenes::page {
 
 namespace {
 
@@ -226,7 +226,7 @@ Expected<std::string> page_data_js(const PageInput& input,
   if (input.timeline == nullptr || input.timeline->frames.empty()) {
     return xanim::unexpected("the page needs a timeline with at least one frame");
   }
-  const Timeline& timeline = *input.timeline;
+  const file::Timeline& timeline = *input.timeline;
 
   std::ostringstream o;
   o << "{\n";
@@ -258,8 +258,8 @@ Expected<std::string> page_data_js(const PageInput& input,
   o << "\"events\": [";
   std::set<anim::EventHandle> seen;
   bool first_event = true;
-  for (const FrameRecord& f : timeline.frames) {
-    for (const EventRecord& e : f.events) {
+  for (const file::FrameRecord& f : timeline.frames) {
+    for (const file::EventRecord& e : f.events) {
       if (!seen.insert(e.handle).second) continue;
       o << (first_event ? "\n  " : ",\n  ") << "{\"handle\": " << e.handle << ", \"transition\": \""
         << transition_name(e.desc.transition) << "\"}";
@@ -275,12 +275,12 @@ Expected<std::string> page_data_js(const PageInput& input,
     const std::string& name = input.outputs[n];
     std::string scale, rotation, translation;
     for (std::size_t i = 0; i < timeline.frames.size(); ++i) {
-      const FrameRecord& f = timeline.frames[i];
+      const file::FrameRecord& f = timeline.frames[i];
       const auto it = std::find_if(f.outputs.begin(), f.outputs.end(),
-                                   [&](const OutputSrt& s) { return s.name == name; });
+                                   [&](const file::OutputSrt& s) { return s.name == name; });
       if (it == f.outputs.end()) {
         std::string held;
-        for (const OutputSrt& s : f.outputs) {
+        for (const file::OutputSrt& s : f.outputs) {
           if (!held.empty()) held.append(", ");
           held.append(s.name);
         }
@@ -315,7 +315,7 @@ Expected<std::string> page_data_js(const PageInput& input,
   }
   o << ",\n";
   // As `xanim timeline --json` prints it (script_safe changes no value), so the page shows that.
-  o << "\"timeline\": " << timeline_json(timeline, false);
+  o << "\"timeline\": " << file::timeline_json(timeline, false);
   o << "}";
   return "// The data of an xanim behaviour page (schema xanim-page/1); written by xanim, read by\n"
          "// page.js. \"timeline\" is what `xanim timeline --json` prints for the scene, but for\n"
@@ -324,7 +324,7 @@ Expected<std::string> page_data_js(const PageInput& input,
          script_safe(valid_utf8(o.str())) + ";\n";
 }
 
-PageInput page_input_for(const PreparedScene& scene, const Timeline& timeline,
+PageInput page_input_for(const file::PreparedScene& scene, const file::Timeline& timeline,
                          const anim::xfile::InfoReport* info) {
   PageInput input;
   // A bare model (prepare_model) is its own "scene file": then the header names it once.
@@ -340,7 +340,7 @@ Expected<PageSummary> write_page(const PageInput& input, const fs::path& dir) {
   if (input.timeline == nullptr || input.timeline->frames.empty()) {
     return xanim::unexpected("the page needs a timeline with at least one frame");
   }
-  const Timeline& timeline = *input.timeline;
+  const file::Timeline& timeline = *input.timeline;
   std::map<long, std::size_t> frame_index;
   for (std::size_t i = 0; i < timeline.frames.size(); ++i) {
     frame_index.emplace(timeline.frames[i].frame, i);
@@ -370,8 +370,8 @@ Expected<PageSummary> write_page(const PageInput& input, const fs::path& dir) {
   for (const std::string& name : input.outputs) {
     const auto& held = timeline.frames.front().outputs;
     if (std::none_of(held.begin(), held.end(),
-                     [&](const OutputSrt& o) { return o.name == name; })) {
-      Timeline first;
+                     [&](const file::OutputSrt& o) { return o.name == name; })) {
+      file::Timeline first;
       first.frames.push_back(timeline.frames.front());
       PageInput probe;
       probe.timeline = &first;
@@ -464,4 +464,4 @@ Expected<PageSummary> write_page(const PageInput& input, const fs::path& dir) {
   return summary;
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::page

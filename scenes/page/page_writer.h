@@ -34,7 +34,7 @@
 #include <string>
 #include <vector>
 
-namespace xanim::scenes {
+namespace xanim::scenes::page {
 
 // A rendered image of one frame of the timeline.
 struct PageImage {
@@ -49,7 +49,7 @@ struct PageInput {
   std::string model;   // the model file, shown in the header; "" when it is the source
   // The recorded timeline (record_timeline or the render's TimelineHook); required, with at
   // least one frame. It must have been recorded with outputs when `outputs` is not empty.
-  const Timeline* timeline = nullptr;
+  const file::Timeline* timeline = nullptr;
   // The scene's reset rule (FrameLoopSpec::reset_time_at_s), drawn as a rule on the plot.
   std::optional<double> reset_time_at_s;
   // The model's `info` report (make_info); optional: without it the model tables are omitted.
@@ -69,7 +69,7 @@ struct PageInput {
 // The header facts and the reset rule of a prepared scene (source = the scene file, model = its
 // model, reset_time_at_s from its frame loop), with `timeline` and `info` (not owned; may be
 // null) filled in. The caller adds images, the movie and the outputs.
-PageInput page_input_for(const PreparedScene& scene, const Timeline& timeline,
+PageInput page_input_for(const file::PreparedScene& scene, const file::Timeline& timeline,
                          const anim::xfile::InfoReport* info);
 
 struct PageSummary {
@@ -98,4 +98,4 @@ Expected<std::string> page_data_js(const PageInput& input,
 // Width and height from a PNG's IHDR; an error naming the file when it is no PNG.
 Expected<std::pair<int, int>> read_png_size(const std::filesystem::path& png);
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::page

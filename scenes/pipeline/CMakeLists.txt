@@ -3,7 +3,7 @@
 # the frames (command_job.h: timeline.json, the contact sheet, the behaviour page).
 add_library(xanim_pipeline
   command_job.cpp command_job.h
-  framing.cpp internal/render_job_parts.h
+  job_framing.cpp internal/render_job_parts.h
   job_outputs.cpp job_outputs.h
   job_overrides.cpp job_overrides.h
   model_scene.cpp model_scene.h

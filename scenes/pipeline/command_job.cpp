@@ -10,7 +10,7 @@
 #include "scenes/file/scene_file.h"
 #include "scenes/file/timeline.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -26,26 +26,26 @@ Error as_kind(Error error, ErrorKind kind) {
 // set alone on track 0 after the set-up (apply_scene, as the render job plays it). Made before
 // the render, so that --outputs is checked against it before the first frame; the frame loop
 // and range are the job's, set once the render knows them (write_page_of).
-Expected<std::unique_ptr<PreparedScene>> prepare_page_scene(const CommandJob& command) {
+Expected<std::unique_ptr<file::PreparedScene>> prepare_page_scene(const CommandJob& command) {
   const CommandRequest& request = command.request;
   const RenderJob& job = command.job;
-  SceneOverrides overrides;
+  file::SceneOverrides overrides;
   overrides.ticks_per_second = request.flags.ticks_per_second;
   overrides.animation_files = request.animation_files;
   overrides.allow_unbound = request.allow_unbound;
   overrides.fps = job.timeline.fps;
   overrides.start_s = job.timeline.start_s;
   overrides.set = job.set;  // as the job plays it (scene_render.h)
-  auto prepared = command.scene ? prepare_scene(command.scene->spec(), overrides)
-                                : prepare_model(job.model, overrides);
+  auto prepared = command.scene ? file::prepare_scene(command.scene->spec(), overrides)
+                                : file::prepare_model(job.model, overrides);
   // Whatever it says: the job's own checks have passed, so it is the model that does not fit.
   if (!prepared) return unexpected(as_kind(std::move(prepared).error(), ErrorKind::input));
   for (const std::string& name : request.page_outputs) {
-    const std::deque<OutputSrt>& held = prepared->outputs;
+    const std::deque<file::OutputSrt>& held = prepared->outputs;
     if (std::none_of(held.begin(), held.end(),
-                     [&](const OutputSrt& output) { return output.name == name; })) {
+                     [&](const file::OutputSrt& output) { return output.name == name; })) {
       std::string names;
-      for (const OutputSrt& output : held) names += (names.empty() ? "" : ", ") + output.name;
+      for (const file::OutputSrt& output : held) names += (names.empty() ? "" : ", ") + output.name;
       return unexpected(Error(
           "--outputs " + name + ": " + prepared->model.source_name +
               " has no output of that name (" +
@@ -54,34 +54,34 @@ Expected<std::unique_ptr<PreparedScene>> prepare_page_scene(const CommandJob& co
           ErrorKind::usage));
     }
   }
-  return std::make_unique<PreparedScene>(std::move(*prepared));
+  return std::make_unique<file::PreparedScene>(std::move(*prepared));
 }
 
 // The behaviour page of a finished render, recorded on the page's own set-up (still fresh).
-Expected<PageSummary> write_page_of(CommandJob& command, const JobSummary& summary,
-                                    const OutputPattern& pattern) {
+Expected<page::PageSummary> write_page_of(CommandJob& command, const JobSummary& summary,
+                                          const playback::OutputPattern& pattern) {
   const CommandRequest& request = command.request;
   const RenderJob& job = command.job;
-  PreparedScene& prepared = *command.page_scene;
+  file::PreparedScene& prepared = *command.page_scene;
   prepared.loop = job.timeline;
   prepared.first_frame = summary.plan.frames.first;
   prepared.last_frame = summary.plan.frames.last;
-  auto timeline = record_timeline(prepared, !request.page_outputs.empty());
+  auto timeline = file::record_timeline(prepared, !request.page_outputs.empty());
   if (!timeline) {
     return unexpected(as_kind(std::move(timeline).error().with_context("page"), ErrorKind::input));
   }
   // The model's tables: the file as loaded, with the same animation files, rates and texture
   // folders as the render's (so its loader warnings are the render's, and `xanim info`'s).
-  SceneOverrides clips;
+  file::SceneOverrides clips;
   clips.ticks_per_second = request.flags.ticks_per_second;
   clips.animation_files = request.animation_files;
   clips.allow_unbound = request.allow_unbound;
-  anim::xfile::LoadOptions load = scene_load_options(prepared.spec, clips);
+  anim::xfile::LoadOptions load = file::scene_load_options(prepared.spec, clips);
   load.texture_paths.assign(job.texture_paths.begin(), job.texture_paths.end());
   auto file_model = anim::xfile::load_file(prepared.spec.model, load);
   if (file_model) {
     if (auto added = anim::xfile::add_animation_files(
-            *file_model, scene_animation_files(prepared.spec, clips), load);
+            *file_model, file::scene_animation_files(prepared.spec, clips), load);
         !added) {
       file_model = unexpected(std::move(added).error());
     }
@@ -91,7 +91,7 @@ Expected<PageSummary> write_page_of(CommandJob& command, const JobSummary& summa
         as_kind(std::move(file_model).error().with_context("page"), ErrorKind::input));
   }
   const anim::xfile::InfoReport info = anim::xfile::make_info(*file_model);
-  PageInput input = page_input_for(prepared, *timeline, &info);
+  page::PageInput input = page::page_input_for(prepared, *timeline, &info);
   for (long k = summary.plan.frames.first; k <= summary.plan.frames.last; ++k) {
     const fs::path png = pattern.png_path(k);
     if (fs::is_regular_file(png)) input.images.push_back({k, png});
@@ -102,7 +102,7 @@ Expected<PageSummary> write_page_of(CommandJob& command, const JobSummary& summa
     if (!input.movie || fs::path(movie).extension() == ".mp4") input.movie = movie;
   }
   input.outputs = request.page_outputs;
-  auto written = write_page(input, request.page);
+  auto written = page::write_page(input, request.page);
   if (!written) {
     // The page writer names the file or folder it could not write, as the error's place.
     Error e = std::move(written).error();
@@ -121,8 +121,8 @@ Expected<CommandJob> resolve_command_job(CommandRequest request) {
   const CommandRequest& r = out.request;
   RenderJob& job = out.job;
   bool out_given = r.flags.out.has_value();
-  if (is_scene_file_name(r.input)) {
-    auto spec = load_scene_file(r.input);
+  if (file::is_scene_file_name(r.input)) {
+    auto spec = file::load_scene_file(r.input);
     if (!spec) return unexpected(as_kind(std::move(spec).error(), ErrorKind::input));
     // The flags meet the scene there (scene_render.h: a flag wins, or is refused naming the
     // scene's field).
@@ -191,8 +191,9 @@ Expected<CommandFiles> finish_command_job(CommandJob& command, const JobSummary&
   const CommandRequest& request = command.request;
   CommandFiles files;
   // validate() has parsed the pattern already.
-  const OutputPattern pattern = *OutputPattern::parse(command.job.output.pattern);
-  const Timeline& timeline = command.hook->timeline();
+  const playback::OutputPattern pattern =
+      *playback::OutputPattern::parse(command.job.output.pattern);
+  const file::Timeline& timeline = command.hook->timeline();
   if (timeline_file) {
     auto written = write_timeline_file(pattern, timeline);
     if (!written) return unexpected(std::move(written).error());
@@ -215,4 +216,4 @@ Expected<CommandFiles> finish_command_job(CommandJob& command, const JobSummary&
   return files;
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

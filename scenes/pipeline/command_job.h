@@ -28,7 +28,7 @@
 #include "scenes/pipeline/render_job.h"
 #include "scenes/pipeline/scene_render.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 
 // A verb's request, as the command line gave it (every field optional but `input`).
 struct CommandRequest {
@@ -65,7 +65,7 @@ struct CommandJob {
   // With a page: the page's own set-up of what the job plays (the scene file's, or the bare
   // model's controller, with --set that set alone on track 0), made before anything renders so
   // that --outputs and --set are checked first; the page's states are recorded on it afterwards.
-  std::unique_ptr<PreparedScene> page_scene;
+  std::unique_ptr<file::PreparedScene> page_scene;
 };
 
 // The job of `request`: a scene file is loaded and meets the flags (SceneRender::create: a flag
@@ -86,7 +86,7 @@ Expected<JobPlan> plan_frame_range(const RenderJob& job);
 struct CommandFiles {
   std::filesystem::path timeline;   // timeline.json beside the frames
   std::string contact_sheet;        // the request's
-  std::optional<PageSummary> page;  // the behaviour page
+  std::optional<page::PageSummary> page;  // the behaviour page
 };
 
 // After run_render_job succeeded with `summary`: timeline.json of the rendered frames beside
@@ -100,4 +100,4 @@ struct CommandFiles {
 Expected<CommandFiles> finish_command_job(CommandJob& command, const JobSummary& summary,
                                           bool timeline_file = true);
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

@@ -9,12 +9,12 @@
 #include "base/output_file.h"
 #include "render/contact_sheet.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 
 namespace fs = std::filesystem;
 
-xanim::Expected<fs::path> write_timeline_file(const OutputPattern& pattern,
-                                              const Timeline& timeline) {
+xanim::Expected<fs::path> write_timeline_file(const playback::OutputPattern& pattern,
+                                              const file::Timeline& timeline) {
   const fs::path dir = fs::path(pattern.pattern()).parent_path();
   const fs::path path = (dir.empty() ? "." : dir) / "timeline.json";
   // The frames' rule (base/output_file.h): a reader never sees a half-written file under the
@@ -24,15 +24,16 @@ xanim::Expected<fs::path> write_timeline_file(const OutputPattern& pattern,
     return unexpected(Error("cannot write timeline.json beside " + pattern.pattern() + ": " + why,
                             ErrorKind::output));
   };
-  if (auto written = write_text_file(path.string(), timeline_json(timeline, false)); !written) {
+  if (auto written = write_text_file(path.string(), file::timeline_json(timeline, false));
+      !written) {
     return failed(written.error().message);
   }
   return path;
 }
 
 xanim::Expected<render::ContactSheetLayout> write_job_contact_sheet(
-    const std::string& png_path, const OutputPattern& pattern, const Timeline& timeline,
-    const JobSheetOptions& options) {
+    const std::string& png_path, const playback::OutputPattern& pattern,
+    const file::Timeline& timeline, const JobSheetOptions& options) {
   if (options.tiles < 1 || options.tiles > kMaxSheetTiles) {
     return unexpected(Error("contact sheet: tiles " + std::to_string(options.tiles) +
                                 " is outside [1, " + std::to_string(kMaxSheetTiles) + "]",
@@ -59,7 +60,7 @@ xanim::Expected<render::ContactSheetLayout> write_job_contact_sheet(
     // The callbacks since the previous tile, so none is lost between tiles.
     std::string fired;
     for (std::size_t j = i == 0 ? 0 : previous + 1; j <= index; ++j) {
-      for (const CallbackRecord& c : frames[j].callbacks) {
+      for (const file::CallbackRecord& c : frames[j].callbacks) {
         if (!fired.empty()) fired.append(", ");
         fired.append(c.label ? *c.label : c.set);
       }
@@ -91,4 +92,4 @@ xanim::Expected<render::ContactSheetLayout> write_job_contact_sheet(
   return *written;
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

@@ -13,13 +13,13 @@
 #include "scenes/file/timeline.h"
 #include "scenes/pipeline/render_job.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 
 // The timeline JSON (SCENE-AND-TIMELINE.md) of `timeline` as `timeline.json` in the folder of
 // the pattern's frames, written under a temporary name and renamed into place. Returns its path;
 // fails with an output error naming the pattern.
-xanim::Expected<std::filesystem::path> write_timeline_file(const OutputPattern& pattern,
-                                                           const Timeline& timeline);
+xanim::Expected<std::filesystem::path> write_timeline_file(const playback::OutputPattern& pattern,
+                                                           const file::Timeline& timeline);
 
 struct JobSheetOptions {
   int tiles = 12;  // at most this many frames, [1, kMaxSheetTiles]
@@ -35,7 +35,7 @@ inline constexpr int kMaxSheetTiles = 1000;
 // usage error for options out of range, an output error for an EXR that cannot be read or a
 // sheet that cannot be written. Returns the sheet's layout.
 xanim::Expected<render::ContactSheetLayout> write_job_contact_sheet(
-    const std::string& png_path, const OutputPattern& pattern, const Timeline& timeline,
-    const JobSheetOptions& options = {});
+    const std::string& png_path, const playback::OutputPattern& pattern,
+    const file::Timeline& timeline, const JobSheetOptions& options = {});
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "scenes/pipeline/job_overrides.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 namespace {
 
 template <typename T, typename U>
@@ -72,17 +72,17 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.allow_empty, job.allow_empty);
 }
 
-JobOverrides scene_overrides(const SceneSpec& spec) {
+JobOverrides scene_overrides(const file::SceneSpec& spec) {
   JobOverrides o;
   o.fps = spec.timeline.fps;
   o.start_s = spec.timeline.start_s;
   o.reset_time_at_s = spec.reset_time_at_s;
   if (spec.timeline.first_frame && spec.timeline.last_frame) {
-    o.frames = FrameRange{*spec.timeline.first_frame, *spec.timeline.last_frame};
+    o.frames = playback::FrameRange{*spec.timeline.first_frame, *spec.timeline.last_frame};
     o.shot = o.frames;
   }
   o.up_axis = spec.up_axis;
-  const CameraSpec& c = spec.camera;
+  const file::CameraSpec& c = spec.camera;
   if (c.turntable_deg) o.turntable_deg = static_cast<float>(*c.turntable_deg);
   if (c.azimuth_deg) o.azimuth_deg = static_cast<float>(*c.azimuth_deg);
   if (c.elevation_deg) o.elevation_deg = static_cast<float>(*c.elevation_deg);
@@ -90,7 +90,7 @@ JobOverrides scene_overrides(const SceneSpec& spec) {
   if (c.from) o.camera_from = glm::vec3(*c.from);
   if (c.to) o.camera_to = glm::vec3(*c.to);
   if (c.up) o.up = glm::vec3(*c.up);
-  const RenderSpec& r = spec.render;
+  const file::RenderSpec& r = spec.render;
   o.width = r.width;
   o.height = r.height;
   o.spp = r.spp;
@@ -106,4 +106,4 @@ JobOverrides scene_overrides(const SceneSpec& spec) {
   return o;
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

@@ -17,7 +17,7 @@
 #include "scenes/pipeline/render_job.h"
 #include "scenes/playback/frame_loop.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 
 struct JobOverrides {
   // What is played.
@@ -26,16 +26,16 @@ struct JobOverrides {
   std::optional<double> fps, start_s;  // the timeline
   std::optional<double> reset_time_at_s;
   // Setting one of `frames` and `duration_s` clears the other in the job.
-  std::optional<FrameRange> frames;
+  std::optional<playback::FrameRange> frames;
   // With `frames` (their covering range): only these frames of it (a list such as 1,5,9-12 or
   // 0-100x5, sorted, unique). Unset or empty with `frames`: all of them.
   std::optional<std::vector<long>> frame_list;
   std::optional<double> duration_s;
-  std::optional<FrameRange> framing;
+  std::optional<playback::FrameRange> framing;
   // The camera (CameraOptions).
   std::optional<glm::vec3> camera_from, camera_to, up;
   std::optional<float> fov_deg, turntable_deg, azimuth_deg, elevation_deg, margin;
-  std::optional<UpAxis> up_axis;  // RenderJob::up_axis
+  std::optional<playback::UpAxis> up_axis;  // RenderJob::up_axis
   // Render settings (render::RenderSettings).
   std::optional<int> width, height, spp, threads;
   std::optional<uint32_t> seed;
@@ -53,7 +53,7 @@ struct JobOverrides {
   // Outputs (OutputOptions).
   std::optional<std::string> out;
   std::optional<render::ExrCompression> compression;
-  std::optional<FrameRange> shot;  // a scene file's timeline frames
+  std::optional<playback::FrameRange> shot;  // a scene file's timeline frames
   std::optional<std::vector<std::string>> previews;
   std::optional<bool> png, skip_existing;
   std::optional<bool> allow_empty;  // RenderJob::allow_empty (--allow-empty)
@@ -65,6 +65,6 @@ void apply(const JobOverrides& overrides, RenderJob& job);
 
 // A scene file's "up_axis", "timeline", "reset_time_at", "camera" and "render" blocks as
 // overrides (its sets, tracks and events are the job's configure step, not overrides).
-JobOverrides scene_overrides(const SceneSpec& spec);
+JobOverrides scene_overrides(const file::SceneSpec& spec);
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

@@ -11,7 +11,7 @@
 #include "anim/xfile/file_checks.h"
 #include "render/skinning.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 namespace {
 
 using anim::xfile::Model;
@@ -464,4 +464,4 @@ Expected<void> ModelScene::pose(std::span<const anim::Mat4> world_from_local) {
   return scene_.commit();
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

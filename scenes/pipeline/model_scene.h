@@ -70,7 +70,7 @@
 #include "render/mesh.h"
 #include "render/scene.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 
 // One model mesh ready for the renderer.
 struct ConvertedMesh {
@@ -204,4 +204,4 @@ inline glm::mat4 to_render(const anim::Mat4& m) {
 // True when `m` is finite, affine and invertible enough for render/ (ValidateAffine).
 bool is_renderable_affine(const glm::mat4& m);
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

@@ -15,7 +15,7 @@
 
 #include "scenes/pipeline/internal/render_job_parts.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 
 namespace fs = std::filesystem;
 
@@ -68,4 +68,4 @@ fs::path parent_or_dot(const fs::path& p) {
 }
 
 }  // namespace internal
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

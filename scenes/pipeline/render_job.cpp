@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //
 // The render job: its checks, its preparation (load, set choice, range, conversion, framing) and
-// the frame loop. The framing pass is in framing.cpp, the output folder in output_dir.cpp
+// the frame loop. The framing pass is in job_framing.cpp, the output folder in output_dir.cpp
 // (output patterns are scenes/playback/output_pattern.h's).
 #define XANIM_PIPELINE_INTERNAL  // scenes/pipeline/internal/ is private to scenes/pipeline/
 #include "scenes/pipeline/render_job.h"
@@ -32,7 +32,7 @@
 #define XANIM_VERSION "0"
 #endif
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -52,7 +52,7 @@ bool finite_vec(const glm::vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-Expected<void> validate_range(const FrameRange& r, const char* what) {
+Expected<void> validate_range(const playback::FrameRange& r, const char* what) {
   if (r.first < 0) return unexpected(std::string(what) + ": frame numbers must be >= 0");
   if (r.last < r.first) {
     return unexpected(std::string(what) + ": range " + std::to_string(r.first) + "-" +
@@ -76,12 +76,12 @@ bool has_area(const ConvertedMesh& mesh) {
 }
 
 double period_of(const anim::xfile::Model& model) {
-  return model.controller ? longest_enabled_period(*model.controller) : 0.0;
+  return model.controller ? file::longest_enabled_period(*model.controller) : 0.0;
 }
 
 // The default range: the duration, else one period of the longest set on an enabled track,
 // else (a still model) the still model's turntable.
-FrameRange default_range(const RenderJob& job, const anim::xfile::Model& model) {
+playback::FrameRange default_range(const RenderJob& job, const anim::xfile::Model& model) {
   // Frames 0 .. round(period · fps) − 1: the frame at the period's end is the loop's first
   // again, so it is not rendered (a timeline, scene_setup.h, includes it).
   const double period_s = period_of(model);
@@ -115,7 +115,8 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
     if (auto configured = job.configure(model); !configured) return unexpected(configured.error());
   }
   if (job.set) {
-    if (auto selected = select_set(model, *job.set); !selected) return unexpected(selected.error());
+    if (auto selected = file::select_set(model, *job.set); !selected)
+      return unexpected(selected.error());
   }
   p->plan.animated = model.controller != nullptr;
   if (model.controller) {
@@ -132,7 +133,7 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
                                     period_of(model) > 0 ? 0.0f : kStillModelTurntableDeg);
 
   // Output pattern before any heavy work, so a bad path fails fast.
-  if (auto pattern = OutputPattern::parse(job.output.pattern); !pattern) {
+  if (auto pattern = playback::OutputPattern::parse(job.output.pattern); !pattern) {
     return unexpected(fail(ErrorKind::usage, pattern.error().message));
   } else {
     p->pattern = *pattern;
@@ -175,13 +176,14 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   if (auto world = model.hierarchy.compute_world_from_local(p->world_from_local); world) {
     const render::Box bind = posed_bounds(p->converted, p->world_from_local);
     if (!bind.empty()) {
-      if (auto lying = lying_axis(anim::Vec3(bind.hi - bind.lo), job.up_axis)) {
-        p->plan.up_axis_note = model.source_name + ": " + lying_axis_hint(*lying, job.up_axis);
+      if (auto lying = playback::lying_axis(anim::Vec3(bind.hi - bind.lo), job.up_axis)) {
+        p->plan.up_axis_note =
+            model.source_name + ": " + playback::lying_axis_hint(*lying, job.up_axis);
       }
     }
   }
 
-  p->world_from_model = world_from_model(job.up_axis);
+  p->world_from_model = playback::world_from_model(job.up_axis);
   const bool needs_bound =
       !job.camera.from || !job.camera.to || job.settings.ground.mode != render::GroundMode::none;
   if (needs_bound) {
@@ -271,7 +273,7 @@ render::RenderSettings default_job_settings() {
 
 Expected<void> validate(const RenderJob& job) {
   if (job.model.empty()) return unexpected("no model file given");
-  if (auto valid = scenes::validate(job.timeline); !valid) return valid;
+  if (auto valid = validate(job.timeline); !valid) return valid;
   if (job.ticks_per_second &&
       !(std::isfinite(*job.ticks_per_second) && *job.ticks_per_second > 0)) {
     return unexpected("ticks per second must be a number > 0");
@@ -360,7 +362,8 @@ Expected<void> validate(const RenderJob& job) {
       return unexpected("contact sheet " + r.contact_sheet + ": the file must end in .png");
     }
   }
-  if (auto pattern = OutputPattern::parse(r.pattern); !pattern) return unexpected(pattern.error());
+  if (auto pattern = playback::OutputPattern::parse(r.pattern); !pattern)
+    return unexpected(pattern.error());
   return ok();
 }
 
@@ -392,8 +395,8 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
   if (!prepared) return unexpected(prepared.error());
   Prepared& p = **prepared;
   anim::xfile::Model& model = p.model;
-  const FrameRange range = p.plan.frames;
-  const OutputPattern& pattern = *p.pattern;
+  const playback::FrameRange range = p.plan.frames;
+  const playback::OutputPattern& pattern = *p.pattern;
 
   // Output folders are made and probed before the device exists, so a bad path costs nothing.
   if (auto later = check_later_outputs(job.output); !later) return unexpected(later.error());
@@ -444,7 +447,7 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
   summary.plan = p.plan;
   const auto start = Clock::now();
   summary.setup_s = seconds(setup_start, start);
-  std::optional<FrameLoop> loop;
+  std::optional<playback::FrameLoop> loop;
   if (model.controller) loop.emplace(*model.controller, job.timeline);
   render::WriterQueue queue(2);
   render::RenderProgress tile_progress;
@@ -484,12 +487,13 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
       if (!advanced) return frame_error(k, advanced.error().message);
     }
     render::Metadata hook_metadata;
-    if (job.hook) job.hook->after_advance(k, frame_time_s(job.timeline, k), model, hook_metadata);
+    if (job.hook)
+      job.hook->after_advance(k, playback::frame_time_s(job.timeline, k), model, hook_metadata);
     FrameReport report;
     report.frame = k;
     report.index = index;
     report.count = p.plan.frame_count();
-    report.time_s = frame_time_s(job.timeline, k);
+    report.time_s = playback::frame_time_s(job.timeline, k);
     report.global_time_s = model.controller ? model.controller->time_s() : 0.0;
     report.path = pattern.exr_path(k);
     const std::string png_path = job.output.png ? pattern.png_path(k) : std::string();
@@ -676,7 +680,7 @@ std::string whole_degrees(double deg) {
   return text;
 }
 
-std::string range_text(const FrameRange& r) {
+std::string range_text(const playback::FrameRange& r) {
   return r.first == r.last ? std::to_string(r.first)
                            : std::to_string(r.first) + "-" + std::to_string(r.last);
 }
@@ -740,7 +744,7 @@ xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,
   }
   const long k = p.plan.frames.first;
   if (p.model.controller) {
-    FrameLoop loop(*p.model.controller, job.timeline);
+    playback::FrameLoop loop(*p.model.controller, job.timeline);
     if (auto advanced = loop.skip_to(k); !advanced) {
       return unexpected(
           fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + advanced.error().message));
@@ -772,4 +776,4 @@ xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,
   return report;
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

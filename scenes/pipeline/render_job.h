@@ -48,7 +48,7 @@
 #include "scenes/playback/output_pattern.h"
 #include "scenes/playback/up_axis.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 
 struct CameraOptions {
   // Explicit camera: eye position (world). Unset: the turntable camera.
@@ -153,25 +153,25 @@ struct RenderJob {
   // played (a scene file's tracks and events). Returns nothing or an error (an input error: the
   // job fails with it).
   std::function<xanim::Expected<void>(anim::xfile::Model&)> configure;
-  FrameLoopSpec timeline;
+  playback::FrameLoopSpec timeline;
   // The rendered frames: `frames`, else frames 0 .. round(duration_s · fps) − 1, else one
   // period of the longest set on an enabled track, else (a still model) kStillModelDurationS.
-  std::optional<FrameRange> frames;
+  std::optional<playback::FrameRange> frames;
   // Non-empty: only these frames of `frames` are rendered (sorted, unique, within `frames`; a
   // list such as 1,5,9-12 or 0-100x5); the others are still simulated. Needs `frames`.
   std::vector<long> frame_list;
   std::optional<double> duration_s;  // > 0
   // The shot: the frames a scene file's timeline names. Unset: the default range above as if
   // `frames` were unset (the duration, else one period, else kStillModelDurationS).
-  std::optional<FrameRange> shot;
+  std::optional<playback::FrameRange> shot;
   // The frames whose posed bound the automatic camera frames and over which the turntable turns.
   // Default: the shot, whatever `frames` selects, so frames A-B of a chunk are the same
   // pictures as frames A-B of the full render.
-  std::optional<FrameRange> framing;
+  std::optional<playback::FrameRange> framing;
   // The model axis that points up (scenes/playback/up_axis.h): the model is turned by
   // world_from_model(up_axis) before anything sees its world matrices (framing, ground,
   // turntable, explicit cameras, the rendered frames).
-  UpAxis up_axis = UpAxis::pos_y;
+  playback::UpAxis up_axis = playback::UpAxis::pos_y;
   CameraOptions camera;
   // Size, samples, seed, threads, lighting, ground mode, background, packets and AOVs, checked
   // by render::validate_settings. ground.height is the job's: the lowest posed point (set by it).
@@ -205,7 +205,7 @@ xanim::Expected<void> validate(const RenderJob& job);
 
 // What the job resolved before rendering.
 struct JobPlan {
-  FrameRange frames;  // the rendered frames' range
+  playback::FrameRange frames;  // the rendered frames' range
   // Non-empty: only these frames of `frames` are rendered (RenderJob::frame_list).
   std::vector<long> frame_list;
   long frame_count() const {
@@ -219,8 +219,8 @@ struct JobPlan {
   std::string frames_text() const;
   // The shot (RenderJob::shot resolved: a scene file's timeline frames, else the default range)
   // and the framing range (RenderJob::framing, else the shot).
-  FrameRange shot;
-  FrameRange framing;
+  playback::FrameRange shot;
+  playback::FrameRange framing;
   // CameraOptions::turntable_deg resolved; 0 with an explicit camera (it does not turn).
   float turntable_deg = 0.0f;
   // The turntable's turn at `frame`, degrees from the azimuth of the first framing frame:
@@ -323,4 +323,4 @@ struct PixelReport {
 xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,
                                              JobObserver* observer = nullptr);
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

@@ -3,9 +3,9 @@
 
 #include "scenes/pipeline/job_overrides.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 
-TimelineHook::TimelineHook(const SceneBindings* bindings, double fps, double start_s)
+TimelineHook::TimelineHook(const file::SceneBindings* bindings, double fps, double start_s)
     : bindings_(bindings) {
   timeline_.fps = fps;
   timeline_.start_s = start_s;
@@ -18,17 +18,18 @@ anim::CallbackHandler* TimelineHook::callbacks_for(long /*frame*/) {
 
 void TimelineHook::after_advance(long frame, double time_s, const anim::xfile::Model& model,
                                  render::Metadata& metadata) {
-  FrameRecord r;
+  file::FrameRecord r;
   if (model.controller) {
-    r = capture_frame(*model.controller, bindings_ != nullptr ? *bindings_ : empty_, frame, time_s,
-                      collector_ ? collector_->take() : std::vector<CallbackRecord>{},
-                      /*with_outputs=*/false);
+    r = file::capture_frame(*model.controller, bindings_ != nullptr ? *bindings_ : empty_, frame,
+                            time_s,
+                            collector_ ? collector_->take() : std::vector<file::CallbackRecord>{},
+                            /*with_outputs=*/false);
   } else {
     r.frame = frame;
     r.time_s = time_s;
   }
   collector_.reset();
-  metadata.emplace_back("xanim:timeline", frame_json(r, false));
+  metadata.emplace_back("xanim:timeline", file::frame_json(r, false));
   timeline_.frames.push_back(std::move(r));
 }
 
@@ -41,11 +42,11 @@ Error usage_error(std::string message) {
 }  // namespace
 
 xanim::Expected<void> apply_flags(const JobOverrides& flags, RenderJob& job,
-                                  const SceneSpec* scene) {
+                                  const file::SceneSpec* scene) {
   if (scene != nullptr) {
-    SceneOverrides controller;
+    file::SceneOverrides controller;
     controller.set = flags.set;
-    if (auto checked = check_scene_overrides(*scene, controller); !checked) return checked;
+    if (auto checked = file::check_scene_overrides(*scene, controller); !checked) return checked;
     // The scene's explicit camera: the automatic camera's flags would be ignored by it.
     if (scene->camera.from && !flags.camera_from) {
       const std::pair<const std::optional<float>*, const char*> automatic[] = {
@@ -55,8 +56,8 @@ xanim::Expected<void> apply_flags(const JobOverrides& flags, RenderJob& job,
           {&flags.margin, "--margin"}};
       for (const auto& [value, name] : automatic) {
         if (!value->has_value()) continue;
-        const SourcePos pos = scene->pos_of("camera.from").value_or(SourcePos{});
-        Error e = scene_error(
+        const file::SourcePos pos = scene->pos_of("camera.from").value_or(file::SourcePos{});
+        Error e = file::scene_error(
             *scene, pos, "camera.from",
             std::string(name) +
                 " applies to the automatic camera, but the scene sets an explicit one; drop " +
@@ -100,12 +101,12 @@ std::string default_output_name(const std::filesystem::path& input) {
 }
 
 xanim::Expected<std::unique_ptr<SceneRender>> SceneRender::create(
-    SceneSpec spec, const JobOverrides& flags,
+    file::SceneSpec spec, const JobOverrides& flags,
     std::vector<anim::xfile::AnimationFile> animation_files, bool allow_unbound) {
   std::unique_ptr<SceneRender> r(new SceneRender());
   r->spec_ = std::move(spec);
-  r->bindings_ = std::make_shared<SceneBindings>();
-  const SceneSpec& s = r->spec_;
+  r->bindings_ = std::make_shared<file::SceneBindings>();
+  const file::SceneSpec& s = r->spec_;
   RenderJob& job = r->job_;
   job.model = s.model;
   job.scene = s.file.string();
@@ -116,13 +117,13 @@ xanim::Expected<std::unique_ptr<SceneRender>> SceneRender::create(
 
   // The controller set-up (apply_scene) sees the merged timeline and the flags' ticks; the set
   // is the job's own step, after it (RenderJob::set).
-  SceneOverrides& o = r->overrides_;
+  file::SceneOverrides& o = r->overrides_;
   o.fps = job.timeline.fps;
   o.start_s = job.timeline.start_s;
   o.ticks_per_second = flags.ticks_per_second;
   o.animation_files = std::move(animation_files);
   o.allow_unbound = allow_unbound;
-  job.animation_files = scene_animation_files(s, o);
+  job.animation_files = file::scene_animation_files(s, o);
   // Recorded as played: timeline.json and the EXRs' xanim:timeline carry the merged fps and
   // start, not the scene file's.
   r->hook_ =
@@ -133,10 +134,10 @@ xanim::Expected<std::unique_ptr<SceneRender>> SceneRender::create(
   // shared bindings, which the job (and so the controller) never outlives.
   job.configure = [spec = &r->spec_, over = &r->overrides_,
                    bindings = r->bindings_](anim::xfile::Model& model) -> xanim::Expected<void> {
-    *bindings = SceneBindings{};
-    return apply_scene(*spec, *over, model, *bindings);
+    *bindings = file::SceneBindings{};
+    return file::apply_scene(*spec, *over, model, *bindings);
   };
   return r;
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

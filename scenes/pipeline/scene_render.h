@@ -37,30 +37,30 @@
 #include <string>
 #include <vector>
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 
 // Records the timeline of a render (SCENE-AND-TIMELINE.md) and stores each frame's JSON in its
 // EXR as `xanim:timeline`. `bindings` (optional, not owned) resolves a scene's callback labels.
 class TimelineHook final : public FrameHook {
  public:
-  TimelineHook(const SceneBindings* bindings, double fps, double start_s);
+  TimelineHook(const file::SceneBindings* bindings, double fps, double start_s);
   anim::CallbackHandler* callbacks_for(long frame) override;
   void after_advance(long frame, double time_s, const anim::xfile::Model& model,
                      render::Metadata& metadata) override;
-  const Timeline& timeline() const { return timeline_; }
+  const file::Timeline& timeline() const { return timeline_; }
 
  private:
-  const SceneBindings* bindings_;
-  SceneBindings empty_;
-  std::optional<CallbackCollector> collector_;
-  Timeline timeline_;
+  const file::SceneBindings* bindings_;
+  file::SceneBindings empty_;
+  std::optional<file::CallbackCollector> collector_;
+  file::Timeline timeline_;
 };
 
 // Writes the command line's `flags` into `job` by the rule above; `scene` (optional, not
 // owned) is the scene file the job came from, already applied to `job`. Nothing, or a usage
 // error (`job` may then be partly changed).
 xanim::Expected<void> apply_flags(const JobOverrides& flags, RenderJob& job,
-                                  const SceneSpec* scene = nullptr);
+                                  const file::SceneSpec* scene = nullptr);
 
 // The name a render's outputs take when neither a flag nor the scene names them
 // (out/<name>.####.exr): a scene file called scene.json is named after its folder (the bundled
@@ -77,30 +77,30 @@ class SceneRender {
   // `allow_unbound` (--allow-unbound) lets the scene file's own animation files bind nothing too
   // (SceneOverrides::allow_unbound); the command line's entries carry their own.
   static xanim::Expected<std::unique_ptr<SceneRender>> create(
-      SceneSpec spec, const JobOverrides& flags = {},
+      file::SceneSpec spec, const JobOverrides& flags = {},
       std::vector<anim::xfile::AnimationFile> animation_files = {}, bool allow_unbound = false);
 
   RenderJob& job() { return job_; }
   // What the scene file itself set in the job (its timeline, camera and render blocks).
   const JobOverrides& from_scene() const { return from_scene_; }
-  const SceneSpec& spec() const { return spec_; }
+  const file::SceneSpec& spec() const { return spec_; }
   // Valid once the job has configured the model (during run_render_job).
-  const SceneBindings& bindings() const { return *bindings_; }
+  const file::SceneBindings& bindings() const { return *bindings_; }
   // The timeline of the frames rendered so far (set as the job's hook; its fps and start are
   // the merged job's).
   const TimelineHook& timeline_hook() const { return *hook_; }
   // What the job's configure step passes to apply_scene: the merged fps and start, the flags'
   // ticks per second and the animation files (not the set, which the job applies itself).
-  const SceneOverrides& controller_overrides() const { return overrides_; }
+  const file::SceneOverrides& controller_overrides() const { return overrides_; }
 
  private:
   SceneRender() = default;
-  SceneSpec spec_;
-  SceneOverrides overrides_;
+  file::SceneSpec spec_;
+  file::SceneOverrides overrides_;
   JobOverrides from_scene_;
-  std::shared_ptr<SceneBindings> bindings_;
+  std::shared_ptr<file::SceneBindings> bindings_;
   std::unique_ptr<TimelineHook> hook_;
   RenderJob job_;
 };
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

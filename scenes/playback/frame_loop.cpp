@@ -6,7 +6,7 @@
 #include <charconv>
 #include <cmath>
 
-namespace xanim::scenes {
+namespace xanim::scenes::playback {
 
 xanim::Expected<void> validate(const FrameLoopSpec& spec) {
   if (!std::isfinite(spec.fps) || !(spec.fps > 0.0)) {
@@ -134,4 +134,4 @@ xanim::Expected<void> FrameLoop::skip_to(long frame) {
   return xanim::ok();
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::playback

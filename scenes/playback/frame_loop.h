@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-namespace xanim::scenes {
+namespace xanim::scenes::playback {
 
 // An inclusive range of frame numbers, 0 <= first <= last.
 struct FrameRange {
@@ -81,4 +81,4 @@ class FrameLoop {
   bool reset_ = false;
 };
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::playback

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 
-namespace xanim::scenes {
+namespace xanim::scenes::playback {
 
 namespace fs = std::filesystem;
 
@@ -100,4 +100,4 @@ std::string OutputPattern::png_path(long frame) const {
   return p.substr(0, p.size() - 4) + ".png";
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::playback

@@ -8,7 +8,7 @@
 
 #include "base/expected.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::playback {
 
 // "out/name.####.exr": a run of '#' is the zero-padded frame number (width = the run's length);
 // printf's "%04d" or "%d" is accepted instead. At most one placeholder; none is allowed only
@@ -33,4 +33,4 @@ class OutputPattern {
   int width_ = 0;       // 0: no placeholder
 };
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::playback

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <limits>
 
-namespace xanim::scenes {
+namespace xanim::scenes::playback {
 namespace {
 
 struct Entry {
@@ -97,4 +97,4 @@ anim::Mat4 world_from_model(UpAxis axis) {
   return m;
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::playback

@@ -25,7 +25,7 @@
 
 #include "anim/math.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::playback {
 
 enum class UpAxis { pos_y, neg_y, pos_z, neg_z, pos_x, neg_x };
 
@@ -66,4 +66,4 @@ std::optional<LyingAxis> lying_axis(const anim::Vec3& extent, UpAxis in_use);
 // sign, -Z, if it then stands on its head)".
 std::string lying_axis_hint(const LyingAxis& lying, UpAxis in_use);
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::playback

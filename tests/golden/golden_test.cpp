@@ -42,9 +42,9 @@ namespace fs = std::filesystem;
 namespace xanim::golden {
 namespace {
 
-using check::label;
-using check::Outcome;
-using check::ReportRow;
+using scenes::check::label;
+using scenes::check::Outcome;
+using scenes::check::ReportRow;
 
 const fs::path kSource = XANIM_SOURCE_DIR;
 const fs::path kGolden = kSource / "tests" / "golden";
@@ -82,12 +82,12 @@ const GoldenCase* find_case(const std::string& name) {
 // in a full render of the scene).
 Expected<void> render_frame(const GoldenCase& c, long frame, const fs::path& dir,
                             const std::string& stem_name, int threads) {
-  auto spec = scenes::load_scene_file(scene_file(c));
+  auto spec = scenes::file::load_scene_file(scene_file(c));
   if (!spec) return unexpected(spec.error());
-  auto sr = scenes::SceneRender::create(std::move(*spec));
+  auto sr = scenes::pipeline::SceneRender::create(std::move(*spec));
   if (!sr) return unexpected(sr.error());
-  scenes::RenderJob& job = (*sr)->job();
-  job.frames = scenes::FrameRange{frame, frame};
+  scenes::pipeline::RenderJob& job = (*sr)->job();
+  job.frames = scenes::playback::FrameRange{frame, frame};
   job.settings.width = kWidth;
   job.settings.height = kHeight;
   job.settings.spp = kSpp;
@@ -97,7 +97,7 @@ Expected<void> render_frame(const GoldenCase& c, long frame, const fs::path& dir
   job.output.previews.clear();
   job.output.skip_existing = false;
   job.output.pattern = (dir / (stem_name + ".####.exr")).string();
-  auto done = scenes::run_render_job(job);
+  auto done = scenes::pipeline::run_render_job(job);
   if (!done) return unexpected(done.error());
   return ok();
 }
@@ -209,7 +209,7 @@ namespace {
 
 TEST_P(GoldenTest, FramesMatchPredictionsAndReferences) {
   const GoldenCase& c = GetParam();
-  auto spec = scenes::load_scene_file(scene_file(c));
+  auto spec = scenes::file::load_scene_file(scene_file(c));
   ASSERT_TRUE(spec.has_value()) << spec.error().message;
   if (c.optional_model) {
     // The model is the shared corpus's (outside the repository): without the corpus the case
@@ -441,14 +441,14 @@ class ReportEnvironment : public testing::Environment {
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - kStart).count();
     const std::string path = (kGolden / "report.html").string();
-    check::ReportText text;
+    scenes::check::ReportText text;
     text.title = "xanim golden images";
     text.update_command = "XANIM_UPDATE_GOLDEN=1 ctest --test-dir <build> -L golden";
     if (update_mode()) text.updated_refs = (kGolden / "ref").string();
     text.compared =
         "RGBA compared (render/image_compare.h, idiff's semantics); the id AOV checked against "
         "hand-computed positions.";
-    const std::string err = check::write_report(path, g_rows, s, text);
+    const std::string err = scenes::check::write_report(path, g_rows, s, text);
     if (!err.empty()) {
       std::cerr << err << "\n";
     } else {

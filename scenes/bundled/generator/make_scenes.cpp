@@ -17,7 +17,7 @@
 #include <vector>
 
 int main(int argc, char** argv) {
-  namespace gen = xanim::scenes::generator;
+  namespace gen = xanim::scenes::bundled::generator;
   if (argc < 2) {
     std::fprintf(stderr, "usage: %s SCENES_DIR [NAME...]\n(writes SCENES_DIR/<name>/<name>.x)\n",
                  argv[0]);

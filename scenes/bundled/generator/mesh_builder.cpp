@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <utility>
 
-namespace xanim::scenes::generator {
+namespace xanim::scenes::bundled::generator {
 
 namespace {
 
@@ -243,4 +243,4 @@ std::vector<anim::VectorKey> held_at(Vec3 t, double end_ticks) {
   return {{0.0, t}, {end_ticks, t}};
 }
 
-}  // namespace xanim::scenes::generator
+}  // namespace xanim::scenes::bundled::generator

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-namespace xanim::scenes::generator {
+namespace xanim::scenes::bundled::generator {
 
 using anim::Quat;
 using anim::Vec3;
@@ -106,4 +106,4 @@ class ModelBuilder {
 // every channel its frame's matrix has; SEMANTICS 1.4).
 std::vector<anim::VectorKey> held_at(Vec3 t, double end_ticks);
 
-}  // namespace xanim::scenes::generator
+}  // namespace xanim::scenes::bundled::generator

@@ -24,7 +24,7 @@
 
 #include "anim/xfile/writer.h"
 
-namespace xanim::scenes::generator {
+namespace xanim::scenes::bundled::generator {
 
 namespace {
 
@@ -532,4 +532,4 @@ xanim::Expected<std::vector<AnimationFileText>> make_animation_files(std::string
   return files;
 }
 
-}  // namespace xanim::scenes::generator
+}  // namespace xanim::scenes::bundled::generator

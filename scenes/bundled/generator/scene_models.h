@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-namespace xanim::scenes::generator {
+namespace xanim::scenes::bundled::generator {
 
 // Every model this generator writes, in a fixed order: spaceport, blending, priority, pingpong,
 // sequencer, callbacks, clips. (The tiny scene plays the SDK's tiny.x from the shared folder.)
@@ -32,4 +32,4 @@ struct AnimationFileText {
 // animation sets and no frames; reach.x without AnimTicksPerSecond), or a message.
 xanim::Expected<std::vector<AnimationFileText>> make_animation_files(std::string_view name);
 
-}  // namespace xanim::scenes::generator
+}  // namespace xanim::scenes::bundled::generator

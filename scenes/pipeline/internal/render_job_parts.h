@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //
 // PRIVATE to scenes/pipeline/: the render job's parts, shared by the .cpp files that implement
-// render_job.h. render_job.cpp prepares the job and runs the frame loop; framing.cpp runs the
+// render_job.h. render_job.cpp prepares the job and runs the frame loop; job_framing.cpp runs the
 // framing pass (the bound of the posed model over the framing range) and places the camera;
 // output_dir.cpp readies the output folder (and clears the stale temporaries a killed run left
 // there). Each defines XANIM_PIPELINE_INTERNAL first, as
@@ -28,7 +28,7 @@
 #include "scenes/pipeline/model_scene.h"
 #include "scenes/pipeline/render_job.h"
 
-namespace xanim::scenes::internal {
+namespace xanim::scenes::pipeline::internal {
 
 // The job's failures carry the ErrorKind that run_render_job documents.
 inline Error fail(ErrorKind kind, std::string message) {
@@ -41,13 +41,13 @@ struct Prepared {
   ConvertedModel converted;
   JobPlan plan;
   render::RenderSettings settings;
-  std::optional<OutputPattern> pattern;
+  std::optional<playback::OutputPattern> pattern;
   std::vector<anim::Mat4> world_from_local;  // scratch, one per frame
   // The up axis's turn (scenes/playback/up_axis.h), the root of every world matrix.
   anim::Mat4 world_from_model{1.0};
 
   // The job's camera at `frame`: the explicit one, else the turntable fitted over the framing
-  // range (framing.cpp).
+  // range (job_framing.cpp).
   render::Camera camera_at(const RenderJob& job, long frame) const;
 
   // The anim error passes through: it says what was wrong with the matrices' storage.
@@ -73,7 +73,7 @@ Expected<void> prepare_output_dir(const std::filesystem::path& dir);
 // The folder of `p`; "." for a bare file name.
 std::filesystem::path parent_or_dot(const std::filesystem::path& p);
 
-// framing.cpp
+// job_framing.cpp
 
 // The automatic camera's viewing direction at `frame` (its turntable azimuth and elevation).
 glm::dvec3 view_forward(const RenderJob& job, const JobPlan& plan, long frame);
@@ -88,4 +88,4 @@ struct FramingPass {
 // their vertices as each frame's view sees them.
 xanim::Expected<FramingPass> framing_pass(const RenderJob& job, Prepared& p, bool fit);
 
-}  // namespace xanim::scenes::internal
+}  // namespace xanim::scenes::pipeline::internal

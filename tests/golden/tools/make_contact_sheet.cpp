@@ -23,7 +23,9 @@
 #include "scenes/pipeline/scene_render.h"
 
 namespace fs = std::filesystem;
-using namespace xanim::scenes;
+using namespace xanim::scenes::file;
+using namespace xanim::scenes::pipeline;
+using namespace xanim::scenes::playback;
 
 namespace {
 

@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-namespace xanim::scenes {
+namespace xanim::scenes::bundled {
 namespace {
 
 namespace fs = std::filesystem;
@@ -56,10 +56,10 @@ fs::path scene_file(const std::string& name) {
 
 // A scene prepared and played through its timeline (with outputs).
 struct Recorded {
-  PreparedScene scene;
-  Timeline timeline;
+  file::PreparedScene scene;
+  file::Timeline timeline;
 
-  const FrameRecord& frame(long k) const {
+  const file::FrameRecord& frame(long k) const {
     const long first = timeline.frames.front().frame;
     return timeline.frames.at(static_cast<std::size_t>(k - first));
   }
@@ -67,18 +67,18 @@ struct Recorded {
 
 // Records a bundled scene; on failure adds a test failure and returns nothing.
 std::optional<Recorded> record(const std::string& name) {
-  auto spec = load_scene_file(scene_file(name));
+  auto spec = file::load_scene_file(scene_file(name));
   if (!spec) {
     ADD_FAILURE() << spec.error().message;
     return std::nullopt;
   }
-  auto prepared = prepare_scene(std::move(*spec));
+  auto prepared = file::prepare_scene(std::move(*spec));
   if (!prepared) {
     ADD_FAILURE() << prepared.error().message;
     return std::nullopt;
   }
   Recorded r{std::move(*prepared), {}};
-  auto tl = record_timeline(r.scene, true);
+  auto tl = file::record_timeline(r.scene, true);
   if (!tl) {
     ADD_FAILURE() << tl.error().message;
     return std::nullopt;
@@ -91,12 +91,12 @@ std::optional<Recorded> record(const std::string& name) {
   return r;
 }
 
-const OutputSrt& output(const FrameRecord& f, std::string_view name) {
-  for (const OutputSrt& o : f.outputs) {
+const file::OutputSrt& output(const file::FrameRecord& f, std::string_view name) {
+  for (const file::OutputSrt& o : f.outputs) {
     if (o.name == name) return o;
   }
   ADD_FAILURE() << "frame " << f.frame << " has no output named " << name;
-  static const OutputSrt kNone;
+  static const file::OutputSrt kNone;
   return kNone;
 }
 
@@ -129,7 +129,7 @@ double loop(double x, double period) {
   return x - period * std::floor(x / period);
 }
 
-std::string at_time(const FrameRecord& f) {
+std::string at_time(const file::FrameRecord& f) {
   return std::string("frame ")
       .append(std::to_string(f.frame))
       .append(", t = ")
@@ -279,12 +279,12 @@ class BundledTimeline : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BundledTimeline, MatchesTheExpectedFile) {
   const std::string name = GetParam();
-  auto spec = load_scene_file(scene_file(name));
+  auto spec = file::load_scene_file(scene_file(name));
   ASSERT_TRUE(spec) << spec.error().message;
   if (name == "tiny") XANIM_REQUIRE_CORPUS(spec->model);  // the model is the shared corpus's
   auto r = record(name);
   ASSERT_TRUE(r);
-  const std::string text = timeline_json(r->timeline, true);
+  const std::string text = file::timeline_json(r->timeline, true);
   const fs::path expected_file = kExpectedDir / (name + ".timeline.json");
   const char* update = std::getenv("XANIM_UPDATE_GOLDEN");
   if (update != nullptr && std::string(update) == "1") {
@@ -336,7 +336,7 @@ TEST(BundledScenes, SpaceportShipDoorsAndDomes) {
     return 0.0;
   };
   for (long k : {0L, 30L, 75L, 105L, 150L, 195L, 240L, 270L, 300L, 420L, 465L, 540L, 570L, 599L}) {
-    const FrameRecord& f = r->frame(k);
+    const file::FrameRecord& f = r->frame(k);
     const double t = k / 30.0;
     expect_vec(output(f, "Ship").srt.translation, ship(t), 1e-9, at_time(f));
     const double open = door_open(t);
@@ -361,7 +361,7 @@ TEST(BundledScenes, BlendingCubeAndBar) {
   auto r = record("blending");
   ASSERT_TRUE(r);
   for (long k = 0; k < 160; k += 4) {
-    const FrameRecord& f = r->frame(k);
+    const file::FrameRecord& f = r->frame(k);
     const double t = k / 8.0;
     const double frac = loop(t, 10.0) / 10.0;
     const double x = t < 10.0 ? 0.0 : (0.4 * 100.0 * frac + 1.0 * -100.0 * frac) / 1.4;
@@ -392,7 +392,7 @@ TEST(BundledScenes, PriorityBlendSteps) {
     return 1.0;
   };
   for (long k = 0; k < 128; ++k) {
-    const FrameRecord& f = r->frame(k);
+    const file::FrameRecord& f = r->frame(k);
     const double t = k / 8.0;
     const double b = blend(t);
     EXPECT_NEAR(f.priority_blend, b, 1e-12) << at_time(f);
@@ -411,11 +411,11 @@ TEST(BundledScenes, PriorityBlendSteps) {
 // PINGPONG mirrors. Bob i hangs 30 below its pivot (x_i, 40, 0), x = −40, 0, 40:
 // bob = (x_i + 30 sin θ, 40 − 30 cos θ, 0).
 TEST(BundledScenes, PingpongThreePlaybackTypes) {
-  auto spec = load_scene_file(scene_file("pingpong"));
+  auto spec = file::load_scene_file(scene_file("pingpong"));
   ASSERT_TRUE(spec) << spec.error().message;
-  auto prepared = prepare_scene(std::move(*spec));
+  auto prepared = file::prepare_scene(std::move(*spec));
   ASSERT_TRUE(prepared) << prepared.error().message;
-  PreparedScene& scene = *prepared;
+  file::PreparedScene& scene = *prepared;
   const char* names[3] = {"Loop", "Once", "Pingpong"};
   const double pivot_x[3] = {-40.0, 0.0, 40.0};
   auto periodic = [](int playback, double t) {
@@ -424,7 +424,7 @@ TEST(BundledScenes, PingpongThreePlaybackTypes) {
     const double q = loop(t, 4.0);
     return q <= 2.0 ? q : 4.0 - q;
   };
-  FrameLoop frames(scene.controller(), scene.loop);
+  playback::FrameLoop frames(scene.controller(), scene.loop);
   std::vector<anim::Mat4> world(scene.model.hierarchy.size());
   int checked = 0;
   for (long k = 0; k <= 63; ++k) {
@@ -440,7 +440,7 @@ TEST(BundledScenes, PingpongThreePlaybackTypes) {
       EXPECT_NEAR(scene.controller().track_animation_set(i)->periodic_position_s(d.position_s), p,
                   1e-12)
           << what;
-      for (const OutputSrt& o : scene.outputs) {
+      for (const file::OutputSrt& o : scene.outputs) {
         if (o.name == std::string("Pendulum") + names[i]) {
           EXPECT_NEAR(angle_about(o.srt.rotation, 2), theta, 1e-9) << what;
         }
@@ -475,12 +475,12 @@ TEST(BundledScenes, SequencerShipStationAndProbe) {
        {0L,   10L,  19L,  20L,  25L,  30L,  43L,  45L,  50L,  63L,  69L,  70L,  85L,  100L, 110L,
         123L, 125L, 130L, 142L, 145L, 159L, 160L, 170L, 180L, 190L, 200L, 201L, 215L, 219L, 220L,
         235L, 243L, 245L, 270L, 300L, 323L, 325L, 343L, 345L, 365L, 380L, 395L, 400L}) {
-    const FrameRecord& f = r->frame(k);
+    const file::FrameRecord& f = r->frame(k);
     const double g = k <= 200 ? static_cast<double>(k) : static_cast<double>(k - 200);
     EXPECT_DOUBLE_EQ(f.global_time_s, g) << at_time(f);
     EXPECT_EQ(f.reset_before, k == 201) << at_time(f);
     // Ship: track 1.
-    const TrackState& ship = f.tracks[1];
+    const file::TrackState& ship = f.tracks[1];
     EXPECT_EQ(ship.enable, seq::ship_enabled(g)) << at_time(f);
     // In cycle 2 the position restarts from 140 mod 20 = 0 (ResetTime wraps it, SEMANTICS 4.6).
     EXPECT_NEAR(ship.position_s, seq::ship_position_s(g), 1e-9) << at_time(f);
@@ -525,11 +525,11 @@ TEST(BundledScenes, CallbacksFireOncePerLoopAtTheirExactTimes) {
   const char* labels[3] = {"Explosion.wav", "Splash.wav", "DoorOpen.wav"};
   struct Fired {
     long frame;
-    CallbackRecord record;
+    file::CallbackRecord record;
   };
   std::vector<Fired> fired;
-  for (const FrameRecord& f : r->timeline.frames) {
-    for (const CallbackRecord& c : f.callbacks) fired.push_back({f.frame, c});
+  for (const file::FrameRecord& f : r->timeline.frames) {
+    for (const file::CallbackRecord& c : f.callbacks) fired.push_back({f.frame, c});
   }
   const double last_t = r->timeline.frames.back().time_s;
   std::vector<double> positions;
@@ -543,7 +543,7 @@ TEST(BundledScenes, CallbacksFireOncePerLoopAtTheirExactTimes) {
   for (std::size_t i = 0; i < positions.size(); ++i) {
     const double x = positions[i];
     const double t = time_of(x);
-    const CallbackRecord& c = fired[i].record;
+    const file::CallbackRecord& c = fired[i].record;
     const std::string what = std::string("key at track position ").append(std::to_string(x));
     EXPECT_EQ(c.track, 0u) << what;
     EXPECT_EQ(c.set, "Cues") << what;
@@ -558,7 +558,7 @@ TEST(BundledScenes, CallbacksFireOncePerLoopAtTheirExactTimes) {
   EXPECT_NEAR(fired[4].record.global_time_s, 40 + 10 * std::sqrt(3.0), 1e-9);
   // The hand points at each cue's mark: −90°, −180°, −270° about +Z at 10, 20, 30 s.
   for (long k : {39L, 40L, 79L, 80L, 119L, 120L}) {
-    const FrameRecord& f = r->frame(k);
+    const file::FrameRecord& f = r->frame(k);
     EXPECT_NEAR(angle_diff(angle_about(output(f, "Hand").srt.rotation, 2), -9.0 * f.time_s), 0.0,
                 1e-7)
         << at_time(f);
@@ -568,12 +568,12 @@ TEST(BundledScenes, CallbacksFireOncePerLoopAtTheirExactTimes) {
 // clips (issue 13): the rigged arm with its animation files plays exactly as the single file
 // `xanim merge` writes from them: the same timeline and the same mixed S, R, T of every output,
 // frame by frame, bit for bit — through the scene file, and through a bare model with --anim.
-void expect_same_timelines(const Timeline& a, const Timeline& b) {
-  EXPECT_EQ(timeline_json(a, true), timeline_json(b, true));
+void expect_same_timelines(const file::Timeline& a, const file::Timeline& b) {
+  EXPECT_EQ(file::timeline_json(a, true), file::timeline_json(b, true));
   ASSERT_EQ(a.frames.size(), b.frames.size());
   for (std::size_t k = 0; k < a.frames.size(); ++k) {
-    const FrameRecord& x = a.frames[k];
-    const FrameRecord& y = b.frames[k];
+    const file::FrameRecord& x = a.frames[k];
+    const file::FrameRecord& y = b.frames[k];
     ASSERT_EQ(x.outputs.size(), y.outputs.size()) << at_time(x);
     for (std::size_t o = 0; o < x.outputs.size(); ++o) {
       EXPECT_EQ(x.outputs[o].name, y.outputs[o].name);
@@ -585,43 +585,43 @@ void expect_same_timelines(const Timeline& a, const Timeline& b) {
 }
 
 TEST(BundledScenes, ClipsPlayExactlyAsTheirMergedFile) {
-  auto spec = load_scene_file(scene_file("clips"));
+  auto spec = file::load_scene_file(scene_file("clips"));
   ASSERT_TRUE(spec) << spec.error().message;
   ASSERT_EQ(spec->animation_files.size(), 2u);
   TempDir dir;
   const fs::path merged_file = dir.path() / "merged.x";
   anim::xfile::Model merged;
-  ASSERT_TRUE(anim::xfile::merge_and_save({spec->model, {}, {}}, scene_animation_files(*spec, {}),
-                                          merged_file, merged));
+  ASSERT_TRUE(anim::xfile::merge_and_save(
+      {spec->model, {}, {}}, file::scene_animation_files(*spec, {}), merged_file, merged));
 
   // The scene file, once with animation_files and once on the merged model.
-  SceneSpec on_merged = *spec;
+  file::SceneSpec on_merged = *spec;
   on_merged.model = merged_file;
   on_merged.animation_files.clear();
-  auto separate = prepare_scene(*spec);
+  auto separate = file::prepare_scene(*spec);
   ASSERT_TRUE(separate) << separate.error().message;
-  auto single = prepare_scene(on_merged);
+  auto single = file::prepare_scene(on_merged);
   ASSERT_TRUE(single) << single.error().message;
-  auto a = record_timeline(*separate, true);
-  auto b = record_timeline(*single, true);
+  auto a = file::record_timeline(*separate, true);
+  auto b = file::record_timeline(*single, true);
   ASSERT_TRUE(a && b);
   ASSERT_EQ(a->frames.size(), 41u);
   expect_same_timelines(*a, *b);
 
   // A bare model with --anim wave.x --anim reach.x (its rate given): SEMANTICS 5.2, Reach on
   // track 0, for one period (3 s at 30 fps: 91 frames).
-  SceneOverrides anim_flags;
+  file::SceneOverrides anim_flags;
   anim_flags.fps = 30.0;
   anim_flags.animation_files = {{kScenesDir / "clips" / "wave.x", {}, {}},
                                 {kScenesDir / "clips" / "reach.x", 30.0, {}}};
-  auto bare = prepare_model(kScenesDir / "clips" / "clips.x", anim_flags);
+  auto bare = file::prepare_model(kScenesDir / "clips" / "clips.x", anim_flags);
   ASSERT_TRUE(bare) << bare.error().message;
-  SceneOverrides fps_only;
+  file::SceneOverrides fps_only;
   fps_only.fps = 30.0;
-  auto bare_merged = prepare_model(merged_file, fps_only);
+  auto bare_merged = file::prepare_model(merged_file, fps_only);
   ASSERT_TRUE(bare_merged) << bare_merged.error().message;
-  auto c = record_timeline(*bare, true);
-  auto d = record_timeline(*bare_merged, true);
+  auto c = file::record_timeline(*bare, true);
+  auto d = file::record_timeline(*bare_merged, true);
   ASSERT_TRUE(c && d);
   ASSERT_EQ(c->frames.size(), 91u);
   ASSERT_TRUE(c->frames[0].tracks[0].set);
@@ -644,7 +644,7 @@ TEST(BundledScenes, ClipsWaveThenReach) {
   EXPECT_EQ(sets[2]->period_s(), 3.0);
   for (const auto& w : r->scene.model.warnings) ADD_FAILURE() << w.message;
   auto expect_angles = [&](long k, double shoulder, double elbow) {
-    const FrameRecord& f = r->frame(k);
+    const file::FrameRecord& f = r->frame(k);
     EXPECT_NEAR(angle_about(output(f, "Shoulder").srt.rotation, 2), shoulder, 1e-9) << at_time(f);
     EXPECT_NEAR(angle_about(output(f, "Elbow").srt.rotation, 2), elbow, 1e-9) << at_time(f);
   };
@@ -656,4 +656,4 @@ TEST(BundledScenes, ClipsWaveThenReach) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::bundled

@@ -14,7 +14,7 @@
 #include "tests/support/cli_run.h"
 #include "tests/support/files.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 namespace {
 
 using xanim::test_support::TempDir;
@@ -268,7 +268,7 @@ TEST(CheckJson, FrameListsReadBackAsTheSameFrames) {
   const std::vector<std::vector<long>> lists = {
       {0}, {3, 4}, {0, 2, 3, 5, 8, 13, 21}, {0, 10, 20, 21, 22, 40, 60, 80, 81}, {5, 100, 1000}};
   for (const std::vector<long>& frames : lists) {
-    auto back = scenes::parse_frame_list(frame_list_text(frames));
+    auto back = scenes::playback::parse_frame_list(frame_list_text(frames));
     ASSERT_TRUE(back) << frame_list_text(frames);
     EXPECT_EQ(*back, frames) << frame_list_text(frames);
   }
@@ -303,4 +303,4 @@ TEST(CheckJson, CommandLinesReadBackInBashAsTheirWords) {
 }
 
 }  // namespace
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

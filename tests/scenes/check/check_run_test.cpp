@@ -16,7 +16,7 @@
 #include "tests/support/files.h"
 #include "tests/support/xfile_text.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 namespace {
 
 namespace fs = std::filesystem;
@@ -52,16 +52,17 @@ class CheckRun : public ::testing::Test {
   void SetUp() override { test::write(dir.path() / "m.x", sliding_box()); }
 
   // The job of m.x, frames `first`-`last`, into the check's default place.
-  scenes::CommandJob job(long first = 0, long last = 1,
-                         const std::function<void(scenes::JobOverrides&)>& more = {}) {
-    scenes::CommandRequest r;
+  scenes::pipeline::CommandJob job(
+      long first = 0, long last = 1,
+      const std::function<void(scenes::pipeline::JobOverrides&)>& more = {}) {
+    scenes::pipeline::CommandRequest r;
     r.input = dir / "m.x";
     r.flags.width = 8;
     r.flags.height = 8;
     r.flags.spp = 1;
-    r.flags.frames = scenes::FrameRange{first, last};
+    r.flags.frames = scenes::playback::FrameRange{first, last};
     if (more) more(r.flags);
-    auto command = scenes::resolve_command_job(r);
+    auto command = scenes::pipeline::resolve_command_job(r);
     EXPECT_TRUE(command) << to_string(command.error());
     return std::move(*command);
   }
@@ -79,7 +80,7 @@ class CheckRun : public ::testing::Test {
 
   // Makes the references of frames first-last.
   void update(long first = 0, long last = 1) {
-    scenes::CommandJob command = job(first, last);
+    scenes::pipeline::CommandJob command = job(first, last);
     auto made = run_check(request(true), command);
     ASSERT_TRUE(made) << to_string(made.error());
   }
@@ -88,7 +89,7 @@ class CheckRun : public ::testing::Test {
 };
 
 TEST_F(CheckRun, AnUpdateWritesTheReferencesTheirTimelineAndCheckJson) {
-  scenes::CommandJob command = job();
+  scenes::pipeline::CommandJob command = job();
   Recorder seen;
   auto made = run_check(request(true), command, &seen);
   ASSERT_TRUE(made) << to_string(made.error());
@@ -115,7 +116,7 @@ TEST_F(CheckRun, AnUpdateWritesTheReferencesTheirTimelineAndCheckJson) {
 
 TEST_F(CheckRun, ACheckOfItsOwnReferencesPasses) {
   update();
-  scenes::CommandJob command = job();
+  scenes::pipeline::CommandJob command = job();
   Recorder seen;
   CheckRequest r = request(false);
   auto stored = read_check_json(dir.path() / "refs" / "check.json");  // as the CLI reads it
@@ -134,7 +135,7 @@ TEST_F(CheckRun, ACheckOfItsOwnReferencesPasses) {
   EXPECT_TRUE(fs::is_regular_file(r.junit));
 
   // Without its check.json, the same check says that the flags given are all the settings.
-  scenes::CommandJob again = job();
+  scenes::pipeline::CommandJob again = job();
   Recorder unsure;
   auto without = run_check(request(false), again, &unsure);
   ASSERT_TRUE(without) << to_string(without.error());
@@ -144,7 +145,7 @@ TEST_F(CheckRun, ACheckOfItsOwnReferencesPasses) {
 }
 
 TEST_F(CheckRun, MissingReferencesMakeFramesUnusableNotRegressions) {
-  scenes::CommandJob command = job();
+  scenes::pipeline::CommandJob command = job();
   Recorder seen;
   auto checked = run_check(request(false), command, &seen);
   ASSERT_TRUE(checked) << to_string(checked.error());
@@ -163,7 +164,8 @@ TEST_F(CheckRun, MissingReferencesMakeFramesUnusableNotRegressions) {
 TEST_F(CheckRun, AChangedPictureIsARegression) {
   update();
   // Seen from the side: the same state, other pictures.
-  scenes::CommandJob command = job(0, 1, [](scenes::JobOverrides& f) { f.azimuth_deg = 90; });
+  scenes::pipeline::CommandJob command =
+      job(0, 1, [](scenes::pipeline::JobOverrides& f) { f.azimuth_deg = 90; });
   Recorder seen;
   auto checked = run_check(request(false), command, &seen);
   ASSERT_TRUE(checked) << to_string(checked.error());
@@ -174,7 +176,7 @@ TEST_F(CheckRun, AChangedPictureIsARegression) {
 
 TEST_F(CheckRun, AWholeShotCheckReportsReferenceFramesItDidNotProduce) {
   update(0, 2);
-  scenes::CommandJob command = job(0, 1);
+  scenes::pipeline::CommandJob command = job(0, 1);
   CheckRequest r = request(false);
   r.range_given = false;  // the frames came from check.json: the whole set
   Recorder seen;
@@ -185,7 +187,7 @@ TEST_F(CheckRun, AWholeShotCheckReportsReferenceFramesItDidNotProduce) {
   EXPECT_EQ(seen.rows.back(), (std::pair<long, Outcome>{2, Outcome::extra_reference}));
 
   // An update of the whole shot removes it.
-  scenes::CommandJob again = job(0, 1);
+  scenes::pipeline::CommandJob again = job(0, 1);
   CheckRequest u = request(true);
   u.range_given = false;
   auto made = run_check(u, again);
@@ -196,8 +198,8 @@ TEST_F(CheckRun, AWholeShotCheckReportsReferenceFramesItDidNotProduce) {
 
 TEST_F(CheckRun, ACheckNeverRendersIntoTheReferences) {
   fs::create_directories(dir.path() / "refs");
-  scenes::CommandJob command =
-      job(0, 1, [&](scenes::JobOverrides& f) { f.out = dir / "refs/m.####.exr"; });
+  scenes::pipeline::CommandJob command =
+      job(0, 1, [&](scenes::pipeline::JobOverrides& f) { f.out = dir / "refs/m.####.exr"; });
   auto refused = run_check(request(false), command);
   ASSERT_FALSE(refused);
   EXPECT_EQ(refused.error().kind, ErrorKind::usage);
@@ -209,7 +211,8 @@ TEST_F(CheckRun, ACheckNeverRendersIntoTheReferences) {
 }
 
 TEST_F(CheckRun, AFailedRenderIsTheJobsErrorAndTheObserverHearsOfIt) {
-  scenes::CommandJob command = job(0, 1, [](scenes::JobOverrides& f) { f.set = "Nope"; });
+  scenes::pipeline::CommandJob command =
+      job(0, 1, [](scenes::pipeline::JobOverrides& f) { f.set = "Nope"; });
   Recorder seen;
   auto failed = run_check(request(false), command, &seen);
   ASSERT_FALSE(failed);
@@ -219,4 +222,4 @@ TEST_F(CheckRun, AFailedRenderIsTheJobsErrorAndTheObserverHearsOfIt) {
 }
 
 }  // namespace
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

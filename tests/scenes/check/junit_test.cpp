@@ -12,7 +12,7 @@
 
 #include "tests/support/files.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 namespace {
 
 using xanim::test_support::TempDir;
@@ -81,4 +81,4 @@ TEST(JunitXml, AnUnwritablePathIsAnError) {
 }
 
 }  // namespace
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

@@ -34,7 +34,7 @@
 #include "tests/support/devtools.h"
 #include "tests/support/files.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 namespace {
 
 namespace fs = std::filesystem;
@@ -331,4 +331,4 @@ TEST_F(ReportBrowserTest, StringsFromFilesAreTextNeverMarkup) {
 }
 
 }  // namespace
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 namespace {
 
 // Two frames of one track; `weight1` is frame 1's track weight, `set1` its set.
@@ -93,4 +93,4 @@ TEST(CompareTimelines, HeaderAndMissingFrames) {
 }
 
 }  // namespace
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

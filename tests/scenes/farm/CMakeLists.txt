@@ -14,7 +14,7 @@ add_executable(xanim_farm_tests
   chunks_test.cpp
   farm_job_test.cpp
   farm_status_test.cpp
-  frame_check_test.cpp
+  frame_state_test.cpp
   process_test.cpp
   shell_test.cpp
   slurm_test.cpp

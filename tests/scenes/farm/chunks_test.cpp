@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 namespace {
 
 std::vector<Chunk> cut(long first, long last, long size) {
@@ -148,4 +148,4 @@ TEST(Chunks, SlurmArrayOfFirstFrames) {
 }
 
 }  // namespace
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

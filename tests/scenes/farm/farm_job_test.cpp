@@ -13,7 +13,7 @@
 #include "scenes/farm/process.h"
 #include "scenes/farm/shell.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -672,4 +672,4 @@ TEST(FarmJob, RenderFlagsAreSortedByWhoTakesThem) {
 }
 
 }  // namespace
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

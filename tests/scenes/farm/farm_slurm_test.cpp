@@ -36,7 +36,7 @@
 #include "scenes/farm/shell.h"
 #include "slurm_cluster.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -614,4 +614,4 @@ TEST_F(FarmOnSlurm, CleanRunTime) {
 }
 
 }  // namespace
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

@@ -8,7 +8,7 @@
 
 #include "farm_test_util.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -347,4 +347,4 @@ TEST(FarmStatus, AnAssemblyNeedsEveryFrameWhole) {
 }
 
 }  // namespace
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

@@ -13,7 +13,7 @@
 #include <ImfRgbaFile.h>
 #include <ImfStringAttribute.h>
 
-namespace xanim::farm::test {
+namespace xanim::scenes::farm::test {
 
 namespace fs = std::filesystem;
 
@@ -62,4 +62,4 @@ void write_test_exr(const std::string& path, int width, int height, int seed,
   file.writePixels(height);
 }
 
-}  // namespace xanim::farm::test
+}  // namespace xanim::scenes::farm::test

@@ -8,7 +8,7 @@
 #include "render/exr_check.h"
 #include "tests/support/files.h"
 
-namespace xanim::farm::test {
+namespace xanim::scenes::farm::test {
 
 // Temporary folders come from the one test-support library.
 using TempDir = xanim::test_support::TempDir;
@@ -23,4 +23,4 @@ void write_script(const std::filesystem::path& path, const std::string& text);
 void write_test_exr(const std::string& path, int width, int height, int seed,
                     const render::Metadata& attributes = {});
 
-}  // namespace xanim::farm::test
+}  // namespace xanim::scenes::farm::test

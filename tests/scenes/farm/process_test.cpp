@@ -10,7 +10,7 @@
 
 #include "farm_test_util.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -108,4 +108,4 @@ TEST(RunProcess, EnvironmentOverrides) {
 }
 
 }  // namespace
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

@@ -8,7 +8,7 @@
 
 #include "scenes/farm/process.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 namespace {
 
 const std::vector<std::string> kAwkwardWords = {
@@ -74,4 +74,4 @@ TEST(SlurmFilenameEscape, DoublesPercentSigns) {
 }
 
 }  // namespace
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

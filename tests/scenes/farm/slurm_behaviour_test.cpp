@@ -21,7 +21,7 @@
 #include "scenes/farm/slurm.h"
 #include "slurm_cluster.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -494,4 +494,4 @@ TEST_F(SlurmWithoutAccounting, FarmRefusesMoreChunksThanMaxArraySize) {
 }
 
 }  // namespace
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

@@ -21,7 +21,7 @@
 
 extern char** environ;
 
-namespace xanim::farm::test {
+namespace xanim::scenes::farm::test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -522,4 +522,4 @@ std::string SlurmCluster::log_tail(int lines) const {
   return out;
 }
 
-}  // namespace xanim::farm::test
+}  // namespace xanim::scenes::farm::test

@@ -29,7 +29,7 @@
 #include "scenes/farm/process.h"
 #include "scenes/farm/slurm.h"
 
-namespace xanim::farm::test {
+namespace xanim::scenes::farm::test {
 
 struct SlurmClusterOptions {
   int nodes = 2;            // virtual nodes n1..nN
@@ -87,4 +87,4 @@ class SlurmCluster {
 // Polls `done` every `period_s` until it returns true or `timeout_s` passes; whether it did.
 bool wait_until(const std::function<bool()>& done, double timeout_s, double period_s = 0.05);
 
-}  // namespace xanim::farm::test
+}  // namespace xanim::scenes::farm::test

@@ -11,7 +11,7 @@
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  if (auto reason = xanim::farm::test::SlurmCluster::unavailable({})) {
+  if (auto reason = xanim::scenes::farm::test::SlurmCluster::unavailable({})) {
     std::printf("xanim farm tests skipped: %s\n", reason->c_str());
     return 0;
   }

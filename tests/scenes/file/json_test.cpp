@@ -9,7 +9,7 @@
 
 #include <string>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 namespace {
 
 std::string error_of(std::string_view text) {
@@ -71,4 +71,4 @@ TEST(JsonNumber, RoundTripsDoubles) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

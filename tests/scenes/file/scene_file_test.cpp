@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 namespace {
 
 std::string error_of(std::string_view text) {
@@ -165,7 +165,7 @@ TEST(ParseScene, UpAxis) {
             "s.json:1:29: up_axis: expected a string, found a number");
   auto s = parse_scene(R"({"model": "a.x", "up_axis": "+Z"})", "s.json", "/d");
   ASSERT_TRUE(s) << to_string(s.error());
-  EXPECT_EQ(s->up_axis, UpAxis::pos_z);
+  EXPECT_EQ(s->up_axis, playback::UpAxis::pos_z);
   s = parse_scene(R"({"model": "a.x"})", "s.json", "/d");
   ASSERT_TRUE(s) << to_string(s.error());
   EXPECT_FALSE(s->up_axis.has_value());
@@ -283,4 +283,4 @@ TEST(ParseScene, ExplicitCameraAndFieldPositions) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 namespace {
 
 using testing::kTwoSetModel;
@@ -414,4 +414,4 @@ TEST(SceneOverrides, TicksPerSecondReplacesTheAnimationFilesRates) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 namespace {
 
 using testing::kTwoSetModel;
@@ -142,4 +142,4 @@ TEST(TimelineSvg, PlotsEveryTrackWithAxes) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

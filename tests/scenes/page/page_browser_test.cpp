@@ -88,7 +88,7 @@ struct Built {
   fs::path page_dir;
   json expected;                      // tests/scenes/bundled/expected/<name>.timeline.json
   std::map<long, fs::path> rendered;  // frame -> the PNG the renderer wrote
-  scenes::Timeline timeline;
+  scenes::file::Timeline timeline;
 };
 
 // The page of a bundled scene, as `xanim page` will write it: the scene's timeline (with
@@ -98,13 +98,13 @@ Built build_page(const std::string& name, const std::vector<long>& frames,
                  const std::vector<std::string>& outputs, const fs::path& work) {
   Built b;
   const fs::path scene_file = kSource / "scenes/bundled" / name / "scene.json";
-  auto spec = scenes::load_scene_file(scene_file);
+  auto spec = scenes::file::load_scene_file(scene_file);
   EXPECT_TRUE(spec) << spec.error().message;
   if (!spec) return b;
-  auto prepared = scenes::prepare_scene(*spec);
+  auto prepared = scenes::file::prepare_scene(*spec);
   EXPECT_TRUE(prepared) << prepared.error().message;
   if (!prepared) return b;
-  auto timeline = scenes::record_timeline(*prepared, true);
+  auto timeline = scenes::file::record_timeline(*prepared, true);
   EXPECT_TRUE(timeline) << timeline.error().message;
   if (!timeline) return b;
   b.timeline = std::move(*timeline);
@@ -113,27 +113,27 @@ Built build_page(const std::string& name, const std::vector<long>& frames,
   if (!model) return b;
   const anim::xfile::InfoReport info = anim::xfile::make_info(*model);
 
-  std::vector<scenes::PageImage> images;
+  std::vector<scenes::page::PageImage> images;
   for (const long k : frames) {
-    auto render = scenes::SceneRender::create(*spec);
+    auto render = scenes::pipeline::SceneRender::create(*spec);
     EXPECT_TRUE(render) << render.error().message;
     if (!render) return b;
-    scenes::RenderJob& job = (*render)->job();
-    job.frames = scenes::FrameRange{k, k};
+    scenes::pipeline::RenderJob& job = (*render)->job();
+    job.frames = scenes::playback::FrameRange{k, k};
     job.settings.width = 160;
     job.settings.height = 90;
     job.settings.spp = 1;
     job.output.png = true;
     job.output.pattern = (work / "render" / (name + ".####.exr")).string();
-    auto done = scenes::run_render_job(job);
+    auto done = scenes::pipeline::run_render_job(job);
     EXPECT_TRUE(done) << (done ? "" : done.error().message);
     if (!done) return b;
-    auto pattern = scenes::OutputPattern::parse(job.output.pattern);
+    auto pattern = scenes::playback::OutputPattern::parse(job.output.pattern);
     b.rendered[k] = pattern->png_path(k);
     images.push_back({k, pattern->png_path(k)});
   }
 
-  scenes::PageInput input;
+  scenes::page::PageInput input;
   input.source = "scenes/bundled/" + name + "/scene.json";
   input.model = "scenes/bundled/" + name + "/" + spec->model.filename().string();
   input.timeline = &b.timeline;
@@ -142,7 +142,7 @@ Built build_page(const std::string& name, const std::vector<long>& frames,
   input.images = images;
   input.outputs = outputs;
   b.page_dir = work / "page";
-  auto written = scenes::write_page(input, b.page_dir);
+  auto written = scenes::page::write_page(input, b.page_dir);
   EXPECT_TRUE(written) << (written ? "" : to_string(written.error()));
 
   std::ifstream in(kSource / "tests/scenes/bundled/expected" / (name + ".timeline.json"));
@@ -356,7 +356,7 @@ class PageBrowserTest : public ::testing::Test {
   static long nearest_frame(const Built& b, double t) {
     long best = b.timeline.frames.front().frame;
     double best_d = INFINITY;
-    for (const scenes::FrameRecord& f : b.timeline.frames) {
+    for (const scenes::file::FrameRecord& f : b.timeline.frames) {
       const double d = std::fabs(f.time_s - t);
       if (d < best_d) {
         best_d = d;
@@ -671,17 +671,17 @@ TEST_F(PageBrowserTest, OutputCurvesShowTheMixedTransform) {
 // no track), no image, no model report, no outputs. Frames show a placeholder, the state is
 // still the timeline JSON's, the blend gets its own lane, and nothing logs an error.
 TEST_F(PageBrowserTest, PageWithoutImagesOrModelStillShowsTheState) {
-  auto spec = scenes::load_scene_file(kSource / "scenes/bundled/priority/scene.json");
+  auto spec = scenes::file::load_scene_file(kSource / "scenes/bundled/priority/scene.json");
   ASSERT_TRUE(spec) << spec.error().message;
-  auto prepared = scenes::prepare_scene(*spec);
+  auto prepared = scenes::file::prepare_scene(*spec);
   ASSERT_TRUE(prepared) << prepared.error().message;
-  auto timeline = scenes::record_timeline(*prepared, false);
+  auto timeline = scenes::file::record_timeline(*prepared, false);
   ASSERT_TRUE(timeline) << timeline.error().message;
-  scenes::PageInput input;
+  scenes::page::PageInput input;
   input.source = "scenes/bundled/priority/scene.json";
   input.timeline = &*timeline;
   const fs::path dir = *suite_work / "priority" / "page";
-  auto written = scenes::write_page(input, dir);
+  auto written = scenes::page::write_page(input, dir);
   ASSERT_TRUE(written) << to_string(written.error());
   std::ifstream in(kSource / "tests/scenes/bundled/expected/priority.timeline.json");
   const json expected = json::parse(in);
@@ -718,8 +718,8 @@ TEST_F(PageBrowserTest, PageWithoutImagesOrModelStillShowsTheState) {
 //   Spin    about +Y by  20°·k   yaw    0 → 720°   (atan2 wraps at ±180°, twice)
 //   Tumble  about +X by  10°·k   pitch  0 → 360°   (asin folds at +90° and −90°)
 //   Twist   about +Z by −15°·k   roll   0 → −540°
-scenes::Timeline turning_timeline() {
-  scenes::Timeline tl;
+scenes::file::Timeline turning_timeline() {
+  scenes::file::Timeline tl;
   tl.fps = 30000.0 / 1001.0;
   const double pi = std::acos(-1.0);
   auto about = [&](double x, double y, double z, double deg) {
@@ -732,11 +732,11 @@ scenes::Timeline turning_timeline() {
     return srt;
   };
   for (int k = 0; k <= 36; ++k) {
-    scenes::FrameRecord f;
+    scenes::file::FrameRecord f;
     f.frame = k;
     f.time_s = k * 1001.0 / 30000.0;
     f.global_time_s = f.time_s;
-    scenes::TrackState t;
+    scenes::file::TrackState t;
     t.set = "Turn";
     t.enable = true;
     t.weight = 0.1 + 0.2;
@@ -752,12 +752,12 @@ scenes::Timeline turning_timeline() {
 }
 
 fs::path write_turning_page(const fs::path& dir) {
-  const scenes::Timeline tl = turning_timeline();
-  scenes::PageInput input;
+  const scenes::file::Timeline tl = turning_timeline();
+  scenes::page::PageInput input;
   input.source = "turning.x";
   input.timeline = &tl;
   input.outputs = {"Spin", "Tumble", "Twist"};
-  auto written = scenes::write_page(input, dir);
+  auto written = scenes::page::write_page(input, dir);
   EXPECT_TRUE(written) << (written ? "" : to_string(written.error()));
   return dir / "index.html";
 }
@@ -947,24 +947,25 @@ struct NamedPage {
 
 NamedPage write_named_page(const fs::path& dir, const Names& n) {
   const fs::path scene_file = write_named_scene(dir, n);
-  auto spec = scenes::load_scene_file(scene_file);
+  auto spec = scenes::file::load_scene_file(scene_file);
   EXPECT_TRUE(spec) << spec.error().message;
   if (!spec) return {};
-  auto prepared = scenes::prepare_scene(*spec);
+  auto prepared = scenes::file::prepare_scene(*spec);
   EXPECT_TRUE(prepared) << prepared.error().message;
   if (!prepared) return {};
-  auto timeline = scenes::record_timeline(*prepared, true);
+  auto timeline = scenes::file::record_timeline(*prepared, true);
   EXPECT_TRUE(timeline) << timeline.error().message;
   if (!timeline) return {};
   NamedPage out;
-  for (const scenes::FrameRecord& f : timeline->frames) {
+  for (const scenes::file::FrameRecord& f : timeline->frames) {
     if (!f.callbacks.empty()) out.callback_frames.push_back(f.frame);
   }
   auto model = anim::xfile::load_file(spec->model);
   EXPECT_TRUE(model) << model.error().message;
   if (!model) return {};
-  auto added = anim::xfile::add_animation_files(*model, scenes::scene_animation_files(*spec, {}),
-                                                scenes::scene_load_options(*spec, {}));
+  auto added =
+      anim::xfile::add_animation_files(*model, scenes::file::scene_animation_files(*spec, {}),
+                                       scenes::file::scene_load_options(*spec, {}));
   EXPECT_TRUE(added) << added.error().message;
   anim::xfile::InfoReport info = anim::xfile::make_info(*model);
   // The loader's one list of warnings holds the missing texture, hostile path and all.
@@ -972,9 +973,9 @@ NamedPage write_named_page(const fs::path& dir, const Names& n) {
                           [](const anim::xfile::Warning& w) {
                             return w.kind == anim::xfile::WarningKind::texture;
                           }));
-  scenes::PageInput input = scenes::page_input_for(*prepared, *timeline, &info);
+  scenes::page::PageInput input = scenes::page::page_input_for(*prepared, *timeline, &info);
   input.outputs = {n.root, n.arm};
-  auto written = scenes::write_page(input, dir / "page");
+  auto written = scenes::page::write_page(input, dir / "page");
   EXPECT_TRUE(written) << (written ? "" : to_string(written.error()));
   out.index = dir / "page" / "index.html";
   return out;

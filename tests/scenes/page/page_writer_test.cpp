@@ -15,7 +15,7 @@
 
 #include <fstream>
 
-namespace xanim::scenes {
+namespace xanim::scenes::page {
 namespace {
 
 namespace fs = std::filesystem;
@@ -53,26 +53,26 @@ json parse_data_js(const std::string& text) {
 //   time    0      0.5    1
 //   track0  w 1    w 1    w 0.5   (enable on)
 //   track1  empty
-Timeline small_timeline(bool with_outputs) {
-  Timeline tl;
+file::Timeline small_timeline(bool with_outputs) {
+  file::Timeline tl;
   tl.fps = 2;
   for (int k = 0; k < 3; ++k) {
-    FrameRecord f;
+    file::FrameRecord f;
     f.frame = k;
     f.time_s = k * 0.5;
     f.global_time_s = k * 0.5;
-    TrackState t0;
+    file::TrackState t0;
     t0.track = 0;
     t0.set = "Walk";
     t0.enable = true;
     t0.weight = k == 2 ? 0.5 : 1.0;
     t0.position_s = k * 0.5;
     t0.periodic_position_s = k * 0.5;
-    TrackState t1;
+    file::TrackState t1;
     t1.track = 1;
     f.tracks = {t0, t1};
     if (k == 1) f.callbacks.push_back({0, "Walk", std::string("step"), 0.3, 0.3});
-    EventRecord e;
+    file::EventRecord e;
     e.handle = 7;
     e.desc.type = anim::EventType::track_weight;
     e.desc.start_s = 0.25;
@@ -82,10 +82,10 @@ Timeline small_timeline(bool with_outputs) {
     e.desc.state = k == 0 ? anim::EventState::pending : anim::EventState::running;
     f.events = {e};
     if (with_outputs) {
-      OutputSrt bone;
+      file::OutputSrt bone;
       bone.name = "Bone";
       bone.srt.translation = {static_cast<float>(k), 0.1f, 0};
-      OutputSrt tip;
+      file::OutputSrt tip;
       tip.name = "Tip";
       f.outputs = {bone, tip};
     }
@@ -111,14 +111,14 @@ TEST_F(PageWriterTest, RejectsAMissingOrEmptyTimeline) {
   auto r = write_page(input, dir_ / "page");
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("timeline"), std::string::npos);
-  Timeline empty;
+  file::Timeline empty;
   input.timeline = &empty;
   EXPECT_FALSE(write_page(input, dir_ / "page"));
   EXPECT_FALSE(fs::exists(dir_ / "page" / "index.html"));
 }
 
 TEST_F(PageWriterTest, RejectsAnImageOfAFrameTheTimelineLacks) {
-  const Timeline tl = small_timeline(false);
+  const file::Timeline tl = small_timeline(false);
   PageInput input;
   input.timeline = &tl;
   input.images = {{3, png("f3.png")}};
@@ -131,7 +131,7 @@ TEST_F(PageWriterTest, RejectsAnImageOfAFrameTheTimelineLacks) {
 }
 
 TEST_F(PageWriterTest, RejectsASecondImageOfOneFrame) {
-  const Timeline tl = small_timeline(false);
+  const file::Timeline tl = small_timeline(false);
   PageInput input;
   input.timeline = &tl;
   input.images = {{1, png("a.png")}, {1, png("b.png")}};
@@ -142,7 +142,7 @@ TEST_F(PageWriterTest, RejectsASecondImageOfOneFrame) {
 }
 
 TEST_F(PageWriterTest, RejectsMissingTruncatedAndNonPngImages) {
-  const Timeline tl = small_timeline(false);
+  const file::Timeline tl = small_timeline(false);
   PageInput input;
   input.timeline = &tl;
   input.images = {{0, dir_ / "in" / "missing.png"}};
@@ -170,7 +170,7 @@ TEST_F(PageWriterTest, RejectsMissingTruncatedAndNonPngImages) {
 }
 
 TEST_F(PageWriterTest, RejectsAMissingMovie) {
-  const Timeline tl = small_timeline(false);
+  const file::Timeline tl = small_timeline(false);
   PageInput input;
   input.timeline = &tl;
   input.movie = dir_ / "in" / "preview.mp4";
@@ -181,7 +181,7 @@ TEST_F(PageWriterTest, RejectsAMissingMovie) {
 }
 
 TEST_F(PageWriterTest, RejectsOutputsTheTimelineDoesNotHold) {
-  const Timeline without = small_timeline(false);
+  const file::Timeline without = small_timeline(false);
   PageInput input;
   input.timeline = &without;
   input.outputs = {"Bone"};
@@ -190,7 +190,7 @@ TEST_F(PageWriterTest, RejectsOutputsTheTimelineDoesNotHold) {
   EXPECT_NE(r.error().message.find("recorded without outputs"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "page"));
 
-  const Timeline with = small_timeline(true);
+  const file::Timeline with = small_timeline(true);
   input.timeline = &with;
   input.outputs = {"Bone", "Tail"};
   r = write_page(input, dir_ / "page");
@@ -202,7 +202,7 @@ TEST_F(PageWriterTest, RejectsOutputsTheTimelineDoesNotHold) {
 }
 
 TEST_F(PageWriterTest, RejectsAFolderThatIsAFile) {
-  const Timeline tl = small_timeline(false);
+  const file::Timeline tl = small_timeline(false);
   PageInput input;
   input.timeline = &tl;
   write_text(dir_ / "page", "not a folder");
@@ -213,7 +213,7 @@ TEST_F(PageWriterTest, RejectsAFolderThatIsAFile) {
 }
 
 TEST_F(PageWriterTest, WritesTheFolderWithTheRepositorysAssets) {
-  const Timeline tl = small_timeline(false);
+  const file::Timeline tl = small_timeline(false);
   PageInput input;
   input.title = "walk <v2> & run";
   input.source = "walk.x";
@@ -261,15 +261,15 @@ TEST_F(PageWriterTest, WritesTheFolderWithTheRepositorysAssets) {
 
 // The page shows what `xanim timeline --json` prints: data.js holds that text verbatim.
 TEST_F(PageWriterTest, DataHoldsTheTimelineJsonVerbatimAndTheTransitions) {
-  const Timeline tl = small_timeline(false);
+  const file::Timeline tl = small_timeline(false);
   PageInput input;
   input.timeline = &tl;
   input.reset_time_at_s = 0.75;
   ASSERT_TRUE(write_page(input, dir_ / "page"));
   const std::string text = read_bytes(dir_ / "page" / "data.js");
-  EXPECT_NE(text.find(timeline_json(tl, false)), std::string::npos);
+  EXPECT_NE(text.find(file::timeline_json(tl, false)), std::string::npos);
   const json data = parse_data_js(text);
-  EXPECT_EQ(data["timeline"], json::parse(timeline_json(tl, false)));
+  EXPECT_EQ(data["timeline"], json::parse(file::timeline_json(tl, false)));
   EXPECT_EQ(data["reset_time_at"], 0.75);
   // The one thing the timeline JSON leaves out of an event.
   EXPECT_EQ(data["events"], json::parse(R"([{"handle": 7, "transition": "ease_in_ease_out"}])"));
@@ -277,7 +277,7 @@ TEST_F(PageWriterTest, DataHoldsTheTimelineJsonVerbatimAndTheTransitions) {
 }
 
 TEST_F(PageWriterTest, OutputCurvesHoldEveryFramesSrt) {
-  const Timeline tl = small_timeline(true);
+  const file::Timeline tl = small_timeline(true);
   PageInput input;
   input.timeline = &tl;
   input.outputs = {"Bone"};
@@ -292,12 +292,12 @@ TEST_F(PageWriterTest, OutputCurvesHoldEveryFramesSrt) {
   EXPECT_EQ(bone["rotation"][1], json({0, 0, 0, 1}));
   EXPECT_EQ(bone["scale"][0], json({1, 1, 1}));
   // Same digits as `timeline --json --outputs`.
-  const json with = json::parse(timeline_json(tl, true));
+  const json with = json::parse(file::timeline_json(tl, true));
   EXPECT_EQ(bone["translation"][1], with["frames"][1]["outputs"]["Bone"]["translation"]);
 }
 
 TEST_F(PageWriterTest, ImagesAlreadyInTheFolderAreReferredToNotCopied) {
-  const Timeline tl = small_timeline(false);
+  const file::Timeline tl = small_timeline(false);
   fs::create_directories(dir_ / "page" / "render");
   write_text(dir_ / "page" / "render" / "shot #1.png", png_head(8, 8));
   PageInput input;
@@ -311,7 +311,7 @@ TEST_F(PageWriterTest, ImagesAlreadyInTheFolderAreReferredToNotCopied) {
 }
 
 TEST_F(PageWriterTest, CopiesTheMovie) {
-  const Timeline tl = small_timeline(false);
+  const file::Timeline tl = small_timeline(false);
   write_text(dir_ / "in" / "Preview.MP4", "not really a movie");
   PageInput input;
   input.timeline = &tl;
@@ -323,7 +323,7 @@ TEST_F(PageWriterTest, CopiesTheMovie) {
 }
 
 TEST_F(PageWriterTest, NamesThatAreNotUtf8BecomeReplacementCharacters) {
-  Timeline tl = small_timeline(false);
+  file::Timeline tl = small_timeline(false);
   tl.frames[0].tracks[0].set = std::string(
       "W\xff\xfe"
       "alk");
@@ -345,10 +345,10 @@ TEST_F(PageWriterTest, HostileNamesAreEscapedForScriptsAndMarkup) {
   const std::string script = "</script><script>window.pwned=1</script>";
   const std::string img = "<img src=x onerror=\"window.pwned=2\">";
   const std::string comment = "<!-- a & b 'q' \"dq\" \xE2\x80\xA8 \xE2\x80\xA9 -->";
-  Timeline tl = small_timeline(true);
-  for (FrameRecord& f : tl.frames) {
+  file::Timeline tl = small_timeline(true);
+  for (file::FrameRecord& f : tl.frames) {
     f.tracks[0].set = script;
-    for (CallbackRecord& c : f.callbacks) {
+    for (file::CallbackRecord& c : f.callbacks) {
       c.set = script;
       c.label = img;
     }
@@ -388,7 +388,7 @@ TEST_F(PageWriterTest, HostileNamesAreEscapedForScriptsAndMarkup) {
   EXPECT_EQ(data["info"]["frame_tree"][0]["name"], script);
   EXPECT_EQ(data["info"]["warnings"][0]["message"], info.warnings[0].message);
   // The same value as `timeline --json` prints (which escapes only what JSON needs).
-  EXPECT_EQ(data["timeline"], json::parse(timeline_json(tl, false)));
+  EXPECT_EQ(data["timeline"], json::parse(file::timeline_json(tl, false)));
   const std::string html = read_bytes(dir_ / "page" / "index.html");
   EXPECT_EQ(html.find(script), std::string::npos);
   EXPECT_NE(html.find("<h1 id=\"title\">&lt;/script&gt;&lt;script&gt;window.pwned=1&lt;/script&gt;"
@@ -397,7 +397,7 @@ TEST_F(PageWriterTest, HostileNamesAreEscapedForScriptsAndMarkup) {
 }
 
 TEST_F(PageWriterTest, TitleDefaultsToTheScenesFolder) {
-  const Timeline tl = small_timeline(false);
+  const file::Timeline tl = small_timeline(false);
   PageInput input;
   input.timeline = &tl;
   input.source = "scenes/bundled/sequencer/scene.json";
@@ -409,16 +409,17 @@ TEST_F(PageWriterTest, TitleDefaultsToTheScenesFolder) {
 }
 
 TEST_F(PageWriterTest, PageInputForASceneAndForABareModel) {
-  auto spec = load_scene_file(fs::path(XANIM_SOURCE_DIR) / "scenes/bundled/sequencer/scene.json");
+  auto spec =
+      file::load_scene_file(fs::path(XANIM_SOURCE_DIR) / "scenes/bundled/sequencer/scene.json");
   ASSERT_TRUE(spec) << spec.error().message;
-  auto scene = prepare_scene(*spec);
+  auto scene = file::prepare_scene(*spec);
   ASSERT_TRUE(scene) << scene.error().message;
-  const Timeline tl = small_timeline(false);
+  const file::Timeline tl = small_timeline(false);
   const PageInput input = page_input_for(*scene, tl, nullptr);
   EXPECT_EQ(input.reset_time_at_s, std::optional<double>(200.0));  // chapter 10.9's reset
   EXPECT_EQ(input.info, nullptr);
   const fs::path model = fs::path(XANIM_SOURCE_DIR) / "scenes/bundled/sequencer/sequencer.x";
-  auto bare = prepare_model(model);
+  auto bare = file::prepare_model(model);
   ASSERT_TRUE(bare) << bare.error().message;
   const PageInput model_input = page_input_for(*bare, tl, nullptr);
   EXPECT_EQ(model_input.source, model.string());
@@ -435,11 +436,12 @@ TEST_F(PageWriterTest, ReadPngSizeReadsTheHeader) {
 
 // A real scene end to end (no render): the bundled callbacks scene's timeline and info.
 TEST_F(PageWriterTest, BundledSceneDataMatchesItsTimeline) {
-  auto spec = load_scene_file(fs::path(XANIM_SOURCE_DIR) / "scenes/bundled/callbacks/scene.json");
+  auto spec =
+      file::load_scene_file(fs::path(XANIM_SOURCE_DIR) / "scenes/bundled/callbacks/scene.json");
   ASSERT_TRUE(spec) << spec.error().message;
-  auto prepared = prepare_scene(*spec);
+  auto prepared = file::prepare_scene(*spec);
   ASSERT_TRUE(prepared) << prepared.error().message;
-  auto tl = record_timeline(*prepared, false);
+  auto tl = file::record_timeline(*prepared, false);
   ASSERT_TRUE(tl) << tl.error().message;
   const anim::xfile::InfoReport info = anim::xfile::make_info(prepared->model);
   PageInput input = page_input_for(*prepared, *tl, &info);
@@ -462,4 +464,4 @@ TEST_F(PageWriterTest, BundledSceneDataMatchesItsTimeline) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::page

@@ -5,7 +5,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 add_executable(xanim_pipeline_tests
   command_job_test.cpp
-  framing_test.cpp
+  job_framing_test.cpp
   job_outputs_test.cpp
   job_overrides_test.cpp
   model_scene_test.cpp

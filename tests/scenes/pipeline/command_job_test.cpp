@@ -15,7 +15,7 @@
 
 #include "pipeline_test_util.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -44,17 +44,17 @@ CommandRequest tiny_request(const TempDir& dir) {
   r.flags.width = 8;
   r.flags.height = 8;
   r.flags.spp = 1;
-  r.flags.frames = FrameRange{0, 1};
+  r.flags.frames = playback::FrameRange{0, 1};
   r.flags.out = dir / "f/m.####.exr";
   return r;
 }
 
 TEST(CommandJob, ANameEndingInJsonIsASceneFileAnythingElseAModel) {
-  EXPECT_TRUE(is_scene_file_name("shots/a.json"));
-  EXPECT_TRUE(is_scene_file_name(".json"));
-  EXPECT_FALSE(is_scene_file_name("a.x"));
-  EXPECT_FALSE(is_scene_file_name("a.JSON"));  // as typed: a model's name
-  EXPECT_FALSE(is_scene_file_name("json"));
+  EXPECT_TRUE(file::is_scene_file_name("shots/a.json"));
+  EXPECT_TRUE(file::is_scene_file_name(".json"));
+  EXPECT_FALSE(file::is_scene_file_name("a.x"));
+  EXPECT_FALSE(file::is_scene_file_name("a.JSON"));  // as typed: a model's name
+  EXPECT_FALSE(file::is_scene_file_name("json"));
 
   TempDir dir;
   CommandRequest model = tiny_request(dir);
@@ -190,7 +190,7 @@ TEST(CommandJob, ChunksCoverARangeNotAFrameList) {
   EXPECT_EQ(shot->frames.first, 0);
   EXPECT_EQ(shot->frames.last, 29);
 
-  r.flags.frames = FrameRange{1, 5};
+  r.flags.frames = playback::FrameRange{1, 5};
   r.flags.frame_list = std::vector<long>{1, 5};
   auto listed = resolve_command_job(r);
   ASSERT_TRUE(listed);
@@ -244,4 +244,4 @@ TEST(CommandJob, ACheckKeepsNoTimelineBesideItsFramesAndWhatCannotBeWrittenIsNam
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

@@ -18,7 +18,7 @@
 #include "render/image_io.h"
 #include "tests/support/files.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -26,9 +26,9 @@ using xanim::test_support::TempDir;
 
 // Frames 0..count-1 as flat grey 64x36 EXRs under dir/f.####.exr, and their timeline at 10 fps;
 // `fired` lists the frames whose advance fired a callback labelled "step".
-OutputPattern frames_on_disk(const TempDir& dir, int count, Timeline& timeline,
-                             const std::vector<long>& fired = {}) {
-  auto pattern = OutputPattern::parse(dir / "f.####.exr");
+playback::OutputPattern frames_on_disk(const TempDir& dir, int count, file::Timeline& timeline,
+                                       const std::vector<long>& fired = {}) {
+  auto pattern = playback::OutputPattern::parse(dir / "f.####.exr");
   EXPECT_TRUE(pattern.has_value());
   timeline.fps = 10.0;
   for (long k = 0; k < count; ++k) {
@@ -37,7 +37,7 @@ OutputPattern frames_on_disk(const TempDir& dir, int count, Timeline& timeline,
     fb.height = 36;
     fb.rgba.assign(64 * 36, glm::vec4(0.2f, 0.2f, 0.2f, 1.0f));
     EXPECT_TRUE(render::write_exr(pattern->exr_path(k), fb).has_value());
-    FrameRecord frame;
+    file::FrameRecord frame;
     frame.frame = k;
     frame.time_s = 0.1 * static_cast<double>(k);
     if (std::find(fired.begin(), fired.end(), k) != fired.end()) {
@@ -56,8 +56,8 @@ std::array<int, 2> png_size(const std::string& path) {
 
 TEST(JobContactSheet, OptionsOutOfRangeAreUsageErrorsAndWriteNothing) {
   TempDir dir;
-  Timeline timeline;
-  const OutputPattern pattern = frames_on_disk(dir, 3, timeline);
+  file::Timeline timeline;
+  const playback::OutputPattern pattern = frames_on_disk(dir, 3, timeline);
   for (const JobSheetOptions& bad : {JobSheetOptions{0, 0}, JobSheetOptions{kMaxSheetTiles + 1, 0},
                                      JobSheetOptions{12, 15}, JobSheetOptions{12, 8193}}) {
     auto r = write_job_contact_sheet(dir / "s.png", pattern, timeline, bad);
@@ -71,14 +71,14 @@ TEST(JobContactSheet, OptionsOutOfRangeAreUsageErrorsAndWriteNothing) {
   ASSERT_FALSE(r.has_value());
   EXPECT_NE(r.error().message.find("f.0001.exr"), std::string::npos) << r.error().message;
   EXPECT_FALSE(fs::exists(dir / "s.png"));
-  EXPECT_FALSE(write_job_contact_sheet(dir / "s.png", pattern, Timeline{}).has_value());
+  EXPECT_FALSE(write_job_contact_sheet(dir / "s.png", pattern, file::Timeline{}).has_value());
 }
 
 // 30 frames, 12 tiles by default: one label line, small against the tile.
 TEST(JobContactSheet, TilesAreLargeAndTheLabelOneSmallLine) {
   TempDir dir;
-  Timeline timeline;
-  const OutputPattern pattern = frames_on_disk(dir, 30, timeline);
+  file::Timeline timeline;
+  const playback::OutputPattern pattern = frames_on_disk(dir, 30, timeline);
   auto layout = write_job_contact_sheet(dir / "s.png", pattern, timeline);
   ASSERT_TRUE(layout.has_value()) << layout.error().message;
   EXPECT_EQ(layout->columns * layout->rows >= 12, true);
@@ -101,8 +101,8 @@ TEST(JobContactSheet, TilesAreLargeAndTheLabelOneSmallLine) {
 // between tiles too (frame 1's step lies between tiles 0 and 2 of a 3-tile sheet of 5 frames).
 TEST(JobContactSheet, CallbackLineOnlyWhenSomethingFired) {
   TempDir dir;
-  Timeline quiet, busy;
-  const OutputPattern pattern = frames_on_disk(dir, 5, quiet);
+  file::Timeline quiet, busy;
+  const playback::OutputPattern pattern = frames_on_disk(dir, 5, quiet);
   frames_on_disk(dir, 5, busy, {1});
   auto a = write_job_contact_sheet(dir / "a.png", pattern, quiet, {3, 0});
   auto b = write_job_contact_sheet(dir / "b.png", pattern, busy, {3, 0});
@@ -112,8 +112,8 @@ TEST(JobContactSheet, CallbackLineOnlyWhenSomethingFired) {
 
 TEST(JobTimelineFile, WritesTheTimelineJsonBesideTheFrames) {
   TempDir dir;
-  Timeline timeline;
-  const OutputPattern pattern = frames_on_disk(dir, 2, timeline, {1});
+  file::Timeline timeline;
+  const playback::OutputPattern pattern = frames_on_disk(dir, 2, timeline, {1});
   auto path = write_timeline_file(pattern, timeline);
   ASSERT_TRUE(path.has_value()) << path.error().message;
   EXPECT_EQ(*path, dir.path() / "timeline.json");
@@ -128,7 +128,7 @@ TEST(JobTimelineFile, WritesTheTimelineJsonBesideTheFrames) {
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"f.0000.exr", "f.0001.exr", "timeline.json"}));
   // An unwritable folder: an output error naming the pattern.
-  auto bad = OutputPattern::parse("/proc/xanim/f.####.exr");
+  auto bad = playback::OutputPattern::parse("/proc/xanim/f.####.exr");
   ASSERT_TRUE(bad.has_value());
   auto failed = write_timeline_file(*bad, timeline);
   ASSERT_FALSE(failed.has_value());
@@ -137,4 +137,4 @@ TEST(JobTimelineFile, WritesTheTimelineJsonBesideTheFrames) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

@@ -8,13 +8,13 @@
 #include "scenes/file/scene_file.h"
 #include "scenes/pipeline/job_overrides.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 namespace {
 
-SceneSpec scene(const char* text) {
-  auto spec = parse_scene(text, "s.json", "/scenes/s");
+file::SceneSpec scene(const char* text) {
+  auto spec = file::parse_scene(text, "s.json", "/scenes/s");
   EXPECT_TRUE(spec.has_value()) << spec.error().message;
-  return spec.has_value() ? *spec : SceneSpec{};
+  return spec.has_value() ? *spec : file::SceneSpec{};
 }
 
 // Everything the job holds that an override can change, compared field by field.
@@ -83,7 +83,7 @@ TEST(JobOverrides, SceneValuesReachTheJob) {
   EXPECT_EQ(job.frames->first, 3);
   EXPECT_EQ(job.frames->last, 9);
   EXPECT_EQ(job.timeline.reset_time_at_s, 2.5);
-  EXPECT_EQ(job.up_axis, UpAxis::neg_x);
+  EXPECT_EQ(job.up_axis, playback::UpAxis::neg_x);
   EXPECT_EQ(job.camera.turntable_deg, 90.0f);
   EXPECT_EQ(job.camera.elevation_deg, 20.0f);
   EXPECT_EQ(job.camera.fov_deg, 30.0f);
@@ -147,7 +147,7 @@ TEST(JobOverrides, FlagBeatsScene) {
 
   // And the other way round: a flag's range replaces a duration.
   JobOverrides range;
-  range.frames = FrameRange{5, 6};
+  range.frames = playback::FrameRange{5, 6};
   apply(range, job);
   EXPECT_FALSE(job.duration_s.has_value());
   ASSERT_TRUE(job.frames.has_value());
@@ -172,4 +172,4 @@ TEST(JobOverrides, AlphaBlendFromTheSceneFileAndTheFlag) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

@@ -15,7 +15,7 @@
 #include "render/texture.h"
 #include "scenes/pipeline/model_scene.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 namespace {
 
 anim::xfile::Model load(const test::XFile& f, const anim::xfile::LoadOptions& options = {}) {
@@ -580,4 +580,4 @@ TEST(ModelSceneTextures, NoLookupNoTexture) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

@@ -21,7 +21,7 @@
 #include "scenes/pipeline/job_overrides.h"
 #include "scenes/pipeline/render_job.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -205,7 +205,7 @@ TEST(RenderJobMaterials, AlphaIsIgnoredUnlessAlphaBlendingIsOn) {
     job.settings.width = 48;
     job.settings.height = 36;
     job.settings.spp = 2;
-    job.frames = FrameRange{0, 0};
+    job.frames = playback::FrameRange{0, 0};
     job.camera.elevation_deg = 30.0f;
     job.settings.ground.mode = render::GroundMode::shadow_catcher;
     if (blend) {
@@ -421,7 +421,7 @@ TEST(RenderJobCryptomatte, MeshesOutsideNamedFramesAreNamedAfterThemselves) {
   job.camera.to = glm::vec3(0.0f);
   // 1.2 units across 6 units away: the three thirds of the 3.6-unit-wide image, one each.
   job.camera.fov_deg = 2.0f * std::atan(0.6f / 6.0f) * 180.0f / std::numbers::pi_v<float>;
-  job.frames = FrameRange{0, 0};
+  job.frames = playback::FrameRange{0, 0};
   job.settings.aov_cryptomatte = true;
   run_or_fail(job);
 
@@ -520,7 +520,7 @@ TEST(RenderJobOutputs, DefaultCompressionFollowsTheFrameSize) {
                         Case{700, 400, std::nullopt, Imf::PIZ_COMPRESSION},
                         Case{32, 24, render::ExrCompression::rle, Imf::RLE_COMPRESSION}}) {
     RenderJob job = job_for(dir / "box.x", dir, "c");
-    job.frames = FrameRange{0, 0};
+    job.frames = playback::FrameRange{0, 0};
     job.settings.width = c.width;
     job.settings.height = c.height;
     job.settings.spp = 1;
@@ -587,7 +587,7 @@ TEST(RenderJobSkinning, FullyWeightedSkinFollowsItsBone) {
   test::write(dir / "skinned.x", skinned);
   RenderJob a = job_for(dir / "rigid.x", dir, "a"), b = job_for(dir / "skinned.x", dir, "b");
   for (RenderJob* j : {&a, &b}) {
-    j->frames = FrameRange{0, 3};
+    j->frames = playback::FrameRange{0, 3};
     j->timeline.fps = 10;
     j->camera.from = glm::vec3(0, 0, -4);
     run_or_fail(*j);
@@ -615,7 +615,7 @@ TEST(RenderJobDeterminism, BitIdenticalFilesForAnyThreadCount) {
   one.settings.threads = 1;
   two.settings.threads = 2;
   for (RenderJob* j : {&one, &two}) {
-    j->frames = FrameRange{0, 2};
+    j->frames = playback::FrameRange{0, 2};
     j->settings.spp = 3;
     j->settings.aov_depth = j->settings.aov_normal = j->settings.aov_id = true;
     j->settings.ground.mode = render::GroundMode::shadow_catcher;
@@ -638,12 +638,12 @@ TEST(RenderJobFrameLoop, ChunkEqualsTheSameFramesOfAFullRender) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
   RenderJob full = job_for(dir / "m.x", dir, "full"), chunk = job_for(dir / "m.x", dir, "chunk");
-  chunk.frames = FrameRange{3, 5};
+  chunk.frames = playback::FrameRange{3, 5};
   for (RenderJob* j : {&full, &chunk}) {
     j->camera.turntable_deg = 90;
     j->settings.ground.mode = render::GroundMode::shadow_catcher;
     j->timeline.fps = 6;
-    EXPECT_EQ(run_or_fail(*j).plan.framing, (FrameRange{0, 5}));
+    EXPECT_EQ(run_or_fail(*j).plan.framing, (playback::FrameRange{0, 5}));
   }
   EXPECT_FALSE(fs::exists(dir / "chunk.0002.exr"));
   for (const char* k : {"0003", "0004", "0005"}) {
@@ -654,15 +654,15 @@ TEST(RenderJobFrameLoop, ChunkEqualsTheSameFramesOfAFullRender) {
   // A shot given as such (a scene file's timeline frames) frames every chunk the same way, and
   // --framing still overrides it.
   RenderJob shot = job_for(dir / "m.x", dir, "shot");
-  shot.frames = FrameRange{4, 4};
-  shot.shot = FrameRange{0, 5};
+  shot.frames = playback::FrameRange{4, 4};
+  shot.shot = playback::FrameRange{0, 5};
   shot.camera.turntable_deg = 90;
   shot.settings.ground.mode = render::GroundMode::shadow_catcher;
   shot.timeline.fps = 6;
   run_or_fail(shot);
   EXPECT_TRUE(test::read_bytes(dir / "full.0004.exr") == test::read_bytes(dir / "shot.0004.exr"));
-  shot.framing = FrameRange{4, 4};
-  EXPECT_EQ(run_or_fail(shot).plan.framing, (FrameRange{4, 4}));
+  shot.framing = playback::FrameRange{4, 4};
+  EXPECT_EQ(run_or_fail(shot).plan.framing, (playback::FrameRange{4, 4}));
   EXPECT_FALSE(test::read_bytes(dir / "full.0004.exr") == test::read_bytes(dir / "shot.0004.exr"));
 }
 
@@ -672,7 +672,7 @@ TEST(RenderJobFrameLoop, AFrameListRendersTheSameFramesAsTheFullRange) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
   RenderJob full = job_for(dir / "m.x", dir, "full"), listed = job_for(dir / "m.x", dir, "list");
-  listed.frames = FrameRange{1, 5};
+  listed.frames = playback::FrameRange{1, 5};
   listed.frame_list = {1, 4, 5};
   for (RenderJob* j : {&full, &listed}) j->timeline.fps = 6;
   run_or_fail(full);
@@ -713,7 +713,7 @@ TEST(RenderJobFrameLoop, MetadataRecordsFrameTimesAndModel) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
   RenderJob job = job_for(dir / "m.x", dir);
-  job.frames = FrameRange{2, 3};
+  job.frames = playback::FrameRange{2, 3};
   job.timeline.fps = 10;
   job.timeline.start_s = 0.25;
   Collect c;
@@ -751,7 +751,7 @@ TEST(RenderJobFrameLoop, DefaultRangeIsOnePeriodAndStillModelsTurnAFullCircleIn4
   s.settings.width = s.settings.height = 16;
   const JobSummary summary = run_or_fail(s);
   EXPECT_EQ(summary.rendered, 8);  // 4 s at 2 fps
-  EXPECT_EQ(summary.plan.frames, (FrameRange{0, 7}));
+  EXPECT_EQ(summary.plan.frames, (playback::FrameRange{0, 7}));
   EXPECT_EQ(summary.plan.turntable_deg, 360.0f);
   EXPECT_FALSE(summary.plan.animated);
   // The turntable circles the box, which stays in the middle of every frame.
@@ -780,7 +780,7 @@ TEST(RenderJobDefaults, StudioLook) {
   RenderJob studio;
   studio.model = dir / "still.x";
   studio.output.pattern = dir / "s.####.exr";
-  studio.frames = FrameRange{0, 0};
+  studio.frames = playback::FrameRange{0, 0};
   studio.settings.width = 64;
   studio.settings.height = 48;
   studio.settings.spp = 4;
@@ -809,7 +809,7 @@ TEST(RenderJobFrameLoop, SetChoiceChangesThePose) {
   RenderJob a = job_for(dir / "m.x", dir, "a"), b = job_for(dir / "m.x", dir, "b");
   b.set = "Stay";
   for (RenderJob* j : {&a, &b}) {
-    j->frames = FrameRange{0, 0};
+    j->frames = playback::FrameRange{0, 0};
     j->camera.from = glm::vec3(0, 0, -10);
     j->camera.to = glm::vec3(0, 0, 0);
     j->settings.aov_depth = j->settings.aov_normal = j->settings.aov_id = true;
@@ -852,7 +852,7 @@ TEST(RenderJobOutput, PngAndPreviewMoviesAreTheSameFromARenderAndFromTheFiles) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
   RenderJob job = job_for(dir / "m.x", dir);
-  job.frames = FrameRange{0, 3};
+  job.frames = playback::FrameRange{0, 3};
   job.timeline.fps = 30000.0 / 1001.0;
   job.output.png = true;
   job.output.previews = {dir / "preview.mp4", dir / "preview.gif"};
@@ -898,7 +898,7 @@ TEST(RenderJobOutput, SkipExistingKeepsFilesAndRendersTheRest) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
   RenderJob job = job_for(dir / "m.x", dir);
-  job.frames = FrameRange{0, 3};
+  job.frames = playback::FrameRange{0, 3};
   run_or_fail(job);
   const std::string frame2 = test::read_bytes(dir / "f.0002.exr");
   fs::remove(dir / "f.0001.exr");
@@ -926,17 +926,18 @@ TEST(RenderJobOutput, SkipExistingRendersDamagedAndOtherJobsFramesAgain) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
   RenderJob job = job_for(dir / "m.x", dir);
-  job.frames = FrameRange{0, 5};
+  job.frames = playback::FrameRange{0, 5};
   job.output.png = true;
   run_or_fail(job);
   std::vector<std::string> fresh;
   for (long k = 0; k <= 5; ++k)
-    fresh.push_back(test::read_bytes(dir / OutputPattern::parse("f.####.exr")->exr_path(k)));
+    fresh.push_back(
+        test::read_bytes(dir / playback::OutputPattern::parse("f.####.exr")->exr_path(k)));
 
   const std::string f1 = dir / "f.0001.exr";
   test::write_text(f1, fresh[1].substr(0, fresh[1].size() - 7));
   RenderJob other = job_for(dir / "m.x", dir, "g");
-  other.frames = FrameRange{2, 3};
+  other.frames = playback::FrameRange{2, 3};
   other.settings.spp = 4;
   run_or_fail(other);
   fs::copy_file(dir / "g.0002.exr", dir / "f.0002.exr", fs::copy_options::overwrite_existing);
@@ -964,7 +965,8 @@ TEST(RenderJobOutput, SkipExistingRendersDamagedAndOtherJobsFramesAgain) {
             "the EXR there was another job's frame (xanim:frame is 0 there, 4 in this job)");
   EXPECT_EQ(c.frames[5].rendered_again, "its PNG was missing");
   for (long k = 0; k <= 5; ++k) {
-    EXPECT_TRUE(test::read_bytes(dir / OutputPattern::parse("f.####.exr")->exr_path(k)) == fresh[k])
+    EXPECT_TRUE(test::read_bytes(dir / playback::OutputPattern::parse("f.####.exr")->exr_path(k)) ==
+                fresh[k])
         << k;
   }
   EXPECT_TRUE(fs::exists(dir / "f.0005.png"));
@@ -976,7 +978,7 @@ TEST(RenderJobOutput, AssemblyRefusesDamagedAndOtherJobsFrames) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
   RenderJob job = job_for(dir / "m.x", dir);
-  job.frames = FrameRange{0, 3};
+  job.frames = playback::FrameRange{0, 3};
   run_or_fail(job);
   const std::string frame2 = test::read_bytes(dir / "f.0002.exr");
   job.output.existing_only = true;
@@ -1014,7 +1016,7 @@ TEST(RenderJobOutput, FrameIdentityNamesWhatTheFramesCarry) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
   RenderJob job = job_for(dir / "m.x", dir);
-  job.frames = FrameRange{0, 0};
+  job.frames = playback::FrameRange{0, 0};
   auto plan = plan_job(job);
   ASSERT_TRUE(plan) << plan.error().message;
   const render::ExrIdentity id = frame_identity(job, *plan);
@@ -1039,20 +1041,20 @@ TEST(RenderJobOutput, FrameIdentityNamesWhatTheFramesCarry) {
 // -------------------------------------------------------------------------------------
 
 TEST(RenderJobErrors, FrameRanges) {
-  EXPECT_FALSE(parse_frame_range("5-2"));
-  EXPECT_NE(parse_frame_range("5-2").error().message.find("inverted"), std::string::npos);
-  EXPECT_FALSE(parse_frame_range(""));
-  EXPECT_FALSE(parse_frame_range("-3"));
-  EXPECT_FALSE(parse_frame_range("1-x"));
-  EXPECT_EQ(*parse_frame_range("7"), (FrameRange{7, 7}));
-  EXPECT_EQ(*parse_frame_range("2-10"), (FrameRange{2, 10}));
+  EXPECT_FALSE(playback::parse_frame_range("5-2"));
+  EXPECT_NE(playback::parse_frame_range("5-2").error().message.find("inverted"), std::string::npos);
+  EXPECT_FALSE(playback::parse_frame_range(""));
+  EXPECT_FALSE(playback::parse_frame_range("-3"));
+  EXPECT_FALSE(playback::parse_frame_range("1-x"));
+  EXPECT_EQ(*playback::parse_frame_range("7"), (playback::FrameRange{7, 7}));
+  EXPECT_EQ(*playback::parse_frame_range("2-10"), (playback::FrameRange{2, 10}));
   // Output patterns alone: tests/scenes/playback/output_pattern_test.cpp.
 }
 
 TEST(RenderJobErrors, InvalidJobsAreRejectedBeforeAnyWork) {
   TempDir dir;
   RenderJob job = job_for(dir / "missing.x", dir);
-  job.frames = FrameRange{4, 2};
+  job.frames = playback::FrameRange{4, 2};
   auto r = run_render_job(job);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().kind, ErrorKind::usage);
@@ -1079,7 +1081,7 @@ TEST(RenderJobErrors, MultipleFramesNeedAPlaceholder) {
   test::write(dir / "m.x", moving_box());
   RenderJob job = job_for(dir / "m.x", dir);
   job.output.pattern = dir / "single.exr";
-  job.frames = FrameRange{0, 1};
+  job.frames = playback::FrameRange{0, 1};
   auto r = run_render_job(job);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().kind, ErrorKind::usage);
@@ -1106,7 +1108,7 @@ TEST(RenderJobErrors, AFailedFrameWriteNamesTheFrame) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
   RenderJob job = job_for(dir / "m.x", dir);
-  job.frames = FrameRange{0, 4};
+  job.frames = playback::FrameRange{0, 4};
   fs::create_directories(dir.path() / "f.0002.exr" / "occupied");  // a folder where frame 2 goes
   auto r = run_render_job(job);
   ASSERT_FALSE(r);
@@ -1191,7 +1193,7 @@ TEST(RenderJobDebugging, TracePixelMatchesTheRenderedPixel) {
   TempDir dir;
   test::write(dir / "m.x", moving_box());
   RenderJob job = job_for(dir / "m.x", dir);
-  job.frames = FrameRange{2, 2};
+  job.frames = playback::FrameRange{2, 2};
   job.settings.packets = render::PacketMode::single;
   job.settings.spp = 3;
   run_or_fail(job);
@@ -1218,8 +1220,8 @@ TEST(RenderJobCorpus, TinyWalksWithAChangingSilhouette) {
   if (!tiny) GTEST_SKIP() << "shared corpus (dxsdk/tiny.x) not present";
   TempDir dir;
   RenderJob job = job_for(*tiny, dir, "tiny");
-  job.frames = FrameRange{0, 8};
-  job.framing = FrameRange{0, 8};
+  job.frames = playback::FrameRange{0, 8};
+  job.framing = playback::FrameRange{0, 8};
   job.settings.spp = 1;
   job.settings.width = job.settings.height = 64;
   Collect c;
@@ -1243,7 +1245,7 @@ TEST(RenderJobCorpus, TestwusonRendersEachOfItsThreeSets) {
   for (const char* set : {"Wuson_Run", "Wuson_Walk", "Wuson_Bind"}) {
     RenderJob job = job_for(*wuson, dir, set);
     job.set = set;
-    job.frames = FrameRange{0, 1};
+    job.frames = playback::FrameRange{0, 1};
     job.settings.spp = 1;
     const JobSummary s = run_or_fail(job);
     EXPECT_EQ(s.plan.set_name, set);
@@ -1269,7 +1271,7 @@ TEST(RenderJobCorpus, SdkModelsWithAlphaZeroMaterialsRenderSolid) {
     job.settings.width = 64;
     job.settings.height = 48;
     job.settings.spp = 1;
-    job.frames = FrameRange{0, 0};
+    job.frames = playback::FrameRange{0, 0};
     Collect log;
     run_or_fail(job, &log);
     const std::string path = dir / (std::string(name) + ".0000.exr");
@@ -1337,7 +1339,7 @@ TEST(RenderJobPlan, AnExplicitCameraHasNoTurntable) {
   auto plan = plan_job(job);
   ASSERT_TRUE(plan) << plan.error().message;
   EXPECT_EQ(plan->turntable_deg, 360.0f);  // a still model's preview turns
-  EXPECT_EQ(plan->shot, (FrameRange{0, 119}));
+  EXPECT_EQ(plan->shot, (playback::FrameRange{0, 119}));
   job.camera.from = glm::vec3(0, 0, -5);
   plan = plan_job(job);
   ASSERT_TRUE(plan) << plan.error().message;
@@ -1353,7 +1355,7 @@ TEST(RenderJobErrors, AModelWithNothingToRenderIsAnInputErrorUnlessAllowed) {
   empty.frames.push_back({"Root", glm::dmat4(1.0), {}, {}});
   test::write(dir / "empty.x", empty);
   RenderJob job = job_for(dir / "empty.x", dir);
-  job.frames = FrameRange{0, 1};
+  job.frames = playback::FrameRange{0, 1};
   auto result = run_render_job(job);
   ASSERT_FALSE(result);
   EXPECT_EQ(result.error().kind, ErrorKind::input);
@@ -1377,7 +1379,7 @@ TEST(RenderJobErrors, LaterOutputsAreCheckedBeforeTheFirstFrame) {
   test::write(dir / "m.x", moving_box());
   test::write_text(dir / "file", "x");
   RenderJob job = job_for(dir / "m.x", dir);
-  job.frames = FrameRange{0, 1};
+  job.frames = playback::FrameRange{0, 1};
   job.output.contact_sheet = dir / "sheet.tif";
   auto valid = validate(job);
   ASSERT_FALSE(valid);
@@ -1403,4 +1405,4 @@ TEST(RenderJobErrors, LaterOutputsAreCheckedBeforeTheFirstFrame) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

@@ -14,7 +14,7 @@
 #include "scenes/file/scene_file.h"
 #include "scenes/pipeline/scene_render.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -39,11 +39,11 @@ XFile two_sets() {
 }
 
 // `fields` are the scene file's, after "model" (which is m.x beside it).
-SceneSpec scene(const TempDir& dir, const std::string& fields) {
+file::SceneSpec scene(const TempDir& dir, const std::string& fields) {
   const std::string text = "{\"model\": \"m.x\"" + (fields.empty() ? "" : ",\n" + fields) + "}";
-  auto spec = parse_scene(text, dir / "s.json", dir.path());
+  auto spec = file::parse_scene(text, dir / "s.json", dir.path());
   EXPECT_TRUE(spec) << to_string(spec.error());
-  return spec ? *spec : SceneSpec{};
+  return spec ? *spec : file::SceneSpec{};
 }
 
 std::string message_without(const Error& e, const TempDir& dir) {
@@ -100,15 +100,15 @@ std::vector<Row> rows() {
        [](const RenderJob& j) { EXPECT_EQ(j.timeline.start_s, 0.25); }},
       {"frames", R"("timeline": {"frames": "0-9"})",
        [](const RenderJob& j) {
-         EXPECT_EQ(j.frames, (FrameRange{0, 9}));
-         EXPECT_EQ(j.shot, (FrameRange{0, 9}));
+         EXPECT_EQ(j.frames, (playback::FrameRange{0, 9}));
+         EXPECT_EQ(j.shot, (playback::FrameRange{0, 9}));
        },
        [](JobOverrides& f) {
-         f.frames = FrameRange{2, 3};
+         f.frames = playback::FrameRange{2, 3};
        },
        [](const RenderJob& j) {
-         EXPECT_EQ(j.frames, (FrameRange{2, 3}));
-         EXPECT_EQ(j.shot, (FrameRange{0, 9}));  // the shot, and so the framing, stays
+         EXPECT_EQ(j.frames, (playback::FrameRange{2, 3}));
+         EXPECT_EQ(j.shot, (playback::FrameRange{0, 9}));  // the shot, and so the framing, stays
        }},
       {"duration_s", R"("timeline": {"frames": "0-9"})",
        [](const RenderJob& j) { EXPECT_FALSE(j.duration_s); },
@@ -118,9 +118,9 @@ std::vector<Row> rows() {
          EXPECT_EQ(j.duration_s, 1.0);
        }},
       {"up_axis", R"("up_axis": "+Z")",
-       [](const RenderJob& j) { EXPECT_EQ(j.up_axis, UpAxis::pos_z); },
-       [](JobOverrides& f) { f.up_axis = UpAxis::neg_x; },
-       [](const RenderJob& j) { EXPECT_EQ(j.up_axis, UpAxis::neg_x); }},
+       [](const RenderJob& j) { EXPECT_EQ(j.up_axis, playback::UpAxis::pos_z); },
+       [](JobOverrides& f) { f.up_axis = playback::UpAxis::neg_x; },
+       [](const RenderJob& j) { EXPECT_EQ(j.up_axis, playback::UpAxis::neg_x); }},
       {"turntable_deg", R"("camera": {"turntable": 90})",
        [](const RenderJob& j) { EXPECT_EQ(j.camera.turntable_deg, 90.0f); },
        [](JobOverrides& f) { f.turntable_deg = 45.0f; },
@@ -256,7 +256,7 @@ TEST(SceneRenderFlags, EveryFlagASceneCanAlsoSetWinsOrIsRefusedNamingTheField) {
 // A tiny render (8x8, 1 sample, no ground) of frames 0-1 with the scene's fields and the flags.
 struct Played {
   JobPlan plan;
-  Timeline recorded;  // what timeline.json and the EXRs' xanim:timeline hold
+  file::Timeline recorded;  // what timeline.json and the EXRs' xanim:timeline hold
 };
 
 Played play(const TempDir& dir, const std::string& fields, const JobOverrides& flags) {
@@ -265,7 +265,7 @@ Played play(const TempDir& dir, const std::string& fields, const JobOverrides& f
   tiny.spp = 1;
   tiny.ground = render::GroundMode::none;
   tiny.out = dir / "o/f.####.exr";
-  if (!tiny.frames && !tiny.duration_s) tiny.frames = FrameRange{0, 1};
+  if (!tiny.frames && !tiny.duration_s) tiny.frames = playback::FrameRange{0, 1};
   auto created = SceneRender::create(scene(dir, fields), tiny);
   EXPECT_TRUE(created) << to_string(created.error());
   if (!created) return {};
@@ -293,7 +293,7 @@ TEST(SceneRenderFlags, WhatIsPlayedAndRecordedFollowsTheFlags) {
   JobOverrides timing;
   timing.fps = 10.0;
   timing.start_s = 0.25;
-  timing.frames = FrameRange{3, 4};
+  timing.frames = playback::FrameRange{3, 4};
   p = play(dir, R"("timeline": {"fps": 24, "start": 1.0, "frames": "0-9"})", timing);
   EXPECT_EQ(p.recorded.fps, 10.0);
   EXPECT_EQ(p.recorded.start_s, 0.25);
@@ -301,7 +301,7 @@ TEST(SceneRenderFlags, WhatIsPlayedAndRecordedFollowsTheFlags) {
   EXPECT_EQ(p.recorded.frames[0].frame, 3);
   EXPECT_DOUBLE_EQ(p.recorded.frames[0].time_s, 0.55);  // 0.25 + 3 / 10
   EXPECT_DOUBLE_EQ(p.recorded.frames[0].global_time_s, 0.55);
-  EXPECT_EQ(p.plan.shot, (FrameRange{0, 9}));  // the scene's shot frames the camera
+  EXPECT_EQ(p.plan.shot, (playback::FrameRange{0, 9}));  // the scene's shot frames the camera
 
   // --ticks-per-second: Run's 60 ticks last 0.5 s at 120/s, so the default range is 15 frames
   // (at the file's own 30/s, 60 frames).
@@ -311,7 +311,7 @@ TEST(SceneRenderFlags, WhatIsPlayedAndRecordedFollowsTheFlags) {
   ASSERT_TRUE(created) << to_string(created.error());
   auto plan = plan_job((*created)->job());
   ASSERT_TRUE(plan) << to_string(plan.error());
-  EXPECT_EQ(plan->frames, (FrameRange{0, 14}));
+  EXPECT_EQ(plan->frames, (playback::FrameRange{0, 14}));
 }
 
 TEST(SceneRenderOutputs, DefaultNames) {
@@ -325,4 +325,4 @@ TEST(SceneRenderOutputs, DefaultNames) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

@@ -8,7 +8,7 @@
 
 #include <limits>
 
-namespace xanim::scenes {
+namespace xanim::scenes::playback {
 namespace {
 
 std::unique_ptr<anim::AnimationController> controller_with_one_track() {
@@ -117,4 +117,4 @@ TEST(FrameLoop, SkipToEqualsStepping) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::playback

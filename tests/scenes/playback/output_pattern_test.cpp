@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-namespace xanim::scenes {
+namespace xanim::scenes::playback {
 namespace {
 
 TEST(OutputPattern, RejectsWhatCannotNameOneFilePerFrame) {
@@ -55,4 +55,4 @@ TEST(OutputPattern, FrameOfReadsOnlyTheSpellingExrPathWrites) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::playback

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <limits>
 
-namespace xanim::scenes {
+namespace xanim::scenes::playback {
 namespace {
 
 anim::Vec3 apply(const anim::Mat4& m, anim::Vec3 p) {
@@ -115,4 +115,4 @@ TEST(UpAxis, LyingAxisHintNamesTheAxisInUseAndTheFlag) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::playback

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "scenes/farm/frame_check.h"
+#include "scenes/farm/frame_state.h"
 
 #include <optional>
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 
 FrameCheck check_frame(long frame, const std::string& path, ExrCheck mode,
                        const render::ExrIdentity* job) {
@@ -51,4 +51,4 @@ const char* to_string(FrameState state) {
   return "?";
 }
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

@@ -11,7 +11,7 @@
 
 #include "render/exr_check.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 
 enum class FrameState {
   complete,    // opens as OpenEXR, every pixel of every channel reads back, and it is this job's
@@ -40,4 +40,4 @@ FrameCheck check_frame(long frame, const std::string& path, ExrCheck mode = ExrC
 // "complete", "missing", "incomplete", "another job's".
 const char* to_string(FrameState state);
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 //
-// The automatic camera's framing (scenes/pipeline/framing.cpp, render/framing.h) and the up axis
-// (scenes/playback/up_axis.h) through the whole pipeline: generated models rendered with the id
-// AOV, every frame's id mask measured.
+// The automatic camera's framing (scenes/pipeline/job_framing.cpp, render/framing.h) and the up
+// axis (scenes/playback/up_axis.h) through the whole pipeline: generated models rendered with the
+// id AOV, every frame's id mask measured.
 //
 // The walker: a box figure 1.8 tall (feet, legs, body, head; one frame each) walking 2 units
 // along its x over one second while its feet swing 0.3 forward and back (30 frames at 30 fps):
@@ -27,7 +27,7 @@
 #include "render/framebuffer.h"
 #include "scenes/pipeline/render_job.h"
 
-namespace xanim::scenes {
+namespace xanim::scenes::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -239,10 +239,10 @@ TEST(TightFraming, ChunksWithTheSameFramingRangeGiveTheSameCamera) {
   RenderJob full = id_job(dir / "walker.x", dir, "full");
   full.camera.turntable_deg = 360.0f;
   full.camera.elevation_deg = 20.0f;
-  full.framing = FrameRange{0, 29};
+  full.framing = playback::FrameRange{0, 29};
   RenderJob chunk = full;
   chunk.output.pattern = dir / "chunk.####.exr";
-  chunk.frames = FrameRange{10, 14};
+  chunk.frames = playback::FrameRange{10, 14};
   auto a = run_render_job(full);
   auto b = run_render_job(chunk);
   ASSERT_TRUE(a && b);
@@ -276,10 +276,10 @@ TEST(UpAxis, ZUpWalkerStandsWithPlusZ) {
   const uint32_t head = frame_id(dir / "walker.x", "Head");
   const uint32_t foot = frame_id(dir / "walker.x", "FootL");
   ASSERT_NE(head, foot);
-  for (UpAxis axis : {UpAxis::pos_z, UpAxis::neg_z}) {
+  for (playback::UpAxis axis : {playback::UpAxis::pos_z, playback::UpAxis::neg_z}) {
     for (float turntable : {0.0f, 360.0f}) {
-      const std::string name =
-          std::string(axis == UpAxis::pos_z ? "pz" : "nz") + (turntable != 0.0f ? "t" : "s");
+      const std::string name = std::string(axis == playback::UpAxis::pos_z ? "pz" : "nz") +
+                               (turntable != 0.0f ? "t" : "s");
       RenderJob job = id_job(dir / "walker.x", dir, name);
       job.up_axis = axis;
       job.camera.turntable_deg = turntable;
@@ -293,14 +293,14 @@ TEST(UpAxis, ZUpWalkerStandsWithPlusZ) {
         if (img.id.empty()) return;
         const double head_y = mean_y(img, head), foot_y = mean_y(img, foot);
         ASSERT_FALSE(std::isnan(head_y) || std::isnan(foot_y)) << name << " frame " << k;
-        if (axis == UpAxis::pos_z) {
+        if (axis == playback::UpAxis::pos_z) {
           EXPECT_LT(head_y + 10.0, foot_y) << name << " frame " << k;
         } else {
           EXPECT_GT(head_y, foot_y + 10.0) << name << " frame " << k;
         }
       }
       // The ground sits under the turned model: its lowest point is the feet's (up = 0).
-      if (axis == UpAxis::pos_z) {
+      if (axis == playback::UpAxis::pos_z) {
         EXPECT_NEAR(summary->plan.ground_height, 0.0f, 1e-5f);
       }
     }
@@ -316,8 +316,8 @@ TEST(UpAxis, TurnedZUpModelMatchesTheYUpOne) {
   test::write(dir / "z.x", walker(true));
   RenderJob y = id_job(dir / "y.x", dir, "y");
   RenderJob z = id_job(dir / "z.x", dir, "z");
-  z.up_axis = UpAxis::pos_z;
-  y.frames = z.frames = FrameRange{0, 0};
+  z.up_axis = playback::UpAxis::pos_z;
+  y.frames = z.frames = playback::FrameRange{0, 0};
   auto a = run_render_job(y);
   auto b = run_render_job(z);
   ASSERT_TRUE(a && b);
@@ -329,4 +329,4 @@ TEST(UpAxis, TurnedZUpModelMatchesTheYUpOne) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::pipeline

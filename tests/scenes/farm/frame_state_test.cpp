@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Complete frames (scenes/farm/frame_check.h): what is missing, what is not an EXR, EXRs cut
+// Complete frames (scenes/farm/frame_state.h): what is missing, what is not an EXR, EXRs cut
 // short at every kind of place, in both check modes, and frames of another job.
-#include "scenes/farm/frame_check.h"
+#include "scenes/farm/frame_state.h"
 
 #include <filesystem>
 
@@ -9,7 +9,7 @@
 
 #include "farm_test_util.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -98,4 +98,4 @@ TEST(CheckFrame, StateNames) {
 }
 
 }  // namespace
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

@@ -12,7 +12,7 @@
 #include "scenes/pipeline/internal/render_job_parts.h"
 #include "scenes/playback/frame_loop.h"
 
-namespace xanim::scenes::internal {
+namespace xanim::scenes::pipeline::internal {
 namespace {
 
 // Every posed vertex of frame `world_from_local` into `view`: what the renderer draws, so the
@@ -59,7 +59,7 @@ render::Camera Prepared::camera_at(const RenderJob& job, long frame) const {
 
 xanim::Expected<FramingPass> framing_pass(const RenderJob& job, Prepared& p, bool fit) {
   FramingPass out;
-  const FrameRange range = p.plan.framing;
+  const playback::FrameRange range = p.plan.framing;
   const float aspect =
       static_cast<float>(job.settings.width) / static_cast<float>(job.settings.height);
   // A still camera has one view for the whole range; a turntable one per framing frame.
@@ -97,7 +97,7 @@ xanim::Expected<FramingPass> framing_pass(const RenderJob& job, Prepared& p, boo
     // The clone poses into its own copy of the frames' matrices, never into the live hierarchy.
     (*clone)->clear_output_targets();
     anim::FramePose pose(model.hierarchy, **clone);
-    FrameLoop loop(**clone, job.timeline);
+    playback::FrameLoop loop(**clone, job.timeline);
     for (long k = range.first; k <= range.last; ++k) {
       if (auto advanced = loop.skip_to(k); !advanced) {
         return unexpected(std::move(advanced).error().with_context("framing pass"));
@@ -119,4 +119,4 @@ xanim::Expected<FramingPass> framing_pass(const RenderJob& job, Prepared& p, boo
   return out;
 }
 
-}  // namespace xanim::scenes::internal
+}  // namespace xanim::scenes::pipeline::internal
