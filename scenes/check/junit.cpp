@@ -6,10 +6,10 @@
 #include <sstream>
 
 #include "base/json_text.h"
-#include "render/output_file.h"
-#include "scenes/file/json.h"
+#include "base/markup_text.h"
+#include "base/output_file.h"
 
-namespace xanim::check {
+namespace xanim::scenes::check {
 namespace {
 
 // Character data or an attribute value in double quotes: valid UTF-8 (invalid bytes become
@@ -21,7 +21,7 @@ std::string xml_text(std::string_view raw) {
     const auto c = static_cast<unsigned char>(ch);
     return c < 0x20 && c != '\t' && c != '\n' && c != '\r';
   });
-  return scenes::markup_escape(text);
+  return markup_escape(text);
 }
 
 std::string seconds(double s) {
@@ -78,12 +78,12 @@ Expected<void> write_junit(const std::string& path, const JunitSuite& suite) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path(), ec);
-  // The writers' atomic rule (render/output_file.h): a hidden temporary, renamed when complete.
-  if (auto written = render::write_text_file(path, junit_xml(suite)); !written) {
+  // The writers' atomic rule (base/output_file.h): a hidden temporary, renamed when complete.
+  if (auto written = write_text_file(path, junit_xml(suite)); !written) {
     return unexpected("cannot write the JUnit report: " + written.error().message,
                       ErrorKind::output);
   }
   return ok();
 }
 
-}  // namespace xanim::check
+}  // namespace xanim::scenes::check

@@ -12,12 +12,12 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include "base/output_file.h"
 #include "base/text_location.h"
-#include "render/output_file.h"
 #include "scenes/farm/shell.h"
-#include "scenes/pipeline/render_job.h"
+#include "scenes/playback/output_pattern.h"
 
-namespace xanim::farm {
+namespace xanim::scenes::farm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -411,7 +411,7 @@ Expected<FarmRequest> request_from_json(const Json& j, int version, const std::s
 }  // namespace
 
 std::string FarmPlan::frame_path(long frame) const {
-  auto pattern = scenes::OutputPattern::parse(request.out);
+  auto pattern = scenes::playback::OutputPattern::parse(request.out);
   assert(pattern && "plan_farm checked the pattern");
   return pattern->exr_path(frame);
 }
@@ -453,7 +453,7 @@ Expected<FarmPlan> make_plan(FarmRequest r, bool check_files) {
 
   if (r.out.empty()) return unexpected("no output pattern given");
   r.out = resolve(r.working_dir, r.out).string();
-  auto pattern = scenes::OutputPattern::parse(r.out);
+  auto pattern = scenes::playback::OutputPattern::parse(r.out);
   if (!pattern) return unexpected(pattern.error());
   if (!pattern->has_placeholder() && r.frames.count() > 1) {
     return unexpected("output " + r.out + " has no frame number placeholder ('#' or '%04d')");
@@ -636,10 +636,9 @@ std::string utc_now() {
 }
 
 Expected<void> save_manifest(const FarmState& state) {
-  return render::write_text_file(state.plan.manifest_path().string(),
-                                 state_json(state).dump(2) + "\n",
-                                 fs::perms::owner_read | fs::perms::owner_write |
-                                     fs::perms::group_read | fs::perms::others_read);
+  return write_text_file(state.plan.manifest_path().string(), state_json(state).dump(2) + "\n",
+                         fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+                             fs::perms::others_read);
 }
 
 fs::path manifest_for(const fs::path& folder_or_manifest) {
@@ -777,7 +776,7 @@ Expected<FarmState> write_farm_files(const FarmPlan& plan) {
        {std::pair<fs::path, std::string>{plan.render_script_path(), render_script(plan)},
         {plan.assemble_script_path(), assemble_script(plan)},
         {plan.submit_script_path(), submit_script(plan)}}) {
-    if (auto w = render::write_text_file(path.string(), text, script); !w) {
+    if (auto w = write_text_file(path.string(), text, script); !w) {
       return unexpected(Error(w.error().message, w.error().where, ErrorKind::output));
     }
   }
@@ -787,4 +786,4 @@ Expected<FarmState> write_farm_files(const FarmPlan& plan) {
   return state;
 }
 
-}  // namespace xanim::farm
+}  // namespace xanim::scenes::farm

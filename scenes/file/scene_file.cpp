@@ -2,6 +2,8 @@
 #include "scenes/file/scene_file.h"
 
 #include "anim/names.h"
+#include "base/json_text.h"
+#include "base/limits.h"
 
 #include <array>
 #include <charconv>
@@ -12,7 +14,7 @@
 #include <optional>
 #include <sstream>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 
 xanim::Error scene_error(const SceneSpec& spec, SourcePos pos, std::string_view field,
                          std::string_view what) {
@@ -542,8 +544,8 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
     const JsonValue& s = m->value;
     int w = 0, h = 0;
     if (s.is(Kind::array) && s.array().size() == 2) {
-      if (!r.integer(s.array()[0], "render.size[0]", w, 1, kMaxSceneImageSide) ||
-          !r.integer(s.array()[1], "render.size[1]", h, 1, kMaxSceneImageSide)) {
+      if (!r.integer(s.array()[0], "render.size[0]", w, 1, kMaxImageSide) ||
+          !r.integer(s.array()[1], "render.size[1]", h, 1, kMaxImageSide)) {
         return false;
       }
     } else if (s.is(Kind::string)) {
@@ -557,9 +559,9 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
           !whole(std::string_view(text).substr(x + 1), h)) {
         return r.fail(s.pos(), "render.size", "expected \"WxH\", e.g. \"640x360\"");
       }
-      if (w < 1 || h < 1 || w > kMaxSceneImageSide || h > kMaxSceneImageSide) {
+      if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide) {
         return r.fail(s.pos(), "render.size",
-                      "width and height must be 1 to " + std::to_string(kMaxSceneImageSide));
+                      "width and height must be 1 to " + std::to_string(kMaxImageSide));
       }
     } else {
       return r.fail(s.pos(), "render.size", "expected \"WxH\" or [width, height]");
@@ -575,7 +577,7 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
     }
     return true;
   };
-  if (!count("spp", rs.spp, 1, 65536) || !count("threads", rs.threads, 0, 1024)) return false;
+  if (!count("spp", rs.spp, 1, kMaxSpp) || !count("threads", rs.threads, 0, 1024)) return false;
   auto path = [&](const char* key, std::optional<std::string>& out) {
     if (const auto* m = v.find(key)) {
       std::string s;
@@ -677,11 +679,11 @@ xanim::Expected<SceneSpec> parse_scene(std::string_view text, std::string_view n
     std::string axis;
     good = r.string(m->value, "up_axis", axis);
     if (good) {
-      spec.up_axis = parse_up_axis(axis);
+      spec.up_axis = playback::parse_up_axis(axis);
       if (!spec.up_axis) {
-        good = r.fail(
-            m->value.pos(), "up_axis",
-            "\"" + axis + "\" is not an axis: expected one of " + std::string(kUpAxisValues));
+        good = r.fail(m->value.pos(), "up_axis",
+                      "\"" + axis + "\" is not an axis: expected one of " +
+                          std::string(playback::kUpAxisValues));
       }
     }
   }
@@ -709,4 +711,4 @@ bool is_scene_file_name(const std::filesystem::path& input) {
   return name.size() >= 5 && name.compare(name.size() - 5, 5, ".json") == 0;
 }
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

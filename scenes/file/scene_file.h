@@ -13,7 +13,7 @@
 #include "anim/math.h"
 #include "base/expected.h"
 #include "scenes/file/json.h"
-#include "scenes/file/up_axis.h"
+#include "scenes/playback/up_axis.h"
 
 #include <cstddef>
 #include <filesystem>
@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 
 // "sets": { "<name>": { "playback": …, "from": …, "start_s": …, "end_s": … } }
 struct SetSpec {
@@ -98,16 +98,12 @@ struct CameraSpec {
   std::optional<anim::Vec3> from, to, up;
 };
 
-// The largest "render.size" side: render::kMaxImageSide (render/limits.h), named here because
-// scenes/file does not include render/; the pipeline static_asserts that the two agree, so the
-// parser can reject a bad size with its line and column.
-inline constexpr int kMaxSceneImageSide = 16384;
-
-// "render": the render command's output and quality flags.
+// "render": the render command's output and quality flags. Sizes and spp are checked against
+// the renderer's limits (base/limits.h) here, so that a bad value is refused with its place.
 struct RenderSpec {
-  std::optional<int> width, height;
-  std::optional<int> spp;
-  std::optional<int> threads;
+  std::optional<int> width, height;  // [1, kMaxImageSide]
+  std::optional<int> spp;            // [1, kMaxSpp]
+  std::optional<int> threads;        // [0, 1024], 0: all cores
   std::optional<std::string> out;  // relative to the scene file's folder
   std::optional<bool> aovs;
   std::optional<bool> png;
@@ -142,7 +138,7 @@ struct SceneSpec {
   std::optional<std::vector<TrackSpec>> tracks;
   std::vector<EventSpec> events;
   std::optional<double> reset_time_at_s;
-  std::optional<UpAxis> up_axis;  // "up_axis": "+Y" | "-Y" | "+Z" | "-Z" | "+X" | "-X"
+  std::optional<playback::UpAxis> up_axis;  // "up_axis": "+Y" | "-Y" | "+Z" | "-Z" | "+X" | "-X"
   TimelineSpec timeline;
   CameraSpec camera;
   RenderSpec render;
@@ -172,4 +168,4 @@ bool is_scene_file_name(const std::filesystem::path& input);
 xanim::Error scene_error(const SceneSpec& spec, SourcePos pos, std::string_view field,
                          std::string_view what);
 
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

@@ -3,11 +3,13 @@
 // with line and column.
 #include "scenes/file/json.h"
 
+#include "base/json_text.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 namespace {
 
 std::string error_of(std::string_view text) {
@@ -69,4 +71,4 @@ TEST(JsonNumber, RoundTripsDoubles) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

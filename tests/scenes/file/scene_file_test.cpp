@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-namespace xanim::scenes {
+namespace xanim::scenes::file {
 namespace {
 
 std::string error_of(std::string_view text) {
@@ -101,8 +101,18 @@ TEST(ParseScene, RejectsBadFilesWithFileLineColumnAndField) {
       "(parsed)");
   EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"size": "640by360"}})"),
             "s.json:1:37: render.size: expected \"WxH\", e.g. \"640x360\"");
+  // The renderer's own limits (base/limits.h), refused here with the field's place: a scene file
+  // once took spp up to 65536, and the renderer then refused it without naming the file.
   EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"spp": 0}})"),
-            "s.json:1:36: render.spp: expected a whole number from 1 to 65536, found 0");
+            "s.json:1:36: render.spp: expected a whole number from 1 to 4096, found 0");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"spp": 4097}})"),
+            "s.json:1:36: render.spp: expected a whole number from 1 to 4096, found 4097");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"spp": 4096}})"), "(parsed)");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"size": [16385, 9]}})"),
+            "s.json:1:38: render.size[0]: expected a whole number from 1 to 16384, found 16385");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"size": "16x16385"}})"),
+            "s.json:1:37: render.size: width and height must be 1 to 16384");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"size": [16384, 16384]}})"), "(parsed)");
   EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"preview": []}})"),
             "s.json:1:40: render.preview: empty list");
   EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"preview": ["a.mp4", 3]}})"),
@@ -155,7 +165,7 @@ TEST(ParseScene, UpAxis) {
             "s.json:1:29: up_axis: expected a string, found a number");
   auto s = parse_scene(R"({"model": "a.x", "up_axis": "+Z"})", "s.json", "/d");
   ASSERT_TRUE(s) << to_string(s.error());
-  EXPECT_EQ(s->up_axis, UpAxis::pos_z);
+  EXPECT_EQ(s->up_axis, playback::UpAxis::pos_z);
   s = parse_scene(R"({"model": "a.x"})", "s.json", "/d");
   ASSERT_TRUE(s) << to_string(s.error());
   EXPECT_FALSE(s->up_axis.has_value());
@@ -273,4 +283,4 @@ TEST(ParseScene, ExplicitCameraAndFieldPositions) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::file

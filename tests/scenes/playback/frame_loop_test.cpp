@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The frame loop shared by `render` and `timeline` (SCENE-AND-TIMELINE.md "The frame loop").
-#include "scenes/file/frame_loop.h"
+#include "scenes/playback/frame_loop.h"
 
 #include "anim/keyframed_set.h"
 
@@ -8,7 +8,7 @@
 
 #include <limits>
 
-namespace xanim::scenes {
+namespace xanim::scenes::playback {
 namespace {
 
 std::unique_ptr<anim::AnimationController> controller_with_one_track() {
@@ -117,4 +117,4 @@ TEST(FrameLoop, SkipToEqualsStepping) {
 }
 
 }  // namespace
-}  // namespace xanim::scenes
+}  // namespace xanim::scenes::playback
