@@ -170,6 +170,14 @@ CLI::Validator finite_validator() {
 }
 
 #if XANIM_HAVE_XFILE  // the verbs that load models are built with the .X loader only
+CLI::Option* add_texture_path_option(CLI::App* sub, std::vector<std::string>& folders,
+                                     const char* help) {
+  return sub->add_option("--texture-path", folders, help)
+      ->check(CLI::ExistingDirectory)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
 CLI::Option* add_anim_option(CLI::App* sub, std::vector<std::string>& files, bool& allow_unbound) {
   sub->add_flag("--allow-unbound", allow_unbound, kAllowUnboundHelp);
   return sub

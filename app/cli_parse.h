@@ -48,6 +48,19 @@ CLI::Validator fps_validator();
 // them with this one call.
 CLI::Option* add_anim_option(CLI::App* sub, std::vector<std::string>& files, bool& allow_unbound);
 
+// `--texture-path DIR` (repeatable) on `sub`: folders searched for textures after the model's
+// own, in the order given. One folder per occurrence, so it never swallows the model argument; a
+// missing folder is a usage error naming it. `help` is the verb's text (merge and split also say
+// how the written file names the textures).
+CLI::Option* add_texture_path_option(CLI::App* sub, std::vector<std::string>& folders,
+                                     const char* help);
+inline constexpr const char* kTexturePathHelp =
+    "a folder to search for textures after the model's own; repeatable, searched in the order "
+    "given";
+inline constexpr const char* kWrittenTexturePathHelp =
+    "a folder to search for textures after the model's own (repeatable, in order); the written "
+    "file names the textures found relative to its own folder";
+
 // The help text of --allow-unbound (add_anim_option's; `xanim merge` has its own flag).
 inline constexpr const char* kAllowUnboundHelp =
     "accept an animation file none of whose animations names a frame of the model (its sets then "

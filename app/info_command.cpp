@@ -96,12 +96,7 @@ void setup_info(CLI::App& app, InfoOptions& o) {
       ->check(positive_finite_validator());
   add_anim_option(sub, o.anim_files, o.allow_unbound);
   // As on render: the textures info reports missing are the ones render would not find.
-  sub->add_option("--texture-path", o.texture_paths,
-                  "a folder to search for textures after the model's own; repeatable, searched "
-                  "in the order given")
-      ->check(CLI::ExistingDirectory)
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  add_texture_path_option(sub, o.texture_paths, kTexturePathHelp);
 }
 
 int run_info(const InfoOptions& o) {

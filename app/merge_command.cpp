@@ -72,12 +72,7 @@ void setup_merge(CLI::App& app, MergeOptions& o) {
           "FILE=T"));
   sub->add_option("-o,--out", o.out, "the .X file to write")->required();
   sub->add_flag("--allow-unbound", o.allow_unbound, kAllowUnboundHelp);
-  sub->add_option("--texture-path", o.texture_paths,
-                  "a folder to search for textures after the model's own (repeatable, in order); "
-                  "the written file names the textures found relative to its own folder")
-      ->check(CLI::ExistingDirectory)
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  add_texture_path_option(sub, o.texture_paths, kWrittenTexturePathHelp);
 }
 
 int run_merge(const MergeOptions& o) {

@@ -266,14 +266,7 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
          },
          "background R,G,B,A (straight alpha; default transparent)")
       ->check(floats_validator(4, "R,G,B,A"));
-  // One folder per occurrence (so it never swallows the model argument); a missing folder is a
-  // usage error naming it.
-  sub->add_option("--texture-path", o.texture_paths,
-                  "a folder to search for textures after the model's own; repeatable, searched "
-                  "in the order given")
-      ->check(CLI::ExistingDirectory)
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  add_texture_path_option(sub, o.texture_paths, kTexturePathHelp);
   add_bool_flag(sub, "--alpha-blend", f.alpha_blend,
                 "draw material, texture and vertex-colour alpha as transparency, as Direct3D 9 "
                 "does with D3DRS_ALPHABLENDENABLE on (default off, D3D9's default: opaque)");

@@ -81,12 +81,7 @@ void setup_split(CLI::App& app, SplitOptions& o) {
          "--ticks-per-second", [&o](double v) { o.ticks_per_second = v; },
          "override every set's ticks per second")
       ->check(positive_finite_validator());
-  sub->add_option("--texture-path", o.texture_paths,
-                  "a folder to search for textures after the model's own (repeatable, in order); "
-                  "the written file names the textures found relative to its own folder")
-      ->check(CLI::ExistingDirectory)
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  add_texture_path_option(sub, o.texture_paths, kWrittenTexturePathHelp);
 }
 
 int run_split(const SplitOptions& o) {

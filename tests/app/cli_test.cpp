@@ -59,11 +59,7 @@ bool contains(const std::string& text, const std::string& part) {
 
 // One box moving along +X for 2 s (60 ticks at 30/s), under a root.
 XFile animated() {
-  XFile f;
-  XFrame root{"Root", glm::dmat4(1.0), {}, {}};
-  XFrame box{"Box", glm::dmat4(1.0), {xanim::test::box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5})}, {}};
-  root.children.push_back(box);
-  f.frames.push_back(root);
+  XFile f = xanim::test::box_under_root();
   xanim::test::XAnimationSet set{"Slide", 30.0, {}};
   set.animations.push_back({"Box", {}, {{0, {-1, 0, 0}}, {30, {1, 0, 0}}, {60, {-1, 0, 0}}}, {}});
   f.sets.push_back(set);

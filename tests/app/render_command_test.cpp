@@ -57,18 +57,9 @@ std::string position_of(const std::string& text, const std::string& needle) {
 }
 
 // A box under a root; `sets` slide it along +X, each over its own number of ticks at 30/s.
-XFile model(std::vector<std::pair<std::string, double>> sets, glm::dvec3 half = {0.5, 0.5, 0.5}) {
-  XFile f;
-  XFrame root{"Root", glm::dmat4(1.0), {}, {}};
-  XFrame box{"Box", glm::dmat4(1.0), {xanim::test::box(-half, half)}, {}};
-  root.children.push_back(box);
-  f.frames.push_back(root);
-  for (const auto& [name, ticks] : sets) {
-    xanim::test::XAnimationSet set{name, 30.0, {}};
-    set.animations.push_back({"Box", {}, {{0, {-1, 0, 0}}, {ticks, {1, 0, 0}}}, {}});
-    f.sets.push_back(set);
-  }
-  return f;
+XFile model(const std::vector<std::pair<std::string, double>>& sets,
+           glm::dvec3 half = {0.5, 0.5, 0.5}) {
+  return xanim::test::sliding_box(sets, half);
 }
 
 const std::vector<std::string> kTiny = {"--size", "8x8", "--spp", "1", "--quiet"};

@@ -227,6 +227,24 @@ XMesh l_shape() {
   return m;
 }
 
+XFile box_under_root(glm::dvec3 half) {
+  XFile f;
+  XFrame root{"Root", glm::dmat4(1.0), {}, {}};
+  root.children.push_back({"Box", glm::dmat4(1.0), {box(-half, half)}, {}});
+  f.frames.push_back(root);
+  return f;
+}
+
+XFile sliding_box(const std::vector<std::pair<std::string, double>>& sets, glm::dvec3 half) {
+  XFile f = box_under_root(half);
+  for (const auto& [name, ticks] : sets) {
+    XAnimationSet set{name, 30.0, {}};
+    set.animations.push_back({"Box", {}, {{0, {-1, 0, 0}}, {ticks, {1, 0, 0}}}, {}});
+    f.sets.push_back(set);
+  }
+  return f;
+}
+
 glm::dmat4 translate(glm::dvec3 t) {
   glm::dmat4 m(1.0);
   m[3] = glm::dvec4(t, 1.0);

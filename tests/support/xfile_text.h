@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -89,6 +90,14 @@ XMesh uv_sphere(double radius, int rings, int segments);
 XMesh quad(double half_size);  // in z = 0, facing -Z (the default camera); uvs 0..1
 XMesh box(glm::dvec3 lo, glm::dvec3 hi);
 XMesh l_shape();  // an asymmetric prism, different from its mirror image
+
+// The tests' usual model: a frame "Box" holding box(-half, half), under a frame "Root" (both
+// identity), no sets.
+XFile box_under_root(glm::dvec3 half = {0.5, 0.5, 0.5});
+// box_under_root(half) with one set per entry of `sets` (name, ticks), at 30 ticks/s: each moves
+// Box along +X from x = -1 at tick 0 to x = +1 at its tick count (two translation keys).
+XFile sliding_box(const std::vector<std::pair<std::string, double>>& sets = {{"Slide", 30.0}},
+                  glm::dvec3 half = {0.5, 0.5, 0.5});
 
 glm::dmat4 translate(glm::dvec3 t);
 glm::dmat4 scale(glm::dvec3 s);

@@ -24,17 +24,7 @@ namespace test = test_support;
 using test::TempDir;
 
 // A box under a root; Slide moves it along +X over 30 ticks (1 s at 30/s).
-test::XFile sliding_box() {
-  test::XFile f;
-  test::XFrame root{"Root", glm::dmat4(1.0), {}, {}};
-  test::XFrame box{"Box", glm::dmat4(1.0), {test::box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5})}, {}};
-  root.children.push_back(box);
-  f.frames.push_back(root);
-  test::XAnimationSet set{"Slide", 30.0, {}};
-  set.animations.push_back({"Box", {}, {{0, {-1, 0, 0}}, {30, {1, 0, 0}}}, {}});
-  f.sets.push_back(set);
-  return f;
-}
+using test::sliding_box;
 
 // Records what a command line would show.
 struct Recorder final : CheckObserver {

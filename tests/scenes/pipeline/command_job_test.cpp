@@ -24,17 +24,7 @@ using test::XFile;
 using test::XFrame;
 
 // A box under a root; Slide moves it along +X over 30 ticks (1 s at 30/s).
-XFile sliding_box() {
-  XFile f;
-  XFrame root{"Root", glm::dmat4(1.0), {}, {}};
-  XFrame box{"Box", glm::dmat4(1.0), {test::box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5})}, {}};
-  root.children.push_back(box);
-  f.frames.push_back(root);
-  test::XAnimationSet set{"Slide", 30.0, {}};
-  set.animations.push_back({"Box", {}, {{0, {-1, 0, 0}}, {30, {1, 0, 0}}}, {}});
-  f.sets.push_back(set);
-  return f;
-}
+using test::sliding_box;
 
 // m.x in `dir`; the request renders frames 0-1 at 8x8, 1 spp, into dir/f/m.####.exr.
 CommandRequest tiny_request(const TempDir& dir) {

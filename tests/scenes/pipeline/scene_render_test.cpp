@@ -24,19 +24,7 @@ using test::XFrame;
 
 // A box under a root; Walk slides it over 30 ticks (1 s at 30/s), Run over 60 (2 s). Run is
 // the file's last set: the file's controller plays it on track 0 (SEMANTICS 5.2).
-XFile two_sets() {
-  XFile f;
-  XFrame root{"Root", glm::dmat4(1.0), {}, {}};
-  XFrame box{"Box", glm::dmat4(1.0), {test::box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5})}, {}};
-  root.children.push_back(box);
-  f.frames.push_back(root);
-  for (const auto& [name, ticks] : {std::pair{"Walk", 30.0}, std::pair{"Run", 60.0}}) {
-    test::XAnimationSet set{name, 30.0, {}};
-    set.animations.push_back({"Box", {}, {{0, {-1, 0, 0}}, {ticks, {1, 0, 0}}}, {}});
-    f.sets.push_back(set);
-  }
-  return f;
-}
+XFile two_sets() { return test::sliding_box({{"Walk", 30.0}, {"Run", 60.0}}); }
 
 // `fields` are the scene file's, after "model" (which is m.x beside it).
 SceneSpec scene(const TempDir& dir, const std::string& fields) {
