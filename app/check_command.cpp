@@ -226,7 +226,9 @@ void setup_check(CLI::App& app, CheckOptions& o) {
                   "(a flag contradicting one is an error)")
       ->required();
   sub->add_option("--images", o.images,
-                  "compare the frames in this folder (same file names) instead of rendering")
+                  "compare the frames in this folder (same file names) instead of rendering; "
+                  "one missing or unreadable there is that frame's error, the others are "
+                  "compared")
       ->check(CLI::ExistingDirectory);
   sub->add_flag("--update", o.update,
                 "write the fresh frames, timeline.json and check.json (the flags they are made "

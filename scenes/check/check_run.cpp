@@ -181,6 +181,19 @@ Expected<CheckResult> update_references(Checked& c, const scenes::pipeline::JobP
   const CheckRequest& request = c.request;
   const scenes::pipeline::RenderJob& job = c.command.job;
   std::error_code ec;
+  // An update from --images copies every frame of the range: one missing there (which a check
+  // reports as that frame's error) leaves the references as they are.
+  if (!request.images.empty()) {
+    for (long k : c.checked) {
+      if (!fs::is_regular_file(c.fresh.exr_path(k), ec)) {
+        return unexpected(Error("frame " + std::to_string(k) + ": " + c.fresh.exr_path(k) +
+                                    " is missing; --update --images copies every frame of the "
+                                    "range from " +
+                                    request.images + " into " + request.refs,
+                                ErrorKind::input));
+      }
+    }
+  }
   fs::create_directories(c.refs, ec);
   for (long k : c.checked) {
     if (auto copied = copy_into_place(c.fresh.exr_path(k), c.ref.exr_path(k)); !copied) {

@@ -7,10 +7,12 @@
 // frames, timeline.json, check.json, and a report to review them).
 //
 //   the job's outputs   the fresh frames go to REPORT/frames/ (or --out; --images: read, never
-//                       rendered); preview movies only when the check was given --preview; a
+//                       rendered, and one missing there is that frame's NO OUTPUT row, not the
+//                       job's error); preview movies only when the check was given --preview; a
 //                       check never renders into the references' folder (a usage error)
 //   the render          run_render_job; its warnings reach the observer and the report
-//   update              frames copied into REFS under the references' names by the atomic rule,
+//   update              frames copied into REFS under the references' names by the atomic rule
+//                       (from --images: every frame must be there, or an input error naming it),
 //                       extra reference frames of a whole-shot update removed, timeline.json
 //                       merged (fresh frames replace those of the same number), check.json
 //                       written with `recorded_flags` and the frames it now holds

@@ -512,8 +512,19 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     bool keep = false;
     std::optional<render::Framebuffer> kept_pixels;  // for the movies
     if (job.output.existing_only && !job.output.existing_must_match) {
-      // `xanim check --images` judges the frames itself.
-      if (!fs::exists(report.path, ec)) return missing_error();
+      // `xanim check --images` judges the frames itself, a missing one too (it is that frame's
+      // error there); only a movie, which needs every frame, cannot do without it.
+      if (!fs::exists(report.path, ec)) {
+        if (preview) {
+          (void)queue.drain();
+          return unexpected(
+              fail(ErrorKind::input, "frame " + std::to_string(k) + ": " + report.path +
+                                         " is missing, and the preview movie needs every frame"));
+        }
+        report.missing = true;
+        if (observer) observer->on_frame(report);
+        continue;
+      }
       keep = true;
     } else if (job.output.skip_existing || job.output.existing_only) {
       render::ExrIdentity identity = job_identity;
@@ -546,17 +557,23 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     }
     if (job.output.existing_only && !keep) {
       (void)queue.drain();
-      return unexpected(
-          fail(ErrorKind::input, "frame " + std::to_string(k) + " (" + report.path +
-                                     ") cannot be used: " + report.rendered_again +
-                                     "; assembly reads this job's rendered frames only: render it "
-                                     "again (`xanim farm status` lists what is not done)"));
+      return unexpected(fail(
+          ErrorKind::input,
+          "frame " + std::to_string(k) + " (" + report.path +
+              ") cannot be used: " + report.rendered_again +
+              (job.output.existing_must_match
+                   ? "; assembly reads this job's rendered frames only: render it again (`xanim "
+                     "farm status` lists what is not done)"
+                   : "; the preview movie needs every frame")));
     }
     if (job.output.existing_only && png_missing) {
       // An assembly that needs PNGs (a page) makes them from the EXRs: the same pixels a
       // render would have written beside them, up to the EXR's half precision.
-      queue.submit([path = report.path, png_path, k]() -> Expected<void> {
+      queue.submit([path = report.path, png_path, k,
+                    judged = !job.output.existing_must_match]() -> Expected<void> {
         auto fb = render::read_exr(path);
+        // `xanim check --images` reports a frame it cannot read as that frame's error.
+        if (!fb.has_value() && judged) return ok();
         if (!fb.has_value())
           return unexpected(fb.error().with_context("frame " + std::to_string(k)));
         if (auto s = render::write_png(png_path, *fb); !s.has_value())

@@ -114,7 +114,9 @@ struct OutputOptions {
   std::string page_dir;
   // With existing_only: each frame must also be whole and this job's, by skip_existing's rule;
   // a frame that is not is an input error naming it and why (`xanim assemble`). Off for
-  // `xanim check --images`, which judges the frames it is given itself.
+  // `xanim check --images`, which judges the frames it is given itself: then a missing frame is
+  // no error either, but reported (FrameReport::missing) and passed over, unless `previews` are
+  // written (a movie needs every frame: an input error naming it).
   bool existing_must_match = false;
 };
 
@@ -253,6 +255,9 @@ struct FrameReport {
   double time_s = 0.0;         // t_k
   double global_time_s = 0.0;  // the controller's time after the advance
   bool skipped = false;        // --skip-existing found its outputs
+  // existing_only without existing_must_match (`xanim check --images`): no file at `path`, so
+  // the frame was neither read nor rendered (the caller judges it). Never with `skipped`.
+  bool missing = false;
   // Rendered although a file was under its name (skip_existing): why that file was not kept,
   // "the file there was damaged (...)", "the file there was another job's frame (xanim:spp
   // is 4 there, 16 in this job)", "its PNG ... was missing". Empty otherwise.

@@ -949,6 +949,38 @@ TEST(CliCheck, MissingReferencesAreErrorsInTheJunitFileAndTheReport) {
   }
 }
 
+// --images DIR with a frame of the range missing there: that frame is a NO OUTPUT error naming
+// the file (console, JUnit, report), the other two are compared, exit 3.
+TEST(CliCheck, AFrameMissingFromImagesIsAnErrorAndTheOthersAreCompared) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  auto check = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"check",    dir / "a.x", "--refs",   dir / "refs",
+                                     "--size",   "16x12",     "--spp",    "1",
+                                     "--frames", "0-2",       "--report", dir / "report"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return xanim(args);
+  };
+  ASSERT_EQ(check({"--update"}).code, 0);
+  fs::create_directories(dir / "shots");
+  fs::copy_file(dir / "refs/a.0000.exr", dir / "shots/a.0000.exr");
+  fs::copy_file(dir / "refs/a.0002.exr", dir / "shots/a.0002.exr");
+  CliRun r = check({"--images", dir / "shots", "--junit", dir / "j.xml"});
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "frame 0: OK")) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 1: NO OUTPUT")) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 2: OK")) << r.out;
+  ASSERT_EQ(std::system(("xmllint --noout '" + dir / "j.xml" + "'").c_str()), 0);
+  const std::string junit = xanim::test::read_bytes(dir / "j.xml");
+  EXPECT_TRUE(contains(junit, "tests=\"3\" failures=\"0\" errors=\"1\"")) << junit;
+  EXPECT_TRUE(
+      contains(junit, "<error message=\"NO OUTPUT: " + (dir / "shots/a.0001.exr") + " is missing"))
+      << junit;
+  const std::string report = xanim::test::read_bytes(dir / "report/report.html");
+  EXPECT_TRUE(contains(report, "id=summary>3 frames, 1 failing")) << report;
+  EXPECT_TRUE(contains(report, (dir / "shots/a.0001.exr") + " is missing")) << report;
+}
+
 // check.json (issue 29): references keep the flags they were made with. A check takes the flags
 // it does not give from there; one that contradicts a stored value is a usage error naming both
 // values and the file; with --update the flags win and the file is written again; a damaged file

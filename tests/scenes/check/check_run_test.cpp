@@ -186,6 +186,67 @@ TEST_F(CheckRun, AWholeShotCheckReportsReferenceFramesItDidNotProduce) {
   EXPECT_FALSE(fs::exists(dir.path() / "refs" / "m.0002.exr"));
 }
 
+// --images: a frame of the range that is missing from the folder, or cut short there, is that
+// frame's error (NO OUTPUT / UNREADABLE, naming the file, in the report and JUnit); the check
+// goes on and compares the others. Frames 0-2, the middle one bad:
+//   shots/  m.0000.exr  (m.0001.exr)  m.0002.exr      rows: 0 OK, 1 error, 2 OK
+TEST_F(CheckRun, AFrameMissingOrDamagedInImagesIsThatFramesErrorAndTheOthersAreCompared) {
+  update(0, 2);
+  const fs::path shots = dir.path() / "shots";
+  fs::create_directories(shots);
+  for (const char* name : {"m.0000.exr", "m.0002.exr"}) {
+    fs::copy_file(dir.path() / "refs" / name, shots / name);
+  }
+  const std::string middle = test::read_bytes(dir.path() / "refs" / "m.0001.exr");
+  for (const bool truncated : {false, true}) {
+    SCOPED_TRACE(truncated ? "truncated" : "missing");
+    if (truncated) test::write_text(shots / "m.0001.exr", middle.substr(0, middle.size() / 2));
+    scenes::pipeline::CommandJob command = job(0, 2);
+    CheckRequest r = request(false);
+    r.images = shots.string();
+    r.junit = dir / "check.xml";
+    fs::remove(r.junit);
+    Recorder seen;
+    auto checked = run_check(r, command, &seen);
+    ASSERT_TRUE(checked) << to_string(checked.error());
+    EXPECT_EQ(checked->frames, 3);
+    EXPECT_EQ(checked->failing, 1);
+    EXPECT_FALSE(checked->regression);
+    EXPECT_TRUE(checked->unusable);
+    const Outcome bad = truncated ? Outcome::unreadable : Outcome::no_output;
+    EXPECT_EQ(seen.rows, (std::vector<std::pair<long, Outcome>>{
+                             {0, Outcome::ok}, {1, bad}, {2, Outcome::ok}}));
+    const std::string path = (shots / "m.0001.exr").string();
+    const std::string junit = test::read_bytes(r.junit);
+    EXPECT_NE(junit.find("tests=\"3\" failures=\"0\" errors=\"1\""), std::string::npos) << junit;
+    EXPECT_NE(junit.find(truncated ? "<error message=\"UNREADABLE: " + path + ": cannot read"
+                                   : "<error message=\"NO OUTPUT: " + path + " is missing"),
+              std::string::npos)
+        << junit;
+    const std::string report = test::read_bytes(checked->report);
+    EXPECT_NE(report.find(truncated ? path + ": cannot read" : path + " is missing"),
+              std::string::npos);
+    // Nothing was written into the images' folder.
+    EXPECT_EQ(fs::exists(shots / "m.0001.exr"), truncated);
+  }
+
+  // An update copies the images into the references: a missing one is an input error naming
+  // it, before any reference changes.
+  fs::remove(shots / "m.0001.exr");
+  const std::string ref0 = test::read_bytes(dir.path() / "refs" / "m.0000.exr");
+  scenes::pipeline::CommandJob command = job(0, 2);
+  CheckRequest u = request(true);
+  u.images = shots.string();
+  auto refused = run_check(u, command);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().kind, ErrorKind::input);
+  EXPECT_NE(refused.error().message.find((shots / "m.0001.exr").string() + " is missing"),
+            std::string::npos)
+      << refused.error().message;
+  EXPECT_EQ(test::read_bytes(dir.path() / "refs" / "m.0001.exr"), middle);
+  EXPECT_EQ(test::read_bytes(dir.path() / "refs" / "m.0000.exr"), ref0);
+}
+
 TEST_F(CheckRun, ACheckNeverRendersIntoTheReferences) {
   fs::create_directories(dir.path() / "refs");
   scenes::pipeline::CommandJob command =

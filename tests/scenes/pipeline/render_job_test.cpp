@@ -1004,10 +1004,27 @@ TEST(RenderJobOutput, AssemblyRefusesDamagedAndOtherJobsFrames) {
       << r.error().message;
   EXPECT_FALSE(fs::exists(dir / "p.gif"));
 
-  // Without existing_must_match (`xanim check --images`) the frames are taken as they are.
+  // Without existing_must_match (`xanim check --images`) the frames are taken as they are, and
+  // a missing one is reported and passed over (the check judges it) unless a movie needs it.
   job.output.existing_must_match = false;
   job.output.previews.clear();
   run_or_fail(job);
+  fs::remove(dir / "f.0002.exr");
+  Collect seen;
+  const JobSummary summary = run_or_fail(job, &seen);
+  EXPECT_EQ(summary.skipped, 3);
+  EXPECT_EQ(summary.rendered, 0);
+  ASSERT_EQ(seen.frames.size(), 4u);
+  EXPECT_TRUE(seen.frames[2].missing);
+  EXPECT_FALSE(seen.frames[2].skipped);
+  EXPECT_FALSE(seen.frames[1].missing);
+  EXPECT_FALSE(fs::exists(dir / "f.0002.exr"));
+  job.output.previews = {dir / "p.gif"};
+  r = run_render_job(job);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().kind, ErrorKind::input);
+  EXPECT_EQ(r.error().message, "frame 2: " + dir / "f.0002.exr" +
+                                   " is missing, and the preview movie needs every frame");
 }
 
 // frame_identity is what every frame carries: a scene job's set and scene path, a still
