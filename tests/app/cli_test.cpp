@@ -979,6 +979,19 @@ TEST(CliCheck, AFrameMissingFromImagesIsAnErrorAndTheOthersAreCompared) {
   const std::string report = xanim::test::read_bytes(dir / "report/report.html");
   EXPECT_TRUE(contains(report, "id=summary>3 frames, 1 failing")) << report;
   EXPECT_TRUE(contains(report, (dir / "shots/a.0001.exr") + " is missing")) << report;
+
+  // Cut short there, with --png (PNGs made beside the images): UNREADABLE, the others compared.
+  const std::string middle = xanim::test::read_bytes(dir / "refs/a.0001.exr");
+  write_text(dir / "shots/a.0001.exr", middle.substr(0, middle.size() / 2));
+  r = check({"--images", dir / "shots", "--junit", dir / "j.xml", "--png"});
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "frame 0: OK")) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 1: UNREADABLE")) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 2: OK")) << r.out;
+  EXPECT_TRUE(
+      contains(xanim::test::read_bytes(dir / "j.xml"),
+               "<error message=\"UNREADABLE: " + (dir / "shots/a.0001.exr") + ": cannot read"));
+  EXPECT_TRUE(fs::exists(dir / "shots/a.0002.png"));
 }
 
 // check.json (issue 29): references keep the flags they were made with. A check takes the flags
