@@ -22,6 +22,13 @@ std::string clock(double seconds) {
 
 }  // namespace
 
+void print_animation_files(const anim::xfile::Model& model) {
+  for (const anim::xfile::AnimationFileSummary& summary : model.animation_files) {
+    std::fprintf(stderr, "animation file: %s\n",
+                 anim::xfile::summary_line(summary, model.source_name).c_str());
+  }
+}
+
 Progress::Progress(bool quiet) : quiet_(quiet), terminal_(::isatty(STDOUT_FILENO) == 1) {}
 
 Progress::~Progress() {
@@ -36,10 +43,7 @@ void Progress::on_warning(const std::string& message) {
 void Progress::on_loaded(const anim::xfile::Model& model) {
   std::lock_guard<std::mutex> lock(mutex_);
   end_bar_locked();
-  for (const anim::xfile::AnimationFileSummary& summary : model.animation_files) {
-    std::fprintf(stderr, "animation file: %s\n",
-                 anim::xfile::summary_line(summary, model.source_name).c_str());
-  }
+  print_animation_files(model);
   for (const anim::xfile::Warning& w : model.warnings) {
     if (anim::xfile::is_important(w.kind)) print_warning("", w.message);
   }

@@ -4,6 +4,7 @@
 #include "app/cli_parse.h"
 #include "app/error_report.h"
 #include "app/exit_codes.h"
+#include "app/progress.h"
 #include "scenes/file/scene_file.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
@@ -91,8 +92,10 @@ int run_timeline(const TimelineOptions& o) {
   // A flag the scene refuses (scene_setup.h's check_scene_overrides) is a usage error.
   auto prepared = scenes::file::prepare_input(o.input, overrides);
   if (!prepared) return report_error("timeline", prepared.error());
-  // What the animation files' binding found (unbound animations, a defaulted rate, ignored
-  // frames): on stderr, so the table, JSON and CSV on stdout stay as they are.
+  // One line per animation file, as render prints it, then what their binding found (unbound
+  // animations, a defaulted rate, ignored frames): on stderr, so the table, JSON and CSV on
+  // stdout stay as they are.
+  print_animation_files(prepared->model);
   const auto& warnings = prepared->model.warnings;
   for (std::size_t i = prepared->animation_file_warnings_begin; i < warnings.size(); ++i) {
     print_warning("timeline", warnings[i].message);

@@ -1334,6 +1334,21 @@ TEST(CliWarnings, EachAnimationFileIsSummarisedFirstAndImportantWarningsAreNever
   EXPECT_TRUE(contains(info.out, "animation files: 1\n  " + (dir / "sway.x") + ": 1 of 31"))
       << info.out;
   EXPECT_EQ(info_text_warnings(info.out).size(), 2u + 31u) << info.out;
+  // timeline prints render's summary line first too, on stderr: its JSON and CSV stay clean.
+  const std::string summary = r.err.substr(0, r.err.find('\n') + 1);
+  for (const char* format : {"--json", "--csv"}) {
+    SCOPED_TRACE(format);
+    CliRun tl =
+        xanim({"timeline", dir / "wall.x", "--anim", dir / "sway.x", "--frames", "0-1", format});
+    ASSERT_EQ(tl.code, 0) << tl.err;
+    EXPECT_TRUE(tl.err.starts_with(summary)) << tl.err;
+    EXPECT_FALSE(contains(tl.out, "animation file")) << tl.out;
+    if (std::string(format) == "--json") {
+      EXPECT_TRUE(nlohmann::json::accept(tl.out)) << tl.out;
+    } else {
+      EXPECT_TRUE(tl.out.starts_with("frame,")) << tl.out;
+    }
+  }
 }
 
 // Issue 29: an animation file in which nothing binds is an input error on every verb that takes
