@@ -949,6 +949,51 @@ TEST(CliCheck, MissingReferencesAreErrorsInTheJunitFileAndTheReport) {
   }
 }
 
+// --images DIR with a frame of the range missing there: that frame is a NO OUTPUT error naming
+// the file (console, JUnit, report), the other two are compared, exit 3.
+TEST(CliCheck, AFrameMissingFromImagesIsAnErrorAndTheOthersAreCompared) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  auto check = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"check",    dir / "a.x", "--refs",   dir / "refs",
+                                     "--size",   "16x12",     "--spp",    "1",
+                                     "--frames", "0-2",       "--report", dir / "report"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return xanim(args);
+  };
+  ASSERT_EQ(check({"--update"}).code, 0);
+  fs::create_directories(dir / "shots");
+  fs::copy_file(dir / "refs/a.0000.exr", dir / "shots/a.0000.exr");
+  fs::copy_file(dir / "refs/a.0002.exr", dir / "shots/a.0002.exr");
+  CliRun r = check({"--images", dir / "shots", "--junit", dir / "j.xml"});
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "frame 0: OK")) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 1: NO OUTPUT")) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 2: OK")) << r.out;
+  ASSERT_EQ(std::system(("xmllint --noout '" + dir / "j.xml" + "'").c_str()), 0);
+  const std::string junit = xanim::test::read_bytes(dir / "j.xml");
+  EXPECT_TRUE(contains(junit, "tests=\"3\" failures=\"0\" errors=\"1\"")) << junit;
+  EXPECT_TRUE(
+      contains(junit, "<error message=\"NO OUTPUT: " + (dir / "shots/a.0001.exr") + " is missing"))
+      << junit;
+  const std::string report = xanim::test::read_bytes(dir / "report/report.html");
+  EXPECT_TRUE(contains(report, "id=summary>3 frames, 1 failing")) << report;
+  EXPECT_TRUE(contains(report, (dir / "shots/a.0001.exr") + " is missing")) << report;
+
+  // Cut short there, with --png (PNGs made beside the images): UNREADABLE, the others compared.
+  const std::string middle = xanim::test::read_bytes(dir / "refs/a.0001.exr");
+  write_text(dir / "shots/a.0001.exr", middle.substr(0, middle.size() / 2));
+  r = check({"--images", dir / "shots", "--junit", dir / "j.xml", "--png"});
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "frame 0: OK")) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 1: UNREADABLE")) << r.out;
+  EXPECT_TRUE(contains(r.out, "frame 2: OK")) << r.out;
+  EXPECT_TRUE(
+      contains(xanim::test::read_bytes(dir / "j.xml"),
+               "<error message=\"UNREADABLE: " + (dir / "shots/a.0001.exr") + ": cannot read"));
+  EXPECT_TRUE(fs::exists(dir / "shots/a.0002.png"));
+}
+
 // check.json (issue 29): references keep the flags they were made with. A check takes the flags
 // it does not give from there; one that contradicts a stored value is a usage error naming both
 // values and the file; with --update the flags win and the file is written again; a damaged file
@@ -1289,6 +1334,21 @@ TEST(CliWarnings, EachAnimationFileIsSummarisedFirstAndImportantWarningsAreNever
   EXPECT_TRUE(contains(info.out, "animation files: 1\n  " + (dir / "sway.x") + ": 1 of 31"))
       << info.out;
   EXPECT_EQ(info_text_warnings(info.out).size(), 2u + 31u) << info.out;
+  // timeline prints render's summary line first too, on stderr: its JSON and CSV stay clean.
+  const std::string summary = r.err.substr(0, r.err.find('\n') + 1);
+  for (const char* format : {"--json", "--csv"}) {
+    SCOPED_TRACE(format);
+    CliRun tl =
+        xanim({"timeline", dir / "wall.x", "--anim", dir / "sway.x", "--frames", "0-1", format});
+    ASSERT_EQ(tl.code, 0) << tl.err;
+    EXPECT_TRUE(tl.err.starts_with(summary)) << tl.err;
+    EXPECT_FALSE(contains(tl.out, "animation file")) << tl.out;
+    if (std::string(format) == "--json") {
+      EXPECT_TRUE(nlohmann::json::accept(tl.out)) << tl.out;
+    } else {
+      EXPECT_TRUE(tl.out.starts_with("frame,")) << tl.out;
+    }
+  }
 }
 
 // Issue 29: an animation file in which nothing binds is an input error on every verb that takes
