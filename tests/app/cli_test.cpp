@@ -212,7 +212,12 @@ TEST(CliMerge, WritesOneFileThatPlaysAsTheModelWithItsClips) {
   const CliRun via_scene =
       xanim({"timeline", scene.string(), "--json", "--outputs", "--frames", "0-90"});
   ASSERT_EQ(via_scene.code, 0) << via_scene.err;
-  EXPECT_EQ(via_scene.err, "");
+  // No warning: stderr holds only the one summary line per clip, as render prints it.
+  EXPECT_EQ(via_scene.err,
+            "animation file: " + clip("wave.x") + ": 2 of 2 animations bind to " +
+                clip("clips.x") + "'s frames; 0 of 10 keys drive nothing\n" +
+                "animation file: " + clip("reach.x") + ": 2 of 2 animations bind to " +
+                clip("clips.x") + "'s frames; 0 of 8 keys drive nothing\n");
   const CliRun merged_frames =
       xanim({"timeline", dir / "arm.x", "--json", "--outputs", "--frames", "0-90"});
   EXPECT_EQ(via_scene.out, merged_frames.out);
