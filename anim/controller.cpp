@@ -108,6 +108,40 @@ Expected<std::unique_ptr<ControllerCore>> ControllerCore::clone(ControllerMaxima
   return c;
 }
 
+D3dxStatus ControllerCore::copy_state_from(const ControllerCore& source) {
+  if (this == &source) return D3dxStatus::ok;
+  if (in_callback_) return D3dxStatus::invalid_call;
+  const ControllerMaxima& m = source.maxima_;
+  if (m.outputs != maxima_.outputs || m.sets != maxima_.sets || m.tracks != maxima_.tracks ||
+      m.events != maxima_.events) {
+    return D3dxStatus::invalid_call;
+  }
+  // The state below indexes the output and set tables (bindings, track sets), so both must be
+  // the same tables; comparing names and pointers allocates nothing.
+  if (outputs_.size() != source.outputs_.size() || sets_.size() != source.sets_.size()) {
+    return D3dxStatus::invalid_call;
+  }
+  for (std::size_t o = 0; o < outputs_.size(); ++o) {
+    if (outputs_[o].name != source.outputs_[o].name) return D3dxStatus::invalid_call;
+  }
+  for (std::size_t i = 0; i < sets_.size(); ++i) {
+    if (sets_[i].set != source.sets_[i].set) return D3dxStatus::invalid_call;
+  }
+  // Equal maxima: the same slot count, so slots, ramp slots and both orders copy as they are
+  // (no compaction, unlike clone). Every vector here has its final size or reserved capacity
+  // (the constructor's), so the assignments copy in place; a track's shared set pointer only
+  // changes a reference count.
+  time_ = source.time_;
+  blend_ = source.blend_;
+  tracks_ = source.tracks_;
+  events_ = source.events_;
+  event_sorted_ = source.event_sorted_;
+  event_order_ = source.event_order_;
+  next_handle_ = source.next_handle_;
+  next_order_ = source.next_order_;
+  return D3dxStatus::ok;
+}
+
 // --- Outputs -----------------------------------------------------------------------------------
 
 D3dxStatus ControllerCore::register_output(std::string_view name, const OutputTargets& targets) {
@@ -337,6 +371,11 @@ Expected<std::unique_ptr<AnimationController>> AnimationController::clone(
   auto core = core_->clone(maxima);
   if (!core) return unexpected(std::move(core).error());
   return std::unique_ptr<AnimationController>(new AnimationController(std::move(*core)));
+}
+
+D3dxStatus AnimationController::copy_state_from(const AnimationController& source) {
+  if (source.core_->in_callback()) return D3dxStatus::invalid_call;
+  return core_->copy_state_from(*source.core_);
 }
 
 const ControllerMaxima& AnimationController::maxima() const {

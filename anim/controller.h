@@ -124,6 +124,19 @@ class AnimationController {
   // or below what is in use.
   Expected<std::unique_ptr<AnimationController>> clone(ControllerMaxima maxima) const;
 
+  // Makes this controller's animation state equal to `source`'s: global time, tracks (sets,
+  // enables, weights, speeds, positions, priorities, pending jumps), events (slots, handles,
+  // keying order, states), running ramps and the priority blend, so that advancing either one
+  // by the same steps gives the same poses bit for bit. For a clone that must start again from
+  // its original's state, once per frame (the shutter samples of motion blur,
+  // scenes/playback/shutter.h), without clone()'s allocations: never allocates. Output targets
+  // are not copied (each keeps its own; a clone that cleared them stays cleared). invalid_call,
+  // nothing changed, when the maxima differ, the outputs differ (names, in order) or the sets
+  // differ (the same objects, in order) — as between a controller and a clone of it with the
+  // same maxima until either registers or unregisters something —, or from inside a callback
+  // of this controller.
+  D3dxStatus copy_state_from(const AnimationController& source);
+
   ~AnimationController();
   AnimationController(const AnimationController&) = delete;
   AnimationController& operator=(const AnimationController&) = delete;

@@ -3,6 +3,7 @@
 
 #include "anim/controller.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -108,6 +109,18 @@ Expected<void> FramePose::update(const AnimationController& controller) {
   }
   for (std::size_t o = 0; o < output_pose_.size(); ++o) {
     if (frame_of_output_[o] != kNoFrame) parent_from_local_[frame_of_output_[o]] = output_pose_[o];
+  }
+  return ok();
+}
+
+Expected<void> FramePose::restart(std::span<const Mat4> parent_from_local) {
+  if (parent_from_local.size() != parent_from_local_.size()) {
+    return unexpected("invalid_call: the pose has " + std::to_string(parent_from_local_.size()) +
+                      " frames, " + std::to_string(parent_from_local.size()) + " matrices given");
+  }
+  std::copy(parent_from_local.begin(), parent_from_local.end(), parent_from_local_.begin());
+  for (std::size_t o = 0; o < output_pose_.size(); ++o) {
+    if (frame_of_output_[o] != kNoFrame) output_pose_[o] = parent_from_local_[frame_of_output_[o]];
   }
   return ok();
 }

@@ -106,6 +106,13 @@ class FramePose {
   // has not the outputs the pose was made for.
   Expected<void> update(const AnimationController& controller);
 
+  // Starts again from `parent_from_local` (one matrix per frame, as the constructor takes them
+  // from the hierarchy), for a pose that follows a controller brought back to an earlier state
+  // (AnimationController::copy_state_from): an undriven frame then keeps that state's matrix.
+  // Never allocates. An error ("invalid_call: ...") when the span's size is not the
+  // hierarchy's.
+  Expected<void> restart(std::span<const Mat4> parent_from_local);
+
   // Indexed by frame, as FrameHierarchy::compute_world_from_local takes it.
   std::span<const Mat4> parent_from_local() const { return parent_from_local_; }
 

@@ -75,6 +75,7 @@ class ControllerCore {
   explicit ControllerCore(ControllerMaxima maxima);
 
   Expected<std::unique_ptr<ControllerCore>> clone(ControllerMaxima maxima) const;
+  D3dxStatus copy_state_from(const ControllerCore& source);
 
   const ControllerMaxima& maxima() const { return maxima_; }
 

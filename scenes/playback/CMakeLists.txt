@@ -5,6 +5,7 @@
 add_library(xanim_playback
   frame_loop.cpp frame_loop.h
   output_pattern.cpp output_pattern.h
+  shutter.cpp shutter.h
   up_axis.cpp up_axis.h
 )
 add_library(xanim::playback ALIAS xanim_playback)

@@ -73,5 +73,34 @@ TEST(ControllerAllocation, DoesNotAllocateOnceSetUp) {
   EXPECT_GT(counter.count, 50);  // the advances did real work
 }
 
+// A clone brought back to its original's state once per frame, then played ahead through a
+// few shutter steps (scenes/playback/shutter.h), allocates nothing either.
+TEST(ControllerAllocation, CopyStateDoesNotAllocate) {
+  Rig rig({4, 4, 3, 32});
+  rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 2.0, Playback::loop,
+                              {{0.5, &cue_a}}));
+  for (int i = 0; i < 8; ++i) {
+    ASSERT_NE(rig->key_track_weight(0, 0.25 * (i % 4), 1.25 + i, 0.5, Transition::linear),
+              kNullEvent);
+  }
+  auto made = rig->clone(rig->maxima());
+  ASSERT_TRUE(made);
+  AnimationController& clone = **made;
+  clone.clear_output_targets();
+  Srt pose[1];
+  ASSERT_EQ(rig->advance_time(0.0), D3dxStatus::ok);
+  ASSERT_EQ(clone.advance_time(0.0), D3dxStatus::ok);
+  const long before = allocations();
+  for (int i = 0; i < 100; ++i) {
+    ASSERT_EQ(rig->advance_time(1.0 / 30.0), D3dxStatus::ok);
+    ASSERT_EQ(clone.copy_state_from(*rig), D3dxStatus::ok);
+    for (int step = 0; step < 3; ++step) {
+      ASSERT_EQ(clone.advance_time(1.0 / 180.0), D3dxStatus::ok);
+      ASSERT_EQ(clone.pose_outputs(std::span<Srt>(pose)), D3dxStatus::ok);
+    }
+  }
+  EXPECT_EQ(allocations() - before, 0);
+}
+
 }  // namespace
 }  // namespace xanim::anim

@@ -161,6 +161,57 @@ TEST(ControllerClonePose, AClonePosingIntoASpanLeavesTheOriginalsOutputsUntouche
   }
 }
 
+// copy_state_from: the refusals first (nothing changes), then a clone that plays ahead of its
+// original and is brought back to the original's state poses exactly as the original, through
+// a weight ramp running in both, and may play ahead again.
+//   original: 0 ── 1 s ──────── 2 s
+//   clone:    0 ── 1 ── 1.7 s                  (ahead: x = 1.7)
+//             copy at 1 s ─ 1.5 s              (x = 1.5 with the ramp of 1 → 0.5 at 1..2 s)
+//             copy at 2 s                      (bit for bit the original's pose)
+TEST(ControllerCopyState, RefusesOtherTablesThenRestartsAClone) {
+  Rig rig;
+  rig.play(0, translation_set("A", "box", Vec3(0.0), Vec3(10, 0, 0), 10.0));
+  rig.play(1, translation_set("B", "box", Vec3(0.0), Vec3(0, 10, 0), 10.0));
+  ASSERT_NE(rig->key_track_weight(1, 0.0, 1.0, 1.0, Transition::linear), kNullEvent);
+  {  // Other maxima, another output table, other sets: invalid_call, nothing changed.
+    auto wider = rig->clone({8, 8, 4, 30});
+    ASSERT_TRUE(wider);
+    EXPECT_EQ((*wider)->copy_state_from(*rig), D3dxStatus::invalid_call);
+    Rig other;
+    EXPECT_EQ(other->copy_state_from(*rig), D3dxStatus::invalid_call);
+    auto fewer_sets = rig->clone(rig->maxima());
+    ASSERT_TRUE(fewer_sets);
+    ASSERT_EQ((*fewer_sets)->unregister_animation_set(rig->animation_set(1).get()),
+              D3dxStatus::ok);
+    ASSERT_EQ((*fewer_sets)->advance_time(0.5), D3dxStatus::ok);
+    EXPECT_EQ((*fewer_sets)->copy_state_from(*rig), D3dxStatus::invalid_call);
+    EXPECT_EQ((*fewer_sets)->time_s(), 0.5);
+  }
+  auto made = rig->clone(rig->maxima());
+  ASSERT_TRUE(made);
+  AnimationController& clone = **made;
+  clone.clear_output_targets();
+  ASSERT_EQ(rig->advance_time(1.0), D3dxStatus::ok);
+  ASSERT_EQ(clone.advance_time(1.7), D3dxStatus::ok);
+  ASSERT_EQ(clone.copy_state_from(*rig), D3dxStatus::ok);
+  EXPECT_EQ(clone.time_s(), 1.0);
+  ASSERT_EQ(clone.advance_time(0.5), D3dxStatus::ok);
+  Srt ahead[1] = {sentinel()};
+  ASSERT_EQ(clone.pose_outputs(std::span<Srt>(ahead)), D3dxStatus::ok);
+  // Track 0 weight 1 at x = 1.5; track 1 weight 0.5 (mid-ramp) at y = 1.5: the normalised mix.
+  EXPECT_NEAR(ahead[0].translation.x, 1.5 / 1.5, 1e-12);
+  EXPECT_NEAR(ahead[0].translation.y, 0.75 / 1.5, 1e-12);
+  EXPECT_EQ(rig.translation.x, 0.5);  // the original's storage is its own (x = 1 · 1 / 2 at 1 s)
+  ASSERT_EQ(rig->advance_time(1.0), D3dxStatus::ok);
+  ASSERT_EQ(clone.copy_state_from(*rig), D3dxStatus::ok);
+  ASSERT_EQ(clone.advance_time(0.0), D3dxStatus::ok);
+  Srt copied[1] = {sentinel()}, original[1] = {sentinel()};
+  ASSERT_EQ(clone.pose_outputs(std::span<Srt>(copied)), D3dxStatus::ok);
+  ASSERT_EQ(rig->pose_outputs(std::span<Srt>(original)), D3dxStatus::ok);
+  EXPECT_EQ(copied[0].translation, original[0].translation);
+  EXPECT_EQ(clone.validate_event(rig->event_handle(0)), D3dxStatus::invalid_call);  // completed
+}
+
 // A handler may pose (a query): it sees the pose of the advance that calls it (SEMANTICS 2.4:
 // callbacks come after the pose has been written).
 TEST(ControllerPoseOutputs, AHandlerMayPoseAndSeesThePoseOfItsAdvance) {
