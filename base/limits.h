@@ -16,5 +16,8 @@ inline constexpr int kMaxAoSamples = 64;
 inline constexpr int kMaxTransparentLayers = 64;
 // The key light's full angular diameter, degrees: [0, kMaxKeyAngularDiameterDeg].
 inline constexpr float kMaxKeyAngularDiameterDeg = 30.0f;
+// Motion-blur time steps per frame (render::Scene's set_motion_* calls, one camera per step):
+// [1, kMaxMotionSteps]. Embree's RTC_MAX_TIME_STEP_COUNT.
+inline constexpr int kMaxMotionSteps = 129;
 
 }  // namespace xanim

@@ -114,6 +114,15 @@ Expected<void> validate_settings(const RenderSettings& s) {
     return unexpected(
         outside("max_transparent_layers", s.max_transparent_layers, 0, kMaxTransparentLayers));
   }
+  if (!(s.shutter_open >= 0.0f && s.shutter_open <= 1.0f)) {
+    return unexpected("settings.shutter_open: " + std::to_string(s.shutter_open) +
+                      " is outside [0, 1]");
+  }
+  if (!(s.shutter_close >= s.shutter_open && s.shutter_close <= 1.0f)) {
+    return unexpected("settings.shutter_close: " + std::to_string(s.shutter_close) +
+                      " is outside [shutter_open, 1] (shutter_open " +
+                      std::to_string(s.shutter_open) + ")");
+  }
   return ok();
 }
 

@@ -33,10 +33,21 @@
 // processing and shading run over a packet's samples as arrays, in loops compiled for AVX-512,
 // AVX2 and baseline x86-64 alike and picked by the CPU at load time; all three compute the same
 // values. Packet and single-ray tracing give the same image up to rare grazing-angle pixels.
+//
+// Motion blur (render/scene.h): when some instance has more than one time step, or the render is
+// given more than one camera, each camera sample gets a time of its own, a stratified dimension
+// of the pixel's samples drawn independently of the others, uniformly over [shutter_open,
+// shutter_close]; the camera ray, its transparency continuations, its key-light shadow ray and
+// its AO rays are all traced at that time, and the sample is shaded with the scene's pose then.
+// So the AOVs blur with the colour: Cryptomatte coverage is the fraction of samples that end on
+// an instance over the shutter, Z / N / id are those of the nearest sample (of any time). A
+// pixel is still a function of (scene, cameras, settings, frame, pixel). Without motion the time
+// is neither drawn nor used, and the image is the static render's, bit for bit.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -128,6 +139,13 @@ struct RenderSettings {
   // Cryptomatte id and the ground add nothing. Exact while a pixel sees at most
   // cryptomatte_ids_per_pixel(spp) distinct instances. Deterministic like the colour.
   bool aov_cryptomatte = false;
+  // Motion blur: the camera rays' times, in the span of the scene's time steps and cameras
+  // (0 = every instance's and camera's first step, 1 = the last; render/scene.h). 0 <=
+  // shutter_open <= shutter_close <= 1. Equal values put every ray at that one time. The
+  // default, the whole span, is what a caller who samples its steps over the shutter interval
+  // wants. Ignored (never even drawn) when nothing has more than one step.
+  float shutter_open = 0.0f;
+  float shutter_close = 1.0f;
 };
 
 // The one check of a RenderSettings: every range stated above. The error names the first bad
@@ -165,6 +183,16 @@ Expected<RenderStats> render(const Scene& scene, const Camera& camera,
                              const RenderSettings& settings, uint32_t frame, Framebuffer& out,
                              RenderProgress* progress = nullptr);
 
+// Camera motion blur: `cameras` holds the camera at each of K time steps, evenly spaced over
+// ray time [0, 1] like the scene's steps (render/scene.h), K in [1, kMaxMotionSteps]; every one
+// is validated. A sample at time t sees through the camera interpolated between its two
+// neighbouring steps: the eye linearly, the orientation by slerp, the field of view linearly.
+// K = 1 is the single-camera render() exactly. Errors as render(), plus an empty span or more
+// than kMaxMotionSteps cameras.
+Expected<RenderStats> render(const Scene& scene, std::span<const Camera> cameras,
+                             const RenderSettings& settings, uint32_t frame, Framebuffer& out,
+                             RenderProgress* progress = nullptr);
+
 // One camera sample of a traced pixel.
 struct SampleTrace {
   glm::vec2 position;            // continuous pixel coordinates of the sample
@@ -173,6 +201,7 @@ struct SampleTrace {
   float depth;                   // view-axis depth of the object hit (Framebuffer), +inf when none
   uint32_t id;                   // instance id, kNoInstanceId when no object
   uint32_t cryptomatte_id_bits;  // the instance's Cryptomatte id bits, 0 when none or no object
+  float time;                    // the sample's ray time in [0, 1]; 0 when nothing moves
 };
 
 // Debugging aid: re-traces every sample of pixel (x, y) exactly as Render computes it (single
@@ -180,6 +209,10 @@ struct SampleTrace {
 // pixel Render writes with PacketMode::single, bit for bit. Errors like Render, plus a pixel
 // outside the image.
 Expected<std::vector<SampleTrace>> trace_pixel(const Scene& scene, const Camera& camera,
+                                               const RenderSettings& settings, uint32_t frame,
+                                               int x, int y);
+// The same for a render with one camera per time step (render()'s span overload).
+Expected<std::vector<SampleTrace>> trace_pixel(const Scene& scene, std::span<const Camera> cameras,
                                                const RenderSettings& settings, uint32_t frame,
                                                int x, int y);
 

@@ -16,6 +16,29 @@
 // Embree's single level of instancing means the caller flattens any hierarchy: pass each
 // instance's final world matrix, not a parent-relative one.
 //
+// Motion blur: an instance's pose during a frame may be given as N time steps (set_motion_*),
+// evenly spaced over the frame's shutter interval: step 0 at ray time 0 (the shutter opens),
+// step N - 1 at ray time 1 (it closes), step k at k / (N - 1). RenderSettings::shutter_open and
+// shutter_close (render/renderer.h) pick the camera rays' times inside that span, and a render
+// with one camera per step (render()'s span overload) blurs the camera too. N is per instance,
+// in [1, kMaxMotionSteps] (base/limits.h); N = 1, the default and what set_transform and
+// set_bone_matrices give, is an instance that stands still through the frame, traced exactly as
+// without motion blur: a scene whose instances all have one step renders today's image, bit
+// for bit, whatever the shutter.
+//   - Rigid instances (Placement::moving) move with Embree's quaternion motion: each step's
+//     matrix is split, about the centre of the mesh's bounds, into a translation of that centre,
+//     a rotation (a quaternion) and a scale/shear (a negative determinant goes into the scale),
+//     and each part is interpolated piecewise linearly between neighbouring steps, the rotation
+//     by slerp. A mesh spinning about its centre therefore blurs along exact arcs, not chords;
+//     the centre itself moves in straight segments between steps, so a mesh orbiting a distant
+//     pivot follows the arc through its N step positions (more steps for fast orbits).
+//   - Skinned instances get one posed vertex buffer per step (Embree interpolates the vertices
+//     linearly between steps; the shading normals are interpolated the same way).
+//   - Fixed instances (Placement::fixed) never move within a frame: every step must be the same
+//     matrix.
+// Shading at a hit uses the instance's pose at that ray's time (normals from the interpolated
+// transform), and shadow and AO rays take their camera ray's time.
+//
 // Thread safety: a Scene may be rendered from many threads at once (Render does that), but
 // must not be modified or committed while a render is running. Move-only.
 #pragma once
@@ -30,6 +53,7 @@
 #include <glm/glm.hpp>
 
 #include "base/expected.h"
+#include "base/limits.h"
 #include "render/camera.h"
 #include "render/device.h"
 #include "render/framebuffer.h"
@@ -111,28 +135,49 @@ class Scene {
 
   // Rigid instances: the new world_from_object (the same matrix again is no change at all).
   // Skinned instances: the matrix applied to vertices with no bone weight. Validated like
-  // AddInstance.
+  // AddInstance. One time step: set_motion_transforms with this one matrix.
   Expected<void> set_transform(InstanceId instance, const glm::mat4& world_from_object);
+
+  // Motion blur: `world_from_object` holds the instance's matrix at each of N time steps over
+  // the shutter interval (see the top of this header), N = size() in [1, kMaxMotionSteps];
+  // each is validated like add_instance's. The span is copied. The same matrices again are no
+  // change at all; N = 1 is set_transform. Skinned instances: the matrix of vertices with no
+  // bone weight per step; N must then be 1 or the bone matrices' step count (checked by
+  // commit). Fixed instances: an error unless all N matrices are equal.
+  Expected<void> set_motion_transforms(InstanceId instance,
+                                       std::span<const glm::mat4> world_from_object);
 
   // Skinned instances only: one finite affine matrix per bone of the mesh (exactly
   // bone_from_mesh.size() of them), mapping bone space to world space (D3DX's "combined"
-  // frame matrix). The span is copied.
+  // frame matrix). The span is copied. One time step: set_motion_bone_matrices with these.
   Expected<void> set_bone_matrices(InstanceId instance, std::span<const glm::mat4> world_from_bone);
+
+  // Motion blur, skinned instances only: the bone matrices of N time steps, step-major (bone b
+  // of step k at k * bones + b, bones = bone_from_mesh.size()), N = size() / bones in
+  // [1, kMaxMotionSteps]; each matrix is checked like set_bone_matrices'. The span is copied.
+  // The instance gets one posed vertex buffer per step at the next commit.
+  Expected<void> set_motion_bone_matrices(InstanceId instance,
+                                          std::span<const glm::mat4> world_from_bone);
 
   // Hidden instances are neither seen nor cast shadows. Instances start visible.
   Expected<void> set_visible(InstanceId instance, bool visible);
 
   // Makes all changes since the previous Commit visible to Render. Errors carry Embree's
-  // message (e.g. out of memory). After an error the scene stays uncommitted.
+  // message (e.g. out of memory), or name a skinned instance whose transforms and bone
+  // matrices disagree on the number of time steps. After an error the scene stays uncommitted.
   Expected<void> commit();
 
   // True when nothing changed since the last successful Commit.
   bool committed() const;
 
-  // World-space bounds of the visible instances at the last Commit: exact for skinned
-  // instances, the transformed object box (conservative) for rigid ones. Empty when nothing
-  // is visible.
+  // World-space bounds of the visible instances at the last Commit, over all their time steps:
+  // exact for skinned instances' steps, the transformed object box (conservative) for rigid
+  // ones' (the interpolated poses between steps may reach slightly beyond it). Empty when
+  // nothing is visible.
   Box world_bounds() const;
+
+  // Whether some visible instance has more than one time step at the last Commit.
+  bool has_motion() const;
 
   size_t mesh_count() const;
   size_t instance_count() const;

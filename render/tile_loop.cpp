@@ -409,7 +409,8 @@ std::vector<SampleTrace> trace_pixel_samples(const FrameContext& f, int x, int y
     const glm::vec3 dir = primary_direction(f, position.x, position.y);
     trace_sample_single(f, dir, intersect1(f, f.eye, dir, 0.0f), key, sample, c, lane);
     const SampleValue v = lane_value(lane, 0);
-    samples.push_back(SampleTrace{position, dir, v.rgba, v.depth, v.id, v.cryptomatte_id_bits});
+    samples.push_back(
+        SampleTrace{position, dir, v.rgba, v.depth, v.id, v.cryptomatte_id_bits, 0.0f});
   }
   return samples;
 }
