@@ -142,13 +142,22 @@ CryptomatteAccumulator& thread_cryptomatte_accumulator(int ids_per_pixel) {
 }
 
 // Validates the inputs and derives the per-render constants.
-Expected<void> prepare_frame(const Scene& scene, const Camera& camera,
+Expected<void> prepare_frame(const Scene& scene, std::span<const Camera> cameras,
                              const RenderSettings& settings, uint32_t frame, FrameContext& f,
                              int& packet_width) {
   Expected<void> s = validate_settings(settings);
   if (!s.has_value()) return unexpected(s.error());
-  s = validate_camera(camera);
-  if (!s.has_value()) return unexpected(s.error());
+  if (cameras.empty() || cameras.size() > static_cast<size_t>(kMaxMotionSteps)) {
+    return unexpected("render: " + std::to_string(cameras.size()) +
+                      " camera time steps, outside [1, " + std::to_string(kMaxMotionSteps) + "]");
+  }
+  for (size_t k = 0; k < cameras.size(); ++k) {
+    s = validate_camera(cameras[k]);
+    if (!s.has_value()) {
+      if (cameras.size() == 1) return unexpected(s.error());
+      return unexpected("camera time step " + std::to_string(k) + ": " + s.error().message);
+    }
+  }
   if (!scene.committed()) {
     return unexpected("render: the scene has changes that were not committed");
   }
@@ -179,14 +188,39 @@ Expected<void> prepare_frame(const Scene& scene, const Camera& camera,
   f.width = settings.width;
   f.height = settings.height;
   f.spp = settings.spp;
-  const glm::mat4 camera_from_world = render::camera_from_world(camera);
-  const glm::mat3 world_from_camera = glm::transpose(glm::mat3(camera_from_world));
-  f.eye = camera.from;
+  f.aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
+  f.motion = data.has_motion || cameras.size() > 1;
+  f.time_open = settings.shutter_open;
+  f.time_span = settings.shutter_close - settings.shutter_open;
+  glm::mat3 world_from_camera;
+  if (cameras.size() == 1) {
+    const Camera& camera = cameras[0];
+    world_from_camera = glm::transpose(glm::mat3(render::camera_from_world(camera)));
+    f.eye = camera.from;
+    f.tan_y = std::tan(camera.vertical_fov_deg * (std::numbers::pi_v<float> / 180.0f) * 0.5f);
+    f.tan_x = f.tan_y * static_cast<float>(settings.width) / static_cast<float>(settings.height);
+  } else {
+    f.camera_motion = true;
+    f.cameras.reserve(cameras.size());
+    for (const Camera& camera : cameras) {
+      // The camera basis (right, up, forward columns) is a rotation: camera_from_world is rigid.
+      glm::quat q = glm::normalize(
+          glm::quat_cast(glm::transpose(glm::mat3(render::camera_from_world(camera)))));
+      // q and -q are the same orientation; the one nearer the previous step's keeps slerp short.
+      if (!f.cameras.empty() && glm::dot(f.cameras.back().orientation, q) < 0.0f) q = -q;
+      f.cameras.push_back(CameraStep{camera.from, q, camera.vertical_fov_deg});
+    }
+    // The lights ride with the camera at the middle of the shutter's time range (they do not
+    // blur), and that camera stands for the frame's wherever one camera is needed.
+    const CameraView middle = camera_at(f, f.time_open + 0.5f * f.time_span);
+    world_from_camera = glm::mat3(middle.right, middle.up, middle.forward);
+    f.eye = middle.eye;
+    f.tan_x = middle.tan_x;
+    f.tan_y = middle.tan_y;
+  }
   f.right = world_from_camera[0];
   f.up = world_from_camera[1];
   f.forward = world_from_camera[2];
-  f.tan_y = std::tan(camera.vertical_fov_deg * (std::numbers::pi_v<float> / 180.0f) * 0.5f);
-  f.tan_x = f.tan_y * static_cast<float>(settings.width) / static_cast<float>(settings.height);
   // Every random number of the frame descends from (seed, frame) and then the pixel (pixel_key): a
   // pixel is a function of scene, settings, pixel and sample, never of the thread or tile that
   // traced it.
@@ -229,10 +263,16 @@ Expected<void> prepare_frame(const Scene& scene, const Camera& camera,
 Expected<RenderStats> render(const Scene& scene, const Camera& camera,
                              const RenderSettings& settings, uint32_t frame, Framebuffer& out,
                              RenderProgress* progress) {
+  return render(scene, std::span<const Camera>(&camera, 1), settings, frame, out, progress);
+}
+
+Expected<RenderStats> render(const Scene& scene, std::span<const Camera> cameras,
+                             const RenderSettings& settings, uint32_t frame, Framebuffer& out,
+                             RenderProgress* progress) {
   const auto start = std::chrono::steady_clock::now();
   FrameContext f;
   int packet_width = 1;
-  Expected<void> s = prepare_frame(scene, camera, settings, frame, f, packet_width);
+  Expected<void> s = prepare_frame(scene, cameras, settings, frame, f, packet_width);
   if (!s.has_value()) return unexpected(s.error());
   const SceneData& data = scene.data();
 
@@ -343,9 +383,15 @@ Expected<RenderStats> render(const Scene& scene, const Camera& camera,
 Expected<std::vector<SampleTrace>> trace_pixel(const Scene& scene, const Camera& camera,
                                                const RenderSettings& settings, uint32_t frame,
                                                int x, int y) {
+  return trace_pixel(scene, std::span<const Camera>(&camera, 1), settings, frame, x, y);
+}
+
+Expected<std::vector<SampleTrace>> trace_pixel(const Scene& scene, std::span<const Camera> cameras,
+                                               const RenderSettings& settings, uint32_t frame,
+                                               int x, int y) {
   FrameContext f;
   int packet_width = 1;
-  Expected<void> s = prepare_frame(scene, camera, settings, frame, f, packet_width);
+  Expected<void> s = prepare_frame(scene, cameras, settings, frame, f, packet_width);
   if (!s.has_value()) return unexpected(s.error());
   if (x < 0 || y < 0 || x >= settings.width || y >= settings.height) {
     return unexpected("trace: pixel (" + std::to_string(x) + ", " + std::to_string(y) +

@@ -108,6 +108,21 @@ constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, uint32_t key) {
   return stratified_2d(index, count, StratifiedKey(key));
 }
 
+// Sample `index` of `count` (index < count) of a stratified 1D pattern in [0, 1): each of the
+// count strata holds exactly one sample, the strata are shuffled per key, and each sample is
+// jittered inside its stratum. For a pixel's ray times: key it apart from its 2D patterns.
+struct Stratified1DKey {
+  Stratified1DKey() = default;
+  constexpr explicit Stratified1DKey(uint32_t k) : key(k), perm_key(hash(k, 0x3c6ef372u)) {}
+  uint32_t key = 0, perm_key = 0;
+};
+constexpr float stratified_1d(uint32_t index, uint32_t count, const Stratified1DKey& k) {
+  const uint32_t s = permute(index, count, k.perm_key);
+  const float j = to_unit_float(hash(k.key, index));
+  const float x = (static_cast<float>(s) + j) * (1.0f / static_cast<float>(count));
+  return x >= 1.0f ? 0x1.fffffep-1f : x;
+}
+
 // stratified_2d(index, count, keys[l]) for kLanes patterns at once (l < kLanes), bit for bit,
 // written as branch-free loops over the lanes that a compiler vectorises (the permutation's
 // cycle walk runs until every lane is back in range; lanes already there keep their value).
@@ -159,6 +174,23 @@ struct StratifiedLanes {
     float y = (static_cast<float>(static_cast<int32_t>(sy[l])) + jy) * inv;
     xs[l] = x >= 1.0f ? 0x1.fffffep-1f : x;
     ys[l] = y >= 1.0f ? 0x1.fffffep-1f : y;
+  }
+}
+
+// stratified_1d(index, count, Stratified1DKey(keys[l]))... for kLanes patterns at once, bit for
+// bit, from their keys and permutation keys by lane (branch-free, like stratified_2d_lanes).
+[[gnu::always_inline]] inline void stratified_1d_lanes(uint32_t index, uint32_t count,
+                                                       const uint32_t* keys,
+                                                       const uint32_t* perm_keys, float* xs) {
+  uint32_t s[kLanes];
+  permute_lanes(index, count, perm_keys, s);
+  const float inv = 1.0f / static_cast<float>(count);
+  for (int l = 0; l < kLanes; ++l) {
+    // Through int32: the same values (all below 2^24), in a conversion SSE2 has.
+    const float j =
+        static_cast<float>(static_cast<int32_t>(hash(keys[l], index) >> 8)) * (1.0f / 16777216.0f);
+    const float x = (static_cast<float>(static_cast<int32_t>(s[l])) + j) * inv;
+    xs[l] = x >= 1.0f ? 0x1.fffffep-1f : x;
   }
 }
 

@@ -7,8 +7,10 @@
 #include <cstring>
 #include <utility>
 
+#include <embree3/rtcore_quaternion.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "render/cryptomatte.h"
@@ -40,6 +42,59 @@ Expected<void> check_created(Device& device, std::string_view context, bool crea
   if (!err.has_value()) return err;
   if (!created) return unexpected(failure);
   return ok();
+}
+
+// The matrices of a motion, all equal: the instance stands still through the frame.
+bool all_equal(std::span<const glm::mat4> steps) {
+  return std::all_of(steps.begin(), steps.end(), [&](const glm::mat4& m) { return m == steps[0]; });
+}
+
+// `world_from_object` as Embree's quaternion decomposition T * R * S (rtcore_quaternion.h) about
+// the object-space point `pivot`: T the pivot's world position, R a rotation, S upper triangular
+// (scale and shear) with the shift that takes the pivot to the origin. Embree interpolates T, S
+// and the shift linearly and R by slerp, so the pivot moves in straight lines between steps and
+// the mesh turns about it: a mesh spinning about its centre keeps every point on its arc.
+// `previous` (null for step 0) is the preceding step's rotation: q and -q are the same rotation,
+// and the one nearer the previous step makes slerp take the short way round. The linear part is
+// split by Gram-Schmidt (a QR decomposition, R = Q); a mirroring matrix gets a rotation and a
+// negative scale_z. Precondition: validate_affine accepted the matrix (so the columns are
+// independent).
+RTCQuaternionDecomposition decompose(const glm::mat4& world_from_object, const glm::vec3& pivot,
+                                     const glm::quat* previous, InstanceRecord::MotionKey& key) {
+  glm::quat& rotation = key.rotation;
+  const glm::mat3 l(world_from_object);
+  const float u00 = glm::length(l[0]);
+  const glm::vec3 q0 = l[0] / u00;
+  const float u01 = glm::dot(q0, l[1]);
+  glm::vec3 v1 = l[1] - u01 * q0;
+  const float u11 = glm::length(v1);
+  const glm::vec3 q1 = v1 / u11;
+  const float u02 = glm::dot(q0, l[2]);
+  const float u12 = glm::dot(q1, l[2]);
+  const glm::vec3 v2 = l[2] - u02 * q0 - u12 * q1;
+  float u22 = glm::length(v2);
+  glm::vec3 q2 = v2 / u22;
+  if (glm::dot(glm::cross(q0, q1), q2) < 0.0f) {
+    q2 = -q2;
+    u22 = -u22;
+  }
+  rotation = glm::normalize(glm::quat_cast(glm::mat3(q0, q1, q2)));
+  if (previous != nullptr && glm::dot(*previous, rotation) < 0.0f) rotation = -rotation;
+  // S * pivot must be the origin: shift = -U * pivot.
+  const glm::vec3 shift(-(u00 * pivot.x + u01 * pivot.y + u02 * pivot.z),
+                        -(u11 * pivot.y + u12 * pivot.z), -(u22 * pivot.z));
+  const glm::vec3 t = glm::vec3(world_from_object * glm::vec4(pivot, 1.0f));
+  // glm is column-major: [column][row].
+  key.scale_shear =
+      glm::mat3(glm::vec3(u00, 0.0f, 0.0f), glm::vec3(u01, u11, 0.0f), glm::vec3(u02, u12, u22));
+  RTCQuaternionDecomposition qd;
+  rtcInitQuaternionDecomposition(&qd);
+  rtcQuaternionDecompositionSetScale(&qd, u00, u11, u22);
+  rtcQuaternionDecompositionSetSkew(&qd, u01, u02, u12);
+  rtcQuaternionDecompositionSetShift(&qd, shift.x, shift.y, shift.z);
+  rtcQuaternionDecompositionSetQuaternion(&qd, rotation.w, rotation.x, rotation.y, rotation.z);
+  rtcQuaternionDecompositionSetTranslation(&qd, t.x, t.y, t.z);
+  return qd;
 }
 
 // A fixed instance's vertices: the mesh's, placed in world space, into Embree's packed xyz
@@ -87,17 +142,26 @@ RTCGeometry new_triangle_geometry(RTCDevice device, const MeshRecord& mesh,
   return geom;
 }
 
-// Linear blend skinning of one instance (render/skinning.h) into Embree's vertex buffer, which
-// holds packed xyz floats: the layout of glm::vec3.
-void pose_skinned_instance(InstanceRecord& inst, float* vertices) {
+// Linear blend skinning of time step `step` of one instance (render/skinning.h) into Embree's
+// vertex buffer of that step, which holds packed xyz floats: the layout of glm::vec3. Its normals
+// go to the step's part of posed_normals (sized by the caller), its positions extend
+// posed_bounds.
+void pose_skinned_instance(InstanceRecord& inst, unsigned step, float* vertices) {
   static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
   const MeshRecord& mesh = *inst.mesh;
   const size_t count = mesh.positions.size();
-  if (!mesh.normals.empty()) inst.posed_normals.resize(count);
+  const size_t bones = mesh.skin->bone_from_mesh.size();
   const std::span<glm::vec3> posed(reinterpret_cast<glm::vec3*>(vertices), count);
-  skin_vertices(*mesh.skin, inst.world_from_bone, inst.world_from_object, mesh.positions,
-                mesh.normals, posed, inst.posed_normals);
-  inst.posed_bounds = Box();
+  const std::span<const glm::mat4> world_from_bone(
+      inst.world_from_bone.data() + (inst.bone_steps > 1 ? step * bones : 0), bones);
+  const glm::mat4& world_from_object = inst.world_from_object_steps.empty()
+                                           ? inst.world_from_object
+                                           : inst.world_from_object_steps[step];
+  const std::span<glm::vec3> normals =
+      mesh.normals.empty() ? std::span<glm::vec3>()
+                           : std::span<glm::vec3>(inst.posed_normals.data() + step * count, count);
+  skin_vertices(*mesh.skin, world_from_bone, world_from_object, mesh.positions, mesh.normals, posed,
+                normals);
   for (const glm::vec3& p : posed) inst.posed_bounds.extend(p);
 }
 
@@ -381,25 +445,67 @@ Expected<InstanceId> Scene::add_skinned_instance(MeshId mesh_id, uint32_t id) {
 }
 
 Expected<void> Scene::set_transform(InstanceId instance, const glm::mat4& world_from_object) {
+  return set_motion_transforms(instance, std::span<const glm::mat4>(&world_from_object, 1));
+}
+
+Expected<void> Scene::set_motion_transforms(InstanceId instance,
+                                            std::span<const glm::mat4> world_from_object_steps) {
   if (instance >= data_->instances.size()) {
     return unexpected("set transform: unknown instance " + std::to_string(instance));
   }
+  const size_t steps = world_from_object_steps.size();
+  if (steps < 1 || steps > static_cast<size_t>(kMaxMotionSteps)) {
+    return unexpected("set transform: instance " + std::to_string(instance) + " got " +
+                      std::to_string(steps) + " time steps, outside [1, " +
+                      std::to_string(kMaxMotionSteps) + "]");
+  }
   // The instance's number is spelled out only for an error: this runs for every instance every
   // frame, and must not allocate.
-  Expected<void> s = validate_affine(world_from_object, "world_from_object");
-  if (!s.has_value()) {
-    return unexpected("instance " + std::to_string(instance) + " " + s.error().message);
+  for (size_t k = 0; k < steps; ++k) {
+    Expected<void> s = validate_affine(world_from_object_steps[k], "world_from_object");
+    if (!s.has_value()) {
+      return unexpected("instance " + std::to_string(instance) +
+                        (steps > 1 ? " time step " + std::to_string(k) + " " : " ") +
+                        s.error().message);
+    }
   }
   InstanceRecord& inst = data_->instances[instance];
+  // A motion whose steps are all one matrix is no motion: traced as a static instance, it costs
+  // nothing more and renders the static image exactly.
+  const bool moves = steps > 1 && !all_equal(world_from_object_steps);
+  const glm::mat4& world_from_object = world_from_object_steps[0];
+  if (inst.fixed && moves) {
+    return unexpected("set transform: instance " + std::to_string(instance) +
+                      " is fixed (Placement::fixed) and cannot move within a frame; add it as "
+                      "Placement::moving");
+  }
   if (inst.skinned) {
     inst.world_from_object = world_from_object;
+    if (moves) {
+      inst.world_from_object_steps.assign(world_from_object_steps.begin(),
+                                          world_from_object_steps.end());
+    } else {
+      inst.world_from_object_steps.clear();
+    }
     inst.pose_dirty = true;
     data_->committed = false;
     return ok();
   }
   // Callers pose every instance every frame; one that stays put must cost nothing (above all a
   // fixed one, whose move rebuilds the merged BVH).
-  if (world_from_object == inst.world_from_object) return ok();
+  if (!moves) {
+    if (inst.world_from_object_steps.empty() && world_from_object == inst.world_from_object) {
+      return ok();
+    }
+    inst.world_from_object_steps.clear();
+  } else {
+    if (std::equal(world_from_object_steps.begin(), world_from_object_steps.end(),
+                   inst.world_from_object_steps.begin(), inst.world_from_object_steps.end())) {
+      return ok();
+    }
+    inst.world_from_object_steps.assign(world_from_object_steps.begin(),
+                                        world_from_object_steps.end());
+  }
   inst.world_from_object = world_from_object;
   inst.world_from_object_normals = normal_matrix(world_from_object);
   if (inst.fixed) {
@@ -419,6 +525,19 @@ Expected<void> Scene::set_transform(InstanceId instance, const glm::mat4& world_
 
 Expected<void> Scene::set_bone_matrices(InstanceId instance,
                                         std::span<const glm::mat4> world_from_bone) {
+  if (instance < data_->instances.size() && data_->instances[instance].skinned) {
+    const size_t bones = data_->instances[instance].mesh->skin->bone_from_mesh.size();
+    if (world_from_bone.size() != bones) {
+      return unexpected("set bones: instance " + std::to_string(instance) + " has " +
+                        std::to_string(bones) + " bones, got " +
+                        std::to_string(world_from_bone.size()) + " matrices");
+    }
+  }
+  return set_motion_bone_matrices(instance, world_from_bone);
+}
+
+Expected<void> Scene::set_motion_bone_matrices(InstanceId instance,
+                                               std::span<const glm::mat4> world_from_bone) {
   if (instance >= data_->instances.size()) {
     return unexpected("set bones: unknown instance " + std::to_string(instance));
   }
@@ -427,28 +546,46 @@ Expected<void> Scene::set_bone_matrices(InstanceId instance,
     return unexpected("set bones: instance " + std::to_string(instance) + " is not skinned");
   }
   const size_t bones = inst.mesh->skin->bone_from_mesh.size();
-  if (world_from_bone.size() != bones) {
+  // A mesh whose skin names no bone poses nothing from these matrices: its one (empty) step.
+  const size_t steps = bones == 0 ? 1 : world_from_bone.size() / bones;
+  if (bones > 0 && (world_from_bone.size() % bones != 0 || steps < 1 ||
+                    steps > static_cast<size_t>(kMaxMotionSteps))) {
     return unexpected("set bones: instance " + std::to_string(instance) + " has " +
                       std::to_string(bones) + " bones, got " +
-                      std::to_string(world_from_bone.size()) + " matrices");
+                      std::to_string(world_from_bone.size()) +
+                      " matrices, not a whole number of time steps in [1, " +
+                      std::to_string(kMaxMotionSteps) + "]");
   }
-  for (size_t b = 0; b < bones; ++b) {
+  for (size_t b = 0; b < world_from_bone.size(); ++b) {
+    // Spelled out only for an error: this runs for every skinned instance every frame.
+    const auto where = [&] {
+      return steps > 1
+                 ? "time step " + std::to_string(b / bones) + " bone " + std::to_string(b % bones)
+                 : "bone " + std::to_string(b);
+    };
     // Singular bone matrices are legal (a bone scaled to zero collapses its vertices), so only
     // finiteness and affinity are checked.
     for (int c = 0; c < 4; ++c) {
       const glm::vec4& col = world_from_bone[b][c];
       if (!std::isfinite(col.x) || !std::isfinite(col.y) || !std::isfinite(col.z) ||
           !std::isfinite(col.w)) {
-        return unexpected("set bones: bone " + std::to_string(b) +
-                          " matrix has a non-finite element");
+        return unexpected("set bones: " + where() + " matrix has a non-finite element");
       }
     }
     const glm::mat4& m = world_from_bone[b];
     if (m[0][3] != 0.0f || m[1][3] != 0.0f || m[2][3] != 0.0f || m[3][3] != 1.0f) {
-      return unexpected("set bones: bone " + std::to_string(b) + " matrix is not affine");
+      return unexpected("set bones: " + where() + " matrix is not affine");
     }
   }
-  inst.world_from_bone.assign(world_from_bone.begin(), world_from_bone.end());
+  // Steps that all pose the same are one step: the mesh stands still through the frame.
+  bool moves = false;
+  for (size_t k = 1; k < steps && !moves; ++k) {
+    moves = !std::equal(world_from_bone.begin(), world_from_bone.begin() + bones,
+                        world_from_bone.begin() + k * bones);
+  }
+  const size_t kept = moves ? steps : 1;
+  inst.world_from_bone.assign(world_from_bone.begin(), world_from_bone.begin() + kept * bones);
+  inst.bone_steps = static_cast<unsigned>(kept);
   inst.pose_dirty = true;
   data_->committed = false;
   return ok();
@@ -515,24 +652,87 @@ Expected<void> Scene::commit() {
     d.fixed_dirty = false;
   }
 
+  // A skinned instance's transforms and bone matrices must agree on the number of time steps
+  // (either may have one): checked before anything changes, so that a failed commit leaves every
+  // instance as it was.
+  for (size_t i = 0; i < d.instances.size(); ++i) {
+    const InstanceRecord& inst = d.instances[i];
+    const size_t transform_steps = inst.world_from_object_steps.size();
+    if (inst.skinned && inst.pose_dirty && transform_steps > 1 && inst.bone_steps > 1 &&
+        transform_steps != inst.bone_steps) {
+      return unexpected("commit: skinned instance " + std::to_string(i) + " has " +
+                        std::to_string(transform_steps) + " time steps of transforms but " +
+                        std::to_string(inst.bone_steps) + " of bone matrices");
+    }
+  }
   for (InstanceRecord& inst : d.instances) {
     if (inst.skinned && inst.pose_dirty) {
-      auto* vertices = static_cast<float*>(
-          rtcGetGeometryBufferData(inst.skin_geometry, RTC_BUFFER_TYPE_VERTEX, 0));
-      if (vertices == nullptr) return unexpected("commit: skinned vertex buffer missing");
-      pose_skinned_instance(inst, vertices);
-      rtcUpdateGeometryBuffer(inst.skin_geometry, RTC_BUFFER_TYPE_VERTEX, 0);
+      const MeshRecord& mesh = *inst.mesh;
+      const unsigned steps =
+          std::max(static_cast<unsigned>(std::max<size_t>(inst.world_from_object_steps.size(), 1)),
+                   inst.bone_steps);
+      // Deformation blur: one vertex buffer per time step (slot = step), which Embree interpolates
+      // linearly. A motion-blurred mesh is rebuilt at each commit (Embree refits only meshes of
+      // one step), a cost paid only while it moves within the frame.
+      if (steps != inst.embree_steps) {
+        rtcSetGeometryTimeStepCount(inst.skin_geometry, steps);
+        for (unsigned k = 1; k < steps; ++k) {
+          if (rtcSetNewGeometryBuffer(inst.skin_geometry, RTC_BUFFER_TYPE_VERTEX, k,
+                                      RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                      mesh.positions.size()) == nullptr) {
+            Expected<void> made = d.device->take_error("commit: skinned motion vertex buffers");
+            if (!made.has_value()) return unexpected(made.error());
+            return unexpected("commit: cannot make a skinned mesh's motion vertex buffers");
+          }
+        }
+        inst.embree_steps = steps;
+      }
+      if (!mesh.normals.empty()) inst.posed_normals.resize(steps * mesh.positions.size());
+      inst.posed_bounds = Box();
+      for (unsigned k = 0; k < steps; ++k) {
+        auto* vertices = static_cast<float*>(
+            rtcGetGeometryBufferData(inst.skin_geometry, RTC_BUFFER_TYPE_VERTEX, k));
+        if (vertices == nullptr) return unexpected("commit: skinned vertex buffer missing");
+        pose_skinned_instance(inst, k, vertices);
+        rtcUpdateGeometryBuffer(inst.skin_geometry, RTC_BUFFER_TYPE_VERTEX, k);
+      }
+      inst.steps = steps;
       rtcCommitGeometry(inst.skin_geometry);
       rtcCommitScene(inst.skin_scene);
       // The instance must be re-committed after the scene it instances changed.
       inst.transform_dirty = true;
     }
     if (inst.transform_dirty) {
-      const glm::mat4 identity(1.0f);
-      const glm::mat4& xfm = inst.skinned ? identity : inst.world_from_object;
-      // glm's column-major storage is exactly Embree's FLOAT4X4_COLUMN_MAJOR layout.
-      rtcSetGeometryTransform(inst.rtc_instance, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR,
-                              glm::value_ptr(xfm));
+      if (inst.skinned || inst.world_from_object_steps.empty()) {
+        const glm::mat4 identity(1.0f);
+        const glm::mat4& xfm = inst.skinned ? identity : inst.world_from_object;
+        if (!inst.skinned && inst.embree_steps != 1) {
+          rtcSetGeometryTimeStepCount(inst.rtc_instance, 1);
+          inst.embree_steps = 1;
+        }
+        // glm's column-major storage is exactly Embree's FLOAT4X4_COLUMN_MAJOR layout.
+        rtcSetGeometryTransform(inst.rtc_instance, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR,
+                                glm::value_ptr(xfm));
+        if (!inst.skinned) inst.steps = 1;
+      } else {
+        // Quaternion motion (render/scene.h): a spinning mesh blurs along arcs, where interpolated
+        // matrices would shrink it towards the chords.
+        const auto steps = static_cast<unsigned>(inst.world_from_object_steps.size());
+        if (steps != inst.embree_steps) {
+          rtcSetGeometryTimeStepCount(inst.rtc_instance, steps);
+          inst.embree_steps = steps;
+        }
+        const Box& box = inst.mesh->object_bounds;
+        const glm::vec3 pivot = box.empty() ? glm::vec3(0.0f) : (box.lo + box.hi) * 0.5f;
+        inst.motion_keys.resize(steps);
+        for (unsigned k = 0; k < steps; ++k) {
+          const RTCQuaternionDecomposition qd =
+              decompose(inst.world_from_object_steps[k], pivot,
+                        k > 0 ? &inst.motion_keys[k - 1].rotation : nullptr, inst.motion_keys[k]);
+          rtcSetGeometryTransformQuaternion(inst.rtc_instance, k, &qd);
+        }
+        inst.steps = steps;
+      }
       rtcCommitGeometry(inst.rtc_instance);
     }
     inst.pose_dirty = false;
@@ -547,13 +747,21 @@ Expected<void> Scene::commit() {
   if (!err.has_value()) return unexpected(err.error());
 
   d.world_bounds = Box();
+  d.has_motion = false;
   for (const InstanceRecord& inst : d.instances) {
     // Hidden instances take no part in the bounds, which set the ray offset and the default AO
     // distance (renderer.cpp): hiding a far-away object must not change how the rest is lit.
     if (!inst.visible) continue;
-    d.world_bounds.extend(inst.skinned
-                              ? inst.posed_bounds
-                              : transform_box(inst.mesh->object_bounds, inst.world_from_object));
+    d.has_motion |= inst.steps > 1;
+    if (inst.skinned) {
+      d.world_bounds.extend(inst.posed_bounds);
+    } else if (inst.world_from_object_steps.empty()) {
+      d.world_bounds.extend(transform_box(inst.mesh->object_bounds, inst.world_from_object));
+    } else {
+      for (const glm::mat4& m : inst.world_from_object_steps) {
+        d.world_bounds.extend(transform_box(inst.mesh->object_bounds, m));
+      }
+    }
   }
   d.committed = true;
   return ok();
@@ -561,6 +769,9 @@ Expected<void> Scene::commit() {
 
 bool Scene::committed() const {
   return data_->committed;
+}
+bool Scene::has_motion() const {
+  return data_->has_motion;
 }
 Box Scene::world_bounds() const {
   return data_->world_bounds;

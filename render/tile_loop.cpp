@@ -39,10 +39,10 @@ void trace_sample_single(const FrameContext& f, const glm::vec3& dir, const Hit&
   float key_visibility = 0.0f;
   if (s.key_ray[0]) {
     ++c.shadow;
-    key_visibility =
-        occluded1(f, s.p_off.at(0), s.key_dir.at(0), kInf, shadow_ray_key(f, pixel_key, sample))
-            ? 0.0f
-            : 1.0f;
+    key_visibility = occluded1(f, s.p_off.at(0), s.key_dir.at(0), kInf,
+                               shadow_ray_key(f, pixel_key, sample), s.time[0])
+                         ? 0.0f
+                         : 1.0f;
   }
   int open = 0;
   if (s.sky_rays[0]) {
@@ -52,7 +52,7 @@ void trace_sample_single(const FrameContext& f, const glm::vec3& dir, const Hit&
       if (!sky_ray_direction(f, s, 0, sample, j, dir_j)) continue;
       ++c.occlusion;
       if (!occluded1(f, s.p_off.at(0), dir_j, f.ao_distance,
-                     sky_ray_key(f, pixel_key, sample * n + j))) {
+                     sky_ray_key(f, pixel_key, sample * n + j), s.time[0])) {
         ++open;
       }
     }
@@ -72,8 +72,26 @@ struct TileAccum {
   // Per pixel, for every sample pass: its random-number key and its jitter pattern's keys.
   uint32_t pixel_key[kMaxTile * kMaxTile];
   sampling::StratifiedKey jitter_key[kMaxTile * kMaxTile];
+  // Motion blur only: the ray-time pattern's keys (time_key).
+  sampling::Stratified1DKey time_key[kMaxTile * kMaxTile];
   CryptomatteAccumulator* cryptomatte = nullptr;
 };
+
+// The camera ray of one sample of the single-ray path at continuous pixel position `position`, its
+// time already in s.time[0]: the frame's camera, or with camera motion the one at that time, whose
+// eye and axis the lane then records.
+glm::vec3 single_camera_ray(const FrameContext& f, const glm::vec2& position, SingleLane& s,
+                            glm::vec3& org) {
+  if (!f.camera_motion) {
+    org = f.eye;
+    return primary_direction(f, position.x, position.y);
+  }
+  const CameraView view = camera_at(f, s.time[0]);
+  org = view.eye;
+  s.eye.set(0, view.eye);
+  s.forward.set(0, view.forward);
+  return view_direction(f, view, position.x, position.y);
+}
 
 // Adds the AOVs of lane i of `s` to pixel `local` of the tile (its colour is added apart).
 template <int N>
@@ -100,12 +118,14 @@ void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample
       const int i = y * kMaxTile + x;
       const int px = r.x0 + x, py = r.y0 + y;
       const glm::vec2 j = pixel_jitter(acc.jitter_key[i], sample, f.spp);
-      const glm::vec3 dir =
-          primary_direction(f, static_cast<float>(px) + j.x, static_cast<float>(py) + j.y);
+      s.time[0] = sample_time(f, acc.time_key[i], sample);
+      glm::vec3 org;
+      const glm::vec3 dir = single_camera_ray(
+          f, glm::vec2(static_cast<float>(px) + j.x, static_cast<float>(py) + j.y), s, org);
       ++c.primary;
       // The same calls a packet lane makes, one ray at a time: trace_pixel re-traces a pixel this
       // way and matches what render writes with PacketMode::single bit for bit (renderer.h).
-      const Hit hit = intersect1(f, f.eye, dir, 0.0f);
+      const Hit hit = intersect1(f, org, dir, 0.0f, s.time[0]);
       trace_sample_single(f, dir, hit, acc.pixel_key[i], sample, c, s);
       acc.rgb.x[i] += s.rgb.x[0];
       acc.rgb.y[i] += s.rgb.y[0];
@@ -153,9 +173,13 @@ class PacketTracer {
           p.jitter_keys.key[lane] = k.key;
           p.jitter_keys.x_key[lane] = k.x_key;
           p.jitter_keys.y_key[lane] = k.y_key;
+          const sampling::Stratified1DKey& tk = acc.time_key[active ? p.local[lane] : 0];
+          p.time_keys[lane] = tk.key;
+          p.time_perm_keys[lane] = tk.perm_key;
         }
         for (int lane = N; lane < sampling::kLanes; ++lane) {
           p.jitter_keys.key[lane] = p.jitter_keys.x_key[lane] = p.jitter_keys.y_key[lane] = 0;
+          p.time_keys[lane] = p.time_perm_keys[lane] = 0;
         }
       }
     }
@@ -177,9 +201,44 @@ class PacketTracer {
     alignas(64) float x[N];
     alignas(64) float y[N];
     sampling::StratifiedLanes jitter_keys;
+    // Motion blur only: the lanes' ray-time pattern keys (time_key), padded to kLanes.
+    uint32_t time_keys[sampling::kLanes], time_perm_keys[sampling::kLanes];
     int row_start[P::kH];  // the tile index of each packet row's first pixel
   };
   static constexpr int kMaxPackets = (kMaxTile / P::kW) * (kMaxTile / P::kH);
+
+  // Motion blur: the time of sample `sample` in every lane of packet `p` (camera, shadow and AO
+  // rays alike), and with camera motion each lane's camera ray from its camera at that time
+  // through its jittered pixel position (jitter_x, jitter_y by lane), replacing the frame
+  // camera's ray set up before.
+  void set_motion(const PacketPixels& p, uint32_t sample, const float* jitter_x,
+                  const float* jitter_y) {
+    const FrameContext& f = f_;
+    SampleLanes<N>& s = lanes_;
+    alignas(64) float u[sampling::kLanes];
+    sampling::stratified_1d_lanes(sample, static_cast<uint32_t>(f.spp), p.time_keys,
+                                  p.time_perm_keys, u);
+    for (int lane = 0; lane < N; ++lane) {
+      s.time[lane] = f.time_open + f.time_span * u[lane];
+      rh_.ray.time[lane] = s.time[lane];
+    }
+    occlusion_.set_times(s.time);
+    if (!f.camera_motion) return;
+    for (int lane = 0; lane < N; ++lane) {
+      const CameraView view = camera_at(f, s.time[lane]);
+      const glm::vec3 dir =
+          view_direction(f, view, p.x[lane] + jitter_x[lane], p.y[lane] + jitter_y[lane]);
+      s.dir.set(lane, dir);
+      s.eye.set(lane, view.eye);
+      s.forward.set(lane, view.forward);
+      rh_.ray.org_x[lane] = view.eye.x;
+      rh_.ray.org_y[lane] = view.eye.y;
+      rh_.ray.org_z[lane] = view.eye.z;
+      rh_.ray.dir_x[lane] = dir.x;
+      rh_.ray.dir_y[lane] = dir.y;
+      rh_.ray.dir_z[lane] = dir.z;
+    }
+  }
 
   const FrameContext& f_;
   RTCIntersectContext ctx_;
@@ -225,6 +284,7 @@ template <int N>
       rh_.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
       rh_.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
     }
+    if (f.motion) set_motion(p, sample, jitter_x, jitter_y);
     P::intersect(valid, f.top, &ctx_, &rh_);
 
     uint64_t camera_rays = 0;  // a local: ++c.primary went through memory for every lane
@@ -353,6 +413,7 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
       acc.id[i] = kNoInstanceId;
       acc.pixel_key[i] = pixel_key(f, r.x0 + x, r.y0 + y);
       acc.jitter_key[i] = jitter_key(acc.pixel_key[i]);
+      if (f.motion) acc.time_key[i] = time_key(acc.pixel_key[i]);
     }
   }
   // Samples outermost keeps each packet on one coherent sub-pixel pattern, and adds every
@@ -402,15 +463,18 @@ std::vector<SampleTrace> trace_pixel_samples(const FrameContext& f, int x, int y
   SingleLane lane(f);
   const uint32_t key = pixel_key(f, x, y);
   const sampling::StratifiedKey jitter = jitter_key(key);
+  const sampling::Stratified1DKey time = time_key(key);
   for (int i = 0; i < f.spp; ++i) {
     const uint32_t sample = static_cast<uint32_t>(i);
     const glm::vec2 j = pixel_jitter(jitter, sample, f.spp);
     const glm::vec2 position(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
-    const glm::vec3 dir = primary_direction(f, position.x, position.y);
-    trace_sample_single(f, dir, intersect1(f, f.eye, dir, 0.0f), key, sample, c, lane);
+    lane.time[0] = sample_time(f, time, sample);
+    glm::vec3 org;
+    const glm::vec3 dir = single_camera_ray(f, position, lane, org);
+    trace_sample_single(f, dir, intersect1(f, org, dir, 0.0f, lane.time[0]), key, sample, c, lane);
     const SampleValue v = lane_value(lane, 0);
     samples.push_back(
-        SampleTrace{position, dir, v.rgba, v.depth, v.id, v.cryptomatte_id_bits, 0.0f});
+        SampleTrace{position, dir, v.rgba, v.depth, v.id, v.cryptomatte_id_bits, lane.time[0]});
   }
   return samples;
 }

@@ -13,10 +13,13 @@
 #error "render/internal/ headers are private to render/: include render/renderer.h instead"
 #endif
 
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include <embree3/rtcore.h>
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include "render/internal/scene_internal.h"
 #include "render/internal/tile_loop.h"
@@ -49,7 +52,8 @@ inline Hit make_hit(float t, float u, float v, const glm::vec3& ng_object, uint3
   return h;
 }
 
-Hit intersect1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float tnear) {
+Hit intersect1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float tnear,
+               float time) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
@@ -60,7 +64,7 @@ Hit intersect1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir
   rh.ray.dir_x = dir.x;
   rh.ray.dir_y = dir.y;
   rh.ray.dir_z = dir.z;
-  rh.ray.time = 0.0f;
+  rh.ray.time = time;
   rh.ray.tfar = kInf;
   rh.ray.mask = 0xffffffffu;
   rh.ray.id = 0;
@@ -86,6 +90,14 @@ glm::vec3 primary_direction(const FrameContext& f, float px, float py) {
   return glm::normalize(f.forward + sx * f.right + sy * f.up);
 }
 
+// The ray through continuous pixel position (px, py) of camera `v`, in primary_direction's
+// operation order.
+glm::vec3 view_direction(const FrameContext& f, const CameraView& v, float px, float py) {
+  const float sx = (2.0f * px / static_cast<float>(f.width) - 1.0f) * v.tan_x;
+  const float sy = (1.0f - 2.0f * py / static_cast<float>(f.height)) * v.tan_y;
+  return glm::normalize(v.forward + sx * v.right + sy * v.up);
+}
+
 // The root of every random number of pixel (x, y) in this frame, each dimension hashed from it
 // with its own kDim constant: a pixel's samples depend on (seed, frame, x, y) only, never on the
 // tile, the thread or the packet that traces them.
@@ -100,6 +112,21 @@ inline sampling::StratifiedKey jitter_key(uint32_t pixel_key) {
 inline glm::vec2 pixel_jitter(const sampling::StratifiedKey& key, uint32_t sample, int spp) {
   const sampling::Sample2D s = sampling::stratified_2d(sample, static_cast<uint32_t>(spp), key);
   return glm::vec2(s.x, s.y);
+}
+
+// The ray-time pattern of a pixel: a dimension of its own, so that a sample's time is independent
+// of its position in the pixel, its light and its occlusion rays.
+inline sampling::Stratified1DKey time_key(uint32_t pixel_key) {
+  return sampling::Stratified1DKey(sampling::hash(pixel_key, kDimTime));
+}
+
+// Sample `sample`'s ray time: 0 without motion (nothing drawn), else a stratified point of the
+// shutter's time range.
+inline float sample_time(const FrameContext& f, const sampling::Stratified1DKey& key,
+                         uint32_t sample) {
+  if (!f.motion) return 0.0f;
+  return f.time_open +
+         f.time_span * sampling::stratified_1d(sample, static_cast<uint32_t>(f.spp), key);
 }
 
 // The Embree packet types by width, and the pixel block a packet of camera rays covers: 4x2 or

@@ -74,15 +74,33 @@ template <int N>
   // Normals transform with the inverse transpose, which keeps their outward sense under
   // mirroring. Embree reports the geometric normal in the space it traced: object space for an
   // instanced mesh, world space for a fixed one; skinned data is in world space too, and its
-  // world_from_object_normals stays the identity.
-  s.ng_world.set(i, inst.fixed ? hit.ng_object : inst.world_from_object_normals * hit.ng_object);
+  // world_from_object_normals stays the identity. A moving instance is shaded in its pose at the
+  // ray's time.
+  glm::mat3 moving_normals;
+  const glm::mat3* normal_matrix = &inst.world_from_object_normals;
+  if (!inst.skinned && inst.steps > 1) {
+    moving_normals = normals_at(inst, s.time[i]);
+    normal_matrix = &moving_normals;
+  }
+  s.ng_world.set(i, inst.fixed ? hit.ng_object : *normal_matrix * hit.ng_object);
   const std::vector<glm::vec3>& normals = inst.skinned ? inst.posed_normals : mesh.normals;
   glm::vec3 ns_world(0.0f);
   if (!normals.empty()) {
     const glm::uvec3 tri = mesh.triangles[hit.prim];
     const float w0 = 1.0f - hit.u - hit.v;
-    const glm::vec3 n = w0 * normals[tri.x] + hit.u * normals[tri.y] + hit.v * normals[tri.z];
-    ns_world = inst.skinned ? n : inst.world_from_object_normals * n;
+    if (inst.skinned && inst.steps > 1) {
+      // A deforming mesh's normals at the ray's time, interpolated between its posed steps as
+      // Embree interpolates the vertices.
+      const TimeSegment seg = time_segment(s.time[i], inst.steps);
+      const size_t count = mesh.positions.size();
+      const glm::vec3* n0 = normals.data() + seg.k * count;
+      const glm::vec3* n1 = n0 + count;
+      const auto at = [&](uint32_t v) { return n0[v] + (n1[v] - n0[v]) * seg.fraction; };
+      ns_world = w0 * at(tri.x) + hit.u * at(tri.y) + hit.v * at(tri.z);
+    } else {
+      const glm::vec3 n = w0 * normals[tri.x] + hit.u * normals[tri.y] + hit.v * normals[tri.z];
+      ns_world = inst.skinned ? n : *normal_matrix * n;
+    }
   }
   s.ns_world.set(i, ns_world);
   const Material& m = sm.material;
@@ -116,7 +134,7 @@ template <int N>
 [[gnu::always_inline]] inline void resolve_camera_ray(const FrameContext& f, const Hit& first,
                                                       uint32_t pixel_key, uint32_t sample, int i,
                                                       Counters& c, SampleLanes<N>& s) {
-  const glm::vec3& org = f.eye;
+  const glm::vec3 org = f.camera_motion ? s.eye.at(i) : f.eye;
   const glm::vec3 dir = s.dir.at(i);
   const float t_ground = ground_distance(f, org, dir);
   // `first` by reference and then through a pointer, never copied: a copy reads it back wide
@@ -143,7 +161,7 @@ template <int N>
           // Continue the same ray past this surface; the same eye origin keeps the
           // distances comparable to the first segment.
           ++c.primary;
-          behind = intersect1(f, org, dir, hit.t + f.eps);
+          behind = intersect1(f, org, dir, hit.t + f.eps, s.time[i]);
           current = &behind;
           continue;
         }
@@ -218,6 +236,16 @@ template <int N>
     s.key_ray[i] = key_lit & (gx * kd.x + gy * kd.y + gz * kd.z > 0.0f);
     s.sky_rays[i] = surface & sky_on;
   }
+  // Camera motion: each lane's ray left its own camera's eye, and its depth is along that
+  // camera's axis; a second pass, so that the loop above stays the static camera's.
+  if (f.camera_motion) {
+    for (int i = 0; i < N; ++i) {
+      const float t = s.t[i];
+      const glm::vec3 d = s.dir.at(i);
+      s.p_off.set(i, (s.eye.at(i) + t * d) + s.ng.at(i) * eps);
+      s.depth[i] = t * glm::dot(d, s.forward.at(i));
+    }
+  }
   // The ground: lit from above, sky-occluded only where it is visible. Its lanes overwrite what
   // the vector pass computed for them, in a scalar pass that packets without ground skip.
   const glm::vec3 up(0.0f, 1.0f, 0.0f);
@@ -225,7 +253,8 @@ template <int N>
   for (int i = 0; i < N; ++i) any_ground |= s.kind[i] == SampleKind::ground;
   for (int i = 0; any_ground && i < N; ++i) {
     if (s.kind[i] != SampleKind::ground) continue;
-    s.p_off.set(i, (f.eye + s.t[i] * s.dir.at(i)) + up * f.eps);
+    const glm::vec3 ground_eye = f.camera_motion ? s.eye.at(i) : f.eye;
+    s.p_off.set(i, (ground_eye + s.t[i] * s.dir.at(i)) + up * f.eps);
     s.ng.set(i, up);
     s.ns.set(i, up);
     s.key_lit[i] = kd.y > 0.0f && key_on;

@@ -52,9 +52,9 @@ class ScopedOcclusionKeys {
 };
 
 // `key` drives the pass-or-block choices at partly transparent surfaces (one random number per
-// ray and surface, see transparent_occlusion_filter).
+// ray and surface, see transparent_occlusion_filter). `time`: the camera ray's (render/renderer.h).
 bool occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir, float tfar,
-               uint32_t key) {
+               uint32_t key, float time) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   // Opaque scenes skip the hand-over entirely (no filter would read it).
@@ -67,7 +67,7 @@ bool occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir
   ray.dir_x = dir.x;
   ray.dir_y = dir.y;
   ray.dir_z = dir.z;
-  ray.time = 0.0f;
+  ray.time = time;
   ray.tfar = tfar;
   ray.mask = 0xffffffffu;
   ray.id = 0;
@@ -165,6 +165,11 @@ class OcclusionPacket {
     count_ = count;
   }
   void set_key(int lane, uint32_t key) { keys_[lane] = key; }
+  // Motion blur: every lane's ray time (its camera ray's), kept until the next call (Embree writes
+  // no ray's time, and clear() and fill() leave it).
+  void set_times(const float* time) {
+    for (int lane = 0; lane < N; ++lane) ray_.time[lane] = time[lane];
+  }
   int count() const { return count_; }
   // Traces the lanes given a ray since the last clear() or fill().
   void trace(const FrameContext& f) {
@@ -174,7 +179,7 @@ class OcclusionPacket {
         if (!valid_[lane]) continue;
         if (occluded1(f, glm::vec3(ray_.org_x[lane], ray_.org_y[lane], ray_.org_z[lane]),
                       glm::vec3(ray_.dir_x[lane], ray_.dir_y[lane], ray_.dir_z[lane]),
-                      ray_.tfar[lane], keys_[lane])) {
+                      ray_.tfar[lane], keys_[lane], ray_.time[lane])) {
           ray_.tfar[lane] = -kInf;  // as Embree marks an occluded ray
         }
       }

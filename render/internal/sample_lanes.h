@@ -56,6 +56,11 @@ struct Vec3Array {
 // Flags are 0 or 1 in 32-bit integers.
 template <int N>
 struct SampleLanes {
+  // Set per lane with the camera ray, before resolve_camera_ray: its time (0 without motion),
+  // and, with camera motion only (FrameContext::camera_motion), its camera's eye and forward
+  // axis (else the frame's, f.eye and f.forward, hold for every lane).
+  alignas(64) float time[N];
+  Vec3Array<N> eye, forward;
   // Set per lane by resolve_camera_ray.
   SampleKind kind[N];
   Vec3Array<N> dir;        // the camera ray, unit length

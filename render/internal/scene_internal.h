@@ -10,6 +10,7 @@
 #error "render/internal/ headers are private to render/: include render/scene.h instead"
 #endif
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <unordered_map>
@@ -17,6 +18,7 @@
 
 #include <embree3/rtcore.h>
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include "render/device.h"
 #include "render/mesh.h"
@@ -72,8 +74,28 @@ struct InstanceRecord {
   bool visible = true;
   bool transform_dirty = true;
   bool pose_dirty = true;
-  // Rigid: the instance transform. Skinned: applied to vertices without weights.
+  // Rigid: the instance transform. Skinned: applied to vertices without weights. With motion,
+  // that of time step 0.
   glm::mat4 world_from_object{1.0f};
+  // Motion blur: the transform of every time step (render/scene.h), N >= 2; empty when the
+  // instance has one step (world_from_object). Steps that are all the same matrix are kept as
+  // one: an instance that stands still is traced as a static one.
+  std::vector<glm::mat4> world_from_object_steps;
+  // Rigid motion, per step of world_from_object_steps: the rotation and the upper-triangular
+  // scale/shear of its quaternion decomposition (scene.cpp), which Embree interpolates; the
+  // shading interpolates them the same way for the normals (normals_at).
+  struct MotionKey {
+    glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+    glm::mat3 scale_shear{1.0f};
+  };
+  std::vector<MotionKey> motion_keys;
+  // The time steps of the instance's Embree geometry as last set (rigid: the instance's; skinned:
+  // the posed mesh's): 1 until motion comes.
+  unsigned embree_steps = 1;
+  // At the last commit: the instance's number of time steps (rigid: of its transform; skinned:
+  // of its posed vertices, whose normals posed_normals then holds step after step). Read by the
+  // shading, which interpolates the normals at each ray's time when it is above 1.
+  unsigned steps = 1;
   // Inverse transpose of the linear part, for the mesh's normals (identity for skinned
   // instances, whose posed data is already in world space).
   glm::mat3 world_from_object_normals{1.0f};
@@ -84,10 +106,38 @@ struct InstanceRecord {
   // Skinned only.
   RTCScene skin_scene = nullptr;
   RTCGeometry skin_geometry = nullptr;
+  // bone_steps x bones matrices, step-major (set_motion_bone_matrices).
   std::vector<glm::mat4> world_from_bone;
-  std::vector<glm::vec3> posed_normals;  // world space, empty when the mesh has no normals
+  unsigned bone_steps = 1;
+  // World space, `steps` x vertices (step-major), empty when the mesh has no normals.
+  std::vector<glm::vec3> posed_normals;
   Box posed_bounds;
 };
+
+// Where ray time `time` in [0, 1] falls among `steps` (>= 2) evenly spaced time steps: the segment
+// [k, k + 1] and the fraction of the way through it, as Embree's timeSegment computes them.
+struct TimeSegment {
+  unsigned k;
+  float fraction;
+};
+inline TimeSegment time_segment(float time, unsigned steps) {
+  const float scaled = time * static_cast<float>(steps - 1);
+  const float k = std::fmin(std::floor(scaled), static_cast<float>(steps - 2));
+  const float clamped = std::fmax(k, 0.0f);
+  return TimeSegment{static_cast<unsigned>(clamped), scaled - clamped};
+}
+
+// A rigid moving instance's normal matrix (the inverse transpose of its linear part) at ray time
+// `time`, for an instance of more than one step: its rotation slerped and its scale/shear lerped
+// between the two neighbouring steps, as Embree moves the instance.
+inline glm::mat3 normals_at(const InstanceRecord& inst, float time) {
+  const TimeSegment seg = time_segment(time, static_cast<unsigned>(inst.motion_keys.size()));
+  const InstanceRecord::MotionKey& a = inst.motion_keys[seg.k];
+  const InstanceRecord::MotionKey& b = inst.motion_keys[seg.k + 1];
+  const glm::mat3 rotation = glm::mat3_cast(glm::slerp(a.rotation, b.rotation, seg.fraction));
+  const glm::mat3 scale_shear = a.scale_shear + (b.scale_shear - a.scale_shear) * seg.fraction;
+  return rotation * glm::transpose(glm::inverse(scale_shear));
+}
 
 // Opacity of a mesh's surface at barycentrics (u, v) of triangle `prim`: diffuse.a x texture
 // alpha x vertex-colour alpha where its material blends, else 1 (render/mesh.h). Defined in
@@ -112,6 +162,8 @@ struct SceneData {
   std::unordered_map<std::string, std::shared_ptr<const Texture>> textures;
   bool committed = false;
   Box world_bounds;
+  // Some visible instance has more than one time step at the last commit.
+  bool has_motion = false;
 
   ~SceneData();
 };

@@ -15,10 +15,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include <embree3/rtcore.h>
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include "render/cryptomatte.h"
 #include "render/framebuffer.h"
@@ -32,7 +34,23 @@ constexpr int kMaxTile = 32;
 
 // Sampling dimensions; each gets its own stratification key per pixel.
 constexpr uint32_t kDimPixel = 1, kDimKeyLight = 2, kDimOcclusion = 3, kDimOpacity = 4,
-                   kDimShadowOpacity = 5, kDimOcclusionOpacity = 6;
+                   kDimShadowOpacity = 5, kDimOcclusionOpacity = 6, kDimTime = 7;
+
+// One camera time step of a camera-blurred render: the eye, the orientation (world_from_camera's
+// rotation) and the field of view, interpolated per sample
+// (camera_at, camera_rays.h).
+struct CameraStep {
+  glm::vec3 eye;
+  glm::quat orientation;
+  float vertical_fov_deg;
+};
+
+// The camera of one sample: the frame's (FrameContext) or, with camera motion, the one at the
+// sample's time.
+struct CameraView {
+  glm::vec3 eye, right, up, forward;
+  float tan_x, tan_y;
+};
 
 // Per-render constants shared read-only by all tiles.
 struct FrameContext {
@@ -56,6 +74,16 @@ struct FrameContext {
   bool see_through = false;
   float eps = 1e-4f;
   bool aovs = false;
+  // Motion blur: something has more than one time step (the scene or the cameras), so each
+  // sample draws its ray time, time_open + time_span * u (kDimTime). Else every ray is at time 0
+  // and nothing of it is computed.
+  bool motion = false;
+  float time_open = 0.0f, time_span = 0.0f;
+  // Camera motion: more than one camera step; each sample then sees through camera_at(time), and
+  // eye/right/up/forward/tan_x/tan_y above are step 0's (unused by the samples).
+  bool camera_motion = false;
+  std::vector<CameraStep> cameras;
+  float aspect = 1.0f;  // width / height
 };
 
 struct Counters {
@@ -96,6 +124,25 @@ inline void orthonormal_basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
   const float c = n.x * n.y * a;
   t = glm::vec3(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x);
   b = glm::vec3(c, sign + n.y * n.y * a, -n.y);
+}
+
+// The camera a sample at ray time `time` sees through, with camera motion (f.camera_motion):
+// between its two neighbouring camera steps, the eye moved linearly, the orientation by slerp and
+// the field of view linearly.
+inline CameraView camera_at(const FrameContext& f, float time) {
+  const TimeSegment seg = time_segment(time, static_cast<unsigned>(f.cameras.size()));
+  const CameraStep& a = f.cameras[seg.k];
+  const CameraStep& b = f.cameras[seg.k + 1];
+  CameraView v;
+  v.eye = a.eye + (b.eye - a.eye) * seg.fraction;
+  const glm::mat3 basis = glm::mat3_cast(glm::slerp(a.orientation, b.orientation, seg.fraction));
+  v.right = basis[0];
+  v.up = basis[1];
+  v.forward = basis[2];
+  const float fov = a.vertical_fov_deg + (b.vertical_fov_deg - a.vertical_fov_deg) * seg.fraction;
+  v.tan_y = std::tan(fov * (std::numbers::pi_v<float> / 180.0f) * 0.5f);
+  v.tan_x = v.tan_y * f.aspect;
+  return v;
 }
 
 }  // namespace

@@ -986,14 +986,13 @@ TEST(RendererDeterminism, PacketLanesMatchSingleRaysInEveryShadingTerm) {
   glowing.materials[0].emissive = glm::vec3(0.1f, 0.0f, 0.05f);
   const MeshId sphere = *scene.add_mesh(shiny);
   const MeshId cube = *scene.add_mesh(glowing);
-  ASSERT_TRUE(
-      scene.add_instance(sphere, glm::translate(glm::mat4(1.0f), glm::vec3(-0.6f, 0, 0)), 1)
-          .has_value());
+  ASSERT_TRUE(scene.add_instance(sphere, glm::translate(glm::mat4(1.0f), glm::vec3(-0.6f, 0, 0)), 1)
+                  .has_value());
   ASSERT_TRUE(
       scene
           .add_instance(cube,
-                        glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0.6f, 0, 0.3f)),
-                                    0.7f, glm::vec3(1, 1, 0)),
+                        glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0.6f, 0, 0.3f)), 0.7f,
+                                    glm::vec3(1, 1, 0)),
                         2)
           .has_value());
   ASSERT_TRUE(scene.commit().has_value());
@@ -1068,6 +1067,351 @@ TEST(RendererDebugging, NonFinitePixelsAreCountedAndLocated) {
   EXPECT_GT(expected, 4u);
   EXPECT_EQ(bad->nonfinite_pixels, expected);
   EXPECT_EQ(bad->first_nonfinite, first);
+}
+
+// --- Motion blur ------------------------------------------------------------------------------
+//
+// The camera of these tests sits at distance 1 from the z = 0 plane with tan(fov / 2) = 1/2: the
+// plane's visible height is exactly 1, so one pixel is 1 / height world units there.
+//
+//   time   0 ..................... 1        (the steps span the shutter interval)
+//   step   0                       N - 1
+//   edge   E0 ------ ramp -------> E0 + W   (pixels, W = v * s)
+
+constexpr float kUnitFov = 53.130102f;  // 2 atan(1/2) in degrees
+
+Camera unit_camera() {
+  return front_camera(1.0f, kUnitFov);
+}
+
+glm::mat4 translation(float x, float y = 0.0f) {
+  return glm::translate(glm::mat4(1.0f), glm::vec3(x, y, 0.0f));
+}
+
+// A scene of one moving instance of `mesh` with the given steps.
+Scene moving_scene(const MeshData& mesh, const std::vector<glm::mat4>& steps) {
+  Scene scene = scene_with_mesh(mesh, steps[0]);
+  EXPECT_TRUE(scene.set_motion_transforms(0, steps).has_value());
+  EXPECT_TRUE(scene.commit().has_value());
+  return scene;
+}
+
+bool same_pixels(const Framebuffer& a, const Framebuffer& b) {
+  return a.rgba.size() == b.rgba.size() &&
+         std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(glm::vec4)) == 0;
+}
+
+// Columns' alpha of a 64 x 16 image of a quad whose left edge moves from E0 = 20 to 36 pixels over
+// the shutter (v = 32 pixels a frame, shutter s = 0.5: W = 16 pixels). The box-filtered ramp is
+// exact: 0 left of E0, 1 right of E0 + W, and (x + 0.5 - E0) / W for the pixel at column x in
+// between (a linear ramp convolved with a one-pixel box is linear wherever the box is inside it).
+// Stratified times keep each pixel within 1/spp of it, plus the share of the sub-pixel jitter,
+// which is independent of the time: at most half a pixel of edge, 1/(2 W) in coverage.
+TEST(RendererMotionBlur, TranslatingEdgeRampIsVsWideAndLinear) {
+  constexpr int kW = 64, kH = 16, kSpp = 64;
+  constexpr float kE0 = 20.0f, kRamp = 16.0f, kPixel = 1.0f / kH;
+  // A quad 4 wide whose left edge sits at image x = E0: world x = E0 / 16 - 2.
+  const float left = kE0 * kPixel - 2.0f;
+  Scene named = moving_scene(test::quad(2.0f),
+                             {translation(left + 2.0f), translation(left + 2.0f + kRamp * kPixel)});
+  RenderSettings s = plain_settings(kW, kH, kSpp);
+  s.aov_cryptomatte = true;
+  ASSERT_TRUE(named.set_cryptomatte_id(0, 0x3f800000u).has_value());
+  const Framebuffer fb = test::render_or_die(named, unit_camera(), s);
+  const float tolerance = 1.0f / kSpp + 0.5f / kRamp;
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 0; x < kW; ++x) {
+      const float a = at(fb, x, y).a;
+      if (x + 1 <= kE0) {
+        EXPECT_EQ(a, 0.0f) << x << "," << y;
+      } else if (x >= kE0 + kRamp) {
+        EXPECT_EQ(a, 1.0f) << x << "," << y;
+      } else {
+        EXPECT_NEAR(a, (x + 0.5f - kE0) / kRamp, tolerance) << x << "," << y;
+      }
+      // Cryptomatte coverage blurs with the colour: the same samples end on the quad.
+      const CryptomattePixel& matte = fb.cryptomatte.pixels[static_cast<size_t>(y) * kW + x];
+      EXPECT_FLOAT_EQ(matte.ranks[0].coverage, a) << x << "," << y;
+    }
+  }
+  // Averaged down the column, the per-pixel noise goes and the line is within 1/spp.
+  for (int x = static_cast<int>(kE0); x < kE0 + kRamp; ++x) {
+    double sum = 0.0;
+    for (int y = 0; y < kH; ++y) sum += at(fb, x, y).a;
+    EXPECT_NEAR(sum / kH, (x + 0.5f - kE0) / kRamp, 1.0f / kSpp) << x;
+  }
+  // The shutter's time range picks the part of the steps the rays see: [0.5, 0.5] is the edge
+  // standing still at E0 + W / 2 = 28, sharp.
+  s.shutter_open = s.shutter_close = 0.5f;
+  const Framebuffer still = test::render_or_die(named, unit_camera(), s);
+  EXPECT_EQ(at(still, 27, 8).a, 0.0f);
+  EXPECT_EQ(at(still, 28, 8).a, 1.0f);
+}
+
+// A mesh of two small squares at (+-R, 0) turning a quarter turn about their common centre
+// between two time steps (the worst case for chords): each square's centre moves along the arc
+// from (R, 0) to (0, R). Quaternion motion covers the arc's midpoint (R, R) / sqrt 2; the chord's
+// midpoint (R, R) / 2, which interpolated matrices would sweep through, stays empty.
+//
+//        (0,R) .
+//              |  `.  arc: covered
+//              |  .  `
+//              |    chord: empty
+//              +-------- (R,0)
+TEST(RendererMotionBlur, RotationBlursAlongTheArcNotTheChord) {
+  constexpr float kR = 0.35f, kHalf = 0.04f;
+  MeshData blades = test::quad(kHalf);
+  MeshData other = test::quad(kHalf);
+  for (glm::vec3& p : blades.positions) p.x += kR;
+  for (glm::vec3& p : other.positions) p.x -= kR;
+  const uint32_t base = static_cast<uint32_t>(blades.positions.size());
+  blades.positions.insert(blades.positions.end(), other.positions.begin(), other.positions.end());
+  blades.normals.insert(blades.normals.end(), other.normals.begin(), other.normals.end());
+  blades.uvs.insert(blades.uvs.end(), other.uvs.begin(), other.uvs.end());
+  for (const glm::uvec3& t : other.triangles) blades.triangles.push_back(t + glm::uvec3(base));
+  const glm::mat4 quarter =
+      glm::rotate(glm::mat4(1.0f), std::numbers::pi_v<float> / 2.0f, glm::vec3(0.0f, 0.0f, 1.0f));
+  const Scene scene = moving_scene(blades, {glm::mat4(1.0f), quarter});
+  constexpr int kSize = 32;
+  const Framebuffer fb =
+      test::render_or_die(scene, unit_camera(), plain_settings(kSize, kSize, 64));
+  // World (x, y) on the z = 0 plane to its pixel (y grows down).
+  const auto pixel = [&](float x, float y) {
+    return glm::ivec2(static_cast<int>((x + 0.5f) * kSize), static_cast<int>((0.5f - y) * kSize));
+  };
+  const float m = kR / std::numbers::sqrt2_v<float>;
+  for (const float sign : {1.0f, -1.0f}) {
+    const glm::ivec2 arc = pixel(sign * m, sign * m);
+    const glm::ivec2 chord = pixel(sign * kR / 2, sign * kR / 2);
+    EXPECT_GT(at(fb, arc.x, arc.y).a, 0.05f) << "arc midpoint " << arc.x << "," << arc.y;
+    EXPECT_EQ(at(fb, chord.x, chord.y).a, 0.0f) << "chord midpoint " << chord.x << "," << chord.y;
+  }
+  // Both squares together always cover 2 (2 kHalf)^2 world units: the blur moves coverage, it
+  // does not shrink the squares (interpolated matrices would, by up to half at the midpoint).
+  const double area = 2.0 * (2.0 * kHalf * kSize) * (2.0 * kHalf * kSize);
+  EXPECT_NEAR(test::coverage(fb), area, 0.03 * area);
+}
+
+// The decomposition behind quaternion motion reproduces each step's matrix, mirrors, scales and
+// shears included: at ray time 0 and 1 a moving instance renders as a static one placed by the
+// first and last matrix (up to rounding at a few edge pixels).
+TEST(RendererMotionBlur, StepsEndsRenderTheirMatrices) {
+  const glm::mat4 first =
+      glm::scale(glm::rotate(translation(0.1f, -0.05f), 0.4f, glm::vec3(0.3f, 1.0f, 0.2f)),
+                 glm::vec3(-0.2f, 0.25f, 0.3f));
+  glm::mat4 last = glm::rotate(translation(-0.1f, 0.05f), 2.0f, glm::vec3(1.0f, 0.1f, 0.0f)) *
+                   glm::scale(glm::mat4(1.0f), glm::vec3(0.15f, 0.3f, -0.2f));
+  last[1][0] = 0.12f;  // a shear
+  const MeshData shape = test::l_shape();
+  const Scene moving = moving_scene(shape, {first, last});
+  RenderSettings s = plain_settings(48, 48, 1);
+  for (const float time : {0.0f, 1.0f}) {
+    s.shutter_open = s.shutter_close = time;
+    const Scene still = scene_with_mesh(shape, time == 0.0f ? first : last);
+    const test::Difference d = test::compare(test::render_or_die(moving, unit_camera(), s),
+                                             test::render_or_die(still, unit_camera(), s), 0.02f);
+    EXPECT_LE(d.pixels_over, 6) << "time " << time << ", max error " << d.max_error;
+  }
+}
+
+// A static scene renders the image it always did, whatever the shutter; so does a scene given
+// one step, or N equal steps, through the motion calls, and one that moved and stands still again.
+TEST(RendererMotionBlur, StaticScenesAreTheStaticImageBitForBit) {
+  const glm::mat4 place = glm::rotate(translation(0.05f), 0.5f, glm::vec3(0.2f, 1.0f, 0.1f)) *
+                          glm::scale(glm::mat4(1.0f), glm::vec3(0.25f));
+  const MeshData shape = test::l_shape();
+  RenderSettings s = plain_settings(40, 24, 4);
+  s.lighting.sky = glm::vec3(0.3f);
+  s.lighting.ao_samples = 2;
+  s.aov_depth = s.aov_normal = s.aov_id = true;
+  const Scene reference_scene = scene_with_mesh(shape, place);
+  const Framebuffer reference = test::render_or_die(reference_scene, unit_camera(), s);
+  Scene scene = scene_with_mesh(shape, place);
+  ASSERT_TRUE(scene.set_motion_transforms(0, std::vector<glm::mat4>{place, place, place}));
+  ASSERT_TRUE(scene.commit().has_value());
+  for (const glm::vec2 shutter : {glm::vec2(0, 1), glm::vec2(0, 0), glm::vec2(0.3f, 0.9f)}) {
+    RenderSettings t = s;
+    t.shutter_open = shutter.x;
+    t.shutter_close = shutter.y;
+    const Framebuffer fb = test::render_or_die(scene, unit_camera(), t);
+    EXPECT_TRUE(same_pixels(fb, reference)) << shutter.x << " " << shutter.y;
+    EXPECT_EQ(fb.depth, reference.depth);
+  }
+  // Moved, then one step again: the Embree instance goes back to its static transform.
+  ASSERT_TRUE(scene.set_motion_transforms(0, std::vector<glm::mat4>{place, translation(0.2f)}));
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_FALSE(same_pixels(test::render_or_die(scene, unit_camera(), s), reference));
+  ASSERT_TRUE(scene.set_transform(0, place).has_value());
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_TRUE(same_pixels(test::render_or_die(scene, unit_camera(), s), reference));
+  // One camera in a span is the single-camera render.
+  Framebuffer spanned;
+  const Camera camera = unit_camera();
+  ASSERT_TRUE(render(scene, std::span<const Camera>(&camera, 1), s, 0, spanned).has_value());
+  EXPECT_TRUE(same_pixels(spanned, reference));
+}
+
+// A pixel is a function of (scene, cameras, settings, pixel, sample) with motion too: the thread
+// count and the tile size change nothing, trace_pixel re-traces the single-ray path's samples
+// with their times, and each pixel's times are stratified over the shutter.
+TEST(RendererMotionBlur, DeterministicForAnyThreadsAndTiles) {
+  const MeshData shape = test::l_shape();
+  const glm::mat4 base = glm::scale(glm::mat4(1.0f), glm::vec3(0.2f));
+  Scene scene = moving_scene(
+      shape, {base, glm::rotate(translation(0.1f), 0.6f, glm::vec3(0, 1, 0)) * base,
+              glm::rotate(translation(0.15f, 0.05f), 1.2f, glm::vec3(0, 1, 0)) * base});
+  RenderSettings s = plain_settings(37, 21, 8);
+  s.lighting.sky = glm::vec3(0.3f);
+  s.lighting.ao_samples = 1;
+  s.aov_cryptomatte = true;
+  ASSERT_TRUE(scene.set_cryptomatte_id(0, 0x3f800000u).has_value());
+  Camera moved = unit_camera();
+  moved.from.x += 0.1f;
+  moved.to.x += 0.05f;
+  const std::vector<Camera> cameras{unit_camera(), moved};
+  const auto render_with = [&](int threads, int tile, PacketMode packets) {
+    RenderSettings t = s;
+    t.threads = threads;
+    t.tile_size = tile;
+    t.packets = packets;
+    Framebuffer fb;
+    EXPECT_TRUE(render(scene, cameras, t, 3, fb).has_value());
+    return fb;
+  };
+  const Framebuffer one = render_with(1, 16, PacketMode::automatic);
+  const Framebuffer two = render_with(2, 8, PacketMode::automatic);
+  EXPECT_TRUE(same_pixels(one, two));
+  ASSERT_EQ(one.cryptomatte.pixels.size(), two.cryptomatte.pixels.size());
+  EXPECT_EQ(std::memcmp(one.cryptomatte.pixels.data(), two.cryptomatte.pixels.data(),
+                        one.cryptomatte.pixels.size() * sizeof(CryptomattePixel)),
+            0);
+  const Framebuffer single = render_with(2, 32, PacketMode::single);
+  for (const glm::ivec2 px : {glm::ivec2(18, 10), glm::ivec2(3, 4), glm::ivec2(25, 12)}) {
+    Expected<std::vector<SampleTrace>> samples = trace_pixel(scene, cameras, s, 3, px.x, px.y);
+    ASSERT_TRUE(samples.has_value()) << samples.error().message;
+    glm::vec4 sum(0.0f);
+    std::vector<int> strata(s.spp, 0);
+    for (const SampleTrace& t : *samples) {
+      sum += t.rgba;
+      ASSERT_GE(t.time, 0.0f);
+      ASSERT_LT(t.time, 1.0f);
+      ++strata[static_cast<int>(t.time * s.spp)];
+    }
+    EXPECT_EQ(sum * (1.0f / s.spp), at(single, px.x, px.y));
+    EXPECT_EQ(strata, std::vector<int>(s.spp, 1)) << "one time in each stratum";
+  }
+}
+
+// The key light's shadow ray takes its camera ray's time: a strip moving in front of a wall casts
+// a blurred shadow. The wall pixel below is in the strip's shadow at time 0 only (times up to
+// about 0.1), so about 90 % of its samples are lit; shadow rays traced at time 0 would leave it
+// black.
+//
+//   light (-1, 0, -1)   strip at z = 0, x in [0.3 t, 0.3 t + 0.1]   wall at z = 1
+//   shadow on the wall: x in [1 + 0.3 t, 1.1 + 0.3 t]
+TEST(RendererMotionBlur, ShadowRaysTakeTheCameraRaysTime) {
+  Expected<Scene> made = Scene::create(test::shared_device());
+  ASSERT_TRUE(made.has_value());
+  Scene scene = std::move(made).value();
+  const MeshId wall_mesh = *scene.add_mesh(test::quad(4.0f));
+  ASSERT_TRUE(
+      scene.add_instance(wall_mesh, glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, 1)), 1));
+  MeshData strip = test::quad(0.5f);
+  for (glm::vec3& p : strip.positions) p = glm::vec3((p.x + 0.5f) * 0.1f, p.y * 4.0f, p.z);
+  const MeshId strip_mesh = *scene.add_mesh(strip);
+  const InstanceId moving = *scene.add_instance(strip_mesh, glm::mat4(1.0f), 2);
+  ASSERT_TRUE(scene.set_motion_transforms(
+      moving, std::vector<glm::mat4>{glm::mat4(1.0f), translation(0.3f)}));
+  ASSERT_TRUE(scene.commit().has_value());
+  RenderSettings s = plain_settings(64, 32, 64);
+  s.lighting.key.direction_to_light = glm::vec3(-1.0f, 0.0f, -1.0f);
+  const Framebuffer fb = test::render_or_die(scene, unit_camera(), s);
+  // Pixel 48's centre is image x 0.516 of the half width: wall x 1.031, shadowed while
+  // 0.3 t <= 0.031 + ... i.e. for t below about 0.1. Pixel 60 is never in the shadow.
+  const float lit = at(fb, 60, 16).r;
+  ASSERT_GT(lit, 0.1f);
+  const float ratio = at(fb, 48, 16).r / lit;
+  EXPECT_GT(ratio, 0.75f);
+  EXPECT_LT(ratio, 0.98f);
+  EXPECT_EQ(at(fb, 48, 16).a, 1.0f);  // the wall, not the strip
+}
+
+// A skinned mesh blurs by its posed vertex buffers: a quad whose one bone moves it by W pixels
+// gives the rigid instance's ramp (the same steps, traced through vertex interpolation instead of
+// an instance transform).
+TEST(RendererMotionBlur, DeformingMeshesBlurLikeRigidOnes) {
+  constexpr float kPixel = 1.0f / 16;
+  MeshData skinned = test::quad(2.0f);
+  Skin skin;
+  skin.bone_from_mesh = {glm::mat4(1.0f)};
+  skin.influence_begin.push_back(0);
+  for (size_t v = 0; v < skinned.positions.size(); ++v) {
+    skin.influences.push_back({0, 1.0f});
+    skin.influence_begin.push_back(static_cast<uint32_t>(skin.influences.size()));
+  }
+  skinned.skin = skin;
+  const std::vector<glm::mat4> steps{translation(20 * kPixel), translation(36 * kPixel)};
+  Expected<Scene> made = Scene::create(test::shared_device());
+  ASSERT_TRUE(made.has_value());
+  Scene scene = std::move(made).value();
+  const InstanceId inst = *scene.add_skinned_instance(*scene.add_mesh(skinned), 1);
+  ASSERT_TRUE(scene.set_motion_bone_matrices(inst, steps).has_value());
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_TRUE(scene.has_motion());
+  const Scene rigid = moving_scene(test::quad(2.0f), steps);
+  const RenderSettings s = plain_settings(64, 16, 16);
+  const test::Difference d = test::compare(test::render_or_die(scene, unit_camera(), s),
+                                           test::render_or_die(rigid, unit_camera(), s), 1e-3f);
+  EXPECT_LE(d.pixels_over, 4) << d.max_error;
+  // Back to one step: sharp again.
+  ASSERT_TRUE(scene.set_bone_matrices(inst, std::vector<glm::mat4>{steps[0]}).has_value());
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_FALSE(scene.has_motion());
+  const Framebuffer sharp = test::render_or_die(scene, unit_camera(), s);
+  EXPECT_EQ(at(sharp, 19, 8).a, 0.0f);
+  EXPECT_EQ(at(sharp, 20, 8).a, 1.0f);
+}
+
+// The camera blurs too: a camera sliding W pixels left over the shutter shows a static edge as the
+// ramp of an edge sliding right; cameras out of range are refused by name.
+TEST(RendererMotionBlur, CameraStepsBlurTheView) {
+  constexpr float kPixel = 1.0f / 16;
+  const Scene scene = scene_with_mesh(test::quad(2.0f), translation(20 * kPixel));
+  Camera start = unit_camera(), end = unit_camera();
+  end.from.x -= 16 * kPixel;
+  end.to.x -= 16 * kPixel;
+  const RenderSettings s = plain_settings(64, 16, 64);
+  Framebuffer fb;
+  ASSERT_TRUE(render(scene, std::vector<Camera>{start, end}, s, 0, fb).has_value());
+  // The edge at pixel 20 seen from the start, 36 from the end.
+  for (int y = 0; y < 16; ++y) {
+    EXPECT_EQ(at(fb, 19, y).a, 0.0f);
+    EXPECT_EQ(at(fb, 36, y).a, 1.0f);
+    EXPECT_NEAR(at(fb, 28, y).a, 8.5f / 16, 1.0f / 64 + 0.5f / 16);
+  }
+  const auto message = [&](const std::vector<Camera>& cameras) {
+    Framebuffer out;
+    Expected<RenderStats> r = render(scene, cameras, s, 0, out);
+    return r.has_value() ? std::string("(accepted)") : r.error().message;
+  };
+  EXPECT_EQ(message({}), "render: 0 camera time steps, outside [1, 129]");
+  Camera bad = start;
+  bad.to = bad.from;
+  EXPECT_EQ(message({start, bad}), "camera time step 1: camera: from and to are the same point");
+}
+
+TEST(RendererMotionBlur, RejectsABadShutter) {
+  RenderSettings s = plain_settings(8, 8, 1);
+  s.shutter_open = -0.1f;
+  EXPECT_EQ(validate_settings(s).error().message,
+            "settings.shutter_open: -0.100000 is outside [0, 1]");
+  s.shutter_open = 0.6f;
+  s.shutter_close = 0.5f;
+  EXPECT_EQ(validate_settings(s).error().message,
+            "settings.shutter_close: 0.500000 is outside [shutter_open, 1] (shutter_open "
+            "0.600000)");
+  s.shutter_close = NAN;
+  EXPECT_FALSE(validate_settings(s).has_value());
 }
 
 }  // namespace

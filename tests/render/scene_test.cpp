@@ -363,5 +363,101 @@ TEST(ScenePlacement, FixedInstancesMoveAndHideWhenAsked) {
   EXPECT_NEAR(centre_x(), 47.0 - at_left, 0.5);
 }
 
+// --- Motion blur: time steps (render/scene.h) ---------------------------------------------------
+
+// Every way to hand motion in wrongly, each named: the step count, a bad step, a fixed instance
+// that moves, bone matrices that are no whole number of steps, and a skinned instance whose
+// transforms and bones disagree on the step count (refused by commit, which then changes nothing).
+TEST(SceneMotion, RejectsBadTimeSteps) {
+  Scene scene = empty_scene();
+  const MeshId quad = *scene.add_mesh(test::quad(0.5f));
+  const InstanceId moving = *scene.add_instance(quad, glm::mat4(1.0f), 1);
+  const InstanceId fixed = *scene.add_instance(quad, glm::mat4(1.0f), 2, Placement::fixed);
+  const glm::mat4 a(1.0f), b = glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0));
+  const auto message = [](const Expected<void>& e) {
+    return e.has_value() ? std::string("(accepted)") : e.error().message;
+  };
+  EXPECT_EQ(message(scene.set_motion_transforms(moving, {})),
+            "set transform: instance 0 got 0 time steps, outside [1, 129]");
+  const std::vector<glm::mat4> too_many(kMaxMotionSteps + 1, a);
+  EXPECT_EQ(message(scene.set_motion_transforms(moving, too_many)),
+            "set transform: instance 0 got 130 time steps, outside [1, 129]");
+  EXPECT_EQ(message(scene.set_motion_transforms(9, std::vector<glm::mat4>{a, b})),
+            "set transform: unknown instance 9");
+  glm::mat4 not_affine = b;
+  not_affine[0][3] = 1.0f;
+  EXPECT_EQ(message(scene.set_motion_transforms(moving, std::vector<glm::mat4>{a, not_affine})),
+            "instance 0 time step 1 world_from_object: matrix is not affine (bottom row must be 0 "
+            "0 0 1)");
+  EXPECT_EQ(message(scene.set_motion_transforms(fixed, std::vector<glm::mat4>{a, b})),
+            "set transform: instance 1 is fixed (Placement::fixed) and cannot move within a frame; "
+            "add it as Placement::moving");
+  // A fixed instance given the same matrix at every step does not move: accepted.
+  EXPECT_TRUE(scene.set_motion_transforms(fixed, std::vector<glm::mat4>{b, b, b}).has_value());
+  EXPECT_EQ(message(scene.set_motion_bone_matrices(moving, std::vector<glm::mat4>{a})),
+            "set bones: instance 0 is not skinned");
+
+  const MeshId tube = *scene.add_mesh(skinned_tube());
+  const InstanceId skinned = *scene.add_skinned_instance(tube, 3);
+  EXPECT_EQ(message(scene.set_motion_bone_matrices(skinned, std::vector<glm::mat4>{a, a, a})),
+            "set bones: instance 2 has 2 bones, got 3 matrices, not a whole number of time steps "
+            "in [1, 129]");
+  glm::mat4 bad_bone = a;
+  bad_bone[3][0] = NAN;
+  EXPECT_EQ(
+      message(scene.set_motion_bone_matrices(skinned, std::vector<glm::mat4>{a, a, a, bad_bone})),
+      "set bones: time step 1 bone 1 matrix has a non-finite element");
+  std::vector<glm::mat4> three_steps;
+  for (float angle : {0.0f, 0.3f, 0.6f}) {
+    for (const glm::mat4& m : bent_pose(angle)) three_steps.push_back(m);
+  }
+  ASSERT_TRUE(scene.set_motion_bone_matrices(skinned, three_steps).has_value());
+  ASSERT_TRUE(scene.set_motion_transforms(skinned, std::vector<glm::mat4>{a, b}).has_value());
+  EXPECT_EQ(message(scene.commit()),
+            "commit: skinned instance 2 has 2 time steps of transforms but 3 of bone matrices");
+  EXPECT_FALSE(scene.committed());
+  // One transform for every step is fine with any number of bone steps.
+  ASSERT_TRUE(scene.set_transform(skinned, b).has_value());
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_TRUE(scene.has_motion());
+}
+
+// has_motion and the bounds follow the steps: steps that are all one matrix are no motion, the
+// bounds cover every step, a hidden moving instance moves nothing, and a return to one step
+// is static again.
+TEST(SceneMotion, StepsDecideMotionAndBounds) {
+  Scene scene = empty_scene();
+  const MeshId quad = *scene.add_mesh(test::quad(0.5f));
+  const InstanceId inst = *scene.add_instance(quad, glm::mat4(1.0f), 1);
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_FALSE(scene.has_motion());
+  const glm::mat4 left = glm::translate(glm::mat4(1.0f), glm::vec3(-2, 0, 0));
+  const glm::mat4 right = glm::translate(glm::mat4(1.0f), glm::vec3(3, 0, 0));
+  ASSERT_TRUE(scene.set_motion_transforms(inst, std::vector<glm::mat4>{left, left, left}));
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_FALSE(scene.has_motion());
+  EXPECT_FLOAT_EQ(scene.world_bounds().lo.x, -2.5f);
+  EXPECT_FLOAT_EQ(scene.world_bounds().hi.x, -1.5f);
+  ASSERT_TRUE(
+      scene.set_motion_transforms(inst, std::vector<glm::mat4>{left, glm::mat4(1.0f), right}));
+  EXPECT_FALSE(scene.committed());
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_TRUE(scene.has_motion());
+  EXPECT_FLOAT_EQ(scene.world_bounds().lo.x, -2.5f);
+  EXPECT_FLOAT_EQ(scene.world_bounds().hi.x, 3.5f);
+  // The same steps again are no change.
+  ASSERT_TRUE(
+      scene.set_motion_transforms(inst, std::vector<glm::mat4>{left, glm::mat4(1.0f), right}));
+  EXPECT_TRUE(scene.committed());
+  ASSERT_TRUE(scene.set_visible(inst, false).has_value());
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_FALSE(scene.has_motion());
+  ASSERT_TRUE(scene.set_visible(inst, true).has_value());
+  ASSERT_TRUE(scene.set_transform(inst, right).has_value());
+  ASSERT_TRUE(scene.commit().has_value());
+  EXPECT_FALSE(scene.has_motion());
+  EXPECT_FLOAT_EQ(scene.world_bounds().lo.x, 2.5f);
+}
+
 }  // namespace
 }  // namespace xanim::render
