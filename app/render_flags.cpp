@@ -276,6 +276,36 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
                 "draw material, texture and vertex-colour alpha as transparency, as Direct3D 9 "
                 "does with D3DRS_ALPHABLENDENABLE on (default off, D3D9's default: opaque)");
 
+  // Motion blur (scenes/playback/shutter.h).
+  add_optional(sub, "--shutter", f.shutter,
+               "motion blur: the shutter stays open this fraction of the frame interval, 0 to 1 "
+               "(0 = off, frames are instants; 0.5 = a 180-degree shutter); the poses come from "
+               "clones of the controller, so callbacks, events and the timeline do not change")
+      ->check(CLI::Range(0.0, 1.0))
+      ->check(finite_validator())
+      ->default_str("0");
+  sub->add_option_function<std::string>(
+         "--shutter-position",
+         [&f](const std::string& v) {
+           f.shutter_position = *scenes::playback::parse_shutter_position(v);
+         },
+         "where the shutter interval lies around a frame's time: start, center or end")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            return scenes::playback::parse_shutter_position(v)
+                       ? std::string()
+                       : "'" + v + "' is not a shutter position: expected one of " +
+                             std::string(scenes::playback::kShutterPositionValues);
+          },
+          "POSITION"))
+      ->default_str("center");
+  add_optional(sub, "--motion-steps", f.motion_steps,
+               "poses per frame over the shutter interval (more for fast rotations)")
+      ->check(CLI::Range(2, kMaxMotionSteps))
+      ->default_str(std::to_string(scenes::playback::kDefaultMotionSteps));
+  add_bool_flag(sub, "--camera-blur", f.camera_blur,
+                "the turntable camera blurs too (default: only the subject's motion blurs)");
+
   CLI::Option* sheet = sub->add_option(
       "--contact-sheet", o.contact_sheet,
       "also write a PNG grid of frames spread over the range (--tiles), each labelled with its "

@@ -536,7 +536,8 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
   if (!r.expect(v, "render", Kind::object)) return false;
   if (!r.only_fields(
           v, "render",
-          {"size", "spp", "threads", "out", "aovs", "png", "preview", "ground", "alpha_blend"})) {
+          {"size", "spp", "threads", "out", "aovs", "png", "preview", "ground", "alpha_blend",
+           "shutter", "shutter_position", "motion_steps", "camera_blur"})) {
     return false;
   }
   RenderSpec& rs = spec.render;
@@ -577,7 +578,26 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
     }
     return true;
   };
-  if (!count("spp", rs.spp, 1, kMaxSpp) || !count("threads", rs.threads, 0, 1024)) return false;
+  if (!count("spp", rs.spp, 1, kMaxSpp) || !count("threads", rs.threads, 0, 1024) ||
+      !count("motion_steps", rs.motion_steps, 2, kMaxMotionSteps)) {
+    return false;
+  }
+  if (const auto* m = v.find("shutter")) {
+    double s = 0.0;
+    if (!r.number(m->value, "render.shutter", s, 0.0, true, 1.0)) return false;
+    rs.shutter = s;
+  }
+  if (const auto* m = v.find("shutter_position")) {
+    std::string s;
+    if (!r.string(m->value, "render.shutter_position", s)) return false;
+    const auto position = playback::parse_shutter_position(s);
+    if (!position) {
+      return r.fail(m->value.pos(), "render.shutter_position",
+                    "expected one of " + std::string(playback::kShutterPositionValues) +
+                        ", found \"" + s + "\"");
+    }
+    rs.shutter_position = position;
+  }
   auto path = [&](const char* key, std::optional<std::string>& out) {
     if (const auto* m = v.find(key)) {
       std::string s;
@@ -620,7 +640,7 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
     return true;
   };
   return flag("aovs", rs.aovs) && flag("png", rs.png) && flag("ground", rs.ground) &&
-         flag("alpha_blend", rs.alpha_blend);
+         flag("alpha_blend", rs.alpha_blend) && flag("camera_blur", rs.camera_blur);
 }
 
 }  // namespace

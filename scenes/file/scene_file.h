@@ -13,6 +13,7 @@
 #include "anim/math.h"
 #include "base/expected.h"
 #include "scenes/file/json.h"
+#include "scenes/playback/shutter.h"
 #include "scenes/playback/up_axis.h"
 
 #include <cstddef>
@@ -113,6 +114,13 @@ struct RenderSpec {
   std::optional<bool> ground;
   // "alpha_blend": material alpha as transparency (Direct3D 9's alpha blending; off by default).
   std::optional<bool> alpha_blend;
+  // Motion blur (scenes/playback/shutter.h): "shutter" a fraction of the frame interval in
+  // [0, 1] (0 = off), "shutter_position" "start" | "center" | "end", "motion_steps" a whole
+  // number in [2, kMaxMotionSteps], "camera_blur" true to blur the turntable camera too.
+  std::optional<double> shutter;
+  std::optional<playback::ShutterPosition> shutter_position;
+  std::optional<int> motion_steps;
+  std::optional<bool> camera_blur;
 };
 
 // "animation_files": [ { "file": "walk.x", "ticks_per_second": 30 } ]: clip files whose sets

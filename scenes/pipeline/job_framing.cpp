@@ -35,16 +35,17 @@ void measure(const ConvertedModel& model, std::span<const anim::Mat4> world_from
 
 }  // namespace
 
-glm::dvec3 view_forward(const RenderJob& job, const JobPlan& plan, long frame) {
+glm::dvec3 view_forward(const RenderJob& job, const JobPlan& plan, double frame) {
   const CameraOptions& c = job.camera;
+  // In doubles for a fractional frame; a whole frame's difference is exact either way.
   const double turned = static_cast<double>(plan.turntable_deg) *
-                        static_cast<double>(frame - plan.framing.first) /
+                        (frame - static_cast<double>(plan.framing.first)) /
                         static_cast<double>(plan.framing.count());
   return render::turntable_forward(static_cast<double>(c.azimuth_deg) + turned,
                                    static_cast<double>(c.elevation()));
 }
 
-render::Camera Prepared::camera_at(const RenderJob& job, long frame) const {
+render::Camera Prepared::camera_at(const RenderJob& job, double frame) const {
   const CameraOptions& c = job.camera;
   if (c.from) {
     render::Camera cam;

@@ -62,6 +62,10 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.ao_samples, s.lighting.ao_samples);
   set_if(o.background, s.background);
   set_if(o.alpha_blend, job.alpha_blend);
+  set_if(o.shutter, job.shutter.fraction);
+  set_if(o.shutter_position, job.shutter.position);
+  set_if(o.motion_steps, job.shutter.motion_steps);
+  set_if(o.camera_blur, job.shutter.camera_blur);
 
   OutputOptions& out = job.output;
   set_if(o.out, out.pattern);
@@ -100,6 +104,10 @@ JobOverrides scene_overrides(const file::SceneSpec& spec) {
   o.png = r.png;
   o.previews = r.previews;
   o.alpha_blend = r.alpha_blend;
+  o.shutter = r.shutter;
+  o.shutter_position = r.shutter_position;
+  o.motion_steps = r.motion_steps;
+  o.camera_blur = r.camera_blur;
   if (r.ground) {
     o.ground = *r.ground ? render::GroundMode::shadow_catcher : render::GroundMode::none;
   }

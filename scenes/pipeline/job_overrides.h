@@ -16,6 +16,7 @@
 #include "scenes/file/scene_file.h"
 #include "scenes/pipeline/render_job.h"
 #include "scenes/playback/frame_loop.h"
+#include "scenes/playback/shutter.h"
 
 namespace xanim::scenes::pipeline {
 
@@ -50,6 +51,12 @@ struct JobOverrides {
   std::optional<glm::vec4> background;  // premultiplied
   // --alpha-blend / "alpha_blend": material alpha as transparency (RenderJob::alpha_blend).
   std::optional<bool> alpha_blend;
+  // Motion blur (RenderJob::shutter, scenes/playback/shutter.h): --shutter / "shutter",
+  // --shutter-position, --motion-steps, --camera-blur and their scene fields.
+  std::optional<double> shutter;
+  std::optional<playback::ShutterPosition> shutter_position;
+  std::optional<int> motion_steps;
+  std::optional<bool> camera_blur;
   // Outputs (OutputOptions).
   std::optional<std::string> out;
   std::optional<render::ExrCompression> compression;

@@ -377,6 +377,7 @@ Expected<ModelScene> ModelScene::create(std::shared_ptr<render::Device> device,
     placed.skinned = mesh.data.skin.has_value();
     const bool fixed =
         !placed.skinned && mesh.frame < model.fixed_frames.size() && model.fixed_frames[mesh.frame];
+    placed.fixed = fixed;
     const std::uint32_t frame_id = static_cast<std::uint32_t>(mesh.frame);
     // A fixed mesh goes straight to its place when the caller knows it, so the merged BVH is
     // built once; one whose matrix cannot be rendered (a zero scale) waits, hidden, at identity.
@@ -423,6 +424,7 @@ Expected<ModelScene> ModelScene::create(std::shared_ptr<render::Device> device,
     }
   }
   out.cryptomatte_ = std::make_shared<const render::CryptomatteLayer>(std::move(layer).value());
+  out.frame_count_ = model.frame_count;
   // Builds every prototype BVH now (in parallel, inside Embree), so the per-frame Pose only
   // moves instances, refits skins and rebuilds the top level.
   if (Expected<void> s = out.scene_.commit(); !s.has_value()) return unexpected(s.error());
@@ -455,6 +457,115 @@ Expected<void> ModelScene::pose(std::span<const anim::Mat4> world_from_local) {
         return unexpected(s.error());
     }
     // An animated zero scale collapses the mesh: it is not there, rather than an error.
+    if (renderable != p.visible) {
+      if (Expected<void> s = scene_.set_visible(p.instance, renderable); !s.has_value())
+        return unexpected(s.error());
+      p.visible = renderable;
+    }
+  }
+  return scene_.commit();
+}
+
+namespace {
+
+// Whether every element of `m` is finite (ModelScene::pose's first check).
+bool finite_matrix(const glm::mat4& m) {
+  for (int c = 0; c < 4; ++c) {
+    for (int r = 0; r < 4; ++r) {
+      if (!std::isfinite(m[c][r])) return false;
+    }
+  }
+  return true;
+}
+
+// Each step not renderable takes the nearest renderable step's matrix (the earlier one on a
+// tie); false when no step is renderable.
+bool fill_unrenderable(std::span<glm::mat4> m, std::span<const std::uint8_t> renderable) {
+  const std::size_t n = m.size();
+  bool any = false;
+  for (std::size_t i = 0; i < n; ++i) any = any || renderable[i];
+  if (!any) return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (renderable[i]) continue;
+    for (std::size_t d = 1; d < n; ++d) {
+      if (i >= d && renderable[i - d]) {
+        m[i] = m[i - d];
+        break;
+      }
+      if (i + d < n && renderable[i + d]) {
+        m[i] = m[i + d];
+        break;
+      }
+    }
+  }
+  return true;
+}
+
+bool all_equal(std::span<const glm::mat4> m) {
+  for (std::size_t i = 1; i < m.size(); ++i) {
+    if (m[i] != m[0]) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Expected<void> ModelScene::pose_steps(std::span<const anim::Mat4> world_from_local,
+                                      std::size_t steps) {
+  assert(steps >= 1 && world_from_local.size() == steps * frame_count_);
+  if (steps == 1) return pose(world_from_local);
+  const std::size_t n = frame_count_;
+  step_matrices_.resize(steps);
+  step_renderable_.resize(steps);
+  for (Placed& p : placed_) {
+    for (std::size_t i = 0; i < steps; ++i) {
+      step_matrices_[i] = to_render(world_from_local[i * n + p.frame]);
+      if (!finite_matrix(step_matrices_[i])) {
+        return unexpected("frame " + std::to_string(p.frame) + ", shutter step " +
+                          std::to_string(i) + ": world matrix has a non-finite element");
+      }
+      step_renderable_[i] = is_renderable_affine(step_matrices_[i]) ? 1 : 0;
+    }
+    // A fixed frame is animated nowhere above it: its steps are all one matrix.
+    const std::size_t used = p.fixed || all_equal(step_matrices_) ? 1 : steps;
+    const bool renderable = fill_unrenderable(step_matrices_, step_renderable_);
+    const std::span<const glm::mat4> transforms(step_matrices_.data(), used);
+    if (p.skinned) {
+      // Bones step-major (render/scene.h); a palette the same at every step is one step.
+      bones_.resize(steps * p.bone_frames.size());
+      std::vector<glm::mat4>& one = scratch_bones_;
+      for (std::size_t i = 0; i < steps; ++i) {
+        world_from_bones(p.frame, p.bone_frames, p.mesh_from_bone,
+                         world_from_local.subspan(i * n, n), one);
+        std::copy(one.begin(), one.end(),
+                  bones_.begin() + static_cast<std::ptrdiff_t>(i * one.size()));
+      }
+      const std::size_t bones = p.bone_frames.size();
+      bool still = true;
+      for (std::size_t i = 1; i < steps && still; ++i) {
+        still = std::equal(bones_.begin(), bones_.begin() + static_cast<std::ptrdiff_t>(bones),
+                           bones_.begin() + static_cast<std::ptrdiff_t>(i * bones));
+      }
+      const std::size_t bone_steps = still && used == 1 ? 1 : steps;
+      // Unweighted vertices: the frame's matrix per step, or one when it stands still (the last
+      // valid one is kept when none is renderable, as pose() does).
+      if (renderable) {
+        if (Expected<void> s = scene_.set_motion_transforms(p.instance, transforms);
+            !s.has_value()) {
+          return s;
+        }
+      }
+      if (Expected<void> s = scene_.set_motion_bone_matrices(
+              p.instance, std::span<const glm::mat4>(bones_.data(), bone_steps * bones));
+          !s.has_value()) {
+        return unexpected(s.error().with_context("frame " + std::to_string(p.frame)));
+      }
+      continue;
+    }
+    if (renderable) {
+      if (Expected<void> s = scene_.set_motion_transforms(p.instance, transforms); !s.has_value())
+        return unexpected(s.error());
+    }
     if (renderable != p.visible) {
       if (Expected<void> s = scene_.set_visible(p.instance, renderable); !s.has_value())
         return unexpected(s.error());

@@ -172,6 +172,17 @@ class ModelScene {
   // one for its unweighted vertices.
   Expected<void> pose(std::span<const anim::Mat4> world_from_local);
 
+  // Motion blur: places every instance for `steps` poses over the shutter interval and commits.
+  // `world_from_local` holds steps × (hierarchy size) matrices, step-major (step i's pose at
+  // i · size); steps in [1, kMaxMotionSteps]; 1 is pose(). A rigid mesh gets one transform per
+  // step (render::Scene::set_motion_transforms: it blurs along the interpolated motion), a
+  // skinned mesh one bone palette per step (one posed vertex buffer each); a mesh whose
+  // matrices are the same at every step, and every mesh of a fixed frame, keeps one, so what
+  // stands still costs nothing. A step whose matrix cannot be rendered (an animated zero scale)
+  // takes the nearest renderable step's; a rigid mesh with no renderable step is hidden. A
+  // non-finite matrix is an error naming the frame and the step. After set-up, never allocates.
+  Expected<void> pose_steps(std::span<const anim::Mat4> world_from_local, std::size_t steps);
+
   const render::Scene& scene() const { return scene_; }
   render::Scene& scene() { return scene_; }
 
@@ -182,6 +193,7 @@ class ModelScene {
     std::vector<glm::mat4> mesh_from_bone;
     render::InstanceId instance = 0;
     bool skinned = false;
+    bool fixed = false;
     bool visible = true;
   };
   explicit ModelScene(render::Scene scene) : scene_(std::move(scene)) {}
@@ -190,6 +202,11 @@ class ModelScene {
   std::shared_ptr<const render::CryptomatteLayer> cryptomatte_;
   std::vector<Placed> placed_;
   std::vector<glm::mat4> bones_;  // scratch
+  // pose_steps' scratch: per step, a mesh's matrix and whether it is renderable.
+  std::vector<glm::mat4> step_matrices_;
+  std::vector<glm::mat4> scratch_bones_;  // one step's palette
+  std::vector<std::uint8_t> step_renderable_;
+  std::size_t frame_count_ = 0;
 };
 
 // The float matrix render/ takes for a double hierarchy matrix. The bottom row is set to exactly

@@ -217,6 +217,55 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   return p;
 }
 
+// The model at every shutter step of the sampler's current frame, placed in `scene` (one
+// transform or vertex buffer per step). `step_world` holds steps × hierarchy matrices.
+Expected<void> pose_shutter(playback::ShutterSampler& sampler, const Prepared& p,
+                            std::vector<anim::Mat4>& step_world, std::size_t steps,
+                            ModelScene& scene) {
+  const std::size_t n = p.world_from_local.size();
+  for (std::size_t i = 0; i < steps; ++i) {
+    auto pose = sampler.pose(static_cast<int>(i));
+    if (!pose)
+      return unexpected(std::move(pose).error().with_context("shutter step " + std::to_string(i)));
+    if (auto world = p.model.hierarchy.compute_world_from_local(
+            *pose, std::span<anim::Mat4>(step_world).subspan(i * n, n), p.world_from_model);
+        !world) {
+      return unexpected(std::move(world).error().with_context("world matrix pass"));
+    }
+  }
+  return scene.pose_steps(step_world, steps);
+}
+
+// The turntable camera at each shutter step of frame `k` with camera blur (render()'s camera
+// per step), else none: the frame's own camera. A still camera (explicit, or a turntable that
+// does not turn) gets none either: it is the same at every step.
+void shutter_cameras(const RenderJob& job, const Prepared& p, long k,
+                     std::vector<render::Camera>& cameras) {
+  cameras.clear();
+  if (!job.shutter.open() || !job.shutter.camera_blur || job.camera.from ||
+      p.plan.turntable_deg == 0.0f) {
+    return;
+  }
+  const double t = playback::frame_time_s(job.timeline, k);
+  for (int i = 0; i < job.shutter.motion_steps; ++i) {
+    // The turntable turns with the frame number; a shutter time is a fractional frame.
+    const double frame =
+        static_cast<double>(k) +
+        (playback::shutter_time_s(job.timeline, job.shutter, k, i) - t) * job.timeline.fps;
+    cameras.push_back(p.camera_at(job, frame));
+  }
+}
+
+// "0.5 center, 3 steps" and ", camera blur": the xanim:shutter attribute of a blurred frame.
+std::string shutter_text(const playback::ShutterSpec& shutter) {
+  char fraction[32];
+  std::snprintf(fraction, sizeof fraction, "%.17g", shutter.fraction);
+  return std::string(fraction) + " " +
+         std::string(playback::shutter_position_name(shutter.position)) + ", " +
+         std::to_string(shutter.motion_steps) + " steps" +
+         (shutter.camera_blur ? ", camera blur" : "");
+}
+
 // Every attribute of frame_identity is written here with the same value: a resume keeps only
 // frames that match it.
 render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long frame, double time_s,
@@ -230,6 +279,7 @@ render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long fr
   if (!job.scene.empty()) m.emplace_back("xanim:scene", job.scene);
   if (p.plan.animated) m.emplace_back("xanim:set", p.plan.set_name);
   m.emplace_back("xanim:spp", job.settings.spp);
+  if (job.shutter.open()) m.emplace_back("xanim:shutter", shutter_text(job.shutter));
   return m;
 }
 
@@ -252,6 +302,10 @@ render::ExrIdentity frame_identity(const RenderJob& job, const JobPlan& plan) {
       {"xanim:set",
        plan.animated ? std::optional<render::MetadataValue>(plan.set_name) : std::nullopt},
       {"xanim:spp", job.settings.spp},
+      // Absent without blur, so a resume of blurred frames without it renders them again.
+      {"xanim:shutter", job.shutter.open()
+                            ? std::optional<render::MetadataValue>(shutter_text(job.shutter))
+                            : std::nullopt},
   };
   return id;
 }
@@ -329,6 +383,7 @@ Expected<void> validate(const RenderJob& job) {
     return unexpected("elevation must be in (-89, 89) degrees");
   }
   if (!(c.margin >= 0.0f && std::isfinite(c.margin))) return unexpected("margin must be >= 0");
+  if (auto valid = playback::validate(job.shutter); !valid) return valid;
   // The settings' own ranges: the renderer's one validator (the ground height comes later).
   if (auto valid = render::validate_settings(job.settings); !valid) return valid;
   const OutputOptions& r = job.output;
@@ -447,8 +502,25 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
   summary.plan = p.plan;
   const auto start = Clock::now();
   summary.setup_s = seconds(setup_start, start);
+  // Without blur the loop alone plays the controller, as it always did; with it the sampler
+  // runs the same loop and poses each frame's shutter steps on clones (shutter.h).
   std::optional<playback::FrameLoop> loop;
-  if (model.controller) loop.emplace(*model.controller, job.timeline);
+  std::unique_ptr<playback::ShutterSampler> sampler;
+  if (model.controller && job.shutter.open()) {
+    auto made = playback::ShutterSampler::create(*model.controller, model.hierarchy, job.timeline,
+                                                 job.shutter);
+    if (!made) {
+      return unexpected(fail(ErrorKind::input,
+                             model.source_name + ": the shutter's clone: " + made.error().message));
+    }
+    sampler = std::move(made).value();
+  } else if (model.controller) {
+    loop.emplace(*model.controller, job.timeline);
+  }
+  const std::size_t steps = static_cast<std::size_t>(job.shutter.steps());
+  const std::size_t hierarchy_size = p.world_from_local.size();
+  std::vector<anim::Mat4> step_world(sampler ? steps * hierarchy_size : 0);
+  std::vector<render::Camera> cameras;  // one per step with camera blur, else none
   render::WriterQueue queue(2);
   render::RenderProgress tile_progress;
   // framesPerSecond as the rational the fps stands for (30000/1001 for 29.97); a rate no
@@ -484,6 +556,10 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     if (loop) {
       auto advanced = loop->skip_to(k - 1);
       if (advanced) advanced = loop->next(job.hook ? job.hook->callbacks_for(k) : nullptr);
+      if (!advanced) return frame_error(k, advanced.error().message);
+    } else if (sampler) {
+      auto advanced = sampler->skip_to(k - 1);
+      if (advanced) advanced = sampler->next(job.hook ? job.hook->callbacks_for(k) : nullptr);
       if (!advanced) return frame_error(k, advanced.error().message);
     }
     render::Metadata hook_metadata;
@@ -606,16 +682,25 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
 
     assert(scene);  // existing_only never gets here: every frame is read back or missing
     const auto update_start = Clock::now();
-    if (auto world = p.world_matrices(); !world) return frame_error(k, world.error().message);
-    if (Expected<void> s = scene->pose(p.world_from_local); !s.has_value())
-      return frame_error(k, s.error().message);
+    if (sampler) {
+      if (auto posed = pose_shutter(*sampler, p, step_world, steps, *scene); !posed)
+        return frame_error(k, posed.error().message);
+    } else {
+      if (auto world = p.world_matrices(); !world) return frame_error(k, world.error().message);
+      if (Expected<void> s = scene->pose(p.world_from_local); !s.has_value())
+        return frame_error(k, s.error().message);
+    }
     report.update_s = seconds(update_start, Clock::now());
 
     const render::Camera camera = p.camera_at(job, k);
+    shutter_cameras(job, p, k, cameras);
     render::Framebuffer fb;
     if (observer) observer->on_frame_start(k, tile_progress);
-    auto stats = render::render(scene->scene(), camera, p.settings, static_cast<uint32_t>(k), fb,
-                                &tile_progress);
+    auto stats = cameras.empty()
+                     ? render::render(scene->scene(), camera, p.settings, static_cast<uint32_t>(k),
+                                      fb, &tile_progress)
+                     : render::render(scene->scene(), std::span<const render::Camera>(cameras),
+                                      p.settings, static_cast<uint32_t>(k), fb, &tile_progress);
     if (!stats.has_value()) return frame_error(k, stats.error().message);
     report.render_s = stats->seconds;
     report.rays = stats->primary_rays + stats->shadow_rays + stats->occlusion_rays;
@@ -760,7 +845,19 @@ xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,
                                                  std::to_string(p.settings.height) + " image"));
   }
   const long k = p.plan.frames.first;
-  if (p.model.controller) {
+  std::unique_ptr<playback::ShutterSampler> sampler;
+  if (p.model.controller && job.shutter.open()) {
+    auto made = playback::ShutterSampler::create(*p.model.controller, p.model.hierarchy,
+                                                 job.timeline, job.shutter);
+    if (!made) return unexpected(fail(ErrorKind::input, made.error().message));
+    sampler = std::move(made).value();
+    auto advanced = sampler->skip_to(k - 1);
+    if (advanced) advanced = sampler->next();
+    if (!advanced) {
+      return unexpected(
+          fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + advanced.error().message));
+    }
+  } else if (p.model.controller) {
     playback::FrameLoop loop(*p.model.controller, job.timeline);
     if (auto advanced = loop.skip_to(k); !advanced) {
       return unexpected(
@@ -771,20 +868,36 @@ xanim::Expected<PixelReport> trace_job_pixel(const RenderJob& job, int x, int y,
   if (!device.has_value()) return unexpected(fail(ErrorKind::input, device.error().message));
   auto scene = ModelScene::create(*device, p.converted, nullptr, p.world_from_local);
   if (!scene.has_value()) return unexpected(fail(ErrorKind::input, scene.error().message));
-  if (auto world = p.world_matrices(); !world) {
-    return unexpected(fail(ErrorKind::runtime, world.error().message));
-  }
-  if (Expected<void> s = scene->pose(p.world_from_local); !s.has_value()) {
-    return unexpected(
-        fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + s.error().message));
+  if (sampler) {
+    std::vector<anim::Mat4> step_world(static_cast<std::size_t>(job.shutter.steps()) *
+                                       p.world_from_local.size());
+    if (auto posed = pose_shutter(*sampler, p, step_world,
+                                  static_cast<std::size_t>(job.shutter.steps()), *scene);
+        !posed) {
+      return unexpected(
+          fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + posed.error().message));
+    }
+  } else {
+    if (auto world = p.world_matrices(); !world) {
+      return unexpected(fail(ErrorKind::runtime, world.error().message));
+    }
+    if (Expected<void> s = scene->pose(p.world_from_local); !s.has_value()) {
+      return unexpected(
+          fail(ErrorKind::runtime, "frame " + std::to_string(k) + ": " + s.error().message));
+    }
   }
   PixelReport report;
   report.frame = k;
   report.x = x;
   report.y = y;
   report.camera = p.camera_at(job, k);
-  auto samples = render::trace_pixel(scene->scene(), report.camera, p.settings,
-                                     static_cast<uint32_t>(k), x, y);
+  std::vector<render::Camera> cameras;
+  shutter_cameras(job, p, k, cameras);
+  auto samples = cameras.empty()
+                     ? render::trace_pixel(scene->scene(), report.camera, p.settings,
+                                           static_cast<uint32_t>(k), x, y)
+                     : render::trace_pixel(scene->scene(), std::span<const render::Camera>(cameras),
+                                           p.settings, static_cast<uint32_t>(k), x, y);
   if (!samples.has_value()) return unexpected(fail(ErrorKind::runtime, samples.error().message));
   report.samples = std::move(samples).value();
   // TracePixel's contract: the pixel is the in-order sum times 1/spp.

@@ -46,6 +46,7 @@
 #include "render/renderer.h"
 #include "scenes/playback/frame_loop.h"
 #include "scenes/playback/output_pattern.h"
+#include "scenes/playback/shutter.h"
 #include "scenes/playback/up_axis.h"
 
 namespace xanim::scenes::pipeline {
@@ -193,6 +194,15 @@ struct RenderJob {
   // rendered empty, with a warning. An assembly (output.existing_only) renders nothing and
   // never asks.
   bool allow_empty = false;
+  // Motion blur (scenes/playback/shutter.h): closed by default, frames are instants, as they
+  // always were (bit for bit). Open: each frame is traced over its shutter interval, the
+  // model posed at shutter.motion_steps times by clones of the controller (the controller
+  // played, its callbacks, events and timeline are the same as without blur); rigid meshes get
+  // one instance transform per step, skinned meshes one vertex buffer per step, and with
+  // camera_blur the turntable camera one position per step (the explicit camera stands
+  // still). The framing pass and the ground use the frames' own poses. The EXRs carry
+  // xanim:shutter ("0.5 center, 3 steps", ", camera blur"), part of frame_identity.
+  playback::ShutterSpec shutter;
 };
 
 // Nothing, or the first problem with the job's values (ranges, combinations). Touches no file.
@@ -298,7 +308,8 @@ class JobObserver {
 // What identifies the frames of `job` on disk, besides each frame's own xanim:frame and
 // xanim:time_s: their size and the attributes every frame of the job carries with the same
 // value (xanim:fps, xanim:model, xanim:scene — absent without a scene file —, xanim:set —
-// absent for a model without animation — and xanim:spp). `plan` is the job's (plan_job). A
+// absent for a model without animation —, xanim:spp and xanim:shutter — absent without motion
+// blur). `plan` is the job's (plan_job). A
 // frame whose EXR differs in any of them is another job's: a resume renders it again, an
 // assembly refuses it, and a farm records this to judge its frames without the renderer.
 // Camera, lighting and the scene file's contents are not part of it.

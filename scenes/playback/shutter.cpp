@@ -48,9 +48,9 @@ double shutter_time_s(const FrameLoopSpec& timeline, const ShutterSpec& spec, lo
   if (!spec.open()) return t;
   assert(step >= 0 && step < spec.motion_steps);
   const double open_s = spec.fraction / timeline.fps;  // s·Δ
-  const double lo = spec.position == ShutterPosition::start  ? 0.0
+  const double lo = spec.position == ShutterPosition::start ? 0.0
                     : spec.position == ShutterPosition::end ? -open_s
-                                                             : -0.5 * open_s;
+                                                            : -0.5 * open_s;
   // The last step is the close exactly, the middle of a centred odd count t_k exactly.
   const int last = spec.motion_steps - 1;
   if (step == last) return t + lo + open_s;
@@ -95,8 +95,9 @@ xanim::Expected<void> ShutterSampler::next(anim::CallbackHandler* handler) {
   // would never see. The copy is small (tracks and events, not the sets).
   if (spec_.open()) {
     if (previous_->copy_state_from(controller_) != anim::D3dxStatus::ok) {
-      return xanim::unexpected("the controller's state cannot be kept for the shutter "
-                               "(invalid-call): its outputs or sets changed since set-up");
+      return xanim::unexpected(
+          "the controller's state cannot be kept for the shutter "
+          "(invalid-call): its outputs or sets changed since set-up");
     }
     const auto matrices = hierarchy_.parent_from_local_all();
     std::copy(matrices.begin(), matrices.end(), previous_matrices_.begin());
@@ -117,12 +118,12 @@ xanim::Expected<std::span<const anim::Mat4>> ShutterSampler::pose(int step) {
   // is then a function of (S, τ) alone, whichever steps were asked before it. The copy costs a
   // few tracks and events; the advance costs what it would cost in steps.
   if (ahead_->copy_state_from(from_previous ? *previous_ : controller_) != anim::D3dxStatus::ok) {
-    return xanim::unexpected("the controller's state cannot be copied for the shutter "
-                             "(invalid-call): its outputs or sets changed since set-up");
+    return xanim::unexpected(
+        "the controller's state cannot be copied for the shutter "
+        "(invalid-call): its outputs or sets changed since set-up");
   }
-  if (auto restarted = pose_.restart(from_previous
-                                         ? std::span<const anim::Mat4>(previous_matrices_)
-                                         : hierarchy_.parent_from_local_all());
+  if (auto restarted = pose_.restart(from_previous ? std::span<const anim::Mat4>(previous_matrices_)
+                                                   : hierarchy_.parent_from_local_all());
       !restarted) {
     return xanim::unexpected(std::move(restarted).error());
   }

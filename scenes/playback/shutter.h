@@ -101,8 +101,9 @@ class ShutterSampler {
 
   // The pose (one parent_from_local per hierarchy frame) at step `step` of the current frame's
   // shutter, 0 ≤ step < spec.steps(), in any order: a function of the frame's states and the
-  // step only. Call after next(). The span stays valid until the next call. For a closed shutter step 0 is the hierarchy's own pose. Fails only on a broken
-  // contract (a controller that refuses its clone, which has the same tables).
+  // step only. Call after next(). The span stays valid until the next call. For a closed shutter
+  // step 0 is the hierarchy's own pose. Fails only on a broken contract (a controller that refuses
+  // its clone, which has the same tables).
   xanim::Expected<std::span<const anim::Mat4>> pose(int step);
 
  private:
@@ -119,7 +120,7 @@ class ShutterSampler {
   std::unique_ptr<anim::AnimationController> ahead_;     // played ahead to the steps
   anim::FramePose pose_;
   std::vector<anim::Mat4> previous_matrices_;  // the hierarchy's matrices at S_{k−1}
-  double previous_time_s_ = 0.0;  // t_{k−1} (0 before frame 0)
+  double previous_time_s_ = 0.0;               // t_{k−1} (0 before frame 0)
 };
 
 }  // namespace xanim::scenes::playback

@@ -181,8 +181,7 @@ TEST(ControllerCopyState, RefusesOtherTablesThenRestartsAClone) {
     EXPECT_EQ(other->copy_state_from(*rig), D3dxStatus::invalid_call);
     auto fewer_sets = rig->clone(rig->maxima());
     ASSERT_TRUE(fewer_sets);
-    ASSERT_EQ((*fewer_sets)->unregister_animation_set(rig->animation_set(1).get()),
-              D3dxStatus::ok);
+    ASSERT_EQ((*fewer_sets)->unregister_animation_set(rig->animation_set(1).get()), D3dxStatus::ok);
     ASSERT_EQ((*fewer_sets)->advance_time(0.5), D3dxStatus::ok);
     EXPECT_EQ((*fewer_sets)->copy_state_from(*rig), D3dxStatus::invalid_call);
     EXPECT_EQ((*fewer_sets)->time_s(), 0.5);

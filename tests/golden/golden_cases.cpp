@@ -119,6 +119,24 @@ FrameCheck callbacks(long k) {
             "x' = " + fmt(x) + " s, angle " + fmt(9.0 * x) + "° clockwise from 12"}}};
 }
 
+// --- spaceport (README: the ship's keys; the domes turn about their centres) ---------------------
+// Blurred with a centred shutter, a symmetric smear of linear motion keeps its centroid at the
+// frame time's position, and a dome spinning about its centre keeps it at the centre.
+FrameCheck spaceport(long k) {
+  const double t = k / 30.0;
+  auto lerp = [](const glm::dvec3& a, const glm::dvec3& b, double s) { return a + (b - a) * s; };
+  glm::dvec3 ship(0, 3, 15);
+  if (t >= 5.0 && t < 8.0) ship = lerp({0, 3, 15}, {0, 3, -15}, (t - 5.0) / 3.0);
+  if (t >= 8.0 && t < 10.0) ship = lerp({0, 3, -15}, {0, 9, -22}, (t - 8.0) / 2.0);
+  if (t >= 10.0 && t < 18.0) ship = lerp({0, 9, -22}, {0, 33, -70}, (t - 10.0) / 8.0);
+  if (t >= 18.0) ship = {0, 33, -70};
+  return {k,
+          t,
+          {{"Ship", ship, "t = " + fmt(t) + " s on the ship's keys"},
+           {"RadarDomeA", {-30, 24, 22}, "turning about its centre"},
+           {"RadarDomeB", {30, 18, 28}, "turning about its centre"}}};
+}
+
 }  // namespace
 
 std::vector<GoldenCase> golden_cases() {
@@ -141,6 +159,14 @@ std::vector<GoldenCase> golden_cases() {
                    "callbacks",
                    {callbacks(39), callbacks(230), callbacks(340), callbacks(500)},
                    {}});
+  // spaceport with motion blur (issue 22): a full centred shutter with the turntable blurred
+  // too, as the ship climbs away (12 s and 15 s, 6.7 units/s, seen from the side and from
+  // behind the runway), the domes turning 3° and 2.4° a frame.
+  GoldenCase blur{"spaceport_blur", "spaceport", {spaceport(360), spaceport(450)}, {}};
+  blur.shutter = 1.0;
+  blur.motion_steps = 4;
+  blur.camera_blur = true;
+  cases.push_back(blur);
   // Smoke renders of the other bundled scenes: they render headless and show something.
   GoldenCase spaceport{"spaceport", "spaceport", {{0, 0.0, {}}, {300, 10.0, {}}}, {}};
   spaceport.smoke = true;

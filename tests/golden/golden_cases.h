@@ -46,6 +46,10 @@ struct GoldenCase {
   double min_coverage = 0.0;
   // Smoke cases whose model may be absent (tiny.x lives outside the repository).
   bool optional_model = false;
+  // Motion blur (RenderJob::shutter, scenes/playback/shutter.h): 0 renders the instant.
+  double shutter = 0.0;
+  int motion_steps = 3;
+  bool camera_blur = false;
 };
 
 // The render settings every case uses (kept small so the whole run stays well under a minute).

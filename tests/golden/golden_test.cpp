@@ -93,6 +93,9 @@ Expected<void> render_frame(const GoldenCase& c, long frame, const fs::path& dir
   job.settings.spp = kSpp;
   job.settings.threads = threads;
   job.settings.aov_depth = job.settings.aov_normal = job.settings.aov_id = true;
+  job.shutter.fraction = c.shutter;
+  job.shutter.motion_steps = c.motion_steps;
+  job.shutter.camera_blur = c.camera_blur;
   job.output.png = false;
   job.output.previews.clear();
   job.output.skip_existing = false;

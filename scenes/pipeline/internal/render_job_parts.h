@@ -48,7 +48,8 @@ struct Prepared {
 
   // The job's camera at `frame`: the explicit one, else the turntable fitted over the framing
   // range (job_framing.cpp).
-  render::Camera camera_at(const RenderJob& job, long frame) const;
+  // `frame` may be fractional: a shutter step's time between frames (camera blur).
+  render::Camera camera_at(const RenderJob& job, double frame) const;
 
   // The anim error passes through: it says what was wrong with the matrices' storage.
   Expected<void> world_matrices() {
@@ -76,7 +77,8 @@ std::filesystem::path parent_or_dot(const std::filesystem::path& p);
 // job_framing.cpp
 
 // The automatic camera's viewing direction at `frame` (its turntable azimuth and elevation).
-glm::dvec3 view_forward(const RenderJob& job, const JobPlan& plan, long frame);
+// `frame` may be fractional (a shutter step's time).
+glm::dvec3 view_forward(const RenderJob& job, const JobPlan& plan, double frame);
 
 struct FramingPass {
   render::Box box;         // of the posed meshes over the framing range; empty when none shows

@@ -249,7 +249,53 @@ TEST(ParseScene, AlphaBlendIsARenderFlag) {
   const std::string typo = error_of(R"({"model": "a.x", "render": {"alpha_blending": true}})");
   EXPECT_NE(typo.find("s.json:1:29: render.alpha_blending: unknown field"), std::string::npos)
       << typo;
-  EXPECT_NE(typo.find(", alpha_blend)"), std::string::npos) << typo;
+  EXPECT_NE(typo.find(", alpha_blend, "), std::string::npos) << typo;
+}
+
+// Motion blur's fields (scenes/playback/shutter.h): every bad value first, each naming the
+// field with its line and column, then what the good ones read as.
+TEST(ParseScene, ShutterFieldsAreRenderFlags) {
+  struct Bad {
+    const char* render;
+    const char* says;
+  };
+  for (
+      const Bad& b : {
+          Bad{R"("shutter": -0.1)",
+              "s.json:1:40: render.shutter: expected a number ≥ 0 and ≤ 1, found -0.1"},
+          Bad{R"("shutter": 1.5)",
+              "s.json:1:40: render.shutter: expected a number ≥ 0 and ≤ 1, found 1.5"},
+          Bad{R"("shutter": "half")",
+              "s.json:1:40: render.shutter: expected a number, found a string"},
+          Bad{R"("shutter_position": "centre")",
+              "s.json:1:49: render.shutter_position: expected one of start, center, end, found "
+              "\"centre\""},
+          Bad{R"("shutter_position": 1)",
+              "s.json:1:49: render.shutter_position: expected a string, found a number"},
+          Bad{R"("motion_steps": 1)",
+              "s.json:1:45: render.motion_steps: expected a whole number from 2 to 129, found 1"},
+          Bad{R"("motion_steps": 130)",
+              "s.json:1:45: render.motion_steps: expected a whole number from 2 to 129, found 130"},
+          Bad{R"("motion_steps": 2.5)",
+              "s.json:1:45: render.motion_steps: expected a whole number from 2 to 129, found 2.5"},
+          Bad{R"("camera_blur": "yes")",
+              "s.json:1:44: render.camera_blur: expected a boolean, found a string"},
+      }) {
+    EXPECT_EQ(error_of(std::string(R"({"model": "a.x", "render": {)") + b.render + "}}"), b.says);
+  }
+  auto r = parse_scene(
+      R"({"model": "a.x", "render": {"shutter": 0.5, "shutter_position": "end",
+          "motion_steps": 5, "camera_blur": true}})",
+      "s.json", "");
+  ASSERT_TRUE(r) << to_string(r.error());
+  EXPECT_EQ(r->render.shutter, 0.5);
+  EXPECT_EQ(r->render.shutter_position, playback::ShutterPosition::end);
+  EXPECT_EQ(r->render.motion_steps, 5);
+  EXPECT_EQ(r->render.camera_blur, true);
+  r = parse_scene(R"({"model": "a.x", "render": {"spp": 2}})", "s.json", "");
+  ASSERT_TRUE(r) << to_string(r.error());
+  EXPECT_FALSE(r->render.shutter || r->render.shutter_position || r->render.motion_steps ||
+               r->render.camera_blur);
 }
 
 // "preview" also takes a list: one movie per format.

@@ -1039,19 +1039,190 @@ TEST(RenderJobOutput, FrameIdentityNamesWhatTheFramesCarry) {
   const render::ExrIdentity id = frame_identity(job, *plan);
   EXPECT_EQ(id.width, 64);
   EXPECT_EQ(id.height, 48);
-  ASSERT_EQ(id.attributes.size(), 5u);
+  ASSERT_EQ(id.attributes.size(), 6u);
   EXPECT_EQ(id.attributes[0], (render::ExpectedAttribute{"xanim:fps", job.timeline.fps}));
   EXPECT_EQ(id.attributes[1], (render::ExpectedAttribute{"xanim:model", job.model.string(), true}));
   EXPECT_EQ(id.attributes[2], (render::ExpectedAttribute{"xanim:scene", std::nullopt, true}));
   EXPECT_EQ(id.attributes[3].name, "xanim:set");
   EXPECT_TRUE(id.attributes[3].value.has_value());  // the box is animated
   EXPECT_EQ(id.attributes[4], (render::ExpectedAttribute{"xanim:spp", 2}));
+  // Absent without motion blur (issue 22): a blurred frame is another job's.
+  EXPECT_EQ(id.attributes[5], (render::ExpectedAttribute{"xanim:shutter", std::nullopt}));
   run_or_fail(job);
   render::ExrIdentity with_frame = id;
   with_frame.attributes.push_back({"xanim:frame", 0});
   const render::ExrFileCheck c =
       render::check_exr_file(dir / "f.0000.exr", render::ExrCheckDepth::full, &with_frame);
   EXPECT_EQ(c.state, render::ExrFileState::complete) << c.problem;
+}
+
+// --- Motion blur (issue 22; scenes/playback/shutter.h) -----------------------------------------
+
+// A closed shutter is today's render, bit for bit, whatever the other shutter settings say.
+TEST(RenderJobShutter, AClosedShutterIsByteIdenticalToNoShutter) {
+  TempDir dir;
+  test::write(dir / "m.x", moving_box());
+  RenderJob plain = job_for(dir / "m.x", dir, "plain"),
+            closed = job_for(dir / "m.x", dir, "closed");
+  closed.shutter = {0.0, playback::ShutterPosition::end, 7, true};
+  for (RenderJob* j : {&plain, &closed}) {
+    j->frames = playback::FrameRange{0, 1};
+    j->settings.width = 32;
+    j->settings.height = 24;
+    j->camera.turntable_deg = 90;
+    run_or_fail(*j);
+  }
+  for (const char* k : {"0000", "0001"}) {
+    EXPECT_TRUE(test::read_bytes(dir / ("plain." + std::string(k) + ".exr")) ==
+                test::read_bytes(dir / ("closed." + std::string(k) + ".exr")))
+        << "frame " << k;
+  }
+}
+
+// Each shutter step is posed from the loop's own states and each ray's time comes from the
+// pixel's samples, so a blurred frame rendered alone, inside a range, in a chunk and with
+// another thread count is the same file (turntable, camera blur and AOVs included).
+TEST(RenderJobShutter, ABlurredFrameAloneEqualsItInARangeAChunkAndAnyThreadCount) {
+  TempDir dir;
+  test::write(dir / "m.x", moving_box());
+  RenderJob full = job_for(dir / "m.x", dir, "full"), alone = job_for(dir / "m.x", dir, "alone"),
+            chunk = job_for(dir / "m.x", dir, "chunk");
+  full.frames = playback::FrameRange{0, 3};
+  alone.frames = playback::FrameRange{2, 2};
+  chunk.frames = playback::FrameRange{2, 3};
+  chunk.settings.threads = 1;
+  for (RenderJob* j : {&full, &alone, &chunk}) {
+    j->settings.width = 32;
+    j->settings.height = 24;
+    j->timeline.fps = 6;
+    j->camera.turntable_deg = 90;
+    j->shutter = {0.75, playback::ShutterPosition::center, 3, true};
+    j->settings.aov_depth = j->settings.aov_normal = j->settings.aov_cryptomatte = true;
+    run_or_fail(*j);
+  }
+  const std::string frame2 = test::read_bytes(dir / "full.0002.exr");
+  EXPECT_TRUE(frame2 == test::read_bytes(dir / "alone.0002.exr"));
+  EXPECT_TRUE(frame2 == test::read_bytes(dir / "chunk.0002.exr"));
+  EXPECT_TRUE(test::read_bytes(dir / "full.0003.exr") == test::read_bytes(dir / "chunk.0003.exr"));
+  // And it is blurred: not the instant's picture.
+  RenderJob sharp = full;
+  sharp.shutter = {};
+  sharp.output.pattern = dir / "sharp.####.exr";
+  sharp.frames = playback::FrameRange{2, 2};
+  run_or_fail(sharp);
+  EXPECT_FALSE(frame2 == test::read_bytes(dir / "sharp.0002.exr"));
+}
+
+// A box translating at v pixels per frame, shutter s, centred: its leading edge, a step
+// without blur, is a ramp v·s pixels wide centred where the edge is at the frame's time. The
+// box moves 2 units/s; at 6 fps and 4.5 units from the camera (fov 40°, 48 px high: 14.65 px
+// per unit) that is v = 4.88 px per frame; s = 1 gives a 4.9 px ramp.
+//   alpha  1 ┤■■■■■■╲
+//            │       ╲   ← v·s
+//          0 ┤        ╲________
+TEST(RenderJobShutter, ATranslatingEdgeRampsOverVTimesSPixels) {
+  TempDir dir;
+  test::write(dir / "m.x", moving_box());
+  auto row_alpha = [&](const std::string& name, double shutter) {
+    RenderJob job = job_for(dir / "m.x", dir, name);
+    job.frames = playback::FrameRange{3, 3};  // t = 0.5 s: the box at x = 0
+    job.timeline.fps = 6;
+    job.settings.spp = 64;
+    job.camera.from = glm::vec3(0, 0, -5);
+    job.camera.to = glm::vec3(0, 0, 0);
+    job.shutter = {shutter, playback::ShutterPosition::center, 3, false};
+    run_or_fail(job);
+    const ExrImage img = read_or_fail(dir / (name + ".0003.exr"));
+    std::vector<double> a;
+    for (int x = 0; x < img.width; ++x) a.push_back(img.rgba[(img.height / 2) * img.width + x][3]);
+    return a;
+  };
+  const double v_px = 2.0 / 6.0 * (24.0 / (4.5 * std::tan(20.0 * std::numbers::pi / 180.0)));
+  // The edge on the screen's right (D3D: +X is right looking down +Z), where alpha falls.
+  auto ramp = [](const std::vector<double>& a) {
+    double partial = 0.0, half = -1.0;
+    for (std::size_t x = a.size() / 2; x + 1 < a.size(); ++x) {
+      partial += std::clamp(a[x], 0.0, 1.0) > 0.02 && a[x] < 0.98 ? 1.0 : 0.0;
+      if (half < 0.0 && a[x] >= 0.5 && a[x + 1] < 0.5)
+        half = static_cast<double>(x) + (a[x] - 0.5) / (a[x] - a[x + 1]) + 0.5;
+    }
+    return std::pair{partial, half};
+  };
+  const auto [sharp_partial, sharp_half] = ramp(row_alpha("sharp", 0.0));
+  const auto [blur_partial, blur_half] = ramp(row_alpha("blur", 1.0));
+  EXPECT_LE(sharp_partial, 1.0);
+  EXPECT_NEAR(blur_partial, v_px, 1.5);
+  // The ramp's middle is the sharp edge: the centred shutter smears symmetrically.
+  EXPECT_NEAR(blur_half, sharp_half, 0.5);
+}
+
+// A skinned quad fully weighted to a moving bone blurs as the rigid quad that bone carries:
+// one posed vertex buffer per step against one instance transform per step.
+TEST(RenderJobShutter, ASkinnedMeshBlursAsItsRigidTwin) {
+  TempDir dir;
+  test::XMesh quad = test::quad(0.5);
+  test::XAnimationSet set{"Move", 30.0, {}};
+  set.animations.push_back({"Bone", {}, {{0, {-1, 0, 0}}, {30, {1, 0.5, 0}}}, {}});
+  XFile rigid;
+  rigid.frames.push_back({"Root", glm::dmat4(1.0), {}, {{"Bone", glm::dmat4(1.0), {quad}, {}}}});
+  rigid.sets = {set};
+  test::write(dir / "rigid.x", rigid);
+  XFile skinned;
+  test::XMesh skin_quad = quad;
+  skin_quad.skin = {{"Bone", {0, 1, 2, 3}, {1, 1, 1, 1}, glm::dmat4(1.0)}};
+  skinned.frames.push_back(
+      {"Root", glm::dmat4(1.0), {skin_quad}, {{"Bone", test::translate({0, 2, 0}), {}, {}}}});
+  skinned.sets = {set};
+  test::write(dir / "skinned.x", skinned);
+  RenderJob a = job_for(dir / "rigid.x", dir, "a"), b = job_for(dir / "skinned.x", dir, "b");
+  for (RenderJob* j : {&a, &b}) {
+    j->frames = playback::FrameRange{2, 2};
+    j->timeline.fps = 4;
+    j->settings.spp = 16;
+    j->camera.from = glm::vec3(0, 0, -4);
+    j->shutter = {1.0, playback::ShutterPosition::start, 3, false};
+    run_or_fail(*j);
+  }
+  const ExrImage ia = read_or_fail(dir / "a.0002.exr");
+  const ExrImage ib = read_or_fail(dir / "b.0002.exr");
+  ASSERT_EQ(ia.rgba.size(), ib.rgba.size());
+  EXPECT_NEAR(test::coverage(ia), test::coverage(ib), 1.0);
+  const glm::dvec2 ca = test::alpha_centroid(ia), cb = test::alpha_centroid(ib);
+  EXPECT_NEAR(ca.x, cb.x, 0.1);
+  EXPECT_NEAR(ca.y, cb.y, 0.1);
+  // Blurred: more pixels partly covered than the sharp quad's two edges' worth.
+  long partial = 0;
+  for (const auto& p : ia.rgba) partial += p[3] > 0.02f && p[3] < 0.98f ? 1 : 0;
+  EXPECT_GT(partial, 60);
+}
+
+// The shutter is part of a frame's identity: a resume without blur renders a blurred frame
+// again and says why; bad shutter values are usage errors before anything renders.
+TEST(RenderJobShutter, TheShutterIsPartOfTheFramesIdentityAndIsValidated) {
+  TempDir dir;
+  test::write(dir / "m.x", moving_box());
+  RenderJob job = job_for(dir / "m.x", dir);
+  job.frames = playback::FrameRange{1, 1};
+  job.settings.width = 16;
+  job.settings.height = 12;
+  job.shutter.fraction = 0.5;
+  run_or_fail(job);
+  job.shutter.fraction = 0.0;
+  job.output.skip_existing = true;
+  Collect c;
+  run_or_fail(job, &c);
+  ASSERT_EQ(c.frames.size(), 1u);
+  EXPECT_EQ(c.frames[0].rendered_again,
+            "the EXR there was another job's frame (it has xanim:shutter \"0.5 center, 3 "
+            "steps\", this job has none)");
+  for (const playback::ShutterSpec& bad :
+       {playback::ShutterSpec{1.5}, playback::ShutterSpec{-0.5},
+        playback::ShutterSpec{0.5, playback::ShutterPosition::center, 1}}) {
+    job.shutter = bad;
+    auto r = run_render_job(job);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().kind, ErrorKind::usage);
+  }
 }
 
 // --- Bad input

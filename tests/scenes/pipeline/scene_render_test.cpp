@@ -212,6 +212,22 @@ std::vector<Row> rows() {
        [](const RenderJob& j) { EXPECT_TRUE(j.alpha_blend); },
        [](JobOverrides& f) { f.alpha_blend = false; },
        [](const RenderJob& j) { EXPECT_FALSE(j.alpha_blend); }},
+      {"shutter", R"("render": {"shutter": 0.5})",
+       [](const RenderJob& j) { EXPECT_EQ(j.shutter.fraction, 0.5); },
+       [](JobOverrides& f) { f.shutter = 0.0; },
+       [](const RenderJob& j) { EXPECT_FALSE(j.shutter.open()); }},
+      {"shutter_position", R"("render": {"shutter_position": "end"})",
+       [](const RenderJob& j) { EXPECT_EQ(j.shutter.position, playback::ShutterPosition::end); },
+       [](JobOverrides& f) { f.shutter_position = playback::ShutterPosition::start; },
+       [](const RenderJob& j) { EXPECT_EQ(j.shutter.position, playback::ShutterPosition::start); }},
+      {"motion_steps", R"("render": {"motion_steps": 7})",
+       [](const RenderJob& j) { EXPECT_EQ(j.shutter.motion_steps, 7); },
+       [](JobOverrides& f) { f.motion_steps = 2; },
+       [](const RenderJob& j) { EXPECT_EQ(j.shutter.motion_steps, 2); }},
+      {"camera_blur", R"("render": {"camera_blur": true})",
+       [](const RenderJob& j) { EXPECT_TRUE(j.shutter.camera_blur); },
+       [](JobOverrides& f) { f.camera_blur = false; },
+       [](const RenderJob& j) { EXPECT_FALSE(j.shutter.camera_blur); }},
       {"ground", R"("render": {"ground": false})",
        [](const RenderJob& j) { EXPECT_EQ(j.settings.ground.mode, render::GroundMode::none); },
        [](JobOverrides& f) { f.ground = render::GroundMode::visible; },
@@ -300,6 +316,39 @@ TEST(SceneRenderFlags, WhatIsPlayedAndRecordedFollowsTheFlags) {
   auto plan = plan_job((*created)->job());
   ASSERT_TRUE(plan) << to_string(plan.error());
   EXPECT_EQ(plan->frames, (playback::FrameRange{0, 14}));
+}
+
+// Motion blur poses the shutter steps on clones (scenes/playback/shutter.h): the timeline
+// recorded is the one without blur, callbacks and events inside the shutter intervals
+// included, each in the frame it belongs to. At 10 fps with a full centred shutter, frame 1's
+// interval [0.05, 0.15] holds Walk's callback key at 0.12 s (frame 2's advance (0.1, 0.2]) and a
+// weight event at 0.13 s.
+//   frames      0 ──── 1 ──── 2 ──── 3
+//   shutter 1      [0.05 ──── 0.15]
+//   key, event              0.12 0.13
+TEST(SceneRenderShutter, TheTimelineIsTheOneWithoutBlur) {
+  TempDir dir;
+  test::write(dir / "m.x", two_sets());
+  const std::string fields = R"("callbacks": {"Walk": [{"time_s": 0.12, "label": "step"}]},
+    "tracks": [{"track": 0, "set": "Walk", "enable": true}],
+    "events": [{"type": "weight", "track": 0, "weight": 0.5, "start": 0.13, "duration": 0.0}],
+    "timeline": {"fps": 10, "frames": "0-3"})";
+  JobOverrides blur;
+  blur.shutter = 1.0;
+  blur.motion_steps = 4;
+  blur.frames = playback::FrameRange{0, 3};
+  JobOverrides sharp;
+  sharp.frames = playback::FrameRange{0, 3};
+  const Played with_blur = play(dir, fields, blur);
+  const Played without = play(dir, fields, sharp);
+  ASSERT_EQ(with_blur.recorded.frames.size(), 4u);
+  EXPECT_EQ(file::timeline_json(with_blur.recorded, true),
+            file::timeline_json(without.recorded, true));
+  ASSERT_EQ(with_blur.recorded.frames[2].callbacks.size(), 1u);
+  EXPECT_EQ(with_blur.recorded.frames[2].callbacks[0].label, std::optional<std::string>("step"));
+  EXPECT_TRUE(with_blur.recorded.frames[1].callbacks.empty());
+  EXPECT_EQ(with_blur.recorded.frames[1].tracks[0].weight, 1.0);
+  EXPECT_EQ(with_blur.recorded.frames[2].tracks[0].weight, 0.5);
 }
 
 TEST(SceneRenderOutputs, DefaultNames) {

@@ -201,9 +201,9 @@ TEST(ShutterSampler, StepsAfterTheFrameResetAsTheNextAdvanceWould) {
   ASSERT_TRUE(sampler);
   ASSERT_TRUE((*sampler)->skip_to(2));
   ASSERT_TRUE((*sampler)->next());
-  EXPECT_NEAR(x_of(*(*sampler)->pose(0)), 0.3, 1e-12);   // the frame's own pose
-  EXPECT_NEAR(x_of(*(*sampler)->pose(2)), 0.4, 1e-12);   // ResetTime keeps positions: x goes on
-  ASSERT_TRUE((*sampler)->next());                        // the loop resets before frame 4
+  EXPECT_NEAR(x_of(*(*sampler)->pose(0)), 0.3, 1e-12);  // the frame's own pose
+  EXPECT_NEAR(x_of(*(*sampler)->pose(2)), 0.4, 1e-12);  // ResetTime keeps positions: x goes on
+  ASSERT_TRUE((*sampler)->next());                      // the loop resets before frame 4
   EXPECT_TRUE((*sampler)->loop().reset_before_current());
   EXPECT_NEAR(rig.x(), 0.4, 1e-12);
   EXPECT_NEAR(x_of(*(*sampler)->pose(2)), 0.5, 1e-12);
@@ -214,8 +214,7 @@ TEST(ShutterSampler, AFrameAloneEqualsTheSameFrameInARange) {
   auto poses = [](bool alone) {
     Rig rig({0.5});
     rig.controller->key_track_speed(0, 3.0, 0.41, 0.3, anim::Transition::ease_in_ease_out);
-    auto sampler = ShutterSampler::create(*rig.controller, rig.hierarchy,
-                                          {24.0, 0.1, std::nullopt},
+    auto sampler = ShutterSampler::create(*rig.controller, rig.hierarchy, {24.0, 0.1, std::nullopt},
                                           {0.75, ShutterPosition::center, 4});
     EXPECT_TRUE(sampler);
     std::vector<anim::Mat4> out;
