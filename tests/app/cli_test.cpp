@@ -1130,6 +1130,45 @@ TEST(CliCheck, ReferencesKeepTheirSettingsInCheckJson) {
 // file name is markup, with a texture named as a script (its "not found" warning reaches the
 // report), gives a report in which Chromium finds only what the report wrote: its one script,
 // no element or handler of the names', the names shown as written.
+// Motion blur (issue 22) through the verbs: a check's references keep the shutter in
+// check.json, so a check without the flags renders with blur and passes, and one that asks
+// for no blur is told the references have it; the page renders its frames with blur, as the
+// EXR's header read by OIIO's iinfo says.
+TEST(CliCheck, ReferencesMadeWithBlurKeepTheShutter) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const std::string refs = dir / "refs";
+  auto check = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"check", dir / "a.x", "--refs", refs, "--report",
+                                     dir / "report"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return xanim(args);
+  };
+  CliRun r = check({"--size", "32x18", "--spp", "1", "--frames", "2", "--shutter", "0.5",
+                    "--shutter-position", "end", "--motion-steps", "4", "--update"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json flags =
+      nlohmann::json::parse(xanim::test::read_bytes(refs + "/check.json"))["flags"];
+  EXPECT_EQ(flags["shutter"], 0.5);
+  EXPECT_EQ(flags["shutter-position"], "end");
+  EXPECT_EQ(flags["motion-steps"], 4);
+  r = check({});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  r = check({"--shutter", "0"});
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.err, "shutter is 0.5, --shutter gives 0")) << r.err;
+
+  write_text(dir / "s.json", R"({"model": "a.x", "timeline": {"fps": 4, "frames": "0-1"},
+    "render": {"size": "32x18", "spp": 1, "shutter": 1, "camera_blur": true}})");
+  r = xanim({"page", dir / "s.json", "-o", dir / "pg", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  int status = 0;
+  const std::string header =
+      xanim::test::shell_output("iinfo -v '" + (dir / "pg/frames/s.0001.exr") + "'", &status);
+  EXPECT_EQ(status, 0) << header;
+  EXPECT_TRUE(contains(header, "xanim:shutter: \"1 center, 3 steps, camera blur\"")) << header;
+}
+
 TEST(CliCheck, HostileNamesInTheReportStayText) {
   TempDir dir;
   const std::string name = "<img src=q onerror=document.body.dataset.pwned=1>";
