@@ -2,9 +2,10 @@
 // Pipeline benchmark: the costs of `xanim render`'s production path, printed with the ratios the
 // render issues set targets for, from one run.
 // Usage: xanim_pipeline_bench [--quick] [--tiny PATH_TO_tiny.x] [--profile setup|production|bare]
+//        [--motion-blur]
 // (--tiny defaults to ../shared/xfiles/dxsdk/tiny.x beside the source tree; case 6 is skipped
 // when the file is absent. --profile runs one path of case 1 only, 30 frames, for perf: see
-// bench/README.md).
+// bench/README.md. --motion-blur runs case 7 alone).
 //
 // The scene is a 64-mesh rigid hierarchy built as an .X model (8 arms of 8 chained frames, each
 // frame carrying a bumpy sphere, every frame animated) and converted by scenes/model_scene.h.
@@ -25,6 +26,11 @@
 //     instanced (the instancing tax the merge removes).
 //  6. tiny.x, 31 frames at 320x240, 4 spp: the real `xanim render` process from start to exit
 //     (target <= 1.0 s), printed beside its render time (the host's speed).
+//  7. Motion blur (issue 22): the case-2 hierarchy with every mesh moving, 3 time steps over a
+//     180-degree shutter (quaternion instance motion), rendered by production Render with the
+//     default lighting against the same scene and path without blur (target: blur >= 0.75x the
+//     speed), and the per-frame update with blur (3 world passes, 64 set_motion_transforms, the
+//     top-level motion-blur BVH) as a share of the blurred frame (target <= 3 %).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -507,8 +513,91 @@ void tiny_end_to_end(const std::filesystem::path& tiny, int reps) {
 
 }  // namespace
 
+// Case 7. Each time step's pose comes from a controller of its own, driven through the frames at
+// the step's offset from the frame time (the shutter [t, t + 0.5 frame] sampled at 3 steps), so
+// that every step is what the animation gives at that time; the pipeline's clone of the primary
+// controller (issue 22) samples the same times.
+void motion_blur(const scenes::pipeline::ConvertedModel& converted,
+                 const std::shared_ptr<render::Device>& device, const render::Camera& camera,
+                 bool quick) {
+  constexpr int kSteps = 3;
+  constexpr double kFps = 30.0, kShutter = 0.5;
+  std::vector<anim::xfile::Model> models;
+  std::vector<scenes::playback::FrameLoop> loops;
+  models.reserve(kSteps);
+  loops.reserve(kSteps);
+  for (int k = 0; k < kSteps; ++k) {
+    models.push_back(hierarchy_model(50, 50));
+    loops.emplace_back(
+        *models.back().controller,
+        scenes::playback::FrameLoopSpec{kFps, kShutter * k / (kSteps - 1) / kFps, std::nullopt});
+  }
+  render::Scene blurred = check(render::Scene::create(device), "scene");
+  render::Scene still = check(render::Scene::create(device), "scene");
+  std::vector<render::InstanceId> blurred_ids, still_ids;
+  for (const scenes::pipeline::ConvertedMesh& m : converted.meshes) {
+    const render::MeshId b = check(blurred.add_mesh(m.data), "mesh");
+    const render::MeshId st = check(still.add_mesh(m.data), "mesh");
+    blurred_ids.push_back(
+        check(blurred.add_instance(b, glm::mat4(1.0f), static_cast<uint32_t>(m.frame)), "inst"));
+    still_ids.push_back(
+        check(still.add_instance(st, glm::mat4(1.0f), static_cast<uint32_t>(m.frame)), "inst"));
+  }
+  check(blurred.commit(), "commit");
+  check(still.commit(), "commit");
+  const std::size_t frames_count = models[0].hierarchy.size();
+  std::vector<std::vector<anim::Mat4>> world(kSteps, std::vector<anim::Mat4>(frames_count));
+  std::vector<glm::mat4> steps(kSteps);
+  render::RenderSettings s;  // production defaults: key + fill + sky AO
+  s.width = 640;
+  s.height = 360;
+  s.spp = 4;
+  render::Framebuffer fb;
+  std::vector<double> update_ms, blur_ms, still_ms;
+  const int frames = quick ? 6 : 24;
+  for (int f = 0; f < frames; ++f) {
+    for (int k = 0; k < kSteps; ++k) {
+      if (!loops[k].next()) die("advance");
+    }
+    const auto t0 = Clock::now();
+    for (int k = 0; k < kSteps; ++k) {
+      if (!models[k].hierarchy.compute_world_from_local(world[k])) die("world");
+    }
+    for (std::size_t i = 0; i < converted.meshes.size(); ++i) {
+      for (int k = 0; k < kSteps; ++k) {
+        steps[k] = scenes::pipeline::to_render(world[k][converted.meshes[i].frame]);
+      }
+      check(blurred.set_motion_transforms(blurred_ids[i], steps), "motion");
+    }
+    check(blurred.commit(), "commit");
+    update_ms.push_back(elapsed_ms(t0, Clock::now()));
+    // The still scene at the shutter's middle step: the same poses, no blur.
+    for (std::size_t i = 0; i < converted.meshes.size(); ++i) {
+      check(still.set_transform(still_ids[i], scenes::pipeline::to_render(
+                                                  world[kSteps / 2][converted.meshes[i].frame])),
+            "pose");
+    }
+    check(still.commit(), "commit");
+    if (!blurred.has_motion()) die("the blurred scene does not move");
+    const uint32_t frame = static_cast<uint32_t>(f);
+    blur_ms.push_back(check(render::render(blurred, camera, s, frame, fb), "render").seconds * 1e3);
+    still_ms.push_back(check(render::render(still, camera, s, frame, fb), "render").seconds * 1e3);
+  }
+  const double up = median(update_ms), blur = median(blur_ms), plain = median(still_ms);
+  std::printf(
+      "\n[7] motion blur, 64-mesh hierarchy all moving, %d steps, shutter %.1f, 640x360, "
+      "4 spp (default lighting)\n",
+      kSteps, kShutter);
+  std::printf("  render without blur %.1f ms, with blur %.1f ms\n", plain, blur);
+  std::printf("  speed with blur / without: %.3f (target >= 0.75)\n", plain / blur);
+  std::printf(
+      "  per-frame update with blur (3 world passes + 64 motion transforms + commit): "
+      "%.3f ms, %.2f %% of the frame (target <= 3 %%), load average %s\n",
+      up, 100.0 * up / (up + blur), load_average().c_str());
+}
+
 int main(int argc, char** argv) {
-  bool quick = false;
+  bool quick = false, motion_only = false;
   std::string profile;
   std::filesystem::path tiny =
       std::filesystem::path(XANIM_SOURCE_DIR) / "../shared/xfiles/dxsdk/tiny.x";
@@ -516,6 +605,8 @@ int main(int argc, char** argv) {
     const std::string arg = argv[i];
     if (arg == "--quick") {
       quick = true;
+    } else if (arg == "--motion-blur") {
+      motion_only = true;
     } else if (arg == "--tiny" && i + 1 < argc) {
       tiny = argv[++i];
     } else if (arg == "--profile" && i + 1 < argc &&
@@ -524,7 +615,7 @@ int main(int argc, char** argv) {
       profile = argv[++i];
     } else {
       die("usage: xanim_pipeline_bench [--quick] [--tiny PATH_TO_tiny.x] [--profile "
-          "setup|production|bare]");
+          "setup|production|bare] [--motion-blur]");
     }
   }
   if (std::string_view(XANIM_CLI_PATH).empty()) {
@@ -553,6 +644,10 @@ int main(int argc, char** argv) {
       converted.meshes.size(), converted.meshes[0].data.triangles.size(),
       device->native_packet_width(), quick ? " (quick)" : "", load_average().c_str());
 
+  if (motion_only) {
+    motion_blur(converted, device, camera, quick);
+    return 0;
+  }
   if (!profile.empty()) {
     // One path of case 1 only, 30 frames, for `perf stat` / `perf record` (bench/README.md):
     // the setup alone, production Render, or the bare loop.
@@ -743,6 +838,7 @@ int main(int argc, char** argv) {
   }
   static_merge(device, reps);
   if (!tiny.empty()) tiny_end_to_end(tiny, quick ? 1 : 3);
+  motion_blur(converted, device, camera, quick);
   std::printf("\nload average at the end: %s (2 cores)\n", load_average().c_str());
   return 0;
 }
