@@ -44,6 +44,10 @@ Expected<void> check_created(Device& device, std::string_view context, bool crea
   return ok();
 }
 
+// How far interpolated matrices may stray from quaternion motion's arcs, as a fraction of the
+// distance from the mesh's pivot (commit): a rotation of up to about 1.6 degrees per step.
+constexpr float kChordTolerance = 1e-4f;
+
 // The matrices of a motion, all equal: the instance stands still through the frame.
 bool all_equal(std::span<const glm::mat4> steps) {
   return std::all_of(steps.begin(), steps.end(), [&](const glm::mat4& m) { return m == steps[0]; });
@@ -725,11 +729,29 @@ Expected<void> Scene::commit() {
         const Box& box = inst.mesh->object_bounds;
         const glm::vec3 pivot = box.empty() ? glm::vec3(0.0f) : (box.lo + box.hi) * 0.5f;
         inst.motion_keys.resize(steps);
+        inst.motion_decompositions.resize(steps);
+        // Between two steps that turn the mesh by theta, interpolated matrices pull a point at
+        // distance r from the pivot in towards the chord by at most r (1 - cos(theta / 2)), and
+        // cos(theta / 2) is |q_k . q_k+1|. Where that is below kChordTolerance of the mesh's size
+        // at every step, the matrices themselves are interpolated: the same image to that
+        // tolerance, and the top-level motion BVH builds without Embree's bounds of slerped
+        // motion (measured: 0.5 ms against 14-21 ms a frame for the pipeline bench's 64 meshes).
+        bool arcs_matter = false;
         for (unsigned k = 0; k < steps; ++k) {
-          const RTCQuaternionDecomposition qd =
+          inst.motion_decompositions[k] =
               decompose(inst.world_from_object_steps[k], pivot,
                         k > 0 ? &inst.motion_keys[k - 1].rotation : nullptr, inst.motion_keys[k]);
-          rtcSetGeometryTransformQuaternion(inst.rtc_instance, k, &qd);
+          arcs_matter |=
+              k > 0 && std::fabs(glm::dot(inst.motion_keys[k - 1].rotation,
+                                          inst.motion_keys[k].rotation)) < 1.0f - kChordTolerance;
+        }
+        for (unsigned k = 0; k < steps; ++k) {
+          if (arcs_matter) {
+            rtcSetGeometryTransformQuaternion(inst.rtc_instance, k, &inst.motion_decompositions[k]);
+          } else {
+            rtcSetGeometryTransform(inst.rtc_instance, k, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR,
+                                    glm::value_ptr(inst.world_from_object_steps[k]));
+          }
         }
         inst.steps = steps;
       }

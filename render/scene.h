@@ -31,7 +31,10 @@
 //     and each part is interpolated piecewise linearly between neighbouring steps, the rotation
 //     by slerp. A mesh spinning about its centre therefore blurs along exact arcs, not chords;
 //     the centre itself moves in straight segments between steps, so a mesh orbiting a distant
-//     pivot follows the arc through its N step positions (more steps for fast orbits).
+//     pivot follows the arc through its N step positions (more steps for fast orbits). An
+//     instance that turns by less than about 1.6 degrees between every two steps is moved by
+//     interpolated matrices instead, which stray from those arcs by at most 1e-4 of the
+//     distance from the centre (and cost Embree far less to bound: render/scene.cpp).
 //   - Skinned instances get one posed vertex buffer per step (Embree interpolates the vertices
 //     linearly between steps; the shading normals are interpolated the same way).
 //   - Fixed instances (Placement::fixed) never move within a frame: every step must be the same

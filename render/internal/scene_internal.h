@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <embree3/rtcore.h>
+#include <embree3/rtcore_quaternion.h>
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
@@ -89,6 +90,7 @@ struct InstanceRecord {
     glm::mat3 scale_shear{1.0f};
   };
   std::vector<MotionKey> motion_keys;
+  std::vector<RTCQuaternionDecomposition> motion_decompositions;  // commit's scratch, per step
   // The time steps of the instance's Embree geometry as last set (rigid: the instance's; skinned:
   // the posed mesh's): 1 until motion comes.
   unsigned embree_steps = 1;

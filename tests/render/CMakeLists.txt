@@ -37,6 +37,7 @@ find_program(XANIM_QEMU_X86_64 qemu-x86_64 REQUIRED)
 set(xanim_clone_tests "RendererShading.*:RendererGround.*:RendererLighting.*:RendererAovs.*")
 string(APPEND xanim_clone_tests ":RendererMaterials.*:RendererVertexColours.*:RendererRimLight.*")
 string(APPEND xanim_clone_tests ":RendererTransparentShadows.*:RendererDeterminism.*")
+string(APPEND xanim_clone_tests ":RendererMotionBlur.*")
 foreach(cpu Haswell Nehalem)
   add_test(NAME RendererClones.${cpu}
     COMMAND ${XANIM_QEMU_X86_64} -cpu ${cpu} $<TARGET_FILE:xanim_render_tests>
