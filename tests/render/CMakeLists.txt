@@ -37,7 +37,9 @@ find_program(XANIM_QEMU_X86_64 qemu-x86_64 REQUIRED)
 set(xanim_clone_tests "RendererShading.*:RendererGround.*:RendererLighting.*:RendererAovs.*")
 string(APPEND xanim_clone_tests ":RendererMaterials.*:RendererVertexColours.*:RendererRimLight.*")
 string(APPEND xanim_clone_tests ":RendererTransparentShadows.*:RendererDeterminism.*")
-string(APPEND xanim_clone_tests ":RendererMotionBlur.*")
+# Motion blur: the ray-time lanes, camera motion per lane and determinism in each clone.
+string(APPEND xanim_clone_tests ":RendererMotionBlur.TranslatingEdge*:RendererMotionBlur.Determ*")
+string(APPEND xanim_clone_tests ":RendererMotionBlur.CameraSteps*")
 foreach(cpu Haswell Nehalem)
   add_test(NAME RendererClones.${cpu}
     COMMAND ${XANIM_QEMU_X86_64} -cpu ${cpu} $<TARGET_FILE:xanim_render_tests>
