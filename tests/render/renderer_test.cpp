@@ -1326,8 +1326,9 @@ TEST(RendererMotionBlur, ShadowRaysTakeTheCameraRaysTime) {
   RenderSettings s = plain_settings(64, 32, 64);
   s.lighting.key.direction_to_light = glm::vec3(-1.0f, 0.0f, -1.0f);
   const Framebuffer fb = test::render_or_die(scene, unit_camera(), s);
-  // Pixel 48's centre is image x 0.516 of the half width: wall x 1.031, shadowed while
-  // 0.3 t <= 0.031 + ... i.e. for t below about 0.1. Pixel 60 is never in the shadow.
+  // Pixel 48's centre is at 0.516 of the half width: wall x 1.031, in the shadow while
+  // 1 + 0.3 t <= 1.031 (the strip's shadow spans [1 + 0.3 t, 1.1 + 0.3 t]), i.e. for t below
+  // about 0.1. Pixel 60 (wall x 1.78) is never in it.
   const float lit = at(fb, 60, 16).r;
   ASSERT_GT(lit, 0.1f);
   const float ratio = at(fb, 48, 16).r / lit;
