@@ -67,7 +67,8 @@ std::string flag_name(const CLI::Option* opt) {
 bool recorded(const CLI::Option* opt) {
   static const std::set<std::string> kNotRecorded = {
       "help", "refs", "images",  "update",        "report", "junit", "quiet",         "threads",
-      "out",  "png",  "preview", "skip-existing", "pixel",  "tiles", "contact-sheet", "tile-size"};
+      "out",  "png",  "preview", "skip-existing", "pixel",  "tiles", "contact-sheet", "tile-size",
+      "burn-in"};
   return !opt->get_positional() && !flag_name(opt).empty() &&
          !kNotRecorded.contains(flag_name(opt));
 }

@@ -272,6 +272,31 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
          "background R,G,B,A (straight alpha; default transparent)")
       ->check(floats_validator(4, "R,G,B,A"));
   add_texture_path_option(sub, o.texture_paths, kTexturePathHelp);
+  sub->add_option_function<std::vector<std::string>>(
+         "--overlay",
+         [&f](const std::vector<std::string>& lists) {
+           // Given once or more (and each a comma list): together they replace the scene's.
+           scenes::playback::Overlays overlays;
+           for (const std::string& list : lists) {
+             (void)scenes::playback::add_overlays(list, overlays);  // checked by the validator
+           }
+           f.overlays = overlays;
+         },
+         "draw over every frame (the EXRs' colour too): skeleton (bones and joints, hidden "
+         "behind surfaces), skeleton-xray (over everything), wireframe (the posed triangles' "
+         "edges); a comma list or repeated; none for no overlay")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->delimiter(',')
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            auto parsed = scenes::playback::parse_overlays(v);
+            return parsed ? std::string() : parsed.error().message;
+          },
+          "NAME[,NAME]"));
+  add_bool_flag(sub, "--burn-in", f.burn_in,
+                "label the PNGs and preview movies with the file, set, frame, time and SMPTE "
+                "timecode (non-drop-frame; the EXRs stay clean)");
   add_bool_flag(sub, "--alpha-blend", f.alpha_blend,
                 "draw material, texture and vertex-colour alpha as transparency, as Direct3D 9 "
                 "does with D3DRS_ALPHABLENDENABLE on (default off, D3D9's default: opaque)");

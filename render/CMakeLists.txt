@@ -33,6 +33,8 @@ add_library(xanim_render STATIC
   internal/tile_loop.h
   mesh.cpp
   mesh.h
+  overlay.cpp
+  overlay.h
   renderer.cpp
   renderer.h
   sampling.h
@@ -83,11 +85,13 @@ set_target_properties(xanim_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBIL
 target_compile_definitions(xanim_render PRIVATE XANIM_IMAGE_MODULE_PATH="$<TARGET_FILE:xanim_oiio>")
 add_dependencies(xanim_render xanim_oiio)
 
-# Preview movies (display transform, GIF through giflib, MP4 through the ffmpeg program). A
-# target of its own, independent of Embree and OpenImageIO, so only the processes that write
-# previews link giflib; the MP4 encoder is a child process, so no FFmpeg library is linked.
+# Preview movies (display transform, burn-in labels, GIF through giflib, MP4 through the ffmpeg
+# program). A target of its own, independent of Embree and OpenImageIO, so only the processes that
+# write previews link giflib; the MP4 encoder is a child process, so no FFmpeg library is linked.
 find_package(GIF 5 REQUIRED)
 add_library(xanim_movie STATIC
+  burn_in.cpp
+  burn_in.h
   display.cpp
   display.h
   frame_rate.cpp

@@ -32,6 +32,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "base/limits.h"
+#include "render/burn_in.h"
 #include "render/texture.h"
 
 namespace xanim::render {
@@ -345,14 +346,16 @@ Expected<Framebuffer> read_exr(const std::string& path) {
   }
 }
 
-Expected<void> write_png(const std::string& path, const Framebuffer& frame) {
+Expected<void> write_png(const std::string& path, const Framebuffer& frame,
+                         std::span<const std::string> burn_in) {
   Expected<void> s = check_frame(frame);
   if (!s.has_value()) return unexpected(s.error().with_context("cannot write \"" + path + "\""));
   Expected<const image_module::Functions*> module = image_module::functions();
   if (!module.has_value()) {
     return unexpected("cannot write \"" + path + "\": " + module.error().message);
   }
-  const std::vector<unsigned char> pixels = to_srgb8(frame);
+  std::vector<unsigned char> pixels = to_srgb8(frame);
+  draw_label(pixels.data(), frame.width, frame.height, 4, burn_in);
   return write_atomically(path, [&](const std::string& temporary) -> Expected<void> {
     std::string error;
     if (!(*module)->write_srgb_png(temporary, frame.width, frame.height, pixels.data(), error)) {

@@ -14,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -114,8 +115,10 @@ Expected<void> write_exr(const std::string& path, const Framebuffer& frame,
 Expected<Framebuffer> read_exr(const std::string& path);
 
 // Writes 8-bit sRGB RGBA with straight (unassociated) alpha, as PNG expects: colour is divided
-// by alpha, clamped to [0,1], encoded with the sRGB curve and rounded.
-Expected<void> write_png(const std::string& path, const Framebuffer& frame);
+// by alpha, clamped to [0,1], encoded with the sRGB curve and rounded. The lines of `burn_in`
+// (none: the frame as it is) are then drawn into it as an opaque label (render/burn_in.h).
+Expected<void> write_png(const std::string& path, const Framebuffer& frame,
+                         std::span<const std::string> burn_in = {});
 
 // Converts a frame to 8-bit straight-alpha sRGB RGBA, row-major (what WritePng writes).
 std::vector<unsigned char> to_srgb8(const Framebuffer& frame);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "render/preview_writer.h"
 
+#include "render/burn_in.h"
+
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -78,7 +80,8 @@ Expected<PreviewWriter> PreviewWriter::open(const std::vector<std::string>& path
   return PreviewWriter(std::move(impl));
 }
 
-Expected<void> PreviewWriter::append(const Framebuffer& frame) {
+Expected<void> PreviewWriter::append(const Framebuffer& frame,
+                                     std::span<const std::string> burn_in) {
   Impl& p = *impl_;
   const std::string where = "preview frame " + std::to_string(p.frames);
   if (frame.width != p.width || frame.height != p.height) {
@@ -88,6 +91,7 @@ Expected<void> PreviewWriter::append(const Framebuffer& frame) {
   }
   auto image = p.display->apply(frame);
   if (!image) return unexpected(image.error().with_context(where));
+  draw_label(image->rgb.data(), image->width, image->height, 3, burn_in);
   Expected<void> first;
   const auto keep = [&](Expected<void> r) {
     if (!r && first) first = std::move(r);

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -51,9 +52,11 @@ class PreviewWriter {
   // Files not closed successfully are removed.
   ~PreviewWriter();
 
-  // The next frame (premultiplied linear RGBA of the size given to open) to every file.
-  // Errors: the frame's size, or the first encoder's error (each file still gets the frame).
-  Expected<void> append(const Framebuffer& frame);
+  // The next frame (premultiplied linear RGBA of the size given to open) to every file, with
+  // the lines of `burn_in` drawn into the display image (render/burn_in.h; none: the frame as
+  // it is). Errors: the frame's size, or the first encoder's error (each file still gets the
+  // frame).
+  Expected<void> append(const Framebuffer& frame, std::span<const std::string> burn_in = {});
   // Closes every file; the first error, if any (the other files are still closed).
   Expected<void> close();
 

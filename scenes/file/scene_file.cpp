@@ -534,9 +534,9 @@ bool read_camera(Reader& r, const JsonValue& v, SceneSpec& spec) {
 
 bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
   if (!r.expect(v, "render", Kind::object)) return false;
-  if (!r.only_fields(
-          v, "render",
-          {"size", "spp", "threads", "out", "aovs", "png", "preview", "ground", "alpha_blend"})) {
+  if (!r.only_fields(v, "render",
+                     {"size", "spp", "threads", "out", "aovs", "png", "preview", "ground",
+                      "alpha_blend", "overlay", "burn_in"})) {
     return false;
   }
   RenderSpec& rs = spec.render;
@@ -619,8 +619,29 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
     }
     return true;
   };
+  if (const auto* m = v.find("overlay")) {
+    // One list ("skeleton,wireframe") or an array of lists, as --overlay given once or more.
+    std::vector<const JsonValue*> items;
+    if (m->value.is(Kind::array)) {
+      for (const JsonValue& item : m->value.array()) items.push_back(&item);
+    } else {
+      items.push_back(&m->value);
+    }
+    playback::Overlays overlays;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string field = m->value.is(Kind::array)
+                                    ? "render.overlay[" + std::to_string(i) + "]"
+                                    : std::string("render.overlay");
+      std::string s;
+      if (!r.string(*items[i], field, s)) return false;
+      if (auto added = playback::add_overlays(s, overlays); !added) {
+        return r.fail(items[i]->pos(), field, added.error().message);
+      }
+    }
+    rs.overlays = overlays;
+  }
   return flag("aovs", rs.aovs) && flag("png", rs.png) && flag("ground", rs.ground) &&
-         flag("alpha_blend", rs.alpha_blend);
+         flag("alpha_blend", rs.alpha_blend) && flag("burn_in", rs.burn_in);
 }
 
 }  // namespace

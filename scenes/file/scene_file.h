@@ -13,6 +13,7 @@
 #include "anim/math.h"
 #include "base/expected.h"
 #include "scenes/file/json.h"
+#include "scenes/playback/overlays.h"
 #include "scenes/playback/up_axis.h"
 
 #include <cstddef>
@@ -113,6 +114,11 @@ struct RenderSpec {
   std::optional<bool> ground;
   // "alpha_blend": material alpha as transparency (Direct3D 9's alpha blending; off by default).
   std::optional<bool> alpha_blend;
+  // "overlay": one list of overlay names, or an array of them (scenes/playback/overlays.h:
+  // "skeleton", "skeleton-xray", "wireframe", "none"), as --overlay takes them.
+  std::optional<playback::Overlays> overlays;
+  // "burn_in": the label in the display images (PNGs, movies), as --burn-in.
+  std::optional<bool> burn_in;
 };
 
 // "animation_files": [ { "file": "walk.x", "ticks_per_second": 30 } ]: clip files whose sets

@@ -7,6 +7,7 @@ add_library(xanim_pipeline
   job_outputs.cpp job_outputs.h
   job_overrides.cpp job_overrides.h
   model_scene.cpp model_scene.h
+  overlay_layers.cpp overlay_layers.h
   output_dir.cpp
   render_job.cpp render_job.h
   scene_render.cpp scene_render.h

@@ -62,6 +62,7 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.ao_samples, s.lighting.ao_samples);
   set_if(o.background, s.background);
   set_if(o.alpha_blend, job.alpha_blend);
+  set_if(o.overlays, job.overlays);
 
   OutputOptions& out = job.output;
   set_if(o.out, out.pattern);
@@ -69,6 +70,7 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.png, out.png);
   set_if(o.compression, out.compression);
   set_if(o.skip_existing, out.skip_existing);
+  set_if(o.burn_in, out.burn_in);
   set_if(o.allow_empty, job.allow_empty);
 }
 
@@ -100,6 +102,8 @@ JobOverrides scene_overrides(const file::SceneSpec& spec) {
   o.png = r.png;
   o.previews = r.previews;
   o.alpha_blend = r.alpha_blend;
+  o.overlays = r.overlays;
+  o.burn_in = r.burn_in;
   if (r.ground) {
     o.ground = *r.ground ? render::GroundMode::shadow_catcher : render::GroundMode::none;
   }

@@ -16,6 +16,7 @@
 #include "scenes/file/scene_file.h"
 #include "scenes/pipeline/render_job.h"
 #include "scenes/playback/frame_loop.h"
+#include "scenes/playback/overlays.h"
 
 namespace xanim::scenes::pipeline {
 
@@ -50,12 +51,15 @@ struct JobOverrides {
   std::optional<glm::vec4> background;  // premultiplied
   // --alpha-blend / "alpha_blend": material alpha as transparency (RenderJob::alpha_blend).
   std::optional<bool> alpha_blend;
+  // --overlay / "overlay": replaces the scene's overlays as a whole (RenderJob::overlays).
+  std::optional<playback::Overlays> overlays;
   // Outputs (OutputOptions).
   std::optional<std::string> out;
   std::optional<render::ExrCompression> compression;
   std::optional<playback::FrameRange> shot;  // a scene file's timeline frames
   std::optional<std::vector<std::string>> previews;
   std::optional<bool> png, skip_existing;
+  std::optional<bool> burn_in;  // --burn-in / "burn_in" (OutputOptions::burn_in)
   std::optional<bool> allow_empty;  // RenderJob::allow_empty (--allow-empty)
 };
 

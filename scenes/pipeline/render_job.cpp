@@ -20,13 +20,16 @@
 #include <utility>
 
 #include "anim/xfile/loader.h"
+#include "render/burn_in.h"
 #include "render/exr_check.h"
 #include "render/image_io.h"
+#include "render/overlay.h"
 #include "render/preview_writer.h"
 #include "render/writer_queue.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/pipeline/internal/render_job_parts.h"
 #include "scenes/pipeline/model_scene.h"
+#include "scenes/pipeline/overlay_layers.h"
 
 #ifndef XANIM_VERSION
 #define XANIM_VERSION "0"
@@ -203,6 +206,11 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   render::RenderSettings& s = p->settings;
   s = job.settings;
   s.ground.height = p->plan.ground_height;
+  // The overlays' depth test reads the frame's own depth, which costs the tracer a compare per
+  // sample and leaves the colour alone; the EXRs get it only when asked for (run_render_job).
+  if (job.overlays.wireframe || (job.overlays.skeleton && !job.overlays.skeleton_xray)) {
+    s.aov_depth = true;
+  }
   if (Expected<void> st = render::validate_settings(s); !st.has_value()) {
     return unexpected(fail(ErrorKind::usage, st.error().message));
   }
@@ -230,6 +238,7 @@ render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long fr
   if (!job.scene.empty()) m.emplace_back("xanim:scene", job.scene);
   if (p.plan.animated) m.emplace_back("xanim:set", p.plan.set_name);
   m.emplace_back("xanim:spp", job.settings.spp);
+  if (job.overlays.any()) m.emplace_back("xanim:overlay", playback::overlays_text(job.overlays));
   return m;
 }
 
@@ -237,6 +246,15 @@ render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long fr
 
 void JobObserver::on_loaded(const anim::xfile::Model& model) {
   for (const anim::xfile::Warning& w : model.warnings) on_warning(w.message);
+}
+
+std::vector<std::string> burn_in_lines(const RenderJob& job, const JobPlan& plan, long frame) {
+  char time[48];
+  std::snprintf(time, sizeof time, "%.3f s", playback::frame_time_s(job.timeline, frame));
+  std::string first = job.model.filename().string();
+  if (plan.animated) first += "  " + (plan.set_name.empty() ? "(unnamed)" : plan.set_name);
+  return {first, "frame " + std::to_string(frame) + "  " + time + "  " +
+                     render::smpte_timecode(frame, job.timeline.fps)};
 }
 
 render::ExrIdentity frame_identity(const RenderJob& job, const JobPlan& plan) {
@@ -253,6 +271,11 @@ render::ExrIdentity frame_identity(const RenderJob& job, const JobPlan& plan) {
        plan.animated ? std::optional<render::MetadataValue>(plan.set_name) : std::nullopt},
       {"xanim:spp", job.settings.spp},
   };
+  // Only when drawn, so that farm.json records of jobs without overlays stay as they were; a
+  // resume without overlays still refuses frames that have some (run_render_job).
+  if (job.overlays.any()) {
+    id.attributes.push_back({"xanim:overlay", playback::overlays_text(job.overlays)});
+  }
   return id;
 }
 
@@ -530,6 +553,7 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
       render::ExrIdentity identity = job_identity;
       identity.attributes.insert(identity.attributes.begin(), {{"xanim:frame", static_cast<int>(k)},
                                                                {"xanim:time_s", report.time_s}});
+      if (!job.overlays.any()) identity.attributes.push_back({"xanim:overlay", std::nullopt});
       const render::ExrFileCheck found =
           render::check_exr_file(report.path, render::ExrCheckDepth::structure, &identity);
       if (found.state == render::ExrFileState::missing) {
@@ -569,31 +593,34 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     if (job.output.existing_only && png_missing) {
       // An assembly that needs PNGs (a page) makes them from the EXRs: the same pixels a
       // render would have written beside them, up to the EXR's half precision.
-      queue.submit([path = report.path, png_path, k,
-                    judged = !job.output.existing_must_match]() -> Expected<void> {
+      queue.submit([path = report.path, png_path, k, judged = !job.output.existing_must_match,
+                    label = job.output.burn_in ? burn_in_lines(job, p.plan, k)
+                                               : std::vector<std::string>{}]() -> Expected<void> {
         auto fb = render::read_exr(path);
         // `xanim check --images` reports a frame it cannot read as that frame's error.
         if (!fb.has_value() && judged) return ok();
         if (!fb.has_value())
           return unexpected(fb.error().with_context("frame " + std::to_string(k)));
-        if (auto s = render::write_png(png_path, *fb); !s.has_value())
+        if (auto s = render::write_png(png_path, *fb, label); !s.has_value())
           return unexpected(s.error().with_context("frame " + std::to_string(k)));
         return ok();
       });
     }
+    std::vector<std::string> label;
+    if (job.output.burn_in) label = burn_in_lines(job, p.plan, k);
     if (keep) {
       report.skipped = true;
       ++summary.skipped;
       if (preview) {
         const int width = p.settings.width, height = p.settings.height;
         queue.submit([fb = std::move(*kept_pixels), path = report.path, g = preview.get(), k, width,
-                      height]() -> Expected<void> {
+                      height, label = std::move(label)]() -> Expected<void> {
           if (fb.width != width || fb.height != height) {
             return unexpected("frame " + std::to_string(k) + ": existing " + path + " is " +
                               std::to_string(fb.width) + "x" + std::to_string(fb.height) +
                               ", not " + std::to_string(width) + "x" + std::to_string(height));
           }
-          if (auto appended = g->append(fb); !appended) {
+          if (auto appended = g->append(fb, label); !appended) {
             return unexpected(
                 appended.error().with_context("frame " + std::to_string(k) + ": preview"));
           }
@@ -625,6 +652,17 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
                          std::to_string(stats->first_nonfinite.x) + "," +
                          std::to_string(stats->first_nonfinite.y) + " (see --pixel)");
     }
+    if (job.overlays.any()) {
+      // After the trace, from the pose it traced (world_from_local, the scene's bound).
+      const float radius = scene->scene().world_bounds().bounding_sphere().radius;
+      for (const render::OverlayLayer& layer : overlay_layers(
+               job.overlays, model, p.converted, p.world_from_local, radius, fb.height)) {
+        if (auto drawn = render::draw_overlay(fb, camera, layer); !drawn) {
+          return frame_error(k, drawn.error().message);
+        }
+      }
+      if (!job.settings.aov_depth) fb.depth.clear();
+    }
     // The previous frame's write ran while this one rendered; collect its result before
     // queueing the next, so an error stops the job one frame later at most.
     if (Expected<void> s = queue.drain(); !s.has_value()) {
@@ -640,19 +678,19 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
     exr.metadata = frame_metadata(job, p, k, report.time_s, report.global_time_s);
     exr.metadata.insert(exr.metadata.end(), hook_metadata.begin(), hook_metadata.end());
     queue.submit([fb = std::move(fb), exr = std::move(exr), path = report.path, png_path,
-                  g = preview.get(), k]() mutable -> Expected<void> {
+                  g = preview.get(), k, label = std::move(label)]() mutable -> Expected<void> {
       const std::string where = "frame " + std::to_string(k);
       if (Expected<void> s = render::write_exr(path, fb, exr); !s.has_value())
         return unexpected(s.error().with_context(where));
       if (!png_path.empty()) {
-        if (Expected<void> s = render::write_png(png_path, fb); !s.has_value())
+        if (Expected<void> s = render::write_png(png_path, fb, label); !s.has_value())
           return unexpected(s.error().with_context(where));
       }
       if (g) {
         // The movies get the frame as the EXR holds it, so a resume or an assembly from the
         // files on disk encodes the same pictures.
         render::round_to_exr_precision(fb);
-        if (auto appended = g->append(fb); !appended) {
+        if (auto appended = g->append(fb, label); !appended) {
           return unexpected(appended.error().with_context(where + ": preview"));
         }
       }

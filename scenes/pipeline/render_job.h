@@ -46,6 +46,7 @@
 #include "render/renderer.h"
 #include "scenes/playback/frame_loop.h"
 #include "scenes/playback/output_pattern.h"
+#include "scenes/playback/overlays.h"
 #include "scenes/playback/up_axis.h"
 
 namespace xanim::scenes::pipeline {
@@ -74,6 +75,12 @@ struct CameraOptions {
 
   float elevation() const;  // elevation_deg or its default
 };
+
+// The overlays' colours (linear RGB): a warm orange skeleton with yellow joints, which reads on
+// the studio's neutral grey and its shadow, over most materials; a pale cyan wireframe.
+inline constexpr glm::vec3 kSkeletonColor{1.0f, 0.32f, 0.02f};
+inline constexpr glm::vec3 kJointColor{1.0f, 0.85f, 0.1f};
+inline constexpr glm::vec3 kWireframeColor{0.25f, 0.75f, 1.0f};
 
 // The studio defaults of the automatic camera and of a still model's preview.
 inline constexpr float kDefaultElevationDeg = 20.0f;
@@ -112,6 +119,11 @@ struct OutputOptions {
   // creatable and writable (run_render_job: output errors). Neither is written by the job.
   std::string contact_sheet;
   std::string page_dir;
+  // A label (render/burn_in.h) in the display images — the PNGs and the preview movies — of
+  // every frame: the model's file name and the set, the frame number, its time in seconds and
+  // its SMPTE timecode (render::smpte_timecode: non-drop-frame at the fps rounded) — burn_in_lines.
+  // Never in the EXRs, which stay the render (a frame's EXR is the same with or without it).
+  bool burn_in = false;
   // With existing_only: each frame must also be whole and this job's, by skip_existing's rule;
   // a frame that is not is an input error naming it and why (`xanim assemble`). Off for
   // `xanim check --images`, which judges the frames it is given itself: then a missing frame is
@@ -188,6 +200,21 @@ struct RenderJob {
   // D3D9's default, draws them opaque whatever their alpha; on makes alpha transparency (and
   // lets shadows and occlusion through).
   bool alpha_blend = false;
+  // Drawn over every frame after it is traced (render/overlay.h), into the EXRs' colour (the
+  // beauty) and so into everything made from them (PNGs, movies, contact sheets, a check's
+  // comparison); the AOVs stay the surfaces'. Computed from the posed frame:
+  // - skeleton: every frame of the hierarchy but the loader's synthetic top-level one is a
+  //   joint, at its world matrix's origin; each joint whose parent is a joint gets a bone, a
+  //   line to the parent's joint (2 px at 360 lines, scaled with the height, kSkeletonColor),
+  //   and every joint a dot (kJointColor). Depth-tested against the surfaces (bones inside a
+  //   body are hidden by it); skeleton_xray draws them over everything.
+  // - wireframe: every edge of the posed triangles (what is traced: rigid meshes placed by their
+  //   frame, skinned ones skinned), 1 px, kWireframeColor, depth-tested with a tolerance of 1 %
+  //   of the framing bound's radius plus 2 pixel footprints, so the edges of visible faces
+  //   survive their own surface while those behind the model stay hidden.
+  // The depth test uses the frame's own view-axis depth (the Z AOV, filled for the test and
+  // written only with --aovs), so the traced image is the same as without overlays.
+  playback::Overlays overlays;
   // A model with no mesh to render (none, or only meshes without a triangle of non-zero area)
   // is an input error naming the file, unless this is set (--allow-empty): then its frames are
   // rendered empty, with a warning. An assembly (output.existing_only) renders nothing and
@@ -302,7 +329,14 @@ class JobObserver {
 // frame whose EXR differs in any of them is another job's: a resume renders it again, an
 // assembly refuses it, and a farm records this to judge its frames without the renderer.
 // Camera, lighting and the scene file's contents are not part of it.
+// With overlays, xanim:overlay (playback::overlays_text) too.
 render::ExrIdentity frame_identity(const RenderJob& job, const JobPlan& plan);
+
+// The burn-in label of `frame` (OutputOptions::burn_in), two lines: the model's file name and,
+// when a controller plays, track 0's set ("(unnamed)" for a set without a name); then
+// "frame 12  0.400 s  00:00:00:12" — the frame number, its time t_k in seconds to the
+// millisecond and its SMPTE timecode (render::smpte_timecode of the frame number at the fps).
+std::vector<std::string> burn_in_lines(const RenderJob& job, const JobPlan& plan, long frame);
 
 // Renders the job. `cancel` (optional) is polled before every frame (e.g. set by a signal
 // handler). Output files appear only complete, under their final names (render/image_io.h);
