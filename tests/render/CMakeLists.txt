@@ -12,6 +12,7 @@ add_executable(xanim_render_tests
   exr_check_test.cpp
   image_io_test.cpp
   mesh_test.cpp
+  overlay_test.cpp
   renderer_test.cpp
   sampling_test.cpp
   scene_test.cpp
@@ -49,6 +50,7 @@ endforeach()
 # read the files with giflib and with the ffprobe/ffmpeg programs (the ffmpeg package).
 find_package(GIF 5 REQUIRED)
 add_executable(xanim_movie_tests
+  burn_in_test.cpp
   display_test.cpp
   frame_rate_test.cpp
   gif_encoder_test.cpp

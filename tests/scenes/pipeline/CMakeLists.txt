@@ -9,6 +9,7 @@ add_executable(xanim_pipeline_tests
   job_outputs_test.cpp
   job_overrides_test.cpp
   model_scene_test.cpp
+  overlay_layers_test.cpp
   render_job_test.cpp
   scene_render_test.cpp
   pipeline_test_util.h
