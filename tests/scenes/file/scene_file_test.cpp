@@ -249,7 +249,39 @@ TEST(ParseScene, AlphaBlendIsARenderFlag) {
   const std::string typo = error_of(R"({"model": "a.x", "render": {"alpha_blending": true}})");
   EXPECT_NE(typo.find("s.json:1:29: render.alpha_blending: unknown field"), std::string::npos)
       << typo;
-  EXPECT_NE(typo.find(", alpha_blend)"), std::string::npos) << typo;
+  EXPECT_NE(typo.find(", alpha_blend, overlay, burn_in)"), std::string::npos) << typo;
+}
+
+// "render.overlay": one list of overlay names or an array of them, read as --overlay reads its
+// values; "render.burn_in": a boolean.
+TEST(ParseScene, OverlayAndBurnInAreRenderFlags) {
+  auto r = parse_scene(R"({"model": "a.x", "render": {"overlay": "skeleton,wireframe",
+                           "burn_in": true}})",
+                       "s.json", "");
+  ASSERT_TRUE(r) << to_string(r.error());
+  ASSERT_TRUE(r->render.overlays);
+  EXPECT_TRUE(r->render.overlays->skeleton);
+  EXPECT_TRUE(r->render.overlays->wireframe);
+  EXPECT_FALSE(r->render.overlays->skeleton_xray);
+  EXPECT_EQ(r->render.burn_in, true);
+  r = parse_scene(R"({"model": "a.x", "render": {"overlay": ["skeleton-xray", "wireframe"]}})",
+                  "s.json", "");
+  ASSERT_TRUE(r) << to_string(r.error());
+  EXPECT_TRUE(r->render.overlays->skeleton_xray && r->render.overlays->wireframe);
+  r = parse_scene(R"({"model": "a.x", "render": {"overlay": "none"}})", "s.json", "");
+  ASSERT_TRUE(r) << to_string(r.error());
+  EXPECT_FALSE(r->render.overlays->any());
+  r = parse_scene(R"({"model": "a.x", "render": {"spp": 2}})", "s.json", "");
+  ASSERT_TRUE(r) << to_string(r.error());
+  EXPECT_FALSE(r->render.overlays.has_value());
+  EXPECT_FALSE(r->render.burn_in.has_value());
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"overlay": "bones"}})"),
+            "s.json:1:40: render.overlay: 'bones' is not an overlay: expected skeleton, "
+            "skeleton-xray, wireframe or none");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"overlay": ["skeleton", 3]}})"),
+            "s.json:1:53: render.overlay[1]: expected a string, found a number");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"burn_in": "yes"}})"),
+            "s.json:1:40: render.burn_in: expected a boolean, found a string");
 }
 
 // "preview" also takes a list: one movie per format.

@@ -212,6 +212,23 @@ std::vector<Row> rows() {
        [](const RenderJob& j) { EXPECT_TRUE(j.alpha_blend); },
        [](JobOverrides& f) { f.alpha_blend = false; },
        [](const RenderJob& j) { EXPECT_FALSE(j.alpha_blend); }},
+      {"overlays", R"("render": {"overlay": ["skeleton", "wireframe"]})",
+       [](const RenderJob& j) {
+         EXPECT_TRUE(j.overlays.skeleton && j.overlays.wireframe);
+       },
+       [](JobOverrides& f) { f.overlays = *playback::parse_overlays("skeleton-xray"); },
+       // The flag's list replaces the scene's, not added to it.
+       [](const RenderJob& j) {
+         EXPECT_EQ(playback::overlays_text(j.overlays), "skeleton-xray");
+       }},
+      {"overlays (none)", R"("render": {"overlay": "wireframe"})",
+       [](const RenderJob& j) { EXPECT_TRUE(j.overlays.wireframe); },
+       [](JobOverrides& f) { f.overlays = playback::Overlays{}; },
+       [](const RenderJob& j) { EXPECT_FALSE(j.overlays.any()); }},
+      {"burn_in", R"("render": {"burn_in": true})",
+       [](const RenderJob& j) { EXPECT_TRUE(j.output.burn_in); },
+       [](JobOverrides& f) { f.burn_in = false; },
+       [](const RenderJob& j) { EXPECT_FALSE(j.output.burn_in); }},
       {"ground", R"("render": {"ground": false})",
        [](const RenderJob& j) { EXPECT_EQ(j.settings.ground.mode, render::GroundMode::none); },
        [](JobOverrides& f) { f.ground = render::GroundMode::visible; },
