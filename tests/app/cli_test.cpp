@@ -999,6 +999,38 @@ TEST(CliCheck, AFrameMissingFromImagesIsAnErrorAndTheOthersAreCompared) {
   EXPECT_TRUE(fs::exists(dir / "shots/a.0002.png"));
 }
 
+// A check with an overlay compares what the user sees: the overlay is in the EXRs, so
+// references made with it keep it in check.json (one comma list, in the order given), a check
+// without the flag takes it from there, and another overlay is a contradiction. --burn-in, which
+// labels only the PNGs and movies, is not kept.
+TEST(CliCheck, AnOverlayIsPartOfTheReferences) {
+  TempDir dir;
+  const std::string model = (dir.path() / "a.x").string();
+  xanim::test::write(model, animated());
+  const std::string refs = (dir.path() / "refs").string();
+  auto check = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {
+        "check",  model,   "--refs", refs, "--report", (dir.path() / "report").string(),
+        "--size", "32x18", "--spp",  "1",  "--frames", "0-1"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return xanim(args);
+  };
+  CliRun r = check({"--overlay", "wireframe", "--overlay", "skeleton-xray", "--burn-in",
+                    "--update"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json flags =
+      nlohmann::json::parse(xanim::test::read_bytes(refs + "/check.json"))["flags"];
+  EXPECT_EQ(flags["overlay"], "wireframe,skeleton-xray") << flags.dump();
+  EXPECT_FALSE(flags.contains("burn-in")) << flags.dump();
+  r = check({});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  r = check({"--overlay", "wireframe,skeleton-xray"});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  r = check({"--overlay", "none"});
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, "overlay is wireframe,skeleton-xray, --overlay gives none")) << r.err;
+}
+
 // check.json (issue 29): references keep the flags they were made with. A check takes the flags
 // it does not give from there; one that contradicts a stored value is a usage error naming both
 // values and the file; with --update the flags win and the file is written again; a damaged file

@@ -213,14 +213,10 @@ std::vector<Row> rows() {
        [](JobOverrides& f) { f.alpha_blend = false; },
        [](const RenderJob& j) { EXPECT_FALSE(j.alpha_blend); }},
       {"overlays", R"("render": {"overlay": ["skeleton", "wireframe"]})",
-       [](const RenderJob& j) {
-         EXPECT_TRUE(j.overlays.skeleton && j.overlays.wireframe);
-       },
+       [](const RenderJob& j) { EXPECT_TRUE(j.overlays.skeleton && j.overlays.wireframe); },
        [](JobOverrides& f) { f.overlays = *playback::parse_overlays("skeleton-xray"); },
        // The flag's list replaces the scene's, not added to it.
-       [](const RenderJob& j) {
-         EXPECT_EQ(playback::overlays_text(j.overlays), "skeleton-xray");
-       }},
+       [](const RenderJob& j) { EXPECT_EQ(playback::overlays_text(j.overlays), "skeleton-xray"); }},
       {"overlays (none)", R"("render": {"overlay": "wireframe"})",
        [](const RenderJob& j) { EXPECT_TRUE(j.overlays.wireframe); },
        [](JobOverrides& f) { f.overlays = playback::Overlays{}; },
