@@ -23,7 +23,7 @@ Skeleton posed_skeleton(const anim::xfile::Model& model,
   std::vector<std::optional<glm::vec3>> joint(n);
   for (std::size_t f = 0; f < n; ++f) {
     if (f == model.top_level_frame) continue;
-    const glm::vec3 p(glm::dvec3(world_from_local[f][3]));
+    const glm::vec3 p = glm::vec3(glm::dvec3(world_from_local[f][3]));
     if (!finite3(p)) continue;
     joint[f] = p;
     s.joints.push_back(p);
