@@ -66,9 +66,9 @@ std::string flag_name(const CLI::Option* opt) {
 // its frames from; --out, --images and --report are repeated by the update command, not kept).
 bool recorded(const CLI::Option* opt) {
   static const std::set<std::string> kNotRecorded = {
-      "help", "refs", "images",  "update",        "report", "junit", "quiet",         "threads",
-      "out",  "png",  "preview", "skip-existing", "pixel",  "tiles", "contact-sheet", "tile-size",
-      "burn-in"};
+      "help",  "refs",    "images",        "update",    "report",  "junit",
+      "quiet", "threads", "out",           "png",       "preview", "skip-existing",
+      "pixel", "tiles",   "contact-sheet", "tile-size", "burn-in"};
   return !opt->get_positional() && !flag_name(opt).empty() &&
          !kNotRecorded.contains(flag_name(opt));
 }

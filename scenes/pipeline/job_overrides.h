@@ -59,7 +59,7 @@ struct JobOverrides {
   std::optional<playback::FrameRange> shot;  // a scene file's timeline frames
   std::optional<std::vector<std::string>> previews;
   std::optional<bool> png, skip_existing;
-  std::optional<bool> burn_in;  // --burn-in / "burn_in" (OutputOptions::burn_in)
+  std::optional<bool> burn_in;      // --burn-in / "burn_in" (OutputOptions::burn_in)
   std::optional<bool> allow_empty;  // RenderJob::allow_empty (--allow-empty)
 };
 
