@@ -13,6 +13,7 @@
 #include "anim/math.h"
 #include "base/expected.h"
 #include "scenes/file/json.h"
+#include "scenes/playback/overlays.h"
 #include "scenes/playback/shutter.h"
 #include "scenes/playback/up_axis.h"
 
@@ -121,6 +122,11 @@ struct RenderSpec {
   std::optional<playback::ShutterPosition> shutter_position;
   std::optional<int> motion_steps;
   std::optional<bool> camera_blur;
+  // "overlay": one list of overlay names, or an array of them (scenes/playback/overlays.h:
+  // "skeleton", "skeleton-xray", "wireframe", "none"), as --overlay takes them.
+  std::optional<playback::Overlays> overlays;
+  // "burn_in": the label in the display images (PNGs, movies), as --burn-in.
+  std::optional<bool> burn_in;
 };
 
 // "animation_files": [ { "file": "walk.x", "ticks_per_second": 30 } ]: clip files whose sets

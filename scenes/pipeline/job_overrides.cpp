@@ -66,6 +66,7 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.shutter_position, job.shutter.position);
   set_if(o.motion_steps, job.shutter.motion_steps);
   set_if(o.camera_blur, job.shutter.camera_blur);
+  set_if(o.overlays, job.overlays);
 
   OutputOptions& out = job.output;
   set_if(o.out, out.pattern);
@@ -73,6 +74,7 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.png, out.png);
   set_if(o.compression, out.compression);
   set_if(o.skip_existing, out.skip_existing);
+  set_if(o.burn_in, out.burn_in);
   set_if(o.allow_empty, job.allow_empty);
 }
 
@@ -108,6 +110,8 @@ JobOverrides scene_overrides(const file::SceneSpec& spec) {
   o.shutter_position = r.shutter_position;
   o.motion_steps = r.motion_steps;
   o.camera_blur = r.camera_blur;
+  o.overlays = r.overlays;
+  o.burn_in = r.burn_in;
   if (r.ground) {
     o.ground = *r.ground ? render::GroundMode::shadow_catcher : render::GroundMode::none;
   }

@@ -16,6 +16,7 @@
 #include "scenes/file/scene_file.h"
 #include "scenes/pipeline/render_job.h"
 #include "scenes/playback/frame_loop.h"
+#include "scenes/playback/overlays.h"
 #include "scenes/playback/shutter.h"
 
 namespace xanim::scenes::pipeline {
@@ -57,12 +58,15 @@ struct JobOverrides {
   std::optional<playback::ShutterPosition> shutter_position;
   std::optional<int> motion_steps;
   std::optional<bool> camera_blur;
+  // --overlay / "overlay": replaces the scene's overlays as a whole (RenderJob::overlays).
+  std::optional<playback::Overlays> overlays;
   // Outputs (OutputOptions).
   std::optional<std::string> out;
   std::optional<render::ExrCompression> compression;
   std::optional<playback::FrameRange> shot;  // a scene file's timeline frames
   std::optional<std::vector<std::string>> previews;
   std::optional<bool> png, skip_existing;
+  std::optional<bool> burn_in;      // --burn-in / "burn_in" (OutputOptions::burn_in)
   std::optional<bool> allow_empty;  // RenderJob::allow_empty (--allow-empty)
 };
 
