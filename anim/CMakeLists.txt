@@ -8,6 +8,7 @@ add_library(xanim_anim
   file_controller.cpp file_controller.h
   frame_hierarchy.cpp frame_hierarchy.h
   keyframed_set.cpp keyframed_set.h
+  compressed_set.h compression_error.h
   keys.h
   math.cpp math.h
   names.h
