@@ -8,7 +8,9 @@ add_library(xanim_anim
   file_controller.cpp file_controller.h
   frame_hierarchy.cpp frame_hierarchy.h
   keyframed_set.cpp keyframed_set.h
-  compressed_set.h compression_error.h
+  compressed_set.cpp compressed_set.h compress.cpp
+  compression_error.cpp compression_error.h
+  internal/compressed_format.h
   keys.h
   math.cpp math.h
   names.h

@@ -150,15 +150,16 @@ class CompressedAnimationSet final : public AnimationSet {
   struct Channel {
     enum class Mode : std::uint8_t { identity, constant, quantized, raw };
     Mode mode = Mode::identity;
-    bool per_key_code = false;  // rotation: each key has its own largest-component code
-    std::uint8_t code = 0;      // rotation, when !per_key_code: largest index (bits 0-1), sign (2)
-    std::uint8_t bits[4] = {};  // per stored component (raw: 32)
+    bool per_key_code = false;     // rotation: each key has its own largest-component code
+    std::uint8_t code = 0;         // rotation, else: largest index (bits 0-1), its sign (bit 2)
+    std::uint8_t slot_bits = 0;    // rotation with per-key codes: each stored component's slot
+    std::uint8_t bits[4] = {};     // per component (vector x, y, z; rotation w, x, y, z)
     std::uint32_t key_begin = 0;   // first kept key time, into key_times_
     std::uint32_t key_count = 0;   // kept keys (constant: 1, identity: 0)
     std::uint32_t key_bits = 0;    // bits per key in bits_
     std::uint64_t bit_offset = 0;  // key 0's value in bits_
     std::uint32_t arc_begin = 0;   // rotation: first key pair, into arcs_
-    double min[4] = {};            // quantized: value = min + q × step, per stored component
+    double base[4] = {};           // quantized: value = base + q × step, per component
     double step[4] = {};
     double constant[4] = {};  // constant: x, y, z (vector) or w, x, y, z (rotation)
   };
@@ -191,8 +192,9 @@ class CompressedAnimationSet final : public AnimationSet {
   };
   std::vector<Arc> arcs_;
   std::vector<CallbackKey> callback_keys_;
-  std::vector<double> sorted_callback_s_;
-  std::vector<void*> sorted_callback_payload_;
+  // The callback keys and the period in a keyframed set of no visible animation: callback
+  // searches and periodic positions are exactly the keyframed set's.
+  std::shared_ptr<KeyframedAnimationSet> timing_;
   double period_ticks_ = 0.0;
 };
 

@@ -15,3 +15,9 @@ else()
   message(STATUS "xanim: Assimp not found (libassimp-dev); xanim_xfile_bench will only say so")
   target_compile_definitions(xanim_xfile_bench PRIVATE XANIM_BENCH_HAVE_ASSIMP=0)
 endif()
+
+# What compression does to the corpus's sets (issue 28): bytes, ratio and world error per set.
+add_executable(xanim_compress_report compress_report.cpp)
+target_link_libraries(xanim_compress_report PRIVATE xanim_xfile xanim_warnings)
+target_compile_definitions(xanim_compress_report PRIVATE
+  XANIM_XFILE_BENCH_CORPUS="${PROJECT_SOURCE_DIR}/../shared/xfiles")
