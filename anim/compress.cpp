@@ -9,6 +9,7 @@
 #include "anim/internal/compressed_format.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -56,11 +57,11 @@ enum class Kind { scale, rotation, translation };
 // One channel of the original, with its truth on the grid.
 struct Source {
   Kind kind = Kind::scale;
-  std::vector<double> times;   // ticks, sorted
-  std::vector<Value> values;   // as stored in the keyframed set
-  std::vector<Value> unit;     // rotation: normalised and sign-continuous
+  std::vector<double> times;                  // ticks, sorted
+  std::vector<Value> values;                  // as stored in the keyframed set
+  std::vector<Value> unit;                    // rotation: normalised and sign-continuous
   const std::vector<double>* grid = nullptr;  // ticks
-  std::vector<Value> truth;    // the original channel sampled at every grid time
+  std::vector<Value> truth;                   // the original channel sampled at every grid time
 };
 
 double channel_error(Kind kind, const Value& a, const Value& b) {
@@ -81,9 +82,9 @@ struct Code {
   double step[4] = {};
   bool per_key_code = false;
   unsigned code = 0;
-  std::vector<std::uint32_t> q;      // per kept key: 4 slots (rotation: the three stored)
-  std::vector<unsigned> codes;       // per kept key (rotation, per-key codes)
-  std::vector<Value> decoded;        // per original key: its value as the reader rebuilds it
+  std::vector<std::uint32_t> q;  // per kept key: 4 slots (rotation: the three stored)
+  std::vector<unsigned> codes;   // per kept key (rotation, per-key codes)
+  std::vector<Value> decoded;    // per original key: its value as the reader rebuilds it
   // Constant.
   Value constant{0.0};
   unsigned constant_code = 0;
@@ -121,8 +122,7 @@ unsigned bits_for_step(double range, double delta) {
 // Quantizes every key of a rotation channel with per-component error about `delta`, with the
 // given code choice (fixed = 0..7, or per-key). False when a component needs more than the
 // widest quantized width.
-bool quantize_rotation(const Source& s, double delta, bool per_key, unsigned fixed_code,
-                       Code& c) {
+bool quantize_rotation(const Source& s, double delta, bool per_key, unsigned fixed_code, Code& c) {
   const std::size_t n = s.unit.size();
   c.mode = format::kModeQuantized;
   c.per_key_code = per_key;
@@ -292,8 +292,7 @@ bool remove_keys(const Source& s, Code& c, double tol, bool strong) {
   // Before the first key and after the last, both sets hold their end keys.
   const std::vector<double>& grid = *s.grid;
   for (std::size_t gi = 0; gi < grid.size(); ++gi) {
-    if (grid[gi] < s.times.front() &&
-        channel_error(s.kind, s.truth[gi], c.decoded.front()) > tol) {
+    if (grid[gi] < s.times.front() && channel_error(s.kind, s.truth[gi], c.decoded.front()) > tol) {
       return false;
     }
     if (grid[gi] > s.times.back() && channel_error(s.kind, s.truth[gi], c.decoded.back()) > tol) {
@@ -345,18 +344,8 @@ std::uint64_t keyed_cost(const Code& c, Kind kind) {
 
 // --- One channel --------------------------------------------------------------------------------
 
-// The cheapest encoding of `s` that holds `tol` (channel units: radians, or model units) on the
-// grid; tol = 0 keeps every key as a 32-bit float.
-Code encode_channel(const Source& s, double tol, bool strong) {
-  Code best;
-  if (s.times.empty()) return best;  // identity: no keys
-  if (!(tol > 0.0)) {
-    raw_values(s, best);
-    best.kept.resize(s.times.size());
-    for (std::size_t k = 0; k < s.times.size(); ++k) best.kept[k] = static_cast<std::uint32_t>(k);
-    best.cost = keyed_cost(best, s.kind);
-    return best;
-  }
+// The identity or a constant, when one holds `tol` on the grid (into `out`).
+bool try_static(const Source& s, double tol, Code& best) {
   const std::size_t grid_n = s.truth.size();
   auto holds = [&](const Value& v) {
     for (std::size_t g = 0; g < grid_n; ++g) {
@@ -368,7 +357,7 @@ Code encode_channel(const Source& s, double tol, bool strong) {
   const Value identity = s.kind == Kind::scale      ? Value(1, 1, 1, 0)
                          : s.kind == Kind::rotation ? Value(1, 0, 0, 0)
                                                     : Value(0.0);
-  if (holds(identity)) return best;
+  if (holds(identity)) return true;
   // A constant.
   if (s.kind != Kind::rotation) {
     Value lo(std::numeric_limits<double>::infinity());
@@ -383,7 +372,7 @@ Code encode_channel(const Source& s, double tol, bool strong) {
       best.mode = format::kModeConstant;
       best.constant = c;
       best.cost = 2 + 96;
-      return best;
+      return true;
     }
   } else {
     Value mean(0.0);
@@ -418,16 +407,35 @@ Code encode_channel(const Source& s, double tol, bool strong) {
           best.constant_bits = b;
           for (int i = 0; i < 3; ++i) best.constant_q[i] = qv[i];
           best.cost = 2 + 8 + 3 * b;
-          return best;
+          return true;
         }
         // The error falls with the step until the constant's own spread dominates: stop there.
         if (step < tol * 1e-3) break;
       }
     }
   }
+  return false;
+}
+
+// The cheapest encoding of `s` that holds `tol` (channel units: radians, or model units) on the
+// grid; tol = 0 keeps every key as a 32-bit float.
+Code encode_channel(const Source& s, double tol, bool strong) {
+  Code best;
+  if (s.times.empty()) return best;  // identity: no keys
+  if (!(tol > 0.0)) {
+    raw_values(s, best);
+    best.kept.resize(s.times.size());
+    for (std::size_t k = 0; k < s.times.size(); ++k) best.kept[k] = static_cast<std::uint32_t>(k);
+    best.cost = keyed_cost(best, s.kind);
+    return best;
+  }
+  if (try_static(s, tol, best)) return best;
   // Keyed: quantized at several error splits, or raw when nothing quantized holds.
   best.cost = std::numeric_limits<std::uint64_t>::max();
-  static constexpr double kSplits[] = {0.15, 0.25, 0.35, 0.5, 0.7, 0.9, 1.2, 1.6, 2.2};
+  static constexpr double kStandardSplits[] = {0.3, 0.5, 0.8, 1.2, 1.8, 2.6};
+  static constexpr double kStrongSplits[] = {0.25, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0};
+  const std::span<const double> splits =
+      strong ? std::span<const double>(kStrongSplits) : std::span<const double>(kStandardSplits);
   std::vector<unsigned> codes;  // rotation code choices: per-key (8), or fixed codes
   if (s.kind == Kind::rotation) {
     codes.push_back(8);
@@ -444,12 +452,11 @@ Code encode_channel(const Source& s, double tol, bool strong) {
   }
   // Rotation: a component error δ moves the quaternion by at most ~3δ, the angle by ~6δ.
   const double per_component = s.kind == Kind::rotation ? tol / 6.0 : tol / std::sqrt(3.0);
-  const std::size_t split_count = strong ? std::size(kSplits) : 7;
   for (unsigned code : codes) {
     unsigned last_bits[4] = {99, 99, 99, 99};
-    for (std::size_t si = 0; si < split_count; ++si) {
+    for (double split : splits) {
       Code c;
-      const double delta = per_component * kSplits[si];
+      const double delta = per_component * split;
       const bool quantized = s.kind == Kind::rotation
                                  ? quantize_rotation(s, delta, code == 8, code & 7U, c)
                                  : quantize_vector(s, delta, c);
@@ -494,9 +501,8 @@ std::vector<std::byte> write_buffer(double period_ticks, const std::vector<Anima
   }
   std::sort(table.begin(), table.end());
   table.erase(std::unique(table.begin(), table.end()), table.end());
-  const bool integral = std::all_of(table.begin(), table.end(), [](double t) {
-    return t == std::floor(t) && t < 4294967296.0;
-  });
+  const bool integral = std::all_of(
+      table.begin(), table.end(), [](double t) { return t == std::floor(t) && t < 4294967296.0; });
 
   BitWriter w;
   for (int i = 0; i < static_cast<int>(format::kHeaderBytes); ++i) w.write(0, 8);
@@ -520,11 +526,32 @@ std::vector<std::byte> write_buffer(double period_ticks, const std::vector<Anima
       for (double t : table) w.write_f64(t);
     }
   }
+  // Names: lengths in name_bits (≤ 16), characters in 7 bits when all are ASCII.
+  std::size_t longest = 0;
+  bool ascii = true;
+  for (const AnimationCode& anim : anims) {
+    longest = std::max(longest, anim.name.size());
+    for (char ch : anim.name) ascii = ascii && static_cast<unsigned char>(ch) < 128;
+  }
+  const unsigned name_bits = format::bits_for(longest);
+  const unsigned char_bits = ascii ? 7 : 8;
+  w.write(name_bits, 5);
+  w.write(ascii ? 1 : 0, 1);
   const unsigned index_bits = format::bits_for(table.empty() ? 0 : table.size() - 1);
   for (std::size_t a = 0; a < anims.size(); ++a) {
     const AnimationCode& anim = anims[a];
-    w.write(anim.name.size(), 16);
-    for (char ch : anim.name) w.write(static_cast<std::uint8_t>(ch), 8);
+    // Front coding: the length shared with the previous name, then the rest.
+    const std::string& previous = a == 0 ? std::string() : anims[a - 1].name;
+    std::size_t shared = 0;
+    while (shared < previous.size() && shared < anim.name.size() &&
+           previous[shared] == anim.name[shared]) {
+      ++shared;
+    }
+    w.write(shared, name_bits);
+    w.write(anim.name.size() - shared, name_bits);
+    for (std::size_t i = shared; i < anim.name.size(); ++i) {
+      w.write(static_cast<std::uint8_t>(anim.name[i]), char_bits);
+    }
     for (int c = 0; c < 3; ++c) {
       const Code& code = anim.channels[c];
       const Source& src = *sources[a * 3 + c];
@@ -546,8 +573,8 @@ std::vector<std::byte> write_buffer(double period_ticks, const std::vector<Anima
       bool repeats = false;
       for (std::size_t k = 0; k < code.kept.size(); ++k) {
         const double t = src.times[code.kept[k]];
-        index[k] =
-            static_cast<std::uint64_t>(std::lower_bound(table.begin(), table.end(), t) - table.begin());
+        index[k] = static_cast<std::uint64_t>(std::lower_bound(table.begin(), table.end(), t) -
+                                              table.begin());
         if (k > 0 && index[k] == index[k - 1]) repeats = true;
       }
       std::uint64_t widest_gap = 0;
@@ -579,7 +606,8 @@ std::vector<std::byte> write_buffer(double period_ticks, const std::vector<Anima
           if (code.bits[i] != 0) w.write_f32(code.hi_f[i]);
         }
         for (std::uint32_t k : code.kept) {
-          for (int i = 0; i < 3; ++i) w.write(code.q[k * 4 + static_cast<std::size_t>(i)], code.bits[i]);
+          for (int i = 0; i < 3; ++i)
+            w.write(code.q[k * 4 + static_cast<std::size_t>(i)], code.bits[i]);
         }
         continue;
       }
@@ -609,7 +637,8 @@ std::vector<std::byte> write_buffer(double period_ticks, const std::vector<Anima
   const std::array<std::uint8_t, 4> magic = format::kMagic;
   for (std::size_t i = 0; i < 4; ++i) bytes[i] = static_cast<std::byte>(magic[i]);
   auto put_u32 = [&](std::size_t at, std::uint32_t v) {
-    for (std::size_t i = 0; i < 4; ++i) bytes[at + i] = static_cast<std::byte>((v >> (8 * i)) & 0xFFU);
+    for (std::size_t i = 0; i < 4; ++i)
+      bytes[at + i] = static_cast<std::byte>((v >> (8 * i)) & 0xFFU);
   };
   put_u32(4, kCompressedFormatVersion);
   put_u32(8, static_cast<std::uint32_t>(bytes.size()));
@@ -673,9 +702,12 @@ Expected<std::vector<std::byte>> compress(const KeyframedAnimationSet& set, Comp
   // The period of the keys alone: create_compressed_set adds the callback keys it is given.
   double period_ticks = 0.0;
   for (std::size_t a = 0; a < count; ++a) {
-    if (!set.scale_keys(a).empty()) period_ticks = std::max(period_ticks, set.scale_keys(a).back().time_ticks);
-    if (!set.rotation_keys(a).empty()) period_ticks = std::max(period_ticks, set.rotation_keys(a).back().time_ticks);
-    if (!set.translation_keys(a).empty()) period_ticks = std::max(period_ticks, set.translation_keys(a).back().time_ticks);
+    if (!set.scale_keys(a).empty())
+      period_ticks = std::max(period_ticks, set.scale_keys(a).back().time_ticks);
+    if (!set.rotation_keys(a).empty())
+      period_ticks = std::max(period_ticks, set.rotation_keys(a).back().time_ticks);
+    if (!set.translation_keys(a).empty())
+      period_ticks = std::max(period_ticks, set.translation_keys(a).back().time_ticks);
   }
 
   // The grid, in ticks, and the original sampled on it.
@@ -687,7 +719,8 @@ Expected<std::vector<std::byte>> compress(const KeyframedAnimationSet& set, Comp
   for (std::size_t a = 0; a < count; ++a) {
     std::string_view name;
     (void)set.animation_name(a, &name);
-    if (name.size() > 0xFFFF) return unexpected(where + "an animation name longer than 65535 bytes");
+    if (name.size() > 0xFFFF)
+      return unexpected(where + "an animation name longer than 65535 bytes");
     for (std::size_t g = 0; g < grid.size(); ++g) (void)set.sample_srt(grid_s[g], a, &truth[a][g]);
     for (int c = 0; c < 3; ++c) {
       Source& s = sources[a * 3 + static_cast<std::size_t>(c)];
@@ -744,7 +777,8 @@ Expected<std::vector<std::byte>> compress(const KeyframedAnimationSet& set, Comp
   // Lossless: every key as a 32-bit float.
   if (!(bound > 0.0)) {
     for (std::size_t a = 0; a < count; ++a) {
-      for (int c = 0; c < 3; ++c) anims[a].channels[c] = encode_channel(sources[a * 3 + c], 0.0, strong);
+      for (int c = 0; c < 3; ++c)
+        anims[a].channels[c] = encode_channel(sources[a * 3 + c], 0.0, strong);
     }
     return write_buffer(period_ticks, anims, source_ptrs);
   }
@@ -766,6 +800,21 @@ Expected<std::vector<std::byte>> compress(const KeyframedAnimationSet& set, Comp
     min_scale[a] = std::isfinite(m) ? std::max(m, 1e-6) : 1.0;
     chain_of[a] = {a};
   }
+  const double limit = bound * kBoundMargin;
+  // Static animations (every channel the identity or a constant within a hundredth of the
+  // bound) add next to nothing down a chain, so the chain's budget goes to the others; `dynamic`
+  // says which channels of each animation take a share of it.
+  std::vector<std::array<bool, 3>> dynamic(count, {false, false, false});
+  std::vector<bool> lossy(count, false);
+  auto classify = [&](std::size_t a) {
+    const double tiny = 0.01 * limit;
+    const double tol[3] = {tiny * min_scale[a] / reach[a], tiny / reach[a], tiny / parent_scale[a]};
+    for (int c = 0; c < 3; ++c) {
+      Code code;
+      dynamic[a][static_cast<std::size_t>(c)] = !try_static(sources[a * 3 + c], tol[c], code);
+      if (dynamic[a][static_cast<std::size_t>(c)]) lossy[a] = true;
+    }
+  };
   const FrameHierarchy* h = hierarchy;
   if (h != nullptr && !h->empty()) {
     const std::size_t frames = h->size();
@@ -799,8 +848,8 @@ Expected<std::vector<std::byte>> compress(const KeyframedAnimationSet& set, Comp
         const glm::dvec3 origin(world[f][3]);
         double r = 0.0;
         for (std::size_t d = f; d < end[f]; ++d) {
-          r = std::max(r, glm::length(glm::dvec3(world[d][3]) - origin) +
-                              shell * largest_column(world[d]));
+          r = std::max(
+              r, glm::length(glm::dvec3(world[d][3]) - origin) + shell * largest_column(world[d]));
         }
         frame_reach[f] = std::max(frame_reach[f], r);
         const std::size_t p = h->parent(f);
@@ -808,26 +857,32 @@ Expected<std::vector<std::byte>> compress(const KeyframedAnimationSet& set, Comp
             std::max(frame_parent_scale[f], p == kNoFrame ? 1.0 : largest_column(world[p]));
       }
     }
+    for (std::size_t a = 0; a < count; ++a) {
+      const std::size_t f = frame_of[a];
+      if (f == kNoFrame || anim_of[f] != a) continue;
+      reach[a] = std::max(frame_reach[f], shell);
+      parent_scale[a] = std::max(frame_parent_scale[f], 1e-12);
+    }
+    for (std::size_t a = 0; a < count; ++a) classify(a);
+    auto lossy_frame = [&](std::size_t f) { return anim_of[f] != kNoFrame && lossy[anim_of[f]]; };
     // Chains: lossy frames from the root down to each frame, and below it.
     std::vector<int> up(frames, 0);
     std::vector<int> down(frames, 0);
     for (std::size_t f = 0; f < frames; ++f) {
       const std::size_t p = h->parent(f);
-      up[f] = (p == kNoFrame ? 0 : up[p]) + (anim_of[f] != kNoFrame ? 1 : 0);
+      up[f] = (p == kNoFrame ? 0 : up[p]) + (lossy_frame(f) ? 1 : 0);
     }
     for (std::size_t f = frames; f-- > 0;) {
       int below = 0;
       for (std::size_t c = h->first_child(f); c != kNoFrame; c = h->next_sibling(c)) {
         below = std::max(below, down[c]);
       }
-      down[f] = below + (anim_of[f] != kNoFrame ? 1 : 0);
+      down[f] = below + (lossy_frame(f) ? 1 : 0);
     }
     for (std::size_t a = 0; a < count; ++a) {
       const std::size_t f = frame_of[a];
       if (f == kNoFrame || anim_of[f] != a) continue;
-      reach[a] = std::max(frame_reach[f], shell);
-      parent_scale[a] = std::max(frame_parent_scale[f], 1e-12);
-      chain[a] = std::max(1, up[f] + down[f] - 1);
+      chain[a] = std::max(1, up[f] + down[f] - (lossy_frame(f) ? 1 : 0));
       chain_of[a].clear();
       for (std::size_t x = f; x != kNoFrame; x = h->parent(x)) {
         if (anim_of[x] != kNoFrame) chain_of[a].push_back(anim_of[x]);
@@ -840,11 +895,11 @@ Expected<std::vector<std::byte>> compress(const KeyframedAnimationSet& set, Comp
         s = std::max({s, std::abs(k.value.x), std::abs(k.value.y), std::abs(k.value.z)});
       }
       reach[a] = shell * s;
+      classify(a);
     }
   }
 
   // --- Encode at budgets, measure, tighten. ----------------------------------------------------
-  const double limit = bound * kBoundMargin;
   ErrorMeasureOptions measure;
   measure.shell_distance = shell;
   measure.hierarchy = h != nullptr && !h->empty() ? h : nullptr;
@@ -855,16 +910,23 @@ Expected<std::vector<std::byte>> compress(const KeyframedAnimationSet& set, Comp
   auto encode = [&](std::size_t a, int c, double tol) -> const Code& {
     const auto key = std::make_pair(a * 3 + static_cast<std::size_t>(c), tol);
     auto it = memo.find(key);
-    if (it == memo.end()) it = memo.emplace(key, encode_channel(sources[key.first], tol, strong)).first;
+    if (it == memo.end())
+      it = memo.emplace(key, encode_channel(sources[key.first], tol, strong)).first;
     return it->second;
   };
   auto build = [&](const std::vector<double>& budget) {
     for (std::size_t a = 0; a < count; ++a) {
-      int keyed = 0;
-      for (int c = 0; c < 3; ++c) keyed += sources[a * 3 + c].times.empty() ? 0 : 1;
-      const double share = budget[a] / std::max(keyed, 1);
-      const double tol[3] = {share * min_scale[a] / reach[a], share / reach[a],
-                             share / parent_scale[a]};
+      // Static channels get a hundredth of the budget each, dynamic ones split the rest.
+      int moving = 0;
+      for (int c = 0; c < 3; ++c) moving += dynamic[a][static_cast<std::size_t>(c)] ? 1 : 0;
+      double share[3];
+      for (int c = 0; c < 3; ++c) {
+        share[c] = dynamic[a][static_cast<std::size_t>(c)]
+                       ? budget[a] * (1.0 - 0.01 * (3 - moving)) / moving
+                       : budget[a] * 0.01;
+      }
+      const double tol[3] = {share[0] * min_scale[a] / reach[a], share[1] / reach[a],
+                             share[2] / parent_scale[a]};
       for (int c = 0; c < 3; ++c) anims[a].channels[c] = encode(a, c, tol[c]);
     }
     return write_buffer(period_ticks, anims, source_ptrs);
@@ -931,8 +993,8 @@ Expected<std::vector<std::byte>> compress(const KeyframedAnimationSet& set, Comp
       for (std::size_t a = 0; a < count; ++a) {
         if (worst[a] <= limit) continue;
         // Halve (or more, when far over) every lossy animation up the chain.
-        const double cut = std::clamp(limit / worst[a], 0.05, 0.5);
-        for (std::size_t up : chain_of[a]) budget[up] *= cut;
+        const double cut = std::clamp(0.9 * limit / worst[a], 0.05, 0.8);
+        for (std::size_t up : chain_of[a]) budget[up] *= up == a ? cut : std::sqrt(cut);
       }
     }
     return std::vector<std::byte>{};
@@ -940,8 +1002,9 @@ Expected<std::vector<std::byte>> compress(const KeyframedAnimationSet& set, Comp
 
   std::vector<std::byte> best;
   const std::vector<double> factors =
-      strong ? std::vector<double>{1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0}
-             : std::vector<double>{1.0, 2.0, 4.0};
+      strong ? std::vector<double>{1.0,  1.5,  2.0,  3.0,  4.0,  6.0, 8.0,
+                                   12.0, 16.0, 24.0, 32.0, 48.0, 64.0}
+             : std::vector<double>{1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0};
   for (double factor : factors) {
     auto buffer = search(factor);
     if (!buffer) return unexpected(buffer.error());
@@ -955,7 +1018,8 @@ Expected<std::vector<std::byte>> compress(const KeyframedAnimationSet& set, Comp
   if (best.empty()) {
     // Nothing lossy held: every key as a float, if that holds.
     for (std::size_t a = 0; a < count; ++a) {
-      for (int c = 0; c < 3; ++c) anims[a].channels[c] = encode_channel(sources[a * 3 + c], 0.0, strong);
+      for (int c = 0; c < 3; ++c)
+        anims[a].channels[c] = encode_channel(sources[a * 3 + c], 0.0, strong);
     }
     best = write_buffer(period_ticks, anims, source_ptrs);
     auto ok = check(best);

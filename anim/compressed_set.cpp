@@ -95,8 +95,9 @@ Expected<std::shared_ptr<CompressedAnimationSet>> create_compressed_set(
   };
   for (std::size_t i = 0; i < 4; ++i) {
     if (static_cast<std::uint8_t>(buffer[i]) != format::kMagic[i]) {
-      return unexpected(where + "the buffer does not start with \"XACS\": not a compressed "
-                                "animation buffer");
+      return unexpected(where +
+                        "the buffer does not start with \"XACS\": not a compressed "
+                        "animation buffer");
     }
   }
   const std::uint32_t version = u32_at(4);
@@ -106,9 +107,8 @@ Expected<std::shared_ptr<CompressedAnimationSet>> create_compressed_set(
   }
   const std::uint32_t size = u32_at(8);
   if (size != buffer.size()) {
-    return unexpected(where + "the buffer says it has " + std::to_string(size) +
-                      " bytes but has " + std::to_string(buffer.size()) +
-                      (size > buffer.size() ? " (truncated)" : ""));
+    return unexpected(where + "the buffer says it has " + std::to_string(size) + " bytes but has " +
+                      std::to_string(buffer.size()) + (size > buffer.size() ? " (truncated)" : ""));
   }
   std::vector<std::byte> zeroed(buffer.begin(), buffer.end());
   for (std::size_t i = 0; i < 4; ++i) zeroed[format::kCrcOffset + i] = std::byte{0};
@@ -139,9 +139,9 @@ Expected<std::shared_ptr<CompressedAnimationSet>> create_compressed_set(
   const auto time_count = static_cast<std::uint32_t>(r.read(32));
   if (r.failed()) return p.truncated(), error();
   if (!valid_time(period_ticks)) return p.fail("the period is negative or not finite"), error();
-  // Every animation takes at least 22 bits, every time at least one: counts beyond what the
+  // Every animation takes at least 6 bits, every time at least one: counts beyond what the
   // buffer can hold are damage, caught before anything is sized by them.
-  if (static_cast<std::uint64_t>(animation_count) * 22 > r.remaining() ||
+  if (static_cast<std::uint64_t>(animation_count) * 6 > r.remaining() ||
       time_count > r.remaining()) {
     return p.fail("counts larger than the buffer can hold"), error();
   }
@@ -173,11 +173,20 @@ Expected<std::shared_ptr<CompressedAnimationSet>> create_compressed_set(
   set->animations_.resize(animation_count);
   std::unordered_set<std::string> names;
   const unsigned index_bits = format::bits_for(time_count == 0 ? 0 : time_count - 1);
+  const auto name_bits = static_cast<unsigned>(r.read(5));
+  const unsigned char_bits = r.read(1) != 0 ? 7 : 8;
+  if (name_bits > 16) return p.fail("name lengths wider than 16 bits"), error();
   for (std::uint32_t a = 0; a < animation_count; ++a) {
     CompressedAnimationSet::Animation& anim = set->animations_[a];
-    const auto length = static_cast<std::size_t>(r.read(16));
-    if (r.remaining() < length * 8) return p.truncated(), error();
-    for (std::size_t i = 0; i < length; ++i) anim.name.push_back(static_cast<char>(r.read(8)));
+    const auto shared = static_cast<std::size_t>(r.read(name_bits));
+    const auto rest = static_cast<std::size_t>(r.read(name_bits));
+    const std::string& previous = a == 0 ? std::string() : set->animations_[a - 1].name;
+    if (shared > previous.size())
+      return p.fail("a name shares more than its predecessor has"), error();
+    if (r.remaining() < rest * char_bits) return p.truncated(), error();
+    anim.name = previous.substr(0, shared);
+    for (std::size_t i = 0; i < rest; ++i)
+      anim.name.push_back(static_cast<char>(r.read(char_bits)));
     if (!names.insert(anim.name).second) {
       return p.fail("two animations are named \"" + anim.name + "\""), error();
     }
@@ -209,8 +218,8 @@ Expected<std::shared_ptr<CompressedAnimationSet>> create_compressed_set(
           format::quantization(-format::kSmallestThreeLimit, format::kSmallestThreeLimit, bits,
                                &base, &step);
           double three[3];
-          for (double& v : three) v = format::dequantize(static_cast<std::uint32_t>(r.read(bits)),
-                                                         bits, base, step);
+          for (double& v : three)
+            v = format::dequantize(static_cast<std::uint32_t>(r.read(bits)), bits, base, step);
           const Quat q = format::rotation_from_three(code, three);
           ch.constant[0] = q.w;
           ch.constant[1] = q.x;
@@ -233,7 +242,8 @@ Expected<std::shared_ptr<CompressedAnimationSet>> create_compressed_set(
       const std::uint64_t first = r.read(index_bits);
       const auto gap_bits = static_cast<unsigned>(r.read(5));
       if (r.failed()) return p.truncated(), error();
-      if (key_count == 0 || time_count == 0) return p.fail(what + ": a keyed channel without keys"), error();
+      if (key_count == 0 || time_count == 0)
+        return p.fail(what + ": a keyed channel without keys"), error();
       if (first >= time_count) return p.fail(what + ": a key time index out of range"), error();
       if (gap_bits > 0 && (key_count - 1) > r.remaining() / gap_bits) return p.truncated(), error();
       if (gap_bits == 0 && !repeats && key_count > time_count) {
@@ -323,7 +333,8 @@ Expected<std::shared_ptr<CompressedAnimationSet>> create_compressed_set(
       for (std::uint32_t k = 0; k < ch->key_count; ++k) {
         const Vec3 v = set->decode_vector(*ch, k);
         if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
-          return unexpected(where + "animation " + std::to_string(a) + ": a key value is not finite");
+          return unexpected(where + "animation " + std::to_string(a) +
+                            ": a key value is not finite");
         }
       }
     }
@@ -358,8 +369,8 @@ Expected<std::shared_ptr<CompressedAnimationSet>> create_compressed_set(
 
   // Callback searches and periodic positions: a keyframed set holding the callback keys and one
   // hidden key at the period, so the period is what a keyframed set of these keys would have.
-  auto timing = KeyframedAnimationSet::create(set->name_, ticks_per_second, playback, 1,
-                                              set->callback_keys_);
+  auto timing =
+      KeyframedAnimationSet::create(set->name_, ticks_per_second, playback, 1, set->callback_keys_);
   if (!timing) return unexpected(timing.error());
   const VectorKey end{period_ticks, Vec3(1.0)};
   (*timing)->register_animation_srt_keys("", std::span<const VectorKey>(&end, 1), {}, {});
@@ -513,8 +524,7 @@ D3dxStatus CompressedAnimationSet::animation_index(std::string_view name,
   return D3dxStatus::not_found;
 }
 
-D3dxStatus CompressedAnimationSet::animation_name(std::size_t index,
-                                                  std::string_view* name) const {
+D3dxStatus CompressedAnimationSet::animation_name(std::size_t index, std::string_view* name) const {
   if (index >= animations_.size() || name == nullptr) return D3dxStatus::invalid_call;
   *name = animations_[index].name;
   return D3dxStatus::ok;
@@ -537,9 +547,9 @@ std::size_t CompressedAnimationSet::translation_key_count(std::size_t animation)
 }
 
 Expected<std::shared_ptr<KeyframedAnimationSet>> CompressedAnimationSet::to_keyframed() const {
-  auto out = KeyframedAnimationSet::create(name_, ticks_per_second_, playback_,
-                                           std::max<std::size_t>(animations_.size(), 1),
-                                           callback_keys_);
+  auto out =
+      KeyframedAnimationSet::create(name_, ticks_per_second_, playback_,
+                                    std::max<std::size_t>(animations_.size(), 1), callback_keys_);
   if (!out) return out;
   KeyframedAnimationSet& set = **out;
   // A constant channel's one key sits at the period: sampling clamps to it everywhere, and the
@@ -547,10 +557,12 @@ Expected<std::shared_ptr<KeyframedAnimationSet>> CompressedAnimationSet::to_keyf
   const double end = period_ticks_;
   // Keyed channels keep their first and last original keys, so only a set whose every channel
   // is at the identity could come out shorter: one identity scale key at the end keeps it.
-  const bool all_identity = std::all_of(animations_.begin(), animations_.end(), [](const Animation& a) {
-    return a.scale.mode == Channel::Mode::identity && a.rotation.mode == Channel::Mode::identity &&
-           a.translation.mode == Channel::Mode::identity;
-  });
+  const bool all_identity =
+      std::all_of(animations_.begin(), animations_.end(), [](const Animation& a) {
+        return a.scale.mode == Channel::Mode::identity &&
+               a.rotation.mode == Channel::Mode::identity &&
+               a.translation.mode == Channel::Mode::identity;
+      });
   for (const Animation& a : animations_) {
     std::vector<VectorKey> scale;
     std::vector<QuaternionKey> rotation;
@@ -576,8 +588,8 @@ Expected<std::shared_ptr<KeyframedAnimationSet>> CompressedAnimationSet::to_keyf
       }
     }
     if (set.register_animation_srt_keys(a.name, scale, rotation, translation) != D3dxStatus::ok) {
-      return unexpected("invalid_call: compressed animation set \"" + name_ +
-                        "\": animation \"" + a.name + "\" cannot be registered");
+      return unexpected("invalid_call: compressed animation set \"" + name_ + "\": animation \"" +
+                        a.name + "\" cannot be registered");
     }
   }
   return out;

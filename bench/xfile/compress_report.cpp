@@ -56,14 +56,13 @@ int main(int argc, char** argv) {
     for (const auto& set : model->animation_sets) {
       const double h = model_size(*set, &model->hierarchy);
       for (const Target& t : targets) {
-        const CompressTarget target = t.precision
-                                          ? CompressTarget::error(default_precision(h))
-                                          : CompressTarget::lossiness(t.lossiness);
+        const CompressTarget target = t.precision ? CompressTarget::error(default_precision(h))
+                                                  : CompressTarget::lossiness(t.lossiness);
         const auto start = std::chrono::steady_clock::now();
         auto compressed = compress_set(*set, flags, target, &model->hierarchy);
-        const double ms = std::chrono::duration<double, std::milli>(
-                              std::chrono::steady_clock::now() - start)
-                              .count();
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
         const std::string label =
             std::string(fs::path(f).filename().string()) + " " + std::string(set->name());
         if (!compressed) {
