@@ -684,14 +684,35 @@ Expected<ResolvedTarget> resolve_target(const KeyframedAnimationSet& set,
   return out;
 }
 
+namespace {
+
+Expected<std::vector<std::byte>> compress_with(const KeyframedAnimationSet& set, bool strong,
+                                               const CompressTarget& target,
+                                               const FrameHierarchy* hierarchy);
+
+}  // namespace
+
 Expected<std::vector<std::byte>> compress(const KeyframedAnimationSet& set, CompressFlags flags,
                                           const CompressTarget& target,
                                           const FrameHierarchy* hierarchy) {
-  const std::string where = "invalid_call: compress \"" + std::string(set.name()) + "\": ";
   if (flags != CompressFlags::standard && flags != CompressFlags::strong) {
-    return unexpected(where + "unknown flags " + std::to_string(static_cast<unsigned>(flags)));
+    return unexpected("invalid_call: compress \"" + std::string(set.name()) + "\": unknown flags " +
+                      std::to_string(static_cast<unsigned>(flags)));
   }
-  const bool strong = flags == CompressFlags::strong;
+  auto standard = compress_with(set, false, target, hierarchy);
+  if (!standard || flags == CompressFlags::standard) return standard;
+  // STRONG searches on from where the standard search stopped: its result is never larger.
+  auto strong = compress_with(set, true, target, hierarchy);
+  if (!strong) return strong;
+  return strong->size() < standard->size() ? std::move(*strong) : std::move(*standard);
+}
+
+namespace {
+
+Expected<std::vector<std::byte>> compress_with(const KeyframedAnimationSet& set, bool strong,
+                                               const CompressTarget& target,
+                                               const FrameHierarchy* hierarchy) {
+  const std::string where = "invalid_call: compress \"" + std::string(set.name()) + "\": ";
   auto resolved = resolve_target(set, hierarchy, target);
   if (!resolved) return unexpected(resolved.error());
   const double bound = resolved->bound;
@@ -1035,6 +1056,8 @@ Expected<std::vector<std::byte>> compress(const KeyframedAnimationSet& set, Comp
   }
   return best;
 }
+
+}  // namespace
 
 Expected<std::shared_ptr<CompressedAnimationSet>> compress_set(const KeyframedAnimationSet& set,
                                                                CompressFlags flags,

@@ -6,6 +6,8 @@ add_executable(xanim_anim_tests
   controller_pose_test.cpp
   controller_step_independence_test.cpp
   chapter_examples_test.cpp
+  compressed_set_test.cpp
+  compression_error_test.cpp
   controller_allocation_test.cpp
   file_controller_test.cpp
   frame_hierarchy_test.cpp
@@ -15,5 +17,5 @@ add_executable(xanim_anim_tests
 )
 # controller_allocation_test.cpp counts the binary's allocations (tests/support/allocation_count.h).
 target_link_libraries(xanim_anim_tests PRIVATE
-  xanim_anim xanim::test_allocation_count GTest::gtest_main xanim_warnings)
+  xanim_anim xanim::test_allocation_count xanim::test_support GTest::gtest_main xanim_warnings)
 gtest_discover_tests(xanim_anim_tests PROPERTIES LABELS "anim" DISCOVERY_TIMEOUT 60)

@@ -21,6 +21,7 @@ add_library(xanim_test_support STATIC
   corpus.cpp corpus.h
   files.cpp files.h
   sequencer_scene.cpp sequencer_scene.h
+  random_clip.h
   uv_sphere.h
   xfile_text.cpp xfile_text.h
 )

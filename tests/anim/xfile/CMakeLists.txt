@@ -11,6 +11,7 @@ add_executable(xanim_xfile_tests
   split_test.cpp
   animation_files_test.cpp
   file_checks_test.cpp
+  compress_corpus_test.cpp
 )
 # The shared corpus (tests skip without it), temp folders and .X encoders: tests/support.
 target_link_libraries(xanim_xfile_tests PRIVATE xanim_xfile xanim::test_support
