@@ -9,6 +9,10 @@
 #include <string>
 #include <unordered_set>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace xanim::anim {
 
 namespace {
@@ -37,6 +41,16 @@ std::size_t find_interval(const double* times, std::size_t n, double t, std::uin
   const auto i = static_cast<std::size_t>(after - times) - 1;
   if (hint != nullptr) *hint = static_cast<std::uint32_t>(i);
   return i;
+}
+
+// √x for x ≥ 0: the square-root instruction alone (std::sqrt adds a branch for errno on
+// negative input, on the sampling path).
+inline double sqrt_non_negative(double x) {
+#if defined(__SSE2__)
+  return _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(x)));
+#else
+  return std::sqrt(x);
+#endif
 }
 
 // The parser's state: every read goes through `r`, and `fail` turns the first problem into the
@@ -381,53 +395,68 @@ Expected<std::shared_ptr<CompressedAnimationSet>> create_compressed_set(
 
 // --- Sampling ---------------------------------------------------------------------------------
 
-Vec3 CompressedAnimationSet::decode_vector(const Channel& c, std::uint32_t key) const {
+// The decoders run twice per channel per sample: no branch on the widths (a 0-bit read is 0, and
+// a 0-bit component's base is its value), and the three stored components of a rotation come
+// from a table instead of a loop that skips the largest.
+[[gnu::always_inline]] inline Vec3 CompressedAnimationSet::decode_vector(const Channel& c,
+                                                                         std::uint32_t key) const {
   const std::uint64_t* words = bits_.data();
-  std::uint64_t pos = c.bit_offset + static_cast<std::uint64_t>(key) * c.key_bits;
-  double v[3];
+  const std::uint64_t pos = c.bit_offset + static_cast<std::uint64_t>(key) * c.key_bits;
   if (c.mode == Channel::Mode::raw) {
-    for (int i = 0; i < 3; ++i, pos += 32) {
-      v[i] = std::bit_cast<float>(format::read_packed(words, pos, 32));
-    }
-  } else {
-    for (int i = 0; i < 3; ++i) {
-      const unsigned b = c.bits[i];
-      v[i] = b == 0 ? c.base[i] : c.base[i] + format::read_packed(words, pos, b) * c.step[i];
-      pos += b;
-    }
+    return Vec3(std::bit_cast<float>(format::read_packed(words, pos, 32)),
+                std::bit_cast<float>(format::read_packed(words, pos + 32, 32)),
+                std::bit_cast<float>(format::read_packed(words, pos + 64, 32)));
   }
-  return Vec3(v[0], v[1], v[2]);
+  const unsigned b0 = c.bits[0];
+  const unsigned b1 = c.bits[1];
+  return Vec3(c.base[0] + format::read_packed(words, pos, b0) * c.step[0],
+              c.base[1] + format::read_packed(words, pos + b0, b1) * c.step[1],
+              c.base[2] + format::read_packed(words, pos + b0 + b1, c.bits[2]) * c.step[2]);
 }
 
-Quat CompressedAnimationSet::decode_rotation(const Channel& c, std::uint32_t key) const {
+[[gnu::always_inline]] inline Quat CompressedAnimationSet::decode_rotation(
+    const Channel& c, std::uint32_t key) const {
   const std::uint64_t* words = bits_.data();
   std::uint64_t pos = c.bit_offset + static_cast<std::uint64_t>(key) * c.key_bits;
   if (c.mode == Channel::Mode::raw) {
-    double v[4];
-    for (int i = 0; i < 4; ++i, pos += 32) {
-      v[i] = std::bit_cast<float>(format::read_packed(words, pos, 32));
-    }
-    return Quat(v[0], v[1], v[2], v[3]);
+    return Quat(std::bit_cast<float>(format::read_packed(words, pos, 32)),
+                std::bit_cast<float>(format::read_packed(words, pos + 32, 32)),
+                std::bit_cast<float>(format::read_packed(words, pos + 64, 32)),
+                std::bit_cast<float>(format::read_packed(words, pos + 96, 32)));
   }
+  static constexpr std::uint8_t kOthers[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
   unsigned code = c.code;
   if (c.per_key_code) {
     code = format::read_packed(words, pos, 3);
     pos += 3;
   }
-  const unsigned largest = code & 3U;
-  double three[3];
-  unsigned k = 0;
-  for (unsigned i = 0; i < 4; ++i) {
-    if (i == largest) continue;
-    const unsigned b = c.bits[i];
-    const unsigned slot = c.per_key_code ? c.slot_bits : b;
-    three[k++] = b == 0 ? c.base[i] : c.base[i] + format::read_packed(words, pos, slot) * c.step[i];
-    pos += slot;
+  const std::uint8_t* others = kOthers[code & 3U];
+  double v[3];
+  for (int j = 0; j < 3; ++j) {
+    const unsigned i = others[j];
+    const unsigned b = c.per_key_code ? c.slot_bits : c.bits[i];
+    v[j] = c.base[i] + format::read_packed(words, pos, b) * c.step[i];
+    pos += b;
   }
-  return format::rotation_from_three(code, three);
+  // format::rotation_from_three, with the components kept in registers (an array written by
+  // index and read back as a quaternion stalls store forwarding).
+  const double sum = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  double big = sqrt_non_negative(sum < 1.0 ? 1.0 - sum : 0.0);
+  if ((code & 4U) != 0) big = -big;
+  switch (code & 3U) {
+    case 0:
+      return Quat(big, v[0], v[1], v[2]);
+    case 1:
+      return Quat(v[0], big, v[1], v[2]);
+    case 2:
+      return Quat(v[0], v[1], big, v[2]);
+    default:
+      return Quat(v[0], v[1], v[2], big);
+  }
 }
 
-Vec3 CompressedAnimationSet::sample_vector(const Channel& c, double t, std::uint32_t* hint) const {
+[[gnu::always_inline]] inline Vec3 CompressedAnimationSet::sample_vector(
+    const Channel& c, double t, std::uint32_t* hint) const {
   if (c.mode == Channel::Mode::constant) return Vec3(c.constant[0], c.constant[1], c.constant[2]);
   const double* times = key_times_.data() + c.key_begin;
   const std::uint32_t n = c.key_count;
@@ -438,8 +467,8 @@ Vec3 CompressedAnimationSet::sample_vector(const Channel& c, double t, std::uint
               (t - times[i]) / (times[i + 1] - times[i]));
 }
 
-Quat CompressedAnimationSet::sample_rotation(const Channel& c, double t,
-                                             std::uint32_t* hint) const {
+[[gnu::always_inline]] inline Quat CompressedAnimationSet::sample_rotation(
+    const Channel& c, double t, std::uint32_t* hint) const {
   if (c.mode == Channel::Mode::constant) {
     return Quat(c.constant[0], c.constant[1], c.constant[2], c.constant[3]);
   }

@@ -118,8 +118,8 @@ class BitReader {
 inline std::uint32_t read_packed(const std::uint64_t* words, std::uint64_t pos, unsigned bits) {
   const std::uint64_t w = pos >> 6;
   const unsigned shift = static_cast<unsigned>(pos & 63U);
-  std::uint64_t v = words[w] >> shift;
-  if (shift + bits > 64) v |= words[w + 1] << (64 - shift);
+  // The next word's low bits, shifted in two steps so that shift = 0 needs no branch.
+  const std::uint64_t v = (words[w] >> shift) | ((words[w + 1] << 1) << (63 - shift));
   return static_cast<std::uint32_t>(v & ((std::uint64_t{1} << bits) - 1));
 }
 
