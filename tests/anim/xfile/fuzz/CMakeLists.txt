@@ -1,4 +1,5 @@
-# The .X loader under libFuzzer, and the replay of every crash it found.
+# The .X loader under libFuzzer, and the replay of every crash it found; the same for compressed
+# animation buffers (compressed_set_fuzz_target.cpp, below each .X part).
 #
 # - xanim_xfile_fuzz_replay (g++, the main build): runs inputs through the fuzz target's contract
 #   checks without libFuzzer. Test `xfile_fuzz_regressions` replays regressions/ with it, so the
@@ -56,6 +57,29 @@ add_test(NAME xfile_fuzz_seeds_load
          COMMAND xanim_xfile_fuzz_replay --must-load ${seeds_dir} ${fixtures_dir})
 set_tests_properties(xfile_fuzz_seeds_load PROPERTIES LABELS "anim;fuzz-regression" TIMEOUT 120)
 
+# Compressed animation buffers (create_compressed_set, issue 28), the same way: seeds written at
+# build time from seeded random clips, replayed with the committed regressions by g++ here and
+# fuzzed by the clang binary below (test `compressed_fuzz`, XANIM_COMPRESSED_FUZZ_SECONDS).
+set(compressed_regressions_dir ${fuzz_dir}/compressed-regressions)
+set(compressed_seeds_dir ${CMAKE_CURRENT_BINARY_DIR}/compressed-seeds)
+add_executable(xanim_compressed_fuzz_seeds make_compressed_seeds.cpp)
+target_link_libraries(xanim_compressed_fuzz_seeds PRIVATE xanim_anim xanim_warnings)
+add_custom_command(
+  OUTPUT ${compressed_seeds_dir}/.stamp
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${compressed_seeds_dir}
+  COMMAND xanim_compressed_fuzz_seeds ${compressed_seeds_dir}
+  COMMAND ${CMAKE_COMMAND} -E touch ${compressed_seeds_dir}/.stamp
+  DEPENDS xanim_compressed_fuzz_seeds
+  COMMENT "Writing the compressed-buffer fuzz seeds"
+  VERBATIM)
+add_custom_target(xanim_compressed_fuzz_seed_corpus ALL DEPENDS ${compressed_seeds_dir}/.stamp)
+add_executable(xanim_compressed_fuzz_replay replay_main.cpp compressed_set_fuzz_target.cpp)
+target_link_libraries(xanim_compressed_fuzz_replay PRIVATE xanim_xfile xanim_warnings)
+add_test(NAME compressed_fuzz_regressions
+         COMMAND xanim_compressed_fuzz_replay ${compressed_regressions_dir} ${compressed_seeds_dir})
+set_tests_properties(compressed_fuzz_regressions PROPERTIES LABELS "anim;fuzz-regression"
+                     TIMEOUT 120)
+
 # --- clang side: the libFuzzer binary -------------------------------------------------------------
 
 if(NOT XANIM_FUZZ_CXX)
@@ -100,11 +124,11 @@ endif()
 if(NOT fuzz_ok)
   string(JOIN "" fuzz_why ${fuzz_why})
   message(WARNING "xanim: the .X loader fuzz tests are SKIPPED: ${fuzz_why}")
-  foreach(t xfile_fuzz xfile_fuzz_regressions_asan)
+  foreach(t xfile_fuzz xfile_fuzz_regressions_asan compressed_fuzz)
     add_test(NAME ${t} COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: ${fuzz_why}")
     set_tests_properties(${t} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
   endforeach()
-  set_tests_properties(xfile_fuzz PROPERTIES LABELS "fuzz")
+  set_tests_properties(xfile_fuzz compressed_fuzz PROPERTIES LABELS "fuzz")
   set_tests_properties(xfile_fuzz_regressions_asan PROPERTIES LABELS "anim;fuzz-regression")
   return()
 endif()
@@ -189,3 +213,37 @@ add_test(NAME xfile_fuzz_regressions_asan
          COMMAND ${fuzzer} -runs=0 -rss_limit_mb=2048 -timeout=10 ${regressions_dir})
 set_tests_properties(xfile_fuzz_regressions_asan PROPERTIES LABELS "anim;fuzz-regression"
                      TIMEOUT 300)
+
+# The compressed-buffer fuzzer: its own target, linked with the same library objects (the .X
+# target's object left out).
+set(XANIM_COMPRESSED_FUZZ_SECONDS 10 CACHE STRING
+    "Seconds the compressed_fuzz test fuzzes create_compressed_set")
+set(compressed_target_obj ${fuzz_objects_dir}/compressed_set_fuzz_target.o)
+add_custom_command(
+  OUTPUT ${compressed_target_obj}
+  COMMAND ${fuzz_cxx} ${fuzz_cflags} -MD -MF ${compressed_target_obj}.d
+          -c ${fuzz_dir}/compressed_set_fuzz_target.cpp -o ${compressed_target_obj}
+  DEPENDS ${fuzz_dir}/compressed_set_fuzz_target.cpp
+  DEPFILE ${compressed_target_obj}.d
+  COMMENT "clang++ (libFuzzer) compressed_set_fuzz_target.cpp"
+  COMMAND_EXPAND_LISTS VERBATIM)
+set(library_objects ${fuzz_objects})
+list(REMOVE_AT library_objects 0)  # xfile_fuzz_target.cpp's
+set(compressed_fuzzer ${CMAKE_CURRENT_BINARY_DIR}/bin/xanim_compressed_fuzzer)
+add_custom_command(
+  OUTPUT ${compressed_fuzzer}
+  COMMAND ${fuzz_cxx} -fsanitize=fuzzer,address,undefined ${compressed_target_obj}
+          ${library_objects} ${ZLIB_LIBRARIES} -o ${compressed_fuzzer}
+  DEPENDS ${compressed_target_obj} ${library_objects}
+  COMMENT "Linking the compressed-buffer fuzzer"
+  VERBATIM)
+add_custom_target(xanim_compressed_fuzzer ALL DEPENDS ${compressed_fuzzer})
+set(compressed_work_corpus ${CMAKE_CURRENT_BINARY_DIR}/compressed-corpus)
+file(MAKE_DIRECTORY ${compressed_work_corpus})
+add_test(NAME compressed_fuzz
+         COMMAND ${compressed_fuzzer} -max_total_time=${XANIM_COMPRESSED_FUZZ_SECONDS}
+                 -rss_limit_mb=2048 -timeout=10 -max_len=8192 -artifact_prefix=${artifacts}/
+                 -print_final_stats=1 ${compressed_work_corpus} ${compressed_seeds_dir}
+                 ${compressed_regressions_dir})
+math(EXPR compressed_fuzz_timeout "${XANIM_COMPRESSED_FUZZ_SECONDS} + 120")
+set_tests_properties(compressed_fuzz PROPERTIES LABELS "fuzz" TIMEOUT ${compressed_fuzz_timeout})
