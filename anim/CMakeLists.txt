@@ -14,6 +14,7 @@ add_library(xanim_anim
   keys.h
   math.cpp math.h
   names.h
+  key_reduction.cpp key_reduction.h
   d3dx_status.h
 )
 add_library(xanim::anim ALIAS xanim_anim)

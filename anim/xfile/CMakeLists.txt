@@ -17,6 +17,7 @@ add_library(xanim_xfile
   writer.cpp writer.h
   info.cpp info.h
   split.cpp split.h
+  reduce_keys.cpp reduce_keys.h
   animation_files.cpp animation_files.h
 )
 add_library(xanim::xfile ALIAS xanim_xfile)

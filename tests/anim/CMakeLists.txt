@@ -12,6 +12,7 @@ add_executable(xanim_anim_tests
   file_controller_test.cpp
   frame_hierarchy_test.cpp
   keyframed_set_test.cpp
+  key_reduction_test.cpp
   math_test.cpp
   anim_test_util.h
 )

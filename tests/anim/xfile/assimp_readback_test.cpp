@@ -25,6 +25,7 @@
 //   file leaves empty gets one key at time 0 from Assimp when it names a frame).
 #include "anim/xfile/animation_files.h"
 #include "anim/xfile/loader.h"
+#include "anim/xfile/reduce_keys.h"
 #include "anim/xfile/split.h"
 #include "anim/xfile/writer.h"
 #include "test_util.h"
@@ -235,6 +236,31 @@ TEST(AssimpReadback, SplitOutputs) {
     auto tiny_text = write_text(*tiny);
     ASSERT_TRUE(tiny_text) << tiny_text.error().message;
     expect_assimp_reads_as_xanim("tiny.x split", *tiny_text);
+  }
+}
+
+// What `xanim compress` saves: every set keeping only the keys a world-space bound needs (issue
+// 28). Assimp sees exactly the kept key times, and the skin and hierarchy it saw before.
+TEST(AssimpReadback, ReducedKeyOutputs) {
+  auto model = load_file(kBundledDir / "spaceport" / "spaceport.x");
+  ASSERT_TRUE(model) << model.error().message;
+  auto reduced = reduce_model_keys(*model, CompressTarget::lossiness(0.4));
+  ASSERT_TRUE(reduced) << reduced.error().message;
+  auto text = write_text(*model);
+  ASSERT_TRUE(text) << text.error().message;
+  expect_assimp_reads_as_xanim("spaceport reduced", *text);
+  if (test::have_corpus()) {
+    auto tiny = load_file(corpus_dir() / "dxsdk" / "tiny.x");
+    ASSERT_TRUE(tiny) << tiny.error().message;
+    auto tiny_reduced = reduce_model_keys(*tiny, CompressTarget::lossiness(0.4));
+    ASSERT_TRUE(tiny_reduced) << tiny_reduced.error().message;
+    ASSERT_EQ(tiny_reduced->size(), 1u);
+    const KeyReduction& r = (*tiny_reduced)[0].reduction;
+    EXPECT_LT(r.keys_after * 4, r.keys_before);
+    EXPECT_LE(r.error.max, r.target.bound);
+    auto tiny_text = write_text(*tiny);
+    ASSERT_TRUE(tiny_text) << tiny_text.error().message;
+    expect_assimp_reads_as_xanim("tiny.x reduced", *tiny_text);
   }
 }
 
