@@ -14,6 +14,7 @@ target_compile_definitions(xanim PRIVATE XANIM_VERSION="${PROJECT_VERSION}")
 if(TARGET xanim_xfile)
   target_sources(xanim PRIVATE info_command.cpp info_command.h split_command.cpp split_command.h
                                merge_command.cpp merge_command.h
+                               compress_command.cpp compress_command.h
                                timeline_command.cpp timeline_command.h)
   target_link_libraries(xanim PRIVATE xanim::xfile xanim::scene_file)
   target_compile_definitions(xanim PRIVATE XANIM_HAVE_XFILE=1)

@@ -12,6 +12,7 @@
 
 #if XANIM_HAVE_XFILE
 #include "anim/xfile/animation_files.h"
+#include "scenes/file/scene_compress.h"
 #endif
 
 namespace xanim::app {
@@ -194,6 +195,42 @@ CLI::Option* add_anim_option(CLI::App* sub, std::vector<std::string>& files, boo
             return parsed ? std::string() : parsed.error().message;
           },
           "FILE[@TPS]"));
+}
+
+CLI::Option* add_compress_option(CLI::App* sub,
+                                 std::vector<scenes::file::CompressRequest>& requests) {
+  return sub
+      ->add_option_function<std::vector<std::string>>(
+          "--compress",
+          [&requests](const std::vector<std::string>& texts) {
+            for (const std::string& text : texts) {
+              scenes::file::CompressRequest r = *scenes::file::parse_compress_flag(text);
+              for (const scenes::file::CompressRequest& earlier : requests) {
+                if (earlier.set == r.set) {
+                  throw CLI::ValidationError("--compress", "set " + r.set +
+                                                               " is compressed twice (" +
+                                                               earlier.field + ", " + r.field +
+                                                               "): give one --compress per set");
+                }
+              }
+              requests.push_back(std::move(r));
+            }
+          },
+          "compress set SET as the DirectX SDK's MultiAnimation sample does (ID3DXKeyframed"
+          "AnimationSet::Compress, then a compressed set in its place on every track), with "
+          "LOSSINESS from 0 (lossless) to 1 (a world-space error bound of 0.5 % of the model's "
+          "size); repeatable, one per set; wins over a scene file's \"compress\" entry for the "
+          "same set")
+      ->type_name("SET=LOSSINESS")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            auto parsed = scenes::file::parse_compress_flag(v);
+            return parsed ? std::string() : parsed.error().message;
+          },
+          "SET=LOSSINESS"));
 }
 #endif
 

@@ -11,6 +11,10 @@
 
 #include <CLI/CLI.hpp>
 
+namespace xanim::scenes::file {
+struct CompressRequest;
+}
+
 namespace xanim::app {
 
 // "1.5,-2,3" → N finite floats (no spaces needed; surrounding spaces allowed).
@@ -47,6 +51,14 @@ CLI::Validator fps_validator();
 // Every verb that loads a model (render, page, timeline, info, check, chunks, farm slurm) adds
 // them with this one call.
 CLI::Option* add_anim_option(CLI::App* sub, std::vector<std::string>& files, bool& allow_unbound);
+
+// `--compress SET=LOSSINESS` (repeatable, one per set) on `sub`: each appended to `requests`
+// (scenes/file/scene_compress.h's parse_compress_flag; a malformed value, a lossiness outside
+// [0, 1] or a set named twice is a usage error here). Not checked here: an unknown set is an
+// input error of the set-up, naming the model. On render, page, check, chunks, farm slurm (the
+// render flags) and timeline.
+CLI::Option* add_compress_option(CLI::App* sub,
+                                 std::vector<scenes::file::CompressRequest>& requests);
 
 // `--texture-path DIR` (repeatable) on `sub`: folders searched for textures after the model's
 // own, in the order given. One folder per occurrence, so it never swallows the model argument; a

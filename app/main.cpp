@@ -7,6 +7,7 @@
 #include "app/exit_codes.h"
 
 #if XANIM_HAVE_XFILE
+#include "app/compress_command.h"
 #include "app/info_command.h"
 #include "app/merge_command.h"
 #include "app/split_command.h"
@@ -39,6 +40,8 @@ int main(int argc, char** argv) {
   xanim::app::setup_split(app, split);
   xanim::app::MergeOptions merge;
   xanim::app::setup_merge(app, merge);
+  xanim::app::CompressOptions compress;
+  xanim::app::setup_compress(app, compress);
   xanim::app::TimelineOptions timeline;
   xanim::app::setup_timeline(app, timeline);
 #endif
@@ -95,6 +98,7 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("info")) return xanim::app::run_info(info);
   if (app.got_subcommand("split")) return xanim::app::run_split(split);
   if (app.got_subcommand("merge")) return xanim::app::run_merge(merge);
+  if (app.got_subcommand("compress")) return xanim::app::run_compress(compress);
   if (app.got_subcommand("timeline")) return xanim::app::run_timeline(timeline);
 #endif
 #if XANIM_HAVE_RENDER

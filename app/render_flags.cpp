@@ -60,6 +60,7 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
                "override every set's ticks per second")
       ->check(positive_finite_validator());
   add_anim_option(sub, o.anim_files, o.allow_unbound);
+  add_compress_option(sub, f.compress);
   sub->add_option_function<std::string>(
          "--fps", [&f](const std::string& v) { f.fps = *parse_fps(v); },
          "frames per second of the timeline, a number or a fraction such as 30000/1001")

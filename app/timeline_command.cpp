@@ -72,6 +72,7 @@ void setup_timeline(CLI::App& app, TimelineOptions& o) {
   sub->add_flag("--outputs", o.outputs, "include each output's mixed scale, rotation, translation");
   sub->add_option("--plot", o.plot, "also write an SVG plot of weight, speed and position");
   add_anim_option(sub, o.anim_files, o.allow_unbound);
+  add_compress_option(sub, o.compress);
 }
 
 int run_timeline(const TimelineOptions& o) {
@@ -89,6 +90,7 @@ int run_timeline(const TimelineOptions& o) {
   // After the scene's (or the model's own) set-up, and refused with a scene that has "tracks"
   // (scene_setup.h's check_scene_overrides): the rule render follows.
   overrides.set = o.set;
+  overrides.compress = o.compress;
   // A flag the scene refuses (scene_setup.h's check_scene_overrides) is a usage error.
   auto prepared = scenes::file::prepare_input(o.input, overrides);
   if (!prepared) return report_error("timeline", prepared.error());

@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "scenes/file/scene_compress.h"
+
 namespace xanim::app {
 
 // `xanim timeline SCENE|MODEL [--set NAME] [--frames A-B] [--fps N] [--json | --csv] [--outputs]
@@ -29,6 +31,8 @@ struct TimelineOptions {
   std::optional<std::string> plot;      // an SVG file to write
   std::vector<std::string> anim_files;  // --anim, after the scene file's animation_files
   bool allow_unbound = false;           // --allow-unbound
+  // --compress SET=LOSSINESS (scenes/file/scene_compress.h), over the scene's "compress".
+  std::vector<scenes::file::CompressRequest> compress;
 };
 
 void setup_timeline(CLI::App& app, TimelineOptions& options);

@@ -3,6 +3,7 @@
 # scenes/playback's.
 add_library(xanim_scene_file
   json.cpp json.h
+  scene_compress.cpp scene_compress.h
   scene_file.cpp scene_file.h
   scene_setup.cpp scene_setup.h
   timeline.cpp timeline.h

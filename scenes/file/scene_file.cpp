@@ -435,6 +435,45 @@ bool read_events(Reader& r, const JsonValue& v, SceneSpec& spec) {
   return true;
 }
 
+bool read_compress(Reader& r, const JsonValue& v, SceneSpec& spec) {
+  if (!r.expect(v, "compress", Kind::array)) return false;
+  for (std::size_t i = 0; i < v.array().size(); ++i) {
+    const JsonValue& e = v.array()[i];
+    CompressSpec c;
+    c.field = Reader::join_index("compress", i);
+    c.pos = e.pos();
+    if (!r.expect(e, c.field, Kind::object)) return false;
+    if (!r.only_fields(e, c.field, {"set", "lossiness", "error"})) return false;
+    const auto* set = e.find("set");
+    if (set == nullptr) return r.fail(e.pos(), c.field + ".set", "missing: the set to compress");
+    if (!r.string(set->value, c.field + ".set", c.set)) return false;
+    c.set_pos = set->value.pos();
+    const auto* lossiness = e.find("lossiness");
+    const auto* error = e.find("error");
+    if ((lossiness == nullptr) == (error == nullptr)) {
+      return r.fail(e.pos(), c.field,
+                    "give exactly one of \"lossiness\" (0 to 1) and \"error\" (the bound in "
+                    "model units)");
+    }
+    double x = 0.0;
+    if (lossiness != nullptr) {
+      if (!r.number(lossiness->value, c.field + ".lossiness", x, 0.0, true, 1.0)) return false;
+      c.lossiness = x;
+    } else {
+      if (!r.number(error->value, c.field + ".error", x, 0.0, false)) return false;
+      c.error = x;
+    }
+    for (const CompressSpec& other : spec.compress) {
+      if (other.set == c.set) {
+        return r.fail(set->value.pos(), c.field + ".set",
+                      "set \"" + c.set + "\" is already compressed by " + other.field);
+      }
+    }
+    spec.compress.push_back(std::move(c));
+  }
+  return true;
+}
+
 bool read_frames(Reader& r, const JsonValue& v, TimelineSpec& t) {
   const char* f = "timeline.frames";
   if (v.is(Kind::number)) {
@@ -635,10 +674,10 @@ xanim::Expected<SceneSpec> parse_scene(std::string_view text, std::string_view n
   spec.base_dir = base_dir;
   Reader r(spec);
   if (!r.expect(root, "", Kind::object)) return xanim::unexpected(r.error());
-  if (!r.only_fields(
-          root, "",
-          {"model", "ticks_per_second", "animation_files", "controller", "sets", "callbacks",
-           "tracks", "events", "reset_time_at", "up_axis", "timeline", "camera", "render"})) {
+  if (!r.only_fields(root, "",
+                     {"model", "ticks_per_second", "animation_files", "controller", "sets",
+                      "callbacks", "tracks", "events", "compress", "reset_time_at", "up_axis",
+                      "timeline", "camera", "render"})) {
     return xanim::unexpected(r.error());
   }
   const auto* model = root.find("model");
@@ -670,6 +709,7 @@ xanim::Expected<SceneSpec> parse_scene(std::string_view text, std::string_view n
   if (const auto* m = root.find("callbacks"); good && m) good = read_callbacks(r, m->value, spec);
   if (const auto* m = root.find("tracks"); good && m) good = read_tracks(r, m->value, spec);
   if (const auto* m = root.find("events"); good && m) good = read_events(r, m->value, spec);
+  if (const auto* m = root.find("compress"); good && m) good = read_compress(r, m->value, spec);
   if (const auto* m = root.find("reset_time_at"); good && m) {
     double t = 0.0;
     good = r.number(m->value, "reset_time_at", t, 0.0, false);

@@ -124,6 +124,22 @@ struct AnimationFileSpec {
   std::string field;  // "animation_files[i]"
 };
 
+// "compress": [ { "set": "Walk", "lossiness": 0.4 } ] or [ { "set": "Walk", "error": 0.01 } ]:
+// as the SDK's MultiAnimation sample does after its set-up, the keyframed set is compressed
+// (anim::compress with the model's hierarchy, so the bound holds for the world pose), a
+// compressed set is created from the buffer with the set's callback keys and registered in the
+// keyframed set's place (every track that played it plays the compressed one). Exactly one of
+// `lossiness` ([0, 1], mapped to a world-space bound by anim/compressed_set.h) and `error` (the
+// bound itself, model units, > 0). At most one entry per set (checked when parsed).
+struct CompressSpec {
+  std::string set;
+  SourcePos pos;      // the entry's
+  SourcePos set_pos;  // its "set" value's
+  std::string field;  // "compress[i]"
+  std::optional<double> lossiness;
+  std::optional<double> error;
+};
+
 struct SceneSpec {
   std::filesystem::path file;      // the scene file, as given
   std::filesystem::path base_dir;  // relative paths in the file resolve against this
@@ -137,6 +153,7 @@ struct SceneSpec {
   std::vector<CallbackSpec> callbacks;
   std::optional<std::vector<TrackSpec>> tracks;
   std::vector<EventSpec> events;
+  std::vector<CompressSpec> compress;
   std::optional<double> reset_time_at_s;
   std::optional<playback::UpAxis> up_axis;  // "up_axis": "+Y" | "-Y" | "+Z" | "-Z" | "+X" | "-X"
   TimelineSpec timeline;

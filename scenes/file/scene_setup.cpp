@@ -360,6 +360,11 @@ xanim::Expected<PreparedScene> prepare_scene(SceneSpec spec, const SceneOverride
   if (auto applied = apply_scene(spec, overrides, out.model, out); !applied) {
     return xanim::unexpected(applied.error());
   }
+  const std::vector<CompressRequest> compress =
+      merge_compress_requests(scene_compress_requests(spec), overrides.compress);
+  if (auto compressed = compress_sets(out.model, compress, out.compressed); !compressed) {
+    return xanim::unexpected(compressed.error());
+  }
   out.spec = std::move(spec);
   return out;
 }

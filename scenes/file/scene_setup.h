@@ -10,6 +10,7 @@
 #include "anim/xfile/animation_files.h"
 #include "anim/xfile/model.h"
 #include "base/expected.h"
+#include "scenes/file/scene_compress.h"
 #include "scenes/file/scene_file.h"
 #include "scenes/playback/frame_loop.h"
 
@@ -43,6 +44,8 @@ struct SceneBindings {
   // One per controller output, in output order; the controller writes S, R, T here as well as the
   // hierarchy's matrix. Outputs no track has animated hold the frame's own transform.
   std::deque<OutputSrt> outputs;
+  // The sets compressed after the set-up ("compress", --compress; scene_compress.h), in order.
+  std::deque<CompressedSetRecord> compressed;
   playback::FrameLoopSpec loop;
   long first_frame = 0;
   long last_frame = 0;
@@ -75,6 +78,9 @@ struct SceneOverrides {
   // --allow-unbound: the scene file's animation files may bind nothing too
   // (AnimationFile::allow_unbound; the command line's entries carry their own).
   bool allow_unbound = false;
+  // --compress SET=LOSSINESS: merged with the scene's "compress" entries (a flag replaces the
+  // entry for its set) and applied by prepare_scene after everything else, --set included.
+  std::vector<CompressRequest> compress;
 };
 
 // Nothing, or the first override that contradicts what the scene scripts, as a usage error
@@ -102,8 +108,9 @@ anim::xfile::LoadOptions scene_load_options(const SceneSpec& spec, const SceneOv
 xanim::Expected<void> apply_scene(const SceneSpec& spec, const SceneOverrides& overrides,
                                   anim::xfile::Model& model, SceneBindings& bindings);
 
-// Loads spec.model, adds the animation files (scene_animation_files) and sets everything up
-// (apply_scene). Errors name the scene file, line, column
+// Loads spec.model, adds the animation files (scene_animation_files), sets everything up
+// (apply_scene) and compresses the scene's "compress" sets with the overrides' merged in
+// (merge_compress_requests, compress_sets; records in PreparedScene::compressed). Errors name the scene file, line, column
 // and field
 // ("scene.json:14:9: tracks[0].set: no animation set named "Run" (the model has: Walk, Jog)").
 xanim::Expected<PreparedScene> prepare_scene(SceneSpec spec, const SceneOverrides& overrides = {});

@@ -36,6 +36,7 @@ Expected<std::unique_ptr<file::PreparedScene>> prepare_page_scene(const CommandJ
   overrides.fps = job.timeline.fps;
   overrides.start_s = job.timeline.start_s;
   overrides.set = job.set;  // as the job plays it (scene_render.h)
+  overrides.compress = job.compress;  // the scene's entries with the flags merged in
   auto prepared = command.scene ? file::prepare_scene(command.scene->spec(), overrides)
                                 : file::prepare_model(job.model, overrides);
   // Whatever it says: the job's own checks have passed, so it is the model that does not fit.

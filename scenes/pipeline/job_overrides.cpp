@@ -13,6 +13,7 @@ void set_if(const std::optional<T>& value, U& target) {
 
 void apply(const JobOverrides& o, RenderJob& job) {
   if (o.set) job.set = o.set;
+  if (!o.compress.empty()) job.compress = file::merge_compress_requests(job.compress, o.compress);
   if (o.ticks_per_second) job.ticks_per_second = o.ticks_per_second;
   set_if(o.fps, job.timeline.fps);
   set_if(o.start_s, job.timeline.start_s);
@@ -77,6 +78,7 @@ JobOverrides scene_overrides(const file::SceneSpec& spec) {
   o.fps = spec.timeline.fps;
   o.start_s = spec.timeline.start_s;
   o.reset_time_at_s = spec.reset_time_at_s;
+  o.compress = file::scene_compress_requests(spec);
   if (spec.timeline.first_frame && spec.timeline.last_frame) {
     o.frames = playback::FrameRange{*spec.timeline.first_frame, *spec.timeline.last_frame};
     o.shot = o.frames;

@@ -13,6 +13,7 @@
 #include <glm/glm.hpp>
 
 #include "render/renderer.h"
+#include "scenes/file/scene_compress.h"
 #include "scenes/file/scene_file.h"
 #include "scenes/pipeline/render_job.h"
 #include "scenes/playback/frame_loop.h"
@@ -22,6 +23,9 @@ namespace xanim::scenes::pipeline {
 struct JobOverrides {
   // What is played.
   std::optional<std::string> set;  // RenderJob::set
+  // RenderJob::compress: merged into the job's by set (a later source's request for a set
+  // replaces the earlier one's; file::merge_compress_requests).
+  std::vector<file::CompressRequest> compress;
   std::optional<double> ticks_per_second;
   std::optional<double> fps, start_s;  // the timeline
   std::optional<double> reset_time_at_s;
@@ -63,8 +67,8 @@ struct JobOverrides {
 // apply_flags (scene_render.h), which checks them against a scene file first.
 void apply(const JobOverrides& overrides, RenderJob& job);
 
-// A scene file's "up_axis", "timeline", "reset_time_at", "camera" and "render" blocks as
-// overrides (its sets, tracks and events are the job's configure step, not overrides).
+// A scene file's "up_axis", "timeline", "reset_time_at", "compress", "camera" and "render"
+// blocks as overrides (its sets, tracks and events are the job's configure step, not overrides).
 JobOverrides scene_overrides(const file::SceneSpec& spec);
 
 }  // namespace xanim::scenes::pipeline

@@ -118,6 +118,12 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
     if (auto selected = file::select_set(model, *job.set); !selected)
       return unexpected(selected.error());
   }
+  if (!job.compress.empty()) {
+    std::deque<file::CompressedSetRecord> records;
+    if (auto compressed = file::compress_sets(model, job.compress, records); !compressed) {
+      return unexpected(compressed.error());
+    }
+  }
   p->plan.animated = model.controller != nullptr;
   if (model.controller) {
     if (auto set = model.controller->track_animation_set(0)) p->plan.set_name = set->name();

@@ -44,6 +44,7 @@
 #include "render/framing.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
+#include "scenes/file/scene_compress.h"
 #include "scenes/playback/frame_loop.h"
 #include "scenes/playback/output_pattern.h"
 #include "scenes/playback/up_axis.h"
@@ -155,6 +156,10 @@ struct RenderJob {
   // played (a scene file's tracks and events). Returns nothing or an error (an input error: the
   // job fails with it).
   std::function<xanim::Expected<void>(anim::xfile::Model&)> configure;
+  // Sets compressed after `configure` and `set`, in order, each put in its keyframed set's place
+  // on every track that played it (scenes/file/scene_compress.h: a scene's "compress" entries
+  // with the --compress flags merged in). Empty: nothing is compressed.
+  std::vector<file::CompressRequest> compress;
   playback::FrameLoopSpec timeline;
   // The rendered frames: `frames`, else frames 0 .. round(duration_s · fps) − 1, else one
   // period of the longest set on an enabled track, else (a still model) kStillModelDurationS.

@@ -9,6 +9,7 @@ if(TARGET xanim AND TARGET xanim_xfile)
   find_package(nlohmann_json 3 REQUIRED)
   add_executable(xanim_cli_tests
     cli_test.cpp
+    compress_command_test.cpp
     readme_help_test.cpp
     render_command_test.cpp
     cli_test_util.h

@@ -22,7 +22,7 @@ TEST(ParseScene, RejectsBadFilesWithFileLineColumnAndField) {
   EXPECT_EQ(error_of("{\"model\": 3}"), "s.json:1:11: model: expected a string, found a number");
   EXPECT_EQ(error_of("{\"model\": \"a.x\",\n \"modle\": 1}"),
             "s.json:2:2: modle: unknown field (expected one of: model, ticks_per_second, "
-            "animation_files, controller, sets, callbacks, tracks, events, reset_time_at, "
+            "animation_files, controller, sets, callbacks, tracks, events, compress, reset_time_at, "
             "up_axis, timeline, camera, render)");
   EXPECT_EQ(error_of(R"({"model": "a.x", "ticks_per_second": 0})"),
             "s.json:1:38: ticks_per_second: expected a number > 0, found 0");
@@ -119,6 +119,53 @@ TEST(ParseScene, RejectsBadFilesWithFileLineColumnAndField) {
             "s.json:1:50: render.preview[1]: expected a string, found a number");
   EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"preview": ""}})"),
             "s.json:1:40: render.preview: empty path");
+}
+
+// "compress" (issue 28): the MultiAnimation sample's Compress calls, one entry per set; exactly
+// one of lossiness in [0, 1] and error > 0 (model units). Unknown sets are prepare_scene's.
+TEST(ParseScene, CompressErrorsNameTheField) {
+  EXPECT_EQ(error_of(R"({"model": "a.x", "compress": {"set": "Walk"}})"),
+            "s.json:1:30: compress: expected an array, found an object");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "compress": [{"lossiness": 0.4}]})"),
+            "s.json:1:31: compress[0].set: missing: the set to compress");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "compress": [{"set": 3, "lossiness": 0.4}]})"),
+            "s.json:1:39: compress[0].set: expected a string, found a number");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "compress": [{"set": "W"}]})"),
+            "s.json:1:31: compress[0]: give exactly one of \"lossiness\" (0 to 1) and "
+            "\"error\" (the bound in model units)");
+  EXPECT_EQ(
+      error_of(R"({"model": "a.x", "compress": [{"set": "W", "lossiness": 0.4, "error": 1}]})"),
+      "s.json:1:31: compress[0]: give exactly one of \"lossiness\" (0 to 1) and \"error\" (the "
+      "bound in model units)");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "compress": [{"set": "W", "lossiness": 1.5}]})"),
+            "s.json:1:57: compress[0].lossiness: expected a number ≥ 0 and ≤ 1, found 1.5");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "compress": [{"set": "W", "lossiness": -0.1}]})"),
+            "s.json:1:57: compress[0].lossiness: expected a number ≥ 0 and ≤ 1, found -0.1");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "compress": [{"set": "W", "error": 0}]})"),
+            "s.json:1:53: compress[0].error: expected a number > 0, found 0");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "compress": [{"set": "W", "loss": 0.4}]})"),
+            "s.json:1:44: compress[0].loss: unknown field (expected one of: set, lossiness, "
+            "error)");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "compress": [{"set": "W", "lossiness": 0.4},
+                                                    {"set": "W", "error": 2}]})"),
+            "s.json:2:61: compress[1].set: set \"W\" is already compressed by compress[0]");
+}
+
+TEST(ParseScene, CompressEntriesInOrder) {
+  auto spec = parse_scene(R"({"model": "a.x", "compress": [
+      {"set": "Loiter", "lossiness": 0.8}, {"set": "Walk", "error": 0.01}]})",
+                          "s.json", "/scenes");
+  ASSERT_TRUE(spec) << to_string(spec.error());
+  ASSERT_EQ(spec->compress.size(), 2u);
+  EXPECT_EQ(spec->compress[0].set, "Loiter");
+  EXPECT_EQ(spec->compress[0].lossiness, 0.8);
+  EXPECT_FALSE(spec->compress[0].error);
+  EXPECT_EQ(spec->compress[0].field, "compress[0]");
+  EXPECT_EQ(spec->compress[0].pos.line, 2u);
+  EXPECT_EQ(spec->compress[1].set, "Walk");
+  EXPECT_EQ(spec->compress[1].error, 0.01);
+  EXPECT_FALSE(spec->compress[1].lossiness);
+  EXPECT_TRUE(spec->pos_of("compress"));
 }
 
 // --- A complete scene -------------------------------------------------------------------------

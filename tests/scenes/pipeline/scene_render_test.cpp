@@ -64,6 +64,29 @@ std::vector<Row> rows() {
        nullptr,
        "s.json:2:1: tracks: --set Walk conflicts with the scene's tracks (track 0 plays \"Run\"); "
        "drop --set or edit the tracks"},
+      // --compress wins over the scene's entry for its set, at that entry's place; the scene's
+      // other entries stay (issue 28).
+      {"compress",
+       R"("compress": [{"set": "Walk", "lossiness": 0.4}, {"set": "Run", "error": 0.1}])",
+       [](const RenderJob& j) {
+         ASSERT_EQ(j.compress.size(), 2u);
+         EXPECT_EQ(j.compress[0].set, "Walk");
+         EXPECT_EQ(j.compress[0].target.kind, anim::CompressTarget::Kind::lossiness);
+         EXPECT_EQ(j.compress[0].target.value, 0.4);
+         EXPECT_EQ(j.compress[0].field, "compress[0]");
+         EXPECT_EQ(j.compress[0].where.line, 2);
+         EXPECT_EQ(j.compress[1].target.kind, anim::CompressTarget::Kind::model_units);
+         EXPECT_EQ(j.compress[1].target.value, 0.1);
+       },
+       [](JobOverrides& f) { f.compress = {*file::parse_compress_flag("Walk=0.8")}; },
+       [](const RenderJob& j) {
+         ASSERT_EQ(j.compress.size(), 2u);
+         EXPECT_EQ(j.compress[0].set, "Walk");
+         EXPECT_EQ(j.compress[0].target.value, 0.8);
+         EXPECT_EQ(j.compress[0].field, "--compress Walk=0.8");
+         EXPECT_EQ(j.compress[1].set, "Run");
+         EXPECT_EQ(j.compress[1].target.value, 0.1);
+       }},
       {"ticks_per_second", R"("ticks_per_second": 10,
          "animation_files": [{"file": "m.x", "ticks_per_second": 15}])",
        [](const RenderJob& j) {
@@ -300,6 +323,29 @@ TEST(SceneRenderFlags, WhatIsPlayedAndRecordedFollowsTheFlags) {
   auto plan = plan_job((*created)->job());
   ASSERT_TRUE(plan) << to_string(plan.error());
   EXPECT_EQ(plan->frames, (playback::FrameRange{0, 14}));
+}
+
+// A render plays the compressed set in the keyframed one's place, after the scene's set-up and
+// --set: Run compressed by the scene, Walk by the flag and chosen by --set (issue 28).
+TEST(SceneRenderFlags, CompressedSetsPlayAfterTheSetUpAndSet) {
+  TempDir dir;
+  test::write(dir / "m.x", two_sets());
+  JobOverrides flags;
+  flags.set = "Walk";
+  flags.compress = {*file::parse_compress_flag("Walk=0.5")};
+  Played p = play(dir, R"("compress": [{"set": "Run", "lossiness": 0.5}])", flags);
+  EXPECT_EQ(p.plan.set_name, "Walk");
+  ASSERT_EQ(p.recorded.frames.size(), 2u);
+  EXPECT_EQ(p.recorded.frames[1].tracks[0].set, "Walk");
+  // An unknown set is an input error naming the scene's field and place.
+  auto created = SceneRender::create(scene(dir, R"("compress": [{"set": "Jog", "lossiness": 0}])"));
+  ASSERT_TRUE(created) << to_string(created.error());
+  auto plan = plan_job((*created)->job());
+  ASSERT_FALSE(plan);
+  EXPECT_EQ(plan.error().kind, ErrorKind::input);
+  EXPECT_EQ(message_without(plan.error(), dir),
+            "s.json:2:22: compress[0].set: no animation set named \"Jog\" (the model has: "
+            "\"Walk\", \"Run\")");
 }
 
 TEST(SceneRenderOutputs, DefaultNames) {
