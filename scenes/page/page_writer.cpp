@@ -3,6 +3,7 @@
 
 #include "base/json_text.h"
 #include "base/markup_text.h"
+#include "base/number_text.h"
 #include "scenes/page/page_assets.h"
 
 #include <unistd.h>
@@ -305,6 +306,47 @@ Expected<std::string> page_data_js(const PageInput& input,
   }
   o << "],\n";
 
+  // Per compressed set: the report and the error series (6 significant digits: a chart's worth,
+  // and a set of 35 frames over 1000 grid times stays a few hundred kB).
+  o << "\"compression\": [";
+  for (std::size_t n = 0; n < input.compressed.size(); ++n) {
+    const file::CompressedSetRecord& c = *input.compressed[n];
+    const anim::ErrorReport& e = c.error;
+    const bool lossiness = c.target.kind == anim::CompressTarget::Kind::lossiness;
+    o << (n ? ",\n  " : "\n  ") << "{\"set\": " << str(c.set) << ", \"field\": " << str(c.field)
+      << ", \"lossiness\": " << (lossiness ? json_number(c.target.value) : std::string("null"))
+      << ", \"bound\": " << json_number(c.resolved.bound)
+      << ", \"shell_distance\": " << json_number(c.resolved.shell_distance)
+      << ", \"model_size\": " << json_number(c.resolved.model_size)
+      << ", \"bytes_before\": " << c.bytes_before << ", \"bytes_after\": " << c.bytes_after
+      << ", \"period\": " << json_number(c.original ? c.original->period_s() : 0.0)
+      << ", \"max\": " << json_number(e.max) << ", \"p99\": " << json_number(e.p99)
+      << ", \"max_time\": " << json_number(e.max_time_s) << ", \"max_output\": "
+      << (e.max_output < e.outputs.size() ? str(e.outputs[e.max_output].name) : std::string("null"))
+      << ",\n   \"times\": [";
+    for (std::size_t i = 0; i < e.times_s.size(); ++i) {
+      o << (i ? ", " : "") << format_g(e.times_s[i]);
+    }
+    o << "],\n   \"outputs\": [";
+    bool first_output = true;
+    for (std::size_t k = 0; k < e.outputs.size(); ++k) {
+      const anim::OutputError& out = e.outputs[k];
+      o << (first_output ? "\n    " : ",\n    ") << "{\"name\": " << str(out.name)
+        << ", \"animated\": " << (out.animated ? "true" : "false")
+        << ", \"max\": " << json_number(out.max) << ", \"p99\": " << json_number(out.p99)
+        << ", \"max_time\": " << json_number(out.max_time_s) << ", \"errors\": [";
+      first_output = false;
+      if (k < e.errors.size()) {
+        for (std::size_t i = 0; i < e.errors[k].size(); ++i) {
+          o << (i ? ", " : "") << format_g(e.errors[k][i]);
+        }
+      }
+      o << "]}";
+    }
+    o << "]}";
+  }
+  o << "],\n";
+
   o << "\"info\": ";
   if (input.info != nullptr) {
     auto info = anim::xfile::info_to_json(*input.info, 1);
@@ -333,6 +375,7 @@ PageInput page_input_for(const file::PreparedScene& scene, const file::Timeline&
   input.timeline = &timeline;
   input.reset_time_at_s = scene.loop.reset_time_at_s;
   input.info = info;
+  for (const file::CompressedSetRecord& r : scene.compressed) input.compressed.push_back(&r);
   return input;
 }
 

@@ -26,6 +26,7 @@
 
 #include "anim/xfile/info.h"
 #include "base/expected.h"
+#include "scenes/file/scene_compress.h"
 #include "scenes/file/timeline.h"
 
 #include <cstddef>
@@ -64,11 +65,16 @@ struct PageInput {
   // Outputs (animated frame names) whose S, R (as Euler angles and as the quaternion) and T the
   // page plots over time. Each must be an output of the timeline.
   std::vector<std::string> outputs;
+  // Sets the scene compressed ("compress", --compress; scenes/file/scene_compress.h), not owned:
+  // the page reports each one's bound, bytes before and after and largest error, and plots its
+  // error against the original per output over the set's time (the record's error series), with
+  // a cursor at the periodic position of the track that plays it. page_input_for fills them.
+  std::vector<const file::CompressedSetRecord*> compressed;
 };
 
 // The header facts and the reset rule of a prepared scene (source = the scene file, model = its
-// model, reset_time_at_s from its frame loop), with `timeline` and `info` (not owned; may be
-// null) filled in. The caller adds images, the movie and the outputs.
+// model, reset_time_at_s from its frame loop) and its compressed sets, with `timeline` and `info`
+// (not owned; may be null) filled in. The caller adds images, the movie and the outputs.
 PageInput page_input_for(const file::PreparedScene& scene, const file::Timeline& timeline,
                          const anim::xfile::InfoReport* info);
 

@@ -834,6 +834,122 @@
     }
   }
 
+  // ---- compressed sets ---------------------------------------------------------------------
+
+  const COMPRESSION_LEFT = 70;
+  const compressionCharts = [];
+
+  // "1 234 567": byte counts read at a glance.
+  function bytesText(n) {
+    return String(n).replace(/\B(?=(\d{3})+(?!\d))/g, '\u2009');
+  }
+
+  function drawCompression() {
+    const card = document.getElementById('compression-card');
+    const box = document.getElementById('compression');
+    box.replaceChildren();
+    compressionCharts.length = 0;
+    const sets = data.compression || [];
+    card.hidden = sets.length === 0;
+    for (const c of sets) {
+      const block = h('div', { class: 'compression-block', 'data-set': c.set });
+      block.append(h('h3', { text: setName(c.set) + '  (' + c.field + ')' }));
+      const ratio = c.bytes_after > 0 ? c.bytes_before / c.bytes_after : 0;
+      const worst = c.max_output === null ? '' : ' on ' + c.max_output;
+      block.append(h('p', Object.assign({ class: 'report', 'data-report': c.set },
+        label((f) => (c.lossiness === null ? 'error bound ' : 'lossiness ' + f(c.lossiness) +
+          ' \u2192 bound ') + f(c.bound) + ' model units (virtual vertices ' +
+          f(c.shell_distance) + ' from each joint; model size ' + f(c.model_size) + ')' +
+          ' \u00b7 ' + bytesText(c.bytes_before) + ' \u2192 ' + bytesText(c.bytes_after) +
+          ' bytes (' + f(ratio) + '\u00d7)' + ' \u00b7 max error ' + f(c.max) +
+          ' (99th percentile ' + f(c.p99) + ') at ' + f(c.max_time) + ' s' + worst))));
+      const holder = h('div', { class: 'plot' });
+      block.append(holder);
+      // Per output, worst first; outputs that never move are counted, not listed.
+      const moved = c.outputs.filter((o) => o.max > 0).sort((a, b) => b.max - a.max);
+      const table = h('table', { class: 'data compact', 'data-compression-table': c.set });
+      table.append(h('tr', null, h('th', { text: 'output' }), h('th', { class: 'num', text: 'max' }),
+        h('th', { class: 'num', text: '99th percentile' }), h('th', { class: 'num', text: 'at (s)' })));
+      for (const o of moved) {
+        table.append(h('tr', { 'data-output': o.name }, h('td', { text: o.name }),
+          h('td', numAttrs(o.max)), h('td', numAttrs(o.p99)), h('td', numAttrs(o.max_time))));
+      }
+      const still = c.outputs.length - moved.length;
+      block.append(h('div', { class: 'table-wrap scroll' }, table));
+      if (still > 0) {
+        block.append(h('p', { class: 'note', text: still + ' output' + (still === 1 ? '' : 's') +
+          ' without error (no animation moves them or a parent of theirs).' }));
+      }
+      box.append(block);
+      compressionCharts.push({ set: c, holder: holder, outputs: moved });
+    }
+    layoutCompressionCharts();
+  }
+
+  function layoutCompressionCharts() {
+    for (const chart of compressionCharts) {
+      const c = chart.set;
+      const width = Math.max(400, Math.floor(chart.holder.clientWidth || 900));
+      const height = 180, top = 8;
+      chart.holder.replaceChildren();
+      const svg = s('svg', { width: width, height: height + 26, role: 'img',
+        'aria-label': 'error of ' + setName(c.set) + ' against its original' });
+      chart.holder.append(svg);
+      const g = s('g', null, svg);
+      const span = c.times.length > 0 ? Math.max(c.period, c.times[c.times.length - 1]) : c.period;
+      const xOfT = (t) => COMPRESSION_LEFT + (span > 0 ? t / span : 0) *
+        (width - COMPRESSION_LEFT - RIGHT);
+      const hi = Math.max(c.bound, c.max) * 1.08 || 1;
+      const yOf = (v) => top + height - v / hi * height;
+      s('rect', { class: 'lane-bg', x: COMPRESSION_LEFT, y: top,
+        width: width - COMPRESSION_LEFT - RIGHT, height: height }, g);
+      for (const v of ticks(0, hi, 4)) {
+        s('line', { x1: COMPRESSION_LEFT, x2: width - RIGHT, y1: yOf(v), y2: yOf(v),
+          stroke: '#eaecf0' }, g);
+        s('text', { x: COMPRESSION_LEFT - 6, y: yOf(v) + 3.5, 'text-anchor': 'end',
+          text: tickText(v) }, g);
+      }
+      for (const v of ticks(0, span, Math.max(3, Math.floor((width - COMPRESSION_LEFT) / 90)))) {
+        s('text', { x: xOfT(v), y: top + height + 16, 'text-anchor': 'middle',
+          text: tickText(v) }, g);
+      }
+      chart.outputs.forEach((o, k) => {
+        let d = '';
+        o.errors.forEach((v, i) => {
+          d += (i ? 'L' : 'M') + xOfT(c.times[i]).toFixed(2) + ' ' + yOf(v).toFixed(2);
+        });
+        const path = s('path', { d: d, fill: 'none', stroke: COLORS[k % COLORS.length],
+          'stroke-width': k === 0 ? 2 : 1, 'stroke-linejoin': 'round', 'data-output': o.name,
+          opacity: k === 0 ? 1 : 0.75 }, g);
+        s('title', { text: o.name + ': max ' + show(o.max) + ' at ' + show(o.max_time) + ' s' },
+          path);
+      });
+      s('line', { class: 'bound', x1: COMPRESSION_LEFT, x2: width - RIGHT, y1: yOf(c.bound),
+        y2: yOf(c.bound), stroke: '#d92d20', 'stroke-dasharray': '6 4', 'data-bound': c.bound }, g);
+      s('text', { x: width - RIGHT - 4, y: yOf(c.bound) - 4, 'text-anchor': 'end',
+        fill: '#d92d20', text: 'bound ' + show(c.bound) }, g);
+      chart.cursor = s('line', { class: 'cursor', x1: 0, x2: 0, y1: top, y2: top + height }, g);
+      chart.xOfT = xOfT;
+    }
+    placeCompressionCursors(view.index);
+  }
+
+  // The cursor at the periodic position of the first track that plays the set in frame i;
+  // hidden when none does.
+  function placeCompressionCursors(i) {
+    for (const chart of compressionCharts) {
+      if (!chart.cursor) continue;
+      const track = frames[i].tracks.find((t) => t.set === chart.set.set &&
+        t.periodic_position !== null);
+      chart.cursor.style.display = track ? '' : 'none';
+      chart.cursor.dataset.position = track ? String(track.periodic_position) : '';
+      if (!track) continue;
+      const x = chart.xOfT(track.periodic_position);
+      chart.cursor.setAttribute('x1', x);
+      chart.cursor.setAttribute('x2', x);
+    }
+  }
+
   // ---- tables ------------------------------------------------------------------------------
 
   function drawEventsTable() {
@@ -1025,6 +1141,7 @@
     drawState(i);
     placeCursor(i);
     placeOutputCursors(i);
+    placeCompressionCursors(i);
     document.body.dataset.frame = frames[i].frame;
     for (const l of listeners) l(i);
   }
@@ -1131,6 +1248,7 @@
 
     drawPlot();
     drawOutputs();
+    drawCompression();
     drawEventsTable();
     drawCallbacksTable();
     drawModel();
@@ -1141,7 +1259,11 @@
     let resizeTimer = 0;
     window.addEventListener('resize', () => {
       clearTimeout(resizeTimer);
-      resizeTimer = setTimeout(() => { drawPlot(); layoutOutputCharts(); }, 100);
+      resizeTimer = setTimeout(() => {
+        drawPlot();
+        layoutOutputCharts();
+        layoutCompressionCharts();
+      }, 100);
     });
 
     window.xanimPageView = {

@@ -32,6 +32,7 @@
 #include "tests/support/devtools.h"
 #include "tests/support/files.h"
 #include "tests/support/xfile_bytes.h"
+#include "tests/support/xfile_text.h"
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
@@ -708,6 +709,92 @@ TEST_F(PageBrowserTest, PageWithoutImagesOrModelStillShowsTheState) {
   EXPECT_EQ((*facts)["model"], "No model report on this page.");
   EXPECT_NE((*facts)["outputs"].get<std::string>().find("--outputs"), std::string::npos);
   const auto problems = page.take_problems();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+}
+
+// --- issue 28: compressed sets --------------------------------------------------------------
+
+// A run with a compressed set: Root sways about Z and Box (its child, at the root's origin)
+// slides, 61 keys each over 2 s (30 ticks/s):
+//   Root  rotation  0.3 sin(2π t / 2 s) rad about Z
+//   Box   x         0.5 + 0.2 sin(2π t / 1 s)
+// compressed at lossiness 1, played at 10 fps for frames 0-20. The page states the bound, the
+// bytes before and after and the largest error, plots one error curve per output that moves
+// and the bound, and puts the cursor at the track's periodic position; a page without a
+// compressed set shows no such card.
+TEST_F(PageBrowserTest, CompressedSetErrorIsPlottedPerOutputWithItsReport) {
+  const fs::path dir = *suite_work / "compressed";
+  fs::create_directories(dir);
+  test_support::XFile model = test_support::box_under_root();
+  test_support::XAnimationSet sway{"Sway", 30.0, {}};
+  test_support::XAnimation root{"Root", {}, {}, {}}, box{"Box", {}, {}, {}};
+  const double pi = std::acos(-1.0);
+  for (int k = 0; k <= 60; ++k) {
+    const double half = 0.15 * std::sin(2.0 * pi * k / 60.0);
+    root.rotation.push_back({double(k), {std::cos(half), 0.0, 0.0, std::sin(half)}});
+    box.translation.push_back({double(k), {0.5 + 0.2 * std::sin(2.0 * pi * k / 30.0), 0.0, 0.0}});
+  }
+  sway.animations = {root, box};
+  model.sets.push_back(sway);
+  test_support::write(dir / "m.x", model);
+  auto spec = scenes::file::parse_scene(
+      R"({"model": "m.x", "compress": [{"set": "Sway", "lossiness": 1}],
+          "timeline": {"fps": 10, "frames": "0-20"}})",
+      (dir / "s.json").string(), dir);
+  ASSERT_TRUE(spec) << to_string(spec.error());
+  auto prepared = scenes::file::prepare_scene(*spec);
+  ASSERT_TRUE(prepared) << to_string(prepared.error());
+  ASSERT_EQ(prepared->compressed.size(), 1u);
+  const scenes::file::CompressedSetRecord& record = prepared->compressed[0];
+  auto timeline = scenes::file::record_timeline(*prepared, false);
+  ASSERT_TRUE(timeline) << to_string(timeline.error());
+  const scenes::page::PageInput input = scenes::page::page_input_for(*prepared, *timeline, nullptr);
+  auto written = scenes::page::write_page(input, dir / "page");
+  ASSERT_TRUE(written) << to_string(written.error());
+  std::size_t moving = 0;
+  for (const anim::OutputError& o : record.error.outputs) moving += o.max > 0 ? 1 : 0;
+  ASSERT_GT(moving, 0u);
+
+  auto page = open_page();
+  auto nav = page.navigate("file://" + (dir / "page/index.html").string() + "?frame=5",
+                           "document.body.dataset.ready === '1'");
+  ASSERT_TRUE(nav) << to_string(nav.error());
+  const char* const read = R"JS((() => {
+    const card = document.getElementById('compression-card');
+    const cursor = card.querySelector('svg .cursor');
+    return { hidden: card.hidden, report: card.querySelector('[data-report]').textContent,
+             curves: [...card.querySelectorAll('svg path[data-output]')].map((p) => p.dataset.output),
+             rows: card.querySelectorAll('tr[data-output]').length,
+             bound: Number(card.querySelector('svg [data-bound]').dataset.bound),
+             cursor: Number(cursor.dataset.position), cursor_shown: cursor.style.display !== 'none' };
+  })())JS";
+  auto shown = page.eval(read);
+  ASSERT_TRUE(shown) << to_string(shown.error());
+  EXPECT_EQ((*shown)["hidden"], false);
+  const std::string report = (*shown)["report"];
+  EXPECT_NE(report.find("lossiness 1 \u2192 bound "), std::string::npos) << report;
+  EXPECT_NE(report.find(" bytes ("), std::string::npos) << report;
+  EXPECT_NE(report.find("max error "), std::string::npos) << report;
+  EXPECT_EQ((*shown)["curves"].size(), moving);
+  EXPECT_EQ((*shown)["rows"], moving);
+  EXPECT_EQ((*shown)["bound"], record.resolved.bound);
+  EXPECT_LE(record.error.max, record.resolved.bound);
+  EXPECT_DOUBLE_EQ((*shown)["cursor"].get<double>(), 0.5);  // frame 5 at 10 fps
+  EXPECT_EQ((*shown)["cursor_shown"], true);
+  auto seek = page.eval("window.xanimPageView.seek(15), 0");
+  ASSERT_TRUE(seek) << to_string(seek.error());
+  shown = page.eval(read);
+  ASSERT_TRUE(shown) << to_string(shown.error());
+  EXPECT_DOUBLE_EQ((*shown)["cursor"].get<double>(), 1.5);
+  auto problems = page.take_problems();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+
+  nav = page.navigate(file_url(*suite_sequencer, ""), "document.body.dataset.ready === '1'");
+  ASSERT_TRUE(nav) << to_string(nav.error());
+  auto plain = page.eval("document.getElementById('compression-card').hidden");
+  ASSERT_TRUE(plain) << to_string(plain.error());
+  EXPECT_EQ(*plain, true);
+  problems = page.take_problems();
   EXPECT_TRUE(problems.empty()) << problems.front();
 }
 
