@@ -283,8 +283,8 @@ bool segment_ok(const Source& s, const Code& c, std::size_t i, std::size_t j, do
   return true;
 }
 
-// The kept keys, greedily: from each kept key, the furthest next key that holds the tolerance
-// (strong: also looks a few keys past the first that fails). False when even neighbouring keys
+// The kept keys, greedily: from each kept key, a far next key that holds the tolerance (strong:
+// also looks a few keys past the first that fails). False when even neighbouring keys
 // fail (the quantization is too coarse for `tol`).
 bool remove_keys(const Source& s, Code& c, double tol, bool strong) {
   const std::size_t n = s.times.size();
@@ -302,10 +302,32 @@ bool remove_keys(const Source& s, Code& c, double tol, bool strong) {
   std::size_t a = 0;
   while (a + 1 < n) {
     if (!segment_ok(s, c, a, a + 1, tol)) return false;
+    // Galloping: double the reach while it holds, then bisect towards the first failure, so a
+    // long smooth stretch costs O(length · log length) checks, not O(length²).
     std::size_t best = a + 1;
-    const std::size_t lookahead = strong ? 6 : 1;
-    for (std::size_t j = a + 2; j < n && j <= best + lookahead; ++j) {
-      if (segment_ok(s, c, a, j, tol)) best = j;
+    std::size_t fail = n;
+    for (std::size_t step = 1; best + 1 < n;) {
+      const std::size_t j = std::min(n - 1, best + step);
+      if (!segment_ok(s, c, a, j, tol)) {
+        fail = j;
+        break;
+      }
+      best = j;
+      step *= 2;
+    }
+    while (fail != n && fail - best > 1) {
+      const std::size_t mid = best + (fail - best) / 2;
+      if (segment_ok(s, c, a, mid, tol)) {
+        best = mid;
+      } else {
+        fail = mid;
+      }
+    }
+    // Strong: a few keys past the first failure may hold again.
+    if (strong) {
+      for (std::size_t j = best + 2; j < n && j <= best + 6; ++j) {
+        if (segment_ok(s, c, a, j, tol)) best = j;
+      }
     }
     c.kept.push_back(static_cast<std::uint32_t>(best));
     a = best;
