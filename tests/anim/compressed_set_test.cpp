@@ -375,49 +375,57 @@ TEST(CompressedSet, CallbacksAndPeriodicPositionsAreTheOriginals) {
   }
 }
 
-TEST(CompressedSet, AControllerPlaysItAsTheOriginalWithinTheBound) {
-  // Two controllers on two copies of one hierarchy: one plays the keyframed set, the other the
-  // compressed set registered in its place; world poses agree within the bound at every step.
+TEST(CompressedSet, AControllerPlaysItInPlaceOfTheOriginalWithinTheBound) {
+  // As the SDK's MultiAnimation sample: play the keyframed set, then unregister it, register the
+  // compressed set in its place and play the same steps again; world poses agree within the
+  // bound at every step (vertices at ±s along each axis of every frame).
   const RandomClip clip = random_clip({.seed = 21, .frames = 7, .max_keys = 14});
   const CompressTarget target = CompressTarget::lossiness(0.25);
   auto compressed_set = compress_set(*clip.set, CompressFlags::standard, target, &clip.hierarchy);
   ASSERT_TRUE(compressed_set);
   auto resolved = resolve_target(*clip.set, &clip.hierarchy, target);
   ASSERT_TRUE(resolved);
-  FrameHierarchy ha = clip.hierarchy;
-  FrameHierarchy hb = clip.hierarchy;
-  auto play = [](FrameHierarchy& h, std::shared_ptr<AnimationSet> set) {
-    auto c = AnimationController::create({h.size(), 2, 1, 4});
-    EXPECT_TRUE(c);
-    EXPECT_TRUE(h.register_named_outputs(**c));
-    EXPECT_EQ((*c)->register_animation_set(set), D3dxStatus::ok);
-    EXPECT_EQ((*c)->set_track_animation_set(0, set), D3dxStatus::ok);
-    return std::move(*c);
-  };
-  auto ca = play(ha, clip.set);
-  auto cb = play(hb, *compressed_set);
-  std::vector<Mat4> wa(ha.size());
-  std::vector<Mat4> wb(hb.size());
-  const double s = resolved->shell_distance;
+  FrameHierarchy h = clip.hierarchy;
+  auto controller = AnimationController::create({h.size(), 2, 1, 4});
+  ASSERT_TRUE(controller);
+  AnimationController& c = **controller;
+  ASSERT_TRUE(h.register_named_outputs(c));
+  ASSERT_EQ(c.register_animation_set(clip.set), D3dxStatus::ok);
+  ASSERT_EQ(c.set_track_animation_set(0, clip.set), D3dxStatus::ok);
+  ASSERT_EQ(c.set_track_enable(0, true), D3dxStatus::ok);
   const double step = clip.set->period_s() / 37.0;
-  for (int i = 0; i < 80; ++i) {
-    ASSERT_EQ(ca->advance_time(step), D3dxStatus::ok);
-    ASSERT_EQ(cb->advance_time(step), D3dxStatus::ok);
-    ASSERT_TRUE(ha.compute_world_from_local(wa));
-    ASSERT_TRUE(hb.compute_world_from_local(wb));
-    for (std::size_t f = 0; f < ha.size(); ++f) {
-      // The vertices at ±s along each axis.
+  constexpr int kSteps = 80;
+  auto play = [&]() {
+    std::vector<std::vector<Mat4>> poses(kSteps, std::vector<Mat4>(h.size()));
+    for (auto& pose : poses) {
+      EXPECT_EQ(c.advance_time(step), D3dxStatus::ok);
+      EXPECT_TRUE(h.compute_world_from_local(pose));
+    }
+    return poses;
+  };
+  const auto original = play();
+  ASSERT_EQ(c.unregister_animation_set(clip.set.get()), D3dxStatus::ok);
+  ASSERT_EQ(c.register_animation_set(*compressed_set), D3dxStatus::ok);
+  ASSERT_EQ(c.set_track_animation_set(0, *compressed_set), D3dxStatus::ok);
+  ASSERT_EQ(c.reset_time(), D3dxStatus::ok);
+  ASSERT_EQ(c.set_track_position(0, 0.0), D3dxStatus::ok);
+  const auto replayed = play();
+  const double s = resolved->shell_distance;
+  double worst = 0.0;
+  for (int i = 0; i < kSteps; ++i) {
+    for (std::size_t f = 0; f < h.size(); ++f) {
       for (int k = 0; k < 3; ++k) {
         for (double sign : {-1.0, 1.0}) {
           glm::dvec4 p(0, 0, 0, 1);
           p[k] = sign * s;
-          EXPECT_LE(glm::length(glm::dvec3(wa[f] * p) - glm::dvec3(wb[f] * p)),
-                    resolved->bound * 1.0001)
-              << "frame " << f << " step " << i;
+          worst = std::max(
+              worst, glm::length(glm::dvec3(original[i][f] * p) - glm::dvec3(replayed[i][f] * p)));
         }
       }
     }
   }
+  EXPECT_LE(worst, resolved->bound * 1.0001);
+  EXPECT_GT(worst, 0.0);  // it is lossy: the comparison is not of a set with itself
 }
 
 TEST(CompressedSet, SamplingIsPureHintedEqualsUnhintedAndAllocatesNothing) {
