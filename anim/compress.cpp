@@ -158,7 +158,10 @@ bool quantize_rotation(const Source& s, double delta, bool per_key, unsigned fix
       c.step[i] = 0.0;
       continue;
     }
-    const unsigned b = bits_for_step(hi[i] - lo[i], delta);
+    unsigned b = bits_for_step(hi[i] - lo[i], delta);
+    // At least one bit per key (see quantize_vector): on the last stored component.
+    const unsigned last_stored = (!per_key && (fixed_code & 3U) == 3U) ? 2U : 3U;
+    if (!per_key && i == last_stored && b == 0 && widest == 0) b = 1;
     if (b > format::kMaxQuantizedBits) return false;
     c.bits[i] = b;
     if (b == 0) {
@@ -210,6 +213,9 @@ bool quantize_vector(const Source& s, double delta, Code& c) {
       const auto mid = static_cast<float>(0.5 * (lo + hi));
       if (std::max(hi - mid, mid - lo) > delta) b = 1;
     }
+    // Every key takes at least one bit (the format's rule, which bounds a reader's work by the
+    // buffer's size): a channel of three 0-bit components gets one bit on z.
+    if (i == 2 && b == 0 && c.bits[0] == 0 && c.bits[1] == 0) b = 1;
     if (b > format::kMaxQuantizedBits) return false;
     c.bits[i] = b;
     if (b == 0) {
@@ -806,6 +812,25 @@ Expected<std::vector<std::byte>> compress_with(const KeyframedAnimationSet& set,
         }
       }
     }
+  }
+  // Keys inside a run of three or more at one time are never sampled (before the run the first
+  // key is interpolated to, from it on the last is the value): they go, so that a channel holds
+  // at most two keys per time, as the format requires.
+  for (Source& s : sources) {
+    std::vector<double> times;
+    std::vector<Value> values;
+    std::vector<Value> unit;
+    for (std::size_t k = 0; k < s.times.size(); ++k) {
+      const bool inside = k > 0 && k + 1 < s.times.size() && s.times[k - 1] == s.times[k] &&
+                          s.times[k + 1] == s.times[k];
+      if (inside) continue;
+      times.push_back(s.times[k]);
+      values.push_back(s.values[k]);
+      if (!s.unit.empty()) unit.push_back(s.unit[k]);
+    }
+    s.times = std::move(times);
+    s.values = std::move(values);
+    s.unit = std::move(unit);
   }
   std::vector<const Source*> source_ptrs(sources.size());
   for (std::size_t i = 0; i < sources.size(); ++i) source_ptrs[i] = &sources[i];

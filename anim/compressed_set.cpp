@@ -263,6 +263,9 @@ Expected<std::shared_ptr<CompressedAnimationSet>> create_compressed_set(
       if (gap_bits == 0 && !repeats && key_count > time_count) {
         return p.fail(what + ": more keys than times"), error();
       }
+      if (key_count > 2ULL * time_count) {
+        return p.fail(what + ": more than two keys per time"), error();
+      }
       if (key_count > 0xFFFFFFFFULL - set->key_times_.size()) {
         return p.fail(what + ": too many keys"), error();
       }
@@ -270,8 +273,12 @@ Expected<std::shared_ptr<CompressedAnimationSet>> create_compressed_set(
       ch.key_count = static_cast<std::uint32_t>(key_count);
       std::uint64_t index = first;
       set->key_times_.push_back(times[first]);
+      std::uint64_t run = 1;  // keys so far at the current time
       for (std::uint64_t k = 1; k < key_count; ++k) {
-        index += r.read(gap_bits) + (repeats ? 0 : 1);
+        const std::uint64_t gap = r.read(gap_bits) + (repeats ? 0 : 1);
+        run = gap == 0 ? run + 1 : 1;
+        if (run > 2) return p.fail(what + ": more than two keys at one time"), error();
+        index += gap;
         if (index >= time_count) {
           return p.fail(what + ": a key time index out of range"), error();
         }
@@ -325,6 +332,9 @@ Expected<std::shared_ptr<CompressedAnimationSet>> create_compressed_set(
         }
       }
       if (r.failed()) return p.truncated(), error();
+      // Every key takes at least one bit: what a buffer can make the reader allocate is bounded
+      // by its size.
+      if (ch.key_bits == 0) return p.fail(what + ": keys of 0 bits"), error();
       ch.bit_offset = format::kHeaderBytes * 8 + r.position();
       if (ch.key_bits > 0 && key_count > r.remaining() / ch.key_bits) {
         return p.truncated(), error();

@@ -271,12 +271,17 @@ TEST(Compress, LossinessZeroOfDoubleKeysIsWithinFloatRounding) {
 }
 
 TEST(Compress, KeepsTheStepOfKeysAtOneTimeAndThePeriod) {
-  // T steps from x = 0 to x = 1 at 5 (two keys at 5), then stays until 10; the last T key is at
+  // T steps from x = 0 to x = 1 at 5 (three keys at 5), then stays until 10; the last T key is at
   // 10 but only a constant is needed after the step: the period stays 10.
   auto set = KeyframedAnimationSet::create("step", 1.0, Playback::once, 1);
   ASSERT_TRUE(set);
-  const VectorKey t[4] = {
-      {0.0, Vec3(0.0)}, {5.0, Vec3(0.0)}, {5.0, Vec3(1, 0, 0)}, {10.0, Vec3(1, 0, 0)}};
+  // The middle key at 5 is never sampled (SEMANTICS 1.4: the step goes from the first to the
+  // last key at one time); the format keeps at most two keys per time.
+  const VectorKey t[5] = {{0.0, Vec3(0.0)},
+                          {5.0, Vec3(0.0)},
+                          {5.0, Vec3(0.5, 0, 0)},
+                          {5.0, Vec3(1, 0, 0)},
+                          {10.0, Vec3(1, 0, 0)}};
   ASSERT_EQ((*set)->register_animation_srt_keys("a", {}, {}, t), D3dxStatus::ok);
   auto c = compress_set(**set, CompressFlags::strong, CompressTarget::error(1e-4, 0.01));
   ASSERT_TRUE(c) << c.error().message;
@@ -288,6 +293,7 @@ TEST(Compress, KeepsTheStepOfKeysAtOneTimeAndThePeriod) {
     (void)(*c)->sample_srt(s, 0, &got);
     EXPECT_TRUE(testing::vec_near(got.translation, want.translation, 1e-4)) << s;
   }
+  EXPECT_LE((*c)->translation_key_count(0), 4u);
 }
 
 TEST(Compress, SetsWithoutAnimationsOrKeysCompress) {
