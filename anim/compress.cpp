@@ -158,7 +158,10 @@ bool quantize_rotation(const Source& s, double delta, bool per_key, unsigned fix
       c.step[i] = 0.0;
       continue;
     }
-    const unsigned b = bits_for_step(hi[i] - lo[i], delta);
+    unsigned b = bits_for_step(hi[i] - lo[i], delta);
+    // At least one bit per key (see quantize_vector): on the last stored component.
+    const unsigned last_stored = (!per_key && (fixed_code & 3U) == 3U) ? 2U : 3U;
+    if (!per_key && i == last_stored && b == 0 && widest == 0) b = 1;
     if (b > format::kMaxQuantizedBits) return false;
     c.bits[i] = b;
     if (b == 0) {
@@ -210,6 +213,9 @@ bool quantize_vector(const Source& s, double delta, Code& c) {
       const auto mid = static_cast<float>(0.5 * (lo + hi));
       if (std::max(hi - mid, mid - lo) > delta) b = 1;
     }
+    // Every key takes at least one bit (the format's rule, which bounds a reader's work by the
+    // buffer's size): a channel of three 0-bit components gets one bit on z.
+    if (i == 2 && b == 0 && c.bits[0] == 0 && c.bits[1] == 0) b = 1;
     if (b > format::kMaxQuantizedBits) return false;
     c.bits[i] = b;
     if (b == 0) {
@@ -283,8 +289,8 @@ bool segment_ok(const Source& s, const Code& c, std::size_t i, std::size_t j, do
   return true;
 }
 
-// The kept keys, greedily: from each kept key, the furthest next key that holds the tolerance
-// (strong: also looks a few keys past the first that fails). False when even neighbouring keys
+// The kept keys, greedily: from each kept key, a far next key that holds the tolerance (strong:
+// also looks a few keys past the first that fails). False when even neighbouring keys
 // fail (the quantization is too coarse for `tol`).
 bool remove_keys(const Source& s, Code& c, double tol, bool strong) {
   const std::size_t n = s.times.size();
@@ -302,10 +308,32 @@ bool remove_keys(const Source& s, Code& c, double tol, bool strong) {
   std::size_t a = 0;
   while (a + 1 < n) {
     if (!segment_ok(s, c, a, a + 1, tol)) return false;
+    // Galloping: double the reach while it holds, then bisect towards the first failure, so a
+    // long smooth stretch costs O(length · log length) checks, not O(length²).
     std::size_t best = a + 1;
-    const std::size_t lookahead = strong ? 6 : 1;
-    for (std::size_t j = a + 2; j < n && j <= best + lookahead; ++j) {
-      if (segment_ok(s, c, a, j, tol)) best = j;
+    std::size_t fail = n;
+    for (std::size_t step = 1; best + 1 < n;) {
+      const std::size_t j = std::min(n - 1, best + step);
+      if (!segment_ok(s, c, a, j, tol)) {
+        fail = j;
+        break;
+      }
+      best = j;
+      step *= 2;
+    }
+    while (fail != n && fail - best > 1) {
+      const std::size_t mid = best + (fail - best) / 2;
+      if (segment_ok(s, c, a, mid, tol)) {
+        best = mid;
+      } else {
+        fail = mid;
+      }
+    }
+    // Strong: a few keys past the first failure may hold again.
+    if (strong) {
+      for (std::size_t j = best + 2; j < n && j <= best + 6; ++j) {
+        if (segment_ok(s, c, a, j, tol)) best = j;
+      }
     }
     c.kept.push_back(static_cast<std::uint32_t>(best));
     a = best;
@@ -784,6 +812,25 @@ Expected<std::vector<std::byte>> compress_with(const KeyframedAnimationSet& set,
         }
       }
     }
+  }
+  // Keys inside a run of three or more at one time are never sampled (before the run the first
+  // key is interpolated to, from it on the last is the value): they go, so that a channel holds
+  // at most two keys per time, as the format requires.
+  for (Source& s : sources) {
+    std::vector<double> times;
+    std::vector<Value> values;
+    std::vector<Value> unit;
+    for (std::size_t k = 0; k < s.times.size(); ++k) {
+      const bool inside = k > 0 && k + 1 < s.times.size() && s.times[k - 1] == s.times[k] &&
+                          s.times[k + 1] == s.times[k];
+      if (inside) continue;
+      times.push_back(s.times[k]);
+      values.push_back(s.values[k]);
+      if (!s.unit.empty()) unit.push_back(s.unit[k]);
+    }
+    s.times = std::move(times);
+    s.values = std::move(values);
+    s.unit = std::move(unit);
   }
   std::vector<const Source*> source_ptrs(sources.size());
   for (std::size_t i = 0; i < sources.size(); ++i) source_ptrs[i] = &sources[i];
