@@ -207,21 +207,22 @@ CLI::Option* add_compress_option(CLI::App* sub,
               scenes::file::CompressRequest r = *scenes::file::parse_compress_flag(text);
               for (const scenes::file::CompressRequest& earlier : requests) {
                 if (earlier.set == r.set) {
-                  throw CLI::ValidationError("--compress", "set " + r.set +
-                                                               " is compressed twice (" +
-                                                               earlier.field + ", " + r.field +
-                                                               "): give one --compress per set");
+                  throw CLI::ValidationError(
+                      "--compress", "set " + r.set + " is compressed twice (" + earlier.field +
+                                        ", " + r.field + "): give one --compress per set");
                 }
               }
               requests.push_back(std::move(r));
             }
           },
-          "compress set SET as the DirectX SDK's MultiAnimation sample does (ID3DXKeyframed"
-          "AnimationSet::Compress, then a compressed set in its place on every track), with "
-          "LOSSINESS from 0 (lossless) to 1 (a world-space error bound of 0.5 % of the model's "
-          "size); repeatable, one per set; wins over a scene file's \"compress\" entry for the "
-          "same set")
-      ->type_name("SET=LOSSINESS")
+          "SET=LOSSINESS: compress set SET as the DirectX SDK's MultiAnimation sample does "
+          "(ID3DXKeyframedAnimationSet::Compress, then a compressed set in its place on every "
+          "track), with LOSSINESS from 0 (lossless) to 1 (a world-space error bound of 0.5 % of "
+          "the model's size); repeatable, one per set; wins over a scene file's \"compress\" "
+          "entry for the same set")
+      // Not "SET=LOSSINESS" as the type: --help's "=X" after a type is a default (and the
+      // README's flag table is checked against it); the description starts with the syntax.
+      ->type_name("TEXT")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->expected(1)
       ->allow_extra_args(false)
@@ -230,7 +231,7 @@ CLI::Option* add_compress_option(CLI::App* sub,
             auto parsed = scenes::file::parse_compress_flag(v);
             return parsed ? std::string() : parsed.error().message;
           },
-          "SET=LOSSINESS"));
+          ""));
 }
 #endif
 
