@@ -307,8 +307,9 @@ Expected<std::string> page_data_js(const PageInput& input,
   o << "],\n";
 
   // Per compressed set: the report and the error series (6 significant digits: a chart's worth,
-  // and a set of 35 frames over 1000 grid times stays a few hundred kB).
-  o << "\"compression\": [";
+  // and a set of 35 frames over 1000 grid times stays a few hundred kB). Only when a set was
+  // compressed, so every other page's data is as it was.
+  if (!input.compressed.empty()) o << "\"compression\": [";
   for (std::size_t n = 0; n < input.compressed.size(); ++n) {
     const file::CompressedSetRecord& c = *input.compressed[n];
     const anim::ErrorReport& e = c.error;
@@ -345,7 +346,7 @@ Expected<std::string> page_data_js(const PageInput& input,
     }
     o << "]}";
   }
-  o << "],\n";
+  if (!input.compressed.empty()) o << "],\n";
 
   o << "\"info\": ";
   if (input.info != nullptr) {
