@@ -23,8 +23,9 @@ if(TARGET xanim_pipeline)
                                progress.cpp progress.h
                                render_command.cpp render_command.h
                                farm_command.cpp farm_command.h
-                               check_command.cpp check_command.h)
+                               check_command.cpp check_command.h
+                               gallery_command.cpp gallery_command.h)
   target_link_libraries(xanim PRIVATE xanim::pipeline xanim::page xanim::movie xanim::farm
-                                      xanim::check)
+                                      xanim::check xanim::gallery)
   target_compile_definitions(xanim PRIVATE XANIM_HAVE_RENDER=1)
 endif()

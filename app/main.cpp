@@ -15,6 +15,7 @@
 #if XANIM_HAVE_RENDER
 #include "app/check_command.h"
 #include "app/farm_command.h"
+#include "app/gallery_command.h"
 #include "app/render_command.h"
 #endif
 
@@ -57,6 +58,8 @@ int main(int argc, char** argv) {
   xanim::app::setup_assemble(app, assemble);
   xanim::app::CheckOptions check;
   xanim::app::setup_check(app, check);
+  xanim::app::GalleryOptions gallery;
+  xanim::app::setup_gallery(app, gallery);
 #endif
   try {
     app.parse(argc, argv);
@@ -103,6 +106,12 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("chunks")) return xanim::app::run_chunks(chunks);
   if (app.got_subcommand("assemble")) return xanim::app::run_assemble(assemble);
   if (app.got_subcommand("check")) return xanim::app::run_check(check);
+  if (app.got_subcommand("gallery")) {
+    // Each file's work runs this very binary.
+    std::error_code ec;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    return xanim::app::run_gallery(gallery, ec ? std::string(argv[0]) : self.string());
+  }
   if (CLI::App* farm = app.get_subcommand("farm"); farm->parsed()) {
     if (CLI::App* slurm = farm->get_subcommand("slurm"); slurm->parsed()) {
       farm_slurm.raw = slurm->remaining();

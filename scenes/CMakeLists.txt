@@ -6,6 +6,7 @@
 #   page/      the behaviour page: a self-contained HTML folder documenting a timeline (no render)
 #   farm/      frame chunks, render-farm batch scripts (Slurm), their submission and status
 #   check/     image checks against references (xanim check, the golden tests): compare, report, JUnit
+#   gallery/   `xanim gallery`: previews of every .X file of folders, index.html, gallery.json
 add_subdirectory(playback)
 if(XANIM_BUILD_XFILE)
   add_subdirectory(file)
@@ -13,6 +14,7 @@ if(XANIM_BUILD_XFILE)
     add_subdirectory(pipeline)
     add_subdirectory(farm)
     add_subdirectory(check)
+    add_subdirectory(gallery)
   endif()
   add_subdirectory(bundled)
   add_subdirectory(page)

@@ -148,6 +148,10 @@ Expected<ProcessResult> run_process(const std::vector<std::string>& argv,
     } else if (waited < 0 && errno != EINTR) {
       return unexpected(argv[0] + ": lost track of the process: " + std::strerror(errno));
     }
+    if (!exited && !result.stopped && options.stop && options.stop->load()) {
+      ::kill(-pid, SIGTERM);
+      result.stopped = true;
+    }
     const double elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
     if (!exited && options.timeout_s > 0 && elapsed_s >= options.timeout_s) {
       ::kill(-pid, SIGKILL);

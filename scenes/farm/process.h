@@ -5,6 +5,7 @@
 // controller that does not answer) is killed at the timeout, so no caller can hang on it.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,12 +20,17 @@ struct ProcessOptions {
   double timeout_s = 60.0;
   // Variables set (or replaced) in the child's environment; the rest is inherited.
   std::vector<std::pair<std::string, std::string>> env;
+  // When given and it becomes true (a signal handler's flag), the process group gets SIGTERM
+  // once and is waited for as before (the timeout still applies): a renderer finishes its frame
+  // and stops. Not owned.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct ProcessResult {
   int exit_code = -1;      // the exit status when the process exited, else -1
   int signal = 0;          // the signal that ended it, else 0
   bool timed_out = false;  // killed at ProcessOptions::timeout_s
+  bool stopped = false;    // sent SIGTERM because ProcessOptions::stop became true
   std::string out;         // everything it wrote to stdout
   std::string err;         // everything it wrote to stderr
 

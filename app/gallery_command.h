@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: MIT
+// `xanim gallery DIR|FILE… -o OUT [--glob P]… [--sets all|default|NAME,…] [--pages] [-j N]
+// [--file-timeout S] [--quiet] [render flags]`: a preview movie per animation set, a poster and
+// a contact sheet of every .X file under the folders, OUT/index.html and OUT/gallery.json
+// (scenes/gallery/). Render flags go to every file's render as they are given.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "app/render_flags.h"
+
+namespace xanim::app {
+
+struct GalleryOptions {
+  std::vector<std::string> inputs;  // folders and files
+  std::string out;                  // -o: the gallery's folder
+  std::vector<std::string> globs;
+  std::vector<std::string> sets{"all"};  // "all", "default" or set names
+  bool pages = false;
+  int jobs = 1;
+  double file_timeout_s = 600;
+  RenderOptions render;  // the render flags given (validated by their own parser)
+  // The options add_render_flags made, in order: those given are passed on.
+  std::vector<const CLI::Option*> render_flag_options;
+};
+
+void setup_gallery(CLI::App& app, GalleryOptions& options);
+
+// Returns an exit code (app/exit_codes.h): 0 every file ok (warnings allowed), 1 some file
+// failed, 2 bad command line, 3 no file found or an input missing, 4 OUT not writable,
+// 5 interrupted. `xanim_binary` is the program each file's work runs (this one).
+int run_gallery(GalleryOptions& options, const std::string& xanim_binary);
+
+}  // namespace xanim::app
