@@ -98,10 +98,8 @@ std::string file_id(std::string_view name) {
 Expected<std::vector<GalleryFile>> find_models(const std::vector<std::string>& inputs,
                                                const FindOptions& options) {
   std::vector<GalleryFile> files;
-  std::set<std::string> seen;
   const std::string excluded = options.exclude.empty() ? "" : identity(options.exclude);
   auto add = [&](const fs::path& source, std::string name) {
-    if (!seen.insert(identity(source)).second) return;
     GalleryFile f;
     f.source = source;
     f.id = file_id(name);
@@ -154,6 +152,10 @@ Expected<std::vector<GalleryFile>> find_models(const std::vector<std::string>& i
   }
   std::sort(files.begin(), files.end(),
             [](const GalleryFile& a, const GalleryFile& b) { return a.name < b.name; });
+  // One file under two spellings (a link, two inputs) is shown once, under its first name.
+  std::set<std::string> seen;
+  std::erase_if(files,
+                [&](const GalleryFile& f) { return !seen.insert(identity(f.source)).second; });
   return files;
 }
 

@@ -22,3 +22,16 @@ if(TARGET xanim AND TARGET xanim_xfile)
   add_dependencies(xanim_cli_tests xanim)
   gtest_discover_tests(xanim_cli_tests PROPERTIES LABELS "app" DISCOVERY_TIMEOUT 60)
 endif()
+
+# `xanim gallery` end to end (a folder of corpus files and bad files, ffprobe, headless
+# Chromium): one ctest test for the suite, which renders its gallery once in SetUpTestSuite.
+if(TARGET xanim AND TARGET xanim_gallery)
+  add_executable(xanim_gallery_cli_tests gallery_command_test.cpp)
+  target_link_libraries(xanim_gallery_cli_tests PRIVATE
+    xanim::test_support xanim::test_support_browser nlohmann_json::nlohmann_json
+    GTest::gtest_main xanim_warnings)
+  target_compile_definitions(xanim_gallery_cli_tests PRIVATE XANIM_BINARY="$<TARGET_FILE:xanim>")
+  add_dependencies(xanim_gallery_cli_tests xanim)
+  add_test(NAME xanim_gallery_cli_tests COMMAND xanim_gallery_cli_tests)
+  set_tests_properties(xanim_gallery_cli_tests PROPERTIES LABELS "app;browser" TIMEOUT 300)
+endif()

@@ -4,7 +4,9 @@
 #include "scenes/farm/process.h"
 
 #include <chrono>
+#include <atomic>
 #include <csignal>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -105,6 +107,27 @@ TEST(RunProcess, EnvironmentOverrides) {
   auto result = run_process({"sh", "-c", "printf '%s|%s' \"$XANIM_FARM_TEST\" \"$HOME\""}, options);
   ASSERT_TRUE(result) << result.error().message;
   EXPECT_EQ(result->out, "a b|/nowhere");
+}
+
+TEST(RunProcess, StopFlagSendsTermOnceAndWaitsForTheProcess) {
+  std::atomic<bool> stop{false};
+  ProcessOptions options;
+  options.timeout_s = 20;
+  options.stop = &stop;
+  std::thread later([&stop] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    stop.store(true);
+  });
+  const auto t0 = Clock::now();
+  auto result = run_process({"bash", "-c", "trap 'echo term; exit 7' TERM; sleep 10 & wait"},
+                            options);
+  later.join();
+  ASSERT_TRUE(result) << result.error().message;
+  EXPECT_TRUE(result->stopped);
+  EXPECT_FALSE(result->timed_out);
+  EXPECT_EQ(result->exit_code, 7);
+  EXPECT_EQ(result->out, "term\n");
+  EXPECT_LT(seconds_since(t0), 5.0);
 }
 
 }  // namespace
