@@ -8,6 +8,7 @@
 
 #include "app/error_report.h"
 #include "app/exit_codes.h"
+#include "app/gallery_command.h"
 #include "app/render_command.h"
 #include "scenes/farm/chunks.h"
 #include "scenes/farm/farm_job.h"
@@ -54,9 +55,8 @@ void print_submission(const scenes::farm::FarmPlan& plan, const scenes::farm::Su
   std::printf("status: xanim farm status %s\n", plan.job_folder().c_str());
 }
 
-void add_chunk_flag(CLI::App* sub, long& chunk) {
-  sub->add_option("--chunk", chunk, "frames per chunk (the last chunk may be shorter)")
-      ->required()
+CLI::Option* add_chunk_flag(CLI::App* sub, long& chunk) {
+  return sub->add_option("--chunk", chunk, "frames per chunk (the last chunk may be shorter)")
       ->check(CLI::Range(1L, 1000000000L));
 }
 
@@ -66,7 +66,7 @@ void setup_chunks(CLI::App& app, ChunksOptions& o) {
   CLI::App* sub = app.add_subcommand(
       "chunks", "Print the shot's frame ranges for a batch engine, one 'A-B' per line (or --json)");
   add_render_flags(sub, o.render);
-  add_chunk_flag(sub, o.chunk);
+  add_chunk_flag(sub, o.chunk)->required();
   sub->add_flag("--json", o.json, "print the chunks as JSON");
 }
 
@@ -92,7 +92,14 @@ void setup_farm(CLI::App& app, FarmSlurmOptions& s, FarmSubmitOptions& sub, Farm
       "Submit the shot to Slurm: one job array of chunks (task id = chunk index) and an "
       "assembly job that runs after all of them succeeded");
   slurm->add_option("model", s.render.model, "the .X file, or a scene file (.json)")->required();
-  add_chunk_flag(slurm, s.chunk);
+  // Required for a shot (checked in run_farm_slurm); a gallery has no chunks.
+  CLI::Option* chunk = add_chunk_flag(slurm, s.chunk);
+  slurm
+      ->add_option("--gallery", s.gallery,
+                   "submit `xanim gallery` instead: the gallery's folder; the model and the "
+                   "further arguments are its inputs and flags; one array task per file and "
+                   "an index job")
+      ->excludes(chunk);
   slurm->add_option("--partition", s.partition, "Slurm partition (default: the cluster's)");
   slurm->add_option("--cpus-per-task", s.cpus_per_task, "CPUs per task, also its --threads")
       ->check(CLI::Range(1, 1024));
@@ -144,6 +151,27 @@ void setup_farm(CLI::App& app, FarmSlurmOptions& s, FarmSubmitOptions& sub, Farm
 
 int run_farm_slurm(FarmSlurmOptions& o, const std::string& xanim_binary) {
   const std::string verb = "farm slurm";
+  if (!o.gallery.empty()) {
+    if (!o.write_only.empty() || !o.sbatch_args.empty()) {
+      return report_error(verb, Error("--write-only and --sbatch-arg are for a shot, not with "
+                                      "--gallery",
+                                      ErrorKind::usage));
+    }
+    GalleryFarmOptions g;
+    g.out = o.gallery;
+    g.args = {o.render.model};
+    g.args.insert(g.args.end(), o.raw.begin(), o.raw.end());
+    g.cpus_per_task = o.cpus_per_task;
+    g.max_running = o.max_running;
+    g.partition = o.partition;
+    g.time_limit = o.time_limit;
+    g.memory = o.memory;
+    g.account = o.account;
+    g.qos = o.qos;
+    g.dry_run = o.dry_run;
+    return run_gallery_farm(g, xanim_binary);
+  }
+  if (o.chunk <= 0) return report_error(verb, Error("--chunk is required", ErrorKind::usage));
   // The tasks' flags, the shot's and the assembly's, sorted out of the raw render flags.
   const scenes::farm::RenderArgs sorted = scenes::farm::sort_render_args(o.raw);
   // The whole command line must be one `xanim render` would take. The input is made absolute

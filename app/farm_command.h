@@ -10,6 +10,9 @@
 //       array (task id = chunk index) and an afterok assembly job, prints the job ids
 //       (--dry-run prints the scripts instead; --write-only DIR writes them to DIR and submits
 //       nothing). More chunks than the cluster's MaxArraySize are refused before anything else.
+//   xanim farm slurm --gallery OUT DIR|FILE… [gallery flags] [--partition P] [--cpus-per-task C]
+//       [--max-running K] [--time T] [--mem M] [--account A] [--qos Q] [--dry-run] [render flags]
+//       `xanim gallery` on Slurm: one array task per file, an index job after all of them
 //   xanim farm submit DIR
 //       submits a folder written by --write-only, as its scripts are, and records the jobs
 //   xanim farm status OUTDIR|DIR [--json] [--all] [--resubmit]
@@ -49,6 +52,9 @@ struct FarmSlurmOptions {
   bool dry_run = false;
   std::string write_only;        // a folder: write the scripts there, submit nothing
   std::vector<std::string> raw;  // every render flag as given, in order
+  // --gallery OUT: the model and `raw` are a gallery's inputs and flags (app/gallery_command.h),
+  // submitted as one array task per file and an index job; "" = a shot in chunks.
+  std::string gallery;
 };
 
 struct FarmSubmitOptions {

@@ -4,15 +4,20 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <set>
 
 #include "app/error_report.h"
 #include "app/exit_codes.h"
+#include "scenes/farm/slurm.h"
+#include "scenes/gallery/gallery_farm.h"
 #include "scenes/gallery/gallery_run.h"
 #include "scenes/pipeline/command_job.h"
 
 namespace xanim::app {
 namespace {
+
+namespace fs = std::filesystem;
 
 std::atomic<bool> g_stop{false};
 
@@ -102,10 +107,23 @@ void setup_gallery(CLI::App& app, GalleryOptions& o) {
                   "(0: no limit)")
       ->check(CLI::NonNegativeNumber)
       ->default_str("600");
+  CLI::Option* task =
+      sub->add_option("--farm-task", o.farm_task,
+                      "what a `farm slurm --gallery` array task runs: the work of file I of "
+                      "OUT/farm/files.json alone (its entry written; no index)")
+          ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--farm-assemble", o.farm_assemble,
+                "what a `farm slurm --gallery` index job runs: index.html and gallery.json from "
+                "the entries of OUT/farm/files.json, rendering nothing")
+      ->excludes(task);
 }
 
-int run_gallery(GalleryOptions& o, const std::string& xanim_binary) {
-  const char* verb = "gallery";
+namespace {
+
+// The request of the options: the sets, the render flags to pass on (refused ones a usage
+// error), the whole checked as a render would check it.
+Expected<scenes::gallery::GalleryRequest> gallery_request(GalleryOptions& o,
+                                                          const std::string& xanim_binary) {
   scenes::gallery::GalleryRequest request;
   request.inputs = o.inputs;
   request.globs = o.globs;
@@ -126,11 +144,10 @@ int run_gallery(GalleryOptions& o, const std::string& xanim_binary) {
   } else {
     for (const std::string& name : o.sets) {
       if (name == "all" || name == "default") {
-        return report_error(
-            verb, Error("--sets " + name + " cannot be combined with set names", ErrorKind::usage));
+        return unexpected(
+            Error("--sets " + name + " cannot be combined with set names", ErrorKind::usage));
       }
-      if (name.empty())
-        return report_error(verb, Error("--sets: an empty set name", ErrorKind::usage));
+      if (name.empty()) return unexpected(Error("--sets: an empty set name", ErrorKind::usage));
     }
     s.sets = scenes::gallery::SetChoice::named;
     s.set_names = o.sets;
@@ -143,8 +160,7 @@ int run_gallery(GalleryOptions& o, const std::string& xanim_binary) {
     const std::string name = opt->get_name();
     for (const Refused& r : kRefused) {
       if (name == r.flag) {
-        return report_error(verb,
-                            Error(name + " is not a gallery flag: " + r.instead, ErrorKind::usage));
+        return unexpected(Error(name + " is not a gallery flag: " + r.instead, ErrorKind::usage));
       }
     }
     if (name == "--threads" || name == "--quiet") continue;  // the gallery's own use of them
@@ -162,9 +178,40 @@ int run_gallery(GalleryOptions& o, const std::string& xanim_binary) {
   {
     RenderOptions check = o.render;
     check.model = "gallery-check.x";
-    check.verb = verb;
+    check.verb = "gallery";
     auto job = scenes::pipeline::resolve_command_job(command_request(check));
-    if (!job && job.error().kind == ErrorKind::usage) return report_error(verb, job.error());
+    if (!job && job.error().kind == ErrorKind::usage) return unexpected(job.error());
+  }
+  return request;
+}
+
+}  // namespace
+
+int run_gallery(GalleryOptions& o, const std::string& xanim_binary) {
+  const char* verb = "gallery";
+  auto made = gallery_request(o, xanim_binary);
+  if (!made) return report_error(verb, made.error());
+  scenes::gallery::GalleryRequest& request = *made;
+  if (o.farm_task >= 0) {
+    auto entry = scenes::gallery::run_farm_task(request, o.farm_task);
+    if (!entry) return report_error(verb, entry.error());
+    std::printf("%s: %s%s\n", entry->name.c_str(), scenes::gallery::to_string(entry->outcome),
+                entry->failure
+                    ? (" (" + entry->failure->kind + "): " + entry->failure->message).c_str()
+                    : "");
+    // The file's outcome is in its entry; only an entry that could not be written (or an
+    // interruption) fails the task, so that one bad file never keeps the index from being made.
+    if (entry->failure && entry->failure->kind == "output") return kExitOutput;
+    if (entry->failure && entry->failure->kind == "interrupted") return kExitInterrupted;
+    return kExitOk;
+  }
+  if (o.farm_assemble) {
+    auto assembled = scenes::gallery::assemble_gallery(request);
+    if (!assembled) return report_error(verb, assembled.error());
+    std::printf("gallery: %s\nindex: %s\n",
+                scenes::gallery::summary_text(assembled->summary).c_str(),
+                (request.out / "index.html").string().c_str());
+    return assembled->summary.failed > 0 ? kExitFailed : kExitOk;
   }
 
   g_stop.store(false);
@@ -189,6 +236,78 @@ int run_gallery(GalleryOptions& o, const std::string& xanim_binary) {
     return kExitInterrupted;
   }
   return summary.failed > 0 ? kExitFailed : kExitOk;
+}
+
+int run_gallery_farm(const GalleryFarmOptions& f, const std::string& xanim_binary) {
+  const char* verb = "farm slurm";
+  // The gallery's own parser takes the arguments, as the tasks will.
+  CLI::App parser{"xanim farm slurm --gallery"};
+  GalleryOptions o;
+  setup_gallery(parser, o);
+  std::vector<std::string> args = {"gallery"};
+  args.insert(args.end(), f.args.begin(), f.args.end());
+  args.insert(args.end(), {"-o", f.out});
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  try {
+    parser.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    return report_error(verb, Error(e.what(), ErrorKind::usage));
+  }
+  if (o.farm_task >= 0 || o.farm_assemble) {
+    return report_error(
+        verb, Error("--farm-task and --farm-assemble are what the jobs run", ErrorKind::usage));
+  }
+  auto made = gallery_request(o, xanim_binary);
+  if (!made) return report_error(verb, made.error());
+  auto files = scenes::gallery::gallery_files(*made);
+  if (!files) return report_error(verb, files.error());
+  std::error_code ec;
+  scenes::gallery::GalleryFarmRequest request;
+  request.xanim = xanim_binary;
+  request.out = fs::absolute(f.out, ec).lexically_normal();
+  request.chdir = fs::current_path(ec);
+  request.files = *files;
+  request.arguments = f.args;
+  request.arguments.insert(request.arguments.end(), {"-o", f.out});
+  // Each task's renders use its CPUs, unless --threads says otherwise.
+  if (!o.render.flags.threads) {
+    request.arguments.insert(request.arguments.end(),
+                             {"--threads", std::to_string(f.cpus_per_task)});
+  }
+  request.cpus_per_task = f.cpus_per_task;
+  request.max_running = f.max_running;
+  request.partition = f.partition;
+  request.time_limit = f.time_limit;
+  request.memory = f.memory;
+  request.account = f.account;
+  request.qos = f.qos;
+  if (f.dry_run) {
+    auto task = scenes::gallery::gallery_task_script(request);
+    if (!task) return report_error(verb, task.error());
+    auto index = scenes::gallery::gallery_index_script(request);
+    if (!index) return report_error(verb, index.error());
+    std::printf("# %s\n%s\n# %s\n%s", (request.out / "farm/gallery.sbatch").string().c_str(),
+                task->c_str(), (request.out / "farm/index.sbatch").string().c_str(),
+                index->c_str());
+    return kExitOk;
+  }
+  // Task ids are file indices: Slurm refuses ids from MaxArraySize on.
+  if (auto limit = scenes::farm::query_max_array_size(scenes::farm::SlurmTools{}); limit) {
+    if (static_cast<long>(request.files.size()) > *limit) {
+      return report_error(
+          verb, Error("the gallery has " + std::to_string(request.files.size()) +
+                          " files, more array tasks than the cluster's MaxArraySize (" +
+                          std::to_string(*limit) + "): split it with --glob or several folders",
+                      ErrorKind::usage));
+    }
+  }
+  auto submitted = scenes::gallery::submit_gallery(request);
+  if (!submitted) return report_error(verb, submitted.error());
+  std::printf("gallery array job %s (%zu files, one task each)\n", submitted->array_job.c_str(),
+              request.files.size());
+  std::printf("index job %s (after the array succeeds): %s\n", submitted->index_job.c_str(),
+              (request.out / "index.html").string().c_str());
+  return kExitOk;
 }
 
 }  // namespace xanim::app

@@ -22,6 +22,8 @@ struct GalleryOptions {
   bool pages = false;
   int jobs = 1;
   double file_timeout_s = 600;
+  long farm_task = -1;         // --farm-task I: file I of OUT/farm/files.json alone
+  bool farm_assemble = false;  // --farm-assemble: the index from the entries, nothing rendered
   RenderOptions render;  // the render flags given (validated by their own parser)
   // The options add_render_flags made, in order: those given are passed on.
   std::vector<const CLI::Option*> render_flag_options;
@@ -33,5 +35,18 @@ void setup_gallery(CLI::App& app, GalleryOptions& options);
 // failed, 2 bad command line, 3 no file found or an input missing, 4 OUT not writable,
 // 5 interrupted. `xanim_binary` is the program each file's work runs (this one).
 int run_gallery(GalleryOptions& options, const std::string& xanim_binary);
+
+// `xanim farm slurm --gallery OUT DIR|FILE… [gallery and render flags]`: `args` are the gallery's
+// arguments (the inputs, the flags), submitted as one array task per file and an index job
+// (scenes/gallery/gallery_farm.h). Returns an exit code.
+struct GalleryFarmOptions {
+  std::string out;
+  std::vector<std::string> args;
+  int cpus_per_task = 1;
+  long max_running = 0;
+  std::string partition, time_limit, memory, account, qos;
+  bool dry_run = false;
+};
+int run_gallery_farm(const GalleryFarmOptions& options, const std::string& xanim_binary);
 
 }  // namespace xanim::app

@@ -7,6 +7,7 @@ find_package(Threads REQUIRED)
 add_library(xanim_gallery
   file_work.cpp file_work.h
   gallery_entry.cpp gallery_entry.h
+  gallery_farm.cpp gallery_farm.h
   gallery_files.cpp gallery_files.h
   gallery_run.cpp gallery_run.h
   index_page.cpp index_page.h

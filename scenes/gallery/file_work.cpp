@@ -237,8 +237,8 @@ std::string GallerySettings::key() const {
       .dump();
 }
 
-std::optional<FileEntry> reusable_entry(const GalleryFile& file, const fs::path& out,
-                                        const GallerySettings& settings) {
+std::optional<FileEntry> stored_entry(const GalleryFile& file, const fs::path& out,
+                                      const GallerySettings& settings) {
   const fs::path folder = out / "files" / file.id;
   std::ifstream in(folder / kEntryFile);
   if (!in) return std::nullopt;
@@ -250,6 +250,14 @@ std::optional<FileEntry> reusable_entry(const GalleryFile& file, const fs::path&
   }
   auto entry = entry_from_json(j);
   if (!entry || entry->name != file.name || entry->key != settings.key()) return std::nullopt;
+  if (!outputs_present(*entry, out)) return std::nullopt;
+  return std::move(*entry);
+}
+
+std::optional<FileEntry> reusable_entry(const GalleryFile& file, const fs::path& out,
+                                        const GallerySettings& settings) {
+  auto entry = stored_entry(file, out, settings);
+  if (!entry) return std::nullopt;
   if (retry_worthy(entry->failure)) return std::nullopt;
   for (const SetEntry& set : entry->sets) {
     if (retry_worthy(set.failure)) return std::nullopt;
@@ -257,7 +265,6 @@ std::optional<FileEntry> reusable_entry(const GalleryFile& file, const fs::path&
   std::uintmax_t bytes = 0;
   auto hash = file_hash(file.source, &bytes);
   if (!hash || *hash != entry->hash || bytes != entry->bytes) return std::nullopt;
-  if (!outputs_present(*entry, out)) return std::nullopt;
   entry->source = file.source.string();
   entry->reused = true;
   return std::move(*entry);

@@ -55,6 +55,11 @@ struct GallerySettings {
 std::optional<FileEntry> reusable_entry(const GalleryFile& file, const std::filesystem::path& out,
                                         const GallerySettings& settings);
 
+// The entry OUT/files/<id>/entry.json holds for `file` made with these settings, whatever its
+// outcome (what a farm's assembly job collects), with its outputs present; else nullopt.
+std::optional<FileEntry> stored_entry(const GalleryFile& file, const std::filesystem::path& out,
+                                      const GallerySettings& settings);
+
 // Does the file's work (the steps above) into OUT/files/<id>/ (emptied first) and returns its
 // entry, whatever happened: a failure is the entry's outcome, never an error.
 FileEntry process_file(const GalleryFile& file, const std::filesystem::path& out,

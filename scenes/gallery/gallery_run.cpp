@@ -10,6 +10,7 @@
 
 #include "base/json_text.h"
 #include "base/output_file.h"
+#include "scenes/gallery/gallery_farm.h"
 #include "scenes/gallery/index_page.h"
 
 namespace xanim::scenes::gallery {
@@ -136,6 +137,43 @@ Expected<GalleryResult> run_gallery(GalleryRequest request, const GalleryProgres
   worker();
   for (std::thread& t : workers) t.join();
   result.interrupted = request.settings.stop && request.settings.stop->load();
+  result.summary = summarize(result.files);
+  if (auto w = write_gallery(request, result.files); !w) return unexpected(w.error());
+  return result;
+}
+
+Expected<FileEntry> run_farm_task(GalleryRequest request, long index) {
+  auto files = read_farm_files(request.out);
+  if (!files) return unexpected(files.error());
+  if (index < 0 || index >= static_cast<long>(files->size())) {
+    return unexpected("--farm-task " + std::to_string(index) + ": the gallery has files 0-" +
+                          std::to_string(static_cast<long>(files->size()) - 1),
+                      ErrorKind::usage);
+  }
+  if (request.settings.threads < 0) request.settings.threads = 0;
+  const GalleryFile& file = (*files)[static_cast<std::size_t>(index)];
+  if (auto reused = reusable_entry(file, request.out, request.settings)) return std::move(*reused);
+  return process_file(file, request.out, request.settings);
+}
+
+Expected<GalleryResult> assemble_gallery(const GalleryRequest& request) {
+  auto files = read_farm_files(request.out);
+  if (!files) return unexpected(files.error());
+  GalleryResult result;
+  for (std::size_t i = 0; i < files->size(); ++i) {
+    const GalleryFile& file = (*files)[i];
+    if (auto stored = stored_entry(file, request.out, request.settings)) {
+      result.files.push_back(std::move(*stored));
+      continue;
+    }
+    FileEntry e;
+    e.name = file.name;
+    e.id = file.id;
+    e.source = file.source.string();
+    e.failure = Failure{"crashed", "its farm task (" + std::to_string(i) + ") left no entry: see " +
+                                       (request.out / "farm/logs").string()};
+    result.files.push_back(std::move(e));
+  }
   result.summary = summarize(result.files);
   if (auto w = write_gallery(request, result.files); !w) return unexpected(w.error());
   return result;

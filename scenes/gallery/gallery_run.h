@@ -57,6 +57,15 @@ Expected<std::vector<GalleryFile>> gallery_files(const GalleryRequest& request);
 // to each, at least one.
 int threads_per_job(int jobs, unsigned cores);
 
+// A farm task (gallery_farm.h): the work of file `index` of OUT/farm/files.json, reused when
+// up to date, its entry.json written. Input errors for a missing list or an index outside it.
+Expected<FileEntry> run_farm_task(GalleryRequest request, long index);
+
+// The farm's assembly: every file of OUT/farm/files.json with its stored entry (a file whose task
+// left none, or one of other settings, is `failed`: "crashed", naming the task's log), then
+// index.html and gallery.json.
+Expected<GalleryResult> assemble_gallery(const GalleryRequest& request);
+
 // index.html and gallery.json of `files` in OUT.
 Expected<void> write_gallery(const GalleryRequest& request, const std::vector<FileEntry>& files);
 

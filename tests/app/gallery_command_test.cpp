@@ -285,9 +285,9 @@ TEST_F(GalleryFolder, ARerunRendersNothingAndAChangedFlagRendersAgain) {
       << again.out;
   EXPECT_EQ(mtime_ns(cube_movie), cube_time);
   EXPECT_EQ(mtime_ns(anim_movie), anim_time);
-  // Another --spp for one file given by name: it alone is rendered again.
-  args = {name("Cube.x"), "-o", out().string(), "--spp", "2"};
-  args.insert(args.end(), kTiny.begin() + 4, kTiny.end());
+  // --pages for one file given by name: it alone is rendered again, with its behaviour page.
+  args = {name("Cube.x"), "-o", out().string(), "--pages"};
+  args.insert(args.end(), kTiny.begin(), kTiny.end());
   const test::CliRun changed = gallery(args);
   EXPECT_EQ(changed.code, 0) << changed.err;
   EXPECT_NE(changed.out.find("1 file: 1 ok; 1 movie (1 file processed, 0 up to date)"),
@@ -295,6 +295,11 @@ TEST_F(GalleryFolder, ARerunRendersNothingAndAChangedFlagRendersAgain) {
       << changed.out;
   EXPECT_NE(mtime_ns(cube_movie), cube_time);
   EXPECT_EQ(mtime_ns(anim_movie), anim_time);
+  const json cube = files_by_name(read_json(out() / "gallery.json"))[name("Cube.x")];
+  const std::string page = cube["sets"][0]["page"].get<std::string>();
+  EXPECT_TRUE(fs::is_regular_file(out() / page)) << page;
+  EXPECT_NE(test::read_bytes(out() / "index.html").find("class=\"page\" href=\"" + page + "\""),
+            std::string::npos);
 }
 
 }  // namespace

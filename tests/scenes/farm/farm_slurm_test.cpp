@@ -590,6 +590,45 @@ TEST_F(FarmOnSlurm, LimitsWriteOnlyAndRefusedSubmissions) {
 }
 
 // The same shot without interruptions: the farm's time against the local render's.
+// `xanim farm slurm --gallery` (scenes/gallery/gallery_farm.h): one array task per file, the
+// index job after them; a file that fails is a card, not a failed task, so the index is made.
+TEST_F(FarmOnSlurm, AGalleryIsOneArrayTaskPerFileAndAnIndexJob) {
+  const fs::path in = work_.path() / "in";
+  fs::create_directories(in);
+  fs::copy_file(boxes_path(), in / "boxes.x");
+  test_support::write_text(in / "broken.x", "xof 0303txt 0032\nFrame {");
+  const fs::path out = work_.path() / "gallery";
+  auto submitted = suite_cluster->run(
+      {XANIM_BINARY, "farm", "slurm", "--gallery", out.string(), in.string(), "--size", "16x9",
+       "--spp", "1", "--fps", "10", "--duration", "0.2", "--partition", "farm"},
+      120);
+  ASSERT_TRUE(submitted && submitted->succeeded())
+      << (submitted ? describe_failure(*submitted) : submitted.error().message);
+  EXPECT_NE(submitted->out.find("(2 files, one task each)"), std::string::npos) << submitted->out;
+  const std::size_t at = submitted->out.find("index job ");
+  ASSERT_NE(at, std::string::npos) << submitted->out;
+  const std::string index_job =
+      submitted->out.substr(at + 10, submitted->out.find(' ', at + 10) - at - 10);
+  ASSERT_TRUE(wait_gone(*suite_cluster, index_job, 150)) << "the index job did not finish";
+  const std::string summary = test_support::read_bytes(out / "gallery.json");
+  for (const char* line : {"\"files\": 2,", "\"ok\": 1,", "\"failed\": 1,", "\"movies\": 1,"}) {
+    EXPECT_NE(summary.find(line), std::string::npos) << line << " in\n" << summary;
+  }
+  EXPECT_NE(summary.find("\"kind\": \"input\""), std::string::npos) << summary;
+  EXPECT_TRUE(fs::is_regular_file(out / "index.html"));
+  // One log per task and one of the index job, under the farm's folder.
+  std::size_t logs = 0;
+  for (const auto& e : fs::directory_iterator(out / "farm/logs")) {
+    const std::string name = e.path().filename().string();
+    logs += name.rfind("gallery-", 0) == 0 || name.rfind("index-" + index_job, 0) == 0;
+  }
+  EXPECT_EQ(logs, 3u);
+  const std::size_t movie = summary.find("\"movie\": \"");
+  ASSERT_NE(movie, std::string::npos);
+  const std::string path = summary.substr(movie + 10, summary.find('"', movie + 10) - movie - 10);
+  EXPECT_EQ(probe_frames(out / path), "2\n");
+}
+
 TEST_F(FarmOnSlurm, CleanRunTime) {
   const SlurmTools tools = suite_cluster->tools();
   const fs::path out = work_.path() / "clean";
