@@ -10,6 +10,7 @@
 #include "app/error_report.h"
 #include "app/exit_codes.h"
 #include "scenes/farm/slurm.h"
+#include "scenes/gallery/gallery_compare.h"
 #include "scenes/gallery/gallery_farm.h"
 #include "scenes/gallery/gallery_run.h"
 #include "scenes/pipeline/command_job.h"
@@ -107,6 +108,10 @@ void setup_gallery(CLI::App& app, GalleryOptions& o) {
                   "(0: no limit)")
       ->check(CLI::NonNegativeNumber)
       ->default_str("600");
+  CLI::Option* compare =
+      sub->add_option("--compare", o.compare,
+                      "render this folder (or file) beside the input, both files of each pair "
+                      "with one camera, cards with a slider and a flip (before/after)");
   CLI::Option* task =
       sub->add_option("--farm-task", o.farm_task,
                       "what a `farm slurm --gallery` array task runs: the work of file I of "
@@ -115,7 +120,9 @@ void setup_gallery(CLI::App& app, GalleryOptions& o) {
   sub->add_flag("--farm-assemble", o.farm_assemble,
                 "what a `farm slurm --gallery` index job runs: index.html and gallery.json from "
                 "the entries of OUT/farm/files.json, rendering nothing")
-      ->excludes(task);
+      ->excludes(task)
+      ->excludes(compare);
+  task->excludes(compare);
 }
 
 namespace {
@@ -205,6 +212,19 @@ int run_gallery(GalleryOptions& o, const std::string& xanim_binary) {
     if (entry->failure && entry->failure->kind == "interrupted") return kExitInterrupted;
     return kExitOk;
   }
+  if (!o.compare.empty()) {
+    g_stop.store(false);
+    std::signal(SIGINT, on_gallery_signal);
+    std::signal(SIGTERM, on_gallery_signal);
+    auto compared = scenes::gallery::run_compare(request, o.compare);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    if (!compared) return report_error(verb, compared.error());
+    std::printf("compare: %zu pairs, %zu failed\nindex: %s\n", compared->pairs.size(),
+                compared->failed, (request.out / "index.html").string().c_str());
+    if (compared->interrupted) return kExitInterrupted;
+    return compared->failed > 0 ? kExitFailed : kExitOk;
+  }
   if (o.farm_assemble) {
     auto assembled = scenes::gallery::assemble_gallery(request);
     if (!assembled) return report_error(verb, assembled.error());
@@ -253,9 +273,10 @@ int run_gallery_farm(const GalleryFarmOptions& f, const std::string& xanim_binar
   } catch (const CLI::ParseError& e) {
     return report_error(verb, Error(e.what(), ErrorKind::usage));
   }
-  if (o.farm_task >= 0 || o.farm_assemble) {
+  if (o.farm_task >= 0 || o.farm_assemble || !o.compare.empty()) {
     return report_error(
-        verb, Error("--farm-task and --farm-assemble are what the jobs run", ErrorKind::usage));
+        verb, Error("--farm-task and --farm-assemble are what the jobs run; --compare runs locally",
+                    ErrorKind::usage));
   }
   auto made = gallery_request(o, xanim_binary);
   if (!made) return report_error(verb, made.error());

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // `xanim gallery DIR|FILE… -o OUT [--glob P]… [--sets all|default|NAME,…] [--pages] [-j N]
-// [--file-timeout S] [--quiet] [render flags]`: a preview movie per animation set, a poster and
-// a contact sheet of every .X file under the folders, OUT/index.html and OUT/gallery.json
-// (scenes/gallery/). Render flags go to every file's render as they are given.
+// [--file-timeout S] [--compare OTHER] [--quiet] [render flags]`: a preview movie per animation
+// set, a poster and a contact sheet of every .X file under the folders, OUT/index.html and
+// OUT/gallery.json (scenes/gallery/). Render flags go to every file's render as they are given.
 #pragma once
 
 #include <string>
@@ -22,9 +22,10 @@ struct GalleryOptions {
   bool pages = false;
   int jobs = 1;
   double file_timeout_s = 600;
-  long farm_task = -1;         // --farm-task I: file I of OUT/farm/files.json alone
+  std::string compare;  // --compare OTHER: a folder or file rendered beside the input, same camera
+  long farm_task = -1;  // --farm-task I: file I of OUT/farm/files.json alone
   bool farm_assemble = false;  // --farm-assemble: the index from the entries, nothing rendered
-  RenderOptions render;  // the render flags given (validated by their own parser)
+  RenderOptions render;        // the render flags given (validated by their own parser)
   // The options add_render_flags made, in order: those given are passed on.
   std::vector<const CLI::Option*> render_flag_options;
 };

@@ -6,6 +6,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 add_library(xanim_gallery
   file_work.cpp file_work.h
+  gallery_compare.cpp gallery_compare.h
   gallery_entry.cpp gallery_entry.h
   gallery_farm.cpp gallery_farm.h
   gallery_files.cpp gallery_files.h

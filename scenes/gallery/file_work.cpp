@@ -17,7 +17,7 @@ namespace xanim::scenes::gallery {
 namespace {
 
 namespace fs = std::filesystem;
-using json = nlohmann::ordered_json;
+using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* kEntryFile = "entry.json";
@@ -96,10 +96,10 @@ std::string relative_to(const fs::path& p, const fs::path& out) {
 }
 
 // The sets to render, from the info JSON's "animation_sets" (file order).
-std::vector<SetEntry> chosen_sets(const json& info, const GallerySettings& s,
+std::vector<SetEntry> chosen_sets(const Json& info, const GallerySettings& s,
                                   std::string& missing) {
   std::vector<std::string> names;
-  for (const json& set : info.at("animation_sets")) {
+  for (const Json& set : info.at("animation_sets")) {
     const std::string name = set.at("name").get<std::string>();
     names.push_back(name.empty() ? "(unnamed)" : name);
   }
@@ -145,9 +145,9 @@ std::optional<double> timeline_fps(const fs::path& timeline) {
   std::ifstream in(timeline);
   if (!in) return std::nullopt;
   try {
-    const json j = json::parse(in);
+    const Json j = Json::parse(in);
     return j.at("fps").get<double>();
-  } catch (const json::exception&) {
+  } catch (const Json::exception&) {
     return std::nullopt;
   }
 }
@@ -229,7 +229,7 @@ std::string GallerySettings::key() const {
   const char* choice = sets == SetChoice::all            ? "all"
                        : sets == SetChoice::file_default ? "default"
                                                          : "named";
-  return json{{"render", render_flags},
+  return Json{{"render", render_flags},
               {"info", info_flags},
               {"sets", choice},
               {"set_names", set_names},
@@ -242,10 +242,10 @@ std::optional<FileEntry> stored_entry(const GalleryFile& file, const fs::path& o
   const fs::path folder = out / "files" / file.id;
   std::ifstream in(folder / kEntryFile);
   if (!in) return std::nullopt;
-  json j;
+  Json j;
   try {
-    j = json::parse(in);
-  } catch (const json::exception&) {
+    j = Json::parse(in);
+  } catch (const Json::exception&) {
     return std::nullopt;
   }
   auto entry = entry_from_json(j);
@@ -314,16 +314,16 @@ FileEntry process_file(const GalleryFile& file, const fs::path& out, const Galle
   std::vector<SetEntry> sets;
   std::string missing;
   try {
-    const json info = json::parse(info_run->out);
-    const json& meshes = info.at("meshes");
+    const Json info = Json::parse(info_run->out);
+    const Json& meshes = info.at("meshes");
     e.triangles = meshes.at("triangles").get<long>();
     e.meshes = meshes.at("total").get<long>();
     e.bones = meshes.at("skin_weights").get<long>();
     e.animation_sets = static_cast<long>(info.at("animation_sets").size());
-    for (const json& w : info.at("warnings"))
+    for (const Json& w : info.at("warnings"))
       e.warnings.push_back(w.at("message").get<std::string>());
     sets = chosen_sets(info, s, missing);
-  } catch (const json::exception& ex) {
+  } catch (const Json::exception& ex) {
     e.failure = Failure{"crashed", std::string("info: unreadable JSON: ") + ex.what()};
     return finish();
   }

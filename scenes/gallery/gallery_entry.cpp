@@ -8,15 +8,15 @@
 namespace xanim::scenes::gallery {
 namespace {
 
-using json = nlohmann::ordered_json;
+using Json = nlohmann::ordered_json;
 
-json failure_json(const std::optional<Failure>& f) {
+Json failure_json(const std::optional<Failure>& f) {
   if (!f) return nullptr;
   // Messages quote file contents and names: make them valid UTF-8 so every reader takes them.
-  return json{{"kind", f->kind}, {"message", valid_utf8(f->message)}};
+  return Json{{"kind", f->kind}, {"message", valid_utf8(f->message)}};
 }
 
-std::optional<Failure> failure_from(const json& j) {
+std::optional<Failure> failure_from(const Json& j) {
   if (j.is_null()) return std::nullopt;
   return Failure{j.at("kind").get<std::string>(), j.at("message").get<std::string>()};
 }
@@ -44,26 +44,26 @@ const char* to_string(Outcome outcome) {
   return "failed";
 }
 
-json entry_json(const FileEntry& e) {
-  json sets = json::array();
+Json entry_json(const FileEntry& e) {
+  Json sets = Json::array();
   for (const SetEntry& s : e.sets) {
     sets.push_back(
-        json{{"label", valid_utf8(s.label)},
-             {"set", s.set ? json(valid_utf8(*s.set)) : json(nullptr)},
+        Json{{"label", valid_utf8(s.label)},
+             {"set", s.set ? Json(valid_utf8(*s.set)) : Json(nullptr)},
              {"outcome", s.failure ? "failed" : "ok"},
              {"frames", s.frames},
              {"fps", s.fps},
              {"duration_s", s.duration_s},
-             {"movie", s.movie.empty() ? json(nullptr) : json(s.movie)},
-             {"poster", s.poster.empty() ? json(nullptr) : json(s.poster)},
-             {"contact_sheet", s.contact_sheet.empty() ? json(nullptr) : json(s.contact_sheet)},
-             {"page", s.page.empty() ? json(nullptr) : json(s.page)},
+             {"movie", s.movie.empty() ? Json(nullptr) : Json(s.movie)},
+             {"poster", s.poster.empty() ? Json(nullptr) : Json(s.poster)},
+             {"contact_sheet", s.contact_sheet.empty() ? Json(nullptr) : Json(s.contact_sheet)},
+             {"page", s.page.empty() ? Json(nullptr) : Json(s.page)},
              {"error", failure_json(s.failure)}});
   }
-  json warnings = json::array();
+  Json warnings = Json::array();
   for (const std::string& w : e.warnings) warnings.push_back(valid_utf8(w));
-  auto count = [](long v) { return v < 0 ? json(nullptr) : json(v); };
-  return json{{"name", valid_utf8(e.name)},
+  auto count = [](long v) { return v < 0 ? Json(nullptr) : Json(v); };
+  return Json{{"name", valid_utf8(e.name)},
               {"id", e.id},
               {"source", valid_utf8(e.source)},
               {"bytes", e.bytes},
@@ -80,7 +80,7 @@ json entry_json(const FileEntry& e) {
               {"elapsed_s", e.elapsed_s}};
 }
 
-Expected<FileEntry> entry_from_json(const json& j) {
+Expected<FileEntry> entry_from_json(const Json& j) {
   try {
     FileEntry e;
     e.name = j.at("name").get<std::string>();
@@ -99,8 +99,8 @@ Expected<FileEntry> entry_from_json(const json& j) {
     e.bones = count("bones");
     e.animation_sets = count("animation_sets");
     e.warnings = j.at("warnings").get<std::vector<std::string>>();
-    auto text = [](const json& v) { return v.is_null() ? std::string() : v.get<std::string>(); };
-    for (const json& s : j.at("sets")) {
+    auto text = [](const Json& v) { return v.is_null() ? std::string() : v.get<std::string>(); };
+    for (const Json& s : j.at("sets")) {
       SetEntry set;
       set.label = s.at("label").get<std::string>();
       if (!s.at("set").is_null()) set.set = s.at("set").get<std::string>();
@@ -116,7 +116,7 @@ Expected<FileEntry> entry_from_json(const json& j) {
     }
     e.elapsed_s = j.at("elapsed_s").get<double>();
     return e;
-  } catch (const json::exception& ex) {
+  } catch (const Json::exception& ex) {
     return unexpected(std::string("not a gallery entry: ") + ex.what());
   }
 }

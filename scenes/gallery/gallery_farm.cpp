@@ -15,7 +15,7 @@ namespace xanim::scenes::gallery {
 namespace {
 
 namespace fs = std::filesystem;
-using json = nlohmann::ordered_json;
+using Json = nlohmann::ordered_json;
 
 fs::path farm_dir(const fs::path& out) {
   return out / "farm";
@@ -84,9 +84,9 @@ Expected<std::string> gallery_index_script(const GalleryFarmRequest& r) {
 }
 
 Expected<void> write_farm_files(const fs::path& out, const std::vector<GalleryFile>& files) {
-  json list = json::array();
+  Json list = Json::array();
   for (const GalleryFile& f : files) {
-    list.push_back(json{{"name", f.name}, {"id", f.id}, {"source", f.source.string()}});
+    list.push_back(Json{{"name", f.name}, {"id", f.id}, {"source", f.source.string()}});
   }
   std::error_code ec;
   fs::create_directories(farm_dir(out) / "logs", ec);
@@ -96,7 +96,7 @@ Expected<void> write_farm_files(const fs::path& out, const std::vector<GalleryFi
   }
   auto w =
       write_text_file((farm_dir(out) / "files.json").string(),
-                      json{{"schema", "xanim-gallery-files/1"}, {"files", list}}.dump(2) + "\n");
+                      Json{{"schema", "xanim-gallery-files/1"}, {"files", list}}.dump(2) + "\n");
   if (!w) return unexpected(Error(w.error().message, ErrorKind::output));
   return ok();
 }
@@ -110,9 +110,9 @@ Expected<std::vector<GalleryFile>> read_farm_files(const fs::path& out) {
                       "slurm --gallery`)");
   }
   try {
-    const json j = json::parse(in);
+    const Json j = Json::parse(in);
     std::vector<GalleryFile> files;
-    for (const json& f : j.at("files")) {
+    for (const Json& f : j.at("files")) {
       GalleryFile g;
       g.name = f.at("name").get<std::string>();
       g.id = f.at("id").get<std::string>();
@@ -120,7 +120,7 @@ Expected<std::vector<GalleryFile>> read_farm_files(const fs::path& out) {
       files.push_back(std::move(g));
     }
     return files;
-  } catch (const json::exception& e) {
+  } catch (const Json::exception& e) {
     return unexpected(path.string() + ": not a gallery's file list: " + e.what());
   }
 }

@@ -17,7 +17,7 @@ namespace xanim::scenes::gallery {
 namespace {
 
 namespace fs = std::filesystem;
-using json = nlohmann::ordered_json;
+using Json = nlohmann::ordered_json;
 
 FileEntry interrupted_entry(const GalleryFile& file) {
   FileEntry e;
@@ -44,15 +44,15 @@ Expected<std::vector<GalleryFile>> gallery_files(const GalleryRequest& request) 
 
 std::string gallery_json_text(const GalleryRequest& request, const std::vector<FileEntry>& files) {
   const GallerySummary s = summarize(files);
-  json inputs = json::array();
+  Json inputs = Json::array();
   for (const std::string& i : request.inputs) inputs.push_back(valid_utf8(i));
-  json list = json::array();
+  Json list = Json::array();
   for (const FileEntry& f : files) list.push_back(entry_json(f));
   const GallerySettings& g = request.settings;
   const char* sets = g.sets == SetChoice::all            ? "all"
                      : g.sets == SetChoice::file_default ? "default"
                                                          : "named";
-  json doc = {{"schema", "xanim-gallery/1"},
+  Json doc = {{"schema", "xanim-gallery/1"},
               {"generator", request.generator},
               {"inputs", inputs},
               {"globs", request.globs},

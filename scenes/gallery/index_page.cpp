@@ -179,6 +179,10 @@ std::string card(const FileEntry& f, const SetEntry* set) {
 
 }  // namespace
 
+const char* index_style() {
+  return kStyle;
+}
+
 std::string index_html(const std::vector<FileEntry>& files, const IndexOptions& options) {
   const GallerySummary summary = summarize(files);
   std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";

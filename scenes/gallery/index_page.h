@@ -26,4 +26,7 @@ struct IndexOptions {
 
 std::string index_html(const std::vector<FileEntry>& files, const IndexOptions& options);
 
+// The page's style sheet, which the compare page (gallery_compare.h) shares.
+const char* index_style();
+
 }  // namespace xanim::scenes::gallery

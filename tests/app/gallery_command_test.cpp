@@ -90,6 +90,53 @@ TEST(GalleryCommand, RefusesFlagsItSetsItselfAndBadInputsBeforeAnyWork) {
   EXPECT_FALSE(fs::exists(out)) << "nothing is written before the work";
 }
 
+// --compare: the files of two folders paired by path, both of a pair rendered with one camera.
+//   a/Cube.x  <->  b/Cube.x (test_cube_text.x's bytes)   both rendered, the same camera flags
+//                  b/only_b.x (no mesh)                  a pair with side A missing: failed
+TEST(GalleryCommand, CompareRendersBothSidesWithOneCamera) {
+  XANIM_REQUIRE_CORPUS("dxsdk/Cube.x", "assimp/test_cube_text.x");
+  test::TempDir dir;
+  fs::create_directories(dir.path() / "a");
+  fs::create_directories(dir.path() / "b");
+  fs::copy_file(test::corpus_dir() / "dxsdk/Cube.x", dir.path() / "a/Cube.x");
+  fs::copy_file(test::corpus_dir() / "assimp/test_cube_text.x", dir.path() / "b/Cube.x");
+  test::write_text(dir / "b/only_b.x", "xof 0303txt 0032\nFrame Empty {\n}\n");
+  std::vector<std::string> args = {dir / "a", "--compare", dir / "b", "-o", dir / "out"};
+  args.insert(args.end(), kTiny.begin(), kTiny.end());
+  const test::CliRun r = gallery(args);
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("compare: 2 pairs, 1 failed"), std::string::npos) << r.out;
+  const json doc = read_json(dir.path() / "out/gallery.json");
+  ASSERT_TRUE(doc.is_object());
+  EXPECT_EQ(doc["mode"], "compare");
+  ASSERT_EQ(doc["pairs"].size(), 2u);
+  const json& cube = doc["pairs"][0];
+  EXPECT_EQ(cube["name"], "Cube.x");
+  EXPECT_EQ(cube["outcome"], "ok");
+  ASSERT_EQ(cube["camera"].size(), 4u);
+  EXPECT_EQ(cube["camera"][0], "--camera-from");
+  for (const char* side : {"a", "b"}) {
+    // Each side was rendered with the pair's camera (its settings hold the flags).
+    EXPECT_NE(cube[side]["settings"].get<std::string>().find(cube["camera"][1].get<std::string>()),
+              std::string::npos)
+        << side;
+    const std::string movie =
+        (dir.path() / "out" / side / cube[side]["sets"][0]["movie"].get<std::string>()).string();
+    EXPECT_EQ(test::shell_output("ffprobe -v error -count_frames -select_streams v:0 "
+                                 "-show_entries stream=nb_read_frames -of default=nw=1:nk=1 '" +
+                                 movie + "'"),
+              "3\n")
+        << movie;
+  }
+  EXPECT_EQ(doc["pairs"][1]["name"], "only_b.x");
+  EXPECT_TRUE(doc["pairs"][1]["a"].is_null());
+  EXPECT_EQ(doc["pairs"][1]["b"]["error"]["kind"], "no_mesh");
+  const std::string html = test::read_bytes(dir.path() / "out/index.html");
+  EXPECT_NE(html.find("data-movie=\"a/files/"), std::string::npos);
+  EXPECT_NE(html.find("data-movie=\"b/files/"), std::string::npos);
+  EXPECT_NE(html.find("type=\"range\""), std::string::npos);
+}
+
 class GalleryFolder : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {

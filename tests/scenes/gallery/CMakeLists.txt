@@ -5,6 +5,7 @@
 find_package(nlohmann_json REQUIRED)
 add_executable(xanim_gallery_tests
   file_work_test.cpp
+  gallery_compare_test.cpp
   gallery_files_test.cpp
   index_page_test.cpp
 )
