@@ -77,6 +77,23 @@ void setup_gallery(CLI::App& app, GalleryOptions& o) {
   add_render_flags(sub, o.render);
   // The render flags' one model is the gallery's many inputs.
   sub->remove_option(sub->get_option("model"));
+  // The help says what the gallery makes of the render flags it sets itself or defaults.
+  for (const Refused& r : kRefused) {
+    if (CLI::Option* opt = sub->get_option_no_throw(r.flag)) {
+      opt->description(std::string("not in a gallery: ") + r.instead);
+    }
+  }
+  sub->get_option("--size")->default_str("320x180");
+  sub->get_option("--spp")->default_str("4");
+  sub->get_option("--threads")
+      ->description(
+          "each render's threads (default: the cores left to each of the -j files; never changes "
+          "the image)");
+  sub->get_option("--quiet")->description("no line per file on stderr");
+  sub->footer(
+      "Render flags (see `xanim render --help`) go to every file's render as given, with the "
+      "grid's defaults --size 320x180 --spp 4. Exit 0 when no file failed, 1 when some did, 2 "
+      "bad command line, 3 no file found, 4 OUT not writable, 5 interrupted.");
   for (const CLI::Option* opt : sub->get_options()) o.render_flag_options.push_back(opt);
   o.render_flag_options.erase(o.render_flag_options.begin(),
                               o.render_flag_options.begin() + static_cast<long>(before));
