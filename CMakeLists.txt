@@ -37,6 +37,18 @@ if(XANIM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The installed layout (cmake/install.cmake): P/bin/xanim, its OpenImageIO module in
+# P/lib/xanim/modules/ and the bundled scenes in P/share/xanim/scenes/. The program finds both
+# relative to itself, so a prefix can be moved and a package needs no path of the build machine.
+# (The module is one folder deeper than lib/xanim/ because CPack gives a package with a shared
+# object directly in a folder of /usr/lib ldconfig maintainer scripts, which a module loaded by
+# path never needs, lintian flags, and a chroot without a shell cannot run.)
+set(XANIM_INSTALL_BINDIR bin)
+set(XANIM_INSTALL_MODULEDIR lib/xanim/modules)
+set(XANIM_INSTALL_DATADIR share/xanim)
+file(RELATIVE_PATH XANIM_MODULE_FROM_BIN "/p/${XANIM_INSTALL_BINDIR}" "/p/${XANIM_INSTALL_MODULEDIR}")
+file(RELATIVE_PATH XANIM_DATA_FROM_BIN "/p/${XANIM_INSTALL_BINDIR}" "/p/${XANIM_INSTALL_DATADIR}")
+
 find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -49,6 +61,8 @@ endif()
 add_subdirectory(scenes)
 add_subdirectory(app)
 add_subdirectory(docs)
+# `cmake --install`, and the Debian package of the same files (`cpack -G DEB`).
+include(cmake/install.cmake)
 
 if(XANIM_BUILD_TESTS)
   enable_testing()

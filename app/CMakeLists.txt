@@ -7,10 +7,10 @@ add_executable(xanim
   exit_codes.h
   error_report.cpp error_report.h
   cli_parse.cpp cli_parse.h
+  cli_docs.cpp cli_docs.h
   demo_command.cpp demo_command.h
 )
 target_link_libraries(xanim PRIVATE xanim::anim CLI11::CLI11 xanim_warnings)
-target_compile_definitions(xanim PRIVATE XANIM_VERSION="${PROJECT_VERSION}")
 if(TARGET xanim_xfile)
   target_sources(xanim PRIVATE info_command.cpp info_command.h split_command.cpp split_command.h
                                merge_command.cpp merge_command.h

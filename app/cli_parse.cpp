@@ -12,6 +12,7 @@
 
 #if XANIM_HAVE_XFILE
 #include "anim/xfile/animation_files.h"
+#include "scenes/file/bundled_scenes.h"
 #endif
 
 namespace xanim::app {
@@ -174,6 +175,18 @@ CLI::Option* add_texture_path_option(CLI::App* sub, std::vector<std::string>& fo
       ->check(CLI::ExistingDirectory)
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
+CLI::Option* add_model_argument(CLI::App* sub, std::string& model, const char* name,
+                                const char* help) {
+  return sub->add_option(name, model, help)
+      ->required()
+      ->transform(CLI::Validator(
+          [](std::string& v) {
+            v = scenes::file::resolve_bundled_scene(v);
+            return std::string();
+          },
+          ""));
 }
 
 CLI::Option* add_anim_option(CLI::App* sub, std::vector<std::string>& files, bool& allow_unbound) {

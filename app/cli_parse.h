@@ -61,6 +61,15 @@ inline constexpr const char* kWrittenTexturePathHelp =
     "a folder to search for textures after the model's own (repeatable, in order); the written "
     "file names the textures found relative to its own folder";
 
+// The model or scene argument of render, page, check, chunks, farm slurm and timeline: a plain
+// name that is no file is a bundled scene's scene.json (scenes/file/bundled_scenes.h), so
+// `xanim render spaceport` works wherever xanim is installed.
+CLI::Option* add_model_argument(CLI::App* sub, std::string& model, const char* name,
+                                const char* help);
+inline constexpr const char* kModelHelp =
+    "the .X file, or a scene file (.json), or the name of a bundled scene (spaceport, blending, "
+    "priority, pingpong, sequencer, callbacks, clips)";
+
 // The help text of --allow-unbound (add_anim_option's; `xanim merge` has its own flag).
 inline constexpr const char* kAllowUnboundHelp =
     "accept an animation file none of whose animations names a frame of the model (its sets then "

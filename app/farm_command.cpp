@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "app/cli_parse.h"
 #include "app/error_report.h"
 #include "app/exit_codes.h"
 #include "app/render_command.h"
@@ -91,7 +92,7 @@ void setup_farm(CLI::App& app, FarmSlurmOptions& s, FarmSubmitOptions& sub, Farm
       "slurm",
       "Submit the shot to Slurm: one job array of chunks (task id = chunk index) and an "
       "assembly job that runs after all of them succeeded");
-  slurm->add_option("model", s.render.model, "the .X file, or a scene file (.json)")->required();
+  add_model_argument(slurm, s.render.model, "model", kModelHelp);
   add_chunk_flag(slurm, s.chunk);
   slurm->add_option("--partition", s.partition, "Slurm partition (default: the cluster's)");
   slurm->add_option("--cpus-per-task", s.cpus_per_task, "CPUs per task, also its --threads")

@@ -2,6 +2,7 @@
 // xanim: the command-line tool. Each subcommand has an options struct, a CLI11 setup function
 // and a run function; main only dispatches and is the one place that exits. Exit codes:
 // app/exit_codes.h.
+#include "app/cli_docs.h"
 #include "app/demo_command.h"
 #include "app/error_report.h"
 #include "app/exit_codes.h"
@@ -25,11 +26,13 @@
 
 #include <CLI/CLI.hpp>
 #include "app/cli_parse.h"
+#include "base/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"xanim: render and document D3DX9-style animation sequences"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "xanim " XANIM_VERSION);
+  app.set_version_flag("--version", xanim::app::version_text,
+                       "Print the version, the git revision and the libraries' versions and exit");
   xanim::app::DemoOptions demo;
   xanim::app::setup_demo(app, demo);
 #if XANIM_HAVE_XFILE
@@ -58,6 +61,7 @@ int main(int argc, char** argv) {
   xanim::app::CheckOptions check;
   xanim::app::setup_check(app, check);
 #endif
+  xanim::app::add_doc_flags(app, xanim::version_string());
   try {
     app.parse(argc, argv);
   } catch (const CLI::ExtrasError& e) {

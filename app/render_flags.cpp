@@ -51,7 +51,7 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
     out << value;
     return out.str();
   };
-  sub->add_option("model", o.model, "the .X file, or a scene file (.json)")->required();
+  add_model_argument(sub, o.model, "model", kModelHelp);
   add_optional(sub, "--set", f.set,
                "play this animation set alone on track 0; \"(unnamed)\" selects a set without "
                "a name, as `info` prints it (default: the file's controller as loaded; refused "

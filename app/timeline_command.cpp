@@ -45,7 +45,9 @@ void print_table(const scenes::file::Timeline& tl) {
 void setup_timeline(CLI::App& app, TimelineOptions& o) {
   CLI::App* sub = app.add_subcommand(
       "timeline", "Print the controller's state frame by frame for a scene file or a model");
-  sub->add_option("input", o.input, "a scene file (.json) or an .X model")->required();
+  add_model_argument(sub, o.input, "input",
+                     "a scene file (.json) or an .X model, or the name of a bundled scene "
+                     "(spaceport, blending, priority, pingpong, sequencer, callbacks, clips)");
   sub->add_option("--frames", o.frames, "frames to print, \"A-B\" (inclusive) or \"A\"")
       ->check(CLI::Validator(
           [](std::string& s) {

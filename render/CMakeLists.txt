@@ -44,6 +44,8 @@ add_library(xanim_render STATIC
   texture.cpp
   texture.h
   tile_loop.cpp
+  versions.cpp
+  versions.h
   writer_queue.cpp
   writer_queue.h
 )
@@ -60,7 +62,7 @@ target_include_directories(xanim_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(xanim_render PUBLIC cxx_std_20)
 target_link_libraries(xanim_render
   PUBLIC xanim::base xanim::exr_check embree glm::glm Threads::Threads
-  PRIVATE xanim::movie TBB::tbb OpenEXR::OpenEXR ${CMAKE_DL_LIBS} xanim_warnings)
+  PRIVATE xanim::movie TBB::tbb OpenEXR::OpenEXR OpenEXR::OpenEXRCore ${CMAKE_DL_LIBS} xanim_warnings)
 
 # Whether a frame's EXR on disk is whole and a given job's (exr_check.h): a target of its own,
 # on base and OpenEXR alone, so that the farm (scenes/farm) trusts frames by the same rule as a
@@ -79,8 +81,12 @@ target_compile_features(xanim_oiio PRIVATE cxx_std_20)
 target_link_libraries(xanim_oiio PRIVATE PkgConfig::OIIO glm::glm xanim_warnings)
 # Only the one entry point is exported.
 set_target_properties(xanim_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-# Where the build puts it: the loader's first place (then beside the running program).
-target_compile_definitions(xanim_render PRIVATE XANIM_IMAGE_MODULE_PATH="$<TARGET_FILE:xanim_oiio>")
+# Where the loader looks (render/internal/image_module.h): relative to the program in the
+# installed layout (bin/ and lib/xanim/modules/, the top-level install rules), and where the build
+# puts it for the build folder's own programs.
+target_compile_definitions(xanim_render PRIVATE
+  XANIM_IMAGE_MODULE_PATH="$<TARGET_FILE:xanim_oiio>" XANIM_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  XANIM_IMAGE_MODULE_FROM_BIN="${XANIM_MODULE_FROM_BIN}")
 add_dependencies(xanim_render xanim_oiio)
 
 # Preview movies (display transform, GIF through giflib, MP4 through the ffmpeg program). A

@@ -24,10 +24,19 @@ Loaded load() {
   if (const char* env = std::getenv("XANIM_IMAGE_MODULE"); env != nullptr && *env != '\0') {
     places.emplace_back(env);
   }
-  places.emplace_back(XANIM_IMAGE_MODULE_PATH);
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) places.push_back((exe.parent_path() / kModuleName).string());
+  if (!ec) {
+    // The installed layout (P/bin/xanim, P/lib/xanim/modules/libxanim_oiio.so), relative to the
+    // program wherever P is: a package or a moved prefix needs no path of the machine it was
+    // built on.
+    places.push_back((exe.parent_path() / XANIM_IMAGE_MODULE_FROM_BIN / kModuleName).string());
+    // The build tree's module, for the build tree's programs only (the CLI, tests, benchmarks):
+    // an installed copy must never pick up a stale module from a build folder.
+    const std::string build_dir = XANIM_BUILD_DIR;
+    if (exe.string().rfind(build_dir + "/", 0) == 0) places.emplace_back(XANIM_IMAGE_MODULE_PATH);
+    places.push_back((exe.parent_path() / kModuleName).string());
+  }
   std::string tried;
   for (const std::string& place : places) {
     if (!tried.empty()) tried += "; ";

@@ -152,8 +152,12 @@ bool draw_contact_sheet(const std::string& png_path, const ContactSheetLayout& l
   return true;
 }
 
-constexpr Functions kFunctions = {kAbiVersion, read, write_srgb_png, write_rgb_png,
-                                  draw_contact_sheet};
+int openimageio_version() {
+  return OIIO::openimageio_version();
+}
+
+constexpr Functions kFunctions = {
+    kAbiVersion, read, write_srgb_png, write_rgb_png, draw_contact_sheet, openimageio_version};
 
 }  // namespace
 }  // namespace xanim::render::image_module

@@ -24,6 +24,7 @@ packages=(
   libassimp-dev                # reads back every .X we write (tests/anim/xfile), the .X bench baseline
   chromium                     # headless, drives the behaviour page's browser tests (tests only)
   parallel                     # GNU parallel: the README's farm recipe is run by a test
+  lintian                      # the package test: the Debian package has no lintian error (tests only)
   qemu-user                    # runs the renderer's tests on emulated CPUs (its per-ISA clones)
   # A private Slurm cluster for the farm tests (tests/scenes/farm/slurm_cluster.h): the daemons,
   # the client programs, and slurmdbd on MariaDB so that sacct answers (tests only).

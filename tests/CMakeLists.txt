@@ -14,6 +14,7 @@ if(XANIM_BUILD_XFILE)
 endif()
 add_subdirectory(app)
 add_subdirectory(golden)
+add_subdirectory(package)  # the Debian package, installed and used (tests/package/)
 
 # The include graph against the README's Layout table, the one list of what each folder may
 # include (include_graph.cmake's header says how the table is read); and the check itself on

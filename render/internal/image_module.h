@@ -27,7 +27,7 @@
 namespace xanim::render::image_module {
 
 // Bumped whenever Functions or a type it passes changes: a stale module is refused.
-inline constexpr int kAbiVersion = 1;
+inline constexpr int kAbiVersion = 2;
 
 // Subimage 0 of a file, as OpenImageIO reads it.
 struct ImageFile {
@@ -80,11 +80,16 @@ struct Functions {
   bool (*draw_contact_sheet)(const std::string& png_path, const ContactSheetLayout& layout,
                              const std::vector<SheetFrame>& frames,
                              const ContactSheetOptions& options, int font_size, std::string& error);
+  // The OpenImageIO library the module runs with: openimageio_version(), major * 10000 +
+  // minor * 100 + patch.
+  int (*openimageio_version)();
 };
 
 // The module's table, loaded by the first call (thread-safe) and kept for the process. The
-// module is looked for at $XANIM_IMAGE_MODULE when set, where the build put it, then beside the
-// running program; the error names every place tried and why each failed.
+// module is looked for at $XANIM_IMAGE_MODULE when set, then relative to the running program at
+// ../lib/xanim/modules/ (the installed layout: `cmake --install`, the Debian package), then, for
+// a program inside the build folder only, where the build put it, then beside the running
+// program; the error names every place tried and why each failed.
 Expected<const Functions*> functions();
 
 }  // namespace xanim::render::image_module

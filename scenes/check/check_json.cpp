@@ -234,6 +234,8 @@ Expected<CheckJson> parse_check_json(std::string_view text, const std::string& f
     bool read = true;
     if (m.key == "schema") {
       continue;
+    } else if (m.key == "xanim") {
+      read = r.string(m.value, "xanim", out.xanim);
     } else if (m.key == "command") {
       read = r.string(m.value, "command", out.command);
     } else if (m.key == "input") {
@@ -243,7 +245,7 @@ Expected<CheckJson> parse_check_json(std::string_view text, const std::string& f
     } else if (m.key == "flags") {
       read = read_flags(r, m.value, out);
     } else {
-      read = r.unknown(m, "", "schema, command, input, references, flags");
+      read = r.unknown(m, "", "schema, xanim, command, input, references, flags");
     }
     if (!read) return unexpected(r.error());
   }
@@ -266,6 +268,7 @@ Expected<std::optional<CheckJson>> read_check_json(const std::filesystem::path& 
 
 std::string check_json_text(const CheckJson& c) {
   std::string out = "{\n  \"schema\": " + json_string(kCheckJsonSchema);
+  if (!c.xanim.empty()) out += ",\n  \"xanim\": " + json_string(c.xanim);
   if (!c.command.empty()) out += ",\n  \"command\": " + json_string(c.command);
   if (!c.input.empty()) out += ",\n  \"input\": " + json_string(c.input);
   std::vector<std::string> refs;

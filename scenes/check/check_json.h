@@ -34,6 +34,10 @@ struct Flag {
 };
 
 struct CheckJson {
+  // The version of xanim that wrote the references (base/version.h's version_string(), as
+  // `xanim --version` prints it); "" for files written before it was recorded. `check` notes a
+  // version other than its own; it is never a contradiction.
+  std::string xanim;
   std::string command;  // the update command that wrote the file, for a reader (never run)
   std::string input;    // the model or scene file the references were made from, as given
   // What the folder holds (written by --update from what it wrote; "" / 0 / empty: unknown).

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/output_file.h"
+#include "base/version.h"
 #include "scenes/check/frame_check.h"
 #include "scenes/check/junit.h"
 #include "scenes/file/timeline.h"
@@ -208,6 +209,7 @@ Expected<CheckResult> update_references(Checked& c, const scenes::pipeline::JobP
   // check.json: what was made, and the flags it was made with.
   const std::set<long> frames_after = reference_frames(c.refs, c.ref);
   CheckJson made;
+  made.xanim = version_string();
   made.command = request.update_command;
   made.input = c.command.request.input;
   made.files = c.file_pattern.string();
@@ -427,7 +429,16 @@ Expected<CheckResult> run_check(const CheckRequest& request, scenes::pipeline::C
          " (after the model or scene folder, or --out): " +
          (request.update ? "the old references stay beside the new ones; remove them"
                          : "give --out with their name, or make new references with --update"));
-  } else if (!request.stored && !frames_before.empty() && !request.update) {
+  }
+  // Another version may render differently (a fixed bug, a new sampler): say so beside any
+  // failure it explains, but never fail for it.
+  if (request.stored && !request.stored->xanim.empty() &&
+      request.stored->xanim != version_string() && !request.update) {
+    note("the references in " + request.refs + " were made by xanim " + request.stored->xanim +
+         ", this is xanim " + version_string() + " (" + check_json.string() +
+         "): a difference may come from the version");
+  }
+  if (!request.stored && !frames_before.empty() && !request.update) {
     note(request.refs + " has no " + std::string(kCheckJsonName) +
          " (references made before xanim check recorded their settings): the flags given are "
          "all the settings; --update writes one");

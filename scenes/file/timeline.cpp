@@ -5,6 +5,7 @@
 #include "base/json_text.h"
 #include "base/markup_text.h"
 #include "base/number_text.h"
+#include "base/version.h"
 
 #include <algorithm>
 #include <cmath>
@@ -186,8 +187,9 @@ std::string frame_json(const FrameRecord& frame, bool with_outputs) {
 
 std::string timeline_json(const Timeline& timeline, bool with_outputs) {
   std::ostringstream o;
-  o << "{\n  \"schema\": \"xanim-timeline/1\",\n  \"fps\": " << num(timeline.fps) << ",\n  \"start\": " << num(timeline.start_s)
-    << ",\n  \"frames\": [";
+  o << "{\n  \"schema\": \"xanim-timeline/1\",\n  \"fps\": " << num(timeline.fps)
+    << ",\n  \"start\": " << num(timeline.start_s)
+    << ",\n  \"xanim\": " << json_string(version_string()) << ",\n  \"frames\": [";
   for (std::size_t i = 0; i < timeline.frames.size(); ++i) {
     o << (i ? "," : "") << "\n";
     write_frame(o, timeline.frames[i], with_outputs, "    ");

@@ -3,6 +3,7 @@
 
 #include "base/json_text.h"
 #include "base/markup_text.h"
+#include "base/version.h"
 #include "scenes/page/page_assets.h"
 
 #include <unistd.h>
@@ -167,16 +168,28 @@ std::string vec_json(std::initializer_list<double> values) {
   return out + "]";
 }
 
-// Fills in the page's title in the template's one placeholder.
+// Fills in the template's placeholders: the page's title, and the version of xanim that wrote it
+// (base/version.h: the string --version prints and every output records).
 std::string render_index(std::string_view tmpl, const std::string& title) {
-  static constexpr std::string_view kPlaceholder = "{{title}}";
+  const std::pair<std::string_view, std::string> fills[] = {
+      {"{{title}}", markup_escape(valid_utf8(title))},
+      {"{{version}}", markup_escape(version_string())}};
   std::string out;
   std::size_t from = 0;
-  for (std::size_t at = tmpl.find(kPlaceholder); at != std::string_view::npos;
-       at = tmpl.find(kPlaceholder, from)) {
+  for (;;) {
+    std::size_t at = std::string_view::npos;
+    const std::pair<std::string_view, std::string>* fill = nullptr;
+    for (const auto& f : fills) {
+      const std::size_t found = tmpl.find(f.first, from);
+      if (found < at) {
+        at = found;
+        fill = &f;
+      }
+    }
+    if (fill == nullptr) break;
     out.append(tmpl.substr(from, at - from));
-    out.append(markup_escape(valid_utf8(title)));
-    from = at + kPlaceholder.size();
+    out.append(fill->second);
+    from = at + fill->first.size();
   }
   out.append(tmpl.substr(from));
   return out;

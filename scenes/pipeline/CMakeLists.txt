@@ -15,4 +15,3 @@ add_library(xanim::pipeline ALIAS xanim_pipeline)
 target_link_libraries(xanim_pipeline
   PUBLIC xanim::playback xanim::scene_file xanim::xfile xanim::render xanim::page
   PRIVATE xanim::movie xanim_warnings)
-target_compile_definitions(xanim_pipeline PRIVATE XANIM_VERSION="${PROJECT_VERSION}")

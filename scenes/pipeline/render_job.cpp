@@ -20,6 +20,7 @@
 #include <utility>
 
 #include "anim/xfile/loader.h"
+#include "base/version.h"
 #include "render/exr_check.h"
 #include "render/image_io.h"
 #include "render/preview_writer.h"
@@ -27,10 +28,6 @@
 #include "scenes/file/scene_setup.h"
 #include "scenes/pipeline/internal/render_job_parts.h"
 #include "scenes/pipeline/model_scene.h"
-
-#ifndef XANIM_VERSION
-#define XANIM_VERSION "0"
-#endif
 
 namespace xanim::scenes::pipeline {
 namespace {
@@ -631,7 +628,7 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
       return unexpected(fail(ErrorKind::runtime, s.error().message));
     }
     render::ExrOptions exr;
-    exr.software = std::string("xanim ") + XANIM_VERSION;
+    exr.software = "xanim " + version_string();
     exr.compression = job.output.compression.value_or(
         render::default_exr_compression(job.settings.width, job.settings.height));
     if (exr_rate) exr.frames_per_second = exr_rate;

@@ -1130,6 +1130,40 @@ TEST(CliCheck, ReferencesKeepTheirSettingsInCheckJson) {
 // file name is markup, with a texture named as a script (its "not found" warning reaches the
 // report), gives a report in which Chromium finds only what the report wrote: its one script,
 // no element or handler of the names', the names shown as written.
+// check.json records the xanim that made the references; a check by another version says so in
+// a note, and the version alone never fails it (nor contradicts a flag).
+TEST(CliCheck, ReferencesOfAnotherVersionGetANoteNotAFailure) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const std::vector<std::string> check = {"check",      dir / "a.x", "--refs",
+                                          dir / "refs", "--report",  dir / "report"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = check;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return xanim(args);
+  };
+  CliRun r = with({"--size", "32x18", "--spp", "1", "--frames", "0-2", "--update"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(xanim::test::read_bytes(dir / "refs/check.json"));
+  const std::string version_text = xanim({"--version"}).out;  // "xanim 0.1.0 (git …)\n…"
+  const std::string ours = version_text.substr(6, version_text.find('\n') - 6);
+  EXPECT_EQ(j["xanim"], ours);
+  const nlohmann::json timeline =
+      nlohmann::json::parse(xanim::test::read_bytes(dir / "refs/timeline.json"));
+  EXPECT_EQ(timeline["xanim"], ours);
+  r = with({});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(contains(r.err, "were made by")) << r.err;
+  j["xanim"] = "0.0.1 (git 000000000000)";
+  write_text(dir / "refs/check.json", j.dump(2));
+  r = with({});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "note: the references in " + (dir / "refs") +
+                                  " were made by xanim 0.0.1 (git 000000000000), this is xanim " +
+                                  ours))
+      << r.err;
+}
+
 TEST(CliCheck, HostileNamesInTheReportStayText) {
   TempDir dir;
   const std::string name = "<img src=q onerror=document.body.dataset.pwned=1>";
@@ -2035,6 +2069,37 @@ TEST(CliPage, SetOnCorpusModels) {
 }
 #endif
 
+#if XANIM_HAVE_RENDER
+// A plain name that is no file is a bundled scene (scenes/file/bundled_scenes.h): the build
+// tree's programs read the source tree's scenes, installed ones share/xanim/scenes
+// (tests/package). A file of that name wins; a name that is neither is the load's missing file.
+TEST(Cli, BundledScenesByName) {
+  CliRun r = xanim({"timeline", "sequencer", "--json", "--frames", "0-1"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json by_name = nlohmann::json::parse(r.out);
+  r = xanim({"timeline", std::string(XANIM_SOURCE_DIR) + "/scenes/bundled/sequencer/scene.json",
+             "--json", "--frames", "0-1"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(by_name, nlohmann::json::parse(r.out));
+  TempDir dir;
+  r = xanim({"render", "spaceport", "--size", "32x18", "--spp", "1", "--frames", "0", "--quiet",
+             "--out", dir / "s.####.exr"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "s.0000.exr"));
+  r = xanim({"timeline", "no_such_scene"});
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_TRUE(contains(r.err, "no_such_scene")) << r.err;
+  // A file called like a bundled scene is that file.
+  write_text(dir / "sequencer", "not a model");
+  const std::string cwd = fs::current_path().string();
+  fs::current_path(dir.path());
+  r = xanim({"timeline", "sequencer"});
+  fs::current_path(cwd);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_TRUE(contains(r.err, "sequencer")) << r.err;
+}
+#endif
+
 TEST(Cli, HelpAndUnknownCommands) {
   CliRun r = xanim({"--help"});
   EXPECT_EQ(r.code, 0);
@@ -2046,7 +2111,23 @@ TEST(Cli, HelpAndUnknownCommands) {
   EXPECT_EQ(r.code, 0) << r.err;
   r = xanim({"--version"});
   EXPECT_EQ(r.code, 0);
-  EXPECT_TRUE(contains(r.out, "xanim ")) << r.out;
+  EXPECT_EQ(r.out.rfind("xanim 0.", 0), 0u) << r.out;  // the version first, then the libraries
+#if XANIM_HAVE_RENDER
+  for (const char* library : {"\nEmbree 3.", "\nOpenEXR 3.", "\nOpenImageIO 2.", "\nTBB 20"}) {
+    EXPECT_TRUE(contains(r.out, library)) << library << " in " << r.out;
+  }
+#endif
+  // The generators of the man page and the completion are not in --help.
+  r = xanim({"--help"});
+  EXPECT_FALSE(contains(r.out, "--man-page")) << r.out;
+  EXPECT_FALSE(contains(r.out, "--bash-completion")) << r.out;
+  r = xanim({"--man-page"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, ".TH XANIM 1 ")) << r.out.substr(0, 300);
+  EXPECT_TRUE(contains(r.out, ".SS \"xanim farm slurm [OPTIONS] model\"")) << r.out;
+  r = xanim({"--bash-completion"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "complete -o bashdefault -o default -F _xanim xanim")) << r.out;
   // Typos get the nearest name (one slip, or two neighbouring keys swapped).
   r = xanim({"rendr"});
   EXPECT_EQ(r.code, 2);

@@ -10,6 +10,7 @@
 // fail, so an update never passes silently) and commit the files on their own.
 #include "anim/xfile/animation_files.h"
 #include "anim/xfile/loader.h"
+#include "base/version.h"
 #include "bundled_json_diff.h"
 #include "scenes/file/scene_file.h"
 #include "scenes/file/scene_setup.h"
@@ -284,8 +285,14 @@ TEST_P(BundledTimeline, MatchesTheExpectedFile) {
   if (name == "tiny") XANIM_REQUIRE_CORPUS(spec->model);  // the model is the shared corpus's
   auto r = record(name);
   ASSERT_TRUE(r);
-  const std::string text = file::timeline_json(r->timeline, true);
+  std::string text = file::timeline_json(r->timeline, true);
   const fs::path expected_file = kExpectedDir / (name + ".timeline.json");
+  // The version that wrote it is information, not behaviour: the expected files name none, so
+  // they stay valid for every version (and an update writes none).
+  const std::string version_line = "  \"xanim\": \"" + xanim::version_string() + "\",\n";
+  const std::size_t version_at = text.find(version_line);
+  ASSERT_NE(version_at, std::string::npos) << text.substr(0, 200);
+  text.erase(version_at, version_line.size());
   const char* update = std::getenv("XANIM_UPDATE_GOLDEN");
   if (update != nullptr && std::string(update) == "1") {
     fs::create_directories(kExpectedDir);

@@ -43,8 +43,10 @@ TEST(CheckJson, EveryBadInputIsNamedByLineAndColumn) {
             "xanim-check/1 (write the file again with --update)");
   const std::string head = "{\"schema\": \"xanim-check/1\",\n";
   EXPECT_EQ(error_of(head + "\"frames\": 1}"),
-            "refs/check.json:2:1: frames: unknown field (expected one of: schema, command, "
-            "input, references, flags)");
+            "refs/check.json:2:1: frames: unknown field (expected one of: schema, xanim, "
+            "command, input, references, flags)");
+  EXPECT_EQ(error_of(head + "\"xanim\": 1}"),
+            "refs/check.json:2:10: xanim: expected a string, found a number");
   EXPECT_EQ(error_of(head + "\"references\": {\"size\": \"32y18\"}}"),
             "refs/check.json:2:24: references.size: expected WxH (\"160x90\"), found \"32y18\"");
   EXPECT_EQ(error_of(head + "\"references\": {\"spp\": 1.5}}"),
@@ -79,6 +81,7 @@ TEST(CheckJson, EveryBadInputIsNamedByLineAndColumn) {
 
 TEST(CheckJson, WrittenFileReadsBackTheSame) {
   CheckJson c;
+  c.xanim = "0.1.0 (git 7c05a88d1e2f)";
   c.command = "xanim check 'a b.x' --refs r --update";
   c.input = "a b.x";
   c.files = "a b.####.exr";
@@ -101,8 +104,13 @@ TEST(CheckJson, WrittenFileReadsBackTheSame) {
   EXPECT_TRUE(contains(text, "\"warn\": 0.004")) << text;
   EXPECT_TRUE(contains(text, "\"aovs\": true")) << text;
   EXPECT_TRUE(contains(text, "\"frames\": \"0-24x8,30\"")) << text;
+  // The version right after the schema, before what it made.
+  EXPECT_TRUE(contains(
+      text, "\"schema\": \"xanim-check/1\",\n  \"xanim\": \"0.1.0 (git 7c05a88d1e2f)\",\n"))
+      << text;
   auto back = parse_check_json(text, "check.json");
   ASSERT_TRUE(back) << back.error().message << "\n" << text;
+  EXPECT_EQ(back->xanim, c.xanim);
   EXPECT_EQ(back->command, c.command);
   EXPECT_EQ(back->input, c.input);
   EXPECT_EQ(back->files, c.files);

@@ -4,6 +4,7 @@
 // writes and the data the page reads. The page's behaviour in a browser is page_browser_test.
 #include "scenes/page/page_writer.h"
 
+#include "base/version.h"
 #include "scenes/file/scene_file.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
@@ -237,6 +238,13 @@ TEST_F(PageWriterTest, WritesTheFolderWithTheRepositorysAssets) {
   EXPECT_NE(html.find("<title>walk &lt;v2&gt; &amp; run · xanim behaviour page</title>"),
             std::string::npos);
   EXPECT_EQ(html.find("{{title}}"), std::string::npos);
+  // Which xanim wrote it, as --version says.
+  EXPECT_NE(
+      html.find("<meta name=\"generator\" content=\"xanim " + xanim::version_string() + "\">"),
+      std::string::npos);
+  EXPECT_NE(html.find("Written by <code>xanim " + xanim::version_string() + "</code>"),
+            std::string::npos);
+  EXPECT_EQ(html.find("{{version}}"), std::string::npos);
   // No network: the page refers to nothing but its own files.
   EXPECT_EQ(html.find("http"), std::string::npos);
   EXPECT_EQ(read_bytes(page / "page.js").find("fetch("), std::string::npos);
@@ -457,6 +465,8 @@ TEST_F(PageWriterTest, BundledSceneDataMatchesItsTimeline) {
                        "tests/scenes/bundled/expected/callbacks.timeline.json");
   json want = json::parse(golden);
   for (json& f : want["frames"]) f.erase("outputs");
+  // The expected file names no version (bundled_scenes_test.cpp); the page's names this one.
+  want["xanim"] = xanim::version_string();
   EXPECT_EQ(data["timeline"], want);
   EXPECT_EQ(data["info"]["schema"], "xanim-info/1");
   EXPECT_EQ(data["info"]["frame_tree"].size(), info.frame_tree.size());

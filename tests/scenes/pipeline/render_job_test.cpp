@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "base/version.h"
 #include "pipeline_test_util.h"
 #include "render/cryptomatte.h"
 #include "render/image_io.h"
@@ -727,7 +728,7 @@ TEST(RenderJobFrameLoop, MetadataRecordsFrameTimesAndModel) {
   EXPECT_DOUBLE_EQ(std::stod(img.attributes.at("xanim:global_time_s")), 0.25 + 3 / 10.0);
   EXPECT_EQ(img.attributes.at("xanim:model"), (dir.path() / "m.x").string());
   EXPECT_EQ(img.attributes.at("xanim:set"), "Move");
-  EXPECT_EQ(img.attributes.at("software").rfind("xanim", 0), 0u);
+  EXPECT_EQ(img.attributes.at("software"), "xanim " + xanim::version_string());
   EXPECT_EQ(img.channels.size(), 4u);  // R G B A without --aovs
 }
 
