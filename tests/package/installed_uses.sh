@@ -199,8 +199,9 @@ echo "completion: $checked flags and every command"
 
 step "the man page"
 man_page="$root/usr/share/man/man1/xanim.1.gz"
+zcat "$man_page" > "$work/xanim.1"
 for sub in $(help_commands); do
-  zcat "$man_page" | grep -q "^\.SS \"xanim $sub" || fail "the man page has no section for $sub"
+  grep -q "^\.SS \"xanim $sub" "$work/xanim.1" || fail "the man page has no section for $sub"
 done
 if command -v man > /dev/null; then
   MANWIDTH=80 man --warnings -l "$man_page" > "$work/man.txt" 2> "$work/man.err" || fail "man cannot read the page"
