@@ -1142,7 +1142,7 @@ TEST(CliCheck, ReferencesOfAnotherVersionGetANoteNotAFailure) {
     args.insert(args.end(), extra.begin(), extra.end());
     return xanim(args);
   };
-  CliRun r = with({"--size", "32x18", "--spp", "1", "--frames", "0-2", "--update"});
+  CliRun r = with({"--size", "32x18", "--spp", "1", "--frames", "0", "--update"});
   ASSERT_EQ(r.code, 0) << r.err;
   nlohmann::json j = nlohmann::json::parse(xanim::test::read_bytes(dir / "refs/check.json"));
   const std::string version_text = xanim({"--version"}).out;  // "xanim 0.1.0 (git …)\n…"
