@@ -1004,6 +1004,40 @@ TEST(CliCheck, AFrameMissingFromImagesIsAnErrorAndTheOthersAreCompared) {
 // values and the file; with --update the flags win and the file is written again; a damaged file
 // or one of another schema is an input error naming its line and column. The update command a
 // failing check prints survives paths with spaces and quotes and values that start with '-'.
+// check.json records the xanim that made the references; a check by another version says so in
+// a note, and the version alone never fails it (nor contradicts a flag).
+TEST(CliCheck, ReferencesOfAnotherVersionGetANoteNotAFailure) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const std::vector<std::string> check = {"check",      dir / "a.x", "--refs",
+                                          dir / "refs", "--report",  dir / "report"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = check;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return xanim(args);
+  };
+  CliRun r = with({"--size", "32x18", "--spp", "1", "--frames", "0", "--update"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(xanim::test::read_bytes(dir / "refs/check.json"));
+  const std::string version_text = xanim({"--version"}).out;  // "xanim 0.1.0 (git …)\n…"
+  const std::string ours = version_text.substr(6, version_text.find('\n') - 6);
+  EXPECT_EQ(j["xanim"], ours);
+  const nlohmann::json timeline =
+      nlohmann::json::parse(xanim::test::read_bytes(dir / "refs/timeline.json"));
+  EXPECT_EQ(timeline["xanim"], ours);
+  r = with({});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(contains(r.err, "were made by")) << r.err;
+  j["xanim"] = "0.0.1 (git 000000000000)";
+  write_text(dir / "refs/check.json", j.dump(2));
+  r = with({});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "note: the references in " + (dir / "refs") +
+                                  " were made by xanim 0.0.1 (git 000000000000), this is xanim " +
+                                  ours))
+      << r.err;
+}
+
 TEST(CliCheck, ReferencesKeepTheirSettingsInCheckJson) {
   TempDir dir;
   const fs::path work = dir.path() / "it's here";
@@ -1130,40 +1164,6 @@ TEST(CliCheck, ReferencesKeepTheirSettingsInCheckJson) {
 // file name is markup, with a texture named as a script (its "not found" warning reaches the
 // report), gives a report in which Chromium finds only what the report wrote: its one script,
 // no element or handler of the names', the names shown as written.
-// check.json records the xanim that made the references; a check by another version says so in
-// a note, and the version alone never fails it (nor contradicts a flag).
-TEST(CliCheck, ReferencesOfAnotherVersionGetANoteNotAFailure) {
-  TempDir dir;
-  xanim::test::write(dir / "a.x", animated());
-  const std::vector<std::string> check = {"check",      dir / "a.x", "--refs",
-                                          dir / "refs", "--report",  dir / "report"};
-  auto with = [&](std::vector<std::string> extra) {
-    std::vector<std::string> args = check;
-    args.insert(args.end(), extra.begin(), extra.end());
-    return xanim(args);
-  };
-  CliRun r = with({"--size", "32x18", "--spp", "1", "--frames", "0", "--update"});
-  ASSERT_EQ(r.code, 0) << r.err;
-  nlohmann::json j = nlohmann::json::parse(xanim::test::read_bytes(dir / "refs/check.json"));
-  const std::string version_text = xanim({"--version"}).out;  // "xanim 0.1.0 (git …)\n…"
-  const std::string ours = version_text.substr(6, version_text.find('\n') - 6);
-  EXPECT_EQ(j["xanim"], ours);
-  const nlohmann::json timeline =
-      nlohmann::json::parse(xanim::test::read_bytes(dir / "refs/timeline.json"));
-  EXPECT_EQ(timeline["xanim"], ours);
-  r = with({});
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_FALSE(contains(r.err, "were made by")) << r.err;
-  j["xanim"] = "0.0.1 (git 000000000000)";
-  write_text(dir / "refs/check.json", j.dump(2));
-  r = with({});
-  EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(contains(r.err, "note: the references in " + (dir / "refs") +
-                                  " were made by xanim 0.0.1 (git 000000000000), this is xanim " +
-                                  ours))
-      << r.err;
-}
-
 TEST(CliCheck, HostileNamesInTheReportStayText) {
   TempDir dir;
   const std::string name = "<img src=q onerror=document.body.dataset.pwned=1>";
