@@ -9,6 +9,7 @@
 
 #include "app/error_report.h"
 #include "app/exit_codes.h"
+#include "base/version.h"
 #include "scenes/farm/slurm.h"
 #include "scenes/gallery/gallery_compare.h"
 #include "scenes/gallery/gallery_farm.h"
@@ -153,7 +154,7 @@ Expected<scenes::gallery::GalleryRequest> gallery_request(GalleryOptions& o,
   request.globs = o.globs;
   request.out = o.out;
   request.jobs = o.jobs;
-  request.generator = "xanim " XANIM_VERSION;
+  request.generator = "xanim " + version_string();
   scenes::gallery::GallerySettings& s = request.settings;
   s.xanim = xanim_binary;
   s.pages = o.pages;

@@ -141,6 +141,11 @@ foreach(lib xanim_base xanim_anim xanim_xfile)
   get_target_property(lib_dir ${lib} SOURCE_DIR)
   get_target_property(lib_sources ${lib} SOURCES)
   foreach(s IN LISTS lib_sources)
+    # base's version (a definition and a file generated at build time) is not the loader's: the
+    # loader never names it, and the fuzzer's objects must not wait for the generated file.
+    if(s MATCHES "(version|build_revision)\\.cpp$")
+      continue()
+    endif()
     if(s MATCHES "\\.cpp$")
       if(NOT IS_ABSOLUTE ${s})
         set(s ${lib_dir}/${s})
