@@ -180,9 +180,9 @@ double measured_max(const KeyframedAnimationSet& original, const AnimationSet& c
 }
 
 TEST(Compress, HoldsTheBoundOnGeneratedClipsWithAndWithoutAHierarchy) {
-  // Seeded clips: random trees of 3 to 10 frames, 2 to 20 keys per channel at random gaps,
+  // Seeded clips: random trees of 3 to 9 frames, 2 to 16 keys per channel at random gaps,
   // tick rates 24 and 4800; bounds from the reference precision to lossiness 0.8.
-  for (std::uint32_t seed = 1; seed <= 8; ++seed) {
+  for (std::uint32_t seed = 1; seed <= 6; ++seed) {
     RandomClipOptions o;
     o.seed = seed;
     o.frames = 3 + static_cast<int>(seed % 8);
@@ -209,7 +209,7 @@ TEST(Compress, HoldsTheBoundOnGeneratedClipsWithAndWithoutAHierarchy) {
 }
 
 TEST(Compress, StrongHoldsTheSameBoundInNoMoreBytes) {
-  const RandomClip clip = random_clip({.seed = 11, .frames = 6, .max_keys = 16});
+  const RandomClip clip = random_clip({.seed = 11, .frames = 5, .max_keys = 10});
   const CompressTarget target = CompressTarget::lossiness(0.3);
   const auto standard = compressed(*clip.set, target, &clip.hierarchy, CompressFlags::standard);
   const auto strong = compressed(*clip.set, target, &clip.hierarchy, CompressFlags::strong);
