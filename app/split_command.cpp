@@ -13,6 +13,7 @@
 #include "app/cli_parse.h"
 #include "app/error_report.h"
 #include "app/exit_codes.h"
+#include "scenes/file/split_ranges.h"
 
 namespace xanim::app {
 namespace {
@@ -63,15 +64,20 @@ void setup_split(CLI::App& app, SplitOptions& o) {
   CLI::App* sub = app.add_subcommand(
       "split", "Split an animation set into named sets by time range and save a text .X");
   sub->add_option("file", o.file, "the .X file")->required();
-  sub->add_option("--range", o.ranges,
-                  "a new set NAME=START:END, in seconds of the source set (repeatable)")
-      ->required()
+  CLI::Option* range =
+      sub->add_option("--range", o.ranges,
+                      "a new set NAME=START:END, in seconds of the source set (repeatable; or "
+                      "--ranges)")
       ->check(CLI::Validator(
           [](std::string& v) -> std::string {
             std::string why;
             return parse_range(v, &why) ? std::string() : why;
           },
           "NAME=START:END"));
+  sub->add_option("--ranges", o.ranges_file,
+                  "the ranges as the behaviour page's range editor downloads them (ranges.json, "
+                  "schema xanim-split/1); its set is the one split unless --set says otherwise")
+      ->excludes(range);
   sub->add_option_function<std::string>(
       "--set", [&o](const std::string& v) { o.set = v; },
       "the set to split, by name (needed when the file has several)");
@@ -85,6 +91,17 @@ void setup_split(CLI::App& app, SplitOptions& o) {
 }
 
 int run_split(const SplitOptions& o) {
+  if (o.ranges.empty() && o.ranges_file.empty()) {
+    return report_error("split", Error("give the ranges: --range NAME=START:END (repeatable) or "
+                                       "--ranges ranges.json",
+                                       ErrorKind::usage));
+  }
+  std::optional<scenes::file::SplitRangesFile> ranges_file;
+  if (!o.ranges_file.empty()) {
+    auto read = scenes::file::read_split_ranges(o.ranges_file);
+    if (!read) return report_error("split", read.error());
+    ranges_file = std::move(*read);
+  }
   std::vector<SplitRange> ranges;
   for (const std::string& text : o.ranges) {
     std::string why;
@@ -114,6 +131,23 @@ int run_split(const SplitOptions& o) {
     if (index == m.animation_sets.size()) {
       return report_error("split", Error(anim::no_set_named(*o.set, m.animation_sets), file));
     }
+  } else if (m.animation_sets.size() > 1 && ranges_file) {
+    // The set the ranges were marked on.
+    index = m.animation_sets.size();
+    for (std::size_t i = 0; i < m.animation_sets.size(); ++i) {
+      if (m.animation_sets[i]->name() == ranges_file->set) {
+        index = i;
+        break;
+      }
+    }
+    if (index == m.animation_sets.size()) {
+      return report_error(
+          "split", Error("the ranges were marked on set '" + ranges_file->set + "', which " +
+                             o.file + " does not have (it has " + set_list(m) + ")",
+                         FileLocation{ranges_file->file,
+                                      static_cast<long>(ranges_file->set_pos.line),
+                                      static_cast<long>(ranges_file->set_pos.column)}));
+    }
   } else if (m.animation_sets.size() > 1) {
     return report_error("split",
                         Error(o.file + " has " + std::to_string(m.animation_sets.size()) +
@@ -121,6 +155,17 @@ int run_split(const SplitOptions& o) {
                               ErrorKind::usage));
   }
   const double period_s = m.animation_sets[index]->period_s();
+  if (ranges_file) {
+    std::vector<std::string> kept;
+    for (std::size_t i = 0; i < m.animation_sets.size(); ++i) {
+      if (i != index || o.keep_source) kept.emplace_back(m.animation_sets[i]->name());
+    }
+    auto from_file = scenes::file::ranges_for_set(
+        *ranges_file, *m.animation_sets[index],
+        o.file + "'s set '" + std::string(m.animation_sets[index]->name()) + "'", kept);
+    if (!from_file) return report_error("split", from_file.error());
+    ranges = std::move(*from_file);
+  }
   auto added = split_model_set(m, index, ranges, o.keep_source);
   if (!added) {
     return report_error("split", Error(to_string(added.error()), file, ErrorKind::input));

@@ -12,10 +12,13 @@ namespace xanim::app {
 // `xanim split FILE --range NAME=START:END [--range ...] [--set SOURCE] -o OUT.x`: splits one
 // animation set into named sets by time range (seconds of the source set's local time) and saves
 // the model as a text .X (anim/xfile/split.h), texture paths rewritten for OUT's folder; what
-// OUT cannot carry is a warning.
+// OUT cannot carry is a warning. `--ranges ranges.json` instead: the ranges the behaviour page's
+// range editor downloads (scenes/file/SPLIT-JSON.md), whose "set" picks the set when --set is
+// not given. Either way the ranges pass check_split_ranges first.
 struct SplitOptions {
   std::string file;
   std::vector<std::string> ranges;
+  std::string ranges_file;  // --ranges
   std::optional<std::string> set;
   std::string out;
   bool keep_source = false;

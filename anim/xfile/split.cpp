@@ -3,7 +3,9 @@
 
 #include "anim/xfile/loader.h"
 #include "anim/xfile/writer.h"
+#include "base/number_text.h"
 
+#include <algorithm>
 #include <cmath>
 #include <new>
 #include <set>
@@ -43,7 +45,170 @@ std::vector<Key> slice(std::span<const Key> keys, double start_ticks, double end
   return out;
 }
 
+bool ascii_letter(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z');
+}
+
+bool ascii_digit(char c) {
+  return c >= '0' && c <= '9';
+}
+
+// The byte length of the UTF-8 sequence at text[at], or 1 for a byte that starts none.
+std::size_t utf8_length(std::string_view text, std::size_t at) {
+  const auto lead = static_cast<unsigned char>(text[at]);
+  const std::size_t n = lead >= 0xF0 && lead <= 0xF4   ? 4
+                        : lead >= 0xE0 && lead <= 0xEF ? 3
+                        : lead >= 0xC2 && lead <= 0xDF ? 2
+                                                       : 1;
+  if (at + n > text.size()) return 1;
+  for (std::size_t i = 1; i < n; ++i) {
+    if ((static_cast<unsigned char>(text[at + i]) & 0xC0) != 0x80) return 1;
+  }
+  return n;
+}
+
+// Whole numbers of ticks as integers ("45"), as the page's String() writes them.
+std::string ticks_text(double ticks) {
+  if (ticks == std::floor(ticks) && std::fabs(ticks) < 1e15) {
+    return std::to_string(static_cast<long long>(ticks));
+  }
+  return fmt(ticks);
+}
+
+// "45 ticks (1.5 s)"
+std::string when(double ticks, double ticks_per_second) {
+  return ticks_text(ticks) + " ticks (" + format_g(ticks / ticks_per_second) + " s)";
+}
+
+// "range 2 'Run'", "range 2" for a range without a name.
+std::string range_label(std::span<const SplitTicks> ranges, std::size_t i) {
+  std::string label = "range " + std::to_string(i + 1);
+  if (!ranges[i].name.empty()) label += " '" + ranges[i].name + "'";
+  return label;
+}
+
 }  // namespace
+
+bool is_x_name(std::string_view name) {
+  if (name.empty() || !(ascii_letter(name[0]) || name[0] == '_')) return false;
+  for (const char c : name) {
+    if (!(ascii_letter(c) || ascii_digit(c) || c == '_' || c == '-')) return false;
+  }
+  return true;
+}
+
+std::string x_name_fix(std::string_view name) {
+  std::string out;
+  for (std::size_t at = 0; at < name.size();) {
+    const char c = name[at];
+    if (ascii_letter(c) || ascii_digit(c) || c == '_' || c == '-') {
+      out += c;
+      ++at;
+    } else {
+      out += '_';
+      at += utf8_length(name, at);
+    }
+  }
+  if (!out.empty() && (ascii_digit(out[0]) || out[0] == '-')) out.insert(0, 1, '_');
+  return out;
+}
+
+std::string_view to_string(SplitProblemKind kind) {
+  switch (kind) {
+    case SplitProblemKind::no_ranges:
+      return "no_ranges";
+    case SplitProblemKind::no_name:
+      return "no_name";
+    case SplitProblemKind::bad_name:
+      return "bad_name";
+    case SplitProblemKind::name_clash:
+      return "name_clash";
+    case SplitProblemKind::name_taken:
+      return "name_taken";
+    case SplitProblemKind::reversed:
+      return "reversed";
+    case SplitProblemKind::empty:
+      return "empty";
+    case SplitProblemKind::before_zero:
+      return "before_zero";
+    case SplitProblemKind::past_period:
+      return "past_period";
+    case SplitProblemKind::overlap:
+      return "overlap";
+  }
+  return "?";
+}
+
+std::vector<SplitProblem> check_split_ranges(std::span<const SplitTicks> ranges,
+                                             const SplitRules& rules) {
+  std::vector<SplitProblem> out;
+  const double tps = rules.ticks_per_second;
+  auto add = [&](SplitProblemKind kind, std::size_t range, std::size_t other,
+                 std::string message, std::string fix = {}) {
+    out.push_back({kind, range, other, std::move(message), std::move(fix)});
+  };
+  if (ranges.empty()) add(SplitProblemKind::no_ranges, 0, 0, "no ranges");
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    const SplitTicks& r = ranges[i];
+    const std::string label = range_label(ranges, i);
+    if (r.name.empty()) {
+      add(SplitProblemKind::no_name, i, 0, label + " has no name");
+    } else {
+      if (!is_x_name(r.name)) {
+        const std::string fix = x_name_fix(r.name);
+        add(SplitProblemKind::bad_name, i, 0,
+            label +
+                ": not an .X name (letters, digits, _ and -, not starting with a digit or -); '" +
+                fix + "' is one",
+            fix);
+      }
+      std::size_t earlier = i;
+      for (std::size_t j = 0; j < i; ++j) {
+        if (ranges[j].name == r.name) {
+          earlier = j;
+          break;
+        }
+      }
+      if (earlier < i) {
+        add(SplitProblemKind::name_clash, i, earlier,
+            label + ": range " + std::to_string(earlier + 1) + " has that name too");
+      } else if (std::find(rules.kept_names.begin(), rules.kept_names.end(), r.name) !=
+                 rules.kept_names.end()) {
+        add(SplitProblemKind::name_taken, i, 0,
+            label + ": the file keeps a set of that name");
+      }
+    }
+    if (r.end_ticks < r.start_ticks) {
+      add(SplitProblemKind::reversed, i, 0,
+          label + " ends at " + when(r.end_ticks, tps) + ", before it starts at " +
+              when(r.start_ticks, tps));
+    } else if (r.end_ticks == r.start_ticks) {
+      add(SplitProblemKind::empty, i, 0,
+          label + " is empty: it starts and ends at " + when(r.start_ticks, tps));
+    }
+    if (r.start_ticks < 0) {
+      add(SplitProblemKind::before_zero, i, 0,
+          label + " starts at " + when(r.start_ticks, tps) + ", before 0");
+    }
+    if (r.end_ticks > rules.period_ticks) {
+      add(SplitProblemKind::past_period, i, 0,
+          label + " ends at " + when(r.end_ticks, tps) + ", past the set's period of " +
+              when(rules.period_ticks, tps));
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const SplitTicks& o = ranges[j];
+      const double from = std::max(r.start_ticks, o.start_ticks);
+      const double to = std::min(r.end_ticks, o.end_ticks);
+      if (r.start_ticks < o.end_ticks && o.start_ticks < r.end_ticks && from < to) {
+        add(SplitProblemKind::overlap, i, j,
+            range_label(ranges, j) + " and " + label + " overlap: " + ticks_text(from) + "-" +
+                ticks_text(to) + " ticks (" + format_g(from / tps) + "-" + format_g(to / tps) +
+                " s) is in both");
+      }
+    }
+  }
+  return out;
+}
 
 Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>> split_animation_set(
     const KeyframedAnimationSet& source, std::span<const SplitRange> ranges,
@@ -131,9 +296,31 @@ Expected<std::size_t> split_model_set(Model& model, std::size_t set_index,
                             std::to_string(set_index) + std::string(" is out of range (") +
                             std::to_string(model.animation_sets.size()) + " sets)"});
   }
+  const KeyframedAnimationSet& source = *model.animation_sets[set_index];
+  // The rules, on the ticks split cuts (snap_to_ticks below).
+  SplitRules rules;
+  rules.ticks_per_second = source.ticks_per_second();
+  rules.period_ticks = source.period_ticks();
+  for (std::size_t i = 0; i < model.animation_sets.size(); ++i) {
+    if ((i != set_index || keep_source) && model.animation_sets[i]) {
+      rules.kept_names.emplace_back(model.animation_sets[i]->name());
+    }
+  }
+  std::vector<SplitTicks> ticks;
+  for (const SplitRange& r : ranges) {
+    ticks.push_back({r.name, std::round(r.start_s * rules.ticks_per_second),
+                     std::round(r.end_s * rules.ticks_per_second)});
+  }
+  if (const auto problems = check_split_ranges(ticks, rules); !problems.empty()) {
+    std::string message = model.source_name + ": split of set '" + std::string(source.name()) + "': ";
+    for (std::size_t p = 0; p < problems.size(); ++p) {
+      message += (p ? "\n" : "") + problems[p].message;
+    }
+    return unexpected(Error{message});
+  }
   SplitOptions options;
   options.snap_to_ticks = true;
-  auto sets = split_animation_set(*model.animation_sets[set_index], ranges, options);
+  auto sets = split_animation_set(source, ranges, options);
   if (!sets) return unexpected(Error{model.source_name + std::string(": ") + sets.error().message});
   try {
     AnimationSetSource info = set_index < model.animation_set_sources.size()

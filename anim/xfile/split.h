@@ -12,6 +12,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace xanim::anim::xfile {
@@ -45,10 +46,74 @@ Expected<std::vector<std::shared_ptr<KeyframedAnimationSet>>> split_animation_se
     const KeyframedAnimationSet& source, std::span<const SplitRange> ranges,
     const SplitOptions& options = {});
 
+// ---- The rules of a set of ranges (issue 27) --------------------------------------------------
+// One validator for `xanim split` (--range and --ranges) and the behaviour page's range editor:
+// scenes/page/assets/split.js mirrors it rule for rule and message for message, and the cases of
+// tests/anim/xfile/split_cases.json run through both (split_test.cpp and the page's browser test).
+
+// An .X name as D3DX's text reader (Wine's d3dxof) takes it: [A-Za-z_][A-Za-z0-9_-]* (ASCII).
+// Names the writer could still spell ("1st", "walk.fast") read back as numbers or break there.
+bool is_x_name(std::string_view name);
+// `name` made an .X name: every other character (a UTF-8 sequence, or an invalid byte, counts
+// as one) becomes '_', and a leading digit or '-' gets a '_' before it. "" stays "".
+std::string x_name_fix(std::string_view name);
+
+// A range in whole ticks of the source set, as split cuts it (split_model_set rounds seconds
+// to ticks first).
+struct SplitTicks {
+  std::string name;
+  double start_ticks = 0;
+  double end_ticks = 0;
+};
+
+// What the ranges are checked against.
+struct SplitRules {
+  double ticks_per_second = 4800;  // the source set's, > 0 (only for the seconds in messages)
+  double period_ticks = 0;         // the source set's period, ≥ 0
+  // Names of the sets the written file keeps besides the new ones (the model's other sets, and
+  // the source itself with --keep-source): a new set may not take one.
+  std::vector<std::string> kept_names;
+};
+
+enum class SplitProblemKind {
+  no_ranges,    // none at all
+  no_name,      // an empty name
+  bad_name,     // not is_x_name (SplitProblem::fix holds x_name_fix)
+  name_clash,   // an earlier range has the same name (exactly: D3DX looks sets up by strcmp)
+  name_taken,   // a set the file keeps has the name
+  reversed,     // end < start
+  empty,        // end == start: a set of period 0
+  before_zero,  // start < 0
+  past_period,  // end > the source's period
+  overlap,      // start < other.end && other.start < end (touching ranges are fine)
+};
+
+// "no_ranges", "no_name", …, as the page's JS names them.
+std::string_view to_string(SplitProblemKind kind);
+
+struct SplitProblem {
+  SplitProblemKind kind = SplitProblemKind::no_ranges;
+  std::size_t range = 0;  // index into the ranges (0 for no_ranges)
+  std::size_t other = 0;  // name_clash, overlap: the earlier range's index
+  std::string message;    // a sentence naming the range(s) by number and name, ticks and seconds
+  std::string fix;        // bad_name: x_name_fix(name)
+};
+
+// Every problem, in order: no_ranges; then per range i (in order) its name's (no_name or
+// bad_name; then name_clash with the first earlier range of that name, else name_taken), its
+// times' (reversed or empty; before_zero; past_period), and an overlap with each earlier range.
+// Ranges are numbered from 1 in messages ("range 2 'Run'"); seconds are ticks / ticks per
+// second written with %g (base/number_text.h), ticks as whole numbers. Empty when the ranges
+// can be split as they are.
+std::vector<SplitProblem> check_split_ranges(std::span<const SplitTicks> ranges,
+                                             const SplitRules& rules);
+
 // Applies split_animation_set (with snap_to_ticks) to model.animation_sets[set_index]: the new
 // sets replace it at its place (or follow it when keep_source), their AnimationSetSource copies
 // the source's, and the controller is rebuilt (rebuild_controller). Returns the number of sets
-// added. The model is unchanged on error.
+// added. The ranges, rounded to whole ticks, must pass check_split_ranges (the kept names: the
+// model's other sets, and the source with keep_source); else the error lists every problem, one
+// per line. The model is unchanged on error.
 Expected<std::size_t> split_model_set(Model& model, std::size_t set_index,
                                       std::span<const SplitRange> ranges, bool keep_source = false);
 

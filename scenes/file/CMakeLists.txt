@@ -5,6 +5,7 @@ add_library(xanim_scene_file
   json.cpp json.h
   scene_file.cpp scene_file.h
   scene_setup.cpp scene_setup.h
+  split_ranges.cpp split_ranges.h
   timeline.cpp timeline.h
 )
 add_library(xanim::scene_file ALIAS xanim_scene_file)

@@ -13,10 +13,13 @@ add_executable(xanim_xfile_tests
   file_checks_test.cpp
 )
 # The shared corpus (tests skip without it), temp folders and .X encoders: tests/support.
+find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(xanim_xfile_tests PRIVATE xanim_xfile xanim::test_support
-                      xanim::test_support_xfile GTest::gtest_main xanim_warnings)
+                      xanim::test_support_xfile nlohmann_json::nlohmann_json GTest::gtest_main
+                      xanim_warnings)
 target_compile_definitions(xanim_xfile_tests PRIVATE
   XANIM_XFILE_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  XANIM_XFILE_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   XANIM_BUNDLED_DIR="${PROJECT_SOURCE_DIR}/scenes/bundled")
 gtest_discover_tests(xanim_xfile_tests PROPERTIES LABELS "anim" DISCOVERY_TIMEOUT 60)
 

@@ -6,8 +6,10 @@
 #include "test_util.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <fstream>
 
 namespace xanim::anim::xfile {
 namespace {
@@ -161,6 +163,84 @@ TEST(SplitTest, CorpusSetsSplitIntoPieces) {
     double tps = src.ticks_per_second();
     expect_splits_match(src, *sets, {0, p / 3 * tps, p * 0.8 * tps});
   }
+}
+
+
+// --- the rules of a set of ranges (issue 27) -----------------------------------------------------
+
+TEST(SplitRulesTest, XNamesAreWinesIdentifiers) {
+  for (const char* good : {"Walk", "_", "walk_cycle-2", "A9"}) EXPECT_TRUE(is_x_name(good)) << good;
+  for (const char* bad : {"", "1st", "-x", "walk cycle", "a.b", "caf\xc3\xa9", "a{b}"}) {
+    EXPECT_FALSE(is_x_name(bad)) << bad;
+  }
+  EXPECT_EQ(x_name_fix(""), "");
+  EXPECT_EQ(x_name_fix("walk cycle"), "walk_cycle");
+  EXPECT_EQ(x_name_fix("1st"), "_1st");
+  EXPECT_EQ(x_name_fix("caf\xc3\xa9!"), "caf__");     // one '_' per character, not per byte
+  EXPECT_EQ(x_name_fix("\xe2\x82\xac\xff"), "__");  // a 3-byte sequence, then an invalid byte
+  EXPECT_EQ(x_name_fix("\xc3"), "_");                // a sequence cut short is one bad byte
+  for (const char* any : {"walk cycle", "1st", "-", "\xff\xfe", "ok"}) {
+    EXPECT_TRUE(is_x_name(x_name_fix(any))) << any;
+  }
+}
+
+// The cases the page's JS validator runs too (page_browser_test.cpp): kind, ranges, message and
+// fix, exactly.
+TEST(SplitRulesTest, SharedCasesGiveExactlyTheirProblems) {
+  std::ifstream in(std::string(XANIM_XFILE_TEST_DIR) + "/split_cases.json");
+  ASSERT_TRUE(in);
+  const nlohmann::json all = nlohmann::json::parse(in);
+  ASSERT_GE(all["cases"].size(), 7u);
+  for (const nlohmann::json& c : all["cases"]) {
+    SCOPED_TRACE(c["case"].get<std::string>());
+    SplitRules rules;
+    rules.ticks_per_second = c["rules"]["ticks_per_second"];
+    rules.period_ticks = c["rules"]["period_ticks"];
+    rules.kept_names = c["rules"]["kept_names"].get<std::vector<std::string>>();
+    std::vector<SplitTicks> ranges;
+    for (const nlohmann::json& r : c["ranges"]) {
+      ranges.push_back({r["name"], r["start_ticks"], r["end_ticks"]});
+    }
+    const std::vector<SplitProblem> got = check_split_ranges(ranges, rules);
+    ASSERT_EQ(got.size(), c["problems"].size());
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      const nlohmann::json& want = c["problems"][i];
+      EXPECT_EQ(to_string(got[i].kind), want["kind"].get<std::string>());
+      EXPECT_EQ(got[i].range, want["range"].get<std::size_t>());
+      EXPECT_EQ(got[i].other, want["other"].get<std::size_t>());
+      EXPECT_EQ(got[i].message, want["message"].get<std::string>());
+      EXPECT_EQ(got[i].fix, want.value("fix", std::string()));
+    }
+  }
+}
+
+// split_model_set applies the rules on the ticks it cuts, against the sets the file keeps.
+TEST(SplitRulesTest, SplitModelSetRefusesWhatTheRulesRefuse) {
+  auto m = load_file(fixture("animated.x"));  // sets Clip (at 20 ticks/s) and Empty
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_EQ(m->animation_sets[0]->name(), "Clip");
+  auto refuse = [&](std::vector<SplitRange> ranges, bool keep) {
+    auto r = split_model_set(*m, 0, ranges, keep);
+    return r ? std::string("(split)") : r.error().message;
+  };
+  const std::string overlap = refuse({{"A", 0, 1}, {"B", 0.5, 2}}, false);
+  EXPECT_NE(overlap.find("range 1 'A' and range 2 'B' overlap: 10-20 ticks (0.5-1 s) is in both"),
+            std::string::npos)
+      << overlap;
+  EXPECT_NE(refuse({{"Empty", 0, 1}}, false).find("the file keeps a set of that name"),
+            std::string::npos);
+  EXPECT_NE(refuse({{"Clip", 0, 1}}, true).find("the file keeps a set of that name"),
+            std::string::npos);
+  EXPECT_NE(refuse({{"walk cycle", 0, 1}}, false).find("'walk_cycle' is one"), std::string::npos);
+  EXPECT_NE(refuse({{"A", 1, 1}}, false).find("is empty"), std::string::npos);
+  // Every problem, one per line.
+  const std::string two = refuse({{"1a", 0, 1}, {"B", 0.5, 2}}, false);
+  EXPECT_NE(two.find("'_1a' is one\nrange 1 '1a' and range 2 'B' overlap"), std::string::npos)
+      << two;
+  ASSERT_EQ(m->animation_sets.size(), 2u);  // unchanged
+  // Seconds that round to the same ticks touch, not overlap; the source's own name is free
+  // when it is not kept.
+  EXPECT_EQ(refuse({{"Clip", 0, 1.01}, {"B", 0.99, 2}}, false), "(split)");
 }
 
 }  // namespace
