@@ -74,6 +74,10 @@ void setup_page(CLI::App& app, RenderOptions& o) {
   sub->add_option("-o,--output-dir", o.page, "the page's folder (frames go to DIR/frames/)")
       ->required();
   add_page_outputs(sub, o);
+  sub->add_flag("--split", o.split,
+                "add the range editor (Lab 10.2): mark clip ranges on the frames (i / o), loop "
+                "them, and get the `xanim split` command and the ranges.json `split --ranges` "
+                "takes; for a model's set (--set when it has several), not a scene file");
 }
 
 int run_render(RenderOptions& o) {

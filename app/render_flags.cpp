@@ -313,6 +313,7 @@ scenes::pipeline::CommandRequest command_request(const RenderOptions& o) {
   r.page = o.page;
   r.page_outputs = o.page_outputs;
   r.frames_in_page = o.frames_in_page;
+  r.split = o.split;
   r.assemble_only = o.assemble_only;
   return r;
 }

@@ -41,6 +41,7 @@ struct RenderOptions {
   std::string page;
   std::vector<std::string> page_outputs;  // outputs whose S, R, T the page plots
   bool frames_in_page = false;  // `xanim page`: the default output pattern is DIR/frames/…
+  bool split = false;           // `xanim page --split`: the range editor (CommandRequest::split)
   std::string verb = "render";  // names the command in messages
   // `xanim assemble`: every frame must exist; nothing is rendered (RenderJob's existing_only).
   bool assemble_only = false;

@@ -9,6 +9,8 @@ set(xanim_page_assets
   ${CMAKE_CURRENT_SOURCE_DIR}/assets/index.html
   ${CMAKE_CURRENT_SOURCE_DIR}/assets/page.css
   ${CMAKE_CURRENT_SOURCE_DIR}/assets/page.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/assets/split.css
+  ${CMAKE_CURRENT_SOURCE_DIR}/assets/split.js
 )
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp
@@ -20,6 +22,7 @@ add_custom_command(
 find_package(nlohmann_json 3 REQUIRED)
 add_library(xanim_page
   page_writer.cpp page_writer.h
+  split_editor.cpp split_editor.h
   page_assets.h ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp
 )
 add_library(xanim::page ALIAS xanim_page)

@@ -305,6 +305,8 @@ Expected<std::string> page_data_js(const PageInput& input,
   }
   o << "],\n";
 
+  o << "\"split\": " << (input.split ? split_editor_json(*input.split) : std::string("null"))
+    << ",\n";
   o << "\"info\": ";
   if (input.info != nullptr) {
     auto info = anim::xfile::info_to_json(*input.info, 1);

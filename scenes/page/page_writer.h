@@ -27,6 +27,7 @@
 #include "anim/xfile/info.h"
 #include "base/expected.h"
 #include "scenes/file/timeline.h"
+#include "scenes/page/split_editor.h"
 
 #include <cstddef>
 #include <filesystem>
@@ -64,6 +65,9 @@ struct PageInput {
   // Outputs (animated frame names) whose S, R (as Euler angles and as the quaternion) and T the
   // page plots over time. Each must be an output of the timeline.
   std::vector<std::string> outputs;
+  // The range editor (split_editor.h, `xanim page --split`): the set of track 0 cut into named
+  // sets. Unset: the page has no editor (data.js "split": null).
+  std::optional<SplitEditor> split;
 };
 
 // The header facts and the reset rule of a prepared scene (source = the scene file, model = its

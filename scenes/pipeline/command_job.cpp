@@ -5,6 +5,7 @@
 #include <deque>
 #include <utility>
 
+#include "anim/names.h"
 #include "anim/xfile/info.h"
 #include "anim/xfile/loader.h"
 #include "scenes/file/scene_file.h"
@@ -57,6 +58,67 @@ Expected<std::unique_ptr<file::PreparedScene>> prepare_page_scene(const CommandJ
   return std::make_unique<file::PreparedScene>(std::move(*prepared));
 }
 
+// What the range editor (`--split`) knows of the set the page plays on track 0: refused, with
+// what to do, where `xanim split` could not cut what the page shows.
+Expected<page::SplitEditor> split_editor_for(const CommandJob& command) {
+  const CommandRequest& request = command.request;
+  const file::PreparedScene& prepared = *command.page_scene;
+  const anim::xfile::Model& model = prepared.model;
+  auto refuse = [](const std::string& why) {
+    return unexpected(Error("--split: " + why, ErrorKind::usage));
+  };
+  if (command.scene) {
+    return refuse("the range editor cuts a model's set: give the model (.x), not a scene file");
+  }
+  const std::vector<std::shared_ptr<anim::KeyframedAnimationSet>>& sets = model.animation_sets;
+  if (sets.empty() || !model.controller) return refuse(request.input + " has no animation set");
+  if (sets.size() > 1 && !command.job.set) {
+    return refuse(request.input + " has " + std::to_string(sets.size()) + " animation sets (" +
+                  anim::set_name_list(sets) + "): choose the one to split with --set");
+  }
+  const std::shared_ptr<anim::AnimationSet> playing = model.controller->track_animation_set(0);
+  std::size_t index = sets.size();
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    if (sets[i] == playing) index = i;
+  }
+  if (index == sets.size()) return refuse("track 0 plays no set of " + request.input);
+  const anim::KeyframedAnimationSet& set = *sets[index];
+  const std::string name(set.name());
+  if (index < model.animation_set_sources.size() &&
+      !model.animation_set_sources[index].file.empty()) {
+    return refuse("set '" + name + "' comes from the animation file " +
+                  model.animation_set_sources[index].file +
+                  ", not from the model: make the page of that file's set to split it");
+  }
+  if (name.empty() && sets.size() > 1) {
+    return refuse("split names the set to cut with --set, and this one has no name");
+  }
+  page::SplitEditor editor;
+  editor.model = request.input;
+  editor.set = name;
+  editor.set_flag = sets.size() > 1;
+  editor.ticks_per_second = set.ticks_per_second();
+  editor.ticks_per_second_flag = request.flags.ticks_per_second;
+  for (const fs::path& dir : request.texture_paths) editor.texture_paths.push_back(dir.string());
+  editor.period_ticks = set.period_ticks();
+  std::vector<double> keys;
+  for (std::size_t a = 0; a < set.animation_count(); ++a) {
+    for (const anim::VectorKey& k : set.scale_keys(a)) keys.push_back(k.time_ticks);
+    for (const anim::QuaternionKey& k : set.rotation_keys(a)) keys.push_back(k.time_ticks);
+    for (const anim::VectorKey& k : set.translation_keys(a)) keys.push_back(k.time_ticks);
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  editor.key_ticks = std::move(keys);
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    if (i != index) editor.kept_names.emplace_back(sets[i]->name());
+  }
+  fs::path out(request.input);
+  const std::string stem = out.stem().string();
+  editor.out = out.replace_filename(stem + "_split.x").string();
+  return editor;
+}
+
 // The behaviour page of a finished render, recorded on the page's own set-up (still fresh).
 Expected<page::PageSummary> write_page_of(CommandJob& command, const JobSummary& summary,
                                           const playback::OutputPattern& pattern) {
@@ -102,6 +164,7 @@ Expected<page::PageSummary> write_page_of(CommandJob& command, const JobSummary&
     if (!input.movie || fs::path(movie).extension() == ".mp4") input.movie = movie;
   }
   input.outputs = request.page_outputs;
+  input.split = command.split_editor;
   auto written = page::write_page(input, request.page);
   if (!written) {
     // The page writer names the file or folder it could not write, as the error's place.
@@ -174,6 +237,13 @@ Expected<CommandJob> resolve_command_job(CommandRequest request) {
     auto page_scene = prepare_page_scene(out);
     if (!page_scene) return unexpected(std::move(page_scene).error());
     out.page_scene = std::move(*page_scene);
+    if (r.split) {
+      auto editor = split_editor_for(out);
+      if (!editor) return unexpected(std::move(editor).error());
+      out.split_editor = std::move(*editor);
+    }
+  } else if (r.split) {
+    return unexpected(Error("--split needs a page (-o DIR)", ErrorKind::usage));
   }
   return out;
 }

@@ -49,6 +49,10 @@ struct CommandRequest {
   // `xanim page`: without a pattern from a flag or the scene, the frames go to PAGE/frames/
   // rather than out/.
   bool frames_in_page = false;
+  // `xanim page MODEL.x --split`: the page gets the range editor (scenes/page/split_editor.h)
+  // for the set it plays on track 0. Needs a page and a model (not a scene file) whose played
+  // set is the model's own and can be named to split (--set when the model has several).
+  bool split = false;
   // `xanim assemble`: render nothing; every frame must exist whole and be this job's
   // (OutputOptions::existing_only and existing_must_match).
   bool assemble_only = false;
@@ -66,6 +70,8 @@ struct CommandJob {
   // model's controller, with --set that set alone on track 0), made before anything renders so
   // that --outputs and --set are checked first; the page's states are recorded on it afterwards.
   std::unique_ptr<file::PreparedScene> page_scene;
+  // With `request.split`: what the page's range editor knows of the set (checked with the rest).
+  std::optional<page::SplitEditor> split_editor;
 };
 
 // The job of `request`: a scene file is loaded and meets the flags (SceneRender::create: a flag
@@ -74,7 +80,8 @@ struct CommandJob {
 // (default_output_name), or PAGE/frames/<name>.####.exr for `frames_in_page`. A page implies
 // PNGs and cannot be made with `trace_pixel`. The job's values are validated (a usage error),
 // and with a page its set-up is prepared (the model loaded; an unknown --set is an input error,
-// an --outputs name the model lacks a usage error listing those it has). Errors carry their
+// an --outputs name the model lacks a usage error listing those it has; --split's conditions
+// usage errors saying what to do). Errors carry their
 // kind (base/expected.h) and, from a scene file, its place.
 Expected<CommandJob> resolve_command_job(CommandRequest request);
 

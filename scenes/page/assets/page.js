@@ -197,6 +197,7 @@
 
   const view = { index: 0, playing: false, speed: 1, positionMode: 'periodic_position' };
   const listeners = [];  // called with the index after every seek
+  const plotListeners = [];  // called with (svg, x of a frame time) after every plot redraw
 
   // ---- header ------------------------------------------------------------------------------
 
@@ -644,6 +645,7 @@
       hoverLabel.textContent = '';
     });
     placeCursor(view.index);
+    for (const l of plotListeners) l(svg, (t) => xOf(t, width));
 
     const note = document.getElementById('plot-note');
     const noteText = label((n) => 'Lines are sampled at the frames (' + n(fps) + ' fps). ' +
@@ -1148,6 +1150,14 @@
       seek: (frame) => seekFrame(frame),
       frame: () => frames[view.index].frame,
       index: () => view.index,
+      // For split.js (the range editor) and other add-ons: follow seeks and plot redraws (the
+      // plot listener is called at once if the plot is drawn), and stop playback.
+      onSeek: (fn) => { listeners.push(fn); },
+      onPlot: (fn) => {
+        plotListeners.push(fn);
+        if (plot) fn(plot.svg, (t) => xOf(t, plot.width));
+      },
+      pause: () => { if (view.playing) setPlaying(false); },
     };
     document.body.dataset.ready = '1';
   }

@@ -227,7 +227,7 @@ TEST_F(PageWriterTest, WritesTheFolderWithTheRepositorysAssets) {
   const fs::path page = dir_ / "out" / "page";
   // The embedded assets are the repository's files, byte for byte.
   const fs::path assets = fs::path(XANIM_SOURCE_DIR) / "scenes/page/assets";
-  ASSERT_EQ(page_assets().size(), 3u);
+  ASSERT_EQ(page_assets().size(), 5u);  // index.html, page.css, page.js, split.css, split.js
   for (const PageAsset& a : page_assets()) {
     EXPECT_EQ(std::string(a.bytes), read_bytes(assets / a.name)) << a.name;
   }
