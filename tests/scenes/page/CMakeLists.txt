@@ -27,3 +27,21 @@ if(TARGET xanim_pipeline)
   set_tests_properties(xanim_page_browser_tests PROPERTIES LABELS "scenes;page;browser"
                        TIMEOUT 300)
 endif()
+
+# The range editor (issue 27) end to end: the xanim binary writes the page, Chromium drives it,
+# the binary runs the command it shows, Assimp reads the result (one browser, one ctest test).
+find_package(assimp CONFIG QUIET)
+if(TARGET xanim_pipeline AND TARGET xanim AND TARGET assimp::assimp)
+  add_executable(xanim_split_browser_tests split_editor_browser_test.cpp)
+  target_link_libraries(xanim_split_browser_tests PRIVATE xanim::test_support
+                        xanim::test_support_browser xanim::test_support_xfile assimp::assimp
+                        PkgConfig::OIIO nlohmann_json::nlohmann_json GTest::gtest_main
+                        Threads::Threads xanim_warnings)
+  target_compile_definitions(xanim_split_browser_tests PRIVATE
+                             XANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             XANIM_BINARY="$<TARGET_FILE:xanim>")
+  add_dependencies(xanim_split_browser_tests xanim)
+  add_test(NAME xanim_split_browser_tests COMMAND xanim_split_browser_tests)
+  set_tests_properties(xanim_split_browser_tests PROPERTIES LABELS "scenes;page;browser"
+                       TIMEOUT 120)
+endif()
