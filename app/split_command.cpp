@@ -68,12 +68,12 @@ void setup_split(CLI::App& app, SplitOptions& o) {
       sub->add_option("--range", o.ranges,
                       "a new set NAME=START:END, in seconds of the source set (repeatable; or "
                       "--ranges)")
-      ->check(CLI::Validator(
-          [](std::string& v) -> std::string {
-            std::string why;
-            return parse_range(v, &why) ? std::string() : why;
-          },
-          "NAME=START:END"));
+          ->check(CLI::Validator(
+              [](std::string& v) -> std::string {
+                std::string why;
+                return parse_range(v, &why) ? std::string() : why;
+              },
+              "NAME=START:END"));
   sub->add_option("--ranges", o.ranges_file,
                   "the ranges as the behaviour page's range editor downloads them (ranges.json, "
                   "schema xanim-split/1); its set is the one split unless --set says otherwise")
@@ -142,11 +142,11 @@ int run_split(const SplitOptions& o) {
     }
     if (index == m.animation_sets.size()) {
       return report_error(
-          "split", Error("the ranges were marked on set '" + ranges_file->set + "', which " +
-                             o.file + " does not have (it has " + set_list(m) + ")",
-                         FileLocation{ranges_file->file,
-                                      static_cast<long>(ranges_file->set_pos.line),
-                                      static_cast<long>(ranges_file->set_pos.column)}));
+          "split",
+          Error("the ranges were marked on set '" + ranges_file->set + "', which " + o.file +
+                    " does not have (it has " + set_list(m) + ")",
+                FileLocation{ranges_file->file, static_cast<long>(ranges_file->set_pos.line),
+                             static_cast<long>(ranges_file->set_pos.column)}));
     }
   } else if (m.animation_sets.size() > 1) {
     return report_error("split",

@@ -143,8 +143,8 @@ std::vector<SplitProblem> check_split_ranges(std::span<const SplitTicks> ranges,
                                              const SplitRules& rules) {
   std::vector<SplitProblem> out;
   const double tps = rules.ticks_per_second;
-  auto add = [&](SplitProblemKind kind, std::size_t range, std::size_t other,
-                 std::string message, std::string fix = {}) {
+  auto add = [&](SplitProblemKind kind, std::size_t range, std::size_t other, std::string message,
+                 std::string fix = {}) {
     out.push_back({kind, range, other, std::move(message), std::move(fix)});
   };
   if (ranges.empty()) add(SplitProblemKind::no_ranges, 0, 0, "no ranges");
@@ -174,15 +174,14 @@ std::vector<SplitProblem> check_split_ranges(std::span<const SplitTicks> ranges,
             label + ": range " + std::to_string(earlier + 1) + " has that name too");
       } else if (std::find(rules.kept_names.begin(), rules.kept_names.end(), r.name) !=
                  rules.kept_names.end()) {
-        add(SplitProblemKind::name_taken, i, 0,
-            label + ": the file keeps a set of that name");
+        add(SplitProblemKind::name_taken, i, 0, label + ": the file keeps a set of that name");
       }
     }
     if (r.end_ticks < r.start_ticks) {
       add(SplitProblemKind::reversed, i, 0,
           label + " ends at " + when(r.end_ticks, tps) + ", before it starts at " +
               when(r.start_ticks, tps));
-    } else if (r.end_ticks == r.start_ticks) {
+    } else if (r.end_ticks == r.start_ticks && !rules.allow_empty) {
       add(SplitProblemKind::empty, i, 0,
           label + " is empty: it starts and ends at " + when(r.start_ticks, tps));
     }
@@ -301,6 +300,7 @@ Expected<std::size_t> split_model_set(Model& model, std::size_t set_index,
   SplitRules rules;
   rules.ticks_per_second = source.ticks_per_second();
   rules.period_ticks = source.period_ticks();
+  rules.allow_empty = true;
   for (std::size_t i = 0; i < model.animation_sets.size(); ++i) {
     if ((i != set_index || keep_source) && model.animation_sets[i]) {
       rules.kept_names.emplace_back(model.animation_sets[i]->name());
@@ -312,7 +312,8 @@ Expected<std::size_t> split_model_set(Model& model, std::size_t set_index,
                      std::round(r.end_s * rules.ticks_per_second)});
   }
   if (const auto problems = check_split_ranges(ticks, rules); !problems.empty()) {
-    std::string message = model.source_name + ": split of set '" + std::string(source.name()) + "': ";
+    std::string message =
+        model.source_name + ": split of set '" + std::string(source.name()) + "': ";
     for (std::size_t p = 0; p < problems.size(); ++p) {
       message += (p ? "\n" : "") + problems[p].message;
     }

@@ -73,6 +73,10 @@ struct SplitRules {
   // Names of the sets the written file keeps besides the new ones (the model's other sets, and
   // the source itself with --keep-source): a new set may not take one.
   std::vector<std::string> kept_names;
+  // An empty range (start == end) is a one-pose set of period 0: `xanim split --range P=T:T`
+  // asks for one (split_model_set allows it); the page and ranges.json refuse it (a mark made the
+  // wrong way round).
+  bool allow_empty = false;
 };
 
 enum class SplitProblemKind {
@@ -82,7 +86,7 @@ enum class SplitProblemKind {
   name_clash,   // an earlier range has the same name (exactly: D3DX looks sets up by strcmp)
   name_taken,   // a set the file keeps has the name
   reversed,     // end < start
-  empty,        // end == start: a set of period 0
+  empty,        // end == start: a set of period 0 (unless SplitRules::allow_empty)
   before_zero,  // start < 0
   past_period,  // end > the source's period
   overlap,      // start < other.end && other.start < end (touching ranges are fine)
@@ -112,8 +116,8 @@ std::vector<SplitProblem> check_split_ranges(std::span<const SplitTicks> ranges,
 // sets replace it at its place (or follow it when keep_source), their AnimationSetSource copies
 // the source's, and the controller is rebuilt (rebuild_controller). Returns the number of sets
 // added. The ranges, rounded to whole ticks, must pass check_split_ranges (the kept names: the
-// model's other sets, and the source with keep_source); else the error lists every problem, one
-// per line. The model is unchanged on error.
+// model's other sets, and the source with keep_source; empty ranges, one-pose sets, allowed);
+// else the error lists every problem, one per line. The model is unchanged on error.
 Expected<std::size_t> split_model_set(Model& model, std::size_t set_index,
                                       std::span<const SplitRange> ranges, bool keep_source = false);
 

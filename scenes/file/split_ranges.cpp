@@ -25,8 +25,8 @@ class Reader {
   Error error(SourcePos pos, std::string_view field, std::string_view what) const {
     std::string message = field.empty() ? std::string() : std::string(field) + ": ";
     message += what;
-    return Error(std::move(message), FileLocation{file_, static_cast<long>(pos.line),
-                                                  static_cast<long>(pos.column)});
+    return Error(std::move(message),
+                 FileLocation{file_, static_cast<long>(pos.line), static_cast<long>(pos.column)});
   }
 
   Expected<void> only_fields(const JsonValue& obj, std::string_view field,
@@ -62,8 +62,8 @@ class Reader {
   Expected<double> whole(const JsonValue& v, std::string_view field) const {
     const double x = v.number();
     if (x != std::floor(x) || std::fabs(x) > kMaxTicks) {
-      return unexpected(error(v.pos(), field,
-                              "expected a whole number of ticks, found " + json_number(x)));
+      return unexpected(
+          error(v.pos(), field, "expected a whole number of ticks, found " + json_number(x)));
     }
     return x;
   }
@@ -80,7 +80,8 @@ class Reader {
 Error problems_error(const std::vector<Error>& errors) {
   Error first = errors.front();
   // Appended piecewise: g++ 12 warns falsely (-Wrestrict) on "\n" + std::string.
-  for (std::size_t i = 1; i < errors.size(); ++i) first.message.append("\n").append(to_string(errors[i]));
+  for (std::size_t i = 1; i < errors.size(); ++i)
+    first.message.append("\n").append(to_string(errors[i]));
   return first;
 }
 
@@ -93,20 +94,21 @@ Expected<SplitRangesFile> parse_split_ranges(std::string_view text, std::string_
   SplitRangesFile out;
   out.file = std::string(name);
   if (!root->is(Kind::object)) {
-    return unexpected(r.error(root->pos(), "", "expected an object (" + std::string(kSchema) +
-                                                   ", see SPLIT-JSON.md)"));
+    return unexpected(r.error(
+        root->pos(), "", "expected an object (" + std::string(kSchema) + ", see SPLIT-JSON.md)"));
   }
-  if (auto known = r.only_fields(*root, "", {"schema", "model", "set", "ticks_per_second",
-                                              "period_ticks", "fps", "ranges"});
+  if (auto known = r.only_fields(
+          *root, "",
+          {"schema", "model", "set", "ticks_per_second", "period_ticks", "fps", "ranges"});
       !known) {
     return unexpected(std::move(known).error());
   }
   auto schema = r.member(*root, "", "schema", Kind::string, true);
   if (!schema) return unexpected(std::move(schema).error());
   if ((*schema)->string() != kSchema) {
-    return unexpected(r.error((*schema)->pos(), "schema",
-                              "expected \"" + std::string(kSchema) + "\", found \"" +
-                                  (*schema)->string() + "\""));
+    return unexpected(r.error(
+        (*schema)->pos(), "schema",
+        "expected \"" + std::string(kSchema) + "\", found \"" + (*schema)->string() + "\""));
   }
   if (auto model = r.member(*root, "", "model", Kind::string, false); !model) {
     return unexpected(std::move(model).error());
@@ -145,12 +147,13 @@ Expected<SplitRangesFile> parse_split_ranges(std::string_view text, std::string_
     const std::string field = "ranges[" + std::to_string(i) + "]";
     const JsonValue& v = list[i];
     if (!v.is(Kind::object)) {
-      return unexpected(r.error(v.pos(), field,
-                                "expected an object, found " +
-                                    std::string(JsonValue::kind_name(v.kind()))));
+      return unexpected(
+          r.error(v.pos(), field,
+                  "expected an object, found " + std::string(JsonValue::kind_name(v.kind()))));
     }
-    if (auto known = r.only_fields(v, field, {"name", "start_ticks", "end_ticks", "start_s",
-                                              "end_s", "first_frame", "last_frame"});
+    if (auto known = r.only_fields(
+            v, field,
+            {"name", "start_ticks", "end_ticks", "start_s", "end_s", "first_frame", "last_frame"});
         !known) {
       return unexpected(std::move(known).error());
     }
@@ -172,11 +175,11 @@ Expected<SplitRangesFile> parse_split_ranges(std::string_view text, std::string_
       const double s = (*seconds)->number();
       const double want = *whole / out.ticks_per_second;
       if (!(std::fabs(s - want) <= 1e-9 * std::max(1.0, std::fabs(want)))) {
-        return unexpected(r.error(
-            (*seconds)->pos(), Reader::join(field, seconds_key),
-            json_number(s) + " s is not " + std::string(ticks_key) + " " + json_number(*whole) +
-                " at " + json_number(out.ticks_per_second) + " ticks per second (" +
-                format_g(want) + " s): the two must give the same time"));
+        return unexpected(r.error((*seconds)->pos(), Reader::join(field, seconds_key),
+                                  json_number(s) + " s is not " + std::string(ticks_key) + " " +
+                                      json_number(*whole) + " at " +
+                                      json_number(out.ticks_per_second) + " ticks per second (" +
+                                      format_g(want) + " s): the two must give the same time"));
       }
       (start ? e.ticks.start_ticks : e.ticks.end_ticks) = *whole;
       (start ? e.start_pos : e.end_pos) = (*ticks)->pos();
@@ -185,9 +188,9 @@ Expected<SplitRangesFile> parse_split_ranges(std::string_view text, std::string_
       auto frame = r.member(v, field, frame_key, Kind::number, false);
       if (!frame) return unexpected(std::move(frame).error());
       if (*frame != nullptr && (*frame)->number() != std::floor((*frame)->number())) {
-        return unexpected(r.error((*frame)->pos(), Reader::join(field, frame_key),
-                                  "expected a whole frame number, found " +
-                                      json_number((*frame)->number())));
+        return unexpected(
+            r.error((*frame)->pos(), Reader::join(field, frame_key),
+                    "expected a whole frame number, found " + json_number((*frame)->number())));
       }
     }
     out.ranges.push_back(std::move(e));
@@ -199,13 +202,14 @@ Expected<SplitRangesFile> read_split_ranges(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return unexpected(Error("cannot open the ranges file", FileLocation{file.string()}));
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) return unexpected(Error("cannot read the ranges file", FileLocation{file.string()}));
+  if (in.bad())
+    return unexpected(Error("cannot read the ranges file", FileLocation{file.string()}));
   return parse_split_ranges(text, file.string());
 }
 
 Expected<std::vector<anim::xfile::SplitRange>> ranges_for_set(
-    const SplitRangesFile& file, const anim::KeyframedAnimationSet& set,
-    std::string_view set_label, const std::vector<std::string>& kept_names) {
+    const SplitRangesFile& file, const anim::KeyframedAnimationSet& set, std::string_view set_label,
+    const std::vector<std::string>& kept_names) {
   const Reader r(file.file);
   const std::string label(set_label);
   if (file.set != set.name()) {
@@ -216,16 +220,14 @@ Expected<std::vector<anim::xfile::SplitRange>> ranges_for_set(
     return unexpected(r.error(
         file.ticks_per_second_pos, "ticks_per_second",
         "the ranges were marked at " + json_number(file.ticks_per_second) +
-            " ticks per second, but " + label + " plays at " +
-            json_number(set.ticks_per_second()) +
+            " ticks per second, but " + label + " plays at " + json_number(set.ticks_per_second()) +
             " (give split the page's --ticks-per-second, or none if the page had none)"));
   }
   if (file.period_ticks && *file.period_ticks != set.period_ticks()) {
-    return unexpected(r.error(file.period_ticks_pos, "period_ticks",
-                              "the ranges were marked on a set of " +
-                                  json_number(*file.period_ticks) + " ticks, but " + label +
-                                  " lasts " + json_number(set.period_ticks()) +
-                                  " ticks: another take"));
+    return unexpected(r.error(
+        file.period_ticks_pos, "period_ticks",
+        "the ranges were marked on a set of " + json_number(*file.period_ticks) + " ticks, but " +
+            label + " lasts " + json_number(set.period_ticks()) + " ticks: another take"));
   }
   std::vector<anim::xfile::SplitTicks> ticks;
   for (const SplitRangeEntry& e : file.ranges) ticks.push_back(e.ticks);

@@ -55,7 +55,7 @@ Expected<SplitRangesFile> read_split_ranges(const std::filesystem::path& file);
 // split takes them: seconds = ticks / ticks per second, which split rounds back to exactly the
 // ticks.
 Expected<std::vector<anim::xfile::SplitRange>> ranges_for_set(
-    const SplitRangesFile& file, const anim::KeyframedAnimationSet& set,
-    std::string_view set_label, const std::vector<std::string>& kept_names);
+    const SplitRangesFile& file, const anim::KeyframedAnimationSet& set, std::string_view set_label,
+    const std::vector<std::string>& kept_names);
 
 }  // namespace xanim::scenes::file

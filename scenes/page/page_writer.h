@@ -13,7 +13,7 @@
 // described in scenes/page/README.md, with the test-only query string (`?frame=N`).
 //
 //   DIR/index.html   the page (refers to the files below by relative paths)
-//   DIR/page.css     DIR/page.js
+//   DIR/page.css     DIR/page.js     DIR/split.css    DIR/split.js
 //   DIR/data.js      `window.xanimPage = {…}`: the timeline JSON verbatim, the info report, …
 //   DIR/frames/NNNN.png   copies of the given images (NNNN: the frame number, ≥ 4 digits),
 //                         unless an image already lies inside DIR (then it is referred to)

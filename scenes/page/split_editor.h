@@ -14,8 +14,8 @@
 namespace xanim::scenes::page {
 
 struct SplitEditor {
-  std::string model;  // the model as the command's MODEL (the page's command line, as typed)
-  std::string set;    // the set played on track 0, the one split cuts ("" for an unnamed set)
+  std::string model;      // the model as the command's MODEL (the page's command line, as typed)
+  std::string set;        // the set played on track 0, the one split cuts ("" for an unnamed set)
   bool set_flag = false;  // the model has several sets: the command names this one with --set
   double ticks_per_second = 0;  // the set's, as played (> 0)
   // The page's --ticks-per-second, which the command repeats (split loads the file likewise).

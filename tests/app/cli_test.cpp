@@ -195,7 +195,8 @@ TEST(CliSplit, RangesFileSplitsLikeTheRangeFlags) {
   r = xanim({"split", dir / "a.x", "--range", "Go=0:1.3333333333333333", "--range",
              "Back=1.3333333333333333:2", "-o", dir / "r.x"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(xanim::test_support::read_bytes(dir / "f.x"), xanim::test_support::read_bytes(dir / "r.x"));
+  EXPECT_EQ(xanim::test_support::read_bytes(dir / "f.x"),
+            xanim::test_support::read_bytes(dir / "r.x"));
   r = xanim({"info", dir / "f.x", "--json"});
   const nlohmann::json j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["animation_sets"].size(), 2u);
@@ -209,34 +210,39 @@ TEST(CliSplit, RangesFileErrorsNameTheFileLineAndColumn) {
   const fs::path file = dir / "ranges.json";
   auto run = [&](const std::string& text, std::vector<std::string> extra = {}) {
     xanim::test::write_text(file, text);
-    std::vector<std::string> args{"split", dir / "a.x", "--ranges", file.string(),
-                                  "-o", dir / "o.x"};
+    std::vector<std::string> args{"split",       dir / "a.x", "--ranges",
+                                  file.string(), "-o",        dir / "o.x"};
     args.insert(args.end(), extra.begin(), extra.end());
     return xanim(args);
   };
   const std::string go =
       "    {\"name\": \"Go\", \"start_ticks\": 0, \"end_ticks\": 30, \"start_s\": 0, \"end_s\": 1}";
   // The rules (check_split_ranges) at the value they are about: line 7 is the first range.
-  CliRun r = run(ranges_json("Slide", 30, go + ",\n" +
-                                              "    {\"name\": \"2nd\", \"start_ticks\": 20, "
-                                              "\"end_ticks\": 60, \"start_s\": 0.6666666666666666, "
-                                              "\"end_s\": 2}"));
+  CliRun r = run(ranges_json("Slide", 30,
+                             go + ",\n" +
+                                 "    {\"name\": \"2nd\", \"start_ticks\": 20, "
+                                 "\"end_ticks\": 60, \"start_s\": 0.6666666666666666, "
+                                 "\"end_s\": 2}"));
   EXPECT_EQ(r.code, 3);
   EXPECT_TRUE(contains(r.err, "ranges.json:8:14: range 2 '2nd': not an .X name")) << r.err;
   EXPECT_TRUE(contains(r.err, "ranges.json:8:36: range 1 'Go' and range 2 '2nd' overlap")) << r.err;
   EXPECT_FALSE(fs::exists(dir / "o.x"));
   // Seconds that are not the ticks.
-  r = run(ranges_json("Slide", 30,
-                      "    {\"name\": \"Go\", \"start_ticks\": 0, \"end_ticks\": 30, \"start_s\": 0, "
-                      "\"end_s\": 1.1}"));
+  r = run(
+      ranges_json("Slide", 30,
+                  "    {\"name\": \"Go\", \"start_ticks\": 0, \"end_ticks\": 30, \"start_s\": 0, "
+                  "\"end_s\": 1.1}"));
   EXPECT_EQ(r.code, 3);
-  EXPECT_TRUE(contains(r.err, "ranges.json:7:78: ranges[0].end_s: 1.1 s is not end_ticks 30")) << r.err;
+  EXPECT_TRUE(contains(r.err, "ranges.json:7:78: ranges[0].end_s: 1.1 s is not end_ticks 30"))
+      << r.err;
   // Another set, another rate, another take, another schema, a typo, not JSON.
   r = run(ranges_json("Walk", 30, go));
   EXPECT_EQ(r.code, 3);
-  EXPECT_TRUE(contains(r.err, "ranges.json:3:10: set: the ranges were marked on set 'Walk'")) << r.err;
+  EXPECT_TRUE(contains(r.err, "ranges.json:3:10: set: the ranges were marked on set 'Walk'"))
+      << r.err;
   const std::string go60 =
-      "    {\"name\": \"Go\", \"start_ticks\": 0, \"end_ticks\": 30, \"start_s\": 0, \"end_s\": 0.5}";
+      "    {\"name\": \"Go\", \"start_ticks\": 0, \"end_ticks\": 30, \"start_s\": 0, \"end_s\": "
+      "0.5}";
   r = run(ranges_json("Slide", 60, go60));
   EXPECT_EQ(r.code, 3);
   EXPECT_TRUE(contains(r.err, "ranges.json:4:23: ticks_per_second: the ranges were marked at 60"))
@@ -247,7 +253,8 @@ TEST(CliSplit, RangesFileErrorsNameTheFileLineAndColumn) {
   std::string text = ranges_json("Slide", 30, go);
   r = run(text.replace(text.find("\"period_ticks\": 60"), 18, "\"period_ticks\": 90"));
   EXPECT_EQ(r.code, 3);
-  EXPECT_TRUE(contains(r.err, "ranges.json:5:19: period_ticks: the ranges were marked on a set of 90"))
+  EXPECT_TRUE(
+      contains(r.err, "ranges.json:5:19: period_ticks: the ranges were marked on a set of 90"))
       << r.err;
   text = ranges_json("Slide", 30, go);
   r = run(text.replace(text.find("xanim-split/1"), 13, "xanim-split/2"));
@@ -276,8 +283,8 @@ TEST(CliSplit, RangesFileErrorsNameTheFileLineAndColumn) {
 TEST(CliSplit, RangeFlagsPassTheSameRules) {
   TempDir dir;
   xanim::test::write(dir / "a.x", animated());
-  CliRun r = xanim({"split", dir / "a.x", "--range", "Go=0:1.5", "--range", "Back=1:2", "-o",
-                    dir / "o.x"});
+  CliRun r = xanim(
+      {"split", dir / "a.x", "--range", "Go=0:1.5", "--range", "Back=1:2", "-o", dir / "o.x"});
   EXPECT_EQ(r.code, 3);
   EXPECT_TRUE(contains(r.err, "range 1 'Go' and range 2 'Back' overlap: 30-45 ticks (1-1.5 s)"))
       << r.err;
@@ -709,7 +716,8 @@ TEST(CliFarm, MoreChunksThanMaxArraySizeAreAUsageError) {
 // generated model: every frame of the shot arrives, equal to a single render's, and the MP4.
 TEST(CliFarmRecipes, ReadmeGnuParallelRecipeRuns) {
   if (std::system("command -v parallel > /dev/null 2>&1") != 0) GTEST_SKIP() << "no GNU parallel";
-  const std::string readme = xanim::test_support::read_bytes(std::string(XANIM_SOURCE_DIR) + "/README.md");
+  const std::string readme =
+      xanim::test_support::read_bytes(std::string(XANIM_SOURCE_DIR) + "/README.md");
   const std::string begin = "<!-- recipe: gnu-parallel -->\n```sh\n";
   const std::size_t at = readme.find(begin);
   ASSERT_NE(at, std::string::npos) << "the README lost its GNU parallel recipe";
@@ -768,7 +776,8 @@ TEST(CliFarmRecipes, ReadmeGnuParallelRecipeRuns) {
 // first line writes the references, the second passes; after the model changes, the second
 // fails with exit 1, a JUnit file xmllint accepts and a report headless Chromium renders.
 TEST(CliCheck, ReadmeRecipeWritesReferencesThenCatchesARegression) {
-  const std::string readme = xanim::test_support::read_bytes(std::string(XANIM_SOURCE_DIR) + "/README.md");
+  const std::string readme =
+      xanim::test_support::read_bytes(std::string(XANIM_SOURCE_DIR) + "/README.md");
   const std::string begin = "<!-- recipe: ci-check -->\n```sh\n";
   const std::size_t at = readme.find(begin);
   ASSERT_NE(at, std::string::npos) << "the README lost its CI recipe";
@@ -855,7 +864,8 @@ TEST(CliCheck, AModelWithItsClipChecksAgainstTheMergedFile) {
   r = xanim(args);
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_TRUE(contains(r.out, "check: 6 frames, 0 failing")) << r.out;
-  EXPECT_TRUE(contains(xanim::test_support::read_bytes(dir / "j.xml"), "tests=\"6\" failures=\"0\""));
+  EXPECT_TRUE(
+      contains(xanim::test_support::read_bytes(dir / "j.xml"), "tests=\"6\" failures=\"0\""));
 }
 
 // Every way the references can be unusable is reported per frame (exit 3), a state difference
@@ -937,7 +947,8 @@ TEST(CliCheck, BadReferencesAreReportedAndNeverOverwritten) {
   fs::rename(dir / "check.json.kept", dir / "refs/check.json");
 
   // The controller state: a weight edited in the reference timeline.
-  nlohmann::json t = nlohmann::json::parse(xanim::test_support::read_bytes(dir / "refs/timeline.json"));
+  nlohmann::json t =
+      nlohmann::json::parse(xanim::test_support::read_bytes(dir / "refs/timeline.json"));
   t["frames"][0]["tracks"][0]["weight"] = 0.5;
   write_text(dir / "refs/timeline.json", t.dump(2));
   r = check({"--frames", "0"});
@@ -1396,7 +1407,8 @@ TEST(CliRender, AnimAddsTheClipsSetsBeforeSetChoosesOne) {
              "0-1", "--size", "32x18", "--spp", "1", "--quiet", "--out", dir / "f.####.exr"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "f.0001.exr"));
-  const nlohmann::json tl = nlohmann::json::parse(xanim::test_support::read_bytes(dir / "timeline.json"));
+  const nlohmann::json tl =
+      nlohmann::json::parse(xanim::test_support::read_bytes(dir / "timeline.json"));
   EXPECT_EQ(tl["frames"][0]["tracks"][0]["set"], "Wave") << tl.dump();
   r = xanim({"render", clip("clips.x"), "--anim", dir / "gone.x", "--frames", "0", "--size",
              "32x18", "--spp", "1", "--quiet", "--out", dir / "g.####.exr"});
@@ -1807,7 +1819,8 @@ TEST(CliRender, InterruptStopsBetweenFramesWithItsExitCode) {
   }
   ::kill(pid, SIGTERM);
   EXPECT_EQ(wait(pid), 5);
-  EXPECT_TRUE(contains(xanim::test_support::read_bytes(dir / "log.err"), "interrupted before frame"));
+  EXPECT_TRUE(
+      contains(xanim::test_support::read_bytes(dir / "log.err"), "interrupted before frame"));
   for (const auto& e : fs::directory_iterator(dir / "o")) {
     EXPECT_NE(e.path().filename().string()[0], '.') << "temporary left after a clean stop";
   }
@@ -1899,7 +1912,8 @@ TEST(CliRender, ScenesRenderWithTheirTimeline) {
   const auto meta = nlohmann::json::parse(img->attributes.at("xanim:timeline"));
   EXPECT_EQ(meta["frame"], 2);
   EXPECT_EQ(meta["callbacks"][0]["label"], "half");
-  const auto timeline = nlohmann::json::parse(xanim::test_support::read_bytes(dir / "o/timeline.json"));
+  const auto timeline =
+      nlohmann::json::parse(xanim::test_support::read_bytes(dir / "o/timeline.json"));
   ASSERT_EQ(timeline["frames"].size(), 2u);
   EXPECT_EQ(timeline["frames"][1]["frame"], 2);
   // A bad scene is an input error naming the place.
@@ -2127,6 +2141,57 @@ TEST(CliPage, SetOnABareModelDocumentsThatSetAlone) {
 
 // The same on a real export with three sets (the corpus' Testwuson.X) and an unnamed set
 // (tiny.x): the page plays the chosen set, its states are the frames' metadata.
+// Issue 27: `page --split` adds the range editor for the set track 0 plays, refused (exit 2,
+// before any frame renders) where split could not cut what the page shows.
+TEST(CliPage, SplitEditorForTheSetTheModelPlays) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", three_sets());  // Slide, Back, (unnamed)
+  const std::vector<std::string> small = {"--size",   "16x9", "--spp",   "1",
+                                          "--frames", "0-1",  "--quiet", "--split"};
+  auto page = [&](std::vector<std::string> args) {
+    args.insert(args.end(), small.begin(), small.end());
+    return xanim(args);
+  };
+  CliRun r = page({"page", dir / "a.x", "-o", dir / "p1"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "--split: ")) << r.err;
+  EXPECT_TRUE(contains(r.err,
+                       "has 3 animation sets (\"Slide\", \"Back\", (unnamed)): choose "
+                       "the one to split with --set"))
+      << r.err;
+  r = page({"page", dir / "a.x", "-o", dir / "p2", "--set", "(unnamed)"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "this one has no name")) << r.err;
+  write_text(dir / "s.json", R"({"model": "a.x", "timeline": {"fps": 4, "frames": "0-3"}})");
+  r = page({"page", dir / "s.json", "-o", dir / "p3"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "not a scene file")) << r.err;
+  for (const char* p : {"p1", "p2", "p3"}) EXPECT_FALSE(fs::exists(dir / p)) << p;
+  // --set Back of three: the command names it, the other two stay in the file.
+  r = page({"page", dir / "a.x", "-o", dir / "p4", "--set", "Back", "--ticks-per-second", "60"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string data = xanim::test_support::read_bytes(dir / "p4/data.js");
+  const std::size_t at = data.find("\"split\": ");
+  ASSERT_NE(at, std::string::npos);
+  std::istringstream in(data.substr(at + 9));
+  nlohmann::json split;
+  in >> split;
+  EXPECT_EQ(split["set"], "Back");
+  EXPECT_EQ(split["set_flag"], true);
+  EXPECT_EQ(split["ticks_per_second"], 60);
+  EXPECT_EQ(split["ticks_per_second_flag"], 60);
+  EXPECT_EQ(split["period_ticks"], 30);
+  EXPECT_EQ(split["key_ticks"], nlohmann::json({0, 30}));
+  EXPECT_EQ(split["kept_names"], nlohmann::json({"Slide", ""}));
+  EXPECT_EQ(split["out"], dir / "a_split.x");
+  // Without --split the page has no editor.
+  r = xanim({"page", dir / "a.x", "-o", dir / "p5", "--set", "Back", "--size", "16x9", "--spp", "1",
+             "--frames", "0-1", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(xanim::test_support::read_bytes(dir / "p5/data.js").find("\"split\": null"),
+            std::string::npos);
+}
+
 TEST(CliPage, SetOnCorpusModels) {
   const auto wuson = xanim::test::corpus_file("assimp/Testwuson.X");
   const auto tiny = xanim::test::corpus_file("dxsdk/tiny.x");

@@ -47,7 +47,7 @@
     String(Number(t.toPrecision(9))));
 
   // ranges: [{name, start_ticks, end_ticks}]; rules: {ticks_per_second, period_ticks,
-  // kept_names}. Returns [{kind, range, other, message, fix}] in check_split_ranges' order.
+  // kept_names, allow_empty (optional, false)}. Returns [{kind, range, other, message, fix}] in check_split_ranges' order.
   function check(ranges, rules) {
     const out = [];
     const tps = rules.ticks_per_second;
@@ -77,7 +77,7 @@
       if (r.end_ticks < r.start_ticks) {
         add('reversed', i, 0, label(i) + ' ends at ' + when(r.end_ticks) +
           ', before it starts at ' + when(r.start_ticks));
-      } else if (r.end_ticks === r.start_ticks) {
+      } else if (r.end_ticks === r.start_ticks && !rules.allow_empty) {
         add('empty', i, 0, label(i) + ' is empty: it starts and ends at ' + when(r.start_ticks));
       }
       if (r.start_ticks < 0) {
@@ -215,7 +215,9 @@
           "' (an .X name is letters, digits, _ and -, not starting with a digit or -)");
       }
     });
-    const complete = state.ranges.every((r) => r.start !== null && r.end !== null);
+    // No ranges yet: the table says what to do; the rule's "no ranges" would only repeat it.
+    const complete = state.ranges.length > 0 &&
+      state.ranges.every((r) => r.start !== null && r.end !== null);
     if (complete) {
       const shared = check(state.ranges.map((r) => ({ name: outName(r), start_ticks: r.start,
         end_ticks: r.end })), rules());
@@ -618,7 +620,6 @@
       h('p', null, els.download),
       h('details', null, h('summary', { text: 'ranges.json (xanim-split/1)' }), els.json));
     page.onPlot((svg, x) => { plotSvg = svg; plotX = x; drawBands(); });
-    page.onSeek(() => {});
     document.addEventListener('keydown', onKey, true);
     document.getElementById('play').addEventListener('click', () => stopLoop(), true);
     render();

@@ -165,7 +165,6 @@ TEST(SplitTest, CorpusSetsSplitIntoPieces) {
   }
 }
 
-
 // --- the rules of a set of ranges (issue 27) -----------------------------------------------------
 
 TEST(SplitRulesTest, XNamesAreWinesIdentifiers) {
@@ -176,9 +175,9 @@ TEST(SplitRulesTest, XNamesAreWinesIdentifiers) {
   EXPECT_EQ(x_name_fix(""), "");
   EXPECT_EQ(x_name_fix("walk cycle"), "walk_cycle");
   EXPECT_EQ(x_name_fix("1st"), "_1st");
-  EXPECT_EQ(x_name_fix("caf\xc3\xa9!"), "caf__");     // one '_' per character, not per byte
+  EXPECT_EQ(x_name_fix("caf\xc3\xa9!"), "caf__");   // one '_' per character, not per byte
   EXPECT_EQ(x_name_fix("\xe2\x82\xac\xff"), "__");  // a 3-byte sequence, then an invalid byte
-  EXPECT_EQ(x_name_fix("\xc3"), "_");                // a sequence cut short is one bad byte
+  EXPECT_EQ(x_name_fix("\xc3"), "_");               // a sequence cut short is one bad byte
   for (const char* any : {"walk cycle", "1st", "-", "\xff\xfe", "ok"}) {
     EXPECT_TRUE(is_x_name(x_name_fix(any))) << any;
   }
@@ -197,6 +196,7 @@ TEST(SplitRulesTest, SharedCasesGiveExactlyTheirProblems) {
     rules.ticks_per_second = c["rules"]["ticks_per_second"];
     rules.period_ticks = c["rules"]["period_ticks"];
     rules.kept_names = c["rules"]["kept_names"].get<std::vector<std::string>>();
+    rules.allow_empty = c["rules"].value("allow_empty", false);
     std::vector<SplitTicks> ranges;
     for (const nlohmann::json& r : c["ranges"]) {
       ranges.push_back({r["name"], r["start_ticks"], r["end_ticks"]});
@@ -232,7 +232,10 @@ TEST(SplitRulesTest, SplitModelSetRefusesWhatTheRulesRefuse) {
   EXPECT_NE(refuse({{"Clip", 0, 1}}, true).find("the file keeps a set of that name"),
             std::string::npos);
   EXPECT_NE(refuse({{"walk cycle", 0, 1}}, false).find("'walk_cycle' is one"), std::string::npos);
-  EXPECT_NE(refuse({{"A", 1, 1}}, false).find("is empty"), std::string::npos);
+  // An empty range is a one-pose set there (`--range P=T:T`); the page and ranges.json refuse it.
+  EXPECT_EQ(refuse({{"Pose", 1, 1}}, false), "(split)");
+  m = load_file(fixture("animated.x"));
+  ASSERT_TRUE(m);
   // Every problem, one per line.
   const std::string two = refuse({{"1a", 0, 1}, {"B", 0.5, 2}}, false);
   EXPECT_NE(two.find("'_1a' is one\nrange 1 '1a' and range 2 'B' overlap"), std::string::npos)

@@ -1045,7 +1045,7 @@ TEST_F(PageBrowserTest, HostileNamesAreShownAsTextNeverAsMarkup) {
   ASSERT_TRUE(facts) << to_string(facts.error());
   const json& f = *facts;
   EXPECT_TRUE(f["pwned"].is_null()) << "a script from a name ran: " << f["pwned"];
-  EXPECT_EQ(f["scripts"], json({"data.js", "page.js"}));
+  EXPECT_EQ(f["scripts"], json({"data.js", "page.js", "split.js"}));  // split.js: issue 27
   const Names& n = kHostile;
   EXPECT_EQ(f["h1"], n.folder);
   EXPECT_EQ(f["title"], n.folder + " \u00b7 xanim behaviour page");

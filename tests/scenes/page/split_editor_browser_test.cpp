@@ -48,9 +48,9 @@ using test_support::CliRun;
 const fs::path kSource = XANIM_SOURCE_DIR;
 // Fixed camera and no ground: the automatic camera and the ground follow the bound over the
 // played frames, which differ between the take and its pieces.
-const std::vector<std::string> kLook = {"--size",         "48x27", "--spp",     "1",
-                                        "--camera-from",  "0,1.5,-6", "--camera-to", "0,0,0",
-                                        "--ground",       "none",  "-q"};
+const std::vector<std::string> kLook = {"--size",        "48x27",    "--spp",       "1",
+                                        "--camera-from", "0,1.5,-6", "--camera-to", "0,0,0",
+                                        "--ground",      "none",     "-q"};
 
 CliRun xanim(std::vector<std::string> args, bool look = false) {
   if (look) args.insert(args.end(), kLook.begin(), kLook.end());
@@ -69,7 +69,8 @@ test_support::XFile take() {
   test_support::XFile f = test_support::box_under_root({0.6, 0.4, 0.3});
   test_support::XAnimationSet set{"Take", 4800.0, {}};
   test_support::XAnimation a{"Box", {}, {}, {}};
-  a.translation = {{0, {-1, 0, 0}}, {2000, {0.2, 0.5, 0}}, {5000, {1, -0.3, 0.5}}, {9600, {-1, 0, 0}}};
+  a.translation = {
+      {0, {-1, 0, 0}}, {2000, {0.2, 0.5, 0}}, {5000, {1, -0.3, 0.5}}, {9600, {-1, 0, 0}}};
   a.rotation = {{0, {1, 0, 0, 0}},
                 {3000, {std::cos(0.6), 0, std::sin(0.6), 0}},
                 {7000, {std::cos(1.2), std::sin(0.3), std::sin(1.1), 0}},
@@ -98,9 +99,8 @@ class SplitEditorBrowserTest : public ::testing::Test {
     fs::remove_all(*work);
     fs::create_directories(*work / "downloads");
     test_support::write(*work / "take.x", take());
-    page_run = new CliRun(xanim({"page", (*work / "take.x").string(), "-o",
-                                 (*work / "page").string(), "--split"},
-                                true));
+    page_run = new CliRun(xanim(
+        {"page", (*work / "take.x").string(), "-o", (*work / "page").string(), "--split"}, true));
     auto browser = test_support::Chromium::launch(*work / "profile");
     if (browser) {
       chromium = new test_support::Chromium(std::move(*browser));
@@ -148,9 +148,9 @@ class SplitEditorBrowserTest : public ::testing::Test {
   static void press(test_support::BrowserPage& page, char c) {
     const std::string k(1, c);
     const bool letter = c >= 'a' && c <= 'z';
-    auto done = page.key(k, letter ? "Key" + std::string(1, static_cast<char>(c - 32))
-                                   : (c == ' ' ? "Space" : ""),
-                         letter ? c - 32 : (c == ' ' ? 32 : 0));
+    auto done = page.key(
+        k, letter ? "Key" + std::string(1, static_cast<char>(c - 32)) : (c == ' ' ? "Space" : ""),
+        letter ? c - 32 : (c == ' ' ? 32 : 0));
     ASSERT_TRUE(done) << to_string(done.error());
   }
 
@@ -191,8 +191,8 @@ TEST_F(SplitEditorBrowserTest, JsRulesMatchTheSharedCases) {
   ASSERT_GE(all["cases"].size(), 7u);
   for (const json& c : all["cases"]) {
     SCOPED_TRACE(c["case"].get<std::string>());
-    const json got = eval(page, "xanimSplit.check(" + c["ranges"].dump() + ", " +
-                                    c["rules"].dump() + ")");
+    const json got =
+        eval(page, "xanimSplit.check(" + c["ranges"].dump() + ", " + c["rules"].dump() + ")");
     ASSERT_EQ(got.size(), c["problems"].size()) << got.dump(1);
     for (std::size_t i = 0; i < got.size(); ++i) {
       const json& want = c["problems"][i];
@@ -204,8 +204,9 @@ TEST_F(SplitEditorBrowserTest, JsRulesMatchTheSharedCases) {
     }
   }
   // %g as C's printf writes it (the seconds of the messages).
-  EXPECT_EQ(eval(page, "[2.08333e-05, 1234567, 0.5, 1/3, -0.0333333, 100000].map(xanimSplit.formatG)"),
-            json({"2.08333e-05", "1.23457e+06", "0.5", "0.333333", "-0.0333333", "100000"}));
+  EXPECT_EQ(
+      eval(page, "[2.08333e-05, 1234567, 0.5, 1/3, -0.0333333, 100000].map(xanimSplit.formatG)"),
+      json({"2.08333e-05", "1.23457e+06", "0.5", "0.333333", "-0.0333333", "100000"}));
   const auto problems = page.take_problems();
   EXPECT_TRUE(problems.empty()) << problems.front();
 }
@@ -241,13 +242,15 @@ TEST_F(SplitEditorBrowserTest, MarkTwoRangesAndTheCommandCutsExactlyThoseLoops) 
   EXPECT_EQ(eval(page, "document.querySelectorAll('#plot rect[data-split-band]').length"), 2);
 
   // Loop Walk (its button, a real click): the page shows frames 0-14 and starts again.
-  eval(page, "window.seenFrames = []; xanimPageView.onSeek(() => "
-             "seenFrames.push(xanimPageView.frame()))");
+  eval(page,
+       "window.seenFrames = []; xanimPageView.onSeek(() => "
+       "seenFrames.push(xanimPageView.frame()))");
   click(page, "[data-split-loop='0']");
-  ASSERT_TRUE(page.wait_for("document.body.dataset.splitLoop === 'walk_cycle' && "
-                            "seenFrames.includes(14) && seenFrames.lastIndexOf(0) > "
-                            "seenFrames.indexOf(14)",
-                            10));
+  ASSERT_TRUE(
+      page.wait_for("document.body.dataset.splitLoop === 'walk_cycle' && "
+                    "seenFrames.includes(14) && seenFrames.lastIndexOf(0) > "
+                    "seenFrames.indexOf(14)",
+                    10));
   press(page, ' ');  // space stops the loop (and does not start the page's playback)
   const json seen = eval(page, "seenFrames");
   for (const json& f : seen) EXPECT_TRUE(f.get<long>() >= 0 && f.get<long>() <= 14) << f;
@@ -255,8 +258,9 @@ TEST_F(SplitEditorBrowserTest, MarkTwoRangesAndTheCommandCutsExactlyThoseLoops) 
 
   // Snap to the set's key times: Jump's in one key earlier is key 2000, inside Walk: refused,
   // with the shared rule's reason, and no command.
-  eval(page, "(() => { const e = document.getElementById('split-snap'); e.value = 'keys'; "
-             "e.dispatchEvent(new Event('change')); })()");
+  eval(page,
+       "(() => { const e = document.getElementById('split-snap'); e.value = 'keys'; "
+       "e.dispatchEvent(new Event('change')); })()");
   click(page, "tr[data-range='1'] button[aria-label='start one key earlier']");
   s = state(page);
   EXPECT_EQ(s["ranges"][1]["start_ticks"], 2000);
@@ -267,18 +271,21 @@ TEST_F(SplitEditorBrowserTest, MarkTwoRangesAndTheCommandCutsExactlyThoseLoops) 
   EXPECT_EQ(s["command"], "# fix the problems above first");
   EXPECT_EQ(eval(page, "document.getElementById('split-download').hasAttribute('href')"), false);
   // Back by exact time, snapped to frames: 0.51 s is nearest frame 15's 2400 ticks.
-  eval(page, "(() => { const e = document.getElementById('split-snap'); e.value = 'frames'; "
-             "e.dispatchEvent(new Event('change')); })()");
-  eval(page, "(() => { const e = document.querySelector(\"tr[data-range='1'] "
-             "input[data-split-point='in']\"); e.value = '0.51'; "
-             "e.dispatchEvent(new Event('change')); })()");
+  eval(page,
+       "(() => { const e = document.getElementById('split-snap'); e.value = 'frames'; "
+       "e.dispatchEvent(new Event('change')); })()");
+  eval(page,
+       "(() => { const e = document.querySelector(\"tr[data-range='1'] "
+       "input[data-split-point='in']\"); e.value = '0.51'; "
+       "e.dispatchEvent(new Event('change')); })()");
   // A third range past the period, reordered up, then deleted.
   press(page, 'n');
   seek(page, 50);
   press(page, 'i');
-  eval(page, "(() => { const e = document.querySelector(\"tr[data-range='2'] "
-             "input[data-split-point='out']\"); e.value = '2.5'; "
-             "e.dispatchEvent(new Event('change')); })()");
+  eval(page,
+       "(() => { const e = document.querySelector(\"tr[data-range='2'] "
+       "input[data-split-point='out']\"); e.value = '2.5'; "
+       "e.dispatchEvent(new Event('change')); })()");
   s = state(page);
   ASSERT_EQ(s["ranges"].size(), 3u);
   EXPECT_EQ(s["ranges"][2]["end_ticks"], 9600);  // snapped to the last frame boundary
@@ -297,16 +304,16 @@ TEST_F(SplitEditorBrowserTest, MarkTwoRangesAndTheCommandCutsExactlyThoseLoops) 
   // The command, exact.
   const std::string end_s = json(7200.0 / 4800).dump();
   const std::string out = (*work / "take_split.x").string();
-  const std::string want = "xanim split " + model.string() + " --range walk_cycle=0:0.5 --range Jump=0.5:" +
-                           end_s + " -o " + out;
+  const std::string want = "xanim split " + model.string() +
+                           " --range walk_cycle=0:0.5 --range Jump=0.5:" + end_s + " -o " + out;
   EXPECT_EQ(s["command"], want);
   EXPECT_EQ(s["ranges_command"],
             "xanim split " + model.string() + " --ranges ranges.json -o " + out);
   click(page, "#split-copy");
   // The download, through the browser's own download of the link.
-  auto allowed = chromium->call("Browser.setDownloadBehavior",
-                                {{"behavior", "allow"},
-                                 {"downloadPath", (*work / "downloads").string()}});
+  auto allowed =
+      chromium->call("Browser.setDownloadBehavior",
+                     {{"behavior", "allow"}, {"downloadPath", (*work / "downloads").string()}});
   ASSERT_TRUE(allowed) << to_string(allowed.error());
   click(page, "#split-download");
   const fs::path downloaded = *work / "downloads" / "ranges.json";
@@ -323,9 +330,13 @@ TEST_F(SplitEditorBrowserTest, MarkTwoRangesAndTheCommandCutsExactlyThoseLoops) 
   EXPECT_EQ(ranges["ticks_per_second"], 4800);
   EXPECT_EQ(ranges["period_ticks"], 9600);
   ASSERT_EQ(ranges["ranges"].size(), 2u);
-  EXPECT_EQ(ranges["ranges"][0],
-            json({{"name", "walk_cycle"}, {"start_ticks", 0}, {"end_ticks", 2400}, {"start_s", 0},
-                  {"end_s", 0.5}, {"first_frame", 0}, {"last_frame", 14}}));
+  EXPECT_EQ(ranges["ranges"][0], json({{"name", "walk_cycle"},
+                                       {"start_ticks", 0},
+                                       {"end_ticks", 2400},
+                                       {"start_s", 0},
+                                       {"end_s", 0.5},
+                                       {"first_frame", 0},
+                                       {"last_frame", 14}}));
   EXPECT_EQ(ranges["ranges"][1]["first_frame"], 15);
   EXPECT_EQ(ranges["ranges"][1]["last_frame"], 44);
   const auto problems = page.take_problems();
@@ -385,8 +396,8 @@ TEST_F(SplitEditorBrowserTest, MarkTwoRangesAndTheCommandCutsExactlyThoseLoops) 
     }
     // And the set's loop starts again: the frame one period after its first is at time 0.
     const long n = p.last - p.first + 1;
-    CliRun wrap = xanim({"timeline", out, "--set", p.set, "--frames", "0-" + std::to_string(n),
-                         "--json"});
+    CliRun wrap =
+        xanim({"timeline", out, "--set", p.set, "--frames", "0-" + std::to_string(n), "--json"});
     ASSERT_EQ(wrap.code, 0) << wrap.err;
     const json frames = json::parse(wrap.out)["frames"];
     ASSERT_EQ(frames.size(), static_cast<std::size_t>(n + 1));
