@@ -195,8 +195,8 @@ TEST(CliSplit, RangesFileSplitsLikeTheRangeFlags) {
   r = xanim({"split", dir / "a.x", "--range", "Go=0:1.3333333333333333", "--range",
              "Back=1.3333333333333333:2", "-o", dir / "r.x"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(xanim::test_support::read_bytes(dir / "f.x"),
-            xanim::test_support::read_bytes(dir / "r.x"));
+  EXPECT_EQ(xanim::test::read_bytes(dir / "f.x"),
+            xanim::test::read_bytes(dir / "r.x"));
   r = xanim({"info", dir / "f.x", "--json"});
   const nlohmann::json j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["animation_sets"].size(), 2u);
@@ -476,7 +476,7 @@ TEST(CliWarnings, InfoJsonRenderAndPageShowTheSameLoaderWarnings) {
                        "16x9", "--spp", "1", "--quiet"});
   ASSERT_EQ(page.code, 0) << page.err;
   EXPECT_EQ(stderr_warnings(page.err), from_info) << page.err;
-  const std::string data = xanim::test_support::read_bytes(dir.path() / "page" / "data.js");
+  const std::string data = xanim::test::read_bytes(dir.path() / "page" / "data.js");
   const std::size_t info = data.find("\"info\":");
   ASSERT_NE(info, std::string::npos);
   const std::size_t end = data.find("\"timeline\":", info);
@@ -542,7 +542,7 @@ TEST(CliRender, ProgressBarMovesWithinAFrameOnATerminal) {
   const fs::path transcript = dir / "typescript";
   const std::string run = "script -qec '" + command + "' " + transcript.string() + " > /dev/null";
   ASSERT_EQ(std::system(run.c_str()), 0);
-  const std::string out = xanim::test_support::read_bytes(transcript);
+  const std::string out = xanim::test::read_bytes(transcript);
   // Every redraw starts with a carriage return; those before the frame ends say 0/1.
   std::set<std::string> partial;
   for (std::size_t at = out.find("\r["); at != std::string::npos; at = out.find("\r[", at + 1)) {
@@ -716,8 +716,7 @@ TEST(CliFarm, MoreChunksThanMaxArraySizeAreAUsageError) {
 // generated model: every frame of the shot arrives, equal to a single render's, and the MP4.
 TEST(CliFarmRecipes, ReadmeGnuParallelRecipeRuns) {
   if (std::system("command -v parallel > /dev/null 2>&1") != 0) GTEST_SKIP() << "no GNU parallel";
-  const std::string readme =
-      xanim::test_support::read_bytes(std::string(XANIM_SOURCE_DIR) + "/README.md");
+  const std::string readme = xanim::test::read_bytes(std::string(XANIM_SOURCE_DIR) + "/README.md");
   const std::string begin = "<!-- recipe: gnu-parallel -->\n```sh\n";
   const std::size_t at = readme.find(begin);
   ASSERT_NE(at, std::string::npos) << "the README lost its GNU parallel recipe";
@@ -740,7 +739,7 @@ TEST(CliFarmRecipes, ReadmeGnuParallelRecipeRuns) {
   write_text(dir / "recipe.sh", "set -euo pipefail\ncd '" + dir.path().string() + "'\n" + recipe);
   ASSERT_EQ(std::system(("bash '" + dir / "recipe.sh" + "' > '" + dir / "log" + "' 2>&1").c_str()),
             0)
-      << xanim::test_support::read_bytes(dir / "log");
+      << xanim::test::read_bytes(dir / "log");
   for (int k = 0; k < 60; ++k) {  // the shot: one 2 s period at 30 fps
     char name[32];
     std::snprintf(name, sizeof name, "shot/frame.%04d.exr", k);
@@ -754,8 +753,8 @@ TEST(CliFarmRecipes, ReadmeGnuParallelRecipeRuns) {
                             .c_str()),
             0);
   for (const char* k : {"0000", "0013", "0037", "0059"}) {
-    EXPECT_TRUE(xanim::test_support::read_bytes(dir / ("shot/frame." + std::string(k) + ".exr")) ==
-                xanim::test_support::read_bytes(dir / ("one/frame." + std::string(k) + ".exr")))
+    EXPECT_TRUE(xanim::test::read_bytes(dir / ("shot/frame." + std::string(k) + ".exr")) ==
+                xanim::test::read_bytes(dir / ("one/frame." + std::string(k) + ".exr")))
         << "frame " << k;
   }
   std::FILE* probe = ::popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
@@ -776,8 +775,7 @@ TEST(CliFarmRecipes, ReadmeGnuParallelRecipeRuns) {
 // first line writes the references, the second passes; after the model changes, the second
 // fails with exit 1, a JUnit file xmllint accepts and a report headless Chromium renders.
 TEST(CliCheck, ReadmeRecipeWritesReferencesThenCatchesARegression) {
-  const std::string readme =
-      xanim::test_support::read_bytes(std::string(XANIM_SOURCE_DIR) + "/README.md");
+  const std::string readme = xanim::test::read_bytes(std::string(XANIM_SOURCE_DIR) + "/README.md");
   const std::string begin = "<!-- recipe: ci-check -->\n```sh\n";
   const std::size_t at = readme.find(begin);
   ASSERT_NE(at, std::string::npos) << "the README lost its CI recipe";
@@ -802,7 +800,7 @@ TEST(CliCheck, ReadmeRecipeWritesReferencesThenCatchesARegression) {
         std::system(("bash '" + dir / "recipe.sh" + "' > '" + dir / "log" + "' 2>&1").c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   };
-  ASSERT_EQ(run(recipe), 0) << xanim::test_support::read_bytes(dir / "log");
+  ASSERT_EQ(run(recipe), 0) << xanim::test::read_bytes(dir / "log");
   for (const char* k : {"0000", "0031", "0059"}) {
     EXPECT_TRUE(fs::exists(dir / ("ci/refs/a." + std::string(k) + ".exr"))) << k;
   }
@@ -810,7 +808,7 @@ TEST(CliCheck, ReadmeRecipeWritesReferencesThenCatchesARegression) {
   EXPECT_TRUE(fs::exists(dir / "ci/refs/timeline.json"));
   EXPECT_TRUE(fs::exists(dir / "ci/refs/check.json"));
   ASSERT_EQ(std::system(("xmllint --noout '" + dir / "check.xml" + "'").c_str()), 0);
-  std::string junit = xanim::test_support::read_bytes(dir / "check.xml");
+  std::string junit = xanim::test::read_bytes(dir / "check.xml");
   EXPECT_TRUE(contains(junit, "tests=\"60\" failures=\"0\" errors=\"0\"")) << junit.substr(0, 300);
 
   // The box now slides along +Y: every frame but the first changes.
@@ -818,11 +816,11 @@ TEST(CliCheck, ReadmeRecipeWritesReferencesThenCatchesARegression) {
   moved.sets[0].animations[0].translation = {{0, {-1, 0, 0}}, {30, {-1, 1, 0}}, {60, {-1, 0, 0}}};
   xanim::test::write(dir / "a.x", moved);
   const std::string ci_line = recipe.substr(recipe.rfind(XANIM_BINARY) - 1);
-  EXPECT_EQ(run(ci_line), 1) << xanim::test_support::read_bytes(dir / "log");
-  const std::string log = xanim::test_support::read_bytes(dir / "log");
+  EXPECT_EQ(run(ci_line), 1) << xanim::test::read_bytes(dir / "log");
+  const std::string log = xanim::test::read_bytes(dir / "log");
   EXPECT_TRUE(contains(log, "frame 30: FAILED")) << log;
   ASSERT_EQ(std::system(("xmllint --noout '" + dir / "check.xml" + "'").c_str()), 0);
-  junit = xanim::test_support::read_bytes(dir / "check.xml");
+  junit = xanim::test::read_bytes(dir / "check.xml");
   EXPECT_TRUE(contains(junit, "<failure message=\"FAILED")) << junit.substr(0, 600);
   EXPECT_FALSE(contains(junit, "failures=\"0\"")) << junit.substr(0, 300);
   // The references are untouched by a failing check.
@@ -835,7 +833,7 @@ TEST(CliCheck, ReadmeRecipeWritesReferencesThenCatchesARegression) {
        (dir / "check/report.html") + "' > '" + dom_file + "' 2>/dev/null")
           .c_str());
   ASSERT_EQ(browsed, 0) << "chromium could not load the report";
-  const std::string dom = xanim::test_support::read_bytes(dom_file);
+  const std::string dom = xanim::test::read_bytes(dom_file);
   EXPECT_TRUE(contains(dom, "id=\"summary\">60 frames, ")) << dom.substr(0, 2000);
   EXPECT_TRUE(contains(dom, "FAILED")) << dom.substr(0, 2000);
   EXPECT_TRUE(contains(dom, "class=\"flicker\"")) << dom.substr(0, 2000);
@@ -864,8 +862,7 @@ TEST(CliCheck, AModelWithItsClipChecksAgainstTheMergedFile) {
   r = xanim(args);
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_TRUE(contains(r.out, "check: 6 frames, 0 failing")) << r.out;
-  EXPECT_TRUE(
-      contains(xanim::test_support::read_bytes(dir / "j.xml"), "tests=\"6\" failures=\"0\""));
+  EXPECT_TRUE(contains(xanim::test::read_bytes(dir / "j.xml"), "tests=\"6\" failures=\"0\""));
 }
 
 // Every way the references can be unusable is reported per frame (exit 3), a state difference
@@ -910,7 +907,7 @@ TEST(CliCheck, BadReferencesAreReportedAndNeverOverwritten) {
             0);
   fs::copy_file(dir / "small/a.0003.exr", dir / "refs/a.0003.exr",
                 fs::copy_options::overwrite_existing);
-  const std::string unreadable_before = xanim::test_support::read_bytes(dir / "refs/a.0001.exr");
+  const std::string unreadable_before = xanim::test::read_bytes(dir / "refs/a.0001.exr");
   r = check({"--frames", "0-3"});
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_TRUE(contains(r.out, "frame 0: OK")) << r.out;
@@ -919,14 +916,14 @@ TEST(CliCheck, BadReferencesAreReportedAndNeverOverwritten) {
   EXPECT_TRUE(contains(r.out, "frame 2: NO REFERENCE")) << r.out;
   EXPECT_TRUE(contains(r.out, "frame 3: MISMATCH")) << r.out;
   EXPECT_TRUE(contains(r.out, "is 32x24 with R, G, B, A but the reference")) << r.out;
-  EXPECT_EQ(xanim::test_support::read_bytes(dir / "refs/a.0001.exr"), unreadable_before);
+  EXPECT_EQ(xanim::test::read_bytes(dir / "refs/a.0001.exr"), unreadable_before);
   EXPECT_FALSE(fs::exists(dir / "refs/a.0002.exr"));
 
   // Rendering into the references is refused: only --update writes there.
   r = check({"--frames", "0", "--out", dir / "refs/a.####.exr"});
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(contains(r.err, "would render into the references' folder")) << r.err;
-  EXPECT_EQ(xanim::test_support::read_bytes(dir / "refs/a.0001.exr"), unreadable_before);
+  EXPECT_EQ(xanim::test::read_bytes(dir / "refs/a.0001.exr"), unreadable_before);
 
   // Other channels than the references were made to be compared in: a contradiction of
   // check.json, named with both values.
@@ -947,8 +944,7 @@ TEST(CliCheck, BadReferencesAreReportedAndNeverOverwritten) {
   fs::rename(dir / "check.json.kept", dir / "refs/check.json");
 
   // The controller state: a weight edited in the reference timeline.
-  nlohmann::json t =
-      nlohmann::json::parse(xanim::test_support::read_bytes(dir / "refs/timeline.json"));
+  nlohmann::json t = nlohmann::json::parse(xanim::test::read_bytes(dir / "refs/timeline.json"));
   t["frames"][0]["tracks"][0]["weight"] = 0.5;
   write_text(dir / "refs/timeline.json", t.dump(2));
   r = check({"--frames", "0"});
@@ -970,7 +966,7 @@ int run_shell(const fs::path& dir, const std::string& script, std::string* log =
   const int status = std::system(
       ("bash '" + (dir / "script.sh").string() + "' > '" + (dir / "script.log").string() + "' 2>&1")
           .c_str());
-  if (log) *log = xanim::test_support::read_bytes(dir / "script.log");
+  if (log) *log = xanim::test::read_bytes(dir / "script.log");
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -988,7 +984,7 @@ std::string html_text(std::string s) {
 
 // The update command the report's banner shows, as text (a user copies it from there).
 std::string report_update_command(const fs::path& report) {
-  const std::string html = xanim::test_support::read_bytes(report);
+  const std::string html = xanim::test::read_bytes(report);
   const std::size_t at = html.find("<code");
   if (at == std::string::npos) return "";
   const std::size_t begin = html.find('>', at) + 1;
@@ -1039,12 +1035,12 @@ TEST(CliCheck, ThePrintedUpdateCommandReproducesTheReferences) {
   again[3] = dir / "again";
   ASSERT_EQ(xanim(again).code, 0);
   for (const char* file : {"a.0000.exr", "a.0001.exr", "a.0002.exr", "a.0003.exr"}) {
-    EXPECT_EQ(xanim::test_support::read_bytes(dir / ("refs/" + std::string(file))),
-              xanim::test_support::read_bytes(dir / ("again/" + std::string(file))))
+    EXPECT_EQ(xanim::test::read_bytes(dir / ("refs/" + std::string(file))),
+              xanim::test::read_bytes(dir / ("again/" + std::string(file))))
         << file;
   }
-  EXPECT_EQ(nlohmann::json::parse(xanim::test_support::read_bytes(dir / "refs/timeline.json")),
-            nlohmann::json::parse(xanim::test_support::read_bytes(dir / "again/timeline.json")));
+  EXPECT_EQ(nlohmann::json::parse(xanim::test::read_bytes(dir / "refs/timeline.json")),
+            nlohmann::json::parse(xanim::test::read_bytes(dir / "again/timeline.json")));
 }
 
 // Friction (issue 29): with no references — no --refs folder, or an empty one — the check still
@@ -1065,12 +1061,12 @@ TEST(CliCheck, MissingReferencesAreErrorsInTheJunitFileAndTheReport) {
                                                : "holds no a.####.exr references"))
         << r.err;
     ASSERT_EQ(std::system(("xmllint --noout '" + dir / "j.xml" + "'").c_str()), 0);
-    const std::string junit = xanim::test_support::read_bytes(dir / "j.xml");
+    const std::string junit = xanim::test::read_bytes(dir / "j.xml");
     EXPECT_TRUE(contains(junit, "tests=\"4\" failures=\"0\" errors=\"4\"")) << junit;
     EXPECT_TRUE(contains(junit, "<error message=\"NO REFERENCE: " + (dir / refs) + "/a.0002.exr"))
         << junit;
     EXPECT_TRUE(contains(junit, "timeline.json is missing")) << junit;
-    const std::string report = xanim::test_support::read_bytes(dir / "report/report.html");
+    const std::string report = xanim::test::read_bytes(dir / "report/report.html");
     EXPECT_TRUE(contains(report, "id=summary>3 frames, 4 failing")) << report;
     EXPECT_TRUE(contains(report, "does not exist") || contains(report, "holds no")) << report;
     // The frames a --update would make are shown for review.
@@ -1102,17 +1098,17 @@ TEST(CliCheck, AFrameMissingFromImagesIsAnErrorAndTheOthersAreCompared) {
   EXPECT_TRUE(contains(r.out, "frame 1: NO OUTPUT")) << r.out;
   EXPECT_TRUE(contains(r.out, "frame 2: OK")) << r.out;
   ASSERT_EQ(std::system(("xmllint --noout '" + dir / "j.xml" + "'").c_str()), 0);
-  const std::string junit = xanim::test_support::read_bytes(dir / "j.xml");
+  const std::string junit = xanim::test::read_bytes(dir / "j.xml");
   EXPECT_TRUE(contains(junit, "tests=\"3\" failures=\"0\" errors=\"1\"")) << junit;
   EXPECT_TRUE(
       contains(junit, "<error message=\"NO OUTPUT: " + (dir / "shots/a.0001.exr") + " is missing"))
       << junit;
-  const std::string report = xanim::test_support::read_bytes(dir / "report/report.html");
+  const std::string report = xanim::test::read_bytes(dir / "report/report.html");
   EXPECT_TRUE(contains(report, "id=summary>3 frames, 1 failing")) << report;
   EXPECT_TRUE(contains(report, (dir / "shots/a.0001.exr") + " is missing")) << report;
 
   // Cut short there, with --png (PNGs made beside the images): UNREADABLE, the others compared.
-  const std::string middle = xanim::test_support::read_bytes(dir / "refs/a.0001.exr");
+  const std::string middle = xanim::test::read_bytes(dir / "refs/a.0001.exr");
   write_text(dir / "shots/a.0001.exr", middle.substr(0, middle.size() / 2));
   r = check({"--images", dir / "shots", "--junit", dir / "j.xml", "--png"});
   EXPECT_EQ(r.code, 3) << r.out << r.err;
@@ -1120,7 +1116,7 @@ TEST(CliCheck, AFrameMissingFromImagesIsAnErrorAndTheOthersAreCompared) {
   EXPECT_TRUE(contains(r.out, "frame 1: UNREADABLE")) << r.out;
   EXPECT_TRUE(contains(r.out, "frame 2: OK")) << r.out;
   EXPECT_TRUE(
-      contains(xanim::test_support::read_bytes(dir / "j.xml"),
+      contains(xanim::test::read_bytes(dir / "j.xml"),
                "<error message=\"UNREADABLE: " + (dir / "shots/a.0001.exr") + ": cannot read"));
   EXPECT_TRUE(fs::exists(dir / "shots/a.0002.png"));
 }
@@ -1148,7 +1144,7 @@ TEST(CliCheck, ReferencesKeepTheirSettingsInCheckJson) {
                     "--fail", "0.01", "--turntable", "90", "--update"});
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_TRUE(contains(r.out, "wrote 3 references, timeline.json and check.json")) << r.out;
-  nlohmann::json j = nlohmann::json::parse(xanim::test_support::read_bytes(check_json));
+  nlohmann::json j = nlohmann::json::parse(xanim::test::read_bytes(check_json));
   EXPECT_EQ(j["schema"], "xanim-check/1");
   EXPECT_EQ(j["input"], model);
   EXPECT_EQ(j["references"],
@@ -1165,7 +1161,7 @@ TEST(CliCheck, ReferencesKeepTheirSettingsInCheckJson) {
   EXPECT_EQ(flags["failpercent"], 0.02);
   EXPECT_FALSE(flags.contains("report"));  // where things go is not a setting
   // The update writes the report too: the new references as thumbnails, for review.
-  std::string html = xanim::test_support::read_bytes(work / "report/report.html");
+  std::string html = xanim::test::read_bytes(work / "report/report.html");
   EXPECT_TRUE(contains(html, "3 references written")) << html;
   for (const char* k : {"0000", "0003", "0006"}) {
     EXPECT_TRUE(contains(html, "png/a." + std::string(k) + ".thumb.png")) << k;
@@ -1217,13 +1213,13 @@ TEST(CliCheck, ReferencesKeepTheirSettingsInCheckJson) {
   ASSERT_EQ(run_shell(dir.path(), with_binary(printed), &log), 0) << printed << "\n" << log;
   r = check({});
   EXPECT_EQ(r.code, 0) << printed << "\n" << r.out << r.err;
-  j = nlohmann::json::parse(xanim::test_support::read_bytes(check_json));
+  j = nlohmann::json::parse(xanim::test::read_bytes(check_json));
   EXPECT_EQ(j["command"], printed);
 
   // --update: a flag given wins, the rest is kept.
   r = check({"--size", "48x27", "--update"});
   ASSERT_EQ(r.code, 0) << r.out << r.err;
-  j = nlohmann::json::parse(xanim::test_support::read_bytes(check_json));
+  j = nlohmann::json::parse(xanim::test::read_bytes(check_json));
   EXPECT_EQ(j["flags"]["size"], "48x27");
   EXPECT_EQ(j["flags"]["spp"], 1);
   EXPECT_EQ(j["flags"]["frames"], "0-6x3");
@@ -1231,7 +1227,7 @@ TEST(CliCheck, ReferencesKeepTheirSettingsInCheckJson) {
 
   // A damaged file, another schema, a flag it cannot hold, a value its flag refuses: input
   // errors naming the file, line and column, before anything is rendered.
-  const std::string kept = xanim::test_support::read_bytes(check_json);
+  const std::string kept = xanim::test::read_bytes(check_json);
   const std::pair<std::string, std::string> bad[] = {
       {"{\n  \"schema\": \"xanim-check/1\",\n  \"flags\": {\"size\": \n}\n}\n", ":4:1: "},
       {R"({"schema": "xanim-check/2"})",
@@ -1276,7 +1272,7 @@ TEST(CliCheck, HostileNamesInTheReportStayText) {
                          (dir / "report/report.html") + "' > '" + dom_file + "' 2>/dev/null")
                             .c_str()),
             0);
-  const std::string dom = xanim::test_support::read_bytes(dom_file);
+  const std::string dom = xanim::test::read_bytes(dom_file);
   ASSERT_TRUE(contains(dom, "id=\"summary\">2 frames")) << dom.substr(0, 2000);
   EXPECT_FALSE(contains(dom, "pwned=\"")) << dom;  // no script ran
   std::size_t scripts = 0;
@@ -1407,8 +1403,7 @@ TEST(CliRender, AnimAddsTheClipsSetsBeforeSetChoosesOne) {
              "0-1", "--size", "32x18", "--spp", "1", "--quiet", "--out", dir / "f.####.exr"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "f.0001.exr"));
-  const nlohmann::json tl =
-      nlohmann::json::parse(xanim::test_support::read_bytes(dir / "timeline.json"));
+  const nlohmann::json tl = nlohmann::json::parse(xanim::test::read_bytes(dir / "timeline.json"));
   EXPECT_EQ(tl["frames"][0]["tracks"][0]["set"], "Wave") << tl.dump();
   r = xanim({"render", clip("clips.x"), "--anim", dir / "gone.x", "--frames", "0", "--size",
              "32x18", "--spp", "1", "--quiet", "--out", dir / "g.####.exr"});
@@ -1742,8 +1737,8 @@ TEST(CliRender, KilledRenderResumesWithSkipExisting) {
   const CliRun again = xanim({"render", dir / "a.x", "--frames", "28-29", "--size", "160x120",
                               "--spp", "16", "--out", dir / "p/a.####.exr", "--quiet"});
   ASSERT_EQ(again.code, 0) << again.err;
-  EXPECT_TRUE(xanim::test_support::read_bytes(dir / "o/a.0029.exr") ==
-              xanim::test_support::read_bytes(dir / "p/a.0029.exr"));
+  EXPECT_TRUE(xanim::test::read_bytes(dir / "o/a.0029.exr") ==
+              xanim::test::read_bytes(dir / "p/a.0029.exr"));
 }
 
 // --skip-existing keeps a frame only when its EXR is whole and this job's: a frame cut short (a
@@ -1762,7 +1757,7 @@ TEST(CliRender, SkipExistingRendersTruncatedAndOtherJobsFramesAgain) {
   args = job("1", "0-5", dir / "o/a.####.exr");
   args.push_back("--quiet");
   ASSERT_EQ(xanim(args).code, 0);
-  const std::string frame2 = xanim::test_support::read_bytes(dir / "o/a.0002.exr");
+  const std::string frame2 = xanim::test::read_bytes(dir / "o/a.0002.exr");
   write_text(dir / "o/a.0002.exr", frame2.substr(0, frame2.size() / 2));
   args = job("2", "4", dir / "other/a.####.exr");
   args.push_back("--quiet");
@@ -1788,8 +1783,8 @@ TEST(CliRender, SkipExistingRendersTruncatedAndOtherJobsFramesAgain) {
   EXPECT_TRUE(contains(line4, "xanim:spp is 2 there, 1 in this job")) << r.out;
   for (const char* frame : {"0002", "0004"}) {
     const std::string name = std::string("a.") + frame + ".exr";
-    EXPECT_TRUE(xanim::test_support::read_bytes(fs::path(dir / "o") / name) ==
-                xanim::test_support::read_bytes(fs::path(dir / "fresh") / name))
+    EXPECT_TRUE(xanim::test::read_bytes(fs::path(dir / "o") / name) ==
+                xanim::test::read_bytes(fs::path(dir / "fresh") / name))
         << name << " was not rendered again";
   }
   // The movie, as ffprobe reads it: all six frames.
@@ -1819,8 +1814,7 @@ TEST(CliRender, InterruptStopsBetweenFramesWithItsExitCode) {
   }
   ::kill(pid, SIGTERM);
   EXPECT_EQ(wait(pid), 5);
-  EXPECT_TRUE(
-      contains(xanim::test_support::read_bytes(dir / "log.err"), "interrupted before frame"));
+  EXPECT_TRUE(contains(xanim::test::read_bytes(dir / "log.err"), "interrupted before frame"));
   for (const auto& e : fs::directory_iterator(dir / "o")) {
     EXPECT_NE(e.path().filename().string()[0], '.') << "temporary left after a clean stop";
   }
@@ -1843,8 +1837,8 @@ TEST(CliTimeline, JsonIsUtf8ForAnyNameAndNamesItsSchema) {
       "python3 -c 'import json,sys; d=json.load(open(sys.argv[1], encoding=\"utf-8\"));"
       " print(d[\"schema\"], ascii(d[\"frames\"][0][\"tracks\"][0][\"set\"]))' " +
       (dir / "t.json") + " > " + (dir / "py.txt") + " 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << xanim::test_support::read_bytes(dir / "py.txt");
-  EXPECT_EQ(xanim::test_support::read_bytes(dir / "py.txt"), "xanim-timeline/1 'Lan\\ufffd'\n");
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << xanim::test::read_bytes(dir / "py.txt");
+  EXPECT_EQ(xanim::test::read_bytes(dir / "py.txt"), "xanim-timeline/1 'Lan\\ufffd'\n");
 }
 
 TEST(CliTimeline, PrintsTheDocumentedJsonForASceneOrAModel) {
@@ -1870,7 +1864,7 @@ TEST(CliTimeline, PrintsTheDocumentedJsonForASceneOrAModel) {
   const CliRun csv = xanim({"timeline", dir / "s.json", "--csv", "--plot", dir / "p.svg"});
   ASSERT_EQ(csv.code, 0) << csv.err;
   EXPECT_TRUE(contains(csv.out, "frame,time,global_time")) << csv.out;
-  EXPECT_TRUE(contains(xanim::test_support::read_bytes(dir / "p.svg"), "<svg"));
+  EXPECT_TRUE(contains(xanim::test::read_bytes(dir / "p.svg"), "<svg"));
 }
 
 TEST(CliTimeline, BadScenesNameTheFileLineColumnAndField) {
@@ -1912,8 +1906,7 @@ TEST(CliRender, ScenesRenderWithTheirTimeline) {
   const auto meta = nlohmann::json::parse(img->attributes.at("xanim:timeline"));
   EXPECT_EQ(meta["frame"], 2);
   EXPECT_EQ(meta["callbacks"][0]["label"], "half");
-  const auto timeline =
-      nlohmann::json::parse(xanim::test_support::read_bytes(dir / "o/timeline.json"));
+  const auto timeline = nlohmann::json::parse(xanim::test::read_bytes(dir / "o/timeline.json"));
   ASSERT_EQ(timeline["frames"].size(), 2u);
   EXPECT_EQ(timeline["frames"][1]["frame"], 2);
   // A bad scene is an input error naming the place.
@@ -1937,7 +1930,7 @@ TEST(CliPage, WritesThePageWithTheTimelineOfTheRenderedFrames) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::is_regular_file(dir / "pg/index.html"));
   EXPECT_TRUE(fs::is_regular_file(dir / "pg/frames/s.0001.png"));  // named after s.json
-  const std::string data = xanim::test_support::read_bytes(dir / "pg/data.js");
+  const std::string data = xanim::test::read_bytes(dir / "pg/data.js");
   const CliRun tl = xanim({"timeline", dir / "s.json", "--json", "--frames", "1-2"});
   ASSERT_EQ(tl.code, 0) << tl.err;
   const auto expected = nlohmann::json::parse(tl.out);
@@ -2001,7 +1994,7 @@ TEST(CliPage, PathsAreShownAsGiven) {
                           "--size", "32x18", "--spp", "1", "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   auto data_of = [](const fs::path& page_dir) {
-    const std::string text = xanim::test_support::read_bytes(page_dir / "data.js");
+    const std::string text = xanim::test::read_bytes(page_dir / "data.js");
     const std::size_t at = text.find("window.xanimPage = ");
     const std::size_t end = text.rfind("};");
     return nlohmann::json::parse(text.substr(at + 19, end + 1 - (at + 19)));
@@ -2039,7 +2032,7 @@ XFile three_sets() {
 
 // The timeline object data.js holds (the page's states).
 nlohmann::json page_timeline(const fs::path& page_dir) {
-  const std::string data = xanim::test_support::read_bytes(page_dir / "data.js");
+  const std::string data = xanim::test::read_bytes(page_dir / "data.js");
   const std::size_t at = data.find("\"timeline\": ");
   if (at == std::string::npos) return nullptr;
   std::istringstream in(data.substr(at + 12));
@@ -2170,7 +2163,7 @@ TEST(CliPage, SplitEditorForTheSetTheModelPlays) {
   // --set Back of three: the command names it, the other two stay in the file.
   r = page({"page", dir / "a.x", "-o", dir / "p4", "--set", "Back", "--ticks-per-second", "60"});
   ASSERT_EQ(r.code, 0) << r.err;
-  const std::string data = xanim::test_support::read_bytes(dir / "p4/data.js");
+  const std::string data = xanim::test::read_bytes(dir / "p4/data.js");
   const std::size_t at = data.find("\"split\": ");
   ASSERT_NE(at, std::string::npos);
   std::istringstream in(data.substr(at + 9));
@@ -2188,7 +2181,7 @@ TEST(CliPage, SplitEditorForTheSetTheModelPlays) {
   r = xanim({"page", dir / "a.x", "-o", dir / "p5", "--set", "Back", "--size", "16x9", "--spp", "1",
              "--frames", "0-1", "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(xanim::test_support::read_bytes(dir / "p5/data.js").find("\"split\": null"),
+  EXPECT_NE(xanim::test::read_bytes(dir / "p5/data.js").find("\"split\": null"),
             std::string::npos);
 }
 
