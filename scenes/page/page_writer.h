@@ -13,7 +13,7 @@
 // described in scenes/page/README.md, with the test-only query string (`?frame=N`).
 //
 //   DIR/index.html   the page (refers to the files below by relative paths)
-//   DIR/page.css     DIR/page.js
+//   DIR/page.css     DIR/page.js     DIR/split.css    DIR/split.js
 //   DIR/data.js      `window.xanimPage = {…}`: the timeline JSON verbatim, the info report, …
 //   DIR/frames/NNNN.png   copies of the given images (NNNN: the frame number, ≥ 4 digits),
 //                         unless an image already lies inside DIR (then it is referred to)
@@ -28,6 +28,7 @@
 #include "base/expected.h"
 #include "scenes/file/scene_compress.h"
 #include "scenes/file/timeline.h"
+#include "scenes/page/split_editor.h"
 
 #include <cstddef>
 #include <filesystem>
@@ -70,6 +71,9 @@ struct PageInput {
   // error against the original per output over the set's time (the record's error series), with
   // a cursor at the periodic position of the track that plays it. page_input_for fills them.
   std::vector<const file::CompressedSetRecord*> compressed;
+  // The range editor (split_editor.h, `xanim page --split`): the set of track 0 cut into named
+  // sets. Unset: the page has no editor (data.js "split": null).
+  std::optional<SplitEditor> split;
 };
 
 // The header facts and the reset rule of a prepared scene (source = the scene file, model = its

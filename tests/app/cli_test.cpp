@@ -172,6 +172,128 @@ TEST(CliSplit, BadInputFailsWithClearMessages) {
   EXPECT_FALSE(fs::exists(dir / "o.x"));
 }
 
+// ranges.json (scenes/file/SPLIT-JSON.md), as the behaviour page downloads it: the same file as
+// the --range command, errors naming ranges.json:line:column (issue 27).
+std::string ranges_json(const std::string& set, double tps, const std::string& ranges) {
+  return "{\n  \"schema\": \"xanim-split/1\",\n  \"set\": \"" + set +
+         "\",\n  \"ticks_per_second\": " + std::to_string(static_cast<int>(tps)) +
+         ",\n  \"period_ticks\": 60,\n  \"ranges\": [\n" + ranges + "\n  ]\n}\n";
+}
+
+TEST(CliSplit, RangesFileSplitsLikeTheRangeFlags) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());  // Slide: 60 ticks at 30/s
+  xanim::test::write_text(
+      dir / "ranges.json",
+      ranges_json("Slide", 30,
+                  "    {\"name\": \"Go\", \"start_ticks\": 0, \"end_ticks\": 40, \"start_s\": 0, "
+                  "\"end_s\": 1.3333333333333333},\n"
+                  "    {\"name\": \"Back\", \"start_ticks\": 40, \"end_ticks\": 60, \"start_s\": "
+                  "1.3333333333333333, \"end_s\": 2}"));
+  CliRun r = xanim({"split", dir / "a.x", "--ranges", dir / "ranges.json", "-o", dir / "f.x"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = xanim({"split", dir / "a.x", "--range", "Go=0:1.3333333333333333", "--range",
+             "Back=1.3333333333333333:2", "-o", dir / "r.x"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(xanim::test::read_bytes(dir / "f.x"),
+            xanim::test::read_bytes(dir / "r.x"));
+  r = xanim({"info", dir / "f.x", "--json"});
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["animation_sets"].size(), 2u);
+  EXPECT_EQ(j["animation_sets"][0]["period_ticks"], 40);
+  EXPECT_EQ(j["animation_sets"][1]["period_ticks"], 20);
+}
+
+TEST(CliSplit, RangesFileErrorsNameTheFileLineAndColumn) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const fs::path file = dir / "ranges.json";
+  auto run = [&](const std::string& text, std::vector<std::string> extra = {}) {
+    xanim::test::write_text(file, text);
+    std::vector<std::string> args{"split",       dir / "a.x", "--ranges",
+                                  file.string(), "-o",        dir / "o.x"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return xanim(args);
+  };
+  const std::string go =
+      "    {\"name\": \"Go\", \"start_ticks\": 0, \"end_ticks\": 30, \"start_s\": 0, \"end_s\": 1}";
+  // The rules (check_split_ranges) at the value they are about: line 7 is the first range.
+  CliRun r = run(ranges_json("Slide", 30,
+                             go + ",\n" +
+                                 "    {\"name\": \"2nd\", \"start_ticks\": 20, "
+                                 "\"end_ticks\": 60, \"start_s\": 0.6666666666666666, "
+                                 "\"end_s\": 2}"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "ranges.json:8:14: range 2 '2nd': not an .X name")) << r.err;
+  EXPECT_TRUE(contains(r.err, "ranges.json:8:36: range 1 'Go' and range 2 '2nd' overlap")) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o.x"));
+  // Seconds that are not the ticks.
+  r = run(
+      ranges_json("Slide", 30,
+                  "    {\"name\": \"Go\", \"start_ticks\": 0, \"end_ticks\": 30, \"start_s\": 0, "
+                  "\"end_s\": 1.1}"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "ranges.json:7:78: ranges[0].end_s: 1.1 s is not end_ticks 30"))
+      << r.err;
+  // Another set, another rate, another take, another schema, a typo, not JSON.
+  r = run(ranges_json("Walk", 30, go));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "ranges.json:3:10: set: the ranges were marked on set 'Walk'"))
+      << r.err;
+  const std::string go60 =
+      "    {\"name\": \"Go\", \"start_ticks\": 0, \"end_ticks\": 30, \"start_s\": 0, \"end_s\": "
+      "0.5}";
+  r = run(ranges_json("Slide", 60, go60));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "ranges.json:4:23: ticks_per_second: the ranges were marked at 60"))
+      << r.err;
+  r = run(ranges_json("Slide", 60, go60), {"--ticks-per-second", "60"});
+  EXPECT_EQ(r.code, 0) << r.err;  // the page's --ticks-per-second, given to split too
+  fs::remove(dir / "o.x");
+  std::string text = ranges_json("Slide", 30, go);
+  r = run(text.replace(text.find("\"period_ticks\": 60"), 18, "\"period_ticks\": 90"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(
+      contains(r.err, "ranges.json:5:19: period_ticks: the ranges were marked on a set of 90"))
+      << r.err;
+  text = ranges_json("Slide", 30, go);
+  r = run(text.replace(text.find("xanim-split/1"), 13, "xanim-split/2"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "ranges.json:2:13: schema: expected \"xanim-split/1\"")) << r.err;
+  text = ranges_json("Slide", 30, go);
+  r = run(text.replace(text.find("\"end_s\""), 7, "\"end_sec\""));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "ranges.json:7:69: ranges[0].end_sec: unknown field")) << r.err;
+  r = run("{\"schema\": ");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "ranges.json:1:")) << r.err;
+  r = xanim({"split", dir / "a.x", "--ranges", dir / "none.json", "-o", dir / "o.x"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "none.json")) << r.err;
+  // One way of giving the ranges.
+  r = run(ranges_json("Slide", 30, go), {"--range", "A=0:1"});
+  EXPECT_EQ(r.code, 2);
+  r = xanim({"split", dir / "a.x", "-o", dir / "o.x"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "give the ranges")) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o.x"));
+}
+
+// --range goes through the same rules: overlaps and names D3DX cannot read are refused.
+TEST(CliSplit, RangeFlagsPassTheSameRules) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  CliRun r = xanim(
+      {"split", dir / "a.x", "--range", "Go=0:1.5", "--range", "Back=1:2", "-o", dir / "o.x"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "range 1 'Go' and range 2 'Back' overlap: 30-45 ticks (1-1.5 s)"))
+      << r.err;
+  r = xanim({"split", dir / "a.x", "--range", "walk cycle=0:1", "-o", dir / "o.x"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "'walk_cycle' is one")) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o.x"));
+}
+
 // --- animation files (--anim) and merge (issue 13) ------------------------------------------
 
 const fs::path kClipsDir = fs::path(XANIM_SOURCE_DIR) / "scenes" / "bundled" / "clips";
@@ -2117,6 +2239,57 @@ TEST(CliPage, SetOnABareModelDocumentsThatSetAlone) {
 
 // The same on a real export with three sets (the corpus' Testwuson.X) and an unnamed set
 // (tiny.x): the page plays the chosen set, its states are the frames' metadata.
+// Issue 27: `page --split` adds the range editor for the set track 0 plays, refused (exit 2,
+// before any frame renders) where split could not cut what the page shows.
+TEST(CliPage, SplitEditorForTheSetTheModelPlays) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", three_sets());  // Slide, Back, (unnamed)
+  const std::vector<std::string> small = {"--size",   "16x9", "--spp",   "1",
+                                          "--frames", "0-1",  "--quiet", "--split"};
+  auto page = [&](std::vector<std::string> args) {
+    args.insert(args.end(), small.begin(), small.end());
+    return xanim(args);
+  };
+  CliRun r = page({"page", dir / "a.x", "-o", dir / "p1"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "--split: ")) << r.err;
+  EXPECT_TRUE(contains(r.err,
+                       "has 3 animation sets (\"Slide\", \"Back\", (unnamed)): choose "
+                       "the one to split with --set"))
+      << r.err;
+  r = page({"page", dir / "a.x", "-o", dir / "p2", "--set", "(unnamed)"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "this one has no name")) << r.err;
+  write_text(dir / "s.json", R"({"model": "a.x", "timeline": {"fps": 4, "frames": "0-3"}})");
+  r = page({"page", dir / "s.json", "-o", dir / "p3"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "not a scene file")) << r.err;
+  for (const char* p : {"p1", "p2", "p3"}) EXPECT_FALSE(fs::exists(dir / p)) << p;
+  // --set Back of three: the command names it, the other two stay in the file.
+  r = page({"page", dir / "a.x", "-o", dir / "p4", "--set", "Back", "--ticks-per-second", "60"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string data = xanim::test::read_bytes(dir / "p4/data.js");
+  const std::size_t at = data.find("\"split\": ");
+  ASSERT_NE(at, std::string::npos);
+  std::istringstream in(data.substr(at + 9));
+  nlohmann::json split;
+  in >> split;
+  EXPECT_EQ(split["set"], "Back");
+  EXPECT_EQ(split["set_flag"], true);
+  EXPECT_EQ(split["ticks_per_second"], 60);
+  EXPECT_EQ(split["ticks_per_second_flag"], 60);
+  EXPECT_EQ(split["period_ticks"], 30);
+  EXPECT_EQ(split["key_ticks"], nlohmann::json({0, 30}));
+  EXPECT_EQ(split["kept_names"], nlohmann::json({"Slide", ""}));
+  EXPECT_EQ(split["out"], dir / "a_split.x");
+  // Without --split the page has no editor.
+  r = xanim({"page", dir / "a.x", "-o", dir / "p5", "--set", "Back", "--size", "16x9", "--spp", "1",
+             "--frames", "0-1", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(xanim::test::read_bytes(dir / "p5/data.js").find("\"split\": null"),
+            std::string::npos);
+}
+
 TEST(CliPage, SetOnCorpusModels) {
   const auto wuson = xanim::test::corpus_file("assimp/Testwuson.X");
   const auto tiny = xanim::test::corpus_file("dxsdk/tiny.x");
