@@ -190,7 +190,8 @@ Expected<scenes::gallery::GalleryRequest> gallery_request(GalleryOptions& o,
     }
     if (name == "--threads" || name == "--quiet") continue;  // the gallery's own use of them
     std::vector<std::string> words;
-    if (opt->get_type_size() == 0) {
+    // A flag (CLI11's add_flag*: no value expected) is passed as itself; its results() is "true".
+    if (opt->get_type_size() == 0 || opt->get_expected_max() == 0) {
       words.push_back(name);
     } else {
       for (const std::string& value : opt->results()) words.insert(words.end(), {name, value});

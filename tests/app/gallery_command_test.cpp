@@ -93,6 +93,22 @@ TEST(GalleryCommand, RefusesFlagsItSetsItselfAndBadInputsBeforeAnyWork) {
 // --compare: the files of two folders paired by path, both of a pair rendered with one camera.
 //   a/Cube.x  <->  b/Cube.x (test_cube_text.x's bytes)   both rendered, the same camera flags
 //                  b/only_b.x (no mesh)                  a pair with side A missing: failed
+// A render flag that takes no value (--burn-in, --alpha-blend) reaches each render as itself,
+// not followed by CLI11's "true" (which `render` refused as an unexpected argument).
+TEST(GalleryCommand, FlagsWithoutValuesPassThrough) {
+  XANIM_REQUIRE_CORPUS("dxsdk/Cube.x");
+  test::TempDir dir;
+  fs::copy_file(test::corpus_dir() / "dxsdk/Cube.x", dir.path() / "Cube.x");
+  std::vector<std::string> args = {dir / "Cube.x", "-o", dir / "out", "--burn-in", "--alpha-blend"};
+  args.insert(args.end(), kTiny.begin(), kTiny.end());
+  const test::CliRun r = gallery(args);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  const json doc = read_json(dir.path() / "out/gallery.json");
+  ASSERT_TRUE(doc.is_object());
+  ASSERT_EQ(doc["files"].size(), 1u);
+  EXPECT_EQ(doc["files"][0]["outcome"], "ok") << doc.dump();
+}
+
 TEST(GalleryCommand, CompareRendersBothSidesWithOneCamera) {
   XANIM_REQUIRE_CORPUS("dxsdk/Cube.x", "assimp/test_cube_text.x");
   test::TempDir dir;
