@@ -12,7 +12,8 @@ add_executable(xanim
 )
 target_link_libraries(xanim PRIVATE xanim::anim CLI11::CLI11 xanim_warnings)
 if(TARGET xanim_xfile)
-  target_sources(xanim PRIVATE info_command.cpp info_command.h split_command.cpp split_command.h
+  target_sources(xanim PRIVATE animation_files.cpp animation_files.h
+                               info_command.cpp info_command.h split_command.cpp split_command.h
                                merge_command.cpp merge_command.h
                                compress_command.cpp compress_command.h
                                timeline_command.cpp timeline_command.h)

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "anim/xfile/info.h"
+#include "app/animation_files.h"
 #include "app/error_report.h"
 
 namespace xanim::app {
@@ -21,13 +22,6 @@ std::string clock(double seconds) {
 }
 
 }  // namespace
-
-void print_animation_files(const anim::xfile::Model& model) {
-  for (const anim::xfile::AnimationFileSummary& summary : model.animation_files) {
-    std::fprintf(stderr, "animation file: %s\n",
-                 anim::xfile::summary_line(summary, model.source_name).c_str());
-  }
-}
 
 Progress::Progress(bool quiet) : quiet_(quiet), terminal_(::isatty(STDOUT_FILENO) == 1) {}
 

@@ -17,10 +17,6 @@
 
 namespace xanim::app {
 
-// One line per animation file of `model` (Model::animation_files) on stderr, "animation file: "
-// and anim::xfile::summary_line: what render (Progress::on_loaded) and timeline print first.
-void print_animation_files(const anim::xfile::Model& model);
-
 // A redrawn bar on a terminal, one plain line per frame otherwise. On a terminal a ticker thread
 // also redraws the bar while a frame renders (from its finished tiles), so a long frame shows
 // movement; piped output stays one line per frame. Warnings: the important loader warnings all,

@@ -4,7 +4,7 @@
 #include "app/cli_parse.h"
 #include "app/error_report.h"
 #include "app/exit_codes.h"
-#include "app/progress.h"
+#include "app/animation_files.h"
 #include "scenes/file/scene_file.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
