@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "app/timeline_command.h"
 
+#include "app/animation_files.h"
 #include "app/cli_parse.h"
 #include "app/error_report.h"
 #include "app/exit_codes.h"
-#include "app/animation_files.h"
 #include "scenes/file/scene_file.h"
 #include "scenes/file/scene_setup.h"
 #include "scenes/file/timeline.h"
