@@ -11,6 +11,7 @@ add_library(xanim_anim
   compressed_set.cpp compressed_set.h compress.cpp
   compression_error.cpp compression_error.h
   internal/compressed_format.h
+  internal/animation_lookup.h
   keys.h
   math.cpp math.h
   names.h

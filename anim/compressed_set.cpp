@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "anim/compressed_set.h"
 
+#include "anim/internal/animation_lookup.h"
 #include "anim/internal/compressed_format.h"
 
 #include <algorithm>
@@ -554,19 +555,11 @@ D3dxStatus CompressedAnimationSet::next_callback_occurrence(CallbackCursor from,
 
 D3dxStatus CompressedAnimationSet::animation_index(std::string_view name,
                                                    std::size_t* index) const {
-  for (std::size_t i = 0; i < animations_.size(); ++i) {
-    if (animations_[i].name == name) {
-      if (index != nullptr) *index = i;
-      return D3dxStatus::ok;
-    }
-  }
-  return D3dxStatus::not_found;
+  return internal::animation_index_by_name(animations_, name, index);
 }
 
 D3dxStatus CompressedAnimationSet::animation_name(std::size_t index, std::string_view* name) const {
-  if (index >= animations_.size() || name == nullptr) return D3dxStatus::invalid_call;
-  *name = animations_[index].name;
-  return D3dxStatus::ok;
+  return internal::animation_name_by_index(animations_, index, name);
 }
 
 D3dxStatus CompressedAnimationSet::get_callback_keys(std::span<CallbackKey> out) const {

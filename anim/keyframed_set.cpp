@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "anim/keyframed_set.h"
 
+#include "anim/internal/animation_lookup.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -203,19 +205,11 @@ double KeyframedAnimationSet::reset_position_s(double position_s) const {
 }
 
 D3dxStatus KeyframedAnimationSet::animation_index(std::string_view name, std::size_t* index) const {
-  for (std::size_t i = 0; i < animations_.size(); ++i) {
-    if (animations_[i].name == name) {
-      if (index != nullptr) *index = i;
-      return D3dxStatus::ok;
-    }
-  }
-  return D3dxStatus::not_found;
+  return internal::animation_index_by_name(animations_, name, index);
 }
 
 D3dxStatus KeyframedAnimationSet::animation_name(std::size_t index, std::string_view* name) const {
-  if (index >= animations_.size() || name == nullptr) return D3dxStatus::invalid_call;
-  *name = animations_[index].name;
-  return D3dxStatus::ok;
+  return internal::animation_name_by_index(animations_, index, name);
 }
 
 // Prepared arcs: what slerp_shortest decides per call depends only on the key pair: whether the
