@@ -79,15 +79,20 @@ run-clang-tidy-14 -p build-test -j "$jobs" -quiet -clang-tidy-binary clang-tidy-
 echo "bootstrap: naming check clean in $((SECONDS - tidy_start)) s"
 
 # With the Makefile generator, so every CI run builds with both generators. Only the folders of
-# the `anim` tests are built (each folder's Makefile `all`: the animation system, the .X loader,
-# their tests and the fuzzer, with what they depend on): the rest was built and tested above,
+# the `anim` tests are built (each folder's Makefile `all`: the animation system, the .X loader and
+# their tests, with what they depend on; the fuzz replays): the rest was built and tested above,
 # and building it again under ASan cost minutes of CI. Every `anim` test of the full build must
 # be here too, so a test folder missing from the list fails the run instead of vanishing.
 cmake -S . -B build-asan -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=Debug -DXANIM_WERROR=ON -DXANIM_SANITIZE=ON \
   -DXANIM_BUILD_RENDER=OFF -DXANIM_BUILD_BENCH=OFF
-for dir in tests/anim tests/anim/xfile tests/anim/xfile/fuzz; do
+for dir in tests/anim tests/anim/xfile; do
   make -C "build-asan/$dir" -j "$jobs"
 done
+# Of the fuzz folder only the g++ side: the replays and their seeds. Its clang side (the libFuzzer
+# binaries, which compile anim/ and anim/xfile/ again with ASan of their own) is the full build's
+# one to the byte, so xfile_fuzz_regressions_asan ran there and is left out below.
+make -C build-asan/tests/anim/xfile/fuzz -j "$jobs" xanim_xfile_fuzz_replay \
+  xanim_xfile_fuzz_seed_corpus xanim_compressed_fuzz_replay xanim_compressed_fuzz_seed_corpus
 anim_tests() { ctest --test-dir "$1" -N -L anim | sed -n 's/^Total Tests: //p'; }
 if [[ "$(anim_tests build-asan)" != "$(anim_tests build-test)" ]]; then
   echo "bootstrap: the ASan build has $(anim_tests build-asan) anim tests, the full build" \
@@ -96,7 +101,8 @@ if [[ "$(anim_tests build-asan)" != "$(anim_tests build-test)" ]]; then
 fi
 ctest_status=0
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build-asan --output-on-failure --no-tests=error -j "$jobs" -L anim ||
+  ctest --test-dir build-asan --output-on-failure --no-tests=error -j "$jobs" -L anim \
+    -E '^xfile_fuzz_regressions_asan$' ||
   ctest_status=$?
 scripts/test-skips.sh build-asan
 ((ctest_status == 0)) || exit "$ctest_status"
