@@ -48,6 +48,56 @@ Expected<void> check_created(Device& device, std::string_view context, bool crea
 // distance from the mesh's pivot (commit): a rotation of up to about 1.6 degrees per step.
 constexpr float kChordTolerance = 1e-4f;
 
+// How far a time step may stray from the matrices interpolated between the steps kept around it
+// (coarsest_stride), as a fraction of the mesh's size at that step (the distance from its pivot
+// to the farthest corner of its bounds): the chord rule's tolerance.
+constexpr float kStepTolerance = kChordTolerance;
+
+// The farthest any point of `box` is moved apart by `a` and `b` (affine: the farthest is a
+// corner), and the farthest a corner of `box` lies from `pivot` under `a`.
+struct CornerDistances {
+  float apart = 0.0f;
+  float size = 0.0f;
+};
+CornerDistances corner_distances(const glm::mat4& a, const glm::mat4& b, const Box& box,
+                                 const glm::vec3& pivot) {
+  CornerDistances d;
+  const glm::vec3 pivot_world(a * glm::vec4(pivot, 1.0f));
+  for (int i = 0; i < 8; ++i) {
+    const glm::vec4 corner((i & 1) ? box.hi.x : box.lo.x, (i & 2) ? box.hi.y : box.lo.y,
+                           (i & 4) ? box.hi.z : box.lo.z, 1.0f);
+    const glm::vec3 at_a(a * corner);
+    d.apart = std::max(d.apart, glm::length(at_a - glm::vec3(b * corner)));
+    d.size = std::max(d.size, glm::length(at_a - pivot_world));
+  }
+  return d;
+}
+
+// Why drop time steps: Embree traces a motion of more than one time segment far more slowly than
+// one of a single segment (bench/README.md §7: 3 steps at 0.73x the static speed, 2 steps at
+// 0.85-0.89x), and most rigid motion within a shutter is near-linear. The coarsest stride s
+// (a divisor of the N - 1 segments) such that interpolating the matrices of steps 0, s, 2s, ...
+// puts every step within kStepTolerance of the mesh's size of where it is given; 1 keeps every
+// step. The kept steps are again evenly spaced over the shutter, as Embree requires.
+unsigned coarsest_stride(std::span<const glm::mat4> steps, const Box& box, const glm::vec3& pivot) {
+  const auto segments = static_cast<unsigned>(steps.size() - 1);
+  if (box.empty()) return 1;
+  for (unsigned stride = segments; stride > 1; --stride) {
+    if (segments % stride != 0) continue;
+    bool near = true;
+    for (unsigned k = 1; k < segments && near; ++k) {
+      const unsigned a = k / stride * stride;
+      if (a == k) continue;
+      const float f = static_cast<float>(k - a) / static_cast<float>(stride);
+      const glm::mat4 interpolated = steps[a] + (steps[a + stride] - steps[a]) * f;
+      const CornerDistances d = corner_distances(steps[k], interpolated, box, pivot);
+      near = d.apart <= kStepTolerance * d.size;
+    }
+    if (near) return stride;
+  }
+  return 1;
+}
+
 // The matrices of a motion, all equal: the instance stands still through the frame.
 bool all_equal(std::span<const glm::mat4> steps) {
   return std::all_of(steps.begin(), steps.end(), [&](const glm::mat4& m) { return m == steps[0]; });
@@ -721,38 +771,50 @@ Expected<void> Scene::commit() {
       } else {
         // Quaternion motion (render/scene.h): a spinning mesh blurs along arcs, where interpolated
         // matrices would shrink it towards the chords.
-        const auto steps = static_cast<unsigned>(inst.world_from_object_steps.size());
-        if (steps != inst.embree_steps) {
-          rtcSetGeometryTimeStepCount(inst.rtc_instance, steps);
-          inst.embree_steps = steps;
-        }
+        const std::span<const glm::mat4> given = inst.world_from_object_steps;
         const Box& box = inst.mesh->object_bounds;
         const glm::vec3 pivot = box.empty() ? glm::vec3(0.0f) : (box.lo + box.hi) * 0.5f;
-        inst.motion_keys.resize(steps);
-        inst.motion_decompositions.resize(steps);
         // Between two steps that turn the mesh by theta, interpolated matrices pull a point at
         // distance r from the pivot in towards the chord by at most r (1 - cos(theta / 2)), and
         // cos(theta / 2) is |q_k . q_k+1|. Where that is below kChordTolerance of the mesh's size
         // at every step, the matrices themselves are interpolated: the same image to that
         // tolerance, and the top-level motion BVH builds without Embree's bounds of slerped
         // motion (measured: 0.5 ms against 14-21 ms a frame for the pipeline bench's 64 meshes).
+        // Interpolated matrices may then also skip the steps they pass close by (coarsest_stride);
+        // quaternion motion keeps every step, whose rotations its slerps need.
+        unsigned stride = coarsest_stride(given, box, pivot);
         bool arcs_matter = false;
-        for (unsigned k = 0; k < steps; ++k) {
-          inst.motion_decompositions[k] =
-              decompose(inst.world_from_object_steps[k], pivot,
-                        k > 0 ? &inst.motion_keys[k - 1].rotation : nullptr, inst.motion_keys[k]);
-          arcs_matter |=
-              k > 0 && std::fabs(glm::dot(inst.motion_keys[k - 1].rotation,
-                                          inst.motion_keys[k].rotation)) < 1.0f - kChordTolerance;
+        unsigned steps = 0;
+        for (;;) {
+          steps = static_cast<unsigned>((given.size() - 1) / stride + 1);
+          inst.motion_keys.resize(steps);
+          inst.motion_decompositions.resize(steps);
+          arcs_matter = false;
+          for (unsigned k = 0; k < steps; ++k) {
+            inst.motion_decompositions[k] =
+                decompose(given[k * stride], pivot,
+                          k > 0 ? &inst.motion_keys[k - 1].rotation : nullptr, inst.motion_keys[k]);
+            inst.motion_keys[k].linear = glm::mat3(given[k * stride]);
+            arcs_matter |=
+                k > 0 && std::fabs(glm::dot(inst.motion_keys[k - 1].rotation,
+                                            inst.motion_keys[k].rotation)) < 1.0f - kChordTolerance;
+          }
+          if (!arcs_matter || stride == 1) break;
+          stride = 1;
+        }
+        if (steps != inst.embree_steps) {
+          rtcSetGeometryTimeStepCount(inst.rtc_instance, steps);
+          inst.embree_steps = steps;
         }
         for (unsigned k = 0; k < steps; ++k) {
           if (arcs_matter) {
             rtcSetGeometryTransformQuaternion(inst.rtc_instance, k, &inst.motion_decompositions[k]);
           } else {
             rtcSetGeometryTransform(inst.rtc_instance, k, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR,
-                                    glm::value_ptr(inst.world_from_object_steps[k]));
+                                    glm::value_ptr(given[k * stride]));
           }
         }
+        inst.slerps = arcs_matter;
         inst.steps = steps;
       }
       rtcCommitGeometry(inst.rtc_instance);

@@ -85,11 +85,17 @@ struct InstanceRecord {
   // Rigid motion, per step of world_from_object_steps: the rotation and the upper-triangular
   // scale/shear of its quaternion decomposition (scene.cpp), which Embree interpolates; the
   // shading interpolates them the same way for the normals (normals_at).
+  // Embree moves the instance through the steps it was given at the last commit, which may be
+  // fewer than world_from_object_steps (scene.cpp, coarsest_stride): motion_keys has one key per
+  // such step, and `steps` counts them.
   struct MotionKey {
     glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
     glm::mat3 scale_shear{1.0f};
+    glm::mat3 linear{1.0f};  // the step matrix's linear part, for interpolated matrices
   };
   std::vector<MotionKey> motion_keys;
+  // Quaternion motion (rotations slerped, scale/shear lerped); false: the matrices are lerped.
+  bool slerps = false;
   std::vector<RTCQuaternionDecomposition> motion_decompositions;  // commit's scratch, per step
   // The time steps of the instance's Embree geometry as last set (rigid: the instance's; skinned:
   // the posed mesh's): 1 until motion comes.
@@ -130,12 +136,22 @@ inline TimeSegment time_segment(float time, unsigned steps) {
 }
 
 // A rigid moving instance's normal matrix (the inverse transpose of its linear part) at ray time
-// `time`, for an instance of more than one step: its rotation slerped and its scale/shear lerped
-// between the two neighbouring steps, as Embree moves the instance.
+// `time`, for an instance of more than one step, as Embree moves the instance between the two
+// neighbouring steps: with quaternion motion its rotation slerped and its scale/shear lerped,
+// else its linear part lerped.
 inline glm::mat3 normals_at(const InstanceRecord& inst, float time) {
   const TimeSegment seg = time_segment(time, static_cast<unsigned>(inst.motion_keys.size()));
   const InstanceRecord::MotionKey& a = inst.motion_keys[seg.k];
   const InstanceRecord::MotionKey& b = inst.motion_keys[seg.k + 1];
+  if (!inst.slerps) {
+    // The inverse transpose of L is its cofactor matrix over its determinant: three cross
+    // products, where a slerp costs an acos and two sines per hit.
+    const glm::mat3 l = a.linear + (b.linear - a.linear) * seg.fraction;
+    const glm::mat3 cofactors(glm::cross(l[1], l[2]), glm::cross(l[2], l[0]),
+                              glm::cross(l[0], l[1]));
+    const float det = glm::dot(l[0], cofactors[0]);
+    return det != 0.0f ? cofactors * (1.0f / det) : cofactors;
+  }
   const glm::mat3 rotation = glm::mat3_cast(glm::slerp(a.rotation, b.rotation, seg.fraction));
   const glm::mat3 scale_shear = a.scale_shear + (b.scale_shear - a.scale_shear) * seg.fraction;
   return rotation * glm::transpose(glm::inverse(scale_shear));
