@@ -1214,6 +1214,54 @@ TEST(RendererMotionBlur, StepsEndsRenderTheirMatrices) {
   }
 }
 
+// Time steps that lie where their neighbours' matrices interpolate to (within 1e-4 of the mesh's
+// size, render/scene.h) are dropped, so that Embree traces fewer time segments (far faster:
+// bench/README.md §7); the steps kept stay evenly spaced. Each middle step below sits a hair
+// (0.4 of the tolerance) nearer the camera than the line: where it is dropped, the mesh at its
+// time is where the kept steps put it, which the depth AOV tells to the last bit.
+//
+//   y             three on a line     kinked: five          bent: three
+//   ^                                      2                     1
+//   |             0 --- 1 --- 2      0  1     3  4          0         2
+//   +-----> x     (traced: 0, 2)     (traced: 0, 2, 4)      (traced: 0, 1, 2)
+TEST(RendererMotionBlur, StepsOnTheInterpolationAreDropped) {
+  // The L's bounds are [-1, 1]^2 x [-0.3, 0.3], scaled by 0.25: 0.361 from the centre to a
+  // corner, a tolerance of 3.6e-5.
+  const MeshData shape = test::l_shape();
+  constexpr float kHair = 1.5e-5f;
+  const auto pose = [](float x, float y, float z, float turn) {
+    return glm::scale(glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(x, y, z)), turn,
+                                  glm::vec3(0.0f, 0.0f, 1.0f)),
+                      glm::vec3(0.25f));
+  };
+  RenderSettings s = plain_settings(48, 48, 4);
+  s.lighting.sky = glm::vec3(0.3f);
+  s.lighting.ao_samples = 1;
+  s.aov_depth = true;
+  const auto same = [&](const std::vector<glm::mat4>& a, const std::vector<glm::mat4>& b,
+                        float time) {
+    s.shutter_open = s.shutter_close = time;
+    const Framebuffer fa = test::render_or_die(moving_scene(shape, a), unit_camera(), s);
+    const Framebuffer fb = test::render_or_die(moving_scene(shape, b), unit_camera(), s);
+    return same_pixels(fa, fb) && fa.depth == fb.depth;
+  };
+  // A hundredth of a radian's turn strays from the chord by 1.25e-5 of the size: still on the line.
+  const std::vector<glm::mat4> ends = {pose(-0.2f, 0.0f, 0.0f, 0.0f),
+                                       pose(0.2f, 0.0f, 0.0f, 0.01f)};
+  const std::vector<glm::mat4> line = {ends[0], pose(0.0f, 0.0f, kHair, 0.005f), ends[1]};
+  EXPECT_TRUE(same(line, ends, 0.5f));
+  EXPECT_TRUE(same(line, ends, 0.3f));
+  const std::vector<glm::mat4> bent = {ends[0], pose(0.0f, 0.1f, 0.0f, 0.005f), ends[1]};
+  EXPECT_FALSE(same(bent, ends, 0.5f));
+  const std::vector<glm::mat4> kinked = {
+      pose(-0.2f, 0.0f, 0.0f, 0.0f), pose(-0.1f, 0.05f, kHair, 0.0f), pose(0.0f, 0.1f, 0.0f, 0.0f),
+      pose(0.1f, 0.05f, kHair, 0.0f), pose(0.2f, 0.0f, 0.0f, 0.0f)};
+  const std::vector<glm::mat4> kept = {kinked[0], kinked[2], kinked[4]};
+  EXPECT_TRUE(same(kinked, kept, 0.25f));
+  EXPECT_TRUE(same(kinked, kept, 0.75f));
+  EXPECT_FALSE(same(kept, {kinked[0], kinked[4]}, 0.5f));
+}
+
 // A static scene renders the image it always did, whatever the shutter; so does a scene given
 // one step, or N equal steps, through the motion calls, and one that moved and stands still again.
 TEST(RendererMotionBlur, StaticScenesAreTheStaticImageBitForBit) {
