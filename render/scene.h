@@ -34,7 +34,12 @@
 //     pivot follows the arc through its N step positions (more steps for fast orbits). An
 //     instance that turns by less than about 1.6 degrees between every two steps is moved by
 //     interpolated matrices instead, which stray from those arcs by at most 1e-4 of the
-//     distance from the centre (and cost Embree far less to bound: render/scene.cpp).
+//     distance from the centre (and cost Embree far less to bound: render/scene.cpp). Such an
+//     instance is also traced through fewer steps where the steps in between lie within 1e-4 of
+//     the mesh's size (centre to farthest corner of its bounds) of the matrices interpolated
+//     from the steps kept: every s-th step, s the largest divisor of N - 1 that allows it (three
+//     steps on a near-straight path trace as their two ends), because Embree traces a motion of
+//     one time segment far faster than one of several (bench/README.md §7).
 //   - Skinned instances get one posed vertex buffer per step (Embree interpolates the vertices
 //     linearly between steps; the shading normals are interpolated the same way).
 //   - Fixed instances (Placement::fixed) never move within a frame: every step must be the same
