@@ -74,11 +74,12 @@ CornerDistances corner_distances(const glm::mat4& a, const glm::mat4& b, const B
 }
 
 // Why drop time steps: Embree traces a motion of more than one time segment far more slowly than
-// one of a single segment (bench/README.md §7: 3 steps at 0.73x the static speed, 2 steps at
-// 0.85-0.89x), and most rigid motion within a shutter is near-linear. The coarsest stride s
-// (a divisor of the N - 1 segments) such that interpolating the matrices of steps 0, s, 2s, ...
-// puts every step within kStepTolerance of the mesh's size of where it is given; 1 keeps every
-// step. The kept steps are again evenly spaced over the shutter, as Embree requires.
+// one of a single segment (bench/README.md §7: the pipeline bench's 3 steps at 0.73-0.78x the
+// static speed, its first and last alone at 0.85-0.89x), and most rigid motion within a shutter is
+// near-linear. The coarsest stride s (a divisor of the N - 1 segments) such that interpolating the
+// matrices of steps 0, s, 2s, ... puts every step within kStepTolerance of the mesh's size of where
+// it is given; 1 keeps every step. The kept steps are again evenly spaced over the shutter, as
+// Embree requires.
 unsigned coarsest_stride(std::span<const glm::mat4> steps, const Box& box, const glm::vec3& pivot) {
   const auto segments = static_cast<unsigned>(steps.size() - 1);
   if (box.empty()) return 1;

@@ -145,7 +145,8 @@ inline glm::mat3 normals_at(const InstanceRecord& inst, float time) {
   const InstanceRecord::MotionKey& b = inst.motion_keys[seg.k + 1];
   if (!inst.slerps) {
     // The inverse transpose of L is its cofactor matrix over its determinant: three cross
-    // products, where a slerp costs an acos and two sines per hit.
+    // products, where a slerp costs an acos and two sines per hit. A singular L (a mirroring
+    // flipping within the shutter) keeps its cofactors: the shading normalises the normals.
     const glm::mat3 l = a.linear + (b.linear - a.linear) * seg.fraction;
     const glm::mat3 cofactors(glm::cross(l[1], l[2]), glm::cross(l[2], l[0]),
                               glm::cross(l[0], l[1]));
