@@ -49,6 +49,9 @@ Expected<void> check_frame(const Framebuffer& frame) {
   if (!frame.normal.empty() && frame.normal.size() != n) {
     return unexpected("frame normal AOV size does not match its size");
   }
+  if (!frame.spp.empty() && frame.spp.size() != n) {
+    return unexpected("frame spp AOV size does not match its size");
+  }
   if (!frame.id.empty() && frame.id.size() != n) {
     return unexpected("frame id AOV size does not match its size");
   }
@@ -279,6 +282,12 @@ Expected<void> write_exr(const std::string& path, const Framebuffer& frame,
         fb.insert("id", Imf::Slice(Imf::UINT,
                                    reinterpret_cast<char*>(const_cast<uint32_t*>(frame.id.data())),
                                    sizeof(uint32_t), sizeof(uint32_t) * row));
+      }
+      if (!frame.spp.empty()) {
+        header.channels().insert("spp", Imf::Channel(Imf::FLOAT));
+        fb.insert("spp", Imf::Slice(Imf::FLOAT,
+                                    reinterpret_cast<char*>(const_cast<float*>(frame.spp.data())),
+                                    sizeof(float), sizeof(float) * row));
       }
       if (cryptomatte) {
         for (const auto& [key, value] : options.cryptomatte->metadata()) {

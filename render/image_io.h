@@ -99,7 +99,8 @@ inline constexpr char kZMeaning[] =
 
 // Writes R, G, B, A as half (premultiplied linear; alpha = coverage), plus every AOV the
 // framebuffer holds: Z (float, view-axis depth, +inf where empty; described by the
-// kZMeaningAttribute string), N.X/N.Y/N.Z (half, world normal), id (uint) and the Cryptomatte
+// kZMeaningAttribute string), N.X/N.Y/N.Z (half, world normal), id (uint), spp (float, the
+// samples each pixel took: RenderSettings::aov_spp) and the Cryptomatte
 // layer (options.cryptomatte: <type>00.R ... <type>02.A as FLOAT and its four
 // cryptomatte/<key>/ attributes, name, hash, conversion and manifest). The standard
 // chromaticities attribute says the colour is linear Rec.709/sRGB primaries with a D65 white

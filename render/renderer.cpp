@@ -123,7 +123,16 @@ Expected<void> validate_settings(const RenderSettings& s) {
                       " is outside [shutter_open, 1] (shutter_open " +
                       std::to_string(s.shutter_open) + ")");
   }
+  if (!(std::isfinite(s.noise_threshold) && s.noise_threshold >= 0.0f)) {
+    return unexpected("settings.noise_threshold: " + std::to_string(s.noise_threshold) +
+                      " must be finite and >= 0 (0 = off)");
+  }
   return ok();
+}
+
+int adaptive_min_samples(int spp) {
+  const int m = std::max(4, spp / 8);
+  return std::min(spp, m + (m & 1));
 }
 
 namespace {
@@ -254,6 +263,8 @@ Expected<void> prepare_frame(const Scene& scene, std::span<const Camera> cameras
   // Ray offsets scale with the scene so any length unit works.
   f.eps = 1e-4f * std::fmax(radius, glm::length(bounds.center) * 0.01f);
   f.aovs = settings.aov_depth || settings.aov_normal || settings.aov_id;
+  f.noise_threshold = settings.noise_threshold;
+  f.adaptive_min = adaptive_min_samples(settings.spp);
 
   return ok();
 }
@@ -294,6 +305,11 @@ Expected<RenderStats> render(const Scene& scene, std::span<const Camera> cameras
     out.id.resize(pixels);
   } else {
     out.id.clear();
+  }
+  if (settings.aov_spp) {
+    out.spp.resize(pixels);
+  } else {
+    out.spp.clear();
   }
   if (settings.aov_cryptomatte) {
     out.cryptomatte.resize(settings.width, settings.height);

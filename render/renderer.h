@@ -146,7 +146,29 @@ struct RenderSettings {
   // wants. Ignored (never even drawn) when nothing has more than one step.
   float shutter_open = 0.0f;
   float shutter_close = 1.0f;
+  // Adaptive sampling: 0 (the default) gives every pixel `spp` samples, as always, bit for bit.
+  // T > 0 (finite) lets a pixel stop early once its estimated noise is below T. Every pixel first
+  // takes m = adaptive_min_samples(spp) samples, then more in rounds of m (the last round ends at
+  // spp); after each round that ends at an even sample count n < spp, a pixel stops when
+  //   e = (|r - r_h| + |g - g_h| + |b - b_h| + |a - a_h|) / (1e-4 + sqrt(r + g + b)) < T,
+  // with (r, g, b, a) the mean of its n samples and (r_h, ...) the mean of its even-indexed ones
+  // (Dammertz et al. 2010; Cycles). m - m_h is half the difference of the even and odd halves'
+  // means, whose spread is the standard error of the pixel's mean: T is the noise left, as a
+  // fraction of the square root of the pixel's brightness (so dark pixels are held to a finer
+  // absolute noise). 0.01 is Cycles' default; 0.02 - 0.05 suits previews. Alpha counts in the
+  // noise, so a shadow catcher's penumbra keeps sampling. A pixel that stops after n samples
+  // used sample indices 0..n-1, and it, its alpha, its Cryptomatte coverage and its AOVs are
+  // resolved with 1 / n. The decision reads only the pixel's own samples, so it is the same for
+  // any tile size, tile order, thread count or packet width, and in a frame rendered alone or in
+  // a range. With spp <= 4 the first pass is the whole render: every pixel takes spp samples.
+  float noise_threshold = 0.0f;
+  // Framebuffer::spp: the samples each pixel took (spp everywhere when noise_threshold is 0).
+  bool aov_spp = false;
 };
+
+// The first pass and round size of adaptive sampling (RenderSettings::noise_threshold) for
+// `spp` >= 1 samples per pixel: max(4, spp / 8) rounded up to even, at most spp.
+int adaptive_min_samples(int spp);
 
 // The one check of a RenderSettings: every range stated above. The error names the first bad
 // field as a path from the settings ("settings.lighting.key.radiance: ..."), so front ends can
@@ -205,8 +227,9 @@ struct SampleTrace {
 };
 
 // Debugging aid: re-traces every sample of pixel (x, y) exactly as Render computes it (single
-// rays) and returns them in sample order. Their sum in sample order times (1.0f / spp) is the
-// pixel Render writes with PacketMode::single, bit for bit. Errors like Render, plus a pixel
+// rays) and returns them in sample order: all spp, or with a noise threshold the n the pixel
+// took (the same per-pixel rule). Their sum in sample order times (1.0f / n) is the pixel Render
+// writes with PacketMode::single, bit for bit. Errors like Render, plus a pixel
 // outside the image.
 Expected<std::vector<SampleTrace>> trace_pixel(const Scene& scene, const Camera& camera,
                                                const RenderSettings& settings, uint32_t frame,

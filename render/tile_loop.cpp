@@ -7,9 +7,11 @@
 // the ray keys this file's occlusion queries hand over.
 #define XANIM_RENDER_INTERNAL  // render/internal/ is private to render/
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <embree3/rtcore.h>
@@ -74,8 +76,36 @@ struct TileAccum {
   sampling::StratifiedKey jitter_key[kMaxTile * kMaxTile];
   // Motion blur only: the ray-time pattern's keys (time_key).
   sampling::Stratified1DKey time_key[kMaxTile * kMaxTile];
+  // Adaptive sampling only (FrameContext::noise_threshold): the sums of each pixel's
+  // even-indexed samples, the samples it has taken, and whether it takes more (0 or 1).
+  Vec3Array<kMaxTile * kMaxTile> even_rgb;
+  alignas(64) float even_alpha[kMaxTile * kMaxTile];
+  int32_t samples[kMaxTile * kMaxTile];
+  int32_t active[kMaxTile * kMaxTile];
   CryptomatteAccumulator* cryptomatte = nullptr;
 };
+
+// RenderSettings::noise_threshold's test of a pixel after an even number `n` of samples, whose
+// colour sums are `sum` and those of its even-indexed samples `even`. A NaN anywhere keeps the
+// pixel sampling.
+inline bool pixel_converged(const glm::vec4& sum, const glm::vec4& even, int n, float threshold) {
+  const glm::vec4 mean = sum * (1.0f / static_cast<float>(n));
+  const glm::vec4 half_mean = even * (2.0f / static_cast<float>(n));
+  const glm::vec4 d = glm::abs(mean - half_mean);
+  const float noise = d.r + d.g + d.b + d.a;
+  return noise < threshold * (1e-4f + std::sqrt(max0(mean.r + mean.g + mean.b)));
+}
+
+// The sample count that ends the adaptive round after `done` samples (0 for the first pass).
+inline int adaptive_round_end(const FrameContext& f, int done) {
+  return std::min(f.spp, done + f.adaptive_min);
+}
+
+// Whether a pixel of `n` samples stops there: only after an even count short of spp.
+inline bool adaptive_stop(const FrameContext& f, const glm::vec4& sum, const glm::vec4& even,
+                          int n) {
+  return n < f.spp && (n & 1) == 0 && pixel_converged(sum, even, n, f.noise_threshold);
+}
 
 // The camera ray of one sample of the single-ray path at continuous pixel position `position`, its
 // time already in s.time[0]: the frame's camera, or with camera motion the one at that time, whose
@@ -110,12 +140,17 @@ inline void accumulate_aovs(TileAccum& acc, int local, const SampleLanes<N>& s, 
 }
 
 // Sample `sample` of every pixel of the tile with single rays (PacketMode::single, and CPUs whose
-// Embree traces neither 8- nor 16-wide packets natively), added to `acc`.
+// Embree traces neither 8- nor 16-wide packets natively), added to `acc`. kAdaptive: only of the
+// pixels still active, with the even samples' sums too.
+template <bool kAdaptive>
 void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample, TileAccum& acc,
                        Counters& c, SingleLane& s) {
   for (int y = 0; y < r.h; ++y) {
     for (int x = 0; x < r.w; ++x) {
       const int i = y * kMaxTile + x;
+      if constexpr (kAdaptive) {
+        if (!acc.active[i]) continue;
+      }
       const int px = r.x0 + x, py = r.y0 + y;
       const glm::vec2 j = pixel_jitter(acc.jitter_key[i], sample, f.spp);
       s.time[0] = sample_time(f, acc.time_key[i], sample);
@@ -131,6 +166,14 @@ void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample
       acc.rgb.y[i] += s.rgb.y[0];
       acc.rgb.z[i] += s.rgb.z[0];
       acc.alpha[i] += s.alpha[0];
+      if constexpr (kAdaptive) {
+        if ((sample & 1u) == 0) {
+          acc.even_rgb.x[i] += s.rgb.x[0];
+          acc.even_rgb.y[i] += s.rgb.y[0];
+          acc.even_rgb.z[i] += s.rgb.z[0];
+          acc.even_alpha[i] += s.alpha[0];
+        }
+      }
       accumulate_aovs(acc, i, s, 0, f.aovs);
     }
   }
@@ -187,7 +230,9 @@ class PacketTracer {
   PacketTracer(const PacketTracer&) = delete;
   PacketTracer& operator=(const PacketTracer&) = delete;
 
-  // Sample `sample` of every pixel of the tile, added to `acc`.
+  // Sample `sample` of every pixel of the tile, added to `acc`. kAdaptive: only of the pixels
+  // still active (acc.active), the others' lanes masked, with the even samples' sums too.
+  template <bool kAdaptive>
   [[gnu::always_inline]] void trace(uint32_t sample, TileAccum& acc, Counters& c);
 
  private:
@@ -250,6 +295,7 @@ class PacketTracer {
 };
 
 template <int N>
+template <bool kAdaptive>
 [[gnu::always_inline]] inline void PacketTracer<N>::trace(uint32_t sample, TileAccum& acc,
                                                           Counters& c) {
   const FrameContext& f = f_;
@@ -260,6 +306,19 @@ template <int N>
   for (int packet = 0; packet < packet_count_; ++packet) {
     const PacketPixels& p = packets_[packet];
     const int* valid = p.valid;
+    // Adaptive: the lanes of pixels that stopped are masked like those past the tile's edge (tfar
+    // -inf below, finite ray, valid 0: render-anchors §4), and a packet of stopped pixels only is
+    // skipped.
+    alignas(64) int active_lanes[N];
+    if constexpr (kAdaptive) {
+      int any = 0;
+      for (int lane = 0; lane < N; ++lane) {
+        active_lanes[lane] = p.valid[lane] && acc.active[p.local[lane]] ? -1 : 0;
+        any |= active_lanes[lane];
+      }
+      if (!any) continue;
+      valid = active_lanes;
+    }
     const int* local = p.local;
     const uint32_t* keys = p.keys;
     sampling::stratified_2d_lanes(sample, static_cast<uint32_t>(f.spp), p.jitter_keys, jitter_x,
@@ -343,16 +402,38 @@ template <int N>
       }
     }
     shade_lanes(f, key_visibility, open, s);
-    // The colours a packet row (kW consecutive pixels) at a time, in vector adds. Lanes past the
-    // tile's edge add to pixels outside it (but inside TileAccum, cleared by render_tile), which
-    // are never read.
-    for (int row = 0; row < P::kH; ++row) {
-      const int first = p.row_start[row];
-      for (int k = 0; k < P::kW; ++k) {
-        acc.rgb.x[first + k] += s.rgb.x[row * P::kW + k];
-        acc.rgb.y[first + k] += s.rgb.y[row * P::kW + k];
-        acc.rgb.z[first + k] += s.rgb.z[row * P::kW + k];
-        acc.alpha[first + k] += s.alpha[row * P::kW + k];
+    if constexpr (kAdaptive) {
+      // Masked lanes must not add: their pixels keep their sums.
+      const bool even = (sample & 1u) == 0;
+      for (int row = 0; row < P::kH; ++row) {
+        const int first = p.row_start[row];
+        for (int k = 0; k < P::kW; ++k) {
+          const int lane = row * P::kW + k;
+          if (!valid[lane]) continue;
+          acc.rgb.x[first + k] += s.rgb.x[lane];
+          acc.rgb.y[first + k] += s.rgb.y[lane];
+          acc.rgb.z[first + k] += s.rgb.z[lane];
+          acc.alpha[first + k] += s.alpha[lane];
+          if (even) {
+            acc.even_rgb.x[first + k] += s.rgb.x[lane];
+            acc.even_rgb.y[first + k] += s.rgb.y[lane];
+            acc.even_rgb.z[first + k] += s.rgb.z[lane];
+            acc.even_alpha[first + k] += s.alpha[lane];
+          }
+        }
+      }
+    } else {
+      // The colours a packet row (kW consecutive pixels) at a time, in vector adds. Lanes past the
+      // tile's edge add to pixels outside it (but inside TileAccum, cleared by render_tile), which
+      // are never read.
+      for (int row = 0; row < P::kH; ++row) {
+        const int first = p.row_start[row];
+        for (int k = 0; k < P::kW; ++k) {
+          acc.rgb.x[first + k] += s.rgb.x[row * P::kW + k];
+          acc.rgb.y[first + k] += s.rgb.y[row * P::kW + k];
+          acc.rgb.z[first + k] += s.rgb.z[row * P::kW + k];
+          acc.alpha[first + k] += s.alpha[row * P::kW + k];
+        }
       }
     }
     if (acc.cryptomatte != nullptr || f.aovs) {
@@ -418,27 +499,87 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
   }
   // Samples outermost keeps each packet on one coherent sub-pixel pattern, and adds every
   // pixel's samples in index order: the sum does not depend on the packet layout.
-  const uint32_t spp = static_cast<uint32_t>(f.spp);
-  if (packet_width == 16) {
-    PacketTracer<16> tracer(f, r, acc);
-    for (uint32_t sample = 0; sample < spp; ++sample) tracer.trace(sample, acc, c);
-  } else if (packet_width == 8) {
-    PacketTracer<8> tracer(f, r, acc);
-    for (uint32_t sample = 0; sample < spp; ++sample) tracer.trace(sample, acc, c);
+  const bool adaptive = f.noise_threshold > 0.0f;
+  if (!adaptive) {
+    const uint32_t spp = static_cast<uint32_t>(f.spp);
+    if (packet_width == 16) {
+      PacketTracer<16> tracer(f, r, acc);
+      for (uint32_t sample = 0; sample < spp; ++sample) tracer.trace<false>(sample, acc, c);
+    } else if (packet_width == 8) {
+      PacketTracer<8> tracer(f, r, acc);
+      for (uint32_t sample = 0; sample < spp; ++sample) tracer.trace<false>(sample, acc, c);
+    } else {
+      SingleLane lane(f);
+      for (uint32_t sample = 0; sample < spp; ++sample) {
+        trace_tile_single<false>(f, r, sample, acc, c, lane);
+      }
+    }
   } else {
-    SingleLane lane(f);
-    for (uint32_t sample = 0; sample < spp; ++sample) trace_tile_single(f, r, sample, acc, c, lane);
+    // Adaptive sampling in rounds, each pixel deciding after each round from its own samples
+    // only (adaptive_stop): which tile it is in, and which pixels share its packets, never
+    // change its decisions or its value. Within a round, samples stay outermost, so each
+    // pixel still adds its samples in index order.
+    for (int y = 0; y < r.h; ++y) {
+      for (int x = 0; x < r.w; ++x) {
+        const int i = y * kMaxTile + x;
+        acc.even_rgb.x[i] = acc.even_rgb.y[i] = acc.even_rgb.z[i] = acc.even_alpha[i] = 0.0f;
+        acc.samples[i] = 0;
+        acc.active[i] = 1;
+      }
+    }
+    std::optional<PacketTracer<16>> tracer16;
+    std::optional<PacketTracer<8>> tracer8;
+    std::optional<SingleLane> lane;
+    if (packet_width == 16) {
+      tracer16.emplace(f, r, acc);
+    } else if (packet_width == 8) {
+      tracer8.emplace(f, r, acc);
+    } else {
+      lane.emplace(f);
+    }
+    for (int done = 0; done < f.spp;) {
+      const int end = adaptive_round_end(f, done);
+      for (uint32_t sample = static_cast<uint32_t>(done); sample < static_cast<uint32_t>(end);
+           ++sample) {
+        if (tracer16) {
+          tracer16->trace<true>(sample, acc, c);
+        } else if (tracer8) {
+          tracer8->trace<true>(sample, acc, c);
+        } else {
+          trace_tile_single<true>(f, r, sample, acc, c, *lane);
+        }
+      }
+      bool any = false;
+      for (int y = 0; y < r.h; ++y) {
+        for (int x = 0; x < r.w; ++x) {
+          const int i = y * kMaxTile + x;
+          if (!acc.active[i]) continue;
+          acc.samples[i] = end;
+          const glm::vec4 sum(acc.rgb.x[i], acc.rgb.y[i], acc.rgb.z[i], acc.alpha[i]);
+          const glm::vec4 even(acc.even_rgb.x[i], acc.even_rgb.y[i], acc.even_rgb.z[i],
+                               acc.even_alpha[i]);
+          if (end >= f.spp || adaptive_stop(f, sum, even, end)) {
+            acc.active[i] = 0;
+          } else {
+            any = true;
+          }
+        }
+      }
+      if (!any) break;
+      done = end;
+    }
   }
   // A box filter: the mean of the samples, each weighing 1 (the Cryptomatte coverage resolves with
-  // the same 1 / spp).
+  // the same 1 / spp, or 1 / the pixel's samples when adaptive).
   const float inv_spp = 1.0f / static_cast<float>(f.spp);
   bool finite = true;
   for (int y = 0; y < r.h; ++y) {
     for (int x = 0; x < r.w; ++x) {
       const int i = y * kMaxTile + x;
       const size_t o = static_cast<size_t>(r.y0 + y) * f.width + (r.x0 + x);
+      const float inv_n = adaptive ? 1.0f / static_cast<float>(acc.samples[i]) : inv_spp;
       const glm::vec4 rgba =
-          glm::vec4(acc.rgb.x[i], acc.rgb.y[i], acc.rgb.z[i], acc.alpha[i]) * inv_spp;
+          glm::vec4(acc.rgb.x[i], acc.rgb.y[i], acc.rgb.z[i], acc.alpha[i]) * inv_n;
       out.rgba[o] = rgba;
       // Finite: |v| <= the largest float, false for inf and NaN; comparisons, not isfinite calls,
       // so that the loop stays branch-free.
@@ -449,7 +590,10 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
       if (!out.depth.empty()) out.depth[o] = acc.depth[i];
       if (!out.normal.empty()) out.normal[o] = acc.normal[i];
       if (!out.id.empty()) out.id[o] = acc.id[i];
-      if (cryptomatte != nullptr) out.cryptomatte.pixels[o] = cryptomatte->resolve(i, inv_spp);
+      if (!out.spp.empty()) {
+        out.spp[o] = adaptive ? static_cast<float>(acc.samples[i]) : static_cast<float>(f.spp);
+      }
+      if (cryptomatte != nullptr) out.cryptomatte.pixels[o] = cryptomatte->resolve(i, inv_n);
     }
   }
   return finite;
@@ -464,7 +608,15 @@ std::vector<SampleTrace> trace_pixel_samples(const FrameContext& f, int x, int y
   const uint32_t key = pixel_key(f, x, y);
   const sampling::StratifiedKey jitter = jitter_key(key);
   const sampling::Stratified1DKey time = time_key(key);
+  // With a noise threshold, the same sums and stops as render_tile's (a pixel's decisions are its
+  // own).
+  glm::vec4 sum(0.0f), even(0.0f);
+  int round_end = f.noise_threshold > 0.0f ? adaptive_round_end(f, 0) : f.spp;
   for (int i = 0; i < f.spp; ++i) {
+    if (i == round_end) {
+      if (adaptive_stop(f, sum, even, i)) break;
+      round_end = adaptive_round_end(f, i);
+    }
     const uint32_t sample = static_cast<uint32_t>(i);
     const glm::vec2 j = pixel_jitter(jitter, sample, f.spp);
     const glm::vec2 position(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
@@ -473,6 +625,8 @@ std::vector<SampleTrace> trace_pixel_samples(const FrameContext& f, int x, int y
     const glm::vec3 dir = single_camera_ray(f, position, lane, org);
     trace_sample_single(f, dir, intersect1(f, org, dir, 0.0f, lane.time[0]), key, sample, c, lane);
     const SampleValue v = lane_value(lane, 0);
+    sum += v.rgba;
+    if ((sample & 1u) == 0) even += v.rgba;
     samples.push_back(
         SampleTrace{position, dir, v.rgba, v.depth, v.id, v.cryptomatte_id_bits, lane.time[0]});
   }

@@ -84,6 +84,9 @@ struct FrameContext {
   bool camera_motion = false;
   std::vector<CameraStep> cameras;
   float aspect = 1.0f;  // width / height
+  // Adaptive sampling (RenderSettings::noise_threshold): off at 0; the first pass and round size.
+  float noise_threshold = 0.0f;
+  int adaptive_min = 1;
 };
 
 struct Counters {
@@ -96,9 +99,11 @@ struct TileRect {
 
 // Renders tile `r` (at most kMaxTile x kMaxTile pixels) of the frame into `out` (already sized):
 // every sample of every pixel, traced in packets of `packet_width` (16, 8, or 1 for single
-// rays), resolved with 1 / spp. `cryptomatte` is the calling thread's accumulator, null when the
-// Cryptomatte AOV is off. Adds the rays it traced to `c`. Returns whether every pixel of the tile
-// came out finite. Compiled for x86-64-v4, v3 and the baseline, picked by the CPU at load time.
+// rays), resolved with 1 / spp; with a noise threshold, in rounds that each pixel leaves once its
+// noise is below it, resolved with 1 / (its samples). `cryptomatte` is the calling thread's
+// accumulator, null when the Cryptomatte AOV is off. Adds the rays it traced to `c`. Returns
+// whether every pixel of the tile came out finite. Compiled for x86-64-v4, v3 and the baseline,
+// picked by the CPU at load time.
 bool render_tile(const FrameContext& f, const TileRect& r, int packet_width,
                  CryptomatteAccumulator* cryptomatte, Framebuffer& out, Counters& c);
 

@@ -1415,5 +1415,203 @@ TEST(RendererMotionBlur, RejectsABadShutter) {
   EXPECT_FALSE(validate_settings(s).has_value());
 }
 
+// --- Adaptive sampling (RenderSettings::noise_threshold) ---------------------------------------
+
+TEST(RendererAdaptive, RejectsABadThreshold) {
+  RenderSettings s = plain_settings(8, 8, 1);
+  s.noise_threshold = -0.01f;
+  EXPECT_EQ(validate_settings(s).error().message,
+            "settings.noise_threshold: -0.010000 must be finite and >= 0 (0 = off)");
+  s.noise_threshold = NAN;
+  EXPECT_FALSE(validate_settings(s).has_value());
+  s.noise_threshold = INFINITY;
+  EXPECT_FALSE(validate_settings(s).has_value());
+  s.noise_threshold = 0.0f;
+  EXPECT_TRUE(validate_settings(s).has_value());
+}
+
+// First pass = round size: max(4, spp / 8), rounded up to even, at most spp.
+TEST(RendererAdaptive, MinimumSamples) {
+  EXPECT_EQ(adaptive_min_samples(1), 1);
+  EXPECT_EQ(adaptive_min_samples(3), 3);
+  EXPECT_EQ(adaptive_min_samples(4), 4);
+  EXPECT_EQ(adaptive_min_samples(5), 4);
+  EXPECT_EQ(adaptive_min_samples(32), 4);
+  EXPECT_EQ(adaptive_min_samples(64), 8);
+  EXPECT_EQ(adaptive_min_samples(72), 10);  // 9, made even
+  EXPECT_EQ(adaptive_min_samples(1024), 128);
+}
+
+// The spp AOV of `fb` as integers, with every value checked to be one a round can end at.
+std::vector<int> sample_counts(const Framebuffer& fb, int spp) {
+  const int m = adaptive_min_samples(spp);
+  std::vector<int> n;
+  for (const float v : fb.spp) {
+    const int k = static_cast<int>(v);
+    EXPECT_EQ(static_cast<float>(k), v);
+    EXPECT_GE(k, m);
+    EXPECT_LE(k, spp);
+    EXPECT_TRUE(k == spp || k % m == 0) << k;
+    n.push_back(k);
+  }
+  return n;
+}
+
+// A quad filling the view under a hard light, no sky: every sample of every pixel has the same
+// colour, the noise estimate is exactly 0, and all stop after the first pass (4 of 32 samples);
+// the camera rays say so too.
+TEST(RendererAdaptive, FlatLitQuadStopsAtTheMinimum) {
+  Scene scene = scene_with_mesh(test::quad(4.0f));
+  RenderSettings s = plain_settings(24, 16, 32);
+  s.lighting.key.direction_to_light = glm::vec3(0.0f, 0.3f, -1.0f);
+  s.noise_threshold = 0.01f;
+  s.aov_spp = true;
+  Framebuffer fb;
+  Expected<RenderStats> stats = render(scene, front_camera(3.0f), s, 0, fb);
+  ASSERT_TRUE(stats.has_value());
+  for (const int n : sample_counts(fb, 32)) EXPECT_EQ(n, 4);
+  EXPECT_EQ(stats->primary_rays, 24u * 16u * 4u);
+  // The same colour as 32 samples, to rounding of the sums.
+  s.noise_threshold = 0.0f;
+  const Framebuffer full = test::render_or_die(scene, front_camera(3.0f), s);
+  EXPECT_LE(test::compare(fb, full, 1e-6f).pixels_over, 0);
+  // Without a threshold the AOV says spp everywhere.
+  for (const float v : full.spp) EXPECT_EQ(v, 32.0f);
+}
+
+// The soft shadow of a quad on a lit ground (RendererLighting.SoftShadowHasAPenumbra): the
+// lit ground far from the shadow is flat (4 samples), the penumbra's pixels keep sampling.
+//
+//   ground row of the shadow:  lit . . . . [penumbra] umbra [penumbra] . . . . lit
+//   samples:                   4                >4      4       >4              4
+TEST(RendererAdaptive, PenumbraGetsMoreSamplesThanFlatGround) {
+  const glm::mat4 flat =
+      glm::rotate(glm::mat4(1.0f), std::numbers::pi_v<float> / 2, glm::vec3(1, 0, 0));
+  Scene scene = scene_with_mesh(test::quad(0.5f), flat);
+  RenderSettings s = plain_settings(48, 48, 32);
+  s.lighting.key.direction_to_light = glm::vec3(0.0f, 1.0f, 0.0f);
+  s.lighting.key.angular_diameter_deg = 20.0f;
+  s.ground.mode = GroundMode::visible;
+  s.ground.height = -1.0f;
+  s.ground.albedo = glm::vec3(1.0f);
+  s.noise_threshold = 0.02f;
+  s.aov_spp = true;
+  const Camera cam = front_camera(4.0f, 50.0f);
+  const Framebuffer fb = test::render_or_die(scene, cam, s);
+  const std::vector<int> n = sample_counts(fb, 32);
+  const int row = static_cast<int>(project_to_pixel(cam, 48, 48, glm::vec3(0, -1, 0))->y);
+  int most = 0, penumbra = 0;
+  for (int x = 0; x < 48; ++x) {
+    const int k = n[static_cast<size_t>(row) * 48 + x];
+    most = std::max(most, k);
+    const float v = at(fb, x, row).r;
+    if (v > 0.1f && v < 0.9f) {
+      ++penumbra;
+      EXPECT_GT(k, 4) << "penumbra pixel " << x << " value " << v;
+    }
+  }
+  EXPECT_GE(penumbra, 4);
+  EXPECT_EQ(most, 32);
+  // Fully lit ground, far right of the shadow, and the sky above the horizon: the minimum.
+  for (int x : {0, 1, 46, 47}) EXPECT_EQ(n[static_cast<size_t>(row) * 48 + x], 4) << x;
+  EXPECT_EQ(n[0], 4);
+}
+
+// A pixel that took every sample is the T = 0 pixel bit for bit (same sums, same 1 / spp); one
+// that stopped at n is trace_pixel's first n samples times 1 / n, and trace_pixel stops there
+// too. So the resolve used exactly the count the spp AOV reports.
+TEST(RendererAdaptive, EachPixelIsTheMeanOfTheSamplesItsAovCounts) {
+  Scene scene = busy_scene();
+  const Camera cam = front_camera(3.5f);
+  RenderSettings s = busy_settings();
+  s.spp = 16;
+  s.lighting.key.angular_diameter_deg = 8.0f;
+  s.packets = PacketMode::single;
+  s.aov_spp = true;
+  const Framebuffer full = test::render_or_die(scene, cam, s, 3);
+  s.noise_threshold = 0.05f;
+  const Framebuffer fb = test::render_or_die(scene, cam, s, 3);
+  const std::vector<int> n = sample_counts(fb, 16);
+  int stopped = 0, all = 0;
+  for (size_t i = 0; i < n.size(); ++i) {
+    if (n[i] < 16) {
+      ++stopped;
+      continue;
+    }
+    ++all;
+    EXPECT_EQ(fb.rgba[i], full.rgba[i]) << i;
+    EXPECT_EQ(std::memcmp(&fb.cryptomatte.pixels[i], &full.cryptomatte.pixels[i],
+                          sizeof(CryptomattePixel)),
+              0)
+        << i;
+  }
+  EXPECT_GT(stopped, 0);
+  EXPECT_GT(all, 0);
+  int traced = 0;
+  for (size_t i = 0; i < n.size(); i += 97) {
+    const int x = static_cast<int>(i % 72), y = static_cast<int>(i / 72);
+    Expected<std::vector<SampleTrace>> trace = trace_pixel(scene, cam, s, 3, x, y);
+    ASSERT_TRUE(trace.has_value()) << trace.error().message;
+    ASSERT_EQ(trace->size(), static_cast<size_t>(n[i])) << x << "," << y;
+    glm::vec4 sum(0.0f);
+    for (const SampleTrace& t : *trace) sum += t.rgba;
+    EXPECT_EQ(sum * (1.0f / static_cast<float>(n[i])), fb.rgba[i]) << x << "," << y;
+    ++traced;
+  }
+  EXPECT_GT(traced, 20);
+}
+
+// The decisions are per pixel: threads, tile size and tile order never change them, nor the
+// image; packet widths agree with single rays but for rare grazing hits.
+TEST(RendererAdaptive, DeterministicForAnyThreadsTilesAndPackets) {
+  Scene scene = busy_scene();
+  const Camera cam = front_camera(3.5f);
+  RenderSettings s = busy_settings();
+  s.spp = 16;
+  s.lighting.key.angular_diameter_deg = 8.0f;
+  s.noise_threshold = 0.05f;
+  s.aov_spp = true;
+  s.threads = 1;
+  const Framebuffer reference = test::render_or_die(scene, cam, s, 5);
+  for (int threads : {1, 2}) {
+    for (int tile : {4, 32}) {
+      s.threads = threads;
+      s.tile_size = tile;
+      const Framebuffer fb = test::render_or_die(scene, cam, s, 5);
+      EXPECT_TRUE(bit_identical(reference, fb)) << threads << " threads, tile " << tile;
+      EXPECT_EQ(reference.spp, fb.spp);
+    }
+  }
+  s.tile_size = 16;
+  for (PacketMode mode : {PacketMode::single, PacketMode::packet8, PacketMode::packet16}) {
+    s.packets = mode;
+    const Framebuffer fb = test::render_or_die(scene, cam, s, 5);
+    int counts_differ = 0;
+    for (size_t i = 0; i < fb.spp.size(); ++i) counts_differ += fb.spp[i] != reference.spp[i];
+    EXPECT_LE(counts_differ, 2) << static_cast<int>(mode);
+    EXPECT_LE(test::compare(reference, fb, 1e-3f).pixels_over, 2) << static_cast<int>(mode);
+  }
+}
+
+// The spp AOV goes to the EXR as a FLOAT channel "spp", which OIIO reads back.
+TEST(RendererAdaptive, SppChannelReadsBackWithOiio) {
+  Scene scene = scene_with_mesh(test::quad(4.0f));
+  RenderSettings s = plain_settings(16, 8, 8);
+  s.noise_threshold = 0.01f;
+  s.aov_spp = true;
+  const Framebuffer fb = test::render_or_die(scene, front_camera(3.0f), s);
+  test::TempDir dir;
+  const std::string path = dir.file("spp.exr");
+  ASSERT_TRUE(write_exr(path, fb).has_value());
+  // One oiiotool run (OIIO's start-up is most of this test's time): the channel list, then the
+  // spp channel's statistics. Every pixel of this flat scene stopped at the minimum, 4.
+  const std::string info = test::shell_output(std::string(XANIM_OIIOTOOL) + " --info -v '" + path +
+                                              "' --ch spp --printstats");
+  EXPECT_NE(info.find("R (half), G (half), B (half), A (half), spp (float)"), std::string::npos)
+      << info;
+  EXPECT_NE(info.find("Stats Min: 4.000000 (float)"), std::string::npos) << info;
+  EXPECT_NE(info.find("Stats Max: 4.000000 (float)"), std::string::npos) << info;
+}
+
 }  // namespace
 }  // namespace xanim::render
