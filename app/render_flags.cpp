@@ -129,6 +129,13 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
   add_optional(sub, "--spp", f.spp, "samples per pixel (stratified)")
       ->check(CLI::Range(1, kMaxSpp))
       ->default_str(text(defaults.settings.spp));
+  add_optional(sub, "--noise-threshold", f.noise_threshold,
+               "adaptive sampling: a pixel stops taking samples once its noise estimate is below "
+               "this (relative to the square root of its brightness; 0.01 fine, 0.05 a preview; "
+               "0 = off, every pixel takes --spp)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->check(finite_validator())
+      ->default_str("0");
   add_optional(sub, "--threads", f.threads, "render threads, 0 = all (never changes the image)")
       ->check(CLI::Range(0, 1024))
       ->default_str(text(defaults.settings.threads));

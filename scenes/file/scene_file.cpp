@@ -574,8 +574,8 @@ bool read_camera(Reader& r, const JsonValue& v, SceneSpec& spec) {
 bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
   if (!r.expect(v, "render", Kind::object)) return false;
   if (!r.only_fields(v, "render",
-                     {"size", "spp", "threads", "out", "aovs", "png", "preview", "ground",
-                      "alpha_blend", "shutter", "shutter_position", "motion_steps",
+                     {"size", "spp", "noise_threshold", "threads", "out", "aovs", "png", "preview",
+                      "ground", "alpha_blend", "shutter", "shutter_position", "motion_steps",
                       "camera_blur", "overlay", "burn_in"})) {
     return false;
   }
@@ -625,6 +625,13 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
     double s = 0.0;
     if (!r.number(m->value, "render.shutter", s, 0.0, true, 1.0)) return false;
     rs.shutter = s;
+  }
+  if (const auto* m = v.find("noise_threshold")) {
+    double t = 0.0;
+    // The upper bound only keeps the value a finite float; anything above ~1 stops every pixel
+    // at the first pass.
+    if (!r.number(m->value, "render.noise_threshold", t, 0.0, true, 1000.0)) return false;
+    rs.noise_threshold = static_cast<float>(t);
   }
   if (const auto* m = v.find("shutter_position")) {
     std::string s;

@@ -122,6 +122,9 @@ struct RenderSpec {
   std::optional<playback::ShutterPosition> shutter_position;
   std::optional<int> motion_steps;
   std::optional<bool> camera_blur;
+  // "noise_threshold": adaptive sampling's noise threshold, finite and >= 0 (0 = off;
+  // render::RenderSettings::noise_threshold), as --noise-threshold.
+  std::optional<float> noise_threshold;
   // "overlay": one list of overlay names, or an array of them (scenes/playback/overlays.h:
   // "skeleton", "skeleton-xray", "wireframe", "none"), as --overlay takes them.
   std::optional<playback::Overlays> overlays;

@@ -50,7 +50,7 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.threads, s.threads);
   set_if(o.seed, s.seed);
   if (o.aovs) {
-    s.aov_depth = s.aov_normal = s.aov_cryptomatte = *o.aovs;
+    s.aov_depth = s.aov_normal = s.aov_cryptomatte = s.aov_spp = *o.aovs;
     if (!*o.aovs) s.aov_id = false;
   }
   set_if(o.ground, s.ground.mode);
@@ -67,6 +67,7 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.shutter_position, job.shutter.position);
   set_if(o.motion_steps, job.shutter.motion_steps);
   set_if(o.camera_blur, job.shutter.camera_blur);
+  set_if(o.noise_threshold, s.noise_threshold);
   set_if(o.overlays, job.overlays);
 
   OutputOptions& out = job.output;
@@ -112,6 +113,7 @@ JobOverrides scene_overrides(const file::SceneSpec& spec) {
   o.shutter_position = r.shutter_position;
   o.motion_steps = r.motion_steps;
   o.camera_blur = r.camera_blur;
+  o.noise_threshold = r.noise_threshold;
   o.overlays = r.overlays;
   o.burn_in = r.burn_in;
   if (r.ground) {

@@ -45,7 +45,8 @@ struct JobOverrides {
   // Render settings (render::RenderSettings).
   std::optional<int> width, height, spp, threads;
   std::optional<uint32_t> seed;
-  // --aovs / "aovs": Z (view-axis depth), N and the CryptoObject Cryptomatte layer. Not the
+  // --aovs / "aovs": Z (view-axis depth), N, the CryptoObject Cryptomatte layer and, with a
+  // noise threshold, spp (the samples each pixel took; RenderJob::settings). Not the
   // integer id, which only the API asks for (RenderSettings::aov_id; README); false turns off
   // every AOV, the id included.
   std::optional<bool> aovs;
@@ -62,6 +63,8 @@ struct JobOverrides {
   std::optional<playback::ShutterPosition> shutter_position;
   std::optional<int> motion_steps;
   std::optional<bool> camera_blur;
+  // Adaptive sampling (RenderSettings::noise_threshold): --noise-threshold / "noise_threshold".
+  std::optional<float> noise_threshold;
   // --overlay / "overlay": replaces the scene's overlays as a whole (RenderJob::overlays).
   std::optional<playback::Overlays> overlays;
   // Outputs (OutputOptions).

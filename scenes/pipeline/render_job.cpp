@@ -9,10 +9,12 @@
 #include <algorithm>
 #include <cassert>
 #include <cctype>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <set>
@@ -214,6 +216,9 @@ xanim::Expected<std::unique_ptr<Prepared>> prepare(const RenderJob& job, JobObse
   if (job.overlays.wireframe || (job.overlays.skeleton && !job.overlays.skeleton_xray)) {
     s.aov_depth = true;
   }
+  // Without a noise threshold every pixel takes spp samples: an spp channel would say nothing,
+  // and the --aovs files stay as they were.
+  if (s.noise_threshold == 0.0f) s.aov_spp = false;
   if (Expected<void> st = render::validate_settings(s); !st.has_value()) {
     return unexpected(fail(ErrorKind::usage, st.error().message));
   }
@@ -277,6 +282,15 @@ std::string shutter_text(const playback::ShutterSpec& shutter) {
          (shutter.camera_blur ? ", camera blur" : "");
 }
 
+// The noise threshold as the EXRs carry it: the float's shortest decimal read as a double, so that
+// 0.05 reads 0.05 and not 0.05000000074505806.
+double noise_threshold_attribute(float threshold) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text - 1, threshold).ptr;
+  *end = '\0';
+  return std::strtod(text, nullptr);
+}
+
 // Every attribute of frame_identity is written here with the same value: a resume keeps only
 // frames that match it.
 render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long frame, double time_s,
@@ -291,6 +305,10 @@ render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long fr
   if (p.plan.animated) m.emplace_back("xanim:set", p.plan.set_name);
   m.emplace_back("xanim:spp", job.settings.spp);
   if (job.shutter.open()) m.emplace_back("xanim:shutter", shutter_text(job.shutter));
+  if (job.settings.noise_threshold > 0.0f) {
+    m.emplace_back("xanim:noise_threshold",
+                   noise_threshold_attribute(job.settings.noise_threshold));
+  }
   if (job.overlays.any()) m.emplace_back("xanim:overlay", playback::overlays_text(job.overlays));
   return m;
 }
@@ -332,6 +350,12 @@ render::ExrIdentity frame_identity(const RenderJob& job, const JobPlan& plan) {
   // resume without overlays still refuses frames that have some (run_render_job).
   if (job.overlays.any()) {
     id.attributes.push_back({"xanim:overlay", playback::overlays_text(job.overlays)});
+  }
+  // The same for adaptive sampling: only when on (a resume without it refuses frames that have
+  // it, run_render_job).
+  if (job.settings.noise_threshold > 0.0f) {
+    id.attributes.push_back(
+        {"xanim:noise_threshold", noise_threshold_attribute(job.settings.noise_threshold)});
   }
   return id;
 }
@@ -633,6 +657,9 @@ xanim::Expected<JobSummary> run_render_job(const RenderJob& job, JobObserver* ob
       identity.attributes.insert(identity.attributes.begin(), {{"xanim:frame", static_cast<int>(k)},
                                                                {"xanim:time_s", report.time_s}});
       if (!job.overlays.any()) identity.attributes.push_back({"xanim:overlay", std::nullopt});
+      if (job.settings.noise_threshold == 0.0f) {
+        identity.attributes.push_back({"xanim:noise_threshold", std::nullopt});
+      }
       const render::ExrFileCheck found =
           render::check_exr_file(report.path, render::ExrCheckDepth::structure, &identity);
       if (found.state == render::ExrFileState::missing) {
@@ -837,8 +864,8 @@ std::string JobPlan::turntable_text() const {
                      (on_shot ? "shot " : "framing ") + range_text(framing);
   if (!on_shot) text += " (shot " + range_text(shot) + ")";
   if (frames.first == frames.last) {
-    text += "; frame " + std::to_string(frames.first) + " at " +
-            whole_degrees(turn_deg(frames.first));
+    text +=
+        "; frame " + std::to_string(frames.first) + " at " + whole_degrees(turn_deg(frames.first));
   } else if (frames.first != framing.first || frames.last != framing.last) {
     const std::string to = whole_degrees(turn_deg(frames.last));
     text += "; these frames " + range_text(frames) + " turn " +

@@ -345,7 +345,8 @@ class JobObserver {
 // frame whose EXR differs in any of them is another job's: a resume renders it again, an
 // assembly refuses it, and a farm records this to judge its frames without the renderer.
 // Camera, lighting and the scene file's contents are not part of it.
-// With overlays, xanim:overlay (playback::overlays_text) too.
+// With overlays, xanim:overlay (playback::overlays_text) too; with a noise threshold,
+// xanim:noise_threshold (a double: the float's shortest decimal, 0.05).
 render::ExrIdentity frame_identity(const RenderJob& job, const JobPlan& plan);
 
 // The burn-in label of `frame` (OutputOptions::burn_in), two lines: the model's file name and,

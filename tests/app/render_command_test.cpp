@@ -410,5 +410,77 @@ TEST(CliRenderOutputs, SceneFilesAreNamedAfterTheirStemExceptSceneJson) {
   }
 }
 
+// --- adaptive sampling (issue 25, item 3) --------------------------------------------------------
+
+// --noise-threshold through the verbs: a bad value is a usage error naming the flag; 0 is the
+// render without the flag, byte for byte; a frame rendered alone is the frame of a range, byte for
+// byte; --aovs adds the spp channel and the EXR records the threshold (both read with OIIO's
+// oiiotool); the scene's "noise_threshold" is taken and the flag wins over it; check.json keeps
+// the flag, so a check that asks for another threshold is told.
+TEST(CliRenderAdaptive, NoiseThresholdThroughTheVerbs) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", model({{"Slide", 1.0}}));
+  for (const char* bad : {"-0.1", "nan", "inf", "low"}) {
+    const CliRun r = xanim(with(
+        {"render", dir / "a.x", "--out", dir / "bad.####.exr", "--noise-threshold", bad}, kTiny));
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_TRUE(contains(r.err, "--noise-threshold")) << bad << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "bad.0000.exr"));
+  const std::vector<std::string> small = {"--size", "32x18", "--spp", "8", "--quiet"};
+  auto render = [&](const std::string& input, const std::string& name,
+                    const std::vector<std::string>& extra) {
+    const CliRun r =
+        xanim(with(with({"render", input, "--out", dir / (name + ".####.exr")}, small), extra));
+    EXPECT_EQ(r.code, 0) << name << ": " << r.err;
+    return dir / (name + ".0002.exr");
+  };
+  using xanim::test::read_bytes;
+  EXPECT_EQ(read_bytes(render(dir / "a.x", "plain", {"--frames", "2"})),
+            read_bytes(render(dir / "a.x", "zero", {"--frames", "2", "--noise-threshold", "0"})));
+  const std::vector<std::string> adaptive = {"--noise-threshold", "0.05", "--aovs"};
+  const std::string alone = render(dir / "a.x", "alone", with({"--frames", "2"}, adaptive));
+  EXPECT_EQ(read_bytes(alone),
+            read_bytes(render(dir / "a.x", "range", with({"--frames", "0-3"}, adaptive))));
+  int status = 0;
+  const std::string info = xanim::test::shell_output(
+      "oiiotool --info -v '" + alone + "' --ch spp --printstats", &status);
+  EXPECT_EQ(status, 0) << info;
+  EXPECT_TRUE(contains(info, "spp (float)")) << info;
+  EXPECT_TRUE(contains(info, "xanim:noise_threshold: 0.05")) << info;
+  // At 8 samples the first pass is 4: the flat box faces and the background stop there, the
+  // box's edges take 8.
+  EXPECT_TRUE(contains(info, "Stats Min: 4.000000")) << info;
+  EXPECT_TRUE(contains(info, "Stats Max: 8.000000")) << info;
+  EXPECT_NE(read_bytes(alone), read_bytes(dir / "plain.0002.exr"));
+
+  xanim::test::write_text(dir / "s.json",
+                          R"({"model": "a.x", "render": {"noise_threshold": 0.1}})");
+  // A double, the float's shortest decimal (0.1, not 0.100000001).
+  EXPECT_EQ(std::stod(exr_attribute(render(dir / "s.json", "field", {"--frames", "2"}),
+                                    "xanim:noise_threshold")),
+            0.1);
+  EXPECT_EQ(std::stod(exr_attribute(
+                render(dir / "s.json", "flag", {"--frames", "2", "--noise-threshold", "0.2"}),
+                "xanim:noise_threshold")),
+            0.2);
+
+  const std::string refs = dir / "refs";
+  auto check = [&](const std::vector<std::string>& extra) {
+    return xanim(with({"check", dir / "a.x", "--refs", refs, "--report", dir / "report", "--size",
+                       "16x8", "--spp", "8", "--frames", "1"},
+                      extra));
+  };
+  CliRun r = check({"--noise-threshold", "0.05", "--update"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(nlohmann::json::parse(read_bytes(refs + "/check.json"))["flags"]["noise-threshold"],
+            0.05);
+  r = check({});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  r = check({"--noise-threshold", "0"});
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.err, "noise-threshold is 0.05, --noise-threshold gives 0")) << r.err;
+}
+
 }  // namespace
 #endif  // XANIM_HAVE_RENDER

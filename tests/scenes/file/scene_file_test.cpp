@@ -348,6 +348,26 @@ TEST(ParseScene, ShutterFieldsAreRenderFlags) {
                r->render.camera_blur);
 }
 
+// "render.noise_threshold" (adaptive sampling, render::RenderSettings::noise_threshold): a number
+// >= 0, as --noise-threshold takes it; bad values name the field with its place.
+TEST(ParseScene, NoiseThresholdIsARenderFlag) {
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"noise_threshold": -0.5}})"),
+            "s.json:1:48: render.noise_threshold: expected a number ≥ 0 and ≤ 1000, found -0.5");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"noise_threshold": "low"}})"),
+            "s.json:1:48: render.noise_threshold: expected a number, found a string");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"noise_threshold": 1e4}})"),
+            "s.json:1:48: render.noise_threshold: expected a number ≥ 0 and ≤ 1000, found 10000");
+  auto r = parse_scene(R"({"model": "a.x", "render": {"noise_threshold": 0.05}})", "s.json", "");
+  ASSERT_TRUE(r) << to_string(r.error());
+  EXPECT_EQ(r->render.noise_threshold, 0.05f);
+  r = parse_scene(R"({"model": "a.x", "render": {"noise_threshold": 0}})", "s.json", "");
+  ASSERT_TRUE(r) << to_string(r.error());
+  EXPECT_EQ(r->render.noise_threshold, 0.0f);
+  r = parse_scene(R"({"model": "a.x", "render": {"spp": 2}})", "s.json", "");
+  ASSERT_TRUE(r) << to_string(r.error());
+  EXPECT_FALSE(r->render.noise_threshold.has_value());
+}
+
 // "render.overlay": one list of overlay names or an array of them, read as --overlay reads its
 // values; "render.burn_in": a boolean.
 TEST(ParseScene, OverlayAndBurnInAreRenderFlags) {
