@@ -131,7 +131,10 @@ Expected<void> validate_settings(const RenderSettings& s) {
 }
 
 int adaptive_min_samples(int spp) {
-  const int m = std::max(4, spp / 8);
+  // Measured on the spaceport (README): a first pass of 4 lets too many pixels stop on a
+  // chance agreement of their two halves (an edge whose 4 samples all missed, an AO-lit surface
+  // whose 2 + 2 samples agree), which costs more error than the samples it saves.
+  const int m = std::max(8, spp / 4);
   return std::min(spp, m + (m & 1));
 }
 

@@ -160,14 +160,14 @@ struct RenderSettings {
   // used sample indices 0..n-1, and it, its alpha, its Cryptomatte coverage and its AOVs are
   // resolved with 1 / n. The decision reads only the pixel's own samples, so it is the same for
   // any tile size, tile order, thread count or packet width, and in a frame rendered alone or in
-  // a range. With spp <= 4 the first pass is the whole render: every pixel takes spp samples.
+  // a range. With spp <= 8 the first pass is the whole render: every pixel takes spp samples.
   float noise_threshold = 0.0f;
   // Framebuffer::spp: the samples each pixel took (spp everywhere when noise_threshold is 0).
   bool aov_spp = false;
 };
 
 // The first pass and round size of adaptive sampling (RenderSettings::noise_threshold) for
-// `spp` >= 1 samples per pixel: max(4, spp / 8) rounded up to even, at most spp.
+// `spp` >= 1 samples per pixel: max(8, spp / 4) rounded up to even, at most spp.
 int adaptive_min_samples(int spp);
 
 // The one check of a RenderSettings: every range stated above. The error names the first bad

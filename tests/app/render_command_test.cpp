@@ -427,7 +427,7 @@ TEST(CliRenderAdaptive, NoiseThresholdThroughTheVerbs) {
     EXPECT_TRUE(contains(r.err, "--noise-threshold")) << bad << ": " << r.err;
   }
   EXPECT_FALSE(fs::exists(dir / "bad.0000.exr"));
-  const std::vector<std::string> small = {"--size", "32x18", "--spp", "8", "--quiet"};
+  const std::vector<std::string> small = {"--size", "32x18", "--spp", "16", "--quiet"};
   auto render = [&](const std::string& input, const std::string& name,
                     const std::vector<std::string>& extra) {
     const CliRun r =
@@ -448,10 +448,10 @@ TEST(CliRenderAdaptive, NoiseThresholdThroughTheVerbs) {
   EXPECT_EQ(status, 0) << info;
   EXPECT_TRUE(contains(info, "spp (float)")) << info;
   EXPECT_TRUE(contains(info, "xanim:noise_threshold: 0.05")) << info;
-  // At 8 samples the first pass is 4: the flat box faces and the background stop there, the
-  // box's edges take 8.
-  EXPECT_TRUE(contains(info, "Stats Min: 4.000000")) << info;
-  EXPECT_TRUE(contains(info, "Stats Max: 8.000000")) << info;
+  // At 16 samples the first pass is 8: the flat box faces and the background stop there, the
+  // box's edges take 16.
+  EXPECT_TRUE(contains(info, "Stats Min: 8.000000")) << info;
+  EXPECT_TRUE(contains(info, "Stats Max: 16.000000")) << info;
   EXPECT_NE(read_bytes(alone), read_bytes(dir / "plain.0002.exr"));
 
   xanim::test::write_text(dir / "s.json",
@@ -468,7 +468,7 @@ TEST(CliRenderAdaptive, NoiseThresholdThroughTheVerbs) {
   const std::string refs = dir / "refs";
   auto check = [&](const std::vector<std::string>& extra) {
     return xanim(with({"check", dir / "a.x", "--refs", refs, "--report", dir / "report", "--size",
-                       "16x8", "--spp", "8", "--frames", "1"},
+                       "16x8", "--spp", "16", "--frames", "1"},
                       extra));
   };
   CliRun r = check({"--noise-threshold", "0.05", "--update"});

@@ -1430,16 +1430,16 @@ TEST(RendererAdaptive, RejectsABadThreshold) {
   EXPECT_TRUE(validate_settings(s).has_value());
 }
 
-// First pass = round size: max(4, spp / 8), rounded up to even, at most spp.
+// First pass = round size: max(8, spp / 4), rounded up to even, at most spp.
 TEST(RendererAdaptive, MinimumSamples) {
   EXPECT_EQ(adaptive_min_samples(1), 1);
   EXPECT_EQ(adaptive_min_samples(3), 3);
-  EXPECT_EQ(adaptive_min_samples(4), 4);
-  EXPECT_EQ(adaptive_min_samples(5), 4);
-  EXPECT_EQ(adaptive_min_samples(32), 4);
-  EXPECT_EQ(adaptive_min_samples(64), 8);
-  EXPECT_EQ(adaptive_min_samples(72), 10);  // 9, made even
-  EXPECT_EQ(adaptive_min_samples(1024), 128);
+  EXPECT_EQ(adaptive_min_samples(8), 8);
+  EXPECT_EQ(adaptive_min_samples(9), 8);
+  EXPECT_EQ(adaptive_min_samples(32), 8);
+  EXPECT_EQ(adaptive_min_samples(64), 16);
+  EXPECT_EQ(adaptive_min_samples(36), 10);  // 9, made even
+  EXPECT_EQ(adaptive_min_samples(1024), 256);
 }
 
 // The spp AOV of `fb` as integers, with every value checked to be one a round can end at.
@@ -1458,7 +1458,7 @@ std::vector<int> sample_counts(const Framebuffer& fb, int spp) {
 }
 
 // A quad filling the view under a hard light, no sky: every sample of every pixel has the same
-// colour, the noise estimate is exactly 0, and all stop after the first pass (4 of 32 samples);
+// colour, the noise estimate is exactly 0, and all stop after the first pass (8 of 32 samples);
 // the camera rays say so too.
 TEST(RendererAdaptive, FlatLitQuadStopsAtTheMinimum) {
   Scene scene = scene_with_mesh(test::quad(4.0f));
@@ -1469,8 +1469,8 @@ TEST(RendererAdaptive, FlatLitQuadStopsAtTheMinimum) {
   Framebuffer fb;
   Expected<RenderStats> stats = render(scene, front_camera(3.0f), s, 0, fb);
   ASSERT_TRUE(stats.has_value());
-  for (const int n : sample_counts(fb, 32)) EXPECT_EQ(n, 4);
-  EXPECT_EQ(stats->primary_rays, 24u * 16u * 4u);
+  for (const int n : sample_counts(fb, 32)) EXPECT_EQ(n, 8);
+  EXPECT_EQ(stats->primary_rays, 24u * 16u * 8u);
   // The same colour as 32 samples, to rounding of the sums.
   s.noise_threshold = 0.0f;
   const Framebuffer full = test::render_or_die(scene, front_camera(3.0f), s);
@@ -1480,10 +1480,10 @@ TEST(RendererAdaptive, FlatLitQuadStopsAtTheMinimum) {
 }
 
 // The soft shadow of a quad on a lit ground (RendererLighting.SoftShadowHasAPenumbra): the
-// lit ground far from the shadow is flat (4 samples), the penumbra's pixels keep sampling.
+// lit ground far from the shadow is flat (8 samples), the penumbra's pixels keep sampling.
 //
 //   ground row of the shadow:  lit . . . . [penumbra] umbra [penumbra] . . . . lit
-//   samples:                   4                >4      4       >4              4
+//   samples:                   8                >8      8       >8              8
 TEST(RendererAdaptive, PenumbraGetsMoreSamplesThanFlatGround) {
   const glm::mat4 flat =
       glm::rotate(glm::mat4(1.0f), std::numbers::pi_v<float> / 2, glm::vec3(1, 0, 0));
@@ -1507,14 +1507,14 @@ TEST(RendererAdaptive, PenumbraGetsMoreSamplesThanFlatGround) {
     const float v = at(fb, x, row).r;
     if (v > 0.1f && v < 0.9f) {
       ++penumbra;
-      EXPECT_GT(k, 4) << "penumbra pixel " << x << " value " << v;
+      EXPECT_GT(k, 8) << "penumbra pixel " << x << " value " << v;
     }
   }
   EXPECT_GE(penumbra, 4);
   EXPECT_EQ(most, 32);
   // Fully lit ground, far right of the shadow, and the sky above the horizon: the minimum.
-  for (int x : {0, 1, 46, 47}) EXPECT_EQ(n[static_cast<size_t>(row) * 48 + x], 4) << x;
-  EXPECT_EQ(n[0], 4);
+  for (int x : {0, 1, 46, 47}) EXPECT_EQ(n[static_cast<size_t>(row) * 48 + x], 8) << x;
+  EXPECT_EQ(n[0], 8);
 }
 
 // A pixel that took every sample is the T = 0 pixel bit for bit (same sums, same 1 / spp); one
@@ -1596,7 +1596,7 @@ TEST(RendererAdaptive, DeterministicForAnyThreadsTilesAndPackets) {
 // The spp AOV goes to the EXR as a FLOAT channel "spp", which OIIO reads back.
 TEST(RendererAdaptive, SppChannelReadsBackWithOiio) {
   Scene scene = scene_with_mesh(test::quad(4.0f));
-  RenderSettings s = plain_settings(16, 8, 8);
+  RenderSettings s = plain_settings(16, 8, 16);
   s.noise_threshold = 0.01f;
   s.aov_spp = true;
   const Framebuffer fb = test::render_or_die(scene, front_camera(3.0f), s);
@@ -1604,13 +1604,13 @@ TEST(RendererAdaptive, SppChannelReadsBackWithOiio) {
   const std::string path = dir.file("spp.exr");
   ASSERT_TRUE(write_exr(path, fb).has_value());
   // One oiiotool run (OIIO's start-up is most of this test's time): the channel list, then the
-  // spp channel's statistics. Every pixel of this flat scene stopped at the minimum, 4.
+  // spp channel's statistics. Every pixel of this flat scene stopped at the minimum, 8.
   const std::string info = test::shell_output(std::string(XANIM_OIIOTOOL) + " --info -v '" + path +
                                               "' --ch spp --printstats");
   EXPECT_NE(info.find("R (half), G (half), B (half), A (half), spp (float)"), std::string::npos)
       << info;
-  EXPECT_NE(info.find("Stats Min: 4.000000 (float)"), std::string::npos) << info;
-  EXPECT_NE(info.find("Stats Max: 4.000000 (float)"), std::string::npos) << info;
+  EXPECT_NE(info.find("Stats Min: 8.000000 (float)"), std::string::npos) << info;
+  EXPECT_NE(info.find("Stats Max: 8.000000 (float)"), std::string::npos) << info;
 }
 
 }  // namespace
