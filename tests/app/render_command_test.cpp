@@ -453,6 +453,13 @@ TEST(CliRenderAdaptive, NoiseThresholdThroughTheVerbs) {
   EXPECT_TRUE(contains(info, "Stats Min: 8.000000")) << info;
   EXPECT_TRUE(contains(info, "Stats Max: 16.000000")) << info;
   EXPECT_NE(read_bytes(alone), read_bytes(dir / "plain.0002.exr"));
+  // The threshold is part of the frames' identity: a resume without it renders the frame again.
+  const CliRun resume = xanim({"render", dir / "a.x", "--out", dir / "alone.####.exr", "--frames",
+                               "2", "--size", "32x18", "--spp", "16", "--skip-existing"});
+  EXPECT_EQ(resume.code, 0) << resume.err;
+  EXPECT_TRUE(
+      contains(resume.out + resume.err, "(it has xanim:noise_threshold 0.05, this job has none)"))
+      << resume.out << resume.err;
 
   xanim::test::write_text(dir / "s.json",
                           R"({"model": "a.x", "render": {"noise_threshold": 0.1}})");
