@@ -123,7 +123,19 @@ Expected<void> validate_settings(const RenderSettings& s) {
                       " is outside [shutter_open, 1] (shutter_open " +
                       std::to_string(s.shutter_open) + ")");
   }
+  if (!(std::isfinite(s.noise_threshold) && s.noise_threshold >= 0.0f)) {
+    return unexpected("settings.noise_threshold: " + std::to_string(s.noise_threshold) +
+                      " must be finite and >= 0 (0 = off)");
+  }
   return ok();
+}
+
+int adaptive_min_samples(int spp) {
+  // Measured on the spaceport (README): a first pass of 4 lets too many pixels stop on a
+  // chance agreement of their two halves (an edge whose 4 samples all missed, an AO-lit surface
+  // whose 2 + 2 samples agree), which costs more error than the samples it saves.
+  const int m = std::max(8, spp / 4);
+  return std::min(spp, m + (m & 1));
 }
 
 namespace {
@@ -254,6 +266,8 @@ Expected<void> prepare_frame(const Scene& scene, std::span<const Camera> cameras
   // Ray offsets scale with the scene so any length unit works.
   f.eps = 1e-4f * std::fmax(radius, glm::length(bounds.center) * 0.01f);
   f.aovs = settings.aov_depth || settings.aov_normal || settings.aov_id;
+  f.noise_threshold = settings.noise_threshold;
+  f.adaptive_min = adaptive_min_samples(settings.spp);
 
   return ok();
 }
@@ -294,6 +308,11 @@ Expected<RenderStats> render(const Scene& scene, std::span<const Camera> cameras
     out.id.resize(pixels);
   } else {
     out.id.clear();
+  }
+  if (settings.aov_spp) {
+    out.spp.resize(pixels);
+  } else {
+    out.spp.clear();
   }
   if (settings.aov_cryptomatte) {
     out.cryptomatte.resize(settings.width, settings.height);
