@@ -325,12 +325,17 @@ template <int N>
     alignas(64) int open[N] = {};
     if (any_sky) {
       const uint32_t n = static_cast<uint32_t>(f.ao_samples);
+      sampling::StratifiedLanes sky_keys;
+      stratified_lane_keys<N>(s.sky_key, sky_keys);
       for (uint32_t j = 0; j < n; ++j) {
         occlusion_.clear();
+        alignas(64) float ux[sampling::kLanes], uy[sampling::kLanes];
+        sky_ray_points(f, sky_keys, sample, j, ux, uy);
         for (int lane = 0; lane < N; ++lane) {
           if (!s.sky_rays[lane]) continue;
           glm::vec3 dir_j;
-          if (!sky_ray_direction(f, s, lane, sample, j, dir_j)) continue;
+          if (!sky_disc_direction(f, s, lane, sampling::Sample2D{ux[lane], uy[lane]}, dir_j))
+            continue;
           occlusion_.add(lane, s.p_off.at(lane), dir_j, f.ao_distance,
                          sky_ray_key(f, keys[lane], sample * n + j));
         }

@@ -261,24 +261,30 @@ template <int N>
     s.key_ray[i] = s.key_lit[i] && glm::dot(up, kd) > 0.0f;
     s.sky_rays[i] = f.ground.mode == GroundMode::visible && sky_on;
   }
-  // Soft shadows: a point of the light's disc per sample, one lane at a time (the disc point's
-  // sine and cosine are library calls, which do not vectorise).
+  // Soft shadows: a point of the light's disc per sample, drawn over all lanes at once, then
+  // mapped one lane at a time (the disc point's sine and cosine are library calls, which do not
+  // vectorise). A single lane (trace_pixel) draws its own.
   if (f.key_cos_max < 1.0f) {
-    for (int i = 0; i < N; ++i) {
-      if (!s.key_lit[i]) continue;
-      const glm::vec3 l = key_ray_direction(f, pixel_keys[i], sample);
-      s.key_dir.set(i, l);
-      s.key_ray[i] = glm::dot(s.ng.at(i), l) > 0.0f;
+    int32_t any_lit = 0;
+    for (int i = 0; i < N; ++i) any_lit |= s.key_lit[i];
+    if constexpr (N > 1) {
+      if (any_lit) key_ray_directions<N>(f, pixel_keys, sample, s.key_lit, s.key_dir);
+    } else if (any_lit) {
+      s.key_dir.set(0, key_ray_direction(f, pixel_keys[0], sample));
+    }
+    for (int i = 0; any_lit && i < N; ++i) {
+      if (s.key_lit[i]) s.key_ray[i] = glm::dot(s.ng.at(i), s.key_dir.at(i)) > 0.0f;
     }
   }
   if (sky_on) {
+    // Every lane's key, so that the occlusion rays' points are drawn over all lanes at once.
+    for (int i = 0; i < N; ++i) s.sky_key[i] = sampling::hash(pixel_keys[i], kDimOcclusion);
     for (int i = 0; i < N; ++i) {
       if (!s.sky_rays[i]) continue;
       glm::vec3 t, b;
       orthonormal_basis(s.ns.at(i), t, b);
       s.sky_t.set(i, t);
       s.sky_b.set(i, b);
-      s.sky_key[i] = sampling::hash(pixel_keys[i], kDimOcclusion);
     }
   }
 }

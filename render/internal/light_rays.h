@@ -79,14 +79,50 @@ bool occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir
 
 // The key light's shadow-ray direction for this sample: the light's centre for hard shadows,
 // else a stratified point of its disc.
-glm::vec3 key_ray_direction(const FrameContext& f, uint32_t pixel_key, uint32_t sample) {
-  if (!(f.key_cos_max < 1.0f)) return f.key_dir;
-  const sampling::Sample2D s = sampling::stratified_2d(sample, static_cast<uint32_t>(f.spp),
-                                                       sampling::hash(pixel_key, kDimKeyLight));
+// (key_disc_direction maps the pattern's point onto the disc.)
+inline glm::vec3 key_disc_direction(const FrameContext& f, sampling::Sample2D s) {
   const float cos_theta = 1.0f - s.x * (1.0f - f.key_cos_max);
   const float sin_theta = std::sqrt(max0(1.0f - cos_theta * cos_theta));
   const float phi = 2.0f * std::numbers::pi_v<float> * s.y;
   return cos_theta * f.key_dir + sin_theta * (std::cos(phi) * f.key_t + std::sin(phi) * f.key_b);
+}
+glm::vec3 key_ray_direction(const FrameContext& f, uint32_t pixel_key, uint32_t sample) {
+  if (!(f.key_cos_max < 1.0f)) return f.key_dir;
+  return key_disc_direction(f, sampling::stratified_2d(sample, static_cast<uint32_t>(f.spp),
+                                                       sampling::hash(pixel_key, kDimKeyLight)));
+}
+
+// The pattern keys of sampling::stratified_2d_lanes for the N patterns `keys` (lanes N to kLanes
+// padded with key 0, whose points nobody reads).
+template <int N>
+[[gnu::always_inline]] inline void stratified_lane_keys(const uint32_t* keys,
+                                                        sampling::StratifiedLanes& out) {
+  static_assert(N <= sampling::kLanes);
+  for (int l = 0; l < sampling::kLanes; ++l) {
+    const sampling::StratifiedKey k(l < N ? keys[l] : 0u);
+    out.key[l] = k.key;
+    out.x_key[l] = k.x_key;
+    out.y_key[l] = k.y_key;
+  }
+}
+
+// key_ray_direction for the N lanes of a packet, each lane's pattern point drawn over all lanes at
+// once (stratified_2d_lanes, bit for bit stratified_2d: the draws were a fifth of tiny.x's CPU time
+// one lane at a time); the disc's sine and cosine stay library calls, lane by lane, for the lanes
+// `want` asks for. Soft shadows only (f.key_cos_max < 1).
+template <int N>
+[[gnu::always_inline]] inline void key_ray_directions(const FrameContext& f,
+                                                      const uint32_t* pixel_keys, uint32_t sample,
+                                                      const int32_t* want, Vec3Array<N>& dir) {
+  uint32_t keys[N];
+  for (int l = 0; l < N; ++l) keys[l] = sampling::hash(pixel_keys[l], kDimKeyLight);
+  sampling::StratifiedLanes lane_keys;
+  stratified_lane_keys<N>(keys, lane_keys);
+  alignas(64) float xs[sampling::kLanes], ys[sampling::kLanes];
+  sampling::stratified_2d_lanes(sample, static_cast<uint32_t>(f.spp), lane_keys, xs, ys);
+  for (int l = 0; l < N; ++l) {
+    if (want[l]) dir.set(l, key_disc_direction(f, sampling::Sample2D{xs[l], ys[l]}));
+  }
 }
 
 // The pass-or-block keys of a sample's shadow ray and of its occlusion ray `ray` (0 in opaque
@@ -103,12 +139,11 @@ inline uint32_t sky_ray_key(const FrameContext& f, uint32_t pixel_key, uint32_t 
 // point of the unit disc lifted onto the hemisphere (Malley's method) is cosine-distributed, so
 // the plain fraction of open rays estimates the cosine-weighted sky visibility that the sky term
 // multiplies in, with no weight per ray.
+// (sky_disc_direction lifts the pattern's point u; sky_ray_points draws ray j's points of every
+// lane at once, bit for bit, from the lanes' pattern keys stratified_lane_keys(s.sky_key).)
 template <int N>
-bool sky_ray_direction(const FrameContext& f, const SampleLanes<N>& s, int i, uint32_t sample,
-                       uint32_t j, glm::vec3& dir) {
-  const uint32_t n = static_cast<uint32_t>(f.ao_samples);
-  const uint32_t total = n * static_cast<uint32_t>(f.spp);
-  const sampling::Sample2D u = sampling::stratified_2d(sample * n + j, total, s.sky_key[i]);
+bool sky_disc_direction(const FrameContext& f, const SampleLanes<N>& s, int i, sampling::Sample2D u,
+                        glm::vec3& dir) {
   const float r = std::sqrt(u.x);
   const float phi = 2.0f * std::numbers::pi_v<float> * u.y;
   dir = r * std::cos(phi) * s.sky_t.at(i) + r * std::sin(phi) * s.sky_b.at(i) +
@@ -116,6 +151,21 @@ bool sky_ray_direction(const FrameContext& f, const SampleLanes<N>& s, int i, ui
   // A shading normal tilted away from the geometric one can send rays into the surface.
   if (glm::dot(dir, s.ng.at(i)) <= 0.0f) return false;
   return !(ground_distance(f, s.p_off.at(i), dir) < f.ao_distance);
+}
+template <int N>
+bool sky_ray_direction(const FrameContext& f, const SampleLanes<N>& s, int i, uint32_t sample,
+                       uint32_t j, glm::vec3& dir) {
+  const uint32_t n = static_cast<uint32_t>(f.ao_samples);
+  const uint32_t total = n * static_cast<uint32_t>(f.spp);
+  return sky_disc_direction(f, s, i, sampling::stratified_2d(sample * n + j, total, s.sky_key[i]),
+                            dir);
+}
+[[gnu::always_inline]] inline void sky_ray_points(const FrameContext& f,
+                                                  const sampling::StratifiedLanes& keys,
+                                                  uint32_t sample, uint32_t j, float* xs,
+                                                  float* ys) {
+  const uint32_t n = static_cast<uint32_t>(f.ao_samples);
+  sampling::stratified_2d_lanes(sample * n + j, n * static_cast<uint32_t>(f.spp), keys, xs, ys);
 }
 
 // Occlusion queries gathered over a packet's samples: each lane that asks gets its ray; lanes
