@@ -244,6 +244,7 @@ class PacketTracer {
   RTCIntersectContext ctx_;
   alignas(64) typename P::RayHit rh_;
   SampleLanes<N> lanes_;
+  Vec3Array<N> sky_dir_{};  // the packet's occlusion rays of one round
   OcclusionPacket<N> occlusion_;
   PacketPixels packets_[kMaxPackets];
   int packet_count_ = 0;
@@ -328,16 +329,13 @@ template <int N>
       sampling::StratifiedLanes sky_keys;
       stratified_lane_keys<N>(s.sky_key, sky_keys);
       for (uint32_t j = 0; j < n; ++j) {
-        occlusion_.clear();
-        alignas(64) float ux[sampling::kLanes], uy[sampling::kLanes];
-        sky_ray_points(f, sky_keys, sample, j, ux, uy);
-        for (int lane = 0; lane < N; ++lane) {
-          if (!s.sky_rays[lane]) continue;
-          glm::vec3 dir_j;
-          if (!sky_disc_direction(f, s, lane, sampling::Sample2D{ux[lane], uy[lane]}, dir_j))
-            continue;
-          occlusion_.add(lane, s.p_off.at(lane), dir_j, f.ao_distance,
-                         sky_ray_key(f, keys[lane], sample * n + j));
+        alignas(64) int32_t ask[N];
+        sky_ray_directions(f, s, sky_keys, sample, j, ask, sky_dir_);
+        occlusion_.fill(ask, s.p_off, sky_dir_, f.ao_distance);
+        if (f.see_through) {
+          for (int lane = 0; lane < N; ++lane) {
+            if (ask[lane]) occlusion_.set_key(lane, sky_ray_key(f, keys[lane], sample * n + j));
+          }
         }
         c.occlusion += static_cast<uint64_t>(occlusion_.count());
         occlusion_.trace(f);

@@ -106,10 +106,28 @@ template <int N>
   }
 }
 
-// key_ray_direction for the N lanes of a packet, each lane's pattern point drawn over all lanes at
-// once (stratified_2d_lanes, bit for bit stratified_2d: the draws were a fifth of tiny.x's CPU time
-// one lane at a time); the disc's sine and cosine stay library calls, lane by lane, for the lanes
-// `want` asks for. Soft shadows only (f.key_cos_max < 1).
+// The cosine and sine of 2 pi ys[l] for the lanes `want` asks for (library calls, which do not
+// vectorise, one lane at a time), 1 and 0 for the others.
+template <int N>
+[[gnu::always_inline]] inline void disc_angles(const float* ys, const int32_t* want, float* cosines,
+                                               float* sines) {
+  for (int l = 0; l < N; ++l) {
+    cosines[l] = 1.0f;
+    sines[l] = 0.0f;
+  }
+  for (int l = 0; l < N; ++l) {
+    if (!want[l]) continue;
+    const float phi = 2.0f * std::numbers::pi_v<float> * ys[l];
+    cosines[l] = std::cos(phi);
+    sines[l] = std::sin(phi);
+  }
+}
+
+// key_ray_direction for the N lanes of a packet, set for the lanes `want` asks for (the others
+// keep theirs), bit for bit: each lane's pattern point drawn over all lanes at once
+// (stratified_2d_lanes; one lane at a time, the draws were a fifth of tiny.x's CPU time), then the
+// disc's sines and cosines lane by lane, then key_disc_direction's arithmetic over all lanes in
+// its operation order. Soft shadows only (f.key_cos_max < 1).
 template <int N>
 [[gnu::always_inline]] inline void key_ray_directions(const FrameContext& f,
                                                       const uint32_t* pixel_keys, uint32_t sample,
@@ -120,8 +138,19 @@ template <int N>
   stratified_lane_keys<N>(keys, lane_keys);
   alignas(64) float xs[sampling::kLanes], ys[sampling::kLanes];
   sampling::stratified_2d_lanes(sample, static_cast<uint32_t>(f.spp), lane_keys, xs, ys);
+  alignas(64) float cosines[N], sines[N];
+  disc_angles<N>(ys, want, cosines, sines);
+  const glm::vec3 kd = f.key_dir, kt = f.key_t, kb = f.key_b;
   for (int l = 0; l < N; ++l) {
-    if (want[l]) dir.set(l, key_disc_direction(f, sampling::Sample2D{xs[l], ys[l]}));
+    const float cos_theta = 1.0f - xs[l] * (1.0f - f.key_cos_max);
+    const float sin_theta = std::sqrt(max0(1.0f - cos_theta * cos_theta));
+    const float c = cosines[l], sn = sines[l];
+    const float x = cos_theta * kd.x + sin_theta * (c * kt.x + sn * kb.x);
+    const float y = cos_theta * kd.y + sin_theta * (c * kt.y + sn * kb.y);
+    const float z = cos_theta * kd.z + sin_theta * (c * kt.z + sn * kb.z);
+    dir.x[l] = want[l] ? x : dir.x[l];
+    dir.y[l] = want[l] ? y : dir.y[l];
+    dir.z[l] = want[l] ? z : dir.z[l];
   }
 }
 
@@ -139,8 +168,8 @@ inline uint32_t sky_ray_key(const FrameContext& f, uint32_t pixel_key, uint32_t 
 // point of the unit disc lifted onto the hemisphere (Malley's method) is cosine-distributed, so
 // the plain fraction of open rays estimates the cosine-weighted sky visibility that the sky term
 // multiplies in, with no weight per ray.
-// (sky_disc_direction lifts the pattern's point u; sky_ray_points draws ray j's points of every
-// lane at once, bit for bit, from the lanes' pattern keys stratified_lane_keys(s.sky_key).)
+// (sky_disc_direction lifts the pattern's point u; sky_ray_directions below does all of it for
+// every lane of a packet at once.)
 template <int N>
 bool sky_disc_direction(const FrameContext& f, const SampleLanes<N>& s, int i, sampling::Sample2D u,
                         glm::vec3& dir) {
@@ -160,12 +189,38 @@ bool sky_ray_direction(const FrameContext& f, const SampleLanes<N>& s, int i, ui
   return sky_disc_direction(f, s, i, sampling::stratified_2d(sample * n + j, total, s.sky_key[i]),
                             dir);
 }
-[[gnu::always_inline]] inline void sky_ray_points(const FrameContext& f,
-                                                  const sampling::StratifiedLanes& keys,
-                                                  uint32_t sample, uint32_t j, float* xs,
-                                                  float* ys) {
+// Occlusion ray j of every lane of a packet that has sky rays, bit for bit sky_ray_direction:
+// the lanes' points drawn at once from their pattern keys (stratified_lane_keys of s.sky_key),
+// the sines and cosines lane by lane, the rest over all lanes in sky_disc_direction's operation
+// order. ask[l] says whether lane l traces its ray (it has sky rays and the direction is open).
+template <int N>
+[[gnu::always_inline]] inline void sky_ray_directions(const FrameContext& f,
+                                                      const SampleLanes<N>& s,
+                                                      const sampling::StratifiedLanes& keys,
+                                                      uint32_t sample, uint32_t j, int32_t* ask,
+                                                      Vec3Array<N>& dir) {
   const uint32_t n = static_cast<uint32_t>(f.ao_samples);
-  sampling::stratified_2d_lanes(sample * n + j, n * static_cast<uint32_t>(f.spp), keys, xs, ys);
+  alignas(64) float ux[sampling::kLanes], uy[sampling::kLanes];
+  sampling::stratified_2d_lanes(sample * n + j, n * static_cast<uint32_t>(f.spp), keys, ux, uy);
+  alignas(64) float cosines[N], sines[N];
+  disc_angles<N>(uy, s.sky_rays, cosines, sines);
+  const bool ground = f.ground.mode != GroundMode::none;
+  for (int l = 0; l < N; ++l) {
+    const float r = std::sqrt(ux[l]);
+    const float a = r * cosines[l], b = r * sines[l], c = std::sqrt(max0(1.0f - ux[l]));
+    const float x = (a * s.sky_t.x[l] + b * s.sky_b.x[l]) + c * s.ns.x[l];
+    const float y = (a * s.sky_t.y[l] + b * s.sky_b.y[l]) + c * s.ns.y[l];
+    const float z = (a * s.sky_t.z[l] + b * s.sky_b.z[l]) + c * s.ns.z[l];
+    dir.x[l] = x;
+    dir.y[l] = y;
+    dir.z[l] = z;
+    const bool above = (x * s.ng.x[l] + y * s.ng.y[l]) + z * s.ng.z[l] > 0.0f;
+    // ground_distance, over the lanes.
+    const float org_y = s.p_off.y[l];
+    const bool hits_ground = ground & (y < 0.0f) & (org_y > f.ground.height);
+    const float t_ground = hits_ground ? (f.ground.height - org_y) / y : kInf;
+    ask[l] = s.sky_rays[l] & above & !(t_ground < f.ao_distance);
+  }
 }
 
 // Occlusion queries gathered over a packet's samples: each lane that asks gets its ray; lanes
