@@ -66,6 +66,10 @@ Expected<void> validate_settings(const RenderSettings& s) {
     return unexpected(outside("height", s.height, 1, kMaxImageSide));
   }
   if (s.spp < 1 || s.spp > kMaxSpp) return unexpected(outside("spp", s.spp, 1, kMaxSpp));
+  if (s.sampler != sampling::Sampler::sobol && s.sampler != sampling::Sampler::stratified) {
+    return unexpected("settings.sampler: " + std::to_string(static_cast<int>(s.sampler)) +
+                      " is neither sobol nor stratified");
+  }
   if (s.threads < 0) {
     return unexpected("settings.threads: " + std::to_string(s.threads) + " is below 0");
   }
@@ -188,6 +192,7 @@ Expected<void> prepare_frame(const Scene& scene, std::span<const Camera> cameras
   f.width = settings.width;
   f.height = settings.height;
   f.spp = settings.spp;
+  f.sampler = settings.sampler;
   f.aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
   f.motion = data.has_motion || cameras.size() > 1;
   f.time_open = settings.shutter_open;

@@ -24,7 +24,8 @@
 // darkened. Lights are given in camera space and so ride with the camera (a turntable keeps
 // its lighting).
 //
-// Sampling: `spp` stratified samples per pixel with a box filter. Every random number is
+// Sampling: `spp` samples per pixel with a box filter, from `sampler`'s patterns (Owen-scrambled
+// Sobol by default, or stratified jitter). Every random number is
 // derived from (seed, frame, pixel, sample, dimension), so a pixel's value is a pure function
 // of (scene, camera, settings, frame, pixel) and images are bit-identical for any thread
 // count, tile size or tile order. Camera rays are traced in coherent 4x4 (16-wide) or 4x2
@@ -36,11 +37,11 @@
 //
 // Motion blur (render/scene.h): when some instance has more than one time step, or the render is
 // given more than one camera, each camera sample gets a time of its own, a stratified dimension
-// of the pixel's samples drawn independently of the others, uniformly over [shutter_open,
-// shutter_close]; the camera ray, its transparency continuations, its key-light shadow ray and
-// its AO rays are all traced at that time, and the sample is shaded with the scene's pose then.
-// So the AOVs blur with the colour: Cryptomatte coverage is the fraction of samples that end on
-// an instance over the shutter, Z / N / id are those of the nearest sample (of any time). A
+// of the pixel's samples, a pattern drawn independently of the others, uniformly over
+// [shutter_open, shutter_close]; the camera ray, its transparency continuations, its key-light
+// shadow ray and its AO rays are all traced at that time, and the sample is shaded with the scene's
+// pose then. So the AOVs blur with the colour: Cryptomatte coverage is the fraction of samples that
+// end on an instance over the shutter, Z / N / id are those of the nearest sample (of any time). A
 // pixel is still a function of (scene, cameras, settings, frame, pixel). Without motion the time
 // is neither drawn nor used, and the image is the static render's, bit for bit.
 #pragma once
@@ -56,6 +57,7 @@
 #include "base/limits.h"
 #include "render/camera.h"
 #include "render/framebuffer.h"
+#include "render/sampling.h"
 #include "render/scene.h"
 
 namespace xanim::render {
@@ -115,6 +117,10 @@ struct RenderSettings {
   int height = 360;   // pixels, [1, kMaxImageSide]
   int spp = 4;        // samples per pixel, [1, kMaxSpp]
   uint32_t seed = 0;  // changes the noise pattern only
+  // The sample pattern of every sampled dimension (pixel position, ray time, key-light disc,
+  // AO directions): Owen-scrambled Sobol by default; stratified N-rooks jitter renders the
+  // images of xanim before the Sobol sampler bit for bit (render/sampling.h).
+  sampling::Sampler sampler = sampling::Sampler::sobol;
   // Worker threads, 0 = all available. Never changes the image.
   int threads = 0;
   // Square tile edge in pixels: 4, 8, 16 or 32. Never changes the image.

@@ -8,6 +8,8 @@
 
 #include <bit>
 #include <cstdint>
+#include <optional>
+#include <string_view>
 
 namespace xanim::render::sampling {
 
@@ -84,13 +86,17 @@ struct Sample2D {
 // A pattern's key with the two permutation keys derived from it, for callers that draw many
 // samples of one pattern (a pixel's camera samples): stratified_2d(i, n, StratifiedKey(k)) is
 // stratified_2d(i, n, k), bit for bit.
-struct StratifiedKey {
-  StratifiedKey() = default;
-  constexpr explicit StratifiedKey(uint32_t k)
-      : key(k), x_key(hash(k, 0x68bc21ebu)), y_key(hash(k, 0x02e5be93u)) {}
+// Pattern2DKey: the three seeds of one 2D pattern, whichever sampler reads them (StratifiedKey
+// or SobolKey below make them from one key).
+struct Pattern2DKey {
   uint32_t key = 0, x_key = 0, y_key = 0;
 };
-constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, const StratifiedKey& k) {
+struct StratifiedKey : Pattern2DKey {
+  StratifiedKey() = default;
+  constexpr explicit StratifiedKey(uint32_t k)
+      : Pattern2DKey{k, hash(k, 0x68bc21ebu), hash(k, 0x02e5be93u)} {}
+};
+constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, const Pattern2DKey& k) {
   const uint32_t key = k.key;
   const uint32_t sx = permute(index, count, k.x_key);
   const uint32_t sy = permute(index, count, k.y_key);
@@ -111,12 +117,15 @@ constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, uint32_t key) {
 // Sample `index` of `count` (index < count) of a stratified 1D pattern in [0, 1): each of the
 // count strata holds exactly one sample, the strata are shuffled per key, and each sample is
 // jittered inside its stratum. For a pixel's ray times: key it apart from its 2D patterns.
-struct Stratified1DKey {
-  Stratified1DKey() = default;
-  constexpr explicit Stratified1DKey(uint32_t k) : key(k), perm_key(hash(k, 0x3c6ef372u)) {}
+// Pattern1DKey: the two seeds of one 1D pattern (Stratified1DKey or Sobol1DKey make them).
+struct Pattern1DKey {
   uint32_t key = 0, perm_key = 0;
 };
-constexpr float stratified_1d(uint32_t index, uint32_t count, const Stratified1DKey& k) {
+struct Stratified1DKey : Pattern1DKey {
+  Stratified1DKey() = default;
+  constexpr explicit Stratified1DKey(uint32_t k) : Pattern1DKey{k, hash(k, 0x3c6ef372u)} {}
+};
+constexpr float stratified_1d(uint32_t index, uint32_t count, const Pattern1DKey& k) {
   const uint32_t s = permute(index, count, k.perm_key);
   const float j = to_unit_float(hash(k.key, index));
   const float x = (static_cast<float>(s) + j) * (1.0f / static_cast<float>(count));
@@ -129,9 +138,11 @@ constexpr float stratified_1d(uint32_t index, uint32_t count, const Stratified1D
 // For a packet of camera rays: one pattern per pixel, the same sample index. Always inlined, so
 // that they vectorise as wide as the caller is compiled for (tile_loop.cpp's render_tile clones).
 inline constexpr int kLanes = 16;
-struct StratifiedLanes {
+// A Pattern2DKey by lane (stratified or Sobol alike).
+struct Pattern2DLanes {
   uint32_t key[kLanes], x_key[kLanes], y_key[kLanes];
 };
+using StratifiedLanes = Pattern2DLanes;
 [[gnu::always_inline]] inline void permute_lanes(uint32_t index, uint32_t n, const uint32_t* key,
                                                  uint32_t* out) {
   if (n <= 1) {
@@ -192,6 +203,165 @@ struct StratifiedLanes {
     const float x = (static_cast<float>(static_cast<int32_t>(s[l])) + j) * inv;
     xs[l] = x >= 1.0f ? 0x1.fffffep-1f : x;
   }
+}
+
+// ---- Owen-scrambled Sobol (Burley 2020, "Practical Hash-based Owen Scrambling") ----
+//
+// Each pattern of a pixel (its position, its ray time, its key-light disc point, its AO
+// directions) is the first two dimensions of the Sobol sequence — van der Corput and the
+// (x + 1) dimension, together a (0,2)-sequence —, with its own three seeds: one shuffles the
+// sample index, two Owen-scramble the coordinates. Owen scrambling keeps the net properties; the
+// index shuffle is a nested uniform scramble of the index, which maps the indices [0, 2^k) to
+// one aligned block of 2^k Sobol indices. So every prefix 0..2^k-1 of a pixel's samples is a
+// (0,k,2)-net (exactly one sample in each elementary interval of area 2^-k), whatever spp is:
+// spp need not be a power of two, and a pixel stopped early at any n keeps a well-spread set.
+// Independent seeds decorrelate the patterns of one pixel and the pixels from each other (the
+// error is white across pixels, as with stratified jitter, only smaller).
+//
+// Both samplers keep the key derivation from (seed, frame, pixel, dimension): a pixel is still a
+// pure function of (scene, settings, frame, pixel, sample).
+enum class Sampler : uint8_t {
+  sobol,       // Owen-scrambled Sobol, the default
+  stratified,  // N-rooks jitter, the images of xanim before issue 25, bit for bit
+};
+
+// Bit i of x to bit 31 - i.
+constexpr uint32_t reverse_bits(uint32_t x) {
+  x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+  x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+  x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
+  x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
+  return (x >> 16) | (x << 16);
+}
+
+// An Owen scramble on bit-reversed values: every step (xor with an even multiple of itself,
+// add, multiply by odd) changes bit i by a function of bits 0..i only and is a bijection, so on
+// the reversed value it flips each digit by a hash of the digits above it. Constants from
+// Nathan Vegdahl's improvement of Laine-Karras ("Building a Better LK Hash", 2021).
+constexpr uint32_t owen_reversed(uint32_t x, uint32_t seed) {
+  x ^= x * 0x3d20adeau;
+  x += seed;
+  x *= (seed >> 16) | 1u;
+  x ^= x * 0x05526c56u;
+  x ^= x * 0x53a22864u;
+  return x;
+}
+// Nested uniform scramble of x read as a fraction (bit 31 the first binary digit).
+constexpr uint32_t owen_scramble(uint32_t x, uint32_t seed) {
+  return reverse_bits(owen_reversed(reverse_bits(x), seed));
+}
+
+// The Sobol sequence's first two dimensions as 32-bit fractions, index < 2^32. Dimension 0 is
+// the van der Corput sequence; dimension 1 has direction numbers v_0 = 2^31,
+// v_k = v_(k-1) xor (v_(k-1) >> 1) (primitive polynomial x + 1), summed (xor) over index's bits.
+constexpr uint32_t sobol_0(uint32_t index) {
+  return reverse_bits(index);
+}
+// Dimension 1 bit-reversed (reverse_bits(sobol_1(i))): direction numbers r_0 = 1,
+// r_k = r_(k-1) xor (r_(k-1) << 1), a branch-free loop that vectorises over lanes.
+constexpr uint32_t sobol_1_reversed(uint32_t index) {
+  uint32_t r = 0, v = 1;
+  for (int k = 0; k < 32; ++k) {
+    r ^= (0u - ((index >> k) & 1u)) & v;
+    v ^= v << 1;
+  }
+  return r;
+}
+constexpr uint32_t sobol_1(uint32_t index) {
+  return reverse_bits(sobol_1_reversed(index));
+}
+
+// A pattern's seeds from its key (the index shuffle, then x and y's scrambles).
+struct SobolKey : Pattern2DKey {
+  SobolKey() = default;
+  constexpr explicit SobolKey(uint32_t k)
+      : Pattern2DKey{hash(k, 0x5bd1e995u), hash(k, 0x1b873593u), hash(k, 0xcc9e2d51u)} {}
+};
+struct Sobol1DKey : Pattern1DKey {
+  Sobol1DKey() = default;
+  constexpr explicit Sobol1DKey(uint32_t k)
+      : Pattern1DKey{hash(k, 0xe6546b64u), hash(k, 0x85ebca6bu)} {}
+};
+
+// Sample `index` of a pixel's scrambled Sobol pattern in [0, 1)^2 (any index; prefixes of 2^k
+// samples are (0,k,2)-nets). The shuffled index is reverse_bits(owen_reversed(reverse_bits(i)));
+// its van der Corput value reversed is the shuffled index itself, so dimension 0 needs one
+// reversal less.
+constexpr Sample2D sobol_2d(uint32_t index, const Pattern2DKey& k) {
+  const uint32_t shuffled = owen_scramble(index, k.key);
+  const uint32_t x = reverse_bits(owen_reversed(shuffled, k.x_key));
+  const uint32_t y = reverse_bits(owen_reversed(sobol_1_reversed(shuffled), k.y_key));
+  return Sample2D{to_unit_float(x), to_unit_float(y)};
+}
+// Sample `index` of a scrambled van der Corput pattern in [0, 1) (prefixes of 2^k samples hold
+// one sample in each of 2^k strata).
+constexpr float sobol_1d(uint32_t index, const Pattern1DKey& k) {
+  const uint32_t shuffled = owen_scramble(index, k.key);
+  return to_unit_float(reverse_bits(owen_reversed(shuffled, k.perm_key)));
+}
+
+// sobol_2d / sobol_1d for kLanes patterns at once, bit for bit (like stratified_2d_lanes).
+[[gnu::always_inline]] inline void sobol_2d_lanes(uint32_t index, const Pattern2DLanes& keys,
+                                                  float* xs, float* ys) {
+  for (int l = 0; l < kLanes; ++l) {
+    const uint32_t shuffled = owen_scramble(index, keys.key[l]);
+    const uint32_t x = reverse_bits(owen_reversed(shuffled, keys.x_key[l]));
+    const uint32_t y = reverse_bits(owen_reversed(sobol_1_reversed(shuffled), keys.y_key[l]));
+    // Through int32: the same values (all below 2^24), in a conversion SSE2 has.
+    xs[l] = static_cast<float>(static_cast<int32_t>(x >> 8)) * (1.0f / 16777216.0f);
+    ys[l] = static_cast<float>(static_cast<int32_t>(y >> 8)) * (1.0f / 16777216.0f);
+  }
+}
+[[gnu::always_inline]] inline void sobol_1d_lanes(uint32_t index, const uint32_t* keys,
+                                                  const uint32_t* perm_keys, float* xs) {
+  for (int l = 0; l < kLanes; ++l) {
+    const uint32_t shuffled = owen_scramble(index, keys[l]);
+    const uint32_t x = reverse_bits(owen_reversed(shuffled, perm_keys[l]));
+    xs[l] = static_cast<float>(static_cast<int32_t>(x >> 8)) * (1.0f / 16777216.0f);
+  }
+}
+
+// The sampler's choice, for the renderer's draws: the pattern keys from a dimension's key, and
+// sample `index` of `count` (count is the stratified pattern's size; Sobol ignores it).
+constexpr Pattern2DKey pattern_2d_key(Sampler s, uint32_t k) {
+  return s == Sampler::sobol ? Pattern2DKey(SobolKey(k)) : Pattern2DKey(StratifiedKey(k));
+}
+constexpr Pattern1DKey pattern_1d_key(Sampler s, uint32_t k) {
+  return s == Sampler::sobol ? Pattern1DKey(Sobol1DKey(k)) : Pattern1DKey(Stratified1DKey(k));
+}
+constexpr Sample2D pattern_2d(Sampler s, uint32_t index, uint32_t count, const Pattern2DKey& k) {
+  return s == Sampler::sobol ? sobol_2d(index, k) : stratified_2d(index, count, k);
+}
+constexpr float pattern_1d(Sampler s, uint32_t index, uint32_t count, const Pattern1DKey& k) {
+  return s == Sampler::sobol ? sobol_1d(index, k) : stratified_1d(index, count, k);
+}
+[[gnu::always_inline]] inline void pattern_2d_lanes(Sampler s, uint32_t index, uint32_t count,
+                                                    const Pattern2DLanes& keys, float* xs,
+                                                    float* ys) {
+  if (s == Sampler::sobol) {
+    sobol_2d_lanes(index, keys, xs, ys);
+  } else {
+    stratified_2d_lanes(index, count, keys, xs, ys);
+  }
+}
+[[gnu::always_inline]] inline void pattern_1d_lanes(Sampler s, uint32_t index, uint32_t count,
+                                                    const uint32_t* keys, const uint32_t* perm_keys,
+                                                    float* xs) {
+  if (s == Sampler::sobol) {
+    sobol_1d_lanes(index, keys, perm_keys, xs);
+  } else {
+    stratified_1d_lanes(index, count, keys, perm_keys, xs);
+  }
+}
+
+// "sobol" / "stratified", and back (nullopt for any other text).
+constexpr const char* sampler_name(Sampler s) {
+  return s == Sampler::sobol ? "sobol" : "stratified";
+}
+constexpr std::optional<Sampler> parse_sampler(std::string_view text) {
+  if (text == "sobol") return Sampler::sobol;
+  if (text == "stratified") return Sampler::stratified;
+  return std::nullopt;
 }
 
 }  // namespace xanim::render::sampling

@@ -71,9 +71,9 @@ struct TileAccum {
   uint32_t id[kMaxTile * kMaxTile];
   // Per pixel, for every sample pass: its random-number key and its jitter pattern's keys.
   uint32_t pixel_key[kMaxTile * kMaxTile];
-  sampling::StratifiedKey jitter_key[kMaxTile * kMaxTile];
+  sampling::Pattern2DKey jitter_key[kMaxTile * kMaxTile];
   // Motion blur only: the ray-time pattern's keys (time_key).
-  sampling::Stratified1DKey time_key[kMaxTile * kMaxTile];
+  sampling::Pattern1DKey time_key[kMaxTile * kMaxTile];
   CryptomatteAccumulator* cryptomatte = nullptr;
 };
 
@@ -117,7 +117,7 @@ void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample
     for (int x = 0; x < r.w; ++x) {
       const int i = y * kMaxTile + x;
       const int px = r.x0 + x, py = r.y0 + y;
-      const glm::vec2 j = pixel_jitter(acc.jitter_key[i], sample, f.spp);
+      const glm::vec2 j = pixel_jitter(f, acc.jitter_key[i], sample);
       s.time[0] = sample_time(f, acc.time_key[i], sample);
       glm::vec3 org;
       const glm::vec3 dir = single_camera_ray(
@@ -169,11 +169,11 @@ class PacketTracer {
           p.x[lane] = static_cast<float>(r.x0 + x);
           p.y[lane] = static_cast<float>(r.y0 + y);
           // An inactive lane computes some pixel's jitter, unused.
-          const sampling::StratifiedKey& k = acc.jitter_key[active ? p.local[lane] : 0];
+          const sampling::Pattern2DKey& k = acc.jitter_key[active ? p.local[lane] : 0];
           p.jitter_keys.key[lane] = k.key;
           p.jitter_keys.x_key[lane] = k.x_key;
           p.jitter_keys.y_key[lane] = k.y_key;
-          const sampling::Stratified1DKey& tk = acc.time_key[active ? p.local[lane] : 0];
+          const sampling::Pattern1DKey& tk = acc.time_key[active ? p.local[lane] : 0];
           p.time_keys[lane] = tk.key;
           p.time_perm_keys[lane] = tk.perm_key;
         }
@@ -200,7 +200,7 @@ class PacketTracer {
     uint32_t keys[N];
     alignas(64) float x[N];
     alignas(64) float y[N];
-    sampling::StratifiedLanes jitter_keys;
+    sampling::Pattern2DLanes jitter_keys;
     // Motion blur only: the lanes' ray-time pattern keys (time_key), padded to kLanes.
     uint32_t time_keys[sampling::kLanes], time_perm_keys[sampling::kLanes];
     int row_start[P::kH];  // the tile index of each packet row's first pixel
@@ -216,8 +216,8 @@ class PacketTracer {
     const FrameContext& f = f_;
     SampleLanes<N>& s = lanes_;
     alignas(64) float u[sampling::kLanes];
-    sampling::stratified_1d_lanes(sample, static_cast<uint32_t>(f.spp), p.time_keys,
-                                  p.time_perm_keys, u);
+    sampling::pattern_1d_lanes(f.sampler, sample, static_cast<uint32_t>(f.spp), p.time_keys,
+                               p.time_perm_keys, u);
     for (int lane = 0; lane < N; ++lane) {
       s.time[lane] = f.time_open + f.time_span * u[lane];
       rh_.ray.time[lane] = s.time[lane];
@@ -262,8 +262,8 @@ template <int N>
     const int* valid = p.valid;
     const int* local = p.local;
     const uint32_t* keys = p.keys;
-    sampling::stratified_2d_lanes(sample, static_cast<uint32_t>(f.spp), p.jitter_keys, jitter_x,
-                                  jitter_y);
+    sampling::pattern_2d_lanes(f.sampler, sample, static_cast<uint32_t>(f.spp), p.jitter_keys,
+                               jitter_x, jitter_y);
     // The camera rays of the whole packet at once, in the operation order of
     // primary_direction (so a lane's ray is bit for bit the single-ray path's): a loop over
     // lanes the compiler vectorises, with no per-ray divide or square root latency chain.
@@ -412,8 +412,8 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
       acc.normal[i] = glm::vec3(0.0f);
       acc.id[i] = kNoInstanceId;
       acc.pixel_key[i] = pixel_key(f, r.x0 + x, r.y0 + y);
-      acc.jitter_key[i] = jitter_key(acc.pixel_key[i]);
-      if (f.motion) acc.time_key[i] = time_key(acc.pixel_key[i]);
+      acc.jitter_key[i] = jitter_key(f, acc.pixel_key[i]);
+      if (f.motion) acc.time_key[i] = time_key(f, acc.pixel_key[i]);
     }
   }
   // Samples outermost keeps each packet on one coherent sub-pixel pattern, and adds every
@@ -462,11 +462,11 @@ std::vector<SampleTrace> trace_pixel_samples(const FrameContext& f, int x, int y
   Counters c;
   SingleLane lane(f);
   const uint32_t key = pixel_key(f, x, y);
-  const sampling::StratifiedKey jitter = jitter_key(key);
-  const sampling::Stratified1DKey time = time_key(key);
+  const sampling::Pattern2DKey jitter = jitter_key(f, key);
+  const sampling::Pattern1DKey time = time_key(f, key);
   for (int i = 0; i < f.spp; ++i) {
     const uint32_t sample = static_cast<uint32_t>(i);
-    const glm::vec2 j = pixel_jitter(jitter, sample, f.spp);
+    const glm::vec2 j = pixel_jitter(f, jitter, sample);
     const glm::vec2 position(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
     lane.time[0] = sample_time(f, time, sample);
     glm::vec3 org;

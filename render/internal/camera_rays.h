@@ -105,28 +105,31 @@ inline uint32_t pixel_key(const FrameContext& f, int x, int y) {
   return sampling::hash(f.frame_key, static_cast<uint32_t>(x), static_cast<uint32_t>(y));
 }
 
-inline sampling::StratifiedKey jitter_key(uint32_t pixel_key) {
-  return sampling::StratifiedKey(sampling::hash(pixel_key, kDimPixel));
+// The pixel-position pattern's keys under the frame's sampler.
+inline sampling::Pattern2DKey jitter_key(const FrameContext& f, uint32_t pixel_key) {
+  return sampling::pattern_2d_key(f.sampler, sampling::hash(pixel_key, kDimPixel));
 }
 
-inline glm::vec2 pixel_jitter(const sampling::StratifiedKey& key, uint32_t sample, int spp) {
-  const sampling::Sample2D s = sampling::stratified_2d(sample, static_cast<uint32_t>(spp), key);
+inline glm::vec2 pixel_jitter(const FrameContext& f, const sampling::Pattern2DKey& key,
+                              uint32_t sample) {
+  const sampling::Sample2D s =
+      sampling::pattern_2d(f.sampler, sample, static_cast<uint32_t>(f.spp), key);
   return glm::vec2(s.x, s.y);
 }
 
 // The ray-time pattern of a pixel: a dimension of its own, so that a sample's time is independent
 // of its position in the pixel, its light and its occlusion rays.
-inline sampling::Stratified1DKey time_key(uint32_t pixel_key) {
-  return sampling::Stratified1DKey(sampling::hash(pixel_key, kDimTime));
+inline sampling::Pattern1DKey time_key(const FrameContext& f, uint32_t pixel_key) {
+  return sampling::pattern_1d_key(f.sampler, sampling::hash(pixel_key, kDimTime));
 }
 
-// Sample `sample`'s ray time: 0 without motion (nothing drawn), else a stratified point of the
+// Sample `sample`'s ray time: 0 without motion (nothing drawn), else a sampled point of the
 // shutter's time range.
-inline float sample_time(const FrameContext& f, const sampling::Stratified1DKey& key,
+inline float sample_time(const FrameContext& f, const sampling::Pattern1DKey& key,
                          uint32_t sample) {
   if (!f.motion) return 0.0f;
   return f.time_open +
-         f.time_span * sampling::stratified_1d(sample, static_cast<uint32_t>(f.spp), key);
+         f.time_span * sampling::pattern_1d(f.sampler, sample, static_cast<uint32_t>(f.spp), key);
 }
 
 // The Embree packet types by width, and the pixel block a packet of camera rays covers: 4x2 or

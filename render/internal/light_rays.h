@@ -78,11 +78,12 @@ bool occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir
 }
 
 // The key light's shadow-ray direction for this sample: the light's centre for hard shadows,
-// else a stratified point of its disc.
+// else a sampled point of its disc (the frame's sampler).
 glm::vec3 key_ray_direction(const FrameContext& f, uint32_t pixel_key, uint32_t sample) {
   if (!(f.key_cos_max < 1.0f)) return f.key_dir;
-  const sampling::Sample2D s = sampling::stratified_2d(sample, static_cast<uint32_t>(f.spp),
-                                                       sampling::hash(pixel_key, kDimKeyLight));
+  const sampling::Sample2D s = sampling::pattern_2d(
+      f.sampler, sample, static_cast<uint32_t>(f.spp),
+      sampling::pattern_2d_key(f.sampler, sampling::hash(pixel_key, kDimKeyLight)));
   const float cos_theta = 1.0f - s.x * (1.0f - f.key_cos_max);
   const float sin_theta = std::sqrt(max0(1.0f - cos_theta * cos_theta));
   const float phi = 2.0f * std::numbers::pi_v<float> * s.y;
@@ -108,7 +109,8 @@ bool sky_ray_direction(const FrameContext& f, const SampleLanes<N>& s, int i, ui
                        uint32_t j, glm::vec3& dir) {
   const uint32_t n = static_cast<uint32_t>(f.ao_samples);
   const uint32_t total = n * static_cast<uint32_t>(f.spp);
-  const sampling::Sample2D u = sampling::stratified_2d(sample * n + j, total, s.sky_key[i]);
+  const sampling::Sample2D u = sampling::pattern_2d(
+      f.sampler, sample * n + j, total, sampling::pattern_2d_key(f.sampler, s.sky_key[i]));
   const float r = std::sqrt(u.x);
   const float phi = 2.0f * std::numbers::pi_v<float> * u.y;
   dir = r * std::cos(phi) * s.sky_t.at(i) + r * std::sin(phi) * s.sky_b.at(i) +

@@ -60,6 +60,8 @@ struct FrameContext {
   glm::vec3 eye, right, up, forward;
   float tan_x = 1.0f, tan_y = 1.0f;
   uint32_t frame_key = 0;
+  // Which pattern every sampled dimension draws from (RenderSettings::sampler).
+  sampling::Sampler sampler = sampling::Sampler::sobol;
   glm::vec3 key_dir, key_t, key_b, key_radiance;
   float key_cos_max = 1.0f;
   glm::vec3 fill_dir, fill_radiance;
