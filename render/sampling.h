@@ -257,15 +257,19 @@ constexpr uint32_t owen_scramble(uint32_t x, uint32_t seed) {
 constexpr uint32_t sobol_0(uint32_t index) {
   return reverse_bits(index);
 }
-// Dimension 1 bit-reversed (reverse_bits(sobol_1(i))): direction numbers r_0 = 1,
-// r_k = r_(k-1) xor (r_(k-1) << 1), a branch-free loop that vectorises over lanes.
+// Dimension 1 bit-reversed (reverse_bits(sobol_1(i))): its direction numbers reversed are
+// r_k = (1 + x)^k over GF(2), whose bit j is C(k, j) mod 2, odd exactly when j's bits are a
+// subset of k's (Lucas). So bit j of the result is the parity of index's bits at every superset
+// of j: a superset-sum transform, one step per bit of the bit position (five shifts and masks,
+// branch-free, and it vectorises over lanes).
 constexpr uint32_t sobol_1_reversed(uint32_t index) {
-  uint32_t r = 0, v = 1;
-  for (int k = 0; k < 32; ++k) {
-    r ^= (0u - ((index >> k) & 1u)) & v;
-    v ^= v << 1;
-  }
-  return r;
+  uint32_t x = index;
+  x ^= (x >> 1) & 0x55555555u;
+  x ^= (x >> 2) & 0x33333333u;
+  x ^= (x >> 4) & 0x0f0f0f0fu;
+  x ^= (x >> 8) & 0x00ff00ffu;
+  x ^= (x >> 16) & 0x0000ffffu;
+  return x;
 }
 constexpr uint32_t sobol_1(uint32_t index) {
   return reverse_bits(sobol_1_reversed(index));

@@ -22,3 +22,18 @@ if(TARGET xanim_pipeline)
       XANIM_CLI_PATH="" XANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 endif()
+
+# xanim_quality_bench (issue 25): error against converged references per sampler and sample
+# count, and the time to reach the old default's error. References are cached in the build folder.
+if(TARGET xanim_pipeline)
+  add_executable(xanim_quality_bench quality_bench.cpp)
+  target_link_libraries(xanim_quality_bench PRIVATE xanim::pipeline xanim_warnings)
+  target_compile_definitions(xanim_quality_bench PRIVATE
+    XANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" XANIM_BENCH_CACHE_DIR="${CMAKE_BINARY_DIR}/bench-cache")
+  # --golden measures the golden frames: their list is the golden test's.
+  if(TARGET xanim_test_support)
+    target_sources(xanim_quality_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/golden/golden_cases.cpp)
+    target_link_libraries(xanim_quality_bench PRIVATE xanim::test_support)
+    target_compile_definitions(xanim_quality_bench PRIVATE XANIM_QUALITY_GOLDEN=1)
+  endif()
+endif()
