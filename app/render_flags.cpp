@@ -126,9 +126,22 @@ void add_render_flags(CLI::App* sub, RenderOptions& o) {
          "image size WxH")
       ->check(size_validator())
       ->default_str(text(defaults.settings.width) + "x" + text(defaults.settings.height));
-  add_optional(sub, "--spp", f.spp, "samples per pixel (stratified)")
+  add_optional(sub, "--spp", f.spp, "samples per pixel")
       ->check(CLI::Range(1, kMaxSpp))
       ->default_str(text(defaults.settings.spp));
+  sub->add_option_function<std::string>(
+         "--sampler",
+         [&f](const std::string& v) { f.sampler = *render::sampling::parse_sampler(v); },
+         "sample pattern: sobol (Owen-scrambled Sobol, less noise at the same spp) or "
+         "stratified (the images of xanim before sobol, bit for bit)")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            return render::sampling::parse_sampler(v)
+                       ? std::string()
+                       : "'" + v + "' is not a sampler: expected sobol or stratified";
+          },
+          "SAMPLER"))
+      ->default_str(render::sampling::sampler_name(defaults.settings.sampler));
   add_optional(sub, "--threads", f.threads, "render threads, 0 = all (never changes the image)")
       ->check(CLI::Range(0, 1024))
       ->default_str(text(defaults.settings.threads));

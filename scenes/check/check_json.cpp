@@ -103,8 +103,16 @@ bool read_references(Reader& r, const JsonValue& v, CheckJson& out) {
       }
       out.spp = static_cast<int>(spp);
       out.spp_where = r.where(m.value.pos());
+    } else if (m.key == "sampler") {
+      if (!r.string(m.value, field, out.sampler)) return false;
+      // --sampler's values (render::sampling::parse_sampler; this library knows no renderer).
+      if (out.sampler != "sobol" && out.sampler != "stratified") {
+        return r.fail(m.value.pos(), field,
+                      "expected \"sobol\" or \"stratified\", found \"" + out.sampler + "\"");
+      }
+      out.sampler_where = r.where(m.value.pos());
     } else {
-      return r.unknown(m, "references", "files, frames, size, spp");
+      return r.unknown(m, "references", "files, frames, size, spp, sampler");
     }
   }
   return true;
@@ -279,6 +287,7 @@ std::string check_json_text(const CheckJson& c) {
                    json_string(std::to_string(c.width) + "x" + std::to_string(c.height)));
   }
   if (c.spp > 0) refs.push_back("\"spp\": " + std::to_string(c.spp));
+  if (!c.sampler.empty()) refs.push_back("\"sampler\": " + json_string(c.sampler));
   out += ",\n  \"references\": {";
   for (std::size_t i = 0; i < refs.size(); ++i) out += (i ? ",\n    " : "\n    ") + refs[i];
   out += refs.empty() ? "}" : "\n  }";
@@ -349,6 +358,16 @@ Expected<std::vector<Flag>> flags_to_take(const CheckJson& stored, const std::st
   if (stored.spp > 0 && !stored_flag("spp")) {
     implied.push_back({"spp", {std::to_string(stored.spp)}, stored.spp_where});
   }
+  // The sampler: taken as well as compared, since the default changed (stratified before the
+  // Sobol sampler, which a file without the field means).
+  std::vector<Flag> take;
+  if (!stored_flag("sampler")) {
+    Flag sampler{"sampler",
+                 {stored.sampler.empty() ? std::string(kUnrecordedSampler) : stored.sampler},
+                 stored.sampler_where};
+    implied.push_back(sampler);
+    if (!given_flag("sampler")) take.push_back(sampler);
+  }
   for (const Flag& s : implied) {
     const Flag* g = given_flag(s.name);
     if (g && !update && !same_values(s, *g)) {
@@ -358,7 +377,6 @@ Expected<std::vector<Flag>> flags_to_take(const CheckJson& stored, const std::st
     }
   }
 
-  std::vector<Flag> take;
   for (const Flag& s : stored.flags) {
     if (rules.selections.contains(s.name)) {
       if (!selection_given) take.push_back(s);

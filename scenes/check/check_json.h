@@ -23,6 +23,9 @@ namespace xanim::scenes::check {
 
 inline constexpr std::string_view kCheckJsonSchema = "xanim-check/1";
 inline constexpr std::string_view kCheckJsonName = "check.json";
+// The sampler of references whose check.json does not record one: every xanim before the Sobol
+// sampler rendered stratified.
+inline constexpr std::string_view kUnrecordedSampler = "stratified";
 
 // One flag of a command line: its long name without the dashes ("size", "key-dir") and its
 // values as typed, one per occurrence (a flag that takes a list in one word keeps it as one
@@ -45,7 +48,10 @@ struct CheckJson {
   std::vector<long> frames;   // the frames it holds, sorted
   int width = 0, height = 0;  // their image size
   int spp = 0;                // their samples per pixel
-  FileLocation size_where, spp_where;  // of references.size and references.spp
+  // Their sampler, "sobol" or "stratified" (--sampler's values); "" in a file written before
+  // the field existed, whose references the stratified sampler made (kUnrecordedSampler).
+  std::string sampler;
+  FileLocation size_where, spp_where, sampler_where;  // of references.size, .spp, .sampler
   // The flags the references were made with, in command-line order: every render flag given
   // (or taken from an earlier check.json) and every comparison setting.
   std::vector<Flag> flags;
@@ -87,8 +93,11 @@ bool same_values(const Flag& a, const Flag& b);
 // stored flag that a given one contradicts — given with other values, or excluded by a given
 // flag — is an error (ErrorKind::usage) naming `file`, the stored value's place and both
 // values ("size is 160x90, --size gives 640x360; run with --update to make new references");
-// references.size and .spp count as stored size and spp flags for this. With `update` the
-// given flags win. Selections are never contradictions and never taken when one is given.
+// references.size and .spp count as stored size and spp flags for this. The references' sampler
+// (references.sampler, kUnrecordedSampler when the file has none) is a stored sampler flag
+// that is also taken when not given, so old references are rendered with the sampler that made
+// them: a contradicting --sampler is an error as above. With `update` the given flags win.
+// Selections are never contradictions and never taken when one is given.
 Expected<std::vector<Flag>> flags_to_take(const CheckJson& stored, const std::string& file,
                                           const std::vector<Flag>& given, const FlagRules& rules,
                                           bool update);

@@ -13,6 +13,8 @@
 
 #include "base/output_file.h"
 #include "base/version.h"
+#include "render/exr_check.h"
+#include "render/image_compare.h"
 #include "scenes/check/frame_check.h"
 #include "scenes/check/junit.h"
 #include "scenes/file/timeline.h"
@@ -218,6 +220,7 @@ Expected<CheckResult> update_references(Checked& c, const scenes::pipeline::JobP
     made.width = job.settings.width;
     made.height = job.settings.height;
     made.spp = job.settings.spp;
+    made.sampler = render::sampling::sampler_name(job.settings.sampler);
   } else if (auto first = render::read_channels(c.ref.exr_path(c.checked.front()), {}); first) {
     made.width = first->width;  // the images' own size; their samples are not known
     made.height = first->height;
@@ -442,6 +445,31 @@ Expected<CheckResult> run_check(const CheckRequest& request, scenes::pipeline::C
     note(request.refs + " has no " + std::string(kCheckJsonName) +
          " (references made before xanim check recorded their settings): the flags given are "
          "all the settings; --update writes one");
+    // Their sampler is in their EXRs (xanim:sampler, absent for stratified, as in every frame
+    // made before the Sobol sampler): say which flag renders them the same way.
+    const std::string first = ref_pattern->exr_path(*frames_before.begin());
+    const char* sampler = render::sampling::sampler_name(job.settings.sampler);
+    render::ExrIdentity identity;
+    identity.attributes.push_back(
+        {"xanim:sampler", job.settings.sampler == render::sampling::Sampler::stratified
+                              ? std::nullopt
+                              : std::optional<render::MetadataValue>(std::string(sampler))});
+    if (render::check_exr_file(first, render::ExrCheckDepth::structure, nullptr).state ==
+        render::ExrFileState::complete) {
+      if (auto read = render::read_channels(first, {}); read) {
+        identity.width = read->width;
+        identity.height = read->height;
+      }
+      const render::ExrFileCheck same =
+          render::check_exr_file(first, render::ExrCheckDepth::structure, &identity);
+      if (same.state == render::ExrFileState::other_job) {
+        note(first + " was made by another sampler than this run's " + std::string(sampler) + " (" +
+             same.problem + "): give --sampler " +
+             (job.settings.sampler == render::sampling::Sampler::stratified ? "sobol"
+                                                                            : "stratified") +
+             " to render the frames as they were made");
+      }
+    }
   }
 
   Forwarding forwarding(observer);

@@ -574,8 +574,8 @@ bool read_camera(Reader& r, const JsonValue& v, SceneSpec& spec) {
 bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
   if (!r.expect(v, "render", Kind::object)) return false;
   if (!r.only_fields(v, "render",
-                     {"size", "spp", "threads", "out", "aovs", "png", "preview", "ground",
-                      "alpha_blend", "shutter", "shutter_position", "motion_steps",
+                     {"size", "spp", "sampler", "threads", "out", "aovs", "png", "preview",
+                      "ground", "alpha_blend", "shutter", "shutter_position", "motion_steps",
                       "camera_blur", "overlay", "burn_in"})) {
     return false;
   }
@@ -620,6 +620,15 @@ bool read_render(Reader& r, const JsonValue& v, SceneSpec& spec) {
   if (!count("spp", rs.spp, 1, kMaxSpp) || !count("threads", rs.threads, 0, 1024) ||
       !count("motion_steps", rs.motion_steps, 2, kMaxMotionSteps)) {
     return false;
+  }
+  if (const auto* m = v.find("sampler")) {
+    std::string s;
+    if (!r.string(m->value, "render.sampler", s)) return false;
+    if (s != "sobol" && s != "stratified") {
+      return r.fail(m->value.pos(), "render.sampler",
+                    "expected one of sobol, stratified, found \"" + s + "\"");
+    }
+    rs.sampler = s;
   }
   if (const auto* m = v.find("shutter")) {
     double s = 0.0;

@@ -105,7 +105,10 @@ struct CameraSpec {
 struct RenderSpec {
   std::optional<int> width, height;  // [1, kMaxImageSide]
   std::optional<int> spp;            // [1, kMaxSpp]
-  std::optional<int> threads;        // [0, 1024], 0: all cores
+  // "sampler": "sobol" | "stratified" (render::sampling::parse_sampler's names, as --sampler;
+  // this library knows no renderer, so it checks the name and keeps the text).
+  std::optional<std::string> sampler;
+  std::optional<int> threads;      // [0, 1024], 0: all cores
   std::optional<std::string> out;  // relative to the scene file's folder
   std::optional<bool> aovs;
   std::optional<bool> png;

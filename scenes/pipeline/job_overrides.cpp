@@ -49,6 +49,7 @@ void apply(const JobOverrides& o, RenderJob& job) {
   set_if(o.spp, s.spp);
   set_if(o.threads, s.threads);
   set_if(o.seed, s.seed);
+  set_if(o.sampler, s.sampler);
   if (o.aovs) {
     s.aov_depth = s.aov_normal = s.aov_cryptomatte = *o.aovs;
     if (!*o.aovs) s.aov_id = false;
@@ -102,6 +103,8 @@ JobOverrides scene_overrides(const file::SceneSpec& spec) {
   o.width = r.width;
   o.height = r.height;
   o.spp = r.spp;
+  // The scene file checked the name (scene_file.cpp), so it parses.
+  if (r.sampler) o.sampler = render::sampling::parse_sampler(*r.sampler);
   o.threads = r.threads;
   o.out = r.out;
   o.aovs = r.aovs;

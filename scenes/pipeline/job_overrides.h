@@ -45,6 +45,7 @@ struct JobOverrides {
   // Render settings (render::RenderSettings).
   std::optional<int> width, height, spp, threads;
   std::optional<uint32_t> seed;
+  std::optional<render::sampling::Sampler> sampler;  // --sampler / "sampler"
   // --aovs / "aovs": Z (view-axis depth), N and the CryptoObject Cryptomatte layer. Not the
   // integer id, which only the API asks for (RenderSettings::aov_id; README); false turns off
   // every AOV, the id included.

@@ -290,6 +290,10 @@ render::Metadata frame_metadata(const RenderJob& job, const Prepared& p, long fr
   if (!job.scene.empty()) m.emplace_back("xanim:scene", job.scene);
   if (p.plan.animated) m.emplace_back("xanim:set", p.plan.set_name);
   m.emplace_back("xanim:spp", job.settings.spp);
+  if (job.settings.sampler != render::sampling::Sampler::stratified) {
+    m.emplace_back("xanim:sampler",
+                   std::string(render::sampling::sampler_name(job.settings.sampler)));
+  }
   if (job.shutter.open()) m.emplace_back("xanim:shutter", shutter_text(job.shutter));
   if (job.overlays.any()) m.emplace_back("xanim:overlay", playback::overlays_text(job.overlays));
   return m;
@@ -323,6 +327,12 @@ render::ExrIdentity frame_identity(const RenderJob& job, const JobPlan& plan) {
       {"xanim:set",
        plan.animated ? std::optional<render::MetadataValue>(plan.set_name) : std::nullopt},
       {"xanim:spp", job.settings.spp},
+      // Absent for the stratified sampler, as in every EXR made before the Sobol sampler (whose
+      // frames were all stratified): a resume keeps those with --sampler stratified.
+      {"xanim:sampler", job.settings.sampler != render::sampling::Sampler::stratified
+                            ? std::optional<render::MetadataValue>(
+                                  std::string(render::sampling::sampler_name(job.settings.sampler)))
+                            : std::nullopt},
       // Absent without blur, so a resume of blurred frames without it renders them again.
       {"xanim:shutter", job.shutter.open()
                             ? std::optional<render::MetadataValue>(shutter_text(job.shutter))

@@ -1215,7 +1215,8 @@ TEST(CliCheck, ReferencesKeepTheirSettingsInCheckJson) {
   EXPECT_EQ(j["input"], model);
   EXPECT_EQ(j["references"],
             nlohmann::json::parse(
-                R"({"files": "a.####.exr", "frames": "0-6x3", "size": "32x18", "spp": 1})"));
+                R"({"files": "a.####.exr", "frames": "0-6x3", "size": "32x18", "spp": 1,
+                    "sampler": "sobol"})"));
   const nlohmann::json& flags = j["flags"];
   EXPECT_EQ(flags["size"], "32x18");
   EXPECT_EQ(flags["spp"], 1);
@@ -1355,6 +1356,57 @@ TEST(CliCheck, ReferencesMadeWithBlurKeepTheShutter) {
       xanim::test::shell_output("iinfo -v '" + (dir / "pg/frames/s.0001.exr") + "'", &status);
   EXPECT_EQ(status, 0) << header;
   EXPECT_TRUE(contains(header, "xanim:shutter: \"1 center, 3 steps, camera blur\"")) << header;
+}
+
+// The sampler (issue 25): references record theirs (check.json's references.sampler, the EXRs'
+// xanim:sampler as OIIO's iinfo reads it, absent for stratified), and a check renders with it;
+// references whose check.json predates the field were stratified and keep passing after the
+// default became sobol, and a --sampler that contradicts them is refused, naming the flag.
+TEST(CliCheck, ReferencesKeepTheirSampler) {
+  TempDir dir;
+  xanim::test::write(dir / "a.x", animated());
+  const std::string refs = dir / "refs";
+  auto check = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"check", dir / "a.x", "--refs",
+                                     refs,    "--report",  dir / "report"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return xanim(args);
+  };
+  CliRun r = xanim({"render", dir / "a.x", "--sampler", "halton"});
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.err, "'halton' is not a sampler: expected sobol or stratified")) << r.err;
+
+  r = check({"--size", "32x18", "--spp", "1", "--frames", "2", "--update"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  nlohmann::json json = nlohmann::json::parse(xanim::test::read_bytes(refs + "/check.json"));
+  EXPECT_EQ(json["references"]["sampler"], "sobol");
+  int status = 0;
+  std::string header = xanim::test::shell_output("iinfo -v '" + refs + "/a.0002.exr'", &status);
+  EXPECT_EQ(status, 0) << header;
+  EXPECT_TRUE(contains(header, "xanim:sampler: \"sobol\"")) << header;
+  r = check({"--sampler", "stratified"});
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.err, "sampler is sobol, --sampler gives stratified")) << r.err;
+
+  // References as an older xanim made them: stratified, and no sampler in check.json.
+  r = check({"--sampler", "stratified", "--update"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  header = xanim::test::shell_output("iinfo -v '" + refs + "/a.0002.exr'", &status);
+  EXPECT_FALSE(contains(header, "xanim:sampler")) << header;
+  json = nlohmann::json::parse(xanim::test::read_bytes(refs + "/check.json"));
+  json["references"].erase("sampler");
+  json["flags"].erase("sampler");
+  write_text(refs + "/check.json", json.dump(2));
+  r = check({});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  r = check({"--sampler", "sobol"});
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.err, "sampler is stratified, --sampler gives sobol; run with --update"))
+      << r.err;
+  // Without check.json at all, the note names the flag the references need.
+  std::filesystem::remove(refs + "/check.json");
+  r = check({"--size", "32x18", "--spp", "1", "--frames", "2"});
+  EXPECT_TRUE(contains(r.out + r.err, "give --sampler stratified")) << r.out << r.err;
 }
 
 TEST(CliCheck, HostileNamesInTheReportStayText) {

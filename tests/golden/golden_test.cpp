@@ -80,8 +80,9 @@ const GoldenCase* find_case(const std::string& name) {
 // Renders one frame of a case's scene at the golden size (one job per frame: the job renders a
 // contiguous range, and frames before it are only advanced, so frame k is the same picture as
 // in a full render of the scene).
-Expected<void> render_frame(const GoldenCase& c, long frame, const fs::path& dir,
-                            const std::string& stem_name, int threads) {
+Expected<void> render_frame(
+    const GoldenCase& c, long frame, const fs::path& dir, const std::string& stem_name, int threads,
+    render::sampling::Sampler sampler = render::RenderSettings{}.sampler) {
   auto spec = scenes::file::load_scene_file(scene_file(c));
   if (!spec) return unexpected(spec.error());
   auto sr = scenes::pipeline::SceneRender::create(std::move(*spec));
@@ -92,6 +93,7 @@ Expected<void> render_frame(const GoldenCase& c, long frame, const fs::path& dir
   job.settings.height = kHeight;
   job.settings.spp = kSpp;
   job.settings.threads = threads;
+  job.settings.sampler = sampler;
   job.settings.aov_depth = job.settings.aov_normal = job.settings.aov_id = true;
   job.shutter.fraction = c.shutter;
   job.shutter.motion_steps = c.motion_steps;
@@ -436,6 +438,31 @@ TEST(GoldenDeterminism, ThreadCountDoesNotChangeTheImage) {
   ASSERT_TRUE(read2) << read2.error().message;
   EXPECT_EQ(one.rgba, two.rgba);
   EXPECT_EQ(one.id, two.id);
+}
+
+// --sampler stratified renders the images of xanim before the Sobol sampler bit for bit: two
+// golden frames as main's golden test rendered them then, frozen in tests/golden/pre-sobol/ (the
+// update switch never writes there), one of them motion-blurred so that the ray-time dimension
+// is covered too.
+TEST(GoldenStratified, RendersTheFramesMadeBeforeSobolBitForBit) {
+  const fs::path dir = out_dir("pre-sobol");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const auto& [name, frame] : {std::pair<std::string, long>{"callbacks", 39},
+                                    std::pair<std::string, long>{"spaceport_blur", 360}}) {
+    const GoldenCase* c = find_case(name);
+    ASSERT_NE(c, nullptr) << name;
+    auto rendered = render_frame(*c, frame, dir, name, 0, render::sampling::Sampler::stratified);
+    ASSERT_TRUE(rendered) << rendered.error().message;
+    ExrFrame fresh, frozen;
+    auto read_fresh = read_exr((dir / (frame_stem(name, frame) + ".exr")).string(), fresh);
+    auto read_frozen =
+        read_exr((kGolden / "pre-sobol" / (frame_stem(name, frame) + ".exr")).string(), frozen);
+    ASSERT_TRUE(read_fresh) << read_fresh.error().message;
+    ASSERT_TRUE(read_frozen) << read_frozen.error().message;
+    EXPECT_TRUE(fresh.rgba == frozen.rgba) << name << " " << frame;
+    EXPECT_EQ(fresh.id, frozen.id) << name << " " << frame;
+  }
 }
 
 class ReportEnvironment : public testing::Environment {

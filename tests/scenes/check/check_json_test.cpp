@@ -55,7 +55,7 @@ TEST(CheckJson, EveryBadInputIsNamedByLineAndColumn) {
                        "refs/check.json:2:26: references.frames: "));
   EXPECT_EQ(error_of(head + "\"references\": {\"sizes\": 1}}"),
             "refs/check.json:2:16: references.sizes: unknown field (expected one of: files, "
-            "frames, size, spp)");
+            "frames, size, spp, sampler)");
   EXPECT_EQ(error_of(head + "\"flags\": {\"--size\": \"1x1\"}}"),
             "refs/check.json:2:11: flags.--size: a flag is named without its dashes (\"size\" "
             "for --size)");
@@ -181,13 +181,15 @@ TEST(CheckJson, StoredFlagsAreDefaultsAndContradictionsAreErrors) {
   // Nothing given: everything is taken.
   auto taken = flags_to_take(stored, "c.json", {}, rules(), false);
   ASSERT_TRUE(taken) << taken.error().message;
-  EXPECT_EQ(names(*taken), (std::vector<std::string>{"size", "frames", "turntable", "fail"}));
+  // (and the references' sampler: the file records none, so they are the stratified sampler's)
+  EXPECT_EQ(names(*taken),
+            (std::vector<std::string>{"sampler", "size", "frames", "turntable", "fail"}));
   // The same values, spelled otherwise: agreed, not taken again; a selection is a choice.
   taken = flags_to_take(stored, "c.json",
                         {{"size", {"32x18"}, {}}, {"fail", {"4e-3"}, {}}, {"duration", {"1"}, {}}},
                         rules(), false);
   ASSERT_TRUE(taken) << taken.error().message;
-  EXPECT_EQ(names(*taken), (std::vector<std::string>{"turntable"}));
+  EXPECT_EQ(names(*taken), (std::vector<std::string>{"sampler", "turntable"}));
   // Other values: a usage error at the stored value, both values named.
   taken = flags_to_take(stored, "c.json", {{"size", {"640x360"}, {}}}, rules(), false);
   ASSERT_FALSE(taken);
@@ -213,7 +215,7 @@ TEST(CheckJson, StoredFlagsAreDefaultsAndContradictionsAreErrors) {
   taken = flags_to_take(stored, "c.json", {{"size", {"640x360"}, {}}, {"spp", {"16"}, {}}}, rules(),
                         true);
   ASSERT_TRUE(taken) << taken.error().message;
-  EXPECT_EQ(names(*taken), (std::vector<std::string>{"frames", "turntable", "fail"}));
+  EXPECT_EQ(names(*taken), (std::vector<std::string>{"sampler", "frames", "turntable", "fail"}));
   taken = flags_to_take(stored, "c.json", {}, rules(), false);
   ASSERT_FALSE(taken);  // camera-to stored without camera-from: a hand edit, named
   EXPECT_EQ(to_string(taken.error()),
@@ -223,8 +225,64 @@ TEST(CheckJson, StoredFlagsAreDefaultsAndContradictionsAreErrors) {
   stored.flags.erase(stored.flags.begin() + 2);  // turntable
   taken = flags_to_take(stored, "c.json", {}, rules(), false);
   ASSERT_TRUE(taken) << taken.error().message;
-  EXPECT_EQ(names(*taken),
-            (std::vector<std::string>{"size", "frames", "fail", "camera-to", "camera-from"}));
+  EXPECT_EQ(names(*taken), (std::vector<std::string>{"sampler", "size", "frames", "fail",
+                                                     "camera-to", "camera-from"}));
+}
+
+// The references' sampler (issue 25): references.sampler, or "stratified" in a file written
+// before it was recorded (every reference then was stratified), is taken when --sampler is not
+// given, so old references keep passing after the default became sobol; a --sampler that
+// contradicts it is refused, naming the stored value's place; --update lets it win. A sampler
+// kept among the flags is an ordinary stored flag.
+TEST(CheckJson, TheReferencesSamplerIsTakenAndOldFilesMeanStratified) {
+  const std::string head = "{\"schema\": \"xanim-check/1\",\n";
+  EXPECT_EQ(error_of(head + "\"references\": {\"sampler\": \"halton\"}}"),
+            "refs/check.json:2:27: references.sampler: expected \"sobol\" or \"stratified\", "
+            "found \"halton\"");
+  EXPECT_EQ(error_of(head + "\"references\": {\"sampler\": 1}}"),
+            "refs/check.json:2:27: references.sampler: expected a string, found a number");
+  EXPECT_TRUE(contains(error_of(head + "\"references\": {\"samplers\": 1}}"),
+                       "(expected one of: files, frames, size, spp, sampler)"));
+
+  auto sampler_taken = [](const std::vector<Flag>& taken) {
+    for (const Flag& f : taken)
+      if (f.name == "sampler") return f.values;
+    return std::vector<std::string>{};
+  };
+  CheckJson old;  // written before references.sampler existed
+  auto taken = flags_to_take(old, "c.json", {}, rules(), false);
+  ASSERT_TRUE(taken) << taken.error().message;
+  EXPECT_EQ(sampler_taken(*taken), std::vector<std::string>{"stratified"});
+  EXPECT_TRUE(flags_to_take(old, "c.json", {{"sampler", {"stratified"}, {}}}, rules(), false));
+  taken = flags_to_take(old, "c.json", {{"sampler", {"sobol"}, {}}}, rules(), false);
+  ASSERT_FALSE(taken);
+  EXPECT_EQ(taken.error().kind, ErrorKind::usage);
+  EXPECT_EQ(to_string(taken.error()),
+            "c.json: sampler is stratified, --sampler gives sobol; run with --update to make new "
+            "references");
+  taken = flags_to_take(old, "c.json", {{"sampler", {"sobol"}, {}}}, rules(), true);
+  ASSERT_TRUE(taken) << taken.error().message;
+  EXPECT_TRUE(sampler_taken(*taken).empty());
+
+  // Recorded: its value, and its place in the file when contradicted.
+  auto recorded =
+      parse_check_json(head + "\"references\": {\"spp\": 4, \"sampler\": \"sobol\"}}", "c.json");
+  ASSERT_TRUE(recorded) << recorded.error().message;
+  EXPECT_EQ(recorded->sampler, "sobol");
+  taken = flags_to_take(*recorded, "c.json", {}, rules(), false);
+  ASSERT_TRUE(taken) << taken.error().message;
+  EXPECT_EQ(sampler_taken(*taken), std::vector<std::string>{"sobol"});
+  taken = flags_to_take(*recorded, "c.json", {{"sampler", {"stratified"}, {}}}, rules(), false);
+  ASSERT_FALSE(taken);
+  EXPECT_EQ(to_string(taken.error()),
+            "c.json:2:37: sampler is sobol, --sampler gives stratified; run with --update to "
+            "make new references");
+  EXPECT_TRUE(contains(check_json_text(*recorded), "\"sampler\": \"sobol\""));
+  // Kept among the flags too: that one rules, taken once.
+  recorded->flags.push_back({"sampler", {"sobol"}, {"c.json", 3, 14}});
+  taken = flags_to_take(*recorded, "c.json", {}, rules(), false);
+  ASSERT_TRUE(taken) << taken.error().message;
+  EXPECT_EQ(names(*taken), std::vector<std::string>{"sampler"});
 }
 
 //   before (on disk)      update                       kept in check.json

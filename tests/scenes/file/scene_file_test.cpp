@@ -302,6 +302,23 @@ TEST(ParseScene, AlphaBlendIsARenderFlag) {
       << typo;
 }
 
+// "render": {"sampler": ...} takes --sampler's values (issue 25).
+TEST(ParseScene, SamplerIsARenderFlag) {
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"sampler": "halton"}})"),
+            "s.json:1:40: render.sampler: expected one of sobol, stratified, found \"halton\"");
+  EXPECT_EQ(error_of(R"({"model": "a.x", "render": {"sampler": 2}})"),
+            "s.json:1:40: render.sampler: expected a string, found a number");
+  for (const char* name : {"sobol", "stratified"}) {
+    auto r = parse_scene(std::string(R"({"model": "a.x", "render": {"sampler": ")") + name + "\"}}",
+                         "s.json", "");
+    ASSERT_TRUE(r) << to_string(r.error());
+    EXPECT_EQ(r->render.sampler, name);
+  }
+  auto r = parse_scene(R"({"model": "a.x", "render": {"spp": 2}})", "s.json", "");
+  ASSERT_TRUE(r) << to_string(r.error());
+  EXPECT_FALSE(r->render.sampler.has_value());
+}
+
 // Motion blur's fields (scenes/playback/shutter.h): every bad value first, each naming the
 // field with its line and column, then what the good ones read as.
 TEST(ParseScene, ShutterFieldsAreRenderFlags) {

@@ -171,5 +171,23 @@ TEST(JobOverrides, AlphaBlendFromTheSceneFileAndTheFlag) {
   EXPECT_TRUE(plain.alpha_blend);
 }
 
+// --sampler / "render": {"sampler": ...}: sobol by default, set by either, the flag over the
+// scene file (issue 25).
+TEST(JobOverrides, SamplerFromTheSceneFileAndTheFlag) {
+  using render::sampling::Sampler;
+  EXPECT_EQ(RenderJob{}.settings.sampler, Sampler::sobol);
+  RenderJob job;
+  apply(scene_overrides(scene(R"({"model": "a.x", "render": {"sampler": "stratified"}})")), job);
+  EXPECT_EQ(job.settings.sampler, Sampler::stratified);
+  JobOverrides flags;
+  flags.sampler = Sampler::sobol;
+  apply(flags, job);
+  EXPECT_EQ(job.settings.sampler, Sampler::sobol);
+  RenderJob untouched;
+  untouched.settings.sampler = Sampler::stratified;
+  apply(scene_overrides(scene(R"({"model": "a.x", "render": {"spp": 2}})")), untouched);
+  EXPECT_EQ(untouched.settings.sampler, Sampler::stratified);
+}
+
 }  // namespace
 }  // namespace xanim::scenes::pipeline
