@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -137,12 +138,14 @@ Mask mask_of(const ExrImage& img) {
 }
 
 // Mean image y of the pixels whose id is `id`; NaN when there is none.
-double mean_y(const ExrImage& img, uint32_t id) {
+// The mean image row of the pixels whose id is `id` (or `other`, when given): NaN for none.
+double mean_y(const ExrImage& img, uint32_t id, std::optional<uint32_t> other = std::nullopt) {
   double sum = 0.0;
   long n = 0;
   for (int y = 0; y < img.height; ++y) {
     for (int x = 0; x < img.width; ++x) {
-      if (img.id[static_cast<std::size_t>(y) * img.width + x] != id) continue;
+      const uint32_t at = img.id[static_cast<std::size_t>(y) * img.width + x];
+      if (at != id && (!other || at != *other)) continue;
       sum += y + 0.5;
       ++n;
     }
@@ -274,8 +277,12 @@ TEST(UpAxis, ZUpWalkerStandsWithPlusZ) {
   keep(file, "walker_zup.x");
   test::write(dir / "walker.x", file);
   const uint32_t head = frame_id(dir / "walker.x", "Head");
+  // Both feet: as the turntable turns, one hides the other (at 1 spp which frames show a sliver
+  // of the hidden one depends on the sample pattern).
   const uint32_t foot = frame_id(dir / "walker.x", "FootL");
+  const uint32_t other_foot = frame_id(dir / "walker.x", "FootR");
   ASSERT_NE(head, foot);
+  ASSERT_NE(foot, other_foot);
   for (playback::UpAxis axis : {playback::UpAxis::pos_z, playback::UpAxis::neg_z}) {
     for (float turntable : {0.0f, 360.0f}) {
       const std::string name = std::string(axis == playback::UpAxis::pos_z ? "pz" : "nz") +
@@ -291,7 +298,7 @@ TEST(UpAxis, ZUpWalkerStandsWithPlusZ) {
         std::snprintf(file_name, sizeof file_name, "%s.%04ld.exr", name.c_str(), k);
         const ExrImage img = read_or_fail(dir / file_name);
         if (img.id.empty()) return;
-        const double head_y = mean_y(img, head), foot_y = mean_y(img, foot);
+        const double head_y = mean_y(img, head), foot_y = mean_y(img, foot, other_foot);
         ASSERT_FALSE(std::isnan(head_y) || std::isnan(foot_y)) << name << " frame " << k;
         if (axis == playback::UpAxis::pos_z) {
           EXPECT_LT(head_y + 10.0, foot_y) << name << " frame " << k;

@@ -1040,16 +1040,21 @@ TEST(RenderJobOutput, FrameIdentityNamesWhatTheFramesCarry) {
   const render::ExrIdentity id = frame_identity(job, *plan);
   EXPECT_EQ(id.width, 64);
   EXPECT_EQ(id.height, 48);
-  ASSERT_EQ(id.attributes.size(), 6u);
+  ASSERT_EQ(id.attributes.size(), 7u);
   EXPECT_EQ(id.attributes[0], (render::ExpectedAttribute{"xanim:fps", job.timeline.fps}));
   EXPECT_EQ(id.attributes[1], (render::ExpectedAttribute{"xanim:model", job.model.string(), true}));
   EXPECT_EQ(id.attributes[2], (render::ExpectedAttribute{"xanim:scene", std::nullopt, true}));
   EXPECT_EQ(id.attributes[3].name, "xanim:set");
   EXPECT_TRUE(id.attributes[3].value.has_value());  // the box is animated
   EXPECT_EQ(id.attributes[4], (render::ExpectedAttribute{"xanim:spp", 2}));
+  // The default sampler (issue 25); absent for stratified, as in frames made before it.
+  EXPECT_EQ(id.attributes[5], (render::ExpectedAttribute{"xanim:sampler", std::string("sobol")}));
   // Absent without motion blur (issue 22): a blurred frame is another job's.
-  EXPECT_EQ(id.attributes[5], (render::ExpectedAttribute{"xanim:shutter", std::nullopt}));
+  EXPECT_EQ(id.attributes[6], (render::ExpectedAttribute{"xanim:shutter", std::nullopt}));
   run_or_fail(job);
+  job.settings.sampler = render::sampling::Sampler::stratified;
+  EXPECT_EQ(frame_identity(job, *plan).attributes[5],
+            (render::ExpectedAttribute{"xanim:sampler", std::nullopt}));
   render::ExrIdentity with_frame = id;
   with_frame.attributes.push_back({"xanim:frame", 0});
   const render::ExrFileCheck c =
