@@ -226,12 +226,12 @@ double ssim(const render::Framebuffer& a, const render::Framebuffer& b) {
       }
   };
   for (auto* v : {&x, &y, &xx, &yy, &xy}) blur(*v);
-  constexpr double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
+  constexpr double kC1 = 0.01 * 0.01, kC2 = 0.03 * 0.03;
   double sum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double vx = xx[i] - x[i] * x[i], vy = yy[i] - y[i] * y[i], cxy = xy[i] - x[i] * y[i];
-    sum += (2 * x[i] * y[i] + c1) * (2 * cxy + c2) /
-           ((x[i] * x[i] + y[i] * y[i] + c1) * (vx + vy + c2));
+    sum += (2 * x[i] * y[i] + kC1) * (2 * cxy + kC2) /
+           ((x[i] * x[i] + y[i] * y[i] + kC1) * (vx + vy + kC2));
   }
   return sum / static_cast<double>(n);
 }
