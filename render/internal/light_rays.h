@@ -78,7 +78,7 @@ bool occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir
 }
 
 // The key light's shadow-ray direction for this sample: the light's centre for hard shadows,
-// else a stratified point of its disc.
+// else a sampled point of its disc (the frame's sampler).
 // (key_disc_direction maps the pattern's point onto the disc.)
 inline glm::vec3 key_disc_direction(const FrameContext& f, sampling::Sample2D s) {
   const float cos_theta = 1.0f - s.x * (1.0f - f.key_cos_max);
@@ -88,18 +88,20 @@ inline glm::vec3 key_disc_direction(const FrameContext& f, sampling::Sample2D s)
 }
 glm::vec3 key_ray_direction(const FrameContext& f, uint32_t pixel_key, uint32_t sample) {
   if (!(f.key_cos_max < 1.0f)) return f.key_dir;
-  return key_disc_direction(f, sampling::stratified_2d(sample, static_cast<uint32_t>(f.spp),
-                                                       sampling::hash(pixel_key, kDimKeyLight)));
+  return key_disc_direction(
+      f, sampling::pattern_2d(
+             f.sampler, sample, static_cast<uint32_t>(f.spp),
+             sampling::pattern_2d_key(f.sampler, sampling::hash(pixel_key, kDimKeyLight))));
 }
 
-// The pattern keys of sampling::stratified_2d_lanes for the N patterns `keys` (lanes N to kLanes
-// padded with key 0, whose points nobody reads).
+// The pattern keys of sampling::pattern_2d_lanes for the frame's sampler and the N patterns `keys`
+// (lanes N to kLanes padded with key 0, whose points nobody reads).
 template <int N>
-[[gnu::always_inline]] inline void stratified_lane_keys(const uint32_t* keys,
-                                                        sampling::StratifiedLanes& out) {
+[[gnu::always_inline]] inline void pattern_lane_keys(const FrameContext& f, const uint32_t* keys,
+                                                     sampling::Pattern2DLanes& out) {
   static_assert(N <= sampling::kLanes);
   for (int l = 0; l < sampling::kLanes; ++l) {
-    const sampling::StratifiedKey k(l < N ? keys[l] : 0u);
+    const sampling::Pattern2DKey k = sampling::pattern_2d_key(f.sampler, l < N ? keys[l] : 0u);
     out.key[l] = k.key;
     out.x_key[l] = k.x_key;
     out.y_key[l] = k.y_key;
@@ -125,7 +127,7 @@ template <int N>
 
 // key_ray_direction for the N lanes of a packet, set for the lanes `want` asks for (the others
 // keep theirs), bit for bit: each lane's pattern point drawn over all lanes at once
-// (stratified_2d_lanes; one lane at a time, the draws were a fifth of tiny.x's CPU time), then the
+// (pattern_2d_lanes; one lane at a time, the draws were a fifth of tiny.x's CPU time), then the
 // disc's sines and cosines lane by lane, then key_disc_direction's arithmetic over all lanes in
 // its operation order. Soft shadows only (f.key_cos_max < 1).
 template <int N>
@@ -134,10 +136,10 @@ template <int N>
                                                       const int32_t* want, Vec3Array<N>& dir) {
   uint32_t keys[N];
   for (int l = 0; l < N; ++l) keys[l] = sampling::hash(pixel_keys[l], kDimKeyLight);
-  sampling::StratifiedLanes lane_keys;
-  stratified_lane_keys<N>(keys, lane_keys);
+  sampling::Pattern2DLanes lane_keys;
+  pattern_lane_keys<N>(f, keys, lane_keys);
   alignas(64) float xs[sampling::kLanes], ys[sampling::kLanes];
-  sampling::stratified_2d_lanes(sample, static_cast<uint32_t>(f.spp), lane_keys, xs, ys);
+  sampling::pattern_2d_lanes(f.sampler, sample, static_cast<uint32_t>(f.spp), lane_keys, xs, ys);
   alignas(64) float cosines[N], sines[N];
   disc_angles<N>(ys, want, cosines, sines);
   const glm::vec3 kd = f.key_dir, kt = f.key_t, kb = f.key_b;
@@ -186,22 +188,26 @@ bool sky_ray_direction(const FrameContext& f, const SampleLanes<N>& s, int i, ui
                        uint32_t j, glm::vec3& dir) {
   const uint32_t n = static_cast<uint32_t>(f.ao_samples);
   const uint32_t total = n * static_cast<uint32_t>(f.spp);
-  return sky_disc_direction(f, s, i, sampling::stratified_2d(sample * n + j, total, s.sky_key[i]),
-                            dir);
+  return sky_disc_direction(
+      f, s, i,
+      sampling::pattern_2d(f.sampler, sample * n + j, total,
+                           sampling::pattern_2d_key(f.sampler, s.sky_key[i])),
+      dir);
 }
 // Occlusion ray j of every lane of a packet that has sky rays, bit for bit sky_ray_direction:
-// the lanes' points drawn at once from their pattern keys (stratified_lane_keys of s.sky_key),
+// the lanes' points drawn at once from their pattern keys (pattern_lane_keys of s.sky_key),
 // the sines and cosines lane by lane, the rest over all lanes in sky_disc_direction's operation
 // order. ask[l] says whether lane l traces its ray (it has sky rays and the direction is open).
 template <int N>
 [[gnu::always_inline]] inline void sky_ray_directions(const FrameContext& f,
                                                       const SampleLanes<N>& s,
-                                                      const sampling::StratifiedLanes& keys,
+                                                      const sampling::Pattern2DLanes& keys,
                                                       uint32_t sample, uint32_t j, int32_t* ask,
                                                       Vec3Array<N>& dir) {
   const uint32_t n = static_cast<uint32_t>(f.ao_samples);
   alignas(64) float ux[sampling::kLanes], uy[sampling::kLanes];
-  sampling::stratified_2d_lanes(sample * n + j, n * static_cast<uint32_t>(f.spp), keys, ux, uy);
+  sampling::pattern_2d_lanes(f.sampler, sample * n + j, n * static_cast<uint32_t>(f.spp), keys, ux,
+                             uy);
   alignas(64) float cosines[N], sines[N];
   disc_angles<N>(uy, s.sky_rays, cosines, sines);
   const bool ground = f.ground.mode != GroundMode::none;
