@@ -188,11 +188,10 @@ bool sky_ray_direction(const FrameContext& f, const SampleLanes<N>& s, int i, ui
                        uint32_t j, glm::vec3& dir) {
   const uint32_t n = static_cast<uint32_t>(f.ao_samples);
   const uint32_t total = n * static_cast<uint32_t>(f.spp);
-  return sky_disc_direction(
-      f, s, i,
-      sampling::pattern_2d(f.sampler, sample * n + j, total,
-                           sampling::pattern_2d_key(f.sampler, s.sky_key[i])),
-      dir);
+  return sky_disc_direction(f, s, i,
+                            sampling::pattern_2d(f.sampler, sample * n + j, total,
+                                                 sampling::pattern_2d_key(f.sampler, s.sky_key[i])),
+                            dir);
 }
 // Occlusion ray j of every lane of a packet that has sky rays, bit for bit sky_ray_direction:
 // the lanes' points drawn at once from their pattern keys (pattern_lane_keys of s.sky_key),
