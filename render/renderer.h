@@ -156,10 +156,12 @@ struct RenderSettings {
   // T > 0 (finite) lets a pixel stop early once its estimated noise is below T. Every pixel first
   // takes m = adaptive_min_samples(spp) samples, then more in rounds of m (the last round ends at
   // spp); after each round that ends at an even sample count n < spp, a pixel stops when
-  //   e = (|r - r_h| + |g - g_h| + |b - b_h| + |a - a_h|) / (1e-4 + sqrt(r + g + b)) < T,
-  // with (r, g, b, a) the mean of its n samples and (r_h, ...) the mean of its even-indexed ones
-  // (Dammertz et al. 2010; Cycles). m - m_h is half the difference of the even and odd halves'
-  // means, whose spread is the standard error of the pixel's mean: T is the noise left, as a
+  //   e = (s_r + s_g + s_b + s_a) / (1e-4 + sqrt(r + g + b)) < T,
+  // with (r, g, b, a) the mean of its n samples and s_c = sqrt(var_c / n) the standard error of
+  // channel c's mean, var_c the unbiased variance of its n samples. (Not Cycles' difference from
+  // the mean of the even-indexed half: with the Sobol sampler both halves are stratified alike,
+  // so a penumbra's halves agree and it would stop at once; the variance overstates the error of
+  // a stratified mean, so it errs on the side of more samples.) T is the noise left, as a
   // fraction of the square root of the pixel's brightness (so dark pixels are held to a finer
   // absolute noise). 0.01 is Cycles' default; 0.02 - 0.05 suits previews. Alpha counts in the
   // noise, so a shadow catcher's penumbra keeps sampling. A pixel that stops after n samples

@@ -76,23 +76,29 @@ struct TileAccum {
   sampling::Pattern2DKey jitter_key[kMaxTile * kMaxTile];
   // Motion blur only: the ray-time pattern's keys (time_key).
   sampling::Pattern1DKey time_key[kMaxTile * kMaxTile];
-  // Adaptive sampling only (FrameContext::noise_threshold): the sums of each pixel's
-  // even-indexed samples, the samples it has taken, and whether it takes more (0 or 1).
-  Vec3Array<kMaxTile * kMaxTile> even_rgb;
-  alignas(64) float even_alpha[kMaxTile * kMaxTile];
+  // Adaptive sampling only (FrameContext::noise_threshold): the sums of the squares of each
+  // pixel's samples, the samples it has taken, and whether it takes more (0 or 1).
+  Vec3Array<kMaxTile * kMaxTile> sq_rgb;
+  alignas(64) float sq_alpha[kMaxTile * kMaxTile];
   int32_t samples[kMaxTile * kMaxTile];
   int32_t active[kMaxTile * kMaxTile];
   CryptomatteAccumulator* cryptomatte = nullptr;
 };
 
-// RenderSettings::noise_threshold's test of a pixel after an even number `n` of samples, whose
-// colour sums are `sum` and those of its even-indexed samples `even`. A NaN anywhere keeps the
-// pixel sampling.
-inline bool pixel_converged(const glm::vec4& sum, const glm::vec4& even, int n, float threshold) {
-  const glm::vec4 mean = sum * (1.0f / static_cast<float>(n));
-  const glm::vec4 half_mean = even * (2.0f / static_cast<float>(n));
-  const glm::vec4 d = glm::abs(mean - half_mean);
-  const float noise = d.r + d.g + d.b + d.a;
+// RenderSettings::noise_threshold's test of a pixel after n >= 2 samples, whose colour sums are
+// `sum` and the sums of their squares `sq`: the standard error of the mean from the samples'
+// variance. Not the difference between the mean and the mean of the even-indexed half (Cycles'
+// estimate): with a low-discrepancy sampler both halves are stratified alike, so a penumbra
+// pixel's halves agree exactly (4 of 8 lit and 2 of the 4 even ones) and it would stop at the
+// first pass. The variance is blind to stratification, so it overstates what is left with
+// Sobol: conservative. A NaN anywhere keeps the pixel sampling.
+inline bool pixel_converged(const glm::vec4& sum, const glm::vec4& sq, int n, float threshold) {
+  const float inv_n = 1.0f / static_cast<float>(n);
+  const glm::vec4 mean = sum * inv_n;
+  // Unbiased variance over n, the mean's: (E[x^2] - E[x]^2) * n / (n - 1) / n.
+  const glm::vec4 var = glm::max(sq * inv_n - mean * mean, glm::vec4(0.0f)) *
+                        (1.0f / static_cast<float>(n - 1));
+  const float noise = std::sqrt(var.r) + std::sqrt(var.g) + std::sqrt(var.b) + std::sqrt(var.a);
   return noise < threshold * (1e-4f + std::sqrt(max0(mean.r + mean.g + mean.b)));
 }
 
@@ -102,9 +108,9 @@ inline int adaptive_round_end(const FrameContext& f, int done) {
 }
 
 // Whether a pixel of `n` samples stops there: only after an even count short of spp.
-inline bool adaptive_stop(const FrameContext& f, const glm::vec4& sum, const glm::vec4& even,
+inline bool adaptive_stop(const FrameContext& f, const glm::vec4& sum, const glm::vec4& sq,
                           int n) {
-  return n < f.spp && (n & 1) == 0 && pixel_converged(sum, even, n, f.noise_threshold);
+  return n < f.spp && (n & 1) == 0 && pixel_converged(sum, sq, n, f.noise_threshold);
 }
 
 // The camera ray of one sample of the single-ray path at continuous pixel position `position`, its
@@ -141,7 +147,7 @@ inline void accumulate_aovs(TileAccum& acc, int local, const SampleLanes<N>& s, 
 
 // Sample `sample` of every pixel of the tile with single rays (PacketMode::single, and CPUs whose
 // Embree traces neither 8- nor 16-wide packets natively), added to `acc`. kAdaptive: only of the
-// pixels still active, with the even samples' sums too.
+// pixels still active, with the sums of squares too.
 template <bool kAdaptive>
 void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample, TileAccum& acc,
                        Counters& c, SingleLane& s) {
@@ -167,12 +173,10 @@ void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample
       acc.rgb.z[i] += s.rgb.z[0];
       acc.alpha[i] += s.alpha[0];
       if constexpr (kAdaptive) {
-        if ((sample & 1u) == 0) {
-          acc.even_rgb.x[i] += s.rgb.x[0];
-          acc.even_rgb.y[i] += s.rgb.y[0];
-          acc.even_rgb.z[i] += s.rgb.z[0];
-          acc.even_alpha[i] += s.alpha[0];
-        }
+        acc.sq_rgb.x[i] += s.rgb.x[0] * s.rgb.x[0];
+        acc.sq_rgb.y[i] += s.rgb.y[0] * s.rgb.y[0];
+        acc.sq_rgb.z[i] += s.rgb.z[0] * s.rgb.z[0];
+        acc.sq_alpha[i] += s.alpha[0] * s.alpha[0];
       }
       accumulate_aovs(acc, i, s, 0, f.aovs);
     }
@@ -231,7 +235,7 @@ class PacketTracer {
   PacketTracer& operator=(const PacketTracer&) = delete;
 
   // Sample `sample` of every pixel of the tile, added to `acc`. kAdaptive: only of the pixels
-  // still active (acc.active), the others' lanes masked, with the even samples' sums too.
+  // still active (acc.active), the others' lanes masked, with the sums of squares too.
   template <bool kAdaptive>
   [[gnu::always_inline]] void trace(uint32_t sample, TileAccum& acc, Counters& c);
 
@@ -407,7 +411,6 @@ template <bool kAdaptive>
     shade_lanes(f, key_visibility, open, s);
     if constexpr (kAdaptive) {
       // Masked lanes must not add: their pixels keep their sums.
-      const bool even = (sample & 1u) == 0;
       for (int row = 0; row < P::kH; ++row) {
         const int first = p.row_start[row];
         for (int k = 0; k < P::kW; ++k) {
@@ -417,12 +420,10 @@ template <bool kAdaptive>
           acc.rgb.y[first + k] += s.rgb.y[lane];
           acc.rgb.z[first + k] += s.rgb.z[lane];
           acc.alpha[first + k] += s.alpha[lane];
-          if (even) {
-            acc.even_rgb.x[first + k] += s.rgb.x[lane];
-            acc.even_rgb.y[first + k] += s.rgb.y[lane];
-            acc.even_rgb.z[first + k] += s.rgb.z[lane];
-            acc.even_alpha[first + k] += s.alpha[lane];
-          }
+          acc.sq_rgb.x[first + k] += s.rgb.x[lane] * s.rgb.x[lane];
+          acc.sq_rgb.y[first + k] += s.rgb.y[lane] * s.rgb.y[lane];
+          acc.sq_rgb.z[first + k] += s.rgb.z[lane] * s.rgb.z[lane];
+          acc.sq_alpha[first + k] += s.alpha[lane] * s.alpha[lane];
         }
       }
     } else {
@@ -525,7 +526,7 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
     for (int y = 0; y < r.h; ++y) {
       for (int x = 0; x < r.w; ++x) {
         const int i = y * kMaxTile + x;
-        acc.even_rgb.x[i] = acc.even_rgb.y[i] = acc.even_rgb.z[i] = acc.even_alpha[i] = 0.0f;
+        acc.sq_rgb.x[i] = acc.sq_rgb.y[i] = acc.sq_rgb.z[i] = acc.sq_alpha[i] = 0.0f;
         acc.samples[i] = 0;
         acc.active[i] = 1;
       }
@@ -559,9 +560,8 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
           if (!acc.active[i]) continue;
           acc.samples[i] = end;
           const glm::vec4 sum(acc.rgb.x[i], acc.rgb.y[i], acc.rgb.z[i], acc.alpha[i]);
-          const glm::vec4 even(acc.even_rgb.x[i], acc.even_rgb.y[i], acc.even_rgb.z[i],
-                               acc.even_alpha[i]);
-          if (end >= f.spp || adaptive_stop(f, sum, even, end)) {
+          const glm::vec4 sq(acc.sq_rgb.x[i], acc.sq_rgb.y[i], acc.sq_rgb.z[i], acc.sq_alpha[i]);
+          if (end >= f.spp || adaptive_stop(f, sum, sq, end)) {
             acc.active[i] = 0;
           } else {
             any = true;
@@ -613,11 +613,11 @@ std::vector<SampleTrace> trace_pixel_samples(const FrameContext& f, int x, int y
   const sampling::Pattern1DKey time = time_key(f, key);
   // With a noise threshold, the same sums and stops as render_tile's (a pixel's decisions are its
   // own).
-  glm::vec4 sum(0.0f), even(0.0f);
+  glm::vec4 sum(0.0f), sq(0.0f);
   int round_end = f.noise_threshold > 0.0f ? adaptive_round_end(f, 0) : f.spp;
   for (int i = 0; i < f.spp; ++i) {
     if (i == round_end) {
-      if (adaptive_stop(f, sum, even, i)) break;
+      if (adaptive_stop(f, sum, sq, i)) break;
       round_end = adaptive_round_end(f, i);
     }
     const uint32_t sample = static_cast<uint32_t>(i);
@@ -629,7 +629,7 @@ std::vector<SampleTrace> trace_pixel_samples(const FrameContext& f, int x, int y
     trace_sample_single(f, dir, intersect1(f, org, dir, 0.0f, lane.time[0]), key, sample, c, lane);
     const SampleValue v = lane_value(lane, 0);
     sum += v.rgba;
-    if ((sample & 1u) == 0) even += v.rgba;
+    sq += v.rgba * v.rgba;
     samples.push_back(
         SampleTrace{position, dir, v.rgba, v.depth, v.id, v.cryptomatte_id_bits, lane.time[0]});
   }
