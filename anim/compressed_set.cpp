@@ -374,19 +374,7 @@ Expected<std::shared_ptr<CompressedAnimationSet>> create_compressed_set(
       }
       if (k + 1 == ch.key_count) break;
       const Quat q1 = set->decode_rotation(ch, k + 1);
-      // As KeyframedAnimationSet::prepare_arcs.
-      double cos_theta = q0.w * q1.w + q0.x * q1.x + q0.y * q1.y + q0.z * q1.z;
-      CompressedAnimationSet::Arc arc;
-      if (cos_theta < 0.0) {
-        cos_theta = -cos_theta;
-        arc.sign = -1.0;
-      }
-      arc.linear = !(cos_theta < 1.0 - kSlerpLinearThreshold);
-      if (!arc.linear) {
-        arc.theta = std::acos(cos_theta);
-        arc.inv_sin_theta = 1.0 / sin_quarter_turn(arc.theta);
-      }
-      set->arcs_.push_back(arc);
+      set->arcs_.push_back(prepare_slerp_arc(q0, q1));  // as KeyframedAnimationSet::prepare_arcs
       q0 = q1;
     }
   }

@@ -184,12 +184,7 @@ class CompressedAnimationSet final : public AnimationSet {
   std::vector<std::uint64_t> bits_;  // its packed values, padded for 64-bit reads
   std::vector<Animation> animations_;
   std::vector<double> key_times_;  // every channel's kept key times, ticks
-  struct Arc {  // the slerp between kept rotation keys i and i + 1, as KeyframedAnimationSet's
-    double theta = 0.0;
-    double inv_sin_theta = 0.0;
-    double sign = 1.0;
-    bool linear = true;
-  };
+  using Arc = SlerpArc;            // the slerp between kept rotation keys i and i + 1
   std::vector<Arc> arcs_;
   std::vector<CallbackKey> callback_keys_;
   // The callback keys and the period in a keyframed set of no visible animation: callback

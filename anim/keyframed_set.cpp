@@ -222,19 +222,7 @@ void KeyframedAnimationSet::prepare_arcs(Animation& a) {
   a.arcs.assign(a.rotation.empty() ? 0 : a.rotation.size() - 1, Arc{});
   for (std::size_t i = 0; i + 1 < a.rotation.size(); ++i) {
     // The same numbers slerp_shortest computes, done once per key pair instead of per sample.
-    const Quat& q0 = a.rotation[i].value;
-    const Quat& q1 = a.rotation[i + 1].value;
-    double cos_theta = q0.w * q1.w + q0.x * q1.x + q0.y * q1.y + q0.z * q1.z;
-    Arc& arc = a.arcs[i];
-    if (cos_theta < 0.0) {
-      cos_theta = -cos_theta;
-      arc.sign = -1.0;
-    }
-    arc.linear = !(cos_theta < 1.0 - kSlerpLinearThreshold);
-    if (!arc.linear) {
-      arc.theta = std::acos(cos_theta);
-      arc.inv_sin_theta = 1.0 / sin_quarter_turn(arc.theta);
-    }
+    a.arcs[i] = prepare_slerp_arc(a.rotation[i].value, a.rotation[i + 1].value);
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include "anim/animation_set.h"
 #include "anim/keys.h"
+#include "anim/math.h"
 #include "base/expected.h"
 
 #include <memory>
@@ -117,12 +118,7 @@ class KeyframedAnimationSet final : public AnimationSet {
 
  private:
   // The slerp between rotation keys i and i + 1, prepared when the keys change.
-  struct Arc {
-    double theta = 0.0;
-    double inv_sin_theta = 0.0;
-    double sign = 1.0;   // −1: the next key is taken negated (shortest arc)
-    bool linear = true;  // (near) parallel keys: a linear blend
-  };
+  using Arc = SlerpArc;  // rotation keys i and i + 1 (prepare_arcs)
   struct Animation {
     std::string name;
     std::vector<VectorKey> scale;

@@ -144,6 +144,30 @@ inline Quat slerp_shortest(const Quat& a, const Quat& b, double s) {
   return Quat(wa * a.w + wb * b.w, wa * a.x + wb * b.x, wa * a.y + wb * b.y, wa * a.z + wb * b.z);
 }
 
+// What slerp_shortest decides for a pair (a, b) before it looks at s, for sets that sample one
+// key pair many times and decide it once (KeyframedAnimationSet, CompressedAnimationSet): their
+// slerps with it give slerp_shortest's numbers.
+struct SlerpArc {
+  double theta = 0.0;
+  double inv_sin_theta = 0.0;  // 1 / sin_quarter_turn(theta), as slerp_shortest's inv_sin
+  double sign = 1.0;           // −1: b is taken negated (the shorter arc)
+  bool linear = true;          // (near) parallel inputs: a linear blend
+};
+inline SlerpArc prepare_slerp_arc(const Quat& a, const Quat& b) {
+  SlerpArc arc;
+  double cos_theta = a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z;
+  if (cos_theta < 0.0) {
+    cos_theta = -cos_theta;
+    arc.sign = -1.0;
+  }
+  arc.linear = !(cos_theta < 1.0 - kSlerpLinearThreshold);
+  if (!arc.linear) {
+    arc.theta = std::acos(cos_theta);
+    arc.inv_sin_theta = 1.0 / sin_quarter_turn(arc.theta);
+  }
+  return arc;
+}
+
 inline Vec3 lerp(const Vec3& a, const Vec3& b, double s) {
   return a + (b - a) * s;
 }
