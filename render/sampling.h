@@ -13,8 +13,14 @@
 
 namespace xanim::render::sampling {
 
+// Every function here is always inlined: the renderer's lane loops call them inside render_tile,
+// which is compiled once per CPU level (target_clones). An out-of-line copy is the baseline
+// x86-64 one, called one lane at a time, and GCC's inliner gave up on them in the larger of
+// render_tile's sample loops (the draws were a fifth of a spaceport frame's CPU time there and
+// 1 % in the other loop, whose images are the same).
+
 // A 32-bit integer hash with good avalanche (xor-shift-multiply rounds).
-constexpr uint32_t hash(uint32_t x) {
+[[gnu::always_inline]] constexpr uint32_t hash(uint32_t x) {
   x ^= x >> 16;
   x *= 0x7feb352du;
   x ^= x >> 15;
@@ -24,18 +30,18 @@ constexpr uint32_t hash(uint32_t x) {
 }
 
 // Hash of a sequence: folds each value into the running state.
-constexpr uint32_t hash(uint32_t a, uint32_t b) {
+[[gnu::always_inline]] constexpr uint32_t hash(uint32_t a, uint32_t b) {
   return hash(a ^ (hash(b) + 0x9e3779b9u + (a << 6) + (a >> 2)));
 }
-constexpr uint32_t hash(uint32_t a, uint32_t b, uint32_t c) {
+[[gnu::always_inline]] constexpr uint32_t hash(uint32_t a, uint32_t b, uint32_t c) {
   return hash(hash(a, b), c);
 }
-constexpr uint32_t hash(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+[[gnu::always_inline]] constexpr uint32_t hash(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
   return hash(hash(a, b, c), d);
 }
 
 // Maps 32 random bits to a float in [0, 1) (24 bits of mantissa, never 1.0).
-constexpr float to_unit_float(uint32_t bits) {
+[[gnu::always_inline]] constexpr float to_unit_float(uint32_t bits) {
   return static_cast<float>(bits >> 8) * (1.0f / 16777216.0f);
 }
 
@@ -44,7 +50,8 @@ constexpr float to_unit_float(uint32_t bits) {
 // step (xor, odd multiply, xor-shift-right, add, all modulo 2^k) is invertible, so the walk
 // always returns into the range.
 // One round of permute's keyed mix on the domain [0, mask]; `shift` is half its bit count.
-constexpr uint32_t permute_round(uint32_t i, uint32_t mask, int shift, uint32_t key) {
+[[gnu::always_inline]] constexpr uint32_t permute_round(uint32_t i, uint32_t mask, int shift,
+                                                        uint32_t key) {
   i ^= key & mask;
   i = (i * 0x2c1b3c6du) & mask;
   i ^= i >> shift;
@@ -58,14 +65,14 @@ constexpr uint32_t permute_round(uint32_t i, uint32_t mask, int shift, uint32_t 
 // The mix's domain for a size n >= 2: the next power of two, as a mask, and the shift.
 // The number of set bits of the all-ones mask is taken as bit_width: popcount compiles to a
 // library call on baseline x86-64 (no POPCNT), bit_width to one BSR.
-constexpr uint32_t permute_mask(uint32_t n) {
+[[gnu::always_inline]] constexpr uint32_t permute_mask(uint32_t n) {
   return std::bit_ceil(n) - 1u;
 }
-constexpr int permute_shift(uint32_t mask) {
+[[gnu::always_inline]] constexpr int permute_shift(uint32_t mask) {
   const int bits = std::bit_width(mask);
   return bits > 1 ? bits / 2 : 1;
 }
-constexpr uint32_t permute(uint32_t index, uint32_t n, uint32_t key) {
+[[gnu::always_inline]] constexpr uint32_t permute(uint32_t index, uint32_t n, uint32_t key) {
   if (n <= 1) return 0;
   const uint32_t mask = permute_mask(n);
   const int shift = permute_shift(mask);
@@ -93,10 +100,11 @@ struct Pattern2DKey {
 };
 struct StratifiedKey : Pattern2DKey {
   StratifiedKey() = default;
-  constexpr explicit StratifiedKey(uint32_t k)
+  [[gnu::always_inline]] constexpr explicit StratifiedKey(uint32_t k)
       : Pattern2DKey{k, hash(k, 0x68bc21ebu), hash(k, 0x02e5be93u)} {}
 };
-constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, const Pattern2DKey& k) {
+[[gnu::always_inline]] constexpr Sample2D stratified_2d(uint32_t index, uint32_t count,
+                                                        const Pattern2DKey& k) {
   const uint32_t key = k.key;
   const uint32_t sx = permute(index, count, k.x_key);
   const uint32_t sy = permute(index, count, k.y_key);
@@ -110,7 +118,8 @@ constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, const Pattern2D
   if (y >= 1.0f) y = 0x1.fffffep-1f;
   return Sample2D{x, y};
 }
-constexpr Sample2D stratified_2d(uint32_t index, uint32_t count, uint32_t key) {
+[[gnu::always_inline]] constexpr Sample2D stratified_2d(uint32_t index, uint32_t count,
+                                                        uint32_t key) {
   return stratified_2d(index, count, StratifiedKey(key));
 }
 
@@ -123,9 +132,11 @@ struct Pattern1DKey {
 };
 struct Stratified1DKey : Pattern1DKey {
   Stratified1DKey() = default;
-  constexpr explicit Stratified1DKey(uint32_t k) : Pattern1DKey{k, hash(k, 0x3c6ef372u)} {}
+  [[gnu::always_inline]] constexpr explicit Stratified1DKey(uint32_t k)
+      : Pattern1DKey{k, hash(k, 0x3c6ef372u)} {}
 };
-constexpr float stratified_1d(uint32_t index, uint32_t count, const Pattern1DKey& k) {
+[[gnu::always_inline]] constexpr float stratified_1d(uint32_t index, uint32_t count,
+                                                     const Pattern1DKey& k) {
   const uint32_t s = permute(index, count, k.perm_key);
   const float j = to_unit_float(hash(k.key, index));
   const float x = (static_cast<float>(s) + j) * (1.0f / static_cast<float>(count));
@@ -226,7 +237,7 @@ enum class Sampler : uint8_t {
 };
 
 // Bit i of x to bit 31 - i.
-constexpr uint32_t reverse_bits(uint32_t x) {
+[[gnu::always_inline]] constexpr uint32_t reverse_bits(uint32_t x) {
   x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
   x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
   x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
@@ -238,7 +249,7 @@ constexpr uint32_t reverse_bits(uint32_t x) {
 // add, multiply by odd) changes bit i by a function of bits 0..i only and is a bijection, so on
 // the reversed value it flips each digit by a hash of the digits above it. Constants from
 // Nathan Vegdahl's improvement of Laine-Karras ("Building a Better LK Hash", 2021).
-constexpr uint32_t owen_reversed(uint32_t x, uint32_t seed) {
+[[gnu::always_inline]] constexpr uint32_t owen_reversed(uint32_t x, uint32_t seed) {
   x ^= x * 0x3d20adeau;
   x += seed;
   x *= (seed >> 16) | 1u;
@@ -247,14 +258,14 @@ constexpr uint32_t owen_reversed(uint32_t x, uint32_t seed) {
   return x;
 }
 // Nested uniform scramble of x read as a fraction (bit 31 the first binary digit).
-constexpr uint32_t owen_scramble(uint32_t x, uint32_t seed) {
+[[gnu::always_inline]] constexpr uint32_t owen_scramble(uint32_t x, uint32_t seed) {
   return reverse_bits(owen_reversed(reverse_bits(x), seed));
 }
 
 // The Sobol sequence's first two dimensions as 32-bit fractions, index < 2^32. Dimension 0 is
 // the van der Corput sequence; dimension 1 has direction numbers v_0 = 2^31,
 // v_k = v_(k-1) xor (v_(k-1) >> 1) (primitive polynomial x + 1), summed (xor) over index's bits.
-constexpr uint32_t sobol_0(uint32_t index) {
+[[gnu::always_inline]] constexpr uint32_t sobol_0(uint32_t index) {
   return reverse_bits(index);
 }
 // Dimension 1 bit-reversed (reverse_bits(sobol_1(i))): its direction numbers reversed are
@@ -262,7 +273,7 @@ constexpr uint32_t sobol_0(uint32_t index) {
 // subset of k's (Lucas). So bit j of the result is the parity of index's bits at every superset
 // of j: a superset-sum transform, one step per bit of the bit position (five shifts and masks,
 // branch-free, and it vectorises over lanes).
-constexpr uint32_t sobol_1_reversed(uint32_t index) {
+[[gnu::always_inline]] constexpr uint32_t sobol_1_reversed(uint32_t index) {
   uint32_t x = index;
   x ^= (x >> 1) & 0x55555555u;
   x ^= (x >> 2) & 0x33333333u;
@@ -271,19 +282,19 @@ constexpr uint32_t sobol_1_reversed(uint32_t index) {
   x ^= (x >> 16) & 0x0000ffffu;
   return x;
 }
-constexpr uint32_t sobol_1(uint32_t index) {
+[[gnu::always_inline]] constexpr uint32_t sobol_1(uint32_t index) {
   return reverse_bits(sobol_1_reversed(index));
 }
 
 // A pattern's seeds from its key (the index shuffle, then x and y's scrambles).
 struct SobolKey : Pattern2DKey {
   SobolKey() = default;
-  constexpr explicit SobolKey(uint32_t k)
+  [[gnu::always_inline]] constexpr explicit SobolKey(uint32_t k)
       : Pattern2DKey{hash(k, 0x5bd1e995u), hash(k, 0x1b873593u), hash(k, 0xcc9e2d51u)} {}
 };
 struct Sobol1DKey : Pattern1DKey {
   Sobol1DKey() = default;
-  constexpr explicit Sobol1DKey(uint32_t k)
+  [[gnu::always_inline]] constexpr explicit Sobol1DKey(uint32_t k)
       : Pattern1DKey{hash(k, 0xe6546b64u), hash(k, 0x85ebca6bu)} {}
 };
 
@@ -291,7 +302,7 @@ struct Sobol1DKey : Pattern1DKey {
 // samples are (0,k,2)-nets). The shuffled index is reverse_bits(owen_reversed(reverse_bits(i)));
 // its van der Corput value reversed is the shuffled index itself, so dimension 0 needs one
 // reversal less.
-constexpr Sample2D sobol_2d(uint32_t index, const Pattern2DKey& k) {
+[[gnu::always_inline]] constexpr Sample2D sobol_2d(uint32_t index, const Pattern2DKey& k) {
   const uint32_t shuffled = owen_scramble(index, k.key);
   const uint32_t x = reverse_bits(owen_reversed(shuffled, k.x_key));
   const uint32_t y = reverse_bits(owen_reversed(sobol_1_reversed(shuffled), k.y_key));
@@ -299,7 +310,7 @@ constexpr Sample2D sobol_2d(uint32_t index, const Pattern2DKey& k) {
 }
 // Sample `index` of a scrambled van der Corput pattern in [0, 1) (prefixes of 2^k samples hold
 // one sample in each of 2^k strata).
-constexpr float sobol_1d(uint32_t index, const Pattern1DKey& k) {
+[[gnu::always_inline]] constexpr float sobol_1d(uint32_t index, const Pattern1DKey& k) {
   const uint32_t shuffled = owen_scramble(index, k.key);
   return to_unit_float(reverse_bits(owen_reversed(shuffled, k.perm_key)));
 }
@@ -327,16 +338,18 @@ constexpr float sobol_1d(uint32_t index, const Pattern1DKey& k) {
 
 // The sampler's choice, for the renderer's draws: the pattern keys from a dimension's key, and
 // sample `index` of `count` (count is the stratified pattern's size; Sobol ignores it).
-constexpr Pattern2DKey pattern_2d_key(Sampler s, uint32_t k) {
+[[gnu::always_inline]] constexpr Pattern2DKey pattern_2d_key(Sampler s, uint32_t k) {
   return s == Sampler::sobol ? Pattern2DKey(SobolKey(k)) : Pattern2DKey(StratifiedKey(k));
 }
-constexpr Pattern1DKey pattern_1d_key(Sampler s, uint32_t k) {
+[[gnu::always_inline]] constexpr Pattern1DKey pattern_1d_key(Sampler s, uint32_t k) {
   return s == Sampler::sobol ? Pattern1DKey(Sobol1DKey(k)) : Pattern1DKey(Stratified1DKey(k));
 }
-constexpr Sample2D pattern_2d(Sampler s, uint32_t index, uint32_t count, const Pattern2DKey& k) {
+[[gnu::always_inline]] constexpr Sample2D pattern_2d(Sampler s, uint32_t index, uint32_t count,
+                                                     const Pattern2DKey& k) {
   return s == Sampler::sobol ? sobol_2d(index, k) : stratified_2d(index, count, k);
 }
-constexpr float pattern_1d(Sampler s, uint32_t index, uint32_t count, const Pattern1DKey& k) {
+[[gnu::always_inline]] constexpr float pattern_1d(Sampler s, uint32_t index, uint32_t count,
+                                                  const Pattern1DKey& k) {
   return s == Sampler::sobol ? sobol_1d(index, k) : stratified_1d(index, count, k);
 }
 [[gnu::always_inline]] inline void pattern_2d_lanes(Sampler s, uint32_t index, uint32_t count,

@@ -347,7 +347,10 @@ template <int N>
     s.rgb.y[i] = s.emissive.y[i] + (on ? g : 0.0f);
     s.rgb.z[i] = s.emissive.z[i] + (on ? b : 0.0f);
   }
-  const auto add_light = [&s](const glm::vec3& l, const glm::vec3& radiance, const float* spec) {
+  // Always inlined: out of line, it is the baseline x86-64 copy (render_tile's clones,
+  // tile_loop.cpp).
+  const auto add_light = [&s](const glm::vec3& l, const glm::vec3& radiance, const float* spec)
+      __attribute__((always_inline)) {
     for (int i = 0; i < N; ++i) {
       const float ndl = s.ns.x[i] * l.x + s.ns.y[i] * l.y + s.ns.z[i] * l.z;
       const float ngl = s.ng.x[i] * l.x + s.ng.y[i] * l.y + s.ng.z[i] * l.z;
