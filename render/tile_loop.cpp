@@ -37,7 +37,7 @@ void trace_sample_single(const FrameContext& f, const glm::vec3& dir, const Hit&
                          uint32_t pixel_key, uint32_t sample, Counters& c, SingleLane& s) {
   s.dir.set(0, dir);
   resolve_camera_ray(f, hit, pixel_key, sample, 0, c, s);
-  prepare_lanes(f, &pixel_key, sample, s);
+  prepare_lanes(f, &pixel_key, nullptr, sample, s);
   float key_visibility = 0.0f;
   if (s.key_ray[0]) {
     ++c.shadow;
@@ -96,8 +96,8 @@ inline bool pixel_converged(const glm::vec4& sum, const glm::vec4& sq, int n, fl
   const float inv_n = 1.0f / static_cast<float>(n);
   const glm::vec4 mean = sum * inv_n;
   // Unbiased variance over n, the mean's: (E[x^2] - E[x]^2) * n / (n - 1) / n.
-  const glm::vec4 var = glm::max(sq * inv_n - mean * mean, glm::vec4(0.0f)) *
-                        (1.0f / static_cast<float>(n - 1));
+  const glm::vec4 var =
+      glm::max(sq * inv_n - mean * mean, glm::vec4(0.0f)) * (1.0f / static_cast<float>(n - 1));
   const float noise = std::sqrt(var.r) + std::sqrt(var.g) + std::sqrt(var.b) + std::sqrt(var.a);
   return noise < threshold * (1e-4f + std::sqrt(max0(mean.r + mean.g + mean.b)));
 }
@@ -108,8 +108,7 @@ inline int adaptive_round_end(const FrameContext& f, int done) {
 }
 
 // Whether a pixel of `n` samples stops there: only after an even count short of spp.
-inline bool adaptive_stop(const FrameContext& f, const glm::vec4& sum, const glm::vec4& sq,
-                          int n) {
+inline bool adaptive_stop(const FrameContext& f, const glm::vec4& sum, const glm::vec4& sq, int n) {
   return n < f.spp && (n & 1) == 0 && pixel_converged(sum, sq, n, f.noise_threshold);
 }
 
@@ -228,6 +227,7 @@ class PacketTracer {
           p.jitter_keys.key[lane] = p.jitter_keys.x_key[lane] = p.jitter_keys.y_key[lane] = 0;
           p.time_keys[lane] = p.time_perm_keys[lane] = 0;
         }
+        light_pattern_keys<N>(f, p.keys, p.light_keys);
       }
     }
   }
@@ -252,7 +252,8 @@ class PacketTracer {
     sampling::Pattern2DLanes jitter_keys;
     // Motion blur only: the lanes' ray-time pattern keys (time_key), padded to kLanes.
     uint32_t time_keys[sampling::kLanes], time_perm_keys[sampling::kLanes];
-    int row_start[P::kH];  // the tile index of each packet row's first pixel
+    LightPatternKeys light_keys;  // the lanes' key-light and sky patterns
+    int row_start[P::kH];         // the tile index of each packet row's first pixel
   };
   static constexpr int kMaxPackets = (kMaxTile / P::kW) * (kMaxTile / P::kH);
 
@@ -365,7 +366,7 @@ template <bool kAdaptive>
       resolve_camera_ray(f, hit, keys[lane], sample, lane, c, s);
     }
     c.primary += camera_rays;
-    prepare_lanes(f, keys, sample, s);
+    prepare_lanes(f, keys, &p.light_keys, sample, s);
 
     // The key light's shadow rays of the whole packet in one occlusion packet: the lanes that ask
     // for one get a ray, the rest stay empty intervals.
@@ -389,11 +390,9 @@ template <bool kAdaptive>
     alignas(64) int open[N] = {};
     if (any_sky) {
       const uint32_t n = static_cast<uint32_t>(f.ao_samples);
-      sampling::Pattern2DLanes sky_keys;
-      pattern_lane_keys<N>(f, s.sky_key, sky_keys);
       for (uint32_t j = 0; j < n; ++j) {
         alignas(64) int32_t ask[N];
-        sky_ray_directions(f, s, sky_keys, sample, j, ask, sky_dir_);
+        sky_ray_directions(f, s, p.light_keys.sky, sample, j, ask, sky_dir_);
         occlusion_.fill(ask, s.p_off, sky_dir_, f.ao_distance);
         if (f.see_through) {
           for (int lane = 0; lane < N; ++lane) {

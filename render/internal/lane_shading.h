@@ -180,9 +180,12 @@ template <int N>
 }
 
 // Everything but the lighting, for every lane resolved by resolve_camera_ray: normals, the
-// shading point, depth, and which light rays each sample needs. `pixel_keys` by lane.
+// shading point, depth, and which light rays each sample needs. `pixel_keys` by lane; a packet
+// (N > 1) passes its pixels' light pattern keys too (light_pattern_keys), a single lane nullptr
+// (it draws its own, key_ray_direction and sky_ray_direction).
 template <int N>
 [[gnu::always_inline]] inline void prepare_lanes(const FrameContext& f, const uint32_t* pixel_keys,
+                                                 const LightPatternKeys* light_keys,
                                                  uint32_t sample, SampleLanes<N>& s) {
   const bool key_on = !is_black(f.key_radiance);
   const bool sky_on = !is_black(f.sky) && f.ao_samples > 0;
@@ -268,7 +271,7 @@ template <int N>
     int32_t any_lit = 0;
     for (int i = 0; i < N; ++i) any_lit |= s.key_lit[i];
     if constexpr (N > 1) {
-      if (any_lit) key_ray_directions<N>(f, pixel_keys, sample, s.key_lit, s.key_dir);
+      if (any_lit) key_ray_directions<N>(f, light_keys->key_light, sample, s.key_lit, s.key_dir);
     } else if (any_lit) {
       s.key_dir.set(0, key_ray_direction(f, pixel_keys[0], sample));
     }
@@ -277,8 +280,8 @@ template <int N>
     }
   }
   if (sky_on) {
-    // Every lane's key, so that the occlusion rays' points are drawn over all lanes at once.
-    for (int i = 0; i < N; ++i) s.sky_key[i] = sampling::hash(pixel_keys[i], kDimOcclusion);
+    // A packet's occlusion-ray points are drawn from its LightPatternKeys::sky.
+    if constexpr (N == 1) s.sky_key[0] = sampling::hash(pixel_keys[0], kDimOcclusion);
     for (int i = 0; i < N; ++i) {
       if (!s.sky_rays[i]) continue;
       glm::vec3 t, b;

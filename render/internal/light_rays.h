@@ -125,19 +125,35 @@ template <int N>
   }
 }
 
+// The key light's and the sky's pattern keys of a packet's pixels (pattern_lane_keys of the
+// dimension keys kDimKeyLight and kDimOcclusion). They depend on the pixel only, so a packet
+// tracer makes them once per tile: hashed again every sample (three hashes of each lane's key
+// for Sobol), they were a few per cent of a frame.
+struct LightPatternKeys {
+  sampling::Pattern2DLanes key_light, sky;
+};
+template <int N>
+void light_pattern_keys(const FrameContext& f, const uint32_t* pixel_keys, LightPatternKeys& out) {
+  uint32_t key_light[N], sky[N];
+  for (int l = 0; l < N; ++l) {
+    key_light[l] = sampling::hash(pixel_keys[l], kDimKeyLight);
+    sky[l] = sampling::hash(pixel_keys[l], kDimOcclusion);
+  }
+  pattern_lane_keys<N>(f, key_light, out.key_light);
+  pattern_lane_keys<N>(f, sky, out.sky);
+}
+
 // key_ray_direction for the N lanes of a packet, set for the lanes `want` asks for (the others
 // keep theirs), bit for bit: each lane's pattern point drawn over all lanes at once
-// (pattern_2d_lanes; one lane at a time, the draws were a fifth of tiny.x's CPU time), then the
-// disc's sines and cosines lane by lane, then key_disc_direction's arithmetic over all lanes in
-// its operation order. Soft shadows only (f.key_cos_max < 1).
+// (pattern_2d_lanes of the lanes' keys `lane_keys`, LightPatternKeys::key_light; one lane at a
+// time, the draws were a fifth of tiny.x's CPU time), then the disc's sines and cosines lane by
+// lane, then key_disc_direction's arithmetic over all lanes in its operation order. Soft
+// shadows only (f.key_cos_max < 1).
 template <int N>
 [[gnu::always_inline]] inline void key_ray_directions(const FrameContext& f,
-                                                      const uint32_t* pixel_keys, uint32_t sample,
-                                                      const int32_t* want, Vec3Array<N>& dir) {
-  uint32_t keys[N];
-  for (int l = 0; l < N; ++l) keys[l] = sampling::hash(pixel_keys[l], kDimKeyLight);
-  sampling::Pattern2DLanes lane_keys;
-  pattern_lane_keys<N>(f, keys, lane_keys);
+                                                      const sampling::Pattern2DLanes& lane_keys,
+                                                      uint32_t sample, const int32_t* want,
+                                                      Vec3Array<N>& dir) {
   alignas(64) float xs[sampling::kLanes], ys[sampling::kLanes];
   sampling::pattern_2d_lanes(f.sampler, sample, static_cast<uint32_t>(f.spp), lane_keys, xs, ys);
   alignas(64) float cosines[N], sines[N];
@@ -194,7 +210,7 @@ bool sky_ray_direction(const FrameContext& f, const SampleLanes<N>& s, int i, ui
                             dir);
 }
 // Occlusion ray j of every lane of a packet that has sky rays, bit for bit sky_ray_direction:
-// the lanes' points drawn at once from their pattern keys (pattern_lane_keys of s.sky_key),
+// the lanes' points drawn at once from their pattern keys (LightPatternKeys::sky),
 // the sines and cosines lane by lane, the rest over all lanes in sky_disc_direction's operation
 // order. ask[l] says whether lane l traces its ray (it has sky rays and the direction is open).
 template <int N>

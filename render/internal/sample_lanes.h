@@ -82,7 +82,7 @@ struct SampleLanes {
   int32_t sky_rays[N];         // the sky term's visibility is ao_samples occlusion rays' verdict
   Vec3Array<N> key_dir;        // the shadow ray's direction (soft shadows: a point of the disc)
   Vec3Array<N> sky_t, sky_b;   // sky_rays: tangents around ns for the occlusion rays
-  uint32_t sky_key[N];         // sky_rays
+  uint32_t sky_key[N];         // sky_rays, a single lane's (a packet's: LightPatternKeys)
   // Set by shade_lanes.
   Vec3Array<N> rgb;
   alignas(64) float alpha[N];
