@@ -8,6 +8,7 @@
 
 #include <bit>
 #include <cstdint>
+#include <numbers>
 #include <optional>
 #include <string_view>
 
@@ -334,6 +335,35 @@ struct Sobol1DKey : Pattern1DKey {
     const uint32_t x = reverse_bits(owen_reversed(shuffled, perm_keys[l]));
     xs[l] = static_cast<float>(static_cast<int32_t>(x >> 8)) * (1.0f / 16777216.0f);
   }
+}
+
+// cos(2 pi u) and sin(2 pi u), the point at `u` turns of the unit circle, for u in [0, 1):
+// within 3e-7 of the exact values (tested), and branch-free, so that a loop over a packet's lanes
+// vectorises (libm's sincosf is a call per lane: an eighth of a spaceport frame's CPU, for the
+// soft key light's and the sky's disc points). The reduction to the nearest quarter turn q is
+// exact in floats (u - q / 4, |u - q / 4| <= 1/8, is a multiple of u's last bit), the rest
+// Cephes' float polynomials of sinf and cosf on [-pi/4, pi/4]; floating-point contraction is off
+// (the top-level CMakeLists.txt), so every CPU gets the same bits. u outside [0, 1) still gets a
+// point of the circle for |u| < 2^29, less exactly.
+struct UnitCircle {
+  float cos, sin;
+};
+[[gnu::always_inline]] inline UnitCircle unit_circle(float u) {
+  // u * 4 + 0.5 >= 0 for the u here: truncation is floor, and cvttps2dq vectorises on baseline
+  // x86-64, where floorf is a call.
+  const int32_t q = static_cast<int32_t>(u * 4.0f + 0.5f);
+  const float x = (u - static_cast<float>(q) * 0.25f) * (2.0f * std::numbers::pi_v<float>);
+  const float z = x * x;
+  const float sin_x =
+      ((-1.9515295891e-4f * z + 8.3321608736e-3f) * z - 1.6666654611e-1f) * z * x + x;
+  const float cos_x =
+      ((2.443315711809948e-5f * z - 1.388731625493765e-3f) * z + 4.166664568298827e-2f) * z * z -
+      0.5f * z + 1.0f;
+  // cos and sin of q pi / 2 + x.
+  const int32_t quadrant = q & 3;
+  const float c = quadrant == 0 ? cos_x : quadrant == 1 ? -sin_x : quadrant == 2 ? -cos_x : sin_x;
+  const float s = quadrant == 0 ? sin_x : quadrant == 1 ? cos_x : quadrant == 2 ? -sin_x : -cos_x;
+  return UnitCircle{c, s};
 }
 
 // The sampler's choice, for the renderer's draws: the pattern keys from a dimension's key, and

@@ -264,9 +264,8 @@ template <int N>
     s.key_ray[i] = s.key_lit[i] && glm::dot(up, kd) > 0.0f;
     s.sky_rays[i] = f.ground.mode == GroundMode::visible && sky_on;
   }
-  // Soft shadows: a point of the light's disc per sample, drawn over all lanes at once, then
-  // mapped one lane at a time (the disc point's sine and cosine are library calls, which do not
-  // vectorise). A single lane (trace_pixel) draws its own.
+  // Soft shadows: a point of the light's disc per sample, drawn and mapped over all lanes at
+  // once (key_ray_directions). A single lane (trace_pixel) draws its own.
   if (f.key_cos_max < 1.0f) {
     int32_t any_lit = 0;
     for (int i = 0; i < N; ++i) any_lit |= s.key_lit[i];

@@ -77,14 +77,23 @@ bool occluded1(const FrameContext& f, const glm::vec3& org, const glm::vec3& dir
   return ray.tfar < 0.0f;
 }
 
+// The cosine and sine of 2 pi y, a disc point's angle: sampling::unit_circle with the Sobol
+// sampler; libm's with the stratified one, whose images are then those of xanim before issue
+// 25, bit for bit.
+inline sampling::UnitCircle disc_angle(const FrameContext& f, float y) {
+  if (f.sampler == sampling::Sampler::sobol) return sampling::unit_circle(y);
+  const float phi = 2.0f * std::numbers::pi_v<float> * y;
+  return sampling::UnitCircle{std::cos(phi), std::sin(phi)};
+}
+
 // The key light's shadow-ray direction for this sample: the light's centre for hard shadows,
 // else a sampled point of its disc (the frame's sampler).
 // (key_disc_direction maps the pattern's point onto the disc.)
 inline glm::vec3 key_disc_direction(const FrameContext& f, sampling::Sample2D s) {
   const float cos_theta = 1.0f - s.x * (1.0f - f.key_cos_max);
   const float sin_theta = std::sqrt(max0(1.0f - cos_theta * cos_theta));
-  const float phi = 2.0f * std::numbers::pi_v<float> * s.y;
-  return cos_theta * f.key_dir + sin_theta * (std::cos(phi) * f.key_t + std::sin(phi) * f.key_b);
+  const sampling::UnitCircle a = disc_angle(f, s.y);
+  return cos_theta * f.key_dir + sin_theta * (a.cos * f.key_t + a.sin * f.key_b);
 }
 glm::vec3 key_ray_direction(const FrameContext& f, uint32_t pixel_key, uint32_t sample) {
   if (!(f.key_cos_max < 1.0f)) return f.key_dir;
@@ -108,11 +117,20 @@ template <int N>
   }
 }
 
-// The cosine and sine of 2 pi ys[l] for the lanes `want` asks for (library calls, which do not
-// vectorise, one lane at a time), 1 and 0 for the others.
+// disc_angle of ys[l] for the lanes `want` asks for: with the Sobol sampler every lane's, in one
+// vectorised loop; with the stratified one libm's, one lane at a time, and 1 and 0 for the
+// lanes not asked.
 template <int N>
-[[gnu::always_inline]] inline void disc_angles(const float* ys, const int32_t* want, float* cosines,
-                                               float* sines) {
+[[gnu::always_inline]] inline void disc_angles(const FrameContext& f, const float* ys,
+                                               const int32_t* want, float* cosines, float* sines) {
+  if (f.sampler == sampling::Sampler::sobol) {
+    for (int l = 0; l < N; ++l) {
+      const sampling::UnitCircle a = sampling::unit_circle(ys[l]);
+      cosines[l] = a.cos;
+      sines[l] = a.sin;
+    }
+    return;
+  }
   for (int l = 0; l < N; ++l) {
     cosines[l] = 1.0f;
     sines[l] = 0.0f;
@@ -157,7 +175,7 @@ template <int N>
   alignas(64) float xs[sampling::kLanes], ys[sampling::kLanes];
   sampling::pattern_2d_lanes(f.sampler, sample, static_cast<uint32_t>(f.spp), lane_keys, xs, ys);
   alignas(64) float cosines[N], sines[N];
-  disc_angles<N>(ys, want, cosines, sines);
+  disc_angles<N>(f, ys, want, cosines, sines);
   const glm::vec3 kd = f.key_dir, kt = f.key_t, kb = f.key_b;
   for (int l = 0; l < N; ++l) {
     const float cos_theta = 1.0f - xs[l] * (1.0f - f.key_cos_max);
@@ -192,8 +210,8 @@ template <int N>
 bool sky_disc_direction(const FrameContext& f, const SampleLanes<N>& s, int i, sampling::Sample2D u,
                         glm::vec3& dir) {
   const float r = std::sqrt(u.x);
-  const float phi = 2.0f * std::numbers::pi_v<float> * u.y;
-  dir = r * std::cos(phi) * s.sky_t.at(i) + r * std::sin(phi) * s.sky_b.at(i) +
+  const sampling::UnitCircle a = disc_angle(f, u.y);
+  dir = r * a.cos * s.sky_t.at(i) + r * a.sin * s.sky_b.at(i) +
         std::sqrt(max0(1.0f - u.x)) * s.ns.at(i);
   // A shading normal tilted away from the geometric one can send rays into the surface.
   if (glm::dot(dir, s.ng.at(i)) <= 0.0f) return false;
@@ -224,7 +242,7 @@ template <int N>
   sampling::pattern_2d_lanes(f.sampler, sample * n + j, n * static_cast<uint32_t>(f.spp), keys, ux,
                              uy);
   alignas(64) float cosines[N], sines[N];
-  disc_angles<N>(uy, s.sky_rays, cosines, sines);
+  disc_angles<N>(f, uy, s.sky_rays, cosines, sines);
   const bool ground = f.ground.mode != GroundMode::none;
   for (int l = 0; l < N; ++l) {
     const float r = std::sqrt(ux[l]);

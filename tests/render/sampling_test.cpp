@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -278,6 +279,37 @@ TEST(Sampler, DispatchAndNames) {
   EXPECT_EQ(parse_sampler(""), std::nullopt);
   EXPECT_STREQ(sampler_name(Sampler::sobol), "sobol");
   EXPECT_STREQ(sampler_name(Sampler::stratified), "stratified");
+}
+
+// unit_circle(u) against cos and sin of 2 pi u in double: every float u of [0, 1) at the quarter
+// turns and their neighbours (where the reduction switches quadrant), and 2^20 + 1 evenly
+// spaced ones. Within 3e-7 (libm's float sincosf: about 6e-8), always on the circle to 6e-7,
+// and exact at the quarter turns.
+TEST(UnitCircle, MatchesCosAndSinOfTheTurn) {
+  const auto check = [](float u) {
+    const UnitCircle a = unit_circle(u);
+    const double phi = 2.0 * std::numbers::pi * static_cast<double>(u);
+    EXPECT_NEAR(a.cos, std::cos(phi), 3e-7) << u;
+    EXPECT_NEAR(a.sin, std::sin(phi), 3e-7) << u;
+    EXPECT_NEAR(static_cast<double>(a.cos) * a.cos + static_cast<double>(a.sin) * a.sin, 1.0, 6e-7)
+        << u;
+  };
+  for (const float quarter : {0.0f, 0.125f, 0.25f, 0.375f, 0.5f, 0.625f, 0.75f, 0.875f, 1.0f}) {
+    float u = quarter;
+    for (int k = 0; k < 64; ++k) u = std::nextafter(u, 0.0f);
+    for (int k = 0; k < 128 && u < 1.0f; ++k, u = std::nextafter(u, 2.0f)) {
+      if (u >= 0.0f) check(u);
+    }
+  }
+  constexpr int kSteps = 1 << 20;
+  for (int i = 0; i < kSteps; ++i) check(static_cast<float>(i) / kSteps);
+  check(0x1.fffffep-1f);
+  EXPECT_EQ(unit_circle(0.0f).cos, 1.0f);
+  EXPECT_EQ(unit_circle(0.0f).sin, 0.0f);
+  EXPECT_EQ(unit_circle(0.25f).cos, 0.0f);
+  EXPECT_EQ(unit_circle(0.25f).sin, 1.0f);
+  EXPECT_EQ(unit_circle(0.5f).cos, -1.0f);
+  EXPECT_EQ(unit_circle(0.75f).sin, -1.0f);
 }
 
 }  // namespace
