@@ -189,8 +189,12 @@ void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample
 template <int N>
 class PacketTracer {
  public:
-  // `acc` holds the tile's pixel and jitter keys.
-  PacketTracer(const FrameContext& f, const TileRect& r, const TileAccum& acc) : f_(f), lanes_() {
+  // `acc` holds the tile's pixel and jitter keys. Always inlined, like the rest of the tracer:
+  // out of line, it is the baseline x86-64 copy (with light_pattern_keys, 4 % of a 1-spp
+  // frame's render time).
+  [[gnu::always_inline]] PacketTracer(const FrameContext& f, const TileRect& r,
+                                      const TileAccum& acc)
+      : f_(f), lanes_() {
     // COHERENT only for the camera rays: neighbouring pixels' rays cross the same BVH nodes, as the
     // Embree docs expect of primary rays; the shadow and occlusion packets keep the default
     // incoherent context (light_rays.h).

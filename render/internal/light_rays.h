@@ -151,7 +151,9 @@ struct LightPatternKeys {
   sampling::Pattern2DLanes key_light, sky;
 };
 template <int N>
-void light_pattern_keys(const FrameContext& f, const uint32_t* pixel_keys, LightPatternKeys& out) {
+[[gnu::always_inline]] inline void light_pattern_keys(const FrameContext& f,
+                                                      const uint32_t* pixel_keys,
+                                                      LightPatternKeys& out) {
   uint32_t key_light[N], sky[N];
   for (int l = 0; l < N; ++l) {
     key_light[l] = sampling::hash(pixel_keys[l], kDimKeyLight);
