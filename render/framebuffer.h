@@ -31,8 +31,9 @@ struct Framebuffer {
   std::vector<float> depth;
   std::vector<glm::vec3> normal;
   std::vector<uint32_t> id;
-  // The samples each pixel took (RenderSettings::aov_spp), in [adaptive_min_samples(spp), spp]
-  // with a noise threshold, else spp everywhere; as float for the EXR's "spp" channel.
+  // The samples each pixel took (RenderSettings::aov_spp): with a noise threshold one of the
+  // round ends of adaptive_round_end (render/renderer.h), from min(spp, 4) to spp, else spp
+  // everywhere; as float for the EXR's "spp" channel.
   std::vector<float> spp;
   // Cryptomatte ranks (render/cryptomatte.h) of every pixel, over all its samples: the
   // coverage of each named instance (Scene::set_cryptomatte_id). Empty (0 x 0) unless

@@ -134,12 +134,19 @@ Expected<void> validate_settings(const RenderSettings& s) {
   return ok();
 }
 
-int adaptive_min_samples(int spp) {
-  // Measured on the spaceport (README): a first pass of 4 lets too many pixels stop on a
-  // chance agreement of their two halves (an edge whose 4 samples all missed, an AO-lit surface
-  // whose 2 + 2 samples agree), which costs more error than the samples it saves.
+int adaptive_round_size(int spp) {
   const int m = std::max(8, spp / 4);
   return std::min(spp, m + (m & 1));
+}
+
+int adaptive_round_end(int spp, int done) {
+  // A first pass of 4 is safe because the decisions are by blocks (render/tile_loop.cpp): pixel
+  // by pixel, 4 samples let too many stop on a chance agreement (an edge all 4 missed, an AO-lit
+  // surface whose samples agree), which cost more error than the samples saved. A first pass
+  // of 2, even by blocks, left more error at every spp on spaceport frame 300 (quality bench).
+  if (done < kAdaptiveFirstPass) return std::min(spp, kAdaptiveFirstPass);
+  if (done < 8) return std::min(spp, 8);
+  return std::min(spp, done + adaptive_round_size(spp));
 }
 
 namespace {
@@ -272,7 +279,6 @@ Expected<void> prepare_frame(const Scene& scene, std::span<const Camera> cameras
   f.eps = 1e-4f * std::fmax(radius, glm::length(bounds.center) * 0.01f);
   f.aovs = settings.aov_depth || settings.aov_normal || settings.aov_id;
   f.noise_threshold = settings.noise_threshold;
-  f.adaptive_min = adaptive_min_samples(settings.spp);
 
   return ok();
 }

@@ -153,30 +153,40 @@ struct RenderSettings {
   float shutter_open = 0.0f;
   float shutter_close = 1.0f;
   // Adaptive sampling: 0 (the default) gives every pixel `spp` samples, as always, bit for bit.
-  // T > 0 (finite) lets a pixel stop early once its estimated noise is below T. Every pixel first
-  // takes m = adaptive_min_samples(spp) samples, then more in rounds of m (the last round ends at
-  // spp); after each round that ends at an even sample count n < spp, a pixel stops when
+  // T > 0 (finite) lets a pixel stop early once its estimated noise is below T. Samples are
+  // taken in rounds that end at adaptive_round_end: 4 (the first pass), 8, then every
+  // max(8, spp / 4) up to spp. After a round that ends at n < spp samples, a pixel is quiet when
   //   e = (s_r + s_g + s_b + s_a) / (1e-4 + sqrt(r + g + b)) < T,
   // with (r, g, b, a) the mean of its n samples and s_c = sqrt(var_c / n) the standard error of
   // channel c's mean, var_c the unbiased variance of its n samples. (Not Cycles' difference from
   // the mean of the even-indexed half: with the Sobol sampler both halves are stratified alike,
   // so a penumbra's halves agree and it would stop at once; the variance overstates the error of
-  // a stratified mean, so it errs on the side of more samples.) T is the noise left, as a
-  // fraction of the square root of the pixel's brightness (so dark pixels are held to a finer
-  // absolute noise). 0.01 is Cycles' default; 0.02 - 0.05 suits previews. Alpha counts in the
-  // noise, so a shadow catcher's penumbra keeps sampling. A pixel that stops after n samples
-  // used sample indices 0..n-1, and it, its alpha, its Cryptomatte coverage and its AOVs are
-  // resolved with 1 / n. The decision reads only the pixel's own samples, so it is the same for
-  // any tile size, tile order, thread count or packet width, and in a frame rendered alone or in
-  // a range. With spp <= 8 the first pass is the whole render: every pixel takes spp samples.
+  // a stratified mean, so it errs on the side of more samples.) Pixels stop by blocks of 4 x 4
+  // aligned to the image (x / 4, y / 4; cut by the image's right and bottom edges): a block
+  // stops when all its pixels are quiet. Four samples of one pixel can agree by chance (an edge
+  // they all missed) where its neighbours' do not, and a block is one 16-ray packet, which costs
+  // nearly as much with one pixel left as with sixteen. T is the noise left, as a fraction of the
+  // square root of the pixel's brightness (so dark pixels are held to a finer absolute noise). 0.01
+  // is Cycles' default; 0.02 - 0.05 suits previews. Alpha counts in the noise, so a shadow
+  // catcher's penumbra keeps sampling. A pixel that stops after n samples used sample indices
+  // 0..n-1, and it, its alpha, its Cryptomatte coverage and its AOVs are resolved with 1 / n. The
+  // decisions read the samples of the pixel's block only, and tiles are whole blocks (tile_size is
+  // a multiple of 4), so they are the same for any tile size, tile order, thread count or packet
+  // width, and in a frame rendered alone or in a range. With spp <= 4 every pixel takes spp.
   float noise_threshold = 0.0f;
   // Framebuffer::spp: the samples each pixel took (spp everywhere when noise_threshold is 0).
   bool aov_spp = false;
 };
 
-// The first pass and round size of adaptive sampling (RenderSettings::noise_threshold) for
-// `spp` >= 1 samples per pixel: max(8, spp / 4) rounded up to even, at most spp.
-int adaptive_min_samples(int spp);
+// Adaptive sampling's schedule (RenderSettings::noise_threshold) for `spp` >= 1 samples per
+// pixel: the first pass, and the side of the aligned blocks of pixels that stop together.
+inline constexpr int kAdaptiveFirstPass = 4;
+inline constexpr int kAdaptiveBlock = 4;
+// The rounds after the one ending at 8: max(8, spp / 4) samples, rounded up to even, at most spp.
+int adaptive_round_size(int spp);
+// The sample count at which the round after `done` samples ends (0 <= done < spp): 4 for the
+// first pass, then 8, then done + adaptive_round_size(spp); never past spp.
+int adaptive_round_end(int spp, int done);
 
 // The one check of a RenderSettings: every range stated above. The error names the first bad
 // field as a path from the settings ("settings.lighting.key.radiance: ..."), so front ends can

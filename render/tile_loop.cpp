@@ -102,14 +102,11 @@ inline bool pixel_converged(const glm::vec4& sum, const glm::vec4& sq, int n, fl
   return noise < threshold * (1e-4f + std::sqrt(max0(mean.r + mean.g + mean.b)));
 }
 
-// The sample count that ends the adaptive round after `done` samples (0 for the first pass).
-inline int adaptive_round_end(const FrameContext& f, int done) {
-  return std::min(f.spp, done + f.adaptive_min);
-}
-
-// Whether a pixel of `n` samples stops there: only after an even count short of spp.
-inline bool adaptive_stop(const FrameContext& f, const glm::vec4& sum, const glm::vec4& sq, int n) {
-  return n < f.spp && (n & 1) == 0 && pixel_converged(sum, sq, n, f.noise_threshold);
+// Whether a pixel of `n` samples (a round's end, renderer.h's adaptive_round_end) is quiet
+// there: short of spp and below the threshold. A pixel stops once its whole block is quiet.
+inline bool adaptive_quiet(const FrameContext& f, const glm::vec4& sum, const glm::vec4& sq,
+                           int n) {
+  return n < f.spp && pixel_converged(sum, sq, n, f.noise_threshold);
 }
 
 // The camera ray of one sample of the single-ray path at continuous pixel position `position`, its
@@ -545,7 +542,7 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
       lane.emplace(f);
     }
     for (int done = 0; done < f.spp;) {
-      const int end = adaptive_round_end(f, done);
+      const int end = adaptive_round_end(f.spp, done);
       for (uint32_t sample = static_cast<uint32_t>(done); sample < static_cast<uint32_t>(end);
            ++sample) {
         if (tracer16) {
@@ -556,7 +553,6 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
           trace_tile_single<true>(f, r, sample, acc, c, *lane);
         }
       }
-      bool any = false;
       for (int y = 0; y < r.h; ++y) {
         for (int x = 0; x < r.w; ++x) {
           const int i = y * kMaxTile + x;
@@ -564,12 +560,30 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
           acc.samples[i] = end;
           const glm::vec4 sum(acc.rgb.x[i], acc.rgb.y[i], acc.rgb.z[i], acc.alpha[i]);
           const glm::vec4 sq(acc.sq_rgb.x[i], acc.sq_rgb.y[i], acc.sq_rgb.z[i], acc.sq_alpha[i]);
-          if (end >= f.spp || adaptive_stop(f, sum, sq, end)) {
-            acc.active[i] = 0;
-          } else {
-            any = true;
+          acc.active[i] = adaptive_quiet(f, sum, sq, end) || end >= f.spp ? 0 : 1;
+        }
+      }
+      // A block's pixels go on together while any of them is noisy (so they always have the same
+      // count). The tile starts at a multiple of the block size (tile_size is one), so these are
+      // the image's aligned blocks, whichever tile holds them.
+      {
+        for (int by = 0; by < r.h; by += kAdaptiveBlock) {
+          for (int bx = 0; bx < r.w; bx += kAdaptiveBlock) {
+            const int h = std::min(kAdaptiveBlock, r.h - by),
+                      w = std::min(kAdaptiveBlock, r.w - bx);
+            int32_t noisy = 0;
+            for (int y = by; y < by + h; ++y) {
+              for (int x = bx; x < bx + w; ++x) noisy |= acc.active[y * kMaxTile + x];
+            }
+            for (int y = by; y < by + h; ++y) {
+              for (int x = bx; x < bx + w; ++x) acc.active[y * kMaxTile + x] = noisy;
+            }
           }
         }
+      }
+      bool any = false;
+      for (int y = 0; y < r.h; ++y) {
+        for (int x = 0; x < r.w; ++x) any |= acc.active[y * kMaxTile + x] != 0;
       }
       if (!any) break;
       done = end;
@@ -605,36 +619,61 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
   return finite;
 }
 
+// Sample `sample` of pixel (x, y) with single rays; the camera ray's position and direction go
+// to `position` and `dir`, its time to lane.time[0] (trace_pixel_samples).
+SampleValue trace_one_sample(const FrameContext& f, int x, int y, uint32_t sample, Counters& c,
+                             SingleLane& lane, glm::vec2& position, glm::vec3& dir) {
+  const uint32_t key = pixel_key(f, x, y);
+  const glm::vec2 j = pixel_jitter(f, jitter_key(f, key), sample);
+  position = glm::vec2(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
+  lane.time[0] = sample_time(f, time_key(f, key), sample);
+  glm::vec3 org;
+  dir = single_camera_ray(f, position, lane, org);
+  trace_sample_single(f, dir, intersect1(f, org, dir, 0.0f, lane.time[0]), key, sample, c, lane);
+  return lane_value(lane, 0);
+}
+
 std::vector<SampleTrace> trace_pixel_samples(const FrameContext& f, int x, int y) {
   std::vector<SampleTrace> samples;
   samples.reserve(static_cast<size_t>(f.spp));
   ScopedFtzDaz fp_mode;  // the same floating-point mode as a render tile
   Counters c;
   SingleLane lane(f);
-  const uint32_t key = pixel_key(f, x, y);
-  const sampling::Pattern2DKey jitter = jitter_key(f, key);
-  const sampling::Pattern1DKey time = time_key(f, key);
-  // With a noise threshold, the same sums and stops as render_tile's (a pixel's decisions are its
-  // own).
-  glm::vec4 sum(0.0f), sq(0.0f);
-  int round_end = f.noise_threshold > 0.0f ? adaptive_round_end(f, 0) : f.spp;
+  // With a noise threshold, the same sums and stops as render_tile's: the pixel's block stops
+  // when all its pixels are quiet, so the block's other pixels are traced here too, in step.
+  const bool adaptive = f.noise_threshold > 0.0f;
+  int x0 = x, y0 = y, x1 = x + 1, y1 = y + 1;
+  if (adaptive) {
+    x0 = x - x % kAdaptiveBlock;
+    y0 = y - y % kAdaptiveBlock;
+    x1 = std::min(x0 + kAdaptiveBlock, f.width);
+    y1 = std::min(y0 + kAdaptiveBlock, f.height);
+  }
+  glm::vec4 sum[kAdaptiveBlock * kAdaptiveBlock], sq[kAdaptiveBlock * kAdaptiveBlock];
+  for (int k = 0; k < kAdaptiveBlock * kAdaptiveBlock; ++k) sum[k] = sq[k] = glm::vec4(0.0f);
+  int round_end = adaptive ? adaptive_round_end(f.spp, 0) : f.spp;
   for (int i = 0; i < f.spp; ++i) {
     if (i == round_end) {
-      if (adaptive_stop(f, sum, sq, i)) break;
-      round_end = adaptive_round_end(f, i);
+      bool quiet = true;
+      for (int k = 0; k < (x1 - x0) * (y1 - y0); ++k) quiet &= adaptive_quiet(f, sum[k], sq[k], i);
+      if (quiet) break;
+      round_end = adaptive_round_end(f.spp, i);
     }
     const uint32_t sample = static_cast<uint32_t>(i);
-    const glm::vec2 j = pixel_jitter(f, jitter, sample);
-    const glm::vec2 position(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
-    lane.time[0] = sample_time(f, time, sample);
-    glm::vec3 org;
-    const glm::vec3 dir = single_camera_ray(f, position, lane, org);
-    trace_sample_single(f, dir, intersect1(f, org, dir, 0.0f, lane.time[0]), key, sample, c, lane);
-    const SampleValue v = lane_value(lane, 0);
-    sum += v.rgba;
-    sq += v.rgba * v.rgba;
-    samples.push_back(
-        SampleTrace{position, dir, v.rgba, v.depth, v.id, v.cryptomatte_id_bits, lane.time[0]});
+    for (int qy = y0; qy < y1; ++qy) {
+      for (int qx = x0; qx < x1; ++qx) {
+        glm::vec2 position;
+        glm::vec3 dir;
+        const SampleValue v = trace_one_sample(f, qx, qy, sample, c, lane, position, dir);
+        const int k = (qy - y0) * (x1 - x0) + (qx - x0);
+        sum[k] += v.rgba;
+        sq[k] += v.rgba * v.rgba;
+        if (qx == x && qy == y) {
+          samples.push_back(SampleTrace{position, dir, v.rgba, v.depth, v.id, v.cryptomatte_id_bits,
+                                        lane.time[0]});
+        }
+      }
+    }
   }
   return samples;
 }

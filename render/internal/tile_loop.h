@@ -86,9 +86,8 @@ struct FrameContext {
   bool camera_motion = false;
   std::vector<CameraStep> cameras;
   float aspect = 1.0f;  // width / height
-  // Adaptive sampling (RenderSettings::noise_threshold): off at 0; the first pass and round size.
+  // Adaptive sampling (RenderSettings::noise_threshold): off at 0.
   float noise_threshold = 0.0f;
-  int adaptive_min = 1;
 };
 
 struct Counters {

@@ -448,9 +448,9 @@ TEST(CliRenderAdaptive, NoiseThresholdThroughTheVerbs) {
   EXPECT_EQ(status, 0) << info;
   EXPECT_TRUE(contains(info, "spp (float)")) << info;
   EXPECT_TRUE(contains(info, "xanim:noise_threshold: 0.05")) << info;
-  // At 16 samples the first pass is 8: the flat box faces and the background stop there, the
-  // box's edges take 16.
-  EXPECT_TRUE(contains(info, "Stats Min: 8.000000")) << info;
+  // At 16 samples the first pass is 4: the background's 4 x 4 blocks stop there, the blocks on
+  // the box's edges take 16.
+  EXPECT_TRUE(contains(info, "Stats Min: 4.000000")) << info;
   EXPECT_TRUE(contains(info, "Stats Max: 16.000000")) << info;
   EXPECT_NE(read_bytes(alone), read_bytes(dir / "plain.0002.exr"));
   // The threshold is part of the frames' identity: a resume without it renders the frame again.

@@ -1478,35 +1478,59 @@ TEST(RendererAdaptive, RejectsABadThreshold) {
   EXPECT_TRUE(validate_settings(s).has_value());
 }
 
-// First pass = round size: max(8, spp / 4), rounded up to even, at most spp.
-TEST(RendererAdaptive, MinimumSamples) {
-  EXPECT_EQ(adaptive_min_samples(1), 1);
-  EXPECT_EQ(adaptive_min_samples(3), 3);
-  EXPECT_EQ(adaptive_min_samples(8), 8);
-  EXPECT_EQ(adaptive_min_samples(9), 8);
-  EXPECT_EQ(adaptive_min_samples(32), 8);
-  EXPECT_EQ(adaptive_min_samples(64), 16);
-  EXPECT_EQ(adaptive_min_samples(36), 10);  // 9, made even
-  EXPECT_EQ(adaptive_min_samples(1024), 256);
+// The rounds end at 4, 8, then every max(8, spp / 4) rounded up to even, never past spp:
+//   spp 32:  |4|8 . . . . . . .|16 . . . . . . .|24 . . . . . . .|32
+//   spp 64:  |4|8 . . . |24 . . . |40 . . . |56 . |64        (rounds of 16)
+TEST(RendererAdaptive, RoundSchedule) {
+  EXPECT_EQ(adaptive_round_size(1), 1);
+  EXPECT_EQ(adaptive_round_size(8), 8);
+  EXPECT_EQ(adaptive_round_size(32), 8);
+  EXPECT_EQ(adaptive_round_size(64), 16);
+  EXPECT_EQ(adaptive_round_size(36), 10);  // 9, made even
+  EXPECT_EQ(adaptive_round_size(1024), 256);
+  const auto ends = [](int spp) {
+    std::vector<int> e;
+    for (int done = 0; done < spp; done = adaptive_round_end(spp, done)) {
+      e.push_back(adaptive_round_end(spp, done));
+    }
+    return e;
+  };
+  EXPECT_EQ(ends(1), (std::vector<int>{1}));
+  EXPECT_EQ(ends(3), (std::vector<int>{3}));
+  EXPECT_EQ(ends(4), (std::vector<int>{4}));
+  EXPECT_EQ(ends(6), (std::vector<int>{4, 6}));
+  EXPECT_EQ(ends(8), (std::vector<int>{4, 8}));
+  EXPECT_EQ(ends(9), (std::vector<int>{4, 8, 9}));
+  EXPECT_EQ(ends(32), (std::vector<int>{4, 8, 16, 24, 32}));
+  EXPECT_EQ(ends(64), (std::vector<int>{4, 8, 24, 40, 56, 64}));
 }
 
-// The spp AOV of `fb` as integers, with every value checked to be one a round can end at.
+// The spp AOV of `fb` as integers, with every value checked to be one a round can end at, and
+// the same for the pixels of each aligned 4 x 4 block (they stop together).
 std::vector<int> sample_counts(const Framebuffer& fb, int spp) {
-  const int m = adaptive_min_samples(spp);
+  std::vector<int> ends;
+  for (int done = 0; done < spp; done = adaptive_round_end(spp, done)) {
+    ends.push_back(adaptive_round_end(spp, done));
+  }
   std::vector<int> n;
   for (const float v : fb.spp) {
     const int k = static_cast<int>(v);
     EXPECT_EQ(static_cast<float>(k), v);
-    EXPECT_GE(k, m);
-    EXPECT_LE(k, spp);
-    EXPECT_TRUE(k == spp || k % m == 0) << k;
+    EXPECT_NE(std::find(ends.begin(), ends.end(), k), ends.end()) << k;
     n.push_back(k);
+  }
+  for (int y = 0; y < fb.height; ++y) {
+    for (int x = 0; x < fb.width; ++x) {
+      const size_t first = static_cast<size_t>(y - y % kAdaptiveBlock) * fb.width +
+                           static_cast<size_t>(x - x % kAdaptiveBlock);
+      EXPECT_EQ(n[static_cast<size_t>(y) * fb.width + x], n[first]) << x << "," << y;
+    }
   }
   return n;
 }
 
 // A quad filling the view under a hard light, no sky: every sample of every pixel has the same
-// colour, the noise estimate is exactly 0, and all stop after the first pass (8 of 32 samples);
+// colour, the noise estimate is exactly 0, and all stop after the first pass (4 of 32 samples);
 // the camera rays say so too.
 TEST(RendererAdaptive, FlatLitQuadStopsAtTheMinimum) {
   Scene scene = scene_with_mesh(test::quad(4.0f));
@@ -1517,8 +1541,8 @@ TEST(RendererAdaptive, FlatLitQuadStopsAtTheMinimum) {
   Framebuffer fb;
   Expected<RenderStats> stats = render(scene, front_camera(3.0f), s, 0, fb);
   ASSERT_TRUE(stats.has_value());
-  for (const int n : sample_counts(fb, 32)) EXPECT_EQ(n, 8);
-  EXPECT_EQ(stats->primary_rays, 24u * 16u * 8u);
+  for (const int n : sample_counts(fb, 32)) EXPECT_EQ(n, 4);
+  EXPECT_EQ(stats->primary_rays, 24u * 16u * 4u);
   // The same colour as 32 samples, to rounding of the sums.
   s.noise_threshold = 0.0f;
   const Framebuffer full = test::render_or_die(scene, front_camera(3.0f), s);
@@ -1528,10 +1552,10 @@ TEST(RendererAdaptive, FlatLitQuadStopsAtTheMinimum) {
 }
 
 // The soft shadow of a quad on a lit ground (RendererLighting.SoftShadowHasAPenumbra): the
-// lit ground far from the shadow is flat (8 samples), the penumbra's pixels keep sampling.
+// lit ground far from the shadow is flat (4 samples), the penumbra's pixels keep sampling.
 //
 //   ground row of the shadow:  lit . . . . [penumbra] umbra [penumbra] . . . . lit
-//   samples:                   8                >8      8       >8              8
+//   samples:                   4                >8      4       >8              4
 TEST(RendererAdaptive, PenumbraGetsMoreSamplesThanFlatGround) {
   const glm::mat4 flat =
       glm::rotate(glm::mat4(1.0f), std::numbers::pi_v<float> / 2, glm::vec3(1, 0, 0));
@@ -1561,8 +1585,8 @@ TEST(RendererAdaptive, PenumbraGetsMoreSamplesThanFlatGround) {
   EXPECT_GE(penumbra, 4);
   EXPECT_EQ(most, 32);
   // Fully lit ground, far right of the shadow, and the sky above the horizon: the minimum.
-  for (int x : {0, 1, 46, 47}) EXPECT_EQ(n[static_cast<size_t>(row) * 48 + x], 8) << x;
-  EXPECT_EQ(n[0], 8);
+  for (int x : {0, 1, 46, 47}) EXPECT_EQ(n[static_cast<size_t>(row) * 48 + x], 4) << x;
+  EXPECT_EQ(n[0], 4);
 }
 
 // A pixel that took every sample is the T = 0 pixel bit for bit (same sums, same 1 / spp); one
@@ -1652,13 +1676,13 @@ TEST(RendererAdaptive, SppChannelReadsBackWithOiio) {
   const std::string path = dir.file("spp.exr");
   ASSERT_TRUE(write_exr(path, fb).has_value());
   // One oiiotool run (OIIO's start-up is most of this test's time): the channel list, then the
-  // spp channel's statistics. Every pixel of this flat scene stopped at the minimum, 8.
+  // spp channel's statistics. Every pixel of this flat scene stopped at the minimum, 4.
   const std::string info = test::shell_output(std::string(XANIM_OIIOTOOL) + " --info -v '" + path +
                                               "' --ch spp --printstats");
   EXPECT_NE(info.find("R (half), G (half), B (half), A (half), spp (float)"), std::string::npos)
       << info;
-  EXPECT_NE(info.find("Stats Min: 8.000000 (float)"), std::string::npos) << info;
-  EXPECT_NE(info.find("Stats Max: 8.000000 (float)"), std::string::npos) << info;
+  EXPECT_NE(info.find("Stats Min: 4.000000 (float)"), std::string::npos) << info;
+  EXPECT_NE(info.find("Stats Max: 4.000000 (float)"), std::string::npos) << info;
 }
 
 }  // namespace
