@@ -91,6 +91,11 @@ const std::vector<Setting> kSettings = {
        s.sampler = render::sampling::Sampler::sobol;
        s.noise_threshold = 0.05f;
      }},
+    {"sobol_t0.1",
+     [](render::RenderSettings& s) {
+       s.sampler = render::sampling::Sampler::sobol;
+       s.noise_threshold = 0.1f;
+     }},
 };
 constexpr int kReferenceSpp = 1024;
 constexpr uint32_t kReferenceSeed = 0x9e3779b9u;
