@@ -566,18 +566,15 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
       // A block's pixels go on together while any of them is noisy (so they always have the same
       // count). The tile starts at a multiple of the block size (tile_size is one), so these are
       // the image's aligned blocks, whichever tile holds them.
-      {
-        for (int by = 0; by < r.h; by += kAdaptiveBlock) {
-          for (int bx = 0; bx < r.w; bx += kAdaptiveBlock) {
-            const int h = std::min(kAdaptiveBlock, r.h - by),
-                      w = std::min(kAdaptiveBlock, r.w - bx);
-            int32_t noisy = 0;
-            for (int y = by; y < by + h; ++y) {
-              for (int x = bx; x < bx + w; ++x) noisy |= acc.active[y * kMaxTile + x];
-            }
-            for (int y = by; y < by + h; ++y) {
-              for (int x = bx; x < bx + w; ++x) acc.active[y * kMaxTile + x] = noisy;
-            }
+      for (int by = 0; by < r.h; by += kAdaptiveBlock) {
+        for (int bx = 0; bx < r.w; bx += kAdaptiveBlock) {
+          const int h = std::min(kAdaptiveBlock, r.h - by), w = std::min(kAdaptiveBlock, r.w - bx);
+          int32_t noisy = 0;
+          for (int y = by; y < by + h; ++y) {
+            for (int x = bx; x < bx + w; ++x) noisy |= acc.active[y * kMaxTile + x];
+          }
+          for (int y = by; y < by + h; ++y) {
+            for (int x = bx; x < bx + w; ++x) acc.active[y * kMaxTile + x] = noisy;
           }
         }
       }

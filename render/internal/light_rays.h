@@ -146,7 +146,7 @@ template <int N>
 // The key light's and the sky's pattern keys of a packet's pixels (pattern_lane_keys of the
 // dimension keys kDimKeyLight and kDimOcclusion). They depend on the pixel only, so a packet
 // tracer makes them once per tile: hashed again every sample (three hashes of each lane's key
-// for Sobol), they were a few per cent of a frame.
+// for Sobol), they were a tenth of a spaceport frame's CPU.
 struct LightPatternKeys {
   sampling::Pattern2DLanes key_light, sky;
 };
@@ -166,9 +166,9 @@ template <int N>
 // key_ray_direction for the N lanes of a packet, set for the lanes `want` asks for (the others
 // keep theirs), bit for bit: each lane's pattern point drawn over all lanes at once
 // (pattern_2d_lanes of the lanes' keys `lane_keys`, LightPatternKeys::key_light; one lane at a
-// time, the draws were a fifth of tiny.x's CPU time), then the disc's sines and cosines lane by
-// lane, then key_disc_direction's arithmetic over all lanes in its operation order. Soft
-// shadows only (f.key_cos_max < 1).
+// time, the draws were a fifth of tiny.x's CPU time), then the disc's sines and cosines
+// (disc_angles), then key_disc_direction's arithmetic over all lanes in its operation order.
+// Soft shadows only (f.key_cos_max < 1).
 template <int N>
 [[gnu::always_inline]] inline void key_ray_directions(const FrameContext& f,
                                                       const sampling::Pattern2DLanes& lane_keys,
@@ -231,7 +231,7 @@ bool sky_ray_direction(const FrameContext& f, const SampleLanes<N>& s, int i, ui
 }
 // Occlusion ray j of every lane of a packet that has sky rays, bit for bit sky_ray_direction:
 // the lanes' points drawn at once from their pattern keys (LightPatternKeys::sky),
-// the sines and cosines lane by lane, the rest over all lanes in sky_disc_direction's operation
+// the sines and cosines (disc_angles), the rest over all lanes in sky_disc_direction's operation
 // order. ask[l] says whether lane l traces its ray (it has sky rays and the direction is open).
 template <int N>
 [[gnu::always_inline]] inline void sky_ray_directions(const FrameContext& f,
