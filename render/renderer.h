@@ -164,15 +164,16 @@ struct RenderSettings {
   // a stratified mean, so it errs on the side of more samples.) Pixels stop by blocks of 4 x 4
   // aligned to the image (x / 4, y / 4; cut by the image's right and bottom edges): a block
   // stops when all its pixels are quiet. Four samples of one pixel can agree by chance (an edge
-  // they all missed) where its neighbours' do not, and a block is one 16-ray packet, which costs
-  // nearly as much with one pixel left as with sixteen. T is the noise left, as a fraction of the
-  // square root of the pixel's brightness (so dark pixels are held to a finer absolute noise). 0.01
-  // is Cycles' default; 0.02 - 0.05 suits previews. Alpha counts in the noise, so a shadow
-  // catcher's penumbra keeps sampling. A pixel that stops after n samples used sample indices
-  // 0..n-1, and it, its alpha, its Cryptomatte coverage and its AOVs are resolved with 1 / n. The
-  // decisions read the samples of the pixel's block only, and tiles are whole blocks (tile_size is
-  // a multiple of 4), so they are the same for any tile size, tile order, thread count or packet
-  // width, and in a frame rendered alone or in a range. With spp <= 4 every pixel takes spp.
+  // they all missed) where its neighbours' do not, and a block is one 16-ray packet (two 8-ray
+  // ones), which costs nearly as much with one pixel left as with sixteen. T is the noise left, as
+  // a fraction of the square root of the pixel's brightness (so dark pixels are held to a finer
+  // absolute noise). 0.01 is Cycles' default; 0.02 - 0.05 suits previews. Alpha counts in the
+  // noise, so a shadow catcher's penumbra keeps sampling. A pixel that stops after n samples used
+  // sample indices 0..n-1, and it, its alpha, its Cryptomatte coverage and its AOVs are resolved
+  // with 1 / n. The decisions read the samples of the pixel's block only, and tiles are whole
+  // blocks (tile_size is a multiple of 4), so they are the same for any tile size, tile order,
+  // thread count or packet width, and in a frame rendered alone or in a range. With spp <= 4 every
+  // pixel takes spp.
   float noise_threshold = 0.0f;
   // Framebuffer::spp: the samples each pixel took (spp everywhere when noise_threshold is 0).
   bool aov_spp = false;
