@@ -339,7 +339,7 @@ struct Sobol1DKey : Pattern1DKey {
 
 // cos(2 pi u) and sin(2 pi u), the point at `u` turns of the unit circle, for u in [0, 1):
 // within 3e-7 of the exact values (tested), and branch-free, so that a loop over a packet's lanes
-// vectorises (libm's sincosf is a call per lane: an eighth of a spaceport frame's CPU, for the
+// vectorises (libm's sincosf is a call per lane: 15 % of a spaceport frame's CPU, for the
 // soft key light's and the sky's disc points). The reduction to the nearest quarter turn q is
 // exact in floats (u - q / 4, |u - q / 4| <= 1/8, is a multiple of u's last bit), the rest
 // Cephes' float polynomials of sinf and cosf on [-pi/4, pi/4]; floating-point contraction is off

@@ -281,9 +281,9 @@ TEST(Sampler, DispatchAndNames) {
   EXPECT_STREQ(sampler_name(Sampler::stratified), "stratified");
 }
 
-// unit_circle(u) against cos and sin of 2 pi u in double: every float u of [0, 1) at the quarter
-// turns and their neighbours (where the reduction switches quadrant), and 2^20 + 1 evenly
-// spaced ones. Within 3e-7 (libm's float sincosf: about 6e-8), always on the circle to 6e-7,
+// unit_circle(u) against cos and sin of 2 pi u in double: the 128 floats around every eighth
+// turn (at the odd eighths the reduction switches quadrant), 2^20 evenly spaced u and the
+// largest float below 1. Within 3e-7 (libm's float sincosf: about 6e-8), on the circle to 6e-7,
 // and exact at the quarter turns.
 TEST(UnitCircle, MatchesCosAndSinOfTheTurn) {
   const auto check = [](float u) {
