@@ -131,6 +131,7 @@ bool Builder::instance_text(const Template& t, const DataObject& o, ValueCursor&
     const double v = o.numbers[at.number++];
     if (scalar) *scalar = v;
     if (p == Primitive::float_ || p == Primitive::double_) {
+      if (!float_exact(v)) carried_float64_ = true;
       out += format_float(v, p == Primitive::float_ && float_exact(v));
     } else {
       char buf[32];
@@ -236,13 +237,14 @@ void Builder::carry(const DataObject& o, std::vector<CarriedObject>& into,
   const std::size_t templates = model_.carried_templates.size();
   const std::set<std::string> declared = declared_;
   std::string text, why;
+  carried_float64_ = false;
   if (!object_text(o, "", text, why)) {
     model_.carried_templates.resize(templates);
     declared_ = declared;
     not_kept(o.offset, label(o) + " in " + where + " (" + why + ")");
     return;
   }
-  CarriedObject carried{o.type_template->name, std::move(text), {}, o.name};
+  CarriedObject carried{o.type_template->name, std::move(text), {}, o.name, carried_float64_};
   const Template& t = *o.type_template;
   if (t.members.size() == 1 && t.members[0].type == Primitive::string &&
       t.members[0].dims.empty() && lower(t.name).ends_with("filename") && o.children.empty() &&

@@ -72,6 +72,10 @@ struct CarriedObject {
   // TextureFilename's. Empty otherwise.
   std::string texture;
   std::string name;  // the object's name (for rewriting `texture`), may be empty
+  // Whether `text` holds a FLOAT or DOUBLE value that a 32-bit float does not hold exactly (it
+  // came from a file of 64-bit floats): the writer then writes the whole file with 64-bit floats
+  // (header 0064), or the value would not read back (2e52 overflows a float).
+  bool float64 = false;
   friend bool operator==(const CarriedObject&, const CarriedObject&) = default;
 };
 

@@ -309,6 +309,21 @@ class Writer {
         }
       }
     }
+    // Objects carried over verbatim spell their values as they read them (CarriedObject::float64).
+    const auto carried_ok = [](const std::vector<CarriedObject>& objects) {
+      return std::none_of(objects.begin(), objects.end(),
+                          [](const CarriedObject& c) { return c.float64; });
+    };
+    if (!carried_ok(m_.top_level_carried)) return false;
+    for (const auto& objects : m_.frame_carried) {
+      if (!carried_ok(objects)) return false;
+    }
+    for (const Mesh& mesh : m_.meshes) {
+      if (!carried_ok(mesh.carried)) return false;
+    }
+    for (const Material& mat : m_.materials) {
+      if (!carried_ok(mat.carried)) return false;
+    }
     return true;
   }
 

@@ -229,6 +229,7 @@ class Builder {
   bool instance_text(const Template& t, const DataObject& o, ValueCursor& at, std::string& out,
                      std::string& why);
   std::set<std::string> declared_;  // lower-case names in Model::carried_templates
+  bool carried_float64_ = false;    // the object's text holds a non-float value (carry)
 
   // --- File checks beyond the format (loader_mesh.cpp, file_checks.h) ---------------------------
 

@@ -312,6 +312,51 @@ Frame F {
   expect_round_trip(*m);
 }
 
+// A carried object keeps its values as the file spelled them: from a file of 64-bit floats, a
+// FLOAT member can hold what no float holds (the fuzzer's 2e52, and 0.1 exactly). The written
+// file is then 64-bit too, or it would not read back (2e52 overflows a 32-bit float) or would
+// round (0.1); a carried object of float values alone keeps a 32-bit file 32-bit.
+TEST(WriterCarried, ACarriedValueNoFloatHoldsMakesTheFile64Bit) {
+  const std::string objects = R"(template Pair {
+ <01020304-0506-0708-090a-0b0c0d0e0f10>
+ DWORD n;
+ array FLOAT v[n];
+}
+Pair P { 2; 1.5, 20000000000000000000000000000000000000000000000000000.5;; }
+Pair Q { 1; 0.1;; }
+Frame F { Pair R { 1; 0.25;; } }
+)";
+  auto wide = test::load_text("xof 0303txt 0064\n" + objects);
+  ASSERT_TRUE(wide) << wide.error().message;
+  ASSERT_EQ(wide->top_level_carried.size(), 2u);
+  EXPECT_TRUE(wide->top_level_carried[0].float64);
+  EXPECT_TRUE(wide->top_level_carried[1].float64);
+  ASSERT_EQ(wide->frame_carried.size(), 1u);
+  ASSERT_EQ(wide->frame_carried[0].size(), 1u);
+  EXPECT_FALSE(wide->frame_carried[0][0].float64);
+  auto text = write_text(*wide);
+  ASSERT_TRUE(text) << text.error().message;
+  EXPECT_TRUE(text->starts_with("xof 0303txt 0064\n"));
+  auto back = load_memory(*text, "saved.x");
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->top_level_carried, wide->top_level_carried);
+  expect_round_trip(*wide);
+  // The same objects with float values only, from a 32-bit file: it stays 32-bit.
+  auto narrow = test::load_text(R"(template Pair {
+ <01020304-0506-0708-090a-0b0c0d0e0f10>
+ DWORD n;
+ array FLOAT v[n];
+}
+Pair P { 2; 1.5, 0.25;; }
+)");
+  ASSERT_TRUE(narrow) << narrow.error().message;
+  ASSERT_EQ(narrow->top_level_carried.size(), 1u);
+  EXPECT_FALSE(narrow->top_level_carried[0].float64);
+  auto text32 = write_text(*narrow);
+  ASSERT_TRUE(text32) << text32.error().message;
+  EXPECT_TRUE(text32->starts_with("xof 0303txt 0032\n"));
+}
+
 // The loader takes a Material, AnimationSet, Animation or AnimTicksPerSecond wherever it stands,
 // so none is carried as well (a fuzzer found a set nested in a frame written twice, loading back
 // as two sets): one nested in a frame is loaded and not carried; a wrapper around one is not
