@@ -102,11 +102,11 @@ inline bool pixel_converged(const glm::vec4& sum, const glm::vec4& sq, int n, fl
   return noise < threshold * (1e-4f + std::sqrt(max0(mean.r + mean.g + mean.b)));
 }
 
-// Whether a pixel of `n` samples (a round's end, renderer.h's adaptive_round_end) is quiet
-// there: short of spp and below the threshold. A pixel stops once its whole block is quiet.
+// Whether a pixel of `n` < spp samples (a round's end, renderer.h's adaptive_round_end) is quiet
+// there, below the threshold. A pixel stops once its whole block is quiet.
 inline bool adaptive_quiet(const FrameContext& f, const glm::vec4& sum, const glm::vec4& sq,
                            int n) {
-  return n < f.spp && pixel_converged(sum, sq, n, f.noise_threshold);
+  return pixel_converged(sum, sq, n, f.noise_threshold);
 }
 
 // The camera ray of one sample of the single-ray path at continuous pixel position `position`, its
@@ -141,6 +141,24 @@ inline void accumulate_aovs(TileAccum& acc, int local, const SampleLanes<N>& s, 
   }
 }
 
+// Sample `sample` of pixel (px, py), whose keys are `key`, `jitter` and `time` (pixel_key,
+// jitter_key, time_key), with single rays, left in lane 0 of `s`; the camera ray's position and
+// direction go to `position` and `dir`, its time to s.time[0]. The same calls a packet lane makes,
+// one ray at a time: trace_pixel re-traces a pixel this way and matches what render writes with
+// PacketMode::single bit for bit (renderer.h).
+void trace_pixel_sample(const FrameContext& f, int px, int py, uint32_t key,
+                        const sampling::Pattern2DKey& jitter, const sampling::Pattern1DKey& time,
+                        uint32_t sample, Counters& c, SingleLane& s, glm::vec2& position,
+                        glm::vec3& dir) {
+  const glm::vec2 j = pixel_jitter(f, jitter, sample);
+  position = glm::vec2(static_cast<float>(px) + j.x, static_cast<float>(py) + j.y);
+  s.time[0] = sample_time(f, time, sample);
+  glm::vec3 org;
+  dir = single_camera_ray(f, position, s, org);
+  ++c.primary;
+  trace_sample_single(f, dir, intersect1(f, org, dir, 0.0f, s.time[0]), key, sample, c, s);
+}
+
 // Sample `sample` of every pixel of the tile with single rays (PacketMode::single, and CPUs whose
 // Embree traces neither 8- nor 16-wide packets natively), added to `acc`. kAdaptive: only of the
 // pixels still active, with the sums of squares too.
@@ -153,17 +171,10 @@ void trace_tile_single(const FrameContext& f, const TileRect& r, uint32_t sample
       if constexpr (kAdaptive) {
         if (!acc.active[i]) continue;
       }
-      const int px = r.x0 + x, py = r.y0 + y;
-      const glm::vec2 j = pixel_jitter(f, acc.jitter_key[i], sample);
-      s.time[0] = sample_time(f, acc.time_key[i], sample);
-      glm::vec3 org;
-      const glm::vec3 dir = single_camera_ray(
-          f, glm::vec2(static_cast<float>(px) + j.x, static_cast<float>(py) + j.y), s, org);
-      ++c.primary;
-      // The same calls a packet lane makes, one ray at a time: trace_pixel re-traces a pixel this
-      // way and matches what render writes with PacketMode::single bit for bit (renderer.h).
-      const Hit hit = intersect1(f, org, dir, 0.0f, s.time[0]);
-      trace_sample_single(f, dir, hit, acc.pixel_key[i], sample, c, s);
+      glm::vec2 position;
+      glm::vec3 dir;
+      trace_pixel_sample(f, r.x0 + x, r.y0 + y, acc.pixel_key[i], acc.jitter_key[i],
+                         acc.time_key[i], sample, c, s, position, dir);
       acc.rgb.x[i] += s.rgb.x[0];
       acc.rgb.y[i] += s.rgb.y[0];
       acc.rgb.z[i] += s.rgb.z[0];
@@ -560,12 +571,13 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
           acc.samples[i] = end;
           const glm::vec4 sum(acc.rgb.x[i], acc.rgb.y[i], acc.rgb.z[i], acc.alpha[i]);
           const glm::vec4 sq(acc.sq_rgb.x[i], acc.sq_rgb.y[i], acc.sq_rgb.z[i], acc.sq_alpha[i]);
-          acc.active[i] = adaptive_quiet(f, sum, sq, end) || end >= f.spp ? 0 : 1;
+          acc.active[i] = end < f.spp && !adaptive_quiet(f, sum, sq, end) ? 1 : 0;
         }
       }
       // A block's pixels go on together while any of them is noisy (so they always have the same
       // count). The tile starts at a multiple of the block size (tile_size is one), so these are
       // the image's aligned blocks, whichever tile holds them.
+      int32_t any = 0;
       for (int by = 0; by < r.h; by += kAdaptiveBlock) {
         for (int bx = 0; bx < r.w; bx += kAdaptiveBlock) {
           const int h = std::min(kAdaptiveBlock, r.h - by), w = std::min(kAdaptiveBlock, r.w - bx);
@@ -576,11 +588,8 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
           for (int y = by; y < by + h; ++y) {
             for (int x = bx; x < bx + w; ++x) acc.active[y * kMaxTile + x] = noisy;
           }
+          any |= noisy;
         }
-      }
-      bool any = false;
-      for (int y = 0; y < r.h; ++y) {
-        for (int x = 0; x < r.w; ++x) any |= acc.active[y * kMaxTile + x] != 0;
       }
       if (!any) break;
       done = end;
@@ -616,20 +625,6 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bo
   return finite;
 }
 
-// Sample `sample` of pixel (x, y) with single rays; the camera ray's position and direction go
-// to `position` and `dir`, its time to lane.time[0] (trace_pixel_samples).
-SampleValue trace_one_sample(const FrameContext& f, int x, int y, uint32_t sample, Counters& c,
-                             SingleLane& lane, glm::vec2& position, glm::vec3& dir) {
-  const uint32_t key = pixel_key(f, x, y);
-  const glm::vec2 j = pixel_jitter(f, jitter_key(f, key), sample);
-  position = glm::vec2(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
-  lane.time[0] = sample_time(f, time_key(f, key), sample);
-  glm::vec3 org;
-  dir = single_camera_ray(f, position, lane, org);
-  trace_sample_single(f, dir, intersect1(f, org, dir, 0.0f, lane.time[0]), key, sample, c, lane);
-  return lane_value(lane, 0);
-}
-
 std::vector<SampleTrace> trace_pixel_samples(const FrameContext& f, int x, int y) {
   std::vector<SampleTrace> samples;
   samples.reserve(static_cast<size_t>(f.spp));
@@ -646,8 +641,20 @@ std::vector<SampleTrace> trace_pixel_samples(const FrameContext& f, int x, int y
     x1 = std::min(x0 + kAdaptiveBlock, f.width);
     y1 = std::min(y0 + kAdaptiveBlock, f.height);
   }
-  glm::vec4 sum[kAdaptiveBlock * kAdaptiveBlock], sq[kAdaptiveBlock * kAdaptiveBlock];
-  for (int k = 0; k < kAdaptiveBlock * kAdaptiveBlock; ++k) sum[k] = sq[k] = glm::vec4(0.0f);
+  constexpr int kMax = kAdaptiveBlock * kAdaptiveBlock;
+  glm::vec4 sum[kMax], sq[kMax];
+  uint32_t keys[kMax];
+  sampling::Pattern2DKey jitters[kMax];
+  sampling::Pattern1DKey times[kMax];
+  for (int qy = y0; qy < y1; ++qy) {
+    for (int qx = x0; qx < x1; ++qx) {
+      const int k = (qy - y0) * (x1 - x0) + (qx - x0);
+      sum[k] = sq[k] = glm::vec4(0.0f);
+      keys[k] = pixel_key(f, qx, qy);
+      jitters[k] = jitter_key(f, keys[k]);
+      times[k] = time_key(f, keys[k]);
+    }
+  }
   int round_end = adaptive ? adaptive_round_end(f.spp, 0) : f.spp;
   for (int i = 0; i < f.spp; ++i) {
     if (i == round_end) {
@@ -659,10 +666,12 @@ std::vector<SampleTrace> trace_pixel_samples(const FrameContext& f, int x, int y
     const uint32_t sample = static_cast<uint32_t>(i);
     for (int qy = y0; qy < y1; ++qy) {
       for (int qx = x0; qx < x1; ++qx) {
+        const int k = (qy - y0) * (x1 - x0) + (qx - x0);
         glm::vec2 position;
         glm::vec3 dir;
-        const SampleValue v = trace_one_sample(f, qx, qy, sample, c, lane, position, dir);
-        const int k = (qy - y0) * (x1 - x0) + (qx - x0);
+        trace_pixel_sample(f, qx, qy, keys[k], jitters[k], times[k], sample, c, lane, position,
+                           dir);
+        const SampleValue v = lane_value(lane, 0);
         sum[k] += v.rgba;
         sq[k] += v.rgba * v.rgba;
         if (qx == x && qy == y) {
