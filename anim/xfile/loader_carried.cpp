@@ -131,8 +131,9 @@ bool Builder::instance_text(const Template& t, const DataObject& o, ValueCursor&
     const double v = o.numbers[at.number++];
     if (scalar) *scalar = v;
     if (p == Primitive::float_ || p == Primitive::double_) {
-      if (!float_exact(v)) carried_float64_ = true;
-      out += format_float(v, p == Primitive::float_ && float_exact(v));
+      const bool exact = float_exact(v);
+      if (!exact) carried_float64_ = true;
+      out += format_float(v, p == Primitive::float_ && exact);
     } else {
       char buf[32];
       std::snprintf(buf, sizeof buf, "%.0f", v);

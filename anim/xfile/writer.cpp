@@ -257,7 +257,13 @@ class Writer {
     for (std::size_t i = 0; i < m_.hierarchy.size(); ++i) {
       if (!mat_ok(m_.hierarchy.parent_from_local(i))) return false;
     }
+    // Objects carried over verbatim spell their values as they read them (CarriedObject::float64).
+    const auto carried_ok = [](const std::vector<CarriedObject>& objects) {
+      return std::none_of(objects.begin(), objects.end(),
+                          [](const CarriedObject& c) { return c.float64; });
+    };
     for (const Mesh& mesh : m_.meshes) {
+      if (!carried_ok(mesh.carried)) return false;
       for (const Vec3& p : mesh.positions) {
         if (!vec_ok(p)) return false;
       }
@@ -280,6 +286,7 @@ class Writer {
       }
     }
     for (const Material& mat : m_.materials) {
+      if (!carried_ok(mat.carried)) return false;
       if (!vec_ok(mat.face_color) || !float_exact(mat.power) || !vec_ok(mat.specular) ||
           !vec_ok(mat.emissive)) {
         return false;
@@ -309,20 +316,9 @@ class Writer {
         }
       }
     }
-    // Objects carried over verbatim spell their values as they read them (CarriedObject::float64).
-    const auto carried_ok = [](const std::vector<CarriedObject>& objects) {
-      return std::none_of(objects.begin(), objects.end(),
-                          [](const CarriedObject& c) { return c.float64; });
-    };
     if (!carried_ok(m_.top_level_carried)) return false;
     for (const auto& objects : m_.frame_carried) {
       if (!carried_ok(objects)) return false;
-    }
-    for (const Mesh& mesh : m_.meshes) {
-      if (!carried_ok(mesh.carried)) return false;
-    }
-    for (const Material& mat : m_.materials) {
-      if (!carried_ok(mat.carried)) return false;
     }
     return true;
   }
